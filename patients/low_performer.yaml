@@ -1,0 +1,59 @@
+# yaml-language-server: $schema=../schemas/patient.schema.json
+#
+# Low performer - exertion tolerance group "low" from the paper's Table I (k-means
+# clustering of 63 expert-roleplayed sessions). This patient tires quickly when pushed: over-exerted sessions reached only 17.8% of the instructed reps at an average PE of 6.0.
+#
+# How perceived exertion (PE, Borg CR10 0-10) is simulated for every set, with
+# d = instructed reps - baseline reps (what the patient could do today):
+#   d = 0           -> PE = optimal (3.0, "moderate")
+#   over by d reps  -> PE = over_1rep + (10 - over_1rep) * (d - 1) / 4, 10 from 5 reps on
+#   under by d reps -> PE = under_1rep - under_1rep * (d - 1) / 4,     0 from 5 reps on
+kind: patient
+id: low_performer
+title: Low performer
+description: >-
+  Exertion tolerance "low" (paper Table I). Under-exerted sessions: 102.4% of
+  instructed reps achieved, average PE 2.4. Over-exerted sessions: 17.8% achieved,
+  average PE 6.0.
+tolerance: low
+pe:
+  under_1rep: 2.4        # Table I, "Under" average PE for this group
+  over_1rep: 6.0         # Table I, "Over" average PE for this group
+  saturation_reps: 5     # paper: beyond a 5-rep difference, the scale's extreme
+  optimal: 3.0           # paper: PE is exactly 3.0 when instructed == baseline
+# Random day-to-day wobble on each set's baseline reps (standard deviation, in reps).
+# DESIGN default 0.5; this is the setting that moves results most (at 1.0 PPO drops
+# from about 13.9 to 11.3 of 18). Reports always state it.
+noise_sd: 0.5
+# What this patient says when asked "How did you find that exercise?", by PE band.
+answers:
+  - up_to: 1.0
+    label: very, very light
+    answers:
+      - "That was nothing, I barely noticed it."
+      - "Easy, I could do that all day."
+  - up_to: 2.5
+    label: light
+    answers:
+      - "That felt quite easy."
+      - "Fine, not much effort at all."
+  - up_to: 3.5
+    label: moderate
+    answers:
+      - "That felt fine."
+      - "Okay, a bit of effort but comfortable."
+  - up_to: 5.0
+    label: somewhat hard
+    answers:
+      - "That was a little difficult."
+      - "I felt that one, it was getting harder."
+  - up_to: 7.0
+    label: hard
+    answers:
+      - "That was hard, my arm is tired."
+      - "Still painful and I could do with a drink."
+  - up_to: 10.0
+    label: maximal
+    answers:
+      - "I couldn't do any more, that was too much."
+      - "Really painful, I had to stop."

@@ -1,0 +1,61 @@
+"""The ``physio`` command line: thin commands that parse, call the library and print.
+
+Machine output (``--json``, JSONL) goes to stdout or files; human output goes to stderr.
+No traceback reaches a user: input errors exit 1 with a message, usage errors exit 2.
+"""
+
+from __future__ import annotations
+
+import os
+import sys
+
+
+from ..errors import InvalidDocument, PhysioError
+from .app import app
+from .console import err_console
+
+# Importing the command modules registers their commands on ``app``.
+from . import bench as _bench  # noqa: E402,F401
+from . import schema_cmd as _schema  # noqa: E402,F401
+from . import sim as _sim  # noqa: E402,F401
+from . import validate as _validate  # noqa: E402,F401
+
+__all__ = ["app", "main"]
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Run the CLI with ``argv`` (default: ``sys.argv[1:]``) and return the exit code."""
+    args = sys.argv[1:] if argv is None else argv
+    try:
+        app(args=args, prog_name="physio", standalone_mode=True)
+    except SystemExit as exc:  # typer exits with the command's code (2 on usage errors)
+        code = exc.code
+        return code if isinstance(code, int) else (0 if code is None else 1)
+    except KeyboardInterrupt:
+        err_console.print("interrupted")
+        return 130
+    except InvalidDocument as exc:
+        for problem in exc.problems:
+            print(problem.format(), file=sys.stderr)
+        return 1
+    except PhysioError as exc:
+        err_console.print(f"[red]error:[/red] {exc}", highlight=False)
+        return 1
+    except BrokenPipeError:
+        return 1
+    except Exception as exc:  # the last line of defence: never show a traceback
+        if os.environ.get("PHYSIO_DEBUG"):
+            raise
+        err_console.print(
+            f"[red]internal error:[/red] {type(exc).__name__}: {exc}\n"
+            "(set PHYSIO_DEBUG=1 to see the traceback, and please report it)",
+            highlight=False,
+        )
+        return 1
+    return 0
+
+
+def entry() -> None:
+    """Console-script entry point."""
+    sys.exit(main())
+

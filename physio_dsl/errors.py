@@ -1,0 +1,50 @@
+"""Errors and problem reports shared by every part of physio.
+
+A :class:`Problem` is one user-facing complaint about one place in one file; it renders as
+``FILE:LINE:COL: LOC: MESSAGE`` so editors and CI logs can jump to it.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+__all__ = ["PhysioError", "Problem", "InvalidDocument"]
+
+
+@dataclass(frozen=True)
+class Problem:
+    """One problem found in a file, with the place it points at (1-based line and column)."""
+
+    file: str
+    line: int
+    col: int
+    loc: str
+    message: str
+
+    def format(self) -> str:
+        """Render as ``FILE:LINE:COL: LOC: MESSAGE`` (LOC is ``-`` for the whole document)."""
+        return f"{self.file}:{self.line}:{self.col}: {self.loc or '-'}: {self.message}"
+
+    def to_json(self) -> dict[str, object]:
+        """Return a JSON-ready dict with the same fields."""
+        return {
+            "file": self.file,
+            "line": self.line,
+            "col": self.col,
+            "loc": self.loc,
+            "message": self.message,
+        }
+
+
+class PhysioError(Exception):
+    """An error caused by the user's input, reported without a traceback."""
+
+
+@dataclass
+class InvalidDocument(PhysioError):
+    """Raised when one or more files failed validation."""
+
+    problems: list[Problem] = field(default_factory=list)
+
+    def __str__(self) -> str:
+        return "\n".join(p.format() for p in self.problems)

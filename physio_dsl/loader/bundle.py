@@ -1,0 +1,144 @@
+"""Load a plan or policy config together with everything it references."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+from ..errors import InvalidDocument, Problem
+from ..schema import (
+    ExercisePlan,
+    PatientProfile,
+    PerformancePattern,
+    PolicyConfig,
+    RewardSpec,
+    paper_reward,
+)
+from ..schema.pattern import DropCurve, PerSetCurve, PiecewiseCurve, SetRange
+from .documents import load_document
+from .references import PolicyRef, Resolver
+from .yaml_source import SourceDoc
+
+__all__ = ["PlanBundle", "PolicyBundle", "load_plan", "load_policy_config", "pattern_fits_plan"]
+
+
+@dataclass(frozen=True)
+class PlanBundle:
+    """A validated plan with its cohort, reward and policies resolved."""
+
+    plan: ExercisePlan
+    source: SourceDoc
+    patients: tuple[PatientProfile, ...]
+    patterns: tuple[PerformancePattern, ...]
+    reward: RewardSpec
+    policies: tuple[PolicyRef, ...]
+
+    @property
+    def path(self) -> Path:
+        """The plan file."""
+        return self.source.path
+
+    def patient(self, key: str) -> PatientProfile:
+        """A cohort patient by id or tolerance id."""
+        for p in self.patients:
+            if key in (p.id, p.tolerance):
+                return p
+        known = ", ".join(p.id for p in self.patients)
+        raise InvalidDocument(
+            [self.source.problem(("evaluate", "patients"), f"no patient '{key}' in the cohort ({known})")]
+        )
+
+    def pattern(self, key: str) -> PerformancePattern:
+        """A cohort pattern by id."""
+        for p in self.patterns:
+            if p.id == key:
+                return p
+        known = ", ".join(p.id for p in self.patterns)
+        raise InvalidDocument(
+            [self.source.problem(("evaluate", "patterns"), f"no pattern '{key}' in the cohort ({known})")]
+        )
+
+
+@dataclass(frozen=True)
+class PolicyBundle:
+    """A validated policy config with its reward and training cohort resolved."""
+
+    config: PolicyConfig
+    source: SourceDoc
+    reward: RewardSpec
+    train_plan: Path | None
+    patients: tuple[PatientProfile, ...]
+    patterns: tuple[PerformancePattern, ...]
+
+    @property
+    def path(self) -> Path:
+        """The config file."""
+        return self.source.path
+
+
+def pattern_fits_plan(pattern: PerformancePattern, n_sets: int) -> str | None:
+    """Why ``pattern`` cannot be used with a session of ``n_sets`` sets, or None."""
+    curve = pattern.curve
+    if isinstance(curve, PerSetCurve) and len(curve.values) != n_sets:
+        return (
+            f"pattern '{pattern.id}' lists {len(curve.values)} per-set values "
+            f"but the plan has {n_sets} sets"
+        )
+    if isinstance(curve, PiecewiseCurve) and curve.knots[-1].set > n_sets:
+        return f"pattern '{pattern.id}' has a knot at set {curve.knots[-1].set} > {n_sets} sets"
+    if isinstance(curve, DropCurve):
+        last = curve.at_set.high if isinstance(curve.at_set, SetRange) else curve.at_set
+        if last > n_sets:
+            return f"pattern '{pattern.id}' can drop at set {last}, after the last set ({n_sets})"
+    return None
+
+
+def load_plan(path: Path | str) -> PlanBundle:
+    """Load a plan and its references; raise :class:`InvalidDocument` with every problem."""
+    loaded = load_document(path, expected="plan")
+    plan: ExercisePlan = loaded.model
+    res = Resolver(loaded.source)
+    ev = plan.evaluate
+    patients = res.patients(("evaluate", "patients"), ev.patients)
+    patterns = res.patterns(("evaluate", "patterns"), ev.patterns)
+    for pattern in patterns:
+        why = pattern_fits_plan(pattern, plan.n_sets)
+        if why:
+            res.problems.append(loaded.source.problem(("evaluate", "patterns"), why))
+    reward = res.reward(("evaluate", "reward"), ev.reward)
+    policies = res.policies(("evaluate", "policies"), ev.policies)
+    _raise_if(res.problems)
+    return PlanBundle(
+        plan=plan,
+        source=loaded.source,
+        patients=tuple(patients),
+        patterns=tuple(patterns),
+        reward=reward or paper_reward(),
+        policies=tuple(policies),
+    )
+
+
+def load_policy_config(path: Path | str) -> PolicyBundle:
+    """Load a policy config and its references; raise with every problem found."""
+    loaded = load_document(path, expected="policy")
+    config: PolicyConfig = loaded.model
+    res = Resolver(loaded.source)
+    reward = res.reward(("reward",), config.reward)
+    plan_path = res.plan_path(("train", "plan"), config.train.plan)
+    patients = res.patients(("train", "patients"), config.train.patients)
+    patterns = res.patterns(("train", "patterns"), config.train.patterns)
+    _raise_if(res.problems)
+    return PolicyBundle(
+        config=config,
+        source=loaded.source,
+        reward=reward or paper_reward(),
+        train_plan=plan_path,
+        patients=tuple(patients),
+        patterns=tuple(patterns),
+    )
+
+
+def _raise_if(problems: list[Problem]) -> None:
+    if problems:
+        unique = list(dict.fromkeys(problems))
+        raise InvalidDocument(unique)

@@ -1,0 +1,93 @@
+"""Load one YAML document into its pydantic model, reporting problems with positions."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any, Generic, TypeVar
+
+from pydantic import BaseModel, ValidationError
+
+from ..errors import InvalidDocument, Problem
+from ..schema import DOCUMENT_KINDS
+from .diagnostics import problems_from_validation
+from .yaml_source import SourceDoc, read_yaml
+
+__all__ = ["Loaded", "load_document", "display_path", "document_kind"]
+
+M = TypeVar("M", bound=BaseModel)
+
+
+@dataclass(frozen=True)
+class Loaded(Generic[M]):
+    """A validated model together with the source it came from."""
+
+    model: M
+    source: SourceDoc
+
+    @property
+    def path(self) -> Path:
+        """The file the model was read from."""
+        return self.source.path
+
+
+def display_path(path: Path) -> str:
+    """The path as the user would recognise it: relative to the working folder if inside."""
+    try:
+        return str(path.resolve().relative_to(Path.cwd().resolve()))
+    except ValueError:
+        return str(path)
+
+
+def document_kind(doc: SourceDoc) -> str:
+    """The document's ``kind:``, or raise a positioned problem if it is missing or unknown."""
+    kinds = ", ".join(DOCUMENT_KINDS)
+    if not isinstance(doc.data, dict):
+        got = type(doc.data).__name__ if doc.data is not None else "nothing"
+        raise InvalidDocument(
+            [doc.problem((), f"expected a YAML mapping with a 'kind:' field ({kinds}), got {got}")]
+        )
+    kind = doc.data.get("kind")
+    if kind is None:
+        raise InvalidDocument(
+            [doc.problem(("kind",), f"missing 'kind:' (one of: {kinds})")]
+        )
+    if kind not in DOCUMENT_KINDS:
+        raise InvalidDocument(
+            [doc.problem(("kind",), f"unknown document kind {kind!r} (one of: {kinds})")]
+        )
+    return str(kind)
+
+
+def validate_source(doc: SourceDoc, expected: str | None = None) -> BaseModel:
+    """Validate parsed YAML against the model of its kind."""
+    kind = document_kind(doc)
+    if expected is not None and kind != expected:
+        raise InvalidDocument(
+            [doc.problem(("kind",), f"expected a '{expected}' document here, this is a '{kind}'")]
+        )
+    model_cls = DOCUMENT_KINDS[kind]
+    try:
+        return model_cls.model_validate(doc.data)
+    except ValidationError as exc:
+        raise InvalidDocument(problems_from_validation(exc, doc)) from None
+    except RecursionError:
+        raise InvalidDocument([doc.problem((), "the document is nested too deeply")]) from None
+
+
+def load_document(path: Path | str, expected: str | None = None) -> Loaded[Any]:
+    """Read, parse and validate one file (no cross-file checks).
+
+    Raises:
+        InvalidDocument: with one problem per error found.
+    """
+    path = Path(path)
+    doc = read_yaml(path, display_path(path))
+    return Loaded(validate_source(doc, expected), doc)
+
+
+def problems_of(exc: Exception, display: str) -> list[Problem]:
+    """Problems from any loading failure (a fallback keeps tracebacks away from users)."""
+    if isinstance(exc, InvalidDocument):
+        return exc.problems
+    return [Problem(display, 1, 1, "-", f"could not load: {exc}")]

@@ -1,0 +1,140 @@
+"""Resolve references between files: plans name patients, patterns, rewards and policies."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from ..errors import InvalidDocument, Problem
+from ..schema import BUILTIN_POLICIES, PatientProfile, PerformancePattern, RewardSpec
+from .documents import Loaded, display_path, document_kind, load_document
+from .yaml_source import Loc, SourceDoc, read_yaml
+
+__all__ = ["PolicyRef", "Resolver"]
+
+
+@dataclass(frozen=True)
+class PolicyRef:
+    """A policy named by a plan: a built-in name, or a policy config file."""
+
+    name: str
+    path: Path | None = None
+
+    @property
+    def is_builtin(self) -> bool:
+        """True for the built-in policies (fixed, random, heuristic, oracle)."""
+        return self.path is None
+
+
+def _yaml_files(folder: Path) -> list[Path]:
+    return sorted([*folder.glob("*.yaml"), *folder.glob("*.yml")])
+
+
+def _peek_kind(path: Path) -> str | None:
+    try:
+        return document_kind(read_yaml(path))
+    except InvalidDocument:
+        return None
+
+
+class Resolver:
+    """Collects referenced documents and every problem met on the way (never stops early)."""
+
+    def __init__(self, owner: SourceDoc) -> None:
+        self.owner = owner
+        self.problems: list[Problem] = []
+
+    def _here(self, loc: Loc, message: str) -> None:
+        self.problems.append(self.owner.problem(loc, message))
+
+    def files(self, loc: Loc, refs: list[str], kind: str) -> list[Loaded[Any]]:
+        """Load every file named in ``refs`` (files or folders) as documents of ``kind``."""
+        loaded: list[Loaded[Any]] = []
+        for i, ref in enumerate(refs):
+            target = self.owner.path.parent / ref
+            if target.is_dir():
+                paths = [p for p in _yaml_files(target) if _peek_kind(p) in (kind, None)]
+                if not paths:
+                    self._here((*loc, i), f"no {kind} files in folder '{ref}'")
+            elif target.is_file():
+                paths = [target]
+            else:
+                self._here(
+                    (*loc, i), f"{kind} file not found: '{ref}' (looked for {display_path(target)})"
+                )
+                continue
+            for path in paths:
+                item = self.one(path, kind, (*loc, i), ref)
+                if item is not None:
+                    loaded.append(item)
+        self._unique_ids(loc, loaded)
+        return loaded
+
+    def one(self, path: Path, kind: str, loc: Loc, ref: str) -> Loaded[Any] | None:
+        """Load one referenced file; its own problems are reported too."""
+        try:
+            return load_document(path, expected=kind)
+        except InvalidDocument as exc:
+            self._here(loc, f"referenced {kind} file '{ref}' is invalid (see its problems)")
+            self.problems.extend(exc.problems)
+            return None
+
+    def _unique_ids(self, loc: Loc, loaded: list[Loaded[Any]]) -> None:
+        ids = [getattr(item.model, "id", None) for item in loaded]
+        dupes = sorted({i for i in ids if i is not None and ids.count(i) > 1})
+        if dupes:
+            self._here(loc, f"the same id is declared twice: {', '.join(dupes)}")
+
+    def patients(self, loc: Loc, refs: list[str]) -> list[PatientProfile]:
+        """Patient profiles named in ``refs``."""
+        return [item.model for item in self.files(loc, refs, "patient")]
+
+    def patterns(self, loc: Loc, refs: list[str]) -> list[PerformancePattern]:
+        """Performance patterns named in ``refs``."""
+        return [item.model for item in self.files(loc, refs, "pattern")]
+
+    def reward(self, loc: Loc, ref: RewardSpec | str | None) -> RewardSpec | None:
+        """The reward named (or given inline); ``None`` means the default (Eq. 2)."""
+        if ref is None or isinstance(ref, RewardSpec):
+            return ref
+        target = self.owner.path.parent / ref
+        if not target.is_file():
+            self._here(loc, f"reward file not found: '{ref}' (looked for {display_path(target)})")
+            return None
+        item = self.one(target, "reward", loc, ref)
+        return item.model if item is not None else None
+
+    def policies(self, loc: Loc, refs: list[str]) -> list[PolicyRef]:
+        """Built-in names or policy config files."""
+        out: list[PolicyRef] = []
+        for i, ref in enumerate(refs):
+            if ref in BUILTIN_POLICIES:
+                out.append(PolicyRef(ref))
+                continue
+            target = self.owner.path.parent / ref
+            if not target.is_file():
+                self._here(
+                    (*loc, i),
+                    f"'{ref}' is neither a built-in policy ({', '.join(BUILTIN_POLICIES)}) "
+                    f"nor an existing policy file (looked for {display_path(target)})",
+                )
+                continue
+            item = self.one(target, "policy", (*loc, i), ref)
+            if item is not None:
+                out.append(PolicyRef(item.model.name, target))
+        return out
+
+    def plan_path(self, loc: Loc, ref: str | None) -> Path | None:
+        """A referenced plan file, checked to exist and to be a plan."""
+        if ref is None:
+            return None
+        target = self.owner.path.parent / ref
+        if not target.is_file():
+            self._here(loc, f"plan file not found: '{ref}' (looked for {display_path(target)})")
+            return None
+        kind = _peek_kind(target)
+        if kind != "plan":
+            self._here(loc, f"'{ref}' is not a valid plan file")
+            return None
+        return target

@@ -1,0 +1,72 @@
+"""Validate files and folders of YAML documents, including their cross-file references."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from ..errors import InvalidDocument, Problem
+from .bundle import load_plan, load_policy_config
+from .documents import display_path, document_kind, validate_source
+from .yaml_source import read_yaml
+
+__all__ = ["ValidationReport", "validate_paths", "collect_yaml_files"]
+
+
+@dataclass
+class ValidationReport:
+    """Which files were checked and every problem found (in file order)."""
+
+    files: list[str] = field(default_factory=list)
+    problems: list[Problem] = field(default_factory=list)
+
+    @property
+    def ok(self) -> bool:
+        """True when no problem was found."""
+        return not self.problems
+
+
+def collect_yaml_files(paths: list[Path]) -> tuple[list[Path], list[Problem]]:
+    """Expand folders (recursively) into their ``.yaml``/``.yml`` files."""
+    files: list[Path] = []
+    problems: list[Problem] = []
+    for path in paths:
+        if path.is_dir():
+            found = sorted(
+                p for p in path.rglob("*") if p.suffix in (".yaml", ".yml") and p.is_file()
+            )
+            files.extend(found)
+        elif path.exists():
+            files.append(path)
+        else:
+            problems.append(Problem(str(path), 1, 1, "-", "file or folder not found"))
+    return list(dict.fromkeys(files)), problems
+
+
+def validate_file(path: Path) -> list[Problem]:
+    """Every problem of one file: YAML, schema, and its references."""
+    shown = display_path(path)
+    try:
+        doc = read_yaml(path, shown)
+        kind = document_kind(doc)
+        validate_source(doc)
+        if kind == "plan":
+            load_plan(path)
+        elif kind == "policy":
+            load_policy_config(path)
+    except InvalidDocument as exc:
+        return exc.problems
+    return []
+
+
+def validate_paths(paths: list[Path]) -> ValidationReport:
+    """Validate every YAML file under ``paths``; a problem is reported once."""
+    files, problems = collect_yaml_files(paths)
+    report = ValidationReport(files=[display_path(f) for f in files], problems=problems)
+    seen: set[Problem] = set(problems)
+    for path in files:
+        for problem in validate_file(path):
+            if problem not in seen:
+                seen.add(problem)
+                report.problems.append(problem)
+    return report

@@ -1,0 +1,173 @@
+"""Safe YAML reading that remembers where every value came from.
+
+Only plain YAML data is accepted: no object tags (``!!python/object`` and friends), no
+duplicate keys, no anchors or aliases (they make "billion laughs" documents possible and
+clinicians' plans do not need them), one document per file, at most 1 MiB.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import yaml
+from yaml.events import AliasEvent
+from yaml.nodes import MappingNode, Node, ScalarNode, SequenceNode
+
+from ..errors import InvalidDocument, Problem
+
+__all__ = ["SourceDoc", "read_yaml", "MAX_BYTES"]
+
+MAX_BYTES = 1 << 20
+Loc = tuple[str | int, ...]
+
+
+@dataclass
+class SourceDoc:
+    """A parsed YAML file: its data plus the (line, col) of every value and mapping key."""
+
+    path: Path
+    display: str
+    data: Any
+    positions: dict[Loc, tuple[int, int]] = field(default_factory=dict)
+    key_positions: dict[Loc, tuple[int, int]] = field(default_factory=dict)
+
+    def problem(self, loc: Loc, message: str, *, at_key: bool = False) -> Problem:
+        """A problem at ``loc`` (or its nearest existing ancestor)."""
+        line, col = self.position(loc, at_key=at_key)
+        return Problem(self.display, line, col, ".".join(str(p) for p in loc), message)
+
+    def position(self, loc: Loc, *, at_key: bool = False) -> tuple[int, int]:
+        """(line, col) of ``loc``, falling back to the closest enclosing value."""
+        if at_key and loc in self.key_positions:
+            return self.key_positions[loc]
+        probe = tuple(loc)
+        while probe:
+            if probe in self.positions:
+                return self.positions[probe]
+            probe = probe[:-1]
+        return self.positions.get((), (1, 1))
+
+
+class _SafeLoader(yaml.SafeLoader):
+    """SafeLoader that rejects duplicate keys and aliases."""
+
+    def compose_node(self, parent: Node | None, index: Any) -> Node | None:
+        if self.check_event(AliasEvent):
+            event = self.peek_event()
+            raise yaml.composer.ComposerError(
+                None,
+                None,
+                "anchors and aliases (&name / *name) are not supported; write the value out",
+                event.start_mark,
+            )
+        return super().compose_node(parent, index)  # type: ignore[no-any-return]
+
+    def construct_mapping(self, node: MappingNode, deep: bool = False) -> dict[Any, Any]:
+        seen: dict[Any, int] = {}
+        for key_node, _ in node.value:
+            key = self.construct_object(key_node, deep=True)  # type: ignore[no-untyped-call]
+            try:
+                hash(key)
+            except TypeError:
+                raise yaml.constructor.ConstructorError(
+                    None, None, "a mapping key must be a plain value", key_node.start_mark
+                ) from None
+            if key in seen:
+                raise yaml.constructor.ConstructorError(
+                    None,
+                    None,
+                    f"duplicate key '{key}' (first given on line {seen[key]})",
+                    key_node.start_mark,
+                )
+            seen[key] = key_node.start_mark.line + 1
+        return super().construct_mapping(node, deep=deep)  # type: ignore[no-any-return]
+
+
+def _line_col(text: str, offset: int) -> tuple[int, int]:
+    before = text[:offset]
+    line = before.count("\n") + 1
+    col = offset - (before.rfind("\n") + 1) + 1
+    return line, col
+
+
+def _yaml_problem(display: str, text: str, exc: yaml.YAMLError) -> Problem:
+    if isinstance(exc, yaml.MarkedYAMLError):
+        mark = exc.problem_mark or exc.context_mark
+        line, col = (mark.line + 1, mark.column + 1) if mark is not None else (1, 1)
+        problem = exc.problem or exc.context or "invalid YAML"
+        if "could not determine a constructor for the tag" in problem:
+            tag = problem.split("tag", 1)[1].strip().strip("'")
+            tag = tag.replace("tag:yaml.org,2002:", "!!")
+            problem = f"the YAML tag {tag} is not allowed: only plain data (no object tags)"
+        elif exc.context and exc.problem and "duplicate" not in problem:
+            problem = f"{exc.context}: {exc.problem}"
+        if not isinstance(exc, yaml.constructor.ConstructorError | yaml.composer.ComposerError):
+            problem = f"YAML syntax error: {problem}"
+        return Problem(display, line, col, "-", problem)
+    if isinstance(exc, yaml.reader.ReaderError):
+        line, col = _line_col(text, int(exc.position))
+        return Problem(
+            display, line, col, "-", "the file contains a control character YAML does not allow"
+        )
+    return Problem(display, 1, 1, "-", f"YAML error: {exc}")
+
+
+def _fail(display: str, message: str, line: int = 1, col: int = 1) -> InvalidDocument:
+    return InvalidDocument([Problem(display, line, col, "-", message)])
+
+
+def read_yaml(path: Path, display: str | None = None) -> SourceDoc:
+    """Read and parse one YAML file, raising :class:`InvalidDocument` on any problem."""
+    shown = display or str(path)
+    try:
+        if path.is_dir():
+            raise _fail(shown, "this is a folder, not a YAML file")
+        raw = path.read_bytes()
+    except FileNotFoundError:
+        raise _fail(shown, "file not found") from None
+    except OSError as exc:
+        raise _fail(shown, f"cannot read the file: {exc.strerror or exc}") from None
+    if len(raw) > MAX_BYTES:
+        raise _fail(shown, f"the file is larger than {MAX_BYTES // 1024} KiB")
+    if b"\x00" in raw:
+        raise _fail(shown, "this is not a text file (it contains binary data)")
+    try:
+        text = raw.decode("utf-8-sig")
+    except UnicodeDecodeError as exc:
+        line = raw[: exc.start].count(b"\n") + 1
+        raise _fail(shown, f"the file is not UTF-8 text (bad byte at offset {exc.start})", line) from None
+    if not text.strip() or all(
+        not ln.strip() or ln.lstrip().startswith("#") for ln in text.splitlines()
+    ):
+        raise _fail(shown, "the file is empty (expected a YAML mapping with a 'kind:' field)")
+    loader = _SafeLoader(text)
+    try:
+        node = loader.get_single_node()  # type: ignore[no-untyped-call]
+        if node is None:
+            raise _fail(shown, "the file is empty (expected a YAML mapping with a 'kind:' field)")
+        data = loader.construct_document(node)  # type: ignore[no-untyped-call]
+    except yaml.YAMLError as exc:
+        raise InvalidDocument([_yaml_problem(shown, text, exc)]) from None
+    except RecursionError:
+        raise _fail(shown, "the document is nested too deeply") from None
+    finally:
+        loader.dispose()  # type: ignore[no-untyped-call]
+    doc = SourceDoc(path=path, display=shown, data=data)
+    _record_positions(node, data, (), doc)
+    return doc
+
+
+def _record_positions(node: Node, data: Any, loc: Loc, doc: SourceDoc) -> None:
+    doc.positions[loc] = (node.start_mark.line + 1, node.start_mark.column + 1)
+    if isinstance(node, MappingNode) and isinstance(data, dict):
+        for (key_node, value_node), key in zip(node.value, data.keys(), strict=False):
+            child = (*loc, key)
+            doc.key_positions[child] = (key_node.start_mark.line + 1, key_node.start_mark.column + 1)
+            _record_positions(value_node, data[key], child, doc)
+    elif isinstance(node, SequenceNode) and isinstance(data, list):
+        for i, (item_node, item) in enumerate(zip(node.value, data, strict=False)):
+            _record_positions(item_node, item, (*loc, i), doc)
+    elif isinstance(node, ScalarNode):
+        return

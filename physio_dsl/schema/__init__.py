@@ -1,0 +1,44 @@
+"""Pydantic models of every YAML document kind, told apart by their ``kind:`` field.
+
+This package imports only pydantic and the standard library: validation never loads numba,
+numpy or torch.
+"""
+
+from __future__ import annotations
+
+from pydantic import BaseModel
+
+from .common import EXERCISES, MODES, PAPER_PATTERNS, TOLERANCES, StrictModel
+from .pattern import PerformancePattern
+from .patient import PatientProfile
+from .plan import BUILTIN_POLICIES, EvaluateSpec, ExercisePlan
+from .policy import ActionSpec, PolicyConfig, StateSpec
+from .reward import RewardSpec, paper_reward
+
+__all__ = [
+    "BUILTIN_POLICIES",
+    "DOCUMENT_KINDS",
+    "EXERCISES",
+    "MODES",
+    "PAPER_PATTERNS",
+    "TOLERANCES",
+    "ActionSpec",
+    "EvaluateSpec",
+    "ExercisePlan",
+    "PatientProfile",
+    "PerformancePattern",
+    "PolicyConfig",
+    "RewardSpec",
+    "StateSpec",
+    "StrictModel",
+    "paper_reward",
+]
+
+# kind -> model; the order is the order schemas are written in.
+DOCUMENT_KINDS: dict[str, type[BaseModel]] = {
+    "plan": ExercisePlan,
+    "patient": PatientProfile,
+    "pattern": PerformancePattern,
+    "reward": RewardSpec,
+    "policy": PolicyConfig,
+}

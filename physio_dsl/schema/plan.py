@@ -1,0 +1,155 @@
+"""Exercise plans: the session structure, goal reps per set, and what to evaluate."""
+
+from __future__ import annotations
+
+from typing import Annotated, Literal
+
+from pydantic import Field, ValidationInfo, field_validator
+
+from .common import EXERCISES, ExerciseId, ModeId, Slug, StrictModel
+
+__all__ = ["BUILTIN_POLICIES", "EvaluateSpec", "ExercisePlan", "GoalReps"]
+
+BUILTIN_POLICIES: tuple[str, ...] = ("fixed", "random", "heuristic", "oracle")
+MAX_REPS = 100
+
+Reps = Annotated[int, Field(ge=1, le=MAX_REPS)]
+GoalReps = Reps | list[Reps] | dict[ExerciseId, Reps]
+
+# The paper's two phase pairs, by ability band; {assistive, resistive} is excluded because a
+# patient ready for strengthening no longer needs assistance.
+PHASE_PAIRS: dict[tuple[str, str], range] = {
+    ("assistive", "active"): range(1, 4),
+    ("active", "resistive"): range(4, 7),
+}
+
+
+class EvaluateSpec(StrictModel):
+    """What ``physio run`` evaluates for this plan: the cohort, the policies and how long."""
+
+    patients: list[str] = Field(min_length=1, max_length=50)
+    """Patient profile files or folders of them, relative to this plan file."""
+    patterns: list[str] = Field(min_length=1, max_length=50)
+    """Performance pattern files or folders of them, relative to this plan file."""
+    policies: list[str] = Field(
+        default_factory=lambda: ["fixed", "heuristic", "oracle"], min_length=1, max_length=20
+    )
+    """Built-in policy names (fixed, random, heuristic, oracle) or policy config
+    files (relative to this plan file) to train or load and evaluate."""
+    episodes: int = Field(default=500, ge=1, le=1_000_000)
+    """Simulated sessions per (tolerance x pattern) cell (the paper: 500)."""
+    seed: int = Field(default=0, ge=0, le=2**63 - 1)
+    """Seed of the evaluation; the same seed gives bit-identical results."""
+    noise_sd: float | None = Field(default=None, ge=0.0, le=10.0)
+    """Override every patient's baseline noise (reps, standard deviation) for this plan."""
+    reward: str | None = None
+    """Reward file (relative to this plan) used to score built-in policies; default Eq. 2."""
+
+
+class ExercisePlan(StrictModel):
+    """A clinician's exercise plan: two phases of three exercise blocks of sets."""
+
+    kind: Literal["plan"]
+    """Document type; always ``plan``."""
+    name: Slug
+    """Identifier of the plan; names its report folder."""
+    title: str = Field(default="", max_length=200)
+    """Human-readable title."""
+    description: str = Field(default="", max_length=4000)
+    """Who the plan is for and why, in plain words."""
+    ability: int = Field(ge=1, le=6)
+    """Patient ability level 1-6: 1-3 do assistive then active, 4-6 active then resistive."""
+    phases: tuple[ModeId, ModeId]
+    """The two phases, in order: [assistive, active] or [active, resistive]."""
+    blocks: list[ExerciseId] = Field(
+        default_factory=lambda: list(EXERCISES), min_length=1, max_length=3
+    )
+    """Exercise blocks in each phase, in order (the paper: abduction, flexion, rotation)."""
+    sets_per_block: int = Field(default=3, ge=1, le=10)
+    """Sets in each block (the paper: 3, giving 18 sets)."""
+    goal_reps: GoalReps
+    """Goal repetitions: one number for every set; a list with one number per block or per
+    set; or a number per exercise, e.g. {abduction: 8, flexion: 10, rotation: 6}."""
+    feedback: Literal["after_block", "after_set", "never"] = "after_block"
+    """When the robot asks 'How did you find that exercise?' (the paper: after each block)."""
+    evaluate: EvaluateSpec
+    """What ``physio run`` trains and evaluates for this plan."""
+
+    @field_validator("phases")
+    @classmethod
+    def _allowed_phase_pair(cls, phases: tuple[str, str], info: ValidationInfo) -> tuple[str, str]:
+        if set(phases) == {"assistive", "resistive"}:
+            raise ValueError(
+                "the phase pair {assistive, resistive} is excluded: patients ready for "
+                "resistive (strengthening) work no longer need assistive support; use "
+                "[assistive, active] or [active, resistive]"
+            )
+        if phases not in PHASE_PAIRS:
+            raise ValueError(
+                f"phases must be [assistive, active] or [active, resistive], got {list(phases)}"
+            )
+        ability = info.data.get("ability")
+        if ability is not None and ability not in PHASE_PAIRS[phases]:
+            band = "1-3" if phases == ("assistive", "active") else "4-6"
+            raise ValueError(
+                f"phases {list(phases)} are for ability levels {band}, but ability is {ability}"
+            )
+        return phases
+
+    @field_validator("blocks")
+    @classmethod
+    def _unique_blocks(cls, blocks: list[str]) -> list[str]:
+        if len(set(blocks)) != len(blocks):
+            raise ValueError(f"each exercise may appear once per phase, got {blocks}")
+        return blocks
+
+    @field_validator("goal_reps")
+    @classmethod
+    def _goal_reps_shape(cls, goal: GoalReps, info: ValidationInfo) -> GoalReps:
+        blocks = info.data.get("blocks")
+        per_block = info.data.get("sets_per_block")
+        if blocks is None or per_block is None:
+            return goal  # those fields have their own errors
+        n_blocks = 2 * len(blocks)
+        n_sets = n_blocks * per_block
+        if isinstance(goal, list) and len(goal) not in {1, n_blocks, n_sets}:
+            raise ValueError(
+                f"expected one goal, {n_blocks} (one per block) or {n_sets} (one per set), "
+                f"got a list of {len(goal)}"
+            )
+        if isinstance(goal, dict):
+            missing = [b for b in blocks if b not in goal]
+            extra = [k for k in goal if k not in blocks]
+            if missing:
+                raise ValueError(f"goal reps missing for exercise(s): {', '.join(missing)}")
+            if extra:
+                raise ValueError(f"goal reps given for exercise(s) not in blocks: {extra}")
+        return goal
+
+    @property
+    def n_sets(self) -> int:
+        """Number of sets in the whole session."""
+        return 2 * len(self.blocks) * self.sets_per_block
+
+    def goal_per_set(self) -> list[int]:
+        """Goal reps of every set, in session order."""
+        n_blocks = 2 * len(self.blocks)
+        goal = self.goal_reps
+        if isinstance(goal, int):
+            return [goal] * self.n_sets
+        if isinstance(goal, dict):
+            return [goal[ex] for _ in range(2) for ex in self.blocks for _ in range(self.sets_per_block)]
+        if len(goal) == 1:
+            return goal * self.n_sets
+        if len(goal) == n_blocks and n_blocks != self.n_sets:
+            return [g for g in goal for _ in range(self.sets_per_block)]
+        return list(goal)
+
+    def session_layout(self) -> list[tuple[str, str, int, int]]:
+        """(phase mode, exercise, block index, set within block) of every set, 0-based."""
+        layout = []
+        for p, mode in enumerate(self.phases):
+            for b, exercise in enumerate(self.blocks):
+                for s in range(self.sets_per_block):
+                    layout.append((mode, exercise, p * len(self.blocks) + b, s))
+        return layout

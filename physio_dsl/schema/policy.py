@@ -1,0 +1,341 @@
+"""Policy and training configs: the state the agent sees, its actions, and how it learns."""
+
+from __future__ import annotations
+
+
+from typing import Annotated, Literal
+
+from pydantic import Field, field_validator, model_validator
+
+from .common import Slug, StrictModel
+from .reward import RewardSpec
+
+__all__ = [
+    "SetFeature",
+    "ToleranceFeature",
+    "AvgRepsFeature",
+    "LastPEBandFeature",
+    "LastCappedFeature",
+    "PhaseFeature",
+    "ExerciseFeature",
+    "BlockFeature",
+    "SetInBlockFeature",
+    "StateFeature",
+    "StateSpec",
+    "ActionSpec",
+    "EpsilonSchedule",
+    "QLearningSettings",
+    "PPOSettings",
+    "QLearningAlgorithm",
+    "PPOAlgorithm",
+    "AutoAlgorithm",
+    "Algorithm",
+    "TrainSpec",
+    "PolicyConfig",
+]
+
+
+class SetFeature(StrictModel):
+    """The current set number (the paper's s_set)."""
+
+    kind: Literal["set"]
+    """Feature type: current set, one code per set."""
+
+
+class ToleranceFeature(StrictModel):
+    """The patient's exertion tolerance group from the profile (low / average / high)."""
+
+    kind: Literal["tolerance"]
+    """Feature type: exertion tolerance, 3 codes."""
+
+
+class AvgRepsFeature(StrictModel):
+    """Running average of achieved reps over the last sets, as % of goal, in bins."""
+
+    kind: Literal["avg_reps"]
+    """Feature type: running-average achieved reps (the paper: window 2, 30-149.9% in 10%)."""
+    window: int = Field(default=2, ge=1, le=18)
+    """How many past sets to average; before that many exist, the sets done so far."""
+    low_pct: float = Field(default=30.0, ge=0.0, le=500.0)
+    """Lower edge of the first bin, in % of goal (lower values clamp into it)."""
+    high_pct: float = Field(default=150.0, ge=0.0, le=500.0)
+    """Upper edge of the last bin, in % of goal (higher values clamp into it)."""
+    bin_pct: float = Field(default=10.0, gt=0.0, le=500.0)
+    """Width of each bin in % of goal."""
+    start_pct: float = Field(default=100.0, ge=0.0, le=500.0)
+    """Value used at the first set, before any set is done."""
+
+    @model_validator(mode="after")
+    def _bins(self) -> AvgRepsFeature:
+        if self.high_pct <= self.low_pct:
+            raise ValueError("high_pct must be above low_pct")
+        n = (self.high_pct - self.low_pct) / self.bin_pct
+        if abs(n - round(n)) > 1e-9 or round(n) > 200:
+            raise ValueError(
+                "high_pct - low_pct must be a whole number (at most 200) of bin_pct widths"
+            )
+        return self
+
+    @property
+    def n_bins(self) -> int:
+        """Number of bins."""
+        return int(round((self.high_pct - self.low_pct) / self.bin_pct))
+
+
+class LastPEBandFeature(StrictModel):
+    """The band of the most recent PE the patient reported (code 0: no answer yet)."""
+
+    kind: Literal["last_pe_band"]
+    """Feature type: band of the last reported perceived exertion."""
+    edges: list[float] = Field(default_factory=lambda: [2.0, 4.0, 6.0], min_length=1)
+    """Band edges on the Borg CR10 scale; a PE equal to an edge falls in the upper band."""
+
+    @field_validator("edges")
+    @classmethod
+    def _increasing(cls, edges: list[float]) -> list[float]:
+        if any(b <= a for a, b in zip(edges, edges[1:], strict=False)):
+            raise ValueError(f"edges must be strictly increasing, got {edges}")
+        return edges
+
+
+class LastCappedFeature(StrictModel):
+    """Whether the last set ended at the instructed cap (patient did every instructed rep)."""
+
+    kind: Literal["last_capped"]
+    """Feature type: 1 when the last set's achieved reps reached the instructed reps."""
+
+
+class PhaseFeature(StrictModel):
+    """Which of the two phases the session is in."""
+
+    kind: Literal["phase"]
+    """Feature type: phase index, 2 codes."""
+
+
+class ExerciseFeature(StrictModel):
+    """Which exercise (abduction, flexion, rotation) the current set is."""
+
+    kind: Literal["exercise"]
+    """Feature type: exercise, 3 codes."""
+
+
+class BlockFeature(StrictModel):
+    """Which block of the session the current set belongs to."""
+
+    kind: Literal["block"]
+    """Feature type: block index, one code per block."""
+
+
+class SetInBlockFeature(StrictModel):
+    """Position of the current set within its block."""
+
+    kind: Literal["set_in_block"]
+    """Feature type: set within block, one code per set of a block."""
+
+
+StateFeature = Annotated[
+    SetFeature
+    | ToleranceFeature
+    | AvgRepsFeature
+    | LastPEBandFeature
+    | LastCappedFeature
+    | PhaseFeature
+    | ExerciseFeature
+    | BlockFeature
+    | SetInBlockFeature,
+    Field(discriminator="kind"),
+]
+
+
+def _paper_features() -> list[StateFeature]:
+    return [
+        SetFeature(kind="set"),
+        ToleranceFeature(kind="tolerance"),
+        AvgRepsFeature(kind="avg_reps"),
+    ]
+
+
+class StateSpec(StrictModel):
+    """The state the agent observes: a product of discrete features."""
+
+    features: list[StateFeature] = Field(default_factory=_paper_features, min_length=1)
+    """Features in order (the paper: set, tolerance, avg_reps = 18 x 3 x 12 = 648 states)."""
+
+    @field_validator("features")
+    @classmethod
+    def _unique(cls, features: list[StateFeature]) -> list[StateFeature]:
+        kinds = [f.kind for f in features]
+        dupes = sorted({k for k in kinds if kinds.count(k) > 1})
+        if dupes:
+            raise ValueError(f"each feature may appear once, repeated: {', '.join(dupes)}")
+        return features
+
+
+class ActionSpec(StrictModel):
+    """Actions: percentage adjustments of the set's goal reps (the paper: -70% ... +70%)."""
+
+    min: float = Field(default=-0.7, gt=-1.0, le=5.0)
+    """Smallest adjustment, as a fraction of goal (-0.7 = 70% fewer reps)."""
+    max: float = Field(default=0.7, gt=-1.0, le=5.0)
+    """Largest adjustment, as a fraction of goal."""
+    step: float = Field(default=0.1, gt=0.0, le=5.0)
+    """Spacing of the adjustments (0.1 = 10% steps, 15 actions)."""
+    values: list[Annotated[float, Field(gt=-1.0, le=5.0)]] | None = Field(
+        default=None, min_length=1, max_length=200
+    )
+    """Explicit list of adjustments instead of min/max/step."""
+
+    @model_validator(mode="after")
+    def _grid(self) -> ActionSpec:
+        if self.values is not None:
+            if any(b <= a for a, b in zip(self.values, self.values[1:], strict=False)):
+                raise ValueError("action values must be strictly increasing")
+            return self
+        if self.max < self.min:
+            raise ValueError("max must not be below min")
+        n = (self.max - self.min) / self.step
+        if abs(n - round(n)) > 1e-6 or round(n) + 1 > 200:
+            raise ValueError("max - min must be a whole number (< 200) of steps")
+        return self
+
+    def grid(self) -> list[float]:
+        """Every action as a fraction, rounded to 6 decimals, in increasing order."""
+        if self.values is not None:
+            return [round(v, 6) for v in self.values]
+        n = int(round((self.max - self.min) / self.step))
+        return [round(self.min + i * self.step, 6) for i in range(n + 1)]
+
+
+class EpsilonSchedule(StrictModel):
+    """Linear decay of the exploration rate over a fraction of training."""
+
+    start: float = Field(default=1.0, ge=0.0, le=1.0)
+    """Exploration rate at the first step."""
+    end: float = Field(default=0.05, ge=0.0, le=1.0)
+    """Exploration rate after the decay."""
+    decay_fraction: float = Field(default=0.5, gt=0.0, le=1.0)
+    """Fraction of the training steps over which epsilon falls from start to end."""
+
+
+class QLearningSettings(StrictModel):
+    """Hyperparameters of tabular Q-learning."""
+
+    steps: int = Field(default=1_000_000, ge=1, le=10_000_000_000)
+    """Training set-steps (18 per episode in the standard session)."""
+    gamma: float = Field(default=0.9, ge=0.0, le=1.0)
+    """Discount factor."""
+    learning_rate: float | Literal["inverse_visits"] = "inverse_visits"
+    """Step size: a constant, or 1/visits of the (state, action) pair."""
+    min_learning_rate: float = Field(default=0.0, ge=0.0, le=1.0)
+    """Floor on the 1/visits step size (0 = none)."""
+    epsilon: EpsilonSchedule = Field(default_factory=EpsilonSchedule)
+    """Exploration schedule (epsilon-greedy)."""
+
+    @field_validator("learning_rate")
+    @classmethod
+    def _rate(cls, rate: float | str) -> float | str:
+        if isinstance(rate, float) and not 0.0 < rate <= 1.0:
+            raise ValueError("a constant learning_rate must be in (0, 1]")
+        return rate
+
+
+class PPOSettings(StrictModel):
+    """Hyperparameters of stable-baselines3 PPO (defaults: SB3's, 100k steps as in the paper)."""
+
+    steps: int = Field(default=100_000, ge=1, le=1_000_000_000)
+    """Total environment timesteps (the paper: 100,000)."""
+    learning_rate: float = Field(default=3e-4, gt=0.0, le=1.0)
+    """Adam step size."""
+    n_steps: int = Field(default=2048, ge=8, le=1_000_000)
+    """Rollout length per environment before each update."""
+    batch_size: int = Field(default=64, ge=2, le=1_000_000)
+    """Minibatch size."""
+    n_epochs: int = Field(default=10, ge=1, le=100)
+    """Optimisation epochs per update."""
+    gamma: float = Field(default=0.99, ge=0.0, le=1.0)
+    """Discount factor."""
+    gae_lambda: float = Field(default=0.95, ge=0.0, le=1.0)
+    """GAE lambda."""
+    clip_range: float = Field(default=0.2, gt=0.0, le=1.0)
+    """PPO clipping range."""
+    ent_coef: float = Field(default=0.0, ge=0.0, le=1.0)
+    """Entropy bonus coefficient."""
+    net_arch: list[Annotated[int, Field(ge=1, le=4096)]] = Field(
+        default_factory=lambda: [64, 64], min_length=1, max_length=8
+    )
+    """Hidden layer sizes of the policy and value networks."""
+    n_envs: int = Field(default=1, ge=1, le=64)
+    """Parallel environments in the rollout."""
+    observation: Literal["one_hot", "scaled"] = "one_hot"
+    """How the discrete state is fed to the network."""
+
+
+class QLearningAlgorithm(QLearningSettings):
+    """Tabular Q-learning, trained entirely inside numba."""
+
+    kind: Literal["q_learning"]
+    """Algorithm type: tabular Q-learning."""
+
+
+class PPOAlgorithm(PPOSettings):
+    """Proximal Policy Optimization through stable-baselines3 (CPU)."""
+
+    kind: Literal["ppo"]
+    """Algorithm type: PPO."""
+
+
+class AutoAlgorithm(StrictModel):
+    """Tabular Q-learning when the state space is small enough, PPO otherwise."""
+
+    kind: Literal["auto"]
+    """Algorithm type: choose by state-space size."""
+    tabular_max_states: int = Field(default=20_000, ge=1, le=100_000_000)
+    """Largest state space (codes) trained with tabular Q-learning."""
+    q_learning: QLearningSettings = Field(default_factory=QLearningSettings)
+    """Settings if Q-learning is chosen."""
+    ppo: PPOSettings = Field(default_factory=PPOSettings)
+    """Settings if PPO is chosen."""
+
+
+Algorithm = Annotated[
+    QLearningAlgorithm | PPOAlgorithm | AutoAlgorithm, Field(discriminator="kind")
+]
+
+
+class TrainSpec(StrictModel):
+    """What the policy is trained on: a plan and a cohort of patients and patterns."""
+
+    plan: str | None = None
+    """Plan file (relative to this config) whose session is trained on; ``physio run``
+    uses the plan being run instead."""
+    patients: list[str] = Field(default_factory=list, max_length=50)
+    """Patient files or folders (relative to this config); empty: the plan's cohort."""
+    patterns: list[str] = Field(default_factory=list, max_length=50)
+    """Pattern files or folders (relative to this config); empty: the plan's cohort."""
+    seed: int = Field(default=0, ge=0, le=2**63 - 1)
+    """Training seed; the same seed gives the same policy."""
+    noise_sd: float | None = Field(default=None, ge=0.0, le=10.0)
+    """Override every patient's baseline noise while training."""
+
+
+class PolicyConfig(StrictModel):
+    """A learned policy's state, actions, reward and training algorithm."""
+
+    kind: Literal["policy"]
+    """Document type; always ``policy``."""
+    name: Slug
+    """Identifier of the policy; names its artifact folder."""
+    description: str = Field(default="", max_length=4000)
+    """What this policy is for, in plain words."""
+    state: StateSpec = Field(default_factory=StateSpec)
+    """The state the agent observes (default: the paper's)."""
+    actions: ActionSpec = Field(default_factory=ActionSpec)
+    """The instruction adjustments the agent chooses from (default: the paper's 15)."""
+    reward: RewardSpec | str | None = None
+    """Reward: inline, or a reward file relative to this config; default the paper's Eq. 2."""
+    algorithm: Algorithm = Field(default_factory=lambda: AutoAlgorithm(kind="auto"))
+    """How to learn: q_learning, ppo, or auto (by state-space size)."""
+    train: TrainSpec = Field(default_factory=TrainSpec)
+    """What to train on."""
+
+

@@ -1,0 +1,29 @@
+# yaml-language-server: $schema=../schemas/plan.schema.json
+#
+# A clinician-style plan for a patient early in shoulder rehabilitation (ability 2):
+# supported (assistive) work first, then unsupported (active) work. External rotation
+# is the most demanding movement after a proximal humerus fracture, so it has fewer reps.
+kind: plan
+name: early_mobility
+title: Early mobility after shoulder fracture
+description: >-
+  Ability 2: assistive then active phases. Abduction and flexion at 8 reps per set,
+  external rotation at 6. The robot asks about exertion after every block.
+ability: 2
+phases: [assistive, active]
+blocks: [abduction, flexion, rotation]
+sets_per_block: 3
+goal_reps:                       # the same goals in both phases
+  abduction: 8
+  flexion: 8
+  rotation: 6
+feedback: after_block
+evaluate:
+  patients: [../patients/low_performer.yaml, ../patients/average_performer.yaml]
+  patterns:
+    - ../patients/patterns/struggling_day.yaml
+    - ../patients/patterns/slow_decline.yaml
+    - ../patients/patterns/linear.yaml
+  policies: [fixed, heuristic, oracle]
+  episodes: 300
+  seed: 7
