@@ -7,6 +7,8 @@ from pathlib import Path
 
 from ..errors import InvalidDocument, Problem
 from ..schema import (
+    PAPER_PATTERNS,
+    TOLERANCES,
     ExercisePlan,
     PatientProfile,
     PerformancePattern,
@@ -93,6 +95,17 @@ def pattern_fits_plan(pattern: PerformancePattern, n_sets: int) -> str | None:
     return None
 
 
+def sort_patients(patients: list[PatientProfile]) -> list[PatientProfile]:
+    """Patients in tolerance order (low, average, high), then by id."""
+    return sorted(patients, key=lambda p: (TOLERANCES.index(p.tolerance), p.id))
+
+
+def sort_patterns(patterns: list[PerformancePattern]) -> list[PerformancePattern]:
+    """The paper's patterns in the paper's order first, then any others by id."""
+    order = {pid: i for i, pid in enumerate(PAPER_PATTERNS)}
+    return sorted(patterns, key=lambda p: (order.get(p.id, len(order)), p.id))
+
+
 def load_plan(path: Path | str) -> PlanBundle:
     """Load a plan and its references; raise :class:`InvalidDocument` with every problem."""
     loaded = load_document(path, expected="plan")
@@ -111,8 +124,8 @@ def load_plan(path: Path | str) -> PlanBundle:
     return PlanBundle(
         plan=plan,
         source=loaded.source,
-        patients=tuple(patients),
-        patterns=tuple(patterns),
+        patients=tuple(sort_patients(patients)),
+        patterns=tuple(sort_patterns(patterns)),
         reward=reward or paper_reward(),
         policies=tuple(policies),
     )
@@ -133,8 +146,8 @@ def load_policy_config(path: Path | str) -> PolicyBundle:
         source=loaded.source,
         reward=reward or paper_reward(),
         train_plan=plan_path,
-        patients=tuple(patients),
-        patterns=tuple(patterns),
+        patients=tuple(sort_patients(patients)),
+        patterns=tuple(sort_patterns(patterns)),
     )
 
 

@@ -11,6 +11,7 @@ from pydantic import BaseModel
 from .common import EXERCISES, MODES, PAPER_PATTERNS, TOLERANCES, StrictModel
 from .pattern import PerformancePattern
 from .patient import PatientProfile
+from .perception import ExerciseCatalogue
 from .plan import BUILTIN_POLICIES, EvaluateSpec, ExercisePlan
 from .policy import ActionSpec, PolicyConfig, StateSpec
 from .reward import RewardSpec, paper_reward
@@ -41,4 +42,5 @@ DOCUMENT_KINDS: dict[str, type[BaseModel]] = {
     "pattern": PerformancePattern,
     "reward": RewardSpec,
     "policy": PolicyConfig,
+    "exercise_catalogue": ExerciseCatalogue,
 }

@@ -1,0 +1,37 @@
+"""The bridge from validated models to numbers: names become codes, plans become arrays."""
+
+from __future__ import annotations
+
+from .arrays import (
+    FEATURE_CODES,
+    POLICY_CODES,
+    CohortArrays,
+    RewardArrays,
+    SessionArrays,
+    StateArrays,
+)
+from .compiler import (
+    CompiledModel,
+    compile_actions,
+    compile_cohort,
+    compile_model,
+    compile_reward,
+    compile_session,
+    compile_state,
+)
+
+__all__ = [
+    "FEATURE_CODES",
+    "POLICY_CODES",
+    "CohortArrays",
+    "CompiledModel",
+    "RewardArrays",
+    "SessionArrays",
+    "StateArrays",
+    "compile_actions",
+    "compile_cohort",
+    "compile_model",
+    "compile_reward",
+    "compile_session",
+    "compile_state",
+]

@@ -1,0 +1,124 @@
+"""The compiled, numbers-only form of a session, cohort, reward, state and action set.
+
+Each is a NamedTuple of int64/float64 arrays and scalars so it can be handed to numba
+kernels as is. Names become integer codes here and nowhere else.
+"""
+
+from __future__ import annotations
+
+from typing import NamedTuple
+
+import numpy as np
+
+__all__ = [
+    "SessionArrays",
+    "CohortArrays",
+    "RewardArrays",
+    "StateArrays",
+    "CURVE",
+    "DROP",
+    "TERM_REPS_RATIO",
+    "TERM_PE_DEVIATION",
+    "TERM_EXPRESSION",
+    "FEATURE_CODES",
+    "POLICY_CODES",
+]
+
+# Pattern curve kinds.
+CURVE = 0  # piecewise linear through knots (constant, linear, piecewise, per_set)
+DROP = 1  # knot 0 before the drop set, knot 1 from it on
+
+# Reward term kinds.
+TERM_REPS_RATIO = 0
+TERM_PE_DEVIATION = 1
+TERM_EXPRESSION = 2
+
+# State feature kinds.
+FEATURE_CODES: dict[str, int] = {
+    "set": 0,
+    "tolerance": 1,
+    "avg_reps": 2,
+    "last_pe_band": 3,
+    "last_capped": 4,
+    "phase": 5,
+    "exercise": 6,
+    "block": 7,
+    "set_in_block": 8,
+}
+
+# Policies the simulation kernel runs itself.
+POLICY_CODES: dict[str, int] = {
+    "fixed": 0,
+    "random": 1,
+    "heuristic": 2,
+    "oracle": 3,
+    "table": 4,  # greedy on a Q-table (a learned tabular policy)
+}
+
+
+class SessionArrays(NamedTuple):
+    """The session structure, one entry per set in session order."""
+
+    n_sets: int
+    goal: np.ndarray  # int64[S] goal reps
+    phase: np.ndarray  # int64[S] 0 or 1
+    mode: np.ndarray  # int64[S] code in MODES
+    exercise: np.ndarray  # int64[S] code in EXERCISES
+    block: np.ndarray  # int64[S] block index 0..n_blocks-1
+    set_in_block: np.ndarray  # int64[S]
+    ask_pe: np.ndarray  # int64[S] 1 where the robot asks for exertion after the set
+    n_blocks: int
+    sets_per_block: int
+
+
+class CohortArrays(NamedTuple):
+    """Patients (P) and performance patterns (K) an episode can be drawn from."""
+
+    tolerance: np.ndarray  # int64[P] code in TOLERANCES
+    pe_under1: np.ndarray  # float64[P]
+    pe_over1: np.ndarray
+    pe_saturation: np.ndarray  # float64[P] rep difference reaching the extreme
+    pe_optimal: np.ndarray
+    pe_min: np.ndarray
+    pe_max: np.ndarray
+    noise_sd: np.ndarray  # float64[P]
+    pattern_kind: np.ndarray  # int64[K] CURVE or DROP
+    n_knots: np.ndarray  # int64[K]
+    knot_set: np.ndarray  # float64[K, M] 1-based set of each knot
+    knot_low: np.ndarray  # float64[K, M] range the knot's multiplier is drawn from
+    knot_high: np.ndarray
+    drop_low: np.ndarray  # int64[K] range the drop set is drawn from (DROP only)
+    drop_high: np.ndarray
+
+
+class RewardArrays(NamedTuple):
+    """Reward terms (T) and the clip range."""
+
+    kind: np.ndarray  # int64[T]
+    weight: np.ndarray  # float64[T]
+    power: np.ndarray  # float64[T] (reps_ratio)
+    target: np.ndarray  # float64[T] (pe_deviation)
+    n_bands: np.ndarray  # int64[T]
+    band_upper: np.ndarray  # float64[T, B]
+    band_inclusive: np.ndarray  # int64[T, B]
+    band_alpha: np.ndarray  # float64[T, B]
+    prog_len: np.ndarray  # int64[T]
+    prog_op: np.ndarray  # int64[T, L]
+    prog_arg: np.ndarray  # float64[T, L]
+    clip_low: float
+    clip_high: float
+
+
+class StateArrays(NamedTuple):
+    """State features (F), their cardinalities and mixed-radix strides."""
+
+    kind: np.ndarray  # int64[F]
+    card: np.ndarray  # int64[F]
+    stride: np.ndarray  # int64[F]
+    n_states: int
+    avg_window: int
+    avg_low: float
+    avg_bin: float
+    avg_n_bins: int
+    avg_start: float
+    pe_edges: np.ndarray  # float64[E]

@@ -1,0 +1,289 @@
+"""Compile validated models into the arrays the kernels run on (the only such bridge)."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..expression import compile_expression
+from ..schema import EXERCISES, MODES, TOLERANCES, ExercisePlan, PatientProfile, PerformancePattern
+from ..schema.pattern import (
+    ConstantCurve,
+    DropCurve,
+    LinearCurve,
+    Multiplier,
+    PerSetCurve,
+    PiecewiseCurve,
+    Range,
+)
+from ..schema.policy import (
+    ActionSpec,
+    AvgRepsFeature,
+    LastPEBandFeature,
+    StateSpec,
+)
+from ..schema.reward import ExpressionTerm, PEDeviationTerm, RepsRatioTerm, RewardSpec
+from .arrays import (
+    CURVE,
+    DROP,
+    FEATURE_CODES,
+    TERM_EXPRESSION,
+    TERM_PE_DEVIATION,
+    TERM_REPS_RATIO,
+    CohortArrays,
+    RewardArrays,
+    SessionArrays,
+    StateArrays,
+)
+
+__all__ = [
+    "compile_session",
+    "compile_cohort",
+    "compile_reward",
+    "compile_state",
+    "compile_actions",
+    "CompiledModel",
+    "compile_model",
+]
+
+_i64 = np.int64
+_f64 = np.float64
+
+
+def compile_session(plan: ExercisePlan) -> SessionArrays:
+    """The plan's session as per-set arrays."""
+    layout = plan.session_layout()
+    n_blocks = 2 * len(plan.blocks)
+    ask = []
+    for i, (_, _, _, s) in enumerate(layout):
+        if plan.feedback == "after_set":
+            ask.append(1)
+        elif plan.feedback == "after_block":
+            ask.append(1 if s == plan.sets_per_block - 1 else 0)
+        else:
+            ask.append(0)
+        del i
+    return SessionArrays(
+        n_sets=plan.n_sets,
+        goal=np.array(plan.goal_per_set(), dtype=_i64),
+        phase=np.array([plan.phases.index(m) for m, _, _, _ in layout], dtype=_i64),
+        mode=np.array([MODES.index(m) for m, _, _, _ in layout], dtype=_i64),
+        exercise=np.array([EXERCISES.index(e) for _, e, _, _ in layout], dtype=_i64),
+        block=np.array([b for _, _, b, _ in layout], dtype=_i64),
+        set_in_block=np.array([s for _, _, _, s in layout], dtype=_i64),
+        ask_pe=np.array(ask, dtype=_i64),
+        n_blocks=n_blocks,
+        sets_per_block=plan.sets_per_block,
+    )
+
+
+def _bounds(value: Multiplier) -> tuple[float, float]:
+    if isinstance(value, Range):
+        return value.low, value.high
+    return float(value), float(value)
+
+
+def _pattern_knots(
+    pattern: PerformancePattern, n_sets: int
+) -> tuple[int, list[tuple[float, float, float]], int, int]:
+    """(kind, [(set, low, high)], drop_low, drop_high) of one pattern."""
+    curve = pattern.curve
+    if isinstance(curve, ConstantCurve):
+        return CURVE, [(1.0, *_bounds(curve.value))], 0, 0
+    if isinstance(curve, LinearCurve):
+        if n_sets == 1:
+            return CURVE, [(1.0, *_bounds(curve.start))], 0, 0
+        return CURVE, [(1.0, *_bounds(curve.start)), (float(n_sets), *_bounds(curve.end))], 0, 0
+    if isinstance(curve, PiecewiseCurve):
+        return CURVE, [(float(k.set), *_bounds(k.value)) for k in curve.knots], 0, 0
+    if isinstance(curve, PerSetCurve):
+        return CURVE, [(float(i + 1), v, v) for i, v in enumerate(curve.values)], 0, 0
+    if isinstance(curve, DropCurve):
+        at = curve.at_set
+        low, high = (at, at) if isinstance(at, int) else (at.low, at.high)
+        return DROP, [(0.0, *_bounds(curve.before)), (0.0, *_bounds(curve.after))], low, high
+    raise TypeError(f"unknown curve {type(curve).__name__}")  # pragma: no cover
+
+
+def compile_cohort(
+    patients: Sequence[PatientProfile],
+    patterns: Sequence[PerformancePattern],
+    n_sets: int,
+    noise_sd: float | None = None,
+) -> CohortArrays:
+    """Patients and patterns as arrays; ``noise_sd`` overrides every patient's noise."""
+    if not patients or not patterns:
+        raise ValueError("a cohort needs at least one patient and one pattern")
+    compiled = [_pattern_knots(p, n_sets) for p in patterns]
+    m = max(len(knots) for _, knots, _, _ in compiled)
+    k = len(patterns)
+    knot_set = np.zeros((k, m), dtype=_f64)
+    knot_low = np.zeros((k, m), dtype=_f64)
+    knot_high = np.zeros((k, m), dtype=_f64)
+    for i, (_, knots, _, _) in enumerate(compiled):
+        for j, (s, lo, hi) in enumerate(knots):
+            knot_set[i, j], knot_low[i, j], knot_high[i, j] = s, lo, hi
+    return CohortArrays(
+        tolerance=np.array([TOLERANCES.index(p.tolerance) for p in patients], dtype=_i64),
+        pe_under1=np.array([p.pe.under_1rep for p in patients], dtype=_f64),
+        pe_over1=np.array([p.pe.over_1rep for p in patients], dtype=_f64),
+        pe_saturation=np.array([p.pe.saturation_reps for p in patients], dtype=_f64),
+        pe_optimal=np.array([p.pe.optimal for p in patients], dtype=_f64),
+        pe_min=np.array([p.pe.minimum for p in patients], dtype=_f64),
+        pe_max=np.array([p.pe.maximum for p in patients], dtype=_f64),
+        noise_sd=np.array(
+            [p.noise_sd if noise_sd is None else noise_sd for p in patients], dtype=_f64
+        ),
+        pattern_kind=np.array([c[0] for c in compiled], dtype=_i64),
+        n_knots=np.array([len(c[1]) for c in compiled], dtype=_i64),
+        knot_set=knot_set,
+        knot_low=knot_low,
+        knot_high=knot_high,
+        drop_low=np.array([c[2] for c in compiled], dtype=_i64),
+        drop_high=np.array([c[3] for c in compiled], dtype=_i64),
+    )
+
+
+def compile_reward(reward: RewardSpec) -> RewardArrays:
+    """Reward terms as arrays; expressions become postfix programs."""
+    t = len(reward.terms)
+    bands = [len(term.bands) if isinstance(term, PEDeviationTerm) else 0 for term in reward.terms]
+    programs = [
+        compile_expression(term.expr) if isinstance(term, ExpressionTerm) else []
+        for term in reward.terms
+    ]
+    b = max(1, *bands)
+    length = max(1, *(len(p) for p in programs))
+    out = RewardArrays(
+        kind=np.zeros(t, dtype=_i64),
+        weight=np.array([term.weight for term in reward.terms], dtype=_f64),
+        power=np.ones(t, dtype=_f64),
+        target=np.zeros(t, dtype=_f64),
+        n_bands=np.array(bands, dtype=_i64),
+        band_upper=np.full((t, b), np.inf, dtype=_f64),
+        band_inclusive=np.zeros((t, b), dtype=_i64),
+        band_alpha=np.ones((t, b), dtype=_f64),
+        prog_len=np.array([len(p) for p in programs], dtype=_i64),
+        prog_op=np.zeros((t, length), dtype=_i64),
+        prog_arg=np.zeros((t, length), dtype=_f64),
+        clip_low=float(reward.clip[0]),
+        clip_high=float(reward.clip[1]),
+    )
+    for i, term in enumerate(reward.terms):
+        if isinstance(term, RepsRatioTerm):
+            out.kind[i] = TERM_REPS_RATIO
+            out.power[i] = term.power
+        elif isinstance(term, PEDeviationTerm):
+            out.kind[i] = TERM_PE_DEVIATION
+            out.target[i] = term.target
+            for j, band in enumerate(term.bands):
+                out.band_upper[i, j] = band.upper
+                out.band_inclusive[i, j] = 1 if band.at_most is not None else 0
+                out.band_alpha[i, j] = band.alpha
+        else:
+            out.kind[i] = TERM_EXPRESSION
+            for j, (op, arg) in enumerate(programs[i]):
+                out.prog_op[i, j] = op
+                out.prog_arg[i, j] = arg
+    return out
+
+
+def _cardinality(feature: object, session: SessionArrays) -> int:
+    kind = feature.kind  # type: ignore[attr-defined]
+    if kind == "set":
+        return session.n_sets
+    if kind == "tolerance":
+        return len(TOLERANCES)
+    if kind == "avg_reps":
+        assert isinstance(feature, AvgRepsFeature)
+        return feature.n_bins
+    if kind == "last_pe_band":
+        assert isinstance(feature, LastPEBandFeature)
+        return len(feature.edges) + 2  # +1 band above the last edge, +1 "no answer yet"
+    if kind == "last_capped":
+        return 2
+    if kind == "phase":
+        return 2
+    if kind == "exercise":
+        return len(EXERCISES)
+    if kind == "block":
+        return session.n_blocks
+    if kind == "set_in_block":
+        return session.sets_per_block
+    raise ValueError(f"unknown feature {kind}")  # pragma: no cover
+
+
+def compile_state(spec: StateSpec, session: SessionArrays) -> StateArrays:
+    """State features as codes with mixed-radix strides (the first feature varies slowest)."""
+    kinds = [FEATURE_CODES[f.kind] for f in spec.features]
+    cards = [_cardinality(f, session) for f in spec.features]
+    strides = [1] * len(cards)
+    for i in range(len(cards) - 2, -1, -1):
+        strides[i] = strides[i + 1] * cards[i + 1]
+    avg = next((f for f in spec.features if isinstance(f, AvgRepsFeature)), AvgRepsFeature(kind="avg_reps"))
+    pe = next((f for f in spec.features if isinstance(f, LastPEBandFeature)), None)
+    n_states = 1
+    for c in cards:
+        n_states *= c
+    return StateArrays(
+        kind=np.array(kinds, dtype=_i64),
+        card=np.array(cards, dtype=_i64),
+        stride=np.array(strides, dtype=_i64),
+        n_states=n_states,
+        avg_window=avg.window,
+        avg_low=avg.low_pct,
+        avg_bin=avg.bin_pct,
+        avg_n_bins=avg.n_bins,
+        avg_start=avg.start_pct,
+        pe_edges=np.array(pe.edges if pe is not None else [3.0], dtype=_f64),
+    )
+
+
+def compile_actions(spec: ActionSpec) -> np.ndarray:
+    """The action grid as fractions of goal, increasing."""
+    return np.array(spec.grid(), dtype=_f64)
+
+
+@dataclass(frozen=True)
+class CompiledModel:
+    """Everything a kernel needs for one plan, cohort, reward, state and action set."""
+
+    session: SessionArrays
+    cohort: CohortArrays
+    reward: RewardArrays
+    state: StateArrays
+    actions: np.ndarray
+    patient_ids: tuple[str, ...]
+    pattern_ids: tuple[str, ...]
+    tolerances: tuple[str, ...]
+    term_names: tuple[str, ...]
+    feature_names: tuple[str, ...]
+
+
+def compile_model(
+    plan: ExercisePlan,
+    patients: Sequence[PatientProfile],
+    patterns: Sequence[PerformancePattern],
+    reward: RewardSpec,
+    state: StateSpec | None = None,
+    actions: ActionSpec | None = None,
+    noise_sd: float | None = None,
+) -> CompiledModel:
+    """Compile a plan with its cohort, reward, state and actions."""
+    state = state or StateSpec()
+    actions = actions or ActionSpec()
+    session = compile_session(plan)
+    return CompiledModel(
+        session=session,
+        cohort=compile_cohort(patients, patterns, plan.n_sets, noise_sd),
+        reward=compile_reward(reward),
+        state=compile_state(state, session),
+        actions=compile_actions(actions),
+        patient_ids=tuple(p.id for p in patients),
+        pattern_ids=tuple(p.id for p in patterns),
+        tolerances=tuple(p.tolerance for p in patients),
+        term_names=tuple(t.name for t in reward.terms),
+        feature_names=tuple(f.kind for f in state.features),
+    )

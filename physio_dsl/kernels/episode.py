@@ -1,0 +1,174 @@
+"""One simulated session: the robot's policy and the patient model, set by set."""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit
+
+from .model import achieved_reps, instructed_reps, pe_score, sample_baselines, set_reward
+from .rng import STREAM_PATIENT, STREAM_POLICY, next_index, stream_state
+from .state import encode_state
+
+__all__ = [
+    "POLICY_FIXED",
+    "POLICY_RANDOM",
+    "POLICY_HEURISTIC",
+    "POLICY_ORACLE",
+    "POLICY_TABLE",
+    "HEURISTIC_HIGH_PE",
+    "HEURISTIC_LOW_PE",
+    "nearest_action",
+    "oracle_action",
+    "greedy_action",
+    "heuristic_next",
+    "run_episode",
+]
+
+POLICY_FIXED = 0
+POLICY_RANDOM = 1
+POLICY_HEURISTIC = 2
+POLICY_ORACLE = 3
+POLICY_TABLE = 4
+
+# The heuristic's thresholds on the reported Borg CR10 score: at or above "hard" (6) the
+# robot eases off one step, at or below "light" (2) it pushes one step.
+HEURISTIC_HIGH_PE = 6.0
+HEURISTIC_LOW_PE = 2.0
+
+
+@njit(cache=True, inline="always")
+def nearest_action(actions: np.ndarray, fraction: float) -> int:
+    """Index of the action closest to ``fraction`` (the lower one on a tie)."""
+    best = 0
+    best_gap = abs(actions[0] - fraction)
+    for a in range(1, actions.shape[0]):
+        gap = abs(actions[a] - fraction)
+        if gap < best_gap - 1e-12:
+            best = a
+            best_gap = gap
+    return best
+
+
+@njit(cache=True)
+def oracle_action(
+    reward, actions: np.ndarray, goal: int, baseline: int, p: int, cohort, s: int,
+    n_sets: int, variables: np.ndarray, stack: np.ndarray, terms_tmp: np.ndarray,
+) -> int:
+    """The action of highest reward for the (hidden) true baseline reps."""
+    best = 0
+    best_value = -np.inf
+    for a in range(actions.shape[0]):
+        instructed = instructed_reps(goal, actions[a])
+        achieved = achieved_reps(instructed, baseline)
+        pe = pe_score(
+            instructed, baseline, cohort.pe_under1[p], cohort.pe_over1[p],
+            cohort.pe_saturation[p], cohort.pe_optimal[p], cohort.pe_min[p], cohort.pe_max[p],
+        )
+        value = set_reward(
+            reward, achieved, baseline, instructed, goal, pe, actions[a], s + 1, n_sets,
+            cohort.pe_optimal[p], variables, stack, terms_tmp,
+        )
+        if value > best_value:
+            best_value = value
+            best = a
+    return best
+
+
+@njit(cache=True, inline="always")
+def greedy_action(q_table: np.ndarray, state: int) -> int:
+    """argmax over a Q-table row (the first maximum on ties)."""
+    row = q_table[state]
+    best = 0
+    for a in range(1, row.shape[0]):
+        if row[a] > row[best]:
+            best = a
+    return best
+
+
+@njit(cache=True, inline="always")
+def heuristic_next(
+    actions: np.ndarray, current: int, goal: int, instructed: int, achieved: int,
+    asked: bool, pe: float,
+) -> int:
+    """The clinician-like rule's next action after a set.
+
+    A short set (fewer reps than instructed) asks next for about what the patient managed;
+    otherwise a reported PE at or above 6 eases off one step and at or below 2 pushes one
+    step; with no answer the instruction stays.
+    """
+    if achieved < instructed:
+        return nearest_action(actions, achieved / goal - 1.0)
+    if asked:
+        if pe >= HEURISTIC_HIGH_PE:
+            return max(current - 1, 0)
+        if pe <= HEURISTIC_LOW_PE:
+            return min(current + 1, actions.shape[0] - 1)
+    return current
+
+
+@njit(cache=True)
+def run_episode(
+    session, cohort, reward, spec, actions: np.ndarray, policy: int, q_table: np.ndarray,
+    p: int, k: int, seed: np.uint64, episode: np.uint64, noise_sd: float,
+    out_action: np.ndarray, out_instructed: np.ndarray, out_baseline: np.ndarray,
+    out_achieved: np.ndarray, out_pe: np.ndarray, out_asked: np.ndarray,
+    out_reward: np.ndarray, out_terms: np.ndarray, out_state: np.ndarray,
+    values: np.ndarray, mult: np.ndarray, variables: np.ndarray, stack: np.ndarray,
+    terms_tmp: np.ndarray,
+) -> float:
+    """Simulate one session of patient ``p`` on pattern ``k``; return the episode reward.
+
+    Writes one entry per set into the ``out_*`` arrays (``out_terms`` is [sets, terms]).
+    ``noise_sd`` < 0 means the patient's own noise.
+    """
+    n_sets = session.n_sets
+    sd = cohort.noise_sd[p] if noise_sd < 0.0 else noise_sd
+    patient_rng = stream_state(seed, episode, np.uint64(STREAM_PATIENT))
+    policy_rng = stream_state(seed, episode, np.uint64(STREAM_POLICY))
+    sample_baselines(cohort, k, sd, session.goal, patient_rng, values, out_baseline, mult)
+    tolerance = cohort.tolerance[p]
+    last_pe = np.nan
+    heuristic = nearest_action(actions, 0.0)
+    total = 0.0
+    for s in range(n_sets):
+        goal = session.goal[s]
+        baseline = out_baseline[s]
+        state = encode_state(spec, session, s, tolerance, out_achieved, out_instructed, last_pe)
+        if policy == POLICY_FIXED:
+            a = nearest_action(actions, 0.0)
+        elif policy == POLICY_RANDOM:
+            policy_rng, a = next_index(policy_rng, actions.shape[0])
+        elif policy == POLICY_HEURISTIC:
+            a = heuristic
+        elif policy == POLICY_ORACLE:
+            a = oracle_action(
+                reward, actions, goal, baseline, p, cohort, s, n_sets, variables, stack, terms_tmp
+            )
+        else:
+            a = greedy_action(q_table, state)
+        instructed = instructed_reps(goal, actions[a])
+        achieved = achieved_reps(instructed, baseline)
+        pe = pe_score(
+            instructed, baseline, cohort.pe_under1[p], cohort.pe_over1[p],
+            cohort.pe_saturation[p], cohort.pe_optimal[p], cohort.pe_min[p], cohort.pe_max[p],
+        )
+        r = set_reward(
+            reward, achieved, baseline, instructed, goal, pe, actions[a], s + 1, n_sets,
+            cohort.pe_optimal[p], variables, stack, terms_tmp,
+        )
+        for t in range(terms_tmp.shape[0]):
+            out_terms[s, t] = terms_tmp[t]
+        asked = session.ask_pe[s] == 1
+        if asked:
+            last_pe = pe
+        out_action[s] = a
+        out_instructed[s] = instructed
+        out_achieved[s] = achieved
+        out_pe[s] = pe
+        out_asked[s] = 1 if asked else 0
+        out_reward[s] = r
+        out_state[s] = state
+        total += r
+        if policy == POLICY_HEURISTIC:
+            heuristic = heuristic_next(actions, heuristic, goal, instructed, achieved, asked, pe)
+    return total

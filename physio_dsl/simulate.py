@@ -1,0 +1,205 @@
+"""Run simulated sessions with a policy and turn the kernel's arrays into records.
+
+This is the facade over :mod:`physio_dsl.kernels`: it owns shapes, seeds and the mapping
+from policy names to kernel codes.
+"""
+
+from __future__ import annotations
+
+import json
+from collections.abc import Iterator
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from .compile import CompiledModel
+from .errors import PhysioError
+from .schema import EXERCISES, MODES, TOLERANCES
+
+__all__ = [
+    "KERNEL_POLICIES",
+    "SimulationResult",
+    "simulate",
+    "cell_indices",
+    "action_string",
+    "records_to_jsonl",
+]
+
+# Built-in policies the kernel runs itself, by name.
+KERNEL_POLICIES: dict[str, int] = {"fixed": 0, "random": 1, "heuristic": 2, "oracle": 3}
+TABLE_POLICY = 4
+_NO_TABLE = np.zeros((1, 1), dtype=np.float64)
+
+
+def action_string(mode: str, exercise: str, set_in_block: int, reps: int) -> str:
+    """The Wizard-of-Oz action string, e.g. ``instruct-active-abduction-set-2-reps-6``."""
+    return f"instruct-{mode}-{exercise}-set-{set_in_block}-reps-{reps}"
+
+
+def cell_indices(
+    model: CompiledModel, episodes_per_cell: int, patients: list[int] | None = None,
+    patterns: list[int] | None = None,
+) -> tuple[np.ndarray, np.ndarray]:
+    """(patient, pattern) index of every episode: ``episodes_per_cell`` for each pair."""
+    ps = patients if patients is not None else list(range(len(model.patient_ids)))
+    ks = patterns if patterns is not None else list(range(len(model.pattern_ids)))
+    pi = np.repeat(np.array([p for p in ps for _ in ks], dtype=np.int64), episodes_per_cell)
+    ki = np.repeat(np.array([k for _ in ps for k in ks], dtype=np.int64), episodes_per_cell)
+    return pi, ki
+
+
+@dataclass
+class SimulationResult:
+    """Per-set arrays of a batch of simulated sessions ([episodes, sets])."""
+
+    model: CompiledModel
+    policy: str
+    seed: int
+    noise_sd: float | None
+    patient_idx: np.ndarray
+    pattern_idx: np.ndarray
+    action: np.ndarray
+    instructed: np.ndarray
+    baseline: np.ndarray
+    achieved: np.ndarray
+    pe: np.ndarray
+    asked: np.ndarray
+    reward: np.ndarray
+    terms: np.ndarray  # [episodes, sets, terms]
+    state: np.ndarray
+    returns: np.ndarray
+
+    @property
+    def n_episodes(self) -> int:
+        """Number of simulated sessions."""
+        return int(self.patient_idx.shape[0])
+
+    def records(self) -> Iterator[dict[str, Any]]:
+        """One JSON-ready dict per set, in episode then set order."""
+        m = self.model
+        sess = m.session
+        names = m.term_names
+        for e in range(self.n_episodes):
+            p = int(self.patient_idx[e])
+            k = int(self.pattern_idx[e])
+            for s in range(sess.n_sets):
+                mode = MODES[int(sess.mode[s])]
+                exercise = EXERCISES[int(sess.exercise[s])]
+                set_in_block = int(sess.set_in_block[s]) + 1
+                instructed = int(self.instructed[e, s])
+                rec: dict[str, Any] = {
+                    "episode": e,
+                    "set": s + 1,
+                    "phase": int(sess.phase[s]) + 1,
+                    "block": int(sess.block[s]) + 1,
+                    "set_in_block": set_in_block,
+                    "exercise": exercise,
+                    "mode": mode,
+                    "patient": m.patient_ids[p],
+                    "tolerance": TOLERANCES[int(m.cohort.tolerance[p])],
+                    "pattern": m.pattern_ids[k],
+                    "policy": self.policy,
+                    "goal_reps": int(sess.goal[s]),
+                    "action": float(m.actions[int(self.action[e, s])]),
+                    "action_index": int(self.action[e, s]),
+                    "instructed_reps": instructed,
+                    "baseline_reps": int(self.baseline[e, s]),
+                    "achieved_reps": int(self.achieved[e, s]),
+                    "pe_score": float(self.pe[e, s]),
+                    "pe_asked": bool(self.asked[e, s]),
+                    "reward": float(self.reward[e, s]),
+                }
+                for t, name in enumerate(names):
+                    rec[f"reward_{name}"] = float(self.terms[e, s, t])
+                rec["state"] = int(self.state[e, s])
+                rec["robot_action"] = action_string(mode, exercise, set_in_block, instructed)
+                yield rec
+
+
+def records_to_jsonl(records: Iterator[dict[str, Any]]) -> Iterator[str]:
+    """JSON Lines text (one compact object per line, fixed key order)."""
+    for rec in records:
+        yield json.dumps(rec, separators=(",", ":"), allow_nan=False) + "\n"
+
+
+def simulate(
+    model: CompiledModel,
+    policy: str,
+    patient_idx: np.ndarray,
+    pattern_idx: np.ndarray,
+    seed: int = 0,
+    noise_sd: float | None = None,
+    q_table: np.ndarray | None = None,
+    episode_offset: int = 0,
+) -> SimulationResult:
+    """Simulate one session per entry of ``patient_idx``/``pattern_idx`` with full records.
+
+    ``policy`` is a built-in name, or ``"table"`` with a Q-table of shape [states, actions].
+    """
+    from .kernels import simulate_records
+
+    code = _policy_code(policy, q_table, model)
+    n = int(patient_idx.shape[0])
+    s = model.session.n_sets
+    t = len(model.term_names)
+    out = {
+        "action": np.zeros((n, s), dtype=np.int64),
+        "instructed": np.zeros((n, s), dtype=np.int64),
+        "baseline": np.zeros((n, s), dtype=np.int64),
+        "achieved": np.zeros((n, s), dtype=np.int64),
+        "pe": np.zeros((n, s), dtype=np.float64),
+        "asked": np.zeros((n, s), dtype=np.int64),
+        "reward": np.zeros((n, s), dtype=np.float64),
+        "terms": np.zeros((n, s, t), dtype=np.float64),
+        "state": np.zeros((n, s), dtype=np.int64),
+    }
+    returns = simulate_records(
+        model.session, model.cohort, model.reward, model.state, model.actions, code,
+        q_table if q_table is not None else _NO_TABLE,
+        np.ascontiguousarray(patient_idx, dtype=np.int64),
+        np.ascontiguousarray(pattern_idx, dtype=np.int64),
+        np.uint64(seed), episode_offset, -1.0 if noise_sd is None else float(noise_sd),
+        out["action"], out["instructed"], out["baseline"], out["achieved"], out["pe"],
+        out["asked"], out["reward"], out["terms"], out["state"],
+    )
+    return SimulationResult(
+        model=model, policy=policy, seed=seed, noise_sd=noise_sd,
+        patient_idx=patient_idx, pattern_idx=pattern_idx, returns=returns, **out,
+    )
+
+
+def simulate_returns(
+    model: CompiledModel,
+    policy: str,
+    patient_idx: np.ndarray,
+    pattern_idx: np.ndarray,
+    seed: int = 0,
+    noise_sd: float | None = None,
+    q_table: np.ndarray | None = None,
+    n_chunks: int = 64,
+) -> np.ndarray:
+    """Episode rewards only (fast path for evaluation and benchmarks)."""
+    from .kernels import simulate_returns as kernel
+
+    code = _policy_code(policy, q_table, model)
+    return kernel(  # type: ignore[no-any-return]
+        model.session, model.cohort, model.reward, model.state, model.actions, code,
+        q_table if q_table is not None else _NO_TABLE,
+        np.ascontiguousarray(patient_idx, dtype=np.int64),
+        np.ascontiguousarray(pattern_idx, dtype=np.int64),
+        np.uint64(seed), 0, -1.0 if noise_sd is None else float(noise_sd), n_chunks,
+    )
+
+
+def _policy_code(policy: str, q_table: np.ndarray | None, model: CompiledModel) -> int:
+    if policy == "table":
+        if q_table is None or q_table.shape != (model.state.n_states, model.actions.shape[0]):
+            raise PhysioError(
+                "a tabular policy needs a Q-table of shape "
+                f"({model.state.n_states}, {model.actions.shape[0]})"
+            )
+        return TABLE_POLICY
+    if policy not in KERNEL_POLICIES:
+        raise PhysioError(f"unknown policy '{policy}' (built-in: {', '.join(KERNEL_POLICIES)})")
+    return KERNEL_POLICIES[policy]
