@@ -61,6 +61,7 @@ class SessionArrays(NamedTuple):
 
     n_sets: int
     goal: np.ndarray  # int64[S] goal reps
+    pct_of_goal: np.ndarray  # float64[S] 100 / goal: achieved reps x this = % of goal
     phase: np.ndarray  # int64[S] 0 or 1
     mode: np.ndarray  # int64[S] code in MODES
     exercise: np.ndarray  # int64[S] code in EXERCISES
@@ -91,18 +92,17 @@ class CohortArrays(NamedTuple):
     drop_high: np.ndarray
 
 
-class RewardArrays(NamedTuple):
-    """Reward terms (T) and the clip range."""
+# Columns of RewardArrays.terms and RewardArrays.bands.
+TERM_KIND, TERM_WEIGHT, TERM_POWER, TERM_TARGET, TERM_N_BANDS = 0, 1, 2, 3, 4
+BAND_UPPER, BAND_INCLUSIVE, BAND_ALPHA = 0, 1, 2
 
-    kind: np.ndarray  # int64[T]
-    weight: np.ndarray  # float64[T]
-    power: np.ndarray  # float64[T] (reps_ratio)
-    target: np.ndarray  # float64[T] (pe_deviation)
-    n_bands: np.ndarray  # int64[T]
-    band_upper: np.ndarray  # float64[T, B]
-    band_inclusive: np.ndarray  # int64[T, B]
-    band_alpha: np.ndarray  # float64[T, B]
-    prog_len: np.ndarray  # int64[T]
+
+class RewardArrays(NamedTuple):
+    """Reward terms (T) and the clip range, packed into few arrays for the kernels."""
+
+    terms: np.ndarray  # float64[T, 5]: kind, weight, power, target, n_bands
+    bands: np.ndarray  # float64[T, B, 3]: upper bound, inclusive (0/1), alpha
+    prog_len: np.ndarray  # int64[T] length of each expression program
     prog_op: np.ndarray  # int64[T, L]
     prog_arg: np.ndarray  # float64[T, L]
     clip_low: float
@@ -110,12 +110,21 @@ class RewardArrays(NamedTuple):
 
 
 class StateArrays(NamedTuple):
-    """State features (F), their cardinalities and mixed-radix strides."""
+    """State features (F), their cardinalities and mixed-radix strides.
+
+    Features that do not depend on what happened (set, tolerance, phase, exercise, block,
+    set within block) are summed into ``static_code[tolerance, set]`` once, at compile
+    time; the kernels add the history features (``*_stride`` is 0 when a feature is absent).
+    """
 
     kind: np.ndarray  # int64[F]
     card: np.ndarray  # int64[F]
     stride: np.ndarray  # int64[F]
     n_states: int
+    static_code: np.ndarray  # int64[3, S]
+    avg_stride: int
+    pe_stride: int
+    capped_stride: int
     avg_window: int
     avg_low: float
     avg_bin: float

@@ -26,12 +26,20 @@ from ..schema.policy import (
 )
 from ..schema.reward import ExpressionTerm, PEDeviationTerm, RepsRatioTerm, RewardSpec
 from .arrays import (
+    BAND_ALPHA,
+    BAND_INCLUSIVE,
+    BAND_UPPER,
     CURVE,
     DROP,
     FEATURE_CODES,
     TERM_EXPRESSION,
     TERM_PE_DEVIATION,
+    TERM_KIND,
+    TERM_N_BANDS,
+    TERM_POWER,
     TERM_REPS_RATIO,
+    TERM_TARGET,
+    TERM_WEIGHT,
     CohortArrays,
     RewardArrays,
     SessionArrays,
@@ -68,6 +76,7 @@ def compile_session(plan: ExercisePlan) -> SessionArrays:
     return SessionArrays(
         n_sets=plan.n_sets,
         goal=np.array(plan.goal_per_set(), dtype=_i64),
+        pct_of_goal=100.0 / np.array(plan.goal_per_set(), dtype=_f64),
         phase=np.array([plan.phases.index(m) for m, _, _, _ in layout], dtype=_i64),
         mode=np.array([MODES.index(m) for m, _, _, _ in layout], dtype=_i64),
         exercise=np.array([EXERCISES.index(e) for _, e, _, _ in layout], dtype=_i64),
@@ -157,33 +166,32 @@ def compile_reward(reward: RewardSpec) -> RewardArrays:
     b = max(1, *bands)
     length = max(1, *(len(p) for p in programs))
     out = RewardArrays(
-        kind=np.zeros(t, dtype=_i64),
-        weight=np.array([term.weight for term in reward.terms], dtype=_f64),
-        power=np.ones(t, dtype=_f64),
-        target=np.zeros(t, dtype=_f64),
-        n_bands=np.array(bands, dtype=_i64),
-        band_upper=np.full((t, b), np.inf, dtype=_f64),
-        band_inclusive=np.zeros((t, b), dtype=_i64),
-        band_alpha=np.ones((t, b), dtype=_f64),
+        terms=np.zeros((t, 5), dtype=_f64),
+        bands=np.zeros((t, b, 3), dtype=_f64),
         prog_len=np.array([len(p) for p in programs], dtype=_i64),
         prog_op=np.zeros((t, length), dtype=_i64),
         prog_arg=np.zeros((t, length), dtype=_f64),
         clip_low=float(reward.clip[0]),
         clip_high=float(reward.clip[1]),
     )
+    out.bands[:, :, BAND_UPPER] = np.inf
+    out.bands[:, :, BAND_ALPHA] = 1.0
     for i, term in enumerate(reward.terms):
+        out.terms[i, TERM_WEIGHT] = term.weight
+        out.terms[i, TERM_POWER] = 1.0
         if isinstance(term, RepsRatioTerm):
-            out.kind[i] = TERM_REPS_RATIO
-            out.power[i] = term.power
+            out.terms[i, TERM_KIND] = TERM_REPS_RATIO
+            out.terms[i, TERM_POWER] = term.power
         elif isinstance(term, PEDeviationTerm):
-            out.kind[i] = TERM_PE_DEVIATION
-            out.target[i] = term.target
+            out.terms[i, TERM_KIND] = TERM_PE_DEVIATION
+            out.terms[i, TERM_TARGET] = term.target
+            out.terms[i, TERM_N_BANDS] = len(term.bands)
             for j, band in enumerate(term.bands):
-                out.band_upper[i, j] = band.upper
-                out.band_inclusive[i, j] = 1 if band.at_most is not None else 0
-                out.band_alpha[i, j] = band.alpha
+                out.bands[i, j, BAND_UPPER] = band.upper
+                out.bands[i, j, BAND_INCLUSIVE] = 1.0 if band.at_most is not None else 0.0
+                out.bands[i, j, BAND_ALPHA] = band.alpha
         else:
-            out.kind[i] = TERM_EXPRESSION
+            out.terms[i, TERM_KIND] = TERM_EXPRESSION
             for j, (op, arg) in enumerate(programs[i]):
                 out.prog_op[i, j] = op
                 out.prog_arg[i, j] = arg
@@ -227,11 +235,23 @@ def compile_state(spec: StateSpec, session: SessionArrays) -> StateArrays:
     n_states = 1
     for c in cards:
         n_states *= c
+    static = np.zeros((len(TOLERANCES), session.n_sets), dtype=_i64)
+    dynamic = {"avg_reps": 0, "last_pe_band": 0, "last_capped": 0}
+    for f, stride in zip(spec.features, strides, strict=True):
+        if f.kind in dynamic:
+            dynamic[f.kind] = stride
+            continue
+        for tol in range(len(TOLERANCES)):
+            static[tol] += stride * _static_codes(f.kind, tol, session)
     return StateArrays(
         kind=np.array(kinds, dtype=_i64),
         card=np.array(cards, dtype=_i64),
         stride=np.array(strides, dtype=_i64),
         n_states=n_states,
+        static_code=static,
+        avg_stride=dynamic["avg_reps"],
+        pe_stride=dynamic["last_pe_band"],
+        capped_stride=dynamic["last_capped"],
         avg_window=avg.window,
         avg_low=avg.low_pct,
         avg_bin=avg.bin_pct,
@@ -239,6 +259,21 @@ def compile_state(spec: StateSpec, session: SessionArrays) -> StateArrays:
         avg_start=avg.start_pct,
         pe_edges=np.array(pe.edges if pe is not None else [3.0], dtype=_f64),
     )
+
+
+def _static_codes(kind: str, tolerance: int, session: SessionArrays) -> np.ndarray:
+    """Per-set codes of a feature that does not depend on the session's history."""
+    if kind == "set":
+        return np.arange(session.n_sets, dtype=_i64)
+    if kind == "tolerance":
+        return np.full(session.n_sets, tolerance, dtype=_i64)
+    table = {
+        "phase": session.phase,
+        "exercise": session.exercise,
+        "block": session.block,
+        "set_in_block": session.set_in_block,
+    }
+    return np.asarray(table[kind], dtype=_i64)
 
 
 def compile_actions(spec: ActionSpec) -> np.ndarray:

@@ -15,7 +15,7 @@ from .expression import N_VARIABLES, STACK_SIZE
 __all__ = ["simulate_records", "simulate_returns"]
 
 
-@njit(cache=True, parallel=True)
+@njit(cache=True, parallel=True, error_model="numpy")
 def simulate_records(
     session, cohort, reward, spec, actions, policy, q_table, patient_idx, pattern_idx,
     seed, episode_offset, noise_sd,
@@ -24,7 +24,7 @@ def simulate_records(
 ):
     """Simulate ``len(patient_idx)`` sessions into [episodes, sets] record arrays."""
     n = patient_idx.shape[0]
-    n_terms = reward.kind.shape[0]
+    n_terms = reward.terms.shape[0]
     m = cohort.knot_set.shape[1]
     returns = np.empty(n, dtype=np.float64)
     for e in prange(n):
@@ -43,7 +43,7 @@ def simulate_records(
     return returns
 
 
-@njit(cache=True, parallel=True)
+@njit(cache=True, parallel=True, error_model="numpy")
 def simulate_returns(
     session, cohort, reward, spec, actions, policy, q_table, patient_idx, pattern_idx,
     seed, episode_offset, noise_sd, n_chunks,
@@ -51,7 +51,7 @@ def simulate_returns(
     """Episode rewards only: scratch buffers are reused within each chunk of episodes."""
     n = patient_idx.shape[0]
     s = session.n_sets
-    n_terms = reward.kind.shape[0]
+    n_terms = reward.terms.shape[0]
     m = cohort.knot_set.shape[1]
     returns = np.empty(n, dtype=np.float64)
     chunk = (n + n_chunks - 1) // n_chunks

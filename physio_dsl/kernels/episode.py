@@ -5,9 +5,9 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from .model import achieved_reps, instructed_reps, pe_score, sample_baselines, set_reward
+from .model import achieved_reps, instructed_reps, pe_score, reward_value, sample_baselines
 from .rng import STREAM_PATIENT, STREAM_POLICY, next_index, stream_state
-from .state import encode_state
+from .state import dynamic_code
 
 __all__ = [
     "POLICY_FIXED",
@@ -19,6 +19,7 @@ __all__ = [
     "HEURISTIC_LOW_PE",
     "nearest_action",
     "oracle_action",
+    "oracle_pick",
     "greedy_action",
     "heuristic_next",
     "run_episode",
@@ -36,7 +37,7 @@ HEURISTIC_HIGH_PE = 6.0
 HEURISTIC_LOW_PE = 2.0
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline="always", error_model="numpy")
 def nearest_action(actions: np.ndarray, fraction: float) -> int:
     """Index of the action closest to ``fraction`` (the lower one on a tie)."""
     best = 0
@@ -49,10 +50,13 @@ def nearest_action(actions: np.ndarray, fraction: float) -> int:
     return best
 
 
-@njit(cache=True)
-def oracle_action(
-    reward, actions: np.ndarray, goal: int, baseline: int, p: int, cohort, s: int,
-    n_sets: int, variables: np.ndarray, stack: np.ndarray, terms_tmp: np.ndarray,
+@njit(cache=True, inline="always", error_model="numpy")
+def oracle_pick(
+    actions: np.ndarray, goal: int, baseline: int, under1: float, over1: float,
+    saturation: float, optimal: float, pe_min: float, pe_max: float, s: int, n_sets: int,
+    terms: np.ndarray, bands: np.ndarray, prog_len: np.ndarray, prog_op: np.ndarray,
+    prog_arg: np.ndarray, clip_low: float, clip_high: float,
+    variables: np.ndarray, stack: np.ndarray, terms_tmp: np.ndarray,
 ) -> int:
     """The action of highest reward for the (hidden) true baseline reps."""
     best = 0
@@ -60,13 +64,11 @@ def oracle_action(
     for a in range(actions.shape[0]):
         instructed = instructed_reps(goal, actions[a])
         achieved = achieved_reps(instructed, baseline)
-        pe = pe_score(
-            instructed, baseline, cohort.pe_under1[p], cohort.pe_over1[p],
-            cohort.pe_saturation[p], cohort.pe_optimal[p], cohort.pe_min[p], cohort.pe_max[p],
-        )
-        value = set_reward(
-            reward, achieved, baseline, instructed, goal, pe, actions[a], s + 1, n_sets,
-            cohort.pe_optimal[p], variables, stack, terms_tmp,
+        pe = pe_score(instructed, baseline, under1, over1, saturation, optimal, pe_min, pe_max)
+        value = reward_value(
+            terms, bands, prog_len, prog_op, prog_arg, clip_low, clip_high, achieved,
+            baseline, instructed, goal, pe, actions[a], s + 1, n_sets, optimal,
+            variables, stack, terms_tmp,
         )
         if value > best_value:
             best_value = value
@@ -74,7 +76,21 @@ def oracle_action(
     return best
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, error_model="numpy")
+def oracle_action(
+    reward, actions: np.ndarray, goal: int, baseline: int, p: int, cohort, s: int,
+    n_sets: int, variables: np.ndarray, stack: np.ndarray, terms_tmp: np.ndarray,
+) -> int:
+    """:func:`oracle_pick` for callers holding the compiled NamedTuples."""
+    return oracle_pick(
+        actions, goal, baseline, cohort.pe_under1[p], cohort.pe_over1[p],
+        cohort.pe_saturation[p], cohort.pe_optimal[p], cohort.pe_min[p], cohort.pe_max[p],
+        s, n_sets, reward.terms, reward.bands, reward.prog_len, reward.prog_op,
+        reward.prog_arg, reward.clip_low, reward.clip_high, variables, stack, terms_tmp,
+    )
+
+
+@njit(cache=True, inline="always", error_model="numpy")
 def greedy_action(q_table: np.ndarray, state: int) -> int:
     """argmax over a Q-table row (the first maximum on ties)."""
     row = q_table[state]
@@ -85,7 +101,7 @@ def greedy_action(q_table: np.ndarray, state: int) -> int:
     return best
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline="always", error_model="numpy")
 def heuristic_next(
     actions: np.ndarray, current: int, goal: int, instructed: int, achieved: int,
     asked: bool, pe: float,
@@ -106,7 +122,7 @@ def heuristic_next(
     return current
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def run_episode(
     session, cohort, reward, spec, actions: np.ndarray, policy: int, q_table: np.ndarray,
     p: int, k: int, seed: np.uint64, episode: np.uint64, noise_sd: float,
@@ -121,44 +137,76 @@ def run_episode(
     Writes one entry per set into the ``out_*`` arrays (``out_terms`` is [sets, terms]).
     ``noise_sd`` < 0 means the patient's own noise.
     """
-    n_sets = session.n_sets
     sd = cohort.noise_sd[p] if noise_sd < 0.0 else noise_sd
     patient_rng = stream_state(seed, episode, np.uint64(STREAM_PATIENT))
     policy_rng = stream_state(seed, episode, np.uint64(STREAM_POLICY))
     sample_baselines(cohort, k, sd, session.goal, patient_rng, values, out_baseline, mult)
-    tolerance = cohort.tolerance[p]
+    # Unpack once per episode: the per-set helpers take plain arrays and scalars.
+    n_sets = session.n_sets
+    goals = session.goal
+    pct_of_goal = session.pct_of_goal
+    ask_pe = session.ask_pe
+    under1 = cohort.pe_under1[p]
+    over1 = cohort.pe_over1[p]
+    saturation = cohort.pe_saturation[p]
+    optimal = cohort.pe_optimal[p]
+    pe_min = cohort.pe_min[p]
+    pe_max = cohort.pe_max[p]
+    terms = reward.terms
+    bands = reward.bands
+    prog_len = reward.prog_len
+    prog_op = reward.prog_op
+    prog_arg = reward.prog_arg
+    clip_low = reward.clip_low
+    clip_high = reward.clip_high
+    static_code = spec.static_code[cohort.tolerance[p]]
+    avg_stride = spec.avg_stride
+    avg_window = spec.avg_window
+    avg_start = spec.avg_start
+    avg_low = spec.avg_low
+    avg_width = spec.avg_bin
+    avg_n_bins = spec.avg_n_bins
+    pe_stride = spec.pe_stride
+    pe_edges = spec.pe_edges
+    capped_stride = spec.capped_stride
+    n_actions = actions.shape[0]
+    n_terms = terms.shape[0]
+    zero = nearest_action(actions, 0.0)
     last_pe = np.nan
-    heuristic = nearest_action(actions, 0.0)
+    heuristic = zero
     total = 0.0
     for s in range(n_sets):
-        goal = session.goal[s]
+        goal = goals[s]
         baseline = out_baseline[s]
-        state = encode_state(spec, session, s, tolerance, out_achieved, out_instructed, last_pe)
+        state = static_code[s] + dynamic_code(
+            s, pct_of_goal, out_achieved, out_instructed, last_pe, avg_stride, avg_window,
+            avg_start, avg_low, avg_width, avg_n_bins, pe_stride, pe_edges, capped_stride,
+        )
         if policy == POLICY_FIXED:
-            a = nearest_action(actions, 0.0)
+            a = zero
         elif policy == POLICY_RANDOM:
-            policy_rng, a = next_index(policy_rng, actions.shape[0])
+            policy_rng, a = next_index(policy_rng, n_actions)
         elif policy == POLICY_HEURISTIC:
             a = heuristic
         elif policy == POLICY_ORACLE:
-            a = oracle_action(
-                reward, actions, goal, baseline, p, cohort, s, n_sets, variables, stack, terms_tmp
+            a = oracle_pick(
+                actions, goal, baseline, under1, over1, saturation, optimal, pe_min, pe_max,
+                s, n_sets, terms, bands, prog_len, prog_op, prog_arg, clip_low, clip_high,
+                variables, stack, terms_tmp,
             )
         else:
             a = greedy_action(q_table, state)
         instructed = instructed_reps(goal, actions[a])
         achieved = achieved_reps(instructed, baseline)
-        pe = pe_score(
-            instructed, baseline, cohort.pe_under1[p], cohort.pe_over1[p],
-            cohort.pe_saturation[p], cohort.pe_optimal[p], cohort.pe_min[p], cohort.pe_max[p],
+        pe = pe_score(instructed, baseline, under1, over1, saturation, optimal, pe_min, pe_max)
+        r = reward_value(
+            terms, bands, prog_len, prog_op, prog_arg, clip_low, clip_high, achieved,
+            baseline, instructed, goal, pe, actions[a], s + 1, n_sets, optimal,
+            variables, stack, terms_tmp,
         )
-        r = set_reward(
-            reward, achieved, baseline, instructed, goal, pe, actions[a], s + 1, n_sets,
-            cohort.pe_optimal[p], variables, stack, terms_tmp,
-        )
-        for t in range(terms_tmp.shape[0]):
+        for t in range(n_terms):
             out_terms[s, t] = terms_tmp[t]
-        asked = session.ask_pe[s] == 1
+        asked = ask_pe[s] == 1
         if asked:
             last_pe = pe
         out_action[s] = a

@@ -40,7 +40,7 @@ _NOT = Op.NOT
 _LOG_FLOOR = np.log(1e-12)
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline="always", error_model="numpy")
 def _safe_pow(a: float, b: float) -> float:
     if (a < 0.0 and b != np.floor(b)) or (a == 0.0 and b < 0.0):
         return 0.0
@@ -50,7 +50,7 @@ def _safe_pow(a: float, b: float) -> float:
     return value
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def eval_program(
     ops: np.ndarray, args: np.ndarray, length: int, variables: np.ndarray, stack: np.ndarray
 ) -> float:

@@ -11,7 +11,7 @@ from numba import njit
 
 from ..compile.arrays import DROP, TERM_EXPRESSION, TERM_PE_DEVIATION, TERM_REPS_RATIO
 from .expression import eval_program
-from .rng import next_normal, next_uniform
+from .rng import next_normal_pair, next_uniform
 
 __all__ = [
     "ROUND_EPS",
@@ -22,6 +22,7 @@ __all__ = [
     "achieved_reps",
     "pe_score",
     "alpha_for",
+    "reward_value",
     "set_reward",
 ]
 
@@ -30,19 +31,19 @@ __all__ = [
 ROUND_EPS = 1e-9
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline="always", error_model="numpy")
 def round_half_up(x: float) -> float:
     """Round to the nearest integer, halves upwards."""
     return np.floor(x + 0.5 + ROUND_EPS)
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline="always", error_model="numpy")
 def instructed_reps(goal: int, action: float) -> int:
     """Reps the robot instructs: max(1, round_half_up(goal x (1 + action)))."""
     return max(1, int(round_half_up(goal * (1.0 + action))))
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline="always", error_model="numpy")
 def multiplier(n_knots: int, knot_set: np.ndarray, knot_value: np.ndarray, s: float) -> float:
     """Piecewise-linear multiplier at 1-based set ``s``; flat outside the knots."""
     if n_knots == 1 or s <= knot_set[0]:
@@ -57,7 +58,7 @@ def multiplier(n_knots: int, knot_set: np.ndarray, knot_value: np.ndarray, s: fl
     return knot_value[n_knots - 1]  # pragma: no cover
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def sample_baselines(
     cohort, k: int, noise_sd: float, goal: np.ndarray, state: np.uint64, values: np.ndarray,
     out_baseline: np.ndarray, out_multiplier: np.ndarray,
@@ -80,18 +81,23 @@ def sample_baselines(
         span = cohort.drop_high[k] - lo + 1
         drop_at = lo + min(int(u * span), span - 1)
     n_sets = goal.shape[0]
+    z_next = 0.0
     for s in range(n_sets):
         if cohort.pattern_kind[k] == DROP:
             m = values[0] if s + 1 < drop_at else values[1]
         else:
             m = multiplier(n, cohort.knot_set[k], values, float(s + 1))
-        state, z = next_normal(state)
+        # The polar method yields normals in pairs: sets 2i and 2i+1 share one pair.
+        if s % 2 == 0:
+            state, z, z_next = next_normal_pair(state)
+        else:
+            z = z_next
         out_multiplier[s] = m
         out_baseline[s] = max(0.0, round_half_up(goal[s] * m + noise_sd * z))
     return state
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline="always", error_model="numpy")
 def achieved_reps(instructed: int, baseline: int) -> int:
     """Paper Eq. 1: 1 if baseline < 1; baseline if instructed >= baseline; else instructed."""
     if baseline < 1:
@@ -101,7 +107,7 @@ def achieved_reps(instructed: int, baseline: int) -> int:
     return instructed
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline="always", error_model="numpy")
 def pe_score(
     instructed: int, baseline: int, under1: float, over1: float, saturation: float,
     optimal: float, pe_min: float, pe_max: float,
@@ -120,34 +126,40 @@ def pe_score(
     return under1 - (under1 - pe_min) * (u - 1) / (saturation - 1.0)
 
 
-@njit(cache=True, inline="always")
-def alpha_for(reward, t: int, pe: float) -> float:
+@njit(cache=True, inline="always", error_model="numpy")
+def alpha_for(bands: np.ndarray, t: int, n_bands: int, pe: float) -> float:
     """The banded steepness of PE-deviation term ``t`` at ``pe``."""
-    for b in range(reward.n_bands[t]):
-        upper = reward.band_upper[t, b]
-        if reward.band_inclusive[t, b] == 1:
+    for b in range(n_bands):
+        upper = bands[t, b, 0]
+        if bands[t, b, 1] == 1.0:
             if pe <= upper:
-                return reward.band_alpha[t, b]
+                return bands[t, b, 2]
         elif pe < upper:
-            return reward.band_alpha[t, b]
-    return reward.band_alpha[t, reward.n_bands[t] - 1]
+            return bands[t, b, 2]
+    return bands[t, n_bands - 1, 2]
 
 
-@njit(cache=True)
-def set_reward(
-    reward, achieved: int, baseline: int, instructed: int, goal: int, pe: float,
+# The kernels pass the reward's arrays one by one: handing a NamedTuple of arrays to a
+# function costs tens of nanoseconds per call in reference counting, more than the maths.
+@njit(cache=True, inline="always", error_model="numpy")
+def reward_value(
+    terms: np.ndarray, bands: np.ndarray, prog_len: np.ndarray, prog_op: np.ndarray,
+    prog_arg: np.ndarray, clip_low: float, clip_high: float,
+    achieved: int, baseline: int, instructed: int, goal: int, pe: float,
     action: float, set_number: int, n_sets: int, optimal_pe: float,
     variables: np.ndarray, stack: np.ndarray, terms_out: np.ndarray,
 ) -> float:
     """The clipped weighted sum of the reward terms; each raw term goes to ``terms_out``."""
     total = 0.0
-    for t in range(reward.kind.shape[0]):
-        kind = reward.kind[t]
+    for t in range(terms.shape[0]):
+        kind = int(terms[t, 0])
         if kind == TERM_REPS_RATIO:
-            value = (achieved / max(baseline, 1)) ** reward.power[t]
+            ratio = achieved / max(baseline, 1)
+            power = terms[t, 2]
+            value = ratio * ratio if power == 2.0 else ratio**power
         elif kind == TERM_PE_DEVIATION:
-            dev = pe - reward.target[t]
-            value = 1.0 - dev * dev / alpha_for(reward, t, pe)
+            dev = pe - terms[t, 3]
+            value = 1.0 - dev * dev / alpha_for(bands, t, int(terms[t, 4]), pe)
         elif kind == TERM_EXPRESSION:
             variables[0] = achieved
             variables[1] = baseline
@@ -158,11 +170,23 @@ def set_reward(
             variables[6] = set_number
             variables[7] = n_sets
             variables[8] = optimal_pe
-            value = eval_program(
-                reward.prog_op[t], reward.prog_arg[t], reward.prog_len[t], variables, stack
-            )
+            value = eval_program(prog_op[t], prog_arg[t], prog_len[t], variables, stack)
         else:
             value = 0.0
         terms_out[t] = value
-        total += reward.weight[t] * value
-    return min(max(total, reward.clip_low), reward.clip_high)
+        total += terms[t, 1] * value
+    return min(max(total, clip_low), clip_high)
+
+
+@njit(cache=True, error_model="numpy")
+def set_reward(
+    reward, achieved: int, baseline: int, instructed: int, goal: int, pe: float,
+    action: float, set_number: int, n_sets: int, optimal_pe: float,
+    variables: np.ndarray, stack: np.ndarray, terms_out: np.ndarray,
+) -> float:
+    """:func:`reward_value` for callers holding a RewardArrays (Python, per set)."""
+    return reward_value(
+        reward.terms, reward.bands, reward.prog_len, reward.prog_op, reward.prog_arg,
+        reward.clip_low, reward.clip_high, achieved, baseline, instructed, goal, pe, action,
+        set_number, n_sets, optimal_pe, variables, stack, terms_out,
+    )

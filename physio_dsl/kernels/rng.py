@@ -22,6 +22,7 @@ __all__ = [
     "next_u64",
     "next_uniform",
     "next_normal",
+    "next_normal_pair",
     "next_index",
 ]
 
@@ -41,7 +42,7 @@ _INV53 = 1.0 / 9007199254740992.0  # 2**-53
 _TWO_PI = 6.283185307179586
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline="always", error_model="numpy")
 def mix64(z: np.uint64) -> np.uint64:
     """SplitMix64's finaliser: a bijective 64-bit hash."""
     z = (z ^ (z >> _S30)) * _M1
@@ -49,7 +50,7 @@ def mix64(z: np.uint64) -> np.uint64:
     return z ^ (z >> _S31)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def stream_state(seed: np.uint64, episode: np.uint64, stream: np.uint64) -> np.uint64:
     """Initial state of the generator for one episode and stream."""
     h = mix64(seed ^ _GOLDEN)
@@ -57,21 +58,21 @@ def stream_state(seed: np.uint64, episode: np.uint64, stream: np.uint64) -> np.u
     return mix64(h + stream)
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline="always", error_model="numpy")
 def next_u64(state: np.uint64) -> tuple[np.uint64, np.uint64]:
     """Advance the state; return (new state, 64 random bits)."""
     state = state + _GOLDEN
     return state, mix64(state)
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline="always", error_model="numpy")
 def next_uniform(state: np.uint64) -> tuple[np.uint64, float]:
     """A uniform float in [0, 1) with 53 random bits."""
     state, bits = next_u64(state)
     return state, float(bits >> _S11) * _INV53
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline="always", error_model="numpy")
 def next_normal(state: np.uint64) -> tuple[np.uint64, float]:
     """A standard normal draw (Box-Muller, one of the pair; two uniforms)."""
     state, u1 = next_uniform(state)
@@ -79,7 +80,21 @@ def next_normal(state: np.uint64) -> tuple[np.uint64, float]:
     return state, np.sqrt(-2.0 * np.log(1.0 - u1)) * np.cos(_TWO_PI * u2)
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline="always", error_model="numpy")
+def next_normal_pair(state: np.uint64) -> tuple[np.uint64, float, float]:
+    """Two independent standard normals (Marsaglia's polar method: no sin or cos)."""
+    while True:
+        state, u = next_uniform(state)
+        state, v = next_uniform(state)
+        x = 2.0 * u - 1.0
+        y = 2.0 * v - 1.0
+        r2 = x * x + y * y
+        if 0.0 < r2 < 1.0:
+            factor = np.sqrt(-2.0 * np.log(r2) / r2)
+            return state, x * factor, y * factor
+
+
+@njit(cache=True, inline="always", error_model="numpy")
 def next_index(state: np.uint64, n: int) -> tuple[np.uint64, int]:
     """A uniform integer in [0, n)."""
     state, u = next_uniform(state)

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-__all__ = ["feature_code", "encode_state", "avg_reps_pct"]
+__all__ = ["feature_code", "encode_state", "avg_pct", "avg_bin", "pe_band", "dynamic_code"]
 
 _SET = 0
 _TOLERANCE = 1
@@ -19,19 +19,61 @@ _SET_IN_BLOCK = 8
 _BIN_EPS = 1e-9  # 100 x 7 / 10 must land in the 70% bin, not 69.999...
 
 
-@njit(cache=True, inline="always")
-def avg_reps_pct(spec, goal: np.ndarray, achieved: np.ndarray, s: int) -> float:
-    """Mean achieved reps as % of goal over the last ``window`` sets before set ``s``."""
-    count = min(s, spec.avg_window)
+@njit(cache=True, inline="always", error_model="numpy")
+def avg_pct(
+    pct_of_goal: np.ndarray, achieved: np.ndarray, s: int, window: int, start: float
+) -> float:
+    """Mean achieved reps as % of goal over the last ``window`` sets before set ``s``.
+
+    ``pct_of_goal[j]`` is 100 / goal of set j (a multiply is much cheaper than a divide).
+    """
+    count = min(s, window)
     if count == 0:
-        return spec.avg_start
+        return start
     total = 0.0
     for j in range(s - count, s):
-        total += 100.0 * achieved[j] / goal[j]
+        total += achieved[j] * pct_of_goal[j]
     return total / count
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always", error_model="numpy")
+def avg_bin(pct: float, low: float, width: float, n_bins: int) -> int:
+    """The bin of a percentage, clamped into the first and last bins."""
+    b = int(np.floor((pct - low) / width + _BIN_EPS))
+    return min(max(b, 0), n_bins - 1)
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def pe_band(last_pe: float, edges: np.ndarray) -> int:
+    """0 before any answer, else 1 + the number of edges at or below the PE."""
+    if np.isnan(last_pe):
+        return 0
+    band = 1
+    for e in range(edges.shape[0]):
+        if last_pe >= edges[e]:
+            band += 1
+    return band
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def dynamic_code(
+    s: int, pct_of_goal: np.ndarray, achieved: np.ndarray, instructed: np.ndarray, last_pe: float,
+    avg_stride: int, avg_window: int, avg_start: float, avg_low: float, avg_width: float,
+    avg_n_bins: int, pe_stride: int, pe_edges: np.ndarray, capped_stride: int,
+) -> int:
+    """The history features' part of the state code at (0-based) set ``s``."""
+    code = 0
+    if avg_stride != 0:
+        pct = avg_pct(pct_of_goal, achieved, s, avg_window, avg_start)
+        code += avg_stride * avg_bin(pct, avg_low, avg_width, avg_n_bins)
+    if pe_stride != 0:
+        code += pe_stride * pe_band(last_pe, pe_edges)
+    if capped_stride != 0 and s > 0 and achieved[s - 1] >= instructed[s - 1]:
+        code += capped_stride
+    return code
+
+
+@njit(cache=True, error_model="numpy")
 def feature_code(
     spec, f: int, session, s: int, tolerance: int, achieved: np.ndarray,
     instructed: np.ndarray, last_pe: float,
@@ -43,7 +85,7 @@ def feature_code(
     if kind == _TOLERANCE:
         return tolerance
     if kind == _AVG_REPS:
-        pct = avg_reps_pct(spec, session.goal, achieved, s)
+        pct = avg_pct(session.pct_of_goal, achieved, s, spec.avg_window, spec.avg_start)
         b = int(np.floor((pct - spec.avg_low) / spec.avg_bin + _BIN_EPS))
         return min(max(b, 0), spec.avg_n_bins - 1)
     if kind == _LAST_PE_BAND:
@@ -67,15 +109,14 @@ def feature_code(
     return session.set_in_block[s]
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def encode_state(
     spec, session, s: int, tolerance: int, achieved: np.ndarray, instructed: np.ndarray,
     last_pe: float,
 ) -> int:
     """Mixed-radix state code (first feature slowest) from what has been observed."""
-    code = 0
-    for f in range(spec.kind.shape[0]):
-        code += spec.stride[f] * feature_code(
-            spec, f, session, s, tolerance, achieved, instructed, last_pe
-        )
-    return code
+    return spec.static_code[tolerance, s] + dynamic_code(
+        s, session.pct_of_goal, achieved, instructed, last_pe, spec.avg_stride, spec.avg_window,
+        spec.avg_start, spec.avg_low, spec.avg_bin, spec.avg_n_bins, spec.pe_stride,
+        spec.pe_edges, spec.capped_stride,
+    )
