@@ -218,6 +218,34 @@ def _safe_pow(a: float, b: float) -> float:
     return value if abs(value) != float("inf") else 0.0
 
 
+def _binary(opcode: int, a: float, b: float) -> float:
+    if opcode == Op.ADD:
+        return a + b
+    if opcode == Op.SUB:
+        return a - b
+    if opcode == Op.MUL:
+        return a * b
+    if opcode == Op.DIV:
+        return _safe_div(a, b)
+    if opcode == Op.POW:
+        return _safe_pow(a, b)
+    if opcode == Op.MIN:
+        return min(a, b)
+    if opcode == Op.MAX:
+        return max(a, b)
+    comparisons = {
+        Op.LT: a < b,
+        Op.LE: a <= b,
+        Op.GT: a > b,
+        Op.GE: a >= b,
+        Op.EQ: a == b,
+        Op.NE: a != b,
+        Op.AND: a != 0.0 and b != 0.0,
+        Op.OR: a != 0.0 or b != 0.0,
+    }
+    return 1.0 if comparisons[opcode] else 0.0
+
+
 def evaluate_program(program: list[tuple[int, float]], values: list[float]) -> float:
     """Evaluate a postfix program in pure Python (the reference twin of the numba machine)."""
     import math
@@ -253,22 +281,5 @@ def evaluate_program(program: list[tuple[int, float]], values: list[float]) -> f
         else:
             b = stack.pop()
             a = stack.pop()
-            binary = {
-                Op.ADD: lambda: a + b,
-                Op.SUB: lambda: a - b,
-                Op.MUL: lambda: a * b,
-                Op.DIV: lambda: _safe_div(a, b),
-                Op.POW: lambda: _safe_pow(a, b),
-                Op.MIN: lambda: min(a, b),
-                Op.MAX: lambda: max(a, b),
-                Op.LT: lambda: float(a < b),
-                Op.LE: lambda: float(a <= b),
-                Op.GT: lambda: float(a > b),
-                Op.GE: lambda: float(a >= b),
-                Op.EQ: lambda: float(a == b),
-                Op.NE: lambda: float(a != b),
-                Op.AND: lambda: float(a != 0.0 and b != 0.0),
-                Op.OR: lambda: float(a != 0.0 or b != 0.0),
-            }
-            stack.append(float(binary[opcode]()))
+            stack.append(_binary(opcode, a, b))
     return stack[-1]

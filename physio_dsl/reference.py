@@ -17,7 +17,14 @@ import gymnasium as gym
 from gymnasium import spaces
 
 from .schema import EXERCISES, TOLERANCES, ExercisePlan, PatientProfile, PerformancePattern
-from .schema.pattern import ConstantCurve, DropCurve, LinearCurve, PerSetCurve, PiecewiseCurve, Range
+from .schema.pattern import (
+    ConstantCurve,
+    DropCurve,
+    LinearCurve,
+    PerSetCurve,
+    PiecewiseCurve,
+    Range,
+)
 from .schema.policy import ActionSpec, AvgRepsFeature, LastPEBandFeature, StateSpec
 from .schema.reward import ExpressionTerm, PEDeviationTerm, RepsRatioTerm, RewardSpec
 
@@ -124,6 +131,7 @@ def eval_expression(expr: str, variables: dict[str, float]) -> float:
         if isinstance(node, ast.Expression):
             return ev(node.body)
         if isinstance(node, ast.Constant):
+            assert isinstance(node.value, int | float)
             return float(node.value)
         if isinstance(node, ast.Name):
             return float(names[node.id])
@@ -155,8 +163,12 @@ def eval_expression(expr: str, variables: dict[str, float]) -> float:
             a, b = ev(node.left), ev(node.comparators[0])
             op = node.ops[0]
             result = {
-                ast.Lt: a < b, ast.LtE: a <= b, ast.Gt: a > b,
-                ast.GtE: a >= b, ast.Eq: a == b, ast.NotEq: a != b,
+                ast.Lt: a < b,
+                ast.LtE: a <= b,
+                ast.Gt: a > b,
+                ast.GtE: a >= b,
+                ast.Eq: a == b,
+                ast.NotEq: a != b,
             }[type(op)]
             return 1.0 if result else 0.0
         if isinstance(node, ast.BoolOp):
@@ -173,8 +185,16 @@ def eval_expression(expr: str, variables: dict[str, float]) -> float:
 
 
 def reward_terms(
-    reward: RewardSpec, achieved: int, baseline: int, instructed: int, goal: int, pe: float,
-    action: float, set_number: int, n_sets: int, optimal_pe: float,
+    reward: RewardSpec,
+    achieved: int,
+    baseline: int,
+    instructed: int,
+    goal: int,
+    pe: float,
+    action: float,
+    set_number: int,
+    n_sets: int,
+    optimal_pe: float,
 ) -> tuple[float, list[float]]:
     """(clipped total, raw term values) per Eq. 2 generalised to the declared terms."""
     values: list[float] = []
@@ -199,9 +219,15 @@ def reward_terms(
                 eval_expression(
                     term.expr,
                     {
-                        "achieved": achieved, "baseline": baseline, "instructed": instructed,
-                        "goal": goal, "pe": pe, "action": action, "set": set_number,
-                        "n_sets": n_sets, "optimal_pe": optimal_pe,
+                        "achieved": achieved,
+                        "baseline": baseline,
+                        "instructed": instructed,
+                        "goal": goal,
+                        "pe": pe,
+                        "action": action,
+                        "set": set_number,
+                        "n_sets": n_sets,
+                        "optimal_pe": optimal_pe,
                     },
                 )
             )
@@ -268,8 +294,13 @@ def baselines(
 
 
 def state_code(
-    spec: StateSpec, plan: ExercisePlan, s: int, tolerance: str, achieved: list[int],
-    instructed: list[int], last_pe: float | None,
+    spec: StateSpec,
+    plan: ExercisePlan,
+    s: int,
+    tolerance: str,
+    achieved: list[int],
+    instructed: list[int],
+    last_pe: float | None,
 ) -> int:
     """Mixed-radix code of the declared features (first feature slowest)."""
     layout = plan.session_layout()
@@ -317,10 +348,18 @@ def _nearest(actions: list[float], fraction: float) -> int:
 
 
 def run_session(
-    plan: ExercisePlan, patient: PatientProfile, pattern: PerformancePattern,
-    reward: RewardSpec, policy: str, seed: int, episode: int, *,
-    state: StateSpec | None = None, actions: ActionSpec | None = None,
-    noise_sd: float | None = None, q_table: Any = None,
+    plan: ExercisePlan,
+    patient: PatientProfile,
+    pattern: PerformancePattern,
+    reward: RewardSpec,
+    policy: str,
+    seed: int,
+    episode: int,
+    *,
+    state: StateSpec | None = None,
+    actions: ActionSpec | None = None,
+    noise_sd: float | None = None,
+    q_table: Any = None,
 ) -> list[dict[str, Any]]:
     """Simulate one session in pure Python; one dict per set (the kernel's fields)."""
     state = state or StateSpec()
@@ -340,11 +379,15 @@ def run_session(
         goal = goals[s]
         code = state_code(state, plan, s, patient.tolerance, achieved, instructed, last_pe)
 
-        def outcome(a: float, s: int = s, goal: int = goal) -> tuple[int, int, float, float, list[float]]:
+        def outcome(
+            a: float, s: int = s, goal: int = goal
+        ) -> tuple[int, int, float, float, list[float]]:
             ins = instructed_reps(goal, a)
             ach = achieved_reps(ins, base[s])
             pe = pe_score(ins, base[s], patient)
-            r, terms = reward_terms(reward, ach, base[s], ins, goal, pe, a, s + 1, n, patient.pe.optimal)
+            r, terms = reward_terms(
+                reward, ach, base[s], ins, goal, pe, a, s + 1, n, patient.pe.optimal
+            )
             return ins, ach, pe, r, terms
 
         if policy == "fixed":
@@ -362,9 +405,8 @@ def run_session(
         else:
             raise ValueError(policy)
         ins, ach, pe, r, terms = outcome(grid[a])
-        asked = (
-            plan.feedback == "after_set"
-            or (plan.feedback == "after_block" and layout[s][3] == plan.sets_per_block - 1)
+        asked = plan.feedback == "after_set" or (
+            plan.feedback == "after_block" and layout[s][3] == plan.sets_per_block - 1
         )
         instructed[s], achieved[s] = ins, ach
         if asked:
@@ -377,15 +419,24 @@ def run_session(
             heuristic = min(heuristic + 1, len(grid) - 1)
         out.append(
             {
-                "set": s + 1, "goal_reps": goal, "action_index": a, "action": grid[a],
-                "instructed_reps": ins, "baseline_reps": base[s], "achieved_reps": ach,
-                "pe_score": pe, "pe_asked": asked, "reward": r, "terms": terms, "state": code,
+                "set": s + 1,
+                "goal_reps": goal,
+                "action_index": a,
+                "action": grid[a],
+                "instructed_reps": ins,
+                "baseline_reps": base[s],
+                "achieved_reps": ach,
+                "pe_score": pe,
+                "pe_asked": asked,
+                "reward": r,
+                "terms": terms,
+                "state": code,
             }
         )
     return out
 
 
-class ReferenceSessionEnv(gym.Env[int, int]):
+class ReferenceSessionEnv(gym.Env):  # type: ignore[type-arg]
     """A plain pure-Python gymnasium environment of the same model (the speed baseline).
 
     ## Action Space
@@ -402,9 +453,13 @@ class ReferenceSessionEnv(gym.Env[int, int]):
     """
 
     def __init__(
-        self, plan: ExercisePlan, patients: list[PatientProfile],
-        patterns: list[PerformancePattern], reward: RewardSpec,
-        state: StateSpec | None = None, actions: ActionSpec | None = None,
+        self,
+        plan: ExercisePlan,
+        patients: list[PatientProfile],
+        patterns: list[PerformancePattern],
+        reward: RewardSpec,
+        state: StateSpec | None = None,
+        actions: ActionSpec | None = None,
     ) -> None:
         self.plan = plan
         self.patients = patients
@@ -421,7 +476,9 @@ class ReferenceSessionEnv(gym.Env[int, int]):
         self._episode = 0
         self._seed = 0
 
-    def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None) -> tuple[int, dict[str, Any]]:
+    def reset(
+        self, *, seed: int | None = None, options: dict[str, Any] | None = None
+    ) -> tuple[int, dict[str, Any]]:
         super().reset(seed=seed)
         if seed is not None:
             self._seed = seed
@@ -430,7 +487,10 @@ class ReferenceSessionEnv(gym.Env[int, int]):
         self.patient = self.patients[pick.index(len(self.patients))]
         pattern = self.patterns[pick.index(len(self.patterns))]
         self.base = baselines(
-            pattern, self.goals, self.patient.noise_sd, SplitMix(self._seed, self._episode, STREAM_PATIENT)
+            pattern,
+            self.goals,
+            self.patient.noise_sd,
+            SplitMix(self._seed, self._episode, STREAM_PATIENT),
         )
         self._episode += 1
         self.t = 0
@@ -442,8 +502,13 @@ class ReferenceSessionEnv(gym.Env[int, int]):
     def _obs(self) -> int:
         t = min(self.t, self.plan.n_sets - 1)
         return state_code(
-            self.spec_state, self.plan, t, self.patient.tolerance, self.achieved,
-            self.instructed, self.last_pe,
+            self.spec_state,
+            self.plan,
+            t,
+            self.patient.tolerance,
+            self.achieved,
+            self.instructed,
+            self.last_pe,
         )
 
     def step(self, action: int) -> tuple[int, float, bool, bool, dict[str, Any]]:
@@ -453,8 +518,16 @@ class ReferenceSessionEnv(gym.Env[int, int]):
         ach = achieved_reps(ins, self.base[s])
         pe = pe_score(ins, self.base[s], self.patient)
         r, _ = reward_terms(
-            self.reward_spec, ach, self.base[s], ins, goal, pe, self.grid[int(action)], s + 1,
-            self.plan.n_sets, self.patient.pe.optimal,
+            self.reward_spec,
+            ach,
+            self.base[s],
+            ins,
+            goal,
+            pe,
+            self.grid[int(action)],
+            s + 1,
+            self.plan.n_sets,
+            self.patient.pe.optimal,
         )
         self.instructed[s], self.achieved[s] = ins, ach
         if self.plan.feedback == "after_set" or (

@@ -82,7 +82,9 @@ class SessionCore:
         rng = np.uint64(
             stream_state(np.uint64(seed), np.uint64(episode), np.uint64(STREAM_PATIENT))
         )
-        sample_baselines(c, pattern, sd, model.session.goal, rng, values, self.baseline, self.multiplier)
+        sample_baselines(
+            c, pattern, sd, model.session.goal, rng, values, self.baseline, self.multiplier
+        )
         # numba hands uint64 back as a Python int: re-wrap so it is not retyped as int64.
         self._policy_rng = np.uint64(
             stream_state(np.uint64(seed), np.uint64(episode), np.uint64(STREAM_POLICY))
@@ -123,8 +125,13 @@ class SessionCore:
         m = self.model
         return int(
             encode_state(
-                m.state, m.session, self.t, int(m.cohort.tolerance[self.patient]),
-                self.achieved, self.instructed, self.last_pe,
+                m.state,
+                m.session,
+                self.t,
+                int(m.cohort.tolerance[self.patient]),
+                self.achieved,
+                self.instructed,
+                self.last_pe,
             )
         )
 
@@ -135,7 +142,9 @@ class SessionCore:
         tol = int(m.cohort.tolerance[self.patient])
         return {
             name: int(
-                feature_code(m.state, f, m.session, self.t, tol, self.achieved, self.instructed, self.last_pe)
+                feature_code(
+                    m.state, f, m.session, self.t, tol, self.achieved, self.instructed, self.last_pe
+                )
             )
             for f, name in enumerate(m.feature_names)
         }
@@ -166,8 +175,17 @@ class SessionCore:
         s = self.t
         return int(
             oracle_action(
-                m.reward, m.actions, int(m.session.goal[s]), int(self.baseline[s]), self.patient,
-                m.cohort, s, self.n_sets, self._variables, self._stack, self._terms.copy(),
+                m.reward,
+                m.actions,
+                int(m.session.goal[s]),
+                int(self.baseline[s]),
+                self.patient,
+                m.cohort,
+                s,
+                self.n_sets,
+                self._variables,
+                self._stack,
+                self._terms.copy(),
             )
         )
 
@@ -192,8 +210,14 @@ class SessionCore:
         score = (
             float(
                 pe_score(
-                    instructed, baseline, c.pe_under1[p], c.pe_over1[p], c.pe_saturation[p],
-                    c.pe_optimal[p], c.pe_min[p], c.pe_max[p],
+                    instructed,
+                    baseline,
+                    c.pe_under1[p],
+                    c.pe_over1[p],
+                    c.pe_saturation[p],
+                    c.pe_optimal[p],
+                    c.pe_min[p],
+                    c.pe_max[p],
                 )
             )
             if pe is None
@@ -202,8 +226,19 @@ class SessionCore:
         terms = np.zeros(len(m.term_names), dtype=np.float64)
         r = float(
             set_reward(
-                m.reward, ach, baseline, instructed, int(m.session.goal[s]), score, action,
-                s + 1, self.n_sets, float(c.pe_optimal[p]), self._variables, self._stack, terms,
+                m.reward,
+                ach,
+                baseline,
+                instructed,
+                int(m.session.goal[s]),
+                score,
+                action,
+                s + 1,
+                self.n_sets,
+                float(c.pe_optimal[p]),
+                self._variables,
+                self._stack,
+                terms,
             )
         )
         return instructed, ach, score, r, terms

@@ -24,6 +24,8 @@ __all__ = [
     "cell_indices",
     "action_string",
     "records_to_jsonl",
+    "simulate_policy",
+    "simulate_returns",
 ]
 
 # Built-in policies the kernel runs itself, by name.
@@ -38,7 +40,9 @@ def action_string(mode: str, exercise: str, set_in_block: int, reps: int) -> str
 
 
 def cell_indices(
-    model: CompiledModel, episodes_per_cell: int, patients: list[int] | None = None,
+    model: CompiledModel,
+    episodes_per_cell: int,
+    patients: list[int] | None = None,
     patterns: list[int] | None = None,
 ) -> tuple[np.ndarray, np.ndarray]:
     """(patient, pattern) index of every episode: ``episodes_per_cell`` for each pair."""
@@ -155,17 +159,37 @@ def simulate(
         "state": np.zeros((n, s), dtype=np.int64),
     }
     returns = simulate_records(
-        model.session, model.cohort, model.reward, model.state, model.actions, code,
+        model.session,
+        model.cohort,
+        model.reward,
+        model.state,
+        model.actions,
+        code,
         q_table if q_table is not None else _NO_TABLE,
         np.ascontiguousarray(patient_idx, dtype=np.int64),
         np.ascontiguousarray(pattern_idx, dtype=np.int64),
-        np.uint64(seed), episode_offset, -1.0 if noise_sd is None else float(noise_sd),
-        out["action"], out["instructed"], out["baseline"], out["achieved"], out["pe"],
-        out["asked"], out["reward"], out["terms"], out["state"],
+        np.uint64(seed),
+        episode_offset,
+        -1.0 if noise_sd is None else float(noise_sd),
+        out["action"],
+        out["instructed"],
+        out["baseline"],
+        out["achieved"],
+        out["pe"],
+        out["asked"],
+        out["reward"],
+        out["terms"],
+        out["state"],
     )
     return SimulationResult(
-        model=model, policy=policy, seed=seed, noise_sd=noise_sd,
-        patient_idx=patient_idx, pattern_idx=pattern_idx, returns=returns, **out,
+        model=model,
+        policy=policy,
+        seed=seed,
+        noise_sd=noise_sd,
+        patient_idx=patient_idx,
+        pattern_idx=pattern_idx,
+        returns=returns,
+        **out,
     )
 
 
@@ -184,11 +208,19 @@ def simulate_returns(
 
     code = _policy_code(policy, q_table, model)
     return kernel(  # type: ignore[no-any-return]
-        model.session, model.cohort, model.reward, model.state, model.actions, code,
+        model.session,
+        model.cohort,
+        model.reward,
+        model.state,
+        model.actions,
+        code,
         q_table if q_table is not None else _NO_TABLE,
         np.ascontiguousarray(patient_idx, dtype=np.int64),
         np.ascontiguousarray(pattern_idx, dtype=np.int64),
-        np.uint64(seed), 0, -1.0 if noise_sd is None else float(noise_sd), n_chunks,
+        np.uint64(seed),
+        0,
+        -1.0 if noise_sd is None else float(noise_sd),
+        n_chunks,
     )
 
 
@@ -203,3 +235,68 @@ def _policy_code(policy: str, q_table: np.ndarray | None, model: CompiledModel) 
     if policy not in KERNEL_POLICIES:
         raise PhysioError(f"unknown policy '{policy}' (built-in: {', '.join(KERNEL_POLICIES)})")
     return KERNEL_POLICIES[policy]
+
+
+def simulate_policy(
+    model: CompiledModel,
+    policy: Any,
+    patient_idx: np.ndarray,
+    pattern_idx: np.ndarray,
+    seed: int = 0,
+    noise_sd: float | None = None,
+) -> SimulationResult:
+    """Simulate with any :class:`physio_dsl.policies.Policy`.
+
+    Policies the kernel can run (built-ins, tabular) take the parallel batch path; the
+    others (e.g. neural or model-based) are stepped set by set through
+    :class:`physio_dsl.session.SessionCore`, which runs the same model functions, so both
+    paths give identical patients for the same seed.
+    """
+    if policy.kernel_name is not None:
+        return simulate(
+            model, policy.kernel_name, patient_idx, pattern_idx, seed, noise_sd, policy.q_table
+        )
+    from .session import SessionCore
+
+    n = int(patient_idx.shape[0])
+    s = model.session.n_sets
+    t = len(model.term_names)
+    arrays = {
+        "action": np.zeros((n, s), dtype=np.int64),
+        "instructed": np.zeros((n, s), dtype=np.int64),
+        "baseline": np.zeros((n, s), dtype=np.int64),
+        "achieved": np.zeros((n, s), dtype=np.int64),
+        "pe": np.zeros((n, s), dtype=np.float64),
+        "asked": np.zeros((n, s), dtype=np.int64),
+        "reward": np.zeros((n, s), dtype=np.float64),
+        "terms": np.zeros((n, s, t), dtype=np.float64),
+        "state": np.zeros((n, s), dtype=np.int64),
+    }
+    returns = np.zeros(n, dtype=np.float64)
+    for e in range(n):
+        core = SessionCore(model, int(patient_idx[e]), int(pattern_idx[e]), seed, e, noise_sd)
+        reset = getattr(policy, "reset", None)
+        if reset is not None:
+            reset(core)
+        for j in range(s):
+            out = core.step(policy.act(core))
+            arrays["action"][e, j] = out.action_index
+            arrays["instructed"][e, j] = out.instructed_reps
+            arrays["baseline"][e, j] = out.baseline_reps
+            arrays["achieved"][e, j] = out.achieved_reps
+            arrays["pe"][e, j] = out.pe_score
+            arrays["asked"][e, j] = int(out.pe_asked)
+            arrays["reward"][e, j] = out.reward
+            arrays["terms"][e, j] = [out.terms[name] for name in model.term_names]
+            arrays["state"][e, j] = out.state
+            returns[e] += out.reward
+    return SimulationResult(
+        model=model,
+        policy=policy.name,
+        seed=seed,
+        noise_sd=noise_sd,
+        patient_idx=patient_idx,
+        pattern_idx=pattern_idx,
+        returns=returns,
+        **arrays,
+    )

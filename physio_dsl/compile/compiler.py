@@ -33,9 +33,9 @@ from .arrays import (
     DROP,
     FEATURE_CODES,
     TERM_EXPRESSION,
-    TERM_PE_DEVIATION,
     TERM_KIND,
     TERM_N_BANDS,
+    TERM_PE_DEVIATION,
     TERM_POWER,
     TERM_REPS_RATIO,
     TERM_TARGET,
@@ -230,7 +230,9 @@ def compile_state(spec: StateSpec, session: SessionArrays) -> StateArrays:
     strides = [1] * len(cards)
     for i in range(len(cards) - 2, -1, -1):
         strides[i] = strides[i + 1] * cards[i + 1]
-    avg = next((f for f in spec.features if isinstance(f, AvgRepsFeature)), AvgRepsFeature(kind="avg_reps"))
+    avg = next(
+        (f for f in spec.features if isinstance(f, AvgRepsFeature)), AvgRepsFeature(kind="avg_reps")
+    )
     pe = next((f for f in spec.features if isinstance(f, LastPEBandFeature)), None)
     n_states = 1
     for c in cards:

@@ -17,10 +17,27 @@ __all__ = ["simulate_records", "simulate_returns"]
 
 @njit(cache=True, parallel=True, error_model="numpy")
 def simulate_records(
-    session, cohort, reward, spec, actions, policy, q_table, patient_idx, pattern_idx,
-    seed, episode_offset, noise_sd,
-    out_action, out_instructed, out_baseline, out_achieved, out_pe, out_asked,
-    out_reward, out_terms, out_state,
+    session,
+    cohort,
+    reward,
+    spec,
+    actions,
+    policy,
+    q_table,
+    patient_idx,
+    pattern_idx,
+    seed,
+    episode_offset,
+    noise_sd,
+    out_action,
+    out_instructed,
+    out_baseline,
+    out_achieved,
+    out_pe,
+    out_asked,
+    out_reward,
+    out_terms,
+    out_state,
 ):
     """Simulate ``len(patient_idx)`` sessions into [episodes, sets] record arrays."""
     n = patient_idx.shape[0]
@@ -34,19 +51,51 @@ def simulate_records(
         stack = np.empty(STACK_SIZE, dtype=np.float64)
         terms_tmp = np.empty(n_terms, dtype=np.float64)
         returns[e] = run_episode(
-            session, cohort, reward, spec, actions, policy, q_table,
-            patient_idx[e], pattern_idx[e], seed, np.uint64(episode_offset + e), noise_sd,
-            out_action[e], out_instructed[e], out_baseline[e], out_achieved[e], out_pe[e],
-            out_asked[e], out_reward[e], out_terms[e], out_state[e],
-            values, mult, variables, stack, terms_tmp,
+            session,
+            cohort,
+            reward,
+            spec,
+            actions,
+            policy,
+            q_table,
+            patient_idx[e],
+            pattern_idx[e],
+            seed,
+            np.uint64(episode_offset + e),
+            noise_sd,
+            out_action[e],
+            out_instructed[e],
+            out_baseline[e],
+            out_achieved[e],
+            out_pe[e],
+            out_asked[e],
+            out_reward[e],
+            out_terms[e],
+            out_state[e],
+            values,
+            mult,
+            variables,
+            stack,
+            terms_tmp,
         )
     return returns
 
 
 @njit(cache=True, parallel=True, error_model="numpy")
 def simulate_returns(
-    session, cohort, reward, spec, actions, policy, q_table, patient_idx, pattern_idx,
-    seed, episode_offset, noise_sd, n_chunks,
+    session,
+    cohort,
+    reward,
+    spec,
+    actions,
+    policy,
+    q_table,
+    patient_idx,
+    pattern_idx,
+    seed,
+    episode_offset,
+    noise_sd,
+    n_chunks,
 ):
     """Episode rewards only: scratch buffers are reused within each chunk of episodes."""
     n = patient_idx.shape[0]
@@ -72,9 +121,31 @@ def simulate_returns(
         state = np.empty(s, dtype=np.int64)
         for e in range(c * chunk, min(n, (c + 1) * chunk)):
             returns[e] = run_episode(
-                session, cohort, reward, spec, actions, policy, q_table,
-                patient_idx[e], pattern_idx[e], seed, np.uint64(episode_offset + e), noise_sd,
-                a, ins, base, ach, pe, asked, rew, terms, state,
-                values, mult, variables, stack, terms_tmp,
+                session,
+                cohort,
+                reward,
+                spec,
+                actions,
+                policy,
+                q_table,
+                patient_idx[e],
+                pattern_idx[e],
+                seed,
+                np.uint64(episode_offset + e),
+                noise_sd,
+                a,
+                ins,
+                base,
+                ach,
+                pe,
+                asked,
+                rew,
+                terms,
+                state,
+                values,
+                mult,
+                variables,
+                stack,
+                terms_tmp,
             )
     return returns

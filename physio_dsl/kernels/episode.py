@@ -52,11 +52,27 @@ def nearest_action(actions: np.ndarray, fraction: float) -> int:
 
 @njit(cache=True, inline="always", error_model="numpy")
 def oracle_pick(
-    actions: np.ndarray, goal: int, baseline: int, under1: float, over1: float,
-    saturation: float, optimal: float, pe_min: float, pe_max: float, s: int, n_sets: int,
-    terms: np.ndarray, bands: np.ndarray, prog_len: np.ndarray, prog_op: np.ndarray,
-    prog_arg: np.ndarray, clip_low: float, clip_high: float,
-    variables: np.ndarray, stack: np.ndarray, terms_tmp: np.ndarray,
+    actions: np.ndarray,
+    goal: int,
+    baseline: int,
+    under1: float,
+    over1: float,
+    saturation: float,
+    optimal: float,
+    pe_min: float,
+    pe_max: float,
+    s: int,
+    n_sets: int,
+    terms: np.ndarray,
+    bands: np.ndarray,
+    prog_len: np.ndarray,
+    prog_op: np.ndarray,
+    prog_arg: np.ndarray,
+    clip_low: float,
+    clip_high: float,
+    variables: np.ndarray,
+    stack: np.ndarray,
+    terms_tmp: np.ndarray,
 ) -> int:
     """The action of highest reward for the (hidden) true baseline reps."""
     best = 0
@@ -66,9 +82,25 @@ def oracle_pick(
         achieved = achieved_reps(instructed, baseline)
         pe = pe_score(instructed, baseline, under1, over1, saturation, optimal, pe_min, pe_max)
         value = reward_value(
-            terms, bands, prog_len, prog_op, prog_arg, clip_low, clip_high, achieved,
-            baseline, instructed, goal, pe, actions[a], s + 1, n_sets, optimal,
-            variables, stack, terms_tmp,
+            terms,
+            bands,
+            prog_len,
+            prog_op,
+            prog_arg,
+            clip_low,
+            clip_high,
+            achieved,
+            baseline,
+            instructed,
+            goal,
+            pe,
+            actions[a],
+            s + 1,
+            n_sets,
+            optimal,
+            variables,
+            stack,
+            terms_tmp,
         )
         if value > best_value:
             best_value = value
@@ -78,15 +110,41 @@ def oracle_pick(
 
 @njit(cache=True, error_model="numpy")
 def oracle_action(
-    reward, actions: np.ndarray, goal: int, baseline: int, p: int, cohort, s: int,
-    n_sets: int, variables: np.ndarray, stack: np.ndarray, terms_tmp: np.ndarray,
+    reward,
+    actions: np.ndarray,
+    goal: int,
+    baseline: int,
+    p: int,
+    cohort,
+    s: int,
+    n_sets: int,
+    variables: np.ndarray,
+    stack: np.ndarray,
+    terms_tmp: np.ndarray,
 ) -> int:
     """:func:`oracle_pick` for callers holding the compiled NamedTuples."""
     return oracle_pick(
-        actions, goal, baseline, cohort.pe_under1[p], cohort.pe_over1[p],
-        cohort.pe_saturation[p], cohort.pe_optimal[p], cohort.pe_min[p], cohort.pe_max[p],
-        s, n_sets, reward.terms, reward.bands, reward.prog_len, reward.prog_op,
-        reward.prog_arg, reward.clip_low, reward.clip_high, variables, stack, terms_tmp,
+        actions,
+        goal,
+        baseline,
+        cohort.pe_under1[p],
+        cohort.pe_over1[p],
+        cohort.pe_saturation[p],
+        cohort.pe_optimal[p],
+        cohort.pe_min[p],
+        cohort.pe_max[p],
+        s,
+        n_sets,
+        reward.terms,
+        reward.bands,
+        reward.prog_len,
+        reward.prog_op,
+        reward.prog_arg,
+        reward.clip_low,
+        reward.clip_high,
+        variables,
+        stack,
+        terms_tmp,
     )
 
 
@@ -103,8 +161,13 @@ def greedy_action(q_table: np.ndarray, state: int) -> int:
 
 @njit(cache=True, inline="always", error_model="numpy")
 def heuristic_next(
-    actions: np.ndarray, current: int, goal: int, instructed: int, achieved: int,
-    asked: bool, pe: float,
+    actions: np.ndarray,
+    current: int,
+    goal: int,
+    instructed: int,
+    achieved: int,
+    asked: bool,
+    pe: float,
 ) -> int:
     """The clinician-like rule's next action after a set.
 
@@ -124,12 +187,31 @@ def heuristic_next(
 
 @njit(cache=True, error_model="numpy")
 def run_episode(
-    session, cohort, reward, spec, actions: np.ndarray, policy: int, q_table: np.ndarray,
-    p: int, k: int, seed: np.uint64, episode: np.uint64, noise_sd: float,
-    out_action: np.ndarray, out_instructed: np.ndarray, out_baseline: np.ndarray,
-    out_achieved: np.ndarray, out_pe: np.ndarray, out_asked: np.ndarray,
-    out_reward: np.ndarray, out_terms: np.ndarray, out_state: np.ndarray,
-    values: np.ndarray, mult: np.ndarray, variables: np.ndarray, stack: np.ndarray,
+    session,
+    cohort,
+    reward,
+    spec,
+    actions: np.ndarray,
+    policy: int,
+    q_table: np.ndarray,
+    p: int,
+    k: int,
+    seed: np.uint64,
+    episode: np.uint64,
+    noise_sd: float,
+    out_action: np.ndarray,
+    out_instructed: np.ndarray,
+    out_baseline: np.ndarray,
+    out_achieved: np.ndarray,
+    out_pe: np.ndarray,
+    out_asked: np.ndarray,
+    out_reward: np.ndarray,
+    out_terms: np.ndarray,
+    out_state: np.ndarray,
+    values: np.ndarray,
+    mult: np.ndarray,
+    variables: np.ndarray,
+    stack: np.ndarray,
     terms_tmp: np.ndarray,
 ) -> float:
     """Simulate one session of patient ``p`` on pattern ``k``; return the episode reward.
@@ -179,8 +261,20 @@ def run_episode(
         goal = goals[s]
         baseline = out_baseline[s]
         state = static_code[s] + dynamic_code(
-            s, pct_of_goal, out_achieved, out_instructed, last_pe, avg_stride, avg_window,
-            avg_start, avg_low, avg_width, avg_n_bins, pe_stride, pe_edges, capped_stride,
+            s,
+            pct_of_goal,
+            out_achieved,
+            out_instructed,
+            last_pe,
+            avg_stride,
+            avg_window,
+            avg_start,
+            avg_low,
+            avg_width,
+            avg_n_bins,
+            pe_stride,
+            pe_edges,
+            capped_stride,
         )
         if policy == POLICY_FIXED:
             a = zero
@@ -190,9 +284,27 @@ def run_episode(
             a = heuristic
         elif policy == POLICY_ORACLE:
             a = oracle_pick(
-                actions, goal, baseline, under1, over1, saturation, optimal, pe_min, pe_max,
-                s, n_sets, terms, bands, prog_len, prog_op, prog_arg, clip_low, clip_high,
-                variables, stack, terms_tmp,
+                actions,
+                goal,
+                baseline,
+                under1,
+                over1,
+                saturation,
+                optimal,
+                pe_min,
+                pe_max,
+                s,
+                n_sets,
+                terms,
+                bands,
+                prog_len,
+                prog_op,
+                prog_arg,
+                clip_low,
+                clip_high,
+                variables,
+                stack,
+                terms_tmp,
             )
         else:
             a = greedy_action(q_table, state)
@@ -200,9 +312,25 @@ def run_episode(
         achieved = achieved_reps(instructed, baseline)
         pe = pe_score(instructed, baseline, under1, over1, saturation, optimal, pe_min, pe_max)
         r = reward_value(
-            terms, bands, prog_len, prog_op, prog_arg, clip_low, clip_high, achieved,
-            baseline, instructed, goal, pe, actions[a], s + 1, n_sets, optimal,
-            variables, stack, terms_tmp,
+            terms,
+            bands,
+            prog_len,
+            prog_op,
+            prog_arg,
+            clip_low,
+            clip_high,
+            achieved,
+            baseline,
+            instructed,
+            goal,
+            pe,
+            actions[a],
+            s + 1,
+            n_sets,
+            optimal,
+            variables,
+            stack,
+            terms_tmp,
         )
         for t in range(n_terms):
             out_terms[s, t] = terms_tmp[t]

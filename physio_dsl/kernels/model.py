@@ -60,8 +60,14 @@ def multiplier(n_knots: int, knot_set: np.ndarray, knot_value: np.ndarray, s: fl
 
 @njit(cache=True, error_model="numpy")
 def sample_baselines(
-    cohort, k: int, noise_sd: float, goal: np.ndarray, state: np.uint64, values: np.ndarray,
-    out_baseline: np.ndarray, out_multiplier: np.ndarray,
+    cohort,
+    k: int,
+    noise_sd: float,
+    goal: np.ndarray,
+    state: np.uint64,
+    values: np.ndarray,
+    out_baseline: np.ndarray,
+    out_multiplier: np.ndarray,
 ) -> np.uint64:
     """Draw one session's baseline reps for pattern ``k`` into ``out_baseline``.
 
@@ -109,8 +115,14 @@ def achieved_reps(instructed: int, baseline: int) -> int:
 
 @njit(cache=True, inline="always", error_model="numpy")
 def pe_score(
-    instructed: int, baseline: int, under1: float, over1: float, saturation: float,
-    optimal: float, pe_min: float, pe_max: float,
+    instructed: int,
+    baseline: int,
+    under1: float,
+    over1: float,
+    saturation: float,
+    optimal: float,
+    pe_min: float,
+    pe_max: float,
 ) -> float:
     """Perceived exertion (Borg CR10) from the rep difference and the profile's anchors."""
     d = instructed - baseline
@@ -143,11 +155,25 @@ def alpha_for(bands: np.ndarray, t: int, n_bands: int, pe: float) -> float:
 # function costs tens of nanoseconds per call in reference counting, more than the maths.
 @njit(cache=True, inline="always", error_model="numpy")
 def reward_value(
-    terms: np.ndarray, bands: np.ndarray, prog_len: np.ndarray, prog_op: np.ndarray,
-    prog_arg: np.ndarray, clip_low: float, clip_high: float,
-    achieved: int, baseline: int, instructed: int, goal: int, pe: float,
-    action: float, set_number: int, n_sets: int, optimal_pe: float,
-    variables: np.ndarray, stack: np.ndarray, terms_out: np.ndarray,
+    terms: np.ndarray,
+    bands: np.ndarray,
+    prog_len: np.ndarray,
+    prog_op: np.ndarray,
+    prog_arg: np.ndarray,
+    clip_low: float,
+    clip_high: float,
+    achieved: int,
+    baseline: int,
+    instructed: int,
+    goal: int,
+    pe: float,
+    action: float,
+    set_number: int,
+    n_sets: int,
+    optimal_pe: float,
+    variables: np.ndarray,
+    stack: np.ndarray,
+    terms_out: np.ndarray,
 ) -> float:
     """The clipped weighted sum of the reward terms; each raw term goes to ``terms_out``."""
     total = 0.0
@@ -180,13 +206,39 @@ def reward_value(
 
 @njit(cache=True, error_model="numpy")
 def set_reward(
-    reward, achieved: int, baseline: int, instructed: int, goal: int, pe: float,
-    action: float, set_number: int, n_sets: int, optimal_pe: float,
-    variables: np.ndarray, stack: np.ndarray, terms_out: np.ndarray,
+    reward,
+    achieved: int,
+    baseline: int,
+    instructed: int,
+    goal: int,
+    pe: float,
+    action: float,
+    set_number: int,
+    n_sets: int,
+    optimal_pe: float,
+    variables: np.ndarray,
+    stack: np.ndarray,
+    terms_out: np.ndarray,
 ) -> float:
     """:func:`reward_value` for callers holding a RewardArrays (Python, per set)."""
     return reward_value(
-        reward.terms, reward.bands, reward.prog_len, reward.prog_op, reward.prog_arg,
-        reward.clip_low, reward.clip_high, achieved, baseline, instructed, goal, pe, action,
-        set_number, n_sets, optimal_pe, variables, stack, terms_out,
+        reward.terms,
+        reward.bands,
+        reward.prog_len,
+        reward.prog_op,
+        reward.prog_arg,
+        reward.clip_low,
+        reward.clip_high,
+        achieved,
+        baseline,
+        instructed,
+        goal,
+        pe,
+        action,
+        set_number,
+        n_sets,
+        optimal_pe,
+        variables,
+        stack,
+        terms_out,
     )

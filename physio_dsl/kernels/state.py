@@ -57,9 +57,20 @@ def pe_band(last_pe: float, edges: np.ndarray) -> int:
 
 @njit(cache=True, inline="always", error_model="numpy")
 def dynamic_code(
-    s: int, pct_of_goal: np.ndarray, achieved: np.ndarray, instructed: np.ndarray, last_pe: float,
-    avg_stride: int, avg_window: int, avg_start: float, avg_low: float, avg_width: float,
-    avg_n_bins: int, pe_stride: int, pe_edges: np.ndarray, capped_stride: int,
+    s: int,
+    pct_of_goal: np.ndarray,
+    achieved: np.ndarray,
+    instructed: np.ndarray,
+    last_pe: float,
+    avg_stride: int,
+    avg_window: int,
+    avg_start: float,
+    avg_low: float,
+    avg_width: float,
+    avg_n_bins: int,
+    pe_stride: int,
+    pe_edges: np.ndarray,
+    capped_stride: int,
 ) -> int:
     """The history features' part of the state code at (0-based) set ``s``."""
     code = 0
@@ -75,8 +86,14 @@ def dynamic_code(
 
 @njit(cache=True, error_model="numpy")
 def feature_code(
-    spec, f: int, session, s: int, tolerance: int, achieved: np.ndarray,
-    instructed: np.ndarray, last_pe: float,
+    spec,
+    f: int,
+    session,
+    s: int,
+    tolerance: int,
+    achieved: np.ndarray,
+    instructed: np.ndarray,
+    last_pe: float,
 ) -> int:
     """Code of feature ``f`` at (0-based) set ``s``; ``last_pe`` is NaN before any answer."""
     kind = spec.kind[f]
@@ -111,12 +128,28 @@ def feature_code(
 
 @njit(cache=True, error_model="numpy")
 def encode_state(
-    spec, session, s: int, tolerance: int, achieved: np.ndarray, instructed: np.ndarray,
+    spec,
+    session,
+    s: int,
+    tolerance: int,
+    achieved: np.ndarray,
+    instructed: np.ndarray,
     last_pe: float,
 ) -> int:
     """Mixed-radix state code (first feature slowest) from what has been observed."""
     return spec.static_code[tolerance, s] + dynamic_code(
-        s, session.pct_of_goal, achieved, instructed, last_pe, spec.avg_stride, spec.avg_window,
-        spec.avg_start, spec.avg_low, spec.avg_bin, spec.avg_n_bins, spec.pe_stride,
-        spec.pe_edges, spec.capped_stride,
+        s,
+        session.pct_of_goal,
+        achieved,
+        instructed,
+        last_pe,
+        spec.avg_stride,
+        spec.avg_window,
+        spec.avg_start,
+        spec.avg_low,
+        spec.avg_bin,
+        spec.avg_n_bins,
+        spec.pe_stride,
+        spec.pe_edges,
+        spec.capped_stride,
     )

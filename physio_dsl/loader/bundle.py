@@ -47,7 +47,11 @@ class PlanBundle:
                 return p
         known = ", ".join(p.id for p in self.patients)
         raise InvalidDocument(
-            [self.source.problem(("evaluate", "patients"), f"no patient '{key}' in the cohort ({known})")]
+            [
+                self.source.problem(
+                    ("evaluate", "patients"), f"no patient '{key}' in the cohort ({known})"
+                )
+            ]
         )
 
     def pattern(self, key: str) -> PerformancePattern:
@@ -57,7 +61,11 @@ class PlanBundle:
                 return p
         known = ", ".join(p.id for p in self.patterns)
         raise InvalidDocument(
-            [self.source.problem(("evaluate", "patterns"), f"no pattern '{key}' in the cohort ({known})")]
+            [
+                self.source.problem(
+                    ("evaluate", "patterns"), f"no pattern '{key}' in the cohort ({known})"
+                )
+            ]
         )
 
 

@@ -37,12 +37,17 @@ def _data_path(data: Any, loc: tuple[Any, ...]) -> tuple[Loc, bool]:
     node = data
     via_union = False
     for i, part in enumerate(loc):
-        if isinstance(node, dict) and part in node:
+        if (
+            isinstance(node, dict)
+            and part in node
+            or isinstance(node, list)
+            and isinstance(part, int)
+            and 0 <= part < len(node)
+        ):
             node = node[part]
             path.append(part)
-        elif isinstance(node, list) and isinstance(part, int) and 0 <= part < len(node):
-            node = node[part]
-            path.append(part)
+        elif isinstance(node, dict) and part == node.get("kind"):
+            via_union = True  # the tag of a discriminated union: not a real key
         elif i == len(loc) - 1 and isinstance(node, dict) and "[" not in str(part):
             path.append(part)  # a missing field: point at its parent, name the field
         else:
@@ -118,7 +123,7 @@ def problems_from_validation(exc: ValidationError, doc: SourceDoc) -> list[Probl
             )
             message = f"expected {' or '.join(expected)}, got {_short(err.get('input'))}"
         else:
-            message = _message(err)
+            message = _message(dict(err))
         key = (path, message)
         if key in seen:
             continue

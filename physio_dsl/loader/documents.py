@@ -49,9 +49,7 @@ def document_kind(doc: SourceDoc) -> str:
         )
     kind = doc.data.get("kind")
     if kind is None:
-        raise InvalidDocument(
-            [doc.problem(("kind",), f"missing 'kind:' (one of: {kinds})")]
-        )
+        raise InvalidDocument([doc.problem(("kind",), f"missing 'kind:' (one of: {kinds})")])
     if kind not in DOCUMENT_KINDS:
         raise InvalidDocument(
             [doc.problem(("kind",), f"unknown document kind {kind!r} (one of: {kinds})")]

@@ -101,6 +101,8 @@ def _yaml_problem(display: str, text: str, exc: yaml.YAMLError) -> Problem:
             tag = problem.split("tag", 1)[1].strip().strip("'")
             tag = tag.replace("tag:yaml.org,2002:", "!!")
             problem = f"the YAML tag {tag} is not allowed: only plain data (no object tags)"
+        elif exc.context and "expected a single document" in exc.context:
+            problem = "the file holds more than one YAML document ('---'); keep one per file"
         elif exc.context and exc.problem and "duplicate" not in problem:
             problem = f"{exc.context}: {exc.problem}"
         if not isinstance(exc, yaml.constructor.ConstructorError | yaml.composer.ComposerError):
@@ -137,7 +139,9 @@ def read_yaml(path: Path, display: str | None = None) -> SourceDoc:
         text = raw.decode("utf-8-sig")
     except UnicodeDecodeError as exc:
         line = raw[: exc.start].count(b"\n") + 1
-        raise _fail(shown, f"the file is not UTF-8 text (bad byte at offset {exc.start})", line) from None
+        raise _fail(
+            shown, f"the file is not UTF-8 text (bad byte at offset {exc.start})", line
+        ) from None
     if not text.strip() or all(
         not ln.strip() or ln.lstrip().startswith("#") for ln in text.splitlines()
     ):
@@ -164,7 +168,10 @@ def _record_positions(node: Node, data: Any, loc: Loc, doc: SourceDoc) -> None:
     if isinstance(node, MappingNode) and isinstance(data, dict):
         for (key_node, value_node), key in zip(node.value, data.keys(), strict=False):
             child = (*loc, key)
-            doc.key_positions[child] = (key_node.start_mark.line + 1, key_node.start_mark.column + 1)
+            doc.key_positions[child] = (
+                key_node.start_mark.line + 1,
+                key_node.start_mark.column + 1,
+            )
             _record_positions(value_node, data[key], child, doc)
     elif isinstance(node, SequenceNode) and isinstance(data, list):
         for i, (item_node, item) in enumerate(zip(node.value, data, strict=False)):

@@ -41,7 +41,7 @@ Slug = Annotated[
     Field(
         pattern=r"^[a-z][a-z0-9_]*$",
         max_length=64,
-        description="Lower-case identifier: letters, digits and underscores, starting with a letter.",
+        description="Lower-case identifier: letters, digits and underscores, from a letter.",
     ),
 ]
 

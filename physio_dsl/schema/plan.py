@@ -6,11 +6,11 @@ from typing import Annotated, Literal
 
 from pydantic import Field, ValidationInfo, field_validator
 
-from .common import EXERCISES, ExerciseId, ModeId, Slug, StrictModel
+from .common import ExerciseId, ModeId, Slug, StrictModel
 
 __all__ = ["BUILTIN_POLICIES", "EvaluateSpec", "ExercisePlan", "GoalReps"]
 
-BUILTIN_POLICIES: tuple[str, ...] = ("fixed", "random", "heuristic", "oracle")
+BUILTIN_POLICIES: tuple[str, ...] = ("fixed", "random", "heuristic", "oracle", "belief")
 MAX_REPS = 100
 
 Reps = Annotated[int, Field(ge=1, le=MAX_REPS)]
@@ -22,6 +22,10 @@ PHASE_PAIRS: dict[tuple[str, str], range] = {
     ("assistive", "active"): range(1, 4),
     ("active", "resistive"): range(4, 7),
 }
+
+
+def _paper_blocks() -> list[ExerciseId]:
+    return ["abduction", "flexion", "rotation"]
 
 
 class EvaluateSpec(StrictModel):
@@ -62,7 +66,7 @@ class ExercisePlan(StrictModel):
     phases: tuple[ModeId, ModeId]
     """The two phases, in order: [assistive, active] or [active, resistive]."""
     blocks: list[ExerciseId] = Field(
-        default_factory=lambda: list(EXERCISES), min_length=1, max_length=3
+        default_factory=lambda: _paper_blocks(), min_length=1, max_length=3
     )
     """Exercise blocks in each phase, in order (the paper: abduction, flexion, rotation)."""
     sets_per_block: int = Field(default=3, ge=1, le=10)
@@ -138,7 +142,9 @@ class ExercisePlan(StrictModel):
         if isinstance(goal, int):
             return [goal] * self.n_sets
         if isinstance(goal, dict):
-            return [goal[ex] for _ in range(2) for ex in self.blocks for _ in range(self.sets_per_block)]
+            return [
+                goal[ex] for _ in range(2) for ex in self.blocks for _ in range(self.sets_per_block)
+            ]
         if len(goal) == 1:
             return goal * self.n_sets
         if len(goal) == n_blocks and n_blocks != self.n_sets:
@@ -147,7 +153,7 @@ class ExercisePlan(StrictModel):
 
     def session_layout(self) -> list[tuple[str, str, int, int]]:
         """(phase mode, exercise, block index, set within block) of every set, 0-based."""
-        layout = []
+        layout: list[tuple[str, str, int, int]] = []
         for p, mode in enumerate(self.phases):
             for b, exercise in enumerate(self.blocks):
                 for s in range(self.sets_per_block):

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-
 from typing import Annotated, Literal
 
 from pydantic import Field, field_validator, model_validator
@@ -337,5 +336,3 @@ class PolicyConfig(StrictModel):
     """How to learn: q_learning, ppo, or auto (by state-space size)."""
     train: TrainSpec = Field(default_factory=TrainSpec)
     """What to train on."""
-
-

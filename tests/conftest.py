@@ -1,0 +1,50 @@
+"""Shared fixtures: the repository paths, shipped bundles, and a one-time JIT warm-up."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parent.parent
+DATA = Path(__file__).resolve().parent / "data"
+PLANS = ROOT / "plans"
+
+
+@pytest.fixture(scope="session")
+def root() -> Path:
+    return ROOT
+
+
+@pytest.fixture(scope="session")
+def paper_bundle():
+    from physio_dsl.loader import load_plan
+
+    return load_plan(PLANS / "paper_uniform_10.yaml")
+
+
+@pytest.fixture(scope="session")
+def complex_bundle():
+    from physio_dsl.loader import load_plan
+
+    return load_plan(PLANS / "paper_complex.yaml")
+
+
+@pytest.fixture(scope="session")
+def paper_model(paper_bundle):
+    from physio_dsl.compile import compile_model
+
+    b = paper_bundle
+    return compile_model(b.plan, b.patients, b.patterns, b.reward)
+
+
+@pytest.fixture(scope="session")
+def jit(paper_model):
+    """Compile (or load from cache) every kernel once per test session."""
+    from physio_dsl.simulate import cell_indices, simulate, simulate_returns
+
+    pi, ki = cell_indices(paper_model, 1)
+    for policy in ("fixed", "random", "heuristic", "oracle"):
+        simulate(paper_model, policy, pi, ki)
+        simulate_returns(paper_model, policy, pi, ki)
+    return paper_model

@@ -1,0 +1,5 @@
+# expect: 4:8: -: anchors and aliases
+kind: pattern
+id: &a linear
+title: *a
+curve: {kind: constant, value: 1.0}

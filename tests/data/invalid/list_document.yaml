@@ -1,0 +1,3 @@
+# expect: 2:1: -: expected a YAML mapping with a 'kind:' field
+- 1
+- 2

@@ -1,0 +1,3 @@
+# expect: 2:7: kind: unknown document kind 'plna'
+kind: plna
+name: x

@@ -1,0 +1,98 @@
+"""The numba kernels against the pure-Python twin, on random plans, cohorts and rewards."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from physio_dsl import reference
+from physio_dsl.compile import compile_model
+from physio_dsl.session import SessionCore
+from physio_dsl.simulate import cell_indices, simulate
+
+from .randomized import random_case
+
+POLICIES = ["fixed", "random", "heuristic", "oracle", "table"]
+
+
+def _compile(case):
+    return compile_model(
+        case["plan"],
+        case["patients"],
+        case["patterns"],
+        case["reward"],
+        state=case["state"],
+        actions=case["actions"],
+    )
+
+
+@pytest.mark.parametrize("case_seed", range(24))
+def test_kernel_records_equal_the_twin(jit, case_seed):
+    case = random_case(case_seed)
+    model = _compile(case)
+    q_table = np.random.default_rng(case_seed).normal(
+        size=(model.state.n_states, model.actions.shape[0])
+    )
+    pi, ki = cell_indices(model, 2)
+    for policy in POLICIES:
+        table = q_table if policy == "table" else None
+        result = simulate(model, policy, pi, ki, seed=case_seed, q_table=table)
+        for e in range(len(pi)):
+            twin = reference.run_session(
+                case["plan"],
+                case["patients"][pi[e]],
+                case["patterns"][ki[e]],
+                case["reward"],
+                policy,
+                case_seed,
+                e,
+                state=case["state"],
+                actions=case["actions"],
+                q_table=table,
+            )
+            for s, rec in enumerate(twin):
+                where = (policy, e, s)
+                assert result.baseline[e, s] == rec["baseline_reps"], where
+                assert result.action[e, s] == rec["action_index"], where
+                assert result.instructed[e, s] == rec["instructed_reps"], where
+                assert result.achieved[e, s] == rec["achieved_reps"], where
+                assert result.state[e, s] == rec["state"], where
+                assert bool(result.asked[e, s]) == rec["pe_asked"], where
+                assert result.pe[e, s] == pytest.approx(rec["pe_score"], abs=1e-9), where
+                assert result.reward[e, s] == pytest.approx(rec["reward"], abs=1e-9), where
+                np.testing.assert_allclose(result.terms[e, s], rec["terms"], atol=1e-9)
+
+
+@pytest.mark.parametrize("case_seed", range(6))
+def test_session_core_steps_exactly_like_the_batch_kernel(jit, case_seed):
+    case = random_case(100 + case_seed)
+    model = _compile(case)
+    pi, ki = cell_indices(model, 2)
+    for policy in ("fixed", "random", "heuristic", "oracle"):
+        result = simulate(model, policy, pi, ki, seed=3)
+        for e in range(len(pi)):
+            core = SessionCore(model, int(pi[e]), int(ki[e]), seed=3, episode=e)
+            for s in range(model.session.n_sets):
+                out = core.step(core.choose(policy))
+                assert out.state == result.state[e, s]
+                assert out.instructed_reps == result.instructed[e, s]
+                assert out.baseline_reps == result.baseline[e, s]
+                assert out.reward == result.reward[e, s]
+            assert core.done
+
+
+def test_state_code_is_the_mixed_radix_of_the_feature_codes(jit):
+    case = random_case(7)
+    model = _compile(case)
+    core = SessionCore(model, 0, 0, seed=1)
+    strides = model.state.stride
+    while not core.done:
+        codes = list(core.features().values())
+        assert core.state() == sum(int(c) * int(s) for c, s in zip(codes, strides))
+        assert all(0 <= c < card for c, card in zip(codes, model.state.card))
+        core.step(core.choose("random"))
+
+
+def test_the_paper_state_space_has_648_codes(paper_model):
+    assert paper_model.state.n_states == 18 * 3 * 12
+    assert list(paper_model.actions) == pytest.approx([round(-0.7 + 0.1 * i, 6) for i in range(15)])
