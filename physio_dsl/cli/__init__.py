@@ -18,6 +18,7 @@ from .console import err_console
 from . import bench as _bench  # noqa: E402,F401
 from . import schema_cmd as _schema  # noqa: E402,F401
 from . import sim as _sim  # noqa: E402,F401
+from . import tui as _tui  # noqa: E402,F401
 from . import validate as _validate  # noqa: E402,F401
 
 __all__ = ["app", "main"]

@@ -1,0 +1,207 @@
+"""Dialogs of the walkthrough: choosing a session, wizard and role-play inputs.
+
+Each dialog dismisses with plain values (or None when cancelled) and leaves the session
+alone: the app applies the result to its runner.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+
+from textual.app import ComposeResult
+from textual.binding import Binding
+from textual.containers import Horizontal, Vertical
+from textual.screen import ModalScreen, Screen
+from textual.widgets import Footer, Input, Label, OptionList
+from textual.widgets.option_list import Option
+
+from physio_dsl.errors import PhysioError
+
+__all__ = ["Choice", "PickerScreen", "WizardScreen", "RoleplayScreen", "RoleplayInput"]
+
+
+@dataclass(frozen=True)
+class Choice:
+    """The session picked in :class:`PickerScreen`."""
+
+    patient: str
+    pattern: str
+    policy: str
+
+
+class PickerScreen(Screen[Choice]):
+    """Pick the patient, the performance pattern and the policy, one list after another."""
+
+    BINDINGS = [Binding("escape", "app.quit", "Quit"), Binding("tab", "focus_next", "Next list")]
+
+    def __init__(
+        self,
+        options: dict[str, list[tuple[str, str]]],
+        chosen: dict[str, str | None],
+    ) -> None:
+        super().__init__()
+        self.options = options  # list name -> [(id, description)]
+        self.chosen = dict(chosen)
+
+    def compose(self) -> ComposeResult:
+        """Three lists side by side, with any value given on the command line highlighted."""
+        yield Label("Choose a session: Enter picks and moves on; Esc quits.", id="picker-help")
+        with Horizontal(id="picker"):
+            for name, items in self.options.items():
+                with Vertical(classes="pick"):
+                    yield Label(name.capitalize(), classes="pick-title")
+                    ol = OptionList(
+                        *(Option(f"{key}  [dim]{desc}[/dim]", id=key) for key, desc in items),
+                        id=f"pick-{name}",
+                    )
+                    keys = [k for k, _ in items]
+                    given = self.chosen.get(name)
+                    ol.highlighted = keys.index(given) if given in keys else 0
+                    yield ol
+        yield Footer()
+
+    def on_option_list_option_selected(self, event: OptionList.OptionSelected) -> None:
+        """Record the pick; after the last list, start the session."""
+        name = (event.option_list.id or "").removeprefix("pick-")
+        self.chosen[name] = event.option.id
+        names = list(self.options)
+        if name != names[-1]:
+            self.query_one(f"#pick-{names[names.index(name) + 1]}", OptionList).focus()
+            return
+        for n in names:
+            if self.chosen.get(n) is None:
+                ol = self.query_one(f"#pick-{n}", OptionList)
+                self.chosen[n] = ol.get_option_at_index(ol.highlighted or 0).id
+        self.dismiss(
+            Choice(
+                str(self.chosen["patient"]), str(self.chosen["pattern"]), str(self.chosen["policy"])
+            )
+        )
+
+
+class _Dialog(ModalScreen[object]):
+    """A small centred form; Enter in the last field submits, Esc cancels."""
+
+    BINDINGS = [Binding("escape", "cancel", "Cancel")]
+    TITLE_TEXT = ""
+    HELP_TEXT = ""
+
+    def fields(self) -> ComposeResult:
+        """The form's inputs."""
+        raise NotImplementedError
+
+    def compose(self) -> ComposeResult:
+        """Title, help, fields and an error line."""
+        with Vertical(classes="dialog"):
+            yield Label(self.TITLE_TEXT, classes="dialog-title")
+            yield Label(self.HELP_TEXT, classes="dialog-help")
+            yield from self.fields()
+            yield Label("", id="dialog-error")
+
+    def action_cancel(self) -> None:
+        """Close without a result."""
+        self.dismiss(None)
+
+    def error(self, message: str) -> None:
+        """Show why the form cannot be submitted."""
+        self.query_one("#dialog-error", Label).update(message)
+
+    def on_input_submitted(self, event: Input.Submitted) -> None:
+        """Move to the next field, or submit from the last one."""
+        inputs = list(self.query(Input))
+        if event.input is not inputs[-1]:
+            inputs[inputs.index(event.input) + 1].focus()
+            return
+        self.submit()
+
+    def submit(self) -> None:
+        """Validate and dismiss with the form's value."""
+        raise NotImplementedError
+
+
+def _int(text: str) -> int | None:
+    try:
+        return int(text.strip())
+    except ValueError:
+        return None
+
+
+class WizardScreen(_Dialog):
+    """Type the reps the robot instructs for the next set (Wizard of Oz)."""
+
+    TITLE_TEXT = "Wizard: instruct the next set yourself"
+
+    def __init__(self, suggested: int) -> None:
+        super().__init__()
+        self.HELP_TEXT = f"The policy would instruct {suggested} reps."
+
+    def fields(self) -> ComposeResult:
+        """One number."""
+        yield Input(placeholder="reps to instruct (1-100)", type="integer", id="wizard-reps")
+
+    def submit(self) -> None:
+        """Dismiss with the typed reps."""
+        reps = _int(self.query_one("#wizard-reps", Input).value)
+        if reps is None or not 1 <= reps <= 100:
+            self.error("Type a whole number of reps between 1 and 100.")
+            return
+        self.dismiss(reps)
+
+
+@dataclass(frozen=True)
+class RoleplayInput:
+    """What the role-playing patient typed."""
+
+    achieved: int
+    answer: str
+    pe: float
+
+
+class RoleplayScreen(_Dialog):
+    """Play the patient for the next set: the reps you managed and how it felt."""
+
+    TITLE_TEXT = "Role-play: you are the patient"
+
+    def __init__(
+        self,
+        instructed: int,
+        spoken: str,
+        interpreter: bool,
+        read_pe: Callable[[str], float],
+    ) -> None:
+        super().__init__()
+        self.read_pe = read_pe
+        how = (
+            "say how it felt (or a PE score 0-10)"
+            if interpreter
+            else "type your PE score 0-10 (no exertion interpreter is installed)"
+        )
+        self.HELP_TEXT = f"Robot: “{spoken}” Type the reps you did, then {how}."
+        self.instructed = instructed
+
+    def fields(self) -> ComposeResult:
+        """Achieved reps and the answer."""
+        yield Input(
+            placeholder=f"reps you did (0-100, asked {self.instructed})",
+            type="integer",
+            id="roleplay-reps",
+        )
+        yield Input(placeholder="How did you find that exercise?", id="roleplay-answer")
+
+    def submit(self) -> None:
+        """Dismiss with the reps and answer (the app turns the answer into a PE)."""
+        reps = _int(self.query_one("#roleplay-reps", Input).value)
+        answer = self.query_one("#roleplay-answer", Input).value.strip()
+        if reps is None or not 0 <= reps <= 100:
+            self.error("Type the reps you did: a whole number 0-100.")
+            return
+        if not answer:
+            self.error("Type an answer, or a PE score 0-10.")
+            return
+        try:
+            pe = self.read_pe(answer)
+        except PhysioError as exc:
+            self.error(str(exc))
+            return
+        self.dismiss(RoleplayInput(reps, answer, pe))
