@@ -158,7 +158,9 @@ def _is_number(text: str) -> bool:
     return True
 
 
-def read_inertial_csv(path: Path | str, *, display: str | None = None, device: str = "") -> ImuSeries:
+def read_inertial_csv(
+    path: Path | str, *, display: str | None = None, device: str = ""
+) -> ImuSeries:
     """Read one x-IMU3 ``Inertial.csv`` file.
 
     Args:
@@ -265,7 +267,5 @@ def write_inertial_csv(
     stamps = start_us + np.round(np.asarray(time_s) * 1e6).astype(np.int64)
     rows = [INERTIAL_HEADER]
     for stamp, g, a in zip(stamps, gyro, accel, strict=True):
-        rows.append(
-            f"{stamp},{g[0]:.6f},{g[1]:.6f},{g[2]:.6f},{a[0]:.6f},{a[1]:.6f},{a[2]:.6f}"
-        )
+        rows.append(f"{stamp},{g[0]:.6f},{g[1]:.6f},{g[2]:.6f},{a[0]:.6f},{a[1]:.6f},{a[2]:.6f}")
     Path(path).write_text("\n".join(rows) + "\n", encoding="utf-8")

@@ -14,7 +14,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from ..errors import PhysioError
-from .imu import ImuSeries, RecordingError, _problem, read_inertial_csv
+from .imu import ImuSeries, _problem, read_inertial_csv
 
 __all__ = ["INERTIAL_FILE", "Recording", "load_recording", "placement_of"]
 
@@ -120,15 +120,13 @@ def load_recording(path: Path | str) -> Recording:
     except OSError as exc:
         raise _problem(shown, 1, 1, "-", f"cannot list the folder: {exc.strerror or exc}") from None
     if not folders:
-        raise RecordingError(
-            _problem(
-                shown,
-                1,
-                1,
-                "-",
-                f"no {INERTIAL_FILE} here: expected an x-IMU3 logged-data folder (one folder "
-                f"per device, each with {INERTIAL_FILE}) or an {INERTIAL_FILE} file",
-            ).problems
+        raise _problem(
+            shown,
+            1,
+            1,
+            "-",
+            f"no {INERTIAL_FILE} here: expected an x-IMU3 logged-data folder (one folder per "
+            f"device, each with {INERTIAL_FILE}) or an {INERTIAL_FILE} file",
         )
     return Recording(
         shown, tuple(read_inertial_csv(f / INERTIAL_FILE, device=f.name) for f in folders)

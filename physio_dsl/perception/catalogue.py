@@ -1,0 +1,93 @@
+"""The exercise catalogue: the built-in default and loading one from YAML.
+
+The shipped ``perception/exercises.yaml`` spells out the built-in default in full, so a
+clinician can copy and tune it; a test keeps the two identical.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from ..schema.perception import (
+    DriftSpec,
+    ExerciseCatalogue,
+    ExerciseSensing,
+    FilterSpec,
+    PeakSpec,
+    SensorId,
+)
+
+__all__ = ["default_catalogue", "load_catalogue", "exercise_sensing"]
+
+
+def _gyroscope(title: str, sensor: SensorId, peaks: PeakSpec) -> ExerciseSensing:
+    """An exercise counted on the gyroscope angle about the automatically found axis."""
+    return ExerciseSensing(
+        title=title,
+        sensor=sensor,
+        signal="gyroscope",
+        axis="auto",
+        filter=FilterSpec(lowpass_hz=2.0, order=4),
+        peaks=peaks,
+        drift=DriftSpec(remove_bias=True, highpass_hz=0.03),
+    )
+
+
+def default_catalogue() -> ExerciseCatalogue:
+    """The built-in catalogue of the paper's three exercises (same as exercises.yaml)."""
+    # Abduction and flexion lift the straight arm through 60-170 degrees; external rotation
+    # turns the forearm through a smaller arc (30-90 degrees), so its floor is lower.
+    lift = PeakSpec(
+        min_prominence=20.0,
+        partial_fraction=0.5,
+        min_distance_s=0.8,
+        min_rep_duration_s=0.5,
+        max_rep_duration_s=20.0,
+    )
+    turn = lift.model_copy(update={"min_prominence": 12.0})
+    return ExerciseCatalogue(
+        kind="exercise_catalogue",
+        id="upper_limb",
+        title="Standardised upper-limb session (abduction, flexion, external rotation)",
+        description=(
+            "Repetitions are counted as peaks of the rotation angle about each exercise's "
+            "dominant axis, from the x-IMU3 on the upper arm (abduction, flexion) or the "
+            "wrist (external rotation)."
+        ),
+        exercises={
+            "abduction": _gyroscope("Shoulder abduction", "upper_arm", lift),
+            "flexion": _gyroscope("Shoulder flexion", "upper_arm", lift),
+            "rotation": _gyroscope("Shoulder external rotation", "wrist", turn),
+        },
+    )
+
+
+def load_catalogue(path: Path | str | None = None) -> ExerciseCatalogue:
+    """Load an exercise catalogue YAML file, or the built-in default when ``path`` is None.
+
+    Raises:
+        InvalidDocument: with positioned problems when the file is not a valid catalogue.
+    """
+    if path is None:
+        return default_catalogue()
+    from ..loader import load_document
+
+    model: ExerciseCatalogue = load_document(path, expected="exercise_catalogue").model
+    return model
+
+
+def exercise_sensing(catalogue: ExerciseCatalogue, exercise: str) -> ExerciseSensing:
+    """The catalogue's entry for ``exercise``.
+
+    Raises:
+        PhysioError: naming the known exercises when ``exercise`` is not one of them.
+    """
+    from ..errors import PhysioError
+
+    try:
+        return catalogue.exercises[exercise]
+    except KeyError:
+        known = ", ".join(catalogue.exercises)
+        raise PhysioError(
+            f"unknown exercise '{exercise}' in catalogue '{catalogue.id}' (known: {known})"
+        ) from None

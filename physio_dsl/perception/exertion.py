@@ -1,0 +1,89 @@
+"""Perceived exertion from a spoken answer: a Borg CR10 score (0-10), or ``None``.
+
+The robot asks "How did you find that exercise?" after each block. An interpreter turns the
+answer into a score; ``None`` means the answer said nothing about exertion ("Where is my
+wife?", microphone noise), so the robot should ask again. The default interpreter is the
+offline one (rules, no network); an LLM one can be chosen explicitly.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Protocol, runtime_checkable
+
+from ..errors import PhysioError
+
+__all__ = [
+    "INTERPRETERS",
+    "ExertionInterpreter",
+    "ExertionReading",
+    "interpret_exertion",
+    "make_interpreter",
+]
+
+INTERPRETERS: tuple[str, ...] = ("offline", "llm")
+
+
+@dataclass(frozen=True)
+class ExertionReading:
+    """What an answer says about perceived exertion."""
+
+    score: float | None
+    """Borg CR10 score, 0-10 (whole numbers, or .5); ``None`` when the answer is off-topic."""
+    evidence: list[str] = field(default_factory=list)
+    """The cues the score was read from, in plain words (empty when off-topic)."""
+
+    def to_json(self, text: str) -> dict[str, object]:
+        """``{"text", "score", "evidence"}`` for machine output."""
+        return {"text": text, "score": self.score, "evidence": list(self.evidence)}
+
+
+@runtime_checkable
+class ExertionInterpreter(Protocol):
+    """Anything that scores an answer: the offline rules, an LLM, a test double."""
+
+    name: str
+
+    def interpret(self, text: str) -> ExertionReading:
+        """Score one answer."""
+        ...
+
+
+def make_interpreter(name: str = "offline") -> ExertionInterpreter:
+    """An interpreter by name: ``offline`` (default) or ``llm`` (configured from env vars).
+
+    Raises:
+        PhysioError: for an unknown name, or ``llm`` without ``PHYSIO_LLM_URL`` and
+            ``PHYSIO_LLM_MODEL`` set.
+    """
+    if name == "offline":
+        from .offline import OfflineInterpreter
+
+        return OfflineInterpreter()
+    if name == "llm":
+        from .llm import LLMConfig, LLMInterpreter
+
+        return LLMInterpreter(LLMConfig.from_env())
+    raise PhysioError(f"unknown exertion interpreter '{name}' (one of: {', '.join(INTERPRETERS)})")
+
+
+def interpret_exertion(
+    text: str, interpreter: ExertionInterpreter | str | None = None
+) -> ExertionReading:
+    """Read a Borg CR10 score from a patient's answer.
+
+    Args:
+        text: What the patient said (a speech-recognition transcript).
+        interpreter: An interpreter object, a name (``offline``, ``llm``), or ``None`` for
+            the offline one.
+
+    Returns:
+        The score and the cues it came from; ``score`` is ``None`` for an off-topic answer.
+
+    Example:
+        >>> interpret_exertion("That was a little difficult.").score
+        4.0
+    """
+    if interpreter is None or isinstance(interpreter, str):
+        interpreter = make_interpreter(interpreter or "offline")
+    return interpreter.interpret(text)

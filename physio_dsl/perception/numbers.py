@@ -1,0 +1,237 @@
+"""Find a patient's own rating in an answer: "about a six", "7 out of 10", "six or seven".
+
+A number counts as a rating only in a rating context, so "I did 6 reps", "another one" and
+"at 3 o'clock" are not ratings: it must be over a scale ("out of ten", "/10"), follow a
+rating word ("about", "maybe", "give it", "a six"), or be the whole clause ("Oh, nine.").
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from .text import CLAUSE_BREAKS, FILLERS
+
+__all__ = ["Rating", "find_ratings", "number_value"]
+
+WORD_NUMBERS: dict[str, float] = {
+    "zero": 0,
+    "nil": 0,
+    "nought": 0,
+    "none": 0,
+    "one": 1,
+    "two": 2,
+    "three": 3,
+    "four": 4,
+    "five": 5,
+    "six": 6,
+    "seven": 7,
+    "eight": 8,
+    "nine": 9,
+    "ten": 10,
+    "eleven": 11,
+    "twelve": 12,
+    "fifteen": 15,
+    "twenty": 20,
+    "hundred": 100,
+}
+RATING_WORDS = frozenset(
+    {
+        "about",
+        "around",
+        "maybe",
+        "probably",
+        "say",
+        "give",
+        "rate",
+        "rated",
+        "rating",
+        "score",
+        "call",
+        "roughly",
+        "approximately",
+        "perhaps",
+        "possibly",
+        "guess",
+        "think",
+        "solid",
+        "a",
+        "an",
+        "level",
+        "between",
+        "nearly",
+        "almost",
+        "like",
+    }
+)
+# A number followed by one of these is a count or a time, not a rating.
+UNITS = frozenset(
+    {
+        "reps",
+        "rep",
+        "repetitions",
+        "repetition",
+        "times",
+        "time",
+        "minutes",
+        "minute",
+        "mins",
+        "seconds",
+        "second",
+        "secs",
+        "o",
+        "oclock",
+        "clock",
+        "am",
+        "pm",
+        "sets",
+        "set",
+        "more",
+        "years",
+        "year",
+        "kg",
+        "kilos",
+        "pounds",
+        "days",
+        "day",
+        "weeks",
+        "hours",
+        "hour",
+        "of",
+        "people",
+        "children",
+        "grandchildren",
+        "thing",
+        "things",
+        "bit",
+        "exercises",
+        "at",
+    }
+)
+# "one" is mostly a pronoun: "another one", "the last one".
+_ONE_BEFORE = frozenset(
+    {
+        "another",
+        "this",
+        "that",
+        "the",
+        "last",
+        "first",
+        "next",
+        "each",
+        "every",
+        "no",
+        "any",
+        "which",
+        "one",
+        "single",
+        "other",
+    }
+)
+_SCALES = (5.0, 10.0, 20.0, 100.0)
+
+
+@dataclass(frozen=True)
+class Rating:
+    """A rating the patient gave, already on the 0-10 scale."""
+
+    value: float
+    """The rating, 0-10 (a range such as "six or seven" is its middle)."""
+    phrase: str
+    """The words it was read from."""
+    start: int
+    """Index of its first token."""
+    end: int
+    """Index after its last token."""
+
+
+def number_value(token: str) -> float | None:
+    """The value of a number token (digits or a word up to twenty), else ``None``."""
+    if token[0].isdigit():
+        return float(token)
+    return WORD_NUMBERS.get(token)
+
+
+def _clause(tokens: list[str], i: int) -> tuple[int, int]:
+    start = i
+    while start > 0 and tokens[start - 1] not in CLAUSE_BREAKS:
+        start -= 1
+    end = i
+    while end < len(tokens) and tokens[end] not in CLAUSE_BREAKS:
+        end += 1
+    return start, end
+
+
+def _read_number(tokens: list[str], i: int) -> tuple[float, int] | None:
+    """A number at ``i`` (with "and a half" / "point five"), and the index after it."""
+    value = number_value(tokens[i])
+    if value is None:
+        return None
+    j = i + 1
+    if tokens[j : j + 3] == ["and", "a", "half"]:
+        value, j = value + 0.5, j + 3
+    elif tokens[j : j + 2] == ["point", "five"]:
+        value, j = value + 0.5, j + 2
+    return value, j
+
+
+def _scale(tokens: list[str], j: int) -> tuple[float, int] | None:
+    """A scale after a number: "out of ten", "/10"; returns (scale, index after)."""
+    if tokens[j : j + 2] == ["out", "of"] and j + 2 < len(tokens):
+        k = j + 2
+    elif tokens[j : j + 1] == ["/"] and j + 1 < len(tokens):
+        k = j + 1
+    else:
+        return None
+    scale = number_value(tokens[k])
+    return (scale, k + 1) if scale in _SCALES else None
+
+
+def _in_context(tokens: list[str], i: int, j: int) -> bool:
+    start, end = _clause(tokens, i)
+    before = tokens[max(start, i - 3) : i]
+    if any(w in RATING_WORDS for w in before):
+        return True
+    rest = tokens[j : min(end, j + 2)]
+    if rest and rest[0] in {"maybe", "probably", "i", "or", "to", "ish"}:
+        return True
+    # The whole clause is the number, give or take fillers: "Oh, nine." "Six or seven."
+    others = [t for k, t in enumerate(tokens[start:end], start) if not (i <= k < j)]
+    return all(t in FILLERS or number_value(t) is not None for t in others)
+
+
+def find_ratings(tokens: list[str]) -> list[Rating]:
+    """Every rating in ``tokens``; "X or Y", "X to Y" and "between X and Y" give one."""
+    found: list[Rating] = []
+    i = 0
+    while i < len(tokens):
+        read = _read_number(tokens, i)
+        if read is None:
+            i += 1
+            continue
+        value, j = read
+        word = tokens[i]
+        nxt = tokens[j] if j < len(tokens) else ""
+        prev = tokens[i - 1] if i > 0 else ""
+        scale = _scale(tokens, j)
+        if scale is not None:
+            value, j = value * 10.0 / scale[0], scale[1]
+        elif nxt in UNITS or value > 10 or (word == "one" and prev in _ONE_BEFORE):
+            i = j
+            continue
+        if scale is None and not _in_context(tokens, i, j):
+            i = j
+            continue
+        # A range: "six or seven", "3 to 4", "between a 3 and a 4".
+        k = j
+        if k < len(tokens) and tokens[k] in {"or", "to", "and"}:
+            k2 = k + 1 + (tokens[k + 1 : k + 2] in (["a"], ["an"]))
+            other = _read_number(tokens, k2) if k2 < len(tokens) else None
+            if other is not None and other[0] <= 10 and abs(other[0] - value) <= 3:
+                value, j = (value + other[0]) / 2, other[1]
+        if 0 <= value <= 10:
+            lead = i  # show the hedge too: "about a six", not just "six"
+            while lead > max(0, i - 3) and tokens[lead - 1] in RATING_WORDS:
+                lead -= 1
+            found.append(Rating(value, " ".join(tokens[lead:j]), i, j))
+        i = j
+    return found

@@ -1,0 +1,210 @@
+"""The offline exertion interpreter: rules over the lexicon; no model, no network.
+
+How an answer becomes a Borg CR10 score:
+
+1. A rating the patient gave ("about a six", "7 out of 10") wins: it is their own score.
+2. Otherwise every cue from the lexicon is found (longest phrase first) and adjusted by the
+   words before it: intensifiers move it away from moderate ("very hard" 7, "very light"
+   1), softeners towards it ("a bit tired" 4), negation turns it round ("wasn't hard" 2,
+   "not too bad" 3, "not easy" 4).
+3. Cues are combined: the strongest cue above moderate decides, one point more when a second
+   kind joins it (pain and a need for a drink), half a point less when a "but" sets a
+   milder cue against it; with no cue above moderate, the lightest cue decides.
+4. No cue at all means the answer is not about exertion: the score is ``None``.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+from .exertion import ExertionReading
+from .lexicon import ATTENUATORS, CUES, INTENSIFIERS, MAX_PHRASE, MILD_NEGATION, NEGATORS
+from .numbers import Rating, find_ratings
+from .text import CLAUSE_BREAKS, CONTRAST_WORDS, SENTENCE_ENDS, tokenize
+
+__all__ = ["Cue", "OfflineInterpreter", "find_cues", "round_score"]
+
+_LOOKBACK = 3
+
+
+@dataclass(frozen=True)
+class Cue:
+    """A lexicon phrase found in the answer, with its value after modifiers."""
+
+    phrase: str
+    """The words matched (with any modifier or negation in front)."""
+    base: float
+    """The phrase's own CR10 value."""
+    kind: str
+    """``effort``, ``pain``, ``fatigue``, ``need`` or ``neutral``."""
+    score: float
+    """The value after modifiers and negation."""
+    start: int
+    """Index of the phrase's first token."""
+    end: int
+    """Index after its last token."""
+
+
+def round_score(value: float) -> float:
+    """Round to the CR10 grid: whole numbers, plus 0.5 ("very, very light"), within 0-10."""
+    value = min(10.0, max(0.0, value))
+    if 0.0 < value < 0.75:
+        return 0.5
+    return float(math.floor(value + 0.5))
+
+
+def _match_phrases(tokens: list[str], taken: set[int]) -> list[tuple[int, int, str]]:
+    """(start, end, phrase) of lexicon phrases, longest first, not crossing punctuation."""
+    found: list[tuple[int, int, str]] = []
+    i = 0
+    while i < len(tokens):
+        for size in range(min(MAX_PHRASE, len(tokens) - i), 0, -1):
+            span = range(i, i + size)
+            if any(k in taken or tokens[k] in CLAUSE_BREAKS for k in span):
+                continue
+            phrase = " ".join(tokens[i : i + size])
+            if phrase in CUES:
+                found.append((i, i + size, phrase))
+                i += size
+                break
+        else:
+            i += 1
+    return found
+
+
+def _modifiers(tokens: list[str], start: int, end: int) -> tuple[float, bool, bool, bool, int]:
+    """(intensity steps, softened, negated, mildly negated, first index) for a cue."""
+    steps = 0.0
+    softened = negated = mild = False
+    first = start
+    k = start - 1
+    seen = 0
+    while k >= 0 and seen < _LOOKBACK:
+        word = tokens[k]
+        if word in SENTENCE_ENDS or word in CONTRAST_WORDS:
+            break
+        if word == ",":
+            # A comma ends a negation's reach but not a repeated intensifier ("very, very").
+            if k > 0 and tokens[k - 1] in INTENSIFIERS:
+                k -= 1
+                continue
+            break
+        if word in NEGATORS:
+            negated = True
+            mild = any(tokens[m] in MILD_NEGATION for m in range(k + 1, start))
+            first = k
+            break
+        if word in INTENSIFIERS:
+            # A repeated intensifier adds half as much again ("very very hard" = 8).
+            steps += INTENSIFIERS[word] * (0.5 if steps else 1.0)
+            first = k
+        elif word in ATTENUATORS and tokens[k + 1 : k + 2] != ["of"]:
+            softened = True
+            first = k
+        seen += 1
+        k -= 1
+    # Softeners after the cue: "twinged a bit", "hurts a little".
+    after = tokens[end : end + 2]
+    if after in (["a", "bit"], ["a", "little"]) or after[:1] == ["slightly"]:
+        softened = True
+    return steps, softened, negated, mild, first
+
+
+def _adjust(
+    base: float, kind: str, steps: float, softened: bool, negated: bool, mild: bool, phrase: str
+) -> float:
+    """A cue's value after its modifiers and negation."""
+    if negated:
+        if phrase == "bad" or (base > 3 and mild):
+            return 3.0  # "not bad", "not too hard": about moderate
+        if base > 3:
+            return 2.0  # "wasn't hard", "no pain", "didn't hurt"
+        if base < 3:
+            return 3.0 + (3.0 - base)  # "not easy": somewhat hard
+        return 5.0  # "not fine", "not good"
+    value = base
+    if base > 3:
+        step = 2.0 if kind == "effort" and base <= 5 else 1.0
+        value = base + steps * step
+        if softened:
+            value -= min(1.0, (base - 3.0) / 2.0)
+    elif base < 3:
+        value = base - steps
+        if softened:
+            value += 0.5
+        if base > 0:
+            value = max(0.5, value)
+    return value
+
+
+def find_cues(tokens: list[str], taken: set[int] | None = None) -> list[Cue]:
+    """Every lexicon cue in ``tokens`` with its adjusted value."""
+    cues: list[Cue] = []
+    for start, end, phrase in _match_phrases(tokens, taken or set()):
+        base, kind = CUES[phrase]
+        steps, softened, negated, mild, first = _modifiers(tokens, start, end)
+        score = _adjust(base, kind, steps, softened, negated, mild, phrase)
+        words = " ".join(t for t in tokens[first:end] if t not in CLAUSE_BREAKS)
+        cues.append(Cue(words, base, kind, score, start, end))
+    # "nothing" is a cue on its own ("that was nothing") but a negator before another cue
+    # ("nothing too strenuous").
+    return [
+        c
+        for i, c in enumerate(cues)
+        if not (c.phrase == "nothing" and i + 1 < len(cues) and cues[i + 1].start - c.end <= 2)
+    ]
+
+
+def _describe(cue: Cue) -> str:
+    return f"'{cue.phrase}' ({cue.kind}) = {_fmt(round_score(cue.score))}"
+
+
+def _fmt(value: float) -> str:
+    return f"{value:g}"
+
+
+def _from_ratings(ratings: list[Rating]) -> ExertionReading:
+    last = ratings[-1]  # a patient who corrects themselves means the later number
+    value = min(10.0, max(0.0, round(last.value * 2) / 2))
+    return ExertionReading(value, [f"rating '{last.phrase}' = {_fmt(value)}"])
+
+
+def _combine(cues: list[Cue], contrast: bool) -> ExertionReading:
+    high = [c for c in cues if c.score > 3]
+    low = [c for c in cues if c.score < 3]
+    if high:
+        top = max(high, key=lambda c: c.score)
+        value = top.score
+        evidence = [_describe(top)]
+        others = [c for c in high if c.kind != top.kind and c is not top]
+        if others:
+            value += 1.0
+            evidence.append(f"{_describe(others[0])}: +1 (a second kind of strain)")
+        milder = [c for c in cues if c.score <= 3]
+        if contrast and milder:
+            value -= 0.5
+            evidence.append(f"{_describe(milder[0])}: -0.5 (set against it)")
+        return ExertionReading(round_score(value), evidence)
+    if low:
+        lightest = min(low, key=lambda c: c.score)
+        return ExertionReading(round_score(lightest.score), [_describe(lightest)])
+    return ExertionReading(3.0, [_describe(cues[0])])
+
+
+class OfflineInterpreter:
+    """Rule-based Borg CR10 interpreter: runs locally and sends nothing anywhere."""
+
+    name = "offline"
+
+    def interpret(self, text: str) -> ExertionReading:
+        """Score one answer; ``score`` is ``None`` when it says nothing about exertion."""
+        tokens = tokenize(text)
+        ratings = find_ratings(tokens)
+        if ratings:
+            return _from_ratings(ratings)
+        cues = find_cues(tokens)
+        if not cues:
+            return ExertionReading(None, [])
+        contrast = any(t in CONTRAST_WORDS for t in tokens)
+        return _combine(cues, contrast)

@@ -1,0 +1,165 @@
+"""Measure an exertion interpreter on the labelled patient answers.
+
+The answers file is a CSV with columns ``id``, ``split`` (``dev``: used while writing the
+rules; ``held_out``: never tuned on), ``label`` (Borg CR10 score, empty for an off-topic
+answer) and ``text``.
+"""
+
+from __future__ import annotations
+
+import csv
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from ..errors import InvalidDocument, Problem
+from .exertion import ExertionInterpreter, interpret_exertion
+
+__all__ = [
+    "LabelledAnswer",
+    "PEResult",
+    "PEEvaluation",
+    "load_answers",
+    "evaluate_pe",
+    "DEFAULT_ANSWERS",
+]
+
+# The shipped set lives in the repository's top-level perception/ folder.
+DEFAULT_ANSWERS = Path(__file__).resolve().parents[2] / "perception" / "pe_answers.csv"
+_COLUMNS = ("id", "split", "label", "text")
+
+
+@dataclass(frozen=True)
+class LabelledAnswer:
+    """A patient answer with the expert-style label."""
+
+    id: str
+    split: str
+    label: float | None
+    """Borg CR10 score, or ``None`` for an off-topic answer."""
+    text: str
+
+
+@dataclass(frozen=True)
+class PEResult:
+    """An interpreter's reading of one labelled answer."""
+
+    answer: LabelledAnswer
+    score: float | None
+    evidence: list[str]
+
+    @property
+    def exact(self) -> bool:
+        """Same score as the label (an off-topic answer: recognised as off-topic)."""
+        return self.score == self.answer.label
+
+    @property
+    def within_one(self) -> bool:
+        """Within one point of the label (both ``None`` for off-topic)."""
+        if self.answer.label is None or self.score is None:
+            return self.score == self.answer.label
+        return abs(self.score - self.answer.label) <= 1.0
+
+
+@dataclass
+class PEEvaluation:
+    """Agreement of an interpreter with the labels, per split."""
+
+    interpreter: str
+    results: list[PEResult] = field(default_factory=list)
+
+    def summary(self, split: str | None = None) -> dict[str, Any]:
+        """Exact and +/-1 agreement on on-topic answers, off-topic recall, mean scores."""
+        rows = [r for r in self.results if split is None or r.answer.split == split]
+        on = [r for r in rows if r.answer.label is not None]
+        off = [r for r in rows if r.answer.label is None]
+        scored = [r for r in on if r.score is not None]
+        labels = [r.answer.label for r in scored if r.answer.label is not None]
+        scores = [r.score for r in scored if r.score is not None]
+        return {
+            "n": len(rows),
+            "on_topic": len(on),
+            "exact": _share(sum(r.exact for r in on), len(on)),
+            "within_one": _share(sum(r.within_one for r in on), len(on)),
+            "off_topic": len(off),
+            "off_topic_recall": _share(sum(r.score is None for r in off), len(off)),
+            "missed_on_topic": sum(r.score is None for r in on),
+            "mean_label": round(sum(labels) / len(labels), 3) if labels else None,
+            "mean_score": round(sum(scores) / len(scores), 3) if scores else None,
+        }
+
+    def to_json(self) -> dict[str, Any]:
+        """Summaries for all answers and per split, plus every disagreement beyond one."""
+        splits = sorted({r.answer.split for r in self.results})
+        return {
+            "interpreter": self.interpreter,
+            "all": self.summary(),
+            **{s: self.summary(s) for s in splits},
+            "disagreements": [
+                {
+                    "id": r.answer.id,
+                    "split": r.answer.split,
+                    "text": r.answer.text,
+                    "label": r.answer.label,
+                    "score": r.score,
+                    "evidence": r.evidence,
+                }
+                for r in self.results
+                if not r.within_one
+            ],
+        }
+
+
+def _share(k: int, n: int) -> float | None:
+    return round(k / n, 4) if n else None
+
+
+def load_answers(path: Path | str | None = None) -> list[LabelledAnswer]:
+    """Read a labelled answers CSV (default: the shipped ``perception/pe_answers.csv``).
+
+    Raises:
+        InvalidDocument: naming the line of a bad row or a missing column.
+    """
+    path = Path(path) if path is not None else DEFAULT_ANSWERS
+    shown = str(path)
+    try:
+        text = path.read_text(encoding="utf-8-sig")
+    except OSError as exc:
+        raise InvalidDocument(
+            [Problem(shown, 1, 1, "-", f"cannot read the file: {exc.strerror or exc}")]
+        ) from None
+    reader = csv.DictReader(text.splitlines())
+    missing = [c for c in _COLUMNS if c not in (reader.fieldnames or [])]
+    if missing:
+        raise InvalidDocument(
+            [Problem(shown, 1, 1, missing[0], f"missing column(s): {', '.join(missing)}")]
+        )
+    out: list[LabelledAnswer] = []
+    for row in reader:
+        line = reader.line_num
+        raw = (row["label"] or "").strip()
+        try:
+            label = float(raw) if raw else None
+        except ValueError:
+            raise InvalidDocument(
+                [Problem(shown, line, 1, "label", f"{raw!r} is not a number")]
+            ) from None
+        if label is not None and not 0 <= label <= 10:
+            raise InvalidDocument(
+                [Problem(shown, line, 1, "label", f"{raw} is outside the CR10 scale (0-10)")]
+            )
+        out.append(LabelledAnswer(row["id"], row["split"], label, row["text"] or ""))
+    return out
+
+
+def evaluate_pe(
+    interpreter: ExertionInterpreter,
+    answers: list[LabelledAnswer] | None = None,
+) -> PEEvaluation:
+    """Score every answer with ``interpreter`` and compare with the labels."""
+    items = answers if answers is not None else load_answers()
+    report = PEEvaluation(interpreter.name)
+    for answer in items:
+        reading = interpret_exertion(answer.text, interpreter)
+        report.results.append(PEResult(answer, reading.score, reading.evidence))
+    return report

@@ -1,0 +1,255 @@
+"""Synthetic exercise sets with known repetition counts, written as real x-IMU3 logs.
+
+Each set is an arm rotating about the exercise's anatomical axis: rest, then full repetitions
+(raise, hold, lower, pause) with varying tempo, amplitude and fatigue, partial repetitions
+mixed in, slight wobble about a second axis, tremor, white noise, a gyroscope bias that
+drifts as a random walk, timestamp jitter and dropped samples. Both IMUs see the same motion,
+each strapped on at a random orientation. The accelerometer sees gravity turn with the arm.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+from numpy.typing import NDArray
+
+from .imu import write_inertial_csv
+
+__all__ = [
+    "EXERCISE_AXES",
+    "SyntheticSet",
+    "SyntheticRecording",
+    "random_set",
+    "synthesize",
+    "write_logged_folder",
+]
+
+Array = NDArray[np.float64]
+
+# Rotation axis of each exercise in a world frame (x forward, y left, z up): abduction lifts
+# the arm sideways (about the forward axis), flexion forwards (about the left-right axis),
+# external rotation turns the forearm about the vertical humerus.
+EXERCISE_AXES: dict[str, tuple[float, float, float]] = {
+    "abduction": (1.0, 0.0, 0.0),
+    "flexion": (0.0, 1.0, 0.0),
+    "rotation": (0.0, 0.0, 1.0),
+}
+_AMPLITUDE_DEG = {"abduction": (60.0, 150.0), "flexion": (60.0, 160.0), "rotation": (30.0, 80.0)}
+_RATES_HZ = (50.0, 100.0, 200.0, 400.0)
+_DEVICE_FOLDERS = {"upper_arm": "Upper Arm {serial} (USB)", "wrist": "Wrist {serial} (USB)"}
+
+
+@dataclass(frozen=True)
+class SyntheticSet:
+    """The settings of one synthetic exercise set (all drawn by :func:`random_set`)."""
+
+    exercise: str
+    """Exercise id: ``abduction``, ``flexion`` or ``rotation``."""
+    reps: int
+    """Full repetitions performed: the true count."""
+    seed: int
+    """Seed of the noise, the strap orientations and the per-repetition variation."""
+    rate_hz: float = 100.0
+    """Sample rate of both IMUs."""
+    amplitude_deg: float = 90.0
+    """Range of motion of a full repetition, in degrees."""
+    rep_s: float = 3.0
+    """Time to raise and lower the arm once (without the hold), in seconds."""
+    hold_s: float = 0.5
+    """Time held at the top of each repetition, in seconds."""
+    pause_s: float = 1.0
+    """Mean rest between repetitions, in seconds."""
+    long_pause_s: float = 0.0
+    """An extra rest in the middle of the set (0: none), in seconds."""
+    fatigue: float = 0.0
+    """Fraction of the range of motion lost by the last repetition (0.3: the last is 70%)."""
+    partial_reps: int = 0
+    """Partial repetitions (10-35% of the range of motion) mixed in; not counted."""
+    return_gap: float = 0.0
+    """Largest fraction of the range of motion the arm may stay raised between repetitions."""
+    wobble: float = 0.1
+    """Motion about a second axis, as a fraction of the main one."""
+    noise_dps: float = 1.0
+    """Standard deviation of the gyroscope's white noise, degrees per second."""
+    tremor_dps: float = 0.0
+    """Amplitude of a 4-8 Hz tremor, degrees per second."""
+    bias_dps: float = 0.5
+    """Largest constant gyroscope bias per axis, degrees per second."""
+    drift_dps: float = 0.05
+    """Random-walk intensity of the gyroscope bias, degrees per second per root second."""
+    accel_noise_g: float = 0.01
+    """Standard deviation of the accelerometer's white noise, g."""
+    dropped: float = 0.0
+    """Fraction of samples lost in transmission (their rows are missing)."""
+
+
+@dataclass(frozen=True)
+class SyntheticRecording:
+    """A synthetic set: its settings, the true repetition times and each IMU's samples."""
+
+    spec: SyntheticSet
+    rep_times_s: list[float]
+    """When each full repetition peaked (the middle of its hold), seconds from the start."""
+    partial_times_s: list[float]
+    """When each partial repetition peaked."""
+    series: dict[str, tuple[Array, Array, Array]] = field(default_factory=dict)
+    """Placement -> (time in s, gyroscope deg/s (n, 3), accelerometer g (n, 3))."""
+
+
+def random_set(rng: np.random.Generator, exercise: str | None = None) -> SyntheticSet:
+    """Draw the settings of one plausible exercise set (including awkward ones)."""
+    ex = exercise or str(rng.choice(list(EXERCISE_AXES)))
+    lo, hi = _AMPLITUDE_DEG[ex]
+    reps = 0 if rng.random() < 0.05 else int(rng.integers(1, 13))
+    return SyntheticSet(
+        exercise=ex,
+        reps=reps,
+        seed=int(rng.integers(0, 2**31 - 1)),
+        rate_hz=float(rng.choice(_RATES_HZ, p=[0.35, 0.35, 0.15, 0.15])),
+        amplitude_deg=float(rng.uniform(lo, hi)),
+        rep_s=float(rng.uniform(1.2, 6.0)),
+        hold_s=float(rng.uniform(0.0, 1.5)),
+        pause_s=float(rng.uniform(0.0, 3.0)),
+        long_pause_s=float(rng.uniform(3.0, 10.0)) if rng.random() < 0.2 else 0.0,
+        fatigue=float(rng.uniform(0.0, 0.3)),
+        partial_reps=int(rng.choice([0, 0, 1, 2])) if reps >= 1 else 0,
+        return_gap=float(rng.uniform(0.0, 0.2)),
+        wobble=float(rng.uniform(0.0, 0.3)),
+        noise_dps=float(rng.uniform(0.2, 4.0)),
+        tremor_dps=float(rng.uniform(0.0, 6.0)) if rng.random() < 0.3 else 0.0,
+        bias_dps=float(rng.uniform(0.0, 2.0)),
+        drift_dps=float(rng.uniform(0.0, 0.2)),
+        accel_noise_g=float(rng.uniform(0.002, 0.03)),
+        dropped=float(rng.uniform(0.0, 0.02)) if rng.random() < 0.3 else 0.0,
+    )
+
+
+def _ease(start: float, end: float, n: int) -> Array:
+    """A smooth (half-cosine) move from ``start`` to ``end`` over ``n`` samples."""
+    phase = 0.5 - 0.5 * np.cos(np.linspace(0.0, math.pi, n, endpoint=False))
+    return start + (end - start) * phase
+
+
+def _trajectory(
+    spec: SyntheticSet, rng: np.random.Generator
+) -> tuple[Array, list[float], list[float]]:
+    """The main rotation angle over time (degrees) and the peak times of full/partial reps."""
+    rate = spec.rate_hz
+    kinds = ["full"] * spec.reps
+    for _ in range(spec.partial_reps):
+        kinds.insert(int(rng.integers(0, len(kinds) + 1)), "partial")
+    pause_after = int(rng.integers(0, len(kinds))) if kinds and spec.long_pause_s else -1
+    pieces = [np.zeros(int(rng.uniform(1.0, 3.0) * rate))]
+    full_times: list[float] = []
+    partial_times: list[float] = []
+    done = 0
+    level = 0.0
+    for i, kind in enumerate(kinds):
+        tempo = spec.rep_s * rng.uniform(0.85, 1.15)
+        share = rng.uniform(0.4, 0.6)
+        n_up = max(2, int(tempo * share * rate))
+        n_down = max(2, int(tempo * (1 - share) * rate))
+        if kind == "full":
+            progress = done / max(1, spec.reps - 1)
+            amp = spec.amplitude_deg * (1 - spec.fatigue * progress) * rng.uniform(0.92, 1.08)
+            n_hold = int(spec.hold_s * rng.uniform(0.7, 1.3) * rate)
+            done += 1
+        else:
+            amp = level + spec.amplitude_deg * rng.uniform(0.10, 0.35)
+            n_hold = int(rng.uniform(0.0, 0.5) * rate)
+        # Between repetitions the arm does not always drop all the way back to rest.
+        last = i == len(kinds) - 1
+        low = 0.0 if last else spec.amplitude_deg * rng.uniform(0.0, spec.return_gap)
+        start = sum(p.shape[0] for p in pieces)
+        peak = (start + n_up + n_hold / 2) / rate
+        (full_times if kind == "full" else partial_times).append(peak)
+        pieces += [_ease(level, amp, n_up), np.full(n_hold, amp), _ease(amp, low, n_down)]
+        level = low
+        rest = spec.pause_s * rng.uniform(0.5, 1.5) + (spec.long_pause_s if i == pause_after else 0)
+        pieces.append(np.full(int(rest * rate), level))
+    pieces.append(np.zeros(int(rng.uniform(1.0, 3.0) * rate)))
+    return np.concatenate(pieces), full_times, partial_times
+
+
+def _rotation(axis: Array, angle_rad: Array) -> Array:
+    """Rotation matrices (n, 3, 3) about a unit ``axis`` by each angle (Rodrigues)."""
+    k = np.array([[0.0, -axis[2], axis[1]], [axis[2], 0.0, -axis[0]], [-axis[1], axis[0], 0.0]])
+    s = np.sin(angle_rad)[:, None, None]
+    c = np.cos(angle_rad)[:, None, None]
+    return np.eye(3) + s * k + (1 - c) * (k @ k)
+
+
+def _random_orientation(rng: np.random.Generator) -> Array:
+    """A uniformly random rotation matrix (how the strap happened to sit)."""
+    q, r = np.linalg.qr(rng.normal(size=(3, 3)))
+    q = q * np.sign(np.diag(r))
+    if np.linalg.det(q) < 0:
+        q[:, 0] = -q[:, 0]
+    return q
+
+
+def _imu(
+    spec: SyntheticSet, rng: np.random.Generator, angle: Array, wobble: Array
+) -> tuple[Array, Array, Array]:
+    """One IMU's samples for the motion ``angle`` (degrees), strapped on at random."""
+    rate = spec.rate_hz
+    n = angle.shape[0]
+    t = np.arange(n) / rate
+    main = np.asarray(EXERCISE_AXES[spec.exercise])
+    second = np.roll(main, 1)
+    strap = _random_orientation(rng)  # sensor -> world at rest
+    omega_world = (
+        np.gradient(angle, 1 / rate)[:, None] * main
+        + np.gradient(wobble, 1 / rate)[:, None] * second
+    )
+    gyro = omega_world @ strap  # rows: strap.T @ omega (the axis is fixed in the body)
+    gyro += rng.uniform(-spec.bias_dps, spec.bias_dps, size=3)
+    gyro += np.cumsum(rng.normal(0.0, spec.drift_dps / math.sqrt(rate), size=(n, 3)), axis=0)
+    gyro += rng.normal(0.0, spec.noise_dps, size=(n, 3))
+    if spec.tremor_dps:
+        freq = rng.uniform(4.0, 8.0)
+        direction = rng.normal(size=3)
+        direction /= np.linalg.norm(direction)
+        gyro += spec.tremor_dps * np.sin(2 * math.pi * freq * t)[:, None] * direction
+    turn = _rotation(main, np.radians(angle))  # world orientation of the arm over time
+    up = np.array([0.0, 0.0, 1.0])
+    # The accelerometer reads +1 g along "up" at rest, seen from the sensor's frame.
+    accel = np.einsum("ji,njk,k->ni", strap, turn.transpose(0, 2, 1), up)
+    accel += rng.normal(0.0, spec.accel_noise_g, size=(n, 3))
+    stamps = t + rng.uniform(-0.02, 0.02, size=n) / rate  # the device clock jitters
+    keep = np.ones(n, dtype=bool)
+    if spec.dropped:
+        keep[1:-1] = rng.random(n - 2) >= spec.dropped
+    return stamps[keep] - stamps[0], gyro[keep], accel[keep]
+
+
+def synthesize(spec: SyntheticSet) -> SyntheticRecording:
+    """Generate both IMUs' samples for ``spec`` (deterministic for a given ``spec.seed``)."""
+    rng = np.random.default_rng(spec.seed)
+    angle, full, partial = _trajectory(spec, rng)
+    # Wobble follows the main motion with a lag, so it is not simply a tilted axis.
+    lag = int(rng.uniform(0.0, 0.3) * spec.rate_hz)
+    wobble = spec.wobble * np.roll(angle, lag) * rng.choice([-1.0, 1.0])
+    series = {placement: _imu(spec, rng, angle, wobble) for placement in ("upper_arm", "wrist")}
+    return SyntheticRecording(spec, full, partial, series)
+
+
+def write_logged_folder(recording: SyntheticRecording, folder: Path | str) -> Path:
+    """Write ``recording`` as an x-IMU3 logged-data folder: one device folder per IMU.
+
+    Returns:
+        The folder, holding ``Upper Arm <serial> (USB)/Inertial.csv`` and
+        ``Wrist <serial> (USB)/Inertial.csv``.
+    """
+    root = Path(folder)
+    rng = np.random.default_rng(recording.spec.seed + 1)
+    for placement, (t, gyro, accel) in recording.series.items():
+        serial = f"{int(rng.integers(0, 2**32)):08X}"
+        device = root / _DEVICE_FOLDERS[placement].format(serial=serial)
+        device.mkdir(parents=True, exist_ok=True)
+        start_us = int(rng.integers(1_000_000, 100_000_000))
+        write_inertial_csv(device / "Inertial.csv", t, gyro, accel, start_us=start_us)
+    return root
