@@ -272,14 +272,22 @@ def simulate_policy(
         "terms": np.zeros((n, s, t), dtype=np.float64),
         "state": np.zeros((n, s), dtype=np.int64),
     }
-    returns = np.zeros(n, dtype=np.float64)
-    for e in range(n):
-        core = SessionCore(model, int(patient_idx[e]), int(pattern_idx[e]), seed, e, noise_sd)
-        reset = getattr(policy, "reset", None)
-        if reset is not None:
+    cores = [
+        SessionCore(model, int(patient_idx[e]), int(pattern_idx[e]), seed, e, noise_sd)
+        for e in range(n)
+    ]
+    reset = getattr(policy, "reset", None)
+    if reset is not None:
+        for core in cores:
             reset(core)
-        for j in range(s):
-            out = core.step(policy.act(core))
+    # Step every session in lockstep so batched policies (a neural network) act on all of
+    # them in one call per set; the reward sum runs in the kernel's order, set by set.
+    batch = getattr(policy, "act_batch", None)
+    returns = np.zeros(n, dtype=np.float64)
+    for j in range(s):
+        chosen = batch(cores) if batch is not None else [policy.act(c) for c in cores]
+        for e, core in enumerate(cores):
+            out = core.step(int(chosen[e]))
             arrays["action"][e, j] = out.action_index
             arrays["instructed"][e, j] = out.instructed_reps
             arrays["baseline"][e, j] = out.baseline_reps

@@ -96,3 +96,32 @@ def test_state_code_is_the_mixed_radix_of_the_feature_codes(jit):
 def test_the_paper_state_space_has_648_codes(paper_model):
     assert paper_model.state.n_states == 18 * 3 * 12
     assert list(paper_model.actions) == pytest.approx([round(-0.7 + 0.1 * i, 6) for i in range(15)])
+
+
+def test_stepped_policies_meet_the_same_patients_as_the_kernel(jit, complex_bundle):
+    from physio_dsl.policies import BuiltinPolicy
+    from physio_dsl.simulate import simulate_policy
+
+    b = complex_bundle
+    model = compile_model(b.plan, b.patients, b.patterns, b.reward)
+    pi, ki = cell_indices(model, 3)
+
+    class Stepped:
+        """A built-in rule hidden from the kernel, so it is stepped from Python."""
+
+        kernel_name = None
+        q_table = None
+
+        def __init__(self, name):
+            self.name = name
+            self.rule = BuiltinPolicy(name)
+
+        def act(self, core):
+            return self.rule.act(core)
+
+    for name in ("heuristic", "random", "oracle"):
+        stepped = simulate_policy(model, Stepped(name), pi, ki, seed=4)
+        kernel = simulate(model, name, pi, ki, seed=4)
+        assert (stepped.returns == kernel.returns).all()
+        assert (stepped.instructed == kernel.instructed).all()
+        assert (stepped.pe == kernel.pe).all()
