@@ -16,7 +16,14 @@ from .compile import CompiledModel
 from .errors import PhysioError
 from .session import SessionCore
 
-__all__ = ["Policy", "BuiltinPolicy", "BUILTIN_DESCRIPTIONS", "resolve_policy"]
+__all__ = [
+    "Policy",
+    "BuiltinPolicy",
+    "BUILTIN_DESCRIPTIONS",
+    "KERNEL_BUILTINS",
+    "MODEL_BASED_BUILTINS",
+    "resolve_policy",
+]
 
 BUILTIN_DESCRIPTIONS: dict[str, str] = {
     "fixed": "always instructs the plan's goal reps (0% adjustment)",
@@ -26,7 +33,14 @@ BUILTIN_DESCRIPTIONS: dict[str, str] = {
         "reported PE >= 6 ease off 10%, after PE <= 2 push 10%; otherwise keep"
     ),
     "oracle": "knows the hidden baseline reps and picks the highest-reward adjustment",
+    "belief": (
+        "model-based: a posterior over the cohort's patterns from achieved reps (censored "
+        "at the instruction) and reported PE; picks the highest expected reward"
+    ),
 }
+# Built-ins the batch kernel runs itself, and those stepped from Python.
+KERNEL_BUILTINS: tuple[str, ...] = ("fixed", "random", "heuristic", "oracle")
+MODEL_BASED_BUILTINS: tuple[str, ...] = ("belief",)
 
 
 @runtime_checkable
@@ -50,8 +64,11 @@ class BuiltinPolicy:
     """A built-in rule (fixed, random, heuristic, oracle), run by the kernels."""
 
     def __init__(self, name: str) -> None:
-        if name not in BUILTIN_DESCRIPTIONS:
-            raise PhysioError(f"unknown built-in policy '{name}'")
+        if name not in KERNEL_BUILTINS:
+            raise PhysioError(
+                f"unknown kernel built-in policy '{name}' (one of {', '.join(KERNEL_BUILTINS)}; "
+                "use resolve_policy for the others)"
+            )
         self.name = name
         self.kernel_name: str | None = name
         self.q_table: np.ndarray | None = None
@@ -74,8 +91,12 @@ class BuiltinPolicy:
 def resolve_policy(name_or_path: str | Path, model: CompiledModel) -> Policy:
     """A built-in policy by name, or a trained policy artifact folder by path."""
     text = str(name_or_path)
-    if text in BUILTIN_DESCRIPTIONS:
+    if text in KERNEL_BUILTINS:
         return BuiltinPolicy(text)
+    if text == "belief":
+        from .agents.belief import BeliefPolicy
+
+        return BeliefPolicy(model)
     path = Path(text)
     if not path.exists():
         raise PhysioError(

@@ -1,0 +1,209 @@
+"""Trained policy folders: written atomically, loaded with every mismatch refused in words.
+
+A folder holds ``meta.json`` (what, how and on what it was trained), ``config.resolved.yaml``
+(the config with every default and override filled in) and the policy itself:
+``q_table.npz`` for tabular Q-learning, ``ppo_model.zip`` (SB3) for PPO.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import shutil
+import tempfile
+import zipfile
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import yaml
+
+from ..compile import CompiledModel
+from ..errors import PhysioError
+from ..policies import Policy
+from ..schema.policy import ActionSpec, StateSpec
+from .fingerprint import spec_differences, spec_fingerprint
+from .tabular import TablePolicy
+
+__all__ = [
+    "FORMAT",
+    "META_FILE",
+    "CONFIG_FILE",
+    "Q_TABLE_FILE",
+    "PPO_FILE",
+    "write_artifact",
+    "read_meta",
+    "artifact_specs",
+    "load_policy",
+]
+
+FORMAT = "physio-policy/1"
+META_FILE = "meta.json"
+CONFIG_FILE = "config.resolved.yaml"
+Q_TABLE_FILE = "q_table.npz"
+PPO_FILE = "ppo_model.zip"
+_POLICY_FILES = {"q_learning": Q_TABLE_FILE, "ppo": PPO_FILE}
+_REQUIRED_META: dict[str, type | tuple[type, ...]] = {
+    "format": str,
+    "name": str,
+    "algorithm": str,
+    "policy_file": str,
+    "spec": dict,
+    "state": dict,
+    "actions": dict,
+    "config_hash": str,
+}
+
+
+def write_artifact(
+    out_dir: Path,
+    meta: dict[str, Any],
+    config_text: str,
+    q_table: np.ndarray | None = None,
+    ppo_agent: Any = None,
+) -> Path:
+    """Write a policy folder atomically: into a temporary sibling, then renamed into place.
+
+    A reader never sees a half-written folder, and a failed write leaves any previous
+    policy of the same name untouched.
+    """
+    out_dir = Path(out_dir)
+    out_dir.parent.mkdir(parents=True, exist_ok=True)
+    tmp = Path(tempfile.mkdtemp(prefix=f".{out_dir.name}.tmp-", dir=out_dir.parent))
+    try:
+        # mkdtemp makes the folder private (0700); a policy folder is as shareable as any.
+        umask = os.umask(0)
+        os.umask(umask)
+        os.chmod(tmp, 0o777 & ~umask)
+        if q_table is not None:
+            np.savez(tmp / Q_TABLE_FILE, q_table=np.ascontiguousarray(q_table, np.float64))
+        if ppo_agent is not None:
+            ppo_agent.save(tmp / PPO_FILE)
+        (tmp / CONFIG_FILE).write_text(config_text, encoding="utf-8")
+        (tmp / META_FILE).write_text(
+            json.dumps(meta, indent=2, allow_nan=False) + "\n", encoding="utf-8"
+        )
+        old = None
+        if out_dir.exists():
+            old = out_dir.with_name(f".{out_dir.name}.old-{os.getpid()}")
+            os.replace(out_dir, old)
+        os.replace(tmp, out_dir)
+        if old is not None:
+            shutil.rmtree(old, ignore_errors=True)
+    except BaseException:
+        shutil.rmtree(tmp, ignore_errors=True)
+        raise
+    return out_dir
+
+
+def read_meta(path: Path | str) -> dict[str, Any]:
+    """The folder's ``meta.json``, checked for the fields a loader relies on."""
+    folder = Path(path)
+    if not folder.is_dir():
+        raise PhysioError(f"'{folder}' is not a policy folder (expected a directory)")
+    meta_path = folder / META_FILE
+    if not meta_path.is_file():
+        raise PhysioError(f"'{folder}' is not a trained policy: {META_FILE} is missing")
+    try:
+        meta = json.loads(meta_path.read_text(encoding="utf-8"))
+    except (OSError, UnicodeDecodeError, json.JSONDecodeError) as exc:
+        raise PhysioError(f"{meta_path}: not valid JSON ({exc})") from None
+    if not isinstance(meta, dict):
+        raise PhysioError(f"{meta_path}: expected a JSON object")
+    for key, kind in _REQUIRED_META.items():
+        if not isinstance(meta.get(key), kind):
+            raise PhysioError(f"{meta_path}: missing or malformed field '{key}'")
+    if meta["format"] != FORMAT:
+        raise PhysioError(
+            f"{meta_path}: unsupported artifact format '{meta['format']}' (expected {FORMAT})"
+        )
+    if meta["algorithm"] not in _POLICY_FILES:
+        raise PhysioError(f"{meta_path}: unknown algorithm '{meta['algorithm']}'")
+    if meta["policy_file"] != _POLICY_FILES[meta["algorithm"]]:
+        raise PhysioError(f"{meta_path}: unexpected policy file '{meta['policy_file']}'")
+    return meta
+
+
+def artifact_specs(path: Path | str) -> tuple[StateSpec, ActionSpec]:
+    """The state and action spec a trained policy was trained with."""
+    meta = read_meta(path)
+    try:
+        return StateSpec.model_validate(meta["state"]), ActionSpec.model_validate(meta["actions"])
+    except ValueError as exc:
+        raise PhysioError(
+            f"{Path(path) / META_FILE}: malformed state/action spec ({exc})"
+        ) from None
+
+
+def _load_q_table(folder: Path, meta: dict[str, Any]) -> np.ndarray:
+    file = folder / Q_TABLE_FILE
+    if not file.is_file():
+        raise PhysioError(f"{file}: missing (the Q-table of this tabular policy)")
+    try:
+        with np.load(file, allow_pickle=False) as data:
+            if "q_table" not in data.files:
+                raise PhysioError(f"{file}: no 'q_table' array inside")
+            q = np.array(data["q_table"])
+    except PhysioError:
+        raise
+    except (OSError, ValueError, EOFError, KeyError, zipfile.BadZipFile) as exc:
+        raise PhysioError(f"{file}: corrupt or truncated ({type(exc).__name__}: {exc})") from None
+    spec = meta["spec"]
+    expected = (spec.get("n_states"), len(spec.get("actions", [])))
+    if q.dtype != np.float64 or q.shape != expected:
+        raise PhysioError(
+            f"{file}: expected a float64 Q-table of shape {expected}, got {q.dtype} {q.shape}"
+        )
+    if not np.all(np.isfinite(q)):
+        raise PhysioError(f"{file}: the Q-table has non-finite values")
+    return q
+
+
+def _load_ppo(folder: Path, meta: dict[str, Any], model: CompiledModel) -> Policy:
+    from .observation import OBSERVATION_KINDS
+    from .ppo import PPOPolicy
+
+    file = folder / PPO_FILE
+    if not file.is_file():
+        raise PhysioError(f"{file}: missing (the network of this PPO policy)")
+    observation = meta.get("observation")
+    if observation not in OBSERVATION_KINDS:
+        raise PhysioError(f"{folder / META_FILE}: missing or unknown 'observation'")
+    try:
+        from stable_baselines3 import PPO
+
+        agent = PPO.load(file, device="cpu")
+    except Exception as exc:  # SB3 raises many types for a damaged zip; none may escape
+        raise PhysioError(
+            f"{file}: cannot load the PPO model ({type(exc).__name__}: {exc})"
+        ) from None
+    policy = PPOPolicy(str(meta["name"]), agent, model, observation)
+    if agent.observation_space != policy.encoder.space or agent.action_space.n != len(  # type: ignore[attr-defined]
+        model.actions
+    ):
+        raise PhysioError(
+            f"{file}: the network's spaces ({agent.observation_space}, {agent.action_space}) "
+            f"do not fit this state and action set"
+        )
+    return policy
+
+
+def load_policy(path: Path | str, model: CompiledModel) -> Policy:
+    """Load a trained policy folder for ``model``; refuse a different state/action spec."""
+    folder = Path(path)
+    meta = read_meta(folder)
+    diffs = spec_differences(meta["spec"], spec_fingerprint(model))
+    if diffs:
+        raise PhysioError(
+            f"policy '{meta['name']}' ({folder}) was trained with a different state/action "
+            "spec than this model: " + "; ".join(diffs)
+        )
+    if meta["algorithm"] == "q_learning":
+        return TablePolicy(str(meta["name"]), _load_q_table(folder, meta))
+    return _load_ppo(folder, meta, model)
+
+
+def resolved_config_text(config: dict[str, Any], header: str) -> str:
+    """The resolved config as YAML with a comment header."""
+    lines = "".join(f"# {line}\n" if line else "#\n" for line in header.splitlines())
+    return lines + yaml.safe_dump(config, sort_keys=False, allow_unicode=True)

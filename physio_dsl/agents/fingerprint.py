@@ -1,0 +1,87 @@
+"""What must match between a trained policy and the model it runs on, and the config hash."""
+
+from __future__ import annotations
+
+import hashlib
+import json
+from typing import Any
+
+import numpy as np
+
+from ..compile import CompiledModel
+from .problem import TrainingProblem
+
+__all__ = ["spec_fingerprint", "spec_differences", "config_hash", "canonical_json"]
+
+
+def spec_fingerprint(model: CompiledModel) -> dict[str, Any]:
+    """The model's state encoding and action grid as plain JSON data.
+
+    Two models with equal fingerprints give the same state code and the same action for
+    the same history, so a policy trained on one runs correctly on the other.
+    """
+    st = model.state
+    kinds = list(model.feature_names)
+    out: dict[str, Any] = {
+        "features": kinds,
+        "cardinalities": [int(c) for c in np.asarray(st.card)],
+        "n_states": int(st.n_states),
+        "actions": [round(float(a), 6) for a in np.asarray(model.actions)],
+    }
+    if "avg_reps" in kinds:
+        out["avg_reps"] = {
+            "window": int(st.avg_window),
+            "low_pct": float(st.avg_low),
+            "bin_pct": float(st.avg_bin),
+            "n_bins": int(st.avg_n_bins),
+            "start_pct": float(st.avg_start),
+        }
+    if "last_pe_band" in kinds:
+        out["pe_edges"] = [float(e) for e in np.asarray(st.pe_edges)]
+    return out
+
+
+def spec_differences(trained: dict[str, Any], current: dict[str, Any]) -> list[str]:
+    """Plain-language differences between two fingerprints (empty when they match)."""
+    labels = {
+        "features": "state features",
+        "cardinalities": "feature sizes (codes per feature; the set feature follows the plan)",
+        "n_states": "number of states",
+        "actions": "action grid",
+        "avg_reps": "avg_reps bins",
+        "pe_edges": "last_pe_band edges",
+    }
+    diffs = []
+    for key, label in labels.items():
+        if trained.get(key) != current.get(key):
+            diffs.append(f"{label}: trained {trained.get(key)}, here {current.get(key)}")
+    return diffs
+
+
+def canonical_json(data: Any) -> str:
+    """Compact JSON with sorted keys: the same data always gives the same text."""
+    return json.dumps(data, sort_keys=True, separators=(",", ":"), allow_nan=False)
+
+
+def config_hash(resolved_config: dict[str, Any], problem: TrainingProblem) -> str:
+    """sha256 of the canonical resolved config plus everything it resolved to.
+
+    File locations are left out (the resolved config's ``train`` paths are relative to
+    wherever the artifact is written); the plan, patients, patterns and the state/action
+    fingerprint are hashed by content instead, so the hash names what was trained on.
+    """
+    config = {k: v for k, v in resolved_config.items() if k != "train"}
+    train = {
+        k: v
+        for k, v in resolved_config.get("train", {}).items()
+        if k not in ("plan", "patients", "patterns")
+    }
+    payload = {
+        "config": config,
+        "train": train,
+        "plan": problem.plan.plan.model_dump(mode="json"),
+        "patients": [p.model_dump(mode="json") for p in problem.patients],
+        "patterns": [p.model_dump(mode="json") for p in problem.patterns],
+        "spec": spec_fingerprint(problem.model),
+    }
+    return hashlib.sha256(canonical_json(payload).encode()).hexdigest()

@@ -1,0 +1,174 @@
+"""PPO through stable-baselines3 on CPU, and the policy that runs a trained PPO network.
+
+Importing this module loads torch; the rest of ``physio_dsl.agents`` does not.
+"""
+
+from __future__ import annotations
+
+import os
+import time
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+import torch
+from rich.console import Console
+from stable_baselines3 import PPO
+from stable_baselines3.common.callbacks import BaseCallback, CallbackList, EvalCallback
+
+from ..compile import CompiledModel
+from ..env.vector import make_vec_env
+from ..schema.policy import PPOSettings
+from ..session import SessionCore
+from .observation import ObservationEncoder, ObservationKind
+from .problem import TrainingProblem
+from .progress import RichProgressCallback
+
+__all__ = ["PPOResult", "PPOPolicy", "train_ppo", "configure_torch", "cpu_count"]
+
+FINAL_WINDOW = 100  # SB3 Monitor keeps the last 100 episodes
+
+
+def cpu_count() -> int:
+    """Cores this process may run on."""
+    try:
+        return len(os.sched_getaffinity(0))
+    except AttributeError:  # pragma: no cover - not on Linux
+        return os.cpu_count() or 1
+
+
+def configure_torch() -> int:
+    """Give torch one thread per available core (``PHYSIO_TORCH_THREADS`` overrides).
+
+    On a machine shared with other busy processes, fewer threads than cores avoids
+    oversubscription: torch's worker threads then wait on each other at every small
+    matrix product, which can make PPO's tiny networks several times slower.
+    """
+    text = os.environ.get("PHYSIO_TORCH_THREADS", "")
+    n = int(text) if text.isdigit() and int(text) > 0 else cpu_count()
+    torch.set_num_threads(n)
+    return n
+
+
+@dataclass
+class PPOResult:
+    """A trained SB3 PPO model and how training went."""
+
+    model: PPO
+    observation: ObservationKind
+    steps: int
+    seconds: float
+    episode_returns: list[float]
+
+    @property
+    def final_reward(self) -> float:
+        """Mean return of the last (up to 100) training episodes."""
+        tail = self.episode_returns[-FINAL_WINDOW:]
+        return float(np.mean(tail)) if tail else float("nan")
+
+
+class _EpisodeLog(BaseCallback):
+    """Collects every finished episode's return from the Monitor infos."""
+
+    def __init__(self) -> None:
+        super().__init__()
+        self.returns: list[float] = []
+
+    def _on_step(self) -> bool:
+        for info in self.locals.get("infos", []):
+            ep = info.get("episode")
+            if ep is not None:
+                self.returns.append(float(ep["r"]))
+        return True
+
+
+def train_ppo(
+    problem: TrainingProblem,
+    settings: PPOSettings,
+    seed: int,
+    steps: int | None = None,
+    progress: bool = True,
+    eval_freq: int | None = None,
+    eval_episodes: int = 90,
+    console: Console | None = None,
+) -> PPOResult:
+    """Train SB3 PPO with ``settings`` on the problem's environment; seeded throughout.
+
+    ``eval_freq`` (timesteps) adds an SB3 evaluation callback on a separately seeded
+    environment, reporting deterministic-policy returns while training.
+    """
+    total = int(settings.steps if steps is None else steps)
+    configure_torch()
+    observation: ObservationKind = settings.observation
+    env = make_vec_env(problem, settings.n_envs, seed, observation)
+    agent = PPO(
+        "MlpPolicy",
+        env,
+        learning_rate=settings.learning_rate,
+        n_steps=settings.n_steps,
+        batch_size=settings.batch_size,
+        n_epochs=settings.n_epochs,
+        gamma=settings.gamma,
+        gae_lambda=settings.gae_lambda,
+        clip_range=settings.clip_range,
+        ent_coef=settings.ent_coef,
+        policy_kwargs={"net_arch": list(settings.net_arch)},
+        seed=seed,
+        device="cpu",
+        verbose=0,
+    )
+    log = _EpisodeLog()
+    callbacks: list[BaseCallback] = [log]
+    if progress:
+        callbacks.append(RichProgressCallback(total, console=console))
+    if eval_freq:
+        eval_env = make_vec_env(problem, 1, seed + 1_000_003, observation)
+        callbacks.append(
+            EvalCallback(
+                eval_env,
+                n_eval_episodes=eval_episodes,
+                eval_freq=max(1, eval_freq // settings.n_envs),
+                deterministic=True,
+                verbose=0,
+            )
+        )
+    start = time.perf_counter()
+    agent.learn(total_timesteps=total, callback=CallbackList(callbacks), progress_bar=False)
+    seconds = time.perf_counter() - start
+    env.close()
+    return PPOResult(agent, observation, total, seconds, log.returns)
+
+
+class PPOPolicy:
+    """A trained PPO network, acting deterministically (the most probable action)."""
+
+    def __init__(
+        self, name: str, agent: PPO, model: CompiledModel, observation: ObservationKind
+    ) -> None:
+        self.name = name
+        self.kernel_name: str | None = None
+        self.q_table: np.ndarray | None = None
+        self.agent = agent
+        self.encoder = ObservationEncoder(model, observation)
+
+    def _obs(self, codes: np.ndarray) -> Any:
+        obs = self.encoder.encode_batch(codes)
+        return obs if self.encoder.kind != "discrete" else obs.reshape(-1)
+
+    def act(self, core: SessionCore) -> int:
+        """The network's most probable action in the current state."""
+        return int(self.act_batch([core])[0])
+
+    def act_batch(self, cores: list[SessionCore]) -> np.ndarray:
+        """Actions for many sessions with one forward pass (evaluation steps in lockstep)."""
+        codes = np.array([c.state() for c in cores], dtype=np.int64)
+        actions, _ = self.agent.predict(self._obs(codes), deterministic=True)
+        return np.asarray(actions, dtype=np.int64).reshape(-1)
+
+    def action_values(self, core: SessionCore) -> np.ndarray | None:
+        """The network's action probabilities in the current state."""
+        obs, _ = self.agent.policy.obs_to_tensor(self._obs(np.array([core.state()])))
+        with torch.no_grad():
+            dist = self.agent.policy.get_distribution(obs)
+            probs = dist.distribution.probs  # type: ignore[union-attr]
+        return np.asarray(probs.cpu().numpy()[0], dtype=np.float64)

@@ -1,0 +1,164 @@
+"""A training problem: a policy config resolved against a plan and a cohort, compiled.
+
+The environment, Q-learning, PPO and evaluation all start from the same
+:class:`TrainingProblem`, so they see one compiled model (one patient model, one reward,
+one state encoding) whichever way a policy is trained or run.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+from pathlib import Path
+
+from ..compile import CompiledModel, compile_model
+from ..errors import InvalidDocument
+from ..loader import PolicyBundle, SourceDoc, load_plan, load_policy_config, pattern_fits_plan
+from ..loader.bundle import PlanBundle, sort_patients, sort_patterns
+from ..loader.references import Resolver
+from ..schema import PatientProfile, PerformancePattern, PolicyConfig, RewardSpec, paper_reward
+from .shipped import PAPER_PLAN, shipped_path
+
+__all__ = ["TrainingProblem", "PolicySource", "build_problem", "paper_config"]
+
+PolicySource = str | Path | PolicyConfig | PolicyBundle | None
+
+
+def paper_config() -> PolicyConfig:
+    """The paper's agent: paper state and actions, Eq. 2 reward, algorithm chosen by size."""
+    return PolicyConfig.model_validate({"kind": "policy", "name": "paper"})
+
+
+@dataclass(frozen=True)
+class TrainingProblem:
+    """A policy config with its plan, cohort and reward resolved and compiled."""
+
+    config: PolicyConfig
+    model: CompiledModel
+    plan: PlanBundle
+    reward: RewardSpec
+    patients: tuple[PatientProfile, ...]
+    patterns: tuple[PerformancePattern, ...]
+    patient_refs: tuple[Path, ...]  # files or folders given; empty: the plan's cohort
+    pattern_refs: tuple[Path, ...]
+    config_path: Path | None
+
+    @property
+    def plan_path(self) -> Path:
+        """The plan file trained on."""
+        return self.plan.path
+
+
+def _cohort(
+    res: Resolver, loc: str, refs: Sequence[str | Path], kind: str
+) -> tuple[list[object], list[Path]]:
+    texts = [str(r) for r in refs]
+    loaded = res.files((loc,), texts, kind)
+    paths = [(res.owner.path.parent / t).resolve() for t in texts]
+    return [item.model for item in loaded], paths
+
+
+def build_problem(
+    policy: PolicySource = None,
+    plan: str | Path | None = None,
+    patients: Sequence[str | Path] | None = None,
+    patterns: Sequence[str | Path] | None = None,
+    base_dir: Path | None = None,
+) -> TrainingProblem:
+    """Resolve a policy config against a plan and cohort and compile the model.
+
+    Args:
+        policy: a policy config file, a loaded bundle, a :class:`PolicyConfig` (its
+            relative paths resolve against ``base_dir``), or None for the paper's config.
+        plan: plan file; default the config's ``train.plan``, else the paper's plan.
+        patients: patient files or folders; default the config's, else the plan's cohort.
+        patterns: pattern files or folders; default the config's, else the plan's cohort.
+        base_dir: folder that relative ``patients``/``patterns`` arguments and an in-memory
+            config's paths are relative to (default: the working folder).
+    """
+    base = (base_dir or Path.cwd()).resolve()
+    if isinstance(policy, (str, Path)):
+        policy = load_policy_config(policy)
+    config_path: Path | None = None
+    if isinstance(policy, PolicyBundle):
+        config = policy.config
+        config_path = policy.path.resolve()
+        reward = policy.reward
+        config_plan = policy.train_plan
+        owner_dir = config_path.parent
+    else:
+        config = policy if policy is not None else paper_config()
+        owner = SourceDoc(path=base / "<policy config>", display="<policy config>", data=None)
+        res = Resolver(owner)
+        reward = res.reward(("reward",), config.reward) or paper_reward()
+        config_plan = res.plan_path(("train", "plan"), config.train.plan)
+        _raise(res)
+        owner_dir = base
+
+    plan_path = Path(plan) if plan is not None else (config_plan or shipped_path(PAPER_PLAN))
+    plan_bundle = load_plan(plan_path)
+
+    # Explicit arguments win, then the config's train cohort, then the plan's own cohort.
+    arg_res = Resolver(SourceDoc(path=base / "<arguments>", display="<arguments>", data=None))
+    cfg_res = Resolver(SourceDoc(path=owner_dir / "<config>", display="<config>", data=None))
+    chosen_patients, patient_refs = _pick(
+        arg_res, cfg_res, "patients", patients, config.train.patients, "patient"
+    )
+    chosen_patterns, pattern_refs = _pick(
+        arg_res, cfg_res, "patterns", patterns, config.train.patterns, "pattern"
+    )
+    _raise(arg_res)
+    _raise(cfg_res)
+    cohort_patients = (
+        tuple(sort_patients(chosen_patients)) if chosen_patients else plan_bundle.patients
+    )
+    cohort_patterns = (
+        tuple(sort_patterns(chosen_patterns)) if chosen_patterns else plan_bundle.patterns
+    )
+    misfits = [
+        why
+        for p in cohort_patterns
+        if (why := pattern_fits_plan(p, plan_bundle.plan.n_sets)) is not None
+    ]
+    if misfits:
+        raise InvalidDocument([plan_bundle.source.problem((), why) for why in misfits])
+    model = compile_model(
+        plan_bundle.plan,
+        cohort_patients,
+        cohort_patterns,
+        reward,
+        config.state,
+        config.actions,
+        noise_sd=config.train.noise_sd,
+    )
+    return TrainingProblem(
+        config=config,
+        model=model,
+        plan=plan_bundle,
+        reward=reward,
+        patients=cohort_patients,
+        patterns=cohort_patterns,
+        patient_refs=tuple(patient_refs),
+        pattern_refs=tuple(pattern_refs),
+        config_path=config_path,
+    )
+
+
+def _pick(
+    arg_res: Resolver,
+    cfg_res: Resolver,
+    loc: str,
+    given: Sequence[str | Path] | None,
+    configured: list[str],
+    kind: str,
+) -> tuple[list, list[Path]]:  # type: ignore[type-arg]
+    if given:
+        return _cohort(arg_res, loc, given, kind)
+    if configured:
+        return _cohort(cfg_res, loc, configured, kind)
+    return [], []
+
+
+def _raise(res: Resolver) -> None:
+    if res.problems:
+        raise InvalidDocument(list(dict.fromkeys(res.problems)))

@@ -1,0 +1,189 @@
+"""Evaluate a policy over every (tolerance x pattern) cell of a plan's cohort.
+
+Kernel-runnable policies (built-ins, learned Q-tables) take the parallel batch kernel;
+others (PPO, belief) step :class:`SessionCore` sessions in lockstep, one set at a time
+across all episodes. Both paths give episode ``e`` the same simulated patient (episode
+index ``e`` seeds its baselines), so policies are compared on common random numbers and
+the same seed gives identical numbers.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from .compile import CompiledModel, compile_model
+from .errors import PhysioError
+from .loader.bundle import PlanBundle
+from .policies import Policy, resolve_policy
+from .schema import TOLERANCES, ActionSpec, StateSpec
+from .simulate import cell_indices, simulate_policy
+
+__all__ = ["CellResult", "GroupResult", "EvaluationResult", "evaluate_policy", "plan_model"]
+
+
+@dataclass(frozen=True)
+class CellResult:
+    """Averages over the episodes of one (patient, pattern) cell."""
+
+    patient: str
+    tolerance: str
+    pattern: str
+    episodes: int
+    mean_episode_reward: float
+    mean_instructed_minus_baseline: float
+    mean_pe: float
+
+    def to_json(self) -> dict[str, Any]:
+        """JSON-ready dict."""
+        return {
+            "patient": self.patient,
+            "tolerance": self.tolerance,
+            "pattern": self.pattern,
+            "episodes": self.episodes,
+            "mean_episode_reward": self.mean_episode_reward,
+            "mean_instructed_minus_baseline": self.mean_instructed_minus_baseline,
+            "mean_pe": self.mean_pe,
+        }
+
+
+@dataclass(frozen=True)
+class GroupResult:
+    """Averages over every episode of one tolerance group."""
+
+    tolerance: str
+    episodes: int
+    mean_episode_reward: float
+    mean_instructed_minus_baseline: float
+    mean_pe: float
+
+    def to_json(self) -> dict[str, Any]:
+        """JSON-ready dict."""
+        return {
+            "tolerance": self.tolerance,
+            "episodes": self.episodes,
+            "mean_episode_reward": self.mean_episode_reward,
+            "mean_instructed_minus_baseline": self.mean_instructed_minus_baseline,
+            "mean_pe": self.mean_pe,
+        }
+
+
+@dataclass(frozen=True)
+class EvaluationResult:
+    """A policy's evaluation: overall, per cell and per tolerance group."""
+
+    policy: str
+    plan: str
+    seed: int
+    episodes_per_cell: int
+    noise_sd: list[float]
+    path: str  # "kernel" or "stepped"
+    seconds: float
+    mean_episode_reward: float
+    cells: list[CellResult] = field(default_factory=list)
+    tolerances: list[GroupResult] = field(default_factory=list)
+    returns: np.ndarray = field(default_factory=lambda: np.zeros(0), repr=False)
+
+    def to_json(self) -> dict[str, Any]:
+        """JSON-ready dict (``physio eval --json``, ``physio run`` summaries)."""
+        return {
+            "policy": self.policy,
+            "plan": self.plan,
+            "seed": self.seed,
+            "episodes_per_cell": self.episodes_per_cell,
+            "noise_sd": self.noise_sd,
+            "evaluation_path": self.path,
+            "seconds": round(self.seconds, 3),
+            "mean_episode_reward": self.mean_episode_reward,
+            "tolerances": [g.to_json() for g in self.tolerances],
+            "cells": [c.to_json() for c in self.cells],
+        }
+
+
+def plan_model(
+    bundle: PlanBundle, state: StateSpec | None = None, actions: ActionSpec | None = None
+) -> CompiledModel:
+    """The plan's evaluation model: its cohort and reward, with the given state/actions."""
+    return compile_model(
+        bundle.plan, bundle.patients, bundle.patterns, bundle.reward, state, actions
+    )
+
+
+def evaluate_policy(
+    bundle_or_model: PlanBundle | CompiledModel,
+    policy: Policy | str,
+    episodes_per_cell: int = 500,
+    seed: int = 0,
+    noise_sd: float | None = None,
+) -> EvaluationResult:
+    """Evaluate ``policy`` with ``episodes_per_cell`` sessions in every cohort cell.
+
+    A :class:`PlanBundle` is compiled with the paper's state and actions and its own
+    ``evaluate.noise_sd``; pass a :class:`CompiledModel` for another state or action set.
+    ``policy`` may be a name or an artifact path (see :func:`resolve_policy`).
+    """
+    if episodes_per_cell < 1:
+        raise PhysioError("episodes per cell must be at least 1")
+    if isinstance(bundle_or_model, PlanBundle):
+        model = plan_model(bundle_or_model)
+        plan_name = bundle_or_model.plan.name
+        if noise_sd is None:
+            noise_sd = bundle_or_model.plan.evaluate.noise_sd
+    else:
+        model = bundle_or_model
+        plan_name = "<compiled model>"
+    if isinstance(policy, str):
+        policy = resolve_policy(policy, model)
+    pi, ki = cell_indices(model, episodes_per_cell)
+    start = time.perf_counter()
+    sim = simulate_policy(model, policy, pi, ki, seed=seed, noise_sd=noise_sd)
+    returns, diff, pe = sim.returns, sim.instructed - sim.baseline, sim.pe
+    path = "kernel" if policy.kernel_name is not None else "stepped"
+    seconds = time.perf_counter() - start
+    cells = []
+    n_patients, n_patterns = len(model.patient_ids), len(model.pattern_ids)
+    for p in range(n_patients):
+        for k in range(n_patterns):
+            sel = (pi == p) & (ki == k)
+            cells.append(
+                CellResult(
+                    patient=model.patient_ids[p],
+                    tolerance=TOLERANCES[int(model.cohort.tolerance[p])],
+                    pattern=model.pattern_ids[k],
+                    episodes=int(sel.sum()),
+                    mean_episode_reward=float(returns[sel].mean()),
+                    mean_instructed_minus_baseline=float(diff[sel].mean()),
+                    mean_pe=float(pe[sel].mean()),
+                )
+            )
+    groups = []
+    tol_of = model.cohort.tolerance[pi]
+    for code, tol in enumerate(TOLERANCES):
+        sel = tol_of == code
+        if sel.any():
+            groups.append(
+                GroupResult(
+                    tolerance=tol,
+                    episodes=int(sel.sum()),
+                    mean_episode_reward=float(returns[sel].mean()),
+                    mean_instructed_minus_baseline=float(diff[sel].mean()),
+                    mean_pe=float(pe[sel].mean()),
+                )
+            )
+    sds = model.cohort.noise_sd if noise_sd is None else np.full(n_patients, noise_sd)
+    return EvaluationResult(
+        policy=policy.name,
+        plan=plan_name,
+        seed=seed,
+        episodes_per_cell=episodes_per_cell,
+        noise_sd=[float(x) for x in sds],
+        path=path,
+        seconds=seconds,
+        mean_episode_reward=float(returns.mean()),
+        cells=cells,
+        tolerances=groups,
+        returns=returns,
+    )
