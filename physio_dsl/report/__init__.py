@@ -1,0 +1,8 @@
+"""``physio run`` reports: per-plan evaluation, logs, figures, summary and Markdown report."""
+
+from __future__ import annotations
+
+from .learned import LearnedPolicy, cached_or_trained
+from .plan_run import SCHEMA_VERSION, evaluate_plan
+
+__all__ = ["SCHEMA_VERSION", "LearnedPolicy", "cached_or_trained", "evaluate_plan"]

@@ -1,0 +1,207 @@
+"""Run many plans: validate all, train or reuse learned policies once, evaluate in parallel.
+
+One broken plan never stops the others: its problems are reported and the rest complete.
+"""
+
+from __future__ import annotations
+
+import multiprocessing as mp
+import os
+import queue
+import traceback
+from collections.abc import Callable
+from concurrent.futures import Future, ProcessPoolExecutor
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from ..errors import InvalidDocument, PhysioError, Problem
+from .learned import LearnedPolicy, cached_or_trained
+
+__all__ = ["PlanOutcome", "BatchResult", "run_batch"]
+
+
+@dataclass
+class PlanOutcome:
+    """What happened to one plan."""
+
+    plan: Path
+    name: str | None = None
+    summary: dict[str, Any] | None = None
+    problems: list[Problem] = field(default_factory=list)
+    error: str | None = None
+
+    @property
+    def ok(self) -> bool:
+        """True when the report was written."""
+        return self.summary is not None
+
+
+@dataclass
+class BatchResult:
+    """Every plan's outcome and the learned policies used."""
+
+    outcomes: list[PlanOutcome]
+    learned: dict[str, LearnedPolicy]
+
+    @property
+    def ok(self) -> bool:
+        """True when every plan's report was written."""
+        return all(o.ok for o in self.outcomes)
+
+
+def _worker_init(threads: int) -> None:
+    # Each worker gets its share of the cores; set before numba or torch load.
+    os.environ["NUMBA_NUM_THREADS"] = str(threads)
+    os.environ["OMP_NUM_THREADS"] = str(threads)
+
+
+def _evaluate_in_worker(
+    plan: str,
+    out: str,
+    learned: dict[str, LearnedPolicy],
+    seed: int | None,
+    episodes: int | None,
+    messages: Any,
+) -> dict[str, Any]:
+    from .plan_run import evaluate_plan
+
+    def progress(message: str) -> None:
+        if messages is not None:
+            messages.put((plan, message))
+
+    try:
+        torch_threads = int(os.environ.get("OMP_NUM_THREADS", "0"))
+        if torch_threads:
+            import importlib.util
+
+            if importlib.util.find_spec("torch") is not None:
+                import torch
+
+                torch.set_num_threads(torch_threads)
+        summary = evaluate_plan(Path(plan), Path(out), learned, seed, episodes, progress)
+        return {"summary": summary}
+    except InvalidDocument as exc:
+        return {"problems": exc.problems}
+    except PhysioError as exc:
+        return {"error": str(exc)}
+    except Exception as exc:  # isolate the failure: other plans go on
+        tail = traceback.format_exception_only(type(exc), exc)[-1].strip()
+        return {"error": f"internal error: {tail}"}
+
+
+def run_batch(
+    plans: list[Path],
+    out: Path,
+    jobs: int,
+    seed: int | None = None,
+    episodes: int | None = None,
+    force: bool = False,
+    log: Callable[[str], None] = print,
+    on_progress: Callable[[str, str], None] = lambda plan, message: None,
+    on_done: Callable[[PlanOutcome], None] = lambda outcome: None,
+) -> BatchResult:
+    """Validate, train (once per config), evaluate every plan and write its report."""
+    from ..loader import load_plan
+
+    outcomes = {str(p): PlanOutcome(plan=p) for p in plans}
+    valid: list[Path] = []
+    needs: dict[str, tuple[Path, Path]] = {}
+    for path in plans:
+        outcome = outcomes[str(path)]
+        try:
+            bundle = load_plan(path)
+        except InvalidDocument as exc:
+            outcome.problems = exc.problems
+            on_done(outcome)
+            continue
+        outcome.name = bundle.plan.name
+        valid.append(path)
+        for ref in bundle.policies:
+            if ref.path is not None:
+                needs.setdefault(str(ref.path.resolve()), (ref.path, path))
+    names = [outcomes[str(p)].name for p in valid]
+    for name in {n for n in names if names.count(n) > 1}:
+        for p in valid:
+            if outcomes[str(p)].name == name:
+                outcomes[str(p)].error = f"another plan in this run is also named '{name}'"
+    valid = [p for p in valid if outcomes[str(p)].error is None]
+
+    learned: dict[str, LearnedPolicy] = {}
+    failed_configs: dict[str, str] = {}
+    for key, (config, plan) in needs.items():
+        try:
+            learned[key] = cached_or_trained(config, plan, out / "policies", force, log)
+        except InvalidDocument as exc:
+            failed_configs[key] = "; ".join(p.format() for p in exc.problems)
+        except PhysioError as exc:
+            failed_configs[key] = str(exc)
+
+    runnable = []
+    for path in valid:
+        bundle = load_plan(path)
+        broken = [
+            failed_configs[str(ref.path.resolve())]
+            for ref in bundle.policies
+            if ref.path is not None and str(ref.path.resolve()) in failed_configs
+        ]
+        if broken:
+            outcomes[str(path)].error = "policy could not be trained: " + broken[0]
+            on_done(outcomes[str(path)])
+        else:
+            runnable.append(path)
+
+    def finish(path: Path, result: dict[str, Any]) -> None:
+        outcome = outcomes[str(path)]
+        outcome.summary = result.get("summary")
+        outcome.problems = result.get("problems", [])
+        outcome.error = result.get("error")
+        on_done(outcome)
+
+    jobs = max(1, min(jobs, len(runnable)))
+    if jobs == 1:
+        for path in runnable:
+            finish(
+                path,
+                _evaluate_in_worker(
+                    str(path), str(out), learned, seed, episodes, _Direct(on_progress)
+                ),
+            )
+    elif runnable:
+        threads = max(1, (os.cpu_count() or 1) // jobs)
+        ctx = mp.get_context("spawn")  # numba's and torch's thread pools do not survive fork
+        with ctx.Manager() as manager:
+            messages = manager.Queue()
+            with ProcessPoolExecutor(
+                jobs, mp_context=ctx, initializer=_worker_init, initargs=(threads,)
+            ) as pool:
+                futures: dict[Future[dict[str, Any]], Path] = {
+                    pool.submit(
+                        _evaluate_in_worker, str(p), str(out), learned, seed, episodes, messages
+                    ): p
+                    for p in runnable
+                }
+                pending = set(futures)
+                while pending:
+                    try:
+                        plan, message = messages.get(timeout=0.2)
+                        on_progress(plan, message)
+                    except queue.Empty:
+                        pass
+                    for fut in [f for f in pending if f.done()]:
+                        pending.discard(fut)
+                        try:
+                            finish(futures[fut], fut.result())
+                        except Exception as exc:  # a worker died (killed, out of memory)
+                            finish(futures[fut], {"error": f"worker failed: {exc}"})
+    return BatchResult([outcomes[str(p)] for p in plans], learned)
+
+
+class _Direct:
+    """A queue stand-in that reports progress immediately (no worker processes)."""
+
+    def __init__(self, callback: Callable[[str, str], None]) -> None:
+        self.callback = callback
+
+    def put(self, item: tuple[str, str]) -> None:
+        self.callback(*item)

@@ -1,0 +1,119 @@
+"""Per-set logs as JSONL, CSV and Parquet, and the data dictionary that describes them.
+
+Every file is written to a temporary name and renamed into place, so an interrupted run
+never leaves a half-written log.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import tempfile
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from ..atomic import write_text_atomic
+from ..errors import PhysioError
+from .columns import Column
+
+__all__ = ["LOG_FILES", "write_logs", "data_dictionary_markdown"]
+
+LOG_FILES = ("sets.jsonl.gz", "sets.csv", "sets.parquet")
+_BOM = b"\xef\xbb\xbf"  # so spreadsheet programs read the CSV as UTF-8
+
+
+def _atomic(path: Path, write: Callable[[Path], None]) -> None:
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    os.close(fd)
+    try:
+        write(Path(tmp))
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+
+
+def _arrow_table(tables: list[dict[str, np.ndarray]], columns: list[Column]) -> Any:
+    import pyarrow as pa
+
+    merged = {c.name: np.concatenate([t[c.name] for t in tables]) for c in columns}
+    arrays = []
+    for c in columns:
+        values = merged[c.name]
+        arrays.append(pa.array(values.tolist() if values.dtype == object else values))
+    return pa.table(arrays, names=[c.name for c in columns])
+
+
+def write_logs(folder: Path, tables: list[dict[str, np.ndarray]], columns: list[Column]) -> None:
+    """Write sets.jsonl.gz, sets.csv (UTF-8 with BOM, units in headers) and sets.parquet."""
+    try:
+        import pyarrow.csv as pacsv
+        import pyarrow.parquet as pq
+    except ImportError:
+        raise PhysioError("writing logs needs pyarrow: pip install 'physio-dsl[report]'") from None
+    folder.mkdir(parents=True, exist_ok=True)
+    table = _arrow_table(tables, columns)
+
+    def parquet(tmp: Path) -> None:
+        pq.write_table(table, tmp, compression="zstd")
+
+    def csv(tmp: Path) -> None:
+        with tmp.open("wb") as fh:
+            fh.write(_BOM)
+            pacsv.write_csv(table.rename_columns([c.csv_name for c in columns]), fh)
+
+    def jsonl(tmp: Path) -> None:
+        # gzip: a full evaluation is about a million rows (hundreds of MB as plain text);
+        # pandas and polars read .jsonl.gz directly. mtime 0 keeps the bytes reproducible.
+        frame = table.to_pandas()
+        frame.to_json(
+            tmp,
+            orient="records",
+            lines=True,
+            double_precision=15,
+            force_ascii=False,
+            compression={"method": "gzip", "compresslevel": 1, "mtime": 0},
+        )
+
+    _atomic(folder / "sets.parquet", parquet)
+    _atomic(folder / "sets.csv", csv)
+    _atomic(folder / "sets.jsonl.gz", jsonl)
+    write_text_atomic(folder / "data_dictionary.md", data_dictionary_markdown(columns))
+    write_text_atomic(
+        folder / "data_dictionary.json",
+        json.dumps(
+            [
+                {
+                    "name": c.name,
+                    "csv_name": c.csv_name,
+                    "unit": c.unit,
+                    "description": c.description,
+                }
+                for c in columns
+            ],
+            indent=2,
+        )
+        + "\n",
+    )
+
+
+def data_dictionary_markdown(columns: list[Column]) -> str:
+    """The columns of the per-set logs as a Markdown table."""
+    lines = [
+        "# Data dictionary: per-set logs",
+        "",
+        "`sets.jsonl.gz` (gzip-compressed JSON Lines), `sets.parquet` and `sets.csv` hold one",
+        "row per simulated set of every",
+        "evaluated session, for every policy. JSONL and Parquet use the names below (the",
+        "same as `physio sim`); the CSV header adds the unit. The CSV is UTF-8 with a byte",
+        "order mark so that spreadsheet programs open it correctly.",
+        "",
+        "| column | CSV header | unit | meaning |",
+        "|---|---|---|---|",
+    ]
+    for c in columns:
+        lines.append(f"| `{c.name}` | `{c.csv_name}` | {c.unit} | {c.description} |")
+    return "\n".join(lines) + "\n"

@@ -1,0 +1,105 @@
+"""Figures (PNG, matplotlib): the paper's per-pattern plots and reward across cells."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+from ..atomic import write_bytes_atomic
+
+__all__ = ["pattern_figure", "reward_figure"]
+
+_COLOURS = {"low": "#d62728", "average": "#1f77b4", "high": "#2ca02c"}
+
+
+def _pyplot() -> Any:
+    import matplotlib
+
+    matplotlib.use("Agg")  # no display here; never pick an interactive backend
+    import matplotlib.pyplot as plt
+
+    return plt
+
+
+def _save(fig: Any, path: Path) -> None:
+    import io
+
+    buffer = io.BytesIO()
+    fig.savefig(buffer, format="png", dpi=110, bbox_inches="tight", metadata={"Software": None})
+    write_bytes_atomic(path, buffer.getvalue())
+
+
+def pattern_figure(
+    path: Path, title: str, curves: dict[str, dict[str, list[float]]], goal: list[int]
+) -> None:
+    """Instructed vs baseline reps (top) and PE (bottom) per set, one line per tolerance."""
+    plt = _pyplot()
+    fig, (top, bottom) = plt.subplots(2, 1, figsize=(8, 6.2), sharex=True)
+    sets = list(range(1, len(goal) + 1))
+    top.step(sets, goal, where="mid", color="#999999", linewidth=1, label="goal reps")
+    for tol, data in curves.items():
+        colour = _COLOURS.get(tol, "black")
+        top.plot(
+            sets,
+            data["instructed"],
+            color=colour,
+            marker="o",
+            markersize=3,
+            label=f"{tol}: instructed",
+        )
+        top.plot(
+            sets,
+            data["baseline"],
+            color=colour,
+            linestyle="--",
+            linewidth=1,
+            label=f"{tol}: baseline",
+        )
+        bottom.plot(sets, data["pe"], color=colour, marker="o", markersize=3, label=tol)
+    top.set_ylabel("reps (mean)")
+    top.set_title(title)
+    top.legend(fontsize=7, ncol=3, loc="best")
+    top.grid(alpha=0.3)
+    bottom.axhline(3.0, color="#999999", linewidth=1, linestyle=":")
+    bottom.set_ylabel("PE, Borg CR10 (mean)")
+    bottom.set_xlabel("set")
+    bottom.set_ylim(0, 10)
+    bottom.set_xticks(sets)
+    bottom.legend(fontsize=7, ncol=3, loc="upper right")
+    bottom.grid(alpha=0.3)
+    _save(fig, path)
+    plt.close(fig)
+
+
+def reward_figure(
+    path: Path,
+    title: str,
+    policies: list[str],
+    cells: list[str],
+    values: list[list[float]],
+    n_sets: int,
+) -> None:
+    """Mean episode reward of every policy in every (tolerance x pattern) cell, as a heatmap."""
+    plt = _pyplot()
+    width = max(6.0, 0.55 * len(cells) + 2.5)
+    fig, ax = plt.subplots(figsize=(width, 0.55 * len(policies) + 2.2))
+    image = ax.imshow(
+        values, cmap="viridis", vmin=min(0.0, min(map(min, values))), vmax=n_sets, aspect="auto"
+    )
+    ax.set_xticks(range(len(cells)), cells, rotation=60, ha="right", fontsize=7)
+    ax.set_yticks(range(len(policies)), policies, fontsize=8)
+    for i, row in enumerate(values):
+        for j, value in enumerate(row):
+            ax.text(
+                j,
+                i,
+                f"{value:.1f}",
+                ha="center",
+                va="center",
+                fontsize=6,
+                color="white" if value < 0.6 * n_sets else "black",
+            )
+    ax.set_title(title)
+    fig.colorbar(image, ax=ax, label=f"mean episode reward (of {n_sets})")
+    _save(fig, path)
+    plt.close(fig)

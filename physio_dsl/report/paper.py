@@ -1,0 +1,138 @@
+"""The paper's reported results, and our numbers set beside them.
+
+Source: Bettosi et al., "Policy Learning for Social Robot-Led Physiotherapy", section
+Results. "Diff" is the average of (instructed - baseline) reps over all sets of the
+evaluated sessions; PE is the average simulated perceived exertion.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+__all__ = ["PaperFigure", "PAPER_FIGURES", "compare_with_paper"]
+
+
+@dataclass(frozen=True)
+class PaperFigure:
+    """One number from the paper's Results section."""
+
+    plan: str  # the shipped plan that reproduces its setting
+    pattern: str | None
+    tolerance: str | None
+    measure: str  # mean_episode_reward, mean_instructed_minus_baseline or mean_pe
+    value: float
+    quote: str
+
+
+def _group(plan: str, pattern: str, measure: str, values: tuple[float, float, float], quote: str):
+    return [
+        PaperFigure(plan, pattern, tol, measure, v, quote)
+        for tol, v in zip(("low", "average", "high"), values, strict=True)
+    ]
+
+
+PAPER_FIGURES: tuple[PaperFigure, ...] = (
+    PaperFigure(
+        "paper_uniform_10",
+        None,
+        None,
+        "mean_episode_reward",
+        13.8,
+        "average episode reward of 13.8 out of a possible 18 (PPO, 100,000 timesteps)",
+    ),
+    *_group(
+        "paper_uniform_10",
+        "linear_increase",
+        "mean_instructed_minus_baseline",
+        (0.01, 0.19, 0.56),
+        "linear increase: difference low 0.01, average 0.19, high 0.56",
+    ),
+    *_group(
+        "paper_uniform_10",
+        "linear_increase",
+        "mean_pe",
+        (3.45, 3.52, 3.78),
+        "linear increase: average PE low 3.45, average 3.52, high 3.78",
+    ),
+    *_group(
+        "paper_uniform_10",
+        "struggling_day",
+        "mean_instructed_minus_baseline",
+        (0.27, 0.92, 1.10),
+        "struggling day: difference 0.27, 0.92, 1.10",
+    ),
+    *_group(
+        "paper_uniform_10",
+        "struggling_day",
+        "mean_pe",
+        (3.71, 4.66, 4.38),
+        "struggling day: average PE 3.71, 4.66, 4.38",
+    ),
+    *_group(
+        "paper_complex",
+        "linear",
+        "mean_instructed_minus_baseline",
+        (0.43, 0.58, 0.63),
+        "complex plan, linear pattern: difference 0.43, 0.58, 0.63",
+    ),
+    *_group(
+        "paper_complex",
+        "linear",
+        "mean_pe",
+        (4.17, 4.31, 3.90),
+        "complex plan, linear pattern: average PE 4.17, 4.31, 3.90",
+    ),
+    PaperFigure(
+        "paper_uniform_10",
+        "good_day",
+        "low",
+        "mean_instructed_minus_baseline",
+        -0.76,
+        "good day: slow to increase repetitions for low performers, difference -0.76",
+    ),
+)
+
+MEASURE_LABELS = {
+    "mean_episode_reward": "mean episode reward (of 18)",
+    "mean_instructed_minus_baseline": "instructed - baseline (reps)",
+    "mean_pe": "mean PE (Borg CR10)",
+}
+
+
+def _ours(policy: dict[str, Any], fig: PaperFigure) -> float | None:
+    if fig.pattern is None and fig.tolerance is None:
+        return float(policy[fig.measure])
+    rows = [
+        c
+        for c in policy["cells"]
+        if c["pattern"] == fig.pattern
+        and (fig.tolerance is None or c["tolerance"] == fig.tolerance)
+    ]
+    if not rows:
+        return None
+    total = sum(c["episodes"] for c in rows)
+    return sum(c[fig.measure] * c["episodes"] for c in rows) / total
+
+
+def compare_with_paper(plan_name: str, policies: list[dict[str, Any]]) -> list[dict[str, Any]]:
+    """One row per paper figure of this plan, with each policy's value and difference."""
+    rows = []
+    for fig in PAPER_FIGURES:
+        if fig.plan != plan_name:
+            continue
+        row: dict[str, Any] = {
+            "pattern": fig.pattern,
+            "tolerance": fig.tolerance,
+            "measure": fig.measure,
+            "label": MEASURE_LABELS[fig.measure],
+            "paper": fig.value,
+            "quote": fig.quote,
+            "ours": {},
+        }
+        for policy in policies:
+            value = _ours(policy, fig)
+            if value is not None:
+                row["ours"][policy["name"]] = {"value": value, "difference": value - fig.value}
+        rows.append(row)
+    return rows

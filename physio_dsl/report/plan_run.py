@@ -1,0 +1,165 @@
+"""Evaluate one plan with every configured policy and write its report folder."""
+
+from __future__ import annotations
+
+import json
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any
+
+from ..atomic import write_text_atomic
+from .learned import LearnedPolicy
+
+__all__ = ["SCHEMA_VERSION", "evaluate_plan"]
+
+SCHEMA_VERSION = 1
+
+
+def _versions() -> dict[str, str]:
+    from ..agents.training import package_versions
+
+    return package_versions()
+
+
+def evaluate_plan(
+    plan_path: Path,
+    out_root: Path,
+    learned: dict[str, LearnedPolicy],
+    seed: int | None = None,
+    episodes: int | None = None,
+    progress: Callable[[str], None] = lambda message: None,
+) -> dict[str, Any]:
+    """Evaluate ``plan_path``'s policies over its cohort; write ``out_root/<plan name>/``.
+
+    ``learned`` maps a policy config path (as resolved) to its trained artifact.
+    Returns the summary (the content of ``summary.json``).
+    """
+    from ..compile import compile_model
+    from ..loader import load_plan
+    from ..policies import resolve_policy
+    from ..simulate import cell_indices, simulate_policy
+    from .columns import columns_for, log_table
+    from .exports import write_logs
+    from .figures import pattern_figure, reward_figure
+    from .markdown import report_markdown
+    from .paper import compare_with_paper
+    from .summary import per_set_curves, summarize
+
+    bundle = load_plan(plan_path)
+    plan = bundle.plan
+    ev = plan.evaluate
+    run_seed = ev.seed if seed is None else seed
+    n_episodes = ev.episodes if episodes is None else episodes
+    folder = out_root / plan.name
+    (folder / "figures").mkdir(parents=True, exist_ok=True)
+    base_model = compile_model(
+        plan, bundle.patients, bundle.patterns, bundle.reward, noise_sd=ev.noise_sd
+    )
+    policies: list[dict[str, Any]] = []
+    tables = []
+    for ref in bundle.policies:
+        model = base_model
+        entry: dict[str, Any] = {"name": ref.name}
+        if ref.is_builtin:
+            policy = resolve_policy(ref.name, model)
+            entry.update(kind="builtin", description=getattr(policy, "description", ""))
+        else:
+            from ..agents.artifacts import artifact_specs
+
+            art = learned[str(ref.path.resolve())] if ref.path else None
+            assert art is not None
+            state, actions = artifact_specs(art.artifact)
+            model = compile_model(
+                plan,
+                bundle.patients,
+                bundle.patterns,
+                bundle.reward,
+                state,
+                actions,
+                noise_sd=ev.noise_sd,
+            )
+            policy = resolve_policy(art.artifact, model)
+            entry.update(
+                kind="learned",
+                algorithm=art.algorithm,
+                config=str(ref.path),
+                artifact=str(art.artifact),
+                config_hash=art.config_hash,
+                trained_on=str(art.training_plan),
+            )
+        progress(f"evaluating {ref.name}")
+        pi, ki = cell_indices(model, n_episodes)
+        result = simulate_policy(model, policy, pi, ki, run_seed, ev.noise_sd)
+        entry.update(summarize(result))
+        entry["per_set"] = per_set_curves(result)
+        policies.append(entry)
+        tables.append(log_table(result))
+    progress("writing logs")
+    write_logs(folder, tables, columns_for(base_model.term_names))
+    progress("drawing figures")
+    goal = plan.goal_per_set()
+    figures = []
+    for entry in policies:
+        if entry["name"] == "random":
+            continue
+        for pattern, curves in entry["per_set"].items():
+            name = f"figures/{entry['name']}__{pattern}.png"
+            title = f"{plan.name} · {entry['name']} · {pattern}"
+            pattern_figure(folder / name, title, curves, goal)
+            figures.append({"policy": entry["name"], "pattern": pattern, "file": name})
+    cell_keys = [(c["tolerance"], c["pattern"]) for c in policies[0]["cells"]]
+    values = [
+        [
+            next(
+                c["mean_episode_reward"]
+                for c in p["cells"]
+                if (c["tolerance"], c["pattern"]) == key
+            )
+            for key in cell_keys
+        ]
+        for p in policies
+    ]
+    reward_figure(
+        folder / "figures/reward_by_cell.png",
+        f"{plan.name}: mean episode reward per cell",
+        [p["name"] for p in policies],
+        [f"{t} · {k}" for t, k in cell_keys],
+        values,
+        plan.n_sets,
+    )
+    noise = {
+        pid: float(sd)
+        for pid, sd in zip(base_model.patient_ids, base_model.cohort.noise_sd, strict=True)
+    }
+    summary: dict[str, Any] = {
+        "schema_version": SCHEMA_VERSION,
+        "plan": {
+            "name": plan.name,
+            "title": plan.title,
+            "file": str(plan_path),
+            "ability": plan.ability,
+            "phases": list(plan.phases),
+            "blocks": list(plan.blocks),
+            "n_sets": plan.n_sets,
+            "goal_reps": goal,
+            "feedback": plan.feedback,
+        },
+        "seed": run_seed,
+        "episodes_per_cell": n_episodes,
+        "noise_sd": noise,
+        "reward": bundle.reward.id,
+        "patients": list(base_model.patient_ids),
+        "patterns": list(base_model.pattern_ids),
+        "versions": _versions(),
+        "policies": policies,
+        "figures": figures,
+    }
+    comparison = compare_with_paper(plan.name, policies)
+    if comparison:
+        summary["paper_comparison"] = comparison
+    progress("writing report")
+    write_text_atomic(
+        folder / "summary.json", json.dumps(summary, indent=2, allow_nan=False) + "\n"
+    )
+    write_text_atomic(folder / "report.md", report_markdown(summary))
+    return summary
