@@ -1,0 +1,106 @@
+"""``physio run``: report folders complete and readable, failures isolated, reproducible."""
+
+from __future__ import annotations
+
+import gzip
+import json
+from pathlib import Path
+
+import pandas as pd
+import pytest
+
+from physio_dsl.atomic import write_lines_atomic
+from physio_dsl.cli import main
+
+ROOT = Path(__file__).resolve().parent.parent
+PLAN = ROOT / "plans" / "early_mobility.yaml"
+PNG = b"\x89PNG\r\n\x1a\n"
+
+
+@pytest.fixture(scope="module")
+def report(tmp_path_factory, jit):
+    out = tmp_path_factory.mktemp("reports")
+    assert main(["run", str(PLAN), "--out", str(out), "--episodes", "6", "--jobs", "1"]) == 0
+    return out / "early_mobility"
+
+
+def test_every_report_file_is_present_and_readable(report):
+    summary = json.loads((report / "summary.json").read_text())
+    assert summary["schema_version"] == 1
+    assert [p["name"] for p in summary["policies"]] == ["fixed", "heuristic", "oracle"]
+    rows = 3 * (2 * 3) * 6 * 18  # policies x cells x episodes x sets
+    csv_bytes = (report / "sets.csv").read_bytes()
+    assert csv_bytes.startswith(b"\xef\xbb\xbf")
+    csv = pd.read_csv(report / "sets.csv", encoding="utf-8-sig")
+    assert len(csv) == rows
+    assert "pe_score (Borg CR10, 0-10)" in csv.columns
+    parquet = pd.read_parquet(report / "sets.parquet")
+    with gzip.open(report / "sets.jsonl.gz", "rt", encoding="utf-8") as fh:
+        jsonl = pd.read_json(fh, lines=True)
+    assert len(parquet) == len(jsonl) == rows
+    assert list(parquet.columns) == list(jsonl.columns)
+    assert (parquet["instructed_reps"].to_numpy() == csv["instructed_reps (reps)"].to_numpy()).all()
+    dictionary = json.loads((report / "data_dictionary.json").read_text())
+    assert [c["name"] for c in dictionary] == list(parquet.columns)
+    for figure in summary["figures"]:
+        assert (report / figure["file"]).read_bytes().startswith(PNG)
+    assert (report / "figures" / "reward_by_cell.png").read_bytes().startswith(PNG)
+    text = (report / "report.md").read_text()
+    assert "Baseline noise" in text and "figures/reward_by_cell.png" in text
+
+
+def test_summary_agrees_with_the_logs(report):
+    summary = json.loads((report / "summary.json").read_text())
+    logs = pd.read_parquet(report / "sets.parquet")
+    for policy in summary["policies"]:
+        mine = logs[logs["policy"] == policy["name"]]
+        per_episode = mine.groupby(["patient", "pattern", "episode"])["reward"].sum()
+        assert policy["mean_episode_reward"] == pytest.approx(per_episode.mean(), abs=1e-9)
+        diff = (mine["instructed_reps"] - mine["baseline_reps"]).mean()
+        assert policy["mean_instructed_minus_baseline"] == pytest.approx(diff, abs=1e-9)
+        for cell in policy["cells"]:
+            sel = mine[(mine["patient"] == cell["patient"]) & (mine["pattern"] == cell["pattern"])]
+            assert cell["mean_pe"] == pytest.approx(sel["pe_score"].mean(), abs=1e-9)
+
+
+def test_same_seed_gives_the_same_summary_numbers(report, tmp_path):
+    assert main(["run", str(PLAN), "--out", str(tmp_path), "--episodes", "6", "--jobs", "1"]) == 0
+    again = json.loads((tmp_path / "early_mobility" / "summary.json").read_text())
+    first = json.loads((report / "summary.json").read_text())
+    assert again["policies"] == first["policies"]
+
+
+def test_a_broken_plan_fails_alone(jit, tmp_path, capsys):
+    broken = ROOT / "tests" / "data" / "invalid" / "zero_reps.yaml"
+    code = main(["run", str(broken), str(PLAN), "--out", str(tmp_path), "--episodes", "2",
+                 "--jobs", "2"])
+    assert code == 1
+    err = capsys.readouterr().err
+    assert "zero_reps.yaml:18:12: goal_reps: must be at least 1, got 0" in err
+    assert json.loads((tmp_path / "early_mobility" / "summary.json").read_text())["policies"]
+
+
+def test_an_interrupted_write_keeps_the_old_file(tmp_path):
+    target = tmp_path / "summary.json"
+    target.write_text("old\n")
+
+    def lines():
+        yield "new first line\n"
+        raise KeyboardInterrupt
+
+    with pytest.raises(KeyboardInterrupt):
+        write_lines_atomic(target, lines())
+    assert target.read_text() == "old\n"
+    assert [p.name for p in tmp_path.iterdir()] == ["summary.json"]
+
+
+def test_run_and_eval_report_the_same_numbers(report):
+    from physio_dsl.evaluation import evaluate_policy
+    from physio_dsl.loader import load_plan
+
+    summary = json.loads((report / "summary.json").read_text())
+    bundle = load_plan(PLAN)
+    for policy in summary["policies"]:
+        ev = evaluate_policy(bundle, policy["name"], 6, seed=bundle.plan.evaluate.seed).to_json()
+        assert ev["mean_episode_reward"] == policy["mean_episode_reward"]
+        assert [c["mean_pe"] for c in ev["cells"]] == [c["mean_pe"] for c in policy["cells"]]
