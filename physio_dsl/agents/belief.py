@@ -104,18 +104,25 @@ class BeliefPolicy:
     def __init__(self, model: CompiledModel, knot_grid: int = KNOT_GRID) -> None:
         self.kernel_name: str | None = None
         self.q_table: np.ndarray | None = None
-        self.model = model
-        self.hypotheses = build_hypotheses(model, knot_grid)
-        top_action = float(np.max(model.actions))
-        self._jmax_base = float(np.max(model.session.goal)) * (1.0 + max(top_action, 0.0))
+        self.knot_grid = knot_grid
         self._variables = np.zeros(N_VARIABLES, dtype=np.float64)
         self._stack = np.zeros(STACK_SIZE, dtype=np.float64)
+        self._bind(model)
+
+    def _bind(self, model: CompiledModel) -> None:
+        """Build the hypotheses of ``model``'s cohort (done again if a core's model differs)."""
+        self.model = model
+        self.hypotheses = build_hypotheses(model, self.knot_grid)
+        top_action = float(np.max(model.actions))
+        # Baselines are tracked up to the largest instruction plus the PE saturation, so
+        # a censored set ("at least the instruction") is always representable.
+        self._jmax_base = float(np.max(model.session.goal)) * (1.0 + max(top_action, 0.0))
         self._terms = np.zeros(len(model.term_names), dtype=np.float64)
 
     def _evaluate(self, core: SessionCore) -> tuple[np.ndarray, np.ndarray]:
         m = core.model
-        if m is not self.model:  # a core of another compiled model: rebuild for it
-            self.__init__(m)  # type: ignore[misc]
+        if m is not self.model:
+            self._bind(m)
         c = m.cohort
         p = core.patient
         sd = float(core.noise_sd)

@@ -10,6 +10,7 @@ from __future__ import annotations
 from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 from ..compile import CompiledModel, compile_model
 from ..errors import InvalidDocument
@@ -51,7 +52,7 @@ class TrainingProblem:
 
 def _cohort(
     res: Resolver, loc: str, refs: Sequence[str | Path], kind: str
-) -> tuple[list[object], list[Path]]:
+) -> tuple[list[Any], list[Path]]:
     texts = [str(r) for r in refs]
     loaded = res.files((loc,), texts, kind)
     paths = [(res.owner.path.parent / t).resolve() for t in texts]
@@ -151,7 +152,7 @@ def _pick(
     given: Sequence[str | Path] | None,
     configured: list[str],
     kind: str,
-) -> tuple[list, list[Path]]:  # type: ignore[type-arg]
+) -> tuple[list[Any], list[Path]]:
     if given:
         return _cohort(arg_res, loc, given, kind)
     if configured:

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from pathlib import Path
+from typing import Any
 
 import typer
 from rich.table import Table
@@ -61,7 +62,7 @@ def eval_cmd(
         print_json(data)
 
 
-def _print_table(data: dict) -> None:  # type: ignore[type-arg]
+def _print_table(data: dict[str, Any]) -> None:
     table = Table(
         title=f"{data['policy']} on {data['plan']}: {data['episodes_per_cell']} sessions per "
         f"cell, seed {data['seed']}, noise sd {sorted(set(data['noise_sd']))}",

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import sys
 from pathlib import Path
 
 import typer
@@ -41,13 +40,25 @@ def train(
     """
     from ..agents.training import train_policy
 
+    # The command as it was given, rebuilt from the parsed options (``main(argv)`` may be
+    # called from Python, where sys.argv belongs to someone else).
+    command = ["physio", "train", str(config)]
+    for flag, value in (
+        ("--plan", plan),
+        ("--steps", steps),
+        ("--seed", seed),
+        ("--out", out),
+        ("--eval-freq", eval_freq),
+    ):
+        if value is not None:
+            command += [flag, str(value)]
     outcome = train_policy(
         config,
         plan=plan,
         steps=steps,
         seed=seed,
         out=out,
-        command=["physio", *sys.argv[1:]] if sys.argv else None,
+        command=command,
         progress=progress,
         eval_freq=eval_freq,
         log=lambda msg: err_console.print(msg, highlight=False),

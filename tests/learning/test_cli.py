@@ -28,7 +28,17 @@ def test_train_then_eval_json(tmp_path, capsys, repo) -> None:
     assert code == 0, captured.err
     meta = json.loads(captured.out)
     assert meta["seed"] == 2 and meta["steps"] == 4000
-    assert meta["command"][:2] == ["physio", "train"] or meta["command"]
+    assert meta["command"] == [
+        "physio",
+        "train",
+        str(DATA / "tiny_q.yaml"),
+        "--steps",
+        "4000",
+        "--seed",
+        "2",
+        "--out",
+        str(out),
+    ]
     assert "tabular Q-learning" in captured.err
     code = main(
         [

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import warnings
+
 import gymnasium as gym
 import numpy as np
 import pytest
@@ -26,30 +28,12 @@ def test_make_with_no_arguments_gives_the_paper_setup() -> None:
 @pytest.mark.parametrize("observation", ["discrete", "one_hot", "scaled"])
 def test_both_env_checkers_pass(observation) -> None:
     env = gym.make(ENV_ID, observation=observation, render_mode="ansi")
-    with_warnings = []
-    with _no_warning(with_warnings):
+    # The checkers report many problems as warnings, not errors: none may be raised.
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
         check_env(env.unwrapped)
         sb3_check_env(PhysioSessionEnv(problem=env.unwrapped.problem, observation=observation))
-    assert with_warnings == []
-
-
-class _no_warning:
-    """Collects warnings raised inside the block (the checkers warn instead of failing)."""
-
-    def __init__(self, sink: list) -> None:
-        self.sink = sink
-
-    def __enter__(self):
-        import warnings
-
-        self._ctx = warnings.catch_warnings(record=True)
-        self._log = self._ctx.__enter__()
-        warnings.simplefilter("always")
-        return self
-
-    def __exit__(self, *exc) -> None:
-        self.sink.extend(str(w.message) for w in self._log)
-        self._ctx.__exit__(*exc)
+    assert [str(w.message) for w in caught] == []
 
 
 def test_observation_widths() -> None:

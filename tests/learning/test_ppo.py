@@ -71,3 +71,28 @@ def test_ppo_learns_the_tiny_plan(ppo_run) -> None:
     learned = evaluate_policy(model, ppo_run.policy, 10).mean_episode_reward
     fixed = evaluate_policy(model, "fixed", 10).mean_episode_reward
     assert learned > fixed + 0.5
+
+
+def test_auto_picks_ppo_for_a_large_state_and_evaluates_while_training(tmp_path) -> None:
+    from physio_dsl.schema import PolicyConfig
+
+    cfg = PolicyConfig.model_validate(
+        {
+            "kind": "policy",
+            "name": "auto_big",
+            "algorithm": {
+                "kind": "auto",
+                "tabular_max_states": 10,
+                "ppo": {"steps": 512, "n_steps": 128, "n_epochs": 1, "net_arch": [16]},
+            },
+            "train": {"plan": str(DATA / "tiny_plan.yaml")},
+        }
+    )
+    messages: list[str] = []
+    outcome = train_policy(
+        cfg, out=tmp_path / "auto_big", progress=False, eval_freq=256, log=messages.append
+    )
+    assert outcome.meta["algorithm"] == "ppo"
+    assert "> tabular_max_states 10" in outcome.meta["algorithm_reason"]
+    assert any("PPO" in m for m in messages)
+    assert outcome.meta["steps"] == 512
