@@ -131,3 +131,34 @@ def test_vectorised_env_for_ppo(paper) -> None:
     obs, rewards, dones, infos = vec.step(np.array([7, 7, 7]))
     assert rewards.shape == (3,) and not dones.any()
     vec.close()
+
+
+def test_observations_decode_to_the_cores_features(paper) -> None:
+    """The encoder's mixed-radix decoding agrees with SessionCore's own feature codes."""
+    from physio_dsl.agents.observation import ObservationEncoder
+    from physio_dsl.session import SessionCore
+
+    enc = ObservationEncoder(paper.model, "one_hot")
+    scaled = ObservationEncoder(paper.model, "scaled")
+    core = SessionCore(paper.model, 1, 4, seed=0, episode=9)
+    while not core.done:
+        expected = list(core.features().values())
+        code = core.state()
+        assert enc.features(np.array([code]))[0].tolist() == expected
+        hot = enc.encode(code)
+        assert hot.sum() == 3 and np.flatnonzero(hot).tolist() == [
+            expected[0],
+            18 + expected[1],
+            21 + expected[2],
+        ]
+        np.testing.assert_allclose(scaled.encode(code), np.array(expected) / [17, 2, 11])
+        core.step(9)
+
+
+def test_every_policy_kind_meets_the_protocol(paper) -> None:
+    from physio_dsl.agents.belief import BeliefPolicy
+    from physio_dsl.agents.tabular import TablePolicy
+    from physio_dsl.policies import Policy
+
+    table = TablePolicy("t", np.zeros((648, 15)))
+    assert isinstance(table, Policy) and isinstance(BeliefPolicy(paper.model), Policy)
