@@ -114,6 +114,11 @@ def bench_jit(plan: Path) -> dict[str, float]:
     return {"cold_s": times[0], "cached_s": times[1]}
 
 
-def run_all(plan: Path, seconds: float = 1.5) -> dict[str, Any]:
-    """Every benchmark section."""
-    return {"sim": bench_sim(plan, seconds), "jit": bench_jit(plan)}
+def run_all(plan: Path, seconds: float = 1.5, train: bool = True) -> dict[str, Any]:
+    """Every benchmark section (``train`` needs the PPO extra: torch, stable-baselines3)."""
+    figures: dict[str, Any] = {"sim": bench_sim(plan, seconds), "jit": bench_jit(plan)}
+    if train:
+        from .agents.bench import bench_train
+
+        figures["train"] = bench_train()
+    return figures

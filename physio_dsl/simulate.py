@@ -253,9 +253,11 @@ def simulate_policy(
     paths give identical patients for the same seed.
     """
     if policy.kernel_name is not None:
-        return simulate(
+        result = simulate(
             model, policy.kernel_name, patient_idx, pattern_idx, seed, noise_sd, policy.q_table
         )
+        result.policy = policy.name  # "table" is the kernel's name; keep the policy's own
+        return result
     from .session import SessionCore
 
     n = int(patient_idx.shape[0])

@@ -24,6 +24,6 @@ evaluate:
     - ../patients/patterns/struggling_day.yaml
     - ../patients/patterns/slow_decline.yaml
     - ../patients/patterns/linear.yaml
-  policies: [fixed, heuristic, oracle]
+  policies: [fixed, heuristic, oracle, belief, ../policies/rich_q.yaml]
   episodes: 300
   seed: 7

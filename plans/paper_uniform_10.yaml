@@ -19,6 +19,16 @@ feedback: after_block            # "How did you find that exercise?" after each 
 evaluate:
   patients: [../patients]        # the three Table I tolerance groups
   patterns: [../patients/patterns]   # the six daily performance patterns
-  policies: [fixed, random, heuristic, oracle]
+  # Built-in rules, the model-based belief policy, and learned agents (trained once by
+  # physio run and cached by config hash): the paper's state with Q-learning and with PPO,
+  # and a richer state with Q-learning.
+  policies:
+    - fixed
+    - heuristic
+    - oracle
+    - belief
+    - ../policies/paper_q.yaml
+    - ../policies/paper_ppo.yaml
+    - ../policies/rich_q.yaml
   episodes: 500                  # paper: 500 sessions per profile combination
   seed: 0

@@ -19,6 +19,6 @@ feedback: after_block
 evaluate:
   patients: [../patients]
   patterns: [../patients/patterns]
-  policies: [fixed, heuristic, oracle]
+  policies: [fixed, heuristic, oracle, belief, ../policies/rich_q.yaml]
   episodes: 300
   seed: 11

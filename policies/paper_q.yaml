@@ -24,6 +24,10 @@ algorithm:
   steps: 1000000                 # set-steps (about 55,555 sessions)
   gamma: 0.9
   learning_rate: inverse_visits
+  # A floor on the 1/visits step size: without it, early (badly biased) bootstrapped
+  # targets are averaged in for ever; measured over training seeds 0-3 at 1M steps:
+  # 12.86-13.06 without the floor, 13.23-13.51 with it (docs/learning.md).
+  min_learning_rate: 0.05
   epsilon: {start: 1.0, end: 0.05, decay_fraction: 0.5}
 train:
   plan: ../plans/paper_uniform_10.yaml

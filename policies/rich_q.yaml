@@ -10,12 +10,13 @@
 #   last_capped  2          did the patient do every instructed rep last set? If not, the
 #                           achieved reps ARE the day's baseline; if so, the baseline is at
 #                           least the instruction (the paper's state cannot tell these apart)
-#   last_pe_band 5          the last PE answer (asked after each block): none yet, < 2,
-#                           2-4, 4-6, >= 6 (Borg CR10); it tells how far off the last
-#                           block's final instruction was
+#   last_pe_band 8          the last PE answer (asked after each block): none yet, < 1,
+#                           1-2, 2-2.9, exactly 3 (the instruction matched), 3.1-5, 5-7,
+#                           >= 7 (Borg CR10). With the tolerance known, the band tells how
+#                           many reps over or under the block's last instruction was
 #
-# 18 x 3 x 12 x 2 x 5 = 6,480 states x 15 actions: a Q-table of 97,200 entries, learned in
-# 10 million set-steps (about 555,000 sessions) inside numba in a few seconds.
+# 18 x 3 x 12 x 2 x 8 = 10,368 states x 15 actions: a Q-table of 155,520 entries, learned
+# in 20 million set-steps (about 1.1 million sessions) inside numba in about 4 seconds.
 # Measured results against the paper's state, belief and oracle: docs/learning.md.
 kind: policy
 name: rich_q
@@ -33,11 +34,11 @@ state:
       bin_pct: 10
     - kind: last_capped
     - kind: last_pe_band
-      edges: [2.0, 4.0, 6.0]     # "light", "moderate", "somewhat hard", "hard"
+      edges: [1.0, 2.0, 2.9, 3.1, 5.0, 7.0]
 actions: {min: -0.7, max: 0.7, step: 0.1}
 algorithm:
   kind: q_learning
-  steps: 10000000                # 10M set-steps; 6,480 states need many more visits than 648
+  steps: 20000000                # 20M set-steps; 10,368 states need many more visits than 648
   gamma: 0.5                     # sessions reward every set; a short horizon learns faster
   learning_rate: inverse_visits
   min_learning_rate: 0.05        # floor: 1/visits alone freezes early, biased bootstraps

@@ -13,22 +13,25 @@ from physio_dsl.atomic import write_lines_atomic
 from physio_dsl.cli import main
 
 ROOT = Path(__file__).resolve().parent.parent
-PLAN = ROOT / "plans" / "early_mobility.yaml"
+PLAN = ROOT / "tests" / "data" / "valid" / "run_plan.yaml"
 PNG = b"\x89PNG\r\n\x1a\n"
 
 
 @pytest.fixture(scope="module")
 def report(tmp_path_factory, jit):
     out = tmp_path_factory.mktemp("reports")
-    assert main(["run", str(PLAN), "--out", str(out), "--episodes", "6", "--jobs", "1"]) == 0
-    return out / "early_mobility"
+    assert main(["run", str(PLAN), "--out", str(out), "--jobs", "1"]) == 0
+    return out / "run_test_plan"
 
 
 def test_every_report_file_is_present_and_readable(report):
     summary = json.loads((report / "summary.json").read_text())
     assert summary["schema_version"] == 1
-    assert [p["name"] for p in summary["policies"]] == ["fixed", "heuristic", "oracle"]
-    rows = 3 * (2 * 3) * 6 * 18  # policies x cells x episodes x sets
+    assert [p["name"] for p in summary["policies"]] == ["fixed", "heuristic", "oracle", "tiny_q"]
+    learned = summary["policies"][3]
+    assert learned["kind"] == "learned" and learned["algorithm"] == "q_learning"
+    assert (report / learned["artifact"] / "meta.json").is_file()
+    rows = 4 * (2 * 2) * 6 * 18  # policies x cells x episodes x sets
     csv_bytes = (report / "sets.csv").read_bytes()
     assert csv_bytes.startswith(b"\xef\xbb\xbf")
     csv = pd.read_csv(report / "sets.csv", encoding="utf-8-sig")
@@ -64,20 +67,29 @@ def test_summary_agrees_with_the_logs(report):
 
 
 def test_same_seed_gives_the_same_summary_numbers(report, tmp_path):
-    assert main(["run", str(PLAN), "--out", str(tmp_path), "--episodes", "6", "--jobs", "1"]) == 0
-    again = json.loads((tmp_path / "early_mobility" / "summary.json").read_text())
+    assert main(["run", str(PLAN), "--out", str(tmp_path), "--jobs", "1"]) == 0
+    again = json.loads((tmp_path / "run_test_plan" / "summary.json").read_text())
     first = json.loads((report / "summary.json").read_text())
     assert again["policies"] == first["policies"]
 
 
+def test_cached_policies_are_reused_and_force_retrains(report, capsys):
+    out = report.parent
+    assert main(["run", str(PLAN), "--out", str(out), "--jobs", "1"]) == 0
+    assert "tiny_q: reusing" in capsys.readouterr().err
+    assert main(["run", str(PLAN), "--out", str(out), "--jobs", "1", "--force"]) == 0
+    assert "tiny_q: reusing" not in capsys.readouterr().err
+
+
 def test_a_broken_plan_fails_alone(jit, tmp_path, capsys):
     broken = ROOT / "tests" / "data" / "invalid" / "zero_reps.yaml"
-    code = main(["run", str(broken), str(PLAN), "--out", str(tmp_path), "--episodes", "2",
-                 "--jobs", "2"])
+    code = main(
+        ["run", str(broken), str(PLAN), "--out", str(tmp_path), "--episodes", "2", "--jobs", "2"]
+    )
     assert code == 1
     err = capsys.readouterr().err
     assert "zero_reps.yaml:18:12: goal_reps: must be at least 1, got 0" in err
-    assert json.loads((tmp_path / "early_mobility" / "summary.json").read_text())["policies"]
+    assert json.loads((tmp_path / "run_test_plan" / "summary.json").read_text())["policies"]
 
 
 def test_an_interrupted_write_keeps_the_old_file(tmp_path):
@@ -101,6 +113,7 @@ def test_run_and_eval_report_the_same_numbers(report):
     summary = json.loads((report / "summary.json").read_text())
     bundle = load_plan(PLAN)
     for policy in summary["policies"]:
-        ev = evaluate_policy(bundle, policy["name"], 6, seed=bundle.plan.evaluate.seed).to_json()
+        name = policy["name"] if policy["kind"] == "builtin" else report / policy["artifact"]
+        ev = evaluate_policy(bundle, str(name), 6, seed=bundle.plan.evaluate.seed).to_json()
         assert ev["mean_episode_reward"] == policy["mean_episode_reward"]
         assert [c["mean_pe"] for c in ev["cells"]] == [c["mean_pe"] for c in policy["cells"]]

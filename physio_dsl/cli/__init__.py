@@ -9,20 +9,20 @@ from __future__ import annotations
 import os
 import sys
 
-
 from ..errors import InvalidDocument, PhysioError
-from .app import app
-from .console import err_console
 
 # Importing the command modules registers their commands on ``app``.
 from . import bench as _bench  # noqa: E402,F401
 from . import eval_cmd as _eval  # noqa: E402,F401
 from . import perception as _perception  # noqa: E402,F401
+from . import run as _run  # noqa: E402,F401
 from . import schema_cmd as _schema  # noqa: E402,F401
 from . import sim as _sim  # noqa: E402,F401
 from . import train as _train  # noqa: E402,F401
 from . import tui as _tui  # noqa: E402,F401
 from . import validate as _validate  # noqa: E402,F401
+from .app import app
+from .console import err_console
 
 __all__ = ["app", "main"]
 
@@ -62,4 +62,3 @@ def main(argv: list[str] | None = None) -> int:
 def entry() -> None:
     """Console-script entry point."""
     sys.exit(main())
-

@@ -19,13 +19,16 @@ def bench(
         1.5, "--seconds", min=0.1, max=60.0, help="Time per measurement."
     ),
     json_out: bool = typer.Option(False, "--json", help="Print the figures as JSON on stdout."),
+    train: bool = typer.Option(
+        True, "--train/--no-train", help="Also time Q-learning against PPO (needs torch)."
+    ),
 ) -> None:
-    """Kernel vs pure-Python gymnasium twin set-steps per second, and JIT compile times."""
+    """Kernel vs pure-Python gymnasium twin, JIT times, and Q-learning vs PPO throughput."""
     from rich.table import Table
 
     from ..bench import run_all, shipped_plan_path
 
-    figures = run_all(plan or shipped_plan_path(), seconds)
+    figures = run_all(plan or shipped_plan_path(), seconds, train)
     if json_out:
         print_json(figures)
     table = Table(title="physio bench")
@@ -34,5 +37,6 @@ def bench(
     table.add_column("value", justify="right")
     for section, values in figures.items():
         for key, value in values.items():
-            table.add_row(section, key, f"{value:,.3f}" if value < 1000 else f"{value:,.0f}")
+            shown = f"{value:,.3f}" if abs(value) < 1000 else f"{value:,.0f}"
+            table.add_row(section, key, shown)
     err_console.print(table)

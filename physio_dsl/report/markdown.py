@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from pathlib import Path
 from typing import Any
 
 __all__ = ["report_markdown"]
@@ -17,9 +18,14 @@ Why our numbers can differ from the paper's:
   DESIGN.md's formula (Table I anchors at one rep, linear to 0 or 10 at five reps).
 - **One agent, one seed.** The paper reports a single trained PPO agent; ours is trained with
   the configured seed, and PPO results vary between seeds.
-- **Our policy sees the same state as the paper's** (set, tolerance, running-average reps),
-  so it cannot tell "stopped at the instructed reps" from "at capacity"; where the paper's
-  agent is closer to the baseline, its training may simply have found a different optimum.
+- **Which way to err.** The paper's state cannot tell "stopped at the instruction" from
+  "at capacity", so an agent on it must guess whether to err above or below the hidden
+  baseline (the oracle's difference is 0). Eq. 2 penalises a rep too many (PE rises by
+  1.4-3.0 per rep above the baseline) more than a rep too few, so our agents lean below;
+  the paper's agent leaned above, over-instructing struggling patients by about a rep.
+- **Training plan.** Learned policies are trained on the plan their config names; on a
+  plan with other goals (the complex plan's 7 and 9 reps) a 10% state bin is a different
+  number of reps than in training.
 """
 
 
@@ -38,7 +44,11 @@ def _policy_table(summary: dict[str, Any]) -> list[str]:
     lines = [head, "|" + "---|" * (3 + len(tolerances))]
     for p in summary["policies"]:
         per_tol = " | ".join(_f(g["mean_episode_reward"]) for g in p["tolerances"])
-        kind = p["kind"] if p["kind"] == "builtin" else f"learned ({p['algorithm']})"
+        kind = (
+            p["kind"]
+            if p["kind"] == "builtin"
+            else f"learned ({p['algorithm']}, trained on {Path(p['trained_on']).stem})"
+        )
         lines.append(f"| {p['name']} | {kind} | {_f(p['mean_episode_reward'])} | {per_tol} |")
     return lines
 
@@ -58,19 +68,37 @@ def _cell_tables(policy: dict[str, Any]) -> list[str]:
     return [*lines, ""]
 
 
+_CLOSE = {"mean_episode_reward": 0.5, "mean_instructed_minus_baseline": 0.25, "mean_pe": 0.3}
+
+
+def _verdict(measure: str, diff: float) -> str:
+    if abs(diff) <= _CLOSE[measure]:
+        return "close"
+    if measure == "mean_instructed_minus_baseline":
+        return "ours instructs fewer" if diff < 0 else "ours instructs more"
+    return "ours lower" if diff < 0 else "ours higher"
+
+
 def _comparison(summary: dict[str, Any]) -> list[str]:
     rows = summary["paper_comparison"]
-    names = [p["name"] for p in summary["policies"] if p["name"] != "random"]
+    learned = [p["name"] for p in summary["policies"] if p["kind"] == "learned"]
+    context = [
+        n for n in ("belief", "heuristic") if any(p["name"] == n for p in summary["policies"])
+    ]
+    names = learned + context
+    primary = "paper_ppo" if "paper_ppo" in learned else (names[0] if names else None)
     lines = [
         "## Beside the paper",
         "",
         "Every number of the paper's Results section that this plan reproduces, with ours",
-        "(value and difference, ours − paper). The paper's agent is PPO trained 100,000 steps;",
-        "`paper_ppo` is our run of the same set-up.",
+        "(value, and in brackets ours − paper). The paper's agent is PPO trained for 100,000",
+        f"steps on the paper's state; our run of that set-up is `{primary}`, and the verdict",
+        "column compares it (close: within 0.5 reward, 0.25 reps or 0.3 PE).",
         "",
-        "| measure | pattern | tolerance | paper | " + " | ".join(names) + " |",
-        "|---|---|---|---|" + "---|" * len(names),
+        "| measure | pattern | tolerance | paper | " + " | ".join(names) + " | verdict |",
+        "|---|---|---|---|" + "---|" * (len(names) + 1),
     ]
+    verdicts = []
     for row in rows:
         cells = []
         for name in names:
@@ -78,12 +106,52 @@ def _comparison(summary: dict[str, Any]) -> list[str]:
             cells.append(
                 "—" if ours is None else f"{_f(ours['value'])} ({ours['difference']:+.2f})"
             )
+        main = row["ours"].get(primary) if primary else None
+        verdict = _verdict(row["measure"], main["difference"]) if main else "—"
+        if main:
+            verdicts.append((row, main, verdict))
         lines.append(
             f"| {row['label']} | {row['pattern'] or 'all'} | {row['tolerance'] or 'all'} | "
-            f"{_f(row['paper'])} | " + " | ".join(cells) + " |"
+            f"{_f(row['paper'])} | " + " | ".join(cells) + f" | {verdict} |"
         )
+    training = next(
+        (p.get("final_training_reward") for p in summary["policies"] if p["name"] == primary),
+        None,
+    )
+    lines.append("")
+    if training is not None:
+        lines.append(
+            f"The paper's 13.8 is the average episode reward of its agent; `{primary}`'s own "
+            f"average over its last training episodes was {_f(training)}, and its evaluation "
+            "above is over the fixed evaluation cohort and seed."
+        )
+        lines.append("")
+    if verdicts:
+        close = sum(1 for _, _, v in verdicts if v == "close")
+        worst = sorted(verdicts, key=lambda t: -abs(t[1]["difference"]) / _CLOSE[t[0]["measure"]])
+        lines += [
+            "In plain words:",
+            "",
+            f"- `{primary}` is close to the paper on {close} of {len(verdicts)} numbers.",
+        ]
+        reps = [(r, m) for r, m, _ in verdicts if r["measure"] == "mean_instructed_minus_baseline"]
+        if reps:
+            nearer = sum(1 for r, m in reps if abs(m["value"]) < abs(r["paper"]))
+            lines.append(
+                f"- On {nearer} of {len(reps)} instructed − baseline numbers ours is nearer "
+                "the patient's hidden baseline than the paper's agent was."
+            )
+        for row, main, verdict in worst[:4]:
+            if verdict == "close":
+                break
+            lines.append(
+                f"- {row['label']}, {row['pattern'] or 'all patterns'}, "
+                f"{row['tolerance'] or 'all'} tolerance: paper {_f(row['paper'])}, ours "
+                f"{_f(main['value'])} ({verdict})."
+            )
+        lines.append("")
     noise = sorted(set(summary["noise_sd"].values()))
-    return [*lines, "", _WHY_DIFFERENT.format(noise=", ".join(_f(x, 1) for x in noise)), ""]
+    return [*lines, _WHY_DIFFERENT.format(noise=", ".join(_f(x, 1) for x in noise)), ""]
 
 
 def report_markdown(summary: dict[str, Any]) -> str:
@@ -116,6 +184,10 @@ def report_markdown(summary: dict[str, Any]) -> str:
         "`oracle` knows each patient's hidden capacity and marks the ceiling.",
         "",
         *_policy_table(summary),
+        "",
+        "A learned policy trained on another plan meets this plan's goals for the first time",
+        "here: its state is in % of goal, so it runs, but a 10% bin is a different number of",
+        "reps when the goals differ, and it may do worse than on the plan it was trained on.",
         "",
         "![reward per policy and cell](figures/reward_by_cell.png)",
         "",

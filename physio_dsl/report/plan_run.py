@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import os
 from collections.abc import Callable
 from pathlib import Path
 from typing import Any
@@ -79,11 +80,18 @@ def evaluate_plan(
                 noise_sd=ev.noise_sd,
             )
             policy = resolve_policy(art.artifact, model)
+            from ..agents.artifacts import read_meta
+
+            meta = read_meta(art.artifact)
+            entry.update(
+                final_training_reward=meta.get("final_training_reward"),
+                training_steps=meta.get("steps"),
+            )
             entry.update(
                 kind="learned",
                 algorithm=art.algorithm,
                 config=str(ref.path),
-                artifact=str(art.artifact),
+                artifact=os.path.relpath(art.artifact, folder),
                 config_hash=art.config_hash,
                 trained_on=str(art.training_plan),
             )

@@ -9,8 +9,8 @@ from __future__ import annotations
 from pydantic import BaseModel
 
 from .common import EXERCISES, MODES, PAPER_PATTERNS, TOLERANCES, StrictModel
-from .pattern import PerformancePattern
 from .patient import PatientProfile
+from .pattern import PerformancePattern
 from .perception import ExerciseCatalogue
 from .plan import BUILTIN_POLICIES, EvaluateSpec, ExercisePlan
 from .policy import ActionSpec, PolicyConfig, StateSpec
