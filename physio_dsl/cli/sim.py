@@ -31,7 +31,7 @@ def sim(
     ),
     seed: int | None = typer.Option(None, "--seed", min=0, help="Run seed (default: the plan's)."),
     noise: float | None = typer.Option(
-        None, "--noise", min=0.0, max=10.0, help="Override baseline noise (sd, reps)."
+        None, "--noise-sd", min=0.0, max=10.0, help="Override baseline noise (sd, reps)."
     ),
     reward: Path | None = typer.Option(None, "--reward", help="Reward file (default: Eq. 2)."),
     out: Path | None = typer.Option(None, "--out", help="JSONL file to write (default: stdout)."),
