@@ -15,6 +15,7 @@ import torch
 from rich.console import Console
 from stable_baselines3 import PPO
 from stable_baselines3.common.callbacks import BaseCallback, CallbackList, EvalCallback
+from stable_baselines3.common.logger import Logger
 
 from ..compile import CompiledModel
 from ..env.vector import make_vec_env
@@ -118,6 +119,8 @@ def train_ppo(
         device="cpu",
         verbose=0,
     )
+    # SB3's default logger makes an empty /tmp/SB3-<date> folder per run; log nowhere.
+    agent.set_logger(Logger(folder=None, output_formats=[]))
     log = _EpisodeLog()
     callbacks: list[BaseCallback] = [log]
     if progress:
