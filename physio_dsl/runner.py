@@ -13,7 +13,6 @@ from __future__ import annotations
 import math
 import os
 import tempfile
-import zlib
 from collections.abc import Iterator
 from dataclasses import dataclass
 from pathlib import Path
@@ -25,6 +24,19 @@ from .compile import CompiledModel, compile_model
 from .errors import PhysioError
 from .loader import PlanBundle, load_document, load_plan
 from .policies import Policy, resolve_policy
+from .robot_media import (
+    BORG_CR10,
+    DEMO_MODE,
+    DEMONSTRATION,
+    EXERCISE_NAME,
+    MODE_HINT,
+    PROP_NAME,
+    QUESTIONS,
+    VIEWS,
+    animation_frames,
+    borg_label,
+    stable_pick,
+)
 from .schema import (
     EXERCISES,
     TOLERANCES,
@@ -53,137 +65,6 @@ __all__ = [
     "find_pattern",
     "find_patient",
 ]
-
-# Borg CR10 verbal anchors (value, label); a score takes the label of the anchor at or below it.
-BORG_CR10: tuple[tuple[float, str], ...] = (
-    (0.0, "nothing at all"),
-    (0.5, "very, very light"),
-    (1.0, "very light"),
-    (2.0, "light"),
-    (3.0, "moderate"),
-    (4.0, "somewhat hard"),
-    (5.0, "hard"),
-    (7.0, "very hard"),
-    (10.0, "maximal"),
-)
-
-QUESTIONS: tuple[str, ...] = (
-    "How did you find that exercise?",
-    "How did that feel for you?",
-    "How hard was that, from nothing at all to maximal?",
-    "How are you finding it so far?",
-    "How did you find those sets?",
-    "Was that okay for you? How did it feel?",
-)
-
-_EXERCISE_NAME = {
-    "abduction": "arm abduction",
-    "flexion": "arm flexion",
-    "rotation": "arm rotation",
-}
-_MODE_HINT = {
-    "assistive": "help the movement with your other arm or a stick",
-    "active": "use only your affected arm",
-    "resistive": "work against the resistance band",
-}
-_DEMONSTRATION = {
-    "abduction": "right arm lifts sideways 0° → 90° → 150°, elbow straight, then lowers",
-    "flexion": "right arm lifts forward 0° → 90° → 160°, elbow straight, then lowers",
-    "rotation": "right elbow bent 90° at the side, forearm turns out 0° → 45° → 80° and back",
-}
-_DEMO_MODE = {
-    "assistive": "the left hand helps it along",
-    "active": "the left arm stays still",
-    "resistive": "slowly, as if against a band",
-}
-
-
-def borg_label(pe: float) -> str:
-    """The Borg CR10 verbal label of a score (the anchor at or below it)."""
-    label = BORG_CR10[0][1]
-    for value, name in BORG_CR10:
-        if pe + 1e-9 >= value:
-            label = name
-    return label
-
-
-def _pick(n: int, *keys: object) -> int:
-    """A stable index in ``0..n-1`` from ``keys`` (same inputs, same pick, on every run)."""
-    return zlib.crc32("/".join(str(k) for k in keys).encode()) % n
-
-
-# ---------------------------------------------------------------------------------------
-# On-screen animation: a 15 x 6 stick figure, one view per exercise, the affected (right)
-# arm drawn per frame, and the mode's prop drawn as a line from an anchor to the hand.
-
-_VIEWS: dict[str, tuple[str, tuple[str, ...]]] = {
-    "abduction": (
-        "front view",
-        ("", "       O", "      /|", "     / |", "      / \\", "     /   \\"),
-    ),
-    "flexion": ("side view", ("", "       O", "       |", "       |", "       |", "       |_")),
-    "rotation": ("top view", ("", "", "  .---(O)---", "  |", "  |", "")),
-}
-# Affected-arm cells (row, col, char) per frame: start, middle, end of the movement.
-_ARM: dict[str, tuple[tuple[tuple[int, int, str], ...], ...]] = {
-    "abduction": (
-        ((2, 8, "\\"), (3, 9, "\\")),
-        ((2, 8, "-"), (2, 9, "-"), (2, 10, "-"), (2, 11, "-")),
-        ((1, 9, "/"), (0, 10, "/")),
-    ),
-    "flexion": (
-        ((3, 8, "\\"), (4, 8, "|")),
-        ((2, 8, "-"), (2, 9, "-"), (2, 10, "-"), (2, 11, "-")),
-        ((1, 8, "/"), (0, 8, "|")),
-    ),
-    "rotation": (
-        ((2, 12, "."), (3, 12, "|"), (4, 12, "|")),
-        ((2, 12, "."), (3, 13, "\\"), (4, 14, "\\")),
-        ((2, 12, "."), (2, 13, "-"), (2, 14, "-")),
-    ),
-}
-# Where the prop starts: the other hand (stick) for assistive, a fixed point (band) for
-# resistive; it runs to the affected hand.
-_PROP_ANCHOR: dict[str, dict[str, tuple[int, int]]] = {
-    "assistive": {"abduction": (3, 5), "flexion": (3, 6), "rotation": (4, 2)},
-    "resistive": {"abduction": (5, 9), "flexion": (5, 10), "rotation": (5, 10)},
-}
-_PROP_CHAR = {"assistive": "=", "resistive": "~"}
-_PROP_NAME = {"assistive": "with a stick", "active": "arm only", "resistive": "with a band"}
-FRAME_WIDTH = 15
-FRAME_HEIGHT = 6
-
-
-def animation_frames(exercise: str, mode: str) -> tuple[tuple[str, ...], ...]:
-    """The looped animation of an exercise in a mode: frames of ``FRAME_HEIGHT`` lines."""
-    if exercise not in _VIEWS or mode not in _PROP_NAME:
-        raise PhysioError(f"no animation for {mode} {exercise}")
-    base = _VIEWS[exercise][1]
-    frames = []
-    for arm in _ARM[exercise]:
-        grid = [list(line.ljust(FRAME_WIDTH)) for line in base]
-        for r, c, ch in arm:
-            grid[r][c] = ch
-        if mode in _PROP_ANCHOR:
-            hand = arm[-1][:2]
-            _draw_prop(grid, _PROP_ANCHOR[mode][exercise], hand, _PROP_CHAR[mode])
-        frames.append(tuple("".join(row).rstrip() for row in grid))
-    # Down, middle, end, middle: the loop reads as one smooth repetition.
-    return frames[0], frames[1], frames[2], frames[1]
-
-
-def _draw_prop(
-    grid: list[list[str]], start: tuple[int, int], end: tuple[int, int], ch: str
-) -> None:
-    """A straight line of ``ch`` from ``start`` towards ``end``, only over blank cells."""
-    (r0, c0), (r1, c1) = start, end
-    steps = max(abs(r1 - r0), abs(c1 - c0))
-    for i in range(steps):
-        r = r0 + round((r1 - r0) * i / steps)
-        c = c0 + round((c1 - c0) * i / steps)
-        if grid[r][c] == " ":
-            grid[r][c] = ch
-
 
 # ---------------------------------------------------------------------------------------
 # What the walkthrough shows.
@@ -506,7 +387,7 @@ class SessionRunner:
     def _instruction(self, reps: int, index: int, action: float, source: str) -> Instruction:
         slot = self._layout[self.core.t]
         mode, exercise, set_in_block = slot.mode, slot.exercise, slot.set_in_block
-        name = _EXERCISE_NAME[exercise]
+        name = EXERCISE_NAME[exercise]
         plural = "rep" if reps == 1 else "reps"
         return Instruction(
             set_number=slot.set_number,
@@ -524,11 +405,11 @@ class SessionRunner:
             instructed_reps=reps,
             source=source,
             spoken=f"Do {reps} {plural} of {mode} {name}.",
-            caption=f"{reps} × {mode.capitalize()} {name} — {_MODE_HINT[mode]}",
-            view=_VIEWS[exercise][0],
-            prop=_PROP_NAME[mode],
+            caption=f"{reps} × {mode.capitalize()} {name} — {MODE_HINT[mode]}",
+            view=VIEWS[exercise][0],
+            prop=PROP_NAME[mode],
             frames=animation_frames(exercise, mode),
-            demonstration=f"{_DEMONSTRATION[exercise]}; {_DEMO_MODE[mode]} ({reps}×).",
+            demonstration=f"{DEMONSTRATION[exercise]}; {DEMO_MODE[mode]} ({reps}×).",
             action_string=action_string(mode, exercise, set_in_block, reps),
         )
 
@@ -589,7 +470,7 @@ class SessionRunner:
         question = answer = None
         if outcome.pe_asked:
             block = instruction.block
-            question = QUESTIONS[_pick(len(QUESTIONS), self.seed, block, "question")]
+            question = QUESTIONS[stable_pick(len(QUESTIONS), self.seed, block, "question")]
             answer = typed if typed is not None else self._answer(pe, outcome.set_number)
         reply = PatientReply(
             achieved_reps=outcome.achieved_reps,
@@ -608,7 +489,9 @@ class SessionRunner:
     def _answer(self, pe: float, set_number: int) -> str:
         for band in self.patient.answers:
             if pe <= band.up_to + 1e-9:
-                return band.answers[_pick(len(band.answers), self.seed, set_number, band.up_to)]
+                return band.answers[
+                    stable_pick(len(band.answers), self.seed, set_number, band.up_to)
+                ]
         return f"It felt {borg_label(pe)}."
 
     # -- history and the log -----------------------------------------------------------
