@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from ..errors import PhysioError
+from ..errors import InvalidDocument, PhysioError
 from ..loader import PlanBundle, load_document, pattern_fits_plan
 from ..schema import PatientProfile, PerformancePattern, RewardSpec
 
@@ -17,7 +17,7 @@ def pick_patients(bundle: PlanBundle, choice: str | None) -> list[PatientProfile
         return [load_document(choice, expected="patient").model]
     try:
         return [bundle.patient(choice)]
-    except Exception:
+    except InvalidDocument:
         known = ", ".join(p.id for p in bundle.patients)
         raise PhysioError(
             f"--patient '{choice}' is neither a patient file nor in the plan's cohort ({known})"
@@ -36,7 +36,7 @@ def pick_patterns(bundle: PlanBundle, choice: str | None) -> list[PerformancePat
         return [pattern]
     try:
         return [bundle.pattern(choice)]
-    except Exception:
+    except InvalidDocument:
         known = ", ".join(p.id for p in bundle.patterns)
         raise PhysioError(
             f"--pattern '{choice}' is neither a pattern file nor in the plan's cohort ({known})"
