@@ -104,11 +104,22 @@ class EvaluationResult:
 
 
 def plan_model(
-    bundle: PlanBundle, state: StateSpec | None = None, actions: ActionSpec | None = None
+    bundle: PlanBundle,
+    state: StateSpec | None = None,
+    actions: ActionSpec | None = None,
+    perception: bool = True,
 ) -> CompiledModel:
-    """The plan's evaluation model: its cohort and reward, with the given state/actions."""
+    """The plan's evaluation model: its cohort, reward and declared perception error, with
+    the given state/actions (``perception=False``: perfect perception instead)."""
+    ev = bundle.plan.evaluate
     return compile_model(
-        bundle.plan, bundle.patients, bundle.patterns, bundle.reward, state, actions
+        bundle.plan,
+        bundle.patients,
+        bundle.patterns,
+        bundle.reward,
+        state,
+        actions,
+        perception=ev.perception if perception else None,
     )
 
 
@@ -122,7 +133,8 @@ def evaluate_policy(
     """Evaluate ``policy`` with ``episodes_per_cell`` sessions in every cohort cell.
 
     A :class:`PlanBundle` is compiled with the paper's state and actions and its own
-    ``evaluate.noise_sd``; pass a :class:`CompiledModel` for another state or action set.
+    ``evaluate.noise_sd`` and ``evaluate.perception``; pass a :class:`CompiledModel` for
+    another state or action set.
     ``policy`` may be a name or an artifact path (see :func:`resolve_policy`).
     """
     if episodes_per_cell < 1:

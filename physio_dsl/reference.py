@@ -27,6 +27,7 @@ from .schema.pattern import (
 )
 from .schema.policy import ActionSpec, AvgRepsFeature, LastPEBandFeature, StateSpec
 from .schema.reward import ExpressionTerm, PEDeviationTerm, RepsRatioTerm, RewardSpec
+from .schema.sensing import PerceptionSpec
 
 __all__ = [
     "SplitMix",
@@ -37,13 +38,14 @@ __all__ = [
     "eval_expression",
     "baselines",
     "state_code",
+    "perceive",
     "run_session",
     "ReferenceSessionEnv",
 ]
 
 MASK = (1 << 64) - 1
 GOLDEN = 0x9E3779B97F4A7C15
-STREAM_PATIENT, STREAM_POLICY = 1, 2
+STREAM_PATIENT, STREAM_POLICY, STREAM_PERCEPTION = 1, 2, 3
 
 
 def _mix(z: int) -> int:
@@ -339,6 +341,35 @@ def state_code(
     return code
 
 
+def perceive(
+    spec: PerceptionSpec | None, rng: SplitMix, achieved: int, pe: float, asked: bool
+) -> tuple[int, float | None]:
+    """(reps counted, PE heard or None) through the declared perception error.
+
+    Draws, in order: a uniform per achieved rep when reps can be missed, one for an extra
+    count when one can happen; when asked, one for "not understood" when that can happen
+    and a Box-Muller normal when the score has a spread. ``None`` spec: the truth, exactly.
+    """
+    if spec is None:
+        return achieved, (pe if asked else None)
+    counted = achieved
+    if spec.reps.miss_rate > 0:
+        counted -= sum(1 for _ in range(achieved) if rng.uniform() < spec.reps.miss_rate)
+    if spec.reps.extra_rate > 0 and rng.uniform() < spec.reps.extra_rate:
+        counted += 1
+    if not asked:
+        return counted, None
+    err = spec.pe
+    if err.unrecognised_rate > 0 and rng.uniform() < err.unrecognised_rate:
+        return counted, None
+    heard = pe + err.bias
+    if err.sd > 0:
+        heard += err.sd * rng.normal()
+    if err.round:
+        heard = float(math.floor(heard + 0.5 + 1e-9))
+    return counted, min(max(heard, 0.0), 10.0)
+
+
 def _nearest(actions: list[float], fraction: float) -> int:
     best = 0
     for i, a in enumerate(actions):
@@ -360,8 +391,13 @@ def run_session(
     actions: ActionSpec | None = None,
     noise_sd: float | None = None,
     q_table: Any = None,
+    perception: PerceptionSpec | None = None,
 ) -> list[dict[str, Any]]:
-    """Simulate one session in pure Python; one dict per set (the kernel's fields)."""
+    """Simulate one session in pure Python; one dict per set (the kernel's fields).
+
+    The policy and the state see the reps counted and the PE heard through ``perception``;
+    the reward uses the true ones.
+    """
     state = state or StateSpec()
     grid = (actions or ActionSpec()).grid()
     goals = plan.goal_per_set()
@@ -369,15 +405,16 @@ def run_session(
     sd = patient.noise_sd if noise_sd is None else noise_sd
     base = baselines(pattern, goals, sd, SplitMix(seed, episode, STREAM_PATIENT))
     policy_rng = SplitMix(seed, episode, STREAM_POLICY)
+    sense_rng = SplitMix(seed, episode, STREAM_PERCEPTION)
     layout = plan.session_layout()
-    achieved: list[int] = [0] * n
+    counted: list[int] = [0] * n
     instructed: list[int] = [0] * n
     last_pe: float | None = None
     heuristic = _nearest(grid, 0.0)
     out = []
     for s in range(n):
         goal = goals[s]
-        code = state_code(state, plan, s, patient.tolerance, achieved, instructed, last_pe)
+        code = state_code(state, plan, s, patient.tolerance, counted, instructed, last_pe)
 
         def outcome(
             a: float, s: int = s, goal: int = goal
@@ -408,14 +445,15 @@ def run_session(
         asked = plan.feedback == "after_set" or (
             plan.feedback == "after_block" and layout[s][3] == plan.sets_per_block - 1
         )
-        instructed[s], achieved[s] = ins, ach
-        if asked:
-            last_pe = pe
-        if ach < ins:
-            heuristic = _nearest(grid, ach / goal - 1.0)
-        elif asked and pe >= 6.0:
+        seen, heard = perceive(perception, sense_rng, ach, pe, asked)
+        instructed[s], counted[s] = ins, seen
+        if heard is not None:
+            last_pe = heard
+        if seen < ins:
+            heuristic = _nearest(grid, seen / goal - 1.0)
+        elif heard is not None and heard >= 6.0:
             heuristic = max(heuristic - 1, 0)
-        elif asked and pe <= 2.0:
+        elif heard is not None and heard <= 2.0:
             heuristic = min(heuristic + 1, len(grid) - 1)
         out.append(
             {
@@ -428,6 +466,8 @@ def run_session(
                 "achieved_reps": ach,
                 "pe_score": pe,
                 "pe_asked": asked,
+                "observed_reps": seen,
+                "reported_pe": heard,
                 "reward": r,
                 "terms": terms,
                 "state": code,

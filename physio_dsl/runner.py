@@ -538,6 +538,8 @@ class SessionRunner:
                 "achieved_reps": o.achieved_reps,
                 "pe_score": o.pe_score,
                 "pe_asked": o.pe_asked,
+                "observed_reps": o.observed_reps,
+                "reported_pe": o.reported_pe,
                 "reward": o.reward,
             }
             for name, value in o.terms.items():

@@ -4,6 +4,9 @@ The gymnasium environment, the TUI's session runner and the model-based policies
 sessions through :class:`SessionCore`, so there is one implementation of the patient model
 (the kernels) whether a session runs in a batch or one key press at a time. A core run
 with a built-in policy reproduces :func:`physio_dsl.simulate.simulate` bit for bit.
+
+The robot's state, rules and models see what it perceived (``observed`` reps, ``reported``
+PE, drawn from the model's declared perception error); rewards use what really happened.
 """
 
 from __future__ import annotations
@@ -22,7 +25,14 @@ from .kernels.episode import (
 )
 from .kernels.expression import N_VARIABLES, STACK_SIZE
 from .kernels.model import achieved_reps, instructed_reps, pe_score, sample_baselines, set_reward
-from .kernels.rng import STREAM_PATIENT, STREAM_POLICY, next_index, stream_state
+from .kernels.rng import (
+    STREAM_PATIENT,
+    STREAM_PERCEPTION,
+    STREAM_POLICY,
+    next_index,
+    stream_state,
+)
+from .kernels.sensing import observe_reps, report_pe
 from .kernels.state import encode_state, feature_code
 from .schema import EXERCISES, MODES, TOLERANCES
 
@@ -49,6 +59,8 @@ class SetOutcome:
     reward: float
     terms: dict[str, float] = field(default_factory=dict)
     state: int = 0
+    observed_reps: int = 0  # reps the robot counted
+    reported_pe: float | None = None  # PE the robot heard; None: not asked or not understood
 
 
 class SessionCore:
@@ -89,9 +101,15 @@ class SessionCore:
         self._policy_rng = np.uint64(
             stream_state(np.uint64(seed), np.uint64(episode), np.uint64(STREAM_POLICY))
         )
+        self._perception_rng = np.uint64(
+            stream_state(np.uint64(seed), np.uint64(episode), np.uint64(STREAM_PERCEPTION))
+        )
         self.instructed = np.zeros(n, dtype=np.int64)
         self.achieved = np.zeros(n, dtype=np.int64)
         self.pe = np.zeros(n, dtype=np.float64)
+        # What the robot perceived: counted reps, and the PE heard (NaN: none heard).
+        self.observed = np.zeros(n, dtype=np.int64)
+        self.reported = np.full(n, np.nan, dtype=np.float64)
         self.last_pe = float("nan")
         self.t = 0
         self.outcomes: list[SetOutcome] = []
@@ -129,7 +147,7 @@ class SessionCore:
                 m.session,
                 self.t,
                 int(m.cohort.tolerance[self.patient]),
-                self.achieved,
+                self.observed,
                 self.instructed,
                 self.last_pe,
             )
@@ -143,7 +161,7 @@ class SessionCore:
         return {
             name: int(
                 feature_code(
-                    m.state, f, m.session, self.t, tol, self.achieved, self.instructed, self.last_pe
+                    m.state, f, m.session, self.t, tol, self.observed, self.instructed, self.last_pe
                 )
             )
             for f, name in enumerate(m.feature_names)
@@ -243,6 +261,16 @@ class SessionCore:
         )
         return instructed, ach, score, r, terms
 
+    def _perceive(self, achieved: int, pe: float, asked: bool) -> tuple[int, float]:
+        """(counted reps, heard PE or NaN) through the declared perception error."""
+        p = self.model.perception
+        rng, seen = observe_reps(self._perception_rng, achieved, p.miss_rate, p.extra_rate)
+        rng, heard = report_pe(
+            np.uint64(rng), pe, asked, p.pe_bias, p.pe_sd, p.pe_round, p.unrecognised_rate
+        )
+        self._perception_rng = np.uint64(rng)
+        return int(seen), float(heard)
+
     def step(
         self,
         action_index: int | None = None,
@@ -276,13 +304,17 @@ class SessionCore:
             action_index = -1
         instructed, ach, score, r, terms = self._outcome(instructed, action, achieved, pe)
         asked = bool(m.session.ask_pe[s] == 1)
+        seen, heard = self._perceive(ach, score, asked)
+        understood = heard == heard
         self.instructed[s] = instructed
         self.achieved[s] = ach
         self.pe[s] = score
-        if asked:
-            self.last_pe = score
+        self.observed[s] = seen
+        self.reported[s] = heard
+        if understood:
+            self.last_pe = heard
         self._heuristic = int(
-            heuristic_next(m.actions, self._heuristic, goal, instructed, ach, asked, score)
+            heuristic_next(m.actions, self._heuristic, goal, instructed, seen, understood, heard)
         )
         outcome = SetOutcome(
             set_number=s + 1,
@@ -301,6 +333,8 @@ class SessionCore:
             reward=r,
             terms={name: float(terms[i]) for i, name in enumerate(m.term_names)},
             state=state,
+            observed_reps=seen,
+            reported_pe=heard if understood else None,
         )
         self.outcomes.append(outcome)
         self.t += 1

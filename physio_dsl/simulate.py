@@ -72,6 +72,8 @@ class SimulationResult:
     reward: np.ndarray
     terms: np.ndarray  # [episodes, sets, terms]
     state: np.ndarray
+    observed: np.ndarray  # reps the robot counted
+    reported: np.ndarray  # PE the robot heard; NaN when not asked or not understood
     returns: np.ndarray
 
     @property
@@ -92,6 +94,7 @@ class SimulationResult:
                 exercise = EXERCISES[int(sess.exercise[s])]
                 set_in_block = int(sess.set_in_block[s]) + 1
                 instructed = int(self.instructed[e, s])
+                heard = float(self.reported[e, s])
                 rec: dict[str, Any] = {
                     "episode": e,
                     "set": s + 1,
@@ -112,6 +115,8 @@ class SimulationResult:
                     "achieved_reps": int(self.achieved[e, s]),
                     "pe_score": float(self.pe[e, s]),
                     "pe_asked": bool(self.asked[e, s]),
+                    "observed_reps": int(self.observed[e, s]),
+                    "reported_pe": None if heard != heard else heard,
                     "reward": float(self.reward[e, s]),
                 }
                 for t, name in enumerate(names):
@@ -157,12 +162,15 @@ def simulate(
         "reward": np.zeros((n, s), dtype=np.float64),
         "terms": np.zeros((n, s, t), dtype=np.float64),
         "state": np.zeros((n, s), dtype=np.int64),
+        "observed": np.zeros((n, s), dtype=np.int64),
+        "reported": np.zeros((n, s), dtype=np.float64),
     }
     returns = simulate_records(
         model.session,
         model.cohort,
         model.reward,
         model.state,
+        model.perception,
         model.actions,
         code,
         q_table if q_table is not None else _NO_TABLE,
@@ -180,6 +188,8 @@ def simulate(
         out["reward"],
         out["terms"],
         out["state"],
+        out["observed"],
+        out["reported"],
     )
     return SimulationResult(
         model=model,
@@ -212,6 +222,7 @@ def simulate_returns(
         model.cohort,
         model.reward,
         model.state,
+        model.perception,
         model.actions,
         code,
         q_table if q_table is not None else _NO_TABLE,
@@ -273,6 +284,8 @@ def simulate_policy(
         "reward": np.zeros((n, s), dtype=np.float64),
         "terms": np.zeros((n, s, t), dtype=np.float64),
         "state": np.zeros((n, s), dtype=np.int64),
+        "observed": np.zeros((n, s), dtype=np.int64),
+        "reported": np.zeros((n, s), dtype=np.float64),
     }
     cores = [
         SessionCore(model, int(patient_idx[e]), int(pattern_idx[e]), seed, e, noise_sd)
@@ -299,6 +312,8 @@ def simulate_policy(
             arrays["reward"][e, j] = out.reward
             arrays["terms"][e, j] = [out.terms[name] for name in model.term_names]
             arrays["state"][e, j] = out.state
+            arrays["observed"][e, j] = out.observed_reps
+            arrays["reported"][e, j] = np.nan if out.reported_pe is None else out.reported_pe
             returns[e] += out.reward
     return SimulationResult(
         model=model,

@@ -4,7 +4,13 @@ from __future__ import annotations
 
 import random
 
-from physio_dsl.schema import ExercisePlan, PatientProfile, PerformancePattern, RewardSpec
+from physio_dsl.schema import (
+    ExercisePlan,
+    PatientProfile,
+    PerceptionSpec,
+    PerformancePattern,
+    RewardSpec,
+)
 from physio_dsl.schema.policy import ActionSpec, StateSpec
 
 EXPRESSIONS = [
@@ -142,3 +148,21 @@ def random_case(seed: int) -> dict[str, object]:
         "state": state,
         "actions": actions,
     }
+
+
+def random_perception(seed: int) -> PerceptionSpec:
+    """A random perception error; each part is off (exact) about a third of the time."""
+    rng = random.Random(seed)
+
+    def rate(high: float) -> float:
+        return 0.0 if rng.random() < 0.33 else round(rng.uniform(0.0, high), 3)
+
+    return PerceptionSpec(
+        reps={"miss_rate": rate(0.4), "extra_rate": rate(0.6)},
+        pe={
+            "bias": 0.0 if rng.random() < 0.33 else round(rng.uniform(-1.5, 1.5), 2),
+            "sd": rate(2.5),
+            "round": rng.random() < 0.6,
+            "unrecognised_rate": rate(0.5),
+        },
+    )

@@ -10,7 +10,7 @@ from physio_dsl.compile import compile_model
 from physio_dsl.session import SessionCore
 from physio_dsl.simulate import cell_indices, simulate
 
-from .randomized import random_case
+from .randomized import random_case, random_perception
 
 POLICIES = ["fixed", "random", "heuristic", "oracle", "table"]
 
@@ -125,3 +125,80 @@ def test_stepped_policies_meet_the_same_patients_as_the_kernel(jit, complex_bund
         assert (stepped.returns == kernel.returns).all()
         assert (stepped.instructed == kernel.instructed).all()
         assert (stepped.pe == kernel.pe).all()
+
+
+@pytest.mark.parametrize("case_seed", range(16))
+def test_kernel_records_equal_the_twin_with_perception_error(jit, case_seed):
+    case = random_case(300 + case_seed)
+    spec = random_perception(case_seed)
+    model = compile_model(
+        case["plan"],
+        case["patients"],
+        case["patterns"],
+        case["reward"],
+        state=case["state"],
+        actions=case["actions"],
+        perception=spec,
+    )
+    q_table = np.random.default_rng(case_seed).normal(
+        size=(model.state.n_states, model.actions.shape[0])
+    )
+    pi, ki = cell_indices(model, 3)
+    for policy in POLICIES:
+        table = q_table if policy == "table" else None
+        result = simulate(model, policy, pi, ki, seed=case_seed, q_table=table)
+        for e in range(len(pi)):
+            twin = reference.run_session(
+                case["plan"],
+                case["patients"][pi[e]],
+                case["patterns"][ki[e]],
+                case["reward"],
+                policy,
+                case_seed,
+                e,
+                state=case["state"],
+                actions=case["actions"],
+                q_table=table,
+                perception=spec,
+            )
+            for s, rec in enumerate(twin):
+                where = (policy, e, s, spec)
+                assert result.baseline[e, s] == rec["baseline_reps"], where
+                assert result.action[e, s] == rec["action_index"], where
+                assert result.achieved[e, s] == rec["achieved_reps"], where
+                assert result.observed[e, s] == rec["observed_reps"], where
+                assert result.state[e, s] == rec["state"], where
+                heard = result.reported[e, s]
+                if rec["reported_pe"] is None:
+                    assert np.isnan(heard), where
+                else:
+                    assert heard == pytest.approx(rec["reported_pe"], abs=1e-9), where
+                assert result.reward[e, s] == pytest.approx(rec["reward"], abs=1e-9), where
+
+
+@pytest.mark.parametrize("case_seed", range(6))
+def test_session_core_perceives_exactly_like_the_batch_kernel(jit, case_seed):
+    case = random_case(400 + case_seed)
+    model = compile_model(
+        case["plan"],
+        case["patients"],
+        case["patterns"],
+        case["reward"],
+        state=case["state"],
+        actions=case["actions"],
+        perception=random_perception(50 + case_seed),
+    )
+    pi, ki = cell_indices(model, 2)
+    for policy in ("random", "heuristic"):
+        result = simulate(model, policy, pi, ki, seed=5)
+        for e in range(len(pi)):
+            core = SessionCore(model, int(pi[e]), int(ki[e]), seed=5, episode=e)
+            for s in range(model.session.n_sets):
+                out = core.step(core.choose(policy))
+                assert out.state == result.state[e, s]
+                assert out.observed_reps == result.observed[e, s]
+                heard = result.reported[e, s]
+                assert (out.reported_pe is None) == bool(np.isnan(heard))
+                if out.reported_pe is not None:
+                    assert out.reported_pe == heard
+                assert out.reward == result.reward[e, s]

@@ -13,7 +13,15 @@ from numba import njit
 from ..kernels.episode import greedy_action
 from ..kernels.expression import N_VARIABLES, STACK_SIZE
 from ..kernels.model import achieved_reps, instructed_reps, pe_score, sample_baselines, set_reward
-from ..kernels.rng import STREAM_PATIENT, STREAM_TRAIN, next_index, next_uniform, stream_state
+from ..kernels.rng import (
+    STREAM_PATIENT,
+    STREAM_PERCEPTION,
+    STREAM_TRAIN,
+    next_index,
+    next_uniform,
+    stream_state,
+)
+from ..kernels.sensing import observe_reps, report_pe
 from ..kernels.state import encode_state
 
 __all__ = ["epsilon_at", "step_size", "q_learning_kernel"]
@@ -40,6 +48,7 @@ def q_learning_kernel(
     cohort,
     reward,
     spec,
+    perception,
     actions: np.ndarray,
     steps: int,
     gamma: float,
@@ -57,8 +66,10 @@ def q_learning_kernel(
 
     Episode ``e`` draws its (patient, pattern) cell uniformly from the STREAM_TRAIN stream
     of (seed, e), which then also drives exploration; its baselines come from the
-    STREAM_PATIENT stream exactly as in simulation. ``returns[e]`` gets each finished
-    episode's undiscounted reward. A run stops mid-episode when the budget is spent.
+    STREAM_PATIENT stream exactly as in simulation, and what the robot perceives from the
+    STREAM_PERCEPTION stream: states are built from the counted reps and the PE heard,
+    rewards from the true ones. ``returns[e]`` gets each finished episode's undiscounted
+    reward. A run stops mid-episode when the budget is spent.
     """
     seed = np.uint64(seed)
     n_sets = session.n_sets
@@ -69,7 +80,13 @@ def q_learning_kernel(
     mult = np.empty(n_sets, dtype=np.float64)
     baseline = np.empty(n_sets, dtype=np.int64)
     instructed = np.zeros(n_sets, dtype=np.int64)
-    achieved = np.zeros(n_sets, dtype=np.int64)
+    observed = np.zeros(n_sets, dtype=np.int64)
+    miss_rate = perception.miss_rate
+    extra_rate = perception.extra_rate
+    pe_bias = perception.pe_bias
+    pe_sd = perception.pe_sd
+    pe_round = perception.pe_round
+    unrecognised_rate = perception.unrecognised_rate
     variables = np.empty(N_VARIABLES, dtype=np.float64)
     stack = np.empty(STACK_SIZE, dtype=np.float64)
     terms = np.empty(reward.prog_len.shape[0], dtype=np.float64)
@@ -80,13 +97,14 @@ def q_learning_kernel(
         rng, p = next_index(rng, n_patients)
         rng, k = next_index(rng, n_patterns)
         patient_rng = stream_state(seed, np.uint64(episode), np.uint64(STREAM_PATIENT))
+        perception_rng = stream_state(seed, np.uint64(episode), np.uint64(STREAM_PERCEPTION))
         sample_baselines(
             cohort, k, cohort.noise_sd[p], session.goal, patient_rng, values, baseline, mult
         )
         tolerance = cohort.tolerance[p]
         last_pe = np.nan
         total = 0.0
-        state = encode_state(spec, session, 0, tolerance, achieved, instructed, last_pe)
+        state = encode_state(spec, session, 0, tolerance, observed, instructed, last_pe)
         for s in range(n_sets):
             if step >= steps:
                 return episode
@@ -124,15 +142,25 @@ def q_learning_kernel(
                 stack,
                 terms,
             )
+            perception_rng, seen = observe_reps(perception_rng, ach, miss_rate, extra_rate)
+            perception_rng, heard = report_pe(
+                perception_rng,
+                pe,
+                session.ask_pe[s] == 1,
+                pe_bias,
+                pe_sd,
+                pe_round,
+                unrecognised_rate,
+            )
             instructed[s] = ins
-            achieved[s] = ach
-            if session.ask_pe[s] == 1:
-                last_pe = pe
+            observed[s] = seen
+            if not np.isnan(heard):
+                last_pe = heard
             target = r
             next_state = 0
             if s + 1 < n_sets:
                 next_state = encode_state(
-                    spec, session, s + 1, tolerance, achieved, instructed, last_pe
+                    spec, session, s + 1, tolerance, observed, instructed, last_pe
                 )
                 row = q[next_state]
                 best = row[0]

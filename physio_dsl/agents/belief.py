@@ -3,11 +3,12 @@
 It knows what a clinician's model knows — the cohort's declared patterns (including where a
 drop may happen and the ranges of range-valued knots, discretised) and this patient's
 tolerance profile and noise — but never the day's hidden baselines. After every set it
-weighs each hypothesis by how well it explains the reps achieved (censored at the
-instruction: achieved == instructed only says baseline >= instructed) and, when asked,
+weighs each hypothesis by how well it explains the reps counted (censored at the
+instruction: achieved == instructed only says baseline >= instructed) and, when heard,
 the reported PE (which pins the rep difference down through the profile's anchors), under
-the Gaussian baseline noise. It then instructs the adjustment of highest expected reward
-under the posterior predictive of this set's baseline.
+the Gaussian baseline noise and the declared perception error (rep misses and extra
+counts, exertion-score bias, spread and rounding). It then instructs the adjustment of
+highest expected (true) reward under the posterior predictive of this set's baseline.
 """
 
 from __future__ import annotations
@@ -131,7 +132,6 @@ class BeliefPolicy:
         jmax = int(math.ceil(max(float(hyp.mu.max()) + 8.0 * sd, self._jmax_base) + sat)) + 2
         posterior = np.empty(len(hyp), dtype=np.float64)
         values = np.empty(m.actions.shape[0], dtype=np.float64)
-        asked = np.asarray(m.session.ask_pe, dtype=np.int64)
         belief_action_values(
             hyp.mu,
             hyp.log_prior,
@@ -139,9 +139,9 @@ class BeliefPolicy:
             core.t,
             m.session.goal,
             core.instructed,
-            core.achieved,
-            core.pe,
-            asked,
+            core.observed,
+            core.reported,
+            m.perception,
             float(c.pe_under1[p]),
             float(c.pe_over1[p]),
             sat,

@@ -79,7 +79,9 @@ def config_hash(resolved_config: dict[str, Any], problem: TrainingProblem) -> st
     payload = {
         "config": config,
         "train": train,
-        "plan": problem.plan.plan.model_dump(mode="json"),
+        # The plan's evaluation perception does not change what is trained (train.perception
+        # does, through the config), so a plan that declares one shares the cached policy.
+        "plan": problem.plan.plan.model_dump(mode="json", exclude={"evaluate": {"perception"}}),
         "patients": [p.model_dump(mode="json") for p in problem.patients],
         "patterns": [p.model_dump(mode="json") for p in problem.patterns],
         "spec": spec_fingerprint(problem.model),

@@ -131,6 +131,7 @@ def build_problem(
         config.state,
         config.actions,
         noise_sd=config.train.noise_sd,
+        perception=config.train.perception,
     )
     return TrainingProblem(
         config=config,

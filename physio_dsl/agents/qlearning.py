@@ -54,6 +54,7 @@ def train_q_learning(
         model.cohort,
         model.reward,
         model.state,
+        model.perception,
         model.actions,
         n,
         float(settings.gamma),

@@ -79,6 +79,9 @@ def resolve_config(
         "seed": seed,
         "noise_sd": cfg.train.noise_sd,
     }
+    if cfg.train.perception is not None:
+        # Only when declared: configs without it keep their config hash (and cached policy).
+        train["perception"] = cfg.train.perception.model_dump(mode="json")
     data = {
         "kind": "policy",
         "name": cfg.name,

@@ -33,6 +33,11 @@ def eval_cmd(
     noise_sd: float | None = typer.Option(
         None, "--noise-sd", min=0.0, help="Override every patient's baseline noise (reps)."
     ),
+    perception_off: bool = typer.Option(
+        False,
+        "--perception-off",
+        help="Perfect perception, ignoring the plan's evaluate.perception (to compare).",
+    ),
     json_out: bool = typer.Option(False, "--json", help="Print the evaluation as JSON on stdout."),
 ) -> None:
     """Evaluate a policy: mean episode reward, (instructed - baseline) reps and PE per cell."""
@@ -47,7 +52,7 @@ def eval_cmd(
     if policy not in BUILTIN_DESCRIPTIONS and Path(policy).is_dir():
         # A trained policy runs on the plan with the state and actions it was trained on.
         state, actions = artifact_specs(policy)
-    model = plan_model(bundle, state, actions)
+    model = plan_model(bundle, state, actions, perception=not perception_off)
     result = evaluate_policy(
         model,
         policy,
@@ -57,15 +62,28 @@ def eval_cmd(
     )
     data = result.to_json()
     data["plan"] = bundle.plan.name
+    declared = None if perception_off else ev.perception
+    data["perception"] = None if declared is None else declared.model_dump(mode="json")
     _print_table(data)
     if json_out:
         print_json(data)
 
 
+def _perception_label(perception: dict[str, Any] | None) -> str:
+    if perception is None:
+        return "perfect perception"
+    reps, pe = perception["reps"], perception["pe"]
+    return (
+        f"perception: reps miss {reps['miss_rate']:g}, extra {reps['extra_rate']:g}; "
+        f"PE bias {pe['bias']:+g}, sd {pe['sd']:g}, not understood {pe['unrecognised_rate']:g}"
+    )
+
+
 def _print_table(data: dict[str, Any]) -> None:
     table = Table(
         title=f"{data['policy']} on {data['plan']}: {data['episodes_per_cell']} sessions per "
-        f"cell, seed {data['seed']}, noise sd {sorted(set(data['noise_sd']))}",
+        f"cell, seed {data['seed']}, noise sd {sorted(set(data['noise_sd']))}, "
+        f"{_perception_label(data['perception'])}",
         title_justify="left",
     )
     for col in ("tolerance", "pattern", "reward", "instr - base", "PE"):

@@ -49,7 +49,14 @@ def sim(
     reward_spec = pick_reward(bundle, reward)
     run_seed = bundle.plan.evaluate.seed if seed is None else seed
     noise_sd = noise if noise is not None else bundle.plan.evaluate.noise_sd
-    model = compile_model(bundle.plan, patients, patterns, reward_spec, noise_sd=noise_sd)
+    model = compile_model(
+        bundle.plan,
+        patients,
+        patterns,
+        reward_spec,
+        noise_sd=noise_sd,
+        perception=bundle.plan.evaluate.perception,
+    )
     chosen = resolve_policy(policy, model)
     model = getattr(chosen, "model", model)
     patient_idx, pattern_idx = cell_indices(model, episodes)

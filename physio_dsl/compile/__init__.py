@@ -4,8 +4,10 @@ from __future__ import annotations
 
 from .arrays import (
     FEATURE_CODES,
+    PERFECT_PERCEPTION,
     POLICY_CODES,
     CohortArrays,
+    PerceptionArrays,
     RewardArrays,
     SessionArrays,
     StateArrays,
@@ -15,6 +17,7 @@ from .compiler import (
     compile_actions,
     compile_cohort,
     compile_model,
+    compile_perception,
     compile_reward,
     compile_session,
     compile_state,
@@ -23,7 +26,9 @@ from .compiler import (
 __all__ = [
     "FEATURE_CODES",
     "POLICY_CODES",
+    "PERFECT_PERCEPTION",
     "CohortArrays",
+    "PerceptionArrays",
     "CompiledModel",
     "RewardArrays",
     "SessionArrays",
@@ -31,6 +36,7 @@ __all__ = [
     "compile_actions",
     "compile_cohort",
     "compile_model",
+    "compile_perception",
     "compile_reward",
     "compile_session",
     "compile_state",

@@ -15,6 +15,8 @@ __all__ = [
     "CohortArrays",
     "RewardArrays",
     "StateArrays",
+    "PerceptionArrays",
+    "PERFECT_PERCEPTION",
     "CURVE",
     "DROP",
     "TERM_REPS_RATIO",
@@ -131,3 +133,17 @@ class StateArrays(NamedTuple):
     avg_n_bins: int
     avg_start: float
     pe_edges: np.ndarray  # float64[E]
+
+
+class PerceptionArrays(NamedTuple):
+    """The robot's declared perception error as scalars; all zeros is perfect perception."""
+
+    miss_rate: float  # each achieved rep missed by the counter with this probability
+    extra_rate: float  # probability of one spurious extra count per set
+    pe_bias: float  # added to the true PE
+    pe_sd: float  # Gaussian spread added to the true PE
+    pe_round: int  # 1: the reported PE is rounded half up to a whole number
+    unrecognised_rate: float  # probability that an answer gives no score
+
+
+PERFECT_PERCEPTION = PerceptionArrays(0.0, 0.0, 0.0, 0.0, 0, 0.0)

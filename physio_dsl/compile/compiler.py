@@ -25,6 +25,7 @@ from ..schema.policy import (
     StateSpec,
 )
 from ..schema.reward import ExpressionTerm, PEDeviationTerm, RepsRatioTerm, RewardSpec
+from ..schema.sensing import PerceptionSpec
 from .arrays import (
     BAND_ALPHA,
     BAND_INCLUSIVE,
@@ -32,6 +33,7 @@ from .arrays import (
     CURVE,
     DROP,
     FEATURE_CODES,
+    PERFECT_PERCEPTION,
     TERM_EXPRESSION,
     TERM_KIND,
     TERM_N_BANDS,
@@ -41,6 +43,7 @@ from .arrays import (
     TERM_TARGET,
     TERM_WEIGHT,
     CohortArrays,
+    PerceptionArrays,
     RewardArrays,
     SessionArrays,
     StateArrays,
@@ -52,6 +55,7 @@ __all__ = [
     "compile_reward",
     "compile_state",
     "compile_actions",
+    "compile_perception",
     "CompiledModel",
     "compile_model",
 ]
@@ -283,6 +287,20 @@ def compile_actions(spec: ActionSpec) -> np.ndarray:
     return np.array(spec.grid(), dtype=_f64)
 
 
+def compile_perception(spec: PerceptionSpec | None) -> PerceptionArrays:
+    """The declared perception error as scalars; None is perfect and exact perception."""
+    if spec is None:
+        return PERFECT_PERCEPTION
+    return PerceptionArrays(
+        miss_rate=float(spec.reps.miss_rate),
+        extra_rate=float(spec.reps.extra_rate),
+        pe_bias=float(spec.pe.bias),
+        pe_sd=float(spec.pe.sd),
+        pe_round=1 if spec.pe.round else 0,
+        unrecognised_rate=float(spec.pe.unrecognised_rate),
+    )
+
+
 @dataclass(frozen=True)
 class CompiledModel:
     """Everything a kernel needs for one plan, cohort, reward, state and action set."""
@@ -297,6 +315,7 @@ class CompiledModel:
     tolerances: tuple[str, ...]
     term_names: tuple[str, ...]
     feature_names: tuple[str, ...]
+    perception: PerceptionArrays = PERFECT_PERCEPTION
 
 
 def compile_model(
@@ -307,8 +326,9 @@ def compile_model(
     state: StateSpec | None = None,
     actions: ActionSpec | None = None,
     noise_sd: float | None = None,
+    perception: PerceptionSpec | None = None,
 ) -> CompiledModel:
-    """Compile a plan with its cohort, reward, state and actions."""
+    """Compile a plan with its cohort, reward, state, actions and the robot's perception."""
     state = state or StateSpec()
     actions = actions or ActionSpec()
     session = compile_session(plan)
@@ -323,4 +343,5 @@ def compile_model(
         tolerances=tuple(p.tolerance for p in patients),
         term_names=tuple(t.name for t in reward.terms),
         feature_names=tuple(f.kind for f in state.features),
+        perception=compile_perception(perception),
     )

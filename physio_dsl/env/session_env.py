@@ -47,12 +47,15 @@ class PhysioSessionEnv(gym.Env[Any, np.int64]):
     648 codes). ``observation="discrete"`` gives ``Discrete(n_states)`` (the mixed-radix
     code, first feature slowest); ``"one_hot"`` a float32 ``Box`` of one one-hot block per
     feature; ``"scaled"`` a float32 ``Box`` with each feature's code scaled to [0, 1]. The
-    default is the PPO config's ``observation``, otherwise ``discrete``.
+    default is the PPO config's ``observation``, otherwise ``discrete``. Features are built
+    from what the robot perceived: the reps its counter reported and the PE it heard,
+    through the config's ``train.perception`` error (perfect when not declared).
 
     ## Reward
     The config's reward per set, by default the paper's Eq. 2:
     ``0.8 (achieved / baseline)^2 + 0.2 (1 - (PE - 3)^2 / alpha)``, clipped to [-1, 1], so
-    at most 18 per episode in the paper's plan.
+    at most 18 per episode in the paper's plan. It is computed from the true achieved reps
+    and PE (what happened to the patient), never from the perceived ones.
 
     ## Starting State
     Each reset draws a (patient, pattern) cell uniformly from the cohort and an episode
@@ -70,6 +73,8 @@ class PhysioSessionEnv(gym.Env[Any, np.int64]):
 
     ## Version History
     * v0: initial version (paper model, Eq. 2 reward, declared state features).
+    * v1: observations through the declared perception error; ``info`` gains
+      ``observed_reps`` and ``reported_pe`` (identical to v0 with perfect perception).
     """
 
     metadata = {"render_modes": ["ansi"], "render_fps": 4}
@@ -143,6 +148,8 @@ class PhysioSessionEnv(gym.Env[Any, np.int64]):
             "achieved_reps": outcome.achieved_reps,
             "pe_score": outcome.pe_score,
             "pe_asked": outcome.pe_asked,
+            "observed_reps": outcome.observed_reps,
+            "reported_pe": outcome.reported_pe,
         }
         return obs, float(outcome.reward), terminated, False, info
 

@@ -21,6 +21,7 @@ def simulate_records(
     cohort,
     reward,
     spec,
+    perception,
     actions,
     policy,
     q_table,
@@ -38,6 +39,8 @@ def simulate_records(
     out_reward,
     out_terms,
     out_state,
+    out_observed,
+    out_reported,
 ):
     """Simulate ``len(patient_idx)`` sessions into [episodes, sets] record arrays."""
     n = patient_idx.shape[0]
@@ -55,6 +58,7 @@ def simulate_records(
             cohort,
             reward,
             spec,
+            perception,
             actions,
             policy,
             q_table,
@@ -72,6 +76,8 @@ def simulate_records(
             out_reward[e],
             out_terms[e],
             out_state[e],
+            out_observed[e],
+            out_reported[e],
             values,
             mult,
             variables,
@@ -87,6 +93,7 @@ def simulate_returns(
     cohort,
     reward,
     spec,
+    perception,
     actions,
     policy,
     q_table,
@@ -119,12 +126,15 @@ def simulate_returns(
         rew = np.empty(s, dtype=np.float64)
         terms = np.empty((s, n_terms), dtype=np.float64)
         state = np.empty(s, dtype=np.int64)
+        observed = np.empty(s, dtype=np.int64)
+        reported = np.empty(s, dtype=np.float64)
         for e in range(c * chunk, min(n, (c + 1) * chunk)):
             returns[e] = run_episode(
                 session,
                 cohort,
                 reward,
                 spec,
+                perception,
                 actions,
                 policy,
                 q_table,
@@ -142,6 +152,8 @@ def simulate_returns(
                 rew,
                 terms,
                 state,
+                observed,
+                reported,
                 values,
                 mult,
                 variables,

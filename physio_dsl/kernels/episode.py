@@ -6,7 +6,8 @@ import numpy as np
 from numba import njit
 
 from .model import achieved_reps, instructed_reps, pe_score, reward_value, sample_baselines
-from .rng import STREAM_PATIENT, STREAM_POLICY, next_index, stream_state
+from .rng import STREAM_PATIENT, STREAM_PERCEPTION, STREAM_POLICY, next_index, stream_state
+from .sensing import observe_reps, report_pe
 from .state import dynamic_code
 
 __all__ = [
@@ -169,11 +170,11 @@ def heuristic_next(
     asked: bool,
     pe: float,
 ) -> int:
-    """The clinician-like rule's next action after a set.
+    """The clinician-like rule's next action after a set, from what the robot perceived.
 
-    A short set (fewer reps than instructed) asks next for about what the patient managed;
-    otherwise a reported PE at or above 6 eases off one step and at or below 2 pushes one
-    step; with no answer the instruction stays.
+    A short set (fewer reps counted than instructed) asks next for about what the patient
+    managed; otherwise a heard PE at or above 6 eases off one step and at or below 2 pushes
+    one step; with no (understood) answer the instruction stays.
     """
     if achieved < instructed:
         return nearest_action(actions, achieved / goal - 1.0)
@@ -191,6 +192,7 @@ def run_episode(
     cohort,
     reward,
     spec,
+    perception,
     actions: np.ndarray,
     policy: int,
     q_table: np.ndarray,
@@ -208,6 +210,8 @@ def run_episode(
     out_reward: np.ndarray,
     out_terms: np.ndarray,
     out_state: np.ndarray,
+    out_observed: np.ndarray,
+    out_reported: np.ndarray,
     values: np.ndarray,
     mult: np.ndarray,
     variables: np.ndarray,
@@ -217,11 +221,14 @@ def run_episode(
     """Simulate one session of patient ``p`` on pattern ``k``; return the episode reward.
 
     Writes one entry per set into the ``out_*`` arrays (``out_terms`` is [sets, terms]).
-    ``noise_sd`` < 0 means the patient's own noise.
+    ``noise_sd`` < 0 means the patient's own noise. The policy and the state see what the
+    robot perceived (``out_observed`` reps, ``out_reported`` PE, NaN when not heard); the
+    reward is computed from the true achieved reps and PE.
     """
     sd = cohort.noise_sd[p] if noise_sd < 0.0 else noise_sd
     patient_rng = stream_state(seed, episode, np.uint64(STREAM_PATIENT))
     policy_rng = stream_state(seed, episode, np.uint64(STREAM_POLICY))
+    perception_rng = stream_state(seed, episode, np.uint64(STREAM_PERCEPTION))
     sample_baselines(cohort, k, sd, session.goal, patient_rng, values, out_baseline, mult)
     # Unpack once per episode: the per-set helpers take plain arrays and scalars.
     n_sets = session.n_sets
@@ -251,6 +258,12 @@ def run_episode(
     pe_stride = spec.pe_stride
     pe_edges = spec.pe_edges
     capped_stride = spec.capped_stride
+    miss_rate = perception.miss_rate
+    extra_rate = perception.extra_rate
+    pe_bias = perception.pe_bias
+    pe_sd = perception.pe_sd
+    pe_round = perception.pe_round
+    unrecognised_rate = perception.unrecognised_rate
     n_actions = actions.shape[0]
     n_terms = terms.shape[0]
     zero = nearest_action(actions, 0.0)
@@ -263,7 +276,7 @@ def run_episode(
         state = static_code[s] + dynamic_code(
             s,
             pct_of_goal,
-            out_achieved,
+            out_observed,
             out_instructed,
             last_pe,
             avg_stride,
@@ -335,8 +348,15 @@ def run_episode(
         for t in range(n_terms):
             out_terms[s, t] = terms_tmp[t]
         asked = ask_pe[s] == 1
-        if asked:
-            last_pe = pe
+        perception_rng, seen = observe_reps(perception_rng, achieved, miss_rate, extra_rate)
+        perception_rng, heard = report_pe(
+            perception_rng, pe, asked, pe_bias, pe_sd, pe_round, unrecognised_rate
+        )
+        understood = not np.isnan(heard)
+        if understood:
+            last_pe = heard
+        out_observed[s] = seen
+        out_reported[s] = heard
         out_action[s] = a
         out_instructed[s] = instructed
         out_achieved[s] = achieved
@@ -346,5 +366,7 @@ def run_episode(
         out_state[s] = state
         total += r
         if policy == POLICY_HEURISTIC:
-            heuristic = heuristic_next(actions, heuristic, goal, instructed, achieved, asked, pe)
+            heuristic = heuristic_next(
+                actions, heuristic, goal, instructed, seen, understood, heard
+            )
     return total

@@ -53,6 +53,20 @@ COLUMNS: tuple[Column, ...] = (
         "pe_asked", "pe_asked (true/false)", "-", "Whether the robot asked for exertion after it."
     ),
     Column(
+        "observed_reps",
+        "observed_reps (reps)",
+        "reps",
+        "Repetitions the robot's IMU counter reported (achieved reps through the plan's "
+        "declared perception error; equal to achieved_reps with perfect perception).",
+    ),
+    Column(
+        "reported_pe",
+        "reported_pe (Borg CR10, 0-10)",
+        "Borg CR10",
+        "Exertion score the robot heard (pe_score through the declared interpreter error); "
+        "empty when it did not ask or did not understand the answer.",
+    ),
+    Column(
         "reward", "reward (per set, -1..1)", "reward", "Per-set reward (paper Eq. 2 by default)."
     ),
 )
@@ -110,6 +124,8 @@ def log_table(result: SimulationResult) -> dict[str, np.ndarray]:
         "achieved_reps": result.achieved.reshape(-1),
         "pe_score": result.pe.reshape(-1),
         "pe_asked": result.asked.reshape(-1).astype(bool),
+        "observed_reps": result.observed.reshape(-1),
+        "reported_pe": result.reported.reshape(-1),
         "reward": result.reward.reshape(-1),
     }
     for t, name in enumerate(m.term_names):

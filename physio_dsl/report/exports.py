@@ -43,7 +43,10 @@ def _arrow_table(tables: list[dict[str, np.ndarray]], columns: list[Column]) -> 
     arrays = []
     for c in columns:
         values = merged[c.name]
-        arrays.append(pa.array(values.tolist() if values.dtype == object else values))
+        # from_pandas: NaN becomes null (reported_pe when no score was heard).
+        arrays.append(
+            pa.array(values.tolist() if values.dtype == object else values, from_pandas=True)
+        )
     return pa.table(arrays, names=[c.name for c in columns])
 
 

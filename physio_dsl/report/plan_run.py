@@ -54,7 +54,12 @@ def evaluate_plan(
     folder = out_root / plan.name
     (folder / "figures").mkdir(parents=True, exist_ok=True)
     base_model = compile_model(
-        plan, bundle.patients, bundle.patterns, bundle.reward, noise_sd=ev.noise_sd
+        plan,
+        bundle.patients,
+        bundle.patterns,
+        bundle.reward,
+        noise_sd=ev.noise_sd,
+        perception=ev.perception,
     )
     policies: list[dict[str, Any]] = []
     tables = []
@@ -78,6 +83,7 @@ def evaluate_plan(
                 state,
                 actions,
                 noise_sd=ev.noise_sd,
+                perception=ev.perception,
             )
             policy = resolve_policy(art.artifact, model)
             from ..agents.artifacts import read_meta

@@ -15,6 +15,7 @@ from .perception import ExerciseCatalogue
 from .plan import BUILTIN_POLICIES, EvaluateSpec, ExercisePlan
 from .policy import ActionSpec, PolicyConfig, StateSpec
 from .reward import RewardSpec, paper_reward
+from .sensing import PerceptionSpec
 
 __all__ = [
     "BUILTIN_POLICIES",
@@ -27,6 +28,7 @@ __all__ = [
     "EvaluateSpec",
     "ExercisePlan",
     "PatientProfile",
+    "PerceptionSpec",
     "PerformancePattern",
     "PolicyConfig",
     "RewardSpec",

@@ -7,6 +7,7 @@ from typing import Annotated, Literal
 from pydantic import Field, ValidationInfo, field_validator
 
 from .common import ExerciseId, ModeId, Slug, StrictModel
+from .sensing import PerceptionSpec
 
 __all__ = ["BUILTIN_POLICIES", "EvaluateSpec", "ExercisePlan", "GoalReps"]
 
@@ -48,6 +49,9 @@ class EvaluateSpec(StrictModel):
     """Override every patient's baseline noise (reps, standard deviation) for this plan."""
     reward: str | None = None
     """Reward file (relative to this plan) used to score built-in policies; default Eq. 2."""
+    perception: PerceptionSpec | None = None
+    """The robot's perception error while evaluating (rep miscounts, exertion-score error);
+    omitted: perfect perception. Rewards still use the true reps and PE."""
 
 
 class ExercisePlan(StrictModel):

@@ -8,6 +8,7 @@ from pydantic import Field, field_validator, model_validator
 
 from .common import Slug, StrictModel
 from .reward import RewardSpec
+from .sensing import PerceptionSpec
 
 __all__ = [
     "SetFeature",
@@ -315,6 +316,9 @@ class TrainSpec(StrictModel):
     """Training seed; the same seed gives the same policy."""
     noise_sd: float | None = Field(default=None, ge=0.0, le=10.0)
     """Override every patient's baseline noise while training."""
+    perception: PerceptionSpec | None = None
+    """The robot's perception error while training (rep miscounts, exertion-score error):
+    the policy learns from what it would really perceive; omitted: perfect perception."""
 
 
 class PolicyConfig(StrictModel):

@@ -16,6 +16,8 @@ from physio_dsl.kernels.rng import (
     stream_state,
 )
 from physio_dsl.kernels.state import encode_state
+from physio_dsl.reference import SplitMix, perceive
+from physio_dsl.schema import PerceptionSpec
 
 
 def eq2_reward(achieved: int, baseline: int, pe: float) -> float:
@@ -40,10 +42,12 @@ def naive_q_learning(
     eps_end: float,
     decay_fraction: float,
     seed: int,
+    perception: PerceptionSpec | None = None,
 ) -> np.ndarray:
     """Q-learning in plain Python over the same random streams; Eq. 2 reward by hand.
 
-    ``lr`` None means 1/visits (floored at ``lr_floor``).
+    ``lr`` None means 1/visits (floored at ``lr_floor``). States are built from what the
+    robot perceives through ``perception`` (the reference twin's :func:`perceive`).
     """
     sess, c = model.session, model.cohort
     n_sets, n_actions = int(sess.n_sets), int(model.actions.shape[0])
@@ -64,14 +68,15 @@ def naive_q_learning(
             stream_state(np.uint64(seed), np.uint64(episode), np.uint64(STREAM_PATIENT))
         )
         sample_baselines(c, k, float(c.noise_sd[p]), sess.goal, patient_rng, values, baseline, mult)
+        sense = SplitMix(seed, episode, 3)
         instructed = np.zeros(n_sets, dtype=np.int64)
-        achieved = np.zeros(n_sets, dtype=np.int64)
+        counted = np.zeros(n_sets, dtype=np.int64)
         last_pe = math.nan
         tol = int(c.tolerance[p])
         for s in range(n_sets):
             if step >= steps:
                 return q
-            state = int(encode_state(model.state, sess, s, tol, achieved, instructed, last_pe))
+            state = int(encode_state(model.state, sess, s, tol, counted, instructed, last_pe))
             eps = eps_start + (eps_end - eps_start) * min(1.0, step / decay)
             rng, u = next_uniform(rng)
             rng = np.uint64(rng)
@@ -96,14 +101,13 @@ def naive_q_learning(
                 )
             )
             r = eq2_reward(ach, b, pe)
-            instructed[s], achieved[s] = ins, ach
-            if sess.ask_pe[s] == 1:
-                last_pe = pe
+            seen, heard = perceive(perception, sense, ach, pe, bool(sess.ask_pe[s] == 1))
+            instructed[s], counted[s] = ins, seen
+            if heard is not None:
+                last_pe = heard
             target = r
             if s + 1 < n_sets:
-                nxt = int(
-                    encode_state(model.state, sess, s + 1, tol, achieved, instructed, last_pe)
-                )
+                nxt = int(encode_state(model.state, sess, s + 1, tol, counted, instructed, last_pe))
                 target += gamma * float(q[nxt].max())
             visits[state, a] += 1
             alpha = lr if lr is not None else max(1.0 / visits[state, a], lr_floor)

@@ -1,0 +1,71 @@
+"""The robot's perception of a set: counted reps and the exertion score it heard.
+
+Both draw from the episode's STREAM_PERCEPTION generator only, so the simulated patient
+(STREAM_PATIENT) is the same with and without perception error (common random numbers).
+Draw order, mirrored by the pure-Python twin: per set, one uniform per achieved rep (only
+when ``miss_rate`` > 0), one uniform for an extra count (only when ``extra_rate`` > 0);
+then, when the robot asked, one uniform for "not understood" (only when that rate > 0)
+and one normal (two uniforms, only when ``sd`` > 0). With zero error nothing is drawn and
+the observation is the truth itself.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit
+
+from .model import round_half_up
+from .rng import next_normal, next_uniform
+
+__all__ = ["PE_SCALE_MAX", "observe_reps", "report_pe"]
+
+# Borg CR10 runs from 0 to 10: an interpreter never reports outside it.
+PE_SCALE_MAX = 10.0
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def observe_reps(
+    state: np.uint64, achieved: int, miss_rate: float, extra_rate: float
+) -> tuple[np.uint64, int]:
+    """(new state, reps the counter reports): each rep missed independently, maybe one extra."""
+    observed = achieved
+    if miss_rate > 0.0:
+        for _ in range(achieved):
+            state, u = next_uniform(state)
+            if u < miss_rate:
+                observed -= 1
+    if extra_rate > 0.0:
+        state, u = next_uniform(state)
+        if u < extra_rate:
+            observed += 1
+    return state, observed
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def report_pe(
+    state: np.uint64,
+    pe: float,
+    asked: bool,
+    bias: float,
+    sd: float,
+    round_flag: int,
+    unrecognised_rate: float,
+) -> tuple[np.uint64, float]:
+    """(new state, the score the robot heard): NaN when it did not ask or did not understand.
+
+    The heard score is ``clip(round_half_up(pe + bias + sd z), 0, 10)`` (no rounding when
+    ``round_flag`` is 0).
+    """
+    if not asked:
+        return state, np.nan
+    if unrecognised_rate > 0.0:
+        state, u = next_uniform(state)
+        if u < unrecognised_rate:
+            return state, np.nan
+    x = pe + bias
+    if sd > 0.0:
+        state, z = next_normal(state)
+        x += sd * z
+    if round_flag == 1:
+        x = round_half_up(x)
+    return state, min(max(x, 0.0), PE_SCALE_MAX)

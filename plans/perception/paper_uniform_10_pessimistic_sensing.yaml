@@ -1,0 +1,42 @@
+# yaml-language-server: $schema=../../schemas/plan.schema.json
+#
+# plans/paper_uniform_10.yaml evaluated with a pessimistic perception error: the counter
+# misses one rep in ten and counts a spurious one in 1 set in 20; exertion scores are
+# biased +0.58 with a spread of 1.5 Borg points, and 15% of answers are not understood
+# (our offline interpreter scored 7 of 50 held-out answers None). Used by
+# docs/perception.md; kept out of plans/*.yaml so that `physio run plans/*.yaml` stays short.
+kind: plan
+name: paper_uniform_10_pessimistic_sensing
+title: Paper evaluation plan, with a pessimistic perception error
+description: >-
+  Standardized upper-limb session (two phases of abduction, flexion and external
+  rotation blocks, three sets each) with 10 goal reps in every set, as used for the
+  paper's results figures.
+ability: 2                       # abilities 1-3 do assistive then active
+phases: [assistive, active]
+blocks: [abduction, flexion, rotation]
+sets_per_block: 3                # 2 phases x 3 blocks x 3 sets = 18 sets
+goal_reps: 10
+feedback: after_block            # "How did you find that exercise?" after each block
+evaluate:
+  patients: [../../patients]        # the three Table I tolerance groups
+  patterns: [../../patients/patterns]   # the six daily performance patterns
+  # Built-in rules, the model-based belief policy, and learned agents (trained once by
+  # physio run and cached by config hash): the paper's state with Q-learning and with PPO,
+  # and a richer state with Q-learning; then both Q-learning states trained with the
+  # paper-like perception error.
+  policies:
+    - fixed
+    - heuristic
+    - oracle
+    - belief
+    - ../../policies/paper_q.yaml
+    - ../../policies/paper_ppo.yaml
+    - ../../policies/rich_q.yaml
+    - ../../policies/paper_q_sensing.yaml
+    - ../../policies/rich_q_sensing.yaml
+  episodes: 500                  # paper: 500 sessions per profile combination
+  seed: 0
+  perception:
+    reps: {miss_rate: 0.1, extra_rate: 0.05}
+    pe: {bias: 0.58, sd: 1.5, round: true, unrecognised_rate: 0.15}
