@@ -50,7 +50,9 @@ def _safe_pow(a: float, b: float) -> float:
     return value
 
 
-@njit(cache=True, error_model="numpy")
+# Inlined into the reward: a call left in the per-set loop, even when never taken, costs
+# ~35 ns per set in reference counting, more than the whole rest of the reward.
+@njit(cache=True, inline="always", error_model="numpy")
 def eval_program(
     ops: np.ndarray, args: np.ndarray, length: int, variables: np.ndarray, stack: np.ndarray
 ) -> float:
