@@ -306,8 +306,8 @@ class TrainSpec(StrictModel):
     """What the policy is trained on: a plan and a cohort of patients and patterns."""
 
     plan: str | None = None
-    """Plan file (relative to this config) whose session is trained on; ``physio run``
-    uses the plan being run instead."""
+    """Plan file (relative to this config) whose session is trained on; when absent,
+    ``physio run`` trains on the plan being run."""
     patients: list[str] = Field(default_factory=list, max_length=50)
     """Patient files or folders (relative to this config); empty: the plan's cohort."""
     patterns: list[str] = Field(default_factory=list, max_length=50)
