@@ -11,7 +11,13 @@ import numpy as np
 from ..compile import CompiledModel
 from .problem import TrainingProblem
 
-__all__ = ["spec_fingerprint", "spec_differences", "config_hash", "canonical_json"]
+__all__ = [
+    "spec_fingerprint",
+    "spec_differences",
+    "config_hash",
+    "canonical_json",
+    "training_session",
+]
 
 
 def spec_fingerprint(model: CompiledModel) -> dict[str, Any]:
@@ -63,6 +69,22 @@ def canonical_json(data: Any) -> str:
     return json.dumps(data, sort_keys=True, separators=(",", ":"), allow_nan=False)
 
 
+def training_session(problem: TrainingProblem) -> dict[str, Any]:
+    """The parts of the training plan that shape what is learned: the session itself.
+
+    Its name, texts and ``evaluate`` block (cohort, policies, episodes, seed, perception)
+    are left out: editing them must not force a retrain of a cached policy.
+    """
+    plan = problem.plan.plan
+    return {
+        "phases": list(plan.phases),
+        "blocks": list(plan.blocks),
+        "sets_per_block": plan.sets_per_block,
+        "goal_reps": plan.goal_per_set(),
+        "feedback": plan.feedback,
+    }
+
+
 def config_hash(resolved_config: dict[str, Any], problem: TrainingProblem) -> str:
     """sha256 of the canonical resolved config plus everything it resolved to.
 
@@ -79,9 +101,7 @@ def config_hash(resolved_config: dict[str, Any], problem: TrainingProblem) -> st
     payload = {
         "config": config,
         "train": train,
-        # The plan's evaluation perception does not change what is trained (train.perception
-        # does, through the config), so a plan that declares one shares the cached policy.
-        "plan": problem.plan.plan.model_dump(mode="json", exclude={"evaluate": {"perception"}}),
+        "plan": training_session(problem),
         "patients": [p.model_dump(mode="json") for p in problem.patients],
         "patterns": [p.model_dump(mode="json") for p in problem.patterns],
         "spec": spec_fingerprint(problem.model),
