@@ -132,6 +132,17 @@ def records_to_jsonl(records: Iterator[dict[str, Any]]) -> Iterator[str]:
         yield json.dumps(rec, separators=(",", ":"), allow_nan=False) + "\n"
 
 
+def _record_arrays(model: CompiledModel, n: int) -> dict[str, np.ndarray]:
+    """Zeroed per-set output arrays for ``n`` sessions (the SimulationResult fields)."""
+    s = model.session.n_sets
+    t = len(model.term_names)
+    ints = ("action", "instructed", "baseline", "achieved", "asked", "state", "observed")
+    out = {name: np.zeros((n, s), dtype=np.int64) for name in ints}
+    out.update({name: np.zeros((n, s), dtype=np.float64) for name in ("pe", "reward", "reported")})
+    out["terms"] = np.zeros((n, s, t), dtype=np.float64)
+    return out
+
+
 def simulate(
     model: CompiledModel,
     policy: str,
@@ -149,22 +160,7 @@ def simulate(
     from .kernels import simulate_records
 
     code = _policy_code(policy, q_table, model)
-    n = int(patient_idx.shape[0])
-    s = model.session.n_sets
-    t = len(model.term_names)
-    out = {
-        "action": np.zeros((n, s), dtype=np.int64),
-        "instructed": np.zeros((n, s), dtype=np.int64),
-        "baseline": np.zeros((n, s), dtype=np.int64),
-        "achieved": np.zeros((n, s), dtype=np.int64),
-        "pe": np.zeros((n, s), dtype=np.float64),
-        "asked": np.zeros((n, s), dtype=np.int64),
-        "reward": np.zeros((n, s), dtype=np.float64),
-        "terms": np.zeros((n, s, t), dtype=np.float64),
-        "state": np.zeros((n, s), dtype=np.int64),
-        "observed": np.zeros((n, s), dtype=np.int64),
-        "reported": np.zeros((n, s), dtype=np.float64),
-    }
+    out = _record_arrays(model, int(patient_idx.shape[0]))
     returns = simulate_records(
         model.session,
         model.cohort,
@@ -273,20 +269,7 @@ def simulate_policy(
 
     n = int(patient_idx.shape[0])
     s = model.session.n_sets
-    t = len(model.term_names)
-    arrays = {
-        "action": np.zeros((n, s), dtype=np.int64),
-        "instructed": np.zeros((n, s), dtype=np.int64),
-        "baseline": np.zeros((n, s), dtype=np.int64),
-        "achieved": np.zeros((n, s), dtype=np.int64),
-        "pe": np.zeros((n, s), dtype=np.float64),
-        "asked": np.zeros((n, s), dtype=np.int64),
-        "reward": np.zeros((n, s), dtype=np.float64),
-        "terms": np.zeros((n, s, t), dtype=np.float64),
-        "state": np.zeros((n, s), dtype=np.int64),
-        "observed": np.zeros((n, s), dtype=np.int64),
-        "reported": np.zeros((n, s), dtype=np.float64),
-    }
+    arrays = _record_arrays(model, n)
     cores = [
         SessionCore(model, int(patient_idx[e]), int(pattern_idx[e]), seed, e, noise_sd)
         for e in range(n)
