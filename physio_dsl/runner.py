@@ -4,16 +4,19 @@
 :class:`~physio_dsl.policies.Policy` and the patient's answer bank. It produces what a
 walkthrough shows (instruction, caption, animation frames, arm demonstration, exertion
 question, the patient's answer, the agent's state and action values, reward terms and
-history) and writes the session log in the ``physio sim`` JSONL record format. It has no
-user-interface code: the Textual app in ``tui/`` only renders it and binds keys to it.
+history, and what the robot perceived when the plan declares a perception error) and
+writes the session log in the ``physio sim`` JSONL record format. It has no user-interface
+code: the Textual app in ``tui/`` only renders it and binds keys to it.
+:func:`trained_policies` lists the trained policy folders a session of a plan can use.
 """
 
 from __future__ import annotations
 
+import importlib.util
 import math
 import os
 import tempfile
-from collections.abc import Iterator
+from collections.abc import Iterator, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -23,7 +26,7 @@ import numpy as np
 from .compile import CompiledModel, compile_model
 from .errors import PhysioError
 from .loader import PlanBundle, load_document, load_plan
-from .policies import Policy, resolve_policy
+from .policies import BUILTIN_DESCRIPTIONS, Policy, resolve_policy
 from .robot_media import (
     BORG_CR10,
     DEMO_MODE,
@@ -44,7 +47,7 @@ from .schema import (
     PerformancePattern,
     StateSpec,
 )
-from .schema.policy import AvgRepsFeature, LastPEBandFeature
+from .schema.policy import ActionSpec, AvgRepsFeature, LastPEBandFeature
 from .session import SessionCore, SetOutcome
 from .simulate import action_string, records_to_jsonl
 
@@ -55,15 +58,18 @@ __all__ = [
     "History",
     "Instruction",
     "PatientReply",
+    "Perceived",
     "SetRecord",
     "SetSlot",
     "SessionRunner",
+    "TrainedPolicy",
     "animation_frames",
     "borg_label",
     "exertion_from_answer",
     "exertion_interpreter_available",
     "find_pattern",
     "find_patient",
+    "trained_policies",
 ]
 
 # ---------------------------------------------------------------------------------------
@@ -146,6 +152,46 @@ class PatientReply:
 
 
 @dataclass(frozen=True)
+class Perceived:
+    """What the robot perceived in one set, beside what really happened.
+
+    Only made when the plan declares a perception error (``evaluate.perception``): the
+    reps its counter reported and, after the sets it asks about, the score it heard.
+    """
+
+    counted_reps: int  # what the rep counter reported
+    achieved_reps: int  # what the patient really did
+    asked: bool  # the robot asked for the exertion score after this set
+    heard_pe: float | None  # the score the robot heard; None: not asked or not understood
+    true_pe: float
+
+    @property
+    def understood(self) -> bool:
+        """True when the robot asked and heard a score."""
+        return self.asked and self.heard_pe is not None
+
+    @property
+    def reps_text(self) -> str:
+        """What the counter reported against the truth: ``robot counted 6 of 7``."""
+        return f"robot counted {self.counted_reps} of {self.achieved_reps}"
+
+    @property
+    def pe_text(self) -> str | None:
+        """``heard 6 · true 5.5``, ``not understood — will ask again``, or None if not asked."""
+        if not self.asked:
+            return None
+        if self.heard_pe is None:
+            return "not understood — will ask again"
+        return f"heard {_score(self.heard_pe)} · true {_score(self.true_pe)}"
+
+
+def _score(value: float) -> str:
+    """A PE score with one decimal, whole scores without: 6, 5.5."""
+    text = f"{value:.1f}"
+    return text[:-2] if text.endswith(".0") else text
+
+
+@dataclass(frozen=True)
 class SetRecord:
     """One finished set: the instruction, the agent's view, the outcome and the reply."""
 
@@ -154,6 +200,21 @@ class SetRecord:
     outcome: SetOutcome
     reply: PatientReply
     total_reward: float
+    perceived: Perceived | None = None  # None when the plan declares no perception error
+
+
+@dataclass(frozen=True)
+class TrainedPolicy:
+    """A trained policy folder that fits a plan (see :func:`trained_policies`)."""
+
+    path: Path  # as found: relative to the working folder when inside it
+    name: str
+    algorithm: str  # "q_learning" or "ppo"
+
+    @property
+    def algorithm_label(self) -> str:
+        """The learner in words."""
+        return {"q_learning": "Q-learning", "ppo": "PPO"}.get(self.algorithm, self.algorithm)
 
 
 @dataclass(frozen=True)
@@ -236,15 +297,11 @@ class SessionRunner:
         self.pattern = pattern
         patients = [p for p in bundle.patients if p.id != patient.id] + [patient]
         patterns = [p for p in bundle.patterns if p.id != pattern.id] + [pattern]
-        self.state_spec = StateSpec()
-        self.model: CompiledModel = compile_model(
-            bundle.plan,
-            patients,
-            patterns,
-            bundle.reward,
-            state=self.state_spec,
-            noise_sd=bundle.plan.evaluate.noise_sd,
-        )
+        # A trained policy runs with the state and actions it was trained on (as physio
+        # eval does), and every policy sees what the plan declares the robot perceives.
+        state, actions = _policy_specs(policy)
+        self.state_spec = state or StateSpec()
+        self.model: CompiledModel = _compile(bundle, patients, patterns, self.state_spec, actions)
         self._layout = _layout(bundle)
         self.policy_spec = policy
         self.baseline_revealed = False
@@ -309,6 +366,11 @@ class SessionRunner:
     def last(self) -> SetRecord | None:
         """The most recent finished set."""
         return self.sets[-1] if self.sets else None
+
+    @property
+    def perception_declared(self) -> bool:
+        """True when the plan declares a perception error (``evaluate.perception``)."""
+        return self.bundle.plan.evaluate.perception is not None
 
     @property
     def sets_per_block(self) -> int:
@@ -481,7 +543,16 @@ class SessionRunner:
             answer=answer,
             source="simulated" if typed is None else "role-play",
         )
-        record = SetRecord(instruction, agent, outcome, reply, self.total_reward)
+        perceived = None
+        if self.perception_declared:
+            perceived = Perceived(
+                counted_reps=outcome.observed_reps,
+                achieved_reps=outcome.achieved_reps,
+                asked=outcome.pe_asked,
+                heard_pe=outcome.reported_pe,
+                true_pe=pe,
+            )
+        record = SetRecord(instruction, agent, outcome, reply, self.total_reward, perceived)
         self.sets.append(record)
         self._pending = None
         return record
@@ -569,6 +640,93 @@ class SessionRunner:
             Path(tmp).unlink(missing_ok=True)
             raise
         return target
+
+
+def _compile(
+    bundle: PlanBundle,
+    patients: list[PatientProfile] | tuple[PatientProfile, ...],
+    patterns: list[PerformancePattern] | tuple[PerformancePattern, ...],
+    state: StateSpec | None,
+    actions: ActionSpec | None,
+) -> CompiledModel:
+    """The session model: the plan's reward, noise and declared perception error."""
+    ev = bundle.plan.evaluate
+    return compile_model(
+        bundle.plan,
+        patients,
+        patterns,
+        bundle.reward,
+        state=state,
+        actions=actions,
+        noise_sd=ev.noise_sd,
+        perception=ev.perception,
+    )
+
+
+def _policy_specs(policy: str | Path) -> tuple[StateSpec | None, ActionSpec | None]:
+    """The state and actions a trained policy folder was trained with; None for built-ins."""
+    text = str(policy)
+    if text in BUILTIN_DESCRIPTIONS or not Path(text).is_dir():
+        return None, None
+    from .agents.artifacts import artifact_specs
+
+    return artifact_specs(text)
+
+
+# Where trained policy folders live, under the working folder (and the plan's folder's parent).
+POLICY_FOLDERS: tuple[str, ...] = ("policies/trained", "reports/policies")
+
+
+def trained_policies(
+    bundle: PlanBundle, roots: Sequence[str | Path] | None = None
+) -> tuple[TrainedPolicy, ...]:
+    """Trained policy folders under ``ROOT/policies/trained/*/`` and ``ROOT/reports/policies/*/``
+    whose ``meta.json`` reads cleanly and whose state/action spec fits ``bundle``'s plan.
+
+    ``roots`` defaults to the working folder and the plan's folder's parent. Folders that
+    are corrupt, were trained for another session shape, or need a learner that is not
+    installed are skipped, never raised.
+    """
+    if roots is None:
+        roots = [Path.cwd(), bundle.path.resolve().parent.parent]
+    cwd = Path.cwd().resolve()
+    seen: set[Path] = set()
+    found = []
+    for root in roots:
+        for sub in POLICY_FOLDERS:
+            try:
+                folders = sorted((Path(root) / sub).iterdir())
+            except OSError:  # no such folder, or not readable
+                continue
+            for folder in folders:
+                real = folder.resolve()
+                if folder.name.startswith(".") or real in seen or not folder.is_dir():
+                    continue
+                seen.add(real)
+                info = _fitting_policy(bundle, folder)
+                if info is not None:
+                    shown = real.relative_to(cwd) if real.is_relative_to(cwd) else real
+                    found.append(TrainedPolicy(shown, info[0], info[1]))
+    return tuple(found)
+
+
+def _fitting_policy(bundle: PlanBundle, folder: Path) -> tuple[str, str] | None:
+    """(name, algorithm) when ``folder`` is a readable policy that fits the plan, else None."""
+    from .agents.artifacts import artifact_specs, read_meta
+    from .agents.fingerprint import spec_differences, spec_fingerprint
+
+    try:
+        meta = read_meta(folder)
+        state, actions = artifact_specs(folder)
+        model = _compile(bundle, bundle.patients, bundle.patterns, state, actions)
+        fits = not spec_differences(meta["spec"], spec_fingerprint(model))
+    except (PhysioError, ValueError, TypeError, KeyError, OSError):
+        return None
+    if not fits or not (folder / meta["policy_file"]).is_file():
+        return None
+    if meta["algorithm"] == "ppo" and importlib.util.find_spec("stable_baselines3") is None:
+        return None
+    return str(meta["name"]), str(meta["algorithm"])
 
 
 def _feature_label(spec: object, name: str, code: int) -> str:

@@ -7,6 +7,7 @@ panels to re-render.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -18,7 +19,6 @@ from textual.widgets import Footer, Header, HelpPanel
 
 from physio_dsl.errors import PhysioError
 from physio_dsl.loader import PlanBundle, load_plan
-from physio_dsl.policies import BUILTIN_DESCRIPTIONS
 from physio_dsl.runner import (
     SessionRunner,
     exertion_from_answer,
@@ -27,7 +27,14 @@ from physio_dsl.runner import (
     find_pattern,
 )
 
-from .screens import Choice, PickerScreen, RoleplayInput, RoleplayScreen, WizardScreen
+from .screens import (
+    Choice,
+    PickerScreen,
+    RoleplayInput,
+    RoleplayScreen,
+    WizardScreen,
+    policy_options,
+)
 from .widgets import AgentPanel, ChartsPanel, Panel, PatientPanel, ProgressPanel, RobotPanel
 
 __all__ = ["PhysioApp", "SessionSpec", "make_app", "AUTOPLAY_DELAYS"]
@@ -46,6 +53,9 @@ class SessionSpec:
     pattern: str | None = None
     policy: str | None = None
     seed: int = 0
+    # Where the policy picker looks for trained policies (None: the working folder and the
+    # plan's folder's parent; see physio_dsl.runner.trained_policies).
+    policy_roots: tuple[Path, ...] | None = None
 
 
 class PhysioApp(App[None]):
@@ -109,18 +119,13 @@ class PhysioApp(App[None]):
 
     def _picker(self) -> PickerScreen:
         b = self.spec.bundle
+        policies, policy = policy_options(b, self.spec.policy, self.spec.policy_roots)
         options = {
-            "patient": [(p.id, f"{p.tolerance} tolerance") for p in b.patients],
-            "pattern": [(p.id, p.title) for p in b.patterns],
-            "policy": list(BUILTIN_DESCRIPTIONS.items()),
+            "patient": [(p.id, p.id, f"{p.tolerance} tolerance") for p in b.patients],
+            "pattern": [(p.id, p.id, p.title) for p in b.patterns],
+            "policy": policies,
         }
-        if self.spec.policy and self.spec.policy not in BUILTIN_DESCRIPTIONS:
-            options["policy"].insert(0, (self.spec.policy, "trained policy"))
-        chosen = {
-            "patient": self.spec.patient,
-            "pattern": self.spec.pattern,
-            "policy": self.spec.policy,
-        }
+        chosen = {"patient": self.spec.patient, "pattern": self.spec.pattern, "policy": policy}
         return PickerScreen(options, chosen)
 
     def _picked(self, choice: Choice | None) -> None:
@@ -303,9 +308,12 @@ def make_app(
     seed: int = 0,
     animate: bool = True,
     export_dir: Path | None = None,
+    policy_roots: Sequence[str | Path] | None = None,
 ) -> PhysioApp:
     """The walkthrough app for ``plan``; with all of patient, pattern and policy given it
     opens on the session, otherwise on the pickers (the CLI and the tests both use this).
+    ``policy_roots``: where the policy picker looks for trained policies (default: the
+    working folder and the plan's folder's parent).
 
     Raises PhysioError (before any screen opens) for a bad plan, patient, pattern or policy.
     """
@@ -314,7 +322,8 @@ def make_app(
         find_patient(bundle, patient)
     if pattern is not None:
         find_pattern(bundle, pattern)
-    spec = SessionSpec(bundle, patient, pattern, policy, seed)
+    roots = None if policy_roots is None else tuple(Path(r) for r in policy_roots)
+    spec = SessionSpec(bundle, patient, pattern, policy, seed, roots)
     runner = None
     if patient is not None and pattern is not None and policy is not None:
         runner = _runner(bundle, patient, pattern, policy, seed)

@@ -223,7 +223,16 @@ def patient_text(runner: SessionRunner, width: int, height: int) -> Text:
         did.append(" (role-play)", style="dim")
     pe = Text(f"PE {r.pe_score:.1f}/10 ", style="bold")
     pe.append(f"· {r.pe_label}")
-    items: list[tuple[int, list[Text]]] = [(0, [did]), (0, [pe])]
+    items: list[tuple[int, list[Text]]] = [(0, [did])]
+    seen = last.perceived
+    if seen is not None:
+        # What the robot perceived, under the truth; bold when it differs from the truth.
+        off = seen.counted_reps != seen.achieved_reps
+        items.append((1, _wrap(seen.reps_text, width, "bold" if off else "dim")))
+    items.append((0, [pe]))
+    if seen is not None and seen.pe_text is not None:
+        off = not seen.understood or seen.heard_pe != seen.true_pe
+        items.append((1, _wrap(seen.pe_text, width, "bold" if off else "dim")))
     if r.asked:
         items.append((2, _labelled("Robot: ", f"“{r.question}”", width)))
         items.append((1, _labelled("Patient: ", f"“{r.answer}”", width, "italic")))

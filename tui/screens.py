@@ -6,9 +6,11 @@ alone: the app applies the result to its runner.
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
+from pathlib import Path
 
+from rich.markup import escape
 from textual.app import ComposeResult
 from textual.binding import Binding
 from textual.containers import Horizontal, Vertical
@@ -17,8 +19,18 @@ from textual.widgets import Footer, Input, Label, OptionList
 from textual.widgets.option_list import Option
 
 from physio_dsl.errors import PhysioError
+from physio_dsl.loader import PlanBundle
+from physio_dsl.policies import BUILTIN_DESCRIPTIONS
+from physio_dsl.runner import trained_policies
 
-__all__ = ["Choice", "PickerScreen", "WizardScreen", "RoleplayScreen", "RoleplayInput"]
+__all__ = [
+    "Choice",
+    "PickerScreen",
+    "WizardScreen",
+    "RoleplayScreen",
+    "RoleplayInput",
+    "policy_options",
+]
 
 
 @dataclass(frozen=True)
@@ -30,6 +42,29 @@ class Choice:
     policy: str
 
 
+def policy_options(
+    bundle: PlanBundle, given: str | None, roots: Sequence[Path] | None = None
+) -> tuple[list[tuple[str, str, str]], str | None]:
+    """The policy list: built-ins, then the trained folders that fit the plan (found under
+    ``roots``, see :func:`~physio_dsl.runner.trained_policies`); and ``given`` as its entry.
+
+    A ``given`` folder that is not listed comes first, so the command line's choice is kept.
+    """
+    items = [(key, key, desc) for key, desc in BUILTIN_DESCRIPTIONS.items()]
+    trained = [
+        (str(t.path), t.name, f"trained {t.algorithm_label} · {t.path}")
+        for t in trained_policies(bundle, roots)
+    ]
+    items += trained
+    if given and given not in BUILTIN_DESCRIPTIONS:
+        same = [key for key, _, _ in trained if Path(key).resolve() == Path(given).resolve()]
+        if same:
+            given = same[0]
+        else:
+            items.insert(0, (given, given, "trained policy"))
+    return items, given
+
+
 class PickerScreen(Screen[Choice]):
     """Pick the patient, the performance pattern and the policy, one list after another."""
 
@@ -37,11 +72,11 @@ class PickerScreen(Screen[Choice]):
 
     def __init__(
         self,
-        options: dict[str, list[tuple[str, str]]],
+        options: dict[str, list[tuple[str, str, str]]],
         chosen: dict[str, str | None],
     ) -> None:
         super().__init__()
-        self.options = options  # list name -> [(id, description)]
+        self.options = options  # list name -> [(id, label, description)]
         self.chosen = dict(chosen)
 
     def compose(self) -> ComposeResult:
@@ -52,10 +87,13 @@ class PickerScreen(Screen[Choice]):
                 with Vertical(classes="pick"):
                     yield Label(name.capitalize(), classes="pick-title")
                     ol = OptionList(
-                        *(Option(f"{key}  [dim]{desc}[/dim]", id=key) for key, desc in items),
+                        *(
+                            Option(f"{escape(label)}  [dim]{escape(desc)}[/dim]", id=key)
+                            for key, label, desc in items
+                        ),
                         id=f"pick-{name}",
                     )
-                    keys = [k for k, _ in items]
+                    keys = [k for k, _, _ in items]
                     given = self.chosen.get(name)
                     ol.highlighted = keys.index(given) if given in keys else 0
                     yield ol

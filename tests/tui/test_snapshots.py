@@ -34,4 +34,13 @@ def test_roleplay_dialog(snap_compare):
 
 
 def test_pickers(snap_compare):
-    assert snap_compare(make_app(PLAN, animate=False), terminal_size=(80, 24))
+    # No trained policies: the picker lists the built-ins whatever the working folder holds.
+    app = make_app(PLAN, animate=False, policy_roots=())
+    assert snap_compare(app, terminal_size=(80, 24))
+
+
+def test_perception_error_at_set_4(snap_compare):
+    """The paper-like perception error: what the robot counted and heard after set 3."""
+    plan = PLAN.parent / "perception" / "paper_uniform_10_paper_sensing.yaml"
+    app = make_app(plan, "low_performer", "struggling_day", "heuristic", 1, animate=False)
+    assert snap_compare(app, press=["space"] * 3, terminal_size=(80, 24))
