@@ -14,9 +14,11 @@ import numpy as np
 
 from .compile import CompiledModel
 from .errors import PhysioError
+from .schema import ActionSpec, StateSpec
 from .session import SessionCore
 
 __all__ = [
+    "policy_specs",
     "Policy",
     "BuiltinPolicy",
     "BUILTIN_DESCRIPTIONS",
@@ -86,6 +88,20 @@ class BuiltinPolicy:
         if self.name == "random":
             return np.full(n, 1.0 / n)
         return None
+
+
+def policy_specs(name_or_path: str | Path) -> tuple[StateSpec | None, ActionSpec | None]:
+    """The state and action spec a policy needs: a trained folder's own, else the defaults.
+
+    Compile the model with these before :func:`resolve_policy`, so that a policy trained on
+    a richer state runs on the state it was trained with.
+    """
+    text = str(name_or_path)
+    if text in BUILTIN_DESCRIPTIONS or not Path(text).exists():
+        return None, None
+    from .agents.artifacts import artifact_specs
+
+    return artifact_specs(text)
 
 
 def resolve_policy(name_or_path: str | Path, model: CompiledModel) -> Policy:

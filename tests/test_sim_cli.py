@@ -160,3 +160,16 @@ def test_an_existing_output_survives_a_failed_run(jit, tmp_path, capsys):
     out.write_text("precious\n")
     assert main(["sim", PLAN, "--policy", "clever", "--out", str(out)]) == 1
     assert out.read_text() == "precious\n"
+
+
+def test_a_policy_trained_on_a_richer_state_runs_on_its_own_state(jit, tmp_path):
+    from physio_dsl.agents.training import train_policy
+
+    config = ROOT / "tests" / "data" / "valid" / "tiny_rich_q.yaml"
+    outcome = train_policy(config, out=tmp_path / "tiny", progress=False, log=lambda m: None)
+    records = _sim(tmp_path, "--policy", str(outcome.path), "--episodes", "1", "--seed", "3")
+    assert {r["policy"] for r in records} == {"tiny_rich_q"}
+    # 18 sets x 3 tolerances x 12 bins x 2 (capped): the richer state's codes, not the paper's
+    assert max(r["state"] for r in records) < 18 * 3 * 12 * 2
+    table = outcome.policy.q_table
+    assert table is not None and table.shape == (18 * 3 * 12 * 2, 15)

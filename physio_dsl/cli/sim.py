@@ -24,7 +24,7 @@ def sim(
     policy: str = typer.Option(
         "heuristic",
         "--policy",
-        help="fixed, random, heuristic, oracle, or a trained policy folder.",
+        help="fixed, random, heuristic, oracle, belief, or a trained policy folder.",
     ),
     episodes: int = typer.Option(
         1, "--episodes", min=1, max=1_000_000, help="Sessions per (patient, pattern)."
@@ -40,7 +40,7 @@ def sim(
     from ..atomic import write_lines_atomic
     from ..compile import compile_model
     from ..loader import load_plan
-    from ..policies import resolve_policy
+    from ..policies import policy_specs, resolve_policy
     from ..simulate import cell_indices, records_to_jsonl, simulate_policy
 
     bundle = load_plan(plan)
@@ -49,11 +49,14 @@ def sim(
     reward_spec = pick_reward(bundle, reward)
     run_seed = bundle.plan.evaluate.seed if seed is None else seed
     noise_sd = noise if noise is not None else bundle.plan.evaluate.noise_sd
+    state, actions = policy_specs(policy)
     model = compile_model(
         bundle.plan,
         patients,
         patterns,
         reward_spec,
+        state,
+        actions,
         noise_sd=noise_sd,
         perception=bundle.plan.evaluate.perception,
     )

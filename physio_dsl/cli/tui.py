@@ -26,7 +26,7 @@ def tui(
     policy: str | None = typer.Option(
         None,
         "--policy",
-        help="Built-in policy (fixed, random, heuristic, oracle) or a trained policy folder.",
+        help="fixed, random, heuristic, oracle, belief, or a trained policy folder.",
     ),
     seed: int = typer.Option(
         0, "--seed", min=0, help="Seed of the session (r in the app moves to the next)."
