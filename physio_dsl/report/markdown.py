@@ -29,6 +29,32 @@ Why our numbers can differ from the paper's:
 """
 
 
+_FEEDBACK = {
+    "after_block": "after each block",
+    "after_set": "after every set",
+    "never": "never",
+}
+
+
+def _elsewhere_note(summary: dict[str, Any]) -> list[str]:
+    """A caution for learned policies trained on another plan than this one."""
+    here = Path(summary["plan"]["file"]).resolve()
+    elsewhere = [
+        p["name"]
+        for p in summary["policies"]
+        if p["kind"] == "learned" and Path(p["trained_on"]).resolve() != here
+    ]
+    if not elsewhere:
+        return []
+    return [
+        f"Learned on another plan: {', '.join(f'`{n}`' for n in elsewhere)}. Such a policy",
+        "meets this plan's goals for the first time here: its state is in % of goal, so it",
+        "runs, but a 10% bin is a different number of reps when the goals differ, and it may",
+        "do worse than on the plan it was trained on.",
+        "",
+    ]
+
+
 def _f(x: float, digits: int = 2) -> str:
     return f"{x:.{digits}f}"
 
@@ -164,7 +190,7 @@ def report_markdown(summary: dict[str, Any]) -> str:
         f"Plan `{plan['name']}` ({plan['file']}): ability {plan['ability']}, phases "
         f"{' then '.join(plan['phases'])}, blocks {', '.join(plan['blocks'])}, "
         f"{plan['n_sets']} sets; goal reps per set {plan['goal_reps']}. The robot asks about "
-        f"exertion {plan['feedback'].replace('_', ' ')}.",
+        f"exertion {_FEEDBACK[plan['feedback']]}.",
         "",
         "## Settings that move results",
         "",
@@ -185,10 +211,7 @@ def report_markdown(summary: dict[str, Any]) -> str:
         "",
         *_policy_table(summary),
         "",
-        "A learned policy trained on another plan meets this plan's goals for the first time",
-        "here: its state is in % of goal, so it runs, but a 10% bin is a different number of",
-        "reps when the goals differ, and it may do worse than on the plan it was trained on.",
-        "",
+        *_elsewhere_note(summary),
         "![reward per policy and cell](figures/reward_by_cell.png)",
         "",
     ]
