@@ -12,21 +12,18 @@ code: the Textual app in ``tui/`` only renders it and binds keys to it.
 
 from __future__ import annotations
 
-import importlib.util
-import math
 import os
 import tempfile
-from collections.abc import Iterator, Sequence
-from dataclasses import dataclass
+from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
-from .compile import CompiledModel, compile_model
+from .compile import CompiledModel
 from .errors import PhysioError
 from .loader import PlanBundle, load_document, load_plan
-from .policies import BUILTIN_DESCRIPTIONS, Policy, resolve_policy
+from .policies import Policy, policy_specs, resolve_policy
 from .robot_media import (
     BORG_CR10,
     DEMO_MODE,
@@ -40,6 +37,7 @@ from .robot_media import (
     borg_label,
     stable_pick,
 )
+from .roleplay import exertion_from_answer, exertion_interpreter_available
 from .schema import (
     EXERCISES,
     TOLERANCES,
@@ -47,9 +45,20 @@ from .schema import (
     PerformancePattern,
     StateSpec,
 )
-from .schema.policy import ActionSpec, AvgRepsFeature, LastPEBandFeature
+from .schema.policy import AvgRepsFeature, LastPEBandFeature
 from .session import SessionCore, SetOutcome
 from .simulate import action_string, records_to_jsonl
+from .trained_catalog import TrainedPolicy, session_model, trained_policies
+from .walkthrough_views import (
+    AgentView,
+    Feature,
+    History,
+    Instruction,
+    PatientReply,
+    Perceived,
+    SetRecord,
+    SetSlot,
+)
 
 __all__ = [
     "BORG_CR10",
@@ -73,212 +82,6 @@ __all__ = [
 ]
 
 # ---------------------------------------------------------------------------------------
-# What the walkthrough shows.
-
-
-@dataclass(frozen=True)
-class SetSlot:
-    """One set's place in the session structure (phase → block → set)."""
-
-    set_number: int  # 1-based
-    phase: int  # 1-based
-    mode: str
-    block: int  # 1-based over the session
-    exercise: str
-    set_in_block: int  # 1-based
-    goal_reps: int
-    asks_pe: bool
-
-
-@dataclass(frozen=True)
-class Instruction:
-    """What the robot does to instruct one set: voice, caption, animation and demonstration."""
-
-    set_number: int  # 1-based
-    n_sets: int
-    phase: int  # 1-based
-    block: int  # 1-based, counted over the whole session
-    n_blocks: int
-    set_in_block: int  # 1-based
-    sets_per_block: int
-    mode: str
-    exercise: str
-    goal_reps: int
-    action_index: int  # -1 when a wizard typed the reps
-    action: float
-    instructed_reps: int
-    source: str  # "policy" or "wizard"
-    spoken: str
-    caption: str
-    view: str
-    prop: str
-    frames: tuple[tuple[str, ...], ...]
-    demonstration: str
-    action_string: str
-
-
-@dataclass(frozen=True)
-class Feature:
-    """One state feature as the agent sees it: its code and what the code means."""
-
-    name: str
-    code: int
-    label: str
-
-
-@dataclass(frozen=True)
-class AgentView:
-    """The agent's view of one set: state, chosen action and every action's value."""
-
-    state: int
-    features: tuple[Feature, ...]
-    actions: tuple[float, ...]
-    chosen: int
-    values: tuple[float, ...] | None
-    values_kind: str | None  # "probability", "value" or None
-
-
-@dataclass(frozen=True)
-class PatientReply:
-    """What the patient did and said in one set."""
-
-    achieved_reps: int
-    pe_score: float
-    pe_label: str
-    asked: bool
-    question: str | None
-    answer: str | None
-    source: str  # "simulated" or "role-play"
-
-
-@dataclass(frozen=True)
-class Perceived:
-    """What the robot perceived in one set, beside what really happened.
-
-    Only made when the plan declares a perception error (``evaluate.perception``): the
-    reps its counter reported and, after the sets it asks about, the score it heard.
-    """
-
-    counted_reps: int  # what the rep counter reported
-    achieved_reps: int  # what the patient really did
-    asked: bool  # the robot asked for the exertion score after this set
-    heard_pe: float | None  # the score the robot heard; None: not asked or not understood
-    true_pe: float
-
-    @property
-    def understood(self) -> bool:
-        """True when the robot asked and heard a score."""
-        return self.asked and self.heard_pe is not None
-
-    @property
-    def reps_text(self) -> str:
-        """What the counter reported against the truth: ``robot counted 6 of 7``."""
-        return f"robot counted {self.counted_reps} of {self.achieved_reps}"
-
-    @property
-    def pe_text(self) -> str | None:
-        """``heard 6 · true 5.5``, ``not understood — will ask again``, or None if not asked."""
-        if not self.asked:
-            return None
-        if self.heard_pe is None:
-            return "not understood — will ask again"
-        return f"heard {_score(self.heard_pe)} · true {_score(self.true_pe)}"
-
-
-def _score(value: float) -> str:
-    """A PE score with one decimal, whole scores without: 6, 5.5."""
-    text = f"{value:.1f}"
-    return text[:-2] if text.endswith(".0") else text
-
-
-@dataclass(frozen=True)
-class SetRecord:
-    """One finished set: the instruction, the agent's view, the outcome and the reply."""
-
-    instruction: Instruction
-    agent: AgentView
-    outcome: SetOutcome
-    reply: PatientReply
-    total_reward: float
-    perceived: Perceived | None = None  # None when the plan declares no perception error
-
-
-@dataclass(frozen=True)
-class TrainedPolicy:
-    """A trained policy folder that fits a plan (see :func:`trained_policies`)."""
-
-    path: Path  # as found: relative to the working folder when inside it
-    name: str
-    algorithm: str  # "q_learning" or "ppo"
-
-    @property
-    def algorithm_label(self) -> str:
-        """The learner in words."""
-        return {"q_learning": "Q-learning", "ppo": "PPO"}.get(self.algorithm, self.algorithm)
-
-
-@dataclass(frozen=True)
-class History:
-    """Per-set series of the sets done so far, for charts."""
-
-    goal: tuple[int, ...]
-    instructed: tuple[int, ...]
-    baseline: tuple[int, ...]
-    achieved: tuple[int, ...]
-    pe: tuple[float, ...]
-    cumulative_reward: tuple[float, ...]
-
-
-def exertion_from_answer(text: str) -> float:
-    """A PE score (0-10) from a typed answer: a number, or words read by the perception code."""
-    stripped = text.strip()
-    try:
-        value = float(stripped)
-    except ValueError:
-        value = math.nan
-    if not math.isnan(value):
-        if not 0.0 <= value <= 10.0:
-            raise PhysioError(f"a PE score must be between 0 and 10, got {stripped}")
-        return value
-    if not stripped:
-        raise PhysioError("type an answer, or a PE score between 0 and 10")
-    try:
-        from .perception import interpret_exertion  # type: ignore[attr-defined]
-    except ImportError:
-        raise PhysioError(
-            "no exertion interpreter is installed (physio_dsl.perception.interpret_exertion): "
-            "type a PE score between 0 and 10 instead"
-        ) from None
-    result: Any = interpret_exertion(stripped)
-    score = _score_of(result)
-    if score is None or not 0.0 <= score <= 10.0:
-        raise PhysioError(f"could not read an exertion score from {stripped!r}: type 0-10")
-    return score
-
-
-def exertion_interpreter_available() -> bool:
-    """True when ``physio_dsl.perception.interpret_exertion`` can be imported."""
-    try:
-        from .perception import interpret_exertion  # type: ignore[attr-defined]  # noqa: F401
-    except ImportError:
-        return False
-    return True
-
-
-def _score_of(result: Any) -> float | None:
-    """The number in whatever the interpreter returns: a float, or an object with a score."""
-    if result is None:
-        return None
-    if isinstance(result, int | float):
-        return float(result)
-    for name in ("score", "pe", "pe_score", "value"):
-        value = getattr(result, name, None)
-        if isinstance(value, int | float):
-            return float(value)
-    return None
-
-
-# ---------------------------------------------------------------------------------------
 
 
 class SessionRunner:
@@ -299,9 +102,11 @@ class SessionRunner:
         patterns = [p for p in bundle.patterns if p.id != pattern.id] + [pattern]
         # A trained policy runs with the state and actions it was trained on (as physio
         # eval does), and every policy sees what the plan declares the robot perceives.
-        state, actions = _policy_specs(policy)
+        state, actions = policy_specs(policy)
         self.state_spec = state or StateSpec()
-        self.model: CompiledModel = _compile(bundle, patients, patterns, self.state_spec, actions)
+        self.model: CompiledModel = session_model(
+            bundle, patients, patterns, self.state_spec, actions
+        )
         self._layout = _layout(bundle)
         self.policy_spec = policy
         self.baseline_revealed = False
@@ -640,93 +445,6 @@ class SessionRunner:
             Path(tmp).unlink(missing_ok=True)
             raise
         return target
-
-
-def _compile(
-    bundle: PlanBundle,
-    patients: list[PatientProfile] | tuple[PatientProfile, ...],
-    patterns: list[PerformancePattern] | tuple[PerformancePattern, ...],
-    state: StateSpec | None,
-    actions: ActionSpec | None,
-) -> CompiledModel:
-    """The session model: the plan's reward, noise and declared perception error."""
-    ev = bundle.plan.evaluate
-    return compile_model(
-        bundle.plan,
-        patients,
-        patterns,
-        bundle.reward,
-        state=state,
-        actions=actions,
-        noise_sd=ev.noise_sd,
-        perception=ev.perception,
-    )
-
-
-def _policy_specs(policy: str | Path) -> tuple[StateSpec | None, ActionSpec | None]:
-    """The state and actions a trained policy folder was trained with; None for built-ins."""
-    text = str(policy)
-    if text in BUILTIN_DESCRIPTIONS or not Path(text).is_dir():
-        return None, None
-    from .agents.artifacts import artifact_specs
-
-    return artifact_specs(text)
-
-
-# Where trained policy folders live, under the working folder (and the plan's folder's parent).
-POLICY_FOLDERS: tuple[str, ...] = ("policies/trained", "reports/policies")
-
-
-def trained_policies(
-    bundle: PlanBundle, roots: Sequence[str | Path] | None = None
-) -> tuple[TrainedPolicy, ...]:
-    """Trained policy folders under ``ROOT/policies/trained/*/`` and ``ROOT/reports/policies/*/``
-    whose ``meta.json`` reads cleanly and whose state/action spec fits ``bundle``'s plan.
-
-    ``roots`` defaults to the working folder and the plan's folder's parent. Folders that
-    are corrupt, were trained for another session shape, or need a learner that is not
-    installed are skipped, never raised.
-    """
-    if roots is None:
-        roots = [Path.cwd(), bundle.path.resolve().parent.parent]
-    cwd = Path.cwd().resolve()
-    seen: set[Path] = set()
-    found = []
-    for root in roots:
-        for sub in POLICY_FOLDERS:
-            try:
-                folders = sorted((Path(root) / sub).iterdir())
-            except OSError:  # no such folder, or not readable
-                continue
-            for folder in folders:
-                real = folder.resolve()
-                if folder.name.startswith(".") or real in seen or not folder.is_dir():
-                    continue
-                seen.add(real)
-                info = _fitting_policy(bundle, folder)
-                if info is not None:
-                    shown = real.relative_to(cwd) if real.is_relative_to(cwd) else real
-                    found.append(TrainedPolicy(shown, info[0], info[1]))
-    return tuple(found)
-
-
-def _fitting_policy(bundle: PlanBundle, folder: Path) -> tuple[str, str] | None:
-    """(name, algorithm) when ``folder`` is a readable policy that fits the plan, else None."""
-    from .agents.artifacts import artifact_specs, read_meta
-    from .agents.fingerprint import spec_differences, spec_fingerprint
-
-    try:
-        meta = read_meta(folder)
-        state, actions = artifact_specs(folder)
-        model = _compile(bundle, bundle.patients, bundle.patterns, state, actions)
-        fits = not spec_differences(meta["spec"], spec_fingerprint(model))
-    except (PhysioError, ValueError, TypeError, KeyError, OSError):
-        return None
-    if not fits or not (folder / meta["policy_file"]).is_file():
-        return None
-    if meta["algorithm"] == "ppo" and importlib.util.find_spec("stable_baselines3") is None:
-        return None
-    return str(meta["name"]), str(meta["algorithm"])
 
 
 def _feature_label(spec: object, name: str, code: int) -> str:

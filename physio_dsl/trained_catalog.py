@@ -1,0 +1,107 @@
+"""Which trained policy folders can run a plan's session (for pickers), and the model a
+walkthrough session runs on."""
+
+from __future__ import annotations
+
+import importlib.util
+from collections.abc import Sequence
+from dataclasses import dataclass
+from pathlib import Path
+
+from .compile import CompiledModel, compile_model
+from .errors import PhysioError
+from .loader import PlanBundle
+from .schema import ActionSpec, PatientProfile, PerformancePattern, StateSpec
+
+__all__ = ["POLICY_FOLDERS", "TrainedPolicy", "session_model", "trained_policies"]
+
+
+@dataclass(frozen=True)
+class TrainedPolicy:
+    """A trained policy folder that fits a plan (see :func:`trained_policies`)."""
+
+    path: Path  # as found: relative to the working folder when inside it
+    name: str
+    algorithm: str  # "q_learning" or "ppo"
+
+    @property
+    def algorithm_label(self) -> str:
+        """The learner in words."""
+        return {"q_learning": "Q-learning", "ppo": "PPO"}.get(self.algorithm, self.algorithm)
+
+
+def session_model(
+    bundle: PlanBundle,
+    patients: list[PatientProfile] | tuple[PatientProfile, ...],
+    patterns: list[PerformancePattern] | tuple[PerformancePattern, ...],
+    state: StateSpec | None,
+    actions: ActionSpec | None,
+) -> CompiledModel:
+    """The session model: the plan's reward, noise and declared perception error."""
+    ev = bundle.plan.evaluate
+    return compile_model(
+        bundle.plan,
+        patients,
+        patterns,
+        bundle.reward,
+        state=state,
+        actions=actions,
+        noise_sd=ev.noise_sd,
+        perception=ev.perception,
+    )
+
+
+# Where trained policy folders live, under the working folder (and the plan's folder's parent).
+POLICY_FOLDERS: tuple[str, ...] = ("policies/trained", "reports/policies")
+
+
+def trained_policies(
+    bundle: PlanBundle, roots: Sequence[str | Path] | None = None
+) -> tuple[TrainedPolicy, ...]:
+    """Trained policy folders under ``ROOT/policies/trained/*/`` and ``ROOT/reports/policies/*/``
+    whose ``meta.json`` reads cleanly and whose state/action spec fits ``bundle``'s plan.
+
+    ``roots`` defaults to the working folder and the plan's folder's parent. Folders that
+    are corrupt, were trained for another session shape, or need a learner that is not
+    installed are skipped, never raised.
+    """
+    if roots is None:
+        roots = [Path.cwd(), bundle.path.resolve().parent.parent]
+    cwd = Path.cwd().resolve()
+    seen: set[Path] = set()
+    found = []
+    for root in roots:
+        for sub in POLICY_FOLDERS:
+            try:
+                folders = sorted((Path(root) / sub).iterdir())
+            except OSError:  # no such folder, or not readable
+                continue
+            for folder in folders:
+                real = folder.resolve()
+                if folder.name.startswith(".") or real in seen or not folder.is_dir():
+                    continue
+                seen.add(real)
+                info = _fitting_policy(bundle, folder)
+                if info is not None:
+                    shown = real.relative_to(cwd) if real.is_relative_to(cwd) else real
+                    found.append(TrainedPolicy(shown, info[0], info[1]))
+    return tuple(found)
+
+
+def _fitting_policy(bundle: PlanBundle, folder: Path) -> tuple[str, str] | None:
+    """(name, algorithm) when ``folder`` is a readable policy that fits the plan, else None."""
+    from .agents.artifacts import artifact_specs, read_meta
+    from .agents.fingerprint import spec_differences, spec_fingerprint
+
+    try:
+        meta = read_meta(folder)
+        state, actions = artifact_specs(folder)
+        model = session_model(bundle, bundle.patients, bundle.patterns, state, actions)
+        fits = not spec_differences(meta["spec"], spec_fingerprint(model))
+    except (PhysioError, ValueError, TypeError, KeyError, OSError):
+        return None
+    if not fits or not (folder / meta["policy_file"]).is_file():
+        return None
+    if meta["algorithm"] == "ppo" and importlib.util.find_spec("stable_baselines3") is None:
+        return None
+    return str(meta["name"]), str(meta["algorithm"])

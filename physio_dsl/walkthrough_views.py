@@ -1,0 +1,149 @@
+"""What a session walkthrough shows for each set: plain frozen records, no logic.
+
+:class:`physio_dsl.runner.SessionRunner` fills them; the Textual app renders them.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from .session import SetOutcome
+
+
+@dataclass(frozen=True)
+class SetSlot:
+    """One set's place in the session structure (phase → block → set)."""
+
+    set_number: int  # 1-based
+    phase: int  # 1-based
+    mode: str
+    block: int  # 1-based over the session
+    exercise: str
+    set_in_block: int  # 1-based
+    goal_reps: int
+    asks_pe: bool
+
+
+@dataclass(frozen=True)
+class Instruction:
+    """What the robot does to instruct one set: voice, caption, animation and demonstration."""
+
+    set_number: int  # 1-based
+    n_sets: int
+    phase: int  # 1-based
+    block: int  # 1-based, counted over the whole session
+    n_blocks: int
+    set_in_block: int  # 1-based
+    sets_per_block: int
+    mode: str
+    exercise: str
+    goal_reps: int
+    action_index: int  # -1 when a wizard typed the reps
+    action: float
+    instructed_reps: int
+    source: str  # "policy" or "wizard"
+    spoken: str
+    caption: str
+    view: str
+    prop: str
+    frames: tuple[tuple[str, ...], ...]
+    demonstration: str
+    action_string: str
+
+
+@dataclass(frozen=True)
+class Feature:
+    """One state feature as the agent sees it: its code and what the code means."""
+
+    name: str
+    code: int
+    label: str
+
+
+@dataclass(frozen=True)
+class AgentView:
+    """The agent's view of one set: state, chosen action and every action's value."""
+
+    state: int
+    features: tuple[Feature, ...]
+    actions: tuple[float, ...]
+    chosen: int
+    values: tuple[float, ...] | None
+    values_kind: str | None  # "probability", "value" or None
+
+
+@dataclass(frozen=True)
+class PatientReply:
+    """What the patient did and said in one set."""
+
+    achieved_reps: int
+    pe_score: float
+    pe_label: str
+    asked: bool
+    question: str | None
+    answer: str | None
+    source: str  # "simulated" or "role-play"
+
+
+@dataclass(frozen=True)
+class Perceived:
+    """What the robot perceived in one set, beside what really happened.
+
+    Only made when the plan declares a perception error (``evaluate.perception``): the
+    reps its counter reported and, after the sets it asks about, the score it heard.
+    """
+
+    counted_reps: int  # what the rep counter reported
+    achieved_reps: int  # what the patient really did
+    asked: bool  # the robot asked for the exertion score after this set
+    heard_pe: float | None  # the score the robot heard; None: not asked or not understood
+    true_pe: float
+
+    @property
+    def understood(self) -> bool:
+        """True when the robot asked and heard a score."""
+        return self.asked and self.heard_pe is not None
+
+    @property
+    def reps_text(self) -> str:
+        """What the counter reported against the truth: ``robot counted 6 of 7``."""
+        return f"robot counted {self.counted_reps} of {self.achieved_reps}"
+
+    @property
+    def pe_text(self) -> str | None:
+        """``heard 6 · true 5.5``, ``not understood — will ask again``, or None if not asked."""
+        if not self.asked:
+            return None
+        if self.heard_pe is None:
+            return "not understood — will ask again"
+        return f"heard {_score(self.heard_pe)} · true {_score(self.true_pe)}"
+
+
+def _score(value: float) -> str:
+    """A PE score with one decimal, whole scores without: 6, 5.5."""
+    text = f"{value:.1f}"
+    return text[:-2] if text.endswith(".0") else text
+
+
+@dataclass(frozen=True)
+class SetRecord:
+    """One finished set: the instruction, the agent's view, the outcome and the reply."""
+
+    instruction: Instruction
+    agent: AgentView
+    outcome: SetOutcome
+    reply: PatientReply
+    total_reward: float
+    perceived: Perceived | None = None  # None when the plan declares no perception error
+
+
+@dataclass(frozen=True)
+class History:
+    """Per-set series of the sets done so far, for charts."""
+
+    goal: tuple[int, ...]
+    instructed: tuple[int, ...]
+    baseline: tuple[int, ...]
+    achieved: tuple[int, ...]
+    pe: tuple[float, ...]
+    cumulative_reward: tuple[float, ...]
