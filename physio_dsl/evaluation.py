@@ -10,7 +10,7 @@ the same seed gives identical numbers.
 from __future__ import annotations
 
 import time
-from dataclasses import dataclass, field
+from dataclasses import asdict, dataclass, field
 from typing import Any
 
 import numpy as np
@@ -20,9 +20,18 @@ from .errors import PhysioError
 from .loader.bundle import PlanBundle
 from .policies import Policy, resolve_policy
 from .schema import TOLERANCES, ActionSpec, StateSpec
-from .simulate import cell_indices, simulate_policy
+from .simulate import SimulationResult, cell_indices, simulate_policy
 
-__all__ = ["CellResult", "GroupResult", "EvaluationResult", "evaluate_policy", "plan_model"]
+__all__ = [
+    "CellResult",
+    "GroupResult",
+    "EvaluationResult",
+    "cell_results",
+    "evaluate_policy",
+    "group_results",
+    "overall_means",
+    "plan_model",
+]
 
 
 @dataclass(frozen=True)
@@ -38,16 +47,8 @@ class CellResult:
     mean_pe: float
 
     def to_json(self) -> dict[str, Any]:
-        """JSON-ready dict."""
-        return {
-            "patient": self.patient,
-            "tolerance": self.tolerance,
-            "pattern": self.pattern,
-            "episodes": self.episodes,
-            "mean_episode_reward": self.mean_episode_reward,
-            "mean_instructed_minus_baseline": self.mean_instructed_minus_baseline,
-            "mean_pe": self.mean_pe,
-        }
+        """JSON-ready dict (field order as declared)."""
+        return asdict(self)
 
 
 @dataclass(frozen=True)
@@ -61,14 +62,8 @@ class GroupResult:
     mean_pe: float
 
     def to_json(self) -> dict[str, Any]:
-        """JSON-ready dict."""
-        return {
-            "tolerance": self.tolerance,
-            "episodes": self.episodes,
-            "mean_episode_reward": self.mean_episode_reward,
-            "mean_instructed_minus_baseline": self.mean_instructed_minus_baseline,
-            "mean_pe": self.mean_pe,
-        }
+        """JSON-ready dict (field order as declared)."""
+        return asdict(self)
 
 
 @dataclass(frozen=True)
@@ -101,6 +96,44 @@ class EvaluationResult:
             "tolerances": [g.to_json() for g in self.tolerances],
             "cells": [c.to_json() for c in self.cells],
         }
+
+
+def _means(sim: SimulationResult, sel: np.ndarray) -> dict[str, Any]:
+    diff = sim.instructed[sel] - sim.baseline[sel]
+    return {
+        "episodes": int(sel.sum()),
+        "mean_episode_reward": float(sim.returns[sel].mean()),
+        "mean_instructed_minus_baseline": float(diff.mean()),
+        "mean_pe": float(sim.pe[sel].mean()),
+    }
+
+
+def overall_means(sim: SimulationResult) -> dict[str, Any]:
+    """The paper's measures over every simulated session."""
+    return _means(sim, np.ones(sim.n_episodes, dtype=bool))
+
+
+def cell_results(sim: SimulationResult) -> list[CellResult]:
+    """The paper's measures in every (patient, pattern) cell that has sessions."""
+    m = sim.model
+    out = []
+    for p, patient in enumerate(m.patient_ids):
+        for k, pattern in enumerate(m.pattern_ids):
+            sel = (sim.patient_idx == p) & (sim.pattern_idx == k)
+            if sel.any():
+                tol = TOLERANCES[int(m.cohort.tolerance[p])]
+                out.append(CellResult(patient, tol, pattern, **_means(sim, sel)))
+    return out
+
+
+def group_results(sim: SimulationResult) -> list[GroupResult]:
+    """The paper's measures per exertion tolerance group."""
+    tol_of = sim.model.cohort.tolerance[sim.patient_idx]
+    return [
+        GroupResult(tol, **_means(sim, tol_of == code))
+        for code, tol in enumerate(TOLERANCES)
+        if (tol_of == code).any()
+    ]
 
 
 def plan_model(
@@ -152,39 +185,12 @@ def evaluate_policy(
     pi, ki = cell_indices(model, episodes_per_cell)
     start = time.perf_counter()
     sim = simulate_policy(model, policy, pi, ki, seed=seed, noise_sd=noise_sd)
-    returns, diff, pe = sim.returns, sim.instructed - sim.baseline, sim.pe
+    returns = sim.returns
     path = "kernel" if policy.kernel_name is not None else "stepped"
     seconds = time.perf_counter() - start
-    cells = []
-    n_patients, n_patterns = len(model.patient_ids), len(model.pattern_ids)
-    for p in range(n_patients):
-        for k in range(n_patterns):
-            sel = (pi == p) & (ki == k)
-            cells.append(
-                CellResult(
-                    patient=model.patient_ids[p],
-                    tolerance=TOLERANCES[int(model.cohort.tolerance[p])],
-                    pattern=model.pattern_ids[k],
-                    episodes=int(sel.sum()),
-                    mean_episode_reward=float(returns[sel].mean()),
-                    mean_instructed_minus_baseline=float(diff[sel].mean()),
-                    mean_pe=float(pe[sel].mean()),
-                )
-            )
-    groups = []
-    tol_of = model.cohort.tolerance[pi]
-    for code, tol in enumerate(TOLERANCES):
-        sel = tol_of == code
-        if sel.any():
-            groups.append(
-                GroupResult(
-                    tolerance=tol,
-                    episodes=int(sel.sum()),
-                    mean_episode_reward=float(returns[sel].mean()),
-                    mean_instructed_minus_baseline=float(diff[sel].mean()),
-                    mean_pe=float(pe[sel].mean()),
-                )
-            )
+    cells = cell_results(sim)
+    groups = group_results(sim)
+    n_patients = len(model.patient_ids)
     sds = model.cohort.noise_sd if noise_sd is None else np.full(n_patients, noise_sd)
     return EvaluationResult(
         policy=policy.name,

@@ -157,22 +157,13 @@ def simulate(
 
     ``policy`` is a built-in name, or ``"table"`` with a Q-table of shape [states, actions].
     """
-    from .kernels import simulate_records
+    from .kernels import simulate_records as records_kernel
 
-    code = _policy_code(policy, q_table, model)
+    # numba dispatchers have no static signature for type checkers to follow.
+    simulate_records: Any = records_kernel
     out = _record_arrays(model, int(patient_idx.shape[0]))
     returns = simulate_records(
-        model.session,
-        model.cohort,
-        model.reward,
-        model.state,
-        model.perception,
-        model.actions,
-        code,
-        q_table if q_table is not None else _NO_TABLE,
-        np.ascontiguousarray(patient_idx, dtype=np.int64),
-        np.ascontiguousarray(pattern_idx, dtype=np.int64),
-        np.uint64(seed),
+        *_kernel_inputs(model, policy, q_table, patient_idx, pattern_idx, seed),
         episode_offset,
         -1.0 if noise_sd is None else float(noise_sd),
         out["action"],
@@ -210,24 +201,38 @@ def simulate_returns(
     n_chunks: int = 64,
 ) -> np.ndarray:
     """Episode rewards only (fast path for evaluation and benchmarks)."""
-    from .kernels import simulate_returns as kernel
+    from .kernels import simulate_returns as returns_kernel
 
-    code = _policy_code(policy, q_table, model)
+    kernel: Any = returns_kernel
     return kernel(  # type: ignore[no-any-return]
+        *_kernel_inputs(model, policy, q_table, patient_idx, pattern_idx, seed),
+        0,
+        -1.0 if noise_sd is None else float(noise_sd),
+        n_chunks,
+    )
+
+
+def _kernel_inputs(
+    model: CompiledModel,
+    policy: str,
+    q_table: np.ndarray | None,
+    patient_idx: np.ndarray,
+    pattern_idx: np.ndarray,
+    seed: int,
+) -> tuple[Any, ...]:
+    """The leading arguments both batch kernels take: model, policy, cells and seed."""
+    return (
         model.session,
         model.cohort,
         model.reward,
         model.state,
         model.perception,
         model.actions,
-        code,
+        _policy_code(policy, q_table, model),
         q_table if q_table is not None else _NO_TABLE,
         np.ascontiguousarray(patient_idx, dtype=np.int64),
         np.ascontiguousarray(pattern_idx, dtype=np.int64),
         np.uint64(seed),
-        0,
-        -1.0 if noise_sd is None else float(noise_sd),
-        n_chunks,
     )
 
 

@@ -4,50 +4,21 @@ from __future__ import annotations
 
 from typing import Any
 
-import numpy as np
-
 from ..schema import TOLERANCES
 from ..simulate import SimulationResult
 
 __all__ = ["summarize", "per_set_curves"]
 
 
-def _measures(result: SimulationResult, sel: np.ndarray) -> dict[str, Any]:
-    diff = result.instructed[sel] - result.baseline[sel]
-    return {
-        "episodes": int(sel.sum()),
-        "mean_episode_reward": float(result.returns[sel].mean()),
-        "mean_instructed_minus_baseline": float(diff.mean()),
-        "mean_pe": float(result.pe[sel].mean()),
-    }
-
-
 def summarize(result: SimulationResult) -> dict[str, Any]:
-    """Overall, per-tolerance and per-cell means (the paper's measures)."""
-    m = result.model
-    pi, ki = result.patient_idx, result.pattern_idx
-    cells = []
-    for p, patient in enumerate(m.patient_ids):
-        for k, pattern in enumerate(m.pattern_ids):
-            sel = (pi == p) & (ki == k)
-            if sel.any():
-                tol = TOLERANCES[int(m.cohort.tolerance[p])]
-                cells.append(
-                    {
-                        "patient": patient,
-                        "tolerance": tol,
-                        "pattern": pattern,
-                        **_measures(result, sel),
-                    }
-                )
-    tol_of = m.cohort.tolerance[pi]
-    groups = [
-        {"tolerance": tol, **_measures(result, tol_of == code)}
-        for code, tol in enumerate(TOLERANCES)
-        if (tol_of == code).any()
-    ]
-    overall = _measures(result, np.ones(result.n_episodes, dtype=bool))
-    return {**overall, "tolerances": groups, "cells": cells}
+    """Overall, per-tolerance and per-cell means (the paper's measures, as ``physio eval``)."""
+    from ..evaluation import cell_results, group_results, overall_means
+
+    return {
+        **overall_means(result),
+        "tolerances": [g.to_json() for g in group_results(result)],
+        "cells": [c.to_json() for c in cell_results(result)],
+    }
 
 
 def per_set_curves(result: SimulationResult) -> dict[str, dict[str, dict[str, list[float]]]]:
