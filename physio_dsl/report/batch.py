@@ -105,6 +105,7 @@ def run_batch(
     from ..loader import load_plan
 
     outcomes = {str(p): PlanOutcome(plan=p) for p in plans}
+    bundles = {}
     valid: list[Path] = []
     needs: dict[str, tuple[Path, Path]] = {}
     for path in plans:
@@ -116,6 +117,7 @@ def run_batch(
             on_done(outcome)
             continue
         outcome.name = bundle.plan.name
+        bundles[str(path)] = bundle
         valid.append(path)
         for ref in bundle.policies:
             if ref.path is not None:
@@ -139,7 +141,7 @@ def run_batch(
 
     runnable = []
     for path in valid:
-        bundle = load_plan(path)
+        bundle = bundles[str(path)]
         broken = [
             failed_configs[str(ref.path.resolve())]
             for ref in bundle.policies
