@@ -68,15 +68,12 @@ def compile_session(plan: ExercisePlan) -> SessionArrays:
     """The plan's session as per-set arrays."""
     layout = plan.session_layout()
     n_blocks = 2 * len(plan.blocks)
-    ask = []
-    for i, (_, _, _, s) in enumerate(layout):
-        if plan.feedback == "after_set":
-            ask.append(1)
-        elif plan.feedback == "after_block":
-            ask.append(1 if s == plan.sets_per_block - 1 else 0)
-        else:
-            ask.append(0)
-        del i
+    last_of_block = [s == plan.sets_per_block - 1 for _, _, _, s in layout]
+    ask = {
+        "after_set": [1] * len(layout),
+        "after_block": [int(last) for last in last_of_block],
+        "never": [0] * len(layout),
+    }[plan.feedback]
     return SessionArrays(
         n_sets=plan.n_sets,
         goal=np.array(plan.goal_per_set(), dtype=_i64),
