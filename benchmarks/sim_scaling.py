@@ -6,11 +6,11 @@ import time
 
 import numba
 import numpy as np
+from physio_dsl.bench.kernel.kernel import shipped_plan_path
 
-from physio_dsl.bench import shipped_plan_path
 from physio_dsl.compile import compile_model
 from physio_dsl.loader import load_plan
-from physio_dsl.simulate import simulate_returns
+from physio_dsl.sim.simulate import simulate_returns
 
 
 def main() -> None:

@@ -3,7 +3,7 @@
 Clinicians write exercise plans and patient profiles in YAML; :mod:`physio_dsl.loader`
 validates them (pydantic, no numba); :mod:`physio_dsl.compile` turns them into arrays;
 :mod:`physio_dsl.kernels` simulates the paper's patient model in numba;
-:mod:`physio_dsl.simulate` and :mod:`physio_dsl.session` run sessions in batch or set by set.
+:mod:`physio_dsl.sim` runs sessions in batch or set by set.
 
 Importing this package is cheap: subpackages load numba or torch only when used.
 """

@@ -41,7 +41,7 @@ def paper_model(paper_bundle):
 @pytest.fixture(scope="session")
 def jit(paper_model):
     """Compile (or load from cache) every kernel once per test session."""
-    from physio_dsl.simulate import cell_indices, simulate, simulate_returns
+    from physio_dsl.sim.simulate import cell_indices, simulate, simulate_returns
 
     pi, ki = cell_indices(paper_model, 1)
     for policy in ("fixed", "random", "heuristic", "oracle"):

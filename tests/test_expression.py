@@ -7,9 +7,14 @@ import random
 import numpy as np
 import pytest
 
-from physio_dsl.expression import VARIABLES, ExpressionError, compile_expression, evaluate_program
 from physio_dsl.kernels.expression import eval_program
-from physio_dsl.reference import eval_expression
+from physio_dsl.schema.expression import (
+    VARIABLES,
+    ExpressionError,
+    compile_expression,
+    evaluate_program,
+)
+from physio_dsl.twins.reference import eval_expression
 
 from .randomized import EXPRESSIONS
 

@@ -5,10 +5,10 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from physio_dsl import reference
 from physio_dsl.compile import compile_model
-from physio_dsl.session import SessionCore
-from physio_dsl.simulate import cell_indices, simulate
+from physio_dsl.sim.session import SessionCore
+from physio_dsl.sim.simulate import cell_indices, simulate
+from physio_dsl.twins import reference
 
 from .randomized import random_case, random_perception
 
@@ -99,8 +99,8 @@ def test_the_paper_state_space_has_648_codes(paper_model):
 
 
 def test_stepped_policies_meet_the_same_patients_as_the_kernel(jit, complex_bundle):
-    from physio_dsl.policies import BuiltinPolicy
-    from physio_dsl.simulate import simulate_policy
+    from physio_dsl.agents.policies import BuiltinPolicy
+    from physio_dsl.sim.simulate import simulate_policy
 
     b = complex_bundle
     model = compile_model(b.plan, b.patients, b.patterns, b.reward)

@@ -20,8 +20,8 @@ from physio_dsl.kernels.sensing import observe_reps, report_pe
 from physio_dsl.loader import load_plan
 from physio_dsl.schema import PerceptionSpec, PolicyConfig
 from physio_dsl.schema.policy import QLearningSettings
-from physio_dsl.sensing import PAPER_AGREEMENT, pe_agreement
-from physio_dsl.simulate import cell_indices, simulate, simulate_policy
+from physio_dsl.sim.perception_agreement import PAPER_AGREEMENT, pe_agreement
+from physio_dsl.sim.simulate import cell_indices, simulate, simulate_policy
 
 from .learning.naive import naive_q_learning
 
@@ -178,7 +178,7 @@ def test_belief_pe_likelihood_is_the_sampled_distribution(pe):
 
 def test_belief_uses_the_declared_error_and_still_beats_the_heuristic(jit, paper_bundle):
     from physio_dsl.agents.belief import BeliefPolicy
-    from physio_dsl.policies import BuiltinPolicy
+    from physio_dsl.agents.policies import BuiltinPolicy
 
     model = _model(paper_bundle, PerceptionSpec.model_validate(_pessimistic()))
     pi, ki = cell_indices(model, 12)

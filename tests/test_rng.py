@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from physio_dsl.kernels.rng import next_normal_pair, next_u64, next_uniform, stream_state
-from physio_dsl.reference import SplitMix
+from physio_dsl.twins.reference import SplitMix
 
 
 def test_splitmix64_matches_the_published_sequence():

@@ -107,8 +107,8 @@ def test_an_interrupted_write_keeps_the_old_file(tmp_path):
 
 
 def test_run_and_eval_report_the_same_numbers(report):
-    from physio_dsl.evaluation import evaluate_policy
     from physio_dsl.loader import load_plan
+    from physio_dsl.report.evaluation import evaluate_policy
 
     summary = json.loads((report / "summary.json").read_text())
     bundle = load_plan(PLAN)

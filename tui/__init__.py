@@ -1,7 +1,7 @@
 """Textual walkthrough of a simulated physiotherapy session (``physio tui``).
 
-The app only renders a :class:`physio_dsl.runner.SessionRunner`; it imports ``physio_dsl``'s
-public modules and nothing imports it back.
+The app only renders a :class:`physio_dsl.walkthrough.runner.SessionRunner`; it imports
+``physio_dsl``'s public modules and nothing imports it back.
 """
 
 from __future__ import annotations

@@ -1,6 +1,6 @@
 """The session walkthrough app: binds keys to a :class:`SessionRunner` and renders it.
 
-All session state lives in the runner (``physio_dsl.runner``); this class only turns key
+All session state lives in the runner (``physio_dsl.walkthrough.runner``); this class only turns key
 presses into runner calls, keeps the timers for autoplay and the animation, and asks the
 panels to re-render.
 """
@@ -19,7 +19,7 @@ from textual.widgets import Footer, Header, HelpPanel
 
 from physio_dsl.errors import PhysioError
 from physio_dsl.loader import PlanBundle, load_plan
-from physio_dsl.runner import (
+from physio_dsl.walkthrough.runner import (
     SessionRunner,
     exertion_from_answer,
     exertion_interpreter_available,
@@ -54,7 +54,7 @@ class SessionSpec:
     policy: str | None = None
     seed: int = 0
     # Where the policy picker looks for trained policies (None: the working folder and the
-    # plan's folder's parent; see physio_dsl.runner.trained_policies).
+    # plan's folder's parent; see physio_dsl.walkthrough.runner.trained_policies).
     policy_roots: tuple[Path, ...] | None = None
 
 

@@ -1,4 +1,4 @@
-"""Rich text for each panel, built from a :class:`~physio_dsl.runner.SessionRunner`.
+"""Rich text for each panel, built from a :class:`~physio_dsl.walkthrough.runner.SessionRunner`.
 
 Pure functions of (runner, width, height): no Textual here, so the panels stay thin and
 resizing only means calling these again. Styles are bold/dim/reverse only, so every panel
@@ -12,7 +12,7 @@ from collections.abc import Sequence
 
 from rich.text import Text
 
-from physio_dsl.runner import AgentView, SessionRunner
+from physio_dsl.walkthrough.runner import AgentView, SessionRunner
 
 __all__ = [
     "progress_text",

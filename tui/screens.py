@@ -18,10 +18,10 @@ from textual.screen import ModalScreen, Screen
 from textual.widgets import Footer, Input, Label, OptionList
 from textual.widgets.option_list import Option
 
+from physio_dsl.agents.policies import BUILTIN_DESCRIPTIONS
 from physio_dsl.errors import PhysioError
 from physio_dsl.loader import PlanBundle
-from physio_dsl.policies import BUILTIN_DESCRIPTIONS
-from physio_dsl.runner import trained_policies
+from physio_dsl.walkthrough.runner import trained_policies
 
 __all__ = [
     "Choice",
@@ -46,7 +46,8 @@ def policy_options(
     bundle: PlanBundle, given: str | None, roots: Sequence[Path] | None = None
 ) -> tuple[list[tuple[str, str, str]], str | None]:
     """The policy list: built-ins, then the trained folders that fit the plan (found under
-    ``roots``, see :func:`~physio_dsl.runner.trained_policies`); and ``given`` as its entry.
+    ``roots``, see :func:`~physio_dsl.walkthrough.runner.trained_policies`); and ``given`` as
+    its entry.
 
     A ``given`` folder that is not listed comes first, so the command line's choice is kept.
     """

@@ -11,7 +11,7 @@ from rich.text import Text
 from textual.reactive import reactive
 from textual.widget import Widget
 
-from physio_dsl.runner import SessionRunner
+from physio_dsl.walkthrough.runner import SessionRunner
 
 from . import render
 

@@ -20,9 +20,9 @@ import yaml
 
 from ..compile import CompiledModel
 from ..errors import PhysioError
-from ..policies import Policy
 from ..schema.policy import ActionSpec, StateSpec
 from .fingerprint import spec_differences, spec_fingerprint
+from .policies import Policy
 from .tabular import TablePolicy
 
 __all__ = [

@@ -22,7 +22,7 @@ from ..compile import CompiledModel
 from ..compile.arrays import DROP
 from ..kernels.expression import N_VARIABLES, STACK_SIZE
 from ..kernels.model import multiplier
-from ..session import SessionCore
+from ..sim.session import SessionCore
 from ._belief_kernel import belief_action_values
 
 __all__ = ["BeliefPolicy", "Hypotheses", "build_hypotheses", "KNOT_GRID"]

@@ -20,7 +20,7 @@ from stable_baselines3.common.logger import Logger
 from ..compile import CompiledModel
 from ..env.vector import make_vec_env
 from ..schema.policy import PPOSettings
-from ..session import SessionCore
+from ..sim.session import SessionCore
 from .observation import ObservationEncoder, ObservationKind
 from .problem import TrainingProblem
 from .progress import RichProgressCallback

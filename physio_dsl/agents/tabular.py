@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..errors import PhysioError
-from ..session import SessionCore
+from ..sim.session import SessionCore
 
 __all__ = ["TablePolicy"]
 

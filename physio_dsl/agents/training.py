@@ -14,12 +14,12 @@ from typing import Any
 
 from ..errors import PhysioError
 from ..loader import display_path
-from ..policies import Policy
 from ..schema import PolicyConfig
 from ..schema.policy import PPOSettings, QLearningSettings
 from .artifacts import FORMAT, PPO_FILE, Q_TABLE_FILE, resolved_config_text, write_artifact
 from .choice import AlgorithmChoice, choose_algorithm
 from .fingerprint import config_hash, spec_fingerprint
+from .policies import Policy
 from .problem import PolicySource, TrainingProblem, build_problem
 from .qlearning import train_q_learning
 from .shipped import content_root

@@ -26,7 +26,7 @@ def bench(
     """Kernel vs pure-Python gymnasium twin, JIT times, and Q-learning vs PPO throughput."""
     from rich.table import Table
 
-    from ..bench import run_all, shipped_plan_path
+    from ..bench.kernel import run_all, shipped_plan_path
 
     figures = run_all(plan or shipped_plan_path(), seconds, train)
     if json_out:

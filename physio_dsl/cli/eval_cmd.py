@@ -42,9 +42,9 @@ def eval_cmd(
 ) -> None:
     """Evaluate a policy: mean episode reward, (instructed - baseline) reps and PE per cell."""
     from ..agents.artifacts import artifact_specs
-    from ..evaluation import evaluate_policy, plan_model
+    from ..agents.policies import BUILTIN_DESCRIPTIONS
     from ..loader import load_plan
-    from ..policies import BUILTIN_DESCRIPTIONS
+    from ..report.evaluation import evaluate_policy, plan_model
 
     bundle = load_plan(plan)
     ev = bundle.plan.evaluate

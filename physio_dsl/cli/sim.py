@@ -37,11 +37,11 @@ def sim(
     out: Path | None = typer.Option(None, "--out", help="JSONL file to write (default: stdout)."),
 ) -> None:
     """Simulate sessions and write JSONL: one object per set (Eq. 1, PE, Eq. 2 per record)."""
+    from ..agents.policies import policy_specs, resolve_policy
     from ..atomic import write_lines_atomic
     from ..compile import compile_model
     from ..loader import load_plan
-    from ..policies import policy_specs, resolve_policy
-    from ..simulate import cell_indices, records_to_jsonl, simulate_policy
+    from ..sim.simulate import cell_indices, records_to_jsonl, simulate_policy
 
     bundle = load_plan(plan)
     patients = pick_patients(bundle, patient)

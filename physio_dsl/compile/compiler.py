@@ -7,8 +7,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..expression import compile_expression
 from ..schema import EXERCISES, MODES, TOLERANCES, ExercisePlan, PatientProfile, PerformancePattern
+from ..schema.expression import compile_expression
 from ..schema.pattern import (
     ConstantCurve,
     DropCurve,

@@ -13,7 +13,7 @@ from gymnasium import spaces
 from ..agents.observation import ObservationEncoder, ObservationKind
 from ..agents.problem import PolicySource, TrainingProblem, build_problem
 from ..errors import PhysioError
-from ..session import SessionCore, SetOutcome
+from ..sim.session import SessionCore, SetOutcome
 
 __all__ = ["PhysioSessionEnv", "observation_kind_for"]
 
@@ -34,7 +34,7 @@ class PhysioSessionEnv(gym.Env[Any, np.int64]):
 
     Each episode is one session of the plan (18 sets in the paper's plan). At every step the
     agent picks an adjustment of the set's goal reps; the simulated patient (the paper's
-    behaviour model, stepped through :class:`physio_dsl.session.SessionCore` over the same
+    behaviour model, stepped through :class:`physio_dsl.sim.session.SessionCore` over the same
     numba functions as batch simulation) does the set and reports perceived exertion.
 
     ## Action Space

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from ..expression import Op
+from ..schema.expression import Op
 
 __all__ = ["eval_program", "STACK_SIZE", "N_VARIABLES"]
 
@@ -56,7 +56,7 @@ def _safe_pow(a: float, b: float) -> float:
 def eval_program(
     ops: np.ndarray, args: np.ndarray, length: int, variables: np.ndarray, stack: np.ndarray
 ) -> float:
-    """Evaluate a postfix program; safe arithmetic as documented in physio_dsl.expression."""
+    """Evaluate a postfix program; safe arithmetic as documented in physio_dsl.schema.expression."""
     top = 0
     for i in range(length):
         op = ops[i]

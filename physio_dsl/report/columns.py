@@ -7,7 +7,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..schema import EXERCISES, MODES, TOLERANCES
-from ..simulate import SimulationResult
+from ..sim.simulate import SimulationResult
 
 __all__ = ["Column", "COLUMNS", "columns_for", "log_table"]
 

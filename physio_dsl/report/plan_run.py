@@ -35,10 +35,10 @@ def evaluate_plan(
     ``learned`` maps a policy config path (as resolved) to its trained artifact.
     Returns the summary (the content of ``summary.json``).
     """
+    from ..agents.policies import resolve_policy
     from ..compile import compile_model
     from ..loader import load_plan
-    from ..policies import resolve_policy
-    from ..simulate import cell_indices, simulate_policy
+    from ..sim.simulate import cell_indices, simulate_policy
     from .columns import columns_for, log_table
     from .exports import write_logs
     from .figures import pattern_figure, reward_figure

@@ -5,14 +5,14 @@ from __future__ import annotations
 from typing import Any
 
 from ..schema import TOLERANCES
-from ..simulate import SimulationResult
+from ..sim.simulate import SimulationResult
 
 __all__ = ["summarize", "per_set_curves"]
 
 
 def summarize(result: SimulationResult) -> dict[str, Any]:
     """Overall, per-tolerance and per-cell means (the paper's measures, as ``physio eval``)."""
-    from ..evaluation import cell_results, group_results, overall_means
+    from .evaluation import cell_results, group_results, overall_means
 
     return {
         **overall_means(result),

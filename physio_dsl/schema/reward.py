@@ -10,8 +10,8 @@ from typing import Annotated, Literal
 
 from pydantic import Field, field_validator, model_validator
 
-from ..expression import ExpressionError, compile_expression
 from .common import Slug, StrictModel
+from .expression import ExpressionError, compile_expression
 
 __all__ = [
     "AlphaBand",

@@ -16,8 +16,8 @@ from physio_dsl.kernels.rng import (
     stream_state,
 )
 from physio_dsl.kernels.state import encode_state
-from physio_dsl.reference import SplitMix, perceive
 from physio_dsl.schema import PerceptionSpec
+from physio_dsl.twins.reference import SplitMix, perceive
 
 
 def eq2_reward(achieved: int, baseline: int, pe: float) -> float:

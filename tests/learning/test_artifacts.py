@@ -15,10 +15,10 @@ from physio_dsl.agents.choice import choose_algorithm
 from physio_dsl.agents.problem import build_problem
 from physio_dsl.agents.training import train_policy
 from physio_dsl.errors import PhysioError
-from physio_dsl.evaluation import evaluate_policy
 from physio_dsl.loader import load_policy_config
+from physio_dsl.report.evaluation import evaluate_policy
 from physio_dsl.schema import PolicyConfig
-from physio_dsl.simulate import cell_indices, simulate_returns
+from physio_dsl.sim.simulate import cell_indices, simulate_returns
 
 from .conftest import DATA
 

@@ -9,10 +9,10 @@ import pytest
 
 from physio_dsl.agents._belief_kernel import baseline_cdf, consistent_interval
 from physio_dsl.agents.belief import BeliefPolicy, build_hypotheses
+from physio_dsl.agents.policies import resolve_policy
 from physio_dsl.agents.problem import build_problem
-from physio_dsl.evaluation import evaluate_policy
-from physio_dsl.policies import resolve_policy
-from physio_dsl.session import SessionCore
+from physio_dsl.report.evaluation import evaluate_policy
+from physio_dsl.sim.session import SessionCore
 
 from .conftest import DATA
 from .naive import naive_interval

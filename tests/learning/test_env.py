@@ -12,7 +12,7 @@ from stable_baselines3.common.env_checker import check_env as sb3_check_env
 
 import physio_dsl.env
 from physio_dsl.env import ENV_ID, PhysioSessionEnv, make_vec_env
-from physio_dsl.simulate import simulate
+from physio_dsl.sim.simulate import simulate
 
 from .conftest import DATA
 
@@ -136,7 +136,7 @@ def test_vectorised_env_for_ppo(paper) -> None:
 def test_observations_decode_to_the_cores_features(paper) -> None:
     """The encoder's mixed-radix decoding agrees with SessionCore's own feature codes."""
     from physio_dsl.agents.observation import ObservationEncoder
-    from physio_dsl.session import SessionCore
+    from physio_dsl.sim.session import SessionCore
 
     enc = ObservationEncoder(paper.model, "one_hot")
     scaled = ObservationEncoder(paper.model, "scaled")
@@ -157,8 +157,8 @@ def test_observations_decode_to_the_cores_features(paper) -> None:
 
 def test_every_policy_kind_meets_the_protocol(paper) -> None:
     from physio_dsl.agents.belief import BeliefPolicy
+    from physio_dsl.agents.policies import Policy
     from physio_dsl.agents.tabular import TablePolicy
-    from physio_dsl.policies import Policy
 
     table = TablePolicy("t", np.zeros((648, 15)))
     assert isinstance(table, Policy) and isinstance(BeliefPolicy(paper.model), Policy)

@@ -5,9 +5,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from physio_dsl.evaluation import evaluate_policy
+from physio_dsl.agents.policies import BuiltinPolicy
 from physio_dsl.loader import load_plan
-from physio_dsl.policies import BuiltinPolicy
+from physio_dsl.report.evaluation import evaluate_policy
 
 
 class _Stepped(BuiltinPolicy):

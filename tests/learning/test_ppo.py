@@ -8,7 +8,7 @@ import pytest
 from physio_dsl.agents.artifacts import load_policy, read_meta
 from physio_dsl.agents.training import train_policy
 from physio_dsl.errors import PhysioError
-from physio_dsl.evaluation import evaluate_policy
+from physio_dsl.report.evaluation import evaluate_policy
 
 from .conftest import DATA
 
@@ -23,7 +23,7 @@ def ppo_run(tmp_path_factory):
 
 
 def _actions(policy, model):
-    from physio_dsl.session import SessionCore
+    from physio_dsl.sim.session import SessionCore
 
     cores = [SessionCore(model, 0, 0, seed=0, episode=e) for e in range(4)]
     return policy.act_batch(cores)
@@ -40,7 +40,7 @@ def test_artifact_round_trip_and_eval(ppo_run) -> None:
     result = evaluate_policy(model, loaded, 5)
     assert result.path == "stepped" and np.isfinite(result.mean_episode_reward)
     probs = loaded.action_values(
-        __import__("physio_dsl.session", fromlist=["SessionCore"]).SessionCore(model, 0, 0)
+        __import__("physio_dsl.sim.session", fromlist=["SessionCore"]).SessionCore(model, 0, 0)
     )
     assert probs.shape == (15,) and probs.sum() == pytest.approx(1.0, abs=1e-5)
 

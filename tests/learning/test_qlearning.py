@@ -10,7 +10,7 @@ from physio_dsl.agents.problem import build_problem
 from physio_dsl.agents.qlearning import train_q_learning
 from physio_dsl.schema import PolicyConfig
 from physio_dsl.schema.policy import QLearningSettings
-from physio_dsl.simulate import cell_indices, simulate_returns
+from physio_dsl.sim.simulate import cell_indices, simulate_returns
 
 from .naive import eq2_reward, naive_q_learning
 

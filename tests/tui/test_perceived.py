@@ -8,7 +8,7 @@ from pathlib import Path
 from conftest import ROOT, screen_text
 
 from physio_dsl.cli import main
-from physio_dsl.runner import Perceived, SessionRunner
+from physio_dsl.walkthrough.runner import Perceived, SessionRunner
 from tui import make_app
 
 SENSING = ROOT / "plans" / "perception" / "paper_uniform_10_paper_sensing.yaml"

@@ -8,14 +8,14 @@ import numpy as np
 import pytest
 
 from physio_dsl.errors import PhysioError
-from physio_dsl.runner import (
+from physio_dsl.sim.simulate import simulate
+from physio_dsl.walkthrough.runner import (
     SessionRunner,
     animation_frames,
     borg_label,
     exertion_from_answer,
     exertion_interpreter_available,
 )
-from physio_dsl.simulate import simulate
 
 
 def make(plan, policy="heuristic", seed=1, pattern="struggling_day"):

@@ -12,7 +12,7 @@ from textual.widgets import OptionList
 
 from physio_dsl.agents.training import train_policy
 from physio_dsl.loader import load_plan
-from physio_dsl.runner import SessionRunner, trained_policies
+from physio_dsl.walkthrough.runner import SessionRunner, trained_policies
 from tui import make_app
 from tui.screens import PickerScreen, policy_options
 

@@ -8,10 +8,10 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
-from .compile import CompiledModel, compile_model
-from .errors import PhysioError
-from .loader import PlanBundle
-from .schema import ActionSpec, PatientProfile, PerformancePattern, StateSpec
+from ..compile import CompiledModel, compile_model
+from ..errors import PhysioError
+from ..loader import PlanBundle
+from ..schema import ActionSpec, PatientProfile, PerformancePattern, StateSpec
 
 __all__ = ["POLICY_FOLDERS", "TrainedPolicy", "session_model", "trained_policies"]
 
@@ -90,8 +90,8 @@ def trained_policies(
 
 def _fitting_policy(bundle: PlanBundle, folder: Path) -> tuple[str, str] | None:
     """(name, algorithm) when ``folder`` is a readable policy that fits the plan, else None."""
-    from .agents.artifacts import artifact_specs, read_meta
-    from .agents.fingerprint import spec_differences, spec_fingerprint
+    from .artifacts import artifact_specs, read_meta
+    from .fingerprint import spec_differences, spec_fingerprint
 
     try:
         meta = read_meta(folder)

@@ -1,7 +1,7 @@
 """A session walkthrough driven one set at a time: everything the robot says, shows and hears.
 
-:class:`SessionRunner` wraps a :class:`~physio_dsl.session.SessionCore`, a
-:class:`~physio_dsl.policies.Policy` and the patient's answer bank. It produces what a
+:class:`SessionRunner` wraps a :class:`~physio_dsl.sim.session.SessionCore`, a
+:class:`~physio_dsl.agents.policies.Policy` and the patient's answer bank. It produces what a
 walkthrough shows (instruction, caption, animation frames, arm demonstration, exertion
 question, the patient's answer, the agent's state and action values, reward terms and
 history, and what the robot perceived when the plan declares a perception error) and
@@ -20,11 +20,22 @@ from typing import Any
 
 import numpy as np
 
-from .compile import CompiledModel
-from .errors import PhysioError
-from .loader import PlanBundle, load_document, load_plan
-from .policies import Policy, policy_specs, resolve_policy
-from .robot_media import (
+from ..agents.policies import Policy, policy_specs, resolve_policy
+from ..agents.trained_catalog import TrainedPolicy, session_model, trained_policies
+from ..compile import CompiledModel
+from ..errors import PhysioError
+from ..loader import PlanBundle, load_document, load_plan
+from ..schema import (
+    EXERCISES,
+    TOLERANCES,
+    PatientProfile,
+    PerformancePattern,
+    StateSpec,
+)
+from ..schema.policy import AvgRepsFeature, LastPEBandFeature
+from ..sim.session import SessionCore, SetOutcome
+from ..sim.simulate import action_string, records_to_jsonl
+from .media import (
     BORG_CR10,
     DEMO_MODE,
     DEMONSTRATION,
@@ -38,18 +49,7 @@ from .robot_media import (
     stable_pick,
 )
 from .roleplay import exertion_from_answer, exertion_interpreter_available
-from .schema import (
-    EXERCISES,
-    TOLERANCES,
-    PatientProfile,
-    PerformancePattern,
-    StateSpec,
-)
-from .schema.policy import AvgRepsFeature, LastPEBandFeature
-from .session import SessionCore, SetOutcome
-from .simulate import action_string, records_to_jsonl
-from .trained_catalog import TrainedPolicy, session_model, trained_policies
-from .walkthrough_views import (
+from .views import (
     AgentView,
     Feature,
     History,

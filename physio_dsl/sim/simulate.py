@@ -13,9 +13,9 @@ from typing import Any
 
 import numpy as np
 
-from .compile import CompiledModel
-from .errors import PhysioError
-from .schema import EXERCISES, MODES, TOLERANCES
+from ..compile import CompiledModel
+from ..errors import PhysioError
+from ..schema import EXERCISES, MODES, TOLERANCES
 
 __all__ = [
     "KERNEL_POLICIES",
@@ -157,7 +157,7 @@ def simulate(
 
     ``policy`` is a built-in name, or ``"table"`` with a Q-table of shape [states, actions].
     """
-    from .kernels import simulate_records as records_kernel
+    from ..kernels import simulate_records as records_kernel
 
     # numba dispatchers have no static signature for type checkers to follow.
     simulate_records: Any = records_kernel
@@ -201,7 +201,7 @@ def simulate_returns(
     n_chunks: int = 64,
 ) -> np.ndarray:
     """Episode rewards only (fast path for evaluation and benchmarks)."""
-    from .kernels import simulate_returns as returns_kernel
+    from ..kernels import simulate_returns as returns_kernel
 
     kernel: Any = returns_kernel
     return kernel(  # type: ignore[no-any-return]
@@ -257,11 +257,11 @@ def simulate_policy(
     seed: int = 0,
     noise_sd: float | None = None,
 ) -> SimulationResult:
-    """Simulate with any :class:`physio_dsl.policies.Policy`.
+    """Simulate with any :class:`physio_dsl.agents.policies.Policy`.
 
     Policies the kernel can run (built-ins, tabular) take the parallel batch path; the
     others (e.g. neural or model-based) are stepped set by set through
-    :class:`physio_dsl.session.SessionCore`, which runs the same model functions, so both
+    :class:`physio_dsl.sim.session.SessionCore`, which runs the same model functions, so both
     paths give identical patients for the same seed.
     """
     if policy.kernel_name is not None:

@@ -14,10 +14,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .compile import compile_perception
-from .kernels.rng import STREAM_PERCEPTION, stream_state
-from .kernels.sensing import report_pe
-from .schema import PerceptionSpec
+from ..compile import compile_perception
+from ..kernels.rng import STREAM_PERCEPTION, stream_state
+from ..kernels.sensing import report_pe
+from ..schema import PerceptionSpec
 
 __all__ = ["PAPER_AGREEMENT", "Agreement", "pe_agreement"]
 

@@ -1,13 +1,13 @@
 """What the robot says, shows and demonstrates: words, Borg CR10 labels and stick figures.
 
-Pure data and text: the session walkthrough (:mod:`physio_dsl.runner`) picks from here.
+Pure data and text: the session walkthrough (:mod:`physio_dsl.walkthrough.runner`) picks from here.
 """
 
 from __future__ import annotations
 
 import zlib
 
-from .errors import PhysioError
+from ..errors import PhysioError
 
 __all__ = [
     "BORG_CR10",

@@ -5,7 +5,7 @@ from __future__ import annotations
 import math
 from typing import Any
 
-from .errors import PhysioError
+from ..errors import PhysioError
 
 __all__ = ["exertion_from_answer", "exertion_interpreter_available"]
 
@@ -24,7 +24,7 @@ def exertion_from_answer(text: str) -> float:
     if not stripped:
         raise PhysioError("type an answer, or a PE score between 0 and 10")
     try:
-        from .perception import interpret_exertion  # type: ignore[attr-defined]
+        from ..perception import interpret_exertion  # type: ignore[attr-defined]
     except ImportError:
         raise PhysioError(
             "no exertion interpreter is installed (physio_dsl.perception.interpret_exertion): "
@@ -40,7 +40,7 @@ def exertion_from_answer(text: str) -> float:
 def exertion_interpreter_available() -> bool:
     """True when ``physio_dsl.perception.interpret_exertion`` can be imported."""
     try:
-        from .perception import interpret_exertion  # type: ignore[attr-defined]  # noqa: F401
+        from ..perception import interpret_exertion  # type: ignore[attr-defined]  # noqa: F401
     except ImportError:
         return False
     return True

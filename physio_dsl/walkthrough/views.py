@@ -1,13 +1,13 @@
 """What a session walkthrough shows for each set: plain frozen records, no logic.
 
-:class:`physio_dsl.runner.SessionRunner` fills them; the Textual app renders them.
+:class:`physio_dsl.walkthrough.runner.SessionRunner` fills them; the Textual app renders them.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
 
-from .session import SetOutcome
+from ..sim.session import SetOutcome
 
 
 @dataclass(frozen=True)

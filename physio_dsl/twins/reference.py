@@ -16,8 +16,8 @@ from typing import Any
 import gymnasium as gym
 from gymnasium import spaces
 
-from .schema import EXERCISES, TOLERANCES, ExercisePlan, PatientProfile, PerformancePattern
-from .schema.pattern import (
+from ..schema import EXERCISES, TOLERANCES, ExercisePlan, PatientProfile, PerformancePattern
+from ..schema.pattern import (
     ConstantCurve,
     DropCurve,
     LinearCurve,
@@ -25,9 +25,9 @@ from .schema.pattern import (
     PiecewiseCurve,
     Range,
 )
-from .schema.policy import ActionSpec, AvgRepsFeature, LastPEBandFeature, StateSpec
-from .schema.reward import ExpressionTerm, PEDeviationTerm, RepsRatioTerm, RewardSpec
-from .schema.sensing import PerceptionSpec
+from ..schema.policy import ActionSpec, AvgRepsFeature, LastPEBandFeature, StateSpec
+from ..schema.reward import ExpressionTerm, PEDeviationTerm, RepsRatioTerm, RewardSpec
+from ..schema.sensing import PerceptionSpec
 
 __all__ = [
     "SplitMix",

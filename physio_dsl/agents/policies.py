@@ -12,10 +12,10 @@ from typing import Protocol, runtime_checkable
 
 import numpy as np
 
-from .compile import CompiledModel
-from .errors import PhysioError
-from .schema import ActionSpec, StateSpec
-from .session import SessionCore
+from ..compile import CompiledModel
+from ..errors import PhysioError
+from ..schema import ActionSpec, StateSpec
+from ..sim.session import SessionCore
 
 __all__ = [
     "policy_specs",
@@ -99,7 +99,7 @@ def policy_specs(name_or_path: str | Path) -> tuple[StateSpec | None, ActionSpec
     text = str(name_or_path)
     if text in BUILTIN_DESCRIPTIONS or not Path(text).exists():
         return None, None
-    from .agents.artifacts import artifact_specs
+    from .artifacts import artifact_specs
 
     return artifact_specs(text)
 
@@ -110,7 +110,7 @@ def resolve_policy(name_or_path: str | Path, model: CompiledModel) -> Policy:
     if text in KERNEL_BUILTINS:
         return BuiltinPolicy(text)
     if text == "belief":
-        from .agents.belief import BeliefPolicy
+        from .belief import BeliefPolicy
 
         return BeliefPolicy(model)
     path = Path(text)
@@ -120,7 +120,7 @@ def resolve_policy(name_or_path: str | Path, model: CompiledModel) -> Policy:
             "nor an existing policy artifact folder"
         )
     try:
-        from .agents.artifacts import load_policy
+        from .artifacts import load_policy
     except ImportError as exc:  # pragma: no cover - agents ship with the package
         raise PhysioError(f"cannot load trained policies: {exc}") from None
     return load_policy(path, model)

@@ -3,7 +3,7 @@
 The gymnasium environment, the TUI's session runner and the model-based policies all step
 sessions through :class:`SessionCore`, so there is one implementation of the patient model
 (the kernels) whether a session runs in a batch or one key press at a time. A core run
-with a built-in policy reproduces :func:`physio_dsl.simulate.simulate` bit for bit.
+with a built-in policy reproduces :func:`physio_dsl.sim.simulate.simulate` bit for bit.
 
 The robot's state, rules and models see what it perceived (``observed`` reps, ``reported``
 PE, drawn from the model's declared perception error); rewards use what really happened.
@@ -15,26 +15,26 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .compile import CompiledModel
-from .errors import PhysioError
-from .kernels.episode import (
+from ..compile import CompiledModel
+from ..errors import PhysioError
+from ..kernels.episode import (
     greedy_action,
     heuristic_next,
     nearest_action,
     oracle_action,
 )
-from .kernels.expression import N_VARIABLES, STACK_SIZE
-from .kernels.model import achieved_reps, instructed_reps, pe_score, sample_baselines, set_reward
-from .kernels.rng import (
+from ..kernels.expression import N_VARIABLES, STACK_SIZE
+from ..kernels.model import achieved_reps, instructed_reps, pe_score, sample_baselines, set_reward
+from ..kernels.rng import (
     STREAM_PATIENT,
     STREAM_PERCEPTION,
     STREAM_POLICY,
     next_index,
     stream_state,
 )
-from .kernels.sensing import observe_reps, report_pe
-from .kernels.state import encode_state, feature_code
-from .schema import EXERCISES, MODES, TOLERANCES
+from ..kernels.sensing import observe_reps, report_pe
+from ..kernels.state import encode_state, feature_code
+from ..schema import EXERCISES, MODES, TOLERANCES
 
 __all__ = ["SetOutcome", "SessionCore"]
 

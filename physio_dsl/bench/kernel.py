@@ -22,9 +22,9 @@ __all__ = ["bench_sim", "bench_jit", "shipped_plan_path"]
 _JIT_PROBE = """
 import json, sys, time
 import numpy as np
-from physio_dsl.compile import compile_model
-from physio_dsl.loader import load_plan
-from physio_dsl.simulate import cell_indices, simulate_returns
+from ..compile import compile_model
+from ..loader import load_plan
+from ..sim.simulate import cell_indices, simulate_returns
 bundle = load_plan(sys.argv[1])
 model = compile_model(bundle.plan, bundle.patients, bundle.patterns, bundle.reward)
 pi, ki = cell_indices(model, 1)
@@ -44,10 +44,10 @@ def shipped_plan_path() -> Path:
 
 def bench_sim(plan: Path, seconds: float = 1.5) -> dict[str, float]:
     """Set-steps per second of the numba kernel (all cores) and of the pure-Python twin."""
-    from .compile import compile_model
-    from .loader import load_plan
-    from .reference import ReferenceSessionEnv
-    from .simulate import simulate_returns
+    from ..compile import compile_model
+    from ..loader import load_plan
+    from ..sim.simulate import simulate_returns
+    from ..twins.reference import ReferenceSessionEnv
 
     bundle = load_plan(plan)
     model = compile_model(bundle.plan, bundle.patients, bundle.patterns, bundle.reward)
@@ -118,7 +118,7 @@ def run_all(plan: Path, seconds: float = 1.5, train: bool = True) -> dict[str, A
     """Every benchmark section (``train`` needs the PPO extra: torch, stable-baselines3)."""
     figures: dict[str, Any] = {"sim": bench_sim(plan, seconds), "jit": bench_jit(plan)}
     if train:
-        from .agents.bench import bench_train
+        from .training import bench_train
 
         figures["train"] = bench_train()
     return figures

@@ -4,9 +4,9 @@ from __future__ import annotations
 
 from typing import Any
 
+from ..agents.problem import TrainingProblem, build_problem
+from ..agents.qlearning import train_q_learning
 from ..schema.policy import PPOSettings, QLearningSettings
-from .problem import TrainingProblem, build_problem
-from .qlearning import train_q_learning
 
 __all__ = ["bench_train"]
 
@@ -27,7 +27,7 @@ def bench_train(
     q_settings = QLearningSettings(steps=q_steps)
     train_q_learning(prob.model, q_settings, seed, 1000)  # JIT warm-up (or cache load)
     q = train_q_learning(prob.model, q_settings, seed, q_steps)
-    from .ppo import configure_torch, train_ppo
+    from ..agents.ppo import configure_torch, train_ppo
 
     threads = configure_torch()
     ppo = train_ppo(prob, PPOSettings(steps=ppo_steps), seed, ppo_steps, progress=False)

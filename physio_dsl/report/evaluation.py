@@ -15,12 +15,12 @@ from typing import Any
 
 import numpy as np
 
-from .compile import CompiledModel, compile_model
-from .errors import PhysioError
-from .loader.bundle import PlanBundle
-from .policies import Policy, resolve_policy
-from .schema import TOLERANCES, ActionSpec, StateSpec
-from .simulate import SimulationResult, cell_indices, simulate_policy
+from ..agents.policies import Policy, resolve_policy
+from ..compile import CompiledModel, compile_model
+from ..errors import PhysioError
+from ..loader.bundle import PlanBundle
+from ..schema import TOLERANCES, ActionSpec, StateSpec
+from ..sim.simulate import SimulationResult, cell_indices, simulate_policy
 
 __all__ = [
     "CellResult",

@@ -1,0 +1,1 @@
+"""Benchmarks measured in one run: simulator and learner throughput, JIT compile times."""
