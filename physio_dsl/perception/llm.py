@@ -19,7 +19,7 @@ from dataclasses import dataclass
 from typing import Any
 
 from ..errors import PhysioError
-from .exertion import ExertionInterpreter, ExertionReading
+from .reading import ExertionInterpreter, ExertionReading
 
 __all__ = [
     "BORG_CR10_EXPLANATION",

@@ -18,9 +18,9 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from .exertion import ExertionReading
 from .lexicon import ATTENUATORS, CUES, INTENSIFIERS, MAX_PHRASE, MILD_NEGATION, NEGATORS
 from .numbers import Rating, find_ratings
+from .reading import ExertionReading
 from .text import CLAUSE_BREAKS, CONTRAST_WORDS, SENTENCE_ENDS, tokenize
 
 __all__ = ["Cue", "OfflineInterpreter", "find_cues", "round_score"]

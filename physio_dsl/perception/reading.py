@@ -1,0 +1,38 @@
+"""What an exertion interpreter returns, and what an interpreter is.
+
+The interpreters (:mod:`.offline`, :mod:`.llm`) and the dispatcher that picks one by name
+(:mod:`.exertion`) all import these two types from here, so the dispatcher can import the
+interpreters without a cycle.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Protocol, runtime_checkable
+
+__all__ = ["ExertionInterpreter", "ExertionReading"]
+
+
+@dataclass(frozen=True)
+class ExertionReading:
+    """What an answer says about perceived exertion."""
+
+    score: float | None
+    """Borg CR10 score, 0-10 (whole numbers, or .5); ``None`` when the answer is off-topic."""
+    evidence: list[str] = field(default_factory=list)
+    """The cues the score was read from, in plain words (empty when off-topic)."""
+
+    def to_json(self, text: str) -> dict[str, object]:
+        """``{"text", "score", "evidence"}`` for machine output."""
+        return {"text": text, "score": self.score, "evidence": list(self.evidence)}
+
+
+@runtime_checkable
+class ExertionInterpreter(Protocol):
+    """Anything that scores an answer: the offline rules, an LLM, a test double."""
+
+    name: str
+
+    def interpret(self, text: str) -> ExertionReading:
+        """Score one answer."""
+        ...
