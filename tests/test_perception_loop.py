@@ -11,10 +11,10 @@ import pytest
 from scipy.stats import binom, norm
 
 from physio_dsl.agents._belief_kernel import counted_likelihood, heard_likelihood
-from physio_dsl.agents.problem import build_problem
 from physio_dsl.agents.qlearning import train_q_learning
 from physio_dsl.cli import main
 from physio_dsl.compile import compile_model
+from physio_dsl.env.problem import build_problem
 from physio_dsl.kernels.rng import stream_state
 from physio_dsl.kernels.sensing import observe_reps, report_pe
 from physio_dsl.loader import load_plan

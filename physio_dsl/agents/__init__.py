@@ -5,10 +5,10 @@ Torch loads only when PPO is used (:mod:`physio_dsl.agents.ppo`).
 
 from __future__ import annotations
 
+from ..env.problem import TrainingProblem, build_problem, paper_config
 from .artifacts import artifact_specs, load_policy, read_meta, write_artifact
 from .belief import BeliefPolicy
 from .choice import AlgorithmChoice, choose_algorithm
-from .problem import TrainingProblem, build_problem, paper_config
 from .qlearning import QLearningResult, train_q_learning
 from .tabular import TablePolicy
 from .training import TrainOutcome, train_policy

@@ -9,7 +9,7 @@ from typing import Any
 import numpy as np
 
 from ..compile import CompiledModel
-from .problem import TrainingProblem
+from ..env.problem import TrainingProblem
 
 __all__ = [
     "spec_fingerprint",

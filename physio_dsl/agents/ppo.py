@@ -18,11 +18,11 @@ from stable_baselines3.common.callbacks import BaseCallback, CallbackList, EvalC
 from stable_baselines3.common.logger import Logger
 
 from ..compile import CompiledModel
+from ..env.observation import ObservationEncoder, ObservationKind
+from ..env.problem import TrainingProblem
 from ..env.vector import make_vec_env
 from ..schema.policy import PPOSettings
 from ..sim.session import SessionCore
-from .observation import ObservationEncoder, ObservationKind
-from .problem import TrainingProblem
 from .progress import RichProgressCallback
 
 __all__ = ["PPOResult", "PPOPolicy", "train_ppo", "configure_torch", "cpu_count"]

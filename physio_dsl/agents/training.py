@@ -12,6 +12,8 @@ from importlib import metadata
 from pathlib import Path
 from typing import Any
 
+from ..env.problem import PolicySource, TrainingProblem, build_problem
+from ..env.shipped import content_root
 from ..errors import PhysioError
 from ..loader import display_path
 from ..schema import PolicyConfig
@@ -20,9 +22,7 @@ from .artifacts import FORMAT, PPO_FILE, Q_TABLE_FILE, resolved_config_text, wri
 from .choice import AlgorithmChoice, choose_algorithm
 from .fingerprint import config_hash, spec_fingerprint
 from .policies import Policy
-from .problem import PolicySource, TrainingProblem, build_problem
 from .qlearning import train_q_learning
-from .shipped import content_root
 from .tabular import TablePolicy
 
 __all__ = ["TrainOutcome", "train_policy", "resolve_config", "package_versions"]

@@ -4,8 +4,8 @@ from __future__ import annotations
 
 from typing import Any
 
-from ..agents.problem import TrainingProblem, build_problem
 from ..agents.qlearning import train_q_learning
+from ..env.problem import TrainingProblem, build_problem
 from ..schema.policy import PPOSettings, QLearningSettings
 
 __all__ = ["bench_train"]

@@ -29,8 +29,8 @@ class LearnedPolicy:
 def _expected(config: Path, plan: Path) -> tuple[str, str, str, int, int, Path]:
     from ..agents.choice import choose_algorithm
     from ..agents.fingerprint import config_hash
-    from ..agents.problem import build_problem
     from ..agents.training import resolve_config
+    from ..env.problem import build_problem
 
     problem = build_problem(config, plan)
     cfg = problem.config

@@ -10,7 +10,7 @@ import pytest
 from physio_dsl.agents._belief_kernel import baseline_cdf, consistent_interval
 from physio_dsl.agents.belief import BeliefPolicy, build_hypotheses
 from physio_dsl.agents.policies import resolve_policy
-from physio_dsl.agents.problem import build_problem
+from physio_dsl.env.problem import build_problem
 from physio_dsl.report.evaluation import evaluate_policy
 from physio_dsl.sim.session import SessionCore
 

@@ -135,7 +135,7 @@ def test_vectorised_env_for_ppo(paper) -> None:
 
 def test_observations_decode_to_the_cores_features(paper) -> None:
     """The encoder's mixed-radix decoding agrees with SessionCore's own feature codes."""
-    from physio_dsl.agents.observation import ObservationEncoder
+    from physio_dsl.env.observation import ObservationEncoder
     from physio_dsl.sim.session import SessionCore
 
     enc = ObservationEncoder(paper.model, "one_hot")

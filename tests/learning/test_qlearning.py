@@ -6,8 +6,8 @@ import numpy as np
 import pytest
 
 from physio_dsl.agents._qkernel import epsilon_at, step_size
-from physio_dsl.agents.problem import build_problem
 from physio_dsl.agents.qlearning import train_q_learning
+from physio_dsl.env.problem import build_problem
 from physio_dsl.schema import PolicyConfig
 from physio_dsl.schema.policy import QLearningSettings
 from physio_dsl.sim.simulate import cell_indices, simulate_returns

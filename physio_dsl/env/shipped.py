@@ -12,7 +12,7 @@ PAPER_PLAN = "plans/paper_uniform_10.yaml"
 PAPER_Q_CONFIG = "policies/paper_q.yaml"
 PAPER_PPO_CONFIG = "policies/paper_ppo.yaml"
 
-# physio_dsl/agents/shipped.py -> the repository (or source tree) root two levels up.
+# physio_dsl/env/shipped.py -> the repository (or source tree) root two levels up.
 _PACKAGE_PARENT = Path(__file__).resolve().parents[2]
 
 
