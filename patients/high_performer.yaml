@@ -22,8 +22,8 @@ pe:
   saturation_reps: 5     # paper: beyond a 5-rep difference, the scale's extreme
   optimal: 3.0           # paper: PE is exactly 3.0 when instructed == baseline
 # Random day-to-day wobble on each set's baseline reps (standard deviation, in reps).
-# DESIGN default 0.5; this is the setting that moves results most (at 1.0 PPO drops
-# from about 13.9 to 11.3 of 18). Reports always state it.
+# Default 0.5 (docs/model.md, "Baseline reps"); this is the setting that moves results
+# most (PPO evaluated at 1.0 drops from 13.75 to 11.17 of 18). Reports always state it.
 noise_sd: 0.5
 # What this patient says when asked "How did you find that exercise?", by PE band.
 answers:

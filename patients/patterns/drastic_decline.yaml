@@ -1,7 +1,7 @@
 # yaml-language-server: $schema=../../schemas/pattern.schema.json
 #
 # Drastic decline: A sudden drop in performance part-way through (paper: 'drastic decline').
-# Shape (DESIGN.md default, the paper gives no numbers): At goal until a set drawn uniformly from 4-15, then 60% of goal from that set on.
+# Shape (ours: the paper gives no numbers; why, see docs/model.md, "Daily patterns"): At goal until a set drawn uniformly from 4-15, then 60% of goal from that set on.
 # Each set's baseline reps = round_half_up(goal reps x multiplier + noise), at least 0,
 # where the noise (standard deviation in reps) comes from the patient profile.
 kind: pattern

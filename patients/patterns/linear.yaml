@@ -1,7 +1,7 @@
 # yaml-language-server: $schema=../../schemas/pattern.schema.json
 #
 # Linear: Steady performance close to the goal (paper: 'linear').
-# Shape (DESIGN.md default, the paper gives no numbers): At the goal reps (100%) for every set.
+# Shape (ours: the paper gives no numbers; why, see docs/model.md, "Daily patterns"): At the goal reps (100%) for every set.
 # Each set's baseline reps = round_half_up(goal reps x multiplier + noise), at least 0,
 # where the noise (standard deviation in reps) comes from the patient profile.
 kind: pattern

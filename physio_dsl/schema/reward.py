@@ -49,7 +49,7 @@ class AlphaBand(StrictModel):
 
 
 # Paper: alpha = 2 for PE < 2; 3 for 3 <= PE <= 8; 2 for PE > 8. The paper leaves
-# 2 <= PE < 3 unstated; DESIGN.md fixes alpha = 3 there.
+# 2 <= PE < 3 unstated; we use alpha = 3 there (docs/model.md, "Reward (Eq. 2)").
 PAPER_ALPHA_BANDS: tuple[AlphaBand, ...] = (
     AlphaBand(below=2.0, alpha=2.0),
     AlphaBand(at_most=8.0, alpha=3.0),

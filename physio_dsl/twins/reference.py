@@ -99,7 +99,7 @@ def achieved_reps(instructed: int, baseline: int) -> int:
 
 
 def pe_score(instructed: int, baseline: int, patient: PatientProfile) -> float:
-    """PE from the rep difference, per DESIGN.md's mapping."""
+    """PE from the rep difference (docs/model.md, "Perceived exertion (PE)")."""
     a = patient.pe
     d = instructed - baseline
     n = a.saturation_reps
