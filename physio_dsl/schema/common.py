@@ -2,7 +2,10 @@
 
 from __future__ import annotations
 
+import ast
 import difflib
+import inspect
+import sys
 from typing import Annotated, Any, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
@@ -50,15 +53,74 @@ def _field_names(model: type[BaseModel]) -> list[str]:
     return sorted((info.alias or name) for name, info in model.model_fields.items())
 
 
+# module name -> class qualname -> field name -> docstring; each module's source is parsed once.
+_DOCSTRINGS: dict[str, dict[str, dict[str, str]]] = {}
+
+
+def _class_docstrings(body: list[ast.stmt], prefix: str, out: dict[str, dict[str, str]]) -> None:
+    for node in body:
+        if not isinstance(node, ast.ClassDef):
+            continue
+        qualname = f"{prefix}{node.name}"
+        fields: dict[str, str] = {}
+        for stmt, after in zip(node.body, node.body[1:], strict=False):
+            if (
+                isinstance(stmt, ast.AnnAssign)
+                and isinstance(stmt.target, ast.Name)
+                and isinstance(after, ast.Expr)
+                and isinstance(after.value, ast.Constant)
+                and isinstance(after.value.value, str)
+            ):
+                fields[stmt.target.id] = inspect.cleandoc(after.value.value)
+        out[qualname] = fields
+        _class_docstrings(node.body, f"{qualname}.", out)
+
+
+def attribute_docstrings(cls: type) -> dict[str, str]:
+    """The string literal under each annotated attribute in ``cls``'s own body.
+
+    What pydantic's ``use_attribute_docstrings`` reads, but from one parse of each module
+    instead of a source lookup and tokenisation per class, which made importing the
+    schema slow.
+    """
+    module = cls.__module__
+    if module not in _DOCSTRINGS:
+        found: dict[str, dict[str, str]] = {}
+        path = getattr(sys.modules.get(module), "__file__", None)
+        if path is not None and path.endswith(".py"):
+            try:
+                with open(path, encoding="utf-8") as fh:
+                    tree = ast.parse(fh.read(), filename=path)
+            except (OSError, SyntaxError, UnicodeDecodeError):
+                pass
+            else:
+                _class_docstrings(tree.body, "", found)
+        _DOCSTRINGS[module] = found
+    return _DOCSTRINGS[module].get(cls.__qualname__, {})
+
+
 class StrictModel(BaseModel):
-    """Base of every schema model: unknown keys are errors, docstrings become field help."""
+    """Base of every schema model: unknown keys are errors, docstrings become field help.
+
+    Validators are built on first use (``defer_build``), so importing the schema costs
+    little and ``physio validate`` builds only the document kinds it meets.
+    """
 
     model_config = ConfigDict(
         extra="forbid",
         frozen=True,
-        use_attribute_docstrings=True,
         populate_by_name=True,
+        defer_build=True,
     )
+
+    @classmethod
+    def __pydantic_init_subclass__(cls, **kwargs: Any) -> None:
+        # Field help from attribute docstrings, set before the (deferred) schema is built.
+        super().__pydantic_init_subclass__(**kwargs)
+        docs = attribute_docstrings(cls)
+        for name, info in cls.__pydantic_fields__.items():
+            if info.description is None and name in docs:
+                info.description = docs[name]
 
     @model_validator(mode="wrap")
     @classmethod
