@@ -7,13 +7,14 @@ clinicians' plans do not need them), one document per file, at most 1 MiB.
 
 from __future__ import annotations
 
+import hashlib
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
 import yaml
 from yaml.events import AliasEvent
-from yaml.nodes import MappingNode, Node, ScalarNode, SequenceNode
+from yaml.nodes import MappingNode, Node, SequenceNode
 
 from ..errors import InvalidDocument, Problem
 
@@ -50,24 +51,13 @@ class SourceDoc:
         return self.positions.get((), (1, 1))
 
 
-class _SafeLoader(yaml.SafeLoader):
-    """SafeLoader that rejects duplicate keys and aliases."""
-
-    def compose_node(self, parent: Node | None, index: Any) -> Node | None:
-        if self.check_event(AliasEvent):
-            event = self.peek_event()
-            raise yaml.composer.ComposerError(
-                None,
-                None,
-                "anchors and aliases (&name / *name) are not supported; write the value out",
-                event.start_mark,
-            )
-        return super().compose_node(parent, index)  # type: ignore[no-any-return]
+class _PlainData:
+    """Constructor checks shared by both parsers: no duplicate keys, hashable keys."""
 
     def construct_mapping(self, node: MappingNode, deep: bool = False) -> dict[Any, Any]:
         seen: dict[Any, int] = {}
         for key_node, _ in node.value:
-            key = self.construct_object(key_node, deep=True)  # type: ignore[no-untyped-call]
+            key = self.construct_object(key_node, deep=True)  # type: ignore[attr-defined]
             try:
                 hash(key)
             except TypeError:
@@ -82,7 +72,27 @@ class _SafeLoader(yaml.SafeLoader):
                     key_node.start_mark,
                 )
             seen[key] = key_node.start_mark.line + 1
-        return super().construct_mapping(node, deep=deep)  # type: ignore[no-any-return]
+        return super().construct_mapping(node, deep=deep)  # type: ignore[misc,no-any-return]
+
+
+class _SafeLoader(_PlainData, yaml.SafeLoader):
+    """The reference parser (pure Python): rejects duplicate keys and aliases."""
+
+    def compose_node(self, parent: Node | None, index: Any) -> Node | None:
+        if self.check_event(AliasEvent):
+            event = self.peek_event()
+            raise yaml.composer.ComposerError(
+                None,
+                None,
+                "anchors and aliases (&name / *name) are not supported; write the value out",
+                event.start_mark,
+            )
+        return super().compose_node(parent, index)  # type: ignore[no-any-return]
+
+
+# libyaml's parser when PyYAML was built with it (aliases are caught after composing).
+_CLoader: Any = getattr(yaml, "CSafeLoader", None)
+_FastLoader: Any = type("_FastLoader", (_PlainData, _CLoader), {}) if _CLoader is not None else None
 
 
 def _line_col(text: str, offset: int) -> tuple[int, int]:
@@ -146,35 +156,102 @@ def read_yaml(path: Path, display: str | None = None) -> SourceDoc:
         not ln.strip() or ln.lstrip().startswith("#") for ln in text.splitlines()
     ):
         raise _fail(shown, "the file is empty (expected a YAML mapping with a 'kind:' field)")
+    digest = hashlib.blake2b(raw, digest_size=20).digest()
+    parsed = _PARSED.get(digest)
+    if parsed is None:
+        parsed = _parse_fast(text) or _parse(text, shown)
+        if len(_PARSED) >= _CACHE_SIZE:
+            del _PARSED[next(iter(_PARSED))]
+        _PARSED[digest] = parsed
+    data, positions, key_positions = parsed
+    return SourceDoc(path, shown, data, positions, key_positions)
+
+
+_Parsed = tuple[Any, dict[Loc, tuple[int, int]], dict[Loc, tuple[int, int]]]
+
+# Digest of the file's bytes -> parsed data and positions: a plan, its policies and
+# ``physio validate`` read the same patient and pattern files many times. Keyed by content,
+# so an edited file is parsed again; the data is shared, and nothing modifies it.
+_PARSED: dict[bytes, _Parsed] = {}
+_CACHE_SIZE = 256
+# Deeper documents go to the reference parser, which reports when they are too deep.
+_FAST_DEPTH = 64
+
+
+def _parse_fast(text: str) -> _Parsed | None:
+    """Parse with libyaml; None when the document is not plainly valid.
+
+    Anything unusual (a YAML error, an alias, deep nesting) goes to :func:`_parse`, the
+    reference parser, so every problem is reported exactly as it would be without libyaml.
+    """
+    if _FastLoader is None or "\t" in text:
+        return None  # libyaml accepts tabs as separators where PyYAML's parser does not
+    loader = _FastLoader(text)
+    try:
+        node = loader.get_single_node()
+        if node is None:
+            return None
+        data = loader.construct_document(node)
+        positions: dict[Loc, tuple[int, int]] = {}
+        key_positions: dict[Loc, tuple[int, int]] = {}
+        if not _record_positions(node, data, (), positions, key_positions, set()):
+            return None  # an alias: the same node reached twice
+    except (yaml.YAMLError, RecursionError):
+        return None
+    finally:
+        loader.dispose()
+    return data, positions, key_positions
+
+
+def _parse(text: str, shown: str) -> _Parsed:
     loader = _SafeLoader(text)
     try:
         node = loader.get_single_node()  # type: ignore[no-untyped-call]
         if node is None:
             raise _fail(shown, "the file is empty (expected a YAML mapping with a 'kind:' field)")
         data = loader.construct_document(node)  # type: ignore[no-untyped-call]
+        positions: dict[Loc, tuple[int, int]] = {}
+        key_positions: dict[Loc, tuple[int, int]] = {}
+        _record_positions(node, data, (), positions, key_positions, None)
     except yaml.YAMLError as exc:
         raise InvalidDocument([_yaml_problem(shown, text, exc)]) from None
     except RecursionError:
         raise _fail(shown, "the document is nested too deeply") from None
     finally:
         loader.dispose()  # type: ignore[no-untyped-call]
-    doc = SourceDoc(path=path, display=shown, data=data)
-    _record_positions(node, data, (), doc)
-    return doc
+    return data, positions, key_positions
 
 
-def _record_positions(node: Node, data: Any, loc: Loc, doc: SourceDoc) -> None:
-    doc.positions[loc] = (node.start_mark.line + 1, node.start_mark.column + 1)
+def _record_positions(
+    node: Node,
+    data: Any,
+    loc: Loc,
+    positions: dict[Loc, tuple[int, int]],
+    key_positions: dict[Loc, tuple[int, int]],
+    seen: set[int] | None,
+) -> bool:
+    """Record the (line, col) of every value and key.
+
+    With ``seen`` (the libyaml path), False when a node is reached twice (an alias) or the
+    document is deeper than :data:`_FAST_DEPTH`; the reference parser then decides.
+    """
+    if seen is not None:
+        if id(node) in seen or len(loc) > _FAST_DEPTH:
+            return False
+        seen.add(id(node))
+    positions[loc] = (node.start_mark.line + 1, node.start_mark.column + 1)
     if isinstance(node, MappingNode) and isinstance(data, dict):
         for (key_node, value_node), key in zip(node.value, data.keys(), strict=False):
             child = (*loc, key)
-            doc.key_positions[child] = (
-                key_node.start_mark.line + 1,
-                key_node.start_mark.column + 1,
-            )
-            _record_positions(value_node, data[key], child, doc)
+            key_positions[child] = (key_node.start_mark.line + 1, key_node.start_mark.column + 1)
+            if seen is not None:
+                if id(key_node) in seen:
+                    return False
+                seen.add(id(key_node))
+            if not _record_positions(value_node, data[key], child, positions, key_positions, seen):
+                return False
     elif isinstance(node, SequenceNode) and isinstance(data, list):
         for i, (item_node, item) in enumerate(zip(node.value, data, strict=False)):
-            _record_positions(item_node, item, (*loc, i), doc)
-    elif isinstance(node, ScalarNode):
-        return
+            if not _record_positions(item_node, item, (*loc, i), positions, key_positions, seen):
+                return False
+    return True
