@@ -5,29 +5,9 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any
 
+from .paper import reps_lean
+
 __all__ = ["report_markdown"]
-
-_WHY_DIFFERENT = """\
-Why our numbers can differ from the paper's:
-
-- **Pattern shapes and noise are ours.** The paper names the six daily patterns but gives no
-  curves or noise level; we use the defaults in `patients/patterns/` and a baseline noise of
-  {noise} reps (standard deviation). Noise is the setting that moves results most: at 1.0 the
-  same agents score markedly lower.
-- **The PE mapping's details.** The paper describes the exertion mapping in words; we follow
-  DESIGN.md's formula (Table I anchors at one rep, linear to 0 or 10 at five reps).
-- **One agent, one seed.** The paper reports a single trained PPO agent; ours is trained with
-  the configured seed, and PPO results vary between seeds.
-- **Which way to err.** The paper's state cannot tell "stopped at the instruction" from
-  "at capacity", so an agent on it must guess whether to err above or below the hidden
-  baseline (the oracle's difference is 0). Eq. 2 penalises a rep too many (PE rises by
-  1.4-3.0 per rep above the baseline) more than a rep too few, so our agents lean below;
-  the paper's agent leaned above, over-instructing struggling patients by about a rep.
-- **Training plan.** Learned policies are trained on the plan their config names; on a
-  plan with other goals (the complex plan's 7 and 9 reps) a 10% state bin is a different
-  number of reps than in training.
-"""
-
 
 _FEEDBACK = {
     "after_block": "after each block",
@@ -36,14 +16,19 @@ _FEEDBACK = {
 }
 
 
-def _elsewhere_note(summary: dict[str, Any]) -> list[str]:
-    """A caution for learned policies trained on another plan than this one."""
+def _trained_elsewhere(summary: dict[str, Any]) -> list[str]:
+    """Names of the learned policies trained on another plan than this one."""
     here = Path(summary["plan"]["file"]).resolve()
-    elsewhere = [
+    return [
         p["name"]
         for p in summary["policies"]
         if p["kind"] == "learned" and Path(p["trained_on"]).resolve() != here
     ]
+
+
+def _elsewhere_note(summary: dict[str, Any]) -> list[str]:
+    """A caution for learned policies trained on another plan than this one."""
+    elsewhere = _trained_elsewhere(summary)
     if not elsewhere:
         return []
     return [
@@ -105,6 +90,124 @@ def _verdict(measure: str, diff: float) -> str:
     return "ours lower" if diff < 0 else "ours higher"
 
 
+def _lean(reps: float) -> str:
+    """Which side of the hidden baseline a mean instructed - baseline falls on, in words."""
+    if abs(reps) <= _CLOSE["mean_instructed_minus_baseline"]:
+        return "about on the baseline"
+    return "above the baseline" if reps > 0 else "below the baseline"
+
+
+def _policy(summary: dict[str, Any], name: str | None) -> dict[str, Any] | None:
+    return next((p for p in summary["policies"] if p["name"] == name), None)
+
+
+def _versus(ours: float, paper: float, measure: str) -> str:
+    """'close to', 'above' or 'below': ours against the paper's number, in words."""
+    if abs(ours - paper) <= _CLOSE[measure]:
+        return "close to"
+    return "above" if ours > paper else "below"
+
+
+def _tolerance_sentence(primary: str, policy: dict[str, Any]) -> str | None:
+    """Whether ``primary`` asks more of high performers than of low ones, as the paper's did."""
+    by_tol = {g["tolerance"]: g["mean_instructed_minus_baseline"] for g in policy["tolerances"]}
+    if "low" not in by_tol or "high" not in by_tol:
+        return None
+    low, high = by_tol["low"], by_tol["high"]
+    numbers = f"{high:+.2f} reps over baseline for high performers, {low:+.2f} for low"
+    gap = high - low
+    if abs(gap) <= _CLOSE["mean_instructed_minus_baseline"]:
+        return (
+            "The paper's agent asked more of high performers than of low ones; "
+            f"`{primary}` treats the two about alike over this plan's cells ({numbers})."
+        )
+    if gap > 0:
+        return (
+            f"As the paper's agent did, `{primary}` asks more of high performers, relative to "
+            f"their baseline, than of low ones over this plan's cells ({numbers})."
+        )
+    return (
+        "Unlike the paper's agent, which asked more of high performers than of low ones, "
+        f"`{primary}` asks more of low performers, relative to their baseline, over this "
+        f"plan's cells ({numbers})."
+    )
+
+
+def _why_different(
+    summary: dict[str, Any], primary: str | None, rows: list[dict[str, Any]]
+) -> list[str]:
+    """Why ours can differ from the paper's numbers: each reading worded from this run's own."""
+    noise = sorted(set(summary["noise_sd"].values()))
+    levels = ", ".join(_f(x, 1) for x in noise)
+    default = " (the profiles' default)" if noise == [0.5] else ""
+    one = "one noise level" if len(noise) == 1 else "these noise levels"
+    lines = [
+        "Why our numbers can differ from the paper's, and what this run shows:",
+        "",
+        "- **Pattern shapes and noise are ours.** The paper names the six daily patterns but "
+        "gives no curves or noise level; this run used the pattern files listed above (shapes "
+        'and reasons in docs/model.md, "Daily patterns") and a baseline noise of '
+        f"{levels} reps (standard deviation){default}. Noise is the setting that moves results "
+        f'most (docs/model.md, "Baseline reps"); this run used {one} only, so it does not '
+        "measure how far another level would move these numbers (`evaluate.noise_sd` sets it).",
+        "- **The PE mapping's details.** The paper describes the exertion mapping in words; we "
+        'follow the formula in docs/model.md, "Perceived exertion (PE)" (Table I anchors at '
+        "one rep, linear to 0 or 10 at five reps).",
+    ]
+    learned = [p["name"] for p in summary["policies"] if p["kind"] == "learned"]
+    if learned:
+        lines.append(
+            "- **One training run each.** The paper reports one trained PPO agent; each learned "
+            f"policy here ({', '.join(f'`{n}`' for n in learned)}) is one training run with its "
+            "configured seed, so neither this report nor the paper measures how much the "
+            "numbers vary between training seeds."
+        )
+    lean = reps_lean(rows, primary) if primary else None
+    policy = _policy(summary, primary)
+    if lean is not None and policy is not None:
+        text = (
+            'An agent on the paper\'s state cannot tell "stopped at the instruction" from "at '
+            'capacity", so it must guess which side of the hidden baseline to err on, and '
+            'how dear each mistake is depends on the tolerance (docs/model.md, "Reward '
+            f"(Eq. 2)\"). Over the {lean.n} instructed − baseline numbers above, the paper's "
+            f"agent averaged {lean.paper:+.2f} reps ({_lean(lean.paper)}) and `{primary}` "
+            f"{lean.ours:+.2f} ({_lean(lean.ours)})"
+        )
+        if _lean(lean.ours) == _lean(lean.paper) == "about on the baseline":
+            text += ": neither errs by much"
+        elif _lean(lean.ours) == _lean(lean.paper):
+            text += ": both err the same way"
+        else:
+            text += ": they err differently"
+        if abs(abs(lean.ours) - abs(lean.paper)) <= 0.005:
+            text += ", equally far from the baseline."
+        elif abs(lean.ours) < abs(lean.paper):
+            text += f", and `{primary}` is nearer the baseline on average."
+        else:
+            text += ", and the paper's agent is nearer the baseline on average."
+        oracle = _policy(summary, "oracle")
+        if oracle is not None:
+            text += (
+                " The oracle, which sees the baseline, averaged "
+                f"{oracle['mean_instructed_minus_baseline']:+.2f} over this plan's cells."
+            )
+        tolerance = _tolerance_sentence(primary, policy) if primary else None
+        if tolerance:
+            text += " " + tolerance
+        lines.append(f"- **Which way to err.** {text}")
+    elsewhere = _trained_elsewhere(summary)
+    if elsewhere:
+        lines.append(
+            "- **Training plan.** "
+            + ", ".join(f"`{n}`" for n in elsewhere)
+            + (" was" if len(elsewhere) == 1 else " were")
+            + " trained on another plan (see the note under the policy table), so the numbers "
+            "here measure how a policy carries over to this plan's goals; the paper does not "
+            "say which plan its agent was trained on for these figures."
+        )
+    return [*lines, ""]
+
+
 def _comparison(summary: dict[str, Any]) -> list[str]:
     rows = summary["paper_comparison"]
     learned = [p["name"] for p in summary["policies"] if p["kind"] == "learned"]
@@ -113,13 +216,21 @@ def _comparison(summary: dict[str, Any]) -> list[str]:
     ]
     names = learned + context
     primary = "paper_ppo" if "paper_ppo" in learned else (names[0] if names else None)
+    if primary == "paper_ppo":
+        whose = "our run of that set-up is `paper_ppo`, and the verdict column compares it"
+    elif primary is not None:
+        whose = (
+            f"this plan has no `paper_ppo`, so the verdict column compares `{primary}`, "
+            "which is not the paper's set-up"
+        )
+    else:
+        whose = "this plan has no learned or model-based policy to compare"
     lines = [
         "## Beside the paper",
         "",
         "Every number of the paper's Results section that this plan reproduces, with ours",
         "(value, and in brackets ours − paper). The paper's agent is PPO trained for 100,000",
-        f"steps on the paper's state; our run of that set-up is `{primary}`, and the verdict",
-        "column compares it (close: within 0.5 reward, 0.25 reps or 0.3 PE).",
+        f"steps on the paper's state; {whose} (close: within 0.5 reward, 0.25 reps or 0.3 PE).",
         "",
         "| measure | pattern | tolerance | paper | " + " | ".join(names) + " | verdict |",
         "|---|---|---|---|" + "---|" * (len(names) + 1),
@@ -140,16 +251,19 @@ def _comparison(summary: dict[str, Any]) -> list[str]:
             f"| {row['label']} | {row['pattern'] or 'all'} | {row['tolerance'] or 'all'} | "
             f"{_f(row['paper'])} | " + " | ".join(cells) + f" | {verdict} |"
         )
-    training = next(
-        (p.get("final_training_reward") for p in summary["policies"] if p["name"] == primary),
+    primary_policy = _policy(summary, primary)
+    training = primary_policy.get("final_training_reward") if primary_policy else None
+    headline = next(
+        (r for r in rows if r["measure"] == "mean_episode_reward" and r["pattern"] is None),
         None,
     )
     lines.append("")
-    if training is not None:
+    if training is not None and headline is not None:
         lines.append(
-            f"The paper's 13.8 is the average episode reward of its agent; `{primary}`'s own "
-            f"average over its last training episodes was {_f(training)}, and its evaluation "
-            "above is over the fixed evaluation cohort and seed."
+            f"The paper's {_f(headline['paper'], 1)} is the average episode reward of its "
+            f"agent; `{primary}`'s own average over its last training episodes was "
+            f"{_f(training)}, {_versus(training, headline['paper'], 'mean_episode_reward')} "
+            "the paper's, and its evaluation above is over the fixed evaluation cohort and seed."
         )
         lines.append("")
     if verdicts:
@@ -176,8 +290,7 @@ def _comparison(summary: dict[str, Any]) -> list[str]:
                 f"{_f(main['value'])} ({verdict})."
             )
         lines.append("")
-    noise = sorted(set(summary["noise_sd"].values()))
-    return [*lines, _WHY_DIFFERENT.format(noise=", ".join(_f(x, 1) for x in noise)), ""]
+    return [*lines, *_why_different(summary, primary, rows)]
 
 
 def report_markdown(summary: dict[str, Any]) -> str:
@@ -195,7 +308,8 @@ def report_markdown(summary: dict[str, Any]) -> str:
         "## Settings that move results",
         "",
         f"- **Baseline noise** (standard deviation of each set's capacity, reps): "
-        f"{', '.join(_f(x, 1) for x in noise)}. This is the setting that moves results most.",
+        f"{', '.join(_f(x, 1) for x in noise)}. This is the setting that moves results most "
+        '(docs/model.md, "Baseline reps").',
         f"- **Sessions simulated** per (tolerance × pattern) cell: {summary['episodes_per_cell']};"
         f" seed {summary['seed']} (the same seed gives the same numbers).",
         f"- **Reward**: `{summary['reward']}`; an episode's best possible reward is "

@@ -10,7 +10,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Any
 
-__all__ = ["PaperFigure", "PAPER_FIGURES", "compare_with_paper"]
+__all__ = ["PaperFigure", "PAPER_FIGURES", "RepsLean", "compare_with_paper", "reps_lean"]
 
 
 @dataclass(frozen=True)
@@ -136,3 +136,30 @@ def compare_with_paper(plan_name: str, policies: list[dict[str, Any]]) -> list[d
                 row["ours"][policy["name"]] = {"value": value, "difference": value - fig.value}
         rows.append(row)
     return rows
+
+
+@dataclass(frozen=True)
+class RepsLean:
+    """Which side of the hidden baseline a policy errs on, beside the paper's agent.
+
+    Means over the paper's (instructed - baseline) figures of one plan that the policy has a
+    value for: positive is more reps than the patient could do (over-instruction).
+    """
+
+    ours: float
+    paper: float
+    n: int
+
+
+def reps_lean(rows: list[dict[str, Any]], policy: str) -> RepsLean | None:
+    """``policy``'s mean instructed - baseline over the comparison's reps figures, and the
+    paper's over the same figures; None when the policy has none of them."""
+    pairs = [
+        (row["ours"][policy]["value"], row["paper"])
+        for row in rows
+        if row["measure"] == "mean_instructed_minus_baseline" and policy in row["ours"]
+    ]
+    if not pairs:
+        return None
+    n = len(pairs)
+    return RepsLean(ours=sum(o for o, _ in pairs) / n, paper=sum(p for _, p in pairs) / n, n=n)
