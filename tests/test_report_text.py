@@ -7,6 +7,8 @@ and pushes high performers hardest) must be worded oppositely; nothing here simu
 
 from __future__ import annotations
 
+import re
+from pathlib import Path
 from typing import Any
 
 import pytest
@@ -14,6 +16,7 @@ import pytest
 from physio_dsl.report.markdown import report_markdown
 from physio_dsl.report.paper import PAPER_FIGURES, compare_with_paper, reps_lean
 
+ROOT = Path(__file__).resolve().parent.parent
 PLAN_FILE = "plans/paper_uniform_10.yaml"
 TOLERANCES = ("low", "average", "high")
 PATTERNS = ("struggling_day", "linear_increase", "good_day")
@@ -158,7 +161,15 @@ def test_noise_wording_follows_the_run_and_claims_no_unmeasured_effect():
     for why in (below, above):
         assert "this run used one noise level only, so it does not" in why
         assert "markedly lower" not in why
-        assert "DESIGN" not in why and 'docs/model.md, "Perceived exertion (PE)"' in why
+        assert 'docs/model.md, "Perceived exertion (PE)"' in why
+
+
+def test_every_document_the_report_cites_ships_with_the_product():
+    for summary in (BELOW, ABOVE):
+        cited = set(re.findall(r"[\w./-]+\.md\b", report_markdown(summary)))
+        report_files = {"data_dictionary.md"}  # written beside report.md
+        assert "docs/model.md" in cited
+        assert all((ROOT / name).is_file() for name in cited - report_files), cited
 
 
 def test_the_oracle_and_the_plain_words_use_the_runs_numbers():
