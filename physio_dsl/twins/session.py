@@ -1,0 +1,234 @@
+"""The twin's sessions: one whole session under a named policy, and a gymnasium environment.
+
+:func:`run_session` gives the kernel's per-set records for the fixed, random, heuristic,
+oracle and table policies (the tests compare them field by field);
+:class:`ReferenceSessionEnv` steps the same model one set at a time (``physio bench``'s
+correctness-twin baseline).
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import gymnasium as gym
+from gymnasium import spaces
+
+from ..schema import ExercisePlan, PatientProfile, PerformancePattern
+from ..schema.policy import ActionSpec, StateSpec
+from ..schema.reward import RewardSpec
+from ..schema.sensing import PerceptionSpec
+from .model import (
+    achieved_reps,
+    baselines,
+    instructed_reps,
+    n_states,
+    pe_asked,
+    pe_score,
+    perceive,
+    reward_terms,
+    state_code,
+)
+from .rng import STREAM_PATIENT, STREAM_PERCEPTION, STREAM_POLICY, SplitMix
+
+__all__ = ["run_session", "ReferenceSessionEnv", "nearest_action"]
+
+
+def nearest_action(actions: list[float], fraction: float) -> int:
+    best = 0
+    for i, a in enumerate(actions):
+        if abs(a - fraction) < abs(actions[best] - fraction) - 1e-12:
+            best = i
+    return best
+
+
+def run_session(
+    plan: ExercisePlan,
+    patient: PatientProfile,
+    pattern: PerformancePattern,
+    reward: RewardSpec,
+    policy: str,
+    seed: int,
+    episode: int,
+    *,
+    state: StateSpec | None = None,
+    actions: ActionSpec | None = None,
+    noise_sd: float | None = None,
+    q_table: Any = None,
+    perception: PerceptionSpec | None = None,
+) -> list[dict[str, Any]]:
+    """Simulate one session in pure Python; one dict per set (the kernel's fields).
+
+    The policy and the state see the reps counted and the PE heard through ``perception``;
+    the reward uses the true ones.
+    """
+    state = state or StateSpec()
+    grid = (actions or ActionSpec()).grid()
+    goals = plan.goal_per_set()
+    n = plan.n_sets
+    sd = patient.noise_sd if noise_sd is None else noise_sd
+    base = baselines(pattern, goals, sd, SplitMix(seed, episode, STREAM_PATIENT))
+    policy_rng = SplitMix(seed, episode, STREAM_POLICY)
+    sense_rng = SplitMix(seed, episode, STREAM_PERCEPTION)
+    counted: list[int] = [0] * n
+    instructed: list[int] = [0] * n
+    last_pe: float | None = None
+    heuristic = nearest_action(grid, 0.0)
+    out = []
+    for s in range(n):
+        goal = goals[s]
+        code = state_code(state, plan, s, patient.tolerance, counted, instructed, last_pe)
+
+        def outcome(
+            a: float, s: int = s, goal: int = goal
+        ) -> tuple[int, int, float, float, list[float]]:
+            ins = instructed_reps(goal, a)
+            ach = achieved_reps(ins, base[s])
+            pe = pe_score(ins, base[s], patient)
+            r, terms = reward_terms(
+                reward, ach, base[s], ins, goal, pe, a, s + 1, n, patient.pe.optimal
+            )
+            return ins, ach, pe, r, terms
+
+        if policy == "fixed":
+            a = nearest_action(grid, 0.0)
+        elif policy == "random":
+            a = policy_rng.index(len(grid))
+        elif policy == "heuristic":
+            a = heuristic
+        elif policy == "oracle":
+            scores = [outcome(x)[3] for x in grid]
+            a = scores.index(max(scores))
+        elif policy == "table":
+            row = list(q_table[code])
+            a = row.index(max(row))
+        else:
+            raise ValueError(policy)
+        ins, ach, pe, r, terms = outcome(grid[a])
+        asked = pe_asked(plan, s)
+        seen, heard = perceive(perception, sense_rng, ach, pe, asked)
+        instructed[s], counted[s] = ins, seen
+        if heard is not None:
+            last_pe = heard
+        if seen < ins:
+            heuristic = nearest_action(grid, seen / goal - 1.0)
+        elif heard is not None and heard >= 6.0:
+            heuristic = max(heuristic - 1, 0)
+        elif heard is not None and heard <= 2.0:
+            heuristic = min(heuristic + 1, len(grid) - 1)
+        out.append(
+            {
+                "set": s + 1,
+                "goal_reps": goal,
+                "action_index": a,
+                "action": grid[a],
+                "instructed_reps": ins,
+                "baseline_reps": base[s],
+                "achieved_reps": ach,
+                "pe_score": pe,
+                "pe_asked": asked,
+                "observed_reps": seen,
+                "reported_pe": heard,
+                "reward": r,
+                "terms": terms,
+                "state": code,
+            }
+        )
+    return out
+
+
+class ReferenceSessionEnv(gym.Env):  # type: ignore[type-arg]
+    """A plain pure-Python gymnasium environment of the same model (the speed baseline).
+
+    ## Action Space
+    ``Discrete(len(actions))``: index into the adjustment grid (-70% ... +70%).
+
+    ## Observation Space
+    ``Discrete(n_states)``: the declared state code.
+
+    ## Reward
+    The declared reward (default Eq. 2), per set.
+
+    ## Episode End
+    After the last set of the plan.
+    """
+
+    def __init__(
+        self,
+        plan: ExercisePlan,
+        patients: list[PatientProfile],
+        patterns: list[PerformancePattern],
+        reward: RewardSpec,
+        state: StateSpec | None = None,
+        actions: ActionSpec | None = None,
+    ) -> None:
+        self.plan = plan
+        self.patients = patients
+        self.patterns = patterns
+        self.reward_spec = reward
+        self.spec_state = state or StateSpec()
+        self.grid = (actions or ActionSpec()).grid()
+        self.goals = plan.goal_per_set()
+        self.observation_space = spaces.Discrete(n_states(self.spec_state, plan))
+        self.action_space = spaces.Discrete(len(self.grid))
+        self._episode = 0
+        self._seed = 0
+
+    def reset(
+        self, *, seed: int | None = None, options: dict[str, Any] | None = None
+    ) -> tuple[int, dict[str, Any]]:
+        super().reset(seed=seed)
+        if seed is not None:
+            self._seed = seed
+            self._episode = 0
+        pick = SplitMix(self._seed, self._episode, 4)
+        self.patient = self.patients[pick.index(len(self.patients))]
+        pattern = self.patterns[pick.index(len(self.patterns))]
+        self.base = baselines(
+            pattern,
+            self.goals,
+            self.patient.noise_sd,
+            SplitMix(self._seed, self._episode, STREAM_PATIENT),
+        )
+        self._episode += 1
+        self.t = 0
+        self.achieved = [0] * self.plan.n_sets
+        self.instructed = [0] * self.plan.n_sets
+        self.last_pe: float | None = None
+        return self._obs(), {}
+
+    def _obs(self) -> int:
+        t = min(self.t, self.plan.n_sets - 1)
+        return state_code(
+            self.spec_state,
+            self.plan,
+            t,
+            self.patient.tolerance,
+            self.achieved,
+            self.instructed,
+            self.last_pe,
+        )
+
+    def step(self, action: int) -> tuple[int, float, bool, bool, dict[str, Any]]:
+        s = self.t
+        goal = self.goals[s]
+        ins = instructed_reps(goal, self.grid[int(action)])
+        ach = achieved_reps(ins, self.base[s])
+        pe = pe_score(ins, self.base[s], self.patient)
+        r, _ = reward_terms(
+            self.reward_spec,
+            ach,
+            self.base[s],
+            ins,
+            goal,
+            pe,
+            self.grid[int(action)],
+            s + 1,
+            self.plan.n_sets,
+            self.patient.pe.optimal,
+        )
+        self.instructed[s], self.achieved[s] = ins, ach
+        if pe_asked(self.plan, s):
+            self.last_pe = pe
+        self.t += 1
+        done = self.t >= self.plan.n_sets
+        return self._obs(), r, done, False, {}
