@@ -1,4 +1,8 @@
-"""Kernel set-steps per second by number of numba threads, measured in one run."""
+"""Set-steps per second by number of numba threads: project kernel and plain numba kernel.
+
+Both run the random policy on the paper's session (``paper_uniform_10``, 3 patients x 6
+patterns), measured in one run with interleaved best-of-three repeats per thread count.
+"""
 
 from __future__ import annotations
 
@@ -6,32 +10,51 @@ import time
 
 import numba
 import numpy as np
-from physio_dsl.bench.kernel.kernel import shipped_plan_path
 
+from physio_dsl.bench import plain_numba
+from physio_dsl.bench.kernel import shipped_plan_path
 from physio_dsl.compile import compile_model
 from physio_dsl.loader import load_plan
-from physio_dsl.sim.simulate import simulate_returns
+from physio_dsl.schema import TOLERANCES
+from physio_dsl.sim.simulate import cell_indices, simulate_returns
+
+EPISODES_PER_CELL = 10_000
 
 
 def main() -> None:
-    """Print steps per second for 1..all threads and the scaling ratio."""
+    """Print both kernels' steps per second for 1..all threads, their ratio and scaling."""
     bundle = load_plan(shipped_plan_path())
     model = compile_model(bundle.plan, bundle.patients, bundle.patterns, bundle.reward)
-    n = 200_000
-    patients = np.arange(n) % len(model.patient_ids)
-    patterns = (np.arange(n) // len(model.patient_ids)) % len(model.pattern_ids)
-    simulate_returns(model, "random", patients[:18], patterns[:18])
-    rates = {}
-    for threads in range(1, numba.config.NUMBA_NUM_THREADS + 1):
+    n_sets = model.session.n_sets
+    pi, ki = cell_indices(model, EPISODES_PER_CELL)
+    tolerance = [plain_numba.TOLERANCES.index(TOLERANCES[int(t)]) for t in model.cohort.tolerance]
+    pattern = [plain_numba.PATTERNS.index(k) for k in model.pattern_ids]
+    pp = np.array(tolerance, dtype=np.int64)[pi]
+    kk = np.array(pattern, dtype=np.int64)[ki]
+    simulate_returns(model, "random", pi[:18], ki[:18])  # JIT warm-up (or cache load)
+    plain_numba.simulate_returns(pp[:18], kk[:18], 0)
+    runs = {
+        "project": lambda: simulate_returns(model, "random", pi, ki, seed=1),
+        "plain numba": lambda: plain_numba.simulate_returns(pp, kk, 1),
+    }
+    rates: dict[str, dict[int, float]] = {name: {} for name in runs}
+    all_threads = numba.config.NUMBA_NUM_THREADS
+    for threads in range(1, all_threads + 1):
         numba.set_num_threads(threads)
-        best = 0.0
         for _ in range(3):
-            start = time.perf_counter()
-            simulate_returns(model, "random", patients, patterns, seed=1)
-            best = max(best, n * model.session.n_sets / (time.perf_counter() - start))
-        rates[threads] = best
-        print(f"{threads} thread(s): {best:,.0f} set-steps/s")
-    print(f"scaling {max(rates)}/1 threads: {rates[max(rates)] / rates[1]:.2f}x")
+            for name, run in runs.items():
+                start = time.perf_counter()
+                run()
+                rate = pi.shape[0] * n_sets / (time.perf_counter() - start)
+                rates[name][threads] = max(rates[name].get(threads, 0.0), rate)
+        project, plain = rates["project"][threads], rates["plain numba"][threads]
+        print(
+            f"{threads} thread(s): project {project:,.0f}, plain numba {plain:,.0f} "
+            f"set-steps/s, project/plain {project / plain:.2f}x"
+        )
+    for name, by_threads in rates.items():
+        scaling = by_threads[all_threads] / by_threads[1]
+        print(f"{name} scaling {all_threads}/1 threads: {scaling:.2f}x")
 
 
 if __name__ == "__main__":
