@@ -95,6 +95,22 @@ def test_session_structure_in_the_records(jit, tmp_path):
     assert [r["pe_asked"] for r in records] == [False, False, True] * 6
 
 
+def test_records_follow_the_one_column_definition(jit, tmp_path):
+    """Key order and JSON types are those of physio_dsl.sim.records (the data dictionary)."""
+    from physio_dsl.sim.records import columns_for
+
+    records = _sim(tmp_path, "--episodes", "1", "--seed", "5")
+    columns = columns_for(("reps", "feedback"))
+    json_types = {"integer": int, "number": float, "boolean": bool, "string": str}
+    for rec in records:
+        assert list(rec) == [c.name for c in columns]
+        for c in columns:
+            if rec[c.name] is None:
+                assert c.nullable
+            else:
+                assert type(rec[c.name]) is json_types[c.type], c.name
+
+
 def test_struggling_day_baselines_sit_near_seven(jit, tmp_path):
     records = _sim(tmp_path, "--pattern", "struggling_day", "--episodes", "200", "--seed", "4")
     mean = sum(r["baseline_reps"] for r in records) / len(records)

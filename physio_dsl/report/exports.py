@@ -17,7 +17,7 @@ import numpy as np
 
 from ..atomic import write_text_atomic
 from ..errors import PhysioError
-from .columns import Column
+from ..sim.records import Column
 
 __all__ = ["LOG_FILES", "write_logs", "data_dictionary_markdown"]
 
@@ -92,6 +92,8 @@ def write_logs(folder: Path, tables: list[dict[str, np.ndarray]], columns: list[
                 {
                     "name": c.name,
                     "csv_name": c.csv_name,
+                    "type": c.type,
+                    "nullable": c.nullable,
                     "unit": c.unit,
                     "description": c.description,
                 }
@@ -114,9 +116,10 @@ def data_dictionary_markdown(columns: list[Column]) -> str:
         "same as `physio sim`); the CSV header adds the unit. The CSV is UTF-8 with a byte",
         "order mark so that spreadsheet programs open it correctly.",
         "",
-        "| column | CSV header | unit | meaning |",
-        "|---|---|---|---|",
+        "| column | CSV header | type | unit | meaning |",
+        "|---|---|---|---|---|",
     ]
     for c in columns:
-        lines.append(f"| `{c.name}` | `{c.csv_name}` | {c.unit} | {c.description} |")
+        kind = f"{c.type} or empty" if c.nullable else c.type
+        lines.append(f"| `{c.name}` | `{c.csv_name}` | {kind} | {c.unit} | {c.description} |")
     return "\n".join(lines) + "\n"

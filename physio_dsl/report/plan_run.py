@@ -38,8 +38,8 @@ def evaluate_plan(
     from ..agents.policies import resolve_policy
     from ..compile import compile_model
     from ..loader import load_plan
+    from ..sim.records import columns_for, set_table
     from ..sim.simulate import cell_indices, simulate_policy
-    from .columns import columns_for, log_table
     from .exports import write_logs
     from .figures import pattern_figure, reward_figure
     from .markdown import report_markdown
@@ -107,7 +107,7 @@ def evaluate_plan(
         entry.update(summarize(result))
         entry["per_set"] = per_set_curves(result)
         policies.append(entry)
-        tables.append(log_table(result))
+        tables.append(set_table(result))
     progress("writing logs")
     write_logs(folder, tables, columns_for(base_model.term_names))
     progress("drawing figures")

@@ -33,8 +33,8 @@ from ..schema import (
     StateSpec,
 )
 from ..schema.policy import AvgRepsFeature, LastPEBandFeature
+from ..sim.records import WALKTHROUGH_COLUMNS, action_string, record, records_to_jsonl
 from ..sim.session import SessionCore, SetOutcome
-from ..sim.simulate import action_string, records_to_jsonl
 from .media import (
     BORG_CR10,
     DEMO_MODE,
@@ -390,15 +390,16 @@ class SessionRunner:
         )
 
     def records(self) -> Iterator[dict[str, Any]]:
-        """One dict per finished set, in the ``physio sim`` record format (plus answers)."""
+        """One dict per finished set, in the ``physio sim`` record format plus the columns
+        of :data:`~physio_dsl.sim.records.WALKTHROUGH_COLUMNS` (seed, source, answers)."""
+        terms = self.model.term_names
         for rec in self.sets:
             o = rec.outcome
-            s = o.set_number - 1
-            row: dict[str, Any] = {
+            values: dict[str, Any] = {
                 "episode": 0,
                 "set": o.set_number,
                 "phase": o.phase,
-                "block": self._layout[s].block,
+                "block": self._layout[o.set_number - 1].block,
                 "set_in_block": o.set_in_block,
                 "exercise": o.exercise,
                 "mode": o.mode,
@@ -417,18 +418,17 @@ class SessionRunner:
                 "observed_reps": o.observed_reps,
                 "reported_pe": o.reported_pe,
                 "reward": o.reward,
+                **{f"reward_{name}": value for name, value in o.terms.items()},
+                "state": o.state,
+                "robot_action": rec.instruction.action_string,
+                "seed": self.seed,
+                "source": (
+                    "role-play" if rec.reply.source == "role-play" else rec.instruction.source
+                ),
+                "question": rec.reply.question,
+                "answer": rec.reply.answer,
             }
-            for name, value in o.terms.items():
-                row[f"reward_{name}"] = value
-            row["state"] = o.state
-            row["robot_action"] = rec.instruction.action_string
-            row["seed"] = self.seed
-            row["source"] = (
-                "role-play" if rec.reply.source == "role-play" else rec.instruction.source
-            )
-            row["question"] = rec.reply.question
-            row["answer"] = rec.reply.answer
-            yield row
+            yield record(values, terms, WALKTHROUGH_COLUMNS)
 
     def export_jsonl(self, path: str | Path) -> Path:
         """Write the session log as JSON Lines, atomically (a reader never sees half a file)."""
