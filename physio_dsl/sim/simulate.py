@@ -6,7 +6,6 @@ from policy names to kernel codes.
 
 from __future__ import annotations
 
-import json
 from collections.abc import Iterator
 from dataclasses import dataclass
 from typing import Any
@@ -15,7 +14,7 @@ import numpy as np
 
 from ..compile import CompiledModel
 from ..errors import PhysioError
-from ..schema import EXERCISES, MODES, TOLERANCES
+from .records import action_string, records_to_jsonl, set_records
 
 __all__ = [
     "KERNEL_POLICIES",
@@ -32,11 +31,6 @@ __all__ = [
 KERNEL_POLICIES: dict[str, int] = {"fixed": 0, "random": 1, "heuristic": 2, "oracle": 3}
 TABLE_POLICY = 4
 _NO_TABLE = np.zeros((1, 1), dtype=np.float64)
-
-
-def action_string(mode: str, exercise: str, set_in_block: int, reps: int) -> str:
-    """The Wizard-of-Oz action string, e.g. ``instruct-active-abduction-set-2-reps-6``."""
-    return f"instruct-{mode}-{exercise}-set-{set_in_block}-reps-{reps}"
 
 
 def cell_indices(
@@ -82,54 +76,8 @@ class SimulationResult:
         return int(self.patient_idx.shape[0])
 
     def records(self) -> Iterator[dict[str, Any]]:
-        """One JSON-ready dict per set, in episode then set order."""
-        m = self.model
-        sess = m.session
-        names = m.term_names
-        for e in range(self.n_episodes):
-            p = int(self.patient_idx[e])
-            k = int(self.pattern_idx[e])
-            for s in range(sess.n_sets):
-                mode = MODES[int(sess.mode[s])]
-                exercise = EXERCISES[int(sess.exercise[s])]
-                set_in_block = int(sess.set_in_block[s]) + 1
-                instructed = int(self.instructed[e, s])
-                heard = float(self.reported[e, s])
-                rec: dict[str, Any] = {
-                    "episode": e,
-                    "set": s + 1,
-                    "phase": int(sess.phase[s]) + 1,
-                    "block": int(sess.block[s]) + 1,
-                    "set_in_block": set_in_block,
-                    "exercise": exercise,
-                    "mode": mode,
-                    "patient": m.patient_ids[p],
-                    "tolerance": TOLERANCES[int(m.cohort.tolerance[p])],
-                    "pattern": m.pattern_ids[k],
-                    "policy": self.policy,
-                    "goal_reps": int(sess.goal[s]),
-                    "action": float(m.actions[int(self.action[e, s])]),
-                    "action_index": int(self.action[e, s]),
-                    "instructed_reps": instructed,
-                    "baseline_reps": int(self.baseline[e, s]),
-                    "achieved_reps": int(self.achieved[e, s]),
-                    "pe_score": float(self.pe[e, s]),
-                    "pe_asked": bool(self.asked[e, s]),
-                    "observed_reps": int(self.observed[e, s]),
-                    "reported_pe": None if heard != heard else heard,
-                    "reward": float(self.reward[e, s]),
-                }
-                for t, name in enumerate(names):
-                    rec[f"reward_{name}"] = float(self.terms[e, s, t])
-                rec["state"] = int(self.state[e, s])
-                rec["robot_action"] = action_string(mode, exercise, set_in_block, instructed)
-                yield rec
-
-
-def records_to_jsonl(records: Iterator[dict[str, Any]]) -> Iterator[str]:
-    """JSON Lines text (one compact object per line, fixed key order)."""
-    for rec in records:
-        yield json.dumps(rec, separators=(",", ":"), allow_nan=False) + "\n"
+        """One JSON-ready dict per set, in episode then set order (see :mod:`.records`)."""
+        return set_records(self)
 
 
 def _record_arrays(model: CompiledModel, n: int) -> dict[str, np.ndarray]:
