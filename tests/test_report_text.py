@@ -193,3 +193,18 @@ def test_a_policy_trained_elsewhere_is_named_and_only_then():
     summary = _summary({"low": 0.0, "average": 0.0, "high": 0.0}, reward=13.0, noise=0.5)
     summary["policies"][1]["trained_on"] = "plans/paper_complex.yaml"
     assert "**Training plan.** `paper_ppo` was trained on another plan" in _why(summary)
+
+
+def test_the_reading_guide_describes_only_the_reward_and_policies_of_the_run():
+    text = report_markdown(BELOW)
+    assert "best possible reward is 18 (1 per set)" in text
+    assert "perceived exertion near a moderate 3" in text
+    assert "`oracle` knows each patient's hidden capacity" in text
+    other = _summary({"low": 0.0, "average": 0.0, "high": 0.0}, reward=13.0, noise=0.5)
+    other["reward"] = "gentle"
+    other["policies"] = other["policies"][1:]
+    other["paper_comparison"] = compare_with_paper("paper_uniform_10", other["policies"])
+    text = report_markdown(other)
+    assert "best possible reward is 18" not in text and "moderate 3" not in text
+    assert "Mean episode reward: the sum over the session of `gentle`." in text
+    assert "`oracle` knows" not in text and "The oracle, which sees" not in text

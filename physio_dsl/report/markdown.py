@@ -293,6 +293,27 @@ def _comparison(summary: dict[str, Any]) -> list[str]:
     return [*lines, *_why_different(summary, primary, rows)]
 
 
+def _reward_range(summary: dict[str, Any]) -> str:
+    """The best possible episode reward, where the report knows it."""
+    if summary["reward"] == "paper_eq2":
+        return f"an episode's best possible reward is {summary['plan']['n_sets']} (1 per set)."
+    return "its best possible value per set is the top of the reward file's `clip`."
+
+
+def _reading_guide(summary: dict[str, Any]) -> list[str]:
+    """What the mean episode reward measures, and what the oracle marks, when they apply."""
+    if summary["reward"] == "paper_eq2":
+        lines = [
+            "Mean episode reward: how close the instructions came to what each patient could do",
+            "(reps achieved relative to capacity, and perceived exertion near a moderate 3).",
+        ]
+    else:
+        lines = [f"Mean episode reward: the sum over the session of `{summary['reward']}`."]
+    if _policy(summary, "oracle") is not None:
+        lines.append("`oracle` knows each patient's hidden capacity and marks the ceiling.")
+    return lines
+
+
 def report_markdown(summary: dict[str, Any]) -> str:
     """The whole report as Markdown (figures linked relative to the report folder)."""
     plan = summary["plan"]
@@ -312,16 +333,13 @@ def report_markdown(summary: dict[str, Any]) -> str:
         '(docs/model.md, "Baseline reps").',
         f"- **Sessions simulated** per (tolerance × pattern) cell: {summary['episodes_per_cell']};"
         f" seed {summary['seed']} (the same seed gives the same numbers).",
-        f"- **Reward**: `{summary['reward']}`; an episode's best possible reward is "
-        f"{plan['n_sets']} (1 per set).",
+        f"- **Reward**: `{summary['reward']}`; " + _reward_range(summary),
         f"- **Patients**: {', '.join(summary['patients'])}. **Patterns**: "
         f"{', '.join(summary['patterns'])}.",
         "",
         "## How each policy did",
         "",
-        "Mean episode reward: how close the instructions came to what each patient could do",
-        "(reps achieved relative to capacity, and perceived exertion near a moderate 3).",
-        "`oracle` knows each patient's hidden capacity and marks the ceiling.",
+        *_reading_guide(summary),
         "",
         *_policy_table(summary),
         "",
