@@ -15,7 +15,6 @@ from physio_dsl.bench import plain_numba
 from physio_dsl.bench.kernel import shipped_plan_path
 from physio_dsl.compile import compile_model
 from physio_dsl.loader import load_plan
-from physio_dsl.schema import TOLERANCES
 from physio_dsl.sim.simulate import cell_indices, simulate_returns
 
 EPISODES_PER_CELL = 10_000
@@ -25,9 +24,10 @@ def main() -> None:
     """Print both kernels' steps per second for 1..all threads, their ratio and scaling."""
     bundle = load_plan(shipped_plan_path())
     model = compile_model(bundle.plan, bundle.patients, bundle.patterns, bundle.reward)
-    n_sets = model.session.n_sets
+    n_sets = bundle.plan.n_sets
     pi, ki = cell_indices(model, EPISODES_PER_CELL)
-    tolerance = [plain_numba.TOLERANCES.index(TOLERANCES[int(t)]) for t in model.cohort.tolerance]
+    tolerance_of = {p.id: p.tolerance for p in bundle.patients}
+    tolerance = [plain_numba.TOLERANCES.index(tolerance_of[p]) for p in model.patient_ids]
     pattern = [plain_numba.PATTERNS.index(k) for k in model.pattern_ids]
     pp = np.array(tolerance, dtype=np.int64)[pi]
     kk = np.array(pattern, dtype=np.int64)[ki]

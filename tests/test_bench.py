@@ -144,18 +144,18 @@ def _project_returns(model, policy, episodes_per_cell, seed):
     return pi, ki, simulate_returns(model, policy, pi, ki, seed=seed)
 
 
-def _cells(model, pi, ki):
-    from physio_dsl.schema import TOLERANCES
-
-    tolerance = [TOLERANCES[int(t)] for t in model.cohort.tolerance]
+def _cells(bundle, model, pi, ki):
+    """Tolerance and pattern id of every episode of ``cell_indices``."""
+    tolerance_of = {p.id: p.tolerance for p in bundle.patients}
+    tolerance = [tolerance_of[p] for p in model.patient_ids]
     return [tolerance[p] for p in pi], [model.pattern_ids[k] for k in ki]
 
 
 @pytest.mark.parametrize("policy, action", [("random", -1), ("fixed", 7)])
-def test_plain_numba_matches_the_simulator_in_every_cell(jit, policy, action):
+def test_plain_numba_matches_the_simulator_in_every_cell(jit, paper_bundle, policy, action):
     model = jit
     pi, ki, project = _project_returns(model, policy, EPISODES_PER_CELL, seed=11)
-    tol, pat = _cells(model, pi, ki)
+    tol, pat = _cells(paper_bundle, model, pi, ki)
     p = np.array([plain_numba.TOLERANCES.index(t) for t in tol])
     k = np.array([plain_numba.PATTERNS.index(x) for x in pat])
     plain = plain_numba.simulate_returns(p, k, 12, action)
@@ -167,11 +167,11 @@ def test_plain_numba_matches_the_simulator_in_every_cell(jit, policy, action):
 
 
 @pytest.mark.parametrize("policy, action", [("random", None), ("fixed", 7)])
-def test_plain_env_matches_the_simulator(jit, policy, action):
+def test_plain_env_matches_the_simulator(jit, paper_bundle, policy, action):
     model = jit
     per_cell = 1_200  # 21,600 sessions
     pi, ki, project = _project_returns(model, policy, per_cell, seed=13)
-    tol, pat = _cells(model, pi, ki)
+    tol, pat = _cells(paper_bundle, model, pi, ki)
     env = PlainPhysioEnv()
     env.reset(seed=14)
     pick = random.Random(15).randrange

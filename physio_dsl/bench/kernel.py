@@ -99,9 +99,9 @@ def _set_threads(n: int) -> None:
     numba.set_num_threads(n)
 
 
-def _episodes_for(rate: float, seconds: float, n_cells: int) -> int:
+def _episodes_for(rate: float, seconds: float, n_cells: int, n_sets: int) -> int:
     """Episodes per cell so that one repeat takes about ``seconds`` at ``rate`` set-steps/s."""
-    return max(1, int(rate * seconds / 18 / n_cells))
+    return max(1, int(rate * seconds / n_sets / n_cells))
 
 
 def bench_sim(plan: Path, seconds: float = 1.5) -> dict[str, float]:
@@ -111,13 +111,12 @@ def bench_sim(plan: Path, seconds: float = 1.5) -> dict[str, float]:
     """
     from ..compile import compile_model
     from ..loader import load_plan
-    from ..schema import TOLERANCES
     from ..sim.simulate import cell_indices, simulate_returns
     from ..twins.reference import ReferenceSessionEnv
 
     bundle = load_plan(plan)
     model = compile_model(bundle.plan, bundle.patients, bundle.patterns, bundle.reward)
-    n_sets = model.session.n_sets
+    n_sets = bundle.plan.n_sets
     n_cells = len(model.patient_ids) * len(model.pattern_ids)
     all_cores = _numba_threads()
     per_repeat = seconds / 6
@@ -130,7 +129,7 @@ def bench_sim(plan: Path, seconds: float = 1.5) -> dict[str, float]:
         start = time.perf_counter()
         simulate_returns(model, "random", *cell_indices(model, 200), seed=1)
         rate = 200 * n_cells * n_sets / (time.perf_counter() - start)
-        pi, ki = cell_indices(model, _episodes_for(rate, per_repeat, n_cells))
+        pi, ki = cell_indices(model, _episodes_for(rate, per_repeat, n_cells, n_sets))
 
         def run() -> float:
             _set_threads(threads)
@@ -144,7 +143,8 @@ def bench_sim(plan: Path, seconds: float = 1.5) -> dict[str, float]:
         from . import plain_numba as pn
 
         pi0, ki0 = cell_indices(model, 1)
-        tol = [pn.TOLERANCES.index(TOLERANCES[int(t)]) for t in model.cohort.tolerance]
+        tolerance = {p.id: p.tolerance for p in bundle.patients}
+        tol = [pn.TOLERANCES.index(tolerance[p]) for p in model.patient_ids]
         pat = [pn.PATTERNS.index(k) for k in model.pattern_ids]
         p_of = np.array(tol, dtype=np.int64)[pi0]
         k_of = np.array(pat, dtype=np.int64)[ki0]
@@ -153,7 +153,7 @@ def bench_sim(plan: Path, seconds: float = 1.5) -> dict[str, float]:
         start = time.perf_counter()
         pn.simulate_returns(np.repeat(p_of, 200), np.repeat(k_of, 200), 1)
         rate = 200 * n_cells * n_sets / (time.perf_counter() - start)
-        reps = _episodes_for(rate, per_repeat, n_cells)
+        reps = _episodes_for(rate, per_repeat, n_cells, n_sets)
         pp, kk = np.repeat(p_of, reps), np.repeat(k_of, reps)
 
         def run() -> float:
