@@ -10,11 +10,11 @@ import numpy as np
 import pytest
 from scipy.stats import binom, norm
 
-from physio_dsl.agents._belief_kernel import counted_likelihood, heard_likelihood
 from physio_dsl.agents.qlearning import train_q_learning
 from physio_dsl.cli import main
 from physio_dsl.compile import compile_model
 from physio_dsl.env.problem import build_problem
+from physio_dsl.kernels.belief_math import counted_likelihood, heard_likelihood
 from physio_dsl.kernels.rng import stream_state
 from physio_dsl.kernels.sensing import observe_reps, report_pe
 from physio_dsl.loader import load_plan
@@ -22,8 +22,7 @@ from physio_dsl.schema import PerceptionSpec, PolicyConfig
 from physio_dsl.schema.policy import QLearningSettings
 from physio_dsl.sim.perception_agreement import PAPER_AGREEMENT, pe_agreement
 from physio_dsl.sim.simulate import cell_indices, simulate, simulate_policy
-
-from .learning.naive import naive_q_learning
+from physio_dsl.twins.qlearning import q_learning
 
 ROOT = Path(__file__).resolve().parent.parent
 PAPER_SENSING = ROOT / "plans" / "perception" / "paper_uniform_10_paper_sensing.yaml"
@@ -223,7 +222,21 @@ def test_q_learning_with_perception_error_matches_the_twin_and_is_deterministic(
         steps=3000, gamma=0.9, epsilon={"start": 1.0, "end": 0.1, "decay_fraction": 0.6}
     )
     fast = train_q_learning(model, settings, seed=5)
-    slow = naive_q_learning(model, 3000, 0.9, None, 0.0, 1.0, 0.1, 0.6, seed=5, perception=spec)
+    slow = q_learning(
+        paper.plan.plan,
+        paper.patients,
+        paper.patterns,
+        paper.reward,
+        steps=3000,
+        gamma=0.9,
+        learning_rate=None,
+        min_learning_rate=0.0,
+        eps_start=1.0,
+        eps_end=0.1,
+        decay_fraction=0.6,
+        seed=5,
+        perception=spec,
+    )
     np.testing.assert_allclose(fast.q_table, slow, rtol=0, atol=1e-12)
     again = train_q_learning(model, settings, seed=5)
     assert np.array_equal(fast.q_table, again.q_table)

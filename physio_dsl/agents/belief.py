@@ -20,10 +20,10 @@ import numpy as np
 
 from ..compile import CompiledModel
 from ..compile.arrays import DROP
-from ..kernels.expression import N_VARIABLES, STACK_SIZE
+from ..kernels.buffers import BeliefHypotheses
 from ..kernels.model import multiplier
+from ..sim.kernel_inputs import kernel_model
 from ..sim.session import SessionCore
-from ._belief_kernel import belief_action_values
 
 __all__ = ["BeliefPolicy", "Hypotheses", "build_hypotheses", "KNOT_GRID"]
 
@@ -106,8 +106,6 @@ class BeliefPolicy:
         self.kernel_name: str | None = None
         self.q_table: np.ndarray | None = None
         self.knot_grid = knot_grid
-        self._variables = np.zeros(N_VARIABLES, dtype=np.float64)
-        self._stack = np.zeros(STACK_SIZE, dtype=np.float64)
         self._bind(model)
 
     def _bind(self, model: CompiledModel) -> None:
@@ -118,7 +116,6 @@ class BeliefPolicy:
         # Baselines are tracked up to the largest instruction plus the PE saturation, so
         # a censored set ("at least the instruction") is always representable.
         self._jmax_base = float(np.max(model.session.goal)) * (1.0 + max(top_action, 0.0))
-        self._terms = np.zeros(len(model.term_names), dtype=np.float64)
 
     def _evaluate(self, core: SessionCore) -> tuple[np.ndarray, np.ndarray]:
         m = core.model
@@ -132,29 +129,12 @@ class BeliefPolicy:
         jmax = int(math.ceil(max(float(hyp.mu.max()) + 8.0 * sd, self._jmax_base) + sat)) + 2
         posterior = np.empty(len(hyp), dtype=np.float64)
         values = np.empty(m.actions.shape[0], dtype=np.float64)
-        belief_action_values(
-            hyp.mu,
-            hyp.log_prior,
-            sd,
+        m.kernels().belief_values(
+            kernel_model(m),
+            p,
+            BeliefHypotheses(hyp.mu, hyp.log_prior, sd, jmax),
             core.t,
-            m.session.goal,
-            core.instructed,
-            core.observed,
-            core.reported,
-            m.perception,
-            float(c.pe_under1[p]),
-            float(c.pe_over1[p]),
-            sat,
-            float(c.pe_optimal[p]),
-            float(c.pe_min[p]),
-            float(c.pe_max[p]),
-            m.reward,
-            m.actions,
-            int(m.session.n_sets),
-            jmax,
-            self._variables,
-            self._stack,
-            self._terms,
+            core.log,
             posterior,
             values,
         )

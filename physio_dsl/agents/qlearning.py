@@ -8,8 +8,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..compile import CompiledModel
+from ..kernels.buffers import QSettings
 from ..schema.policy import QLearningSettings
-from ._qkernel import q_learning_kernel
+from ..sim.kernel_inputs import kernel_model
 
 __all__ = ["QLearningResult", "train_q_learning", "FINAL_WINDOW"]
 
@@ -48,14 +49,7 @@ def train_q_learning(
     lr_constant = -1.0 if rate == "inverse_visits" else float(rate)
     eps = settings.epsilon
     decay = max(1.0, eps.decay_fraction * n)
-    start = time.perf_counter()
-    finished = q_learning_kernel(
-        model.session,
-        model.cohort,
-        model.reward,
-        model.state,
-        model.perception,
-        model.actions,
+    kernel_settings = QSettings(
         n,
         float(settings.gamma),
         lr_constant,
@@ -63,10 +57,11 @@ def train_q_learning(
         float(eps.start),
         float(eps.end),
         decay,
-        np.uint64(seed),
-        q,
-        visits,
-        returns,
+    )
+    kernels = model.kernels()
+    start = time.perf_counter()
+    finished = kernels.q_learning(
+        kernel_model(model), kernel_settings, np.uint64(seed), q, visits, returns
     )
     seconds = time.perf_counter() - start
     return QLearningResult(

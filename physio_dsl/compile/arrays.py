@@ -1,7 +1,8 @@
 """The compiled, numbers-only form of a session, cohort, reward, state and action set.
 
 Each is a NamedTuple of int64/float64 arrays and scalars so it can be handed to numba
-kernels as is. Names become integer codes here and nowhere else.
+kernels as is (``physio_dsl.kernels.buffers.KernelModel`` bundles them). Names become
+integer codes in :mod:`physio_dsl.compile.tables` and nowhere else.
 """
 
 from __future__ import annotations
@@ -19,43 +20,11 @@ __all__ = [
     "PERFECT_PERCEPTION",
     "CURVE",
     "DROP",
-    "TERM_REPS_RATIO",
-    "TERM_PE_DEVIATION",
-    "TERM_EXPRESSION",
     "FEATURE_CODES",
     "POLICY_CODES",
 ]
 
-# Pattern curve kinds.
-CURVE = 0  # piecewise linear through knots (constant, linear, piecewise, per_set)
-DROP = 1  # knot 0 before the drop set, knot 1 from it on
-
-# Reward term kinds.
-TERM_REPS_RATIO = 0
-TERM_PE_DEVIATION = 1
-TERM_EXPRESSION = 2
-
-# State feature kinds.
-FEATURE_CODES: dict[str, int] = {
-    "set": 0,
-    "tolerance": 1,
-    "avg_reps": 2,
-    "last_pe_band": 3,
-    "last_capped": 4,
-    "phase": 5,
-    "exercise": 6,
-    "block": 7,
-    "set_in_block": 8,
-}
-
-# Policies the simulation kernel runs itself.
-POLICY_CODES: dict[str, int] = {
-    "fixed": 0,
-    "random": 1,
-    "heuristic": 2,
-    "oracle": 3,
-    "table": 4,  # greedy on a Q-table (a learned tabular policy)
-}
+from .tables import CURVE, DROP, FEATURE_CODES, POLICY_CODES
 
 
 class SessionArrays(NamedTuple):
@@ -90,25 +59,17 @@ class CohortArrays(NamedTuple):
     knot_set: np.ndarray  # float64[K, M] 1-based set of each knot
     knot_low: np.ndarray  # float64[K, M] range the knot's multiplier is drawn from
     knot_high: np.ndarray
-    drop_low: np.ndarray  # int64[K] range the drop set is drawn from (DROP only)
-    drop_high: np.ndarray
-
-
-# Columns of RewardArrays.terms and RewardArrays.bands.
-TERM_KIND, TERM_WEIGHT, TERM_POWER, TERM_TARGET, TERM_N_BANDS = 0, 1, 2, 3, 4
-BAND_UPPER, BAND_INCLUSIVE, BAND_ALPHA = 0, 1, 2
+    drop_low: np.ndarray  # int64[K] range the drop set is drawn from (DROP only; 1-based)
+    drop_high: np.ndarray  # 0 for CURVE patterns: the kernels tell a drop pattern by it
 
 
 class RewardArrays(NamedTuple):
-    """Reward terms (T) and the clip range, packed into few arrays for the kernels."""
+    """The numbers of a reward; its formula is generated code (:mod:`..compile.codegen`)."""
 
-    terms: np.ndarray  # float64[T, 5]: kind, weight, power, target, n_bands
-    bands: np.ndarray  # float64[T, B, 3]: upper bound, inclusive (0/1), alpha
-    prog_len: np.ndarray  # int64[T] length of each expression program
-    prog_op: np.ndarray  # int64[T, L]
-    prog_arg: np.ndarray  # float64[T, L]
+    params: np.ndarray  # float64[P] weights, powers, targets, band bounds and alphas
     clip_low: float
     clip_high: float
+    n_terms: int
 
 
 class StateArrays(NamedTuple):

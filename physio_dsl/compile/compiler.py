@@ -4,11 +4,11 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
+from types import ModuleType
 
 import numpy as np
 
 from ..schema import EXERCISES, MODES, TOLERANCES, ExercisePlan, PatientProfile, PerformancePattern
-from ..schema.expression import compile_expression
 from ..schema.pattern import (
     ConstantCurve,
     DropCurve,
@@ -24,30 +24,20 @@ from ..schema.policy import (
     LastPEBandFeature,
     StateSpec,
 )
-from ..schema.reward import ExpressionTerm, PEDeviationTerm, RepsRatioTerm, RewardSpec
+from ..schema.reward import RewardSpec
 from ..schema.sensing import PerceptionSpec
 from .arrays import (
-    BAND_ALPHA,
-    BAND_INCLUSIVE,
-    BAND_UPPER,
     CURVE,
     DROP,
     FEATURE_CODES,
     PERFECT_PERCEPTION,
-    TERM_EXPRESSION,
-    TERM_KIND,
-    TERM_N_BANDS,
-    TERM_PE_DEVIATION,
-    TERM_POWER,
-    TERM_REPS_RATIO,
-    TERM_TARGET,
-    TERM_WEIGHT,
     CohortArrays,
     PerceptionArrays,
     RewardArrays,
     SessionArrays,
     StateArrays,
 )
+from .codegen import load_kernels, reward_program
 
 __all__ = [
     "compile_session",
@@ -157,46 +147,14 @@ def compile_cohort(
 
 
 def compile_reward(reward: RewardSpec) -> RewardArrays:
-    """Reward terms as arrays; expressions become postfix programs."""
-    t = len(reward.terms)
-    bands = [len(term.bands) if isinstance(term, PEDeviationTerm) else 0 for term in reward.terms]
-    programs = [
-        compile_expression(term.expr) if isinstance(term, ExpressionTerm) else []
-        for term in reward.terms
-    ]
-    b = max(1, *bands)
-    length = max(1, *(len(p) for p in programs))
-    out = RewardArrays(
-        terms=np.zeros((t, 5), dtype=_f64),
-        bands=np.zeros((t, b, 3), dtype=_f64),
-        prog_len=np.array([len(p) for p in programs], dtype=_i64),
-        prog_op=np.zeros((t, length), dtype=_i64),
-        prog_arg=np.zeros((t, length), dtype=_f64),
+    """A reward's numbers; its formula is the generated source of :func:`reward_program`."""
+    program = reward_program(reward)
+    return RewardArrays(
+        params=np.array(program.params, dtype=_f64),
         clip_low=float(reward.clip[0]),
         clip_high=float(reward.clip[1]),
+        n_terms=len(reward.terms),
     )
-    out.bands[:, :, BAND_UPPER] = np.inf
-    out.bands[:, :, BAND_ALPHA] = 1.0
-    for i, term in enumerate(reward.terms):
-        out.terms[i, TERM_WEIGHT] = term.weight
-        out.terms[i, TERM_POWER] = 1.0
-        if isinstance(term, RepsRatioTerm):
-            out.terms[i, TERM_KIND] = TERM_REPS_RATIO
-            out.terms[i, TERM_POWER] = term.power
-        elif isinstance(term, PEDeviationTerm):
-            out.terms[i, TERM_KIND] = TERM_PE_DEVIATION
-            out.terms[i, TERM_TARGET] = term.target
-            out.terms[i, TERM_N_BANDS] = len(term.bands)
-            for j, band in enumerate(term.bands):
-                out.bands[i, j, BAND_UPPER] = band.upper
-                out.bands[i, j, BAND_INCLUSIVE] = 1.0 if band.at_most is not None else 0.0
-                out.bands[i, j, BAND_ALPHA] = band.alpha
-        else:
-            out.terms[i, TERM_KIND] = TERM_EXPRESSION
-            for j, (op, arg) in enumerate(programs[i]):
-                out.prog_op[i, j] = op
-                out.prog_arg[i, j] = arg
-    return out
 
 
 def _cardinality(feature: object, session: SessionArrays) -> int:
@@ -313,6 +271,11 @@ class CompiledModel:
     term_names: tuple[str, ...]
     feature_names: tuple[str, ...]
     perception: PerceptionArrays = PERFECT_PERCEPTION
+    reward_source: str = ""  # the generated reward_terms function (compile.codegen)
+
+    def kernels(self) -> ModuleType:
+        """This model's compiled kernel module (generated, cached on disk; imports numba)."""
+        return load_kernels(self.reward_source)
 
 
 def compile_model(
@@ -341,4 +304,5 @@ def compile_model(
         term_names=tuple(t.name for t in reward.terms),
         feature_names=tuple(f.kind for f in state.features),
         perception=compile_perception(perception),
+        reward_source=reward_program(reward).source,
     )

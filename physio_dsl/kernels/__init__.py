@@ -1,25 +1,6 @@
-"""numba kernels: arrays in, arrays out; no Python objects inside.
+"""numba building blocks of the patient model: arrays in, arrays out; no Python objects.
 
-Import this package only where simulation happens: it loads numba.
+The set step and its drivers are in :mod:`.session_template`, which
+:mod:`physio_dsl.compile.codegen` specialises per model (a model's ``kernels()``). Import
+this package only where simulation happens: it loads numba.
 """
-
-from __future__ import annotations
-
-from .batch import simulate_records, simulate_returns
-from .episode import (
-    POLICY_FIXED,
-    POLICY_HEURISTIC,
-    POLICY_ORACLE,
-    POLICY_RANDOM,
-    POLICY_TABLE,
-)
-
-__all__ = [
-    "POLICY_FIXED",
-    "POLICY_HEURISTIC",
-    "POLICY_ORACLE",
-    "POLICY_RANDOM",
-    "POLICY_TABLE",
-    "simulate_records",
-    "simulate_returns",
-]

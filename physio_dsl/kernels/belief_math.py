@@ -1,4 +1,4 @@
-"""numba kernel of the belief policy: posterior over hypotheses, predictive, expected reward.
+"""The belief policy's likelihoods: how probable what the robot saw is under each baseline.
 
 A hypothesis fixes a pattern's multiplier for every set (one grid point per range-valued
 knot, one drop set); given it, each set's baseline is ``max(0, round_half_up(mu + sd z))``
@@ -7,16 +7,17 @@ observation is the probability that the baseline fell in the interval of baselin
 would have produced what was seen. When the robot's perception is noisy (declared rep
 miscounts or exertion-score error) a set's likelihood is instead the sum over baselines of
 P(baseline) x P(what was counted and heard | what that baseline would have produced).
+The posterior and the expected reward of each action are computed by ``belief_values`` in
+:mod:`physio_dsl.kernels.session_template`, with the model's own set step.
 """
 
 from __future__ import annotations
 
 import math
 
-import numpy as np
 from numba import njit
 
-from ..kernels.model import achieved_reps, instructed_reps, pe_score, set_reward
+from .model import Anchors, achieved_reps, pe_score
 
 __all__ = [
     "baseline_cdf",
@@ -24,7 +25,6 @@ __all__ = [
     "binomial_pmf",
     "counted_likelihood",
     "heard_likelihood",
-    "belief_action_values",
 ]
 
 _SQRT2 = math.sqrt(2.0)
@@ -48,12 +48,7 @@ def consistent_interval(
     asked: bool,
     pe: float,
     jmax: int,
-    under1: float,
-    over1: float,
-    saturation: float,
-    optimal: float,
-    pe_min: float,
-    pe_max: float,
+    anchors: Anchors,
 ) -> tuple[int, int]:
     """(lo, hi) of the baselines that give these achieved reps (and PE, when asked).
 
@@ -67,7 +62,7 @@ def consistent_interval(
         if achieved_reps(instructed, j) != achieved:
             continue
         if asked:
-            score = pe_score(instructed, j, under1, over1, saturation, optimal, pe_min, pe_max)
+            score = pe_score(instructed, j, anchors)
             if abs(score - pe) > _PE_TOL:
                 continue
         lo = min(lo, j)
@@ -122,131 +117,3 @@ def heard_likelihood(heard: float, pe: float, bias: float, sd: float, round_flag
         return 1.0 - baseline_cdf(10.0, mean, sd)
     z = (heard - mean) / sd
     return math.exp(-0.5 * z * z) / (sd * _SQRT_2PI)
-
-
-@njit(cache=True)
-def belief_action_values(
-    mu: np.ndarray,
-    log_prior: np.ndarray,
-    sd: float,
-    t: int,
-    goal: np.ndarray,
-    instructed: np.ndarray,
-    observed: np.ndarray,
-    reported: np.ndarray,
-    perception,
-    under1: float,
-    over1: float,
-    saturation: float,
-    optimal: float,
-    pe_min: float,
-    pe_max: float,
-    reward,
-    actions: np.ndarray,
-    n_sets: int,
-    jmax: int,
-    variables: np.ndarray,
-    stack: np.ndarray,
-    terms: np.ndarray,
-    out_posterior: np.ndarray,
-    out_values: np.ndarray,
-) -> None:
-    """Expected reward of each action at set ``t`` under the posterior from sets ``< t``.
-
-    ``mu[h, s]`` is goal x multiplier of hypothesis ``h`` at set ``s``; ``observed`` and
-    ``reported`` are what the robot counted and heard (NaN: no score heard), through the
-    ``perception`` error; ``out_posterior`` gets the normalised posterior over hypotheses.
-    """
-    n_h = mu.shape[0]
-    logw = log_prior.copy()
-    miss_rate = perception.miss_rate
-    extra_rate = perception.extra_rate
-    bias = perception.pe_bias
-    pe_sd = perception.pe_sd
-    round_flag = perception.pe_round
-    exact = miss_rate == 0.0 and extra_rate == 0.0 and bias == 0.0 and pe_sd == 0.0
-    exact = exact and round_flag == 0
-    like = np.empty(jmax + 1, dtype=np.float64)
-    for s in range(t):
-        heard = not np.isnan(reported[s])
-        if exact:
-            # Perfect perception: the consistent baselines form one interval.
-            lo, hi = consistent_interval(
-                instructed[s],
-                observed[s],
-                heard,
-                reported[s],
-                jmax,
-                under1,
-                over1,
-                saturation,
-                optimal,
-                pe_min,
-                pe_max,
-            )
-            if hi < lo:
-                continue
-            for h in range(n_h):
-                upper = 1.0 if hi >= jmax else baseline_cdf(hi + 0.5, mu[h, s], sd)
-                lower = 0.0 if lo <= 0 else baseline_cdf(lo - 0.5, mu[h, s], sd)
-                logw[h] += math.log(max(upper - lower, _LOG_FLOOR))
-            continue
-        for j in range(jmax + 1):
-            ins = instructed[s]
-            like[j] = counted_likelihood(observed[s], achieved_reps(ins, j), miss_rate, extra_rate)
-            if heard and like[j] > 0.0:
-                score = pe_score(ins, j, under1, over1, saturation, optimal, pe_min, pe_max)
-                like[j] *= heard_likelihood(reported[s], score, bias, pe_sd, round_flag)
-        for h in range(n_h):
-            total = 0.0
-            prev = 0.0
-            for j in range(jmax):
-                cdf = baseline_cdf(j + 0.5, mu[h, s], sd)
-                total += (cdf - prev) * like[j]
-                prev = cdf
-            total += (1.0 - prev) * like[jmax]
-            logw[h] += math.log(max(total, _LOG_FLOOR))
-    top = logw.max()
-    total = 0.0
-    for h in range(n_h):
-        out_posterior[h] = math.exp(logw[h] - top)
-        total += out_posterior[h]
-    for h in range(n_h):
-        out_posterior[h] /= total
-    # Posterior predictive of this set's baseline, j = 0..jmax (jmax: "or more").
-    pred = np.zeros(jmax + 1, dtype=np.float64)
-    for h in range(n_h):
-        w = out_posterior[h]
-        if w < 1e-15:
-            continue
-        prev = 0.0
-        for j in range(jmax):
-            cdf = baseline_cdf(j + 0.5, mu[h, t], sd)
-            pred[j] += w * (cdf - prev)
-            prev = cdf
-        pred[jmax] += w * (1.0 - prev)
-    g = goal[t]
-    for a in range(actions.shape[0]):
-        ins = instructed_reps(g, actions[a])
-        value = 0.0
-        for j in range(jmax + 1):
-            if pred[j] < 1e-15:
-                continue
-            ach = achieved_reps(ins, j)
-            score = pe_score(ins, j, under1, over1, saturation, optimal, pe_min, pe_max)
-            value += pred[j] * set_reward(
-                reward,
-                ach,
-                j,
-                ins,
-                g,
-                score,
-                actions[a],
-                t + 1,
-                n_sets,
-                optimal,
-                variables,
-                stack,
-                terms,
-            )
-        out_values[a] = value

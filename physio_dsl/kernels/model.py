@@ -1,16 +1,17 @@
-"""The paper's patient behaviour model and reward, as scalar numba functions.
+"""The paper's patient behaviour model as scalar numba functions: numbers in, numbers out.
 
-All functions are pure: numbers in, numbers out. They are the single implementation of
-the model used by simulation, training, the gymnasium environment and the TUI.
+The reward is not here: it is what a plan declares, so :mod:`physio_dsl.compile.codegen`
+writes it as numba source per model. One set is played by ``play_set`` in
+:mod:`physio_dsl.kernels.session_template`, the only place these pieces are put together.
 """
 
 from __future__ import annotations
 
+from typing import NamedTuple
+
 import numpy as np
 from numba import njit
 
-from ..compile.arrays import DROP, TERM_EXPRESSION, TERM_PE_DEVIATION, TERM_REPS_RATIO
-from .expression import eval_program
 from .rng import next_normal_pair, next_uniform
 
 __all__ = [
@@ -20,10 +21,9 @@ __all__ = [
     "multiplier",
     "sample_baselines",
     "achieved_reps",
+    "Anchors",
+    "patient_anchors",
     "pe_score",
-    "alpha_for",
-    "reward_value",
-    "set_reward",
 ]
 
 # Half-up rounding tolerant to binary representation error: 5 x (1 - 0.3) is
@@ -81,7 +81,9 @@ def sample_baselines(
         lo = cohort.knot_low[k, j]
         values[j] = lo + (cohort.knot_high[k, j] - lo) * u
     drop_at = 0
-    if cohort.pattern_kind[k] == DROP:
+    # A drop pattern is the one kind with a drop set (1-based, so never 0).
+    is_drop = cohort.drop_high[k] > 0
+    if is_drop:
         state, u = next_uniform(state)
         lo = cohort.drop_low[k]
         span = cohort.drop_high[k] - lo + 1
@@ -89,7 +91,7 @@ def sample_baselines(
     n_sets = goal.shape[0]
     z_next = 0.0
     for s in range(n_sets):
-        if cohort.pattern_kind[k] == DROP:
+        if is_drop:
             m = values[0] if s + 1 < drop_at else values[1]
         else:
             m = multiplier(n, cohort.knot_set[k], values, float(s + 1))
@@ -113,132 +115,41 @@ def achieved_reps(instructed: int, baseline: int) -> int:
     return instructed
 
 
+class Anchors(NamedTuple):
+    """A patient's perceived-exertion anchors (Borg CR10)."""
+
+    under1: float  # PE one rep under the baseline
+    over1: float  # PE one rep over the baseline
+    saturation: float  # rep difference at which PE reaches its extreme
+    optimal: float  # PE at exactly the baseline
+    low: float  # PE far under the baseline
+    high: float  # PE far over the baseline
+
+
 @njit(cache=True, inline="always", error_model="numpy")
-def pe_score(
-    instructed: int,
-    baseline: int,
-    under1: float,
-    over1: float,
-    saturation: float,
-    optimal: float,
-    pe_min: float,
-    pe_max: float,
-) -> float:
-    """Perceived exertion (Borg CR10) from the rep difference and the profile's anchors."""
+def patient_anchors(cohort, p: int) -> Anchors:
+    """Patient ``p``'s anchors from the cohort arrays."""
+    return Anchors(
+        cohort.pe_under1[p],
+        cohort.pe_over1[p],
+        cohort.pe_saturation[p],
+        cohort.pe_optimal[p],
+        cohort.pe_min[p],
+        cohort.pe_max[p],
+    )
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def pe_score(instructed: int, baseline: int, anchors: Anchors) -> float:
+    """Perceived exertion (Borg CR10) from the rep difference and the patient's anchors."""
     d = instructed - baseline
     if d == 0:
-        return optimal
+        return anchors.optimal
     if d > 0:
-        if d >= saturation:
-            return pe_max
-        return over1 + (pe_max - over1) * (d - 1) / (saturation - 1.0)
+        if d >= anchors.saturation:
+            return anchors.high
+        return anchors.over1 + (anchors.high - anchors.over1) * (d - 1) / (anchors.saturation - 1.0)
     u = -d
-    if u >= saturation:
-        return pe_min
-    return under1 - (under1 - pe_min) * (u - 1) / (saturation - 1.0)
-
-
-@njit(cache=True, inline="always", error_model="numpy")
-def alpha_for(bands: np.ndarray, t: int, n_bands: int, pe: float) -> float:
-    """The banded steepness of PE-deviation term ``t`` at ``pe``."""
-    for b in range(n_bands):
-        upper = bands[t, b, 0]
-        if bands[t, b, 1] == 1.0:
-            if pe <= upper:
-                return bands[t, b, 2]
-        elif pe < upper:
-            return bands[t, b, 2]
-    return bands[t, n_bands - 1, 2]
-
-
-# The kernels pass the reward's arrays one by one: handing a NamedTuple of arrays to a
-# function costs tens of nanoseconds per call in reference counting, more than the maths.
-@njit(cache=True, inline="always", error_model="numpy")
-def reward_value(
-    terms: np.ndarray,
-    bands: np.ndarray,
-    prog_len: np.ndarray,
-    prog_op: np.ndarray,
-    prog_arg: np.ndarray,
-    clip_low: float,
-    clip_high: float,
-    achieved: int,
-    baseline: int,
-    instructed: int,
-    goal: int,
-    pe: float,
-    action: float,
-    set_number: int,
-    n_sets: int,
-    optimal_pe: float,
-    variables: np.ndarray,
-    stack: np.ndarray,
-    terms_out: np.ndarray,
-) -> float:
-    """The clipped weighted sum of the reward terms; each raw term goes to ``terms_out``."""
-    total = 0.0
-    for t in range(terms.shape[0]):
-        kind = int(terms[t, 0])
-        if kind == TERM_REPS_RATIO:
-            ratio = achieved / max(baseline, 1)
-            power = terms[t, 2]
-            value = ratio * ratio if power == 2.0 else ratio**power
-        elif kind == TERM_PE_DEVIATION:
-            dev = pe - terms[t, 3]
-            value = 1.0 - dev * dev / alpha_for(bands, t, int(terms[t, 4]), pe)
-        elif kind == TERM_EXPRESSION:
-            variables[0] = achieved
-            variables[1] = baseline
-            variables[2] = instructed
-            variables[3] = goal
-            variables[4] = pe
-            variables[5] = action
-            variables[6] = set_number
-            variables[7] = n_sets
-            variables[8] = optimal_pe
-            value = eval_program(prog_op[t], prog_arg[t], prog_len[t], variables, stack)
-        else:
-            value = 0.0
-        terms_out[t] = value
-        total += terms[t, 1] * value
-    return min(max(total, clip_low), clip_high)
-
-
-@njit(cache=True, error_model="numpy")
-def set_reward(
-    reward,
-    achieved: int,
-    baseline: int,
-    instructed: int,
-    goal: int,
-    pe: float,
-    action: float,
-    set_number: int,
-    n_sets: int,
-    optimal_pe: float,
-    variables: np.ndarray,
-    stack: np.ndarray,
-    terms_out: np.ndarray,
-) -> float:
-    """:func:`reward_value` for callers holding a RewardArrays (Python, per set)."""
-    return reward_value(
-        reward.terms,
-        reward.bands,
-        reward.prog_len,
-        reward.prog_op,
-        reward.prog_arg,
-        reward.clip_low,
-        reward.clip_high,
-        achieved,
-        baseline,
-        instructed,
-        goal,
-        pe,
-        action,
-        set_number,
-        n_sets,
-        optimal_pe,
-        variables,
-        stack,
-        terms_out,
-    )
+    if u >= anchors.saturation:
+        return anchors.low
+    return anchors.under1 - (anchors.under1 - anchors.low) * (u - 1) / (anchors.saturation - 1.0)

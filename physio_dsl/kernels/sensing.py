@@ -17,7 +17,7 @@ from numba import njit
 from .model import round_half_up
 from .rng import next_normal, next_uniform
 
-__all__ = ["PE_SCALE_MAX", "observe_reps", "report_pe"]
+__all__ = ["PE_SCALE_MAX", "observe_reps", "report_pe", "perceive"]
 
 # Borg CR10 runs from 0 to 10: an interpreter never reports outside it.
 PE_SCALE_MAX = 10.0
@@ -69,3 +69,21 @@ def report_pe(
     if round_flag == 1:
         x = round_half_up(x)
     return state, min(max(x, 0.0), PE_SCALE_MAX)
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def perceive(
+    perception, state: np.uint64, achieved: int, pe: float, asked: bool
+) -> tuple[np.uint64, int, float]:
+    """(new state, reps counted, score heard or NaN) through the declared perception error."""
+    state, counted = observe_reps(state, achieved, perception.miss_rate, perception.extra_rate)
+    state, heard = report_pe(
+        state,
+        pe,
+        asked,
+        perception.pe_bias,
+        perception.pe_sd,
+        perception.pe_round,
+        perception.unrecognised_rate,
+    )
+    return state, counted, heard

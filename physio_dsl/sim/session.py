@@ -17,24 +17,12 @@ import numpy as np
 
 from ..compile import CompiledModel
 from ..errors import PhysioError
-from ..kernels.episode import (
-    greedy_action,
-    heuristic_next,
-    nearest_action,
-    oracle_action,
-)
-from ..kernels.expression import N_VARIABLES, STACK_SIZE
-from ..kernels.model import achieved_reps, instructed_reps, pe_score, sample_baselines, set_reward
-from ..kernels.rng import (
-    STREAM_PATIENT,
-    STREAM_PERCEPTION,
-    STREAM_POLICY,
-    next_index,
-    stream_state,
-)
-from ..kernels.sensing import observe_reps, report_pe
-from ..kernels.state import encode_state, feature_code
+from ..kernels.buffers import Cell, SetInput, SetLog
+from ..kernels.model import instructed_reps
+from ..kernels.rng import STREAM_PERCEPTION, STREAM_POLICY, next_index, stream_state
+from ..kernels.rules import greedy_action, heuristic_next, nearest_action
 from ..schema import EXERCISES, MODES, TOLERANCES
+from .kernel_inputs import kernel_model
 
 __all__ = ["SetOutcome", "SessionCore"]
 
@@ -64,7 +52,12 @@ class SetOutcome:
 
 
 class SessionCore:
-    """A single simulated session that advances one set per :meth:`step`."""
+    """A single simulated session that advances one set per :meth:`step`.
+
+    Every set is played by the model's compiled ``play_set``, the same function the batch
+    kernels call, so a core run with a built-in policy reproduces
+    :func:`physio_dsl.sim.simulate.simulate` bit for bit.
+    """
 
     def __init__(
         self,
@@ -84,19 +77,29 @@ class SessionCore:
         self.pattern = pattern
         self.seed = seed
         self.episode = episode
-        c = model.cohort
+        self._kernels = model.kernels()
+        self._model = kernel_model(model)
         n = model.session.n_sets
-        sd = float(c.noise_sd[patient]) if noise_sd is None else float(noise_sd)
+        sd = float(model.cohort.noise_sd[patient]) if noise_sd is None else float(noise_sd)
         self.noise_sd = sd
-        self.baseline = np.zeros(n, dtype=np.int64)
+        t = max(len(model.term_names), 1)
+        i64 = np.int64
+        self.log = SetLog(
+            action=np.zeros(n, dtype=i64),
+            instructed=np.zeros(n, dtype=i64),
+            baseline=np.zeros(n, dtype=i64),
+            achieved=np.zeros(n, dtype=i64),
+            pe=np.zeros(n, dtype=np.float64),
+            asked=np.zeros(n, dtype=i64),
+            reward=np.zeros(n, dtype=np.float64),
+            terms=np.zeros((n, t), dtype=np.float64),
+            state=np.zeros(n, dtype=i64),
+            observed=np.zeros(n, dtype=i64),
+            reported=np.full(n, np.nan, dtype=np.float64),
+        )
         self.multiplier = np.zeros(n, dtype=np.float64)
-        values = np.zeros(c.knot_set.shape[1], dtype=np.float64)
-        rng = np.uint64(
-            stream_state(np.uint64(seed), np.uint64(episode), np.uint64(STREAM_PATIENT))
-        )
-        sample_baselines(
-            c, pattern, sd, model.session.goal, rng, values, self.baseline, self.multiplier
-        )
+        cell = Cell(patient, pattern, np.uint64(seed), np.uint64(episode), sd)
+        self._kernels.session_start(self._model, cell, self.log, self.multiplier)
         # numba hands uint64 back as a Python int: re-wrap so it is not retyped as int64.
         self._policy_rng = np.uint64(
             stream_state(np.uint64(seed), np.uint64(episode), np.uint64(STREAM_POLICY))
@@ -104,19 +107,42 @@ class SessionCore:
         self._perception_rng = np.uint64(
             stream_state(np.uint64(seed), np.uint64(episode), np.uint64(STREAM_PERCEPTION))
         )
-        self.instructed = np.zeros(n, dtype=np.int64)
-        self.achieved = np.zeros(n, dtype=np.int64)
-        self.pe = np.zeros(n, dtype=np.float64)
-        # What the robot perceived: counted reps, and the PE heard (NaN: none heard).
-        self.observed = np.zeros(n, dtype=np.int64)
-        self.reported = np.full(n, np.nan, dtype=np.float64)
         self.last_pe = float("nan")
         self.t = 0
         self.outcomes: list[SetOutcome] = []
         self._heuristic = int(nearest_action(model.actions, 0.0))
-        self._variables = np.zeros(N_VARIABLES, dtype=np.float64)
-        self._stack = np.zeros(STACK_SIZE, dtype=np.float64)
-        self._terms = np.zeros(len(model.term_names), dtype=np.float64)
+        self._terms = np.zeros(t, dtype=np.float64)
+
+    # What happened so far, per set (views of the log the kernels fill).
+    @property
+    def baseline(self) -> np.ndarray:
+        """The hidden baseline reps of every set (drawn at the start)."""
+        return self.log.baseline
+
+    @property
+    def instructed(self) -> np.ndarray:
+        """Reps instructed in the sets done so far."""
+        return self.log.instructed
+
+    @property
+    def achieved(self) -> np.ndarray:
+        """Reps achieved in the sets done so far."""
+        return self.log.achieved
+
+    @property
+    def pe(self) -> np.ndarray:
+        """True PE of the sets done so far."""
+        return self.log.pe
+
+    @property
+    def observed(self) -> np.ndarray:
+        """Reps the robot counted in the sets done so far."""
+        return self.log.observed
+
+    @property
+    def reported(self) -> np.ndarray:
+        """PE the robot heard (NaN: not asked or not understood)."""
+        return self.log.reported
 
     @property
     def n_sets(self) -> int:
@@ -140,31 +166,17 @@ class SessionCore:
     def state(self) -> int:
         """The state code the robot observes before the current set."""
         self._check_running()
-        m = self.model
         return int(
-            encode_state(
-                m.state,
-                m.session,
-                self.t,
-                int(m.cohort.tolerance[self.patient]),
-                self.observed,
-                self.instructed,
-                self.last_pe,
-            )
+            self._kernels.session_state(self._model, self.patient, self.t, self.log, self.last_pe)
         )
 
     def features(self) -> dict[str, int]:
-        """Each state feature's code before the current set."""
-        self._check_running()
-        m = self.model
-        tol = int(m.cohort.tolerance[self.patient])
+        """Each state feature's code before the current set (the state's mixed-radix digits)."""
+        state = self.state()
+        spec = self.model.state
         return {
-            name: int(
-                feature_code(
-                    m.state, f, m.session, self.t, tol, self.observed, self.instructed, self.last_pe
-                )
-            )
-            for f, name in enumerate(m.feature_names)
+            name: int(state // int(spec.stride[f]) % int(spec.card[f]))
+            for f, name in enumerate(self.model.feature_names)
         }
 
     def choose(self, policy: str, q_table: np.ndarray | None = None) -> int:
@@ -189,87 +201,28 @@ class SessionCore:
 
     def action_values_oracle_argmax(self) -> int:
         """The oracle's action: highest reward given the hidden baseline."""
-        m = self.model
         s = self.t
         return int(
-            oracle_action(
-                m.reward,
-                m.actions,
-                int(m.session.goal[s]),
-                int(self.baseline[s]),
-                self.patient,
-                m.cohort,
-                s,
-                self.n_sets,
-                self._variables,
-                self._stack,
-                self._terms.copy(),
+            self._kernels.session_oracle(
+                self._model, self.patient, s, int(self.log.baseline[s]), self._terms
             )
         )
 
     def preview(self, action: float) -> tuple[int, int, float, float]:
         """(instructed, achieved, pe, reward) if ``action`` were taken now (uses the baseline)."""
         self._check_running()
-        m = self.model
         s = self.t
-        goal = int(m.session.goal[s])
-        instructed = int(instructed_reps(goal, action))
-        return self._outcome(instructed, action)[:4]
-
-    def _outcome(
-        self, instructed: int, action: float, achieved: int | None = None, pe: float | None = None
-    ) -> tuple[int, int, float, float, np.ndarray]:
-        m = self.model
-        c = m.cohort
-        p = self.patient
-        s = self.t
-        baseline = int(self.baseline[s])
-        ach = int(achieved_reps(instructed, baseline)) if achieved is None else int(achieved)
-        score = (
-            float(
-                pe_score(
-                    instructed,
-                    baseline,
-                    c.pe_under1[p],
-                    c.pe_over1[p],
-                    c.pe_saturation[p],
-                    c.pe_optimal[p],
-                    c.pe_min[p],
-                    c.pe_max[p],
-                )
-            )
-            if pe is None
-            else float(pe)
+        instructed = int(instructed_reps(int(self.model.session.goal[s]), action))
+        achieved, pe, reward = self._kernels.session_outcome(
+            self._model,
+            self.patient,
+            s,
+            instructed,
+            float(action),
+            int(self.log.baseline[s]),
+            self._terms,
         )
-        terms = np.zeros(len(m.term_names), dtype=np.float64)
-        r = float(
-            set_reward(
-                m.reward,
-                ach,
-                baseline,
-                instructed,
-                int(m.session.goal[s]),
-                score,
-                action,
-                s + 1,
-                self.n_sets,
-                float(c.pe_optimal[p]),
-                self._variables,
-                self._stack,
-                terms,
-            )
-        )
-        return instructed, ach, score, r, terms
-
-    def _perceive(self, achieved: int, pe: float, asked: bool) -> tuple[int, float]:
-        """(counted reps, heard PE or NaN) through the declared perception error."""
-        p = self.model.perception
-        rng, seen = observe_reps(self._perception_rng, achieved, p.miss_rate, p.extra_rate)
-        rng, heard = report_pe(
-            np.uint64(rng), pe, asked, p.pe_bias, p.pe_sd, p.pe_round, p.unrecognised_rate
-        )
-        self._perception_rng = np.uint64(rng)
-        return int(seen), float(heard)
+        return instructed, int(achieved), float(pe), float(reward)
 
     def step(
         self,
@@ -302,19 +255,26 @@ class SessionCore:
                 raise PhysioError("instructed reps must be at least 1")
             action = instructed / goal - 1.0
             action_index = -1
-        instructed, ach, score, r, terms = self._outcome(instructed, action, achieved, pe)
-        asked = bool(m.session.ask_pe[s] == 1)
-        seen, heard = self._perceive(ach, score, asked)
+        choice = SetInput(
+            int(action_index),
+            int(instructed),
+            float(action),
+            -1 if achieved is None else int(achieved),
+            float("nan") if pe is None else float(pe),
+        )
+        self.log.state[s] = state
+        reward, rng = self._kernels.session_play(
+            self._model, self.patient, s, choice, self.log, self._perception_rng
+        )
+        self._perception_rng = np.uint64(rng)
+        log = self.log
+        seen = int(log.observed[s])
+        heard = float(log.reported[s])
         understood = heard == heard
-        self.instructed[s] = instructed
-        self.achieved[s] = ach
-        self.pe[s] = score
-        self.observed[s] = seen
-        self.reported[s] = heard
         if understood:
             self.last_pe = heard
         self._heuristic = int(
-            heuristic_next(m.actions, self._heuristic, goal, instructed, seen, understood, heard)
+            heuristic_next(m.actions, self._heuristic, goal, instructed, seen, heard)
         )
         outcome = SetOutcome(
             set_number=s + 1,
@@ -326,12 +286,12 @@ class SessionCore:
             action=action,
             action_index=int(action_index),
             instructed_reps=instructed,
-            baseline_reps=int(self.baseline[s]),
-            achieved_reps=ach,
-            pe_score=score,
-            pe_asked=asked,
-            reward=r,
-            terms={name: float(terms[i]) for i, name in enumerate(m.term_names)},
+            baseline_reps=int(log.baseline[s]),
+            achieved_reps=int(log.achieved[s]),
+            pe_score=float(log.pe[s]),
+            pe_asked=bool(log.asked[s]),
+            reward=float(reward),
+            terms={name: float(log.terms[s, i]) for i, name in enumerate(m.term_names)},
             state=state,
             observed_reps=seen,
             reported_pe=heard if understood else None,

@@ -13,7 +13,9 @@ from typing import Any
 import numpy as np
 
 from ..compile import CompiledModel
+from ..compile.tables import KERNEL_POLICIES, POLICY_CODES
 from ..errors import PhysioError
+from .kernel_inputs import cells, kernel_model, set_log
 from .records import action_string, records_to_jsonl, set_records
 
 __all__ = [
@@ -27,9 +29,6 @@ __all__ = [
     "simulate_returns",
 ]
 
-# Built-in policies the kernel runs itself, by name.
-KERNEL_POLICIES: dict[str, int] = {"fixed": 0, "random": 1, "heuristic": 2, "oracle": 3}
-TABLE_POLICY = 4
 _NO_TABLE = np.zeros((1, 1), dtype=np.float64)
 
 
@@ -105,26 +104,14 @@ def simulate(
 
     ``policy`` is a built-in name, or ``"table"`` with a Q-table of shape [states, actions].
     """
-    from ..kernels import simulate_records as records_kernel
-
-    # numba dispatchers have no static signature for type checkers to follow.
-    simulate_records: Any = records_kernel
+    code = _policy_code(policy, q_table, model)
     out = _record_arrays(model, int(patient_idx.shape[0]))
-    returns = simulate_records(
-        *_kernel_inputs(model, policy, q_table, patient_idx, pattern_idx, seed),
-        episode_offset,
-        -1.0 if noise_sd is None else float(noise_sd),
-        out["action"],
-        out["instructed"],
-        out["baseline"],
-        out["achieved"],
-        out["pe"],
-        out["asked"],
-        out["reward"],
-        out["terms"],
-        out["state"],
-        out["observed"],
-        out["reported"],
+    returns = model.kernels().simulate_records(
+        *kernel_model(model),
+        code,
+        q_table if q_table is not None else _NO_TABLE,
+        cells(patient_idx, pattern_idx, seed, episode_offset, noise_sd),
+        set_log(out),
     )
     return SimulationResult(
         model=model,
@@ -149,39 +136,15 @@ def simulate_returns(
     n_chunks: int = 64,
 ) -> np.ndarray:
     """Episode rewards only (fast path for evaluation and benchmarks)."""
-    from ..kernels import simulate_returns as returns_kernel
-
-    kernel: Any = returns_kernel
-    return kernel(  # type: ignore[no-any-return]
-        *_kernel_inputs(model, policy, q_table, patient_idx, pattern_idx, seed),
-        0,
-        -1.0 if noise_sd is None else float(noise_sd),
-        n_chunks,
-    )
-
-
-def _kernel_inputs(
-    model: CompiledModel,
-    policy: str,
-    q_table: np.ndarray | None,
-    patient_idx: np.ndarray,
-    pattern_idx: np.ndarray,
-    seed: int,
-) -> tuple[Any, ...]:
-    """The leading arguments both batch kernels take: model, policy, cells and seed."""
-    return (
-        model.session,
-        model.cohort,
-        model.reward,
-        model.state,
-        model.perception,
-        model.actions,
-        _policy_code(policy, q_table, model),
+    code = _policy_code(policy, q_table, model)
+    returns: np.ndarray = model.kernels().simulate_returns(
+        *kernel_model(model),
+        code,
         q_table if q_table is not None else _NO_TABLE,
-        np.ascontiguousarray(patient_idx, dtype=np.int64),
-        np.ascontiguousarray(pattern_idx, dtype=np.int64),
-        np.uint64(seed),
+        cells(patient_idx, pattern_idx, seed, 0, noise_sd),
+        int(n_chunks),
     )
+    return returns
 
 
 def _policy_code(policy: str, q_table: np.ndarray | None, model: CompiledModel) -> int:
@@ -191,10 +154,10 @@ def _policy_code(policy: str, q_table: np.ndarray | None, model: CompiledModel) 
                 "a tabular policy needs a Q-table of shape "
                 f"({model.state.n_states}, {model.actions.shape[0]})"
             )
-        return TABLE_POLICY
+        return POLICY_CODES["table"]
     if policy not in KERNEL_POLICIES:
         raise PhysioError(f"unknown policy '{policy}' (built-in: {', '.join(KERNEL_POLICIES)})")
-    return KERNEL_POLICIES[policy]
+    return POLICY_CODES[policy]
 
 
 def simulate_policy(

@@ -7,7 +7,8 @@ import math
 import numpy as np
 import pytest
 
-from physio_dsl.agents._belief_kernel import baseline_cdf, consistent_interval
+from physio_dsl.kernels.belief_math import baseline_cdf, consistent_interval
+from physio_dsl.kernels.model import Anchors
 from physio_dsl.agents.belief import BeliefPolicy, build_hypotheses
 from physio_dsl.agents.policies import resolve_policy
 from physio_dsl.env.problem import build_problem
@@ -35,7 +36,7 @@ def test_consistent_interval_matches_brute_force(instructed) -> None:
         else:
             pe = 0.0 if -d >= 5 else 2.4 - 2.4 * (-d - 1) / 4
         lo, hi = consistent_interval(
-            instructed, achieved, asked, pe, 30, 2.4, 6.0, 5.0, 3.0, 0.0, 10.0
+            instructed, achieved, asked, pe, 30, Anchors(2.4, 6.0, 5.0, 3.0, 0.0, 10.0)
         )
         brute = naive_interval(instructed, achieved, asked, pe, PROFILE, 30)
         assert list(range(lo, hi + 1)) == brute

@@ -5,14 +5,15 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from physio_dsl.agents._qkernel import epsilon_at, step_size
 from physio_dsl.agents.qlearning import train_q_learning
 from physio_dsl.env.problem import build_problem
+from physio_dsl.kernels.schedules import epsilon_at, step_size
 from physio_dsl.schema import PolicyConfig
 from physio_dsl.schema.policy import QLearningSettings
 from physio_dsl.sim.simulate import cell_indices, simulate_returns
+from physio_dsl.twins.qlearning import q_learning
 
-from .naive import eq2_reward, naive_q_learning
+from .naive import eq2_reward
 
 
 def test_epsilon_decays_linearly_then_stays() -> None:
@@ -40,7 +41,23 @@ def test_kernel_matches_python_twin(paper, lr, floor, gamma) -> None:
         epsilon={"start": 1.0, "end": 0.1, "decay_fraction": 0.6},
     )
     fast = train_q_learning(paper.model, settings, seed=11)
-    slow = naive_q_learning(paper.model, 3000, gamma, lr, floor, 1.0, 0.1, 0.6, seed=11)
+    slow = q_learning(
+        paper.plan.plan,
+        paper.patients,
+        paper.patterns,
+        paper.reward,
+        steps=3000,
+        gamma=gamma,
+        learning_rate=lr,
+        min_learning_rate=floor,
+        eps_start=1.0,
+        eps_end=0.1,
+        decay_fraction=0.6,
+        seed=11,
+        state=paper.config.state,
+        actions=paper.config.actions,
+        noise_sd=paper.config.train.noise_sd,
+    )
     assert np.count_nonzero(fast.q_table) > 500
     np.testing.assert_allclose(fast.q_table, slow, rtol=0, atol=1e-12)
 

@@ -1,0 +1,227 @@
+"""Generated numba code: a plan's declared reward compiled into the session kernels.
+
+A reward spec becomes one straight-line ``reward_terms`` function (each term's formula
+written out, expressions translated from their validated postfix programs into numba
+source over the safe operators); its numbers (weights, powers, targets, band bounds)
+stay data in ``RewardArrays.params``, so rewards that differ only in numbers share code.
+The source, together with the kernel template (:mod:`physio_dsl.kernels.session_template`),
+is written to a real ``.py`` file in the kernel cache, named by a hash of the text, and
+imported from there: numba's ``cache=True`` then keeps the machine code across processes
+(it cannot cache functions made by ``exec``).
+
+This module does not import numba; :func:`load_kernels` imports the generated module,
+which does.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import importlib.util
+import os
+import sys
+import threading
+from importlib import resources
+from pathlib import Path
+from types import ModuleType
+
+from ..atomic import write_text_atomic
+from ..errors import PhysioError
+from ..schema.expression import VARIABLES, Op, compile_expression
+from ..schema.reward import ExpressionTerm, PEDeviationTerm, RepsRatioTerm, RewardSpec
+from .tables import POLICY_CODES
+
+__all__ = ["RewardProgram", "reward_program", "kernel_source", "kernel_cache_dir", "load_kernels"]
+
+CACHE_ENV = "PHYSIO_KERNEL_CACHE"
+_HOOK_IMPORT_START = "from ._model_hooks import ("
+_MODULE_PREFIX = "physio_kernels_"
+_loaded: dict[str, ModuleType] = {}
+_lock = threading.Lock()
+
+# The expression language's names as the generated code's local variables, and the field
+# of SetFacts each is read from.
+_FACT = {
+    "achieved": "achieved",
+    "baseline": "baseline",
+    "instructed": "instructed",
+    "goal": "goal",
+    "pe": "pe",
+    "action": "action",
+    "set": "set_number",
+    "n_sets": "n_sets",
+    "optimal_pe": "optimal_pe",
+}
+_NAMES = list(VARIABLES)
+_BINARY = {Op.ADD: "+", Op.SUB: "-", Op.MUL: "*"}
+_CALL2 = {Op.DIV: "safe_div", Op.POW: "safe_pow", Op.MIN: "min", Op.MAX: "max"}
+_CALL1 = {Op.ABS: "abs", Op.SQRT: "safe_sqrt", Op.EXP: "safe_exp", Op.LOG: "safe_log"}
+_COMPARE = {Op.LT: "<", Op.LE: "<=", Op.GT: ">", Op.GE: ">=", Op.EQ: "==", Op.NE: "!="}
+
+
+class RewardProgram:
+    """A reward's generated source and the numbers it reads from ``params``."""
+
+    def __init__(self, source: str, params: list[float]) -> None:
+        self.source = source
+        self.params = params
+
+
+def _expression_source(text: str) -> tuple[str, set[str]]:
+    """numba source of a validated expression (same operations, same order) and its names."""
+    stack: list[str] = []
+    used: set[str] = set()
+    for op, arg in compile_expression(text):
+        if op == Op.CONST:
+            stack.append(repr(float(arg)))
+        elif op == Op.VAR:
+            name = _NAMES[int(arg)]
+            used.add(name)
+            stack.append(f"x_{name}")
+        elif op in _CALL1:
+            stack.append(f"{_CALL1[op]}({stack.pop()})")
+        elif op == Op.NEG:
+            stack.append(f"(-{stack.pop()})")
+        elif op == Op.NOT:
+            stack.append(f"truth({stack.pop()} == 0.0)")
+        elif op in (Op.WHERE, Op.CLIP):
+            c, b, a = stack.pop(), stack.pop(), stack.pop()
+            if op == Op.WHERE:
+                stack.append(f"({b} if {a} != 0.0 else {c})")
+            else:
+                stack.append(f"min(max({a}, {b}), {c})")
+        else:
+            b, a = stack.pop(), stack.pop()
+            if op in _BINARY:
+                stack.append(f"({a} {_BINARY[op]} {b})")
+            elif op in _CALL2:
+                stack.append(f"{_CALL2[op]}({a}, {b})")
+            elif op in _COMPARE:
+                stack.append(f"truth({a} {_COMPARE[op]} {b})")
+            elif op == Op.AND:
+                stack.append(f"truth({a} != 0.0 and {b} != 0.0)")
+            elif op == Op.OR:
+                stack.append(f"truth({a} != 0.0 or {b} != 0.0)")
+            else:  # pragma: no cover - every opcode is handled above
+                raise PhysioError(f"unknown opcode {op} in reward expression")
+    return stack[-1], used
+
+
+def reward_program(reward: RewardSpec) -> RewardProgram:
+    """The generated ``reward_terms(reward, f, terms)`` of a reward spec, and its params."""
+    params: list[float] = []
+
+    def param(value: float) -> str:
+        params.append(float(value))
+        return f"w[{len(params) - 1}]"
+
+    lines = [
+        "@njit(cache=True, inline='always', error_model='numpy')",
+        "def reward_terms(reward, f, terms):",
+        '    """The declared reward of one set: each raw term into ``terms``, the clipped',
+        '    weighted sum returned."""',
+        "    w = reward.params",
+        "    total = 0.0",
+    ]
+    for t, term in enumerate(reward.terms):
+        lines.append(f"    # term {t}: {term.name} ({term.kind})")
+        weight = param(term.weight)
+        if isinstance(term, RepsRatioTerm):
+            power = param(term.power)
+            lines.append("    ratio = f.achieved / max(f.baseline, 1)")
+            lines.append(f"    v = ratio * ratio if {power} == 2.0 else ratio**{power}")
+        elif isinstance(term, PEDeviationTerm):
+            target = param(term.target)
+            alphas = [(param(b.upper), b.at_most is not None, param(b.alpha)) for b in term.bands]
+            alpha = alphas[-1][2]
+            for upper, inclusive, value in reversed(alphas):
+                cmp = "<=" if inclusive else "<"
+                alpha = f"({value} if f.pe {cmp} {upper} else {alpha})"
+            lines.append(f"    dev = f.pe - {target}")
+            lines.append(f"    v = 1.0 - dev * dev / {alpha}")
+        elif isinstance(term, ExpressionTerm):
+            source, used = _expression_source(term.expr)
+            for name in sorted(used):
+                lines.append(f"    x_{name} = float(f.{_FACT[name]})")
+            lines.append(f"    v = {source}")
+        else:  # pragma: no cover - the schema admits no other kind
+            raise PhysioError(f"unknown reward term kind {term.kind!r}")
+        lines.append(f"    terms[{t}] = v")
+        lines.append(f"    total += {weight} * v")
+    lines.append("    return min(max(total, reward.clip_low), reward.clip_high)")
+    return RewardProgram("\n".join(lines) + "\n", params)
+
+
+def _template() -> str:
+    return resources.files("physio_dsl.kernels").joinpath("session_template.py").read_text()
+
+
+def kernel_source(reward_source: str) -> str:
+    """The whole generated module: the template with the model's hooks written in."""
+    template = _template()
+    start = template.index(_HOOK_IMPORT_START)
+    end = template.index(")\n", start) + 2
+    hooks = [
+        "from physio_dsl.kernels.safe_math import (  # noqa: F401 (used by expressions)",
+        "    safe_div,",
+        "    safe_exp,",
+        "    safe_log,",
+        "    safe_pow,",
+        "    safe_sqrt,",
+        "    truth,",
+        ")",
+        "",
+        *(f"POLICY_{name.upper()} = {code}" for name, code in POLICY_CODES.items()),
+        "",
+        "",
+        reward_source,
+    ]
+    header = (
+        "# Generated by physio_dsl.compile.codegen from physio_dsl/kernels/session_template.py\n"
+        "# and a reward spec; do not edit (the file name is a hash of this text).\n"
+    )
+    return header + template[:start] + "\n".join(hooks) + template[end:]
+
+
+def kernel_cache_dir() -> Path:
+    """Where generated kernel modules live: $PHYSIO_KERNEL_CACHE or the user cache folder."""
+    env = os.environ.get(CACHE_ENV)
+    if env:
+        return Path(env)
+    base = os.environ.get("XDG_CACHE_HOME") or str(Path.home() / ".cache")
+    return Path(base) / "physio" / "kernels"
+
+
+def load_kernels(reward_source: str) -> ModuleType:
+    """The compiled kernel module of a reward (written and imported once per process)."""
+    import numba
+
+    from .. import __version__
+
+    source = kernel_source(reward_source)
+    stamp = f"{__version__}\n{numba.__version__}\n{source}"
+    digest = hashlib.sha256(stamp.encode()).hexdigest()[:20]
+    with _lock:
+        module = _loaded.get(digest)
+        if module is not None:
+            return module
+        name = _MODULE_PREFIX + digest
+        folder = kernel_cache_dir()
+        path = folder / f"{name}.py"
+        try:
+            folder.mkdir(parents=True, exist_ok=True)
+            # Written once and never rewritten: numba's cache is keyed on the file's stamp.
+            if not path.exists() or path.read_text() != source:
+                write_text_atomic(path, source)
+        except OSError as exc:
+            raise PhysioError(
+                f"cannot write the kernel cache {folder}: {exc.strerror or exc} "
+                f"(set {CACHE_ENV} to a writable folder)"
+            ) from None
+        spec = importlib.util.spec_from_file_location(name, path)
+        if spec is None or spec.loader is None:  # pragma: no cover - a .py path always loads
+            raise PhysioError(f"cannot import the generated kernels {path}")
+        module = importlib.util.module_from_spec(spec)
+        sys.modules[name] = module
+        spec.loader.exec_module(module)
+        _loaded[digest] = module
+        return module

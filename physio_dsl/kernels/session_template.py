@@ -1,0 +1,526 @@
+"""Template of a model's compiled kernels: the one set step and every driver that calls it.
+
+This file is never imported as it is. :mod:`physio_dsl.compile.codegen` writes it out per
+model into the kernel cache, with the line that imports ``_model_hooks`` replaced by the
+model's generated code (``reward_terms``, specialised to the declared reward terms, and the
+policy codes), so numba compiles the declared reward straight into every kernel.
+
+:func:`play_set` is the only place a set is played (instruction, Eq. 1, PE, reward terms,
+perception); the batch episodes, the Q-learning loop, the belief policy's expected reward,
+the oracle and :class:`physio_dsl.sim.session.SessionCore` all call it or its
+:func:`outcome`. ``model`` is a ``physio_dsl.compile.arrays.KernelModel``.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit, prange
+
+from physio_dsl.kernels.belief_math import (
+    baseline_cdf,
+    consistent_interval,
+    counted_likelihood,
+    heard_likelihood,
+)
+from physio_dsl.kernels.buffers import Cell, KernelModel, SetFacts, SetInput, SetLog
+from physio_dsl.kernels.model import (
+    Anchors,
+    achieved_reps,
+    instructed_reps,
+    patient_anchors,
+    pe_score,
+    sample_baselines,
+)
+from physio_dsl.kernels.rng import (
+    STREAM_PATIENT,
+    STREAM_PERCEPTION,
+    STREAM_POLICY,
+    STREAM_TRAIN,
+    next_index,
+    next_uniform,
+    stream_state,
+)
+from physio_dsl.kernels.rules import greedy_action, heuristic_next, nearest_action
+from physio_dsl.kernels.schedules import epsilon_at, step_size
+from physio_dsl.kernels.sensing import perceive
+from physio_dsl.kernels.state import dynamic_code
+
+from ._model_hooks import (  # type: ignore[import-not-found]  # replaced by codegen
+    POLICY_FIXED,
+    POLICY_HEURISTIC,
+    POLICY_ORACLE,
+    POLICY_RANDOM,
+    reward_terms,
+)
+
+_PE_TOL = 1e-9
+_LOG_FLOOR = 1e-300  # an observation no hypothesis explains is then ignored, not fatal
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def outcome(model, anchors: Anchors, s: int, instructed: int, action: float, baseline: int, terms):
+    """(achieved, PE, reward) of instructing ``instructed`` reps at set ``s`` (Eq. 1, PE, Eq. 2).
+
+    The unweighted reward terms go to ``terms``.
+    """
+    achieved = achieved_reps(instructed, baseline)
+    pe = pe_score(instructed, baseline, anchors)
+    facts = SetFacts(
+        achieved,
+        baseline,
+        instructed,
+        model.session.goal[s],
+        pe,
+        action,
+        s + 1,
+        model.session.n_sets,
+        anchors.optimal,
+    )
+    return achieved, pe, reward_terms(model.reward, facts, terms)
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def play_set(model, anchors: Anchors, s: int, choice: SetInput, log: SetLog, rng: np.uint64):
+    """Play set ``s`` of one session into ``log``; return (reward, perception generator).
+
+    ``log.baseline[s]`` must be drawn and ``log.state[s]`` set. A role-played patient's
+    ``choice.achieved`` (>= 0) and ``choice.pe`` (not NaN) replace the model's; the reward
+    then scores what they said. What the robot counts and hears goes through the declared
+    perception error; the reward uses what truly happened.
+    """
+    baseline = log.baseline[s]
+    terms = log.terms[s]
+    achieved, pe, reward = outcome(
+        model, anchors, s, choice.instructed, choice.action, baseline, terms
+    )
+    if choice.achieved >= 0 or not np.isnan(choice.pe):
+        if choice.achieved >= 0:
+            achieved = choice.achieved
+        if not np.isnan(choice.pe):
+            pe = choice.pe
+        facts = SetFacts(
+            achieved,
+            baseline,
+            choice.instructed,
+            model.session.goal[s],
+            pe,
+            choice.action,
+            s + 1,
+            model.session.n_sets,
+            anchors.optimal,
+        )
+        reward = reward_terms(model.reward, facts, terms)
+    asked = model.session.ask_pe[s] == 1
+    rng, counted, heard = perceive(model.perception, rng, achieved, pe, asked)
+    log.action[s] = choice.action_index
+    log.instructed[s] = choice.instructed
+    log.achieved[s] = achieved
+    log.pe[s] = pe
+    log.asked[s] = 1 if asked else 0
+    log.reward[s] = reward
+    log.observed[s] = counted
+    log.reported[s] = heard
+    return reward, rng
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def state_code(model, tolerance: int, s: int, log: SetLog, last_pe: float) -> int:
+    """The state the robot observes before set ``s``, from what it perceived so far."""
+    return model.state.static_code[tolerance, s] + dynamic_code(
+        model.state, model.session.pct_of_goal, s, log.observed, log.instructed, last_pe
+    )
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def oracle_pick(model, anchors: Anchors, s: int, baseline: int, terms) -> int:
+    """The action of highest reward for the (hidden) true baseline reps."""
+    actions = model.actions
+    goal = model.session.goal[s]
+    best = 0
+    best_value = -np.inf
+    for a in range(actions.shape[0]):
+        instructed = instructed_reps(goal, actions[a])
+        value = outcome(model, anchors, s, instructed, actions[a], baseline, terms)[2]
+        if value > best_value:
+            best_value = value
+            best = a
+    return best
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def run_episode(model, policy: int, q_table, cell: Cell, log: SetLog, values, multiplier):
+    """Simulate one session into ``log``; return its reward.
+
+    ``values`` and ``multiplier`` are scratch buffers (knots, sets).
+    """
+    cohort = model.cohort
+    p = cell.patient
+    sd = cohort.noise_sd[p] if cell.noise_sd < 0.0 else cell.noise_sd
+    patient_rng = stream_state(cell.seed, cell.episode, np.uint64(STREAM_PATIENT))
+    policy_rng = stream_state(cell.seed, cell.episode, np.uint64(STREAM_POLICY))
+    perception_rng = stream_state(cell.seed, cell.episode, np.uint64(STREAM_PERCEPTION))
+    goals = model.session.goal
+    sample_baselines(cohort, cell.pattern, sd, goals, patient_rng, values, log.baseline, multiplier)
+    anchors = patient_anchors(cohort, p)
+    tolerance = cohort.tolerance[p]
+    actions = model.actions
+    n_actions = actions.shape[0]
+    scratch = log.terms[0].copy() if policy == POLICY_ORACLE else log.terms[0]
+    zero = nearest_action(actions, 0.0)
+    heuristic = zero
+    last_pe = np.nan
+    total = 0.0
+    for s in range(model.session.n_sets):
+        state = state_code(model, tolerance, s, log, last_pe)
+        log.state[s] = state
+        if policy == POLICY_FIXED:
+            a = zero
+        elif policy == POLICY_RANDOM:
+            policy_rng, a = next_index(policy_rng, n_actions)
+        elif policy == POLICY_HEURISTIC:
+            a = heuristic
+        elif policy == POLICY_ORACLE:
+            a = oracle_pick(model, anchors, s, log.baseline[s], scratch)
+        else:
+            a = greedy_action(q_table, state)
+        instructed = instructed_reps(goals[s], actions[a])
+        choice = SetInput(a, instructed, actions[a], -1, np.nan)
+        r, perception_rng = play_set(model, anchors, s, choice, log, perception_rng)
+        heard = log.reported[s]
+        if not np.isnan(heard):
+            last_pe = heard
+        total += r
+        if policy == POLICY_HEURISTIC:
+            heuristic = heuristic_next(
+                actions, heuristic, goals[s], instructed, log.observed[s], heard
+            )
+    return total
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def _row(log: SetLog, e: int) -> SetLog:
+    return SetLog(
+        log.action[e],
+        log.instructed[e],
+        log.baseline[e],
+        log.achieved[e],
+        log.pe[e],
+        log.asked[e],
+        log.reward[e],
+        log.terms[e],
+        log.state[e],
+        log.observed[e],
+        log.reported[e],
+    )
+
+
+@njit(cache=True, error_model="numpy")
+def _session_log(n_sets: int, n_terms: int) -> SetLog:
+    return SetLog(
+        np.empty(n_sets, dtype=np.int64),
+        np.empty(n_sets, dtype=np.int64),
+        np.empty(n_sets, dtype=np.int64),
+        np.empty(n_sets, dtype=np.int64),
+        np.empty(n_sets, dtype=np.float64),
+        np.empty(n_sets, dtype=np.int64),
+        np.empty(n_sets, dtype=np.float64),
+        np.zeros((n_sets, max(n_terms, 1)), dtype=np.float64),
+        np.empty(n_sets, dtype=np.int64),
+        np.zeros(n_sets, dtype=np.int64),
+        np.empty(n_sets, dtype=np.float64),
+    )
+
+
+# numba's parallel lowering rebuilds each NamedTuple a prange body uses from the flat
+# function argument or constructor call that defined it; a nested one (KernelModel, or a
+# field read from it) it cannot find. So the parallel kernels take the model's parts as
+# their own arguments (``*KernelModel``), and these helpers rebuild the model per episode.
+@njit(cache=True, error_model="numpy")
+def _record_episode(
+    session, cohort, reward, state, perception, actions, policy, q_table, cells, log, e
+):
+    model = KernelModel(session, cohort, reward, state, perception, actions)
+    cell = Cell(
+        cells.patient[e], cells.pattern[e], cells.seed, np.uint64(cells.offset + e), cells.noise_sd
+    )
+    values = np.empty(cohort.knot_set.shape[1], dtype=np.float64)
+    multiplier = np.empty(session.n_sets, dtype=np.float64)
+    return run_episode(model, policy, q_table, cell, _row(log, e), values, multiplier)
+
+
+@njit(cache=True, error_model="numpy")
+def _return_chunk(
+    session, cohort, reward, state, perception, actions, policy, q_table, cells, lo, hi, out
+):
+    model = KernelModel(session, cohort, reward, state, perception, actions)
+    values = np.empty(cohort.knot_set.shape[1], dtype=np.float64)
+    multiplier = np.empty(session.n_sets, dtype=np.float64)
+    log = _session_log(session.n_sets, reward.n_terms)
+    for e in range(lo, hi):
+        cell = Cell(
+            cells.patient[e],
+            cells.pattern[e],
+            cells.seed,
+            np.uint64(cells.offset + e),
+            cells.noise_sd,
+        )
+        out[e] = run_episode(model, policy, q_table, cell, log, values, multiplier)
+
+
+@njit(cache=True, parallel=True, error_model="numpy")
+def simulate_records(
+    session, cohort, reward, state, perception, actions, policy: int, q_table, cells, log: SetLog
+):
+    """Simulate every session of ``cells`` into the [episodes, sets] ``log``; return rewards.
+
+    The first six arguments are a KernelModel's fields. Each episode seeds its own
+    generators from (seed, offset + index): results do not depend on the number of threads.
+    """
+    n = cells.patient.shape[0]
+    returns = np.empty(n, dtype=np.float64)
+    for e in prange(n):
+        returns[e] = _record_episode(
+            session, cohort, reward, state, perception, actions, policy, q_table, cells, log, e
+        )
+    return returns
+
+
+@njit(cache=True, parallel=True, error_model="numpy")
+def simulate_returns(
+    session, cohort, reward, state, perception, actions, policy: int, q_table, cells, n_chunks: int
+):
+    """Episode rewards only: one scratch log per chunk of episodes, reused."""
+    n = cells.patient.shape[0]
+    returns = np.empty(n, dtype=np.float64)
+    chunk = (n + n_chunks - 1) // n_chunks
+    for c in prange(n_chunks):
+        _return_chunk(
+            session,
+            cohort,
+            reward,
+            state,
+            perception,
+            actions,
+            policy,
+            q_table,
+            cells,
+            c * chunk,
+            min(n, (c + 1) * chunk),
+            returns,
+        )
+    return returns
+
+
+# --- one session stepped from Python (SessionCore) -------------------------------------
+
+
+@njit(cache=True, error_model="numpy")
+def session_start(model, cell: Cell, log: SetLog, multiplier) -> None:
+    """Draw the session's baselines into ``log.baseline`` (and the multipliers)."""
+    values = np.empty(model.cohort.knot_set.shape[1], dtype=np.float64)
+    p = cell.patient
+    sd = model.cohort.noise_sd[p] if cell.noise_sd < 0.0 else cell.noise_sd
+    rng = stream_state(cell.seed, cell.episode, np.uint64(STREAM_PATIENT))
+    sample_baselines(
+        model.cohort, cell.pattern, sd, model.session.goal, rng, values, log.baseline, multiplier
+    )
+
+
+@njit(cache=True, error_model="numpy")
+def session_state(model, p: int, s: int, log: SetLog, last_pe: float) -> int:
+    """The state code before set ``s``."""
+    return state_code(model, model.cohort.tolerance[p], s, log, last_pe)
+
+
+@njit(cache=True, error_model="numpy")
+def session_play(model, p: int, s: int, choice: SetInput, log: SetLog, rng: np.uint64):
+    """:func:`play_set` for patient ``p``; returns (reward, perception generator)."""
+    return play_set(model, patient_anchors(model.cohort, p), s, choice, log, rng)
+
+
+@njit(cache=True, error_model="numpy")
+def session_outcome(model, p: int, s: int, instructed: int, action: float, baseline: int, terms):
+    """:func:`outcome` for patient ``p`` (a preview that changes nothing)."""
+    return outcome(model, patient_anchors(model.cohort, p), s, instructed, action, baseline, terms)
+
+
+@njit(cache=True, error_model="numpy")
+def session_oracle(model, p: int, s: int, baseline: int, terms) -> int:
+    """The oracle's action at set ``s``."""
+    return oracle_pick(model, patient_anchors(model.cohort, p), s, baseline, terms)
+
+
+# --- tabular Q-learning ------------------------------------------------------------------
+
+
+@njit(cache=True, error_model="numpy")
+def q_learning(model, settings, seed: np.uint64, q, visits, returns) -> int:
+    """Train ``q`` in place for ``settings.steps`` set-steps; return the finished episodes.
+
+    Episode ``e`` draws its (patient, pattern) cell uniformly from the STREAM_TRAIN stream
+    of (seed, e), which then also drives exploration; its baselines and what the robot
+    perceives come from the STREAM_PATIENT and STREAM_PERCEPTION streams exactly as in
+    simulation. States are built from what the robot perceived, rewards from the truth.
+    ``returns[e]`` gets each finished episode's reward. A run stops mid-episode when the
+    budget is spent.
+    """
+    seed = np.uint64(seed)
+    cohort = model.cohort
+    n_sets = model.session.n_sets
+    actions = model.actions
+    n_actions = actions.shape[0]
+    n_patients = cohort.tolerance.shape[0]
+    n_patterns = cohort.pattern_kind.shape[0]
+    values = np.empty(cohort.knot_set.shape[1], dtype=np.float64)
+    multiplier = np.empty(n_sets, dtype=np.float64)
+    log = _session_log(n_sets, model.reward.n_terms)
+    log.instructed[:] = 0
+    steps = settings.steps
+    step = 0
+    episode = 0
+    while step < steps:
+        rng = stream_state(seed, np.uint64(episode), np.uint64(STREAM_TRAIN))
+        rng, p = next_index(rng, n_patients)
+        rng, k = next_index(rng, n_patterns)
+        patient_rng = stream_state(seed, np.uint64(episode), np.uint64(STREAM_PATIENT))
+        perception_rng = stream_state(seed, np.uint64(episode), np.uint64(STREAM_PERCEPTION))
+        sample_baselines(
+            cohort,
+            k,
+            cohort.noise_sd[p],
+            model.session.goal,
+            patient_rng,
+            values,
+            log.baseline,
+            multiplier,
+        )
+        anchors = patient_anchors(cohort, p)
+        tolerance = cohort.tolerance[p]
+        last_pe = np.nan
+        total = 0.0
+        state = state_code(model, tolerance, 0, log, last_pe)
+        for s in range(n_sets):
+            if step >= steps:
+                return episode
+            eps = epsilon_at(step, settings.eps_start, settings.eps_end, settings.eps_decay)
+            rng, u = next_uniform(rng)
+            if u < eps:
+                rng, a = next_index(rng, n_actions)
+            else:
+                a = greedy_action(q, state)
+            instructed = instructed_reps(model.session.goal[s], actions[a])
+            choice = SetInput(a, instructed, actions[a], -1, np.nan)
+            r, perception_rng = play_set(model, anchors, s, choice, log, perception_rng)
+            if not np.isnan(log.reported[s]):
+                last_pe = log.reported[s]
+            target = r
+            next_state = 0
+            if s + 1 < n_sets:
+                next_state = state_code(model, tolerance, s + 1, log, last_pe)
+                row = q[next_state]
+                best = row[0]
+                for b in range(1, n_actions):
+                    best = max(best, row[b])
+                target += settings.gamma * best
+            visits[state, a] += 1
+            lr = step_size(settings.lr_constant, visits[state, a], settings.lr_floor)
+            q[state, a] += lr * (target - q[state, a])
+            total += r
+            state = next_state
+            step += 1
+        returns[episode] = total
+        episode += 1
+    return episode
+
+
+# --- the belief policy: posterior over hypotheses and expected reward --------------------
+
+
+@njit(cache=True, error_model="numpy")
+def belief_values(model, p: int, hyp, t: int, log: SetLog, out_posterior, out_values) -> None:
+    """Expected reward of each action at set ``t`` under the posterior from sets ``< t``.
+
+    ``hyp`` is a BeliefHypotheses; ``log.instructed``, ``log.observed`` and ``log.reported``
+    are what the robot asked for, counted and heard (NaN: no score heard), through the
+    model's perception error. ``out_posterior`` gets the normalised posterior.
+    """
+    mu = hyp.mu
+    sd = hyp.sd
+    jmax = hyp.jmax
+    anchors = patient_anchors(model.cohort, p)
+    perception = model.perception
+    n_h = mu.shape[0]
+    logw = hyp.log_prior.copy()
+    exact = perception.miss_rate == 0.0 and perception.extra_rate == 0.0
+    exact = exact and perception.pe_bias == 0.0 and perception.pe_sd == 0.0
+    exact = exact and perception.pe_round == 0
+    like = np.empty(jmax + 1, dtype=np.float64)
+    for s in range(t):
+        heard = not np.isnan(log.reported[s])
+        ins = log.instructed[s]
+        if exact:
+            # Perfect perception: the consistent baselines form one interval.
+            lo, hi = consistent_interval(
+                ins, log.observed[s], heard, log.reported[s], jmax, anchors
+            )
+            if hi < lo:
+                continue
+            for h in range(n_h):
+                upper = 1.0 if hi >= jmax else baseline_cdf(hi + 0.5, mu[h, s], sd)
+                lower = 0.0 if lo <= 0 else baseline_cdf(lo - 0.5, mu[h, s], sd)
+                logw[h] += math.log(max(upper - lower, _LOG_FLOOR))
+            continue
+        for j in range(jmax + 1):
+            like[j] = counted_likelihood(
+                log.observed[s], achieved_reps(ins, j), perception.miss_rate, perception.extra_rate
+            )
+            if heard and like[j] > 0.0:
+                score = pe_score(ins, j, anchors)
+                like[j] *= heard_likelihood(
+                    log.reported[s],
+                    score,
+                    perception.pe_bias,
+                    perception.pe_sd,
+                    perception.pe_round,
+                )
+        for h in range(n_h):
+            total = 0.0
+            prev = 0.0
+            for j in range(jmax):
+                cdf = baseline_cdf(j + 0.5, mu[h, s], sd)
+                total += (cdf - prev) * like[j]
+                prev = cdf
+            total += (1.0 - prev) * like[jmax]
+            logw[h] += math.log(max(total, _LOG_FLOOR))
+    top = logw.max()
+    total = 0.0
+    for h in range(n_h):
+        out_posterior[h] = math.exp(logw[h] - top)
+        total += out_posterior[h]
+    for h in range(n_h):
+        out_posterior[h] /= total
+    # Posterior predictive of this set's baseline, j = 0..jmax (jmax: "or more").
+    pred = np.zeros(jmax + 1, dtype=np.float64)
+    for h in range(n_h):
+        w = out_posterior[h]
+        if w < 1e-15:
+            continue
+        prev = 0.0
+        for j in range(jmax):
+            cdf = baseline_cdf(j + 0.5, mu[h, t], sd)
+            pred[j] += w * (cdf - prev)
+            prev = cdf
+        pred[jmax] += w * (1.0 - prev)
+    actions = model.actions
+    goal = model.session.goal[t]
+    terms = np.empty(max(model.reward.n_terms, 1), dtype=np.float64)
+    for a in range(actions.shape[0]):
+        ins = instructed_reps(goal, actions[a])
+        value = 0.0
+        for j in range(jmax + 1):
+            if pred[j] < 1e-15:
+                continue
+            value += pred[j] * outcome(model, anchors, t, ins, actions[a], j, terms)[2]
+        out_values[a] = value

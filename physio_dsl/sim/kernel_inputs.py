@@ -1,0 +1,35 @@
+"""The compiled kernels' arguments built from a compiled model and NumPy arrays."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..compile import CompiledModel
+from ..kernels.buffers import Cells, KernelModel, SetLog
+
+__all__ = ["kernel_model", "set_log", "cells"]
+
+
+def kernel_model(model: CompiledModel) -> KernelModel:
+    """The model as the compiled kernels take it (one argument)."""
+    return KernelModel(
+        model.session, model.cohort, model.reward, model.state, model.perception, model.actions
+    )
+
+
+def set_log(arrays: dict[str, np.ndarray]) -> SetLog:
+    """A SetLog over per-set arrays named as its fields."""
+    return SetLog(**{name: arrays[name] for name in SetLog._fields})
+
+
+def cells(
+    patient_idx: np.ndarray, pattern_idx: np.ndarray, seed: int, offset: int, noise_sd: float | None
+) -> Cells:
+    """Sessions numbered from ``offset``; ``noise_sd`` None keeps each patient's own noise."""
+    return Cells(
+        np.ascontiguousarray(patient_idx, dtype=np.int64),
+        np.ascontiguousarray(pattern_idx, dtype=np.int64),
+        np.uint64(seed),
+        int(offset),
+        -1.0 if noise_sd is None else float(noise_sd),
+    )
