@@ -6,7 +6,9 @@ import numpy as np
 import pytest
 
 from physio_dsl.compile import compile_reward
-from physio_dsl.kernels.model import achieved_reps, instructed_reps, pe_score, set_reward
+from physio_dsl.compile.codegen import load_kernels, reward_program
+from physio_dsl.kernels.buffers import SetFacts
+from physio_dsl.kernels.model import Anchors, achieved_reps, instructed_reps, pe_score
 from physio_dsl.schema import paper_reward
 
 # Paper Table I anchors: (under 1 rep, over 1 rep)
@@ -15,7 +17,7 @@ HIGH, AVERAGE, LOW = (1.3, 4.4), (1.8, 5.5), (2.4, 6.0)
 
 def pe(instructed, baseline, anchors):
     under, over = anchors
-    return pe_score(instructed, baseline, under, over, 5.0, 3.0, 0.0, 10.0)
+    return pe_score(instructed, baseline, Anchors(under, over, 5.0, 3.0, 0.0, 10.0))
 
 
 @pytest.mark.parametrize(
@@ -77,23 +79,12 @@ def test_pe_mapping_scales_linearly_to_the_extremes(anchors, diff, expected):
 
 
 def reward(achieved, baseline, pe_value):
-    arrays = compile_reward(paper_reward())
+    """The paper reward through the code generated for it."""
+    spec = paper_reward()
+    kernels = load_kernels(reward_program(spec).source)
     terms = np.zeros(2)
-    total = set_reward(
-        arrays,
-        achieved,
-        baseline,
-        achieved,
-        10,
-        pe_value,
-        0.0,
-        1,
-        18,
-        3.0,
-        np.zeros(9),
-        np.zeros(256),
-        terms,
-    )
+    facts = SetFacts(achieved, baseline, achieved, 10, pe_value, 0.0, 1, 18, 3.0)
+    total = kernels.reward_terms(compile_reward(spec), facts, terms)
     return total, terms
 
 

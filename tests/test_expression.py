@@ -7,13 +7,16 @@ import random
 import numpy as np
 import pytest
 
-from physio_dsl.kernels.expression import eval_program
+from physio_dsl.compile import compile_reward
+from physio_dsl.compile.codegen import load_kernels, reward_program
+from physio_dsl.kernels.buffers import SetFacts
 from physio_dsl.schema.expression import (
     VARIABLES,
     ExpressionError,
     compile_expression,
     evaluate_program,
 )
+from physio_dsl.schema.reward import RewardSpec
 from physio_dsl.twins.reference import eval_expression
 
 from .randomized import EXPRESSIONS
@@ -60,17 +63,40 @@ EXTRA = [
 ]
 
 
+def _generated(text: str):
+    """The expression as the generated numba code of a one-term reward computes it."""
+    spec = RewardSpec(terms=[{"kind": "expression", "name": "x", "weight": 1.0, "expr": text}])
+    kernels = load_kernels(reward_program(spec).source)
+    arrays = compile_reward(spec)
+    terms = np.zeros(1)
+
+    def evaluate(values: list[float]) -> float:
+        # The generated code reads ints for the rep counts and set numbers, floats otherwise.
+        ints = {0, 1, 2, 3, 6, 7}
+        facts = SetFacts(*[int(v) if i in ints else float(v) for i, v in enumerate(values)])
+        kernels.reward_terms(arrays, facts, terms)
+        return float(terms[0])
+
+    return evaluate
+
+
+def _int_values(rng: random.Random) -> list[float]:
+    """Variable values as a session has them: whole rep counts and set numbers."""
+    values = _values(rng)
+    for i in (0, 1, 2, 3, 6, 7):
+        values[i] = float(int(values[i]))
+    return values
+
+
 @pytest.mark.parametrize("text", EXPRESSIONS + EXTRA)
-def test_numba_machine_python_machine_and_syntax_tree_walk_agree(text):
+def test_generated_code_python_machine_and_syntax_tree_walk_agree(text):
     program = compile_expression(text)
-    ops = np.array([op for op, _ in program], dtype=np.int64)
-    args = np.array([arg for _, arg in program], dtype=np.float64)
-    stack = np.zeros(256)
+    generated = _generated(text)
     rng = random.Random(text)
     for _ in range(50):
-        values = _values(rng)
+        values = _int_values(rng)
         named = dict(zip(VARIABLES, values))
         expected = eval_expression(text, named)
         assert evaluate_program(program, values) == pytest.approx(expected, abs=1e-9, nan_ok=False)
-        got = eval_program(ops, args, len(program), np.array(values), stack)
+        got = generated(values)
         assert got == pytest.approx(expected, rel=1e-12, abs=1e-9)
