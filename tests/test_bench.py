@@ -217,7 +217,7 @@ def test_bench_sim_reports_every_figure_and_consistent_ratios(jit):
     assert figures["ratio_vs_correctness_twin"] == pytest.approx(
         rate["project_all_cores"] / rate["correctness_twin"]
     )
-    assert figures["rounds"] >= 3
+    assert figures["rounds"] >= 5
 
 
 def test_bench_sim_on_another_plan_leaves_the_plain_baselines_out(jit):

@@ -49,7 +49,7 @@ simulate_returns(model, "random", pi, ki, seed=0)
 print(json.dumps({"first_call_s": time.perf_counter() - start}))
 """
 
-_MIN_ROUNDS = 3
+_MIN_ROUNDS = 5
 
 
 def shipped_plan_path() -> Path:
@@ -119,7 +119,7 @@ def bench_sim(plan: Path, seconds: float = 1.5) -> dict[str, float]:
     n_sets = bundle.plan.n_sets
     n_cells = len(model.patient_ids) * len(model.pattern_ids)
     all_cores = _numba_threads()
-    per_repeat = seconds / 6
+    per_repeat = seconds / 10
     paper = _is_paper_session(bundle)
 
     def project(threads: int) -> Callable[[], float]:
