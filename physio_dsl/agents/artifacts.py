@@ -8,9 +8,6 @@ A folder holds ``meta.json`` (what, how and on what it was trained), ``config.re
 from __future__ import annotations
 
 import json
-import os
-import shutil
-import tempfile
 import zipfile
 from pathlib import Path
 from typing import Any
@@ -18,6 +15,7 @@ from typing import Any
 import numpy as np
 import yaml
 
+from ..atomic import write_folder_atomic
 from ..compile import CompiledModel
 from ..errors import PhysioError
 from ..schema.policy import ActionSpec, StateSpec
@@ -67,14 +65,8 @@ def write_artifact(
     A reader never sees a half-written folder, and a failed write leaves any previous
     policy of the same name untouched.
     """
-    out_dir = Path(out_dir)
-    out_dir.parent.mkdir(parents=True, exist_ok=True)
-    tmp = Path(tempfile.mkdtemp(prefix=f".{out_dir.name}.tmp-", dir=out_dir.parent))
-    try:
-        # mkdtemp makes the folder private (0700); a policy folder is as shareable as any.
-        umask = os.umask(0)
-        os.umask(umask)
-        os.chmod(tmp, 0o777 & ~umask)
+
+    def fill(tmp: Path) -> None:
         if q_table is not None:
             np.savez(tmp / Q_TABLE_FILE, q_table=np.ascontiguousarray(q_table, np.float64))
         if ppo_agent is not None:
@@ -83,17 +75,8 @@ def write_artifact(
         (tmp / META_FILE).write_text(
             json.dumps(meta, indent=2, allow_nan=False) + "\n", encoding="utf-8"
         )
-        old = None
-        if out_dir.exists():
-            old = out_dir.with_name(f".{out_dir.name}.old-{os.getpid()}")
-            os.replace(out_dir, old)
-        os.replace(tmp, out_dir)
-        if old is not None:
-            shutil.rmtree(old, ignore_errors=True)
-    except BaseException:
-        shutil.rmtree(tmp, ignore_errors=True)
-        raise
-    return out_dir
+
+    return write_folder_atomic(out_dir, fill)
 
 
 def read_meta(path: Path | str) -> dict[str, Any]:

@@ -7,15 +7,12 @@ never leaves a half-written log.
 from __future__ import annotations
 
 import json
-import os
-import tempfile
-from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
-from ..atomic import write_text_atomic
+from ..atomic import write_file_atomic, write_text_atomic
 from ..errors import PhysioError
 from ..sim.records import Column
 
@@ -23,17 +20,6 @@ __all__ = ["LOG_FILES", "write_logs", "data_dictionary_markdown"]
 
 LOG_FILES = ("sets.jsonl.gz", "sets.csv", "sets.parquet")
 _BOM = b"\xef\xbb\xbf"  # so spreadsheet programs read the CSV as UTF-8
-
-
-def _atomic(path: Path, write: Callable[[Path], None]) -> None:
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    os.close(fd)
-    try:
-        write(Path(tmp))
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
 
 
 def _arrow_table(tables: list[dict[str, np.ndarray]], columns: list[Column]) -> Any:
@@ -81,9 +67,9 @@ def write_logs(folder: Path, tables: list[dict[str, np.ndarray]], columns: list[
             compression={"method": "gzip", "compresslevel": 1, "mtime": 0},
         )
 
-    _atomic(folder / "sets.parquet", parquet)
-    _atomic(folder / "sets.csv", csv)
-    _atomic(folder / "sets.jsonl.gz", jsonl)
+    write_file_atomic(folder / "sets.parquet", parquet)
+    write_file_atomic(folder / "sets.csv", csv)
+    write_file_atomic(folder / "sets.jsonl.gz", jsonl)
     write_text_atomic(folder / "data_dictionary.md", data_dictionary_markdown(columns))
     write_text_atomic(
         folder / "data_dictionary.json",

@@ -13,7 +13,6 @@ code: the Textual app in ``tui/`` only renders it and binds keys to it.
 from __future__ import annotations
 
 import os
-import tempfile
 from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
@@ -22,6 +21,7 @@ import numpy as np
 
 from ..agents.policies import Policy, policy_specs, resolve_policy
 from ..agents.trained_catalog import TrainedPolicy, session_model, trained_policies
+from ..atomic import write_lines_atomic
 from ..compile import CompiledModel
 from ..errors import PhysioError
 from ..loader import PlanBundle, load_document, load_plan
@@ -436,14 +436,7 @@ class SessionRunner:
         folder = target.parent if str(target.parent) else Path(".")
         if not folder.is_dir():
             raise PhysioError(f"cannot write {target}: folder {folder} does not exist")
-        fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", dir=folder)
-        try:
-            with os.fdopen(fd, "w", encoding="utf-8") as fh:
-                fh.writelines(records_to_jsonl(self.records()))
-            os.replace(tmp, target)
-        except BaseException:
-            Path(tmp).unlink(missing_ok=True)
-            raise
+        write_lines_atomic(target, records_to_jsonl(self.records()))
         return target
 
 
