@@ -1,0 +1,83 @@
+"""A walkthrough's session log: the ``physio sim`` per-set records plus who said what.
+
+Each finished set becomes one record with the columns of ``physio sim`` and those of
+:data:`~physio_dsl.sim.records.WALKTHROUGH_COLUMNS` (the seed, whether the policy, a
+wizard or a role-player decided the set, the question asked and the answer given). The log
+is written as JSON Lines, atomically.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable, Iterator, Sequence
+from pathlib import Path
+from typing import Any
+
+from ..atomic import write_lines_atomic
+from ..errors import PhysioError
+from ..schema import PatientProfile, PerformancePattern
+from ..sim.records import WALKTHROUGH_COLUMNS, record, records_to_jsonl
+from .views import SetRecord, SetSlot
+
+__all__ = ["session_records", "write_session_log"]
+
+
+def session_records(
+    sets: Sequence[SetRecord],
+    slots: Sequence[SetSlot],
+    patient: PatientProfile,
+    pattern: PerformancePattern,
+    policy: str,
+    seed: int,
+    term_names: Sequence[str],
+) -> Iterator[dict[str, Any]]:
+    """One dict per finished set, in the ``physio sim`` record format plus the columns
+    of :data:`~physio_dsl.sim.records.WALKTHROUGH_COLUMNS` (seed, source, answers)."""
+    for rec in sets:
+        o = rec.outcome
+        values: dict[str, Any] = {
+            "episode": 0,
+            "set": o.set_number,
+            "phase": o.phase,
+            "block": slots[o.set_number - 1].block,
+            "set_in_block": o.set_in_block,
+            "exercise": o.exercise,
+            "mode": o.mode,
+            "patient": patient.id,
+            "tolerance": patient.tolerance,
+            "pattern": pattern.id,
+            "policy": policy,
+            "goal_reps": o.goal_reps,
+            "action": o.action,
+            "action_index": o.action_index,
+            "instructed_reps": o.instructed_reps,
+            "baseline_reps": o.baseline_reps,
+            "achieved_reps": o.achieved_reps,
+            "pe_score": o.pe_score,
+            "pe_asked": o.pe_asked,
+            "observed_reps": o.observed_reps,
+            "reported_pe": o.reported_pe,
+            "reward": o.reward,
+            **{f"reward_{name}": value for name, value in o.terms.items()},
+            "state": o.state,
+            "robot_action": rec.instruction.action_string,
+            "seed": seed,
+            "source": ("role-play" if rec.reply.source == "role-play" else rec.instruction.source),
+            "question": rec.reply.question,
+            "answer": rec.reply.answer,
+        }
+        yield record(values, term_names, WALKTHROUGH_COLUMNS)
+
+
+def write_session_log(records: Iterable[dict[str, Any]], path: str | Path) -> Path:
+    """Write the records as JSON Lines, atomically (a reader never sees half a file).
+
+    Raises:
+        PhysioError: when the folder does not exist (it is not created: a mistyped
+            folder should not quietly appear) or the file cannot be written.
+    """
+    target = Path(path)
+    folder = target.parent if str(target.parent) else Path(".")
+    if not folder.is_dir():
+        raise PhysioError(f"cannot write {target}: folder {folder} does not exist")
+    write_lines_atomic(target, records_to_jsonl(records))
+    return target

@@ -1,0 +1,86 @@
+"""How a walkthrough presents a session: the robot's instruction, state features in words.
+
+:func:`instruction` is everything the robot does to instruct one set (voice, caption,
+animation, demonstration); :func:`feature_label` says what a state feature's code means.
+"""
+
+from __future__ import annotations
+
+from ..schema import EXERCISES, TOLERANCES
+from ..schema.policy import AvgRepsFeature, LastPEBandFeature
+from ..sim.records import action_string
+from .media import (
+    DEMO_MODE,
+    DEMONSTRATION,
+    EXERCISE_NAME,
+    MODE_HINT,
+    PROP_NAME,
+    VIEWS,
+    animation_frames,
+)
+from .views import Instruction, SetSlot
+
+__all__ = ["instruction", "feature_label"]
+
+
+def instruction(
+    slots: tuple[SetSlot, ...],
+    t: int,
+    reps: int,
+    index: int,
+    action: float,
+    source: str,
+) -> Instruction:
+    """How the robot instructs set ``t`` (0-based) of ``reps`` reps.
+
+    ``index`` is the action's index in the grid (-1 when a wizard typed the reps),
+    ``action`` the adjustment of the goal, ``source`` ``"policy"`` or ``"wizard"``.
+    """
+    slot = slots[t]
+    mode, exercise, set_in_block = slot.mode, slot.exercise, slot.set_in_block
+    name = EXERCISE_NAME[exercise]
+    plural = "rep" if reps == 1 else "reps"
+    return Instruction(
+        set_number=slot.set_number,
+        n_sets=len(slots),
+        phase=slot.phase,
+        block=slot.block,
+        n_blocks=slots[-1].block,
+        set_in_block=set_in_block,
+        sets_per_block=max(s.set_in_block for s in slots),
+        mode=mode,
+        exercise=exercise,
+        goal_reps=slot.goal_reps,
+        action_index=index,
+        action=action,
+        instructed_reps=reps,
+        source=source,
+        spoken=f"Do {reps} {plural} of {mode} {name}.",
+        caption=f"{reps} × {mode.capitalize()} {name} — {MODE_HINT[mode]}",
+        view=VIEWS[exercise][0],
+        prop=PROP_NAME[mode],
+        frames=animation_frames(exercise, mode),
+        demonstration=f"{DEMONSTRATION[exercise]}; {DEMO_MODE[mode]} ({reps}×).",
+        action_string=action_string(mode, exercise, set_in_block, reps),
+    )
+
+
+def feature_label(spec: object, name: str, code: int) -> str:
+    """What a state feature's code means, in words (``spec``: the declared feature)."""
+    if name == "set":
+        return f"set {code + 1}"
+    if name == "tolerance":
+        return TOLERANCES[code]
+    if name == "avg_reps" and isinstance(spec, AvgRepsFeature):
+        low = spec.low_pct + code * spec.bin_pct
+        return f"avg reps {low:g}-{low + spec.bin_pct - 0.1:g}%"
+    if name == "last_pe_band" and isinstance(spec, LastPEBandFeature):
+        if code == 0:
+            return "no PE answer yet"
+        edges = [0.0, *spec.edges, 10.0]
+        return f"last PE {edges[code - 1]:g}-{edges[code]:g}"
+    if name == "last_capped":
+        return "did all reps last set" if code else "fell short last set"
+    if name == "exercise":
+        return EXERCISES[code]
+    return f"{name.replace('_', ' ')} {code + 1}"
