@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import functools
+import os
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Generic, TypeVar
@@ -33,10 +35,16 @@ class Loaded(Generic[M]):
 
 def display_path(path: Path) -> str:
     """The path as the user would recognise it: relative to the working folder if inside."""
+    return _display(str(path), os.getcwd())
+
+
+@functools.lru_cache(maxsize=1024)
+def _display(path: str, cwd: str) -> str:
+    # Resolving costs a system call per path component; the same files are named often.
     try:
-        return str(path.resolve().relative_to(Path.cwd().resolve()))
+        return str(Path(path).resolve().relative_to(Path(cwd).resolve()))
     except ValueError:
-        return str(path)
+        return path
 
 
 def document_kind(doc: SourceDoc) -> str:
@@ -65,12 +73,26 @@ def validate_source(doc: SourceDoc, expected: str | None = None) -> BaseModel:
             [doc.problem(("kind",), f"expected a '{expected}' document here, this is a '{kind}'")]
         )
     model_cls = DOCUMENT_KINDS[kind]
+    key = (doc.digest, kind)
+    if doc.digest and key in _VALID:
+        return _VALID[key]
     try:
-        return model_cls.model_validate(doc.data)
+        model = model_cls.model_validate(doc.data)
     except ValidationError as exc:
         raise InvalidDocument(problems_from_validation(exc, doc)) from None
     except RecursionError:
         raise InvalidDocument([doc.problem((), "the document is nested too deeply")]) from None
+    if doc.digest:
+        if len(_VALID) >= _CACHE_SIZE:
+            del _VALID[next(iter(_VALID))]
+        _VALID[key] = model
+    return model
+
+
+# (content digest, kind) -> the validated model. Models are frozen and validation does not
+# depend on where the file is, so a patient named by three plans is validated once.
+_VALID: dict[tuple[bytes, str], BaseModel] = {}
+_CACHE_SIZE = 256
 
 
 def load_document(path: Path | str, expected: str | None = None) -> Loaded[Any]:

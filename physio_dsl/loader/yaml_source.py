@@ -33,6 +33,8 @@ class SourceDoc:
     data: Any
     positions: dict[Loc, tuple[int, int]] = field(default_factory=dict)
     key_positions: dict[Loc, tuple[int, int]] = field(default_factory=dict)
+    digest: bytes = b""
+    """Digest of the file's bytes (empty for a document not read from a file)."""
 
     def problem(self, loc: Loc, message: str, *, at_key: bool = False) -> Problem:
         """A problem at ``loc`` (or its nearest existing ancestor)."""
@@ -164,7 +166,7 @@ def read_yaml(path: Path, display: str | None = None) -> SourceDoc:
             del _PARSED[next(iter(_PARSED))]
         _PARSED[digest] = parsed
     data, positions, key_positions = parsed
-    return SourceDoc(path, shown, data, positions, key_positions)
+    return SourceDoc(path, shown, data, positions, key_positions, digest)
 
 
 _Parsed = tuple[Any, dict[Loc, tuple[int, int]], dict[Loc, tuple[int, int]]]
