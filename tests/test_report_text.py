@@ -129,7 +129,7 @@ def test_an_agent_below_the_baseline_is_said_to_err_below_it():
     assert "`paper_ppo` is nearer the baseline on average" not in why
     assert "the paper's agent is nearer the baseline on average" in why
     assert "Unlike the paper's agent" in why
-    assert "-1.00 reps over baseline for high performers, -0.20 for low" in why
+    assert "instructed − baseline -1.00 reps for high performers, -0.20 for low" in why
     assert "lean below" not in why and "As the paper's agent did" not in why
 
 

@@ -114,7 +114,7 @@ def _tolerance_sentence(primary: str, policy: dict[str, Any]) -> str | None:
     if "low" not in by_tol or "high" not in by_tol:
         return None
     low, high = by_tol["low"], by_tol["high"]
-    numbers = f"{high:+.2f} reps over baseline for high performers, {low:+.2f} for low"
+    numbers = f"instructed − baseline {high:+.2f} reps for high performers, {low:+.2f} for low"
     gap = high - low
     if abs(gap) <= _CLOSE["mean_instructed_minus_baseline"]:
         return (
