@@ -278,19 +278,13 @@ def test_training_with_perception_error_end_to_end(tmp_path, capsys, jit):
         not in yaml.safe_load((tmp_path / "plain" / "config.resolved.yaml").read_text())["train"]
     )
     assert plain_meta["config_hash"] != meta["config_hash"]
-    assert (
-        main(
-            ["eval", "--plan", str(PESSIMISTIC), "--policy", str(out), "--episodes", "20", "--json"]
-        )
-        == 0
-    )
+    assert main(["eval", str(PESSIMISTIC), "--policy", str(out), "--episodes", "20", "--json"]) == 0
     noisy = json.loads(capsys.readouterr().out)
     assert noisy["perception"] == _pessimistic()
     assert (
         main(
             [
                 "eval",
-                "--plan",
                 str(PESSIMISTIC),
                 "--policy",
                 str(out),
@@ -309,7 +303,6 @@ def test_training_with_perception_error_end_to_end(tmp_path, capsys, jit):
         main(
             [
                 "eval",
-                "--plan",
                 str(ROOT / "plans" / "paper_uniform_10.yaml"),
                 "--policy",
                 str(out),

@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import json
+import os
+import resource
 import subprocess
 import sys
 from pathlib import Path
@@ -101,17 +103,74 @@ def test_pattern_longer_than_the_plan_is_refused(tmp_path, capsys):
     assert "lists 3 per-set values but the plan has 18 sets" in capsys.readouterr().err
 
 
-def test_validation_imports_neither_numba_nor_torch():
-    folders = [str(ROOT / d) for d in ("plans", "patients", "policies")]
+HEAVY = ("numba", "numpy", "torch", "scipy", "stable_baselines3")
+SHIPPED = ["plans", "patients", "policies", "perception"]
+CLI = "from physio_dsl.cli import entry; entry()"
+
+
+def _fresh_env(pycache: Path) -> dict[str, str]:
+    # Bytecode cached (in a scratch folder) as in an installed package.
+    env = {k: v for k, v in os.environ.items() if k != "PYTHONDONTWRITEBYTECODE"}
+    env["PYTHONPYCACHEPREFIX"] = str(pycache)
+    return env
+
+
+def test_validation_imports_neither_numba_nor_numpy_nor_torch(tmp_path):
+    done = subprocess.run(
+        [sys.executable, "-X", "importtime", "-c", CLI, "validate", *SHIPPED],
+        cwd=ROOT,
+        env=_fresh_env(tmp_path),
+        capture_output=True,
+        text=True,
+    )
+    assert done.returncode == 0, done.stderr
+    lines = done.stderr.splitlines()
+    imported = {ln.rsplit("|", 1)[1].strip() for ln in lines if ln.startswith("import time:")}
+    assert "physio_dsl.loader.validate" in imported
+    assert sorted(m for m in imported if m.split(".")[0] in HEAVY) == []
+    assert not any(m.startswith(("physio_dsl.sim", "physio_dsl.kernels")) for m in imported)
+
+
+def test_help_of_every_command_loads_no_command(tmp_path):
+    from physio_dsl.cli import app
+
+    names = [c.name or c.callback.__name__ for c in app.registered_commands]
     code = (
         "import sys\n"
         "from physio_dsl.cli import main\n"
-        f"rc = main(['validate', *{folders!r}])\n"
-        "heavy = ('numba', 'torch', 'stable_baselines3', 'numpy')\n"
-        "print(rc, [m for m in heavy if m in sys.modules])\n"
+        f"codes = [main([name, '--help']) for name in {names!r}] + [main(['--help'])]\n"
+        "print(codes, sorted(m for m in sys.modules if m.startswith('physio_dsl.')"
+        " and not m.startswith('physio_dsl.cli') and m != 'physio_dsl.errors'),"
+        f" [m for m in {HEAVY!r} if m in sys.modules])\n"
     )
-    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
-    assert done.stdout.strip() == "0 []"
+    done = subprocess.run(
+        [sys.executable, "-c", code], env=_fresh_env(tmp_path), capture_output=True, text=True
+    )
+    assert done.returncode == 0, done.stderr
+    last = done.stdout.strip().splitlines()[-1]
+    assert last == f"{[0] * (len(names) + 1)} [] []"
+    for name in names:
+        assert f"physio {name}" in done.stdout
+
+
+def _cpu_seconds(args: list[str], env: dict[str, str]) -> float:
+    before = resource.getrusage(resource.RUSAGE_CHILDREN)
+    subprocess.run(args, cwd=ROOT, env=env, capture_output=True, check=True)
+    after = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
+
+
+def test_validate_starts_nearly_as_fast_as_importing_pydantic(tmp_path):
+    # CPU time, not wall time, and the best of three runs each: robust on a loaded machine.
+    # Measured: ~0.26 s against ~0.07 s (about 3.7x); the bound is loose on purpose.
+    env = _fresh_env(tmp_path)
+    bare = [sys.executable, "-c", "import pydantic, yaml"]
+    validate = [sys.executable, "-c", CLI, "validate", *SHIPPED]
+    for args in (bare, validate):  # warm the bytecode cache and the file system
+        _cpu_seconds(args, env)
+    t_bare = min(_cpu_seconds(bare, env) for _ in range(3))
+    t_validate = min(_cpu_seconds(validate, env) for _ in range(3))
+    assert t_validate < 5 * t_bare, f"validate {t_validate:.3f} s, bare import {t_bare:.3f} s"
 
 
 def test_schema_command_writes_and_checks(tmp_path, capsys):

@@ -2,6 +2,7 @@
 
 Machine output (``--json``, JSONL) goes to stdout or files; human output goes to stderr.
 No traceback reaches a user: input errors exit 1 with a message, usage errors exit 2.
+Commands are declared in :mod:`.commands`; each imports its implementation when it runs.
 """
 
 from __future__ import annotations
@@ -11,18 +12,10 @@ import sys
 
 from ..errors import InvalidDocument, PhysioError
 
-# Importing the command modules registers their commands on ``app``.
-from . import bench as _bench  # noqa: E402,F401
-from . import eval_cmd as _eval  # noqa: E402,F401
-from . import perception as _perception  # noqa: E402,F401
-from . import run as _run  # noqa: E402,F401
-from . import schema_cmd as _schema  # noqa: E402,F401
-from . import sim as _sim  # noqa: E402,F401
-from . import train as _train  # noqa: E402,F401
-from . import tui as _tui  # noqa: E402,F401
-from . import validate as _validate  # noqa: E402,F401
+# Importing the declarations registers every command on ``app``.
+from . import commands as _commands  # noqa: F401
 from .app import app
-from .console import err_console
+from .console import error, say
 
 __all__ = ["app", "main"]
 
@@ -36,24 +29,24 @@ def main(argv: list[str] | None = None) -> int:
         code = exc.code
         return code if isinstance(code, int) else (0 if code is None else 1)
     except KeyboardInterrupt:
-        err_console.print("interrupted")
+        say("interrupted")
         return 130
     except InvalidDocument as exc:
         for problem in exc.problems:
             print(problem.format(), file=sys.stderr)
         return 1
     except PhysioError as exc:
-        err_console.print(f"[red]error:[/red] {exc}", highlight=False)
+        error(str(exc))
         return 1
     except BrokenPipeError:
         return 1
     except Exception as exc:  # the last line of defence: never show a traceback
         if os.environ.get("PHYSIO_DEBUG"):
             raise
-        err_console.print(
-            f"[red]internal error:[/red] {type(exc).__name__}: {exc}\n"
+        error(
+            f"{type(exc).__name__}: {exc}\n"
             "(set PHYSIO_DEBUG=1 to see the traceback, and please report it)",
-            highlight=False,
+            label="internal error",
         )
         return 1
     return 0

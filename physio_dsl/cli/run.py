@@ -6,43 +6,46 @@ import os
 import sys
 from pathlib import Path
 
-import typer
+from rich.progress import (
+    BarColumn,
+    Progress,
+    ProgressColumn,
+    Task,
+    TaskID,
+    TextColumn,
+    TimeElapsedColumn,
+)
+from rich.table import Table
+from rich.text import Text
 
-from .app import app
-from .console import err_console, finish
+from ..report.batch import PlanOutcome, run_batch
+from .console import console, finish, say, styled
 
 
-@app.command()
+class _StageColumn(ProgressColumn):
+    """A plan's current stage, as given (never read as markup)."""
+
+    def render(self, task: Task) -> Text:
+        stage = task.fields.get("stage", "")
+        return stage if isinstance(stage, Text) else Text(str(stage))
+
+
 def run(
-    plans: list[Path] = typer.Argument(..., help="Exercise plan files (e.g. plans/*.yaml)."),
-    out: Path = typer.Option(Path("reports"), "--out", help="Folder for the report folders."),
-    jobs: int = typer.Option(
-        0, "--jobs", min=0, max=64, help="Plans evaluated in parallel (0: one per core)."
-    ),
-    seed: int | None = typer.Option(None, "--seed", min=0, help="Override every plan's seed."),
-    episodes: int | None = typer.Option(
-        None, "--episodes", min=1, max=1_000_000, help="Override sessions per cell."
-    ),
-    force: bool = typer.Option(False, "--force", help="Retrain learned policies even if cached."),
+    plans: list[Path],
+    out: Path,
+    jobs: int,
+    seed: int | None,
+    episodes: int | None,
+    force: bool,
 ) -> None:
-    """Evaluate every plan's policies over its cohort and write DIR/<plan>/ reports.
-
-    Learned policies are trained once and cached by config hash under DIR/policies/.
-    A broken plan is reported (file, line, message) and the others still complete;
-    the exit code is 1 when any plan failed.
-    """
-    from rich.progress import BarColumn, Progress, TaskID, TextColumn, TimeElapsedColumn
-    from rich.table import Table
-
-    from ..report.batch import PlanOutcome, run_batch
-
+    """Report every plan under ``out``; exit 1 when any plan failed."""
     n_jobs = jobs or (os.cpu_count() or 1)
     progress = Progress(
-        TextColumn("{task.description}"),
+        TextColumn("{task.description}", markup=False),
         BarColumn(),
-        TextColumn("{task.fields[stage]}"),
+        _StageColumn(),
         TimeElapsedColumn(),
-        console=err_console,
+        console=console(),
         transient=False,
     )
     tasks: dict[str, TaskID] = {}
@@ -57,11 +60,14 @@ def run(
         if key not in tasks:
             tasks[key] = progress.add_task(outcome.plan.name, total=1, stage="")
         progress.update(
-            tasks[key], total=1, completed=1, stage="[green]done" if outcome.ok else "[red]failed"
+            tasks[key],
+            total=1,
+            completed=1,
+            stage=styled(("done", "green")) if outcome.ok else styled(("failed", "red")),
         )
 
     def log(message: str) -> None:
-        progress.console.print(message, highlight=False)
+        progress.console.print(styled(message))
 
     with progress:
         result = run_batch(plans, out, n_jobs, seed, episodes, force, log, on_progress, on_done)
@@ -69,23 +75,23 @@ def run(
         for problem in outcome.problems:
             print(problem.format(), file=sys.stderr)
         if outcome.error:
-            err_console.print(f"[red]{outcome.plan}:[/red] {outcome.error}", highlight=False)
-    table = Table(title=f"physio run → {out}")
+            say((f"{outcome.plan}:", "red"), f" {outcome.error}")
+    table = Table(title=styled(f"physio run → {out}"))
     table.add_column("plan")
     table.add_column("status")
     table.add_column("policy")
     table.add_column("mean episode reward", justify="right")
     for outcome in result.outcomes:
         if not outcome.ok or outcome.summary is None:
-            table.add_row(str(outcome.plan), "[red]failed", "", "")
+            table.add_row(styled(str(outcome.plan)), styled(("failed", "red")), "", "")
             continue
         n = outcome.summary["plan"]["n_sets"]
         for i, p in enumerate(outcome.summary["policies"]):
             table.add_row(
-                outcome.summary["plan"]["name"] if i == 0 else "",
-                "[green]ok" if i == 0 else "",
-                p["name"],
+                styled(outcome.summary["plan"]["name"]) if i == 0 else "",
+                styled(("ok", "green")) if i == 0 else "",
+                styled(p["name"]),
                 f"{p['mean_episode_reward']:.2f} / {n}",
             )
-    err_console.print(table)
+    console().print(table)
     finish(0 if result.ok else 1)

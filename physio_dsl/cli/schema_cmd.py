@@ -4,23 +4,13 @@ from __future__ import annotations
 
 from pathlib import Path
 
-import typer
-
 from ..errors import PhysioError
-from .app import app
-from .console import err_console, finish
+from ..schema.export import json_schemas, render_schema, schema_filename
+from .console import finish, say
 
 
-@app.command()
-def schema(
-    out: Path = typer.Option(Path("schemas"), "--out", help="Folder to write the schemas to."),
-    check: bool = typer.Option(
-        False, "--check", help="Write nothing; exit 1 if the files differ from the models."
-    ),
-) -> None:
-    """Write plan, patient, pattern, reward and policy JSON Schemas (for editors and CI)."""
-    from ..schema.export import json_schemas, render_schema, schema_filename
-
+def schema(out: Path, check: bool) -> None:
+    """Write the JSON Schemas to ``out``, or with ``check`` exit 1 if they are stale."""
     stale = []
     for kind, body in json_schemas().items():
         target = out / schema_filename(kind)
@@ -37,8 +27,8 @@ def schema(
             tmp.replace(target)
         except OSError as exc:
             raise PhysioError(f"cannot write {target}: {exc.strerror or exc}") from None
-        err_console.print(f"wrote {target}")
+        say(f"wrote {target}")
     if stale:
         for path in stale:
-            err_console.print(f"[red]out of date:[/red] {path} (run: physio schema --out {out})")
+            say(("out of date:", "red"), f" {path} (run: physio schema --out {out})")
         finish(1)

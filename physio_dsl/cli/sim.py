@@ -5,50 +5,33 @@ from __future__ import annotations
 import sys
 from pathlib import Path
 
-import typer
-
-from .app import app
+from ..agents.policies import policy_specs, resolve_policy
+from ..atomic import write_lines_atomic
+from ..compile import compile_model
+from ..loader import load_plan
+from ..sim.simulate import cell_indices, records_to_jsonl, simulate_policy
 from .cohort import pick_patients, pick_patterns, pick_reward
-from .console import err_console
+from .console import say
 
 
-@app.command()
 def sim(
-    plan: Path = typer.Argument(..., help="Exercise plan YAML file."),
-    patient: str | None = typer.Option(
-        None, "--patient", help="Patient file, or id/tolerance in the plan's cohort (default: all)."
-    ),
-    pattern: str | None = typer.Option(
-        None, "--pattern", help="Pattern id in the plan's cohort, or a pattern file (default: all)."
-    ),
-    policy: str = typer.Option(
-        "heuristic",
-        "--policy",
-        help="fixed, random, heuristic, oracle, belief, or a trained policy folder.",
-    ),
-    episodes: int = typer.Option(
-        1, "--episodes", min=1, max=1_000_000, help="Sessions per (patient, pattern)."
-    ),
-    seed: int | None = typer.Option(None, "--seed", min=0, help="Run seed (default: the plan's)."),
-    noise: float | None = typer.Option(
-        None, "--noise-sd", min=0.0, max=10.0, help="Override baseline noise (sd, reps)."
-    ),
-    reward: Path | None = typer.Option(None, "--reward", help="Reward file (default: Eq. 2)."),
-    out: Path | None = typer.Option(None, "--out", help="JSONL file to write (default: stdout)."),
+    plan: Path,
+    patient: str | None,
+    pattern: str | None,
+    policy: str,
+    episodes: int,
+    seed: int | None,
+    noise_sd: float | None,
+    reward: Path | None,
+    out: Path | None,
 ) -> None:
-    """Simulate sessions and write JSONL: one object per set (Eq. 1, PE, Eq. 2 per record)."""
-    from ..agents.policies import policy_specs, resolve_policy
-    from ..atomic import write_lines_atomic
-    from ..compile import compile_model
-    from ..loader import load_plan
-    from ..sim.simulate import cell_indices, records_to_jsonl, simulate_policy
-
+    """Simulate ``episodes`` sessions per (patient, pattern) and write JSONL records."""
     bundle = load_plan(plan)
     patients = pick_patients(bundle, patient)
     patterns = pick_patterns(bundle, pattern)
     reward_spec = pick_reward(bundle, reward)
     run_seed = bundle.plan.evaluate.seed if seed is None else seed
-    noise_sd = noise if noise is not None else bundle.plan.evaluate.noise_sd
+    noise = noise_sd if noise_sd is not None else bundle.plan.evaluate.noise_sd
     state, actions = policy_specs(policy)
     model = compile_model(
         bundle.plan,
@@ -57,13 +40,13 @@ def sim(
         reward_spec,
         state,
         actions,
-        noise_sd=noise_sd,
+        noise_sd=noise,
         perception=bundle.plan.evaluate.perception,
     )
     chosen = resolve_policy(policy, model)
     model = getattr(chosen, "model", model)
     patient_idx, pattern_idx = cell_indices(model, episodes)
-    result = simulate_policy(model, chosen, patient_idx, pattern_idx, run_seed, noise_sd)
+    result = simulate_policy(model, chosen, patient_idx, pattern_idx, run_seed, noise)
     lines = records_to_jsonl(result.records())
     if out is None:
         for line in lines:
@@ -71,7 +54,7 @@ def sim(
         sys.stdout.flush()
     else:
         write_lines_atomic(out, lines)
-    err_console.print(
+    say(
         f"{result.n_episodes} session(s) x {model.session.n_sets} sets, policy {chosen.name}, "
         f"seed {run_seed}: mean episode reward {result.returns.mean():.3f} / {model.session.n_sets}"
         + (f" -> {out}" if out else "")

@@ -43,7 +43,6 @@ def test_train_then_eval_json(tmp_path, capsys, repo) -> None:
     code = main(
         [
             "eval",
-            "--plan",
             str(DATA / "tiny_plan.yaml"),
             "--policy",
             str(out),
@@ -64,7 +63,6 @@ def test_eval_builtin_on_paper_plan(capsys, repo) -> None:
     code = main(
         [
             "eval",
-            "--plan",
             str(repo / "plans" / "paper_uniform_10.yaml"),
             "--policy",
             "fixed",
@@ -88,8 +86,8 @@ def test_refusals_exit_1_without_traceback(tmp_path, capsys, repo) -> None:
     (bad / "meta.json").write_text("{oops")
     plan = str(repo / "plans" / "paper_uniform_10.yaml")
     for argv in (
-        ["eval", "--plan", plan, "--policy", str(bad)],
-        ["eval", "--plan", plan, "--policy", "no_such_policy"],
+        ["eval", plan, "--policy", str(bad)],
+        ["eval", plan, "--policy", "no_such_policy"],
         ["train", str(tmp_path / "missing.yaml")],
     ):
         code = main(argv)
@@ -103,8 +101,6 @@ def test_mismatched_artifact_refused_on_other_plan(tmp_path, capsys, repo) -> No
     out = tmp_path / "tiny"
     assert main(["train", str(DATA / "tiny_q.yaml"), "--steps", "500", "--out", str(out)]) == 0
     capsys.readouterr()
-    code = main(
-        ["eval", "--plan", str(repo / "plans" / "paper_uniform_10.yaml"), "--policy", str(out)]
-    )
+    code = main(["eval", str(repo / "plans" / "paper_uniform_10.yaml"), "--policy", str(out)])
     err = capsys.readouterr().err
     assert code == 1 and "different state/action spec" in err and "Traceback" not in err

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import sys
 from pathlib import Path
 
 import pytest
@@ -54,7 +55,7 @@ def test_reps_on_the_stationary_recording(
 
 
 def test_reps_eval_json(capsys: pytest.CaptureFixture[str]) -> None:
-    code, out, err = _run(capsys, "reps-eval", "--n", "6", "--seed", "3", "--json")
+    code, out, err = _run(capsys, "reps-eval", "--count", "6", "--seed", "3", "--json")
     assert code == 0
     data = json.loads(out)
     assert data["n"] == 6 and data["seed"] == 3
@@ -66,7 +67,7 @@ def test_reps_eval_min_accuracy_fails_loudly(capsys: pytest.CaptureFixture[str])
     code, _, err = _run(
         capsys,
         "reps-eval",
-        "--n",
+        "--count",
         "3",
         "--min-accuracy",
         "1.0",
@@ -99,3 +100,14 @@ def test_pe_eval_json(capsys: pytest.CaptureFixture[str]) -> None:
     assert set(data) >= {"all", "dev", "held_out", "disagreements"}
     assert data["all"]["within_one"] >= 0.85
     assert "held_out" in err
+
+
+def test_reps_without_scipy_names_the_extra(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str], monkeypatch: pytest.MonkeyPatch
+) -> None:
+    truth = synthesize(SyntheticSet("abduction", 2, seed=5))
+    folder = write_logged_folder(truth, tmp_path / "set")
+    monkeypatch.setitem(sys.modules, "scipy.signal", None)  # import scipy.signal fails
+    code, _, err = _run(capsys, "reps", str(folder), "--exercise", "abduction")
+    assert code == 1
+    assert "pip install 'physio-dsl[perception]'" in err and "Traceback" not in err
