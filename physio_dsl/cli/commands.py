@@ -1,0 +1,264 @@
+"""Every ``physio`` command's options and help, registered on the app without the work.
+
+Each command here only declares its arguments; its body imports the module that does the
+work (``cli/<command>.py``) when the command runs. ``physio --help`` and ``physio CMD --help``
+therefore import nothing but typer, and ``physio validate`` never loads the simulator.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import typer
+
+from .app import app
+from .options import noise_sd_option, plan_argument, seed_option
+
+POLICY_HELP = "fixed, random, heuristic, oracle, belief, or a trained policy folder."
+CATALOGUE_HELP = "Exercise catalogue YAML (default: the built-in one)."
+INTERPRETER_HELP = "offline (rules, no network) or llm."
+
+
+@app.command()
+def validate(
+    paths: list[Path] = typer.Argument(
+        ..., help="YAML files or folders (searched recursively).", metavar="PATH"
+    ),
+    json_out: bool = typer.Option(False, "--json", help="Print a JSON report on stdout."),
+) -> None:
+    """Validate plans, patients, patterns, rewards and policy configs.
+
+    Exit 0 when every file is valid, 1 when any is not. Each problem is one line on stderr:
+    FILE:LINE:COL: LOC: MESSAGE.
+    """
+    from . import validate as impl
+
+    impl.validate(paths, json_out)
+
+
+@app.command()
+def schema(
+    out: Path = typer.Option(Path("schemas"), "--out", help="Folder to write the schemas to."),
+    check: bool = typer.Option(
+        False, "--check", help="Write nothing; exit 1 if the files differ from the models."
+    ),
+) -> None:
+    """Write plan, patient, pattern, reward and policy JSON Schemas (for editors and CI)."""
+    from . import schema_cmd as impl
+
+    impl.schema(out, check)
+
+
+@app.command()
+def sim(
+    plan: Path = plan_argument(),
+    patient: str | None = typer.Option(
+        None, "--patient", help="Patient file, or id/tolerance in the plan's cohort (default: all)."
+    ),
+    pattern: str | None = typer.Option(
+        None, "--pattern", help="Pattern id in the plan's cohort, or a pattern file (default: all)."
+    ),
+    policy: str = typer.Option("heuristic", "--policy", help=POLICY_HELP),
+    episodes: int = typer.Option(
+        1, "--episodes", min=1, max=1_000_000, help="Sessions per (patient, pattern)."
+    ),
+    seed: int | None = seed_option("Run seed"),
+    noise_sd: float | None = noise_sd_option(),
+    reward: Path | None = typer.Option(None, "--reward", help="Reward file (default: Eq. 2)."),
+    out: Path | None = typer.Option(None, "--out", help="JSONL file to write (default: stdout)."),
+) -> None:
+    """Simulate sessions and write JSONL: one object per set (Eq. 1, PE, Eq. 2 per record)."""
+    from . import sim as impl
+
+    impl.sim(plan, patient, pattern, policy, episodes, seed, noise_sd, reward, out)
+
+
+@app.command()
+def train(
+    config: Path = typer.Argument(..., help="Policy config YAML (kind: policy).", metavar="CONFIG"),
+    plan: Path | None = typer.Argument(
+        None,
+        help="Plan to train on (default: the config's train.plan).",
+        metavar="PLAN",
+        show_default=False,
+    ),
+    steps: int | None = typer.Option(
+        None, "--steps", min=1, help="Training steps (default: the config's)."
+    ),
+    seed: int | None = seed_option("Training seed", "the config's train.seed"),
+    out: Path | None = typer.Option(
+        None, "--out", help="Policy folder to write (default: policies/trained/<name>)."
+    ),
+    eval_freq: int | None = typer.Option(
+        None, "--eval-freq", min=1, help="PPO only: evaluate every N timesteps while training."
+    ),
+    progress: bool = typer.Option(True, "--progress/--no-progress", help="PPO progress bar."),
+    json_out: bool = typer.Option(
+        False, "--json", help="Print the artifact's meta.json on stdout."
+    ),
+) -> None:
+    """Train tabular Q-learning or PPO (or let `auto` choose) and save the policy.
+
+    The folder holds the policy (q_table.npz or ppo_model.zip), config.resolved.yaml and
+    meta.json (config hash, command, versions, seed, time, learner and why, final reward).
+    """
+    from . import train as impl
+
+    impl.train(config, plan, steps, seed, out, eval_freq, progress, json_out)
+
+
+@app.command("eval")
+def eval_cmd(
+    plan: Path = plan_argument("Plan whose cohort is evaluated."),
+    policy: str = typer.Option(..., "--policy", help=POLICY_HELP),
+    episodes: int | None = typer.Option(
+        None,
+        "--episodes",
+        min=1,
+        max=1_000_000,
+        help="Sessions per (tolerance x pattern) cell "
+        "(default: the plan's evaluate.episodes, 500).",
+    ),
+    seed: int | None = seed_option("Evaluation seed"),
+    noise_sd: float | None = noise_sd_option(),
+    perception_off: bool = typer.Option(
+        False,
+        "--perception-off",
+        help="Perfect perception, ignoring the plan's evaluate.perception (to compare).",
+    ),
+    json_out: bool = typer.Option(False, "--json", help="Print the evaluation as JSON on stdout."),
+) -> None:
+    """Evaluate a policy: mean episode reward, (instructed - baseline) reps and PE per cell."""
+    from . import eval_cmd as impl
+
+    impl.evaluate(plan, policy, episodes, seed, noise_sd, perception_off, json_out)
+
+
+@app.command()
+def run(
+    plans: list[Path] = typer.Argument(
+        ..., help="Exercise plan files (e.g. plans/*.yaml).", metavar="PLAN"
+    ),
+    out: Path = typer.Option(Path("reports"), "--out", help="Folder for the report folders."),
+    jobs: int = typer.Option(
+        0, "--jobs", min=0, max=64, help="Plans evaluated in parallel (0: one per core)."
+    ),
+    seed: int | None = seed_option("Seed of every plan", "each plan's evaluate.seed"),
+    episodes: int | None = typer.Option(
+        None, "--episodes", min=1, max=1_000_000, help="Override sessions per cell."
+    ),
+    force: bool = typer.Option(False, "--force", help="Retrain learned policies even if cached."),
+) -> None:
+    """Evaluate every plan's policies over its cohort and write DIR/<plan>/ reports.
+
+    Learned policies are trained once and cached by config hash under DIR/policies/.
+    A broken plan is reported (file, line, message) and the others still complete;
+    the exit code is 1 when any plan failed.
+    """
+    from . import run as impl
+
+    impl.run(plans, out, jobs, seed, episodes, force)
+
+
+@app.command()
+def bench(
+    plan: Path | None = typer.Argument(
+        None, help="Plan to simulate (default: paper_uniform_10).", metavar="PLAN"
+    ),
+    seconds: float = typer.Option(
+        1.5, "--seconds", min=0.1, max=60.0, help="Time per measurement."
+    ),
+    json_out: bool = typer.Option(False, "--json", help="Print the figures as JSON on stdout."),
+    train: bool = typer.Option(
+        True, "--train/--no-train", help="Also time Q-learning against PPO (needs torch)."
+    ),
+) -> None:
+    """Kernel vs pure-Python gymnasium twin, JIT times, and Q-learning vs PPO throughput."""
+    from . import bench as impl
+
+    impl.bench(plan, seconds, json_out, train)
+
+
+@app.command()
+def tui(
+    plan: Path = plan_argument(),
+    patient: str | None = typer.Option(
+        None,
+        "--patient",
+        help="Patient id or tolerance in the plan's cohort, or a patient YAML file.",
+    ),
+    pattern: str | None = typer.Option(
+        None,
+        "--pattern",
+        help="Performance pattern id in the plan's cohort, or a pattern YAML file.",
+    ),
+    policy: str | None = typer.Option(None, "--policy", help=POLICY_HELP),
+    seed: int | None = seed_option("Seed of the session (r in the app moves to the next)"),
+) -> None:
+    """Open the session walkthrough: what the robot says, shows and demonstrates each set.
+
+    Without --patient, --pattern and --policy it asks for them first. Press ? in the app for
+    the keys.
+    """
+    from . import tui as impl
+
+    impl.tui(plan, patient, pattern, policy, seed)
+
+
+@app.command()
+def reps(
+    path: Path = typer.Argument(
+        ..., help="An x-IMU3 Inertial.csv, or a logged-data folder (a folder per device)."
+    ),
+    exercise: str = typer.Option(..., "--exercise", "-e", help="Exercise id, e.g. abduction."),
+    catalogue: Path | None = typer.Option(None, "--catalogue", help=CATALOGUE_HELP),
+    json_out: bool = typer.Option(False, "--json", help="Print the count as JSON on stdout."),
+) -> None:
+    """Count the repetitions of one exercise set from its IMU recording."""
+    from . import perception as impl
+
+    impl.reps(path, exercise, catalogue, json_out)
+
+
+@app.command("reps-eval")
+def reps_eval(
+    count: int = typer.Option(
+        200, "--count", "-n", min=1, max=100_000, help="Number of synthetic sets."
+    ),
+    seed: int = seed_option("Seed of the synthetic sets", default=None),
+    catalogue: Path | None = typer.Option(None, "--catalogue", help=CATALOGUE_HELP),
+    min_accuracy: float | None = typer.Option(
+        None, "--min-accuracy", min=0.0, max=1.0, help="Exit 1 below this exact-count accuracy."
+    ),
+    json_out: bool = typer.Option(False, "--json", help="Print the results as JSON on stdout."),
+) -> None:
+    """Measure exact-count accuracy on synthetic x-IMU3 recordings with known counts."""
+    from . import perception as impl
+
+    impl.reps_eval(count, seed, catalogue, min_accuracy, json_out)
+
+
+@app.command()
+def pe(
+    texts: list[str] = typer.Argument(..., help="Patient answers, one argument each."),
+    interpreter: str = typer.Option("offline", "--interpreter", "-i", help=INTERPRETER_HELP),
+    json_out: bool = typer.Option(False, "--json", help="Print a JSON list on stdout."),
+) -> None:
+    """Read Borg CR10 perceived exertion (0-10) from patient answers; null when off-topic."""
+    from . import perception as impl
+
+    impl.pe(texts, interpreter, json_out)
+
+
+@app.command("pe-eval")
+def pe_eval(
+    answers: Path | None = typer.Option(
+        None, "--answers", help="Labelled answers CSV (default: perception/pe_answers.csv)."
+    ),
+    interpreter: str = typer.Option("offline", "--interpreter", "-i", help=INTERPRETER_HELP),
+    json_out: bool = typer.Option(False, "--json", help="Print the results as JSON on stdout."),
+) -> None:
+    """Measure exertion agreement with the labels: exact, within 1, off-topic recall."""
+    from . import perception as impl
+
+    impl.pe_eval(answers, interpreter, json_out)

@@ -1,0 +1,54 @@
+"""Options several commands share, defined once so their names, ranges and help agree.
+
+Seeds: every ``--seed`` takes 0 to 2**63 - 1. A command that reads a plan or a policy config
+defaults to the seed the document declares (``evaluate.seed`` / ``train.seed``), which is 0
+unless the document sets another; a command with no such document defaults to 0.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import typer
+
+__all__ = ["SEED_MAX", "NOISE_SD_MAX", "seed_option", "noise_sd_option", "plan_argument"]
+
+SEED_MAX = 2**63 - 1
+# The same bounds as the documents' noise_sd fields (patient, evaluate and train).
+NOISE_SD_MAX = 10.0
+
+
+def _check_seed(value: int | None) -> int | None:
+    if value is not None and value > SEED_MAX:
+        raise typer.BadParameter(f"{value} is too large (the largest seed is 2**63 - 1)")
+    return value
+
+
+def seed_option(what: str, default: str | None = "the plan's evaluate.seed") -> Any:
+    """``--seed S``: ``what`` it seeds; ``default`` names the document's seed, None for 0."""
+    return typer.Option(
+        None if default else 0,
+        "--seed",
+        min=0,
+        callback=_check_seed,
+        show_default=False,
+        help=f"{what} (default: {default}, 0 unless set)." if default else f"{what} (default: 0).",
+    )
+
+
+def noise_sd_option() -> Any:
+    """``--noise-sd SD``: override every patient's baseline noise."""
+    return typer.Option(
+        None,
+        "--noise-sd",
+        min=0.0,
+        max=NOISE_SD_MAX,
+        show_default=False,
+        help="Override every patient's baseline noise (sd, in reps; default: the plan's "
+        "evaluate.noise_sd, else each patient's own).",
+    )
+
+
+def plan_argument(help: str = "Exercise plan YAML file.") -> Any:
+    """The plan, always the first positional argument."""
+    return typer.Argument(..., help=help, metavar="PLAN", show_default=False)
