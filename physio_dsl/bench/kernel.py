@@ -221,6 +221,9 @@ def bench_sim(plan: Path, seconds: float = 1.5) -> dict[str, float]:
     out["ratio_vs_correctness_twin"] = best["project_all_cores"] / best["correctness_twin"]
     out["threads"] = float(all_cores)
     out["rounds"] = float(rounds)
+    if hasattr(os, "getloadavg"):
+        # Runnable processes on the machine: above ``threads``, others competed for the cores.
+        out["load_average_1_min"] = os.getloadavg()[0]
     return out
 
 
