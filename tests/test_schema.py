@@ -85,6 +85,35 @@ def test_goal_reps_forms_expand_to_one_number_per_set():
     assert ExercisePlan(**common, goal_reps=per_set).goal_per_set() == per_set
 
 
+@pytest.mark.parametrize(
+    ("feedback", "sets_per_block", "expected"),
+    [
+        ("after_block", 3, [False, False, True] * 6),
+        ("after_block", 1, [True] * 6),
+        ("after_set", 2, [True] * 12),
+        ("never", 3, [False] * 18),
+    ],
+)
+def test_the_feedback_schedule_says_after_which_sets_the_robot_asks(
+    feedback, sets_per_block, expected
+):
+    from physio_dsl.compile import compile_session
+
+    plan = ExercisePlan(
+        kind="plan",
+        name="p",
+        ability=2,
+        phases=["assistive", "active"],
+        sets_per_block=sets_per_block,
+        goal_reps=8,
+        feedback=feedback,
+        evaluate={"patients": ["x"], "patterns": ["y"]},
+    )
+    assert plan.asks_exertion() == expected
+    # the compiled session (what the kernels run) asks after the same sets
+    assert [bool(a) for a in compile_session(plan).ask_pe] == expected
+
+
 def test_the_paper_tolerance_table_is_in_the_shipped_profiles():
     from physio_dsl.loader import load_document
 

@@ -237,8 +237,21 @@ def patient_text(runner: SessionRunner, width: int, height: int) -> Text:
         items.append((2, _labelled("Robot: ", f"“{r.question}”", width)))
         items.append((1, _labelled("Patient: ", f"“{r.answer}”", width, "italic")))
     else:
-        items.append((2, _wrap("The robot asks after the block's last set.", width, "dim")))
+        items.append((2, _wrap(_next_question(runner, o.set_number), width, "dim")))
     return _fit(items, height)
+
+
+def _next_question(runner: SessionRunner, done: int) -> str:
+    """When the robot asks about exertion next, after ``done`` sets (the plan's feedback)."""
+    slots = runner.layout()
+    if not any(slot.asks_pe for slot in slots):
+        return "This plan never asks about exertion."
+    nxt = next((slot for slot in slots[done:] if slot.asks_pe), None)
+    if nxt is None:
+        return "The robot does not ask about exertion again this session."
+    if nxt.set_in_block == runner.sets_per_block:
+        return "The robot asks after the block's last set."
+    return f"The robot asks next after set {nxt.set_number}."
 
 
 def _pct(a: float) -> str:

@@ -155,6 +155,19 @@ class ExercisePlan(StrictModel):
             return [g for g in goal for _ in range(self.sets_per_block)]
         return list(goal)
 
+    def asks_exertion(self) -> list[bool]:
+        """Whether the robot asks for exertion after each set, in session order.
+
+        The one rule of ``feedback``: ``after_set`` asks after every set, ``after_block``
+        after the last set of each block, ``never`` not at all.
+        """
+        per_block = self.sets_per_block
+        if self.feedback == "after_set":
+            return [True] * self.n_sets
+        if self.feedback == "after_block":
+            return [s % per_block == per_block - 1 for s in range(self.n_sets)]
+        return [False] * self.n_sets
+
     def session_layout(self) -> list[tuple[str, str, int, int]]:
         """(phase mode, exercise, block index, set within block) of every set, 0-based."""
         layout: list[tuple[str, str, int, int]] = []

@@ -279,7 +279,6 @@ def n_states(spec: StateSpec, plan: ExercisePlan) -> int:
 
 
 def pe_asked(plan: ExercisePlan, s: int) -> bool:
-    """Whether the robot asks for PE after set ``s`` (0-based), per the plan's feedback."""
-    if plan.feedback == "after_set":
-        return True
-    return plan.feedback == "after_block" and (s + 1) % plan.sets_per_block == 0
+    """Whether the robot asks for PE after set ``s`` (0-based), per the plan's feedback
+    (the schema's one rule, :meth:`~physio_dsl.schema.plan.ExercisePlan.asks_exertion`)."""
+    return plan.asks_exertion()[s]

@@ -75,6 +75,30 @@ def test_questions_and_answers_only_after_each_block(plan):
     assert r.sets[-1].total_reward == pytest.approx(r.total_reward)
 
 
+@pytest.mark.parametrize(
+    ("feedback", "asked", "note"),
+    [
+        ("after_set", list(range(1, 19)), None),
+        ("never", [], "This plan never asks about exertion."),
+    ],
+)
+def test_the_robot_asks_as_the_plan_says(plan, tmp_path, feedback, asked, note):
+    from tui.render import patient_text
+
+    text = plan.read_text(encoding="utf-8").replace("../", f"{plan.parent.parent}/")
+    copy = tmp_path / "plan.yaml"
+    copy.write_text(text.replace("feedback: after_block", f"feedback: {feedback}"))
+    r = make(copy)
+    assert [slot.asks_pe for slot in r.layout()] == r.bundle.plan.asks_exertion()
+    r.step()
+    if note is not None:
+        assert note in patient_text(r, 80, 20).plain
+    while not r.done:
+        r.step()
+    assert [rec.outcome.set_number for rec in r.sets if rec.reply.asked] == asked
+    assert [row["pe_asked"] for row in r.records()] == r.bundle.plan.asks_exertion()
+
+
 def test_same_seed_same_session_new_seed_differs(plan):
     a, b = make(plan, "random", 5), make(plan, "random", 5)
     for _ in range(18):
