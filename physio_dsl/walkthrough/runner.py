@@ -7,12 +7,16 @@ question, the patient's answer, the agent's state and action values, reward term
 history, and what the robot perceived when the plan declares a perception error) and
 writes the session log in the ``physio sim`` JSONL record format. It has no user-interface
 code: the Textual app in ``tui/`` only renders it and binds keys to it.
-:func:`trained_policies` lists the trained policy folders a session of a plan can use.
+
+The pieces it calls live by concept: :mod:`.presentation` (how a set is instructed and
+the agent's features worded), :mod:`.log` (the session log), :mod:`.cohort` (the patient
+and pattern, :func:`find_patient`, :func:`find_pattern`), :mod:`.media` and
+:mod:`.roleplay`; :func:`trained_policies` lists the trained policy folders a session of a
+plan can use. Their public names are importable from here, as the app does.
 """
 
 from __future__ import annotations
 
-import os
 from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
@@ -21,33 +25,15 @@ import numpy as np
 
 from ..agents.policies import Policy, policy_specs, resolve_policy
 from ..agents.trained_catalog import TrainedPolicy, session_model, trained_policies
-from ..atomic import write_lines_atomic
 from ..compile import CompiledModel
 from ..errors import PhysioError
-from ..loader import PlanBundle, load_document, load_plan
-from ..schema import (
-    EXERCISES,
-    TOLERANCES,
-    PatientProfile,
-    PerformancePattern,
-    StateSpec,
-)
-from ..schema.policy import AvgRepsFeature, LastPEBandFeature
-from ..sim.records import WALKTHROUGH_COLUMNS, action_string, record, records_to_jsonl
+from ..loader import PlanBundle, load_plan
+from ..schema import PatientProfile, PerformancePattern, StateSpec
 from ..sim.session import SessionCore, SetOutcome
-from .media import (
-    BORG_CR10,
-    DEMO_MODE,
-    DEMONSTRATION,
-    EXERCISE_NAME,
-    MODE_HINT,
-    PROP_NAME,
-    QUESTIONS,
-    VIEWS,
-    animation_frames,
-    borg_label,
-    stable_pick,
-)
+from .cohort import find_patient, find_pattern
+from .log import session_records, write_session_log
+from .media import BORG_CR10, QUESTIONS, animation_frames, borg_label, stable_pick
+from .presentation import feature_label, set_instruction
 from .roleplay import exertion_from_answer, exertion_interpreter_available
 from .views import (
     AgentView,
@@ -248,37 +234,11 @@ class SessionRunner:
         specs: dict[str, object] = {f.kind: f for f in self.state_spec.features}
         out = []
         for name, code in self.core.features().items():
-            out.append(Feature(name, int(code), _feature_label(specs.get(name), name, code)))
+            out.append(Feature(name, int(code), feature_label(specs.get(name), name, code)))
         return tuple(out)
 
     def _instruction(self, reps: int, index: int, action: float, source: str) -> Instruction:
-        slot = self._layout[self.core.t]
-        mode, exercise, set_in_block = slot.mode, slot.exercise, slot.set_in_block
-        name = EXERCISE_NAME[exercise]
-        plural = "rep" if reps == 1 else "reps"
-        return Instruction(
-            set_number=slot.set_number,
-            n_sets=self.n_sets,
-            phase=slot.phase,
-            block=slot.block,
-            n_blocks=self._layout[-1].block,
-            set_in_block=set_in_block,
-            sets_per_block=self.sets_per_block,
-            mode=mode,
-            exercise=exercise,
-            goal_reps=slot.goal_reps,
-            action_index=index,
-            action=action,
-            instructed_reps=reps,
-            source=source,
-            spoken=f"Do {reps} {plural} of {mode} {name}.",
-            caption=f"{reps} × {mode.capitalize()} {name} — {MODE_HINT[mode]}",
-            view=VIEWS[exercise][0],
-            prop=PROP_NAME[mode],
-            frames=animation_frames(exercise, mode),
-            demonstration=f"{DEMONSTRATION[exercise]}; {DEMO_MODE[mode]} ({reps}×).",
-            action_string=action_string(mode, exercise, set_in_block, reps),
-        )
+        return set_instruction(self._layout, self.core.t, reps, index, action, source)
 
     # -- doing a set -------------------------------------------------------------------
 
@@ -392,73 +352,19 @@ class SessionRunner:
     def records(self) -> Iterator[dict[str, Any]]:
         """One dict per finished set, in the ``physio sim`` record format plus the columns
         of :data:`~physio_dsl.sim.records.WALKTHROUGH_COLUMNS` (seed, source, answers)."""
-        terms = self.model.term_names
-        for rec in self.sets:
-            o = rec.outcome
-            values: dict[str, Any] = {
-                "episode": 0,
-                "set": o.set_number,
-                "phase": o.phase,
-                "block": self._layout[o.set_number - 1].block,
-                "set_in_block": o.set_in_block,
-                "exercise": o.exercise,
-                "mode": o.mode,
-                "patient": self.patient.id,
-                "tolerance": self.patient.tolerance,
-                "pattern": self.pattern.id,
-                "policy": self.policy.name,
-                "goal_reps": o.goal_reps,
-                "action": o.action,
-                "action_index": o.action_index,
-                "instructed_reps": o.instructed_reps,
-                "baseline_reps": o.baseline_reps,
-                "achieved_reps": o.achieved_reps,
-                "pe_score": o.pe_score,
-                "pe_asked": o.pe_asked,
-                "observed_reps": o.observed_reps,
-                "reported_pe": o.reported_pe,
-                "reward": o.reward,
-                **{f"reward_{name}": value for name, value in o.terms.items()},
-                "state": o.state,
-                "robot_action": rec.instruction.action_string,
-                "seed": self.seed,
-                "source": (
-                    "role-play" if rec.reply.source == "role-play" else rec.instruction.source
-                ),
-                "question": rec.reply.question,
-                "answer": rec.reply.answer,
-            }
-            yield record(values, terms, WALKTHROUGH_COLUMNS)
+        return session_records(
+            self.sets,
+            self._layout,
+            self.patient,
+            self.pattern,
+            self.policy.name,
+            self.seed,
+            self.model.term_names,
+        )
 
     def export_jsonl(self, path: str | Path) -> Path:
         """Write the session log as JSON Lines, atomically (a reader never sees half a file)."""
-        target = Path(path)
-        folder = target.parent if str(target.parent) else Path(".")
-        if not folder.is_dir():
-            raise PhysioError(f"cannot write {target}: folder {folder} does not exist")
-        write_lines_atomic(target, records_to_jsonl(self.records()))
-        return target
-
-
-def _feature_label(spec: object, name: str, code: int) -> str:
-    """What a state feature's code means, in words."""
-    if name == "set":
-        return f"set {code + 1}"
-    if name == "tolerance":
-        return TOLERANCES[code]
-    if name == "avg_reps" and isinstance(spec, AvgRepsFeature):
-        low = spec.low_pct + code * spec.bin_pct
-        return f"avg reps {low:g}-{low + spec.bin_pct - 0.1:g}%"
-    if name == "last_pe_band" and isinstance(spec, LastPEBandFeature):
-        if code == 0:
-            return "no PE answer yet"
-        edges = [0.0, *spec.edges, 10.0]
-        return f"last PE {edges[code - 1]:g}-{edges[code]:g}"
-    if name == "last_capped":
-        return "did all reps last set" if code else "fell short last set"
-    if name == "exercise":
-        return EXERCISES[code]
-    return f"{name.replace('_', ' ')} {code + 1}"
+        return write_session_log(self.records(), path)
 
 
 def _layout(bundle: PlanBundle) -> tuple[SetSlot, ...]:
@@ -489,25 +395,3 @@ def _reps(value: int, what: str, low: int) -> int:
     if not low <= int(value) <= 100:
         raise PhysioError(f"{what} must be between {low} and 100, got {value}")
     return int(value)
-
-
-def _is_file(key: str) -> bool:
-    return key.endswith((".yaml", ".yml")) or os.sep in key or Path(key).is_file()
-
-
-def find_patient(bundle: PlanBundle, key: str | None) -> PatientProfile:
-    """A patient by cohort id, tolerance id or YAML file; the plan's first when None."""
-    if key is None:
-        return bundle.patients[0]
-    if _is_file(key):
-        return load_document(key, expected="patient").model  # type: ignore[no-any-return]
-    return bundle.patient(key)
-
-
-def find_pattern(bundle: PlanBundle, key: str | None) -> PerformancePattern:
-    """A pattern by cohort id or YAML file; the plan's first when None."""
-    if key is None:
-        return bundle.patterns[0]
-    if _is_file(key):
-        return load_document(key, expected="pattern").model  # type: ignore[no-any-return]
-    return bundle.pattern(key)
