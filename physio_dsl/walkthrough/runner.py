@@ -370,10 +370,9 @@ class SessionRunner:
 def _layout(bundle: PlanBundle) -> tuple[SetSlot, ...]:
     """The session structure from the plan (the same rules the compiler follows)."""
     plan = bundle.plan
+    asks = plan.asks_exertion()
     slots = []
     for s, (mode, exercise, block, in_block) in enumerate(plan.session_layout()):
-        last = in_block == plan.sets_per_block - 1
-        asks = plan.feedback == "after_set" or (plan.feedback == "after_block" and last)
         slots.append(
             SetSlot(
                 set_number=s + 1,
@@ -383,7 +382,7 @@ def _layout(bundle: PlanBundle) -> tuple[SetSlot, ...]:
                 exercise=exercise,
                 set_in_block=in_block + 1,
                 goal_reps=plan.goal_per_set()[s],
-                asks_pe=asks,
+                asks_pe=asks[s],
             )
         )
     return tuple(slots)
