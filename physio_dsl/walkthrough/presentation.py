@@ -1,6 +1,6 @@
 """How a walkthrough presents a session: the robot's instruction, state features in words.
 
-:func:`instruction` is everything the robot does to instruct one set (voice, caption,
+:func:`set_instruction` is everything the robot does to instruct one set (voice, caption,
 animation, demonstration); :func:`feature_label` says what a state feature's code means.
 """
 
@@ -20,10 +20,10 @@ from .media import (
 )
 from .views import Instruction, SetSlot
 
-__all__ = ["instruction", "feature_label"]
+__all__ = ["set_instruction", "feature_label"]
 
 
-def instruction(
+def set_instruction(
     slots: tuple[SetSlot, ...],
     t: int,
     reps: int,
