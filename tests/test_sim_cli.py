@@ -165,7 +165,7 @@ def test_bad_choices_are_clear_errors(jit, tmp_path, capsys):
     assert main(["sim", PLAN, "--policy", "clever"]) == 1
     assert "neither a built-in policy" in capsys.readouterr().err
     assert main(["sim", PLAN, "--pattern", "rainy_day"]) == 1
-    assert "nor in the plan's cohort" in capsys.readouterr().err
+    assert "no pattern 'rainy_day' in the plan's cohort" in capsys.readouterr().err
     assert main(["sim", str(tmp_path / "none.yaml")]) == 1
     assert "file not found" in capsys.readouterr().err
     assert main(["sim", PLAN, "--episodes", "0"]) == 2

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from .bundle import PlanBundle, PolicyBundle, load_plan, load_policy_config, pattern_fits_plan
 from .documents import Loaded, display_path, load_document
+from .lookup import find_patient, find_pattern
 from .references import PolicyRef
 from .validate import ValidationReport, validate_paths
 from .yaml_source import SourceDoc, read_yaml
@@ -16,6 +17,8 @@ __all__ = [
     "SourceDoc",
     "ValidationReport",
     "display_path",
+    "find_pattern",
+    "find_patient",
     "load_document",
     "load_plan",
     "load_policy_config",

@@ -40,34 +40,6 @@ class PlanBundle:
         """The plan file."""
         return self.source.path
 
-    def patient(self, key: str) -> PatientProfile:
-        """A cohort patient by id or tolerance id."""
-        for p in self.patients:
-            if key in (p.id, p.tolerance):
-                return p
-        known = ", ".join(p.id for p in self.patients)
-        raise InvalidDocument(
-            [
-                self.source.problem(
-                    ("evaluate", "patients"), f"no patient '{key}' in the cohort ({known})"
-                )
-            ]
-        )
-
-    def pattern(self, key: str) -> PerformancePattern:
-        """A cohort pattern by id."""
-        for p in self.patterns:
-            if p.id == key:
-                return p
-        known = ", ".join(p.id for p in self.patterns)
-        raise InvalidDocument(
-            [
-                self.source.problem(
-                    ("evaluate", "patterns"), f"no pattern '{key}' in the cohort ({known})"
-                )
-            ]
-        )
-
 
 @dataclass(frozen=True)
 class PolicyBundle:
