@@ -82,10 +82,10 @@ def reward(achieved, baseline, pe_value):
     """The paper reward through the code generated for it."""
     spec = paper_reward()
     kernels = load_kernels(reward_program(spec).source)
-    terms = np.zeros(2)
+    terms = np.zeros((1, 2))
     facts = SetFacts(achieved, baseline, achieved, 10, pe_value, 0.0, 1, 18, 3.0)
-    total = kernels.reward_terms(compile_reward(spec), facts, terms)
-    return total, terms
+    total = kernels.reward_terms(compile_reward(spec), facts, terms, 0)
+    return total, terms[0]
 
 
 @pytest.mark.parametrize(

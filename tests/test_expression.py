@@ -68,14 +68,14 @@ def _generated(text: str):
     spec = RewardSpec(terms=[{"kind": "expression", "name": "x", "weight": 1.0, "expr": text}])
     kernels = load_kernels(reward_program(spec).source)
     arrays = compile_reward(spec)
-    terms = np.zeros(1)
+    terms = np.zeros((1, 1))
 
     def evaluate(values: list[float]) -> float:
         # The generated code reads ints for the rep counts and set numbers, floats otherwise.
         ints = {0, 1, 2, 3, 6, 7}
         facts = SetFacts(*[int(v) if i in ints else float(v) for i, v in enumerate(values)])
-        kernels.reward_terms(arrays, facts, terms)
-        return float(terms[0])
+        kernels.reward_terms(arrays, facts, terms, 0)
+        return float(terms[0, 0])
 
     return evaluate
 

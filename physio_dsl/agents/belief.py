@@ -77,7 +77,7 @@ def build_hypotheses(model: CompiledModel, knot_grid: int = KNOT_GRID) -> Hypoth
                 m = np.array([values[0] if s + 1 < drop_at else values[1] for s in range(n_sets)])
             else:
                 m = np.array(
-                    [multiplier(n, c.knot_set[k], values, float(s + 1)) for s in range(n_sets)]
+                    [multiplier(n, c.knot_set, k, values, float(s + 1)) for s in range(n_sets)]
                 )
             patterns.append(k)
             rows.append(goal * m)

@@ -107,7 +107,7 @@ def _expression_source(text: str) -> tuple[str, set[str]]:
 
 
 def reward_program(reward: RewardSpec) -> RewardProgram:
-    """The generated ``reward_terms(reward, f, terms)`` of a reward spec, and its params."""
+    """The generated ``reward_terms(reward, f, terms, row)`` of a reward spec, and its params."""
     params: list[float] = []
 
     def param(value: float) -> str:
@@ -116,8 +116,8 @@ def reward_program(reward: RewardSpec) -> RewardProgram:
 
     lines = [
         "@njit(cache=True, inline='always', error_model='numpy')",
-        "def reward_terms(reward, f, terms):",
-        '    """The declared reward of one set: each raw term into ``terms``, the clipped',
+        "def reward_terms(reward, f, terms, row):",
+        '    """The declared reward of one set: each raw term into ``terms[row]``, the clipped',
         '    weighted sum returned."""',
         "    w = reward.params",
         "    total = 0.0",
@@ -131,8 +131,11 @@ def reward_program(reward: RewardSpec) -> RewardProgram:
             lines.append(f"    v = ratio * ratio if {power} == 2.0 else ratio**{power}")
         elif isinstance(term, PEDeviationTerm):
             target = param(term.target)
-            alphas = [(param(b.upper), b.at_most is not None, param(b.alpha)) for b in term.bands]
-            alpha = alphas[-1][2]
+            # The last band is the catch-all (its bound is infinite): no test for it.
+            alphas = [
+                (param(b.upper), b.at_most is not None, param(b.alpha)) for b in term.bands[:-1]
+            ]
+            alpha = param(term.bands[-1].alpha)
             for upper, inclusive, value in reversed(alphas):
                 cmp = "<=" if inclusive else "<"
                 alpha = f"({value} if f.pe {cmp} {upper} else {alpha})"
@@ -145,7 +148,7 @@ def reward_program(reward: RewardSpec) -> RewardProgram:
             lines.append(f"    v = {source}")
         else:  # pragma: no cover - the schema admits no other kind
             raise PhysioError(f"unknown reward term kind {term.kind!r}")
-        lines.append(f"    terms[{t}] = v")
+        lines.append(f"    terms[row, {t}] = v")
         lines.append(f"    total += {weight} * v")
     lines.append("    return min(max(total, reward.clip_low), reward.clip_high)")
     return RewardProgram("\n".join(lines) + "\n", params)

@@ -44,21 +44,27 @@ def instructed_reps(goal: int, action: float) -> int:
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def multiplier(n_knots: int, knot_set: np.ndarray, knot_value: np.ndarray, s: float) -> float:
-    """Piecewise-linear multiplier at 1-based set ``s``; flat outside the knots."""
-    if n_knots == 1 or s <= knot_set[0]:
+def multiplier(
+    n_knots: int, knot_set: np.ndarray, k: int, knot_value: np.ndarray, s: float
+) -> float:
+    """Piecewise-linear multiplier of pattern ``k`` at 1-based set ``s``; flat outside the knots.
+
+    ``knot_set`` is [patterns, knots] (indexed here, not sliced: a view per set costs
+    reference counting).
+    """
+    if n_knots == 1 or s <= knot_set[k, 0]:
         return knot_value[0]
-    if s >= knot_set[n_knots - 1]:
+    if s >= knot_set[k, n_knots - 1]:
         return knot_value[n_knots - 1]
     for j in range(n_knots - 1):
-        x0 = knot_set[j]
-        x1 = knot_set[j + 1]
+        x0 = knot_set[k, j]
+        x1 = knot_set[k, j + 1]
         if x0 <= s < x1:
             return knot_value[j] + (knot_value[j + 1] - knot_value[j]) * (s - x0) / (x1 - x0)
     return knot_value[n_knots - 1]  # pragma: no cover
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, inline="always", error_model="numpy")
 def sample_baselines(
     cohort,
     k: int,
@@ -94,7 +100,7 @@ def sample_baselines(
         if is_drop:
             m = values[0] if s + 1 < drop_at else values[1]
         else:
-            m = multiplier(n, cohort.knot_set[k], values, float(s + 1))
+            m = multiplier(n, cohort.knot_set, k, values, float(s + 1))
         # The polar method yields normals in pairs: sets 2i and 2i+1 share one pair.
         if s % 2 == 0:
             state, z, z_next = next_normal_pair(state)

@@ -16,7 +16,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit, prange
+from numba import njit
 
 from physio_dsl.kernels.belief_math import (
     baseline_cdf,
@@ -24,7 +24,7 @@ from physio_dsl.kernels.belief_math import (
     counted_likelihood,
     heard_likelihood,
 )
-from physio_dsl.kernels.buffers import Cell, KernelModel, SetFacts, SetInput, SetLog
+from physio_dsl.kernels.buffers import Cell, SetFacts, SetInput, SetLog
 from physio_dsl.kernels.model import (
     Anchors,
     achieved_reps,
@@ -52,6 +52,7 @@ from ._model_hooks import (  # type: ignore[import-not-found]  # replaced by cod
     POLICY_HEURISTIC,
     POLICY_ORACLE,
     POLICY_RANDOM,
+    POLICY_TABLE,
     reward_terms,
 )
 
@@ -60,10 +61,13 @@ _LOG_FLOOR = 1e-300  # an observation no hypothesis explains is then ignored, no
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def outcome(model, anchors: Anchors, s: int, instructed: int, action: float, baseline: int, terms):
+def outcome(
+    model, anchors: Anchors, s: int, instructed: int, action: float, baseline: int, terms, row
+):
     """(achieved, PE, reward) of instructing ``instructed`` reps at set ``s`` (Eq. 1, PE, Eq. 2).
 
-    The unweighted reward terms go to ``terms``.
+    The unweighted reward terms go to ``terms[row]`` (a row index, not a view: a view made
+    per set costs reference counting in the hot loop).
     """
     achieved = achieved_reps(instructed, baseline)
     pe = pe_score(instructed, baseline, anchors)
@@ -78,7 +82,7 @@ def outcome(model, anchors: Anchors, s: int, instructed: int, action: float, bas
         model.session.n_sets,
         anchors.optimal,
     )
-    return achieved, pe, reward_terms(model.reward, facts, terms)
+    return achieved, pe, reward_terms(model.reward, facts, terms, row)
 
 
 @njit(cache=True, inline="always", error_model="numpy")
@@ -91,9 +95,8 @@ def play_set(model, anchors: Anchors, s: int, choice: SetInput, log: SetLog, rng
     perception error; the reward uses what truly happened.
     """
     baseline = log.baseline[s]
-    terms = log.terms[s]
     achieved, pe, reward = outcome(
-        model, anchors, s, choice.instructed, choice.action, baseline, terms
+        model, anchors, s, choice.instructed, choice.action, baseline, log.terms, s
     )
     if choice.achieved >= 0 or not np.isnan(choice.pe):
         if choice.achieved >= 0:
@@ -111,7 +114,7 @@ def play_set(model, anchors: Anchors, s: int, choice: SetInput, log: SetLog, rng
             model.session.n_sets,
             anchors.optimal,
         )
-        reward = reward_terms(model.reward, facts, terms)
+        reward = reward_terms(model.reward, facts, log.terms, s)
     asked = model.session.ask_pe[s] == 1
     rng, counted, heard = perceive(model.perception, rng, achieved, pe, asked)
     log.action[s] = choice.action_index
@@ -135,14 +138,14 @@ def state_code(model, tolerance: int, s: int, log: SetLog, last_pe: float) -> in
 
 @njit(cache=True, inline="always", error_model="numpy")
 def oracle_pick(model, anchors: Anchors, s: int, baseline: int, terms) -> int:
-    """The action of highest reward for the (hidden) true baseline reps."""
+    """The action of highest reward for the (hidden) true baseline reps (``terms``: [1, T])."""
     actions = model.actions
     goal = model.session.goal[s]
     best = 0
     best_value = -np.inf
     for a in range(actions.shape[0]):
         instructed = instructed_reps(goal, actions[a])
-        value = outcome(model, anchors, s, instructed, actions[a], baseline, terms)[2]
+        value = outcome(model, anchors, s, instructed, actions[a], baseline, terms, 0)[2]
         if value > best_value:
             best_value = value
             best = a
@@ -150,11 +153,13 @@ def oracle_pick(model, anchors: Anchors, s: int, baseline: int, terms) -> int:
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def run_episode(model, policy: int, q_table, cell: Cell, log: SetLog, values, multiplier):
+def run_episode(model, policy: int, q_table, cell: Cell, log: SetLog, values, multiplier, states):
     """Simulate one session into ``log``; return its reward.
 
-    ``values`` and ``multiplier`` are scratch buffers (knots, sets).
+    ``values`` and ``multiplier`` are scratch buffers (knots, sets). The state codes are
+    computed only when ``states`` is true or the policy reads them (a Q-table).
     """
+    states = states or policy == POLICY_TABLE
     cohort = model.cohort
     p = cell.patient
     sd = cohort.noise_sd[p] if cell.noise_sd < 0.0 else cell.noise_sd
@@ -167,14 +172,16 @@ def run_episode(model, policy: int, q_table, cell: Cell, log: SetLog, values, mu
     tolerance = cohort.tolerance[p]
     actions = model.actions
     n_actions = actions.shape[0]
-    scratch = log.terms[0].copy() if policy == POLICY_ORACLE else log.terms[0]
+    scratch = np.empty((1 if policy == POLICY_ORACLE else 0, log.terms.shape[-1]))
     zero = nearest_action(actions, 0.0)
     heuristic = zero
     last_pe = np.nan
     total = 0.0
     for s in range(model.session.n_sets):
-        state = state_code(model, tolerance, s, log, last_pe)
-        log.state[s] = state
+        state = 0
+        if states:
+            state = state_code(model, tolerance, s, log, last_pe)
+            log.state[s] = state
         if policy == POLICY_FIXED:
             a = zero
         elif policy == POLICY_RANDOM:
@@ -233,31 +240,18 @@ def _session_log(n_sets: int, n_terms: int) -> SetLog:
     )
 
 
-# numba's parallel lowering rebuilds each NamedTuple a prange body uses from the flat
-# function argument or constructor call that defined it; a nested one (KernelModel, or a
-# field read from it) it cannot find. So the parallel kernels take the model's parts as
-# their own arguments (``*KernelModel``), and these helpers rebuild the model per episode.
-@njit(cache=True, error_model="numpy")
-def _record_episode(
-    session, cohort, reward, state, perception, actions, policy, q_table, cells, log, e
-):
-    model = KernelModel(session, cohort, reward, state, perception, actions)
-    cell = Cell(
-        cells.patient[e], cells.pattern[e], cells.seed, np.uint64(cells.offset + e), cells.noise_sd
-    )
-    values = np.empty(cohort.knot_set.shape[1], dtype=np.float64)
-    multiplier = np.empty(session.n_sets, dtype=np.float64)
-    return run_episode(model, policy, q_table, cell, _row(log, e), values, multiplier)
+@njit(cache=True, nogil=True, error_model="numpy")
+def play_episodes(model, policy: int, q_table, cells, log: SetLog, lo: int, hi: int, out, records):
+    """Simulate sessions ``lo..hi-1`` of ``cells``; their rewards go to ``out``.
 
-
-@njit(cache=True, error_model="numpy")
-def _return_chunk(
-    session, cohort, reward, state, perception, actions, policy, q_table, cells, lo, hi, out
-):
-    model = KernelModel(session, cohort, reward, state, perception, actions)
-    values = np.empty(cohort.knot_set.shape[1], dtype=np.float64)
-    multiplier = np.empty(session.n_sets, dtype=np.float64)
-    log = _session_log(session.n_sets, reward.n_terms)
+    With ``records`` the [episodes, sets] ``log`` gets every set; without, ``log`` is one
+    scratch row [1, sets], reused (rewards only; state codes skipped unless a Q-table
+    needs them). Each episode seeds its own generators from (seed, offset + index), so
+    results do not depend on how episodes are split over threads; the GIL is released, so
+    the caller runs chunks on several threads (no parallel-loop compile: see docs/model.md).
+    """
+    values = np.empty(model.cohort.knot_set.shape[1], dtype=np.float64)
+    multiplier = np.empty(model.session.n_sets, dtype=np.float64)
     for e in range(lo, hi):
         cell = Cell(
             cells.patient[e],
@@ -266,51 +260,8 @@ def _return_chunk(
             np.uint64(cells.offset + e),
             cells.noise_sd,
         )
-        out[e] = run_episode(model, policy, q_table, cell, log, values, multiplier)
-
-
-@njit(cache=True, parallel=True, error_model="numpy")
-def simulate_records(
-    session, cohort, reward, state, perception, actions, policy: int, q_table, cells, log: SetLog
-):
-    """Simulate every session of ``cells`` into the [episodes, sets] ``log``; return rewards.
-
-    The first six arguments are a KernelModel's fields. Each episode seeds its own
-    generators from (seed, offset + index): results do not depend on the number of threads.
-    """
-    n = cells.patient.shape[0]
-    returns = np.empty(n, dtype=np.float64)
-    for e in prange(n):
-        returns[e] = _record_episode(
-            session, cohort, reward, state, perception, actions, policy, q_table, cells, log, e
-        )
-    return returns
-
-
-@njit(cache=True, parallel=True, error_model="numpy")
-def simulate_returns(
-    session, cohort, reward, state, perception, actions, policy: int, q_table, cells, n_chunks: int
-):
-    """Episode rewards only: one scratch log per chunk of episodes, reused."""
-    n = cells.patient.shape[0]
-    returns = np.empty(n, dtype=np.float64)
-    chunk = (n + n_chunks - 1) // n_chunks
-    for c in prange(n_chunks):
-        _return_chunk(
-            session,
-            cohort,
-            reward,
-            state,
-            perception,
-            actions,
-            policy,
-            q_table,
-            cells,
-            c * chunk,
-            min(n, (c + 1) * chunk),
-            returns,
-        )
-    return returns
+        row = _row(log, e if records else 0)
+        out[e] = run_episode(model, policy, q_table, cell, row, values, multiplier, records)
 
 
 # --- one session stepped from Python (SessionCore) -------------------------------------
@@ -342,8 +293,9 @@ def session_play(model, p: int, s: int, choice: SetInput, log: SetLog, rng: np.u
 
 @njit(cache=True, error_model="numpy")
 def session_outcome(model, p: int, s: int, instructed: int, action: float, baseline: int, terms):
-    """:func:`outcome` for patient ``p`` (a preview that changes nothing)."""
-    return outcome(model, patient_anchors(model.cohort, p), s, instructed, action, baseline, terms)
+    """:func:`outcome` for patient ``p`` (a preview that changes only ``terms[0]``)."""
+    anchors = patient_anchors(model.cohort, p)
+    return outcome(model, anchors, s, instructed, action, baseline, terms, 0)
 
 
 @njit(cache=True, error_model="numpy")
@@ -515,12 +467,12 @@ def belief_values(model, p: int, hyp, t: int, log: SetLog, out_posterior, out_va
         pred[jmax] += w * (1.0 - prev)
     actions = model.actions
     goal = model.session.goal[t]
-    terms = np.empty(max(model.reward.n_terms, 1), dtype=np.float64)
+    terms = np.empty((1, max(model.reward.n_terms, 1)), dtype=np.float64)
     for a in range(actions.shape[0]):
         ins = instructed_reps(goal, actions[a])
         value = 0.0
         for j in range(jmax + 1):
             if pred[j] < 1e-15:
                 continue
-            value += pred[j] * outcome(model, anchors, t, ins, actions[a], j, terms)[2]
+            value += pred[j] * outcome(model, anchors, t, ins, actions[a], j, terms, 0)[2]
         out_values[a] = value

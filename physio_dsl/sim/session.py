@@ -111,7 +111,7 @@ class SessionCore:
         self.t = 0
         self.outcomes: list[SetOutcome] = []
         self._heuristic = int(nearest_action(model.actions, 0.0))
-        self._terms = np.zeros(t, dtype=np.float64)
+        self._terms = np.zeros((1, t), dtype=np.float64)  # scratch row for previews
 
     # What happened so far, per set (views of the log the kernels fill).
     @property

@@ -7,6 +7,7 @@ from policy names to kernel codes.
 from __future__ import annotations
 
 from collections.abc import Iterator
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 from typing import Any
 
@@ -30,6 +31,7 @@ __all__ = [
 ]
 
 _NO_TABLE = np.zeros((1, 1), dtype=np.float64)
+_MIN_CHUNK = 256  # episodes: below this a thread costs more than it saves
 
 
 def cell_indices(
@@ -90,6 +92,40 @@ def _record_arrays(model: CompiledModel, n: int) -> dict[str, np.ndarray]:
     return out
 
 
+def _play(
+    model: CompiledModel,
+    code: int,
+    q_table: np.ndarray | None,
+    batch: Any,
+    log: dict[str, np.ndarray] | None,
+) -> np.ndarray:
+    """Run every episode of ``batch`` on the compiled kernels, split over threads.
+
+    ``log`` None keeps rewards only (each thread reuses a one-row scratch log).
+    """
+    import numba
+
+    kernels = model.kernels()
+    args = (kernel_model(model), code, q_table if q_table is not None else _NO_TABLE, batch)
+    n = int(batch.patient.shape[0])
+    returns = np.zeros(n, dtype=np.float64)
+    threads = max(1, min(int(numba.get_num_threads()), n // _MIN_CHUNK))
+
+    def run(lo: int, hi: int) -> None:
+        rows = set_log(log) if log is not None else set_log(_record_arrays(model, 1))
+        kernels.play_episodes(*args, rows, lo, hi, returns, log is not None)
+
+    if threads == 1:
+        run(0, n)
+        return returns
+    # The kernel releases the GIL: plain threads run the chunks in parallel, and every
+    # episode seeds itself, so the split does not change a single number.
+    bounds = np.linspace(0, n, threads + 1).astype(int)
+    with ThreadPoolExecutor(max_workers=threads) as pool:
+        list(pool.map(run, bounds[:-1], bounds[1:]))
+    return returns
+
+
 def simulate(
     model: CompiledModel,
     policy: str,
@@ -106,13 +142,8 @@ def simulate(
     """
     code = _policy_code(policy, q_table, model)
     out = _record_arrays(model, int(patient_idx.shape[0]))
-    returns = model.kernels().simulate_records(
-        *kernel_model(model),
-        code,
-        q_table if q_table is not None else _NO_TABLE,
-        cells(patient_idx, pattern_idx, seed, episode_offset, noise_sd),
-        set_log(out),
-    )
+    batch = cells(patient_idx, pattern_idx, seed, episode_offset, noise_sd)
+    returns = _play(model, code, q_table, batch, out)
     return SimulationResult(
         model=model,
         policy=policy,
@@ -135,16 +166,13 @@ def simulate_returns(
     q_table: np.ndarray | None = None,
     n_chunks: int = 64,
 ) -> np.ndarray:
-    """Episode rewards only (fast path for evaluation and benchmarks)."""
+    """Episode rewards only (fast path for evaluation and benchmarks).
+
+    ``n_chunks`` is kept for callers of the earlier interface; the split follows the
+    thread count.
+    """
     code = _policy_code(policy, q_table, model)
-    returns: np.ndarray = model.kernels().simulate_returns(
-        *kernel_model(model),
-        code,
-        q_table if q_table is not None else _NO_TABLE,
-        cells(patient_idx, pattern_idx, seed, 0, noise_sd),
-        int(n_chunks),
-    )
-    return returns
+    return _play(model, code, q_table, cells(patient_idx, pattern_idx, seed, 0, noise_sd), None)
 
 
 def _policy_code(policy: str, q_table: np.ndarray | None, model: CompiledModel) -> int:
