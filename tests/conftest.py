@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import os
 from pathlib import Path
 
 import pytest
@@ -9,6 +10,19 @@ import pytest
 ROOT = Path(__file__).resolve().parent.parent
 DATA = Path(__file__).resolve().parent / "data"
 PLANS = ROOT / "plans"
+
+
+@pytest.fixture(scope="session", autouse=True)
+def policy_store(tmp_path_factory):
+    """The policy store of the tests: a temporary folder, never the repository's."""
+    store = tmp_path_factory.mktemp("policy_store")
+    previous = os.environ.get("PHYSIO_POLICY_DIR")
+    os.environ["PHYSIO_POLICY_DIR"] = str(store)
+    yield store
+    if previous is None:
+        os.environ.pop("PHYSIO_POLICY_DIR", None)
+    else:
+        os.environ["PHYSIO_POLICY_DIR"] = previous
 
 
 @pytest.fixture(scope="session")

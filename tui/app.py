@@ -53,8 +53,8 @@ class SessionSpec:
     pattern: str | None = None
     policy: str | None = None
     seed: int = 0
-    # Where the policy picker looks for trained policies (None: the working folder and the
-    # plan's folder's parent; see physio_dsl.walkthrough.runner.trained_policies).
+    # The policy stores the picker lists trained policies from (None: the policy store and
+    # the plan's project's; see physio_dsl.agents.store.search_roots).
     policy_roots: tuple[Path, ...] | None = None
 
 
@@ -312,8 +312,8 @@ def make_app(
 ) -> PhysioApp:
     """The walkthrough app for ``plan``; with all of patient, pattern and policy given it
     opens on the session, otherwise on the pickers (the CLI and the tests both use this).
-    ``policy_roots``: where the policy picker looks for trained policies (default: the
-    working folder and the plan's folder's parent).
+    ``policy_roots``: the policy stores the picker lists trained policies from (default:
+    the policy store and the plan's project's, see :mod:`physio_dsl.agents.store`).
 
     Raises PhysioError (before any screen opens) for a bad plan, patient, pattern or policy.
     """

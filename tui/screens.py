@@ -19,6 +19,7 @@ from textual.widgets import Footer, Input, Label, OptionList
 from textual.widgets.option_list import Option
 
 from physio_dsl.agents.policies import BUILTIN_DESCRIPTIONS
+from physio_dsl.agents.store import locate
 from physio_dsl.errors import PhysioError
 from physio_dsl.loader import PlanBundle
 from physio_dsl.walkthrough.runner import trained_policies
@@ -45,11 +46,11 @@ class Choice:
 def policy_options(
     bundle: PlanBundle, given: str | None, roots: Sequence[Path] | None = None
 ) -> tuple[list[tuple[str, str, str]], str | None]:
-    """The policy list: built-ins, then the trained folders that fit the plan (found under
-    ``roots``, see :func:`~physio_dsl.walkthrough.runner.trained_policies`); and ``given`` as
-    its entry.
+    """The policy list: built-ins, then the trained policies that fit the plan (from the
+    policy stores ``roots``, see :func:`~physio_dsl.walkthrough.runner.trained_policies`);
+    and ``given`` (a folder or a stored policy's name) as its entry.
 
-    A ``given`` folder that is not listed comes first, so the command line's choice is kept.
+    A ``given`` policy that is not listed comes first, so the command line's choice is kept.
     """
     items = [(key, key, desc) for key, desc in BUILTIN_DESCRIPTIONS.items()]
     trained = [
@@ -58,7 +59,8 @@ def policy_options(
     ]
     items += trained
     if given and given not in BUILTIN_DESCRIPTIONS:
-        same = [key for key, _, _ in trained if Path(key).resolve() == Path(given).resolve()]
+        folder = locate(given) or Path(given)
+        same = [key for key, _, _ in trained if Path(key).resolve() == folder.resolve()]
         if same:
             given = same[0]
         else:

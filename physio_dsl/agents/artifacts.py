@@ -19,8 +19,8 @@ from ..atomic import write_folder_atomic
 from ..compile import CompiledModel
 from ..errors import PhysioError
 from ..schema.policy import ActionSpec, StateSpec
+from .base import Policy
 from .fingerprint import spec_differences, spec_fingerprint
-from .policies import Policy
 from .tabular import TablePolicy
 
 __all__ = [

@@ -8,7 +8,6 @@ ones), so evaluation takes the fast path; others are stepped from Python.
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Protocol, runtime_checkable
 
 import numpy as np
 
@@ -16,6 +15,9 @@ from ..compile import CompiledModel
 from ..errors import PhysioError
 from ..schema import ActionSpec, StateSpec
 from ..sim.session import SessionCore
+from .artifacts import artifact_specs, load_policy
+from .base import Policy
+from .store import locate, policy_root
 
 __all__ = [
     "policy_specs",
@@ -43,23 +45,6 @@ BUILTIN_DESCRIPTIONS: dict[str, str] = {
 # Built-ins the batch kernel runs itself, and those stepped from Python.
 KERNEL_BUILTINS: tuple[str, ...] = ("fixed", "random", "heuristic", "oracle")
 MODEL_BASED_BUILTINS: tuple[str, ...] = ("belief",)
-
-
-@runtime_checkable
-class Policy(Protocol):
-    """What every policy provides."""
-
-    name: str
-    kernel_name: str | None  # "fixed", "random", "heuristic", "oracle", "table" or None
-    q_table: np.ndarray | None
-
-    def act(self, core: SessionCore) -> int:
-        """The action index for ``core``'s current set."""
-        ...
-
-    def action_values(self, core: SessionCore) -> np.ndarray | None:
-        """Per-action values or probabilities for display, or None."""
-        ...
 
 
 class BuiltinPolicy:
@@ -91,21 +76,23 @@ class BuiltinPolicy:
 
 
 def policy_specs(name_or_path: str | Path) -> tuple[StateSpec | None, ActionSpec | None]:
-    """The state and action spec a policy needs: a trained folder's own, else the defaults.
+    """The state and action spec a policy needs: a trained policy's own, else the defaults.
 
     Compile the model with these before :func:`resolve_policy`, so that a policy trained on
     a richer state runs on the state it was trained with.
     """
     text = str(name_or_path)
-    if text in BUILTIN_DESCRIPTIONS or not Path(text).exists():
+    if text in BUILTIN_DESCRIPTIONS:
         return None, None
-    from .artifacts import artifact_specs
-
-    return artifact_specs(text)
+    folder = locate(text)
+    if folder is None:
+        return None, None
+    return artifact_specs(folder)
 
 
 def resolve_policy(name_or_path: str | Path, model: CompiledModel) -> Policy:
-    """A built-in policy by name, or a trained policy artifact folder by path."""
+    """A built-in policy by name, or a trained policy: its folder, or its config name in
+    the policy store (:mod:`physio_dsl.agents.store`; the newest of that name)."""
     text = str(name_or_path)
     if text in KERNEL_BUILTINS:
         return BuiltinPolicy(text)
@@ -113,14 +100,10 @@ def resolve_policy(name_or_path: str | Path, model: CompiledModel) -> Policy:
         from .belief import BeliefPolicy
 
         return BeliefPolicy(model)
-    path = Path(text)
-    if not path.exists():
+    folder = locate(text)
+    if folder is None:
         raise PhysioError(
-            f"'{text}' is neither a built-in policy ({', '.join(BUILTIN_DESCRIPTIONS)}) "
-            "nor an existing policy artifact folder"
+            f"'{text}' is neither a built-in policy ({', '.join(BUILTIN_DESCRIPTIONS)}), "
+            f"an existing policy folder nor a trained policy in {policy_root()}"
         )
-    try:
-        from .artifacts import load_policy
-    except ImportError as exc:  # pragma: no cover - agents ship with the package
-        raise PhysioError(f"cannot load trained policies: {exc}") from None
-    return load_policy(path, model)
+    return load_policy(folder, model)

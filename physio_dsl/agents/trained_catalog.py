@@ -1,5 +1,5 @@
-"""Which trained policy folders can run a plan's session (for pickers), and the model a
-walkthrough session runs on."""
+"""Which trained policies in the policy store can run a plan's session (for pickers), and
+the model a walkthrough session runs on."""
 
 from __future__ import annotations
 
@@ -12,8 +12,11 @@ from ..compile import CompiledModel, compile_model
 from ..errors import PhysioError
 from ..loader import PlanBundle
 from ..schema import ActionSpec, PatientProfile, PerformancePattern, StateSpec
+from .artifacts import artifact_specs, read_meta
+from .fingerprint import spec_differences, spec_fingerprint
+from .store import search_roots, stored_folders
 
-__all__ = ["POLICY_FOLDERS", "TrainedPolicy", "session_model", "trained_policies"]
+__all__ = ["TrainedPolicy", "session_model", "trained_policies"]
 
 
 @dataclass(frozen=True)
@@ -51,48 +54,31 @@ def session_model(
     )
 
 
-# Where trained policy folders live, under the working folder (and the plan's folder's parent).
-POLICY_FOLDERS: tuple[str, ...] = ("policies/trained", "reports/policies")
-
-
 def trained_policies(
     bundle: PlanBundle, roots: Sequence[str | Path] | None = None
 ) -> tuple[TrainedPolicy, ...]:
-    """Trained policy folders under ``ROOT/policies/trained/*/`` and ``ROOT/reports/policies/*/``
-    whose ``meta.json`` reads cleanly and whose state/action spec fits ``bundle``'s plan.
+    """Trained policy folders in the policy stores ``roots`` whose ``meta.json`` reads
+    cleanly and whose state/action spec fits ``bundle``'s plan, in folder-name order.
 
-    ``roots`` defaults to the working folder and the plan's folder's parent. Folders that
-    are corrupt, were trained for another session shape, or need a learner that is not
-    installed are skipped, never raised.
+    ``roots`` defaults to :func:`physio_dsl.agents.store.search_roots`: the policy store
+    and the store beside the plan's project. Folders that are corrupt, were trained for
+    another session shape, or need a learner that is not installed are skipped, never
+    raised.
     """
-    if roots is None:
-        roots = [Path.cwd(), bundle.path.resolve().parent.parent]
+    found_roots = search_roots(bundle.path) if roots is None else [Path(r) for r in roots]
     cwd = Path.cwd().resolve()
-    seen: set[Path] = set()
     found = []
-    for root in roots:
-        for sub in POLICY_FOLDERS:
-            try:
-                folders = sorted((Path(root) / sub).iterdir())
-            except OSError:  # no such folder, or not readable
-                continue
-            for folder in folders:
-                real = folder.resolve()
-                if folder.name.startswith(".") or real in seen or not folder.is_dir():
-                    continue
-                seen.add(real)
-                info = _fitting_policy(bundle, folder)
-                if info is not None:
-                    shown = real.relative_to(cwd) if real.is_relative_to(cwd) else real
-                    found.append(TrainedPolicy(shown, info[0], info[1]))
+    for folder in stored_folders(found_roots):
+        info = _fitting_policy(bundle, folder)
+        if info is not None:
+            real = folder.resolve()
+            shown = real.relative_to(cwd) if real.is_relative_to(cwd) else real
+            found.append(TrainedPolicy(shown, info[0], info[1]))
     return tuple(found)
 
 
 def _fitting_policy(bundle: PlanBundle, folder: Path) -> tuple[str, str] | None:
     """(name, algorithm) when ``folder`` is a readable policy that fits the plan, else None."""
-    from .artifacts import artifact_specs, read_meta
-    from .fingerprint import spec_differences, spec_fingerprint
-
     try:
         meta = read_meta(folder)
         state, actions = artifact_specs(folder)

@@ -23,9 +23,10 @@ from .choice import AlgorithmChoice, choose_algorithm
 from .fingerprint import config_hash, spec_fingerprint
 from .policies import Policy
 from .qlearning import train_q_learning
+from .store import policy_folder
 from .tabular import TablePolicy
 
-__all__ = ["TrainOutcome", "train_policy", "resolve_config", "package_versions"]
+__all__ = ["TrainOutcome", "train_policy", "resolve_config", "training_hash", "package_versions"]
 
 _VERSIONED = (
     "physio-dsl",
@@ -96,6 +97,15 @@ def resolve_config(
     return data
 
 
+def training_hash(problem: TrainingProblem, choice: AlgorithmChoice, steps: int, seed: int) -> str:
+    """The config hash of training ``problem`` with ``choice``, ``steps`` and ``seed``.
+
+    It leaves file locations out, so it is known before the policy's folder is chosen (and
+    names it, see :func:`physio_dsl.agents.store.policy_folder`).
+    """
+    return config_hash(resolve_config(problem, choice, steps, seed, Path.cwd()), problem)
+
+
 def _stderr(message: str) -> None:
     print(message, file=sys.stderr)
 
@@ -111,7 +121,8 @@ def train_policy(
     eval_freq: int | None = None,
     log: Callable[[str], None] = _stderr,
 ) -> TrainOutcome:
-    """Train ``config`` and write its policy folder (default ``policies/trained/<name>``).
+    """Train ``config`` and write its policy folder: ``out``, by default the policy store's
+    ``<name>-<config hash>`` (see :mod:`physio_dsl.agents.store`).
 
     ``steps`` and ``seed`` override the config's; the learner is the configured one or, for
     ``auto``, chosen by state-space size, and ``log`` is told which and why.
@@ -124,13 +135,14 @@ def train_policy(
     run_seed = cfg.train.seed if seed is None else int(seed)
     if steps is not None and steps < 1:
         raise PhysioError("--steps must be at least 1")
-    out_dir = Path(out) if out is not None else Path("policies") / "trained" / cfg.name
+    n = int(choice.settings.steps if steps is None else steps)
+    digest = training_hash(problem, choice, n, run_seed)
+    out_dir = Path(out) if out is not None else policy_folder(cfg.name, digest)
     extra: dict[str, Any] = {}
     q_table = None
     agent = None
     if choice.kind == "q_learning":
         assert isinstance(choice.settings, QLearningSettings)
-        n = int(choice.settings.steps if steps is None else steps)
         result = train_q_learning(model, choice.settings, run_seed, n)
         seconds, final = result.seconds, result.final_reward
         q_table = result.q_table
@@ -141,7 +153,6 @@ def train_policy(
         assert isinstance(choice.settings, PPOSettings)
         from .ppo import PPOPolicy, train_ppo
 
-        n = int(choice.settings.steps if steps is None else steps)
         ppo = train_ppo(problem, choice.settings, run_seed, n, progress, eval_freq)
         seconds, final = ppo.seconds, ppo.final_reward
         agent = ppo.model
@@ -156,7 +167,7 @@ def train_policy(
         "algorithm_configured": choice.configured,
         "algorithm_reason": choice.reason,
         "policy_file": Q_TABLE_FILE if choice.kind == "q_learning" else PPO_FILE,
-        "config_hash": config_hash(resolved, problem),
+        "config_hash": digest,
         "config_file": display_path(problem.config_path) if problem.config_path else None,
         "plan": display_path(problem.plan_path),
         "patients": list(model.patient_ids),

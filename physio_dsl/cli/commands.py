@@ -14,7 +14,10 @@ import typer
 from .app import app
 from .options import noise_sd_option, plan_argument, seed_option
 
-POLICY_HELP = "fixed, random, heuristic, oracle, belief, or a trained policy folder."
+POLICY_HELP = (
+    "fixed, random, heuristic, oracle, belief, a trained policy folder, or the config name of "
+    "a trained policy in the policy store (the newest)."
+)
 CATALOGUE_HELP = "Exercise catalogue YAML (default: the built-in one)."
 INTERPRETER_HELP = "offline (rules, no network) or llm."
 
@@ -87,7 +90,10 @@ def train(
     ),
     seed: int | None = seed_option("Training seed", "the config's train.seed"),
     out: Path | None = typer.Option(
-        None, "--out", help="Policy folder to write (default: policies/trained/<name>)."
+        None,
+        "--out",
+        help="Policy folder to write (default: the policy store's <name>-<config hash>, "
+        "in $PHYSIO_POLICY_DIR or policies/trained).",
     ),
     eval_freq: int | None = typer.Option(
         None, "--eval-freq", min=1, help="PPO only: evaluate every N timesteps while training."
@@ -148,16 +154,24 @@ def run(
         None, "--episodes", min=1, max=1_000_000, help="Override sessions per cell."
     ),
     force: bool = typer.Option(False, "--force", help="Retrain learned policies even if cached."),
+    policies: Path | None = typer.Option(
+        None,
+        "--policies",
+        help="Policy store to reuse and train learned policies in "
+        "(default: $PHYSIO_POLICY_DIR, else policies/trained).",
+    ),
 ) -> None:
     """Evaluate every plan's policies over its cohort and write DIR/<plan>/ reports.
 
-    Learned policies are trained once and cached by config hash under DIR/policies/.
+    Learned policies are trained once and kept in the policy store as <name>-<config hash>
+    (policies/trained/ unless --policies or $PHYSIO_POLICY_DIR say otherwise); a stored
+    policy whose config hash matches is reused.
     A broken plan is reported (file, line, message) and the others still complete;
     the exit code is 1 when any plan failed.
     """
     from . import run as impl
 
-    impl.run(plans, out, jobs, seed, episodes, force)
+    impl.run(plans, out, jobs, seed, episodes, force, policies)
 
 
 @app.command()

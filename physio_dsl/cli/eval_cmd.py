@@ -7,8 +7,7 @@ from typing import Any
 
 from rich.table import Table
 
-from ..agents.artifacts import artifact_specs
-from ..agents.policies import BUILTIN_DESCRIPTIONS
+from ..agents.policies import policy_specs
 from ..loader import load_plan
 from ..report.evaluation import evaluate_policy, plan_model
 from .console import console, print_json, say, styled
@@ -26,10 +25,8 @@ def evaluate(
     """Evaluate ``policy`` on every cell of ``plan``'s cohort and print the table."""
     bundle = load_plan(plan)
     ev = bundle.plan.evaluate
-    state = actions = None
-    if policy not in BUILTIN_DESCRIPTIONS and Path(policy).is_dir():
-        # A trained policy runs on the plan with the state and actions it was trained on.
-        state, actions = artifact_specs(policy)
+    # A trained policy runs on the plan with the state and actions it was trained on.
+    state, actions = policy_specs(policy)
     model = plan_model(bundle, state, actions, perception=not perception_off)
     result = evaluate_policy(
         model,

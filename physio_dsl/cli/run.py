@@ -37,8 +37,10 @@ def run(
     seed: int | None,
     episodes: int | None,
     force: bool,
+    policies: Path | None = None,
 ) -> None:
-    """Report every plan under ``out``; exit 1 when any plan failed."""
+    """Report every plan under ``out``, with learned policies from the store ``policies``
+    (default: the policy store); exit 1 when any plan failed."""
     n_jobs = jobs or (os.cpu_count() or 1)
     progress = Progress(
         TextColumn("{task.description}", markup=False),
@@ -70,7 +72,9 @@ def run(
         progress.console.print(styled(message))
 
     with progress:
-        result = run_batch(plans, out, n_jobs, seed, episodes, force, log, on_progress, on_done)
+        result = run_batch(
+            plans, out, n_jobs, seed, episodes, force, log, on_progress, on_done, policies
+        )
     for outcome in result.outcomes:
         for problem in outcome.problems:
             print(problem.format(), file=sys.stderr)

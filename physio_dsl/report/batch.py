@@ -100,8 +100,13 @@ def run_batch(
     log: Callable[[str], None] = print,
     on_progress: Callable[[str, str], None] = lambda plan, message: None,
     on_done: Callable[[PlanOutcome], None] = lambda outcome: None,
+    policies: Path | None = None,
 ) -> BatchResult:
-    """Validate, train (once per config), evaluate every plan and write its report."""
+    """Validate, train (once per config), evaluate every plan and write its report.
+
+    Learned policies come from, and are trained into, the policy store ``policies``
+    (default: :func:`physio_dsl.agents.store.policy_root`).
+    """
     from ..loader import load_plan
 
     outcomes = {str(p): PlanOutcome(plan=p) for p in plans}
@@ -133,7 +138,7 @@ def run_batch(
     failed_configs: dict[str, str] = {}
     for key, (config, plan) in needs.items():
         try:
-            learned[key] = cached_or_trained(config, plan, out / "policies", force, log)
+            learned[key] = cached_or_trained(config, plan, policies, force, log)
         except InvalidDocument as exc:
             failed_configs[key] = "; ".join(p.format() for p in exc.problems)
         except PhysioError as exc:

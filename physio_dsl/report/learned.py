@@ -1,6 +1,7 @@
-"""Trained policies for ``physio run``: reuse a cached artifact whose config hash matches,
-or train one. Artifacts live in ``<out>/policies/<name>-<hash>/`` and are shared by every
-plan that uses the same config and training cohort."""
+"""Trained policies for ``physio run``: reuse a stored policy whose config hash matches, or
+train one. Policies live in the policy store (:mod:`physio_dsl.agents.store`, by default
+``policies/trained/<name>-<hash>/``), shared by every plan and command that uses the same
+config and training cohort."""
 
 from __future__ import annotations
 
@@ -26,38 +27,38 @@ class LearnedPolicy:
     training_plan: Path
 
 
-def _expected(config: Path, plan: Path) -> tuple[str, str, str, int, int, Path]:
+def _expected(config: Path, plan: Path) -> tuple[str, str, str, Path]:
     from ..agents.choice import choose_algorithm
-    from ..agents.fingerprint import config_hash
-    from ..agents.training import resolve_config
+    from ..agents.training import training_hash
     from ..env.problem import build_problem
 
     problem = build_problem(config, plan)
     cfg = problem.config
     choice = choose_algorithm(cfg.algorithm, int(problem.model.state.n_states))
-    steps = int(choice.settings.steps)
-    seed = int(cfg.train.seed)
-    resolved = resolve_config(problem, choice, steps, seed, Path.cwd())
-    return cfg.name, config_hash(resolved, problem), choice.kind, steps, seed, problem.plan_path
+    digest = training_hash(problem, choice, int(choice.settings.steps), int(cfg.train.seed))
+    return cfg.name, digest, choice.kind, problem.plan_path
 
 
 def cached_or_trained(
     config: Path,
     plan_being_run: Path,
-    cache: Path,
+    cache: Path | None = None,
     force: bool = False,
     log: Callable[[str], None] = print,
     progress: bool = True,
 ) -> LearnedPolicy:
-    """The artifact for ``config``: trained on its ``train.plan``, or on the plan being run."""
+    """The policy for ``config`` (trained on its ``train.plan``, or on the plan being run)
+    from the store (``cache``, default :func:`~physio_dsl.agents.store.policy_root`),
+    trained and stored when missing, unreadable or ``force``."""
     from ..agents.artifacts import read_meta
+    from ..agents.store import policy_folder
     from ..agents.training import train_policy
     from ..loader import load_policy_config
 
     bundle = load_policy_config(config)
     plan = bundle.train_plan or plan_being_run
-    name, digest, algorithm, _, _, plan_path = _expected(config, plan)
-    folder = cache / f"{name}-{digest[:12]}"
+    name, digest, algorithm, plan_path = _expected(config, plan)
+    folder = policy_folder(name, digest, cache)
     if folder.is_dir() and not force:
         try:
             if read_meta(folder).get("config_hash") == digest:

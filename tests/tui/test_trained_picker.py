@@ -33,13 +33,13 @@ def _plan_copy(folder: Path, sets_per_block: int = 3) -> Path:
 
 @pytest.fixture(scope="module")
 def root(tmp_path_factory) -> Path:
-    """A working folder with a tiny trained policy and every kind of broken folder."""
+    """A working folder whose policy store (policies/trained) holds a tiny trained policy
+    and every kind of broken folder, and a second store (other_store) with a renamed copy."""
     base = tmp_path_factory.mktemp("work")
     trained = base / "policies" / "trained"
     tiny = trained / "tiny_q"
     train_policy(TINY, steps=3000, out=tiny, progress=False, log=lambda _: None)
-    # a second copy under reports/policies, renamed
-    copy = base / "reports" / "policies" / "tiny_copy"
+    copy = base / "other_store" / "tiny_copy"
     shutil.copytree(tiny, copy)
     meta = json.loads((copy / "meta.json").read_text())
     meta["name"] = "tiny_copy"
@@ -65,36 +65,45 @@ def _edit(folder: Path, change) -> None:  # type: ignore[no-untyped-def]
     (folder / "meta.json").write_text(json.dumps(meta))
 
 
+def _stores(root: Path) -> list[Path]:
+    return [root / "policies" / "trained", root / "other_store"]
+
+
 def test_lists_fitting_policies_and_skips_broken_ones(root, plan):
-    found = trained_policies(load_plan(plan), [root])
+    found = trained_policies(load_plan(plan), _stores(root))
     assert [(t.name, t.algorithm, t.algorithm_label) for t in found] == [
         ("tiny_q", "q_learning", "Q-learning"),
         ("tiny_copy", "q_learning", "Q-learning"),
     ]
     assert found[0].path.resolve() == (root / "policies" / "trained" / "tiny_q").resolve()
     # the same folder reached twice is listed once
-    assert len(trained_policies(load_plan(plan), [root, root])) == 2
+    assert len(trained_policies(load_plan(plan), _stores(root) * 2)) == 2
 
 
 def test_a_policy_for_another_session_shape_is_not_listed(root, tmp_path):
     other = load_plan(_plan_copy(tmp_path, sets_per_block=4))  # 24 sets: another set feature
     assert other.plan.n_sets == 24
-    assert trained_policies(other, [root]) == ()
+    assert trained_policies(other, _stores(root)) == ()
 
 
-def test_default_roots_are_the_working_folder_and_the_plans_parent(root, tmp_path, monkeypatch):
+def test_default_roots_are_the_policy_store_and_the_plans_project(root, tmp_path, monkeypatch):
     plan = _plan_copy(tmp_path / "proj" / "plans")
     shutil.copytree(root / "policies", tmp_path / "proj" / "policies")
     monkeypatch.chdir(root)
-    names = [t.name for t in trained_policies(load_plan(plan))]
-    # the working folder's two, then the plan's parent's tiny_q (a different folder)
-    assert names == ["tiny_q", "tiny_copy", "tiny_q"]
+    monkeypatch.delenv("PHYSIO_POLICY_DIR")
+    found = trained_policies(load_plan(plan))
+    # the store (policies/trained of the working folder), then the plan's project's store
+    assert [t.name for t in found] == ["tiny_q", "tiny_q"]
     # inside the working folder a policy is shown relative to it
-    assert str(trained_policies(load_plan(plan))[0].path) == "policies/trained/tiny_q"
+    assert str(found[0].path) == "policies/trained/tiny_q"
+    assert found[1].path == (tmp_path / "proj" / "policies" / "trained" / "tiny_q").resolve()
+    # PHYSIO_POLICY_DIR moves the store
+    monkeypatch.setenv("PHYSIO_POLICY_DIR", str(root / "other_store"))
+    assert [t.name for t in trained_policies(load_plan(plan))] == ["tiny_copy", "tiny_q"]
 
 
 def test_the_runner_plays_a_listed_policy(root, plan):
-    t = trained_policies(load_plan(plan), [root])[0]
+    t = trained_policies(load_plan(plan), _stores(root))[0]
     r = SessionRunner.from_plan(plan, "low_performer", "struggling_day", str(t.path), 1)
     assert r.policy.name == "tiny_q" and r.agent.values_kind == "value"
     r.step()
@@ -103,21 +112,21 @@ def test_the_runner_plays_a_listed_policy(root, plan):
 
 def test_policy_options_keep_a_given_folder(root, plan):
     bundle = load_plan(plan)
-    items, given = policy_options(bundle, None, [root])
+    items, given = policy_options(bundle, None, _stores(root))
     assert [k for k, _, _ in items][:5] == ["fixed", "random", "heuristic", "oracle", "belief"]
     assert [label for _, label, _ in items][5:] == ["tiny_q", "tiny_copy"]
     assert items[5][2].startswith("trained Q-learning · ") and given is None
     # a listed folder given on the command line is preselected, not listed twice
     tiny = str(root / "policies" / "trained" / "tiny_q")
-    items2, given2 = policy_options(bundle, tiny, [root])
+    items2, given2 = policy_options(bundle, tiny, _stores(root))
     assert items2 == items and given2 == items[5][0]
     # an unlisted one comes first
-    items3, given3 = policy_options(bundle, "elsewhere/p", [root])
+    items3, given3 = policy_options(bundle, "elsewhere/p", _stores(root))
     assert items3[0] == ("elsewhere/p", "elsewhere/p", "trained policy") and given3 == "elsewhere/p"
 
 
 async def test_picker_shows_and_starts_a_trained_policy(root, plan, tmp_path):
-    app = make_app(plan, animate=False, export_dir=tmp_path, policy_roots=[root])
+    app = make_app(plan, animate=False, export_dir=tmp_path, policy_roots=_stores(root))
     async with app.run_test(size=(120, 40)) as pilot:
         assert isinstance(app.screen, PickerScreen)
         text = screen_text(app)
