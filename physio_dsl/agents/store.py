@@ -110,7 +110,8 @@ def find_trained(name: str, roots: Iterable[Path | str] | None = None) -> Path |
     """The most recently trained policy folder whose config name is ``name``, or None."""
     best: tuple[str, float, Path] | None = None
     for folder in stored_folders(search_roots() if roots is None else roots):
-        if not folder.name.startswith(f"{name}-"):
+        # <name>-<hash>, or plain <name> (how physio train named folders before the store)
+        if folder.name != name and not folder.name.startswith(f"{name}-"):
             continue
         try:
             meta = read_meta(folder)

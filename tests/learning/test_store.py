@@ -75,10 +75,13 @@ def test_the_newest_folder_of_a_name_wins_and_broken_ones_are_skipped(tmp_path) 
     meta = json.loads((older / "meta.json").read_text())
     meta["created"] = "2000-01-01T00:00:00+00:00"
     (older / "meta.json").write_text(json.dumps(meta))
+    shutil.copytree(older, tmp_path / "tiny_q")  # a folder named as before the store
     shutil.copytree(trained, tmp_path / "tiny_q-broken")
     (tmp_path / "tiny_q-broken" / "meta.json").write_text("{")
     assert store.find_trained("tiny_q", [tmp_path]) == trained
     assert store.find_trained("nobody", [tmp_path]) is None
+    shutil.rmtree(trained)
+    assert store.find_trained("tiny_q", [tmp_path]) in (older, tmp_path / "tiny_q")
 
 
 def test_an_unknown_name_says_where_it_looked(tiny) -> None:
