@@ -30,10 +30,11 @@ from .model import (
 )
 from .rng import STREAM_PATIENT, STREAM_PERCEPTION, STREAM_POLICY, SplitMix
 
-__all__ = ["run_session", "ReferenceSessionEnv", "nearest_action"]
+__all__ = ["run_session", "ReferenceSessionEnv"]
 
 
-def nearest_action(actions: list[float], fraction: float) -> int:
+def _nearest(actions: list[float], fraction: float) -> int:
+    """Index of the adjustment closest to ``fraction`` (the first of equally close ones)."""
     best = 0
     for i, a in enumerate(actions):
         if abs(a - fraction) < abs(actions[best] - fraction) - 1e-12:
@@ -72,7 +73,7 @@ def run_session(
     counted: list[int] = [0] * n
     instructed: list[int] = [0] * n
     last_pe: float | None = None
-    heuristic = nearest_action(grid, 0.0)
+    heuristic = _nearest(grid, 0.0)
     out = []
     for s in range(n):
         goal = goals[s]
@@ -90,7 +91,7 @@ def run_session(
             return ins, ach, pe, r, terms
 
         if policy == "fixed":
-            a = nearest_action(grid, 0.0)
+            a = _nearest(grid, 0.0)
         elif policy == "random":
             a = policy_rng.index(len(grid))
         elif policy == "heuristic":
@@ -110,7 +111,7 @@ def run_session(
         if heard is not None:
             last_pe = heard
         if seen < ins:
-            heuristic = nearest_action(grid, seen / goal - 1.0)
+            heuristic = _nearest(grid, seen / goal - 1.0)
         elif heard is not None and heard >= 6.0:
             heuristic = max(heuristic - 1, 0)
         elif heard is not None and heard <= 2.0:
