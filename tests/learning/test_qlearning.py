@@ -11,6 +11,7 @@ from physio_dsl.kernels.schedules import epsilon_at, step_size
 from physio_dsl.schema import PolicyConfig
 from physio_dsl.schema.policy import QLearningSettings
 from physio_dsl.sim.simulate import cell_indices, simulate_returns
+from physio_dsl.twins.model import state_code
 from physio_dsl.twins.qlearning import q_learning
 
 from .naive import eq2_reward
@@ -62,13 +63,10 @@ def test_kernel_matches_python_twin(paper, lr, floor, gamma) -> None:
     np.testing.assert_allclose(fast.q_table, slow, rtol=0, atol=1e-12)
 
 
-def test_known_answer_tiny_plan(tiny) -> None:
-    """gamma 0 and noise 0: Q of the first state is exactly each action's Eq. 2 reward."""
-    model = tiny.model
-    result = train_q_learning(model, tiny.config.algorithm, seed=3)
-    q0 = result.q_table[int(result.visits[:, 0].argmax())]  # the one first-set state
+def _tiny_first_set_rewards(actions) -> list[float]:
+    """Eq. 2 of each action on the tiny plan's first set (goal 10, baseline always 7)."""
     expected = []
-    for a in model.actions:
+    for a in actions:
         ins = max(1, int(np.floor(10 * (1 + a) + 0.5 + 1e-9)))
         ach = 7 if ins >= 7 else ins
         d = ins - 7
@@ -79,12 +77,48 @@ def test_known_answer_tiny_plan(tiny) -> None:
         else:
             pe = 0.0 if -d >= 5 else 1.8 - 1.8 * (-d - 1) / 4
         expected.append(eq2_reward(ach, 7, pe))
+    return expected
+
+
+def test_known_answer_tiny_plan(tiny) -> None:
+    """gamma 0 and noise 0: Q of the first state is exactly each action's Eq. 2 reward."""
+    model = tiny.model
+    result = train_q_learning(model, tiny.config.algorithm, seed=3)
+    q0 = result.q_table[int(result.visits[:, 0].argmax())]  # the one first-set state
+    expected = _tiny_first_set_rewards(model.actions)
     np.testing.assert_allclose(q0, expected, atol=1e-12)
     best = int(np.argmax(expected))
     assert model.actions[best] == pytest.approx(-0.3)
     pi, ki = cell_indices(model, 10)
     returns = simulate_returns(model, "table", pi, ki, q_table=result.q_table)
     np.testing.assert_allclose(returns, 2.0)  # both sets at 7 reps: reward 1 each
+
+
+def test_twin_alone_knows_the_answer_on_the_tiny_plan(tiny) -> None:
+    """The twin checked without the kernel: the same known answer from its own table."""
+    cfg, algo = tiny.config, tiny.config.algorithm
+    q = q_learning(
+        tiny.plan.plan,
+        tiny.patients,
+        tiny.patterns,
+        tiny.reward,
+        steps=algo.steps,
+        gamma=algo.gamma,
+        learning_rate=None,
+        min_learning_rate=algo.min_learning_rate,
+        eps_start=algo.epsilon.start,
+        eps_end=algo.epsilon.end,
+        decay_fraction=algo.epsilon.decay_fraction,
+        seed=3,
+        state=cfg.state,
+        actions=cfg.actions,
+        noise_sd=cfg.train.noise_sd,
+    )
+    assert (len(q), len(q[0])) == (tiny.model.state.n_states, tiny.model.actions.shape[0])
+    tolerance = tiny.patients[0].tolerance
+    first = state_code(cfg.state, tiny.plan.plan, 0, tolerance, [0, 0], [0, 0], None)
+    expected = _tiny_first_set_rewards(tiny.model.actions)
+    np.testing.assert_allclose(q[first], expected, atol=1e-12)
 
 
 def test_same_seed_same_table_other_seed_differs(paper) -> None:
