@@ -1,12 +1,14 @@
-"""How a walkthrough presents a session: the robot's instruction, state features in words.
+"""How a walkthrough presents a session: set slots, the robot's instruction, features in words.
 
-:func:`set_instruction` is everything the robot does to instruct one set (voice, caption,
-animation, demonstration); :func:`feature_label` says what a state feature's code means.
+:func:`session_slots` is the session's structure (phase, block, set, goal, whether PE is
+asked); :func:`set_instruction` is everything the robot does to instruct one set (voice,
+caption, animation, demonstration); :func:`feature_label` says what a state feature's code
+means.
 """
 
 from __future__ import annotations
 
-from ..schema import EXERCISES, TOLERANCES
+from ..schema import EXERCISES, TOLERANCES, ExercisePlan
 from ..schema.policy import AvgRepsFeature, LastPEBandFeature
 from ..sim.records import action_string
 from .media import (
@@ -20,7 +22,27 @@ from .media import (
 )
 from .views import Instruction, SetSlot
 
-__all__ = ["set_instruction", "feature_label"]
+__all__ = ["session_slots", "set_instruction", "feature_label"]
+
+
+def session_slots(plan: ExercisePlan) -> tuple[SetSlot, ...]:
+    """Every set's place in the session, in order (the same rules the compiler follows)."""
+    asks = plan.asks_exertion()
+    slots = []
+    for s, (mode, exercise, block, in_block) in enumerate(plan.session_layout()):
+        slots.append(
+            SetSlot(
+                set_number=s + 1,
+                phase=plan.phases.index(mode) + 1,
+                mode=mode,
+                block=block + 1,
+                exercise=exercise,
+                set_in_block=in_block + 1,
+                goal_reps=plan.goal_per_set()[s],
+                asks_pe=asks[s],
+            )
+        )
+    return tuple(slots)
 
 
 def set_instruction(

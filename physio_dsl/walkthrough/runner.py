@@ -8,9 +8,9 @@ history, and what the robot perceived when the plan declares a perception error)
 writes the session log in the ``physio sim`` JSONL record format. It has no user-interface
 code: the Textual app in ``tui/`` only renders it and binds keys to it.
 
-The pieces it calls live by concept: :mod:`.presentation` (how a set is instructed and
-the agent's features worded), :mod:`.log` (the session log), :mod:`.cohort` (the patient
-and pattern, :func:`find_patient`, :func:`find_pattern`), :mod:`.media` and
+The pieces it calls live by concept: :mod:`.presentation` (each set's slot, how a set is
+instructed, the agent's features in words), :mod:`.log` (the session log), :mod:`.cohort`
+(the patient and pattern: :func:`find_patient`, :func:`find_pattern`), :mod:`.media` and
 :mod:`.roleplay`; :func:`trained_policies` lists the trained policy folders a session of a
 plan can use. Their public names are importable from here, as the app does.
 """
@@ -33,7 +33,7 @@ from ..sim.session import SessionCore, SetOutcome
 from .cohort import find_patient, find_pattern
 from .log import session_records, write_session_log
 from .media import BORG_CR10, QUESTIONS, animation_frames, borg_label, stable_pick
-from .presentation import feature_label, set_instruction
+from .presentation import feature_label, session_slots, set_instruction
 from .roleplay import exertion_from_answer, exertion_interpreter_available
 from .views import (
     AgentView,
@@ -93,7 +93,7 @@ class SessionRunner:
         self.model: CompiledModel = session_model(
             bundle, patients, patterns, self.state_spec, actions
         )
-        self._layout = _layout(bundle)
+        self._layout = session_slots(bundle.plan)
         self.policy_spec = policy
         self.baseline_revealed = False
         self._patient_index = len(patients) - 1
@@ -365,27 +365,6 @@ class SessionRunner:
     def export_jsonl(self, path: str | Path) -> Path:
         """Write the session log as JSON Lines, atomically (a reader never sees half a file)."""
         return write_session_log(self.records(), path)
-
-
-def _layout(bundle: PlanBundle) -> tuple[SetSlot, ...]:
-    """The session structure from the plan (the same rules the compiler follows)."""
-    plan = bundle.plan
-    asks = plan.asks_exertion()
-    slots = []
-    for s, (mode, exercise, block, in_block) in enumerate(plan.session_layout()):
-        slots.append(
-            SetSlot(
-                set_number=s + 1,
-                phase=plan.phases.index(mode) + 1,
-                mode=mode,
-                block=block + 1,
-                exercise=exercise,
-                set_in_block=in_block + 1,
-                goal_reps=plan.goal_per_set()[s],
-                asks_pe=asks[s],
-            )
-        )
-    return tuple(slots)
 
 
 def _reps(value: int, what: str, low: int) -> int:
