@@ -58,12 +58,6 @@ def compile_session(plan: ExercisePlan) -> SessionArrays:
     """The plan's session as per-set arrays."""
     layout = plan.session_layout()
     n_blocks = 2 * len(plan.blocks)
-    last_of_block = [s == plan.sets_per_block - 1 for _, _, _, s in layout]
-    ask = {
-        "after_set": [1] * len(layout),
-        "after_block": [int(last) for last in last_of_block],
-        "never": [0] * len(layout),
-    }[plan.feedback]
     return SessionArrays(
         n_sets=plan.n_sets,
         goal=np.array(plan.goal_per_set(), dtype=_i64),
@@ -73,7 +67,7 @@ def compile_session(plan: ExercisePlan) -> SessionArrays:
         exercise=np.array([EXERCISES.index(e) for _, e, _, _ in layout], dtype=_i64),
         block=np.array([b for _, _, b, _ in layout], dtype=_i64),
         set_in_block=np.array([s for _, _, _, s in layout], dtype=_i64),
-        ask_pe=np.array(ask, dtype=_i64),
+        ask_pe=np.array(plan.asks_exertion(), dtype=_i64),
         n_blocks=n_blocks,
         sets_per_block=plan.sets_per_block,
     )

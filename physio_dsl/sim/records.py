@@ -12,7 +12,7 @@ from __future__ import annotations
 import json
 from collections.abc import Iterable, Iterator, Mapping, Sequence
 from dataclasses import dataclass
-from typing import Any, Literal, Protocol
+from typing import Any, Literal
 
 import numpy as np
 
@@ -25,7 +25,8 @@ __all__ = [
     "COLUMNS",
     "TAIL_COLUMNS",
     "WALKTHROUGH_COLUMNS",
-    "SetArrays",
+    "SimulationResult",
+    "record_arrays",
     "action_string",
     "columns_for",
     "record",
@@ -210,13 +211,16 @@ def action_string(mode: str, exercise: str, set_in_block: int, reps: int) -> str
     return f"instruct-{mode}-{exercise}-set-{set_in_block}-reps-{reps}"
 
 
-class SetArrays(Protocol):
-    """Per-set arrays of a batch of sessions, [episodes, sets] (``SimulationResult``)."""
+@dataclass
+class SimulationResult:
+    """Per-set arrays of a batch of simulated sessions ([episodes, sets])."""
 
     model: CompiledModel
     policy: str
-    patient_idx: np.ndarray  # [episodes]
-    pattern_idx: np.ndarray  # [episodes]
+    seed: int
+    noise_sd: float | None
+    patient_idx: np.ndarray
+    pattern_idx: np.ndarray
     action: np.ndarray
     instructed: np.ndarray
     baseline: np.ndarray
@@ -226,11 +230,32 @@ class SetArrays(Protocol):
     reward: np.ndarray
     terms: np.ndarray  # [episodes, sets, terms]
     state: np.ndarray
-    observed: np.ndarray
-    reported: np.ndarray  # NaN when no score was heard
+    observed: np.ndarray  # reps the robot counted
+    reported: np.ndarray  # PE the robot heard; NaN when not asked or not understood
+    returns: np.ndarray
+
+    @property
+    def n_episodes(self) -> int:
+        """Number of simulated sessions."""
+        return int(self.patient_idx.shape[0])
+
+    def records(self) -> Iterator[dict[str, Any]]:
+        """One JSON-ready dict per set, in episode then set order."""
+        return set_records(self)
 
 
-def set_table(result: SetArrays) -> dict[str, np.ndarray]:
+def record_arrays(model: CompiledModel, n: int) -> dict[str, np.ndarray]:
+    """Zeroed per-set output arrays for ``n`` sessions (the SimulationResult fields)."""
+    s = model.session.n_sets
+    t = len(model.term_names)
+    ints = ("action", "instructed", "baseline", "achieved", "asked", "state", "observed")
+    out = {name: np.zeros((n, s), dtype=np.int64) for name in ints}
+    out.update({name: np.zeros((n, s), dtype=np.float64) for name in ("pe", "reward", "reported")})
+    out["terms"] = np.zeros((n, s, t), dtype=np.float64)
+    return out
+
+
+def set_table(result: SimulationResult) -> dict[str, np.ndarray]:
     """The records as columns (episode-major, one row per set), in column order."""
     m = result.model
     sess = m.session
@@ -303,7 +328,7 @@ def table_records(
         yield rec
 
 
-def set_records(result: SetArrays) -> Iterator[dict[str, Any]]:
+def set_records(result: SimulationResult) -> Iterator[dict[str, Any]]:
     """One JSON-ready dict per set, in episode then set order."""
     return table_records(set_table(result), columns_for(result.model.term_names))
 

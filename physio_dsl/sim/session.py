@@ -22,7 +22,8 @@ from ..kernels.model import instructed_reps
 from ..kernels.rng import STREAM_PERCEPTION, STREAM_POLICY, next_index, stream_state
 from ..kernels.rules import greedy_action, heuristic_next, nearest_action
 from ..schema import EXERCISES, MODES, TOLERANCES
-from .kernel_inputs import kernel_model
+from .kernel_inputs import kernel_model, set_log
+from .records import record_arrays
 
 __all__ = ["SetOutcome", "SessionCore"]
 
@@ -82,21 +83,9 @@ class SessionCore:
         n = model.session.n_sets
         sd = float(model.cohort.noise_sd[patient]) if noise_sd is None else float(noise_sd)
         self.noise_sd = sd
-        t = max(len(model.term_names), 1)
-        i64 = np.int64
-        self.log = SetLog(
-            action=np.zeros(n, dtype=i64),
-            instructed=np.zeros(n, dtype=i64),
-            baseline=np.zeros(n, dtype=i64),
-            achieved=np.zeros(n, dtype=i64),
-            pe=np.zeros(n, dtype=np.float64),
-            asked=np.zeros(n, dtype=i64),
-            reward=np.zeros(n, dtype=np.float64),
-            terms=np.zeros((n, t), dtype=np.float64),
-            state=np.zeros(n, dtype=i64),
-            observed=np.zeros(n, dtype=i64),
-            reported=np.full(n, np.nan, dtype=np.float64),
-        )
+        # One session's rows of the batch record arrays: the same columns, the same kernels.
+        self.log = SetLog(*(rows[0] for rows in set_log(record_arrays(model, 1))))
+        self.log.reported[:] = np.nan
         self.multiplier = np.zeros(n, dtype=np.float64)
         cell = Cell(patient, pattern, np.uint64(seed), np.uint64(episode), sd)
         self._kernels.session_start(self._model, cell, self.log, self.multiplier)
@@ -111,7 +100,7 @@ class SessionCore:
         self.t = 0
         self.outcomes: list[SetOutcome] = []
         self._heuristic = int(nearest_action(model.actions, 0.0))
-        self._terms = np.zeros((1, t), dtype=np.float64)  # scratch row for previews
+        self._terms = np.zeros((1, len(model.term_names)), dtype=np.float64)  # previews
 
     # What happened so far, per set (views of the log the kernels fill).
     @property

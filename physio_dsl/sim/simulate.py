@@ -6,9 +6,7 @@ from policy names to kernel codes.
 
 from __future__ import annotations
 
-from collections.abc import Iterator
 from concurrent.futures import ThreadPoolExecutor
-from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
@@ -17,7 +15,7 @@ from ..compile import CompiledModel
 from ..compile.tables import KERNEL_POLICIES, POLICY_CODES
 from ..errors import PhysioError
 from .kernel_inputs import cells, kernel_model, set_log
-from .records import action_string, records_to_jsonl, set_records
+from .records import SimulationResult, action_string, record_arrays, records_to_jsonl
 
 __all__ = [
     "KERNEL_POLICIES",
@@ -48,50 +46,6 @@ def cell_indices(
     return pi, ki
 
 
-@dataclass
-class SimulationResult:
-    """Per-set arrays of a batch of simulated sessions ([episodes, sets])."""
-
-    model: CompiledModel
-    policy: str
-    seed: int
-    noise_sd: float | None
-    patient_idx: np.ndarray
-    pattern_idx: np.ndarray
-    action: np.ndarray
-    instructed: np.ndarray
-    baseline: np.ndarray
-    achieved: np.ndarray
-    pe: np.ndarray
-    asked: np.ndarray
-    reward: np.ndarray
-    terms: np.ndarray  # [episodes, sets, terms]
-    state: np.ndarray
-    observed: np.ndarray  # reps the robot counted
-    reported: np.ndarray  # PE the robot heard; NaN when not asked or not understood
-    returns: np.ndarray
-
-    @property
-    def n_episodes(self) -> int:
-        """Number of simulated sessions."""
-        return int(self.patient_idx.shape[0])
-
-    def records(self) -> Iterator[dict[str, Any]]:
-        """One JSON-ready dict per set, in episode then set order (see :mod:`.records`)."""
-        return set_records(self)
-
-
-def _record_arrays(model: CompiledModel, n: int) -> dict[str, np.ndarray]:
-    """Zeroed per-set output arrays for ``n`` sessions (the SimulationResult fields)."""
-    s = model.session.n_sets
-    t = len(model.term_names)
-    ints = ("action", "instructed", "baseline", "achieved", "asked", "state", "observed")
-    out = {name: np.zeros((n, s), dtype=np.int64) for name in ints}
-    out.update({name: np.zeros((n, s), dtype=np.float64) for name in ("pe", "reward", "reported")})
-    out["terms"] = np.zeros((n, s, t), dtype=np.float64)
-    return out
-
-
 def _play(
     model: CompiledModel,
     code: int,
@@ -112,7 +66,7 @@ def _play(
     threads = max(1, min(int(numba.get_num_threads()), n // _MIN_CHUNK))
 
     def run(lo: int, hi: int) -> None:
-        rows = set_log(log) if log is not None else set_log(_record_arrays(model, 1))
+        rows = set_log(log) if log is not None else set_log(record_arrays(model, 1))
         kernels.play_episodes(*args, rows, lo, hi, returns, log is not None)
 
     if threads == 1:
@@ -141,7 +95,7 @@ def simulate(
     ``policy`` is a built-in name, or ``"table"`` with a Q-table of shape [states, actions].
     """
     code = _policy_code(policy, q_table, model)
-    out = _record_arrays(model, int(patient_idx.shape[0]))
+    out = record_arrays(model, int(patient_idx.shape[0]))
     batch = cells(patient_idx, pattern_idx, seed, episode_offset, noise_sd)
     returns = _play(model, code, q_table, batch, out)
     return SimulationResult(
@@ -164,13 +118,8 @@ def simulate_returns(
     seed: int = 0,
     noise_sd: float | None = None,
     q_table: np.ndarray | None = None,
-    n_chunks: int = 64,
 ) -> np.ndarray:
-    """Episode rewards only (fast path for evaluation and benchmarks).
-
-    ``n_chunks`` is kept for callers of the earlier interface; the split follows the
-    thread count.
-    """
+    """Episode rewards only (fast path for evaluation and benchmarks)."""
     code = _policy_code(policy, q_table, model)
     return _play(model, code, q_table, cells(patient_idx, pattern_idx, seed, 0, noise_sd), None)
 
@@ -213,7 +162,7 @@ def simulate_policy(
 
     n = int(patient_idx.shape[0])
     s = model.session.n_sets
-    arrays = _record_arrays(model, n)
+    arrays = record_arrays(model, n)
     cores = [
         SessionCore(model, int(patient_idx[e]), int(pattern_idx[e]), seed, e, noise_sd)
         for e in range(n)
