@@ -2,6 +2,11 @@
 
 ``gymnasium.make("physio_dsl/PhysioSession-v0")`` then gives the paper's setup (plan
 ``plans/paper_uniform_10.yaml``, its cohort, the paper's state, actions and Eq. 2 reward).
+
+What the environment is built from lives here too, below the agents that learn in it:
+the training problem (:mod:`.problem`, a policy config resolved against a plan and cohort,
+compiled), where the shipped content is (:mod:`.shipped`) and how a state code is shown to
+an agent (:mod:`.observation`).
 """
 
 from __future__ import annotations
