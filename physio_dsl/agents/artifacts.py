@@ -143,7 +143,7 @@ def _load_q_table(folder: Path, meta: dict[str, Any]) -> np.ndarray:
 
 
 def _load_ppo(folder: Path, meta: dict[str, Any], model: CompiledModel) -> Policy:
-    from .observation import OBSERVATION_KINDS
+    from ..env.observation import OBSERVATION_KINDS
     from .ppo import PPOPolicy
 
     file = folder / PPO_FILE
