@@ -187,7 +187,7 @@ def bench(
         True, "--train/--no-train", help="Also time Q-learning against PPO (needs torch)."
     ),
 ) -> None:
-    """Kernel vs pure-Python gymnasium twin, JIT times, and Q-learning vs PPO throughput."""
+    """Simulator speed against a plain Python env and a plain numba kernel, JIT times, learners."""
     from . import bench as impl
 
     impl.bench(plan, seconds, json_out, train)
