@@ -31,6 +31,7 @@ __all__ = [
     "achieved_reps",
     "pe_score",
     "reward_terms",
+    "set_outcome",
     "baselines",
     "state_code",
     "feature_card",
@@ -118,6 +119,35 @@ def reward_terms(
             )
     total = sum(t.weight * v for t, v in zip(reward.terms, values, strict=True))
     return min(max(total, reward.clip[0]), reward.clip[1]), values
+
+
+def set_outcome(
+    reward: RewardSpec,
+    patient: PatientProfile,
+    goal: int,
+    baseline: int,
+    action: float,
+    set_number: int,
+    n_sets: int,
+) -> tuple[int, int, float, float, list[float]]:
+    """One set under adjustment ``action``: (instructed reps, achieved reps, true PE,
+    clipped reward, raw reward terms), in the order the kernels compute them."""
+    instructed = instructed_reps(goal, action)
+    achieved = achieved_reps(instructed, baseline)
+    pe = pe_score(instructed, baseline, patient)
+    r, terms = reward_terms(
+        reward,
+        achieved,
+        baseline,
+        instructed,
+        goal,
+        pe,
+        action,
+        set_number,
+        n_sets,
+        patient.pe.optimal,
+    )
+    return instructed, achieved, pe, r, terms
 
 
 def _draw(value: float | Range, rng: SplitMix) -> float:

@@ -26,17 +26,7 @@ from ..schema import ExercisePlan, PatientProfile, PerformancePattern
 from ..schema.policy import ActionSpec, StateSpec
 from ..schema.reward import RewardSpec
 from ..schema.sensing import PerceptionSpec
-from .model import (
-    achieved_reps,
-    baselines,
-    instructed_reps,
-    n_states,
-    pe_asked,
-    pe_score,
-    perceive,
-    reward_terms,
-    state_code,
-)
+from .model import baselines, n_states, pe_asked, perceive, set_outcome, state_code
 from .rng import STREAM_PATIENT, STREAM_PERCEPTION, STREAM_TRAIN, SplitMix
 
 __all__ = ["q_learning"]
@@ -103,12 +93,8 @@ def q_learning(
             explore = rng.uniform() < eps
             # Explore: a second draw picks the action; exploit: the first maximum.
             a = rng.index(n_actions) if explore else q[code].index(max(q[code]))
-            goal = goals[s]
-            ins = instructed_reps(goal, grid[a])
-            ach = achieved_reps(ins, base[s])
-            pe = pe_score(ins, base[s], patient)
-            r, _ = reward_terms(
-                reward, ach, base[s], ins, goal, pe, grid[a], s + 1, n_sets, patient.pe.optimal
+            ins, ach, pe, r, _ = set_outcome(
+                reward, patient, goals[s], base[s], grid[a], s + 1, n_sets
             )
             seen, heard = perceive(perception, sense, ach, pe, pe_asked(plan, s))
             instructed[s], counted[s] = ins, seen

@@ -23,6 +23,7 @@ from .model import (
     pe_score,
     perceive,
     reward_terms,
+    set_outcome,
     state_code,
 )
 from .rng import SplitMix
@@ -34,6 +35,7 @@ __all__ = [
     "achieved_reps",
     "pe_score",
     "reward_terms",
+    "set_outcome",
     "eval_expression",
     "baselines",
     "state_code",

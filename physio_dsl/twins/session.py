@@ -17,17 +17,7 @@ from ..schema import ExercisePlan, PatientProfile, PerformancePattern
 from ..schema.policy import ActionSpec, StateSpec
 from ..schema.reward import RewardSpec
 from ..schema.sensing import PerceptionSpec
-from .model import (
-    achieved_reps,
-    baselines,
-    instructed_reps,
-    n_states,
-    pe_asked,
-    pe_score,
-    perceive,
-    reward_terms,
-    state_code,
-)
+from .model import baselines, n_states, pe_asked, perceive, set_outcome, state_code
 from .rng import STREAM_PATIENT, STREAM_PERCEPTION, STREAM_POLICY, SplitMix
 
 __all__ = ["run_session", "ReferenceSessionEnv"]
@@ -78,18 +68,6 @@ def run_session(
     for s in range(n):
         goal = goals[s]
         code = state_code(state, plan, s, patient.tolerance, counted, instructed, last_pe)
-
-        def outcome(
-            a: float, s: int = s, goal: int = goal
-        ) -> tuple[int, int, float, float, list[float]]:
-            ins = instructed_reps(goal, a)
-            ach = achieved_reps(ins, base[s])
-            pe = pe_score(ins, base[s], patient)
-            r, terms = reward_terms(
-                reward, ach, base[s], ins, goal, pe, a, s + 1, n, patient.pe.optimal
-            )
-            return ins, ach, pe, r, terms
-
         if policy == "fixed":
             a = _nearest(grid, 0.0)
         elif policy == "random":
@@ -97,14 +75,14 @@ def run_session(
         elif policy == "heuristic":
             a = heuristic
         elif policy == "oracle":
-            scores = [outcome(x)[3] for x in grid]
+            scores = [set_outcome(reward, patient, goal, base[s], x, s + 1, n)[3] for x in grid]
             a = scores.index(max(scores))
         elif policy == "table":
             row = list(q_table[code])
             a = row.index(max(row))
         else:
             raise ValueError(policy)
-        ins, ach, pe, r, terms = outcome(grid[a])
+        ins, ach, pe, r, terms = set_outcome(reward, patient, goal, base[s], grid[a], s + 1, n)
         asked = pe_asked(plan, s)
         seen, heard = perceive(perception, sense_rng, ach, pe, asked)
         instructed[s], counted[s] = ins, seen
@@ -211,21 +189,14 @@ class ReferenceSessionEnv(gym.Env):  # type: ignore[type-arg]
 
     def step(self, action: int) -> tuple[int, float, bool, bool, dict[str, Any]]:
         s = self.t
-        goal = self.goals[s]
-        ins = instructed_reps(goal, self.grid[int(action)])
-        ach = achieved_reps(ins, self.base[s])
-        pe = pe_score(ins, self.base[s], self.patient)
-        r, _ = reward_terms(
+        ins, ach, pe, r, _ = set_outcome(
             self.reward_spec,
-            ach,
+            self.patient,
+            self.goals[s],
             self.base[s],
-            ins,
-            goal,
-            pe,
             self.grid[int(action)],
             s + 1,
             self.plan.n_sets,
-            self.patient.pe.optimal,
         )
         self.instructed[s], self.achieved[s] = ins, ach
         if pe_asked(self.plan, s):
