@@ -8,6 +8,7 @@ from typing import Any
 
 from ..errors import InvalidDocument, Problem
 from ..schema import BUILTIN_POLICIES, PatientProfile, PerformancePattern, RewardSpec
+from ..schema.common import repeated
 from .documents import Loaded, display_path, document_kind, load_document
 from .yaml_source import Loc, SourceDoc, read_yaml
 
@@ -82,7 +83,7 @@ class Resolver:
 
     def _unique_ids(self, loc: Loc, loaded: list[Loaded[Any]]) -> None:
         ids = [getattr(item.model, "id", None) for item in loaded]
-        dupes = sorted({i for i in ids if i is not None and ids.count(i) > 1})
+        dupes = repeated(ids)
         if dupes:
             self._here(loc, f"the same id is declared twice: {', '.join(dupes)}")
 

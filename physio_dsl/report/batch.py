@@ -16,6 +16,7 @@ from pathlib import Path
 from typing import Any
 
 from ..errors import InvalidDocument, PhysioError, Problem
+from ..schema.common import repeated
 from .learned import LearnedPolicy, cached_or_trained
 
 __all__ = ["PlanOutcome", "BatchResult", "run_batch"]
@@ -128,7 +129,7 @@ def run_batch(
             if ref.path is not None:
                 needs.setdefault(str(ref.path.resolve()), (ref.path, path))
     names = [outcomes[str(p)].name for p in valid]
-    for name in {n for n in names if names.count(n) > 1}:
+    for name in repeated(names):
         for p in valid:
             if outcomes[str(p)].name == name:
                 outcomes[str(p)].error = f"another plan in this run is also named '{name}'"

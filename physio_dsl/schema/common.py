@@ -6,9 +6,17 @@ import ast
 import difflib
 import inspect
 import sys
+from collections.abc import Iterable
 from typing import Annotated, Any, Literal
 
-from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
+from pydantic import (
+    AfterValidator,
+    BaseModel,
+    ConfigDict,
+    Field,
+    ValidationError,
+    model_validator,
+)
 from pydantic_core import InitErrorDetails, PydanticCustomError
 
 __all__ = [
@@ -21,6 +29,8 @@ __all__ = [
     "ToleranceId",
     "Slug",
     "StrictModel",
+    "repeated",
+    "unique_by",
 ]
 
 # Order matters: these tuples define the integer codes the compiler hands to the kernels.
@@ -47,6 +57,29 @@ Slug = Annotated[
         description="Lower-case identifier: letters, digits and underscores, from a letter.",
     ),
 ]
+
+
+def repeated(names: Iterable[str | None]) -> list[str]:
+    """The names that occur more than once, sorted (``None`` is no name and never counts)."""
+    seen: set[str] = set()
+    again: set[str] = set()
+    for name in names:
+        if name is not None:
+            (again if name in seen else seen).add(name)
+    return sorted(again)
+
+
+def unique_by(attr: str, message: str) -> AfterValidator:
+    """Validator of a list field whose items must differ in ``attr``: the error is
+    ``message`` and the repeated values (``Annotated[list[X], unique_by(...)]``)."""
+
+    def check(items: list[Any]) -> list[Any]:
+        dupes = repeated(getattr(item, attr) for item in items)
+        if dupes:
+            raise ValueError(f"{message}, repeated: {', '.join(dupes)}")
+        return items
+
+    return AfterValidator(check)
 
 
 def _field_names(model: type[BaseModel]) -> list[str]:

@@ -6,7 +6,7 @@ from typing import Annotated, Literal
 
 from pydantic import Field, field_validator, model_validator
 
-from .common import Slug, StrictModel
+from .common import Slug, StrictModel, unique_by
 from .reward import RewardSpec
 from .sensing import PerceptionSpec
 
@@ -158,17 +158,10 @@ def _paper_features() -> list[StateFeature]:
 class StateSpec(StrictModel):
     """The state the agent observes: a product of discrete features."""
 
-    features: list[StateFeature] = Field(default_factory=_paper_features, min_length=1)
+    features: Annotated[list[StateFeature], unique_by("kind", "each feature may appear once")] = (
+        Field(default_factory=_paper_features, min_length=1)
+    )
     """Features in order (the paper: set, tolerance, avg_reps = 18 x 3 x 12 = 648 states)."""
-
-    @field_validator("features")
-    @classmethod
-    def _unique(cls, features: list[StateFeature]) -> list[StateFeature]:
-        kinds = [f.kind for f in features]
-        dupes = sorted({k for k in kinds if kinds.count(k) > 1})
-        if dupes:
-            raise ValueError(f"each feature may appear once, repeated: {', '.join(dupes)}")
-        return features
 
 
 class ActionSpec(StrictModel):

@@ -10,7 +10,7 @@ from typing import Annotated, Literal
 
 from pydantic import Field, field_validator, model_validator
 
-from .common import Slug, StrictModel
+from .common import Slug, StrictModel, unique_by
 from .expression import ExpressionError, compile_expression
 
 __all__ = [
@@ -132,19 +132,12 @@ class RewardSpec(StrictModel):
     """Identifier used in reports."""
     description: str = Field(default="", max_length=2000)
     """What this reward encourages, in plain words."""
-    terms: list[RewardTerm] = Field(min_length=1, max_length=16)
+    terms: Annotated[list[RewardTerm], unique_by("name", "reward term names must be unique")] = (
+        Field(min_length=1, max_length=16)
+    )
     """The weighted terms; each is logged per set."""
     clip: tuple[float, float] = (-1.0, 1.0)
     """The sum is clipped to this range (paper: normalised to [-1, 1])."""
-
-    @field_validator("terms")
-    @classmethod
-    def _unique_names(cls, terms: list[RewardTerm]) -> list[RewardTerm]:
-        names = [t.name for t in terms]
-        dupes = sorted({n for n in names if names.count(n) > 1})
-        if dupes:
-            raise ValueError(f"reward term names must be unique, repeated: {', '.join(dupes)}")
-        return terms
 
     @field_validator("clip")
     @classmethod
