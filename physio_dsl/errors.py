@@ -6,7 +6,7 @@ A :class:`Problem` is one user-facing complaint about one place in one file; it 
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import asdict, dataclass, field
 
 __all__ = ["PhysioError", "Problem", "InvalidDocument"]
 
@@ -27,13 +27,7 @@ class Problem:
 
     def to_json(self) -> dict[str, object]:
         """Return a JSON-ready dict with the same fields."""
-        return {
-            "file": self.file,
-            "line": self.line,
-            "col": self.col,
-            "loc": self.loc,
-            "message": self.message,
-        }
+        return asdict(self)
 
 
 class PhysioError(Exception):

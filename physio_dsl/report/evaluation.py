@@ -35,7 +35,16 @@ __all__ = [
 
 
 @dataclass(frozen=True)
-class CellResult:
+class _Averages:
+    """A row of the paper's measures; its JSON is its fields in the order declared."""
+
+    def to_json(self) -> dict[str, Any]:
+        """JSON-ready dict (field order as declared)."""
+        return asdict(self)
+
+
+@dataclass(frozen=True)
+class CellResult(_Averages):
     """Averages over the episodes of one (patient, pattern) cell."""
 
     patient: str
@@ -46,13 +55,9 @@ class CellResult:
     mean_instructed_minus_baseline: float
     mean_pe: float
 
-    def to_json(self) -> dict[str, Any]:
-        """JSON-ready dict (field order as declared)."""
-        return asdict(self)
-
 
 @dataclass(frozen=True)
-class GroupResult:
+class GroupResult(_Averages):
     """Averages over every episode of one tolerance group."""
 
     tolerance: str
@@ -60,10 +65,6 @@ class GroupResult:
     mean_episode_reward: float
     mean_instructed_minus_baseline: float
     mean_pe: float
-
-    def to_json(self) -> dict[str, Any]:
-        """JSON-ready dict (field order as declared)."""
-        return asdict(self)
 
 
 @dataclass(frozen=True)

@@ -10,6 +10,11 @@ from ..atomic import write_bytes_atomic
 __all__ = ["pattern_figure", "reward_figure"]
 
 _COLOURS = {"low": "#d62728", "average": "#1f77b4", "high": "#2ca02c"}
+# Instructed reps solid with markers, baseline reps dashed (the paper's per-pattern plots).
+_REPS_STYLES: dict[str, dict[str, Any]] = {
+    "instructed": {"marker": "o", "markersize": 3},
+    "baseline": {"linestyle": "--", "linewidth": 1},
+}
 
 
 def _pyplot() -> Any:
@@ -39,22 +44,8 @@ def pattern_figure(
     top.step(sets, goal, where="mid", color="#999999", linewidth=1, label="goal reps")
     for tol, data in curves.items():
         colour = _COLOURS.get(tol, "black")
-        top.plot(
-            sets,
-            data["instructed"],
-            color=colour,
-            marker="o",
-            markersize=3,
-            label=f"{tol}: instructed",
-        )
-        top.plot(
-            sets,
-            data["baseline"],
-            color=colour,
-            linestyle="--",
-            linewidth=1,
-            label=f"{tol}: baseline",
-        )
+        for reps, style in _REPS_STYLES.items():
+            top.plot(sets, data[reps], color=colour, label=f"{tol}: {reps}", **style)
         bottom.plot(sets, data["pe"], color=colour, marker="o", markersize=3, label=tol)
     top.set_ylabel("reps (mean)")
     top.set_title(title)

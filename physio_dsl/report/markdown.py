@@ -346,26 +346,19 @@ def report_markdown(summary: dict[str, Any]) -> str:
         *_elsewhere_note(summary),
         "![reward per policy and cell](figures/reward_by_cell.png)",
         "",
-    ]
-    if "paper_comparison" in summary:
-        lines += _comparison(summary)
-    lines += ["## By patient group and daily pattern", ""]
-    lines += [
+        *(_comparison(summary) if "paper_comparison" in summary else []),
+        "## By patient group and daily pattern",
+        "",
         "Instructed − baseline: positive means the robot asked for more reps than the patient",
         "could do that day (over-exertion); negative means it held back.",
         "",
-    ]
-    for p in summary["policies"]:
-        lines += _cell_tables(p)
-    lines += ["## Figures", ""]
-    lines += [
+        *(line for p in summary["policies"] for line in _cell_tables(p)),
+        "## Figures",
+        "",
         "For each policy and pattern: instructed (solid) and baseline (dashed) reps per set,",
         "and perceived exertion per set, averaged per tolerance group.",
         "",
-    ]
-    for fig in summary["figures"]:
-        lines.append(f"![{fig['policy']} · {fig['pattern']}]({fig['file']})")
-    lines += [
+        *(f"![{fig['policy']} · {fig['pattern']}]({fig['file']})" for fig in summary["figures"]),
         "",
         "## Files",
         "",
