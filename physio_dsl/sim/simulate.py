@@ -175,22 +175,14 @@ def simulate_policy(
     # them in one call per set; the reward sum runs in the kernel's order, set by set.
     batch = getattr(policy, "act_batch", None)
     returns = np.zeros(n, dtype=np.float64)
-    for j in range(s):
+    for _ in range(s):
         chosen = batch(cores) if batch is not None else [policy.act(c) for c in cores]
         for e, core in enumerate(cores):
-            out = core.step(int(chosen[e]))
-            arrays["action"][e, j] = out.action_index
-            arrays["instructed"][e, j] = out.instructed_reps
-            arrays["baseline"][e, j] = out.baseline_reps
-            arrays["achieved"][e, j] = out.achieved_reps
-            arrays["pe"][e, j] = out.pe_score
-            arrays["asked"][e, j] = int(out.pe_asked)
-            arrays["reward"][e, j] = out.reward
-            arrays["terms"][e, j] = [out.terms[name] for name in model.term_names]
-            arrays["state"][e, j] = out.state
-            arrays["observed"][e, j] = out.observed_reps
-            arrays["reported"][e, j] = np.nan if out.reported_pe is None else out.reported_pe
-            returns[e] += out.reward
+            returns[e] += core.step(int(chosen[e])).reward
+    # Each core's log holds its session's rows in the batch record columns.
+    for e, core in enumerate(cores):
+        for name, rows in zip(core.log._fields, core.log, strict=True):
+            arrays[name][e] = rows
     return SimulationResult(
         model=model,
         policy=policy.name,
