@@ -118,3 +118,13 @@ def test_the_cache_folder_follows_the_environment(monkeypatch, tmp_path):
     monkeypatch.delenv(CACHE_ENV)
     monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path / "xdg"))
     assert kernel_cache_dir() == tmp_path / "xdg" / "physio" / "kernels"
+
+
+def test_a_changed_kernel_source_names_a_new_module(monkeypatch):
+    # numba's cache does not see changes in the functions a module inlines: the name must.
+    from physio_dsl.compile import codegen
+
+    source = reward_program(paper_reward()).source
+    before = load_kernels(source).__name__
+    monkeypatch.setattr(codegen, "_building_blocks", lambda: "another kernels/model.py")
+    assert load_kernels(source).__name__ != before

@@ -15,6 +15,7 @@ which does.
 
 from __future__ import annotations
 
+import functools
 import hashlib
 import importlib.util
 import os
@@ -158,6 +159,22 @@ def _template() -> str:
     return resources.files("physio_dsl.kernels").joinpath("session_template.py").read_text()
 
 
+@functools.cache
+def _building_blocks() -> str:
+    """A digest of every kernel source file the generated module inlines.
+
+    numba's cache checks only the generated file's own stamp, not the functions it inlines
+    from ``physio_dsl.kernels``; naming the file by them too means a changed building
+    block can never run from stale machine code.
+    """
+    digest = hashlib.sha256()
+    folder = resources.files("physio_dsl.kernels")
+    for entry in sorted(folder.iterdir(), key=lambda e: e.name):
+        if entry.name.endswith(".py"):
+            digest.update(entry.name.encode() + b"\0" + entry.read_bytes())
+    return digest.hexdigest()
+
+
 def kernel_source(reward_source: str) -> str:
     """The whole generated module: the template with the model's hooks written in."""
     template = _template()
@@ -201,7 +218,7 @@ def load_kernels(reward_source: str) -> ModuleType:
     from .. import __version__
 
     source = kernel_source(reward_source)
-    stamp = f"{__version__}\n{numba.__version__}\n{source}"
+    stamp = f"{__version__}\n{numba.__version__}\n{_building_blocks()}\n{source}"
     digest = hashlib.sha256(stamp.encode()).hexdigest()[:20]
     with _lock:
         module = _loaded.get(digest)
