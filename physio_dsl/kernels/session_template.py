@@ -153,60 +153,6 @@ def oracle_pick(model, anchors: Anchors, s: int, baseline: int, terms) -> int:
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def run_episode(model, policy: int, q_table, cell: Cell, log: SetLog, values, multiplier, states):
-    """Simulate one session into ``log``; return its reward.
-
-    ``values`` and ``multiplier`` are scratch buffers (knots, sets). The state codes are
-    computed only when ``states`` is true or the policy reads them (a Q-table).
-    """
-    states = states or policy == POLICY_TABLE
-    cohort = model.cohort
-    p = cell.patient
-    sd = cohort.noise_sd[p] if cell.noise_sd < 0.0 else cell.noise_sd
-    patient_rng = stream_state(cell.seed, cell.episode, np.uint64(STREAM_PATIENT))
-    policy_rng = stream_state(cell.seed, cell.episode, np.uint64(STREAM_POLICY))
-    perception_rng = stream_state(cell.seed, cell.episode, np.uint64(STREAM_PERCEPTION))
-    goals = model.session.goal
-    sample_baselines(cohort, cell.pattern, sd, goals, patient_rng, values, log.baseline, multiplier)
-    anchors = patient_anchors(cohort, p)
-    tolerance = cohort.tolerance[p]
-    actions = model.actions
-    n_actions = actions.shape[0]
-    scratch = np.empty((1 if policy == POLICY_ORACLE else 0, log.terms.shape[-1]))
-    zero = nearest_action(actions, 0.0)
-    heuristic = zero
-    last_pe = np.nan
-    total = 0.0
-    for s in range(model.session.n_sets):
-        state = 0
-        if states:
-            state = state_code(model, tolerance, s, log, last_pe)
-            log.state[s] = state
-        if policy == POLICY_FIXED:
-            a = zero
-        elif policy == POLICY_RANDOM:
-            policy_rng, a = next_index(policy_rng, n_actions)
-        elif policy == POLICY_HEURISTIC:
-            a = heuristic
-        elif policy == POLICY_ORACLE:
-            a = oracle_pick(model, anchors, s, log.baseline[s], scratch)
-        else:
-            a = greedy_action(q_table, state)
-        instructed = instructed_reps(goals[s], actions[a])
-        choice = SetInput(a, instructed, actions[a], -1, np.nan)
-        r, perception_rng = play_set(model, anchors, s, choice, log, perception_rng)
-        heard = log.reported[s]
-        if not np.isnan(heard):
-            last_pe = heard
-        total += r
-        if policy == POLICY_HEURISTIC:
-            heuristic = heuristic_next(
-                actions, heuristic, goals[s], instructed, log.observed[s], heard
-            )
-    return total
-
-
-@njit(cache=True, inline="always", error_model="numpy")
 def _row(log: SetLog, e: int) -> SetLog:
     return SetLog(
         log.action[e],
@@ -249,19 +195,65 @@ def play_episodes(model, policy: int, q_table, cells, log: SetLog, lo: int, hi: 
     needs them). Each episode seeds its own generators from (seed, offset + index), so
     results do not depend on how episodes are split over threads; the GIL is released, so
     the caller runs chunks on several threads (no parallel-loop compile: see docs/model.md).
+
+    The episode is written out here, not called: an inlined call taking ``model`` costs a
+    reference count per array per episode that LLVM's pruning cannot always remove.
     """
-    values = np.empty(model.cohort.knot_set.shape[1], dtype=np.float64)
+    states = records or policy == POLICY_TABLE
+    cohort = model.cohort
+    goals = model.session.goal
+    actions = model.actions
+    n_actions = actions.shape[0]
+    zero = nearest_action(actions, 0.0)
+    values = np.empty(cohort.knot_set.shape[1], dtype=np.float64)
     multiplier = np.empty(model.session.n_sets, dtype=np.float64)
+    scratch = np.empty((1, log.terms.shape[-1]))
+    # One row of views for the whole batch: each view costs reference counting.
+    row = _row(log, 0)
     for e in range(lo, hi):
-        cell = Cell(
-            cells.patient[e],
-            cells.pattern[e],
-            cells.seed,
-            np.uint64(cells.offset + e),
-            cells.noise_sd,
+        if records:
+            row = _row(log, e)
+        p = cells.patient[e]
+        sd = cohort.noise_sd[p] if cells.noise_sd < 0.0 else cells.noise_sd
+        episode = np.uint64(cells.offset + e)
+        patient_rng = stream_state(cells.seed, episode, np.uint64(STREAM_PATIENT))
+        policy_rng = stream_state(cells.seed, episode, np.uint64(STREAM_POLICY))
+        perception_rng = stream_state(cells.seed, episode, np.uint64(STREAM_PERCEPTION))
+        sample_baselines(
+            cohort, cells.pattern[e], sd, goals, patient_rng, values, row.baseline, multiplier
         )
-        row = _row(log, e if records else 0)
-        out[e] = run_episode(model, policy, q_table, cell, row, values, multiplier, records)
+        anchors = patient_anchors(cohort, p)
+        tolerance = cohort.tolerance[p]
+        heuristic = zero
+        last_pe = np.nan
+        total = 0.0
+        for s in range(model.session.n_sets):
+            state = 0
+            if states:
+                state = state_code(model, tolerance, s, row, last_pe)
+                row.state[s] = state
+            if policy == POLICY_FIXED:
+                a = zero
+            elif policy == POLICY_RANDOM:
+                policy_rng, a = next_index(policy_rng, n_actions)
+            elif policy == POLICY_HEURISTIC:
+                a = heuristic
+            elif policy == POLICY_ORACLE:
+                a = oracle_pick(model, anchors, s, row.baseline[s], scratch)
+            else:
+                a = greedy_action(q_table, state)
+            instructed = instructed_reps(goals[s], actions[a])
+            choice = SetInput(a, instructed, actions[a], -1, np.nan)
+            r, perception_rng = play_set(model, anchors, s, choice, row, perception_rng)
+            heard = row.reported[s]
+            if not np.isnan(heard):
+                last_pe = heard
+            total += r
+            if policy == POLICY_HEURISTIC:
+                heuristic = heuristic_next(
+                    actions, heuristic, goals[s], instructed, row.observed[s], heard
+                )
+        out[e] = total
 
 
 # --- one session stepped from Python (SessionCore) -------------------------------------
