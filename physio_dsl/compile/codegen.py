@@ -136,12 +136,15 @@ def reward_program(reward: RewardSpec) -> RewardProgram:
             alphas = [
                 (param(b.upper), b.at_most is not None, param(b.alpha)) for b in term.bands[:-1]
             ]
-            alpha = param(term.bands[-1].alpha)
+            lines.append(f"    dev = f.pe - {target}")
+            lines.append(f"    alpha = {param(term.bands[-1].alpha)}")
+            # From the last band up, so the first band that holds wins; each value is
+            # loaded before its test, which makes it a select, not a branch on the PE.
             for upper, inclusive, value in reversed(alphas):
                 cmp = "<=" if inclusive else "<"
-                alpha = f"({value} if f.pe {cmp} {upper} else {alpha})"
-            lines.append(f"    dev = f.pe - {target}")
-            lines.append(f"    v = 1.0 - dev * dev / {alpha}")
+                lines.append(f"    band = {value}")
+                lines.append(f"    alpha = band if f.pe {cmp} {upper} else alpha")
+            lines.append("    v = 1.0 - dev * dev / alpha")
         elif isinstance(term, ExpressionTerm):
             source, used = _expression_source(term.expr)
             for name in sorted(used):

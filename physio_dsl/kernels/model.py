@@ -147,15 +147,21 @@ def patient_anchors(cohort, p: int) -> Anchors:
 
 @njit(cache=True, inline="always", error_model="numpy")
 def pe_score(instructed: int, baseline: int, anchors: Anchors) -> float:
-    """Perceived exertion (Borg CR10) from the rep difference and the patient's anchors."""
+    """Perceived exertion (Borg CR10) from the rep difference and the patient's anchors.
+
+    Over by ``d`` reps: ``over1 + (high - over1) * (d - 1) / (saturation - 1.0)``; under:
+    ``under1 - (under1 - low) * (u - 1) / (saturation - 1.0)``. Both sides share one
+    division and are then selected, not branched to: the rep difference is random, and a
+    branch on it mispredicts often (same operations in the same order, so same values).
+    """
     d = instructed - baseline
-    if d == 0:
-        return anchors.optimal
-    if d > 0:
-        if d >= anchors.saturation:
-            return anchors.high
-        return anchors.over1 + (anchors.high - anchors.over1) * (d - 1) / (anchors.saturation - 1.0)
-    u = -d
-    if u >= anchors.saturation:
-        return anchors.low
-    return anchors.under1 - (anchors.under1 - anchors.low) * (u - 1) / (anchors.saturation - 1.0)
+    over = d > 0
+    u = d if over else -d
+    span = anchors.high - anchors.over1 if over else anchors.under1 - anchors.low
+    q = span * (u - 1) / (anchors.saturation - 1.0)
+    above = anchors.over1 + q
+    below = anchors.under1 - q
+    inner = above if over else below
+    extreme = anchors.high if over else anchors.low
+    pe = extreme if u >= anchors.saturation else inner
+    return anchors.optimal if d == 0 else pe
