@@ -205,6 +205,12 @@ def play_episodes(model, policy: int, q_table, cells, log: SetLog, lo: int, hi: 
     actions = model.actions
     n_actions = actions.shape[0]
     zero = nearest_action(actions, 0.0)
+    # Instructed reps per (set, action), once per batch: the rounding is on each set's
+    # critical path.
+    instructed_at = np.empty((model.session.n_sets, n_actions), dtype=np.int64)
+    for s in range(model.session.n_sets):
+        for a in range(n_actions):
+            instructed_at[s, a] = instructed_reps(goals[s], actions[a])
     values = np.empty(cohort.knot_set.shape[1], dtype=np.float64)
     multiplier = np.empty(model.session.n_sets, dtype=np.float64)
     scratch = np.empty((1, log.terms.shape[-1]))
@@ -242,7 +248,7 @@ def play_episodes(model, policy: int, q_table, cells, log: SetLog, lo: int, hi: 
                 a = oracle_pick(model, anchors, s, row.baseline[s], scratch)
             else:
                 a = greedy_action(q_table, state)
-            instructed = instructed_reps(goals[s], actions[a])
+            instructed = instructed_at[s, a]
             choice = SetInput(a, instructed, actions[a], -1, np.nan)
             r, perception_rng = play_set(model, anchors, s, choice, row, perception_rng)
             heard = row.reported[s]
