@@ -88,12 +88,20 @@ def pe_eval(answers: Path | None, interpreter: str, json_out: bool) -> None:
         f"  {'split':<9} {'answers':>7} {'exact':>7} {'within 1':>9} {'off-topic':>10} "
         f"{'mean label':>11} {'mean score':>11}"
     )
-    for name in ("all", *(k for k in summary if k not in ("all", "interpreter", "disagreements"))):
+    skip = ("all", "interpreter", "disagreements", "by_category")
+    for name in ("all", *(k for k in summary if k not in skip)):
         row = summary[name]
         say(
             f"  {name:<9} {row['on_topic']:>7} {_pct(row['exact']):>7} {_pct(row['within_one']):>9}"
             f" {_pct(row['off_topic_recall']):>10} {row['mean_label']!s:>11} "
             f"{row['mean_score']!s:>11}"
+        )
+    say(f"  {'category':<18} {'answers':>7} {'exact':>7} {'within 1':>9} {'off-topic':>10}")
+    for name, row in summary["by_category"].items():
+        n_off, hits = row["off_topic"], round((row["off_topic_recall"] or 0) * row["off_topic"])
+        say(
+            f"  {name:<18} {row['n']:>7} {_pct(row['exact']):>7} "
+            f"{_pct(row['within_one']):>9} {f'{hits}/{n_off}' if n_off else '-':>10}"
         )
     for miss in summary["disagreements"]:
         say(

@@ -14,11 +14,27 @@ either alone.
 
 from __future__ import annotations
 
-__all__ = ["CUES", "INTENSIFIERS", "ATTENUATORS", "NEGATORS", "MILD_NEGATION", "MAX_PHRASE"]
+__all__ = [
+    "ATTENUATORS",
+    "BODY_PARTS",
+    "COMPARATIVE_AFTER",
+    "CUES",
+    "FATIGUE_WEAK",
+    "HEDGES",
+    "INTENSIFIERS",
+    "MAX_PHRASE",
+    "MILD_NEGATION",
+    "NEGATORS",
+    "OFF_TOPIC_WORDS",
+]
 
 
 def _many(words: str, value: float, kind: str) -> dict[str, tuple[float, str]]:
     return {w.strip(): (value, kind) for w in words.split("|")}
+
+
+def _words(text: str) -> frozenset[str]:
+    return frozenset(text.split())
 
 
 CUES: dict[str, tuple[float, str]] = {
@@ -118,9 +134,307 @@ CUES: dict[str, tuple[float, str]] = {
         "need",
     ),
     **_many("need to stop|want to stop|can we stop|could we stop|stop now", 7.0, "need"),
+    # --- Borg CR10's own words: "weak" is the scale's "light" (2), "strong" its "hard" (5);
+    # "extremely strong" is the top anchor. "weak" about the patient is fatigue (see
+    # ``FATIGUE_WEAK``).
+    **_many("weak|weak effort|a weak effort", 2.0, "effort"),
+    **_many(
+        "just noticeable|barely noticeable|hardly noticeable|just about noticeable", 0.5, "effort"
+    ),
+    **_many(
+        "hardly registered|barely registered|did not register|not register|nothing whatsoever|"
+        "nothing at all really|zero effort|no effort whatsoever|did not feel it",
+        0.25,
+        "effort",
+    ),
+    **_many("strong|a strong effort", 5.0, "effort"),
+    **_many(
+        "extremely strong|maximal effort|maximum effort|max effort|all out|flat out|"
+        "everything i had|everything i have got|every ounce|absolute limit|my limit",
+        10.0,
+        "effort",
+    ),
+    # --- light side: idioms of ease (British and American)
+    **_many(
+        "piece of piss|easiest|the easiest|easy as pie|a cinch|cinch|cushy|a breeze|breeze|breezy|"
+        "a cakewalk|cakewalk|"
+        "a stroll|stroll in the park|could do this all day|could do that all day|"
+        "could do it all day|all day long|nothing to it|kids stuff|kid s stuff|"
+        "a snap|barely broke a sweat|did not break a sweat|hardly broke a sweat|"
+        "no effort to speak of|hardly any effort|barely any effort|did not take much|"
+        "took no effort|a doss|plain sailing|easy peasy|simples|too simple",
+        1.0,
+        "effort",
+    ),
+    **_many(
+        "no sweat|no bother|no biggie|no big deal|no trouble|chill|chilled|simple|"
+        "nice and easy|easy enough|easyish|light work|not much effort|not much|"
+        "nothing i could not handle|nothing i can not handle|could go again|"
+        "could do it again|could manage a few more|plenty left|plenty more in me|"
+        "plenty in the tank|relaxed|relaxing|undemanding|painless|better",
+        2.0,
+        "effort",
+    ),
+    # --- neutral: middling answers and "same as last time"
+    **_many(
+        "middling|fair to middling|middle of the road|in between|in the middle|so and so|"
+        "nothing special|can not complain|mustn t complain|not too shabby|not shabby|"
+        "could be worse|same as last time|same as before|same as usual|about the same|"
+        "the same|much the same|no different|not much different|as usual|ordinary|"
+        "not too strenuous|fair|fairish|tolerable|bearable|doable|"
+        "do able|sort of ok|workable",
+        3.0,
+        "neutral",
+    ),
+    # --- hard side: idioms of effort
+    **_many(
+        "a bit of effort|some effort|an effort|a real effort|got me working|got me going|"
+        "got the heart going|got my heart going|heart going|heart pumping|heart racing|"
+        "got the blood pumping|working hard|made me work|made me think|taxing|a stretch|"
+        "tricky|awkward|a challenge|a push|pushing it|pushed me",
+        4.5,
+        "effort",
+    ),
+    **_many(
+        "a slog|slog|a grind|grind|hard graft|graft|a sweat|no picnic|no joke|not a joke|"
+        "feeling the burn|feel the burn|felt the burn|the burn|a battle|uphill|"
+        "an uphill battle|uphill struggle|heavy lifting|took some doing|takes some doing|"
+        "worse|harder work|a lot of effort|lots of effort|"
+        "sweating a bit|broke a sweat|working up a sweat|labouring|laboring",
+        5.0,
+        "effort",
+    ),
+    **_many(
+        "a real slog|a proper slog|a right slog|huffing and puffing|huffing|panting|"
+        "gasping|breathing hard|breathing heavily|heavy breathing|blowing|puffing|"
+        "a real struggle|a proper struggle|pushing my limits|at my limit|a real battle",
+        6.0,
+        "effort",
+    ),
+    **_many(
+        "could not have done another|could not have done one more|"
+        "could not have done any more|could not have done a single one more|"
+        "could not do a single one more|could not do a single more|not a single one more|"
+        "not one more|could not manage another|could not manage one more|"
+        "could not manage any more|can not manage another|can not manage any more|"
+        "one more and i would have|one more would have killed me|nearly finished me|"
+        "nearly finished me off|almost finished me off|finished me off|nearly killed me|"
+        "almost killed me|killed me|a beast|savage|beastly|murderous|horrendous|"
+        "hit the wall|hitting the wall|nearly died|almost died|thought i would die",
+        9.0,
+        "effort",
+    ),
+    # --- pain and body-part complaints: verbs of pain
+    **_many(
+        "niggle|niggling|niggles|a niggle|twingy|achy|achey|tight|tightness|"
+        "pinch|pinching|pinched|a pinch|strain|strained|straining|a strain|discomfort|"
+        "complaining|protesting|grumbling|dull ache|a dull ache|"
+        "a bit of pain|cramp|cramping|crampy|pins and needles|tingling|tingly",
+        4.0,
+        "pain",
+    ),
+    **_many(
+        "smarting|smarts|throbbing|throbs|throb|pounding|burning up|stinging|"
+        "aching all over|it stings|stings|tweaked|jarred|twisted|clicking|grinding|"
+        "hurting a bit",
+        5.0,
+        "pain",
+    ),
+    **_many(
+        "on fire|burning like mad|killing|screaming|screams|shooting pain|"
+        "shooting|stabbing|stabbing pain|sharp|searing|in pain|a lot of pain|"
+        "giving me grief|giving me gyp|giving me jip|playing up|acting up",
+        6.0,
+        "pain",
+    ),
+    **_many(
+        "killing me|is killing me|are killing me|in bits|crying out|"
+        "stabbing feeling|knife|like a knife|unbearable pain",
+        7.0,
+        "pain",
+    ),
+    # --- fatigue: idioms (British and American)
+    **_many(
+        "flagging|fading|running out of steam|out of steam|losing steam|losing puff|"
+        "out of puff|puffed out|winded|heavy legs|heavy arms|arms like lead|"
+        "arm like lead|jelly|like jelly|gone to jelly|"
+        "feeling it|feel it now|felt it|sleepy|drowsy|lethargic|"
+        "sluggish|a bit done|whacked|jiggered|fagged",
+        6.0,
+        "fatigue",
+    ),
+    **_many(
+        "running on empty|on empty|empty|running on fumes|on fumes|took it out of me|"
+        "takes it out of me|taken it out of me|taken a lot out of me|took a lot out of me|"
+        "dead on my feet|dog tired|bone tired|ready to drop|fit to drop|all in|done in|"
+        "spent|pooped|bushed|zonked|wiped|whacked out|tuckered|tuckered out|"
+        "cream crackered|cream crackers|pooped out|beat up|beaten|gassed|blown|"
+        "washed out|burnt out|burned out|frazzled|kaput|had it|"
+        "i am done|i am finished|wrecked|destroyed|ruined|broken|"
+        "fried|toast",
+        7.0,
+        "fatigue",
+    ),
+    **_many(
+        "nothing left|nothing left in the tank|nothing in the tank|tank is empty|"
+        "on my last legs|last legs|completely spent|totally spent|running on nothing|"
+        "can barely move|can hardly move|could barely move|could hardly move|"
+        "can barely lift|can hardly lift|stick a fork in me|done for|out for the count",
+        8.0,
+        "fatigue",
+    ),
+    # --- more everyday forms: exclamations, comparatives with "a lot", symptoms
+    **_many(
+        "phew|whew|oof|oh boy|a bit much|a little much|bit much|rough|rough going", 5.0, "effort"
+    ),
+    **_many(
+        "gnarly|hairy|hard yakka|yakka|a lot harder|a lot tougher|a lot more difficult|"
+        "lots harder|a lot heavier",
+        6.0,
+        "effort",
+    ),
+    **_many("a lot easier|lots easier|loads easier", 1.5, "effort"),
+    **_many("a lot better|lots better|much better|loads better", 2.0, "effort"),
+    **_many("knackering|shattering|wiping", 7.0, "fatigue"),
+    **_many(
+        "ran a marathon|run a marathon|done a marathon|a marathon|done ten rounds|"
+        "been hit by a bus|hit by a truck|hit by a bus",
+        7.0,
+        "effort",
+    ),
+    **_many(
+        "same old|same old same old|peachy|hunky dory|tickety boo|could have been worse|"
+        "no complaints|not too shabby",
+        3.0,
+        "neutral",
+    ),
+    **_many("stung|stinging a bit|smarted", 5.0, "pain"),
+    **_many(
+        "like spaghetti|spaghetti|like noodles|noodles|like rubber|rubbery|like lead|"
+        "made of lead|lead weights",
+        6.0,
+        "fatigue",
+    ),
+    **_many(
+        "dizzy|light headed|lightheaded|feel faint|feeling faint|pass out|passing out|"
+        "nauseous|queasy|feel sick|feeling sick|see stars|seeing stars",
+        7.0,
+        "need",
+    ),
+    # --- and more of the same, from everyday speech on both sides of the Atlantic
+    **_many(
+        "could do it in my sleep|in my sleep|with my eyes closed|did not even notice|"
+        "light as a feather|smooth sailing|easy breezy|no problem at all|no problemo|"
+        "baby stuff|just a warm up|like a warm up|a warm up|nothing much|not much to it",
+        1.0,
+        "effort",
+    ),
+    **_many(
+        "smooth|went smoothly|fine and dandy|very doable|a light workout|hanging in there|"
+        "coping|getting on fine|no issues|all good",
+        2.5,
+        "neutral",
+    ),
+    **_many(
+        "a toughie|a stinker|a nightmare|nightmare|a pig|a bear|a bugger|a swine|a mission|"
+        "an ordeal|murder|it was murder|wore me out|wears me out|worked me hard|"
+        "a good workout|a proper workout|kicked my butt|kicked my ass|kicked my arse|"
+        "through the wringer|put me through it|gave it my all|gave it everything",
+        6.0,
+        "effort",
+    ),
+    **_many(
+        "sapped|fagged out|creased|goosed|banjaxed|out of gas|ran out of gas|out of juice|"
+        "running out of juice|no energy|zero energy|no energy left|could sleep for a week|"
+        "ready for bed|need a nap|need a lie down|ready for a lie down|dead beat|"
+        "can barely keep my eyes open|pushed to the limit|pushed to my limit",
+        7.0,
+        "fatigue",
+    ),
+    **_many(
+        "ouch|ow|owch|owie|ooh ouch|twang|twanged|twangs|spasm|spasms|seized up|seizing up|"
+        "locked up|gave way|giving way|bruised|nagging|nagging pain|gnawing|kills|it kills",
+        5.0,
+        "pain",
+    ),
+    **_many(
+        "time out|let me rest|hold on|give me five|break please|can i have some water|"
+        "water please|one sec|just a sec",
+        5.0,
+        "need",
+    ),
+    # --- needs: to sit down, to recover
+    **_many(
+        "could do with a sit down|need a sit down|need to sit|need to sit down|"
+        "have a sit down|sit down|need a breather|could do with a breather|a breather|"
+        "need a sec|need a second|give me a sec|give me a second|hang on a minute|"
+        "let me catch my breath|get my breath back|getting my breath back",
+        6.0,
+        "need",
+    ),
 }
 
-MAX_PHRASE = max(len(p.split()) for p in CUES)
+# Words that carry no exertion although they contain a cue: "hard to say" is a hedge.
+HEDGES = frozenset(
+    {
+        "hard to say",
+        "hard to tell",
+        "difficult to say",
+        "difficult to tell",
+        "tough to say",
+        "tough call",
+        "hard to know",
+        "do not know",
+        "not sure",
+        "good question",
+    }
+)
+# With one of these in the clause, "weak" is about the patient (fatigue 5), not the CR10
+# anchor "weak" (2): "I feel weak", "my arm is weak".
+FATIGUE_WEAK = frozenset(
+    {
+        "feel",
+        "feels",
+        "felt",
+        "feeling",
+        "am",
+        "arm",
+        "arms",
+        "legs",
+        "leg",
+        "gone",
+        "go",
+        "went",
+        "shoulder",
+        "hand",
+        "hands",
+        "knees",
+        "getting",
+        "me",
+    }
+)
+
+MAX_PHRASE = max(len(p.split()) for p in (*CUES, *HEDGES))
+
+# Body parts: a complaint about one is a pain cue ("my shoulder is complaining").
+BODY_PARTS = _words(
+    "arm arms shoulder shoulders elbow elbows wrist wrists hand hands finger fingers neck "
+    "back knee knees hip hips leg legs thigh thighs calf calves ankle ankles foot feet "
+    "muscle muscles joint joints chest side tummy stomach biceps triceps forearm "
+    "forearms shin shins hamstring hamstrings groin spine bum"
+)
+# After a cue, these make it a comparison ("harder than last week", "easier than before"):
+# relative to an unknown baseline, so its score is kept away from the extremes.
+COMPARATIVE_AFTER = frozenset({"than", "compared", "as"})
+# Things that are not the exercise: with only a mild cue, "the weather is lovely" is
+# off-topic, not a light effort.
+OFF_TOPIC_WORDS = _words(
+    "weather sun sunny rain raining outside tonight "
+    "lunch dinner breakfast tea coffee biscuit food telly tv television programme show "
+    "football game match news wife husband daughter son grandson granddaughter "
+    "grandchildren children family friend friends cat dog garden bus taxi car doctor "
+    "nurse name screen robot music song radio phone hair dress shoes holiday"
+)
 
 # Steps away from moderate (3): one step is +2 for effort up to "hard", +1 otherwise, and -1
 # below moderate (so "very hard" = 7, "very painful" = 7, "very light" = 1).
@@ -146,6 +460,20 @@ INTENSIFIERS: dict[str, float] = {
     "rather": 0.5,
     "bloody": 1.0,
     "dead": 1.0,
+    "hella": 1.0,
+    "wicked": 1.0,
+    "mighty": 1.0,
+    "damn": 1.0,
+    "darn": 1.0,
+    "right": 1.0,
+    "much": 1.0,
+    "way": 1.0,
+    "completely": 1.5,
+    "insanely": 2.0,
+    "ridiculously": 2.0,
+    "massively": 1.5,
+    "plumb": 0.0,
+    "truly": 1.0,
     "quite": 0.0,
     "fairly": 0.0,
 }
@@ -164,8 +492,18 @@ ATTENUATORS = frozenset(
         "sorta",
         "tad",
         "mostly",
+        "wee",
+        "smidge",
+        "fraction",
+        "almost",
+        "nearly",
+        "moderately",
+        "reasonably",
+        "partly",
     }
 )
 NEGATORS = frozenset({"not", "never", "no", "nothing", "without", "neither", "nor"})
 # "not too bad", "not that hard", "not very difficult": moderate rather than easy.
-MILD_NEGATION = frozenset({"too", "that", "very", "so", "overly", "terribly", "really"})
+MILD_NEGATION = frozenset(
+    {"too", "that", "very", "so", "overly", "terribly", "really", "the", "all", "particularly"}
+)

@@ -61,7 +61,37 @@ RATING_WORDS = frozenset(
         "nearly",
         "almost",
         "like",
+        "put",
+        "mark",
+        "marks",
+        "reckon",
+        "solidly",
+        "definitely",
+        "easily",
+        "least",
+        "most",
+        "scale",
     }
+)
+# After a number, these make it a rating: "seven on your scale", "an 8 from me".
+_AFTER_RATING = (
+    ("on", "the", "scale"),
+    ("on", "your", "scale"),
+    ("on", "that", "scale"),
+    ("on", "this", "scale"),
+    ("on", "my", "scale"),
+    ("from", "me"),
+    ("for", "me"),
+    ("for", "that"),
+    ("for", "this"),
+    ("i", "reckon"),
+    ("i", "guess"),
+    ("i", "think"),
+    ("at", "most"),
+    ("at", "least"),
+    ("at", "a", "push"),
+    ("ish",),
+    ("or", "so"),
 )
 # A number followed by one of these is a count or a time, not a rating.
 UNITS = frozenset(
@@ -194,6 +224,8 @@ def _in_context(tokens: list[str], i: int, j: int) -> bool:
     rest = tokens[j : min(end, j + 2)]
     if rest and rest[0] in {"maybe", "probably", "i", "or", "to", "ish"}:
         return True
+    if any(tuple(tokens[j : j + len(a)]) == a for a in _AFTER_RATING):
+        return True
     # The whole clause is the number, give or take fillers: "Oh, nine." "Six or seven."
     others = [t for k, t in enumerate(tokens[start:end], start) if not (i <= k < j)]
     return all(t in FILLERS or number_value(t) is not None for t in others)
@@ -214,7 +246,8 @@ def find_ratings(tokens: list[str]) -> list[Rating]:
         prev = tokens[i - 1] if i > 0 else ""
         scale = _scale(tokens, j)
         if scale is not None:
-            value, j = value * 10.0 / scale[0], scale[1]
+            # "eleven out of ten" is the top of the scale, said with feeling
+            value, j = min(10.0, value * 10.0 / scale[0]), scale[1]
         elif nxt in UNITS or value > 10 or (word == "one" and prev in _ONE_BEFORE):
             i = j
             continue

@@ -18,7 +18,19 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from .lexicon import ATTENUATORS, CUES, INTENSIFIERS, MAX_PHRASE, MILD_NEGATION, NEGATORS
+from .lexicon import (
+    ATTENUATORS,
+    BODY_PARTS,
+    COMPARATIVE_AFTER,
+    CUES,
+    FATIGUE_WEAK,
+    HEDGES,
+    INTENSIFIERS,
+    MAX_PHRASE,
+    MILD_NEGATION,
+    NEGATORS,
+    OFF_TOPIC_WORDS,
+)
 from .numbers import Rating, find_ratings
 from .reading import ExertionReading
 from .text import CLAUSE_BREAKS, CONTRAST_WORDS, SENTENCE_ENDS, tokenize
@@ -26,6 +38,19 @@ from .text import CLAUSE_BREAKS, CONTRAST_WORDS, SENTENCE_ENDS, tokenize
 __all__ = ["Cue", "OfflineInterpreter", "find_cues", "round_score"]
 
 _LOOKBACK = 3
+_INTENSIFIERS_AFTER = (
+    ["as", "hell"],
+    ["as", "anything"],
+    ["like", "mad"],
+    ["like", "crazy"],
+    ["like", "hell"],
+    ["like", "anything"],
+)
+# Words a negation reaches across without using up the look-back: "I would not say it was
+# difficult", "not as tough".
+_TRANSPARENT = frozenset(
+    {"it", "was", "is", "be", "been", "say", "call", "think", "find", "found", "as", "that"}
+)
 
 
 @dataclass(frozen=True)
@@ -64,6 +89,9 @@ def _match_phrases(tokens: list[str], taken: set[int]) -> list[tuple[int, int, s
             if any(k in taken or tokens[k] in CLAUSE_BREAKS for k in span):
                 continue
             phrase = " ".join(tokens[i : i + size])
+            if phrase in HEDGES:  # "hard to say": no cue, and its words are used up
+                i += size
+                break
             if phrase in CUES:
                 found.append((i, i + size, phrase))
                 i += size
@@ -86,7 +114,7 @@ def _modifiers(tokens: list[str], start: int, end: int) -> tuple[float, bool, bo
             break
         if word == ",":
             # A comma ends a negation's reach but not a repeated intensifier ("very, very").
-            if k > 0 and tokens[k - 1] in INTENSIFIERS:
+            if k > 0 and tokens[k - 1] in INTENSIFIERS and tokens[k + 1] == tokens[k - 1]:
                 k -= 1
                 continue
             break
@@ -102,12 +130,15 @@ def _modifiers(tokens: list[str], start: int, end: int) -> tuple[float, bool, bo
         elif word in ATTENUATORS and tokens[k + 1 : k + 2] != ["of"]:
             softened = True
             first = k
-        seen += 1
+        if word not in _TRANSPARENT:
+            seen += 1
         k -= 1
     # Softeners after the cue: "twinged a bit", "hurts a little".
     after = tokens[end : end + 2]
-    if after in (["a", "bit"], ["a", "little"]) or after[:1] == ["slightly"]:
+    if after in (["a", "bit"], ["a", "little"]) or after[:1] in (["slightly"], ["ish"]):
         softened = True
+    elif after in _INTENSIFIERS_AFTER:  # "sore as hell", "aching like mad"
+        steps += 1.0
     return steps, softened, negated, mild, first
 
 
@@ -116,6 +147,9 @@ def _adjust(
 ) -> float:
     """A cue's value after its modifiers and negation."""
     if negated:
+        mild = mild or phrase.startswith("the ")  # "not the hardest", "not the easiest"
+        if base < 3 and mild:
+            return 4.0  # "not the easiest", "not too easy": a little over moderate
         if phrase == "bad" or (base > 3 and mild):
             return 3.0  # "not bad", "not too hard": about moderate
         if base > 3:
@@ -138,13 +172,46 @@ def _adjust(
     return value
 
 
+def _clause_bounds(tokens: list[str], i: int) -> tuple[int, int]:
+    start = i
+    while start > 0 and tokens[start - 1] not in SENTENCE_ENDS:
+        start -= 1
+    end = i
+    while end < len(tokens) and tokens[end] not in SENTENCE_ENDS:
+        end += 1
+    return start, end
+
+
+def _in_clause(tokens: list[str], i: int, words: frozenset[str]) -> bool:
+    start, end = _clause_bounds(tokens, i)
+    return any(t in words for t in tokens[start:end])
+
+
+def _relative(tokens: list[str], start: int, end: int, base: float, score: float) -> float:
+    """A comparison ("harder than last week", "less painful than before") is relative to a
+    baseline the robot does not know, so it stays between light and a little over hard;
+    "less ..." turns the cue round towards moderate."""
+    near = tokens[max(0, start - 2) : start] + tokens[end : end + 1]
+    less = "less" in near or "fewer" in near
+    compared = less or any(t in COMPARATIVE_AFTER for t in tokens[end : min(len(tokens), end + 2)])
+    if not compared:
+        return score
+    if less:
+        return 3.0 if base > 3 else 4.0
+    return min(6.0, max(2.0, score))
+
+
 def find_cues(tokens: list[str], taken: set[int] | None = None) -> list[Cue]:
     """Every lexicon cue in ``tokens`` with its adjusted value."""
     cues: list[Cue] = []
     for start, end, phrase in _match_phrases(tokens, taken or set()):
         base, kind = CUES[phrase]
+        if phrase == "weak" and _in_clause(tokens, start, FATIGUE_WEAK | BODY_PARTS):
+            base, kind = 5.0, "fatigue"  # "I feel weak": the patient, not the CR10 anchor
         steps, softened, negated, mild, first = _modifiers(tokens, start, end)
         score = _adjust(base, kind, steps, softened, negated, mild, phrase)
+        if not negated:
+            score = _relative(tokens, start, end, base, score)
         words = " ".join(t for t in tokens[first:end] if t not in CLAUSE_BREAKS)
         cues.append(Cue(words, base, kind, score, start, end))
     # "nothing" is a cue on its own ("that was nothing") but a negator before another cue
@@ -170,7 +237,13 @@ def _from_ratings(ratings: list[Rating]) -> ExertionReading:
     return ExertionReading(value, [f"rating '{last.phrase}' = {_fmt(value)}"])
 
 
-def _combine(cues: list[Cue], contrast: bool) -> ExertionReading:
+def _combine(cues: list[Cue], contrast: bool, tokens: list[str]) -> ExertionReading:
+    if "between" in tokens and len(cues) == 2:
+        # "between strong and very strong": the middle of the two.
+        value = (cues[0].score + cues[1].score) / 2
+        return ExertionReading(
+            round_score(value), [f"between {_describe(cues[0])} and {_describe(cues[1])}"]
+        )
     high = [c for c in cues if c.score > 3]
     low = [c for c in cues if c.score < 3]
     if high:
@@ -205,6 +278,59 @@ class OfflineInterpreter:
             return _from_ratings(ratings)
         cues = find_cues(tokens)
         if not cues:
+            part = _body_complaint(tokens)
+            if part:
+                return ExertionReading(4.0, [f"'my {part}' (pain): a body part named = 4"])
+            return ExertionReading(None, [])
+        if _off_topic(tokens, cues):
             return ExertionReading(None, [])
         contrast = any(t in CONTRAST_WORDS for t in tokens)
-        return _combine(cues, contrast)
+        return _combine(cues, contrast, tokens)
+
+
+def _body_complaint(tokens: list[str]) -> str | None:
+    """A body part of the patient's named in a statement ("my shoulder is barking") with no
+    known cue: something about it is being reported, most likely discomfort."""
+    if tokens and tokens[-1] == "?":
+        return None
+    for k, word in enumerate(tokens[1:], 1):
+        if tokens[k - 1] == "my" and word in BODY_PARTS and word not in _AMBIGUOUS_PARTS:
+            rest = tokens[k + 1 : k + 3]
+            if not rest or rest[0] in _BODY_VERBS or rest[0] in CLAUSE_BREAKS:
+                return word
+    return None
+
+
+_AMBIGUOUS_PARTS = frozenset({"back", "side", "hand", "hands", "foot", "feet"})
+_BODY_VERBS = frozenset({"is", "are", "feels", "feel", "has", "have", "keeps", "went", "was"})
+
+_QUESTION_WORDS = frozenset(
+    {
+        "what",
+        "where",
+        "when",
+        "who",
+        "why",
+        "which",
+        "is",
+        "are",
+        "can",
+        "do",
+        "does",
+        "did",
+        "will",
+        "have",
+        "has",
+        "shall",
+    }
+)
+
+
+def _off_topic(tokens: list[str], cues: list[Cue]) -> bool:
+    """Only mild cues (fine, lovely, light) in an answer about something else, or in a
+    question to the robot: "The weather is lovely", "Is lunch good today?"."""
+    if any(c.score > 3.5 or c.score < 1.5 or c.kind in ("pain", "fatigue", "need") for c in cues):
+        return False
+    elsewhere = any(t in OFF_TOPIC_WORDS for t in tokens)
+    question = bool(tokens) and tokens[-1] == "?" and tokens[0] in _QUESTION_WORDS
+    return elsewhere or question

@@ -2,7 +2,10 @@
 
 The answers file is a CSV with columns ``id``, ``split`` (``dev``: used while writing the
 rules; ``held_out``: never tuned on), ``label`` (Borg CR10 score, empty for an off-topic
-answer) and ``text``.
+answer) and ``text``, and optionally ``category`` (what the answer tests: ``numbers``,
+``anchors``, ``idioms``, ``pain_body``, ``comparisons``, ...). Without that column each
+answer's category is inferred from its words (:func:`infer_category`), so any file can be
+broken down.
 """
 
 from __future__ import annotations
@@ -22,11 +25,19 @@ __all__ = [
     "load_answers",
     "evaluate_pe",
     "DEFAULT_ANSWERS",
+    "HELD_OUT_ANSWERS",
+    "infer_category",
 ]
 
 # The shipped set lives in the repository's top-level perception/ folder.
 DEFAULT_ANSWERS = Path(__file__).resolve().parents[2] / "perception" / "pe_answers.csv"
+# Written before the interpreter was widened, and never tuned on (see docs/perception.md).
+HELD_OUT_ANSWERS = DEFAULT_ANSWERS.with_name("pe_heldout.csv")
 _COLUMNS = ("id", "split", "label", "text")
+_COMPARISON_WORDS = frozenset({"than", "compared", "last", "before", "previous", "yesterday"})
+_HEDGE_WORDS = frozenset(
+    {"not", "no", "never", "nothing", "suppose", "guess", "kind", "sort", "maybe", "perhaps"}
+)
 
 
 @dataclass(frozen=True)
@@ -38,6 +49,33 @@ class LabelledAnswer:
     label: float | None
     """Borg CR10 score, or ``None`` for an off-topic answer."""
     text: str
+    category: str = ""
+    """What the answer tests (from the file's ``category`` column, or inferred)."""
+
+
+def infer_category(text: str, label: float | None) -> str:
+    """A rough category from the words, for files without a ``category`` column.
+
+    ``off_topic`` (no label), ``numbers`` (a rating in digits), ``words_out_of_ten`` (a
+    rating in words), ``comparisons``, ``pain_body``, ``negation_hedges``, else ``words``.
+    """
+    from .lexicon import BODY_PARTS, CUES
+    from .numbers import find_ratings
+    from .text import tokenize
+
+    if label is None:
+        return "off_topic"
+    tokens = tokenize(text)
+    ratings = find_ratings(tokens)
+    if ratings:
+        return "numbers" if any(t[0].isdigit() for t in tokens) else "words_out_of_ten"
+    if any(t in _COMPARISON_WORDS for t in tokens):
+        return "comparisons"
+    if any(t in BODY_PARTS or CUES.get(t, (0, ""))[1] == "pain" for t in tokens):
+        return "pain_body"
+    if any(t in _HEDGE_WORDS for t in tokens):
+        return "negation_hedges"
+    return "words"
 
 
 @dataclass(frozen=True)
@@ -68,9 +106,14 @@ class PEEvaluation:
     interpreter: str
     results: list[PEResult] = field(default_factory=list)
 
-    def summary(self, split: str | None = None) -> dict[str, Any]:
+    def summary(self, split: str | None = None, category: str | None = None) -> dict[str, Any]:
         """Exact and +/-1 agreement on on-topic answers, off-topic recall, mean scores."""
-        rows = [r for r in self.results if split is None or r.answer.split == split]
+        rows = [
+            r
+            for r in self.results
+            if (split is None or r.answer.split == split)
+            and (category is None or r.answer.category == category)
+        ]
         on = [r for r in rows if r.answer.label is not None]
         off = [r for r in rows if r.answer.label is None]
         scored = [r for r in on if r.score is not None]
@@ -88,17 +131,24 @@ class PEEvaluation:
             "mean_score": round(sum(scores) / len(scores), 3) if scores else None,
         }
 
+    def categories(self) -> list[str]:
+        """The answers' categories, in the order they first appear."""
+        return list(dict.fromkeys(r.answer.category for r in self.results))
+
     def to_json(self) -> dict[str, Any]:
-        """Summaries for all answers and per split, plus every disagreement beyond one."""
+        """Summaries for all answers, per split and per category, plus every disagreement
+        beyond one."""
         splits = sorted({r.answer.split for r in self.results})
         return {
             "interpreter": self.interpreter,
             "all": self.summary(),
             **{s: self.summary(s) for s in splits},
+            "by_category": {c: self.summary(category=c) for c in self.categories()},
             "disagreements": [
                 {
                     "id": r.answer.id,
                     "split": r.answer.split,
+                    "category": r.answer.category,
                     "text": r.answer.text,
                     "label": r.answer.label,
                     "score": r.score,
@@ -148,7 +198,9 @@ def load_answers(path: Path | str | None = None) -> list[LabelledAnswer]:
             raise InvalidDocument(
                 [Problem(shown, line, 1, "label", f"{raw} is outside the CR10 scale (0-10)")]
             )
-        out.append(LabelledAnswer(row["id"], row["split"], label, row["text"] or ""))
+        text_ = row["text"] or ""
+        category = (row.get("category") or "").strip() or infer_category(text_, label)
+        out.append(LabelledAnswer(row["id"], row["split"], label, text_, category))
     return out
 
 

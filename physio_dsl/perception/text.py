@@ -8,6 +8,8 @@ from __future__ import annotations
 
 import re
 
+from .lexicon import BODY_PARTS, CUES
+
 __all__ = ["SENTENCE_ENDS", "CLAUSE_BREAKS", "CONTRAST_WORDS", "FILLERS", "tokenize"]
 
 SENTENCE_ENDS = frozenset({".", "!", "?", ";", ":"})
@@ -63,9 +65,25 @@ _CONTRACTIONS = (
     (r"'ve\b", " have"),
     (r"'ll\b", " will"),
     (r"'d\b", " would"),
-    (r"\b(it|that|there|what|he|she|arm|shoulder|elbow|wrist)'s\b", r"\1 is"),
+    (
+        r"\b(it|that|there|what|he|she|everything|" + "|".join(sorted(BODY_PARTS)) + r")'s\b",
+        r"\1 is",
+    ),
 )
 _TOKEN = re.compile(r"\d+(?:\.\d+)?|[a-z]+|[.,!?;:/]")
+
+
+_NUMBER_WORDS = frozenset(
+    ["zero", "one", "two", "three", "four", "five", "six", "seven", "eight", "nine", "ten"]
+)
+_ISH = re.compile(r"\b([a-z]+|\d+)-?ish\b")
+
+
+def _split_ish(match: re.Match[str]) -> str:
+    stem = match.group(1)
+    if stem.isdigit() or stem in _NUMBER_WORDS or stem in CUES:
+        return f"{stem} ish"
+    return match.group(0)
 
 
 def tokenize(text: str) -> list[str]:
@@ -79,4 +97,5 @@ def tokenize(text: str) -> list[str]:
     for pattern, repl in _CONTRACTIONS:
         s = re.sub(pattern, repl, s)
     s = re.sub(r"(?<=[a-z])-(?=[a-z])", " ", s)  # "so-so", "worn-out"
+    s = _ISH.sub(_split_ish, s)  # "sixish", "4-ish", "heavyish"; not "english", "rubbish"
     return _TOKEN.findall(s)

@@ -191,3 +191,190 @@ def test_custom_interpreter_object_and_unknown_name() -> None:
     assert interpret_exertion("abc", Always()) == ExertionReading(6.0, ["len 3"])
     with pytest.raises(PhysioError, match="unknown exertion interpreter 'gpt'"):
         make_interpreter("gpt")
+
+
+# --- Wider understanding (issue 11). Hand-written development sentences, none of them from
+# either labelled answers file; expected scores follow the CR10 anchors.
+
+
+@pytest.mark.parametrize(
+    ("text", "expected"),
+    [
+        ("Extremely weak.", 0.5),
+        ("Barely noticeable.", 0.5),
+        ("Weak.", 2),
+        ("Somewhat strong.", 4),
+        ("It was strong.", 5),
+        ("That was very strong.", 7),
+        ("Extremely strong.", 10),
+        ("Nearly maximal.", 9),
+        ("Maximum effort.", 10),
+        ("No exertion whatsoever.", 0),
+    ],
+)
+def test_borg_cr10_own_words(text: str, expected: float) -> None:
+    assert score(text) == expected
+
+
+def test_weak_about_the_patient_is_fatigue() -> None:
+    assert score("My arms feel weak.") == 5
+    assert score("Weak effort, hardly anything.") == 2
+
+
+@pytest.mark.parametrize(
+    ("text", "low", "high"),
+    [
+        ("That took it out of me.", 6, 8),
+        ("There's nothing left in the tank.", 7, 9),
+        ("I'm flagging now.", 5, 7),
+        ("I could do with a sit down.", 5, 7),
+        ("I couldn't have done a single one more.", 8, 10),
+        ("A bit taxing.", 3, 5),
+        ("I'm running on fumes.", 6, 8),
+        ("I'm dog tired.", 6, 8),
+        ("That was an uphill battle.", 4, 6),
+        ("Phew, I'm panting.", 5, 7),
+        ("It was a walk in the park.", 0.5, 1),
+        ("Nothing to it.", 0.5, 2),
+        ("Plain sailing.", 0.5, 2),
+        ("Didn't break a sweat.", 0.5, 2),
+        ("I've got plenty left.", 1, 2),
+        ("One more would have killed me.", 8, 10),
+    ],
+)
+def test_idioms_of_effort_and_fatigue(text: str, low: float, high: float) -> None:
+    value = score(text)
+    assert value is not None and low <= value <= high, value
+
+
+@pytest.mark.parametrize(
+    ("text", "low", "high"),
+    [
+        ("My shoulder's throbbing after that.", 4, 6),
+        ("My hip is giving me gyp.", 5, 7),
+        ("My wrist is playing up a bit.", 4, 6),
+        ("There's a shooting pain down my arm.", 5, 7),
+        ("My elbow is in agony.", 8, 10),
+        ("Just a little niggle in my back.", 3, 4),
+        ("Slight tingling in my fingers.", 3, 4),
+        ("My thighs are burning like mad.", 5, 7),
+    ],
+)
+def test_pain_and_body_part_complaints(text: str, low: float, high: float) -> None:
+    value = score(text)
+    assert value is not None and low <= value <= high, value
+
+
+@pytest.mark.parametrize(
+    ("text", "low", "high"),
+    [
+        ("It hurt less than last week.", 2, 4),
+        ("Harder than last week.", 4, 6),
+        ("Way harder than last time.", 5, 6),
+        ("Much easier than before.", 2, 3),
+        ("The same as last week.", 3, 3),
+        ("Not as tough as yesterday.", 2, 3),
+        ("Less tiring than the first set.", 2, 4),
+    ],
+)
+def test_comparisons_stay_away_from_the_extremes(text: str, low: float, high: float) -> None:
+    value = score(text)
+    assert value is not None and low <= value <= high, value
+
+
+@pytest.mark.parametrize(
+    ("text", "expected"),
+    [
+        ("Hard to say really, fine I think.", 3),
+        ("Not sure. A bit tough.", 4),
+        ("I wouldn't say it was difficult.", 2),
+        ("Not the hardest.", 3),
+        ("It wasn't the easiest.", 4),
+        ("Nothing I can't handle.", 2),
+        ("I suppose it was a little tiring.", 4),
+        ("Tiredish.", 4),
+    ],
+)
+def test_negation_and_hedges(text: str, expected: float) -> None:
+    assert score(text) == expected
+
+
+@pytest.mark.parametrize(
+    ("text", "expected"),
+    [
+        ("Fiveish.", 5),
+        ("A 3-ish.", 3),
+        ("I'd put that at a four.", 4),
+        ("Nine on the scale.", 9),
+        ("Six for me.", 6),
+        ("Two out of ten at the most.", 2),
+        ("Eight out of 10.", 8),
+        ("Seven or so.", 7),
+    ],
+)
+def test_more_rating_forms(text: str, expected: float) -> None:
+    assert score(text) == expected
+
+
+@pytest.mark.parametrize(
+    ("text", "low", "high"),
+    [
+        ("I'm whacked.", 6, 8),
+        ("I'm knackered, mate.", 6, 8),
+        ("Totally beat.", 7, 9),
+        ("Proper hard graft, that.", 5, 7),
+        ("That was no joke.", 4, 6),
+        ("Easy peasy.", 0.5, 1),
+        ("No biggie.", 1, 2),
+        ("Can't complain.", 3, 3),
+        ("I'm burnt out.", 6, 8),
+        ("That was wicked hard.", 6, 8),
+    ],
+)
+def test_british_and_american_colloquial(text: str, low: float, high: float) -> None:
+    value = score(text)
+    assert value is not None and low <= value <= high, value
+
+
+@pytest.mark.parametrize(
+    "text",
+    [
+        "Lunch was lovely today.",
+        "Is the nurse nice?",
+        "My son's car is great.",
+        "I've got three dogs.",
+        "The garden looks good.",
+        "What's the robot called?",
+    ],
+)
+def test_mild_words_about_something_else_are_off_topic(text: str) -> None:
+    assert score(text) is None
+
+
+def test_strong_cues_are_kept_in_an_answer_that_mentions_something_else() -> None:
+    assert score("I'm exhausted, I need my tea.") == 7
+    assert score("Can we stop?") == 7
+
+
+@pytest.mark.parametrize(
+    ("text", "expected"),
+    [
+        ("My shoulder is barking.", 4),  # a body part named, no known word: discomfort
+        ("My knees.", 4),
+        ("I'm sore as hell.", 6),  # an intensifier after the cue
+        ("Eleven out of ten!", 10),  # past the top of the scale is the top
+        ("I feel a bit dizzy.", 6),  # a symptom to stop for
+        ("Phew!", 5),
+        ("That was a lot harder than I thought.", 6),
+        ("Sixish.", 6),
+    ],
+)
+def test_fallbacks_and_forms_of_emphasis(text: str, expected: float) -> None:
+    assert score(text) == expected
+
+
+@pytest.mark.parametrize(
+    "text", ["Where is my arm?", "My son broke his arm.", "English tea, please.", "Rubbish!"]
+)
+def test_no_false_cue_from_a_body_part_or_an_ish(text: str) -> None:
+    assert score(text) is None
