@@ -9,6 +9,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from .lexicon import CUES
 from .text import CLAUSE_BREAKS, FILLERS
 
 __all__ = ["Rating", "find_ratings", "number_value"]
@@ -137,7 +138,8 @@ UNITS = frozenset(
         "at",
     }
 )
-# "one" is mostly a pronoun: "another one", "the last one".
+# "one" is mostly a pronoun: "another one", "the last one", and after a cue word: "a tough
+# one", "an easy one".
 _ONE_BEFORE = frozenset(
     {
         "another",
@@ -248,7 +250,9 @@ def find_ratings(tokens: list[str]) -> list[Rating]:
         if scale is not None:
             # "eleven out of ten" is the top of the scale, said with feeling
             value, j = min(10.0, value * 10.0 / scale[0]), scale[1]
-        elif nxt in UNITS or value > 10 or (word == "one" and prev in _ONE_BEFORE):
+        elif (
+            nxt in UNITS or value > 10 or (word == "one" and (prev in _ONE_BEFORE or prev in CUES))
+        ):
             i = j
             continue
         if scale is None and not _in_context(tokens, i, j):

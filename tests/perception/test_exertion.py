@@ -378,3 +378,10 @@ def test_fallbacks_and_forms_of_emphasis(text: str, expected: float) -> None:
 )
 def test_no_false_cue_from_a_body_part_or_an_ish(text: str) -> None:
     assert score(text) is None
+
+
+@pytest.mark.parametrize(
+    ("text", "expected"), [("That was a hard one.", 5), ("An easy one, that.", 2), ("Oh, one.", 1)]
+)
+def test_one_after_a_cue_word_is_a_pronoun_not_a_rating(text: str, expected: float) -> None:
+    assert score(text) == expected
