@@ -236,6 +236,12 @@ def reps(
 
 @app.command("reps-eval")
 def reps_eval(
+    folder: Path | None = typer.Argument(
+        None,
+        help="A folder with labels.csv (file, exercise, true_reps) and the recordings it "
+        "names; without it, synthetic sets are generated.",
+        metavar="[DIR]",
+    ),
     count: int = typer.Option(
         200, "--count", "-n", min=1, max=100_000, help="Number of synthetic sets."
     ),
@@ -246,10 +252,11 @@ def reps_eval(
     ),
     json_out: bool = typer.Option(False, "--json", help="Print the results as JSON on stdout."),
 ) -> None:
-    """Measure exact-count accuracy on synthetic x-IMU3 recordings with known counts."""
+    """Measure the repetition counter: on a labelled folder (exact, within 1, mean |error| per
+    exercise), or on synthetic x-IMU3 recordings with known counts."""
     from . import perception as impl
 
-    impl.reps_eval(count, seed, catalogue, min_accuracy, json_out)
+    impl.reps_eval(folder, count, seed, catalogue, min_accuracy, json_out)
 
 
 @app.command()

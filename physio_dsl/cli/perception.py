@@ -3,9 +3,13 @@
 from __future__ import annotations
 
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from ..errors import PhysioError
 from .console import finish, print_json, say
+
+if TYPE_CHECKING:
+    from ..schema.perception import ExerciseCatalogue
 
 
 def _times(times: list[float]) -> str:
@@ -27,16 +31,32 @@ def reps(path: Path, exercise: str, catalogue: Path | None, json_out: bool) -> N
     say(f"{exercise}: ", (str(result.reps), "bold"), f" rep(s) ({where})")
     if result.rep_times_s:
         say(f"  peaks at {_times(result.rep_times_s)} s")
+    if result.reps_per_minute is not None and result.seconds_per_rep is not None:
+        say(
+            f"  pace {result.reps_per_minute:.1f} reps/min ({result.seconds_per_rep:.2f} s per rep)"
+        )
     partial = [r.time_s for r in result.rejected if r.reason == "partial"]
     if partial:
         say(f"  {len(partial)} partial rep(s) not counted, at {_times(partial)} s")
 
 
 def reps_eval(
-    count: int, seed: int, catalogue: Path | None, min_accuracy: float | None, json_out: bool
+    folder: Path | None,
+    count: int,
+    seed: int,
+    catalogue: Path | None,
+    min_accuracy: float | None,
+    json_out: bool,
 ) -> None:
-    """Exact-count accuracy on ``count`` synthetic recordings; exit 1 below ``min_accuracy``."""
+    """Exact-count accuracy on a labelled folder, or on ``count`` synthetic recordings.
+
+    Exits 1 below ``min_accuracy``.
+    """
     from ..perception import load_catalogue
+
+    if folder is not None:
+        _reps_eval_labelled(folder, load_catalogue(catalogue), min_accuracy, json_out)
+        return
     from ..perception.reps_eval import evaluate_reps
 
     report = evaluate_reps(n=count, seed=seed, catalogue=load_catalogue(catalogue))
@@ -54,6 +74,38 @@ def reps_eval(
     if min_accuracy is not None and report.accuracy < min_accuracy:
         say((f"below --min-accuracy {min_accuracy}", "red"))
         finish(1)
+
+
+def _reps_eval_labelled(
+    folder: Path, catalogue: ExerciseCatalogue, min_accuracy: float | None, json_out: bool
+) -> None:
+    """``reps-eval DIR``: exact, within one and mean |error| per exercise of a labels.csv."""
+    from ..perception.reps_eval import evaluate_labelled
+
+    report = evaluate_labelled(folder, catalogue)
+    summary = report.to_json()
+    if json_out:
+        print_json(summary)
+    say(f"{folder}: {summary['n']} labelled set(s) counted")
+    say(f"  {'exercise':<18} {'sets':>4} {'exact':>7} {'within 1':>9} {'mean |err|':>10}")
+    rows = {**summary["by_exercise"], "all": {k: summary[k] for k in _SCORE_KEYS}}
+    for ex, row in rows.items():
+        say(
+            f"  {ex:<18} {row['n']:>4} {row['exact']:>3}/{row['n']:<3} {row['within_1']:>5}/"
+            f"{row['n']:<3} {row['mean_abs_error']:>10.2f}"
+        )
+    for s in report.sets:
+        if s.counted is not None and s.error:
+            say(f"  miss: {s.file} ({s.exercise}) counted {s.counted}, true {s.truth}")
+    skipped = [s for s in report.sets if s.skipped]
+    for s in skipped:
+        say(("  skipped: ", "yellow"), f"{s.file} ({s.exercise}): {s.skipped}")
+    if min_accuracy is not None and report.exact_rate < min_accuracy:
+        say((f"below --min-accuracy {min_accuracy}", "red"))
+        finish(1)
+
+
+_SCORE_KEYS = ("n", "exact", "within_1", "mean_abs_error")
 
 
 def pe(texts: list[str], interpreter: str, json_out: bool) -> None:

@@ -3,9 +3,13 @@
 The steps (each set in the exercise catalogue): pick the exercise's IMU; resample to an even
 grid; remove the gyroscope bias; low-pass; project onto the dominant axis (the first
 principal component unless the catalogue names a sensor axis); integrate to an angle and
-high-pass away the drift that is left; orient so repetitions rise from the resting level;
-find peaks (scipy.signal) with a minimum prominence, spacing and width; drop partial
-repetitions, whose prominence is well below the median repetition's.
+high-pass away the drift that is left; estimate the repetition period from the
+autocorrelation and scale the peak spacing and width floors to it; find peaks
+(scipy.signal) with a minimum prominence, spacing and width; drop partial repetitions, whose
+prominence is well below the median repetition's. A set cropped in motion has no rest level
+to say which way is up, so both polarities are counted, with repetitions cut by the edges of
+the recording, and the smaller plausible count wins (see :func:`count_series`). Each
+repetition gets a start, peak and end time, and the set a pace.
 """
 
 from __future__ import annotations
@@ -31,7 +35,15 @@ from .signal import (
     scipy_signal,
 )
 
-__all__ = ["RepCount", "RejectedPeak", "count_reps", "count_series", "typical_rep"]
+__all__ = [
+    "RepCount",
+    "RepTiming",
+    "RejectedPeak",
+    "count_reps",
+    "count_series",
+    "rep_period_s",
+    "typical_rep",
+]
 
 _AXES = {"x": 0, "y": 1, "z": 2}
 # Below this rate a 0.5 s movement has too few samples to be told from noise.
@@ -48,6 +60,23 @@ class RejectedPeak:
     """Its prominence, in the signal's unit."""
     reason: str
     """Why it was not counted (``partial``)."""
+
+
+@dataclass(frozen=True)
+class RepTiming:
+    """When one repetition started, peaked and ended, in seconds from the start."""
+
+    start_s: float
+    """The lowest point before the peak (or the start of the recording for a cut one)."""
+    peak_s: float
+    """The middle of the peak's width at half prominence (the top of the movement)."""
+    end_s: float
+    """The lowest point after the peak (or the end of the recording for a cut one)."""
+
+    @property
+    def duration_s(self) -> float:
+        """From start to end, in seconds."""
+        return self.end_s - self.start_s
 
 
 @dataclass(frozen=True)
@@ -78,6 +107,25 @@ class RepCount:
     """Prominence of each counted repetition (degrees or g): its range of motion."""
     rejected: list[RejectedPeak] = field(default_factory=list)
     """Peaks left out as partial repetitions."""
+    timing: list[RepTiming] = field(default_factory=list)
+    """Start, peak and end of each counted repetition."""
+    period_s: float | None = None
+    """The set's repetition period from the autocorrelation (None: not periodic, or no rep)."""
+
+    @property
+    def seconds_per_rep(self) -> float | None:
+        """Mean time between consecutive peaks (one repetition's duration for a single rep)."""
+        if len(self.timing) >= 2:
+            return (self.timing[-1].peak_s - self.timing[0].peak_s) / (len(self.timing) - 1)
+        if self.timing:
+            return self.timing[0].duration_s or None
+        return None
+
+    @property
+    def reps_per_minute(self) -> float | None:
+        """The pace: repetitions per minute (None without a repetition)."""
+        spr = self.seconds_per_rep
+        return 60.0 / spr if spr else None
 
     def to_json(self) -> dict[str, Any]:
         """A JSON-ready dict (times and prominences rounded for reading)."""
@@ -93,12 +141,29 @@ class RepCount:
             "duration_s": round(self.duration_s, 3),
             "sample_rate_hz": round(self.sample_rate_hz, 3),
             "prominences": [round(p, 3) for p in self.prominences],
+            "repetitions": [
+                {
+                    "start_s": round(r.start_s, 3),
+                    "peak_s": round(r.peak_s, 3),
+                    "end_s": round(r.end_s, 3),
+                }
+                for r in self.timing
+            ],
+            "pace": {
+                "reps_per_minute": _rounded(self.reps_per_minute, 2),
+                "mean_s_per_rep": _rounded(self.seconds_per_rep, 3),
+                "period_s": _rounded(self.period_s, 3),
+            },
             "partial_reps": [
                 {"time_s": round(r.time_s, 3), "prominence": round(r.prominence, 3)}
                 for r in self.rejected
                 if r.reason == "partial"
             ],
         }
+
+
+def _rounded(value: float | None, digits: int) -> float | None:
+    return None if value is None else round(value, digits)
 
 
 def _counting_signal(
@@ -134,8 +199,128 @@ def typical_rep(prominences: NDArray[np.float64]) -> float:
     return float(np.median(big))
 
 
+def rep_period_s(y: NDArray[np.float64], rate: float, min_s: float = 0.4) -> float | None:
+    """The repetition period of ``y`` from its autocorrelation, or None when not periodic.
+
+    The first autocorrelation peak after ``min_s`` that reaches 0.3 of the zero-lag value:
+    a set of similar repetitions is close to periodic, whatever its tempo.
+    """
+    centred = y - y.mean()
+    if centred.shape[0] < 4 or not np.any(centred):
+        return None
+    ac = scipy_signal().correlate(centred, centred, mode="full", method="fft")[
+        centred.shape[0] - 1 :
+    ]
+    ac = ac / ac[0]
+    lags, _ = scipy_signal().find_peaks(ac, height=0.3)
+    lags = lags[lags >= min_s * rate]
+    return float(lags[0] / rate) if lags.size else None
+
+
+@dataclass(frozen=True)
+class _Peaks:
+    """Candidate peaks of one polarity of the counting signal (indices on the grid)."""
+
+    sign: float
+    index: NDArray[np.int64]
+    prominence: NDArray[np.float64]
+    start: NDArray[np.float64]
+    end: NDArray[np.float64]
+    keep: NDArray[np.bool_]
+
+
+def _find(
+    z: NDArray[np.float64],
+    spec: ExerciseSensing,
+    rate: float,
+    period: float | None,
+    sign: float = 1.0,
+) -> _Peaks:
+    """Peaks of ``z`` (``sign`` times the angle) that pass the thresholds, with their
+    repetitions' start and end."""
+    peaks_spec = spec.peaks
+    distance = peaks_spec.min_distance_s
+    min_width = peaks_spec.min_rep_duration_s
+    if period is not None:
+        # Fast movers (about 1 s a repetition) are not knocks: scale the floors to the tempo.
+        distance = min(distance, 0.5 * period)
+        min_width = min(min_width, 0.25 * period)
+    found, props = scipy_signal().find_peaks(
+        z,
+        prominence=peaks_spec.min_prominence,
+        distance=max(1, int(round(distance * rate))),
+        width=(min_width * rate, peaks_spec.max_rep_duration_s * rate),
+        rel_height=0.5,
+    )
+    prominences = np.asarray(props.get("prominences", np.zeros(0)), dtype=np.float64)
+    keep = np.ones(found.shape[0], dtype=bool)
+    if found.size and peaks_spec.partial_fraction > 0:
+        keep = prominences >= peaks_spec.partial_fraction * typical_rep(prominences)
+    start, end = _bounds(z, found)
+    return _Peaks(sign, found, prominences, start, end, keep)
+
+
+def _bounds(
+    z: NDArray[np.float64], found: NDArray[np.int64]
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """Start and end (fractional grid index) of each peak's repetition.
+
+    Where the signal crosses 5% of the prominence above the base on each side: the arm
+    leaving and coming back to its low point, not the middle of a rest.
+    """
+    if not found.size:
+        return np.zeros(0), np.zeros(0)
+    _, _, left, right = scipy_signal().peak_widths(z, found, rel_height=0.95)
+    return np.asarray(left, dtype=np.float64), np.asarray(right, dtype=np.float64)
+
+
+def _edge_peaks(
+    z: NDArray[np.float64], peaks: _Peaks, spec: ExerciseSensing, rate: float, period: float
+) -> tuple[bool, bool, bool]:
+    """Whether a repetition cut by the start / end of the recording counts, and whether this
+    polarity of the signal is plausible at all.
+
+    A recording cropped in mid-set starts (or ends) in motion, in the middle of a repetition
+    whose peak lies at the very edge. That repetition counts when the edge is in motion (the
+    angle changes by at least a tenth of a typical repetition near the edge), it
+    is at least ``partial_fraction`` of a typical repetition above the trough next to it and
+    that trough is within three quarters of a period of the edge. An edge that is still but
+    as high as a peak is a rest with the arm "raised": then the signal is upside down (the
+    rest is the low point of a repetition) and this polarity is not plausible. Motion is
+    judged over the first quarter period or half second, whichever is shorter.
+    """
+    kept = peaks.index[peaks.keep]
+    if kept.size == 0:
+        return False, False, False  # the other polarity's peaks, if any, win
+    typical = typical_rep(peaks.prominence[peaks.keep])
+    need = max(spec.peaks.min_prominence, spec.peaks.partial_fraction * typical)
+    window = max(2, int(0.25 * period * rate))
+    still_window = max(2, int(0.5 * rate))  # a rest is still for at least half a second
+    out = []
+    plausible = True
+    for seg in (z[: kept[0] + 1], z[kept[-1] :][::-1]):
+        trough = int(np.argmin(seg))
+        head = seg[: max(1, min(window, still_window, trough)) + 1]
+        moving = float(np.ptp(head)) >= 0.1 * typical
+        if not moving and float(seg[0] - seg[trough]) >= need:
+            plausible = False
+        if trough == 0 or trough > 0.75 * period * rate:
+            out.append(False)
+            continue
+        top = int(np.argmax(seg[: trough + 1]))
+        out.append(moving and top <= window and float(seg[top] - seg[trough]) >= need)
+    return out[0], out[1], plausible
+
+
 def count_series(series: ImuSeries, spec: ExerciseSensing, exercise: str = "") -> RepCount:
-    """Count repetitions in one device's samples with one exercise's settings."""
+    """Count repetitions in one device's samples with one exercise's settings.
+
+    Both polarities of the counting signal are tried, since a set cropped in motion has no
+    still rest to tell "raised" from "lowered": each counts its peaks plus any repetition cut
+    by an edge (:func:`_edge_peaks`). A set that starts and ends lowered but in motion reads,
+    upside down, as one repetition fewer plus two cut ones; so of the plausible polarities the
+    smaller count wins, then the one without cut repetitions, then the rest-level one.
+    """
     rate = series.sample_rate_hz
     if rate < MIN_RATE_HZ:
         raise PhysioError(
@@ -143,43 +328,82 @@ def count_series(series: ImuSeries, spec: ExerciseSensing, exercise: str = "") -
             f"(at least {MIN_RATE_HZ:.0f} Hz needed)"
         )
     grid, y, rate, axis = _counting_signal(series, spec)
-    peaks_spec = spec.peaks
-    found, props = scipy_signal().find_peaks(
-        y,
-        prominence=peaks_spec.min_prominence,
-        distance=max(1, int(round(peaks_spec.min_distance_s * rate))),
-        width=(peaks_spec.min_rep_duration_s * rate, peaks_spec.max_rep_duration_s * rate),
-        rel_height=0.5,
-    )
-    prominences = np.asarray(props.get("prominences", np.zeros(0)), dtype=np.float64)
-    keep = np.ones(found.shape[0], dtype=bool)
-    if found.size and peaks_spec.partial_fraction > 0:
-        keep = prominences >= peaks_spec.partial_fraction * typical_rep(prominences)
-    # A repetition's time is the middle of its width at half prominence: the raw maximum
-    # wanders along the plateau while the arm is held up.
-    if found.size:
-        middle = 0.5 * (props["left_ips"] + props["right_ips"])
-        times = np.interp(middle, np.arange(grid.shape[0]), grid) - grid[0]
+    period = rep_period_s(y, rate)
+    options: list[tuple[int, int, int, _Peaks, tuple[bool, bool]]] = []
+    # Without a clear period (a few slow repetitions, rests between them) the rest level
+    # orients the signal and no repetition is taken to be cut by an edge.
+    signs = (1.0, -1.0) if period is not None else (1.0,)
+    for rank, sign in enumerate(signs):
+        z = sign * y
+        found = _find(z, spec, rate, period, sign)
+        edges, plausible = (False, False), True
+        if period is not None:
+            start_cut, end_cut, plausible = _edge_peaks(z, found, spec, rate, period)
+            edges = (start_cut, end_cut)
+        total = int(found.keep.sum()) + sum(edges)
+        options.append((0 if plausible else 1, total, sum(edges) * 2 + rank, found, edges))
+    best = min(options, key=lambda o: o[:3])
+    _, _, _, peaks, (edge_start, edge_end) = best
+    z = peaks.sign * y
+    keep = peaks.keep
+    t0 = grid[0]
+
+    def at(index: NDArray[np.float64]) -> NDArray[np.float64]:
+        return np.interp(index, np.arange(grid.shape[0]), grid) - t0
+
+    if peaks.index.size:
+        # A repetition's time is the middle of its width at half prominence: the raw maximum
+        # wanders along the plateau while the arm is held up.
+        _, _, left, right = scipy_signal().peak_widths(z, peaks.index, rel_height=0.5)
+        times = at(0.5 * (left + right))
     else:
         times = np.zeros(0)
+    reps = [
+        RepTiming(float(a), float(p), float(b))
+        for a, p, b in zip(at(peaks.start[keep]), times[keep], at(peaks.end[keep]), strict=True)
+    ]
+    proms = [float(p) for p in peaks.prominence[keep]]
+    if edge_start:
+        first = int(peaks.index[keep][0])
+        trough = int(np.argmin(z[: first + 1]))
+        top = int(np.argmax(z[: trough + 1]))
+        reps.insert(
+            0, RepTiming(0.0, float(at(np.array([top]))[0]), float(at(np.array([trough]))[0]))
+        )
+        proms.insert(0, float(z[top] - z[trough]))
+    if edge_end:
+        last = int(peaks.index[keep][-1])
+        trough = last + int(np.argmin(z[last:]))
+        top = trough + int(np.argmax(z[trough:]))
+        end_t = float(grid[-1] - t0)
+        reps.append(
+            RepTiming(float(at(np.array([trough]))[0]), float(at(np.array([top]))[0]), end_t)
+        )
+        proms.append(float(z[top] - z[trough]))
     rejected = [
         RejectedPeak(float(t), float(p), "partial")
-        for t, p, k in zip(times, prominences, keep, strict=True)
+        for t, p, k in zip(times, peaks.prominence, keep, strict=True)
         if not k
     ]
     return RepCount(
         exercise=exercise,
-        reps=int(keep.sum()),
-        rep_times_s=[float(t) for t in times[keep]],
+        reps=len(reps),
+        rep_times_s=[r.peak_s for r in reps],
         sensor=spec.sensor,
         device=series.device,
         signal=spec.signal,
         axis=spec.axis,
-        axis_vector=(float(axis[0]), float(axis[1]), float(axis[2])),
+        axis_vector=(
+            float(peaks.sign * axis[0]),
+            float(peaks.sign * axis[1]),
+            float(peaks.sign * axis[2]),
+        ),
         duration_s=series.duration_s,
         sample_rate_hz=rate,
-        prominences=[float(p) for p in prominences[keep]],
+        prominences=proms,
         rejected=rejected,
+        timing=reps,
+        period_s=period if reps else None,
     )
 
 

@@ -84,6 +84,9 @@ class SyntheticSet:
     """Standard deviation of the accelerometer's white noise, g."""
     dropped: float = 0.0
     """Fraction of samples lost in transmission (their rows are missing)."""
+    edge_rest: bool = True
+    """False: no rest before the first and after the last repetition, so the recording starts
+    and ends in motion (as a set cropped to its repetitions, like the SPAR recordings)."""
 
 
 @dataclass(frozen=True)
@@ -97,6 +100,8 @@ class SyntheticRecording:
     """When each partial repetition peaked."""
     series: dict[str, tuple[Array, Array, Array]] = field(default_factory=dict)
     """Placement -> (time in s, gyroscope deg/s (n, 3), accelerometer g (n, 3))."""
+    rep_spans_s: list[tuple[float, float]] = field(default_factory=list)
+    """When each full repetition started rising and finished lowering, seconds."""
 
 
 def random_set(rng: np.random.Generator, exercise: str | None = None) -> SyntheticSet:
@@ -135,15 +140,18 @@ def _ease(start: float, end: float, n: int) -> Array:
 
 def _trajectory(
     spec: SyntheticSet, rng: np.random.Generator
-) -> tuple[Array, list[float], list[float]]:
-    """The main rotation angle over time (degrees) and the peak times of full/partial reps."""
+) -> tuple[Array, list[float], list[float], list[tuple[float, float]]]:
+    """The main rotation angle over time (degrees), the peak times of full/partial reps and
+    the start and end of each full repetition."""
     rate = spec.rate_hz
     kinds = ["full"] * spec.reps
     for _ in range(spec.partial_reps):
         kinds.insert(int(rng.integers(0, len(kinds) + 1)), "partial")
     pause_after = int(rng.integers(0, len(kinds))) if kinds and spec.long_pause_s else -1
-    pieces = [np.zeros(int(rng.uniform(1.0, 3.0) * rate))]
+    lead = rng.uniform(1.0, 3.0)  # drawn either way, so the rest of the set stays the same
+    pieces = [np.zeros(int(lead * rate) if spec.edge_rest or not kinds else 0)]
     full_times: list[float] = []
+    spans: list[tuple[float, float]] = []
     partial_times: list[float] = []
     done = 0
     level = 0.0
@@ -166,12 +174,19 @@ def _trajectory(
         start = sum(p.shape[0] for p in pieces)
         peak = (start + n_up + n_hold / 2) / rate
         (full_times if kind == "full" else partial_times).append(peak)
+        if kind == "full":
+            spans.append((start / rate, (start + n_up + n_hold + n_down) / rate))
         pieces += [_ease(level, amp, n_up), np.full(n_hold, amp), _ease(amp, low, n_down)]
         level = low
         rest = spec.pause_s * rng.uniform(0.5, 1.5) + (spec.long_pause_s if i == pause_after else 0)
         pieces.append(np.full(int(rest * rate), level))
-    pieces.append(np.zeros(int(rng.uniform(1.0, 3.0) * rate)))
-    return np.concatenate(pieces), full_times, partial_times
+    tail = rng.uniform(1.0, 3.0)
+    if spec.edge_rest:
+        pieces.append(np.zeros(int(tail * rate)))
+    elif kinds:
+        # The last rest piece is the pause after the last repetition: drop it too.
+        pieces.pop()
+    return np.concatenate(pieces), full_times, partial_times, spans
 
 
 def _rotation(axis: Array, angle_rad: Array) -> Array:
@@ -229,12 +244,12 @@ def _imu(
 def synthesize(spec: SyntheticSet) -> SyntheticRecording:
     """Generate both IMUs' samples for ``spec`` (deterministic for a given ``spec.seed``)."""
     rng = np.random.default_rng(spec.seed)
-    angle, full, partial = _trajectory(spec, rng)
+    angle, full, partial, spans = _trajectory(spec, rng)
     # Wobble follows the main motion with a lag, so it is not simply a tilted axis.
     lag = int(rng.uniform(0.0, 0.3) * spec.rate_hz)
     wobble = spec.wobble * np.roll(angle, lag) * rng.choice([-1.0, 1.0])
     series = {placement: _imu(spec, rng, angle, wobble) for placement in ("upper_arm", "wrist")}
-    return SyntheticRecording(spec, full, partial, series)
+    return SyntheticRecording(spec, full, partial, series, spans)
 
 
 def write_logged_folder(recording: SyntheticRecording, folder: Path | str) -> Path:

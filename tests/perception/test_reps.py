@@ -95,8 +95,8 @@ def test_drift_handling_can_change_the_count() -> None:
         8,
         seed=10,
         amplitude_deg=35.0,
-        bias_dps=4.0,
-        drift_dps=0.4,
+        bias_dps=8.0,
+        drift_dps=1.0,
         pause_s=2.0,
         rep_s=4.0,
     )
@@ -198,3 +198,114 @@ def test_evaluation_reaches_the_target_and_is_deterministic() -> None:
     # Different seeds draw different sets.
     other = evaluate_reps(n=30, seed=124)
     assert [t.spec for t in other.trials] != [t.spec for t in first.trials]
+
+
+# --- Real-data behaviour on synthetic sets: fast movers, 50 Hz, cropped sets, any frame ---
+
+
+def _transformed(spec: SyntheticSet, matrix: np.ndarray) -> Recording:
+    """The exercise's IMU with its samples seen through ``matrix`` (a rotation or mirror)."""
+    place = default_catalogue().exercises[spec.exercise].sensor
+    t, gyro, accel = synthesize(spec).series[place]
+    return Recording("s", (ImuSeries("s", place, t, gyro @ matrix.T, accel @ matrix.T),))
+
+
+def _random_rotation(rng: np.random.Generator) -> np.ndarray:
+    q, r = np.linalg.qr(rng.normal(size=(3, 3)))
+    q = q * np.sign(np.diag(r))
+    if np.linalg.det(q) < 0:
+        q[:, 0] = -q[:, 0]
+    return q
+
+
+def _fast(exercise: str, seed: int, rate: float = 50.0, edge_rest: bool = False) -> SyntheticSet:
+    # About 1 s a repetition, no hold, hardly a pause: 120 degrees each way peaks near
+    # 600 deg/s, as the fastest SPAR subjects.
+    return SyntheticSet(
+        exercise,
+        15,
+        seed=seed,
+        rate_hz=rate,
+        amplitude_deg=50.0 if exercise == "rotation" else 120.0,
+        rep_s=1.0,
+        hold_s=0.0,
+        pause_s=0.1,
+        edge_rest=edge_rest,
+        bias_dps=2.0,
+        noise_dps=2.0,
+    )
+
+
+@pytest.mark.parametrize("exercise", ["abduction", "flexion", "rotation"])
+@pytest.mark.parametrize("rate", [50.0, 100.0, 400.0])
+def test_fast_reps_cropped_in_motion_are_counted_exactly(exercise: str, rate: float) -> None:
+    spec = _fast(exercise, seed=int(rate), rate=rate)
+    t, gyro, _ = synthesize(spec).series[default_catalogue().exercises[exercise].sensor]
+    assert float(np.abs(gyro[: int(rate)]).max()) > 100.0  # no still lead-in to lean on
+    assert _count(spec) == 15
+
+
+@pytest.mark.parametrize("exercise", ["abduction", "flexion", "rotation"])
+def test_rotated_frames_give_the_same_count(exercise: str) -> None:
+    rng = np.random.default_rng(42)
+    for seed in range(4):
+        spec = _fast(exercise, seed, edge_rest=seed % 2 == 0)
+        recording = _transformed(spec, _random_rotation(rng))
+        assert count_reps(recording, exercise).reps == 15
+
+
+@pytest.mark.parametrize("exercise", ["abduction", "flexion", "rotation"])
+def test_mirrored_arm_gives_the_same_count(exercise: str) -> None:
+    # The other arm moves as a mirror image: one axis changes sign (and the frame may be
+    # rotated too).
+    rng = np.random.default_rng(7)
+    for seed in range(4):
+        mirror = np.diag([1.0, 1.0, 1.0])
+        mirror[seed % 3, seed % 3] = -1.0
+        spec = SyntheticSet(exercise, 6, seed=seed, rate_hz=50.0, rep_s=2.0)
+        left = count_reps(_transformed(spec, mirror @ _random_rotation(rng)), exercise)
+        right = count_reps(_transformed(spec, np.eye(3)), exercise)
+        assert left.reps == right.reps == 6
+
+
+def test_per_rep_timing_matches_the_synthetic_truth() -> None:
+    for spec in (
+        SyntheticSet("abduction", 6, seed=3, rep_s=2.5, hold_s=0.4, pause_s=1.0),
+        _fast("rotation", seed=5),
+    ):
+        truth = synthesize(spec)
+        result = count_reps(
+            _series(spec, default_catalogue().exercises[spec.exercise].sensor), spec.exercise
+        )
+        assert result.reps == spec.reps
+        starts = [r.start_s for r in result.timing]
+        peaks = [r.peak_s for r in result.timing]
+        ends = [r.end_s for r in result.timing]
+        np.testing.assert_allclose(peaks, truth.rep_times_s, atol=0.15)
+        # The movement starts and ends at the low point; the 5% crossing is a little inside.
+        tolerance = 0.25 * spec.rep_s
+        np.testing.assert_allclose(starts, [a for a, _ in truth.rep_spans_s], atol=tolerance)
+        np.testing.assert_allclose(ends, [b for _, b in truth.rep_spans_s], atol=tolerance)
+        assert all(a < p < b for a, p, b in zip(starts, peaks, ends, strict=True))
+        spacing = float(np.mean(np.diff(truth.rep_times_s)))
+        assert result.seconds_per_rep == pytest.approx(spacing, abs=0.05)
+        assert result.reps_per_minute == pytest.approx(60.0 / spacing, rel=0.03)
+
+
+def test_json_has_repetitions_and_pace() -> None:
+    spec = SyntheticSet("flexion", 4, seed=2, rep_s=2.0, pause_s=1.0)
+    data = count_reps(_series(spec, "upper_arm"), "flexion").to_json()
+    assert len(data["repetitions"]) == 4
+    assert set(data["repetitions"][0]) == {"start_s", "peak_s", "end_s"}
+    assert data["pace"]["reps_per_minute"] > 10 and data["pace"]["mean_s_per_rep"] > 1.0
+    empty = count_reps(
+        _series(SyntheticSet("flexion", 0, seed=2), "upper_arm"), "flexion"
+    ).to_json()
+    assert empty["repetitions"] == [] and empty["pace"]["reps_per_minute"] is None
+
+
+def test_rest_at_the_edges_is_not_a_cut_repetition() -> None:
+    # Upside down, a still rest looks like a raised arm; it must never add a repetition.
+    for seed in range(6):
+        spec = SyntheticSet("abduction", 5, seed=seed, rep_s=1.5, hold_s=0.0, pause_s=0.2)
+        assert _count(spec) == 5
