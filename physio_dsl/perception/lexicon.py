@@ -363,6 +363,32 @@ CUES: dict[str, tuple[float, str]] = {
         5.0,
         "need",
     ),
+    # --- further everyday forms
+    **_many(
+        "straightforward|pretty straightforward|no bother at all|did not bother me|"
+        "could have carried on|could carry on|could have gone on|could go on|"
+        "carried on for hours|for hours",
+        1.5,
+        "effort",
+    ),
+    **_many(
+        "barely anything|hardly anything|next to nothing|not a lot|did not feel any effort|"
+        "did not feel any|no effort at all really",
+        0.5,
+        "effort",
+    ),
+    **_many(
+        "nothing to write home about|like last week|like last time|like before|"
+        "much like last week|nothing out of the ordinary",
+        3.0,
+        "neutral",
+    ),
+    **_many("workout|a faff|faff|felt that|felt that one|i felt that", 5.0, "effort"),
+    **_many(
+        "collapse|going to collapse|about to collapse|keel over|going to faint|drop dead",
+        9.0,
+        "need",
+    ),
     # --- needs: to sit down, to recover
     **_many(
         "could do with a sit down|need a sit down|need to sit|need to sit down|"

@@ -160,6 +160,9 @@ def _adjust(
     value = base
     if base > 3:
         step = 2.0 if kind == "effort" and base <= 5 else 1.0
+        if base >= 7:
+            # Already near the top: "very exhausted" 8, "totally worn out" 8, not 9.
+            step = 0.5
         value = base + steps * step
         if softened:
             value -= min(1.0, (base - 3.0) / 2.0)

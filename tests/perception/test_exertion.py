@@ -218,7 +218,7 @@ def test_borg_cr10_own_words(text: str, expected: float) -> None:
 
 def test_weak_about_the_patient_is_fatigue() -> None:
     assert score("My arms feel weak.") == 5
-    assert score("Weak effort, hardly anything.") == 2
+    assert score("A weak effort.") == 2
 
 
 @pytest.mark.parametrize(
@@ -384,4 +384,19 @@ def test_no_false_cue_from_a_body_part_or_an_ish(text: str) -> None:
     ("text", "expected"), [("That was a hard one.", 5), ("An easy one, that.", 2), ("Oh, one.", 1)]
 )
 def test_one_after_a_cue_word_is_a_pronoun_not_a_rating(text: str, expected: float) -> None:
+    assert score(text) == expected
+
+
+@pytest.mark.parametrize(
+    ("text", "expected"),
+    [
+        ("I'm very exhausted.", 8),  # near the top already: one step is half a point
+        ("Extremely knackered.", 8),
+        ("Nothing to write home about.", 3),
+        ("Barely anything.", 0.5),
+        ("Could have carried on.", 2),
+        ("I thought I'd collapse.", 9),
+    ],
+)
+def test_intensifiers_near_the_top_and_more_everyday_forms(text: str, expected: float) -> None:
     assert score(text) == expected
