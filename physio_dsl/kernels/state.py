@@ -68,6 +68,12 @@ def dynamic_code(
         code += spec.avg_stride * avg_bin(pct, spec.avg_low, spec.avg_bin, spec.avg_n_bins)
     if spec.pe_stride != 0:
         code += spec.pe_stride * pe_band(last_pe, spec.pe_edges)
-    if spec.capped_stride != 0 and s > 0 and counted[s - 1] >= instructed[s - 1]:
-        code += spec.capped_stride
-    return code
+    # Every array argument is last read here, on every path (``&``, not ``and``; the
+    # always-true size test keeps ``pct_of_goal`` alive to this point): an array that dies
+    # inside a branch costs reference counting per set that LLVM cannot prune (4x slower
+    # state codes). At set 0 the read of set 0 is masked by ``s > 0``.
+    last = max(s - 1, 0)
+    stride = spec.capped_stride
+    capped = (stride != 0) & (s > 0) & (counted[last] >= instructed[last])
+    capped = capped & (pct_of_goal.shape[0] > 0)
+    return code + stride if capped else code
