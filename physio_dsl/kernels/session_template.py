@@ -9,6 +9,11 @@ policy codes), so numba compiles the declared reward straight into every kernel.
 perception); the batch episodes, the Q-learning loop, the belief policy's expected reward,
 the oracle and :class:`physio_dsl.sim.session.SessionCore` all call it or its
 :func:`outcome`. ``model`` is a ``physio_dsl.compile.arrays.KernelModel``.
+
+Why one file of ~480 lines: every kernel that plays a set must sit in the module that
+codegen specialises with the model's reward, so that numba compiles the reward into each
+of them; the building blocks that need no reward (patient model, state, perception, rules,
+belief likelihoods) are in their own modules beside it.
 """
 
 from __future__ import annotations
