@@ -53,10 +53,33 @@ _FACT = {
     "optimal_pe": "optimal_pe",
 }
 _NAMES = list(VARIABLES)
-_BINARY = {Op.ADD: "+", Op.SUB: "-", Op.MUL: "*"}
-_CALL2 = {Op.DIV: "safe_div", Op.POW: "safe_pow", Op.MIN: "min", Op.MAX: "max"}
-_CALL1 = {Op.ABS: "abs", Op.SQRT: "safe_sqrt", Op.EXP: "safe_exp", Op.LOG: "safe_log"}
-_COMPARE = {Op.LT: "<", Op.LE: "<=", Op.GT: ">", Op.GE: ">=", Op.EQ: "==", Op.NE: "!="}
+# Each operator's numba source, from its operands in program order ({0} pushed first).
+_SOURCE: dict[int, str] = {
+    Op.ADD: "({0} + {1})",
+    Op.SUB: "({0} - {1})",
+    Op.MUL: "({0} * {1})",
+    Op.DIV: "safe_div({0}, {1})",
+    Op.POW: "safe_pow({0}, {1})",
+    Op.MIN: "min({0}, {1})",
+    Op.MAX: "max({0}, {1})",
+    Op.LT: "truth({0} < {1})",
+    Op.LE: "truth({0} <= {1})",
+    Op.GT: "truth({0} > {1})",
+    Op.GE: "truth({0} >= {1})",
+    Op.EQ: "truth({0} == {1})",
+    Op.NE: "truth({0} != {1})",
+    Op.AND: "truth({0} != 0.0 and {1} != 0.0)",
+    Op.OR: "truth({0} != 0.0 or {1} != 0.0)",
+    Op.NEG: "(-{0})",
+    Op.ABS: "abs({0})",
+    Op.SQRT: "safe_sqrt({0})",
+    Op.EXP: "safe_exp({0})",
+    Op.LOG: "safe_log({0})",
+    Op.NOT: "truth({0} == 0.0)",
+    Op.WHERE: "({1} if {0} != 0.0 else {2})",
+    Op.CLIP: "min(max({0}, {1}), {2})",
+}
+_ARITY = {op: source.count("{") - source.count("{{") for op, source in _SOURCE.items()}
 
 
 class RewardProgram:
@@ -78,32 +101,13 @@ def _expression_source(text: str) -> tuple[str, set[str]]:
             name = _NAMES[int(arg)]
             used.add(name)
             stack.append(f"x_{name}")
-        elif op in _CALL1:
-            stack.append(f"{_CALL1[op]}({stack.pop()})")
-        elif op == Op.NEG:
-            stack.append(f"(-{stack.pop()})")
-        elif op == Op.NOT:
-            stack.append(f"truth({stack.pop()} == 0.0)")
-        elif op in (Op.WHERE, Op.CLIP):
-            c, b, a = stack.pop(), stack.pop(), stack.pop()
-            if op == Op.WHERE:
-                stack.append(f"({b} if {a} != 0.0 else {c})")
-            else:
-                stack.append(f"min(max({a}, {b}), {c})")
-        else:
-            b, a = stack.pop(), stack.pop()
-            if op in _BINARY:
-                stack.append(f"({a} {_BINARY[op]} {b})")
-            elif op in _CALL2:
-                stack.append(f"{_CALL2[op]}({a}, {b})")
-            elif op in _COMPARE:
-                stack.append(f"truth({a} {_COMPARE[op]} {b})")
-            elif op == Op.AND:
-                stack.append(f"truth({a} != 0.0 and {b} != 0.0)")
-            elif op == Op.OR:
-                stack.append(f"truth({a} != 0.0 or {b} != 0.0)")
-            else:  # pragma: no cover - every opcode is handled above
-                raise PhysioError(f"unknown opcode {op} in reward expression")
+        elif op in _SOURCE:
+            n = _ARITY[op]
+            operands = stack[len(stack) - n :]
+            del stack[len(stack) - n :]
+            stack.append(_SOURCE[op].format(*operands))
+        else:  # pragma: no cover - every opcode has a source above
+            raise PhysioError(f"unknown opcode {op} in reward expression")
     return stack[-1], used
 
 
