@@ -10,6 +10,8 @@ Kinds: ``effort`` (how hard the exercise was, or whether more could be done), ``
 ``fatigue``, ``need`` (a rest, a drink, to stop) and ``neutral`` (fine, okay). Two high
 cues of different kinds add up: "still painful and I could do with a drink" is worse than
 either alone.
+
+The module is long because it is a vocabulary (a few hundred phrases), not logic.
 """
 
 from __future__ import annotations

@@ -10,6 +10,9 @@ prominence is well below the median repetition's. A set cropped in motion has no
 to say which way is up, so both polarities are counted, with repetitions cut by the edges of
 the recording, and the smaller plausible count wins (see :func:`count_series`). Each
 repetition gets a start, peak and end time, and the set a pace.
+
+One module for the counter's steps because each feeds the next; reading recordings is in
+:mod:`.recording`, the signal helpers in :mod:`.signal`.
 """
 
 from __future__ import annotations
