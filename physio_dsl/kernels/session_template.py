@@ -199,7 +199,7 @@ def play_episodes(model, policy: int, q_table, cells, log: SetLog, lo: int, hi: 
     scratch row [1, sets], reused (rewards only; state codes skipped unless a Q-table
     needs them). Each episode seeds its own generators from (seed, offset + index), so
     results do not depend on how episodes are split over threads; the GIL is released, so
-    the caller runs chunks on several threads (no parallel-loop compile: see docs/model.md).
+    the caller runs chunks on several threads (no parallel-loop compile: docs/architecture.md).
 
     The episode is written out here, not called: an inlined call taking ``model`` costs a
     reference count per array per episode that LLVM's pruning cannot always remove.
