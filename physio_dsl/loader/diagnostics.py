@@ -2,11 +2,14 @@
 
 from __future__ import annotations
 
+import difflib
+import re
 from typing import Any
 
 from pydantic import ValidationError
 
 from ..errors import Problem
+from ..schema.common import EXERCISES, MODES, TOLERANCES
 from .yaml_source import Loc, SourceDoc
 
 __all__ = ["problems_from_validation"]
@@ -27,11 +30,21 @@ _TYPE_NAMES = {
     "literal_error": None,
 }
 
+# Errors that only say "this union branch wanted a collection" (a scalar was written).
+_COLLECTION_TYPES = frozenset(
+    {"list_type", "tuple_type", "dict_type", "model_type", "model_attributes_type"}
+)
 
-def _data_path(data: Any, loc: tuple[Any, ...]) -> tuple[Loc, bool]:
+# What the allowed keys of a ``dict[Literal[...], ...]`` are called, by their values.
+_KEY_NOUNS = {EXERCISES: "exercise", MODES: "phase", TOLERANCES: "tolerance"}
+
+
+def _data_path(data: Any, loc: tuple[Any, ...], *, missing: bool = False) -> tuple[Loc, bool]:
     """Follow ``loc`` through the data, skipping pydantic's union-branch markers.
 
     Returns the path of real keys and indexes, and whether a union branch was passed.
+    Only a ``missing`` error names a key that is not in the data (the missing field); any
+    other unknown part is a union branch tag such as ``constrained-int``.
     """
     path: list[str | int] = []
     node = data
@@ -48,7 +61,7 @@ def _data_path(data: Any, loc: tuple[Any, ...]) -> tuple[Loc, bool]:
             path.append(part)
         elif isinstance(node, dict) and part == node.get("kind"):
             via_union = True  # the tag of a discriminated union: not a real key
-        elif i == len(loc) - 1 and isinstance(node, dict) and "[" not in str(part):
+        elif missing and i == len(loc) - 1 and isinstance(node, dict) and "[" not in str(part):
             path.append(part)  # a missing field: point at its parent, name the field
         else:
             via_union = True  # a union branch tag such as "int", "list[...]", "constant"
@@ -99,11 +112,18 @@ def problems_from_validation(exc: ValidationError, doc: SourceDoc) -> list[Probl
     """One problem per distinct error, positioned at the offending key or value."""
     raw = []
     for err in exc.errors():
-        path, via_union = _data_path(doc.data, tuple(err["loc"]))
+        path, via_union = _data_path(doc.data, tuple(err["loc"]), missing=err["type"] == "missing")
         raw.append((path, via_union, err))
     problems: list[Problem] = []
     seen: set[tuple[Loc, str]] = set()
     for path, via_union, err in raw:
+        if err["loc"][-1:] == ("[key]",) and path:
+            # A mapping key that is not allowed: name it, at the key, under its mapping.
+            problem = _key_problem(doc, path, dict(err))
+            if (path[:-1], problem.message) not in seen:
+                seen.add((path[:-1], problem.message))
+                problems.append(problem)
+            continue
         if via_union and err["type"] in _TYPE_NAMES:
             # A union branch that failed only because the value has another shape: drop it
             # when a branch of the right shape got further, else merge the expectations.
@@ -114,13 +134,22 @@ def problems_from_validation(exc: ValidationError, doc: SourceDoc) -> list[Probl
             )
             if deeper:
                 continue
-            expected = sorted(
-                {
-                    str(_TYPE_NAMES[e["type"]])
-                    for p, u, e in raw
-                    if p == path and u and e["type"] in _TYPE_NAMES and _TYPE_NAMES[e["type"]]
-                }
-            )
+            branches = [
+                e["type"]
+                for p, u, e in raw
+                if p == path and u and e["type"] in _TYPE_NAMES and _TYPE_NAMES[e["type"]]
+            ]
+            written = err.get("input")
+            if (
+                written is not None
+                and not isinstance(written, dict | list)
+                and any(b not in _COLLECTION_TYPES for b in branches)
+            ):
+                # A scalar was written: the list and mapping branches were not meant.
+                if err["type"] in _COLLECTION_TYPES:
+                    continue
+                branches = [b for b in branches if b not in _COLLECTION_TYPES]
+            expected = sorted({str(_TYPE_NAMES[b]) for b in branches})
             message = f"expected {' or '.join(expected)}, got {_short(err.get('input'))}"
         else:
             message = _message(dict(err))
@@ -131,6 +160,24 @@ def problems_from_validation(exc: ValidationError, doc: SourceDoc) -> list[Probl
         at_key = err["type"] in ("unknown_field", "extra_forbidden")
         problems.append(doc.problem(path, message, at_key=at_key))
     return problems
+
+
+def _key_problem(doc: SourceDoc, path: Loc, err: dict[str, Any]) -> Problem:
+    """A key of a mapping that is not allowed: positioned at the key, named by its mapping."""
+    key = path[-1]
+    parent = ".".join(str(p) for p in path[:-1]) or "-"
+    line, col = doc.position(path, at_key=True)
+    ctx = err.get("ctx") or {}
+    if err["type"] == "literal_error" and "expected" in ctx:
+        allowed = tuple(re.findall(r"'([^']*)'", str(ctx["expected"])))
+        noun = _KEY_NOUNS.get(allowed, "key")
+        close = difflib.get_close_matches(str(key), allowed, n=1, cutoff=0.6)
+        hint = f"; did you mean '{close[0]}'?" if close else ""
+        message = f"unknown {noun} {str(key)!r}{hint} (allowed: {', '.join(allowed)})"
+    else:
+        said = _message(err)
+        message = f"each key {said}" if said.startswith("must ") else f"key {str(key)!r}: {said}"
+    return Problem(doc.display, line, col, parent, message)
 
 
 def _short(value: Any) -> str:

@@ -14,7 +14,7 @@ from typing import Any
 
 import yaml
 from yaml.events import AliasEvent
-from yaml.nodes import MappingNode, Node, SequenceNode
+from yaml.nodes import MappingNode, Node, ScalarNode, SequenceNode
 
 from ..errors import InvalidDocument, Problem
 
@@ -53,8 +53,32 @@ class SourceDoc:
         return self.positions.get((), (1, 1))
 
 
+_TAG_WORDS = {
+    "timestamp": "a date",
+    "int": "a whole number",
+    "float": "a number",
+    "bool": "true or false",
+    "binary": "binary data",
+}
+
+
 class _PlainData:
-    """Constructor checks shared by both parsers: no duplicate keys, hashable keys."""
+    """Constructor checks shared by both parsers: no duplicate keys, hashable keys, and a
+    value pyyaml cannot convert (``2026-13-45``, ``!!int x``) is a positioned problem."""
+
+    def construct_object(self, node: Node, deep: bool = False) -> Any:
+        try:
+            return super().construct_object(node, deep=deep)  # type: ignore[misc]
+        except (ValueError, TypeError, OverflowError) as exc:
+            kind = str(node.tag).rsplit(":", 1)[-1]
+            what = _TAG_WORDS.get(kind, f"a {kind} value")
+            hint = " (put it in quotes to keep it as text)" if kind == "timestamp" else ""
+            shown = repr(node.value) if isinstance(node, ScalarNode) else "this value"
+            if len(shown) > 60:
+                shown = shown[:57] + "..."
+            raise yaml.constructor.ConstructorError(
+                None, None, f"cannot read {shown} as {what}: {exc}{hint}", node.start_mark
+            ) from None
 
     def construct_mapping(self, node: MappingNode, deep: bool = False) -> dict[Any, Any]:
         seen: dict[Any, int] = {}
@@ -104,8 +128,112 @@ def _line_col(text: str, offset: int) -> tuple[int, int]:
     return line, col
 
 
+# What pyyaml's parser found where a mapping or list should have ended, in words.
+_FOUND = {
+    "'<block mapping start>'": "keys of one mapping must start in the same column",
+    "'<block sequence start>'": "items of one list must start in the same column",
+    "'<scalar>'": (
+        "lines that belong together (keys of one mapping, lines of one text) must start in "
+        "the same column"
+    ),
+}
+
+
+def _indentation_problem(text: str, exc: yaml.MarkedYAMLError) -> tuple[int, int, str] | None:
+    """The common indentation slips, in words: (line, col, message), or None.
+
+    pyyaml reports a key or list item indented more or less than its siblings as "expected
+    <block end>, but found ..." (or, after a plain value, "mapping values are not allowed
+    here" at the colon): say which line is indented differently and how the lines above
+    it are indented.
+    """
+    mark = exc.problem_mark
+    problem = exc.problem or ""
+    if mark is None:
+        return None
+    lines = text.splitlines()
+    if not 0 <= mark.line < len(lines):
+        return None
+    line_text = lines[mark.line]
+    indent = len(line_text) - len(line_text.lstrip(" "))
+    scanner = problem.startswith("mapping values are not allowed here")
+    if scanner:
+        # After ``name: x``, a more indented ``title: y`` continues the text "x title": the
+        # colon is then the first one on its line.
+        if ":" in line_text[indent : mark.column] or line_text[indent:].startswith("- "):
+            return None
+        hint = _FOUND["'<block mapping start>'"] + " (and text holding ': ' must be in quotes)"
+    else:
+        found = problem.rsplit("but found ", 1)[-1]
+        if not (
+            problem.startswith(("expected <block end>, but found", "expected '<document start>'"))
+            and found in _FOUND
+            and mark.column == indent
+        ):
+            return None
+        context = exc.context_mark
+        if context is not None and context.column == indent:
+            return None  # lined up with its mapping: not an indentation slip
+        hint = _FOUND[found]
+    above = _lines_above(lines, mark.line)
+    if not above or above[0][1] == indent + 1:
+        return None  # lined up with the line above: some other mistake
+    if scanner and lines[above[0][0] - 1].lstrip(" ").startswith("- "):
+        return None  # text of a list item continued: perhaps its ':' is missing
+    shown = [f"line {n} in column {c}" for n, c in _around(above, indent + 1)]
+    message = (
+        f"line {mark.line + 1} is indented differently from the lines above it: it starts in "
+        f"column {indent + 1}, {' and '.join(shown)}; {hint}"
+    )
+    return mark.line + 1, indent + 1, message
+
+
+def _lines_above(lines: list[str], index: int) -> list[tuple[int, int]]:
+    """(line, column) of the lines above ``index`` that start further left each time: the
+    line just above, the one it is nested in, and so on up to column 1."""
+    out: list[tuple[int, int]] = []
+    for i in range(index - 1, -1, -1):
+        stripped = lines[i].lstrip(" ")
+        if not stripped or stripped.startswith("#") or stripped.startswith("\t"):
+            continue
+        col = len(lines[i]) - len(stripped) + 1
+        if not out or col < out[-1][1]:
+            out.append((i + 1, col))
+            if col == 1:
+                break
+    return out
+
+
+def _around(above: list[tuple[int, int]], col: int) -> list[tuple[int, int]]:
+    """The lines above whose columns are nearest to ``col`` on either side."""
+    right = [a for a in above if a[1] > col]
+    left = [a for a in above if a[1] < col]
+    return right[-1:] + left[:1]
+
+
+def _tab_problem(text: str, exc: yaml.MarkedYAMLError) -> tuple[int, int, str] | None:
+    """A tab in a line's indentation (YAML indents with spaces only)."""
+    mark = exc.problem_mark
+    if mark is None or "found character '\\t'" not in (exc.problem or ""):
+        return None
+    lines = text.splitlines()
+    if not 0 <= mark.line < len(lines) or lines[mark.line][: mark.column].strip(" \t"):
+        return None
+    return (
+        mark.line + 1,
+        mark.column + 1,
+        f"line {mark.line + 1} is indented with a tab; YAML indents with spaces only",
+    )
+
+
 def _yaml_problem(display: str, text: str, exc: yaml.YAMLError) -> Problem:
     if isinstance(exc, yaml.MarkedYAMLError):
+        slip = _indentation_problem(text, exc)
+        if slip is not None:
+            return Problem(display, slip[0], slip[1], "-", slip[2])
+        tab = _tab_problem(text, exc)
+        if tab is not None:
+            return Problem(display, tab[0], tab[1], "-", f"YAML syntax error: {tab[2]}")
         mark = exc.problem_mark or exc.context_mark
         line, col = (mark.line + 1, mark.column + 1) if mark is not None else (1, 1)
         problem = exc.problem or exc.context or "invalid YAML"

@@ -25,6 +25,11 @@ PHASE_PAIRS: dict[tuple[str, str], range] = {
 }
 
 
+def _band(abilities: range) -> str:
+    """``range(1, 4)`` as clinicians write it: ``1-3``."""
+    return f"{abilities.start}-{abilities.stop - 1}"
+
+
 def _paper_blocks() -> list[ExerciseId]:
     return ["abduction", "flexion", "rotation"]
 
@@ -98,9 +103,14 @@ class ExercisePlan(StrictModel):
             )
         ability = info.data.get("ability")
         if ability is not None and ability not in PHASE_PAIRS[phases]:
-            band = "1-3" if phases == ("assistive", "active") else "4-6"
+            fits = [pair for pair, band in PHASE_PAIRS.items() if ability in band]
+            hint = "".join(
+                f"; use [{', '.join(pair)}] for abilities {_band(PHASE_PAIRS[pair])}"
+                for pair in fits
+            )
             raise ValueError(
-                f"phases {list(phases)} are for ability levels {band}, but ability is {ability}"
+                f"phases {list(phases)} are for ability levels {_band(PHASE_PAIRS[phases])}, "
+                f"but ability is {ability}{hint}"
             )
         return phases
 
