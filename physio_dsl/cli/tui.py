@@ -2,9 +2,46 @@
 
 from __future__ import annotations
 
+import os
+import sys
 from pathlib import Path
+from typing import TextIO
 
 from ..errors import InvalidDocument, PhysioError
+from .console import error
+
+NO_TERMINAL = (
+    "physio tui needs a terminal in the foreground: {why}. Run it directly in a terminal "
+    "(not under timeout, in the background, or with input or output redirected); "
+    "for a run without a screen use `physio sim`."
+)
+
+
+def terminal_problem(stdin: TextIO | None = None, stdout: TextIO | None = None) -> str | None:
+    """Why the terminal UI cannot run here (``None`` when it can).
+
+    Textual needs stdin and stdout on a terminal, and the process in the terminal's
+    foreground process group: a background job (or one started by ``timeout``, which puts
+    its child in a process group of its own) is stopped by the shell when it reads the
+    terminal, and shows a blank screen.
+    """
+    stdin = sys.stdin if stdin is None else stdin
+    stdout = sys.stdout if stdout is None else stdout
+    for name, stream in (("input", stdin), ("output", stdout)):
+        try:
+            tty = stream.isatty()
+        except (AttributeError, ValueError):  # closed, or not a file
+            tty = False
+        if not tty:
+            return f"its {name} is not a terminal"
+    if os.name == "posix":
+        try:
+            foreground = os.tcgetpgrp(stdin.fileno()) == os.getpgrp()
+        except (OSError, ValueError, AttributeError):
+            foreground = False
+        if not foreground:
+            return "it is not in the terminal's foreground"
+    return None
 
 
 def tui(
@@ -28,4 +65,11 @@ def tui(
             seed = int(load_document(plan, expected="plan").model.evaluate.seed)
         except InvalidDocument:
             seed = 0  # make_app reports the plan's problems
-    make_app(plan, patient=patient, pattern=pattern, policy=policy, seed=seed).run()
+    app = make_app(plan, patient=patient, pattern=pattern, policy=policy, seed=seed)
+    # Input errors first (make_app raises them), then the terminal: Textual on a terminal
+    # it cannot use shows a blank screen, or is stopped by the shell without a word.
+    why = terminal_problem()
+    if why is not None:
+        error(NO_TERMINAL.format(why=why))
+        raise SystemExit(2)
+    app.run()
