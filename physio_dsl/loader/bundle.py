@@ -92,8 +92,9 @@ def load_plan(path: Path | str) -> PlanBundle:
     plan: ExercisePlan = loaded.model
     res = Resolver(loaded.source)
     ev = plan.evaluate
-    patients = res.patients(("evaluate", "patients"), ev.patients)
-    patterns = res.patterns(("evaluate", "patterns"), ev.patterns)
+    libraries = res.libraries(("evaluate", "library"), ev.library)
+    patients = res.patients(("evaluate", "patients"), ev.patients, libraries)
+    patterns = res.patterns(("evaluate", "patterns"), ev.patterns, libraries)
     for pattern in patterns:
         why = pattern_fits_plan(pattern, plan.n_sets)
         if why:

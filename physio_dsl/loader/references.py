@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import difflib
+from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -10,6 +12,7 @@ from ..errors import InvalidDocument, Problem
 from ..schema import BUILTIN_POLICIES, PatientProfile, PerformancePattern, RewardSpec
 from ..schema.common import repeated
 from .documents import Loaded, display_path, document_kind, load_document
+from .library import Library, default_libraries, is_path_ref
 from .yaml_source import Loc, SourceDoc, read_yaml
 
 __all__ = ["PolicyRef", "Resolver"]
@@ -49,11 +52,25 @@ class Resolver:
     def _here(self, loc: Loc, message: str) -> None:
         self.problems.append(self.owner.problem(loc, message))
 
-    def files(self, loc: Loc, refs: list[str], kind: str) -> list[Loaded[Any]]:
-        """Load every file named in ``refs`` (files or folders) as documents of ``kind``."""
+    def files(
+        self, loc: Loc, refs: list[str], kind: str, libraries: Sequence[Path] | None = None
+    ) -> list[Loaded[Any]]:
+        """Load every file named in ``refs`` (files or folders) as documents of ``kind``.
+
+        With ``libraries`` (folders, possibly none found), a ref that is not a path is an id
+        looked up there (see :mod:`.library`); without, every ref is a path.
+        """
         loaded: list[Loaded[Any]] = []
+        base = self.owner.path.parent
+        library = Library(list(libraries), kind) if libraries is not None else None
         for i, ref in enumerate(refs):
-            target = self.owner.path.parent / ref
+            target = base / ref
+            if library is not None and not is_path_ref(ref, base):
+                found = self._by_id(library, (*loc, i), ref)
+                item = self.one(found, kind, (*loc, i), ref) if found else None
+                if item is not None:
+                    loaded.append(item)
+                continue
             if target.is_dir():
                 paths = [p for p in _yaml_files(target) if _peek_kind(p) in (kind, None)]
                 if not paths:
@@ -72,6 +89,27 @@ class Resolver:
         self._unique_ids(loc, loaded)
         return loaded
 
+    def _by_id(self, library: Library, loc: Loc, ref: str) -> Path | None:
+        found = library.find(ref)
+        if found is not None:
+            return found
+        known = library.known()
+        if not known:
+            where = ", ".join(display_path(f) for f in library.folders) or "none found"
+            self._here(
+                loc,
+                f"unknown {library.kind} '{ref}': no {library.kind} files in the "
+                f"patient library ({where})",
+            )
+            return None
+        # A typo or a shortened id; ids share suffixes (_performer, _day), so be strict.
+        close = [k for k in known if k.startswith(ref)] or difflib.get_close_matches(
+            ref, known, n=1, cutoff=0.75
+        )
+        hint = f"; did you mean '{close[0]}'?" if close else ""
+        self._here(loc, f"unknown {library.kind} '{ref}'{hint} (known: {', '.join(known)})")
+        return None
+
     def one(self, path: Path, kind: str, loc: Loc, ref: str) -> Loaded[Any] | None:
         """Load one referenced file; its own problems are reported too."""
         try:
@@ -87,13 +125,32 @@ class Resolver:
         if dupes:
             self._here(loc, f"the same id is declared twice: {', '.join(dupes)}")
 
-    def patients(self, loc: Loc, refs: list[str]) -> list[PatientProfile]:
-        """Patient profiles named in ``refs``."""
-        return [item.model for item in self.files(loc, refs, "patient")]
+    def patients(
+        self, loc: Loc, refs: list[str], libraries: Sequence[Path] | None = None
+    ) -> list[PatientProfile]:
+        """Patient profiles named in ``refs`` (ids too, given ``libraries``)."""
+        return [item.model for item in self.files(loc, refs, "patient", libraries)]
 
-    def patterns(self, loc: Loc, refs: list[str]) -> list[PerformancePattern]:
-        """Performance patterns named in ``refs``."""
-        return [item.model for item in self.files(loc, refs, "pattern")]
+    def patterns(
+        self, loc: Loc, refs: list[str], libraries: Sequence[Path] | None = None
+    ) -> list[PerformancePattern]:
+        """Performance patterns named in ``refs`` (ids too, given ``libraries``)."""
+        return [item.model for item in self.files(loc, refs, "pattern", libraries)]
+
+    def libraries(self, loc: Loc, ref: str | None) -> list[Path]:
+        """The folders ids are looked up in: ``ref`` (relative to the owner) when given,
+        else the default ones (see :func:`.library.default_libraries`)."""
+        base = self.owner.path.parent
+        if ref is None:
+            return default_libraries(base)
+        target = base / ref
+        if not target.is_dir():
+            self._here(
+                loc,
+                f"patient library folder not found: '{ref}' (looked for {display_path(target)})",
+            )
+            return []
+        return [target]
 
     def reward(self, loc: Loc, ref: RewardSpec | str | None) -> RewardSpec | None:
         """The reward named (or given inline); ``None`` means the default (Eq. 2)."""

@@ -38,9 +38,16 @@ class EvaluateSpec(StrictModel):
     """What ``physio run`` evaluates for this plan: the cohort, the policies and how long."""
 
     patients: list[str] = Field(min_length=1, max_length=50)
-    """Patient profile files or folders of them, relative to this plan file."""
+    """Patient ids looked up in ``library`` (e.g. average_performer), or patient profile
+    files or folders of them, relative to this plan file."""
     patterns: list[str] = Field(min_length=1, max_length=50)
-    """Performance pattern files or folders of them, relative to this plan file."""
+    """Pattern ids looked up in ``library``'s patterns/ folder (e.g. struggling_day), or
+    performance pattern files or folders of them, relative to this plan file."""
+    library: str | None = Field(default=None, min_length=1, max_length=500)
+    """Folder of patient profiles (with the daily patterns in its patterns/ subfolder),
+    relative to this plan file, where the ids in ``patients`` and ``patterns`` are looked
+    up; default: a patients/ folder in this plan's folder or above it, then the patients
+    shipped with physio_dsl."""
     policies: list[str] = Field(
         default_factory=lambda: ["fixed", "heuristic", "oracle"], min_length=1, max_length=20
     )

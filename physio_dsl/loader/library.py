@@ -1,0 +1,105 @@
+"""Patients and patterns named by id, looked up in a patient library folder.
+
+A plan's ``evaluate.patients`` and ``evaluate.patterns`` entries are paths when they end in
+``.yaml``/``.yml``, contain a path separator or exist next to the plan; anything else is an
+id (``average_performer``, ``struggling_day``). Ids are looked up in the plan's
+``evaluate.library`` folder when it names one (only there), otherwise in a ``patients/``
+folder in the plan's folder or above it (up to the repository root), then in the patients
+shipped with this package. Patterns are looked up in the library's ``patterns/`` subfolder
+and in the library itself.
+"""
+
+from __future__ import annotations
+
+import os
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from ..errors import InvalidDocument
+from .yaml_source import read_yaml
+
+__all__ = ["LIBRARY_FOLDER", "PATTERNS_FOLDER", "Library", "default_libraries", "is_path_ref"]
+
+LIBRARY_FOLDER = "patients"
+PATTERNS_FOLDER = "patterns"
+
+# physio_dsl/loader/library.py -> the repository (or source tree) root two levels up, where
+# the shipped patients/ folder lives (the same root as physio_dsl.env.shipped).
+_PACKAGE_PARENT = Path(__file__).resolve().parents[2]
+
+
+def is_path_ref(ref: str, base: Path) -> bool:
+    """True when ``ref`` names a file or folder (relative to ``base``) rather than an id."""
+    seps = [s for s in ("/", os.sep, os.altsep) if s]
+    return ref.endswith((".yaml", ".yml")) or any(s in ref for s in seps) or (base / ref).exists()
+
+
+def default_libraries(plan_dir: Path) -> list[Path]:
+    """Where ids are looked up when a plan names no library, in order.
+
+    A ``patients/`` folder in the plan's folder or an ancestor (stopping at the repository
+    root, the first folder holding ``.git``), then the package's shipped ``patients/``.
+    """
+    found: list[Path] = []
+    for folder in (plan_dir, *plan_dir.parents):
+        candidate = folder / LIBRARY_FOLDER
+        if candidate.is_dir():
+            found.append(candidate.resolve())
+            break
+        if (folder / ".git").exists():
+            break
+    shipped = (_PACKAGE_PARENT / LIBRARY_FOLDER).resolve()
+    if shipped.is_dir() and shipped not in found:
+        found.append(shipped)
+    return found
+
+
+def _yaml_files(folder: Path) -> list[Path]:
+    return sorted([*folder.glob("*.yaml"), *folder.glob("*.yml")])
+
+
+@dataclass
+class Library:
+    """The documents of one kind in a list of library folders, by id (first folder wins)."""
+
+    folders: list[Path]
+    kind: str
+    _index: dict[str, Path] | None = field(default=None, init=False, repr=False)
+    _known: list[str] = field(default_factory=list, init=False, repr=False)
+
+    def _search(self) -> list[Path]:
+        if self.kind == "pattern":
+            return [f for lib in self.folders for f in (lib / PATTERNS_FOLDER, lib)]
+        return list(self.folders)
+
+    def index(self) -> dict[str, Path]:
+        """Every id (and file name without ``.yaml``) of this kind, to its file."""
+        if self._index is None:
+            ids: dict[str, Path] = {}
+            stems: dict[str, Path] = {}
+            for folder in self._search():
+                if not folder.is_dir():
+                    continue
+                for path in _yaml_files(folder):
+                    try:
+                        data = read_yaml(path).data
+                    except InvalidDocument:
+                        continue
+                    if not isinstance(data, dict) or data.get("kind") != self.kind:
+                        continue
+                    doc_id = data.get("id")
+                    if isinstance(doc_id, str):
+                        ids.setdefault(doc_id, path)
+                    stems.setdefault(path.stem, path)
+            self._index = {**{s: p for s, p in stems.items() if s not in ids}, **ids}
+            self._known = sorted(ids) or sorted(stems)
+        return self._index
+
+    def known(self) -> list[str]:
+        """The ids a user can write, sorted."""
+        self.index()
+        return self._known
+
+    def find(self, ref: str) -> Path | None:
+        """The file of id ``ref``, or None."""
+        return self.index().get(ref)
