@@ -174,7 +174,10 @@ def test_every_document_the_report_cites_ships_with_the_product():
 
 def test_the_oracle_and_the_plain_words_use_the_runs_numbers():
     below, above = report_markdown(BELOW), report_markdown(ABOVE)
-    assert "The oracle, which sees the baseline, averaged +0.00 over this plan's cells." in below
+    assert (
+        "The oracle, which sees the baseline, averaged +0.00 over this plan's patients and "
+        "daily patterns." in below
+    )
     assert "- On 0 of 7 instructed − baseline numbers ours is nearer" in above
     assert "our run of that set-up is `paper_ppo`" in below
 

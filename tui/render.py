@@ -210,7 +210,7 @@ def patient_text(runner: SessionRunner, width: int, height: int) -> Text:
                 (
                     1,
                     _wrap(
-                        f"Pattern today: {runner.pattern.title or runner.pattern.id}", width, "dim"
+                        f"Daily pattern: {runner.pattern.title or runner.pattern.id}", width, "dim"
                     ),
                 ),
             ],

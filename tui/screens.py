@@ -24,6 +24,9 @@ from physio_dsl.errors import PhysioError
 from physio_dsl.loader import PlanBundle
 from physio_dsl.walkthrough.runner import trained_policies
 
+# List titles in the words of the CLI and report.md.
+_TITLE = {"pattern": "Daily pattern"}
+
 __all__ = [
     "Choice",
     "PickerScreen",
@@ -88,7 +91,7 @@ class PickerScreen(Screen[Choice]):
         with Horizontal(id="picker"):
             for name, items in self.options.items():
                 with Vertical(classes="pick"):
-                    yield Label(name.capitalize(), classes="pick-title")
+                    yield Label(_TITLE.get(name, name.capitalize()), classes="pick-title")
                     ol = OptionList(
                         *(
                             Option(f"{escape(label)}  [dim]{escape(desc)}[/dim]", id=key)

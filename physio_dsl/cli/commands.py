@@ -63,7 +63,7 @@ def sim(
     ),
     policy: str = typer.Option("heuristic", "--policy", help=POLICY_HELP),
     episodes: int = typer.Option(
-        1, "--episodes", min=1, max=1_000_000, help="Sessions per (patient, pattern)."
+        1, "--episodes", min=1, max=1_000_000, help="Sessions per patient and daily pattern."
     ),
     seed: int | None = seed_option("Run seed"),
     noise_sd: float | None = noise_sd_option(),
@@ -122,8 +122,7 @@ def eval_cmd(
         "--episodes",
         min=1,
         max=1_000_000,
-        help="Sessions per (tolerance x pattern) cell "
-        "(default: the plan's evaluate.episodes, 500).",
+        help="Sessions per patient and daily pattern (default: the plan's evaluate.episodes, 500).",
     ),
     seed: int | None = seed_option("Evaluation seed"),
     noise_sd: float | None = noise_sd_option(),
@@ -134,7 +133,7 @@ def eval_cmd(
     ),
     json_out: bool = typer.Option(False, "--json", help="Print the evaluation as JSON on stdout."),
 ) -> None:
-    """Evaluate a policy: mean episode reward, (instructed - baseline) reps and PE per cell."""
+    """Evaluate a policy: reward, instructed − baseline reps, PE per patient and daily pattern."""
     from . import eval_cmd as impl
 
     impl.evaluate(plan, policy, episodes, seed, noise_sd, perception_off, json_out)
@@ -151,7 +150,11 @@ def run(
     ),
     seed: int | None = seed_option("Seed of every plan", "each plan's evaluate.seed"),
     episodes: int | None = typer.Option(
-        None, "--episodes", min=1, max=1_000_000, help="Override sessions per cell."
+        None,
+        "--episodes",
+        min=1,
+        max=1_000_000,
+        help="Sessions per patient and daily pattern (default: each plan's evaluate.episodes).",
     ),
     force: bool = typer.Option(False, "--force", help="Retrain learned policies even if cached."),
     policies: Path | None = typer.Option(

@@ -1,4 +1,4 @@
-"""``physio eval``: a policy's mean episode reward over every cell of a plan's cohort."""
+"""``physio eval``: a policy's mean episode reward for each patient and daily pattern of a plan."""
 
 from __future__ import annotations
 
@@ -54,17 +54,27 @@ def _perception_label(perception: dict[str, Any] | None) -> str:
     )
 
 
+# The same words as report.md's tables and the TUI.
+_COLUMNS = ("tolerance", "daily pattern", "reward", "instructed − baseline reps", "PE")
+
+
+def _n(count: int, noun: str) -> str:
+    return f"{count} {noun}" + ("" if count == 1 else "s")
+
+
 def _print_table(data: dict[str, Any]) -> None:
+    n_patterns = len({cell["pattern"] for cell in data["cells"]})
     table = Table(
         title=styled(
             f"{data['policy']} on {data['plan']}: {data['episodes_per_cell']} sessions per "
-            f"cell, seed {data['seed']}, noise sd {sorted(set(data['noise_sd']))}, "
+            f"patient and daily pattern, seed {data['seed']}, "
+            f"noise sd {sorted(set(data['noise_sd']))}, "
             f"{_perception_label(data['perception'])}"
         ),
         title_justify="left",
     )
-    for col in ("tolerance", "pattern", "reward", "instr - base", "PE"):
-        table.add_column(col, justify="right" if col not in ("tolerance", "pattern") else "left")
+    for col in _COLUMNS:
+        table.add_column(col, justify="left" if col in _COLUMNS[:2] else "right")
     for cell in data["cells"]:
         table.add_row(
             styled(cell["tolerance"]),
@@ -85,5 +95,6 @@ def _print_table(data: dict[str, Any]) -> None:
     say(
         "mean episode reward ",
         (f"{data['mean_episode_reward']:.3f}", "bold"),
-        f" of {len(data['cells'])} cells ({data['evaluation_path']} path, {data['seconds']:.1f} s)",
+        f" over {_n(len(data['tolerances']), 'patient')} × {_n(n_patterns, 'daily pattern')}"
+        f" ({data['seconds']:.1f} s)",
     )

@@ -25,7 +25,7 @@ def sim(
     reward: Path | None,
     out: Path | None,
 ) -> None:
-    """Simulate ``episodes`` sessions per (patient, pattern) and write JSONL records."""
+    """Simulate ``episodes`` sessions per patient and daily pattern and write JSONL records."""
     bundle = load_plan(plan)
     patients = pick_patients(bundle, patient)
     patterns = pick_patterns(bundle, pattern)

@@ -5,6 +5,7 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any
 
+from ..schema.borg import borg_words
 from .paper import reps_lean
 
 __all__ = ["report_markdown"]
@@ -68,7 +69,8 @@ def _cell_tables(policy: dict[str, Any]) -> list[str]:
     lines = [
         f"#### {policy['name']}",
         "",
-        "| tolerance | pattern | mean episode reward | instructed − baseline (reps) | mean PE |",
+        "| tolerance | daily pattern | mean episode reward | instructed − baseline reps "
+        "| mean PE |",
         "|---|---|---|---|---|",
     ]
     for c in policy["cells"]:
@@ -119,17 +121,19 @@ def _tolerance_sentence(primary: str, policy: dict[str, Any]) -> str | None:
     if abs(gap) <= _CLOSE["mean_instructed_minus_baseline"]:
         return (
             "The paper's agent asked more of high performers than of low ones; "
-            f"`{primary}` treats the two about alike over this plan's cells ({numbers})."
+            f"`{primary}` treats the two about alike over this plan's patients and daily "
+            f"patterns ({numbers})."
         )
     if gap > 0:
         return (
             f"As the paper's agent did, `{primary}` asks more of high performers, relative to "
-            f"their baseline, than of low ones over this plan's cells ({numbers})."
+            f"their baseline, than of low ones over this plan's patients and daily patterns "
+            f"({numbers})."
         )
     return (
         "Unlike the paper's agent, which asked more of high performers than of low ones, "
         f"`{primary}` asks more of low performers, relative to their baseline, over this "
-        f"plan's cells ({numbers})."
+        f"plan's patients and daily patterns ({numbers})."
     )
 
 
@@ -189,7 +193,8 @@ def _why_different(
         if oracle is not None:
             text += (
                 " The oracle, which sees the baseline, averaged "
-                f"{oracle['mean_instructed_minus_baseline']:+.2f} over this plan's cells."
+                f"{oracle['mean_instructed_minus_baseline']:+.2f} over this plan's patients "
+                "and daily patterns."
             )
         tolerance = _tolerance_sentence(primary, policy) if primary else None
         if tolerance:
@@ -305,7 +310,8 @@ def _reading_guide(summary: dict[str, Any]) -> list[str]:
     if summary["reward"] == "paper_eq2":
         lines = [
             "Mean episode reward: how close the instructions came to what each patient could do",
-            "(reps achieved relative to capacity, and perceived exertion near a moderate 3).",
+            "(reps achieved relative to capacity, and perceived exertion near a "
+            f"{borg_words(3.0)} 3).",
         ]
     else:
         lines = [f"Mean episode reward: the sum over the session of `{summary['reward']}`."]
@@ -331,7 +337,7 @@ def report_markdown(summary: dict[str, Any]) -> str:
         f"- **Baseline noise** (standard deviation of each set's capacity, reps): "
         f"{', '.join(_f(x, 1) for x in noise)}. This is the setting that moves results most "
         '(docs/model.md, "Baseline reps").',
-        f"- **Sessions simulated** per (tolerance × pattern) cell: {summary['episodes_per_cell']};"
+        f"- **Sessions simulated** per patient and daily pattern: {summary['episodes_per_cell']};"
         f" seed {summary['seed']} (the same seed gives the same numbers).",
         f"- **Reward**: `{summary['reward']}`; " + _reward_range(summary),
         f"- **Patients**: {', '.join(summary['patients'])}. **Patterns**: "
@@ -344,7 +350,7 @@ def report_markdown(summary: dict[str, Any]) -> str:
         *_policy_table(summary),
         "",
         *_elsewhere_note(summary),
-        "![reward per policy and cell](figures/reward_by_cell.png)",
+        "![reward per policy, patient and daily pattern](figures/reward_by_cell.png)",
         "",
         *(_comparison(summary) if "paper_comparison" in summary else []),
         "## By patient group and daily pattern",

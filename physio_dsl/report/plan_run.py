@@ -135,7 +135,7 @@ def evaluate_plan(
     ]
     reward_figure(
         folder / "figures/reward_by_cell.png",
-        f"{plan.name}: mean episode reward per cell",
+        f"{plan.name}: mean episode reward per patient and daily pattern",
         [p["name"] for p in policies],
         [f"{t} · {k}" for t, k in cell_keys],
         values,

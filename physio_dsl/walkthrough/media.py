@@ -1,6 +1,7 @@
-"""What the robot says, shows and demonstrates: words, Borg CR10 labels and stick figures.
+"""What the robot says, shows and demonstrates: words, Borg CR10 words and stick figures.
 
 Pure data and text: the session walkthrough (:mod:`physio_dsl.walkthrough.runner`) picks from here.
+The Borg CR10 words come from the one table, :mod:`physio_dsl.schema.borg`.
 """
 
 from __future__ import annotations
@@ -8,6 +9,8 @@ from __future__ import annotations
 import zlib
 
 from ..errors import PhysioError
+from ..schema.borg import BORG_CR10
+from ..schema.borg import borg_words as borg_label
 
 __all__ = [
     "BORG_CR10",
@@ -24,19 +27,6 @@ __all__ = [
     "stable_pick",
     "animation_frames",
 ]
-
-# Borg CR10 verbal anchors (value, label); a score takes the label of the anchor at or below it.
-BORG_CR10: tuple[tuple[float, str], ...] = (
-    (0.0, "nothing at all"),
-    (0.5, "very, very light"),
-    (1.0, "very light"),
-    (2.0, "light"),
-    (3.0, "moderate"),
-    (4.0, "somewhat hard"),
-    (5.0, "hard"),
-    (7.0, "very hard"),
-    (10.0, "maximal"),
-)
 
 QUESTIONS: tuple[str, ...] = (
     "How did you find that exercise?",
@@ -67,15 +57,6 @@ DEMO_MODE = {
     "active": "the left arm stays still",
     "resistive": "slowly, as if against a band",
 }
-
-
-def borg_label(pe: float) -> str:
-    """The Borg CR10 verbal label of a score (the anchor at or below it)."""
-    label = BORG_CR10[0][1]
-    for value, name in BORG_CR10:
-        if pe + 1e-9 >= value:
-            label = name
-    return label
 
 
 def stable_pick(n: int, *keys: object) -> int:

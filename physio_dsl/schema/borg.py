@@ -1,0 +1,47 @@
+"""The Borg CR10 words: one table from a perceived-exertion score to what it is called.
+
+Every place that puts a score into words (the session walkthrough and the TUI, the robot's
+fallback answer, report.md) reads it from here, so a score is called the same everywhere.
+A score takes the words of the nearest CR10 anchor (0 nothing at all, 0.5 very, very light,
+1 very light, 2 light, 3 moderate, 4 somewhat hard, 5 hard, 7 very hard, 10 maximal); a
+score half-way between two anchors takes the lower one's words. So 1.8 is "light", like the
+shipped patient profiles' band up to 2.5, and 6 (between hard and very hard) is "hard".
+"""
+
+from __future__ import annotations
+
+__all__ = ["BORG_CR10", "BORG_ANCHORS", "borg_words"]
+
+# (highest score with these words, words), in order; the last band ends at 10.
+BORG_CR10: tuple[tuple[float, str], ...] = (
+    (0.25, "nothing at all"),
+    (0.75, "very, very light"),
+    (1.5, "very light"),
+    (2.5, "light"),
+    (3.5, "moderate"),
+    (4.5, "somewhat hard"),
+    (6.0, "hard"),
+    (8.5, "very hard"),
+    (10.0, "maximal"),
+)
+
+# The CR10 anchors (score, words) the bands are centred on.
+BORG_ANCHORS: tuple[tuple[float, str], ...] = (
+    (0.0, "nothing at all"),
+    (0.5, "very, very light"),
+    (1.0, "very light"),
+    (2.0, "light"),
+    (3.0, "moderate"),
+    (4.0, "somewhat hard"),
+    (5.0, "hard"),
+    (7.0, "very hard"),
+    (10.0, "maximal"),
+)
+
+
+def borg_words(score: float) -> str:
+    """The Borg CR10 words for ``score`` (0-10): those of the nearest anchor."""
+    for up_to, words in BORG_CR10:
+        if score <= up_to + 1e-9:
+            return words
+    return BORG_CR10[-1][1]

@@ -1,0 +1,88 @@
+"""One vocabulary across the CLI, the TUI and report.md (issue 15, item 6).
+
+Sessions are counted "per patient and daily pattern"; the difference is "instructed −
+baseline reps"; the way a run was computed ("kernel path", "stepped path") is not shown; a
+Borg CR10 score is put into words by the one table in :mod:`physio_dsl.schema.borg`.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+import typer.main
+import yaml
+
+import physio_dsl.cli.console as console_module
+from physio_dsl.cli import main
+from physio_dsl.cli.app import app
+from physio_dsl.report.markdown import report_markdown
+from physio_dsl.schema.borg import BORG_ANCHORS, BORG_CR10, borg_words
+from physio_dsl.walkthrough import media
+
+ROOT = Path(__file__).resolve().parents[1]
+PLAN = ROOT / "plans" / "paper_uniform_10.yaml"
+PER = "Sessions per patient and daily pattern"
+
+
+def test_borg_words_from_the_one_table():
+    assert borg_words(1.8) == "light"  # the TUI said "very light"; the profiles' band, "light"
+    for score, words in BORG_ANCHORS:
+        assert borg_words(score) == words
+    assert [borg_words(x) for x in (0.2, 0.6, 1.4, 2.5, 3.6, 4.5, 6.0, 8.6)] == [
+        "nothing at all",
+        "very, very light",
+        "very light",
+        "light",
+        "somewhat hard",
+        "somewhat hard",
+        "hard",
+        "maximal",
+    ]
+    assert [w for _, w in BORG_CR10] == [w for _, w in BORG_ANCHORS]
+    # The walkthrough and the TUI read the same table.
+    assert media.borg_label is borg_words and media.BORG_CR10 is BORG_CR10
+
+
+@pytest.mark.parametrize("path", sorted((ROOT / "patients").glob("*.yaml")), ids=lambda p: p.stem)
+def test_shipped_profiles_name_their_bands_in_the_tables_words(path):
+    lo = 0.0
+    for band in yaml.safe_load(path.read_text())["answers"]:
+        scores = [lo + (band["up_to"] - lo) * k / 100 for k in range(1, 101)]
+        assert band["label"] in {borg_words(s) for s in scores}, (band["up_to"], band["label"])
+        lo = band["up_to"]
+
+
+def _help(command: str, option: str) -> str:
+    click_app = typer.main.get_command(app)
+    params = click_app.commands[command].params  # type: ignore[attr-defined]
+    return next(p.help for p in params if option in getattr(p, "opts", ()))
+
+
+def test_episodes_help_is_worded_alike():
+    assert _help("sim", "--episodes") == PER + "."
+    assert _help("eval", "--episodes").startswith(PER + " (default")
+    assert _help("run", "--episodes").startswith(PER + " (default")
+
+
+def test_eval_output_in_clinicians_words(jit, capsys, monkeypatch):
+    monkeypatch.setenv("COLUMNS", "200")
+    monkeypatch.setattr(console_module, "_console", None)
+    assert main(["eval", str(PLAN), "--policy", "heuristic", "--episodes", "2"]) == 0
+    err = capsys.readouterr().err
+    assert "2 sessions per patient and daily pattern, seed 0" in err
+    assert "daily pattern" in err and "instructed − baseline reps" in err
+    assert "over 3 patients × 6 daily patterns (" in err
+    for old in ("instr - base", "kernel path", "stepped path", "cells", "per cell"):
+        assert old not in err
+
+
+def test_report_settings_say_per_patient_and_daily_pattern():
+    from tests.test_report_text import BELOW
+
+    text = report_markdown(BELOW)
+    assert "- **Sessions simulated** per patient and daily pattern: " in text
+    assert (
+        "| tolerance | daily pattern | mean episode reward | instructed − baseline reps |" in text
+    )
+    assert "(tolerance × pattern)" not in text and "cell:" not in text
