@@ -54,7 +54,7 @@ class EvaluateSpec(StrictModel):
     """Built-in policy names (fixed, random, heuristic, oracle) or policy config
     files (relative to this plan file) to train or load and evaluate."""
     episodes: int = Field(default=500, ge=1, le=1_000_000)
-    """Simulated sessions per (tolerance x pattern) cell (the paper: 500)."""
+    """Simulated sessions per patient and daily pattern (the paper: 500)."""
     seed: int = Field(default=0, ge=0, le=2**63 - 1)
     """Seed of the evaluation; the same seed gives bit-identical results."""
     noise_sd: float | None = Field(default=None, ge=0.0, le=10.0)
