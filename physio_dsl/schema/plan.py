@@ -2,11 +2,11 @@
 
 from __future__ import annotations
 
-from typing import Annotated, Literal
+from typing import Annotated, Any, Literal
 
-from pydantic import Field, ValidationInfo, field_validator
+from pydantic import Discriminator, Field, Tag, ValidationInfo, field_validator
 
-from .common import ExerciseId, ModeId, Slug, StrictModel
+from .common import MODES, ExerciseId, ModeId, Slug, StrictModel
 from .sensing import PerceptionSpec
 
 __all__ = ["BUILTIN_POLICIES", "EvaluateSpec", "ExercisePlan", "GoalReps"]
@@ -15,7 +15,28 @@ BUILTIN_POLICIES: tuple[str, ...] = ("fixed", "random", "heuristic", "oracle", "
 MAX_REPS = 100
 
 Reps = Annotated[int, Field(ge=1, le=MAX_REPS)]
-GoalReps = Reps | list[Reps] | dict[ExerciseId, Reps]
+PerExercise = dict[ExerciseId, Reps]
+PerPhase = dict[ModeId, PerExercise]
+
+
+def _goal_mapping_form(value: Any) -> str:
+    """Which mapping a clinician wrote: phase -> exercise -> reps when a value is itself a
+    mapping or every key is a phase, else exercise -> reps (also for a non-mapping, so that
+    its error says "a mapping")."""
+    if not isinstance(value, dict) or not value:
+        return "per_exercise"
+    if any(isinstance(v, dict) for v in value.values()) or all(k in MODES for k in value):
+        return "per_phase"
+    return "per_exercise"
+
+
+# Only the mapping form written is validated (and reported): an unknown phase key is not
+# also an unknown exercise.
+GoalMapping = Annotated[
+    Annotated[PerExercise, Tag("per_exercise")] | Annotated[PerPhase, Tag("per_phase")],
+    Discriminator(_goal_mapping_form),
+]
+GoalReps = Reps | list[Reps] | GoalMapping
 
 # The paper's two phase pairs, by ability band; {assistive, resistive} is excluded because a
 # patient ready for strengthening no longer needs assistance.
@@ -32,6 +53,27 @@ def _band(abilities: range) -> str:
 
 def _paper_blocks() -> list[ExerciseId]:
     return ["abduction", "flexion", "rotation"]
+
+
+def _is_per_phase(goal: dict[Any, Any]) -> bool:
+    return any(isinstance(v, dict) for v in goal.values())
+
+
+def _goal_of(goal: dict[Any, Any], mode: str, exercise: str) -> int:
+    """The goal of a set of ``exercise`` in phase ``mode`` from either mapping form."""
+    if _is_per_phase(goal):
+        return int(goal[mode][exercise])
+    return int(goal[exercise])
+
+
+def _check_exercises(goal: dict[Any, Any], blocks: list[str], where: str) -> None:
+    """Every block, and nothing else, has a goal in an exercise -> reps mapping."""
+    missing = [b for b in blocks if b not in goal]
+    extra = [k for k in goal if k not in blocks]
+    if missing:
+        raise ValueError(f"goal reps missing for exercise(s){where}: {', '.join(missing)}")
+    if extra:
+        raise ValueError(f"goal reps given for exercise(s) not in blocks{where}: {extra}")
 
 
 class EvaluateSpec(StrictModel):
@@ -89,7 +131,9 @@ class ExercisePlan(StrictModel):
     """Sets in each block (the paper: 3, giving 18 sets)."""
     goal_reps: GoalReps
     """Goal repetitions: one number for every set; a list with one number per block or per
-    set; or a number per exercise, e.g. {abduction: 8, flexion: 10, rotation: 6}."""
+    set; a number per exercise, e.g. {abduction: 8, flexion: 10, rotation: 6}; or a number
+    per phase and exercise, e.g. {active: {abduction: 8, flexion: 6, rotation: 10},
+    resistive: {abduction: 6, flexion: 5, rotation: 8}}."""
     feedback: Literal["after_block", "after_set", "never"] = "after_block"
     """When the robot asks 'How did you find that exercise?' (the paper: after each block)."""
     evaluate: EvaluateSpec
@@ -142,13 +186,21 @@ class ExercisePlan(StrictModel):
                 f"expected one goal, {n_blocks} (one per block) or {n_sets} (one per set), "
                 f"got a list of {len(goal)}"
             )
-        if isinstance(goal, dict):
-            missing = [b for b in blocks if b not in goal]
-            extra = [k for k in goal if k not in blocks]
+        if isinstance(goal, dict) and _is_per_phase(goal):
+            phases = info.data.get("phases")
+            if phases is None:
+                return goal
+            missing = [p for p in phases if p not in goal]
+            extra = [k for k in goal if k not in phases]
             if missing:
-                raise ValueError(f"goal reps missing for exercise(s): {', '.join(missing)}")
+                raise ValueError(f"goal reps missing for phase(s): {', '.join(missing)}")
             if extra:
-                raise ValueError(f"goal reps given for exercise(s) not in blocks: {extra}")
+                raise ValueError(f"goal reps given for phase(s) not in phases: {extra}")
+            for phase in phases:
+                exercises: Any = goal[phase]
+                _check_exercises(exercises, blocks, f" in phase {phase}")
+        elif isinstance(goal, dict):
+            _check_exercises(goal, blocks, "")
         return goal
 
     @property
@@ -164,7 +216,7 @@ class ExercisePlan(StrictModel):
             return [goal] * self.n_sets
         if isinstance(goal, dict):
             return [
-                goal[ex] for _ in range(2) for ex in self.blocks for _ in range(self.sets_per_block)
+                _goal_of(goal, mode, exercise) for mode, exercise, _, _ in self.session_layout()
             ]
         if len(goal) == 1:
             return goal * self.n_sets

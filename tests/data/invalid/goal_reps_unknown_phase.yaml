@@ -1,0 +1,32 @@
+# expect: 18:3: goal_reps: unknown phase 'activ'; did you mean 'active'? (allowed: assistive, active, resistive)
+# yaml-language-server: $schema=../../../schemas/plan.schema.json
+#
+# A clinician-style plan for a patient regaining strength (ability 5): active range of
+# motion work, then the same exercises against a resistance band. Resistive sets are
+# shorter; the last set of each resistive block eases off.
+kind: plan
+name: strengthening
+title: Strengthening with resistance bands
+description: >-
+  Ability 5: active then resistive phases; 12 reps per active set, 8-8-6 per
+  resistive block. The robot asks about exertion after every block.
+ability: 5                       # abilities 4-6 do active then resistive
+phases: [active, resistive]
+blocks: [abduction, flexion, rotation]
+sets_per_block: 3
+goal_reps:                       # per phase, then per exercise
+  activ:
+    abduction: 8
+    flexion: 6
+    rotation: 10
+  resistive:
+    abduction: 6
+    flexion: 5
+    rotation: 8
+feedback: after_block
+evaluate:
+  patients: [../../../patients]
+  patterns: [../../../patients/patterns]
+  policies: [fixed, heuristic, oracle, belief, ../../../policies/rich_q.yaml]
+  episodes: 300
+  seed: 11
