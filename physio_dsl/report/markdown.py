@@ -6,6 +6,7 @@ from pathlib import Path
 from typing import Any
 
 from ..schema.borg import borg_words
+from .meaning import meaning_paragraphs
 from .paper import reps_lean
 
 __all__ = ["report_markdown"]
@@ -327,6 +328,7 @@ def report_markdown(summary: dict[str, Any]) -> str:
     lines = [
         f"# {plan['title'] or plan['name']}",
         "",
+        *meaning_paragraphs(summary),
         f"Plan `{plan['name']}` ({plan['file']}): ability {plan['ability']}, phases "
         f"{' then '.join(plan['phases'])}, blocks {', '.join(plan['blocks'])}, "
         f"{plan['n_sets']} sets; goal reps per set {plan['goal_reps']}. The robot asks about "
