@@ -106,3 +106,23 @@ def test_the_new_held_out_set_covers_every_band_and_category() -> None:
     assert sum(a.label is None for a in answers) >= 10
     shipped = {a.text.lower() for a in load_answers()}
     assert not shipped & {a.text.lower() for a in answers}
+
+
+def test_a_broken_answers_file_is_one_message_and_exit_1(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    path = tmp_path / "answers.csv"
+    path.write_text("id,split,label\n1,x,3\n")
+    code, out, err = _run(capsys, "pe-eval", "--answers", str(path))
+    assert code == 1 and out == ""
+    assert f"{path}:1:1: text: missing column(s): text" in err
+    assert "Traceback" not in err
+    code, _, err = _run(capsys, "pe-eval", "--answers", str(tmp_path / "nope.csv"))
+    assert code == 1 and "cannot read the file" in err and "Traceback" not in err
+
+
+def test_reps_eval_on_a_folder_without_labels_is_a_message(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    code, out, err = _run(capsys, "reps-eval", str(tmp_path))
+    assert code == 1 and "labels.csv: not found" in err and "Traceback" not in err
