@@ -162,7 +162,9 @@ def reward_program(reward: RewardSpec) -> RewardProgram:
     return RewardProgram("\n".join(lines) + "\n", params)
 
 
+@functools.cache
 def _template() -> str:
+    # Read once per process: every SessionCore and simulation asks for its model's module.
     return resources.files("physio_dsl.kernels").joinpath("session_template.py").read_text()
 
 

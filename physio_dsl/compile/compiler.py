@@ -37,7 +37,7 @@ from .arrays import (
     SessionArrays,
     StateArrays,
 )
-from .codegen import load_kernels, reward_program
+from .codegen import RewardProgram, load_kernels, reward_program
 
 __all__ = [
     "compile_session",
@@ -140,9 +140,9 @@ def compile_cohort(
     )
 
 
-def compile_reward(reward: RewardSpec) -> RewardArrays:
+def compile_reward(reward: RewardSpec, program: RewardProgram | None = None) -> RewardArrays:
     """A reward's numbers; its formula is the generated source of :func:`reward_program`."""
-    program = reward_program(reward)
+    program = program or reward_program(reward)
     return RewardArrays(
         params=np.array(program.params, dtype=_f64),
         clip_low=float(reward.clip[0]),
@@ -286,10 +286,11 @@ def compile_model(
     state = state or StateSpec()
     actions = actions or ActionSpec()
     session = compile_session(plan)
+    program = reward_program(reward)
     return CompiledModel(
         session=session,
         cohort=compile_cohort(patients, patterns, plan.n_sets, noise_sd),
-        reward=compile_reward(reward),
+        reward=compile_reward(reward, program),
         state=compile_state(state, session),
         actions=compile_actions(actions),
         patient_ids=tuple(p.id for p in patients),
@@ -298,5 +299,5 @@ def compile_model(
         term_names=tuple(t.name for t in reward.terms),
         feature_names=tuple(f.kind for f in state.features),
         perception=compile_perception(perception),
-        reward_source=reward_program(reward).source,
+        reward_source=program.source,
     )
