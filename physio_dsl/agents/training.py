@@ -13,9 +13,9 @@ from pathlib import Path
 from typing import Any
 
 from ..env.problem import PolicySource, TrainingProblem, build_problem
-from ..env.shipped import content_root
 from ..errors import PhysioError
 from ..loader import display_path
+from ..loader.shipped import content_root
 from ..schema import PolicyConfig
 from ..schema.policy import PPOSettings, QLearningSettings
 from .artifacts import FORMAT, PPO_FILE, Q_TABLE_FILE, resolved_config_text, write_artifact

@@ -5,8 +5,8 @@
 
 What the environment is built from lives here too, below the agents that learn in it:
 the training problem (:mod:`.problem`, a policy config resolved against a plan and cohort,
-compiled), where the shipped content is (:mod:`.shipped`) and how a state code is shown to
-an agent (:mod:`.observation`).
+compiled) and how a state code is shown to an agent (:mod:`.observation`). Where the
+shipped content is: :mod:`physio_dsl.loader.shipped`, shared with the patient library.
 """
 
 from __future__ import annotations

@@ -17,8 +17,8 @@ from ..errors import InvalidDocument
 from ..loader import PolicyBundle, SourceDoc, load_plan, load_policy_config, pattern_fits_plan
 from ..loader.bundle import PlanBundle, sort_patients, sort_patterns
 from ..loader.references import Resolver
+from ..loader.shipped import PAPER_PLAN, shipped_path
 from ..schema import PatientProfile, PerformancePattern, PolicyConfig, RewardSpec, paper_reward
-from .shipped import PAPER_PLAN, shipped_path
 
 __all__ = ["TrainingProblem", "PolicySource", "build_problem", "paper_config"]
 

@@ -16,16 +16,13 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from ..errors import InvalidDocument
+from .shipped import PACKAGE_PARENT
 from .yaml_source import read_yaml
 
 __all__ = ["LIBRARY_FOLDER", "PATTERNS_FOLDER", "Library", "default_libraries", "is_path_ref"]
 
 LIBRARY_FOLDER = "patients"
 PATTERNS_FOLDER = "patterns"
-
-# physio_dsl/loader/library.py -> the repository (or source tree) root two levels up, where
-# the shipped patients/ folder lives (the same root as physio_dsl.env.shipped).
-_PACKAGE_PARENT = Path(__file__).resolve().parents[2]
 
 
 def is_path_ref(ref: str, base: Path) -> bool:
@@ -48,7 +45,7 @@ def default_libraries(plan_dir: Path) -> list[Path]:
             break
         if (folder / ".git").exists():
             break
-    shipped = (_PACKAGE_PARENT / LIBRARY_FOLDER).resolve()
+    shipped = (PACKAGE_PARENT / LIBRARY_FOLDER).resolve()
     if shipped.is_dir() and shipped not in found:
         found.append(shipped)
     return found

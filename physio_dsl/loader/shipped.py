@@ -6,14 +6,21 @@ from pathlib import Path
 
 from ..errors import PhysioError
 
-__all__ = ["PAPER_PLAN", "PAPER_Q_CONFIG", "PAPER_PPO_CONFIG", "content_root", "shipped_path"]
+__all__ = [
+    "PACKAGE_PARENT",
+    "PAPER_PLAN",
+    "PAPER_Q_CONFIG",
+    "PAPER_PPO_CONFIG",
+    "content_root",
+    "shipped_path",
+]
 
 PAPER_PLAN = "plans/paper_uniform_10.yaml"
 PAPER_Q_CONFIG = "policies/paper_q.yaml"
 PAPER_PPO_CONFIG = "policies/paper_ppo.yaml"
 
-# physio_dsl/env/shipped.py -> the repository (or source tree) root two levels up.
-_PACKAGE_PARENT = Path(__file__).resolve().parents[2]
+# physio_dsl/loader/shipped.py -> the repository (or source tree) root two levels up.
+PACKAGE_PARENT = Path(__file__).resolve().parents[2]
 
 
 def content_root() -> Path:
@@ -22,12 +29,12 @@ def content_root() -> Path:
     The package's own tree comes first (an editable or source install), then the current
     working folder (a wheel install run from a checkout).
     """
-    for root in (_PACKAGE_PARENT, Path.cwd()):
+    for root in (PACKAGE_PARENT, Path.cwd()):
         if (root / PAPER_PLAN).is_file():
             return root
     raise PhysioError(
         f"cannot find the shipped content ({PAPER_PLAN}) next to the package "
-        f"({_PACKAGE_PARENT}) or in the working folder; pass plan= explicitly"
+        f"({PACKAGE_PARENT}) or in the working folder; pass plan= explicitly"
     )
 
 
