@@ -1,0 +1,403 @@
+// physio operator page: speaks the `physio serve` JSON protocol over the session WebSocket.
+// Plain script, no build step, nothing downloaded. See docs/runtime.md for the messages.
+"use strict";
+
+(function () {
+  const $ = (id) => document.getElementById(id);
+  const token = new URLSearchParams(window.location.search).get("token") || "";
+  const state = {
+    ws: null,
+    ended: false,
+    paused: false,
+    nSets: 0,
+    history: new Map(), // set -> {set, instructed_reps, achieved_reps, pe_score, shield}
+    reconnectDelay: 500,
+    failures: 0,
+  };
+
+  // -- showing things --------------------------------------------------------------------
+
+  function text(id, value) {
+    const el = $(id);
+    if (el) el.textContent = value === null || value === undefined || value === "" ? "–" : String(value);
+  }
+
+  function setState(name) {
+    document.body.dataset.state = name;
+  }
+
+  function connection(label, kind) {
+    const el = $("connection");
+    el.textContent = label;
+    el.dataset.kind = kind || "";
+  }
+
+  function showError(message) {
+    $("error-text").textContent = message;
+    $("errors").hidden = false;
+    $("errors").dataset.count = String(Number($("errors").dataset.count || 0) + 1);
+  }
+
+  function clearError() {
+    $("errors").hidden = true;
+    $("error-text").textContent = "";
+  }
+
+  function notice(message) {
+    const el = $("notice");
+    el.textContent = message;
+    el.hidden = !message;
+  }
+
+  // -- sending ---------------------------------------------------------------------------
+
+  function send(message) {
+    if (!state.ws || state.ws.readyState !== WebSocket.OPEN) {
+      showError("Not connected to the session server: the message was not sent.");
+      return false;
+    }
+    state.ws.send(JSON.stringify(message));
+    return true;
+  }
+
+  // A whole number typed in a field goes as a number; anything else goes as typed, so the
+  // server (the one place that validates) can name the problem in its error message.
+  function asInteger(raw) {
+    const s = raw.trim();
+    return /^[-+]?\d+$/.test(s) ? Number(s) : s;
+  }
+
+  function asNumber(raw) {
+    const s = raw.trim().replace(",", ".");
+    return /^[-+]?(\d+\.?\d*|\.\d+)$/.test(s) ? Number(s) : s;
+  }
+
+  function onSubmit(formId, handler) {
+    $(formId).addEventListener("submit", (event) => {
+      event.preventDefault();
+      handler();
+    });
+  }
+
+  onSubmit("reps-form", () => {
+    const raw = $("reps-input").value;
+    if (!raw.trim()) {
+      showError("Counted reps: type the number of reps the patient did.");
+      return;
+    }
+    if (send({ type: "observation", reps: asInteger(raw) })) $("reps-input").value = "";
+  });
+
+  onSubmit("answer-form", () => {
+    const raw = $("answer-text").value;
+    if (!raw.trim()) {
+      showError("Patient's answer: type what the patient said, or send a PE score.");
+      return;
+    }
+    if (send({ type: "answer", text: raw })) $("answer-text").value = "";
+  });
+
+  onSubmit("pe-form", () => {
+    const raw = $("pe-input").value;
+    if (!raw.trim()) {
+      showError("PE score: type a number from 0 to 10.");
+      return;
+    }
+    if (send({ type: "answer", pe: asNumber(raw) })) $("pe-input").value = "";
+  });
+
+  onSubmit("override-form", () => {
+    const raw = $("override-reps").value;
+    if (!raw.trim()) {
+      showError("Override: type the reps to instruct for this set.");
+      return;
+    }
+    const message = { type: "override", reps: asInteger(raw), confirm: $("override-confirm").checked };
+    if (send(message)) {
+      $("override-reps").value = "";
+      $("override-confirm").checked = false;
+    }
+  });
+
+  $("pause-btn").addEventListener("click", () => {
+    send({ type: state.paused ? "resume" : "pause" });
+  });
+
+  $("stop-btn").addEventListener("click", () => {
+    $("stop-confirm").hidden = false;
+    $("stop-yes").focus();
+  });
+  $("stop-no").addEventListener("click", () => {
+    $("stop-confirm").hidden = true;
+  });
+  $("stop-yes").addEventListener("click", () => {
+    $("stop-confirm").hidden = true;
+    send({ type: "quit" });
+  });
+  $("error-dismiss").addEventListener("click", clearError);
+
+  // -- receiving -------------------------------------------------------------------------
+
+  const handlers = {
+    hello(m) {
+      state.nSets = m.n_sets || 0;
+      const bits = [m.plan, m.patient, m.pattern, m.policy].filter(Boolean);
+      let info = bits.join(" · ");
+      if (m.session) info += ` — session ${m.session}`;
+      if (m.resumed) info += " (resumed)";
+      if (m.simulate) info += " (simulated patient)";
+      $("session-info").textContent = info;
+      text("n-sets", m.n_sets);
+      state.history.clear();
+      (m.history || []).forEach((h) => state.history.set(h.set, h));
+      setPaused(Boolean(m.paused));
+      drawHistory();
+    },
+
+    instruction(m) {
+      setState("instruction");
+      $("instruction").dataset.set = String(m.set);
+      text("set-number", m.set);
+      text("n-sets", m.n_sets || state.nSets);
+      text("phase", m.phase);
+      text("block", m.block);
+      text("set-in-block", m.set_in_block);
+      text("exercise", m.exercise);
+      text("mode", m.mode);
+      text("goal-reps", m.goal_reps);
+      text("instructed-reps", m.instructed_reps);
+      text("source", m.source === "override" ? "operator override" : m.source);
+      const shielded = Boolean(m.shield);
+      $("shield-note").hidden = !shielded;
+      text("requested-reps", m.requested_reps);
+      text("shield-rule", m.shield);
+      const lim = m.limits || {};
+      const lo = lim.min_reps ?? "–";
+      const hi = lim.max_reps ?? "–";
+      text("limits", lim.min_reps === undefined && lim.max_reps === undefined ? "" : `${lo}–${hi} reps`);
+      text("utterance", m.utterance);
+      text("caption", m.caption);
+      text("animation", m.animation);
+      text("demonstration", m.demonstration);
+      text("robot-action", m.robot_action);
+      $("question").hidden = true;
+      $("question").dataset.set = "";
+      const focused = document.activeElement;
+      if (!focused || focused === document.body || focused.closest("#question")) $("reps-input").focus();
+      if (m.instructed_reps === 0) notice(`Set ${m.set} is skipped by the safety limit ${m.shield}.`);
+    },
+
+    question(m) {
+      setState("question");
+      $("question").hidden = false;
+      $("question").dataset.set = String(m.set);
+      $("question").dataset.attempt = String(m.attempt || 1);
+      text("question-text", m.text);
+      $("question-attempt").textContent = m.attempt > 1 ? `(again: attempt ${m.attempt})` : "";
+      $("answer-text").focus();
+    },
+
+    feedback(m) {
+      state.history.set(m.set, m);
+      let line = `Set ${m.set}: ${m.achieved_reps} of ${m.instructed_reps} reps`;
+      if (m.pe_score !== null && m.pe_score !== undefined) line += `, PE ${m.pe_score}`;
+      if (m.reward !== null && m.reward !== undefined) line += `, reward ${fmt(m.reward)}`;
+      if (m.utterance) line += ` — “${m.utterance}”`;
+      text("feedback", line);
+      $("question").hidden = true;
+      notice("");
+      drawHistory();
+    },
+
+    rest(m) {
+      const skipped = (m.skipped_sets || []).length ? ` Sets skipped: ${m.skipped_sets.join(", ")}.` : "";
+      notice(`Rest ${m.seconds || 0} s (safety limit ${m.rule}). ${m.utterance || ""}${skipped}`);
+    },
+
+    stop(m) {
+      notice(`The safety limit ${m.rule} ended the session at set ${m.set}. ${m.utterance || ""}`);
+    },
+
+    state(m) {
+      setPaused(Boolean(m.paused));
+    },
+
+    end(m) {
+      state.ended = true;
+      setState("ended");
+      $("summary").hidden = false;
+      text("summary-sets", m.sets_done);
+      text("summary-reward", fmt(m.total_reward));
+      text("summary-shield", m.shield_activations);
+      text("summary-log", m.log);
+      $("question").hidden = true;
+      document.querySelectorAll("#controls input, #controls button").forEach((el) => {
+        el.disabled = true;
+      });
+      connection("session ended", "ended");
+    },
+
+    error(m) {
+      const got = m.received ? ` (received: ${m.received})` : "";
+      showError(`${m.error || "error"}${got}`);
+    },
+  };
+
+  function setPaused(paused) {
+    state.paused = paused;
+    const b = $("pause-btn");
+    b.textContent = paused ? "Resume" : "Pause";
+    b.setAttribute("aria-pressed", String(paused));
+    document.body.classList.toggle("paused", paused);
+    if (!state.ended) connection(paused ? "paused" : "connected", paused ? "paused" : "ok");
+  }
+
+  function fmt(x) {
+    return typeof x === "number" ? String(Math.round(x * 100) / 100) : String(x ?? "–");
+  }
+
+  function receive(event) {
+    let m;
+    try {
+      m = JSON.parse(event.data);
+    } catch (e) {
+      showError(`The server sent something that is not JSON: ${String(event.data).slice(0, 80)}`);
+      return;
+    }
+    const h = handlers[m.type];
+    if (h) {
+      if (m.type !== "error") clearErrorOnProgress(m.type);
+      h(m);
+    }
+  }
+
+  // An error stays visible until the session moves on (or it is dismissed).
+  function clearErrorOnProgress(type) {
+    if (type === "instruction" || type === "feedback" || type === "question" || type === "end") clearError();
+  }
+
+  // -- history chart (inline SVG) -----------------------------------------------------------
+
+  const SVG = "http://www.w3.org/2000/svg";
+
+  function el(name, attrs, parent) {
+    const e = document.createElementNS(SVG, name);
+    Object.entries(attrs).forEach(([k, v]) => e.setAttribute(k, String(v)));
+    if (parent) parent.appendChild(e);
+    return e;
+  }
+
+  function drawHistory() {
+    const rows = Array.from(state.history.values()).sort((a, b) => a.set - b.set);
+    const n = Math.max(state.nSets, rows.length ? rows[rows.length - 1].set : 0, 1);
+    const W = 900;
+    const H = 220;
+    const pad = { l: 32, r: 32, t: 10, b: 26 };
+    const maxReps = Math.max(
+      10,
+      ...rows.map((r) => Math.max(r.instructed_reps || 0, r.achieved_reps || 0)),
+    );
+    const iw = W - pad.l - pad.r;
+    const ih = H - pad.t - pad.b;
+    const slot = iw / n;
+    const y = (v) => pad.t + ih - (v / maxReps) * ih;
+    const yPe = (v) => pad.t + ih - (v / 10) * ih;
+
+    const svg = el("svg", { viewBox: `0 0 ${W} ${H}`, width: "100%", id: "history-svg" });
+    el("title", {}, svg).textContent = "Instructed vs achieved reps and PE per set";
+    // axes and grid
+    for (let v = 0; v <= maxReps; v += maxReps > 20 ? 5 : 2) {
+      el("line", { x1: pad.l, x2: W - pad.r, y1: y(v), y2: y(v), class: "grid" }, svg);
+      el("text", { x: pad.l - 4, y: y(v) + 3, class: "axis", "text-anchor": "end" }, svg).textContent = v;
+    }
+    for (let v = 0; v <= 10; v += 5) {
+      el("text", { x: W - pad.r + 4, y: yPe(v) + 3, class: "axis pe" }, svg).textContent = v;
+    }
+    el("text", { x: 2, y: H - 8, class: "axis" }, svg).textContent = "set";
+
+    const bw = Math.max(2, slot * 0.36);
+    const pePoints = [];
+    rows.forEach((r) => {
+      const x0 = pad.l + (r.set - 1) * slot + slot / 2;
+      const g = el("g", { class: "set", "data-set": r.set }, svg);
+      el("title", {}, g).textContent =
+        `Set ${r.set}: instructed ${r.instructed_reps}, achieved ${r.achieved_reps}` +
+        (r.pe_score !== null && r.pe_score !== undefined ? `, PE ${r.pe_score}` : "") +
+        (r.shield ? `, limit ${r.shield}` : "");
+      const ins = r.instructed_reps || 0;
+      const ach = r.achieved_reps || 0;
+      el("rect", { x: x0 - bw, y: y(ins), width: bw, height: y(0) - y(ins), class: "bar instructed" + (r.shield ? " shielded" : "") }, g);
+      el("rect", { x: x0, y: y(ach), width: bw, height: y(0) - y(ach), class: "bar achieved" }, g);
+      if (r.pe_score !== null && r.pe_score !== undefined && r.pe_score > 0) pePoints.push([x0, yPe(r.pe_score)]);
+    });
+    if (pePoints.length > 1) {
+      el("polyline", { points: pePoints.map((p) => p.join(",")).join(" "), class: "pe-line" }, svg);
+    }
+    pePoints.forEach(([px, py]) => el("circle", { cx: px, cy: py, r: 3.5, class: "pe-dot" }, svg));
+    for (let k = 1; k <= n; k++) {
+      if (n > 24 && k % 2 === 0) continue;
+      el("text", { x: pad.l + (k - 1) * slot + slot / 2, y: H - 8, class: "axis", "text-anchor": "middle" }, svg).textContent = k;
+    }
+    el("line", { x1: pad.l, x2: W - pad.r, y1: y(0), y2: y(0), class: "baseline" }, svg);
+
+    const chart = $("chart");
+    chart.replaceChildren(svg);
+    chart.dataset.sets = String(rows.length);
+
+    const body = document.querySelector("#history-table tbody");
+    body.replaceChildren();
+    rows.forEach((r) => {
+      const tr = document.createElement("tr");
+      [r.set, r.instructed_reps, r.achieved_reps, r.pe_score ?? "–", r.shield || ""].forEach((v) => {
+        const td = document.createElement("td");
+        td.textContent = String(v);
+        tr.appendChild(td);
+      });
+      body.appendChild(tr);
+    });
+  }
+
+  // -- the connection ----------------------------------------------------------------------
+
+  function connect() {
+    if (!token) {
+      connection("no token", "bad");
+      showError("This page's address has no session token: open the URL that `physio serve` printed (…/?token=…).");
+      setState("no-token");
+      return;
+    }
+    const scheme = window.location.protocol === "https:" ? "wss" : "ws";
+    const url = `${scheme}://${window.location.host}/ws?token=${encodeURIComponent(token)}`;
+    const ws = new WebSocket(url);
+    state.ws = ws;
+    connection("connecting", "");
+    ws.addEventListener("open", () => {
+      state.reconnectDelay = 500;
+      state.failures = 0;
+      connection(state.paused ? "paused" : "connected", state.paused ? "paused" : "ok");
+      if (document.body.dataset.state === "connecting") setState("connected");
+      send({ type: "start" });
+    });
+    ws.addEventListener("message", receive);
+    ws.addEventListener("close", (event) => {
+      state.ws = null;
+      if (state.ended) return;
+      connection("disconnected — retrying", "bad");
+      if (event.code === 1008 || event.code === 4001 || event.code === 4003) {
+        showError(`The server refused this page (${event.reason || "wrong or missing session token"}).`);
+        return;
+      }
+      state.failures += 1;
+      if (state.failures === 3) {
+        showError(
+          "Cannot reach the session server: is `physio serve` still running, and is this the URL it printed (with its token)?",
+        );
+      }
+      setTimeout(connect, state.reconnectDelay);
+      state.reconnectDelay = Math.min(state.reconnectDelay * 2, 5000);
+    });
+  }
+
+  drawHistory();
+  connect();
+})();

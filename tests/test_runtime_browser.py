@@ -1,0 +1,356 @@
+"""The operator web page in a real browser: headless Debian chromium driven by selenium.
+
+Each test starts ``physio serve PLAN ... --port N`` as a subprocess, reads its first stdout
+line (``{"type": "listening", "url": ...}``), opens the page at that URL and drives it as an
+operator would: counted reps typed and sent, the patient's answer typed when the question
+appears, an override outside the limits, a bad entry. Every wait is bounded; the server is
+terminated (then killed) at the end of each test. Skipped, with the reason, where chromium,
+chromedriver or selenium are not installed (``.ci/run`` installs them on Debian).
+
+``PHYSIO_SCREENSHOT=path.png`` saves a screenshot of the finished session page (how
+``docs/operator_page.png`` is made).
+"""
+
+from __future__ import annotations
+
+import importlib.util
+import json
+import os
+import shutil
+import socket
+import subprocess
+import sys
+import threading
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
+from pathlib import Path
+from queue import Empty, Queue
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+PLAN = ROOT / "plans" / "paper_complex.yaml"
+PATIENT = ROOT / "patients" / "average_performer.yaml"
+PATTERN = ROOT / "patients" / "patterns" / "linear.yaml"
+N_SETS = 18
+WAIT = 20  # seconds for any one thing to appear on the page
+SERVER_START = 90  # seconds for the server to print its listening line (first compile)
+
+CHROMIUM = next(
+    (p for p in (shutil.which("chromium"), "/usr/bin/chromium") if p and Path(p).exists()),
+    None,
+)
+CHROMEDRIVER = next(
+    (p for p in ("/usr/bin/chromedriver", shutil.which("chromedriver")) if p and Path(p).exists()),
+    None,
+)
+
+if importlib.util.find_spec("selenium") is None:
+    pytest.skip("selenium is not installed (pip install selenium)", allow_module_level=True)
+if CHROMIUM is None or CHROMEDRIVER is None:
+    pytest.skip(
+        "no headless browser: Debian's chromium and chromium-driver are not installed "
+        "(apt-get install chromium chromium-driver; .ci/run does this as root)",
+        allow_module_level=True,
+    )
+if importlib.util.find_spec("physio_dsl.runtime.server") is None:
+    pytest.skip("physio serve (physio_dsl.runtime.server) is not built", allow_module_level=True)
+
+from selenium import webdriver  # noqa: E402
+from selenium.webdriver.chrome.options import Options  # noqa: E402
+from selenium.webdriver.chrome.service import Service  # noqa: E402
+from selenium.webdriver.common.by import By  # noqa: E402
+from selenium.webdriver.remote.webdriver import WebDriver  # noqa: E402
+from selenium.webdriver.remote.webelement import WebElement  # noqa: E402
+from selenium.webdriver.support.ui import WebDriverWait  # noqa: E402
+
+# -- the server ---------------------------------------------------------------------------
+
+
+def _free_port() -> int:
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return int(s.getsockname()[1])
+
+
+@contextmanager
+def serve(log_dir: Path, *extra: str) -> Iterator[str]:
+    """Run ``physio serve`` on a free port; yield the page URL it prints; stop it after."""
+    cmd = [
+        sys.executable,
+        "-m",
+        "physio_dsl",
+        "serve",
+        str(PLAN),
+        "--patient",
+        str(PATIENT),
+        "--pattern",
+        str(PATTERN),
+        "--policy",
+        "heuristic",
+        "--log",
+        str(log_dir),
+        "--port",
+        str(_free_port()),
+        *extra,
+    ]
+    stderr_path = log_dir.parent / f"{log_dir.name}.stderr.txt"
+    with stderr_path.open("w") as stderr:
+        proc = subprocess.Popen(
+            cmd,
+            cwd=ROOT,
+            stdin=subprocess.DEVNULL,
+            stdout=subprocess.PIPE,
+            stderr=stderr,
+            text=True,
+        )
+        lines: Queue[str] = Queue()
+
+        def drain() -> None:  # read stdout to the end so the server never blocks on it
+            assert proc.stdout is not None
+            for line in proc.stdout:
+                lines.put(line)
+
+        threading.Thread(target=drain, daemon=True).start()
+        try:
+            try:
+                first = lines.get(timeout=SERVER_START)
+            except Empty:
+                pytest.fail(f"physio serve printed nothing in {SERVER_START} s: {cmd}")
+            listening = json.loads(first)
+            assert listening["type"] == "listening", first
+            assert listening["url"].startswith("http://127.0.0.1:"), first
+            assert f"token={listening['token']}" in listening["url"], first
+            yield listening["url"]
+        finally:
+            proc.terminate()
+            try:
+                proc.wait(timeout=10)
+            except subprocess.TimeoutExpired:
+                proc.kill()
+                proc.wait(timeout=10)
+    if proc.returncode not in (0, -15):
+        print(stderr_path.read_text(), file=sys.stderr)
+
+
+# -- the browser --------------------------------------------------------------------------
+
+
+@pytest.fixture(scope="module")
+def browser(tmp_path_factory: pytest.TempPathFactory) -> Iterator[WebDriver]:
+    options = Options()
+    assert CHROMIUM is not None and CHROMEDRIVER is not None
+    options.binary_location = CHROMIUM
+    for arg in (
+        "--headless=new",
+        "--no-sandbox",  # CI runs as root
+        "--disable-gpu",
+        "--disable-dev-shm-usage",
+        "--window-size=1280,1100",
+        f"--user-data-dir={tmp_path_factory.mktemp('chromium-profile')}",
+    ):
+        options.add_argument(arg)
+    # The driver path is given, and selenium-manager is told not to download anything.
+    with pytest.MonkeyPatch.context() as mp:
+        mp.setenv("SE_OFFLINE", "true")
+        driver = webdriver.Chrome(service=Service(CHROMEDRIVER), options=options)
+    driver.set_page_load_timeout(WAIT)
+    try:
+        yield driver
+    finally:
+        driver.quit()
+
+
+def by_id(driver: WebDriver, id_: str) -> WebElement:
+    return driver.find_element(By.ID, id_)
+
+
+def text(driver: WebDriver, id_: str) -> str:
+    return str(by_id(driver, id_).text).strip()
+
+
+def wait(
+    driver: WebDriver, what: str, condition: Callable[[WebDriver], object], timeout: float = WAIT
+) -> object:
+    return WebDriverWait(driver, timeout, poll_frequency=0.05).until(
+        lambda d: condition(d), message=f"waiting for {what}"
+    )
+
+
+def enter(driver: WebDriver, field: str, value: str) -> None:
+    """Type ``value`` in the field and press its form's Send button."""
+    box = by_id(driver, field)
+    box.clear()
+    box.send_keys(value)
+    box.find_element(By.XPATH, "./ancestor::form").find_element(
+        By.CSS_SELECTOR, "button[type=submit]"
+    ).click()
+
+
+def shown_set(driver: WebDriver) -> int:
+    value = by_id(driver, "instruction").get_attribute("data-set") or "0"
+    return int(value)
+
+
+def question_key(driver: WebDriver) -> tuple[int, int] | None:
+    q = by_id(driver, "question")
+    if not q.is_displayed():
+        return None
+    return int(q.get_attribute("data-set") or 0), int(q.get_attribute("data-attempt") or 0)
+
+
+def error_count(driver: WebDriver) -> int:
+    return int(by_id(driver, "errors").get_attribute("data-count") or 0)
+
+
+def ended(driver: WebDriver) -> bool:
+    return bool(by_id(driver, "summary").is_displayed())
+
+
+def open_page(driver: WebDriver, url: str) -> None:
+    driver.get(url)
+    wait(driver, "the first instruction", lambda d: shown_set(d) >= 1)
+    assert not by_id(driver, "errors").is_displayed(), text(driver, "errors")
+
+
+def screenshot(driver: WebDriver, path: Path) -> None:
+    """The whole page (not only the window) as a PNG."""
+    height = int(driver.execute_script("return document.documentElement.scrollHeight"))
+    metrics = {"width": 1280, "height": height, "deviceScaleFactor": 1, "mobile": False}
+    driver.execute_cdp_cmd("Emulation.setDeviceMetricsOverride", metrics)
+    driver.save_screenshot(str(path))
+    driver.execute_cdp_cmd("Emulation.clearDeviceMetricsOverride", {})
+
+
+def log_records(log_dir: Path, shown: str) -> list[dict]:
+    path = Path(shown)
+    if not path.is_absolute():
+        path = ROOT / path
+    if not path.is_file():
+        files = sorted(log_dir.rglob("*.jsonl"))
+        assert files, f"no session log in {log_dir}"
+        path = files[0]
+    return [json.loads(line) for line in path.read_text().splitlines() if line.strip()]
+
+
+# -- the tests ----------------------------------------------------------------------------
+
+
+def test_browser_session_completes_all_sets(browser: WebDriver, tmp_path: Path) -> None:
+    """An operator completes the 18 sets on the page: reps typed, each question answered."""
+    log_dir = tmp_path / "log"
+    answers = iter(["It was quite hard", "fine thanks", "moderate, a bit tiring"])
+    with serve(log_dir) as url:
+        open_page(browser, url)
+        assert text(browser, "n-sets") == str(N_SETS)
+        done_sets: set[int] = set()
+        answered: set[tuple[int, int]] = set()
+        off_topic_asked_again = False
+        for _ in range(10 * N_SETS):  # bounded: each turn waits for the page to move on
+            if ended(browser):
+                break
+            k = shown_set(browser)
+            q = question_key(browser)
+            if q is not None and q not in answered:
+                answered.add(q)
+                set_no, attempt = q
+                if set_no == N_SETS - 3 and (shot := os.environ.get("PHYSIO_SCREENSHOT")):
+                    screenshot(browser, Path(shot))
+                assert text(browser, "question-text")
+                if set_no == 3 and attempt == 1:
+                    enter(browser, "answer-text", "what is for lunch?")  # off-topic: asked again
+                elif set_no == 3:
+                    off_topic_asked_again = True
+                    enter(browser, "pe-input", "4")
+                elif attempt == 1 and (a := next(answers, None)) is not None:
+                    enter(browser, "answer-text", a)
+                else:
+                    enter(browser, "pe-input", "3.5")
+            elif k not in done_sets and q is None:
+                done_sets.add(k)
+                instructed = int(text(browser, "instructed-reps"))
+                assert text(browser, "utterance") not in ("", "–")
+                assert text(browser, "caption") not in ("", "–")
+                assert text(browser, "robot-action").startswith("instruct-")
+                enter(browser, "reps-input", str(max(instructed - (k % 2), 0)))
+            wait(
+                browser,
+                f"the page to move on from set {k}",
+                lambda d, k=k, q=q: (
+                    ended(d)
+                    or shown_set(d) != k
+                    or (question_key(d) is not None and question_key(d) != q)
+                    or error_count(d) > 0
+                ),
+            )
+            assert error_count(browser) == 0, text(browser, "errors")
+        assert ended(browser), "the session did not end on the page"
+        assert off_topic_asked_again, "an off-topic answer was not asked again"
+        assert text(browser, "summary-sets") == str(N_SETS)
+        assert by_id(browser, "chart").get_attribute("data-sets") == str(N_SETS)
+        rows = browser.find_elements(By.CSS_SELECTOR, "#history-table tbody tr")
+        assert len(rows) == N_SETS
+        assert len(browser.find_elements(By.CSS_SELECTOR, "#history-svg g.set")) == N_SETS
+        records = log_records(log_dir, text(browser, "summary-log"))
+        assert len(records) == N_SETS
+        assert [r["set"] for r in records] == list(range(1, N_SETS + 1))
+
+
+def test_override_outside_limits_needs_confirmation(browser: WebDriver, tmp_path: Path) -> None:
+    """An override above max_reps is refused with an error until the confirm box is ticked."""
+    with serve(tmp_path / "log") as url:
+        open_page(browser, url)
+        limits = text(browser, "limits")  # "1–12 reps"
+        high = int(limits.split("–")[1].split()[0])
+        before = error_count(browser)
+        enter(browser, "override-reps", str(high + 3))
+        wait(browser, "the refusal", lambda d: error_count(d) > before)
+        assert by_id(browser, "errors").get_attribute("role") == "alert"
+        assert text(browser, "error-text")
+        assert text(browser, "instructed-reps") != str(high + 3)
+
+        by_id(browser, "override-confirm").click()
+        enter(browser, "override-reps", str(high + 3))
+        wait(
+            browser,
+            "the overridden instruction",
+            lambda d: text(d, "instructed-reps") == str(high + 3),
+        )
+        assert "override" in text(browser, "source")
+        assert not by_id(browser, "override-confirm").is_selected()  # one override, one confirm
+        assert not by_id(browser, "errors").is_displayed()
+
+        # Stop: asks first, then ends the session with a summary.
+        by_id(browser, "stop-btn").click()
+        wait(browser, "the stop confirmation", lambda d: by_id(d, "stop-confirm").is_displayed())
+        by_id(browser, "stop-yes").click()
+        wait(browser, "the end summary", ended)
+
+
+def test_bad_entry_shows_the_server_error_and_the_session_goes_on(
+    browser: WebDriver, tmp_path: Path
+) -> None:
+    """Reps typed as words get the server's error in an alert; a good count then goes on."""
+    with serve(tmp_path / "log") as url:
+        open_page(browser, url)
+        enter(browser, "reps-input", "ten")
+        wait(browser, "the error", lambda d: by_id(d, "errors").is_displayed())
+        assert by_id(browser, "errors").get_attribute("role") == "alert"
+        message = text(browser, "error-text")
+        assert "ten" in message or "reps" in message, message
+        assert shown_set(browser) == 1
+
+        enter(browser, "reps-input", "-3")
+        wait(browser, "the second error", lambda d: error_count(d) >= 2)
+        assert shown_set(browser) == 1
+
+        # Pause and resume through the button: the server's state message flips it.
+        by_id(browser, "pause-btn").click()
+        wait(browser, "paused", lambda d: text(d, "pause-btn") == "Resume")
+        by_id(browser, "pause-btn").click()
+        wait(browser, "resumed", lambda d: text(d, "pause-btn") == "Pause")
+
+        enter(browser, "reps-input", text(browser, "instructed-reps"))
+        wait(browser, "set 2", lambda d: shown_set(d) == 2)
+        assert not by_id(browser, "errors").is_displayed()
+        assert by_id(browser, "chart").get_attribute("data-sets") == "1"
