@@ -330,7 +330,8 @@ def test_override_outside_limits_needs_confirmation(browser: WebDriver, tmp_path
 def test_bad_entry_shows_the_server_error_and_the_session_goes_on(
     browser: WebDriver, tmp_path: Path
 ) -> None:
-    """Reps typed as words get the server's error in an alert; a good count then goes on."""
+    """Reps typed as words get the server's error in an alert; a good count then goes on;
+    a reload rejoins; without the token the page is refused."""
     with serve(tmp_path / "log") as url:
         open_page(browser, url)
         enter(browser, "reps-input", "ten")
@@ -354,3 +355,17 @@ def test_bad_entry_shows_the_server_error_and_the_session_goes_on(
         wait(browser, "set 2", lambda d: shown_set(d) == 2)
         assert not by_id(browser, "errors").is_displayed()
         assert by_id(browser, "chart").get_attribute("data-sets") == "1"
+
+        # Reloading the page rejoins the session where it is (no second start, no error).
+        browser.refresh()
+        wait(browser, "the rejoined set 2", lambda d: shown_set(d) == 2)
+        wait(browser, "the history", lambda d: by_id(d, "chart").get_attribute("data-sets") == "1")
+        assert not by_id(browser, "errors").is_displayed(), text(browser, "errors")
+
+        # Without the session token, or with a wrong one, the page cannot join.
+        browser.get(url.split("?")[0])
+        wait(browser, "the missing-token alert", lambda d: by_id(d, "errors").is_displayed())
+        assert "token" in text(browser, "error-text")
+        browser.get(url.split("?")[0] + "?token=wrong")
+        wait(browser, "the refusal", lambda d: by_id(d, "errors").is_displayed())
+        assert shown_set(browser) == 0

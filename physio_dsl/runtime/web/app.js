@@ -13,6 +13,8 @@
     history: new Map(), // set -> {set, instructed_reps, achieved_reps, pe_score, shield}
     reconnectDelay: 500,
     failures: 0,
+    startTimer: 0,
+    autoStarted: false,
   };
 
   // -- showing things --------------------------------------------------------------------
@@ -264,11 +266,25 @@
       showError(`The server sent something that is not JSON: ${String(event.data).slice(0, 80)}`);
       return;
     }
+    // A joining client gets `hello`, then (once the session has started) what is waiting.
+    // A `hello` with nothing after it is a session not started yet: this page starts it.
+    clearTimeout(state.startTimer);
+    if (m.type === "hello") state.startTimer = setTimeout(autoStart, 300);
+    if (m.type === "error" && m.received === "start" && state.autoStarted) {
+      state.autoStarted = false; // another client started it meanwhile: nothing to show
+      return;
+    }
+    if (m.type !== "error") state.autoStarted = false;
     const h = handlers[m.type];
     if (h) {
       if (m.type !== "error") clearErrorOnProgress(m.type);
       h(m);
     }
+  }
+
+  function autoStart() {
+    if (state.ended) return;
+    state.autoStarted = send({ type: "start" });
   }
 
   // An error stays visible until the session moves on (or it is dismissed).
@@ -376,7 +392,6 @@
       state.failures = 0;
       connection(state.paused ? "paused" : "connected", state.paused ? "paused" : "ok");
       if (document.body.dataset.state === "connecting") setState("connected");
-      send({ type: "start" });
     });
     ws.addEventListener("message", receive);
     ws.addEventListener("close", (event) => {
