@@ -31,7 +31,37 @@ def _mult(rng: random.Random) -> object:
     return round(rng.uniform(0.3, 1.5), 3)
 
 
-def random_case(seed: int) -> dict[str, object]:
+def random_safety(seed: int, feedback: str) -> dict[str, object]:
+    """Random safety limits (each rule declared about half the time), valid for ``feedback``."""
+    rng = random.Random(seed)
+    out: dict[str, object] = {}
+
+    def maybe() -> bool:
+        return rng.random() < 0.5
+
+    if maybe():
+        out["min_reps"] = rng.randint(1, 6)
+    if maybe():
+        out["max_reps"] = rng.randint(int(out.get("min_reps", 1)), 18)  # type: ignore[call-overload]
+    for key, most in (("max_increase", 200), ("max_decrease", 100)):
+        if maybe():
+            out[key] = rng.randint(0, 4) if maybe() else f"{rng.randint(0, most)}%"
+    asks = feedback != "never"
+    if asks and maybe():
+        out["stop_if_pe_at_least"] = round(rng.uniform(2.0, 10.0), 1)
+        out["on_high_pe"] = rng.choice(["rest", "end_block"])
+    if maybe():
+        out["ease_off_after"] = {"below_percent": rng.randint(30, 100), "sets": rng.randint(1, 3)}
+    if asks and maybe():
+        out["max_sets_at_high_pe"] = {
+            "pe_at_least": round(rng.uniform(2.0, 10.0), 1),
+            "sets": rng.randint(1, 4),
+        }
+    return out
+
+
+def random_case(seed: int, safety: bool = False) -> dict[str, object]:
+    """A random plan, cohort, reward, state and actions; ``safety``: random safety limits."""
     rng = random.Random(seed)
     blocks = rng.sample(["abduction", "flexion", "rotation"], rng.randint(1, 3))
     per_block = rng.randint(1, 4)
@@ -45,6 +75,7 @@ def random_case(seed: int) -> dict[str, object]:
             rng.randint(1, 15) for _ in range(n_sets if goal_form == "per_set" else 2 * len(blocks))
         ]
     )
+    feedback = rng.choice(["after_block", "after_set", "never"])
     plan = ExercisePlan(
         kind="plan",
         name="random_plan",
@@ -53,7 +84,8 @@ def random_case(seed: int) -> dict[str, object]:
         blocks=blocks,
         sets_per_block=per_block,
         goal_reps=goal,
-        feedback=rng.choice(["after_block", "after_set", "never"]),
+        feedback=feedback,
+        safety=random_safety(seed + 7919, feedback) if safety else None,
         evaluate={"patients": ["x"], "patterns": ["y"]},
     )
     patients = []

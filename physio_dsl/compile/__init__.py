@@ -4,11 +4,13 @@ from __future__ import annotations
 
 from .arrays import (
     FEATURE_CODES,
+    NO_SAFETY,
     PERFECT_PERCEPTION,
     POLICY_CODES,
     CohortArrays,
     PerceptionArrays,
     RewardArrays,
+    SafetyArrays,
     SessionArrays,
     StateArrays,
 )
@@ -19,6 +21,7 @@ from .compiler import (
     compile_model,
     compile_perception,
     compile_reward,
+    compile_safety,
     compile_session,
     compile_state,
 )
@@ -27,10 +30,12 @@ __all__ = [
     "FEATURE_CODES",
     "POLICY_CODES",
     "PERFECT_PERCEPTION",
+    "NO_SAFETY",
     "CohortArrays",
     "PerceptionArrays",
     "CompiledModel",
     "RewardArrays",
+    "SafetyArrays",
     "SessionArrays",
     "StateArrays",
     "compile_actions",
@@ -38,6 +43,7 @@ __all__ = [
     "compile_model",
     "compile_perception",
     "compile_reward",
+    "compile_safety",
     "compile_session",
     "compile_state",
 ]

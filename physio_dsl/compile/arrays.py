@@ -18,6 +18,8 @@ __all__ = [
     "StateArrays",
     "PerceptionArrays",
     "PERFECT_PERCEPTION",
+    "SafetyArrays",
+    "NO_SAFETY",
     "CURVE",
     "DROP",
     "FEATURE_CODES",
@@ -108,3 +110,29 @@ class PerceptionArrays(NamedTuple):
 
 
 PERFECT_PERCEPTION = PerceptionArrays(0.0, 0.0, 0.0, 0.0, 0, 0.0)
+
+
+class SafetyArrays(NamedTuple):
+    """A plan's safety limits as scalars (``physio_dsl.schema.safety``); ``enabled`` 0: none.
+
+    A limit that is not declared holds a value that never binds (-1 for the changes,
+    +inf for exertion thresholds, 0 for counts).
+    """
+
+    enabled: int
+    min_reps: int  # 1 when not declared (no set is instructed fewer than 1 rep)
+    min_declared: int  # 1: clamping up to min_reps is logged as the min_reps rule
+    max_reps: int
+    inc_reps: int  # -1: none
+    inc_frac: float  # -1: none
+    dec_reps: int
+    dec_frac: float
+    high_pe: float  # stop_if_pe_at_least; inf: none
+    high_pe_ends_block: int  # 1: end_block, 0: rest
+    ease_frac: float  # below_percent / 100
+    ease_sets: int  # 0: none
+    stop_pe: float  # max_sets_at_high_pe.pe_at_least
+    stop_sets: int  # 0: none
+
+
+NO_SAFETY = SafetyArrays(0, 1, 0, 1_000_000, -1, -1.0, -1, -1.0, np.inf, 0, 0.0, 0, np.inf, 0)

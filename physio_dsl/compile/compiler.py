@@ -25,15 +25,18 @@ from ..schema.policy import (
     StateSpec,
 )
 from ..schema.reward import RewardSpec
+from ..schema.safety import SafetySpec, change_of
 from ..schema.sensing import PerceptionSpec
 from .arrays import (
     CURVE,
     DROP,
     FEATURE_CODES,
+    NO_SAFETY,
     PERFECT_PERCEPTION,
     CohortArrays,
     PerceptionArrays,
     RewardArrays,
+    SafetyArrays,
     SessionArrays,
     StateArrays,
 )
@@ -46,6 +49,7 @@ __all__ = [
     "compile_state",
     "compile_actions",
     "compile_perception",
+    "compile_safety",
     "CompiledModel",
     "compile_model",
 ]
@@ -250,6 +254,36 @@ def compile_perception(spec: PerceptionSpec | None) -> PerceptionArrays:
     )
 
 
+def compile_safety(spec: SafetySpec | None) -> SafetyArrays:
+    """The plan's safety limits as scalars; None: no limits (the shield is a no-op)."""
+    if spec is None:
+        return NO_SAFETY
+    inc_reps, inc_frac = (
+        change_of(spec.max_increase) if spec.max_increase is not None else (-1, -1.0)
+    )
+    dec_reps, dec_frac = (
+        change_of(spec.max_decrease) if spec.max_decrease is not None else (-1, -1.0)
+    )
+    ease = spec.ease_off_after
+    stop = spec.max_sets_at_high_pe
+    return SafetyArrays(
+        enabled=1,
+        min_reps=int(spec.min_reps or 1),
+        min_declared=0 if spec.min_reps is None else 1,
+        max_reps=int(spec.max_reps or NO_SAFETY.max_reps),
+        inc_reps=int(inc_reps),
+        inc_frac=float(inc_frac),
+        dec_reps=int(dec_reps),
+        dec_frac=float(dec_frac),
+        high_pe=np.inf if spec.stop_if_pe_at_least is None else float(spec.stop_if_pe_at_least),
+        high_pe_ends_block=1 if spec.on_high_pe == "end_block" else 0,
+        ease_frac=0.0 if ease is None else float(ease.below_percent) / 100.0,
+        ease_sets=0 if ease is None else int(ease.sets),
+        stop_pe=np.inf if stop is None else float(stop.pe_at_least),
+        stop_sets=0 if stop is None else int(stop.sets),
+    )
+
+
 @dataclass(frozen=True)
 class CompiledModel:
     """Everything a kernel needs for one plan, cohort, reward, state and action set."""
@@ -265,6 +299,7 @@ class CompiledModel:
     term_names: tuple[str, ...]
     feature_names: tuple[str, ...]
     perception: PerceptionArrays = PERFECT_PERCEPTION
+    safety: SafetyArrays = NO_SAFETY
     reward_source: str = ""  # the generated reward_terms function (compile.codegen)
 
     def kernels(self) -> ModuleType:
@@ -299,5 +334,6 @@ def compile_model(
         term_names=tuple(t.name for t in reward.terms),
         feature_names=tuple(f.kind for f in state.features),
         perception=compile_perception(perception),
+        safety=compile_safety(plan.safety),
         reward_source=program.source,
     )

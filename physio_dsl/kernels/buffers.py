@@ -35,6 +35,8 @@ class SetLog(NamedTuple):
     state: np.ndarray  # int64 state code before the set
     observed: np.ndarray  # int64 reps the robot counted
     reported: np.ndarray  # float64 PE the robot heard (NaN: not asked or not understood)
+    requested: np.ndarray  # int64 reps the policy or person asked for, before the shield
+    shield: np.ndarray  # int64 safety rule that changed the instruction (0: none)
 
 
 class Cell(NamedTuple):
@@ -65,6 +67,8 @@ class SetInput(NamedTuple):
     action: float  # fraction of the goal
     achieved: int  # < 0: from Eq. 1
     pe: float  # NaN: from the patient model
+    confirmed: int  # 1: a person confirmed this instruction outside the safety limits
+    perceived: int  # 1: achieved and pe are the robot's own count and heard score (live)
 
 
 class SetFacts(NamedTuple):
@@ -110,4 +114,5 @@ class KernelModel(NamedTuple):
     reward: Any  # RewardArrays
     state: Any  # StateArrays
     perception: Any  # PerceptionArrays
+    safety: Any  # SafetyArrays
     actions: np.ndarray  # float64[A] action fractions of the goal

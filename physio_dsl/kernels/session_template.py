@@ -48,6 +48,7 @@ from physio_dsl.kernels.rng import (
     stream_state,
 )
 from physio_dsl.kernels.rules import greedy_action, heuristic_next, nearest_action
+from physio_dsl.kernels.safety import RULE_CONFIRMED, rest_due, shield
 from physio_dsl.kernels.schedules import epsilon_at, step_size
 from physio_dsl.kernels.sensing import perceive
 from physio_dsl.kernels.state import dynamic_code
@@ -94,15 +95,38 @@ def outcome(
 def play_set(model, anchors: Anchors, s: int, choice: SetInput, log: SetLog, rng: np.uint64):
     """Play set ``s`` of one session into ``log``; return (reward, perception generator).
 
-    ``log.baseline[s]`` must be drawn and ``log.state[s]`` set. A role-played patient's
-    ``choice.achieved`` (>= 0) and ``choice.pe`` (not NaN) replace the model's; the reward
-    then scores what they said. What the robot counts and hears goes through the declared
-    perception error; the reward uses what truly happened.
+    ``log.baseline[s]`` must be drawn and ``log.state[s]`` set. ``choice.instructed`` is
+    what was asked for; the plan's safety shield decides what is instructed (a person's
+    confirmed override stands, logged as such), and a set the shield skips is not played
+    (instructed, achieved, PE and reward 0). A role-played patient's ``choice.achieved``
+    (>= 0) and ``choice.pe`` (not NaN) replace the model's; the reward then scores what
+    they said. What the robot counts and hears goes through the declared perception error
+    unless ``choice.perceived`` says they already are the robot's count and heard score;
+    the reward uses what truly happened.
     """
+    requested = choice.instructed
+    instructed, rule = shield(model.safety, model.session, s, requested, log)
+    if choice.confirmed == 1 and instructed != requested:
+        instructed = requested
+        rule = RULE_CONFIRMED
+    log.action[s] = choice.action_index
+    log.requested[s] = requested
+    log.shield[s] = rule
+    log.instructed[s] = instructed
+    if instructed == 0:
+        log.achieved[s] = 0
+        log.pe[s] = 0.0
+        log.asked[s] = 0
+        log.reward[s] = 0.0
+        log.terms[s, :] = 0.0
+        log.observed[s] = 0
+        log.reported[s] = np.nan
+        return 0.0, rng
+    action = choice.action
+    if instructed != requested:
+        action = instructed / model.session.goal[s] - 1.0
     baseline = log.baseline[s]
-    achieved, pe, reward = outcome(
-        model, anchors, s, choice.instructed, choice.action, baseline, log.terms, s
-    )
+    achieved, pe, reward = outcome(model, anchors, s, instructed, action, baseline, log.terms, s)
     if choice.achieved >= 0 or not np.isnan(choice.pe):
         if choice.achieved >= 0:
             achieved = choice.achieved
@@ -111,19 +135,21 @@ def play_set(model, anchors: Anchors, s: int, choice: SetInput, log: SetLog, rng
         facts = SetFacts(
             achieved,
             baseline,
-            choice.instructed,
+            instructed,
             model.session.goal[s],
             pe,
-            choice.action,
+            action,
             s + 1,
             model.session.n_sets,
             anchors.optimal,
         )
         reward = reward_terms(model.reward, facts, log.terms, s)
     asked = model.session.ask_pe[s] == 1
-    rng, counted, heard = perceive(model.perception, rng, achieved, pe, asked)
-    log.action[s] = choice.action_index
-    log.instructed[s] = choice.instructed
+    if choice.perceived == 1:
+        counted = achieved
+        heard = pe if asked else np.nan
+    else:
+        rng, counted, heard = perceive(model.perception, rng, achieved, pe, asked)
     log.achieved[s] = achieved
     log.pe[s] = pe
     log.asked[s] = 1 if asked else 0
@@ -171,6 +197,8 @@ def _row(log: SetLog, e: int) -> SetLog:
         log.state[e],
         log.observed[e],
         log.reported[e],
+        log.requested[e],
+        log.shield[e],
     )
 
 
@@ -188,6 +216,8 @@ def _session_log(n_sets: int, n_terms: int) -> SetLog:
         np.empty(n_sets, dtype=np.int64),
         np.zeros(n_sets, dtype=np.int64),
         np.empty(n_sets, dtype=np.float64),
+        np.zeros(n_sets, dtype=np.int64),
+        np.zeros(n_sets, dtype=np.int64),
     )
 
 
@@ -254,7 +284,7 @@ def play_episodes(model, policy: int, q_table, cells, log: SetLog, lo: int, hi: 
             else:
                 a = greedy_action(q_table, state)
             instructed = instructed_at[s, a]
-            choice = SetInput(a, instructed, actions[a], -1, np.nan)
+            choice = SetInput(a, instructed, actions[a], -1, np.nan, 0, 0)
             r, perception_rng = play_set(model, anchors, s, choice, row, perception_rng)
             heard = row.reported[s]
             if not np.isnan(heard):
@@ -262,7 +292,7 @@ def play_episodes(model, policy: int, q_table, cells, log: SetLog, lo: int, hi: 
             total += r
             if policy == POLICY_HEURISTIC:
                 heuristic = heuristic_next(
-                    actions, heuristic, goals[s], instructed, row.observed[s], heard
+                    actions, heuristic, goals[s], row.instructed[s], row.observed[s], heard
                 )
         out[e] = total
 
@@ -307,6 +337,14 @@ def session_oracle(model, p: int, s: int, baseline: int, terms) -> int:
     return oracle_pick(model, patient_anchors(model.cohort, p), s, baseline, terms)
 
 
+@njit(cache=True, error_model="numpy")
+def session_shield(model, s: int, requested: int, log: SetLog):
+    """(instructed reps, rule code, rest due) the plan's limits give set ``s`` for
+    ``requested`` reps, from the sets already in ``log``."""
+    reps, rule = shield(model.safety, model.session, s, requested, log)
+    return reps, rule, rest_due(model.safety, s, log.reported)
+
+
 # --- tabular Q-learning ------------------------------------------------------------------
 
 
@@ -332,6 +370,7 @@ def q_learning(model, settings, seed: np.uint64, q, visits, returns) -> int:
     multiplier = np.empty(n_sets, dtype=np.float64)
     log = _session_log(n_sets, model.reward.n_terms)
     log.instructed[:] = 0
+    log.reported[:] = np.nan
     steps = settings.steps
     step = 0
     episode = 0
@@ -366,7 +405,7 @@ def q_learning(model, settings, seed: np.uint64, q, visits, returns) -> int:
             else:
                 a = greedy_action(q, state)
             instructed = instructed_reps(model.session.goal[s], actions[a])
-            choice = SetInput(a, instructed, actions[a], -1, np.nan)
+            choice = SetInput(a, instructed, actions[a], -1, np.nan, 0, 0)
             r, perception_rng = play_set(model, anchors, s, choice, log, perception_rng)
             if not np.isnan(log.reported[s]):
                 last_pe = log.reported[s]

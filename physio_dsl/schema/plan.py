@@ -7,6 +7,7 @@ from typing import Annotated, Any, Literal
 from pydantic import Discriminator, Field, Tag, ValidationInfo, field_validator
 
 from .common import MODES, ExerciseId, ModeId, Slug, StrictModel
+from .safety import SafetySpec
 from .sensing import PerceptionSpec
 
 __all__ = ["BUILTIN_POLICIES", "EvaluateSpec", "ExercisePlan", "GoalReps"]
@@ -136,6 +137,9 @@ class ExercisePlan(StrictModel):
     resistive: {abduction: 6, flexion: 5, rotation: 8}}."""
     feedback: Literal["after_block", "after_set", "never"] = "after_block"
     """When the robot asks 'How did you find that exercise?' (the paper: after each block)."""
+    safety: SafetySpec | None = None
+    """Clinical limits on every instruction, enforced for every policy and operator;
+    omitted: none."""
     evaluate: EvaluateSpec
     """What ``physio run`` trains and evaluates for this plan."""
 
@@ -202,6 +206,19 @@ class ExercisePlan(StrictModel):
         elif isinstance(goal, dict):
             _check_exercises(goal, blocks, "")
         return goal
+
+    @field_validator("safety")
+    @classmethod
+    def _safety_can_fire(cls, safety: SafetySpec | None, info: ValidationInfo) -> Any:
+        if safety is not None and info.data.get("feedback") == "never":
+            rules = safety.asks_exertion()
+            if rules:
+                raise ValueError(
+                    f"{' and '.join(rules)} act on the patient's exertion score, but feedback "
+                    "is 'never': the robot never asks, so the rule could never fire; ask "
+                    "(feedback: after_block or after_set) or remove the rule"
+                )
+        return safety
 
     @property
     def n_sets(self) -> int:

@@ -13,7 +13,13 @@ __all__ = ["kernel_model", "set_log", "cells"]
 def kernel_model(model: CompiledModel) -> KernelModel:
     """The model as the compiled kernels take it (one argument)."""
     return KernelModel(
-        model.session, model.cohort, model.reward, model.state, model.perception, model.actions
+        model.session,
+        model.cohort,
+        model.reward,
+        model.state,
+        model.perception,
+        model.safety,
+        model.actions,
     )
 
 

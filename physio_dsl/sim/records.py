@@ -19,6 +19,7 @@ import numpy as np
 from ..compile import CompiledModel
 from ..errors import PhysioError
 from ..schema import EXERCISES, MODES, TOLERANCES
+from ..schema.safety import SHIELD_RULES
 
 __all__ = [
     "Column",
@@ -33,6 +34,7 @@ __all__ = [
     "records_to_jsonl",
     "set_records",
     "set_table",
+    "shield_names",
     "table_records",
 ]
 
@@ -88,11 +90,29 @@ COLUMNS: tuple[Column, ...] = (
         "the reps in, in a walkthrough).",
     ),
     Column(
+        "requested_reps",
+        "integer",
+        "reps",
+        "Repetitions the policy (or a person) asked for, before the plan's safety limits.",
+        header="reps",
+    ),
+    Column(
         "instructed_reps",
         "integer",
         "reps",
-        "Repetitions the robot instructed.",
+        "Repetitions the robot instructed, within the plan's safety limits (0: the set was "
+        "skipped by a safety rule).",
         header="reps",
+    ),
+    Column(
+        "shield",
+        "string",
+        "-",
+        "The safety rule that changed the instruction (max_reps, min_reps, max_increase, "
+        "max_decrease, ease_off_after, stop_if_pe_at_least, max_sets_at_high_pe, or "
+        "confirmed_override when a person confirmed an instruction outside the limits); "
+        "empty when the limits changed nothing.",
+        nullable=True,
     ),
     Column(
         "baseline_reps",
@@ -232,6 +252,8 @@ class SimulationResult:
     state: np.ndarray
     observed: np.ndarray  # reps the robot counted
     reported: np.ndarray  # PE the robot heard; NaN when not asked or not understood
+    requested: np.ndarray  # reps asked for before the safety shield
+    shield: np.ndarray  # safety rule code (0: none; SHIELD_RULES[code - 1])
     returns: np.ndarray
 
     @property
@@ -248,7 +270,17 @@ def record_arrays(model: CompiledModel, n: int) -> dict[str, np.ndarray]:
     """Zeroed per-set output arrays for ``n`` sessions (the SimulationResult fields)."""
     s = model.session.n_sets
     t = len(model.term_names)
-    ints = ("action", "instructed", "baseline", "achieved", "asked", "state", "observed")
+    ints = (
+        "action",
+        "instructed",
+        "baseline",
+        "achieved",
+        "asked",
+        "state",
+        "observed",
+        "requested",
+        "shield",
+    )
     out = {name: np.zeros((n, s), dtype=np.int64) for name in ints}
     out.update({name: np.zeros((n, s), dtype=np.float64) for name in ("pe", "reward", "reported")})
     out["terms"] = np.zeros((n, s, t), dtype=np.float64)
@@ -284,7 +316,9 @@ def set_table(result: SimulationResult) -> dict[str, np.ndarray]:
         "goal_reps": sess.goal[set_idx],
         "action": m.actions[action_index],
         "action_index": action_index,
+        "requested_reps": result.requested.reshape(-1),
         "instructed_reps": instructed,
+        "shield": shield_names(result.shield.reshape(-1)),
         "baseline_reps": result.baseline.reshape(-1),
         "achieved_reps": result.achieved.reshape(-1),
         "pe_score": result.pe.reshape(-1),
@@ -310,6 +344,14 @@ def set_table(result: SimulationResult) -> dict[str, np.ndarray]:
         dtype=object,
     )
     return table
+
+
+_RULE_NAMES = np.array([None, *SHIELD_RULES], dtype=object)
+
+
+def shield_names(codes: np.ndarray) -> np.ndarray:
+    """Safety rule names of kernel rule codes (None where the shield changed nothing)."""
+    return _RULE_NAMES[codes]
 
 
 def table_records(

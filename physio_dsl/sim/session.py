@@ -22,8 +22,11 @@ from ..kernels.model import instructed_reps
 from ..kernels.rng import STREAM_PERCEPTION, STREAM_POLICY, next_index, stream_state
 from ..kernels.rules import greedy_action, heuristic_next, nearest_action
 from ..schema import EXERCISES, MODES, TOLERANCES
+from ..schema.safety import SHIELD_RULES
 from .kernel_inputs import kernel_model, set_log
 from .records import record_arrays
+
+_NO_RULE = 0
 
 __all__ = ["SetOutcome", "SessionCore"]
 
@@ -50,6 +53,13 @@ class SetOutcome:
     state: int = 0
     observed_reps: int = 0  # reps the robot counted
     reported_pe: float | None = None  # PE the robot heard; None: not asked or not understood
+    requested_reps: int = 0  # asked for by the policy or a person, before the safety limits
+    shield: str | None = None  # the safety rule that changed the instruction; None: none
+
+    @property
+    def skipped(self) -> bool:
+        """True when a safety rule skipped the set (it ended the block or the session)."""
+        return self.instructed_reps == 0
 
 
 class SessionCore:
@@ -213,6 +223,19 @@ class SessionCore:
         )
         return instructed, int(achieved), float(pe), float(reward)
 
+    def shield(self, requested: int) -> tuple[int, str | None]:
+        """(instructed reps, rule) the plan's safety limits give the current set when
+        ``requested`` reps are asked for; 0 reps: a rule skips the set."""
+        self._check_running()
+        reps, rule, _ = self._kernels.session_shield(self._model, self.t, int(requested), self.log)
+        return int(reps), _rule_name(int(rule))
+
+    def rest_due(self) -> bool:
+        """True when the limits call for a rest before the current set (high exertion heard
+        after the last one and the plan's ``on_high_pe`` is ``rest``)."""
+        self._check_running()
+        return bool(self._kernels.session_shield(self._model, self.t, 1, self.log)[2])
+
     def step(
         self,
         action_index: int | None = None,
@@ -220,14 +243,20 @@ class SessionCore:
         instructed: int | None = None,
         achieved: int | None = None,
         pe: float | None = None,
+        confirmed: bool = False,
+        perceived: bool = False,
     ) -> SetOutcome:
-        """Do the current set.
+        """Do the current set; the plan's safety limits decide what is instructed.
 
         Args:
             action_index: index into the action grid; or give ``instructed`` instead.
             instructed: reps typed in by a human wizard (overrides the grid).
             achieved: reps the (role-played) patient reports, instead of Eq. 1.
             pe: the (role-played) patient's PE, instead of the simulated one.
+            confirmed: a person confirmed ``instructed`` outside the limits: it stands and
+                is logged as ``confirmed_override``.
+            perceived: ``achieved`` and ``pe`` are what the robot counted and heard in a
+                live session (no perception error is drawn on top).
         """
         self._check_running()
         m = self.model
@@ -250,6 +279,8 @@ class SessionCore:
             float(action),
             -1 if achieved is None else int(achieved),
             float("nan") if pe is None else float(pe),
+            1 if confirmed else 0,
+            1 if perceived else 0,
         )
         self.log.state[s] = state
         reward, rng = self._kernels.session_play(
@@ -259,6 +290,7 @@ class SessionCore:
         log = self.log
         seen = int(log.observed[s])
         heard = float(log.reported[s])
+        instructed = int(log.instructed[s])
         understood = heard == heard
         if understood:
             self.last_pe = heard
@@ -284,7 +316,13 @@ class SessionCore:
             state=state,
             observed_reps=seen,
             reported_pe=heard if understood else None,
+            requested_reps=int(log.requested[s]),
+            shield=_rule_name(int(log.shield[s])),
         )
         self.outcomes.append(outcome)
         self.t += 1
         return outcome
+
+
+def _rule_name(code: int) -> str | None:
+    return None if code == _NO_RULE else SHIELD_RULES[code - 1]

@@ -129,10 +129,18 @@ def set_outcome(
     action: float,
     set_number: int,
     n_sets: int,
+    instructed: int | None = None,
 ) -> tuple[int, int, float, float, list[float]]:
     """One set under adjustment ``action``: (instructed reps, achieved reps, true PE,
-    clipped reward, raw reward terms), in the order the kernels compute them."""
-    instructed = instructed_reps(goal, action)
+    clipped reward, raw reward terms), in the order the kernels compute them.
+
+    ``instructed`` given (the safety limits changed it): the set asks for that many reps
+    and ``action`` is what they are as an adjustment of the goal.
+    """
+    if instructed is None:
+        instructed = instructed_reps(goal, action)
+    else:
+        action = instructed / goal - 1.0
     achieved = achieved_reps(instructed, baseline)
     pe = pe_score(instructed, baseline, patient)
     r, terms = reward_terms(

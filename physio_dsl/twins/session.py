@@ -17,8 +17,17 @@ from ..schema import ExercisePlan, PatientProfile, PerformancePattern
 from ..schema.policy import ActionSpec, StateSpec
 from ..schema.reward import RewardSpec
 from ..schema.sensing import PerceptionSpec
-from .model import baselines, n_states, pe_asked, perceive, set_outcome, state_code
+from .model import (
+    baselines,
+    instructed_reps,
+    n_states,
+    pe_asked,
+    perceive,
+    set_outcome,
+    state_code,
+)
 from .rng import STREAM_PATIENT, STREAM_PERCEPTION, STREAM_POLICY, SplitMix
+from .safety import shield_set
 
 __all__ = ["run_session", "ReferenceSessionEnv"]
 
@@ -62,6 +71,7 @@ def run_session(
     sense_rng = SplitMix(seed, episode, STREAM_PERCEPTION)
     counted: list[int] = [0] * n
     instructed: list[int] = [0] * n
+    heard_pe: list[float | None] = [None] * n
     last_pe: float | None = None
     heuristic = _nearest(grid, 0.0)
     out = []
@@ -82,10 +92,19 @@ def run_session(
             a = row.index(max(row))
         else:
             raise ValueError(policy)
-        ins, ach, pe, r, terms = set_outcome(reward, patient, goal, base[s], grid[a], s + 1, n)
+        requested = instructed_reps(goal, grid[a])
+        ins, rule = shield_set(plan.safety, plan, s, requested, instructed, counted, heard_pe)
         asked = pe_asked(plan, s)
-        seen, heard = perceive(perception, sense_rng, ach, pe, asked)
-        instructed[s], counted[s] = ins, seen
+        if ins == 0:  # skipped by a safety rule: nothing played, nothing perceived
+            ach, pe, r, terms = 0, 0.0, 0.0, [0.0] * len(reward.terms)
+            asked, seen, heard = False, 0, None
+        else:
+            shielded = None if ins == requested else ins
+            _, ach, pe, r, terms = set_outcome(
+                reward, patient, goal, base[s], grid[a], s + 1, n, shielded
+            )
+            seen, heard = perceive(perception, sense_rng, ach, pe, asked)
+        instructed[s], counted[s], heard_pe[s] = ins, seen, heard
         if heard is not None:
             last_pe = heard
         if seen < ins:
@@ -100,7 +119,9 @@ def run_session(
                 "goal_reps": goal,
                 "action_index": a,
                 "action": grid[a],
+                "requested_reps": requested,
                 "instructed_reps": ins,
+                "shield": rule,
                 "baseline_reps": base[s],
                 "achieved_reps": ach,
                 "pe_score": pe,

@@ -1,0 +1,85 @@
+"""The kernel's safety shield against the twin's, on random plans, limits and perception."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from physio_dsl.compile import compile_model
+from physio_dsl.schema.safety import SHIELD_RULES
+from physio_dsl.sim.session import SessionCore
+from physio_dsl.sim.simulate import cell_indices, simulate
+from physio_dsl.twins import reference
+
+from .randomized import random_case, random_perception
+
+POLICIES = ["fixed", "random", "heuristic", "oracle", "table"]
+RULES = [None, *SHIELD_RULES]
+
+
+def _compile(case, perception=None):
+    return compile_model(
+        case["plan"],
+        case["patients"],
+        case["patterns"],
+        case["reward"],
+        state=case["state"],
+        actions=case["actions"],
+        perception=perception,
+    )
+
+
+@pytest.mark.parametrize("case_seed", range(30))
+def test_shielded_records_equal_the_twin(jit, case_seed):
+    case = random_case(case_seed, safety=True)
+    perception = random_perception(case_seed) if case_seed % 2 else None
+    model = _compile(case, perception)
+    q_table = np.random.default_rng(case_seed).normal(
+        size=(model.state.n_states, model.actions.shape[0])
+    )
+    pi, ki = cell_indices(model, 3)
+    for policy in POLICIES:
+        table = q_table if policy == "table" else None
+        result = simulate(model, policy, pi, ki, seed=case_seed, q_table=table)
+        for e in range(len(pi)):
+            twin = reference.run_session(
+                case["plan"],
+                case["patients"][pi[e]],
+                case["patterns"][ki[e]],
+                case["reward"],
+                policy,
+                case_seed,
+                e,
+                state=case["state"],
+                actions=case["actions"],
+                q_table=table,
+                perception=perception,
+            )
+            for s, rec in enumerate(twin):
+                where = (policy, e, s, case["plan"].safety)
+                assert result.requested[e, s] == rec["requested_reps"], where
+                assert result.instructed[e, s] == rec["instructed_reps"], where
+                assert RULES[result.shield[e, s]] == rec["shield"], where
+                assert result.achieved[e, s] == rec["achieved_reps"], where
+                assert result.observed[e, s] == rec["observed_reps"], where
+                assert result.state[e, s] == rec["state"], where
+                assert result.reward[e, s] == pytest.approx(rec["reward"], abs=1e-9), where
+
+
+@pytest.mark.parametrize("case_seed", range(6))
+def test_session_core_shields_like_the_batch_kernel(jit, case_seed):
+    case = random_case(200 + case_seed, safety=True)
+    model = _compile(case)
+    pi, ki = cell_indices(model, 2)
+    for policy in ("fixed", "random", "heuristic", "oracle"):
+        result = simulate(model, policy, pi, ki, seed=5)
+        for e in range(len(pi)):
+            core = SessionCore(model, int(pi[e]), int(ki[e]), seed=5, episode=e)
+            for s in range(model.session.n_sets):
+                a = core.choose(policy)
+                preview = core.shield(int(result.requested[e, s]))
+                out = core.step(a)
+                assert preview[0] == out.instructed_reps
+                assert out.requested_reps == result.requested[e, s]
+                assert out.instructed_reps == result.instructed[e, s]
+                assert out.reward == result.reward[e, s]
