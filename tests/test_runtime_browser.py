@@ -17,7 +17,6 @@ import importlib.util
 import json
 import os
 import shutil
-import socket
 import subprocess
 import sys
 import threading
@@ -27,6 +26,7 @@ from pathlib import Path
 from queue import Empty, Queue
 
 import pytest
+import yaml
 
 ROOT = Path(__file__).resolve().parents[1]
 PLAN = ROOT / "plans" / "paper_complex.yaml"
@@ -67,21 +67,30 @@ from selenium.webdriver.support.ui import WebDriverWait  # noqa: E402
 # -- the server ---------------------------------------------------------------------------
 
 
-def _free_port() -> int:
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return int(s.getsockname()[1])
+def plan_with_max_reps(folder: Path, max_reps: int = 12) -> Path:
+    """The shipped plan, with ``safety: {max_reps: ...}`` when it declares no safety limits
+    (written next to links to the shipped patients and policies it names relatively)."""
+    data = yaml.safe_load(PLAN.read_text())
+    if "safety" in data:
+        return PLAN
+    data["safety"] = {"max_reps": max_reps}
+    for name in ("patients", "policies", "schemas"):
+        (folder / name).symlink_to(ROOT / name, target_is_directory=True)
+    (folder / "plans").mkdir()
+    plan = folder / "plans" / PLAN.name
+    plan.write_text(yaml.safe_dump(data, sort_keys=False))
+    return plan
 
 
 @contextmanager
-def serve(log_dir: Path, *extra: str) -> Iterator[str]:
-    """Run ``physio serve`` on a free port; yield the page URL it prints; stop it after."""
+def serve(log_dir: Path, *extra: str, plan: Path = PLAN) -> Iterator[str]:
+    """Run ``physio serve --port 0`` (any free port); yield the URL it prints; stop it after."""
     cmd = [
         sys.executable,
         "-m",
         "physio_dsl",
         "serve",
-        str(PLAN),
+        str(plan),
         "--patient",
         str(PATIENT),
         "--pattern",
@@ -91,7 +100,7 @@ def serve(log_dir: Path, *extra: str) -> Iterator[str]:
         "--log",
         str(log_dir),
         "--port",
-        str(_free_port()),
+        "0",
         *extra,
     ]
     stderr_path = log_dir.parent / f"{log_dir.name}.stderr.txt"
@@ -129,8 +138,9 @@ def serve(log_dir: Path, *extra: str) -> Iterator[str]:
             except subprocess.TimeoutExpired:
                 proc.kill()
                 proc.wait(timeout=10)
-    if proc.returncode not in (0, -15):
-        print(stderr_path.read_text(), file=sys.stderr)
+    # Shown by pytest when the test fails: what the server said on stderr.
+    print(f"physio serve exited {proc.returncode}; stderr:", file=sys.stderr)
+    print(stderr_path.read_text()[-4000:], file=sys.stderr)
 
 
 # -- the browser --------------------------------------------------------------------------
@@ -298,10 +308,11 @@ def test_browser_session_completes_all_sets(browser: WebDriver, tmp_path: Path) 
 
 def test_override_outside_limits_needs_confirmation(browser: WebDriver, tmp_path: Path) -> None:
     """An override above max_reps is refused with an error until the confirm box is ticked."""
-    with serve(tmp_path / "log") as url:
+    with serve(tmp_path / "log", plan=plan_with_max_reps(tmp_path)) as url:
         open_page(browser, url)
         limits = text(browser, "limits")  # "1–12 reps"
         high = int(limits.split("–")[1].split()[0])
+        assert high < 98, f"the plan declares no max_reps below the override's 100: {limits}"
         before = error_count(browser)
         enter(browser, "override-reps", str(high + 3))
         wait(browser, "the refusal", lambda d: error_count(d) > before)

@@ -13,6 +13,9 @@
     history: new Map(), // set -> {set, instructed_reps, achieved_reps, pe_score, shield}
     reconnectDelay: 500,
     failures: 0,
+    simulate: false,
+    focus: null,
+    countdown: 0,
     startTimer: 0,
     autoStarted: false,
   };
@@ -43,6 +46,11 @@
   function clearError() {
     $("errors").hidden = true;
     $("error-text").textContent = "";
+  }
+
+  function stopCountdown() {
+    clearInterval(state.countdown);
+    state.countdown = 0;
   }
 
   function notice(message) {
@@ -152,6 +160,7 @@
       text("n-sets", m.n_sets);
       state.history.clear();
       (m.history || []).forEach((h) => state.history.set(h.set, h));
+      state.simulate = Boolean(m.simulate);
       setPaused(Boolean(m.paused));
       drawHistory();
     },
@@ -185,7 +194,7 @@
       $("question").hidden = true;
       $("question").dataset.set = "";
       const focused = document.activeElement;
-      if (!focused || focused === document.body || focused.closest("#question")) $("reps-input").focus();
+      if (!focused || focused === document.body || focused.closest("#question")) state.focus = "reps-input";
       if (m.instructed_reps === 0) notice(`Set ${m.set} is skipped by the safety limit ${m.shield}.`);
     },
 
@@ -196,7 +205,7 @@
       $("question").dataset.attempt = String(m.attempt || 1);
       text("question-text", m.text);
       $("question-attempt").textContent = m.attempt > 1 ? `(again: attempt ${m.attempt})` : "";
-      $("answer-text").focus();
+      state.focus = "answer-text";
     },
 
     feedback(m) {
@@ -207,13 +216,24 @@
       if (m.utterance) line += ` — “${m.utterance}”`;
       text("feedback", line);
       $("question").hidden = true;
+      stopCountdown();
       notice("");
       drawHistory();
     },
 
     rest(m) {
       const skipped = (m.skipped_sets || []).length ? ` Sets skipped: ${m.skipped_sets.join(", ")}.` : "";
-      notice(`Rest ${m.seconds || 0} s (safety limit ${m.rule}). ${m.utterance || ""}${skipped}`);
+      const until = Date.now() + (m.seconds || 0) * 1000;
+      const show = () => {
+        const left = Math.max(0, Math.ceil((until - Date.now()) / 1000));
+        const clock = left > 0 ? `${left} s left` : "rest over";
+        notice(`Rest ${m.seconds || 0} s before set ${m.set} (safety limit ${m.rule}): ${clock}. ` +
+          `${m.utterance || ""}${skipped}`);
+        if (left === 0) stopCountdown();
+      };
+      stopCountdown();
+      show();
+      state.countdown = setInterval(show, 1000);
     },
 
     stop(m) {
@@ -233,10 +253,9 @@
       text("summary-shield", m.shield_activations);
       text("summary-log", m.log);
       $("question").hidden = true;
-      document.querySelectorAll("#controls input, #controls button").forEach((el) => {
-        el.disabled = true;
-      });
       connection("session ended", "ended");
+      // Leave, so that the server (which waits for its last client) can stop.
+      if (state.ws) state.ws.close(1000, "the session has ended");
     },
 
     error(m) {
@@ -280,6 +299,28 @@
       if (m.type !== "error") clearErrorOnProgress(m.type);
       h(m);
     }
+    updateControls();
+    if (state.focus) {
+      $(state.focus).focus();
+      state.focus = null;
+    }
+  }
+
+  // Only what the server can take now is enabled: the count (and an override) while a set
+  // is instructed, the answer while the question waits; nothing while paused or over.
+  function updateControls() {
+    const phase = document.body.dataset.state;
+    const live = Boolean(state.ws) && !state.ended && !state.simulate;
+    const entry = live && !state.paused;
+    const disable = (ids, off) => ids.forEach((id) => {
+      $(id).disabled = off;
+    });
+    disable(["reps-input", "reps-send", "override-reps", "override-confirm", "override-send"],
+      !(entry && phase === "instruction"));
+    disable(["answer-text", "answer-send", "pe-input", "pe-send"], !(entry && phase === "question"));
+    disable(["pause-btn"], !live);
+    disable(["stop-btn", "stop-yes", "stop-no"], !live);
+    if (!live) $("stop-confirm").hidden = true;
   }
 
   function autoStart() {
@@ -392,10 +433,12 @@
       state.failures = 0;
       connection(state.paused ? "paused" : "connected", state.paused ? "paused" : "ok");
       if (document.body.dataset.state === "connecting") setState("connected");
+      updateControls();
     });
     ws.addEventListener("message", receive);
     ws.addEventListener("close", (event) => {
       state.ws = null;
+      updateControls();
       if (state.ended) return;
       connection("disconnected — retrying", "bad");
       if (event.code === 1008 || event.code === 4001 || event.code === 4003) {
@@ -414,5 +457,6 @@
   }
 
   drawHistory();
+  updateControls();
   connect();
 })();
