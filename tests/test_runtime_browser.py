@@ -243,6 +243,15 @@ def log_records(log_dir: Path, shown: str) -> list[dict]:
     return [json.loads(line) for line in path.read_text().splitlines() if line.strip()]
 
 
+# Every input has a <label>, every button a text or aria-label.
+UNNAMED_CONTROLS = """
+return Array.from(document.querySelectorAll("input, button, select, textarea"))
+  .filter((el) => !(el.labels && el.labels.length) && !el.getAttribute("aria-label")
+    && !(el.tagName === "BUTTON" && el.textContent.trim()))
+  .map((el) => el.id || el.outerHTML);
+"""
+
+
 # -- the tests ----------------------------------------------------------------------------
 
 
@@ -313,6 +322,8 @@ def test_override_outside_limits_needs_confirmation(browser: WebDriver, tmp_path
         limits = text(browser, "limits")  # "1–12 reps"
         high = int(limits.split("–")[1].split()[0])
         assert high < 98, f"the plan declares no max_reps below the override's 100: {limits}"
+        unnamed = browser.execute_script(UNNAMED_CONTROLS)
+        assert unnamed == [], f"controls without an accessible label: {unnamed}"
         before = error_count(browser)
         enter(browser, "override-reps", str(high + 3))
         wait(browser, "the refusal", lambda d: error_count(d) > before)
