@@ -286,3 +286,41 @@ def pe_eval(
     from . import perception as impl
 
     impl.pe_eval(answers, interpreter, json_out)
+
+
+@app.command()
+def serve(
+    plan: Path = plan_argument(),
+    patient: str | None = typer.Option(
+        None, "--patient", help="Patient id or tolerance in the plan's cohort, or a patient file."
+    ),
+    pattern: str | None = typer.Option(
+        None, "--pattern", help="Performance pattern id in the plan's cohort, or a pattern file."
+    ),
+    policy: str = typer.Option("heuristic", "--policy", help=POLICY_HELP),
+    log: Path = typer.Option(
+        ..., "--log", help="Session log folder (created; an existing one is resumed)."
+    ),
+    stdio: bool = typer.Option(False, "--stdio", help="Messages on stdin/stdout (the default)."),
+    port: int | None = typer.Option(
+        None,
+        "--port",
+        min=0,
+        max=65535,
+        help="Serve the WebSocket and the operator page on 127.0.0.1:N (0: any free port).",
+    ),
+    seed: int | None = seed_option("Seed of the session"),
+    simulate: bool = typer.Option(
+        False, "--simulate", help="Play the patient from the profile and pattern (no robot)."
+    ),
+) -> None:
+    """Run one live session driven by JSON-Lines messages (see docs/runtime.md).
+
+    Over stdio, or with --port a WebSocket at ws://127.0.0.1:N/ws?token=T and the operator
+    page at http://127.0.0.1:N/?token=T (the first stdout line says where). Each finished
+    set is appended to DIR/session.jsonl; started again on the same --log, the session
+    resumes at the next set.
+    """
+    from . import serve as impl
+
+    impl.serve(plan, patient, pattern, policy, log, stdio, port, seed, simulate)

@@ -1,0 +1,227 @@
+"""A live session's log folder: a header written once, and one JSON line per finished set.
+
+``DIR/session.json`` (written atomically when the session starts) says what the session
+plays: the plan (path and SHA-256 of its text), the patient, the pattern, the policy, the
+seed and whether the patient is simulated. ``DIR/session.jsonl`` is append-only: each
+finished set is one line (the ``physio sim`` record plus what was perceived), flushed and
+``fsync``-ed before the next set starts, and a finished line is never rewritten.
+
+Started again on the same folder, :func:`open_journal` checks that the header matches the
+command (else a clear error, and nothing in the folder is touched), reads the finished
+sets back, and drops a torn last line (one without its newline: the process died while
+writing it). The session then replays those sets (see
+:meth:`physio_dsl.runtime.session.LiveSession.replay`).
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import os
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, BinaryIO
+
+from ..atomic import write_text_atomic
+from ..errors import PhysioError
+
+__all__ = [
+    "HEADER_FILE",
+    "LOG_FILE",
+    "HEADER_KEYS",
+    "Journal",
+    "file_sha256",
+    "open_journal",
+]
+
+HEADER_FILE = "session.json"
+LOG_FILE = "session.jsonl"
+FORMAT = "physio-session/1"
+# What must match for a folder to be resumed by a command.
+HEADER_KEYS = ("plan_sha256", "patient", "pattern", "policy", "seed", "simulate")
+
+
+def file_sha256(path: Path | str) -> str:
+    """SHA-256 of a file's bytes."""
+    try:
+        return hashlib.sha256(Path(path).read_bytes()).hexdigest()
+    except OSError as exc:
+        raise PhysioError(f"cannot read {path}: {exc.strerror or exc}") from None
+
+
+@dataclass
+class Journal:
+    """An open session log: the header, the sets read back, and the file to append to."""
+
+    folder: Path
+    header: dict[str, Any]
+    records: list[dict[str, Any]] = field(default_factory=list)
+    resumed: bool = False
+    torn: bool = False  # a torn last line was dropped
+    _fh: BinaryIO | None = None
+
+    @property
+    def log_path(self) -> Path:
+        """The JSON Lines file."""
+        return self.folder / LOG_FILE
+
+    def append(self, record: Mapping[str, Any]) -> None:
+        """Append one finished set: one line, flushed and fsync-ed before returning."""
+        line = json.dumps(record, separators=(",", ":"), allow_nan=False) + "\n"
+        try:
+            if self._fh is None:
+                self._fh = open(self.log_path, "ab")  # noqa: SIM115 - kept open between sets
+            self._fh.write(line.encode("utf-8"))
+            self._fh.flush()
+            os.fsync(self._fh.fileno())
+        except OSError as exc:
+            raise PhysioError(f"cannot write {self.log_path}: {exc.strerror or exc}") from None
+        self.records.append(dict(record))
+
+    def commit(self) -> None:
+        """Make the folder ready to append (once the replay has checked the log): write the
+        header of a new session, or cut a torn last line off a resumed one."""
+        _commit(self)
+
+    def close(self) -> None:
+        """Close the log file (appending opens it again)."""
+        if self._fh is not None:
+            self._fh.close()
+            self._fh = None
+
+
+def open_journal(folder: Path | str, header: Mapping[str, Any]) -> Journal:
+    """Open (or create) the session log folder for a session described by ``header``.
+
+    A new folder gets ``session.json``; an existing one must hold the same session (the
+    keys of :data:`HEADER_KEYS`). The finished sets are read back; a torn last line is
+    noted (:attr:`Journal.torn`) and cut off by :meth:`Journal.commit`.
+
+    Raises:
+        PhysioError: a corrupt or different header, a log without a header, or a corrupt
+            finished line; nothing in the folder is changed then.
+    """
+    folder = Path(folder)
+    if folder.exists() and not folder.is_dir():
+        raise PhysioError(f"--log {folder} is a file, not a folder")
+    head_path = folder / HEADER_FILE
+    log_path = folder / LOG_FILE
+    wanted = {"format": FORMAT, **header}
+    if head_path.exists():
+        found = _read_header(head_path)
+        _check_header(head_path, found, wanted)
+        records, torn = _read_records(log_path)
+        return Journal(folder, found, records, resumed=True, torn=torn)
+    if log_path.exists():
+        raise PhysioError(
+            f"{log_path} exists but {head_path} does not: this is not a session folder "
+            "that can be resumed; use another --log folder"
+        )
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise PhysioError(f"cannot create {folder}: {exc.strerror or exc}") from None
+    return Journal(folder, wanted)
+
+
+def _commit(journal: Journal) -> None:
+    head_path = journal.folder / HEADER_FILE
+    if not journal.resumed:
+        write_text_atomic(head_path, json.dumps(journal.header, indent=2) + "\n")
+        _fsync_folder(journal.folder)
+        return
+    if journal.torn:
+        log_path = journal.log_path
+        data = log_path.read_bytes()
+        keep = data.rfind(b"\n") + 1
+        try:
+            with open(log_path, "r+b") as fh:
+                fh.truncate(keep)
+                fh.flush()
+                os.fsync(fh.fileno())
+        except OSError as exc:
+            raise PhysioError(f"cannot repair {log_path}: {exc.strerror or exc}") from None
+        journal.torn = False
+
+
+def _fsync_folder(folder: Path) -> None:
+    try:
+        fd = os.open(folder, os.O_RDONLY)
+    except OSError:
+        return
+    try:
+        os.fsync(fd)
+    except OSError:
+        pass
+    finally:
+        os.close(fd)
+
+
+def _read_header(path: Path) -> dict[str, Any]:
+    try:
+        data = json.loads(path.read_text(encoding="utf-8"))
+    except OSError as exc:
+        raise PhysioError(f"cannot read {path}: {exc.strerror or exc}") from None
+    except (ValueError, UnicodeDecodeError) as exc:
+        raise PhysioError(
+            f"{path} is corrupt (not JSON: {exc}); it cannot be resumed. Use another --log folder"
+        ) from None
+    if not isinstance(data, dict) or data.get("format") != FORMAT:
+        raise PhysioError(
+            f"{path} is not a physio session header (no format '{FORMAT}'); it cannot be "
+            "resumed. Use another --log folder"
+        )
+    missing = [k for k in HEADER_KEYS if k not in data]
+    if missing:
+        raise PhysioError(f"{path} is corrupt: it has no {', '.join(missing)}")
+    return data
+
+
+def _check_header(path: Path, found: Mapping[str, Any], wanted: Mapping[str, Any]) -> None:
+    differ = [k for k in HEADER_KEYS if found.get(k) != wanted.get(k)]
+    if not differ:
+        return
+    parts = []
+    for k in differ:
+        if k == "plan_sha256":
+            parts.append(
+                f"the plan {wanted.get('plan')} is not the plan this session was started with "
+                f"({found.get('plan')}, sha256 {str(found.get(k))[:12]}…, now "
+                f"{str(wanted.get(k))[:12]}…)"
+            )
+        else:
+            parts.append(f"{k} is {json.dumps(wanted.get(k))}, the log has {json.dumps(found[k])}")
+    raise PhysioError(
+        f"{path.parent} holds another session: {'; '.join(parts)}. Resume it with the same "
+        "options, or use another --log folder"
+    )
+
+
+def _read_records(path: Path) -> tuple[list[dict[str, Any]], bool]:
+    if not path.exists():
+        return [], False
+    try:
+        data = path.read_bytes()
+    except OSError as exc:
+        raise PhysioError(f"cannot read {path}: {exc.strerror or exc}") from None
+    torn = bool(data) and not data.endswith(b"\n")
+    complete = data[: data.rfind(b"\n") + 1] if torn else data
+    records = []
+    for number, line in enumerate(complete.splitlines(), start=1):
+        try:
+            rec = json.loads(line.decode("utf-8"))
+        except (ValueError, UnicodeDecodeError):
+            rec = None
+        if not isinstance(rec, dict) or not isinstance(rec.get("set"), int):
+            raise PhysioError(
+                f"{path}:{number}: this line is not a set record; the log is corrupt and "
+                "cannot be resumed"
+            )
+        if rec["set"] != number:
+            raise PhysioError(
+                f"{path}:{number}: expected set {number}, found set {rec['set']}; the log is "
+                "corrupt and cannot be resumed"
+            )
+        records.append(rec)
+    return records, torn

@@ -1,0 +1,651 @@
+"""One live session driven by protocol messages, independent of the transport.
+
+:class:`LiveSession` wraps a :class:`~physio_dsl.walkthrough.runner.SessionRunner`. A
+transport (stdio, WebSocket) hands it each raw client message with :meth:`receive` and
+sends back the server messages it returns; :meth:`opening` is what a client that joins
+gets. Nothing a client sends can crash it or end it, except ``quit``: every message it
+cannot use is answered with one ``error`` naming the problem.
+
+A set goes: ``instruction`` → ``observation`` (reps counted, or an IMU recording) →
+``question`` and ``answer`` when the plan asks after the set → ``feedback`` → the next
+``instruction`` (or ``rest``/``stop``/``end``). Sets the safety shield skips are played by
+the simulated patient at once and announced with one ``rest`` or ``stop``. With
+``simulate`` the patient model plays every set (``runner.step()``), through the same
+messages, without waiting for observations.
+
+Each finished set is appended to the :class:`~physio_dsl.runtime.journal.Journal` before
+the next message goes out. :meth:`replay` plays the logged sets of a resumed session
+through the same code paths with the logged inputs (so the policy acts, the shield checks
+and the random streams advance as they did), and checks that each replayed set equals its
+logged line.
+"""
+
+from __future__ import annotations
+
+import json
+import time
+import uuid
+from collections import deque
+from collections.abc import Callable, Iterable
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from ..errors import InvalidDocument, PhysioError
+from ..walkthrough.media import QUESTIONS, borg_label, stable_pick
+from ..walkthrough.presentation import set_instruction
+from ..walkthrough.runner import SessionRunner, SetRecord
+from ..walkthrough.views import SafetyEvent
+from . import protocol as p
+from .journal import Journal, file_sha256, open_journal
+
+__all__ = ["EXTRA_COLUMNS", "LiveSession", "SessionInfo", "open_live_session"]
+
+# What the live log adds to each runner record (the runner's: physio sim columns plus
+# seed, source, question, answer).
+EXTRA_COLUMNS = (
+    "counted_by",  # reps (a count was sent), imu (counted from a recording), model (simulated)
+    "counted_reps",  # the reps the robot counted (null for a simulated set)
+    "imu_file",  # the recording counted (null unless counted_by is imu)
+    "heard_pe",  # the score heard from the answer (null when not asked or simulated)
+    "override",  # reps the operator set for the set (null: the policy's)
+    "confirmed",  # the override was outside the safety limits and confirmed
+)
+
+Message = dict[str, Any]
+
+
+@dataclass(frozen=True)
+class SessionInfo:
+    """What ``hello`` says about the session (from the log's header)."""
+
+    session: str
+    plan: str
+    patient: str
+    pattern: str
+    policy: str
+
+
+@dataclass
+class _Observed:
+    """The set waiting for its answer: what the robot counted, and any override."""
+
+    counted: int
+    counted_by: str
+    imu_file: str | None
+    override: int | None
+    confirmed: bool
+
+
+class _ReplayMismatch(PhysioError):
+    pass
+
+
+class LiveSession:
+    """A live session: client messages in, server messages out (see the module doc)."""
+
+    def __init__(
+        self,
+        runner: SessionRunner,
+        info: SessionInfo,
+        journal: Journal | None = None,
+        *,
+        simulate: bool = False,
+        count_imu: Callable[[str, str], int] | None = None,
+        score_answer: Callable[[str], float | None] | None = None,
+    ) -> None:
+        self.runner = runner
+        self.info = info
+        self.journal = journal
+        self.simulate = simulate
+        self._count_imu = count_imu or count_imu_reps
+        self._score_answer = score_answer or score_answer_text
+        self.started = False
+        self.ended = False
+        self.paused = False
+        self.resumed = False
+        self._override: tuple[int, bool] | None = None  # (reps, confirmed) for this set
+        self._observed: _Observed | None = None  # set done, waiting for the answer
+        self._attempt = 0
+        self._current: list[Message] = []  # the instruction or question now waiting
+        self._replay: deque[dict[str, Any]] | None = None
+
+    # -- where the session is ------------------------------------------------------------
+
+    @property
+    def log_label(self) -> str:
+        """The log file, as ``end`` names it."""
+        return str(self.journal.log_path) if self.journal is not None else ""
+
+    def hello(self) -> Message:
+        """The ``hello`` message for the session as it is now."""
+        r = self.runner
+        history = [
+            p.HistoryEntry(
+                set=rec.outcome.set_number,
+                instructed_reps=rec.outcome.instructed_reps,
+                achieved_reps=rec.outcome.achieved_reps,
+                pe_score=rec.outcome.pe_score,
+                shield=_shield_of(rec),
+            )
+            for rec in r.sets
+        ]
+        return _dump(
+            p.Hello(
+                session=self.info.session,
+                plan=self.info.plan,
+                patient=self.info.patient,
+                pattern=self.info.pattern,
+                policy=self.info.policy,
+                n_sets=r.n_sets,
+                next_set=r.set_number,
+                resumed=self.resumed,
+                paused=self.paused,
+                simulate=self.simulate,
+                history=history,
+            )
+        )
+
+    def opening(self) -> list[Message]:
+        """What a client that joins gets: ``hello``, then (once the session has started)
+        the pause state and the instruction or question waiting, or ``end``."""
+        out = [self.hello()]
+        if self.ended:
+            out.append(self._end())
+        elif self.started:
+            if self.paused:
+                out.append(_dump(p.State(paused=True)))
+            out += self._current
+        return out
+
+    # -- messages in ---------------------------------------------------------------------
+
+    def receive(self, raw: str | bytes) -> list[Message]:
+        """Handle one client message; returns the server messages to send, in order.
+
+        Never raises for anything a client sends: a message that cannot be used gets one
+        ``error`` (the session is unchanged). Only a failure to write the log (a full
+        disk) is raised, as :class:`~physio_dsl.errors.PhysioError`.
+        """
+        try:
+            message = p.parse_client_message(raw)
+        except p.ProtocolError as exc:
+            return [_error(str(exc), exc.received)]
+        kind = message.type
+        if self.ended and not (isinstance(message, p.Start) and not self.started):
+            return [_error("the session has ended; start the server again to resume it", kind)]
+        try:
+            return self._dispatch(message)
+        except _Refused as exc:
+            return [_error(str(exc), kind)]
+
+    def _dispatch(self, message: p.ClientMessage) -> list[Message]:
+        if isinstance(message, p.Start):
+            if self.started:
+                raise _Refused(f"the session has already started (set {self.runner.set_number})")
+            self.started = True
+            if self.ended:  # a resumed session whose every set is logged
+                return [self.hello(), self._end()]
+            out = [self.hello()]
+            return out + (self._run_simulated() if self.simulate else self._advance())
+        if not self.started:
+            raise _Refused('the session has not started: send {"type": "start"} first')
+        if isinstance(message, p.Quit):
+            self.ended = True
+            return [self._end()]
+        if isinstance(message, p.Pause):
+            self.paused = True
+            return [_dump(p.State(paused=True))]
+        if isinstance(message, p.Resume):
+            was = self.paused
+            self.paused = False
+            return [_dump(p.State(paused=False)), *(self._current if was else [])]
+        if self.paused:
+            raise _Refused('the session is paused: send {"type": "resume"} first')
+        if self.simulate:
+            raise _Refused("the session is simulated: the patient model plays every set")
+        if isinstance(message, p.Override):
+            return self._on_override(message)
+        if isinstance(message, p.Observation):
+            return self._on_observation(message)
+        assert isinstance(message, p.Answer)
+        return self._on_answer(message)
+
+    def _on_override(self, message: p.Override) -> list[Message]:
+        if self._observed is not None:
+            raise _Refused(
+                f"set {self.runner.set_number} is done and waits for the answer; an override "
+                "changes a set before it is done"
+            )
+        allowed, rule = self._override_check(message.reps)
+        if allowed != message.reps and not message.confirm:
+            limits = self._limits()
+            raise _Refused(
+                f"{message.reps} reps is outside the safety limit {rule or 'of the plan'} "
+                f"for set {self.runner.set_number} ({limits.min_reps}-{limits.max_reps} reps, "
+                f'it would allow {allowed}); send the override again with "confirm": true '
+                "to instruct it anyway"
+            )
+        confirmed = allowed != message.reps
+        self._override = (message.reps, confirmed)
+        self._current = [self._instruction_message()]
+        return list(self._current)
+
+    def _on_observation(self, message: p.Observation) -> list[Message]:
+        if self._observed is not None:
+            raise _Refused(
+                f"set {self.runner.set_number} waits for the answer to the question; send an answer"
+            )
+        if message.imu is not None:
+            exercise = self.runner.layout()[self.runner.set_number - 1].exercise
+            try:
+                counted = self._count_imu(message.imu, exercise)
+            except InvalidDocument as exc:
+                why = "; ".join(pr.message for pr in exc.problems) or str(exc)
+                raise _Refused(_imu_problem(message.imu, why)) from None
+            except (PhysioError, OSError, ValueError) as exc:
+                raise _Refused(_imu_problem(message.imu, str(exc))) from None
+            if not 0 <= counted <= p.MAX_OBSERVED_REPS:
+                raise _Refused(f"the IMU file {message.imu} counted {counted} reps (0-200 allowed)")
+            counted_by, imu = "imu", message.imu
+        else:
+            assert message.reps is not None
+            counted, counted_by, imu = message.reps, "reps", None
+        reps, confirmed = self._override or (None, False)
+        observed = _Observed(counted, counted_by, imu, reps, confirmed)
+        if self._asks_pe():
+            self._observed = observed
+            self._attempt = 1
+            self._current = [self._question()]
+            return list(self._current)
+        return self._play_live(observed, None, None)
+
+    def _on_answer(self, message: p.Answer) -> list[Message]:
+        observed = self._observed
+        if observed is None:
+            raise _Refused(
+                f"no question is waiting: send the observation of set {self.runner.set_number}"
+            )
+        if message.text is not None:
+            text = message.text.strip()
+            pe = self._score_answer(text) if text else None
+            if pe is None:
+                self._attempt += 1
+                self._current = [self._question()]
+                return list(self._current)
+            answer: str | None = text
+        else:
+            pe, answer = message.pe, None
+        self._observed = None
+        return self._play_live(observed, pe, answer)
+
+    # -- playing sets --------------------------------------------------------------------
+
+    def _play_live(self, obs: _Observed, pe: float | None, answer: str | None) -> list[Message]:
+        r = self.runner
+        self._override = None
+        record = _step_live(r, obs.counted, pe, answer, obs.override, obs.confirmed)
+        self._log_set(
+            record,
+            counted_by=obs.counted_by,
+            counted_reps=obs.counted,
+            imu_file=obs.imu_file,
+            heard_pe=pe,
+            override=obs.override,
+            confirmed=obs.confirmed,
+        )
+        return [self._feedback(record), *self._advance()]
+
+    def _play_model(self) -> SetRecord:
+        record = self.runner.step()
+        self._log_set(record, counted_by="model")
+        return record
+
+    def _run_simulated(self) -> list[Message]:
+        """Every remaining set played by the patient model, with the messages of each."""
+        out = self._advance()
+        while not self.ended:
+            out += self._simulated_set()
+            out += self._advance()
+        return out
+
+    def _simulated_set(self) -> list[Message]:
+        record = self._play_model()
+        out = []
+        if record.outcome.pe_asked:
+            out.append(self._question(set_number=record.outcome.set_number, attempt=1))
+        return [*out, self._feedback(record)]
+
+    def _advance(self) -> list[Message]:
+        """Skipped sets, then what comes next: ``rest``/``stop``, the instruction or ``end``."""
+        r = self.runner
+        out: list[Message] = []
+        skipped: list[int] = []
+        event = None
+        while not r.done:
+            if self._replay is not None and not self._replay:
+                return out  # the log ends here: the live session goes on from this set
+            next_event = _safety_event(r)
+            instruction = r.instruction
+            assert instruction is not None
+            if instruction.instructed_reps != 0:
+                break
+            event = next_event or event
+            skipped.append(self._play_model().outcome.set_number)
+        stop = False
+        if skipped:
+            out.append(self._skip_message(event, skipped))
+            stop = out[-1]["type"] == "stop"
+        if r.done or stop:
+            self.ended = True
+            self._current = []
+            return [*out, self._end()]
+        event = _safety_event(r)
+        if not skipped and event is not None and event.kind == "rest":
+            out.append(self._rest(event, []))
+        self._current = [self._instruction_message()]
+        return out + self._current
+
+    # -- replay --------------------------------------------------------------------------
+
+    def replay(self, records: Iterable[dict[str, Any]]) -> None:
+        """Play the logged sets again with their logged inputs (a resumed session).
+
+        Raises:
+            PhysioError: when a replayed set differs from its logged line (the plan, the
+                patient, the pattern, the policy or the code changed since).
+        """
+        queue = deque(records)
+        if not queue:
+            return
+        self.resumed = True
+        self._replay = queue
+        try:
+            self._advance()
+            while queue and not self.ended:
+                logged = queue[0]
+                if logged.get("counted_by") == "model":
+                    self._simulated_set()
+                    self._advance()
+                else:
+                    obs = _Observed(
+                        counted=int(logged["counted_reps"]),
+                        counted_by=str(logged["counted_by"]),
+                        imu_file=logged.get("imu_file"),
+                        override=logged.get("override"),
+                        confirmed=bool(logged.get("confirmed")),
+                    )
+                    if obs.override is not None:
+                        self._override_check(int(obs.override))
+                        self._override = (int(obs.override), obs.confirmed)
+                        self._instruction_message()
+                    self._play_live(obs, logged.get("heard_pe"), logged.get("answer"))
+            if queue:
+                raise _ReplayMismatch(
+                    f"the log has {len(queue)} set(s) after the session's last one"
+                )
+        except (KeyError, TypeError, ValueError) as exc:
+            raise PhysioError(
+                f"the log cannot be replayed: set {self.runner.set_number} has no usable {exc}"
+            ) from None
+        finally:
+            self._replay = None
+        # ``start`` goes on from here as in a new session (a session that had ended, every
+        # set logged or stopped by a rule, stays ended).
+        self._current = []
+
+    def _log_set(self, record: SetRecord, **extra: Any) -> None:
+        row = dict(list(self.runner.records())[-1])
+        values = {name: extra.get(name) for name in EXTRA_COLUMNS}
+        values["confirmed"] = bool(values["confirmed"])
+        row.update(values)
+        if self._replay is not None:
+            logged = self._replay.popleft()
+            if logged != row:
+                raise _ReplayMismatch(_mismatch(record.outcome.set_number, logged, row))
+            return
+        if self.journal is not None:
+            self.journal.append(row)
+
+    # -- the safety shield (from the runner, when it has one) ----------------------------
+
+    def _override_check(self, reps: int) -> tuple[int, str | None]:
+        allowed, rule = self.runner.override_check(reps)
+        return int(allowed), rule
+
+    def _limits(self) -> p.Limits:
+        low = self._override_check(1)[0]
+        high = self._override_check(100)[0]
+        return p.Limits(min_reps=max(1, low), max_reps=min(100, high))
+
+    def _asks_pe(self) -> bool:
+        return self.runner.asks_pe(self.runner.set_number)
+
+    # -- server messages -----------------------------------------------------------------
+
+    def _instruction_message(self) -> Message:
+        r = self.runner
+        ins = r.instruction
+        assert ins is not None
+        source = "policy"
+        if self._override is not None:
+            reps, confirmed = self._override
+            rule = "confirmed_override" if confirmed else None
+            t, action = r.set_number - 1, reps / ins.goal_reps - 1.0
+            ins = set_instruction(r.layout(), t, reps, -1, action, "wizard", reps, rule)
+            source = "override"
+        return _dump(
+            p.Instruction(
+                set=ins.set_number,
+                n_sets=ins.n_sets,
+                phase=ins.phase,
+                block=ins.block,
+                set_in_block=ins.set_in_block,
+                exercise=ins.exercise,
+                mode=ins.mode,
+                goal_reps=ins.goal_reps,
+                requested_reps=ins.requested_reps,
+                instructed_reps=ins.instructed_reps,
+                shield=ins.shield,
+                source=source,  # type: ignore[arg-type]
+                utterance=ins.spoken,
+                caption=ins.caption,
+                animation=f"{ins.exercise}-{ins.mode}",
+                demonstration=ins.demonstration,
+                robot_action=ins.action_string,
+                limits=self._limits(),
+            )
+        )
+
+    def _question(self, set_number: int | None = None, attempt: int | None = None) -> Message:
+        r = self.runner
+        number = r.set_number if set_number is None else set_number
+        block = r.layout()[number - 1].block
+        text = QUESTIONS[stable_pick(len(QUESTIONS), r.seed, block, "question")]
+        attempt = self._attempt if attempt is None else attempt
+        if attempt > 1:
+            text = f"Sorry, I did not catch that. {text}"
+        return _dump(p.Question(set=number, text=text, attempt=attempt))
+
+    def _feedback(self, record: SetRecord) -> Message:
+        o = record.outcome
+        if o.instructed_reps == 0:
+            words = "That set is skipped."
+        elif o.achieved_reps >= o.instructed_reps:
+            words = f"Well done: all {o.instructed_reps} reps."
+        else:
+            words = f"Good effort: {o.achieved_reps} of {o.instructed_reps} reps."
+        if o.pe_asked:
+            words += f" That felt {borg_label(o.pe_score)}."
+        return _dump(
+            p.Feedback(
+                set=o.set_number,
+                instructed_reps=o.instructed_reps,
+                achieved_reps=o.achieved_reps,
+                pe_score=o.pe_score,
+                reward=o.reward,
+                shield=_shield_of(record),
+                utterance=words,
+            )
+        )
+
+    def _skip_message(self, event: SafetyEvent | None, skipped: list[int]) -> Message:
+        if event is not None and event.kind == "stop":
+            return _dump(p.Stop(set=skipped[0], rule=event.rule, utterance=event.utterance))
+        return self._rest(event, skipped)
+
+    def _rest(self, event: SafetyEvent | None, skipped: list[int]) -> Message:
+        # A skipped set always comes with its rule's event; "safety" only if it did not.
+        return _dump(
+            p.Rest(
+                set=self.runner.set_number,
+                rule=event.rule if event is not None else "safety",
+                seconds=event.seconds if event is not None else 0,
+                utterance=event.utterance if event is not None else "Let's take a short rest.",
+                skipped_sets=skipped,
+            )
+        )
+
+    def _end(self) -> Message:
+        r = self.runner
+        return _dump(
+            p.End(
+                sets_done=len(r.sets),
+                total_reward=r.total_reward,
+                shield_activations=sum(1 for rec in r.sets if _shield_of(rec) is not None),
+                log=self.log_label,
+            )
+        )
+
+
+class _Refused(Exception):
+    """A well-formed message that cannot be used now; ``str()`` is the error sentence."""
+
+
+def _dump(model: p.BaseModel) -> Message:
+    return model.model_dump(mode="json")
+
+
+def _error(message: str, received: str) -> Message:
+    return _dump(p.Error(error=message, received=received))
+
+
+def _shield_of(record: SetRecord) -> str | None:
+    return record.outcome.shield
+
+
+def _safety_event(runner: SessionRunner) -> SafetyEvent | None:
+    return runner.safety_event()
+
+
+def _step_live(
+    runner: SessionRunner,
+    counted: int,
+    pe: float | None,
+    answer: str | None,
+    override: int | None,
+    confirmed: bool,
+) -> SetRecord:
+    return runner.step_live(counted, pe, answer, override=override, confirmed=confirmed)
+
+
+def _mismatch(number: int, logged: dict[str, Any], row: dict[str, Any]) -> str:
+    keys = [k for k in {**logged, **row} if logged.get(k, "<missing>") != row.get(k, "<missing>")]
+    shown = ", ".join(
+        f"{k}: {json.dumps(logged.get(k))} in the log, {json.dumps(row.get(k))} now"
+        for k in keys[:4]
+    )
+    return (
+        f"the log does not replay: set {number} differs ({shown}). Was the plan, a patient "
+        "file, the policy or physio changed since the session was logged?"
+    )
+
+
+def _imu_problem(path: str, why: str) -> str:
+    return f"cannot count reps from the IMU file {path}: {why}"
+
+
+def count_imu_reps(path: str, exercise: str) -> int:
+    """Reps of ``exercise`` counted by the perception package in the recording at ``path``."""
+    from ..perception import count_reps, load_recording
+
+    try:
+        return int(count_reps(load_recording(path), exercise).reps)
+    except ImportError as exc:
+        raise PhysioError(
+            f"counting reps needs the perception extra (pip install 'physio-dsl[perception]'): "
+            f"{exc}"
+        ) from None
+
+
+_INTERPRETER: Any = None
+
+
+def score_answer_text(text: str) -> float | None:
+    """A Borg CR10 score from what the patient said (a number 0-10, or words read by the
+    offline exertion interpreter); None when the answer says nothing about exertion."""
+    global _INTERPRETER
+    try:
+        value = float(text)
+    except ValueError:
+        value = float("nan")
+    if value == value:  # a number
+        return value if 0.0 <= value <= 10.0 else None
+    if _INTERPRETER is None:
+        from ..perception import make_interpreter
+
+        _INTERPRETER = make_interpreter("offline")
+    score = _INTERPRETER.interpret(text).score
+    return None if score is None else float(score)
+
+
+def open_live_session(
+    plan: Path | str,
+    patient: str | None,
+    pattern: str | None,
+    policy: str,
+    log: Path | str,
+    seed: int | None = None,
+    simulate: bool = False,
+) -> LiveSession:
+    """The session of a ``physio serve`` command, resumed from ``log`` when it holds one.
+
+    A new log folder gets its header; an existing one is checked against the command and
+    its sets replayed (a torn last line is cut off only once the rest replays cleanly).
+
+    Raises:
+        PhysioError: an unusable plan, patient, pattern or policy; a log folder holding
+            another session, or one whose sets do not replay (the folder is untouched).
+    """
+    from ..loader import load_plan
+    from ..walkthrough.runner import find_patient, find_pattern
+
+    bundle = load_plan(plan)
+    chosen_patient = find_patient(bundle, patient)
+    chosen_pattern = find_pattern(bundle, pattern)
+    run_seed = int(bundle.plan.evaluate.seed) if seed is None else int(seed)
+    header = {
+        "plan": str(plan),
+        "plan_sha256": file_sha256(plan),
+        "patient": chosen_patient.id,
+        "pattern": chosen_pattern.id,
+        "policy": str(policy),
+        "seed": run_seed,
+        "simulate": bool(simulate),
+    }
+    journal = open_journal(log, header)
+    runner = SessionRunner(bundle, chosen_patient, chosen_pattern, policy=policy, seed=run_seed)
+    if not journal.resumed:
+        journal.header["session"] = uuid.uuid4().hex[:12]
+        journal.header["created"] = time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime())
+    info = SessionInfo(
+        session=str(journal.header.get("session", "")),
+        plan=str(plan),
+        patient=chosen_patient.id,
+        pattern=chosen_pattern.id,
+        policy=runner.policy.name,
+    )
+    session = LiveSession(runner, info, journal, simulate=simulate)
+    session.replay(journal.records)
+    journal.commit()
+    return session

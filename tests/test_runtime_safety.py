@@ -1,0 +1,118 @@
+"""The plan's safety limits in a live session: override limits and confirmation, a rest
+after high exertion, skipped sets at the end of a block, a stop; and resuming after them."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+from typing import Any
+
+import yaml
+
+from physio_dsl.runtime.session import LiveSession, open_live_session
+
+from .test_runtime_script import PLAN, ROOT
+
+
+def _plan(folder: Path, safety: dict[str, Any], feedback: str = "after_set") -> Path:
+    """The shipped plan with ``safety`` (beside links to the shipped patients)."""
+    data = yaml.safe_load(PLAN.read_text())
+    data["safety"] = safety
+    data["feedback"] = feedback
+    data["evaluate"]["policies"] = ["fixed", "heuristic"]
+    for name in ("patients", "schemas"):
+        link = folder / name
+        if not link.exists():
+            link.symlink_to(ROOT / name, target_is_directory=True)
+    (folder / "plans").mkdir(exist_ok=True)
+    plan = folder / "plans" / "safe.yaml"
+    plan.write_text(yaml.safe_dump(data, sort_keys=False))
+    return plan
+
+
+def _open(plan: Path, log: Path) -> LiveSession:
+    return open_live_session(plan, "average_performer", "linear", "heuristic", log)
+
+
+def _send(session: LiveSession, **message: Any) -> list[dict[str, Any]]:
+    return session.receive(json.dumps(message))
+
+
+def test_an_override_outside_the_limits_needs_confirm(tmp_path: Path) -> None:
+    plan = _plan(tmp_path, {"max_reps": 11, "min_reps": 2})
+    session = _open(plan, tmp_path / "log")
+    instruction = _send(session, type="start")[1]
+    assert instruction["limits"] == {"min_reps": 2, "max_reps": 11}
+    refused = _send(session, type="override", reps=15)
+    assert refused[0]["type"] == "error"
+    assert "max_reps" in refused[0]["error"] and '"confirm": true' in refused[0]["error"]
+    within = _send(session, type="override", reps=9)[0]
+    assert within["source"] == "override" and within["instructed_reps"] == 9
+    assert within["shield"] is None
+    confirmed = _send(session, type="override", reps=15, confirm=True)[0]
+    assert confirmed["type"] == "instruction" and confirmed["source"] == "override"
+    assert confirmed["instructed_reps"] == 15 and confirmed["shield"] == "confirmed_override"
+    assert confirmed["robot_action"].endswith("-reps-15")
+    _send(session, type="observation", reps=12)
+    out = _send(session, type="answer", pe=5)
+    assert out[0]["type"] == "feedback" and out[0]["shield"] == "confirmed_override"
+    row = session.journal.records[-1]  # type: ignore[union-attr]
+    assert row["override"] == 15 and row["confirmed"] is True
+    assert row["instructed_reps"] == 15 and row["shield"] == "confirmed_override"
+    # The next set is the policy's again.
+    assert out[1]["type"] == "instruction" and out[1]["source"] == "policy"
+
+
+def test_high_exertion_asks_for_a_rest_before_the_next_set(tmp_path: Path) -> None:
+    safety = {"stop_if_pe_at_least": 8, "on_high_pe": "rest", "rest_seconds": 30}
+    session = _open(_plan(tmp_path, safety), tmp_path / "log")
+    _send(session, type="start")
+    _send(session, type="observation", reps=10)
+    out = _send(session, type="answer", pe=9)
+    assert [m["type"] for m in out] == ["feedback", "rest", "instruction"]
+    rest = out[1]
+    assert rest["set"] == 2 and rest["rule"] == "stop_if_pe_at_least"
+    assert rest["seconds"] == 30 and rest["skipped_sets"] == [] and rest["utterance"]
+
+
+def test_end_block_skips_the_rest_of_the_block_in_one_rest(tmp_path: Path) -> None:
+    safety = {"stop_if_pe_at_least": 8, "on_high_pe": "end_block"}
+    plan = _plan(tmp_path, safety)
+    log = tmp_path / "log"
+    session = _open(plan, log)
+    _send(session, type="start")
+    _send(session, type="observation", reps=10)
+    out = _send(session, type="answer", pe=9)
+    kinds = [m["type"] for m in out]
+    assert kinds == ["feedback", "rest", "instruction"], out
+    assert out[1]["skipped_sets"] == [2, 3] and out[1]["set"] == 4
+    assert out[2]["set"] == 4
+    rows = session.journal.records  # type: ignore[union-attr]
+    assert [r["instructed_reps"] for r in rows[1:3]] == [0, 0]
+    assert [r["counted_by"] for r in rows] == ["reps", "model", "model"]
+    # Resumed here, the skipped sets replay and set 4 comes next, as it did.
+    again = _open(plan, log)
+    hello, instruction = _send(again, type="start")
+    assert hello["next_set"] == 4 and instruction == out[2]
+
+
+def test_too_many_hard_sets_stop_the_session(tmp_path: Path) -> None:
+    safety = {"max_sets_at_high_pe": {"pe_at_least": 7, "sets": 2}}
+    plan = _plan(tmp_path, safety)
+    log = tmp_path / "log"
+    session = _open(plan, log)
+    _send(session, type="start")
+    out: list[dict[str, Any]] = []
+    for _ in range(2):
+        _send(session, type="observation", reps=10)
+        out = _send(session, type="answer", pe=7.5)
+    kinds = [m["type"] for m in out]
+    assert kinds == ["feedback", "stop", "end"], out
+    assert out[1]["rule"] == "max_sets_at_high_pe" and out[1]["set"] == 3
+    assert out[2]["shield_activations"] == 16 and out[2]["sets_done"] == 18
+    lines = (log / "session.jsonl").read_text().splitlines()
+    assert len(lines) == 18
+    assert "ended" in _send(session, type="observation", reps=3)[0]["error"]
+    resumed = _open(plan, log)
+    assert [m["type"] for m in _send(resumed, type="start")] == ["hello", "end"]
+    assert (log / "session.jsonl").read_text().splitlines() == lines
