@@ -263,6 +263,7 @@ def test_browser_session_completes_all_sets(browser: WebDriver, tmp_path: Path) 
         open_page(browser, url)
         assert text(browser, "n-sets") == str(N_SETS)
         done_sets: set[int] = set()
+        typed: dict[int, int] = {}
         answered: set[tuple[int, int]] = set()
         off_topic_asked_again = False
         for _ in range(10 * N_SETS):  # bounded: each turn waits for the page to move on
@@ -291,7 +292,8 @@ def test_browser_session_completes_all_sets(browser: WebDriver, tmp_path: Path) 
                 assert text(browser, "utterance") not in ("", "–")
                 assert text(browser, "caption") not in ("", "–")
                 assert text(browser, "robot-action").startswith("instruct-")
-                enter(browser, "reps-input", str(max(instructed - (k % 2), 0)))
+                typed[k] = max(instructed - (k % 2), 0)
+                enter(browser, "reps-input", str(typed[k]))
             wait(
                 browser,
                 f"the page to move on from set {k}",
@@ -313,6 +315,9 @@ def test_browser_session_completes_all_sets(browser: WebDriver, tmp_path: Path) 
         records = log_records(log_dir, text(browser, "summary-log"))
         assert len(records) == N_SETS
         assert [r["set"] for r in records] == list(range(1, N_SETS + 1))
+        # What the operator typed is what the log says was done and felt.
+        assert {r["set"]: r["achieved_reps"] for r in records if r["set"] in typed} == typed
+        assert records[2]["pe_score"] == pytest.approx(4.0)  # the PE typed after off-topic
 
 
 def test_override_outside_limits_needs_confirmation(browser: WebDriver, tmp_path: Path) -> None:
@@ -391,3 +396,20 @@ def test_bad_entry_shows_the_server_error_and_the_session_goes_on(
         browser.get(url.split("?")[0] + "?token=wrong")
         wait(browser, "the refusal", lambda d: by_id(d, "errors").is_displayed())
         assert shown_set(browser) == 0
+
+
+def test_simulated_session_shows_every_set_and_the_summary(
+    browser: WebDriver, tmp_path: Path
+) -> None:
+    """``--simulate``: the page starts it, the patient model plays all sets; the page shows
+    them in the chart and the summary, with the operator's entry fields disabled."""
+    log_dir = tmp_path / "log"
+    with serve(log_dir, "--simulate") as url:
+        browser.get(url)
+        wait(browser, "the end summary", ended)
+        assert text(browser, "summary-sets") == str(N_SETS)
+        assert by_id(browser, "chart").get_attribute("data-sets") == str(N_SETS)
+        assert "simulated" in text(browser, "session-info")
+        assert not by_id(browser, "reps-input").is_enabled()
+        assert not by_id(browser, "errors").is_displayed(), text(browser, "errors")
+        assert len(log_records(log_dir, text(browser, "summary-log"))) == N_SETS

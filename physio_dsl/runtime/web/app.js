@@ -277,10 +277,16 @@
     return typeof x === "number" ? String(Math.round(x * 100) / 100) : String(x ?? "–");
   }
 
+  // The last messages received, for a look from the browser's console (and the tests).
+  const received = [];
+  window.physioOperator = { received };
+
   function receive(event) {
     let m;
     try {
       m = JSON.parse(event.data);
+      received.push(m.type);
+      if (received.length > 200) received.shift();
     } catch (e) {
       showError(`The server sent something that is not JSON: ${String(event.data).slice(0, 80)}`);
       return;
