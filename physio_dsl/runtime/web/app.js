@@ -234,6 +234,11 @@
       stopCountdown();
       show();
       state.countdown = setInterval(show, 1000);
+      // A skipped set is done with nothing instructed; the chart shows it with its rule.
+      (m.skipped_sets || []).forEach((k) => {
+        state.history.set(k, { set: k, instructed_reps: 0, achieved_reps: 0, pe_score: 0, shield: m.rule });
+      });
+      drawHistory();
     },
 
     stop(m) {
