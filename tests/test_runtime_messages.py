@@ -166,3 +166,20 @@ def test_the_document_shows_every_message_schema() -> None:
     )
     for name in [*protocol.CLIENT_MESSAGES, *protocol.SERVER_MESSAGES]:
         assert f"#### `{name}`" in generated
+
+
+def test_lone_surrogates_and_huge_numbers_are_errors(session: LiveSession) -> None:
+    from physio_dsl.runtime.stdio import encode
+
+    error = _one_error(session, '{"type": "\\ud800"}')
+    assert "unknown message type" in error["error"]
+    encode(error).decode("utf-8")  # echoed back as valid UTF-8
+    assert (
+        "not JSON"
+        in _one_error(session, '{"type": "observation", "reps": 1' + "0" * 5000 + "}")["error"]
+    )
+
+
+def test_reps_the_runner_refuses_are_an_error_not_a_crash(session: LiveSession) -> None:
+    error = _one_error(session, '{"type": "observation", "reps": 150}')
+    assert "150" in error["error"]

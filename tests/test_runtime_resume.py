@@ -49,6 +49,22 @@ def test_kill_9_at_set_7_then_resume_gives_the_uninterrupted_log(tmp_path: Path)
     assert reference[-1]["total_reward"] == pytest.approx(resumed[-1]["total_reward"])
 
 
+def test_kill_9_while_a_question_waits_then_resume(tmp_path: Path) -> None:
+    whole = tmp_path / "whole"
+    served = Served(whole)
+    drive_served(served)
+    assert served.close() == 0
+    cut = tmp_path / "cut"
+    served = Served(cut)
+    drive_served(served, kill_at=("question", 9))  # set 9 observed, not yet answered
+    assert len((cut / "session.jsonl").read_text().splitlines()) == 8
+    served = Served(cut)
+    resumed = drive_served(served)
+    assert served.close() == 0
+    assert resumed[0]["next_set"] == 9 and resumed[1]["type"] == "instruction"
+    assert (cut / "session.jsonl").read_bytes() == (whole / "session.jsonl").read_bytes()
+
+
 def test_a_torn_last_line_is_dropped_and_the_session_resumes(tmp_path: Path) -> None:
     whole = tmp_path / "whole"
     drive(_open(whole))

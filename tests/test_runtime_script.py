@@ -125,9 +125,14 @@ class Served:
         self.proc.wait(timeout=TIMEOUT)
 
 
-def drive_served(served: Served, kill_after_set: int | None = None) -> list[dict[str, Any]]:
+def drive_served(
+    served: Served,
+    kill_after_set: int | None = None,
+    kill_at: tuple[str, int] | None = None,
+) -> list[dict[str, Any]]:
     """Drive a served session with the script; optionally SIGKILL it once the log holds
-    ``kill_after_set`` sets (its feedback is sent after the set's line is fsync-ed)."""
+    ``kill_after_set`` sets (its feedback is sent after the set's line is fsync-ed), or
+    on the message ``kill_at`` (type, set), before answering it."""
     seen: list[dict[str, Any]] = []
     served.send({"type": "start"})
     while True:
@@ -135,7 +140,9 @@ def drive_served(served: Served, kill_after_set: int | None = None) -> list[dict
         seen.append(message)
         if message["type"] == "end":
             return seen
-        if message["type"] == "feedback" and message["set"] == kill_after_set:
+        if (message["type"] == "feedback" and message["set"] == kill_after_set) or (
+            (message["type"], message.get("set")) == kill_at
+        ):
             served.kill()
             return seen
         for answer in reply(message):

@@ -31,6 +31,7 @@ __all__ = [
     "LOG_FILE",
     "HEADER_KEYS",
     "Journal",
+    "JournalError",
     "file_sha256",
     "open_journal",
 ]
@@ -40,6 +41,10 @@ LOG_FILE = "session.jsonl"
 FORMAT = "physio-session/1"
 # What must match for a folder to be resumed by a command.
 HEADER_KEYS = ("plan_sha256", "patient", "pattern", "policy", "seed", "simulate")
+
+
+class JournalError(PhysioError):
+    """The session log cannot be written: the session must not go on without it."""
 
 
 def file_sha256(path: Path | str) -> str:
@@ -76,7 +81,7 @@ class Journal:
             self._fh.flush()
             os.fsync(self._fh.fileno())
         except OSError as exc:
-            raise PhysioError(f"cannot write {self.log_path}: {exc.strerror or exc}") from None
+            raise JournalError(f"cannot write {self.log_path}: {exc.strerror or exc}") from None
         self.records.append(dict(record))
 
     def commit(self) -> None:

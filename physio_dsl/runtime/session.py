@@ -37,7 +37,7 @@ from ..walkthrough.presentation import set_instruction
 from ..walkthrough.runner import SessionRunner, SetRecord
 from ..walkthrough.views import SafetyEvent
 from . import protocol as p
-from .journal import Journal, file_sha256, open_journal
+from .journal import Journal, JournalError, file_sha256, open_journal
 
 __all__ = ["EXTRA_COLUMNS", "LiveSession", "SessionInfo", "open_live_session"]
 
@@ -53,6 +53,8 @@ EXTRA_COLUMNS = (
 )
 
 Message = dict[str, Any]
+# The most reps SessionRunner.step_live takes as counted (the protocol allows up to 200).
+COUNTED_MAX = 100
 
 
 @dataclass(frozen=True)
@@ -165,7 +167,8 @@ class LiveSession:
 
         Never raises for anything a client sends: a message that cannot be used gets one
         ``error`` (the session is unchanged). Only a failure to write the log (a full
-        disk) is raised, as :class:`~physio_dsl.errors.PhysioError`.
+        disk) is raised, as :class:`~physio_dsl.runtime.journal.JournalError`: the session
+        cannot go on without its log.
         """
         try:
             message = p.parse_client_message(raw)
@@ -178,6 +181,12 @@ class LiveSession:
             return self._dispatch(message)
         except _Refused as exc:
             return [_error(str(exc), kind)]
+        except JournalError:
+            raise
+        except PhysioError as exc:  # the runner refused the set (e.g. reps out of its range)
+            return [_error(str(exc), kind)]
+        except Exception as exc:  # a bug must not end a session with a patient in the room
+            return [_error(f"internal error ({type(exc).__name__}: {exc}); please report it", kind)]
 
     def _dispatch(self, message: p.ClientMessage) -> list[Message]:
         if isinstance(message, p.Start):
@@ -245,12 +254,16 @@ class LiveSession:
                 raise _Refused(_imu_problem(message.imu, why)) from None
             except (PhysioError, OSError, ValueError) as exc:
                 raise _Refused(_imu_problem(message.imu, str(exc))) from None
-            if not 0 <= counted <= p.MAX_OBSERVED_REPS:
-                raise _Refused(f"the IMU file {message.imu} counted {counted} reps (0-200 allowed)")
             counted_by, imu = "imu", message.imu
         else:
             assert message.reps is not None
             counted, counted_by, imu = message.reps, "reps", None
+        if not 0 <= counted <= COUNTED_MAX:
+            source = f"the IMU file {imu} counted" if imu else "the observation has"
+            raise _Refused(
+                f"{source} {counted} reps; a set can count 0 to {COUNTED_MAX} reps in this "
+                "session runner"
+            )
         reps, confirmed = self._override or (None, False)
         observed = _Observed(counted, counted_by, imu, reps, confirmed)
         if self._asks_pe():
@@ -527,7 +540,12 @@ def _dump(model: p.BaseModel) -> Message:
 
 
 def _error(message: str, received: str) -> Message:
-    return _dump(p.Error(error=message, received=received))
+    return _dump(p.Error(error=_clean(message), received=_clean(received)))
+
+
+def _clean(text: str) -> str:
+    """``text`` as valid Unicode (a client's lone surrogates replaced): it is echoed back."""
+    return text.encode("utf-8", "replace").decode("utf-8")
 
 
 def _shield_of(record: SetRecord) -> str | None:

@@ -22,7 +22,8 @@ __all__ = ["run_stdio", "read_bounded_line", "encode"]
 
 def encode(message: dict[str, Any]) -> bytes:
     """One server message as a JSON line."""
-    return (json.dumps(message, ensure_ascii=False, allow_nan=False) + "\n").encode("utf-8")
+    text = json.dumps(message, ensure_ascii=False, allow_nan=False) + "\n"
+    return text.encode("utf-8", "replace")
 
 
 def read_bounded_line(stream: BinaryIO, limit: int = MAX_MESSAGE_BYTES) -> tuple[bytes, int]:
