@@ -184,8 +184,12 @@ def _building_blocks() -> str:
     return digest.hexdigest()
 
 
-def kernel_source(reward_source: str) -> str:
-    """The whole generated module: the template with the model's hooks written in."""
+def kernel_source(reward_source: str, safety: bool = False) -> str:
+    """The whole generated module: the template with the model's hooks written in.
+
+    ``safety`` False (the plan declares no limits) compiles the shield out of every
+    kernel: a branch on a runtime flag would cost the hot loop reference counting.
+    """
     template = _template()
     start = template.index(_HOOK_IMPORT_START)
     end = template.index(")\n", start) + 2
@@ -200,6 +204,7 @@ def kernel_source(reward_source: str) -> str:
         ")",
         "",
         *(f"POLICY_{name.upper()} = {code}" for name, code in POLICY_CODES.items()),
+        f"SAFETY_ON = {bool(safety)}",
         "",
         "",
         reward_source,
@@ -220,13 +225,14 @@ def kernel_cache_dir() -> Path:
     return Path(base) / "physio" / "kernels"
 
 
-def load_kernels(reward_source: str) -> ModuleType:
-    """The compiled kernel module of a reward (written and imported once per process)."""
+def load_kernels(reward_source: str, safety: bool = False) -> ModuleType:
+    """The compiled kernel module of a reward, with or without the safety shield
+    (written and imported once per process)."""
     import numba
 
     from .. import __version__
 
-    source = kernel_source(reward_source)
+    source = kernel_source(reward_source, safety)
     stamp = f"{__version__}\n{numba.__version__}\n{_building_blocks()}\n{source}"
     digest = hashlib.sha256(stamp.encode()).hexdigest()[:20]
     with _lock:

@@ -304,7 +304,7 @@ class CompiledModel:
 
     def kernels(self) -> ModuleType:
         """This model's compiled kernel module (generated, cached on disk; imports numba)."""
-        return load_kernels(self.reward_source)
+        return load_kernels(self.reward_source, self.safety.enabled == 1)
 
 
 def compile_model(

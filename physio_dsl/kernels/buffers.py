@@ -37,6 +37,7 @@ class SetLog(NamedTuple):
     reported: np.ndarray  # float64 PE the robot heard (NaN: not asked or not understood)
     requested: np.ndarray  # int64 reps the policy or person asked for, before the shield
     shield: np.ndarray  # int64 safety rule that changed the instruction (0: none)
+    guard: np.ndarray  # int64 [..., GUARD_COLUMNS] the shield's running counts (kernels.safety)
 
 
 class Cell(NamedTuple):

@@ -27,9 +27,11 @@ __all__ = [
     "RULE_HIGH_PE",
     "RULE_STOP",
     "RULE_CONFIRMED",
+    "GUARD_COLUMNS",
     "shield",
+    "shield_rules",
+    "carry_guard",
     "rest_due",
-    "previous_played",
     "scaled",
 ]
 
@@ -47,98 +49,81 @@ _EPS = 1e-9  # 10 x (1 + 0.2) must allow 12, not 11.999...
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def previous_played(instructed: np.ndarray, s: int) -> int:
-    """The last set before ``s`` that was played (instructed > 0); -1 if none."""
-    for t in range(s - 1, -1, -1):
-        if instructed[t] > 0:
-            return t
-    return -1
-
-
-@njit(cache=True, inline="always", error_model="numpy")
 def scaled(reps: int, goal_from: int, goal_to: int) -> int:
     """``reps`` of a set with goal ``goal_from`` carried to goal ``goal_to`` (half up)."""
-    if goal_from == goal_to:
-        return reps
-    return int(math.floor(reps * goal_to / goal_from + 0.5))
+    carried = int(math.floor(reps * goal_to / goal_from + 0.5))
+    return reps if goal_from == goal_to else carried
+
+
+# Columns of ``SetLog.guard``: what the shield needs of the session so far, carried from
+# set to set so the shield reads one row, never loops over the log (see shield_rules).
+G_HIGH = 0  # sets so far whose heard exertion reached max_sets_at_high_pe.pe_at_least
+G_ENDED = 1  # 1: this set's block has been ended by a high exertion
+G_PREV = 2  # the last played set's instruction (0: none yet)
+G_PREV_GOAL = 3  # that set's goal
+G_STREAK = 4  # short sets in a row (counted below ease_off_after.below_percent)
+GUARD_COLUMNS = 5
 
 
 @njit(cache=True, inline="always", error_model="numpy")
 def rest_due(safety, s: int, reported: np.ndarray) -> bool:
     """True when the robot rests before set ``s``: it heard a high exertion after set s-1
     and the plan's ``on_high_pe`` is ``rest``."""
+    heard = reported[max(s - 1, 0)]
     return (
-        safety.enabled == 1
-        and safety.high_pe_ends_block == 0
-        and s > 0
-        and reported[s - 1] >= safety.high_pe
+        (safety.enabled == 1)
+        & (safety.high_pe_ends_block == 0)
+        & (s > 0)
+        & (heard >= safety.high_pe)
     )
 
 
-@njit(cache=True, error_model="numpy")
-def shield(safety, session, s: int, requested: int, log) -> tuple[int, int]:
-    """(instructed reps, rule code) for set ``s`` when ``requested`` reps were asked for.
+@njit(cache=True, inline="always", error_model="numpy")
+def shield_rules(
+    safety,
+    s: int,
+    requested: int,
+    goal: int,
+    same_block: bool,
+    prev,
+    last_heard: float,
+    last_counted: int,
+    last_goal: int,
+) -> tuple[int, int]:
+    """(instructed reps, rule code) for set ``s``: the rules on scalars only.
 
-    ``log`` holds the earlier sets (``instructed``, ``observed``, ``reported``). The rules
-    apply in the order the plan schema documents; the rule logged is the last that changed
-    the number.
+    ``prev`` is the guard row of set s-1 (a tuple; no history at set 0), ``last_*`` what
+    the robot heard, counted and aimed for at set s-1. Scalars and selects, one exit, no
+    calls: arrays read inside branches, or a call, in the hot loop cost reference counting
+    LLVM cannot prune (10x slower simulation).
     """
-    if safety.enabled == 0:
-        return requested, RULE_NONE
-    reported = log.reported
-    if safety.stop_sets > 0:
-        high = 0
-        for t in range(s):
-            if reported[t] >= safety.stop_pe:  # NaN (not heard) compares False
-                high += 1
-        if high >= safety.stop_sets:
-            return 0, RULE_STOP
-    block = session.block
-    if safety.high_pe_ends_block == 1:
-        for t in range(s - 1, -1, -1):
-            if block[t] != block[s]:
-                break
-            if reported[t] >= safety.high_pe:
-                return 0, RULE_HIGH_PE
+    has_prev = prev[G_PREV] > 0
+    base = scaled(prev[G_PREV], prev[G_PREV_GOAL], goal) if has_prev else requested
+    up = base + safety.inc_reps
+    if safety.inc_reps < 0:
+        up = int(math.floor(base * (1.0 + safety.inc_frac) + _EPS))
+    bound_up = has_prev & ((safety.inc_reps >= 0) | (safety.inc_frac >= 0.0))
+    down = base - safety.dec_reps
+    if safety.dec_reps < 0:
+        down = int(math.ceil(base * (1.0 - safety.dec_frac) - _EPS))
+    bound_down = has_prev & ((safety.dec_reps >= 0) | (safety.dec_frac >= 0.0))
     reps = requested
     rule = RULE_NONE
-    instructed = log.instructed
-    goal = session.goal
-    prev = previous_played(instructed, s)
-    if prev >= 0:
-        base = scaled(instructed[prev], goal[prev], goal[s])
-        up = -1
-        if safety.inc_reps >= 0:
-            up = base + safety.inc_reps
-        elif safety.inc_frac >= 0.0:
-            up = int(math.floor(base * (1.0 + safety.inc_frac) + _EPS))
-        if up >= 0 and reps > up:
-            reps = up
-            rule = RULE_MAX_INCREASE
-        down = -1
-        if safety.dec_reps >= 0:
-            down = base - safety.dec_reps
-        elif safety.dec_frac >= 0.0:
-            down = int(math.ceil(base * (1.0 - safety.dec_frac) - _EPS))
-        if down >= 0 and reps < down:
-            reps = down
-            rule = RULE_MAX_DECREASE
-        # A rest after high exertion: no more than the previous instruction.
-        if rest_due(safety, s, reported) and reps > base:
-            reps = base
-            rule = RULE_HIGH_PE
-    n = safety.ease_sets
-    if n > 0 and s >= n:
-        short = True
-        for t in range(s - n, s):
-            if instructed[t] <= 0 or log.observed[t] >= safety.ease_frac * instructed[t]:
-                short = False
-                break
-        if short:
-            cap = scaled(log.observed[s - 1], goal[s - 1], goal[s])
-            if reps > cap:
-                reps = cap
-                rule = RULE_EASE_OFF
+    if bound_up & (reps > up):
+        reps = up
+        rule = RULE_MAX_INCREASE
+    if bound_down & (reps < down):
+        reps = down
+        rule = RULE_MAX_DECREASE
+    # A rest after high exertion: no more than the previous instruction.
+    rest = (safety.high_pe_ends_block == 0) & (s > 0) & (last_heard >= safety.high_pe)
+    if rest & has_prev & (reps > base):
+        reps = base
+        rule = RULE_HIGH_PE
+    cap = scaled(last_counted, last_goal, goal)
+    if (safety.ease_sets > 0) & (prev[G_STREAK] >= safety.ease_sets) & (reps > cap):
+        reps = cap
+        rule = RULE_EASE_OFF
     if reps > safety.max_reps:
         reps = safety.max_reps
         rule = RULE_MAX_REPS
@@ -148,4 +133,66 @@ def shield(safety, session, s: int, requested: int, log) -> tuple[int, int]:
             rule = RULE_MIN_REPS
     if reps == requested:
         rule = RULE_NONE
+    ended = (safety.high_pe_ends_block == 1) & same_block & (prev[G_ENDED] == 1)
+    if ended:
+        reps = 0
+        rule = RULE_HIGH_PE
+    if (safety.stop_sets > 0) & (prev[G_HIGH] >= safety.stop_sets):
+        reps = 0
+        rule = RULE_STOP
     return reps, rule
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def shield(safety, session, s: int, requested: int, log) -> tuple[int, int]:
+    """(instructed reps, rule code) for set ``s`` when ``requested`` reps were asked for.
+
+    ``log`` holds the earlier sets; the rules apply in the order the plan schema
+    documents, and the rule logged is the last that changed the number. Every read is
+    unconditional (set 0 reads row 0 and masks it).
+    """
+    last = max(s - 1, 0)
+    first = s == 0
+    guard = log.guard
+    row = (
+        0 if first else guard[last, G_HIGH],
+        0 if first else guard[last, G_ENDED],
+        0 if first else guard[last, G_PREV],
+        1 if first else guard[last, G_PREV_GOAL],
+        0 if first else guard[last, G_STREAK],
+    )
+    same_block = (not first) & (session.block[last] == session.block[s])
+    return shield_rules(
+        safety,
+        s,
+        requested,
+        session.goal[s],
+        same_block,
+        row,
+        np.nan if first else log.reported[last],
+        log.observed[last],
+        session.goal[last],
+    )
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def carry_guard(safety, session, s: int, log) -> None:
+    """Write set ``s``'s guard row from set s-1's and what set ``s`` gave (after it is played)."""
+    last = max(s - 1, 0)
+    first = s == 0
+    g = log.guard
+    heard = log.reported[s]
+    instructed = log.instructed[s]
+    played = instructed > 0
+    same_block = (not first) & (session.block[last] == session.block[s])
+    high = 0 if first else g[last, G_HIGH]
+    ended = same_block & (g[last, G_ENDED] == 1)
+    prev = 0 if first else g[last, G_PREV]
+    prev_goal = 1 if first else g[last, G_PREV_GOAL]
+    streak = 0 if first else g[last, G_STREAK]
+    short = played & (log.observed[s] < safety.ease_frac * instructed)
+    g[s, G_HIGH] = high + (1 if heard >= safety.stop_pe else 0)
+    g[s, G_ENDED] = 1 if (ended | (heard >= safety.high_pe)) else 0
+    g[s, G_PREV] = instructed if played else prev
+    g[s, G_PREV_GOAL] = session.goal[s] if played else prev_goal
+    g[s, G_STREAK] = streak + 1 if short else 0

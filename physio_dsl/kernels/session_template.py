@@ -48,7 +48,7 @@ from physio_dsl.kernels.rng import (
     stream_state,
 )
 from physio_dsl.kernels.rules import greedy_action, heuristic_next, nearest_action
-from physio_dsl.kernels.safety import RULE_CONFIRMED, rest_due, shield
+from physio_dsl.kernels.safety import GUARD_COLUMNS, RULE_CONFIRMED, carry_guard, rest_due, shield
 from physio_dsl.kernels.schedules import epsilon_at, step_size
 from physio_dsl.kernels.sensing import perceive
 from physio_dsl.kernels.state import dynamic_code
@@ -59,6 +59,7 @@ from ._model_hooks import (  # type: ignore[import-not-found]  # replaced by cod
     POLICY_ORACLE,
     POLICY_RANDOM,
     POLICY_TABLE,
+    SAFETY_ON,
     reward_terms,
 )
 
@@ -105,28 +106,22 @@ def play_set(model, anchors: Anchors, s: int, choice: SetInput, log: SetLog, rng
     the reward uses what truly happened.
     """
     requested = choice.instructed
-    instructed, rule = shield(model.safety, model.session, s, requested, log)
+    instructed = requested
+    rule = 0
+    if SAFETY_ON:  # a compile-time constant: plans without limits compile no shield
+        instructed, rule = shield(model.safety, model.session, s, requested, log)
     if choice.confirmed == 1 and instructed != requested:
         instructed = requested
         rule = RULE_CONFIRMED
-    log.action[s] = choice.action_index
-    log.requested[s] = requested
-    log.shield[s] = rule
-    log.instructed[s] = instructed
-    if instructed == 0:
-        log.achieved[s] = 0
-        log.pe[s] = 0.0
-        log.asked[s] = 0
-        log.reward[s] = 0.0
-        log.terms[s, :] = 0.0
-        log.observed[s] = 0
-        log.reported[s] = np.nan
-        return 0.0, rng
+    # A skipped set is played as one rep and then zeroed, with selects and one exit: an
+    # early return in this inlined step costs the hot loop reference counting (3x slower).
+    skip = instructed == 0
+    played = max(instructed, 1)
     action = choice.action
     if instructed != requested:
-        action = instructed / model.session.goal[s] - 1.0
+        action = played / model.session.goal[s] - 1.0
     baseline = log.baseline[s]
-    achieved, pe, reward = outcome(model, anchors, s, instructed, action, baseline, log.terms, s)
+    achieved, pe, reward = outcome(model, anchors, s, played, action, baseline, log.terms, s)
     if choice.achieved >= 0 or not np.isnan(choice.pe):
         if choice.achieved >= 0:
             achieved = choice.achieved
@@ -135,7 +130,7 @@ def play_set(model, anchors: Anchors, s: int, choice: SetInput, log: SetLog, rng
         facts = SetFacts(
             achieved,
             baseline,
-            instructed,
+            played,
             model.session.goal[s],
             pe,
             action,
@@ -144,19 +139,28 @@ def play_set(model, anchors: Anchors, s: int, choice: SetInput, log: SetLog, rng
             anchors.optimal,
         )
         reward = reward_terms(model.reward, facts, log.terms, s)
-    asked = model.session.ask_pe[s] == 1
+    asked = (model.session.ask_pe[s] == 1) & (not skip)
+    drawn, counted, heard = perceive(model.perception, rng, achieved, pe, asked)
     if choice.perceived == 1:
+        drawn = rng
         counted = achieved
         heard = pe if asked else np.nan
-    else:
-        rng, counted, heard = perceive(model.perception, rng, achieved, pe, asked)
-    log.achieved[s] = achieved
-    log.pe[s] = pe
+    keep = 0.0 if skip else 1.0
+    for k in range(log.terms.shape[1]):
+        log.terms[s, k] *= keep
+    log.action[s] = choice.action_index
+    log.requested[s] = requested
+    log.shield[s] = rule
+    log.instructed[s] = instructed
+    log.achieved[s] = 0 if skip else achieved
+    log.pe[s] = 0.0 if skip else pe
     log.asked[s] = 1 if asked else 0
-    log.reward[s] = reward
-    log.observed[s] = counted
-    log.reported[s] = heard
-    return reward, rng
+    log.reward[s] = 0.0 if skip else reward
+    log.observed[s] = 0 if skip else counted
+    log.reported[s] = np.nan if skip else heard
+    if SAFETY_ON:
+        carry_guard(model.safety, model.session, s, log)
+    return (0.0 if skip else reward), (rng if skip else drawn)
 
 
 @njit(cache=True, inline="always", error_model="numpy")
@@ -199,6 +203,7 @@ def _row(log: SetLog, e: int) -> SetLog:
         log.reported[e],
         log.requested[e],
         log.shield[e],
+        log.guard[e],
     )
 
 
@@ -218,6 +223,7 @@ def _session_log(n_sets: int, n_terms: int) -> SetLog:
         np.empty(n_sets, dtype=np.float64),
         np.zeros(n_sets, dtype=np.int64),
         np.zeros(n_sets, dtype=np.int64),
+        np.zeros((n_sets, GUARD_COLUMNS), dtype=np.int64),
     )
 
 

@@ -18,6 +18,7 @@ import numpy as np
 
 from ..compile import CompiledModel
 from ..errors import PhysioError
+from ..kernels.safety import GUARD_COLUMNS
 from ..schema import EXERCISES, MODES, TOLERANCES
 from ..schema.safety import SHIELD_RULES
 
@@ -254,6 +255,7 @@ class SimulationResult:
     reported: np.ndarray  # PE the robot heard; NaN when not asked or not understood
     requested: np.ndarray  # reps asked for before the safety shield
     shield: np.ndarray  # safety rule code (0: none; SHIELD_RULES[code - 1])
+    guard: np.ndarray  # [episodes, sets, GUARD_COLUMNS] the shield's running counts
     returns: np.ndarray
 
     @property
@@ -284,6 +286,7 @@ def record_arrays(model: CompiledModel, n: int) -> dict[str, np.ndarray]:
     out = {name: np.zeros((n, s), dtype=np.int64) for name in ints}
     out.update({name: np.zeros((n, s), dtype=np.float64) for name in ("pe", "reward", "reported")})
     out["terms"] = np.zeros((n, s, t), dtype=np.float64)
+    out["guard"] = np.zeros((n, s, GUARD_COLUMNS), dtype=np.int64)
     return out
 
 

@@ -52,16 +52,25 @@ def set_instruction(
     index: int,
     action: float,
     source: str,
+    requested: int | None = None,
+    shield: str | None = None,
 ) -> Instruction:
     """How the robot instructs set ``t`` (0-based) of ``reps`` reps.
 
     ``index`` is the action's index in the grid (-1 when a wizard typed the reps),
-    ``action`` the adjustment of the goal, ``source`` ``"policy"`` or ``"wizard"``.
+    ``action`` the adjustment of the goal, ``source`` ``"policy"`` or ``"wizard"``;
+    ``requested`` what was asked for before the safety limits (default ``reps``) and
+    ``shield`` the rule that changed it. ``reps`` 0: a safety rule skips the set.
     """
     slot = slots[t]
     mode, exercise, set_in_block = slot.mode, slot.exercise, slot.set_in_block
     name = EXERCISE_NAME[exercise]
     plural = "rep" if reps == 1 else "reps"
+    spoken = f"Do {reps} {plural} of {mode} {name}."
+    caption = f"{reps} × {mode.capitalize()} {name} — {MODE_HINT[mode]}"
+    if reps == 0:
+        spoken = f"Let's skip this set of {mode} {name}."
+        caption = f"Skipped: {mode} {name} (safety limit {shield})"
     return Instruction(
         set_number=slot.set_number,
         n_sets=len(slots),
@@ -77,13 +86,15 @@ def set_instruction(
         action=action,
         instructed_reps=reps,
         source=source,
-        spoken=f"Do {reps} {plural} of {mode} {name}.",
-        caption=f"{reps} × {mode.capitalize()} {name} — {MODE_HINT[mode]}",
+        spoken=spoken,
+        caption=caption,
         view=VIEWS[exercise][0],
         prop=PROP_NAME[mode],
         frames=animation_frames(exercise, mode),
         demonstration=f"{DEMONSTRATION[exercise]}; {DEMO_MODE[mode]} ({reps}×).",
         action_string=action_string(mode, exercise, set_in_block, reps),
+        requested_reps=reps if requested is None else requested,
+        shield=shield,
     )
 
 

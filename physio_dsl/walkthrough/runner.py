@@ -42,6 +42,7 @@ from .views import (
     Instruction,
     PatientReply,
     Perceived,
+    SafetyEvent,
     SetRecord,
     SetSlot,
 )
@@ -54,6 +55,7 @@ __all__ = [
     "Instruction",
     "PatientReply",
     "Perceived",
+    "SafetyEvent",
     "SetRecord",
     "SetSlot",
     "SessionRunner",
@@ -226,8 +228,8 @@ class SessionRunner:
                 values_kind=kind,
             )
             action = float(self.model.actions[chosen])
-            reps = core.preview(action)[0]
-            self._pending = (self._instruction(reps, chosen, action, "policy"), agent)
+            requested = core.preview(action)[0]
+            self._pending = (self._instruction(requested, chosen, action, "policy"), agent)
         return self._pending
 
     def _features(self) -> tuple[Feature, ...]:
@@ -237,8 +239,59 @@ class SessionRunner:
             out.append(Feature(name, int(code), feature_label(specs.get(name), name, code)))
         return tuple(out)
 
-    def _instruction(self, reps: int, index: int, action: float, source: str) -> Instruction:
-        return set_instruction(self._layout, self.core.t, reps, index, action, source)
+    def _instruction(
+        self, requested: int, index: int, action: float, source: str, confirmed: bool = False
+    ) -> Instruction:
+        """The instruction of the current set for ``requested`` reps, within the limits
+        (a confirmed override stands as typed)."""
+        reps, rule = self.core.shield(requested)
+        if confirmed and reps != requested:
+            reps, rule = requested, "confirmed_override"
+        return set_instruction(
+            self._layout, self.core.t, reps, index, action, source, requested, rule
+        )
+
+    # -- the plan's safety limits --------------------------------------------------------
+
+    def override_check(self, reps: int) -> tuple[int, str | None]:
+        """(reps the limits allow, the rule) if a person instructed ``reps`` for the next set."""
+        if self.done:
+            raise PhysioError("the session is over")
+        return self.core.shield(_reps(reps, "instructed reps", low=1))
+
+    def safety_event(self) -> SafetyEvent | None:
+        """What the limits do before the next set: a rest, the end of the block, a stop."""
+        if self.done:
+            return None
+        instruction = self._plan()[0]
+        safety = self.bundle.plan.safety
+        if instruction.skipped and instruction.shield is not None:
+            if instruction.shield == "max_sets_at_high_pe":
+                return SafetyEvent(
+                    "stop",
+                    instruction.shield,
+                    0,
+                    "You have worked very hard today, so we will stop the session here.",
+                )
+            return SafetyEvent(
+                "end_block",
+                instruction.shield,
+                0,
+                "That was hard work, so we will finish this exercise here.",
+            )
+        if safety is not None and self.core.rest_due():
+            seconds = safety.rest_seconds
+            return SafetyEvent(
+                "rest",
+                "stop_if_pe_at_least",
+                seconds,
+                f"That was hard work. Let's rest for {seconds} seconds before the next set.",
+            )
+        return None
+
+    def asks_pe(self, set_number: int) -> bool:
+        """Whether the robot asks about exertion after 1-based set ``set_number``."""
+        return self._layout[set_number - 1].asks_pe
 
     # -- doing a set -------------------------------------------------------------------
 
@@ -248,13 +301,46 @@ class SessionRunner:
         outcome = self.core.step(instruction.action_index)
         return self._finish(instruction, agent, outcome, None)
 
-    def step_wizard(self, reps: int) -> SetRecord:
-        """Do the next set with ``reps`` typed in by a human (Wizard of Oz)."""
+    def step_wizard(self, reps: int, confirmed: bool = False) -> SetRecord:
+        """Do the next set with ``reps`` typed in by a human (Wizard of Oz).
+
+        Reps outside the plan's safety limits need ``confirmed``; the set is then logged
+        with the ``confirmed_override`` rule.
+        """
         _, agent = self._plan_running()
-        reps = _reps(reps, "instructed reps", low=1)
-        instruction = self._wizard_instruction(reps)
-        outcome = self.core.step(instructed=reps)
+        instruction = self._wizard_instruction(reps, confirmed)
+        outcome = self.core.step(instructed=instruction.requested_reps, confirmed=confirmed)
         return self._finish(instruction, agent, outcome, None)
+
+    def step_live(
+        self,
+        counted: int,
+        pe: float | None,
+        answer: str | None,
+        override: int | None = None,
+        confirmed: bool = False,
+    ) -> SetRecord:
+        """Do the next set in a live session: the reps the robot counted and, when it
+        asked, the exertion score it heard (``answer`` is what the patient said).
+
+        No perception error is drawn: the count and the score are the robot's own. An
+        ``override`` (the operator's reps) outside the limits needs ``confirmed``.
+        """
+        instruction, agent = self._plan_running()
+        counted = _reps(counted, "counted reps", low=0)
+        if pe is not None and not 0.0 <= pe <= 10.0:
+            raise PhysioError(f"a PE score must be between 0 and 10, got {pe}")
+        if override is not None:
+            instruction = self._wizard_instruction(override, confirmed)
+        outcome = self.core.step(
+            instructed=instruction.requested_reps if instruction.source == "wizard" else None,
+            action_index=instruction.action_index if instruction.source == "policy" else None,
+            achieved=counted,
+            pe=pe,
+            confirmed=confirmed and instruction.source == "wizard",
+            perceived=True,
+        )
+        return self._finish(instruction, agent, outcome, answer, source="live")
 
     def step_roleplay(
         self, achieved: int, answer: str, pe: float | None = None, wizard_reps: int | None = None
@@ -271,9 +357,9 @@ class SessionRunner:
         elif not 0.0 <= pe <= 10.0:
             raise PhysioError(f"a PE score must be between 0 and 10, got {pe}")
         if wizard_reps is not None:
-            instruction = self._wizard_instruction(_reps(wizard_reps, "instructed reps", low=1))
+            instruction = self._wizard_instruction(wizard_reps)
         outcome = self.core.step(
-            instructed=instruction.instructed_reps if instruction.source == "wizard" else None,
+            instructed=instruction.requested_reps if instruction.source == "wizard" else None,
             action_index=instruction.action_index if instruction.source == "policy" else None,
             achieved=achieved,
             pe=pe,
@@ -285,12 +371,22 @@ class SessionRunner:
             raise PhysioError("the session is over: restart it to play again")
         return self._plan()
 
-    def _wizard_instruction(self, reps: int) -> Instruction:
+    def _wizard_instruction(self, reps: int, confirmed: bool = False) -> Instruction:
+        """A person's instruction of ``reps``; outside the limits it needs ``confirmed``."""
+        reps = _reps(reps, "instructed reps", low=1)
         goal = self._layout[self.core.t].goal_reps
-        return self._instruction(reps, -1, reps / goal - 1.0, "wizard")
+        instruction = self._instruction(reps, -1, reps / goal - 1.0, "wizard", confirmed)
+        if instruction.instructed_reps != reps:
+            raise PhysioError(_outside_limits(reps, instruction))
+        return instruction
 
     def _finish(
-        self, instruction: Instruction, agent: AgentView, outcome: SetOutcome, typed: str | None
+        self,
+        instruction: Instruction,
+        agent: AgentView,
+        outcome: SetOutcome,
+        typed: str | None,
+        source: str | None = None,
     ) -> SetRecord:
         pe = outcome.pe_score
         label = borg_label(pe)
@@ -298,7 +394,10 @@ class SessionRunner:
         if outcome.pe_asked:
             block = instruction.block
             question = QUESTIONS[stable_pick(len(QUESTIONS), self.seed, block, "question")]
-            answer = typed if typed is not None else self._answer(pe, outcome.set_number)
+            if source == "live":  # what the patient said, or None when a score was typed
+                answer = typed
+            else:
+                answer = typed if typed is not None else self._answer(pe, outcome.set_number)
         reply = PatientReply(
             achieved_reps=outcome.achieved_reps,
             pe_score=pe,
@@ -306,7 +405,7 @@ class SessionRunner:
             asked=outcome.pe_asked,
             question=question,
             answer=answer,
-            source="simulated" if typed is None else "role-play",
+            source=source or ("simulated" if typed is None else "role-play"),
         )
         perceived = None
         if self.perception_declared:
@@ -365,6 +464,16 @@ class SessionRunner:
     def export_jsonl(self, path: str | Path) -> Path:
         """Write the session log as JSON Lines, atomically (a reader never sees half a file)."""
         return write_session_log(self.records(), path)
+
+
+def _outside_limits(reps: int, instruction: Instruction) -> str:
+    """Why ``reps`` cannot be instructed as typed, and how to insist."""
+    allowed = instruction.instructed_reps
+    what = "skips this set" if allowed == 0 else f"allows {allowed}"
+    return (
+        f"{reps} reps is outside the plan's safety limits (rule {instruction.shield} "
+        f"{what}); confirm to instruct {reps} anyway"
+    )
 
 
 def _reps(value: int, what: str, low: int) -> int:

@@ -49,6 +49,23 @@ class Instruction:
     frames: tuple[tuple[str, ...], ...]
     demonstration: str
     action_string: str
+    requested_reps: int = 0  # what the policy or a person asked for, before the limits
+    shield: str | None = None  # the safety rule that changed it; None: the limits allowed it
+
+    @property
+    def skipped(self) -> bool:
+        """True when a safety rule skips this set (it ended the block or the session)."""
+        return self.instructed_reps == 0
+
+
+@dataclass(frozen=True)
+class SafetyEvent:
+    """A safety rule acting before a set: a rest, the end of a block, or a stop."""
+
+    kind: str  # "rest", "end_block" or "stop"
+    rule: str
+    seconds: int  # length of a rest (0 for the others)
+    utterance: str  # what the robot says
 
 
 @dataclass(frozen=True)
