@@ -18,6 +18,15 @@ goal_reps:                       # the same goals in both phases
   flexion: 8
   rotation: 6
 feedback: after_block
+safety:                          # limits no policy or operator may cross
+  min_reps: 2                    # a set of one rep is not worth the set-up
+  max_reps: 10                   # early rehabilitation: never more than 10 in a set
+  max_increase: "25%"            # at most a quarter more than the previous instruction
+  stop_if_pe_at_least: 8         # "very hard" or above: rest, then no increase
+  on_high_pe: rest
+  rest_seconds: 90
+  ease_off_after: {below_percent: 60, sets: 2}   # two sets well short: ask for what was managed
+  max_sets_at_high_pe: {pe_at_least: 9, sets: 2} # two near-maximal answers end the session
 evaluate:
   patients: [../patients/low_performer.yaml, ../patients/average_performer.yaml]
   patterns:

@@ -16,6 +16,15 @@ sets_per_block: 3
 goal_reps: [12, 12, 12,  12, 12, 12,  10, 10, 10,     # active: abduction, flexion, rotation
             8, 8, 6,     8, 8, 6,     6, 6, 5]         # resistive
 feedback: after_block
+safety:                          # limits no policy or operator may cross
+  min_reps: 3
+  max_reps: 16
+  max_increase: "30%"
+  max_decrease: "50%"            # easing rules may still go lower
+  stop_if_pe_at_least: 9         # near-maximal exertion ends the block
+  on_high_pe: end_block
+  ease_off_after: {below_percent: 50, sets: 2}
+  max_sets_at_high_pe: {pe_at_least: 9, sets: 3}
 evaluate:
   patients: [../patients]
   patterns: [../patients/patterns]
