@@ -20,8 +20,8 @@ from physio_dsl.sim.simulate import cell_indices, simulate
 
 from .randomized import random_case
 
-EPISODES = 1500  # per (policy, cell batch); with the examples below: > 1,000,000 sets
-EXAMPLES = 20
+EPISODES = 2000  # per (policy, cell batch); with the examples below: > 1,000,000 sets
+EXAMPLES = 30
 STATE = StateSpec(features=[{"kind": "set"}])
 CHECKED = {"sets": 0}
 
