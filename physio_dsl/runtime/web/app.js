@@ -17,7 +17,6 @@
     focus: null,
     countdown: 0,
     startTimer: 0,
-    autoStarted: false,
   };
 
   // -- showing things --------------------------------------------------------------------
@@ -300,11 +299,6 @@
     // A `hello` with nothing after it is a session not started yet: this page starts it.
     clearTimeout(state.startTimer);
     if (m.type === "hello") state.startTimer = setTimeout(autoStart, 300);
-    if (m.type === "error" && m.received === "start" && state.autoStarted) {
-      state.autoStarted = false; // another client started it meanwhile: nothing to show
-      return;
-    }
-    if (m.type !== "error") state.autoStarted = false;
     const h = handlers[m.type];
     if (h) {
       if (m.type !== "error") clearErrorOnProgress(m.type);
@@ -336,7 +330,7 @@
 
   function autoStart() {
     if (state.ended) return;
-    state.autoStarted = send({ type: "start" });
+    send({ type: "start" });
   }
 
   // An error stays visible until the session moves on (or it is dismissed).
