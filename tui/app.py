@@ -32,6 +32,7 @@ from .screens import (
     PickerScreen,
     RoleplayInput,
     RoleplayScreen,
+    WizardInput,
     WizardScreen,
     policy_options,
 )
@@ -239,12 +240,13 @@ class PhysioApp(App[None]):
             return
         self._stop_autoplay()
 
-        def done(reps: object) -> None:
-            if isinstance(reps, int) and self.runner is not None and not self.runner.done:
-                self.runner.step_wizard(reps)
+        def done(typed: object) -> None:
+            if isinstance(typed, WizardInput) and self.runner is not None and not self.runner.done:
+                self.runner.step_wizard(typed.reps, confirmed=typed.confirmed)
                 self._after_set()
 
-        self.push_screen(WizardScreen(runner.instruction.instructed_reps), done)
+        screen = WizardScreen(runner.instruction.instructed_reps, runner.override_check)
+        self.push_screen(screen, done)
 
     def action_roleplay(self) -> None:
         """Play the patient for the next set: type the reps done and an answer."""

@@ -171,26 +171,52 @@ def _int(text: str) -> int | None:
         return None
 
 
+@dataclass(frozen=True)
+class WizardInput:
+    """The reps a wizard typed, and whether they confirmed them outside the safety limits."""
+
+    reps: int
+    confirmed: bool
+
+
 class WizardScreen(_Dialog):
-    """Type the reps the robot instructs for the next set (Wizard of Oz)."""
+    """Type the reps the robot instructs for the next set (Wizard of Oz).
+
+    Reps outside the plan's safety limits are not sent at once: the dialog says which
+    rule they break, and Enter again on the same number confirms them (logged as a
+    ``confirmed_override``).
+    """
 
     TITLE_TEXT = "Wizard: instruct the next set yourself"
 
-    def __init__(self, suggested: int) -> None:
+    def __init__(
+        self, suggested: int, check: Callable[[int], tuple[int, str | None]] | None = None
+    ) -> None:
         super().__init__()
         self.HELP_TEXT = f"The policy would instruct {suggested} reps."
+        self.check = check
+        self._warned: int | None = None
 
     def fields(self) -> ComposeResult:
         """One number."""
         yield Input(placeholder="reps to instruct (1-100)", type="integer", id="wizard-reps")
 
     def submit(self) -> None:
-        """Dismiss with the typed reps."""
+        """Dismiss with the typed reps (asking for confirmation outside the limits)."""
         reps = _int(self.query_one("#wizard-reps", Input).value)
         if reps is None or not 1 <= reps <= 100:
             self.error("Type a whole number of reps between 1 and 100.")
             return
-        self.dismiss(reps)
+        allowed, rule = self.check(reps) if self.check is not None else (reps, None)
+        if allowed != reps and self._warned != reps:
+            self._warned = reps
+            what = "skips this set" if allowed == 0 else f"allows {allowed}"
+            self.error(
+                f"{reps} reps is outside the safety limits ({rule} {what}). "
+                "Press Enter again to confirm, or change the number."
+            )
+            return
+        self.dismiss(WizardInput(reps, allowed != reps))
 
 
 @dataclass(frozen=True)

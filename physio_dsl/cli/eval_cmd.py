@@ -39,6 +39,8 @@ def evaluate(
     data["plan"] = bundle.plan.name
     declared = None if perception_off else ev.perception
     data["perception"] = None if declared is None else declared.model_dump(mode="json")
+    data["limits"] = bundle.plan.safety is not None
+    data["sets_per_session"] = bundle.plan.n_sets
     _print_table(data)
     if json_out:
         print_json(data)
@@ -56,6 +58,7 @@ def _perception_label(perception: dict[str, Any] | None) -> str:
 
 # The same words as report.md's tables and the TUI.
 _COLUMNS = ("tolerance", "daily pattern", "reward", "instructed − baseline reps", "PE")
+_SHIELD = "safety shield"
 
 
 def _n(count: int, noun: str) -> str:
@@ -73,24 +76,24 @@ def _print_table(data: dict[str, Any]) -> None:
         ),
         title_justify="left",
     )
-    for col in _COLUMNS:
+    shielded = data.get("limits", False)
+    columns = (*_COLUMNS, _SHIELD) if shielded else _COLUMNS
+    for col in columns:
         table.add_column(col, justify="left" if col in _COLUMNS[:2] else "right")
-    for cell in data["cells"]:
-        table.add_row(
-            styled(cell["tolerance"]),
-            styled(cell["pattern"]),
-            f"{cell['mean_episode_reward']:.2f}",
-            f"{cell['mean_instructed_minus_baseline']:+.2f}",
-            f"{cell['mean_pe']:.2f}",
-        )
-    for group in data["tolerances"]:
-        table.add_row(
-            styled((group["tolerance"], "bold")),
-            "all",
-            f"{group['mean_episode_reward']:.2f}",
-            f"{group['mean_instructed_minus_baseline']:+.2f}",
-            f"{group['mean_pe']:.2f}",
-        )
+    for row, label in [(c, c["pattern"]) for c in data["cells"]] + [
+        (g, "all") for g in data["tolerances"]
+    ]:
+        first = styled((row["tolerance"], "bold")) if label == "all" else styled(row["tolerance"])
+        values = [
+            first,
+            styled(label) if label != "all" else "all",
+            f"{row['mean_episode_reward']:.2f}",
+            f"{row['mean_instructed_minus_baseline']:+.2f}",
+            f"{row['mean_pe']:.2f}",
+        ]
+        if shielded:
+            values.append(_shield_cell(row))
+        table.add_row(*values)
     console().print(table)
     say(
         "mean episode reward ",
@@ -98,3 +101,23 @@ def _print_table(data: dict[str, Any]) -> None:
         f" over {_n(len(data['tolerances']), 'patient')} × {_n(n_patterns, 'daily pattern')}"
         f" ({data['seconds']:.1f} s)",
     )
+    if shielded:
+        sets = data["episodes_per_cell"] * len(data["cells"]) * data["sets_per_session"]
+        say(
+            "safety shield: ",
+            (f"{data['shield_activations']}", "bold"),
+            f" of {sets} sets changed by the plan's limits",
+            f" ({_rules_text(data['shield_rules'])})" if data["shield_rules"] else "",
+        )
+
+
+def _rules_text(rules: dict[str, int]) -> str:
+    return ", ".join(f"{name} {count}" for name, count in rules.items())
+
+
+def _shield_cell(row: dict[str, Any]) -> str:
+    """Activations, with the most frequent rule."""
+    if not row["shield_activations"]:
+        return "0"
+    top = max(row["shield_rules"].items(), key=lambda kv: kv[1])[0]
+    return f"{row['shield_activations']} ({top})"

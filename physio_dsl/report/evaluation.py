@@ -20,6 +20,7 @@ from ..compile import CompiledModel, compile_model
 from ..errors import PhysioError
 from ..loader.bundle import PlanBundle
 from ..schema import TOLERANCES, ActionSpec, StateSpec
+from ..schema.safety import SHIELD_RULES
 from ..sim.simulate import SimulationResult, cell_indices, simulate_policy
 
 __all__ = [
@@ -31,6 +32,7 @@ __all__ = [
     "group_results",
     "overall_means",
     "plan_model",
+    "shield_counts",
 ]
 
 
@@ -54,6 +56,8 @@ class CellResult(_Averages):
     mean_episode_reward: float
     mean_instructed_minus_baseline: float
     mean_pe: float
+    shield_activations: int = 0
+    shield_rules: dict[str, int] = field(default_factory=dict)
 
 
 @dataclass(frozen=True)
@@ -65,6 +69,8 @@ class GroupResult(_Averages):
     mean_episode_reward: float
     mean_instructed_minus_baseline: float
     mean_pe: float
+    shield_activations: int = 0
+    shield_rules: dict[str, int] = field(default_factory=dict)
 
 
 @dataclass(frozen=True)
@@ -82,6 +88,8 @@ class EvaluationResult:
     cells: list[CellResult] = field(default_factory=list)
     tolerances: list[GroupResult] = field(default_factory=list)
     returns: np.ndarray = field(default_factory=lambda: np.zeros(0), repr=False)
+    shield_activations: int = 0
+    shield_rules: dict[str, int] = field(default_factory=dict)
 
     def to_json(self) -> dict[str, Any]:
         """JSON-ready dict (``physio eval --json``, ``physio run`` summaries)."""
@@ -94,18 +102,33 @@ class EvaluationResult:
             "evaluation_path": self.path,
             "seconds": round(self.seconds, 3),
             "mean_episode_reward": self.mean_episode_reward,
+            "shield_activations": self.shield_activations,
+            "shield_rules": self.shield_rules,
             "tolerances": [g.to_json() for g in self.tolerances],
             "cells": [c.to_json() for c in self.cells],
         }
 
 
+def shield_counts(codes: np.ndarray) -> tuple[int, dict[str, int]]:
+    """(sets the safety shield changed, how many per rule) of an array of rule codes."""
+    counts = np.bincount(codes.reshape(-1), minlength=len(SHIELD_RULES) + 1)
+    rules = {name: int(counts[i + 1]) for i, name in enumerate(SHIELD_RULES) if counts[i + 1]}
+    return int(counts[1:].sum()), rules
+
+
 def _means(sim: SimulationResult, sel: np.ndarray) -> dict[str, Any]:
-    diff = sim.instructed[sel] - sim.baseline[sel]
+    # Sets a safety rule skipped were not played: they have no instruction or exertion.
+    played = sim.instructed[sel] > 0
+    diff = (sim.instructed[sel] - sim.baseline[sel])[played]
+    pe = sim.pe[sel][played]
+    activations, rules = shield_counts(sim.shield[sel])
     return {
         "episodes": int(sel.sum()),
         "mean_episode_reward": float(sim.returns[sel].mean()),
-        "mean_instructed_minus_baseline": float(diff.mean()),
-        "mean_pe": float(sim.pe[sel].mean()),
+        "mean_instructed_minus_baseline": float(diff.mean()) if diff.size else float("nan"),
+        "mean_pe": float(pe.mean()) if pe.size else float("nan"),
+        "shield_activations": activations,
+        "shield_rules": rules,
     }
 
 
@@ -191,6 +214,7 @@ def evaluate_policy(
     seconds = time.perf_counter() - start
     cells = cell_results(sim)
     groups = group_results(sim)
+    activations, rules = shield_counts(sim.shield)
     n_patients = len(model.patient_ids)
     sds = model.cohort.noise_sd if noise_sd is None else np.full(n_patients, noise_sd)
     return EvaluationResult(
@@ -205,4 +229,6 @@ def evaluate_policy(
         cells=cells,
         tolerances=groups,
         returns=returns,
+        shield_activations=activations,
+        shield_rules=rules,
     )

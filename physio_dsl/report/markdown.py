@@ -66,18 +66,56 @@ def _policy_table(summary: dict[str, Any]) -> list[str]:
     return lines
 
 
-def _cell_tables(policy: dict[str, Any]) -> list[str]:
+def _rules(rules: dict[str, int]) -> str:
+    return ", ".join(f"{name} {count}" for name, count in rules.items()) or "-"
+
+
+def _cell_tables(policy: dict[str, Any], limits: bool) -> list[str]:
+    shield_head = " safety shield (sets changed) |" if limits else ""
     lines = [
         f"#### {policy['name']}",
         "",
         "| tolerance | daily pattern | mean episode reward | instructed − baseline reps "
-        "| mean PE |",
-        "|---|---|---|---|---|",
+        "| mean PE |" + shield_head,
+        "|---|---|---|---|---|" + ("---|" if limits else ""),
     ]
     for c in policy["cells"]:
+        shield = f" {c['shield_activations']} ({_rules(c['shield_rules'])}) |" if limits else ""
         lines.append(
             f"| {c['tolerance']} | {c['pattern']} | {_f(c['mean_episode_reward'])} | "
-            f"{_f(c['mean_instructed_minus_baseline'])} | {_f(c['mean_pe'])} |"
+            f"{_f(c['mean_instructed_minus_baseline'])} | {_f(c['mean_pe'])} |" + shield
+        )
+    return [*lines, ""]
+
+
+def _safety_section(summary: dict[str, Any]) -> list[str]:
+    """The plan's limits and how often each policy met them."""
+    limits = summary["plan"].get("safety")
+    if limits is None:
+        return [
+            "## Safety limits",
+            "",
+            "This plan declares no safety limits (`safety:`): every instruction is the "
+            "policy's own.",
+            "",
+        ]
+    declared = ", ".join(f"`{k}: {v}`" for k, v in limits.items())
+    sets = summary["episodes_per_cell"] * summary["plan"]["n_sets"]
+    lines = [
+        "## Safety limits",
+        "",
+        f"The plan's limits ({declared}) are applied to every instruction, whichever policy "
+        "chose it; a set they changed is logged with `requested_reps` and the `shield` rule.",
+        "",
+        "| policy | sets changed | of sets | by rule |",
+        "|---|---|---|---|",
+    ]
+    for p in summary["policies"]:
+        total = sets * len(p["cells"])
+        share = p["shield_activations"] / total if total else 0.0
+        lines.append(
+            f"| {p['name']} | {p['shield_activations']} | {share:.1%} | "
+            f"{_rules(p['shield_rules'])} |"
         )
     return [*lines, ""]
 
@@ -360,7 +398,12 @@ def report_markdown(summary: dict[str, Any]) -> str:
         "Instructed − baseline: positive means the robot asked for more reps than the patient",
         "could do that day (over-exertion); negative means it held back.",
         "",
-        *(line for p in summary["policies"] for line in _cell_tables(p)),
+        *(
+            line
+            for p in summary["policies"]
+            for line in _cell_tables(p, summary["plan"].get("safety") is not None)
+        ),
+        *_safety_section(summary),
         "## Figures",
         "",
         "For each policy and pattern: instructed (solid) and baseline (dashed) reps per set,",

@@ -157,6 +157,9 @@ def evaluate_plan(
             "n_sets": plan.n_sets,
             "goal_reps": goal,
             "feedback": plan.feedback,
+            "safety": None
+            if plan.safety is None
+            else plan.safety.model_dump(mode="json", exclude_none=True),
         },
         "seed": run_seed,
         "episodes_per_cell": n_episodes,
