@@ -292,7 +292,7 @@ def test_browser_session_completes_all_sets(browser: WebDriver, tmp_path: Path) 
                 assert text(browser, "utterance") not in ("", "–")
                 assert text(browser, "caption") not in ("", "–")
                 assert text(browser, "robot-action").startswith("instruct-")
-                typed[k] = max(instructed - (k % 2), 0)
+                typed[k] = max(instructed - (k % 4 == 2), 0)  # now and then one short
                 enter(browser, "reps-input", str(typed[k]))
             wait(
                 browser,

@@ -11,6 +11,7 @@
     paused: false,
     nSets: 0,
     history: new Map(), // set -> {set, instructed_reps, achieved_reps, pe_score, shield}
+    asked: new Set(), // sets whose PE was asked (and heard) on this page
     reconnectDelay: 500,
     failures: 0,
     simulate: false,
@@ -150,7 +151,9 @@
   const handlers = {
     hello(m) {
       state.nSets = m.n_sets || 0;
-      const bits = [m.plan, m.patient, m.pattern, m.policy].filter(Boolean);
+      const plan = String(m.plan || "").split("/").pop();
+      const bits = [plan, m.patient, m.pattern, m.policy].filter(Boolean);
+      $("session-info").title = `plan ${m.plan}`;
       let info = bits.join(" · ");
       if (m.session) info += ` — session ${m.session}`;
       if (m.resumed) info += " (resumed)";
@@ -199,6 +202,7 @@
 
     question(m) {
       setState("question");
+      state.asked.add(m.set);
       $("question").hidden = false;
       $("question").dataset.set = String(m.set);
       $("question").dataset.attempt = String(m.attempt || 1);
@@ -210,7 +214,7 @@
     feedback(m) {
       state.history.set(m.set, m);
       let line = `Set ${m.set}: ${m.achieved_reps} of ${m.instructed_reps} reps`;
-      if (m.pe_score !== null && m.pe_score !== undefined) line += `, PE ${m.pe_score}`;
+      if (state.asked.has(m.set)) line += `, PE ${m.pe_score} (heard)`;
       if (m.reward !== null && m.reward !== undefined) line += `, reward ${fmt(m.reward)}`;
       if (m.utterance) line += ` — “${m.utterance}”`;
       text("feedback", line);
@@ -378,24 +382,27 @@
     el("text", { x: 2, y: H - 8, class: "axis" }, svg).textContent = "set";
 
     const bw = Math.max(2, slot * 0.36);
-    const pePoints = [];
+    const heard = [];
+    const logged = [];
     rows.forEach((r) => {
       const x0 = pad.l + (r.set - 1) * slot + slot / 2;
       const g = el("g", { class: "set", "data-set": r.set }, svg);
+      const hasPe = r.pe_score !== null && r.pe_score !== undefined;
       el("title", {}, g).textContent =
         `Set ${r.set}: instructed ${r.instructed_reps}, achieved ${r.achieved_reps}` +
-        (r.pe_score !== null && r.pe_score !== undefined ? `, PE ${r.pe_score}` : "") +
+        (hasPe ? `, PE ${r.pe_score}${state.asked.has(r.set) ? " (heard)" : ""}` : "") +
         (r.shield ? `, limit ${r.shield}` : "");
       const ins = r.instructed_reps || 0;
       const ach = r.achieved_reps || 0;
       el("rect", { x: x0 - bw, y: y(ins), width: bw, height: y(0) - y(ins), class: "bar instructed" + (r.shield ? " shielded" : "") }, g);
       el("rect", { x: x0, y: y(ach), width: bw, height: y(0) - y(ach), class: "bar achieved" }, g);
-      if (r.pe_score !== null && r.pe_score !== undefined && r.pe_score > 0) pePoints.push([x0, yPe(r.pe_score)]);
+      if (hasPe && ins > 0) (state.asked.has(r.set) ? heard : logged).push([x0, yPe(r.pe_score)]);
     });
-    if (pePoints.length > 1) {
-      el("polyline", { points: pePoints.map((p) => p.join(",")).join(" "), class: "pe-line" }, svg);
+    if (heard.length > 1) {
+      el("polyline", { points: heard.map((p) => p.join(",")).join(" "), class: "pe-line" }, svg);
     }
-    pePoints.forEach(([px, py]) => el("circle", { cx: px, cy: py, r: 3.5, class: "pe-dot" }, svg));
+    logged.forEach(([px, py]) => el("circle", { cx: px, cy: py, r: 2.5, class: "pe-dot logged" }, svg));
+    heard.forEach(([px, py]) => el("circle", { cx: px, cy: py, r: 4, class: "pe-dot" }, svg));
     for (let k = 1; k <= n; k++) {
       if (n > 24 && k % 2 === 0) continue;
       el("text", { x: pad.l + (k - 1) * slot + slot / 2, y: H - 8, class: "axis", "text-anchor": "middle" }, svg).textContent = k;
@@ -410,7 +417,8 @@
     body.replaceChildren();
     rows.forEach((r) => {
       const tr = document.createElement("tr");
-      [r.set, r.instructed_reps, r.achieved_reps, r.pe_score ?? "–", r.shield || ""].forEach((v) => {
+      const pe = (r.pe_score ?? "–") + (state.asked.has(r.set) ? " (heard)" : "");
+      [r.set, r.instructed_reps, r.achieved_reps, pe, r.shield || ""].forEach((v) => {
         const td = document.createElement("td");
         td.textContent = String(v);
         tr.appendChild(td);
