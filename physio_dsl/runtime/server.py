@@ -182,6 +182,15 @@ def run_server(session: LiveSession, port: int, say: Callable[[str], None] = pri
     address through ``say``), then serve until done."""
     import sys
 
+    from ..errors import PhysioError
+
+    try:
+        import websockets  # noqa: F401
+    except ImportError:
+        raise PhysioError(
+            "physio serve --port needs websockets: pip install 'physio-dsl[serve]' (or use --stdio)"
+        ) from None
+
     def ready(bound: int, token: str) -> None:
         sys.stdout.write(_text(listening_message(bound, token)) + "\n")
         sys.stdout.flush()
@@ -197,6 +206,4 @@ def run_server(session: LiveSession, port: int, say: Callable[[str], None] = pri
     try:
         asyncio.run(main())
     except OSError as exc:
-        from ..errors import PhysioError
-
         raise PhysioError(f"cannot listen on {HOST}:{port}: {exc.strerror or exc}") from None
