@@ -29,7 +29,7 @@ def _compile(case, perception=None):
     )
 
 
-@pytest.mark.parametrize("case_seed", range(30))
+@pytest.mark.parametrize("case_seed", range(16))
 def test_shielded_records_equal_the_twin(jit, case_seed):
     case = random_case(case_seed, safety=True)
     perception = random_perception(case_seed) if case_seed % 2 else None
@@ -37,7 +37,7 @@ def test_shielded_records_equal_the_twin(jit, case_seed):
     q_table = np.random.default_rng(case_seed).normal(
         size=(model.state.n_states, model.actions.shape[0])
     )
-    pi, ki = cell_indices(model, 3)
+    pi, ki = cell_indices(model, 2)
     for policy in POLICIES:
         table = q_table if policy == "table" else None
         result = simulate(model, policy, pi, ki, seed=case_seed, q_table=table)

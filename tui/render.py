@@ -173,12 +173,25 @@ def robot_text(runner: SessionRunner, width: int, height: int, frame: int) -> Te
     action = [Text(ins.action_string, style="bold")]
     if ins.source == "wizard":
         action[0].append(" (wizard)", style="dim")
+    limits = []
+    if ins.shield is not None:
+        # The policy asked for something else: say what, and which limit changed it.
+        what = "skipped" if ins.skipped else f"{ins.instructed_reps}"
+        limits = [
+            (
+                1,
+                _labelled(
+                    "Limit ", f"asked {ins.requested_reps} → {what} ({ins.shield})", width, "yellow"
+                ),
+            )
+        ]
     return _fit(
         [
             (0, _labelled("Says ", f"“{ins.spoken}”", width, "bold")),
             *picture,
             (3, _labelled("Arm  ", ins.demonstration, width)),
             (1, action),
+            *limits,
         ],
         height,
     )

@@ -93,3 +93,17 @@ async def test_tui_wizard_asks_before_crossing_a_limit(tmp_path):
         assert not isinstance(app.screen, WizardScreen)
         out = runner.sets[-1].outcome
         assert (out.instructed_reps, out.shield) == (14, "confirmed_override")
+
+
+async def test_robot_panel_says_when_a_limit_changed_the_instruction(tmp_path):
+    app = make_app(
+        PLAN, "low_performer", "linear", "heuristic", 1, animate=False, export_dir=tmp_path
+    )
+    async with app.run_test(size=(100, 40)) as pilot:
+        runner = app.runner
+        runner.step_live(counted=2, pe=None, answer=None, override=2)  # 2 reps, all done
+        app.redraw()
+        await pilot.pause()
+        ins = runner.instruction  # the heuristic asks the goal again: 8, but 2 + 25% is 2
+        assert (ins.requested_reps, ins.instructed_reps, ins.shield) == (8, 2, "max_increase")
+        assert "Limit asked 8 → 2 (max_increase)" in screen_text(app)
