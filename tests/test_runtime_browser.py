@@ -35,6 +35,7 @@ PATTERN = ROOT / "patients" / "patterns" / "linear.yaml"
 N_SETS = 18
 WAIT = 20  # seconds for any one thing to appear on the page
 SERVER_START = 90  # seconds for the server to print its listening line (first compile)
+FIRST = 60  # seconds for the first instruction or a whole simulated session (may compile)
 
 CHROMIUM = next(
     (p for p in (shutil.which("chromium"), "/usr/bin/chromium") if p and Path(p).exists()),
@@ -60,6 +61,7 @@ from selenium import webdriver  # noqa: E402
 from selenium.webdriver.chrome.options import Options  # noqa: E402
 from selenium.webdriver.chrome.service import Service  # noqa: E402
 from selenium.webdriver.common.by import By  # noqa: E402
+from selenium.webdriver.common.keys import Keys  # noqa: E402
 from selenium.webdriver.remote.webdriver import WebDriver  # noqa: E402
 from selenium.webdriver.remote.webelement import WebElement  # noqa: E402
 from selenium.webdriver.support.ui import WebDriverWait  # noqa: E402
@@ -187,14 +189,35 @@ def wait(
     )
 
 
-def enter(driver: WebDriver, field: str, value: str) -> None:
-    """Type ``value`` in the field and press its form's Send button."""
+def enter(driver: WebDriver, field: str, value: str, press_enter: bool = False) -> None:
+    """Type ``value`` in the field, then press Enter or click its form's Send button."""
     box = by_id(driver, field)
     box.clear()
+    if press_enter:
+        box.send_keys(value + Keys.ENTER)
+        return
     box.send_keys(value)
     box.find_element(By.XPATH, "./ancestor::form").find_element(
         By.CSS_SELECTOR, "button[type=submit]"
     ).click()
+
+
+# Where the page is, in one round trip: the set shown, the question (set, attempt) if one is
+# shown, whether the summary is shown, and how many errors have been shown.
+WHERE = """
+const q = document.getElementById("question");
+return [
+  Number(document.getElementById("instruction").dataset.set || 0),
+  q.hidden ? null : [Number(q.dataset.set || 0), Number(q.dataset.attempt || 0)],
+  !document.getElementById("summary").hidden,
+  Number(document.getElementById("errors").dataset.count || 0),
+];
+"""
+
+
+def where(driver: WebDriver) -> tuple[int, tuple[int, int] | None, bool, int]:
+    k, q, done, errors = driver.execute_script(WHERE)
+    return int(k), (None if q is None else (int(q[0]), int(q[1]))), bool(done), int(errors)
 
 
 def shown_set(driver: WebDriver) -> int:
@@ -219,7 +242,7 @@ def ended(driver: WebDriver) -> bool:
 
 def open_page(driver: WebDriver, url: str) -> None:
     driver.get(url)
-    wait(driver, "the first instruction", lambda d: shown_set(d) >= 1)
+    wait(driver, "the first instruction", lambda d: shown_set(d) >= 1, timeout=FIRST)
     assert not by_id(driver, "errors").is_displayed(), text(driver, "errors")
 
 
@@ -267,10 +290,9 @@ def test_browser_session_completes_all_sets(browser: WebDriver, tmp_path: Path) 
         answered: set[tuple[int, int]] = set()
         off_topic_asked_again = False
         for _ in range(10 * N_SETS):  # bounded: each turn waits for the page to move on
-            if ended(browser):
+            k, q, done, _errors = where(browser)
+            if done:
                 break
-            k = shown_set(browser)
-            q = question_key(browser)
             if q is not None and q not in answered:
                 answered.add(q)
                 set_no, attempt = q
@@ -293,15 +315,12 @@ def test_browser_session_completes_all_sets(browser: WebDriver, tmp_path: Path) 
                 assert text(browser, "caption") not in ("", "–")
                 assert text(browser, "robot-action").startswith("instruct-")
                 typed[k] = max(instructed - (k % 4 == 2), 0)  # now and then one short
-                enter(browser, "reps-input", str(typed[k]))
+                enter(browser, "reps-input", str(typed[k]), press_enter=k % 2 == 0)
             wait(
                 browser,
                 f"the page to move on from set {k}",
                 lambda d, k=k, q=q: (
-                    ended(d)
-                    or shown_set(d) != k
-                    or (question_key(d) is not None and question_key(d) != q)
-                    or error_count(d) > 0
+                    (now := where(d))[2] or now[0] != k or now[1] not in (None, q) or now[3] > 0
                 ),
             )
             assert error_count(browser) == 0, text(browser, "errors")
@@ -406,7 +425,7 @@ def test_simulated_session_shows_every_set_and_the_summary(
     log_dir = tmp_path / "log"
     with serve(log_dir, "--simulate") as url:
         browser.get(url)
-        wait(browser, "the end summary", ended)
+        wait(browser, "the end summary", ended, timeout=FIRST)
         assert text(browser, "summary-sets") == str(N_SETS)
         assert by_id(browser, "chart").get_attribute("data-sets") == str(N_SETS)
         assert "simulated" in text(browser, "session-info")
