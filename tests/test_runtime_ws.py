@@ -201,3 +201,32 @@ def test_port_mode_prints_the_listening_line_first(tmp_path: Path) -> None:
         if proc.poll() is None:
             proc.kill()
             proc.wait(timeout=TIMEOUT)
+
+
+def test_a_log_that_cannot_be_written_stops_the_server_with_its_error(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    from physio_dsl.runtime.journal import Journal, JournalError
+
+    session = open_live_session(PLAN, "average_performer", "linear", "heuristic", tmp_path / "l")
+
+    def full_disk(self: Journal, record: Any) -> None:
+        raise JournalError(f"cannot write {self.log_path}: No space left on device")
+
+    monkeypatch.setattr(Journal, "append", full_disk)
+
+    async def scenario() -> str:
+        ready: asyncio.Future[tuple[int, str]] = asyncio.get_running_loop().create_future()
+        task = asyncio.create_task(
+            serve_session(session, 0, ready=lambda p, t: ready.set_result((p, t)))
+        )
+        port, token = await asyncio.wait_for(ready, WAIT)
+        async with connect(f"ws://127.0.0.1:{port}/ws?token={token}", open_timeout=WAIT) as ws:
+            await ws.send('{"type": "start"}')
+            await _until(ws, "instruction")
+            await ws.send('{"type": "observation", "reps": 9}')
+            with pytest.raises(JournalError, match="No space left"):
+                await asyncio.wait_for(task, WAIT)
+            return "stopped"
+
+    assert asyncio.run(scenario()) == "stopped"

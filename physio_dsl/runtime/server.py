@@ -30,6 +30,7 @@ from pathlib import Path
 from typing import Any
 from urllib.parse import parse_qs, urlsplit
 
+from ..errors import PhysioError
 from .protocol import MAX_MESSAGE_BYTES, Error, Listening
 from .session import LiveSession
 
@@ -75,6 +76,7 @@ async def serve_session(
 
     token = token or secrets.token_urlsafe(24)
     clients: set[ServerConnection] = set()
+    failure: list[PhysioError] = []
     lock = asyncio.Lock()
     finished = stop or asyncio.Event()
 
@@ -140,6 +142,9 @@ async def serve_session(
                         await send(other, others)
         except ConnectionClosed:
             pass
+        except PhysioError as exc:  # the log cannot be written: the session cannot go on
+            failure.append(exc)
+            finished.set()
         finally:
             clients.discard(client)
             if session.ended and not clients:
@@ -160,6 +165,8 @@ async def serve_session(
         await finished.wait()
         for client in list(clients):
             await client.close(1001, "the session server is stopping")
+    if failure:
+        raise failure[0]
 
 
 def _binary_error(frame: bytes) -> dict[str, Any]:
@@ -181,8 +188,6 @@ def run_server(session: LiveSession, port: int, say: Callable[[str], None] = pri
     """``physio serve --port N``: print the ``listening`` line on stdout (and the page's
     address through ``say``), then serve until done."""
     import sys
-
-    from ..errors import PhysioError
 
     try:
         import websockets  # noqa: F401
