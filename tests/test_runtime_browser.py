@@ -391,6 +391,13 @@ def test_bad_entry_shows_the_server_error_and_the_session_goes_on(
         wait(browser, "the second error", lambda d: error_count(d) >= 2)
         assert shown_set(browser) == 1
 
+        # A missing IMU recording: the server names the file; still set 1.
+        by_id(browser, "imu").find_element(By.TAG_NAME, "summary").click()
+        enter(browser, "imu-path", str(tmp_path / "no-such-recording"))
+        wait(browser, "the IMU error", lambda d: error_count(d) >= 3)
+        assert "no-such-recording" in text(browser, "error-text")
+        assert shown_set(browser) == 1
+
         # Pause and resume through the button: the server's state message flips it.
         by_id(browser, "pause-btn").click()
         wait(browser, "paused", lambda d: text(d, "pause-btn") == "Resume")

@@ -98,6 +98,15 @@
     if (send({ type: "observation", reps: asInteger(raw) })) $("reps-input").value = "";
   });
 
+  onSubmit("imu-form", () => {
+    const raw = $("imu-path").value.trim();
+    if (!raw) {
+      showError("IMU recording: type the path of an x-IMU3 recording on the server's machine.");
+      return;
+    }
+    send({ type: "observation", imu: raw });
+  });
+
   onSubmit("answer-form", () => {
     const raw = $("answer-text").value;
     if (!raw.trim()) {
@@ -324,7 +333,8 @@
     const disable = (ids, off) => ids.forEach((id) => {
       $(id).disabled = off;
     });
-    disable(["reps-input", "reps-send", "override-reps", "override-confirm", "override-send"],
+    disable(["reps-input", "reps-send", "imu-path", "imu-send", "override-reps", "override-confirm",
+      "override-send"],
       !(entry && phase === "instruction"));
     disable(["answer-text", "answer-send", "pe-input", "pe-send"], !(entry && phase === "question"));
     disable(["pause-btn"], !live);
