@@ -165,3 +165,21 @@ def test_a_log_without_its_header_is_refused(tmp_path: Path) -> None:
     (log / "session.jsonl").write_text("{}\n")
     with pytest.raises(PhysioError, match="not a session folder"):
         _open(log)
+
+
+@pytest.mark.parametrize("policy", ["random", "belief"])
+def test_a_resumed_session_of_a_stateful_policy_goes_on_as_it_would_have(
+    tmp_path: Path, policy: str
+) -> None:
+    """Random (its RNG) and belief (its posterior) policies: after a resume the rest of the
+    session, and so the whole log, is what an uninterrupted run gives."""
+
+    def start(log: Path):  # type: ignore[no-untyped-def]
+        return open_live_session(PLAN, "low_performer", "drastic_decline", policy, log, 3)
+
+    whole = tmp_path / "whole"
+    drive(start(whole))
+    cut = tmp_path / "cut"
+    drive(start(cut), until_set=6)
+    drive(start(cut))
+    assert (cut / "session.jsonl").read_bytes() == (whole / "session.jsonl").read_bytes()
