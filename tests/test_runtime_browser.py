@@ -69,13 +69,11 @@ from selenium.webdriver.support.ui import WebDriverWait  # noqa: E402
 # -- the server ---------------------------------------------------------------------------
 
 
-def plan_with_max_reps(folder: Path, max_reps: int = 12) -> Path:
-    """The shipped plan, with ``safety: {max_reps: ...}`` when it declares no safety limits
-    (written next to links to the shipped patients and policies it names relatively)."""
+def plan_with_max_reps(folder: Path, max_reps: int) -> Path:
+    """The shipped plan with its ``safety.max_reps`` set to ``max_reps`` (written next to
+    links to the shipped patients and policies it names relatively)."""
     data = yaml.safe_load(PLAN.read_text())
-    if "safety" in data:
-        return PLAN
-    data["safety"] = {"max_reps": max_reps}
+    data["safety"] = {**(data.get("safety") or {}), "max_reps": max_reps}
     for name in ("patients", "policies", "schemas"):
         (folder / name).symlink_to(ROOT / name, target_is_directory=True)
     (folder / "plans").mkdir()
@@ -340,12 +338,19 @@ def test_browser_session_completes_all_sets(browser: WebDriver, tmp_path: Path) 
 
 
 def test_override_outside_limits_needs_confirmation(browser: WebDriver, tmp_path: Path) -> None:
-    """An override above max_reps is refused with an error until the confirm box is ticked."""
-    with serve(tmp_path / "log", plan=plan_with_max_reps(tmp_path)) as url:
+    """With max_reps 5 below the plan's goal of 7, the page shows the shield's change (the
+    policy asked 7, the rule); an override above max_reps is refused with an error until the
+    confirm box is ticked; stop asks first, then ends the session."""
+    with serve(tmp_path / "log", plan=plan_with_max_reps(tmp_path, 5)) as url:
         open_page(browser, url)
-        limits = text(browser, "limits")  # "1–12 reps"
+        limits = text(browser, "limits")  # "1–5 reps"
         high = int(limits.split("–")[1].split()[0])
-        assert high < 98, f"the plan declares no max_reps below the override's 100: {limits}"
+        assert high == 5, limits
+        assert text(browser, "instructed-reps") == "5"
+        assert by_id(browser, "shield-note").is_displayed()
+        assert int(text(browser, "requested-reps")) > 5
+        assert text(browser, "shield-rule") == "max_reps"
+        assert text(browser, "shield-note").endswith("changed it to 5.")
         unnamed = browser.execute_script(UNNAMED_CONTROLS)
         assert unnamed == [], f"controls without an accessible label: {unnamed}"
         before = error_count(browser)
@@ -363,6 +368,8 @@ def test_override_outside_limits_needs_confirmation(browser: WebDriver, tmp_path
             lambda d: text(d, "instructed-reps") == str(high + 3),
         )
         assert "override" in text(browser, "source")
+        assert text(browser, "shield-rule") == "confirmed_override"
+        assert text(browser, "shield-note").startswith("The operator asked for")
         assert not by_id(browser, "override-confirm").is_selected()  # one override, one confirm
         assert not by_id(browser, "errors").is_displayed()
 

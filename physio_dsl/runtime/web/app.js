@@ -193,6 +193,12 @@
       $("shield-note").hidden = !shielded;
       text("requested-reps", m.requested_reps);
       text("shield-rule", m.shield);
+      const confirmed = m.shield === "confirmed_override";
+      $("shield-who").textContent = m.source === "override" ? "The operator" : "The policy";
+      $("shield-pre").textContent = confirmed
+        ? "outside the safety limits, confirmed: logged as"
+        : "the safety limit";
+      $("shield-post").textContent = confirmed ? "." : `changed it to ${m.instructed_reps}.`;
       const lim = m.limits || {};
       const lo = lim.min_reps ?? "–";
       const hi = lim.max_reps ?? "–";
