@@ -289,15 +289,14 @@ class LiveSession:
             answer: str | None = text
         else:
             pe, answer = message.pe, None
-        self._observed = None
         return self._play_live(observed, pe, answer)
 
     # -- playing sets --------------------------------------------------------------------
 
     def _play_live(self, obs: _Observed, pe: float | None, answer: str | None) -> list[Message]:
         r = self.runner
-        self._override = None
         record = _step_live(r, obs.counted, pe, answer, obs.override, obs.confirmed)
+        self._override = self._observed = None  # only once the set is done
         self._log_set(
             record,
             counted_by=obs.counted_by,
