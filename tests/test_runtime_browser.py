@@ -69,11 +69,11 @@ from selenium.webdriver.support.ui import WebDriverWait  # noqa: E402
 # -- the server ---------------------------------------------------------------------------
 
 
-def plan_with_max_reps(folder: Path, max_reps: int) -> Path:
-    """The shipped plan with its ``safety.max_reps`` set to ``max_reps`` (written next to
-    links to the shipped patients and policies it names relatively)."""
+def plan_with_safety(folder: Path, **limits: object) -> Path:
+    """The shipped plan with these ``safety`` limits set (written next to links to the
+    shipped patients and policies it names relatively)."""
     data = yaml.safe_load(PLAN.read_text())
-    data["safety"] = {**(data.get("safety") or {}), "max_reps": max_reps}
+    data["safety"] = {**(data.get("safety") or {}), **limits}
     for name in ("patients", "policies", "schemas"):
         (folder / name).symlink_to(ROOT / name, target_is_directory=True)
     (folder / "plans").mkdir()
@@ -340,8 +340,10 @@ def test_browser_session_completes_all_sets(browser: WebDriver, tmp_path: Path) 
 def test_override_outside_limits_needs_confirmation(browser: WebDriver, tmp_path: Path) -> None:
     """With max_reps 5 below the plan's goal of 7, the page shows the shield's change (the
     policy asked 7, the rule); an override above max_reps is refused with an error until the
-    confirm box is ticked; stop asks first, then ends the session."""
-    with serve(tmp_path / "log", plan=plan_with_max_reps(tmp_path, 5)) as url:
+    confirm box is ticked; a PE of 8 (stop_if_pe_at_least 6) shows the rest; stop asks
+    first, then ends the session."""
+    plan = plan_with_safety(tmp_path, max_reps=5, stop_if_pe_at_least=6, rest_seconds=30)
+    with serve(tmp_path / "log", plan=plan) as url:
         open_page(browser, url)
         limits = text(browser, "limits")  # "1–5 reps"
         high = int(limits.split("–")[1].split()[0])
@@ -372,6 +374,19 @@ def test_override_outside_limits_needs_confirmation(browser: WebDriver, tmp_path
         assert text(browser, "shield-note").startswith("The operator asked for")
         assert not by_id(browser, "override-confirm").is_selected()  # one override, one confirm
         assert not by_id(browser, "errors").is_displayed()
+
+        # Three sets, then a hard answer: the rule asks for a rest before set 4.
+        for k in (1, 2, 3):
+            enter(browser, "reps-input", "5")
+            if k < 3:
+                wait(browser, f"set {k + 1}", lambda d, k=k: shown_set(d) == k + 1)
+        wait(browser, "the question", lambda d: question_key(d) == (3, 1))
+        enter(browser, "pe-input", "8")
+        wait(browser, "set 4", lambda d: shown_set(d) == 4)
+        assert by_id(browser, "notice").is_displayed()
+        rest = text(browser, "notice")
+        assert "stop_if_pe_at_least" in rest and "before set 4" in rest, rest
+        assert "s left" in rest, rest
 
         # Stop: asks first, then ends the session with a summary.
         by_id(browser, "stop-btn").click()
