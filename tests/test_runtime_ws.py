@@ -230,3 +230,29 @@ def test_a_log_that_cannot_be_written_stops_the_server_with_its_error(
             return "stopped"
 
     assert asyncio.run(scenario()) == "stopped"
+
+
+def test_a_simulated_session_over_the_websocket(tmp_path: Path) -> None:
+    session = open_live_session(
+        PLAN, "average_performer", "linear", "heuristic", tmp_path / "log", simulate=True
+    )
+
+    async def scenario() -> list[dict[str, Any]]:
+        ready: asyncio.Future[tuple[int, str]] = asyncio.get_running_loop().create_future()
+        task = asyncio.create_task(
+            serve_session(session, 0, ready=lambda p, t: ready.set_result((p, t)))
+        )
+        port, token = await asyncio.wait_for(ready, WAIT)
+        async with connect(f"ws://127.0.0.1:{port}/ws?token={token}", open_timeout=WAIT) as ws:
+            assert (await _recv(ws))["simulate"] is True
+            await ws.send('{"type": "observation", "reps": 3}')
+            refused = await _recv(ws)
+            assert refused["type"] == "error" and "not started" in refused["error"]
+            await ws.send('{"type": "start"}')
+            seen = await _until(ws, "end")
+        await asyncio.wait_for(task, WAIT)
+        return seen
+
+    seen = asyncio.run(scenario())
+    assert [m["set"] for m in seen if m["type"] == "feedback"] == list(range(1, 19))
+    assert len((tmp_path / "log" / "session.jsonl").read_text().splitlines()) == 18
