@@ -76,7 +76,10 @@ class Journal:
         line = json.dumps(record, separators=(",", ":"), allow_nan=False) + "\n"
         try:
             if self._fh is None:
+                new = not self.log_path.exists()
                 self._fh = open(self.log_path, "ab")  # noqa: SIM115 - kept open between sets
+                if new:  # the file's name must survive a power cut too
+                    _fsync_folder(self.folder)
             self._fh.write(line.encode("utf-8"))
             self._fh.flush()
             os.fsync(self._fh.fileno())
