@@ -64,6 +64,12 @@ class Observation(_Message):
     an x-IMU3 recording of the set (an ``Inertial.csv`` file or a logged-data folder, on
     the server's machine) for the perception package to count. Exactly one of the two."""
 
+    model_config = ConfigDict(
+        extra="forbid",
+        frozen=True,
+        json_schema_extra={"oneOf": [{"required": ["reps"]}, {"required": ["imu"]}]},
+    )
+
     type: Literal["observation"]
     reps: Reps | None = Field(None, description="Repetitions counted (0-200).")
     imu: str | None = Field(
@@ -80,6 +86,12 @@ class Observation(_Message):
 class Answer(_Message):
     """The patient's answer to the ``question``: what they said (scored on Borg CR10 by
     the exertion interpreter; an off-topic answer is asked again), or a score. Exactly one."""
+
+    model_config = ConfigDict(
+        extra="forbid",
+        frozen=True,
+        json_schema_extra={"oneOf": [{"required": ["text"]}, {"required": ["pe"]}]},
+    )
 
     type: Literal["answer"]
     text: str | None = Field(None, max_length=2000, description="What the patient said.")
