@@ -12,7 +12,7 @@
     nSets: 0,
     history: new Map(), // set -> {set, instructed_reps, achieved_reps, pe_score, shield}
     asked: new Set(), // sets whose PE was asked (and heard) on this page
-    reconnectDelay: 500,
+    reconnectDelay: 250,
     failures: 0,
     simulate: false,
     focus: null,
@@ -317,7 +317,7 @@
     // A joining client gets `hello`, then (once the session has started) what is waiting.
     // A `hello` with nothing after it is a session not started yet: this page starts it.
     clearTimeout(state.startTimer);
-    if (m.type === "hello") state.startTimer = setTimeout(autoStart, 300);
+    if (m.type === "hello") state.startTimer = setTimeout(autoStart, 200);
     const h = handlers[m.type];
     if (h) {
       if (m.type !== "error") clearErrorOnProgress(m.type);
@@ -458,7 +458,7 @@
     state.ws = ws;
     connection("connecting", "");
     ws.addEventListener("open", () => {
-      state.reconnectDelay = 500;
+      state.reconnectDelay = 250;
       state.failures = 0;
       connection(state.paused ? "paused" : "connected", state.paused ? "paused" : "ok");
       if (document.body.dataset.state === "connecting") setState("connected");
