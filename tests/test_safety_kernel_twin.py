@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 from physio_dsl.compile import compile_model
+from physio_dsl.schema import paper_reward
 from physio_dsl.schema.safety import SHIELD_RULES
 from physio_dsl.sim.session import SessionCore
 from physio_dsl.sim.simulate import cell_indices, simulate
@@ -15,6 +16,13 @@ from .randomized import random_case, random_perception
 
 POLICIES = ["fixed", "random", "heuristic", "oracle", "table"]
 RULES = [None, *SHIELD_RULES]
+
+
+def _case(seed: int) -> dict:
+    # The shield does not depend on the reward: one reward keeps this to one kernel compile.
+    case = random_case(seed, safety=True)
+    case["reward"] = paper_reward()
+    return case
 
 
 def _compile(case, perception=None):
@@ -29,9 +37,9 @@ def _compile(case, perception=None):
     )
 
 
-@pytest.mark.parametrize("case_seed", range(16))
+@pytest.mark.parametrize("case_seed", range(24))
 def test_shielded_records_equal_the_twin(jit, case_seed):
-    case = random_case(case_seed, safety=True)
+    case = _case(case_seed)
     perception = random_perception(case_seed) if case_seed % 2 else None
     model = _compile(case, perception)
     q_table = np.random.default_rng(case_seed).normal(
@@ -68,7 +76,7 @@ def test_shielded_records_equal_the_twin(jit, case_seed):
 
 @pytest.mark.parametrize("case_seed", range(6))
 def test_session_core_shields_like_the_batch_kernel(jit, case_seed):
-    case = random_case(200 + case_seed, safety=True)
+    case = _case(200 + case_seed)
     model = _compile(case)
     pi, ki = cell_indices(model, 2)
     for policy in ("fixed", "random", "heuristic", "oracle"):

@@ -149,19 +149,20 @@ def shield(safety, session, s: int, requested: int, log) -> tuple[int, int]:
 
     ``log`` holds the earlier sets; the rules apply in the order the plan schema
     documents, and the rule logged is the last that changed the number. Every read is
-    unconditional (set 0 reads row 0 and masks it).
+    unconditional (set 0 reads row 0 and masks it): see :func:`carry_guard`.
     """
     last = max(s - 1, 0)
-    first = s == 0
+    later = 1 if s > 0 else 0
     guard = log.guard
     row = (
-        0 if first else guard[last, G_HIGH],
-        0 if first else guard[last, G_ENDED],
-        0 if first else guard[last, G_PREV],
-        1 if first else guard[last, G_PREV_GOAL],
-        0 if first else guard[last, G_STREAK],
+        guard[last, G_HIGH] * later,
+        guard[last, G_ENDED] * later,
+        guard[last, G_PREV] * later,
+        guard[last, G_PREV_GOAL] * later + (1 - later),
+        guard[last, G_STREAK] * later,
     )
-    same_block = (not first) & (session.block[last] == session.block[s])
+    same_block = (later == 1) & (session.block[last] == session.block[s])
+    heard = log.reported[last]
     return shield_rules(
         safety,
         s,
@@ -169,7 +170,7 @@ def shield(safety, session, s: int, requested: int, log) -> tuple[int, int]:
         session.goal[s],
         same_block,
         row,
-        np.nan if first else log.reported[last],
+        heard if later == 1 else np.nan,
         log.observed[last],
         session.goal[last],
     )
@@ -178,21 +179,25 @@ def shield(safety, session, s: int, requested: int, log) -> tuple[int, int]:
 @njit(cache=True, inline="always", error_model="numpy")
 def carry_guard(safety, session, s: int, log) -> None:
     """Write set ``s``'s guard row from set s-1's and what set ``s`` gave (after it is played)."""
+    # Every array is read unconditionally, then masked: a read inside a branch (even a
+    # conditional expression) costs the hot loop reference counting (5x slower).
     last = max(s - 1, 0)
-    first = s == 0
+    later = 1 if s > 0 else 0
     g = log.guard
     heard = log.reported[s]
     instructed = log.instructed[s]
+    counted = log.observed[s]
+    goal = session.goal[s]
+    same_block = (later == 1) & (session.block[last] == session.block[s])
+    high = g[last, G_HIGH] * later
+    was_ended = g[last, G_ENDED] * later
+    prev = g[last, G_PREV] * later
+    prev_goal = g[last, G_PREV_GOAL] * later + (1 - later)
+    streak = g[last, G_STREAK] * later
     played = instructed > 0
-    same_block = (not first) & (session.block[last] == session.block[s])
-    high = 0 if first else g[last, G_HIGH]
-    ended = same_block & (g[last, G_ENDED] == 1)
-    prev = 0 if first else g[last, G_PREV]
-    prev_goal = 1 if first else g[last, G_PREV_GOAL]
-    streak = 0 if first else g[last, G_STREAK]
-    short = played & (log.observed[s] < safety.ease_frac * instructed)
+    short = played & (counted < safety.ease_frac * instructed)
     g[s, G_HIGH] = high + (1 if heard >= safety.stop_pe else 0)
-    g[s, G_ENDED] = 1 if (ended | (heard >= safety.high_pe)) else 0
+    g[s, G_ENDED] = 1 if ((same_block & (was_ended == 1)) | (heard >= safety.high_pe)) else 0
     g[s, G_PREV] = instructed if played else prev
-    g[s, G_PREV_GOAL] = session.goal[s] if played else prev_goal
+    g[s, G_PREV_GOAL] = goal if played else prev_goal
     g[s, G_STREAK] = streak + 1 if short else 0
