@@ -408,6 +408,7 @@ def test_bad_entry_shows_the_server_error_and_the_session_goes_on(
         message = text(browser, "error-text")
         assert "ten" in message or "reps" in message, message
         assert shown_set(browser) == 1
+        assert by_id(browser, "reps-input").get_attribute("value") == "ten"  # kept, to correct
 
         enter(browser, "reps-input", "-3")
         wait(browser, "the second error", lambda d: error_count(d) >= 2)

@@ -18,6 +18,7 @@
     focus: null,
     countdown: 0,
     startTimer: 0,
+    pending: [],
   };
 
   // -- showing things --------------------------------------------------------------------
@@ -61,13 +62,25 @@
 
   // -- sending ---------------------------------------------------------------------------
 
-  function send(message) {
+  // `fields` are emptied once the server takes the message (the session moves on); after an
+  // error they keep what was typed, to be corrected.
+  function send(message, fields) {
     if (!state.ws || state.ws.readyState !== WebSocket.OPEN) {
       showError("Not connected to the session server: the message was not sent.");
       return false;
     }
     state.ws.send(JSON.stringify(message));
+    state.pending = fields || [];
     return true;
+  }
+
+  function taken() {
+    state.pending.forEach((id) => {
+      const el = $(id);
+      if (el.type === "checkbox") el.checked = false;
+      else el.value = "";
+    });
+    state.pending = [];
   }
 
   // A whole number typed in a field goes as a number; anything else goes as typed, so the
@@ -95,7 +108,7 @@
       showError("Counted reps: type the number of reps the patient did.");
       return;
     }
-    if (send({ type: "observation", reps: asInteger(raw) })) $("reps-input").value = "";
+    send({ type: "observation", reps: asInteger(raw) }, ["reps-input"]);
   });
 
   onSubmit("imu-form", () => {
@@ -104,7 +117,7 @@
       showError("IMU recording: type the path of an x-IMU3 recording on the server's machine.");
       return;
     }
-    send({ type: "observation", imu: raw });
+    send({ type: "observation", imu: raw }, ["imu-path"]);
   });
 
   onSubmit("answer-form", () => {
@@ -113,7 +126,7 @@
       showError("Patient's answer: type what the patient said, or send a PE score.");
       return;
     }
-    if (send({ type: "answer", text: raw })) $("answer-text").value = "";
+    send({ type: "answer", text: raw }, ["answer-text"]);
   });
 
   onSubmit("pe-form", () => {
@@ -122,7 +135,7 @@
       showError("PE score: type a number from 0 to 10.");
       return;
     }
-    if (send({ type: "answer", pe: asNumber(raw) })) $("pe-input").value = "";
+    send({ type: "answer", pe: asNumber(raw) }, ["pe-input"]);
   });
 
   onSubmit("override-form", () => {
@@ -132,10 +145,7 @@
       return;
     }
     const message = { type: "override", reps: asInteger(raw), confirm: $("override-confirm").checked };
-    if (send(message)) {
-      $("override-reps").value = "";
-      $("override-confirm").checked = false;
-    }
+    send(message, ["override-reps", "override-confirm"]);
   });
 
   $("pause-btn").addEventListener("click", () => {
@@ -321,6 +331,13 @@
     const h = handlers[m.type];
     if (h) {
       if (m.type !== "error") clearErrorOnProgress(m.type);
+      if (m.type === "error") {
+        const first = state.pending.map($).find((el) => el.type === "text");
+        if (first && !first.disabled) first.select();
+        state.pending = [];
+      } else if (["instruction", "question", "feedback", "end"].includes(m.type)) {
+        taken();
+      }
       h(m);
     }
     updateControls();
