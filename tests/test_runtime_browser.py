@@ -399,7 +399,7 @@ def test_bad_entry_shows_the_server_error_and_the_session_goes_on(
     browser: WebDriver, tmp_path: Path
 ) -> None:
     """Reps typed as words get the server's error in an alert; a good count then goes on;
-    a reload rejoins; without the token the page is refused."""
+    a reload or a second tab joins the same session; without the token the page is refused."""
     with serve(tmp_path / "log") as url:
         open_page(browser, url)
         enter(browser, "reps-input", "ten")
@@ -437,6 +437,20 @@ def test_bad_entry_shows_the_server_error_and_the_session_goes_on(
         wait(browser, "the rejoined set 2", lambda d: shown_set(d) == 2)
         wait(browser, "the history", lambda d: by_id(d, "chart").get_attribute("data-sets") == "1")
         assert not by_id(browser, "errors").is_displayed(), text(browser, "errors")
+
+        # A second tab shows the same session; what one sends, both see.
+        first = browser.current_window_handle
+        browser.switch_to.new_window("tab")
+        try:
+            open_page(browser, url)
+            assert shown_set(browser) == 2
+            enter(browser, "reps-input", text(browser, "instructed-reps"))
+            wait(browser, "set 3 in the second tab", lambda d: shown_set(d) == 3)
+        finally:
+            browser.close()
+            browser.switch_to.window(first)
+        wait(browser, "set 3 in the first tab", lambda d: shown_set(d) == 3)
+        assert by_id(browser, "chart").get_attribute("data-sets") == "2"
 
         # Without the session token, or with a wrong one, the page cannot join.
         browser.get(url.split("?")[0])
