@@ -213,6 +213,7 @@
       const lo = lim.min_reps ?? "–";
       const hi = lim.max_reps ?? "–";
       text("limits", lim.min_reps === undefined && lim.max_reps === undefined ? "" : `${lo}–${hi} reps`);
+      $("override-reps").placeholder = lim.max_reps === undefined ? "" : `${lo}–${hi} within the limits`;
       text("utterance", m.utterance);
       text("caption", m.caption);
       text("animation", m.animation);
@@ -391,7 +392,7 @@
     const n = Math.max(state.nSets, rows.length ? rows[rows.length - 1].set : 0, 1);
     const W = 900;
     const H = 220;
-    const pad = { l: 32, r: 32, t: 10, b: 26 };
+    const pad = { l: 32, r: 32, t: 20, b: 26 };
     const maxReps = Math.max(
       10,
       ...rows.map((r) => Math.max(r.instructed_reps || 0, r.achieved_reps || 0)),
@@ -413,6 +414,8 @@
       el("text", { x: W - pad.r + 4, y: yPe(v) + 3, class: "axis pe" }, svg).textContent = v;
     }
     el("text", { x: 2, y: H - 8, class: "axis" }, svg).textContent = "set";
+    el("text", { x: pad.l - 4, y: 10, class: "axis", "text-anchor": "end" }, svg).textContent = "reps";
+    el("text", { x: W - pad.r + 4, y: 10, class: "axis pe" }, svg).textContent = "PE";
 
     const bw = Math.max(2, slot * 0.36);
     const heard = [];
