@@ -180,6 +180,9 @@ def test_lone_surrogates_and_huge_numbers_are_errors(session: LiveSession) -> No
     )
 
 
-def test_reps_the_runner_refuses_are_an_error_not_a_crash(session: LiveSession) -> None:
-    error = _one_error(session, '{"type": "observation", "reps": 150}')
-    assert "150" in error["error"]
+def test_a_count_past_the_goal_is_taken_as_counted(session: LiveSession) -> None:
+    # An over-eager patient: the counter's 150 is what happened (the protocol allows 200).
+    replies = session.receive('{"type": "observation", "reps": 150}')
+    assert [r["type"] for r in replies if r["type"] == "error"] == []
+    feedback = next(r for r in replies if r["type"] == "feedback")
+    assert feedback["achieved_reps"] == 150

@@ -53,8 +53,8 @@ EXTRA_COLUMNS = (
 )
 
 Message = dict[str, Any]
-# The most reps SessionRunner.step_live takes as counted (the protocol allows up to 200).
-COUNTED_MAX = 100
+# The most reps SessionRunner.step_live takes as counted (as the protocol allows).
+COUNTED_MAX = 200
 
 
 @dataclass(frozen=True)

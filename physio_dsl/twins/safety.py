@@ -50,8 +50,8 @@ def shield_set(
     ends_block = (safety.on_high_pe or "rest") == "end_block"
     block = layout[s][2]
     if threshold is not None and ends_block:
-        same_block = [t for t in range(s) if layout[t][2] == block]
-        if any(heard[t] is not None and heard[t] >= threshold for t in same_block):
+        same_block = [heard[t] for t in range(s) if layout[t][2] == block]
+        if any(h is not None and h >= threshold for h in same_block):
             return 0, "stop_if_pe_at_least"
     reps, rule = requested, None
     played = [t for t in range(s) if instructed[t] > 0]
@@ -65,9 +65,9 @@ def shield_set(
         if safety.max_decrease is not None and reps < _limit(base, safety.max_decrease, -1):
             reps, rule = _limit(base, safety.max_decrease, -1), "max_decrease"
         last = heard[s - 1]
-        rest = threshold is not None and not ends_block and last is not None
-        if rest and last >= threshold and reps > base:
-            reps, rule = base, "stop_if_pe_at_least"
+        if threshold is not None and not ends_block and last is not None:
+            if last >= threshold and reps > base:
+                reps, rule = base, "stop_if_pe_at_least"
     ease = safety.ease_off_after
     if ease is not None and s >= ease.sets:
         window = range(s - ease.sets, s)

@@ -327,7 +327,8 @@ class SessionRunner:
         ``override`` (the operator's reps) outside the limits needs ``confirmed``.
         """
         instruction, agent = self._plan_running()
-        counted = _reps(counted, "counted reps", low=0)
+        # A live counter may count past any plan's goal (an over-eager patient): up to 200.
+        counted = _reps(counted, "counted reps", low=0, high=200)
         if pe is not None and not 0.0 <= pe <= 10.0:
             raise PhysioError(f"a PE score must be between 0 and 10, got {pe}")
         if override is not None:
@@ -476,9 +477,9 @@ def _outside_limits(reps: int, instruction: Instruction) -> str:
     )
 
 
-def _reps(value: int, what: str, low: int) -> int:
+def _reps(value: int, what: str, low: int, high: int = 100) -> int:
     if not isinstance(value, int | np.integer) or isinstance(value, bool):
         raise PhysioError(f"{what} must be a whole number")
-    if not low <= int(value) <= 100:
-        raise PhysioError(f"{what} must be between {low} and 100, got {value}")
+    if not low <= int(value) <= high:
+        raise PhysioError(f"{what} must be between {low} and {high}, got {value}")
     return int(value)
