@@ -198,9 +198,13 @@ class Instruction(_Message):
     source: Literal["policy", "override"]
     utterance: str = Field(description="What the robot says.")
     caption: str = Field(description="The on-screen caption.")
-    animation: str = Field(description="Animation id: <exercise>-<mode>.")
+    animation: str = Field(description="Animation id: <exercise>-<mode>-<side>.")
     demonstration: str = Field(description="How the robot's arm demonstrates the exercise.")
     robot_action: str = Field(description="The paper's action string.")
+    side: Literal["left", "right", "both"] = Field(
+        description="The affected side the patient exercises (the plan's side)."
+    )
+    sensors: str = Field(description="Where the IMUs go for that side.")
     limits: Limits
 
 

@@ -462,9 +462,11 @@ class LiveSession:
                 source=source,  # type: ignore[arg-type]
                 utterance=ins.spoken,
                 caption=ins.caption,
-                animation=f"{ins.exercise}-{ins.mode}",
+                animation=f"{ins.exercise}-{ins.mode}-{ins.side}",
                 demonstration=ins.demonstration,
                 robot_action=ins.action_string,
+                side=ins.side,  # type: ignore[arg-type]
+                sensors=ins.sensors,
                 limits=self._limits(),
             )
         )

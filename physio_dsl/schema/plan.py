@@ -137,6 +137,9 @@ class ExercisePlan(StrictModel):
     resistive: {abduction: 6, flexion: 5, rotation: 8}}."""
     feedback: Literal["after_block", "after_set", "never"] = "after_block"
     """When the robot asks 'How did you find that exercise?' (the paper: after each block)."""
+    side: Literal["left", "right", "both"] = "right"
+    """The affected side the patient exercises: the robot's words and demonstrations, the
+    on-screen figures and where the IMUs go (that wrist and upper arm) follow it."""
     safety: SafetySpec | None = None
     """Clinical limits on every instruction, enforced for every policy and operator;
     omitted: none."""

@@ -21,11 +21,15 @@ __all__ = [
     "MODE_HINT",
     "DEMONSTRATION",
     "DEMO_MODE",
+    "ARM_WORDS",
+    "SIDES",
     "PROP_NAME",
     "VIEWS",
     "borg_label",
     "stable_pick",
     "animation_frames",
+    "demonstration",
+    "sensor_placement",
 ]
 
 QUESTIONS: tuple[str, ...] = (
@@ -47,16 +51,52 @@ MODE_HINT = {
     "active": "use only your affected arm",
     "resistive": "work against the resistance band",
 }
+# The movement of the affected arm ("{arm}": "right arm", "left arm" or "both arms";
+# "{elbow}": "right elbow", ...), per exercise.
 DEMONSTRATION = {
-    "abduction": "right arm lifts sideways 0° → 90° → 150°, elbow straight, then lowers",
-    "flexion": "right arm lifts forward 0° → 90° → 160°, elbow straight, then lowers",
-    "rotation": "right elbow bent 90° at the side, forearm turns out 0° → 45° → 80° and back",
+    "abduction": "{arm} {lift} sideways 0° → 90° → 150°, elbow straight, then {lower}",
+    "flexion": "{arm} {lift} forward 0° → 90° → 160°, elbow straight, then {lower}",
+    "rotation": "{elbow} bent 90° at the side, forearm turns out 0° → 45° → 80° and back",
 }
+# How the mode shows, per side: the other hand helps or stays still ("both": together).
 DEMO_MODE = {
-    "assistive": "the left hand helps it along",
-    "active": "the left arm stays still",
-    "resistive": "slowly, as if against a band",
+    "assistive": {
+        "right": "the left hand helps it along",
+        "left": "the right hand helps it along",
+        "both": "the hands hold a stick together",
+    },
+    "active": {
+        "right": "the left arm stays still",
+        "left": "the right arm stays still",
+        "both": "both move together, unaided",
+    },
+    "resistive": {
+        "right": "slowly, as if against a band",
+        "left": "slowly, as if against a band",
+        "both": "slowly, as if against a band",
+    },
 }
+SIDES: tuple[str, ...] = ("right", "left", "both")
+ARM_WORDS = {"right": "right arm", "left": "left arm", "both": "both arms"}
+
+
+def demonstration(exercise: str, mode: str, side: str, reps: int) -> str:
+    """What the robot's arm demonstrates for a set, on the patient's affected ``side``."""
+    both = side == "both"
+    text = DEMONSTRATION[exercise].format(
+        arm=ARM_WORDS[side],
+        elbow="both elbows" if both else f"{side} elbow",
+        lift="lift" if both else "lifts",
+        lower="lower" if both else "lowers",
+    )
+    return f"{text}; {DEMO_MODE[mode][side]} ({reps}×)."
+
+
+def sensor_placement(side: str) -> str:
+    """Where the IMUs go for a patient exercising ``side`` (wrist and upper arm)."""
+    if side == "both":
+        return "IMUs on the right wrist and right upper arm (both arms move alike)"
+    return f"IMUs on the {side} wrist and {side} upper arm"
 
 
 def stable_pick(n: int, *keys: object) -> int:
@@ -106,22 +146,44 @@ FRAME_WIDTH = 15
 FRAME_HEIGHT = 6
 
 
-def animation_frames(exercise: str, mode: str) -> tuple[tuple[str, ...], ...]:
-    """The looped animation of an exercise in a mode: frames of ``FRAME_HEIGHT`` lines."""
-    if exercise not in VIEWS or mode not in PROP_NAME:
-        raise PhysioError(f"no animation for {mode} {exercise}")
+def animation_frames(exercise: str, mode: str, side: str = "right") -> tuple[tuple[str, ...], ...]:
+    """The looped animation of an exercise in a mode: frames of ``FRAME_HEIGHT`` lines.
+
+    The figure faces the viewer, so the patient's right arm is drawn on the right of the
+    picture as the patient sees the robot mirror them; ``left`` mirrors the picture and
+    ``both`` draws the affected arm on both sides.
+    """
+    if exercise not in VIEWS or mode not in PROP_NAME or side not in SIDES:
+        raise PhysioError(f"no animation for {mode} {exercise} ({side})")
     base = VIEWS[exercise][1]
     frames = []
     for arm in _ARM[exercise]:
         grid = [list(line.ljust(FRAME_WIDTH)) for line in base]
         for r, c, ch in arm:
             grid[r][c] = ch
-        if mode in _PROP_ANCHOR:
+        if mode in _PROP_ANCHOR and side != "both":
             hand = arm[-1][:2]
             _draw_prop(grid, _PROP_ANCHOR[mode][exercise], hand, _PROP_CHAR[mode])
+        if side == "left":
+            grid = [_mirrored(row) for row in grid]
+        elif side == "both":
+            for r, c, ch in arm:
+                mirror = _MIRROR_AXIS[exercise] * 2 - c
+                if 0 <= mirror < FRAME_WIDTH and grid[r][mirror] in " /\\|-":
+                    grid[r][mirror] = _FLIP.get(ch, ch)
         frames.append(tuple("".join(row).rstrip() for row in grid))
     # Down, middle, end, middle: the loop reads as one smooth repetition.
     return frames[0], frames[1], frames[2], frames[1]
+
+
+# The column of the figure's spine, per view: "both" draws the arm mirrored about it.
+_MIRROR_AXIS = {"abduction": 7, "flexion": 7, "rotation": 7}
+_FLIP = {"/": "\\", "\\": "/", "(": ")", ")": "("}
+
+
+def _mirrored(row: list[str]) -> list[str]:
+    """A row of the picture mirrored left to right (slashes and brackets flipped)."""
+    return [_FLIP.get(ch, ch) for ch in reversed(row)]
 
 
 def _draw_prop(

@@ -12,13 +12,14 @@ from ..schema import EXERCISES, TOLERANCES, ExercisePlan
 from ..schema.policy import AvgRepsFeature, LastPEBandFeature
 from ..sim.records import action_string
 from .media import (
-    DEMO_MODE,
-    DEMONSTRATION,
+    ARM_WORDS,
     EXERCISE_NAME,
     MODE_HINT,
     PROP_NAME,
     VIEWS,
     animation_frames,
+    demonstration,
+    sensor_placement,
 )
 from .views import Instruction, SetSlot
 
@@ -40,6 +41,7 @@ def session_slots(plan: ExercisePlan) -> tuple[SetSlot, ...]:
                 set_in_block=in_block + 1,
                 goal_reps=plan.goal_per_set()[s],
                 asks_pe=asks[s],
+                side=plan.side,
             )
         )
     return tuple(slots)
@@ -66,7 +68,9 @@ def set_instruction(
     mode, exercise, set_in_block = slot.mode, slot.exercise, slot.set_in_block
     name = EXERCISE_NAME[exercise]
     plural = "rep" if reps == 1 else "reps"
-    spoken = f"Do {reps} {plural} of {mode} {name}."
+    arm = "both arms" if slot.side == "both" else f"your {ARM_WORDS[slot.side]}"
+    movement = name.removeprefix("arm ")  # "with your right arm" names the arm
+    spoken = f"Do {reps} {plural} of {mode} {movement} with {arm}."
     caption = f"{reps} × {mode.capitalize()} {name} — {MODE_HINT[mode]}"
     if reps == 0:
         spoken = f"Let's skip this set of {mode} {name}."
@@ -90,11 +94,13 @@ def set_instruction(
         caption=caption,
         view=VIEWS[exercise][0],
         prop=PROP_NAME[mode],
-        frames=animation_frames(exercise, mode),
-        demonstration=f"{DEMONSTRATION[exercise]}; {DEMO_MODE[mode]} ({reps}×).",
+        frames=animation_frames(exercise, mode, slot.side),
+        demonstration=demonstration(exercise, mode, slot.side, reps),
         action_string=action_string(mode, exercise, set_in_block, reps),
         requested_reps=reps if requested is None else requested,
         shield=shield,
+        side=slot.side,
+        sensors=sensor_placement(slot.side),
     )
 
 

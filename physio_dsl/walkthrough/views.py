@@ -22,6 +22,7 @@ class SetSlot:
     set_in_block: int  # 1-based
     goal_reps: int
     asks_pe: bool
+    side: str = "right"  # the affected side: right, left or both
 
 
 @dataclass(frozen=True)
@@ -51,6 +52,8 @@ class Instruction:
     action_string: str
     requested_reps: int = 0  # what the policy or a person asked for, before the limits
     shield: str | None = None  # the safety rule that changed it; None: the limits allowed it
+    side: str = "right"  # the affected side the patient exercises
+    sensors: str = ""  # where the IMUs go for that side
 
     @property
     def skipped(self) -> bool:

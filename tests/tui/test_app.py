@@ -27,7 +27,7 @@ async def test_full_session_through_every_control(plan, tmp_path):
     async with app.run_test(size=SIZE) as pilot:
         runner = app.runner
         text = screen_text(app)
-        assert "Set 1/18" in text and "“Do 10 reps of assistive arm" in text
+        assert "Set 1/18" in text and "“Do 10 reps of assistive abduction" in text
         assert "instruct-assistive-abduction-set-1-reps-10" in text
         assert "Waiting for set 1" in text and "baseline hidden" in text
 

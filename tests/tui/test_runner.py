@@ -29,7 +29,7 @@ def test_first_instruction_is_the_first_set(plan):
     assert (ins.phase, ins.mode, ins.exercise, ins.set_in_block) == (1, "assistive", "abduction", 1)
     # heuristic starts at the plan's goal
     assert ins.instructed_reps == 10
-    assert ins.spoken == "Do 10 reps of assistive arm abduction."
+    assert ins.spoken == "Do 10 reps of assistive abduction with your right arm."
     assert ins.action_string == "instruct-assistive-abduction-set-1-reps-10"
     assert "10 ×" in ins.caption and ins.prop == "with a stick"
     assert len(ins.frames) == 4 and all(len(f) == 6 for f in ins.frames)
