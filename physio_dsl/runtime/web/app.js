@@ -197,6 +197,8 @@
       text("exercise", m.exercise);
       text("mode", m.mode);
       text("goal-reps", m.goal_reps);
+      text("side", m.side);
+      text("sensors", m.sensors);
       text("instructed-reps", m.instructed_reps);
       text("source", m.source === "override" ? "operator override" : m.source);
       const shielded = Boolean(m.shield);
