@@ -177,6 +177,7 @@
       if (m.session) info += ` — session ${m.session}`;
       if (m.resumed) info += " (resumed)";
       if (m.simulate) info += " (simulated patient)";
+      if (typeof m.expected_minutes === "number") info += ` — about ${Math.round(m.expected_minutes)} min`;
       $("session-info").textContent = info;
       text("n-sets", m.n_sets);
       state.history.clear();
@@ -255,10 +256,12 @@
     rest(m) {
       const skipped = (m.skipped_sets || []).length ? ` Sets skipped: ${m.skipped_sets.join(", ")}.` : "";
       const until = Date.now() + (m.seconds || 0) * 1000;
+      const scheduled = { between_sets: "the plan's rest between sets", between_blocks: "the plan's rest between blocks" };
+      const why = scheduled[m.rule] || `safety limit ${m.rule}`;
       const show = () => {
         const left = Math.max(0, Math.ceil((until - Date.now()) / 1000));
         const clock = left > 0 ? `${left} s left` : "rest over";
-        notice(`Rest ${m.seconds || 0} s before set ${m.set} (safety limit ${m.rule}): ${clock}. ` +
+        notice(`Rest ${m.seconds || 0} s before set ${m.set} (${why}): ${clock}. ` +
           `${m.utterance || ""}${skipped}`);
         if (left === 0) stopCountdown();
       };
