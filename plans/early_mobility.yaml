@@ -18,6 +18,8 @@ goal_reps:                       # the same goals in both phases
   flexion: 8
   rotation: 6
 feedback: after_block
+rest: {between_sets: 30, between_blocks: 60}   # seconds; the robot announces each rest
+rep_seconds: 4                   # slow, controlled reps early in rehabilitation
 safety:                          # limits no policy or operator may cross
   min_reps: 2                    # a set of one rep is not worth the set-up
   max_reps: 10                   # early rehabilitation: never more than 10 in a set

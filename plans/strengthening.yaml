@@ -16,6 +16,8 @@ sets_per_block: 3
 goal_reps: [12, 12, 12,  12, 12, 12,  10, 10, 10,     # active: abduction, flexion, rotation
             8, 8, 6,     8, 8, 6,     6, 6, 5]         # resistive
 feedback: after_block
+rest: {between_sets: 30, between_blocks: 60}   # seconds; the robot announces each rest
+rep_seconds: 3
 safety:                          # limits no policy or operator may cross
   min_reps: 3
   max_reps: 16

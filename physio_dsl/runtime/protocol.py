@@ -166,6 +166,10 @@ class Hello(_Message):
     pattern: str
     policy: str
     n_sets: int
+    expected_minutes: float = Field(
+        description="The session's expected length: every goal rep at the plan's rep_seconds "
+        "plus its scheduled rests."
+    )
     next_set: int = Field(description="The set that comes next (n_sets + 1 when done).")
     resumed: bool = Field(description="True when earlier sets were read back from the log.")
     paused: bool
@@ -232,11 +236,15 @@ class Feedback(_Message):
 
 
 class Rest(_Message):
-    """A safety rule asks for a rest before ``set`` (and may have skipped sets)."""
+    """A rest before ``set``: one a safety rule asks for (it may have skipped sets), or one
+    the plan schedules (``rest:`` between sets and blocks)."""
 
     type: Literal["rest"] = "rest"
     set: int = Field(description="The set that comes after the rest.")
-    rule: str
+    rule: str = Field(
+        description="The safety rule, or between_sets / between_blocks for a rest the plan "
+        "schedules."
+    )
     seconds: int
     utterance: str
     skipped_sets: list[int]

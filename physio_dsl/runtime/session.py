@@ -140,6 +140,7 @@ class LiveSession:
                 pattern=self.info.pattern,
                 policy=self.info.policy,
                 n_sets=r.n_sets,
+                expected_minutes=round(r.bundle.plan.expected_seconds() / 60.0, 1),
                 next_set=r.set_number,
                 resumed=self.resumed,
                 paused=self.paused,
@@ -353,8 +354,11 @@ class LiveSession:
             self._current = []
             return [*out, self._end()]
         event = _safety_event(r)
-        if not skipped and event is not None and event.kind == "rest":
-            out.append(self._rest(event, []))
+        if not skipped:
+            # A safety rest (already as long as the plan's) or the rest the plan schedules.
+            rest = event if event is not None and event.kind == "rest" else r.planned_rest()
+            if rest is not None:
+                out.append(self._rest(rest, []))
         self._current = [self._instruction_message()]
         return out + self._current
 

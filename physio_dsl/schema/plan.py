@@ -10,7 +10,7 @@ from .common import MODES, ExerciseId, ModeId, Slug, StrictModel
 from .safety import SafetySpec
 from .sensing import PerceptionSpec
 
-__all__ = ["BUILTIN_POLICIES", "EvaluateSpec", "ExercisePlan", "GoalReps"]
+__all__ = ["BUILTIN_POLICIES", "EvaluateSpec", "ExercisePlan", "GoalReps", "RestSpec"]
 
 BUILTIN_POLICIES: tuple[str, ...] = ("fixed", "random", "heuristic", "oracle", "belief")
 MAX_REPS = 100
@@ -109,6 +109,15 @@ class EvaluateSpec(StrictModel):
     omitted: perfect perception. Rewards still use the true reps and PE."""
 
 
+class RestSpec(StrictModel):
+    """Rest periods the robot gives between sets and between blocks, in seconds."""
+
+    between_sets: int = Field(default=0, ge=0, le=1800)
+    """Seconds of rest after each set before the next set of the same block."""
+    between_blocks: int = Field(default=0, ge=0, le=3600)
+    """Seconds of rest after a block's last set, before the next exercise."""
+
+
 class ExercisePlan(StrictModel):
     """A clinician's exercise plan: two phases of three exercise blocks of sets."""
 
@@ -137,6 +146,10 @@ class ExercisePlan(StrictModel):
     resistive: {abduction: 6, flexion: 5, rotation: 8}}."""
     feedback: Literal["after_block", "after_set", "never"] = "after_block"
     """When the robot asks 'How did you find that exercise?' (the paper: after each block)."""
+    rest: RestSpec | None = None
+    """Rest periods between sets and blocks (seconds); omitted: none are scheduled."""
+    rep_seconds: float = Field(default=3.0, gt=0.0, le=60.0)
+    """About how long one repetition takes, in seconds (for the expected duration)."""
     side: Literal["left", "right", "both"] = "right"
     """The affected side the patient exercises: the robot's words and demonstrations, the
     on-screen figures and where the IMUs go (that wrist and upper arm) follow it."""
@@ -256,6 +269,20 @@ class ExercisePlan(StrictModel):
         if self.feedback == "after_block":
             return [s % per_block == per_block - 1 for s in range(self.n_sets)]
         return [False] * self.n_sets
+
+    def rest_before(self, s: int) -> tuple[int, str | None]:
+        """(seconds, ``between_sets`` or ``between_blocks``) of the rest before 0-based set
+        ``s``; (0, None) before the first set or when the plan schedules none."""
+        if s == 0 or self.rest is None:
+            return 0, None
+        if s % self.sets_per_block == 0:
+            return self.rest.between_blocks, "between_blocks"
+        return self.rest.between_sets, "between_sets"
+
+    def expected_seconds(self) -> float:
+        """The session's expected length: every goal rep at ``rep_seconds`` plus the rests."""
+        work = sum(self.goal_per_set()) * self.rep_seconds
+        return work + sum(self.rest_before(s)[0] for s in range(self.n_sets))
 
     def session_layout(self) -> list[tuple[str, str, int, int]]:
         """(phase mode, exercise, block index, set within block) of every set, 0-based."""

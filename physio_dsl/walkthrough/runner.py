@@ -280,7 +280,8 @@ class SessionRunner:
                 "That was hard work, so we will finish this exercise here.",
             )
         if safety is not None and self.core.rest_due():
-            seconds = safety.rest_seconds
+            planned = self.bundle.plan.rest_before(self.core.t)[0]
+            seconds = max(safety.rest_seconds, planned)
             return SafetyEvent(
                 "rest",
                 "stop_if_pe_at_least",
@@ -288,6 +289,22 @@ class SessionRunner:
                 f"That was hard work. Let's rest for {seconds} seconds before the next set.",
             )
         return None
+
+    def planned_rest(self) -> SafetyEvent | None:
+        """The rest the plan schedules before the next set (``rest:``), if any.
+
+        A safety rest (:meth:`safety_event`) takes its place; the longer of the two is kept.
+        """
+        if self.done:
+            return None
+        seconds, kind = self.bundle.plan.rest_before(self.core.t)
+        if kind is None or seconds <= 0:
+            return None
+        if kind == "between_blocks":
+            words = f"Well done. Rest for {seconds} seconds before the next exercise."
+        else:
+            words = f"Rest for {seconds} seconds before the next set."
+        return SafetyEvent("rest", kind, seconds, words)
 
     def asks_pe(self, set_number: int) -> bool:
         """Whether the robot asks about exertion after 1-based set ``set_number``."""

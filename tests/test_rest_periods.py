@@ -1,0 +1,68 @@
+"""Rest periods (plan `rest:`, issue 15 item 9): the expected duration, hand-worked, and
+the robot announcing each rest in a live session."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+from typing import Any
+
+import yaml
+
+from physio_dsl.loader import load_plan
+from physio_dsl.runtime.session import open_live_session
+
+from .test_runtime_script import PLAN, ROOT
+
+
+def _plan(folder: Path, rest: dict[str, int] | None, rep_seconds: float = 3.0) -> Path:
+    data = yaml.safe_load(PLAN.read_text())
+    if rest is not None:
+        data["rest"] = rest
+    data["rep_seconds"] = rep_seconds
+    data["evaluate"]["policies"] = ["fixed"]
+    for name in ("patients", "schemas"):
+        link = folder / name
+        if not link.exists():
+            link.symlink_to(ROOT / name, target_is_directory=True)
+    (folder / "plans").mkdir(exist_ok=True)
+    plan = folder / "plans" / "rests.yaml"
+    plan.write_text(yaml.safe_dump(data, sort_keys=False))
+    return plan
+
+
+def test_expected_duration_is_reps_at_pace_plus_the_rests(tmp_path: Path) -> None:
+    # 18 sets of 10 reps at 3 s: 540 s of work. 17 gaps: 5 block changes (after sets 3, 6,
+    # 9, 12, 15) at 60 s and 12 gaps within blocks at 30 s: 300 + 360 s. 1200 s = 20 min.
+    plan = load_plan(_plan(tmp_path, {"between_sets": 30, "between_blocks": 60})).plan
+    assert plan.expected_seconds() == 1200.0
+    assert [plan.rest_before(s) for s in (0, 1, 2, 3, 4)] == [
+        (0, None),
+        (30, "between_sets"),
+        (30, "between_sets"),
+        (60, "between_blocks"),
+        (30, "between_sets"),
+    ]
+    no_rest = load_plan(_plan(tmp_path, None, rep_seconds=2.5)).plan
+    assert no_rest.expected_seconds() == 18 * 10 * 2.5
+
+
+def test_the_robot_announces_every_rest(tmp_path: Path) -> None:
+    plan = _plan(tmp_path, {"between_sets": 30, "between_blocks": 60})
+    session = open_live_session(plan, "average_performer", "linear", "fixed", tmp_path / "log")
+    hello, first = session.receive(json.dumps({"type": "start"}))
+    assert hello["expected_minutes"] == 20.0 and first["set"] == 1
+    rests: list[dict[str, Any]] = []
+    for _ in range(18):
+        out = session.receive(json.dumps({"type": "observation", "reps": 9}))
+        if out[0]["type"] == "question":
+            out = session.receive(json.dumps({"type": "answer", "pe": 3}))
+        rests += [m for m in out if m["type"] == "rest"]
+    assert [(m["set"], m["seconds"], m["rule"]) for m in rests[:4]] == [
+        (2, 30, "between_sets"),
+        (3, 30, "between_sets"),
+        (4, 60, "between_blocks"),
+        (5, 30, "between_sets"),
+    ]
+    assert len(rests) == 17
+    assert rests[2]["utterance"] == "Well done. Rest for 60 seconds before the next exercise."
