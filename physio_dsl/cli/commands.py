@@ -40,6 +40,38 @@ def validate(
 
 
 @app.command()
+def show(
+    plan: Path = plan_argument("Plan to preview."),
+    json_out: bool = typer.Option(False, "--json", help="Print the view as JSON on stdout."),
+    markdown: bool = typer.Option(False, "--markdown", help="Print the view as Markdown."),
+) -> None:
+    """Show a plan's session as a clinician reads it: every set, limits, cohort, policies."""
+    from . import show as impl
+
+    impl.show(plan, json_out, markdown)
+
+
+@app.command()
+def init(
+    folder: Path = typer.Argument(
+        ..., help="Folder to create the plan repository in.", metavar="DIR"
+    ),
+    hook_repo: str | None = typer.Option(
+        None,
+        "--hook-repo",
+        help="Where pre-commit and CI get physio (default: this install's source).",
+    ),
+    hook_rev: str | None = typer.Option(
+        None, "--hook-rev", help="The revision of --hook-repo to use (default: its current commit)."
+    ),
+) -> None:
+    """Start a plan repository: a starter plan, patients, patterns, schemas, pre-commit and CI."""
+    from . import init_cmd as impl
+
+    impl.init(folder, hook_repo, hook_rev)
+
+
+@app.command()
 def schema(
     out: Path = typer.Option(Path("schemas"), "--out", help="Folder to write the schemas to."),
     check: bool = typer.Option(

@@ -1,0 +1,58 @@
+"""The ``physio-validate`` pre-commit hook: ``physio validate`` on the YAML files that are
+physio documents.
+
+pre-commit hands over every staged ``*.yaml``/``*.yml`` file, including ones that are not
+physio's (``.pre-commit-config.yaml``, CI workflows, other tools' settings). ``physio
+validate`` rejects a YAML file without a ``kind:``, so the hook passes on only the files
+that declare one at the top level (or whose ``$schema`` line names one of physio's
+schemas: a file that lost its ``kind:`` is still checked). Problems print as ``physio
+validate`` prints them, ``FILE:LINE:COL: LOC: MESSAGE``, and the exit code is 1.
+
+Run as ``python -m physio_dsl.cli.hook FILE...`` (what ``.pre-commit-hooks.yaml`` does).
+"""
+
+from __future__ import annotations
+
+import re
+import sys
+from pathlib import Path
+
+from ..schema import DOCUMENT_KINDS
+from ..schema.export import schema_filename
+
+__all__ = ["is_physio_document", "main"]
+
+_KIND = re.compile(rb"^[\"']?kind[\"']?[ \t]*:", re.MULTILINE)
+_SCHEMA = re.compile(rb"^#\s*yaml-language-server:\s*\$schema=(\S+)", re.MULTILINE)
+_OURS = tuple(schema_filename(kind).encode() for kind in DOCUMENT_KINDS)
+
+
+def is_physio_document(path: Path) -> bool:
+    """True when ``path`` declares a top-level ``kind:`` or physio's ``$schema`` line."""
+    try:
+        data = path.read_bytes()
+    except OSError:
+        return True  # let validate report it
+    if _KIND.search(data):
+        return True
+    match = _SCHEMA.search(data)
+    return bool(match and match.group(1).rstrip(b"\"'").endswith(_OURS))
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Validate the physio documents among ``argv``; 0 when all are valid (or none are
+    physio's), else 1."""
+    from ..loader.validate import validate_paths
+
+    args = sys.argv[1:] if argv is None else argv
+    files = [Path(a) for a in args if is_physio_document(Path(a))]
+    if not files:
+        return 0
+    report = validate_paths(files)
+    for problem in report.problems:
+        print(problem.format(), file=sys.stderr)
+    return 0 if report.ok else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())

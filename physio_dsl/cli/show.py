@@ -1,0 +1,225 @@
+"""``physio show``: a plan's session as a clinician reads it, before anything is simulated.
+
+The view (text, Markdown or JSON) is the command's output and goes to stdout, so it can be
+saved or piped; problems go to stderr exactly as ``physio validate`` prints them (exit 1).
+Nothing here imports a numerical package.
+"""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+from ..loader.preview import PlanPreview, preview_plan
+from ..loader.validate import validate_paths
+from .console import error, finish, print_json
+
+__all__ = ["show", "render_text", "render_markdown"]
+
+
+def _phase_words(view: PlanPreview) -> str:
+    return f"{view.phases[0]}, then {view.phases[1]}"
+
+
+def _header_lines(view: PlanPreview) -> list[str]:
+    return [
+        f"ability {view.ability}; phases {_phase_words(view)}; blocks "
+        f"{', '.join(view.blocks)} in each phase; {view.sets_per_block} set(s) per block: "
+        f"{view.n_sets} sets",
+        f'The robot asks "{view.question}" {view.feedback_words}.',
+    ]
+
+
+def _set_table(view: PlanPreview) -> tuple[list[str], list[list[str]]]:
+    head = [
+        "set",
+        "phase",
+        "block",
+        "exercise",
+        "mode",
+        "set in block",
+        "goal reps",
+        "exertion question",
+    ]
+    rows = [
+        [
+            str(r.set),
+            str(r.phase),
+            str(r.block),
+            r.exercise,
+            r.mode,
+            f"{r.set_in_block} of {r.sets_in_block}",
+            str(r.goal_reps),
+            "yes" if r.asks_exertion else "",
+        ]
+        for r in view.sets
+    ]
+    return head, rows
+
+
+def _episodes_words(view: PlanPreview) -> str:
+    cells = view.cells
+    return (
+        f"{view.episodes} simulated session(s) per patient and daily pattern "
+        f"({len(view.patients)} x {len(view.patterns)} = {cells} combination(s), "
+        f"{cells * view.episodes:,} sessions per policy); seed {view.seed}"
+    )
+
+
+def _noise_words(view: PlanPreview) -> str:
+    if view.noise_sd is None:
+        return "each patient's own (noise_sd in the profile)"
+    return f"{view.noise_sd:g} reps for every patient (evaluate.noise_sd)"
+
+
+def _reward_words(view: PlanPreview) -> str:
+    if view.reward_file:
+        return f"{view.reward} ({view.reward_file})"
+    if view.reward == "paper_eq2":
+        return "paper_eq2 (the paper's Eq. 2, the default)"
+    return view.reward
+
+
+def _policy_words(view: PlanPreview) -> list[tuple[str, str]]:
+    out = []
+    for p in view.policies:
+        if p.kind == "built-in":
+            out.append((p.name, f"built-in: {p.description}"))
+        else:
+            out.append(
+                (
+                    p.name,
+                    f"learned ({p.algorithm}, {p.file}; trained on first use): {p.description}",
+                )
+            )
+    return out
+
+
+def _aligned(head: list[str], rows: list[list[str]], right: set[int]) -> list[str]:
+    widths = [max(len(h), *(len(r[i]) for r in rows)) for i, h in enumerate(head)]
+
+    def line(cells: list[str]) -> str:
+        parts = [
+            c.rjust(w) if i in right else c.ljust(w)
+            for i, (c, w) in enumerate(zip(cells, widths, strict=True))
+        ]
+        return "  ".join(parts).rstrip()
+
+    return [line(head), *(line(r) for r in rows)]
+
+
+def render_text(view: PlanPreview) -> str:
+    """The plain-text view (the default)."""
+    title = f"Plan {view.name}" + (f": {view.title}" if view.title else "")
+    out = [f"{title} ({view.file})"]
+    if view.description:
+        out.append(f"  {view.description}")
+    out += [f"  {line}" for line in _header_lines(view)]
+    out += ["", "Sets"]
+    head, rows = _set_table(view)
+    out += [f"  {line}" for line in _aligned(head, rows, {0, 1, 2, 6})]
+    out += ["", "Safety limits"]
+    out += [f"  - {w}" for w in view.safety_words]
+    if view.notes:
+        out += ["", "Notes"]
+        out += [f"  - {n}" for n in view.notes]
+    out += ["", "Evaluated with (physio run)"]
+    out.append(f"  Patients ({len(view.patients)}):")
+    for p in view.patients:
+        out.append(f"    {p.id}: {p.tolerance} tolerance, noise sd {p.noise_sd:g} reps ({p.file})")
+    out.append(f"  Daily patterns ({len(view.patterns)}):")
+    for p in view.patterns:
+        out.append(f"    {p.id}: {p.title or p.id} ({p.file})")
+    out.append(f"  Policies ({len(view.policies)}):")
+    for name, words in _policy_words(view):
+        out.append(f"    {name}: {words}")
+    out.append(f"  Reward: {_reward_words(view)}")
+    out.append(f"  Episodes: {_episodes_words(view)}")
+    out.append(f"  Baseline noise: {_noise_words(view)}")
+    out.append(f"  Perception: {view.perception}")
+    return "\n".join(out) + "\n"
+
+
+def _md_cell(text: str) -> str:
+    return text.replace("|", "\\|").replace("\n", " ")
+
+
+def _md_table(head: list[str], rows: list[list[str]], right: set[int]) -> list[str]:
+    align = ["---:" if i in right else "---" for i in range(len(head))]
+    return [
+        "| " + " | ".join(head) + " |",
+        "|" + "|".join(align) + "|",
+        *("| " + " | ".join(_md_cell(c) for c in r) + " |" for r in rows),
+    ]
+
+
+def render_markdown(view: PlanPreview) -> str:
+    """The Markdown view (``--markdown``)."""
+    title = f"# Plan `{view.name}`" + (f": {_md_cell(view.title)}" if view.title else "")
+    out = [title, "", f"File: `{view.file}`", ""]
+    if view.description:
+        out += [view.description, ""]
+    out += [f"- {line}" for line in _header_lines(view)]
+    head, rows = _set_table(view)
+    out += ["", "## Sets", "", *_md_table(head, rows, {0, 1, 2, 6})]
+    out += ["", "## Safety limits", "", *(f"- {w}" for w in view.safety_words)]
+    if view.notes:
+        out += ["", "## Notes", "", *(f"- {n}" for n in view.notes)]
+    out += ["", "## Evaluated with (`physio run`)", "", "### Patients", ""]
+    out += _md_table(
+        ["id", "title", "tolerance", "noise sd (reps)", "file"],
+        [
+            [p.id, p.title, p.tolerance or "", f"{p.noise_sd:g}", f"`{p.file}`"]
+            for p in view.patients
+        ],
+        {3},
+    )
+    out += ["", "### Daily patterns", ""]
+    out += _md_table(
+        ["id", "title", "what the day looks like", "file"],
+        [[p.id, p.title, p.description, f"`{p.file}`"] for p in view.patterns],
+        set(),
+    )
+    out += ["", "### Policies", ""]
+    out += _md_table(
+        ["policy", "kind", "what it does", "file"],
+        [
+            [
+                p.name,
+                p.kind if p.kind == "built-in" else f"learned ({p.algorithm})",
+                p.description,
+                f"`{p.file}`" if p.file else "",
+            ]
+            for p in view.policies
+        ],
+        set(),
+    )
+    out += [
+        "",
+        f"- Reward: {_reward_words(view)}",
+        f"- Episodes: {_episodes_words(view)}",
+        f"- Baseline noise: {_noise_words(view)}",
+        f"- Perception: {view.perception}",
+    ]
+    return "\n".join(out) + "\n"
+
+
+def show(plan: Path, json_out: bool, markdown: bool) -> None:
+    """Print the plan's view; its problems, as ``physio validate`` prints them, exit 1."""
+    if json_out and markdown:
+        error("choose one of --json and --markdown")
+        finish(2)
+    if plan.is_dir():
+        error(f"'{plan}' is a folder; give one plan file (physio validate checks folders)")
+        finish(2)
+    report = validate_paths([plan])
+    if not report.ok:
+        for problem in report.problems:
+            print(problem.format(), file=sys.stderr)
+        finish(1)
+    view = preview_plan(plan)
+    if json_out:
+        print_json(view.to_json())
+        return
+    sys.stdout.write(render_markdown(view) if markdown else render_text(view))
+    sys.stdout.flush()

@@ -1,0 +1,20 @@
+# Checks every plan, patient profile and daily pattern on each push and pull request.
+name: validate
+on: [push, pull_request]
+jobs:
+  validate:
+    runs-on: ubuntu-latest
+    steps:
+      - uses: actions/checkout@v4
+      - uses: actions/setup-python@v5
+        with:
+          python-version: "3.11"
+      - name: Install physio
+        run: pip install "physio-dsl @ git+{{HOOK_REPO}}@{{HOOK_REV}}"
+      - name: Validate every plan, patient and pattern
+        run: physio validate plans patients
+      - name: Show every plan, set by set
+        run: |
+          status=0
+          for plan in plans/*.yaml; do physio show "$plan" || status=1; done
+          exit $status
