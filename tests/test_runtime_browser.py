@@ -83,7 +83,9 @@ def plan_with_safety(folder: Path, **limits: object) -> Path:
 
 
 @contextmanager
-def serve(log_dir: Path, *extra: str, plan: Path = PLAN) -> Iterator[str]:
+def serve(
+    log_dir: Path, *extra: str, plan: Path = PLAN, running: list[subprocess.Popen] | None = None
+) -> Iterator[str]:
     """Run ``physio serve --port 0`` (any free port); yield the URL it prints; stop it after."""
     cmd = [
         sys.executable,
@@ -130,6 +132,8 @@ def serve(log_dir: Path, *extra: str, plan: Path = PLAN) -> Iterator[str]:
             assert listening["type"] == "listening", first
             assert listening["url"].startswith("http://127.0.0.1:"), first
             assert f"token={listening['token']}" in listening["url"], first
+            if running is not None:
+                running.append(proc)
             yield listening["url"]
         finally:
             proc.terminate()
@@ -465,9 +469,11 @@ def test_simulated_session_shows_every_set_and_the_summary(
     browser: WebDriver, tmp_path: Path
 ) -> None:
     """``--simulate``: the page starts it, the patient model plays all sets; the page shows
-    them in the chart and the summary, with the operator's entry fields disabled."""
+    them in the chart and the summary, with the operator's entry fields disabled; the page
+    leaves at the end and the server stops by itself."""
     log_dir = tmp_path / "log"
-    with serve(log_dir, "--simulate") as url:
+    running: list[subprocess.Popen] = []
+    with serve(log_dir, "--simulate", running=running) as url:
         browser.get(url)
         wait(browser, "the end summary", ended, timeout=FIRST)
         assert text(browser, "summary-sets") == str(N_SETS)
@@ -476,3 +482,6 @@ def test_simulated_session_shows_every_set_and_the_summary(
         assert not by_id(browser, "reps-input").is_enabled()
         assert not by_id(browser, "errors").is_displayed(), text(browser, "errors")
         assert len(log_records(log_dir, text(browser, "summary-log"))) == N_SETS
+        # The page leaves after the end, so the server (waiting for its last client) stops.
+        running[0].wait(timeout=WAIT)
+        assert running[0].returncode == 0
