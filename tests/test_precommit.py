@@ -1,0 +1,153 @@
+"""The ``physio-validate`` pre-commit hook, through the real ``pre-commit`` tool.
+
+A plan repository made by ``physio init`` (a git repository) with a good and a broken plan;
+``pre-commit try-repo`` against this checkout builds the hook's environment (pip installs
+this checkout, offline, from the machine's local package index) and passes on the good plan
+and on YAML that is not physio's, and fails on the broken one with its FILE:LINE:COL line.
+"""
+
+from __future__ import annotations
+
+import os
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from physio_dsl.cli import main
+from physio_dsl.cli.hook import is_physio_document
+from physio_dsl.cli.hook import main as hook_main
+
+ROOT = Path(__file__).resolve().parent.parent
+BIN = Path(sys.executable).parent
+
+
+def _local_indexes() -> list[str]:
+    """The ``file://`` package indexes pip is configured with (none: the hook's
+    environment could only be built from the network)."""
+    done = subprocess.run(
+        [sys.executable, "-m", "pip", "config", "list"], capture_output=True, text=True
+    )
+    urls: list[str] = []
+    for line in done.stdout.splitlines():
+        key, _, value = line.partition("=")
+        if key.strip().endswith(("index-url", "extra-index-url")):
+            urls += [u for u in value.strip().strip("'\"").split() if u.startswith("file://")]
+    return list(dict.fromkeys(u for u in urls if Path(u.removeprefix("file://")).is_dir()))
+
+
+def _broken(text: str) -> str:
+    return text.replace("name: first_plan ", "name: broken ").replace(
+        "sets_per_block: 3 ", "sets_per_blok: 3 "
+    )
+
+
+@pytest.fixture()
+def plan_repo(tmp_path, capsys) -> Path:
+    repo = tmp_path / "clinic"
+    assert main(["init", str(repo), "--hook-repo", str(ROOT), "--hook-rev", "HEAD"]) == 0
+    capsys.readouterr()
+    good = (repo / "plans/first_plan.yaml").read_text("utf-8")
+    (repo / "plans/broken.yaml").write_text(_broken(good), encoding="utf-8")
+    (repo / "settings.yaml").write_text("colour: blue\n", encoding="utf-8")
+    return repo
+
+
+def test_the_hook_validates_only_physio_documents(plan_repo, capsys, monkeypatch):
+    monkeypatch.chdir(plan_repo)
+    assert not is_physio_document(Path(".pre-commit-config.yaml"))
+    assert not is_physio_document(Path("settings.yaml"))
+    assert not is_physio_document(Path(".github/workflows/validate.yml"))
+    assert is_physio_document(Path("plans/first_plan.yaml"))
+    lost = Path("lost_kind.yaml")
+    lost.write_text(
+        "# yaml-language-server: $schema=schemas/plan.schema.json\nname: x\n", encoding="utf-8"
+    )
+    assert is_physio_document(lost)  # a plan that lost its kind: is still checked
+    good = ["plans/first_plan.yaml", "settings.yaml", ".pre-commit-config.yaml"]
+    assert hook_main(good) == 0
+    assert hook_main(["settings.yaml"]) == 0
+    assert hook_main([]) == 0
+    capsys.readouterr()
+    assert hook_main(["plans/broken.yaml", "plans/first_plan.yaml"]) == 1
+    err = capsys.readouterr().err
+    assert err.startswith("plans/broken.yaml:16:1: sets_per_blok: unknown field 'sets_per_blok'")
+    assert hook_main([str(lost)]) == 1
+    assert "lost_kind.yaml:2:1: kind: missing 'kind:'" in capsys.readouterr().err
+
+
+def _git(repo: Path, *args: str) -> None:
+    subprocess.run(
+        ["git", "-c", "user.email=t@example.org", "-c", "user.name=t", *args],
+        cwd=repo,
+        check=True,
+        capture_output=True,
+    )
+
+
+@pytest.mark.slow
+def test_pre_commit_try_repo_passes_the_good_plan_and_fails_the_broken_one(plan_repo, tmp_path):
+    if shutil.which("git") is None or not (ROOT / ".git").exists():
+        pytest.skip("needs git and a git checkout of physio")
+    pre_commit = shutil.which("pre-commit", path=str(BIN)) or shutil.which("pre-commit")
+    if pre_commit is None:
+        pytest.skip("pre-commit is not installed (pip install pre-commit, or the dev extra)")
+    indexes = _local_indexes()
+    if not indexes:
+        pytest.skip(
+            "no local package index in pip's configuration: pre-commit would have to download "
+            "the hook's dependencies to build its environment"
+        )
+    _git(plan_repo, "init", "-q")
+    _git(plan_repo, "add", "-A")
+    env = {
+        **os.environ,
+        "PRE_COMMIT_HOME": str(tmp_path / "pre-commit-home"),
+        "PIP_INDEX_URL": indexes[0],
+        "PIP_EXTRA_INDEX_URL": " ".join(indexes[1:]),
+        "PIP_NO_INPUT": "1",
+        "PATH": str(BIN) + os.pathsep + os.environ.get("PATH", ""),
+    }
+
+    # The committed checkout (what CI's clean clone is): try-repo would otherwise mix in
+    # whatever uncommitted changes the working tree holds.
+    head = subprocess.run(
+        ["git", "-C", str(ROOT), "rev-parse", "HEAD"], capture_output=True, text=True, check=True
+    ).stdout.strip()
+
+    def try_repo(*files: str) -> subprocess.CompletedProcess[str]:
+        return subprocess.run(
+            [
+                pre_commit,
+                "try-repo",
+                str(ROOT),
+                "physio-validate",
+                "--ref",
+                head,
+                "--files",
+                *files,
+            ],
+            cwd=plan_repo,
+            env=env,
+            capture_output=True,
+            text=True,
+            timeout=600,
+        )
+
+    good = try_repo("plans/first_plan.yaml", "settings.yaml", ".pre-commit-config.yaml")
+    assert good.returncode == 0, good.stdout + good.stderr
+    assert "physio validate....." in good.stdout and "Passed" in good.stdout
+    bad = try_repo("plans/broken.yaml", "plans/first_plan.yaml")
+    assert bad.returncode == 1, bad.stdout + bad.stderr
+    assert "Failed" in bad.stdout
+    line = next(
+        i
+        for i, t in enumerate((plan_repo / "plans/broken.yaml").read_text().splitlines(), 1)
+        if t.startswith("sets_per_blok")
+    )
+    assert (
+        f"plans/broken.yaml:{line}:1: sets_per_blok: unknown field 'sets_per_blok'; "
+        "did you mean 'sets_per_block'?" in bad.stdout
+    )
