@@ -21,6 +21,8 @@ __all__ = [
     "BODY_PARTS",
     "COMPARATIVE_AFTER",
     "CUES",
+    "EXERCISE_WORDS",
+    "EXERTION_VERBS",
     "FATIGUE_WEAK",
     "HEDGES",
     "INTENSIFIERS",
@@ -78,7 +80,7 @@ CUES: dict[str, tuple[float, str]] = {
         "neutral",
     ),
     # --- hard side
-    **_many("challenging|uncomfortable|stiff|effortful", 4.5, "effort"),
+    **_many("challenging|uncomfortable|stiff|effortful", 4.0, "effort"),
     **_many(
         "hard|harder|difficult|tough|tougher|heavy|heavier|hard work|hard going|"
         "heavy going|tough going|strenuous|demanding|a lot|a struggle|struggle|"
@@ -190,11 +192,11 @@ CUES: dict[str, tuple[float, str]] = {
     ),
     # --- hard side: idioms of effort
     **_many(
-        "a bit of effort|some effort|an effort|a real effort|got me working|got me going|"
+        "a bit of effort|some effort|an effort|got me working|got me going|"
         "got the heart going|got my heart going|heart going|heart pumping|heart racing|"
         "got the blood pumping|working hard|made me work|made me think|taxing|a stretch|"
         "tricky|awkward|a challenge|a push|pushing it|pushed me",
-        4.5,
+        4.0,
         "effort",
     ),
     **_many(
@@ -400,6 +402,156 @@ CUES: dict[str, tuple[float, str]] = {
         6.0,
         "need",
     ),
+    # --- regional fatigue idioms: Irish, Scottish, Australian, New Zealand, American
+    **_many(
+        "bolloxed|bollixed|bollocksed|buggered|rooted|stuffed|cooked|fecked|wrecked|"
+        "flattened|wasted|i am dead|am dead|dead now|hanging|i am hanging|jaded|bet|"
+        "whupped|whipped|whooped|plumb tuckered|worn to a frazzle|run ragged|"
+        "ran ragged|done me in|did me in|knocked me out|knocked it out of me|"
+        "knocked the stuffing out of me|knocked me for six|took the wind out of me|"
+        "took the wind out of my sails|dying|i am dying|dying here|legs have gone|"
+        "legs are gone|my legs went|legs went|dead legs|like a wet rag|like a zombie|"
+        "no power|no strength|no power left|no strength left|no gas left|"
+        "nothing left to give|zapped|fit for nothing|good for nothing|ready to collapse|"
+        "dead on my feet|out on my feet|on my knees|floored|flaked out|conked out",
+        7.0,
+        "fatigue",
+    ),
+    **_many(
+        "i am done like dinner|nearly did me in|almost did me in|nearly done me in|"
+        "done like dinner|"
+        "done like a dinner|i am dying here|on my last legs|could not lift a finger|"
+        "can not feel my legs|can not feel my arms|could sleep for a year",
+        8.0,
+        "fatigue",
+    ),
+    **_many(
+        "weary|tiredness|fatigue|heavy eyes|a bit done in|running low|low on energy|"
+        "flagging a bit|lagging|limp|floppy|trembling|shaking legs|legs shaking|"
+        "legs are shaking|arms are shaking|quivering",
+        5.0,
+        "fatigue",
+    ),
+    # --- hard effort: slang and description of the body working
+    **_many(
+        "hardcore|mental|insane|nuts|crazy|bonkers|wild|full on|a monster|a bitch|"
+        "a bastard|a sod|a right sod|a killer one|killers|tough as nails|tough as old boots|"
+        "sweating buckets|sweat buckets|sweating like a pig|sweating cobs|dripping|drenched|"
+        "soaked|lungs burning|lungs are burning|heart pounding|heart was pounding|"
+        "had to dig deep|dug deep|dig deep|gritted my teeth|grit my teeth|"
+        "overdid it|overdone it|over did it|pushed it too far|never again|"
+        "a real workout|a proper workout|a good workout|"
+        "a real sweat|a real grind|a proper grind",
+        6.0,
+        "effort",
+    ),
+    **_many(
+        "a real effort|made me work for it|push through|pushed through|"
+        "had to push through|pushing through|had to push|had to push myself|"
+        "had to work for it|had to work at it|worked for it|rather not do that again|"
+        "would rather not do that again|would not want to do that again|"
+        "struggled a bit|a bit of a struggle|hard yards|no walk in the park|"
+        "no cakewalk|no stroll in the park|no picnic|more than i expected|"
+        "more than i thought|harder than it looks|harder than it looked|"
+        "sweat on|a sweat on|got the sweat going|working up a sweat|"
+        "huff and puff|puffing and panting|tough going|hard going|"
+        "a bit much|not a walk in the park|a battle",
+        5.0,
+        "effort",
+    ),
+    **_many(
+        "heart rate up|got my heart rate up|got the heart rate up|pulse up|"
+        "pulse going|got my pulse going|warmed me up|warm now|muscles working|"
+        "feel my muscles working|felt my muscles working|felt the muscles|"
+        "felt it working|could feel it working|a bit of work|some work|a fair bit of effort|"
+        "made me sweat a bit|a good stretch|a fair effort|"
+        "not without effort|not effortless|kept me honest",
+        4.0,
+        "effort",
+    ),
+    # --- light effort: idioms of ease (British, Irish, Australian, American)
+    **_many(
+        "fresh as a daisy|fresh|raring to go|ready for more|ready to go again|"
+        "easy as|too easy|a pushover|pushover|a picnic|like falling off a log|"
+        "easy as abc|easy as one two three|a lark|a holiday|light as air|barely had to try|"
+        "did not have to try|did not even try|hardly had to try|no effort required|"
+        "forever|for ever|all day|could do that forever|could do this forever|"
+        "make it harder|make it tougher|could go harder|bring it on|what else you got|"
+        "is that it|is that all|barely a workout|not even a workout|not even tired|"
+        "did not even feel it|a bit of a doddle|doddle really",
+        1.0,
+        "effort",
+    ),
+    **_many(
+        "sweet as|basic|nice|pleasant|enjoyable|fun|a nice stretch|not a bother|"
+        "no dramas|no drama|no stress|no sweat at all|not a problem|not problem|"
+        "no difficult|not difficult|light enough|easy for me|bit easy|fine for me|"
+        "sound|grand job|cushty|handy|sorted",
+        2.0,
+        "effort",
+    ),
+    # --- middling: regional "fine"
+    **_many(
+        "grand|meh|grand so|no worries|it was grand|she will be right|she is right|fair enough|"
+        "it is what it is|does the job|did the job|all grand|so so|mediocre|passable|"
+        "same as|similar to|similar|no harder|no easier|the usual|like usual|"
+        "much of a muchness|neither here nor there|not too hard not too easy|"
+        "in the middle|somewhere in the middle|middle of the scale|halfway|half way",
+        3.0,
+        "neutral",
+    ),
+    # --- pain, body and symptoms
+    **_many(
+        "stitch|a stitch|got a stitch|paining|pains|bruise|bruised|sprain|sprained|"
+        "raw|burning sensation|a burn|sore now|stiffness|stiff now|"
+        "creaky|creaking|crunchy|clicky|locking|gave out|giving out|achiness",
+        5.0,
+        "pain",
+    ),
+    **_many(
+        "numb|numbness|twitchy|twitching|sensitive|tingles|tweaky",
+        4.0,
+        "pain",
+    ),
+    **_many(
+        "pulled a muscle|pulled something|tore something|torn something|"
+        "something went|something popped|popped|really hurts|hurts like hell|"
+        "hurts like mad|killing me now|killer pain",
+        7.0,
+        "pain",
+    ),
+    # --- Borg's verbal anchors paraphrased
+    **_many(
+        "top of the scale|the top of the scale|off the scale|off the charts|"
+        "as hard as i can|as hard as i could|as hard as i could go|all i had|"
+        "all i have got|my absolute max|absolute max|my max|my maximum|flat out|"
+        "could not go any harder|could not have gone any harder|100 percent|"
+        "a hundred percent|one hundred percent",
+        10.0,
+        "effort",
+    ),
+    **_many(
+        "near the top|near the top of the scale|close to the top|close to max|"
+        "close to maximum|close to my max|near my max|near my limit|near enough maximal|"
+        "nearly maxed out|almost maxed out|maxed out|just short of max",
+        9.0,
+        "effort",
+    ),
+    **_many(
+        "bottom of the scale|the bottom of the scale|barely there|next to no effort|"
+        "hardly there|barely registered at all",
+        0.5,
+        "effort",
+    ),
+    **_many(
+        "never felt a thing|did not feel a thing at all|felt nothing|i felt nothing|"
+        "felt like nothing|no effort needed",
+        0.5,
+        "effort",
+    ),
+    # --- exclamations of strain
+    **_many("argh|aargh|ugh|urgh|oof|ooft|whoa|wow|jeez|geez|blimey|crikey|gosh", 5.0, "effort"),
+    **_many("ooh|oooh|ow ow|ouch ouch|yowch|youch|eek", 5.0, "pain"),
 }
 
 # Words that carry no exertion although they contain a cue: "hard to say" is a hedge.
@@ -415,6 +567,16 @@ HEDGES = frozenset(
         "do not know",
         "not sure",
         "good question",
+        "nothing more",
+        "nothing else",
+        "nothing more to say",
+        "not going to lie",
+        "to be honest",
+        "no idea",
+        "hard to explain",
+        "difficult to explain",
+        "hard to describe",
+        "easy to say",
     }
 )
 # With one of these in the clause, "weak" is about the patient (fatigue 5), not the CR10
@@ -461,7 +623,28 @@ OFF_TOPIC_WORDS = _words(
     "lunch dinner breakfast tea coffee biscuit food telly tv television programme show "
     "football game match news wife husband daughter son grandson granddaughter "
     "grandchildren children family friend friends cat dog garden bus taxi car doctor "
-    "nurse name screen robot music song radio phone hair dress shoes holiday"
+    "nurse name screen robot music song radio phone hair dress shoes holiday "
+    "traffic film films movie movies exam exams quiz rugby cricket golf tennis team teams "
+    "referee season league neighbour neighbours neighbor neighbors chat gossip soup "
+    "tomatoes vegetables fruit bread shopping supermarket shop prices bills government "
+    "politics election job boss office colleague journey flight parking queue glasses book "
+    "novel crossword puzzle sudoku church sermon concert pub party wedding funeral "
+    "appointment dentist kids grandkids grandkid sister brother mother mum mom dad father "
+    "nephew niece cousin carer baby puppy kitten parrot budgie horse horses race races "
+    "referendum series episode soap opera play theatre cinema"
+)
+# Words that tie an answer to the exercise: with one in the sentence, a cue is about it
+# even if the grandson or the weather comes up too.
+EXERCISE_WORDS = _words(
+    "exercise exercises set sets rep reps repetition repetitions workout session routine "
+    "round rounds squat squats lift lifts lifting stretch stretches stretching movement "
+    "movements physio training those these weights band bands"
+)
+# "hard to find", "easy to forget" are not about effort; "hard to lift", "easy to do" are.
+EXERTION_VERBS = _words(
+    "do doing keep finish lift hold move manage breathe carry go get push bend stand walk "
+    "raise complete continue stretch straighten reach climb sit kneel grip squeeze balance "
+    "control start begin breath stay"
 )
 
 # Steps away from moderate (3): one step is +2 for effort up to "hard", +1 otherwise, and -1
@@ -504,6 +687,33 @@ INTENSIFIERS: dict[str, float] = {
     "truly": 1.0,
     "quite": 0.0,
     "fairly": 0.0,
+    "relatively": 0.0,
+    "crazy": 1.0,
+    "mad": 1.0,
+    "stupid": 1.0,
+    "ridiculous": 1.0,
+    "freaking": 1.0,
+    "fricking": 1.0,
+    "flipping": 1.0,
+    "friggin": 1.0,
+    "frigging": 1.0,
+    "effing": 1.0,
+    "fecking": 1.0,
+    "bleeding": 1.0,
+    "damned": 1.0,
+    "majorly": 1.0,
+    "unbelievably": 2.0,
+    "horribly": 1.0,
+    "painfully": 1.0,
+    "brutally": 1.5,
+    "fierce": 1.0,
+    "savagely": 1.5,
+    "hugely": 1.5,
+    "enormously": 1.5,
+    "immensely": 1.5,
+    "especially": 1.0,
+    "particularly": 1.0,
+    "awful": 1.0,
 }
 # Words that soften a cue towards moderate: "a bit tired" = 4, "a little difficult" = 4.
 ATTENUATORS = frozenset(
@@ -528,6 +738,10 @@ ATTENUATORS = frozenset(
         "moderately",
         "reasonably",
         "partly",
+        "lowkey",
+        "marginally",
+        "semi",
+        "close",
     }
 )
 NEGATORS = frozenset({"not", "never", "no", "nothing", "without", "neither", "nor"})

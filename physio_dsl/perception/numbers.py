@@ -72,6 +72,7 @@ RATING_WORDS = frozenset(
         "least",
         "most",
         "scale",
+        "with",
     }
 )
 # After a number, these make it a rating: "seven on your scale", "an 8 from me".
@@ -193,9 +194,27 @@ def _clause(tokens: list[str], i: int) -> tuple[int, int]:
     return start, end
 
 
+# What speech recognition writes for a number word: "ate out of ten" is eight.
+_HOMOPHONES: dict[str, float] = {
+    "won": 1,
+    "to": 2,
+    "too": 2,
+    "tree": 3,
+    "free": 3,
+    "for": 4,
+    "fore": 4,
+    "sicks": 6,
+    "ate": 8,
+    "nein": 9,
+    "tin": 10,
+}
+
+
 def _read_number(tokens: list[str], i: int) -> tuple[float, int] | None:
     """A number at ``i`` (with "and a half" / "point five"), and the index after it."""
     value = number_value(tokens[i])
+    if value is None and tokens[i] in _HOMOPHONES and _scale(tokens, i + 1) is not None:
+        value = float(_HOMOPHONES[tokens[i]])
     if value is None:
         return None
     j = i + 1
@@ -210,6 +229,8 @@ def _scale(tokens: list[str], j: int) -> tuple[float, int] | None:
     """A scale after a number: "out of ten", "/10"; returns (scale, index after)."""
     if tokens[j : j + 2] == ["out", "of"] and j + 2 < len(tokens):
         k = j + 2
+    elif tokens[j : j + 1] in (["over"], ["from"], ["of"]) and j + 1 < len(tokens):
+        k = j + 1  # "7 over 10", "six from ten"
     elif tokens[j : j + 1] == ["/"] and j + 1 < len(tokens):
         k = j + 1
     else:

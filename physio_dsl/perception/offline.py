@@ -23,6 +23,8 @@ from .lexicon import (
     BODY_PARTS,
     COMPARATIVE_AFTER,
     CUES,
+    EXERCISE_WORDS,
+    EXERTION_VERBS,
     FATIGUE_WEAK,
     HEDGES,
     INTENSIFIERS,
@@ -39,6 +41,9 @@ __all__ = ["Cue", "OfflineInterpreter", "find_cues", "round_score"]
 
 _LOOKBACK = 3
 _INTENSIFIERS_AFTER = (
+    ["so", "much"],
+    ["very", "much"],
+    ["big", "time"],
     ["as", "hell"],
     ["as", "anything"],
     ["like", "mad"],
@@ -79,6 +84,32 @@ def round_score(value: float) -> float:
     return float(math.floor(value + 0.5))
 
 
+_SUFFIXES = ("ness", "ing", "ed", "es", "s", "d")
+
+
+def _stem_cue(word: str) -> str | None:
+    """A single-word cue that ``word`` inflects: "throbs" -> "throb", "heaviness" ->
+    "heavy", "strained" -> "strain", "sweats" -> "sweat". Plural -s only for pain words
+    ("aches", "twinges"), so that "lights" or "strongs" are not read as effort."""
+    if len(word) < 5 or word in INTENSIFIERS or word in ATTENUATORS or word in NEGATORS:
+        return None
+    for suffix in _SUFFIXES:
+        if not word.endswith(suffix):
+            continue
+        stem = word[: -len(suffix)]
+        forms = [stem, stem + "e", stem[:-1] + "y" if stem.endswith("i") else ""]
+        if len(stem) > 2 and stem[-1] == stem[-2]:
+            forms.append(stem[:-1])  # "throbbing" -> "throb"
+        for form in forms:
+            value = CUES.get(form) if " " not in form else None
+            if value is None or value[1] == "neutral":
+                continue
+            if suffix in ("s", "es") and value[1] != "pain":
+                continue
+            return form
+    return None
+
+
 def _match_phrases(tokens: list[str], taken: set[int]) -> list[tuple[int, int, str]]:
     """(start, end, phrase) of lexicon phrases, longest first, not crossing punctuation."""
     found: list[tuple[int, int, str]] = []
@@ -92,8 +123,9 @@ def _match_phrases(tokens: list[str], taken: set[int]) -> list[tuple[int, int, s
             if phrase in HEDGES:  # "hard to say": no cue, and its words are used up
                 i += size
                 break
-            if phrase in CUES:
-                found.append((i, i + size, phrase))
+            key = phrase if phrase in CUES else (_stem_cue(phrase) if size == 1 else None)
+            if key is not None:
+                found.append((i, i + size, key))
                 i += size
                 break
         else:
@@ -123,7 +155,12 @@ def _modifiers(tokens: list[str], start: int, end: int) -> tuple[float, bool, bo
             mild = any(tokens[m] in MILD_NEGATION for m in range(k + 1, start))
             first = k
             break
-        if word in INTENSIFIERS:
+        if (word, tokens[k + 1]) == ("pretty", "much") or (tokens[k - 1 : k + 1]) == [
+            "pretty",
+            "much",
+        ]:
+            pass  # "pretty much effortless": nearly, not more so
+        elif word in INTENSIFIERS:
             # A repeated intensifier adds half as much again ("very very hard" = 8).
             steps += INTENSIFIERS[word] * (0.5 if steps else 1.0)
             first = k
@@ -194,6 +231,8 @@ def _relative(tokens: list[str], start: int, end: int, base: float, score: float
     """A comparison ("harder than last week", "less painful than before") is relative to a
     baseline the robot does not know, so it stays between light and a little over hard;
     "less ..." turns the cue round towards moderate."""
+    if tokens[end : end + 2] in _INTENSIFIERS_AFTER:  # "hard as hell" is no comparison
+        return score
     near = tokens[max(0, start - 2) : start] + tokens[end : end + 1]
     less = "less" in near or "fewer" in near
     compared = less or any(t in COMPARATIVE_AFTER for t in tokens[end : min(len(tokens), end + 2)])
@@ -204,6 +243,21 @@ def _relative(tokens: list[str], start: int, end: int, base: float, score: float
     return min(6.0, max(2.0, score))
 
 
+_DENIALS = (("not", "really"), ("not", "at", "all"), ("not", "much"), ("no",), ("nah",), ("not",))
+
+
+def _denied_after(tokens: list[str], end: int) -> bool:
+    """An echo and its denial: "Hard? Not really." "Tiring, no." The cue is negated."""
+    if end >= len(tokens) or tokens[end] not in CLAUSE_BREAKS:
+        return False
+    rest = tokens[end + 1 :]
+    for denial in _DENIALS:
+        if tuple(rest[: len(denial)]) == denial:
+            after = rest[len(denial) :]
+            return not after or after[0] in CLAUSE_BREAKS
+    return False
+
+
 def find_cues(tokens: list[str], taken: set[int] | None = None) -> list[Cue]:
     """Every lexicon cue in ``tokens`` with its adjusted value."""
     cues: list[Cue] = []
@@ -212,6 +266,8 @@ def find_cues(tokens: list[str], taken: set[int] | None = None) -> list[Cue]:
         if phrase == "weak" and _in_clause(tokens, start, FATIGUE_WEAK | BODY_PARTS):
             base, kind = 5.0, "fatigue"  # "I feel weak": the patient, not the CR10 anchor
         steps, softened, negated, mild, first = _modifiers(tokens, start, end)
+        if not negated and _denied_after(tokens, end):
+            negated, mild = True, tokens[end + 2 : end + 3] == ["really"]
         score = _adjust(base, kind, steps, softened, negated, mild, phrase)
         if not negated:
             score = _relative(tokens, start, end, base, score)
@@ -240,6 +296,11 @@ def _from_ratings(ratings: list[Rating]) -> ExertionReading:
     return ExertionReading(value, [f"rating '{last.phrase}' = {_fmt(value)}"])
 
 
+def _family(kind: str) -> str:
+    """Effort and fatigue are one strain (how hard it was); pain and needs add to it."""
+    return "effort" if kind in ("effort", "fatigue") else kind
+
+
 def _combine(cues: list[Cue], contrast: bool, tokens: list[str]) -> ExertionReading:
     if "between" in tokens and len(cues) == 2:
         # "between strong and very strong": the middle of the two.
@@ -247,20 +308,35 @@ def _combine(cues: list[Cue], contrast: bool, tokens: list[str]) -> ExertionRead
         return ExertionReading(
             round_score(value), [f"between {_describe(cues[0])} and {_describe(cues[1])}"]
         )
+    denied = [c for c in cues if c.phrase.split()[0] in NEGATORS]
+    bases = [c.base for c in denied]
+    if not contrast and len(denied) >= 2 and min(bases) < 3 < max(bases):
+        # "not hard, not easy": in the middle
+        return ExertionReading(3.0, [f"{_describe(denied[0])} and {_describe(denied[1])}"])
     high = [c for c in cues if c.score > 3]
     low = [c for c in cues if c.score < 3]
     if high:
         top = max(high, key=lambda c: c.score)
         value = top.score
         evidence = [_describe(top)]
-        others = [c for c in high if c.kind != top.kind and c is not top]
+        others = [c for c in high if _family(c.kind) != _family(top.kind) and c is not top]
+        near = [c for c in high if c.kind != top.kind and c is not top and c not in others]
         if others:
             value += 1.0
             evidence.append(f"{_describe(others[0])}: +1 (a second kind of strain)")
+        elif near:
+            # Effort and tiredness together ("really hard, I'm done in"): half a point.
+            value += 0.5
+            evidence.append(f"{_describe(near[0])}: +0.5 (tired as well)")
         milder = [c for c in cues if c.score <= 3]
         if contrast and milder:
-            value -= 0.5
-            evidence.append(f"{_describe(milder[0])}: -0.5 (set against it)")
+            # What follows "but" is what the patient stresses: "sore but it was easy" is
+            # milder than "easy but sore".
+            turn = next((i for i, t in enumerate(tokens) if t in CONTRAST_WORDS), -1)
+            cut = 1.0 if top.start < turn < milder[-1].start else 0.5
+            cut = max(0.0, min(cut, value - 3.5))  # still over moderate: "tiring but ok" 4
+            value -= cut
+            evidence.append(f"{_describe(milder[-1])}: -{_fmt(cut)} (set against it)")
         return ExertionReading(round_score(value), evidence)
     if low:
         lightest = min(low, key=lambda c: c.score)
@@ -280,6 +356,12 @@ class OfflineInterpreter:
         if ratings:
             return _from_ratings(ratings)
         cues = find_cues(tokens)
+        kept = [c for c in cues if not _about_something_else(tokens, c)]
+        if len(kept) < len(cues) and all(2.5 <= c.score <= 3.5 for c in kept):
+            # The strong words were about the match, the traffic, the grandson; what is
+            # left is small talk ("hard to find good tomatoes").
+            return ExertionReading(None, [])
+        cues = kept
         if not cues:
             part = _body_complaint(tokens)
             if part:
@@ -305,7 +387,30 @@ def _body_complaint(tokens: list[str]) -> str | None:
 
 
 _AMBIGUOUS_PARTS = frozenset({"back", "side", "hand", "hands", "foot", "feet"})
-_BODY_VERBS = frozenset({"is", "are", "feels", "feel", "has", "have", "keeps", "went", "was"})
+_BODY_VERBS = frozenset(
+    {
+        "is",
+        "are",
+        "feels",
+        "feel",
+        "felt",
+        "has",
+        "have",
+        "keeps",
+        "went",
+        "was",
+        "does",
+        "did",
+        "do",
+        "will",
+        "can",
+        "could",
+        "started",
+        "starts",
+        "got",
+        "gets",
+    }
+)
 
 _QUESTION_WORDS = frozenset(
     {
@@ -326,6 +431,79 @@ _QUESTION_WORDS = frozenset(
         "has",
         "shall",
     }
+)
+
+
+def _sentence(tokens: list[str], i: int) -> tuple[int, int]:
+    return _clause_bounds(tokens, i)
+
+
+def _clause_of(tokens: list[str], i: int) -> tuple[int, int]:
+    start = i
+    while start > 0 and tokens[start - 1] not in CLAUSE_BREAKS:
+        start -= 1
+    end = i
+    while end < len(tokens) and tokens[end] not in CLAUSE_BREAKS:
+        end += 1
+    return start, end
+
+
+def _names_something_else(tokens: list[str], start: int, end: int, cue: Cue) -> bool:
+    """An off-topic noun in tokens[start:end], outside the cue and not in a comparison
+    ("harder than a game of chess" is about the exercise)."""
+    for k in range(start, end):
+        if cue.start <= k < cue.end or tokens[k] not in OFF_TOPIC_WORDS:
+            continue
+        if any(t in _SIMILE for t in tokens[max(start, cue.end) : k]):
+            continue
+        return True
+    return False
+
+
+def _about_the_patient(tokens: list[str], start: int, end: int) -> bool:
+    """The sentence names the exercise or the patient's body or feelings."""
+    span = tokens[start:end]
+    if any(t in EXERCISE_WORDS for t in span):
+        return True
+    pairs = set(zip(span, span[1:], strict=False))
+    if pairs & _SELF_PAIRS:
+        return True
+    return any(a == "my" and b in BODY_PARTS for a, b in pairs)
+
+
+def _about_something_else(tokens: list[str], cue: Cue) -> bool:
+    """A cue that describes something other than the exercise: "a terrible match", "the
+    traffic was a nightmare", "my grandson is exhausting", "hard to find good tomatoes",
+    "I hate this weather, it's awful"."""
+    if cue.phrase.split()[-1] in _TO_ADJECTIVES and tokens[cue.end : cue.end + 1] == ["to"]:
+        verb = tokens[cue.end + 1] if cue.end + 1 < len(tokens) else ""
+        if verb and verb not in EXERTION_VERBS and verb != "be":
+            return True
+    s_start, s_end = _sentence(tokens, cue.start)
+    sentence = tokens[s_start : s_end + 1]
+    if (
+        sentence[-1:] == ["?"]
+        and any(t in ("you", "your") for t in sentence)
+        and not any(t in ("i", "me", "my") for t in sentence)
+    ):
+        return True  # "Are you tired?" "Do you find it easy?": asked of the robot
+    if _about_the_patient(tokens, s_start, s_end):
+        return False
+    c_start, c_end = _clause_of(tokens, cue.start)
+    if _names_something_else(tokens, c_start, c_end, cue):
+        return True
+    # "..., it's awful": a pronoun standing for the noun of the clause before.
+    if c_start > s_start and tokens[c_start] in _PRONOUNS:
+        p_start, p_end = _clause_of(tokens, c_start - 2)
+        return _names_something_else(tokens, p_start, p_end, cue)
+    return False
+
+
+_SIMILE = frozenset({"than", "like", "as"})
+_PRONOUNS = frozenset({"it", "he", "she", "they", "this", "that", "which", "we", "its"})
+_TO_ADJECTIVES = frozenset({"hard", "difficult", "tough", "easy", "impossible", "tricky"})
+_SELF_PAIRS = frozenset(
+    {("i", "am"), ("i", "feel"), ("i", "felt"), ("i", "found"), ("for", "me"), ("me", "out")}
 )
 
 

@@ -9,6 +9,7 @@ from __future__ import annotations
 import re
 
 from .lexicon import BODY_PARTS, CUES
+from .spelling import correct
 
 __all__ = ["SENTENCE_ENDS", "CLAUSE_BREAKS", "CONTRAST_WORDS", "FILLERS", "tokenize"]
 
@@ -70,6 +71,65 @@ _CONTRACTIONS = (
         r"\1 is",
     ),
 )
+# The same contractions typed without the apostrophe: "didnt", "wasnt", "im", "its ok".
+_BARE_CONTRACTIONS = (
+    (
+        r"\b(did|does|do|was|were|is|are|could|would|should|has|have|had|must|need|might)nt\b",
+        r"\1 not",
+    ),
+    (r"\bcant\b", "can not"),
+    (r"\bwont\b", "will not"),
+    (r"\baint\b", "is not"),
+    (r"\bim\b", "i am"),
+    (r"\bive\b", "i have"),
+    (r"\bid\b", "i would"),
+    (r"\b(it|that|there|what)s\b", r"\1 is"),
+    (r"\b(you|they|we)re\b", r"\1 are"),
+)
+# Spoken and texted forms, read as the words they stand for.
+_SLANG: dict[str, tuple[str, ...]] = {
+    "outta": ("out", "of"),
+    "outa": ("out", "of"),
+    "gonna": ("going", "to"),
+    "wanna": ("want", "to"),
+    "gotta": ("got", "to"),
+    "af": ("as", "hell"),
+    "aight": ("alright",),
+    "ight": ("alright",),
+    "alrite": ("alright",),
+    "allright": ("alright",),
+    "okey": ("okay",),
+    "okie": ("okay",),
+    "okish": ("okay", "ish"),
+    "prob": ("probably",),
+    "probs": ("probably",),
+    "def": ("definitely",),
+    "defo": ("definitely",),
+    "deffo": ("definitely",),
+    "tho": ("though",),
+    "altho": ("although",),
+    "abit": ("a", "bit"),
+    "alot": ("a", "lot"),
+    "lil": ("little",),
+    "rly": ("really",),
+    "realy": ("really",),
+    "v": ("very",),
+    "bare": ("very",),
+    "hella": ("very",),
+    "mega": ("very",),
+    "uber": ("very",),
+    "totes": ("totally",),
+    "sooo": ("so",),
+    "tbh": (),
+    "ngl": (),
+    "imo": (),
+    "lol": (),
+    "tbf": (),
+    "mate": (),
+    "innit": (),
+    "eh": (),
+    "like": ("like",),
+}
 _TOKEN = re.compile(r"\d+(?:\.\d+)?|[a-z]+|[.,!?;:/]")
 
 
@@ -96,6 +156,16 @@ def tokenize(text: str) -> list[str]:
     s = text.lower().replace("\u2019", "'").replace("\u2018", "'")
     for pattern, repl in _CONTRACTIONS:
         s = re.sub(pattern, repl, s)
+    for pattern, repl in _BARE_CONTRACTIONS:
+        s = re.sub(pattern, repl, s)
     s = re.sub(r"(?<=[a-z])-(?=[a-z])", " ", s)  # "so-so", "worn-out"
+    s = re.sub(r"\bnot even\b", "not", s)  # "didn't even break a sweat"
     s = _ISH.sub(_split_ish, s)  # "sixish", "4-ish", "heavyish"; not "english", "rubbish"
-    return _TOKEN.findall(s)
+    tokens: list[str] = []
+    for token in _TOKEN.findall(s):
+        expanded = _SLANG.get(token)
+        if expanded is not None:
+            tokens.extend(expanded)
+        else:
+            tokens.append(correct(token))
+    return tokens

@@ -138,8 +138,10 @@ def test_a_second_kind_of_strain_adds_up() -> None:
 
 
 def test_but_sets_a_milder_cue_against_a_harder_one() -> None:
-    assert score("Challenging.") == 5
-    assert score("Challenging but manageable.") == 4
+    assert score("Challenging.") == 4  # the scale's "somewhat hard"
+    assert score("Challenging but manageable.") == 4  # still over moderate
+    assert score("Tiring but manageable.") == 4
+    assert score("Easy at first but hard by the end.") == 5
 
 
 @pytest.mark.parametrize(
