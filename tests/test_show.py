@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import re
 import subprocess
 import sys
 from pathlib import Path
@@ -14,7 +15,12 @@ from physio_dsl.loader import load_plan
 from physio_dsl.loader.preview import safety_in_words
 
 ROOT = Path(__file__).resolve().parent.parent
-SHIPPED = sorted((ROOT / "plans").rglob("*.yaml"))
+# Every shipped plan (plans/ may hold other kinds too, e.g. courses of several sessions).
+SHIPPED = sorted(
+    p
+    for p in (ROOT / "plans").rglob("*.yaml")
+    if re.search(r"^kind:\s*plan\b", p.read_text("utf-8"), re.MULTILINE)
+)
 
 
 def _show(capsys, *args: str) -> tuple[int, str, str]:
@@ -81,7 +87,12 @@ def test_strengthening_by_hand(capsys):
         "sets_in_block": 3,
         "goal_reps": 12,
         "asks_exertion": False,
+        "rest_before": 0,
     }
+    assert [s["rest_before"] for s in sets[:4]] == [0, 30, 30, 60]
+    assert view["rest"] == {"between_sets": 30, "between_blocks": 60}
+    # 12x6 + 10x3 + (8+8+6)x2 + 6+6+5 = 163 reps at 3 s, 12 rests of 30 s and 5 of 60 s
+    assert view["expected_minutes"] == round((163 * 3 + 12 * 30 + 5 * 60) / 60, 1)
     assert sets[11]["mode"] == "resistive" and sets[11]["block"] == 4
     assert sets[11]["goal_reps"] == 6 and sets[11]["asks_exertion"]
     assert view["exertion_sets"] == [3, 6, 9, 12, 15, 18]

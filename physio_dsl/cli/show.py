@@ -27,6 +27,7 @@ def _header_lines(view: PlanPreview) -> list[str]:
         f"{', '.join(view.blocks)} in each phase; {view.sets_per_block} set(s) per block: "
         f"{view.n_sets} sets",
         f'The robot asks "{view.question}" {view.feedback_words}.',
+        view.rest_words,
     ]
 
 
@@ -38,6 +39,7 @@ def _set_table(view: PlanPreview) -> tuple[list[str], list[list[str]]]:
         "exercise",
         "mode",
         "set in block",
+        "rest before (s)",
         "goal reps",
         "exertion question",
     ]
@@ -49,6 +51,7 @@ def _set_table(view: PlanPreview) -> tuple[list[str], list[list[str]]]:
             r.exercise,
             r.mode,
             f"{r.set_in_block} of {r.sets_in_block}",
+            str(r.rest_before) if r.rest_before else "",
             str(r.goal_reps),
             "yes" if r.asks_exertion else "",
         ]
@@ -117,7 +120,7 @@ def render_text(view: PlanPreview) -> str:
     out += [f"  {line}" for line in _header_lines(view)]
     out += ["", "Sets"]
     head, rows = _set_table(view)
-    out += [f"  {line}" for line in _aligned(head, rows, {0, 1, 2, 6})]
+    out += [f"  {line}" for line in _aligned(head, rows, {0, 1, 2, 6, 7})]
     out += ["", "Safety limits"]
     out += [f"  - {w}" for w in view.safety_words]
     if view.notes:
@@ -161,7 +164,7 @@ def render_markdown(view: PlanPreview) -> str:
         out += [view.description, ""]
     out += [f"- {line}" for line in _header_lines(view)]
     head, rows = _set_table(view)
-    out += ["", "## Sets", "", *_md_table(head, rows, {0, 1, 2, 6})]
+    out += ["", "## Sets", "", *_md_table(head, rows, {0, 1, 2, 6, 7})]
     out += ["", "## Safety limits", "", *(f"- {w}" for w in view.safety_words)]
     if view.notes:
         out += ["", "## Notes", "", *(f"- {n}" for n in view.notes)]

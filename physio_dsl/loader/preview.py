@@ -69,6 +69,7 @@ class SetRow:
     sets_in_block: int
     goal_reps: int
     asks_exertion: bool
+    rest_before: int
 
 
 @dataclass(frozen=True)
@@ -110,6 +111,9 @@ class PlanPreview:
     feedback: str
     question: str
     sets: tuple[SetRow, ...]
+    rest: dict[str, int] | None
+    rep_seconds: float
+    expected_minutes: float
     safety: dict[str, Any] | None
     safety_words: tuple[str, ...]
     notes: tuple[str, ...]
@@ -129,6 +133,21 @@ class PlanPreview:
         return FEEDBACK_WORDS[self.feedback]
 
     @property
+    def rest_words(self) -> str:
+        """The rests and the session's expected length, in words."""
+        if self.rest is None:
+            rests = "no rests scheduled"
+        else:
+            rests = (
+                f"rests of {self.rest['between_sets']} s between sets and "
+                f"{self.rest['between_blocks']} s between blocks"
+            )
+        return (
+            f"{rests.capitalize()}; about {self.expected_minutes:g} minutes in all "
+            f"(every goal rep at {self.rep_seconds:g} s, plus the rests)."
+        )
+
+    @property
     def exertion_sets(self) -> list[int]:
         """The sets after which the exertion question is asked."""
         return [row.set for row in self.sets if row.asks_exertion]
@@ -146,6 +165,7 @@ class PlanPreview:
         data["safety_words"] = list(self.safety_words)
         data["notes"] = list(self.notes)
         data["feedback_words"] = self.feedback_words
+        data["rest_words"] = self.rest_words
         data["exertion_sets"] = self.exertion_sets
         data["cells"] = self.cells
         data["sessions_per_policy"] = self.cells * self.episodes
@@ -333,6 +353,7 @@ def preview_plan(path: Path | str) -> PlanPreview:
             sets_in_block=plan.sets_per_block,
             goal_reps=goals[i],
             asks_exertion=asks[i],
+            rest_before=plan.rest_before(i)[0],
         )
         for i, (mode, exercise, block, s) in enumerate(plan.session_layout())
     ]
@@ -375,6 +396,9 @@ def preview_plan(path: Path | str) -> PlanPreview:
         feedback=plan.feedback,
         question=QUESTION,
         sets=tuple(rows),
+        rest=None if plan.rest is None else plan.rest.model_dump(),
+        rep_seconds=plan.rep_seconds,
+        expected_minutes=round(plan.expected_seconds() / 60.0, 1),
         safety=None if plan.safety is None else plan.safety.model_dump(exclude_none=True),
         safety_words=tuple(safety_in_words(plan.safety)),
         notes=tuple(_notes(plan, rows, list(bundle.patients))),

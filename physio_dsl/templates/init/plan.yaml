@@ -18,6 +18,7 @@ goal_reps:                       # goal reps per phase and exercise (one goal pe
   active: {abduction: 10, flexion: 10, rotation: 8}
   resistive: {abduction: 8, flexion: 6, rotation: 6}
 feedback: after_block            # "How did you find that exercise?" after each block
+rest: {between_sets: 30, between_blocks: 60}   # seconds; the robot announces each rest
 safety:                          # limits no policy or operator may cross
   min_reps: 3                    # fewest reps any set may ask for
   max_reps: 12                   # most reps any set may ask for
