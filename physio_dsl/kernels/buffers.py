@@ -48,6 +48,7 @@ class Cell(NamedTuple):
     seed: np.uint64
     episode: np.uint64
     noise_sd: float  # < 0: the patient's own noise
+    capacity: float  # the day's capacity scale (1.0; a course's fatigue and progress)
 
 
 class Cells(NamedTuple):
@@ -58,6 +59,7 @@ class Cells(NamedTuple):
     seed: np.uint64
     offset: int
     noise_sd: float
+    capacity: np.ndarray  # float64[E] each session's capacity scale (ones outside courses)
 
 
 class SetInput(NamedTuple):

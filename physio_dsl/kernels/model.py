@@ -74,8 +74,12 @@ def sample_baselines(
     values: np.ndarray,
     out_baseline: np.ndarray,
     out_multiplier: np.ndarray,
+    capacity: float = 1.0,
 ) -> np.uint64:
     """Draw one session's baseline reps for pattern ``k`` into ``out_baseline``.
+
+    ``capacity`` scales the day's multiplier (a course's fatigue and progress across
+    sessions; 1.0 in a single session, where it changes nothing: x 1.0 is exact).
 
     Draw order (mirrored by the pure-Python twin): one uniform per knot value, one uniform
     for the drop set (drop patterns only), then one normal per set.
@@ -106,6 +110,7 @@ def sample_baselines(
             state, z, z_next = next_normal_pair(state)
         else:
             z = z_next
+        m = m * capacity
         out_multiplier[s] = m
         out_baseline[s] = max(0.0, round_half_up(goal[s] * m + noise_sd * z))
     return state

@@ -267,7 +267,15 @@ def play_episodes(model, policy: int, q_table, cells, log: SetLog, lo: int, hi: 
         policy_rng = stream_state(cells.seed, episode, np.uint64(STREAM_POLICY))
         perception_rng = stream_state(cells.seed, episode, np.uint64(STREAM_PERCEPTION))
         sample_baselines(
-            cohort, cells.pattern[e], sd, goals, patient_rng, values, row.baseline, multiplier
+            cohort,
+            cells.pattern[e],
+            sd,
+            goals,
+            patient_rng,
+            values,
+            row.baseline,
+            multiplier,
+            cells.capacity[e],
         )
         anchors = patient_anchors(cohort, p)
         tolerance = cohort.tolerance[p]
@@ -314,7 +322,15 @@ def session_start(model, cell: Cell, log: SetLog, multiplier) -> None:
     sd = model.cohort.noise_sd[p] if cell.noise_sd < 0.0 else cell.noise_sd
     rng = stream_state(cell.seed, cell.episode, np.uint64(STREAM_PATIENT))
     sample_baselines(
-        model.cohort, cell.pattern, sd, model.session.goal, rng, values, log.baseline, multiplier
+        model.cohort,
+        cell.pattern,
+        sd,
+        model.session.goal,
+        rng,
+        values,
+        log.baseline,
+        multiplier,
+        cell.capacity,
     )
 
 

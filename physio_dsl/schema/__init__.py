@@ -9,6 +9,7 @@ from __future__ import annotations
 from pydantic import BaseModel
 
 from .common import EXERCISES, MODES, PAPER_PATTERNS, TOLERANCES, StrictModel
+from .course import CourseSpec
 from .patient import PatientProfile
 from .pattern import PerformancePattern
 from .perception import ExerciseCatalogue
@@ -16,6 +17,7 @@ from .plan import BUILTIN_POLICIES, EvaluateSpec, ExercisePlan
 from .policy import ActionSpec, PolicyConfig, StateSpec
 from .reward import RewardSpec, paper_reward
 from .sensing import PerceptionSpec
+from .sweep import SweepSpec
 
 __all__ = [
     "BUILTIN_POLICIES",
@@ -25,6 +27,7 @@ __all__ = [
     "PAPER_PATTERNS",
     "TOLERANCES",
     "ActionSpec",
+    "CourseSpec",
     "EvaluateSpec",
     "ExercisePlan",
     "PatientProfile",
@@ -34,6 +37,7 @@ __all__ = [
     "RewardSpec",
     "StateSpec",
     "StrictModel",
+    "SweepSpec",
     "paper_reward",
 ]
 
@@ -45,4 +49,6 @@ DOCUMENT_KINDS: dict[str, type[BaseModel]] = {
     "reward": RewardSpec,
     "policy": PolicyConfig,
     "exercise_catalogue": ExerciseCatalogue,
+    "sweep": SweepSpec,
+    "course": CourseSpec,
 }

@@ -29,13 +29,24 @@ def set_log(arrays: dict[str, np.ndarray]) -> SetLog:
 
 
 def cells(
-    patient_idx: np.ndarray, pattern_idx: np.ndarray, seed: int, offset: int, noise_sd: float | None
+    patient_idx: np.ndarray,
+    pattern_idx: np.ndarray,
+    seed: int,
+    offset: int,
+    noise_sd: float | None,
+    capacity: np.ndarray | None = None,
 ) -> Cells:
-    """Sessions numbered from ``offset``; ``noise_sd`` None keeps each patient's own noise."""
+    """Sessions numbered from ``offset``; ``noise_sd`` None keeps each patient's own noise;
+    ``capacity`` scales each session's capacity (None: 1.0 for all)."""
+    n = int(np.shape(patient_idx)[0])
+    scale = np.ones(n) if capacity is None else np.ascontiguousarray(capacity, dtype=np.float64)
+    if scale.shape != (n,):
+        raise ValueError(f"capacity needs one value per session ({n}), got {scale.shape}")
     return Cells(
         np.ascontiguousarray(patient_idx, dtype=np.int64),
         np.ascontiguousarray(pattern_idx, dtype=np.int64),
         np.uint64(seed),
         int(offset),
         -1.0 if noise_sd is None else float(noise_sd),
+        scale,
     )

@@ -78,6 +78,7 @@ class SessionCore:
         seed: int = 0,
         episode: int = 0,
         noise_sd: float | None = None,
+        capacity: float = 1.0,
     ) -> None:
         if not 0 <= patient < len(model.patient_ids):
             raise PhysioError(f"patient index {patient} out of range")
@@ -97,7 +98,7 @@ class SessionCore:
         self.log = SetLog(*(rows[0] for rows in set_log(record_arrays(model, 1))))
         self.log.reported[:] = np.nan
         self.multiplier = np.zeros(n, dtype=np.float64)
-        cell = Cell(patient, pattern, np.uint64(seed), np.uint64(episode), sd)
+        cell = Cell(patient, pattern, np.uint64(seed), np.uint64(episode), sd, float(capacity))
         self._kernels.session_start(self._model, cell, self.log, self.multiplier)
         # numba hands uint64 back as a Python int: re-wrap so it is not retyped as int64.
         self._policy_rng = np.uint64(

@@ -89,14 +89,16 @@ def simulate(
     noise_sd: float | None = None,
     q_table: np.ndarray | None = None,
     episode_offset: int = 0,
+    capacity: np.ndarray | None = None,
 ) -> SimulationResult:
     """Simulate one session per entry of ``patient_idx``/``pattern_idx`` with full records.
 
-    ``policy`` is a built-in name, or ``"table"`` with a Q-table of shape [states, actions].
+    ``policy`` is a built-in name, or ``"table"`` with a Q-table of shape [states, actions];
+    ``capacity`` scales each session's capacity (a course's sessions; None: 1.0).
     """
     code = _policy_code(policy, q_table, model)
     out = record_arrays(model, int(patient_idx.shape[0]))
-    batch = cells(patient_idx, pattern_idx, seed, episode_offset, noise_sd)
+    batch = cells(patient_idx, pattern_idx, seed, episode_offset, noise_sd, capacity)
     returns = _play(model, code, q_table, batch, out)
     return SimulationResult(
         model=model,
@@ -144,6 +146,8 @@ def simulate_policy(
     pattern_idx: np.ndarray,
     seed: int = 0,
     noise_sd: float | None = None,
+    episode_offset: int = 0,
+    capacity: np.ndarray | None = None,
 ) -> SimulationResult:
     """Simulate with any :class:`physio_dsl.agents.policies.Policy`.
 
@@ -154,7 +158,15 @@ def simulate_policy(
     """
     if policy.kernel_name is not None:
         result = simulate(
-            model, policy.kernel_name, patient_idx, pattern_idx, seed, noise_sd, policy.q_table
+            model,
+            policy.kernel_name,
+            patient_idx,
+            pattern_idx,
+            seed,
+            noise_sd,
+            policy.q_table,
+            episode_offset,
+            capacity,
         )
         result.policy = policy.name  # "table" is the kernel's name; keep the policy's own
         return result
@@ -163,8 +175,17 @@ def simulate_policy(
     n = int(patient_idx.shape[0])
     s = model.session.n_sets
     arrays = record_arrays(model, n)
+    scale = np.ones(n) if capacity is None else np.asarray(capacity, dtype=np.float64)
     cores = [
-        SessionCore(model, int(patient_idx[e]), int(pattern_idx[e]), seed, e, noise_sd)
+        SessionCore(
+            model,
+            int(patient_idx[e]),
+            int(pattern_idx[e]),
+            seed,
+            episode_offset + e,
+            noise_sd,
+            capacity=float(scale[e]),
+        )
         for e in range(n)
     ]
     reset = getattr(policy, "reset", None)

@@ -65,8 +65,9 @@ def shield_set(
         if safety.max_decrease is not None and reps < _limit(base, safety.max_decrease, -1):
             reps, rule = _limit(base, safety.max_decrease, -1), "max_decrease"
         last = heard[s - 1]
-        if threshold is not None and not ends_block and last is not None:
-            if last >= threshold and reps > base:
+        rest = threshold is not None and not ends_block and last is not None
+        if rest and last is not None and threshold is not None and last >= threshold:
+            if reps > base:
                 reps, rule = base, "stop_if_pe_at_least"
     ease = safety.ease_off_after
     if ease is not None and s >= ease.sets:

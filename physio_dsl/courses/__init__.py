@@ -1,0 +1,1 @@
+"""Rehabilitation courses: one patient's sessions over weeks, simulated session by session."""
