@@ -552,6 +552,30 @@ CUES: dict[str, tuple[float, str]] = {
     # --- exclamations of strain
     **_many("argh|aargh|ugh|urgh|oof|ooft|whoa|wow|jeez|geez|blimey|crikey|gosh", 5.0, "effort"),
     **_many("ooh|oooh|ow ow|ouch ouch|yowch|youch|eek", 5.0, "pain"),
+    # --- more of the same, probed on everyday wording
+    **_many(
+        "torture|"
+        "torturous|absolute torture|hell|hellish|sheer hell|absolute hell|pure hell|"
+        "felt like hell|feel like hell|feels like hell|purgatory|a form of torture",
+        8.0,
+        "effort",
+    ),
+    **_many(
+        "in flitters|shot|i am shot|totally shot|can not breathe|could not breathe|"
+        "legs are dead|arms are dead|legs feel dead|arms feel dead|dead arms|"
+        "legs feel dead",
+        7.0,
+        "fatigue",
+    ),
+    **_many("a pull|pull|pulling a bit|tugging|a tug", 5.0, "pain"),
+    **_many("burner|a burner|a leg burner|a lung buster|lung buster|a real burner", 6.0, "effort"),
+    **_many("racing|heart is racing|pounding heart|racing heart|pulse racing", 5.0, "effort"),
+    **_many(
+        "brilliant|awesome|perfect|excellent|wonderful|fantastic|superb|smashing|ace|"
+        "champion|class|magic|spot on|cracking|top notch|lush|mint|belter",
+        3.0,
+        "neutral",
+    ),
 }
 
 # Words that carry no exertion although they contain a cue: "hard to say" is a hedge.
@@ -567,6 +591,13 @@ HEDGES = frozenset(
         "do not know",
         "not sure",
         "good question",
+        "fair play",
+        "as hell",
+        "how many more",
+        "how much more",
+        "how many left",
+        "thank you",
+        "thanks",
         "nothing more",
         "nothing else",
         "nothing more to say",
@@ -611,7 +642,8 @@ BODY_PARTS = _words(
     "arm arms shoulder shoulders elbow elbows wrist wrists hand hands finger fingers neck "
     "back knee knees hip hips leg legs thigh thighs calf calves ankle ankles foot feet "
     "muscle muscles joint joints chest side tummy stomach biceps triceps forearm "
-    "forearms shin shins hamstring hamstrings groin spine bum"
+    "forearms shin shins hamstring hamstrings groin spine bum heart lungs quads glutes "
+    "core abs"
 )
 # After a cue, these make it a comparison ("harder than last week", "easier than before"):
 # relative to an unknown baseline, so its score is kept away from the extremes.
@@ -631,7 +663,7 @@ OFF_TOPIC_WORDS = _words(
     "novel crossword puzzle sudoku church sermon concert pub party wedding funeral "
     "appointment dentist kids grandkids grandkid sister brother mother mum mom dad father "
     "nephew niece cousin carer baby puppy kitten parrot budgie horse horses race races "
-    "referendum series episode soap opera play theatre cinema"
+    "referendum series episode soap opera theatre cinema life ageing aging"
 )
 # Words that tie an answer to the exercise: with one in the sentence, a cue is about it
 # even if the grandson or the weather comes up too.

@@ -500,7 +500,7 @@ def _about_something_else(tokens: list[str], cue: Cue) -> bool:
 
 
 _SIMILE = frozenset({"than", "like", "as"})
-_PRONOUNS = frozenset({"it", "he", "she", "they", "this", "that", "which", "we", "its"})
+_PRONOUNS = frozenset({"it", "he", "she", "they"})
 _TO_ADJECTIVES = frozenset({"hard", "difficult", "tough", "easy", "impossible", "tricky"})
 _SELF_PAIRS = frozenset(
     {("i", "am"), ("i", "feel"), ("i", "felt"), ("i", "found"), ("for", "me"), ("me", "out")}

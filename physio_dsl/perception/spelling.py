@@ -26,7 +26,17 @@ from collections.abc import Iterable
 from functools import lru_cache
 
 from ._english_near import ENGLISH_NEAR
-from .lexicon import ATTENUATORS, BODY_PARTS, CUES, HEDGES, INTENSIFIERS, NEGATORS
+from .lexicon import (
+    ATTENUATORS,
+    BODY_PARTS,
+    CUES,
+    EXERCISE_WORDS,
+    EXERTION_VERBS,
+    HEDGES,
+    INTENSIFIERS,
+    NEGATORS,
+    OFF_TOPIC_WORDS,
+)
 
 __all__ = ["VOCABULARY", "correct", "damerau_levenshtein", "near_words"]
 
@@ -48,17 +58,44 @@ _LONG = 8
 _RUN = re.compile(r"([a-z])\1{2,}")
 
 
+# Small words inside phrases ("hard to tell", "out of breath"): known, but never the word a
+# slip is taken for ("telly" is not "tell").
+_FUNCTION_TEXT = (
+    "about after again all also and any are back been before being but can could did does "
+    "down each even ever every from gets give going have here into just keep kept know like "
+    "made make many more must need next only other over same should some such take "
+    "than that them then there these they thing this those through tell told want was "
+    "well were what when will with would your you"
+)
+_FUNCTION_WORDS = frozenset(_FUNCTION_TEXT.split())
+# Everyday words the word lists lack; known, so never corrected.
+_ALSO_TEXT = (
+    "telly footy brekkie cuppa mum nan nana nanna grandad grandma granny gran mam mammy "
+    "da pint pints ya yeah yep yup nope okay alright gonna wanna robot tbh lol"
+)
+_ALSO_KNOWN = frozenset(_ALSO_TEXT.split())
+
+
 def _vocabulary() -> frozenset[str]:
     words: set[str] = set(_NUMBER_WORDS)
-    for phrase in (*CUES, *HEDGES):
+    for phrase in CUES:
         words.update(phrase.split())
     words.update(INTENSIFIERS, ATTENUATORS, NEGATORS, BODY_PARTS)
     words.update(("scale", "effort", "exercise", "really", "pretty", "little", "tired"))
-    return frozenset(w for w in words if w.isalpha())
+    return frozenset(w for w in words if w.isalpha() and w not in _FUNCTION_WORDS)
 
 
 VOCABULARY: frozenset[str] = _vocabulary()
-"""Words the interpreter knows: a misspelling is read as one of these."""
+"""Words a misspelling is read as: the content words of the lexicon."""
+_KNOWN = (
+    VOCABULARY
+    | _FUNCTION_WORDS
+    | _ALSO_KNOWN
+    | OFF_TOPIC_WORDS
+    | EXERCISE_WORDS
+    | EXERTION_VERBS
+    | frozenset(w for phrase in (*CUES, *HEDGES) for w in phrase.split())
+)
 
 
 def _deletes(word: str, depth: int) -> set[str]:
@@ -145,7 +182,7 @@ def correct(token: str) -> str:
     Example:
         ``correct("exhuasted")`` is ``"exhausted"``; ``correct("tried")`` stays ``"tried"``.
     """
-    if not token.isalpha() or token in VOCABULARY:
+    if not token.isalpha() or token in _KNOWN:
         return token
     if token in ENGLISH_NEAR and not _RUN.search(token):
         return token
@@ -170,7 +207,7 @@ def near_words(english: Iterable[str]) -> list[str]:
         word = raw.strip().lower()
         if len(word) < _MIN_LEN or not word.isalpha() or not word.isascii():
             continue
-        if word in VOCABULARY:
+        if word in _KNOWN:
             continue
         if _nearest(word) is not None or _squeeze(word) is not None:
             out.add(word)
