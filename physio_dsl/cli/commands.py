@@ -8,6 +8,7 @@ therefore import nothing but typer, and ``physio validate`` never loads the simu
 from __future__ import annotations
 
 from pathlib import Path
+from typing import Any
 
 import typer
 
@@ -20,6 +21,19 @@ POLICY_HELP = (
 )
 CATALOGUE_HELP = "Exercise catalogue YAML (default: the built-in one)."
 INTERPRETER_HELP = "offline (rules, no network) or llm."
+BACKEND_HELP = (
+    "local (this machine) or ray: Ray tasks on the cluster --address or $RAY_ADDRESS names, "
+    "else on a local Ray instance started for the run (needs the research extra)."
+)
+ADDRESS_HELP = "Ray cluster address (default: $RAY_ADDRESS, else a local instance)."
+
+
+def _backend_option() -> Any:
+    return typer.Option("local", "--backend", help=BACKEND_HELP)
+
+
+def _address_option() -> Any:
+    return typer.Option(None, "--address", help=ADDRESS_HELP, show_default=False)
 
 
 @app.command()
@@ -164,8 +178,38 @@ def eval_cmd(
         help="Perfect perception, ignoring the plan's evaluate.perception (to compare).",
     ),
     json_out: bool = typer.Option(False, "--json", help="Print the evaluation as JSON on stdout."),
+    backend: str = _backend_option(),
+    address: str | None = _address_option(),
+    sessions: int | None = typer.Option(
+        None,
+        "--sessions",
+        min=1,
+        max=10_000_000_000,
+        help="A cohort of N sessions in all (spread evenly over the cells), simulated in "
+        "chunks with bounded memory; keeps the summary only unless --logs is given.",
+    ),
+    logs: Path | None = typer.Option(
+        None, "--logs", help="With --sessions: stream every set's record to this Parquet file."
+    ),
 ) -> None:
     """Evaluate a policy: reward, instructed − baseline reps, PE per patient and daily pattern."""
+    if sessions is not None or logs is not None or backend != "local":
+        from . import cohort_eval as scaled
+
+        scaled.evaluate(
+            plan,
+            policy,
+            episodes,
+            seed,
+            noise_sd,
+            perception_off,
+            json_out,
+            backend,
+            address,
+            sessions,
+            logs,
+        )
+        return
     from . import eval_cmd as impl
 
     impl.evaluate(plan, policy, episodes, seed, noise_sd, perception_off, json_out)
@@ -195,6 +239,8 @@ def run(
         help="Policy store to reuse and train learned policies in "
         "(default: $PHYSIO_POLICY_DIR, else policies/trained).",
     ),
+    backend: str = _backend_option(),
+    address: str | None = _address_option(),
 ) -> None:
     """Evaluate every plan's policies over its cohort and write DIR/<plan>/ reports.
 
@@ -206,7 +252,37 @@ def run(
     """
     from . import run as impl
 
+    if backend != "local":
+        from . import cohort_eval as scaled
+
+        scaled.check_backend(backend)
+        impl.run(plans, out, jobs, seed, episodes, force, policies, backend, address)
+        return
     impl.run(plans, out, jobs, seed, episodes, force, policies)
+
+
+@app.command()
+def sweep(
+    file: Path = typer.Argument(..., help="Sweep YAML (kind: sweep).", metavar="SWEEP"),
+    out: Path | None = typer.Option(
+        None, "--out", help="Output folder (default: sweeps/<name>); an existing one resumes."
+    ),
+    backend: str = _backend_option(),
+    address: str | None = _address_option(),
+    trials: int | None = typer.Option(
+        None, "--trials", min=1, max=100_000, help="Number of trials (default: the sweep's)."
+    ),
+) -> None:
+    """Search a policy config's declared fields with Optuna; resumable, reproducible.
+
+    Writes DIR/sweep.db (the Optuna study, SQLite), trials.csv and trials.parquet,
+    optimisation_history.png, param_importances.png and best_policy.yaml (a policy config
+    for physio train, its score and seeds in the header). Killed and run again on the
+    same DIR, it resumes: finished trials are kept, interrupted ones run again.
+    """
+    from . import sweep as impl
+
+    impl.sweep(file, out, backend, address, trials)
 
 
 @app.command()

@@ -38,9 +38,12 @@ def run(
     episodes: int | None,
     force: bool,
     policies: Path | None = None,
+    backend: str = "local",
+    address: str | None = None,
 ) -> None:
     """Report every plan under ``out``, with learned policies from the store ``policies``
-    (default: the policy store); exit 1 when any plan failed."""
+    (default: the policy store); exit 1 when any plan failed. With ``backend`` ray every
+    plan's evaluation is a Ray task (training stays here, once per config)."""
     n_jobs = jobs or (os.cpu_count() or 1)
     progress = Progress(
         TextColumn("{task.description}", markup=False),
@@ -71,9 +74,12 @@ def run(
     def log(message: str) -> None:
         progress.console.print(styled(message))
 
-    with progress:
+    from ..research.backend import open_backend
+
+    with open_backend(backend, address) as runner, progress:
+        pool = runner if backend != "local" else None
         result = run_batch(
-            plans, out, n_jobs, seed, episodes, force, log, on_progress, on_done, policies
+            plans, out, n_jobs, seed, episodes, force, log, on_progress, on_done, policies, pool
         )
     for outcome in result.outcomes:
         for problem in outcome.problems:

@@ -54,6 +54,14 @@ def validate_file(path: Path) -> list[Problem]:
             load_plan(path)
         elif kind == "policy":
             load_policy_config(path)
+        elif kind == "course":
+            from .course import load_course
+
+            load_course(path)
+        elif kind == "sweep":
+            from .sweep import load_sweep
+
+            load_sweep(path)
     except InvalidDocument as exc:
         return exc.problems
     return []

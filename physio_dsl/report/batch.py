@@ -102,11 +102,14 @@ def run_batch(
     on_progress: Callable[[str, str], None] = lambda plan, message: None,
     on_done: Callable[[PlanOutcome], None] = lambda outcome: None,
     policies: Path | None = None,
+    pool: Any = None,
 ) -> BatchResult:
     """Validate, train (once per config), evaluate every plan and write its report.
 
     Learned policies come from, and are trained into, the policy store ``policies``
-    (default: :func:`physio_dsl.agents.store.policy_root`).
+    (default: :func:`physio_dsl.agents.store.policy_root`). With ``pool`` (an object whose
+    ``map(fn, items)`` runs ``fn`` elsewhere, e.g. a Ray backend) every plan's evaluation is
+    one task of it instead of a local worker process; the reports are the same.
     """
     from ..loader import load_plan
 
@@ -167,7 +170,14 @@ def run_batch(
         on_done(outcome)
 
     jobs = max(1, min(jobs, len(runnable)))
-    if jobs == 1:
+    if pool is not None and runnable:
+        cwd = os.getcwd()
+        for path in runnable:
+            on_progress(str(path), "evaluating (remote task)")
+        tasks = [(cwd, str(p), str(out), learned, seed, episodes) for p in runnable]
+        for path, result in zip(runnable, pool.map(_evaluate_task, tasks), strict=True):
+            finish(path, result)
+    elif jobs == 1:
         for path in runnable:
             finish(
                 path,
@@ -203,6 +213,16 @@ def run_batch(
                         except Exception as exc:  # a worker died (killed, out of memory)
                             finish(futures[fut], {"error": f"worker failed: {exc}"})
     return BatchResult([outcomes[str(p)] for p in plans], learned)
+
+
+def _evaluate_task(
+    job: tuple[str, str, str, dict[str, LearnedPolicy], int | None, int | None],
+) -> dict[str, Any]:
+    """One plan's evaluation as a remote task (run in the driver's working folder)."""
+    cwd, plan, out, learned, seed, episodes = job
+    if os.path.isdir(cwd):
+        os.chdir(cwd)
+    return _evaluate_in_worker(plan, out, learned, seed, episodes, None)
 
 
 class _Direct:

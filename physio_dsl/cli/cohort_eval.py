@@ -1,0 +1,86 @@
+"""``physio eval --backend ray`` and ``physio eval --sessions N``: evaluations in chunks."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from ..errors import PhysioError
+from ..loader import load_plan
+from ..research.backend import BACKENDS, open_backend, peak_rss_mb
+from ..research.cohort import EvalRecipe, evaluate_chunked, evaluate_cohort
+from .console import print_json, say
+
+
+def check_backend(backend: str) -> None:
+    """Exit with a clear message when ``backend`` is not known."""
+    if backend not in BACKENDS:
+        raise PhysioError(f"unknown --backend '{backend}' (one of: {', '.join(BACKENDS)})")
+
+
+def _policy_ref(policy: str) -> str:
+    # A trained policy folder travels to workers as an absolute path.
+    path = Path(policy)
+    return str(path.resolve()) if path.exists() else policy
+
+
+def evaluate(
+    plan: Path,
+    policy: str,
+    episodes: int | None,
+    seed: int | None,
+    noise_sd: float | None,
+    perception_off: bool,
+    json_out: bool,
+    backend: str,
+    address: str | None,
+    sessions: int | None,
+    logs: Path | None,
+) -> None:
+    """``physio eval`` in chunks: per cell on a backend, or a streamed cohort of N sessions."""
+    from .eval_cmd import _print_table
+
+    check_backend(backend)
+    if logs is not None and sessions is None:
+        raise PhysioError("--logs needs --sessions N (the streamed cohort)")
+    if logs is not None and logs.suffix != ".parquet":
+        raise PhysioError(f"--logs writes Parquet: give a .parquet file, not '{logs}'")
+    if sessions is not None and episodes is not None:
+        raise PhysioError("give either --episodes (per cell) or --sessions (in all), not both")
+    bundle = load_plan(plan)
+    ev = bundle.plan.evaluate
+    recipe = EvalRecipe(
+        plan=str(plan.resolve()),
+        policy=_policy_ref(policy),
+        perception=not perception_off,
+        seed=seed if seed is not None else ev.seed,
+        noise_sd=noise_sd if noise_sd is not None else ev.noise_sd,
+    )
+    declared = None if perception_off else ev.perception
+    with open_backend(backend, address) as runner:
+        if sessions is None:
+            chunks = 2 * int(getattr(runner, "cpus", 1))
+            result, worker_peak = evaluate_chunked(
+                recipe, episodes if episodes is not None else ev.episodes, runner, chunks
+            )
+            data = result.to_json()
+        else:
+            window = 2 * int(getattr(runner, "cpus", 1))
+            cohort = evaluate_cohort(recipe, sessions, runner, logs, window=max(2, window))
+            data = cohort.data
+            worker_peak = cohort.worker_peak_rss_mb
+    data["plan"] = bundle.plan.name
+    data["perception"] = None if declared is None else declared.model_dump(mode="json")
+    data["limits"] = bundle.plan.safety is not None
+    data["sets_per_session"] = bundle.plan.n_sets
+    data["backend"] = backend
+    data["peak_rss_mb"] = {"driver": round(peak_rss_mb(), 1), "worker": round(worker_peak, 1)}
+    _print_table(data)
+    mem = data["peak_rss_mb"]
+    where = "" if backend == "local" else f", largest Ray worker {mem['worker']:.0f} MiB"
+    say(f"backend {backend}: peak memory {mem['driver']:.0f} MiB in this process{where}")
+    if sessions is not None:
+        say(f"{sessions:,} sessions in {cohort.chunks} chunk(s), {cohort.seconds:.1f} s")
+        if logs is not None:
+            say(f"wrote {logs}")
+    if json_out:
+        print_json(data)
