@@ -576,6 +576,33 @@ CUES: dict[str, tuple[float, str]] = {
         3.0,
         "neutral",
     ),
+    **_many(
+        "kicked my backside|kicked my behind|kicked my bum|kicked my rear|kicked my tail|"
+        "kicked my butt good|kicked me|kicked the crap out of me|battered me|"
+        "had to work hard|worked hard|had to work really hard",
+        6.0,
+        "effort",
+    ),
+    **_many(
+        "out of me|took everything out of me|took the life out of me|"
+        "took the stuffing out of me|knocked the wind out of me|sucked the life out of me",
+        7.0,
+        "fatigue",
+    ),
+    **_many(
+        "standing on my head|on my head|with one hand tied behind my back|"
+        "with my hands tied|blindfolded",
+        1.0,
+        "effort",
+    ),
+    **_many("had to work|had to work a bit|had to try", 4.0, "effort"),
+    **_many(
+        "what i expected|as expected|as i expected|about what i expected|about as expected|"
+        "no worse|no better|not any worse|not any harder|not any easier|no different",
+        3.0,
+        "neutral",
+    ),
+    **_many("just about maximal|about maximal|pretty much maximal|all but maximal", 9.0, "effort"),
 }
 
 # Words that carry no exertion although they contain a cue: "hard to say" is a hedge.
@@ -746,6 +773,17 @@ INTENSIFIERS: dict[str, float] = {
     "especially": 1.0,
     "particularly": 1.0,
     "awful": 1.0,
+    "sick": 1.0,
+    "stupidly": 1.0,
+    "crazily": 1.0,
+    "madly": 1.0,
+    "wickedly": 1.0,
+    "loads": 1.0,
+    "lots": 1.0,
+    "heaps": 1.0,
+    "miles": 1.0,
+    "tons": 1.0,
+    "far": 1.0,
 }
 # Words that soften a cue towards moderate: "a bit tired" = 4, "a little difficult" = 4.
 ATTENUATORS = frozenset(

@@ -239,6 +239,11 @@ def _scale(tokens: list[str], j: int) -> tuple[float, int] | None:
     return (scale, k + 1) if scale in _SCALES else None
 
 
+def _rating_after(tokens: list[str], j: int) -> bool:
+    """A rating phrase follows: "a three at a push", "seven at most"."""
+    return any(tuple(tokens[j : j + len(a)]) == a for a in _AFTER_RATING)
+
+
 def _in_context(tokens: list[str], i: int, j: int) -> bool:
     start, end = _clause(tokens, i)
     before = tokens[max(start, i - 3) : i]
@@ -247,7 +252,7 @@ def _in_context(tokens: list[str], i: int, j: int) -> bool:
     rest = tokens[j : min(end, j + 2)]
     if rest and rest[0] in {"maybe", "probably", "i", "or", "to", "ish"}:
         return True
-    if any(tuple(tokens[j : j + len(a)]) == a for a in _AFTER_RATING):
+    if _rating_after(tokens, j):
         return True
     # The whole clause is the number, give or take fillers: "Oh, nine." "Six or seven."
     others = [t for k, t in enumerate(tokens[start:end], start) if not (i <= k < j)]
@@ -272,7 +277,9 @@ def find_ratings(tokens: list[str]) -> list[Rating]:
             # "eleven out of ten" is the top of the scale, said with feeling
             value, j = min(10.0, value * 10.0 / scale[0]), scale[1]
         elif (
-            nxt in UNITS or value > 10 or (word == "one" and (prev in _ONE_BEFORE or prev in CUES))
+            (nxt in UNITS and not _rating_after(tokens, j))
+            or value > 10
+            or (word == "one" and (prev in _ONE_BEFORE or prev in CUES))
         ):
             i = j
             continue

@@ -120,6 +120,17 @@ _SLANG: dict[str, tuple[str, ...]] = {
     "uber": ("very",),
     "totes": ("totally",),
     "sooo": ("so",),
+    "tuff": ("tough",),
+    "ruff": ("rough",),
+    "gud": ("good",),
+    "ez": ("easy",),
+    "ezy": ("easy",),
+    "ezpz": ("easy", "peasy"),
+    "luv": ("love",),
+    "thru": ("through",),
+    "nite": ("night",),
+    "rlly": ("really",),
+    "sik": ("sick",),
     "tbh": (),
     "ngl": (),
     "imo": (),
@@ -154,6 +165,7 @@ def tokenize(text: str) -> list[str]:
         ``['i', 'would', 'say', 'about', 'a', '6', '/', '10', '.']``.
     """
     s = text.lower().replace("\u2019", "'").replace("\u2018", "'")
+    s = re.sub(r"(?<=[a-z])'nt\b", "nt", s)  # "was'nt", "did'nt": typed as said
     for pattern, repl in _CONTRACTIONS:
         s = re.sub(pattern, repl, s)
     for pattern, repl in _BARE_CONTRACTIONS:
@@ -168,4 +180,24 @@ def tokenize(text: str) -> list[str]:
             tokens.extend(expanded)
         else:
             tokens.append(correct(token))
-    return tokens
+    return _merge_much(tokens)
+
+
+_MUCH_BEFORE = frozenset({"too", "very", "so"})
+
+
+def _merge_much(tokens: list[str]) -> list[str]:
+    """ "too much tired", "very much hard" (non-native English) mean "too tired", "very
+    hard": the "much" is dropped when a one-word cue follows."""
+    out: list[str] = []
+    for k, token in enumerate(tokens):
+        if (
+            token == "much"
+            and out[-1:]
+            and out[-1] in _MUCH_BEFORE
+            and k + 1 < len(tokens)
+            and tokens[k + 1] in CUES
+        ):
+            continue
+        out.append(token)
+    return out
