@@ -38,6 +38,11 @@ def _local_indexes() -> list[str]:
     return list(dict.fromkeys(u for u in urls if Path(u.removeprefix("file://")).is_dir()))
 
 
+def _typo_line(repo: Path) -> int:
+    text = (repo / "plans/broken.yaml").read_text("utf-8")
+    return next(i for i, t in enumerate(text.splitlines(), 1) if t.startswith("sets_per_blok"))
+
+
 def _broken(text: str) -> str:
     return text.replace("name: first_plan ", "name: broken ").replace(
         "sets_per_block: 3 ", "sets_per_blok: 3 "
@@ -73,9 +78,26 @@ def test_the_hook_validates_only_physio_documents(plan_repo, capsys, monkeypatch
     capsys.readouterr()
     assert hook_main(["plans/broken.yaml", "plans/first_plan.yaml"]) == 1
     err = capsys.readouterr().err
-    assert err.startswith("plans/broken.yaml:16:1: sets_per_blok: unknown field 'sets_per_blok'")
+    line = _typo_line(plan_repo)
+    assert err.startswith(
+        f"plans/broken.yaml:{line}:1: sets_per_blok: unknown field 'sets_per_blok'"
+    )
     assert hook_main([str(lost)]) == 1
     assert "lost_kind.yaml:2:1: kind: missing 'kind:'" in capsys.readouterr().err
+
+
+def test_the_hook_imports_no_numerical_package(plan_repo):
+    code = (
+        "import sys\nfrom physio_dsl.cli.hook import main\n"
+        "assert main(['plans/broken.yaml', 'plans/first_plan.yaml', 'settings.yaml']) == 1\n"
+        "bad = [m for m in ('numba', 'numpy', 'torch', 'scipy') if m in sys.modules]\n"
+        "assert not bad, bad\n"
+    )
+    done = subprocess.run(
+        [sys.executable, "-c", code], cwd=plan_repo, capture_output=True, text=True
+    )
+    assert done.returncode == 0, done.stderr
+    assert f"plans/broken.yaml:{_typo_line(plan_repo)}:1: sets_per_blok" in done.stderr
 
 
 def _git(repo: Path, *args: str) -> None:
@@ -142,11 +164,7 @@ def test_pre_commit_try_repo_passes_the_good_plan_and_fails_the_broken_one(plan_
     bad = try_repo("plans/broken.yaml", "plans/first_plan.yaml")
     assert bad.returncode == 1, bad.stdout + bad.stderr
     assert "Failed" in bad.stdout
-    line = next(
-        i
-        for i, t in enumerate((plan_repo / "plans/broken.yaml").read_text().splitlines(), 1)
-        if t.startswith("sets_per_blok")
-    )
+    line = _typo_line(plan_repo)
     assert (
         f"plans/broken.yaml:{line}:1: sets_per_blok: unknown field 'sets_per_blok'; "
         "did you mean 'sets_per_block'?" in bad.stdout

@@ -83,7 +83,15 @@ def _with_schema_line(text: str, schema: str) -> str:
 
 
 def _shipped_patients() -> dict[str, str]:
-    root = content_root() / "patients"
+    try:
+        root = content_root() / "patients"
+    except PhysioError:
+        raise PhysioError(
+            "physio init copies the patient profiles and daily patterns shipped in physio's "
+            f"source folder (patients/), which this install does not have ({PACKAGE_PARENT}); "
+            "run it from an install of a physio checkout (pip install -e PATH), or from a "
+            "checkout's folder"
+        ) from None
     out: dict[str, str] = {}
     for path in sorted(root.glob("*.yaml")):
         schema = f"../schemas/{schema_filename('patient')}"
