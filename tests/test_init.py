@@ -125,7 +125,8 @@ def test_workflow_commands_run_and_a_broken_plan_fails_with_its_position(tmp_pat
         subprocess.run(["bash", "-c", c], cwd=repo, env=_env(), capture_output=True, text=True)
         for c in checks
     ]
-    assert all(d.returncode != 0 for d in failed)
+    on_plans = [d.returncode for c, d in zip(checks, failed) if "schema" not in c]
+    assert len(on_plans) == 2 and all(on_plans)  # validate and show fail; the schemas are fine
     assert (
         f"plans/broken.yaml:{line}:1: sets_per_blok: unknown field 'sets_per_blok'; did you "
         "mean 'sets_per_block'?" in failed[0].stderr

@@ -13,6 +13,8 @@ jobs:
         run: pip install "physio-dsl @ git+{{HOOK_REPO}}@{{HOOK_REV}}"
       - name: Validate every plan, patient and pattern
         run: physio validate plans patients
+      - name: The schemas/ copy matches this physio (else run physio schema --out schemas)
+        run: physio schema --check --out schemas
       - name: Show every plan, set by set
         run: |
           status=0
