@@ -99,7 +99,7 @@ def test_strengthening_by_hand(capsys):
     assert view["cells"] == 18 and view["sessions_per_policy"] == 18 * 300
     words = view["safety_words"]
     assert words[0] == (
-        "After 3 answer(s) of exertion 9 (maximal) or more, the session ends: the remaining "
+        "After 3 answers of exertion 9 (maximal) or more, the session ends: the remaining "
         "sets are skipped."
     )
     assert (
@@ -127,8 +127,8 @@ def test_limits_in_words_and_notes(tmp_path, capsys):
     assert "at most 2 reps more than the set before" in out
     assert "at most 40% fewer than the set before" in out
     assert "exertion of 7 (very hard) or more, the robot announces a rest of 30 seconds" in out
-    assert "The goal of set(s) 1-3, 10-12 is above max_reps (10)" in out
-    assert "The goal of set(s) 7-9, 16-18 is below min_reps (3)" in out
+    assert "The goal of sets 1-3, 10-12 is above max_reps (10)" in out
+    assert "The goal of sets 7-9, 16-18 is below min_reps (3)" in out
     assert "noise sd 1 reps" in out and "1 reps for every patient" in out
     assert 'asks "How did you find that exercise?" after every set.' in out
 

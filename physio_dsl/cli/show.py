@@ -10,7 +10,7 @@ from __future__ import annotations
 import sys
 from pathlib import Path
 
-from ..loader.preview import PlanPreview, preview_plan
+from ..loader.preview import PlanPreview, plural, preview_plan
 from ..loader.validate import validate_paths
 from .console import error, finish, print_json
 
@@ -24,7 +24,7 @@ def _phase_words(view: PlanPreview) -> str:
 def _header_lines(view: PlanPreview) -> list[str]:
     return [
         f"ability {view.ability}; phases {_phase_words(view)}; blocks "
-        f"{', '.join(view.blocks)} in each phase; {view.sets_per_block} set(s) per block: "
+        f"{', '.join(view.blocks)} in each phase; {plural(view.sets_per_block, 'set')} per block: "
         f"{view.n_sets} sets",
         f'The robot asks "{view.question}" {view.feedback_words}.',
         view.rest_words,
@@ -63,8 +63,8 @@ def _set_table(view: PlanPreview) -> tuple[list[str], list[list[str]]]:
 def _episodes_words(view: PlanPreview) -> str:
     cells = view.cells
     return (
-        f"{view.episodes} simulated session(s) per patient and daily pattern "
-        f"({len(view.patients)} x {len(view.patterns)} = {cells} combination(s), "
+        f"{plural(view.episodes, 'simulated session')} per patient and daily pattern "
+        f"({len(view.patients)} x {len(view.patterns)} = {plural(cells, 'combination')}, "
         f"{cells * view.episodes:,} sessions per policy); seed {view.seed}"
     )
 

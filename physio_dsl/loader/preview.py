@@ -29,6 +29,7 @@ __all__ = [
     "PlanPreview",
     "PolicyEntry",
     "SetRow",
+    "plural",
     "preview_plan",
     "safety_in_words",
 ]
@@ -176,8 +177,13 @@ def _num(value: float) -> str:
     return f"{value:g}"
 
 
+def plural(n: int, word: str) -> str:
+    """``n word`` or ``n words``: ``plural(1, "set")`` is ``1 set``."""
+    return f"{n:,} {word}" if n == 1 else f"{n:,} {word}s"
+
+
 def _reps(n: int) -> str:
-    return f"{n} rep" if n == 1 else f"{n} reps"
+    return plural(n, "rep")
 
 
 def _pe(value: float) -> str:
@@ -199,7 +205,7 @@ def safety_in_words(safety: SafetySpec | None) -> list[str]:
     high = safety.max_sets_at_high_pe
     if high is not None:
         words.append(
-            f"After {high.sets} answer(s) of exertion {_pe(high.pe_at_least)} or more, the "
+            f"After {plural(high.sets, 'answer')} of exertion {_pe(high.pe_at_least)} or more, the "
             "session ends: the remaining sets are skipped."
         )
     stop = safety.stop_if_pe_at_least
@@ -225,7 +231,7 @@ def safety_in_words(safety: SafetySpec | None) -> list[str]:
     ease = safety.ease_off_after
     if ease is not None:
         words.append(
-            f"After {ease.sets} set(s) in a row in which the patient managed less than "
+            f"After {plural(ease.sets, 'set')} in a row in which the patient managed less than "
             f"{_num(ease.below_percent)}% of the reps asked, the next set asks for no more "
             "than the reps they managed."
         )
@@ -257,6 +263,10 @@ def _set_list(sets: list[int]) -> str:
     return ", ".join(f"{r[0]}-{r[-1]}" if len(r) > 1 else str(r[0]) for r in runs)
 
 
+def _sets_word(sets: list[int]) -> str:
+    return f"set {sets[0]}" if len(sets) == 1 else f"sets {_set_list(sets)}"
+
+
 def _notes(plan: ExercisePlan, rows: list[SetRow], patients: list[PatientProfile]) -> list[str]:
     """Things a clinician may not have meant: goals outside the limits, and the like."""
     notes: list[str] = []
@@ -266,14 +276,14 @@ def _notes(plan: ExercisePlan, rows: list[SetRow], patients: list[PatientProfile
             over = [r.set for r in rows if r.goal_reps > safety.max_reps]
             if over:
                 notes.append(
-                    f"The goal of set(s) {_set_list(over)} is above max_reps "
+                    f"The goal of {_sets_word(over)} is above max_reps "
                     f"({safety.max_reps}): those sets never ask for their goal."
                 )
         if safety.min_reps is not None:
             under = [r.set for r in rows if r.goal_reps < safety.min_reps]
             if under:
                 notes.append(
-                    f"The goal of set(s) {_set_list(under)} is below min_reps "
+                    f"The goal of {_sets_word(under)} is below min_reps "
                     f"({safety.min_reps}): those sets always ask for more than their goal."
                 )
         rules = safety.asks_exertion()
