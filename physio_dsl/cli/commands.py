@@ -432,3 +432,6 @@ def serve(
     from . import serve as impl
 
     impl.serve(plan, patient, pattern, policy, log, stdio, port, seed, simulate)
+
+
+from . import fit as _fit  # noqa: E402, F401  (physio fit declares itself in cli/fit.py)

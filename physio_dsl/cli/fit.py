@@ -1,0 +1,102 @@
+"""``physio fit``: patient profiles and the pattern mix from logged sessions.
+
+The command is declared here (``commands.py`` imports this module to register it); like
+every command it imports its work (scikit-learn, numpy, the fit package) only when it runs.
+"""
+
+from __future__ import annotations
+
+import shlex
+from pathlib import Path
+
+import typer
+
+from .app import app
+
+LOGS_HELP = (
+    "Session logs: physio sim JSONL, physio run sets.jsonl.gz / sets.csv / sets.parquet, a "
+    "live session.jsonl, or a minimal CSV (session, set, exercise, instructed_reps, "
+    "achieved_reps, pe)."
+)
+
+
+@app.command()
+def fit(
+    logs: list[Path] = typer.Argument(..., help=LOGS_HELP, metavar="LOGS..."),
+    out: Path = typer.Option(
+        ..., "--out", help="Folder for the patient YAML files, fit.json, sessions.csv, fit.md."
+    ),
+    patterns: Path | None = typer.Option(
+        None, "--patterns", help="Folder of pattern YAML files to choose from (default: shipped)."
+    ),
+    noise_sd: float = typer.Option(
+        0.5, "--noise-sd", min=0.0, max=10.0, help="The model's baseline noise (reps, sd)."
+    ),
+    pe_tolerance: float = typer.Option(
+        0.5,
+        "--pe-tolerance",
+        min=0.0,
+        max=5.0,
+        help="A PE this close to optimal (3) counts as optimal exertion.",
+    ),
+    seed: int = typer.Option(0, "--seed", min=0, max=2**32 - 1, help="k-means random_state."),
+    json_out: bool = typer.Option(False, "--json", help="Print the fit as JSON on stdout."),
+) -> None:
+    """Fit patient profiles (the paper's Table I pipeline, k-means k = 3) and each session's
+    daily pattern from logged sessions.
+
+    Writes DIR/low_performer.yaml, average_performer.yaml, high_performer.yaml, fit.json,
+    sessions.csv and fit.md (docs/fitting.md). Bad input is one line naming the file, line
+    and column; exit 1.
+    """
+    run_fit(logs, out, patterns, noise_sd, pe_tolerance, seed, json_out)
+
+
+def run_fit(
+    logs: list[Path],
+    out: Path,
+    patterns: Path | None,
+    noise_sd: float,
+    pe_tolerance: float,
+    seed: int,
+    json_out: bool,
+) -> None:
+    """Fit and write the outputs; print Table I and the pattern mix on stderr."""
+    from ..errors import PhysioError
+    from .console import print_json, say
+
+    try:
+        import sklearn  # noqa: F401
+    except ImportError:
+        raise PhysioError("physio fit needs scikit-learn: pip install 'physio-dsl[fit]'") from None
+    from ..fit import FitSettings, fit_logs, load_patterns
+    from ..fit.output import fit_date, mix_markdown, table_i_markdown, write_outputs
+
+    candidates = load_patterns(patterns)
+    settings = FitSettings(noise_sd=noise_sd, pe_tolerance=pe_tolerance, seed=seed)
+    result = fit_logs(logs, candidates, settings)
+    argv = [str(p) for p in logs] + ["--out", str(out)]
+    if patterns is not None:
+        argv += ["--patterns", str(patterns)]
+    argv += ["--noise-sd", f"{noise_sd:g}", "--pe-tolerance", f"{pe_tolerance:g}"]
+    argv += ["--seed", str(seed)]
+    command = "physio fit " + " ".join(shlex.quote(a) for a in argv)
+    doc = write_outputs(result, out, command, fit_date())
+    ex = doc["exertion"]
+    say(
+        f"{doc['sessions_total']} session(s): {ex['under']} under-, {ex['optimal']} optimal, "
+        f"{ex['over']} over-exertion"
+    )
+    say("Table I, fitted beside the paper's:")
+    for line in table_i_markdown(doc):
+        say(line)
+    say("Pattern mix (sessions per fitted pattern):")
+    for line in mix_markdown(doc):
+        say(line)
+    say(
+        ("wrote", "green"),
+        f" {', '.join(g['patient'] + '.yaml' for g in doc['groups'])}, fit.json, "
+        f"sessions.csv, fit.md -> {out}",
+    )
+    if json_out:
+        print_json(doc)

@@ -1,0 +1,184 @@
+"""``physio fit``: patient profiles and pattern mix from logged sessions (see docs/fitting.md)."""
+
+from __future__ import annotations
+
+import hashlib
+from collections import Counter
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from ..errors import InvalidDocument, PhysioError, Problem
+from ..loader import display_path, load_document
+from ..loader.bundle import sort_patterns
+from ..loader.shipped import shipped_path
+from ..schema.patient import PEAnchors
+from ..schema.pattern import PerformancePattern
+from .exertion import (
+    CLASSES,
+    GROUPS,
+    Cluster,
+    SessionSummary,
+    cluster_sessions,
+    over_anchor,
+    summarise,
+    under_anchor,
+)
+from .patterns import PatternFit, fit_pattern, multipliers
+from .reading import read_logs
+
+__all__ = ["FitSettings", "GroupFit", "FitResult", "load_patterns", "fit_logs"]
+
+# The product's default anchors, whose optimal/saturation/minimum/maximum the fit keeps.
+DEFAULT_ANCHORS = PEAnchors(under_1rep=1.0, over_1rep=5.0)
+
+
+@dataclass(frozen=True)
+class FitSettings:
+    """Settings of a fit (each a ``physio fit`` option)."""
+
+    noise_sd: float = 0.5
+    pe_tolerance: float = 0.5
+    seed: int = 0
+
+
+@dataclass
+class GroupFit:
+    """One fitted exertion tolerance group: its under and over clusters and PE anchors."""
+
+    tolerance: str
+    under: Cluster
+    over: Cluster
+    under_1rep: float
+    over_1rep: float
+    under_sets: int
+    over_sets: int
+    under_source: str  # "fitted" or "average PE" (no usable set)
+    over_source: str
+
+    @property
+    def patient_id(self) -> str:
+        return f"{self.tolerance}_performer"
+
+
+@dataclass
+class FitResult:
+    """Everything a fit found, ready to be written."""
+
+    settings: FitSettings
+    inputs: list[dict[str, Any]]
+    summaries: list[SessionSummary]
+    groups: list[GroupFit]
+    patterns: list[str]
+    pattern_fits: dict[str, PatternFit]  # by session key
+    runner_up: dict[str, PatternFit | None] = field(default_factory=dict)
+
+    @property
+    def exertion_counts(self) -> dict[str, int]:
+        c = Counter(s.exertion for s in self.summaries)
+        return {k: c.get(k, 0) for k in CLASSES}
+
+    @property
+    def pattern_mix(self) -> dict[str, int]:
+        c = Counter(f.pattern for f in self.pattern_fits.values())
+        return {p: c.get(p, 0) for p in self.patterns}
+
+
+def load_patterns(folder: Path | None) -> list[PerformancePattern]:
+    """The candidate curves: every ``kind: pattern`` file in ``folder`` (default: shipped)."""
+    root = folder if folder is not None else shipped_path("patients/patterns")
+    if not root.is_dir():
+        raise PhysioError(f"{display_path(root)}: not a folder of pattern YAML files")
+    files = sorted(p for p in root.rglob("*") if p.suffix in (".yaml", ".yml") and p.is_file())
+    problems: list[Problem] = []
+    patterns: list[PerformancePattern] = []
+    for f in files:
+        try:
+            model = load_document(f, expected="pattern").model
+        except InvalidDocument as exc:
+            problems.extend(exc.problems)
+            continue
+        assert isinstance(model, PerformancePattern)
+        patterns.append(model)
+    if problems:
+        raise InvalidDocument(problems)
+    if not patterns:
+        raise PhysioError(f"{display_path(root)}: no pattern YAML files (kind: pattern) in it")
+    ids = Counter(p.id for p in patterns)
+    dup = [i for i, n in ids.items() if n > 1]
+    if dup:
+        raise PhysioError(f"{display_path(root)}: pattern id(s) {', '.join(dup)} declared twice")
+    return sort_patterns(patterns)
+
+
+def _digest(path: Path) -> str:
+    h = hashlib.sha256()
+    with path.open("rb") as fh:
+        for chunk in iter(lambda: fh.read(1 << 20), b""):
+            h.update(chunk)
+    return h.hexdigest()
+
+
+def _means(pattern: PerformancePattern, fit: PatternFit, summary: SessionSummary) -> np.ndarray:
+    s = summary.session
+    m = multipliers(pattern, fit.params, s.n_sets)
+    out = np.full(s.n_sets, np.nan)
+    if m is not None:
+        for r in s.sets:
+            out[r.set - 1] = r.goal * m[r.set - 1]
+    return out
+
+
+def fit_logs(
+    paths: list[Path], patterns: list[PerformancePattern], settings: FitSettings
+) -> FitResult:
+    """Read the logs, rebuild Table I, fit every session's pattern and the PE anchors."""
+    if not paths:
+        raise PhysioError("no log files given")
+    sessions = read_logs(paths)
+    files = [display_path(p) for p in paths]
+    anchors = DEFAULT_ANCHORS
+    tol = settings.pe_tolerance
+    summaries = [summarise(s, anchors.optimal, tol) for s in sessions]
+    clusters = cluster_sessions(summaries, files, settings.seed)
+
+    by_id = {p.id: p for p in patterns}
+    fits: dict[str, PatternFit] = {}
+    runner: dict[str, PatternFit | None] = {}
+    means: dict[str, np.ndarray] = {}
+    for summ in summaries:
+        s = summ.session
+        cands = [fit_pattern(p, s, settings.noise_sd, anchors.optimal, tol) for p in patterns]
+        ranked = sorted(cands, key=lambda f: f.bic)  # stable: declaration order breaks ties
+        fits[s.key] = ranked[0]
+        runner[s.key] = ranked[1] if len(ranked) > 1 else None
+        means[s.key] = _means(by_id[ranked[0].pattern], ranked[0], summ)
+
+    groups: list[GroupFit] = []
+    for k, tolerance in enumerate(GROUPS):
+        under, over = clusters["under"][k], clusters["over"][k]
+        u, nu = under_anchor(under, anchors, means, settings.noise_sd, tol)
+        o, no = over_anchor(over, anchors)
+        u_src = "fitted" if u is not None else "average PE"
+        o_src = "fitted" if o is not None else "average PE"
+        u_val = u if u is not None else under.avg_pe
+        o_val = o if o is not None else over.avg_pe
+        # The profile's order: minimum <= under_1rep <= optimal <= over_1rep <= maximum.
+        u_val = float(min(max(u_val, anchors.minimum), anchors.optimal))
+        o_val = float(min(max(o_val, anchors.optimal), anchors.maximum))
+        groups.append(GroupFit(tolerance, under, over, u_val, o_val, nu, no, u_src, o_src))
+
+    inputs = []
+    for p in paths:
+        keys = [s for s in sessions if s.file == display_path(p)]
+        inputs.append(
+            {
+                "file": display_path(p),
+                "sha256": _digest(p),
+                "sessions": len(keys),
+                "sets": sum(len(s.sets) for s in keys),
+            }
+        )
+    return FitResult(settings, inputs, summaries, groups, [p.id for p in patterns], fits, runner)
