@@ -603,6 +603,39 @@ CUES: dict[str, tuple[float, str]] = {
         "neutral",
     ),
     **_many("just about maximal|about maximal|pretty much maximal|all but maximal", 9.0, "effort"),
+    **_many(
+        "the top end|top end|the high end|high end|upper end|the upper end|top of my range",
+        9.0,
+        "effort",
+    ),
+    **_many("the lower end|lower end|low end|the low end|bottom end", 1.5, "effort"),
+    **_many("clicked|clicks|click|a click|creaked|creaks", 4.0, "pain"),
+    **_many("wobble|a wobble|wobbling|a bit of a wobble|unsteady|off balance", 5.0, "fatigue"),
+    **_many(
+        "need to lie down|need a lie down|have to lie down|must lie down|wabbit|puggled|"
+        "fair puggled|forfochen|knackert|shagged|shagged out|hanging out of my hole",
+        7.0,
+        "fatigue",
+    ),
+    **_many(
+        "no probs|no prob|nae bother|nae problem|no bovver|nailed it|smashed it|killed it|"
+        "aced it|crushed it|owned it|breezed it|breezed through it|sailed through it|"
+        "sailed through",
+        2.0,
+        "effort",
+    ),
+    **_many(
+        "hated it|hated that|hated every second|hated every minute|hated every bit",
+        6.0,
+        "effort",
+    ),
+    **_many("loved it|loved that|enjoyed it|enjoyed that|liked it|liked that", 3.0, "neutral"),
+    **_many(
+        "feel that tomorrow|feel it tomorrow|feel that in the morning|feel it in the morning|"
+        "will be sore tomorrow|be stiff tomorrow",
+        5.0,
+        "fatigue",
+    ),
 }
 
 # Words that carry no exertion although they contain a cue: "hard to say" is a hedge.
@@ -784,6 +817,8 @@ INTENSIFIERS: dict[str, float] = {
     "miles": 1.0,
     "tons": 1.0,
     "far": 1.0,
+    "pure": 1.0,
+    "reet": 1.0,
 }
 # Words that soften a cue towards moderate: "a bit tired" = 4, "a little difficult" = 4.
 ATTENUATORS = frozenset(
@@ -814,7 +849,9 @@ ATTENUATORS = frozenset(
         "close",
     }
 )
-NEGATORS = frozenset({"not", "never", "no", "nothing", "without", "neither", "nor"})
+NEGATORS = frozenset(
+    {"not", "never", "no", "nothing", "without", "neither", "nor", "nowhere", "hardly", "barely"}
+)
 # "not too bad", "not that hard", "not very difficult": moderate rather than easy.
 MILD_NEGATION = frozenset(
     {"too", "that", "very", "so", "overly", "terribly", "really", "the", "all", "particularly"}

@@ -205,6 +205,7 @@ _HOMOPHONES: dict[str, float] = {
     "fore": 4,
     "sicks": 6,
     "ate": 8,
+    "couple": 2,
     "nein": 9,
     "tin": 10,
 }

@@ -290,10 +290,22 @@ def _fmt(value: float) -> str:
     return f"{value:g}"
 
 
-def _from_ratings(ratings: list[Rating]) -> ExertionReading:
+_CORRECTIONS = frozenset({"no", "actually", "sorry", "mean", "rather", "nah", "wait", "or"})
+
+
+def _from_ratings(ratings: list[Rating], tokens: list[str]) -> ExertionReading:
     last = ratings[-1]  # a patient who corrects themselves means the later number
-    value = min(10.0, max(0.0, round(last.value * 2) / 2))
-    return ExertionReading(value, [f"rating '{last.phrase}' = {_fmt(value)}"])
+    value = last.value
+    phrase = last.phrase
+    if len(ratings) >= 2:
+        prev = ratings[-2]
+        between = tokens[prev.end : last.start]
+        if abs(prev.value - last.value) <= 1 and not any(t in _CORRECTIONS for t in between):
+            # "maybe a 6, maybe a 7": undecided between two neighbours, so the middle
+            value = (prev.value + last.value) / 2
+            phrase = f"{prev.phrase} ... {last.phrase}"
+    value = min(10.0, max(0.0, round(value * 2) / 2))
+    return ExertionReading(value, [f"rating '{phrase}' = {_fmt(value)}"])
 
 
 def _family(kind: str) -> str:
@@ -354,7 +366,7 @@ class OfflineInterpreter:
         tokens = tokenize(text)
         ratings = find_ratings(tokens)
         if ratings:
-            return _from_ratings(ratings)
+            return _from_ratings(ratings, tokens)
         cues = find_cues(tokens)
         kept = [c for c in cues if not _about_something_else(tokens, c)]
         if len(kept) < len(cues) and all(2.5 <= c.score <= 3.5 for c in kept):
@@ -512,6 +524,9 @@ def _off_topic(tokens: list[str], cues: list[Cue]) -> bool:
     question to the robot: "The weather is lovely", "Is lunch good today?"."""
     if any(c.score > 3.5 or c.score < 1.5 or c.kind in ("pain", "fatigue", "need") for c in cues):
         return False
-    elsewhere = any(t in OFF_TOPIC_WORDS for t in tokens)
+    elsewhere = any(
+        t in OFF_TOPIC_WORDS and not any(w in _SIMILE for w in tokens[max(0, k - 3) : k])
+        for k, t in enumerate(tokens)
+    )  # "easier than walking the dog" is about the exercise
     question = bool(tokens) and tokens[-1] == "?" and tokens[0] in _QUESTION_WORDS
     return elsewhere or question

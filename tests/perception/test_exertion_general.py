@@ -96,6 +96,16 @@ def test_typed_forms_are_normalised(text: str, tokens: list[str]) -> None:
         ("6 over 10", 6, 6),
         ("I'd go with 7.", 7, 7),
         ("Sevn out of ten.", 7, 7),
+        # two neighbouring ratings left open, and a correction
+        ("Maybe a 6, maybe a 7.", 6.5, 6.5),
+        ("Six. No, seven.", 7, 7),
+        ("A three at a push.", 3, 3),
+        ("A couple out of ten.", 2, 2),
+        # "nowhere near" and "barely" deny
+        ("Nowhere near my limit.", 1, 3),
+        ("It barely hurt.", 1, 3),
+        # comparisons with something else named are still about the exercise
+        ("Easier than walking the dog.", 1, 3),
         # inflected cue words
         ("My calf is throbbing.", 4, 6),
         ("The tiredness is setting in.", 4, 6),
