@@ -90,7 +90,17 @@ def _commands_with(option: str) -> list[str]:
 
 
 def test_every_seed_and_noise_option_is_the_same_option():
-    assert _commands_with("--seed") == ["eval", "reps-eval", "run", "serve", "sim", "train", "tui"]
+    assert _commands_with("--seed") == [
+        "course",
+        "eval",
+        "fit",
+        "reps-eval",
+        "run",
+        "serve",
+        "sim",
+        "train",
+        "tui",
+    ]
     assert _commands_with("--noise-sd") == ["eval", "sim"]
     assert _commands_with("--plan") == []
     assert _commands_with("--n") == []

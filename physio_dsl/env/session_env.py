@@ -143,7 +143,9 @@ class PhysioSessionEnv(gym.Env[Any, np.int64]):
         obs = self.encoder.terminal() if terminated else self.encoder.encode(self.core.state())
         info = {
             "set": outcome.set_number,
+            "requested_reps": outcome.requested_reps,
             "instructed_reps": outcome.instructed_reps,
+            "shield": outcome.shield,
             "baseline_reps": outcome.baseline_reps,
             "achieved_reps": outcome.achieved_reps,
             "pe_score": outcome.pe_score,
