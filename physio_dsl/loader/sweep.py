@@ -76,7 +76,7 @@ def _step(node: Any, part: str | int, done: tuple[str | int, ...]) -> Any:
         fields = sorted(k for k in node if k != "kind")
         close = difflib.get_close_matches(part, fields, n=1, cutoff=0.6)
         hint = f"; did you mean '{close[0]}'?" if close else ""
-        owner = f"{where} ({node['kind']})" if "kind" in node else where
+        owner = f"{where} ({node['kind']})" if "kind" in node and done else where
         raise PathError(f"'{part}' is not a field of {owner}{hint} (fields: {', '.join(fields)})")
     return node[part]
 
