@@ -636,6 +636,43 @@ CUES: dict[str, tuple[float, str]] = {
         5.0,
         "fatigue",
     ),
+    # --- words of dislike said of an exercise, and what it did to the patient
+    **_many(
+        "dreadful|grim|nasty|horrid|rotten|miserable|wretched|vile|ghastly|shocking|dire|"
+        "atrocious|unpleasant|hideous|evil|sadistic|cruel|a horror|horror show|a nasty one|"
+        "overwhelming|overpowering|exhaust|very exhaust",
+        6.0,
+        "effort",
+    ),
+    **_many(
+        "tested me|stretched me|worked me|that worked me|made me sweat|make me sweat|"
+        "got me sweating|challenged me|taxed me|am tire|i am tire",
+        5.0,
+        "effort",
+    ),
+    **_many(
+        "mild|soft|tame|a bit soft|not much of a challenge|not much of a workout|"
+        "not a lot of effort|little effort|minimal effort|low effort",
+        2.0,
+        "effort",
+    ),
+    **_many(
+        "leisurely|restful|trivial|no challenge|no challenge at all|kid stuff|"
+        "child s play|a walkover|walkover|a stroll|a gentle stroll",
+        1.0,
+        "effort",
+    ),
+    **_many(
+        "groggy|woozy|listless|enervated|worn down|run down|overtired|beaten up",
+        6.0,
+        "fatigue",
+    ),
+    **_many(
+        "nips|nipping|pinging|zinging|stiffening|stiffening up|tightening|tightening up",
+        4.0,
+        "pain",
+    ),
+    **_many("jolt|a jolt|jarring|shooting up|a shooting pain", 5.0, "pain"),
 }
 
 # Words that carry no exertion although they contain a cue: "hard to say" is a hedge.
@@ -844,6 +881,9 @@ ATTENUATORS = frozenset(
         "reasonably",
         "partly",
         "lowkey",
+        "slight",
+        "minor",
+        "small",
         "marginally",
         "semi",
         "close",

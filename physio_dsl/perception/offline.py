@@ -164,7 +164,7 @@ def _modifiers(tokens: list[str], start: int, end: int) -> tuple[float, bool, bo
             # A repeated intensifier adds half as much again ("very very hard" = 8).
             steps += INTENSIFIERS[word] * (0.5 if steps else 1.0)
             first = k
-        elif word in ATTENUATORS and tokens[k + 1 : k + 2] != ["of"]:
+        elif word in ATTENUATORS and (word != "bit" or tokens[k + 1 : k + 2] != ["of"]):
             softened = True
             first = k
         if word not in _TRANSPARENT:
@@ -172,7 +172,12 @@ def _modifiers(tokens: list[str], start: int, end: int) -> tuple[float, bool, bo
         k -= 1
     # Softeners after the cue: "twinged a bit", "hurts a little".
     after = tokens[end : end + 2]
-    if after in (["a", "bit"], ["a", "little"]) or after[:1] in (["slightly"], ["ish"]):
+    if after in (["a", "bit"], ["a", "little"]) or after[:1] in (
+        ["slightly"],
+        ["ish"],
+        ["little"],
+        ["somewhat"],
+    ):
         softened = True
     elif after in _INTENSIFIERS_AFTER:  # "sore as hell", "aching like mad"
         steps += 1.0
