@@ -19,6 +19,7 @@ import pytest
 from physio_dsl.cli import main
 from physio_dsl.cli.hook import is_physio_document
 from physio_dsl.cli.hook import main as hook_main
+from physio_dsl.cli.init_cmd import plan_repository
 
 ROOT = Path(__file__).resolve().parent.parent
 BIN = Path(sys.executable).parent
@@ -109,12 +110,20 @@ def _git(repo: Path, *args: str) -> None:
     )
 
 
-@pytest.mark.slow
-def test_pre_commit_try_repo_passes_the_good_plan_and_fails_the_broken_one(plan_repo, tmp_path):
+def _head() -> str:
+    done = subprocess.run(
+        ["git", "-C", str(ROOT), "rev-parse", "HEAD"], capture_output=True, text=True, check=True
+    )
+    return done.stdout.strip()
+
+
+@pytest.fixture()
+def pre_commit(plan_repo, tmp_path) -> tuple[str, dict[str, str]]:
+    """The pre-commit program and an environment that builds hooks offline."""
     if shutil.which("git") is None or not (ROOT / ".git").exists():
         pytest.skip("needs git and a git checkout of physio")
-    pre_commit = shutil.which("pre-commit", path=str(BIN)) or shutil.which("pre-commit")
-    if pre_commit is None:
+    program = shutil.which("pre-commit", path=str(BIN)) or shutil.which("pre-commit")
+    if program is None:
         pytest.skip("pre-commit is not installed (pip install pre-commit, or the dev extra)")
     indexes = _local_indexes()
     if not indexes:
@@ -132,25 +141,26 @@ def test_pre_commit_try_repo_passes_the_good_plan_and_fails_the_broken_one(plan_
         "PIP_NO_INPUT": "1",
         "PATH": str(BIN) + os.pathsep + os.environ.get("PATH", ""),
     }
+    return program, env
 
+
+def _typo_message(repo: Path) -> str:
+    return (
+        f"plans/broken.yaml:{_typo_line(repo)}:1: sets_per_blok: unknown field 'sets_per_blok'; "
+        "did you mean 'sets_per_block'?"
+    )
+
+
+@pytest.mark.slow
+def test_pre_commit_try_repo_passes_the_good_plan_and_fails_the_broken_one(plan_repo, pre_commit):
+    program, env = pre_commit
     # The committed checkout (what CI's clean clone is): try-repo would otherwise mix in
     # whatever uncommitted changes the working tree holds.
-    head = subprocess.run(
-        ["git", "-C", str(ROOT), "rev-parse", "HEAD"], capture_output=True, text=True, check=True
-    ).stdout.strip()
+    head = _head()
 
     def try_repo(*files: str) -> subprocess.CompletedProcess[str]:
         return subprocess.run(
-            [
-                pre_commit,
-                "try-repo",
-                str(ROOT),
-                "physio-validate",
-                "--ref",
-                head,
-                "--files",
-                *files,
-            ],
+            [program, "try-repo", str(ROOT), "physio-validate", "--ref", head, "--files", *files],
             cwd=plan_repo,
             env=env,
             capture_output=True,
@@ -164,8 +174,32 @@ def test_pre_commit_try_repo_passes_the_good_plan_and_fails_the_broken_one(plan_
     bad = try_repo("plans/broken.yaml", "plans/first_plan.yaml")
     assert bad.returncode == 1, bad.stdout + bad.stderr
     assert "Failed" in bad.stdout
-    line = _typo_line(plan_repo)
-    assert (
-        f"plans/broken.yaml:{line}:1: sets_per_blok: unknown field 'sets_per_blok'; "
-        "did you mean 'sets_per_block'?" in bad.stdout
-    )
+    assert _typo_message(plan_repo) in bad.stdout
+
+
+@pytest.mark.slow
+def test_the_config_physio_init_writes_runs_the_hook(plan_repo, pre_commit):
+    """What a clinician runs: pre-commit with the repository's own config, on every file
+    (the workflow, pre-commit's config and other YAML among them)."""
+    program, env = pre_commit
+    config = plan_repository(str(ROOT), _head())[".pre-commit-config.yaml"]
+    (plan_repo / ".pre-commit-config.yaml").write_text(config, encoding="utf-8")
+    _git(plan_repo, "add", "-A")
+
+    def run_all() -> subprocess.CompletedProcess[str]:
+        return subprocess.run(
+            [program, "run", "--all-files"],
+            cwd=plan_repo,
+            env=env,
+            capture_output=True,
+            text=True,
+            timeout=600,
+        )
+
+    bad = run_all()
+    assert bad.returncode == 1, bad.stdout + bad.stderr
+    assert _typo_message(plan_repo) in bad.stdout
+    _git(plan_repo, "rm", "-q", "-f", "plans/broken.yaml")
+    good = run_all()
+    assert good.returncode == 0, good.stdout + good.stderr
+    assert "physio validate....." in good.stdout and "Passed" in good.stdout
