@@ -12,6 +12,7 @@ from pathlib import Path
 import typer
 
 from .app import app
+from .options import NOISE_SD_MAX, seed_option
 
 LOGS_HELP = (
     "Session logs: physio sim JSONL, physio run sets.jsonl.gz / sets.csv / sets.parquet, a "
@@ -30,7 +31,12 @@ def fit(
         None, "--patterns", help="Folder of pattern YAML files to choose from (default: shipped)."
     ),
     noise_sd: float = typer.Option(
-        0.5, "--noise-sd", min=0.0, max=10.0, help="The model's baseline noise (reps, sd)."
+        0.5,
+        "--baseline-noise",
+        min=0.0,
+        max=NOISE_SD_MAX,
+        help="The baseline noise (sd, in reps) the patterns are fitted with and the profiles "
+        "get as noise_sd.",
     ),
     pe_tolerance: float = typer.Option(
         0.5,
@@ -39,7 +45,7 @@ def fit(
         max=5.0,
         help="A PE this close to optimal (3) counts as optimal exertion.",
     ),
-    seed: int = typer.Option(0, "--seed", min=0, max=2**32 - 1, help="k-means random_state."),
+    seed: int = seed_option("k-means random_state (taken modulo 2**32)", default=None),
     json_out: bool = typer.Option(False, "--json", help="Print the fit as JSON on stdout."),
 ) -> None:
     """Fit patient profiles (the paper's Table I pipeline, k-means k = 3) and each session's
@@ -73,12 +79,12 @@ def run_fit(
     from ..fit.output import fit_date, mix_markdown, table_i_markdown, write_outputs
 
     candidates = load_patterns(patterns)
-    settings = FitSettings(noise_sd=noise_sd, pe_tolerance=pe_tolerance, seed=seed)
+    settings = FitSettings(noise_sd=noise_sd, pe_tolerance=pe_tolerance, seed=seed % 2**32)
     result = fit_logs(logs, candidates, settings)
     argv = [str(p) for p in logs] + ["--out", str(out)]
     if patterns is not None:
         argv += ["--patterns", str(patterns)]
-    argv += ["--noise-sd", f"{noise_sd:g}", "--pe-tolerance", f"{pe_tolerance:g}"]
+    argv += ["--baseline-noise", f"{noise_sd:g}", "--pe-tolerance", f"{pe_tolerance:g}"]
     argv += ["--seed", str(seed)]
     command = "physio fit " + " ".join(shlex.quote(a) for a in argv)
     doc = write_outputs(result, out, command, fit_date())
