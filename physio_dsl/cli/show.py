@@ -23,7 +23,7 @@ def _phase_words(view: PlanPreview) -> str:
 
 def _header_lines(view: PlanPreview) -> list[str]:
     return [
-        f"ability {view.ability}; phases {_phase_words(view)}; blocks "
+        f"ability {view.ability}, {view.side_words}; phases {_phase_words(view)}; blocks "
         f"{', '.join(view.blocks)} in each phase; {plural(view.sets_per_block, 'set')} per block: "
         f"{view.n_sets} sets",
         f'The robot asks "{view.question}" {view.feedback_words}.',

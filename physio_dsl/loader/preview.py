@@ -105,6 +105,7 @@ class PlanPreview:
     description: str
     file: str
     ability: int
+    side: str
     phases: tuple[str, str]
     blocks: tuple[str, ...]
     sets_per_block: int
@@ -132,6 +133,11 @@ class PlanPreview:
     def feedback_words(self) -> str:
         """When the exertion question is asked, in words."""
         return FEEDBACK_WORDS[self.feedback]
+
+    @property
+    def side_words(self) -> str:
+        """The arm exercised, in words."""
+        return "both arms" if self.side == "both" else f"{self.side} arm"
 
     @property
     def rest_words(self) -> str:
@@ -166,6 +172,7 @@ class PlanPreview:
         data["safety_words"] = list(self.safety_words)
         data["notes"] = list(self.notes)
         data["feedback_words"] = self.feedback_words
+        data["side_words"] = self.side_words
         data["rest_words"] = self.rest_words
         data["exertion_sets"] = self.exertion_sets
         data["cells"] = self.cells
@@ -399,6 +406,7 @@ def preview_plan(path: Path | str) -> PlanPreview:
         description=" ".join(plan.description.split()),
         file=display_path(bundle.path),
         ability=plan.ability,
+        side=plan.side,
         phases=plan.phases,
         blocks=tuple(plan.blocks),
         sets_per_block=plan.sets_per_block,
