@@ -19,6 +19,7 @@ from physio_dsl.research.cohort import EvalRecipe, evaluate_chunked, evaluate_co
 from physio_dsl.research.outputs import table_csv  # noqa: E402
 from physio_dsl.research.sweep import run_sweep  # noqa: E402
 
+from .test_research_cohort import same_reports  # noqa: E402
 from .test_sweep import tiny_sweep  # noqa: E402
 
 # Starting Ray and its workers (each loads the compiled kernels) takes 15-40 s here.
@@ -73,3 +74,7 @@ def test_a_streamed_cohort_on_ray_equals_the_local_one(jit, ray_backend):
     remote.pop("seconds")
     assert remote == local
     assert remote["sessions"] == 1000 and sum(c["episodes"] for c in remote["cells"]) == 1000
+
+
+def test_physio_run_on_ray_writes_the_same_report(jit, tmp_path, ray_backend):
+    same_reports(tmp_path, ray_backend)
