@@ -36,7 +36,7 @@ def test_json_lists_every_set_in_order_with_its_goal_and_question(plan, capsys):
     view = json.loads(out)
     bundle = load_plan(plan)
     p = bundle.plan
-    assert view["name"] == p.name
+    assert view["name"] == p.name and view["side"] == p.side
     assert [s["set"] for s in view["sets"]] == list(range(1, p.n_sets + 1))
     assert [s["goal_reps"] for s in view["sets"]] == p.goal_per_set()
     assert [s["asks_exertion"] for s in view["sets"]] == p.asks_exertion()

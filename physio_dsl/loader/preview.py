@@ -307,22 +307,29 @@ def _notes(plan: ExercisePlan, rows: list[SetRow], patients: list[PatientProfile
     return notes
 
 
+def _percent(p: float) -> str:
+    return f"{p * 100:g}%"
+
+
 def _perception_words(plan: ExercisePlan) -> str:
     spec = plan.evaluate.perception
     if spec is None:
         return "perfect: the robot counts every rep and hears every exertion score exactly"
     parts: list[str] = []
     if spec.reps.miss_rate:
-        parts.append(f"each rep missed by the counter with probability {_num(spec.reps.miss_rate)}")
+        parts.append(f"the counter misses {_percent(spec.reps.miss_rate)} of reps")
     if spec.reps.extra_rate:
-        parts.append(f"an extra rep counted in a set with probability {_num(spec.reps.extra_rate)}")
+        parts.append(f"counts one rep too many in {_percent(spec.reps.extra_rate)} of sets")
     pe = spec.pe
     if pe.bias or pe.sd:
-        parts.append(f"exertion heard {_num(pe.bias):s} points off on average (sd {_num(pe.sd)})")
+        way = "too high" if pe.bias > 0 else "too low"
+        heard = f"{_num(abs(pe.bias))} points {way} on average" if pe.bias else "unbiased"
+        spread = f", give or take {_num(pe.sd)} (sd)" if pe.sd else ""
+        parts.append(f"exertion is heard {heard}{spread}")
     if pe.unrecognised_rate:
-        parts.append(f"an answer not understood with probability {_num(pe.unrecognised_rate)}")
+        parts.append(f"{_percent(pe.unrecognised_rate)} of answers are not understood")
     if pe.round:
-        parts.append("exertion heard as whole numbers")
+        parts.append("scores are whole numbers")
     return "; ".join(parts) if parts else "perfect"
 
 
