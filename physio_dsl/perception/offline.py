@@ -456,11 +456,14 @@ def _sentence(tokens: list[str], i: int) -> tuple[int, int]:
 
 
 def _clause_of(tokens: list[str], i: int) -> tuple[int, int]:
+    """The clause around ``i``: up to punctuation or a "but" ("tiring but the weather is
+    lovely" is two clauses)."""
+    stops = CLAUSE_BREAKS | CONTRAST_WORDS
     start = i
-    while start > 0 and tokens[start - 1] not in CLAUSE_BREAKS:
+    while start > 0 and tokens[start - 1] not in stops:
         start -= 1
     end = i
-    while end < len(tokens) and tokens[end] not in CLAUSE_BREAKS:
+    while end < len(tokens) and tokens[end] not in stops:
         end += 1
     return start, end
 
@@ -471,6 +474,8 @@ def _names_something_else(tokens: list[str], start: int, end: int, cue: Cue) -> 
     for k in range(start, end):
         if cue.start <= k < cue.end or tokens[k] not in OFF_TOPIC_WORDS:
             continue
+        if tokens[k] in _IN_THE_ROOM:
+            continue  # the robot, the nurse, the music: part of the session
         if any(t in _SIMILE for t in tokens[max(start, cue.end) : k]):
             continue
         return True
@@ -517,11 +522,35 @@ def _about_something_else(tokens: list[str], cue: Cue) -> bool:
 
 
 _SIMILE = frozenset({"than", "like", "as"})
+_IN_THE_ROOM = frozenset({"robot", "screen", "nurse", "doctor", "music", "song", "radio", "name"})
 _PRONOUNS = frozenset({"it", "he", "she", "they"})
 _TO_ADJECTIVES = frozenset({"hard", "difficult", "tough", "easy", "impossible", "tricky"})
 _SELF_PAIRS = frozenset(
-    {("i", "am"), ("i", "feel"), ("i", "felt"), ("i", "found"), ("for", "me"), ("me", "out")}
+    {
+        ("i", "am"),
+        ("i", "feel"),
+        ("i", "felt"),
+        ("i", "found"),
+        ("i", "look"),
+        ("i", "looked"),
+        ("i", "seem"),
+        ("i", "was"),
+        ("i", "could"),
+        ("i", "can"),
+        ("i", "need"),
+        ("for", "me"),
+        ("me", "out"),
+    }
 )
+
+
+def _describes(tokens: list[str], cue: Cue, k: int) -> bool:
+    """The cue is said of the noun at ``k``: "a nice robot", "the nurse was lovely"; not
+    "the robot made it easy"."""
+    if cue.end <= k <= cue.end + 1:
+        return True
+    c_start, _ = _clause_of(tokens, cue.start)
+    return c_start <= k < cue.start and "it" not in tokens[k : cue.start]
 
 
 def _off_topic(tokens: list[str], cues: list[Cue]) -> bool:
@@ -530,7 +559,9 @@ def _off_topic(tokens: list[str], cues: list[Cue]) -> bool:
     if any(c.score > 3.5 or c.score < 1.5 or c.kind in ("pain", "fatigue", "need") for c in cues):
         return False
     elsewhere = any(
-        t in OFF_TOPIC_WORDS and not any(w in _SIMILE for w in tokens[max(0, k - 3) : k])
+        t in OFF_TOPIC_WORDS
+        and not any(w in _SIMILE for w in tokens[_clause_of(tokens, k)[0] : k])
+        and (t not in _IN_THE_ROOM or any(_describes(tokens, c, k) for c in cues))
         for k, t in enumerate(tokens)
     )  # "easier than walking the dog" is about the exercise
     question = bool(tokens) and tokens[-1] == "?" and tokens[0] in _QUESTION_WORDS

@@ -143,6 +143,10 @@ def test_strong_words_about_something_else_are_off_topic(text: str) -> None:
         ("Knackered. My grandson would have loved it though.", 6, 8),
         ("These exercises are a nightmare, worse than the traffic.", 5, 7),
         ("It was hard to keep going.", 4, 6),
+        ("Tiring, but the weather is lovely.", 4, 6),
+        ("I'm shattered, time for a cup of tea.", 6, 8),
+        ("The robot made it easy.", 1, 3),
+        ("My wife says I look exhausted.", 6, 8),
     ],
 )
 def test_the_exercise_named_with_other_things_still_counts(
