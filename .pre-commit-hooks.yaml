@@ -7,8 +7,8 @@
 #       hooks:
 #         - id: physio-validate
 #
-# It runs `physio validate` on every staged YAML file that is a physio document (one with a
-# top-level `kind:`); other YAML files (pre-commit's own config, CI workflows) are left
+# It runs `physio validate` on every staged YAML file that is a physio document (a physio
+# `kind:` at the top level); other YAML files (pre-commit's own config, CI workflows) are left
 # alone. Each problem is one FILE:LINE:COL: FIELD: MESSAGE line, and the commit stops.
 - id: physio-validate
   name: physio validate

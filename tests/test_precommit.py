@@ -72,6 +72,15 @@ def test_the_hook_validates_only_physio_documents(plan_repo, capsys, monkeypatch
         "# yaml-language-server: $schema=schemas/plan.schema.json\nname: x\n", encoding="utf-8"
     )
     assert is_physio_document(lost)  # a plan that lost its kind: is still checked
+    for text, ours in [
+        ("kind: plna\n", True),  # a misspelt kind is checked (and reported)
+        ("'kind': \"pattern\"\n", True),
+        ("kind:\n", True),
+        ("apiVersion: apps/v1\nkind: Deployment\n", False),  # another tool's kind
+        ("spec:\n  kind: plan\n", False),  # not at the top level
+    ]:
+        Path("other.yaml").write_text(text, encoding="utf-8")
+        assert is_physio_document(Path("other.yaml")) is ours, text
     good = ["plans/first_plan.yaml", "settings.yaml", ".pre-commit-config.yaml"]
     assert hook_main(good) == 0
     assert hook_main(["settings.yaml"]) == 0

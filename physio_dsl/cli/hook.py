@@ -4,8 +4,10 @@ physio documents.
 pre-commit hands over every staged ``*.yaml``/``*.yml`` file, including ones that are not
 physio's (``.pre-commit-config.yaml``, CI workflows, other tools' settings). ``physio
 validate`` rejects a YAML file without a ``kind:``, so the hook passes on only the files
-that declare one at the top level (or whose ``$schema`` line names one of physio's
-schemas: a file that lost its ``kind:`` is still checked). Problems print as ``physio
+that declare a physio kind at the top level (or a misspelling of one: ``kind: plna`` is
+checked and reported), or whose ``$schema`` line names one of physio's schemas (a file
+that lost its ``kind:`` is still checked). Other tools' files with a ``kind:`` of their
+own (``kind: Deployment``) are left alone. Problems print as ``physio
 validate`` prints them, ``FILE:LINE:COL: LOC: MESSAGE``, and the exit code is 1.
 
 Run as ``python -m physio_dsl.cli.hook FILE...`` (what ``.pre-commit-hooks.yaml`` does).
@@ -13,6 +15,7 @@ Run as ``python -m physio_dsl.cli.hook FILE...`` (what ``.pre-commit-hooks.yaml`
 
 from __future__ import annotations
 
+import difflib
 import re
 import sys
 from pathlib import Path
@@ -22,19 +25,25 @@ from ..schema.export import schema_filename
 
 __all__ = ["is_physio_document", "main"]
 
-_KIND = re.compile(rb"^[\"']?kind[\"']?[ \t]*:", re.MULTILINE)
+_KIND = re.compile(rb"^[\"']?kind[\"']?[ \t]*:[ \t]*[\"']?([^\s\"'#]*)", re.MULTILINE)
 _SCHEMA = re.compile(rb"^#\s*yaml-language-server:\s*\$schema=(\S+)", re.MULTILINE)
 _OURS = tuple(schema_filename(kind).encode() for kind in DOCUMENT_KINDS)
 
 
 def is_physio_document(path: Path) -> bool:
-    """True when ``path`` declares a top-level ``kind:`` or physio's ``$schema`` line."""
+    """True when ``path`` declares a physio ``kind:`` (or a misspelt one) at the top level,
+    or physio's ``$schema`` line."""
     try:
         data = path.read_bytes()
     except OSError:
         return True  # let validate report it
-    if _KIND.search(data):
-        return True
+    kind = _KIND.search(data)
+    if kind is not None:
+        value = kind.group(1).decode("utf-8", "replace")
+        if not value or value in DOCUMENT_KINDS:
+            return True
+        if difflib.get_close_matches(value, list(DOCUMENT_KINDS), n=1, cutoff=0.7):
+            return True
     match = _SCHEMA.search(data)
     return bool(match and match.group(1).rstrip(b"\"'").endswith(_OURS))
 
