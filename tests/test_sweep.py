@@ -169,3 +169,52 @@ def test_sweep_cli_errors_are_one_line(tmp_path, capsys):
     assert "missing.yaml:1:1: -: file not found" in err and "Traceback" not in err
     assert main(["sweep", str(tiny_sweep(tmp_path)), "--backend", "spark"]) == 1
     assert "unknown backend 'spark'" in capsys.readouterr().err
+
+
+def test_whole_lists_can_be_searched_as_categorical_choices(tmp_path, jit):
+    base = os.path.relpath(ROOT / "policies" / "paper_q.yaml", tmp_path)
+    plan = os.path.relpath(ROOT / "plans" / "paper_uniform_10.yaml", tmp_path)
+    path = tmp_path / "features.yaml"
+    path.write_text(
+        f"""kind: sweep
+name: features
+base: {base}
+plan: {plan}
+space:
+  - path: state.features
+    type: categorical
+    choices:
+      - [{{kind: set}}, {{kind: tolerance}}, {{kind: avg_reps}}]
+      - [{{kind: set}}, {{kind: tolerance}}, {{kind: avg_reps, window: 1}}, {{kind: last_capped}}]
+objective: {{episodes: 5}}
+trials: 2
+steps: 20000
+sampler: {{kind: random, seed: 1}}
+pruning: {{kind: none}}
+""",
+        encoding="utf-8",
+    )
+    out = tmp_path / "out"
+    result = run_sweep(load_sweep(path), out, LocalBackend(), log=lambda m: None)
+    assert all(r["state"] == "complete" for r in result.rows)
+    assert all(r["state.features"].startswith('[{"kind": "set"}') for r in result.rows)
+    best = load_policy_config(out / "best_policy.yaml").config
+    assert [f.kind for f in best.state.features][:3] == ["set", "tolerance", "avg_reps"]
+
+
+def test_a_structured_choice_must_give_a_valid_config(tmp_path):
+    from physio_dsl.errors import InvalidDocument
+
+    base = os.path.relpath(ROOT / "policies" / "paper_q.yaml", tmp_path)
+    plan = os.path.relpath(ROOT / "plans" / "paper_uniform_10.yaml", tmp_path)
+    path = tmp_path / "bad.yaml"
+    path.write_text(
+        f"kind: sweep\nname: bad\nbase: {base}\nplan: {plan}\nspace:\n"
+        "  - path: state.features\n    type: categorical\n"
+        "    choices: [[{kind: set}, {kind: set}]]\n",
+        encoding="utf-8",
+    )
+    with pytest.raises(InvalidDocument) as info:
+        load_sweep(path)
+    (problem,) = info.value.problems
+    assert problem.line == 6 and "each feature may appear once" in problem.message

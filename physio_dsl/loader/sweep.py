@@ -88,15 +88,19 @@ def _join(parts: tuple[str | int, ...]) -> str:
     return out
 
 
-def field_value(data: dict[str, Any], path: str) -> Any:
-    """The value at ``path`` in ``data``; :class:`PathError` when it is not a single field."""
+def field_value(data: dict[str, Any], path: str, whole: bool = False) -> Any:
+    """The value at ``path`` in ``data``; :class:`PathError` when it is not a single field
+    (with ``whole``, a list or mapping is a field too: it is replaced as a whole)."""
     parts = parse_path(path)
     node: Any = data
     for i, part in enumerate(parts):
         node = _step(node, part, parts[:i])
-    if isinstance(node, dict | list):
+    if isinstance(node, dict | list) and not whole:
         shape = "a mapping" if isinstance(node, dict) else "a list"
-        raise PathError(f"'{path}' is {shape}, not a single value; name one field inside it")
+        raise PathError(
+            f"'{path}' is {shape}, not a single value; name one field inside it, or give "
+            "whole lists or mappings as categorical choices"
+        )
     if parts[-1] == "kind":
         raise PathError(f"'{path}' is a type tag; search the fields of a type instead")
     return node
@@ -106,7 +110,7 @@ def apply_overrides(data: dict[str, Any], overrides: dict[str, Any]) -> dict[str
     """A copy of ``data`` with the value at each dotted path replaced."""
     out = copy.deepcopy(data)
     for path, value in overrides.items():
-        field_value(out, path)  # raises when the path is not a field
+        field_value(out, path, whole=True)  # raises when the path is not a field
         parts = parse_path(path)
         node: Any = out
         for part in parts[:-1]:
@@ -170,8 +174,9 @@ def load_sweep(path: Path | str) -> SweepBundle:
 def _check_param(
     doc: SourceDoc, i: int, param: SearchParam, base: dict[str, Any], base_ref: str
 ) -> list[Problem]:
+    whole = isinstance(param, CategoricalParam) and param.structured
     try:
-        current = field_value(base, param.path)
+        current = field_value(base, param.path, whole=whole)
     except PathError as exc:
         return [
             doc.problem(

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import csv
 import io
+import json
 import math
 import os
 import warnings
@@ -17,6 +18,7 @@ from ..atomic import write_file_atomic, write_text_atomic
 from ..loader.shipped import content_root
 from ..loader.sweep import SweepBundle, apply_overrides
 from ..schema import PolicyConfig
+from ..schema.sweep import decode_params
 
 __all__ = ["write_outputs", "table_csv", "best_row", "BEST_FILE", "TABLE_STEM"]
 
@@ -147,7 +149,7 @@ def _best_yaml(bundle: SweepBundle, best: dict[str, Any], out: Path, params: dic
         f"#   paper Eq. 2 reward: {best['eq2_reward_mean']:.4f} +- {best['eq2_reward_sd']:.4f}",
         f"#   training seeds: {seeds} (train.seed below is the first)",
         "# Searched values:",
-        *[f"#   {k}: {v!r}" for k, v in params.items()],
+        *[f"#   {k}: {json.dumps(v)}" for k, v in params.items()],
         "# Reproduce: physio train THIS_FILE, then physio eval PLAN --policy <the folder>.",
     ]
     body = yaml.safe_dump(data, sort_keys=False, allow_unicode=True, width=96)
@@ -245,7 +247,7 @@ def write_outputs(
     files.append(out / IMPORTANCE_PNG)
     best = best_row(rows, spec.objective.direction)
     if best is not None:
-        params = {p.path: best[p.path] for p in spec.space}
+        params = decode_params(spec.space, {p.path: best[p.path] for p in spec.space})
         write_text_atomic(out / BEST_FILE, _best_yaml(bundle, best, out, params))
         files.append(out / BEST_FILE)
     else:

@@ -30,7 +30,7 @@ from typing import Any
 
 from ..errors import PhysioError
 from ..loader.sweep import SweepBundle, apply_overrides
-from ..schema.sweep import CategoricalParam, FloatParam, SweepSpec
+from ..schema.sweep import CategoricalParam, FloatParam, SweepSpec, decode_params
 from .backend import Backend
 from .outputs import write_outputs
 from .trial import StageTask, run_stage
@@ -72,7 +72,7 @@ def _distributions(spec: SweepSpec) -> dict[str, Any]:
     out: dict[str, Any] = {}
     for p in spec.space:
         if isinstance(p, CategoricalParam):
-            out[p.path] = CategoricalDistribution(p.choices)
+            out[p.path] = CategoricalDistribution(p.encoded())
         elif isinstance(p, FloatParam):
             out[p.path] = FloatDistribution(p.low, p.high, log=p.log, step=p.step)
         else:
@@ -243,7 +243,7 @@ def _run_batch(
         params = dict(trial.params)
         trial.set_user_attr("seeds", list(spec.seeds))
         try:
-            config = apply_overrides(bundle.base_data, params)
+            config = apply_overrides(bundle.base_data, decode_params(spec.space, params))
             from ..schema import PolicyConfig
 
             PolicyConfig.model_validate(config)
@@ -312,7 +312,8 @@ def _params_text(params: dict[str, Any]) -> str:
 
 
 def _fmt(value: Any) -> str:
-    return f"{value:.4g}" if isinstance(value, float) else str(value)
+    text = f"{value:.4g}" if isinstance(value, float) else str(value)
+    return text if len(text) <= 40 else text[:37] + "..."
 
 
 def _mean_sd(xs: list[float]) -> tuple[float, float]:

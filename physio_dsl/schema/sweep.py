@@ -9,8 +9,9 @@ checked by the loader (:func:`physio_dsl.loader.sweep.load_sweep`), which knows 
 
 from __future__ import annotations
 
+import json
 import re
-from typing import Annotated, Literal
+from typing import Annotated, Any, Literal
 
 from pydantic import Field, field_validator, model_validator
 
@@ -27,6 +28,7 @@ __all__ = [
     "SweepSpec",
     "MEASURES",
     "parse_path",
+    "decode_params",
 ]
 
 # What a trial can be scored by: the evaluation's summary measures (``physio eval``).
@@ -113,21 +115,41 @@ class IntParam(_Param):
         return self
 
 
+Choice = float | int | str | bool | list[Any] | dict[str, Any]
+
+
 class CategoricalParam(_Param):
-    """One of a list of values (numbers, text, true/false)."""
+    """One of a list of values: numbers, text, true/false, or whole lists and mappings
+    (e.g. alternative ``state.features`` lists, or one feature's settings)."""
 
     type: Literal["categorical"]
     """Parameter type: one of the listed choices."""
-    choices: list[float | int | str | bool] = Field(min_length=1, max_length=100)
-    """The values tried."""
+    choices: list[Choice] = Field(min_length=1, max_length=100)
+    """The values tried (a list or mapping replaces the whole field at the path)."""
 
     @field_validator("choices")
     @classmethod
-    def _distinct(cls, choices: list[float | int | str | bool]) -> list[float | int | str | bool]:
-        shown = [repr(c) for c in choices]
+    def _distinct(cls, choices: list[Choice]) -> list[Choice]:
+        shown = [json.dumps(c, sort_keys=True) for c in choices]
         if len(set(shown)) != len(shown):
             raise ValueError("choices must be distinct")
         return choices
+
+    @property
+    def structured(self) -> bool:
+        """True when a choice is a list or mapping (the search then sees them as JSON
+        text, and the results table shows that text)."""
+        return any(isinstance(c, list | dict) for c in self.choices)
+
+    def encoded(self) -> list[float | int | str | bool]:
+        """The choices as the optimiser sees them: JSON text when structured."""
+        if self.structured:
+            return [json.dumps(c, sort_keys=True) for c in self.choices]
+        return [c for c in self.choices if not isinstance(c, list | dict)]
+
+    def decode(self, value: Any) -> Any:
+        """The choice an optimiser's value stands for."""
+        return json.loads(value) if self.structured and isinstance(value, str) else value
 
 
 def _check_range(low: float, high: float, log: bool, step: float | None) -> None:
@@ -201,6 +223,15 @@ class PruningSpec(StrictModel):
         if any(b <= a for a, b in zip(fractions, fractions[1:], strict=False)):
             raise ValueError("fractions must be strictly increasing")
         return fractions
+
+
+def decode_params(space: list[Any], params: dict[str, Any]) -> dict[str, Any]:
+    """The field values ``params`` (as the optimiser holds them) stand for."""
+    by_path = {p.path: p for p in space}
+    return {
+        path: by_path[path].decode(v) if isinstance(by_path.get(path), CategoricalParam) else v
+        for path, v in params.items()
+    }
 
 
 class SweepSpec(StrictModel):
