@@ -189,12 +189,14 @@ def _recover(study: Any, states: Any) -> int:
         if t.state != states.RUNNING:
             continue
         slot = _slot(t)
-        study._storage.set_trial_user_attr(t._trial_id, "interrupted", True)
-        study.tell(t.number, state=states.FAIL)
+        # Queue first, then mark: killed in between, the next run only marks (the slot
+        # already has its queued trial).
         if slot is not None and slot not in waiting:
             study.enqueue_trial(dict(t.params), user_attrs={_SLOT: slot}, skip_if_exists=False)
             waiting.add(slot)
             count += 1
+        study._storage.set_trial_user_attr(t._trial_id, "interrupted", True)
+        study.tell(t.number, state=states.FAIL)
     return count
 
 
