@@ -673,6 +673,7 @@ CUES: dict[str, tuple[float, str]] = {
         "pain",
     ),
     **_many("jolt|a jolt|jarring|shooting up|a shooting pain", 5.0, "pain"),
+    **_many("getting to me|got to me", 5.0, "fatigue"),
 }
 
 # Words that carry no exertion although they contain a cue: "hard to say" is a hedge.
@@ -760,7 +761,7 @@ OFF_TOPIC_WORDS = _words(
     "novel crossword puzzle sudoku church sermon concert pub party wedding funeral "
     "appointment dentist kids grandkids grandkid sister brother mother mum mom dad father "
     "nephew niece cousin carer baby puppy kitten parrot budgie horse horses race races "
-    "referendum series episode soap opera theatre cinema life ageing aging"
+    "referendum series episode soap opera theatre cinema life ageing aging sleep year day"
 )
 # Words that tie an answer to the exercise: with one in the sentence, a cue is about it
 # even if the grandson or the weather comes up too.

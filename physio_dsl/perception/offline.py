@@ -319,7 +319,9 @@ def _family(kind: str) -> str:
 
 
 def _combine(cues: list[Cue], contrast: bool, tokens: list[str]) -> ExertionReading:
-    if "between" in tokens and len(cues) == 2:
+    if len(cues) == 2 and (
+        "between" in tokens or tokens[cues[0].end : cues[1].start] in (["to"], ["or"])
+    ):
         # "between strong and very strong": the middle of the two.
         value = (cues[0].score + cues[1].score) / 2
         return ExertionReading(
@@ -490,7 +492,12 @@ def _about_the_patient(tokens: list[str], start: int, end: int) -> bool:
     pairs = set(zip(span, span[1:], strict=False))
     if pairs & _SELF_PAIRS:
         return True
-    return any(a == "my" and b in BODY_PARTS for a, b in pairs)
+    return any(
+        span[k] == "my" and span[k + 1] in BODY_PARTS and span[k + 2 : k + 3] != [nxt]
+        for k in range(len(span) - 1)
+        for nxt in (span[k + 2] if k + 2 < len(span) else "",)
+        if nxt not in OFF_TOPIC_WORDS
+    )  # "my knee", not "my back garden"
 
 
 def _about_something_else(tokens: list[str], cue: Cue) -> bool:
