@@ -165,6 +165,10 @@ def test_errors_are_exactly_validates(text, tmp_path, capsys, monkeypatch):
     assert expected and _problems(err) == expected
     assert err.splitlines() == expected  # nothing else: no traceback, no summary
     assert all(line.startswith("plan.yaml:") for line in expected)
+    code, out, err = _show(capsys, "plan.yaml", "--json")
+    assert code == 1 and _problems(err) == expected
+    assert main(["validate", "plan.yaml", "--json"]) == 1
+    assert json.loads(out) == json.loads(capsys.readouterr().out)
 
 
 def test_missing_file_folder_and_other_kinds(tmp_path, capsys, monkeypatch):

@@ -208,7 +208,8 @@ def render_markdown(view: PlanPreview) -> str:
 
 
 def show(plan: Path, json_out: bool, markdown: bool) -> None:
-    """Print the plan's view; its problems, as ``physio validate`` prints them, exit 1."""
+    """Print the plan's view; its problems, as ``physio validate`` prints them (with
+    ``--json`` also its JSON report on stdout), exit 1."""
     if json_out and markdown:
         error("choose one of --json and --markdown")
         finish(2)
@@ -219,6 +220,14 @@ def show(plan: Path, json_out: bool, markdown: bool) -> None:
     if not report.ok:
         for problem in report.problems:
             print(problem.format(), file=sys.stderr)
+        if json_out:  # the document physio validate --json prints
+            print_json(
+                {
+                    "ok": False,
+                    "files": report.files,
+                    "problems": [p.to_json() for p in report.problems],
+                }
+            )
         finish(1)
     view = preview_plan(plan)
     if json_out:
