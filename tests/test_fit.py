@@ -118,6 +118,12 @@ def test_all_six_patterns_are_told_apart(tmp_path, jit):
     assert sum(doc["pattern_mix"].values()) == 54
     drastic = [s for s in doc["sessions"] if s["pattern"] == "drastic_decline"]
     assert drastic and all(4 <= s["params"]["at_set"] <= 15 for s in drastic)
+    # Sessions that differ in their day: clustering each session's own anchor recovers the
+    # profiles too (the paper's features do not: docs/fitting.md).
+    out = tmp_path / "anchors"
+    doc = fit([logs], out, "--features", "anchors")
+    assert doc["settings"]["features"] == ["10 x the session's own PE anchor"]
+    check_round_trip(doc, out)
 
 
 def test_round_trip_large(tmp_path, jit):
@@ -129,6 +135,7 @@ def test_round_trip_large(tmp_path, jit):
     six.mkdir()
     logs6 = simulate(six, [p.stem for p in sorted(PATTERNS.glob("*.yaml"))], 3, 20, goal=10)
     assert fit([logs6], six / "fitted")["recorded"]["pattern_accuracy"] >= 0.9
+    check_round_trip(fit([logs6], six / "anchors", "--features", "anchors"), six / "anchors")
 
 
 def _records(path: Path) -> list[dict]:

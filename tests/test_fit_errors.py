@@ -80,6 +80,13 @@ def test_bad_logs(tmp_path, monkeypatch, capsys, name, text, expected):
     assert len(err.strip().splitlines()) == 1, err
 
 
+def test_unknown_features_is_an_error(tmp_path, capsys):
+    log = tmp_path / "x.csv"
+    log.write_text(minimal(GOOD))
+    assert main(["fit", str(log), "--out", str(tmp_path / "o"), "--features", "reps"]) == 1
+    assert "--features is paper or anchors, got 'reps'" in capsys.readouterr().err
+
+
 def test_unreadable_files(tmp_path, monkeypatch, capsys):
     monkeypatch.chdir(tmp_path)
     Path("sets.jsonl.gz").write_bytes(b"not gzip at all")

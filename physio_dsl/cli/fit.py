@@ -45,6 +45,13 @@ def fit(
         max=5.0,
         help="A PE this close to optimal (3) counts as optimal exertion.",
     ),
+    features: str = typer.Option(
+        "paper",
+        "--features",
+        help="What k-means clusters: paper (avg achieved %, avg PE of each session, as Table "
+        "I) or anchors (each session's own PE anchor; for sessions that differ in pattern or "
+        "policy).",
+    ),
     seed: int = seed_option("k-means random_state (taken modulo 2**32)", default=None),
     json_out: bool = typer.Option(False, "--json", help="Print the fit as JSON on stdout."),
 ) -> None:
@@ -55,7 +62,7 @@ def fit(
     sessions.csv and fit.md (docs/fitting.md). Bad input is one line naming the file, line
     and column; exit 1.
     """
-    run_fit(logs, out, patterns, noise_sd, pe_tolerance, seed, json_out)
+    run_fit(logs, out, patterns, noise_sd, pe_tolerance, features, seed, json_out)
 
 
 def run_fit(
@@ -64,6 +71,7 @@ def run_fit(
     patterns: Path | None,
     noise_sd: float,
     pe_tolerance: float,
+    features: str,
     seed: int,
     json_out: bool,
 ) -> None:
@@ -78,14 +86,18 @@ def run_fit(
     from ..fit import FitSettings, fit_logs, load_patterns
     from ..fit.output import fit_date, mix_markdown, table_i_markdown, write_outputs
 
+    if features not in ("paper", "anchors"):
+        raise PhysioError(f"--features is paper or anchors, got {features!r}")
     candidates = load_patterns(patterns)
-    settings = FitSettings(noise_sd=noise_sd, pe_tolerance=pe_tolerance, seed=seed % 2**32)
+    settings = FitSettings(
+        noise_sd=noise_sd, pe_tolerance=pe_tolerance, seed=seed % 2**32, features=features
+    )
     result = fit_logs(logs, candidates, settings)
     argv = [str(p) for p in logs] + ["--out", str(out)]
     if patterns is not None:
         argv += ["--patterns", str(patterns)]
     argv += ["--baseline-noise", f"{noise_sd:g}", "--pe-tolerance", f"{pe_tolerance:g}"]
-    argv += ["--seed", str(seed)]
+    argv += ["--features", features, "--seed", str(seed)]
     command = "physio fit " + " ".join(shlex.quote(a) for a in argv)
     doc = write_outputs(result, out, command, fit_date())
     ex = doc["exertion"]

@@ -45,6 +45,7 @@ __all__ = [
     "summarise",
     "cluster_sessions",
     "over_anchor",
+    "session_anchor",
     "under_anchor",
 ]
 
@@ -75,6 +76,7 @@ class SessionSummary:
     avg_reps_pct: float
     avg_pe: float | None
     cluster: str | None = None  # group name (high / average / low) for under/over sessions
+    anchor: float | None = None  # the session's own PE anchor (--features anchors)
 
 
 def summarise(session: Session, optimal: float, tol: float) -> SessionSummary:
@@ -115,21 +117,30 @@ def _files(summaries: list[SessionSummary]) -> str:
 
 
 def cluster_sessions(
-    summaries: list[SessionSummary], files: list[str], seed: int = 0
+    summaries: list[SessionSummary], files: list[str], seed: int = 0, features: str = "paper"
 ) -> dict[str, list[Cluster]]:
-    """k-means (k = 3) within each of the under and over classes, clusters named by rank."""
+    """k-means (k = 3) within each of the under and over classes, clusters named by rank.
+
+    ``features``: ``paper`` (avg achieved %, 10 x avg PE) or ``anchors`` (10 x the session's
+    own PE anchor, see :func:`session_anchor`).
+    """
     from sklearn.cluster import KMeans
 
     out: dict[str, list[Cluster]] = {}
     for exertion in ("under", "over"):
-        members = [s for s in summaries if s.exertion == exertion and s.avg_pe is not None]
-        x = np.array([[s.avg_reps_pct, 10.0 * (s.avg_pe or 0.0)] for s in members])
+        if features == "anchors":
+            members = [s for s in summaries if s.exertion == exertion and s.anchor is not None]
+            x = np.array([[10.0 * (s.anchor or 0.0)] for s in members]).reshape(-1, 1)
+        else:
+            members = [s for s in summaries if s.exertion == exertion and s.avg_pe is not None]
+            x = np.array([[s.avg_reps_pct, 10.0 * (s.avg_pe or 0.0)] for s in members])
         distinct = len({tuple(row) for row in x.round(9).tolist()})
         if distinct < 3:
             where = _files(members) if members else ", ".join(files)
             raise PhysioError(
                 f"{where}: too few sessions for k = 3: {len(members)} {exertion}-exertion "
-                f"session(s) with a PE ({distinct} distinct); k-means needs at least 3 "
+                f"session(s) with {'an anchor' if features == 'anchors' else 'a PE'} "
+                f"({distinct} distinct); k-means needs at least 3 "
                 f"(sessions by exertion: "
                 + ", ".join(f"{c} {sum(s.exertion == c for s in summaries)}" for c in CLASSES)
                 + ")"
@@ -142,10 +153,8 @@ def cluster_sessions(
         ]
 
         def rank(ms: list[SessionSummary]) -> tuple[float, float]:
-            return (
-                float(np.mean([m.avg_pe or 0.0 for m in ms])),
-                -float(np.mean([m.avg_reps_pct for m in ms])),
-            )
+            pe = [(m.anchor if features == "anchors" else m.avg_pe) or 0.0 for m in ms]
+            return (float(np.mean(pe)), -float(np.mean([m.avg_reps_pct for m in ms])))
 
         clusters.sort(key=rank)
         named = []
@@ -232,3 +241,20 @@ def under_anchor(
         if lls[i] > best_ll:
             best_u, best_ll = float(fine[i]), lls[i]
     return best_u, len(rows)
+
+
+def session_anchor(
+    summary: SessionSummary,
+    anchors: PEAnchors,
+    means: dict[str, np.ndarray],
+    noise_sd: float,
+    tol: float,
+) -> float | None:
+    """The session's own anchor: ``over_1rep`` of an over-exerted session, ``under_1rep`` of
+    an under-exerted one (the same estimators as a group's, over this session alone)."""
+    one = Cluster(summary.exertion, "", [summary])
+    if summary.exertion == "over":
+        return over_anchor(one, anchors)[0]
+    if summary.exertion == "under":
+        return under_anchor(one, anchors, means, noise_sd, tol)[0]
+    return None

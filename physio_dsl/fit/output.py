@@ -78,6 +78,7 @@ def result_json(result: FitResult, date: str, command: str) -> dict[str, Any]:
                 "avg_reps_pct": _r(summ.avg_reps_pct, 2),
                 "avg_pe": None if summ.avg_pe is None else _r(summ.avg_pe),
                 "cluster": summ.cluster,
+                "anchor": None if summ.anchor is None else _r(summ.anchor),
                 "pattern": f.pattern,
                 "params": f.params,
                 "loglik": _r(f.loglik),
@@ -95,7 +96,11 @@ def result_json(result: FitResult, date: str, command: str) -> dict[str, Any]:
             "noise_sd": s.noise_sd,
             "pe_tolerance": s.pe_tolerance,
             "kmeans": {"k": 3, "random_state": s.seed, "n_init": 10},
-            "features": ["avg achieved reps, % of instructed", "10 x avg PE"],
+            "features": (
+                ["avg achieved reps, % of instructed", "10 x avg PE"]
+                if s.features == "paper"
+                else ["10 x the session's own PE anchor"]
+            ),
         },
         "sessions_total": len(result.summaries),
         "exertion": result.exertion_counts,
@@ -177,6 +182,7 @@ def patient_yaml(g: GroupFit, result: FitResult, date: str, command: str) -> str
         f"# Sessions: {len(result.summaries)} ({ex['under']} under-, {ex['optimal']} optimal, "
         f"{ex['over']} over-exertion); k-means k = 3 (random_state {result.settings.seed}) "
         "within the under and the over sessions,\n"
+        f"# over {_features_words(result.settings.features)};\n"
         "# clusters ranked by average PE and named by performance (the paper's Table I).\n"
         f"# Baseline noise assumed: {result.settings.noise_sd} reps; PE within "
         f"{result.settings.pe_tolerance} of {a.optimal} counts as optimal.\n"
@@ -194,6 +200,12 @@ def patient_yaml(g: GroupFit, result: FitResult, date: str, command: str) -> str
     )
 
 
+def _features_words(features: str) -> str:
+    if features == "anchors":
+        return "each session's own PE anchor (--features anchors)"
+    return "(avg achieved reps %, 10 x avg PE) as the paper"
+
+
 def _sessions_csv(doc: dict[str, Any]) -> str:
     buf = io.StringIO()
     w = csv.writer(buf, lineterminator="\n")
@@ -205,6 +217,7 @@ def _sessions_csv(doc: dict[str, Any]) -> str:
         "avg_reps_pct",
         "avg_pe",
         "cluster",
+        "anchor",
         "pattern",
         "params",
         "loglik",

@@ -23,6 +23,7 @@ from .exertion import (
     SessionSummary,
     cluster_sessions,
     over_anchor,
+    session_anchor,
     summarise,
     under_anchor,
 )
@@ -42,6 +43,7 @@ class FitSettings:
     noise_sd: float = 0.5
     pe_tolerance: float = 0.5
     seed: int = 0
+    features: str = "paper"  # or "anchors": k-means over each session's own PE anchor
 
 
 @dataclass
@@ -142,7 +144,6 @@ def fit_logs(
     anchors = DEFAULT_ANCHORS
     tol = settings.pe_tolerance
     summaries = [summarise(s, anchors.optimal, tol) for s in sessions]
-    clusters = cluster_sessions(summaries, files, settings.seed)
 
     by_id = {p.id: p for p in patterns}
     fits: dict[str, PatternFit] = {}
@@ -155,6 +156,10 @@ def fit_logs(
         fits[s.key] = ranked[0]
         runner[s.key] = ranked[1] if len(ranked) > 1 else None
         means[s.key] = _means(by_id[ranked[0].pattern], ranked[0], summ)
+    if settings.features == "anchors":
+        for summ in summaries:
+            summ.anchor = session_anchor(summ, anchors, means, settings.noise_sd, tol)
+    clusters = cluster_sessions(summaries, files, settings.seed, settings.features)
 
     groups: list[GroupFit] = []
     for k, tolerance in enumerate(GROUPS):
