@@ -33,6 +33,13 @@ WORD_NUMBERS: dict[str, float] = {
     "twelve": 12,
     "fifteen": 15,
     "twenty": 20,
+    "thirty": 30,
+    "forty": 40,
+    "fifty": 50,
+    "sixty": 60,
+    "seventy": 70,
+    "eighty": 80,
+    "ninety": 90,
     "hundred": 100,
 }
 RATING_WORDS = frozenset(
@@ -73,6 +80,12 @@ RATING_WORDS = frozenset(
         "most",
         "scale",
         "with",
+        "number",
+        "than",
+        "over",
+        "under",
+        "below",
+        "above",
     }
 )
 # After a number, these make it a rating: "seven on your scale", "an 8 from me".
@@ -161,6 +174,8 @@ _ONE_BEFORE = frozenset(
     }
 )
 _SCALES = (5.0, 10.0, 20.0, 100.0)
+_BELOW = frozenset({"under", "below", "less"})
+_ABOVE = frozenset({"over", "above", "more"})
 
 
 @dataclass(frozen=True)
@@ -274,7 +289,10 @@ def find_ratings(tokens: list[str]) -> list[Rating]:
         nxt = tokens[j] if j < len(tokens) else ""
         prev = tokens[i - 1] if i > 0 else ""
         scale = _scale(tokens, j)
-        if scale is not None:
+        if tokens[j : j + 1] == ["percent"] and value <= 100:
+            # "about 60 percent", "80%": a share of the most they could do
+            value, j, scale = value / 10.0, j + 1, (100.0, j + 1)
+        elif scale is not None:
             # "eleven out of ten" is the top of the scale, said with feeling
             value, j = min(10.0, value * 10.0 / scale[0]), scale[1]
         elif (
@@ -294,6 +312,13 @@ def find_ratings(tokens: list[str]) -> list[Rating]:
             other = _read_number(tokens, k2) if k2 < len(tokens) else None
             if other is not None and other[0] <= 10 and abs(other[0] - value) <= 3:
                 value, j = (value + other[0]) / 2, other[1]
+        before = tokens[max(0, i - 4) : i]
+        if any(w in ("not", "no") for w in before):
+            pass  # "no more than a four": at most four
+        elif any(w in _BELOW for w in before):
+            value -= 0.5  # "less than a 2", "under 3"
+        elif any(w in _ABOVE for w in before):
+            value += 0.5  # "more than a 7", "over 8"
         if 0 <= value <= 10:
             lead = i  # show the hedge too: "about a six", not just "six"
             while lead > max(0, i - 3) and tokens[lead - 1] in RATING_WORDS:

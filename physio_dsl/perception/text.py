@@ -172,6 +172,8 @@ def tokenize(text: str) -> list[str]:
         s = re.sub(pattern, repl, s)
     s = re.sub(r"(?<=[a-z])-(?=[a-z])", " ", s)  # "so-so", "worn-out"
     s = re.sub(r"\bnot even\b", "not", s)  # "didn't even break a sweat"
+    s = re.sub(r"(\d)\s*%", r"\1 percent", s)  # "80%"
+    s = s.replace("per cent", "percent")
     s = _ISH.sub(_split_ish, s)  # "sixish", "4-ish", "heavyish"; not "english", "rubbish"
     tokens: list[str] = []
     for token in _TOKEN.findall(s):

@@ -101,6 +101,12 @@ def test_typed_forms_are_normalised(text: str, tokens: list[str]) -> None:
         ("Six. No, seven.", 7, 7),
         ("A three at a push.", 3, 3),
         ("A couple out of ten.", 2, 2),
+        ("About 60 percent.", 6, 6),
+        ("80%", 8, 8),
+        ("Less than a 2.", 1, 2),
+        ("No more than a four.", 4, 4),
+        ("Number five.", 5, 5),
+        ("Light to moderate.", 2, 3),
         # "nowhere near" and "barely" deny
         ("Nowhere near my limit.", 1, 3),
         ("It barely hurt.", 1, 3),
