@@ -196,103 +196,103 @@ robbery roistered rood roofed rooked roomed roosted rooter rote rottener rotunda
 roughs roundest rounding roundish roundups routed rubbed rubbers rubier rugged ruin ruining
 rune rung runs runt rust ryan sack sacked saddling sade sagged sail sailings sale sallying
 salvage salvaged salvages sample samplers samples sampling sanding sapling saplings sarong
-sars savaged savager savagery savages savagest scabbing scabby scagged scala scald scalding
-scaled scales scalp scaly scanning scare scarfing scaring scarring scars scathing scattered
-scattering scatting scent scenting scheming schooling scimitar scoffing scooping scooting
-score scouting scow scramming scrams scraping scrapped scratched scream screamed screeched
-screening screwing scroll scuff scuffed scuffing scuffled scuffling seafaring seagoing
-sealing seam seaming searching sears seat seating sebring seceding seconded secondly seconds
-secs sect securing secy sedating sedation seed seeding seedling seeings seek seeking seem
-seeming seen seep seeping seer sees seething segueing seize seizes semarang semen semis
-sensational sensations sensitise sensitised sensitises sensitively sensitives sensitize
-sensitized sensitizes sent sere settings sevens sever severing severn sewing sexing shabbily
-shackling shading shadings shady shaggier shagging shaka shake shale shall shaming shamming
-shaping shard share shari shark sharking sharpe sharping sharps shat shatters shaving
-shavings shaw shea shear shearing sheathing shed sheen sheering sheers sheltered sheltering
-shes shies shifting shilling shim shims shines shingle shingled shingles shingling shinning
-shiny ship ships shirking shirt shits shitting shockingly shooing shoot shootings shore
-shorn shorted shorting shorts shots shouldered shout shouting shown shows showy shrugged
-shrugging shtick shucked shucking shudders shuffled shuffling shun shuns shunting shushing
-shut shuttered shuttering shutting shyer sicked sicks sics sided sides sidle sids sift sight
-silk silt similarly simile similes simpler simplest simplex simply singe singeing singing
-singled singles singling singly sings sink sinker sins sipped sitars site sits sittings situ
-size sized sizing skeet sketched skiff skin skinning skins skirting skit skittered
-skittering skylight slabbing slacking slag slaked slaking slap slapped slashed slashing
-slathered slathering sleek sleeking sleepily sleeping sleeps sleeting sleety slick slicking
-slide slighted slighter slights slinging slings slinkier slinking slit slob sloe slogs
-sloshing slotting slug slugging sluggishly slung sluttish smalls smart smarten smartened
-smartening smartens smarter smartest smashes smattering smatterings smearing smell smidgen
-smidgens smidgeon smidges smiled smiling smirking smit smocking smog smolders smooch
-smoothed smoother smoothes smoothie smoothing smooths smoothy smoulder smoulders smudge
-smuggled smuggling snacking snag snagged snailed snailing snails snaked snaking snaky
-snapped snaps snarfing snaring snarling sneak sneaking sneer sneering sneezing snide sniff
-sniffing snip snit snitch snooping snoozing snore snort snorted snow snubbing snuff snuffed
-snuffing snuffled snuffling snuggled snuggling soaking soakings soaped soared soaring soars
-sock socking soda sods sofa softy soiled soiling soils sold sole somethings somewhats sooth
-soothing sopped sorer sores sorter sortied sorts sounding sounds spacial spain spam spams
-spanking spanning sparing sparking sparring spars spas spat spattered spattering spatting
-speaking speaks spear spearing spec specially specials specialty speciously speck specking
-spectral speeding speer spelt spend spending spice spieling spike spilling spin spines
-spinet spinning spinx spiny spire spit spite splashed splashing splattered splattering
-spline spoiling sponging spoofing spooling spooning spooring spore sport sported spots
-spotting spout spouting spraining sprains sprawled spraying spreading spreeing sprightly
-springing sprinted spuriously spurting sputtered sputtering squaring squashed squashing
-stabbings stabling stabs stack staffed staffing stagings stags stain stained staining stairs
-staked staking stale stall stanching standings standish star stare stares staring stark
-starless starr started starting startled startling starts stashed stashing statistic stats
-stays stead steadily steads steal stealing steaming steams steamy steeling steep steeping
-steer steering stem stent step steven sticker stickers stickier stickler sticks sticky
-stiffed stiffeners stiffens stiffest stiffing stiffs stilling stillness sting stinger
-stingers stingier stingily stingy stink stinkers stinking stinks stinting stints stipples
-stirling stirring stirs stitched stitches stock stocking stockings stol stolidly stomached
-stomachs stomp stoop stooping stops store strafing straggle straggled straggler straggles
-straggling straggly straightforwardly strainer strainers strains strait straiten straitened
-straitening stranded stranding strangle strangled strangling strapped strapping strawing
-straying streaking stream streaming streams strengthen strengths strenuously stressed
-stresses stretcher stretchers stretchier stretchy strews striated striding striking string
-stringed stringer stringing strings striping striving stroking strolled stroller strolls
-stronger strongly strop struggles strung stubbing stuck studying stuffier stuffily
-stuffiness stuffings stuffs stuffy stumping stun stunk stuns stunt stupider stupidity
-stupids sturdily stuttered stuttering suck sucker suckered suckled sugaring suit sulked sung
-sunlight superber superbly supers supine supped supper surer sven swabbing swagged swanking
-swap swapped swarming swashed swashing swat swattered swattering swear swearing sweatier
-sweats sweeping sweets swelling swerving swiftness swigging swilling swines swing swinging
-swings swipe swirling swishing switch swooning swooping swop swore swung syringing tack tads
-tagging tails tainting takers taking tale tales talk tall tamed tamer tames tami tamil
-taming tammy tamp tams tang tangles tangling tangoing tangs tanks tape taped tapes taping
-tares task tasted tate taxied taxiing taxying teed teen teethe tend tended tendered tenderer
-tenderly tenders tens tenser tent tented tenth tern tester testes texted thad thatching thea
-thee thick thickets thin thine thinking thinks thinning thins thirsted thorn though thoughts
-threes threesome threw throes thronging throw throwing throws thug thunk ticket ticketed
-tickets tickling tided tiding tieing ties tightens tightest tights tikes tiled tiling timed
-timer times timex timing timmy tinder tinge tinged tingeing tingle tingled tinglings
-tinkered tinkles tinkling tins tinseling tippling tiredest tireless tires tiresomely tiro
-toad toasts toasty toed toes toggling togo togs toil tojo toke token tokes tolerably
-tolerance tolerate tommy tomorrows toms tones tong tongs tonguing toni tony tool toot tops
-torch torte tortuous tortured torturer torturers tortures toss tost totality totalled tote
-toto tots touchy toughen toughens toughest toughs town towns tows toys track trail trampling
-tray treadling trebling tree trendier trey triangles tricepses trick trickery tricks tried
-trivia trivially tron trons troubled troubles troubling trough troy truce trucks trudging
-trudy trunk tuck tugs tumbling tuns turing turn twanging tweak tweaks twerked twigged
-twigging twiggy twine twined twines twingeing twining twink twinkies twinkled twinned
-twinning twirling twister twisters twisting twitch twitched twitches twitted twitting twos
-tykes tyree unbearably unbeatable unbelievable unbreakable uncomfortably unpleasantly
-unreadable unsteadily uphills upped uppers urge vale vary vera verb vern vibe vice vila
-viler vine vise voile vole wabbits wack wader wafer wafted wager wail waist waists waite
-waited waiter walks walls walter wand wank wanted warbling ward warded warmer warms warned
-warp warped warred wars wart wary washer washes waste waster wastes waters watery waver wavy
-waxy ways weal weals wean weans weed weeks weep weer wees weft weighs weight weighted
-weighty weirs weld welt wended wens wept wesak west wets whacker whackers whackier whatever
-whet whey whippet whippets whipping whist white whom whomsoever whoopee whoopees whooshed
-whore whosoever wickeder wicker wicket wield wights wilda wilde wilds wile wiled wiling wilt
-wily wimpling winced windex windowed winds windy wine wined wing winged winger wining wink
-wino wins wipe wiper wipes wire wired wiring wished wist wobbled wobbles wobblier woke
-womble wonderfully wont woody wooly worded wordiest wording wordings worker workings
-workouts works wormiest worming worried worrier worriers worrying worsen worsting worsts
-worthies wove wows wrangler wreak wreaked wreathed wrecker wreckers wrenched wrenches wrest
-wrests wretcheder wretchedly wretches wriest wriggler wringers writer writes writhe writs
-wronger wrote yard yarns yearn years yeas youth zapper zeno zeros zincing zincking zipped
-zombi zombies zombis zoned
+sars sating savaged savager savagery savages savagest scabbing scabby scagged scala scald
+scalding scaled scales scalp scaly scanning scare scarfing scaring scarring scars scathing
+scattered scattering scatting scent scenting scheming schooling scimitar scoffing scooping
+scooting score scouting scow scramming scrams scraping scrapped scratched scream screamed
+screeched screening screwing scroll scuff scuffed scuffing scuffled scuffling seafaring
+seagoing sealing seam seaming searching sears seat seating sebring seceding seconded
+secondly seconds secs sect securing secy sedating sedation seed seeding seedling seeings
+seek seeking seem seeming seen seep seeping seer sees seething segueing seize seizes
+semarang semen semis sensational sensations sensitise sensitised sensitises sensitively
+sensitives sensitize sensitized sensitizes sent sere settings sevens sever severing severn
+sewing sexing shabbily shackling shading shadings shady shaggier shagging shaka shake shale
+shall shaming shamming shaping shard share shari shark sharking sharpe sharping sharps shat
+shatters shaving shavings shaw shea shear shearing sheathing shed sheen sheering sheers
+sheltered sheltering shes shies shifting shilling shim shims shines shingle shingled
+shingles shingling shinning shiny ship ships shirking shirt shits shitting shockingly
+shooing shoot shootings shore shorn shorted shorting shorts shots shouldered shout shouting
+shown shows showy shrugged shrugging shtick shucked shucking shudders shuffled shuffling
+shun shuns shunting shushing shut shuttered shuttering shutting shyer sicked sicks sics
+sided sides sidle sids sift sight silk silt similarly simile similes simpler simplest
+simplex simply sing singe singeing singing singled singles singling singly sings sink sinker
+sins sipped sitars site siting sits sittings situ size sized sizing skeet sketched skiff
+skin skinning skins skirting skit skittered skittering skylight slabbing slacking slag
+slaked slaking slap slapped slashed slashing slathered slathering sleek sleeking sleepily
+sleeping sleeps sleeting sleety slick slicking slide slighted slighter slights sling
+slinging slings slinkier slinking slit slob sloe slogs sloshing slotting slug slugging
+sluggishly slung sluttish smalls smart smarten smartened smartening smartens smarter
+smartest smashes smattering smatterings smearing smell smidgen smidgens smidgeon smidges
+smiled smiling smirking smit smocking smog smolders smooch smoothed smoother smoothes
+smoothie smoothing smooths smoothy smoulder smoulders smudge smuggled smuggling snacking
+snag snagged snailed snailing snails snaked snaking snaky snapped snaps snarfing snaring
+snarling sneak sneaking sneer sneering sneezing snide sniff sniffing snip snit snitch
+snooping snoozing snore snort snorted snow snubbing snuff snuffed snuffing snuffled
+snuffling snuggled snuggling soaking soakings soaped soared soaring soars sock socking soda
+sods sofa softy soiled soiling soils sold sole somethings somewhats sooth soothing sopped
+sorer sores sorter sortied sorts sounding sounds spacial spain spam spams spanking spanning
+sparing sparking sparring spars spas spat spattered spattering spatting speaking speaks
+spear spearing spec specially specials specialty speciously speck specking spectral speeding
+speer spelt spend spending spice spieling spike spilling spin spines spinet spinning spinx
+spiny spire spit spite splashed splashing splattered splattering spline spoiling sponging
+spoofing spooling spooning spooring spore sport sported spots spotting spout spouting
+spraining sprains sprawled spraying spreading spreeing sprightly springing sprinted
+spuriously spurting sputtered sputtering squaring squashed squashing stabbings stabling
+stabs stack staffed staffing stagings stags stain stained staining stairs staked staking
+stale stall stanching standings standish star stare stares staring stark starless starr
+started starting startled startling starts stashed stashing statistic stats stays stead
+steadily steads steal stealing steaming steams steamy steeling steep steeping steer steering
+stem stent step steven sticker stickers stickier stickler sticks sticky stiffed stiffeners
+stiffens stiffest stiffing stiffs stilling stillness stinger stingers stingier stingily
+stingy stinkers stinking stinks stint stinting stints stipples stirling stirring stirs
+stitched stitches stock stocking stockings stol stolidly stomached stomachs stomp stoop
+stooping stops store strafing straggle straggled straggler straggles straggling straggly
+straightforwardly strainer strainers strains strait straiten straitened straitening stranded
+stranding strangle strangled strangling strapped strapping strawing straying streaking
+stream streaming streams strengthen strengths strenuously stressed stresses stretcher
+stretchers stretchier stretchy strews striated striding striking string stringed stringer
+stringing strings striping striving stroking strolled stroller strolls stronger strongly
+strop struggles strung stubbing stuck studying stuffier stuffily stuffiness stuffings stuffs
+stuffy stumping stun stunk stuns stunt stupider stupidity stupids sturdily stuttered
+stuttering suck sucker suckered suckled sugaring suing suit sulked sung sunlight superber
+superbly supers supine supped supper surer sven swabbing swagged swanking swap swapped
+swarming swashed swashing swat swattered swattering swear swearing sweatier sweats sweeping
+sweets swelling swerving swiftness swigging swilling swines swinging swings swipe swirling
+swishing switch swooning swooping swop swore swung syringing tack tads tagging tails
+tainting takers taking tale tales talk tall tamed tamer tames tami tamil taming tammy tamp
+tams tang tangles tangling tangoing tangs tanks tape taped tapes taping tares task tasted
+tate taxied taxiing taxying teed teen teethe tend tended tendered tenderer tenderly tenders
+tens tenser tent tented tenth tern tester testes texted thad thatching thea thee thick
+thickets thin thine thinking thinks thinning thins thirsted thorn though thoughts threes
+threesome threw throes thronging throw throwing throws thug thunk ticket ticketed tickets
+tickling tided tiding tieing ties tightens tightest tights tikes tiled tiling timed timer
+times timex timing timmy tinder tinge tinged tingeing tingle tingled tinglings tinkered
+tinkles tinkling tins tinseling tippling tiredest tireless tires tiresomely tiro toad toasts
+toasty toed toes toggling togo togs toil tojo toke token tokes tolerably tolerance tolerate
+tommy tomorrows toms tones tong tongs tonguing toni tony tool toot tops torch torte tortuous
+tortured torturer torturers tortures toss tost totality totalled tote toto tots touchy
+toughen toughens toughest toughs town towns tows toys track trail trampling tray treadling
+trebling tree trendier trey triangles tricepses trick trickery tricks tried trivia trivially
+tron trons troubled troubles troubling trough troy truce trucks trudging trudy trunk tuck
+tugs tumbling tuns turing turn twanging tweak tweaks twerked twigged twigging twiggy twine
+twined twines twingeing twining twink twinkies twinkled twinned twinning twirling twister
+twisters twisting twitch twitched twitches twitted twitting twos tykes tyree unbearably
+unbeatable unbelievable unbreakable uncomfortably unpleasantly unreadable unsteadily uphills
+upped uppers urge vale vary vera verb vern vibe vice vila viler vine vise voile vole wabbits
+wack wader wafer wafted wager wail waist waists waite waited waiter walks walls walter wand
+wank wanted warbling ward warded warmer warms warned warp warped warred wars wart wary
+washer washes waste waster wastes waters watery waver wavy waxy ways weal weals wean weans
+weed weeks weep weer wees weft weighs weight weighted weighty weirs weld welt wended wens
+wept wesak west wets whacker whackers whackier whatever whet whey whippet whippets whipping
+whist white whom whomsoever whoopee whoopees whooshed whore whosoever wickeder wicker wicket
+wield wights wilda wilde wilds wile wiled wiling wilt wily wimpling winced windex windowed
+winds windy wine wined wing winged winger wining wink wino wins wipe wiper wipes wire wired
+wiring wished wist wobbled wobbles wobblier woke womble wonderfully wont woody wooly worded
+wordiest wording wordings worker workings workouts works wormiest worming worried worrier
+worriers worrying worsen worsting worsts worthies wove wows wrangler wreak wreaked wreathed
+wrecker wreckers wrenched wrenches wrest wrests wretcheder wretchedly wretches wriest
+wriggler wringers writer writes writhe writs wronger wrote yard yarns yearn years yeas youth
+zapper zeno zeros zincing zincking zipped zombi zombies zombis zoned
 """
 
 ENGLISH_NEAR: frozenset[str] = frozenset(_WORDS.split())

@@ -674,6 +674,7 @@ CUES: dict[str, tuple[float, str]] = {
     ),
     **_many("jolt|a jolt|jarring|shooting up|a shooting pain", 5.0, "pain"),
     **_many("getting to me|got to me", 5.0, "fatigue"),
+    **_many("sting|a sting|a bit of a sting", 5.0, "pain"),
     **_many("half my max|half of my max|half my maximum|half effort|half of max", 5.0, "effort"),
 }
 

@@ -133,6 +133,18 @@ def _match_phrases(tokens: list[str], taken: set[int]) -> list[tuple[int, int, s
     return found
 
 
+_RELAY = frozenset({"say", "it", "that", "i", "would", "can", "could", "was", "is", "did"})
+
+
+def _negated_again(tokens: list[str], k: int) -> bool:
+    """Another "not" before the one at ``k``, across "can't say it ...", "wouldn't say it
+    ..."."""
+    m = k - 1
+    while m >= 0 and m >= k - 5 and tokens[m] in _RELAY:
+        m -= 1
+    return m >= 0 and m < k - 1 and tokens[m] == "not"
+
+
 def _modifiers(tokens: list[str], start: int, end: int) -> tuple[float, bool, bool, bool, int]:
     """(intensity steps, softened, negated, mildly negated, first index) for a cue."""
     steps = 0.0
@@ -154,6 +166,10 @@ def _modifiers(tokens: list[str], start: int, end: int) -> tuple[float, bool, bo
             negated = True
             mild = any(tokens[m] in MILD_NEGATION for m in range(k + 1, start))
             first = k
+            if _negated_again(tokens, k):
+                # "I can't say it didn't hurt": the denial is denied, a hedged yes
+                negated, mild, softened = False, False, True
+                first = max(0, k - 4)
             break
         if (word, tokens[k + 1]) == ("pretty", "much") or (tokens[k - 1 : k + 1]) == [
             "pretty",

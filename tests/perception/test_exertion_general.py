@@ -89,6 +89,8 @@ def test_typed_forms_are_normalised(text: str, tokens: list[str]) -> None:
         ("Tough? Not really.", 2, 3),
         ("Not hard, not easy.", 3, 3),
         ("Didn't even break a sweat.", 0.5, 2),
+        ("I can't say it didn't hurt.", 4, 6),  # a denied denial
+        ("I wouldn't say it wasn't hard.", 4, 5),
         # contrast: what follows "but" counts most
         ("Sore, but it was easy enough.", 3, 4),
         # numbers in speech-recognition spelling, and scales
