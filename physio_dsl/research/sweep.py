@@ -163,10 +163,10 @@ def run_sweep(
                 f"{out} holds another sweep (or this sweep file, its base config or plan "
                 "changed since); use another --out folder"
             )
-        resumed = _recover(study, TrialState)
+        distributions = _distributions(spec)
+        resumed = _recover(study, TrialState, len(distributions))
         if resumed:
             log(f"resuming: {resumed} interrupted trial(s) queued again")
-        distributions = _distributions(spec)
         done = _done_slots(study, TrialState)
         if done:
             log(f"{len(done)} of {n_trials} trial(s) already finished in {out / DB_FILE}")
@@ -180,8 +180,11 @@ def run_sweep(
     return SweepResult(out, rows, best, files, ran, resumed)
 
 
-def _recover(study: Any, states: Any) -> int:
-    """Mark trials left running by a killed sweep as failed; queue their values again."""
+def _recover(study: Any, states: Any, n_params: int) -> int:
+    """Mark trials left running by a killed sweep as failed; queue their values again.
+
+    A trial killed while its values were being drawn is not queued: its slot is proposed
+    afresh, from the same reseeded sampler, which draws the same values."""
     trials = study.get_trials(deepcopy=False)
     waiting = {_slot(t) for t in trials if t.state == states.WAITING}
     count = 0
@@ -191,7 +194,7 @@ def _recover(study: Any, states: Any) -> int:
         slot = _slot(t)
         # Queue first, then mark: killed in between, the next run only marks (the slot
         # already has its queued trial).
-        if slot is not None and slot not in waiting:
+        if slot is not None and slot not in waiting and len(t.params) == n_params:
             study.enqueue_trial(dict(t.params), user_attrs={_SLOT: slot}, skip_if_exists=False)
             waiting.add(slot)
             count += 1
