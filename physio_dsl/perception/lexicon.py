@@ -676,6 +676,49 @@ CUES: dict[str, tuple[float, str]] = {
     **_many("getting to me|got to me", 5.0, "fatigue"),
     **_many("sting|a sting|a bit of a sting", 5.0, "pain"),
     **_many("half my max|half of my max|half my maximum|half effort|half of max", 5.0, "effort"),
+    # --- capacity: whether it was only just managed, or more was left
+    **_many(
+        "barely managed|barely managed it|only just managed|only just made it|only just|"
+        "barely made it|barely got through|barely got through it|barely finished|"
+        "could not have done much more|could not do much more|can not do much more|"
+        "could not do many more|can not do many more|not much more in me|"
+        "not much left in me|not much left in the tank|my body is done|my body said no|"
+        "my body says no|body is done|in a bad way",
+        8.0,
+        "effort",
+    ),
+    **_many(
+        "just about managed|just about managed it|just about made it|just about got through|"
+        "just managed|just made it|managed just|enough for me|that is enough|had enough|"
+        "i have had enough|enough now|that was enough|"
+        "no more please|please no more|no more for me|no more of that",
+        7.0,
+        "need",
+    ),
+    **_many(
+        "had to fight|had to fight for|fought for|had to force|forced out|forcing it|"
+        "had to really push|had to drag myself",
+        6.0,
+        "effort",
+    ),
+    **_many("made it through|got through it|got through|survived|i survived", 5.0, "effort"),
+    **_many("that is me finished|me finished|that is me done|me done", 7.0, "fatigue"),
+    **_many(
+        "could have kept going|could keep going a while|could go longer|could have gone longer|"
+        "could have done twice as many|twice as many|got more in me|more in me|"
+        "have got more in me|more in the tank|good for another|good for another set|"
+        "up for another|ready for another|ready for another one|could do another|"
+        "could do another set|happy to do more",
+        1.5,
+        "effort",
+    ),
+    **_many(
+        "oh my god|omg|oh dear|oh my|goodness me|good lord|lord|christ|christ almighty|"
+        "jesus|bloody hell|yikes|holy cow|good grief|goodness|oh boy|oh man|man alive|"
+        "mother of god|sweet jesus|heavens|my word|golly",
+        5.0,
+        "effort",
+    ),
 }
 
 # Words that carry no exertion although they contain a cue: "hard to say" is a hedge.
