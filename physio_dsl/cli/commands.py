@@ -272,6 +272,12 @@ def sweep(
     trials: int | None = typer.Option(
         None, "--trials", min=1, max=100_000, help="Number of trials (default: the sweep's)."
     ),
+    storage: str | None = typer.Option(
+        None,
+        "--storage",
+        help="Database URL of the Optuna study (default: sqlite:///DIR/sweep.db).",
+        show_default=False,
+    ),
 ) -> None:
     """Search a policy config's declared fields with Optuna; resumable, reproducible.
 
@@ -282,7 +288,7 @@ def sweep(
     """
     from . import sweep as impl
 
-    impl.sweep(file, out, backend, address, trials)
+    impl.sweep(file, out, backend, address, trials, storage)
 
 
 @app.command()

@@ -11,7 +11,12 @@ from .console import say
 
 
 def sweep(
-    file: Path, out: Path | None, backend: str, address: str | None, trials: int | None
+    file: Path,
+    out: Path | None,
+    backend: str,
+    address: str | None,
+    trials: int | None,
+    storage: str | None = None,
 ) -> None:
     """Run ``file``'s sweep into ``out`` (default ``sweeps/<name>``) on ``backend``."""
     bundle = load_sweep(file)
@@ -26,7 +31,7 @@ def sweep(
             f"{spec.objective.measure} ({spec.objective.direction}), {spec.parallel} at a time, "
             f"on {where} -> {folder}",
         )
-        result = run_sweep(bundle, folder, runner, n, log=say)
+        result = run_sweep(bundle, folder, runner, n, log=say, storage=storage)
     best = result.best
     if best is not None:
         say(

@@ -138,18 +138,26 @@ def run_sweep(
     backend: Backend,
     trials: int | None = None,
     log: Callable[[str], None] = print,
+    storage: str | None = None,
 ) -> SweepResult:
-    """Run (or resume) the sweep into ``out`` and write its results."""
+    """Run (or resume) the sweep into ``out`` and write its results.
+
+    ``storage`` is an SQLAlchemy database URL for the Optuna study (default: the SQLite
+    file ``out/sweep.db``)."""
     optuna = _optuna()
     from optuna.trial import TrialState
 
     spec = bundle.spec
     n_trials = spec.trials if trials is None else trials
     with _locked(out):
-        storage = optuna.storages.RDBStorage(f"sqlite:///{(out / DB_FILE).resolve()}")
+        url = storage or f"sqlite:///{(out / DB_FILE).resolve()}"
+        try:
+            rdb = optuna.storages.RDBStorage(url)
+        except Exception as exc:  # a bad URL, a missing driver, an unreachable server
+            raise PhysioError(f"cannot open the study storage {url}: {exc}") from None
         study = optuna.create_study(
             study_name=spec.name,
-            storage=storage,
+            storage=rdb,
             load_if_exists=True,
             direction=spec.objective.direction,
             pruner=_pruner(spec),
@@ -169,7 +177,8 @@ def run_sweep(
             log(f"resuming: {resumed} interrupted trial(s) queued again")
         done = _done_slots(study, TrialState)
         if done:
-            log(f"{len(done)} of {n_trials} trial(s) already finished in {out / DB_FILE}")
+            where = storage or out / DB_FILE
+            log(f"{len(done)} of {n_trials} trial(s) already finished in {where}")
         ran = 0
         for start in range(0, n_trials, spec.parallel):
             batch = [s for s in range(start, min(n_trials, start + spec.parallel)) if s not in done]
