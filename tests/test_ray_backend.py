@@ -6,6 +6,7 @@ after it.
 
 from __future__ import annotations
 
+import os
 from pathlib import Path
 
 import pytest
@@ -35,11 +36,16 @@ def ray_backend():
 
     if ray.is_initialized():
         pytest.skip("a Ray connection is already open in this process")
-    backend = RayBackend(address=None)
-    assert backend.started_locally
-    yield backend
-    backend.shutdown()
-    assert not ray.is_initialized()
+    cluster = os.environ.pop("RAY_ADDRESS", None)  # the tests start their own, locally
+    try:
+        backend = RayBackend(address=None)
+        assert backend.started_locally
+        yield backend
+        backend.shutdown()
+        assert not ray.is_initialized()
+    finally:
+        if cluster is not None:
+            os.environ["RAY_ADDRESS"] = cluster
 
 
 def test_a_tiny_sweep_on_ray_equals_the_local_one(tmp_path, jit, ray_backend):
