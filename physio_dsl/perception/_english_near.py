@@ -52,7 +52,7 @@ claus claws cleaning cleansed clearing cleaving climbing clinch clinched clinchi
 clink clinked clinking clinks clipping clock clocked clocking clocks clomping clone cloned
 clopping closer closes closet closeted clove cloyed cluck clucked clucking clucks clumping
 clunking coaching cobb code coding cods cogs coking cole colicky collages collapsed
-collapses collates cols combs come comfortably coming complainant complainants complained
+collapses collates cols combs comfortably coming complainant complainants complained
 complainer complainers complains complaint completed completer completes completest
 compliant complying conch cone conned cons consed cont cooed cooing cooke cooker cooled
 cooped cooping coos cope copings copping cops copying cora cord cored cores corey coring
@@ -131,8 +131,8 @@ insanest insanity instance instantly intended intensely intenser intensest inten
 internee internes issue issued jade jades jake japed jared jarrod jawed jeep jeer jell jello
 jells jess jests jilt jobs join joins joist joists joked joker jokes jolly jolts jose jove
 juiced juicer juices juicy keels keen keller kicker kidd kiel kill killdeer killdeers
-killings kilned kilning kilns kilos kilter kilts kindling kinds king kink kinked kipling
-kiss kits klee knacker kneed kneels knelling knew knickers knifed knifes knocker knockers
+killings kilned kilning kilns kilos kilter kilts kindling kinds kink kinked kipling kiss
+kits klee knacker kneed kneels knelling knew knickers knifed knifes knocker knockers
 knuckled labeling lack lacked lacking lads lags lamp lank lara larks lars lase lasing lass
 lasts laughing laughter layering leads leaf leaguing leah leak lean leap lear least leda
 lees lefts lefty legging leggings lego leis lend lens lent leos lept less leta lethargy lewd
@@ -150,19 +150,19 @@ mange manged mani manic manly mann manor mans marathoner marathons marginal marg
 massaged mated mather maud maxes maxima maximally maximums mead mean meddle meddling
 medicare mediums meld menage menial mentally mesh metal mich middles might mightily mikes
 mile miler milers milf milfs milk milks mill mills milo mils mimes mine miner mines ming
-mingling mini minima minimally minister mink minn minors minos minot minster mints minty
-minuet minuted minutely minuter minutes minutest minutiae minx mires misdoing miserably
-missions mist mites mitt mixed mixes moan moaning mobster mobsters mode modeling moderated
-moderates moderator modestly modulate moister moistly mold mole moles molester moments
-momentum monastery monsieur monsters mont monument mooning mope mornings mote mothered
-motherly mothers mounding mounting mourning moved mover moves muck muddle muddling muddying
-muenster mulch mulder mules munch murdered murderer murderers murderess murderously murders
-muscled mush mushiness musicale musicales musts musty muteness myles nail napa napping naps
-nate natty nave neal nearby nears neat neatly necks neediest needle needled needless nether
-nets newer nibbling nibs nicer niche niggled nightmares nina nines nobodies none noodle
-noodled nora norm norma normalcy normally norman noshing notching note nothings noticeably
-notices noticing notified noting novice nubs numbs nuns offs okays olen omen once ones oort
-opec opel opens ordeals ordinals ordinarily otoh ounces oust outs oven overbore overborne
+mingling mini minima minimally mink minn minors minos minot minster mints minty minuet
+minuted minutely minuter minutes minutest minutiae minx mires misdoing miserably missions
+mist mites mitt mixed mixes moan moaning mobster mobsters mode modeling moderated moderates
+moderator modestly modulate moister moistly mold mole moles molester moments momentum
+monastery monsieur monsters mont monument mooning mope mornings mote mothered motherly
+mothers mounding mounting mourning moved mover moves muck muddle muddling muddying muenster
+mulch mulder mules munch murdered murderer murderers murderess murderously murders muscled
+mush mushiness musicale musicales musts musty muteness myles nail napa napping naps nate
+natty nave neal nearby nears neat neatly necks neediest needle needled needless nether nets
+newer nibbling nibs nicer niche niggled nightmares nina nines nobodies none noodle noodled
+nora norm norma normalcy normally norman noshing notching note nothings noticeably notices
+noticing notified noting novice nubs numbs nuns offs okays olen omen once ones oort opec
+opel opens ordeals ordinals ordinarily otoh ounces oust outs oven overbore overborne
 overcome overdoes overdoing overdose overdosed overdoses overlaid overlong overpaid override
 overrode oversized overtaxed overthrew overtime overtimes overtone overtones overture
 overtures overturned overwhelmingly owed owen owner oxen pack pads paid pail pailful

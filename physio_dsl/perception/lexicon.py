@@ -735,6 +735,12 @@ HEDGES = frozenset(
         "not sure",
         "good question",
         "fair play",
+        "tired of",
+        "sick of",
+        "sick and tired of",
+        "fed up",
+        "easy come",
+        "easy go",
         "as hell",
         "how many more",
         "how much more",
@@ -806,7 +812,9 @@ OFF_TOPIC_WORDS = _words(
     "novel crossword puzzle sudoku church sermon concert pub party wedding funeral "
     "appointment dentist kids grandkids grandkid sister brother mother mum mom dad father "
     "nephew niece cousin carer baby puppy kitten parrot budgie horse horses race races "
-    "referendum series episode soap opera theatre cinema life ageing aging sleep year day"
+    "referendum series episode soap opera theatre cinema life ageing aging sleep "
+    "machine computer tablet device wifi internet battery strike strikes war queen king "
+    "council tax taxes price cost minister"
 )
 # Words that tie an answer to the exercise: with one in the sentence, a cue is about it
 # even if the grandson or the weather comes up too.

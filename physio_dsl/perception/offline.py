@@ -526,6 +526,9 @@ def _about_something_else(tokens: list[str], cue: Cue) -> bool:
             return True
     s_start, s_end = _sentence(tokens, cue.start)
     sentence = tokens[s_start : s_end + 1]
+    after = tokens[cue.end] if cue.end < len(tokens) else ""
+    if after in _PERIODS and not any(t in EXERCISE_WORDS for t in sentence):
+        return True  # "a hard week", "a tough time getting here", "lovely day"
     if (
         sentence[-1:] == ["?"]
         and any(t in ("you", "your") for t in sentence)
@@ -547,7 +550,38 @@ def _about_something_else(tokens: list[str], cue: Cue) -> bool:
 _SIMILE = frozenset({"than", "like", "as"})
 _IN_THE_ROOM = frozenset({"robot", "screen", "nurse", "doctor", "music", "song", "radio", "name"})
 _PRONOUNS = frozenset({"it", "he", "she", "they"})
-_TO_ADJECTIVES = frozenset({"hard", "difficult", "tough", "easy", "impossible", "tricky"})
+_TO_ADJECTIVES = frozenset(
+    {
+        "hard",
+        "difficult",
+        "tough",
+        "easy",
+        "impossible",
+        "tricky",
+        "lovely",
+        "nice",
+        "good",
+        "great",
+    }
+)
+_PERIODS = frozenset(
+    {
+        "week",
+        "weeks",
+        "day",
+        "days",
+        "time",
+        "year",
+        "years",
+        "month",
+        "morning",
+        "night",
+        "afternoon",
+        "evening",
+        "life",
+        "weekend",
+    }
+)
 _SELF_PAIRS = frozenset(
     {
         ("i", "am"),

@@ -138,6 +138,11 @@ def test_unseen_wording_lands_near_the_label(text: str, low: float, high: float)
         "The crossword was too easy today.",
         "Are you tired, robot?",
         "The neighbour's cat is a pain.",
+        "It's been a hard week.",
+        "I'm so tired of the news.",
+        "Lovely to see you.",
+        "Is that machine broken?",
+        "Easy come, easy go.",
     ],
 )
 def test_strong_words_about_something_else_are_off_topic(text: str) -> None:
@@ -151,6 +156,8 @@ def test_strong_words_about_something_else_are_off_topic(text: str) -> None:
         ("Knackered. My grandson would have loved it though.", 6, 8),
         ("These exercises are a nightmare, worse than the traffic.", 5, 7),
         ("It was hard to keep going.", 4, 6),
+        ("Easier this week.", 1, 3),
+        ("Tired, I had a long day.", 4, 6),
         ("Tiring, but the weather is lovely.", 4, 6),
         ("I'm shattered, time for a cup of tea.", 6, 8),
         ("The robot made it easy.", 1, 3),
