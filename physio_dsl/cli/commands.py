@@ -441,3 +441,21 @@ def serve(
 
 
 from . import fit as _fit  # noqa: E402, F401  (physio fit declares itself in cli/fit.py)
+
+
+@app.command()
+def course(
+    path: Path = typer.Argument(..., help="Course YAML file (kind: course).", metavar="COURSE"),
+    out: Path = typer.Option(Path("reports"), "--out", help="Folder for the course report."),
+    courses: int | None = typer.Option(
+        None, "--courses", min=1, max=100_000, help="Simulated patients (default: the file's)."
+    ),
+    seed: int | None = seed_option("Seed of the course", "the course's evaluate.seed"),
+    policy: str | None = typer.Option(
+        None, "--policy", help="Policy for every session (default: the file's)."
+    ),
+) -> None:
+    """Simulate a rehabilitation course (sessions over weeks) and write its report."""
+    from . import course as impl
+
+    impl.course(path, out, courses, seed, policy)

@@ -10,7 +10,7 @@ from conftest import PLAN
 from physio_dsl.cli import main
 from physio_dsl.loader import load_plan
 from physio_dsl.walkthrough.media import animation_frames
-from physio_dsl.walkthrough.runner import SessionRunner, find_pattern, find_patient
+from physio_dsl.walkthrough.runner import SessionRunner, find_patient, find_pattern
 
 
 def _runner(side: str) -> SessionRunner:
