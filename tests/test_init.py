@@ -126,7 +126,8 @@ def test_workflow_commands_run_and_a_broken_plan_fails_with_its_position(tmp_pat
         for c in checks
     ]
     on_plans = [d.returncode for c, d in zip(checks, failed) if "schema" not in c]
-    assert len(on_plans) == 2 and all(on_plans)  # validate and show fail; the schemas are fine
+    # validate, run --check and show fail; the schemas are fine
+    assert len(on_plans) == 3 and all(on_plans)
     assert (
         f"plans/broken.yaml:{line}:1: sets_per_blok: unknown field 'sets_per_blok'; did you "
         "mean 'sets_per_block'?" in failed[0].stderr

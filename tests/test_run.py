@@ -20,7 +20,8 @@ PNG = b"\x89PNG\r\n\x1a\n"
 @pytest.fixture(scope="module")
 def report(tmp_path_factory, jit):
     out = tmp_path_factory.mktemp("reports")
-    assert main(["run", str(PLAN), "--out", str(out), "--jobs", "1"]) == 0
+    logs = ["--logs", "csv,jsonl,parquet"]
+    assert main(["run", str(PLAN), "--out", str(out), "--jobs", "1", *logs]) == 0
     return out / "run_test_plan"
 
 
@@ -50,6 +51,64 @@ def test_every_report_file_is_present_and_readable(report):
     assert (report / "figures" / "reward_by_cell.png").read_bytes().startswith(PNG)
     text = (report / "report.md").read_text()
     assert "Baseline noise" in text and "figures/reward_by_cell.png" in text
+
+
+def test_a_default_report_is_light(report, tmp_path):
+    # Parquet only, one figure per policy (its patterns as panels) plus the reward overview.
+    assert main(["run", str(PLAN), "--out", str(tmp_path), "--jobs", "1"]) == 0
+    light = tmp_path / "run_test_plan"
+    assert sorted(p.name for p in light.iterdir()) == [
+        "data_dictionary.json",
+        "data_dictionary.md",
+        "figures",
+        "report.md",
+        "sets.parquet",
+        "summary.json",
+    ]
+    summary = json.loads((light / "summary.json").read_text())
+    assert summary["logs"] == ["parquet"]
+    figures = sorted(p.name for p in (light / "figures").iterdir())
+    assert figures == [
+        "fixed.png",
+        "heuristic.png",
+        "oracle.png",
+        "reward_by_cell.png",
+        "tiny_q.png",
+    ]
+    assert [f["file"] for f in summary["figures"]] == [
+        "figures/fixed.png",
+        "figures/heuristic.png",
+        "figures/oracle.png",
+        "figures/tiny_q.png",
+    ]
+    assert "`sets.parquet`: one row per simulated set" in (light / "report.md").read_text()
+    # The same rows as the full report's Parquet.
+    assert pd.read_parquet(light / "sets.parquet").equals(pd.read_parquet(report / "sets.parquet"))
+
+
+def test_logs_of_an_earlier_run_are_not_left_behind(report, tmp_path):
+    full = ["--logs", "csv,jsonl,parquet"]
+    assert main(["run", str(PLAN), "--out", str(tmp_path), "--jobs", "1", *full]) == 0
+    assert (tmp_path / "run_test_plan" / "sets.csv").is_file()
+    assert main(["run", str(PLAN), "--out", str(tmp_path), "--jobs", "1", "--logs", "jsonl"]) == 0
+    names = {p.name for p in (tmp_path / "run_test_plan").iterdir()}
+    assert "sets.jsonl.gz" in names and not names & {"sets.csv", "sets.parquet"}
+
+
+def test_logs_option_and_check_mode(tmp_path, capsys):
+    assert main(["run", str(PLAN), "--logs", "csv,xml"]) == 1
+    assert "--logs takes a comma-separated list of parquet, csv, jsonl, got 'csv,xml'" in (
+        capsys.readouterr().err
+    )
+    assert main(["run", str(PLAN), "--check", "--out", str(tmp_path / "none")]) == 0
+    assert f"ok: {PLAN}" in capsys.readouterr().err
+    assert not (tmp_path / "none").exists()  # nothing simulated, nothing written
+    broken = tmp_path / "broken.yaml"
+    broken.write_text(PLAN.read_text().replace("sets_per_block:", "sets_per_blok:"))
+    assert main(["run", str(PLAN), str(broken), "--check"]) == 1
+    err = capsys.readouterr().err
+    assert f"ok: {PLAN}" in err
+    assert "broken.yaml:" in err and "sets_per_blok: unknown field 'sets_per_blok'" in err
 
 
 def test_summary_agrees_with_the_logs(report):

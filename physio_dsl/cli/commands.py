@@ -241,6 +241,16 @@ def run(
     ),
     backend: str = _backend_option(),
     address: str | None = _address_option(),
+    logs: str = typer.Option(
+        "parquet",
+        "--logs",
+        help="Per-set log formats to write, comma-separated: parquet, csv, jsonl.",
+    ),
+    check: bool = typer.Option(
+        False,
+        "--check",
+        help="Only validate and compile every plan and its policies (no simulation; for CI).",
+    ),
 ) -> None:
     """Evaluate every plan's policies over its cohort and write DIR/<plan>/ reports.
 
@@ -252,13 +262,17 @@ def run(
     """
     from . import run as impl
 
+    if check:
+        impl.check(plans)
+        return
+    formats = impl.logs_option(logs)
     if backend != "local":
         from . import cohort_eval as scaled
 
         scaled.check_backend(backend)
-        impl.run(plans, out, jobs, seed, episodes, force, policies, backend, address)
+        impl.run(plans, out, jobs, seed, episodes, force, policies, backend, address, formats)
         return
-    impl.run(plans, out, jobs, seed, episodes, force, policies)
+    impl.run(plans, out, jobs, seed, episodes, force, policies, logs=formats)
 
 
 @app.command()

@@ -18,7 +18,9 @@ from rich.progress import (
 from rich.table import Table
 from rich.text import Text
 
+from ..errors import InvalidDocument
 from ..report.batch import PlanOutcome, run_batch
+from ..report.exports import DEFAULT_LOGS, log_formats
 from .console import console, finish, say, styled
 
 
@@ -40,6 +42,7 @@ def run(
     policies: Path | None = None,
     backend: str = "local",
     address: str | None = None,
+    logs: tuple[str, ...] = DEFAULT_LOGS,
 ) -> None:
     """Report every plan under ``out``, with learned policies from the store ``policies``
     (default: the policy store); exit 1 when any plan failed. With ``backend`` ray every
@@ -79,7 +82,18 @@ def run(
     with open_backend(backend, address) as runner, progress:
         pool = runner if backend != "local" else None
         result = run_batch(
-            plans, out, n_jobs, seed, episodes, force, log, on_progress, on_done, policies, pool
+            plans,
+            out,
+            n_jobs,
+            seed,
+            episodes,
+            force,
+            log,
+            on_progress,
+            on_done,
+            policies,
+            pool,
+            logs,
         )
     for outcome in result.outcomes:
         for problem in outcome.problems:
@@ -105,3 +119,51 @@ def run(
             )
     console().print(table)
     finish(0 if result.ok else 1)
+
+
+def logs_option(text: str) -> tuple[str, ...]:
+    """``--logs csv,jsonl,parquet`` as formats (a clear error for anything else)."""
+    return log_formats(text)
+
+
+def check(plans: list[Path]) -> None:
+    """Validate and compile every plan and the policy configs it evaluates; simulate
+    nothing. One line per plan; every problem as ``validate`` prints it; exit 1 on any."""
+    from ..agents.policies import policy_specs
+    from ..compile import compile_model
+    from ..loader import load_plan, load_policy_config
+
+    failed = 0
+    for path in plans:
+        try:
+            bundle = load_plan(path)
+            ev = bundle.plan.evaluate
+            specs = [(None, None)]
+            for ref in bundle.policies:
+                if ref.path is not None:
+                    config = load_policy_config(ref.path).config
+                    specs.append((config.state, config.actions))
+                else:
+                    specs.append(policy_specs(ref.name))
+            for state, actions in specs:
+                compile_model(
+                    bundle.plan,
+                    bundle.patients,
+                    bundle.patterns,
+                    bundle.reward,
+                    state,
+                    actions,
+                    noise_sd=ev.noise_sd,
+                    perception=ev.perception,
+                )
+        except InvalidDocument as exc:
+            failed += 1
+            for problem in exc.problems:
+                print(problem.format(), file=sys.stderr)
+            continue
+        say(
+            ("ok", "green"),
+            f": {path} ({bundle.plan.n_sets} sets, {len(bundle.policies)} policies, "
+            f"{len(bundle.patients)} patients x {len(bundle.patterns)} patterns) compiles",
+        )
+    finish(1 if failed else 0)

@@ -17,6 +17,7 @@ from typing import Any
 
 from ..errors import InvalidDocument, PhysioError, Problem
 from ..schema.common import repeated
+from .exports import DEFAULT_LOGS
 from .learned import LearnedPolicy, cached_or_trained
 
 __all__ = ["PlanOutcome", "BatchResult", "run_batch"]
@@ -64,6 +65,7 @@ def _evaluate_in_worker(
     seed: int | None,
     episodes: int | None,
     messages: Any,
+    logs: tuple[str, ...] = DEFAULT_LOGS,
 ) -> dict[str, Any]:
     from .plan_run import evaluate_plan
 
@@ -80,7 +82,7 @@ def _evaluate_in_worker(
                 import torch
 
                 torch.set_num_threads(torch_threads)
-        summary = evaluate_plan(Path(plan), Path(out), learned, seed, episodes, progress)
+        summary = evaluate_plan(Path(plan), Path(out), learned, seed, episodes, progress, logs=logs)
         return {"summary": summary}
     except InvalidDocument as exc:
         return {"problems": exc.problems}
@@ -103,6 +105,7 @@ def run_batch(
     on_done: Callable[[PlanOutcome], None] = lambda outcome: None,
     policies: Path | None = None,
     pool: Any = None,
+    logs: tuple[str, ...] = DEFAULT_LOGS,
 ) -> BatchResult:
     """Validate, train (once per config), evaluate every plan and write its report.
 
@@ -174,7 +177,7 @@ def run_batch(
         cwd = os.getcwd()
         for path in runnable:
             on_progress(str(path), "evaluating (remote task)")
-        tasks = [(cwd, str(p), str(out), learned, seed, episodes) for p in runnable]
+        tasks = [(cwd, str(p), str(out), learned, seed, episodes, logs) for p in runnable]
         for path, result in zip(runnable, pool.map(_evaluate_task, tasks), strict=True):
             finish(path, result)
     elif jobs == 1:
@@ -182,7 +185,7 @@ def run_batch(
             finish(
                 path,
                 _evaluate_in_worker(
-                    str(path), str(out), learned, seed, episodes, _Direct(on_progress)
+                    str(path), str(out), learned, seed, episodes, _Direct(on_progress), logs
                 ),
             )
     elif runnable:
@@ -195,7 +198,14 @@ def run_batch(
             ) as pool:
                 futures: dict[Future[dict[str, Any]], Path] = {
                     pool.submit(
-                        _evaluate_in_worker, str(p), str(out), learned, seed, episodes, messages
+                        _evaluate_in_worker,
+                        str(p),
+                        str(out),
+                        learned,
+                        seed,
+                        episodes,
+                        messages,
+                        logs,
                     ): p
                     for p in runnable
                 }
@@ -216,13 +226,13 @@ def run_batch(
 
 
 def _evaluate_task(
-    job: tuple[str, str, str, dict[str, LearnedPolicy], int | None, int | None],
+    job: tuple[str, str, str, dict[str, LearnedPolicy], int | None, int | None, tuple[str, ...]],
 ) -> dict[str, Any]:
     """One plan's evaluation as a remote task (run in the driver's working folder)."""
-    cwd, plan, out, learned, seed, episodes = job
+    cwd, plan, out, learned, seed, episodes, logs = job
     if os.path.isdir(cwd):
         os.chdir(cwd)
-    return _evaluate_in_worker(plan, out, learned, seed, episodes, None)
+    return _evaluate_in_worker(plan, out, learned, seed, episodes, None, logs)
 
 
 class _Direct:

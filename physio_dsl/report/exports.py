@@ -16,9 +16,32 @@ from ..atomic import write_file_atomic, write_text_atomic
 from ..errors import PhysioError
 from ..sim.records import Column
 
-__all__ = ["LOG_FILES", "write_logs", "data_dictionary_markdown"]
+__all__ = [
+    "DEFAULT_LOGS",
+    "LOG_FORMATS",
+    "log_formats",
+    "LOG_FILES",
+    "write_logs",
+    "data_dictionary_markdown",
+]
 
 LOG_FILES = ("sets.jsonl.gz", "sets.csv", "sets.parquet")
+# Log format -> file. Parquet alone by default: the same rows as CSV are ~60x larger.
+LOG_FORMATS = {"parquet": "sets.parquet", "csv": "sets.csv", "jsonl": "sets.jsonl.gz"}
+DEFAULT_LOGS: tuple[str, ...] = ("parquet",)
+
+
+def log_formats(text: str) -> tuple[str, ...]:
+    """The formats of ``--logs csv,jsonl,parquet`` (in that order, each once)."""
+    asked = [part.strip().lower() for part in text.split(",") if part.strip()]
+    unknown = [a for a in asked if a not in LOG_FORMATS]
+    if unknown or not asked:
+        raise PhysioError(
+            f"--logs takes a comma-separated list of {', '.join(LOG_FORMATS)}, got '{text}'"
+        )
+    return tuple(f for f in LOG_FORMATS if f in asked)
+
+
 _BOM = b"\xef\xbb\xbf"  # so spreadsheet programs read the CSV as UTF-8
 
 
@@ -36,8 +59,15 @@ def _arrow_table(tables: list[dict[str, np.ndarray]], columns: list[Column]) -> 
     return pa.table(arrays, names=[c.name for c in columns])
 
 
-def write_logs(folder: Path, tables: list[dict[str, np.ndarray]], columns: list[Column]) -> None:
-    """Write sets.jsonl.gz, sets.csv (UTF-8 with BOM, units in headers) and sets.parquet."""
+def write_logs(
+    folder: Path,
+    tables: list[dict[str, np.ndarray]],
+    columns: list[Column],
+    formats: tuple[str, ...] = DEFAULT_LOGS,
+) -> None:
+    """Write the per-set logs in ``formats`` (sets.parquet, sets.csv — UTF-8 with BOM,
+    units in headers — and sets.jsonl.gz) and the data dictionary; a log of a format not
+    asked for, left by an earlier run, is removed (it would describe another run)."""
     try:
         import pyarrow.csv as pacsv
         import pyarrow.parquet as pq
@@ -67,10 +97,13 @@ def write_logs(folder: Path, tables: list[dict[str, np.ndarray]], columns: list[
             compression={"method": "gzip", "compresslevel": 1, "mtime": 0},
         )
 
-    write_file_atomic(folder / "sets.parquet", parquet)
-    write_file_atomic(folder / "sets.csv", csv)
-    write_file_atomic(folder / "sets.jsonl.gz", jsonl)
-    write_text_atomic(folder / "data_dictionary.md", data_dictionary_markdown(columns))
+    writers = {"parquet": parquet, "csv": csv, "jsonl": jsonl}
+    for fmt, name in LOG_FORMATS.items():
+        if fmt in formats:
+            write_file_atomic(folder / name, writers[fmt])
+        else:
+            (folder / name).unlink(missing_ok=True)
+    write_text_atomic(folder / "data_dictionary.md", data_dictionary_markdown(columns, formats))
     write_text_atomic(
         folder / "data_dictionary.json",
         json.dumps(
@@ -91,16 +124,24 @@ def write_logs(folder: Path, tables: list[dict[str, np.ndarray]], columns: list[
     )
 
 
-def data_dictionary_markdown(columns: list[Column]) -> str:
+_FORMAT_WORDS = {
+    "parquet": "`sets.parquet`",
+    "csv": "`sets.csv`",
+    "jsonl": "`sets.jsonl.gz` (gzip-compressed JSON Lines)",
+}
+
+
+def data_dictionary_markdown(columns: list[Column], formats: tuple[str, ...] = DEFAULT_LOGS) -> str:
     """The columns of the per-set logs as a Markdown table."""
+    files = " and ".join(_FORMAT_WORDS[f] for f in formats)
     lines = [
         "# Data dictionary: per-set logs",
         "",
-        "`sets.jsonl.gz` (gzip-compressed JSON Lines), `sets.parquet` and `sets.csv` hold one",
-        "row per simulated set of every",
-        "evaluated session, for every policy. JSONL and Parquet use the names below (the",
-        "same as `physio sim`); the CSV header adds the unit. The CSV is UTF-8 with a byte",
-        "order mark so that spreadsheet programs open it correctly.",
+        f"{files} {'hold' if len(formats) > 1 else 'holds'} one row per simulated set of",
+        "every evaluated session, for every policy (`physio run --logs csv,jsonl,parquet`",
+        "writes the others too). JSONL and Parquet use the names below (the same as",
+        "`physio sim`); a CSV header adds the unit, and the CSV is UTF-8 with a byte order",
+        "mark so that spreadsheet programs open it correctly.",
         "",
         "| column | CSV header | type | unit | meaning |",
         "|---|---|---|---|---|",

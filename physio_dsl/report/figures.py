@@ -7,7 +7,7 @@ from typing import Any
 
 from ..atomic import write_bytes_atomic
 
-__all__ = ["pattern_figure", "reward_figure"]
+__all__ = ["pattern_figure", "policy_figure", "reward_figure"]
 
 _COLOURS = {"low": "#d62728", "average": "#1f77b4", "high": "#2ca02c"}
 # Instructed reps solid with markers, baseline reps dashed (the paper's per-pattern plots).
@@ -58,6 +58,45 @@ def pattern_figure(
     bottom.set_xticks(sets)
     bottom.legend(fontsize=7, ncol=3, loc="upper right")
     bottom.grid(alpha=0.3)
+    _save(fig, path)
+    plt.close(fig)
+
+
+def policy_figure(
+    path: Path,
+    title: str,
+    per_pattern: dict[str, dict[str, dict[str, list[float]]]],
+    goal: list[int],
+) -> None:
+    """One policy on every daily pattern: a column per pattern, instructed vs baseline reps
+    (top row) and PE (bottom row) per set, one line per tolerance group."""
+    plt = _pyplot()
+    patterns = list(per_pattern)
+    n = max(1, len(patterns))
+    fig, axes = plt.subplots(
+        2, n, figsize=(3.1 * n + 1.0, 5.6), sharex=True, sharey="row", squeeze=False
+    )
+    sets = list(range(1, len(goal) + 1))
+    for j, pattern in enumerate(patterns):
+        top, bottom = axes[0][j], axes[1][j]
+        top.step(sets, goal, where="mid", color="#999999", linewidth=1, label="goal reps")
+        for tol, data in per_pattern[pattern].items():
+            colour = _COLOURS.get(tol, "black")
+            for reps, style in _REPS_STYLES.items():
+                top.plot(sets, data[reps], color=colour, label=f"{tol}: {reps}", **style)
+            bottom.plot(sets, data["pe"], color=colour, marker="o", markersize=2, label=tol)
+        top.set_title(pattern, fontsize=9)
+        top.grid(alpha=0.3)
+        bottom.axhline(3.0, color="#999999", linewidth=1, linestyle=":")
+        bottom.set_ylim(0, 10)
+        bottom.set_xlabel("set")
+        bottom.grid(alpha=0.3)
+    axes[0][0].set_ylabel("reps (mean)")
+    axes[1][0].set_ylabel("PE, Borg CR10 (mean)")
+    handles, labels = axes[0][0].get_legend_handles_labels()
+    fig.legend(handles, labels, loc="lower center", ncol=min(7, len(labels)), fontsize=7)
+    fig.suptitle(title)
+    fig.tight_layout(rect=(0, 0.07, 1, 1))
     _save(fig, path)
     plt.close(fig)
 

@@ -359,6 +359,11 @@ def _reading_guide(summary: dict[str, Any]) -> list[str]:
     return lines
 
 
+def _logs_line(summary: dict[str, Any]) -> str:
+    files = {"parquet": "`sets.parquet`", "csv": "`sets.csv`", "jsonl": "`sets.jsonl.gz`"}
+    return ", ".join(files[f] for f in summary.get("logs", ["parquet"]))
+
+
 def report_markdown(summary: dict[str, Any]) -> str:
     """The whole report as Markdown (figures linked relative to the report folder)."""
     plan = summary["plan"]
@@ -406,16 +411,15 @@ def report_markdown(summary: dict[str, Any]) -> str:
         *_safety_section(summary),
         "## Figures",
         "",
-        "For each policy and pattern: instructed (solid) and baseline (dashed) reps per set,",
-        "and perceived exertion per set, averaged per tolerance group.",
+        "For each policy, one panel per daily pattern: instructed (solid) and baseline (dashed)",
+        "reps per set, and perceived exertion per set, averaged per tolerance group.",
         "",
-        *(f"![{fig['policy']} · {fig['pattern']}]({fig['file']})" for fig in summary["figures"]),
+        *(f"![{fig['policy']}]({fig['file']})" for fig in summary["figures"]),
         "",
         "## Files",
         "",
         "- `summary.json`: every number above, machine-readable.",
-        "- `sets.jsonl.gz`, `sets.csv`, `sets.parquet`: one row per simulated set; see "
-        "`data_dictionary.md`.",
+        f"- {_logs_line(summary)}: one row per simulated set; see `data_dictionary.md`.",
         "- `figures/`: the PNG figures.",
         "",
     ]

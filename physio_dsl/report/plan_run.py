@@ -29,11 +29,13 @@ def evaluate_plan(
     seed: int | None = None,
     episodes: int | None = None,
     progress: Callable[[str], None] = lambda message: None,
+    logs: tuple[str, ...] = ("parquet",),
 ) -> dict[str, Any]:
     """Evaluate ``plan_path``'s policies over its cohort; write ``out_root/<plan name>/``.
 
-    ``learned`` maps a policy config path (as resolved) to its trained artifact.
-    Returns the summary (the content of ``summary.json``).
+    ``learned`` maps a policy config path (as resolved) to its trained artifact; ``logs``
+    are the per-set log formats to write (parquet, csv, jsonl). Returns the summary (the
+    content of ``summary.json``).
     """
     from ..agents.policies import resolve_policy
     from ..compile import compile_model
@@ -41,7 +43,7 @@ def evaluate_plan(
     from ..sim.records import columns_for, set_table
     from ..sim.simulate import cell_indices, simulate_policy
     from .exports import write_logs
-    from .figures import pattern_figure, reward_figure
+    from .figures import policy_figure, reward_figure
     from .markdown import report_markdown
     from .paper import compare_with_paper
     from .summary import per_set_curves, summarize
@@ -109,18 +111,21 @@ def evaluate_plan(
         policies.append(entry)
         tables.append(set_table(result))
     progress("writing logs")
-    write_logs(folder, tables, columns_for(base_model.term_names))
+    write_logs(folder, tables, columns_for(base_model.term_names), logs)
     progress("drawing figures")
     goal = plan.goal_per_set()
     figures = []
+    # One figure per policy (its patterns as panels); figures of an earlier run's layout
+    # or policies would describe another run.
+    for old in (folder / "figures").glob("*.png"):
+        old.unlink()
     for entry in policies:
         if entry["name"] == "random":
             continue
-        for pattern, curves in entry["per_set"].items():
-            name = f"figures/{entry['name']}__{pattern}.png"
-            title = f"{plan.name} · {entry['name']} · {pattern}"
-            pattern_figure(folder / name, title, curves, goal)
-            figures.append({"policy": entry["name"], "pattern": pattern, "file": name})
+        name = f"figures/{entry['name']}.png"
+        title = f"{plan.name} · {entry['name']}: instructed vs baseline reps and PE per set"
+        policy_figure(folder / name, title, entry["per_set"], goal)
+        figures.append({"policy": entry["name"], "file": name})
     cell_keys = [(c["tolerance"], c["pattern"]) for c in policies[0]["cells"]]
     values = [
         [
@@ -170,6 +175,7 @@ def evaluate_plan(
         "versions": _versions(),
         "policies": policies,
         "figures": figures,
+        "logs": list(logs),
     }
     comparison = compare_with_paper(plan.name, policies)
     if comparison:

@@ -15,6 +15,8 @@ jobs:
         run: physio validate plans patients
       - name: The schemas/ copy matches this physio (else run physio schema --out schemas)
         run: physio schema --check --out schemas
+      - name: Compile every plan and its policies (no simulation)
+        run: physio run plans/*.yaml --check
       - name: Show every plan, set by set
         run: |
           status=0
