@@ -12,88 +12,93 @@ _WORDS = """
 abed abel abler ably abms absolutes absolutest aces acid acme acmes acne acre acres acted
 agnes agonisingly agonizingly aims airiness airs airtight airy albs ales alice alight alike
 aline alms amble ames amir amperage angle angles anklet anklets anther anythings aped apes
-apse arced arch arches arching archness arcs argo aright arise arks army arose arses
-artfully arts ashe ashes ashing ashy asks asps assn asst atrociously averaged averages awed
-awes awesomely awfuller awkwarder awkwardly axed axes axle ayes babe backbite backfire
-backsides backslid backslide backslider backslides bade bait baits balanced balances bald
-balloted baluster bandaged bane bankers bantered barbered bard baring barley barn barns
-bartered basely bashed basics basie basil basin basis bast bastards batch bather bats
-battened batter batteries battled battles baud baum beaching beak beard bears beasts beats
-bede beds beer beet begat beggared behinds bellowed bellowing belt belted bent berating
-bering bern bert berthing best beta beth bets bette betted bettered betters bettor bias bibs
-bicep bicepses bids bigger biggies billowed billowing bins birch bitchy bite bites bitter
-bitterer blast blat bleacher bleaching bleak bleat bleating bled bleeping blending blessing
-blindfold blindfolds blinding bling blinkers bloating blobbing blocking blogging blond
-blooding bloods bloom blooming blots blotting blousing blow blows blts blurring blurting
-blushed bluster blusters blustery boar boast boat boats bogy bole bolts bond boned boner
-boners bones boney bong bonn bono boob boobs books boom booms boon boone boons boor boors
-boos boost boosts boot booth booths booty bore boring born borne bose botch bothered bothers
-bottle bottomed bottoms bouncers bounders bouts bowing boyd boys bozo brackets brad braise
-braised brake brat breach breached breaches breaching breading breadth breadths breakable
-breaking breaks breast breasting breathed breathers breathes breathier breathiest
-breathlessly breaths breathy bred breeding breezes breezier breezily breezing bret brig
-brilliance brilliancy brilliantly brilliants brine brings brink briny brit brits broaching
-broker brood brooke brothers brown browning browsing bruiser bruisers bruises brunt brushed
-brutality bucket bucketed buckeyes bucklers budgeted buds buffered bugged buggers buggier
-bugler bugs bump bunkers buns bunt buoy burbling burdened burdening burg burgling burgs
-buried burks burl burners burp burped burping burps burr burred burring burrs burs burst
-bursting burt bury burying bused bush bushel busheled bushes busied busier buss bussed bust
-busters busy butch butte buttered butts buys cabs cackling cage caked cakes calfs cali calif
-calk calm calve calved came camp camping campy camry cane cankered cape caressed carey
-carjackers carjacking carly carp carr carrie carrier carriers carries carrying carts carves
-cary case catchy cave caves cavilled ceased chalking challenger challengers challenges champ
-champaign champing championed champions champlain chants chap chaplain chapping chariest
-chariots charlene charms chars chart charters chartism chartres chats cheat cheating
-checkered checkers cheeking chess chests chick chicks chid chiller chillers chillest chilli
-chillier chillies chills chilly chinking chiseled chiselled choked chomping chopping chore
-chose chow chris christa christen christi christie christs christy clack clacked clacks
-clamming clamp clamping clams clans clap clapping claps clash clasp clasping clasps classy
-claus claws cleaning cleansed clearing cleaving climbing clinch clinched clinching clinging
-clink clinked clinking clinks clipping clock clocked clocking clocks clomping clone cloned
-clopping closer closes closet closeted clove cloyed cluck clucked clucking clucks clumping
-clunking coaching cobb code coding cods cogs coking cole colicky collages collapsed
-collapses collates cols combs comfortably coming complainant complainants complained
-complainer complainers complains complaint completed completer completes completest
-compliant complying conch cone conned cons consed cont cooed cooing cooke cooker cooled
-cooped cooping coos cope copings copping cops copying cora cord cored cores corey coring
-cork corm corn corp cory cote cots counts county coupling court cove cowing cowl cowlicks
-cows crab crabbily cracker crackings crackled crackles crackling crackups craftily crag
-cramming cramps crams cranking crape crapping crappy craps crashed crass cratered craw cray
-craze creakier creaming creams creamy crease creases creasing creating creeks creel
-cremating crest cresting crick cricked crickets cricks crimp crimping crisping croaked
-croaking croaks crockery crooked crop cropping crouched crow cruet crumbing crumpling crunch
-cruncher crunches crusaded crushes crusted cryings cubs cunt cure curried curry currying
-daddy daily dairy dais dame dammed damns damon damp damped dampened dams dane danny daren
-darin dark darned darns dart davy dawned days dded deals dealt dears debar decadent decal
-decant decanting decedent deceit decently deem deeps defending demeaning depending depp
-derailed deranging descent descents destroyer destroyers destroys detained dewar dial dice
-diced diddle diem dies diet differed difference differently differing difficulty diffident
-digs dike diked dill dime dined diner dink dinker dinned dinnered dinners dioramas dipping
-direr dirge dirk dirt discomfit discomforted discomforts diss dive dived docent docs dogs
-doings dole doling doll dome doming dona donn donne donner doodle dope doping dopy dora dork
-dorky dorm doses dosing dote doting dots double dove dowry doze dozing drab drachmas drags
-drainer drainers dram drams drank draw dray dread dreadfully drenches dried drifting
-drilling drinking drinks drip drippings drone droop drooping dropping droppings drops dropsy
-dross drowse drowsily drug drunk drying duel dulls dully duly dune dung dunner dyed dyeing
-dyking earliest easiness east easter effacing effected effortlessly efforts eighth eights
-eighty ejection ekes elbe elevated elise elsa elsie emil ends energise enervate enervates
-enid enjoined enormous entreated erection erse especial eves evils ewes excelled excellence
-excellency excellently excelling excepted exception exceptionable exceptional excretion
-excruciatingly executed execution exemption exercised exerting exertions exes exhaustion
-exhaustive exhausts exorcise exorcised exorcises exorcism exorcist exorcize expedited
-expelled expended expertise expiated exported extortion extremer extremes extremest
-extremity eyed facing faction factions fagging fail failing failings fain faints fairs fairy
-faked faking fakir fall fallowing famished farce fare faring farm fart fastened fatigues
-fating fattened faulting faun faxing fazing fear feathered feathers feathery feeding
-feedings feeds feelingly feelings fees feigning feint fells felts fetching fiat fibre
-fielding fiendish fiercely fiercer fiercest fights fill filling fillings finagler finaglers
-find finder finders fined finer fines finessed fingered finis finisher finishers finishes
-fink finn finnish fins firearm firearms fired fires firs fist fits fitters fiver fives flab
-flag flagged flailing flair flak flake flakes flamed flan flanked flanking flap flapping
-flared flashing flats flatt flattens flattered flatterer flatters flattery flatting flavored
-flaw flawed flax flay flayed flecked flecking fleecing fleet fleeting flesh flew flickers
-flicking flied flint flippant flippers flippies flippy flirting flit flitting float floaters
-flocking flogging floggings flooded flopping flour floured flowered flumes flusters
+apple applies apse arced arch arches arching archness arcs argo aright arise arks army arose
+arses artfully arts ashe ashes ashing ashy asks asps assn asst atrociously averaged averages
+awed awes awesomely awfuller awkwarder awkwardly axed axes axle ayes baal babe backbite
+backfire backsides backslid backslide backslider backslides bade bail bait baits balanced
+balances bald bale bali balk balloted balls balm baluster bandaged bane bankers bantered
+barbered bard bargainer baring barley barn barns bartered basely bashed basics basie basil
+basin basis bast bastards basting batch bather bats battened batter batteries battled
+battles baud baum bawl beaching beak beaker beard bears beasts beats bede beds beer beet
+begat beggared behinds bell bellowed bellowing belt belted bent berating bering berliner
+bern bert berthing best besting beta beth bets bette betted bettered betters bettor bias
+bibs bicep bicepses bids bigger biggies bill billowed billowing bins birch bitchy bite bites
+bitter bitterer blast blasting blat bleacher bleaching bleak bleaker bleat bleating bled
+bleeping blending blessing blindfold blindfolds blinding bling blinkers bloating blobbing
+blocking blogging blond blooding bloods bloom blooming blots blotting blousing blow blows
+blts bludgeon blunting blurring blushed blushing bluster blusters blustery boar boast
+boasting boat boats bogy bole boll bolts bond boned boner boners bones boney bong bonn bono
+boob boobs books boom booms boon boone boons boor boors boos boost boosting boosts boot
+booth booths booty bore boring born borne bose botch bothered bothers bottle bottomed
+bottoms bouncers bounders bouts bowing boyd boys bozo brackets brad brained brainier braise
+braised brake brat brawnier breach breached breaches breaching breading breadth breadths
+breakable breakers breaking breaks breast breasting breathed breathers breathes breathier
+breathiest breathlessly breaths breathy bred breeding breezes breezier breezily breezing
+bret brig brilliance brilliancy brilliantly brilliants brine brings brink briny brit brits
+broaching broker brood brooke brothers brown browning browsing bruiser bruisers bruises
+brunt brushed brushing brutality bucket bucketed buckeyes bucklers budge budgeted buds
+buffered bugged buggers buggier bugler bugs bull bump bunkers buns bunt bunting buntings
+buoy burbling burdened burdening burg burgling burgs buried burks burl burners burp burped
+burping burps burr burred burring burrs burs burst bursting burt bury burying bused bush
+bushel busheled bushes bushing bushings busied busier busing buss bussed bussing bust
+busters bustling busy busying butch butte buttered butting butts buys cabs cackling cactuses
+caddy cage caked cakes calfs cali calif calk calm calve calved came camp camping campy camry
+cane cankered canny cape caressed carey carjackers carjacking carly carp carr carrie carrier
+carriers carries carrying carts carves cary case catchy cave caves cavilled ceased chalking
+challenger challengers challenges champ champaign champing championed champions champlain
+chants chap chaplain chapping chariest chariots charlene charms chars chart charters
+chartism chartres chats cheat cheating checkered checkers cheeking chess chests chick chicks
+chid chiller chillers chillest chilli chillier chillies chills chilly chinking chiseled
+chiselled choked chomping chopping chore chose chow chris christa christen christi christie
+christs christy cindy clack clacked clacks clamming clamp clamping clams clans clap clapping
+claps clash clasp clasping clasps classy claus claws cleaning cleansed clearing cleaving
+climbing clinch clinched clinching clinging clink clinked clinking clinks clipping clock
+clocked clocking clocks clomping clone cloned clopping closer closes closet closeted clove
+cloyed cluck clucked clucking clucks clumping clunking coaching cobb code coding cods cogs
+coking cole colicky collages collapsed collapses collates cols combs comfortably coming
+complainant complainants complained complainer complainers complains complaint completed
+completer completes completest compliant complying conch cone conned cons consed cont cooed
+cooing cook cooke cooker cooled cooped cooping coos cope copings copping cops copying cora
+cord cored cores corey coring cork corm corn corp cory cote cots counts county coupling
+coursing court cove cowing cowl cowlicks cows crab crabbily cracker crackings crackled
+crackles crackling crackups craftily crag cramming cramps crams cranking crape crapping
+crappy craps crashed crass cratered craw cray craze creakier creaming creams creamy crease
+creases creasing creating creeks creel cremating crest cresting crick cricked crickets
+cricks crimp crimping croak croaked croaking croaks crock crockery crooked crooks croon crop
+cropping crossing crouched crow cruet cruise cruiser cruisers cruises crumpling crunch
+cruncher crunches crusaded crushes crushing crusted crusting cryings cubs cunt cure curried
+curry currying daddy daily dairy dais dame dammed damns damon damp damped dampened dams dane
+dank danny daren darin dark darned darns dart davy dawned days dded deals dealt dears debar
+decadent decal decant decanting decedent deceit decently deem deeps defending demeaning
+depending depp derailed deranging descent descents destroyer destroyers destroys detained
+dewar dial dice diced diddle diem dies diet differed difference differently differing
+difficulty diffident digs dike diked dill dime dined diner dink dinker dinned dinnered
+dinners dioramas dipping direr dirge dirk dirt discomfit discomforted discomforts diss dive
+dived docent docs dodge doggy dogs doings dole doling doll dome doming dona donn donne
+donner doodle dope doping dopy dora dork dorky dorm doses dosing dote doting dots double
+dove dowry doze dozing drab drachmas drafting drags drainer drainers draining dram drams
+drank draw drawling dray dread dreadfully dredging drenches dried drifting drilling drinking
+drinks drip drippings drone droop drooping dropping droppings drops dropsy dross drowse
+drowsily drudging drug drugging drunk drying duck duel dulls dully duly dung dunks dunn
+dunner duns dusk dyed dyeing dyking earliest easiness east easter effacing effected
+effortlessly efforts eighth eights eighty ejection ekes elbe elevated elise elsa elsie emil
+ends energise enervate enervates enid enjoined enormous entreated erection erse especial
+eves evils ewes excelled excellence excellency excellently excelling excepted exception
+exceptionable exceptional excretion excruciatingly executed execution exemption exercised
+exerting exertions exes exhaustion exhaustive exhausts exorcise exorcised exorcises exorcism
+exorcist exorcize expedited expelled expended expertise expiated exported extortion extremer
+extremes extremest extremity eyed facing faction factions fagging fail failing failings fain
+faints fairs fairy faked faking fakir fall fallowing famished farce fare faring farm fart
+fastened fatigues fating fattened faulting faun faxing fazing fear feathered feathers
+feathery feeding feedings feeds feelingly feelings fees feigning feint fells felts fetching
+fiat fibre fielding fiendish fiercely fiercer fiercest fights fill filling fillings finagler
+finaglers find finder finders fined finer fines finessed fingered finis finisher finishers
+finishes fink finn finnish fins firearm firearms fired fires firs fist fits fitters fiver
+fives flab flag flagged flailing flair flak flake flakes flamed flan flanked flanking flap
+flapping flared flashing flats flatt flattens flattered flatterer flatters flattery flatting
+flavored flaw flawed flax flay flayed flecked flecking fleecing fleet fleeting flesh flew
+flickers flicking flied flint flippant flippers flippies flippy flirting flit flitting float
+floaters flocking flogging floggings flooded flopping flour floured flowered flumes flusters
 fluttered flutters fluttery foam fogged folk font fool foots foraging foraying forbears
 forces forded fording fore forearmed forebear forester forewarn forewarns forge forged
 forging forgoing forked forking forks formed forming forms forsaking forte forum forwards
@@ -101,135 +106,139 @@ foul fours fracking fractional fractions fractious frat frazzles freakier freaki
 fred freed freezing fret fretting friction frieda frier fries fright frighting fringing
 frisking fritters frizzle frizzled frizzles frogging froggings frolicking fruition fucked
 fucking fueling fuels fulling fulls fully fume fumed fums function fund funk furl furnished
-fuses fuzes gabs gads gage gags gait gale gals gambling gape gaping gaps garotted gash
-gashed gashing gasp gasped gasser gasses gassing gate gavel gays gaze gazetting geed geek
-gees gelt gene gent gentile gentiles gentled gentler gentles gentlest gentling gently
-gestating ghostly gibing girt gish gladness gland glassed glassing glinting glues gluten
-gluts glutting gnarl gnarling gnarls goad goat godly gods gold goner gong gonk goods goody
-goof goofed gook goon goop goose gooses gore goriness goth gout govt grad grafts grain gram
-grands granting grasping grassed grassing grave graveling gravelling greats greening greet
-greeting greta grid griefs grieg grilling grime grimm grimy grinds grinning grins gripping
-grist grits grittier gritting groan groggily groins grounding groveling grovelling growling
-grown grubbing grudging gruelings gruellings guesting gully gurgling gush gutting gyps
-haggling hairiest hairs haled hallway hallways halo hals halt halted hammering hammerings
-hampering hamstrung handel handiest handing handled handler handlers handles handling haney
-hangings hangs hanks hans hardcover harden hardener hardier hardiest hardily hardness
-hardware hardy hare hared hark harm harp harper harpy harry harshest hart harts harvest
-harvests hasted hastings hate hater hates hatred hatted hatting havens hawed hayed hazed
-header headier headrest heads heady healed heals heap heaped hear heard hearkens hearst
-heartens hearth heartier heartily hearts hearty heat heated heathens heats heave heaved
-heaven heaves heavies heaviest heed heeded heel heisting helga hellishly hello hells helm
-help helps heralded herded herder hideously hideout hideouts hies highs hill hilt hims hind
-hindered hinds hing hinging hint hinting hippy hiss hitching hits hoard hoarder hoarders
-hoariest hoarsest hoed hoff hoisting holds holes holidayed holidays holly homed homer homes
-homey homie hones honester honestly honesty hong hood hops horniest horrendously horridly
-horrors horus hotly hour hoyle huang huffs huffy hugh hull hume hundreds hundredth hung
-hungered hunk hunkered hunks hunt hunted hunting hunts hurdling hurl hurled hurling hurls
-hurrying hurst hurtled hurtling husky hustings hustling huts immensity impassable
-impossibles impossibly inane inanely incense incensed incenses incredible innately insaner
-insanest insanity instance instantly intended intensely intenser intensest intensive
-internee internes issue issued jade jades jake japed jared jarrod jawed jeep jeer jell jello
-jells jess jests jilt jobs join joins joist joists joked joker jokes jolly jolts jose jove
-juiced juicer juices juicy keels keen keller kicker kidd kiel kill killdeer killdeers
-killings kilned kilning kilns kilos kilter kilts kindling kinds kink kinked kipling kiss
-kits klee knacker kneed kneels knelling knew knickers knifed knifes knocker knockers
-knuckled labeling lack lacked lacking lads lags lamp lank lara larks lars lase lasing lass
-lasts laughing laughter layering leads leaf leaguing leah leak lean leap lear least leda
-lees lefts lefty legging leggings lego leis lend lens lent leos lept less leta lethargy lewd
-lice licit licked licking lickings lied lief lien lies lieu lifeless lifer lighted lighten
-lightens lighters lightest lighthearted lighting lights liken liker likes lilt lilting lima
-limb limbless limed limiting limitless limn limo limps limy line lined linger linked lint
-linting lire lisp listing listings listlessly lite littler littlest live lively load loafs
-loans lobed lobs locating locke locker locket lockheed locks lodger lofting lofts loge
-logger logging logo lois lone lonely loner longed longs look looking loomed looms loons
-looped loops loosed loosing loot looted loots loped loping lops lora lords lore lori lorn
-loser loss loth lott lotus loud lout louts love loves loving lowe lowers lowery lowing lows
-loyd lucked lucking lugging lugs lump luna lunge lunges lurk maced macerate mach mads magi
-magically magics maid main majority males manacled manager managers manages mandated mane
-mange manged mani manic manly mann manor mans marathoner marathons marginal marginalia marx
-massaged mated mather maud maxes maxima maximally maximums mead mean meddle meddling
-medicare mediums meld menage menial mentally mesh metal mich middles might mightily mikes
-mile miler milers milf milfs milk milks mill mills milo mils mimes mine miner mines ming
-mingling mini minima minimally mink minn minors minos minot minster mints minty minuet
-minuted minutely minuter minutes minutest minutiae minx mires misdoing miserably missions
-mist mites mitt mixed mixes moan moaning mobster mobsters mode modeling moderated moderates
-moderator modestly modulate moister moistly mold mole moles molester moments momentum
-monastery monsieur monsters mont monument mooning mope mornings mote mothered motherly
-mothers mounding mounting mourning moved mover moves muck muddle muddling muddying muenster
-mulch mulder mules munch murdered murderer murderers murderess murderously murders muscled
-mush mushiness musicale musicales musts musty muteness myles nail napa napping naps nate
-natty nave neal nearby nears neat neatly necks neediest needle needled needless nether nets
-newer nibbling nibs nicer niche niggled nightmares nina nines nobodies none noodle noodled
-nora norm norma normalcy normally norman noshing notching note nothings noticeably notices
-noticing notified noting novice nubs numbs nuns offs okays olen omen once ones oort opec
-opel opens ordeals ordinals ordinarily otoh ounces oust outs oven overbore overborne
-overcome overdoes overdoing overdose overdosed overdoses overlaid overlong overpaid override
-overrode oversized overtaxed overthrew overtime overtimes overtone overtones overture
-overtures overturned overwhelmingly owed owen owner oxen pack pads paid pail pailful
-pailfuls pails pailsful paine painfuller painlessly paint painters paints pair pairing pairs
-paisleys pall palled palling palpable pals paneling pans paps parc parching parenting parka
-parks parlaying parr parsing part particular particularity particulars parting partings
-partying passably passions passover past pasts patching patenting pats patting pausing pawn
-pawning pawns paws paying pays peach peary peas peasant peasants pease pens pepped percents
-perching perfected perfecter perfectly perfects perishing perk pershing pertly petty
-pheasant pheasants phishing picnics pieced pieces pied pier pierce pigging pike pile pill
-pilled pilling pimping pinches pine pines ping pings pink pinking pinks pinning pinochet
-pipe pipped pisa pissing pitch pitched pitching placing plaguing plaid plainness plaint
-plait plan planing planting plantings plating plays plaything pleading pleas pleasanter
-pleasantly pleasantry pleased pleases pleasing pleasure pleating plopped ploy plum plumbing
-plumbs plume plump plumping plums plunging plunking plush plying poaching pointing pointless
-poker polishing poll polled polling pomading pooching poohed pooled popper pore pork portly
-poser posh possible pouncing pout powder powers prancing prawning pray praying preachy
-prefect prefects pressing prettify prettily prig primping princess probe probes processing
-prod prods prof professing profs projecting prom prompter proms pron prop propel properer
-property proposer propped props pros prosper prospers protecting protestant prow prowlers
-prows prut psyching publishing puddling puffer puffin puffins puffs puffy pugh puke puller
-pullet pulley pullover pulls pulp pulped pulsed pulses pulsing pumpkins punch punched
-punching punished puns punt punting pupped pupping puree purer purge purled purling purr
-purse pursuing pusher pushes pushovers pushy puts putt puzzling pwns pyre quad quavering
-quays queasily queering quids quiet quieting quine quire quit quito quits quote racine
-racking raga rage raged raggeder raggedly raggedy rags rained rake rally ranching rand rang
-ranged ranger ranges rangy rank rant rape rare rasher rated rates rats rave raze reaching
-reacting read reads realm reals realty rearing rearm rearming rears rebating rebounds
-recurred redounds reed reedy reef reek regal regaling regally registers registrar registry
-reilly reined relapsed relapsing related relating relative relatives relativity relaxant
-relaxes relayed relaying released releasing reliving reloaded reloading remaking renal
-renaming repaired repaying replaced replacing replayed replaying require requires requited
-requites rerunning resentful resisted resister resisters resistor resounds resp respired
-restfully restively rests retaking ricing ridicules rigged rights rioted rite roaching roads
-roam roan roaring robber robbery roistered rood roofed rooked roomed roosted rooter rote
-rottener rotundas rouge roughs roundest rounding roundish roundups routed rubbed rubbers
-rubier rugged ruin ruining rune rung runs runt rust ryan sack sacked sacs saddling sade
-sagged sags sail sailings saks sale sallying salvage salvaged salvages sample samplers
-samples sampling sand sanding sans sapling saplings saps sarong sars sass sating savaged
-savager savagery savages savagest saws scabbing scabby scagged scala scald scalding scaled
-scales scalp scaly scanning scare scarfing scaring scarring scars scathing scattered
-scattering scatting scent scenting scheming schooling scimitar scoffing scooping scooting
-score scouting scow scramming scrams scraping scrapped scratched scream screamed screeched
-screening screwing scroll scuff scuffed scuffing scuffled scuffling seafaring seagoing
-sealing seam seaming searching sears seat seating sebring seceding seconded secondly seconds
-secs securing secy sedating sedation seed seeding seedling seeings seek seeking seem seeming
-seen seep seeping seer sees seething segueing seize seizes semarang semen semis sensational
-sensations sensitise sensitised sensitises sensitively sensitives sensitize sensitized
-sensitizes sent sept sere serviced seth settings sevens sever severing severn sewing sexing
-shabbily shackling shading shadings shady shaggier shagging shaka shake shale shall shaming
-shamming shaping shard share shari shark sharking sharpe sharping sharps shat shatters
-shaving shavings shaw shea shear shearing sheathing shed sheen sheering sheers sheltered
-sheltering shes shies shifting shilling shim shims shines shingle shingled shingles
-shingling shinning shiny ship ships shirking shirt shits shitting shockingly shooing shoot
-shootings shore shorn shorted shorting shorts shots shouldered shout shouting shown shows
-showy shrugged shrugging shtick shucked shucking shudders shuffled shuffling shun shuns
-shunting shushing shut shuttered shuttering shutting shyer sicked sicks sics sided sides
-sidle sids sift sight silk silt similarly simile similes simpler simplest simplex simply
-sing singe singeing singing singled singles singling singly sings sink sinker sins sipped
-sitars site siting sits sittings situ size sized sizing skeet sketched skid skiff skin
-skinning skins skirting skit skittered skittering skylight slabbing slacking slag slaked
-slaking slap slapped slashed slashing slathered slathering slays sleek sleeking sleepily
-sleeping sleeps sleeting sleety slick slicking slid slide slighted slighter slights sling
-slinging slings slinkier slinking slit slob sloe slogs sloshing slotting slug slugging
-sluggishly slung sluttish smalls smart smarten smartened smartening smartens smarter
-smartest smashes smattering smatterings smearing smell smidgen smidgens smidgeon smidges
-smiled smiling smirking smit smocking smog smolders smooch smoothed smoother smoothes
+fuses fuzes gable gabs gads gael gags gait gala galen gales gall gals gamay gambling gamey
+gamma gamy gaping gaps garotted gash gashed gashing gasp gasped gasser gasses gassing gavel
+gayle gays gazetting geed geek gees gelt gene gent gentile gentiles gentled gentler gentles
+gentlest gentling gently gestating ghostly gibing girt gish gladness gland glassed glassing
+glinting glues gluten gluts glutting gnarl gnarling gnarls goad goat godly gods gold goner
+gong gonk goods goody goof goofed gook goon goop goose gooses gore goriness goth gout govt
+grad grafts grain gram grammy grands granting grasping grassed grassing grave graveling
+gravelling greats greening greet greeting greta grid griefs grieg grilling grime grimm grimy
+grinds grinning grins gripping grist grits grittier gritting groan groggily groins grounding
+groveling grovelling growling grown grubbing grudging gruelings gruellings guesting gully
+gummy gurgling gush gutting gyps haggling hairiest hairs haled hallway hallways halo hals
+halt halted hammering hammerings hampering hamstrung handel handiest handing handled handler
+handlers handles handling haney hangings hangs hanks hans hardcover harden hardener hardier
+hardiest hardily hardness hardware hardy hare hared hark harm harp harper harpy harry
+harshest hart harts harvest harvests hasted hastings hate hater hates hatred hatted hatting
+havens hawed hayed hazed header headier headrest heads heady healed heals heaped hear heard
+hearkens hearst hearten heartened hearth hearties heartily hearts hearty heat heated
+heathens heats heave heaved heaven heaves heavies heaviest heed heeded heel heep heisting
+helga hellishly hello hells helm helps hemp heralded herded herder hideously hideout
+hideouts hies highs hill hilt hims hind hindered hinds hing hinging hint hinting hippy hiss
+hitching hits hoard hoarder hoarders hoariest hoarsest hoed hoff hoisting holds holes
+holidayed holidays holly homed homer homes homey homie hones honester honestly honesty hong
+hood hops horniest horrendously horridly horrors horus hotly hour hoyle huang huffs huffy
+hugh hull hume hundreds hundredth hung hungered hunk hunkered hunks hunt hunted hunting
+hunts hurdling hurl hurled hurling hurls hurrying hurst hurtled hurtling husky hustings
+hustling huts immensity impassable impossibles impossibly inane inanely incense incensed
+incenses incredible innately insaner insanest insanity instance instantly intended intensely
+intenser intensest intensive internee internes issue issued jade jades jake japed jared
+jarrod jawed jeep jeer jell jello jells jess jests jilt jobs join joins joist joists joked
+joker jokes jolly jolts jose jove juiced juicer juices juicy keels keen keller kicker kidd
+kiel kill killdeer killdeers killings kiln kilned kilning kilns kilo kilos kilter kilts
+kindling kinds kink kinked kipling kiss kits klee knacker kneed kneels knelling knew
+knickers knifed knifes knocker knockers knuckled labeling lack lacked lacking lacy lads lady
+lags lamp lank lara larks lars lase lasing lasts laughing laughter layering lays lazy leads
+leaf leaguing leah leak lean leap lear least leda lefts lefty legging leggings lego lend
+lent lept lesa leta lethargy lewd lice licit licked licking lickings lied lief lien lies
+lieu lifeless lifer lighted lighten lightens lighters lightest lighthearted lighting lights
+liken liker likes lilt lilting lima limb limbless limed limiting limitless limn limo limps
+limy line lined linger linked lint linting lire lisp listing listings listlessly lite
+littler littlest live lively load loafs loans lobed lobs locating locke locker locket
+lockheed locks lodger lofting lofts loge logger logging logo lois lone lonely loner longed
+longs look looking loomed looms loons looped loops loosed loosing loot looted loots loped
+loping lops lora lords lore lori lorn loser loth lott lotus loud lout louts love loves
+loving lowe lowers lowery lowing lows loyd lucked lucking lugging lugs lump luna lunge
+lunges lurk mace maced macerate mach mads magi magically magics maid main majority male
+males manacled manager managers manages mandated mane mange manged mani manic manly mann
+manor mans mara marathoner marathons marc mares marge marginal marginalia mari marie mark
+marne mars mart marx mary massaged mate mated mather maud maxes maxima maximally maximums
+maze mead mean meddle meddling medicare mediums meld menage menial mentally mere mesh metal
+mich middles might mightily mikes mile miler milers milf milfs milk milks mill mills milo
+mils mimes mine miner mines ming mingling mini minima minimally mink minn minors minos minot
+minster mints minty minuet minuted minutely minuter minutes minutest minutiae minx mire
+mires misdoing miserably missions mist mites mitt mixed mixes moan moaning mobster mobsters
+mode modeling moderated moderates moderator modestly modulate moister moistly mold mole
+moles molester moments momentum monastery monet monkey monsieur monsters mont monty monument
+mooney mooning mope mornings mosey mote mothered motherly mothers mounding mounting mourning
+moved mover moves muck muddle muddling muddying muenster mulch mulder mules munch murdered
+murderer murderers murderess murderously murders muscled mush mushiness musicale musicales
+musts musty muteness myles nail napa napping naps nate natty nave neal nearby nears neat
+neatly necks neediest needle needled needless nether nets newer nibbling nibs nicer niche
+niggled nightmares nina nines nobodies none noodle noodled nora norm norma normalcy normally
+norman noshing notching note nothings noticeably notices noticing notified noting novice
+nubs numbs nuns odder oder offs okays older olen omen once ones oort opec opel opens ordeals
+orders ordinals ordinarily otoh ounces oust outs oven overbore overborne overcome overdoes
+overdoing overdose overdosed overdoses overlaid overlong overpaid override overrode
+oversized overtaxed overthrew overtime overtimes overtone overtones overture overtures
+overturned overwhelmingly owed owen owner oxen pack pads paid pail pailful pailfuls pails
+pailsful paine painfuller painlessly paint painters paints pair pairing pairs paisleys pall
+palled palling palpable pals paneling pans paps parc parching parenting parka parks
+parlaying parr parsing part particular particularity particulars parting partings partying
+passably passions passover past pasts patching patenting pats pattered patting pausing pawn
+pawning pawns paws paying pays peach peary peas peasant peasants pease peered pens pepped
+peppered percents perching perfected perfecter perfectly perfects perishing perk pershing
+pertly pestered petersen petty pheasant pheasants phishing picnics pieced pied pier pierce
+pierces pigging pike pile pill pilled pilling pimping pinches pine pines ping pings pink
+pinking pinks pinning pinochet pipe pipped pisa pisces pissing pitch pitched pitching
+placing plaguing plaid plainness plaint plait plan planing planting plantings plating plays
+plaything pleading pleas pleasanter pleasantly pleasantry pleased pleases pleasing pleasure
+pleating plopped ploy plum plumbing plumbs plume plump plumping plums plunging plunking
+plush plying poaching pointing pointless poker polishing poll polled polling pomading
+pooching poohed pooled popper pore pork portly poser posh possible pottered pouncing pout
+powder powers prancing prawning pray praying preachy prefect prefects pressing prettify
+prettily prig primping princess probe probes processing prod prods prof professing profs
+projecting prom prompter proms pron prop propel properer property proposer propped props
+pros prosper prospers protecting protestant prow prowlers prows prut psyching publishing
+puddling puffer puffin puffins puffs puffy pugh puke puller pullet pulley pullover pulls
+pulp pulped pulsed pulses pulsing pumpkins punch punched punching punished puns punt punting
+pupped pupping puree purer purge purled purling purr purse pursuing pusher pushes pushovers
+pushy puts putt puttered puzzling pwns pyre quad quavering quays queasily queering quids
+quiet quieting quine quire quit quito quits quote racine racking raga rage raged raggeder
+raggedly raggedy rags rained rake rally ranching rand rang ranged ranger ranges rangy rank
+rant rare rasher rated rates rats rave raze reaching reacting read reads realm reals realty
+rearing rearm rearming rears rebating rebounds recurred redounds reed reedy reef reek regal
+regaling regally registers registrar registry reilly reined relapsed relapsing related
+relating relative relatives relativity relaxant relaxes relayed relaying released releasing
+reliving reloaded reloading remaking renal renaming repaired repaying replaced replacing
+replayed replaying require requires requited requites rerunning resentful resisted resister
+resisters resistor resounds resp respired restfully restively rests retaking ricing
+ridicules rigged rights rioted ripe rite roaching roads roam roan roaring robber robbery
+robe rode roistered role rome rood roofed rooked roomed roosted rooter roped ropes rose
+rottener rotundas rouge roughs roundest rounding roundish roundups routed rove rowe rubbed
+rubbers rubier rugged ruin ruining rune rung runs runt rust ryan sack sacked sacking sacs
+saddling sade sagged sags sail sailings saks sale sallying salvage salvaged salvages sample
+samplers samples sampling sand sanding sans sapling saplings saps sarong sars sass sating
+savaged savager savagery savages savagest saws scabbing scabby scagged scala scald scalding
+scaled scales scalp scaly scam scanning scare scarfing scaring scarring scars scathing
+scattered scattering scatting scent scenting scheming schooling scimitar scoffing scooping
+scooting score scouting scow scramming scrams scraping scrapped scratched scream screamed
+screeched screening screwing scroll scuff scuffed scuffing scuffled scuffling seafaring
+seagoing sealing seam seaming searching sears seat seating sebring seceding seconded
+secondly seconds secs securing secy sedating sedation seed seeding seedling seeings seek
+seeking seem seeming seen seep seeping seer sees seething segueing seize seizes semarang
+semen semis sensational sensations sensitise sensitised sensitises sensitively sensitives
+sensitize sensitized sensitizes sent sept sere serviced seth settings sevens sever severing
+severn sewing sexing shabbily shackling shading shadings shady shaggier shagging shaka shake
+shale shall sham shaming shamming shaping shard share shari shark sharking sharpe sharping
+sharps shat shatters shaving shavings shaw shea shear shearing sheathing shed sheen sheering
+sheers sheltered sheltering shes shies shifting shilling shim shims shines shingle shingled
+shingles shingling shinning shiny ship ships shirking shirt shits shitting shockingly
+shooing shoot shootings shore shorn shorted shorting shorts shots shouldered shout shouting
+shown shows showy shrugged shrugging shtick shucked shucking shudders shuffled shuffling
+shun shuns shunting shushing shut shuttered shuttering shutting shyer siam sicked sicking
+sicks sics sided sides sidle sids sift sight silk silt similarly simile similes simpler
+simplest simplex simply sing singe singeing singing singled singles singling singly sings
+sink sinker sins sipped sitars site siting sits sittings situ size sized sizing skeet
+sketched skid skiff skin skinning skins skirting skit skittered skittering skulking skunking
+skylight slab slabbing slacking slaked slaking slams slapped slashed slashing slat slathered
+slathering slav slaw slay slays sleek sleeking sleepily sleeping sleeps sleeting sleety
+slick slicking slid slide slighted slighter slights slim sling slinging slings slinkier
+slinking slit slob sloe slogs sloshing slotting slug slugging sluggishly slum slung sluttish
+smalls smart smarten smartened smartening smartens smarter smartest smashes smattering
+smatterings smearing smell smidgen smidgens smidgeon smidges smiled smiling smirking smit
+smocked smocking smog smoke smoker smokes smokey smolders smooch smoothed smoother smoothes
 smoothie smoothing smooths smoothy smoulder smoulders smudge smuggled smuggling snacking
 snag snagged snailed snailing snails snaked snaking snaky snapped snaps snarfing snaring
 snarling sneak sneaking sneer sneering sneezing snide sniff sniffing snip snit snitch
@@ -251,56 +260,58 @@ stays stead steadily steads steal stealing steaming steams steamy steeling steep
 steer steering stem stent step steven sticker stickers stickier stickler sticks sticky
 stiffed stiffeners stiffens stiffest stiffing stiffs stilling stillness stinger stingers
 stingier stingily stingy stinkers stinking stinks stint stinting stints stipples stirling
-stirring stirs stitched stitches stock stocking stockings stol stolidly stomached stomachs
-stomp stoop stooping stops store strafing straggle straggled straggler straggles straggling
-straggly straightforwardly strainer strainers strains strait straiten straitened straitening
-stranded stranding strangle strangled strangling strapped strapping strawing straying
-streaking stream streaming streams strengthen strengths strenuously stressed stresses
-stretcher stretchers stretchier stretchy strews striated striding striking string stringed
-stringer stringing strings striping striving stroking strolled stroller strolls stronger
-strongly strop struggles strung stubbing stuck studying stuffier stuffily stuffiness
-stuffings stuffs stuffy stumping stun stunk stuns stunt stupider stupidity stupids sturdily
-stuttered stuttering suck sucker suckered suckled suet sugaring suing suit sulked sung
-sunlight superber superbly supers supine supped supper surer surmised surveyed survival
-survive survives survivor sven swabbing swagged swanking swap swapped swarming swashed
-swashing swat swattered swattering sways swear swearing sweatier sweats sweeping sweets
-swelling swerving swiftness swigging swilling swines swinging swings swipe swirling swishing
-switch swooning swooping swop swore swung syringing tack tads tagging tails tainting takers
-taking tale tales talk tall tamed tamer tames tami tamil taming tammy tamp tams tang tangles
-tangling tangoing tangs tanks tape taped tapes taping tares task tasted tate taxied taxiing
-taxying teed teen teethe tend tended tendered tenderer tenderly tenders tens tenser tent
-tented tenth tern tester testes texted thad thatching thea thee thick thickets thin thine
-thinking thinks thinning thins thirsted thorn though thoughts threes threesome threw throes
-thronging throw throwing throws thug thunk ticket ticketed tickets tickling tided tiding
-tieing ties tightens tightest tights tikes tiled tiling timed timer times timex timing timmy
-tinder tinge tinged tingeing tingle tingled tinglings tinkered tinkles tinkling tins
-tinseling tippling tiredest tireless tires tiresomely tiro toad toasts toasty toed toes
-toggling togo togs toil tojo toke token tokes tolerably tolerance tolerate tommy tomorrows
-toms tones tong tongs tonguing toni tony tool toot tops torch torte tortuous tortured
-torturer torturers tortures toss tost totality totalled tote toto tots touchy toughen
-toughens toughest toughs town towns tows toys track trail trampling tray treadling trebling
-tree trendier trey triangles trice tricepses trick trickery tricks tried trivia trivially
-tron trons troubled troubles troubling trough troy truce trucks trudging trudy trunk tuck
-tugs tumbling tuns turing turn twanging tweak tweaks twerked twigged twigging twiggy twine
-twined twines twingeing twining twink twinkies twinkled twinned twinning twirling twister
-twisters twisting twitch twitched twitches twitted twitting twos tykes tyree unbearably
-unbeatable unbelievable unbreakable uncomfortably unpleasantly unreadable unsteadily uphills
-upped uppers urge vale vary vera verb vern vibe vice vila viler vine vise voile vole wabbits
-wack wader wafer wafted wager wail waist waists waite waited waiter walks walls walter wand
-wank wanted warbling warded warmer warms warned warp warped warred wars wart wary washer
-washes waste waster wastes waters watery waver wavy waxy ways weal weals wean weans weed
-weeks weep weer wees weft weighs weight weighted weighty weirs weld welt wended wens wept
-wesak west wets whacker whackers whackier whale whatever whet whey whiled whiles whine
-whippet whippets whipping whist whole whom whomsoever whoopee whoopees whooshed whore
-whosoever wickeder wicker wicket wield wights wilda wilde wilds wile wiled wiling wilt wily
-wimpling winced windex windowed winds windy wine wined wing winged winger wining wink wino
-wins wipe wiper wipes wire wired wiring wished wist wobbled wobbles wobblier woke womble
-wonderfully wont wood woody wooly worded wordiest wording wordings words wordy worker
-workings workouts works world wormiest worming worried worrier worriers worrying worsen
-worsting worsts worthies wove wows wrangler wreak wreaked wreathed wrecker wreckers wrenched
-wrenches wrest wrests wretcheder wretchedly wretches wriest wriggler wringers writer writes
-writhe writs wronger wrote yard yarns yearn years yeas yokes youth zapper zeno zeros zincing
-zincking zipped zombi zombies zombis zoned
+stirring stirs stitched stitches stock stocking stockings stoked stol stolidly stomached
+stomachs stomp stoop stooping stops store strafing straggle straggled straggler straggles
+straggling straggly straightforwardly strainer strainers strains strait straiten straitened
+straitening stranded stranding strangle strangled strangling strapped strapping strawing
+straying streaking stream streaming streams streets strengthen strengths strenuously
+stressed stresses stretcher stretchers stretchier stretchy strews striated striding striking
+string stringed stringer stringing strings striping striving stroking strolled stroller
+strolls stronger strongly strop struggles strung stubbing stuck studying stuffier stuffily
+stuffiness stuffings stuffs stuffy stumping stun stunk stuns stunt stupider stupidity
+stupids sturdily stuttered stuttering suck sucker suckered suckering suckled suckling
+sucklings suet sugaring suing suit sulked sulking sung sunlight superber superbly supers
+supine supped supper surer surmised surveyed survival survive survives survivor sven
+swabbing swagged swam swanking swap swapped swarming swashed swashing swat swattered
+swattering sways swear swearing sweatier sweats sweeping sweets swelling swerving swiftness
+swigging swilling swines swinging swings swipe swirling swishing switch swooning swooping
+swop swore swung syringing tack tads tagging tails tainting takers taking talc tales tally
+tamed tamer tames tami tamil taming tammy tamp tamped tams tang tangles tangling tangoing
+tangs tanks tape taped tapes taping tares task tasted tate taxied taxiing taxying teat teed
+teen teethe tend tended tendered tenderer tenderly tenders tens tenser tent tented tenth
+tern tess tester testes tests testy text texted thad thatching thea thee thick thickets thin
+thine thinking thinks thinning thins thirsted thorn though thoughts threes threesome threw
+throes thronging throw throwing throws thug thunk ticket ticketed tickets tickling tided
+tiding tieing ties tightens tightest tights tikes tiled tiling till timed timer times timex
+timing timmy tinder tinge tinged tingeing tingle tingled tinglings tinkered tinkles tinkling
+tins tinseling tipped tippling tiredest tireless tires tiresomely tiro toad toasts toasty
+toed toes toggling togo togs toil tojo toke token tokes tolerably tolerance tolerate toll
+tommy tomorrows toms tones tong tongs tonguing toni tony tool toot topped tops torch torte
+tortuous tortured torturer torturers tortures toss tost totality totalled tote toto tots
+touchy toughen toughens toughest toughs town towns tows toys track trail trampling trapped
+tray treadling trebling tree trendier trey triangles trice tricepses trick trickery tricks
+tried trivia trivially tron trons troubled troubles troubling trough troy truce trucks
+trudging trudy trunk tuck tugs tull tumbling tuns turing turn twanging tweak tweaks twerked
+twigged twigging twiggy twine twined twines twingeing twining twink twinkies twinkled
+twinned twinning twirling twister twisters twisting twitch twitched twitches twitted
+twitting twos tykes tyree unbearably unbeatable unbelievable unbreakable uncomfortably
+unpleasantly unreadable unsteadily uphills upped uppers urge vale vary vera verb vern vibe
+vice vila viler vine vise voile vole wabbits wack wader wafer wafted wager wail waist waists
+waite waited waiter walks walls walter wand wank wanted warbling warded warmer warms warned
+warp warped warred wars wart wary washer washes waste waster wastes waters watery waver wavy
+waxy ways weal weals wean weans weed weeks weep weer wees weft weighs weight weighted
+weighty weirs weld welt wended wens wept wesak west wets whacker whackers whackier whale
+whatever whet whey whiled whiles whine whippet whippets whipping whist whole whom whomsoever
+whoopee whoopees whooshed whore whosoever wickeder wicker wicket wield wights wilda wilde
+wilds wile wiled wiling wilt wily wimpling winced windex windowed winds windy wine wined
+wing winged winger wining wink wino wins wipe wiper wipes wire wired wiring wished wist
+wobbled wobbles wobblier woke womble wonderfully wont wood woody wooly worded wordiest
+wording wordings words wordy worker workings workouts works world wormiest worming worried
+worrier worriers worrying worsen worsting worsts worthies wove wows wrangler wreak wreaked
+wreathed wrecker wreckers wrenched wrenches wrest wrests wretcheder wretchedly wretches
+wriest wriggler wring wringers writer writes writhe writs wrong wronger wrote yard yarns
+yearn years yeas yokes youth zapper zeno zeros zincing zincking zipped zombi zombies zombis
+zoned
 """
 
 ENGLISH_NEAR: frozenset[str] = frozenset(_WORDS.split())

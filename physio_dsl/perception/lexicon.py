@@ -719,6 +719,35 @@ CUES: dict[str, tuple[float, str]] = {
         5.0,
         "effort",
     ),
+    # --- a further round of regional forms (tired / easy / hard / sore)
+    **_many(
+        "bone weary|blowing a gale|done up|wrung out|ready for my bed|cactus|i am cactus|"
+        "smoked|i am smoked|in a heap|in pieces|i am killed|killed|kilt|i am kilt|"
+        "blown out|all done|knackered out|tired out|worn to the bone|out of it|"
+        "i am flat|feeling flat",
+        7.0,
+        "fatigue",
+    ),
+    **_many("tapped out|tapped|hit a wall|gassed out", 8.0, "fatigue"),
+    **_many(
+        "petered out|sucking wind|dragging|dragging myself|running out of puff", 6.0, "fatigue"
+    ),
+    **_many(
+        "money for old rope|candy from a baby|a no brainer|no brainer|a bludge|bludge|cruisy|"
+        "cruising|cruised it|cruised|a gimme|gimme|a slam dunk|slam dunk|easy street|a lay up",
+        1.0,
+        "effort",
+    ),
+    **_many("she is apples|she will be apples|more or less ok|more or less fine", 3.0, "neutral"),
+    **_many(
+        "a mare|a ball breaker|ball breaker|a ballbuster|ballbuster|ball busting|a doozy|"
+        "a tall order|tall order|not for the faint hearted|a real test|a proper test",
+        6.0,
+        "effort",
+    ),
+    **_many("crook", 5.0, "pain"),
+    **_many("gammy|dodgy", 4.0, "pain"),
+    **_many("sweat|i am sweat|very sweat", 5.0, "effort"),
 }
 
 # Words that carry no exertion although they contain a cue: "hard to say" is a hedge.

@@ -176,6 +176,9 @@ def _modifiers(tokens: list[str], start: int, end: int) -> tuple[float, bool, bo
             "much",
         ]:
             pass  # "pretty much effortless": nearly, not more so
+        elif word == "well" and k == start - 1 and k > 0 and tokens[k - 1] not in CLAUSE_BREAKS:
+            steps += 0.5  # British "well hard", "well knackered"; not "Well, ..." or "Well it"
+            first = k
         elif word in INTENSIFIERS:
             # A repeated intensifier adds half as much again ("very very hard" = 8).
             steps += INTENSIFIERS[word] * (0.5 if steps else 1.0)
