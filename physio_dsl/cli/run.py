@@ -132,13 +132,14 @@ def check(plans: list[Path]) -> None:
     from ..agents.policies import policy_specs
     from ..compile import compile_model
     from ..loader import load_plan, load_policy_config
+    from ..schema import ActionSpec, StateSpec
 
     failed = 0
     for path in plans:
         try:
             bundle = load_plan(path)
             ev = bundle.plan.evaluate
-            specs = [(None, None)]
+            specs: list[tuple[StateSpec | None, ActionSpec | None]] = [(None, None)]
             for ref in bundle.policies:
                 if ref.path is not None:
                     config = load_policy_config(ref.path).config

@@ -66,9 +66,9 @@ def shield_set(
             reps, rule = _limit(base, safety.max_decrease, -1), "max_decrease"
         last = heard[s - 1]
         rest = threshold is not None and not ends_block and last is not None
-        if rest and last is not None and threshold is not None and last >= threshold:
-            if reps > base:
-                reps, rule = base, "stop_if_pe_at_least"
+        heard_high = last is not None and threshold is not None and last >= threshold
+        if rest and heard_high and reps > base:
+            reps, rule = base, "stop_if_pe_at_least"
     ease = safety.ease_off_after
     if ease is not None and s >= ease.sets:
         window = range(s - ease.sets, s)
