@@ -53,9 +53,13 @@ class TrainingProblem:
 def _cohort(
     res: Resolver, loc: str, refs: Sequence[str | Path], kind: str
 ) -> tuple[list[Any], list[Path]]:
+    """The documents ``refs`` name (files, folders, or ids in the default libraries) and
+    the files or folders they came from."""
     texts = [str(r) for r in refs]
-    loaded = res.files((loc,), texts, kind)
-    paths = [(res.owner.path.parent / t).resolve() for t in texts]
+    base = res.owner.path.parent
+    loaded = res.files((loc,), texts, kind, res.libraries((loc,), None))
+    by_id = {item.model.id: item.path.resolve() for item in loaded}
+    paths = [(base / t).resolve() if (base / t).exists() else by_id.get(t, base / t) for t in texts]
     return [item.model for item in loaded], paths
 
 

@@ -119,8 +119,11 @@ def load_policy_config(path: Path | str) -> PolicyBundle:
     res = Resolver(loaded.source)
     reward = res.reward(("reward",), config.reward)
     plan_path = res.plan_path(("train", "plan"), config.train.plan)
-    patients = res.patients(("train", "patients"), config.train.patients)
-    patterns = res.patterns(("train", "patterns"), config.train.patterns)
+    # Ids as well as files, looked up like a plan's (a patients/ folder here or above,
+    # then the shipped ones).
+    libraries = res.libraries(("train",), None)
+    patients = res.patients(("train", "patients"), config.train.patients, libraries)
+    patterns = res.patterns(("train", "patterns"), config.train.patterns, libraries)
     _raise_if(res.problems)
     return PolicyBundle(
         config=config,
