@@ -746,6 +746,17 @@ CUES: dict[str, tuple[float, str]] = {
         "effort",
     ),
     **_many("crook", 5.0, "pain"),
+    **_many(
+        "so done|am so done|i am so done|done now|i am done now",
+        7.0,
+        "fatigue",
+    ),
+    **_many(
+        "need a proper rest|need a good rest|need a long rest|need a real rest|"
+        "need a proper break|need a good sit down|need a proper sit down",
+        7.0,
+        "need",
+    ),
     **_many("gammy|dodgy", 4.0, "pain"),
     **_many("sweat|i am sweat|very sweat", 5.0, "effort"),
 }

@@ -247,7 +247,7 @@ def _clause_bounds(tokens: list[str], i: int) -> tuple[int, int]:
 
 
 def _in_clause(tokens: list[str], i: int, words: frozenset[str]) -> bool:
-    start, end = _clause_bounds(tokens, i)
+    start, end = _clause_of(tokens, i)  # "very weak, barely felt it": "felt" is elsewhere
     return any(t in words for t in tokens[start:end])
 
 

@@ -109,6 +109,11 @@ def test_typed_forms_are_normalised(text: str, tokens: list[str]) -> None:
         ("No more than a four.", 4, 4),
         ("Number five.", 5, 5),
         ("Light to moderate.", 2, 3),
+        ("Two at the very most.", 2, 2),
+        ("Four and no more.", 4, 4),
+        ("Very weak, hardly felt it.", 0.5, 1),  # the CR10 word, not the patient
+        ("I'm so done.", 6, 8),
+        ("I need a proper rest.", 6, 8),
         # "nowhere near" and "barely" deny
         ("Nowhere near my limit.", 1, 3),
         ("It barely hurt.", 1, 3),
