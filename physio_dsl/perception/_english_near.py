@@ -9,24 +9,24 @@ from __future__ import annotations
 __all__ = ["ENGLISH_NEAR"]
 
 _WORDS = """
-abed abel abler ably abms absolutes absolutest aces acid acme acmes acne acre acres acted
-agnes agonisingly agonizingly aims airiness airs airtight airy albs ales alice alight alike
-aline alms amble ames amir amperage angle angles anklet anklets anther anythings aped apes
-apple applies apse arced arch arches arching archness arcs argo aright arise arks army arose
-arses artfully arts ashe ashes ashing ashy asks asps assn asst atrociously averaged averages
-awed awes awesomely awfuller awkwarder awkwardly axed axes axle ayes baal babe backbite
-backfire backsides backslid backslide backslider backslides bade bail bait baits balanced
-balances bald bale bali balk balloted balls balm baluster bandaged bane bankers bantered
-barbered bard bargainer baring barley barn barns bartered basely bashed basics basie basil
-basin basis bast bastards basting batch bather bats battened batter batteries battled
-battles baud baum bawl beaching beak beaker beard bears beasts beats bede beds beer beet
-begat beggared behinds bell bellowed bellowing belt belted bent berating bering berliner
-bern bert berthing best besting beta beth bets bette betted bettered betters bettor bias
-bibs bicep bicepses bids bigger biggies bill billowed billowing bins birch bitchy bite bites
-bitter bitterer blast blasting blat bleacher bleaching bleak bleaker bleat bleating bled
-bleeping blending blessing blindfold blindfolds blinding bling blinkers bloating blobbing
-blocking blogging blond blooding bloods bloom blooming blots blotting blousing blow blows
-blts bludgeon blunting blurring blushed blushing bluster blusters blustery boar boast
+abed abel abler ably abms abode absolutes absolutest aces acid acme acmes acne acre acres
+acted agnes agonisingly agonizingly aims airiness airs airtight airy albs ales alice alight
+alike aline alms amble ames amir amperage angle angles anklet anklets anther anythings aped
+apes apple applies apse arced arch arches arching archness arcs argo aright arise arks army
+arose arses artfully arts ashe ashes ashing ashy asks asps assn asst atrociously averaged
+averages awed awes awesomely awfuller awkwarder awkwardly axed axes axle ayes baal babe
+backbite backfire backsides backslid backslide backslider backslides bade bail bait baits
+balanced balances bald bale bali balk balloted balls balm baluster bandaged bane bankers
+bantered barbered bard bargainer baring barley barn barns bartered basely bashed basics
+basie basil basin basis bast bastards basting batch bather bats battened batter batteries
+battled battles baud baum bawl beaching beak beaker beard bears beasts beats bede beds beer
+beet begat beggared behinds bell bellow bellowed bellowing belt belted bent berating bering
+berliner bern bert berthing best besting beta beth bets bette betted bettered betters bettor
+bias bibs bicep bicepses bids bigger biggies bill billowed billowing bins birch bitchy bite
+bites bitter bitterer blast blasting blat bleacher bleaching bleak bleaker bleat bleating
+bled bleeping blending blessing blindfold blindfolds blinding bling blinkers bloating
+blobbing blocking blogging blond blooding bloods bloom blooming blots blotting blousing
+blows blts bludgeon blunting blurring blushed blushing bluster blusters blustery boar boast
 boasting boat boats bogy bole boll bolts bond boned boner boners bones boney bong bonn bono
 boob boobs books boom booms boon boone boons boor boors boos boost boosting boosts boot
 booth booths booty bore boring born borne bose botch bothered bothers bottle bottomed
@@ -184,8 +184,8 @@ pierces pigging pike pile pill pilled pilling pimping pinches pine pines ping pi
 pinking pinks pinning pinochet pipe pipped pisa pisces pissing pitch pitched pitching
 placing plaguing plaid plainness plaint plait plan planing planting plantings plating plays
 plaything pleading pleas pleasanter pleasantly pleasantry pleased pleases pleasing pleasure
-pleating plopped ploy plum plumbing plumbs plume plump plumping plums plunging plunking
-plush plying poaching pointing pointless poker polishing poll polled polling pomading
+pleating plopped ploy plug plugs plum plumbing plumbs plume plump plumping plums plunging
+plunking plying poaching pointing pointless poker polishing poll polled polling pomading
 pooching poohed pooled popper pore pork portly poser posh possible pottered pouncing pout
 powder powers prancing prawning pray praying preachy prefect prefects pressing prettify
 prettily prig primping princess probe probes processing prod prods prof professing profs
@@ -294,7 +294,7 @@ tried trivia trivially tron trons troubled troubles troubling trough troy truce 
 trudging trudy trunk tuck tugs tull tumbling tuns turing turn twanging tweak tweaks twerked
 twigged twigging twiggy twine twined twines twingeing twining twink twinkies twinkled
 twinned twinning twirling twister twisters twisting twitch twitched twitches twitted
-twitting twos tykes tyree unbearably unbeatable unbelievable unbreakable uncomfortably
+twitting twos tykes tyree udder unbearably unbeatable unbelievable unbreakable uncomfortably
 unpleasantly unreadable unsteadily uphills upped uppers urge vale vary vera verb vern vibe
 vice vila viler vine vise voile vole wabbits wack wader wafer wafted wager wail waist waists
 waite waited waiter walks walls walter wand wank wanted warbling warded warmer warms warned

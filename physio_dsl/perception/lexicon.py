@@ -747,6 +747,14 @@ CUES: dict[str, tuple[float, str]] = {
     ),
     **_many("crook", 5.0, "pain"),
     **_many(
+        "more than moderate|above moderate|bit more than moderate|a bit more than moderate|"
+        "over moderate|a little more than moderate|just over moderate|harder than moderate|"
+        "moderate to hard|moderate plus",
+        4.0,
+        "effort",
+    ),
+    **_many("less than moderate|below moderate|under moderate|easier than moderate", 2.0, "effort"),
+    **_many(
         "so done|am so done|i am so done|done now|i am done now",
         7.0,
         "fatigue",
@@ -775,6 +783,9 @@ HEDGES = frozenset(
         "not sure",
         "good question",
         "fair play",
+        "not much more",
+        "nothing more than that",
+        "no more than that",
         "tired of",
         "sick of",
         "sick and tired of",
