@@ -8,9 +8,9 @@ import pytest
 from physio_dsl.compile import compile_model
 from physio_dsl.sim.session import SessionCore
 from physio_dsl.sim.simulate import cell_indices, simulate
-from physio_dsl.twins import reference
 
 from .randomized import random_case, random_perception
+from .twin_runs import kernel_and_twin
 
 POLICIES = ["fixed", "random", "heuristic", "oracle", "table"]
 
@@ -30,37 +30,18 @@ def _compile(case):
 def test_kernel_records_equal_the_twin(jit, case_seed):
     case = random_case(case_seed)
     model = _compile(case)
-    q_table = np.random.default_rng(case_seed).normal(
-        size=(model.state.n_states, model.actions.shape[0])
-    )
-    pi, ki = cell_indices(model, 2)
-    for policy in POLICIES:
-        table = q_table if policy == "table" else None
-        result = simulate(model, policy, pi, ki, seed=case_seed, q_table=table)
-        for e in range(len(pi)):
-            twin = reference.run_session(
-                case["plan"],
-                case["patients"][pi[e]],
-                case["patterns"][ki[e]],
-                case["reward"],
-                policy,
-                case_seed,
-                e,
-                state=case["state"],
-                actions=case["actions"],
-                q_table=table,
-            )
-            for s, rec in enumerate(twin):
-                where = (policy, e, s)
-                assert result.baseline[e, s] == rec["baseline_reps"], where
-                assert result.action[e, s] == rec["action_index"], where
-                assert result.instructed[e, s] == rec["instructed_reps"], where
-                assert result.achieved[e, s] == rec["achieved_reps"], where
-                assert result.state[e, s] == rec["state"], where
-                assert bool(result.asked[e, s]) == rec["pe_asked"], where
-                assert result.pe[e, s] == pytest.approx(rec["pe_score"], abs=1e-9), where
-                assert result.reward[e, s] == pytest.approx(rec["reward"], abs=1e-9), where
-                np.testing.assert_allclose(result.terms[e, s], rec["terms"], atol=1e-9)
+    for policy, e, result, twin in kernel_and_twin(case, model, case_seed, 2):
+        for s, rec in enumerate(twin):
+            where = (policy, e, s)
+            assert result.baseline[e, s] == rec["baseline_reps"], where
+            assert result.action[e, s] == rec["action_index"], where
+            assert result.instructed[e, s] == rec["instructed_reps"], where
+            assert result.achieved[e, s] == rec["achieved_reps"], where
+            assert result.state[e, s] == rec["state"], where
+            assert bool(result.asked[e, s]) == rec["pe_asked"], where
+            assert result.pe[e, s] == pytest.approx(rec["pe_score"], abs=1e-9), where
+            assert result.reward[e, s] == pytest.approx(rec["reward"], abs=1e-9), where
+            np.testing.assert_allclose(result.terms[e, s], rec["terms"], atol=1e-9)
 
 
 @pytest.mark.parametrize("case_seed", range(6))
@@ -140,40 +121,20 @@ def test_kernel_records_equal_the_twin_with_perception_error(jit, case_seed):
         actions=case["actions"],
         perception=spec,
     )
-    q_table = np.random.default_rng(case_seed).normal(
-        size=(model.state.n_states, model.actions.shape[0])
-    )
-    pi, ki = cell_indices(model, 3)
-    for policy in POLICIES:
-        table = q_table if policy == "table" else None
-        result = simulate(model, policy, pi, ki, seed=case_seed, q_table=table)
-        for e in range(len(pi)):
-            twin = reference.run_session(
-                case["plan"],
-                case["patients"][pi[e]],
-                case["patterns"][ki[e]],
-                case["reward"],
-                policy,
-                case_seed,
-                e,
-                state=case["state"],
-                actions=case["actions"],
-                q_table=table,
-                perception=spec,
-            )
-            for s, rec in enumerate(twin):
-                where = (policy, e, s, spec)
-                assert result.baseline[e, s] == rec["baseline_reps"], where
-                assert result.action[e, s] == rec["action_index"], where
-                assert result.achieved[e, s] == rec["achieved_reps"], where
-                assert result.observed[e, s] == rec["observed_reps"], where
-                assert result.state[e, s] == rec["state"], where
-                heard = result.reported[e, s]
-                if rec["reported_pe"] is None:
-                    assert np.isnan(heard), where
-                else:
-                    assert heard == pytest.approx(rec["reported_pe"], abs=1e-9), where
-                assert result.reward[e, s] == pytest.approx(rec["reward"], abs=1e-9), where
+    for policy, e, result, twin in kernel_and_twin(case, model, case_seed, 3, spec):
+        for s, rec in enumerate(twin):
+            where = (policy, e, s, spec)
+            assert result.baseline[e, s] == rec["baseline_reps"], where
+            assert result.action[e, s] == rec["action_index"], where
+            assert result.achieved[e, s] == rec["achieved_reps"], where
+            assert result.observed[e, s] == rec["observed_reps"], where
+            assert result.state[e, s] == rec["state"], where
+            heard = result.reported[e, s]
+            if rec["reported_pe"] is None:
+                assert np.isnan(heard), where
+            else:
+                assert heard == pytest.approx(rec["reported_pe"], abs=1e-9), where
+            assert result.reward[e, s] == pytest.approx(rec["reward"], abs=1e-9), where
 
 
 @pytest.mark.parametrize("case_seed", range(6))

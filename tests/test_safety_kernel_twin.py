@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import numpy as np
 import pytest
 
 from physio_dsl.compile import compile_model
@@ -10,9 +9,9 @@ from physio_dsl.schema import paper_reward
 from physio_dsl.schema.safety import SHIELD_RULES
 from physio_dsl.sim.session import SessionCore
 from physio_dsl.sim.simulate import cell_indices, simulate
-from physio_dsl.twins import reference
 
 from .randomized import random_case, random_perception
+from .twin_runs import kernel_and_twin
 
 POLICIES = ["fixed", "random", "heuristic", "oracle", "table"]
 RULES = [None, *SHIELD_RULES]
@@ -42,36 +41,16 @@ def test_shielded_records_equal_the_twin(jit, case_seed):
     case = _case(case_seed)
     perception = random_perception(case_seed) if case_seed % 2 else None
     model = _compile(case, perception)
-    q_table = np.random.default_rng(case_seed).normal(
-        size=(model.state.n_states, model.actions.shape[0])
-    )
-    pi, ki = cell_indices(model, 2)
-    for policy in POLICIES:
-        table = q_table if policy == "table" else None
-        result = simulate(model, policy, pi, ki, seed=case_seed, q_table=table)
-        for e in range(len(pi)):
-            twin = reference.run_session(
-                case["plan"],
-                case["patients"][pi[e]],
-                case["patterns"][ki[e]],
-                case["reward"],
-                policy,
-                case_seed,
-                e,
-                state=case["state"],
-                actions=case["actions"],
-                q_table=table,
-                perception=perception,
-            )
-            for s, rec in enumerate(twin):
-                where = (policy, e, s, case["plan"].safety)
-                assert result.requested[e, s] == rec["requested_reps"], where
-                assert result.instructed[e, s] == rec["instructed_reps"], where
-                assert RULES[result.shield[e, s]] == rec["shield"], where
-                assert result.achieved[e, s] == rec["achieved_reps"], where
-                assert result.observed[e, s] == rec["observed_reps"], where
-                assert result.state[e, s] == rec["state"], where
-                assert result.reward[e, s] == pytest.approx(rec["reward"], abs=1e-9), where
+    for policy, e, result, twin in kernel_and_twin(case, model, case_seed, 2, perception):
+        for s, rec in enumerate(twin):
+            where = (policy, e, s, case["plan"].safety)
+            assert result.requested[e, s] == rec["requested_reps"], where
+            assert result.instructed[e, s] == rec["instructed_reps"], where
+            assert RULES[result.shield[e, s]] == rec["shield"], where
+            assert result.achieved[e, s] == rec["achieved_reps"], where
+            assert result.observed[e, s] == rec["observed_reps"], where
+            assert result.state[e, s] == rec["state"], where
+            assert result.reward[e, s] == pytest.approx(rec["reward"], abs=1e-9), where
 
 
 @pytest.mark.parametrize("case_seed", range(6))

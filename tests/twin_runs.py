@@ -1,0 +1,42 @@
+"""The batch kernel and the pure-Python twin on the same random case, policy by policy."""
+
+from __future__ import annotations
+
+from collections.abc import Iterator
+from typing import Any
+
+import numpy as np
+
+from physio_dsl.sim.simulate import cell_indices, simulate
+from physio_dsl.twins import reference
+
+POLICIES = ["fixed", "random", "heuristic", "oracle", "table"]
+
+
+def kernel_and_twin(
+    case: dict[str, Any], model: Any, seed: int, per_cell: int, perception: Any = None
+) -> Iterator[tuple[str, int, Any, list[dict[str, Any]]]]:
+    """(policy, episode, the kernel's result, the twin's records of that episode) for every
+    kernel policy (the table policy on a random Q-table seeded by ``seed``)."""
+    q_table = np.random.default_rng(seed).normal(
+        size=(model.state.n_states, model.actions.shape[0])
+    )
+    pi, ki = cell_indices(model, per_cell)
+    for policy in POLICIES:
+        table = q_table if policy == "table" else None
+        result = simulate(model, policy, pi, ki, seed=seed, q_table=table)
+        for e in range(len(pi)):
+            twin = reference.run_session(
+                case["plan"],
+                case["patients"][pi[e]],
+                case["patterns"][ki[e]],
+                case["reward"],
+                policy,
+                seed,
+                e,
+                state=case["state"],
+                actions=case["actions"],
+                q_table=table,
+                perception=perception,
+            )
+            yield policy, e, result, twin
