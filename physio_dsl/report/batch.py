@@ -8,6 +8,7 @@ from __future__ import annotations
 import multiprocessing as mp
 import os
 import queue
+import sys
 import traceback
 from collections.abc import Callable
 from concurrent.futures import Future, ProcessPoolExecutor
@@ -53,9 +54,21 @@ class BatchResult:
 
 
 def _worker_init(threads: int) -> None:
-    # Each worker gets its share of the cores; set before numba or torch load.
+    """Give each worker its share of the cores, before numba or torch start threads.
+
+    numba re-reads NUMBA_NUM_THREADS at every compilation and refuses a value other than
+    the one its threads started with; a spawned worker may have imported numba already
+    (while importing the parent's main module), so its configuration is read again here.
+    """
     os.environ["NUMBA_NUM_THREADS"] = str(threads)
     os.environ["OMP_NUM_THREADS"] = str(threads)
+    numba = sys.modules.get("numba")
+    if numba is not None:
+        try:
+            numba.config.reload_config()
+        except RuntimeError:  # its threads are running: keep their count, use fewer
+            os.environ["NUMBA_NUM_THREADS"] = str(numba.config.NUMBA_NUM_THREADS)
+            numba.set_num_threads(min(threads, numba.config.NUMBA_NUM_THREADS))
 
 
 def _evaluate_in_worker(
