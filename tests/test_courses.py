@@ -140,3 +140,25 @@ def test_physio_course_writes_the_report(tmp_path, capsys):
     assert len(rows) == 1 + 20 * 18
     assert (folder / "trajectory.png").stat().st_size > 10_000
     assert "**Progression.**" in (folder / "report.md").read_text()
+
+
+def test_bad_course_input_is_one_message_and_exit_1(tmp_path, capsys):
+    assert main(["course", str(tmp_path / "missing.yaml")]) == 1
+    err = capsys.readouterr().err
+    assert "missing.yaml:1:1: -: file not found" in err and "Traceback" not in err
+    # A stage with another number of sets than the first is refused at its position.
+    for name in ("patients", "policies"):
+        (tmp_path / name).symlink_to(ROOT / name, target_is_directory=True)
+    (tmp_path / "plans").mkdir()
+    short = tmp_path / "plans" / "short.yaml"
+    plan = (ROOT / "plans" / "early_mobility.yaml").read_text()
+    short.write_text(plan.replace("sets_per_block: 3", "sets_per_block: 2"))
+    course = tmp_path / "course.yaml"
+    text = COURSE.read_text().replace(
+        "stages: [../early_mobility.yaml, ../strengthening.yaml]",
+        f"stages: [{ROOT / 'plans' / 'early_mobility.yaml'}, {short}]",
+    )
+    course.write_text(text.replace("../../patients/patterns", str(ROOT / "patients" / "patterns")))
+    assert main(["course", str(course)]) == 1
+    err = capsys.readouterr().err
+    assert "stages.1: stage 2 has 12 sets but stage 1 has 18" in err and "Traceback" not in err

@@ -130,15 +130,14 @@ def check(plans: list[Path]) -> None:
     """Validate and compile every plan and the policy configs it evaluates; simulate
     nothing. One line per plan; every problem as ``validate`` prints it; exit 1 on any."""
     from ..agents.policies import policy_specs
-    from ..compile import compile_model
     from ..loader import load_plan, load_policy_config
+    from ..report.evaluation import plan_model
     from ..schema import ActionSpec, StateSpec
 
     failed = 0
     for path in plans:
         try:
             bundle = load_plan(path)
-            ev = bundle.plan.evaluate
             specs: list[tuple[StateSpec | None, ActionSpec | None]] = [(None, None)]
             for ref in bundle.policies:
                 if ref.path is not None:
@@ -147,16 +146,7 @@ def check(plans: list[Path]) -> None:
                 else:
                     specs.append(policy_specs(ref.name))
             for state, actions in specs:
-                compile_model(
-                    bundle.plan,
-                    bundle.patients,
-                    bundle.patterns,
-                    bundle.reward,
-                    state,
-                    actions,
-                    noise_sd=ev.noise_sd,
-                    perception=ev.perception,
-                )
+                plan_model(bundle, state, actions)  # what evaluation compiles
         except InvalidDocument as exc:
             failed += 1
             for problem in exc.problems:
