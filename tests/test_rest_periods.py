@@ -7,28 +7,17 @@ import json
 from pathlib import Path
 from typing import Any
 
-import yaml
-
 from physio_dsl.loader import load_plan
 from physio_dsl.runtime.session import open_live_session
 
-from .test_runtime_script import PLAN, ROOT
+from .test_runtime_script import plan_variant
 
 
 def _plan(folder: Path, rest: dict[str, int] | None, rep_seconds: float = 3.0) -> Path:
-    data = yaml.safe_load(PLAN.read_text())
+    fields: dict[str, Any] = {"rep_seconds": rep_seconds}
     if rest is not None:
-        data["rest"] = rest
-    data["rep_seconds"] = rep_seconds
-    data["evaluate"]["policies"] = ["fixed"]
-    for name in ("patients", "schemas"):
-        link = folder / name
-        if not link.exists():
-            link.symlink_to(ROOT / name, target_is_directory=True)
-    (folder / "plans").mkdir(exist_ok=True)
-    plan = folder / "plans" / "rests.yaml"
-    plan.write_text(yaml.safe_dump(data, sort_keys=False))
-    return plan
+        fields["rest"] = rest
+    return plan_variant(folder, "rests", **fields)
 
 
 def test_expected_duration_is_reps_at_pace_plus_the_rests(tmp_path: Path) -> None:

@@ -7,27 +7,14 @@ import json
 from pathlib import Path
 from typing import Any
 
-import yaml
-
 from physio_dsl.runtime.session import LiveSession, open_live_session
 
-from .test_runtime_script import PLAN, ROOT
+from .test_runtime_script import plan_variant
 
 
 def _plan(folder: Path, safety: dict[str, Any], feedback: str = "after_set") -> Path:
     """The shipped plan with ``safety`` (beside links to the shipped patients)."""
-    data = yaml.safe_load(PLAN.read_text())
-    data["safety"] = safety
-    data["feedback"] = feedback
-    data["evaluate"]["policies"] = ["fixed", "heuristic"]
-    for name in ("patients", "schemas"):
-        link = folder / name
-        if not link.exists():
-            link.symlink_to(ROOT / name, target_is_directory=True)
-    (folder / "plans").mkdir(exist_ok=True)
-    plan = folder / "plans" / "safe.yaml"
-    plan.write_text(yaml.safe_dump(data, sort_keys=False))
-    return plan
+    return plan_variant(folder, "safe", safety=safety, feedback=feedback)
 
 
 def _open(plan: Path, log: Path) -> LiveSession:

@@ -27,6 +27,24 @@ OVERRIDE_SET = 5
 TIMEOUT = 60.0
 
 
+def plan_variant(folder: Path, name: str, **fields: Any) -> Path:
+    """The shipped paper plan with ``fields`` replaced, written as ``folder/plans/name.yaml``
+    beside links to the shipped patients and schemas (so its references resolve)."""
+    import yaml
+
+    data = yaml.safe_load(PLAN.read_text())
+    data.update(fields)
+    data["evaluate"]["policies"] = ["fixed", "heuristic"]
+    for link_name in ("patients", "schemas"):
+        link = folder / link_name
+        if not link.exists():
+            link.symlink_to(ROOT / link_name, target_is_directory=True)
+    (folder / "plans").mkdir(exist_ok=True)
+    plan = folder / "plans" / f"{name}.yaml"
+    plan.write_text(yaml.safe_dump(data, sort_keys=False))
+    return plan
+
+
 def reply(message: dict[str, Any]) -> list[dict[str, Any]]:
     """What the scripted robot sends back to one server message."""
     kind = message["type"]
