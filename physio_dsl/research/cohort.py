@@ -72,44 +72,9 @@ def _simulate(
     offset: int,
 ) -> Any:
     """The sessions ``offset .. offset + len(pi)`` of a batch, with full records."""
-    from ..sim.records import SimulationResult, record_arrays
-    from ..sim.session import SessionCore
-    from ..sim.simulate import simulate
+    from ..sim.simulate import simulate_policy
 
-    if policy.kernel_name is not None:
-        result = simulate(
-            model, policy.kernel_name, pi, ki, seed, noise_sd, policy.q_table, episode_offset=offset
-        )
-        result.policy = policy.name
-        return result
-    n = int(pi.shape[0])
-    arrays = record_arrays(model, n)
-    cores = [
-        SessionCore(model, int(pi[e]), int(ki[e]), seed, offset + e, noise_sd) for e in range(n)
-    ]
-    reset = getattr(policy, "reset", None)
-    if reset is not None:
-        for core in cores:
-            reset(core)
-    batch = getattr(policy, "act_batch", None)
-    returns = np.zeros(n, dtype=np.float64)
-    for _ in range(model.session.n_sets):
-        chosen = batch(cores) if batch is not None else [policy.act(c) for c in cores]
-        for e, core in enumerate(cores):
-            returns[e] += core.step(int(chosen[e])).reward
-    for e, core in enumerate(cores):
-        for name, rows in zip(core.log._fields, core.log, strict=True):
-            arrays[name][e] = rows
-    return SimulationResult(
-        model=model,
-        policy=policy.name,
-        seed=seed,
-        noise_sd=noise_sd,
-        patient_idx=pi,
-        pattern_idx=ki,
-        returns=returns,
-        **arrays,
-    )
+    return simulate_policy(model, policy, pi, ki, seed, noise_sd, episode_offset=offset)
 
 
 _SKIP = ("model", "policy", "seed", "noise_sd", "patient_idx", "pattern_idx")
