@@ -35,6 +35,12 @@ from .lexicon import (
 )
 from .numbers import Rating, find_ratings
 from .reading import ExertionReading
+from .relations import (
+    denial_taken_back,
+    dismissed_mild_pain,
+    reference_comparison,
+    symptoms_add_up,
+)
 from .text import CLAUSE_BREAKS, CONTRAST_WORDS, SENTENCE_ENDS, tokenize
 
 __all__ = ["Cue", "OfflineInterpreter", "find_cues", "round_score"]
@@ -391,15 +397,22 @@ class OfflineInterpreter:
         """Score one answer; ``score`` is ``None`` when it says nothing about exertion."""
         tokens = tokenize(text)
         ratings = find_ratings(tokens)
+        cues = find_cues(tokens)
+        compared = reference_comparison(tokens, cues, ratings)
+        if compared is not None:
+            return ExertionReading(round_score(compared[0]), [compared[1]])
         if ratings:
             return _from_ratings(ratings, tokens)
-        cues = find_cues(tokens)
         kept = [c for c in cues if not _about_something_else(tokens, c)]
         if len(kept) < len(cues) and all(2.5 <= c.score <= 3.5 for c in kept):
             # The strong words were about the match, the traffic, the grandson; what is
             # left is small talk ("hard to find good tomatoes").
             return ExertionReading(None, [])
         cues = kept
+        for relation in (denial_taken_back, symptoms_add_up, dismissed_mild_pain):
+            found = relation(tokens, cues)
+            if found is not None and not (cues and _off_topic(tokens, cues)):
+                return ExertionReading(round_score(found[0]), [found[1]])
         if not cues:
             part = _body_complaint(tokens)
             if part:
