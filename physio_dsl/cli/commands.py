@@ -20,7 +20,10 @@ POLICY_HELP = (
     "a trained policy in the policy store (the newest)."
 )
 CATALOGUE_HELP = "Exercise catalogue YAML (default: the built-in one)."
-INTERPRETER_HELP = "offline (rules, no network) or llm."
+INTERPRETER_HELP = (
+    "offline (the rules, with the wordllama embedding when installed; no network), "
+    "rules, embed or llm."
+)
 BACKEND_HELP = (
     "local (this machine) or ray: Ray tasks on the cluster --address or $RAY_ADDRESS names, "
     "else on a local Ray instance started for the run (needs the research extra)."
