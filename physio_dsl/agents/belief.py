@@ -13,15 +13,12 @@ highest expected (true) reward under the posterior predictive of this set's base
 
 from __future__ import annotations
 
-import itertools
-import math
-
 import numpy as np
 
 from ..compile import CompiledModel
-from ..compile.arrays import DROP
+from ..compile.hypotheses import enumerate_hypotheses
+from ..kernels.belief_math import baseline_cap, hypothesis_means
 from ..kernels.buffers import BeliefHypotheses
-from ..kernels.model import multiplier
 from ..sim.kernel_inputs import kernel_model
 from ..sim.session import SessionCore
 
@@ -29,7 +26,6 @@ __all__ = ["BeliefPolicy", "Hypotheses", "build_hypotheses", "KNOT_GRID"]
 
 # Points per range-valued knot (midpoints of equal-width bins of the range).
 KNOT_GRID = 7
-_MAX_HYPOTHESES = 200_000
 
 
 class Hypotheses:
@@ -44,53 +40,14 @@ class Hypotheses:
         return int(self.pattern.shape[0])
 
 
-def _grid(low: float, high: float, n: int) -> list[float]:
-    if high <= low:
-        return [low]
-    return [low + (high - low) * (i + 0.5) / n for i in range(n)]
-
-
 def build_hypotheses(model: CompiledModel, knot_grid: int = KNOT_GRID) -> Hypotheses:
-    """Discretise every cohort pattern; the prior is uniform over patterns (as sampled),
-    then uniform over each pattern's drop sets and knot grid points."""
-    c = model.cohort
-    goal = np.asarray(model.session.goal, dtype=np.float64)
-    n_sets = int(model.session.n_sets)
-    patterns: list[int] = []
-    rows: list[np.ndarray] = []
-    priors: list[float] = []
-    n_patterns = int(c.pattern_kind.shape[0])
-    for k in range(n_patterns):
-        n = int(c.n_knots[k])
-        grids = [
-            _grid(float(c.knot_low[k, j]), float(c.knot_high[k, j]), knot_grid) for j in range(n)
-        ]
-        drops = (
-            list(range(int(c.drop_low[k]), int(c.drop_high[k]) + 1))
-            if int(c.pattern_kind[k]) == DROP
-            else [0]
-        )
-        combos = list(itertools.product(drops, *grids))
-        for drop_at, *vals in combos:
-            values = np.array(vals, dtype=np.float64)
-            if int(c.pattern_kind[k]) == DROP:
-                m = np.array([values[0] if s + 1 < drop_at else values[1] for s in range(n_sets)])
-            else:
-                m = np.array(
-                    [multiplier(n, c.knot_set, k, values, float(s + 1)) for s in range(n_sets)]
-                )
-            patterns.append(k)
-            rows.append(goal * m)
-            priors.append(1.0 / (n_patterns * len(combos)))
-        if len(rows) > _MAX_HYPOTHESES:
-            raise ValueError(
-                f"the cohort's patterns give more than {_MAX_HYPOTHESES} belief hypotheses"
-            )
-    return Hypotheses(
-        pattern=np.array(patterns, dtype=np.int64),
-        mu=np.ascontiguousarray(np.vstack(rows), dtype=np.float64),
-        log_prior=np.log(np.array(priors, dtype=np.float64)),
-    )
+    """Discretise every cohort pattern (:func:`physio_dsl.compile.hypotheses.
+    enumerate_hypotheses`); the means come from the kernels' own multiplier."""
+    hyp = enumerate_hypotheses(model.cohort, knot_grid)
+    goal = np.ascontiguousarray(model.session.goal, dtype=np.float64)
+    mu = np.empty((len(hyp.pattern), goal.shape[0]), dtype=np.float64)
+    hypothesis_means(model.cohort, goal, hyp, mu)
+    return Hypotheses(pattern=hyp.pattern, mu=mu, log_prior=hyp.log_prior)
 
 
 class BeliefPolicy:
@@ -113,9 +70,7 @@ class BeliefPolicy:
         self.model = model
         self.hypotheses = build_hypotheses(model, self.knot_grid)
         top_action = float(np.max(model.actions))
-        # Baselines are tracked up to the largest instruction plus the PE saturation, so
-        # a censored set ("at least the instruction") is always representable.
-        self._jmax_base = float(np.max(model.session.goal)) * (1.0 + max(top_action, 0.0))
+        self._top_instructed = float(np.max(model.session.goal)) * (1.0 + max(top_action, 0.0))
 
     def _evaluate(self, core: SessionCore) -> tuple[np.ndarray, np.ndarray]:
         m = core.model
@@ -126,7 +81,7 @@ class BeliefPolicy:
         sd = float(core.noise_sd)
         hyp = self.hypotheses
         sat = float(c.pe_saturation[p])
-        jmax = int(math.ceil(max(float(hyp.mu.max()) + 8.0 * sd, self._jmax_base) + sat)) + 2
+        jmax = baseline_cap(float(hyp.mu.max()), sd, self._top_instructed, sat)
         posterior = np.empty(len(hyp), dtype=np.float64)
         values = np.empty(m.actions.shape[0], dtype=np.float64)
         m.kernels().belief_values(

@@ -16,6 +16,8 @@ __all__ = [
     "CohortArrays",
     "RewardArrays",
     "StateArrays",
+    "HypothesisArrays",
+    "NO_HYPOTHESES",
     "PerceptionArrays",
     "PERFECT_PERCEPTION",
     "SafetyArrays",
@@ -74,12 +76,33 @@ class RewardArrays(NamedTuple):
     n_terms: int
 
 
+class HypothesisArrays(NamedTuple):
+    """Belief hypotheses (H): pattern, knot values, drop set (1-based; 0 for curves), prior.
+
+    Built by :func:`physio_dsl.compile.hypotheses.enumerate_hypotheses`.
+    """
+
+    pattern: np.ndarray  # int64[H]
+    values: np.ndarray  # float64[H, M] knot multipliers (DROP: before, after)
+    drop_at: np.ndarray  # int64[H]
+    log_prior: np.ndarray  # float64[H]
+
+
+NO_HYPOTHESES = HypothesisArrays(
+    pattern=np.zeros(0, dtype=np.int64),
+    values=np.zeros((0, 1), dtype=np.float64),
+    drop_at=np.zeros(0, dtype=np.int64),
+    log_prior=np.zeros(0, dtype=np.float64),
+)
+
+
 class StateArrays(NamedTuple):
     """State features (F), their cardinalities and mixed-radix strides.
 
     Features that do not depend on what happened (set, tolerance, phase, exercise, block,
     set within block) are summed into ``static_code[tolerance, set]`` once, at compile
     time; the kernels add the history features (``*_stride`` is 0 when a feature is absent).
+    ``belief_*`` and ``hypotheses`` are the ``belief_capacity`` feature's.
     """
 
     kind: np.ndarray  # int64[F]
@@ -96,6 +119,11 @@ class StateArrays(NamedTuple):
     avg_n_bins: int
     avg_start: float
     pe_edges: np.ndarray  # float64[E]
+    belief_stride: int
+    belief_low: float
+    belief_bin: float
+    belief_n_bins: int
+    hypotheses: HypothesisArrays  # the belief_capacity feature's (none: H = 0)
 
 
 class PerceptionArrays(NamedTuple):

@@ -184,11 +184,12 @@ def _building_blocks() -> str:
     return digest.hexdigest()
 
 
-def kernel_source(reward_source: str, safety: bool = False) -> str:
+def kernel_source(reward_source: str, safety: bool = False, belief: bool = False) -> str:
     """The whole generated module: the template with the model's hooks written in.
 
     ``safety`` False (the plan declares no limits) compiles the shield out of every
-    kernel: a branch on a runtime flag would cost the hot loop reference counting.
+    kernel, ``belief`` False (no ``belief_capacity`` state feature) the posterior: a
+    branch on a runtime flag would cost the hot loop reference counting.
     """
     template = _template()
     start = template.index(_HOOK_IMPORT_START)
@@ -205,6 +206,7 @@ def kernel_source(reward_source: str, safety: bool = False) -> str:
         "",
         *(f"POLICY_{name.upper()} = {code}" for name, code in POLICY_CODES.items()),
         f"SAFETY_ON = {bool(safety)}",
+        f"BELIEF_ON = {bool(belief)}",
         "",
         "",
         reward_source,
@@ -225,14 +227,14 @@ def kernel_cache_dir() -> Path:
     return Path(base) / "physio" / "kernels"
 
 
-def load_kernels(reward_source: str, safety: bool = False) -> ModuleType:
-    """The compiled kernel module of a reward, with or without the safety shield
-    (written and imported once per process)."""
+def load_kernels(reward_source: str, safety: bool = False, belief: bool = False) -> ModuleType:
+    """The compiled kernel module of a reward, with or without the safety shield and the
+    belief state feature (written and imported once per process)."""
     import numba
 
     from .. import __version__
 
-    source = kernel_source(reward_source, safety)
+    source = kernel_source(reward_source, safety, belief)
     stamp = f"{__version__}\n{numba.__version__}\n{_building_blocks()}\n{source}"
     digest = hashlib.sha256(stamp.encode()).hexdigest()[:20]
     with _lock:

@@ -21,6 +21,7 @@ from ..schema.pattern import (
 from ..schema.policy import (
     ActionSpec,
     AvgRepsFeature,
+    BeliefCapacityFeature,
     LastPEBandFeature,
     StateSpec,
 )
@@ -31,6 +32,7 @@ from .arrays import (
     CURVE,
     DROP,
     FEATURE_CODES,
+    NO_HYPOTHESES,
     NO_SAFETY,
     PERFECT_PERCEPTION,
     CohortArrays,
@@ -41,6 +43,7 @@ from .arrays import (
     StateArrays,
 )
 from .codegen import RewardProgram, load_kernels, reward_program
+from .hypotheses import enumerate_hypotheses
 
 __all__ = [
     "compile_session",
@@ -169,6 +172,9 @@ def _cardinality(feature: object, session: SessionArrays) -> int:
         return len(feature.edges) + 2  # +1 band above the last edge, +1 "no answer yet"
     if kind == "last_capped":
         return 2
+    if kind == "belief_capacity":
+        assert isinstance(feature, BeliefCapacityFeature)
+        return feature.n_bins
     if kind == "phase":
         return 2
     if kind == "exercise":
@@ -180,8 +186,9 @@ def _cardinality(feature: object, session: SessionArrays) -> int:
     raise ValueError(f"unknown feature {kind}")  # pragma: no cover
 
 
-def compile_state(spec: StateSpec, session: SessionArrays) -> StateArrays:
-    """State features as codes with mixed-radix strides (the first feature varies slowest)."""
+def compile_state(spec: StateSpec, session: SessionArrays, cohort: CohortArrays) -> StateArrays:
+    """State features as codes with mixed-radix strides (the first feature varies slowest);
+    ``belief_capacity`` reasons over ``cohort``'s patterns."""
     kinds = [FEATURE_CODES[f.kind] for f in spec.features]
     cards = [_cardinality(f, session) for f in spec.features]
     strides = [1] * len(cards)
@@ -191,11 +198,12 @@ def compile_state(spec: StateSpec, session: SessionArrays) -> StateArrays:
         (f for f in spec.features if isinstance(f, AvgRepsFeature)), AvgRepsFeature(kind="avg_reps")
     )
     pe = next((f for f in spec.features if isinstance(f, LastPEBandFeature)), None)
+    belief = next((f for f in spec.features if isinstance(f, BeliefCapacityFeature)), None)
     n_states = 1
     for c in cards:
         n_states *= c
     static = np.zeros((len(TOLERANCES), session.n_sets), dtype=_i64)
-    dynamic = {"avg_reps": 0, "last_pe_band": 0, "last_capped": 0}
+    dynamic = {"avg_reps": 0, "last_pe_band": 0, "last_capped": 0, "belief_capacity": 0}
     for f, stride in zip(spec.features, strides, strict=True):
         if f.kind in dynamic:
             dynamic[f.kind] = stride
@@ -217,6 +225,13 @@ def compile_state(spec: StateSpec, session: SessionArrays) -> StateArrays:
         avg_n_bins=avg.n_bins,
         avg_start=avg.start_pct,
         pe_edges=np.array(pe.edges if pe is not None else [3.0], dtype=_f64),
+        belief_stride=dynamic["belief_capacity"],
+        belief_low=belief.low_pct if belief is not None else 0.0,
+        belief_bin=belief.bin_pct if belief is not None else 1.0,
+        belief_n_bins=belief.n_bins if belief is not None else 1,
+        hypotheses=(
+            enumerate_hypotheses(cohort, belief.knot_grid) if belief is not None else NO_HYPOTHESES
+        ),
     )
 
 
@@ -304,7 +319,9 @@ class CompiledModel:
 
     def kernels(self) -> ModuleType:
         """This model's compiled kernel module (generated, cached on disk; imports numba)."""
-        return load_kernels(self.reward_source, self.safety.enabled == 1)
+        return load_kernels(
+            self.reward_source, self.safety.enabled == 1, self.state.belief_stride != 0
+        )
 
 
 def compile_model(
@@ -321,12 +338,13 @@ def compile_model(
     state = state or StateSpec()
     actions = actions or ActionSpec()
     session = compile_session(plan)
+    cohort = compile_cohort(patients, patterns, plan.n_sets, noise_sd)
     program = reward_program(reward)
     return CompiledModel(
         session=session,
-        cohort=compile_cohort(patients, patterns, plan.n_sets, noise_sd),
+        cohort=cohort,
         reward=compile_reward(reward, program),
-        state=compile_state(state, session),
+        state=compile_state(state, session, cohort),
         actions=compile_actions(actions),
         patient_ids=tuple(p.id for p in patients),
         pattern_ids=tuple(p.id for p in patterns),

@@ -22,6 +22,7 @@ FEATURE_CODES: dict[str, int] = {
     "exercise": 6,
     "block": 7,
     "set_in_block": 8,
+    "belief_capacity": 9,
 }
 
 # Policies the simulation kernels run themselves.

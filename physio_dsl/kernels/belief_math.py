@@ -7,17 +7,20 @@ observation is the probability that the baseline fell in the interval of baselin
 would have produced what was seen. When the robot's perception is noisy (declared rep
 miscounts or exertion-score error) a set's likelihood is instead the sum over baselines of
 P(baseline) x P(what was counted and heard | what that baseline would have produced).
-The posterior and the expected reward of each action are computed by ``belief_values`` in
-:mod:`physio_dsl.kernels.session_template`, with the model's own set step.
+:func:`observe_set` adds one set's log-likelihood to every hypothesis' weight: the belief
+policy (``belief_values`` in :mod:`physio_dsl.kernels.session_template`, which scores the
+actions with the model's own set step) and the ``belief_capacity`` state feature
+(:func:`posterior_mean`) share it.
 """
 
 from __future__ import annotations
 
 import math
 
+import numpy as np
 from numba import njit
 
-from .model import Anchors, achieved_reps, pe_score
+from .model import Anchors, achieved_reps, day_multiplier, pe_score
 
 __all__ = [
     "baseline_cdf",
@@ -25,6 +28,10 @@ __all__ = [
     "binomial_pmf",
     "counted_likelihood",
     "heard_likelihood",
+    "hypothesis_means",
+    "baseline_cap",
+    "observe_set",
+    "posterior_mean",
 ]
 
 _SQRT2 = math.sqrt(2.0)
@@ -117,3 +124,93 @@ def heard_likelihood(heard: float, pe: float, bias: float, sd: float, round_flag
         return 1.0 - baseline_cdf(10.0, mean, sd)
     z = (heard - mean) / sd
     return math.exp(-0.5 * z * z) / (sd * _SQRT_2PI)
+
+
+@njit(cache=True, error_model="numpy")
+def hypothesis_means(cohort, goal: np.ndarray, hyp, mu: np.ndarray) -> None:
+    """``mu[h, s]``: goal x hypothesis ``h``'s multiplier at set ``s`` (a HypothesisArrays)."""
+    for h in range(hyp.pattern.shape[0]):
+        k = hyp.pattern[h]
+        is_drop = cohort.drop_high[k] > 0
+        for s in range(goal.shape[0]):
+            m = day_multiplier(cohort, k, is_drop, hyp.drop_at[h], hyp.values[h], s)
+            mu[h, s] = goal[s] * m
+
+
+@njit(cache=True, inline="always")
+def baseline_cap(mu_max: float, sd: float, top_instructed: float, saturation: float) -> int:
+    """The largest baseline tracked (``jmax``: it stands for "jmax or more").
+
+    Eight noise sds above the highest mean, and at least the largest instruction plus the
+    PE saturation, so a censored set ("at least the instruction") is representable.
+    """
+    return int(math.ceil(max(mu_max + 8.0 * sd, top_instructed) + saturation)) + 2
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def observe_set(
+    perception,
+    anchors: Anchors,
+    mu: np.ndarray,
+    sd: float,
+    jmax: int,
+    s: int,
+    instructed: int,
+    observed: int,
+    reported: float,
+    logw: np.ndarray,
+    like: np.ndarray,
+) -> None:
+    """Add to ``logw[h]`` the log-probability of what the robot saw at set ``s``.
+
+    ``observed`` reps counted and ``reported`` PE heard (NaN: none) after ``instructed``,
+    through the declared perception error; ``like`` is scratch of at least jmax + 1.
+    """
+    n_h = mu.shape[0]
+    heard = not np.isnan(reported)
+    exact = perception.miss_rate == 0.0 and perception.extra_rate == 0.0
+    exact = exact and perception.pe_bias == 0.0 and perception.pe_sd == 0.0
+    exact = exact and perception.pe_round == 0
+    if exact:
+        # Perfect perception: the consistent baselines form one interval.
+        lo, hi = consistent_interval(instructed, observed, heard, reported, jmax, anchors)
+        if hi < lo:
+            return
+        for h in range(n_h):
+            upper = 1.0 if hi >= jmax else baseline_cdf(hi + 0.5, mu[h, s], sd)
+            lower = 0.0 if lo <= 0 else baseline_cdf(lo - 0.5, mu[h, s], sd)
+            logw[h] += math.log(max(upper - lower, _LOG_FLOOR))
+        return
+    for j in range(jmax + 1):
+        like[j] = counted_likelihood(
+            observed, achieved_reps(instructed, j), perception.miss_rate, perception.extra_rate
+        )
+        if heard and like[j] > 0.0:
+            score = pe_score(instructed, j, anchors)
+            like[j] *= heard_likelihood(
+                reported, score, perception.pe_bias, perception.pe_sd, perception.pe_round
+            )
+    for h in range(n_h):
+        total = 0.0
+        prev = 0.0
+        for j in range(jmax):
+            cdf = baseline_cdf(j + 0.5, mu[h, s], sd)
+            total += (cdf - prev) * like[j]
+            prev = cdf
+        total += (1.0 - prev) * like[jmax]
+        logw[h] += math.log(max(total, _LOG_FLOOR))
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def posterior_mean(mu: np.ndarray, logw: np.ndarray, s: int) -> float:
+    """The posterior mean of ``mu[:, s]`` under the (unnormalised) log weights."""
+    top = -np.inf
+    for h in range(logw.shape[0]):
+        top = max(top, logw[h])
+    weight = 0.0
+    total = 0.0
+    for h in range(logw.shape[0]):
+        w = math.exp(logw[h] - top)
+        weight += w
+        total += w * mu[h, s]
+    return total / weight

@@ -19,6 +19,7 @@ __all__ = [
     "round_half_up",
     "instructed_reps",
     "multiplier",
+    "day_multiplier",
     "sample_baselines",
     "achieved_reps",
     "Anchors",
@@ -65,6 +66,16 @@ def multiplier(
 
 
 @njit(cache=True, inline="always", error_model="numpy")
+def day_multiplier(
+    cohort, k: int, is_drop: bool, drop_at: int, knot_value: np.ndarray, s: int
+) -> float:
+    """Pattern ``k``'s multiplier at 0-based set ``s`` for drawn knot values and drop set."""
+    if is_drop:
+        return knot_value[0] if s + 1 < drop_at else knot_value[1]
+    return multiplier(cohort.n_knots[k], cohort.knot_set, k, knot_value, float(s + 1))
+
+
+@njit(cache=True, inline="always", error_model="numpy")
 def sample_baselines(
     cohort,
     k: int,
@@ -101,10 +112,7 @@ def sample_baselines(
     n_sets = goal.shape[0]
     z_next = 0.0
     for s in range(n_sets):
-        if is_drop:
-            m = values[0] if s + 1 < drop_at else values[1]
-        else:
-            m = multiplier(n, cohort.knot_set, k, values, float(s + 1))
+        m = day_multiplier(cohort, k, is_drop, drop_at, values, s)
         # The polar method yields normals in pairs: sets 2i and 2i+1 share one pair.
         if s % 2 == 0:
             state, z, z_next = next_normal_pair(state)

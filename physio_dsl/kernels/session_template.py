@@ -24,10 +24,11 @@ import numpy as np
 from numba import njit
 
 from physio_dsl.kernels.belief_math import (
+    baseline_cap,
     baseline_cdf,
-    consistent_interval,
-    counted_likelihood,
-    heard_likelihood,
+    hypothesis_means,
+    observe_set,
+    posterior_mean,
 )
 from physio_dsl.kernels.buffers import Cell, SetFacts, SetInput, SetLog
 from physio_dsl.kernels.model import (
@@ -51,9 +52,10 @@ from physio_dsl.kernels.rules import greedy_action, heuristic_next, nearest_acti
 from physio_dsl.kernels.safety import GUARD_COLUMNS, RULE_CONFIRMED, carry_guard, rest_due, shield
 from physio_dsl.kernels.schedules import epsilon_at, step_size
 from physio_dsl.kernels.sensing import perceive
-from physio_dsl.kernels.state import dynamic_code
+from physio_dsl.kernels.state import avg_bin, dynamic_code
 
 from ._model_hooks import (  # type: ignore[import-not-found]  # replaced by codegen
+    BELIEF_ON,
     POLICY_FIXED,
     POLICY_HEURISTIC,
     POLICY_ORACLE,
@@ -62,9 +64,6 @@ from ._model_hooks import (  # type: ignore[import-not-found]  # replaced by cod
     SAFETY_ON,
     reward_terms,
 )
-
-_PE_TOL = 1e-9
-_LOG_FLOOR = 1e-300  # an observation no hypothesis explains is then ignored, not fatal
 
 
 @njit(cache=True, inline="always", error_model="numpy")
@@ -164,10 +163,66 @@ def play_set(model, anchors: Anchors, s: int, choice: SetInput, log: SetLog, rng
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def state_code(model, tolerance: int, s: int, log: SetLog, last_pe: float) -> int:
-    """The state the robot observes before set ``s``, from what it perceived so far."""
-    return model.state.static_code[tolerance, s] + dynamic_code(
+def state_code(model, tolerance: int, s: int, log: SetLog, last_pe: float, mu, logw) -> int:
+    """The state the robot observes before set ``s``, from what it perceived so far.
+
+    ``mu`` and ``logw`` are the belief_capacity feature's hypothesis means and posterior
+    log weights after sets ``< s`` (:func:`belief_scratch`; unread without the feature).
+    """
+    code = model.state.static_code[tolerance, s] + dynamic_code(
         model.state, model.session.pct_of_goal, s, log.observed, log.instructed, last_pe
+    )
+    if BELIEF_ON:  # a compile-time constant: states without the feature compile no posterior
+        st = model.state
+        pct = posterior_mean(mu, logw, s) * model.session.pct_of_goal[s]
+        code += st.belief_stride * avg_bin(pct, st.belief_low, st.belief_bin, st.belief_n_bins)
+    return code
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def belief_scratch(model, sd_max: float):
+    """(mu, logw, like, mu_max, top_instructed) for the belief_capacity feature.
+
+    ``mu[h, s]`` is hypothesis h's mean baseline at set s, ``logw`` the posterior log
+    weights, ``like`` scratch for noisy perception sized for baseline noise up to
+    ``sd_max``; empty (H = 0) without the feature.
+    """
+    hyp = model.state.hypotheses
+    n_h = hyp.pattern.shape[0]
+    goals = model.session.goal
+    mu = np.empty((n_h, goals.shape[0]), dtype=np.float64)
+    hypothesis_means(model.cohort, goals, hyp, mu)
+    mu_max = mu.max() if n_h > 0 else 0.0
+    top = float(goals.max()) * (1.0 + max(model.actions.max(), 0.0))
+    saturation = model.cohort.pe_saturation.max()
+    like = np.empty(baseline_cap(mu_max, sd_max, top, saturation) + 1, dtype=np.float64)
+    return mu, hyp.log_prior.copy(), like, mu_max, top
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def belief_start(model, p: int, sd: float, mu_max: float, top: float, logw) -> int:
+    """Reset ``logw`` to the prior for a session of patient ``p``; return its ``jmax``."""
+    prior = model.state.hypotheses.log_prior
+    for h in range(prior.shape[0]):
+        logw[h] = prior[h]
+    return baseline_cap(mu_max, sd, top, model.cohort.pe_saturation[p])
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def belief_observe(model, anchors, s: int, log: SetLog, mu, sd: float, jmax: int, logw, like):
+    """Add set ``s``'s counted reps and heard PE (from ``log``) to the posterior."""
+    observe_set(
+        model.perception,
+        anchors,
+        mu,
+        sd,
+        jmax,
+        s,
+        log.instructed[s],
+        log.observed[s],
+        log.reported[s],
+        logw,
+        like,
     )
 
 
@@ -255,6 +310,8 @@ def play_episodes(model, policy: int, q_table, cells, log: SetLog, lo: int, hi: 
     values = np.empty(cohort.knot_set.shape[1], dtype=np.float64)
     multiplier = np.empty(model.session.n_sets, dtype=np.float64)
     scratch = np.empty((1, log.terms.shape[-1]))
+    sd_max = max(cohort.noise_sd.max(), cells.noise_sd)
+    mu, logw, like, mu_max, top = belief_scratch(model, sd_max)
     # One row of views for the whole batch: each view costs reference counting.
     row = _row(log, 0)
     for e in range(lo, hi):
@@ -282,10 +339,13 @@ def play_episodes(model, policy: int, q_table, cells, log: SetLog, lo: int, hi: 
         heuristic = zero
         last_pe = np.nan
         total = 0.0
+        jmax = 0
+        if BELIEF_ON:
+            jmax = belief_start(model, p, sd, mu_max, top, logw)
         for s in range(model.session.n_sets):
             state = 0
             if states:
-                state = state_code(model, tolerance, s, row, last_pe)
+                state = state_code(model, tolerance, s, row, last_pe, mu, logw)
                 row.state[s] = state
             if policy == POLICY_FIXED:
                 a = zero
@@ -300,6 +360,8 @@ def play_episodes(model, policy: int, q_table, cells, log: SetLog, lo: int, hi: 
             instructed = instructed_at[s, a]
             choice = SetInput(a, instructed, actions[a], -1, np.nan, 0, 0)
             r, perception_rng = play_set(model, anchors, s, choice, row, perception_rng)
+            if BELIEF_ON and states:
+                belief_observe(model, anchors, s, row, mu, sd, jmax, logw, like)
             heard = row.reported[s]
             if not np.isnan(heard):
                 last_pe = heard
@@ -335,9 +397,15 @@ def session_start(model, cell: Cell, log: SetLog, multiplier) -> None:
 
 
 @njit(cache=True, error_model="numpy")
-def session_state(model, p: int, s: int, log: SetLog, last_pe: float) -> int:
-    """The state code before set ``s``."""
-    return state_code(model, model.cohort.tolerance[p], s, log, last_pe)
+def session_state(model, p: int, s: int, log: SetLog, last_pe: float, sd: float) -> int:
+    """The state code before set ``s`` (baseline noise ``sd``: the belief feature's)."""
+    mu, logw, like, mu_max, top = belief_scratch(model, sd)
+    if BELIEF_ON:
+        jmax = belief_start(model, p, sd, mu_max, top, logw)
+        anchors = patient_anchors(model.cohort, p)
+        for j in range(s):
+            belief_observe(model, anchors, j, log, mu, sd, jmax, logw, like)
+    return state_code(model, model.cohort.tolerance[p], s, log, last_pe, mu, logw)
 
 
 @njit(cache=True, error_model="numpy")
@@ -393,6 +461,7 @@ def q_learning(model, settings, seed: np.uint64, q, visits, returns) -> int:
     log = _session_log(n_sets, model.reward.n_terms)
     log.instructed[:] = 0
     log.reported[:] = np.nan
+    mu, logw, like, mu_max, top = belief_scratch(model, cohort.noise_sd.max())
     steps = settings.steps
     step = 0
     episode = 0
@@ -402,10 +471,11 @@ def q_learning(model, settings, seed: np.uint64, q, visits, returns) -> int:
         rng, k = next_index(rng, n_patterns)
         patient_rng = stream_state(seed, np.uint64(episode), np.uint64(STREAM_PATIENT))
         perception_rng = stream_state(seed, np.uint64(episode), np.uint64(STREAM_PERCEPTION))
+        sd = cohort.noise_sd[p]
         sample_baselines(
             cohort,
             k,
-            cohort.noise_sd[p],
+            sd,
             model.session.goal,
             patient_rng,
             values,
@@ -416,7 +486,10 @@ def q_learning(model, settings, seed: np.uint64, q, visits, returns) -> int:
         tolerance = cohort.tolerance[p]
         last_pe = np.nan
         total = 0.0
-        state = state_code(model, tolerance, 0, log, last_pe)
+        jmax = 0
+        if BELIEF_ON:
+            jmax = belief_start(model, p, sd, mu_max, top, logw)
+        state = state_code(model, tolerance, 0, log, last_pe, mu, logw)
         for s in range(n_sets):
             if step >= steps:
                 return episode
@@ -429,12 +502,14 @@ def q_learning(model, settings, seed: np.uint64, q, visits, returns) -> int:
             instructed = instructed_reps(model.session.goal[s], actions[a])
             choice = SetInput(a, instructed, actions[a], -1, np.nan, 0, 0)
             r, perception_rng = play_set(model, anchors, s, choice, log, perception_rng)
+            if BELIEF_ON:
+                belief_observe(model, anchors, s, log, mu, sd, jmax, logw, like)
             if not np.isnan(log.reported[s]):
                 last_pe = log.reported[s]
             target = r
             next_state = 0
             if s + 1 < n_sets:
-                next_state = state_code(model, tolerance, s + 1, log, last_pe)
+                next_state = state_code(model, tolerance, s + 1, log, last_pe, mu, logw)
                 row = q[next_state]
                 best = row[0]
                 for b in range(1, n_actions):
@@ -466,50 +541,23 @@ def belief_values(model, p: int, hyp, t: int, log: SetLog, out_posterior, out_va
     sd = hyp.sd
     jmax = hyp.jmax
     anchors = patient_anchors(model.cohort, p)
-    perception = model.perception
     n_h = mu.shape[0]
     logw = hyp.log_prior.copy()
-    exact = perception.miss_rate == 0.0 and perception.extra_rate == 0.0
-    exact = exact and perception.pe_bias == 0.0 and perception.pe_sd == 0.0
-    exact = exact and perception.pe_round == 0
     like = np.empty(jmax + 1, dtype=np.float64)
     for s in range(t):
-        heard = not np.isnan(log.reported[s])
-        ins = log.instructed[s]
-        if exact:
-            # Perfect perception: the consistent baselines form one interval.
-            lo, hi = consistent_interval(
-                ins, log.observed[s], heard, log.reported[s], jmax, anchors
-            )
-            if hi < lo:
-                continue
-            for h in range(n_h):
-                upper = 1.0 if hi >= jmax else baseline_cdf(hi + 0.5, mu[h, s], sd)
-                lower = 0.0 if lo <= 0 else baseline_cdf(lo - 0.5, mu[h, s], sd)
-                logw[h] += math.log(max(upper - lower, _LOG_FLOOR))
-            continue
-        for j in range(jmax + 1):
-            like[j] = counted_likelihood(
-                log.observed[s], achieved_reps(ins, j), perception.miss_rate, perception.extra_rate
-            )
-            if heard and like[j] > 0.0:
-                score = pe_score(ins, j, anchors)
-                like[j] *= heard_likelihood(
-                    log.reported[s],
-                    score,
-                    perception.pe_bias,
-                    perception.pe_sd,
-                    perception.pe_round,
-                )
-        for h in range(n_h):
-            total = 0.0
-            prev = 0.0
-            for j in range(jmax):
-                cdf = baseline_cdf(j + 0.5, mu[h, s], sd)
-                total += (cdf - prev) * like[j]
-                prev = cdf
-            total += (1.0 - prev) * like[jmax]
-            logw[h] += math.log(max(total, _LOG_FLOOR))
+        observe_set(
+            model.perception,
+            anchors,
+            mu,
+            sd,
+            jmax,
+            s,
+            log.instructed[s],
+            log.observed[s],
+            log.reported[s],
+            logw,
+            like,
+        )
     top = logw.max()
     total = 0.0
     for h in range(n_h):

@@ -16,6 +16,7 @@ __all__ = [
     "AvgRepsFeature",
     "LastPEBandFeature",
     "LastCappedFeature",
+    "BeliefCapacityFeature",
     "PhaseFeature",
     "ExerciseFeature",
     "BlockFeature",
@@ -33,6 +34,17 @@ __all__ = [
     "TrainSpec",
     "PolicyConfig",
 ]
+
+
+def _check_bins(low_pct: float, high_pct: float, bin_pct: float) -> None:
+    """Bins of % of goal must tile [low_pct, high_pct) exactly (at most 200 of them)."""
+    if high_pct <= low_pct:
+        raise ValueError("high_pct must be above low_pct")
+    n = (high_pct - low_pct) / bin_pct
+    if abs(n - round(n)) > 1e-9 or round(n) > 200:
+        raise ValueError(
+            "high_pct - low_pct must be a whole number (at most 200) of bin_pct widths"
+        )
 
 
 class SetFeature(StrictModel):
@@ -67,13 +79,7 @@ class AvgRepsFeature(StrictModel):
 
     @model_validator(mode="after")
     def _bins(self) -> AvgRepsFeature:
-        if self.high_pct <= self.low_pct:
-            raise ValueError("high_pct must be above low_pct")
-        n = (self.high_pct - self.low_pct) / self.bin_pct
-        if abs(n - round(n)) > 1e-9 or round(n) > 200:
-            raise ValueError(
-                "high_pct - low_pct must be a whole number (at most 200) of bin_pct widths"
-            )
+        _check_bins(self.low_pct, self.high_pct, self.bin_pct)
         return self
 
     @property
@@ -103,6 +109,39 @@ class LastCappedFeature(StrictModel):
 
     kind: Literal["last_capped"]
     """Feature type: 1 when the last set's achieved reps reached the instructed reps."""
+
+
+class BeliefCapacityFeature(StrictModel):
+    """The robot's belief about today's capacity: the posterior mean of this set's expected
+    baseline (goal x the day's pattern multiplier), as % of goal, in bins.
+
+    The posterior is over the cohort's declared patterns (each drop set and each grid point
+    of a range-valued knot a hypothesis, uniform prior per pattern), updated after every set
+    from the reps counted (censored at the instruction) and the exertion heard, under the
+    patient's baseline noise and the declared perception error: the belief policy's
+    inference, as one state digit.
+    """
+
+    kind: Literal["belief_capacity"]
+    """Feature type: posterior mean of today's capacity, in bins of % of goal."""
+    low_pct: float = Field(default=50.0, ge=0.0, le=500.0)
+    """Lower edge of the first bin, in % of goal (lower values clamp into it)."""
+    high_pct: float = Field(default=130.0, ge=0.0, le=500.0)
+    """Upper edge of the last bin, in % of goal (higher values clamp into it)."""
+    bin_pct: float = Field(default=5.0, gt=0.0, le=500.0)
+    """Width of each bin in % of goal."""
+    knot_grid: int = Field(default=7, ge=1, le=25)
+    """Grid points per range-valued pattern knot (midpoints of equal-width bins)."""
+
+    @model_validator(mode="after")
+    def _bins(self) -> BeliefCapacityFeature:
+        _check_bins(self.low_pct, self.high_pct, self.bin_pct)
+        return self
+
+    @property
+    def n_bins(self) -> int:
+        """Number of bins."""
+        return int(round((self.high_pct - self.low_pct) / self.bin_pct))
 
 
 class PhaseFeature(StrictModel):
@@ -139,6 +178,7 @@ StateFeature = Annotated[
     | AvgRepsFeature
     | LastPEBandFeature
     | LastCappedFeature
+    | BeliefCapacityFeature
     | PhaseFeature
     | ExerciseFeature
     | BlockFeature

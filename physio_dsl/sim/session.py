@@ -167,7 +167,9 @@ class SessionCore:
         """The state code the robot observes before the current set."""
         self._check_running()
         return int(
-            self._kernels.session_state(self._model, self.patient, self.t, self.log, self.last_pe)
+            self._kernels.session_state(
+                self._model, self.patient, self.t, self.log, self.last_pe, self.noise_sd
+            )
         )
 
     def features(self) -> dict[str, int]:

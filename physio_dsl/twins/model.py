@@ -20,7 +20,13 @@ from ..schema.pattern import (
     PiecewiseCurve,
     Range,
 )
-from ..schema.policy import AvgRepsFeature, LastPEBandFeature, StateFeature, StateSpec
+from ..schema.policy import (
+    AvgRepsFeature,
+    BeliefCapacityFeature,
+    LastPEBandFeature,
+    StateFeature,
+    StateSpec,
+)
 from ..schema.reward import ExpressionTerm, PEDeviationTerm, RepsRatioTerm, RewardSpec
 from ..schema.sensing import PerceptionSpec
 from .expression import eval_expression
@@ -256,8 +262,12 @@ def state_code(
             value, card = EXERCISES.index(layout[s][1]), 3
         elif f.kind == "block":
             value, card = layout[s][2], 2 * len(plan.blocks)
-        else:
+        elif f.kind == "set_in_block":
             value, card = layout[s][3], plan.sets_per_block
+        else:
+            # belief_capacity needs the cohort's posterior: its reference is the hand
+            # computation in tests/learning/test_belief_feature.py, not this twin.
+            raise ValueError(f"the twin does not model the {f.kind} feature")
         code = code * card + value
     return code
 
@@ -297,6 +307,8 @@ def feature_card(feature: StateFeature, plan: ExercisePlan) -> int:
         return feature.n_bins
     if isinstance(feature, LastPEBandFeature):
         return len(feature.edges) + 2
+    if isinstance(feature, BeliefCapacityFeature):
+        return feature.n_bins
     return {
         "set": plan.n_sets,
         "tolerance": 3,
