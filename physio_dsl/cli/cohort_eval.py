@@ -5,10 +5,11 @@ from __future__ import annotations
 from pathlib import Path
 
 from ..errors import PhysioError
-from ..loader import load_plan
-from ..research.backend import BACKENDS, open_backend, peak_rss_mb
+from ..loader import PlanBundle, load_plan
+from ..research.backend import BACKENDS, Backend, open_backend, peak_rss_mb
 from ..research.cohort import EvalRecipe, evaluate_chunked, evaluate_cohort
 from .console import print_json, say
+from .eval_cmd import _print_table, describe_plan, eval_settings
 
 
 def check_backend(backend: str) -> None:
@@ -17,10 +18,35 @@ def check_backend(backend: str) -> None:
         raise PhysioError(f"unknown --backend '{backend}' (one of: {', '.join(BACKENDS)})")
 
 
-def _policy_ref(policy: str) -> str:
-    # A trained policy folder travels to workers as an absolute path.
+def policy_ref(policy: str | Path) -> str:
+    """A policy as it travels to workers: a trained policy folder as an absolute path."""
     path = Path(policy)
-    return str(path.resolve()) if path.exists() else policy
+    return str(path.resolve()) if path.exists() else str(policy)
+
+
+def make_recipe(
+    plan: Path,
+    bundle: PlanBundle,
+    policy: str | Path,
+    seed: int | None,
+    noise_sd: float | None,
+    perception: bool = True,
+) -> EvalRecipe:
+    """The recipe ``physio eval`` and ``physio run --sessions`` give the chunks: the options
+    given, else the plan's ``evaluate`` settings."""
+    run_seed, run_noise = eval_settings(bundle, seed, noise_sd)
+    return EvalRecipe(
+        plan=str(plan.resolve()),
+        policy=policy_ref(policy),
+        perception=perception,
+        seed=run_seed,
+        noise_sd=run_noise,
+    )
+
+
+def cohort_window(runner: Backend) -> int:
+    """Chunks in flight: two per CPU of the backend (at least two)."""
+    return max(2, 2 * int(getattr(runner, "cpus", 1)))
 
 
 def evaluate(
@@ -37,8 +63,6 @@ def evaluate(
     logs: Path | None,
 ) -> None:
     """``physio eval`` in chunks: per cell on a backend, or a streamed cohort of N sessions."""
-    from .eval_cmd import _print_table
-
     check_backend(backend)
     if logs is not None and sessions is None:
         raise PhysioError("--logs needs --sessions N (the streamed cohort)")
@@ -47,31 +71,20 @@ def evaluate(
     if sessions is not None and episodes is not None:
         raise PhysioError("give either --episodes (per cell) or --sessions (in all), not both")
     bundle = load_plan(plan)
-    ev = bundle.plan.evaluate
-    recipe = EvalRecipe(
-        plan=str(plan.resolve()),
-        policy=_policy_ref(policy),
-        perception=not perception_off,
-        seed=seed if seed is not None else ev.seed,
-        noise_sd=noise_sd if noise_sd is not None else ev.noise_sd,
-    )
-    declared = None if perception_off else ev.perception
+    recipe = make_recipe(plan, bundle, policy, seed, noise_sd, perception=not perception_off)
     with open_backend(backend, address) as runner:
         if sessions is None:
             chunks = 2 * int(getattr(runner, "cpus", 1))
+            ev = bundle.plan.evaluate
             result, worker_peak = evaluate_chunked(
                 recipe, episodes if episodes is not None else ev.episodes, runner, chunks
             )
             data = result.to_json()
         else:
-            window = 2 * int(getattr(runner, "cpus", 1))
-            cohort = evaluate_cohort(recipe, sessions, runner, logs, window=max(2, window))
+            cohort = evaluate_cohort(recipe, sessions, runner, logs, window=cohort_window(runner))
             data = cohort.data
             worker_peak = cohort.worker_peak_rss_mb
-    data["plan"] = bundle.plan.name
-    data["perception"] = None if declared is None else declared.model_dump(mode="json")
-    data["limits"] = bundle.plan.safety is not None
-    data["sets_per_session"] = bundle.plan.n_sets
+    describe_plan(data, bundle, perception_off)
     data["backend"] = backend
     data["peak_rss_mb"] = {"driver": round(peak_rss_mb(), 1), "worker": round(worker_peak, 1)}
     _print_table(data)

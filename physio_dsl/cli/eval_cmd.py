@@ -8,7 +8,7 @@ from typing import Any
 from rich.table import Table
 
 from ..agents.policies import policy_specs
-from ..loader import load_plan
+from ..loader import PlanBundle, load_plan
 from ..report.evaluation import evaluate_policy, plan_model
 from .console import console, print_json, say, styled
 
@@ -28,22 +28,39 @@ def evaluate(
     # A trained policy runs on the plan with the state and actions it was trained on.
     state, actions = policy_specs(policy)
     model = plan_model(bundle, state, actions, perception=not perception_off)
+    run_seed, run_noise = eval_settings(bundle, seed, noise_sd)
     result = evaluate_policy(
         model,
         policy,
         episodes_per_cell=episodes if episodes is not None else ev.episodes,
-        seed=seed if seed is not None else ev.seed,
-        noise_sd=noise_sd if noise_sd is not None else ev.noise_sd,
+        seed=run_seed,
+        noise_sd=run_noise,
     )
     data = result.to_json()
-    data["plan"] = bundle.plan.name
-    declared = None if perception_off else ev.perception
-    data["perception"] = None if declared is None else declared.model_dump(mode="json")
-    data["limits"] = bundle.plan.safety is not None
-    data["sets_per_session"] = bundle.plan.n_sets
+    describe_plan(data, bundle, perception_off)
     _print_table(data)
     if json_out:
         print_json(data)
+
+
+def eval_settings(
+    bundle: PlanBundle, seed: int | None, noise_sd: float | None
+) -> tuple[int, float | None]:
+    """The evaluation seed and noise: the options given, else the plan's ``evaluate``."""
+    ev = bundle.plan.evaluate
+    return (
+        seed if seed is not None else ev.seed,
+        noise_sd if noise_sd is not None else ev.noise_sd,
+    )
+
+
+def describe_plan(data: dict[str, Any], bundle: PlanBundle, perception_off: bool) -> None:
+    """Add the plan's facts that the table and ``--json`` show to an evaluation's ``data``."""
+    declared = None if perception_off else bundle.plan.evaluate.perception
+    data["plan"] = bundle.plan.name
+    data["perception"] = None if declared is None else declared.model_dump(mode="json")
+    data["limits"] = bundle.plan.safety is not None
+    data["sets_per_session"] = bundle.plan.n_sets
 
 
 def _perception_label(perception: dict[str, Any] | None) -> str:

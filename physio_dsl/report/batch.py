@@ -21,7 +21,7 @@ from ..schema.common import repeated
 from .exports import DEFAULT_LOGS
 from .learned import LearnedPolicy, cached_or_trained
 
-__all__ = ["PlanOutcome", "BatchResult", "run_batch"]
+__all__ = ["PlanOutcome", "BatchResult", "PreparedBatch", "prepare_batch", "run_batch"]
 
 
 @dataclass
@@ -106,27 +106,30 @@ def _evaluate_in_worker(
         return {"error": f"internal error: {tail}"}
 
 
-def run_batch(
+@dataclass
+class PreparedBatch:
+    """The plans of a run checked and their learned policies trained or reused."""
+
+    outcomes: dict[str, PlanOutcome]
+    """Every plan's outcome by path (failed ones already carry their problems or error)."""
+    runnable: list[Path]
+    """The plans ready to evaluate, in the order given."""
+    learned: dict[str, LearnedPolicy]
+    """Trained policies by config path (resolved)."""
+    bundles: dict[str, Any] = field(default_factory=dict)
+    """The loaded plans by path (:class:`~physio_dsl.loader.PlanBundle`)."""
+
+
+def prepare_batch(
     plans: list[Path],
-    out: Path,
-    jobs: int,
-    seed: int | None = None,
-    episodes: int | None = None,
     force: bool = False,
     log: Callable[[str], None] = print,
-    on_progress: Callable[[str, str], None] = lambda plan, message: None,
     on_done: Callable[[PlanOutcome], None] = lambda outcome: None,
     policies: Path | None = None,
-    pool: Any = None,
-    logs: tuple[str, ...] = DEFAULT_LOGS,
-) -> BatchResult:
-    """Validate, train (once per config), evaluate every plan and write its report.
-
-    Learned policies come from, and are trained into, the policy store ``policies``
-    (default: :func:`physio_dsl.agents.store.policy_root`). With ``pool`` (an object whose
-    ``map(fn, items)`` runs ``fn`` elsewhere, e.g. a Ray backend) every plan's evaluation is
-    one task of it instead of a local worker process; the reports are the same.
-    """
+) -> PreparedBatch:
+    """Validate every plan, refuse repeated plan names, and train (once per config) or
+    reuse every learned policy the plans evaluate; ``on_done`` hears of each plan that
+    cannot run."""
     from ..loader import load_plan
 
     outcomes = {str(p): PlanOutcome(plan=p) for p in plans}
@@ -177,6 +180,33 @@ def run_batch(
             on_done(outcomes[str(path)])
         else:
             runnable.append(path)
+
+    return PreparedBatch(outcomes, runnable, learned, bundles)
+
+
+def run_batch(
+    plans: list[Path],
+    out: Path,
+    jobs: int,
+    seed: int | None = None,
+    episodes: int | None = None,
+    force: bool = False,
+    log: Callable[[str], None] = print,
+    on_progress: Callable[[str, str], None] = lambda plan, message: None,
+    on_done: Callable[[PlanOutcome], None] = lambda outcome: None,
+    policies: Path | None = None,
+    pool: Any = None,
+    logs: tuple[str, ...] = DEFAULT_LOGS,
+) -> BatchResult:
+    """Validate, train (once per config), evaluate every plan and write its report.
+
+    Learned policies come from, and are trained into, the policy store ``policies``
+    (default: :func:`physio_dsl.agents.store.policy_root`). With ``pool`` (an object whose
+    ``map(fn, items)`` runs ``fn`` elsewhere, e.g. a Ray backend) every plan's evaluation is
+    one task of it instead of a local worker process; the reports are the same.
+    """
+    prepared = prepare_batch(plans, force, log, on_done, policies)
+    outcomes, runnable, learned = prepared.outcomes, prepared.runnable, prepared.learned
 
     def finish(path: Path, result: dict[str, Any]) -> None:
         outcome = outcomes[str(path)]

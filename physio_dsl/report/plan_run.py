@@ -9,9 +9,10 @@ from pathlib import Path
 from typing import Any
 
 from ..atomic import write_text_atomic
+from ..schema import ExercisePlan
 from .learned import LearnedPolicy
 
-__all__ = ["SCHEMA_VERSION", "evaluate_plan"]
+__all__ = ["SCHEMA_VERSION", "evaluate_plan", "learned_entry", "plan_section"]
 
 SCHEMA_VERSION = 1
 
@@ -20,6 +21,42 @@ def _versions() -> dict[str, str]:
     from ..agents.training import package_versions
 
     return package_versions()
+
+
+def plan_section(plan: ExercisePlan, plan_path: Path) -> dict[str, Any]:
+    """The ``plan`` entry of a report's ``summary.json``."""
+    return {
+        "name": plan.name,
+        "title": plan.title,
+        "file": str(plan_path),
+        "ability": plan.ability,
+        "phases": list(plan.phases),
+        "blocks": list(plan.blocks),
+        "n_sets": plan.n_sets,
+        "goal_reps": plan.goal_per_set(),
+        "feedback": plan.feedback,
+        "safety": None
+        if plan.safety is None
+        else plan.safety.model_dump(mode="json", exclude_none=True),
+    }
+
+
+def learned_entry(config: Path, art: LearnedPolicy, folder: Path) -> dict[str, Any]:
+    """A learned policy's facts in a report's ``summary.json`` (its artifact relative to
+    the report ``folder``)."""
+    from ..agents.artifacts import read_meta
+
+    meta = read_meta(art.artifact)
+    return {
+        "final_training_reward": meta.get("final_training_reward"),
+        "training_steps": meta.get("steps"),
+        "kind": "learned",
+        "algorithm": art.algorithm,
+        "config": str(config),
+        "artifact": os.path.relpath(art.artifact, folder),
+        "config_hash": art.config_hash,
+        "trained_on": str(art.training_plan),
+    }
 
 
 def evaluate_plan(
@@ -74,8 +111,8 @@ def evaluate_plan(
         else:
             from ..agents.artifacts import artifact_specs
 
-            art = learned[str(ref.path.resolve())] if ref.path else None
-            assert art is not None
+            assert ref.path is not None
+            art = learned[str(ref.path.resolve())]
             state, actions = artifact_specs(art.artifact)
             model = compile_model(
                 plan,
@@ -88,21 +125,7 @@ def evaluate_plan(
                 perception=ev.perception,
             )
             policy = resolve_policy(art.artifact, model)
-            from ..agents.artifacts import read_meta
-
-            meta = read_meta(art.artifact)
-            entry.update(
-                final_training_reward=meta.get("final_training_reward"),
-                training_steps=meta.get("steps"),
-            )
-            entry.update(
-                kind="learned",
-                algorithm=art.algorithm,
-                config=str(ref.path),
-                artifact=os.path.relpath(art.artifact, folder),
-                config_hash=art.config_hash,
-                trained_on=str(art.training_plan),
-            )
+            entry.update(learned_entry(ref.path, art, folder))
         progress(f"evaluating {ref.name}")
         pi, ki = cell_indices(model, n_episodes)
         result = simulate_policy(model, policy, pi, ki, run_seed, ev.noise_sd)
@@ -152,20 +175,7 @@ def evaluate_plan(
     }
     summary: dict[str, Any] = {
         "schema_version": SCHEMA_VERSION,
-        "plan": {
-            "name": plan.name,
-            "title": plan.title,
-            "file": str(plan_path),
-            "ability": plan.ability,
-            "phases": list(plan.phases),
-            "blocks": list(plan.blocks),
-            "n_sets": plan.n_sets,
-            "goal_reps": goal,
-            "feedback": plan.feedback,
-            "safety": None
-            if plan.safety is None
-            else plan.safety.model_dump(mode="json", exclude_none=True),
-        },
+        "plan": plan_section(plan, plan_path),
         "seed": run_seed,
         "episodes_per_cell": n_episodes,
         "noise_sd": noise,
