@@ -244,15 +244,24 @@ def run(
     ),
     backend: str = _backend_option(),
     address: str | None = _address_option(),
-    logs: str = typer.Option(
-        "parquet",
+    logs: str | None = typer.Option(
+        None,
         "--logs",
-        help="Per-set log formats to write, comma-separated: parquet, csv, jsonl.",
+        help="Per-set log formats to write, comma-separated: parquet, csv, jsonl (default: "
+        "parquet; with --sessions none unless --logs parquet: one streamed file per policy).",
+        show_default=False,
     ),
     check: bool = typer.Option(
         False,
         "--check",
         help="Only validate and compile every plan and its policies (no simulation; for CI).",
+    ),
+    sessions: int | None = typer.Option(
+        None,
+        "--sessions",
+        help="Each policy on a cohort of N sessions in all, streamed in chunks with bounded "
+        "memory (as physio eval --sessions): a summary per plan, no per-set figures.",
+        show_default=False,
     ),
 ) -> None:
     """Evaluate every plan's policies over its cohort and write DIR/<plan>/ reports.
@@ -268,7 +277,12 @@ def run(
     if check:
         impl.check(plans)
         return
-    formats = impl.logs_option(logs)
+    formats = None if logs is None else impl.logs_option(logs)
+    if sessions is not None:
+        keep = impl.check_sessions(sessions, episodes, jobs, formats)
+        impl.run_sessions(plans, out, sessions, seed, force, policies, backend, address, keep)
+        return
+    formats = formats or ("parquet",)
     if backend != "local":
         from . import cohort_eval as scaled
 
