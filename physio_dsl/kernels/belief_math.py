@@ -133,7 +133,9 @@ def hypothesis_means(cohort, goal: np.ndarray, hyp, mu: np.ndarray) -> None:
         k = hyp.pattern[h]
         is_drop = cohort.drop_high[k] > 0
         for s in range(goal.shape[0]):
-            m = day_multiplier(cohort, k, is_drop, hyp.drop_at[h], hyp.values[h], s)
+            m = day_multiplier(
+                cohort.n_knots[k], cohort.knot_set, k, is_drop, hyp.drop_at[h], hyp.values[h], s
+            )
             mu[h, s] = goal[s] * m
 
 

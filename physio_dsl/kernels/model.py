@@ -67,12 +67,22 @@ def multiplier(
 
 @njit(cache=True, inline="always", error_model="numpy")
 def day_multiplier(
-    cohort, k: int, is_drop: bool, drop_at: int, knot_value: np.ndarray, s: int
+    n_knots: int,
+    knot_set: np.ndarray,
+    k: int,
+    is_drop: bool,
+    drop_at: int,
+    knot_value: np.ndarray,
+    s: int,
 ) -> float:
-    """Pattern ``k``'s multiplier at 0-based set ``s`` for drawn knot values and drop set."""
+    """Pattern ``k``'s multiplier at 0-based set ``s`` for drawn knot values and drop set.
+
+    Takes the cohort's arrays, not the cohort: an inlined call taking a tuple of arrays
+    costs reference counting on each of them per set (3x slower batch sessions).
+    """
     if is_drop:
         return knot_value[0] if s + 1 < drop_at else knot_value[1]
-    return multiplier(cohort.n_knots[k], cohort.knot_set, k, knot_value, float(s + 1))
+    return multiplier(n_knots, knot_set, k, knot_value, float(s + 1))
 
 
 @njit(cache=True, inline="always", error_model="numpy")
@@ -112,7 +122,7 @@ def sample_baselines(
     n_sets = goal.shape[0]
     z_next = 0.0
     for s in range(n_sets):
-        m = day_multiplier(cohort, k, is_drop, drop_at, values, s)
+        m = day_multiplier(n, cohort.knot_set, k, is_drop, drop_at, values, s)
         # The polar method yields normals in pairs: sets 2i and 2i+1 share one pair.
         if s % 2 == 0:
             state, z, z_next = next_normal_pair(state)

@@ -163,20 +163,25 @@ def play_set(model, anchors: Anchors, s: int, choice: SetInput, log: SetLog, rng
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def state_code(model, tolerance: int, s: int, log: SetLog, last_pe: float, mu, logw) -> int:
-    """The state the robot observes before set ``s``, from what it perceived so far.
-
-    ``mu`` and ``logw`` are the belief_capacity feature's hypothesis means and posterior
-    log weights after sets ``< s`` (:func:`belief_scratch`; unread without the feature).
-    """
-    code = model.state.static_code[tolerance, s] + dynamic_code(
+def state_code(model, tolerance: int, s: int, log: SetLog, last_pe: float) -> int:
+    """The state the robot observes before set ``s``, from what it perceived so far
+    (without the belief_capacity digit: callers add :func:`belief_code` under BELIEF_ON)."""
+    return model.state.static_code[tolerance, s] + dynamic_code(
         model.state, model.session.pct_of_goal, s, log.observed, log.instructed, last_pe
     )
-    if BELIEF_ON:  # a compile-time constant: states without the feature compile no posterior
-        st = model.state
-        pct = posterior_mean(mu, logw, s) * model.session.pct_of_goal[s]
-        code += st.belief_stride * avg_bin(pct, st.belief_low, st.belief_bin, st.belief_n_bins)
-    return code
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def belief_code(model, s: int, mu, logw) -> int:
+    """The belief_capacity feature's part of the state code before set ``s``.
+
+    ``mu`` and ``logw`` are the hypothesis means and the posterior log weights after sets
+    ``< s`` (:func:`belief_scratch`). Called only under the compile-time ``BELIEF_ON``: an
+    array passed on every set of a loop that never reads it still costs reference counting.
+    """
+    st = model.state
+    pct = posterior_mean(mu, logw, s) * model.session.pct_of_goal[s]
+    return st.belief_stride * avg_bin(pct, st.belief_low, st.belief_bin, st.belief_n_bins)
 
 
 @njit(cache=True, inline="always", error_model="numpy")
@@ -310,8 +315,10 @@ def play_episodes(model, policy: int, q_table, cells, log: SetLog, lo: int, hi: 
     values = np.empty(cohort.knot_set.shape[1], dtype=np.float64)
     multiplier = np.empty(model.session.n_sets, dtype=np.float64)
     scratch = np.empty((1, log.terms.shape[-1]))
-    sd_max = max(cohort.noise_sd.max(), cells.noise_sd)
-    mu, logw, like, mu_max, top = belief_scratch(model, sd_max)
+    if BELIEF_ON:
+        mu, logw, like, mu_max, top = belief_scratch(
+            model, max(cohort.noise_sd.max(), cells.noise_sd)
+        )
     # One row of views for the whole batch: each view costs reference counting.
     row = _row(log, 0)
     for e in range(lo, hi):
@@ -345,7 +352,9 @@ def play_episodes(model, policy: int, q_table, cells, log: SetLog, lo: int, hi: 
         for s in range(model.session.n_sets):
             state = 0
             if states:
-                state = state_code(model, tolerance, s, row, last_pe, mu, logw)
+                state = state_code(model, tolerance, s, row, last_pe)
+                if BELIEF_ON:
+                    state += belief_code(model, s, mu, logw)
                 row.state[s] = state
             if policy == POLICY_FIXED:
                 a = zero
@@ -360,8 +369,10 @@ def play_episodes(model, policy: int, q_table, cells, log: SetLog, lo: int, hi: 
             instructed = instructed_at[s, a]
             choice = SetInput(a, instructed, actions[a], -1, np.nan, 0, 0)
             r, perception_rng = play_set(model, anchors, s, choice, row, perception_rng)
-            if BELIEF_ON and states:
-                belief_observe(model, anchors, s, row, mu, sd, jmax, logw, like)
+            # Nested, not ``and``: numba prunes a branch on the compile-time constant alone.
+            if BELIEF_ON:  # noqa: SIM102
+                if states:
+                    belief_observe(model, anchors, s, row, mu, sd, jmax, logw, like)
             heard = row.reported[s]
             if not np.isnan(heard):
                 last_pe = heard
@@ -405,7 +416,10 @@ def session_state(model, p: int, s: int, log: SetLog, last_pe: float, sd: float)
         anchors = patient_anchors(model.cohort, p)
         for j in range(s):
             belief_observe(model, anchors, j, log, mu, sd, jmax, logw, like)
-    return state_code(model, model.cohort.tolerance[p], s, log, last_pe, mu, logw)
+    code = state_code(model, model.cohort.tolerance[p], s, log, last_pe)
+    if BELIEF_ON:
+        code += belief_code(model, s, mu, logw)
+    return code
 
 
 @njit(cache=True, error_model="numpy")
@@ -489,7 +503,9 @@ def q_learning(model, settings, seed: np.uint64, q, visits, returns) -> int:
         jmax = 0
         if BELIEF_ON:
             jmax = belief_start(model, p, sd, mu_max, top, logw)
-        state = state_code(model, tolerance, 0, log, last_pe, mu, logw)
+        state = state_code(model, tolerance, 0, log, last_pe)
+        if BELIEF_ON:
+            state += belief_code(model, 0, mu, logw)
         for s in range(n_sets):
             if step >= steps:
                 return episode
@@ -509,7 +525,9 @@ def q_learning(model, settings, seed: np.uint64, q, visits, returns) -> int:
             target = r
             next_state = 0
             if s + 1 < n_sets:
-                next_state = state_code(model, tolerance, s + 1, log, last_pe, mu, logw)
+                next_state = state_code(model, tolerance, s + 1, log, last_pe)
+                if BELIEF_ON:
+                    next_state += belief_code(model, s + 1, mu, logw)
                 row = q[next_state]
                 best = row[0]
                 for b in range(1, n_actions):
