@@ -35,6 +35,6 @@ evaluate:
     - ../patients/patterns/struggling_day.yaml
     - ../patients/patterns/slow_decline.yaml
     - ../patients/patterns/linear.yaml
-  policies: [fixed, heuristic, oracle, belief, ../policies/rich_q.yaml]
+  policies: [fixed, heuristic, oracle, belief, ../policies/rich_q.yaml, ../policies/belief_q.yaml]
   episodes: 300
   seed: 7

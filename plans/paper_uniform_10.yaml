@@ -21,7 +21,7 @@ evaluate:
   patterns: [../patients/patterns]   # the six daily performance patterns
   # Built-in rules, the model-based belief policy, and learned agents (trained once by
   # physio run and cached by config hash): the paper's state with Q-learning and with PPO,
-  # and a richer state with Q-learning.
+  # a richer state with Q-learning, and Q-learning on the posterior of today's capacity.
   policies:
     - fixed
     - heuristic
@@ -30,5 +30,6 @@ evaluate:
     - ../policies/paper_q.yaml
     - ../policies/paper_ppo.yaml
     - ../policies/rich_q.yaml
+    - ../policies/belief_q.yaml
   episodes: 500                  # paper: 500 sessions per profile combination
   seed: 0

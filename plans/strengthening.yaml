@@ -30,6 +30,6 @@ safety:                          # limits no policy or operator may cross
 evaluate:
   patients: [../patients]
   patterns: [../patients/patterns]
-  policies: [fixed, heuristic, oracle, belief, ../policies/rich_q.yaml]
+  policies: [fixed, heuristic, oracle, belief, ../policies/rich_q.yaml, ../policies/belief_q.yaml]
   episodes: 300
   seed: 11
