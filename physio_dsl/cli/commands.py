@@ -270,7 +270,8 @@ def run(
     (policies/trained/ unless --policies or $PHYSIO_POLICY_DIR say otherwise); a stored
     policy whose config hash matches is reused.
     A broken plan is reported (file, line, message) and the others still complete;
-    the exit code is 1 when any plan failed.
+    the exit code is 1 when any plan failed. With --sessions N each policy is evaluated
+    on N sessions in all, in chunks, and DIR/<plan>/ gets summary.json and summary.md.
     """
     from . import run as impl
 
