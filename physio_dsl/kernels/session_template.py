@@ -563,19 +563,7 @@ def belief_values(model, p: int, hyp, t: int, log: SetLog, out_posterior, out_va
     logw = hyp.log_prior.copy()
     like = np.empty(jmax + 1, dtype=np.float64)
     for s in range(t):
-        observe_set(
-            model.perception,
-            anchors,
-            mu,
-            sd,
-            jmax,
-            s,
-            log.instructed[s],
-            log.observed[s],
-            log.reported[s],
-            logw,
-            like,
-        )
+        belief_observe(model, anchors, s, log, mu, sd, jmax, logw, like)
     top = logw.max()
     total = 0.0
     for h in range(n_h):
