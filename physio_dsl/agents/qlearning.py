@@ -8,9 +8,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..compile import CompiledModel
-from ..kernels.buffers import QSettings
+from ..kernels.buffers import Cells, QSettings
 from ..schema.policy import QLearningSettings
-from ..sim.kernel_inputs import kernel_model
+from ..sim.kernel_inputs import cells, kernel_model
 
 __all__ = ["QLearningResult", "train_q_learning", "FINAL_WINDOW"]
 
@@ -36,9 +36,19 @@ class QLearningResult:
 
 
 def train_q_learning(
-    model: CompiledModel, settings: QLearningSettings, seed: int, steps: int | None = None
+    model: CompiledModel,
+    settings: QLearningSettings,
+    seed: int,
+    steps: int | None = None,
+    contexts: Cells | None = None,
 ) -> QLearningResult:
-    """Run ``steps`` (default ``settings.steps``) Q-learning set-steps; deterministic per seed."""
+    """Run ``steps`` (default ``settings.steps``) Q-learning set-steps; deterministic per seed.
+
+    ``contexts`` is a table of sessions (patient, pattern, capacity scale, carried PE; e.g.
+    :func:`physio_dsl.agents.course_contexts.course_contexts`) each training episode draws
+    one row of, uniformly; None: every (patient, pattern) uniformly, scale 1, nothing
+    carried.
+    """
     n = int(settings.steps if steps is None else steps)
     n_states = int(model.state.n_states)
     n_actions = int(model.actions.shape[0])
@@ -58,10 +68,11 @@ def train_q_learning(
         float(eps.end),
         decay,
     )
+    table = contexts if contexts is not None else cells(np.zeros(0), np.zeros(0), seed, 0, None)
     kernels = model.kernels()
     start = time.perf_counter()
     finished = kernels.q_learning(
-        kernel_model(model), kernel_settings, np.uint64(seed), q, visits, returns
+        kernel_model(model), kernel_settings, np.uint64(seed), q, visits, returns, table
     )
     seconds = time.perf_counter() - start
     return QLearningResult(

@@ -102,7 +102,8 @@ class StateArrays(NamedTuple):
     Features that do not depend on what happened (set, tolerance, phase, exercise, block,
     set within block) are summed into ``static_code[tolerance, set]`` once, at compile
     time; the kernels add the history features (``*_stride`` is 0 when a feature is absent).
-    ``belief_*`` and ``hypotheses`` are the ``belief_capacity`` feature's.
+    ``belief_*`` and ``hypotheses`` are the ``belief_capacity`` feature's; ``carried_*`` the
+    ``last_session_pe`` feature's (the band of the mean PE carried from the last session).
     """
 
     kind: np.ndarray  # int64[F]
@@ -124,6 +125,8 @@ class StateArrays(NamedTuple):
     belief_bin: float
     belief_n_bins: int
     hypotheses: HypothesisArrays  # the belief_capacity feature's (none: H = 0)
+    carried_stride: int
+    carried_edges: np.ndarray  # float64[E] last_session_pe band edges
 
 
 class PerceptionArrays(NamedTuple):

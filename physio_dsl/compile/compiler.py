@@ -23,6 +23,7 @@ from ..schema.policy import (
     AvgRepsFeature,
     BeliefCapacityFeature,
     LastPEBandFeature,
+    LastSessionPEFeature,
     StateSpec,
 )
 from ..schema.reward import RewardSpec
@@ -175,6 +176,9 @@ def _cardinality(feature: object, session: SessionArrays) -> int:
     if kind == "belief_capacity":
         assert isinstance(feature, BeliefCapacityFeature)
         return feature.n_bins
+    if kind == "last_session_pe":
+        assert isinstance(feature, LastSessionPEFeature)
+        return len(feature.edges) + 2  # +1 band above the last edge, +1 "none carried"
     if kind == "phase":
         return 2
     if kind == "exercise":
@@ -199,11 +203,18 @@ def compile_state(spec: StateSpec, session: SessionArrays, cohort: CohortArrays)
     )
     pe = next((f for f in spec.features if isinstance(f, LastPEBandFeature)), None)
     belief = next((f for f in spec.features if isinstance(f, BeliefCapacityFeature)), None)
+    carried = next((f for f in spec.features if isinstance(f, LastSessionPEFeature)), None)
     n_states = 1
     for c in cards:
         n_states *= c
     static = np.zeros((len(TOLERANCES), session.n_sets), dtype=_i64)
-    dynamic = {"avg_reps": 0, "last_pe_band": 0, "last_capped": 0, "belief_capacity": 0}
+    dynamic = {
+        "avg_reps": 0,
+        "last_pe_band": 0,
+        "last_capped": 0,
+        "belief_capacity": 0,
+        "last_session_pe": 0,
+    }
     for f, stride in zip(spec.features, strides, strict=True):
         if f.kind in dynamic:
             dynamic[f.kind] = stride
@@ -232,6 +243,8 @@ def compile_state(spec: StateSpec, session: SessionArrays, cohort: CohortArrays)
         hypotheses=(
             enumerate_hypotheses(cohort, belief.knot_grid) if belief is not None else NO_HYPOTHESES
         ),
+        carried_stride=dynamic["last_session_pe"],
+        carried_edges=np.array(carried.edges if carried is not None else [3.0], dtype=_f64),
     )
 
 

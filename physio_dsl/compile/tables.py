@@ -23,6 +23,7 @@ FEATURE_CODES: dict[str, int] = {
     "block": 7,
     "set_in_block": 8,
     "belief_capacity": 9,
+    "last_session_pe": 10,
 }
 
 # Policies the simulation kernels run themselves.

@@ -49,6 +49,7 @@ class Cell(NamedTuple):
     episode: np.uint64
     noise_sd: float  # < 0: the patient's own noise
     capacity: float  # the day's capacity scale (1.0; a course's fatigue and progress)
+    carried_pe: float  # mean PE heard in the last session (NaN: none; outside courses)
 
 
 class Cells(NamedTuple):
@@ -60,6 +61,7 @@ class Cells(NamedTuple):
     offset: int
     noise_sd: float
     capacity: np.ndarray  # float64[E] each session's capacity scale (ones outside courses)
+    carried_pe: np.ndarray  # float64[E] last session's mean heard PE (NaN outside courses)
 
 
 class SetInput(NamedTuple):

@@ -52,7 +52,7 @@ from physio_dsl.kernels.rules import greedy_action, heuristic_next, nearest_acti
 from physio_dsl.kernels.safety import GUARD_COLUMNS, RULE_CONFIRMED, carry_guard, rest_due, shield
 from physio_dsl.kernels.schedules import epsilon_at, step_size
 from physio_dsl.kernels.sensing import perceive
-from physio_dsl.kernels.state import avg_bin, dynamic_code
+from physio_dsl.kernels.state import avg_bin, carried_code, dynamic_code
 
 from ._model_hooks import (  # type: ignore[import-not-found]  # replaced by codegen
     BELIEF_ON,
@@ -163,11 +163,16 @@ def play_set(model, anchors: Anchors, s: int, choice: SetInput, log: SetLog, rng
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def state_code(model, tolerance: int, s: int, log: SetLog, last_pe: float) -> int:
+def state_code(model, tolerance: int, s: int, log: SetLog, last_pe: float, carried: int) -> int:
     """The state the robot observes before set ``s``, from what it perceived so far
-    (without the belief_capacity digit: callers add :func:`belief_code` under BELIEF_ON)."""
-    return model.state.static_code[tolerance, s] + dynamic_code(
-        model.state, model.session.pct_of_goal, s, log.observed, log.instructed, last_pe
+    (without the belief_capacity digit: callers add :func:`belief_code` under BELIEF_ON);
+    ``carried`` is the session's :func:`carried_code` (what it carries from the last one)."""
+    return (
+        model.state.static_code[tolerance, s]
+        + carried
+        + dynamic_code(
+            model.state, model.session.pct_of_goal, s, log.observed, log.instructed, last_pe
+        )
     )
 
 
@@ -345,6 +350,7 @@ def play_episodes(model, policy: int, q_table, cells, log: SetLog, lo: int, hi: 
         tolerance = cohort.tolerance[p]
         heuristic = zero
         last_pe = np.nan
+        carried = carried_code(model.state, cells.carried_pe[e])
         total = 0.0
         jmax = 0
         if BELIEF_ON:
@@ -352,7 +358,7 @@ def play_episodes(model, policy: int, q_table, cells, log: SetLog, lo: int, hi: 
         for s in range(model.session.n_sets):
             state = 0
             if states:
-                state = state_code(model, tolerance, s, row, last_pe)
+                state = state_code(model, tolerance, s, row, last_pe, carried)
                 if BELIEF_ON:
                     state += belief_code(model, s, mu, logw)
                 row.state[s] = state
@@ -408,15 +414,19 @@ def session_start(model, cell: Cell, log: SetLog, multiplier) -> None:
 
 
 @njit(cache=True, error_model="numpy")
-def session_state(model, p: int, s: int, log: SetLog, last_pe: float, sd: float) -> int:
-    """The state code before set ``s`` (baseline noise ``sd``: the belief feature's)."""
+def session_state(
+    model, p: int, s: int, log: SetLog, last_pe: float, sd: float, carried_pe: float
+) -> int:
+    """The state code before set ``s`` (baseline noise ``sd``: the belief feature's;
+    ``carried_pe``: the mean PE heard in the patient's last session, NaN: none)."""
     mu, logw, like, mu_max, top = belief_scratch(model, sd)
     if BELIEF_ON:
         jmax = belief_start(model, p, sd, mu_max, top, logw)
         anchors = patient_anchors(model.cohort, p)
         for j in range(s):
             belief_observe(model, anchors, j, log, mu, sd, jmax, logw, like)
-    code = state_code(model, model.cohort.tolerance[p], s, log, last_pe)
+    carried = carried_code(model.state, carried_pe)
+    code = state_code(model, model.cohort.tolerance[p], s, log, last_pe, carried)
     if BELIEF_ON:
         code += belief_code(model, s, mu, logw)
     return code
@@ -453,11 +463,13 @@ def session_shield(model, s: int, requested: int, log: SetLog):
 
 
 @njit(cache=True, error_model="numpy")
-def q_learning(model, settings, seed: np.uint64, q, visits, returns) -> int:
+def q_learning(model, settings, seed: np.uint64, q, visits, returns, contexts) -> int:
     """Train ``q`` in place for ``settings.steps`` set-steps; return the finished episodes.
 
     Episode ``e`` draws its (patient, pattern) cell uniformly from the STREAM_TRAIN stream
-    of (seed, e), which then also drives exploration; its baselines and what the robot
+    of (seed, e) or, when the ``contexts`` table (a ``Cells``) has rows, one row of it
+    uniformly (patient, pattern, capacity scale, carried PE: a course's sessions); that
+    stream then also drives exploration. Its baselines and what the robot
     perceives come from the STREAM_PATIENT and STREAM_PERCEPTION streams exactly as in
     simulation. States are built from what the robot perceived, rewards from the truth.
     ``returns[e]`` gets each finished episode's reward. A run stops mid-episode when the
@@ -476,13 +488,23 @@ def q_learning(model, settings, seed: np.uint64, q, visits, returns) -> int:
     log.instructed[:] = 0
     log.reported[:] = np.nan
     mu, logw, like, mu_max, top = belief_scratch(model, cohort.noise_sd.max())
+    n_contexts = contexts.patient.shape[0]
     steps = settings.steps
     step = 0
     episode = 0
     while step < steps:
         rng = stream_state(seed, np.uint64(episode), np.uint64(STREAM_TRAIN))
-        rng, p = next_index(rng, n_patients)
-        rng, k = next_index(rng, n_patterns)
+        capacity = 1.0
+        carried_pe = np.nan
+        if n_contexts == 0:
+            rng, p = next_index(rng, n_patients)
+            rng, k = next_index(rng, n_patterns)
+        else:
+            rng, i = next_index(rng, n_contexts)
+            p = contexts.patient[i]
+            k = contexts.pattern[i]
+            capacity = contexts.capacity[i]
+            carried_pe = contexts.carried_pe[i]
         patient_rng = stream_state(seed, np.uint64(episode), np.uint64(STREAM_PATIENT))
         perception_rng = stream_state(seed, np.uint64(episode), np.uint64(STREAM_PERCEPTION))
         sd = cohort.noise_sd[p]
@@ -495,6 +517,7 @@ def q_learning(model, settings, seed: np.uint64, q, visits, returns) -> int:
             values,
             log.baseline,
             multiplier,
+            capacity,
         )
         anchors = patient_anchors(cohort, p)
         tolerance = cohort.tolerance[p]
@@ -503,7 +526,8 @@ def q_learning(model, settings, seed: np.uint64, q, visits, returns) -> int:
         jmax = 0
         if BELIEF_ON:
             jmax = belief_start(model, p, sd, mu_max, top, logw)
-        state = state_code(model, tolerance, 0, log, last_pe)
+        carried = carried_code(model.state, carried_pe)
+        state = state_code(model, tolerance, 0, log, last_pe, carried)
         if BELIEF_ON:
             state += belief_code(model, 0, mu, logw)
         for s in range(n_sets):
@@ -525,7 +549,7 @@ def q_learning(model, settings, seed: np.uint64, q, visits, returns) -> int:
             target = r
             next_state = 0
             if s + 1 < n_sets:
-                next_state = state_code(model, tolerance, s + 1, log, last_pe)
+                next_state = state_code(model, tolerance, s + 1, log, last_pe, carried)
                 if BELIEF_ON:
                     next_state += belief_code(model, s + 1, mu, logw)
                 row = q[next_state]

@@ -1,4 +1,5 @@
-"""The history part of the robot's state: running average of reps, last PE band, capped.
+"""The history part of the robot's state: running average of reps, last PE band, capped,
+and the band of the mean PE carried from the last session (a course).
 
 A state code is mixed radix over the declared features. The features that do not depend
 on what happened (set, tolerance, phase, exercise, block, set within block) are summed at
@@ -12,7 +13,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-__all__ = ["avg_pct", "avg_bin", "pe_band", "dynamic_code"]
+__all__ = ["avg_pct", "avg_bin", "pe_band", "dynamic_code", "carried_code"]
 
 _BIN_EPS = 1e-9  # 100 x 7 / 10 must land in the 70% bin, not 69.999...
 
@@ -77,3 +78,16 @@ def dynamic_code(
     capped = (stride != 0) & (s > 0) & (counted[last] >= instructed[last])
     capped = capped & (pct_of_goal.shape[0] > 0)
     return code + stride if capped else code
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def carried_code(spec, carried_pe: float) -> int:
+    """The ``last_session_pe`` feature's part of the state code: the band of the mean PE
+    heard in the patient's last session (NaN: none, as outside a course; code 0).
+
+    It is the same at every set of a session, so the drivers compute it once per session
+    and :func:`state_code` adds it: no work per set, and none at all without the feature.
+    """
+    if spec.carried_stride == 0:
+        return 0
+    return spec.carried_stride * pe_band(carried_pe, spec.carried_edges)

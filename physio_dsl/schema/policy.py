@@ -17,6 +17,7 @@ __all__ = [
     "LastPEBandFeature",
     "LastCappedFeature",
     "BeliefCapacityFeature",
+    "LastSessionPEFeature",
     "PhaseFeature",
     "ExerciseFeature",
     "BlockFeature",
@@ -144,6 +145,27 @@ class BeliefCapacityFeature(StrictModel):
         return int(round((self.high_pct - self.low_pct) / self.bin_pct))
 
 
+class LastSessionPEFeature(StrictModel):
+    """The band of the previous session's mean heard PE, carried over within a course.
+
+    Code 0: no previous session (every single session outside a course), or no score was
+    heard in it. In a course it is the mean exertion the robot heard in the patient's last
+    attended session (``physio course``; docs/courses.md).
+    """
+
+    kind: Literal["last_session_pe"]
+    """Feature type: band of the last session's mean heard perceived exertion."""
+    edges: list[float] = Field(default_factory=lambda: [2.0, 3.0, 4.0], min_length=1)
+    """Band edges on the Borg CR10 scale; a mean equal to an edge falls in the upper band."""
+
+    @field_validator("edges")
+    @classmethod
+    def _increasing(cls, edges: list[float]) -> list[float]:
+        if any(b <= a for a, b in zip(edges, edges[1:], strict=False)):
+            raise ValueError(f"edges must be strictly increasing, got {edges}")
+        return edges
+
+
 class PhaseFeature(StrictModel):
     """Which of the two phases the session is in."""
 
@@ -179,6 +201,7 @@ StateFeature = Annotated[
     | LastPEBandFeature
     | LastCappedFeature
     | BeliefCapacityFeature
+    | LastSessionPEFeature
     | PhaseFeature
     | ExerciseFeature
     | BlockFeature
@@ -340,7 +363,13 @@ class TrainSpec(StrictModel):
 
     plan: str | None = None
     """Plan file (relative to this config) whose session is trained on; when absent,
-    ``physio run`` trains on the plan being run."""
+    ``physio run`` trains on the plan being run (with ``course``: the course's last stage)."""
+    course: str | None = None
+    """Course file (relative to this config) to train on: each training session's context
+    (pattern, capacity scale, last session's mean heard PE) is drawn from the course as
+    simulated with the heuristic policy at the training seed, from the sessions played at
+    the training plan's stage. The course names the patient and patterns; ``plan`` must be
+    one of its stages. Tabular Q-learning only."""
     patients: list[str] = Field(default_factory=list, max_length=50)
     """Patient files or folders (relative to this config); empty: the plan's cohort."""
     patterns: list[str] = Field(default_factory=list, max_length=50)
@@ -352,6 +381,15 @@ class TrainSpec(StrictModel):
     perception: PerceptionSpec | None = None
     """The robot's perception error while training (rep miscounts, exertion-score error):
     the policy learns from what it would really perceive; omitted: perfect perception."""
+
+    @model_validator(mode="after")
+    def _course_cohort(self) -> TrainSpec:
+        if self.course is not None and (self.patients or self.patterns):
+            raise ValueError(
+                "a course names its own patient and patterns: leave train.patients and "
+                "train.patterns empty when train.course is given"
+            )
+        return self
 
 
 class PolicyConfig(StrictModel):

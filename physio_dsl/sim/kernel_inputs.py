@@ -35,13 +35,22 @@ def cells(
     offset: int,
     noise_sd: float | None,
     capacity: np.ndarray | None = None,
+    carried_pe: np.ndarray | None = None,
 ) -> Cells:
     """Sessions numbered from ``offset``; ``noise_sd`` None keeps each patient's own noise;
-    ``capacity`` scales each session's capacity (None: 1.0 for all)."""
+    ``capacity`` scales each session's capacity (None: 1.0 for all); ``carried_pe`` is each
+    session's last-session mean heard PE (None: NaN for all, nothing carried)."""
     n = int(np.shape(patient_idx)[0])
     scale = np.ones(n) if capacity is None else np.ascontiguousarray(capacity, dtype=np.float64)
     if scale.shape != (n,):
         raise ValueError(f"capacity needs one value per session ({n}), got {scale.shape}")
+    carried = (
+        np.full(n, np.nan)
+        if carried_pe is None
+        else np.ascontiguousarray(carried_pe, dtype=np.float64)
+    )
+    if carried.shape != (n,):
+        raise ValueError(f"carried_pe needs one value per session ({n}), got {carried.shape}")
     return Cells(
         np.ascontiguousarray(patient_idx, dtype=np.int64),
         np.ascontiguousarray(pattern_idx, dtype=np.int64),
@@ -49,4 +58,5 @@ def cells(
         int(offset),
         -1.0 if noise_sd is None else float(noise_sd),
         scale,
+        carried,
     )

@@ -79,6 +79,7 @@ class SessionCore:
         episode: int = 0,
         noise_sd: float | None = None,
         capacity: float = 1.0,
+        carried_pe: float = float("nan"),
     ) -> None:
         if not 0 <= patient < len(model.patient_ids):
             raise PhysioError(f"patient index {patient} out of range")
@@ -98,7 +99,17 @@ class SessionCore:
         self.log = SetLog(*(rows[0] for rows in set_log(record_arrays(model, 1))))
         self.log.reported[:] = np.nan
         self.multiplier = np.zeros(n, dtype=np.float64)
-        cell = Cell(patient, pattern, np.uint64(seed), np.uint64(episode), sd, float(capacity))
+        # The mean PE heard in the patient's last session (a course; NaN: none carried).
+        self.carried_pe = float(carried_pe)
+        cell = Cell(
+            patient,
+            pattern,
+            np.uint64(seed),
+            np.uint64(episode),
+            sd,
+            float(capacity),
+            self.carried_pe,
+        )
         self._kernels.session_start(self._model, cell, self.log, self.multiplier)
         # numba hands uint64 back as a Python int: re-wrap so it is not retyped as int64.
         self._policy_rng = np.uint64(
@@ -168,7 +179,13 @@ class SessionCore:
         self._check_running()
         return int(
             self._kernels.session_state(
-                self._model, self.patient, self.t, self.log, self.last_pe, self.noise_sd
+                self._model,
+                self.patient,
+                self.t,
+                self.log,
+                self.last_pe,
+                self.noise_sd,
+                self.carried_pe,
             )
         )
 

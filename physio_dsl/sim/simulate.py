@@ -90,15 +90,17 @@ def simulate(
     q_table: np.ndarray | None = None,
     episode_offset: int = 0,
     capacity: np.ndarray | None = None,
+    carried_pe: np.ndarray | None = None,
 ) -> SimulationResult:
     """Simulate one session per entry of ``patient_idx``/``pattern_idx`` with full records.
 
     ``policy`` is a built-in name, or ``"table"`` with a Q-table of shape [states, actions];
-    ``capacity`` scales each session's capacity (a course's sessions; None: 1.0).
+    ``capacity`` scales each session's capacity and ``carried_pe`` is the mean PE heard in
+    each patient's last session (a course's sessions; None: 1.0 and NaN).
     """
     code = _policy_code(policy, q_table, model)
     out = record_arrays(model, int(patient_idx.shape[0]))
-    batch = cells(patient_idx, pattern_idx, seed, episode_offset, noise_sd, capacity)
+    batch = cells(patient_idx, pattern_idx, seed, episode_offset, noise_sd, capacity, carried_pe)
     returns = _play(model, code, q_table, batch, out)
     return SimulationResult(
         model=model,
@@ -148,6 +150,7 @@ def simulate_policy(
     noise_sd: float | None = None,
     episode_offset: int = 0,
     capacity: np.ndarray | None = None,
+    carried_pe: np.ndarray | None = None,
 ) -> SimulationResult:
     """Simulate with any :class:`physio_dsl.agents.policies.Policy`.
 
@@ -167,6 +170,7 @@ def simulate_policy(
             policy.q_table,
             episode_offset,
             capacity,
+            carried_pe,
         )
         result.policy = policy.name  # "table" is the kernel's name; keep the policy's own
         return result
@@ -176,6 +180,7 @@ def simulate_policy(
     s = model.session.n_sets
     arrays = record_arrays(model, n)
     scale = np.ones(n) if capacity is None else np.asarray(capacity, dtype=np.float64)
+    carried = np.full(n, np.nan) if carried_pe is None else np.asarray(carried_pe, dtype=float)
     cores = [
         SessionCore(
             model,
@@ -185,6 +190,7 @@ def simulate_policy(
             episode_offset + e,
             noise_sd,
             capacity=float(scale[e]),
+            carried_pe=float(carried[e]),
         )
         for e in range(n)
     ]

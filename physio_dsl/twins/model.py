@@ -24,6 +24,7 @@ from ..schema.policy import (
     AvgRepsFeature,
     BeliefCapacityFeature,
     LastPEBandFeature,
+    LastSessionPEFeature,
     StateFeature,
     StateSpec,
 )
@@ -183,9 +184,14 @@ def _interpolate(knots: list[tuple[float, float]], s: int) -> float:
 
 
 def baselines(
-    pattern: PerformancePattern, goals: list[int], noise_sd: float, rng: SplitMix
+    pattern: PerformancePattern,
+    goals: list[int],
+    noise_sd: float,
+    rng: SplitMix,
+    capacity: float = 1.0,
 ) -> list[int]:
-    """One session's baseline reps: round_half_up(goal x multiplier + noise), at least 0."""
+    """One session's baseline reps: round_half_up(goal x multiplier x capacity + noise), at
+    least 0 (``capacity``: a course's scale of the day; 1.0 changes nothing)."""
     n = len(goals)
     curve = pattern.curve
     multipliers: list[float]
@@ -217,7 +223,7 @@ def baselines(
         noise.extend(rng.normal_pair())
     out = []
     for g, m, z in zip(goals, multipliers, noise[:n], strict=True):
-        x = g * m + noise_sd * z
+        x = g * (m * capacity) + noise_sd * z
         out.append(max(0, math.floor(x + 0.5 + 1e-9)))
     return out
 
@@ -230,8 +236,10 @@ def state_code(
     achieved: list[int],
     instructed: list[int],
     last_pe: float | None,
+    carried_pe: float | None = None,
 ) -> int:
-    """Mixed-radix code of the declared features (first feature slowest)."""
+    """Mixed-radix code of the declared features (first feature slowest); ``carried_pe`` is
+    the mean PE heard in the patient's last session (None: none carried)."""
     layout = plan.session_layout()
     goals = plan.goal_per_set()
     code = 0
@@ -254,6 +262,10 @@ def state_code(
             assert isinstance(f, LastPEBandFeature)
             card = len(f.edges) + 2
             value = 0 if last_pe is None else 1 + sum(1 for e in f.edges if last_pe >= e)
+        elif f.kind == "last_session_pe":
+            assert isinstance(f, LastSessionPEFeature)
+            card = len(f.edges) + 2
+            value = 0 if carried_pe is None else 1 + sum(1 for e in f.edges if carried_pe >= e)
         elif f.kind == "last_capped":
             value, card = (0 if s == 0 else int(achieved[s - 1] >= instructed[s - 1])), 2
         elif f.kind == "phase":
@@ -305,7 +317,7 @@ def feature_card(feature: StateFeature, plan: ExercisePlan) -> int:
     """How many values one declared state feature takes on this plan."""
     if isinstance(feature, AvgRepsFeature):
         return feature.n_bins
-    if isinstance(feature, LastPEBandFeature):
+    if isinstance(feature, (LastPEBandFeature, LastSessionPEFeature)):
         return len(feature.edges) + 2
     if isinstance(feature, BeliefCapacityFeature):
         return feature.n_bins

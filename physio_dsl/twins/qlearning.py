@@ -5,7 +5,9 @@ own equations (:mod:`.model`) and SplitMix64 (:mod:`.rng`), following the numba 
 loop's order of draws, so the two tables agree to rounding. Written out plainly:
 
 * Episode ``e`` draws its patient, then its pattern, uniformly from the STREAM_TRAIN
-  stream of (seed, e); that stream then drives exploration. Baselines come from the
+  stream of (seed, e) or, given a table of contexts (a course's sessions), one row of it
+  uniformly (patient, pattern, capacity scale, carried PE); that stream then drives
+  exploration. Baselines come from the
   STREAM_PATIENT stream and what the robot perceives from the STREAM_PERCEPTION stream,
   exactly as in a simulated session.
 * At global step ``t`` the agent explores with probability
@@ -50,6 +52,7 @@ def q_learning(
     actions: ActionSpec | None = None,
     noise_sd: float | None = None,
     perception: PerceptionSpec | None = None,
+    contexts: Sequence[tuple[int, int, float, float | None]] = (),
 ) -> list[list[float]]:
     """Train a Q-table in plain Python; one row per state code, one column per action.
 
@@ -65,6 +68,8 @@ def q_learning(
         state, actions: the declared state features and action grid (default: the paper's).
         noise_sd: baseline noise for every patient (default: each patient's own).
         perception: the robot's perception error (default: perfect perception).
+        contexts: rows (patient index, pattern index, capacity scale, carried PE or None)
+            to draw each episode's session from; empty: patients and patterns uniformly.
     """
     state = state or StateSpec()
     grid = (actions or ActionSpec()).grid()
@@ -77,10 +82,15 @@ def q_learning(
     episode = 0
     while step < steps:
         rng = SplitMix(seed, episode, STREAM_TRAIN)
-        patient = patients[rng.index(len(patients))]
-        pattern = patterns[rng.index(len(patterns))]
+        capacity, carried = 1.0, None
+        if contexts:
+            p, k, capacity, carried = contexts[rng.index(len(contexts))]
+            patient, pattern = patients[p], patterns[k]
+        else:
+            patient = patients[rng.index(len(patients))]
+            pattern = patterns[rng.index(len(patterns))]
         sd = patient.noise_sd if noise_sd is None else noise_sd
-        base = baselines(pattern, goals, sd, SplitMix(seed, episode, STREAM_PATIENT))
+        base = baselines(pattern, goals, sd, SplitMix(seed, episode, STREAM_PATIENT), capacity)
         sense = SplitMix(seed, episode, STREAM_PERCEPTION)
         instructed = [0] * n_sets
         counted = [0] * n_sets
@@ -88,7 +98,9 @@ def q_learning(
         for s in range(n_sets):
             if step >= steps:
                 return q
-            code = state_code(state, plan, s, patient.tolerance, counted, instructed, last_pe)
+            code = state_code(
+                state, plan, s, patient.tolerance, counted, instructed, last_pe, carried
+            )
             eps = eps_start + (eps_end - eps_start) * min(1.0, step / decay)
             explore = rng.uniform() < eps
             # Explore: a second draw picks the action; exploit: the first maximum.
@@ -103,7 +115,7 @@ def q_learning(
             target = r
             if s + 1 < n_sets:
                 nxt = state_code(
-                    state, plan, s + 1, patient.tolerance, counted, instructed, last_pe
+                    state, plan, s + 1, patient.tolerance, counted, instructed, last_pe, carried
                 )
                 target += gamma * max(q[nxt])
             visits[code][a] += 1

@@ -55,18 +55,21 @@ def run_session(
     noise_sd: float | None = None,
     q_table: Any = None,
     perception: PerceptionSpec | None = None,
+    capacity: float = 1.0,
+    carried_pe: float | None = None,
 ) -> list[dict[str, Any]]:
     """Simulate one session in pure Python; one dict per set (the kernel's fields).
 
     The policy and the state see the reps counted and the PE heard through ``perception``;
-    the reward uses the true ones.
+    the reward uses the true ones. ``capacity`` scales the day's baselines and
+    ``carried_pe`` is the mean PE heard in the last session (a course's session).
     """
     state = state or StateSpec()
     grid = (actions or ActionSpec()).grid()
     goals = plan.goal_per_set()
     n = plan.n_sets
     sd = patient.noise_sd if noise_sd is None else noise_sd
-    base = baselines(pattern, goals, sd, SplitMix(seed, episode, STREAM_PATIENT))
+    base = baselines(pattern, goals, sd, SplitMix(seed, episode, STREAM_PATIENT), capacity)
     policy_rng = SplitMix(seed, episode, STREAM_POLICY)
     sense_rng = SplitMix(seed, episode, STREAM_PERCEPTION)
     counted: list[int] = [0] * n
@@ -77,7 +80,9 @@ def run_session(
     out = []
     for s in range(n):
         goal = goals[s]
-        code = state_code(state, plan, s, patient.tolerance, counted, instructed, last_pe)
+        code = state_code(
+            state, plan, s, patient.tolerance, counted, instructed, last_pe, carried_pe
+        )
         if policy == "fixed":
             a = _nearest(grid, 0.0)
         elif policy == "random":
