@@ -12,11 +12,11 @@ import pytest
 
 from physio_dsl.cli import main
 from physio_dsl.compile import compile_model
-from physio_dsl.courses.progression import SessionSummary, capacity_on, next_stage
 from physio_dsl.courses.simulate import simulate_course
 from physio_dsl.loader.course import load_course
 from physio_dsl.schema import PatientProfile, PerformancePattern
 from physio_dsl.schema.course import CourseSpec
+from physio_dsl.sim.course_rules import SessionSummary, capacity_on, next_stage
 from physio_dsl.sim.simulate import simulate
 
 ROOT = Path(__file__).resolve().parents[1]

@@ -12,7 +12,7 @@ from typing import Any
 import numpy as np
 
 from ..atomic import write_file_atomic, write_text_atomic
-from .simulate import CourseResult
+from ..sim.course import CourseResult
 
 __all__ = ["course_summary", "write_course_report"]
 
@@ -63,6 +63,7 @@ def course_summary(result: CourseResult) -> dict[str, Any]:
         ],
         "per_session": {
             "capacity": _mean(result.capacity),
+            "carried_pe": _mean(np.where(result.attended, result.carried_pe, np.nan)),
             "baseline_reps": _mean(result.baseline),
             "instructed_reps": _mean(result.instructed),
             "mean_pe": _mean(result.mean_pe),
@@ -85,6 +86,7 @@ def _rows_csv(result: CourseResult) -> str:
             "attended",
             "pattern",
             "capacity",
+            "carried_pe",
             "mean_baseline_reps",
             "mean_instructed_reps",
             "mean_pe",
@@ -110,6 +112,7 @@ def _rows_csv(result: CourseResult) -> str:
                     bool(result.attended[c, k]),
                     names[int(result.pattern[c, k])],
                     num(result.capacity[c, k]),
+                    num(result.carried_pe[c, k]) if result.attended[c, k] else "",
                     num(result.baseline[c, k]),
                     num(result.instructed[c, k]),
                     num(result.mean_pe[c, k]),
@@ -188,7 +191,9 @@ def _markdown(summary: dict[str, Any]) -> str:
             "**Trajectory** (first → last session, means over the patients who attended): "
             f"capacity scale {first_last('capacity')}, "
             f"baseline reps {first_last('baseline_reps')}, "
-            f"instructed reps {first_last('instructed_reps')}, heard PE {first_last('mean_pe')}.",
+            f"instructed reps {first_last('instructed_reps')}, heard PE {first_last('mean_pe')}; "
+            f"PE carried from the previous session (what a `last_session_pe` state feature "
+            f"sees) {first_last('carried_pe')}.",
             "",
             "![capacity, instructed reps, PE and stage per session](trajectory.png)",
             "",

@@ -1,78 +1,13 @@
-"""Simulate a course: every simulated patient's sessions, one session index at a time.
-
-Each session is played by the batch kernel (the same per-set step as any session) with the
-session's capacity scale; between sessions :mod:`.progression` moves each patient between
-stages. Session ``k`` of course ``c`` is episode ``k x courses + c`` of the run's seed, and
-its missed/pattern draws come from a generator seeded by (seed, k): the same course file
-and seed give bit-identical courses.
-"""
+"""Simulate a course with a named policy (built-in or trained): resolve it per stage and
+play the course (:func:`physio_dsl.sim.course.play_course`)."""
 
 from __future__ import annotations
 
-import math
-from dataclasses import dataclass
-
-import numpy as np
-
 from ..agents.policies import policy_specs, resolve_policy
-from ..compile import CompiledModel, compile_model
 from ..loader.course import CourseBundle
-from ..sim.simulate import simulate_policy
-from .progression import SessionSummary, capacity_on, next_stage
+from ..sim.course import CourseResult, course_models, play_course
 
 __all__ = ["CourseResult", "simulate_course"]
-
-_DRAWS = 0x636F75727365  # "course": the stream of missed sessions and pattern draws
-
-
-@dataclass
-class CourseResult:
-    """Per (course, session) arrays, [courses, sessions]; NaN where a session was missed."""
-
-    bundle: CourseBundle
-    policy: str
-    seed: int
-    days: np.ndarray  # [K] day of each session
-    stage: np.ndarray  # int [N, K] 0-based stage the session was played at
-    attended: np.ndarray  # bool [N, K]
-    pattern: np.ndarray  # int [N, K] index into bundle.patterns
-    capacity: np.ndarray  # float [N, K] capacity scale
-    mean_pe: np.ndarray  # float [N, K] mean heard exertion (NaN: none heard or missed)
-    achieved_percent: np.ndarray  # float [N, K] counted / instructed reps x 100
-    instructed: np.ndarray  # float [N, K] mean instructed reps per played set
-    baseline: np.ndarray  # float [N, K] mean baseline reps per set (the day's capacity)
-    reward: np.ndarray  # float [N, K] the session's reward
-    event: np.ndarray  # object [N, K] "progressed", "regressed" or None after the session
-
-    @property
-    def n_courses(self) -> int:
-        """Simulated patients."""
-        return int(self.stage.shape[0])
-
-    def first_progression(self) -> np.ndarray:
-        """Per course, the 1-based session after which it first progressed (0: never)."""
-        out = np.zeros(self.n_courses, dtype=np.int64)
-        for c in range(self.n_courses):
-            hits = [k for k, e in enumerate(self.event[c]) if e == "progressed"]
-            out[c] = hits[0] + 1 if hits else 0
-        return out
-
-
-def _models(bundle: CourseBundle, policy: str) -> list[CompiledModel]:
-    state, actions = policy_specs(policy)
-    return [
-        compile_model(
-            stage.plan,
-            [bundle.patient],
-            list(bundle.patterns),
-            stage.reward,
-            state,
-            actions,
-            noise_sd=stage.plan.evaluate.noise_sd,
-            perception=stage.plan.evaluate.perception,
-        )
-        for stage in bundle.stages
-    ]
 
 
 def simulate_course(
@@ -82,76 +17,10 @@ def simulate_course(
     policy: str | None = None,
 ) -> CourseResult:
     """Simulate ``courses`` patients through the whole course (defaults: the file's)."""
-    spec = bundle.course
-    ev = spec.evaluate
+    ev = bundle.course.evaluate
     n = ev.courses if courses is None else int(courses)
     seed = ev.seed if seed is None else int(seed)
     policy = ev.policy if policy is None else policy
-    models = _models(bundle, policy)
+    models = course_models(bundle, *policy_specs(policy))
     policies = [resolve_policy(policy, m) for m in models]
-    days = np.array(spec.session_days(), dtype=np.int64)
-    k_total = days.shape[0]
-    shape = (n, k_total)
-    res = CourseResult(
-        bundle=bundle,
-        policy=policies[0].name,
-        seed=seed,
-        days=days,
-        stage=np.zeros(shape, dtype=np.int64),
-        attended=np.zeros(shape, dtype=bool),
-        pattern=np.zeros(shape, dtype=np.int64),
-        capacity=np.full(shape, np.nan),
-        mean_pe=np.full(shape, np.nan),
-        achieved_percent=np.full(shape, np.nan),
-        instructed=np.full(shape, np.nan),
-        baseline=np.full(shape, np.nan),
-        reward=np.full(shape, np.nan),
-        event=np.full(shape, None, dtype=object),
-    )
-    stage = np.full(n, spec.start_stage - 1, dtype=np.int64)
-    streak = np.zeros(n, dtype=np.int64)
-    last_day = np.full(n, -math.inf)
-    last_pe = np.full(n, np.nan)
-    n_patterns = len(bundle.patterns)
-    for k, day in enumerate(days.tolist()):
-        draws = np.random.default_rng([seed, k, _DRAWS])
-        missed = draws.random(n) < spec.missed_rate
-        pattern = draws.integers(0, n_patterns, n)
-        capacity = np.array(
-            [capacity_on(spec, day, day - last_day[c], last_pe[c]) for c in range(n)]
-        )
-        res.stage[:, k] = stage
-        res.attended[:, k] = ~missed
-        res.pattern[:, k] = pattern
-        res.capacity[:, k] = capacity
-        for s in sorted(set(stage[~missed].tolist())):
-            # Every course plays this stage's session (common random numbers: episode
-            # k x n + c whatever the stage); only those at the stage keep it.
-            sim = simulate_policy(
-                models[s],
-                policies[s],
-                np.zeros(n, dtype=np.int64),
-                pattern,
-                seed=seed,
-                episode_offset=k * n,
-                capacity=capacity,
-            )
-            here = np.flatnonzero((stage == s) & ~missed)
-            for c in here.tolist():
-                played = sim.instructed[c] > 0
-                heard = sim.reported[c][~np.isnan(sim.reported[c])]
-                total = int(sim.instructed[c][played].sum())
-                counted = int(sim.observed[c][played].sum())
-                res.mean_pe[c, k] = float(heard.mean()) if heard.size else np.nan
-                res.achieved_percent[c, k] = 100.0 * counted / total if total else 0.0
-                res.instructed[c, k] = float(sim.instructed[c][played].mean()) if total else 0.0
-                res.baseline[c, k] = float(sim.baseline[c].mean())
-                res.reward[c, k] = float(sim.returns[c])
-        for c in np.flatnonzero(~missed).tolist():
-            summary = SessionSummary(float(res.mean_pe[c, k]), float(res.achieved_percent[c, k]))
-            step = next_stage(spec, int(stage[c]), int(streak[c]), summary, len(models))
-            stage[c], streak[c] = step.stage, step.streak
-            res.event[c, k] = step.event
-            last_day[c] = day
-            last_pe[c] = summary.mean_pe
-    return res
+    return play_course(bundle, models, policies, n, seed)
