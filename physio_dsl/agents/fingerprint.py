@@ -44,6 +44,8 @@ def spec_fingerprint(model: CompiledModel) -> dict[str, Any]:
         }
     if "last_pe_band" in kinds:
         out["pe_edges"] = [float(e) for e in np.asarray(st.pe_edges)]
+    if "last_session_pe" in kinds:
+        out["carried_edges"] = [float(e) for e in np.asarray(st.carried_edges)]
     return out
 
 
@@ -56,6 +58,7 @@ def spec_differences(trained: dict[str, Any], current: dict[str, Any]) -> list[s
         "actions": "action grid",
         "avg_reps": "avg_reps bins",
         "pe_edges": "last_pe_band edges",
+        "carried_edges": "last_session_pe edges",
     }
     diffs = []
     for key, label in labels.items():
@@ -96,7 +99,7 @@ def config_hash(resolved_config: dict[str, Any], problem: TrainingProblem) -> st
     train = {
         k: v
         for k, v in resolved_config.get("train", {}).items()
-        if k not in ("plan", "patients", "patterns")
+        if k not in ("plan", "patients", "patterns", "course")
     }
     payload = {
         "config": config,
@@ -106,4 +109,13 @@ def config_hash(resolved_config: dict[str, Any], problem: TrainingProblem) -> st
         "patterns": [p.model_dump(mode="json") for p in problem.patterns],
         "spec": spec_fingerprint(problem.model),
     }
+    if problem.course is not None:
+        # The training contexts come from simulating the course: its rules, and its stage
+        # plans and rewards whole (their evaluate noise and perception shape what is heard).
+        course = problem.course
+        payload["course"] = {
+            "course": course.course.model_dump(mode="json"),
+            "stages": [s.plan.model_dump(mode="json") for s in course.stages],
+            "rewards": [s.reward.model_dump(mode="json") for s in course.stages],
+        }
     return hashlib.sha256(canonical_json(payload).encode()).hexdigest()

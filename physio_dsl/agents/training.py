@@ -20,6 +20,7 @@ from ..schema import PolicyConfig
 from ..schema.policy import PPOSettings, QLearningSettings
 from .artifacts import FORMAT, PPO_FILE, Q_TABLE_FILE, resolved_config_text, write_artifact
 from .choice import AlgorithmChoice, choose_algorithm
+from .course_contexts import course_contexts
 from .fingerprint import config_hash, spec_fingerprint
 from .policies import Policy
 from .qlearning import train_q_learning
@@ -83,6 +84,8 @@ def resolve_config(
     if cfg.train.perception is not None:
         # Only when declared: configs without it keep their config hash (and cached policy).
         train["perception"] = cfg.train.perception.model_dump(mode="json")
+    if problem.course is not None:
+        train["course"] = _rel(problem.course.path, out_dir)
     data = {
         "kind": "policy",
         "name": cfg.name,
@@ -141,9 +144,17 @@ def train_policy(
     extra: dict[str, Any] = {}
     q_table = None
     agent = None
+    if problem.course is not None and choice.kind != "q_learning":
+        raise PhysioError(
+            f"{cfg.name}: training on a course (train.course) needs tabular Q-learning, "
+            f"not {choice.kind}"
+        )
     if choice.kind == "q_learning":
         assert isinstance(choice.settings, QLearningSettings)
-        result = train_q_learning(model, choice.settings, run_seed, n)
+        contexts = course_contexts(problem, run_seed) if problem.course is not None else None
+        result = train_q_learning(model, choice.settings, run_seed, n, contexts=contexts)
+        if contexts is not None:
+            extra["course_sessions"] = int(contexts.patient.shape[0])
         seconds, final = result.seconds, result.final_reward
         q_table = result.q_table
         policy: Policy = TablePolicy(cfg.name, q_table)

@@ -13,9 +13,16 @@ from pathlib import Path
 from typing import Any
 
 from ..compile import CompiledModel, compile_model
-from ..errors import InvalidDocument
-from ..loader import PolicyBundle, SourceDoc, load_plan, load_policy_config, pattern_fits_plan
+from ..errors import InvalidDocument, PhysioError
+from ..loader import (
+    PolicyBundle,
+    SourceDoc,
+    load_plan,
+    load_policy_config,
+    pattern_fits_plan,
+)
 from ..loader.bundle import PlanBundle, sort_patients, sort_patterns
+from ..loader.course import CourseBundle, load_course
 from ..loader.references import Resolver
 from ..loader.shipped import PAPER_PLAN, shipped_path
 from ..schema import PatientProfile, PerformancePattern, PolicyConfig, RewardSpec, paper_reward
@@ -43,6 +50,7 @@ class TrainingProblem:
     patient_refs: tuple[Path, ...]  # files or folders given; empty: the plan's cohort
     pattern_refs: tuple[Path, ...]
     config_path: Path | None
+    course: CourseBundle | None = None  # train.course: contexts drawn from this course
 
     @property
     def plan_path(self) -> Path:
@@ -75,7 +83,8 @@ def build_problem(
     Args:
         policy: a policy config file, a loaded bundle, a :class:`PolicyConfig` (its
             relative paths resolve against ``base_dir``), or None for the paper's config.
-        plan: plan file; default the config's ``train.plan``, else the paper's plan.
+        plan: plan file; default the config's ``train.plan``, else (with ``train.course``)
+            the course's last stage, else the paper's plan.
         patients: patient files or folders; default the config's, else the plan's cohort.
         patterns: pattern files or folders; default the config's, else the plan's cohort.
         base_dir: folder that relative ``patients``/``patterns`` arguments and an in-memory
@@ -90,6 +99,7 @@ def build_problem(
         config_path = policy.path.resolve()
         reward = policy.reward
         config_plan = policy.train_plan
+        config_course = policy.train_course
         owner_dir = config_path.parent
     else:
         config = policy if policy is not None else paper_config()
@@ -97,10 +107,22 @@ def build_problem(
         res = Resolver(owner)
         reward = res.reward(("reward",), config.reward) or paper_reward()
         config_plan = res.plan_path(("train", "plan"), config.train.plan)
+        config_course = res.course_path(("train", "course"), config.train.course)
         _raise(res)
         owner_dir = base
 
-    plan_path = Path(plan) if plan is not None else (config_plan or shipped_path(PAPER_PLAN))
+    course = load_course(config_course) if config_course is not None else None
+    if course is not None:
+        if patients or patterns:
+            raise PhysioError(
+                "a policy trained on a course (train.course) takes the course's patient and "
+                "patterns; do not give patients or patterns"
+            )
+        # The course's last stage is where its patients spend most sessions.
+        course_plan = config_plan or course.stages[-1].path
+        plan_path = Path(plan) if plan is not None else course_plan
+    else:
+        plan_path = Path(plan) if plan is not None else (config_plan or shipped_path(PAPER_PLAN))
     plan_bundle = load_plan(plan_path)
 
     # Explicit arguments win, then the config's train cohort, then the plan's own cohort.
@@ -120,6 +142,8 @@ def build_problem(
     cohort_patterns = (
         tuple(sort_patterns(chosen_patterns)) if chosen_patterns else plan_bundle.patterns
     )
+    if course is not None:
+        cohort_patients, cohort_patterns = (course.patient,), course.patterns
     misfits = [
         why
         for p in cohort_patterns
@@ -147,7 +171,9 @@ def build_problem(
         patient_refs=tuple(patient_refs),
         pattern_refs=tuple(pattern_refs),
         config_path=config_path,
+        course=course,
     )
+
 
 
 def _pick(

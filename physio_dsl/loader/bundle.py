@@ -51,6 +51,7 @@ class PolicyBundle:
     train_plan: Path | None
     patients: tuple[PatientProfile, ...]
     patterns: tuple[PerformancePattern, ...]
+    train_course: Path | None = None
 
     @property
     def path(self) -> Path:
@@ -119,6 +120,7 @@ def load_policy_config(path: Path | str) -> PolicyBundle:
     res = Resolver(loaded.source)
     reward = res.reward(("reward",), config.reward)
     plan_path = res.plan_path(("train", "plan"), config.train.plan)
+    course_path = res.course_path(("train", "course"), config.train.course)
     # Ids as well as files, looked up like a plan's (a patients/ folder here or above,
     # then the shipped ones).
     libraries = res.libraries(("train",), None)
@@ -132,6 +134,7 @@ def load_policy_config(path: Path | str) -> PolicyBundle:
         train_plan=plan_path,
         patients=tuple(sort_patients(patients)),
         patterns=tuple(sort_patterns(patterns)),
+        train_course=course_path,
     )
 
 

@@ -196,3 +196,16 @@ class Resolver:
             self._here(loc, f"'{ref}' is not a valid plan file")
             return None
         return target
+
+    def course_path(self, loc: Loc, ref: str | None) -> Path | None:
+        """A referenced course file, checked to exist and to be a course."""
+        if ref is None:
+            return None
+        target = self.owner.path.parent / ref
+        if not target.is_file():
+            self._here(loc, f"course file not found: '{ref}' (looked for {display_path(target)})")
+            return None
+        if _peek_kind(target) != "course":
+            self._here(loc, f"'{ref}' is not a valid course file")
+            return None
+        return target

@@ -83,6 +83,7 @@ def run_stage(task: StageTask) -> dict[str, Any]:
 
 def _run(task: StageTask) -> dict[str, Any]:
     from ..agents.choice import choose_algorithm
+    from ..agents.course_contexts import course_contexts
     from ..agents.qlearning import train_q_learning
     from ..agents.tabular import TablePolicy
     from ..env.problem import build_problem
@@ -98,7 +99,10 @@ def _run(task: StageTask) -> dict[str, Any]:
     policy: Any
     if choice.kind == "q_learning":
         assert isinstance(choice.settings, QLearningSettings)
-        result = train_q_learning(problem.model, choice.settings, int(task.seed), n)
+        contexts = course_contexts(problem, int(task.seed)) if problem.course is not None else None
+        result = train_q_learning(
+            problem.model, choice.settings, int(task.seed), n, contexts=contexts
+        )
         policy = TablePolicy(cfg.name, result.q_table)
         final = result.final_reward
     else:

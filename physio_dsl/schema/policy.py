@@ -367,9 +367,9 @@ class TrainSpec(StrictModel):
     course: str | None = None
     """Course file (relative to this config) to train on: each training session's context
     (pattern, capacity scale, last session's mean heard PE) is drawn from the course as
-    simulated with the heuristic policy at the training seed, from the sessions played at
-    the training plan's stage. The course names the patient and patterns; ``plan`` must be
-    one of its stages. Tabular Q-learning only."""
+    simulated with the heuristic policy at the training seed (every attended session, each
+    played on the training plan). The course names the patient and patterns; ``plan``
+    defaults to its last stage. Tabular Q-learning only."""
     patients: list[str] = Field(default_factory=list, max_length=50)
     """Patient files or folders (relative to this config); empty: the plan's cohort."""
     patterns: list[str] = Field(default_factory=list, max_length=50)
