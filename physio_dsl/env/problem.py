@@ -175,7 +175,6 @@ def build_problem(
     )
 
 
-
 def _pick(
     arg_res: Resolver,
     cfg_res: Resolver,
