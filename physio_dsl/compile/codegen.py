@@ -184,12 +184,15 @@ def _building_blocks() -> str:
     return digest.hexdigest()
 
 
-def kernel_source(reward_source: str, safety: bool = False, belief: bool = False) -> str:
+def kernel_source(
+    reward_source: str, safety: bool = False, belief: bool = False, carry: bool = False
+) -> str:
     """The whole generated module: the template with the model's hooks written in.
 
     ``safety`` False (the plan declares no limits) compiles the shield out of every
     kernel, ``belief`` False (no ``belief_capacity`` state feature) the posterior: a
-    branch on a runtime flag would cost the hot loop reference counting.
+    branch on a runtime flag would cost the hot loop reference counting; ``carry`` False
+    (no ``last_session_pe`` feature) reads nothing carried from a last session.
     """
     template = _template()
     start = template.index(_HOOK_IMPORT_START)
@@ -207,6 +210,7 @@ def kernel_source(reward_source: str, safety: bool = False, belief: bool = False
         *(f"POLICY_{name.upper()} = {code}" for name, code in POLICY_CODES.items()),
         f"SAFETY_ON = {bool(safety)}",
         f"BELIEF_ON = {bool(belief)}",
+        f"CARRY_ON = {bool(carry)}",
         "",
         "",
         reward_source,
@@ -227,14 +231,16 @@ def kernel_cache_dir() -> Path:
     return Path(base) / "physio" / "kernels"
 
 
-def load_kernels(reward_source: str, safety: bool = False, belief: bool = False) -> ModuleType:
+def load_kernels(
+    reward_source: str, safety: bool = False, belief: bool = False, carry: bool = False
+) -> ModuleType:
     """The compiled kernel module of a reward, with or without the safety shield and the
     belief state feature (written and imported once per process)."""
     import numba
 
     from .. import __version__
 
-    source = kernel_source(reward_source, safety, belief)
+    source = kernel_source(reward_source, safety, belief, carry)
     stamp = f"{__version__}\n{numba.__version__}\n{_building_blocks()}\n{source}"
     digest = hashlib.sha256(stamp.encode()).hexdigest()[:20]
     with _lock:

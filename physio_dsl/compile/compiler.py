@@ -333,7 +333,10 @@ class CompiledModel:
     def kernels(self) -> ModuleType:
         """This model's compiled kernel module (generated, cached on disk; imports numba)."""
         return load_kernels(
-            self.reward_source, self.safety.enabled == 1, self.state.belief_stride != 0
+            self.reward_source,
+            self.safety.enabled == 1,
+            self.state.belief_stride != 0,
+            self.state.carried_stride != 0,
         )
 
 

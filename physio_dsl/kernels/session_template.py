@@ -56,6 +56,7 @@ from physio_dsl.kernels.state import avg_bin, carried_code, dynamic_code
 
 from ._model_hooks import (  # type: ignore[import-not-found]  # replaced by codegen
     BELIEF_ON,
+    CARRY_ON,
     POLICY_FIXED,
     POLICY_HEURISTIC,
     POLICY_ORACLE,
@@ -350,7 +351,9 @@ def play_episodes(model, policy: int, q_table, cells, log: SetLog, lo: int, hi: 
         tolerance = cohort.tolerance[p]
         heuristic = zero
         last_pe = np.nan
-        carried = carried_code(model.state, cells.carried_pe[e])
+        carried = 0
+        if CARRY_ON:  # a compile-time constant: without the feature nothing carried is read
+            carried = carried_code(model.state, cells.carried_pe[e])
         total = 0.0
         jmax = 0
         if BELIEF_ON:
@@ -425,7 +428,7 @@ def session_state(
         anchors = patient_anchors(model.cohort, p)
         for j in range(s):
             belief_observe(model, anchors, j, log, mu, sd, jmax, logw, like)
-    carried = carried_code(model.state, carried_pe)
+    carried = carried_code(model.state, carried_pe) if CARRY_ON else 0
     code = state_code(model, model.cohort.tolerance[p], s, log, last_pe, carried)
     if BELIEF_ON:
         code += belief_code(model, s, mu, logw)
@@ -526,7 +529,9 @@ def q_learning(model, settings, seed: np.uint64, q, visits, returns, contexts) -
         jmax = 0
         if BELIEF_ON:
             jmax = belief_start(model, p, sd, mu_max, top, logw)
-        carried = carried_code(model.state, carried_pe)
+        carried = 0
+        if CARRY_ON:
+            carried = carried_code(model.state, carried_pe)
         state = state_code(model, tolerance, 0, log, last_pe, carried)
         if BELIEF_ON:
             state += belief_code(model, 0, mu, logw)

@@ -86,7 +86,8 @@ def carried_code(spec, carried_pe: float) -> int:
     heard in the patient's last session (NaN: none, as outside a course; code 0).
 
     It is the same at every set of a session, so the drivers compute it once per session
-    and :func:`state_code` adds it: no work per set, and none at all without the feature.
+    and ``state_code`` adds it: no work per set, and none at all without the feature (the
+    generated module's ``CARRY_ON`` is then False).
     """
     if spec.carried_stride == 0:
         return 0
