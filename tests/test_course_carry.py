@@ -59,6 +59,10 @@ def test_band_codes_by_hand(paper_bundle):
     assert (plain.state % 5 == 0).all()
     assert np.array_equal(plain.reward, simulate(model, "heuristic", zeros, zeros, seed=2).reward)
     assert SessionCore(model, 0, 0).features()["last_session_pe"] == 0
+    # Only states that declare the feature read a carried PE (a compile-time constant).
+    assert model.kernels().CARRY_ON
+    plain_model = compile_model(b.plan, b.patients[:1], b.patterns[:1], b.reward)
+    assert not plain_model.kernels().CARRY_ON
 
 
 def _write_course(tmp_path: Path, days: str, missed: float = 0.0) -> Path:
