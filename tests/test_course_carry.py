@@ -307,3 +307,30 @@ def test_a_course_config_refuses_its_own_cohort_and_ppo(tmp_path, capsys):
     assert "training on a course (train.course) needs tabular Q-learning" in (
         capsys.readouterr().err
     )
+
+
+def test_a_stage_plans_evaluate_list_does_not_change_the_config_hash(tmp_path):
+    from physio_dsl.agents.choice import choose_algorithm
+    from physio_dsl.agents.training import training_hash
+    from physio_dsl.env.problem import build_problem
+
+    def digest(course: Path) -> str:
+        problem = build_problem(_course_config(tmp_path, str(course)))
+        choice = choose_algorithm(problem.config.algorithm, int(problem.model.state.n_states))
+        return training_hash(problem, choice, 100, 0)
+
+    plans = tmp_path / "plans"
+    (plans / "courses").mkdir(parents=True)
+    for name in ("patients", "policies"):
+        (tmp_path / name).symlink_to(ROOT / name, target_is_directory=True)
+    for name in ("early_mobility.yaml", "strengthening.yaml"):
+        (plans / name).write_text((ROOT / "plans" / name).read_text())
+    course = plans / "courses" / "c.yaml"
+    course.write_text(COURSE.read_text())
+    before = digest(course)
+    text = (plans / "strengthening.yaml").read_text()
+    (plans / "strengthening.yaml").write_text(text.replace("episodes: 300", "episodes: 10"))
+    assert digest(course) == before
+    # What the course plays with does: the course's fatigue rule.
+    course.write_text(COURSE.read_text().replace("carry: 0.1}", "carry: 0.2}"))
+    assert digest(course) != before

@@ -111,11 +111,19 @@ def config_hash(resolved_config: dict[str, Any], problem: TrainingProblem) -> st
     }
     if problem.course is not None:
         # The training contexts come from simulating the course: its rules, and its stage
-        # plans and rewards whole (their evaluate noise and perception shape what is heard).
+        # plans and rewards (of a plan's evaluate block only the noise and perception the
+        # course plays with: its policies, episodes and seed do not shape the contexts).
         course = problem.course
         payload["course"] = {
             "course": course.course.model_dump(mode="json"),
-            "stages": [s.plan.model_dump(mode="json") for s in course.stages],
+            "stages": [
+                {
+                    **s.plan.model_dump(mode="json", exclude={"evaluate"}),
+                    "noise_sd": s.plan.evaluate.noise_sd,
+                    "perception": s.plan.evaluate.model_dump(mode="json")["perception"],
+                }
+                for s in course.stages
+            ],
             "rewards": [s.reward.model_dump(mode="json") for s in course.stages],
         }
     return hashlib.sha256(canonical_json(payload).encode()).hexdigest()
