@@ -35,6 +35,9 @@ evaluate:
     - ../patients/patterns/struggling_day.yaml
     - ../patients/patterns/slow_decline.yaml
     - ../patients/patterns/linear.yaml
-  policies: [fixed, heuristic, oracle, belief, ../policies/rich_q.yaml, ../policies/belief_q.yaml]
+  # Not belief_q: trained on the 10-rep paper plan and its cohort, it meets states here it
+  # never visited in training (8- and 6-rep sets, a two-patient, three-pattern cohort) and
+  # scored -4.40 (docs/learning.md).
+  policies: [fixed, heuristic, oracle, belief, ../policies/rich_q.yaml]
   episodes: 300
   seed: 7
