@@ -11,6 +11,7 @@ formula has one home. Used by the belief policy and the ``belief_capacity`` stat
 from __future__ import annotations
 
 import itertools
+import math
 
 import numpy as np
 
@@ -47,11 +48,15 @@ def enumerate_hypotheses(cohort: CohortArrays, knot_grid: int) -> HypothesisArra
         drop_sets = (
             list(range(int(cohort.drop_low[k]), int(cohort.drop_high[k]) + 1)) if is_drop else [0]
         )
-        combos = list(itertools.product(drop_sets, *grids))
-        if len(patterns) + len(combos) > MAX_HYPOTHESES:
+        # Counted before the product is built: per-set ranges would make it astronomical.
+        count = len(drop_sets) * math.prod(len(g) for g in grids)
+        if len(patterns) + count > MAX_HYPOTHESES:
             raise PhysioError(
-                f"the cohort's patterns give more than {MAX_HYPOTHESES} belief hypotheses"
+                f"the cohort's patterns give more than {MAX_HYPOTHESES} belief hypotheses "
+                f"(pattern {k + 1} alone gives {count}); use fewer range-valued knots or a "
+                "smaller knot_grid"
             )
+        combos = list(itertools.product(drop_sets, *grids))
         for drop_at, *values in combos:
             patterns.append(k)
             rows.append(list(values) + [0.0] * (width - len(values)))

@@ -141,3 +141,39 @@ def test_feature_validation() -> None:
     with pytest.raises(ValueError, match="above low_pct"):
         BeliefCapacityFeature.model_validate({**FEATURE, "high_pct": 40})
     assert BeliefCapacityFeature.model_validate(FEATURE).n_bins == 16
+
+
+def _wide_pattern_files(tmp_path):
+    """A piecewise pattern with a range at every set: 7**18 hypotheses, far over the limit."""
+    patterns = tmp_path / "patterns"
+    patterns.mkdir()
+    knots = ", ".join(f"{{set: {s}, value: {{low: 0.8, high: 1.2}}}}" for s in range(1, N_SETS + 1))
+    (patterns / "wobbly.yaml").write_text(
+        f"kind: pattern\nid: wobbly\ncurve: {{kind: piecewise, knots: [{knots}]}}\n"
+    )
+    return patterns
+
+
+def test_too_many_hypotheses_is_a_clear_error_not_a_hang(tmp_path) -> None:
+    from physio_dsl.errors import PhysioError
+
+    problem = build_problem(None, patterns=[_wide_pattern_files(tmp_path)])
+    state = StateSpec.model_validate({"features": [{"kind": "set"}, FEATURE]})
+    with pytest.raises(PhysioError, match="more than 200000 belief hypotheses"):
+        compile_model(problem.plan.plan, problem.patients, problem.patterns, problem.reward, state)
+
+
+def test_too_many_hypotheses_on_the_command_line(tmp_path, repo, capsys) -> None:
+    from physio_dsl.cli import main
+
+    patterns = _wide_pattern_files(tmp_path)
+    config = tmp_path / "wide_belief.yaml"
+    config.write_text(
+        "kind: policy\nname: wide_belief\nstate:\n  features:\n    - kind: set\n"
+        "    - kind: belief_capacity\nalgorithm: {kind: q_learning, steps: 1000}\n"
+        f"train:\n  plan: {repo / 'plans' / 'paper_uniform_10.yaml'}\n"
+        f"  patients: [{repo / 'patients'}]\n  patterns: [{patterns}]\n"
+    )
+    assert main(["train", str(config), "--out", str(tmp_path / "out")]) == 1
+    err = capsys.readouterr().err
+    assert "belief hypotheses" in err and "Traceback" not in err
