@@ -422,15 +422,14 @@ def session_state(
 ) -> int:
     """The state code before set ``s`` (baseline noise ``sd``: the belief feature's;
     ``carried_pe``: the mean PE heard in the patient's last session, NaN: none)."""
-    mu, logw, like, mu_max, top = belief_scratch(model, sd)
-    if BELIEF_ON:
+    carried = carried_code(model.state, carried_pe) if CARRY_ON else 0
+    code = state_code(model, model.cohort.tolerance[p], s, log, last_pe, carried)
+    if BELIEF_ON:  # the posterior from scratch: a stepped session keeps no weights
+        mu, logw, like, mu_max, top = belief_scratch(model, sd)
         jmax = belief_start(model, p, sd, mu_max, top, logw)
         anchors = patient_anchors(model.cohort, p)
         for j in range(s):
             belief_observe(model, anchors, j, log, mu, sd, jmax, logw, like)
-    carried = carried_code(model.state, carried_pe) if CARRY_ON else 0
-    code = state_code(model, model.cohort.tolerance[p], s, log, last_pe, carried)
-    if BELIEF_ON:
         code += belief_code(model, s, mu, logw)
     return code
 
