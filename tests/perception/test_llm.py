@@ -43,13 +43,16 @@ class FakeLLM:
 def fake_llm() -> Iterator[FakeLLM]:
     """A chat-completions server on a free local port, shut down after the test."""
     state = FakeLLM(url="")
+    # Set at teardown so a handler still sleeping out `delay_s` returns at once.
+    stopping = threading.Event()
 
     class Handler(BaseHTTPRequestHandler):
         def do_POST(self) -> None:  # noqa: N802 - the stdlib's name
             body = json.loads(self.rfile.read(int(self.headers["Content-Length"])))
             state.requests.append({"path": self.path, **body})
             state.headers.append(dict(self.headers))
-            time.sleep(state.delay_s)
+            if stopping.wait(state.delay_s):
+                return
             answer = state.replies.get(body["messages"][-1]["content"], '{"score": null}')
             payload = (
                 state.raw
@@ -61,12 +64,21 @@ def fake_llm() -> Iterator[FakeLLM]:
             self.send_header("Content-Type", "application/json")
             self.send_header("Content-Length", str(len(payload)))
             self.end_headers()
-            self.wfile.write(payload)
+            try:
+                self.wfile.write(payload)
+            except ConnectionError:
+                pass  # the client gave up first (the timeout test): nothing to tell it
 
         def log_message(self, *args: object) -> None:
             pass
 
-    server = ThreadingHTTPServer(("127.0.0.1", 0), Handler)
+    class Server(ThreadingHTTPServer):
+        # Request threads are joined at server_close, so none outlives its test and
+        # writes into the next test's captured stderr.
+        daemon_threads = False
+        block_on_close = True
+
+    server = Server(("127.0.0.1", 0), Handler)
     server.timeout = 5
     thread = threading.Thread(
         target=server.serve_forever, kwargs={"poll_interval": 0.05}, daemon=True
@@ -76,6 +88,7 @@ def fake_llm() -> Iterator[FakeLLM]:
     try:
         yield state
     finally:
+        stopping.set()
         server.shutdown()
         server.server_close()
         thread.join(timeout=5)
