@@ -57,6 +57,9 @@ class SessionSpec:
     # The policy stores the picker lists trained policies from (None: the policy store and
     # the plan's project's; see physio_dsl.agents.store.search_roots).
     policy_roots: tuple[Path, ...] | None = None
+    # The mean PE heard in the patient's previous session (None: none), for a policy with
+    # a last_session_pe feature.
+    last_pe: float | None = None
 
 
 class PhysioApp(App[None]):
@@ -135,7 +138,12 @@ class PhysioApp(App[None]):
             return
         try:
             self.runner = _runner(
-                self.spec.bundle, choice.patient, choice.pattern, choice.policy, self.spec.seed
+                self.spec.bundle,
+                choice.patient,
+                choice.pattern,
+                choice.policy,
+                self.spec.seed,
+                self.spec.last_pe,
             )
         except PhysioError as exc:
             self.notify(str(exc), title="Cannot start", severity="error")
@@ -295,10 +303,15 @@ class PhysioApp(App[None]):
 
 
 def _runner(
-    bundle: PlanBundle, patient: str | None, pattern: str | None, policy: str, seed: int
+    bundle: PlanBundle,
+    patient: str | None,
+    pattern: str | None,
+    policy: str,
+    seed: int,
+    last_pe: float | None = None,
 ) -> SessionRunner:
     return SessionRunner(
-        bundle, find_patient(bundle, patient), find_pattern(bundle, pattern), policy, seed
+        bundle, find_patient(bundle, patient), find_pattern(bundle, pattern), policy, seed, last_pe
     )
 
 
@@ -311,6 +324,7 @@ def make_app(
     animate: bool = True,
     export_dir: Path | None = None,
     policy_roots: Sequence[str | Path] | None = None,
+    last_pe: float | None = None,
 ) -> PhysioApp:
     """The walkthrough app for ``plan``; with all of patient, pattern and policy given it
     opens on the session, otherwise on the pickers (the CLI and the tests both use this).
@@ -325,8 +339,8 @@ def make_app(
     if pattern is not None:
         find_pattern(bundle, pattern)
     roots = None if policy_roots is None else tuple(Path(r) for r in policy_roots)
-    spec = SessionSpec(bundle, patient, pattern, policy, seed, roots)
+    spec = SessionSpec(bundle, patient, pattern, policy, seed, roots, last_pe)
     runner = None
     if patient is not None and pattern is not None and policy is not None:
-        runner = _runner(bundle, patient, pattern, policy, seed)
+        runner = _runner(bundle, patient, pattern, policy, seed, last_pe)
     return PhysioApp(spec, runner, animate=animate, export_dir=export_dir)

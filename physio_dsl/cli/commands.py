@@ -29,6 +29,11 @@ BACKEND_HELP = (
     "else on a local Ray instance started for the run (needs the research extra)."
 )
 ADDRESS_HELP = "Ray cluster address (default: $RAY_ADDRESS, else a local instance)."
+LAST_PE_HELP = (
+    "Mean PE heard in the patient's previous session, for a policy with a last_session_pe "
+    "feature (default: no previous session)."
+)
+AFTER_HELP = "The patient's previous session log folder (a --log of physio serve): its mean PE."
 
 
 def _backend_option() -> Any:
@@ -357,6 +362,8 @@ def tui(
     ),
     policy: str | None = typer.Option(None, "--policy", help=POLICY_HELP),
     seed: int | None = seed_option("Seed of the session (r in the app moves to the next)"),
+    last_pe: float | None = typer.Option(None, "--last-pe", min=0.0, max=10.0, help=LAST_PE_HELP),
+    after: Path | None = typer.Option(None, "--after", help=AFTER_HELP, metavar="LOG"),
 ) -> None:
     """Open the session walkthrough: what the robot says, shows and demonstrates each set.
 
@@ -365,7 +372,7 @@ def tui(
     """
     from . import tui as impl
 
-    impl.tui(plan, patient, pattern, policy, seed)
+    impl.tui(plan, patient, pattern, policy, seed, last_pe, after)
 
 
 @app.command()
@@ -459,6 +466,8 @@ def serve(
     simulate: bool = typer.Option(
         False, "--simulate", help="Play the patient from the profile and pattern (no robot)."
     ),
+    last_pe: float | None = typer.Option(None, "--last-pe", min=0.0, max=10.0, help=LAST_PE_HELP),
+    after: Path | None = typer.Option(None, "--after", help=AFTER_HELP, metavar="LOG"),
 ) -> None:
     """Run one live session driven by JSON-Lines messages (see docs/runtime.md).
 
@@ -469,7 +478,7 @@ def serve(
     """
     from . import serve as impl
 
-    impl.serve(plan, patient, pattern, policy, log, stdio, port, seed, simulate)
+    impl.serve(plan, patient, pattern, policy, log, stdio, port, seed, simulate, last_pe, after)
 
 
 from . import fit as _fit  # noqa: E402, F401  (physio fit declares itself in cli/fit.py)

@@ -4,9 +4,34 @@ from __future__ import annotations
 
 import sys
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from ..errors import PhysioError
 from .console import say
+
+if TYPE_CHECKING:
+    from ..walkthrough.runner import SessionRunner
+
+
+def say_carried(runner: SessionRunner, after: Path | None) -> None:
+    """Tell the operator what the policy is told about the patient's previous session."""
+    name = runner.policy.name
+    if runner.last_pe is None:
+        if runner.reads_last_pe:
+            what = f"{after} heard no PE" if after is not None else "none given"
+            say(
+                f"policy {name} reads the last session's PE: {what}, so it sees 'no previous "
+                "session' (--last-pe X or --after LOG gives it)"
+            )
+        return
+    source = f" (from {after})" if after is not None else ""
+    if runner.reads_last_pe:
+        say(f"last session's mean PE {runner.last_pe:.2f}{source}, read by policy {name}")
+    else:
+        say(
+            f"last session's mean PE {runner.last_pe:.2f}{source}: policy {name} does not "
+            "read it (no last_session_pe feature), so it changes nothing"
+        )
 
 
 def serve(
@@ -19,13 +44,18 @@ def serve(
     port: int | None,
     seed: int | None,
     simulate: bool,
+    last_pe: float | None = None,
+    after: Path | None = None,
 ) -> None:
     """Run (or resume from ``log``) one session over stdio, or on ``127.0.0.1:port``."""
     if stdio and port is not None:
         raise PhysioError("choose one transport: --stdio or --port N, not both")
     from ..runtime.session import open_live_session
 
-    session = open_live_session(plan, patient, pattern, policy, log, seed, simulate)
+    session = open_live_session(
+        plan, patient, pattern, policy, log, seed, simulate, last_pe=last_pe, after=after
+    )
+    say_carried(session.runner, after)
     done = len(session.runner.sets)
     if session.resumed:
         say(f"resuming {log}: {done} set(s) logged, next set {session.runner.set_number}")

@@ -50,8 +50,11 @@ def tui(
     pattern: str | None,
     policy: str | None,
     seed: int | None,
+    last_pe: float | None = None,
+    after: Path | None = None,
 ) -> None:
-    """Open the walkthrough app on ``plan`` (the plan's evaluate.seed unless ``seed``)."""
+    """Open the walkthrough app on ``plan`` (the plan's evaluate.seed unless ``seed``);
+    ``last_pe`` or the ``after`` log is the patient's previous session (see physio serve)."""
     try:
         import textual  # noqa: F401
     except ImportError:
@@ -65,7 +68,11 @@ def tui(
             seed = int(load_document(plan, expected="plan").model.evaluate.seed)
         except InvalidDocument:
             seed = 0  # make_app reports the plan's problems
-    app = make_app(plan, patient=patient, pattern=pattern, policy=policy, seed=seed)
+    if after is not None:
+        last_pe = _after_pe(plan, patient, last_pe, after)
+    app = make_app(
+        plan, patient=patient, pattern=pattern, policy=policy, seed=seed, last_pe=last_pe
+    )
     # Input errors first (make_app raises them), then the terminal: Textual on a terminal
     # it cannot use shows a blank screen, or is stopped by the shell without a word.
     why = terminal_problem()
@@ -73,3 +80,16 @@ def tui(
         error(NO_TERMINAL.format(why=why))
         raise SystemExit(2)
     app.run()
+
+
+def _after_pe(plan: Path, patient: str | None, last_pe: float | None, after: Path) -> float | None:
+    """The mean PE heard in the ``after`` log, which must be the chosen patient's."""
+    from ..loader import load_plan
+    from ..runtime.journal import previous_session_pe
+    from ..walkthrough.runner import find_patient
+
+    if last_pe is not None:
+        raise PhysioError("give the last session's PE once: --last-pe X or --after LOG")
+    if patient is None:
+        raise PhysioError("--after needs --patient: the previous session must be theirs")
+    return previous_session_pe(after, find_patient(load_plan(plan), patient).id)

@@ -34,6 +34,7 @@ __all__ = [
     "JournalError",
     "file_sha256",
     "open_journal",
+    "previous_session_pe",
 ]
 
 HEADER_FILE = "session.json"
@@ -41,6 +42,11 @@ LOG_FILE = "session.jsonl"
 FORMAT = "physio-session/1"
 # What must match for a folder to be resumed by a command.
 HEADER_KEYS = ("plan_sha256", "patient", "pattern", "policy", "seed", "simulate")
+# Also matched, but absent from logs written before it existed (absent = None).
+OPTIONAL_HEADER_KEYS = ("last_pe",)
+# What a header or log problem means for a resume, and for --after (a previous session).
+_RESUME = "it cannot be resumed. Use another --log folder"
+_PREVIOUS = "it cannot be read as the previous session"
 
 
 class JournalError(PhysioError):
@@ -166,20 +172,15 @@ def _fsync_folder(folder: Path) -> None:
         os.close(fd)
 
 
-def _read_header(path: Path) -> dict[str, Any]:
+def _read_header(path: Path, why: str = _RESUME) -> dict[str, Any]:
     try:
         data = json.loads(path.read_text(encoding="utf-8"))
     except OSError as exc:
         raise PhysioError(f"cannot read {path}: {exc.strerror or exc}") from None
     except (ValueError, UnicodeDecodeError) as exc:
-        raise PhysioError(
-            f"{path} is corrupt (not JSON: {exc}); it cannot be resumed. Use another --log folder"
-        ) from None
+        raise PhysioError(f"{path} is corrupt (not JSON: {exc}); {why}") from None
     if not isinstance(data, dict) or data.get("format") != FORMAT:
-        raise PhysioError(
-            f"{path} is not a physio session header (no format '{FORMAT}'); it cannot be "
-            "resumed. Use another --log folder"
-        )
+        raise PhysioError(f"{path} is not a physio session header (no format '{FORMAT}'); {why}")
     missing = [k for k in HEADER_KEYS if k not in data]
     if missing:
         raise PhysioError(f"{path} is corrupt: it has no {', '.join(missing)}")
@@ -187,7 +188,7 @@ def _read_header(path: Path) -> dict[str, Any]:
 
 
 def _check_header(path: Path, found: Mapping[str, Any], wanted: Mapping[str, Any]) -> None:
-    differ = [k for k in HEADER_KEYS if found.get(k) != wanted.get(k)]
+    differ = [k for k in HEADER_KEYS + OPTIONAL_HEADER_KEYS if found.get(k) != wanted.get(k)]
     if not differ:
         return
     parts = []
@@ -199,14 +200,16 @@ def _check_header(path: Path, found: Mapping[str, Any], wanted: Mapping[str, Any
                 f"{str(wanted.get(k))[:12]}…)"
             )
         else:
-            parts.append(f"{k} is {json.dumps(wanted.get(k))}, the log has {json.dumps(found[k])}")
+            parts.append(
+                f"{k} is {json.dumps(wanted.get(k))}, the log has {json.dumps(found.get(k))}"
+            )
     raise PhysioError(
         f"{path.parent} holds another session: {'; '.join(parts)}. Resume it with the same "
         "options, or use another --log folder"
     )
 
 
-def _read_records(path: Path) -> tuple[list[dict[str, Any]], bool]:
+def _read_records(path: Path, why: str = _RESUME) -> tuple[list[dict[str, Any]], bool]:
     if not path.exists():
         return [], False
     try:
@@ -223,13 +226,49 @@ def _read_records(path: Path) -> tuple[list[dict[str, Any]], bool]:
             rec = None
         if not isinstance(rec, dict) or not isinstance(rec.get("set"), int):
             raise PhysioError(
-                f"{path}:{number}: this line is not a set record; the log is corrupt and "
-                "cannot be resumed"
+                f"{path}:{number}: this line is not a set record; the log is corrupt and {why}"
             )
         if rec["set"] != number:
             raise PhysioError(
                 f"{path}:{number}: expected set {number}, found set {rec['set']}; the log is "
-                "corrupt and cannot be resumed"
+                f"corrupt and {why}"
             )
         records.append(rec)
     return records, torn
+
+
+def previous_session_pe(folder: Path | str, patient: str) -> float | None:
+    """The mean PE the robot heard in the session logged in ``folder`` (None: none heard).
+
+    This is what a ``last_session_pe`` state feature carries into the patient's next
+    session, as ``physio course`` computes it: the mean of the set records' ``reported_pe``
+    (a torn last line is left out, as a resume would). The log must be ``patient``'s.
+
+    Raises:
+        PhysioError: no session log in ``folder``, a corrupt one, another patient's, or a
+            heard score outside 0-10.
+    """
+    folder = Path(folder)
+    head_path = folder / HEADER_FILE
+    if not head_path.is_file():
+        raise PhysioError(f"{folder} holds no session log ({HEADER_FILE} not found)")
+    header = _read_header(head_path, _PREVIOUS)
+    if header["patient"] != patient:
+        raise PhysioError(
+            f"{folder} is a session of patient '{header['patient']}', not '{patient}'; "
+            "carry over only the same patient's previous session"
+        )
+    log_path = folder / LOG_FILE
+    records, _torn = _read_records(log_path, _PREVIOUS)
+    heard = []
+    for number, rec in enumerate(records, start=1):
+        value = rec.get("reported_pe")
+        if value is None:
+            continue
+        if isinstance(value, bool) or not isinstance(value, int | float) or not 0 <= value <= 10:
+            raise PhysioError(
+                f"{log_path}:{number}: reported_pe must be a Borg CR10 score 0-10 or null, "
+                f"got {json.dumps(value)}; {_PREVIOUS}"
+            )
+        heard.append(float(value))
+    return sum(heard) / len(heard) if heard else None

@@ -37,7 +37,7 @@ from ..walkthrough.presentation import set_instruction
 from ..walkthrough.runner import SessionRunner, SetRecord
 from ..walkthrough.views import SafetyEvent
 from . import protocol as p
-from .journal import Journal, JournalError, file_sha256, open_journal
+from .journal import Journal, JournalError, file_sha256, open_journal, previous_session_pe
 
 __all__ = ["EXTRA_COLUMNS", "LiveSession", "SessionInfo", "open_live_session"]
 
@@ -630,15 +630,21 @@ def open_live_session(
     log: Path | str,
     seed: int | None = None,
     simulate: bool = False,
+    last_pe: float | None = None,
+    after: Path | str | None = None,
 ) -> LiveSession:
     """The session of a ``physio serve`` command, resumed from ``log`` when it holds one.
 
     A new log folder gets its header; an existing one is checked against the command and
     its sets replayed (a torn last line is cut off only once the rest replays cleanly).
+    ``last_pe`` is the mean PE heard in the patient's previous session, or ``after`` the
+    log folder of that session to take it from (see
+    :func:`~physio_dsl.runtime.journal.previous_session_pe`); the header records it.
 
     Raises:
         PhysioError: an unusable plan, patient, pattern or policy; a log folder holding
-            another session, or one whose sets do not replay (the folder is untouched).
+            another session, or one whose sets do not replay (the folder is untouched); an
+            ``after`` folder that is not the patient's session log.
     """
     from ..loader import load_plan
     from ..walkthrough.runner import find_patient, find_pattern
@@ -647,6 +653,12 @@ def open_live_session(
     chosen_patient = find_patient(bundle, patient)
     chosen_pattern = find_pattern(bundle, pattern)
     run_seed = int(bundle.plan.evaluate.seed) if seed is None else int(seed)
+    if after is not None:
+        if last_pe is not None:
+            raise PhysioError("give the last session's PE once: --last-pe X or --after LOG")
+        if Path(after).resolve() == Path(log).resolve():
+            raise PhysioError(f"--after {after} is this session's own log (--log)")
+        last_pe = previous_session_pe(after, chosen_patient.id)
     header = {
         "plan": str(plan),
         "plan_sha256": file_sha256(plan),
@@ -656,8 +668,12 @@ def open_live_session(
         "seed": run_seed,
         "simulate": bool(simulate),
     }
+    if last_pe is not None:
+        header["last_pe"] = float(last_pe)
     journal = open_journal(log, header)
-    runner = SessionRunner(bundle, chosen_patient, chosen_pattern, policy=policy, seed=run_seed)
+    runner = SessionRunner(
+        bundle, chosen_patient, chosen_pattern, policy=policy, seed=run_seed, last_pe=last_pe
+    )
     if not journal.resumed:
         journal.header["session"] = uuid.uuid4().hex[:12]
         journal.header["created"] = time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime())

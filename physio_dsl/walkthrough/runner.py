@@ -82,8 +82,14 @@ class SessionRunner:
         pattern: PerformancePattern,
         policy: str | Path = "heuristic",
         seed: int = 0,
+        last_pe: float | None = None,
     ) -> None:
+        if last_pe is not None and not 0.0 <= last_pe <= 10.0:
+            raise PhysioError(f"the last session's mean PE must be between 0 and 10, got {last_pe}")
         self.bundle = bundle
+        # The mean PE heard in the patient's previous session (None: none), what a
+        # last_session_pe state feature reads; the patient model does not use it.
+        self.last_pe = last_pe
         self.patient = patient
         self.pattern = pattern
         patients = [p for p in bundle.patients if p.id != patient.id] + [patient]
@@ -110,6 +116,7 @@ class SessionRunner:
         pattern: str | None = None,
         policy: str | Path = "heuristic",
         seed: int = 0,
+        last_pe: float | None = None,
     ) -> SessionRunner:
         """Load a plan; ``patient`` and ``pattern`` are cohort ids or YAML files."""
         bundle = load_plan(plan)
@@ -119,19 +126,28 @@ class SessionRunner:
             find_pattern(bundle, pattern),
             policy=policy,
             seed=seed,
+            last_pe=last_pe,
         )
 
     def _start(self, seed: int) -> None:
         self.seed = seed
         # A fresh policy per session: learned or belief policies may keep per-session state.
         self.policy: Policy = resolve_policy(self.policy_spec, self.model)
-        self.core = SessionCore(self.model, self._patient_index, self._pattern_index, seed=seed)
+        carried = float("nan") if self.last_pe is None else float(self.last_pe)
+        self.core = SessionCore(
+            self.model, self._patient_index, self._pattern_index, seed=seed, carried_pe=carried
+        )
         self.sets: list[SetRecord] = []
         self._pending: tuple[Instruction, AgentView] | None = None
 
     def restart(self, seed: int | None = None) -> None:
         """Start the session again with ``seed`` (default: the next seed)."""
         self._start(self.seed + 1 if seed is None else seed)
+
+    @property
+    def reads_last_pe(self) -> bool:
+        """True when the policy's state has a ``last_session_pe`` feature."""
+        return any(f.kind == "last_session_pe" for f in self.state_spec.features)
 
     # -- where the session is --------------------------------------------------------
 

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import contextlib
 import json
 import threading
 import time
@@ -64,10 +65,9 @@ def fake_llm() -> Iterator[FakeLLM]:
             self.send_header("Content-Type", "application/json")
             self.send_header("Content-Length", str(len(payload)))
             self.end_headers()
-            try:
+            # The client may have given up first (the timeout test): nothing to tell it.
+            with contextlib.suppress(ConnectionError):
                 self.wfile.write(payload)
-            except ConnectionError:
-                pass  # the client gave up first (the timeout test): nothing to tell it
 
         def log_message(self, *args: object) -> None:
             pass
