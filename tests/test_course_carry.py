@@ -303,10 +303,43 @@ def test_a_course_config_refuses_its_own_cohort_and_ppo(tmp_path, capsys):
         "{kind: q_learning, steps: 20000, min_learning_rate: 0.05}", "{kind: ppo, steps: 64}"
     )
     ppo.write_text(text)
-    assert main(["train", str(ppo)]) == 1
-    assert "training on a course (train.course) needs tabular Q-learning" in (
-        capsys.readouterr().err
+    # kind: ppo is refused by the schema (physio validate, CI), positioned at train.course.
+    for command in ("validate", "train"):
+        assert main([command, str(ppo)]) == 1
+        err = capsys.readouterr().err
+        assert f"{ppo}:11:3: train: course: training on a course needs tabular Q-learning" in err
+        assert "Traceback" not in err
+    # auto resolving to PPO (a state space above tabular_max_states) is refused when
+    # training, by physio train and by a sweep's trial alike, before anything is trained.
+    auto = _course_config(tmp_path, str(COURSE), name="auto")
+    auto.write_text(
+        auto.read_text().replace(
+            "{kind: q_learning, steps: 20000, min_learning_rate: 0.05}",
+            "{kind: auto, tabular_max_states: 10}",
+        )
     )
+    assert main(["validate", str(auto)]) == 0
+    capsys.readouterr()
+    assert main(["train", str(auto)]) == 1
+    err = capsys.readouterr().err
+    assert "auto: training on a course (train.course) needs tabular Q-learning, not ppo" in err
+    assert "set algorithm.kind: q_learning" in err and "Traceback" not in err
+    import yaml
+
+    from physio_dsl.research.trial import StageTask, run_stage
+
+    task = StageTask(
+        config=yaml.safe_load(auto.read_text()),
+        base_dir=str(tmp_path),
+        plan=str(ROOT / "plans" / "strengthening.yaml"),
+        seed=0,
+        steps=64,
+        fraction=1.0,
+        episodes=1,
+        eval_seed=0,
+    )
+    result = run_stage(task)
+    assert "needs tabular Q-learning, not ppo" in result["error"]
 
 
 def test_a_stage_plans_evaluate_list_does_not_change_the_config_hash(tmp_path):

@@ -19,9 +19,29 @@ from ..errors import PhysioError
 from ..kernels.buffers import Cells
 from ..sim.course import course_models, play_course
 from ..sim.kernel_inputs import cells
+from .choice import AlgorithmChoice
 from .policies import BuiltinPolicy
 
-__all__ = ["course_contexts"]
+__all__ = ["course_contexts", "training_contexts"]
+
+
+def training_contexts(
+    name: str, problem: TrainingProblem, choice: AlgorithmChoice, seed: int
+) -> Cells | None:
+    """The course contexts ``name`` trains on (None without ``train.course``).
+
+    Only tabular Q-learning draws course contexts (the PPO environment plays fresh single
+    sessions), so a course with a learner that ``auto`` resolved to PPO is refused; the
+    schema already refuses ``kind: ppo`` with a course.
+    """
+    if problem.course is None:
+        return None
+    if choice.kind != "q_learning":
+        raise PhysioError(
+            f"{name}: training on a course (train.course) needs tabular Q-learning, not "
+            f"{choice.kind} ({choice.reason}); set algorithm.kind: q_learning"
+        )
+    return course_contexts(problem, seed)
 
 
 def course_contexts(problem: TrainingProblem, seed: int) -> Cells:

@@ -20,7 +20,7 @@ from ..schema import PolicyConfig
 from ..schema.policy import PPOSettings, QLearningSettings
 from .artifacts import FORMAT, PPO_FILE, Q_TABLE_FILE, resolved_config_text, write_artifact
 from .choice import AlgorithmChoice, choose_algorithm
-from .course_contexts import course_contexts
+from .course_contexts import training_contexts
 from .fingerprint import config_hash, spec_fingerprint
 from .policies import Policy
 from .qlearning import train_q_learning
@@ -139,19 +139,15 @@ def train_policy(
     if steps is not None and steps < 1:
         raise PhysioError("--steps must be at least 1")
     n = int(choice.settings.steps if steps is None else steps)
+    # Course contexts first: a course with PPO is refused before anything is resolved.
+    contexts = training_contexts(cfg.name, problem, choice, run_seed)
     digest = training_hash(problem, choice, n, run_seed)
     out_dir = Path(out) if out is not None else policy_folder(cfg.name, digest)
     extra: dict[str, Any] = {}
     q_table = None
     agent = None
-    if problem.course is not None and choice.kind != "q_learning":
-        raise PhysioError(
-            f"{cfg.name}: training on a course (train.course) needs tabular Q-learning, "
-            f"not {choice.kind}"
-        )
     if choice.kind == "q_learning":
         assert isinstance(choice.settings, QLearningSettings)
-        contexts = course_contexts(problem, run_seed) if problem.course is not None else None
         result = train_q_learning(model, choice.settings, run_seed, n, contexts=contexts)
         if contexts is not None:
             extra["course_sessions"] = int(contexts.patient.shape[0])

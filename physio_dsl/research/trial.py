@@ -83,7 +83,7 @@ def run_stage(task: StageTask) -> dict[str, Any]:
 
 def _run(task: StageTask) -> dict[str, Any]:
     from ..agents.choice import choose_algorithm
-    from ..agents.course_contexts import course_contexts
+    from ..agents.course_contexts import training_contexts
     from ..agents.qlearning import train_q_learning
     from ..agents.tabular import TablePolicy
     from ..env.problem import build_problem
@@ -97,9 +97,9 @@ def _run(task: StageTask) -> dict[str, Any]:
     full = int(choice.settings.steps if task.steps is None else task.steps)
     n = max(1, int(round(full * task.fraction)))
     policy: Any
+    contexts = training_contexts(cfg.name, problem, choice, int(task.seed))
     if choice.kind == "q_learning":
         assert isinstance(choice.settings, QLearningSettings)
-        contexts = course_contexts(problem, int(task.seed)) if problem.course is not None else None
         result = train_q_learning(
             problem.model, choice.settings, int(task.seed), n, contexts=contexts
         )

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from typing import Annotated, Literal
 
-from pydantic import Field, field_validator, model_validator
+from pydantic import Field, ValidationInfo, field_validator, model_validator
 
 from .common import Slug, StrictModel, unique_by
 from .reward import RewardSpec
@@ -411,3 +411,15 @@ class PolicyConfig(StrictModel):
     """How to learn: q_learning, ppo, or auto (by state-space size)."""
     train: TrainSpec = Field(default_factory=TrainSpec)
     """What to train on."""
+
+    @field_validator("train")
+    @classmethod
+    def _course_learner(cls, train: TrainSpec, info: ValidationInfo) -> TrainSpec:
+        # Course contexts are drawn into the tabular learner's episodes; the PPO environment
+        # plays fresh single sessions. (auto is checked once the state size is known.)
+        if train.course is not None and isinstance(info.data.get("algorithm"), PPOAlgorithm):
+            raise ValueError(
+                "course: training on a course needs tabular Q-learning (algorithm.kind "
+                "q_learning or auto), not ppo"
+            )
+        return train
