@@ -166,8 +166,9 @@ def plan_model(
     actions: ActionSpec | None = None,
     perception: bool = True,
 ) -> CompiledModel:
-    """The plan's evaluation model: its cohort, reward and declared perception error, with
-    the given state/actions (``perception=False``: perfect perception instead)."""
+    """The plan's evaluation model: its cohort (with ``evaluate.noise_sd`` when declared),
+    reward and declared perception error, with the given state/actions
+    (``perception=False``: perfect perception instead)."""
     ev = bundle.plan.evaluate
     return compile_model(
         bundle.plan,
@@ -176,6 +177,7 @@ def plan_model(
         bundle.reward,
         state,
         actions,
+        noise_sd=ev.noise_sd,
         perception=ev.perception if perception else None,
     )
 

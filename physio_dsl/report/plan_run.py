@@ -75,10 +75,10 @@ def evaluate_plan(
     content of ``summary.json``).
     """
     from ..agents.policies import resolve_policy
-    from ..compile import compile_model
     from ..loader import load_plan
     from ..sim.records import columns_for, set_table
     from ..sim.simulate import cell_indices, simulate_policy
+    from .evaluation import plan_model
     from .exports import write_logs
     from .figures import policy_figure, reward_figure
     from .markdown import report_markdown
@@ -92,14 +92,7 @@ def evaluate_plan(
     n_episodes = ev.episodes if episodes is None else episodes
     folder = out_root / plan.name
     (folder / "figures").mkdir(parents=True, exist_ok=True)
-    base_model = compile_model(
-        plan,
-        bundle.patients,
-        bundle.patterns,
-        bundle.reward,
-        noise_sd=ev.noise_sd,
-        perception=ev.perception,
-    )
+    base_model = plan_model(bundle)
     policies: list[dict[str, Any]] = []
     tables = []
     for ref in bundle.policies:
@@ -114,16 +107,7 @@ def evaluate_plan(
             assert ref.path is not None
             art = learned[str(ref.path.resolve())]
             state, actions = artifact_specs(art.artifact)
-            model = compile_model(
-                plan,
-                bundle.patients,
-                bundle.patterns,
-                bundle.reward,
-                state,
-                actions,
-                noise_sd=ev.noise_sd,
-                perception=ev.perception,
-            )
+            model = plan_model(bundle, state, actions)
             policy = resolve_policy(art.artifact, model)
             entry.update(learned_entry(ref.path, art, folder))
         progress(f"evaluating {ref.name}")
