@@ -49,12 +49,16 @@ def test_session_core_steps_exactly_like_the_batch_kernel(jit, case_seed):
     case = random_case(100 + case_seed)
     model = _compile(case)
     pi, ki = cell_indices(model, 2)
-    for policy in ("fixed", "random", "heuristic", "oracle"):
-        result = simulate(model, policy, pi, ki, seed=3)
+    rng = np.random.default_rng(case_seed)
+    q_table = rng.normal(size=(model.state.n_states, model.actions.shape[0]))
+    q_table[rng.random(model.state.n_states) < 0.4] = np.nan  # never visited: the fallback
+    for policy in ("fixed", "random", "heuristic", "oracle", "table"):
+        table = q_table if policy == "table" else None
+        result = simulate(model, policy, pi, ki, seed=3, q_table=table)
         for e in range(len(pi)):
             core = SessionCore(model, int(pi[e]), int(ki[e]), seed=3, episode=e)
             for s in range(model.session.n_sets):
-                out = core.step(core.choose(policy))
+                out = core.step(core.choose(policy, table))
                 assert out.state == result.state[e, s]
                 assert out.instructed_reps == result.instructed[e, s]
                 assert out.baseline_reps == result.baseline[e, s]

@@ -17,10 +17,11 @@ def kernel_and_twin(
     case: dict[str, Any], model: Any, seed: int, per_cell: int, perception: Any = None
 ) -> Iterator[tuple[str, int, Any, list[dict[str, Any]]]]:
     """(policy, episode, the kernel's result, the twin's records of that episode) for every
-    kernel policy (the table policy on a random Q-table seeded by ``seed``)."""
-    q_table = np.random.default_rng(seed).normal(
-        size=(model.state.n_states, model.actions.shape[0])
-    )
+    kernel policy (the table policy on a random Q-table seeded by ``seed``, with about 40%
+    of its states never visited: NaN rows, where the heuristic rule is followed)."""
+    rng = np.random.default_rng(seed)
+    q_table = rng.normal(size=(model.state.n_states, model.actions.shape[0]))
+    q_table[rng.random(model.state.n_states) < 0.4] = np.nan
     pi, ki = cell_indices(model, per_cell)
     for policy in POLICIES:
         table = q_table if policy == "table" else None

@@ -2,7 +2,9 @@
 
 A folder holds ``meta.json`` (what, how and on what it was trained), ``config.resolved.yaml``
 (the config with every default and override filled in) and the policy itself:
-``q_table.npz`` for tabular Q-learning, ``ppo_model.zip`` (SB3) for PPO.
+``q_table.npz`` for tabular Q-learning (the table, and how often training visited each
+state: ``state_visits``, absent from tables saved before it was recorded), ``ppo_model.zip``
+(SB3) for PPO.
 """
 
 from __future__ import annotations
@@ -21,7 +23,7 @@ from ..errors import PhysioError
 from ..schema.policy import ActionSpec, StateSpec
 from .base import Policy
 from .fingerprint import spec_differences, spec_fingerprint
-from .tabular import TablePolicy
+from .tabular import TablePolicy, visited_states
 
 __all__ = [
     "FORMAT",
@@ -59,6 +61,7 @@ def write_artifact(
     config_text: str,
     q_table: np.ndarray | None = None,
     ppo_agent: Any = None,
+    state_visits: np.ndarray | None = None,
 ) -> Path:
     """Write a policy folder atomically: into a temporary sibling, then renamed into place.
 
@@ -68,7 +71,12 @@ def write_artifact(
 
     def fill(tmp: Path) -> None:
         if q_table is not None:
-            np.savez(tmp / Q_TABLE_FILE, q_table=np.ascontiguousarray(q_table, np.float64))
+            q = np.ascontiguousarray(q_table, np.float64)
+            if state_visits is None:
+                np.savez(tmp / Q_TABLE_FILE, q_table=q)
+            else:
+                visits = np.ascontiguousarray(state_visits, np.int64)
+                np.savez(tmp / Q_TABLE_FILE, q_table=q, state_visits=visits)
         if ppo_agent is not None:
             ppo_agent.save(tmp / PPO_FILE)
         (tmp / CONFIG_FILE).write_text(config_text, encoding="utf-8")
@@ -118,7 +126,8 @@ def artifact_specs(path: Path | str) -> tuple[StateSpec, ActionSpec]:
         ) from None
 
 
-def _load_q_table(folder: Path, meta: dict[str, Any]) -> np.ndarray:
+def _load_q_table(folder: Path, meta: dict[str, Any]) -> tuple[np.ndarray, np.ndarray | None]:
+    """The Q-table and its per-state visit counts (None when the file has none)."""
     file = folder / Q_TABLE_FILE
     if not file.is_file():
         raise PhysioError(f"{file}: missing (the Q-table of this tabular policy)")
@@ -127,6 +136,7 @@ def _load_q_table(folder: Path, meta: dict[str, Any]) -> np.ndarray:
             if "q_table" not in data.files:
                 raise PhysioError(f"{file}: no 'q_table' array inside")
             q = np.array(data["q_table"])
+            visits = np.array(data["state_visits"]) if "state_visits" in data.files else None
     except PhysioError:
         raise
     except (OSError, ValueError, EOFError, KeyError, zipfile.BadZipFile) as exc:
@@ -139,7 +149,14 @@ def _load_q_table(folder: Path, meta: dict[str, Any]) -> np.ndarray:
         )
     if not np.all(np.isfinite(q)):
         raise PhysioError(f"{file}: the Q-table has non-finite values")
-    return q
+    if visits is not None and (
+        visits.dtype != np.int64 or visits.shape != (q.shape[0],) or (visits < 0).any()
+    ):
+        raise PhysioError(
+            f"{file}: expected state_visits as {q.shape[0]} counts >= 0 (int64), got "
+            f"{visits.dtype} {visits.shape}"
+        )
+    return q, visits
 
 
 def _load_ppo(folder: Path, meta: dict[str, Any], model: CompiledModel) -> Policy:
@@ -182,7 +199,8 @@ def load_policy(path: Path | str, model: CompiledModel) -> Policy:
             "spec than this model: " + "; ".join(diffs)
         )
     if meta["algorithm"] == "q_learning":
-        return TablePolicy(str(meta["name"]), _load_q_table(folder, meta))
+        q, visits = _load_q_table(folder, meta)
+        return TablePolicy(str(meta["name"]), q, visited_states(q, visits))
     return _load_ppo(folder, meta, model)
 
 

@@ -25,7 +25,7 @@ from .fingerprint import config_hash, spec_fingerprint
 from .policies import Policy
 from .qlearning import train_q_learning
 from .store import policy_folder
-from .tabular import TablePolicy
+from .tabular import TablePolicy, visited_states
 
 __all__ = ["TrainOutcome", "train_policy", "resolve_config", "training_hash", "package_versions"]
 
@@ -145,6 +145,7 @@ def train_policy(
     out_dir = Path(out) if out is not None else policy_folder(cfg.name, digest)
     extra: dict[str, Any] = {}
     q_table = None
+    state_visits = None
     agent = None
     if choice.kind == "q_learning":
         assert isinstance(choice.settings, QLearningSettings)
@@ -153,7 +154,8 @@ def train_policy(
             extra["course_sessions"] = int(contexts.patient.shape[0])
         seconds, final = result.seconds, result.final_reward
         q_table = result.q_table
-        policy: Policy = TablePolicy(cfg.name, q_table)
+        state_visits = result.visits.sum(axis=1)
+        policy: Policy = TablePolicy(cfg.name, q_table, visited_states(q_table, state_visits))
         extra["episodes"] = int(result.episode_returns.size)
         extra["visited_state_actions"] = int((result.visits > 0).sum())
     else:
@@ -200,5 +202,7 @@ def train_policy(
         f"steps and seed as trained, reward inline, paths relative to this folder."
     )
     text = resolved_config_text(resolved, header)
-    path = write_artifact(out_dir, meta, text, q_table=q_table, ppo_agent=agent)
+    path = write_artifact(
+        out_dir, meta, text, q_table=q_table, state_visits=state_visits, ppo_agent=agent
+    )
     return TrainOutcome(path=path, meta=meta, policy=policy, problem=problem, choice=choice)

@@ -14,6 +14,7 @@ __all__ = [
     "HEURISTIC_LOW_PE",
     "nearest_action",
     "greedy_action",
+    "table_action",
     "heuristic_next",
 ]
 
@@ -45,6 +46,19 @@ def greedy_action(q_table: np.ndarray, state: int) -> int:
         if row[a] > row[best]:
             best = a
     return best
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def table_action(q_table: np.ndarray, state: int) -> int:
+    """A learned table's action: greedy, or -1 for a state it never visited in training.
+
+    A trained policy's table marks such states with a row of NaN (no value was ever
+    estimated there; see :mod:`physio_dsl.agents.tabular`), and the caller then follows
+    the heuristic rule instead of the table's arbitrary first action.
+    """
+    if np.isnan(q_table[state, 0]):
+        return -1
+    return greedy_action(q_table, state)
 
 
 @njit(cache=True, inline="always", error_model="numpy")

@@ -48,7 +48,7 @@ from physio_dsl.kernels.rng import (
     next_uniform,
     stream_state,
 )
-from physio_dsl.kernels.rules import greedy_action, heuristic_next, nearest_action
+from physio_dsl.kernels.rules import greedy_action, heuristic_next, nearest_action, table_action
 from physio_dsl.kernels.safety import GUARD_COLUMNS, RULE_CONFIRMED, carry_guard, rest_due, shield
 from physio_dsl.kernels.schedules import epsilon_at, step_size
 from physio_dsl.kernels.sensing import perceive
@@ -374,7 +374,9 @@ def play_episodes(model, policy: int, q_table, cells, log: SetLog, lo: int, hi: 
             elif policy == POLICY_ORACLE:
                 a = oracle_pick(model, anchors, s, row.baseline[s], scratch)
             else:
-                a = greedy_action(q_table, state)
+                a = table_action(q_table, state)
+                if a < 0:  # never visited in training: the heuristic rule, from the last set
+                    a = heuristic
             instructed = instructed_at[s, a]
             choice = SetInput(a, instructed, actions[a], -1, np.nan, 0, 0)
             r, perception_rng = play_set(model, anchors, s, choice, row, perception_rng)
@@ -386,9 +388,11 @@ def play_episodes(model, policy: int, q_table, cells, log: SetLog, lo: int, hi: 
             if not np.isnan(heard):
                 last_pe = heard
             total += r
-            if policy == POLICY_HEURISTIC:
+            # The heuristic's next action, from the action taken: the heuristic policy's
+            # own, or a table's (its fallback in a state it never visited).
+            if policy == POLICY_HEURISTIC or policy == POLICY_TABLE:
                 heuristic = heuristic_next(
-                    actions, heuristic, goals[s], row.instructed[s], row.observed[s], heard
+                    actions, a, goals[s], row.instructed[s], row.observed[s], heard
                 )
         out[e] = total
 

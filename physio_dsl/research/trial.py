@@ -85,7 +85,7 @@ def _run(task: StageTask) -> dict[str, Any]:
     from ..agents.choice import choose_algorithm
     from ..agents.course_contexts import training_contexts
     from ..agents.qlearning import train_q_learning
-    from ..agents.tabular import TablePolicy
+    from ..agents.tabular import TablePolicy, visited_states
     from ..env.problem import build_problem
     from ..schema import PolicyConfig
     from ..schema.policy import PPOSettings, QLearningSettings
@@ -103,7 +103,8 @@ def _run(task: StageTask) -> dict[str, Any]:
         result = train_q_learning(
             problem.model, choice.settings, int(task.seed), n, contexts=contexts
         )
-        policy = TablePolicy(cfg.name, result.q_table)
+        visited = visited_states(result.q_table, result.visits.sum(axis=1))
+        policy = TablePolicy(cfg.name, result.q_table, visited)
         final = result.final_reward
     else:
         assert isinstance(choice.settings, PPOSettings)

@@ -20,7 +20,7 @@ from ..errors import PhysioError
 from ..kernels.buffers import Cell, SetInput, SetLog
 from ..kernels.model import instructed_reps
 from ..kernels.rng import STREAM_PERCEPTION, STREAM_POLICY, next_index, stream_state
-from ..kernels.rules import greedy_action, heuristic_next, nearest_action
+from ..kernels.rules import heuristic_next, nearest_action, table_action
 from ..schema import EXERCISES, MODES, TOLERANCES
 from ..schema.safety import SHIELD_RULES
 from .kernel_inputs import kernel_model, set_log
@@ -122,6 +122,10 @@ class SessionCore:
         self.t = 0
         self.outcomes: list[SetOutcome] = []
         self._heuristic = int(nearest_action(model.actions, 0.0))
+        # A table's fallback in states it never visited: the heuristic rule stepped from
+        # the action actually taken (the batch kernel's rule; the heuristic policy's own
+        # state above also survives a wizard's override).
+        self._fallback = self._heuristic
         self._terms = np.zeros((1, len(model.term_names)), dtype=np.float64)  # previews
 
     # What happened so far, per set (views of the log the kernels fill).
@@ -215,7 +219,8 @@ class SessionCore:
         if policy == "table":
             if q_table is None:
                 raise PhysioError("the table policy needs a Q-table")
-            return int(greedy_action(q_table, self.state()))
+            a = int(table_action(q_table, self.state()))
+            return self._fallback if a < 0 else a
         raise PhysioError(f"unknown built-in policy '{policy}'")
 
     def action_values_oracle_argmax(self) -> int:
@@ -317,6 +322,8 @@ class SessionCore:
         self._heuristic = int(
             heuristic_next(m.actions, self._heuristic, goal, instructed, seen, heard)
         )
+        taken = action_index if action_index >= 0 else nearest_action(m.actions, action)
+        self._fallback = int(heuristic_next(m.actions, taken, goal, instructed, seen, heard))
         outcome = SetOutcome(
             set_number=s + 1,
             phase=int(m.session.phase[s]) + 1,

@@ -8,6 +8,7 @@ correctness-twin baseline).
 
 from __future__ import annotations
 
+import math
 from typing import Any
 
 import gymnasium as gym
@@ -39,6 +40,19 @@ def _nearest(actions: list[float], fraction: float) -> int:
         if abs(a - fraction) < abs(actions[best] - fraction) - 1e-12:
             best = i
     return best
+
+
+def _heuristic_rule(
+    grid: list[float], current: int, goal: int, ins: int, seen: int, heard: float | None
+) -> int:
+    """The heuristic's next action index after a set that was played at ``current``."""
+    if seen < ins:
+        return _nearest(grid, seen / goal - 1.0)
+    if heard is not None and heard >= 6.0:
+        return max(current - 1, 0)
+    if heard is not None and heard <= 2.0:
+        return min(current + 1, len(grid) - 1)
+    return current
 
 
 def run_session(
@@ -77,6 +91,7 @@ def run_session(
     heard_pe: list[float | None] = [None] * n
     last_pe: float | None = None
     heuristic = _nearest(grid, 0.0)
+    fallback = heuristic  # a table's rule in unvisited states, stepped from its action
     out = []
     for s in range(n):
         goal = goals[s]
@@ -94,7 +109,8 @@ def run_session(
             a = scores.index(max(scores))
         elif policy == "table":
             row = list(q_table[code])
-            a = row.index(max(row))
+            # A NaN row: a state never visited in training; the heuristic rule instead.
+            a = fallback if math.isnan(row[0]) else row.index(max(row))
         else:
             raise ValueError(policy)
         requested = instructed_reps(goal, grid[a])
@@ -112,12 +128,8 @@ def run_session(
         instructed[s], counted[s], heard_pe[s] = ins, seen, heard
         if heard is not None:
             last_pe = heard
-        if seen < ins:
-            heuristic = _nearest(grid, seen / goal - 1.0)
-        elif heard is not None and heard >= 6.0:
-            heuristic = max(heuristic - 1, 0)
-        elif heard is not None and heard <= 2.0:
-            heuristic = min(heuristic + 1, len(grid) - 1)
+        heuristic = _heuristic_rule(grid, heuristic, goal, ins, seen, heard)
+        fallback = _heuristic_rule(grid, a, goal, ins, seen, heard)
         out.append(
             {
                 "set": s + 1,

@@ -18,6 +18,7 @@ from physio_dsl.errors import PhysioError
 from physio_dsl.loader import load_policy_config
 from physio_dsl.report.evaluation import evaluate_policy
 from physio_dsl.schema import PolicyConfig
+from physio_dsl.sim.session import SessionCore
 from physio_dsl.sim.simulate import cell_indices, simulate_returns
 
 from .conftest import DATA
@@ -74,7 +75,8 @@ def test_round_trip_gives_the_same_policy(trained, paper) -> None:
     )
     loaded = load_policy(trained, paper.model)
     assert loaded.kernel_name == "table"
-    assert np.array_equal(loaded.q_table, again.policy.q_table)  # deterministic per seed
+    # deterministic per seed (NaN rows: the states never visited, the same in both)
+    assert np.array_equal(loaded.q_table, again.policy.q_table, equal_nan=True)
     assert again.meta["config_hash"] == read_meta(trained)["config_hash"]
     pi, ki = cell_indices(paper.model, 20)
     a = simulate_returns(paper.model, "table", pi, ki, q_table=loaded.q_table)
@@ -118,6 +120,20 @@ def test_other_plan_length_is_refused(trained) -> None:
         (lambda d: np.savez(d / "q_table.npz", other=np.zeros((648, 15))), "no 'q_table'"),
         (lambda d: np.savez(d / "q_table.npz", q_table=np.full((648, 15), np.nan)), "non-finite"),
         (lambda d: np.savez(d / "q_table.npz", q_table=np.array([object()] * 2)), "corrupt"),
+        (
+            lambda d: np.savez(
+                d / "q_table.npz", q_table=np.zeros((648, 15)), state_visits=np.zeros(648)
+            ),
+            r"expected state_visits as 648 counts >= 0 \(int64\), got float64 \(648,\)",
+        ),
+        (
+            lambda d: np.savez(
+                d / "q_table.npz",
+                q_table=np.zeros((648, 15)),
+                state_visits=np.full(648, -1, dtype=np.int64),
+            ),
+            "expected state_visits as 648 counts",
+        ),
     ],
 )
 def test_damaged_artifacts_are_refused_cleanly(trained, paper, tmp_path, damage, message) -> None:
@@ -182,3 +198,38 @@ def test_auto_chooses_by_size_and_records_why(tmp_path) -> None:
 def test_evaluate_a_loaded_table(trained, paper) -> None:
     result = evaluate_policy(paper.model, str(trained), 20)
     assert result.path == "kernel" and result.policy == "paper_q"
+
+
+def test_visits_are_saved_and_unvisited_states_are_marked(trained, paper, tmp_path) -> None:
+    with np.load(trained / "q_table.npz") as data:
+        q, visits = data["q_table"], data["state_visits"]
+    # One visit per training set-step; a state never visited keeps the initial zeros.
+    assert visits.dtype == np.int64 and visits.shape == (648,) and visits.sum() == 50_000
+    unvisited = visits == 0
+    assert 0 < unvisited.sum() < 648
+    assert (q[unvisited] == 0.0).all() and (q[~unvisited] != 0.0).any(axis=1).all()
+    loaded = load_policy(trained, paper.model)
+    assert np.isnan(loaded.q_table[unvisited]).all()
+    assert np.array_equal(loaded.q_table[~unvisited], q[~unvisited])
+    # A table saved without counts (before they were recorded): all-zero rows are unvisited.
+    old = _copy(trained, tmp_path)
+    np.savez(old / "q_table.npz", q_table=q)
+    assert np.array_equal(load_policy(old, paper.model).q_table, loaded.q_table, equal_nan=True)
+
+
+def test_a_table_that_visited_nothing_acts_as_the_heuristic(paper) -> None:
+    from physio_dsl.agents.policies import BuiltinPolicy
+    from physio_dsl.agents.tabular import TablePolicy
+    from physio_dsl.sim.simulate import simulate_policy
+
+    n_states, n_actions = paper.model.state.n_states, paper.model.actions.shape[0]
+    blank = TablePolicy("blank", np.zeros((n_states, n_actions)), np.zeros(n_states, bool))
+    assert blank.action_values(SessionCore(paper.model, 0, 0)) is None  # no values to show
+    pi, ki = cell_indices(paper.model, 5)
+    table = simulate_policy(paper.model, blank, pi, ki, seed=4)
+    rule = simulate_policy(paper.model, BuiltinPolicy("heuristic"), pi, ki, seed=4)
+    assert np.array_equal(table.action, rule.action)
+    assert np.array_equal(table.returns, rule.returns)
+    # Without the visited flags the same zeros are a table like any other: the first action.
+    raw = simulate_policy(paper.model, TablePolicy("raw", np.zeros((n_states, n_actions))), pi, ki)
+    assert (raw.action == 0).all()
