@@ -19,9 +19,9 @@ from physio_dsl.schema.policy import QLearningSettings, StateSpec
 from physio_dsl.sim.course import course_models, play_course
 from physio_dsl.sim.session import SessionCore
 from physio_dsl.sim.simulate import cell_indices, simulate
-from physio_dsl.twins import reference
 
 from .randomized import random_case
+from .twin_runs import kernel_and_twin
 
 ROOT = Path(__file__).resolve().parents[1]
 COURSE = ROOT / "plans" / "courses" / "shoulder_six_weeks.yaml"
@@ -142,43 +142,19 @@ def test_kernel_states_with_a_carried_pe_equal_the_twin(jit, case_seed):
     model = compile_model(
         case["plan"], case["patients"], case["patterns"], case["reward"], state, case["actions"]
     )
-    pi, ki = cell_indices(model, 2)
+    n = cell_indices(model, 2)[0].shape[0]
     rng = np.random.default_rng(case_seed)
-    n = pi.shape[0]
     capacity = rng.uniform(0.7, 1.2, n)
     carried = np.where(rng.random(n) < 0.3, NAN, rng.uniform(0.0, 8.0, n))
-    q_table = rng.normal(size=(model.state.n_states, model.actions.shape[0]))
-    for policy in ("heuristic", "table"):
-        table = q_table if policy == "table" else None
-        result = simulate(
-            model,
-            policy,
-            pi,
-            ki,
-            seed=case_seed,
-            q_table=table,
-            capacity=capacity,
-            carried_pe=carried,
-        )
-        for e in range(n):
-            twin = reference.run_session(
-                case["plan"],
-                case["patients"][pi[e]],
-                case["patterns"][ki[e]],
-                case["reward"],
-                policy,
-                case_seed,
-                e,
-                state=state,
-                actions=case["actions"],
-                q_table=table,
-                capacity=float(capacity[e]),
-                carried_pe=None if math.isnan(carried[e]) else float(carried[e]),
-            )
-            for s, rec in enumerate(twin):
-                assert result.state[e, s] == rec["state"], (policy, e, s)
-                assert result.baseline[e, s] == rec["baseline_reps"], (policy, e, s)
-                assert result.action[e, s] == rec["action_index"], (policy, e, s)
+    runs = kernel_and_twin(
+        case, model, case_seed, 2, state=state, capacity=capacity, carried_pe=carried
+    )
+    for policy, e, result, twin in runs:
+        for s, rec in enumerate(twin):
+            assert result.state[e, s] == rec["state"], (policy, e, s)
+            assert result.baseline[e, s] == rec["baseline_reps"], (policy, e, s)
+            assert result.action[e, s] == rec["action_index"], (policy, e, s)
+            assert result.reward[e, s] == pytest.approx(rec["reward"], abs=1e-9), (policy, e, s)
 
 
 def test_q_learning_on_contexts_equals_the_twin(paper_bundle):

@@ -14,19 +14,36 @@ POLICIES = ["fixed", "random", "heuristic", "oracle", "table"]
 
 
 def kernel_and_twin(
-    case: dict[str, Any], model: Any, seed: int, per_cell: int, perception: Any = None
+    case: dict[str, Any],
+    model: Any,
+    seed: int,
+    per_cell: int,
+    perception: Any = None,
+    *,
+    state: Any = None,
+    capacity: np.ndarray | None = None,
+    carried_pe: np.ndarray | None = None,
 ) -> Iterator[tuple[str, int, Any, list[dict[str, Any]]]]:
     """(policy, episode, the kernel's result, the twin's records of that episode) for every
     kernel policy (the table policy on a random Q-table seeded by ``seed``, with about 40%
-    of its states never visited: NaN rows, where the heuristic rule is followed)."""
+    of its states never visited: NaN rows, where the heuristic rule is followed).
+
+    ``state`` overrides the case's state spec (``model`` must be compiled with it);
+    ``capacity`` and ``carried_pe`` give each session a course's capacity scale and the
+    last session's mean PE (NaN: none)."""
     rng = np.random.default_rng(seed)
     q_table = rng.normal(size=(model.state.n_states, model.actions.shape[0]))
     q_table[rng.random(model.state.n_states) < 0.4] = np.nan
     pi, ki = cell_indices(model, per_cell)
+    n = len(pi)
+    scale = np.ones(n) if capacity is None else capacity
+    carried = np.full(n, np.nan) if carried_pe is None else carried_pe
     for policy in POLICIES:
         table = q_table if policy == "table" else None
-        result = simulate(model, policy, pi, ki, seed=seed, q_table=table)
-        for e in range(len(pi)):
+        result = simulate(
+            model, policy, pi, ki, seed=seed, q_table=table, capacity=scale, carried_pe=carried
+        )
+        for e in range(n):
             twin = reference.run_session(
                 case["plan"],
                 case["patients"][pi[e]],
@@ -35,9 +52,11 @@ def kernel_and_twin(
                 policy,
                 seed,
                 e,
-                state=case["state"],
+                state=case["state"] if state is None else state,
                 actions=case["actions"],
                 q_table=table,
                 perception=perception,
+                capacity=float(scale[e]),
+                carried_pe=None if np.isnan(carried[e]) else float(carried[e]),
             )
             yield policy, e, result, twin
