@@ -1,8 +1,9 @@
 """The belief policy: Bayesian inference over the cohort's patterns, then the best expected set.
 
 It knows what a clinician's model knows — the cohort's declared patterns (including where a
-drop may happen and the ranges of range-valued knots, discretised) and this patient's
-tolerance profile and noise — but never the day's hidden baselines. After every set it
+drop may happen and the ranges of range-valued knots, discretised), this patient's
+tolerance profile and noise, and in a course the day's capacity scale (the course's own
+rule) — but never the day's hidden baselines. After every set it
 weighs each hypothesis by how well it explains the reps counted (censored at the
 instruction: achieved == instructed only says baseline >= instructed) and, when heard,
 the reported PE (which pins the rep difference down through the profile's anchors), under
@@ -81,13 +82,15 @@ class BeliefPolicy:
         sd = float(core.noise_sd)
         hyp = self.hypotheses
         sat = float(c.pe_saturation[p])
-        jmax = baseline_cap(float(hyp.mu.max()), sd, self._top_instructed, sat)
+        # This session's means: the patterns' times the day's capacity scale (a course's).
+        mu = hyp.mu if core.capacity == 1.0 else hyp.mu * core.capacity
+        jmax = baseline_cap(float(mu.max()), sd, self._top_instructed, sat)
         posterior = np.empty(len(hyp), dtype=np.float64)
         values = np.empty(m.actions.shape[0], dtype=np.float64)
         m.kernels().belief_values(
             kernel_model(m),
             p,
-            BeliefHypotheses(hyp.mu, hyp.log_prior, sd, jmax),
+            BeliefHypotheses(mu, hyp.log_prior, sd, jmax),
             core.t,
             core.log,
             posterior,

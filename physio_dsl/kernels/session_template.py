@@ -191,32 +191,45 @@ def belief_code(model, s: int, mu, logw) -> int:
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def belief_scratch(model, sd_max: float):
-    """(mu, logw, like, mu_max, top_instructed) for the belief_capacity feature.
+def belief_scratch(model, sd_max: float, capacity_max: float):
+    """(mu, mu_base, scale, logw, like, mu_max, top_instructed) for the belief_capacity
+    feature.
 
-    ``mu[h, s]`` is hypothesis h's mean baseline at set s, ``logw`` the posterior log
-    weights, ``like`` scratch for noisy perception sized for baseline noise up to
-    ``sd_max``; empty (H = 0) without the feature.
+    ``mu[h, s]`` is hypothesis h's mean baseline at set s in the current session (its
+    pattern's ``mu_base`` times the session's capacity scale, ``scale[0]``), ``logw`` the
+    posterior log weights, ``like`` scratch for noisy perception sized for baseline noise
+    up to ``sd_max`` and capacity scales up to ``capacity_max``; empty (H = 0) without the
+    feature.
     """
     hyp = model.state.hypotheses
     n_h = hyp.pattern.shape[0]
     goals = model.session.goal
-    mu = np.empty((n_h, goals.shape[0]), dtype=np.float64)
-    hypothesis_means(model.cohort, goals, hyp, mu)
-    mu_max = mu.max() if n_h > 0 else 0.0
+    mu_base = np.empty((n_h, goals.shape[0]), dtype=np.float64)
+    hypothesis_means(model.cohort, goals, hyp, mu_base)
+    mu_max = mu_base.max() if n_h > 0 else 0.0
     top = float(goals.max()) * (1.0 + max(model.actions.max(), 0.0))
     saturation = model.cohort.pe_saturation.max()
-    like = np.empty(baseline_cap(mu_max, sd_max, top, saturation) + 1, dtype=np.float64)
-    return mu, hyp.log_prior.copy(), like, mu_max, top
+    cap = max(capacity_max, 1.0)
+    like = np.empty(baseline_cap(mu_max * cap, sd_max, top, saturation) + 1, dtype=np.float64)
+    return mu_base.copy(), mu_base, np.ones(1), hyp.log_prior.copy(), like, mu_max, top
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def belief_start(model, p: int, sd: float, mu_max: float, top: float, logw) -> int:
-    """Reset ``logw`` to the prior for a session of patient ``p``; return its ``jmax``."""
+def belief_start(
+    model, p: int, sd: float, capacity: float, mu, mu_base, scale, mu_max: float, top, logw
+) -> int:
+    """Reset ``logw`` to the prior for a session of patient ``p`` at capacity scale
+    ``capacity`` (a course's; 1.0 otherwise), rescaling ``mu`` when the scale changed;
+    return its ``jmax``."""
     prior = model.state.hypotheses.log_prior
     for h in range(prior.shape[0]):
         logw[h] = prior[h]
-    return baseline_cap(mu_max, sd, top, model.cohort.pe_saturation[p])
+    if scale[0] != capacity:  # outside a course never: every session is at 1.0
+        for h in range(mu.shape[0]):
+            for s in range(mu.shape[1]):
+                mu[h, s] = mu_base[h, s] * capacity
+        scale[0] = capacity
+    return baseline_cap(mu_max * capacity, sd, top, model.cohort.pe_saturation[p])
 
 
 @njit(cache=True, inline="always", error_model="numpy")
@@ -322,8 +335,8 @@ def play_episodes(model, policy: int, q_table, cells, log: SetLog, lo: int, hi: 
     multiplier = np.empty(model.session.n_sets, dtype=np.float64)
     scratch = np.empty((1, log.terms.shape[-1]))
     if BELIEF_ON:
-        mu, logw, like, mu_max, top = belief_scratch(
-            model, max(cohort.noise_sd.max(), cells.noise_sd)
+        mu, mu_base, scale, logw, like, mu_max, top = belief_scratch(
+            model, max(cohort.noise_sd.max(), cells.noise_sd), cells.capacity.max()
         )
     # One row of views for the whole batch: each view costs reference counting.
     row = _row(log, 0)
@@ -357,7 +370,9 @@ def play_episodes(model, policy: int, q_table, cells, log: SetLog, lo: int, hi: 
         total = 0.0
         jmax = 0
         if BELIEF_ON:
-            jmax = belief_start(model, p, sd, mu_max, top, logw)
+            jmax = belief_start(
+                model, p, sd, cells.capacity[e], mu, mu_base, scale, mu_max, top, logw
+            )
         for s in range(model.session.n_sets):
             state = 0
             if states:
@@ -422,15 +437,23 @@ def session_start(model, cell: Cell, log: SetLog, multiplier) -> None:
 
 @njit(cache=True, error_model="numpy")
 def session_state(
-    model, p: int, s: int, log: SetLog, last_pe: float, sd: float, carried_pe: float
+    model,
+    p: int,
+    s: int,
+    log: SetLog,
+    last_pe: float,
+    sd: float,
+    carried_pe: float,
+    capacity: float,
 ) -> int:
-    """The state code before set ``s`` (baseline noise ``sd``: the belief feature's;
-    ``carried_pe``: the mean PE heard in the patient's last session, NaN: none)."""
+    """The state code before set ``s`` (baseline noise ``sd`` and capacity scale
+    ``capacity``: the belief feature's; ``carried_pe``: the mean PE heard in the patient's
+    last session, NaN: none)."""
     carried = carried_code(model.state, carried_pe) if CARRY_ON else 0
     code = state_code(model, model.cohort.tolerance[p], s, log, last_pe, carried)
     if BELIEF_ON:  # the posterior from scratch: a stepped session keeps no weights
-        mu, logw, like, mu_max, top = belief_scratch(model, sd)
-        jmax = belief_start(model, p, sd, mu_max, top, logw)
+        mu, mu_base, scale, logw, like, mu_max, top = belief_scratch(model, sd, capacity)
+        jmax = belief_start(model, p, sd, capacity, mu, mu_base, scale, mu_max, top, logw)
         anchors = patient_anchors(model.cohort, p)
         for j in range(s):
             belief_observe(model, anchors, j, log, mu, sd, jmax, logw, like)
@@ -493,8 +516,11 @@ def q_learning(model, settings, seed: np.uint64, q, visits, returns, contexts) -
     log = _session_log(n_sets, model.reward.n_terms)
     log.instructed[:] = 0
     log.reported[:] = np.nan
-    mu, logw, like, mu_max, top = belief_scratch(model, cohort.noise_sd.max())
     n_contexts = contexts.patient.shape[0]
+    capacity_max = contexts.capacity.max() if n_contexts > 0 else 1.0
+    mu, mu_base, scale, logw, like, mu_max, top = belief_scratch(
+        model, cohort.noise_sd.max(), capacity_max
+    )
     steps = settings.steps
     step = 0
     episode = 0
@@ -531,7 +557,7 @@ def q_learning(model, settings, seed: np.uint64, q, visits, returns, contexts) -
         total = 0.0
         jmax = 0
         if BELIEF_ON:
-            jmax = belief_start(model, p, sd, mu_max, top, logw)
+            jmax = belief_start(model, p, sd, capacity, mu, mu_base, scale, mu_max, top, logw)
         carried = 0
         if CARRY_ON:
             carried = carried_code(model.state, carried_pe)

@@ -114,7 +114,8 @@ class LastCappedFeature(StrictModel):
 
 class BeliefCapacityFeature(StrictModel):
     """The robot's belief about today's capacity: the posterior mean of this set's expected
-    baseline (goal x the day's pattern multiplier), as % of goal, in bins.
+    baseline (goal x the day's pattern multiplier, x the day's capacity scale in a course),
+    as % of goal, in bins.
 
     The posterior is over the cohort's declared patterns (each drop set and each grid point
     of a range-valued knot a hypothesis, uniform prior per pattern), updated after every set

@@ -101,13 +101,15 @@ class SessionCore:
         self.multiplier = np.zeros(n, dtype=np.float64)
         # The mean PE heard in the patient's last session (a course; NaN: none carried).
         self.carried_pe = float(carried_pe)
+        # The day's capacity scale (a course's fatigue and progress; 1.0 otherwise).
+        self.capacity = float(capacity)
         cell = Cell(
             patient,
             pattern,
             np.uint64(seed),
             np.uint64(episode),
             sd,
-            float(capacity),
+            self.capacity,
             self.carried_pe,
         )
         self._kernels.session_start(self._model, cell, self.log, self.multiplier)
@@ -190,6 +192,7 @@ class SessionCore:
                 self.last_pe,
                 self.noise_sd,
                 self.carried_pe,
+                self.capacity,
             )
         )
 

@@ -98,6 +98,24 @@ def test_identifies_the_pattern_after_one_uncensored_set() -> None:
     assert model.actions[policy.act(core)] == pytest.approx(-0.3)
 
 
+def test_a_courses_capacity_scale_is_part_of_what_it_expects() -> None:
+    """Noise-free, capacity 0.9 (a course's day): flat_70's baseline is round(7 x 0.9) = 6.
+    Knowing the scale, 6 of 10 reps is flat_70 for certain and the next set asks 6 (-40%);
+    expecting 7 and 12, the count would fit no pattern."""
+    problem = build_problem(
+        DATA / "tiny_q.yaml", patterns=[DATA / "patterns"], patients=[DATA / "patients"]
+    )
+    model = problem.model
+    policy = BeliefPolicy(model)
+    k = model.pattern_ids.index("flat_70")
+    core = SessionCore(model, 0, k, seed=0, episode=0, capacity=0.9)
+    assert core.noise_sd == 0.0
+    core.step(int(np.flatnonzero(np.isclose(model.actions, 0.0))[0]))
+    assert core.outcomes[-1].achieved_reps == 6
+    assert policy.pattern_posterior(core)["flat_70"] == pytest.approx(1.0)
+    assert model.actions[policy.act(core)] == pytest.approx(-0.4)
+
+
 def test_belief_beats_heuristic_and_approaches_oracle(paper) -> None:
     belief = evaluate_policy(paper.model, resolve_policy("belief", paper.model), 60, seed=1)
     heuristic = evaluate_policy(paper.model, "heuristic", 60, seed=1)

@@ -51,8 +51,8 @@ def _p_interval(lo: int, hi: int, open_top: bool, mu: float, sd: float) -> float
     return upper - lower
 
 
-def reference_digit(core: SessionCore, patient, sd: float, curves) -> int:
-    """The feature's code before ``core.t``, by hand."""
+def reference_digit(core: SessionCore, patient, sd: float, curves, capacity: float = 1.0) -> int:
+    """The feature's code before ``core.t``, by hand (a course's day at ``capacity``)."""
     profile = {
         "under1": patient.pe.under_1rep,
         "over1": patient.pe.over_1rep,
@@ -75,9 +75,9 @@ def reference_digit(core: SessionCore, patient, sd: float, curves) -> int:
                     profile,
                     jmax,
                 )
-                w *= _p_interval(ok[0], ok[-1], ok[-1] == jmax, GOAL * m[s], sd)
+                w *= _p_interval(ok[0], ok[-1], ok[-1] == jmax, GOAL * m[s] * capacity, sd)
             weights.append(w)
-            means.append(GOAL * m[core.t])
+            means.append(GOAL * m[core.t] * capacity)
     mean = float(np.dot(weights, means) / np.sum(weights))
     pct = 100.0 * mean / GOAL
     return min(max(math.floor((pct - 50.0) / 5.0 + 1e-9), 0), 15)
@@ -113,6 +113,22 @@ def test_digit_is_the_hand_computed_posterior_mean(belief_model) -> None:
     assert checked == 3 * 6 * N_SETS
 
 
+@pytest.mark.parametrize("capacity", [0.8, 1.15])
+def test_a_courses_capacity_scale_enters_the_posterior_by_hand(belief_model, capacity) -> None:
+    """In a course the day's capacity scale multiplies every hypothesis' baselines."""
+    problem, model = belief_model
+    curves = _curves()
+    for p, patient in enumerate(problem.patients):
+        for k in (0, 3, 5):
+            core = SessionCore(model, p, k, seed=4, episode=k, capacity=capacity)
+            while not core.done:
+                digit = core.features()["belief_capacity"]
+                assert digit == reference_digit(core, patient, core.noise_sd, curves, capacity)
+                core.step(core.choose("heuristic"))
+    core = SessionCore(model, 0, 0, seed=0, episode=0, capacity=capacity)
+    assert core.features()["belief_capacity"] == (96.67 * capacity - 50) // 5  # the prior
+
+
 def test_first_set_is_the_prior_mean(belief_model) -> None:
     """Before anything is seen: (1.0 + 1.2 + 0.7 + 0.9 + 1.0 + 1.0) / 6 = 0.9667 -> 95-100%."""
     _, model = belief_model
@@ -127,9 +143,13 @@ def test_batch_kernel_and_stepped_session_give_the_same_states(belief_model) -> 
     table = rng.normal(size=(model.state.n_states, model.actions.shape[0]))
     patients = np.repeat(np.arange(3), 6)
     patterns = np.tile(np.arange(6), 3)
-    sim = simulate(model, "table", patients, patterns, seed=5, q_table=table)
+    capacity = rng.uniform(0.8, 1.2, patients.shape[0])  # a course's days; 1.0 elsewhere
+    capacity[::3] = 1.0
+    sim = simulate(model, "table", patients, patterns, seed=5, q_table=table, capacity=capacity)
     for e in range(patients.shape[0]):
-        core = SessionCore(model, int(patients[e]), int(patterns[e]), seed=5, episode=e)
+        core = SessionCore(
+            model, int(patients[e]), int(patterns[e]), seed=5, episode=e, capacity=capacity[e]
+        )
         while not core.done:
             assert core.state() == sim.state[e, core.t]
             core.step(int(np.argmax(table[core.state()])))
