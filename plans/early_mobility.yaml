@@ -35,9 +35,10 @@ evaluate:
     - ../patients/patterns/struggling_day.yaml
     - ../patients/patterns/slow_decline.yaml
     - ../patients/patterns/linear.yaml
-  # Not belief_q: trained on the 10-rep paper plan and its cohort, it meets states here it
-  # never visited in training (8- and 6-rep sets, a two-patient, three-pattern cohort) and
-  # scored -4.40 (docs/learning.md).
-  policies: [fixed, heuristic, oracle, belief, ../policies/rich_q.yaml]
+  # belief_q and rich_q were trained on the 10-rep paper plan and its cohort: here (8- and
+  # 6-rep sets, a two-patient, three-pattern cohort) belief_q meets states it never
+  # visited in training in about 9% of sets, where it follows the heuristic rule
+  # (docs/learning.md, "Where it carries over").
+  policies: [fixed, heuristic, oracle, belief, ../policies/rich_q.yaml, ../policies/belief_q.yaml]
   episodes: 300
   seed: 7
