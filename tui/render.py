@@ -300,6 +300,8 @@ def agent_text(runner: SessionRunner, width: int, height: int) -> Text:
             style="bold",
         )
         items.append((0, [choice]))
+        if agent.note is not None:
+            items.append((1, _wrap(agent.note, width, style="dim")))
         values, kind = _values_or_onehot(agent)
         lo, hi = min(values), max(values)
         span = hi - lo if hi > lo else 1.0

@@ -69,6 +69,9 @@ __all__ = [
     "trained_policies",
 ]
 
+# What the agent panel says when a learned table has no values for the state.
+UNVISITED_NOTE = "a state its training never visited: it follows the heuristic rule"
+
 # ---------------------------------------------------------------------------------------
 
 
@@ -235,6 +238,9 @@ class SessionRunner:
             if values is not None:
                 is_prob = all(v >= 0 for v in values) and abs(sum(values) - 1.0) < 1e-6
                 kind = "probability" if is_prob else "value"
+            note = None
+            if values is None and self.policy.kernel_name == "table":
+                note = UNVISITED_NOTE
             agent = AgentView(
                 state=core.state(),
                 features=self._features(),
@@ -242,6 +248,7 @@ class SessionRunner:
                 chosen=chosen,
                 values=values,
                 values_kind=kind,
+                note=note,
             )
             action = float(self.model.actions[chosen])
             requested = core.preview(action)[0]

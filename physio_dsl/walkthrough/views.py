@@ -90,6 +90,7 @@ class AgentView:
     chosen: int
     values: tuple[float, ...] | None
     values_kind: str | None  # "probability", "value" or None
+    note: str | None = None  # why there are no values (a table's never-visited state)
 
 
 @dataclass(frozen=True)

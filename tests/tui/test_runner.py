@@ -242,3 +242,23 @@ def test_borg_labels():
     assert borg_label(2.4) == "light"
     assert borg_label(6.0) == "hard"
     assert borg_label(10.0) == "maximal"
+
+
+def test_a_tables_never_visited_state_says_so(plan):
+    """A learned table with no value for the state shows why, and plays the heuristic."""
+    from physio_dsl.agents.tabular import TablePolicy
+    from physio_dsl.walkthrough.runner import UNVISITED_NOTE
+    from tui.render import agent_text
+
+    r = make(plan)
+    rule = make(plan)
+    n_states, n_actions = r.model.state.n_states, r.model.actions.shape[0]
+    r.policy = TablePolicy("blank", np.zeros((n_states, n_actions)), np.zeros(n_states, bool))
+    for _ in range(4):
+        agent = r.agent
+        assert agent is not None and agent.values is None and agent.note == UNVISITED_NOTE
+        assert agent.chosen == rule.agent.chosen
+        assert "never visited" in agent_text(r, 60, 30).plain
+        r.step()
+        rule.step()
+    assert make(plan).agent.note is None  # the heuristic's own choice needs no note
