@@ -469,16 +469,18 @@ def test_simulated_session_shows_every_set_and_the_summary(
     browser: WebDriver, tmp_path: Path
 ) -> None:
     """``--simulate``: the page starts it, the patient model plays all sets; the page shows
-    them in the chart and the summary, with the operator's entry fields disabled; the page
-    leaves at the end and the server stops by itself."""
+    them in the chart and the summary, with the operator's entry fields disabled, and the
+    carried last-session PE in the session line; the page leaves at the end and the server
+    stops by itself."""
     log_dir = tmp_path / "log"
     running: list[subprocess.Popen] = []
-    with serve(log_dir, "--simulate", running=running) as url:
+    with serve(log_dir, "--simulate", "--last-pe", "2.5", running=running) as url:
         browser.get(url)
         wait(browser, "the end summary", ended, timeout=FIRST)
         assert text(browser, "summary-sets") == str(N_SETS)
         assert by_id(browser, "chart").get_attribute("data-sets") == str(N_SETS)
         assert "simulated" in text(browser, "session-info")
+        assert "last session's mean PE 2.5" in text(browser, "session-info")
         assert not by_id(browser, "reps-input").is_enabled()
         assert not by_id(browser, "errors").is_displayed(), text(browser, "errors")
         assert len(log_records(log_dir, text(browser, "summary-log"))) == N_SETS

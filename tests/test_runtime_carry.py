@@ -137,10 +137,12 @@ def test_a_live_session_after_a_previous_one_carries_its_mean_pe(
     policy_sets = [r for r in rows if r["source"] == "policy"]
     assert policy_sets and all(r["action_index"] == 2 + 3 * band for r in policy_sets)
     assert json.loads((second / "session.json").read_text())["last_pe"] == pytest.approx(mean)
+    assert session.hello()["last_pe"] == pytest.approx(mean)  # the operator page shows it
     # Without a previous session the policy sees band 0.
     alone = tmp_path / "alone"
     drive(open_live_session(PLAN, PATIENT, "linear", probe_policy, alone, simulate=True))
     assert [r["state"] % 5 for r in _logged(alone)] == [0] * N_SETS
+    assert json.loads((alone / "session.json").read_text()).get("last_pe") is None
     assert {r["action_index"] for r in _logged(alone)} == {2}
     # --last-pe gives the same as --after would for that value (band 4 here).
     given = tmp_path / "given"

@@ -174,6 +174,10 @@ class Hello(_Message):
     resumed: bool = Field(description="True when earlier sets were read back from the log.")
     paused: bool
     simulate: bool
+    last_pe: float | None = Field(
+        description="The mean PE heard in the patient's previous session (--after LOG or "
+        "--last-pe X), what a last_session_pe policy's state carries; null: none given."
+    )
     history: list[HistoryEntry]
 
 

@@ -145,6 +145,7 @@ class LiveSession:
                 resumed=self.resumed,
                 paused=self.paused,
                 simulate=self.simulate,
+                last_pe=r.last_pe,
                 history=history,
             )
         )

@@ -178,6 +178,7 @@
       if (m.resumed) info += " (resumed)";
       if (m.simulate) info += " (simulated patient)";
       if (typeof m.expected_minutes === "number") info += ` — about ${Math.round(m.expected_minutes)} min`;
+      if (typeof m.last_pe === "number") info += ` — last session's mean PE ${m.last_pe.toFixed(1)}`;
       $("session-info").textContent = info;
       text("n-sets", m.n_sets);
       state.history.clear();
