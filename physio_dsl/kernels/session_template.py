@@ -335,8 +335,9 @@ def play_episodes(model, policy: int, q_table, cells, log: SetLog, lo: int, hi: 
     multiplier = np.empty(model.session.n_sets, dtype=np.float64)
     scratch = np.empty((1, log.terms.shape[-1]))
     if BELIEF_ON:
+        capacity_max = cells.capacity.max() if cells.capacity.shape[0] > 0 else 1.0
         mu, mu_base, scale, logw, like, mu_max, top = belief_scratch(
-            model, max(cohort.noise_sd.max(), cells.noise_sd), cells.capacity.max()
+            model, max(cohort.noise_sd.max(), cells.noise_sd), capacity_max
         )
     # One row of views for the whole batch: each view costs reference counting.
     row = _row(log, 0)
