@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from typing import Annotated, Literal
+from typing import TYPE_CHECKING, Annotated, Literal
 
 from pydantic import Field, ValidationInfo, field_validator, model_validator
 
@@ -37,15 +37,44 @@ __all__ = [
 ]
 
 
-def _check_bins(low_pct: float, high_pct: float, bin_pct: float) -> None:
-    """Bins of % of goal must tile [low_pct, high_pct) exactly (at most 200 of them)."""
-    if high_pct <= low_pct:
-        raise ValueError("high_pct must be above low_pct")
-    n = (high_pct - low_pct) / bin_pct
-    if abs(n - round(n)) > 1e-9 or round(n) > 200:
-        raise ValueError(
-            "high_pct - low_pct must be a whole number (at most 200) of bin_pct widths"
-        )
+class _PercentBins(StrictModel):
+    """A feature binning a value in % of goal: ``low_pct``, ``high_pct`` and ``bin_pct``
+    (declared by each feature, with its own defaults) must tile the range exactly."""
+
+    if TYPE_CHECKING:  # declared by each feature: there they keep their place and defaults
+        low_pct: float
+        high_pct: float
+        bin_pct: float
+
+    @model_validator(mode="after")
+    def _bins(self) -> _PercentBins:
+        if self.high_pct <= self.low_pct:
+            raise ValueError("high_pct must be above low_pct")
+        n = (self.high_pct - self.low_pct) / self.bin_pct
+        if abs(n - round(n)) > 1e-9 or round(n) > 200:
+            raise ValueError(
+                "high_pct - low_pct must be a whole number (at most 200) of bin_pct widths"
+            )
+        return self
+
+    @property
+    def n_bins(self) -> int:
+        """Number of bins."""
+        return int(round((self.high_pct - self.low_pct) / self.bin_pct))
+
+
+class _Bands(StrictModel):
+    """A feature banding a Borg CR10 score at ``edges`` (declared by each feature)."""
+
+    if TYPE_CHECKING:
+        edges: list[float]
+
+    @field_validator("edges", check_fields=False)
+    @classmethod
+    def _increasing(cls, edges: list[float]) -> list[float]:
+        if any(b <= a for a, b in zip(edges, edges[1:], strict=False)):
+            raise ValueError(f"edges must be strictly increasing, got {edges}")
+        return edges
 
 
 class SetFeature(StrictModel):
@@ -62,7 +91,7 @@ class ToleranceFeature(StrictModel):
     """Feature type: exertion tolerance, 3 codes."""
 
 
-class AvgRepsFeature(StrictModel):
+class AvgRepsFeature(_PercentBins):
     """Running average of achieved reps over the last sets, as % of goal, in bins."""
 
     kind: Literal["avg_reps"]
@@ -78,31 +107,14 @@ class AvgRepsFeature(StrictModel):
     start_pct: float = Field(default=100.0, ge=0.0, le=500.0)
     """Value used at the first set, before any set is done."""
 
-    @model_validator(mode="after")
-    def _bins(self) -> AvgRepsFeature:
-        _check_bins(self.low_pct, self.high_pct, self.bin_pct)
-        return self
 
-    @property
-    def n_bins(self) -> int:
-        """Number of bins."""
-        return int(round((self.high_pct - self.low_pct) / self.bin_pct))
-
-
-class LastPEBandFeature(StrictModel):
+class LastPEBandFeature(_Bands):
     """The band of the most recent PE the patient reported (code 0: no answer yet)."""
 
     kind: Literal["last_pe_band"]
     """Feature type: band of the last reported perceived exertion."""
     edges: list[float] = Field(default_factory=lambda: [2.0, 4.0, 6.0], min_length=1)
     """Band edges on the Borg CR10 scale; a PE equal to an edge falls in the upper band."""
-
-    @field_validator("edges")
-    @classmethod
-    def _increasing(cls, edges: list[float]) -> list[float]:
-        if any(b <= a for a, b in zip(edges, edges[1:], strict=False)):
-            raise ValueError(f"edges must be strictly increasing, got {edges}")
-        return edges
 
 
 class LastCappedFeature(StrictModel):
@@ -112,7 +124,7 @@ class LastCappedFeature(StrictModel):
     """Feature type: 1 when the last set's achieved reps reached the instructed reps."""
 
 
-class BeliefCapacityFeature(StrictModel):
+class BeliefCapacityFeature(_PercentBins):
     """The robot's belief about today's capacity: the posterior mean of this set's expected
     baseline (goal x the day's pattern multiplier, x the day's capacity scale in a course),
     as % of goal, in bins.
@@ -135,18 +147,8 @@ class BeliefCapacityFeature(StrictModel):
     knot_grid: int = Field(default=7, ge=1, le=25)
     """Grid points per range-valued pattern knot (midpoints of equal-width bins)."""
 
-    @model_validator(mode="after")
-    def _bins(self) -> BeliefCapacityFeature:
-        _check_bins(self.low_pct, self.high_pct, self.bin_pct)
-        return self
 
-    @property
-    def n_bins(self) -> int:
-        """Number of bins."""
-        return int(round((self.high_pct - self.low_pct) / self.bin_pct))
-
-
-class LastSessionPEFeature(StrictModel):
+class LastSessionPEFeature(_Bands):
     """The band of the previous session's mean heard PE, carried over within a course.
 
     Code 0: no previous session (every single session outside a course), or no score was
@@ -158,13 +160,6 @@ class LastSessionPEFeature(StrictModel):
     """Feature type: band of the last session's mean heard perceived exertion."""
     edges: list[float] = Field(default_factory=lambda: [2.0, 3.0, 4.0], min_length=1)
     """Band edges on the Borg CR10 scale; a mean equal to an edge falls in the upper band."""
-
-    @field_validator("edges")
-    @classmethod
-    def _increasing(cls, edges: list[float]) -> list[float]:
-        if any(b <= a for a, b in zip(edges, edges[1:], strict=False)):
-            raise ValueError(f"edges must be strictly increasing, got {edges}")
-        return edges
 
 
 class PhaseFeature(StrictModel):
