@@ -79,16 +79,14 @@ class Encoder:
 
         with safe_open(str(folder / _WEIGHTS), framework="np", device="cpu") as f:
             self._table = np.ascontiguousarray(f.get_tensor("embedding.weight"), dtype=np.float32)
-        self._tokenizer = Tokenizer.from_file(str(folder / _TOKENIZER))
-        self._tokenizer.no_padding()
-        self._tokenizer.no_truncation()
+        self._tokenizer = _unpadded(Tokenizer.from_file(str(folder / _TOKENIZER)))
 
     def embed(self, texts: list[str]) -> np.ndarray:
         """One unit-length row per text (the mean of its token vectors)."""
         import numpy as np
 
         out = np.zeros((len(texts), self._table.shape[1]), dtype=np.float32)
-        encoded = self._tokenizer.encode_batch(texts, add_special_tokens=False)
+        encoded = self._tokenizer.encode_batch(list(texts), add_special_tokens=False)
         for row, enc in enumerate(encoded):
             ids = [i for i in enc.ids if 0 <= i < self._table.shape[0]]
             if not ids:
@@ -98,6 +96,27 @@ class Encoder:
             if norm > 0:
                 out[row] = vec / norm
         return out
+
+
+def _unpadded(tokenizer: Any) -> Any:
+    """What encodes ``tokenizer``'s text with no padding or truncation, on tokenizers 0.2x and 1.x.
+
+    tokenizers 1.0 moved encoding to an immutable ``Tokenizer.compile()`` and made padding
+    and truncation properties (``no_padding()``, ``no_truncation()`` and
+    ``Tokenizer.encode_batch`` are gone); 0.2x has no ``compile``. Both give an object with
+    ``encode_batch(texts, add_special_tokens=...)`` returning encodings with ``.ids``, which
+    is all :meth:`Encoder.embed` uses. wordllama's file sets neither padding nor
+    truncation; they are switched off anyway, since a padded batch would add pad-token
+    vectors to the mean.
+    """
+    compile_ = getattr(tokenizer, "compile", None)
+    if compile_ is not None:  # tokenizers >= 1.0
+        tokenizer.padding = None
+        tokenizer.truncation = None
+        return compile_()
+    tokenizer.no_padding()  # tokenizers 0.2x
+    tokenizer.no_truncation()
+    return tokenizer
 
 
 @lru_cache(maxsize=1)
