@@ -1,4 +1,5 @@
-"""Every bad client message gets one ``error`` naming the problem, and the session goes on;
+"""Every bad client message gets one ``error`` naming the problem and what the session
+waits for, then that prompt again, and the session goes on;
 pause/resume, quit, IMU observations, answers asked again; the protocol's schemas and
 ``docs/runtime.md`` agree."""
 
@@ -26,11 +27,23 @@ def session(tmp_path: Path) -> LiveSession:
     return s
 
 
-def _one_error(session: LiveSession, raw: str | bytes) -> dict[str, Any]:
+# What a session waiting for each thing repeats after an error.
+REPEATED = {"observation": "instruction", "answer": "question", "resume": "state", "nothing": "end"}
+
+
+def _one_error(
+    session: LiveSession, raw: str | bytes, awaiting: str = "observation"
+) -> dict[str, Any]:
+    """One ``error`` saying what the session waits for, then that prompt again, unchanged."""
     before = (session.runner.set_number, len(session.runner.sets), session.paused)
+    waiting = session.pending()
     out = session.receive(raw)
-    assert len(out) == 1 and out[0]["type"] == "error", out
-    assert set(out[0]) == {"type", "error", "received"}
+    assert out[0]["type"] == "error", out
+    assert set(out[0]) == {"type", "error", "received", "awaiting", "set"}
+    assert out[0]["awaiting"] == awaiting
+    number = session.runner.set_number if awaiting in ("observation", "answer") else None
+    assert out[0]["set"] == number
+    assert [m["type"] for m in out[1:]] == [REPEATED[awaiting]] and out[1:] == waiting, out
     assert (session.runner.set_number, len(session.runner.sets), session.paused) == before
     return out[0]
 
@@ -92,7 +105,7 @@ def test_pause_and_resume(session: LiveSession) -> None:
         '{"type": "override", "reps": 9}',
         '{"type": "answer", "pe": 3}',
     ):
-        assert "paused" in _one_error(session, raw)["error"]
+        assert "paused" in _one_error(session, raw, "resume")["error"]
     assert session.opening()[1] == {"type": "state", "paused": True}
     out = session.receive('{"type": "resume"}')
     assert out[0] == {"type": "state", "paused": False}
@@ -105,7 +118,8 @@ def test_an_off_topic_answer_is_asked_again(session: LiveSession) -> None:
         session.receive('{"type": "observation", "reps": 10}')
     out = session.receive('{"type": "observation", "reps": 10}')
     assert out == [{"type": "question", "set": 3, "text": out[0]["text"], "attempt": 1}]
-    assert "observation" in _one_error(session, '{"type": "observation", "reps": 1}')["received"]
+    error = _one_error(session, '{"type": "observation", "reps": 1}', "answer")
+    assert "observation" in error["received"]
     again = session.receive('{"type": "answer", "text": "Where is my wife?"}')
     assert again[0]["type"] == "question" and again[0]["attempt"] == 2
     again = session.receive('{"type": "answer", "text": "   "}')
@@ -136,15 +150,23 @@ def test_an_imu_recording_is_counted(session: LiveSession, tmp_path: Path) -> No
 def test_quit_ends_and_later_messages_are_errors(session: LiveSession) -> None:
     out = session.receive('{"type": "quit"}')
     assert out[0]["type"] == "end" and out[0]["sets_done"] == 0
-    assert "ended" in _one_error(session, '{"type": "observation", "reps": 3}')["error"]
-    assert "ended" in _one_error(session, '{"type": "start"}')["error"]
+    assert "ended" in _one_error(session, '{"type": "observation", "reps": 3}', "nothing")["error"]
+    assert "ended" in _one_error(session, '{"type": "start"}', "nothing")["error"]
 
 
 def test_messages_before_start_are_errors(tmp_path: Path) -> None:
     s = open_live_session(PLAN, "average_performer", "linear", "heuristic", tmp_path / "log")
     assert s.opening()[0]["type"] == "hello" and len(s.opening()) == 1
     out = s.receive('{"type": "observation", "reps": 3}')
-    assert out[0]["type"] == "error" and "not started" in out[0]["error"]
+    assert out == [
+        {
+            "type": "error",
+            "error": 'the session has not started: send {"type": "start"} first',
+            "received": "observation",
+            "awaiting": "start",
+            "set": None,
+        }
+    ]
 
 
 def test_every_server_message_is_valid_against_its_model(tmp_path: Path) -> None:

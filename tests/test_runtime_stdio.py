@@ -96,6 +96,9 @@ def test_bad_bytes_on_stdin_are_errors_and_the_session_goes_on(tmp_path: Path) -
         served.send(data)
         message = served.next()
         assert message["type"] == "error", message
+        assert message["awaiting"] == "observation" and message["set"] == 1
+        again = served.next()  # the instruction it still waits on
+        assert again["type"] == "instruction" and again["set"] == 1, again
         problems.append(message["error"])
     assert "UTF-8" in problems[0]
     assert "not JSON" in problems[1]

@@ -69,16 +69,24 @@ async def _scenario(session: Any, web_root: Path | None = None) -> dict[str, Any
         assert opening["type"] == "hello"
         await robot.send(json.dumps({"type": "start"}))
         seen = await _until(robot, "instruction")
-        # Bad frames: binary, and a 10 MB text frame; each an error, and the session goes on.
-        await robot.send(b"\x00\x01binary")
-        result["binary"] = await _recv(robot)
-        await robot.send("x" * (10 * 1024 * 1024))
-        result["huge"] = await _recv(robot)
-        await robot.send('{"type": "observation", "reps": "ten"}')
-        result["ten"] = await _recv(robot)
+        # Bad frames: binary, and a 10 MB text frame; each an error followed by the
+        # instruction still waiting, and the session goes on.
+        result["repeated"] = []
+        for name, frame in (
+            ("binary", b"\x00\x01binary"),
+            ("huge", "x" * (10 * 1024 * 1024)),
+            ("ten", '{"type": "observation", "reps": "ten"}'),
+        ):
+            await robot.send(frame)
+            result[name] = await _recv(robot)
+            result["repeated"].append(await _recv(robot))
         async with connect(f"{base}?token={token}", open_timeout=WAIT) as page:
             joined = [await _recv(page), await _recv(page)]
             result["joined"] = joined
+            # A bad message while the page watches: the error and the repeated instruction
+            # go to the robot only.
+            await robot.send('{"type": "observation", "reps": -1}')
+            result["watched_error"] = [await _recv(robot), await _recv(robot)]
             pending = reply(seen[-1])
             while True:
                 for message in pending:
@@ -92,6 +100,7 @@ async def _scenario(session: Any, web_root: Path | None = None) -> dict[str, Any
             result["page"] = page_seen
             await robot.send('{"type": "observation", "reps": 3}')
             result["after_end"] = await _recv(robot)
+            result["after_end_repeated"] = await _recv(robot)
     result["seen"] = seen
     await asyncio.wait_for(server, WAIT)  # the session ended and every client left
     return result
@@ -134,6 +143,10 @@ def test_bad_frames_get_errors_and_the_session_goes_on(ws_run: dict[str, Any]) -
     assert ws_run["huge"]["type"] == "error" and "too long" in ws_run["huge"]["error"]
     assert ws_run["ten"]["type"] == "error" and "reps" in ws_run["ten"]["error"]
     assert ws_run["after_end"]["type"] == "error" and "ended" in ws_run["after_end"]["error"]
+    assert {ws_run[k]["awaiting"] for k in ("binary", "huge", "ten")} == {"observation"}
+    assert [(m["type"], m["set"]) for m in ws_run["repeated"]] == [("instruction", 1)] * 3
+    assert ws_run["after_end"]["awaiting"] == "nothing"
+    assert ws_run["after_end_repeated"]["type"] == "end"
 
 
 def test_a_second_client_joins_and_sees_every_message_but_errors(ws_run: dict[str, Any]) -> None:
@@ -142,6 +155,10 @@ def test_a_second_client_joins_and_sees_every_message_but_errors(ws_run: dict[st
     page = ws_run["page"]
     assert page[-1]["type"] == "end"
     assert "error" not in {m["type"] for m in page}
+    # The instruction repeated after an error went to the robot that erred only.
+    error, repeated = ws_run["watched_error"]
+    assert error["type"] == "error" and (repeated["type"], repeated["set"]) == ("instruction", 1)
+    assert 1 not in {m["set"] for m in page if m["type"] == "instruction"}
     assert [m["set"] for m in page if m["type"] == "feedback"] == list(range(1, 19))
 
 

@@ -468,6 +468,7 @@ def serve(
     ),
     last_pe: float | None = typer.Option(None, "--last-pe", min=0.0, max=10.0, help=LAST_PE_HELP),
     after: Path | None = typer.Option(None, "--after", help=AFTER_HELP, metavar="LOG"),
+    interpreter: str = typer.Option("offline", "--interpreter", "-i", help=INTERPRETER_HELP),
 ) -> None:
     """Run one live session driven by JSON-Lines messages (see docs/runtime.md).
 
@@ -478,7 +479,20 @@ def serve(
     """
     from . import serve as impl
 
-    impl.serve(plan, patient, pattern, policy, log, stdio, port, seed, simulate, last_pe, after)
+    impl.serve(
+        plan,
+        patient,
+        pattern,
+        policy,
+        log,
+        stdio,
+        port,
+        seed,
+        simulate,
+        last_pe,
+        after,
+        interpreter,
+    )
 
 
 from . import fit as _fit  # noqa: E402, F401  (physio fit declares itself in cli/fit.py)

@@ -46,6 +46,7 @@ def serve(
     simulate: bool,
     last_pe: float | None = None,
     after: Path | None = None,
+    interpreter: str = "offline",
 ) -> None:
     """Run (or resume from ``log``) one session over stdio, or on ``127.0.0.1:port``."""
     if stdio and port is not None:
@@ -53,8 +54,19 @@ def serve(
     from ..runtime.session import open_live_session
 
     session = open_live_session(
-        plan, patient, pattern, policy, log, seed, simulate, last_pe=last_pe, after=after
+        plan,
+        patient,
+        pattern,
+        policy,
+        log,
+        seed,
+        simulate,
+        last_pe=last_pe,
+        after=after,
+        interpreter=interpreter,
+        say=lambda message: say(("warning: ", "yellow"), message),
     )
+    say(f"answers are read by the '{session.interpreter.name}' exertion interpreter")
     say_carried(session.runner, after)
     done = len(session.runner.sets)
     if session.resumed:

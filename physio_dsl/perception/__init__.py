@@ -19,8 +19,10 @@ from .imu import ImuSeries, RecordingError, read_inertial_csv, write_inertial_cs
 from .offline import OfflineInterpreter
 from .recording import Recording, load_recording
 from .reps import RepCount, count_reps
+from .signal import CounterUnavailable
 
 __all__ = [
+    "CounterUnavailable",
     "ExerciseCatalogue",
     "ExerciseSensing",
     "ExertionInterpreter",

@@ -5,11 +5,14 @@ answer into a score; ``None`` means the answer said nothing about exertion ("Whe
 wife?", microphone noise), so the robot should ask again. The default interpreter is the
 offline one (rules, no network; with wordllama installed, the rules with a nearest-neighbour
 reader over labelled answers behind them, still no network); an LLM one can be chosen
-explicitly.
+explicitly. Every optional backend has the rules behind it: when it breaks, the next one
+reads the answer and the failure is reported once (:mod:`.fallback`).
 """
 
 from __future__ import annotations
 
+import dataclasses
+from collections.abc import Callable
 from functools import lru_cache
 
 from ..errors import PhysioError
@@ -26,41 +29,62 @@ __all__ = [
 INTERPRETERS: tuple[str, ...] = ("offline", "rules", "embed", "llm")
 
 
-def make_interpreter(name: str = "offline") -> ExertionInterpreter:
-    """An interpreter by name.
+def make_interpreter(
+    name: str = "offline", on_fallback: Callable[[str], None] | None = None
+) -> ExertionInterpreter:
+    """An interpreter by name, with the rules behind every optional backend.
 
     Args:
-        name: ``offline`` (default: ``embed`` when wordllama is installed, else ``rules``),
-            ``rules`` (the rules alone), ``embed`` (the rules with the wordllama
-            nearest-neighbour reader behind them; needs the ``perception`` extra) or ``llm``
-            (configured from env vars).
+        name: ``offline`` (default: the embedding reader when wordllama is installed,
+            falling back to the rules), ``rules`` (the rules alone), ``embed`` (the rules
+            with the wordllama nearest-neighbour reader behind them; needs the
+            ``perception`` extra) or ``llm`` (configured from env vars; falls back to
+            ``offline``).
+        on_fallback: called once with a sentence when a backend fails and the next one
+            takes over (default: a warning on stderr). See :mod:`.fallback`.
 
     Raises:
         PhysioError: for an unknown name, ``embed`` without wordllama, or ``llm`` without
             ``PHYSIO_LLM_URL`` and ``PHYSIO_LLM_MODEL`` set.
     """
-    if name == "offline":
-        from .embed import available
+    from .embed import available
+    from .fallback import Backend, FallbackInterpreter
+    from .offline import OfflineInterpreter
 
-        name = "embed" if available() else "rules"
-    if name == "embed":
-        from .embed import EmbeddingUnavailable, encoder
-        from .hybrid import HybridInterpreter
-
-        try:
-            encoder()  # loaded once now: a missing file fails here, not mid-session
-        except EmbeddingUnavailable as exc:
-            raise PhysioError(f"interpreter 'embed': {exc}") from None
-        return HybridInterpreter()
     if name == "rules":
-        from .offline import OfflineInterpreter
-
         return OfflineInterpreter()
+    offline: list[Backend] = [("rules", OfflineInterpreter)]
+    if available():
+        offline.insert(0, ("embed", _embedding_reader))
+    if name == "offline":
+        if len(offline) == 1:
+            return OfflineInterpreter()
+        return FallbackInterpreter(offline, on_fallback).prepare()
+    if name == "embed":
+        if len(offline) == 1:
+            raise PhysioError(
+                "interpreter 'embed': wordllama is not installed (pip install "
+                "'physio-dsl[perception]')"
+            )
+        return FallbackInterpreter(offline, on_fallback).prepare()
     if name == "llm":
         from .llm import LLMConfig, LLMInterpreter
 
-        return LLMInterpreter(LLMConfig.from_env())
+        config = LLMConfig.from_env()
+        return FallbackInterpreter(
+            [("llm", lambda: LLMInterpreter(config)), *offline], on_fallback
+        ).prepare()
     raise PhysioError(f"unknown exertion interpreter '{name}' (one of: {', '.join(INTERPRETERS)})")
+
+
+def _embedding_reader() -> ExertionInterpreter:
+    """The rules with the embedding reader behind them, its index built now (so a broken
+    tokenizer or weight file fails here, not on an answer)."""
+    from .embed import default_index
+    from .hybrid import HybridInterpreter
+
+    default_index()
+    return HybridInterpreter()
 
 
 @lru_cache(maxsize=1)
@@ -90,4 +114,7 @@ def interpret_exertion(
         interpreter = _default_interpreter()
     elif isinstance(interpreter, str):
         interpreter = make_interpreter(interpreter)
-    return interpreter.interpret(text)
+    reading = interpreter.interpret(text)
+    if reading.source:
+        return reading
+    return dataclasses.replace(reading, source=interpreter.name)

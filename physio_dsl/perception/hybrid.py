@@ -26,7 +26,7 @@ __all__ = ["HybridInterpreter"]
 class HybridInterpreter:
     """The offline rules with a wordllama nearest-neighbour reader behind them."""
 
-    name = "offline+embed"
+    name = "embed"
 
     def __init__(
         self,

@@ -19,7 +19,7 @@ from dataclasses import dataclass
 from typing import Any
 
 from ..errors import PhysioError
-from .reading import ExertionInterpreter, ExertionReading
+from .reading import ExertionReading
 
 __all__ = [
     "BORG_CR10_EXPLANATION",
@@ -171,10 +171,10 @@ class LLMInterpreter:
 
     name = "llm"
 
-    def __init__(self, config: LLMConfig, fallback: ExertionInterpreter | None = None) -> None:
-        """Use the endpoint in ``config``; on failure use ``fallback`` if given, else raise."""
+    def __init__(self, config: LLMConfig) -> None:
+        """Use the endpoint in ``config``; a failure raises :class:`LLMError` (what reads
+        the answer then is :mod:`.fallback`'s business)."""
         self.config = config
-        self.fallback = fallback
 
     def _request(self, text: str) -> dict[str, Any]:
         cfg = self.config
@@ -231,13 +231,6 @@ class LLMInterpreter:
         """Score one answer; ``score`` is ``None`` when the model says it is off-topic.
 
         Raises:
-            LLMError: when the endpoint fails and there is no fallback.
+            LLMError: when the endpoint fails.
         """
-        try:
-            return self._score(text)
-        except LLMError as exc:
-            if self.fallback is None:
-                raise
-            reading = self.fallback.interpret(text)
-            note = f"LLM unavailable ({exc}); {self.fallback.name} interpreter used"
-            return ExertionReading(reading.score, [note, *reading.evidence])
+        return self._score(text)

@@ -391,7 +391,7 @@ def _combine(cues: list[Cue], contrast: bool, tokens: list[str]) -> ExertionRead
 class OfflineInterpreter:
     """Rule-based Borg CR10 interpreter: runs locally and sends nothing anywhere."""
 
-    name = "offline"
+    name = "rules"
 
     def interpret(self, text: str) -> ExertionReading:
         """Score one answer; ``score`` is ``None`` when it says nothing about exertion."""

@@ -1,8 +1,8 @@
 """What an exertion interpreter returns, and what an interpreter is.
 
-The interpreters (:mod:`.offline`, :mod:`.llm`) and the dispatcher that picks one by name
-(:mod:`.exertion`) all import these two types from here, so the dispatcher can import the
-interpreters without a cycle.
+The interpreters (:mod:`.offline`, :mod:`.hybrid`, :mod:`.llm`, :mod:`.fallback`) and the
+dispatcher that picks one by name (:mod:`.exertion`) all import these two types from here,
+so the dispatcher can import the interpreters without a cycle.
 """
 
 from __future__ import annotations
@@ -21,17 +21,28 @@ class ExertionReading:
     """Borg CR10 score, 0-10 (whole numbers, or .5); ``None`` when the answer is off-topic."""
     evidence: list[str] = field(default_factory=list)
     """The cues the score was read from, in plain words (empty when off-topic)."""
+    source: str = ""
+    """The interpreter that read it (``rules``, ``embed``, ``llm``): after a fallback, the
+    one that took over."""
 
     def to_json(self, text: str) -> dict[str, object]:
-        """``{"text", "score", "evidence"}`` for machine output."""
-        return {"text": text, "score": self.score, "evidence": list(self.evidence)}
+        """``{"text", "score", "evidence", "source"}`` for machine output."""
+        return {
+            "text": text,
+            "score": self.score,
+            "evidence": list(self.evidence),
+            "source": self.source,
+        }
 
 
 @runtime_checkable
 class ExertionInterpreter(Protocol):
     """Anything that scores an answer: the offline rules, an LLM, a test double."""
 
-    name: str
+    @property
+    def name(self) -> str:
+        """What the interpreter is called (``rules``, ``embed``, ``llm``)."""
+        ...
 
     def interpret(self, text: str) -> ExertionReading:
         """Score one answer."""

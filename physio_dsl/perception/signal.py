@@ -15,6 +15,7 @@ from numpy.typing import NDArray
 from ..errors import PhysioError
 
 __all__ = [
+    "CounterUnavailable",
     "scipy_signal",
     "resample_uniform",
     "lowpass",
@@ -27,13 +28,21 @@ __all__ = [
 Array = NDArray[np.float64]
 
 
+class CounterUnavailable(PhysioError):
+    """The repetition counter cannot run here: scipy is missing or broken."""
+
+
 def scipy_signal() -> ModuleType:
-    """``scipy.signal``, or a clear error saying how to install it."""
+    """``scipy.signal``, or a clear error saying how to install it.
+
+    Raises:
+        CounterUnavailable: scipy cannot be imported.
+    """
     try:
         import scipy.signal
-    except ImportError:  # pragma: no cover - depends on the environment
-        raise PhysioError(
-            "repetition counting needs scipy: pip install 'physio-dsl[perception]'"
+    except ImportError as exc:
+        raise CounterUnavailable(
+            f"repetition counting needs scipy ({exc}): pip install 'physio-dsl[perception]'"
         ) from None
     return scipy.signal
 

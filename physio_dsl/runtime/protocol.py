@@ -280,13 +280,25 @@ class End(_Message):
     log: str = Field(description="The session log (JSON Lines).")
 
 
+Awaiting = Literal["start", "observation", "answer", "resume", "nothing"]
+
+
 class Error(_Message):
     """A message the server could not act on; the session goes on. Sent to the client that
-    sent the message only."""
+    sent the message only, and followed by what the session still waits on (the
+    instruction or question again, the paused state, or ``end``), so a client is never
+    left without a next message."""
 
     type: Literal["error"] = "error"
     error: str = Field(description="What is wrong, in one sentence.")
     received: str = Field(description="The message's type, or the start of what was received.")
+    awaiting: Awaiting = Field(
+        description="What the session waits for now: start, the observation or the answer "
+        "of set `set`, resume (paused), or nothing (ended, or simulated)."
+    )
+    set: int | None = Field(
+        description="The set the observation or answer is awaited for (null otherwise)."
+    )
 
 
 class Listening(_Message):

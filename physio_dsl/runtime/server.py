@@ -10,7 +10,8 @@ One port serves:
 The token (``secrets.token_urlsafe``) is printed at start in the ``listening`` line, the
 first line on stdout. Every server message goes to every connected client, except
 ``error``, which goes only to the client whose message it answers; a client that joins
-gets :meth:`~physio_dsl.runtime.session.LiveSession.opening`. Binary frames and messages
+gets :meth:`~physio_dsl.runtime.session.LiveSession.opening`. An ``error`` is followed by
+the prompt the session still waits on, to that client only. Binary frames and messages
 over 64 KiB are answered with ``error`` (frames up to 16 MiB are read so that they can be);
 the session goes on. The server stops once the session has ended and the last client has
 left (or on SIGINT/SIGTERM).
@@ -31,7 +32,7 @@ from typing import Any
 from urllib.parse import parse_qs, urlsplit
 
 from ..errors import PhysioError
-from .protocol import MAX_MESSAGE_BYTES, Error, Listening
+from .protocol import MAX_MESSAGE_BYTES, Listening
 from .session import LiveSession
 
 __all__ = ["WEB_ROOT", "MAX_FRAME_BYTES", "serve_session", "run_server", "listening_message"]
@@ -129,17 +130,26 @@ async def serve_session(
             async for frame in client:
                 async with lock:
                     if isinstance(frame, bytes):
-                        await send(client, [_binary_error(frame)])
-                        continue
-                    if len(frame) > MAX_MESSAGE_BYTES:  # characters; bytes checked again
-                        replies = [_too_long(len(frame.encode("utf-8", "replace")), frame)]
+                        replies = session.refuse(
+                            "binary frames are not accepted: send each message as a JSON "
+                            "text frame",
+                            f"{len(frame)} bytes of binary data",
+                        )
+                    elif len(frame) > MAX_MESSAGE_BYTES:  # characters; bytes checked again
+                        size = len(frame.encode("utf-8", "replace"))
+                        replies = session.refuse(
+                            f"the message is too long ({size} bytes; at most "
+                            f"{MAX_MESSAGE_BYTES} bytes per message)",
+                            frame[:40] + "…",
+                        )
                     else:
                         replies = session.receive(frame)
-                    errors = [m for m in replies if m["type"] == "error"]
-                    others = [m for m in replies if m["type"] != "error"]
-                    await send(client, errors)
+                    if replies and replies[0]["type"] == "error":
+                        # The error and the prompt repeated after it are for the sender.
+                        await send(client, replies)
+                        continue
                     for other in list(clients):
-                        await send(other, others)
+                        await send(other, replies)
         except ConnectionClosed:
             pass
         except PhysioError as exc:  # the log cannot be written: the session cannot go on
@@ -167,21 +177,6 @@ async def serve_session(
             await client.close(1001, "the session server is stopping")
     if failure:
         raise failure[0]
-
-
-def _binary_error(frame: bytes) -> dict[str, Any]:
-    return Error(
-        error="binary frames are not accepted: send each message as a JSON text frame",
-        received=f"{len(frame)} bytes of binary data",
-    ).model_dump(mode="json")
-
-
-def _too_long(size: int, frame: str) -> dict[str, Any]:
-    return Error(
-        error=f"the message is too long ({size} bytes; at most {MAX_MESSAGE_BYTES} bytes per "
-        "message)",
-        received=frame[:40] + "…",
-    ).model_dump(mode="json")
 
 
 def run_server(session: LiveSession, port: int, say: Callable[[str], None] = print) -> None:

@@ -32,6 +32,13 @@ from pathlib import Path
 from typing import Any
 
 from ..errors import InvalidDocument, PhysioError
+from ..perception import (
+    CounterUnavailable,
+    ExertionInterpreter,
+    interpret_exertion,
+    make_interpreter,
+)
+from ..perception.fallback import warn_on_stderr
 from ..walkthrough.media import QUESTIONS, borg_label, stable_pick
 from ..walkthrough.presentation import set_instruction
 from ..walkthrough.runner import SessionRunner, SetRecord
@@ -39,7 +46,13 @@ from ..walkthrough.views import SafetyEvent
 from . import protocol as p
 from .journal import Journal, JournalError, file_sha256, open_journal, previous_session_pe
 
-__all__ = ["EXTRA_COLUMNS", "LiveSession", "SessionInfo", "open_live_session"]
+__all__ = [
+    "EXTRA_COLUMNS",
+    "LiveSession",
+    "Notices",
+    "SessionInfo",
+    "open_live_session",
+]
 
 # What the live log adds to each runner record (the runner's: physio sim columns plus
 # seed, source, question, answer).
@@ -48,6 +61,8 @@ EXTRA_COLUMNS = (
     "counted_reps",  # the reps the robot counted (null for a simulated set)
     "imu_file",  # the recording counted (null unless counted_by is imu)
     "heard_pe",  # the score heard from the answer (null when not asked or simulated)
+    "reading",  # what gave heard_pe: number, pe (a score sent), rules, embed, llm; null: none
+    "notes",  # what fell back while the set was played (a broken backend), in words
     "override",  # reps the operator set for the set (null: the policy's)
     "confirmed",  # the override was outside the safety limits and confirmed
 )
@@ -94,14 +109,19 @@ class LiveSession:
         *,
         simulate: bool = False,
         count_imu: Callable[[str, str], int] | None = None,
-        score_answer: Callable[[str], float | None] | None = None,
+        interpreter: ExertionInterpreter | str = "offline",
+        notices: Notices | None = None,
     ) -> None:
         self.runner = runner
         self.info = info
         self.journal = journal
         self.simulate = simulate
         self._count_imu = count_imu or count_imu_reps
-        self._score_answer = score_answer or score_answer_text
+        self.notify = notices or Notices()
+        self._imu_broken: str | None = None  # why the IMU counter cannot count, once found
+        if isinstance(interpreter, str):  # its fallbacks are reported by notify()
+            interpreter = make_interpreter(interpreter, on_fallback=self.notify)
+        self._interpreter = interpreter
         self.started = False
         self.ended = False
         self.paused = False
@@ -113,6 +133,36 @@ class LiveSession:
         self._replay: deque[dict[str, Any]] | None = None
 
     # -- where the session is ------------------------------------------------------------
+
+    @property
+    def interpreter(self) -> ExertionInterpreter:
+        """What reads the patient's answers (after a fallback, the one that took over)."""
+        return self._interpreter
+
+    def awaiting(self) -> tuple[p.Awaiting, int | None]:
+        """What the session waits for now, and for which set: ``start``, ``observation``,
+        ``answer``, ``resume`` or ``nothing`` (it has ended)."""
+        if self.ended:
+            return "nothing", None
+        if not self.started:
+            return "start", None
+        if self.paused:
+            return "resume", None
+        if self.simulate:
+            return "nothing", None
+        if self._observed is not None:
+            return "answer", self.runner.set_number
+        return "observation", self.runner.set_number
+
+    def pending(self) -> list[Message]:
+        """The prompt the session waits on, as sent (the pause state while paused)."""
+        if self.ended:
+            return [self._end()] if self.started else []
+        if not self.started:
+            return []
+        if self.paused:
+            return [_dump(p.State(paused=True))]
+        return list(self._current)
 
     @property
     def log_label(self) -> str:
@@ -175,20 +225,28 @@ class LiveSession:
         try:
             message = p.parse_client_message(raw)
         except p.ProtocolError as exc:
-            return [_error(str(exc), exc.received)]
+            return self.refuse(str(exc), exc.received)
         kind = message.type
         if self.ended and not (isinstance(message, p.Start) and not self.started):
-            return [_error("the session has ended; start the server again to resume it", kind)]
+            return self.refuse("the session has ended; start the server again to resume it", kind)
         try:
             return self._dispatch(message)
         except _Refused as exc:
-            return [_error(str(exc), kind)]
+            return self.refuse(str(exc), kind)
         except JournalError:
             raise
         except PhysioError as exc:  # the runner refused the set (e.g. reps out of its range)
-            return [_error(str(exc), kind)]
+            return self.refuse(str(exc), kind)
         except Exception as exc:  # a bug must not end a session with a patient in the room
-            return [_error(f"internal error ({type(exc).__name__}: {exc}); please report it", kind)]
+            why = f"internal error ({type(exc).__name__}: {exc}); please report it"
+            return self.refuse(why, kind)
+
+    def refuse(self, why: str, received: str) -> list[Message]:
+        """An ``error`` for a message that cannot be used, then the prompt the session
+        still waits on (so a client is never left without a next message)."""
+        awaiting, number = self.awaiting()
+        error = p.Error(error=_clean(why), received=_clean(received), awaiting=awaiting, set=number)
+        return [_dump(error), *self.pending()]
 
     def _dispatch(self, message: p.ClientMessage) -> list[Message]:
         if isinstance(message, p.Start):
@@ -248,14 +306,7 @@ class LiveSession:
                 f"set {self.runner.set_number} waits for the answer to the question; send an answer"
             )
         if message.imu is not None:
-            exercise = self.runner.layout()[self.runner.set_number - 1].exercise
-            try:
-                counted = self._count_imu(message.imu, exercise)
-            except InvalidDocument as exc:
-                why = "; ".join(pr.message for pr in exc.problems) or str(exc)
-                raise _Refused(_imu_problem(message.imu, why)) from None
-            except (PhysioError, OSError, ValueError) as exc:
-                raise _Refused(_imu_problem(message.imu, str(exc))) from None
+            counted = self._count_recording(message.imu)
             counted_by, imu = "imu", message.imu
         else:
             assert message.reps is not None
@@ -273,7 +324,28 @@ class LiveSession:
             self._attempt = 1
             self._current = [self._question()]
             return list(self._current)
-        return self._play_live(observed, None, None)
+        return self._play_live(observed, None, None, None)
+
+    def _count_recording(self, path: str) -> int:
+        """Reps counted in the IMU recording at ``path``; a counter that cannot run (its
+        scipy missing or broken) is reported once and the robot's own count asked for."""
+        if self._imu_broken is not None:
+            raise _Refused(self._imu_broken)
+        exercise = self.runner.layout()[self.runner.set_number - 1].exercise
+        try:
+            return self._count_imu(path, exercise)
+        except InvalidDocument as exc:
+            why = "; ".join(pr.message for pr in exc.problems) or str(exc)
+            raise _Refused(_imu_problem(path, why)) from None
+        except CounterUnavailable as exc:
+            self._imu_broken = (
+                f"the IMU counter cannot run ({exc}): count the reps and send "
+                '{"type": "observation", "reps": N}'
+            )
+            self.notify(self._imu_broken)
+            raise _Refused(self._imu_broken) from None
+        except (PhysioError, OSError, ValueError) as exc:
+            raise _Refused(_imu_problem(path, str(exc))) from None
 
     def _on_answer(self, message: p.Answer) -> list[Message]:
         observed = self._observed
@@ -283,36 +355,59 @@ class LiveSession:
             )
         if message.text is not None:
             text = message.text.strip()
-            pe = self._score_answer(text) if text else None
+            pe, reading = self._read_answer(text) if text else (None, None)
             if pe is None:
                 self._attempt += 1
                 self._current = [self._question()]
                 return list(self._current)
             answer: str | None = text
         else:
-            pe, answer = message.pe, None
-        return self._play_live(observed, pe, answer)
+            pe, answer, reading = message.pe, None, "pe"
+        return self._play_live(observed, pe, answer, reading)
+
+    def _read_answer(self, text: str) -> tuple[float | None, str | None]:
+        """The score in what the patient said, and what read it: a number 0-10 as said,
+        else the exertion interpreter (None for an off-topic answer)."""
+        try:
+            value = float(text)
+        except ValueError:
+            value = float("nan")
+        if value == value:  # a number
+            return (value, "number") if 0.0 <= value <= 10.0 else (None, None)
+        reading = interpret_exertion(text, self._interpreter)
+        if reading.score is None:
+            return None, None
+        return float(reading.score), reading.source
 
     # -- playing sets --------------------------------------------------------------------
 
-    def _play_live(self, obs: _Observed, pe: float | None, answer: str | None) -> list[Message]:
+    def _play_live(
+        self,
+        obs: _Observed,
+        pe: float | None,
+        answer: str | None,
+        reading: str | None,
+        notes: list[str] | None = None,
+    ) -> list[Message]:
         r = self.runner
         record = _step_live(r, obs.counted, pe, answer, obs.override, obs.confirmed)
         self._override = self._observed = None  # only once the set is done
         self._log_set(
             record,
+            notes,
             counted_by=obs.counted_by,
             counted_reps=obs.counted,
             imu_file=obs.imu_file,
             heard_pe=pe,
+            reading=reading if pe is not None else None,
             override=obs.override,
             confirmed=obs.confirmed,
         )
         return [self._feedback(record), *self._advance()]
 
-    def _play_model(self) -> SetRecord:
+    def _play_model(self, notes: list[str] | None = None) -> SetRecord:
         record = self.runner.step()
-        self._log_set(record, counted_by="model")
+        self._log_set(record, notes, counted_by="model")
         return record
 
     def _run_simulated(self) -> list[Message]:
@@ -323,8 +418,8 @@ class LiveSession:
             out += self._advance()
         return out
 
-    def _simulated_set(self) -> list[Message]:
-        record = self._play_model()
+    def _simulated_set(self, notes: list[str] | None = None) -> list[Message]:
+        record = self._play_model(notes)
         out = []
         if record.outcome.pe_asked:
             out.append(self._question(set_number=record.outcome.set_number, attempt=1))
@@ -382,7 +477,7 @@ class LiveSession:
             while queue and not self.ended:
                 logged = queue[0]
                 if logged.get("counted_by") == "model":
-                    self._simulated_set()
+                    self._simulated_set(list(logged.get("notes") or []))
                     self._advance()
                 else:
                     obs = _Observed(
@@ -396,7 +491,13 @@ class LiveSession:
                         self._override_check(int(obs.override))
                         self._override = (int(obs.override), obs.confirmed)
                         self._instruction_message()
-                    self._play_live(obs, logged.get("heard_pe"), logged.get("answer"))
+                    self._play_live(
+                        obs,
+                        logged.get("heard_pe"),
+                        logged.get("answer"),
+                        logged.get("reading"),
+                        list(logged.get("notes") or []),
+                    )
             if queue:
                 raise _ReplayMismatch(
                     f"the log has {len(queue)} set(s) after the session's last one"
@@ -411,10 +512,18 @@ class LiveSession:
         # set logged or stopped by a rule, stays ended).
         self._current = []
 
-    def _log_set(self, record: SetRecord, **extra: Any) -> None:
+    def _log_set(self, record: SetRecord, notes: list[str] | None, **extra: Any) -> None:
+        """Append the finished set to the log (on a replay: check it against its line).
+
+        ``notes`` are the logged line's own on a replay; live, the fallbacks reported
+        since the last set."""
         row = dict(list(self.runner.records())[-1])
         values = {name: extra.get(name) for name in EXTRA_COLUMNS}
         values["confirmed"] = bool(values["confirmed"])
+        if self._replay is not None:
+            values["notes"] = list(notes or [])
+        else:
+            values["notes"] = self.notify.take()
         row.update(values)
         if self._replay is not None:
             logged = self._replay.popleft()
@@ -537,16 +646,30 @@ class LiveSession:
         )
 
 
+class Notices:
+    """Reports of fallbacks (a perception backend that broke): each said at once, and kept
+    until the log line of the set being played takes it."""
+
+    def __init__(self, say: Callable[[str], None] | None = None) -> None:
+        self._say = say or warn_on_stderr
+        self._pending: list[str] = []
+
+    def __call__(self, message: str) -> None:
+        self._say(message)
+        self._pending.append(message)
+
+    def take(self) -> list[str]:
+        """The reports not yet logged (and forget them)."""
+        taken, self._pending = self._pending, []
+        return taken
+
+
 class _Refused(Exception):
     """A well-formed message that cannot be used now; ``str()`` is the error sentence."""
 
 
 def _dump(model: p.BaseModel) -> Message:
     return model.model_dump(mode="json")
-
-
-def _error(message: str, received: str) -> Message:
-    return _dump(p.Error(error=_clean(message), received=_clean(received)))
 
 
 def _clean(text: str) -> str:
@@ -593,34 +716,13 @@ def count_imu_reps(path: str, exercise: str) -> int:
     """Reps of ``exercise`` counted by the perception package in the recording at ``path``."""
     from ..perception import count_reps, load_recording
 
+    recording = load_recording(path)  # a bad file is the robot's to fix: not a fallback
     try:
-        return int(count_reps(load_recording(path), exercise).reps)
-    except ImportError as exc:
-        raise PhysioError(
-            f"counting reps needs the perception extra (pip install 'physio-dsl[perception]'): "
-            f"{exc}"
-        ) from None
-
-
-_INTERPRETER: Any = None
-
-
-def score_answer_text(text: str) -> float | None:
-    """A Borg CR10 score from what the patient said (a number 0-10, or words read by the
-    offline exertion interpreter); None when the answer says nothing about exertion."""
-    global _INTERPRETER
-    try:
-        value = float(text)
-    except ValueError:
-        value = float("nan")
-    if value == value:  # a number
-        return value if 0.0 <= value <= 10.0 else None
-    if _INTERPRETER is None:
-        from ..perception import make_interpreter
-
-        _INTERPRETER = make_interpreter("offline")
-    score = _INTERPRETER.interpret(text).score
-    return None if score is None else float(score)
+        return int(count_reps(recording, exercise).reps)
+    except (PhysioError, OSError, ValueError):  # CounterUnavailable included
+        raise
+    except Exception as exc:  # scipy (or the counter) broken: the counter is down
+        raise CounterUnavailable(f"{type(exc).__name__}: {exc}") from None
 
 
 def open_live_session(
@@ -633,11 +735,16 @@ def open_live_session(
     simulate: bool = False,
     last_pe: float | None = None,
     after: Path | str | None = None,
+    interpreter: str = "offline",
+    say: Callable[[str], None] | None = None,
 ) -> LiveSession:
     """The session of a ``physio serve`` command, resumed from ``log`` when it holds one.
 
     A new log folder gets its header; an existing one is checked against the command and
     its sets replayed (a torn last line is cut off only once the rest replays cleanly).
+    ``interpreter`` names the exertion interpreter (:func:`~physio_dsl.perception.
+    make_interpreter`); a backend of it that breaks falls back to the next, reported through
+    ``say`` (default: stderr) and in the log.
     ``last_pe`` is the mean PE heard in the patient's previous session, or ``after`` the
     log folder of that session to take it from (see
     :func:`~physio_dsl.runtime.journal.previous_session_pe`); the header records it.
@@ -650,6 +757,8 @@ def open_live_session(
     from ..loader import load_plan
     from ..walkthrough.runner import find_patient, find_pattern
 
+    notices = Notices(say)
+    reader = make_interpreter(interpreter, on_fallback=notices)  # before the log is touched
     bundle = load_plan(plan)
     chosen_patient = find_patient(bundle, patient)
     chosen_pattern = find_pattern(bundle, pattern)
@@ -685,7 +794,9 @@ def open_live_session(
         pattern=chosen_pattern.id,
         policy=runner.policy.name,
     )
-    session = LiveSession(runner, info, journal, simulate=simulate)
+    session = LiveSession(
+        runner, info, journal, simulate=simulate, interpreter=reader, notices=notices
+    )
     session.replay(journal.records)
     journal.commit()
     return session

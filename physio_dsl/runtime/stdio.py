@@ -14,7 +14,7 @@ import json
 from collections.abc import Iterable
 from typing import Any, BinaryIO
 
-from .protocol import MAX_MESSAGE_BYTES, Error, excerpt
+from .protocol import MAX_MESSAGE_BYTES, excerpt
 from .session import LiveSession
 
 __all__ = ["run_stdio", "read_bounded_line", "encode"]
@@ -60,15 +60,11 @@ def run_stdio(session: LiveSession, stdin: BinaryIO | None, stdout: BinaryIO) ->
             break
         if size > MAX_MESSAGE_BYTES + 1:
             shown = excerpt(line[:80].decode("utf-8", "replace"), 40)
-            send(
-                [
-                    Error(
-                        error=f"the message is too long ({size} bytes; at most "
-                        f"{MAX_MESSAGE_BYTES} bytes per message)",
-                        received=shown,
-                    ).model_dump(mode="json")
-                ]
+            why = (
+                f"the message is too long ({size} bytes; at most {MAX_MESSAGE_BYTES} bytes "
+                "per message)"
             )
+            send(session.refuse(why, shown))
             continue
         if not line.strip():
             continue

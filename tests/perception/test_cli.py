@@ -86,9 +86,17 @@ def _strict_catalogue() -> Path:
 def test_pe_json_per_text(capsys: pytest.CaptureFixture[str]) -> None:
     code, out, err = _run(capsys, "pe", "That felt fine.", "What time is it?", "--json")
     assert code == 0
+    from physio_dsl.perception.embed import available
+
+    source = "embed" if available() else "rules"
     assert json.loads(out) == [
-        {"text": "That felt fine.", "score": 3.0, "evidence": ["'fine' (neutral) = 3"]},
-        {"text": "What time is it?", "score": None, "evidence": []},
+        {
+            "text": "That felt fine.",
+            "score": 3.0,
+            "evidence": ["'fine' (neutral) = 3"],
+            "source": source,
+        },
+        {"text": "What time is it?", "score": None, "evidence": [], "source": source},
     ]
     assert "off-topic" in err
 

@@ -159,7 +159,7 @@ def test_but_sets_a_milder_cue_against_a_harder_one() -> None:
 )
 def test_off_topic_answers_give_none(text: str) -> None:
     reading = interpret_exertion(text)
-    assert reading == ExertionReading(None, [])
+    assert (reading.score, reading.evidence) == (None, [])
 
 
 def test_evidence_names_the_cue_used() -> None:
@@ -190,7 +190,8 @@ def test_custom_interpreter_object_and_unknown_name() -> None:
         def interpret(self, text: str) -> ExertionReading:
             return ExertionReading(6.0, [f"len {len(text)}"])
 
-    assert interpret_exertion("abc", Always()) == ExertionReading(6.0, ["len 3"])
+    # A reading names the interpreter that read it.
+    assert interpret_exertion("abc", Always()) == ExertionReading(6.0, ["len 3"], "always")
     with pytest.raises(PhysioError, match="unknown exertion interpreter 'gpt'"):
         make_interpreter("gpt")
 

@@ -15,7 +15,7 @@ import pytest
 
 from physio_dsl.cli import main
 from physio_dsl.errors import PhysioError
-from physio_dsl.perception import OfflineInterpreter, interpret_exertion
+from physio_dsl.perception import interpret_exertion, make_interpreter
 from physio_dsl.perception.llm import (
     BORG_CR10_EXPLANATION,
     FEW_SHOT_EXAMPLES,
@@ -154,15 +154,25 @@ def test_not_json_and_no_choices(fake_llm: FakeLLM) -> None:
         reader.interpret("fine")
 
 
-def test_unreachable_endpoint_falls_back_when_asked() -> None:
+def test_unreachable_endpoint_falls_back_to_offline_and_says_so_once(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
     # Port 9 (discard) on localhost is closed on test machines: the connection is refused.
     config = LLMConfig("http://127.0.0.1:9/v1", "m", timeout_s=2)
     with pytest.raises(LLMError, match="cannot reach the LLM endpoint"):
         LLMInterpreter(config).interpret("That felt fine.")
-    reading = LLMInterpreter(config, fallback=OfflineInterpreter()).interpret("That felt fine.")
-    assert reading.score == 3.0
-    assert reading.evidence[0].startswith("LLM unavailable (cannot reach")
-    assert reading.evidence[1] == "'fine' (neutral) = 3"
+    monkeypatch.setenv("PHYSIO_LLM_URL", "http://127.0.0.1:9/v1")
+    monkeypatch.setenv("PHYSIO_LLM_MODEL", "m")
+    said: list[str] = []
+    reader = make_interpreter("llm", on_fallback=said.append)
+    assert reader.name == "llm"  # the endpoint is only tried with the first answer
+    first = interpret_exertion("That felt fine.", reader)
+    second = interpret_exertion("Very hard.", reader)
+    assert (first.score, second.score) == (3.0, 7.0)
+    assert first.evidence == ["'fine' (neutral) = 3"]
+    assert first.source == second.source == reader.name != "llm"  # offline took over
+    assert len(said) == 1 and said[0].startswith("the 'llm' exertion interpreter failed")
+    assert "cannot reach the LLM endpoint" in said[0] and f"'{reader.name}'" in said[0]
 
 
 @pytest.mark.parametrize(
@@ -213,8 +223,8 @@ def test_cli_uses_the_llm_from_the_environment(
     assert main(["pe", "Grim.", "Is it lunch?", "--interpreter", "llm", "--json"]) == 0
     out = json.loads(capsys.readouterr().out)
     assert out == [
-        {"text": "Grim.", "score": 8.0, "evidence": ["llm fake: grim"]},
-        {"text": "Is it lunch?", "score": None, "evidence": []},
+        {"text": "Grim.", "score": 8.0, "evidence": ["llm fake: grim"], "source": "llm"},
+        {"text": "Is it lunch?", "score": None, "evidence": [], "source": "llm"},
     ]
 
 

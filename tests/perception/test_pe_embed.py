@@ -63,8 +63,8 @@ def test_fallback_to_rules_without_wordllama(without_wordllama: None) -> None:
 
 @needs_wordllama
 def test_offline_is_embed_when_installed() -> None:
-    assert make_interpreter("offline").name == "offline+embed"
-    assert make_interpreter("rules").name == "offline"
+    assert make_interpreter("offline").name == "embed"
+    assert make_interpreter("rules").name == "rules"
 
 
 @needs_wordllama
