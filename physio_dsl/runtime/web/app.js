@@ -18,6 +18,7 @@
     focus: null,
     countdown: 0,
     startTimer: 0,
+    afterError: false, // the last message was an error: the next one repeats a prompt
     pending: [],
   };
 
@@ -336,13 +337,17 @@
     clearTimeout(state.startTimer);
     if (m.type === "hello") state.startTimer = setTimeout(autoStart, 200);
     const h = handlers[m.type];
+    // After an error the server sends again what it waits on (the instruction, the
+    // question, ...): that repeat is not progress, so the error and what was typed stay.
+    const repeat = state.afterError && m.type !== "error";
+    state.afterError = m.type === "error";
     if (h) {
-      if (m.type !== "error") clearErrorOnProgress(m.type);
+      if (m.type !== "error" && !repeat) clearErrorOnProgress(m.type);
       if (m.type === "error") {
         const first = state.pending.map($).find((el) => el.type === "text");
         if (first && !first.disabled) first.select();
         state.pending = [];
-      } else if (["instruction", "question", "feedback", "end"].includes(m.type)) {
+      } else if (!repeat && ["instruction", "question", "feedback", "end"].includes(m.type)) {
         taken();
       }
       h(m);
