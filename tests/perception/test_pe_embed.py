@@ -108,8 +108,9 @@ def test_nothing_touches_the_network(no_network: None) -> None:
 
 @needs_wordllama
 def test_leave_one_file_out_index_excludes_the_file() -> None:
-    from physio_dsl.perception._pe_examples import EXAMPLES
+    from physio_dsl.perception.examples import labelled_examples
 
+    EXAMPLES = labelled_examples()
     full = embed.default_index()
     left = embed.default_index(frozenset({"pe_dev_g"}))
     n_g = sum(1 for source, label, _ in EXAMPLES if source == "pe_dev_g" and label is not None)
@@ -117,9 +118,9 @@ def test_leave_one_file_out_index_excludes_the_file() -> None:
 
 
 def test_examples_never_include_the_lead_s_held_out_set() -> None:
-    from physio_dsl.perception._pe_examples import EXAMPLES
+    from physio_dsl.perception.examples import labelled_examples
 
-    assert "pe_heldout5" not in {source for source, _, _ in EXAMPLES}
+    assert "pe_heldout5" not in {source for source, _, _ in labelled_examples()}
 
 
 def test_validate_does_not_import_the_embeddings() -> None:
