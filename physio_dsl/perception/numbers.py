@@ -9,8 +9,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from .lexicon import CUES
-from .text import CLAUSE_BREAKS, FILLERS
+from .lexicon import lexicon
+from .text import CLAUSE_BREAKS, FILLERS, span_around
 
 __all__ = ["Rating", "find_ratings", "number_value"]
 
@@ -208,16 +208,6 @@ def number_value(token: str) -> float | None:
     return WORD_NUMBERS.get(token)
 
 
-def _clause(tokens: list[str], i: int) -> tuple[int, int]:
-    start = i
-    while start > 0 and tokens[start - 1] not in CLAUSE_BREAKS:
-        start -= 1
-    end = i
-    while end < len(tokens) and tokens[end] not in CLAUSE_BREAKS:
-        end += 1
-    return start, end
-
-
 # What speech recognition writes for a number word: "ate out of ten" is eight.
 _HOMOPHONES: dict[str, float] = {
     "won": 1,
@@ -270,7 +260,7 @@ def _rating_after(tokens: list[str], j: int) -> bool:
 
 
 def _in_context(tokens: list[str], i: int, j: int) -> bool:
-    start, end = _clause(tokens, i)
+    start, end = span_around(tokens, i, CLAUSE_BREAKS)
     before = tokens[max(start, i - 3) : i]
     if any(w in RATING_WORDS for w in before):
         return True
@@ -286,6 +276,7 @@ def _in_context(tokens: list[str], i: int, j: int) -> bool:
 
 def find_ratings(tokens: list[str]) -> list[Rating]:
     """Every rating in ``tokens``; "X or Y", "X to Y" and "between X and Y" give one."""
+    cues = lexicon().cues
     found: list[Rating] = []
     i = 0
     while i < len(tokens):
@@ -307,7 +298,7 @@ def find_ratings(tokens: list[str]) -> list[Rating]:
         elif (
             (nxt in UNITS and not _rating_after(tokens, j))
             or value > 10
-            or (word == "one" and (prev in _ONE_BEFORE or prev in CUES))
+            or (word == "one" and (prev in _ONE_BEFORE or prev in cues))
         ):
             i = j
             continue

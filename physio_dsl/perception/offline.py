@@ -18,21 +18,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from .lexicon import (
-    ATTENUATORS,
-    BODY_PARTS,
-    COMPARATIVE_AFTER,
-    CUES,
-    EXERCISE_WORDS,
-    EXERTION_VERBS,
-    FATIGUE_WEAK,
-    HEDGES,
-    INTENSIFIERS,
-    MAX_PHRASE,
-    MILD_NEGATION,
-    NEGATORS,
-    OFF_TOPIC_WORDS,
-)
+from .lexicon import lexicon
 from .numbers import Rating, find_ratings
 from .reading import ExertionReading
 from .relations import (
@@ -41,7 +27,7 @@ from .relations import (
     reference_comparison,
     symptoms_add_up,
 )
-from .text import CLAUSE_BREAKS, CONTRAST_WORDS, SENTENCE_ENDS, tokenize
+from .text import CLAUSE_BREAKS, CONTRAST_WORDS, SENTENCE_ENDS, span_around, tokenize
 
 __all__ = ["Cue", "OfflineInterpreter", "find_cues", "round_score"]
 
@@ -97,7 +83,8 @@ def _stem_cue(word: str) -> str | None:
     """A single-word cue that ``word`` inflects: "throbs" -> "throb", "heaviness" ->
     "heavy", "strained" -> "strain", "sweats" -> "sweat". Plural -s only for pain words
     ("aches", "twinges"), so that "lights" or "strongs" are not read as effort."""
-    if len(word) < 5 or word in INTENSIFIERS or word in ATTENUATORS or word in NEGATORS:
+    lex = lexicon()
+    if len(word) < 5 or word in lex.intensifiers or word in lex.attenuators or word in lex.negators:
         return None
     for suffix in _SUFFIXES:
         if not word.endswith(suffix):
@@ -107,7 +94,7 @@ def _stem_cue(word: str) -> str | None:
         if len(stem) > 2 and stem[-1] == stem[-2]:
             forms.append(stem[:-1])  # "throbbing" -> "throb"
         for form in forms:
-            value = CUES.get(form) if " " not in form else None
+            value = lex.cues.get(form) if " " not in form else None
             if value is None or value[1] == "neutral":
                 continue
             if suffix in ("s", "es") and value[1] != "pain":
@@ -118,18 +105,19 @@ def _stem_cue(word: str) -> str | None:
 
 def _match_phrases(tokens: list[str], taken: set[int]) -> list[tuple[int, int, str]]:
     """(start, end, phrase) of lexicon phrases, longest first, not crossing punctuation."""
+    lex = lexicon()
     found: list[tuple[int, int, str]] = []
     i = 0
     while i < len(tokens):
-        for size in range(min(MAX_PHRASE, len(tokens) - i), 0, -1):
+        for size in range(min(lex.max_phrase, len(tokens) - i), 0, -1):
             span = range(i, i + size)
             if any(k in taken or tokens[k] in CLAUSE_BREAKS for k in span):
                 continue
             phrase = " ".join(tokens[i : i + size])
-            if phrase in HEDGES:  # "hard to say": no cue, and its words are used up
+            if phrase in lex.hedges:  # "hard to say": no cue, and its words are used up
                 i += size
                 break
-            key = phrase if phrase in CUES else (_stem_cue(phrase) if size == 1 else None)
+            key = phrase if phrase in lex.cues else (_stem_cue(phrase) if size == 1 else None)
             if key is not None:
                 found.append((i, i + size, key))
                 i += size
@@ -153,6 +141,7 @@ def _negated_again(tokens: list[str], k: int) -> bool:
 
 def _modifiers(tokens: list[str], start: int, end: int) -> tuple[float, bool, bool, bool, int]:
     """(intensity steps, softened, negated, mildly negated, first index) for a cue."""
+    lex = lexicon()
     steps = 0.0
     softened = negated = mild = False
     first = start
@@ -164,13 +153,13 @@ def _modifiers(tokens: list[str], start: int, end: int) -> tuple[float, bool, bo
             break
         if word == ",":
             # A comma ends a negation's reach but not a repeated intensifier ("very, very").
-            if k > 0 and tokens[k - 1] in INTENSIFIERS and tokens[k + 1] == tokens[k - 1]:
+            if k > 0 and tokens[k - 1] in lex.intensifiers and tokens[k + 1] == tokens[k - 1]:
                 k -= 1
                 continue
             break
-        if word in NEGATORS:
+        if word in lex.negators:
             negated = True
-            mild = any(tokens[m] in MILD_NEGATION for m in range(k + 1, start))
+            mild = any(tokens[m] in lex.mild_negation for m in range(k + 1, start))
             first = k
             if _negated_again(tokens, k):
                 # "I can't say it didn't hurt": the denial is denied, a hedged yes
@@ -185,11 +174,11 @@ def _modifiers(tokens: list[str], start: int, end: int) -> tuple[float, bool, bo
         elif word == "well" and k == start - 1 and k > 0 and tokens[k - 1] not in CLAUSE_BREAKS:
             steps += 0.5  # British "well hard", "well knackered"; not "Well, ..." or "Well it"
             first = k
-        elif word in INTENSIFIERS:
+        elif word in lex.intensifiers:
             # A repeated intensifier adds half as much again ("very very hard" = 8).
-            steps += INTENSIFIERS[word] * (0.5 if steps else 1.0)
+            steps += lex.intensifiers[word] * (0.5 if steps else 1.0)
             first = k
-        elif word in ATTENUATORS and (word != "bit" or tokens[k + 1 : k + 2] != ["of"]):
+        elif word in lex.attenuators and (word != "bit" or tokens[k + 1 : k + 2] != ["of"]):
             softened = True
             first = k
         if word not in _TRANSPARENT:
@@ -242,16 +231,6 @@ def _adjust(
     return value
 
 
-def _clause_bounds(tokens: list[str], i: int) -> tuple[int, int]:
-    start = i
-    while start > 0 and tokens[start - 1] not in SENTENCE_ENDS:
-        start -= 1
-    end = i
-    while end < len(tokens) and tokens[end] not in SENTENCE_ENDS:
-        end += 1
-    return start, end
-
-
 def _in_clause(tokens: list[str], i: int, words: frozenset[str]) -> bool:
     start, end = _clause_of(tokens, i)  # "very weak, barely felt it": "felt" is elsewhere
     return any(t in words for t in tokens[start:end])
@@ -261,11 +240,14 @@ def _relative(tokens: list[str], start: int, end: int, base: float, score: float
     """A comparison ("harder than last week", "less painful than before") is relative to a
     baseline the robot does not know, so it stays between light and a little over hard;
     "less ..." turns the cue round towards moderate."""
+    lex = lexicon()
     if tokens[end : end + 2] in _INTENSIFIERS_AFTER:  # "hard as hell" is no comparison
         return score
     near = tokens[max(0, start - 2) : start] + tokens[end : end + 1]
     less = "less" in near or "fewer" in near
-    compared = less or any(t in COMPARATIVE_AFTER for t in tokens[end : min(len(tokens), end + 2)])
+    compared = less or any(
+        t in lex.comparative_after for t in tokens[end : min(len(tokens), end + 2)]
+    )
     if not compared:
         return score
     if less:
@@ -290,10 +272,11 @@ def _denied_after(tokens: list[str], end: int) -> bool:
 
 def find_cues(tokens: list[str], taken: set[int] | None = None) -> list[Cue]:
     """Every lexicon cue in ``tokens`` with its adjusted value."""
+    lex = lexicon()
     cues: list[Cue] = []
     for start, end, phrase in _match_phrases(tokens, taken or set()):
-        base, kind = CUES[phrase]
-        if phrase == "weak" and _in_clause(tokens, start, FATIGUE_WEAK | BODY_PARTS):
+        base, kind = lex.cues[phrase]
+        if phrase == "weak" and _in_clause(tokens, start, lex.fatigue_weak | lex.body_parts):
             base, kind = 5.0, "fatigue"  # "I feel weak": the patient, not the CR10 anchor
         steps, softened, negated, mild, first = _modifiers(tokens, start, end)
         if not negated and _denied_after(tokens, end):
@@ -344,6 +327,7 @@ def _family(kind: str) -> str:
 
 
 def _combine(cues: list[Cue], contrast: bool, tokens: list[str]) -> ExertionReading:
+    lex = lexicon()
     if len(cues) == 2 and (
         "between" in tokens or tokens[cues[0].end : cues[1].start] in (["to"], ["or"])
     ):
@@ -352,7 +336,7 @@ def _combine(cues: list[Cue], contrast: bool, tokens: list[str]) -> ExertionRead
         return ExertionReading(
             round_score(value), [f"between {_describe(cues[0])} and {_describe(cues[1])}"]
         )
-    denied = [c for c in cues if c.phrase.split()[0] in NEGATORS]
+    denied = [c for c in cues if c.phrase.split()[0] in lex.negators]
     bases = [c.base for c in denied]
     if not contrast and len(denied) >= 2 and min(bases) < 3 < max(bases):
         # "not hard, not easy": in the middle
@@ -427,10 +411,11 @@ class OfflineInterpreter:
 def _body_complaint(tokens: list[str]) -> str | None:
     """A body part of the patient's named in a statement ("my shoulder is barking") with no
     known cue: something about it is being reported, most likely discomfort."""
+    lex = lexicon()
     if tokens and tokens[-1] == "?":
         return None
     for k, word in enumerate(tokens[1:], 1):
-        if tokens[k - 1] == "my" and word in BODY_PARTS and word not in _AMBIGUOUS_PARTS:
+        if tokens[k - 1] == "my" and word in lex.body_parts and word not in _AMBIGUOUS_PARTS:
             rest = tokens[k + 1 : k + 3]
             if not rest or rest[0] in _BODY_VERBS or rest[0] in CLAUSE_BREAKS:
                 return word
@@ -485,28 +470,26 @@ _QUESTION_WORDS = frozenset(
 )
 
 
-def _sentence(tokens: list[str], i: int) -> tuple[int, int]:
-    return _clause_bounds(tokens, i)
+def _sentence_bounds(tokens: list[str], i: int) -> tuple[int, int]:
+    """(start, end) of the sentence around ``i``: up to ".", "!", "?", ";" or ":"."""
+    return span_around(tokens, i, SENTENCE_ENDS)
+
+
+_CLAUSE_STOPS = CLAUSE_BREAKS | CONTRAST_WORDS
 
 
 def _clause_of(tokens: list[str], i: int) -> tuple[int, int]:
     """The clause around ``i``: up to punctuation or a "but" ("tiring but the weather is
     lovely" is two clauses)."""
-    stops = CLAUSE_BREAKS | CONTRAST_WORDS
-    start = i
-    while start > 0 and tokens[start - 1] not in stops:
-        start -= 1
-    end = i
-    while end < len(tokens) and tokens[end] not in stops:
-        end += 1
-    return start, end
+    return span_around(tokens, i, _CLAUSE_STOPS)
 
 
 def _names_something_else(tokens: list[str], start: int, end: int, cue: Cue) -> bool:
     """An off-topic noun in tokens[start:end], outside the cue and not in a comparison
     ("harder than a game of chess" is about the exercise)."""
+    lex = lexicon()
     for k in range(start, end):
-        if cue.start <= k < cue.end or tokens[k] not in OFF_TOPIC_WORDS:
+        if cue.start <= k < cue.end or tokens[k] not in lex.off_topic_words:
             continue
         if tokens[k] in _IN_THE_ROOM:
             continue  # the robot, the nurse, the music: part of the session
@@ -518,17 +501,18 @@ def _names_something_else(tokens: list[str], start: int, end: int, cue: Cue) -> 
 
 def _about_the_patient(tokens: list[str], start: int, end: int) -> bool:
     """The sentence names the exercise or the patient's body or feelings."""
+    lex = lexicon()
     span = tokens[start:end]
-    if any(t in EXERCISE_WORDS for t in span):
+    if any(t in lex.exercise_words for t in span):
         return True
     pairs = set(zip(span, span[1:], strict=False))
     if pairs & _SELF_PAIRS:
         return True
     return any(
-        span[k] == "my" and span[k + 1] in BODY_PARTS and span[k + 2 : k + 3] != [nxt]
+        span[k] == "my" and span[k + 1] in lex.body_parts and span[k + 2 : k + 3] != [nxt]
         for k in range(len(span) - 1)
         for nxt in (span[k + 2] if k + 2 < len(span) else "",)
-        if nxt not in OFF_TOPIC_WORDS
+        if nxt not in lex.off_topic_words
     )  # "my knee", not "my back garden"
 
 
@@ -536,14 +520,15 @@ def _about_something_else(tokens: list[str], cue: Cue) -> bool:
     """A cue that describes something other than the exercise: "a terrible match", "the
     traffic was a nightmare", "my grandson is exhausting", "hard to find good tomatoes",
     "I hate this weather, it's awful"."""
+    lex = lexicon()
     if cue.phrase.split()[-1] in _TO_ADJECTIVES and tokens[cue.end : cue.end + 1] == ["to"]:
         verb = tokens[cue.end + 1] if cue.end + 1 < len(tokens) else ""
-        if verb and verb not in EXERTION_VERBS and verb != "be":
+        if verb and verb not in lex.exertion_verbs and verb != "be":
             return True
-    s_start, s_end = _sentence(tokens, cue.start)
+    s_start, s_end = _sentence_bounds(tokens, cue.start)
     sentence = tokens[s_start : s_end + 1]
     after = tokens[cue.end] if cue.end < len(tokens) else ""
-    if after in _PERIODS and not any(t in EXERCISE_WORDS for t in sentence):
+    if after in _PERIODS and not any(t in lex.exercise_words for t in sentence):
         return True  # "a hard week", "a tough time getting here", "lovely day"
     if (
         sentence[-1:] == ["?"]
@@ -629,10 +614,11 @@ def _describes(tokens: list[str], cue: Cue, k: int) -> bool:
 def _off_topic(tokens: list[str], cues: list[Cue]) -> bool:
     """Only mild cues (fine, lovely, light) in an answer about something else, or in a
     question to the robot: "The weather is lovely", "Is lunch good today?"."""
+    lex = lexicon()
     if any(c.score > 3.5 or c.score < 1.5 or c.kind in ("pain", "fatigue", "need") for c in cues):
         return False
     elsewhere = any(
-        t in OFF_TOPIC_WORDS
+        t in lex.off_topic_words
         and not any(w in _SIMILE for w in tokens[_clause_of(tokens, k)[0] : k])
         and (t not in _IN_THE_ROOM or any(_describes(tokens, c, k) for c in cues))
         for k, t in enumerate(tokens)

@@ -1,11 +1,17 @@
 """Measure an exertion interpreter on the labelled patient answers.
 
-The answers file is a CSV with columns ``id``, ``split`` (``dev``: used while writing the
-rules; ``held_out``: never tuned on), ``label`` (Borg CR10 score, empty for an off-topic
-answer) and ``text``, and optionally ``category`` (what the answer tests: ``numbers``,
-``anchors``, ``idioms``, ``pain_body``, ``comparisons``, ...). Without that column each
-answer's category is inferred from its words (:func:`infer_category`), so any file can be
-broken down.
+The answers file is a CSV with columns ``id``, ``split`` (which part of the file a row
+belongs to: agreement is reported per split), ``label`` (Borg CR10 score, empty for an
+off-topic answer) and ``text``, and optionally ``category`` (what the answer tests:
+``numbers``, ``anchors``, ``idioms``, ``pain_body``, ``comparisons``, ...). Without that
+column each answer's category is inferred from its words (:func:`infer_category`), so any
+file can be broken down.
+
+The shipped files in ``perception/`` are all development data: the rules were tuned on
+them, including the ``held_out`` rows and the ``pe_heldout*.csv`` files, which were held
+out when they were written and have been tuned on since (docs/perception.md, "Development
+data now"; ``pe_heldout5.csv`` is the set kept out). Their figures measure fit, not how the
+interpreter does on wording it has not seen.
 """
 
 from __future__ import annotations
@@ -25,14 +31,11 @@ __all__ = [
     "load_answers",
     "evaluate_pe",
     "DEFAULT_ANSWERS",
-    "HELD_OUT_ANSWERS",
     "infer_category",
 ]
 
 # The shipped set lives in the repository's top-level perception/ folder.
 DEFAULT_ANSWERS = Path(__file__).resolve().parents[2] / "perception" / "pe_answers.csv"
-# Written before the interpreter was widened, and never tuned on (see docs/perception.md).
-HELD_OUT_ANSWERS = DEFAULT_ANSWERS.with_name("pe_heldout.csv")
 _COLUMNS = ("id", "split", "label", "text")
 _COMPARISON_WORDS = frozenset({"than", "compared", "last", "before", "previous", "yesterday"})
 _HEDGE_WORDS = frozenset(
@@ -59,19 +62,20 @@ def infer_category(text: str, label: float | None) -> str:
     ``off_topic`` (no label), ``numbers`` (a rating in digits), ``words_out_of_ten`` (a
     rating in words), ``comparisons``, ``pain_body``, ``negation_hedges``, else ``words``.
     """
-    from .lexicon import BODY_PARTS, CUES
+    from .lexicon import lexicon
     from .numbers import find_ratings
     from .text import tokenize
 
     if label is None:
         return "off_topic"
+    lex = lexicon()
     tokens = tokenize(text)
     ratings = find_ratings(tokens)
     if ratings:
         return "numbers" if any(t[0].isdigit() for t in tokens) else "words_out_of_ten"
     if any(t in _COMPARISON_WORDS for t in tokens):
         return "comparisons"
-    if any(t in BODY_PARTS or CUES.get(t, (0, ""))[1] == "pain" for t in tokens):
+    if any(t in lex.body_parts or lex.cues.get(t, (0, ""))[1] == "pain" for t in tokens):
         return "pain_body"
     if any(t in _HEDGE_WORDS for t in tokens):
         return "negation_hedges"

@@ -7,8 +7,8 @@ number words) when
 
 - it is not a word in its own right: an English word is never "corrected" ("tried" is not
   "tired", "painfully" is not "painful", "sure" is not "sore"); the English words that are
-  within reach of the vocabulary are listed in :mod:`._english_near` (generated from the
-  SCOWL word lists, see :func:`near_words`);
+  within reach of the vocabulary are listed in ``data/english_near.txt`` (generated from
+  the SCOWL word lists, see :func:`near_words`);
 - it is at least four letters long, keeps its first letter, and is one edit away
   (insertion, deletion, substitution or a swap of two neighbours), or two for words of eight
   letters or more;
@@ -17,28 +17,20 @@ number words) when
 Letters held for effect are squeezed first ("sooo" -> "so", "easyyyy" -> "easy", "fiine" ->
 "fine"). Everything is deterministic and runs in microseconds: candidates come from a
 deletion index (the SymSpell idea), then are checked with the Damerau-Levenshtein distance.
+The vocabulary and the index are built from the lexicon on the first correction.
 """
 
 from __future__ import annotations
 
 import re
 from collections.abc import Iterable
+from dataclasses import dataclass
 from functools import lru_cache
 
-from ._english_near import ENGLISH_NEAR
-from .lexicon import (
-    ATTENUATORS,
-    BODY_PARTS,
-    CUES,
-    EXERCISE_WORDS,
-    EXERTION_VERBS,
-    HEDGES,
-    INTENSIFIERS,
-    NEGATORS,
-    OFF_TOPIC_WORDS,
-)
+from ._data import data_file, data_lines
+from .lexicon import lexicon
 
-__all__ = ["VOCABULARY", "correct", "damerau_levenshtein", "near_words"]
+__all__ = ["correct", "damerau_levenshtein", "near_words", "vocabulary"]
 
 _NUMBER_WORDS = (
     "zero",
@@ -56,46 +48,44 @@ _NUMBER_WORDS = (
 _MIN_LEN = 4
 _LONG = 8
 _RUN = re.compile(r"([a-z])\1{2,}")
+_ENGLISH_NEAR = "english_near.txt"
 
 
-# Small words inside phrases ("hard to tell", "out of breath"): known, but never the word a
-# slip is taken for ("telly" is not "tell").
-_FUNCTION_TEXT = (
-    "about after again all also and any are back been before being but can could did does "
-    "down each even ever every from gets give going have here into just keep kept know like "
-    "made make many more must need next only other over same should some such take "
-    "than that them then there these they thing this those through tell told want was "
-    "well were what when will with would your you"
-)
-_FUNCTION_WORDS = frozenset(_FUNCTION_TEXT.split())
-# Everyday words the word lists lack; known, so never corrected.
-_ALSO_TEXT = (
-    "telly footy brekkie cuppa mum nan nana nanna grandad grandma granny gran mam mammy "
-    "da pint pints ya yeah yep yup nope okay alright gonna wanna robot tbh lol"
-)
-_ALSO_KNOWN = frozenset(_ALSO_TEXT.split())
+@dataclass(frozen=True)
+class _Speller:
+    """What :func:`correct` reads: the vocabulary, the words never corrected, the index."""
+
+    vocabulary: frozenset[str]
+    known: frozenset[str]
+    english_near: frozenset[str]
+    index: dict[str, list[str]]
 
 
-def _vocabulary() -> frozenset[str]:
+@lru_cache(maxsize=1)
+def _speller() -> _Speller:
+    """Built from the lexicon on first use (about 0.1 s), then kept."""
+    lex = lexicon()
     words: set[str] = set(_NUMBER_WORDS)
-    for phrase in CUES:
+    for phrase in lex.cues:
         words.update(phrase.split())
-    words.update(INTENSIFIERS, ATTENUATORS, NEGATORS, BODY_PARTS)
+    words.update(lex.intensifiers, lex.attenuators, lex.negators, lex.body_parts)
     words.update(("scale", "effort", "exercise", "really", "pretty", "little", "tired"))
-    return frozenset(w for w in words if w.isalpha() and w not in _FUNCTION_WORDS)
+    vocab = frozenset(w for w in words if w.isalpha() and w not in lex.function_words)
+    known = (
+        vocab
+        | lex.function_words
+        | lex.known_words
+        | lex.off_topic_words
+        | lex.exercise_words
+        | lex.exertion_verbs
+        | frozenset(w for phrase in (*lex.cues, *lex.hedges) for w in phrase.split())
+    )
+    return _Speller(vocab, known, frozenset(data_lines(_ENGLISH_NEAR)), _index(vocab))
 
 
-VOCABULARY: frozenset[str] = _vocabulary()
-"""Words a misspelling is read as: the content words of the lexicon."""
-_KNOWN = (
-    VOCABULARY
-    | _FUNCTION_WORDS
-    | _ALSO_KNOWN
-    | OFF_TOPIC_WORDS
-    | EXERCISE_WORDS
-    | EXERTION_VERBS
-    | frozenset(w for phrase in (*CUES, *HEDGES) for w in phrase.split())
-)
+def vocabulary() -> frozenset[str]:
+    """Words a misspelling is read as: the content words of the lexicon."""
+    return _speller().vocabulary
 
 
 def _deletes(word: str, depth: int) -> set[str]:
@@ -107,17 +97,14 @@ def _deletes(word: str, depth: int) -> set[str]:
     return out
 
 
-def _index() -> dict[str, list[str]]:
+def _index(vocab: frozenset[str]) -> dict[str, list[str]]:
     index: dict[str, list[str]] = {}
-    for word in sorted(VOCABULARY):
+    for word in sorted(vocab):
         if len(word) < _MIN_LEN - 1:
             continue
         for variant in _deletes(word, 2):
             index.setdefault(variant, []).append(word)
     return index
-
-
-_INDEX = _index()
 
 
 def damerau_levenshtein(a: str, b: str) -> int:
@@ -138,9 +125,10 @@ def damerau_levenshtein(a: str, b: str) -> int:
 def _nearest(token: str) -> str | None:
     """The one vocabulary word within reach of ``token``, ignoring the English-word guard."""
     reach = 2 if len(token) >= _LONG else 1
+    index = _speller().index
     candidates: set[str] = set()
     for variant in _deletes(token, reach):
-        candidates.update(_INDEX.get(variant, ()))
+        candidates.update(index.get(variant, ()))
     best: list[tuple[int, str]] = []
     for word in candidates:
         if word[0] != token[0] or abs(len(word) - len(token)) > reach:
@@ -160,17 +148,18 @@ def _nearest(token: str) -> str | None:
 
 def _squeeze(token: str) -> str | None:
     """A vocabulary word the token is once letters held for effect are cut back."""
+    vocab = _speller().vocabulary
     if _RUN.search(token):
         for size in (r"\1\1", r"\1"):
             squeezed = _RUN.sub(size, token)
-            if squeezed in VOCABULARY:
+            if squeezed in vocab:
                 return squeezed
         token = _RUN.sub(r"\1\1", token)
     # One doubled letter too many: "fiine", "hardd", "painfull".
     for i in range(1, len(token)):
         if token[i] == token[i - 1]:
             single = token[:i] + token[i + 1 :]
-            if single in VOCABULARY:
+            if single in vocab:
                 return single
     return None
 
@@ -182,9 +171,10 @@ def correct(token: str) -> str:
     Example:
         ``correct("exhuasted")`` is ``"exhausted"``; ``correct("tried")`` stays ``"tried"``.
     """
-    if not token.isalpha() or token in _KNOWN:
+    speller = _speller()
+    if not token.isalpha() or token in speller.known:
         return token
-    if token in ENGLISH_NEAR and not _RUN.search(token):
+    if token in speller.english_near and not _RUN.search(token):
         return token
     squeezed = _squeeze(token)
     if squeezed is not None:
@@ -197,57 +187,38 @@ def correct(token: str) -> str:
 def near_words(english: Iterable[str]) -> list[str]:
     """The words of an English word list that :func:`correct` would otherwise change.
 
-    This is how :mod:`._english_near` is made (``python -m
+    This is how ``data/english_near.txt`` is made (``python -m
     physio_dsl.perception.spelling /usr/share/dict/american-english
     /usr/share/dict/british-english``): any real word within reach of the vocabulary is
     kept as itself.
     """
+    known = _speller().known
     out = set()
     for raw in english:
         word = raw.strip().lower()
         if len(word) < _MIN_LEN or not word.isalpha() or not word.isascii():
             continue
-        if word in _KNOWN:
+        if word in known:
             continue
         if _nearest(word) is not None or _squeeze(word) is not None:
             out.add(word)
     return sorted(out)
 
 
-_SCOWL_NOTICE = """SCOWL (Spell Checker Oriented Word Lists), by Kevin Atkinson; the words
-kept here are a subset of its output. Its notice (see /usr/share/doc/wamerican/copyright
-for the lists it is built from):
-
-  Copyright 2000-2011 by Kevin Atkinson
-
-  Permission to use, copy, modify, distribute and sell these word
-  lists, the associated scripts, the output created from the scripts,
-  and its documentation for any purpose is hereby granted without fee,
-  provided that the above copyright notice appears in all copies and
-  that both that copyright notice and this permission notice appear in
-  supporting documentation. Kevin Atkinson makes no representations
-  about the suitability of this array for any purpose. It is provided
-  "as is" without express or implied warranty.
-"""
-
-if __name__ == "__main__":  # pragma: no cover - regenerates _english_near.py
-    import sys
-    import textwrap
-
+def _write_english_near(lists: list[str]) -> None:
+    """Rewrite ``data/english_near.txt`` from the word lists, keeping its comment header
+    (what made it, and the SCOWL notice its licence asks every copy to carry)."""
     words: set[str] = set()
-    for name in sys.argv[1:]:
+    for name in lists:
         with open(name, encoding="utf-8", errors="ignore") as f:
             words.update(f.read().split())
-    near = near_words(words)
-    body = textwrap.fill(" ".join(near), width=92)
-    print(
-        '"""English words one slip from the interpreter\'s vocabulary: never corrected.\n\n'
-        "Generated by ``python -m physio_dsl.perception.spelling`` from the SCOWL word lists\n"
-        "(Debian's wamerican and wbritish); regenerate after adding words to the lexicon.\n\n"
-        + _SCOWL_NOTICE
-        + '"""\n\n'
-        "from __future__ import annotations\n\n"
-        '__all__ = ["ENGLISH_NEAR"]\n\n'
-        '_WORDS = """\n' + body + '\n"""\n\n'
-        "ENGLISH_NEAR: frozenset[str] = frozenset(_WORDS.split())"
-    )
+    target = data_file(_ENGLISH_NEAR)
+    header = [ln for ln in target.read_text(encoding="utf-8").splitlines() if ln.startswith("#")]
+    with open(str(target), "w", encoding="utf-8") as f:
+        f.write("\n".join([*header, *near_words(words)]) + "\n")
+
+
+if __name__ == "__main__":  # pragma: no cover - regenerates data/english_near.txt
+    import sys
+
+    _write_english_near(sys.argv[1:])

@@ -7,11 +7,20 @@ not reach "good") and marks an answer that is only a number ("Oh, nine.").
 from __future__ import annotations
 
 import re
+from collections.abc import Sequence
+from functools import lru_cache
 
-from .lexicon import BODY_PARTS, CUES
+from .lexicon import lexicon
 from .spelling import correct
 
-__all__ = ["SENTENCE_ENDS", "CLAUSE_BREAKS", "CONTRAST_WORDS", "FILLERS", "tokenize"]
+__all__ = [
+    "SENTENCE_ENDS",
+    "CLAUSE_BREAKS",
+    "CONTRAST_WORDS",
+    "FILLERS",
+    "span_around",
+    "tokenize",
+]
 
 SENTENCE_ENDS = frozenset({".", "!", "?", ";", ":"})
 CLAUSE_BREAKS = SENTENCE_ENDS | {","}
@@ -55,22 +64,26 @@ FILLERS = frozenset(
     }
 )
 
-_CONTRACTIONS = (
-    (r"\bcan't\b", "can not"),
-    (r"\bcannot\b", "can not"),
-    (r"\bwon't\b", "will not"),
-    (r"\bshan't\b", "shall not"),
-    (r"n't\b", " not"),
-    (r"\bi'm\b", "i am"),
-    (r"'re\b", " are"),
-    (r"'ve\b", " have"),
-    (r"'ll\b", " will"),
-    (r"'d\b", " would"),
-    (
-        r"\b(it|that|there|what|he|she|everything|" + "|".join(sorted(BODY_PARTS)) + r")'s\b",
-        r"\1 is",
-    ),
-)
+
+@lru_cache(maxsize=1)
+def _contractions() -> tuple[tuple[str, str], ...]:
+    """Contractions and their expansions; "knee's" needs the lexicon's body parts."""
+    parts = "|".join(sorted(lexicon().body_parts))
+    return (
+        (r"\bcan't\b", "can not"),
+        (r"\bcannot\b", "can not"),
+        (r"\bwon't\b", "will not"),
+        (r"\bshan't\b", "shall not"),
+        (r"n't\b", " not"),
+        (r"\bi'm\b", "i am"),
+        (r"'re\b", " are"),
+        (r"'ve\b", " have"),
+        (r"'ll\b", " will"),
+        (r"'d\b", " would"),
+        (r"\b(it|that|there|what|he|she|everything|" + parts + r")'s\b", r"\1 is"),
+    )
+
+
 # The same contractions typed without the apostrophe: "didnt", "wasnt", "im", "its ok".
 _BARE_CONTRACTIONS = (
     (
@@ -86,61 +99,6 @@ _BARE_CONTRACTIONS = (
     (r"\b(it|that|there|what)s\b", r"\1 is"),
     (r"\b(you|they|we)re\b", r"\1 are"),
 )
-# Spoken and texted forms, read as the words they stand for.
-_SLANG: dict[str, tuple[str, ...]] = {
-    "outta": ("out", "of"),
-    "outa": ("out", "of"),
-    "gonna": ("going", "to"),
-    "wanna": ("want", "to"),
-    "gotta": ("got", "to"),
-    "af": ("as", "hell"),
-    "aight": ("alright",),
-    "ight": ("alright",),
-    "alrite": ("alright",),
-    "allright": ("alright",),
-    "okey": ("okay",),
-    "okie": ("okay",),
-    "okish": ("okay", "ish"),
-    "prob": ("probably",),
-    "probs": ("probably",),
-    "def": ("definitely",),
-    "defo": ("definitely",),
-    "deffo": ("definitely",),
-    "tho": ("though",),
-    "altho": ("although",),
-    "abit": ("a", "bit"),
-    "alot": ("a", "lot"),
-    "lil": ("little",),
-    "rly": ("really",),
-    "realy": ("really",),
-    "v": ("very",),
-    "bare": ("very",),
-    "hella": ("very",),
-    "mega": ("very",),
-    "uber": ("very",),
-    "totes": ("totally",),
-    "sooo": ("so",),
-    "tuff": ("tough",),
-    "ruff": ("rough",),
-    "gud": ("good",),
-    "ez": ("easy",),
-    "ezy": ("easy",),
-    "ezpz": ("easy", "peasy"),
-    "luv": ("love",),
-    "thru": ("through",),
-    "nite": ("night",),
-    "rlly": ("really",),
-    "sik": ("sick",),
-    "tbh": (),
-    "ngl": (),
-    "imo": (),
-    "lol": (),
-    "tbf": (),
-    "mate": (),
-    "innit": (),
-    "eh": (),
-    "like": ("like",),
-}
 _TOKEN = re.compile(r"\d+(?:\.\d+)?|[a-z]+|[.,!?;:/]")
 
 
@@ -152,7 +110,7 @@ _ISH = re.compile(r"\b([a-z]+|\d+)-?ish\b")
 
 def _split_ish(match: re.Match[str]) -> str:
     stem = match.group(1)
-    if stem.isdigit() or stem in _NUMBER_WORDS or stem in CUES:
+    if stem.isdigit() or stem in _NUMBER_WORDS or stem in lexicon().cues:
         return f"{stem} ish"
     return match.group(0)
 
@@ -166,7 +124,7 @@ def tokenize(text: str) -> list[str]:
     """
     s = text.lower().replace("\u2019", "'").replace("\u2018", "'")
     s = re.sub(r"(?<=[a-z])'nt\b", "nt", s)  # "was'nt", "did'nt": typed as said
-    for pattern, repl in _CONTRACTIONS:
+    for pattern, repl in _contractions():
         s = re.sub(pattern, repl, s)
     for pattern, repl in _BARE_CONTRACTIONS:
         s = re.sub(pattern, repl, s)
@@ -175,9 +133,10 @@ def tokenize(text: str) -> list[str]:
     s = re.sub(r"(\d)\s*%", r"\1 percent", s)  # "80%"
     s = s.replace("per cent", "percent")
     s = _ISH.sub(_split_ish, s)  # "sixish", "4-ish", "heavyish"; not "english", "rubbish"
+    spoken = lexicon().spoken_forms  # "outta", "tbh": read as the words they stand for
     tokens: list[str] = []
     for token in _TOKEN.findall(s):
-        expanded = _SLANG.get(token)
+        expanded = spoken.get(token)
         if expanded is not None:
             tokens.extend(expanded)
         else:
@@ -191,6 +150,7 @@ _MUCH_BEFORE = frozenset({"too", "very", "so"})
 def _merge_much(tokens: list[str]) -> list[str]:
     """ "too much tired", "very much hard" (non-native English) mean "too tired", "very
     hard": the "much" is dropped when a one-word cue follows."""
+    cues = lexicon().cues
     out: list[str] = []
     for k, token in enumerate(tokens):
         if (
@@ -198,8 +158,23 @@ def _merge_much(tokens: list[str]) -> list[str]:
             and out[-1:]
             and out[-1] in _MUCH_BEFORE
             and k + 1 < len(tokens)
-            and tokens[k + 1] in CUES
+            and tokens[k + 1] in cues
         ):
             continue
         out.append(token)
     return out
+
+
+def span_around(tokens: Sequence[str], i: int, stops: frozenset[str]) -> tuple[int, int]:
+    """(start, end) of the run of tokens around ``i`` that holds none of ``stops``.
+
+    With :data:`SENTENCE_ENDS` that is the sentence of token ``i``; with
+    :data:`CLAUSE_BREAKS`, its clause.
+    """
+    start = i
+    while start > 0 and tokens[start - 1] not in stops:
+        start -= 1
+    end = i
+    while end < len(tokens) and tokens[end] not in stops:
+        end += 1
+    return start, end

@@ -6,7 +6,7 @@ from __future__ import annotations
 import pytest
 
 from physio_dsl.perception import interpret_exertion
-from physio_dsl.perception.spelling import VOCABULARY, correct, damerau_levenshtein
+from physio_dsl.perception.spelling import correct, damerau_levenshtein, vocabulary
 from physio_dsl.perception.text import tokenize
 
 
@@ -40,7 +40,7 @@ def test_a_real_word_is_never_corrected(word: str) -> None:
 
 
 def test_the_vocabulary_and_the_distance() -> None:
-    assert {"exhausted", "knackered", "shoulder", "seven"} <= VOCABULARY
+    assert {"exhausted", "knackered", "shoulder", "seven"} <= vocabulary()
     assert damerau_levenshtein("exhuasted", "exhausted") == 1  # a swap is one slip
     assert damerau_levenshtein("hard", "hard") == 0
     assert damerau_levenshtein("easy", "eazy") == 1

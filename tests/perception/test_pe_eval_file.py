@@ -10,11 +10,14 @@ import pytest
 from physio_dsl.cli import main
 from physio_dsl.perception import OfflineInterpreter
 from physio_dsl.perception.pe_eval import (
-    HELD_OUT_ANSWERS,
+    DEFAULT_ANSWERS,
     evaluate_pe,
     infer_category,
     load_answers,
 )
+
+# Written as a held-out set; tuned on since, so development data (docs/perception.md).
+_PE_HELDOUT = DEFAULT_ANSWERS.with_name("pe_heldout.csv")
 
 _FILE = """id,split,label,category,text
 a,mine,5,anchors,Strong.
@@ -85,7 +88,7 @@ def test_infer_category_without_a_label_is_off_topic() -> None:
 
 def test_the_new_held_out_set_covers_every_band_and_category() -> None:
     # Only its shape is checked here: its scores are measured once, not tested against.
-    answers = load_answers(HELD_OUT_ANSWERS)
+    answers = load_answers(_PE_HELDOUT)
     assert len(answers) >= 100
     assert len({a.id for a in answers}) == len(answers)
     assert {a.split for a in answers} == {"held_out"}
