@@ -7,11 +7,12 @@ off-topic answer) and ``text``, and optionally ``category`` (what the answer tes
 column each answer's category is inferred from its words (:func:`infer_category`), so any
 file can be broken down.
 
-The shipped files in ``perception/`` are all development data: the rules were tuned on
-them, including the ``held_out`` rows and the ``pe_heldout*.csv`` files, which were held
-out when they were written and have been tuned on since (docs/perception.md, "Development
-data now"; ``pe_heldout5.csv`` is the set kept out). Their figures measure fit, not how the
-interpreter does on wording it has not seen.
+Every shipped file in ``perception/`` but ``pe_heldout5.csv`` is development data: the
+rules were tuned on it, including the ``held_out`` rows of ``pe_answers.csv`` and the files
+``pe_heldout.csv`` to ``pe_heldout4.csv``, which were held out when they were written and
+have been tuned on since (docs/perception.md, "Development data now"). Their figures
+measure fit, not how the interpreter does on wording it has not seen; ``pe_heldout5.csv``
+is the set kept out.
 """
 
 from __future__ import annotations
