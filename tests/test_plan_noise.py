@@ -1,5 +1,5 @@
 """A plan's ``evaluate.noise_sd`` reaches every evaluation path alike: ``physio run`` and
-``physio eval`` compile the same model (``report.evaluation.plan_model``) and agree."""
+``physio eval`` compile the same model (``compile.evaluation.plan_model``) and agree."""
 
 from __future__ import annotations
 

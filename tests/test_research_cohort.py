@@ -23,8 +23,8 @@ def _json(capsys) -> dict:
 
 def test_a_streamed_cohort_is_spread_over_the_cells(jit, paper_model, capsys):
     from physio_dsl.agents.policies import resolve_policy
+    from physio_dsl.compile.evaluation import plan_model
     from physio_dsl.loader import load_plan
-    from physio_dsl.report.evaluation import plan_model
     from physio_dsl.sim.simulate import cell_indices, simulate_policy
 
     assert main(["eval", str(PLAN), "--policy", "heuristic", "--sessions", "40", "--json"]) == 0

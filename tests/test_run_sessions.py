@@ -85,8 +85,8 @@ def test_run_gives_the_numbers_of_eval(streamed, capsys):
 def test_run_gives_the_numbers_of_the_simulator(streamed):
     """Independent of the cohort code: session e in cell e mod cells, seeded as episode e."""
     from physio_dsl.agents.policies import resolve_policy
+    from physio_dsl.compile.evaluation import plan_model
     from physio_dsl.loader import load_plan
-    from physio_dsl.report.evaluation import plan_model
     from physio_dsl.sim.simulate import cell_indices, simulate_policy
 
     summary = json.loads((streamed / "summary.json").read_text())

@@ -94,7 +94,8 @@ def test_a_three_trial_sweep_end_to_end(tmp_path, jit):
     assert bundle.config.train.seed == 0 and bundle.config.name == "tiny_best"
     assert bundle.config.state.features[2].window == best["state.features[2].window"]  # type: ignore[union-attr]
     from physio_dsl.agents.training import train_policy
-    from physio_dsl.report.evaluation import evaluate_policy, plan_model
+    from physio_dsl.compile.evaluation import plan_model
+    from physio_dsl.report.evaluation import evaluate_policy
 
     trained = train_policy(out / "best_policy.yaml", out=tmp_path / "policy", log=lambda m: None)
     plan = load_plan(ROOT / "plans" / "paper_uniform_10.yaml")

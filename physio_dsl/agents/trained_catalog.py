@@ -8,7 +8,8 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
-from ..compile import CompiledModel, compile_model
+from ..compile import CompiledModel
+from ..compile.evaluation import plan_model
 from ..errors import PhysioError
 from ..loader import PlanBundle
 from ..schema import ActionSpec, PatientProfile, PerformancePattern, StateSpec
@@ -35,23 +36,14 @@ class TrainedPolicy:
 
 def session_model(
     bundle: PlanBundle,
-    patients: list[PatientProfile] | tuple[PatientProfile, ...],
-    patterns: list[PerformancePattern] | tuple[PerformancePattern, ...],
+    patients: Sequence[PatientProfile],
+    patterns: Sequence[PerformancePattern],
     state: StateSpec | None,
     actions: ActionSpec | None,
 ) -> CompiledModel:
-    """The session model: the plan's reward, noise and declared perception error."""
-    ev = bundle.plan.evaluate
-    return compile_model(
-        bundle.plan,
-        patients,
-        patterns,
-        bundle.reward,
-        state=state,
-        actions=actions,
-        noise_sd=ev.noise_sd,
-        perception=ev.perception,
-    )
+    """The walkthrough's session model: :func:`physio_dsl.compile.evaluation.plan_model`
+    with the session's patients and patterns (kept for ``walkthrough.runner``)."""
+    return plan_model(bundle, state, actions, patients=patients, patterns=patterns)
 
 
 def trained_policies(
@@ -82,7 +74,7 @@ def _fitting_policy(bundle: PlanBundle, folder: Path) -> tuple[str, str] | None:
     try:
         meta = read_meta(folder)
         state, actions = artifact_specs(folder)
-        model = session_model(bundle, bundle.patients, bundle.patterns, state, actions)
+        model = plan_model(bundle, state, actions)
         fits = not spec_differences(meta["spec"], spec_fingerprint(model))
     except (PhysioError, ValueError, TypeError, KeyError, OSError):
         return None

@@ -8,8 +8,9 @@ from typing import Any
 from rich.table import Table
 
 from ..agents.policies import policy_specs
+from ..compile.evaluation import plan_model
 from ..loader import PlanBundle, load_plan
-from ..report.evaluation import evaluate_policy, plan_model
+from ..report.evaluation import evaluate_policy
 from .console import console, print_json, say, styled
 
 

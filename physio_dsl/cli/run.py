@@ -311,8 +311,8 @@ def check(plans: list[Path]) -> None:
     """Validate and compile every plan and the policy configs it evaluates; simulate
     nothing. One line per plan; every problem as ``validate`` prints it; exit 1 on any."""
     from ..agents.policies import policy_specs
+    from ..compile.evaluation import plan_model
     from ..loader import load_plan, load_policy_config
-    from ..report.evaluation import plan_model
     from ..schema import ActionSpec, StateSpec
 
     failed = 0

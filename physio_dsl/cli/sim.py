@@ -7,11 +7,12 @@ from pathlib import Path
 
 from ..agents.policies import policy_specs, resolve_policy
 from ..atomic import write_lines_atomic
-from ..compile import compile_model
+from ..compile.evaluation import plan_model
 from ..loader import load_plan
 from ..sim.simulate import cell_indices, records_to_jsonl, simulate_policy
 from .cohort import pick_patients, pick_patterns, pick_reward
 from .console import say
+from .eval_cmd import eval_settings
 
 
 def sim(
@@ -27,21 +28,16 @@ def sim(
 ) -> None:
     """Simulate ``episodes`` sessions per patient and daily pattern and write JSONL records."""
     bundle = load_plan(plan)
-    patients = pick_patients(bundle, patient)
-    patterns = pick_patterns(bundle, pattern)
-    reward_spec = pick_reward(bundle, reward)
-    run_seed = bundle.plan.evaluate.seed if seed is None else seed
-    noise = noise_sd if noise_sd is not None else bundle.plan.evaluate.noise_sd
+    run_seed, noise = eval_settings(bundle, seed, noise_sd)
     state, actions = policy_specs(policy)
-    model = compile_model(
-        bundle.plan,
-        patients,
-        patterns,
-        reward_spec,
+    model = plan_model(
+        bundle,
         state,
         actions,
+        patients=pick_patients(bundle, patient),
+        patterns=pick_patterns(bundle, pattern),
+        reward=pick_reward(bundle, reward),
         noise_sd=noise,
-        perception=bundle.plan.evaluate.perception,
     )
     chosen = resolve_policy(policy, model)
     model = getattr(chosen, "model", model)

@@ -16,10 +16,11 @@ from typing import Any
 import numpy as np
 
 from ..agents.policies import Policy, resolve_policy
-from ..compile import CompiledModel, compile_model
+from ..compile import CompiledModel
+from ..compile.evaluation import plan_model
 from ..errors import PhysioError
 from ..loader.bundle import PlanBundle
-from ..schema import TOLERANCES, ActionSpec, StateSpec
+from ..schema import TOLERANCES
 from ..schema.safety import SHIELD_RULES
 from ..sim.simulate import SimulationResult, cell_indices, simulate_policy
 
@@ -31,7 +32,6 @@ __all__ = [
     "evaluate_policy",
     "group_results",
     "overall_means",
-    "plan_model",
     "shield_counts",
 ]
 
@@ -158,28 +158,6 @@ def group_results(sim: SimulationResult) -> list[GroupResult]:
         for code, tol in enumerate(TOLERANCES)
         if (tol_of == code).any()
     ]
-
-
-def plan_model(
-    bundle: PlanBundle,
-    state: StateSpec | None = None,
-    actions: ActionSpec | None = None,
-    perception: bool = True,
-) -> CompiledModel:
-    """The plan's evaluation model: its cohort (with ``evaluate.noise_sd`` when declared),
-    reward and declared perception error, with the given state/actions
-    (``perception=False``: perfect perception instead)."""
-    ev = bundle.plan.evaluate
-    return compile_model(
-        bundle.plan,
-        bundle.patients,
-        bundle.patterns,
-        bundle.reward,
-        state,
-        actions,
-        noise_sd=ev.noise_sd,
-        perception=ev.perception if perception else None,
-    )
 
 
 def evaluate_policy(

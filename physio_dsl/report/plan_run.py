@@ -75,10 +75,10 @@ def evaluate_plan(
     content of ``summary.json``).
     """
     from ..agents.policies import resolve_policy
+    from ..compile.evaluation import plan_model
     from ..loader import load_plan
     from ..sim.records import columns_for, set_table
     from ..sim.simulate import cell_indices, simulate_policy
-    from .evaluation import plan_model
     from .exports import write_logs
     from .figures import policy_figure, reward_figure
     from .markdown import report_markdown

@@ -53,8 +53,8 @@ class EvalRecipe:
 @lru_cache(maxsize=4)
 def _setup(recipe: EvalRecipe) -> tuple[Any, Any, Any]:
     from ..agents.policies import policy_specs, resolve_policy
+    from ..compile.evaluation import plan_model
     from ..loader import load_plan
-    from ..report.evaluation import plan_model
 
     bundle = load_plan(recipe.plan)
     state, actions = policy_specs(recipe.policy)

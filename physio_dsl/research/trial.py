@@ -45,7 +45,8 @@ def evaluation_measures(
     """Every objective measure of ``policy`` evaluated on the plan ``bundle`` as
     ``physio eval`` does it (the plan's reward, noise and perception), plus the paper's
     Eq. 2 reward whatever the plan's reward is."""
-    from ..report.evaluation import overall_means, plan_model
+    from ..compile.evaluation import plan_model
+    from ..report.evaluation import overall_means
     from ..schema import paper_reward
     from ..sim.simulate import cell_indices, simulate_policy
 

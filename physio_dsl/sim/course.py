@@ -19,7 +19,8 @@ from typing import Any
 
 import numpy as np
 
-from ..compile import CompiledModel, compile_model
+from ..compile import CompiledModel
+from ..compile.evaluation import plan_model
 from ..loader.course import CourseBundle
 from ..schema.policy import ActionSpec, StateSpec
 from .course_rules import SessionSummary, capacity_on, next_stage
@@ -70,16 +71,7 @@ def course_models(
     """One compiled model per stage: the course's patient and patterns, the stage's plan,
     reward, noise and perception, and the policy's state and actions."""
     return [
-        compile_model(
-            stage.plan,
-            [bundle.patient],
-            list(bundle.patterns),
-            stage.reward,
-            state,
-            actions,
-            noise_sd=stage.plan.evaluate.noise_sd,
-            perception=stage.plan.evaluate.perception,
-        )
+        plan_model(stage, state, actions, patients=[bundle.patient], patterns=bundle.patterns)
         for stage in bundle.stages
     ]
 

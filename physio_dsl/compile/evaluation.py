@@ -1,0 +1,47 @@
+"""The plan's evaluation model: the one place a plan's ``evaluate`` settings are compiled.
+
+``physio eval``, ``physio run``, ``physio sim``, courses, sweeps, the walkthrough and the
+policy pickers all run sessions on this model, so a setting the plan declares (its noise,
+its perception error) reaches every one of them or none.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+from ..loader import PlanBundle
+from ..schema import ActionSpec, PatientProfile, PerformancePattern, RewardSpec, StateSpec
+from .compiler import CompiledModel, compile_model
+
+__all__ = ["plan_model"]
+
+
+def plan_model(
+    bundle: PlanBundle,
+    state: StateSpec | None = None,
+    actions: ActionSpec | None = None,
+    *,
+    patients: Sequence[PatientProfile] | None = None,
+    patterns: Sequence[PerformancePattern] | None = None,
+    reward: RewardSpec | None = None,
+    noise_sd: float | None = None,
+    perception: bool = True,
+) -> CompiledModel:
+    """Compile ``bundle``'s plan as it is evaluated, with the given state and actions.
+
+    The cohort is the plan's own, with ``evaluate.noise_sd`` when declared, its reward and
+    its declared perception error (``evaluate.perception``). ``patients``, ``patterns``,
+    ``reward`` and ``noise_sd`` replace the plan's when given; ``perception=False`` gives
+    perfect perception instead of the declared error.
+    """
+    ev = bundle.plan.evaluate
+    return compile_model(
+        bundle.plan,
+        bundle.patients if patients is None else patients,
+        bundle.patterns if patterns is None else patterns,
+        bundle.reward if reward is None else reward,
+        state,
+        actions,
+        noise_sd=ev.noise_sd if noise_sd is None else noise_sd,
+        perception=ev.perception if perception else None,
+    )
