@@ -26,7 +26,7 @@ PLAN = ROOT / "plans" / "paper_uniform_10.yaml"
 # Who may call compile_model, and why. Every other model comes from one of the first two.
 ALLOWED = {
     ("compile/evaluation.py", "plan_model"),  # a plan's evaluate settings
-    ("env/problem.py", "build_problem"),  # a policy config's train settings
+    ("compile/training.py", "build_problem"),  # a policy config's train settings
     ("bench/kernel.py", "bench_sim"),  # the bare paper model the plain twins also run
 }
 

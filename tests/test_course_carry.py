@@ -216,7 +216,7 @@ def _course_config(tmp_path: Path, course: str, extra: str = "", name: str = "ca
 def test_training_on_a_course_is_reproducible(tmp_path):
     from physio_dsl.agents.course_contexts import course_contexts
     from physio_dsl.agents.training import train_policy
-    from physio_dsl.env.problem import build_problem
+    from physio_dsl.compile.training import build_problem
 
     config = _course_config(tmp_path, str(COURSE))
     problem = build_problem(config)
@@ -321,7 +321,7 @@ def test_a_course_config_refuses_its_own_cohort_and_ppo(tmp_path, capsys):
 def test_a_stage_plans_evaluate_list_does_not_change_the_config_hash(tmp_path):
     from physio_dsl.agents.choice import choose_algorithm
     from physio_dsl.agents.training import training_hash
-    from physio_dsl.env.problem import build_problem
+    from physio_dsl.compile.training import build_problem
 
     def digest(course: Path) -> str:
         problem = build_problem(_course_config(tmp_path, str(course)))

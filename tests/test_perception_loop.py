@@ -13,7 +13,7 @@ from scipy.stats import binom, norm
 from physio_dsl.agents.qlearning import train_q_learning
 from physio_dsl.cli import main
 from physio_dsl.compile import compile_model
-from physio_dsl.env.problem import build_problem
+from physio_dsl.compile.training import build_problem
 from physio_dsl.kernels.belief_math import counted_likelihood, heard_likelihood
 from physio_dsl.kernels.rng import stream_state
 from physio_dsl.kernels.sensing import observe_reps, report_pe

@@ -5,7 +5,8 @@ Torch loads only when PPO is used (:mod:`physio_dsl.agents.ppo`).
 
 from __future__ import annotations
 
-from ..env.problem import TrainingProblem, build_problem, paper_config
+from ..compile.training import TrainingProblem, build_problem
+from ..loader.training import paper_config
 from .artifacts import artifact_specs, load_policy, read_meta, write_artifact
 from .belief import BeliefPolicy
 from .choice import AlgorithmChoice, choose_algorithm

@@ -14,7 +14,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..env.problem import TrainingProblem
+from ..compile.training import TrainingProblem
 from ..errors import PhysioError
 from ..kernels.buffers import Cells
 from ..sim.course import course_models, play_course

@@ -9,7 +9,7 @@ from typing import Any
 import numpy as np
 
 from ..compile import CompiledModel
-from ..env.problem import TrainingProblem
+from ..compile.training import TrainingProblem
 
 __all__ = [
     "spec_fingerprint",

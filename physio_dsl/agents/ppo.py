@@ -18,8 +18,8 @@ from stable_baselines3.common.callbacks import BaseCallback, CallbackList, EvalC
 from stable_baselines3.common.logger import Logger
 
 from ..compile import CompiledModel
+from ..compile.training import TrainingProblem
 from ..env.observation import ObservationEncoder, ObservationKind
-from ..env.problem import TrainingProblem
 from ..env.vector import make_vec_env
 from ..schema.policy import PPOSettings
 from ..sim.session import SessionCore

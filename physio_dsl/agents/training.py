@@ -12,10 +12,11 @@ from importlib import metadata
 from pathlib import Path
 from typing import Any
 
-from ..env.problem import PolicySource, TrainingProblem, build_problem
+from ..compile.training import TrainingProblem, build_problem
 from ..errors import PhysioError
 from ..loader import display_path
 from ..loader.shipped import content_root
+from ..loader.training import PolicySource
 from ..schema import PolicyConfig
 from ..schema.policy import PPOSettings, QLearningSettings
 from .artifacts import FORMAT, PPO_FILE, Q_TABLE_FILE, resolved_config_text, write_artifact

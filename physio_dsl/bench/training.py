@@ -5,7 +5,7 @@ from __future__ import annotations
 from typing import Any
 
 from ..agents.qlearning import train_q_learning
-from ..env.problem import TrainingProblem, build_problem
+from ..compile.training import TrainingProblem, build_problem
 from ..schema.policy import PPOSettings, QLearningSettings
 
 __all__ = ["bench_train"]

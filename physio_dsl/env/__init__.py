@@ -3,10 +3,10 @@
 ``gymnasium.make("physio_dsl/PhysioSession-v0")`` then gives the paper's setup (plan
 ``plans/paper_uniform_10.yaml``, its cohort, the paper's state, actions and Eq. 2 reward).
 
-What the environment is built from lives here too, below the agents that learn in it:
-the training problem (:mod:`.problem`, a policy config resolved against a plan and cohort,
-compiled) and how a state code is shown to an agent (:mod:`.observation`). Where the
-shipped content is: :mod:`physio_dsl.loader.shipped`, shared with the patient library.
+The environment is built from a training problem (a policy config resolved against a plan
+and cohort by :mod:`physio_dsl.loader.training`, compiled by
+:mod:`physio_dsl.compile.training`) and shows a state code to an agent as
+:mod:`.observation` says.
 """
 
 from __future__ import annotations

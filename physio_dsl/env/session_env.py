@@ -10,10 +10,11 @@ import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
 
+from ..compile.training import TrainingProblem, build_problem
 from ..errors import PhysioError
+from ..loader.training import PolicySource
 from ..sim.session import SessionCore, SetOutcome
 from .observation import ObservationEncoder, ObservationKind
-from .problem import PolicySource, TrainingProblem, build_problem
 
 __all__ = ["PhysioSessionEnv", "observation_kind_for"]
 
@@ -67,7 +68,7 @@ class PhysioSessionEnv(gym.Env[Any, np.int64]):
 
     ## Arguments
     ``plan``, ``patients``, ``patterns`` (paths) and ``policy_config`` (a path or a
-    :class:`PolicyConfig`) as in :func:`physio_dsl.env.problem.build_problem`; all
+    :class:`PolicyConfig`) as in :func:`physio_dsl.compile.training.build_problem`; all
     default to the shipped paper setup. ``problem`` passes an already compiled problem.
     ``observation`` overrides the observation kind, ``render_mode`` may be ``"ansi"``.
 

@@ -7,8 +7,8 @@ from typing import Any, Literal
 
 import gymnasium as gym
 
+from ..compile.training import TrainingProblem
 from .observation import ObservationKind
-from .problem import TrainingProblem
 from .session_env import PhysioSessionEnv
 
 __all__ = ["make_vec_env"]

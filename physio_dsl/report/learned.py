@@ -30,7 +30,7 @@ class LearnedPolicy:
 def _expected(config: Path, plan: Path) -> tuple[str, str, str, Path]:
     from ..agents.choice import choose_algorithm
     from ..agents.training import training_hash
-    from ..env.problem import build_problem
+    from ..compile.training import build_problem
 
     problem = build_problem(config, plan)
     cfg = problem.config

@@ -87,7 +87,7 @@ def _run(task: StageTask) -> dict[str, Any]:
     from ..agents.course_contexts import training_contexts
     from ..agents.qlearning import train_q_learning
     from ..agents.tabular import TablePolicy, visited_states
-    from ..env.problem import build_problem
+    from ..compile.training import build_problem
     from ..schema import PolicyConfig
     from ..schema.policy import PPOSettings, QLearningSettings
 

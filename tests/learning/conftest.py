@@ -6,7 +6,7 @@ from pathlib import Path
 
 import pytest
 
-from physio_dsl.env.problem import TrainingProblem, build_problem
+from physio_dsl.compile.training import TrainingProblem, build_problem
 from physio_dsl.loader.shipped import content_root
 
 DATA = Path(__file__).parent / "data"

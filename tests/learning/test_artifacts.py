@@ -13,7 +13,7 @@ import yaml
 from physio_dsl.agents.artifacts import load_policy, read_meta
 from physio_dsl.agents.choice import choose_algorithm
 from physio_dsl.agents.training import train_policy
-from physio_dsl.env.problem import build_problem
+from physio_dsl.compile.training import build_problem
 from physio_dsl.errors import PhysioError
 from physio_dsl.loader import load_policy_config
 from physio_dsl.report.evaluation import evaluate_policy

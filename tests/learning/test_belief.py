@@ -9,7 +9,7 @@ import pytest
 
 from physio_dsl.agents.belief import BeliefPolicy, build_hypotheses
 from physio_dsl.agents.policies import resolve_policy
-from physio_dsl.env.problem import build_problem
+from physio_dsl.compile.training import build_problem
 from physio_dsl.kernels.belief_math import baseline_cdf, consistent_interval
 from physio_dsl.kernels.model import Anchors
 from physio_dsl.report.evaluation import evaluate_policy

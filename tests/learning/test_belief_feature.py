@@ -14,7 +14,7 @@ import numpy as np
 import pytest
 
 from physio_dsl.compile import compile_model
-from physio_dsl.env.problem import build_problem
+from physio_dsl.compile.training import build_problem
 from physio_dsl.schema.policy import BeliefCapacityFeature, StateSpec
 from physio_dsl.sim.session import SessionCore
 from physio_dsl.sim.simulate import simulate

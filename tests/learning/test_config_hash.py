@@ -7,7 +7,7 @@ from pathlib import Path
 from physio_dsl.agents.choice import choose_algorithm
 from physio_dsl.agents.fingerprint import config_hash
 from physio_dsl.agents.training import resolve_config
-from physio_dsl.env.problem import build_problem
+from physio_dsl.compile.training import build_problem
 
 ROOT = Path(__file__).resolve().parents[2]
 

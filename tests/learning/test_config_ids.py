@@ -5,7 +5,7 @@ from __future__ import annotations
 import json
 
 from physio_dsl.cli import main
-from physio_dsl.env.problem import build_problem
+from physio_dsl.compile.training import build_problem
 
 CONFIG = """\
 kind: policy

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from physio_dsl.agents.qlearning import train_q_learning
-from physio_dsl.env.problem import build_problem
+from physio_dsl.compile.training import build_problem
 from physio_dsl.kernels.schedules import epsilon_at, step_size
 from physio_dsl.schema import PolicyConfig
 from physio_dsl.schema.policy import QLearningSettings

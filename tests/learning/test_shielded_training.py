@@ -10,7 +10,7 @@ import numpy as np
 
 from physio_dsl.agents.qlearning import QLearningSettings, train_q_learning
 from physio_dsl.compile import NO_SAFETY
-from physio_dsl.env.problem import build_problem
+from physio_dsl.compile.training import build_problem
 from physio_dsl.env.session_env import PhysioSessionEnv
 from physio_dsl.sim.simulate import cell_indices, simulate
 

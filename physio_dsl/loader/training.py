@@ -1,8 +1,8 @@
-"""A training problem: a policy config resolved against a plan and a cohort, compiled.
+"""What a policy trains on: its config resolved against a plan, a cohort and a reward.
 
-The environment, Q-learning, PPO and evaluation all start from the same
-:class:`TrainingProblem`, so they see one compiled model (one patient model, one reward,
-one state encoding) whichever way a policy is trained or run.
+Arguments win over the config's ``train`` section, which wins over the plan's own cohort;
+:func:`physio_dsl.compile.training.build_problem` compiles the result. Nothing here imports
+numpy, so a training setup can be checked as cheaply as ``physio validate`` checks files.
 """
 
 from __future__ import annotations
@@ -12,22 +12,23 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from ..compile import CompiledModel, compile_model
 from ..errors import InvalidDocument, PhysioError
-from ..loader import (
+from ..schema import PatientProfile, PerformancePattern, PolicyConfig, RewardSpec, paper_reward
+from .bundle import (
+    PlanBundle,
     PolicyBundle,
-    SourceDoc,
     load_plan,
     load_policy_config,
     pattern_fits_plan,
+    sort_patients,
+    sort_patterns,
 )
-from ..loader.bundle import PlanBundle, sort_patients, sort_patterns
-from ..loader.course import CourseBundle, load_course
-from ..loader.references import Resolver
-from ..loader.shipped import PAPER_PLAN, shipped_path
-from ..schema import PatientProfile, PerformancePattern, PolicyConfig, RewardSpec, paper_reward
+from .course import CourseBundle, load_course
+from .references import Resolver
+from .shipped import PAPER_PLAN, shipped_path
+from .yaml_source import SourceDoc
 
-__all__ = ["TrainingProblem", "PolicySource", "build_problem", "paper_config"]
+__all__ = ["PolicySource", "TrainingSetup", "paper_config", "resolve_training"]
 
 PolicySource = str | Path | PolicyConfig | PolicyBundle | None
 
@@ -38,11 +39,10 @@ def paper_config() -> PolicyConfig:
 
 
 @dataclass(frozen=True)
-class TrainingProblem:
-    """A policy config with its plan, cohort and reward resolved and compiled."""
+class TrainingSetup:
+    """A policy config with its plan, cohort and reward resolved."""
 
     config: PolicyConfig
-    model: CompiledModel
     plan: PlanBundle
     reward: RewardSpec
     patients: tuple[PatientProfile, ...]
@@ -71,14 +71,14 @@ def _cohort(
     return [item.model for item in loaded], paths
 
 
-def build_problem(
+def resolve_training(
     policy: PolicySource = None,
     plan: str | Path | None = None,
     patients: Sequence[str | Path] | None = None,
     patterns: Sequence[str | Path] | None = None,
     base_dir: Path | None = None,
-) -> TrainingProblem:
-    """Resolve a policy config against a plan and cohort and compile the model.
+) -> TrainingSetup:
+    """Resolve a policy config against a plan and cohort.
 
     Args:
         policy: a policy config file, a loaded bundle, a :class:`PolicyConfig` (its
@@ -151,19 +151,8 @@ def build_problem(
     ]
     if misfits:
         raise InvalidDocument([plan_bundle.source.problem((), why) for why in misfits])
-    model = compile_model(
-        plan_bundle.plan,
-        cohort_patients,
-        cohort_patterns,
-        reward,
-        config.state,
-        config.actions,
-        noise_sd=config.train.noise_sd,
-        perception=config.train.perception,
-    )
-    return TrainingProblem(
+    return TrainingSetup(
         config=config,
-        model=model,
         plan=plan_bundle,
         reward=reward,
         patients=cohort_patients,
@@ -183,6 +172,7 @@ def _pick(
     configured: list[str],
     kind: str,
 ) -> tuple[list[Any], list[Path]]:
+    """The cohort documents the arguments name, else the config's, else none."""
     if given:
         return _cohort(arg_res, loc, given, kind)
     if configured:
@@ -191,5 +181,6 @@ def _pick(
 
 
 def _raise(res: Resolver) -> None:
+    """Raise every problem ``res`` collected, each once."""
     if res.problems:
         raise InvalidDocument(list(dict.fromkeys(res.problems)))
