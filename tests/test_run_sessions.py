@@ -118,7 +118,7 @@ def test_without_logs_only_the_summary_is_kept(jit, tmp_path):
 
 
 def test_a_failed_policy_leaves_the_ones_before_it(jit, tmp_path, monkeypatch, capsys):
-    import physio_dsl.research.cohort as cohort
+    import physio_dsl.research.plan_cohorts as cohort
     from physio_dsl.errors import PhysioError
 
     real = cohort.evaluate_cohort

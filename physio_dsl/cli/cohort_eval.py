@@ -5,48 +5,17 @@ from __future__ import annotations
 from pathlib import Path
 
 from ..errors import PhysioError
-from ..loader import PlanBundle, load_plan
-from ..research.backend import BACKENDS, Backend, open_backend, peak_rss_mb
-from ..research.cohort import EvalRecipe, evaluate_chunked, evaluate_cohort
+from ..loader import load_plan
+from ..research.backend import BACKENDS, open_backend, peak_rss_mb
+from ..research.cohort import EvalRecipe, cohort_window, evaluate_chunked, evaluate_cohort
 from .console import print_json, say
-from .eval_cmd import _print_table, describe_plan, eval_settings
+from .eval_cmd import _print_table, describe_plan
 
 
 def check_backend(backend: str) -> None:
     """Exit with a clear message when ``backend`` is not known."""
     if backend not in BACKENDS:
         raise PhysioError(f"unknown --backend '{backend}' (one of: {', '.join(BACKENDS)})")
-
-
-def policy_ref(policy: str | Path) -> str:
-    """A policy as it travels to workers: a trained policy folder as an absolute path."""
-    path = Path(policy)
-    return str(path.resolve()) if path.exists() else str(policy)
-
-
-def make_recipe(
-    plan: Path,
-    bundle: PlanBundle,
-    policy: str | Path,
-    seed: int | None,
-    noise_sd: float | None,
-    perception: bool = True,
-) -> EvalRecipe:
-    """The recipe ``physio eval`` and ``physio run --sessions`` give the chunks: the options
-    given, else the plan's ``evaluate`` settings."""
-    run_seed, run_noise = eval_settings(bundle, seed, noise_sd)
-    return EvalRecipe(
-        plan=str(plan.resolve()),
-        policy=policy_ref(policy),
-        perception=perception,
-        seed=run_seed,
-        noise_sd=run_noise,
-    )
-
-
-def cohort_window(runner: Backend) -> int:
-    """Chunks in flight: two per CPU of the backend (at least two)."""
-    return max(2, 2 * int(getattr(runner, "cpus", 1)))
 
 
 def evaluate(
@@ -71,7 +40,7 @@ def evaluate(
     if sessions is not None and episodes is not None:
         raise PhysioError("give either --episodes (per cell) or --sessions (in all), not both")
     bundle = load_plan(plan)
-    recipe = make_recipe(plan, bundle, policy, seed, noise_sd, perception=not perception_off)
+    recipe = EvalRecipe.of(plan, bundle, policy, seed, noise_sd, perception=not perception_off)
     with open_backend(backend, address) as runner:
         if sessions is None:
             chunks = 2 * int(getattr(runner, "cpus", 1))

@@ -286,16 +286,35 @@ def run(
     formats = None if logs is None else impl.logs_option(logs)
     if sessions is not None:
         keep = impl.check_sessions(sessions, episodes, jobs, formats)
-        impl.run_sessions(plans, out, sessions, seed, force, policies, backend, address, keep)
+        impl.run_sessions(
+            plans,
+            out,
+            sessions,
+            seed=seed,
+            force=force,
+            policies=policies,
+            backend=backend,
+            address=address,
+            keep_logs=keep,
+        )
         return
-    formats = formats or ("parquet",)
     if backend != "local":
         from . import cohort_eval as scaled
 
         scaled.check_backend(backend)
-        impl.run(plans, out, jobs, seed, episodes, force, policies, backend, address, formats)
-        return
-    impl.run(plans, out, jobs, seed, episodes, force, policies, logs=formats)
+    from ..report.plan_run import RunOptions
+
+    options = RunOptions(seed=seed, episodes=episodes, logs=formats or ("parquet",))
+    impl.run(
+        plans,
+        out,
+        options,
+        jobs=jobs,
+        force=force,
+        policies=policies,
+        backend=backend,
+        address=address,
+    )
 
 
 @app.command()

@@ -8,7 +8,7 @@ from typing import Any
 from rich.table import Table
 
 from ..agents.policies import policy_specs
-from ..compile.evaluation import plan_model
+from ..compile.evaluation import eval_settings, plan_model
 from ..loader import PlanBundle, load_plan
 from ..report.evaluation import evaluate_policy
 from .console import console, print_json, say, styled
@@ -42,17 +42,6 @@ def evaluate(
     _print_table(data)
     if json_out:
         print_json(data)
-
-
-def eval_settings(
-    bundle: PlanBundle, seed: int | None, noise_sd: float | None
-) -> tuple[int, float | None]:
-    """The evaluation seed and noise: the options given, else the plan's ``evaluate``."""
-    ev = bundle.plan.evaluate
-    return (
-        seed if seed is not None else ev.seed,
-        noise_sd if noise_sd is not None else ev.noise_sd,
-    )
 
 
 def describe_plan(data: dict[str, Any], bundle: PlanBundle, perception_off: bool) -> None:

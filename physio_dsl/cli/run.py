@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import os
 import sys
+from collections.abc import Callable
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
 
 from rich.progress import (
     BarColumn,
@@ -20,14 +20,9 @@ from rich.table import Table
 from rich.text import Text
 
 from ..errors import InvalidDocument, PhysioError
-from ..loader import PlanBundle
-from ..report.batch import PlanOutcome, run_batch
-from ..report.exports import DEFAULT_LOGS, log_formats
-from ..report.learned import LearnedPolicy
+from ..report.batch import PlanOutcome, RunOptions, run_batch
+from ..report.exports import log_formats
 from .console import console, finish, say, styled
-
-if TYPE_CHECKING:
-    from ..research.backend import Backend
 
 
 class _StageColumn(ProgressColumn):
@@ -41,14 +36,13 @@ class _StageColumn(ProgressColumn):
 def run(
     plans: list[Path],
     out: Path,
+    options: RunOptions,
+    *,
     jobs: int,
-    seed: int | None,
-    episodes: int | None,
     force: bool,
     policies: Path | None = None,
     backend: str = "local",
     address: str | None = None,
-    logs: tuple[str, ...] = DEFAULT_LOGS,
 ) -> None:
     """Report every plan under ``out``, with learned policies from the store ``policies``
     (default: the policy store); exit 1 when any plan failed. With ``backend`` ray every
@@ -86,20 +80,17 @@ def run(
     from ..research.backend import open_backend
 
     with open_backend(backend, address) as runner, progress:
-        pool = runner if backend != "local" else None
         result = run_batch(
             plans,
             out,
             n_jobs,
-            seed,
-            episodes,
-            force,
-            log,
-            on_progress,
-            on_done,
-            policies,
-            pool,
-            logs,
+            options=options,
+            force=force,
+            policies=policies,
+            pool=runner if backend != "local" else None,
+            log=log,
+            on_progress=on_progress,
+            on_done=on_done,
         )
     _print_outcomes(result.outcomes, out)
     finish(0 if result.ok else 1)
@@ -159,6 +150,7 @@ def run_sessions(
     plans: list[Path],
     out: Path,
     sessions: int,
+    *,
     seed: int | None,
     force: bool,
     policies: Path | None,
@@ -171,6 +163,7 @@ def run_sessions(
     with ``keep_logs``; exit 1 when any plan failed."""
     from ..report.batch import prepare_batch
     from ..research.backend import open_backend
+    from ..research.plan_cohorts import evaluate_plan_cohorts
     from .cohort_eval import check_backend
 
     check_backend(backend)
@@ -187,11 +180,21 @@ def run_sessions(
         console=console(),
         transient=False,
     )
+
+    def chunk_bar(plan: str, policy: str) -> Callable[[int, int], None]:
+        """A progress bar for one policy's chunks."""
+        task = progress.add_task(f"{plan} · {policy}", total=None)
+
+        def advance(done_chunks: int, total: int) -> None:
+            progress.update(task, completed=done_chunks, total=total)
+
+        return advance
+
     with open_backend(backend, address) as runner, progress:
         for path in prepared.runnable:
             outcome = prepared.outcomes[str(path)]
             try:
-                outcome.summary = _plan_cohorts(
+                outcome.summary = evaluate_plan_cohorts(
                     path,
                     prepared.bundles[str(path)],
                     prepared.learned,
@@ -200,7 +203,7 @@ def run_sessions(
                     seed,
                     runner,
                     keep_logs,
-                    progress,
+                    on_policy=chunk_bar,
                 )
             except InvalidDocument as exc:
                 outcome.problems = exc.problems
@@ -217,89 +220,6 @@ def run_sessions(
     outcomes = [prepared.outcomes[str(p)] for p in plans]
     _print_outcomes(outcomes, out)
     finish(0 if all(o.ok for o in outcomes) else 1)
-
-
-def _plan_cohorts(
-    path: Path,
-    bundle: PlanBundle,
-    learned: dict[str, LearnedPolicy],
-    out: Path,
-    sessions: int,
-    seed: int | None,
-    runner: Backend,
-    keep_logs: bool,
-    progress: Progress,
-) -> dict[str, Any]:
-    """One plan's streamed cohorts, its summary rewritten (atomically) after each policy."""
-    from ..agents.policies import BUILTIN_DESCRIPTIONS
-    from ..report.cohort_report import SUMMARY_KIND, write_cohort_summary
-    from ..report.plan_run import SCHEMA_VERSION, _versions, learned_entry, plan_section
-    from ..research.backend import peak_rss_mb
-    from ..research.cohort import evaluate_cohort
-    from .cohort_eval import cohort_window, make_recipe
-
-    plan = bundle.plan
-    folder = out / plan.name
-    folder.mkdir(parents=True, exist_ok=True)
-    patients = [p.id for p in bundle.patients]
-    done: list[dict[str, Any]] = []
-    summary: dict[str, Any] = {
-        "schema_version": SCHEMA_VERSION,
-        "kind": SUMMARY_KIND,
-        "complete": False,
-        "plan": plan_section(plan, path),
-        "sessions": sessions,
-        "seed": None,
-        "noise_sd": None,
-        "backend": runner.name,
-        "reward": bundle.reward.id,
-        "patients": patients,
-        "patterns": [k.id for k in bundle.patterns],
-        "versions": _versions(),
-        "logs": ["parquet"] if keep_logs else [],
-        "policy_names": [ref.name for ref in bundle.policies],
-        "policies": done,
-        "peak_rss_mb": {"driver": 0.0, "worker": 0.0},
-    }
-    for ref in bundle.policies:
-        entry: dict[str, Any] = {"name": ref.name}
-        policy: str | Path
-        if ref.path is None:
-            policy = ref.name
-            entry.update(kind="builtin", description=BUILTIN_DESCRIPTIONS.get(ref.name, ""))
-        else:
-            art = learned[str(ref.path.resolve())]
-            policy = art.artifact
-            entry.update(learned_entry(ref.path, art, folder))
-        recipe = make_recipe(path, bundle, policy, seed, None)
-        target = folder / f"{ref.name}.parquet" if keep_logs else None
-        task = progress.add_task(f"{plan.name} · {ref.name}", total=None)
-
-        def advance(done_chunks: int, total: int, task: TaskID = task) -> None:
-            progress.update(task, completed=done_chunks, total=total)
-
-        cohort = evaluate_cohort(
-            recipe, sessions, runner, target, window=cohort_window(runner), progress=advance
-        )
-        data = cohort.data
-        entry.update({k: v for k, v in data.items() if k not in ("policy", "plan", "seed")})
-        entry.update(
-            chunks=cohort.chunks,
-            peak_rss_mb={
-                "driver": round(peak_rss_mb(), 1),
-                "worker": round(cohort.worker_peak_rss_mb, 1),
-            },
-            logs=None if target is None else target.name,
-        )
-        done.append(entry)
-        summary["seed"] = data["seed"]
-        summary["noise_sd"] = dict(zip(patients, data["noise_sd"], strict=True))
-        summary["peak_rss_mb"] = {
-            k: max(p["peak_rss_mb"][k] for p in done) for k in ("driver", "worker")
-        }
-        summary["complete"] = len(done) == len(bundle.policies)
-        write_cohort_summary(folder, summary)
-    return summary
 
 
 def logs_option(text: str) -> tuple[str, ...]:

@@ -1,4 +1,4 @@
-"""The plan's evaluation model: the one place a plan's ``evaluate`` settings are compiled.
+"""A plan's evaluation: the one place its ``evaluate`` settings are read and compiled.
 
 ``physio eval``, ``physio run``, ``physio sim``, courses, sweeps, the walkthrough and the
 policy pickers all run sessions on this model, so a setting the plan declares (its noise,
@@ -13,7 +13,7 @@ from ..loader import PlanBundle
 from ..schema import ActionSpec, PatientProfile, PerformancePattern, RewardSpec, StateSpec
 from .compiler import CompiledModel, compile_model
 
-__all__ = ["plan_model"]
+__all__ = ["eval_settings", "plan_model"]
 
 
 def plan_model(
@@ -42,6 +42,17 @@ def plan_model(
         bundle.reward if reward is None else reward,
         state,
         actions,
-        noise_sd=ev.noise_sd if noise_sd is None else noise_sd,
+        noise_sd=eval_settings(bundle, None, noise_sd)[1],
         perception=ev.perception if perception else None,
+    )
+
+
+def eval_settings(
+    bundle: PlanBundle, seed: int | None = None, noise_sd: float | None = None
+) -> tuple[int, float | None]:
+    """The evaluation seed and noise: the ones given, else the plan's ``evaluate``."""
+    ev = bundle.plan.evaluate
+    return (
+        ev.seed if seed is None else seed,
+        ev.noise_sd if noise_sd is None else noise_sd,
     )

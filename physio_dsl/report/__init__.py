@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from .learned import LearnedPolicy, cached_or_trained
-from .plan_run import SCHEMA_VERSION, evaluate_plan
+from .plan_run import evaluate_plan
+from .run_summary import SCHEMA_VERSION
 
 __all__ = ["SCHEMA_VERSION", "LearnedPolicy", "cached_or_trained", "evaluate_plan"]

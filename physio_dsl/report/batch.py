@@ -18,10 +18,17 @@ from typing import Any
 
 from ..errors import InvalidDocument, PhysioError, Problem
 from ..schema.common import repeated
-from .exports import DEFAULT_LOGS
 from .learned import LearnedPolicy, cached_or_trained
+from .plan_run import RunOptions
 
-__all__ = ["PlanOutcome", "BatchResult", "PreparedBatch", "prepare_batch", "run_batch"]
+__all__ = [
+    "PlanOutcome",
+    "BatchResult",
+    "PreparedBatch",
+    "RunOptions",
+    "prepare_batch",
+    "run_batch",
+]
 
 
 @dataclass
@@ -75,11 +82,11 @@ def _evaluate_in_worker(
     plan: str,
     out: str,
     learned: dict[str, LearnedPolicy],
-    seed: int | None,
-    episodes: int | None,
+    options: RunOptions,
     messages: Any,
-    logs: tuple[str, ...] = DEFAULT_LOGS,
 ) -> dict[str, Any]:
+    """One plan's report, as a result dict that pickles (its summary, problems or error);
+    progress messages go to the queue ``messages`` (None: nowhere)."""
     from .plan_run import evaluate_plan
 
     def progress(message: str) -> None:
@@ -95,7 +102,7 @@ def _evaluate_in_worker(
                 import torch
 
                 torch.set_num_threads(torch_threads)
-        summary = evaluate_plan(Path(plan), Path(out), learned, seed, episodes, progress, logs=logs)
+        summary = evaluate_plan(Path(plan), Path(out), learned, options, progress)
         return {"summary": summary}
     except InvalidDocument as exc:
         return {"problems": exc.problems}
@@ -187,23 +194,25 @@ def prepare_batch(
 def run_batch(
     plans: list[Path],
     out: Path,
-    jobs: int,
-    seed: int | None = None,
-    episodes: int | None = None,
+    jobs: int = 1,
+    *,
+    options: RunOptions = RunOptions(),
     force: bool = False,
+    policies: Path | None = None,
+    pool: Any = None,
     log: Callable[[str], None] = print,
     on_progress: Callable[[str, str], None] = lambda plan, message: None,
     on_done: Callable[[PlanOutcome], None] = lambda outcome: None,
-    policies: Path | None = None,
-    pool: Any = None,
-    logs: tuple[str, ...] = DEFAULT_LOGS,
 ) -> BatchResult:
-    """Validate, train (once per config), evaluate every plan and write its report.
+    """Validate, train (once per config), evaluate every plan with ``options`` and write
+    its report, ``jobs`` plans at a time.
 
     Learned policies come from, and are trained into, the policy store ``policies``
-    (default: :func:`physio_dsl.agents.store.policy_root`). With ``pool`` (an object whose
-    ``map(fn, items)`` runs ``fn`` elsewhere, e.g. a Ray backend) every plan's evaluation is
-    one task of it instead of a local worker process; the reports are the same.
+    (default: :func:`physio_dsl.agents.store.policy_root`); ``force`` trains them again.
+    With ``pool`` (an object whose ``map(fn, items)`` runs ``fn`` elsewhere, e.g. a Ray
+    backend) every plan's evaluation is one task of it instead of a local worker process;
+    the reports are the same. ``log`` hears of training, ``on_progress`` of each plan's
+    stage (plan, message), ``on_done`` of each plan's outcome.
     """
     prepared = prepare_batch(plans, force, log, on_done, policies)
     outcomes, runnable, learned = prepared.outcomes, prepared.runnable, prepared.learned
@@ -220,16 +229,14 @@ def run_batch(
         cwd = os.getcwd()
         for path in runnable:
             on_progress(str(path), "evaluating (remote task)")
-        tasks = [(cwd, str(p), str(out), learned, seed, episodes, logs) for p in runnable]
+        tasks = [(cwd, str(p), str(out), learned, options) for p in runnable]
         for path, result in zip(runnable, pool.map(_evaluate_task, tasks), strict=True):
             finish(path, result)
     elif jobs == 1:
         for path in runnable:
             finish(
                 path,
-                _evaluate_in_worker(
-                    str(path), str(out), learned, seed, episodes, _Direct(on_progress), logs
-                ),
+                _evaluate_in_worker(str(path), str(out), learned, options, _Direct(on_progress)),
             )
     elif runnable:
         threads = max(1, (os.cpu_count() or 1) // jobs)
@@ -245,10 +252,8 @@ def run_batch(
                         str(p),
                         str(out),
                         learned,
-                        seed,
-                        episodes,
+                        options,
                         messages,
-                        logs,
                     ): p
                     for p in runnable
                 }
@@ -269,13 +274,13 @@ def run_batch(
 
 
 def _evaluate_task(
-    job: tuple[str, str, str, dict[str, LearnedPolicy], int | None, int | None, tuple[str, ...]],
+    job: tuple[str, str, str, dict[str, LearnedPolicy], RunOptions],
 ) -> dict[str, Any]:
     """One plan's evaluation as a remote task (run in the driver's working folder)."""
-    cwd, plan, out, learned, seed, episodes, logs = job
+    cwd, plan, out, learned, options = job
     if os.path.isdir(cwd):
         os.chdir(cwd)
-    return _evaluate_in_worker(plan, out, learned, seed, episodes, None, logs)
+    return _evaluate_in_worker(plan, out, learned, options, None)
 
 
 class _Direct:

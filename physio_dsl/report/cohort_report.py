@@ -16,10 +16,7 @@ from typing import Any
 from ..atomic import write_text_atomic
 from .markdown import _cell_tables, _f, _policy_table, _rules
 
-__all__ = ["SUMMARY_KIND", "cohort_markdown", "write_cohort_summary"]
-
-SUMMARY_KIND = "sessions"
-"""``summary.json``'s ``kind`` for a streamed cohort (a per-set report has none)."""
+__all__ = ["cohort_markdown", "write_cohort_summary"]
 
 
 def _finite(value: Any) -> Any:

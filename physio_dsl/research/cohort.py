@@ -21,15 +21,19 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from functools import lru_cache
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from .backend import Backend, peak_rss_mb
 
+if TYPE_CHECKING:
+    from ..loader import PlanBundle
+
 __all__ = [
     "EvalRecipe",
     "COHORT_CHUNK",
+    "cohort_window",
     "evaluate_chunked",
     "evaluate_cohort",
     "CohortResult",
@@ -48,6 +52,36 @@ class EvalRecipe:
     perception: bool
     seed: int
     noise_sd: float | None
+
+    @classmethod
+    def of(
+        cls,
+        plan: Path,
+        bundle: PlanBundle,
+        policy: str | Path,
+        seed: int | None = None,
+        noise_sd: float | None = None,
+        perception: bool = True,
+    ) -> EvalRecipe:
+        """The recipe ``physio eval`` and ``physio run --sessions`` give the chunks: the
+        options given, else the plan's ``evaluate`` settings; a trained policy folder as
+        an absolute path (workers may run elsewhere)."""
+        from ..compile.evaluation import eval_settings
+
+        run_seed, run_noise = eval_settings(bundle, seed, noise_sd)
+        folder = Path(policy)
+        return cls(
+            plan=str(plan.resolve()),
+            policy=str(folder.resolve()) if folder.exists() else str(policy),
+            perception=perception,
+            seed=run_seed,
+            noise_sd=run_noise,
+        )
+
+
+def cohort_window(backend: Backend) -> int:
+    """Chunks in flight: two per CPU of the backend (at least two)."""
+    return max(2, 2 * int(getattr(backend, "cpus", 1)))
 
 
 @lru_cache(maxsize=4)
