@@ -25,7 +25,6 @@ __all__ = [
     "BuiltinPolicy",
     "BUILTIN_DESCRIPTIONS",
     "KERNEL_BUILTINS",
-    "MODEL_BASED_BUILTINS",
     "resolve_policy",
 ]
 
@@ -42,9 +41,8 @@ BUILTIN_DESCRIPTIONS: dict[str, str] = {
         "at the instruction) and reported PE; picks the highest expected reward"
     ),
 }
-# Built-ins the batch kernel runs itself, and those stepped from Python.
+# Built-ins the batch kernel runs itself (the others are stepped from Python).
 KERNEL_BUILTINS: tuple[str, ...] = ("fixed", "random", "heuristic", "oracle")
-MODEL_BASED_BUILTINS: tuple[str, ...] = ("belief",)
 
 
 class BuiltinPolicy:

@@ -10,7 +10,7 @@ from typing import Any, Generic, TypeVar
 
 from pydantic import BaseModel, ValidationError
 
-from ..errors import InvalidDocument, Problem
+from ..errors import InvalidDocument
 from ..schema import DOCUMENT_KINDS
 from .diagnostics import problems_from_validation
 from .yaml_source import SourceDoc, read_yaml
@@ -104,10 +104,3 @@ def load_document(path: Path | str, expected: str | None = None) -> Loaded[Any]:
     path = Path(path)
     doc = read_yaml(path, display_path(path))
     return Loaded(validate_source(doc, expected), doc)
-
-
-def problems_of(exc: Exception, display: str) -> list[Problem]:
-    """Problems from any loading failure (a fallback keeps tracebacks away from users)."""
-    if isinstance(exc, InvalidDocument):
-        return exc.problems
-    return [Problem(display, 1, 1, "-", f"could not load: {exc}")]

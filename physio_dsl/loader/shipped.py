@@ -9,15 +9,11 @@ from ..errors import PhysioError
 __all__ = [
     "PACKAGE_PARENT",
     "PAPER_PLAN",
-    "PAPER_Q_CONFIG",
-    "PAPER_PPO_CONFIG",
     "content_root",
     "shipped_path",
 ]
 
 PAPER_PLAN = "plans/paper_uniform_10.yaml"
-PAPER_Q_CONFIG = "policies/paper_q.yaml"
-PAPER_PPO_CONFIG = "policies/paper_ppo.yaml"
 
 # physio_dsl/loader/shipped.py -> the repository (or source tree) root two levels up.
 PACKAGE_PARENT = Path(__file__).resolve().parents[2]

@@ -20,12 +20,10 @@ __all__ = [
     "DEFAULT_LOGS",
     "LOG_FORMATS",
     "log_formats",
-    "LOG_FILES",
     "write_logs",
     "data_dictionary_markdown",
 ]
 
-LOG_FILES = ("sets.jsonl.gz", "sets.csv", "sets.parquet")
 # Log format -> file. Parquet alone by default: the same rows as CSV are ~60x larger.
 LOG_FORMATS = {"parquet": "sets.parquet", "csv": "sets.csv", "jsonl": "sets.jsonl.gz"}
 DEFAULT_LOGS: tuple[str, ...] = ("parquet",)

@@ -7,7 +7,7 @@ from typing import Any
 
 from ..atomic import write_bytes_atomic
 
-__all__ = ["pattern_figure", "policy_figure", "reward_figure"]
+__all__ = ["policy_figure", "reward_figure"]
 
 _COLOURS = {"low": "#d62728", "average": "#1f77b4", "high": "#2ca02c"}
 # Instructed reps solid with markers, baseline reps dashed (the paper's per-pattern plots).
@@ -32,34 +32,6 @@ def _save(fig: Any, path: Path) -> None:
     buffer = io.BytesIO()
     fig.savefig(buffer, format="png", dpi=110, bbox_inches="tight", metadata={"Software": None})
     write_bytes_atomic(path, buffer.getvalue())
-
-
-def pattern_figure(
-    path: Path, title: str, curves: dict[str, dict[str, list[float]]], goal: list[int]
-) -> None:
-    """Instructed vs baseline reps (top) and PE (bottom) per set, one line per tolerance."""
-    plt = _pyplot()
-    fig, (top, bottom) = plt.subplots(2, 1, figsize=(8, 6.2), sharex=True)
-    sets = list(range(1, len(goal) + 1))
-    top.step(sets, goal, where="mid", color="#999999", linewidth=1, label="goal reps")
-    for tol, data in curves.items():
-        colour = _COLOURS.get(tol, "black")
-        for reps, style in _REPS_STYLES.items():
-            top.plot(sets, data[reps], color=colour, label=f"{tol}: {reps}", **style)
-        bottom.plot(sets, data["pe"], color=colour, marker="o", markersize=3, label=tol)
-    top.set_ylabel("reps (mean)")
-    top.set_title(title)
-    top.legend(fontsize=7, ncol=3, loc="best")
-    top.grid(alpha=0.3)
-    bottom.axhline(3.0, color="#999999", linewidth=1, linestyle=":")
-    bottom.set_ylabel("PE, Borg CR10 (mean)")
-    bottom.set_xlabel("set")
-    bottom.set_ylim(0, 10)
-    bottom.set_xticks(sets)
-    bottom.legend(fontsize=7, ncol=3, loc="upper right")
-    bottom.grid(alpha=0.3)
-    _save(fig, path)
-    plt.close(fig)
 
 
 def policy_figure(

@@ -21,7 +21,6 @@ import fcntl
 import hashlib
 import json
 import math
-import os
 from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 from dataclasses import dataclass
@@ -396,8 +395,3 @@ def result_rows(study: Any, spec: SweepSpec, n_trials: int) -> list[dict[str, An
         row["error"] = t.user_attrs.get("error", "")
         rows.append(row)
     return rows
-
-
-def sweep_out_default(bundle: SweepBundle) -> Path:
-    """``sweeps/<name>`` under the working folder."""
-    return Path(os.getcwd()) / "sweeps" / bundle.spec.name

@@ -15,7 +15,6 @@ from pydantic import Field, model_validator
 from .common import Slug, StrictModel
 
 __all__ = [
-    "SENSORS",
     "SensorId",
     "AxisId",
     "SignalId",
@@ -25,8 +24,6 @@ __all__ = [
     "ExerciseSensing",
     "ExerciseCatalogue",
 ]
-
-SENSORS: tuple[str, ...] = ("upper_arm", "wrist")
 
 SensorId = Literal["upper_arm", "wrist"]
 AxisId = Literal["auto", "x", "y", "z"]
