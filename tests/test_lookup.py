@@ -6,9 +6,9 @@ from pathlib import Path
 
 import pytest
 
-from physio_dsl.cli.cohort import pick_patients, pick_patterns
 from physio_dsl.errors import InvalidDocument, PhysioError
 from physio_dsl.loader import find_patient, find_pattern, load_plan
+from physio_dsl.loader.lookup import pick_patients, pick_patterns
 from physio_dsl.walkthrough import cohort
 
 ROOT = Path(__file__).resolve().parent.parent

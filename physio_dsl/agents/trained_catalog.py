@@ -1,5 +1,8 @@
-"""Which trained policies in the policy store can run a plan's session (for pickers), and
-the model a walkthrough session runs on."""
+"""Which trained policies in the policy store can run a plan's session (for pickers).
+
+A candidate fits when its state and action spec fits the plan's evaluation model
+(:func:`physio_dsl.compile.evaluation.plan_model`).
+"""
 
 from __future__ import annotations
 

@@ -201,26 +201,15 @@ def eval_cmd(
     ),
 ) -> None:
     """Evaluate a policy: reward, instructed − baseline reps, PE per patient and daily pattern."""
-    if sessions is not None or logs is not None or backend != "local":
-        from . import cohort_eval as scaled
-
-        scaled.evaluate(
-            plan,
-            policy,
-            episodes,
-            seed,
-            noise_sd,
-            perception_off,
-            json_out,
-            backend,
-            address,
-            sessions,
-            logs,
-        )
-        return
     from . import eval_cmd as impl
 
-    impl.evaluate(plan, policy, episodes, seed, noise_sd, perception_off, json_out)
+    request = impl.EvalRequest(plan, policy, episodes, seed, noise_sd, perception_off, json_out)
+    if sessions is not None or logs is not None or backend != "local":
+        from . import eval_chunks
+
+        eval_chunks.evaluate(request, backend, address, sessions, logs)
+        return
+    impl.evaluate(request)
 
 
 @app.command()
@@ -281,40 +270,21 @@ def run(
     from . import run as impl
 
     if check:
-        impl.check(plans)
+        impl.check_plans(plans)
         return
-    formats = None if logs is None else impl.logs_option(logs)
+    from ..report.exports import DEFAULT_LOGS, log_formats
+
+    formats = None if logs is None else log_formats(logs)
     if sessions is not None:
         keep = impl.check_sessions(sessions, episodes, jobs, formats)
-        impl.run_sessions(
-            plans,
-            out,
-            sessions,
-            seed=seed,
-            force=force,
-            policies=policies,
-            backend=backend,
-            address=address,
-            keep_logs=keep,
-        )
+        impl.run_sessions(plans, out, sessions, seed, force, policies, backend, address, keep)
         return
     if backend != "local":
-        from . import cohort_eval as scaled
+        from .eval_chunks import check_backend
 
-        scaled.check_backend(backend)
-    from ..report.plan_run import RunOptions
-
-    options = RunOptions(seed=seed, episodes=episodes, logs=formats or ("parquet",))
-    impl.run(
-        plans,
-        out,
-        options,
-        jobs=jobs,
-        force=force,
-        policies=policies,
-        backend=backend,
-        address=address,
-    )
+        check_backend(backend)
+    options = impl.RunOptions(seed=seed, episodes=episodes, logs=formats or DEFAULT_LOGS)
+    impl.run(plans, out, options, jobs, force, policies, backend, address)
 
 
 @app.command()

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -14,33 +15,38 @@ from ..report.evaluation import evaluate_policy
 from .console import console, print_json, say, styled
 
 
-def evaluate(
-    plan: Path,
-    policy: str,
-    episodes: int | None,
-    seed: int | None,
-    noise_sd: float | None,
-    perception_off: bool,
-    json_out: bool,
-) -> None:
-    """Evaluate ``policy`` on every cell of ``plan``'s cohort and print the table."""
-    bundle = load_plan(plan)
+@dataclass(frozen=True)
+class EvalRequest:
+    """What ``physio eval`` is asked, whichever way it runs (here, in chunks or on Ray)."""
+
+    plan: Path
+    policy: str
+    episodes: int | None  # per cell; None: the plan's evaluate.episodes
+    seed: int | None  # None: the plan's evaluate.seed
+    noise_sd: float | None  # None: the plan's evaluate.noise_sd, else each patient's own
+    perception_off: bool  # perfect perception instead of the plan's evaluate.perception
+    json_out: bool  # the evaluation as JSON on stdout too
+
+
+def evaluate(request: EvalRequest) -> None:
+    """Evaluate the policy on every cell of the plan's cohort and print the table."""
+    bundle = load_plan(request.plan)
     ev = bundle.plan.evaluate
     # A trained policy runs on the plan with the state and actions it was trained on.
-    state, actions = policy_specs(policy)
-    model = plan_model(bundle, state, actions, perception=not perception_off)
-    run_seed, run_noise = eval_settings(bundle, seed, noise_sd)
+    state, actions = policy_specs(request.policy)
+    model = plan_model(bundle, state, actions, perception=not request.perception_off)
+    run_seed, run_noise = eval_settings(bundle, request.seed, request.noise_sd)
     result = evaluate_policy(
         model,
-        policy,
-        episodes_per_cell=episodes if episodes is not None else ev.episodes,
+        request.policy,
+        episodes_per_cell=request.episodes if request.episodes is not None else ev.episodes,
         seed=run_seed,
         noise_sd=run_noise,
     )
     data = result.to_json()
-    describe_plan(data, bundle, perception_off)
+    describe_plan(data, bundle, request.perception_off)
     _print_table(data)
-    if json_out:
+    if request.json_out:
         print_json(data)
 
 

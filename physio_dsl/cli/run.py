@@ -21,7 +21,6 @@ from rich.text import Text
 
 from ..errors import InvalidDocument, PhysioError
 from ..report.batch import PlanOutcome, RunOptions, run_batch
-from ..report.exports import log_formats
 from .console import console, finish, say, styled
 
 
@@ -37,12 +36,11 @@ def run(
     plans: list[Path],
     out: Path,
     options: RunOptions,
-    *,
     jobs: int,
     force: bool,
-    policies: Path | None = None,
-    backend: str = "local",
-    address: str | None = None,
+    policies: Path | None,
+    backend: str,
+    address: str | None,
 ) -> None:
     """Report every plan under ``out``, with learned policies from the store ``policies``
     (default: the policy store); exit 1 when any plan failed. With ``backend`` ray every
@@ -150,7 +148,6 @@ def run_sessions(
     plans: list[Path],
     out: Path,
     sessions: int,
-    *,
     seed: int | None,
     force: bool,
     policies: Path | None,
@@ -164,7 +161,7 @@ def run_sessions(
     from ..report.batch import prepare_batch
     from ..research.backend import open_backend
     from ..research.plan_cohorts import evaluate_plan_cohorts
-    from .cohort_eval import check_backend
+    from .eval_chunks import check_backend
 
     check_backend(backend)
 
@@ -222,12 +219,7 @@ def run_sessions(
     finish(0 if all(o.ok for o in outcomes) else 1)
 
 
-def logs_option(text: str) -> tuple[str, ...]:
-    """``--logs csv,jsonl,parquet`` as formats (a clear error for anything else)."""
-    return log_formats(text)
-
-
-def check(plans: list[Path]) -> None:
+def check_plans(plans: list[Path]) -> None:
     """Validate and compile every plan and the policy configs it evaluates; simulate
     nothing. One line per plan; every problem as ``validate`` prints it; exit 1 on any."""
     from ..agents.policies import policy_specs

@@ -9,8 +9,8 @@ from ..agents.policies import policy_specs, resolve_policy
 from ..atomic import write_lines_atomic
 from ..compile.evaluation import eval_settings, plan_model
 from ..loader import load_plan
+from ..loader.lookup import pick_patients, pick_patterns, pick_reward
 from ..sim.simulate import cell_indices, records_to_jsonl, simulate_policy
-from .cohort import pick_patients, pick_patterns, pick_reward
 from .console import say
 
 

@@ -3,7 +3,9 @@
 The one rule for every command and the walkthrough: ``key`` names a file when it ends in
 ``.yaml``/``.yml``, contains a path separator or is an existing file; anything else is an
 id in the plan's cohort (for a patient also its tolerance group: ``low``, ``average``,
-``high``). A pattern from a file must fit the plan's number of sets.
+``high``). A pattern from a file must fit the plan's number of sets. With nothing named,
+a command takes the plan's whole cohort (:func:`pick_patients`, :func:`pick_patterns`) and
+its reward (:func:`pick_reward`).
 """
 
 from __future__ import annotations
@@ -12,11 +14,18 @@ import os
 from pathlib import Path
 
 from ..errors import PhysioError
-from ..schema import PatientProfile, PerformancePattern
+from ..schema import PatientProfile, PerformancePattern, RewardSpec
 from .bundle import PlanBundle, pattern_fits_plan
 from .documents import load_document
 
-__all__ = ["find_patient", "find_pattern", "names_a_file"]
+__all__ = [
+    "find_patient",
+    "find_pattern",
+    "names_a_file",
+    "pick_patients",
+    "pick_patterns",
+    "pick_reward",
+]
 
 
 def names_a_file(key: str) -> bool:
@@ -65,3 +74,21 @@ def find_pattern(bundle: PlanBundle, key: str) -> PerformancePattern:
         f"no pattern '{key}' in the plan's cohort ({known}); give one of those ids or a "
         "pattern YAML file"
     )
+
+
+def pick_patients(bundle: PlanBundle, choice: str | None) -> list[PatientProfile]:
+    """All cohort patients, or the one ``choice`` names (see :func:`find_patient`)."""
+    return list(bundle.patients) if choice is None else [find_patient(bundle, choice)]
+
+
+def pick_patterns(bundle: PlanBundle, choice: str | None) -> list[PerformancePattern]:
+    """All cohort patterns, or the one ``choice`` names (see :func:`find_pattern`)."""
+    return list(bundle.patterns) if choice is None else [find_pattern(bundle, choice)]
+
+
+def pick_reward(bundle: PlanBundle, choice: Path | None) -> RewardSpec:
+    """The plan's reward (default Eq. 2), or the reward file ``choice``."""
+    if choice is None:
+        return bundle.reward
+    reward: RewardSpec = load_document(choice, expected="reward").model
+    return reward

@@ -185,27 +185,21 @@ class Resolver:
 
     def plan_path(self, loc: Loc, ref: str | None) -> Path | None:
         """A referenced plan file, checked to exist and to be a plan."""
-        if ref is None:
-            return None
-        target = self.owner.path.parent / ref
-        if not target.is_file():
-            self._here(loc, f"plan file not found: '{ref}' (looked for {display_path(target)})")
-            return None
-        kind = _peek_kind(target)
-        if kind != "plan":
-            self._here(loc, f"'{ref}' is not a valid plan file")
-            return None
-        return target
+        return self._document_path(loc, ref, "plan")
 
     def course_path(self, loc: Loc, ref: str | None) -> Path | None:
         """A referenced course file, checked to exist and to be a course."""
+        return self._document_path(loc, ref, "course")
+
+    def _document_path(self, loc: Loc, ref: str | None, kind: str) -> Path | None:
+        """The file ``ref`` names (relative to the owner), when it exists and is a ``kind``."""
         if ref is None:
             return None
         target = self.owner.path.parent / ref
         if not target.is_file():
-            self._here(loc, f"course file not found: '{ref}' (looked for {display_path(target)})")
+            self._here(loc, f"{kind} file not found: '{ref}' (looked for {display_path(target)})")
             return None
-        if _peek_kind(target) != "course":
-            self._here(loc, f"'{ref}' is not a valid course file")
+        if _peek_kind(target) != kind:
+            self._here(loc, f"'{ref}' is not a valid {kind} file")
             return None
         return target

@@ -217,7 +217,7 @@ def run_batch(
     prepared = prepare_batch(plans, force, log, on_done, policies)
     outcomes, runnable, learned = prepared.outcomes, prepared.runnable, prepared.learned
 
-    def finish(path: Path, result: dict[str, Any]) -> None:
+    def record(path: Path, result: dict[str, Any]) -> None:
         outcome = outcomes[str(path)]
         outcome.summary = result.get("summary")
         outcome.problems = result.get("problems", [])
@@ -231,12 +231,14 @@ def run_batch(
             on_progress(str(path), "evaluating (remote task)")
         tasks = [(cwd, str(p), str(out), learned, options) for p in runnable]
         for path, result in zip(runnable, pool.map(_evaluate_task, tasks), strict=True):
-            finish(path, result)
+            record(path, result)
     elif jobs == 1:
         for path in runnable:
-            finish(
+            record(
                 path,
-                _evaluate_in_worker(str(path), str(out), learned, options, _Direct(on_progress)),
+                _evaluate_in_worker(
+                    str(path), str(out), learned, options, _ImmediateQueue(on_progress)
+                ),
             )
     elif runnable:
         threads = max(1, (os.cpu_count() or 1) // jobs)
@@ -267,9 +269,9 @@ def run_batch(
                     for fut in [f for f in pending if f.done()]:
                         pending.discard(fut)
                         try:
-                            finish(futures[fut], fut.result())
+                            record(futures[fut], fut.result())
                         except Exception as exc:  # a worker died (killed, out of memory)
-                            finish(futures[fut], {"error": f"worker failed: {exc}"})
+                            record(futures[fut], {"error": f"worker failed: {exc}"})
     return BatchResult([outcomes[str(p)] for p in plans], learned)
 
 
@@ -283,7 +285,7 @@ def _evaluate_task(
     return _evaluate_in_worker(plan, out, learned, options, None)
 
 
-class _Direct:
+class _ImmediateQueue:
     """A queue stand-in that reports progress immediately (no worker processes)."""
 
     def __init__(self, callback: Callable[[str, str], None]) -> None:

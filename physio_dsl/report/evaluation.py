@@ -10,7 +10,7 @@ the same seed gives identical numbers.
 from __future__ import annotations
 
 import time
-from dataclasses import asdict, dataclass, field
+from dataclasses import asdict, dataclass, field, fields
 from typing import Any
 
 import numpy as np
@@ -36,41 +36,39 @@ __all__ = [
 ]
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, kw_only=True)
 class _Averages:
-    """A row of the paper's measures; its JSON is its fields in the order declared."""
+    """The paper's measures over some episodes; in JSON after the fields that say which."""
+
+    episodes: int
+    mean_episode_reward: float
+    mean_instructed_minus_baseline: float
+    mean_pe: float
+    shield_activations: int = 0
+    shield_rules: dict[str, int] = field(default_factory=dict)
 
     def to_json(self) -> dict[str, Any]:
-        """JSON-ready dict (field order as declared)."""
-        return asdict(self)
+        """JSON-ready dict: the subclass's fields (as declared), then the measures."""
+        data = asdict(self)
+        measures = [f.name for f in fields(_Averages)]
+        which = {k: v for k, v in data.items() if k not in measures}
+        return {**which, **{k: data[k] for k in measures}}
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, kw_only=True)
 class CellResult(_Averages):
     """Averages over the episodes of one (patient, pattern) cell."""
 
     patient: str
     tolerance: str
     pattern: str
-    episodes: int
-    mean_episode_reward: float
-    mean_instructed_minus_baseline: float
-    mean_pe: float
-    shield_activations: int = 0
-    shield_rules: dict[str, int] = field(default_factory=dict)
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, kw_only=True)
 class GroupResult(_Averages):
     """Averages over every episode of one tolerance group."""
 
     tolerance: str
-    episodes: int
-    mean_episode_reward: float
-    mean_instructed_minus_baseline: float
-    mean_pe: float
-    shield_activations: int = 0
-    shield_rules: dict[str, int] = field(default_factory=dict)
 
 
 @dataclass(frozen=True)
@@ -146,7 +144,9 @@ def cell_results(sim: SimulationResult) -> list[CellResult]:
             sel = (sim.patient_idx == p) & (sim.pattern_idx == k)
             if sel.any():
                 tol = TOLERANCES[int(m.cohort.tolerance[p])]
-                out.append(CellResult(patient, tol, pattern, **_means(sim, sel)))
+                out.append(
+                    CellResult(patient=patient, tolerance=tol, pattern=pattern, **_means(sim, sel))
+                )
     return out
 
 
@@ -154,7 +154,7 @@ def group_results(sim: SimulationResult) -> list[GroupResult]:
     """The paper's measures per exertion tolerance group."""
     tol_of = sim.model.cohort.tolerance[sim.patient_idx]
     return [
-        GroupResult(tol, **_means(sim, tol_of == code))
+        GroupResult(tolerance=tol, **_means(sim, tol_of == code))
         for code, tol in enumerate(TOLERANCES)
         if (tol_of == code).any()
     ]

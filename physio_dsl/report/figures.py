@@ -1,4 +1,5 @@
-"""Figures (PNG, matplotlib): the paper's per-pattern plots and reward across cells."""
+"""Figures (PNG, matplotlib): each policy's reps and PE per set (a panel per daily pattern,
+as the paper plots them) and the reward of every policy across cells."""
 
 from __future__ import annotations
 

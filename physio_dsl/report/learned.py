@@ -27,7 +27,9 @@ class LearnedPolicy:
     training_plan: Path
 
 
-def _expected(config: Path, plan: Path) -> tuple[str, str, str, Path]:
+def _training_identity(config: Path, plan: Path) -> tuple[str, str, str, Path]:
+    """What a stored policy for ``config`` must match: its name, training hash, learner and
+    the plan it trains on."""
     from ..agents.choice import choose_algorithm
     from ..agents.training import training_hash
     from ..compile.training import build_problem
@@ -57,7 +59,7 @@ def cached_or_trained(
 
     bundle = load_policy_config(config)
     plan = bundle.train_plan or plan_being_run
-    name, digest, algorithm, plan_path = _expected(config, plan)
+    name, digest, algorithm, plan_path = _training_identity(config, plan)
     folder = policy_folder(name, digest, cache)
     if folder.is_dir() and not force:
         try:

@@ -48,8 +48,7 @@ def evaluate_plan(
     from .figures import policy_figure, reward_figure
     from .markdown import report_markdown
     from .paper import compare_with_paper
-    from .run_summary import plan_summary, policy_entry
-    from .summary import per_set_curves, summarize
+    from .run_summary import per_set_curves, plan_summary, policy_entry, summarize
 
     bundle = load_plan(plan_path)
     plan = bundle.plan

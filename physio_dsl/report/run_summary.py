@@ -3,20 +3,33 @@
 Both kinds of report start the same way (schema version, the plan, how it was run, its
 reward and cohort, the package versions) and describe each policy the same way (built-in
 with its description, or learned with its artifact); only the run settings and what
-follows the cohort differ, and the callers give those in the order they are written.
+follows the cohort differ, and the callers give those in the order they are written. A
+per-set report adds each policy's measures and per-set curves (:func:`summarize`,
+:func:`per_set_curves`); a streamed cohort's come from the cohort.
 """
 
 from __future__ import annotations
 
 import os
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from ..loader import PlanBundle, PolicyRef
-from ..schema import ExercisePlan
+from ..schema import TOLERANCES, ExercisePlan
 from .learned import LearnedPolicy
 
-__all__ = ["SCHEMA_VERSION", "SUMMARY_KIND", "plan_section", "plan_summary", "policy_entry"]
+if TYPE_CHECKING:
+    from ..sim.simulate import SimulationResult
+
+__all__ = [
+    "SCHEMA_VERSION",
+    "SUMMARY_KIND",
+    "per_set_curves",
+    "plan_section",
+    "plan_summary",
+    "policy_entry",
+    "summarize",
+]
 
 SCHEMA_VERSION = 1
 
@@ -93,3 +106,34 @@ def policy_entry(
         "config_hash": art.config_hash,
         "trained_on": str(art.training_plan),
     }
+
+
+def summarize(result: SimulationResult) -> dict[str, Any]:
+    """Overall, per-tolerance and per-cell means (the paper's measures, as ``physio eval``)."""
+    from .evaluation import cell_results, group_results, overall_means
+
+    return {
+        **overall_means(result),
+        "tolerances": [g.to_json() for g in group_results(result)],
+        "cells": [c.to_json() for c in cell_results(result)],
+    }
+
+
+def per_set_curves(result: SimulationResult) -> dict[str, dict[str, dict[str, list[float]]]]:
+    """Mean instructed, baseline, PE and reward per set, by pattern then tolerance."""
+    m = result.model
+    tol_of = m.cohort.tolerance[result.patient_idx]
+    out: dict[str, dict[str, dict[str, list[float]]]] = {}
+    for k, pattern in enumerate(m.pattern_ids):
+        out[pattern] = {}
+        for code, tol in enumerate(TOLERANCES):
+            sel = (result.pattern_idx == k) & (tol_of == code)
+            if not sel.any():
+                continue
+            out[pattern][tol] = {
+                "instructed": [round(float(x), 6) for x in result.instructed[sel].mean(axis=0)],
+                "baseline": [round(float(x), 6) for x in result.baseline[sel].mean(axis=0)],
+                "pe": [round(float(x), 6) for x in result.pe[sel].mean(axis=0)],
+                "reward": [round(float(x), 6) for x in result.reward[sel].mean(axis=0)],
+            }
+    return out

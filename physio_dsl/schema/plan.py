@@ -67,14 +67,16 @@ def _goal_of(goal: dict[Any, Any], mode: str, exercise: str) -> int:
     return int(goal[exercise])
 
 
-def _check_exercises(goal: dict[Any, Any], blocks: list[str], where: str) -> None:
-    """Every block, and nothing else, has a goal in an exercise -> reps mapping."""
-    missing = [b for b in blocks if b not in goal]
-    extra = [k for k in goal if k not in blocks]
+def _check_keys(goal: dict[Any, Any], wanted: list[str], what: str, where: str = "") -> None:
+    """Every one of ``wanted`` (the plan's ``blocks`` or ``phases``, as ``what`` names them),
+    and nothing else, has a goal in ``goal``."""
+    missing = [b for b in wanted if b not in goal]
+    extra = [k for k in goal if k not in wanted]
+    item = {"blocks": "exercise", "phases": "phase"}[what]
     if missing:
-        raise ValueError(f"goal reps missing for exercise(s){where}: {', '.join(missing)}")
+        raise ValueError(f"goal reps missing for {item}(s){where}: {', '.join(missing)}")
     if extra:
-        raise ValueError(f"goal reps given for exercise(s) not in blocks{where}: {extra}")
+        raise ValueError(f"goal reps given for {item}(s) not in {what}{where}: {extra}")
 
 
 class EvaluateSpec(StrictModel):
@@ -210,17 +212,12 @@ class ExercisePlan(StrictModel):
             phases = info.data.get("phases")
             if phases is None:
                 return goal
-            missing = [p for p in phases if p not in goal]
-            extra = [k for k in goal if k not in phases]
-            if missing:
-                raise ValueError(f"goal reps missing for phase(s): {', '.join(missing)}")
-            if extra:
-                raise ValueError(f"goal reps given for phase(s) not in phases: {extra}")
+            _check_keys(goal, list(phases), "phases")
             for phase in phases:
                 exercises: Any = goal[phase]
-                _check_exercises(exercises, blocks, f" in phase {phase}")
+                _check_keys(exercises, blocks, "blocks", f" in phase {phase}")
         elif isinstance(goal, dict):
-            _check_exercises(goal, blocks, "")
+            _check_keys(goal, blocks, "blocks")
         return goal
 
     @field_validator("safety")

@@ -9,7 +9,7 @@ from ..loader import load_plan
 from ..research.backend import BACKENDS, open_backend, peak_rss_mb
 from ..research.cohort import EvalRecipe, cohort_window, evaluate_chunked, evaluate_cohort
 from .console import print_json, say
-from .eval_cmd import _print_table, describe_plan
+from .eval_cmd import EvalRequest, _print_table, describe_plan
 
 
 def check_backend(backend: str) -> None:
@@ -19,13 +19,7 @@ def check_backend(backend: str) -> None:
 
 
 def evaluate(
-    plan: Path,
-    policy: str,
-    episodes: int | None,
-    seed: int | None,
-    noise_sd: float | None,
-    perception_off: bool,
-    json_out: bool,
+    request: EvalRequest,
     backend: str,
     address: str | None,
     sessions: int | None,
@@ -37,23 +31,29 @@ def evaluate(
         raise PhysioError("--logs needs --sessions N (the streamed cohort)")
     if logs is not None and logs.suffix != ".parquet":
         raise PhysioError(f"--logs writes Parquet: give a .parquet file, not '{logs}'")
-    if sessions is not None and episodes is not None:
+    if sessions is not None and request.episodes is not None:
         raise PhysioError("give either --episodes (per cell) or --sessions (in all), not both")
-    bundle = load_plan(plan)
-    recipe = EvalRecipe.of(plan, bundle, policy, seed, noise_sd, perception=not perception_off)
+    bundle = load_plan(request.plan)
+    recipe = EvalRecipe.of(
+        request.plan,
+        bundle,
+        request.policy,
+        request.seed,
+        request.noise_sd,
+        perception=not request.perception_off,
+    )
     with open_backend(backend, address) as runner:
         if sessions is None:
             chunks = 2 * int(getattr(runner, "cpus", 1))
             ev = bundle.plan.evaluate
-            result, worker_peak = evaluate_chunked(
-                recipe, episodes if episodes is not None else ev.episodes, runner, chunks
-            )
+            episodes = ev.episodes if request.episodes is None else request.episodes
+            result, worker_peak = evaluate_chunked(recipe, episodes, runner, chunks)
             data = result.to_json()
         else:
             cohort = evaluate_cohort(recipe, sessions, runner, logs, window=cohort_window(runner))
             data = cohort.data
             worker_peak = cohort.worker_peak_rss_mb
-    describe_plan(data, bundle, perception_off)
+    describe_plan(data, bundle, request.perception_off)
     data["backend"] = backend
     data["peak_rss_mb"] = {"driver": round(peak_rss_mb(), 1), "worker": round(worker_peak, 1)}
     _print_table(data)
@@ -64,5 +64,5 @@ def evaluate(
         say(f"{sessions:,} sessions in {cohort.chunks} chunk(s), {cohort.seconds:.1f} s")
         if logs is not None:
             say(f"wrote {logs}")
-    if json_out:
+    if request.json_out:
         print_json(data)
