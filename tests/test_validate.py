@@ -153,6 +153,65 @@ def test_help_of_every_command_loads_no_command(tmp_path):
         assert f"physio {name}" in done.stdout
 
 
+@pytest.mark.parametrize(
+    "args",
+    [
+        ["plans"],
+        ["plans", "patients"],
+        ["--json", "plans"],
+        ["plans", "--json", "patients"],
+        ["plans", "--json", "--json"],
+    ],
+)
+def test_validate_is_parsed_as_typer_parses_it(args):
+    """The fast path hands validate what typer's parser would have handed it."""
+    import typer.main
+
+    from physio_dsl.cli import _plain_validate, app
+
+    command = typer.main.get_command(app).get_command(None, "validate")
+    params = command.make_context("validate", list(args)).params
+    assert _plain_validate(["validate", *args]) == (params["paths"], params["json_out"])
+
+
+@pytest.mark.parametrize(
+    "args",
+    [
+        [],
+        ["validate"],
+        ["validate", "--help"],
+        ["validate", "-h", "a"],
+        ["validate", "--jsn", "a"],
+        ["validate", "--", "a"],
+        ["validate", ""],
+        ["show", "plans"],
+    ],
+)
+def test_anything_else_is_left_to_typer(args):
+    from physio_dsl.cli import _plain_validate
+
+    assert _plain_validate(args) is None
+
+
+def test_validate_loads_neither_typer_nor_pydantic_plugins(tmp_path):
+    code = (
+        "import os, sys\n"
+        "import pydantic.plugin._loader as plugins\n"
+        "from physio_dsl.cli import main\n"
+        f"code = main(['validate', *{SHIPPED!r}])\n"
+        "print(code, 'typer' in sys.modules, plugins._plugins,"
+        " os.environ.get('PYDANTIC_DISABLE_PLUGINS'))\n"
+    )
+    env = _fresh_env(tmp_path)
+    env.pop("PYDANTIC_DISABLE_PLUGINS", None)
+    done = subprocess.run(
+        [sys.executable, "-c", code], cwd=ROOT, env=env, capture_output=True, text=True
+    )
+    assert done.returncode == 0, done.stderr
+    # Exit 0, typer never imported, the plugin search never run, the environment restored.
+    assert done.stdout.split() == ["0", "False", "None", "None"]
+
+
 def _cpu_seconds(args: list[str], env: dict[str, str]) -> float:
     before = resource.getrusage(resource.RUSAGE_CHILDREN)
     subprocess.run(args, cwd=ROOT, env=env, capture_output=True, check=True)

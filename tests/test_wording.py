@@ -14,8 +14,7 @@ import typer.main
 import yaml
 
 import physio_dsl.cli.console as console_module
-from physio_dsl.cli import main
-from physio_dsl.cli.app import app
+from physio_dsl.cli import app, main
 from physio_dsl.report.markdown import report_markdown
 from physio_dsl.schema.borg import BORG_ANCHORS, BORG_CR10, borg_words
 from physio_dsl.walkthrough import media

@@ -3,28 +3,81 @@
 Machine output (``--json``, JSONL) goes to stdout or files; human output goes to stderr.
 No traceback reaches a user: input errors exit 1 with a message, usage errors exit 2.
 Commands are declared in :mod:`.commands`; each imports its implementation when it runs.
+
+``physio validate PATH... [--json]``, which pre-commit and CI run on every change, skips
+typer: parsing it here spares importing typer and declaring every command, a large part of
+its start-up. Any other form of it (``--help``, an unknown option, no path) goes to typer,
+which parses and reports exactly as for every command. It also runs without pydantic
+plugins (unless ``PYDANTIC_DISABLE_PLUGINS`` says otherwise): looking for them reads the
+entry points of every installed package, and no plugin changes what is valid.
 """
 
 from __future__ import annotations
 
 import os
 import sys
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
 
 from ..errors import InvalidDocument, PhysioError
-
-# Importing the declarations registers every command on ``app``.
-from . import commands as _commands  # noqa: F401
-from .app import app
 from .console import error, say
 
+if TYPE_CHECKING:
+    import typer
+
 __all__ = ["app", "main"]
+
+
+def __getattr__(name: str) -> Any:
+    # ``app`` with every command registered, made on first use (typer is slow to import).
+    if name == "app":
+        return _typer_app()
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
+
+def _typer_app() -> typer.Typer:
+    from . import commands as _commands  # noqa: F401  (registers every command on app)
+    from .application import app
+
+    return app
+
+
+def _plain_validate(args: list[str]) -> tuple[list[Path], bool] | None:
+    """The paths and ``--json`` of ``validate PATH... [--json]``, parsed as typer parses
+    them; None for any other command line."""
+    if not args or args[0] != "validate":
+        return None
+    paths = [a for a in args[1:] if a != "--json"]
+    if not paths or any(not a or a.startswith("-") for a in paths):
+        return None
+    return [Path(a) for a in paths], len(paths) < len(args) - 1
+
+
+def _validate_without_plugins(paths: list[Path], json_out: bool) -> None:
+    """``physio validate`` with pydantic's plugin search off, unless the environment sets it
+    (the schema builds its first validator on import, so the switch comes first)."""
+    key = "PYDANTIC_DISABLE_PLUGINS"
+    given = os.environ.get(key)
+    if given is None:
+        os.environ[key] = "__all__"
+    try:
+        from .validate import validate
+
+        validate(paths, json_out)
+    finally:
+        if given is None:
+            del os.environ[key]
 
 
 def main(argv: list[str] | None = None) -> int:
     """Run the CLI with ``argv`` (default: ``sys.argv[1:]``) and return the exit code."""
     args = sys.argv[1:] if argv is None else argv
     try:
-        app(args=args, prog_name="physio", standalone_mode=True)
+        validate_args = _plain_validate(args)
+        if validate_args is not None:
+            _validate_without_plugins(*validate_args)
+        else:
+            _typer_app()(args=args, prog_name="physio", standalone_mode=True)
     except SystemExit as exc:  # typer exits with the command's code (2 on usage errors)
         code = exc.code
         return code if isinstance(code, int) else (0 if code is None else 1)

@@ -12,7 +12,7 @@ from typing import Any
 
 import typer
 
-from .app import app
+from .application import app
 from .options import noise_sd_option, plan_argument, seed_option
 
 POLICY_HELP = (

@@ -82,6 +82,4 @@ def print_json(data: Any) -> None:
 def finish(code: int) -> None:
     """End a command with ``code`` (typer ignores return values in standalone mode)."""
     if code:
-        import typer
-
-        raise typer.Exit(code)
+        raise SystemExit(code)

@@ -11,7 +11,7 @@ from pathlib import Path
 
 import typer
 
-from .app import app
+from .application import app
 from .options import NOISE_SD_MAX, seed_option
 
 LOGS_HELP = (
