@@ -9,7 +9,7 @@ from ..loader import load_plan
 from ..research.backend import BACKENDS, open_backend, peak_rss_mb
 from ..research.cohort import EvalRecipe, cohort_window, evaluate_chunked, evaluate_cohort
 from .console import print_json, say
-from .eval_cmd import EvalRequest, _print_table, describe_plan
+from .eval_cmd import EvalRequest, describe_plan, print_evaluation
 
 
 def check_backend(backend: str) -> None:
@@ -56,7 +56,7 @@ def evaluate(
     describe_plan(data, bundle, request.perception_off)
     data["backend"] = backend
     data["peak_rss_mb"] = {"driver": round(peak_rss_mb(), 1), "worker": round(worker_peak, 1)}
-    _print_table(data)
+    print_evaluation(data)
     mem = data["peak_rss_mb"]
     where = "" if backend == "local" else f", largest Ray worker {mem['worker']:.0f} MiB"
     say(f"backend {backend}: peak memory {mem['driver']:.0f} MiB in this process{where}")

@@ -45,7 +45,7 @@ def evaluate(request: EvalRequest) -> None:
     )
     data = result.to_json()
     describe_plan(data, bundle, request.perception_off)
-    _print_table(data)
+    print_evaluation(data)
     if request.json_out:
         print_json(data)
 
@@ -78,7 +78,8 @@ def _n(count: int, noun: str) -> str:
     return f"{count} {noun}" + ("" if count == 1 else "s")
 
 
-def _print_table(data: dict[str, Any]) -> None:
+def print_evaluation(data: dict[str, Any]) -> None:
+    """An evaluation's table (per cell, then per tolerance) and its summary lines."""
     n_patterns = len({cell["pattern"] for cell in data["cells"]})
     table = Table(
         title=styled(

@@ -5,7 +5,6 @@ from __future__ import annotations
 from dataclasses import dataclass
 from pathlib import Path
 
-from ..errors import InvalidDocument, Problem
 from ..schema import (
     PAPER_PATTERNS,
     TOLERANCES,
@@ -102,7 +101,7 @@ def load_plan(path: Path | str) -> PlanBundle:
             res.problems.append(loaded.source.problem(("evaluate", "patterns"), why))
     reward = res.reward(("evaluate", "reward"), ev.reward)
     policies = res.policies(("evaluate", "policies"), ev.policies)
-    _raise_if(res.problems)
+    res.raise_problems()
     return PlanBundle(
         plan=plan,
         source=loaded.source,
@@ -126,7 +125,7 @@ def load_policy_config(path: Path | str) -> PolicyBundle:
     libraries = res.libraries(("train",), None)
     patients = res.patients(("train", "patients"), config.train.patients, libraries)
     patterns = res.patterns(("train", "patterns"), config.train.patterns, libraries)
-    _raise_if(res.problems)
+    res.raise_problems()
     return PolicyBundle(
         config=config,
         source=loaded.source,
@@ -136,9 +135,3 @@ def load_policy_config(path: Path | str) -> PolicyBundle:
         patterns=tuple(sort_patterns(patterns)),
         train_course=course_path,
     )
-
-
-def _raise_if(problems: list[Problem]) -> None:
-    if problems:
-        unique = list(dict.fromkeys(problems))
-        raise InvalidDocument(unique)

@@ -8,7 +8,7 @@ from pathlib import Path
 from ..errors import InvalidDocument
 from ..schema import PatientProfile, PerformancePattern
 from ..schema.course import CourseSpec
-from .bundle import PlanBundle, _raise_if, load_plan, pattern_fits_plan, sort_patterns
+from .bundle import PlanBundle, load_plan, pattern_fits_plan, sort_patterns
 from .documents import load_document
 from .references import Resolver
 from .yaml_source import SourceDoc
@@ -70,7 +70,7 @@ def load_course(path: Path | str) -> CourseBundle:
                 res.problems.append(loaded.source.problem(("patterns",), why))
     if len(patients) > 1:
         res.problems.append(loaded.source.problem(("patient",), "a course follows one patient"))
-    _raise_if(res.problems)
+    res.raise_problems()
     return CourseBundle(
         course=course,
         source=loaded.source,

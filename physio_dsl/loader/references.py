@@ -49,6 +49,11 @@ class Resolver:
         self.owner = owner
         self.problems: list[Problem] = []
 
+    def raise_problems(self) -> None:
+        """Raise :class:`InvalidDocument` with every problem met, each once (none: return)."""
+        if self.problems:
+            raise InvalidDocument(list(dict.fromkeys(self.problems)))
+
     def _here(self, loc: Loc, message: str) -> None:
         self.problems.append(self.owner.problem(loc, message))
 

@@ -165,8 +165,7 @@ def load_sweep(path: Path | str) -> SweepBundle:
     if base_data is not None:
         for i, param in enumerate(spec.space):
             res.problems.extend(_check_param(doc, i, param, base_data, spec.base))
-    if res.problems:
-        raise InvalidDocument(list(dict.fromkeys(res.problems)))
+    res.raise_problems()
     assert plan_path is not None and base_data is not None
     return SweepBundle(spec, doc, base_path, plan_path, base_data)
 

@@ -108,7 +108,7 @@ def resolve_training(
         reward = res.reward(("reward",), config.reward) or paper_reward()
         config_plan = res.plan_path(("train", "plan"), config.train.plan)
         config_course = res.course_path(("train", "course"), config.train.course)
-        _raise(res)
+        res.raise_problems()
         owner_dir = base
 
     course = load_course(config_course) if config_course is not None else None
@@ -134,8 +134,8 @@ def resolve_training(
     chosen_patterns, pattern_refs = _pick(
         arg_res, cfg_res, "patterns", patterns, config.train.patterns, "pattern"
     )
-    _raise(arg_res)
-    _raise(cfg_res)
+    arg_res.raise_problems()
+    cfg_res.raise_problems()
     cohort_patients = (
         tuple(sort_patients(chosen_patients)) if chosen_patients else plan_bundle.patients
     )
@@ -178,9 +178,3 @@ def _pick(
     if configured:
         return _cohort(cfg_res, loc, configured, kind)
     return [], []
-
-
-def _raise(res: Resolver) -> None:
-    """Raise every problem ``res`` collected, each once."""
-    if res.problems:
-        raise InvalidDocument(list(dict.fromkeys(res.problems)))

@@ -14,7 +14,7 @@ from pathlib import Path
 from typing import Any
 
 from ..atomic import write_text_atomic
-from .markdown import _cell_tables, _f, _policy_table, _rules
+from .markdown import cell_tables, decimals, policy_table, rules_text
 
 __all__ = ["cohort_markdown", "write_cohort_summary"]
 
@@ -31,7 +31,7 @@ def _finite(value: Any) -> Any:
 
 
 def _num(x: float | None, digits: int = 2) -> str:
-    return "-" if x is None else _f(x, digits)
+    return "-" if x is None else decimals(x, digits)
 
 
 def _mib(policy: dict[str, Any]) -> str:
@@ -64,7 +64,7 @@ def cohort_markdown(summary: dict[str, Any]) -> str:
         lines += [f"**Incomplete**: {pending} policy(ies) not evaluated yet (or the run died).", ""]
     if not done:
         return "\n".join(lines) + "\n"
-    lines += ["## Policies", "", *_policy_table(summary), ""]
+    lines += ["## Policies", "", *policy_table(summary), ""]
     lines += [
         f"| policy | mean episode reward (of {n}) | sd | instructed − baseline reps | mean PE "
         "| safety shield (sets changed) | sessions | chunks | seconds "
@@ -75,7 +75,7 @@ def cohort_markdown(summary: dict[str, Any]) -> str:
         lines.append(
             f"| {p['name']} | {_num(p['mean_episode_reward'], 3)} | "
             f"{_num(p['sd_episode_reward'])} | {_num(p['mean_instructed_minus_baseline'])} | "
-            f"{_num(p['mean_pe'])} | {p['shield_activations']} ({_rules(p['shield_rules'])}) | "
+            f"{_num(p['mean_pe'])} | {p['shield_activations']} ({rules_text(p['shield_rules'])}) | "
             f"{p['sessions']:,} | {p['chunks']} | {p['seconds']:.2f} | {_mib(p)} | "
             f"{p['logs'] or '-'} |"
         )
@@ -87,7 +87,9 @@ def cohort_markdown(summary: dict[str, Any]) -> str:
     ]
     for p in done:
         for g in p["tolerances"]:
-            shield = f" {g['shield_activations']} ({_rules(g['shield_rules'])}) |" if limits else ""
+            shield = (
+                f" {g['shield_activations']} ({rules_text(g['shield_rules'])}) |" if limits else ""
+            )
             lines.append(
                 f"| {p['name']} | {g['tolerance']} | {g['episodes']:,} | "
                 f"{_num(g['mean_episode_reward'])} | "
@@ -95,7 +97,7 @@ def cohort_markdown(summary: dict[str, Any]) -> str:
             )
     lines += ["", "## Per patient and daily pattern", ""]
     for p in done:
-        lines += _cell_tables(p, limits)
+        lines += cell_tables(p, limits)
     return "\n".join(lines).rstrip("\n") + "\n"
 
 

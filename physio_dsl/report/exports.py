@@ -18,6 +18,7 @@ from ..sim.records import Column
 
 __all__ = [
     "DEFAULT_LOGS",
+    "arrow_table",
     "LOG_FORMATS",
     "log_formats",
     "write_logs",
@@ -43,7 +44,9 @@ def log_formats(text: str) -> tuple[str, ...]:
 _BOM = b"\xef\xbb\xbf"  # so spreadsheet programs read the CSV as UTF-8
 
 
-def _arrow_table(tables: list[dict[str, np.ndarray]], columns: list[Column]) -> Any:
+def arrow_table(tables: list[dict[str, np.ndarray]], columns: list[Column]) -> Any:
+    """The rows of ``tables`` (column arrays by name), one after the other, as a pyarrow
+    table of ``columns``."""
     import pyarrow as pa
 
     merged = {c.name: np.concatenate([t[c.name] for t in tables]) for c in columns}
@@ -72,7 +75,7 @@ def write_logs(
     except ImportError:
         raise PhysioError("writing logs needs pyarrow: pip install 'physio-dsl[report]'") from None
     folder.mkdir(parents=True, exist_ok=True)
-    table = _arrow_table(tables, columns)
+    table = arrow_table(tables, columns)
 
     def parquet(tmp: Path) -> None:
         pq.write_table(table, tmp, compression="zstd")

@@ -9,7 +9,7 @@ from ..schema.borg import borg_words
 from .meaning import meaning_paragraphs
 from .paper import reps_lean
 
-__all__ = ["report_markdown"]
+__all__ = ["cell_tables", "decimals", "policy_table", "report_markdown", "rules_text"]
 
 _FEEDBACK = {
     "after_block": "after each block",
@@ -42,11 +42,13 @@ def _elsewhere_note(summary: dict[str, Any]) -> list[str]:
     ]
 
 
-def _f(x: float, digits: int = 2) -> str:
+def decimals(x: float, digits: int = 2) -> str:
+    """``x`` with ``digits`` decimals."""
     return f"{x:.{digits}f}"
 
 
-def _policy_table(summary: dict[str, Any]) -> list[str]:
+def policy_table(summary: dict[str, Any]) -> list[str]:
+    """The policies' mean episode reward, overall and per tolerance, as a Markdown table."""
     tolerances = [g["tolerance"] for g in summary["policies"][0]["tolerances"]]
     n = summary["plan"]["n_sets"]
     head = (
@@ -56,21 +58,24 @@ def _policy_table(summary: dict[str, Any]) -> list[str]:
     )
     lines = [head, "|" + "---|" * (3 + len(tolerances))]
     for p in summary["policies"]:
-        per_tol = " | ".join(_f(g["mean_episode_reward"]) for g in p["tolerances"])
+        per_tol = " | ".join(decimals(g["mean_episode_reward"]) for g in p["tolerances"])
         kind = (
             p["kind"]
             if p["kind"] == "builtin"
             else f"learned ({p['algorithm']}, trained on {Path(p['trained_on']).stem})"
         )
-        lines.append(f"| {p['name']} | {kind} | {_f(p['mean_episode_reward'])} | {per_tol} |")
+        lines.append(f"| {p['name']} | {kind} | {decimals(p['mean_episode_reward'])} | {per_tol} |")
     return lines
 
 
-def _rules(rules: dict[str, int]) -> str:
+def rules_text(rules: dict[str, int]) -> str:
+    """Safety-shield activations per rule in words (``-`` for none)."""
     return ", ".join(f"{name} {count}" for name, count in rules.items()) or "-"
 
 
-def _cell_tables(policy: dict[str, Any], limits: bool) -> list[str]:
+def cell_tables(policy: dict[str, Any], limits: bool) -> list[str]:
+    """One policy's measures per patient and daily pattern (with shield counts when the
+    plan has ``limits``), as a Markdown section."""
     shield_head = " safety shield (sets changed) |" if limits else ""
     lines = [
         f"#### {policy['name']}",
@@ -80,10 +85,10 @@ def _cell_tables(policy: dict[str, Any], limits: bool) -> list[str]:
         "|---|---|---|---|---|" + ("---|" if limits else ""),
     ]
     for c in policy["cells"]:
-        shield = f" {c['shield_activations']} ({_rules(c['shield_rules'])}) |" if limits else ""
+        shield = f" {c['shield_activations']} ({rules_text(c['shield_rules'])}) |" if limits else ""
         lines.append(
-            f"| {c['tolerance']} | {c['pattern']} | {_f(c['mean_episode_reward'])} | "
-            f"{_f(c['mean_instructed_minus_baseline'])} | {_f(c['mean_pe'])} |" + shield
+            f"| {c['tolerance']} | {c['pattern']} | {decimals(c['mean_episode_reward'])} | "
+            f"{decimals(c['mean_instructed_minus_baseline'])} | {decimals(c['mean_pe'])} |" + shield
         )
     return [*lines, ""]
 
@@ -115,7 +120,7 @@ def _safety_section(summary: dict[str, Any]) -> list[str]:
         share = p["shield_activations"] / total if total else 0.0
         lines.append(
             f"| {p['name']} | {p['shield_activations']} | {share:.1%} | "
-            f"{_rules(p['shield_rules'])} |"
+            f"{rules_text(p['shield_rules'])} |"
         )
     return [*lines, ""]
 
@@ -181,7 +186,7 @@ def _why_different(
 ) -> list[str]:
     """Why ours can differ from the paper's numbers: each reading worded from this run's own."""
     noise = sorted(set(summary["noise_sd"].values()))
-    levels = ", ".join(_f(x, 1) for x in noise)
+    levels = ", ".join(decimals(x, 1) for x in noise)
     default = " (the profiles' default)" if noise == [0.5] else ""
     one = "one noise level" if len(noise) == 1 else "these noise levels"
     lines = [
@@ -285,7 +290,7 @@ def _comparison(summary: dict[str, Any]) -> list[str]:
         for name in names:
             ours = row["ours"].get(name)
             cells.append(
-                "—" if ours is None else f"{_f(ours['value'])} ({ours['difference']:+.2f})"
+                "—" if ours is None else f"{decimals(ours['value'])} ({ours['difference']:+.2f})"
             )
         main = row["ours"].get(primary) if primary else None
         verdict = _verdict(row["measure"], main["difference"]) if main else "—"
@@ -293,7 +298,7 @@ def _comparison(summary: dict[str, Any]) -> list[str]:
             verdicts.append((row, main, verdict))
         lines.append(
             f"| {row['label']} | {row['pattern'] or 'all'} | {row['tolerance'] or 'all'} | "
-            f"{_f(row['paper'])} | " + " | ".join(cells) + f" | {verdict} |"
+            f"{decimals(row['paper'])} | " + " | ".join(cells) + f" | {verdict} |"
         )
     primary_policy = _policy(summary, primary)
     training = primary_policy.get("final_training_reward") if primary_policy else None
@@ -304,9 +309,9 @@ def _comparison(summary: dict[str, Any]) -> list[str]:
     lines.append("")
     if training is not None and headline is not None:
         lines.append(
-            f"The paper's {_f(headline['paper'], 1)} is the average episode reward of its "
+            f"The paper's {decimals(headline['paper'], 1)} is the average episode reward of its "
             f"agent; `{primary}`'s own average over its last training episodes was "
-            f"{_f(training)}, {_versus(training, headline['paper'], 'mean_episode_reward')} "
+            f"{decimals(training)}, {_versus(training, headline['paper'], 'mean_episode_reward')} "
             "the paper's, and its evaluation above is over the fixed evaluation cohort and seed."
         )
         lines.append("")
@@ -330,8 +335,8 @@ def _comparison(summary: dict[str, Any]) -> list[str]:
                 break
             lines.append(
                 f"- {row['label']}, {row['pattern'] or 'all patterns'}, "
-                f"{row['tolerance'] or 'all'} tolerance: paper {_f(row['paper'])}, ours "
-                f"{_f(main['value'])} ({verdict})."
+                f"{row['tolerance'] or 'all'} tolerance: paper {decimals(row['paper'])}, ours "
+                f"{decimals(main['value'])} ({verdict})."
             )
         lines.append("")
     return [*lines, *_why_different(summary, primary, rows)]
@@ -380,7 +385,7 @@ def report_markdown(summary: dict[str, Any]) -> str:
         "## Settings that move results",
         "",
         f"- **Baseline noise** (standard deviation of each set's capacity, reps): "
-        f"{', '.join(_f(x, 1) for x in noise)}. This is the setting that moves results most "
+        f"{', '.join(decimals(x, 1) for x in noise)}. This is the setting that moves results most "
         '(docs/model.md, "Baseline reps").',
         f"- **Sessions simulated** per patient and daily pattern: {summary['episodes_per_cell']};"
         f" seed {summary['seed']} (the same seed gives the same numbers).",
@@ -392,7 +397,7 @@ def report_markdown(summary: dict[str, Any]) -> str:
         "",
         *_reading_guide(summary),
         "",
-        *_policy_table(summary),
+        *policy_table(summary),
         "",
         *_elsewhere_note(summary),
         "![reward per policy, patient and daily pattern](figures/reward_by_cell.png)",
@@ -406,7 +411,7 @@ def report_markdown(summary: dict[str, Any]) -> str:
         *(
             line
             for p in summary["policies"]
-            for line in _cell_tables(p, summary["plan"].get("safety") is not None)
+            for line in cell_tables(p, summary["plan"].get("safety") is not None)
         ),
         *_safety_section(summary),
         "## Figures",

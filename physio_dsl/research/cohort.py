@@ -225,12 +225,12 @@ def _cohort_chunk(task: _CohortChunk) -> dict[str, Any]:
         ).astype(np.int64),
     }
     if task.logs:
-        from ..report.exports import _arrow_table
+        from ..report.exports import arrow_table
         from ..sim.records import columns_for, set_table
 
         table = set_table(sim)
         table["episode"] = table["episode"] + task.lo
-        out["records"] = _arrow_table([table], columns_for(model.term_names))
+        out["records"] = arrow_table([table], columns_for(model.term_names))
     out["peak_rss_mb"] = peak_rss_mb()
     return out
 
