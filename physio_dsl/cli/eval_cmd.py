@@ -2,56 +2,52 @@
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
 from rich.table import Table
 
 from ..agents.policies import policy_specs
+from ..compile.evaluation import eval_settings, plan_model
 from ..loader import PlanBundle, load_plan
-from ..report.evaluation import evaluate_policy, plan_model
+from ..report.evaluation import evaluate_policy
 from .console import console, print_json, say, styled
 
 
-def evaluate(
-    plan: Path,
-    policy: str,
-    episodes: int | None,
-    seed: int | None,
-    noise_sd: float | None,
-    perception_off: bool,
-    json_out: bool,
-) -> None:
-    """Evaluate ``policy`` on every cell of ``plan``'s cohort and print the table."""
-    bundle = load_plan(plan)
+@dataclass(frozen=True)
+class EvalRequest:
+    """What ``physio eval`` is asked, whichever way it runs (here, in chunks or on Ray)."""
+
+    plan: Path
+    policy: str
+    episodes: int | None  # per cell; None: the plan's evaluate.episodes
+    seed: int | None  # None: the plan's evaluate.seed
+    noise_sd: float | None  # None: the plan's evaluate.noise_sd, else each patient's own
+    perception_off: bool  # perfect perception instead of the plan's evaluate.perception
+    json_out: bool  # the evaluation as JSON on stdout too
+
+
+def evaluate(request: EvalRequest) -> None:
+    """Evaluate the policy on every cell of the plan's cohort and print the table."""
+    bundle = load_plan(request.plan)
     ev = bundle.plan.evaluate
     # A trained policy runs on the plan with the state and actions it was trained on.
-    state, actions = policy_specs(policy)
-    model = plan_model(bundle, state, actions, perception=not perception_off)
-    run_seed, run_noise = eval_settings(bundle, seed, noise_sd)
+    state, actions = policy_specs(request.policy)
+    model = plan_model(bundle, state, actions, perception=not request.perception_off)
+    run_seed, run_noise = eval_settings(bundle, request.seed, request.noise_sd)
     result = evaluate_policy(
         model,
-        policy,
-        episodes_per_cell=episodes if episodes is not None else ev.episodes,
+        request.policy,
+        episodes_per_cell=request.episodes if request.episodes is not None else ev.episodes,
         seed=run_seed,
         noise_sd=run_noise,
     )
     data = result.to_json()
-    describe_plan(data, bundle, perception_off)
-    _print_table(data)
-    if json_out:
+    describe_plan(data, bundle, request.perception_off)
+    print_evaluation(data)
+    if request.json_out:
         print_json(data)
-
-
-def eval_settings(
-    bundle: PlanBundle, seed: int | None, noise_sd: float | None
-) -> tuple[int, float | None]:
-    """The evaluation seed and noise: the options given, else the plan's ``evaluate``."""
-    ev = bundle.plan.evaluate
-    return (
-        seed if seed is not None else ev.seed,
-        noise_sd if noise_sd is not None else ev.noise_sd,
-    )
 
 
 def describe_plan(data: dict[str, Any], bundle: PlanBundle, perception_off: bool) -> None:
@@ -82,7 +78,8 @@ def _n(count: int, noun: str) -> str:
     return f"{count} {noun}" + ("" if count == 1 else "s")
 
 
-def _print_table(data: dict[str, Any]) -> None:
+def print_evaluation(data: dict[str, Any]) -> None:
+    """An evaluation's table (per cell, then per tolerance) and its summary lines."""
     n_patterns = len({cell["pattern"] for cell in data["cells"]})
     table = Table(
         title=styled(

@@ -49,6 +49,11 @@ class Resolver:
         self.owner = owner
         self.problems: list[Problem] = []
 
+    def raise_problems(self) -> None:
+        """Raise :class:`InvalidDocument` with every problem met, each once (none: return)."""
+        if self.problems:
+            raise InvalidDocument(list(dict.fromkeys(self.problems)))
+
     def _here(self, loc: Loc, message: str) -> None:
         self.problems.append(self.owner.problem(loc, message))
 
@@ -185,27 +190,21 @@ class Resolver:
 
     def plan_path(self, loc: Loc, ref: str | None) -> Path | None:
         """A referenced plan file, checked to exist and to be a plan."""
-        if ref is None:
-            return None
-        target = self.owner.path.parent / ref
-        if not target.is_file():
-            self._here(loc, f"plan file not found: '{ref}' (looked for {display_path(target)})")
-            return None
-        kind = _peek_kind(target)
-        if kind != "plan":
-            self._here(loc, f"'{ref}' is not a valid plan file")
-            return None
-        return target
+        return self._document_path(loc, ref, "plan")
 
     def course_path(self, loc: Loc, ref: str | None) -> Path | None:
         """A referenced course file, checked to exist and to be a course."""
+        return self._document_path(loc, ref, "course")
+
+    def _document_path(self, loc: Loc, ref: str | None, kind: str) -> Path | None:
+        """The file ``ref`` names (relative to the owner), when it exists and is a ``kind``."""
         if ref is None:
             return None
         target = self.owner.path.parent / ref
         if not target.is_file():
-            self._here(loc, f"course file not found: '{ref}' (looked for {display_path(target)})")
+            self._here(loc, f"{kind} file not found: '{ref}' (looked for {display_path(target)})")
             return None
-        if _peek_kind(target) != "course":
-            self._here(loc, f"'{ref}' is not a valid course file")
+        if _peek_kind(target) != kind:
+            self._here(loc, f"'{ref}' is not a valid {kind} file")
             return None
         return target

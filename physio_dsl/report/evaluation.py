@@ -10,16 +10,17 @@ the same seed gives identical numbers.
 from __future__ import annotations
 
 import time
-from dataclasses import asdict, dataclass, field
+from dataclasses import asdict, dataclass, field, fields
 from typing import Any
 
 import numpy as np
 
 from ..agents.policies import Policy, resolve_policy
-from ..compile import CompiledModel, compile_model
+from ..compile import CompiledModel
+from ..compile.evaluation import plan_model
 from ..errors import PhysioError
 from ..loader.bundle import PlanBundle
-from ..schema import TOLERANCES, ActionSpec, StateSpec
+from ..schema import TOLERANCES
 from ..schema.safety import SHIELD_RULES
 from ..sim.simulate import SimulationResult, cell_indices, simulate_policy
 
@@ -31,46 +32,43 @@ __all__ = [
     "evaluate_policy",
     "group_results",
     "overall_means",
-    "plan_model",
     "shield_counts",
 ]
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, kw_only=True)
 class _Averages:
-    """A row of the paper's measures; its JSON is its fields in the order declared."""
+    """The paper's measures over some episodes; in JSON after the fields that say which."""
+
+    episodes: int
+    mean_episode_reward: float
+    mean_instructed_minus_baseline: float
+    mean_pe: float
+    shield_activations: int = 0
+    shield_rules: dict[str, int] = field(default_factory=dict)
 
     def to_json(self) -> dict[str, Any]:
-        """JSON-ready dict (field order as declared)."""
-        return asdict(self)
+        """JSON-ready dict: the subclass's fields (as declared), then the measures."""
+        data = asdict(self)
+        measures = [f.name for f in fields(_Averages)]
+        which = {k: v for k, v in data.items() if k not in measures}
+        return {**which, **{k: data[k] for k in measures}}
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, kw_only=True)
 class CellResult(_Averages):
     """Averages over the episodes of one (patient, pattern) cell."""
 
     patient: str
     tolerance: str
     pattern: str
-    episodes: int
-    mean_episode_reward: float
-    mean_instructed_minus_baseline: float
-    mean_pe: float
-    shield_activations: int = 0
-    shield_rules: dict[str, int] = field(default_factory=dict)
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, kw_only=True)
 class GroupResult(_Averages):
     """Averages over every episode of one tolerance group."""
 
     tolerance: str
-    episodes: int
-    mean_episode_reward: float
-    mean_instructed_minus_baseline: float
-    mean_pe: float
-    shield_activations: int = 0
-    shield_rules: dict[str, int] = field(default_factory=dict)
 
 
 @dataclass(frozen=True)
@@ -146,7 +144,9 @@ def cell_results(sim: SimulationResult) -> list[CellResult]:
             sel = (sim.patient_idx == p) & (sim.pattern_idx == k)
             if sel.any():
                 tol = TOLERANCES[int(m.cohort.tolerance[p])]
-                out.append(CellResult(patient, tol, pattern, **_means(sim, sel)))
+                out.append(
+                    CellResult(patient=patient, tolerance=tol, pattern=pattern, **_means(sim, sel))
+                )
     return out
 
 
@@ -154,32 +154,10 @@ def group_results(sim: SimulationResult) -> list[GroupResult]:
     """The paper's measures per exertion tolerance group."""
     tol_of = sim.model.cohort.tolerance[sim.patient_idx]
     return [
-        GroupResult(tol, **_means(sim, tol_of == code))
+        GroupResult(tolerance=tol, **_means(sim, tol_of == code))
         for code, tol in enumerate(TOLERANCES)
         if (tol_of == code).any()
     ]
-
-
-def plan_model(
-    bundle: PlanBundle,
-    state: StateSpec | None = None,
-    actions: ActionSpec | None = None,
-    perception: bool = True,
-) -> CompiledModel:
-    """The plan's evaluation model: its cohort (with ``evaluate.noise_sd`` when declared),
-    reward and declared perception error, with the given state/actions
-    (``perception=False``: perfect perception instead)."""
-    ev = bundle.plan.evaluate
-    return compile_model(
-        bundle.plan,
-        bundle.patients,
-        bundle.patterns,
-        bundle.reward,
-        state,
-        actions,
-        noise_sd=ev.noise_sd,
-        perception=ev.perception if perception else None,
-    )
 
 
 def evaluate_policy(

@@ -18,14 +18,13 @@ from ..sim.records import Column
 
 __all__ = [
     "DEFAULT_LOGS",
+    "arrow_table",
     "LOG_FORMATS",
     "log_formats",
-    "LOG_FILES",
     "write_logs",
     "data_dictionary_markdown",
 ]
 
-LOG_FILES = ("sets.jsonl.gz", "sets.csv", "sets.parquet")
 # Log format -> file. Parquet alone by default: the same rows as CSV are ~60x larger.
 LOG_FORMATS = {"parquet": "sets.parquet", "csv": "sets.csv", "jsonl": "sets.jsonl.gz"}
 DEFAULT_LOGS: tuple[str, ...] = ("parquet",)
@@ -45,7 +44,9 @@ def log_formats(text: str) -> tuple[str, ...]:
 _BOM = b"\xef\xbb\xbf"  # so spreadsheet programs read the CSV as UTF-8
 
 
-def _arrow_table(tables: list[dict[str, np.ndarray]], columns: list[Column]) -> Any:
+def arrow_table(tables: list[dict[str, np.ndarray]], columns: list[Column]) -> Any:
+    """The rows of ``tables`` (column arrays by name), one after the other, as a pyarrow
+    table of ``columns``."""
     import pyarrow as pa
 
     merged = {c.name: np.concatenate([t[c.name] for t in tables]) for c in columns}
@@ -74,7 +75,7 @@ def write_logs(
     except ImportError:
         raise PhysioError("writing logs needs pyarrow: pip install 'physio-dsl[report]'") from None
     folder.mkdir(parents=True, exist_ok=True)
-    table = _arrow_table(tables, columns)
+    table = arrow_table(tables, columns)
 
     def parquet(tmp: Path) -> None:
         pq.write_table(table, tmp, compression="zstd")

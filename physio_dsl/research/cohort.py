@@ -21,15 +21,19 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from functools import lru_cache
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from .backend import Backend, peak_rss_mb
 
+if TYPE_CHECKING:
+    from ..loader import PlanBundle
+
 __all__ = [
     "EvalRecipe",
     "COHORT_CHUNK",
+    "cohort_window",
     "evaluate_chunked",
     "evaluate_cohort",
     "CohortResult",
@@ -49,12 +53,42 @@ class EvalRecipe:
     seed: int
     noise_sd: float | None
 
+    @classmethod
+    def of(
+        cls,
+        plan: Path,
+        bundle: PlanBundle,
+        policy: str | Path,
+        seed: int | None = None,
+        noise_sd: float | None = None,
+        perception: bool = True,
+    ) -> EvalRecipe:
+        """The recipe ``physio eval`` and ``physio run --sessions`` give the chunks: the
+        options given, else the plan's ``evaluate`` settings; a trained policy folder as
+        an absolute path (workers may run elsewhere)."""
+        from ..compile.evaluation import eval_settings
+
+        run_seed, run_noise = eval_settings(bundle, seed, noise_sd)
+        folder = Path(policy)
+        return cls(
+            plan=str(plan.resolve()),
+            policy=str(folder.resolve()) if folder.exists() else str(policy),
+            perception=perception,
+            seed=run_seed,
+            noise_sd=run_noise,
+        )
+
+
+def cohort_window(backend: Backend) -> int:
+    """Chunks in flight: two per CPU of the backend (at least two)."""
+    return max(2, 2 * int(getattr(backend, "cpus", 1)))
+
 
 @lru_cache(maxsize=4)
 def _setup(recipe: EvalRecipe) -> tuple[Any, Any, Any]:
     from ..agents.policies import policy_specs, resolve_policy
+    from ..compile.evaluation import plan_model
     from ..loader import load_plan
-    from ..report.evaluation import plan_model
 
     bundle = load_plan(recipe.plan)
     state, actions = policy_specs(recipe.policy)
@@ -191,12 +225,12 @@ def _cohort_chunk(task: _CohortChunk) -> dict[str, Any]:
         ).astype(np.int64),
     }
     if task.logs:
-        from ..report.exports import _arrow_table
+        from ..report.exports import arrow_table
         from ..sim.records import columns_for, set_table
 
         table = set_table(sim)
         table["episode"] = table["episode"] + task.lo
-        out["records"] = _arrow_table([table], columns_for(model.term_names))
+        out["records"] = arrow_table([table], columns_for(model.term_names))
     out["peak_rss_mb"] = peak_rss_mb()
     return out
 

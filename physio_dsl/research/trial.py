@@ -45,7 +45,8 @@ def evaluation_measures(
     """Every objective measure of ``policy`` evaluated on the plan ``bundle`` as
     ``physio eval`` does it (the plan's reward, noise and perception), plus the paper's
     Eq. 2 reward whatever the plan's reward is."""
-    from ..report.evaluation import overall_means, plan_model
+    from ..compile.evaluation import plan_model
+    from ..report.evaluation import overall_means
     from ..schema import paper_reward
     from ..sim.simulate import cell_indices, simulate_policy
 
@@ -86,7 +87,7 @@ def _run(task: StageTask) -> dict[str, Any]:
     from ..agents.course_contexts import training_contexts
     from ..agents.qlearning import train_q_learning
     from ..agents.tabular import TablePolicy, visited_states
-    from ..env.problem import build_problem
+    from ..compile.training import build_problem
     from ..schema import PolicyConfig
     from ..schema.policy import PPOSettings, QLearningSettings
 

@@ -5,11 +5,11 @@ from __future__ import annotations
 from pathlib import Path
 
 from ..errors import PhysioError
-from ..loader import PlanBundle, load_plan
-from ..research.backend import BACKENDS, Backend, open_backend, peak_rss_mb
-from ..research.cohort import EvalRecipe, evaluate_chunked, evaluate_cohort
+from ..loader import load_plan
+from ..research.backend import BACKENDS, open_backend, peak_rss_mb
+from ..research.cohort import EvalRecipe, cohort_window, evaluate_chunked, evaluate_cohort
 from .console import print_json, say
-from .eval_cmd import _print_table, describe_plan, eval_settings
+from .eval_cmd import EvalRequest, describe_plan, print_evaluation
 
 
 def check_backend(backend: str) -> None:
@@ -18,45 +18,8 @@ def check_backend(backend: str) -> None:
         raise PhysioError(f"unknown --backend '{backend}' (one of: {', '.join(BACKENDS)})")
 
 
-def policy_ref(policy: str | Path) -> str:
-    """A policy as it travels to workers: a trained policy folder as an absolute path."""
-    path = Path(policy)
-    return str(path.resolve()) if path.exists() else str(policy)
-
-
-def make_recipe(
-    plan: Path,
-    bundle: PlanBundle,
-    policy: str | Path,
-    seed: int | None,
-    noise_sd: float | None,
-    perception: bool = True,
-) -> EvalRecipe:
-    """The recipe ``physio eval`` and ``physio run --sessions`` give the chunks: the options
-    given, else the plan's ``evaluate`` settings."""
-    run_seed, run_noise = eval_settings(bundle, seed, noise_sd)
-    return EvalRecipe(
-        plan=str(plan.resolve()),
-        policy=policy_ref(policy),
-        perception=perception,
-        seed=run_seed,
-        noise_sd=run_noise,
-    )
-
-
-def cohort_window(runner: Backend) -> int:
-    """Chunks in flight: two per CPU of the backend (at least two)."""
-    return max(2, 2 * int(getattr(runner, "cpus", 1)))
-
-
 def evaluate(
-    plan: Path,
-    policy: str,
-    episodes: int | None,
-    seed: int | None,
-    noise_sd: float | None,
-    perception_off: bool,
-    json_out: bool,
+    request: EvalRequest,
     backend: str,
     address: str | None,
     sessions: int | None,
@@ -68,26 +31,32 @@ def evaluate(
         raise PhysioError("--logs needs --sessions N (the streamed cohort)")
     if logs is not None and logs.suffix != ".parquet":
         raise PhysioError(f"--logs writes Parquet: give a .parquet file, not '{logs}'")
-    if sessions is not None and episodes is not None:
+    if sessions is not None and request.episodes is not None:
         raise PhysioError("give either --episodes (per cell) or --sessions (in all), not both")
-    bundle = load_plan(plan)
-    recipe = make_recipe(plan, bundle, policy, seed, noise_sd, perception=not perception_off)
+    bundle = load_plan(request.plan)
+    recipe = EvalRecipe.of(
+        request.plan,
+        bundle,
+        request.policy,
+        request.seed,
+        request.noise_sd,
+        perception=not request.perception_off,
+    )
     with open_backend(backend, address) as runner:
         if sessions is None:
             chunks = 2 * int(getattr(runner, "cpus", 1))
             ev = bundle.plan.evaluate
-            result, worker_peak = evaluate_chunked(
-                recipe, episodes if episodes is not None else ev.episodes, runner, chunks
-            )
+            episodes = ev.episodes if request.episodes is None else request.episodes
+            result, worker_peak = evaluate_chunked(recipe, episodes, runner, chunks)
             data = result.to_json()
         else:
             cohort = evaluate_cohort(recipe, sessions, runner, logs, window=cohort_window(runner))
             data = cohort.data
             worker_peak = cohort.worker_peak_rss_mb
-    describe_plan(data, bundle, perception_off)
+    describe_plan(data, bundle, request.perception_off)
     data["backend"] = backend
     data["peak_rss_mb"] = {"driver": round(peak_rss_mb(), 1), "worker": round(worker_peak, 1)}
-    _print_table(data)
+    print_evaluation(data)
     mem = data["peak_rss_mb"]
     where = "" if backend == "local" else f", largest Ray worker {mem['worker']:.0f} MiB"
     say(f"backend {backend}: peak memory {mem['driver']:.0f} MiB in this process{where}")
@@ -95,5 +64,5 @@ def evaluate(
         say(f"{sessions:,} sessions in {cohort.chunks} chunk(s), {cohort.seconds:.1f} s")
         if logs is not None:
             say(f"wrote {logs}")
-    if json_out:
+    if request.json_out:
         print_json(data)
