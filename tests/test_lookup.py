@@ -9,7 +9,7 @@ import pytest
 from physio_dsl.cli.cohort import pick_patients, pick_patterns
 from physio_dsl.errors import InvalidDocument, PhysioError
 from physio_dsl.loader import find_patient, find_pattern, load_plan
-from physio_dsl.walkthrough import cohort
+from physio_dsl.session import cohort
 
 ROOT = Path(__file__).resolve().parent.parent
 

@@ -129,7 +129,7 @@ def test_a_live_session_after_a_previous_one_carries_its_mean_pe(
     # and picks the action its table gives that band.
     second = tmp_path / "second"
     session = open_live_session(PLAN, PATIENT, "linear", probe_policy, second, after=first)
-    assert session.runner.last_pe == pytest.approx(mean)
+    assert session.engine.last_pe == pytest.approx(mean)
     drive(session)
     band = _band(mean)
     rows = _logged(second)

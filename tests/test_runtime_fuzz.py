@@ -101,12 +101,12 @@ def test_anything_a_client_sends_gets_valid_messages(
     log: Any = session.journal
     lines = Path(log.log_path).read_text().splitlines() if log.log_path.exists() else []
     assert [json.loads(line)["set"] for line in lines] == list(range(1, len(lines) + 1))
-    assert len(lines) == len(session.runner.sets)
+    assert len(lines) == len(session.engine.sets)
 
 
 def test_the_fuzzed_session_resumes_from_its_log(session: LiveSession) -> None:
     """Whatever was overridden, confirmed, counted and answered replays from the log."""
     log: Any = session.journal
     again = open_live_session(PLAN, "average_performer", "linear", "heuristic", log.folder)
-    assert len(again.runner.sets) == len(session.runner.sets)
-    assert list(again.runner.records()) == list(session.runner.records())
+    assert len(again.engine.sets) == len(session.engine.sets)
+    assert list(again.engine.records()) == list(session.engine.records())

@@ -35,16 +35,16 @@ def _one_error(
     session: LiveSession, raw: str | bytes, awaiting: str = "observation"
 ) -> dict[str, Any]:
     """One ``error`` saying what the session waits for, then that prompt again, unchanged."""
-    before = (session.runner.set_number, len(session.runner.sets), session.paused)
+    before = (session.engine.set_number, len(session.engine.sets), session.paused)
     waiting = session.pending()
     out = session.receive(raw)
     assert out[0]["type"] == "error", out
     assert set(out[0]) == {"type", "error", "received", "awaiting", "set"}
     assert out[0]["awaiting"] == awaiting
-    number = session.runner.set_number if awaiting in ("observation", "answer") else None
+    number = session.engine.set_number if awaiting in ("observation", "answer") else None
     assert out[0]["set"] == number
     assert [m["type"] for m in out[1:]] == [REPEATED[awaiting]] and out[1:] == waiting, out
-    assert (session.runner.set_number, len(session.runner.sets), session.paused) == before
+    assert (session.engine.set_number, len(session.engine.sets), session.paused) == before
     return out[0]
 
 

@@ -76,7 +76,7 @@ def test_a_torn_last_line_is_dropped_and_the_session_resumes(tmp_path: Path) -> 
     assert len(text.splitlines()) == 10
     (log / "session.jsonl").write_bytes(text + b'{"episode":0,"set":11,"pha')
     session = _open(log)
-    assert session.resumed and session.runner.set_number == 11
+    assert session.resumed and session.engine.set_number == 11
     assert (log / "session.jsonl").read_bytes() == text
     drive(session)
     assert (log / "session.jsonl").read_bytes() == full

@@ -72,7 +72,7 @@ def drive(session: Any, until_set: int | None = None) -> list[dict[str, Any]]:
         seen += out
         for message in out:
             pending += reply(message)
-        if until_set is not None and len(session.runner.sets) >= until_set:
+        if until_set is not None and len(session.engine.sets) >= until_set:
             break
     return seen
 

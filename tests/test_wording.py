@@ -18,7 +18,7 @@ from physio_dsl.cli import main
 from physio_dsl.cli.app import app
 from physio_dsl.report.markdown import report_markdown
 from physio_dsl.schema.borg import BORG_ANCHORS, BORG_CR10, borg_words
-from physio_dsl.walkthrough import media
+from physio_dsl.session import wording as media
 
 ROOT = Path(__file__).resolve().parents[1]
 PLAN = ROOT / "plans" / "paper_uniform_10.yaml"

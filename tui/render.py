@@ -240,11 +240,11 @@ def patient_text(runner: SessionRunner, width: int, height: int) -> Text:
     seen = last.perceived
     if seen is not None:
         # What the robot perceived, under the truth; bold when it differs from the truth.
-        off = seen.counted_reps != seen.achieved_reps
+        off = seen.observed_reps != seen.achieved_reps
         items.append((1, _wrap(seen.reps_text, width, "bold" if off else "dim")))
     items.append((0, [pe]))
     if seen is not None and seen.pe_text is not None:
-        off = not seen.understood or seen.heard_pe != seen.true_pe
+        off = not seen.understood or seen.reported_pe != seen.true_pe
         items.append((1, _wrap(seen.pe_text, width, "bold" if off else "dim")))
     if r.asked:
         items.append((2, _labelled("Robot: ", f"“{r.question}”", width)))

@@ -10,14 +10,14 @@ from ..errors import PhysioError
 from .console import say
 
 if TYPE_CHECKING:
-    from ..walkthrough.runner import SessionRunner
+    from ..session import SessionEngine
 
 
-def say_carried(runner: SessionRunner, after: Path | None) -> None:
+def say_carried(engine: SessionEngine, after: Path | None) -> None:
     """Tell the operator what the policy is told about the patient's previous session."""
-    name = runner.policy.name
-    if runner.last_pe is None:
-        if runner.reads_last_pe:
+    name = engine.policy.name
+    if engine.last_pe is None:
+        if engine.reads_last_pe:
             what = f"{after} heard no PE" if after is not None else "none given"
             say(
                 f"policy {name} reads the last session's PE: {what}, so it sees 'no previous "
@@ -25,11 +25,11 @@ def say_carried(runner: SessionRunner, after: Path | None) -> None:
             )
         return
     source = f" (from {after})" if after is not None else ""
-    if runner.reads_last_pe:
-        say(f"last session's mean PE {runner.last_pe:.2f}{source}, read by policy {name}")
+    if engine.reads_last_pe:
+        say(f"last session's mean PE {engine.last_pe:.2f}{source}, read by policy {name}")
     else:
         say(
-            f"last session's mean PE {runner.last_pe:.2f}{source}: policy {name} does not "
+            f"last session's mean PE {engine.last_pe:.2f}{source}: policy {name} does not "
             "read it (no last_session_pe feature), so it changes nothing"
         )
 
@@ -67,10 +67,10 @@ def serve(
         say=lambda message: say(("warning: ", "yellow"), message),
     )
     say(f"answers are read by the '{session.interpreter.name}' exertion interpreter")
-    say_carried(session.runner, after)
-    done = len(session.runner.sets)
+    say_carried(session.engine, after)
+    done = len(session.engine.sets)
     if session.resumed:
-        say(f"resuming {log}: {done} set(s) logged, next set {session.runner.set_number}")
+        say(f"resuming {log}: {done} set(s) logged, next set {session.engine.set_number}")
     if port is None:
         from ..runtime.stdio import run_stdio
 

@@ -86,7 +86,7 @@ def _after_pe(plan: Path, patient: str | None, last_pe: float | None, after: Pat
     """The mean PE heard in the ``after`` log, which must be the chosen patient's."""
     from ..loader import load_plan
     from ..runtime.journal import previous_session_pe
-    from ..walkthrough.runner import find_patient
+    from ..session import find_patient
 
     if last_pe is not None:
         raise PhysioError("give the last session's PE once: --last-pe X or --after LOG")

@@ -5,13 +5,16 @@ Kernel functions take a few of these instead of dozens of loose arrays and scala
 
 from __future__ import annotations
 
-from typing import Any, NamedTuple
+import typing
+from typing import Annotated, Any, NamedTuple
 
 import numpy as np
 
 __all__ = [
     "KernelModel",
+    "LogField",
     "SetLog",
+    "log_fields",
     "Cell",
     "Cells",
     "SetInput",
@@ -21,23 +24,44 @@ __all__ = [
 ]
 
 
+class LogField(NamedTuple):
+    """How one per-set quantity is kept in a :class:`SetLog` and shown in the records."""
+
+    dtype: str  # "int64" or "float64"
+    column: str  # the per-set record column it fills ("" for the shield's bookkeeping)
+    width: str = ""  # "": one value per set; "terms": one per reward term; "guard": the
+    # shield's running counts (kernels.safety.GUARD_COLUMNS)
+
+
+# SetLog is the one definition of the per-set record: each field's type, and the record
+# column it becomes (physio_dsl.sim.records derives the batch arrays, the record table,
+# the JSONL, CSV and Parquet logs, the walkthrough's and the live session's logs from it;
+# the generated kernels' scratch logs are written out from it too).
+
+
 class SetLog(NamedTuple):
     """Per-set records: [sets] for one session, or [episodes, sets] for a batch."""
 
-    action: np.ndarray  # int64 action index (-1: typed in by a wizard)
-    instructed: np.ndarray  # int64
-    baseline: np.ndarray  # int64 (hidden from the robot)
-    achieved: np.ndarray  # int64 (Eq. 1, or what a role-played patient did)
-    pe: np.ndarray  # float64 true PE
-    asked: np.ndarray  # int64 1 where the robot asked for exertion
-    reward: np.ndarray  # float64
-    terms: np.ndarray  # float64 [..., terms] unweighted reward terms
-    state: np.ndarray  # int64 state code before the set
-    observed: np.ndarray  # int64 reps the robot counted
-    reported: np.ndarray  # float64 PE the robot heard (NaN: not asked or not understood)
-    requested: np.ndarray  # int64 reps the policy or person asked for, before the shield
-    shield: np.ndarray  # int64 safety rule that changed the instruction (0: none)
-    guard: np.ndarray  # int64 [..., GUARD_COLUMNS] the shield's running counts (kernels.safety)
+    action: Annotated[np.ndarray, LogField("int64", "action_index")]  # -1: typed in by a person
+    instructed: Annotated[np.ndarray, LogField("int64", "instructed_reps")]
+    baseline: Annotated[np.ndarray, LogField("int64", "baseline_reps")]  # hidden from the robot
+    achieved: Annotated[np.ndarray, LogField("int64", "achieved_reps")]  # Eq. 1, or what was done
+    pe: Annotated[np.ndarray, LogField("float64", "pe_score")]  # the true PE
+    asked: Annotated[np.ndarray, LogField("int64", "pe_asked")]  # 1 where the robot asked
+    reward: Annotated[np.ndarray, LogField("float64", "reward")]
+    terms: Annotated[np.ndarray, LogField("float64", "reward_", "terms")]  # unweighted terms
+    state: Annotated[np.ndarray, LogField("int64", "state")]  # state code before the set
+    observed: Annotated[np.ndarray, LogField("int64", "observed_reps")]  # reps the robot counted
+    reported: Annotated[np.ndarray, LogField("float64", "reported_pe")]  # PE heard (NaN: none)
+    requested: Annotated[np.ndarray, LogField("int64", "requested_reps")]  # before the shield
+    shield: Annotated[np.ndarray, LogField("int64", "shield")]  # the rule that changed it (0: none)
+    guard: Annotated[np.ndarray, LogField("int64", "", "guard")]  # the shield's running counts
+
+
+def log_fields() -> dict[str, LogField]:
+    """Each :class:`SetLog` field's declaration, in field order."""
+    hints = typing.get_type_hints(SetLog, include_extras=True)
+    return {name: hints[name].__metadata__[0] for name in SetLog._fields}
 
 
 class Cell(NamedTuple):

@@ -77,14 +77,13 @@ def _simulate(
     return simulate_policy(model, policy, pi, ki, seed, noise_sd, episode_offset=offset)
 
 
-_SKIP = ("model", "policy", "seed", "noise_sd", "patient_idx", "pattern_idx")
-
-
 def _chunk_arrays(job: tuple[EvalRecipe, np.ndarray, np.ndarray, int]) -> dict[str, Any]:
+    """A chunk's per-set log (by field) and returns, and the worker's peak memory."""
     recipe, pi, ki, offset = job
     _, model, policy = _setup(recipe)
     sim = _simulate(model, policy, pi, ki, recipe.seed, recipe.noise_sd, offset)
-    out = {k: v for k, v in vars(sim).items() if k not in _SKIP}
+    out: dict[str, Any] = sim.log._asdict()
+    out["returns"] = sim.returns
     out["peak_rss_mb"] = peak_rss_mb()
     return out
 
@@ -95,6 +94,7 @@ def evaluate_chunked(
     """``evaluate_policy`` of the recipe, its episodes simulated in ``chunks`` tasks;
     returns the :class:`~physio_dsl.report.evaluation.EvaluationResult` and the largest
     peak memory of a worker (MiB)."""
+    from ..kernels.buffers import SetLog
     from ..report.evaluation import EvaluationResult, cell_results, group_results, shield_counts
     from ..sim.records import SimulationResult
     from ..sim.simulate import cell_indices
@@ -118,7 +118,8 @@ def evaluate_chunked(
         noise_sd=recipe.noise_sd,
         patient_idx=pi,
         pattern_idx=ki,
-        **merged,
+        log=SetLog(**{name: merged[name] for name in SetLog._fields}),
+        returns=merged["returns"],
     )
     activations, rules = shield_counts(sim.shield)
     sds = (

@@ -1,17 +1,20 @@
 """One live session driven by protocol messages, independent of the transport.
 
-:class:`LiveSession` wraps a :class:`~physio_dsl.walkthrough.runner.SessionRunner`. A
-transport (stdio, WebSocket) hands it each raw client message with :meth:`receive` and
-sends back the server messages it returns; :meth:`opening` is what a client that joins
-gets. Nothing a client sends can crash it or end it, except ``quit``: every message it
-cannot use is answered with one ``error`` naming the problem.
+:class:`LiveSession` is the live runtime's front end over the session engine
+(:class:`~physio_dsl.session.SessionEngine`): it translates protocol messages into engine
+calls and the engine's instructions, questions, feedback, rests and records into protocol
+messages and log lines. A transport (stdio, WebSocket) hands it each raw client message
+with :meth:`receive` and sends back the server messages it returns; :meth:`opening` is
+what a client that joins gets. Nothing a client sends can crash it or end it, except
+``quit``: every message it cannot use is answered with one ``error`` naming the problem,
+then the prompt the session still waits on.
 
 A set goes: ``instruction`` → ``observation`` (reps counted, or an IMU recording) →
 ``question`` and ``answer`` when the plan asks after the set → ``feedback`` → the next
 ``instruction`` (or ``rest``/``stop``/``end``). Sets the safety shield skips are played by
 the simulated patient at once and announced with one ``rest`` or ``stop``. With
-``simulate`` the patient model plays every set (``runner.step()``), through the same
-messages, without waiting for observations.
+``simulate`` the patient model plays every set, through the same messages, without waiting
+for observations.
 
 Each finished set is appended to the :class:`~physio_dsl.runtime.journal.Journal` before
 the next message goes out. :meth:`replay` plays the logged sets of a resumed session
@@ -39,37 +42,22 @@ from ..perception import (
     make_interpreter,
 )
 from ..perception.fallback import warn_on_stderr
-from ..walkthrough.media import QUESTIONS, borg_label, stable_pick
-from ..walkthrough.presentation import set_instruction
-from ..walkthrough.runner import SessionRunner, SetRecord
-from ..walkthrough.views import SafetyEvent
+from ..session import (
+    MAX_OBSERVED_REPS,
+    SafetyEvent,
+    SessionEngine,
+    SetRecord,
+    find_patient,
+    find_pattern,
+    wording,
+)
+from ..sim.records import LIVE_COLUMNS
 from . import protocol as p
 from .journal import Journal, JournalError, file_sha256, open_journal, previous_session_pe
 
-__all__ = [
-    "EXTRA_COLUMNS",
-    "LiveSession",
-    "Notices",
-    "SessionInfo",
-    "open_live_session",
-]
-
-# What the live log adds to each runner record (the runner's: physio sim columns plus
-# seed, source, question, answer).
-EXTRA_COLUMNS = (
-    "counted_by",  # reps (a count was sent), imu (counted from a recording), model (simulated)
-    "counted_reps",  # the reps the robot counted (null for a simulated set)
-    "imu_file",  # the recording counted (null unless counted_by is imu)
-    "heard_pe",  # the score heard from the answer (null when not asked or simulated)
-    "reading",  # what gave heard_pe: number, pe (a score sent), rules, embed, llm; null: none
-    "notes",  # what fell back while the set was played (a broken backend), in words
-    "override",  # reps the operator set for the set (null: the policy's)
-    "confirmed",  # the override was outside the safety limits and confirmed
-)
+__all__ = ["LiveSession", "Notices", "SessionInfo", "open_live_session"]
 
 Message = dict[str, Any]
-# The most reps SessionRunner.step_live takes as counted (as the protocol allows).
-COUNTED_MAX = 200
 
 
 @dataclass(frozen=True)
@@ -83,15 +71,12 @@ class SessionInfo:
     policy: str
 
 
-@dataclass
+@dataclass(frozen=True)
 class _Observed:
-    """The set waiting for its answer: what the robot counted, and any override."""
+    """Who observed the set now waiting for its answer, and from what."""
 
-    counted: int
     counted_by: str
     imu_file: str | None
-    override: int | None
-    confirmed: bool
 
 
 class _ReplayMismatch(PhysioError):
@@ -103,7 +88,7 @@ class LiveSession:
 
     def __init__(
         self,
-        runner: SessionRunner,
+        engine: SessionEngine,
         info: SessionInfo,
         journal: Journal | None = None,
         *,
@@ -112,7 +97,7 @@ class LiveSession:
         interpreter: ExertionInterpreter | str = "offline",
         notices: Notices | None = None,
     ) -> None:
-        self.runner = runner
+        self.engine = engine
         self.info = info
         self.journal = journal
         self.simulate = simulate
@@ -126,8 +111,7 @@ class LiveSession:
         self.ended = False
         self.paused = False
         self.resumed = False
-        self._override: tuple[int, bool] | None = None  # (reps, confirmed) for this set
-        self._observed: _Observed | None = None  # set done, waiting for the answer
+        self._observed: _Observed | None = None  # who observed the set awaiting its answer
         self._attempt = 0
         self._current: list[Message] = []  # the instruction or question now waiting
         self._replay: deque[dict[str, Any]] | None = None
@@ -150,9 +134,9 @@ class LiveSession:
             return "resume", None
         if self.simulate:
             return "nothing", None
-        if self._observed is not None:
-            return "answer", self.runner.set_number
-        return "observation", self.runner.set_number
+        if self.engine.awaiting == "answer":
+            return "answer", self.engine.set_number
+        return "observation", self.engine.set_number
 
     def pending(self) -> list[Message]:
         """The prompt the session waits on, as sent (the pause state while paused)."""
@@ -171,16 +155,16 @@ class LiveSession:
 
     def hello(self) -> Message:
         """The ``hello`` message for the session as it is now."""
-        r = self.runner
+        e = self.engine
         history = [
             p.HistoryEntry(
                 set=rec.outcome.set_number,
                 instructed_reps=rec.outcome.instructed_reps,
                 achieved_reps=rec.outcome.achieved_reps,
                 pe_score=rec.outcome.pe_score,
-                shield=_shield_of(rec),
+                shield=rec.outcome.shield,
             )
-            for rec in r.sets
+            for rec in e.sets
         ]
         return _dump(
             p.Hello(
@@ -189,13 +173,13 @@ class LiveSession:
                 patient=self.info.patient,
                 pattern=self.info.pattern,
                 policy=self.info.policy,
-                n_sets=r.n_sets,
-                expected_minutes=round(r.bundle.plan.expected_seconds() / 60.0, 1),
-                next_set=r.set_number,
+                n_sets=e.n_sets,
+                expected_minutes=round(e.bundle.plan.expected_seconds() / 60.0, 1),
+                next_set=e.set_number,
                 resumed=self.resumed,
                 paused=self.paused,
                 simulate=self.simulate,
-                last_pe=r.last_pe,
+                last_pe=e.last_pe,
                 history=history,
             )
         )
@@ -218,9 +202,10 @@ class LiveSession:
         """Handle one client message; returns the server messages to send, in order.
 
         Never raises for anything a client sends: a message that cannot be used gets one
-        ``error`` (the session is unchanged). Only a failure to write the log (a full
-        disk) is raised, as :class:`~physio_dsl.runtime.journal.JournalError`: the session
-        cannot go on without its log.
+        ``error`` (the session is unchanged) and the prompt still waiting. Only a failure
+        to write the log (a full disk) is raised, as
+        :class:`~physio_dsl.runtime.journal.JournalError`: the session cannot go on
+        without its log.
         """
         try:
             message = p.parse_client_message(raw)
@@ -231,11 +216,9 @@ class LiveSession:
             return self.refuse("the session has ended; start the server again to resume it", kind)
         try:
             return self._dispatch(message)
-        except _Refused as exc:
-            return self.refuse(str(exc), kind)
         except JournalError:
             raise
-        except PhysioError as exc:  # the runner refused the set (e.g. reps out of its range)
+        except PhysioError as exc:  # refused: the engine's or this front end's sentence
             return self.refuse(str(exc), kind)
         except Exception as exc:  # a bug must not end a session with a patient in the room
             why = f"internal error ({type(exc).__name__}: {exc}); please report it"
@@ -251,14 +234,14 @@ class LiveSession:
     def _dispatch(self, message: p.ClientMessage) -> list[Message]:
         if isinstance(message, p.Start):
             if self.started:
-                raise _Refused(f"the session has already started (set {self.runner.set_number})")
+                raise PhysioError(f"the session has already started (set {self.engine.set_number})")
             self.started = True
             if self.ended:  # a resumed session whose every set is logged
                 return [self.hello(), self._end()]
             out = [self.hello()]
             return out + (self._run_simulated() if self.simulate else self._advance())
         if not self.started:
-            raise _Refused('the session has not started: send {"type": "start"} first')
+            raise PhysioError('the session has not started: send {"type": "start"} first')
         if isinstance(message, p.Quit):
             self.ended = True
             return [self._end()]
@@ -270,9 +253,9 @@ class LiveSession:
             self.paused = False
             return [_dump(p.State(paused=False)), *(self._current if was else [])]
         if self.paused:
-            raise _Refused('the session is paused: send {"type": "resume"} first')
+            raise PhysioError('the session is paused: send {"type": "resume"} first')
         if self.simulate:
-            raise _Refused("the session is simulated: the patient model plays every set")
+            raise PhysioError("the session is simulated: the patient model plays every set")
         if isinstance(message, p.Override):
             return self._on_override(message)
         if isinstance(message, p.Observation):
@@ -281,77 +264,75 @@ class LiveSession:
         return self._on_answer(message)
 
     def _on_override(self, message: p.Override) -> list[Message]:
-        if self._observed is not None:
-            raise _Refused(
-                f"set {self.runner.set_number} is done and waits for the answer; an override "
+        e = self.engine
+        if e.awaiting == "answer":
+            raise PhysioError(
+                f"set {e.set_number} is done and waits for the answer; an override "
                 "changes a set before it is done"
             )
-        allowed, rule = self._override_check(message.reps)
+        allowed, rule = e.override_check(message.reps)
         if allowed != message.reps and not message.confirm:
-            limits = self._limits()
-            raise _Refused(
+            limits = e.limits()
+            raise PhysioError(
                 f"{message.reps} reps is outside the safety limit {rule or 'of the plan'} "
-                f"for set {self.runner.set_number} ({limits.min_reps}-{limits.max_reps} reps, "
+                f"for set {e.set_number} ({limits.min_reps}-{limits.max_reps} reps, "
                 f'it would allow {allowed}); send the override again with "confirm": true '
                 "to instruct it anyway"
             )
-        confirmed = allowed != message.reps
-        self._override = (message.reps, confirmed)
+        e.override(message.reps, confirmed=allowed != message.reps)
         self._current = [self._instruction_message()]
         return list(self._current)
 
     def _on_observation(self, message: p.Observation) -> list[Message]:
-        if self._observed is not None:
-            raise _Refused(
-                f"set {self.runner.set_number} waits for the answer to the question; send an answer"
+        e = self.engine
+        if e.awaiting == "answer":
+            raise PhysioError(
+                f"set {e.set_number} waits for the answer to the question; send an answer"
             )
         if message.imu is not None:
             counted = self._count_recording(message.imu)
-            counted_by, imu = "imu", message.imu
+            observed = _Observed("imu", message.imu)
         else:
             assert message.reps is not None
-            counted, counted_by, imu = message.reps, "reps", None
-        if not 0 <= counted <= COUNTED_MAX:
-            source = f"the IMU file {imu} counted" if imu else "the observation has"
-            raise _Refused(
-                f"{source} {counted} reps; a set can count 0 to {COUNTED_MAX} reps in this "
-                "session runner"
+            counted, observed = message.reps, _Observed("reps", None)
+        if not 0 <= counted <= MAX_OBSERVED_REPS:
+            source = f"the IMU file {message.imu} counted" if message.imu else "the observation has"
+            raise PhysioError(
+                f"{source} {counted} reps; a set can count 0 to {MAX_OBSERVED_REPS} reps"
             )
-        reps, confirmed = self._override or (None, False)
-        observed = _Observed(counted, counted_by, imu, reps, confirmed)
-        if self._asks_pe():
-            self._observed = observed
+        asks = e.observe(counted)
+        self._observed = observed
+        if asks:
             self._attempt = 1
             self._current = [self._question()]
             return list(self._current)
-        return self._play_live(observed, None, None, None)
+        return self._play_live(None, None, None)
 
     def _count_recording(self, path: str) -> int:
         """Reps counted in the IMU recording at ``path``; a counter that cannot run (its
         scipy missing or broken) is reported once and the robot's own count asked for."""
         if self._imu_broken is not None:
-            raise _Refused(self._imu_broken)
-        exercise = self.runner.layout()[self.runner.set_number - 1].exercise
+            raise PhysioError(self._imu_broken)
+        exercise = self.engine.layout()[self.engine.set_number - 1].exercise
         try:
             return self._count_imu(path, exercise)
         except InvalidDocument as exc:
             why = "; ".join(pr.message for pr in exc.problems) or str(exc)
-            raise _Refused(_imu_problem(path, why)) from None
+            raise PhysioError(_imu_problem(path, why)) from None
         except CounterUnavailable as exc:
             self._imu_broken = (
                 f"the IMU counter cannot run ({exc}): count the reps and send "
                 '{"type": "observation", "reps": N}'
             )
             self.notify(self._imu_broken)
-            raise _Refused(self._imu_broken) from None
+            raise PhysioError(self._imu_broken) from None
         except (PhysioError, OSError, ValueError) as exc:
-            raise _Refused(_imu_problem(path, str(exc))) from None
+            raise PhysioError(_imu_problem(path, str(exc))) from None
 
     def _on_answer(self, message: p.Answer) -> list[Message]:
-        observed = self._observed
-        if observed is None:
-            raise _Refused(
-                f"no question is waiting: send the observation of set {self.runner.set_number}"
+        if self.engine.awaiting != "answer":
+            raise PhysioError(
+                f"no question is waiting: send the observation of set {self.engine.set_number}"
             )
         if message.text is not None:
             text = message.text.strip()
@@ -363,7 +344,7 @@ class LiveSession:
             answer: str | None = text
         else:
             pe, answer, reading = message.pe, None, "pe"
-        return self._play_live(observed, pe, answer, reading)
+        return self._play_live(pe, answer, reading)
 
     def _read_answer(self, text: str) -> tuple[float | None, str | None]:
         """The score in what the patient said, and what read it: a number 0-10 as said,
@@ -383,30 +364,32 @@ class LiveSession:
 
     def _play_live(
         self,
-        obs: _Observed,
         pe: float | None,
         answer: str | None,
         reading: str | None,
         notes: list[str] | None = None,
     ) -> list[Message]:
-        r = self.runner
-        record = _step_live(r, obs.counted, pe, answer, obs.override, obs.confirmed)
-        self._override = self._observed = None  # only once the set is done
+        observed = self._observed
+        assert observed is not None
+        record = self.engine.answer(pe, answer)
+        self._observed = None  # only once the set is done
+        instruction = record.instruction
+        overridden = instruction.source == "wizard"
         self._log_set(
             record,
             notes,
-            counted_by=obs.counted_by,
-            counted_reps=obs.counted,
-            imu_file=obs.imu_file,
+            counted_by=observed.counted_by,
+            counted_reps=record.outcome.observed_reps,
+            imu_file=observed.imu_file,
             heard_pe=pe,
             reading=reading if pe is not None else None,
-            override=obs.override,
-            confirmed=obs.confirmed,
+            override=instruction.requested_reps if overridden else None,
+            confirmed=instruction.shield == "confirmed_override",
         )
         return [self._feedback(record), *self._advance()]
 
     def _play_model(self, notes: list[str] | None = None) -> SetRecord:
-        record = self.runner.step()
+        record = self.engine.play_model()
         self._log_set(record, notes, counted_by="model")
         return record
 
@@ -427,36 +410,31 @@ class LiveSession:
 
     def _advance(self) -> list[Message]:
         """Skipped sets, then what comes next: ``rest``/``stop``, the instruction or ``end``."""
-        r = self.runner
+        limit = None if self._replay is None else len(self._replay)
+        ahead = self.engine.advance(limit)
+        for record in ahead.skipped:
+            self._log_skipped(record)
         out: list[Message] = []
-        skipped: list[int] = []
-        event = None
-        while not r.done:
-            if self._replay is not None and not self._replay:
-                return out  # the log ends here: the live session goes on from this set
-            next_event = _safety_event(r)
-            instruction = r.instruction
-            assert instruction is not None
-            if instruction.instructed_reps != 0:
-                break
-            event = next_event or event
-            skipped.append(self._play_model().outcome.set_number)
-        stop = False
-        if skipped:
-            out.append(self._skip_message(event, skipped))
-            stop = out[-1]["type"] == "stop"
-        if r.done or stop:
+        if ahead.skipped:
+            out.append(
+                self._skip_message(ahead.event, [r.outcome.set_number for r in ahead.skipped])
+            )
+        if self.engine.done or ahead.stopped:
             self.ended = True
             self._current = []
             return [*out, self._end()]
-        event = _safety_event(r)
-        if not skipped:
-            # A safety rest (already as long as the plan's) or the rest the plan schedules.
-            rest = event if event is not None and event.kind == "rest" else r.planned_rest()
-            if rest is not None:
-                out.append(self._rest(rest, []))
+        if ahead.instruction is None:
+            return out  # a replay reached the end of its log: the live session goes on here
+        if ahead.rest is not None:
+            out.append(self._rest(ahead.rest, []))
         self._current = [self._instruction_message()]
         return out + self._current
+
+    def _log_skipped(self, record: SetRecord) -> None:
+        notes = None
+        if self._replay:
+            notes = list(self._replay[0].get("notes") or [])
+        self._log_set(record, notes, counted_by="model")
 
     # -- replay --------------------------------------------------------------------------
 
@@ -472,39 +450,30 @@ class LiveSession:
             return
         self.resumed = True
         self._replay = queue
+        e = self.engine
         try:
             self._advance()
             while queue and not self.ended:
                 logged = queue[0]
+                notes = list(logged.get("notes") or [])
                 if logged.get("counted_by") == "model":
-                    self._simulated_set(list(logged.get("notes") or []))
+                    self._simulated_set(notes)
                     self._advance()
-                else:
-                    obs = _Observed(
-                        counted=int(logged["counted_reps"]),
-                        counted_by=str(logged["counted_by"]),
-                        imu_file=logged.get("imu_file"),
-                        override=logged.get("override"),
-                        confirmed=bool(logged.get("confirmed")),
-                    )
-                    if obs.override is not None:
-                        self._override_check(int(obs.override))
-                        self._override = (int(obs.override), obs.confirmed)
-                        self._instruction_message()
-                    self._play_live(
-                        obs,
-                        logged.get("heard_pe"),
-                        logged.get("answer"),
-                        logged.get("reading"),
-                        list(logged.get("notes") or []),
-                    )
+                    continue
+                if logged.get("override") is not None:
+                    e.override(int(logged["override"]), bool(logged.get("confirmed")))
+                e.observe(int(logged["counted_reps"]))
+                self._observed = _Observed(str(logged["counted_by"]), logged.get("imu_file"))
+                self._play_live(
+                    logged.get("heard_pe"), logged.get("answer"), logged.get("reading"), notes
+                )
             if queue:
                 raise _ReplayMismatch(
                     f"the log has {len(queue)} set(s) after the session's last one"
                 )
         except (KeyError, TypeError, ValueError) as exc:
             raise PhysioError(
-                f"the log cannot be replayed: set {self.runner.set_number} has no usable {exc}"
+                f"the log cannot be replayed: set {e.set_number} has no usable {exc}"
             ) from None
         finally:
             self._replay = None
@@ -517,8 +486,8 @@ class LiveSession:
 
         ``notes`` are the logged line's own on a replay; live, the fallbacks reported
         since the last set."""
-        row = dict(list(self.runner.records())[-1])
-        values = {name: extra.get(name) for name in EXTRA_COLUMNS}
+        row = self.engine.record_of(record)
+        values = {c.name: extra.get(c.name) for c in LIVE_COLUMNS}
         values["confirmed"] = bool(values["confirmed"])
         if self._replay is not None:
             values["notes"] = list(notes or [])
@@ -533,33 +502,13 @@ class LiveSession:
         if self.journal is not None:
             self.journal.append(row)
 
-    # -- the safety shield (from the runner, when it has one) ----------------------------
-
-    def _override_check(self, reps: int) -> tuple[int, str | None]:
-        allowed, rule = self.runner.override_check(reps)
-        return int(allowed), rule
-
-    def _limits(self) -> p.Limits:
-        low = self._override_check(1)[0]
-        high = self._override_check(100)[0]
-        return p.Limits(min_reps=max(1, low), max_reps=min(100, high))
-
-    def _asks_pe(self) -> bool:
-        return self.runner.asks_pe(self.runner.set_number)
-
     # -- server messages -----------------------------------------------------------------
 
     def _instruction_message(self) -> Message:
-        r = self.runner
-        ins = r.instruction
+        e = self.engine
+        ins = e.instruction
         assert ins is not None
-        source = "policy"
-        if self._override is not None:
-            reps, confirmed = self._override
-            rule = "confirmed_override" if confirmed else None
-            t, action = r.set_number - 1, reps / ins.goal_reps - 1.0
-            ins = set_instruction(r.layout(), t, reps, -1, action, "wizard", reps, rule)
-            source = "override"
+        limits = e.limits()
         return _dump(
             p.Instruction(
                 set=ins.set_number,
@@ -573,7 +522,7 @@ class LiveSession:
                 requested_reps=ins.requested_reps,
                 instructed_reps=ins.instructed_reps,
                 shield=ins.shield,
-                source=source,  # type: ignore[arg-type]
+                source="override" if ins.source == "wizard" else "policy",
                 utterance=ins.spoken,
                 caption=ins.caption,
                 animation=f"{ins.exercise}-{ins.mode}-{ins.side}",
@@ -581,30 +530,18 @@ class LiveSession:
                 robot_action=ins.action_string,
                 side=ins.side,  # type: ignore[arg-type]
                 sensors=ins.sensors,
-                limits=self._limits(),
+                limits=p.Limits(min_reps=limits.min_reps, max_reps=limits.max_reps),
             )
         )
 
     def _question(self, set_number: int | None = None, attempt: int | None = None) -> Message:
-        r = self.runner
-        number = r.set_number if set_number is None else set_number
-        block = r.layout()[number - 1].block
-        text = QUESTIONS[stable_pick(len(QUESTIONS), r.seed, block, "question")]
+        number = self.engine.set_number if set_number is None else set_number
         attempt = self._attempt if attempt is None else attempt
-        if attempt > 1:
-            text = f"Sorry, I did not catch that. {text}"
+        text = self.engine.question(number, attempt)
         return _dump(p.Question(set=number, text=text, attempt=attempt))
 
     def _feedback(self, record: SetRecord) -> Message:
         o = record.outcome
-        if o.instructed_reps == 0:
-            words = "That set is skipped."
-        elif o.achieved_reps >= o.instructed_reps:
-            words = f"Well done: all {o.instructed_reps} reps."
-        else:
-            words = f"Good effort: {o.achieved_reps} of {o.instructed_reps} reps."
-        if o.pe_asked:
-            words += f" That felt {borg_label(o.pe_score)}."
         return _dump(
             p.Feedback(
                 set=o.set_number,
@@ -612,8 +549,8 @@ class LiveSession:
                 achieved_reps=o.achieved_reps,
                 pe_score=o.pe_score,
                 reward=o.reward,
-                shield=_shield_of(record),
-                utterance=words,
+                shield=o.shield,
+                utterance=self.engine.feedback(record),
             )
         )
 
@@ -626,21 +563,21 @@ class LiveSession:
         # A skipped set always comes with its rule's event; "safety" only if it did not.
         return _dump(
             p.Rest(
-                set=self.runner.set_number,
+                set=self.engine.set_number,
                 rule=event.rule if event is not None else "safety",
                 seconds=event.seconds if event is not None else 0,
-                utterance=event.utterance if event is not None else "Let's take a short rest.",
+                utterance=event.utterance if event is not None else wording.DEFAULT_REST_WORDS,
                 skipped_sets=skipped,
             )
         )
 
     def _end(self) -> Message:
-        r = self.runner
+        e = self.engine
         return _dump(
             p.End(
-                sets_done=len(r.sets),
-                total_reward=r.total_reward,
-                shield_activations=sum(1 for rec in r.sets if _shield_of(rec) is not None),
+                sets_done=len(e.sets),
+                total_reward=e.total_reward,
+                shield_activations=sum(1 for rec in e.sets if rec.outcome.shield is not None),
                 log=self.log_label,
             )
         )
@@ -664,10 +601,6 @@ class Notices:
         return taken
 
 
-class _Refused(Exception):
-    """A well-formed message that cannot be used now; ``str()`` is the error sentence."""
-
-
 def _dump(model: p.BaseModel) -> Message:
     return model.model_dump(mode="json")
 
@@ -675,25 +608,6 @@ def _dump(model: p.BaseModel) -> Message:
 def _clean(text: str) -> str:
     """``text`` as valid Unicode (a client's lone surrogates replaced): it is echoed back."""
     return text.encode("utf-8", "replace").decode("utf-8")
-
-
-def _shield_of(record: SetRecord) -> str | None:
-    return record.outcome.shield
-
-
-def _safety_event(runner: SessionRunner) -> SafetyEvent | None:
-    return runner.safety_event()
-
-
-def _step_live(
-    runner: SessionRunner,
-    counted: int,
-    pe: float | None,
-    answer: str | None,
-    override: int | None,
-    confirmed: bool,
-) -> SetRecord:
-    return runner.step_live(counted, pe, answer, override=override, confirmed=confirmed)
 
 
 def _mismatch(number: int, logged: dict[str, Any], row: dict[str, Any]) -> str:
@@ -755,7 +669,6 @@ def open_live_session(
             ``after`` folder that is not the patient's session log.
     """
     from ..loader import load_plan
-    from ..walkthrough.runner import find_patient, find_pattern
 
     notices = Notices(say)
     reader = make_interpreter(interpreter, on_fallback=notices)  # before the log is touched
@@ -781,7 +694,7 @@ def open_live_session(
     if last_pe is not None:
         header["last_pe"] = float(last_pe)
     journal = open_journal(log, header)
-    runner = SessionRunner(
+    engine = SessionEngine(
         bundle, chosen_patient, chosen_pattern, policy=policy, seed=run_seed, last_pe=last_pe
     )
     if not journal.resumed:
@@ -792,10 +705,10 @@ def open_live_session(
         plan=str(plan),
         patient=chosen_patient.id,
         pattern=chosen_pattern.id,
-        policy=runner.policy.name,
+        policy=engine.policy.name,
     )
     session = LiveSession(
-        runner, info, journal, simulate=simulate, interpreter=reader, notices=notices
+        engine, info, journal, simulate=simulate, interpreter=reader, notices=notices
     )
     session.replay(journal.records)
     journal.commit()

@@ -5,9 +5,9 @@ from __future__ import annotations
 import numpy as np
 
 from ..compile import CompiledModel
-from ..kernels.buffers import Cells, KernelModel, SetLog
+from ..kernels.buffers import Cells, KernelModel
 
-__all__ = ["kernel_model", "set_log", "cells"]
+__all__ = ["kernel_model", "cells"]
 
 
 def kernel_model(model: CompiledModel) -> KernelModel:
@@ -21,11 +21,6 @@ def kernel_model(model: CompiledModel) -> KernelModel:
         model.safety,
         model.actions,
     )
-
-
-def set_log(arrays: dict[str, np.ndarray]) -> SetLog:
-    """A SetLog over per-set arrays named as its fields."""
-    return SetLog(**{name: arrays[name] for name in SetLog._fields})
 
 
 def cells(

@@ -18,6 +18,7 @@ import numpy as np
 
 from ..compile import CompiledModel
 from ..errors import PhysioError
+from ..kernels.buffers import SetLog, log_fields
 from ..kernels.safety import GUARD_COLUMNS
 from ..schema import EXERCISES, MODES, TOLERANCES
 from ..schema.safety import SHIELD_RULES
@@ -27,8 +28,10 @@ __all__ = [
     "COLUMNS",
     "TAIL_COLUMNS",
     "WALKTHROUGH_COLUMNS",
+    "LIVE_COLUMNS",
     "SimulationResult",
     "record_arrays",
+    "logged_values",
     "action_string",
     "columns_for",
     "record",
@@ -36,10 +39,11 @@ __all__ = [
     "set_records",
     "set_table",
     "shield_names",
+    "rule_name",
     "table_records",
 ]
 
-ColumnType = Literal["integer", "number", "boolean", "string"]
+ColumnType = Literal["integer", "number", "boolean", "string", "list"]
 
 
 @dataclass(frozen=True)
@@ -212,6 +216,71 @@ WALKTHROUGH_COLUMNS: tuple[Column, ...] = (
 )
 
 
+# What a live session's log (physio serve) adds after WALKTHROUGH_COLUMNS: what the robot
+# perceived and who changed the set.
+LIVE_COLUMNS: tuple[Column, ...] = (
+    Column(
+        "counted_by",
+        "string",
+        "-",
+        "Who counted the reps: reps (the robot sent a count), imu (counted from a "
+        "recording) or model (played by the patient model: simulated, or skipped by a rule).",
+    ),
+    Column(
+        "counted_reps",
+        "integer",
+        "reps",
+        "The reps the robot counted; empty for a set the model played.",
+        header="reps",
+        nullable=True,
+    ),
+    Column(
+        "imu_file",
+        "string",
+        "-",
+        "The IMU recording counted; empty unless counted_by is imu.",
+        nullable=True,
+    ),
+    Column(
+        "heard_pe",
+        "number",
+        "Borg CR10",
+        "The score heard from the patient's answer; empty when not asked.",
+        header="Borg CR10, 0-10",
+        nullable=True,
+    ),
+    Column(
+        "reading",
+        "string",
+        "-",
+        "What gave heard_pe: number (a number was said), pe (a score was sent), or the "
+        "interpreter that read the words (rules, embed, llm); empty when nothing was heard.",
+        nullable=True,
+    ),
+    Column(
+        "notes",
+        "list",
+        "-",
+        "What fell back while the set was played (a broken perception backend), in words.",
+    ),
+    Column(
+        "override",
+        "integer",
+        "reps",
+        "The reps the operator set for the set; empty: the policy's.",
+        header="reps",
+        nullable=True,
+    ),
+    Column(
+        "confirmed",
+        "boolean",
+        "-",
+        "The override was outside the safety limits and confirmed.",
+        header="true/false",
+    ),
+)
+
+
 def columns_for(term_names: Sequence[str]) -> list[Column]:
     """Every column of a record, with one ``reward_<term>`` column per reward term."""
     terms = [
@@ -234,7 +303,8 @@ def action_string(mode: str, exercise: str, set_in_block: int, reps: int) -> str
 
 @dataclass
 class SimulationResult:
-    """Per-set arrays of a batch of simulated sessions ([episodes, sets])."""
+    """A batch of simulated sessions: who was simulated, and the per-set :class:`SetLog`
+    ([episodes, sets]) the kernels filled. Its fields read as attributes (``result.pe``)."""
 
     model: CompiledModel
     policy: str
@@ -242,21 +312,14 @@ class SimulationResult:
     noise_sd: float | None
     patient_idx: np.ndarray
     pattern_idx: np.ndarray
-    action: np.ndarray
-    instructed: np.ndarray
-    baseline: np.ndarray
-    achieved: np.ndarray
-    pe: np.ndarray
-    asked: np.ndarray
-    reward: np.ndarray
-    terms: np.ndarray  # [episodes, sets, terms]
-    state: np.ndarray
-    observed: np.ndarray  # reps the robot counted
-    reported: np.ndarray  # PE the robot heard; NaN when not asked or not understood
-    requested: np.ndarray  # reps asked for before the safety shield
-    shield: np.ndarray  # safety rule code (0: none; SHIELD_RULES[code - 1])
-    guard: np.ndarray  # [episodes, sets, GUARD_COLUMNS] the shield's running counts
+    log: SetLog
     returns: np.ndarray
+
+    def __getattr__(self, name: str) -> Any:
+        # The per-set arrays by their SetLog names (result.instructed, result.reported...).
+        if name in _LOG_FIELDS:
+            return getattr(self.__dict__["log"], name)
+        raise AttributeError(name)
 
     @property
     def n_episodes(self) -> int:
@@ -268,30 +331,49 @@ class SimulationResult:
         return set_records(self)
 
 
-def record_arrays(model: CompiledModel, n: int) -> dict[str, np.ndarray]:
-    """Zeroed per-set output arrays for ``n`` sessions (the SimulationResult fields)."""
+_LOG_FIELDS = log_fields()
+
+
+def record_arrays(model: CompiledModel, n: int) -> SetLog:
+    """A zeroed per-set log for ``n`` sessions ([n, sets], as :class:`SetLog` declares)."""
     s = model.session.n_sets
-    t = len(model.term_names)
-    ints = (
-        "action",
-        "instructed",
-        "baseline",
-        "achieved",
-        "asked",
-        "state",
-        "observed",
-        "requested",
-        "shield",
+    widths = {"": (), "terms": (len(model.term_names),), "guard": (GUARD_COLUMNS,)}
+    return SetLog(
+        *(
+            np.zeros((n, s, *widths[f.width]), dtype=getattr(np, f.dtype))
+            for f in _LOG_FIELDS.values()
+        )
     )
-    out = {name: np.zeros((n, s), dtype=np.int64) for name in ints}
-    out.update({name: np.zeros((n, s), dtype=np.float64) for name in ("pe", "reward", "reported")})
-    out["terms"] = np.zeros((n, s, t), dtype=np.float64)
-    out["guard"] = np.zeros((n, s, GUARD_COLUMNS), dtype=np.int64)
+
+
+def logged_values(log: SetLog, s: int) -> dict[str, Any]:
+    """Set ``s`` of a one-session log as its record columns (what :class:`SetLog`
+    declares, one value per set), in Python types: None for no value (no rule, no PE heard)."""
+    out: dict[str, Any] = {}
+    for name, field in _LOG_FIELDS.items():
+        if not field.column or field.width:
+            continue
+        value = getattr(log, name)[s].item()
+        if field.column == "shield":
+            value = rule_name(value)
+        elif field.column == "pe_asked":
+            value = bool(value)
+        elif isinstance(value, float) and value != value:
+            value = None
+        out[field.column] = value
     return out
 
 
+# Record columns read from the log with a conversion (the rest are the log's values).
+_FROM_LOG: dict[str, Any] = {
+    "pe_asked": lambda v: v.astype(bool),
+    "shield": lambda v: shield_names(v),
+}
+
+
 def set_table(result: SimulationResult) -> dict[str, np.ndarray]:
-    """The records as columns (episode-major, one row per set), in column order."""
+    """The records as columns (episode-major, one row per set): the session's structure,
+    the cohort, and every column :class:`SetLog` declares."""
     m = result.model
     sess = m.session
     n, s = int(result.patient_idx.shape[0]), sess.n_sets
@@ -302,8 +384,7 @@ def set_table(result: SimulationResult) -> dict[str, np.ndarray]:
     modes = np.array(MODES, dtype=object)[sess.mode][set_idx]
     exercises = np.array(EXERCISES, dtype=object)[sess.exercise][set_idx]
     set_in_block = (sess.set_in_block + 1)[set_idx]
-    action_index = result.action.reshape(-1)
-    instructed = result.instructed.reshape(-1)
+    log = result.log
     table: dict[str, np.ndarray] = {
         "episode": episode,
         "set": set_idx + 1,
@@ -317,22 +398,17 @@ def set_table(result: SimulationResult) -> dict[str, np.ndarray]:
         "pattern": np.array(m.pattern_ids, dtype=object)[pattern],
         "policy": np.full(n * s, result.policy, dtype=object),
         "goal_reps": sess.goal[set_idx],
-        "action": m.actions[action_index],
-        "action_index": action_index,
-        "requested_reps": result.requested.reshape(-1),
-        "instructed_reps": instructed,
-        "shield": shield_names(result.shield.reshape(-1)),
-        "baseline_reps": result.baseline.reshape(-1),
-        "achieved_reps": result.achieved.reshape(-1),
-        "pe_score": result.pe.reshape(-1),
-        "pe_asked": result.asked.reshape(-1).astype(bool),
-        "observed_reps": result.observed.reshape(-1),
-        "reported_pe": result.reported.reshape(-1),
-        "reward": result.reward.reshape(-1),
+        "action": m.actions[log.action.reshape(-1)],
     }
-    for t, name in enumerate(m.term_names):
-        table[f"reward_{name}"] = result.terms[:, :, t].reshape(-1)
-    table["state"] = result.state.reshape(-1)
+    for name, field in _LOG_FIELDS.items():
+        values = getattr(log, name)
+        if field.width == "terms":
+            for t, term in enumerate(m.term_names):
+                table[f"{field.column}{term}"] = values[:, :, t].reshape(-1)
+        elif field.column:
+            flat = values.reshape(-1)
+            convert = _FROM_LOG.get(field.column)
+            table[field.column] = flat if convert is None else convert(flat)
     table["robot_action"] = np.array(
         [
             action_string(mo, ex, sb, ins)
@@ -340,7 +416,7 @@ def set_table(result: SimulationResult) -> dict[str, np.ndarray]:
                 modes.tolist(),
                 exercises.tolist(),
                 set_in_block.tolist(),
-                instructed.tolist(),
+                table["instructed_reps"].tolist(),
                 strict=True,
             )
         ],
@@ -350,6 +426,11 @@ def set_table(result: SimulationResult) -> dict[str, np.ndarray]:
 
 
 _RULE_NAMES = np.array([None, *SHIELD_RULES], dtype=object)
+
+
+def rule_name(code: int) -> str | None:
+    """The safety rule of a kernel rule code (None where the shield changed nothing)."""
+    return _RULE_NAMES[int(code)]  # type: ignore[no-any-return]
 
 
 def shield_names(codes: np.ndarray) -> np.ndarray:
@@ -396,7 +477,13 @@ def record(
     return {c.name: _json_value(c, values[c.name]) for c in columns}
 
 
-_CONVERT: dict[str, Any] = {"integer": int, "number": float, "boolean": bool, "string": str}
+_CONVERT: dict[str, Any] = {
+    "integer": int,
+    "number": float,
+    "boolean": bool,
+    "string": str,
+    "list": list,
+}
 
 
 def _json_value(column: Column, value: Any) -> Any:

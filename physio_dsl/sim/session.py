@@ -22,18 +22,17 @@ from ..kernels.model import instructed_reps
 from ..kernels.rng import STREAM_PERCEPTION, STREAM_POLICY, next_index, stream_state
 from ..kernels.rules import heuristic_next, nearest_action, table_action
 from ..schema import EXERCISES, MODES, TOLERANCES
-from ..schema.safety import SHIELD_RULES
-from .kernel_inputs import kernel_model, set_log
-from .records import record_arrays
-
-_NO_RULE = 0
+from .kernel_inputs import kernel_model
+from .records import logged_values, record_arrays, rule_name
 
 __all__ = ["SetOutcome", "SessionCore"]
 
 
 @dataclass(frozen=True)
 class SetOutcome:
-    """What happened in one set."""
+    """What happened in one set: where it is in the session, the action taken, and (from
+    ``action_index`` on) the record columns the per-set log declares
+    (:class:`~physio_dsl.kernels.buffers.SetLog`, read by ``logged_values``)."""
 
     set_number: int  # 1-based
     phase: int  # 1-based
@@ -96,7 +95,7 @@ class SessionCore:
         sd = float(model.cohort.noise_sd[patient]) if noise_sd is None else float(noise_sd)
         self.noise_sd = sd
         # One session's rows of the batch record arrays: the same columns, the same kernels.
-        self.log = SetLog(*(rows[0] for rows in set_log(record_arrays(model, 1))))
+        self.log = SetLog(*(rows[0] for rows in record_arrays(model, 1)))
         self.log.reported[:] = np.nan
         self.multiplier = np.zeros(n, dtype=np.float64)
         # The mean PE heard in the patient's last session (a course; NaN: none carried).
@@ -256,7 +255,7 @@ class SessionCore:
         ``requested`` reps are asked for; 0 reps: a rule skips the set."""
         self._check_running()
         reps, rule, _ = self._kernels.session_shield(self._model, self.t, int(requested), self.log)
-        return int(reps), _rule_name(int(rule))
+        return int(reps), rule_name(int(rule))
 
     def rest_due(self) -> bool:
         """True when the limits call for a rest before the current set (high exertion heard
@@ -335,24 +334,9 @@ class SessionCore:
             set_in_block=int(m.session.set_in_block[s]) + 1,
             goal_reps=goal,
             action=action,
-            action_index=int(action_index),
-            instructed_reps=instructed,
-            baseline_reps=int(log.baseline[s]),
-            achieved_reps=int(log.achieved[s]),
-            pe_score=float(log.pe[s]),
-            pe_asked=bool(log.asked[s]),
-            reward=float(reward),
             terms={name: float(log.terms[s, i]) for i, name in enumerate(m.term_names)},
-            state=state,
-            observed_reps=seen,
-            reported_pe=heard if understood else None,
-            requested_reps=int(log.requested[s]),
-            shield=_rule_name(int(log.shield[s])),
+            **logged_values(log, s),
         )
         self.outcomes.append(outcome)
         self.t += 1
         return outcome
-
-
-def _rule_name(code: int) -> str | None:
-    return None if code == _NO_RULE else SHIELD_RULES[code - 1]

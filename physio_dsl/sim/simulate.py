@@ -14,7 +14,8 @@ import numpy as np
 from ..compile import CompiledModel
 from ..compile.tables import KERNEL_POLICIES, POLICY_CODES
 from ..errors import PhysioError
-from .kernel_inputs import cells, kernel_model, set_log
+from ..kernels.buffers import SetLog
+from .kernel_inputs import cells, kernel_model
 from .records import SimulationResult, action_string, record_arrays, records_to_jsonl
 
 __all__ = [
@@ -51,7 +52,7 @@ def _play(
     code: int,
     q_table: np.ndarray | None,
     batch: Any,
-    log: dict[str, np.ndarray] | None,
+    log: SetLog | None,
 ) -> np.ndarray:
     """Run every episode of ``batch`` on the compiled kernels, split over threads.
 
@@ -66,7 +67,7 @@ def _play(
     threads = max(1, min(int(numba.get_num_threads()), n // _MIN_CHUNK))
 
     def run(lo: int, hi: int) -> None:
-        rows = set_log(log) if log is not None else set_log(record_arrays(model, 1))
+        rows = log if log is not None else record_arrays(model, 1)
         kernels.play_episodes(*args, rows, lo, hi, returns, log is not None)
 
     if threads == 1:
@@ -109,8 +110,8 @@ def simulate(
         noise_sd=noise_sd,
         patient_idx=patient_idx,
         pattern_idx=pattern_idx,
+        log=out,
         returns=returns,
-        **out,
     )
 
 
@@ -208,8 +209,8 @@ def simulate_policy(
             returns[e] += core.step(int(chosen[e])).reward
     # Each core's log holds its session's rows in the batch record columns.
     for e, core in enumerate(cores):
-        for name, rows in zip(core.log._fields, core.log, strict=True):
-            arrays[name][e] = rows
+        for batch_rows, rows in zip(arrays, core.log, strict=True):
+            batch_rows[e] = rows
     return SimulationResult(
         model=model,
         policy=policy.name,
@@ -217,6 +218,6 @@ def simulate_policy(
         noise_sd=noise_sd,
         patient_idx=patient_idx,
         pattern_idx=pattern_idx,
+        log=arrays,
         returns=returns,
-        **arrays,
     )

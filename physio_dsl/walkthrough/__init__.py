@@ -1,1 +1,1 @@
-"""A session walkthrough one set at a time: the runner, its view records, role-play, media."""
+"""The walkthrough (``physio tui``): its front end over the session engine, pictures, role-play."""

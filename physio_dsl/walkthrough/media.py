@@ -1,107 +1,21 @@
-"""What the robot says, shows and demonstrates: words, Borg CR10 words and stick figures.
+"""What the walkthrough shows in pictures: the robot's on-screen stick figures.
 
-Pure data and text: the session walkthrough (:mod:`physio_dsl.walkthrough.runner`) picks from here.
-The Borg CR10 words come from the one table, :mod:`physio_dsl.schema.borg`.
+The robot's words (instructions, questions, Borg CR10 labels) are the session engine's
+(:mod:`physio_dsl.session.wording`); this module only draws.
 """
 
 from __future__ import annotations
 
-import zlib
-
 from ..errors import PhysioError
-from ..schema.borg import BORG_CR10
-from ..schema.borg import borg_words as borg_label
+from ..session.wording import SIDES
 
 __all__ = [
-    "BORG_CR10",
-    "QUESTIONS",
     "FRAME_WIDTH",
     "FRAME_HEIGHT",
-    "EXERCISE_NAME",
-    "MODE_HINT",
-    "DEMONSTRATION",
-    "DEMO_MODE",
-    "ARM_WORDS",
-    "SIDES",
     "PROP_NAME",
     "VIEWS",
-    "borg_label",
-    "stable_pick",
     "animation_frames",
-    "demonstration",
-    "sensor_placement",
 ]
-
-QUESTIONS: tuple[str, ...] = (
-    "How did you find that exercise?",
-    "How did that feel for you?",
-    "How hard was that, from nothing at all to maximal?",
-    "How are you finding it so far?",
-    "How did you find those sets?",
-    "Was that okay for you? How did it feel?",
-)
-
-EXERCISE_NAME = {
-    "abduction": "arm abduction",
-    "flexion": "arm flexion",
-    "rotation": "arm rotation",
-}
-MODE_HINT = {
-    "assistive": "help the movement with your other arm or a stick",
-    "active": "use only your affected arm",
-    "resistive": "work against the resistance band",
-}
-# The movement of the affected arm ("{arm}": "right arm", "left arm" or "both arms";
-# "{elbow}": "right elbow", ...), per exercise.
-DEMONSTRATION = {
-    "abduction": "{arm} {lift} sideways 0° → 90° → 150°, elbow straight, then {lower}",
-    "flexion": "{arm} {lift} forward 0° → 90° → 160°, elbow straight, then {lower}",
-    "rotation": "{elbow} bent 90° at the side, forearm turns out 0° → 45° → 80° and back",
-}
-# How the mode shows, per side: the other hand helps or stays still ("both": together).
-DEMO_MODE = {
-    "assistive": {
-        "right": "the left hand helps it along",
-        "left": "the right hand helps it along",
-        "both": "the hands hold a stick together",
-    },
-    "active": {
-        "right": "the left arm stays still",
-        "left": "the right arm stays still",
-        "both": "both move together, unaided",
-    },
-    "resistive": {
-        "right": "slowly, as if against a band",
-        "left": "slowly, as if against a band",
-        "both": "slowly, as if against a band",
-    },
-}
-SIDES: tuple[str, ...] = ("right", "left", "both")
-ARM_WORDS = {"right": "right arm", "left": "left arm", "both": "both arms"}
-
-
-def demonstration(exercise: str, mode: str, side: str, reps: int) -> str:
-    """What the robot's arm demonstrates for a set, on the patient's affected ``side``."""
-    both = side == "both"
-    text = DEMONSTRATION[exercise].format(
-        arm=ARM_WORDS[side],
-        elbow="both elbows" if both else f"{side} elbow",
-        lift="lift" if both else "lifts",
-        lower="lower" if both else "lowers",
-    )
-    return f"{text}; {DEMO_MODE[mode][side]} ({reps}×)."
-
-
-def sensor_placement(side: str) -> str:
-    """Where the IMUs go for a patient exercising ``side`` (wrist and upper arm)."""
-    if side == "both":
-        return "IMUs on the right wrist and right upper arm (both arms move alike)"
-    return f"IMUs on the {side} wrist and {side} upper arm"
-
-
-def stable_pick(n: int, *keys: object) -> int:
-    """A stable index in ``0..n-1`` from ``keys`` (same inputs, same pick, on every run)."""
-    return zlib.crc32("/".join(str(k) for k in keys).encode()) % n
 
 
 # ---------------------------------------------------------------------------------------

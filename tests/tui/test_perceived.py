@@ -48,17 +48,21 @@ def test_perceived_fields_follow_the_outcome():
     for rec in r.sets:
         seen, o = rec.perceived, rec.outcome
         assert isinstance(seen, Perceived)
-        assert (seen.counted_reps, seen.achieved_reps) == (o.observed_reps, o.achieved_reps)
-        assert (seen.asked, seen.heard_pe, seen.true_pe) == (o.pe_asked, o.reported_pe, o.pe_score)
+        assert (seen.observed_reps, seen.achieved_reps) == (o.observed_reps, o.achieved_reps)
+        assert (seen.asked, seen.reported_pe, seen.true_pe) == (
+            o.pe_asked,
+            o.reported_pe,
+            o.pe_score,
+        )
         assert seen.reps_text == f"robot counted {o.observed_reps} of {o.achieved_reps}"
         if not o.pe_asked:
-            assert seen.pe_text is None and seen.heard_pe is None and not seen.understood
+            assert seen.pe_text is None and seen.reported_pe is None and not seen.understood
     # seed 1: the counter misses a rep in set 8, and set 3's true 2.4 is heard as 4
     s3, s8 = r.sets[2].perceived, r.sets[7].perceived
     assert s3.understood and s3.pe_text == "heard 4 · true 2.4"
     assert s8.reps_text == "robot counted 5 of 6"
     # whole scores are heard (round: true); the truth keeps its decimals
-    heard = [rec.perceived.heard_pe for rec in r.sets if rec.perceived.understood]
+    heard = [rec.perceived.reported_pe for rec in r.sets if rec.perceived.understood]
     assert len(heard) == 6 and all(h == int(h) for h in heard)
 
 
@@ -67,7 +71,7 @@ def test_not_understood_says_it_will_ask_again(tmp_path):
     asked = [rec.perceived for rec in r.sets if rec.outcome.pe_asked]
     assert len(asked) == 6
     for seen in asked:
-        assert seen.heard_pe is None and not seen.understood
+        assert seen.reported_pe is None and not seen.understood
         assert seen.pe_text == "not understood — will ask again"
     # nothing heard: the PE band feature never leaves "no answer yet" (for states that have it)
     assert all(row["reported_pe"] is None for row in r.records())

@@ -1,4 +1,4 @@
-"""A walkthrough's session log: the ``physio sim`` per-set records plus who said what.
+"""A session's log: the ``physio sim`` per-set records plus who said what.
 
 Each finished set becomes one record with the columns of ``physio sim`` and those of
 :data:`~physio_dsl.sim.records.WALKTHROUGH_COLUMNS` (the seed, whether the policy, a
@@ -9,16 +9,21 @@ is written as JSON Lines, atomically.
 from __future__ import annotations
 
 from collections.abc import Iterable, Iterator, Sequence
+from dataclasses import fields
 from pathlib import Path
 from typing import Any
 
 from ..atomic import write_lines_atomic
 from ..errors import PhysioError
 from ..schema import PatientProfile, PerformancePattern
-from ..sim.records import WALKTHROUGH_COLUMNS, record, records_to_jsonl
-from .views import SetRecord, SetSlot
+from ..sim.records import COLUMNS, TAIL_COLUMNS, WALKTHROUGH_COLUMNS, record, records_to_jsonl
+from ..sim.session import SetOutcome
+from .slots import SetSlot
+from .views import SetRecord
 
 __all__ = ["session_records", "write_session_log"]
+
+_OUTCOME_FIELDS = {f.name for f in fields(SetOutcome)}
 
 
 def session_records(
@@ -34,39 +39,32 @@ def session_records(
     of :data:`~physio_dsl.sim.records.WALKTHROUGH_COLUMNS` (seed, source, answers)."""
     for rec in sets:
         o = rec.outcome
+        # The record columns a set outcome holds by the same name (from the per-set log),
+        # then where the set is, who played it, and what was said.
         values: dict[str, Any] = {
-            "episode": 0,
-            "set": o.set_number,
-            "phase": o.phase,
-            "block": slots[o.set_number - 1].block,
-            "set_in_block": o.set_in_block,
-            "exercise": o.exercise,
-            "mode": o.mode,
-            "patient": patient.id,
-            "tolerance": patient.tolerance,
-            "pattern": pattern.id,
-            "policy": policy,
-            "goal_reps": o.goal_reps,
-            "action": o.action,
-            "action_index": o.action_index,
-            "requested_reps": o.requested_reps,
-            "instructed_reps": o.instructed_reps,
-            "shield": o.shield,
-            "baseline_reps": o.baseline_reps,
-            "achieved_reps": o.achieved_reps,
-            "pe_score": o.pe_score,
-            "pe_asked": o.pe_asked,
-            "observed_reps": o.observed_reps,
-            "reported_pe": o.reported_pe,
-            "reward": o.reward,
-            **{f"reward_{name}": value for name, value in o.terms.items()},
-            "state": o.state,
-            "robot_action": rec.instruction.action_string,
-            "seed": seed,
-            "source": ("role-play" if rec.reply.source == "role-play" else rec.instruction.source),
-            "question": rec.reply.question,
-            "answer": rec.reply.answer,
+            c.name: getattr(o, c.name)
+            for c in (*COLUMNS, *TAIL_COLUMNS)
+            if c.name in _OUTCOME_FIELDS
         }
+        values.update(
+            {
+                "episode": 0,
+                "set": o.set_number,
+                "block": slots[o.set_number - 1].block,
+                "patient": patient.id,
+                "tolerance": patient.tolerance,
+                "pattern": pattern.id,
+                "policy": policy,
+                **{f"reward_{name}": value for name, value in o.terms.items()},
+                "robot_action": rec.instruction.action_string,
+                "seed": seed,
+                "source": (
+                    "role-play" if rec.reply.source == "role-play" else rec.instruction.source
+                ),
+                "question": rec.reply.question,
+                "answer": rec.reply.answer,
+            }
+        )
         yield record(values, term_names, WALKTHROUGH_COLUMNS)
 
 

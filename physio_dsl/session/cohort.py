@@ -1,7 +1,7 @@
-"""Who a walkthrough session is with: a patient and a pattern, from the plan or from a file.
+"""Who a session is with: a patient and a pattern, from the plan or from a file.
 
 The lookup rule is the loader's (:func:`physio_dsl.loader.find_patient`), the same as the
-command line's; a walkthrough without a choice starts with the plan's first.
+command line's; a session without a choice starts with the plan's first.
 """
 
 from __future__ import annotations

@@ -1,6 +1,7 @@
-"""What a session walkthrough shows for each set: plain frozen records, no logic.
+"""What a session produces at each step: plain frozen records, no logic.
 
-:class:`physio_dsl.walkthrough.runner.SessionRunner` fills them; the Textual app renders them.
+:class:`~physio_dsl.session.engine.SessionEngine` fills them; front ends (the walkthrough,
+the live runtime) show or send them.
 """
 
 from __future__ import annotations
@@ -9,25 +10,23 @@ from dataclasses import dataclass
 
 from ..sim.session import SetOutcome
 
-
-@dataclass(frozen=True)
-class SetSlot:
-    """One set's place in the session structure (phase → block → set)."""
-
-    set_number: int  # 1-based
-    phase: int  # 1-based
-    mode: str
-    block: int  # 1-based over the session
-    exercise: str
-    set_in_block: int  # 1-based
-    goal_reps: int
-    asks_pe: bool
-    side: str = "right"  # the affected side: right, left or both
+__all__ = [
+    "AgentView",
+    "Feature",
+    "History",
+    "Instruction",
+    "Limits",
+    "PatientReply",
+    "Perceived",
+    "SafetyEvent",
+    "SetRecord",
+    "Upcoming",
+]
 
 
 @dataclass(frozen=True)
 class Instruction:
-    """What the robot does to instruct one set: voice, caption, animation and demonstration."""
+    """What the robot does to instruct one set: voice, caption and arm demonstration."""
 
     set_number: int  # 1-based
     n_sets: int
@@ -45,9 +44,6 @@ class Instruction:
     source: str  # "policy" or "wizard"
     spoken: str
     caption: str
-    view: str
-    prop: str
-    frames: tuple[tuple[str, ...], ...]
     demonstration: str
     action_string: str
     requested_reps: int = 0  # what the policy or a person asked for, before the limits
@@ -59,6 +55,15 @@ class Instruction:
     def skipped(self) -> bool:
         """True when a safety rule skips this set (it ended the block or the session)."""
         return self.instructed_reps == 0
+
+
+@dataclass(frozen=True)
+class Limits:
+    """The reps a person may instruct for a set without confirming: the safety limits'
+    range for it (``min_reps`` 0..``max_reps``; both 0 when a rule skips the set)."""
+
+    min_reps: int
+    max_reps: int
 
 
 @dataclass(frozen=True)
@@ -103,7 +108,7 @@ class PatientReply:
     asked: bool
     question: str | None
     answer: str | None
-    source: str  # "simulated" or "role-play"
+    source: str  # "simulated", "role-play" or "live"
 
 
 @dataclass(frozen=True)
@@ -114,30 +119,30 @@ class Perceived:
     reps its counter reported and, after the sets it asks about, the score it heard.
     """
 
-    counted_reps: int  # what the rep counter reported
+    observed_reps: int  # what the rep counter reported
     achieved_reps: int  # what the patient really did
     asked: bool  # the robot asked for the exertion score after this set
-    heard_pe: float | None  # the score the robot heard; None: not asked or not understood
+    reported_pe: float | None  # the score the robot heard; None: not asked or not understood
     true_pe: float
 
     @property
     def understood(self) -> bool:
         """True when the robot asked and heard a score."""
-        return self.asked and self.heard_pe is not None
+        return self.asked and self.reported_pe is not None
 
     @property
     def reps_text(self) -> str:
         """What the counter reported against the truth: ``robot counted 6 of 7``."""
-        return f"robot counted {self.counted_reps} of {self.achieved_reps}"
+        return f"robot counted {self.observed_reps} of {self.achieved_reps}"
 
     @property
     def pe_text(self) -> str | None:
         """``heard 6 · true 5.5``, ``not understood — will ask again``, or None if not asked."""
         if not self.asked:
             return None
-        if self.heard_pe is None:
+        if self.reported_pe is None:
             return "not understood — will ask again"
-        return f"heard {_score(self.heard_pe)} · true {_score(self.true_pe)}"
+        return f"heard {_score(self.reported_pe)} · true {_score(self.true_pe)}"
 
 
 def _score(value: float) -> str:
@@ -168,3 +173,20 @@ class History:
     achieved: tuple[int, ...]
     pe: tuple[float, ...]
     cumulative_reward: tuple[float, ...]
+
+
+@dataclass(frozen=True)
+class Upcoming:
+    """What comes before the next set (:meth:`SessionEngine.advance`): the sets a safety
+    rule skipped (played at once), the rule's event, the rest before the set, and the
+    set's instruction; ``instruction`` is None when the session is over."""
+
+    skipped: tuple[SetRecord, ...]
+    event: SafetyEvent | None  # the rule that skipped sets (end_block, stop), or a rest
+    rest: SafetyEvent | None  # the rest before the next set (a safety rest or the plan's)
+    instruction: Instruction | None
+
+    @property
+    def stopped(self) -> bool:
+        """True when a safety rule ended the session."""
+        return self.event is not None and self.event.kind == "stop"

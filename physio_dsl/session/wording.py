@@ -1,0 +1,189 @@
+"""What the robot says and shows in words: instructions, questions, feedback, rests, stops.
+
+Pure text, one place for every sentence the robot speaks in a session, whoever drives it
+(the walkthrough, the live runtime, a simulated session). The Borg CR10 words come from the
+one table, :mod:`physio_dsl.schema.borg`; the walkthrough's pictures (stick figures) are in
+:mod:`physio_dsl.walkthrough.media`.
+"""
+
+from __future__ import annotations
+
+import zlib
+
+from ..schema import EXERCISES, TOLERANCES
+from ..schema.borg import BORG_CR10
+from ..schema.borg import borg_words as borg_label
+from ..schema.policy import AvgRepsFeature, LastPEBandFeature
+
+__all__ = [
+    "BORG_CR10",
+    "QUESTIONS",
+    "EXERCISE_NAME",
+    "MODE_HINT",
+    "DEMONSTRATION",
+    "DEMO_MODE",
+    "ARM_WORDS",
+    "SIDES",
+    "ASK_AGAIN",
+    "borg_label",
+    "stable_pick",
+    "question_text",
+    "instruction_words",
+    "demonstration",
+    "sensor_placement",
+    "feedback_words",
+    "planned_rest_words",
+    "safety_rest_words",
+    "END_BLOCK_WORDS",
+    "STOP_WORDS",
+    "DEFAULT_REST_WORDS",
+    "feature_label",
+]
+
+QUESTIONS: tuple[str, ...] = (
+    "How did you find that exercise?",
+    "How did that feel for you?",
+    "How hard was that, from nothing at all to maximal?",
+    "How are you finding it so far?",
+    "How did you find those sets?",
+    "Was that okay for you? How did it feel?",
+)
+ASK_AGAIN = "Sorry, I did not catch that."
+
+EXERCISE_NAME = {
+    "abduction": "arm abduction",
+    "flexion": "arm flexion",
+    "rotation": "arm rotation",
+}
+MODE_HINT = {
+    "assistive": "help the movement with your other arm or a stick",
+    "active": "use only your affected arm",
+    "resistive": "work against the resistance band",
+}
+# The movement of the affected arm ("{arm}": "right arm", "left arm" or "both arms";
+# "{elbow}": "right elbow", ...), per exercise.
+DEMONSTRATION = {
+    "abduction": "{arm} {lift} sideways 0° → 90° → 150°, elbow straight, then {lower}",
+    "flexion": "{arm} {lift} forward 0° → 90° → 160°, elbow straight, then {lower}",
+    "rotation": "{elbow} bent 90° at the side, forearm turns out 0° → 45° → 80° and back",
+}
+# How the mode shows, per side: the other hand helps or stays still ("both": together).
+DEMO_MODE = {
+    "assistive": {
+        "right": "the left hand helps it along",
+        "left": "the right hand helps it along",
+        "both": "the hands hold a stick together",
+    },
+    "active": {
+        "right": "the left arm stays still",
+        "left": "the right arm stays still",
+        "both": "both move together, unaided",
+    },
+    "resistive": {
+        "right": "slowly, as if against a band",
+        "left": "slowly, as if against a band",
+        "both": "slowly, as if against a band",
+    },
+}
+SIDES: tuple[str, ...] = ("right", "left", "both")
+ARM_WORDS = {"right": "right arm", "left": "left arm", "both": "both arms"}
+
+END_BLOCK_WORDS = "That was hard work, so we will finish this exercise here."
+STOP_WORDS = "You have worked very hard today, so we will stop the session here."
+DEFAULT_REST_WORDS = "Let's take a short rest."
+
+
+def stable_pick(n: int, *keys: object) -> int:
+    """A stable index in ``0..n-1`` from ``keys`` (same inputs, same pick, on every run)."""
+    return zlib.crc32("/".join(str(k) for k in keys).encode()) % n
+
+
+def question_text(seed: int, block: int, attempt: int = 1) -> str:
+    """The exertion question after ``block`` (1-based) of a session with ``seed``; asked
+    again (``attempt`` > 1) it starts with an apology."""
+    text = QUESTIONS[stable_pick(len(QUESTIONS), seed, block, "question")]
+    return f"{ASK_AGAIN} {text}" if attempt > 1 else text
+
+
+def instruction_words(
+    mode: str, exercise: str, side: str, reps: int, shield: str | None
+) -> tuple[str, str]:
+    """(what the robot says, the on-screen caption) to instruct ``reps`` reps; 0 reps:
+    the set is skipped by the safety rule ``shield``."""
+    name = EXERCISE_NAME[exercise]
+    if reps == 0:
+        return (
+            f"Let's skip this set of {mode} {name}.",
+            f"Skipped: {mode} {name} (safety limit {shield})",
+        )
+    plural = "rep" if reps == 1 else "reps"
+    arm = "both arms" if side == "both" else f"your {ARM_WORDS[side]}"
+    movement = name.removeprefix("arm ")  # "with your right arm" names the arm
+    spoken = f"Do {reps} {plural} of {mode} {movement} with {arm}."
+    return spoken, f"{reps} × {mode.capitalize()} {name} — {MODE_HINT[mode]}"
+
+
+def demonstration(exercise: str, mode: str, side: str, reps: int) -> str:
+    """What the robot's arm demonstrates for a set, on the patient's affected ``side``."""
+    both = side == "both"
+    text = DEMONSTRATION[exercise].format(
+        arm=ARM_WORDS[side],
+        elbow="both elbows" if both else f"{side} elbow",
+        lift="lift" if both else "lifts",
+        lower="lower" if both else "lowers",
+    )
+    return f"{text}; {DEMO_MODE[mode][side]} ({reps}×)."
+
+
+def sensor_placement(side: str) -> str:
+    """Where the IMUs go for a patient exercising ``side`` (wrist and upper arm)."""
+    if side == "both":
+        return "IMUs on the right wrist and right upper arm (both arms move alike)"
+    return f"IMUs on the {side} wrist and {side} upper arm"
+
+
+def feedback_words(instructed: int, achieved: int, pe: float | None) -> str:
+    """What the robot says after a set: the reps done against the reps instructed, and how
+    it felt when it asked (``pe``; None when it did not ask)."""
+    if instructed == 0:
+        words = "That set is skipped."
+    elif achieved >= instructed:
+        words = f"Well done: all {instructed} reps."
+    else:
+        words = f"Good effort: {achieved} of {instructed} reps."
+    if pe is not None:
+        words += f" That felt {borg_label(pe)}."
+    return words
+
+
+def planned_rest_words(seconds: int, between_blocks: bool) -> str:
+    """The rest the plan schedules before the next set (or the next exercise)."""
+    if between_blocks:
+        return f"Well done. Rest for {seconds} seconds before the next exercise."
+    return f"Rest for {seconds} seconds before the next set."
+
+
+def safety_rest_words(seconds: int) -> str:
+    """The rest the safety limits ask for after high exertion."""
+    return f"That was hard work. Let's rest for {seconds} seconds before the next set."
+
+
+def feature_label(spec: object, name: str, code: int) -> str:
+    """What a state feature's code means, in words (``spec``: the declared feature)."""
+    if name == "set":
+        return f"set {code + 1}"
+    if name == "tolerance":
+        return TOLERANCES[code]
+    if name == "avg_reps" and isinstance(spec, AvgRepsFeature):
+        low = spec.low_pct + code * spec.bin_pct
+        return f"avg reps {low:g}-{low + spec.bin_pct - 0.1:g}%"
+    if name == "last_pe_band" and isinstance(spec, LastPEBandFeature):
+        if code == 0:
+            return "no PE answer yet"
+        edges = [0.0, *spec.edges, 10.0]
+        return f"last PE {edges[code - 1]:g}-{edges[code]:g}"
+    if name == "last_capped":
+        return "did all reps last set" if code else "fell short last set"
+    if name == "exercise":
+        return EXERCISES[code]
+    return f"{name.replace('_', ' ')} {code + 1}"
