@@ -42,15 +42,8 @@ from ..perception import (
     make_interpreter,
 )
 from ..perception.fallback import warn_on_stderr
-from ..session import (
-    MAX_OBSERVED_REPS,
-    SafetyEvent,
-    SessionEngine,
-    SetRecord,
-    find_patient,
-    find_pattern,
-    wording,
-)
+from ..session import MAX_OBSERVED_REPS, SessionEngine, find_patient, find_pattern, wording
+from ..session.views import SafetyEvent, SetRecord
 from ..sim.records import LIVE_COLUMNS
 from . import protocol as p
 from .journal import Journal, JournalError, file_sha256, open_journal, previous_session_pe
@@ -486,7 +479,7 @@ class LiveSession:
 
         ``notes`` are the logged line's own on a replay; live, the fallbacks reported
         since the last set."""
-        row = self.engine.record_of(record)
+        row = next(self.engine.records([record]))
         values = {c.name: extra.get(c.name) for c in LIVE_COLUMNS}
         values["confirmed"] = bool(values["confirmed"])
         if self._replay is not None:

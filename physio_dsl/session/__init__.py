@@ -11,12 +11,14 @@ Public API::
     record = engine.answer(4.0, "a bit tiring")   # or engine.play_model() to simulate
 
 The walkthrough (``physio tui``) and the live runtime (``physio serve``) are front ends
-over :class:`SessionEngine`; they share nothing else.
+over :class:`SessionEngine`; they share nothing else. What it produces (instructions,
+safety events, set records) is in :mod:`.views`, each set's place in :mod:`.slots`, every
+sentence the robot says in :mod:`.wording`.
 """
 
 from __future__ import annotations
 
-from . import wording
+from . import slots, views, wording
 from .cohort import find_patient, find_pattern
 from .engine import (
     MAX_INSTRUCTED_REPS,
@@ -26,41 +28,18 @@ from .engine import (
     SessionEngine,
 )
 from .log import session_records, write_session_log
-from .slots import SetSlot, session_slots
-from .views import (
-    AgentView,
-    Feature,
-    History,
-    Instruction,
-    Limits,
-    PatientReply,
-    Perceived,
-    SafetyEvent,
-    SetRecord,
-    Upcoming,
-)
 
 __all__ = [
     "MAX_INSTRUCTED_REPS",
     "MAX_OBSERVED_REPS",
     "UNVISITED_NOTE",
-    "AgentView",
-    "Feature",
-    "History",
-    "Instruction",
-    "Limits",
     "OutsideLimits",
-    "PatientReply",
-    "Perceived",
-    "SafetyEvent",
     "SessionEngine",
-    "SetRecord",
-    "SetSlot",
-    "Upcoming",
     "find_pattern",
     "find_patient",
     "session_records",
-    "session_slots",
+    "slots",
+    "views",
     "wording",
     "write_session_log",
 ]

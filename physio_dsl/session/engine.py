@@ -18,7 +18,7 @@ the batch kernels share, so a session played here with a built-in policy reprodu
 
 from __future__ import annotations
 
-from collections.abc import Iterator
+from collections.abc import Iterator, Sequence
 from pathlib import Path
 from typing import Any
 
@@ -570,31 +570,18 @@ class SessionEngine:
             cumulative_reward=tuple(cumulative),
         )
 
-    def records(self) -> Iterator[dict[str, Any]]:
-        """One dict per finished set, in the ``physio sim`` record format plus the columns
-        of :data:`~physio_dsl.sim.records.WALKTHROUGH_COLUMNS` (seed, source, answers)."""
+    def records(self, sets: Sequence[SetRecord] | None = None) -> Iterator[dict[str, Any]]:
+        """One dict per finished set (or per set of ``sets``), in the ``physio sim`` record
+        format plus the columns of :data:`~physio_dsl.sim.records.WALKTHROUGH_COLUMNS`
+        (seed, source, answers)."""
         return session_records(
-            self.sets,
+            self.sets if sets is None else sets,
             self._slots,
             self.patient,
             self.pattern,
             self.policy.name,
             self.seed,
             self.model.term_names,
-        )
-
-    def record_of(self, record: SetRecord) -> dict[str, Any]:
-        """The log row (as :meth:`records` gives it) of one finished set."""
-        return next(
-            session_records(
-                [record],
-                self._slots,
-                self.patient,
-                self.pattern,
-                self.policy.name,
-                self.seed,
-                self.model.term_names,
-            )
         )
 
     def export_jsonl(self, path: str | Path) -> Path:

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, fields
 
-from ..session import Instruction
+from ..session.views import Instruction
 from .media import PROP_NAME, VIEWS, animation_frames
 
 __all__ = ["IllustratedInstruction", "illustrate"]

@@ -11,8 +11,10 @@ records it shows) are importable from here, as the app does.
 from __future__ import annotations
 
 from ..agents.trained_catalog import TrainedPolicy, trained_policies
-from ..session import (
-    UNVISITED_NOTE,
+from ..session import UNVISITED_NOTE, SessionEngine, find_patient, find_pattern
+from ..session.engine import check_reps, check_score
+from ..session.slots import SetSlot
+from ..session.views import (
     AgentView,
     Feature,
     History,
@@ -20,13 +22,8 @@ from ..session import (
     PatientReply,
     Perceived,
     SafetyEvent,
-    SessionEngine,
     SetRecord,
-    SetSlot,
-    find_patient,
-    find_pattern,
 )
-from ..session.engine import check_reps, check_score
 from ..session.wording import BORG_CR10, borg_label
 from .media import animation_frames
 from .presentation import IllustratedInstruction, illustrate
