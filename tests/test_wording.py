@@ -17,7 +17,7 @@ import physio_dsl.cli.console as console_module
 from physio_dsl.cli import app, main
 from physio_dsl.report.markdown import report_markdown
 from physio_dsl.schema.borg import BORG_ANCHORS, BORG_CR10, borg_words
-from physio_dsl.walkthrough import media
+from physio_dsl.session import wording as media
 
 ROOT = Path(__file__).resolve().parents[1]
 PLAN = ROOT / "plans" / "paper_uniform_10.yaml"

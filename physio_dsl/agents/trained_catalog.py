@@ -11,16 +11,14 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
-from ..compile import CompiledModel
 from ..compile.evaluation import plan_model
 from ..errors import PhysioError
 from ..loader import PlanBundle
-from ..schema import ActionSpec, PatientProfile, PerformancePattern, StateSpec
 from .artifacts import artifact_specs, read_meta
 from .fingerprint import spec_differences, spec_fingerprint
 from .store import search_roots, stored_folders
 
-__all__ = ["TrainedPolicy", "session_model", "trained_policies"]
+__all__ = ["TrainedPolicy", "trained_policies"]
 
 
 @dataclass(frozen=True)
@@ -35,18 +33,6 @@ class TrainedPolicy:
     def algorithm_label(self) -> str:
         """The learner in words."""
         return {"q_learning": "Q-learning", "ppo": "PPO"}.get(self.algorithm, self.algorithm)
-
-
-def session_model(
-    bundle: PlanBundle,
-    patients: Sequence[PatientProfile],
-    patterns: Sequence[PerformancePattern],
-    state: StateSpec | None,
-    actions: ActionSpec | None,
-) -> CompiledModel:
-    """The walkthrough's session model: :func:`physio_dsl.compile.evaluation.plan_model`
-    with the session's patients and patterns (kept for ``walkthrough.runner``)."""
-    return plan_model(bundle, state, actions, patients=patients, patterns=patterns)
 
 
 def trained_policies(
