@@ -8,6 +8,7 @@ from pathlib import Path
 from typing import Any
 
 from physio_dsl.loader import load_plan
+from physio_dsl.runtime.clock import ManualClock
 from physio_dsl.runtime.session import open_live_session
 
 from .test_runtime_script import plan_variant
@@ -36,17 +37,34 @@ def test_expected_duration_is_reps_at_pace_plus_the_rests(tmp_path: Path) -> Non
     assert no_rest.expected_seconds() == 18 * 10 * 2.5
 
 
-def test_the_robot_announces_every_rest(tmp_path: Path) -> None:
+def test_the_robot_announces_every_rest_and_the_server_times_it(tmp_path: Path) -> None:
     plan = _plan(tmp_path, {"between_sets": 30, "between_blocks": 60})
-    session = open_live_session(plan, "average_performer", "linear", "fixed", tmp_path / "log")
-    hello, first = session.receive(json.dumps({"type": "start"}))
-    assert hello["expected_minutes"] == 20.0 and first["set"] == 1
+    clock = ManualClock()
+    log = tmp_path / "log"
+    session = open_live_session(plan, "P001", "average_performer", "fixed", log, clock=clock)
+    assert session.opening()[0]["expected_minutes"] == 20.0
+    (first,) = session.receive(json.dumps({"type": "start"}))
+    assert first["set"] == 1
     rests: list[dict[str, Any]] = []
-    for _ in range(18):
-        out = session.receive(json.dumps({"type": "observation", "reps": 9}))
+    for number in range(1, 19):
+        out = session.receive(json.dumps({"type": "observation", "reps": 9, "set": number}))
         if out[0]["type"] == "question":
             out = session.receive(json.dumps({"type": "answer", "pe": 3}))
         rests += [m for m in out if m["type"] == "rest"]
+        if number < 18:
+            assert out[-1]["type"] == "rest"  # the next instruction waits for the rest
+            refused = session.receive(json.dumps({"type": "observation", "reps": 9}))
+            assert refused[0]["awaiting"] == "rest" and "resting" in refused[0]["error"]
+            clock.advance(out[-1]["seconds"] - 1)
+            assert session.tick() == []
+            if number == 5:  # the operator sees the patient is ready: the rest ends early
+                out = session.receive(json.dumps({"type": "end_rest"}), "operator")
+                assert out[0] == {**out[0], "type": "rest_end", "ended_by": "operator"}
+            else:
+                clock.advance(1)
+                out = session.tick()
+                assert out[0]["type"] == "rest_end" and out[0]["ended_by"] == "timer"
+            assert out[1]["type"] == "instruction" and out[1]["set"] == number + 1
     assert [(m["set"], m["seconds"], m["rule"]) for m in rests[:4]] == [
         (2, 30, "between_sets"),
         (3, 30, "between_sets"),
@@ -55,3 +73,22 @@ def test_the_robot_announces_every_rest(tmp_path: Path) -> None:
     ]
     assert len(rests) == 17
     assert rests[2]["utterance"] == "Well done. Rest for 60 seconds before the next exercise."
+    # The log says when each rest started and ended, and who ended it.
+    rows = [json.loads(line) for line in (log / "session.jsonl").read_text().splitlines()]
+    assert rows[0]["rest"] is None
+    rest = rows[3]["rest"]  # before set 4: 60 s between blocks, by the timer
+    assert (rest["rule"], rest["seconds"], rest["ended_by"]) == ("between_blocks", 60, "timer")
+    assert _seconds(rest["started_at"], rest["ended_at"]) == 60.0
+    early = rows[5]["rest"]  # before set 6: ended by the operator a second early
+    assert (
+        early["ended_by"] == "operator" and _seconds(early["started_at"], early["ended_at"]) == 29.0
+    )
+
+
+def _seconds(start: str, end: str) -> float:
+    from datetime import datetime
+
+    def parse(text: str) -> datetime:
+        return datetime.fromisoformat(text.replace("Z", "+00:00"))
+
+    return (parse(end) - parse(start)).total_seconds()

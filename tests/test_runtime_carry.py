@@ -23,7 +23,8 @@ from physio_dsl.runtime.session import open_live_session
 
 from .test_runtime_script import PLAN, drive
 
-PATIENT = "average_performer"
+PATIENT = "average_performer"  # the profile the policy assumes
+PATIENT_ID = "P001"
 N_SETS = 18
 EDGES = [2.0, 3.0, 4.0]
 PROBE = """\
@@ -49,10 +50,12 @@ def _band(mean: float | None) -> int:
     return 1 + sum(mean >= e for e in EDGES)
 
 
-def _write_log(folder: Path, patient: str, reported: list[object], torn: str = "") -> Path:
+def _write_log(
+    folder: Path, patient_id: str, reported: list[object], torn: str = "", profile: str = PATIENT
+) -> Path:
     folder.mkdir(parents=True)
-    header: dict[str, object] = {"format": "physio-session/1", "plan": "p.yaml"}
-    header |= {"plan_sha256": "0" * 64, "patient": patient, "pattern": "linear"}
+    header: dict[str, object] = {"format": "physio-session/2", "plan": "p.yaml"}
+    header |= {"plan_sha256": "0" * 64, "patient_id": patient_id, "profile": profile}
     header |= {"policy": "heuristic", "seed": 0, "simulate": False}
     (folder / "session.json").write_text(json.dumps(header))
     lines = [json.dumps({"set": i + 1, "reported_pe": pe}) + "\n" for i, pe in enumerate(reported)]
@@ -60,11 +63,19 @@ def _write_log(folder: Path, patient: str, reported: list[object], torn: str = "
     return folder
 
 
+def _old_log(folder: Path) -> Path:
+    """A log of physio-session/1 (before live logs kept only what happened)."""
+    _write_log(folder, PATIENT_ID, [3.0])
+    (folder / "session.json").write_text('{"format": "physio-session/1"}')
+    return folder
+
+
 def test_the_mean_heard_pe_of_a_log_by_hand(tmp_path: Path) -> None:
     # Sets not asked (null) do not count; a torn last line (a kill mid-write) is left out.
-    log = _write_log(tmp_path / "a", PATIENT, [None, 4.0, 6.5, None, 2.0], torn='{"set": 6, "rep')
-    assert previous_session_pe(log, PATIENT) == pytest.approx((4.0 + 6.5 + 2.0) / 3)
-    assert previous_session_pe(_write_log(tmp_path / "b", PATIENT, [None, None]), PATIENT) is None
+    log = _write_log(tmp_path / "a", PATIENT_ID, [None, 4.0, 6.5, None, 2.0], '{"set": 6, "rep')
+    assert previous_session_pe(log, PATIENT_ID) == pytest.approx((4.0 + 6.5 + 2.0) / 3)
+    none = _write_log(tmp_path / "b", PATIENT_ID, [None, None])
+    assert previous_session_pe(none, PATIENT_ID) is None
 
 
 @pytest.mark.parametrize(
@@ -72,14 +83,15 @@ def test_the_mean_heard_pe_of_a_log_by_hand(tmp_path: Path) -> None:
     [
         (lambda d: d, "holds no session log (session.json not found)"),
         (lambda d: _write_log(d, "someone_else", [3.0]), "is a session of patient 'someone_else'"),
-        (lambda d: _write_log(d, PATIENT, [3.0, 11.0]), "session.jsonl:2: reported_pe must be"),
-        (lambda d: _write_log(d, PATIENT, ["hard"]), "reported_pe must be a Borg CR10 score 0-10"),
+        (lambda d: _write_log(d, PATIENT_ID, [3.0, 11.0]), "session.jsonl:2: reported_pe must"),
+        (lambda d: _write_log(d, PATIENT_ID, ["hard"]), "reported_pe must be a Borg CR10 score"),
+        (_old_log, "written by an older physio"),
     ],
 )
 def test_a_bad_previous_log_is_one_clear_error(tmp_path: Path, make, message: str) -> None:
     folder = make(tmp_path / "prev")
     with pytest.raises(PhysioError) as info:
-        previous_session_pe(folder, PATIENT)
+        previous_session_pe(folder, PATIENT_ID)
     assert message in str(info.value)
 
 
@@ -88,7 +100,7 @@ def test_a_corrupt_previous_header_names_the_file(tmp_path: Path) -> None:
     folder.mkdir()
     (folder / "session.json").write_text("{not json")
     with pytest.raises(PhysioError, match="session.json is corrupt") as info:
-        previous_session_pe(folder, PATIENT)
+        previous_session_pe(folder, PATIENT_ID)
     assert "read as the previous session" in str(info.value)
 
 
@@ -121,14 +133,14 @@ def test_a_live_session_after_a_previous_one_carries_its_mean_pe(
 ) -> None:
     # Session 1: live (the scripted robot answers), the heuristic, logged.
     first = tmp_path / "first"
-    drive(open_live_session(PLAN, PATIENT, "linear", "heuristic", first))
+    drive(open_live_session(PLAN, PATIENT_ID, PATIENT, "heuristic", first))
     heard = [r["reported_pe"] for r in _logged(first) if r["reported_pe"] is not None]
     assert len(heard) >= 3
     mean = sum(heard) / len(heard)
     # Session 2 after it: the probe policy sees the band of session 1's mean in every set,
     # and picks the action its table gives that band.
     second = tmp_path / "second"
-    session = open_live_session(PLAN, PATIENT, "linear", probe_policy, second, after=first)
+    session = open_live_session(PLAN, PATIENT_ID, PATIENT, probe_policy, second, after=first)
     assert session.engine.last_pe == pytest.approx(mean)
     drive(session)
     band = _band(mean)
@@ -140,13 +152,13 @@ def test_a_live_session_after_a_previous_one_carries_its_mean_pe(
     assert session.hello()["last_pe"] == pytest.approx(mean)  # the operator page shows it
     # Without a previous session the policy sees band 0.
     alone = tmp_path / "alone"
-    drive(open_live_session(PLAN, PATIENT, "linear", probe_policy, alone, simulate=True))
+    drive(open_live_session(PLAN, PATIENT_ID, PATIENT, probe_policy, alone, simulate=True))
     assert [r["state"] % 5 for r in _logged(alone)] == [0] * N_SETS
     assert json.loads((alone / "session.json").read_text()).get("last_pe") is None
     assert {r["action_index"] for r in _logged(alone)} == {2}
     # --last-pe gives the same as --after would for that value (band 4 here).
     given = tmp_path / "given"
-    session = open_live_session(PLAN, PATIENT, "linear", probe_policy, given, last_pe=7.5)
+    session = open_live_session(PLAN, PATIENT_ID, PATIENT, probe_policy, given, last_pe=7.5)
     drive(session)
     assert [r["state"] % 5 for r in _logged(given)] == [4] * N_SETS
 
@@ -155,9 +167,20 @@ def test_a_resume_with_another_last_pe_is_refused(
     tmp_path: Path, probe_policy: str, capsys: pytest.CaptureFixture[str]
 ) -> None:
     log = tmp_path / "log"
-    args = ["serve", str(PLAN), "--patient", PATIENT, "--pattern", "linear"]
-    args += ["--policy", probe_policy, "--log", str(log), "--simulate"]
-    drive(open_live_session(PLAN, PATIENT, "linear", probe_policy, log, simulate=True, last_pe=2.5))
+    args = ["serve", str(PLAN), "--patient-id", PATIENT_ID, "--profile", PATIENT]
+    args += ["--pattern", "linear", "--policy", probe_policy, "--log", str(log), "--simulate"]
+    drive(
+        open_live_session(
+            PLAN,
+            PATIENT_ID,
+            PATIENT,
+            probe_policy,
+            log,
+            simulate=True,
+            pattern="linear",
+            last_pe=2.5,
+        )
+    )
     before = (log / "session.jsonl").read_bytes()
     assert main([*args, "--last-pe", "3.5"]) == 1
     err = capsys.readouterr().err
@@ -178,11 +201,12 @@ def test_a_resume_with_another_last_pe_is_refused(
 def test_bad_carry_options_are_one_message(
     tmp_path: Path, capsys: pytest.CaptureFixture[str], extra: list[str], code: int, message: str
 ) -> None:
-    prev = _write_log(tmp_path / "prev", PATIENT, [3.0])
+    prev = _write_log(tmp_path / "prev", PATIENT_ID, [3.0])
     log = tmp_path / "log"
     names = {"prev": prev, "missing": tmp_path / "missing", "log": log}
     extra = [e.format(**names) for e in extra]
-    args = ["serve", str(PLAN), "--patient", PATIENT, "--log", str(log), "--stdio"]
+    args = ["serve", str(PLAN), "--patient-id", PATIENT_ID, "--profile", PATIENT]
+    args += ["--log", str(log), "--stdio"]
     assert main([*args, *extra]) == code
     err = capsys.readouterr().err
     assert message in err and "Traceback" not in err
@@ -197,7 +221,8 @@ def test_the_operator_is_told_when_the_policy_does_not_read_it(
 
     stdin = io.TextIOWrapper(io.BytesIO(b'{"type": "quit"}\n'))
     monkeypatch.setattr(sys, "stdin", stdin)
-    args = ["serve", str(PLAN), "--patient", PATIENT, "--log", str(tmp_path / "log")]
+    args = ["serve", str(PLAN), "--patient-id", PATIENT_ID, "--profile", PATIENT]
+    args += ["--log", str(tmp_path / "log")]
     assert main([*args, "--stdio", "--last-pe", "3"]) == 0
     err = capsys.readouterr().err
     assert "last session's mean PE 3.00: policy heuristic does not read it" in err
@@ -209,7 +234,7 @@ def test_the_walkthrough_takes_the_previous_session_too(
     from physio_dsl.cli.tui import _after_pe
     from tui import make_app
 
-    prev = _write_log(tmp_path / "prev", PATIENT, [2.0, None, 3.0])
+    prev = _write_log(tmp_path / "prev", "SIM", [2.0, None, 3.0])
     assert _after_pe(PLAN, PATIENT, None, prev) == pytest.approx(2.5)
     app = make_app(PLAN, PATIENT, "linear", probe_policy, last_pe=2.5, animate=False)
     assert app.runner is not None and app.runner.core.features()["last_session_pe"] == _band(2.5)
@@ -218,6 +243,6 @@ def test_the_walkthrough_takes_the_previous_session_too(
     assert main(["tui", str(PLAN), "--after", str(prev)]) == 1
     err = capsys.readouterr().err
     assert "--after needs --patient" in err and "Traceback" not in err
-    other = _write_log(tmp_path / "other", "someone_else", [2.0])
+    other = _write_log(tmp_path / "other", "SIM", [2.0], profile="someone_else")
     assert main(["tui", str(PLAN), "--patient", PATIENT, "--after", str(other)]) == 1
-    assert "is a session of patient 'someone_else'" in capsys.readouterr().err
+    assert "is a session of profile 'someone_else'" in capsys.readouterr().err

@@ -83,7 +83,7 @@ def _assert_completed_in_words(seen: list[dict[str, Any]], rows: list[dict[str, 
     kinds = [m["type"] for m in seen]
     assert "error" not in kinds and kinds[-1] == "end" and seen[-1]["sets_done"] == 18
     assert [r["set"] for r in rows] == list(range(1, 19))
-    heard = {r["set"]: r["heard_pe"] for r in rows if r["heard_pe"] is not None}
+    heard = {r["set"]: r["reported_pe"] for r in rows if r["reported_pe"] is not None}
     assert heard == {number: score for number, (_, score) in WORDS.items()}
     assert {r["set"]: r["answer"] for r in rows if r["answer"]} == {
         number: text for number, (text, _) in WORDS.items()
@@ -96,7 +96,7 @@ def test_a_stdio_session_answered_in_words_uses_the_default_interpreter(tmp_path
     rows = _rows(log)
     _assert_completed_in_words(seen, rows)
     expected = "embed" if embed.available() else "rules"
-    assert {r["reading"] for r in rows if r["heard_pe"] is not None} == {expected}
+    assert {r["reading"] for r in rows if r["reported_pe"] is not None} == {expected}
     assert all(r["notes"] == [] for r in rows) and "warning" not in stderr
     assert f"read by the '{expected}' exertion interpreter" in stderr
 
@@ -123,7 +123,7 @@ def test_a_broken_embedding_backend_falls_back_to_the_rules_and_says_so_once(
     seen, stderr = _serve_in_words(log, env)
     rows = _rows(log)
     _assert_completed_in_words(seen, rows)
-    assert {r["reading"] for r in rows if r["heard_pe"] is not None} == {"rules"}
+    assert {r["reading"] for r in rows if r["reported_pe"] is not None} == {"rules"}
     warned = [line for line in stderr.splitlines() if "exertion interpreter failed" in line]
     assert len(warned) == 1, stderr
     assert "'embed'" in warned[0] and "AttributeError" in warned[0] and "'rules'" in warned[0]
@@ -136,10 +136,10 @@ def test_a_broken_embedding_backend_falls_back_to_the_rules_and_says_so_once(
 def _session(tmp_path: Path, **kw: Any) -> LiveSession:
     said: list[str] = []
     session = open_live_session(
-        PLAN, "average_performer", "linear", "heuristic", tmp_path / "log", say=said.append, **kw
+        PLAN, "P001", "average_performer", "heuristic", tmp_path / "log", say=said.append, **kw
     )
     session.said = said  # type: ignore[attr-defined]
-    assert [m["type"] for m in session.receive('{"type": "start"}')] == ["hello", "instruction"]
+    assert [m["type"] for m in session.receive('{"type": "start"}')] == ["instruction"]
     return session
 
 
@@ -165,7 +165,7 @@ def test_an_embedding_that_breaks_mid_session_falls_back_on_that_answer(
     out = session.receive('{"type": "answer", "text": "Tough, and my arm aches a bit."}')
     assert out[0]["type"] == "feedback" and out[-1]["type"] == "instruction"
     row = session.journal.records[-1]  # type: ignore[union-attr]
-    assert row["reading"] == "rules" and row["heard_pe"] is not None
+    assert row["reading"] == "rules" and row["reported_pe"] is not None
     assert len(row["notes"]) == 1 and "the weights file went away" in row["notes"][0]
     assert session.said == row["notes"]  # type: ignore[attr-defined]
     assert session.interpreter.name == "rules"
@@ -189,7 +189,7 @@ def test_an_internal_error_is_followed_by_the_prompt_waiting(
     assert out[1:] == question  # the robot is asked again, not left waiting
     monkeypatch.undo()
     out = session.receive('{"type": "answer", "text": "it was ok a bit tiring"}')
-    assert out[0]["type"] == "feedback" and out[0]["pe_score"] == 4.0
+    assert out[0]["type"] == "feedback" and out[0]["reported_pe"] == 4.0
 
 
 def test_an_imu_counter_that_cannot_run_asks_for_the_count_and_says_so_once(
@@ -215,7 +215,7 @@ def test_an_imu_counter_that_cannot_run_asks_for_the_count_and_says_so_once(
     out = session.receive('{"type": "observation", "reps": 9}')
     assert out[0]["type"] == "feedback"
     row = session.journal.records[-1]  # type: ignore[union-attr]
-    assert row["counted_by"] == "reps" and row["notes"] == session.said  # type: ignore[attr-defined]
+    assert row["counted_by"] == "robot" and row["notes"] == session.said  # type: ignore[attr-defined]
 
 
 def test_serve_names_an_unknown_interpreter_before_touching_the_log(tmp_path: Path) -> None:

@@ -76,7 +76,7 @@ RAW = st.one_of(
 @pytest.fixture(scope="module")
 def session(tmp_path_factory: pytest.TempPathFactory) -> LiveSession:
     log = tmp_path_factory.mktemp("fuzz") / "log"
-    return open_live_session(PLAN, "average_performer", "linear", "heuristic", log)
+    return open_live_session(PLAN, "P001", "average_performer", "heuristic", log)
 
 
 @settings(
@@ -107,6 +107,6 @@ def test_anything_a_client_sends_gets_valid_messages(
 def test_the_fuzzed_session_resumes_from_its_log(session: LiveSession) -> None:
     """Whatever was overridden, confirmed, counted and answered replays from the log."""
     log: Any = session.journal
-    again = open_live_session(PLAN, "average_performer", "linear", "heuristic", log.folder)
+    again = open_live_session(PLAN, "P001", "average_performer", "heuristic", log.folder)
     assert len(again.engine.sets) == len(session.engine.sets)
     assert list(again.engine.records()) == list(session.engine.records())

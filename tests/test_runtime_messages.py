@@ -21,9 +21,10 @@ DOC = ROOT / "docs" / "runtime.md"
 
 @pytest.fixture()
 def session(tmp_path: Path) -> LiveSession:
-    s = open_live_session(PLAN, "average_performer", "linear", "heuristic", tmp_path / "log")
+    s = open_live_session(PLAN, "P001", "average_performer", "heuristic", tmp_path / "log")
+    assert [m["type"] for m in s.opening()] == ["hello"]  # on joining
     out = s.receive('{"type": "start"}')
-    assert [m["type"] for m in out] == ["hello", "instruction"]
+    assert [m["type"] for m in out] == ["instruction"]
     return s
 
 
@@ -39,7 +40,7 @@ def _one_error(
     waiting = session.pending()
     out = session.receive(raw)
     assert out[0]["type"] == "error", out
-    assert set(out[0]) == {"type", "error", "received", "awaiting", "set"}
+    assert set(out[0]) == {"type", "error", "received", "id", "awaiting", "set"}
     assert out[0]["awaiting"] == awaiting
     number = session.engine.set_number if awaiting in ("observation", "answer") else None
     assert out[0]["set"] == number
@@ -59,8 +60,12 @@ BAD: list[tuple[str | bytes, str]] = [
     ('{"reps": 3}', "no 'type'"),
     ('{"type": "dance"}', "unknown message type 'dance'"),
     ('{"type": 7}', "unknown message type '7'"),
-    ('{"type": "observation"}', "either 'reps' or 'imu'"),
-    ('{"type": "observation", "reps": 3, "imu": "a.csv"}', "either 'reps' or 'imu'"),
+    ('{"type": "observation"}', "either 'reps', 'imu' or 'imu_data'"),
+    ('{"type": "observation", "reps": 3, "imu": "a.csv"}', "either 'reps', 'imu' or 'imu_data'"),
+    ('{"type": "observation", "imu_data": "not base64!"}', "not base64"),
+    ('{"type": "observation", "reps": 3, "set": 2}', "for set 2, but the session is at set 1"),
+    ('{"type": "answer", "text": "fine", "confidence": 1.5}', "'confidence' should be less"),
+    ('{"type": "end_rest"}', "no rest is being timed"),
     ('{"type": "observation", "reps": -3}', "'reps' should be greater than or equal to 0"),
     ('{"type": "observation", "reps": "ten"}', "'reps' should be a valid integer"),
     ('{"type": "observation", "reps": 3.5}', "'reps' should be a valid integer"),
@@ -73,6 +78,7 @@ BAD: list[tuple[str | bytes, str]] = [
     ('{"type": "answer", "pe": 11}', "'pe' should be less than or equal to 10"),
     ('{"type": "answer", "pe": "high"}', "'pe' should be a valid number"),
     ('{"type": "answer"}', "either 'text' or 'pe'"),
+    ('{"type": "answer", "pe": 4, "confidence": 0.9}', "go with a 'text' answer"),
     ('{"type": "override", "reps": 0}', "greater than or equal to 1"),
     ('{"type": "override", "reps": 5, "confirm": "yes"}', "'confirm' should be a valid boolean"),
     ('{"type": "start"}', "already started"),
@@ -93,7 +99,7 @@ def test_a_bad_message_is_one_error_and_the_session_goes_on(
     assert says in error["error"]
     assert len(error["received"]) <= 200
     # ... and the session goes on: set 1 can still be done.
-    out = session.receive('{"type": "observation", "reps": 9}')
+    out = session.receive('{"type": "observation", "reps": 9, "set": 1}')
     assert [m["type"] for m in out] == ["feedback", "instruction"]
     assert out[1]["set"] == 2
 
@@ -125,9 +131,10 @@ def test_an_off_topic_answer_is_asked_again(session: LiveSession) -> None:
     again = session.receive('{"type": "answer", "text": "   "}')
     assert again[0]["attempt"] == 3
     out = session.receive('{"type": "answer", "text": "That was a little difficult."}')
-    assert out[0]["type"] == "feedback" and out[0]["pe_score"] == 4.0
+    assert out[0]["type"] == "feedback" and out[0]["reported_pe"] == 4.0
     row = session.journal.records[-1]  # type: ignore[union-attr]
-    assert row["answer"] == "That was a little difficult." and row["heard_pe"] == 4.0
+    assert row["answer"] == "That was a little difficult." and row["reported_pe"] == 4.0
+    assert row["attempts"] == 3  # asked three times before it was answered
 
 
 def test_an_imu_recording_is_counted(session: LiveSession, tmp_path: Path) -> None:
@@ -138,7 +145,7 @@ def test_an_imu_recording_is_counted(session: LiveSession, tmp_path: Path) -> No
         synthesize(SyntheticSet(exercise="abduction", reps=7, seed=3)), tmp_path / "imu"
     )
     out = session.receive(json.dumps({"type": "observation", "imu": str(folder)}))
-    assert out[0]["type"] == "feedback" and out[0]["achieved_reps"] == 7
+    assert out[0]["type"] == "feedback" and out[0]["observed_reps"] == 7
     row = session.journal.records[-1]  # type: ignore[union-attr]
     assert row["counted_by"] == "imu" and row["imu_file"] == str(folder)
     bad = tmp_path / "Inertial.csv"
@@ -155,7 +162,7 @@ def test_quit_ends_and_later_messages_are_errors(session: LiveSession) -> None:
 
 
 def test_messages_before_start_are_errors(tmp_path: Path) -> None:
-    s = open_live_session(PLAN, "average_performer", "linear", "heuristic", tmp_path / "log")
+    s = open_live_session(PLAN, "P001", "average_performer", "heuristic", tmp_path / "log")
     assert s.opening()[0]["type"] == "hello" and len(s.opening()) == 1
     out = s.receive('{"type": "observation", "reps": 3}')
     assert out == [
@@ -163,6 +170,7 @@ def test_messages_before_start_are_errors(tmp_path: Path) -> None:
             "type": "error",
             "error": 'the session has not started: send {"type": "start"} first',
             "received": "observation",
+            "id": None,
             "awaiting": "start",
             "set": None,
         }
@@ -172,7 +180,7 @@ def test_messages_before_start_are_errors(tmp_path: Path) -> None:
 def test_every_server_message_is_valid_against_its_model(tmp_path: Path) -> None:
     from .test_runtime_script import drive
 
-    s = open_live_session(PLAN, "average_performer", "linear", "heuristic", tmp_path / "log")
+    s = open_live_session(PLAN, "P001", "average_performer", "heuristic", tmp_path / "log")
     for message in drive(s):
         model = protocol.SERVER_MESSAGES[message["type"]]
         assert model.model_validate(message).model_dump(mode="json") == message
@@ -207,4 +215,6 @@ def test_a_count_past_the_goal_is_taken_as_counted(session: LiveSession) -> None
     replies = session.receive('{"type": "observation", "reps": 150}')
     assert [r["type"] for r in replies if r["type"] == "error"] == []
     feedback = next(r for r in replies if r["type"] == "feedback")
-    assert feedback["achieved_reps"] == 150
+    assert feedback["observed_reps"] == 150
+    # ... and the robot says what was counted, not "all 10 reps".
+    assert feedback["utterance"] == "Well done: 150 reps, 140 more than the 10 asked."

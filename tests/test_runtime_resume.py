@@ -1,6 +1,7 @@
 """Resuming ``physio serve`` from its log: kill -9 mid-session and resume gives the same log
-as an uninterrupted run; a torn last line is dropped; a log of another session (corrupt
-header, another plan or seed, a tampered line) is refused with exit 1 and left untouched."""
+as an uninterrupted run (what happened identical; the times are the times it happened); a
+torn last line is dropped; a log of another session (corrupt header, another plan or seed,
+a tampered line, an older format) is refused with exit 1 and left untouched."""
 
 from __future__ import annotations
 
@@ -12,16 +13,27 @@ import pytest
 from physio_dsl.cli import main
 from physio_dsl.errors import PhysioError
 from physio_dsl.runtime.session import open_live_session
+from physio_dsl.sim.records import WHEN_COLUMNS
 
 from .test_runtime_script import ARGS, PLAN, ROOT, Served, drive, drive_served
 
 
 def _open(log: Path, seed: int | None = None):  # type: ignore[no-untyped-def]
-    return open_live_session(PLAN, "average_performer", "linear", "heuristic", log, seed)
+    return open_live_session(PLAN, "P001", "average_performer", "heuristic", log, seed)
 
 
 def _snapshot(folder: Path) -> dict[str, bytes]:
     return {p.name: p.read_bytes() for p in sorted(folder.iterdir())}
+
+
+def _what(log: Path) -> list[dict[str, object]]:
+    """The log's lines without their times (when each set and rest happened)."""
+    rows = [json.loads(line) for line in (log / "session.jsonl").read_text().splitlines()]
+    return [{k: v for k, v in row.items() if k not in WHEN_COLUMNS} for row in rows]
+
+
+def _untimed(message: dict[str, object]) -> dict[str, object]:
+    return {k: v for k, v in message.items() if k != "started_at"}
 
 
 def test_kill_9_at_set_7_then_resume_gives_the_uninterrupted_log(tmp_path: Path) -> None:
@@ -44,9 +56,13 @@ def test_kill_9_at_set_7_then_resume_gives_the_uninterrupted_log(tmp_path: Path)
     assert [h["set"] for h in hello["history"]] == list(range(1, 8))
     # The same next instruction as the uninterrupted run gave for set 8.
     first = next(m for m in resumed if m["type"] == "instruction")
-    assert first == next(m for m in reference if m["type"] == "instruction" and m["set"] == 8)
-    assert (cut / "session.jsonl").read_bytes() == (whole / "session.jsonl").read_bytes()
-    assert reference[-1]["total_reward"] == pytest.approx(resumed[-1]["total_reward"])
+    expected = next(m for m in reference if m["type"] == "instruction" and m["set"] == 8)
+    assert _untimed(first) == _untimed(expected)
+    assert _what(cut) == _what(whole) and len(_what(cut)) == 18
+    # The lines logged before the kill are kept as they were, byte for byte.
+    kept = (cut / "session.jsonl").read_text().splitlines()[:7]
+    assert [json.loads(line) for line in kept][6]["set"] == 7
+    assert reference[-1]["sets_done"] == resumed[-1]["sets_done"] == 18
 
 
 def test_kill_9_while_a_question_waits_then_resume(tmp_path: Path) -> None:
@@ -62,13 +78,12 @@ def test_kill_9_while_a_question_waits_then_resume(tmp_path: Path) -> None:
     resumed = drive_served(served)
     assert served.close() == 0
     assert resumed[0]["next_set"] == 9 and resumed[1]["type"] == "instruction"
-    assert (cut / "session.jsonl").read_bytes() == (whole / "session.jsonl").read_bytes()
+    assert _what(cut) == _what(whole)
 
 
 def test_a_torn_last_line_is_dropped_and_the_session_resumes(tmp_path: Path) -> None:
     whole = tmp_path / "whole"
     drive(_open(whole))
-    full = (whole / "session.jsonl").read_bytes()
 
     log = tmp_path / "torn"
     drive(_open(log), until_set=10)
@@ -79,16 +94,18 @@ def test_a_torn_last_line_is_dropped_and_the_session_resumes(tmp_path: Path) -> 
     assert session.resumed and session.engine.set_number == 11
     assert (log / "session.jsonl").read_bytes() == text
     drive(session)
-    assert (log / "session.jsonl").read_bytes() == full
+    assert _what(log) == _what(whole)
 
 
 def test_a_resumed_finished_session_says_hello_and_end(tmp_path: Path) -> None:
     log = tmp_path / "log"
     drive(_open(log))
     session = _open(log)
+    hello, end = session.opening()  # joining a session that has ended
+    assert hello["next_set"] == 19 and len(hello["history"]) == 18 and hello["resumed"]
+    assert end["type"] == "end" and end["sets_done"] == 18
     out = session.receive('{"type": "start"}')
-    assert [m["type"] for m in out] == ["hello", "end"]
-    assert out[0]["next_set"] == 19 and len(out[0]["history"]) == 18
+    assert [m["type"] for m in out] == ["end"]
 
 
 @pytest.fixture(scope="module")
@@ -153,10 +170,10 @@ def test_a_tampered_line_is_refused(
     for name, data in _snapshot(logged).items():
         (log / name).write_bytes(data)
     rows = [json.loads(line) for line in (log / "session.jsonl").read_text().splitlines()]
-    rows[2]["reward"] = 0.123
+    rows[2]["requested_reps"] += 1  # what the policy asked: the replay asks it again
     (log / "session.jsonl").write_text("".join(json.dumps(r) + "\n" for r in rows))
     err = _refused_in(log, capsys)
-    assert "does not replay" in err and "set 3" in err and "reward" in err
+    assert "does not replay" in err and "set 3" in err and "requested_reps" in err
 
 
 def test_a_log_without_its_header_is_refused(tmp_path: Path) -> None:
@@ -175,11 +192,11 @@ def test_a_resumed_session_of_a_stateful_policy_goes_on_as_it_would_have(
     session, and so the whole log, is what an uninterrupted run gives."""
 
     def start(log: Path):  # type: ignore[no-untyped-def]
-        return open_live_session(PLAN, "low_performer", "drastic_decline", policy, log, 3)
+        return open_live_session(PLAN, "P001", "low_performer", policy, log, 3)
 
     whole = tmp_path / "whole"
     drive(start(whole))
     cut = tmp_path / "cut"
     drive(start(cut), until_set=6)
     drive(start(cut))
-    assert (cut / "session.jsonl").read_bytes() == (whole / "session.jsonl").read_bytes()
+    assert _what(cut) == _what(whole)

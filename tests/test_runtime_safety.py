@@ -7,6 +7,7 @@ import json
 from pathlib import Path
 from typing import Any
 
+from physio_dsl.runtime.clock import ManualClock
 from physio_dsl.runtime.session import LiveSession, open_live_session
 
 from .test_runtime_script import plan_variant
@@ -17,8 +18,8 @@ def _plan(folder: Path, safety: dict[str, Any], feedback: str = "after_set") -> 
     return plan_variant(folder, "safe", safety=safety, feedback=feedback)
 
 
-def _open(plan: Path, log: Path) -> LiveSession:
-    return open_live_session(plan, "average_performer", "linear", "heuristic", log)
+def _open(plan: Path, log: Path, clock: ManualClock | None = None) -> LiveSession:
+    return open_live_session(plan, "P001", "average_performer", "heuristic", log, clock=clock)
 
 
 def _send(session: LiveSession, **message: Any) -> list[dict[str, Any]]:
@@ -28,7 +29,7 @@ def _send(session: LiveSession, **message: Any) -> list[dict[str, Any]]:
 def test_an_override_outside_the_limits_needs_confirm(tmp_path: Path) -> None:
     plan = _plan(tmp_path, {"max_reps": 11, "min_reps": 2})
     session = _open(plan, tmp_path / "log")
-    instruction = _send(session, type="start")[1]
+    instruction = _send(session, type="start")[0]
     assert instruction["limits"] == {"min_reps": 2, "max_reps": 11}
     refused = _send(session, type="override", reps=15)
     assert refused[0]["type"] == "error"
@@ -52,14 +53,20 @@ def test_an_override_outside_the_limits_needs_confirm(tmp_path: Path) -> None:
 
 def test_high_exertion_asks_for_a_rest_before_the_next_set(tmp_path: Path) -> None:
     safety = {"stop_if_pe_at_least": 8, "on_high_pe": "rest", "rest_seconds": 30}
-    session = _open(_plan(tmp_path, safety), tmp_path / "log")
+    clock = ManualClock()
+    session = _open(_plan(tmp_path, safety), tmp_path / "log", clock)
     _send(session, type="start")
     _send(session, type="observation", reps=10)
     out = _send(session, type="answer", pe=9)
-    assert [m["type"] for m in out] == ["feedback", "rest", "instruction"]
+    assert [m["type"] for m in out] == ["feedback", "rest"]  # the server times the rest
     rest = out[1]
     assert rest["set"] == 2 and rest["rule"] == "stop_if_pe_at_least"
     assert rest["seconds"] == 30 and rest["skipped_sets"] == [] and rest["utterance"]
+    clock.advance(29.5)
+    assert session.tick() == []
+    clock.advance(0.5)
+    end, instruction = session.tick()
+    assert (end["type"], end["ended_by"], instruction["set"]) == ("rest_end", "timer", 2)
 
 
 def test_end_block_skips_the_rest_of_the_block_in_one_rest(tmp_path: Path) -> None:
@@ -76,11 +83,12 @@ def test_end_block_skips_the_rest_of_the_block_in_one_rest(tmp_path: Path) -> No
     assert out[2]["set"] == 4
     rows = session.journal.records  # type: ignore[union-attr]
     assert [r["instructed_reps"] for r in rows[1:3]] == [0, 0]
-    assert [r["counted_by"] for r in rows] == ["reps", "model", "model"]
+    assert [r["counted_by"] for r in rows] == ["robot", "model", "model"]
     # Resumed here, the skipped sets replay and set 4 comes next, as it did.
     again = _open(plan, log)
-    hello, instruction = _send(again, type="start")
-    assert hello["next_set"] == 4 and instruction == out[2]
+    assert again.opening()[0]["next_set"] == 4
+    (instruction,) = _send(again, type="start")
+    assert _untimed(instruction) == _untimed(out[2])
 
 
 def test_too_many_hard_sets_stop_the_session(tmp_path: Path) -> None:
@@ -96,10 +104,15 @@ def test_too_many_hard_sets_stop_the_session(tmp_path: Path) -> None:
     kinds = [m["type"] for m in out]
     assert kinds == ["feedback", "stop", "end"], out
     assert out[1]["rule"] == "max_sets_at_high_pe" and out[1]["set"] == 3
-    assert out[2]["shield_activations"] == 16 and out[2]["sets_done"] == 18
+    assert out[2]["shield_activations"] == 16
+    assert (out[2]["sets_done"], out[2]["sets_skipped"]) == (2, 16)
     lines = (log / "session.jsonl").read_text().splitlines()
     assert len(lines) == 18
     assert "ended" in _send(session, type="observation", reps=3)[0]["error"]
     resumed = _open(plan, log)
-    assert [m["type"] for m in _send(resumed, type="start")] == ["hello", "end"]
+    assert [m["type"] for m in _send(resumed, type="start")] == ["end"]
     assert (log / "session.jsonl").read_text().splitlines() == lines
+
+
+def _untimed(message: dict[str, Any]) -> dict[str, Any]:
+    return {k: v for k, v in message.items() if k != "started_at"}

@@ -20,7 +20,12 @@ import pytest
 
 ROOT = Path(__file__).absolute().parent.parent
 PLAN = ROOT / "plans" / "paper_uniform_10.yaml"
-ARGS = ["--patient", "average_performer", "--pattern", "linear", "--policy", "heuristic"]
+# A live session: the patient's pseudonymous id and the profile the policy assumes.
+PATIENT_ID = "P001"
+ARGS = ["--patient-id", PATIENT_ID, "--profile", "average_performer", "--policy", "heuristic"]
+# physio sim, and physio serve --simulate: the simulated patient and their daily pattern.
+SIM_ARGS = ["--patient", "average_performer", "--pattern", "linear", "--policy", "heuristic"]
+SIMULATE_ARGS = ["--profile", "average_performer", "--pattern", "linear", "--policy", "heuristic"]
 OFF_TOPIC = "Where is my wife?"
 ANSWERS = ("That felt fine.", "That was a little difficult.", "It was very hard.", "Quite easy.")
 OVERRIDE_SET = 5
@@ -64,8 +69,9 @@ def reply(message: dict[str, Any]) -> list[dict[str, Any]]:
 
 
 def drive(session: Any, until_set: int | None = None) -> list[dict[str, Any]]:
-    """Drive an in-process LiveSession with the script from ``start`` to ``end``."""
-    seen: list[dict[str, Any]] = []
+    """Drive an in-process LiveSession with the script: join (``hello``), ``start``, and
+    answer every message until ``end``."""
+    seen: list[dict[str, Any]] = list(session.opening())
     pending = [{"type": "start"}]
     while pending:
         out = session.receive(json.dumps(pending.pop(0)))
@@ -77,15 +83,16 @@ def drive(session: Any, until_set: int | None = None) -> list[dict[str, Any]]:
     return seen
 
 
-def serve_command(log: Path, *extra: str) -> list[str]:
-    """The ``physio serve`` command line of the scripted session."""
+def serve_command(log: Path, *extra: str, args: list[str] | None = None) -> list[str]:
+    """The ``physio serve`` command line of the scripted session (``args``: who with;
+    default the live patient of :data:`ARGS`)."""
     return [
         sys.executable,
         "-m",
         "physio_dsl",
         "serve",
         str(PLAN),
-        *ARGS,
+        *(ARGS if args is None else args),
         "--log",
         str(log),
         *extra,
@@ -95,10 +102,10 @@ def serve_command(log: Path, *extra: str) -> list[str]:
 class Served:
     """A ``physio serve --stdio`` subprocess with a reader thread (bounded waits)."""
 
-    def __init__(self, log: Path, *extra: str) -> None:
+    def __init__(self, log: Path, *extra: str, args: list[str] | None = None) -> None:
         env = {**os.environ, "PYTHONPATH": str(ROOT)}
         self.proc = subprocess.Popen(
-            serve_command(log, *extra),
+            serve_command(log, *extra, args=args),
             stdin=subprocess.PIPE,
             stdout=subprocess.PIPE,
             stderr=subprocess.PIPE,
@@ -174,7 +181,7 @@ def live_session_factory(tmp_path_factory: pytest.TempPathFactory) -> Any:
     def make(name: str, **kw: Any) -> Any:
         log = tmp_path_factory.mktemp(name)
         return open_live_session(
-            PLAN, "average_performer", "linear", "heuristic", log / "log", kw.get("seed"), False
+            PLAN, PATIENT_ID, "average_performer", "heuristic", log / "log", kw.get("seed")
         )
 
     return make
@@ -196,4 +203,4 @@ def test_scripted_session_in_process(live_session_factory: Any) -> None:
     assert row["override"] is not None and row["instructed_reps"] == row["override"]
     overridden = [m for m in seen if m["type"] == "instruction" and m["source"] == "override"]
     assert [m["set"] for m in overridden] == [OVERRIDE_SET]
-    assert all(r["counted_by"] == "reps" for r in session.journal.records)
+    assert all(r["counted_by"] == "robot" for r in session.journal.records)

@@ -10,7 +10,16 @@ from pathlib import Path
 from physio_dsl.cli import main
 from physio_dsl.sim.records import columns_for
 
-from .test_runtime_script import ARGS, PLAN, ROOT, TIMEOUT, Served, drive_served, serve_command
+from .test_runtime_script import (
+    PLAN,
+    ROOT,
+    SIM_ARGS,
+    SIMULATE_ARGS,
+    TIMEOUT,
+    Served,
+    drive_served,
+    serve_command,
+)
 
 
 def test_scripted_stdio_session_of_18_sets(tmp_path: Path) -> None:
@@ -26,10 +35,16 @@ def test_scripted_stdio_session_of_18_sets(tmp_path: Path) -> None:
     assert len(lines) == 18
     rows = [json.loads(line) for line in lines]
     assert [r["set"] for r in rows] == list(range(1, 19))
-    assert seen[-1]["sets_done"] == 18
-    assert abs(seen[-1]["total_reward"] - sum(r["reward"] for r in rows)) < 1e-9
+    assert seen[-1]["sets_done"] == 18 and seen[-1]["sets_skipped"] == 0
+    # A live session's log holds what happened, never the model's hidden quantities.
+    assert seen[-1]["total_reward"] is None
+    for row in rows:
+        assert not {"baseline_reps", "achieved_reps", "pe_score", "reward"} & set(row)
+        assert row["patient_id"] == "P001" and row["counted_by"] == "robot"
+        assert row["started_at"] < row["ended_at"]
     header = json.loads((log / "session.json").read_text())
-    assert header["patient"] == "average_performer" and header["simulate"] is False
+    assert header["patient_id"] == "P001" and header["profile"] == "average_performer"
+    assert header["simulate"] is False and "pattern" not in header
     instruction = next(m for m in seen if m["type"] == "instruction")
     assert instruction["robot_action"].startswith("instruct-assistive-abduction-set-1-reps-")
     for name in ("utterance", "caption", "animation", "demonstration", "limits"):
@@ -39,7 +54,7 @@ def test_scripted_stdio_session_of_18_sets(tmp_path: Path) -> None:
 def test_simulate_log_equals_physio_sim(tmp_path: Path) -> None:
     log = tmp_path / "log"
     proc = subprocess.run(
-        [*serve_command(log, "--simulate", "--seed", "7")],
+        [*serve_command(log, "--simulate", "--seed", "7", args=SIMULATE_ARGS)],
         stdin=subprocess.DEVNULL,
         capture_output=True,
         cwd=ROOT,
@@ -54,7 +69,10 @@ def test_simulate_log_equals_physio_sim(tmp_path: Path) -> None:
     served = [json.loads(line) for line in (log / "session.jsonl").read_text().splitlines()]
 
     out = tmp_path / "sim.jsonl"
-    assert main(["sim", str(PLAN), *ARGS, "--seed", "7", "--episodes", "1", "--out", str(out)]) == 0
+    assert (
+        main(["sim", str(PLAN), *SIM_ARGS, "--seed", "7", "--episodes", "1", "--out", str(out)])
+        == 0
+    )
     simulated = [json.loads(line) for line in out.read_text().splitlines()]
     assert len(simulated) == len(served) == 18
     term_names = [k[len("reward_") :] for k in simulated[0] if k.startswith("reward_")]
@@ -66,7 +84,8 @@ def test_simulate_log_equals_physio_sim(tmp_path: Path) -> None:
 
 
 def test_simulate_starts_on_start_message(tmp_path: Path) -> None:
-    served = Served(tmp_path / "log", "--simulate")
+    served = Served(tmp_path / "log", "--simulate", args=SIMULATE_ARGS)
+    assert served.next()["type"] == "hello"  # on joining, before anything is sent
     served.send({"type": "start"})
     kinds = []
     while not kinds or kinds[-1] != "end":
@@ -80,8 +99,8 @@ def test_simulate_starts_on_start_message(tmp_path: Path) -> None:
 
 def test_bad_bytes_on_stdin_are_errors_and_the_session_goes_on(tmp_path: Path) -> None:
     served = Served(tmp_path / "log")
-    served.send({"type": "start"})
     assert served.next()["type"] == "hello"
+    served.send({"type": "start"})
     assert served.next()["type"] == "instruction"
     bad = [
         b"\xff\xfe\x00binary\x81\n",

@@ -1,5 +1,6 @@
-"""``physio serve --port``: the scripted session of 18 sets over a WebSocket, the token at
-the handshake, the page's files over HTTP, bad frames, and the ``listening`` line."""
+"""``physio serve --port``: the scripted session of 18 sets over a WebSocket, role tokens (in
+a header or a first ``auth`` message), one writer per role, the page's files over HTTP, bad
+frames, and the ``listening`` line."""
 
 from __future__ import annotations
 
@@ -16,9 +17,10 @@ import pytest
 pytest.importorskip("websockets")
 
 from websockets.asyncio.client import ClientConnection, connect  # noqa: E402
-from websockets.exceptions import InvalidStatus  # noqa: E402
+from websockets.exceptions import ConnectionClosed, InvalidStatus  # noqa: E402
 
-from physio_dsl.runtime.server import serve_session  # noqa: E402
+from physio_dsl.client import ClientError, SessionClient  # noqa: E402
+from physio_dsl.runtime.server import Network, serve_session  # noqa: E402
 from physio_dsl.runtime.session import open_live_session  # noqa: E402
 
 from .test_runtime_script import PLAN, ROOT, TIMEOUT, reply, serve_command  # noqa: E402
@@ -27,8 +29,10 @@ WAIT = 30.0
 
 
 async def _recv(ws: ClientConnection) -> dict[str, Any]:
-    message: dict[str, Any] = json.loads(await asyncio.wait_for(ws.recv(), WAIT))
-    return message
+    while True:
+        message: dict[str, Any] = json.loads(await asyncio.wait_for(ws.recv(), WAIT))
+        if message["type"] != "heartbeat":
+            return message
 
 
 async def _until(ws: ClientConnection, kind: str) -> list[dict[str, Any]]:
@@ -46,61 +50,86 @@ def _get(url: str) -> tuple[int, bytes, str]:
         return exc.code, exc.read(), exc.headers.get("Content-Type", "")
 
 
-async def _scenario(session: Any, web_root: Path | None = None) -> dict[str, Any]:
-    ready: asyncio.Future[tuple[int, str]] = asyncio.get_running_loop().create_future()
-    kw: dict[str, Any] = {} if web_root is None else {"web_root": web_root}
-    server = asyncio.create_task(
-        serve_session(session, 0, ready=lambda p, t: ready.set_result((p, t)), **kw)
+async def _start(session: Any, **kw: Any) -> tuple[asyncio.Task[None], int, dict[str, str]]:
+    ready: asyncio.Future[tuple[int, dict[str, str]]] = asyncio.get_running_loop().create_future()
+    task = asyncio.create_task(
+        serve_session(session, Network(port=0), ready=lambda p, t: ready.set_result((p, t)), **kw)
     )
-    port, token = await asyncio.wait_for(ready, WAIT)
+    port, tokens = await asyncio.wait_for(ready, WAIT)
+    return task, port, tokens
+
+
+async def _scenario(session: Any) -> dict[str, Any]:
+    server, port, tokens = await _start(session)
     base = f"ws://127.0.0.1:{port}/ws"
-    result: dict[str, Any] = {"port": port, "token": token, "refused": []}
-    for url in (base, f"{base}?token=wrong", f"{base}?token="):
-        with pytest.raises(InvalidStatus) as info:
-            async with connect(url, open_timeout=WAIT):
-                pass
-        result["refused"].append(info.value.response.status_code)
+    result: dict[str, Any] = {"port": port, "tokens": tokens}
+    # A wrong token in the header is refused at the handshake; a wrong auth message closes.
+    with pytest.raises(InvalidStatus) as info:
+        async with connect(base, additional_headers={"Authorization": "Bearer no"}):
+            pass
+    result["refused_header"] = info.value.response.status_code
+    async with connect(base, open_timeout=WAIT) as stranger:
+        await stranger.send('{"type": "auth", "token": "wrong"}')
+        with pytest.raises(ConnectionClosed) as closed:
+            await _recv(stranger)
+        result["refused_auth"] = closed.value.rcvd.code if closed.value.rcvd else None
     result["http"] = {
         path: await asyncio.to_thread(_get, f"http://127.0.0.1:{port}{path}")
-        for path in ("/", "/app.js", "/style.css", "/nothing", f"/?token={token}")
+        for path in ("/", "/app.js", "/style.css", "/nothing")
     }
-    async with connect(f"{base}?token={token}", open_timeout=WAIT) as robot:
-        opening = await _recv(robot)
-        assert opening["type"] == "hello"
-        await robot.send(json.dumps({"type": "start"}))
-        seen = await _until(robot, "instruction")
+    async with SessionClient(base, tokens["robot"], id_prefix="robot") as robot:
+        result["robot_hello"] = robot.hello
+        await robot.send({"type": "start"})
+        first = await robot.next("instruction")
+        # A second robot is refused while the first is connected.
+        with pytest.raises(ClientError, match="a robot is already connected"):
+            async with SessionClient(base, tokens["robot"], reconnect=False) as second:
+                await second.next()
         # Bad frames: binary, and a 10 MB text frame; each an error followed by the
         # instruction still waiting, and the session goes on.
+        raw = robot._socket()
         result["repeated"] = []
         for name, frame in (
             ("binary", b"\x00\x01binary"),
             ("huge", "x" * (10 * 1024 * 1024)),
             ("ten", '{"type": "observation", "reps": "ten"}'),
         ):
-            await robot.send(frame)
-            result[name] = await _recv(robot)
-            result["repeated"].append(await _recv(robot))
-        async with connect(f"{base}?token={token}", open_timeout=WAIT) as page:
-            joined = [await _recv(page), await _recv(page)]
-            result["joined"] = joined
-            # A bad message while the page watches: the error and the repeated instruction
-            # go to the robot only.
-            await robot.send('{"type": "observation", "reps": -1}')
-            result["watched_error"] = [await _recv(robot), await _recv(robot)]
-            pending = reply(seen[-1])
-            while True:
-                for message in pending:
-                    await robot.send(json.dumps(message))
-                incoming = await _recv(robot)
-                seen.append(incoming)
-                if incoming["type"] == "end":
-                    break
-                pending = reply(incoming)
-            page_seen = await _until(page, "end")
-            result["page"] = page_seen
-            await robot.send('{"type": "observation", "reps": 3}')
-            result["after_end"] = await _recv(robot)
-            result["after_end_repeated"] = await _recv(robot)
+            await raw.send(frame)
+            result[name] = (await robot.next()).model_dump()
+            result["repeated"].append((await robot.next()).model_dump())
+        # The operator page joins with an auth message: hello (as operator) and the prompt.
+        async with connect(base, open_timeout=WAIT) as page:
+            await page.send(json.dumps({"type": "auth", "token": tokens["operator"]}))
+            result["joined"] = [await _recv(page), await _recv(page)]
+            async with connect(base, open_timeout=WAIT) as viewer:
+                await viewer.send(json.dumps({"type": "auth", "token": tokens["viewer"]}))
+                result["viewer_hello"] = await _recv(viewer)
+                await _recv(viewer)  # the instruction waiting
+                await viewer.send('{"type": "pause"}')
+                result["viewer_refused"] = await _recv(viewer)
+                await _recv(viewer)  # the prompt again, to the viewer only
+                # A bad message while the page watches: the error and the repeated
+                # instruction go to the robot only.
+                await raw.send('{"type": "observation", "reps": -1}')
+                result["watched_error"] = [
+                    (await robot.next()).model_dump(),
+                    (await robot.next()).model_dump(),
+                ]
+                seen = [first.model_dump()]
+                pending = reply(seen[-1])
+                while True:
+                    for message in pending:
+                        await robot.send(message)
+                    incoming = (await robot.next()).model_dump()
+                    seen.append(incoming)
+                    if incoming["type"] == "end":
+                        break
+                    pending = reply(incoming)
+                result["page"] = await _until(page, "end")
+                result["viewer"] = await _until(viewer, "end")
+            await robot.send({"type": "observation", "reps": 3})
+            result["after_end"] = (await robot.next()).model_dump()
+            result["after_end_repeated"] = (await robot.next()).model_dump()
     result["seen"] = seen
     await asyncio.wait_for(server, WAIT)  # the session ended and every client left
     return result
@@ -109,32 +138,39 @@ async def _scenario(session: Any, web_root: Path | None = None) -> dict[str, Any
 @pytest.fixture(scope="module")
 def ws_run(tmp_path_factory: pytest.TempPathFactory) -> dict[str, Any]:
     log = tmp_path_factory.mktemp("ws") / "log"
-    session = open_live_session(PLAN, "average_performer", "linear", "heuristic", log)
+    session = open_live_session(PLAN, "P001", "average_performer", "heuristic", log)
     result = asyncio.run(_scenario(session))
     result["log"] = log
     return result
 
 
-def test_websocket_session_of_18_sets(ws_run: dict[str, Any]) -> None:
+def test_tokens_and_roles(ws_run: dict[str, Any]) -> None:
+    tokens = ws_run["tokens"]
+    assert set(tokens) == {"robot", "operator", "viewer"} and len(set(tokens.values())) == 3
+    assert all(len(t) >= 16 for t in tokens.values())
+    assert ws_run["refused_header"] == 403 and ws_run["refused_auth"] == 4401
+    assert ws_run["robot_hello"].role == "robot"
+    assert ws_run["joined"][0]["role"] == "operator" and ws_run["viewer_hello"]["role"] == "viewer"
+    assert "only watches" in ws_run["viewer_refused"]["error"]
+
+
+def test_the_session_is_played_over_the_socket(ws_run: dict[str, Any]) -> None:
     seen = ws_run["seen"]
-    feedback = [m["set"] for m in seen if m["type"] == "feedback"]
-    assert feedback == list(range(1, 19))
     assert seen[-1]["type"] == "end" and seen[-1]["sets_done"] == 18
+    assert [m["set"] for m in seen if m["type"] == "feedback"] == list(range(1, 19))
     lines = (ws_run["log"] / "session.jsonl").read_text().splitlines()
     assert len(lines) == 18
+    events = [json.loads(e) for e in (ws_run["log"] / "events.jsonl").read_text().splitlines()]
+    assert {"robot", "operator", "viewer"} >= {e["role"] for e in events if "role" in e}
+    assert any(e["outcome"] == "refused" and e["role"] == "viewer" for e in events if "role" in e)
 
 
-def test_a_client_without_the_token_is_refused(ws_run: dict[str, Any]) -> None:
-    assert ws_run["refused"] == [403, 403, 403]
-
-
-def test_the_page_files_are_served_and_others_are_404(ws_run: dict[str, Any]) -> None:
+def test_the_page_files_are_served(ws_run: dict[str, Any]) -> None:
     http = ws_run["http"]
-    status, body, ctype = http["/"]
-    assert status == 200 and ctype.startswith("text/html") and b"<" in body
-    assert http[f"/?token={ws_run['token']}"][0] == 200
+    assert http["/"][0] == 200 and http["/"][2].startswith("text/html")
+    assert b"physio" in http["/"][1]
     assert http["/app.js"][0] == 200 and "javascript" in http["/app.js"][2]
-    assert http["/style.css"][0] == 200 and "css" in http["/style.css"][2]
+    assert http["/style.css"][0] == 200 and http["/style.css"][2].startswith("text/css")
     assert http["/nothing"][0] == 404
 
 
@@ -149,27 +185,32 @@ def test_bad_frames_get_errors_and_the_session_goes_on(ws_run: dict[str, Any]) -
     assert ws_run["after_end_repeated"]["type"] == "end"
 
 
-def test_a_second_client_joins_and_sees_every_message_but_errors(ws_run: dict[str, Any]) -> None:
+def test_clients_that_join_see_every_message_but_others_errors(ws_run: dict[str, Any]) -> None:
     joined = ws_run["joined"]
     assert joined[0]["type"] == "hello" and joined[1]["type"] == "instruction"
-    page = ws_run["page"]
-    assert page[-1]["type"] == "end"
-    assert "error" not in {m["type"] for m in page}
+    for seen in (ws_run["page"], ws_run["viewer"]):
+        assert seen[-1]["type"] == "end"
+        assert "error" not in {m["type"] for m in seen}
+        assert [m["set"] for m in seen if m["type"] == "feedback"] == list(range(1, 19))
     # The instruction repeated after an error went to the robot that erred only.
     error, repeated = ws_run["watched_error"]
     assert error["type"] == "error" and (repeated["type"], repeated["set"]) == ("instruction", 1)
-    assert 1 not in {m["set"] for m in page if m["type"] == "instruction"}
-    assert [m["set"] for m in page if m["type"] == "feedback"] == list(range(1, 19))
+    assert 1 not in {m["set"] for m in ws_run["page"] if m["type"] == "instruction"}
 
 
 def test_missing_page_files_are_a_clean_404(tmp_path: Path) -> None:
+    session = open_live_session(PLAN, "P001", "average_performer", "heuristic", tmp_path / "l")
+
     async def scenario() -> int:
-        ready: asyncio.Future[int] = asyncio.get_running_loop().create_future()
         stop = asyncio.Event()
-        session: Any = _Idle()
+        ready: asyncio.Future[int] = asyncio.get_running_loop().create_future()
         task = asyncio.create_task(
             serve_session(
-                session, 0, ready=lambda p, t: ready.set_result(p), stop=stop, web_root=tmp_path
+                session,
+                Network(port=0),
+                ready=lambda p, t: ready.set_result(p),
+                stop=stop,
+                web_root=tmp_path / "empty",
             )
         )
         port = await asyncio.wait_for(ready, WAIT)
@@ -179,13 +220,6 @@ def test_missing_page_files_are_a_clean_404(tmp_path: Path) -> None:
         return status
 
     assert asyncio.run(scenario()) == 404
-
-
-class _Idle:
-    ended = False
-
-    def opening(self) -> list[dict[str, Any]]:
-        return []
 
 
 def test_port_mode_prints_the_listening_line_first(tmp_path: Path) -> None:
@@ -199,18 +233,17 @@ def test_port_mode_prints_the_listening_line_first(tmp_path: Path) -> None:
     try:
         assert proc.stdout is not None
         line = json.loads(proc.stdout.readline())
-        assert line["type"] == "listening" and line["port"] > 0
-        assert line["url"] == f"http://127.0.0.1:{line['port']}/?token={line['token']}"
-        assert len(line["token"]) >= 16
+        assert line["type"] == "listening" and line["port"] > 0 and line["tls"] is False
+        tokens = line["tokens"]
+        assert line["url"] == f"http://127.0.0.1:{line['port']}/#token={tokens['operator']}"
+        assert line["websocket"] == f"ws://127.0.0.1:{line['port']}/ws"
 
         async def client() -> list[str]:
-            url = f"ws://127.0.0.1:{line['port']}/ws?token={line['token']}"
-            async with connect(url, open_timeout=WAIT) as ws:
-                await _recv(ws)
-                await ws.send('{"type": "start"}')
-                await _until(ws, "instruction")
-                await ws.send('{"type": "quit"}')
-                return [m["type"] for m in await _until(ws, "end")]
+            async with SessionClient(line["websocket"], tokens["operator"]) as operator:
+                await operator.send({"type": "start"})
+                await operator.next("instruction")
+                await operator.send({"type": "quit"})
+                return [(await operator.next("end")).type]  # type: ignore[attr-defined]
 
         assert asyncio.run(client()) == ["end"]
         assert proc.wait(timeout=TIMEOUT) == 0  # ended, and the last client left
@@ -225,7 +258,7 @@ def test_a_log_that_cannot_be_written_stops_the_server_with_its_error(
 ) -> None:
     from physio_dsl.runtime.journal import Journal, JournalError
 
-    session = open_live_session(PLAN, "average_performer", "linear", "heuristic", tmp_path / "l")
+    session = open_live_session(PLAN, "P001", "average_performer", "heuristic", tmp_path / "l")
 
     def full_disk(self: Journal, record: Any) -> None:
         raise JournalError(f"cannot write {self.log_path}: No space left on device")
@@ -233,15 +266,11 @@ def test_a_log_that_cannot_be_written_stops_the_server_with_its_error(
     monkeypatch.setattr(Journal, "append", full_disk)
 
     async def scenario() -> str:
-        ready: asyncio.Future[tuple[int, str]] = asyncio.get_running_loop().create_future()
-        task = asyncio.create_task(
-            serve_session(session, 0, ready=lambda p, t: ready.set_result((p, t)))
-        )
-        port, token = await asyncio.wait_for(ready, WAIT)
-        async with connect(f"ws://127.0.0.1:{port}/ws?token={token}", open_timeout=WAIT) as ws:
-            await ws.send('{"type": "start"}')
-            await _until(ws, "instruction")
-            await ws.send('{"type": "observation", "reps": 9}')
+        task, port, tokens = await _start(session)
+        async with SessionClient(f"ws://127.0.0.1:{port}/ws", tokens["robot"]) as robot:
+            await robot.send({"type": "start"})
+            await robot.next("instruction")
+            await robot.send({"type": "observation", "reps": 9})
             with pytest.raises(JournalError, match="No space left"):
                 await asyncio.wait_for(task, WAIT)
             return "stopped"
@@ -251,22 +280,26 @@ def test_a_log_that_cannot_be_written_stops_the_server_with_its_error(
 
 def test_a_simulated_session_over_the_websocket(tmp_path: Path) -> None:
     session = open_live_session(
-        PLAN, "average_performer", "linear", "heuristic", tmp_path / "log", simulate=True
+        PLAN,
+        "SIM",
+        "average_performer",
+        "heuristic",
+        tmp_path / "log",
+        simulate=True,
+        pattern="linear",
     )
 
     async def scenario() -> list[dict[str, Any]]:
-        ready: asyncio.Future[tuple[int, str]] = asyncio.get_running_loop().create_future()
-        task = asyncio.create_task(
-            serve_session(session, 0, ready=lambda p, t: ready.set_result((p, t)))
-        )
-        port, token = await asyncio.wait_for(ready, WAIT)
-        async with connect(f"ws://127.0.0.1:{port}/ws?token={token}", open_timeout=WAIT) as ws:
-            assert (await _recv(ws))["simulate"] is True
-            await ws.send('{"type": "observation", "reps": 3}')
-            refused = await _recv(ws)
+        task, port, tokens = await _start(session)
+        async with SessionClient(f"ws://127.0.0.1:{port}/ws", tokens["robot"]) as robot:
+            assert robot.hello is not None and robot.hello.simulate is True
+            await robot.send({"type": "observation", "reps": 3})
+            refused = (await robot.next()).model_dump()
             assert refused["type"] == "error" and "not started" in refused["error"]
-            await ws.send('{"type": "start"}')
-            seen = await _until(ws, "end")
+            await robot.send({"type": "start"})
+            seen = []
+            while not seen or seen[-1]["type"] != "end":
+                seen.append((await robot.next()).model_dump())
         await asyncio.wait_for(task, WAIT)
         return seen
 

@@ -444,11 +444,22 @@ def pe_eval(
 @app.command()
 def serve(
     plan: Path = plan_argument(),
-    patient: str | None = typer.Option(
-        None, "--patient", help="Patient id or tolerance in the plan's cohort, or a patient file."
+    patient_id: str | None = typer.Option(
+        None,
+        "--patient-id",
+        help="The patient's pseudonymous id (e.g. P017; never a name). Needed unless --simulate.",
     ),
+    profile: str | None = typer.Option(
+        None,
+        "--profile",
+        help="The tolerance profile the policy assumes: a patient id of the plan's cohort "
+        "(low_performer) or a profile file (one physio fit wrote). Default: the plan's first.",
+    ),
+    patient: str | None = typer.Option(None, "--patient", hidden=True),
     pattern: str | None = typer.Option(
-        None, "--pattern", help="Performance pattern id in the plan's cohort, or a pattern file."
+        None,
+        "--pattern",
+        help="With --simulate: the simulated patient's daily pattern (a cohort id or a file).",
     ),
     policy: str = typer.Option("heuristic", "--policy", help=POLICY_HELP),
     log: Path = typer.Option(
@@ -460,7 +471,30 @@ def serve(
         "--port",
         min=0,
         max=65535,
-        help="Serve the WebSocket and the operator page on 127.0.0.1:N (0: any free port).",
+        help="Serve the WebSocket and the operator page on --host:N (0: any free port).",
+    ),
+    host: str = typer.Option(
+        "127.0.0.1",
+        "--host",
+        help="The address to listen on with --port; a non-loopback one needs TLS "
+        "(--certfile/--keyfile) or --insecure-lan.",
+    ),
+    certfile: Path | None = typer.Option(None, "--certfile", help="TLS certificate (PEM)."),
+    keyfile: Path | None = typer.Option(None, "--keyfile", help="TLS private key (PEM)."),
+    insecure_lan: bool = typer.Option(
+        False, "--insecure-lan", help="Serve a non-loopback host without TLS (a trusted network)."
+    ),
+    heartbeat: float = typer.Option(
+        15.0,
+        "--heartbeat",
+        min=0.0,
+        help="Seconds between heartbeats to WebSocket clients (0: none).",
+    ),
+    ros: bool = typer.Option(
+        False,
+        "--ros",
+        help="Bridge the session to ROS 1 topics (/physio/...; rospy from Debian's "
+        "python3-rospy, see docs/runtime.md).",
     ),
     seed: int | None = seed_option("Seed of the session"),
     simulate: bool = typer.Option(
@@ -469,29 +503,66 @@ def serve(
     last_pe: float | None = typer.Option(None, "--last-pe", min=0.0, max=10.0, help=LAST_PE_HELP),
     after: Path | None = typer.Option(None, "--after", help=AFTER_HELP, metavar="LOG"),
     interpreter: str = typer.Option("offline", "--interpreter", "-i", help=INTERPRETER_HELP),
+    remind_after: float | None = typer.Option(
+        None,
+        "--remind-after",
+        min=1.0,
+        help="Seconds without an observation or answer before a reminder (then an operator "
+        "prompt). Default: three times the set's expected length, at least 60.",
+    ),
+    min_confidence: float = typer.Option(
+        0.5,
+        "--min-confidence",
+        min=0.0,
+        max=1.0,
+        help="A recognised answer below this confidence is asked again (then the 0-10 scale).",
+    ),
+    robot: Path | None = typer.Option(
+        None, "--robot", help="The robot's motion table (kind: robot): its motion per animation."
+    ),
+    say_with: str | None = typer.Option(
+        None,
+        "--say",
+        help="Speak what the robot says: 'espeak' (espeak-ng, a WAV per utterance in the log "
+        "folder) or a command that reads the text on stdin.",
+    ),
 ) -> None:
     """Run one live session driven by JSON-Lines messages (see docs/runtime.md).
 
-    Over stdio, or with --port a WebSocket at ws://127.0.0.1:N/ws?token=T and the operator
-    page at http://127.0.0.1:N/?token=T (the first stdout line says where). Each finished
-    set is appended to DIR/session.jsonl; started again on the same --log, the session
-    resumes at the next set.
+    Over stdio, or with --port a WebSocket at ws://HOST:N/ws (wss:// with TLS) and the
+    operator page at http://HOST:N/ (the first stdout line says where, with a token per
+    role). Each finished set is appended to DIR/session.jsonl, each message received to
+    DIR/events.jsonl; started again on the same --log, the session resumes at the next set.
     """
     from . import serve as impl
 
     impl.serve(
-        plan,
-        patient,
-        pattern,
-        policy,
-        log,
-        stdio,
-        port,
-        seed,
-        simulate,
-        last_pe,
-        after,
-        interpreter,
+        impl.ServeOptions(
+            plan=plan,
+            patient_id=patient_id,
+            profile=profile,
+            patient=patient,
+            pattern=pattern,
+            policy=policy,
+            log=log,
+            stdio=stdio,
+            port=port,
+            host=host,
+            certfile=certfile,
+            keyfile=keyfile,
+            insecure_lan=insecure_lan,
+            heartbeat=heartbeat,
+            ros=ros,
+            seed=seed,
+            simulate=simulate,
+            last_pe=last_pe,
+            after=after,
+            interpreter=interpreter,
+            remind_after=remind_after,
+            min_confidence=min_confidence,
+            robot=robot,
+            say_with=say_with,
+        )
     )
 
 

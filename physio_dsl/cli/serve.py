@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import sys
+from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING
 
@@ -34,44 +35,94 @@ def say_carried(engine: SessionEngine, after: Path | None) -> None:
         )
 
 
-def serve(
-    plan: Path,
-    patient: str | None,
-    pattern: str | None,
-    policy: str,
-    log: Path,
-    stdio: bool,
-    port: int | None,
-    seed: int | None,
-    simulate: bool,
-    last_pe: float | None = None,
-    after: Path | None = None,
-    interpreter: str = "offline",
-) -> None:
-    """Run (or resume from ``log``) one session over stdio, or on ``127.0.0.1:port``."""
-    if stdio and port is not None:
-        raise PhysioError("choose one transport: --stdio or --port N, not both")
-    from ..runtime.session import open_live_session
+@dataclass(frozen=True)
+class ServeOptions:
+    """The command line of ``physio serve`` (see ``physio serve --help``)."""
 
+    plan: Path
+    log: Path
+    patient_id: str | None = None
+    profile: str | None = None
+    patient: str | None = None  # the old name, refused with a pointer to the new ones
+    pattern: str | None = None
+    policy: str = "heuristic"
+    stdio: bool = False
+    port: int | None = None
+    host: str = "127.0.0.1"
+    certfile: Path | None = None
+    keyfile: Path | None = None
+    insecure_lan: bool = False
+    heartbeat: float = 15.0
+    ros: bool = False
+    seed: int | None = None
+    simulate: bool = False
+    last_pe: float | None = None
+    after: Path | None = None
+    interpreter: str = "offline"
+    remind_after: float | None = None
+    min_confidence: float = 0.5
+    robot: Path | None = None
+    say_with: str | None = None
+
+
+def serve(o: ServeOptions) -> None:
+    """Run (or resume from ``o.log``) one session over stdio, a WebSocket or ROS."""
+    from ..runtime.server import Network, check_network
+    from ..runtime.session import Pacing, open_live_session
+
+    if o.patient is not None:
+        raise PhysioError(
+            "--patient is gone: a live patient is --patient-id P017 (a pseudonymous id) with "
+            "--profile low_performer (the tolerance the policy assumes); --simulate takes "
+            "--profile and --pattern"
+        )
+    if sum([o.stdio, o.port is not None, o.ros]) > 1:
+        raise PhysioError("choose one transport: --stdio, --port N or --ros")
+    patient_id = o.patient_id or ("SIM" if o.simulate else None)
+    if patient_id is None:
+        raise PhysioError(
+            "a live session needs --patient-id (the patient's pseudonymous id, e.g. P017); "
+            "to try it without a patient, --simulate"
+        )
+    net = Network(o.host, o.port or 0, o.certfile, o.keyfile, o.insecure_lan, o.heartbeat)
+    if o.port is not None:
+        check_network(net)  # before the log folder is touched
+    motions = None
+    if o.robot is not None:
+        from ..loader import load_robot
+
+        motions = load_robot(o.robot).motions
     session = open_live_session(
-        plan,
-        patient,
-        pattern,
-        policy,
-        log,
-        seed,
-        simulate,
-        last_pe=last_pe,
-        after=after,
-        interpreter=interpreter,
+        o.plan,
+        patient_id,
+        o.profile,
+        o.policy,
+        o.log,
+        o.seed,
+        o.simulate,
+        pattern=o.pattern,
+        last_pe=o.last_pe,
+        after=o.after,
+        interpreter=o.interpreter,
         say=lambda message: say(("warning: ", "yellow"), message),
+        pacing=Pacing(remind_after=o.remind_after, min_confidence=o.min_confidence),
+        motions=motions,
     )
     say(f"answers are read by the '{session.interpreter.name}' exertion interpreter")
-    say_carried(session.engine, after)
-    done = len(session.engine.sets)
+    say_carried(session.engine, o.after)
     if session.resumed:
-        say(f"resuming {log}: {done} set(s) logged, next set {session.engine.set_number}")
-    if port is None:
+        done = len(session.engine.sets)
+        say(f"resuming {o.log}: {done} set(s) logged, next set {session.engine.set_number}")
+    if o.say_with is not None:
+        from ..runtime.speech import speaker_for
+
+        session.speaker = speaker_for(o.say_with, o.log, on_failure=session.notify)
+    if o.ros:
+        from ..runtime.ros import run_ros
+
+        run_ros(session, say=say)
+        return
+    if o.port is None:
         from ..runtime.stdio import run_stdio
 
         stdin = sys.stdin.buffer if sys.stdin is not None else None
@@ -79,4 +130,4 @@ def serve(
         return
     from ..runtime.server import run_server
 
-    run_server(session, port, say=say)
+    run_server(session, net, say=say)

@@ -92,4 +92,4 @@ def _after_pe(plan: Path, patient: str | None, last_pe: float | None, after: Pat
         raise PhysioError("give the last session's PE once: --last-pe X or --after LOG")
     if patient is None:
         raise PhysioError("--after needs --patient: the previous session must be theirs")
-    return previous_session_pe(after, find_patient(load_plan(plan), patient).id)
+    return previous_session_pe(after, profile=find_patient(load_plan(plan), patient).id)

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from .bundle import PlanBundle, PolicyBundle, load_plan, load_policy_config, pattern_fits_plan
-from .documents import Loaded, display_path, load_document
+from .documents import Loaded, display_path, load_document, load_robot
 from .lookup import find_patient, find_pattern
 from .references import PolicyRef
 from .validate import ValidationReport, validate_paths
@@ -20,6 +20,7 @@ __all__ = [
     "find_pattern",
     "find_patient",
     "load_document",
+    "load_robot",
     "load_plan",
     "load_policy_config",
     "pattern_fits_plan",

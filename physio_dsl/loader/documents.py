@@ -11,11 +11,11 @@ from typing import Any, Generic, TypeVar
 from pydantic import BaseModel, ValidationError
 
 from ..errors import InvalidDocument, Problem
-from ..schema import DOCUMENT_KINDS
+from ..schema import DOCUMENT_KINDS, RobotSpec
 from .diagnostics import problems_from_validation
 from .yaml_source import SourceDoc, read_yaml
 
-__all__ = ["Loaded", "load_document", "display_path", "document_kind"]
+__all__ = ["Loaded", "load_document", "load_robot", "display_path", "document_kind"]
 
 M = TypeVar("M", bound=BaseModel)
 
@@ -111,3 +111,13 @@ def problems_of(exc: Exception, display: str) -> list[Problem]:
     if isinstance(exc, InvalidDocument):
         return exc.problems
     return [Problem(display, 1, 1, "-", f"could not load: {exc}")]
+
+
+def load_robot(path: str | Path) -> RobotSpec:
+    """A robot motion table (``kind: robot``).
+
+    Raises:
+        InvalidDocument: with positioned problems when the file is not a valid table.
+    """
+    model: RobotSpec = load_document(path, expected="robot").model
+    return model

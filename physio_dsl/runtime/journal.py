@@ -1,10 +1,15 @@
-"""A live session's log folder: a header written once, and one JSON line per finished set.
+"""A live session's log folder: a header written once, one JSON line per finished set, and
+every message received.
 
 ``DIR/session.json`` (written atomically when the session starts) says what the session
-plays: the plan (path and SHA-256 of its text), the patient, the pattern, the policy, the
-seed and whether the patient is simulated. ``DIR/session.jsonl`` is append-only: each
-finished set is one line (the ``physio sim`` record plus what was perceived), flushed and
-``fsync``-ed before the next set starts, and a finished line is never rewritten.
+plays: the plan (path and SHA-256 of its text), the patient's pseudonymous id, the
+tolerance profile, the policy, the seed, whether the patient is simulated (and then the
+daily pattern). ``DIR/session.jsonl`` is append-only: each finished set is one line (a live
+set: what was instructed, counted and heard, with times; a simulated one: the ``physio
+sim`` record as well), flushed and ``fsync``-ed before the next set starts, and a finished
+line is never rewritten. ``DIR/events.jsonl`` is append-only too: each message received
+(when, from which role, its id and type, applied or refused) and what the server did on
+its own (rests timed, reminders).
 
 Started again on the same folder, :func:`open_journal` checks that the header matches the
 command (else a clear error, and nothing in the folder is touched), reads the finished
@@ -29,6 +34,7 @@ from ..errors import PhysioError
 __all__ = [
     "HEADER_FILE",
     "LOG_FILE",
+    "EVENTS_FILE",
     "HEADER_KEYS",
     "Journal",
     "JournalError",
@@ -39,11 +45,12 @@ __all__ = [
 
 HEADER_FILE = "session.json"
 LOG_FILE = "session.jsonl"
-FORMAT = "physio-session/1"
+EVENTS_FILE = "events.jsonl"
+FORMAT = "physio-session/2"
 # What must match for a folder to be resumed by a command.
-HEADER_KEYS = ("plan_sha256", "patient", "pattern", "policy", "seed", "simulate")
-# Also matched, but absent from logs written before it existed (absent = None).
-OPTIONAL_HEADER_KEYS = ("last_pe",)
+HEADER_KEYS = ("plan_sha256", "patient_id", "profile", "policy", "seed", "simulate")
+# Also matched; absent means None (a live session has no pattern, most none last_pe).
+OPTIONAL_HEADER_KEYS = ("pattern", "last_pe")
 # What a header or log problem means for a resume, and for --after (a previous session).
 _RESUME = "it cannot be resumed. Use another --log folder"
 _PREVIOUS = "it cannot be read as the previous session"
@@ -71,6 +78,7 @@ class Journal:
     resumed: bool = False
     torn: bool = False  # a torn last line was dropped
     _fh: BinaryIO | None = None
+    _events: BinaryIO | None = None
 
     @property
     def log_path(self) -> Path:
@@ -93,6 +101,20 @@ class Journal:
             raise JournalError(f"cannot write {self.log_path}: {exc.strerror or exc}") from None
         self.records.append(dict(record))
 
+    def event(self, record: Mapping[str, Any]) -> None:
+        """Append one event (a message received, a rest timed) to ``events.jsonl``:
+        flushed, and fsync-ed so that the record of what happened survives a crash."""
+        line = json.dumps(record, separators=(",", ":"), allow_nan=False) + "\n"
+        path = self.folder / EVENTS_FILE
+        try:
+            if self._events is None:
+                self._events = open(path, "ab")  # noqa: SIM115 - kept open between events
+            self._events.write(line.encode("utf-8"))
+            self._events.flush()
+            os.fsync(self._events.fileno())
+        except OSError as exc:
+            raise JournalError(f"cannot write {path}: {exc.strerror or exc}") from None
+
     def commit(self) -> None:
         """Make the folder ready to append (once the replay has checked the log): write the
         header of a new session, or cut a torn last line off a resumed one."""
@@ -100,9 +122,10 @@ class Journal:
 
     def close(self) -> None:
         """Close the log file (appending opens it again)."""
-        if self._fh is not None:
-            self._fh.close()
-            self._fh = None
+        for handle in (self._fh, self._events):
+            if handle is not None:
+                handle.close()
+        self._fh = self._events = None
 
 
 def open_journal(folder: Path | str, header: Mapping[str, Any]) -> Journal:
@@ -179,6 +202,11 @@ def _read_header(path: Path, why: str = _RESUME) -> dict[str, Any]:
         raise PhysioError(f"cannot read {path}: {exc.strerror or exc}") from None
     except (ValueError, UnicodeDecodeError) as exc:
         raise PhysioError(f"{path} is corrupt (not JSON: {exc}); {why}") from None
+    if isinstance(data, dict) and data.get("format") == "physio-session/1":
+        raise PhysioError(
+            f"{path} was written by an older physio (physio-session/1, before live logs kept "
+            f"only what happened); {why}"
+        )
     if not isinstance(data, dict) or data.get("format") != FORMAT:
         raise PhysioError(f"{path} is not a physio session header (no format '{FORMAT}'); {why}")
     missing = [k for k in HEADER_KEYS if k not in data]
@@ -237,12 +265,15 @@ def _read_records(path: Path, why: str = _RESUME) -> tuple[list[dict[str, Any]],
     return records, torn
 
 
-def previous_session_pe(folder: Path | str, patient: str) -> float | None:
+def previous_session_pe(
+    folder: Path | str, patient_id: str | None = None, profile: str | None = None
+) -> float | None:
     """The mean PE the robot heard in the session logged in ``folder`` (None: none heard).
 
     This is what a ``last_session_pe`` state feature carries into the patient's next
     session, as ``physio course`` computes it: the mean of the set records' ``reported_pe``
-    (a torn last line is left out, as a resume would). The log must be ``patient``'s.
+    (a torn last line is left out, as a resume would). The log must be that of the patient
+    ``patient_id`` (a live session's), or of the simulated ``profile`` (the walkthrough's).
 
     Raises:
         PhysioError: no session log in ``folder``, a corrupt one, another patient's, or a
@@ -253,11 +284,13 @@ def previous_session_pe(folder: Path | str, patient: str) -> float | None:
     if not head_path.is_file():
         raise PhysioError(f"{folder} holds no session log ({HEADER_FILE} not found)")
     header = _read_header(head_path, _PREVIOUS)
-    if header["patient"] != patient:
-        raise PhysioError(
-            f"{folder} is a session of patient '{header['patient']}', not '{patient}'; "
-            "carry over only the same patient's previous session"
-        )
+    for key, wanted in (("patient_id", patient_id), ("profile", profile)):
+        if wanted is not None and header.get(key) != wanted:
+            what = "patient" if key == "patient_id" else "profile"
+            raise PhysioError(
+                f"{folder} is a session of {what} '{header.get(key)}', not '{wanted}'; "
+                "carry over only the same patient's previous session"
+            )
     log_path = folder / LOG_FILE
     records, _torn = _read_records(log_path, _PREVIOUS)
     heard = []

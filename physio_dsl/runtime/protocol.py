@@ -26,23 +26,29 @@ from pydantic import (
     model_validator,
 )
 
+from ..session import MAX_INSTRUCTED_REPS, MAX_OBSERVED_REPS
+
 __all__ = [
     "MAX_MESSAGE_BYTES",
-    "MAX_OBSERVED_REPS",
+    "MAX_UPLOAD_BYTES",
     "CLIENT_MESSAGES",
     "SERVER_MESSAGES",
     "ClientMessage",
     "ProtocolError",
     "parse_client_message",
+    "parse_auth",
     "excerpt",
     "render_schemas",
 ]
 
-MAX_MESSAGE_BYTES = 64 * 1024  # a longer message is answered with an error
-MAX_OBSERVED_REPS = 200
+MAX_MESSAGE_BYTES = 64 * 1024  # a longer message is answered with an error ...
+MAX_UPLOAD_BYTES = 8 * 1024 * 1024  # ... except an observation carrying a recording
 
 Reps = Annotated[StrictInt, Field(ge=0, le=MAX_OBSERVED_REPS)]
 Score = Annotated[float, Field(ge=0.0, le=10.0, allow_inf_nan=False, strict=True)]
+Confidence = Annotated[float, Field(ge=0.0, le=1.0, allow_inf_nan=False, strict=True)]
+MessageId = Annotated[str, Field(min_length=1, max_length=64)]
+Timestamp = Annotated[str, Field(description="UTC time, ISO 8601 with milliseconds.")]
 
 
 class _Message(BaseModel):
@@ -52,22 +58,37 @@ class _Message(BaseModel):
 # -- client -> server -------------------------------------------------------------------
 
 
-class Start(_Message):
-    """Start the session (or rejoin a resumed one): the server answers ``hello`` and the
-    first (or next) ``instruction``."""
+class _ClientMessage(_Message):
+    id: MessageId | None = Field(
+        None,
+        description="The client's id for this message: a message sent again with the id of "
+        "one already applied is acknowledged (ack, duplicate) and not applied again.",
+    )
+    set: Annotated[StrictInt, Field(ge=1)] | None = Field(
+        None,
+        description="The set the message is about: refused when the session waits on "
+        "another set (a late or re-sent message from before a reconnection).",
+    )
+
+
+class Start(_ClientMessage):
+    """Start the session (or rejoin a resumed one): the server answers with the first (or
+    next) ``instruction``."""
 
     type: Literal["start"]
 
 
-class Observation(_Message):
-    """What the robot observed in the instructed set: the reps it counted, or the path of
-    an x-IMU3 recording of the set (an ``Inertial.csv`` file or a logged-data folder, on
-    the server's machine) for the perception package to count. Exactly one of the two."""
+class Observation(_ClientMessage):
+    """What the robot (or the operator) observed in the instructed set: the reps counted,
+    the path of an x-IMU3 recording on the server's machine, or the recording itself
+    (``imu_data``: the ``Inertial.csv`` text, base64-encoded, up to 8 MiB). Exactly one."""
 
     model_config = ConfigDict(
         extra="forbid",
         frozen=True,
-        json_schema_extra={"oneOf": [{"required": ["reps"]}, {"required": ["imu"]}]},
+        json_schema_extra={
+            "oneOf": [{"required": ["reps"]}, {"required": ["imu"]}, {"required": ["imu_data"]}]
+        },
     )
 
     type: Literal["observation"]
@@ -75,17 +96,34 @@ class Observation(_Message):
     imu: str | None = Field(
         None, min_length=1, description="Path of an x-IMU3 recording of the set."
     )
+    imu_data: str | None = Field(
+        None,
+        min_length=1,
+        description="An x-IMU3 Inertial.csv recording of the set, base64-encoded.",
+    )
 
     @model_validator(mode="after")
     def _one_of(self) -> Observation:
-        if (self.reps is None) == (self.imu is None):
-            raise ValueError("an observation needs either 'reps' or 'imu' (exactly one)")
+        given = [x for x in (self.reps, self.imu, self.imu_data) if x is not None]
+        if len(given) != 1:
+            raise ValueError(
+                "an observation needs either 'reps', 'imu' or 'imu_data' (exactly one)"
+            )
         return self
 
 
-class Answer(_Message):
+class Alternative(_Message):
+    """One reading of what the patient said, from a speech recogniser's n-best list."""
+
+    text: str = Field(max_length=2000)
+    confidence: Confidence | None = None
+
+
+class Answer(_ClientMessage):
     """The patient's answer to the ``question``: what they said (scored on Borg CR10 by
-    the exertion interpreter; an off-topic answer is asked again), or a score. Exactly one."""
+    the exertion interpreter; an off-topic or low-confidence answer is asked again), or a
+    score (``via``: ``scale`` when tapped on the 0-10 scale, else ``typed``). Exactly one
+    of ``text`` and ``pe``."""
 
     model_config = ConfigDict(
         extra="forbid",
@@ -96,74 +134,114 @@ class Answer(_Message):
     type: Literal["answer"]
     text: str | None = Field(None, max_length=2000, description="What the patient said.")
     pe: Score | None = Field(None, description="A Borg CR10 score, 0-10.")
+    confidence: Confidence | None = Field(
+        None, description="The speech recogniser's confidence in `text` (0-1)."
+    )
+    alternatives: list[Alternative] | None = Field(
+        None, max_length=10, description="The recogniser's other readings (n-best), best first."
+    )
+    via: Literal["speech", "scale", "typed"] | None = Field(
+        None,
+        description="How the answer came: speech (text from a recogniser), scale (a score "
+        "tapped on the 0-10 scale), typed (the operator typed it).",
+    )
 
     @model_validator(mode="after")
     def _one_of(self) -> Answer:
         if (self.text is None) == (self.pe is None):
             raise ValueError("an answer needs either 'text' or 'pe' (exactly one)")
+        if self.text is None and (self.confidence is not None or self.alternatives):
+            raise ValueError("'confidence' and 'alternatives' go with a 'text' answer")
         return self
 
 
-class Override(_Message):
+class Override(_ClientMessage):
     """The operator sets the reps of the current set before it is done. Outside the plan's
     safety limits it needs ``confirm: true`` (and is logged as a confirmed override)."""
 
     type: Literal["override"]
-    reps: Annotated[StrictInt, Field(ge=1, le=100)]
+    reps: Annotated[StrictInt, Field(ge=1, le=MAX_INSTRUCTED_REPS)]
     confirm: StrictBool = False
 
 
-class Pause(_Message):
+class EndRest(_ClientMessage):
+    """End the rest now (the operator sees the patient is ready): the next instruction
+    comes at once."""
+
+    type: Literal["end_rest"]
+
+
+class Pause(_ClientMessage):
     """Pause the session: observations, answers and overrides wait until ``resume``."""
 
     type: Literal["pause"]
 
 
-class Resume(_Message):
+class Resume(_ClientMessage):
     """Resume a paused session: the server re-sends the current instruction or question."""
 
     type: Literal["resume"]
 
 
-class Quit(_Message):
+class Quit(_ClientMessage):
     """End the session now (it can be resumed later from its log): the server sends ``end``."""
 
     type: Literal["quit"]
 
 
-ClientMessage = Start | Observation | Answer | Override | Pause | Resume | Quit
+class Ping(_ClientMessage):
+    """Is the server there? It answers ``pong`` at once."""
+
+    type: Literal["ping"]
+
+
+ClientMessage = Start | Observation | Answer | Override | EndRest | Pause | Resume | Quit | Ping
 CLIENT_MESSAGES: dict[str, type[_Message]] = {
     "start": Start,
     "observation": Observation,
     "answer": Answer,
     "override": Override,
+    "end_rest": EndRest,
     "pause": Pause,
     "resume": Resume,
     "quit": Quit,
+    "ping": Ping,
 }
+
+
+class Auth(_Message):
+    """WebSocket only, the first message when the token is not in an ``Authorization:
+    Bearer`` header: the client's role token (robot, operator or viewer)."""
+
+    type: Literal["auth"]
+    token: str = Field(min_length=1, max_length=200)
 
 
 # -- server -> client -------------------------------------------------------------------
 
 
 class HistoryEntry(_Message):
-    """One finished set, as ``hello`` lists them."""
+    """One finished set, as ``hello`` lists them (what the robot instructed, counted and
+    heard)."""
 
     set: int
     instructed_reps: int
-    achieved_reps: int
-    pe_score: float
+    observed_reps: int
+    reported_pe: float | None
     shield: str | None
 
 
 class Hello(_Message):
-    """The session: what it plays, where it is, and the sets done so far."""
+    """The session: what it plays, where it is, and the sets done so far (on connect)."""
 
     type: Literal["hello"] = "hello"
     session: str = Field(description="Session id (from the log's header).")
     plan: str
-    patient: str
-    pattern: str
+    patient_id: str = Field(description="The patient's pseudonymous id (no names).")
+    profile: str = Field(description="The tolerance profile the policy assumes.")
+    pattern: str | None = Field(
+        description="The simulated daily pattern (--simulate only; null: a real patient)."
+    )
     policy: str
     n_sets: int
     expected_minutes: float = Field(
@@ -171,9 +249,13 @@ class Hello(_Message):
         "plus its scheduled rests."
     )
     next_set: int = Field(description="The set that comes next (n_sets + 1 when done).")
+    started: bool
     resumed: bool = Field(description="True when earlier sets were read back from the log.")
     paused: bool
     simulate: bool
+    role: Literal["robot", "operator", "viewer"] = Field(
+        description="This client's role: robot and operator send, a viewer only watches."
+    )
     last_pe: float | None = Field(
         description="The mean PE heard in the patient's previous session (--after LOG or "
         "--last-pe X), what a last_session_pe policy's state carries; null: none given."
@@ -207,6 +289,10 @@ class Instruction(_Message):
     utterance: str = Field(description="What the robot says.")
     caption: str = Field(description="The on-screen caption.")
     animation: str = Field(description="Animation id: <exercise>-<mode>-<side>.")
+    motion: str | None = Field(
+        description="The robot's own motion for the animation, from the declared robot "
+        "motion table (--robot FILE); null when none is declared."
+    )
     demonstration: str = Field(description="How the robot's arm demonstrates the exercise.")
     robot_action: str = Field(description="The paper's action string.")
     side: Literal["left", "right", "both"] = Field(
@@ -214,11 +300,16 @@ class Instruction(_Message):
     )
     sensors: str = Field(description="Where the IMUs go for that side.")
     limits: Limits
+    started_at: Timestamp = Field(description="When the set was instructed.")
+    remind_after: int | None = Field(
+        description="Seconds without an observation before the server sends a reminder "
+        "(null: --simulate)."
+    )
 
 
 class Question(_Message):
     """The exertion question after the set (asked again, attempt + 1, after an off-topic
-    answer)."""
+    or low-confidence answer)."""
 
     type: Literal["question"] = "question"
     set: int
@@ -226,22 +317,37 @@ class Question(_Message):
     attempt: int
 
 
+class Scale(_Message):
+    """After answers the robot could not read: a 0-10 Borg CR10 scale to tap (on the
+    operator page, or the robot's own screen); answer with ``{"type": "answer", "pe": N,
+    "via": "scale"}``."""
+
+    type: Literal["scale"] = "scale"
+    set: int
+    text: str = Field(description="What the robot says or shows above the scale.")
+    labels: dict[str, str] = Field(description="The CR10 words at their scores (0-10).")
+
+
 class Feedback(_Message):
-    """The finished set: what was instructed, done and felt, and its reward."""
+    """The finished set: what was instructed, counted and heard."""
 
     type: Literal["feedback"] = "feedback"
     set: int
     instructed_reps: int
-    achieved_reps: int
-    pe_score: float
-    reward: float
+    observed_reps: int = Field(description="The reps counted (live) or done (simulated).")
+    reported_pe: float | None = Field(description="The score heard; null when not asked.")
+    reward: float | None = Field(
+        description="The model's reward of a simulated set; null in a live session (no "
+        "hidden baseline is known)."
+    )
     shield: str | None
     utterance: str
 
 
 class Rest(_Message):
     """A rest before ``set``: one a safety rule asks for (it may have skipped sets), or one
-    the plan schedules (``rest:`` between sets and blocks)."""
+    the plan schedules (``rest:`` between sets and blocks). The server times it: the next
+    instruction comes at ``ends_at`` (or when the operator sends ``end_rest``)."""
 
     type: Literal["rest"] = "rest"
     set: int = Field(description="The set that comes after the rest.")
@@ -252,6 +358,38 @@ class Rest(_Message):
     seconds: int
     utterance: str
     skipped_sets: list[int]
+    started_at: Timestamp
+    ends_at: Timestamp
+
+
+class RestEnd(_Message):
+    """The rest before ``set`` is over: by the timer, or the operator ended it early."""
+
+    type: Literal["rest_end"] = "rest_end"
+    set: int
+    ended_by: Literal["timer", "operator", "simulated"]
+    at: Timestamp
+
+
+class Reminder(_Message):
+    """Nothing came for a while: the robot may remind the patient (``utterance``)."""
+
+    type: Literal["reminder"] = "reminder"
+    set: int
+    awaiting: Literal["observation", "answer"]
+    waited_seconds: int
+    utterance: str
+
+
+class OperatorPrompt(_Message):
+    """Still nothing after a reminder: the operator is asked to step in (the count, the
+    answer, a pause)."""
+
+    type: Literal["operator"] = "operator"
+    set: int
+    awaiting: Literal["observation", "answer"]
+    waited_seconds: int
+    text: str
 
 
 class Stop(_Message):
@@ -274,52 +412,92 @@ class End(_Message):
     """The session is over (all sets done, stopped by a rule, or quit)."""
 
     type: Literal["end"] = "end"
-    sets_done: int
-    total_reward: float
+    sets_done: int = Field(description="Sets played (a set a safety rule skipped is not).")
+    sets_skipped: int = Field(description="Sets a safety rule skipped.")
+    total_reward: float | None = Field(
+        description="The model's reward of a simulated session; null in a live session."
+    )
     shield_activations: int
     log: str = Field(description="The session log (JSON Lines).")
 
 
-Awaiting = Literal["start", "observation", "answer", "resume", "nothing"]
+Awaiting = Literal["start", "observation", "answer", "rest", "resume", "nothing"]
 
 
 class Error(_Message):
     """A message the server could not act on; the session goes on. Sent to the client that
     sent the message only, and followed by what the session still waits on (the
-    instruction or question again, the paused state, or ``end``), so a client is never
-    left without a next message."""
+    instruction or question again, the rest, the paused state, or ``end``), so a client is
+    never left without a next message."""
 
     type: Literal["error"] = "error"
     error: str = Field(description="What is wrong, in one sentence.")
     received: str = Field(description="The message's type, or the start of what was received.")
+    id: str | None = Field(description="The refused message's id, when it had one.")
     awaiting: Awaiting = Field(
         description="What the session waits for now: start, the observation or the answer "
-        "of set `set`, resume (paused), or nothing (ended, or simulated)."
+        "of set `set`, the end of the rest before set `set`, resume (paused), or nothing "
+        "(ended, or simulated)."
     )
     set: int | None = Field(
-        description="The set the observation or answer is awaited for (null otherwise)."
+        description="The set the observation, answer or rest is awaited for (null otherwise)."
     )
+
+
+class Ack(_Message):
+    """A message sent again with the id of one already applied: it was not applied again."""
+
+    type: Literal["ack"] = "ack"
+    id: str
+    duplicate: bool
+
+
+class Pong(_Message):
+    """The answer to ``ping``."""
+
+    type: Literal["pong"] = "pong"
+    id: str | None
+    at: Timestamp
+
+
+class Heartbeat(_Message):
+    """WebSocket only: the server is alive (every --heartbeat seconds), and what it awaits."""
+
+    type: Literal["heartbeat"] = "heartbeat"
+    at: Timestamp
+    awaiting: Awaiting
+    set: int | None
 
 
 class Listening(_Message):
-    """Port mode only: the first line on stdout, where to connect."""
+    """Port mode only: the first line on stdout, where to connect and with which tokens."""
 
     type: Literal["listening"] = "listening"
-    url: str = Field(description="The operator page, with the token.")
-    token: str
+    url: str = Field(description="The operator page, with the operator token in its #fragment.")
+    websocket: str = Field(description="The WebSocket address (ws:// or wss://).")
+    host: str
     port: int
+    tls: bool
+    tokens: dict[str, str] = Field(description="One token per role: robot, operator, viewer.")
 
 
 SERVER_MESSAGES: dict[str, type[_Message]] = {
     "hello": Hello,
     "instruction": Instruction,
     "question": Question,
+    "scale": Scale,
     "feedback": Feedback,
     "rest": Rest,
+    "rest_end": RestEnd,
+    "reminder": Reminder,
+    "operator": OperatorPrompt,
     "stop": Stop,
     "state": State,
     "end": End,
     "error": Error,
+    "ack": Ack,
+    "pong": Pong,
+    "heartbeat": Heartbeat,
     "listening": Listening,
 }
 
@@ -355,7 +533,7 @@ def parse_client_message(raw: str | bytes) -> ClientMessage:
             no or unknown type, a missing, extra or invalid field).
     """
     if isinstance(raw, bytes | bytearray):
-        if len(raw) > MAX_MESSAGE_BYTES:
+        if len(raw) > MAX_UPLOAD_BYTES or (len(raw) > MAX_MESSAGE_BYTES and not _upload(raw)):
             raise ProtocolError(_too_long(len(raw)), f"{len(raw)} bytes")
         try:
             text = bytes(raw).decode("utf-8")
@@ -366,7 +544,9 @@ def parse_client_message(raw: str | bytes) -> ClientMessage:
             ) from None
     else:
         text = raw
-    if len(text.encode("utf-8", "surrogatepass")) > MAX_MESSAGE_BYTES:
+    size = len(text.encode("utf-8", "surrogatepass"))
+    large = size > MAX_MESSAGE_BYTES
+    if size > MAX_UPLOAD_BYTES or (large and not _upload(text)):
         raise ProtocolError(_too_long(len(text)), excerpt(text, 40))
     if not text.strip():
         raise ProtocolError("the message is empty: send one JSON object", "")
@@ -394,11 +574,31 @@ def parse_client_message(raw: str | bytes) -> ClientMessage:
             f"unknown message type '{excerpt(shown, 40)}' (one of: {', '.join(CLIENT_MESSAGES)})",
             excerpt(text),
         )
+    if large and (kind != "observation" or not data.get("imu_data")):
+        raise ProtocolError(_too_long(size), excerpt(text, 40))
     try:
         message: ClientMessage = model.model_validate(data)  # type: ignore[assignment]
     except ValidationError as exc:
         raise ProtocolError(_sentence(kind, exc), kind) from None
     return message
+
+
+def _upload(raw: str | bytes) -> bool:
+    """Whether a message over the usual size may be an observation carrying a recording
+    (only those are read past MAX_MESSAGE_BYTES)."""
+    head = raw[:200] if isinstance(raw, str) else raw[:200].decode("utf-8", "replace")
+    return head.lstrip().startswith("{") and (
+        '"imu_data"' in raw if isinstance(raw, str) else b'"imu_data"' in raw
+    )
+
+
+def parse_auth(raw: str | bytes) -> str | None:
+    """The token of an ``auth`` message, or None when ``raw`` is not one."""
+    try:
+        data = json.loads(raw if isinstance(raw, str) else bytes(raw).decode("utf-8"))
+        return Auth.model_validate(data).token
+    except (ValueError, UnicodeDecodeError, ValidationError, RecursionError):
+        return None
 
 
 def _too_long(size: int) -> str:

@@ -1,19 +1,29 @@
-"""The WebSocket transport and the operator page, on 127.0.0.1 only.
+"""The WebSocket transport and the operator page.
 
-One port serves:
+One port (on ``--host``, by default 127.0.0.1) serves:
 
 - ``GET /``, ``/app.js``, ``/style.css``: the operator page (files in ``runtime/web/``;
-  a missing file is a plain 404);
-- ``/ws?token=T``: the WebSocket, one protocol message per text frame. A client without
-  the session's token is refused at the handshake with HTTP 403.
+  a missing file is a plain 404). The page finds its token in its address's ``#token=``
+  fragment, which a browser never sends to the server;
+- ``/ws``: the WebSocket, one protocol message per text frame.
 
-The token (``secrets.token_urlsafe``) is printed at start in the ``listening`` line, the
-first line on stdout. Every server message goes to every connected client, except
-``error``, which goes only to the client whose message it answers; a client that joins
-gets :meth:`~physio_dsl.runtime.session.LiveSession.opening`. An ``error`` is followed by
-the prompt the session still waits on, to that client only. Binary frames and messages
-over 64 KiB are answered with ``error`` (frames up to 16 MiB are read so that they can be);
-the session goes on. The server stops once the session has ended and the last client has
+Every client has a role, given by its token (``secrets.token_urlsafe``, new for each
+run): ``robot``, ``operator`` or ``viewer``. The token comes in an ``Authorization: Bearer
+T`` header at the handshake, or as the first message, ``{"type": "auth", "token": T}``
+(browsers cannot set headers); a wrong token is refused (HTTP 403 at the handshake, close
+code 4401 after an ``auth``). The robot and the operator send; a viewer only watches. One
+robot and one operator may be connected at a time: a second one is refused (close code
+4409) while the first is connected; a client that reconnects gets ``hello`` and the prompt
+waiting again.
+
+The tokens are printed at start in the ``listening`` line, the first line on stdout.
+Every server message goes to every connected client, except an ``error`` and what follows
+it, which go only to the client whose message it answers. The server times rests and
+reminders (:meth:`~physio_dsl.runtime.session.LiveSession.tick`, several times a second)
+and sends a ``heartbeat`` every ``heartbeat`` seconds. Binary frames and messages over the
+size limits are answered with ``error``; the session goes on. A host other than a loopback
+address needs TLS (``certfile``/``keyfile``: ``wss://``), unless ``insecure_lan`` says the
+network is trusted. The server stops once the session has ended and the last client has
 left (or on SIGINT/SIGTERM).
 """
 
@@ -22,37 +32,116 @@ from __future__ import annotations
 import asyncio
 import contextlib
 import email.utils
+import ipaddress
 import json
 import secrets
 import signal
+import ssl
 from collections.abc import Callable
+from dataclasses import dataclass, field
 from http import HTTPStatus
 from pathlib import Path
 from typing import Any
-from urllib.parse import parse_qs, urlsplit
+from urllib.parse import urlsplit
 
 from ..errors import PhysioError
-from .protocol import MAX_MESSAGE_BYTES, Listening
-from .session import LiveSession
+from .clock import iso
+from .protocol import MAX_UPLOAD_BYTES, Heartbeat, Listening, parse_auth
+from .session import ROLES, LiveSession
 
-__all__ = ["WEB_ROOT", "MAX_FRAME_BYTES", "serve_session", "run_server", "listening_message"]
+__all__ = [
+    "WEB_ROOT",
+    "MAX_FRAME_BYTES",
+    "Network",
+    "serve_session",
+    "run_server",
+    "listening_message",
+    "check_network",
+]
 
 WEB_ROOT = Path(__file__).resolve().parent / "web"
-MAX_FRAME_BYTES = 16 * 1024 * 1024  # read, then refused above MAX_MESSAGE_BYTES
-HOST = "127.0.0.1"
+MAX_FRAME_BYTES = 2 * MAX_UPLOAD_BYTES  # read, then refused above the protocol's limits
+TICK_SECONDS = 0.2
+AUTH_SECONDS = 10.0  # a client has this long to send its auth message
 _FILES = {
     "/": ("index.html", "text/html; charset=utf-8"),
     "/index.html": ("index.html", "text/html; charset=utf-8"),
     "/app.js": ("app.js", "text/javascript; charset=utf-8"),
     "/style.css": ("style.css", "text/css; charset=utf-8"),
 }
+WRITERS = ("robot", "operator")  # one connection each at a time
 
 
-def listening_message(port: int, token: str) -> dict[str, Any]:
-    """The ``listening`` line: where the page and the WebSocket are."""
-    return Listening(url=f"http://{HOST}:{port}/?token={token}", token=token, port=port).model_dump(
-        mode="json"
-    )
+@dataclass(frozen=True)
+class Network:
+    """Where the server listens and how: host, port, TLS files, heartbeat."""
+
+    host: str = "127.0.0.1"
+    port: int = 0
+    certfile: Path | None = None
+    keyfile: Path | None = None
+    insecure_lan: bool = False
+    heartbeat: float = 15.0
+    tokens: dict[str, str] = field(default_factory=dict)  # role -> token (default: new)
+
+    @property
+    def tls(self) -> bool:
+        """True when the server speaks TLS (wss://, https://)."""
+        return self.certfile is not None
+
+
+def _loopback(host: str) -> bool:
+    if host == "localhost":
+        return True
+    try:
+        return ipaddress.ip_address(host).is_loopback
+    except ValueError:
+        return False
+
+
+def check_network(net: Network) -> None:
+    """Refuse what would expose a session to the clinic network unprotected.
+
+    Raises:
+        PhysioError: a non-loopback host without TLS (and without ``insecure_lan``), one
+            TLS file without the other, or a TLS file that cannot be read.
+    """
+    if (net.certfile is None) != (net.keyfile is None):
+        raise PhysioError("TLS needs both --certfile and --keyfile")
+    if net.certfile is None and not _loopback(net.host) and not net.insecure_lan:
+        raise PhysioError(
+            f"--host {net.host} is not a loopback address: give --certfile and --keyfile "
+            "(wss://, the session's tokens and the patient's answers encrypted), or "
+            "--insecure-lan if this network is trusted"
+        )
+    for path in (net.certfile, net.keyfile):
+        if path is not None and not Path(path).is_file():
+            raise PhysioError(f"cannot read the TLS file {path}")
+
+
+def _ssl_context(net: Network) -> ssl.SSLContext | None:
+    if net.certfile is None:
+        return None
+    context = ssl.SSLContext(ssl.PROTOCOL_TLS_SERVER)
+    try:
+        context.load_cert_chain(str(net.certfile), str(net.keyfile))
+    except (OSError, ssl.SSLError) as exc:
+        raise PhysioError(f"cannot use the TLS certificate and key: {exc}") from None
+    return context
+
+
+def listening_message(net: Network, port: int, tokens: dict[str, str]) -> dict[str, Any]:
+    """The ``listening`` line: where the page and the WebSocket are, and the tokens."""
+    web, ws = ("https", "wss") if net.tls else ("http", "ws")
+    host = f"[{net.host}]" if ":" in net.host else net.host
+    return Listening(
+        url=f"{web}://{host}:{port}/#token={tokens['operator']}",
+        websocket=f"{ws}://{host}:{port}/ws",
+        host=net.host,
+        port=port,
+        tls=net.tls,
+        tokens=tokens,
+    ).model_dump(mode="json")
 
 
 def _text(message: dict[str, Any]) -> str:
@@ -62,24 +151,31 @@ def _text(message: dict[str, Any]) -> str:
 
 async def serve_session(
     session: LiveSession,
-    port: int = 0,
-    token: str | None = None,
-    ready: Callable[[int, str], None] | None = None,
+    net: Network | None = None,
+    ready: Callable[[int, dict[str, str]], None] | None = None,
     stop: asyncio.Event | None = None,
     web_root: Path = WEB_ROOT,
 ) -> None:
-    """Serve ``session`` on ``127.0.0.1:port`` until it has ended and every client has
-    left, or until ``stop`` is set. ``ready(port, token)`` is called once listening."""
+    """Serve ``session`` until it has ended and every client has left, or until ``stop``
+    is set. ``ready(port, tokens)`` is called once listening."""
     from websockets.asyncio.server import ServerConnection, serve
     from websockets.datastructures import Headers
     from websockets.exceptions import ConnectionClosed
     from websockets.http11 import Request, Response
 
-    token = token or secrets.token_urlsafe(24)
-    clients: set[ServerConnection] = set()
+    net = net or Network()
+    check_network(net)
+    tokens = {role: net.tokens.get(role) or secrets.token_urlsafe(24) for role in ROLES}
+    clients: dict[ServerConnection, str] = {}  # connection -> role
     failure: list[PhysioError] = []
     lock = asyncio.Lock()
     finished = stop or asyncio.Event()
+
+    def role_of(token: str) -> str | None:
+        for role, expected in tokens.items():
+            if secrets.compare_digest(token.encode(), expected.encode()):
+                return role
+        return None
 
     def respond(status: HTTPStatus, body: bytes, content_type: str) -> Response:
         headers = Headers(
@@ -97,13 +193,17 @@ async def serve_session(
     def process_request(connection: ServerConnection, request: Request) -> Response | None:
         parts = urlsplit(request.path)
         if parts.path == "/ws":
-            given = parse_qs(parts.query).get("token", [""])[0]
-            if not secrets.compare_digest(given.encode(), token.encode()):
-                return respond(
-                    HTTPStatus.FORBIDDEN,
-                    b"a valid session token is required: /ws?token=T\n",
-                    "text/plain; charset=utf-8",
-                )
+            given = request.headers.get("Authorization", "")
+            if given:
+                scheme, _, token = given.partition(" ")
+                role = role_of(token.strip()) if scheme.lower() == "bearer" else None
+                if role is None:
+                    return respond(
+                        HTTPStatus.FORBIDDEN,
+                        b"a valid session token is required: Authorization: Bearer T\n",
+                        "text/plain; charset=utf-8",
+                    )
+                connection.physio_role = role  # type: ignore[attr-defined]
             return None
         found = _FILES.get(parts.path)
         if found is not None:
@@ -122,10 +222,35 @@ async def serve_session(
             except ConnectionClosed:
                 return
 
+    async def broadcast(messages: list[dict[str, Any]]) -> None:
+        if messages:
+            for other in list(clients):
+                await send(other, messages)
+
+    async def authenticate(client: ServerConnection) -> str | None:
+        role = getattr(client, "physio_role", None)
+        if role is not None:
+            return str(role)
+        try:
+            first = await asyncio.wait_for(client.recv(), AUTH_SECONDS)
+        except (TimeoutError, ConnectionClosed):
+            return None
+        token = parse_auth(first) if isinstance(first, str) else None
+        role = role_of(token) if token is not None else None
+        if role is None:
+            await client.close(4401, "a valid session token is required")
+        return role
+
     async def handler(client: ServerConnection) -> None:
+        role = await authenticate(client)
+        if role is None:
+            return
         async with lock:
-            clients.add(client)
-            await send(client, session.opening())
+            if role in WRITERS and role in clients.values():
+                await client.close(4409, f"a {role} is already connected to this session")
+                return
+            clients[client] = role
+            await send(client, session.opening(role))
         try:
             async for frame in client:
                 async with lock:
@@ -135,51 +260,69 @@ async def serve_session(
                             "text frame",
                             f"{len(frame)} bytes of binary data",
                         )
-                    elif len(frame) > MAX_MESSAGE_BYTES:  # characters; bytes checked again
-                        size = len(frame.encode("utf-8", "replace"))
-                        replies = session.refuse(
-                            f"the message is too long ({size} bytes; at most "
-                            f"{MAX_MESSAGE_BYTES} bytes per message)",
-                            frame[:40] + "…",
-                        )
                     else:
-                        replies = session.receive(frame)
-                    if replies and replies[0]["type"] == "error":
-                        # The error and the prompt repeated after it are for the sender.
+                        replies = session.receive(frame, role)
+                    if replies and replies[0]["type"] in ("error", "ack", "pong"):
+                        # The error (ack, pong) and the prompt repeated after it: the sender's.
                         await send(client, replies)
                         continue
-                    for other in list(clients):
-                        await send(other, replies)
+                    await broadcast(replies)
         except ConnectionClosed:
             pass
         except PhysioError as exc:  # the log cannot be written: the session cannot go on
             failure.append(exc)
             finished.set()
         finally:
-            clients.discard(client)
+            clients.pop(client, None)
             if session.ended and not clients:
                 finished.set()
 
+    async def pace() -> None:
+        """Rests, reminders and heartbeats: the server's own messages, to every client."""
+        beat = asyncio.get_running_loop().time()
+        while not finished.is_set():
+            await asyncio.sleep(TICK_SECONDS)
+            async with lock:
+                try:
+                    await broadcast(session.tick())
+                except PhysioError as exc:
+                    failure.append(exc)
+                    finished.set()
+                    return
+                now = asyncio.get_running_loop().time()
+                if net.heartbeat > 0 and now - beat >= net.heartbeat:
+                    beat = now
+                    awaiting, number = session.awaiting()
+                    heartbeat = Heartbeat(
+                        at=iso(session.clock.wall()), awaiting=awaiting, set=number
+                    )
+                    await broadcast([heartbeat.model_dump(mode="json")])
+
     async with serve(
         handler,
-        HOST,
-        port,
+        net.host,
+        net.port,
         process_request=process_request,
         max_size=MAX_FRAME_BYTES,
         ping_interval=20,
         ping_timeout=20,
+        ssl=_ssl_context(net),
     ) as server:
         bound = next(iter(server.sockets)).getsockname()[1]
         if ready is not None:
-            ready(int(bound), token)
+            ready(int(bound), tokens)
+        pacer = asyncio.create_task(pace())
         await finished.wait()
+        pacer.cancel()
+        with contextlib.suppress(asyncio.CancelledError):
+            await pacer
         for client in list(clients):
             await client.close(1001, "the session server is stopping")
     if failure:
         raise failure[0]
 
 
-def run_server(session: LiveSession, port: int, say: Callable[[str], None] = print) -> None:
+def run_server(session: LiveSession, net: Network, say: Callable[[str], None] = print) -> None:
     """``physio serve --port N``: print the ``listening`` line on stdout (and the page's
     address through ``say``), then serve until done."""
     import sys
@@ -190,20 +333,24 @@ def run_server(session: LiveSession, port: int, say: Callable[[str], None] = pri
         raise PhysioError(
             "physio serve --port needs websockets: pip install 'physio-dsl[serve]' (or use --stdio)"
         ) from None
+    check_network(net)
 
-    def ready(bound: int, token: str) -> None:
-        sys.stdout.write(_text(listening_message(bound, token)) + "\n")
+    def ready(bound: int, tokens: dict[str, str]) -> None:
+        line = listening_message(net, bound, tokens)
+        sys.stdout.write(_text(line) + "\n")
         sys.stdout.flush()
-        say(f"operator page: http://{HOST}:{bound}/?token={token}")
+        say(f"operator page: {line['url']}")
 
     async def main() -> None:
         stop = asyncio.Event()
         loop = asyncio.get_running_loop()
         with contextlib.suppress(NotImplementedError, RuntimeError):
             loop.add_signal_handler(signal.SIGTERM, stop.set)
-        await serve_session(session, port, ready=ready, stop=stop)
+        await serve_session(session, net, ready=ready, stop=stop)
 
     try:
         asyncio.run(main())
     except OSError as exc:
-        raise PhysioError(f"cannot listen on {HOST}:{port}: {exc.strerror or exc}") from None
+        raise PhysioError(
+            f"cannot listen on {net.host}:{net.port}: {exc.strerror or exc}"
+        ) from None

@@ -2,35 +2,41 @@
 
 :class:`LiveSession` is the live runtime's front end over the session engine
 (:class:`~physio_dsl.session.SessionEngine`): it translates protocol messages into engine
-calls and the engine's instructions, questions, feedback, rests and records into protocol
-messages and log lines. A transport (stdio, WebSocket) hands it each raw client message
-with :meth:`receive` and sends back the server messages it returns; :meth:`opening` is
-what a client that joins gets. Nothing a client sends can crash it or end it, except
-``quit``: every message it cannot use is answered with one ``error`` naming the problem,
-then the prompt the session still waits on.
+calls, and the engine's instructions, questions, feedback, rests and records into protocol
+messages and log lines. A transport (stdio, WebSocket, the ROS bridge) hands it each raw
+client message with :meth:`receive` (and the sender's role), calls :meth:`tick` a few times
+a second (the server times rests and reminders), and sends back the messages they return;
+:meth:`opening` is what a client that joins gets. Nothing a client sends can crash it or
+end it, except ``quit``: every message it cannot use is answered with one ``error`` naming
+the problem, then the prompt the session still waits on.
 
 A set goes: ``instruction`` → ``observation`` (reps counted, or an IMU recording) →
-``question`` and ``answer`` when the plan asks after the set → ``feedback`` → the next
-``instruction`` (or ``rest``/``stop``/``end``). Sets the safety shield skips are played by
-the simulated patient at once and announced with one ``rest`` or ``stop``. With
-``simulate`` the patient model plays every set, through the same messages, without waiting
-for observations.
+``question`` and ``answer`` when the plan asks after the set → ``feedback`` → (``rest``,
+timed, then ``rest_end``) → the next ``instruction``, or ``stop``/``end``. Sets the safety
+shield skips are played by the simulated patient at once and announced with one ``rest`` or
+``stop``. With ``simulate`` the patient model plays every set, through the same messages,
+without waiting.
 
-Each finished set is appended to the :class:`~physio_dsl.runtime.journal.Journal` before
-the next message goes out. :meth:`replay` plays the logged sets of a resumed session
-through the same code paths with the logged inputs (so the policy acts, the shield checks
-and the random streams advance as they did), and checks that each replayed set equals its
-logged line.
+A live set's log line holds only what happened: what was instructed, counted (and by whom)
+and heard (and how), with UTC times; never the patient model's baseline, PE or reward. Each
+finished set is appended to the :class:`~physio_dsl.runtime.journal.Journal` before the next
+message goes out; every message received is appended to its events file. :meth:`replay`
+plays the logged sets of a resumed session through the same code paths with the logged
+inputs (so the policy acts, the shield checks and the random streams advance as they did),
+and checks that each replayed set equals its logged line (times aside).
 """
 
 from __future__ import annotations
 
+import base64
+import binascii
 import json
-import time
+import re
 import uuid
 from collections import deque
 from collections.abc import Callable, Iterable
-from dataclasses import dataclass
+from dataclasses import dataclass, field
+from datetime import UTC, datetime
 from pathlib import Path
 from typing import Any
 
@@ -42,15 +48,46 @@ from ..perception import (
     make_interpreter,
 )
 from ..perception.fallback import warn_on_stderr
+from ..schema.borg import BORG_CR10
 from ..session import MAX_OBSERVED_REPS, SessionEngine, find_patient, find_pattern, wording
 from ..session.views import SafetyEvent, SetRecord
-from ..sim.records import LIVE_COLUMNS
+from ..sim.records import LIVE_RECORD, WHEN_COLUMNS
 from . import protocol as p
-from .journal import Journal, JournalError, file_sha256, open_journal, previous_session_pe
+from .clock import Clock, SystemClock, iso
+from .journal import (
+    Journal,
+    JournalError,
+    file_sha256,
+    open_journal,
+    previous_session_pe,
+)
+from .speech import Speaker, utterances
 
-__all__ = ["LiveSession", "Notices", "SessionInfo", "open_live_session"]
+__all__ = [
+    "ROLES",
+    "LiveSession",
+    "Notices",
+    "Pacing",
+    "SessionInfo",
+    "check_patient_id",
+    "open_live_session",
+]
 
 Message = dict[str, Any]
+ROLES = ("robot", "operator", "viewer")
+# A patient id is a code, not a name: letters, digits, "-", "_", "." (e.g. P017).
+_PATIENT_ID = re.compile(r"[A-Za-z0-9][A-Za-z0-9_.-]{0,31}")
+_APPLIED_IDS = 10_000  # message ids remembered for duplicate detection
+
+
+def check_patient_id(text: str) -> str:
+    """``text`` as a pseudonymous patient id, or a PhysioError saying what one looks like."""
+    if not _PATIENT_ID.fullmatch(text):
+        raise PhysioError(
+            f"--patient-id {text!r} is not a pseudonymous id: use letters, digits, '-', '_' "
+            "or '.', up to 32 (e.g. P017); never a name"
+        )
+    return text
 
 
 @dataclass(frozen=True)
@@ -59,17 +96,65 @@ class SessionInfo:
 
     session: str
     plan: str
-    patient: str
-    pattern: str
+    patient_id: str
+    profile: str
+    pattern: str | None  # the simulated daily pattern; None for a real patient
     policy: str
 
 
 @dataclass(frozen=True)
+class Pacing:
+    """How the server paces a live session.
+
+    ``remind_after``: seconds without the awaited observation or answer before a
+    ``reminder`` (None: the set's own expected time, see :meth:`LiveSession.remind_after`);
+    a second wait as long sends an ``operator`` prompt. ``min_confidence``: a recognised
+    answer below it is asked again. ``asks_before_scale``: after that many unusable
+    answers the robot offers the 0-10 scale.
+    """
+
+    remind_after: float | None = None
+    min_confidence: float = 0.5
+    asks_before_scale: int = 2
+
+
+@dataclass
 class _Observed:
     """Who observed the set now waiting for its answer, and from what."""
 
     counted_by: str
     imu_file: str | None
+
+
+@dataclass
+class _Heard:
+    """How the answer of the set now waiting was heard."""
+
+    confidence: float | None = None
+    alternatives: list[dict[str, Any]] = field(default_factory=list)
+    via: str | None = None
+
+
+@dataclass
+class _Rest:
+    """A rest the server is timing before the next set."""
+
+    rule: str
+    seconds: int
+    started_at: str
+    ends_mono: float
+    ended_at: str | None = None
+    ended_by: str | None = None
+
+    def record(self) -> dict[str, Any]:
+        """The rest as a log line keeps it."""
+        return {
+            "rule": self.rule,
+            "seconds": self.seconds,
+            "started_at": self.started_at,
+            "ended_at": self.ended_at,
+            "ended_by": self.ended_by,
+        }
 
 
 class _ReplayMismatch(PhysioError):
@@ -89,11 +174,17 @@ class LiveSession:
         count_imu: Callable[[str, str], int] | None = None,
         interpreter: ExertionInterpreter | str = "offline",
         notices: Notices | None = None,
+        clock: Clock | None = None,
+        pacing: Pacing | None = None,
+        motions: dict[str, str] | None = None,
     ) -> None:
         self.engine = engine
         self.info = info
         self.journal = journal
         self.simulate = simulate
+        self.clock = clock or SystemClock()
+        self.pacing = pacing or Pacing()
+        self.motions = motions or {}
         self._count_imu = count_imu or count_imu_reps
         self.notify = notices or Notices()
         self._imu_broken: str | None = None  # why the IMU counter cannot count, once found
@@ -105,9 +196,17 @@ class LiveSession:
         self.paused = False
         self.resumed = False
         self._observed: _Observed | None = None  # who observed the set awaiting its answer
+        self._heard = _Heard()
         self._attempt = 0
-        self._current: list[Message] = []  # the instruction or question now waiting
+        self._current: list[Message] = []  # the prompt now waiting (instruction, question...)
         self._replay: deque[dict[str, Any]] | None = None
+        self._applied: dict[str, None] = {}  # ids of the messages applied, oldest first
+        self._rest: _Rest | None = None  # the rest being timed
+        self._last_rest: _Rest | None = None  # the rest before the set now instructed
+        self._set_started: str | None = None
+        self._waiting_since: float | None = None  # when the awaited prompt went out
+        self._reminded = 0  # 1: reminder sent, 2: operator prompted
+        self.speaker: Speaker | None = None  # speaks what the robot says (--say)
 
     # -- where the session is ------------------------------------------------------------
 
@@ -118,7 +217,7 @@ class LiveSession:
 
     def awaiting(self) -> tuple[p.Awaiting, int | None]:
         """What the session waits for now, and for which set: ``start``, ``observation``,
-        ``answer``, ``resume`` or ``nothing`` (it has ended)."""
+        ``answer``, ``rest``, ``resume`` or ``nothing`` (it has ended)."""
         if self.ended:
             return "nothing", None
         if not self.started:
@@ -127,6 +226,8 @@ class LiveSession:
             return "resume", None
         if self.simulate:
             return "nothing", None
+        if self._rest is not None:
+            return "rest", self.engine.set_number
         if self.engine.awaiting == "answer":
             return "answer", self.engine.set_number
         return "observation", self.engine.set_number
@@ -146,15 +247,15 @@ class LiveSession:
         """The log file, as ``end`` names it."""
         return str(self.journal.log_path) if self.journal is not None else ""
 
-    def hello(self) -> Message:
-        """The ``hello`` message for the session as it is now."""
+    def hello(self, role: str = "operator") -> Message:
+        """The ``hello`` a client in ``role`` gets when it joins."""
         e = self.engine
         history = [
             p.HistoryEntry(
                 set=rec.outcome.set_number,
                 instructed_reps=rec.outcome.instructed_reps,
-                achieved_reps=rec.outcome.achieved_reps,
-                pe_score=rec.outcome.pe_score,
+                observed_reps=rec.outcome.observed_reps,
+                reported_pe=rec.outcome.reported_pe,
                 shield=rec.outcome.shield,
             )
             for rec in e.sets
@@ -163,24 +264,27 @@ class LiveSession:
             p.Hello(
                 session=self.info.session,
                 plan=self.info.plan,
-                patient=self.info.patient,
+                patient_id=self.info.patient_id,
+                profile=self.info.profile,
                 pattern=self.info.pattern,
                 policy=self.info.policy,
                 n_sets=e.n_sets,
                 expected_minutes=round(e.bundle.plan.expected_seconds() / 60.0, 1),
                 next_set=e.set_number,
+                started=self.started,
                 resumed=self.resumed,
                 paused=self.paused,
                 simulate=self.simulate,
+                role=role,  # type: ignore[arg-type]
                 last_pe=e.last_pe,
                 history=history,
             )
         )
 
-    def opening(self) -> list[Message]:
-        """What a client that joins gets: ``hello``, then (once the session has started)
-        the pause state and the instruction or question waiting, or ``end``."""
-        out = [self.hello()]
+    def opening(self, role: str = "operator") -> list[Message]:
+        """What a client that joins (or joins again) gets: ``hello``, then (once the
+        session has started) the pause state and the prompt waiting, or ``end``."""
+        out = [self.hello(role)]
         if self.ended:
             out.append(self._end())
         elif self.started:
@@ -191,8 +295,9 @@ class LiveSession:
 
     # -- messages in ---------------------------------------------------------------------
 
-    def receive(self, raw: str | bytes) -> list[Message]:
-        """Handle one client message; returns the server messages to send, in order.
+    def receive(self, raw: str | bytes, role: str = "robot") -> list[Message]:
+        """Handle one client message from a client in ``role``; returns the server
+        messages to send, in order (an ``error`` and what follows it: to that client only).
 
         Never raises for anything a client sends: a message that cannot be used gets one
         ``error`` (the session is unchanged) and the prompt still waiting. Only a failure
@@ -203,36 +308,69 @@ class LiveSession:
         try:
             message = p.parse_client_message(raw)
         except p.ProtocolError as exc:
+            self._event(role, None, None, "refused", str(exc))
             return self.refuse(str(exc), exc.received)
-        kind = message.type
-        if self.ended and not (isinstance(message, p.Start) and not self.started):
-            return self.refuse("the session has ended; start the server again to resume it", kind)
+        kind, mid = message.type, message.id
+        if mid is not None and mid in self._applied:
+            self._event(role, kind, mid, "duplicate")
+            return [_dump(p.Ack(id=mid, duplicate=True)), *self.pending()]
         try:
-            return self._dispatch(message)
+            out = self._checked(message, role)
         except JournalError:
             raise
         except PhysioError as exc:  # refused: the engine's or this front end's sentence
-            return self.refuse(str(exc), kind)
+            self._event(role, kind, mid, "refused", str(exc))
+            return self.refuse(str(exc), kind, mid)
         except Exception as exc:  # a bug must not end a session with a patient in the room
             why = f"internal error ({type(exc).__name__}: {exc}); please report it"
-            return self.refuse(why, kind)
+            self._event(role, kind, mid, "refused", why)
+            return self.refuse(why, kind, mid)
+        self._event(role, kind, mid, "applied")
+        self._speak(out)
+        if mid is not None and kind != "ping":
+            self._applied[mid] = None
+            if len(self._applied) > _APPLIED_IDS:
+                self._applied.pop(next(iter(self._applied)))
+        return out
 
-    def refuse(self, why: str, received: str) -> list[Message]:
+    def refuse(self, why: str, received: str, message_id: str | None = None) -> list[Message]:
         """An ``error`` for a message that cannot be used, then the prompt the session
         still waits on (so a client is never left without a next message)."""
         awaiting, number = self.awaiting()
-        error = p.Error(error=_clean(why), received=_clean(received), awaiting=awaiting, set=number)
+        error = p.Error(
+            error=_clean(why),
+            received=_clean(received),
+            id=None if message_id is None else _clean(message_id),
+            awaiting=awaiting,
+            set=number,
+        )
         return [_dump(error), *self.pending()]
 
-    def _dispatch(self, message: p.ClientMessage) -> list[Message]:
+    def _checked(self, message: p.ClientMessage, role: str) -> list[Message]:
+        if role not in ROLES:
+            raise PhysioError(f"unknown role {role!r}")
+        if isinstance(message, p.Ping):
+            return [_dump(p.Pong(id=message.id, at=iso(self.clock.wall())))]
+        if role == "viewer":
+            raise PhysioError("a viewer only watches: this connection cannot send messages")
+        if self.ended and not (isinstance(message, p.Start) and not self.started):
+            raise PhysioError("the session has ended; start the server again to resume it")
+        awaiting, number = self.awaiting()
+        if message.set is not None and number is not None and message.set != number:
+            raise PhysioError(
+                f"this {message.type} is for set {message.set}, but the session is at set "
+                f"{number} (it awaits the {awaiting}); it was not applied"
+            )
+        return self._dispatch(message, role)
+
+    def _dispatch(self, message: p.ClientMessage, role: str) -> list[Message]:
         if isinstance(message, p.Start):
             if self.started:
                 raise PhysioError(f"the session has already started (set {self.engine.set_number})")
             self.started = True
             if self.ended:  # a resumed session whose every set is logged
-                return [self.hello(), self._end()]
-            out = [self.hello()]
-            return out + (self._run_simulated() if self.simulate else self._advance())
+                return [self._end()]
+            return self._run_simulated() if self.simulate else self._advance()
         if not self.started:
             raise PhysioError('the session has not started: send {"type": "start"} first')
         if isinstance(message, p.Quit):
@@ -244,15 +382,27 @@ class LiveSession:
         if isinstance(message, p.Resume):
             was = self.paused
             self.paused = False
+            if was:
+                self._waiting_since, self._reminded = self.clock.mono(), 0
             return [_dump(p.State(paused=False)), *(self._current if was else [])]
         if self.paused:
             raise PhysioError('the session is paused: send {"type": "resume"} first')
         if self.simulate:
             raise PhysioError("the session is simulated: the patient model plays every set")
+        if isinstance(message, p.EndRest):
+            if self._rest is None:
+                raise PhysioError("no rest is being timed now")
+            return self._end_rest("operator")
+        if self._rest is not None:
+            left = max(0, round(self._rest.ends_mono - self.clock.mono()))
+            raise PhysioError(
+                f"the patient is resting before set {self.engine.set_number} ({left} s "
+                'left); the operator can end the rest: {"type": "end_rest"}'
+            )
         if isinstance(message, p.Override):
             return self._on_override(message)
         if isinstance(message, p.Observation):
-            return self._on_observation(message)
+            return self._on_observation(message, role)
         assert isinstance(message, p.Answer)
         return self._on_answer(message)
 
@@ -276,7 +426,7 @@ class LiveSession:
         self._current = [self._instruction_message()]
         return list(self._current)
 
-    def _on_observation(self, message: p.Observation) -> list[Message]:
+    def _on_observation(self, message: p.Observation, role: str) -> list[Message]:
         e = self.engine
         if e.awaiting == "answer":
             raise PhysioError(
@@ -285,21 +435,44 @@ class LiveSession:
         if message.imu is not None:
             counted = self._count_recording(message.imu)
             observed = _Observed("imu", message.imu)
+        elif message.imu_data is not None:
+            path = self._save_upload(message.imu_data)
+            counted = self._count_recording(str(path))
+            observed = _Observed("imu", str(path))
         else:
             assert message.reps is not None
-            counted, observed = message.reps, _Observed("reps", None)
+            counted, observed = message.reps, _Observed(role, None)
         if not 0 <= counted <= MAX_OBSERVED_REPS:
-            source = f"the IMU file {message.imu} counted" if message.imu else "the observation has"
             raise PhysioError(
-                f"{source} {counted} reps; a set can count 0 to {MAX_OBSERVED_REPS} reps"
+                f"the IMU recording counted {counted} reps; a set can count 0 to "
+                f"{MAX_OBSERVED_REPS} reps"
             )
         asks = e.observe(counted)
         self._observed = observed
         if asks:
             self._attempt = 1
-            self._current = [self._question()]
+            self._heard = _Heard()
+            self._set_prompt([self._question()])
             return list(self._current)
+        self._attempt = 0
         return self._play_live(None, None, None)
+
+    def _save_upload(self, data: str) -> Path:
+        """An uploaded recording, decoded and kept in the log folder (``imu/set-NN.csv``)."""
+        try:
+            raw = base64.b64decode(data, validate=True)
+        except (binascii.Error, ValueError):
+            raise PhysioError("'imu_data' is not base64 text (the Inertial.csv, encoded)") from None
+        folder = (self.journal.folder if self.journal is not None else Path(".")) / "imu"
+        path = folder / f"set-{self.engine.set_number:02d}.csv"
+        try:
+            folder.mkdir(parents=True, exist_ok=True)
+            path.write_bytes(raw)
+        except OSError as exc:
+            raise PhysioError(
+                f"cannot keep the uploaded recording: {exc.strerror or exc}"
+            ) from None
+        return path
 
     def _count_recording(self, path: str) -> int:
         """Reps counted in the IMU recording at ``path``; a counter that cannot run (its
@@ -328,16 +501,30 @@ class LiveSession:
                 f"no question is waiting: send the observation of set {self.engine.set_number}"
             )
         if message.text is not None:
+            self._heard = _Heard(
+                message.confidence,
+                [a.model_dump() for a in message.alternatives or []],
+                message.via or "speech",
+            )
             text = message.text.strip()
-            pe, reading = self._read_answer(text) if text else (None, None)
+            low = message.confidence is not None and message.confidence < self.pacing.min_confidence
+            pe, reading = (None, None) if low or not text else self._read_answer(text)
             if pe is None:
-                self._attempt += 1
-                self._current = [self._question()]
-                return list(self._current)
-            answer: str | None = text
-        else:
-            pe, answer, reading = message.pe, None, "pe"
-        return self._play_live(pe, answer, reading)
+                return self._ask_again()
+            return self._play_live(pe, text, reading)
+        via = message.via or "typed"
+        self._heard = _Heard(via=via)
+        return self._play_live(message.pe, None, "scale" if via == "scale" else "pe")
+
+    def _ask_again(self) -> list[Message]:
+        """An answer that could not be used: the question again, or after enough of them
+        the 0-10 scale to tap."""
+        self._attempt += 1
+        prompt = [self._question()]
+        if self._attempt > self.pacing.asks_before_scale:
+            prompt.append(self._scale())
+        self._set_prompt(prompt)
+        return list(self._current)
 
     def _read_answer(self, text: str) -> tuple[float | None, str | None]:
         """The score in what the patient said, and what read it: a number 0-10 as said,
@@ -353,6 +540,85 @@ class LiveSession:
             return None, None
         return float(reading.score), reading.source
 
+    # -- time: rests and reminders -------------------------------------------------------
+
+    def remind_after(self) -> float:
+        """Seconds to wait for the set now instructed before a reminder: the declared
+        pacing, else three times the set's expected length (reps at the plan's
+        rep_seconds), and at least a minute."""
+        if self.pacing.remind_after is not None:
+            return self.pacing.remind_after
+        ins = self.engine.instruction
+        reps = ins.instructed_reps if ins is not None else 0
+        return float(max(60, 3 * reps * self.engine.bundle.plan.rep_seconds))
+
+    def tick(self) -> list[Message]:
+        """What is due now: the end of a timed rest (then the next instruction), or a
+        reminder, then an operator prompt, for an observation or answer that did not come.
+        Transports call this a few times a second."""
+        out = self._due()
+        self._speak(out)
+        return out
+
+    def _speak(self, messages: list[Message]) -> None:
+        if self.speaker is not None:
+            for sentence in utterances(messages):
+                self.speaker.say(sentence)
+
+    def _due(self) -> list[Message]:
+        if self.ended or not self.started or self.paused or self.simulate:
+            return []
+        now = self.clock.mono()
+        if self._rest is not None:
+            return self._end_rest("timer") if now >= self._rest.ends_mono else []
+        if self._waiting_since is None or self._reminded >= 2:
+            return []
+        wait = self.remind_after()
+        waited = now - self._waiting_since
+        if waited < wait * (self._reminded + 1):
+            return []
+        self._reminded += 1
+        awaiting, number = self.awaiting()
+        assert awaiting in ("observation", "answer") and number is not None
+        seconds = int(waited)
+        self._server_event("reminder" if self._reminded == 1 else "operator_prompt", seconds)
+        if self._reminded == 1:
+            words = (
+                "Let me know when you have finished the set."
+                if awaiting == "observation"
+                else wording.question_text(self.engine.seed, self._block(number), 2)
+            )
+            return [
+                _dump(
+                    p.Reminder(
+                        set=number, awaiting=awaiting, waited_seconds=seconds, utterance=words
+                    )
+                )
+            ]
+        what = "the reps counted" if awaiting == "observation" else "the patient's answer"
+        text = f"Set {number} has waited {seconds} s for {what}: enter it, or pause the session."
+        return [
+            _dump(
+                p.OperatorPrompt(set=number, awaiting=awaiting, waited_seconds=seconds, text=text)
+            )
+        ]
+
+    def _end_rest(self, ended_by: str) -> list[Message]:
+        rest = self._rest
+        assert rest is not None
+        rest.ended_at, rest.ended_by = iso(self.clock.wall()), ended_by
+        self._rest, self._last_rest = None, rest
+        self._server_event("rest_ended", ended_by=ended_by)
+        end = _dump(p.RestEnd(set=self.engine.set_number, ended_by=ended_by, at=rest.ended_at))  # type: ignore[arg-type]
+        return [end, *self._instruct()]
+
+    def _set_prompt(self, prompt: list[Message]) -> None:
+        self._current = prompt
+        self._waiting_since, self._reminded = self.clock.mono(), 0
+
+    def _block(self, set_number: int) -> int:
+        return self.engine.layout()[set_number - 1].block
+
     # -- playing sets --------------------------------------------------------------------
 
     def _play_live(
@@ -360,30 +626,18 @@ class LiveSession:
         pe: float | None,
         answer: str | None,
         reading: str | None,
-        notes: list[str] | None = None,
+        replayed: dict[str, Any] | None = None,
     ) -> list[Message]:
         observed = self._observed
         assert observed is not None
         record = self.engine.answer(pe, answer)
         self._observed = None  # only once the set is done
-        instruction = record.instruction
-        overridden = instruction.source == "wizard"
-        self._log_set(
-            record,
-            notes,
-            counted_by=observed.counted_by,
-            counted_reps=record.outcome.observed_reps,
-            imu_file=observed.imu_file,
-            heard_pe=pe,
-            reading=reading if pe is not None else None,
-            override=instruction.requested_reps if overridden else None,
-            confirmed=instruction.shield == "confirmed_override",
-        )
+        self._log_live(record, observed, reading if pe is not None else None, replayed)
         return [self._feedback(record), *self._advance()]
 
-    def _play_model(self, notes: list[str] | None = None) -> SetRecord:
+    def _play_model(self, replayed: dict[str, Any] | None = None) -> SetRecord:
         record = self.engine.play_model()
-        self._log_set(record, notes, counted_by="model")
+        self._log_model(record, replayed)
         return record
 
     def _run_simulated(self) -> list[Message]:
@@ -394,8 +648,8 @@ class LiveSession:
             out += self._advance()
         return out
 
-    def _simulated_set(self, notes: list[str] | None = None) -> list[Message]:
-        record = self._play_model(notes)
+    def _simulated_set(self, replayed: dict[str, Any] | None = None) -> list[Message]:
+        record = self._play_model(replayed)
         out = []
         if record.outcome.pe_asked:
             out.append(self._question(set_number=record.outcome.set_number, attempt=1))
@@ -406,28 +660,41 @@ class LiveSession:
         limit = None if self._replay is None else len(self._replay)
         ahead = self.engine.advance(limit)
         for record in ahead.skipped:
-            self._log_skipped(record)
+            self._log_model(record, self._replay[0] if self._replay else None)
         out: list[Message] = []
         if ahead.skipped:
-            out.append(
-                self._skip_message(ahead.event, [r.outcome.set_number for r in ahead.skipped])
-            )
+            numbers = [r.outcome.set_number for r in ahead.skipped]
+            out.append(self._skip_message(ahead.event, numbers))
+        self._last_rest = None
         if self.engine.done or ahead.stopped:
             self.ended = True
             self._current = []
             return [*out, self._end()]
         if ahead.instruction is None:
             return out  # a replay reached the end of its log: the live session goes on here
-        if ahead.rest is not None:
-            out.append(self._rest(ahead.rest, []))
-        self._current = [self._instruction_message()]
-        return out + self._current
+        if ahead.rest is not None and self._replay is None:
+            return out + self._start_rest(ahead.rest)
+        return out + self._instruct()
 
-    def _log_skipped(self, record: SetRecord) -> None:
-        notes = None
-        if self._replay:
-            notes = list(self._replay[0].get("notes") or [])
-        self._log_set(record, notes, counted_by="model")
+    def _start_rest(self, event: SafetyEvent) -> list[Message]:
+        """A rest before the next set: timed by the server (not waited when simulated)."""
+        wall, mono = self.clock.wall(), self.clock.mono()
+        rest = _Rest(event.rule, event.seconds, iso(wall), mono + event.seconds)
+        message = self._rest_message(event, [], rest)
+        if self.simulate or event.seconds <= 0:
+            rest.ended_at, rest.ended_by = rest.started_at, "simulated"
+            self._last_rest = rest
+            end = p.RestEnd(set=self.engine.set_number, ended_by="simulated", at=rest.ended_at)
+            return [message, _dump(end), *self._instruct()]
+        self._rest = rest
+        self._server_event("rest_started", event.seconds)
+        self._set_prompt([message])
+        return [message]
+
+    def _instruct(self) -> list[Message]:
+        self._set_started = iso(self.clock.wall())
+        self._set_prompt([self._instruction_message()])
+        return list(self._current)
 
     # -- replay --------------------------------------------------------------------------
 
@@ -436,7 +703,7 @@ class LiveSession:
 
         Raises:
             PhysioError: when a replayed set differs from its logged line (the plan, the
-                patient, the pattern, the policy or the code changed since).
+                profile, the policy or the code changed since).
         """
         queue = deque(records)
         if not queue:
@@ -448,17 +715,20 @@ class LiveSession:
             self._advance()
             while queue and not self.ended:
                 logged = queue[0]
-                notes = list(logged.get("notes") or [])
                 if logged.get("counted_by") == "model":
-                    self._simulated_set(notes)
+                    self._simulated_set(logged)
                     self._advance()
                     continue
                 if logged.get("override") is not None:
                     e.override(int(logged["override"]), bool(logged.get("confirmed")))
-                e.observe(int(logged["counted_reps"]))
+                e.observe(int(logged["observed_reps"]))
                 self._observed = _Observed(str(logged["counted_by"]), logged.get("imu_file"))
+                self._attempt = int(logged.get("attempts") or 0)
+                self._heard = _Heard(
+                    logged.get("confidence"), list(logged.get("alternatives") or []), None
+                )
                 self._play_live(
-                    logged.get("heard_pe"), logged.get("answer"), logged.get("reading"), notes
+                    logged.get("reported_pe"), logged.get("answer"), logged.get("reading"), logged
                 )
             if queue:
                 raise _ReplayMismatch(
@@ -474,26 +744,110 @@ class LiveSession:
         # set logged or stopped by a rule, stays ended).
         self._current = []
 
-    def _log_set(self, record: SetRecord, notes: list[str] | None, **extra: Any) -> None:
-        """Append the finished set to the log (on a replay: check it against its line).
+    # -- the log -------------------------------------------------------------------------
 
-        ``notes`` are the logged line's own on a replay; live, the fallbacks reported
-        since the last set."""
+    def _when(self, replayed: dict[str, Any] | None) -> dict[str, Any]:
+        if replayed is not None:  # what the log says about time is kept as it is
+            return {k: replayed.get(k) for k in WHEN_COLUMNS}
+        rest = self._last_rest.record() if self._last_rest is not None else None
+        return {"started_at": self._set_started, "ended_at": iso(self.clock.wall()), "rest": rest}
+
+    def _log_live(
+        self,
+        record: SetRecord,
+        observed: _Observed,
+        reading: str | None,
+        replayed: dict[str, Any] | None,
+    ) -> None:
+        """A live set's line: only what was instructed, counted and heard, and when."""
+        if self.simulate:  # an operator's set in a simulated session still reads as one
+            self._log_model(record, replayed, observed=observed, reading=reading)
+            return
+        base = next(self.engine.records([record]))
+        instruction = record.instruction
+        overridden = instruction.source == "wizard"
+        values = {
+            **{c.name: base.get(c.name) for c in LIVE_RECORD if c.name in base},
+            "patient_id": self.info.patient_id,
+            "override": instruction.requested_reps if overridden else None,
+            "confirmed": instruction.shield == "confirmed_override",
+            "counted_by": observed.counted_by,
+            "imu_file": observed.imu_file,
+            "reading": reading,
+            "confidence": self._heard.confidence if reading is not None else None,
+            "alternatives": list(self._heard.alternatives) if reading is not None else [],
+            "attempts": self._attempt,
+            **self._when(replayed),
+        }
+        self._write({c.name: values.get(c.name) for c in LIVE_RECORD}, record, replayed)
+
+    def _log_model(
+        self,
+        record: SetRecord,
+        replayed: dict[str, Any] | None,
+        observed: _Observed | None = None,
+        reading: str | None = None,
+    ) -> None:
+        """A simulated (or skipped) set's line: the ``physio sim`` record and the session's
+        own columns."""
         row = next(self.engine.records([record]))
-        values = {c.name: extra.get(c.name) for c in LIVE_COLUMNS}
-        values["confirmed"] = bool(values["confirmed"])
+        heard = record.outcome.reported_pe
+        row.update(
+            {
+                "patient_id": self.info.patient_id,
+                "override": None,
+                "confirmed": False,
+                "counted_by": observed.counted_by if observed else "model",
+                "imu_file": observed.imu_file if observed else None,
+                "reading": reading if observed else ("model" if heard is not None else None),
+                "confidence": None,
+                "alternatives": [],
+                "attempts": 1 if record.outcome.pe_asked else 0,
+                **self._when(replayed),
+            }
+        )
+        self._write(row, record, replayed)
+
+    def _write(
+        self, row: dict[str, Any], record: SetRecord, replayed: dict[str, Any] | None
+    ) -> None:
+        """Append the finished set (on a replay: check it against its logged line)."""
         if self._replay is not None:
-            values["notes"] = list(notes or [])
-        else:
-            values["notes"] = self.notify.take()
-        row.update(values)
-        if self._replay is not None:
+            row["notes"] = list((replayed or {}).get("notes") or [])
             logged = self._replay.popleft()
             if logged != row:
                 raise _ReplayMismatch(_mismatch(record.outcome.set_number, logged, row))
             return
+        row["notes"] = self.notify.take()
         if self.journal is not None:
             self.journal.append(row)
+
+    def _event(
+        self, role: str, kind: str | None, mid: str | None, outcome: str, why: str | None = None
+    ) -> None:
+        if self.journal is None or self._replay is not None:
+            return
+        awaiting, number = self.awaiting()
+        event: dict[str, Any] = {
+            "at": iso(self.clock.wall()),
+            "role": role,
+            "type": kind,
+            "id": mid,
+            "outcome": outcome,
+            "awaiting": awaiting,
+            "set": number,
+        }
+        if why is not None:
+            event["error"] = why
+        self.journal.event(event)
+
+    def _server_event(self, kind: str, seconds: int | None = None, **extra: Any) -> None:
+        if self.journal is None or self._replay is not None:
+            return
+        event = {"at": iso(self.clock.wall()), "server": kind, "set": self.engine.set_number}
+        if seconds is not None:
+            event["seconds"] = seconds
+        self.journal.event({**event, **extra})
 
     # -- server messages -----------------------------------------------------------------
 
@@ -502,6 +856,7 @@ class LiveSession:
         ins = e.instruction
         assert ins is not None
         limits = e.limits()
+        animation = f"{ins.exercise}-{ins.mode}-{ins.side}"
         return _dump(
             p.Instruction(
                 set=ins.set_number,
@@ -518,12 +873,15 @@ class LiveSession:
                 source="override" if ins.source == "wizard" else "policy",
                 utterance=ins.spoken,
                 caption=ins.caption,
-                animation=f"{ins.exercise}-{ins.mode}-{ins.side}",
+                animation=animation,
+                motion=self.motions.get(animation),
                 demonstration=ins.demonstration,
                 robot_action=ins.action_string,
                 side=ins.side,  # type: ignore[arg-type]
                 sensors=ins.sensors,
                 limits=p.Limits(min_reps=limits.min_reps, max_reps=limits.max_reps),
+                started_at=self._set_started or iso(self.clock.wall()),
+                remind_after=None if self.simulate else int(self.remind_after()),
             )
         )
 
@@ -533,15 +891,25 @@ class LiveSession:
         text = self.engine.question(number, attempt)
         return _dump(p.Question(set=number, text=text, attempt=attempt))
 
+    def _scale(self) -> Message:
+        return _dump(
+            p.Scale(
+                set=self.engine.set_number,
+                text="Please show me on this scale how hard that was, from 0 (nothing at "
+                "all) to 10 (maximal).",
+                labels={f"{score:g}": words for score, words in BORG_CR10},
+            )
+        )
+
     def _feedback(self, record: SetRecord) -> Message:
         o = record.outcome
         return _dump(
             p.Feedback(
                 set=o.set_number,
                 instructed_reps=o.instructed_reps,
-                achieved_reps=o.achieved_reps,
-                pe_score=o.pe_score,
-                reward=o.reward,
+                observed_reps=o.observed_reps,
+                reported_pe=o.reported_pe if o.pe_asked else None,
+                reward=o.reward if self.simulate else None,
                 shield=o.shield,
                 utterance=self.engine.feedback(record),
             )
@@ -550,26 +918,34 @@ class LiveSession:
     def _skip_message(self, event: SafetyEvent | None, skipped: list[int]) -> Message:
         if event is not None and event.kind == "stop":
             return _dump(p.Stop(set=skipped[0], rule=event.rule, utterance=event.utterance))
-        return self._rest(event, skipped)
+        now = iso(self.clock.wall())
+        rest = _Rest(event.rule if event else "safety", 0, now, self.clock.mono())
+        return self._rest_message(event, skipped, rest)
 
-    def _rest(self, event: SafetyEvent | None, skipped: list[int]) -> Message:
+    def _rest_message(self, event: SafetyEvent | None, skipped: list[int], rest: _Rest) -> Message:
         # A skipped set always comes with its rule's event; "safety" only if it did not.
+        seconds = event.seconds if event is not None else 0
+        ends = self.clock.wall().timestamp() + (rest.ends_mono - self.clock.mono())
         return _dump(
             p.Rest(
                 set=self.engine.set_number,
                 rule=event.rule if event is not None else "safety",
-                seconds=event.seconds if event is not None else 0,
+                seconds=seconds,
                 utterance=event.utterance if event is not None else wording.DEFAULT_REST_WORDS,
                 skipped_sets=skipped,
+                started_at=rest.started_at,
+                ends_at=iso(datetime.fromtimestamp(ends, UTC)),
             )
         )
 
     def _end(self) -> Message:
         e = self.engine
+        played = [rec for rec in e.sets if not rec.outcome.skipped]
         return _dump(
             p.End(
-                sets_done=len(e.sets),
-                total_reward=e.total_reward,
+                sets_done=len(played),
+                sets_skipped=len(e.sets) - len(played),
+                total_reward=e.total_reward if self.simulate else None,
                 shield_activations=sum(1 for rec in e.sets if rec.outcome.shield is not None),
                 log=self.log_label,
             )
@@ -604,14 +980,18 @@ def _clean(text: str) -> str:
 
 
 def _mismatch(number: int, logged: dict[str, Any], row: dict[str, Any]) -> str:
-    keys = [k for k in {**logged, **row} if logged.get(k, "<missing>") != row.get(k, "<missing>")]
+    keys = [
+        k
+        for k in {**logged, **row}
+        if k not in WHEN_COLUMNS and logged.get(k, "<missing>") != row.get(k, "<missing>")
+    ]
     shown = ", ".join(
         f"{k}: {json.dumps(logged.get(k))} in the log, {json.dumps(row.get(k))} now"
         for k in keys[:4]
     )
     return (
-        f"the log does not replay: set {number} differs ({shown}). Was the plan, a patient "
-        "file, the policy or physio changed since the session was logged?"
+        f"the log does not replay: set {number} differs ({shown}). Was the plan, the profile, "
+        "the policy or physio changed since the session was logged?"
     )
 
 
@@ -634,39 +1014,53 @@ def count_imu_reps(path: str, exercise: str) -> int:
 
 def open_live_session(
     plan: Path | str,
-    patient: str | None,
-    pattern: str | None,
+    patient_id: str,
+    profile: str | None,
     policy: str,
     log: Path | str,
     seed: int | None = None,
     simulate: bool = False,
+    pattern: str | None = None,
     last_pe: float | None = None,
     after: Path | str | None = None,
     interpreter: str = "offline",
     say: Callable[[str], None] | None = None,
+    clock: Clock | None = None,
+    pacing: Pacing | None = None,
+    motions: dict[str, str] | None = None,
 ) -> LiveSession:
     """The session of a ``physio serve`` command, resumed from ``log`` when it holds one.
 
-    A new log folder gets its header; an existing one is checked against the command and
-    its sets replayed (a torn last line is cut off only once the rest replays cleanly).
-    ``interpreter`` names the exertion interpreter (:func:`~physio_dsl.perception.
-    make_interpreter`); a backend of it that breaks falls back to the next, reported through
-    ``say`` (default: stderr) and in the log.
-    ``last_pe`` is the mean PE heard in the patient's previous session, or ``after`` the
-    log folder of that session to take it from (see
-    :func:`~physio_dsl.runtime.journal.previous_session_pe`); the header records it.
+    ``patient_id`` is the patient's pseudonymous id, ``profile`` the tolerance profile the
+    policy assumes (a cohort id or a patient file; default the plan's first). ``pattern`` is
+    the daily pattern the simulated patient follows: ``simulate`` only (a real patient has
+    none). A new log folder gets its header; an existing one is checked against the command
+    and its sets replayed (a torn last line is cut off only once the rest replays cleanly).
+    ``interpreter`` names the exertion interpreter; a backend of it that breaks falls back
+    to the next, reported through ``say`` (default: stderr) and in the log. ``last_pe`` is
+    the mean PE heard in the patient's previous session, or ``after`` the log folder of that
+    session to take it from; the header records it.
 
     Raises:
-        PhysioError: an unusable plan, patient, pattern or policy; a log folder holding
-            another session, or one whose sets do not replay (the folder is untouched); an
-            ``after`` folder that is not the patient's session log.
+        PhysioError: an unusable plan, profile, pattern, patient id or policy; a pattern
+            without ``simulate``; a log folder holding another session, or one whose sets
+            do not replay (the folder is untouched); an ``after`` folder that is not the
+            patient's session log.
     """
+    from .. import __version__
     from ..loader import load_plan
 
+    check_patient_id(patient_id)
+    if pattern is not None and not simulate:
+        raise PhysioError(
+            "--pattern is for --simulate: a real patient has no hidden daily pattern (give "
+            "--profile for the tolerance the policy assumes)"
+        )
     notices = Notices(say)
     reader = make_interpreter(interpreter, on_fallback=notices)  # before the log is touched
     bundle = load_plan(plan)
-    chosen_patient = find_patient(bundle, patient)
+    chosen_profile = find_patient(bundle, profile)
+    # A live session's model needs a pattern to be compiled; nothing of it is used or logged.
     chosen_pattern = find_pattern(bundle, pattern)
     run_seed = int(bundle.plan.evaluate.seed) if seed is None else int(seed)
     if after is not None:
@@ -674,34 +1068,48 @@ def open_live_session(
             raise PhysioError("give the last session's PE once: --last-pe X or --after LOG")
         if Path(after).resolve() == Path(log).resolve():
             raise PhysioError(f"--after {after} is this session's own log (--log)")
-        last_pe = previous_session_pe(after, chosen_patient.id)
-    header = {
+        last_pe = previous_session_pe(after, patient_id)
+    header: dict[str, Any] = {
         "plan": str(plan),
         "plan_sha256": file_sha256(plan),
-        "patient": chosen_patient.id,
-        "pattern": chosen_pattern.id,
+        "patient_id": patient_id,
+        "profile": chosen_profile.id,
+        "tolerance": chosen_profile.tolerance,
         "policy": str(policy),
         "seed": run_seed,
         "simulate": bool(simulate),
+        "interpreter": interpreter,
     }
+    if simulate:
+        header["pattern"] = chosen_pattern.id
     if last_pe is not None:
         header["last_pe"] = float(last_pe)
     journal = open_journal(log, header)
     engine = SessionEngine(
-        bundle, chosen_patient, chosen_pattern, policy=policy, seed=run_seed, last_pe=last_pe
+        bundle, chosen_profile, chosen_pattern, policy=policy, seed=run_seed, last_pe=last_pe
     )
     if not journal.resumed:
         journal.header["session"] = uuid.uuid4().hex[:12]
-        journal.header["created"] = time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime())
+        journal.header["created"] = iso((clock or SystemClock()).wall())
+        journal.header["physio"] = __version__
     info = SessionInfo(
         session=str(journal.header.get("session", "")),
         plan=str(plan),
-        patient=chosen_patient.id,
-        pattern=chosen_pattern.id,
+        patient_id=patient_id,
+        profile=chosen_profile.id,
+        pattern=chosen_pattern.id if simulate else None,
         policy=engine.policy.name,
     )
     session = LiveSession(
-        engine, info, journal, simulate=simulate, interpreter=reader, notices=notices
+        engine,
+        info,
+        journal,
+        simulate=simulate,
+        interpreter=reader,
+        notices=notices,
+        clock=clock,
+        pacing=pacing,
+        motions=motions,
     )
     session.replay(journal.records)
     journal.commit()

@@ -16,6 +16,7 @@ from .perception import ExerciseCatalogue
 from .plan import BUILTIN_POLICIES, EvaluateSpec, ExercisePlan
 from .policy import ActionSpec, PolicyConfig, StateSpec
 from .reward import RewardSpec, paper_reward
+from .robot import RobotSpec
 from .sensing import PerceptionSpec
 from .sweep import SweepSpec
 
@@ -35,6 +36,7 @@ __all__ = [
     "PerformancePattern",
     "PolicyConfig",
     "RewardSpec",
+    "RobotSpec",
     "StateSpec",
     "StrictModel",
     "SweepSpec",
@@ -51,4 +53,5 @@ DOCUMENT_KINDS: dict[str, type[BaseModel]] = {
     "exercise_catalogue": ExerciseCatalogue,
     "sweep": SweepSpec,
     "course": CourseSpec,
+    "robot": RobotSpec,
 }

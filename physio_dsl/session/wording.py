@@ -143,11 +143,15 @@ def sensor_placement(side: str) -> str:
 
 
 def feedback_words(instructed: int, achieved: int, pe: float | None) -> str:
-    """What the robot says after a set: the reps done against the reps instructed, and how
-    it felt when it asked (``pe``; None when it did not ask)."""
+    """What the robot says after a set: the reps done (or counted) against the reps
+    instructed, and how it felt when it asked (``pe``; None when it did not ask)."""
     if instructed == 0:
         words = "That set is skipped."
-    elif achieved >= instructed:
+    elif achieved > instructed:  # a live count past the instruction: say what was counted
+        words = (
+            f"Well done: {achieved} reps, {achieved - instructed} more than the {instructed} asked."
+        )
+    elif achieved == instructed:
         words = f"Well done: all {instructed} reps."
     else:
         words = f"Good effort: {achieved} of {instructed} reps."

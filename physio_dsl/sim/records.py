@@ -28,7 +28,9 @@ __all__ = [
     "COLUMNS",
     "TAIL_COLUMNS",
     "WALKTHROUGH_COLUMNS",
-    "LIVE_COLUMNS",
+    "SESSION_COLUMNS",
+    "LIVE_RECORD",
+    "WHEN_COLUMNS",
     "SimulationResult",
     "record_arrays",
     "logged_values",
@@ -43,7 +45,7 @@ __all__ = [
     "table_records",
 ]
 
-ColumnType = Literal["integer", "number", "boolean", "string", "list"]
+ColumnType = Literal["integer", "number", "boolean", "string", "list", "object"]
 
 
 @dataclass(frozen=True)
@@ -151,16 +153,17 @@ COLUMNS: tuple[Column, ...] = (
         "observed_reps",
         "integer",
         "reps",
-        "Repetitions the robot's IMU counter reported (achieved reps through the plan's "
-        "declared perception error; equal to achieved_reps with perfect perception).",
+        "Repetitions the robot counted (live: as counted; simulated: achieved reps through "
+        "the plan's declared perception error, equal to achieved_reps with perfect "
+        "perception).",
         header="reps",
     ),
     Column(
         "reported_pe",
         "number",
         "Borg CR10",
-        "Exertion score the robot heard (pe_score through the declared interpreter error); "
-        "empty when it did not ask or did not understand the answer.",
+        "Exertion score the robot heard (simulated: pe_score through the declared "
+        "interpreter error); empty when it did not ask or did not understand the answer.",
         header="Borg CR10, 0-10",
         nullable=True,
     ),
@@ -216,53 +219,10 @@ WALKTHROUGH_COLUMNS: tuple[Column, ...] = (
 )
 
 
-# What a live session's log (physio serve) adds after WALKTHROUGH_COLUMNS: what the robot
-# perceived and who changed the set.
-LIVE_COLUMNS: tuple[Column, ...] = (
-    Column(
-        "counted_by",
-        "string",
-        "-",
-        "Who counted the reps: reps (the robot sent a count), imu (counted from a "
-        "recording) or model (played by the patient model: simulated, or skipped by a rule).",
-    ),
-    Column(
-        "counted_reps",
-        "integer",
-        "reps",
-        "The reps the robot counted; empty for a set the model played.",
-        header="reps",
-        nullable=True,
-    ),
-    Column(
-        "imu_file",
-        "string",
-        "-",
-        "The IMU recording counted; empty unless counted_by is imu.",
-        nullable=True,
-    ),
-    Column(
-        "heard_pe",
-        "number",
-        "Borg CR10",
-        "The score heard from the patient's answer; empty when not asked.",
-        header="Borg CR10, 0-10",
-        nullable=True,
-    ),
-    Column(
-        "reading",
-        "string",
-        "-",
-        "What gave heard_pe: number (a number was said), pe (a score was sent), or the "
-        "interpreter that read the words (rules, embed, llm); empty when nothing was heard.",
-        nullable=True,
-    ),
-    Column(
-        "notes",
-        "list",
-        "-",
-        "What fell back while the set was played (a broken perception backend), in words.",
-    ),
+# What a session of physio serve records beside the columns above: who it was with, who
+# changed or counted the set, what was heard and how, and when it happened.
+SESSION_COLUMNS: tuple[Column, ...] = (
+    Column("patient_id", "string", "-", "The patient's pseudonymous id (no names)."),
     Column(
         "override",
         "integer",
@@ -278,7 +238,123 @@ LIVE_COLUMNS: tuple[Column, ...] = (
         "The override was outside the safety limits and confirmed.",
         header="true/false",
     ),
+    Column(
+        "counted_by",
+        "string",
+        "-",
+        "Who counted the reps: robot or operator (a count was sent), imu (counted from a "
+        "recording) or model (played by the patient model: simulated, or skipped by a rule).",
+    ),
+    Column(
+        "imu_file",
+        "string",
+        "-",
+        "The IMU recording counted (a path, or the copy of an uploaded one in the log "
+        "folder); empty unless counted_by is imu.",
+        nullable=True,
+    ),
+    Column(
+        "reading",
+        "string",
+        "-",
+        "What gave reported_pe: number (a number was said), pe (a score was sent), scale "
+        "(tapped on the 0-10 scale), the interpreter that read the words (rules, embed, llm), "
+        "or model (simulated); empty when nothing was heard.",
+        nullable=True,
+    ),
+    Column(
+        "confidence",
+        "number",
+        "-",
+        "The speech recogniser's confidence in the answer read (0-1); empty when not sent.",
+        header="0-1",
+        nullable=True,
+    ),
+    Column(
+        "alternatives",
+        "list",
+        "-",
+        "The recogniser's other readings of the answer (n-best), as sent.",
+    ),
+    Column(
+        "attempts",
+        "integer",
+        "-",
+        "How many times the question was asked before it was answered (0: not asked).",
+    ),
+    Column(
+        "started_at",
+        "string",
+        "UTC",
+        "When the set was instructed (ISO 8601, UTC).",
+        nullable=True,
+    ),
+    Column(
+        "ended_at",
+        "string",
+        "UTC",
+        "When the set was done: its observation or its answer arrived (ISO 8601, UTC).",
+        nullable=True,
+    ),
+    Column(
+        "rest",
+        "object",
+        "-",
+        "The rest before the set: {rule, seconds, started_at, ended_at, ended_by: timer, "
+        "operator or simulated}; empty when there was none.",
+        nullable=True,
+    ),
+    Column(
+        "notes",
+        "list",
+        "-",
+        "What fell back while the set was played (a broken perception backend), in words.",
+    ),
 )
+# The columns of a live (not simulated) set in physio serve's log: only what was instructed,
+# counted and heard, never the patient model's hidden baseline, PE or reward.
+LIVE_RECORD: tuple[Column, ...] = tuple(
+    {c.name: c for c in (*COLUMNS, *TAIL_COLUMNS, *WALKTHROUGH_COLUMNS, *SESSION_COLUMNS)}[name]
+    for name in (
+        "set",
+        "phase",
+        "block",
+        "set_in_block",
+        "exercise",
+        "mode",
+        "patient_id",
+        "tolerance",
+        "policy",
+        "goal_reps",
+        "action",
+        "action_index",
+        "requested_reps",
+        "instructed_reps",
+        "shield",
+        "source",
+        "override",
+        "confirmed",
+        "observed_reps",
+        "counted_by",
+        "imu_file",
+        "pe_asked",
+        "question",
+        "reported_pe",
+        "answer",
+        "reading",
+        "confidence",
+        "alternatives",
+        "attempts",
+        "state",
+        "robot_action",
+        "started_at",
+        "ended_at",
+        "rest",
+        "notes",
+    )
+)
+# Columns whose values say when, not what: a resumed session's replay keeps the logged ones.
+WHEN_COLUMNS = ("started_at", "ended_at", "rest")
 
 
 def columns_for(term_names: Sequence[str]) -> list[Column]:
@@ -483,6 +559,7 @@ _CONVERT: dict[str, Any] = {
     "boolean": bool,
     "string": str,
     "list": list,
+    "object": dict,
 }
 
 
