@@ -7,8 +7,10 @@ appears, an override outside the limits, a bad entry. Every wait is bounded; the
 terminated (then killed) at the end of each test. Skipped, with the reason, where chromium,
 chromedriver or selenium are not installed (``.ci/run`` installs them on Debian).
 
-``PHYSIO_SCREENSHOT=path.png`` saves a screenshot of the finished session page (how
-``docs/operator_page.png`` is made).
+``PHYSIO_SCREENSHOT=path.png`` saves a screenshot of a live session's page near its end (how
+``docs/operator_page.png`` is made); ``PHYSIO_SCALE_SCREENSHOT`` the tap-scale offered after
+unreadable answers (``docs/operator_scale.png``), ``PHYSIO_REST_SCREENSHOT`` a rest being
+counted down (``docs/operator_rest.png``).
 """
 
 from __future__ import annotations
@@ -84,19 +86,23 @@ def plan_with_safety(folder: Path, **limits: object) -> Path:
 
 @contextmanager
 def serve(
-    log_dir: Path, *extra: str, plan: Path = PLAN, running: list[subprocess.Popen] | None = None
+    log_dir: Path,
+    *extra: str,
+    plan: Path = PLAN,
+    running: list[subprocess.Popen] | None = None,
+    listening: dict | None = None,
 ) -> Iterator[str]:
-    """Run ``physio serve --port 0`` (any free port); yield the URL it prints; stop it after."""
+    """Run ``physio serve --port 0`` (any free port); yield the operator page's URL it
+    prints (the whole ``listening`` line goes into ``listening``); stop it after."""
+    who = ["--profile", str(PATIENT)]
+    who += ["--pattern", str(PATTERN)] if "--simulate" in extra else ["--patient-id", "P017"]
     cmd = [
         sys.executable,
         "-m",
         "physio_dsl",
         "serve",
         str(plan),
-        "--patient",
-        str(PATIENT),
-        "--pattern",
-        str(PATTERN),
+        *who,
         "--policy",
         "heuristic",
         "--log",
@@ -128,13 +134,15 @@ def serve(
                 first = lines.get(timeout=SERVER_START)
             except Empty:
                 pytest.fail(f"physio serve printed nothing in {SERVER_START} s: {cmd}")
-            listening = json.loads(first)
-            assert listening["type"] == "listening", first
-            assert listening["url"].startswith("http://127.0.0.1:"), first
-            assert f"token={listening['token']}" in listening["url"], first
+            line = json.loads(first)
+            assert line["type"] == "listening", first
+            assert line["url"].startswith("http://127.0.0.1:"), first
+            assert line["url"].endswith(f"/#token={line['tokens']['operator']}"), first
             if running is not None:
                 running.append(proc)
-            yield listening["url"]
+            if listening is not None:
+                listening.update(line)
+            yield line["url"]
         finally:
             proc.terminate()
             try:
@@ -336,9 +344,14 @@ def test_browser_session_completes_all_sets(browser: WebDriver, tmp_path: Path) 
         records = log_records(log_dir, text(browser, "summary-log"))
         assert len(records) == N_SETS
         assert [r["set"] for r in records] == list(range(1, N_SETS + 1))
-        # What the operator typed is what the log says was done and felt.
-        assert {r["set"]: r["achieved_reps"] for r in records if r["set"] in typed} == typed
-        assert records[2]["pe_score"] == pytest.approx(4.0)  # the PE typed after off-topic
+        # What the operator typed is what the log says was counted and heard, and nothing
+        # the patient model made up is in it or on the page.
+        assert {r["set"]: r["observed_reps"] for r in records if r["set"] in typed} == typed
+        assert records[2]["reported_pe"] == pytest.approx(4.0)  # typed after off-topic
+        assert all(r["counted_by"] == "operator" for r in records)
+        assert not any({"baseline_reps", "pe_score", "reward"} & set(r) for r in records)
+        assert not by_id(browser, "summary-reward-row").is_displayed()
+        assert "model" not in text(browser, "feedback")
 
 
 def test_override_outside_limits_needs_confirmation(browser: WebDriver, tmp_path: Path) -> None:
@@ -386,11 +399,20 @@ def test_override_outside_limits_needs_confirmation(browser: WebDriver, tmp_path
                 wait(browser, f"set {k + 1}", lambda d, k=k: shown_set(d) == k + 1)
         wait(browser, "the question", lambda d: question_key(d) == (3, 1))
         enter(browser, "pe-input", "8")
-        wait(browser, "set 4", lambda d: shown_set(d) == 4)
+        # The server times the rest: the page counts it down until the operator ends it.
+        wait(browser, "the rest", lambda d: by_id(d, "rest-panel").is_displayed())
         assert by_id(browser, "notice").is_displayed()
         rest = text(browser, "notice")
         assert "stop_if_pe_at_least" in rest and "before set 4" in rest, rest
         assert "s left" in rest, rest
+        left = int(text(browser, "rest-left").split()[0])
+        assert 25 <= left <= 30, left
+        if shot := os.environ.get("PHYSIO_REST_SCREENSHOT"):
+            screenshot(browser, Path(shot))
+        assert shown_set(browser) == 3  # no instruction during the rest
+        by_id(browser, "end-rest-btn").click()
+        wait(browser, "set 4", lambda d: shown_set(d) == 4)
+        assert not by_id(browser, "rest-panel").is_displayed()
 
         # Stop: asks first, then ends the session with a summary.
         by_id(browser, "stop-btn").click()
@@ -404,7 +426,8 @@ def test_bad_entry_shows_the_server_error_and_the_session_goes_on(
 ) -> None:
     """Reps typed as words get the server's error in an alert; a good count then goes on;
     a reload or a second tab joins the same session; without the token the page is refused."""
-    with serve(tmp_path / "log") as url:
+    listening: dict = {}
+    with serve(tmp_path / "log", listening=listening) as url:
         open_page(browser, url)
         enter(browser, "reps-input", "ten")
         wait(browser, "the error", lambda d: by_id(d, "errors").is_displayed())
@@ -442,25 +465,36 @@ def test_bad_entry_shows_the_server_error_and_the_session_goes_on(
         wait(browser, "the history", lambda d: by_id(d, "chart").get_attribute("data-sets") == "1")
         assert not by_id(browser, "errors").is_displayed(), text(browser, "errors")
 
-        # A second tab shows the same session; what one sends, both see.
+        # A second tab with the viewer's token watches the same session (it cannot send);
+        # a second operator tab is refused while the first is connected.
         first = browser.current_window_handle
+        page = url.split("#")[0]
         browser.switch_to.new_window("tab")
         try:
-            open_page(browser, url)
-            assert shown_set(browser) == 2
+            open_page(browser, f"{page}#token={listening['tokens']['viewer']}")
+            assert shown_set(browser) == 2 and not by_id(browser, "reps-input").is_enabled()
+            assert "viewer" in text(browser, "session-info")
+            browser.switch_to.window(first)
             enter(browser, "reps-input", text(browser, "instructed-reps"))
-            wait(browser, "set 3 in the second tab", lambda d: shown_set(d) == 3)
+            wait(browser, "set 3 in the operator's tab", lambda d: shown_set(d) == 3)
+            browser.switch_to.window(browser.window_handles[-1])
+            wait(browser, "set 3 in the viewer's tab", lambda d: shown_set(d) == 3)
+            # The operator's token again (a query part makes it a new page, not a jump to a
+            # #fragment of this one): refused.
+            browser.get(f"{page}?tab=2#token={listening['tokens']['operator']}")
+            wait(browser, "the refusal", lambda d: by_id(d, "errors").is_displayed())
+            assert "already connected" in text(browser, "error-text")
+            assert text(browser, "connection") == "refused"
         finally:
             browser.close()
             browser.switch_to.window(first)
-        wait(browser, "set 3 in the first tab", lambda d: shown_set(d) == 3)
         assert by_id(browser, "chart").get_attribute("data-sets") == "2"
 
         # Without the session token, or with a wrong one, the page cannot join.
-        browser.get(url.split("?")[0])
+        browser.get(page)
         wait(browser, "the missing-token alert", lambda d: by_id(d, "errors").is_displayed())
         assert "token" in text(browser, "error-text")
-        browser.get(url.split("?")[0] + "?token=wrong")
+        browser.get(page + "?tab=3#token=wrong")
         wait(browser, "the refusal", lambda d: by_id(d, "errors").is_displayed())
         assert shown_set(browser) == 0
 
@@ -487,3 +521,34 @@ def test_simulated_session_shows_every_set_and_the_summary(
         # The page leaves after the end, so the server (waiting for its last client) stops.
         running[0].wait(timeout=WAIT)
         assert running[0].returncode == 0
+
+
+def test_unreadable_answers_offer_the_tap_scale(browser: WebDriver, tmp_path: Path) -> None:
+    """Two answers the robot cannot read: the question comes again, then with the 0-10
+    scale; one tap is the score, logged as tapped on the scale. The page shows what was
+    counted and heard, and whether it is connected."""
+    log_dir = tmp_path / "log"
+    with serve(log_dir) as url:
+        open_page(browser, url)
+        assert text(browser, "connection") == "connected"
+        for k in (1, 2, 3):
+            enter(browser, "reps-input", text(browser, "instructed-reps"))
+            if k < 3:
+                wait(browser, f"set {k + 1}", lambda d, k=k: shown_set(d) == k + 1)
+        wait(browser, "the question", lambda d: question_key(d) == (3, 1))
+        enter(browser, "answer-text", "what is for lunch?")
+        wait(browser, "the question again", lambda d: question_key(d) == (3, 2))
+        assert not by_id(browser, "scale").is_displayed()
+        enter(browser, "answer-text", "mmm the telly")
+        wait(browser, "the scale", lambda d: by_id(d, "scale").is_displayed())
+        if shot := os.environ.get("PHYSIO_SCALE_SCREENSHOT"):
+            screenshot(browser, Path(shot))
+        browser.find_element(By.CSS_SELECTOR, "#scale button[data-score='6']").click()
+        wait(browser, "set 4", lambda d: shown_set(d) == 4)
+        assert "PE 6 heard" in text(browser, "feedback")
+        assert "model" not in text(browser, "feedback")
+        legend = text(browser, "history")
+        assert "counted" in legend and "in the log, not asked" not in legend
+    rows = log_records(log_dir, str(log_dir / "session.jsonl"))
+    assert rows[2]["reported_pe"] == 6 and rows[2]["reading"] == "scale"
+    assert rows[2]["attempts"] == 3

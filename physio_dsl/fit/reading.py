@@ -4,7 +4,9 @@ Accepted files:
 
 - ``physio sim`` JSON Lines (``.jsonl``), the ``physio run`` logs ``sets.jsonl.gz``,
   ``sets.csv`` (headers with units in brackets, e.g. ``instructed_reps (reps)``) and
-  ``sets.parquet``, and a live session's ``session.jsonl``;
+  ``sets.parquet``, and a ``physio serve`` session's ``session.jsonl`` (or its log
+  folder): a simulated session's lines are sim records, a live one's hold only what the
+  robot counted and heard (``observed_reps``, ``reported_pe``), one session per patient;
 - the minimal CSV for data recorded elsewhere, with the header
   ``session, set, exercise, instructed_reps, achieved_reps, pe`` (optional ``goal_reps``,
   and ``patient`` / ``pattern`` labels, which are carried into the output but never used).
@@ -38,6 +40,7 @@ __all__ = ["MINIMAL_COLUMNS", "SetRow", "Session", "read_logs"]
 
 MINIMAL_COLUMNS = ("session", "set", "exercise", "instructed_reps", "achieved_reps", "pe")
 PRODUCT_REQUIRED = ("episode", "set", "goal_reps", "instructed_reps")
+LIVE_REQUIRED = ("set", "goal_reps", "instructed_reps", "observed_reps", "reported_pe")
 _UNIT_SUFFIX = re.compile(r"\s*\([^()]*\)\s*$")
 MAX_PROBLEMS = 20
 
@@ -250,6 +253,8 @@ def _missing(row: _Row, needed: tuple[str, ...], what: str) -> None:
 
 
 def _read_file(path: Path, sessions: dict[str, Session]) -> int:
+    if path.is_dir() and (path / "session.jsonl").is_file():  # a physio serve --log folder
+        path = path / "session.jsonl"
     display = display_path(path)
     if not path.is_file():
         raise InvalidDocument([Problem(display, 1, 1, "-", "no such file")])
@@ -257,7 +262,10 @@ def _read_file(path: Path, sessions: dict[str, Session]) -> int:
     kind = ""
     for row in _rows(path, display):
         if not kind:
-            if "session" in row.values and "episode" not in row.values:
+            if "patient_id" in row.values and "episode" not in row.values:
+                kind = "live"
+                _missing(row, LIVE_REQUIRED, "a live session's record (physio serve)")
+            elif "session" in row.values and "episode" not in row.values:
                 kind = "minimal"
                 _missing(row, MINIMAL_COLUMNS, "the minimal CSV: " + ", ".join(MINIMAL_COLUMNS))
             elif "episode" in row.values:
@@ -304,6 +312,11 @@ def _read_file(path: Path, sessions: dict[str, Session]) -> int:
                 _number(row, "goal_reps", integer=True) if "goal_reps" in row.values else None
             )
             goal: float | None = goal_cell if goal_cell is not None else instructed
+        elif kind == "live":  # what the robot counted and heard: all a live log holds
+            key = f"{display}#{_text(row, 'patient_id') or ''}"
+            achieved = _number(row, "observed_reps", integer=True)
+            pe = _pe(row, "reported_pe")
+            goal = _number(row, "goal_reps", integer=True)
         else:
             episode = _number(row, "episode", integer=True)
             policy = _text(row, "policy")
@@ -324,7 +337,7 @@ def _read_file(path: Path, sessions: dict[str, Session]) -> int:
         session = sessions.get(key)
         if session is None:
             session = sessions[key] = Session(key=key, file=display, first_line=row.line)
-            session.recorded_patient = _text(row, "patient")
+            session.recorded_patient = _text(row, "patient") or _text(row, "patient_id")
             session.recorded_pattern = _text(row, "pattern")
         if any(s.set == set_no for s in session.sets):
             raise InvalidDocument(

@@ -4,13 +4,16 @@
 
 (function () {
   const $ = (id) => document.getElementById(id);
-  const token = new URLSearchParams(window.location.search).get("token") || "";
+  // The token is in the address's #fragment (a browser never sends it to the server); the
+  // page sends it as its first message.
+  const token = new URLSearchParams(window.location.hash.slice(1)).get("token") ||
+    new URLSearchParams(window.location.search).get("token") || "";
   const state = {
     ws: null,
     ended: false,
     paused: false,
     nSets: 0,
-    history: new Map(), // set -> {set, instructed_reps, achieved_reps, pe_score, shield}
+    history: new Map(), // set -> {set, instructed_reps, observed_reps, reported_pe, shield}
     asked: new Set(), // sets whose PE was asked (and heard) on this page
     reconnectDelay: 250,
     failures: 0,
@@ -20,6 +23,12 @@
     startTimer: 0,
     afterError: false, // the last message was an error: the next one repeats a prompt
     pending: [],
+    role: "",
+    prompt: 0, // the set the server waits on (sent as `set`, so a stale click is refused)
+    ids: 0,
+    lastHeard: 0, // when the server last sent anything (its heartbeats included)
+    watchdog: 0,
+    restTimer: 0,
   };
 
   // -- showing things --------------------------------------------------------------------
@@ -70,7 +79,10 @@
       showError("Not connected to the session server: the message was not sent.");
       return false;
     }
-    state.ws.send(JSON.stringify(message));
+    state.ids += 1;
+    const full = { id: `page-${Date.now().toString(36)}-${state.ids}`, ...message };
+    if (["observation", "answer", "override"].includes(full.type) && state.prompt) full.set = state.prompt;
+    state.ws.send(JSON.stringify(full));
     state.pending = fields || [];
     return true;
   }
@@ -136,7 +148,18 @@
       showError("PE score: type a number from 0 to 10.");
       return;
     }
-    send({ type: "answer", pe: asNumber(raw) }, ["pe-input"]);
+    send({ type: "answer", pe: asNumber(raw), via: "typed" }, ["pe-input"]);
+  });
+
+  // The 0-10 scale the server offers after answers it could not read: one tap is the score.
+  $("scale").addEventListener("click", (event) => {
+    const button = event.target.closest("button[data-score]");
+    if (!button || button.disabled) return;
+    send({ type: "answer", pe: Number(button.dataset.score), via: "scale" });
+  });
+
+  $("end-rest-btn").addEventListener("click", () => {
+    send({ type: "end_rest" });
   });
 
   onSubmit("override-form", () => {
@@ -171,8 +194,11 @@
   const handlers = {
     hello(m) {
       state.nSets = m.n_sets || 0;
+      state.role = m.role || "";
+      document.body.dataset.role = state.role;
       const plan = String(m.plan || "").split("/").pop();
-      const bits = [plan, m.patient, m.pattern, m.policy].filter(Boolean);
+      const who = m.simulate ? `${m.profile} on a ${m.pattern} day` : `patient ${m.patient_id} (${m.profile})`;
+      const bits = [plan, who, m.policy].filter(Boolean);
       $("session-info").title = `plan ${m.plan}`;
       let info = bits.join(" · ");
       if (m.session) info += ` — session ${m.session}`;
@@ -180,6 +206,7 @@
       if (m.simulate) info += " (simulated patient)";
       if (typeof m.expected_minutes === "number") info += ` — about ${Math.round(m.expected_minutes)} min`;
       if (typeof m.last_pe === "number") info += ` — last session's mean PE ${m.last_pe.toFixed(1)}`;
+      if (state.role === "viewer") info += " — watching (viewer)";
       $("session-info").textContent = info;
       text("n-sets", m.n_sets);
       state.history.clear();
@@ -191,6 +218,8 @@
 
     instruction(m) {
       setState("instruction");
+      state.prompt = m.set;
+      stopRest();
       $("instruction").dataset.set = String(m.set);
       text("set-number", m.set);
       text("n-sets", m.n_sets || state.nSets);
@@ -233,7 +262,9 @@
 
     question(m) {
       setState("question");
+      state.prompt = m.set;
       state.asked.add(m.set);
+      $("scale").hidden = true;
       $("question").hidden = false;
       $("question").dataset.set = String(m.set);
       $("question").dataset.attempt = String(m.attempt || 1);
@@ -242,11 +273,23 @@
       state.focus = "answer-text";
     },
 
+    scale(m) {
+      setState("question");
+      $("question").hidden = false;
+      $("scale").hidden = false;
+      text("scale-text", m.text);
+      document.querySelectorAll("#scale button[data-score]").forEach((b) => {
+        b.title = (m.labels || {})[b.dataset.score] || "";
+      });
+    },
+
     feedback(m) {
       state.history.set(m.set, m);
-      let line = `Set ${m.set}: ${m.achieved_reps} of ${m.instructed_reps} reps`;
-      if (state.asked.has(m.set)) line += `, PE ${m.pe_score} (heard)`;
-      if (m.reward !== null && m.reward !== undefined) line += `, reward ${fmt(m.reward)}`;
+      $("scale").hidden = true;
+      let line = `Set ${m.set}: ${m.observed_reps} of ${m.instructed_reps} reps counted`;
+      if (m.reported_pe !== null && m.reported_pe !== undefined) line += `, PE ${m.reported_pe} heard`;
+      // A simulated session's model reward; a live one has none (no hidden baseline).
+      if (m.reward !== null && m.reward !== undefined) line += `, model reward ${fmt(m.reward)}`;
       if (m.utterance) line += ` — “${m.utterance}”`;
       text("feedback", line);
       $("question").hidden = true;
@@ -257,7 +300,10 @@
 
     rest(m) {
       const skipped = (m.skipped_sets || []).length ? ` Sets skipped: ${m.skipped_sets.join(", ")}.` : "";
-      const until = Date.now() + (m.seconds || 0) * 1000;
+      // The server times the rest; this counts down to its end (the clocks may differ by a
+      // little, so the countdown runs from now for the seconds left at the server).
+      const left0 = m.ends_at && m.started_at ? (Date.parse(m.ends_at) - Date.parse(m.started_at)) / 1000 : m.seconds || 0;
+      const until = Date.now() + left0 * 1000;
       const scheduled = { between_sets: "the plan's rest between sets", between_blocks: "the plan's rest between blocks" };
       const why = scheduled[m.rule] || `safety limit ${m.rule}`;
       const show = () => {
@@ -270,12 +316,42 @@
       stopCountdown();
       show();
       state.countdown = setInterval(show, 1000);
+      if ((m.skipped_sets || []).length === 0 && (m.seconds || 0) > 0) {
+        setState("rest");
+        state.prompt = m.set;
+        $("rest-panel").hidden = false;
+        text("rest-left", `${Math.ceil(left0)} s`);
+        clearInterval(state.restTimer);
+        state.restTimer = setInterval(() => {
+          text("rest-left", `${Math.max(0, Math.ceil((until - Date.now()) / 1000))} s`);
+        }, 250);
+      }
       // A skipped set is done with nothing instructed; the chart shows it with its rule.
       (m.skipped_sets || []).forEach((k) => {
-        state.history.set(k, { set: k, instructed_reps: 0, achieved_reps: 0, pe_score: 0, shield: m.rule });
+        state.history.set(k, { set: k, instructed_reps: 0, observed_reps: 0, reported_pe: null, shield: m.rule });
       });
       drawHistory();
     },
+
+    rest_end(m) {
+      stopRest();
+      stopCountdown();
+      notice(m.ended_by === "operator" ? "The operator ended the rest." : "");
+    },
+
+    reminder(m) {
+      notice(`Set ${m.set}: nothing for ${m.waited_seconds} s; the robot reminds: “${m.utterance}”`);
+    },
+
+    operator(m) {
+      showError(m.text);
+    },
+
+    ack() {},
+
+    pong() {},
+
+    heartbeat() {},
 
     stop(m) {
       notice(`The safety limit ${m.rule} ended the session at set ${m.set}. ${m.utterance || ""}`);
@@ -289,7 +365,8 @@
       state.ended = true;
       setState("ended");
       $("summary").hidden = false;
-      text("summary-sets", m.sets_done);
+      text("summary-sets", m.sets_skipped ? `${m.sets_done} (and ${m.sets_skipped} skipped)` : m.sets_done);
+      $("summary-reward-row").hidden = m.total_reward === null || m.total_reward === undefined;
       text("summary-reward", fmt(m.total_reward));
       text("summary-shield", m.shield_activations);
       text("summary-log", m.log);
@@ -314,6 +391,12 @@
     if (!state.ended) connection(paused ? "paused" : "connected", paused ? "paused" : "ok");
   }
 
+  function stopRest() {
+    clearInterval(state.restTimer);
+    state.restTimer = 0;
+    $("rest-panel").hidden = true;
+  }
+
   function fmt(x) {
     return typeof x === "number" ? String(Math.round(x * 100) / 100) : String(x ?? "–");
   }
@@ -323,6 +406,8 @@
   window.physioOperator = { received };
 
   function receive(event) {
+    state.lastHeard = Date.now();
+    if (!state.ended) connection(state.paused ? "paused" : "connected", state.paused ? "paused" : "ok");
     let m;
     try {
       m = JSON.parse(event.data);
@@ -363,7 +448,7 @@
   // is instructed, the answer while the question waits; nothing while paused or over.
   function updateControls() {
     const phase = document.body.dataset.state;
-    const live = Boolean(state.ws) && !state.ended && !state.simulate;
+    const live = Boolean(state.ws) && !state.ended && !state.simulate && state.role !== "viewer";
     const entry = live && !state.paused;
     const disable = (ids, off) => ids.forEach((id) => {
       $(id).disabled = off;
@@ -372,6 +457,8 @@
       "override-send"],
       !(entry && phase === "instruction"));
     disable(["answer-text", "answer-send", "pe-input", "pe-send"], !(entry && phase === "question"));
+    document.querySelectorAll("#scale button").forEach((b) => { b.disabled = !(entry && phase === "question"); });
+    disable(["end-rest-btn"], !(entry && phase === "rest"));
     disable(["pause-btn"], !live);
     disable(["stop-btn", "stop-yes", "stop-no"], !live);
     if (!live) $("stop-confirm").hidden = true;
@@ -406,7 +493,7 @@
     const pad = { l: 32, r: 32, t: 20, b: 26 };
     const maxReps = Math.max(
       10,
-      ...rows.map((r) => Math.max(r.instructed_reps || 0, r.achieved_reps || 0)),
+      ...rows.map((r) => Math.max(r.instructed_reps || 0, r.observed_reps || 0)),
     );
     const iw = W - pad.l - pad.r;
     const ih = H - pad.t - pad.b;
@@ -415,7 +502,7 @@
     const yPe = (v) => pad.t + ih - (v / 10) * ih;
 
     const svg = el("svg", { viewBox: `0 0 ${W} ${H}`, width: "100%", id: "history-svg" });
-    el("title", {}, svg).textContent = "Instructed vs achieved reps and PE per set";
+    el("title", {}, svg).textContent = "Instructed vs counted reps and heard PE per set";
     // axes and grid
     for (let v = 0; v <= maxReps; v += maxReps > 20 ? 5 : 2) {
       el("line", { x1: pad.l, x2: W - pad.r, y1: y(v), y2: y(v), class: "grid" }, svg);
@@ -429,26 +516,25 @@
     el("text", { x: W - pad.r + 4, y: 10, class: "axis pe" }, svg).textContent = "PE";
 
     const bw = Math.max(2, slot * 0.36);
+    // Only what the robot counted and heard: a live session has no model PE to show.
     const heard = [];
-    const logged = [];
     rows.forEach((r) => {
       const x0 = pad.l + (r.set - 1) * slot + slot / 2;
       const g = el("g", { class: "set", "data-set": r.set }, svg);
-      const hasPe = r.pe_score !== null && r.pe_score !== undefined;
+      const hasPe = r.reported_pe !== null && r.reported_pe !== undefined;
       el("title", {}, g).textContent =
-        `Set ${r.set}: instructed ${r.instructed_reps}, achieved ${r.achieved_reps}` +
-        (hasPe ? `, PE ${r.pe_score}${state.asked.has(r.set) ? " (heard)" : ""}` : "") +
+        `Set ${r.set}: instructed ${r.instructed_reps}, counted ${r.observed_reps}` +
+        (hasPe ? `, PE ${r.reported_pe} heard` : "") +
         (r.shield ? `, limit ${r.shield}` : "");
       const ins = r.instructed_reps || 0;
-      const ach = r.achieved_reps || 0;
+      const got = r.observed_reps || 0;
       el("rect", { x: x0 - bw, y: y(ins), width: bw, height: y(0) - y(ins), class: "bar instructed" + (r.shield ? " shielded" : "") }, g);
-      el("rect", { x: x0, y: y(ach), width: bw, height: y(0) - y(ach), class: "bar achieved" }, g);
-      if (hasPe && ins > 0) (state.asked.has(r.set) ? heard : logged).push([x0, yPe(r.pe_score)]);
+      el("rect", { x: x0, y: y(got), width: bw, height: y(0) - y(got), class: "bar achieved" }, g);
+      if (hasPe && ins > 0) heard.push([x0, yPe(r.reported_pe)]);
     });
     if (heard.length > 1) {
       el("polyline", { points: heard.map((p) => p.join(",")).join(" "), class: "pe-line" }, svg);
     }
-    logged.forEach(([px, py]) => el("circle", { cx: px, cy: py, r: 2.5, class: "pe-dot logged" }, svg));
     heard.forEach(([px, py]) => el("circle", { cx: px, cy: py, r: 4, class: "pe-dot" }, svg));
     for (let k = 1; k <= n; k++) {
       if (n > 24 && k % 2 === 0) continue;
@@ -464,8 +550,8 @@
     body.replaceChildren();
     rows.forEach((r) => {
       const tr = document.createElement("tr");
-      const pe = (r.pe_score ?? "–") + (state.asked.has(r.set) ? " (heard)" : "");
-      [r.set, r.instructed_reps, r.achieved_reps, pe, r.shield || ""].forEach((v) => {
+      const pe = r.reported_pe ?? "–";
+      [r.set, r.instructed_reps, r.observed_reps, pe, r.shield || ""].forEach((v) => {
         const td = document.createElement("td");
         td.textContent = String(v);
         tr.appendChild(td);
@@ -479,16 +565,17 @@
   function connect() {
     if (!token) {
       connection("no token", "bad");
-      showError("This page's address has no session token: open the URL that `physio serve` printed (…/?token=…).");
+      showError("This page's address has no session token: open the URL that `physio serve` printed (…/#token=…).");
       setState("no-token");
       return;
     }
     const scheme = window.location.protocol === "https:" ? "wss" : "ws";
-    const url = `${scheme}://${window.location.host}/ws?token=${encodeURIComponent(token)}`;
-    const ws = new WebSocket(url);
+    const ws = new WebSocket(`${scheme}://${window.location.host}/ws`);
     state.ws = ws;
     connection("connecting", "");
     ws.addEventListener("open", () => {
+      ws.send(JSON.stringify({ type: "auth", token }));
+      state.lastHeard = Date.now();
       state.reconnectDelay = 250;
       state.failures = 0;
       connection(state.paused ? "paused" : "connected", state.paused ? "paused" : "ok");
@@ -501,7 +588,8 @@
       updateControls();
       if (state.ended) return;
       connection("disconnected — retrying", "bad");
-      if (event.code === 1008 || event.code === 4001 || event.code === 4003) {
+      if (event.code === 4401 || event.code === 4409) {
+        connection("refused", "bad");
         showError(`The server refused this page (${event.reason || "wrong or missing session token"}).`);
         return;
       }
@@ -515,6 +603,14 @@
       state.reconnectDelay = Math.min(state.reconnectDelay * 2, 5000);
     });
   }
+
+  // The connection's state, from what the server last sent (it sends a heartbeat every few
+  // seconds): a page that hears nothing says so instead of looking alive.
+  state.watchdog = setInterval(() => {
+    if (!state.ws || state.ended || !state.lastHeard) return;
+    const quiet = Math.round((Date.now() - state.lastHeard) / 1000);
+    if (quiet >= 40) connection(`no word from the server for ${quiet} s`, "bad");
+  }, 1000);
 
   drawHistory();
   updateControls();
