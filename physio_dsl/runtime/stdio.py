@@ -18,7 +18,7 @@ import json
 import os
 import select
 from collections.abc import Iterable
-from typing import Any, BinaryIO
+from typing import IO, Any
 
 from .protocol import MAX_UPLOAD_BYTES, excerpt
 from .session import LiveSession
@@ -34,7 +34,7 @@ def encode(message: dict[str, Any]) -> bytes:
     return text.encode("utf-8", "replace")
 
 
-def read_bounded_line(stream: BinaryIO, limit: int = MAX_UPLOAD_BYTES) -> tuple[bytes, int]:
+def read_bounded_line(stream: IO[bytes], limit: int = MAX_UPLOAD_BYTES) -> tuple[bytes, int]:
     """The next line (without its end) and its full length in bytes.
 
     At most ``limit + 1`` bytes are kept: when the length is above ``limit`` the line
@@ -103,9 +103,14 @@ class _FdLines:
 
 
 def run_stdio(
-    session: LiveSession, stdin: BinaryIO | None, stdout: BinaryIO, role: str = "robot"
+    session: LiveSession,
+    stdin: IO[bytes] | None,
+    stdout: IO[bytes],
+    role: str = "robot",
+    stop_when_ended: bool = False,
 ) -> None:
-    """Serve ``session`` over a pair of byte streams until ``stdin`` ends."""
+    """Serve ``session`` over a pair of byte streams until ``stdin`` ends (or, with
+    ``stop_when_ended``, once the session has ended: a bridge that never closes)."""
 
     def send(messages: Iterable[dict[str, Any]]) -> None:
         for message in messages:
@@ -142,5 +147,7 @@ def run_stdio(
             continue
         send(session.receive(line, role))
         send(session.tick())
+        if stop_when_ended and session.ended:
+            return
     if session.simulate and not session.started:
         send(session.receive('{"type": "start"}', role))
