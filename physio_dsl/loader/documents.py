@@ -11,11 +11,11 @@ from typing import Any, Generic, TypeVar
 from pydantic import BaseModel, ValidationError
 
 from ..errors import InvalidDocument
-from ..schema import DOCUMENT_KINDS
+from ..schema import DOCUMENT_KINDS, RobotSpec
 from .diagnostics import problems_from_validation
 from .yaml_source import SourceDoc, read_yaml
 
-__all__ = ["Loaded", "load_document", "display_path", "document_kind"]
+__all__ = ["Loaded", "load_document", "load_robot", "display_path", "document_kind"]
 
 M = TypeVar("M", bound=BaseModel)
 
@@ -104,3 +104,13 @@ def load_document(path: Path | str, expected: str | None = None) -> Loaded[Any]:
     path = Path(path)
     doc = read_yaml(path, display_path(path))
     return Loaded(validate_source(doc, expected), doc)
+
+
+def load_robot(path: str | Path) -> RobotSpec:
+    """A robot motion table (``kind: robot``).
+
+    Raises:
+        InvalidDocument: with positioned problems when the file is not a valid table.
+    """
+    model: RobotSpec = load_document(path, expected="robot").model
+    return model
