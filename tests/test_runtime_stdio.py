@@ -41,7 +41,8 @@ def test_scripted_stdio_session_of_18_sets(tmp_path: Path) -> None:
     for row in rows:
         assert not {"baseline_reps", "achieved_reps", "pe_score", "reward"} & set(row)
         assert row["patient_id"] == "P001" and row["counted_by"] == "robot"
-        assert row["started_at"] < row["ended_at"]
+        # A scripted set can start and end inside one millisecond.
+        assert row["started_at"] <= row["ended_at"]
     header = json.loads((log / "session.json").read_text())
     assert header["patient_id"] == "P001" and header["profile"] == "average_performer"
     assert header["simulate"] is False and "pattern" not in header

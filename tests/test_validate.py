@@ -171,7 +171,9 @@ def test_validate_is_parsed_as_typer_parses_it(args):
 
     command = typer.main.get_command(app).get_command(None, "validate")
     params = command.make_context("validate", list(args)).params
-    assert _plain_validate(["validate", *args]) == (params["paths"], params["json_out"])
+    # typer before 0.2x leaves click's strings here and converts them in its callback.
+    paths = [Path(p) for p in params["paths"]]
+    assert _plain_validate(["validate", *args]) == (paths, params["json_out"])
 
 
 @pytest.mark.parametrize(
