@@ -27,14 +27,14 @@ def spec_fingerprint(model: CompiledModel) -> dict[str, Any]:
     the same history, so a policy trained on one runs correctly on the other.
     """
     st = model.state
-    kinds = list(model.feature_names)
     out: dict[str, Any] = {
-        "features": kinds,
+        "features": list(model.feature_names),
         "cardinalities": [int(c) for c in np.asarray(st.card)],
         "n_states": int(st.n_states),
         "actions": [round(float(a), 6) for a in np.asarray(model.actions)],
     }
-    if "avg_reps" in kinds:
+    # A declared feature has a stride (the compiled state says which are declared).
+    if st.avg_stride != 0:
         out["avg_reps"] = {
             "window": int(st.avg_window),
             "low_pct": float(st.avg_low),
@@ -42,9 +42,9 @@ def spec_fingerprint(model: CompiledModel) -> dict[str, Any]:
             "n_bins": int(st.avg_n_bins),
             "start_pct": float(st.avg_start),
         }
-    if "last_pe_band" in kinds:
+    if st.pe_stride != 0:
         out["pe_edges"] = [float(e) for e in np.asarray(st.pe_edges)]
-    if "last_session_pe" in kinds:
+    if st.carried_stride != 0:
         out["carried_edges"] = [float(e) for e in np.asarray(st.carried_edges)]
     return out
 

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 from .arrays import (
-    FEATURE_CODES,
     NO_SAFETY,
     PERFECT_PERCEPTION,
     POLICY_CODES,
@@ -27,7 +26,6 @@ from .compiler import (
 )
 
 __all__ = [
-    "FEATURE_CODES",
     "POLICY_CODES",
     "PERFECT_PERCEPTION",
     "NO_SAFETY",

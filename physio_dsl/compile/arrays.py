@@ -24,11 +24,10 @@ __all__ = [
     "NO_SAFETY",
     "CURVE",
     "DROP",
-    "FEATURE_CODES",
     "POLICY_CODES",
 ]
 
-from .tables import CURVE, DROP, FEATURE_CODES, POLICY_CODES
+from .tables import CURVE, DROP, POLICY_CODES
 
 
 class SessionArrays(NamedTuple):

@@ -5,6 +5,7 @@ from __future__ import annotations
 from collections.abc import Sequence
 from dataclasses import dataclass
 from types import ModuleType
+from typing import TypeVar
 
 import numpy as np
 
@@ -22,6 +23,7 @@ from ..schema.policy import (
     ActionSpec,
     AvgRepsFeature,
     BeliefCapacityFeature,
+    LastCappedFeature,
     LastPEBandFeature,
     LastSessionPEFeature,
     StateSpec,
@@ -32,7 +34,6 @@ from ..schema.sensing import PerceptionSpec
 from .arrays import (
     CURVE,
     DROP,
-    FEATURE_CODES,
     NO_HYPOTHESES,
     NO_SAFETY,
     PERFECT_PERCEPTION,
@@ -159,108 +160,65 @@ def compile_reward(reward: RewardSpec, program: RewardProgram | None = None) -> 
     )
 
 
-def _cardinality(feature: object, session: SessionArrays) -> int:
-    kind = feature.kind  # type: ignore[attr-defined]
-    if kind == "set":
-        return session.n_sets
-    if kind == "tolerance":
-        return len(TOLERANCES)
-    if kind == "avg_reps":
-        assert isinstance(feature, AvgRepsFeature)
-        return feature.n_bins
-    if kind == "last_pe_band":
-        assert isinstance(feature, LastPEBandFeature)
-        return len(feature.edges) + 2  # +1 band above the last edge, +1 "no answer yet"
-    if kind == "last_capped":
-        return 2
-    if kind == "belief_capacity":
-        assert isinstance(feature, BeliefCapacityFeature)
-        return feature.n_bins
-    if kind == "last_session_pe":
-        assert isinstance(feature, LastSessionPEFeature)
-        return len(feature.edges) + 2  # +1 band above the last edge, +1 "none carried"
-    if kind == "phase":
-        return 2
-    if kind == "exercise":
-        return len(EXERCISES)
-    if kind == "block":
-        return session.n_blocks
-    if kind == "set_in_block":
-        return session.sets_per_block
-    raise ValueError(f"unknown feature {kind}")  # pragma: no cover
+_F = TypeVar("_F")
+
+
+def _declared(spec: StateSpec, feature: type[_F]) -> _F | None:
+    """The spec's feature of that class, or None."""
+    return next((f for f in spec.features if isinstance(f, feature)), None)
 
 
 def compile_state(spec: StateSpec, session: SessionArrays, cohort: CohortArrays) -> StateArrays:
     """State features as codes with mixed-radix strides (the first feature varies slowest);
-    ``belief_capacity`` reasons over ``cohort``'s patterns."""
-    kinds = [FEATURE_CODES[f.kind] for f in spec.features]
-    cards = [_cardinality(f, session) for f in spec.features]
+    ``belief_capacity`` reasons over ``cohort``'s patterns.
+
+    Each feature's class says what it is (``code``, ``cardinality``, ``dynamic``; the
+    registry in :mod:`physio_dsl.schema.policy`); the digits of the features that are not
+    dynamic are summed here into ``static_code``, the others get their stride and settings.
+    """
+    cards = [f.cardinality(session) for f in spec.features]
     strides = [1] * len(cards)
     for i in range(len(cards) - 2, -1, -1):
         strides[i] = strides[i + 1] * cards[i + 1]
-    avg = next(
-        (f for f in spec.features if isinstance(f, AvgRepsFeature)), AvgRepsFeature(kind="avg_reps")
-    )
-    pe = next((f for f in spec.features if isinstance(f, LastPEBandFeature)), None)
-    belief = next((f for f in spec.features if isinstance(f, BeliefCapacityFeature)), None)
-    carried = next((f for f in spec.features if isinstance(f, LastSessionPEFeature)), None)
     n_states = 1
     for c in cards:
         n_states *= c
     static = np.zeros((len(TOLERANCES), session.n_sets), dtype=_i64)
-    dynamic = {
-        "avg_reps": 0,
-        "last_pe_band": 0,
-        "last_capped": 0,
-        "belief_capacity": 0,
-        "last_session_pe": 0,
-    }
+    stride_of: dict[type, int] = {}
     for f, stride in zip(spec.features, strides, strict=True):
-        if f.kind in dynamic:
-            dynamic[f.kind] = stride
-            continue
-        for tol in range(len(TOLERANCES)):
-            static[tol] += stride * _static_codes(f.kind, tol, session)
+        stride_of[type(f)] = stride
+        if not f.dynamic:
+            for tol in range(len(TOLERANCES)):
+                static[tol] += [stride * f.digit(session, tol, s) for s in range(session.n_sets)]
+    avg = _declared(spec, AvgRepsFeature)
+    pe = _declared(spec, LastPEBandFeature)
+    belief = _declared(spec, BeliefCapacityFeature)
+    carried = _declared(spec, LastSessionPEFeature)
     return StateArrays(
-        kind=np.array(kinds, dtype=_i64),
+        kind=np.array([f.code for f in spec.features], dtype=_i64),
         card=np.array(cards, dtype=_i64),
         stride=np.array(strides, dtype=_i64),
         n_states=n_states,
         static_code=static,
-        avg_stride=dynamic["avg_reps"],
-        pe_stride=dynamic["last_pe_band"],
-        capped_stride=dynamic["last_capped"],
-        avg_window=avg.window,
-        avg_low=avg.low_pct,
-        avg_bin=avg.bin_pct,
-        avg_n_bins=avg.n_bins,
-        avg_start=avg.start_pct,
+        avg_stride=stride_of.get(AvgRepsFeature, 0),
+        pe_stride=stride_of.get(LastPEBandFeature, 0),
+        capped_stride=stride_of.get(LastCappedFeature, 0),
+        avg_window=avg.window if avg is not None else 1,
+        avg_low=avg.low_pct if avg is not None else 0.0,
+        avg_bin=avg.bin_pct if avg is not None else 1.0,
+        avg_n_bins=avg.n_bins if avg is not None else 1,
+        avg_start=avg.start_pct if avg is not None else 0.0,
         pe_edges=np.array(pe.edges if pe is not None else [3.0], dtype=_f64),
-        belief_stride=dynamic["belief_capacity"],
+        belief_stride=stride_of.get(BeliefCapacityFeature, 0),
         belief_low=belief.low_pct if belief is not None else 0.0,
         belief_bin=belief.bin_pct if belief is not None else 1.0,
         belief_n_bins=belief.n_bins if belief is not None else 1,
         hypotheses=(
             enumerate_hypotheses(cohort, belief.knot_grid) if belief is not None else NO_HYPOTHESES
         ),
-        carried_stride=dynamic["last_session_pe"],
+        carried_stride=stride_of.get(LastSessionPEFeature, 0),
         carried_edges=np.array(carried.edges if carried is not None else [3.0], dtype=_f64),
     )
-
-
-def _static_codes(kind: str, tolerance: int, session: SessionArrays) -> np.ndarray:
-    """Per-set codes of a feature that does not depend on the session's history."""
-    if kind == "set":
-        return np.arange(session.n_sets, dtype=_i64)
-    if kind == "tolerance":
-        return np.full(session.n_sets, tolerance, dtype=_i64)
-    table = {
-        "phase": session.phase,
-        "exercise": session.exercise,
-        "block": session.block,
-        "set_in_block": session.set_in_block,
-    }
-    return np.asarray(table[kind], dtype=_i64)
 
 
 def compile_actions(spec: ActionSpec) -> np.ndarray:

@@ -2,15 +2,18 @@
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING, Annotated, Literal
+from abc import abstractmethod
+from typing import TYPE_CHECKING, Annotated, Any, ClassVar, Literal, Protocol, get_args
 
 from pydantic import Field, ValidationInfo, field_validator, model_validator
 
-from .common import Slug, StrictModel, unique_by
+from .common import EXERCISES, TOLERANCES, Slug, StrictModel, unique_by
 from .reward import RewardSpec
 from .sensing import PerceptionSpec
 
 __all__ = [
+    "KNOT_GRID",
+    "SessionShape",
     "SetFeature",
     "ToleranceFeature",
     "AvgRepsFeature",
@@ -23,6 +26,7 @@ __all__ = [
     "BlockFeature",
     "SetInBlockFeature",
     "StateFeature",
+    "STATE_FEATURES",
     "StateSpec",
     "ActionSpec",
     "EpsilonSchedule",
@@ -37,7 +41,53 @@ __all__ = [
 ]
 
 
-class _PercentBins(StrictModel):
+# Grid points per range-valued pattern knot that the belief hypotheses use by default.
+KNOT_GRID = 7
+
+
+class SessionShape(Protocol):
+    """What a state feature reads of a compiled session (``compile.arrays.SessionArrays``)."""
+
+    @property
+    def n_sets(self) -> int: ...
+    @property
+    def n_blocks(self) -> int: ...
+    @property
+    def sets_per_block(self) -> int: ...
+    # Per-set codes (0-based), indexable by set.
+    @property
+    def phase(self) -> Any: ...
+    @property
+    def exercise(self) -> Any: ...
+    @property
+    def block(self) -> Any: ...
+    @property
+    def set_in_block(self) -> Any: ...
+
+
+class _Feature(StrictModel):
+    """A state feature's kernel-side facts, owned by its class: the one registry of kinds.
+
+    ``code`` is the integer the kernels know the kind by (``StateArrays.kind``);
+    ``dynamic`` features depend on what happened in the session, and their digit is added by
+    the kernels set by set (``kernels/state.py``); every other feature's digit is known
+    before the session and summed at compile time from :meth:`digit`.
+    """
+
+    code: ClassVar[int]
+    dynamic: ClassVar[bool] = False
+
+    @abstractmethod
+    def cardinality(self, session: SessionShape) -> int:
+        """How many codes the feature takes on ``session``."""
+
+    def digit(self, session: SessionShape, tolerance: int, s: int) -> int:
+        """The feature's code at 0-based set ``s`` for a patient of ``tolerance`` (a code
+        in TOLERANCES); only features that are not ``dynamic``."""
+        raise TypeError(f"{type(self).__name__} depends on the session's history")
+
+
+class _PercentBins(_Feature):
     """A feature binning a value in % of goal: ``low_pct``, ``high_pct`` and ``bin_pct``
     (declared by each feature, with its own defaults) must tile the range exactly."""
 
@@ -62,12 +112,21 @@ class _PercentBins(StrictModel):
         """Number of bins."""
         return int(round((self.high_pct - self.low_pct) / self.bin_pct))
 
+    def cardinality(self, session: SessionShape) -> int:
+        """One code per bin."""
+        return self.n_bins
 
-class _Bands(StrictModel):
-    """A feature banding a Borg CR10 score at ``edges`` (declared by each feature)."""
+
+class _Bands(_Feature):
+    """A feature banding a Borg CR10 score at ``edges`` (declared by each feature); its codes
+    are one per band and 0 for "no score" (no answer yet, nothing carried)."""
 
     if TYPE_CHECKING:
         edges: list[float]
+
+    def cardinality(self, session: SessionShape) -> int:
+        """One code per band (one more band than edges) and one for "no score"."""
+        return len(self.edges) + 2
 
     @field_validator("edges", check_fields=False)
     @classmethod
@@ -77,18 +136,38 @@ class _Bands(StrictModel):
         return edges
 
 
-class SetFeature(StrictModel):
+class SetFeature(_Feature):
     """The current set number (the paper's s_set)."""
 
     kind: Literal["set"]
     """Feature type: current set, one code per set."""
 
+    code: ClassVar[int] = 0
 
-class ToleranceFeature(StrictModel):
+    def cardinality(self, session: SessionShape) -> int:
+        """One code per set."""
+        return session.n_sets
+
+    def digit(self, session: SessionShape, tolerance: int, s: int) -> int:
+        """The code at set ``s``."""
+        return s
+
+
+class ToleranceFeature(_Feature):
     """The patient's exertion tolerance group from the profile (low / average / high)."""
 
     kind: Literal["tolerance"]
     """Feature type: exertion tolerance, 3 codes."""
+
+    code: ClassVar[int] = 1
+
+    def cardinality(self, session: SessionShape) -> int:
+        """One code per tolerance group."""
+        return len(TOLERANCES)
+
+    def digit(self, session: SessionShape, tolerance: int, s: int) -> int:
+        """The code at set ``s``."""
+        return tolerance
 
 
 class AvgRepsFeature(_PercentBins):
@@ -96,6 +175,10 @@ class AvgRepsFeature(_PercentBins):
 
     kind: Literal["avg_reps"]
     """Feature type: running-average achieved reps (the paper: window 2, 30-149.9% in 10%)."""
+
+    code: ClassVar[int] = 2
+    dynamic: ClassVar[bool] = True
+
     window: int = Field(default=2, ge=1, le=18)
     """How many past sets to average; before that many exist, the sets done so far."""
     low_pct: float = Field(default=30.0, ge=0.0, le=500.0)
@@ -113,15 +196,26 @@ class LastPEBandFeature(_Bands):
 
     kind: Literal["last_pe_band"]
     """Feature type: band of the last reported perceived exertion."""
+
+    code: ClassVar[int] = 3
+    dynamic: ClassVar[bool] = True
+
     edges: list[float] = Field(default_factory=lambda: [2.0, 4.0, 6.0], min_length=1)
     """Band edges on the Borg CR10 scale; a PE equal to an edge falls in the upper band."""
 
 
-class LastCappedFeature(StrictModel):
+class LastCappedFeature(_Feature):
     """Whether the last set ended at the instructed cap (patient did every instructed rep)."""
 
     kind: Literal["last_capped"]
     """Feature type: 1 when the last set's achieved reps reached the instructed reps."""
+
+    code: ClassVar[int] = 4
+    dynamic: ClassVar[bool] = True
+
+    def cardinality(self, session: SessionShape) -> int:
+        """Capped or not."""
+        return 2
 
 
 class BeliefCapacityFeature(_PercentBins):
@@ -138,13 +232,17 @@ class BeliefCapacityFeature(_PercentBins):
 
     kind: Literal["belief_capacity"]
     """Feature type: posterior mean of today's capacity, in bins of % of goal."""
+
+    code: ClassVar[int] = 9
+    dynamic: ClassVar[bool] = True
+
     low_pct: float = Field(default=50.0, ge=0.0, le=500.0)
     """Lower edge of the first bin, in % of goal (lower values clamp into it)."""
     high_pct: float = Field(default=130.0, ge=0.0, le=500.0)
     """Upper edge of the last bin, in % of goal (higher values clamp into it)."""
     bin_pct: float = Field(default=5.0, gt=0.0, le=500.0)
     """Width of each bin in % of goal."""
-    knot_grid: int = Field(default=7, ge=1, le=25)
+    knot_grid: int = Field(default=KNOT_GRID, ge=1, le=25)
     """Grid points per range-valued pattern knot (midpoints of equal-width bins)."""
 
 
@@ -158,36 +256,80 @@ class LastSessionPEFeature(_Bands):
 
     kind: Literal["last_session_pe"]
     """Feature type: band of the last session's mean heard perceived exertion."""
+
+    code: ClassVar[int] = 10
+    dynamic: ClassVar[bool] = True
+
     edges: list[float] = Field(default_factory=lambda: [2.0, 3.0, 4.0], min_length=1)
     """Band edges on the Borg CR10 scale; a mean equal to an edge falls in the upper band."""
 
 
-class PhaseFeature(StrictModel):
+class PhaseFeature(_Feature):
     """Which of the two phases the session is in."""
 
     kind: Literal["phase"]
     """Feature type: phase index, 2 codes."""
 
+    code: ClassVar[int] = 5
 
-class ExerciseFeature(StrictModel):
+    def cardinality(self, session: SessionShape) -> int:
+        """One code per phase."""
+        return 2
+
+    def digit(self, session: SessionShape, tolerance: int, s: int) -> int:
+        """The code at set ``s``."""
+        return int(session.phase[s])
+
+
+class ExerciseFeature(_Feature):
     """Which exercise (abduction, flexion, rotation) the current set is."""
 
     kind: Literal["exercise"]
     """Feature type: exercise, 3 codes."""
 
+    code: ClassVar[int] = 6
 
-class BlockFeature(StrictModel):
+    def cardinality(self, session: SessionShape) -> int:
+        """One code per exercise."""
+        return len(EXERCISES)
+
+    def digit(self, session: SessionShape, tolerance: int, s: int) -> int:
+        """The code at set ``s``."""
+        return int(session.exercise[s])
+
+
+class BlockFeature(_Feature):
     """Which block of the session the current set belongs to."""
 
     kind: Literal["block"]
     """Feature type: block index, one code per block."""
 
+    code: ClassVar[int] = 7
 
-class SetInBlockFeature(StrictModel):
+    def cardinality(self, session: SessionShape) -> int:
+        """One code per block."""
+        return session.n_blocks
+
+    def digit(self, session: SessionShape, tolerance: int, s: int) -> int:
+        """The code at set ``s``."""
+        return int(session.block[s])
+
+
+class SetInBlockFeature(_Feature):
     """Position of the current set within its block."""
 
     kind: Literal["set_in_block"]
     """Feature type: set within block, one code per set of a block."""
+
+    code: ClassVar[int] = 8
+
+    def cardinality(self, session: SessionShape) -> int:
+        """One code per set of a block."""
+        return session.sets_per_block
+
+    def digit(self, session: SessionShape, tolerance: int, s: int) -> int:
+        """The code at set ``s``."""
+        return int(session.set_in_block[s])
 
 
 StateFeature = Annotated[
@@ -204,6 +346,9 @@ StateFeature = Annotated[
     | SetInBlockFeature,
     Field(discriminator="kind"),
 ]
+
+# Every state feature class, in the discriminated union's order: the registry of kinds.
+STATE_FEATURES: tuple[type[_Feature], ...] = get_args(get_args(StateFeature)[0])
 
 
 def _paper_features() -> list[StateFeature]:
