@@ -17,38 +17,13 @@ from __future__ import annotations
 import numpy as np
 
 from ..compile import CompiledModel
+from ..compile.arrays import HypothesisArrays
 from ..compile.hypotheses import enumerate_hypotheses
-from ..kernels.belief_math import baseline_cap, hypothesis_means
-from ..kernels.buffers import BeliefHypotheses
+from ..schema.policy import KNOT_GRID
 from ..sim.kernel_inputs import kernel_model
 from ..sim.session import SessionCore
 
-__all__ = ["BeliefPolicy", "Hypotheses", "build_hypotheses", "KNOT_GRID"]
-
-# Points per range-valued knot (midpoints of equal-width bins of the range).
-KNOT_GRID = 7
-
-
-class Hypotheses:
-    """Every (pattern, knot values, drop set) hypothesis with its prior and per-set means."""
-
-    def __init__(self, pattern: np.ndarray, mu: np.ndarray, log_prior: np.ndarray) -> None:
-        self.pattern = pattern  # int64[H] pattern index of each hypothesis
-        self.mu = mu  # float64[H, S] goal x multiplier
-        self.log_prior = log_prior  # float64[H]
-
-    def __len__(self) -> int:
-        return int(self.pattern.shape[0])
-
-
-def build_hypotheses(model: CompiledModel, knot_grid: int = KNOT_GRID) -> Hypotheses:
-    """Discretise every cohort pattern (:func:`physio_dsl.compile.hypotheses.
-    enumerate_hypotheses`); the means come from the kernels' own multiplier."""
-    hyp = enumerate_hypotheses(model.cohort, knot_grid)
-    goal = np.ascontiguousarray(model.session.goal, dtype=np.float64)
-    mu = np.empty((len(hyp.pattern), goal.shape[0]), dtype=np.float64)
-    hypothesis_means(model.cohort, goal, hyp, mu)
-    return Hypotheses(pattern=hyp.pattern, mu=mu, log_prior=hyp.log_prior)
+__all__ = ["BeliefPolicy"]
 
 
 class BeliefPolicy:
@@ -69,32 +44,17 @@ class BeliefPolicy:
     def _bind(self, model: CompiledModel) -> None:
         """Build the hypotheses of ``model``'s cohort (done again if a core's model differs)."""
         self.model = model
-        self.hypotheses = build_hypotheses(model, self.knot_grid)
-        top_action = float(np.max(model.actions))
-        self._top_instructed = float(np.max(model.session.goal)) * (1.0 + max(top_action, 0.0))
+        self.hypotheses: HypothesisArrays = enumerate_hypotheses(model.cohort, self.knot_grid)
 
     def _evaluate(self, core: SessionCore) -> tuple[np.ndarray, np.ndarray]:
         m = core.model
         if m is not self.model:
             self._bind(m)
-        c = m.cohort
-        p = core.patient
-        sd = float(core.noise_sd)
-        hyp = self.hypotheses
-        sat = float(c.pe_saturation[p])
-        # This session's means: the patterns' times the day's capacity scale (a course's).
-        mu = hyp.mu if core.capacity == 1.0 else hyp.mu * core.capacity
-        jmax = baseline_cap(float(mu.max()), sd, self._top_instructed, sat)
-        posterior = np.empty(len(hyp), dtype=np.float64)
+        posterior = np.empty(self.hypotheses.pattern.shape[0], dtype=np.float64)
         values = np.empty(m.actions.shape[0], dtype=np.float64)
+        # The core's session: its patient, baseline noise and the day's capacity scale.
         m.kernels().belief_values(
-            kernel_model(m),
-            p,
-            BeliefHypotheses(mu, hyp.log_prior, sd, jmax),
-            core.t,
-            core.log,
-            posterior,
-            values,
+            kernel_model(m), core.cell, self.hypotheses, core.t, core.log, posterior, values
         )
         return values, posterior
 

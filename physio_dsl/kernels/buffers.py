@@ -17,7 +17,6 @@ __all__ = [
     "SetInput",
     "SetFacts",
     "QSettings",
-    "BeliefHypotheses",
 ]
 
 
@@ -100,15 +99,6 @@ class QSettings(NamedTuple):
     eps_start: float
     eps_end: float
     eps_decay: float  # steps over which epsilon decays linearly
-
-
-class BeliefHypotheses(NamedTuple):
-    """The belief policy's hypotheses for one patient's session."""
-
-    mu: np.ndarray  # float64[H, S] goal x multiplier
-    log_prior: np.ndarray  # float64[H]
-    sd: float  # baseline noise
-    jmax: int  # largest baseline tracked ("or more")
 
 
 class KernelModel(NamedTuple):

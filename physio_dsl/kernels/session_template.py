@@ -93,7 +93,9 @@ def outcome(
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def play_set(model, anchors: Anchors, s: int, choice: SetInput, log: SetLog, rng: np.uint64):
+def play_set(
+    model, anchors: Anchors, s: int, choice: SetInput, log: SetLog, rng: np.uint64, record
+):
     """Play set ``s`` of one session into ``log``; return (reward, perception generator).
 
     ``log.baseline[s]`` must be drawn and ``log.state[s]`` set. ``choice.instructed`` is
@@ -103,7 +105,8 @@ def play_set(model, anchors: Anchors, s: int, choice: SetInput, log: SetLog, rng
     (>= 0) and ``choice.pe`` (not NaN) replace the model's; the reward then scores what
     they said. What the robot counts and hears goes through the declared perception error
     unless ``choice.perceived`` says they already are the robot's count and heard score;
-    the reward uses what truly happened.
+    the reward uses what truly happened. ``record`` (a literal True or False at every call)
+    says whether the rest of the set (action, truth, reward and its terms) is logged too.
     """
     requested = choice.instructed
     instructed = requested
@@ -145,63 +148,61 @@ def play_set(model, anchors: Anchors, s: int, choice: SetInput, log: SetLog, rng
         drawn = rng
         counted = achieved
         heard = pe if asked else np.nan
-    keep = 0.0 if skip else 1.0
-    for k in range(log.terms.shape[1]):
-        log.terms[s, k] *= keep
-    log.action[s] = choice.action_index
-    log.requested[s] = requested
-    log.shield[s] = rule
+    # What the robot perceived: every later state, rule and posterior reads it.
     log.instructed[s] = instructed
-    log.achieved[s] = 0 if skip else achieved
-    log.pe[s] = 0.0 if skip else pe
-    log.asked[s] = 1 if asked else 0
-    log.reward[s] = 0.0 if skip else reward
     log.observed[s] = 0 if skip else counted
     log.reported[s] = np.nan if skip else heard
+    if record:  # a literal at every call: the returns-only loop compiles no record writes
+        keep = 0.0 if skip else 1.0
+        for k in range(log.terms.shape[1]):
+            log.terms[s, k] *= keep
+        log.action[s] = choice.action_index
+        log.requested[s] = requested
+        log.shield[s] = rule
+        log.achieved[s] = 0 if skip else achieved
+        log.pe[s] = 0.0 if skip else pe
+        log.asked[s] = 1 if asked else 0
+        log.reward[s] = 0.0 if skip else reward
     if SAFETY_ON:
         carry_guard(model.safety, model.session, s, log)
     return (0.0 if skip else reward), (rng if skip else drawn)
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def state_code(model, tolerance: int, s: int, log: SetLog, last_pe: float, carried: int) -> int:
-    """The state the robot observes before set ``s``, from what it perceived so far
-    (without the belief_capacity digit: callers add :func:`belief_code` under BELIEF_ON);
-    ``carried`` is the session's :func:`carried_code` (what it carries from the last one)."""
-    return (
+def observed_state(
+    model, tolerance: int, s: int, log: SetLog, last_pe: float, carried: int, belief
+):
+    """The state code the robot observes before set ``s``, from what it perceived so far.
+
+    ``carried`` is the session's :func:`carried_code` (what it carries from the last one),
+    ``belief`` the session's :func:`belief_scratch` with the posterior after sets ``< s``
+    (None without the feature: it is read only under the compile-time ``BELIEF_ON``).
+    """
+    code = (
         model.state.static_code[tolerance, s]
         + carried
         + dynamic_code(
             model.state, model.session.pct_of_goal, s, log.observed, log.instructed, last_pe
         )
     )
+    if BELIEF_ON:  # a compile-time constant: without the feature no posterior is read
+        st = model.state
+        pct = posterior_mean(belief[0], belief[3], s) * model.session.pct_of_goal[s]
+        code += st.belief_stride * avg_bin(pct, st.belief_low, st.belief_bin, st.belief_n_bins)
+    return code
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def belief_code(model, s: int, mu, logw) -> int:
-    """The belief_capacity feature's part of the state code before set ``s``.
-
-    ``mu`` and ``logw`` are the hypothesis means and the posterior log weights after sets
-    ``< s`` (:func:`belief_scratch`). Called only under the compile-time ``BELIEF_ON``: an
-    array passed on every set of a loop that never reads it still costs reference counting.
-    """
-    st = model.state
-    pct = posterior_mean(mu, logw, s) * model.session.pct_of_goal[s]
-    return st.belief_stride * avg_bin(pct, st.belief_low, st.belief_bin, st.belief_n_bins)
-
-
-@njit(cache=True, inline="always", error_model="numpy")
-def belief_scratch(model, sd_max: float, capacity_max: float):
-    """(mu, mu_base, scale, logw, like, mu_max, top_instructed) for the belief_capacity
-    feature.
+def belief_scratch(model, hyp, sd_max: float, capacity_max: float):
+    """(mu, mu_base, scale, logw, like, mu_max, top_instructed, log_prior) of hypotheses
+    ``hyp`` (a ``HypothesisArrays``) on this model's session.
 
     ``mu[h, s]`` is hypothesis h's mean baseline at set s in the current session (its
     pattern's ``mu_base`` times the session's capacity scale, ``scale[0]``), ``logw`` the
     posterior log weights, ``like`` scratch for noisy perception sized for baseline noise
-    up to ``sd_max`` and capacity scales up to ``capacity_max``; empty (H = 0) without the
-    feature.
+    up to ``sd_max`` and capacity scales up to ``capacity_max``; empty (H = 0) without
+    hypotheses.
     """
-    hyp = model.state.hypotheses
     n_h = hyp.pattern.shape[0]
     goals = model.session.goal
     mu_base = np.empty((n_h, goals.shape[0]), dtype=np.float64)
@@ -211,17 +212,16 @@ def belief_scratch(model, sd_max: float, capacity_max: float):
     saturation = model.cohort.pe_saturation.max()
     cap = max(capacity_max, 1.0)
     like = np.empty(baseline_cap(mu_max * cap, sd_max, top, saturation) + 1, dtype=np.float64)
-    return mu_base.copy(), mu_base, np.ones(1), hyp.log_prior.copy(), like, mu_max, top
+    logw = hyp.log_prior.copy()
+    return mu_base.copy(), mu_base, np.ones(1), logw, like, mu_max, top, hyp.log_prior
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def belief_start(
-    model, p: int, sd: float, capacity: float, mu, mu_base, scale, mu_max: float, top, logw
-) -> int:
-    """Reset ``logw`` to the prior for a session of patient ``p`` at capacity scale
+def belief_start(model, p: int, sd: float, capacity: float, belief) -> int:
+    """Reset the posterior to the prior for a session of patient ``p`` at capacity scale
     ``capacity`` (a course's; 1.0 otherwise), rescaling ``mu`` when the scale changed;
     return its ``jmax``."""
-    prior = model.state.hypotheses.log_prior
+    mu, mu_base, scale, logw, _, mu_max, top, prior = belief
     for h in range(prior.shape[0]):
         logw[h] = prior[h]
     if scale[0] != capacity:  # outside a course never: every session is at 1.0
@@ -233,8 +233,9 @@ def belief_start(
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def belief_observe(model, anchors, s: int, log: SetLog, mu, sd: float, jmax: int, logw, like):
+def belief_observe(model, anchors, s: int, log: SetLog, sd: float, jmax: int, belief):
     """Add set ``s``'s counted reps and heard PE (from ``log``) to the posterior."""
+    mu, _, _, logw, like, _, _, _ = belief
     observe_set(
         model.perception,
         anchors,
@@ -264,6 +265,66 @@ def oracle_pick(model, anchors: Anchors, s: int, baseline: int, terms) -> int:
             best_value = value
             best = a
     return best
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def choose(policy: int, state: int, q_table, turn, rng, n_actions: int):
+    """(action index, policy generator) of built-in ``policy`` (a POLICY_* code).
+
+    The one dispatch of the built-in policies: the batch kernel and
+    :class:`physio_dsl.sim.session.SessionCore` (through :func:`session_choose`) both call
+    it. ``turn`` is what each rule already knows of this set: (the fixed action, the
+    heuristic's next action, a table's fallback in a state it never visited, the oracle's
+    :func:`oracle_pick`); ``q_table`` is the table policy's (``NO_TABLE`` for the others)
+    and ``rng`` (STREAM_POLICY) is drawn by the random policy only.
+    """
+    fixed, heuristic, fallback, oracle = turn
+    # Looked up on every set, whatever the policy (a one-state NaN table when none: one
+    # read): an inlined call reading an array only inside a branch costs reference
+    # counting on every set (7x slower batches).
+    greedy = table_action(q_table, state)
+    if policy == POLICY_FIXED:
+        a = fixed
+    elif policy == POLICY_RANDOM:
+        rng, a = next_index(rng, n_actions)
+    elif policy == POLICY_HEURISTIC:
+        a = heuristic
+    elif policy == POLICY_ORACLE:
+        a = oracle
+    else:
+        a = greedy
+        if a < 0:  # never visited in training: the heuristic rule, from the last set
+            a = fallback
+    return a, rng
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def episode_start(model, cell: Cell, values, baseline, multiplier):
+    """Start session ``cell``: draw its baselines into ``baseline`` (STREAM_PATIENT); return
+    (noise sd, policy generator, perception generator, carried state digit).
+
+    ``values`` (knot values) and ``multiplier`` are scratch; every driver starts its
+    sessions here, so a session's patient is the same whoever plays it.
+    """
+    cohort = model.cohort
+    sd = cohort.noise_sd[cell.patient] if cell.noise_sd < 0.0 else cell.noise_sd
+    sample_baselines(
+        cohort,
+        cell.pattern,
+        sd,
+        model.session.goal,
+        stream_state(cell.seed, cell.episode, np.uint64(STREAM_PATIENT)),
+        values,
+        baseline,
+        multiplier,
+        cell.capacity,
+    )
+    carried = 0
+    if CARRY_ON:  # a compile-time constant: without the feature nothing carried is read
+        carried = carried_code(model.state, cell.carried_pe)
+    policy_rng = stream_state(cell.seed, cell.episode, np.uint64(STREAM_POLICY))
+    perception_rng = stream_state(cell.seed, cell.episode, np.uint64(STREAM_PERCEPTION))
+    return sd, policy_rng, perception_rng, carried
 
 
 @njit(cache=True, inline="always", error_model="numpy")
@@ -307,20 +368,21 @@ def _session_log(n_sets: int, n_terms: int) -> SetLog:
 
 
 @njit(cache=True, nogil=True, error_model="numpy")
-def play_episodes(model, policy: int, q_table, cells, log: SetLog, lo: int, hi: int, out, records):
+def play_episodes(model, policy: int, q_table, cells, records, lo: int, hi: int, out):
     """Simulate sessions ``lo..hi-1`` of ``cells``; their rewards go to ``out``.
 
-    With ``records`` the [episodes, sets] ``log`` gets every set; without, ``log`` is one
-    scratch row [1, sets], reused (rewards only; state codes skipped unless a Q-table
-    needs them). Each episode seeds its own generators from (seed, offset + index), so
-    results do not depend on how episodes are split over threads; the GIL is released, so
-    the caller runs chunks on several threads (no parallel-loop compile: docs/architecture.md).
+    ``records`` is a [episodes, sets] ``SetLog`` that gets every set, or None for rewards
+    only: then the kernel plays into its own one-session scratch log and writes only what
+    the robot perceived (state codes only for a Q-table). numba compiles the two cases
+    apart (a branch on ``records is None`` is decided by its type), so the rewards-only
+    loop has no record writes. Each episode seeds its own generators from (seed, offset +
+    index), so results do not depend on how episodes are split over threads; the GIL is
+    released, so the caller runs chunks on several threads (docs/architecture.md).
 
     The episode is written out here, not called: an inlined call taking ``model`` costs a
     reference count per array per episode that LLVM's pruning cannot always remove.
     """
-    states = records or policy == POLICY_TABLE
-    cohort = model.cohort
+    states = records is not None or policy == POLICY_TABLE
     goals = model.session.goal
     actions = model.actions
     n_actions = actions.shape[0]
@@ -331,75 +393,66 @@ def play_episodes(model, policy: int, q_table, cells, log: SetLog, lo: int, hi: 
     for s in range(model.session.n_sets):
         for a in range(n_actions):
             instructed_at[s, a] = instructed_reps(goals[s], actions[a])
-    values = np.empty(cohort.knot_set.shape[1], dtype=np.float64)
+    values = np.empty(model.cohort.knot_set.shape[1], dtype=np.float64)
     multiplier = np.empty(model.session.n_sets, dtype=np.float64)
-    scratch = np.empty((1, log.terms.shape[-1]))
-    if BELIEF_ON:
+    scratch = np.empty((1, max(model.reward.n_terms, 1)))
+    if BELIEF_ON:  # a compile-time constant: without the feature no posterior is kept
         capacity_max = cells.capacity.max() if cells.capacity.shape[0] > 0 else 1.0
-        mu, mu_base, scale, logw, like, mu_max, top = belief_scratch(
-            model, max(cohort.noise_sd.max(), cells.noise_sd), capacity_max
-        )
-    # One row of views for the whole batch: each view costs reference counting.
-    row = _row(log, 0)
+        sd_max = max(model.cohort.noise_sd.max(), cells.noise_sd)
+        belief = belief_scratch(model, model.state.hypotheses, sd_max, capacity_max)
+    else:
+        belief = None
+    # One row of views for the whole batch (each view costs reference counting), or the
+    # kernel's own scratch session, allocated by the thread that plays it.
+    if records is None:
+        row = _session_log(model.session.n_sets, model.reward.n_terms)
+        row.instructed[:] = 0
+        row.reported[:] = 0.0
+    else:
+        row = _row(records, lo)
     for e in range(lo, hi):
-        if records:
-            row = _row(log, e)
+        if records is not None:
+            row = _row(records, e)
         p = cells.patient[e]
-        sd = cohort.noise_sd[p] if cells.noise_sd < 0.0 else cells.noise_sd
-        episode = np.uint64(cells.offset + e)
-        patient_rng = stream_state(cells.seed, episode, np.uint64(STREAM_PATIENT))
-        policy_rng = stream_state(cells.seed, episode, np.uint64(STREAM_POLICY))
-        perception_rng = stream_state(cells.seed, episode, np.uint64(STREAM_PERCEPTION))
-        sample_baselines(
-            cohort,
+        cell = Cell(
+            p,
             cells.pattern[e],
-            sd,
-            goals,
-            patient_rng,
-            values,
-            row.baseline,
-            multiplier,
+            cells.seed,
+            np.uint64(cells.offset + e),
+            cells.noise_sd,
             cells.capacity[e],
+            cells.carried_pe[e],
         )
-        anchors = patient_anchors(cohort, p)
-        tolerance = cohort.tolerance[p]
+        sd, policy_rng, perception_rng, carried = episode_start(
+            model, cell, values, row.baseline, multiplier
+        )
+        anchors = patient_anchors(model.cohort, p)
+        tolerance = model.cohort.tolerance[p]
         heuristic = zero
         last_pe = np.nan
-        carried = 0
-        if CARRY_ON:  # a compile-time constant: without the feature nothing carried is read
-            carried = carried_code(model.state, cells.carried_pe[e])
         total = 0.0
         jmax = 0
         if BELIEF_ON:
-            jmax = belief_start(
-                model, p, sd, cells.capacity[e], mu, mu_base, scale, mu_max, top, logw
-            )
+            jmax = belief_start(model, p, sd, cell.capacity, belief)
         for s in range(model.session.n_sets):
             state = 0
             if states:
-                state = state_code(model, tolerance, s, row, last_pe, carried)
-                if BELIEF_ON:
-                    state += belief_code(model, s, mu, logw)
+                state = observed_state(model, tolerance, s, row, last_pe, carried, belief)
                 row.state[s] = state
-            if policy == POLICY_FIXED:
-                a = zero
-            elif policy == POLICY_RANDOM:
-                policy_rng, a = next_index(policy_rng, n_actions)
-            elif policy == POLICY_HEURISTIC:
-                a = heuristic
-            elif policy == POLICY_ORACLE:
-                a = oracle_pick(model, anchors, s, row.baseline[s], scratch)
+            oracle = 0
+            if policy == POLICY_ORACLE:  # the one rule that needs the hidden truth
+                oracle = oracle_pick(model, anchors, s, row.baseline[s], scratch)
+            turn = (zero, heuristic, heuristic, oracle)
+            a, policy_rng = choose(policy, state, q_table, turn, policy_rng, n_actions)
+            choice = SetInput(a, instructed_at[s, a], actions[a], -1, np.nan, 0, 0)
+            if records is None:  # decided at compile time: a literal flag for each case
+                r, perception_rng = play_set(model, anchors, s, choice, row, perception_rng, False)
             else:
-                a = table_action(q_table, state)
-                if a < 0:  # never visited in training: the heuristic rule, from the last set
-                    a = heuristic
-            instructed = instructed_at[s, a]
-            choice = SetInput(a, instructed, actions[a], -1, np.nan, 0, 0)
-            r, perception_rng = play_set(model, anchors, s, choice, row, perception_rng)
+                r, perception_rng = play_set(model, anchors, s, choice, row, perception_rng, True)
             # Nested, not ``and``: numba prunes a branch on the compile-time constant alone.
             if BELIEF_ON:  # noqa: SIM102
                 if states:
-                    belief_observe(model, anchors, s, row, mu, sd, jmax, logw, like)
+                    belief_observe(model, anchors, s, row, sd, jmax, belief)
             heard = row.reported[s]
             if not np.isnan(heard):
                 last_pe = heard
@@ -420,52 +473,45 @@ def play_episodes(model, policy: int, q_table, cells, log: SetLog, lo: int, hi: 
 def session_start(model, cell: Cell, log: SetLog, multiplier) -> None:
     """Draw the session's baselines into ``log.baseline`` (and the multipliers)."""
     values = np.empty(model.cohort.knot_set.shape[1], dtype=np.float64)
-    p = cell.patient
-    sd = model.cohort.noise_sd[p] if cell.noise_sd < 0.0 else cell.noise_sd
-    rng = stream_state(cell.seed, cell.episode, np.uint64(STREAM_PATIENT))
-    sample_baselines(
-        model.cohort,
-        cell.pattern,
-        sd,
-        model.session.goal,
-        rng,
-        values,
-        log.baseline,
-        multiplier,
-        cell.capacity,
-    )
+    episode_start(model, cell, values, log.baseline, multiplier)
 
 
 @njit(cache=True, error_model="numpy")
-def session_state(
-    model,
-    p: int,
-    s: int,
-    log: SetLog,
-    last_pe: float,
-    sd: float,
-    carried_pe: float,
-    capacity: float,
-) -> int:
-    """The state code before set ``s`` (baseline noise ``sd`` and capacity scale
-    ``capacity``: the belief feature's; ``carried_pe``: the mean PE heard in the patient's
-    last session, NaN: none)."""
-    carried = carried_code(model.state, carried_pe) if CARRY_ON else 0
-    code = state_code(model, model.cohort.tolerance[p], s, log, last_pe, carried)
+def session_state(model, cell: Cell, s: int, log: SetLog, last_pe: float) -> int:
+    """The state code before set ``s`` of session ``cell`` (its noise and capacity scale:
+    the belief feature's; its carried PE: the last_session_pe feature's)."""
+    p = cell.patient
+    tolerance = model.cohort.tolerance[p]
+    carried = carried_code(model.state, cell.carried_pe) if CARRY_ON else 0
     if BELIEF_ON:  # the posterior from scratch: a stepped session keeps no weights
-        mu, mu_base, scale, logw, like, mu_max, top = belief_scratch(model, sd, capacity)
-        jmax = belief_start(model, p, sd, capacity, mu, mu_base, scale, mu_max, top, logw)
+        sd = model.cohort.noise_sd[p] if cell.noise_sd < 0.0 else cell.noise_sd
+        belief = belief_scratch(model, model.state.hypotheses, sd, cell.capacity)
+        jmax = belief_start(model, p, sd, cell.capacity, belief)
         anchors = patient_anchors(model.cohort, p)
         for j in range(s):
-            belief_observe(model, anchors, j, log, mu, sd, jmax, logw, like)
-        code += belief_code(model, s, mu, logw)
+            belief_observe(model, anchors, j, log, sd, jmax, belief)
+        code = observed_state(model, tolerance, s, log, last_pe, carried, belief)
+    else:
+        code = observed_state(model, tolerance, s, log, last_pe, carried, None)
     return code
+
+
+@njit(cache=True, error_model="numpy")
+def session_choose(model, policy: int, p: int, s: int, state: int, q_table, log, turn, rng, terms):
+    """:func:`choose` for patient ``p`` at set ``s`` of a stepped session (``turn``: the
+    fixed, heuristic and fallback actions; the oracle's is added here)."""
+    oracle = 0
+    if policy == POLICY_ORACLE:
+        oracle = oracle_pick(model, patient_anchors(model.cohort, p), s, log.baseline[s], terms)
+    fixed, heuristic, fallback = turn
+    turn = (fixed, heuristic, fallback, oracle)
+    return choose(policy, state, q_table, turn, rng, model.actions.shape[0])
 
 
 @njit(cache=True, error_model="numpy")
 def session_play(model, p: int, s: int, choice: SetInput, log: SetLog, rng: np.uint64):
     """:func:`play_set` for patient ``p``; returns (reward, perception generator)."""
-    return play_set(model, patient_anchors(model.cohort, p), s, choice, log, rng)
+    return play_set(model, patient_anchors(model.cohort, p), s, choice, log, rng, True)
 
 
 @njit(cache=True, error_model="numpy")
@@ -473,12 +519,6 @@ def session_outcome(model, p: int, s: int, instructed: int, action: float, basel
     """:func:`outcome` for patient ``p`` (a preview that changes only ``terms[0]``)."""
     anchors = patient_anchors(model.cohort, p)
     return outcome(model, anchors, s, instructed, action, baseline, terms, 0)
-
-
-@njit(cache=True, error_model="numpy")
-def session_oracle(model, p: int, s: int, baseline: int, terms) -> int:
-    """The oracle's action at set ``s``."""
-    return oracle_pick(model, patient_anchors(model.cohort, p), s, baseline, terms)
 
 
 @njit(cache=True, error_model="numpy")
@@ -499,58 +539,50 @@ def q_learning(model, settings, seed: np.uint64, q, visits, returns, contexts) -
     Episode ``e`` draws its (patient, pattern) cell uniformly from the STREAM_TRAIN stream
     of (seed, e) or, when the ``contexts`` table (a ``Cells``) has rows, one row of it
     uniformly (patient, pattern, capacity scale, carried PE: a course's sessions); that
-    stream then also drives exploration. Its baselines and what the robot
-    perceives come from the STREAM_PATIENT and STREAM_PERCEPTION streams exactly as in
-    simulation. States are built from what the robot perceived, rewards from the truth.
-    ``returns[e]`` gets each finished episode's reward. A run stops mid-episode when the
-    budget is spent.
+    stream then also drives exploration. Its baselines and what the robot perceives come
+    from the STREAM_PATIENT and STREAM_PERCEPTION streams exactly as in simulation. States
+    are built from what the robot perceived, rewards from the truth. ``returns[e]`` gets
+    each finished episode's reward. A run stops mid-episode when the budget is spent.
     """
     seed = np.uint64(seed)
     cohort = model.cohort
     n_sets = model.session.n_sets
     actions = model.actions
     n_actions = actions.shape[0]
-    n_patients = cohort.tolerance.shape[0]
-    n_patterns = cohort.pattern_kind.shape[0]
     values = np.empty(cohort.knot_set.shape[1], dtype=np.float64)
     multiplier = np.empty(n_sets, dtype=np.float64)
     log = _session_log(n_sets, model.reward.n_terms)
     log.instructed[:] = 0
     log.reported[:] = np.nan
     n_contexts = contexts.patient.shape[0]
-    capacity_max = contexts.capacity.max() if n_contexts > 0 else 1.0
-    mu, mu_base, scale, logw, like, mu_max, top = belief_scratch(
-        model, cohort.noise_sd.max(), capacity_max
-    )
-    steps = settings.steps
+    if BELIEF_ON:
+        capacity_max = contexts.capacity.max() if n_contexts > 0 else 1.0
+        sd_max = cohort.noise_sd.max()
+        belief = belief_scratch(model, model.state.hypotheses, sd_max, capacity_max)
+    else:
+        belief = None
     step = 0
     episode = 0
-    while step < steps:
+    while step < settings.steps:
         rng = stream_state(seed, np.uint64(episode), np.uint64(STREAM_TRAIN))
-        capacity = 1.0
-        carried_pe = np.nan
         if n_contexts == 0:
-            rng, p = next_index(rng, n_patients)
-            rng, k = next_index(rng, n_patterns)
+            rng, p = next_index(rng, cohort.tolerance.shape[0])
+            rng, k = next_index(rng, cohort.pattern_kind.shape[0])
+            cell = Cell(p, k, seed, np.uint64(episode), -1.0, 1.0, np.nan)
         else:
             rng, i = next_index(rng, n_contexts)
             p = contexts.patient[i]
-            k = contexts.pattern[i]
-            capacity = contexts.capacity[i]
-            carried_pe = contexts.carried_pe[i]
-        patient_rng = stream_state(seed, np.uint64(episode), np.uint64(STREAM_PATIENT))
-        perception_rng = stream_state(seed, np.uint64(episode), np.uint64(STREAM_PERCEPTION))
-        sd = cohort.noise_sd[p]
-        sample_baselines(
-            cohort,
-            k,
-            sd,
-            model.session.goal,
-            patient_rng,
-            values,
-            log.baseline,
-            multiplier,
-            capacity,
+            cell = Cell(
+                p,
+                contexts.pattern[i],
+                seed,
+                np.uint64(episode),
+                -1.0,
+                contexts.capacity[i],
+                contexts.carried_pe[i],
+            )
+        sd, _, perception_rng, carried = episode_start(
+            model, cell, values, log.baseline, multiplier
         )
         anchors = patient_anchors(cohort, p)
         tolerance = cohort.tolerance[p]
@@ -558,15 +590,10 @@ def q_learning(model, settings, seed: np.uint64, q, visits, returns, contexts) -
         total = 0.0
         jmax = 0
         if BELIEF_ON:
-            jmax = belief_start(model, p, sd, capacity, mu, mu_base, scale, mu_max, top, logw)
-        carried = 0
-        if CARRY_ON:
-            carried = carried_code(model.state, carried_pe)
-        state = state_code(model, tolerance, 0, log, last_pe, carried)
-        if BELIEF_ON:
-            state += belief_code(model, 0, mu, logw)
+            jmax = belief_start(model, p, sd, cell.capacity, belief)
+        state = observed_state(model, tolerance, 0, log, last_pe, carried, belief)
         for s in range(n_sets):
-            if step >= steps:
+            if step >= settings.steps:
                 return episode
             eps = epsilon_at(step, settings.eps_start, settings.eps_end, settings.eps_decay)
             rng, u = next_uniform(rng)
@@ -576,17 +603,15 @@ def q_learning(model, settings, seed: np.uint64, q, visits, returns, contexts) -
                 a = greedy_action(q, state)
             instructed = instructed_reps(model.session.goal[s], actions[a])
             choice = SetInput(a, instructed, actions[a], -1, np.nan, 0, 0)
-            r, perception_rng = play_set(model, anchors, s, choice, log, perception_rng)
+            r, perception_rng = play_set(model, anchors, s, choice, log, perception_rng, False)
             if BELIEF_ON:
-                belief_observe(model, anchors, s, log, mu, sd, jmax, logw, like)
+                belief_observe(model, anchors, s, log, sd, jmax, belief)
             if not np.isnan(log.reported[s]):
                 last_pe = log.reported[s]
             target = r
             next_state = 0
             if s + 1 < n_sets:
-                next_state = state_code(model, tolerance, s + 1, log, last_pe, carried)
-                if BELIEF_ON:
-                    next_state += belief_code(model, s + 1, mu, logw)
+                next_state = observed_state(model, tolerance, s + 1, log, last_pe, carried, belief)
                 row = q[next_state]
                 best = row[0]
                 for b in range(1, n_actions):
@@ -607,22 +632,24 @@ def q_learning(model, settings, seed: np.uint64, q, visits, returns, contexts) -
 
 
 @njit(cache=True, error_model="numpy")
-def belief_values(model, p: int, hyp, t: int, log: SetLog, out_posterior, out_values) -> None:
+def belief_values(model, cell: Cell, hyp, t: int, log: SetLog, out_posterior, out_values) -> None:
     """Expected reward of each action at set ``t`` under the posterior from sets ``< t``.
 
-    ``hyp`` is a BeliefHypotheses; ``log.instructed``, ``log.observed`` and ``log.reported``
-    are what the robot asked for, counted and heard (NaN: no score heard), through the
-    model's perception error. ``out_posterior`` gets the normalised posterior.
+    ``hyp`` is the policy's ``HypothesisArrays``; ``cell`` gives the patient, the baseline
+    noise and the day's capacity scale it reasons with. ``log.instructed``,
+    ``log.observed`` and ``log.reported`` are what the robot asked for, counted and heard
+    (NaN: no score heard), through the model's perception error. ``out_posterior`` gets
+    the normalised posterior. The posterior is the ``belief_capacity`` feature's own.
     """
-    mu = hyp.mu
-    sd = hyp.sd
-    jmax = hyp.jmax
+    p = cell.patient
+    sd = model.cohort.noise_sd[p] if cell.noise_sd < 0.0 else cell.noise_sd
+    belief = belief_scratch(model, hyp, sd, cell.capacity)
+    jmax = belief_start(model, p, sd, cell.capacity, belief)
+    mu, _, _, logw, _, _, _, _ = belief
     anchors = patient_anchors(model.cohort, p)
-    n_h = mu.shape[0]
-    logw = hyp.log_prior.copy()
-    like = np.empty(jmax + 1, dtype=np.float64)
     for s in range(t):
-        belief_observe(model, anchors, s, log, mu, sd, jmax, logw, like)
+        belief_observe(model, anchors, s, log, sd, jmax, belief)
+    n_h = mu.shape[0]
     top = logw.max()
     total = 0.0
     for h in range(n_h):

@@ -5,9 +5,15 @@ from __future__ import annotations
 import numpy as np
 
 from ..compile import CompiledModel
+from ..compile.tables import KERNEL_POLICIES, POLICY_CODES
+from ..errors import PhysioError
 from ..kernels.buffers import Cells, KernelModel, SetLog
 
-__all__ = ["kernel_model", "set_log", "cells"]
+__all__ = ["kernel_model", "set_log", "cells", "policy_code", "NO_TABLE"]
+
+# The Q-table argument of a policy that reads none (the kernels' types stay fixed): one
+# state never visited, so its lookup (made on every set, see ``choose``) stops at once.
+NO_TABLE = np.full((1, 1), np.nan, dtype=np.float64)
 
 
 def kernel_model(model: CompiledModel) -> KernelModel:
@@ -60,3 +66,18 @@ def cells(
         scale,
         carried,
     )
+
+
+def policy_code(policy: str, q_table: np.ndarray | None, model: CompiledModel) -> int:
+    """The kernels' code of a built-in policy, or of ``"table"`` with a Q-table of the
+    model's shape [states, actions]."""
+    if policy == "table":
+        if q_table is None or q_table.shape != (model.state.n_states, model.actions.shape[0]):
+            raise PhysioError(
+                "a tabular policy needs a Q-table of shape "
+                f"({model.state.n_states}, {model.actions.shape[0]})"
+            )
+        return POLICY_CODES["table"]
+    if policy not in KERNEL_POLICIES:
+        raise PhysioError(f"unknown policy '{policy}' (built-in: {', '.join(KERNEL_POLICIES)})")
+    return POLICY_CODES[policy]

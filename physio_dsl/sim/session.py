@@ -19,11 +19,11 @@ from ..compile import CompiledModel
 from ..errors import PhysioError
 from ..kernels.buffers import Cell, SetInput, SetLog
 from ..kernels.model import instructed_reps
-from ..kernels.rng import STREAM_PERCEPTION, STREAM_POLICY, next_index, stream_state
-from ..kernels.rules import heuristic_next, nearest_action, table_action
+from ..kernels.rng import STREAM_PERCEPTION, STREAM_POLICY, stream_state
+from ..kernels.rules import heuristic_next, nearest_action
 from ..schema import EXERCISES, MODES, TOLERANCES
 from ..schema.safety import SHIELD_RULES
-from .kernel_inputs import kernel_model, set_log
+from .kernel_inputs import NO_TABLE, kernel_model, policy_code, set_log
 from .records import record_arrays
 
 _NO_RULE = 0
@@ -103,7 +103,9 @@ class SessionCore:
         self.carried_pe = float(carried_pe)
         # The day's capacity scale (a course's fatigue and progress; 1.0 otherwise).
         self.capacity = float(capacity)
-        cell = Cell(
+        # The session the kernels play: patient, pattern, where its streams start, its noise,
+        # the day's capacity scale and the PE carried from the last session.
+        self.cell = Cell(
             patient,
             pattern,
             np.uint64(seed),
@@ -112,7 +114,7 @@ class SessionCore:
             self.capacity,
             self.carried_pe,
         )
-        self._kernels.session_start(self._model, cell, self.log, self.multiplier)
+        self._kernels.session_start(self._model, self.cell, self.log, self.multiplier)
         # numba hands uint64 back as a Python int: re-wrap so it is not retyped as int64.
         self._policy_rng = np.uint64(
             stream_state(np.uint64(seed), np.uint64(episode), np.uint64(STREAM_POLICY))
@@ -123,7 +125,8 @@ class SessionCore:
         self.last_pe = float("nan")
         self.t = 0
         self.outcomes: list[SetOutcome] = []
-        self._heuristic = int(nearest_action(model.actions, 0.0))
+        self._fixed = int(nearest_action(model.actions, 0.0))
+        self._heuristic = self._fixed
         # A table's fallback in states it never visited: the heuristic rule stepped from
         # the action actually taken (the batch kernel's rule; the heuristic policy's own
         # state above also survives a wizard's override).
@@ -184,16 +187,7 @@ class SessionCore:
         """The state code the robot observes before the current set."""
         self._check_running()
         return int(
-            self._kernels.session_state(
-                self._model,
-                self.patient,
-                self.t,
-                self.log,
-                self.last_pe,
-                self.noise_sd,
-                self.carried_pe,
-                self.capacity,
-            )
+            self._kernels.session_state(self._model, self.cell, self.t, self.log, self.last_pe)
         )
 
     def features(self) -> dict[str, int]:
@@ -206,34 +200,29 @@ class SessionCore:
         }
 
     def choose(self, policy: str, q_table: np.ndarray | None = None) -> int:
-        """The action index a built-in policy (or a Q-table) picks for the current set."""
-        self._check_running()
-        m = self.model
-        if policy == "fixed":
-            return int(nearest_action(m.actions, 0.0))
-        if policy == "random":
-            rng, a = next_index(self._policy_rng, m.actions.shape[0])
-            self._policy_rng = np.uint64(rng)
-            return int(a)
-        if policy == "heuristic":
-            return self._heuristic
-        if policy == "oracle":
-            return self.action_values_oracle_argmax()
-        if policy == "table":
-            if q_table is None:
-                raise PhysioError("the table policy needs a Q-table")
-            a = int(table_action(q_table, self.state()))
-            return self._fallback if a < 0 else a
-        raise PhysioError(f"unknown built-in policy '{policy}'")
+        """The action index a built-in policy (or a Q-table) picks for the current set.
 
-    def action_values_oracle_argmax(self) -> int:
-        """The oracle's action: highest reward given the hidden baseline."""
-        s = self.t
-        return int(
-            self._kernels.session_oracle(
-                self._model, self.patient, s, int(self.log.baseline[s]), self._terms
-            )
+        The kernels' own dispatch (``choose``, as the batch kernel calls it): the random
+        policy draws from this session's STREAM_POLICY generator, the oracle reads the
+        hidden baseline, the table falls back on the heuristic in states never visited.
+        """
+        self._check_running()
+        code = policy_code(policy, q_table, self.model)
+        state = self.state() if policy == "table" else 0
+        a, rng = self._kernels.session_choose(
+            self._model,
+            code,
+            self.patient,
+            self.t,
+            state,
+            q_table if q_table is not None else NO_TABLE,
+            self.log,
+            (self._fixed, self._heuristic, self._fallback),
+            self._policy_rng,
+            self._terms,
         )
+        self._policy_rng = np.uint64(rng)
+        return int(a)
 
     def preview(self, action: float) -> tuple[int, int, float, float]:
         """(instructed, achieved, pe, reward) if ``action`` were taken now (uses the baseline)."""

@@ -12,9 +12,8 @@ from typing import Any
 import numpy as np
 
 from ..compile import CompiledModel
-from ..compile.tables import KERNEL_POLICIES, POLICY_CODES
-from ..errors import PhysioError
-from .kernel_inputs import cells, kernel_model, set_log
+from ..compile.tables import KERNEL_POLICIES
+from .kernel_inputs import NO_TABLE, cells, kernel_model, policy_code, set_log
 from .records import SimulationResult, action_string, record_arrays, records_to_jsonl
 
 __all__ = [
@@ -28,7 +27,6 @@ __all__ = [
     "simulate_returns",
 ]
 
-_NO_TABLE = np.zeros((1, 1), dtype=np.float64)
 _MIN_CHUNK = 256  # episodes: below this a thread costs more than it saves
 
 
@@ -60,14 +58,15 @@ def _play(
     import numba
 
     kernels = model.kernels()
-    args = (kernel_model(model), code, q_table if q_table is not None else _NO_TABLE, batch)
+    args = (kernel_model(model), code, q_table if q_table is not None else NO_TABLE, batch)
     n = int(batch.patient.shape[0])
     returns = np.zeros(n, dtype=np.float64)
     threads = max(1, min(int(numba.get_num_threads()), n // _MIN_CHUNK))
 
+    records = set_log(log) if log is not None else None
+
     def run(lo: int, hi: int) -> None:
-        rows = set_log(log) if log is not None else set_log(record_arrays(model, 1))
-        kernels.play_episodes(*args, rows, lo, hi, returns, log is not None)
+        kernels.play_episodes(*args, records, lo, hi, returns)
 
     if threads == 1:
         run(0, n)
@@ -98,7 +97,7 @@ def simulate(
     ``capacity`` scales each session's capacity and ``carried_pe`` is the mean PE heard in
     each patient's last session (a course's sessions; None: 1.0 and NaN).
     """
-    code = _policy_code(policy, q_table, model)
+    code = policy_code(policy, q_table, model)
     out = record_arrays(model, int(patient_idx.shape[0]))
     batch = cells(patient_idx, pattern_idx, seed, episode_offset, noise_sd, capacity, carried_pe)
     returns = _play(model, code, q_table, batch, out)
@@ -124,21 +123,8 @@ def simulate_returns(
     q_table: np.ndarray | None = None,
 ) -> np.ndarray:
     """Episode rewards only (fast path for evaluation and benchmarks)."""
-    code = _policy_code(policy, q_table, model)
+    code = policy_code(policy, q_table, model)
     return _play(model, code, q_table, cells(patient_idx, pattern_idx, seed, 0, noise_sd), None)
-
-
-def _policy_code(policy: str, q_table: np.ndarray | None, model: CompiledModel) -> int:
-    if policy == "table":
-        if q_table is None or q_table.shape != (model.state.n_states, model.actions.shape[0]):
-            raise PhysioError(
-                "a tabular policy needs a Q-table of shape "
-                f"({model.state.n_states}, {model.actions.shape[0]})"
-            )
-        return POLICY_CODES["table"]
-    if policy not in KERNEL_POLICIES:
-        raise PhysioError(f"unknown policy '{policy}' (built-in: {', '.join(KERNEL_POLICIES)})")
-    return POLICY_CODES[policy]
 
 
 def simulate_policy(

@@ -7,12 +7,14 @@ import math
 import numpy as np
 import pytest
 
-from physio_dsl.agents.belief import BeliefPolicy, build_hypotheses
+from physio_dsl.agents.belief import BeliefPolicy
 from physio_dsl.agents.policies import resolve_policy
+from physio_dsl.compile.hypotheses import enumerate_hypotheses
 from physio_dsl.env.problem import build_problem
-from physio_dsl.kernels.belief_math import baseline_cdf, consistent_interval
+from physio_dsl.kernels.belief_math import baseline_cdf, consistent_interval, hypothesis_means
 from physio_dsl.kernels.model import Anchors
 from physio_dsl.report.evaluation import evaluate_policy
+from physio_dsl.schema.policy import KNOT_GRID
 from physio_dsl.sim.session import SessionCore
 
 from .conftest import DATA
@@ -56,7 +58,7 @@ def test_baseline_probabilities_match_rounded_gaussian() -> None:
 
 
 def test_hypotheses_cover_drop_sets_and_prior_is_uniform_per_pattern(paper) -> None:
-    hyp = build_hypotheses(paper.model)
+    hyp = enumerate_hypotheses(paper.model.cohort, KNOT_GRID)
     k_drop = paper.model.pattern_ids.index("drastic_decline")
     assert int((hyp.pattern == k_drop).sum()) == 12  # drop at 4..15
     prior = np.exp(hyp.log_prior)
@@ -78,8 +80,10 @@ def test_range_knots_are_discretised() -> None:
     from physio_dsl.compile import compile_model
 
     model = compile_model(problem.plan.plan, problem.patients, [pattern], problem.reward)
-    hyp = build_hypotheses(model, knot_grid=4)
-    np.testing.assert_allclose(hyp.mu[:, 0], [8.25, 8.75, 9.25, 9.75])
+    hyp = enumerate_hypotheses(model.cohort, knot_grid=4)
+    mu = np.empty((hyp.pattern.shape[0], model.session.n_sets))
+    hypothesis_means(model.cohort, model.session.goal, hyp, mu)
+    np.testing.assert_allclose(mu[:, 0], [8.25, 8.75, 9.25, 9.75])
 
 
 def test_identifies_the_pattern_after_one_uncensored_set() -> None:
