@@ -7,10 +7,11 @@ observation is the probability that the baseline fell in the interval of baselin
 would have produced what was seen. When the robot's perception is noisy (declared rep
 miscounts or exertion-score error) a set's likelihood is instead the sum over baselines of
 P(baseline) x P(what was counted and heard | what that baseline would have produced).
-:func:`observe_set` adds one set's log-likelihood to every hypothesis' weight: the belief
-policy (``belief_values`` in :mod:`physio_dsl.kernels.session_template`, which scores the
-actions with the model's own set step) and the ``belief_capacity`` state feature
-(:func:`posterior_mean`) share it.
+:func:`observe_set` adds one set's log-likelihood to every hypothesis' weight. One
+session's posterior (:func:`belief_scratch`, :func:`belief_start`, :func:`belief_observe`)
+is shared by the belief policy (``belief_values`` in
+:mod:`physio_dsl.kernels.session_template`, which scores the actions with the model's own
+set step) and the ``belief_capacity`` state feature (:func:`posterior_mean`).
 """
 
 from __future__ import annotations
@@ -32,6 +33,9 @@ __all__ = [
     "baseline_cap",
     "observe_set",
     "posterior_mean",
+    "belief_scratch",
+    "belief_start",
+    "belief_observe",
 ]
 
 _SQRT2 = math.sqrt(2.0)
@@ -216,3 +220,65 @@ def posterior_mean(mu: np.ndarray, logw: np.ndarray, s: int) -> float:
         weight += w
         total += w * mu[h, s]
     return total / weight
+
+
+# --- one session's posterior: the belief policy's and the belief_capacity feature's ------
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def belief_scratch(model, hyp, sd_max: float, capacity_max: float):
+    """(mu, mu_base, scale, logw, like, mu_max, top_instructed, log_prior) of hypotheses
+    ``hyp`` (a ``HypothesisArrays``) on this model's session.
+
+    ``mu[h, s]`` is hypothesis h's mean baseline at set s in the current session (its
+    pattern's ``mu_base`` times the session's capacity scale, ``scale[0]``), ``logw`` the
+    posterior log weights, ``like`` scratch for noisy perception sized for baseline noise
+    up to ``sd_max`` and capacity scales up to ``capacity_max``; empty (H = 0) without
+    hypotheses.
+    """
+    n_h = hyp.pattern.shape[0]
+    goals = model.session.goal
+    mu_base = np.empty((n_h, goals.shape[0]), dtype=np.float64)
+    hypothesis_means(model.cohort, goals, hyp, mu_base)
+    mu_max = mu_base.max() if n_h > 0 else 0.0
+    top = float(goals.max()) * (1.0 + max(model.actions.max(), 0.0))
+    saturation = model.cohort.pe_saturation.max()
+    cap = max(capacity_max, 1.0)
+    like = np.empty(baseline_cap(mu_max * cap, sd_max, top, saturation) + 1, dtype=np.float64)
+    logw = hyp.log_prior.copy()
+    return mu_base.copy(), mu_base, np.ones(1), logw, like, mu_max, top, hyp.log_prior
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def belief_start(model, p: int, sd: float, capacity: float, belief) -> int:
+    """Reset the posterior to the prior for a session of patient ``p`` at capacity scale
+    ``capacity`` (a course's; 1.0 otherwise), rescaling ``mu`` when the scale changed;
+    return its ``jmax``."""
+    mu, mu_base, scale, logw, _, mu_max, top, prior = belief
+    for h in range(prior.shape[0]):
+        logw[h] = prior[h]
+    if scale[0] != capacity:  # outside a course never: every session is at 1.0
+        for h in range(mu.shape[0]):
+            for s in range(mu.shape[1]):
+                mu[h, s] = mu_base[h, s] * capacity
+        scale[0] = capacity
+    return baseline_cap(mu_max * capacity, sd, top, model.cohort.pe_saturation[p])
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def belief_observe(model, anchors, s: int, log, sd: float, jmax: int, belief):
+    """Add set ``s``'s counted reps and heard PE (from ``log``) to the posterior."""
+    mu, _, _, logw, like, _, _, _ = belief
+    observe_set(
+        model.perception,
+        anchors,
+        mu,
+        sd,
+        jmax,
+        s,
+        log.instructed[s],
+        log.observed[s],
+        log.reported[s],
+        logw,
+        like,
+    )

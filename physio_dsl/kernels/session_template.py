@@ -2,18 +2,23 @@
 
 This file is never imported as it is. :mod:`physio_dsl.compile.codegen` writes it out per
 model into the kernel cache, with the line that imports ``_model_hooks`` replaced by the
-model's generated code (``reward_terms``, specialised to the declared reward terms, and the
-policy codes), so numba compiles the declared reward straight into every kernel.
+model's generated code (``reward_terms``, specialised to the declared reward terms, the
+policy codes and the compile-time switches), so numba compiles the declared reward
+straight into every kernel.
 
 :func:`play_set` is the only place a set is played (instruction, Eq. 1, PE, reward terms,
-perception); the batch episodes, the Q-learning loop, the belief policy's expected reward,
-the oracle and :class:`physio_dsl.sim.session.SessionCore` all call it or its
-:func:`outcome`. ``model`` is a ``physio_dsl.compile.arrays.KernelModel``.
+perception) and :func:`record_set` the only place the rest of it is logged. Every driver
+(the batch :func:`play_episodes`, :func:`q_learning`, the belief policy's
+:func:`belief_values` and the ``session_*`` functions
+:class:`physio_dsl.sim.session.SessionCore` steps) starts a session with
+:func:`episode_start`, reads the robot's state with :func:`observed_state` and, for a
+built-in policy, picks the action with :func:`choose`. ``model`` is a
+``physio_dsl.kernels.buffers.KernelModel``.
 
-Why one file of ~480 lines: every kernel that plays a set must sit in the module that
+Why one file of some 600 lines: every kernel that plays a set must sit in the module that
 codegen specialises with the model's reward, so that numba compiles the reward into each
 of them; the building blocks that need no reward (patient model, state, perception, rules,
-belief likelihoods) are in their own modules beside it.
+belief likelihoods and posterior) are in their own modules beside it.
 """
 
 from __future__ import annotations
@@ -24,10 +29,10 @@ import numpy as np
 from numba import njit
 
 from physio_dsl.kernels.belief_math import (
-    baseline_cap,
     baseline_cdf,
-    hypothesis_means,
-    observe_set,
+    belief_observe,
+    belief_scratch,
+    belief_start,
     posterior_mean,
 )
 from physio_dsl.kernels.buffers import Cell, SetFacts, SetInput, SetLog
@@ -68,19 +73,22 @@ from ._model_hooks import (  # type: ignore[import-not-found]  # replaced by cod
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def outcome(
-    model, anchors: Anchors, s: int, instructed: int, action: float, baseline: int, terms, row
-):
+def outcome(model, anchors: Anchors, s: int, instructed: int, action: float, baseline, terms, row):
     """(achieved, PE, reward) of instructing ``instructed`` reps at set ``s`` (Eq. 1, PE, Eq. 2).
 
-    The unweighted reward terms go to ``terms[row]`` (a row index, not a view: a view made
-    per set costs reference counting in the hot loop).
+    ``baseline`` is (true baseline reps, achieved reps a person reported (< 0: none), PE
+    they reported (NaN: none)): what they said replaces the model's, and the reward then
+    scores it. The unweighted reward terms go to ``terms[row]`` (a row index, not a view: a
+    view made per set costs reference counting in the hot loop).
     """
-    achieved = achieved_reps(instructed, baseline)
-    pe = pe_score(instructed, baseline, anchors)
+    truth, told_achieved, told_pe = baseline
+    achieved = achieved_reps(instructed, truth)
+    pe = pe_score(instructed, truth, anchors)
+    achieved = told_achieved if told_achieved >= 0 else achieved
+    pe = pe if np.isnan(told_pe) else told_pe
     facts = SetFacts(
         achieved,
-        baseline,
+        truth,
         instructed,
         model.session.goal[s],
         pe,
@@ -93,10 +101,12 @@ def outcome(
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def play_set(
-    model, anchors: Anchors, s: int, choice: SetInput, log: SetLog, rng: np.uint64, record
-):
-    """Play set ``s`` of one session into ``log``; return (reward, perception generator).
+def play_set(model, anchors: Anchors, s: int, choice: SetInput, log: SetLog, rng: np.uint64):
+    """Play set ``s`` of one session; return (reward, perception generator, truth).
+
+    What the robot perceived goes into ``log`` (instructed, counted, heard: every later
+    state, rule and posterior reads it); the rest of the set, ``truth`` (action index,
+    requested reps, shield rule, achieved, PE, asked), is for :func:`record_set`.
 
     ``log.baseline[s]`` must be drawn and ``log.state[s]`` set. ``choice.instructed`` is
     what was asked for; the plan's safety shield decides what is instructed (a person's
@@ -105,8 +115,7 @@ def play_set(
     (>= 0) and ``choice.pe`` (not NaN) replace the model's; the reward then scores what
     they said. What the robot counts and hears goes through the declared perception error
     unless ``choice.perceived`` says they already are the robot's count and heard score;
-    the reward uses what truly happened. ``record`` (a literal True or False at every call)
-    says whether the rest of the set (action, truth, reward and its terms) is logged too.
+    the reward uses what truly happened.
     """
     requested = choice.instructed
     instructed = requested
@@ -123,49 +132,43 @@ def play_set(
     action = choice.action
     if instructed != requested:
         action = played / model.session.goal[s] - 1.0
-    baseline = log.baseline[s]
-    achieved, pe, reward = outcome(model, anchors, s, played, action, baseline, log.terms, s)
-    if choice.achieved >= 0 or not np.isnan(choice.pe):
-        if choice.achieved >= 0:
-            achieved = choice.achieved
-        if not np.isnan(choice.pe):
-            pe = choice.pe
-        facts = SetFacts(
-            achieved,
-            baseline,
-            played,
-            model.session.goal[s],
-            pe,
-            action,
-            s + 1,
-            model.session.n_sets,
-            anchors.optimal,
-        )
-        reward = reward_terms(model.reward, facts, log.terms, s)
+    told = (log.baseline[s], choice.achieved, choice.pe)
+    achieved, pe, reward = outcome(model, anchors, s, played, action, told, log.terms, s)
     asked = (model.session.ask_pe[s] == 1) & (not skip)
     drawn, counted, heard = perceive(model.perception, rng, achieved, pe, asked)
     if choice.perceived == 1:
         drawn = rng
         counted = achieved
         heard = pe if asked else np.nan
-    # What the robot perceived: every later state, rule and posterior reads it.
     log.instructed[s] = instructed
     log.observed[s] = 0 if skip else counted
     log.reported[s] = np.nan if skip else heard
-    if record:  # a literal at every call: the returns-only loop compiles no record writes
-        keep = 0.0 if skip else 1.0
-        for k in range(log.terms.shape[1]):
-            log.terms[s, k] *= keep
-        log.action[s] = choice.action_index
-        log.requested[s] = requested
-        log.shield[s] = rule
-        log.achieved[s] = 0 if skip else achieved
-        log.pe[s] = 0.0 if skip else pe
-        log.asked[s] = 1 if asked else 0
-        log.reward[s] = 0.0 if skip else reward
     if SAFETY_ON:
         carry_guard(model.safety, model.session, s, log)
-    return (0.0 if skip else reward), (rng if skip else drawn)
+    truth = (choice.action_index, requested, rule, 0 if skip else achieved, pe, asked)
+    return (0.0 if skip else reward), (rng if skip else drawn), truth
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def record_set(log: SetLog, s: int, reward: float, truth) -> None:
+    """Log the rest of set ``s`` beside what :func:`play_set` logged: its ``truth`` and
+    ``reward`` (a skipped set's PE and reward terms are zeroed).
+
+    Apart from play_set so that a rewards-only batch compiles none of these writes: they
+    cost it a tenth of its speed.
+    """
+    action_index, requested, rule, achieved, pe, asked = truth
+    skip = log.instructed[s] == 0
+    keep = 0.0 if skip else 1.0
+    for k in range(log.terms.shape[1]):
+        log.terms[s, k] *= keep
+    log.action[s] = action_index
+    log.requested[s] = requested
+    log.shield[s] = rule
+    log.achieved[s] = achieved
+    log.pe[s] = 0.0 if skip else pe
+    log.asked[s] = 1 if asked else 0
+    log.reward[s] = reward
 
 
 @njit(cache=True, inline="always", error_model="numpy")
@@ -193,65 +196,6 @@ def observed_state(
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def belief_scratch(model, hyp, sd_max: float, capacity_max: float):
-    """(mu, mu_base, scale, logw, like, mu_max, top_instructed, log_prior) of hypotheses
-    ``hyp`` (a ``HypothesisArrays``) on this model's session.
-
-    ``mu[h, s]`` is hypothesis h's mean baseline at set s in the current session (its
-    pattern's ``mu_base`` times the session's capacity scale, ``scale[0]``), ``logw`` the
-    posterior log weights, ``like`` scratch for noisy perception sized for baseline noise
-    up to ``sd_max`` and capacity scales up to ``capacity_max``; empty (H = 0) without
-    hypotheses.
-    """
-    n_h = hyp.pattern.shape[0]
-    goals = model.session.goal
-    mu_base = np.empty((n_h, goals.shape[0]), dtype=np.float64)
-    hypothesis_means(model.cohort, goals, hyp, mu_base)
-    mu_max = mu_base.max() if n_h > 0 else 0.0
-    top = float(goals.max()) * (1.0 + max(model.actions.max(), 0.0))
-    saturation = model.cohort.pe_saturation.max()
-    cap = max(capacity_max, 1.0)
-    like = np.empty(baseline_cap(mu_max * cap, sd_max, top, saturation) + 1, dtype=np.float64)
-    logw = hyp.log_prior.copy()
-    return mu_base.copy(), mu_base, np.ones(1), logw, like, mu_max, top, hyp.log_prior
-
-
-@njit(cache=True, inline="always", error_model="numpy")
-def belief_start(model, p: int, sd: float, capacity: float, belief) -> int:
-    """Reset the posterior to the prior for a session of patient ``p`` at capacity scale
-    ``capacity`` (a course's; 1.0 otherwise), rescaling ``mu`` when the scale changed;
-    return its ``jmax``."""
-    mu, mu_base, scale, logw, _, mu_max, top, prior = belief
-    for h in range(prior.shape[0]):
-        logw[h] = prior[h]
-    if scale[0] != capacity:  # outside a course never: every session is at 1.0
-        for h in range(mu.shape[0]):
-            for s in range(mu.shape[1]):
-                mu[h, s] = mu_base[h, s] * capacity
-        scale[0] = capacity
-    return baseline_cap(mu_max * capacity, sd, top, model.cohort.pe_saturation[p])
-
-
-@njit(cache=True, inline="always", error_model="numpy")
-def belief_observe(model, anchors, s: int, log: SetLog, sd: float, jmax: int, belief):
-    """Add set ``s``'s counted reps and heard PE (from ``log``) to the posterior."""
-    mu, _, _, logw, like, _, _, _ = belief
-    observe_set(
-        model.perception,
-        anchors,
-        mu,
-        sd,
-        jmax,
-        s,
-        log.instructed[s],
-        log.observed[s],
-        log.reported[s],
-        logw,
-        like,
-    )
-
-
-@njit(cache=True, inline="always", error_model="numpy")
 def oracle_pick(model, anchors: Anchors, s: int, baseline: int, terms) -> int:
     """The action of highest reward for the (hidden) true baseline reps (``terms``: [1, T])."""
     actions = model.actions
@@ -260,7 +204,8 @@ def oracle_pick(model, anchors: Anchors, s: int, baseline: int, terms) -> int:
     best_value = -np.inf
     for a in range(actions.shape[0]):
         instructed = instructed_reps(goal, actions[a])
-        value = outcome(model, anchors, s, instructed, actions[a], baseline, terms, 0)[2]
+        truth = (baseline, -1, np.nan)
+        value = outcome(model, anchors, s, instructed, actions[a], truth, terms, 0)[2]
         if value > best_value:
             best_value = value
             best = a
@@ -445,10 +390,9 @@ def play_episodes(model, policy: int, q_table, cells, records, lo: int, hi: int,
             turn = (zero, heuristic, heuristic, oracle)
             a, policy_rng = choose(policy, state, q_table, turn, policy_rng, n_actions)
             choice = SetInput(a, instructed_at[s, a], actions[a], -1, np.nan, 0, 0)
-            if records is None:  # decided at compile time: a literal flag for each case
-                r, perception_rng = play_set(model, anchors, s, choice, row, perception_rng, False)
-            else:
-                r, perception_rng = play_set(model, anchors, s, choice, row, perception_rng, True)
+            r, perception_rng, truth = play_set(model, anchors, s, choice, row, perception_rng)
+            if records is not None:  # decided at compile time
+                record_set(row, s, r, truth)
             # Nested, not ``and``: numba prunes a branch on the compile-time constant alone.
             if BELIEF_ON:  # noqa: SIM102
                 if states:
@@ -510,15 +454,18 @@ def session_choose(model, policy: int, p: int, s: int, state: int, q_table, log,
 
 @njit(cache=True, error_model="numpy")
 def session_play(model, p: int, s: int, choice: SetInput, log: SetLog, rng: np.uint64):
-    """:func:`play_set` for patient ``p``; returns (reward, perception generator)."""
-    return play_set(model, patient_anchors(model.cohort, p), s, choice, log, rng, True)
+    """:func:`play_set` and :func:`record_set` for patient ``p``; returns (reward,
+    perception generator)."""
+    reward, rng, truth = play_set(model, patient_anchors(model.cohort, p), s, choice, log, rng)
+    record_set(log, s, reward, truth)
+    return reward, rng
 
 
 @njit(cache=True, error_model="numpy")
 def session_outcome(model, p: int, s: int, instructed: int, action: float, baseline: int, terms):
     """:func:`outcome` for patient ``p`` (a preview that changes only ``terms[0]``)."""
     anchors = patient_anchors(model.cohort, p)
-    return outcome(model, anchors, s, instructed, action, baseline, terms, 0)
+    return outcome(model, anchors, s, instructed, action, (baseline, -1, np.nan), terms, 0)
 
 
 @njit(cache=True, error_model="numpy")
@@ -565,22 +512,18 @@ def q_learning(model, settings, seed: np.uint64, q, visits, returns, contexts) -
     episode = 0
     while step < settings.steps:
         rng = stream_state(seed, np.uint64(episode), np.uint64(STREAM_TRAIN))
+        capacity = 1.0
+        carried_pe = np.nan
         if n_contexts == 0:
             rng, p = next_index(rng, cohort.tolerance.shape[0])
             rng, k = next_index(rng, cohort.pattern_kind.shape[0])
-            cell = Cell(p, k, seed, np.uint64(episode), -1.0, 1.0, np.nan)
         else:
             rng, i = next_index(rng, n_contexts)
             p = contexts.patient[i]
-            cell = Cell(
-                p,
-                contexts.pattern[i],
-                seed,
-                np.uint64(episode),
-                -1.0,
-                contexts.capacity[i],
-                contexts.carried_pe[i],
-            )
+            k = contexts.pattern[i]
+            capacity = contexts.capacity[i]
+            carried_pe = contexts.carried_pe[i]
+        cell = Cell(p, k, seed, np.uint64(episode), -1.0, capacity, carried_pe)
         sd, _, perception_rng, carried = episode_start(
             model, cell, values, log.baseline, multiplier
         )
@@ -603,7 +546,7 @@ def q_learning(model, settings, seed: np.uint64, q, visits, returns, contexts) -
                 a = greedy_action(q, state)
             instructed = instructed_reps(model.session.goal[s], actions[a])
             choice = SetInput(a, instructed, actions[a], -1, np.nan, 0, 0)
-            r, perception_rng = play_set(model, anchors, s, choice, log, perception_rng, False)
+            r, perception_rng, _ = play_set(model, anchors, s, choice, log, perception_rng)
             if BELIEF_ON:
                 belief_observe(model, anchors, s, log, sd, jmax, belief)
             if not np.isnan(log.reported[s]):
@@ -678,5 +621,6 @@ def belief_values(model, cell: Cell, hyp, t: int, log: SetLog, out_posterior, ou
         for j in range(jmax + 1):
             if pred[j] < 1e-15:
                 continue
-            value += pred[j] * outcome(model, anchors, t, ins, actions[a], j, terms, 0)[2]
+            truth = (j, -1, np.nan)
+            value += pred[j] * outcome(model, anchors, t, ins, actions[a], truth, terms, 0)[2]
         out_values[a] = value
