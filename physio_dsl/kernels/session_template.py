@@ -313,19 +313,17 @@ def _session_log(n_sets: int, n_terms: int) -> SetLog:
 
 
 @njit(cache=True, nogil=True, error_model="numpy")
-def play_episodes(model, policy: int, q_table, cells, records, lo: int, hi: int, out):
+def play_episodes(model, policy: int, q_table, cells, records, spare, lo: int, hi: int, out):
     """Simulate sessions ``lo..hi-1`` of ``cells``; their rewards go to ``out``.
 
     ``records`` is a [episodes, sets] ``SetLog`` that gets every set, or None for rewards
-    only: then the kernel plays into its own one-session scratch log and writes only what
-    the robot perceived (state codes only for a Q-table). numba compiles the two cases
-    apart (a branch on ``records is None`` is decided by its type), so the rewards-only
-    loop has no record writes. Each episode seeds its own generators from (seed, offset +
-    index), so results do not depend on how episodes are split over threads; the GIL is
-    released, so the caller runs chunks on several threads (docs/architecture.md).
-
-    The episode is written out here, not called: an inlined call taking ``model`` costs a
-    reference count per array per episode that LLVM's pruning cannot always remove.
+    only: then the sessions are played into ``spare``, a one-row [1, sets] scratch log,
+    and only what the robot perceived is written (state codes only for a Q-table). numba
+    compiles the two cases apart (a branch on ``records is None`` is decided by its type),
+    so the rewards-only loop has no record writes. Each episode seeds its own generators
+    from (seed, offset + index), so results do not depend on how episodes are split over
+    threads; the GIL is released, so the caller runs chunks on several threads
+    (docs/architecture.md).
     """
     states = records is not None or policy == POLICY_TABLE
     goals = model.session.goal
@@ -347,14 +345,9 @@ def play_episodes(model, policy: int, q_table, cells, records, lo: int, hi: int,
         belief = belief_scratch(model, model.state.hypotheses, sd_max, capacity_max)
     else:
         belief = None
-    # One row of views for the whole batch (each view costs reference counting), or the
-    # kernel's own scratch session, allocated by the thread that plays it.
-    if records is None:
-        row = _session_log(model.session.n_sets, model.reward.n_terms)
-        row.instructed[:] = 0
-        row.reported[:] = 0.0
-    else:
-        row = _row(records, lo)
+    # One row of views for the whole batch: each view costs reference counting. (Scratch
+    # allocated here instead made this kernel's first compile 1.5x as long.)
+    row = _row(spare, 0)
     for e in range(lo, hi):
         if records is not None:
             row = _row(records, e)

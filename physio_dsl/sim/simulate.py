@@ -66,7 +66,9 @@ def _play(
     records = set_log(log) if log is not None else None
 
     def run(lo: int, hi: int) -> None:
-        kernels.play_episodes(*args, records, lo, hi, returns)
+        # Rewards only: each thread's own one-row scratch log (unread with records).
+        spare = records if records is not None else set_log(record_arrays(model, 1))
+        kernels.play_episodes(*args, records, spare, lo, hi, returns)
 
     if threads == 1:
         run(0, n)
