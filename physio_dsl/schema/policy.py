@@ -87,9 +87,27 @@ class _Feature(StrictModel):
         raise TypeError(f"{type(self).__name__} depends on the session's history")
 
 
+class _Layout(_Feature):
+    """A feature read off the session's layout: ``column`` names the compiled session's
+    per-set codes, ``size`` how many there are (a number, or the session field holding it)."""
+
+    column: ClassVar[str]
+    size: ClassVar[int | str]
+
+    def cardinality(self, session: SessionShape) -> int:
+        """One code per value of the column."""
+        return self.size if isinstance(self.size, int) else int(getattr(session, self.size))
+
+    def digit(self, session: SessionShape, tolerance: int, s: int) -> int:
+        """The column's code at set ``s``."""
+        return int(getattr(session, self.column)[s])
+
+
 class _PercentBins(_Feature):
     """A feature binning a value in % of goal: ``low_pct``, ``high_pct`` and ``bin_pct``
     (declared by each feature, with its own defaults) must tile the range exactly."""
+
+    dynamic: ClassVar[bool] = True
 
     if TYPE_CHECKING:  # declared by each feature: there they keep their place and defaults
         low_pct: float
@@ -120,6 +138,8 @@ class _PercentBins(_Feature):
 class _Bands(_Feature):
     """A feature banding a Borg CR10 score at ``edges`` (declared by each feature); its codes
     are one per band and 0 for "no score" (no answer yet, nothing carried)."""
+
+    dynamic: ClassVar[bool] = True
 
     if TYPE_CHECKING:
         edges: list[float]
@@ -177,8 +197,6 @@ class AvgRepsFeature(_PercentBins):
     """Feature type: running-average achieved reps (the paper: window 2, 30-149.9% in 10%)."""
 
     code: ClassVar[int] = 2
-    dynamic: ClassVar[bool] = True
-
     window: int = Field(default=2, ge=1, le=18)
     """How many past sets to average; before that many exist, the sets done so far."""
     low_pct: float = Field(default=30.0, ge=0.0, le=500.0)
@@ -198,8 +216,6 @@ class LastPEBandFeature(_Bands):
     """Feature type: band of the last reported perceived exertion."""
 
     code: ClassVar[int] = 3
-    dynamic: ClassVar[bool] = True
-
     edges: list[float] = Field(default_factory=lambda: [2.0, 4.0, 6.0], min_length=1)
     """Band edges on the Borg CR10 scale; a PE equal to an edge falls in the upper band."""
 
@@ -234,8 +250,6 @@ class BeliefCapacityFeature(_PercentBins):
     """Feature type: posterior mean of today's capacity, in bins of % of goal."""
 
     code: ClassVar[int] = 9
-    dynamic: ClassVar[bool] = True
-
     low_pct: float = Field(default=50.0, ge=0.0, le=500.0)
     """Lower edge of the first bin, in % of goal (lower values clamp into it)."""
     high_pct: float = Field(default=130.0, ge=0.0, le=500.0)
@@ -258,78 +272,52 @@ class LastSessionPEFeature(_Bands):
     """Feature type: band of the last session's mean heard perceived exertion."""
 
     code: ClassVar[int] = 10
-    dynamic: ClassVar[bool] = True
-
     edges: list[float] = Field(default_factory=lambda: [2.0, 3.0, 4.0], min_length=1)
     """Band edges on the Borg CR10 scale; a mean equal to an edge falls in the upper band."""
 
 
-class PhaseFeature(_Feature):
+class PhaseFeature(_Layout):
     """Which of the two phases the session is in."""
 
     kind: Literal["phase"]
     """Feature type: phase index, 2 codes."""
 
     code: ClassVar[int] = 5
-
-    def cardinality(self, session: SessionShape) -> int:
-        """One code per phase."""
-        return 2
-
-    def digit(self, session: SessionShape, tolerance: int, s: int) -> int:
-        """The code at set ``s``."""
-        return int(session.phase[s])
+    column: ClassVar[str] = "phase"
+    size: ClassVar[int | str] = 2
 
 
-class ExerciseFeature(_Feature):
+class ExerciseFeature(_Layout):
     """Which exercise (abduction, flexion, rotation) the current set is."""
 
     kind: Literal["exercise"]
     """Feature type: exercise, 3 codes."""
 
     code: ClassVar[int] = 6
-
-    def cardinality(self, session: SessionShape) -> int:
-        """One code per exercise."""
-        return len(EXERCISES)
-
-    def digit(self, session: SessionShape, tolerance: int, s: int) -> int:
-        """The code at set ``s``."""
-        return int(session.exercise[s])
+    column: ClassVar[str] = "exercise"
+    size: ClassVar[int | str] = len(EXERCISES)
 
 
-class BlockFeature(_Feature):
+class BlockFeature(_Layout):
     """Which block of the session the current set belongs to."""
 
     kind: Literal["block"]
     """Feature type: block index, one code per block."""
 
     code: ClassVar[int] = 7
-
-    def cardinality(self, session: SessionShape) -> int:
-        """One code per block."""
-        return session.n_blocks
-
-    def digit(self, session: SessionShape, tolerance: int, s: int) -> int:
-        """The code at set ``s``."""
-        return int(session.block[s])
+    column: ClassVar[str] = "block"
+    size: ClassVar[int | str] = "n_blocks"
 
 
-class SetInBlockFeature(_Feature):
+class SetInBlockFeature(_Layout):
     """Position of the current set within its block."""
 
     kind: Literal["set_in_block"]
     """Feature type: set within block, one code per set of a block."""
 
     code: ClassVar[int] = 8
-
-    def cardinality(self, session: SessionShape) -> int:
-        """One code per set of a block."""
-        return session.sets_per_block
-
-    def digit(self, session: SessionShape, tolerance: int, s: int) -> int:
-        """The code at set ``s``."""
-        return int(session.set_in_block[s])
+    column: ClassVar[str] = "set_in_block"
+    size: ClassVar[int | str] = "sets_per_block"
 
 
 StateFeature = Annotated[
