@@ -30,6 +30,7 @@ from ..compile.evaluation import plan_model
 from ..errors import PhysioError
 from ..loader import PlanBundle, load_plan
 from ..schema import PatientProfile, PerformancePattern, StateSpec
+from ..schema.policy import LastSessionPEFeature
 from ..sim.records import action_string
 from ..sim.session import SessionCore, SetOutcome
 from . import wording
@@ -200,7 +201,7 @@ class SessionEngine:
     @property
     def reads_last_pe(self) -> bool:
         """True when the policy's state has a ``last_session_pe`` feature."""
-        return any(f.kind == "last_session_pe" for f in self.state_spec.features)
+        return any(isinstance(f, LastSessionPEFeature) for f in self.state_spec.features)
 
     @property
     def tolerance(self) -> str:
