@@ -1,17 +1,20 @@
 # yaml-language-server: $schema=../schemas/exercise_catalogue.schema.json
 #
 # How the robot counts repetitions of each exercise from the two x-IMU3 IMUs (upper arm and
-# wrist). Repetitions are peaks of the rotation angle (the gyroscope integrated over time)
-# about the exercise's dominant axis; "auto" finds that axis as the first principal component
-# of the gyroscope, so the count does not depend on how the sensor was strapped on.
-# This file spells out the built-in default (physio reps uses it without --catalogue).
+# wrist), and measures their range of motion. Repetitions are peaks of the rotation angle
+# (the gyroscope integrated over time) about the exercise's dominant axis; "auto" finds that
+# axis as the first principal component of the gyroscope, so the count does not depend on how
+# the sensor was strapped on. "rest" says which end of the movement is the rest (see
+# docs/exercises.md). This file spells out the built-in default (physio reps uses it without
+# --catalogue).
 kind: exercise_catalogue
 id: upper_limb
-title: Standardised upper-limb session (abduction, flexion, external rotation)
+title: Shoulder exercises (the SPAR study's seven)
 description: >-
   Repetitions are counted as peaks of the rotation angle about each exercise's dominant
-  axis, from the x-IMU3 on the upper arm (abduction, flexion) or the wrist (external
-  rotation).
+  axis, from the x-IMU3 on the upper arm (abduction, flexion, pendulum) or the wrist
+  (rotations, rows); the range of motion of each repetition is measured on the sensor's
+  orientation.
 # Device folders whose names do not say "upper arm" or "wrist" are matched by serial here,
 # e.g.  673B204B: upper_arm
 devices: {}
@@ -21,12 +24,14 @@ exercises:
     sensor: upper_arm
     signal: gyroscope
     axis: auto
+    counting: peaks
+    rest: limb_down  # the arm rises against gravity: its lowest elevation is the rest
     filter:
-      lowpass_hz: 2.0        # arm exercises move below ~1.5 Hz; tremor and rattle above
+      lowpass_hz: 2.0      # arm exercises move below ~1.5 Hz; tremor and rattle above
       order: 4
     peaks:
-      min_prominence: 20.0   # degrees: a smaller lift is fidgeting, not a repetition
-      partial_fraction: 0.5  # below half the median repetition's range: a partial rep
+      min_prominence: 20.0   # degrees: a smaller turn is fidgeting, not a repetition
+      partial_fraction: 0.5  # below half the typical repetition's range: a partial rep
       min_distance_s: 0.8
       min_rep_duration_s: 0.5
       max_rep_duration_s: 20.0
@@ -38,6 +43,8 @@ exercises:
     sensor: upper_arm
     signal: gyroscope
     axis: auto
+    counting: peaks
+    rest: limb_down
     filter:
       lowpass_hz: 2.0
       order: 4
@@ -55,11 +62,89 @@ exercises:
     sensor: wrist
     signal: gyroscope
     axis: auto
+    counting: peaks
+    rest: edges  # the forearm turns through a smaller arc (30-90 degrees)
     filter:
       lowpass_hz: 2.0
       order: 4
     peaks:
-      min_prominence: 12.0   # external rotation turns through a smaller arc (30-90 degrees)
+      min_prominence: 12.0
+      partial_fraction: 0.5
+      min_distance_s: 0.8
+      min_rep_duration_s: 0.5
+      max_rep_duration_s: 20.0
+    drift:
+      remove_bias: true
+      highpass_hz: 0.03
+  internal_rotation:
+    title: Shoulder internal rotation
+    sensor: wrist
+    signal: gyroscope
+    axis: auto
+    counting: peaks
+    rest: edges
+    filter:
+      lowpass_hz: 2.0
+      order: 4
+    peaks:
+      min_prominence: 12.0
+      partial_fraction: 0.5
+      min_distance_s: 0.8
+      min_rep_duration_s: 0.5
+      max_rep_duration_s: 20.0
+    drift:
+      remove_bias: true
+      highpass_hz: 0.03
+  pendulum:
+    title: Pendulum (Codman) circles
+    sensor: upper_arm
+    signal: gyroscope
+    axis: auto
+    counting: revolutions  # one turn of the circle is one repetition
+    rest: edges
+    filter:
+      lowpass_hz: 2.0
+      order: 4
+    peaks:
+      min_prominence: 8.0
+      partial_fraction: 0.5
+      min_distance_s: 0.8
+      min_rep_duration_s: 0.5
+      max_rep_duration_s: 20.0
+    drift:
+      remove_bias: true
+      highpass_hz: 0.03
+  trap_row:
+    title: Lower trapezius row
+    sensor: wrist
+    signal: gyroscope
+    axis: auto
+    counting: peaks
+    rest: edges  # a pull turns the wrist little (15-60 degrees)
+    filter:
+      lowpass_hz: 2.0
+      order: 4
+    peaks:
+      min_prominence: 8.0
+      partial_fraction: 0.5
+      min_distance_s: 0.8
+      min_rep_duration_s: 0.5
+      max_rep_duration_s: 20.0
+    drift:
+      remove_bias: true
+      highpass_hz: 0.03
+  bent_over_row:
+    title: Bent-over row
+    sensor: wrist
+    signal: gyroscope
+    axis: auto
+    counting: peaks
+    rest: edges
+    filter:
+      lowpass_hz: 2.0
+      order: 4
+    peaks:
+      min_prominence: 8.0
       partial_fraction: 0.5
       min_distance_s: 0.8
       min_rep_duration_s: 0.5

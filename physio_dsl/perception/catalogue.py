@@ -9,24 +9,34 @@ from __future__ import annotations
 from pathlib import Path
 
 from ..schema.perception import (
+    CountingId,
     DriftSpec,
     ExerciseCatalogue,
     ExerciseSensing,
     FilterSpec,
     PeakSpec,
+    RestId,
     SensorId,
 )
 
 __all__ = ["default_catalogue", "load_catalogue", "exercise_sensing"]
 
 
-def _gyroscope(title: str, sensor: SensorId, peaks: PeakSpec) -> ExerciseSensing:
+def _gyroscope(
+    title: str,
+    sensor: SensorId,
+    rest: RestId,
+    peaks: PeakSpec,
+    counting: CountingId = "peaks",
+) -> ExerciseSensing:
     """An exercise counted on the gyroscope angle about the automatically found axis."""
     return ExerciseSensing(
         title=title,
         sensor=sensor,
         signal="gyroscope",
         axis="auto",
+        counting=counting,
+        rest=rest,
         filter=FilterSpec(lowpass_hz=2.0, order=4),
         peaks=peaks,
         drift=DriftSpec(remove_bias=True, highpass_hz=0.03),
@@ -34,9 +44,11 @@ def _gyroscope(title: str, sensor: SensorId, peaks: PeakSpec) -> ExerciseSensing
 
 
 def default_catalogue() -> ExerciseCatalogue:
-    """The built-in catalogue of the paper's three exercises (same as exercises.yaml)."""
-    # Abduction and flexion lift the straight arm through 60-170 degrees; external rotation
-    # turns the forearm through a smaller arc (30-90 degrees), so its floor is lower.
+    """The built-in catalogue of the SPAR study's seven shoulder exercises (same as
+    exercises.yaml)."""
+    # Abduction and flexion lift the straight arm through 60-170 degrees; the rotations turn
+    # the forearm through a smaller arc (30-90 degrees); the pendulum's circles and the
+    # rows' pulls turn the sensor least (15-60 degrees), so their floors are lower.
     lift = PeakSpec(
         min_prominence=20.0,
         partial_fraction=0.5,
@@ -45,19 +57,27 @@ def default_catalogue() -> ExerciseCatalogue:
         max_rep_duration_s=20.0,
     )
     turn = lift.model_copy(update={"min_prominence": 12.0})
+    small = lift.model_copy(update={"min_prominence": 8.0})
     return ExerciseCatalogue(
         kind="exercise_catalogue",
         id="upper_limb",
-        title="Standardised upper-limb session (abduction, flexion, external rotation)",
+        title="Shoulder exercises (the SPAR study's seven)",
         description=(
             "Repetitions are counted as peaks of the rotation angle about each exercise's "
-            "dominant axis, from the x-IMU3 on the upper arm (abduction, flexion) or the "
-            "wrist (external rotation)."
+            "dominant axis, from the x-IMU3 on the upper arm (abduction, flexion, pendulum) "
+            "or the wrist (rotations, rows); the range of motion of each repetition is "
+            "measured on the sensor's orientation."
         ),
         exercises={
-            "abduction": _gyroscope("Shoulder abduction", "upper_arm", lift),
-            "flexion": _gyroscope("Shoulder flexion", "upper_arm", lift),
-            "rotation": _gyroscope("Shoulder external rotation", "wrist", turn),
+            "abduction": _gyroscope("Shoulder abduction", "upper_arm", "limb_down", lift),
+            "flexion": _gyroscope("Shoulder flexion", "upper_arm", "limb_down", lift),
+            "rotation": _gyroscope("Shoulder external rotation", "wrist", "edges", turn),
+            "internal_rotation": _gyroscope("Shoulder internal rotation", "wrist", "edges", turn),
+            "pendulum": _gyroscope(
+                "Pendulum (Codman) circles", "upper_arm", "edges", small, "revolutions"
+            ),
+            "trap_row": _gyroscope("Lower trapezius row", "wrist", "edges", small),
+            "bent_over_row": _gyroscope("Bent-over row", "wrist", "edges", small),
         },
     )
 

@@ -27,13 +27,17 @@ from ..errors import PhysioError
 from ..schema.perception import ExerciseCatalogue, ExerciseSensing
 from .catalogue import default_catalogue, exercise_sensing
 from .imu import ImuSeries
+from .orientation import Orientation, estimate_orientation, limb_direction, limb_elevation_deg
 from .recording import Recording
+from .revolutions import find_revolutions
+from .rom import RepMotion, SetMotion, range_about_axis, rep_motion, set_motion
 from .signal import (
     dominant_axis,
     highpass,
     integrate,
     lowpass,
     orient_upwards,
+    rep_period_s,
     resample_uniform,
     scipy_signal,
 )
@@ -114,6 +118,17 @@ class RepCount:
     """Start, peak and end of each counted repetition."""
     period_s: float | None = None
     """The set's repetition period from the autocorrelation (None: not periodic, or no rep)."""
+    motion: list[RepMotion] = field(default_factory=list)
+    """Range of motion, peak angular speed and duration of each counted repetition."""
+    rom: SetMotion | None = None
+    """The set's range of motion: mean, spread and trend (None without a whole repetition)."""
+    recording_range_deg: float = 0.0
+    """How far the limb turned about the counting axis over the whole recording, degrees
+    (about 0 for a sensor at rest)."""
+    polarity: str = "rest_level"
+    """What told which way is up: ``rest_level`` (the still ends of the recording),
+    ``limb_elevation`` (gravity), ``edges`` (the smaller count of a set cropped in motion)
+    or ``circle`` (revolutions have no up)."""
 
     @property
     def seconds_per_rep(self) -> float | None:
@@ -162,6 +177,10 @@ class RepCount:
                 for r in self.rejected
                 if r.reason == "partial"
             ],
+            "polarity": self.polarity,
+            "motion": [m.to_json() for m in self.motion],
+            "rom": self.rom.to_json() if self.rom is not None else None,
+            "recording_range_deg": round(self.recording_range_deg, 2),
         }
 
 
@@ -200,24 +219,6 @@ def typical_rep(prominences: NDArray[np.float64]) -> float:
     """
     big = prominences[prominences >= 0.5 * float(prominences.max())]
     return float(np.median(big))
-
-
-def rep_period_s(y: NDArray[np.float64], rate: float, min_s: float = 0.4) -> float | None:
-    """The repetition period of ``y`` from its autocorrelation, or None when not periodic.
-
-    The first autocorrelation peak after ``min_s`` that reaches 0.3 of the zero-lag value:
-    a set of similar repetitions is close to periodic, whatever its tempo.
-    """
-    centred = y - y.mean()
-    if centred.shape[0] < 4 or not np.any(centred):
-        return None
-    ac = scipy_signal().correlate(centred, centred, mode="full", method="fft")[
-        centred.shape[0] - 1 :
-    ]
-    ac = ac / ac[0]
-    lags, _ = scipy_signal().find_peaks(ac, height=0.3)
-    lags = lags[lags >= min_s * rate]
-    return float(lags[0] / rate) if lags.size else None
 
 
 @dataclass(frozen=True)
@@ -315,14 +316,86 @@ def _edge_peaks(
     return out[0], out[1], plausible
 
 
+@dataclass(frozen=True)
+class _Option:
+    """One polarity of the counting signal: its peaks, cut edges and whether it is plausible."""
+
+    peaks: _Peaks
+    edges: tuple[bool, bool]
+    plausible: bool
+    rank: int
+
+    @property
+    def total(self) -> int:
+        return int(self.peaks.keep.sum()) + sum(self.edges)
+
+
+def _choose(options: list[_Option], rest: str, up: float | None) -> _Option:
+    """The polarity to count by (see :func:`count_series`)."""
+    if rest == "limb_down" and up is not None:
+        return next(o for o in options if o.peaks.sign == up)
+    return min(options, key=lambda o: (not o.plausible, o.total, sum(o.edges) * 2 + o.rank))
+
+
+@dataclass(frozen=True, eq=False)
+class _Motion:
+    """The orientation of the set and the angular velocity on the counting signal's grid."""
+
+    orientation: Orientation
+    gyro: NDArray[np.float64]
+    """Bias-removed angular velocity, deg/s, ``(n, 3)``."""
+    smooth_gyro: NDArray[np.float64]
+    """The same, low-passed as the counting signal."""
+
+
+def _motion(series: ImuSeries, spec: ExerciseSensing, rate: float) -> _Motion:
+    _, gyro = resample_uniform(series.time_s, series.gyro, rate)
+    _, accel = resample_uniform(series.time_s, series.accel, rate)
+    if spec.drift.remove_bias:
+        gyro = gyro - np.median(gyro, axis=0)
+    smooth = lowpass(gyro, rate, spec.filter.lowpass_hz, spec.filter.order)
+    return _Motion(estimate_orientation(gyro, accel, rate), gyro, smooth)
+
+
+def _up_sign(y: NDArray[np.float64], motion: _Motion) -> float | None:
+    """+1 when the counting signal rises as the limb rises against gravity, -1 when it
+    falls, None when the limb's direction or elevation cannot be told."""
+    direction = limb_direction(motion.gyro, motion.orientation.linear_acceleration)
+    if direction is None:
+        return None
+    elevation = limb_elevation_deg(motion.orientation.gravity, direction)
+    if float(np.std(elevation)) < 1e-6 or float(np.std(y)) < 1e-12:
+        return None
+    corr = float(np.corrcoef(y, elevation)[0, 1])
+    return None if not np.isfinite(corr) or corr == 0 else float(np.sign(corr))
+
+
+def _windows(z: NDArray[np.float64], tops: list[tuple[int, bool]]) -> list[tuple[int, int, bool]]:
+    """Each repetition's first and last sample: the low points on either side of its top."""
+    out = []
+    last = z.shape[0] - 1
+    for i, (top, cut) in enumerate(tops):
+        before = tops[i - 1][0] if i else 0
+        after = tops[i + 1][0] if i + 1 < len(tops) else last
+        start = before + int(np.argmin(z[before : top + 1]))
+        end = top + int(np.argmin(z[top : after + 1]))
+        out.append((start, end, cut))
+    return out
+
+
 def count_series(series: ImuSeries, spec: ExerciseSensing, exercise: str = "") -> RepCount:
-    """Count repetitions in one device's samples with one exercise's settings.
+    """Count repetitions in one device's samples with one exercise's settings, and measure
+    each repetition's range of motion.
 
     Both polarities of the counting signal are tried, since a set cropped in motion has no
     still rest to tell "raised" from "lowered": each counts its peaks plus any repetition cut
-    by an edge (:func:`_edge_peaks`). A set that starts and ends lowered but in motion reads,
-    upside down, as one repetition fewer plus two cut ones; so of the plausible polarities the
-    smaller count wins, then the one without cut repetitions, then the rest-level one.
+    by an edge (:func:`_edge_peaks`). Which one counts depends on the exercise's ``rest``:
+    ``limb_down`` takes the polarity whose peaks are the limb's highest elevation;
+    ``edges`` (and ``limb_down`` when the elevation cannot be told) takes, of the plausible
+    polarities, the smaller count (a set that starts and ends lowered but in motion reads,
+    upside down, as one repetition fewer plus two cut ones), then the one without cut
+    repetitions, then the rest-level one. ``counting: revolutions`` counts turns of the
+    circle instead (:func:`_count_revolutions`).
     """
     rate = series.sample_rate_hz
     if rate < MIN_RATE_HZ:
@@ -330,12 +403,17 @@ def count_series(series: ImuSeries, spec: ExerciseSensing, exercise: str = "") -
             f"{series.source}: sample rate {rate:.1f} Hz is too low to count repetitions "
             f"(at least {MIN_RATE_HZ:.0f} Hz needed)"
         )
+    if spec.counting == "revolutions":
+        return _count_revolutions(series, spec, exercise, rate)
     grid, y, rate, axis = _counting_signal(series, spec)
+    motion = _motion(series, spec, rate)
     period = rep_period_s(y, rate)
-    options: list[tuple[int, int, int, _Peaks, tuple[bool, bool]]] = []
+    up = _up_sign(y, motion) if spec.rest == "limb_down" else None
+    options: list[_Option] = []
     # Without a clear period (a few slow repetitions, rests between them) the rest level
-    # orients the signal and no repetition is taken to be cut by an edge.
-    signs = (1.0, -1.0) if period is not None else (1.0,)
+    # orients the signal and no repetition is taken to be cut by an edge; only the limb's
+    # elevation may turn it over.
+    signs = (1.0, -1.0) if period is not None or up is not None else (1.0,)
     for rank, sign in enumerate(signs):
         z = sign * y
         found = _find(z, spec, rate, period, sign)
@@ -343,10 +421,10 @@ def count_series(series: ImuSeries, spec: ExerciseSensing, exercise: str = "") -
         if period is not None:
             start_cut, end_cut, plausible = _edge_peaks(z, found, spec, rate, period)
             edges = (start_cut, end_cut)
-        total = int(found.keep.sum()) + sum(edges)
-        options.append((0 if plausible else 1, total, sum(edges) * 2 + rank, found, edges))
-    best = min(options, key=lambda o: o[:3])
-    _, _, _, peaks, (edge_start, edge_end) = best
+        options.append(_Option(found, edges, plausible, rank))
+    best = _choose(options, spec.rest, up)
+    peaks = best.peaks
+    edge_start, edge_end = best.edges
     z = peaks.sign * y
     keep = peaks.keep
     t0 = grid[0]
@@ -366,6 +444,7 @@ def count_series(series: ImuSeries, spec: ExerciseSensing, exercise: str = "") -
         for a, p, b in zip(at(peaks.start[keep]), times[keep], at(peaks.end[keep]), strict=True)
     ]
     proms = [float(p) for p in peaks.prominence[keep]]
+    tops = [(int(i), False) for i in peaks.index[keep]]
     if edge_start:
         first = int(peaks.index[keep][0])
         trough = int(np.argmin(z[: first + 1]))
@@ -374,6 +453,7 @@ def count_series(series: ImuSeries, spec: ExerciseSensing, exercise: str = "") -
             0, RepTiming(0.0, float(at(np.array([top]))[0]), float(at(np.array([trough]))[0]))
         )
         proms.insert(0, float(z[top] - z[trough]))
+        tops.insert(0, (top, True))
     if edge_end:
         last = int(peaks.index[keep][-1])
         trough = last + int(np.argmin(z[last:]))
@@ -383,11 +463,19 @@ def count_series(series: ImuSeries, spec: ExerciseSensing, exercise: str = "") -
             RepTiming(float(at(np.array([trough]))[0]), float(at(np.array([top]))[0]), end_t)
         )
         proms.append(float(z[top] - z[trough]))
+        tops.append((top, True))
     rejected = [
         RejectedPeak(float(t), float(p), "partial")
         for t, p, k in zip(times, peaks.prominence, keep, strict=True)
         if not k
     ]
+    signed_axis = peaks.sign * axis
+    # The range is about the rotation axis: the counting axis, unless counting on the tilt.
+    rom_axis = signed_axis if spec.signal == "gyroscope" else dominant_axis(motion.smooth_gyro)
+    quaternion = motion.orientation.quaternion
+    rep_motions = rep_motion(
+        quaternion, motion.smooth_gyro @ rom_axis, rom_axis, _windows(z, tops), rate
+    )
     return RepCount(
         exercise=exercise,
         reps=len(reps),
@@ -396,18 +484,65 @@ def count_series(series: ImuSeries, spec: ExerciseSensing, exercise: str = "") -
         device=series.device,
         signal=spec.signal,
         axis=spec.axis,
-        axis_vector=(
-            float(peaks.sign * axis[0]),
-            float(peaks.sign * axis[1]),
-            float(peaks.sign * axis[2]),
-        ),
+        axis_vector=(float(signed_axis[0]), float(signed_axis[1]), float(signed_axis[2])),
         duration_s=series.duration_s,
         sample_rate_hz=rate,
         prominences=proms,
         rejected=rejected,
         timing=reps,
         period_s=period if reps else None,
+        motion=rep_motions,
+        rom=set_motion(rep_motions),
+        recording_range_deg=range_about_axis(quaternion, rom_axis, 0, quaternion.shape[0] - 1),
+        polarity=_polarity(spec, period, up),
     )
+
+
+def _count_revolutions(
+    series: ImuSeries, spec: ExerciseSensing, exercise: str, rate: float
+) -> RepCount:
+    """Count the turns of a circling limb (:mod:`.revolutions`) and measure each one."""
+    motion = _motion(series, spec, rate)
+    found = find_revolutions(motion.smooth_gyro, rate, spec)
+    times = np.arange(found.angle.shape[0]) / rate
+    timing = [
+        RepTiming(float(times[a]), float(0.5 * (times[a] + times[b])), float(times[b]))
+        for a, b, _ in found.spans
+    ]
+    quaternion = motion.orientation.quaternion
+    rep_motions = rep_motion(
+        quaternion, motion.smooth_gyro @ found.axis, found.axis, found.spans, rate
+    )
+    durations = [
+        r.duration_s for r, (_, _, cut) in zip(timing, found.spans, strict=True) if not cut
+    ]
+    return RepCount(
+        exercise=exercise,
+        reps=len(timing),
+        rep_times_s=[r.peak_s for r in timing],
+        sensor=spec.sensor,
+        device=series.device,
+        signal=spec.signal,
+        axis=spec.axis,
+        axis_vector=(float(found.axis[0]), float(found.axis[1]), float(found.axis[2])),
+        duration_s=series.duration_s,
+        sample_rate_hz=rate,
+        prominences=[float(np.ptp(found.angle[a : b + 1])) for a, b, _ in found.spans],
+        timing=timing,
+        period_s=float(np.mean(durations)) if durations else None,
+        motion=rep_motions,
+        rom=set_motion(rep_motions),
+        recording_range_deg=range_about_axis(quaternion, found.axis, 0, quaternion.shape[0] - 1),
+        polarity="circle",
+    )
+
+
+def _polarity(spec: ExerciseSensing, period: float | None, up: float | None) -> str:
+    if spec.rest == "limb_down" and up is not None:
+        return "limb_elevation"
+    if period is None:
+        return "rest_level"
+    return "edges"
 
 
 def count_reps(

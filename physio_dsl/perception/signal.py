@@ -23,6 +23,7 @@ __all__ = [
     "dominant_axis",
     "integrate",
     "orient_upwards",
+    "rep_period_s",
 ]
 
 Array = NDArray[np.float64]
@@ -115,3 +116,21 @@ def orient_upwards(y: Array, rate_hz: float, edge_s: float = 0.5) -> tuple[Array
     down = rest - float(np.percentile(y, 1))
     sign = 1.0 if up >= down else -1.0
     return sign * y, sign
+
+
+def rep_period_s(y: Array, rate: float, min_s: float = 0.4) -> float | None:
+    """The repetition period of ``y`` from its autocorrelation, or None when not periodic.
+
+    The first autocorrelation peak after ``min_s`` that reaches 0.3 of the zero-lag value:
+    a set of similar repetitions is close to periodic, whatever its tempo.
+    """
+    centred = y - y.mean()
+    if centred.shape[0] < 4 or not np.any(centred):
+        return None
+    ac = scipy_signal().correlate(centred, centred, mode="full", method="fft")[
+        centred.shape[0] - 1 :
+    ]
+    ac = ac / ac[0]
+    lags, _ = scipy_signal().find_peaks(ac, height=0.3)
+    lags = lags[lags >= min_s * rate]
+    return float(lags[0] / rate) if lags.size else None

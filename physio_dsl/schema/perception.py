@@ -18,6 +18,8 @@ __all__ = [
     "SensorId",
     "AxisId",
     "SignalId",
+    "RestId",
+    "CountingId",
     "FilterSpec",
     "PeakSpec",
     "DriftSpec",
@@ -28,6 +30,8 @@ __all__ = [
 SensorId = Literal["upper_arm", "wrist"]
 AxisId = Literal["auto", "x", "y", "z"]
 SignalId = Literal["gyroscope", "accelerometer"]
+RestId = Literal["edges", "limb_down"]
+CountingId = Literal["peaks", "revolutions"]
 
 
 class FilterSpec(StrictModel):
@@ -95,6 +99,18 @@ class ExerciseSensing(StrictModel):
     """Axis the repetitions are counted along: ``auto`` (the first principal component of
     the signal, so the count does not depend on how the sensor was strapped on) or the
     sensor's own ``x``, ``y`` or ``z``."""
+    counting: CountingId = "peaks"
+    """How a repetition shows in the signal: ``peaks`` (a peak of the angle about the
+    dominant axis: lifts, rotations, rows) or ``revolutions`` (the limb circles, as in the
+    pendulum: one turn of the angle in the plane of the gyroscope's two main axes is one
+    repetition, whichever point of the circle the set starts at)."""
+    rest: RestId = "edges"
+    """Which end of the movement is the rest, so that the counter knows which way is up
+    (``peaks`` only): ``edges`` (the rest is where the recording starts and ends; a set
+    cropped in motion is counted both ways up and the smaller plausible count wins) or
+    ``limb_down`` (the repetition lifts the limb against gravity, as abduction and flexion
+    do: the rest is the lowest limb elevation, from the orientation and the limb's
+    direction found from the centripetal acceleration)."""
     filter: FilterSpec = Field(default_factory=FilterSpec)
     """Low-pass filter settings."""
     peaks: PeakSpec = Field(default_factory=PeakSpec)

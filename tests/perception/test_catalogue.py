@@ -20,7 +20,16 @@ SHIPPED = ROOT / "perception" / "exercises.yaml"
 
 def test_shipped_catalogue_is_the_built_in_default() -> None:
     assert load_catalogue(SHIPPED) == default_catalogue()
-    assert set(default_catalogue().exercises) == {"abduction", "flexion", "rotation"}
+    # Every exercise of the SPAR study, under the ids its labels use.
+    assert set(default_catalogue().exercises) == {
+        "abduction",
+        "flexion",
+        "rotation",
+        "internal_rotation",
+        "pendulum",
+        "trap_row",
+        "bent_over_row",
+    }
 
 
 def test_shipped_catalogue_points_editors_at_its_schema() -> None:
