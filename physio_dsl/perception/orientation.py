@@ -26,6 +26,7 @@ __all__ = [
     "Orientation",
     "estimate_orientation",
     "relative_rotation_vectors",
+    "step_rotation_vectors",
     "limb_direction",
     "limb_elevation_deg",
 ]
@@ -139,7 +140,16 @@ def relative_rotation_vectors(quaternion: Array, reference: Array) -> Array:
         quaternion: Orientations, ``(n, 4)``.
         reference: One orientation, ``(4,)``.
     """
-    rel = _multiply(_conjugate(reference)[None, :], quaternion)
+    return _rotation_vectors(_multiply(_conjugate(reference)[None, :], quaternion))
+
+
+def step_rotation_vectors(quaternion: Array) -> Array:
+    """The rotation from each orientation to the next, as rotation vectors in degrees in the
+    sensor's own axes, ``(n - 1, 3)``."""
+    return _rotation_vectors(_multiply(_conjugate(quaternion[:-1]), quaternion[1:]))
+
+
+def _rotation_vectors(rel: Array) -> Array:
     rel = np.where(rel[:, :1] < 0.0, -rel, rel)  # the shorter way round
     vec = rel[:, 1:]
     norm = np.linalg.norm(vec, axis=1)

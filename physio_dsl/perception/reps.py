@@ -27,7 +27,12 @@ from ..errors import PhysioError
 from ..schema.perception import ExerciseCatalogue, ExerciseSensing
 from .catalogue import default_catalogue, exercise_sensing
 from .imu import ImuSeries
-from .orientation import Orientation, estimate_orientation, limb_direction, limb_elevation_deg
+from .orientation import (
+    Orientation,
+    estimate_orientation,
+    limb_direction,
+    limb_elevation_deg,
+)
 from .recording import Recording
 from .revolutions import find_revolutions
 from .rom import RepMotion, SetMotion, range_about_axis, rep_motion, set_motion
@@ -55,6 +60,8 @@ __all__ = [
 _AXES = {"x": 0, "y": 1, "z": 2}
 # Below this rate a 0.5 s movement has too few samples to be told from noise.
 MIN_RATE_HZ = 10.0
+# The limb's elevation orients a lift only when it follows the counting angle this closely.
+MIN_ELEVATION_CORRELATION = 0.5
 
 
 @dataclass(frozen=True)
@@ -367,7 +374,9 @@ def _up_sign(y: NDArray[np.float64], motion: _Motion) -> float | None:
     if float(np.std(elevation)) < 1e-6 or float(np.std(y)) < 1e-12:
         return None
     corr = float(np.corrcoef(y, elevation)[0, 1])
-    return None if not np.isfinite(corr) or corr == 0 else float(np.sign(corr))
+    # Fast swings with no rest leave gravity poorly observed: only a clear agreement between
+    # the counting angle and the elevation decides.
+    return float(np.sign(corr)) if abs(corr) >= MIN_ELEVATION_CORRELATION else None
 
 
 def _windows(z: NDArray[np.float64], tops: list[tuple[int, bool]]) -> list[tuple[int, int, bool]]:

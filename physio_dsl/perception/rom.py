@@ -22,7 +22,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from .orientation import relative_rotation_vectors
+from .orientation import step_rotation_vectors
 
 __all__ = ["RepMotion", "SetMotion", "rep_motion", "set_motion", "range_about_axis"]
 
@@ -108,11 +108,15 @@ def _rounded(value: float | None, digits: int) -> float | None:
 
 def range_about_axis(quaternion: Array, axis: Array, start: int, end: int) -> float:
     """The spread of the angle about ``axis`` over samples ``start..end`` (inclusive), in
-    degrees, measured from the orientation at ``start``."""
+    degrees.
+
+    The angle is the sum of the orientation's sample-to-sample turns about the axis, so it
+    does not wrap at 180 degrees as the rotation between two far-apart orientations would.
+    """
     window = quaternion[start : end + 1]
     if window.shape[0] < 2:
         return 0.0
-    angle = relative_rotation_vectors(window, quaternion[start]) @ axis
+    angle = np.concatenate([np.zeros(1), np.cumsum(step_rotation_vectors(window) @ axis)])
     return float(np.ptp(angle))
 
 

@@ -158,8 +158,9 @@ def test_accelerometer_signal_counts_lifts_but_not_external_rotation() -> None:
     lift = SyntheticSet("abduction", 6, seed=9, amplitude_deg=110.0)
     t, gyro, accel = synthesize(lift).series["upper_arm"]
     assert count_series(ImuSeries("s", "d", t, gyro, accel), tilt).reps == 6
-    # Turning about the vertical does not change the tilt against gravity.
-    turn = SyntheticSet("rotation", 6, seed=9, amplitude_deg=60.0)
+    # Turning about the vertical does not change the tilt against gravity. (A slow turn: a
+    # fast one shakes the accelerometer with the forearm's own acceleration.)
+    turn = SyntheticSet("rotation", 6, seed=9, amplitude_deg=60.0, rep_s=6.0)
     t, gyro, accel = synthesize(turn).series["wrist"]
     assert count_series(ImuSeries("s", "d", t, gyro, accel), tilt).reps == 0
 
@@ -193,6 +194,10 @@ def test_evaluation_reaches_the_target_and_is_deterministic() -> None:
         "abduction",
         "flexion",
         "rotation",
+        "internal_rotation",
+        "pendulum",
+        "trap_row",
+        "bent_over_row",
     }
     assert summary["median_timing_error_s"] < 0.3
     # Different seeds draw different sets.
