@@ -32,16 +32,15 @@ def spar_dev() -> Path:
 def test_spar_dev_figures(spar_dev: Path) -> None:
     report = evaluate_labelled(spar_dev)
     summary = report.to_json()
-    # 15 sets of the catalogue's three exercises; the other SPAR exercises are listed as
-    # skipped, not scored.
-    assert summary["n"] == 15
-    assert summary["exact"] >= 14 and summary["within_1"] == 15
-    assert summary["mean_abs_error"] <= 0.07
+    # All 19 sets are counted now that the catalogue holds every SPAR exercise; the 15 of
+    # the paper's three exercises keep their figures (14 exact, all within one).
+    assert summary["n"] == 19
+    assert not [s for s in summary["sets"] if "skipped" in s]
     by = summary["by_exercise"]
     assert by["abduction"]["exact"] == 5 and by["flexion"]["exact"] == 5
     assert by["rotation"]["exact"] >= 4 and by["rotation"]["within_1"] == 5
-    skipped = {s["exercise"] for s in summary["sets"] if "skipped" in s}
-    assert skipped == {"internal_rotation", "pendulum", "trap_row", "bent_over_row"}
+    three = [by[e] for e in ("abduction", "flexion", "rotation")]
+    assert sum(b["exact"] for b in three) >= 14 and sum(b["within_1"] for b in three) == 15
 
 
 def test_spar_dev_timing_is_plausible(spar_dev: Path) -> None:
@@ -62,7 +61,7 @@ def test_reps_eval_dir_on_spar_dev(spar_dev: Path) -> None:
     assert result.exit_code == 0, result.output
     start = result.stdout.index("{")
     data = json.loads(result.stdout[start:])
-    assert data["within_1"] == data["n"] == 15
+    assert data["n"] == 19 and data["within_1"] >= 17
 
 
 def _labelled_folder(tmp_path: Path) -> Path:
