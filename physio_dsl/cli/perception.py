@@ -35,6 +35,18 @@ def reps(path: Path, exercise: str, catalogue: Path | None, json_out: bool) -> N
         say(
             f"  pace {result.reps_per_minute:.1f} reps/min ({result.seconds_per_rep:.2f} s per rep)"
         )
+    if result.rom is not None:
+        rom = result.rom
+        trend = (
+            f", trend {rom.slope_deg_per_rep:+.1f}°/rep "
+            f"({rom.change_deg:+.0f}° first to last third)"
+            if rom.slope_deg_per_rep is not None and rom.change_deg is not None
+            else ""
+        )
+        say(
+            f"  range of motion {rom.range_mean_deg:.0f} ± {rom.range_sd_deg:.0f}° over "
+            f"{rom.reps} rep(s){trend}; peak speed {rom.speed_mean_dps:.0f}°/s"
+        )
     partial = [r.time_s for r in result.rejected if r.reason == "partial"]
     if partial:
         say(f"  {len(partial)} partial rep(s) not counted, at {_times(partial)} s")
@@ -69,6 +81,12 @@ def reps_eval(
         f"), seed {seed}; mean |error| {summary['mean_abs_count_error']} reps; median "
         f"peak-time error {summary['median_timing_error_s']} s",
     )
+    rng = summary["range_error_deg"]
+    if rng["reps"]:
+        say(
+            f"  range of motion error over {rng['reps']} rep(s): mean |error| "
+            f"{rng['mean_abs']}°, worst {rng['worst']}°"
+        )
     for ex, row in summary["by_exercise"].items():
         say(f"  {ex:<10} {100 * row['accuracy']:5.1f}% of {row['n']}")
     if min_accuracy is not None and report.accuracy < min_accuracy:

@@ -48,6 +48,9 @@ class RepsTrial:
     counted: int
     timing_errors_s: list[float]
     """For each true repetition matched to a counted one, the time difference (s)."""
+    range_errors_deg: list[float] = field(default_factory=list)
+    """Measured minus true range of motion of each repetition (sets counted exactly; a
+    repetition cut by the recording's edge is left out), degrees."""
 
     @property
     def exact(self) -> bool:
@@ -79,6 +82,7 @@ class RepsEvaluation:
     def to_json(self) -> dict[str, Any]:
         """A JSON-ready summary, with every miscounted set's settings."""
         errors = [e for t in self.trials for e in t.timing_errors_s]
+        ranges = np.abs([e for t in self.trials for e in t.range_errors_deg])
         diffs = [t.counted - t.spec.reps for t in self.trials]
         return {
             "n": len(self.trials),
@@ -87,6 +91,11 @@ class RepsEvaluation:
             "accuracy": round(self.accuracy, 4),
             "mean_abs_count_error": round(float(np.mean(np.abs(diffs))), 4) if diffs else 0.0,
             "median_timing_error_s": round(float(np.median(errors)), 4) if errors else None,
+            "range_error_deg": {
+                "reps": int(ranges.size),
+                "mean_abs": round(float(ranges.mean()), 2) if ranges.size else None,
+                "worst": round(float(ranges.max()), 2) if ranges.size else None,
+            },
             "by_exercise": {
                 k: {"n": int(v["n"]), "accuracy": round(v["accuracy"], 4)}
                 for k, v in self.by_exercise().items()
@@ -135,9 +144,19 @@ def evaluate_reps(
             recording = synthesize(spec)
             folder = write_logged_folder(recording, Path(tmp) / f"set_{i:04d}")
             result = count_reps(load_recording(folder), spec.exercise, catalogue)
+            range_errors = []
+            if result.reps == spec.reps:
+                range_errors = [
+                    m.range_deg - truth
+                    for m, truth in zip(result.motion, recording.rep_range_deg, strict=True)
+                    if not m.cut
+                ]
             report.trials.append(
                 RepsTrial(
-                    spec, result.reps, _timing_errors(recording.rep_times_s, result.rep_times_s)
+                    spec,
+                    result.reps,
+                    _timing_errors(recording.rep_times_s, result.rep_times_s),
+                    range_errors,
                 )
             )
     return report
