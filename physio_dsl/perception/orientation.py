@@ -43,6 +43,7 @@ STARTUP_S = 3.0
 # A sensor on a limb sits at least this far from the joint the limb turns about; a shorter
 # fitted lever is noise, not a centripetal pull.
 MIN_LEVER_M = 0.05
+MIN_CENTRIPETAL_CORRELATION = 0.5
 _G = 9.81
 
 
@@ -175,6 +176,11 @@ def limb_direction(gyro_dps: Array, linear_acceleration: Array) -> Array | None:
     towards = (linear_acceleration * w2[:, None]).sum(axis=0) / weight
     norm = float(np.linalg.norm(towards))
     if norm * _G < MIN_LEVER_M:
+        return None
+    # The pull must stand out of the other accelerations and the noise: along the fitted
+    # direction, the linear acceleration has to follow ω² clearly.
+    along = linear_acceleration @ (towards / norm)
+    if float(np.corrcoef(along, w2)[0, 1]) < MIN_CENTRIPETAL_CORRELATION:
         return None
     direction: Array = towards / norm
     return direction
