@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 from ..errors import PhysioError
 from .console import finish, print_json, say
@@ -117,11 +117,16 @@ def pe(texts: list[str], interpreter: str, json_out: bool) -> None:
     if json_out:
         print_json([reading.to_json(text) for text, reading in readings])
     for text, reading in readings:
+        pain = ""
+        if reading.pain != "none":
+            pain = f"  [pain: {reading.pain}" + (
+                f", {reading.body_part}]" if reading.body_part else "]"
+            )
         if reading.score is None:
-            say(("off-topic", "yellow"), f"  {text!r} (ask again)")
+            say(("off-topic", "yellow"), f"  {text!r} (ask again){pain}")
         else:
             why = "; ".join(reading.evidence)
-            say((f"{reading.score:g}", "bold"), f"  {text!r}  <- {why}")
+            say((f"{reading.score:g}", "bold"), f"  {text!r}  <- {why}{pain}")
 
 
 def pe_eval(answers: Path | None, interpreter: str, json_out: bool) -> None:
@@ -140,7 +145,15 @@ def pe_eval(answers: Path | None, interpreter: str, json_out: bool) -> None:
         f"  {'split':<9} {'answers':>7} {'exact':>7} {'within 1':>9} {'off-topic':>10} "
         f"{'mean label':>11} {'mean score':>11}"
     )
-    skip = ("all", "interpreter", "disagreements", "by_category")
+    skip = (
+        "all",
+        "interpreter",
+        "disagreements",
+        "by_category",
+        "pain",
+        "pain_disagreements",
+        "pain_moved",
+    )
     for name in ("all", *(k for k in summary if k not in skip)):
         row = summary[name]
         say(
@@ -155,10 +168,41 @@ def pe_eval(answers: Path | None, interpreter: str, json_out: bool) -> None:
             f"  {name:<18} {row['n']:>7} {_pct(row['exact']):>7} "
             f"{_pct(row['within_one']):>9} {f'{hits}/{n_off}' if n_off else '-':>10}"
         )
+    if "pain" in summary:
+        _say_pain(summary)
     for miss in summary["disagreements"]:
         say(
             f"  off by more than 1: {miss['id']} {miss['text']!r}: label {miss['label']}, "
             f"score {miss['score']}"
+        )
+
+
+def _say_pain(summary: dict[str, Any]) -> None:
+    """The pain lines of ``pe-eval``: recall, per class, the body part, pain words alone."""
+    pain = summary["pain"]
+    classes = ", ".join(
+        f"{level} {_pct(row['recall'])} of {row['n']}" for level, row in pain["by_class"].items()
+    )
+    say(
+        f"  pain: recall {_pct(pain['recall'])} of {pain['with_pain']} with pain; per class "
+        f"{classes}; false alarms {pain['false_alarms']}"
+    )
+    part, alone = pain["body_part"], pain["pain_words_alone"]
+    say(f"  body part: {_pct(part['agree'])} of {part['n']} named")
+    say(
+        f"  pain words alone: {_pct(alone['within_one'])} of {alone['pairs']} within 1 point "
+        f"(largest change {alone['max_change']}; {alone['skipped_off_topic']} off-topic "
+        "without them)"
+    )
+    for miss in summary["pain_disagreements"]:
+        say(
+            f"  pain: {miss['id']} {miss['text']!r}: label {miss['pain']} "
+            f"({miss['body_part'] or '-'}), read {miss['read']} ({miss['read_part'] or '-'})"
+        )
+    for moved in summary["pain_moved"]:
+        say(
+            f"  pain words moved the score: {moved['id']} {moved['text']!r} {moved['score']} "
+            f"-> {moved['without']!r} {moved['without_score']}"
         )
 
 

@@ -114,6 +114,15 @@ class LexiconFile(BaseModel):
     """Verbs after "hard to" / "easy to" that keep it about effort ("hard to lift")."""
     spoken_forms: dict[PhraseKey, str]
     """Spoken and texted forms and the words they stand for ("outta": "out of")."""
+    strong_pain: list[Phrase]
+    """Pain cues that are strong pain by themselves ("sharp pain", "agony", "killing me"):
+    read as ``strong`` whatever their modifiers (see :mod:`.pain`)."""
+    pain_sensations: list[Phrase]
+    """Cues of another kind that report pain when said of a body part ("my shoulder is
+    burning", "my hip is stiff"): mentioned pain, the exertion read as before."""
+    misheard: dict[PhraseKey, Phrase]
+    """What a speech recogniser writes for a CR10 word ("heart": "hard"), replaced only
+    where the word meant fits (see :mod:`.speech`)."""
     function_words: list[Phrase]
     """Small words inside phrases: known, never corrected, never a correction."""
     known_words: list[Phrase]
@@ -132,6 +141,8 @@ class LexiconFile(BaseModel):
         "exertion_verbs",
         "function_words",
         "known_words",
+        "strong_pain",
+        "pain_sensations",
     )
     @classmethod
     def _once_each(cls, words: list[str], info: ValidationInfo) -> list[str]:
@@ -160,6 +171,18 @@ class LexiconFile(BaseModel):
                         f"{_line(info, ('cues', kind, phrase))}); keep the one you mean"
                     )
                 where[phrase] = (kind, value)
+        for i, phrase in enumerate(self.strong_pain):
+            if where.get(phrase, ("", 0.0))[0] != "pain":
+                raise ValueError(
+                    f"strong_pain item {i + 1} '{phrase}'{_line(info, ('strong_pain', i))} "
+                    "is not a pain cue: list it under cues: pain first"
+                )
+        for i, phrase in enumerate(self.pain_sensations):
+            if phrase not in where:
+                raise ValueError(
+                    f"pain_sensations item {i + 1} '{phrase}'"
+                    f"{_line(info, ('pain_sensations', i))} is not a cue: list it under cues"
+                )
         for i, hedge in enumerate(self.hedges):
             if hedge in where:
                 cue_kind, value = where[hedge]
@@ -190,6 +213,10 @@ class Lexicon:
     exertion_verbs: frozenset[str]
     spoken_forms: dict[str, tuple[str, ...]]
     """Form -> the tokens it stands for (none: the form is dropped)."""
+    strong_pain: frozenset[str]
+    pain_sensations: frozenset[str]
+    misheard: dict[tuple[str, ...], tuple[str, ...]]
+    """Heard tokens -> the tokens meant."""
     function_words: frozenset[str]
     known_words: frozenset[str]
     max_phrase: int
@@ -215,6 +242,9 @@ class Lexicon:
             exercise_words=frozenset(data.exercise_words),
             exertion_verbs=frozenset(data.exertion_verbs),
             spoken_forms={k: tuple(v.split()) for k, v in data.spoken_forms.items()},
+            strong_pain=frozenset(data.strong_pain),
+            pain_sensations=frozenset(data.pain_sensations),
+            misheard={tuple(k.split()): tuple(v.split()) for k, v in data.misheard.items()},
             function_words=frozenset(data.function_words),
             known_words=frozenset(data.known_words),
             max_phrase=max(len(p.split()) for p in (*cues, *data.hedges)),

@@ -208,7 +208,9 @@ def number_value(token: str) -> float | None:
     return WORD_NUMBERS.get(token)
 
 
-# What speech recognition writes for a number word: "ate out of ten" is eight.
+# What speech recognition writes for a number word: "ate out of ten" is eight, "maybe a ate"
+# too. Read only in a rating position (:func:`_rating_slot`), so "ate lunch", "for me" and
+# "too hard" stay words.
 _HOMOPHONES: dict[str, float] = {
     "won": 1,
     "to": 2,
@@ -217,18 +219,78 @@ _HOMOPHONES: dict[str, float] = {
     "free": 3,
     "for": 4,
     "fore": 4,
+    "fife": 5,
     "sicks": 6,
+    "sics": 6,
+    "sex": 6,
     "ate": 8,
     "couple": 2,
     "nein": 9,
     "tin": 10,
 }
+# Homophones that are everyday words: they need a lead that asks for a number ("a for",
+# "say won", "about a to"), not just any rating word; alone in a clause, only with words
+# that hedge it ("for, I think"; not "I'd like to").
+_EVERYDAY = frozenset({"won", "to", "too", "for", "fore", "free", "tin"})
+_HEDGING = frozenset({"oh", "well", "yeah", "yes", "so", "okay", "ok", "i", "think", "guess"})
+_HEDGING |= {"suppose", "reckon", "maybe", "probably", "just"}
+_LEADS = frozenset(
+    {"a", "an", "say", "about", "around", "maybe", "probably", "perhaps", "give", "rate"}
+    | {"rated", "call", "score", "roughly", "approximately", "solid"}
+)
+_TAILS = (
+    ("i", "think"),
+    ("i", "guess"),
+    ("i", "suppose"),
+    ("i", "reckon"),
+    ("i", "would", "say"),
+    ("or", "so"),
+    ("ish",),
+    ("maybe",),
+    ("probably",),
+    ("really",),
+    ("then",),
+    ("tops",),
+    ("max",),
+    ("at", "most"),
+    ("at", "a", "push"),
+    ("at", "best"),
+)
+
+
+def _rating_slot(tokens: list[str], i: int) -> bool:
+    """The homophone at ``i`` stands where a rating would: before a scale ("ate out of
+    ten"), or after a lead that asks for a number and at the end of its clause ("maybe a
+    ate", "i'd say a for", "a fore or so"), or as the partner of a number in a range
+    ("three or for"), or as the whole clause ("Tree.")."""
+    if _scale(tokens, i + 1) is not None:
+        return True
+    j = i + 1
+    ends = j >= len(tokens) or tokens[j] in CLAUSE_BREAKS
+    ends = ends or any(tuple(tokens[j : j + len(t)]) == t for t in _TAILS)
+    ends = ends or (
+        tokens[j : j + 1] in (["or"], ["to"])
+        and j + 1 < len(tokens)
+        and number_value(tokens[j + 1]) is not None
+    )
+    if not ends:
+        return False
+    prev = tokens[i - 1] if i > 0 else ""
+    if prev in ("or", "to", "and") and i > 1 and number_value(tokens[i - 2]) is not None:
+        return True  # "three or for"
+    if prev in _LEADS or (prev in ("a", "an", "it") and tokens[i - 2 : i - 1] == ["like"]):
+        return True
+    if tokens[i] not in _EVERYDAY and prev in RATING_WORDS:
+        return True
+    start, end = span_around(tokens, i, CLAUSE_BREAKS)
+    others = [t for k, t in enumerate(tokens[start:end], start) if k != i]
+    return all(t in (_HEDGING if tokens[i] in _EVERYDAY else FILLERS) for t in others)
 
 
 def _read_number(tokens: list[str], i: int) -> tuple[float, int] | None:
     """A number at ``i`` (with "and a half" / "point five"), and the index after it."""
     value = number_value(tokens[i])
-    if value is None and tokens[i] in _HOMOPHONES and _scale(tokens, i + 1) is not None:
+    if value is None and tokens[i] in _HOMOPHONES and _rating_slot(tokens, i):
         value = float(_HOMOPHONES[tokens[i]])
     if value is None:
         return None

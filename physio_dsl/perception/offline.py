@@ -15,11 +15,13 @@ How an answer becomes a Borg CR10 score:
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass
 
 from .lexicon import lexicon
 from .numbers import Rating, find_ratings
+from .pain import PainReading, is_pain, read_pain, without_pain
 from .reading import ExertionReading
 from .relations import (
     denial_taken_back,
@@ -27,9 +29,17 @@ from .relations import (
     reference_comparison,
     symptoms_add_up,
 )
+from .speech import after_repair, clean_transcript
 from .text import CLAUSE_BREAKS, CONTRAST_WORDS, SENTENCE_ENDS, span_around, tokenize
 
-__all__ = ["Cue", "OfflineInterpreter", "find_cues", "round_score"]
+__all__ = [
+    "Cue",
+    "OfflineInterpreter",
+    "find_cues",
+    "pain_in",
+    "round_score",
+    "without_pain_words",
+]
 
 _LOOKBACK = 3
 _INTENSIFIERS_AFTER = (
@@ -127,6 +137,11 @@ def _match_phrases(tokens: list[str], taken: set[int]) -> list[tuple[int, int, s
     return found
 
 
+# "No" denies a noun ("no pain", "no real effort"); before a clause it is an answer of its
+# own ("no it was very easy"), not a negation of what follows.
+_NOUN_NEGATORS = frozenset({"no", "nah"})
+_CLAUSE_WORDS = frozenset({"it", "i", "that", "this", "was", "is", "am", "felt", "feel", "were"})
+
 _RELAY = frozenset({"say", "it", "that", "i", "would", "can", "could", "was", "is", "did"})
 
 
@@ -139,8 +154,14 @@ def _negated_again(tokens: list[str], k: int) -> bool:
     return m >= 0 and m < k - 1 and tokens[m] == "not"
 
 
-def _modifiers(tokens: list[str], start: int, end: int) -> tuple[float, bool, bool, bool, int]:
-    """(intensity steps, softened, negated, mildly negated, first index) for a cue."""
+def _modifiers(
+    tokens: list[str], start: int, end: int, others: frozenset[int] = frozenset()
+) -> tuple[float, bool, bool, bool, int]:
+    """(intensity steps, softened, negated, mildly negated, first index) for a cue.
+
+    The look-back stops at another cue (``others``: their token indices): in an unpunctuated
+    transcript "no pain felt good" the "no" is used up by "pain" and does not reach "good".
+    """
     lex = lexicon()
     steps = 0.0
     softened = negated = mild = False
@@ -151,12 +172,18 @@ def _modifiers(tokens: list[str], start: int, end: int) -> tuple[float, bool, bo
         word = tokens[k]
         if word in SENTENCE_ENDS or word in CONTRAST_WORDS:
             break
+        if k in others and not (
+            word in lex.negators or word in lex.intensifiers or word in lex.attenuators
+        ):
+            break
         if word == ",":
             # A comma ends a negation's reach but not a repeated intensifier ("very, very").
             if k > 0 and tokens[k - 1] in lex.intensifiers and tokens[k + 1] == tokens[k - 1]:
                 k -= 1
                 continue
             break
+        if word in _NOUN_NEGATORS and any(t in _CLAUSE_WORDS for t in tokens[k + 1 : start]):
+            break  # "no, it was very easy", "yeah no it was fine": an interjection
         if word in lex.negators:
             negated = True
             mild = any(tokens[m] in lex.mild_negation for m in range(k + 1, start))
@@ -193,9 +220,15 @@ def _modifiers(tokens: list[str], start: int, end: int) -> tuple[float, bool, bo
         ["somewhat"],
     ):
         softened = True
-    elif after in _INTENSIFIERS_AFTER:  # "sore as hell", "aching like mad"
-        steps += 1.0
+    elif after in _INTENSIFIERS_AFTER or _how_much_after(tokens, end):
+        steps += 1.0  # "sore as hell", "aching like mad", "hurts a lot"
     return steps, softened, negated, mild, first
+
+
+def _how_much_after(tokens: list[str], end: int) -> bool:
+    """ "A lot" right after a cue says how much of it: "hurts a lot", "ached quite a lot"."""
+    k = end + (tokens[end : end + 1] == ["quite"])
+    return tokens[k : k + 2] == ["a", "lot"] and tokens[k + 2 : k + 3] != ["of"]
 
 
 def _adjust(
@@ -274,11 +307,14 @@ def find_cues(tokens: list[str], taken: set[int] | None = None) -> list[Cue]:
     """Every lexicon cue in ``tokens`` with its adjusted value."""
     lex = lexicon()
     cues: list[Cue] = []
-    for start, end, phrase in _match_phrases(tokens, taken or set()):
+    matched = _match_phrases(tokens, taken or set())
+    spans = frozenset(k for start, end, _ in matched for k in range(start, end))
+    for start, end, phrase in matched:
         base, kind = lex.cues[phrase]
         if phrase == "weak" and _in_clause(tokens, start, lex.fatigue_weak | lex.body_parts):
             base, kind = 5.0, "fatigue"  # "I feel weak": the patient, not the CR10 anchor
-        steps, softened, negated, mild, first = _modifiers(tokens, start, end)
+        others = spans - frozenset(range(start, end))
+        steps, softened, negated, mild, first = _modifiers(tokens, start, end, others)
         if not negated and _denied_after(tokens, end):
             negated, mild = True, tokens[end + 2 : end + 3] == ["really"]
         score = _adjust(base, kind, steps, softened, negated, mild, phrase)
@@ -287,11 +323,16 @@ def find_cues(tokens: list[str], taken: set[int] | None = None) -> list[Cue]:
         words = " ".join(t for t in tokens[first:end] if t not in CLAUSE_BREAKS)
         cues.append(Cue(words, base, kind, score, start, end))
     # "nothing" is a cue on its own ("that was nothing") but a negator before another cue
-    # ("nothing too strenuous").
+    # ("nothing too strenuous"); "a lot" after a cue is how much of it, no cue of its own.
     return [
         c
         for i, c in enumerate(cues)
         if not (c.phrase == "nothing" and i + 1 < len(cues) and cues[i + 1].start - c.end <= 2)
+        and not (
+            i > 0
+            and tokens[c.start : c.end] == ["a", "lot"]
+            and _how_much_after(tokens, cues[i - 1].end)
+        )
     ]
 
 
@@ -343,8 +384,12 @@ def _combine(cues: list[Cue], contrast: bool, tokens: list[str]) -> ExertionRead
         return ExertionReading(3.0, [f"{_describe(denied[0])} and {_describe(denied[1])}"])
     high = [c for c in cues if c.score > 3]
     low = [c for c in cues if c.score < 3]
-    if high:
-        top = max(high, key=lambda c: c.score)
+    # Pain is read on its own (:mod:`.pain`): it never decides the score when the patient
+    # also said how the effort was, and adds at most the point of a second kind of strain.
+    hurts = [c for c in cues if is_pain(tokens, c)]
+    strain = [c for c in high if c not in hurts]
+    if strain:
+        top = max(strain, key=lambda c: c.score)
         value = top.score
         evidence = [_describe(top)]
         others = [c for c in high if _family(c.kind) != _family(top.kind) and c is not top]
@@ -358,18 +403,24 @@ def _combine(cues: list[Cue], contrast: bool, tokens: list[str]) -> ExertionRead
             evidence.append(f"{_describe(near[0])}: +0.5 (tired as well)")
         milder = [c for c in cues if c.score <= 3]
         if contrast and milder:
-            # What follows "but" is what the patient stresses: "sore but it was easy" is
-            # milder than "easy but sore".
+            # What follows "but" is what the patient stresses: "tiring but it was easy" is
+            # milder than "easy but tiring".
             turn = next((i for i, t in enumerate(tokens) if t in CONTRAST_WORDS), -1)
             cut = 1.0 if top.start < turn < milder[-1].start else 0.5
             cut = max(0.0, min(cut, value - 3.5))  # still over moderate: "tiring but ok" 4
             value -= cut
             evidence.append(f"{_describe(milder[-1])}: -{_fmt(cut)} (set against it)")
         return ExertionReading(round_score(value), evidence)
+    said = [c for c in cues if c not in hurts]
+    if hurts and not said:
+        # Only pain was spoken of: its own value, the rest of the answer says nothing more
+        top = max(hurts, key=lambda c: c.score)
+        return ExertionReading(round_score(top.score), [_describe(top)])
+    apart = [f"{_describe(max(hurts, key=lambda c: c.score))}: read apart"] if hurts else []
     if low:
         lightest = min(low, key=lambda c: c.score)
-        return ExertionReading(round_score(lightest.score), [_describe(lightest)])
-    return ExertionReading(3.0, [_describe(cues[0])])
+        return ExertionReading(round_score(lightest.score), [_describe(lightest), *apart])
+    return ExertionReading(3.0, [_describe(said[0]), *apart])
 
 
 class OfflineInterpreter:
@@ -379,33 +430,70 @@ class OfflineInterpreter:
 
     def interpret(self, text: str) -> ExertionReading:
         """Score one answer; ``score`` is ``None`` when it says nothing about exertion."""
-        tokens = tokenize(text)
-        ratings = find_ratings(tokens)
-        cues = find_cues(tokens)
-        compared = reference_comparison(tokens, cues, ratings)
-        if compared is not None:
-            return ExertionReading(round_score(compared[0]), [compared[1]])
-        if ratings:
-            return _from_ratings(ratings, tokens)
-        kept = [c for c in cues if not _about_something_else(tokens, c)]
-        if len(kept) < len(cues) and all(2.5 <= c.score <= 3.5 for c in kept):
-            # The strong words were about the match, the traffic, the grandson; what is
-            # left is small talk ("hard to find good tomatoes").
-            return ExertionReading(None, [])
-        cues = kept
-        for relation in (denial_taken_back, symptoms_add_up, dismissed_mild_pain):
-            found = relation(tokens, cues)
-            if found is not None and not (cues and _off_topic(tokens, cues)):
-                return ExertionReading(round_score(found[0]), [found[1]])
-        if not cues:
-            part = _body_complaint(tokens)
-            if part:
-                return ExertionReading(4.0, [f"'my {part}' (pain): a body part named = 4"])
-            return ExertionReading(None, [])
-        if _off_topic(tokens, cues):
-            return ExertionReading(None, [])
-        contrast = any(t in CONTRAST_WORDS for t in tokens)
-        return _combine(cues, contrast, tokens)
+        tokens = clean_transcript(tokenize(text))
+        meant, repair = after_repair(tokens, _says_something)
+        reading = _read(meant)
+        if repair is not None and reading.score is not None:
+            note = f"read after the correction '{repair}'"
+            reading = dataclasses.replace(reading, evidence=[note, *reading.evidence])
+        pain = pain_in(tokens)
+        return dataclasses.replace(reading, pain=pain.level, body_part=pain.body_part)
+
+
+def pain_in(tokens: list[str]) -> PainReading:
+    """The pain an answer reports (:mod:`.pain`), from its cues about the patient."""
+    cues = [c for c in find_cues(tokens) if not _about_something_else(tokens, c)]
+    part = _body_complaint(tokens)
+    if part is not None:
+        at = tokens.index(part)
+        if any(at < c.start <= at + 5 for c in cues):
+            part = None  # "my arm is shaking", "my legs feel like jelly": said what it is
+    return read_pain(tokens, cues, complaint=part)
+
+
+def without_pain_words(text: str) -> str | None:
+    """The answer with its pain words taken out (:func:`.pain.without_pain`), or ``None``
+    when it reports no pain: "hard work and my knee aches" -> "hard work"."""
+    tokens = clean_transcript(tokenize(text))
+    cues = [c for c in find_cues(tokens) if not _about_something_else(tokens, c)]
+    if not any(is_pain(tokens, c) for c in cues):
+        return None
+    return " ".join(without_pain(tokens, cues))
+
+
+def _says_something(tokens: list[str]) -> bool:
+    """A rating or a cue of the lexicon in ``tokens``."""
+    return bool(find_ratings(tokens)) or bool(find_cues(tokens))
+
+
+def _read(tokens: list[str]) -> ExertionReading:
+    """The reading of an answer's tokens (the steps in the module doc)."""
+    ratings = find_ratings(tokens)
+    cues = find_cues(tokens)
+    compared = reference_comparison(tokens, cues, ratings)
+    if compared is not None:
+        return ExertionReading(round_score(compared[0]), [compared[1]])
+    if ratings:
+        return _from_ratings(ratings, tokens)
+    kept = [c for c in cues if not _about_something_else(tokens, c)]
+    if len(kept) < len(cues) and all(2.5 <= c.score <= 3.5 for c in kept):
+        # The strong words were about the match, the traffic, the grandson; what is
+        # left is small talk ("hard to find good tomatoes").
+        return ExertionReading(None, [])
+    cues = kept
+    for relation in (denial_taken_back, symptoms_add_up, dismissed_mild_pain):
+        found = relation(tokens, cues)
+        if found is not None and not (cues and _off_topic(tokens, cues)):
+            return ExertionReading(round_score(found[0]), [found[1]])
+    if not cues:
+        part = _body_complaint(tokens)
+        if part:
+            return ExertionReading(4.0, [f"'my {part}' (pain): a body part named = 4"])
+        return ExertionReading(None, [])
+    if _off_topic(tokens, cues):
+        return ExertionReading(None, [])
+    contrast = any(t in CONTRAST_WORDS for t in tokens)
+    return _combine(cues, contrast, tokens)
 
 
 def _body_complaint(tokens: list[str]) -> str | None:

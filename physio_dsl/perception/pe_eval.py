@@ -13,6 +13,12 @@ rules were tuned on it, including the ``held_out`` rows of ``pe_answers.csv`` an
 have been tuned on since (docs/perception.md, "Development data now"). Their figures
 measure fit, not how the interpreter does on wording it has not seen; ``pe_heldout5.csv``
 is the set kept out.
+
+A file may also carry ``pain`` (``none``, ``mentioned`` or ``strong``) and ``body_part``
+columns (``perception/pain_dev.csv``): then the pain reading is measured too (recall per
+class, the body part named) and so is the rule that pain alone does not move the score:
+every answer whose pain was read is read again with its pain words taken out
+(:func:`.offline.without_pain_words`), and the two scores must be within a point.
 """
 
 from __future__ import annotations
@@ -24,10 +30,12 @@ from typing import Any
 
 from ..errors import InvalidDocument, Problem
 from .exertion import ExertionInterpreter, interpret_exertion
+from .pain import PAIN_LEVELS
 
 __all__ = [
     "LabelledAnswer",
     "PEResult",
+    "PainPair",
     "PEEvaluation",
     "load_answers",
     "evaluate_pe",
@@ -55,6 +63,11 @@ class LabelledAnswer:
     text: str
     category: str = ""
     """What the answer tests (from the file's ``category`` column, or inferred)."""
+    pain: str | None = None
+    """Labelled pain (``none``, ``mentioned``, ``strong``), when the file has a ``pain``
+    column."""
+    body_part: str | None = None
+    """Labelled body part of the pain, when the file has a ``body_part`` column."""
 
 
 def infer_category(text: str, label: float | None) -> str:
@@ -90,6 +103,10 @@ class PEResult:
     answer: LabelledAnswer
     score: float | None
     evidence: list[str]
+    pain: str = "none"
+    """The pain read."""
+    body_part: str | None = None
+    """The body part read with it."""
 
     @property
     def exact(self) -> bool:
@@ -104,12 +121,31 @@ class PEResult:
         return abs(self.score - self.answer.label) <= 1.0
 
 
+@dataclass(frozen=True)
+class PainPair:
+    """An answer whose pain was read, and the same answer without its pain words."""
+
+    answer: LabelledAnswer
+    score: float | None
+    without: str
+    """The answer with its pain words taken out."""
+    without_score: float | None
+
+    @property
+    def change(self) -> float | None:
+        """How far the pain words moved the score (``None`` when either is off-topic)."""
+        if self.score is None or self.without_score is None:
+            return None
+        return abs(self.score - self.without_score)
+
+
 @dataclass
 class PEEvaluation:
     """Agreement of an interpreter with the labels, per split."""
 
     interpreter: str
     results: list[PEResult] = field(default_factory=list)
+    pain_pairs: list[PainPair] = field(default_factory=list)
 
     def summary(self, split: str | None = None, category: str | None = None) -> dict[str, Any]:
         """Exact and +/-1 agreement on on-topic answers, off-topic recall, mean scores."""
@@ -140,15 +176,80 @@ class PEEvaluation:
         """The answers' categories, in the order they first appear."""
         return list(dict.fromkeys(r.answer.category for r in self.results))
 
+    def pain_summary(self) -> dict[str, Any] | None:
+        """Pain against its labels (``None`` when the answers carry none): recall of pain
+        (mentioned or strong read as either), per class, false alarms, the body part, and
+        the pain-words-alone check."""
+        rows = [r for r in self.results if r.answer.pain is not None]
+        if not rows:
+            return None
+        hurt = [r for r in rows if r.answer.pain != "none"]
+        calm = [r for r in rows if r.answer.pain == "none"]
+        by_class = {
+            level: {
+                "n": len(got := [r for r in rows if r.answer.pain == level]),
+                "recall": _share(sum(r.pain == level for r in got), len(got)),
+            }
+            for level in PAIN_LEVELS
+        }
+        named = [r for r in hurt if r.answer.body_part]
+        moved = [p.change for p in self.pain_pairs if p.change is not None]
+        return {
+            "n": len(rows),
+            "with_pain": len(hurt),
+            "recall": _share(sum(r.pain != "none" for r in hurt), len(hurt)),
+            "by_class": by_class,
+            "false_alarms": sum(r.pain != "none" for r in calm),
+            "body_part": {
+                "n": len(named),
+                "agree": _share(
+                    sum(_same_part(r.body_part, r.answer.body_part) for r in named), len(named)
+                ),
+            },
+            "pain_words_alone": {
+                "pairs": len(moved),
+                "within_one": _share(sum(m <= 1.0 for m in moved), len(moved)),
+                "max_change": max(moved) if moved else None,
+                "skipped_off_topic": len(self.pain_pairs) - len(moved),
+            },
+        }
+
     def to_json(self) -> dict[str, Any]:
         """Summaries for all answers, per split and per category, plus every disagreement
-        beyond one."""
+        beyond one (and, for a file with pain labels, the pain summary and its misses)."""
         splits = sorted({r.answer.split for r in self.results})
+        pain = self.pain_summary()
+        extra: dict[str, Any] = {}
+        if pain is not None:
+            extra["pain"] = pain
+            extra["pain_disagreements"] = [
+                {
+                    "id": r.answer.id,
+                    "text": r.answer.text,
+                    "pain": r.answer.pain,
+                    "read": r.pain,
+                    "body_part": r.answer.body_part,
+                    "read_part": r.body_part,
+                }
+                for r in self.results
+                if r.answer.pain is not None
+                and (
+                    r.pain != r.answer.pain
+                    or (r.answer.body_part and not _same_part(r.body_part, r.answer.body_part))
+                )
+            ]
+            extra["pain_moved"] = [
+                {"id": p.answer.id, "text": p.answer.text, "score": p.score}
+                | {"without": p.without, "without_score": p.without_score}
+                for p in self.pain_pairs
+                if p.change is not None and p.change > 1.0
+            ]
         return {
             "interpreter": self.interpreter,
             "all": self.summary(),
             **{s: self.summary(s) for s in splits},
             "by_category": {c: self.summary(category=c) for c in self.categories()},
+            **extra,
             "disagreements": [
                 {
                     "id": r.answer.id,
@@ -167,6 +268,22 @@ class PEEvaluation:
 
 def _share(k: int, n: int) -> float | None:
     return round(k / n, 4) if n else None
+
+
+def _same_part(read: str | None, label: str | None) -> bool:
+    """The same body part, said in the singular or plural, with or without a side:
+    "knees" is "knee", "left shoulder" is "shoulder", "lower back" is "back"."""
+    if read is None or label is None:
+        return read == label
+
+    def head(part: str) -> str:
+        word = part.lower().split()[-1] if part.split() else ""
+        for plural, singular in (("calves", "calf"), ("feet", "foot")):
+            if word == plural:
+                return singular
+        return word[:-1] if word.endswith("s") and not word.endswith("ss") else word
+
+    return head(read) == head(label)
 
 
 def load_answers(path: Path | str | None = None) -> list[LabelledAnswer]:
@@ -205,7 +322,21 @@ def load_answers(path: Path | str | None = None) -> list[LabelledAnswer]:
             )
         text_ = row["text"] or ""
         category = (row.get("category") or "").strip() or infer_category(text_, label)
-        out.append(LabelledAnswer(row["id"], row["split"], label, text_, category))
+        pain = (row.get("pain") or "").strip() or None
+        if "pain" in (reader.fieldnames or []) and pain not in PAIN_LEVELS:
+            raise InvalidDocument(
+                [
+                    Problem(
+                        shown,
+                        line,
+                        1,
+                        "pain",
+                        f"{pain or 'empty'!r} is not a pain level ({', '.join(PAIN_LEVELS)})",
+                    )
+                ]
+            )
+        part = (row.get("body_part") or "").strip() or None
+        out.append(LabelledAnswer(row["id"], row["split"], label, text_, category, pain, part))
     return out
 
 
@@ -214,9 +345,19 @@ def evaluate_pe(
     answers: list[LabelledAnswer] | None = None,
 ) -> PEEvaluation:
     """Score every answer with ``interpreter`` and compare with the labels."""
+    from .offline import without_pain_words
+
     items = answers if answers is not None else load_answers()
     report = PEEvaluation(interpreter.name)
     for answer in items:
         reading = interpret_exertion(answer.text, interpreter)
-        report.results.append(PEResult(answer, reading.score, reading.evidence))
+        report.results.append(
+            PEResult(answer, reading.score, reading.evidence, reading.pain, reading.body_part)
+        )
+        if answer.pain is None or reading.pain == "none":
+            continue
+        without = without_pain_words(answer.text)
+        if without is not None:
+            other = interpret_exertion(without, interpreter).score if without else None
+            report.pain_pairs.append(PainPair(answer, reading.score, without, other))
     return report

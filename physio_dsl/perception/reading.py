@@ -8,7 +8,7 @@ so the dispatcher can import the interpreters without a cycle.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Protocol, runtime_checkable
+from typing import Literal, Protocol, runtime_checkable
 
 __all__ = ["ExertionInterpreter", "ExertionReading"]
 
@@ -24,14 +24,23 @@ class ExertionReading:
     source: str = ""
     """The interpreter that read it (``rules``, ``embed``, ``llm``): after a fallback, the
     one that took over."""
+    pain: Literal["none", "mentioned", "strong"] = "none"
+    """Pain the answer reports, apart from exertion: ``none``, ``mentioned`` ("a twinge in
+    the shoulder") or ``strong`` ("a sharp pain", "my knee is killing me"). Pain does not
+    raise the score by itself (:mod:`.pain`)."""
+    body_part: str | None = None
+    """The body part named with the pain ("shoulder", "lower back"), if any."""
 
     def to_json(self, text: str) -> dict[str, object]:
-        """``{"text", "score", "evidence", "source"}`` for machine output."""
+        """``{"text", "score", "evidence", "source", "pain", "body_part"}`` for machine
+        output."""
         return {
             "text": text,
             "score": self.score,
             "evidence": list(self.evidence),
             "source": self.source,
+            "pain": self.pain,
+            "body_part": self.body_part,
         }
 
 

@@ -95,8 +95,17 @@ def test_pe_json_per_text(capsys: pytest.CaptureFixture[str]) -> None:
             "score": 3.0,
             "evidence": ["'fine' (neutral) = 3"],
             "source": source,
+            "pain": "none",
+            "body_part": None,
         },
-        {"text": "What time is it?", "score": None, "evidence": [], "source": source},
+        {
+            "text": "What time is it?",
+            "score": None,
+            "evidence": [],
+            "source": source,
+            "pain": "none",
+            "body_part": None,
+        },
     ]
     assert "off-topic" in err
 

@@ -223,8 +223,22 @@ def test_cli_uses_the_llm_from_the_environment(
     assert main(["pe", "Grim.", "Is it lunch?", "--interpreter", "llm", "--json"]) == 0
     out = json.loads(capsys.readouterr().out)
     assert out == [
-        {"text": "Grim.", "score": 8.0, "evidence": ["llm fake: grim"], "source": "llm"},
-        {"text": "Is it lunch?", "score": None, "evidence": [], "source": "llm"},
+        {
+            "text": "Grim.",
+            "score": 8.0,
+            "evidence": ["llm fake: grim"],
+            "source": "llm",
+            "pain": "none",
+            "body_part": None,
+        },
+        {
+            "text": "Is it lunch?",
+            "score": None,
+            "evidence": [],
+            "source": "llm",
+            "pain": "none",
+            "body_part": None,
+        },
     ]
 
 

@@ -230,6 +230,7 @@ cues:
     relaxing: 2
     undemanding: 2
     painless: 2
+    pain free: 2
     better: 2
     # hard side: idioms of effort
     a bit of effort: 4
@@ -916,6 +917,8 @@ cues:
   # middling answers: fine, okay, same as last time
   neutral:
     # neutral
+    nothing major: 3
+    nothing serious: 3
     fine: 3
     okay: 3
     ok: 3
@@ -1612,12 +1615,12 @@ cues:
 
   # a rest, a drink, to stop
   need:
-    # needs
-    need a drink: 5
-    could do with a drink: 5
-    need some water: 5
-    drink of water: 5
-    need water: 5
+    # needs: a drink asked for mid-session is a pause the patient needs, as a rest (6)
+    need a drink: 6
+    could do with a drink: 6
+    need some water: 6
+    drink of water: 6
+    need water: 6
     give me a minute: 5
     give me a moment: 5
     need a minute: 5
@@ -1679,6 +1682,7 @@ cues:
     need a breather: 6
     could do with a breather: 6
     a breather: 6
+    breather: 6
     need a sec: 6
     need a second: 6
     give me a sec: 6
@@ -1967,6 +1971,71 @@ spoken_forms:
   innit: ''
   eh: ''
   like: like
+
+# Pain cues (listed under cues: pain above) that are strong pain by themselves, whatever
+# their modifiers: sharp, stabbing or shooting pain, agony, an injury felt as it happened.
+# Any other pain cue is strong when raised to 7 or more ("very painful", "really hurts").
+# The reading of pain is apart from exertion (physio_dsl/perception/pain.py).
+strong_pain: [
+  sharp pain, sharp, shooting pain, shooting, a shooting pain, stabbing, stabbing pain,
+  stabbing feeling, searing, excruciating, agony, agonising, agonizing, killing, killing me,
+  is killing me, are killing me, killing me now, killer pain, unbearable pain, knife,
+  like a knife, pulled a muscle, pulled something, tore something, torn something,
+  something went, something popped, popped, screaming, screams, crying out, a lot of pain
+]
+
+# Cues of another kind (listed under cues above) that report pain when said of a body part:
+# "my shoulder is burning", "my hip is stiff" are mentioned pain; "it was a burner" is not.
+# The exertion they give is unchanged.
+pain_sensations: [
+  burning, burns, stiff
+]
+
+# What a speech recogniser writes for a word of the scale, and the word meant. A form is
+# replaced only where the word meant fits: after a degree word or a linking verb ("quite
+# heart", "it felt moderator", "my arms are a king"), after a body part ("my knee hertz"), or
+# inside a phrase of the cues above ("heart work", "peace of cake", "out of breadth"). So
+# "my heart is pounding" keeps its heart and "a week ago" its week. Number words misheard
+# ("a for", "maybe a ate") are read in rating positions by the number reader, not here.
+misheard:
+  heart: hard
+  hart: hard
+  hod: hard
+  vary: very
+  quiet: quite
+  lite: light
+  week: weak
+  moderator: moderate
+  mod rate: moderate
+  moderate lee: moderately
+  some what: somewhat
+  extreme lee: extremely
+  exhaust it: exhausted
+  exhaust ed: exhausted
+  tyred: tired
+  tied: tired
+  tiering: tiring
+  tyring: tiring
+  saw: sore
+  soar: sore
+  a king: aching
+  a key: achy
+  hertz: hurts
+  pane: pain
+  find: fine
+  o k: okay
+  oh kay: okay
+  challenge in: challenging
+  breadth: breath
+  peace of cake: piece of cake
+  warn out: worn out
+  wipe out: wiped out
+  cream cracked: cream crackered
+  easy pizza: easy peasy
+  knacker: knackered
+  knacked: knackered
+  nackered: knackered
+  knacker it: knackered
 
 # Small words inside phrases ("hard to tell", "out of breath"): known, so never corrected, but
 # never the word a slip is taken for ("telly" is not "tell").
