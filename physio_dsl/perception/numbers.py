@@ -229,11 +229,10 @@ _HOMOPHONES: dict[str, float] = {
     "tin": 10,
 }
 # Homophones that are everyday words: they need a lead that asks for a number ("a for",
-# "say won", "about a to"), not just any rating word; alone in a clause, only with words
-# that hedge it ("for, I think"; not "I'd like to").
+# "say won", "about a to"), not just any rating word; alone in a clause, only after words
+# that hedge it ("for, I think", "well, to"; not "I'd like to", "I won").
 _EVERYDAY = frozenset({"won", "to", "too", "for", "fore", "free", "tin"})
-_HEDGING = frozenset({"oh", "well", "yeah", "yes", "so", "okay", "ok", "i", "think", "guess"})
-_HEDGING |= {"suppose", "reckon", "maybe", "probably", "just"}
+_HEDGING = frozenset({"oh", "well", "yeah", "yes", "so", "okay", "ok", "maybe", "probably", "just"})
 _LEADS = frozenset(
     {"a", "an", "say", "about", "around", "maybe", "probably", "perhaps", "give", "rate"}
     | {"rated", "call", "score", "roughly", "approximately", "solid"}
@@ -265,6 +264,8 @@ def _rating_slot(tokens: list[str], i: int) -> bool:
     ("three or for"), or as the whole clause ("Tree.")."""
     if _scale(tokens, i + 1) is not None:
         return True
+    if tokens[i] == "couple":
+        return False  # "a couple out of ten"; "I did a couple" is a count
     j = i + 1
     ends = j >= len(tokens) or tokens[j] in CLAUSE_BREAKS
     ends = ends or any(tuple(tokens[j : j + len(t)]) == t for t in _TAILS)
@@ -278,13 +279,21 @@ def _rating_slot(tokens: list[str], i: int) -> bool:
     prev = tokens[i - 1] if i > 0 else ""
     if prev in ("or", "to", "and") and i > 1 and number_value(tokens[i - 2]) is not None:
         return True  # "three or for"
+    if tokens[j : j + 1] in (["or"], ["to"]) and j + 1 < len(tokens):
+        partner = j + 1
+        if number_value(tokens[partner]) is not None and (
+            partner + 1 >= len(tokens) or tokens[partner + 1] in CLAUSE_BREAKS
+        ):
+            return True  # "to or three"
     if prev in _LEADS or (prev in ("a", "an", "it") and tokens[i - 2 : i - 1] == ["like"]):
         return True
     if tokens[i] not in _EVERYDAY and prev in RATING_WORDS:
         return True
     start, end = span_around(tokens, i, CLAUSE_BREAKS)
+    if tokens[i] in _EVERYDAY:  # "for, I think", "um, to": nothing but a hedge before it
+        return all(t in _HEDGING for t in tokens[start:i])
     others = [t for k, t in enumerate(tokens[start:end], start) if k != i]
-    return all(t in (_HEDGING if tokens[i] in _EVERYDAY else FILLERS) for t in others)
+    return all(t in FILLERS for t in others)
 
 
 def _read_number(tokens: list[str], i: int) -> tuple[float, int] | None:
@@ -321,11 +330,21 @@ def _rating_after(tokens: list[str], j: int) -> bool:
     return any(tuple(tokens[j : j + len(a)]) == a for a in _AFTER_RATING)
 
 
+# A number right after these is a count ("I did eight", "managed ten"); one that ends its
+# clause after these is the answer ("halfway so five", "I'd go six").
+_COUNT_VERBS = frozenset({"did", "done", "managed", "finished", "completed", "counted"})
+_CONCLUDING = frozenset({"so", "then", "go", "yeah", "well"})
+
+
 def _in_context(tokens: list[str], i: int, j: int) -> bool:
     start, end = span_around(tokens, i, CLAUSE_BREAKS)
     before = tokens[max(start, i - 3) : i]
+    if i > 0 and tokens[i - 1] in _COUNT_VERBS:
+        return False  # "I did eight", "managed ten": a count
     if any(w in RATING_WORDS for w in before):
         return True
+    if j == end and i > start and tokens[i - 1] in _CONCLUDING:
+        return True  # "halfway, so five", "I'd go six": the answer, last
     rest = tokens[j : min(end, j + 2)]
     if rest and rest[0] in {"maybe", "probably", "i", "or", "to", "ish"}:
         return True

@@ -510,7 +510,9 @@ def _body_complaint(tokens: list[str]) -> str | None:
     return None
 
 
-_AMBIGUOUS_PARTS = frozenset({"back", "side", "hand", "hands", "foot", "feet"})
+_AMBIGUOUS_PARTS = frozenset(
+    {"back", "side", "hand", "hands", "foot", "feet", "head", "toe", "toes"}
+)  # "my back garden", "on my feet", "on my toes", "off the top of my head"
 _BODY_VERBS = frozenset(
     {
         "is",

@@ -150,6 +150,11 @@ def _fits(tokens: list[str], start: int, size: int) -> bool:
     prev = tokens[start - 1] if start > 0 else ""
     if prev in _DETERMINERS:
         return False  # "the heart", "my heart": a noun where it stands
+    meant = tokens[start : start + size]
+    nxt = tokens[start + size] if start + size < len(tokens) else ""
+    if size == 1 and (meant[0] in lex.intensifiers or meant[0] in lex.attenuators):
+        # "vary hard", "vary heart": a degree word fits before a cue or a misheard one
+        return nxt in _cue_words() or (nxt,) in lex.misheard
     if prev in _LINKING or prev in lex.intensifiers or prev in lex.attenuators:
         return True
     if prev in lex.body_parts and prev != "heart":  # "my knee hertz", not "my heart pounds"

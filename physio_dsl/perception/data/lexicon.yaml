@@ -279,6 +279,8 @@ cues:
     worse: 5
     harder work: 5
     a lot of effort: 5
+    kept me on my toes: 4
+    keeps you on your toes: 4
     lots of effort: 5
     sweating a bit: 5
     broke a sweat: 5
@@ -1071,11 +1073,11 @@ cues:
 
   # pain and body-part complaints
   pain:
-    # pain
-    twinge: 5
-    twinged: 5
-    twinges: 5
-    twinging: 5
+    # pain (a twinge, stiffness, clicking: brief or mild sensations, 4, with niggle)
+    twinge: 4
+    twinged: 4
+    twinges: 4
+    twinging: 4
     pulled: 5
     pulling: 5
     tender: 5
@@ -1139,7 +1141,7 @@ cues:
     tweaked: 5
     jarred: 5
     twisted: 5
-    clicking: 5
+    clicking: 4
     grinding: 5
     hurting a bit: 5
     on fire: 6
@@ -1208,12 +1210,12 @@ cues:
     burning sensation: 5
     a burn: 5
     sore now: 5
-    stiffness: 5
-    stiff now: 5
-    creaky: 5
-    creaking: 5
-    crunchy: 5
-    clicky: 5
+    stiffness: 4
+    stiff now: 4
+    creaky: 4
+    creaking: 4
+    crunchy: 4
+    clicky: 4
     locking: 5
     gave out: 5
     giving out: 5
@@ -1278,6 +1280,17 @@ cues:
     crook: 5
     gammy: 4
     dodgy: 4
+    # what a joint or a muscle does when it is hurt
+    flared up: 5
+    flare up: 5
+    flaring up: 5
+    aggravated: 5
+    swollen: 5
+    inflamed: 5
+    bothering me: 4
+    giving me trouble: 5
+    something pop: 7
+    felt a pop: 7
 
   # tiredness, breathlessness, shaking
   fatigue:
@@ -1307,6 +1320,8 @@ cues:
     beat: 7
     # fatigue: idioms (British and American)
     flagging: 6
+    starting to flag: 6
+    beginning to flag: 6
     fading: 6
     running out of steam: 6
     out of steam: 6
@@ -1722,6 +1737,8 @@ cues:
 # its words are used up (no cue is read from them).
 hedges:
   - hard to say
+  - for goodness sake
+  - for goodness sakes
   - hard to tell
   - difficult to say
   - difficult to tell
@@ -1870,7 +1887,8 @@ body_parts: [
   fingers, neck, back, knee, knees, hip, hips, leg, legs, thigh, thighs, calf, calves,
   ankle, ankles, foot, feet, muscle, muscles, joint, joints, chest, side, tummy, stomach,
   biceps, triceps, forearm, forearms, shin, shins, hamstring, hamstrings, groin, spine, bum,
-  heart, lungs, quads, glutes, core, abs
+  heart, lungs, quads, glutes, core, abs, toe, toes, thumb, thumbs, heel, heels, rib, ribs,
+  head, jaw, collarbone
 ]
 
 # After a cue, these make it a comparison ("harder than last week", "easier than before"):
@@ -1980,6 +1998,7 @@ strong_pain: [
   sharp pain, sharp, shooting pain, shooting, a shooting pain, stabbing, stabbing pain,
   stabbing feeling, searing, excruciating, agony, agonising, agonizing, killing, killing me,
   is killing me, are killing me, killing me now, killer pain, unbearable pain, knife,
+  something pop, felt a pop,
   like a knife, pulled a muscle, pulled something, tore something, torn something,
   something went, something popped, popped, screaming, screams, crying out, a lot of pain
 ]
@@ -1988,7 +2007,7 @@ strong_pain: [
 # "my shoulder is burning", "my hip is stiff" are mentioned pain; "it was a burner" is not.
 # The exertion they give is unchanged.
 pain_sensations: [
-  burning, burns, stiff
+  burning, burns, stiff, uncomfortable
 ]
 
 # What a speech recogniser writes for a word of the scale, and the word meant. A form is
