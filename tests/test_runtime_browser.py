@@ -552,3 +552,23 @@ def test_unreadable_answers_offer_the_tap_scale(browser: WebDriver, tmp_path: Pa
     rows = log_records(log_dir, str(log_dir / "session.jsonl"))
     assert rows[2]["reported_pe"] == 6 and rows[2]["reading"] == "scale"
     assert rows[2]["attempts"] == 3
+
+
+def test_the_pain_heard_is_shown_to_the_operator(browser: WebDriver, tmp_path: Path) -> None:
+    """An answer that reports pain: the feedback line shows the score heard and, apart from
+    it, the pain and the body part; the set's history bar says so too."""
+    log_dir = tmp_path / "log"
+    with serve(log_dir, "--interpreter", "rules") as url:
+        open_page(browser, url)
+        for k in (1, 2, 3):
+            enter(browser, "reps-input", text(browser, "instructed-reps"))
+            if k < 3:
+                wait(browser, f"set {k + 1}", lambda d, k=k: shown_set(d) == k + 1)
+        wait(browser, "the question", lambda d: question_key(d) == (3, 1))
+        enter(browser, "answer-text", "hard and my knee is killing me")
+        wait(browser, "set 4", lambda d: shown_set(d) == 4)
+        assert "pain strong (knee)" in text(browser, "feedback")
+        bar = browser.find_element(By.CSS_SELECTOR, "#history-svg g.set[data-set='3'] title")
+        assert "pain strong (knee)" in bar.get_attribute("textContent")
+    rows = log_records(log_dir, str(log_dir / "session.jsonl"))
+    assert (rows[2]["pain"], rows[2]["body_part"]) == ("strong", "knee")

@@ -12,10 +12,11 @@ reads the answer and the failure is reported once (:mod:`.fallback`).
 from __future__ import annotations
 
 import dataclasses
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from functools import lru_cache
 
 from ..errors import PhysioError
+from .nbest import interpret_nbest
 from .reading import ExertionInterpreter, ExertionReading
 
 __all__ = [
@@ -93,7 +94,11 @@ def _default_interpreter() -> ExertionInterpreter:
 
 
 def interpret_exertion(
-    text: str, interpreter: ExertionInterpreter | str | None = None
+    text: str,
+    interpreter: ExertionInterpreter | str | None = None,
+    *,
+    alternatives: Sequence[tuple[str, float | None]] = (),
+    confidence: float | None = None,
 ) -> ExertionReading:
     """Read a Borg CR10 score from a patient's answer.
 
@@ -102,9 +107,14 @@ def interpret_exertion(
         interpreter: An interpreter object, a name (``offline``, ``rules``, ``embed``,
             ``llm``), or ``None`` for the offline one (embeddings behind the rules when
             wordllama is installed).
+        alternatives: The recogniser's other hypotheses (n-best, best first), each with
+            its confidence or ``None``: then every hypothesis is read and the reading most
+            of them agree on wins (:mod:`.nbest`).
+        confidence: The recogniser's confidence in ``text``, used with ``alternatives``.
 
     Returns:
         The score and the cues it came from; ``score`` is ``None`` for an off-topic answer.
+        ``pain`` and ``body_part`` say what pain the answer reports, apart from the score.
 
     Example:
         >>> interpret_exertion("That was a little difficult.").score
@@ -114,6 +124,8 @@ def interpret_exertion(
         interpreter = _default_interpreter()
     elif isinstance(interpreter, str):
         interpreter = make_interpreter(interpreter)
+    if alternatives:
+        return interpret_nbest([(text, confidence), *alternatives], interpreter)
     reading = interpreter.interpret(text)
     if reading.source:
         return reading

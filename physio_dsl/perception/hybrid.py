@@ -11,10 +11,13 @@ showed the rules to be weakest:
 - **the rules combined several cues** ("tough, and my knee hurts"): their sum is averaged
   with the neighbours' score (``blend``), which moderates the add-ups that overshoot.
 
-Every reading says which path it took in its evidence.
+Every reading says which path it took in its evidence. The pain is always the rules'
+(:mod:`.pain`): the neighbours' labels are exertion scores and say nothing about pain.
 """
 
 from __future__ import annotations
+
+import dataclasses
 
 from .offline import OfflineInterpreter, find_cues, round_score
 from .reading import ExertionReading
@@ -67,6 +70,7 @@ class HybridInterpreter:
                 or find_cues(tokenize(text))
             ):
                 return reading  # cues the rules judged off-topic ("easy come, easy go") stay so
-            return ExertionReading(round_score(near.score), [like])
+            return dataclasses.replace(reading, score=round_score(near.score), evidence=[like])
         value = (1 - self.blend) * reading.score + self.blend * near.score
-        return ExertionReading(round_score(value), [*reading.evidence, f"averaged with {like}"])
+        evidence = [*reading.evidence, f"averaged with {like}"]
+        return dataclasses.replace(reading, score=round_score(value), evidence=evidence)

@@ -16,10 +16,12 @@ import urllib.error
 import urllib.request
 from collections.abc import Mapping
 from dataclasses import dataclass
+from functools import lru_cache
 from typing import Any
 
 from ..errors import PhysioError
-from .reading import ExertionReading
+from .offline import OfflineInterpreter
+from .reading import ExertionInterpreter, ExertionReading
 
 __all__ = [
     "BORG_CR10_EXPLANATION",
@@ -166,6 +168,11 @@ def parse_reply(content: str) -> tuple[float | None, str]:
     return round(float(score) * 2) / 2, reason
 
 
+@lru_cache(maxsize=1)
+def _rules() -> ExertionInterpreter:
+    return OfflineInterpreter()
+
+
 class LLMInterpreter:
     """Scores answers with a chat-completions model, few-shot (the paper's method)."""
 
@@ -222,10 +229,13 @@ class LLMInterpreter:
                 f"the LLM endpoint {self.config.endpoint} sent no choices[0].message.content"
             ) from None
         score, reason = parse_reply(str(content))
+        # The model is asked for exertion only; the pain is read by the rules, which say
+        # the same thing for the same words whatever the endpoint.
+        pain = _rules().interpret(text)
         if score is None:
-            return ExertionReading(None, [])
+            return ExertionReading(None, [], pain=pain.pain, body_part=pain.body_part)
         note = f"llm {self.config.model}: {reason}" if reason else f"llm {self.config.model}"
-        return ExertionReading(score, [note])
+        return ExertionReading(score, [note], pain=pain.pain, body_part=pain.body_part)
 
     def interpret(self, text: str) -> ExertionReading:
         """Score one answer; ``score`` is ``None`` when the model says it is off-topic.

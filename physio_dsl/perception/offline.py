@@ -139,7 +139,7 @@ def _match_phrases(tokens: list[str], taken: set[int]) -> list[tuple[int, int, s
 
 # "No" denies a noun ("no pain", "no real effort"); before a clause it is an answer of its
 # own ("no it was very easy"), not a negation of what follows.
-_NOUN_NEGATORS = frozenset({"no", "nah"})
+_NOUN_NEGATORS = frozenset({"no", "nah", "nothing"})
 _CLAUSE_WORDS = frozenset({"it", "i", "that", "this", "was", "is", "am", "felt", "feel", "were"})
 
 _RELAY = frozenset({"say", "it", "that", "i", "would", "can", "could", "was", "is", "did"})
@@ -182,8 +182,13 @@ def _modifiers(
                 k -= 1
                 continue
             break
-        if word in _NOUN_NEGATORS and any(t in _CLAUSE_WORDS for t in tokens[k + 1 : start]):
-            break  # "no, it was very easy", "yeah no it was fine": an interjection
+        if word in _NOUN_NEGATORS and (
+            (word != "nothing" and any(t in _CLAUSE_WORDS for t in tokens[k + 1 : start]))
+            or any(t in lex.negators for t in tokens[start:end])
+        ):
+            # "no, it was very easy", "yeah no it was fine": an answer of its own; "no,
+            # nothing, I didn't feel anything": a denial said twice, for emphasis
+            break
         if word in lex.negators:
             negated = True
             mild = any(tokens[m] in lex.mild_negation for m in range(k + 1, start))

@@ -229,6 +229,10 @@ class HistoryEntry(_Message):
     observed_reps: int
     reported_pe: float | None
     shield: str | None
+    pain: Literal["none", "mentioned", "strong"] | None = Field(
+        None, description="The pain heard in the set's answer, as ``feedback`` gave it."
+    )
+    body_part: str | None = None
 
 
 class Hello(_Message):
@@ -342,6 +346,14 @@ class Feedback(_Message):
     )
     shield: str | None
     utterance: str
+    pain: Literal["none", "mentioned", "strong"] | None = Field(
+        None,
+        description="The pain the patient's words reported, read apart from the score "
+        "(a twinge is mentioned, a sharp pain strong); null when no words were read.",
+    )
+    body_part: str | None = Field(
+        None, description="The body part named with the pain (shoulder, lower back)."
+    )
 
 
 class Rest(_Message):

@@ -48,6 +48,7 @@ from ..perception import (
     make_interpreter,
 )
 from ..perception.fallback import warn_on_stderr
+from ..perception.pain import PainLevel
 from ..schema.borg import BORG_CR10
 from ..session import MAX_OBSERVED_REPS, SessionEngine, find_patient, find_pattern, wording
 from ..session.views import SafetyEvent, SetRecord
@@ -126,6 +127,9 @@ class _Observed:
     imu_file: str | None
 
 
+_PAIN_ORDER = {"none": 0, "mentioned": 1, "strong": 2}
+
+
 @dataclass
 class _Heard:
     """How the answer of the set now waiting was heard."""
@@ -133,6 +137,8 @@ class _Heard:
     confidence: float | None = None
     alternatives: list[dict[str, Any]] = field(default_factory=list)
     via: str | None = None
+    pain: PainLevel | None = None  # the pain the words reported, apart from the score
+    body_part: str | None = None
 
 
 @dataclass
@@ -197,6 +203,8 @@ class LiveSession:
         self.resumed = False
         self._observed: _Observed | None = None  # who observed the set awaiting its answer
         self._heard = _Heard()
+        # The pain heard in each set's answer (set number -> level, body part), for ``hello``
+        self._pain: dict[int, tuple[PainLevel | None, str | None]] = {}
         self._attempt = 0
         self._current: list[Message] = []  # the prompt now waiting (instruction, question...)
         self._replay: deque[dict[str, Any]] | None = None
@@ -250,16 +258,20 @@ class LiveSession:
     def hello(self, role: str = "operator") -> Message:
         """The ``hello`` a client in ``role`` gets when it joins."""
         e = self.engine
-        history = [
-            p.HistoryEntry(
-                set=rec.outcome.set_number,
-                instructed_reps=rec.outcome.instructed_reps,
-                observed_reps=rec.outcome.observed_reps,
-                reported_pe=rec.outcome.reported_pe,
-                shield=rec.outcome.shield,
+        history = []
+        for rec in e.sets:
+            pain, body_part = self._pain.get(rec.outcome.set_number, (None, None))
+            history.append(
+                p.HistoryEntry(
+                    set=rec.outcome.set_number,
+                    instructed_reps=rec.outcome.instructed_reps,
+                    observed_reps=rec.outcome.observed_reps,
+                    reported_pe=rec.outcome.reported_pe,
+                    shield=rec.outcome.shield,
+                    pain=pain,
+                    body_part=body_part,
+                )
             )
-            for rec in e.sets
-        ]
         return _dump(
             p.Hello(
                 session=self.info.session,
@@ -500,6 +512,7 @@ class LiveSession:
             raise PhysioError(
                 f"no question is waiting: send the observation of set {self.engine.set_number}"
             )
+        earlier = self._heard  # pain said in an answer asked again still counts
         if message.text is not None:
             self._heard = _Heard(
                 message.confidence,
@@ -509,12 +522,20 @@ class LiveSession:
             text = message.text.strip()
             low = message.confidence is not None and message.confidence < self.pacing.min_confidence
             pe, reading = (None, None) if low or not text else self._read_answer(text)
+            self._keep_worse_pain(earlier)
             if pe is None:
                 return self._ask_again()
             return self._play_live(pe, text, reading)
         via = message.via or "typed"
         self._heard = _Heard(via=via)
+        self._keep_worse_pain(earlier)
         return self._play_live(message.pe, None, "scale" if via == "scale" else "pe")
+
+    def _keep_worse_pain(self, earlier: _Heard) -> None:
+        """Keep the pain of an earlier answer to the same question when it was worse ("my
+        knee is killing me" asked again, then "a six")."""
+        if _PAIN_ORDER.get(earlier.pain or "", -1) > _PAIN_ORDER.get(self._heard.pain or "", -1):
+            self._heard.pain, self._heard.body_part = earlier.pain, earlier.body_part
 
     def _ask_again(self) -> list[Message]:
         """An answer that could not be used: the question again, or after enough of them
@@ -528,14 +549,24 @@ class LiveSession:
 
     def _read_answer(self, text: str) -> tuple[float | None, str | None]:
         """The score in what the patient said, and what read it: a number 0-10 as said,
-        else the exertion interpreter (None for an off-topic answer)."""
+        else the exertion interpreter over the transcript and the recogniser's n-best (None
+        for an off-topic answer). The pain the words reported goes to ``_heard``."""
         try:
             value = float(text)
         except ValueError:
             value = float("nan")
         if value == value:  # a number
+            self._heard.pain = "none"
             return (value, "number") if 0.0 <= value <= 10.0 else (None, None)
-        reading = interpret_exertion(text, self._interpreter)
+        alternatives = [
+            (str(a["text"]), a.get("confidence"))
+            for a in self._heard.alternatives
+            if str(a.get("text") or "").strip()
+        ]
+        reading = interpret_exertion(
+            text, self._interpreter, alternatives=alternatives, confidence=self._heard.confidence
+        )
+        self._heard.pain, self._heard.body_part = reading.pain, reading.body_part
         if reading.score is None:
             return None, None
         return float(reading.score), reading.source
@@ -633,7 +664,10 @@ class LiveSession:
         record = self.engine.answer(pe, answer)
         self._observed = None  # only once the set is done
         self._log_live(record, observed, reading if pe is not None else None, replayed)
-        return [self._feedback(record), *self._advance()]
+        heard = self._heard if pe is not None else _Heard()
+        if heard.pain is not None:
+            self._pain[record.outcome.set_number] = (heard.pain, heard.body_part)
+        return [self._feedback(record, heard.pain, heard.body_part), *self._advance()]
 
     def _play_model(self, replayed: dict[str, Any] | None = None) -> SetRecord:
         record = self.engine.play_model()
@@ -725,7 +759,11 @@ class LiveSession:
                 self._observed = _Observed(str(logged["counted_by"]), logged.get("imu_file"))
                 self._attempt = int(logged.get("attempts") or 0)
                 self._heard = _Heard(
-                    logged.get("confidence"), list(logged.get("alternatives") or []), None
+                    logged.get("confidence"),
+                    list(logged.get("alternatives") or []),
+                    None,
+                    logged.get("pain"),
+                    logged.get("body_part"),
                 )
                 self._play_live(
                     logged.get("reported_pe"), logged.get("answer"), logged.get("reading"), logged
@@ -777,6 +815,8 @@ class LiveSession:
             "confidence": self._heard.confidence if reading is not None else None,
             "alternatives": list(self._heard.alternatives) if reading is not None else [],
             "attempts": self._attempt,
+            "pain": self._heard.pain if reading is not None else None,
+            "body_part": self._heard.body_part if reading is not None else None,
             **self._when(replayed),
         }
         self._write({c.name: values.get(c.name) for c in LIVE_RECORD}, record, replayed)
@@ -803,6 +843,8 @@ class LiveSession:
                 "confidence": None,
                 "alternatives": [],
                 "attempts": 1 if record.outcome.pe_asked else 0,
+                "pain": None,
+                "body_part": None,
                 **self._when(replayed),
             }
         )
@@ -901,7 +943,9 @@ class LiveSession:
             )
         )
 
-    def _feedback(self, record: SetRecord) -> Message:
+    def _feedback(
+        self, record: SetRecord, pain: PainLevel | None = None, body_part: str | None = None
+    ) -> Message:
         o = record.outcome
         return _dump(
             p.Feedback(
@@ -912,6 +956,8 @@ class LiveSession:
                 reward=o.reward if self.simulate else None,
                 shield=o.shield,
                 utterance=self.engine.feedback(record),
+                pain=pain,
+                body_part=body_part,
             )
         )
 

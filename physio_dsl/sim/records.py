@@ -283,6 +283,21 @@ SESSION_COLUMNS: tuple[Column, ...] = (
         "How many times the question was asked before it was answered (0: not asked).",
     ),
     Column(
+        "pain",
+        "string",
+        "-",
+        "The pain the words reported, read apart from the score: none, mentioned or strong; "
+        "empty when no words were read.",
+        nullable=True,
+    ),
+    Column(
+        "body_part",
+        "string",
+        "-",
+        "The body part named with the pain (shoulder, lower back); empty when none was.",
+        nullable=True,
+    ),
+    Column(
         "started_at",
         "string",
         "UTC",
@@ -345,6 +360,8 @@ LIVE_RECORD: tuple[Column, ...] = tuple(
         "confidence",
         "alternatives",
         "attempts",
+        "pain",
+        "body_part",
         "state",
         "robot_action",
         "started_at",

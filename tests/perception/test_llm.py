@@ -250,3 +250,13 @@ def test_cli_llm_without_configuration_is_a_user_error(
     assert main(["pe", "fine", "--interpreter", "llm"]) == 1
     err = capsys.readouterr().err
     assert "needs PHYSIO_LLM_URL" in err and "Traceback" not in err
+
+
+def test_the_pain_is_read_by_the_rules_whatever_the_model_says(fake_llm: FakeLLM) -> None:
+    fake_llm.replies["Sharp pain in my elbow, a seven."] = '{"score": 7}'
+    reader = LLMInterpreter(LLMConfig(fake_llm.url, "m"))
+    reading = reader.interpret("Sharp pain in my elbow, a seven.")
+    assert (reading.score, reading.pain, reading.body_part) == (7.0, "strong", "elbow")
+    # An answer the model calls off-topic still reports its pain, for the safety rules.
+    unread = reader.interpret("ooh my back")
+    assert (unread.score, unread.pain, unread.body_part) == (None, "mentioned", "back")

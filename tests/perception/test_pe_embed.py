@@ -134,3 +134,29 @@ def test_validate_does_not_import_the_embeddings() -> None:
     )
     done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
     assert done.returncode == 0, done.stderr
+
+
+@needs_wordllama
+@pytest.mark.parametrize(
+    ("text", "pain", "part"),
+    [
+        # Several cues: the score is averaged with the neighbours, the pain stays the rules'.
+        ("it was fine but a twinge in the shoulder", "mentioned", "shoulder"),
+        ("very hard and my wrist is agony", "strong", "wrist"),
+        ("that was hard work and my knee aches", "mentioned", "knee"),
+    ],
+)
+def test_the_embedding_path_keeps_the_pain(
+    text: str, pain: str, part: str, no_network: None
+) -> None:
+    reading = make_interpreter("embed").interpret(text)
+    assert any(e.startswith("averaged with") for e in reading.evidence)  # the blended path
+    assert (reading.pain, reading.body_part) == (pain, part)
+
+
+def test_examples_never_include_the_transcript_and_pain_held_out_sets() -> None:
+    from physio_dsl.perception.examples import SOURCES, labelled_examples
+
+    held_out = {"pe_transcripts", "pain_answers"}
+    assert not held_out & {source for source, _, _ in labelled_examples()}
+    assert not any(name in str(s) for s in SOURCES for name in held_out)

@@ -64,6 +64,13 @@
     state.countdown = 0;
   }
 
+  // Pain is read apart from the score ("pain strong (knee)"): shown so the operator can act
+  // on it; nothing when none was heard.
+  function painText(m) {
+    if (!m.pain || m.pain === "none") return "";
+    return `, pain ${m.pain}${m.body_part ? ` (${m.body_part})` : ""}`;
+  }
+
   function notice(message) {
     const el = $("notice");
     el.textContent = message;
@@ -288,6 +295,7 @@
       $("scale").hidden = true;
       let line = `Set ${m.set}: ${m.observed_reps} of ${m.instructed_reps} reps counted`;
       if (m.reported_pe !== null && m.reported_pe !== undefined) line += `, PE ${m.reported_pe} heard`;
+      line += painText(m);
       // A simulated session's model reward; a live one has none (no hidden baseline).
       if (m.reward !== null && m.reward !== undefined) line += `, model reward ${fmt(m.reward)}`;
       if (m.utterance) line += ` — “${m.utterance}”`;
@@ -525,6 +533,7 @@
       el("title", {}, g).textContent =
         `Set ${r.set}: instructed ${r.instructed_reps}, counted ${r.observed_reps}` +
         (hasPe ? `, PE ${r.reported_pe} heard` : "") +
+        painText(r) +
         (r.shield ? `, limit ${r.shield}` : "");
       const ins = r.instructed_reps || 0;
       const got = r.observed_reps || 0;
