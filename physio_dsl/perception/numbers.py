@@ -208,7 +208,9 @@ def number_value(token: str) -> float | None:
     return WORD_NUMBERS.get(token)
 
 
-# What speech recognition writes for a number word: "ate out of ten" is eight.
+# What speech recognition writes for a number word: "ate out of ten" is eight, "maybe a ate"
+# too. Read only in a rating position (:func:`_rating_slot`), so "ate lunch", "for me" and
+# "too hard" stay words.
 _HOMOPHONES: dict[str, float] = {
     "won": 1,
     "to": 2,
@@ -217,18 +219,87 @@ _HOMOPHONES: dict[str, float] = {
     "free": 3,
     "for": 4,
     "fore": 4,
+    "fife": 5,
     "sicks": 6,
+    "sics": 6,
+    "sex": 6,
     "ate": 8,
     "couple": 2,
     "nein": 9,
     "tin": 10,
 }
+# Homophones that are everyday words: they need a lead that asks for a number ("a for",
+# "say won", "about a to"), not just any rating word; alone in a clause, only after words
+# that hedge it ("for, I think", "well, to"; not "I'd like to", "I won").
+_EVERYDAY = frozenset({"won", "to", "too", "for", "fore", "free", "tin"})
+_HEDGING = frozenset({"oh", "well", "yeah", "yes", "so", "okay", "ok", "maybe", "probably", "just"})
+_LEADS = frozenset(
+    {"a", "an", "say", "about", "around", "maybe", "probably", "perhaps", "give", "rate"}
+    | {"rated", "call", "score", "roughly", "approximately", "solid"}
+)
+_TAILS = (
+    ("i", "think"),
+    ("i", "guess"),
+    ("i", "suppose"),
+    ("i", "reckon"),
+    ("i", "would", "say"),
+    ("or", "so"),
+    ("ish",),
+    ("maybe",),
+    ("probably",),
+    ("really",),
+    ("then",),
+    ("tops",),
+    ("max",),
+    ("at", "most"),
+    ("at", "a", "push"),
+    ("at", "best"),
+)
+
+
+def _rating_slot(tokens: list[str], i: int) -> bool:
+    """The homophone at ``i`` stands where a rating would: before a scale ("ate out of
+    ten"), or after a lead that asks for a number and at the end of its clause ("maybe a
+    ate", "i'd say a for", "a fore or so"), or as the partner of a number in a range
+    ("three or for"), or as the whole clause ("Tree.")."""
+    if _scale(tokens, i + 1) is not None:
+        return True
+    if tokens[i] == "couple":
+        return False  # "a couple out of ten"; "I did a couple" is a count
+    j = i + 1
+    ends = j >= len(tokens) or tokens[j] in CLAUSE_BREAKS
+    ends = ends or any(tuple(tokens[j : j + len(t)]) == t for t in _TAILS)
+    ends = ends or (
+        tokens[j : j + 1] in (["or"], ["to"])
+        and j + 1 < len(tokens)
+        and number_value(tokens[j + 1]) is not None
+    )
+    if not ends:
+        return False
+    prev = tokens[i - 1] if i > 0 else ""
+    if prev in ("or", "to", "and") and i > 1 and number_value(tokens[i - 2]) is not None:
+        return True  # "three or for"
+    if tokens[j : j + 1] in (["or"], ["to"]) and j + 1 < len(tokens):
+        partner = j + 1
+        if number_value(tokens[partner]) is not None and (
+            partner + 1 >= len(tokens) or tokens[partner + 1] in CLAUSE_BREAKS
+        ):
+            return True  # "to or three"
+    if prev in _LEADS or (prev in ("a", "an", "it") and tokens[i - 2 : i - 1] == ["like"]):
+        return True
+    if tokens[i] not in _EVERYDAY and prev in RATING_WORDS:
+        return True
+    start, end = span_around(tokens, i, CLAUSE_BREAKS)
+    if tokens[i] in _EVERYDAY:  # "for, I think", "um, to": nothing but a hedge before it
+        return all(t in _HEDGING for t in tokens[start:i])
+    others = [t for k, t in enumerate(tokens[start:end], start) if k != i]
+    return all(t in FILLERS for t in others)
 
 
 def _read_number(tokens: list[str], i: int) -> tuple[float, int] | None:
     """A number at ``i`` (with "and a half" / "point five"), and the index after it."""
     value = number_value(tokens[i])
-    if value is None and tokens[i] in _HOMOPHONES and _scale(tokens, i + 1) is not None:
+    if value is None and tokens[i] in _HOMOPHONES and _rating_slot(tokens, i):
         value = float(_HOMOPHONES[tokens[i]])
     if value is None:
         return None
@@ -259,11 +330,21 @@ def _rating_after(tokens: list[str], j: int) -> bool:
     return any(tuple(tokens[j : j + len(a)]) == a for a in _AFTER_RATING)
 
 
+# A number right after these is a count ("I did eight", "managed ten"); one that ends its
+# clause after these is the answer ("halfway so five", "I'd go six").
+_COUNT_VERBS = frozenset({"did", "done", "managed", "finished", "completed", "counted"})
+_CONCLUDING = frozenset({"so", "then", "go", "yeah", "well"})
+
+
 def _in_context(tokens: list[str], i: int, j: int) -> bool:
     start, end = span_around(tokens, i, CLAUSE_BREAKS)
     before = tokens[max(start, i - 3) : i]
+    if i > 0 and tokens[i - 1] in _COUNT_VERBS:
+        return False  # "I did eight", "managed ten": a count
     if any(w in RATING_WORDS for w in before):
         return True
+    if j == end and i > start and tokens[i - 1] in _CONCLUDING:
+        return True  # "halfway, so five", "I'd go six": the answer, last
     rest = tokens[j : min(end, j + 2)]
     if rest and rest[0] in {"maybe", "probably", "i", "or", "to", "ish"}:
         return True

@@ -230,6 +230,7 @@ cues:
     relaxing: 2
     undemanding: 2
     painless: 2
+    pain free: 2
     better: 2
     # hard side: idioms of effort
     a bit of effort: 4
@@ -278,6 +279,8 @@ cues:
     worse: 5
     harder work: 5
     a lot of effort: 5
+    kept me on my toes: 4
+    keeps you on your toes: 4
     lots of effort: 5
     sweating a bit: 5
     broke a sweat: 5
@@ -916,6 +919,8 @@ cues:
   # middling answers: fine, okay, same as last time
   neutral:
     # neutral
+    nothing major: 3
+    nothing serious: 3
     fine: 3
     okay: 3
     ok: 3
@@ -1068,11 +1073,11 @@ cues:
 
   # pain and body-part complaints
   pain:
-    # pain
-    twinge: 5
-    twinged: 5
-    twinges: 5
-    twinging: 5
+    # pain (a twinge, stiffness, clicking: brief or mild sensations, 4, with niggle)
+    twinge: 4
+    twinged: 4
+    twinges: 4
+    twinging: 4
     pulled: 5
     pulling: 5
     tender: 5
@@ -1136,7 +1141,7 @@ cues:
     tweaked: 5
     jarred: 5
     twisted: 5
-    clicking: 5
+    clicking: 4
     grinding: 5
     hurting a bit: 5
     on fire: 6
@@ -1205,12 +1210,12 @@ cues:
     burning sensation: 5
     a burn: 5
     sore now: 5
-    stiffness: 5
-    stiff now: 5
-    creaky: 5
-    creaking: 5
-    crunchy: 5
-    clicky: 5
+    stiffness: 4
+    stiff now: 4
+    creaky: 4
+    creaking: 4
+    crunchy: 4
+    clicky: 4
     locking: 5
     gave out: 5
     giving out: 5
@@ -1275,6 +1280,17 @@ cues:
     crook: 5
     gammy: 4
     dodgy: 4
+    # what a joint or a muscle does when it is hurt
+    flared up: 5
+    flare up: 5
+    flaring up: 5
+    aggravated: 5
+    swollen: 5
+    inflamed: 5
+    bothering me: 4
+    giving me trouble: 5
+    something pop: 7
+    felt a pop: 7
 
   # tiredness, breathlessness, shaking
   fatigue:
@@ -1304,6 +1320,8 @@ cues:
     beat: 7
     # fatigue: idioms (British and American)
     flagging: 6
+    starting to flag: 6
+    beginning to flag: 6
     fading: 6
     running out of steam: 6
     out of steam: 6
@@ -1612,12 +1630,12 @@ cues:
 
   # a rest, a drink, to stop
   need:
-    # needs
-    need a drink: 5
-    could do with a drink: 5
-    need some water: 5
-    drink of water: 5
-    need water: 5
+    # needs: a drink asked for mid-session is a pause the patient needs, as a rest (6)
+    need a drink: 6
+    could do with a drink: 6
+    need some water: 6
+    drink of water: 6
+    need water: 6
     give me a minute: 5
     give me a moment: 5
     need a minute: 5
@@ -1679,6 +1697,7 @@ cues:
     need a breather: 6
     could do with a breather: 6
     a breather: 6
+    breather: 6
     need a sec: 6
     need a second: 6
     give me a sec: 6
@@ -1718,6 +1737,8 @@ cues:
 # its words are used up (no cue is read from them).
 hedges:
   - hard to say
+  - for goodness sake
+  - for goodness sakes
   - hard to tell
   - difficult to say
   - difficult to tell
@@ -1866,7 +1887,8 @@ body_parts: [
   fingers, neck, back, knee, knees, hip, hips, leg, legs, thigh, thighs, calf, calves,
   ankle, ankles, foot, feet, muscle, muscles, joint, joints, chest, side, tummy, stomach,
   biceps, triceps, forearm, forearms, shin, shins, hamstring, hamstrings, groin, spine, bum,
-  heart, lungs, quads, glutes, core, abs
+  heart, lungs, quads, glutes, core, abs, toe, toes, thumb, thumbs, heel, heels, rib, ribs,
+  head, jaw, collarbone
 ]
 
 # After a cue, these make it a comparison ("harder than last week", "easier than before"):
@@ -1967,6 +1989,72 @@ spoken_forms:
   innit: ''
   eh: ''
   like: like
+
+# Pain cues (listed under cues: pain above) that are strong pain by themselves, whatever
+# their modifiers: sharp, stabbing or shooting pain, agony, an injury felt as it happened.
+# Any other pain cue is strong when raised to 7 or more ("very painful", "really hurts").
+# The reading of pain is apart from exertion (physio_dsl/perception/pain.py).
+strong_pain: [
+  sharp pain, sharp, shooting pain, shooting, a shooting pain, stabbing, stabbing pain,
+  stabbing feeling, searing, excruciating, agony, agonising, agonizing, killing, killing me,
+  is killing me, are killing me, killing me now, killer pain, unbearable pain, knife,
+  something pop, felt a pop,
+  like a knife, pulled a muscle, pulled something, tore something, torn something,
+  something went, something popped, popped, screaming, screams, crying out, a lot of pain
+]
+
+# Cues of another kind (listed under cues above) that report pain when said of a body part:
+# "my shoulder is burning", "my hip is stiff" are mentioned pain; "it was a burner" is not.
+# The exertion they give is unchanged.
+pain_sensations: [
+  burning, burns, stiff, uncomfortable
+]
+
+# What a speech recogniser writes for a word of the scale, and the word meant. A form is
+# replaced only where the word meant fits: after a degree word or a linking verb ("quite
+# heart", "it felt moderator", "my arms are a king"), after a body part ("my knee hertz"), or
+# inside a phrase of the cues above ("heart work", "peace of cake", "out of breadth"). So
+# "my heart is pounding" keeps its heart and "a week ago" its week. Number words misheard
+# ("a for", "maybe a ate") are read in rating positions by the number reader, not here.
+misheard:
+  heart: hard
+  hart: hard
+  hod: hard
+  vary: very
+  quiet: quite
+  lite: light
+  week: weak
+  moderator: moderate
+  mod rate: moderate
+  moderate lee: moderately
+  some what: somewhat
+  extreme lee: extremely
+  exhaust it: exhausted
+  exhaust ed: exhausted
+  tyred: tired
+  tied: tired
+  tiering: tiring
+  tyring: tiring
+  saw: sore
+  soar: sore
+  a king: aching
+  a key: achy
+  hertz: hurts
+  pane: pain
+  find: fine
+  o k: okay
+  oh kay: okay
+  challenge in: challenging
+  breadth: breath
+  peace of cake: piece of cake
+  warn out: worn out
+  wipe out: wiped out
+  cream cracked: cream crackered
+  easy pizza: easy peasy
+  knacker: knackered
+  knacked: knackered
+  nackered: knackered
+  knacker it: knackered
 
 # Small words inside phrases ("hard to tell", "out of breath"): known, so never corrected, but
 # never the word a slip is taken for ("telly" is not "tell").
