@@ -52,7 +52,10 @@ def test_names_reach_the_kernels_only_as_codes(model) -> None:
         core.choose("greedy")
     with pytest.raises(PhysioError, match="needs a Q-table"):
         core.choose("table")
-    assert set(POLICY_CODES) == {*KERNEL_POLICIES, "table"}
+    # The belief policy is stepped through its own BeliefPolicy.act (its hypotheses).
+    with pytest.raises(PhysioError, match="needs its hypotheses"):
+        core.choose("belief")
+    assert set(POLICY_CODES) == {*KERNEL_POLICIES, "table", "belief"}
 
 
 def test_one_dispatch_in_the_kernels_and_none_in_python() -> None:

@@ -21,7 +21,7 @@ class Policy(Protocol):
     """What every policy provides."""
 
     name: str
-    kernel_name: str | None  # "fixed", "random", "heuristic", "oracle", "table" or None
+    kernel_name: str | None  # "fixed", "random", "heuristic", "oracle", "table", "belief" or None
     q_table: np.ndarray | None
 
     def act(self, core: SessionCore) -> int:

@@ -36,7 +36,9 @@ class BeliefPolicy:
     )
 
     def __init__(self, model: CompiledModel, knot_grid: int = KNOT_GRID) -> None:
-        self.kernel_name: str | None = None
+        # The batch kernel plans with the same posterior (``kernel_hypotheses``); a
+        # stepped session (the TUI, the live robot) asks ``act``.
+        self.kernel_name: str | None = "belief"
         self.q_table: np.ndarray | None = None
         self.knot_grid = knot_grid
         self._bind(model)
@@ -45,6 +47,12 @@ class BeliefPolicy:
         """Build the hypotheses of ``model``'s cohort (done again if a core's model differs)."""
         self.model = model
         self.hypotheses: HypothesisArrays = enumerate_hypotheses(model.cohort, self.knot_grid)
+
+    def kernel_hypotheses(self, model: CompiledModel) -> HypothesisArrays:
+        """The hypotheses the batch kernel plans with for ``model``'s cohort."""
+        if model is not self.model:
+            self._bind(model)
+        return self.hypotheses
 
     def _evaluate(self, core: SessionCore) -> tuple[np.ndarray, np.ndarray]:
         m = core.model

@@ -288,13 +288,15 @@ class CompiledModel:
     safety: SafetyArrays = NO_SAFETY
     reward_source: str = ""  # the generated reward_terms function (compile.codegen)
 
-    def kernels(self) -> ModuleType:
-        """This model's compiled kernel module (generated, cached on disk; imports numba)."""
+    def kernels(self, planner: bool = False) -> ModuleType:
+        """This model's compiled kernel module (generated, cached on disk; imports numba);
+        ``planner``: the batch kernel that runs the belief policy."""
         return load_kernels(
             self.reward_source,
             self.safety.enabled == 1,
             self.state.belief_stride != 0,
             self.state.carried_stride != 0,
+            planner,
         )
 
 

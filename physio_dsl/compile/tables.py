@@ -20,6 +20,7 @@ POLICY_CODES: dict[str, int] = {
     "heuristic": 2,
     "oracle": 3,
     "table": 4,  # greedy on a Q-table (a learned tabular policy)
+    "belief": 5,  # the model-based belief policy (its hypotheses passed with it)
 }
 
 # The built-in policies a user names (``table`` is how a learned Q-table runs).

@@ -62,6 +62,8 @@ from physio_dsl.kernels.state import avg_bin, carried_code, dynamic_code
 from ._model_hooks import (  # type: ignore[import-not-found]  # replaced by codegen
     BELIEF_ON,
     CARRY_ON,
+    PLANNER_ON,
+    POLICY_BELIEF,
     POLICY_FIXED,
     POLICY_HEURISTIC,
     POLICY_ORACLE,
@@ -219,11 +221,13 @@ def choose(policy: int, state: int, q_table, turn, rng, n_actions: int):
     The one dispatch of the built-in policies: the batch kernel and
     :class:`physio_dsl.sim.session.SessionCore` (through :func:`session_choose`) both call
     it. ``turn`` is what each rule already knows of this set: (the fixed action, the
-    heuristic's next action, a table's fallback in a state it never visited, the oracle's
-    :func:`oracle_pick`); ``q_table`` is the table policy's (``NO_TABLE`` for the others)
-    and ``rng`` (STREAM_POLICY) is drawn by the random policy only.
+    heuristic's next action, a table's fallback in a state it never visited, the planned
+    action of a model-based policy: the oracle's :func:`oracle_pick` or the belief
+    policy's :func:`belief_action_values`); ``q_table`` is the table policy's
+    (``NO_TABLE`` for the others) and ``rng`` (STREAM_POLICY) is drawn by the random
+    policy only.
     """
-    fixed, heuristic, fallback, oracle = turn
+    fixed, heuristic, fallback, planned = turn
     # Looked up on every set, whatever the policy (a one-state NaN table when none: one
     # read): an inlined call reading an array only inside a branch costs reference
     # counting on every set (7x slower batches).
@@ -234,8 +238,8 @@ def choose(policy: int, state: int, q_table, turn, rng, n_actions: int):
         rng, a = next_index(rng, n_actions)
     elif policy == POLICY_HEURISTIC:
         a = heuristic
-    elif policy == POLICY_ORACLE:
-        a = oracle
+    elif policy == POLICY_ORACLE or policy == POLICY_BELIEF:
+        a = planned
     else:
         a = greedy
         if a < 0:  # never visited in training: the heuristic rule, from the last set
@@ -313,8 +317,12 @@ def _session_log(n_sets: int, n_terms: int) -> SetLog:
 
 
 @njit(cache=True, nogil=True, error_model="numpy")
-def play_episodes(model, policy: int, q_table, cells, records, spare, lo: int, hi: int, out):
+def play_episodes(model, policy: int, q_table, hyp, cells, records, spare, lo: int, hi: int, out):
     """Simulate sessions ``lo..hi-1`` of ``cells``; their rewards go to ``out``.
+
+    ``q_table`` is the table policy's, ``hyp`` the belief policy's ``HypothesisArrays``
+    (read only in a module compiled with ``PLANNER_ON``: its posterior is kept set by set,
+    the same numbers :func:`belief_values` rebuilds for a stepped session).
 
     ``records`` is a [episodes, sets] ``SetLog`` that gets every set, or None for rewards
     only: then the sessions are played into ``spare``, a one-row [1, sets] scratch log,
@@ -345,6 +353,15 @@ def play_episodes(model, policy: int, q_table, cells, records, spare, lo: int, h
         belief = belief_scratch(model, model.state.hypotheses, sd_max, capacity_max)
     else:
         belief = None
+    if PLANNER_ON:  # a compile-time constant: only the belief policy's module plans
+        planner = belief_scratch(
+            model,
+            hyp,
+            max(model.cohort.noise_sd.max(), cells.noise_sd),
+            cells.capacity.max() if cells.capacity.shape[0] > 0 else 1.0,
+        )
+        posterior = np.empty(hyp.pattern.shape[0], dtype=np.float64)
+        planned_values = np.empty(n_actions, dtype=np.float64)
     # One row of views for the whole batch: each view costs reference counting. (Scratch
     # allocated here instead made this kernel's first compile 1.5x as long.)
     row = _row(spare, 0)
@@ -372,15 +389,23 @@ def play_episodes(model, policy: int, q_table, cells, records, spare, lo: int, h
         jmax = 0
         if BELIEF_ON:
             jmax = belief_start(model, p, sd, cell.capacity, belief)
+        plan_jmax = 0
+        if PLANNER_ON:
+            plan_jmax = belief_start(model, p, sd, cell.capacity, planner)
         for s in range(model.session.n_sets):
             state = 0
             if states:
                 state = observed_state(model, tolerance, s, row, last_pe, carried, belief)
                 row.state[s] = state
-            oracle = 0
+            planned = 0
             if policy == POLICY_ORACLE:  # the one rule that needs the hidden truth
-                oracle = oracle_pick(model, anchors, s, row.baseline[s], scratch)
-            turn = (zero, heuristic, heuristic, oracle)
+                planned = oracle_pick(model, anchors, s, row.baseline[s], scratch)
+            if PLANNER_ON:
+                belief_action_values(
+                    model, anchors, s, sd, plan_jmax, planner, posterior, planned_values, scratch
+                )
+                planned = best_action(planned_values)
+            turn = (zero, heuristic, heuristic, planned)
             a, policy_rng = choose(policy, state, q_table, turn, policy_rng, n_actions)
             choice = SetInput(a, instructed_at[s, a], actions[a], -1, np.nan, 0, 0)
             r, perception_rng, truth = play_set(model, anchors, s, choice, row, perception_rng)
@@ -390,6 +415,8 @@ def play_episodes(model, policy: int, q_table, cells, records, spare, lo: int, h
             if BELIEF_ON:  # noqa: SIM102
                 if states:
                     belief_observe(model, anchors, s, row, sd, jmax, belief)
+            if PLANNER_ON:
+                belief_observe(model, anchors, s, row, sd, plan_jmax, planner)
             heard = row.reported[s]
             if not np.isnan(heard):
                 last_pe = heard
@@ -567,24 +594,14 @@ def q_learning(model, settings, seed: np.uint64, q, visits, returns, contexts) -
 # --- the belief policy: posterior over hypotheses and expected reward --------------------
 
 
-@njit(cache=True, error_model="numpy")
-def belief_values(model, cell: Cell, hyp, t: int, log: SetLog, out_posterior, out_values) -> None:
-    """Expected reward of each action at set ``t`` under the posterior from sets ``< t``.
-
-    ``hyp`` is the policy's ``HypothesisArrays``; ``cell`` gives the patient, the baseline
-    noise and the day's capacity scale it reasons with. ``log.instructed``,
-    ``log.observed`` and ``log.reported`` are what the robot asked for, counted and heard
-    (NaN: no score heard), through the model's perception error. ``out_posterior`` gets
-    the normalised posterior. The posterior is the ``belief_capacity`` feature's own.
-    """
-    p = cell.patient
-    sd = model.cohort.noise_sd[p] if cell.noise_sd < 0.0 else cell.noise_sd
-    belief = belief_scratch(model, hyp, sd, cell.capacity)
-    jmax = belief_start(model, p, sd, cell.capacity, belief)
+@njit(cache=True, inline="always", error_model="numpy")
+def belief_action_values(
+    model, anchors: Anchors, t: int, sd: float, jmax: int, belief, out_posterior, out_values, terms
+) -> None:
+    """Expected reward of each action at set ``t`` under ``belief`` (a
+    :func:`belief_scratch` holding the posterior after sets ``< t``) into ``out_values``;
+    ``out_posterior`` gets the normalised posterior, ``terms`` ([1, T]) is scratch."""
     mu, _, _, logw, _, _, _, _ = belief
-    anchors = patient_anchors(model.cohort, p)
-    for s in range(t):
-        belief_observe(model, anchors, s, log, sd, jmax, belief)
     n_h = mu.shape[0]
     top = logw.max()
     total = 0.0
@@ -607,7 +624,6 @@ def belief_values(model, cell: Cell, hyp, t: int, log: SetLog, out_posterior, ou
         pred[jmax] += w * (1.0 - prev)
     actions = model.actions
     goal = model.session.goal[t]
-    terms = np.empty((1, max(model.reward.n_terms, 1)), dtype=np.float64)
     for a in range(actions.shape[0]):
         ins = instructed_reps(goal, actions[a])
         value = 0.0
@@ -617,3 +633,35 @@ def belief_values(model, cell: Cell, hyp, t: int, log: SetLog, out_posterior, ou
             truth = (j, -1, np.nan)
             value += pred[j] * outcome(model, anchors, t, ins, actions[a], truth, terms, 0)[2]
         out_values[a] = value
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def best_action(values) -> int:
+    """The index of the highest value (the first on ties, as ``np.argmax``)."""
+    best = 0
+    for a in range(1, values.shape[0]):
+        if values[a] > values[best]:
+            best = a
+    return best
+
+
+@njit(cache=True, error_model="numpy")
+def belief_values(model, cell: Cell, hyp, t: int, log: SetLog, out_posterior, out_values) -> None:
+    """Expected reward of each action at set ``t`` under the posterior from sets ``< t``.
+
+    ``hyp`` is the policy's ``HypothesisArrays``; ``cell`` gives the patient, the baseline
+    noise and the day's capacity scale it reasons with. ``log.instructed``,
+    ``log.observed`` and ``log.reported`` are what the robot asked for, counted and heard
+    (NaN: no score heard), through the model's perception error. ``out_posterior`` gets
+    the normalised posterior. The posterior is the ``belief_capacity`` feature's own; the
+    batch kernel keeps the same posterior set by set (``PLANNER_ON``) instead of rebuilding it.
+    """
+    p = cell.patient
+    sd = model.cohort.noise_sd[p] if cell.noise_sd < 0.0 else cell.noise_sd
+    belief = belief_scratch(model, hyp, sd, cell.capacity)
+    jmax = belief_start(model, p, sd, cell.capacity, belief)
+    anchors = patient_anchors(model.cohort, p)
+    for s in range(t):
+        belief_observe(model, anchors, s, log, sd, jmax, belief)
+    terms = np.empty((1, max(model.reward.n_terms, 1)), dtype=np.float64)
+    belief_action_values(model, anchors, t, sd, jmax, belief, out_posterior, out_values, terms)

@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..compile import CompiledModel
+from ..compile.arrays import HypothesisArrays
 from ..compile.tables import KERNEL_POLICIES, POLICY_CODES
 from ..errors import PhysioError
 from ..kernels.buffers import Cells, KernelModel
@@ -63,9 +64,14 @@ def cells(
     )
 
 
-def policy_code(policy: str, q_table: np.ndarray | None, model: CompiledModel) -> int:
-    """The kernels' code of a built-in policy, or of ``"table"`` with a Q-table of the
-    model's shape [states, actions]."""
+def policy_code(
+    policy: str,
+    q_table: np.ndarray | None,
+    model: CompiledModel,
+    hypotheses: HypothesisArrays | None = None,
+) -> int:
+    """The kernels' code of a built-in policy, of ``"table"`` with a Q-table of the
+    model's shape [states, actions], or of ``"belief"`` with its hypotheses."""
     if policy == "table":
         if q_table is None or q_table.shape != (model.state.n_states, model.actions.shape[0]):
             raise PhysioError(
@@ -73,6 +79,10 @@ def policy_code(policy: str, q_table: np.ndarray | None, model: CompiledModel) -
                 f"({model.state.n_states}, {model.actions.shape[0]})"
             )
         return POLICY_CODES["table"]
+    if policy == "belief":
+        if hypotheses is None or hypotheses.pattern.shape[0] == 0:
+            raise PhysioError("the belief policy needs its hypotheses over the cohort's patterns")
+        return POLICY_CODES["belief"]
     if policy not in KERNEL_POLICIES:
         raise PhysioError(f"unknown policy '{policy}' (built-in: {', '.join(KERNEL_POLICIES)})")
     return POLICY_CODES[policy]

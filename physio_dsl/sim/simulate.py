@@ -12,7 +12,8 @@ from typing import Any
 import numpy as np
 
 from ..compile import CompiledModel
-from ..compile.tables import KERNEL_POLICIES
+from ..compile.arrays import NO_HYPOTHESES, HypothesisArrays
+from ..compile.tables import KERNEL_POLICIES, POLICY_CODES
 from ..kernels.buffers import SetLog
 from .kernel_inputs import NO_TABLE, cells, kernel_model, policy_code
 from .records import SimulationResult, action_string, record_arrays, records_to_jsonl
@@ -51,15 +52,23 @@ def _play(
     q_table: np.ndarray | None,
     batch: Any,
     log: SetLog | None,
+    hypotheses: HypothesisArrays | None = None,
 ) -> np.ndarray:
     """Run every episode of ``batch`` on the compiled kernels, split over threads.
 
-    ``log`` None keeps rewards only (each thread reuses a one-row scratch log).
+    ``log`` None keeps rewards only (each thread reuses a one-row scratch log);
+    ``hypotheses`` are the belief policy's (its module plans with them).
     """
     import numba
 
-    kernels = model.kernels()
-    args = (kernel_model(model), code, q_table if q_table is not None else NO_TABLE, batch)
+    kernels = model.kernels(planner=code == POLICY_CODES["belief"])
+    args = (
+        kernel_model(model),
+        code,
+        q_table if q_table is not None else NO_TABLE,
+        hypotheses if hypotheses is not None else NO_HYPOTHESES,
+        batch,
+    )
     n = int(batch.patient.shape[0])
     returns = np.zeros(n, dtype=np.float64)
     threads = max(1, min(int(numba.get_num_threads()), n // _MIN_CHUNK))
@@ -91,17 +100,19 @@ def simulate(
     episode_offset: int = 0,
     capacity: np.ndarray | None = None,
     carried_pe: np.ndarray | None = None,
+    hypotheses: HypothesisArrays | None = None,
 ) -> SimulationResult:
     """Simulate one session per entry of ``patient_idx``/``pattern_idx`` with full records.
 
-    ``policy`` is a built-in name, or ``"table"`` with a Q-table of shape [states, actions];
-    ``capacity`` scales each session's capacity and ``carried_pe`` is the mean PE heard in
-    each patient's last session (a course's sessions; None: 1.0 and NaN).
+    ``policy`` is a built-in name, ``"table"`` with a Q-table of shape [states, actions],
+    or ``"belief"`` with its ``hypotheses``; ``capacity`` scales each session's capacity
+    and ``carried_pe`` is the mean PE heard in each patient's last session (a course's
+    sessions; None: 1.0 and NaN).
     """
-    code = policy_code(policy, q_table, model)
+    code = policy_code(policy, q_table, model, hypotheses)
     out = record_arrays(model, int(patient_idx.shape[0]))
     batch = cells(patient_idx, pattern_idx, seed, episode_offset, noise_sd, capacity, carried_pe)
-    returns = _play(model, code, q_table, batch, out)
+    returns = _play(model, code, q_table, batch, out, hypotheses)
     return SimulationResult(
         model=model,
         policy=policy,
@@ -141,8 +152,8 @@ def simulate_policy(
 ) -> SimulationResult:
     """Simulate with any :class:`physio_dsl.agents.policies.Policy`.
 
-    Policies the kernel can run (built-ins, tabular) take the parallel batch path; the
-    others (e.g. neural or model-based) are stepped set by set through
+    Policies the kernel can run (built-ins, tabular, belief) take the parallel batch path;
+    the others (neural) are stepped set by set through
     :class:`physio_dsl.sim.session.SessionCore`, which runs the same model functions, so both
     paths give identical patients for the same seed.
     """
@@ -158,6 +169,7 @@ def simulate_policy(
             episode_offset,
             capacity,
             carried_pe,
+            policy.kernel_hypotheses(model) if policy.kernel_name == "belief" else None,
         )
         result.policy = policy.name  # "table" is the kernel's name; keep the policy's own
         return result

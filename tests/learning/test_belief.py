@@ -124,7 +124,7 @@ def test_belief_beats_heuristic_and_approaches_oracle(paper) -> None:
     belief = evaluate_policy(paper.model, resolve_policy("belief", paper.model), 60, seed=1)
     heuristic = evaluate_policy(paper.model, "heuristic", 60, seed=1)
     oracle = evaluate_policy(paper.model, "oracle", 60, seed=1)
-    assert belief.path == "stepped"
+    assert belief.path == "kernel"  # the batch kernel plans (test_belief_kernel.py)
     assert heuristic.mean_episode_reward + 0.5 < belief.mean_episode_reward
     assert belief.mean_episode_reward >= 14.6
     assert belief.mean_episode_reward < oracle.mean_episode_reward
