@@ -248,7 +248,12 @@ def _find(
     sign: float = 1.0,
 ) -> _Peaks:
     """Peaks of ``z`` (``sign`` times the angle) that pass the thresholds, with their
-    repetitions' start and end."""
+    repetitions' start and end.
+
+    The thresholds are scipy's ``find_peaks`` ones, applied in its order (spacing, then
+    prominence, then width), except that a repetition whose rise the recording's edge cut
+    off is measured on the side it shows (:func:`_edge_prominences`).
+    """
     peaks_spec = spec.peaks
     distance = peaks_spec.min_distance_s
     min_width = peaks_spec.min_rep_duration_s
@@ -256,23 +261,68 @@ def _find(
         # Fast movers (about 1 s a repetition) are not knocks: scale the floors to the tempo.
         distance = min(distance, 0.5 * period)
         min_width = min(min_width, 0.25 * period)
-    found, props = scipy_signal().find_peaks(
-        z,
-        prominence=peaks_spec.min_prominence,
-        distance=max(1, int(round(distance * rate))),
-        width=(min_width * rate, peaks_spec.max_rep_duration_s * rate),
-        rel_height=0.5,
-    )
-    prominences = np.asarray(props.get("prominences", np.zeros(0)), dtype=np.float64)
+    sp = scipy_signal()
+    found, _ = sp.find_peaks(z, distance=max(1, int(round(distance * rate))))
+    found = np.asarray(found, dtype=np.int64)
+    prominences, left_bases, right_bases = _edge_prominences(z, found, rate, period)
+    passed = prominences >= peaks_spec.min_prominence
+    found, prominences = found[passed], prominences[passed]
+    left_bases, right_bases = left_bases[passed], right_bases[passed]
+    if found.size:
+        widths = sp.peak_widths(
+            z, found, rel_height=0.5, prominence_data=(prominences, left_bases, right_bases)
+        )[0]
+        wide = (widths >= min_width * rate) & (widths <= peaks_spec.max_rep_duration_s * rate)
+        found, prominences = found[wide], prominences[wide]
+        left_bases, right_bases = left_bases[wide], right_bases[wide]
     keep = np.ones(found.shape[0], dtype=bool)
     if found.size and peaks_spec.partial_fraction > 0:
         keep = prominences >= peaks_spec.partial_fraction * typical_rep(prominences)
-    start, end = _bounds(z, found)
+    start, end = _bounds(z, found, (prominences, left_bases, right_bases))
     return _Peaks(sign, found, prominences, start, end, keep)
 
 
+def _edge_prominences(
+    z: NDArray[np.float64], found: NDArray[np.int64], rate: float, period: float | None
+) -> tuple[NDArray[np.float64], NDArray[np.int64], NDArray[np.int64]]:
+    """Each peak's prominence and bases (as ``scipy.signal.peak_prominences``), with the
+    repetitions cut by the recording's edge measured on their whole side.
+
+    A set cropped in motion can start while the limb is still rising into its first
+    repetition: that peak's low point before it lies before the recording, so its base on
+    that side is just the first sample and its prominence, the higher of the two bases, is
+    only the part of the rise that was recorded. Its descent, though, is whole. So in a
+    periodic set, a peak whose base on one side is the recording's edge is measured from
+    the lowest point within one period on its other side (likewise at the end).
+    """
+    if not found.size:
+        empty = np.zeros(0, dtype=np.int64)
+        return np.zeros(0), empty, empty
+    prominences, left, right = scipy_signal().peak_prominences(z, found)
+    prominences = np.asarray(prominences, dtype=np.float64)
+    left = np.asarray(left, dtype=np.int64)
+    right = np.asarray(right, dtype=np.int64)
+    if period is None:
+        return prominences, left, right
+    last = z.shape[0] - 1
+    reach = max(1, int(round(period * rate)))
+    for i, peak in enumerate(found):
+        peak = int(peak)
+        if left[i] == 0 and right[i] != last:
+            stop = min(last, peak + reach)
+            base = peak + int(np.argmin(z[peak : stop + 1]))
+            prominences[i], right[i] = z[peak] - z[base], base
+        elif right[i] == last and left[i] != 0:
+            begin = max(0, peak - reach)
+            base = begin + int(np.argmin(z[begin : peak + 1]))
+            prominences[i], left[i] = z[peak] - z[base], base
+    return prominences, left, right
+
+
 def _bounds(
-    z: NDArray[np.float64], found: NDArray[np.int64]
+    z: NDArray[np.float64],
+    found: NDArray[np.int64],
+    prominence_data: tuple[NDArray[np.float64], NDArray[np.int64], NDArray[np.int64]],
 ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     """Start and end (fractional grid index) of each peak's repetition.
 
@@ -281,7 +331,9 @@ def _bounds(
     """
     if not found.size:
         return np.zeros(0), np.zeros(0)
-    _, _, left, right = scipy_signal().peak_widths(z, found, rel_height=0.95)
+    _, _, left, right = scipy_signal().peak_widths(
+        z, found, rel_height=0.95, prominence_data=prominence_data
+    )
     return np.asarray(left, dtype=np.float64), np.asarray(right, dtype=np.float64)
 
 
