@@ -7,8 +7,10 @@ two main axes (its first two principal components, integrated and high-passed li
 counting angle), each scaled to unit spread so an ellipse reads as a circle, and the
 repetitions are its turns: the unwrapped phase over 2π. Only the phase swept while the
 circle is at least ``partial_fraction`` of its typical radius counts, so the spiral out of
-a still rest and back into it, or a hesitation, adds no turn. A turn cut by an edge of the
-recording counts when at least half of it is there.
+a still rest and back into it, or a hesitation, adds no turn. The circle's size is its
+radius averaged over one turn: a real arm's circle is off-round and off-centre, so the
+radius itself dips within a turn that is whole. A turn cut by an edge of the recording
+counts when at least half of it is there.
 """
 
 from __future__ import annotations
@@ -62,7 +64,9 @@ def find_revolutions(gyro: Array, rate: float, spec: ExerciseSensing) -> Revolut
     unit = plane / spread
     radius = np.hypot(unit[:, 0], unit[:, 1])
     typical = float(np.median(radius[radius >= 0.2 * radius.max()]))
-    turning = radius[1:] >= spec.peaks.partial_fraction * typical
+    size = _turn_average(radius, rate, period)
+    # Where the radius is near zero the phase is noise, whatever the turn's average size.
+    turning = (size[1:] >= spec.peaks.partial_fraction * typical) & (radius[1:] >= 0.2 * typical)
     step = np.diff(np.unwrap(np.arctan2(unit[:, 1], unit[:, 0]))) * turning
     swept = np.concatenate([np.zeros(1), np.cumsum(step)])
     if swept[-1] < 0:
@@ -80,3 +84,13 @@ def find_revolutions(gyro: Array, rate: float, spec: ExerciseSensing) -> Revolut
         spans.append((start, max(start, end), not crossed.size))
         start = end
     return Revolutions(spans, vt[0], plane[:, 0], diameter)
+
+
+def _turn_average(radius: Array, rate: float, period: float | None) -> Array:
+    """``radius`` averaged over one turn (centred; as is without a period)."""
+    n = int(round(period * rate)) if period else 1
+    if n <= 1 or n > radius.shape[0]:
+        return radius
+    padded = np.pad(radius, (n // 2, n - 1 - n // 2), mode="edge")
+    out: Array = np.convolve(padded, np.ones(n) / n, mode="valid")
+    return out
