@@ -259,8 +259,9 @@ def _find(
     min_width = peaks_spec.min_rep_duration_s
     if period is not None:
         # Fast movers (about 1 s a repetition) are not knocks: scale the floors to the tempo.
+        # A quick pull that is held low (a row) peaks for only a fifth of its period.
         distance = min(distance, 0.5 * period)
-        min_width = min(min_width, 0.25 * period)
+        min_width = min(min_width, 0.2 * period)
     sp = scipy_signal()
     found, _ = sp.find_peaks(z, distance=max(1, int(round(distance * rate))))
     found = np.asarray(found, dtype=np.int64)
