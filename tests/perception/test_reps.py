@@ -314,3 +314,52 @@ def test_rest_at_the_edges_is_not_a_cut_repetition() -> None:
     for seed in range(6):
         spec = SyntheticSet("abduction", 5, seed=seed, rep_s=1.5, hold_s=0.0, pause_s=0.2)
         assert _count(spec) == 5
+
+
+# --- Repetitions cut by the recording's edge, and circles that are not round ---
+
+
+def _cut_rise_angle(reps: int, rate: float = 100.0) -> np.ndarray:
+    """``reps`` repetitions of a 60° turn, each a slow rise (0.7 of the 2 s period, a raised
+    cosine), a quick fall (0.2) and a short low hold (0.1), sampled at ``rate``; the
+    recording starts 60% of the way up the first rise and ends 0.1 period after the last
+    hold. So every peak and every descent is whole, but the first rise is only 35% there
+    (21°), and the first top is 0.28 period (0.56 s) from the start."""
+    period, rise, fall, amp = 2.0, 0.7, 0.2, 60.0
+    start, end = 0.6 * rise, reps + 0.1
+    p = np.mod(start + np.arange(0.0, (end - start) * period, 1.0 / rate) / period, 1.0)
+    up = amp * 0.5 * (1.0 - np.cos(np.pi * p / rise))
+    down = amp * 0.5 * (1.0 + np.cos(np.pi * (p - rise) / fall))
+    return np.where(p < rise, up, np.where(p < rise + fall, down, 0.0))
+
+
+def test_a_first_repetition_whose_rise_was_cut_off_counts() -> None:
+    # Its recorded rise (21°) is below half the typical repetition (60°), but its descent
+    # is whole: a repetition the recording started late into, not a partial one.
+    from physio_dsl.perception.reps import _find
+
+    rate = 100.0
+    z = _cut_rise_angle(8, rate)
+    found = _find(z, default_catalogue().exercises["rotation"], rate, period=2.0)
+    tops = found.index[found.keep] / rate
+    np.testing.assert_allclose(tops, 0.56 + 2.0 * np.arange(8), atol=0.02)
+    np.testing.assert_allclose(found.prominence[found.keep], 60.0, atol=0.1)
+    # Seen backwards, the same set ends while the limb still rises: the last one counts.
+    back = _find(z[::-1].copy(), default_catalogue().exercises["rotation"], rate, period=2.0)
+    assert int(back.keep.sum()) == 8
+
+
+def test_an_off_round_circle_counts_every_turn() -> None:
+    # A circle whose radius dips to a fifth of its size once a turn, for a tenth of the
+    # turn: the phase keeps turning through the dip, so each turn is whole.
+    rate, period, turns = 100.0, 1.5, 12
+    t = np.arange(0.0, turns * period, 1.0 / rate)
+    phase = 2.0 * np.pi * t / period
+    dip = np.exp(-0.5 * ((np.mod(phase, 2.0 * np.pi) - np.pi) / (0.1 * np.pi)) ** 2)
+    radius = 20.0 * (1.0 - 0.8 * dip)
+    path = np.stack([radius * np.cos(phase), radius * np.sin(phase)], axis=1)
+    gyro = np.zeros((t.shape[0], 3))
+    gyro[:, :2] = np.gradient(path, t, axis=0)
+    accel = np.tile([0.0, 0.0, 1.0], (t.shape[0], 1))
+    series = ImuSeries("circle", "d", t, gyro, accel)
+    assert count_series(series, default_catalogue().exercises["pendulum"]).reps == turns

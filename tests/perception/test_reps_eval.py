@@ -41,6 +41,8 @@ def test_spar_dev_figures(spar_dev: Path) -> None:
     assert by["rotation"]["exact"] >= 4 and by["rotation"]["within_1"] == 5
     three = [by[e] for e in ("abduction", "flexion", "rotation")]
     assert sum(b["exact"] for b in three) >= 14 and sum(b["within_1"] for b in three) == 15
+    # All 19: 16 exact and 18 within one (S03_PEN_L, a circle, counts 18).
+    assert summary["exact"] >= 16 and summary["within_1"] >= 18
 
 
 def test_spar_dev_timing_is_plausible(spar_dev: Path) -> None:
@@ -61,7 +63,7 @@ def test_reps_eval_dir_on_spar_dev(spar_dev: Path) -> None:
     assert result.exit_code == 0, result.output
     start = result.stdout.index("{")
     data = json.loads(result.stdout[start:])
-    assert data["n"] == 19 and data["within_1"] >= 17
+    assert data["n"] == 19 and data["within_1"] >= 18
 
 
 def _labelled_folder(tmp_path: Path) -> Path:

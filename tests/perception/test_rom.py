@@ -144,18 +144,21 @@ def test_spar7_dev_floors(spar7_dev: Path) -> None:
     by = summary["by_exercise"]
     # Floors measured on dev (docs/exercises.md); each exercise has 10 sets of 20.
     floors = {
-        "abduction": (8, 10),
-        "flexion": (9, 10),
-        "rotation": (7, 10),
-        "internal_rotation": (7, 10),
-        "pendulum": (2, 8),
+        "abduction": (9, 10),
+        "flexion": (10, 10),
+        "rotation": (8, 10),
+        "internal_rotation": (8, 10),
+        "pendulum": (3, 9),
         "trap_row": (8, 10),
-        "bent_over_row": (6, 9),
+        "bent_over_row": (9, 10),
     }
     for exercise, (exact, within_1) in floors.items():
         assert by[exercise]["exact"] >= exact, exercise
         assert by[exercise]["within_1"] >= within_1, exercise
-    assert summary["within_1"] >= 66
+    # 55 of 70 exact (48 before repetitions cut by an edge were measured on their whole
+    # side), 69 within one.
+    assert summary["exact"] >= 55
+    assert summary["within_1"] >= 69
 
 
 def test_spar7_dev_ranges_are_consistent_across_repetitions(spar7_dev: Path) -> None:
