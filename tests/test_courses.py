@@ -161,4 +161,6 @@ def test_bad_course_input_is_one_message_and_exit_1(tmp_path, capsys):
     course.write_text(text.replace("../../patients/patterns", str(ROOT / "patients" / "patterns")))
     assert main(["course", str(course)]) == 1
     err = capsys.readouterr().err
-    assert "stages.1: stage 2 has 12 sets but stage 1 has 18" in err and "Traceback" not in err
+    assert (
+        "stages, item 2: stage 2 has 12 sets but stage 1 has 18" in err and "Traceback" not in err
+    )

@@ -100,9 +100,10 @@ def test_an_explicit_library_wins_and_is_the_only_place_looked(tmp_path):
     assert [p.id for p in bundle.patterns] == ["good_day"]
     plan = _plan(tmp_path / "plans", patients="high_performer", extra="  library: ../my_patients\n")
     assert _problems(plan) == [
-        f"{plan}:7:14: evaluate.patients.0: unknown patient 'high_performer' "
+        f"{plan}:7:14: evaluate.patients, item 1: unknown patient 'high_performer' "
         "(known: average_performer)",
-        f"{plan}:8:14: evaluate.patterns.0: unknown pattern 'struggling_day' (known: good_day)",
+        f"{plan}:8:14: evaluate.patterns, item 1: unknown pattern 'struggling_day' "
+        "(known: good_day)",
     ]
 
 
@@ -122,9 +123,9 @@ def test_an_unknown_id_is_a_positioned_error_with_a_suggestion(tmp_path, capsys)
     assert main(["validate", str(plan)]) == 1
     err = capsys.readouterr().err.splitlines()
     assert err[:2] == [
-        f"{plan}:7:14: evaluate.patients.0: unknown patient 'averge_performer'; did you mean "
+        f"{plan}:7:14: evaluate.patients, item 1: unknown patient 'averge_performer'; did you mean "
         "'average_performer'? (known: average_performer, high_performer, low_performer)",
-        f"{plan}:8:24: evaluate.patterns.1: unknown pattern 'strugling_day'; did you mean "
+        f"{plan}:8:24: evaluate.patterns, item 2: unknown pattern 'strugling_day'; did you mean "
         "'struggling_day'? (known: drastic_decline, good_day, linear, linear_increase, "
         "slow_decline, struggling_day)",
     ]
@@ -133,7 +134,7 @@ def test_an_unknown_id_is_a_positioned_error_with_a_suggestion(tmp_path, capsys)
 def test_a_shortened_id_is_suggested_in_full(tmp_path):
     plan = _plan(tmp_path, patients="average")
     assert _problems(plan) == [
-        f"{plan}:7:14: evaluate.patients.0: unknown patient 'average'; did you mean "
+        f"{plan}:7:14: evaluate.patients, item 1: unknown patient 'average'; did you mean "
         "'average_performer'? (known: average_performer, high_performer, low_performer)"
     ]
 
@@ -177,3 +178,38 @@ def test_validating_a_plan_with_ids_imports_no_numerical_package(tmp_path):
         ln.rsplit("|", 1)[1].strip() for ln in done.stderr.splitlines() if "import time:" in ln
     }
     assert not {m for m in imported if m.split(".")[0] in ("numba", "numpy", "torch", "scipy")}
+
+
+def test_the_same_plan_resolves_the_same_files_from_any_folder(tmp_path, capsys, monkeypatch):
+    """Issue 25, item 1: ``cd plans && physio show p.yaml`` used physio's own profiles, not
+    the repository's, so a profile edited to noise_sd 1.0 showed as 0.5."""
+    repo = tmp_path / "clinic"
+    (repo / ".git").mkdir(parents=True)
+    _library(repo / "patients", noise_sd=1.0)
+    _plan(repo / "plans", patients="average_performer", patterns="good_day")
+
+    def shown(cwd: Path, plan: str) -> tuple[dict[str, str], dict[str, float], list[str]]:
+        monkeypatch.chdir(cwd)
+        assert main(["show", plan, "--json"]) == 0
+        view = json.loads(capsys.readouterr().out)
+        files = {e["id"]: str((cwd / e["file"]).resolve()) for e in view["patients"]}
+        files |= {e["id"]: str((cwd / e["file"]).resolve()) for e in view["patterns"]}
+        noise = {e["id"]: e["noise_sd"] for e in view["patients"]}
+        libraries = [str((cwd / f).resolve()) for f in view["libraries"]]
+        return files, noise, libraries
+
+    from_root = shown(repo, "plans/plan.yaml")
+    from_plans = shown(repo / "plans", "plan.yaml")
+    assert from_root == from_plans
+    files, noise, libraries = from_plans
+    assert files == {
+        "average_performer": str((repo / "patients" / "mine.yaml").resolve()),
+        "good_day": str((repo / "patients" / "patterns" / "good_day.yaml").resolve()),
+    }
+    assert noise == {"average_performer": 1.0}
+    assert libraries[0] == str((repo / "patients").resolve())
+    # The text view names the folder it used.
+    assert main(["show", "plan.yaml"]) == 0
+    out = capsys.readouterr().out
+    assert f"  Patient library: ids are looked up in {(repo / 'patients').resolve()}, then " in out
+    assert "noise sd 1 reps (" in out

@@ -45,7 +45,10 @@ def _problems(path: Path, capsys: pytest.CaptureFixture[str]) -> list[tuple[int,
         ),
         # Bug 2: only the branch the clinician wrote (a mapping, a list, a number).
         ("goal_reps_mapping_value", [(19, 12, "goal_reps.flexion", "must be at least 1, got 0")]),
-        ("goal_reps_list_item", [(17, 19, "goal_reps.2", "expected a whole number, got 'six'")]),
+        (
+            "goal_reps_list_item",
+            [(17, 19, "goal_reps, item 3", "expected a whole number, got 'six'")],
+        ),
         ("goal_reps_fraction", [(17, 12, "goal_reps", "expected a whole number, got 7.5")]),
         # Bug 3: a phase pair for the other ability band says what to write instead.
         (
@@ -79,7 +82,7 @@ def _problems(path: Path, capsys: pytest.CaptureFixture[str]) -> list[tuple[int,
                 (
                     16,
                     3,
-                    "-",
+                    "sets_per_block",
                     "line 16 is indented differently from the lines above it: it starts in "
                     f"column 3, line 15 in column 1; {KEYS}",
                 )
@@ -91,7 +94,7 @@ def _problems(path: Path, capsys: pytest.CaptureFixture[str]) -> list[tuple[int,
                 (
                     22,
                     4,
-                    "-",
+                    "patterns",
                     "line 22 is indented differently from the lines above it: it starts in "
                     f"column 4, line 21 in column 3; {KEYS}",
                 )
@@ -103,7 +106,7 @@ def _problems(path: Path, capsys: pytest.CaptureFixture[str]) -> list[tuple[int,
                 (
                     23,
                     2,
-                    "-",
+                    "policies",
                     "line 23 is indented differently from the lines above it: it starts in "
                     f"column 2, line 22 in column 3 and line 20 in column 1; {KEYS}",
                 )
@@ -115,7 +118,7 @@ def _problems(path: Path, capsys: pytest.CaptureFixture[str]) -> list[tuple[int,
                 (
                     21,
                     2,
-                    "-",
+                    "goal_reps",
                     "line 21 is indented differently from the lines above it: it starts in "
                     f"column 2, line 20 in column 3 and line 17 in column 1; {ITEMS}",
                 )
@@ -152,13 +155,14 @@ def test_an_empty_goal_names_every_shape(tmp_path, capsys):
 
 
 @pytest.mark.parametrize(
-    "text, line, col, message",
+    "text, line, col, field, message",
     [
         # A key indented more after a plain value: pyyaml stops at its colon.
         (
             "kind: plan\nname: x\n  title: y\n",
             3,
             3,
+            "title",
             "line 3 is indented differently from the lines above it: it starts in column 3, "
             f"line 2 in column 1; {KEYS} (and text holding ': ' must be in quotes)",
         ),
@@ -167,6 +171,7 @@ def test_an_empty_goal_names_every_shape(tmp_path, capsys):
             "items:\n  - kind: a\n    v: 1\n   w: 2\n",
             4,
             4,
+            "w",
             "line 4 is indented differently from the lines above it: it starts in column 4, "
             f"line 3 in column 5 and line 2 in column 3; {KEYS}",
         ),
@@ -175,21 +180,26 @@ def test_an_empty_goal_names_every_shape(tmp_path, capsys):
             "evaluate:\n  policies:\n    - fixed\n    - heuristic\n   seed: 1\n",
             5,
             4,
+            "seed",
             "line 5 is indented differently from the lines above it: it starts in column 4, "
             f"line 4 in column 5 and line 2 in column 3; {KEYS}",
         ),
-        # Lined up with the text above it: not an indentation slip, pyyaml's words stay.
+        # Lined up with the text above it: not an indentation slip, but a ': ' inside the
+        # text of the field it runs on from.
         (
             "kind: plan\ntitle:\n  Strength\n  bands: resistive\n",
             4,
             8,
-            "YAML syntax error: mapping values are not allowed here",
+            "title",
+            "YAML syntax error: mapping values are not allowed here (text holding ': ' must be "
+            "in quotes)",
         ),
         # The first key indented, the next not.
         (
             "  kind: plan\nname: x\n",
             2,
             1,
+            "name",
             "line 2 is indented differently from the lines above it: it starts in column 1, "
             f"line 1 in column 3; {KEYS}",
         ),
@@ -198,6 +208,7 @@ def test_an_empty_goal_names_every_shape(tmp_path, capsys):
             "kind: plan\n# a comment\n    name: x\n",
             3,
             5,
+            "name",
             "line 3 is indented differently from the lines above it: it starts in column 5, "
             f"line 1 in column 1; {KEYS}",
         ),
@@ -205,34 +216,41 @@ def test_an_empty_goal_names_every_shape(tmp_path, capsys):
             "kind: plan\n\tname: x\n",
             2,
             1,
+            "name",
             "YAML syntax error: line 2 is indented with a tab; YAML indents with spaces only",
         ),
-        # Other syntax errors keep their words and position.
+        # Other syntax errors keep their position, with the field they are in.
         (
             "kind: plan\ntitle: Strength: bands\n",
             2,
             16,
-            "YAML syntax error: mapping values are not allowed here",
+            "title",
+            "YAML syntax error: mapping values are not allowed here (text holding ': ' must be "
+            "in quotes)",
         ),
+        # A list never closed is named where it opens (pyyaml gives up on the next line).
         (
             "goal_reps: [10, 10\nfeedback: never\n",
-            2,
-            9,
-            "YAML syntax error: while parsing a flow sequence: expected ',' or ']', but got ':'",
+            1,
+            12,
+            "goal_reps",
+            "YAML syntax error: the list opened with '[' on line 1 is not closed: end it with "
+            "']' (or separate its items with ',')",
         ),
         # A value pyyaml cannot convert is a positioned problem, not an internal error.
         (
             "kind: plan\nstart: 2026-13-45\n",
             2,
             8,
+            "start",
             "cannot read '2026-13-45' as a date: month "
             "must be in 1..12 (put it in quotes to keep it as text)",
         ),
     ],
 )
-def test_yaml_slips_in_words(tmp_path, capsys, text, line, col, message):
+def test_yaml_slips_in_words(tmp_path, capsys, text, line, col, field, message):
     (tmp_path / "plan.yaml").write_text(text, encoding="utf-8")
-    assert _problems(tmp_path / "plan.yaml", capsys) == [(line, col, "-", message)]
+    assert _problems(tmp_path / "plan.yaml", capsys) == [(line, col, field, message)]
 
 
 def test_a_bad_key_of_a_named_mapping_is_reported_at_the_key(tmp_path, capsys):
@@ -250,3 +268,119 @@ def test_a_bad_key_of_a_named_mapping_is_reported_at_the_key(tmp_path, capsys):
             "each key must be a lower-case identifier (letters, digits, _), got 'Bad Key'",
         )
     ]
+
+
+@pytest.mark.parametrize(
+    "name, expected",
+    [
+        # Item 4: the line where the colon is missing, with the fix (pyyaml names the next).
+        (
+            "missing_colon",
+            [
+                (
+                    16,
+                    15,
+                    "sets_per_block",
+                    "YAML syntax error: the ':' after 'sets_per_block' is missing on line 16; "
+                    "write sets_per_block: 3",
+                )
+            ],
+        ),
+        (
+            "missing_colon_nested",
+            [
+                (
+                    23,
+                    11,
+                    "safety.min_reps",
+                    "YAML syntax error: the ':' after 'min_reps' is missing on line 23; "
+                    "write min_reps: 3",
+                )
+            ],
+        ),
+        (
+            "percent_first",
+            [
+                (
+                    25,
+                    17,
+                    "safety.max_increase",
+                    "YAML syntax error: '%30' is not a value: a percentage is written number "
+                    'first, in quotes; write max_increase: "30%"',
+                )
+            ],
+        ),
+        # Item 5: "did you mean" for a block, list positions from 1, the text meant.
+        (
+            "block_misspelt",
+            [
+                (
+                    15,
+                    21,
+                    "blocks, item 2",
+                    "must be one of 'abduction', 'flexion' or 'rotation', got 'flexon'; "
+                    "did you mean 'flexion'?",
+                )
+            ],
+        ),
+        (
+            "block_capitalised",
+            [
+                (
+                    15,
+                    10,
+                    "blocks, item 1",
+                    "must be one of 'abduction', 'flexion' or 'rotation', got 'Abduction'; "
+                    "did you mean 'abduction'?",
+                )
+            ],
+        ),
+        (
+            "increase_fraction",
+            [
+                (
+                    25,
+                    17,
+                    "safety.max_increase",
+                    "max_increase must be whole reps (e.g. 2) or a percentage in quotes "
+                    '(e.g. "20%"), got 0.3; for 30% write max_increase: "30%"',
+                )
+            ],
+        ),
+        # Item 3: one problem, one message (no "on_high_pe needs stop_if_pe_at_least").
+        (
+            "stop_pe_above_scale",
+            [(27, 24, "safety.stop_if_pe_at_least", "must be at most 10.0, got 11")],
+        ),
+    ],
+)
+def test_a_clinicians_editing_slip_gives_exactly_its_message(name, expected, capsys):
+    """Issue 25, items 3-5: the second look's editing mistakes, each one exact message."""
+    assert _problems(INVALID / f"{name}.yaml", capsys) == expected
+
+
+def test_on_high_pe_without_a_threshold_still_says_what_it_needs(tmp_path, capsys):
+    plan = (INVALID / "stop_pe_above_scale.yaml").read_text(encoding="utf-8")
+    plan = plan.replace("  stop_if_pe_at_least: 11", "  # no threshold")
+    (tmp_path / "plan.yaml").write_text(plan, encoding="utf-8")
+    assert _problems(tmp_path / "plan.yaml", capsys) == [
+        (
+            28,
+            15,
+            "safety.on_high_pe",
+            "on_high_pe needs stop_if_pe_at_least: the exertion that triggers it",
+        )
+    ]
+
+
+def test_no_dash_where_a_field_name_belongs(tmp_path, capsys):
+    """Item 5: YAML problems name the field on their line; '-' only for the whole file."""
+    for text, field in [
+        ("kind: plan\nname: x\nname: y\n", "name"),
+        ("kind: plan\nsafety:\n  max_reps: !!python/name:os.system\n", "safety.max_reps"),
+        ("kind: plan\ngoal_reps:\n  - 3\n - 4\n", "goal_reps"),
+        ("- just\n- a list\n", "-"),
+    ]:
+        (tmp_path / "plan.yaml").write_text(text, encoding="utf-8")
+        [(_, _, loc, _)] = _problems(tmp_path / "plan.yaml", capsys)
+        assert loc == field, text

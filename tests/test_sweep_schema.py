@@ -50,7 +50,7 @@ def test_path_parsing():
 def test_an_unknown_path_is_positioned_and_named(tmp_path):
     path = _sweep(tmp_path, "  - path: learner.lr\n    type: float\n    low: 0.1\n    high: 0.5\n")
     (problem,) = _problems(path)
-    assert problem.startswith(f"{path}:6:11: space.0.path: unknown field path 'learner.lr'")
+    assert problem.startswith(f"{path}:6:11: space, item 1, path: unknown field path 'learner.lr'")
     assert "'learner' is not a field of the policy config" in problem
 
 

@@ -10,7 +10,10 @@ from __future__ import annotations
 import sys
 from pathlib import Path
 
+from ..loader.documents import display_path
+from ..loader.library import LIBRARY_FOLDER
 from ..loader.preview import PlanPreview, plural, preview_plan
+from ..loader.shipped import PACKAGE_PARENT
 from ..loader.validate import validate_paths
 from .console import error, finish, print_json
 
@@ -75,6 +78,15 @@ def _noise_words(view: PlanPreview) -> str:
     return f"{view.noise_sd:g} reps for every patient (evaluate.noise_sd)"
 
 
+def _library_words(view: PlanPreview) -> str:
+    """Where patient and pattern ids are looked up, physio's own profiles named as such."""
+    if not view.libraries:
+        return "none (every patient and pattern is named by its file)"
+    shipped = display_path(PACKAGE_PARENT / LIBRARY_FOLDER)
+    folders = [f"physio's own ({f})" if f == shipped else f for f in view.libraries]
+    return "ids are looked up in " + ", then ".join(folders)
+
+
 def _reward_words(view: PlanPreview) -> str:
     if view.reward_file:
         return f"{view.reward} ({view.reward_file})"
@@ -133,6 +145,7 @@ def render_text(view: PlanPreview) -> str:
     out.append(f"  Daily patterns ({len(view.patterns)}):")
     for p in view.patterns:
         out.append(f"    {p.id}: {p.title or p.id} ({p.file})")
+    out.append(f"  Patient library: {_library_words(view)}")
     out.append(f"  Policies ({len(view.policies)}):")
     for name, words in _policy_words(view):
         out.append(f"    {name}: {words}")
@@ -199,6 +212,7 @@ def render_markdown(view: PlanPreview) -> str:
     )
     out += [
         "",
+        f"- Patient library: {_library_words(view)}",
         f"- Reward: {_reward_words(view)}",
         f"- Episodes: {_episodes_words(view)}",
         f"- Baseline noise: {_noise_words(view)}",

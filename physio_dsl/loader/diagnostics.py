@@ -10,7 +10,7 @@ from pydantic import ValidationError
 
 from ..errors import Problem
 from ..schema.common import EXERCISES, MODES, TOLERANCES
-from .yaml_source import Loc, SourceDoc
+from .yaml_source import Loc, SourceDoc, field_words
 
 __all__ = ["problems_from_validation"]
 
@@ -94,7 +94,10 @@ def _message(err: dict[str, Any]) -> str:
         word, key = bounds[kind]
         return f"must be {word} {ctx[key]}, got {got}"
     if kind == "literal_error" and "expected" in ctx:
-        return f"must be one of {ctx['expected']}, got {got}"
+        allowed = tuple(re.findall(r"'([^']*)'", str(ctx["expected"])))
+        return (
+            f"must be one of {ctx['expected']}, got {got}{did_you_mean(err.get('input'), allowed)}"
+        )
     if kind == "too_short" and "min_length" in ctx:
         return f"needs at least {ctx['min_length']} item(s), got {ctx.get('actual_length', 0)}"
     if kind == "too_long" and "max_length" in ctx:
@@ -165,19 +168,27 @@ def problems_from_validation(exc: ValidationError, doc: SourceDoc) -> list[Probl
 def _key_problem(doc: SourceDoc, path: Loc, err: dict[str, Any]) -> Problem:
     """A key of a mapping that is not allowed: positioned at the key, named by its mapping."""
     key = path[-1]
-    parent = ".".join(str(p) for p in path[:-1]) or "-"
+    parent = field_words(path[:-1])
     line, col = doc.position(path, at_key=True)
     ctx = err.get("ctx") or {}
     if err["type"] == "literal_error" and "expected" in ctx:
         allowed = tuple(re.findall(r"'([^']*)'", str(ctx["expected"])))
         noun = _KEY_NOUNS.get(allowed, "key")
-        close = difflib.get_close_matches(str(key), allowed, n=1, cutoff=0.6)
-        hint = f"; did you mean '{close[0]}'?" if close else ""
+        hint = did_you_mean(key, allowed)
         message = f"unknown {noun} {str(key)!r}{hint} (allowed: {', '.join(allowed)})"
     else:
         said = _message(err)
         message = f"each key {said}" if said.startswith("must ") else f"key {str(key)!r}: {said}"
     return Problem(doc.display, line, col, parent, message)
+
+
+def did_you_mean(written: Any, allowed: tuple[str, ...]) -> str:
+    """``; did you mean 'x'?`` for a misspelt or wrongly capitalised choice, else ``""``."""
+    if not isinstance(written, str) or not allowed:
+        return ""
+    same = [a for a in allowed if a.lower() == written.strip().lower()]
+    close = same or difflib.get_close_matches(written, allowed, n=1, cutoff=0.6)
+    return f"; did you mean '{close[0]}'?" if close else ""
 
 
 def _short(value: Any) -> str:

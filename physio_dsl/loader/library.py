@@ -36,9 +36,12 @@ def default_libraries(plan_dir: Path) -> list[Path]:
 
     A ``patients/`` folder in the plan's folder or an ancestor (stopping at the repository
     root, the first folder holding ``.git``), then the package's shipped ``patients/``.
+    The folder is resolved first: a relative one (``.`` when the plan is named from
+    its own folder) has no parents, and the search must find the same library from anywhere.
     """
     found: list[Path] = []
-    for folder in (plan_dir, *plan_dir.parents):
+    start = plan_dir.resolve()
+    for folder in (start, *start.parents):
         candidate = folder / LIBRARY_FOLDER
         if candidate.is_dir():
             found.append(candidate.resolve())

@@ -121,6 +121,9 @@ class PlanPreview:
     notes: tuple[str, ...]
     patients: tuple[CohortEntry, ...]
     patterns: tuple[CohortEntry, ...]
+    libraries: tuple[str, ...]
+    """The folders patient and pattern ids were looked up in, in order (the plan's
+    ``evaluate.library``, else the ``patients/`` folder nearest the plan, then physio's)."""
     policies: tuple[PolicyEntry, ...]
     reward: str
     reward_file: str | None
@@ -171,6 +174,7 @@ class PlanPreview:
         data["blocks"] = list(self.blocks)
         data["safety_words"] = list(self.safety_words)
         data["notes"] = list(self.notes)
+        data["libraries"] = list(self.libraries)
         data["feedback_words"] = self.feedback_words
         data["side_words"] = self.side_words
         data["rest_words"] = self.rest_words
@@ -333,8 +337,9 @@ def _perception_words(plan: ExercisePlan) -> str:
     return "; ".join(parts) if parts else "perfect"
 
 
-def _files_by_id(bundle: PlanBundle) -> tuple[dict[str, Path], dict[str, Path]]:
-    """Where each cohort patient and pattern came from (the same resolution as load_plan)."""
+def _files_by_id(bundle: PlanBundle) -> tuple[dict[str, Path], dict[str, Path], list[Path]]:
+    """Where each cohort patient and pattern came from (the same resolution as load_plan),
+    and the library folders ids were looked up in."""
     res = Resolver(bundle.source)
     ev = bundle.plan.evaluate
     libraries = res.libraries(("evaluate", "library"), ev.library)
@@ -343,6 +348,7 @@ def _files_by_id(bundle: PlanBundle) -> tuple[dict[str, Path], dict[str, Path]]:
     return (
         {item.model.id: item.path for item in patients},
         {item.model.id: item.path for item in patterns},
+        libraries,
     )
 
 
@@ -381,7 +387,7 @@ def preview_plan(path: Path | str) -> PlanPreview:
         )
         for i, (mode, exercise, block, s) in enumerate(plan.session_layout())
     ]
-    patient_files, pattern_files = _files_by_id(bundle)
+    patient_files, pattern_files, libraries = _files_by_id(bundle)
     ev = plan.evaluate
     noise = ev.noise_sd
     patients = tuple(
@@ -429,6 +435,7 @@ def preview_plan(path: Path | str) -> PlanPreview:
         notes=tuple(_notes(plan, rows, list(bundle.patients))),
         patients=patients,
         patterns=patterns,
+        libraries=tuple(display_path(folder) for folder in libraries),
         policies=tuple(_policy_entry(ref.name, ref.path) for ref in bundle.policies),
         reward=bundle.reward.id,
         reward_file=reward_file,

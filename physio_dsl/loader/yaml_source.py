@@ -8,6 +8,7 @@ clinicians' plans do not need them), one document per file, at most 1 MiB.
 from __future__ import annotations
 
 import hashlib
+import re
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -18,10 +19,28 @@ from yaml.nodes import MappingNode, Node, ScalarNode, SequenceNode
 
 from ..errors import InvalidDocument, Problem
 
-__all__ = ["SourceDoc", "read_yaml", "MAX_BYTES"]
+__all__ = ["SourceDoc", "field_words", "read_yaml", "MAX_BYTES"]
 
 MAX_BYTES = 1 << 20
 Loc = tuple[str | int, ...]
+
+
+def field_words(loc: Loc) -> str:
+    """A place in a document as a message names it: keys joined by ``.``, list positions
+    counted from 1 (``("blocks", 1)`` is ``blocks, item 2``; ``("space", 0, "path")`` is
+    ``space, item 1, path``); ``-`` for the whole document."""
+    parts: list[str] = []
+    after_item = False
+    for part in loc:
+        if isinstance(part, int):
+            parts.append(f"item {part + 1}")
+            after_item = True
+        elif parts and not after_item:
+            parts[-1] += f".{part}"
+        else:
+            parts.append(str(part))
+            after_item = False
+    return ", ".join(parts) or "-"
 
 
 @dataclass
@@ -39,7 +58,7 @@ class SourceDoc:
     def problem(self, loc: Loc, message: str, *, at_key: bool = False) -> Problem:
         """A problem at ``loc`` (or its nearest existing ancestor)."""
         line, col = self.position(loc, at_key=at_key)
-        return Problem(self.display, line, col, ".".join(str(p) for p in loc), message)
+        return Problem(self.display, line, col, field_words(loc), message)
 
     def position(self, loc: Loc, *, at_key: bool = False) -> tuple[int, int]:
         """(line, col) of ``loc``, falling back to the closest enclosing value."""
@@ -226,14 +245,194 @@ def _tab_problem(text: str, exc: yaml.MarkedYAMLError) -> tuple[int, int, str] |
     )
 
 
+# A line that names a field: its indentation, any list dashes, and the key before ': '.
+_KEY_LINE = re.compile(r"^(?P<indent> *)(?:- +)*(?P<key>[A-Za-z_][\w-]*) *:(?: |$)")
+# A field written without its colon: ``sets_per_block 3`` (one name, then a value).
+_NO_COLON = re.compile(
+    r"^(?P<indent> *)(?:- +)*(?P<key>[A-Za-z_][\w-]*) +(?P<value>[^\s#:][^#:]*?) *(?:#.*)?$"
+)
+
+
+def _line_key(line: str) -> tuple[int, str] | None:
+    """(column of the key, the key) of a ``key: ...`` line, or None."""
+    match = _KEY_LINE.match(line)
+    return (match.start("key"), match.group("key")) if match else None
+
+
+def _field_at(lines: list[str], index: int, key: str | None = None, parents: bool = True) -> str:
+    """The field a YAML problem on line ``index`` (0-based) belongs to, as ``safety.max_reps``:
+    the key written on that line (or ``key``) under the keys it is indented beneath, or for
+    a list item the field holding the list. ``parents=False`` names the line's own key only
+    (a line indented by mistake has no certain parent). ``-`` when no field is named."""
+    line = lines[index] if 0 <= index < len(lines) else ""
+    stripped = line.lstrip(" ")
+    path: list[str] = []
+    if key is None:
+        found = _line_key(line)
+        if found is not None:
+            col, key = found
+        elif stripped.startswith("- "):
+            col, parents = len(line) - len(stripped), True  # a list item: the list's field
+        else:
+            return "-"
+    else:
+        col = len(line) - len(line.lstrip(" -"))
+    if key is not None:
+        path.append(key)
+    for i in range(index - 1, -1, -1) if parents else ():
+        if col == 0:
+            break
+        text = lines[i].lstrip(" ")
+        above = _line_key(lines[i])
+        indent = len(lines[i]) - len(text)
+        if text and not text.startswith("#") and above is not None and indent < col:
+            path.insert(0, above[1])
+            col = indent
+    return ".".join(path) or "-"
+
+
+def _text_owner(lines: list[str], index: int, col: int) -> str:
+    """The field whose text holds the ': ' at line ``index``, column ``col`` (0-based): the
+    key before it on that line (``title: Strength: bands``), or the key whose text runs on
+    to that line (``title:`` then ``Strength`` then ``bands: resistive``)."""
+    own = _line_key(lines[index])
+    if own is not None and lines[index].index(":", own[0]) < col:
+        return _field_at(lines, index)
+    indent = len(lines[index]) - len(lines[index].lstrip(" "))
+    for i in range(index - 1, -1, -1):
+        text = lines[i].strip()
+        if not text or text.startswith("#"):
+            continue
+        found = _line_key(lines[i])
+        if found is not None and len(lines[i]) - len(lines[i].lstrip(" ")) < indent:
+            return _field_at(lines, i)
+        if found is not None:
+            break
+    return "-"
+
+
+def _in_key_position(lines: list[str], index: int) -> bool:
+    """Whether line ``index`` reads ``name value`` where a key belongs: just below a sibling
+    key or an opened mapping (``safety:``), not inside a text running on from above."""
+    line = lines[index]
+    if _NO_COLON.match(line) is None:
+        return False
+    indent = len(line) - len(line.lstrip(" "))
+    for i in range(index - 1, -1, -1):
+        text = lines[i].strip()
+        if not text or text.startswith("#"):
+            continue
+        found = _line_key(lines[i])
+        if found is None:
+            return False
+        col = len(lines[i]) - len(lines[i].lstrip(" "))
+        opened = lines[i].split("#", 1)[0].rstrip().endswith(":")
+        return col == indent or (col < indent and opened)
+    return indent == 0
+
+
+def _missing_colon(text: str, exc: yaml.MarkedYAMLError) -> tuple[int, int, str, str] | None:
+    """A field written without its ':' (``sets_per_block 3``): (line, col, field, message)
+    at the line where the colon is missing, with the fix. pyyaml notices only on the next
+    line ("while scanning a simple key: could not find expected ':'")."""
+    lines = text.splitlines()
+    problem = exc.problem or ""
+    if "could not find expected ':'" in problem and exc.context_mark is not None:
+        index, col = exc.context_mark.line, exc.context_mark.column
+    elif problem.startswith("mapping values are not allowed here") and exc.problem_mark:
+        # A nested ``min_reps 3`` runs on into the next line's key as one text: the colon
+        # is missing on the line above the one pyyaml names.
+        above = [i for i in range(exc.problem_mark.line) if lines[i].strip()]
+        if not above or not _in_key_position(lines, above[-1]):
+            return None
+        index, col = above[-1], 0
+    else:
+        return None
+    if not 0 <= index < len(lines):
+        return None
+    line = lines[index]
+    match = _NO_COLON.match(line)
+    if match is None:
+        return (
+            index + 1,
+            col + 1,
+            "-",
+            f"line {index + 1} ('{line.strip()}') has no ':'; a field is written as name: value",
+        )
+    key, value = match.group("key"), match.group("value")
+    return (
+        index + 1,
+        match.end("key") + 1,
+        _field_at(lines, index, key),
+        f"the ':' after '{key}' is missing on line {index + 1}; write {key}: {value}",
+    )
+
+
+_FLOW = {"sequence": ("list", "[", "]"), "mapping": ("mapping", "{", "}")}
+
+
+def _unclosed_flow(text: str, exc: yaml.MarkedYAMLError) -> tuple[int, int, str, str] | None:
+    """A ``[`` or ``{`` never closed: (line, col, field, message) where it was opened
+    (pyyaml names the line where it gave up, often the next field's)."""
+    context, mark = exc.context or "", exc.context_mark
+    kind = context.removeprefix("while parsing a flow ")
+    if mark is None or kind not in _FLOW or not (exc.problem or "").startswith("expected ','"):
+        return None
+    what, opening, closing = _FLOW[kind]
+    lines = text.splitlines()
+    return (
+        mark.line + 1,
+        mark.column + 1,
+        _field_at(lines, mark.line),
+        f"the {what} opened with '{opening}' on line {mark.line + 1} is not closed: end it "
+        f"with '{closing}' (or separate its items with ',')",
+    )
+
+
+_PERCENT_TOKEN = re.compile(r"%(\d+(?:\.\d+)?)")
+
+
+def _token_start(text: str, exc: yaml.MarkedYAMLError) -> tuple[int, int, str, str] | None:
+    """A value starting with a character YAML reserves (``%20``, ``@x``, a backquote):
+    (line, col, field, message) with the value to write instead."""
+    mark = exc.problem_mark
+    problem = exc.problem or ""
+    if mark is None or "that cannot start any token" not in problem:
+        return None
+    lines = text.splitlines()
+    if not 0 <= mark.line < len(lines):
+        return None
+    line = lines[mark.line]
+    token = re.split(r"[\s,\]}#]", line[mark.column :], maxsplit=1)[0]
+    field = _field_at(lines, mark.line)
+    key = field.rsplit(".", 1)[-1]
+    percent = _PERCENT_TOKEN.fullmatch(token)
+    if percent is not None:
+        fixed = f'"{percent.group(1)}%"'
+        message = f"'{token}' is not a value: a percentage is written number first, in quotes"
+    else:
+        fixed = f'"{token}"'
+        message = f"a value cannot start with '{token[:1]}': put it in quotes"
+    fix = f"write {key}: {fixed}" if field != "-" and line.lstrip(" -").startswith(key) else ""
+    return mark.line + 1, mark.column + 1, field, f"{message}; {fix or f'write {fixed}'}"
+
+
 def _yaml_problem(display: str, text: str, exc: yaml.YAMLError) -> Problem:
     if isinstance(exc, yaml.MarkedYAMLError):
+        lines = text.splitlines()
         slip = _indentation_problem(text, exc)
         if slip is not None:
-            return Problem(display, slip[0], slip[1], "-", slip[2])
+            field = _field_at(lines, slip[0] - 1, parents=False)
+            return Problem(display, slip[0], slip[1], field, slip[2])
         tab = _tab_problem(text, exc)
         if tab is not None:
-            return Problem(display, tab[0], tab[1], "-", f"YAML syntax error: {tab[2]}")
+            untabbed = [ln.replace("\t", " ") for ln in lines]
+            field = _field_at(untabbed, tab[0] - 1, parents=False)
+            return Problem(display, tab[0], tab[1], field, f"YAML syntax error: {tab[2]}")
+        written = _missing_colon(text, exc) or _token_start(text, exc) or _unclosed_flow(text, exc)
+        if written is not None:
+            line, col, field, message = written
+            return Problem(display, line, col, field, f"YAML syntax error: {message}")
         mark = exc.problem_mark or exc.context_mark
         line, col = (mark.line + 1, mark.column + 1) if mark is not None else (1, 1)
         problem = exc.problem or exc.context or "invalid YAML"
@@ -247,7 +446,13 @@ def _yaml_problem(display: str, text: str, exc: yaml.YAMLError) -> Problem:
             problem = f"{exc.context}: {exc.problem}"
         if not isinstance(exc, yaml.constructor.ConstructorError | yaml.composer.ComposerError):
             problem = f"YAML syntax error: {problem}"
-        return Problem(display, line, col, "-", problem)
+        if problem.endswith("mapping values are not allowed here"):
+            field = _text_owner(lines, line - 1, col - 1)
+            if field != "-":
+                problem += " (text holding ': ' must be in quotes)"
+        else:
+            field = _field_at(lines, line - 1)
+        return Problem(display, line, col, field, problem)
     if isinstance(exc, yaml.reader.ReaderError):
         line, col = _line_col(text, int(exc.position))
         return Problem(

@@ -127,6 +127,22 @@ class SafetySpec(StrictModel):
             )
         return value
 
+    @field_validator("max_increase", "max_decrease", mode="before")
+    @classmethod
+    def _fraction_written(cls, value: object, info: ValidationInfo) -> object:
+        # 0.2 is neither whole reps nor text: say which text is meant (pydantic's words for
+        # the union are "a whole number or text").
+        if isinstance(value, float) and not value.is_integer():
+            name = info.field_name
+            message = (
+                f'{name} must be whole reps (e.g. 2) or a percentage in quotes (e.g. "20%"), '
+                f"got {value:g}"
+            )
+            if 0 < value < 1:  # a fraction: 0.2 meant 20%
+                message += f'; for {value * 100:g}% write {name}: "{value * 100:g}%"'
+            raise ValueError(message)
+        return value
+
     @field_validator("max_increase")
     @classmethod
     def _increase(cls, value: int | str | None) -> int | str | None:
@@ -140,7 +156,10 @@ class SafetySpec(StrictModel):
     @field_validator("on_high_pe")
     @classmethod
     def _needs_threshold(cls, value: str | None, info: ValidationInfo) -> str | None:
-        if value is not None and info.data.get("stop_if_pe_at_least") is None:
+        # A threshold that failed its own check is absent from info.data: it was written,
+        # and its problem is already reported (one problem, one message).
+        failed = "stop_if_pe_at_least" not in info.data
+        if value is not None and not failed and info.data["stop_if_pe_at_least"] is None:
             raise ValueError("on_high_pe needs stop_if_pe_at_least: the exertion that triggers it")
         return value
 

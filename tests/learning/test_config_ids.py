@@ -37,5 +37,7 @@ def test_a_mistyped_id_is_a_positioned_error_with_a_suggestion(tmp_path, capsys)
     path.write_text(CONFIG.replace("PATTERN", "good_dya"))
     assert main(["validate", "--json", str(path)]) == 1
     problems = json.loads(capsys.readouterr().out)["problems"]
-    assert [(p["line"], p["col"], p["loc"]) for p in problems] == [(8, 22, "train.patterns.1")]
+    assert [(p["line"], p["col"], p["loc"]) for p in problems] == [
+        (8, 22, "train.patterns, item 2")
+    ]
     assert problems[0]["message"].startswith("unknown pattern 'good_dya'; did you mean 'good_day'?")

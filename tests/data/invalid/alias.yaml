@@ -1,4 +1,4 @@
-# expect: 4:8: -: anchors and aliases
+# expect: 4:8: title: anchors and aliases
 kind: pattern
 id: &a linear
 title: *a

@@ -1,4 +1,4 @@
-# expect: 9:1: -: duplicate key 'name' (first given on line 8)
+# expect: 9:1: name: duplicate key 'name' (first given on line 8)
 # yaml-language-server: $schema=../schemas/plan.schema.json
 #
 # The paper's evaluation plan: 10 goal reps for each of the 18 sets ("To simplify

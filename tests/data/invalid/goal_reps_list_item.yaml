@@ -1,4 +1,4 @@
-# expect: 17:19: goal_reps.2: expected a whole number, got 'six'
+# expect: 17:19: goal_reps, item 3: expected a whole number, got 'six'
 # yaml-language-server: $schema=../../../schemas/plan.schema.json
 #
 # A clinician-style plan for a patient regaining strength (ability 5): active range of

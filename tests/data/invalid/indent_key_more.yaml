@@ -1,4 +1,4 @@
-# expect: 16:3: -: line 16 is indented differently from the lines above it: it starts in column 3, line 15 in column 1; keys of one mapping must start in the same column
+# expect: 16:3: sets_per_block: line 16 is indented differently from the lines above it: it starts in column 3, line 15 in column 1; keys of one mapping must start in the same column
 # yaml-language-server: $schema=../../../schemas/plan.schema.json
 #
 # A clinician-style plan for a patient regaining strength (ability 5): active range of

@@ -1,4 +1,4 @@
-# expect: 21:2: -: line 21 is indented differently from the lines above it: it starts in column 2, line 20 in column 3 and line 17 in column 1; items of one list must start in the same column
+# expect: 21:2: goal_reps: line 21 is indented differently from the lines above it: it starts in column 2, line 20 in column 3 and line 17 in column 1; items of one list must start in the same column
 # yaml-language-server: $schema=../../../schemas/plan.schema.json
 #
 # A clinician-style plan for a patient regaining strength (ability 5): active range of

@@ -1,4 +1,4 @@
-# expect: 23:2: -: line 23 is indented differently from the lines above it: it starts in column 2, line 22 in column 3 and line 20 in column 1; keys of one mapping must start in the same column
+# expect: 23:2: policies: line 23 is indented differently from the lines above it: it starts in column 2, line 22 in column 3 and line 20 in column 1; keys of one mapping must start in the same column
 # yaml-language-server: $schema=../../../schemas/plan.schema.json
 #
 # A clinician-style plan for a patient regaining strength (ability 5): active range of

@@ -1,4 +1,4 @@
-# expect: 22:4: -: line 22 is indented differently from the lines above it: it starts in column 4, line 21 in column 3; keys of one mapping must start in the same column
+# expect: 22:4: patterns: line 22 is indented differently from the lines above it: it starts in column 4, line 21 in column 3; keys of one mapping must start in the same column
 # yaml-language-server: $schema=../../../schemas/plan.schema.json
 #
 # A clinician-style plan for a patient regaining strength (ability 5): active range of

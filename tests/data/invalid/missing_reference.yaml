@@ -1,4 +1,4 @@
-# expect: 21:14: evaluate.patients.0: patient file not found: '../../../patients/nobody.yaml'
+# expect: 21:14: evaluate.patients, item 1: patient file not found: '../../../patients/nobody.yaml'
 # yaml-language-server: $schema=../schemas/plan.schema.json
 #
 # The paper's evaluation plan: 10 goal reps for each of the 18 sets ("To simplify

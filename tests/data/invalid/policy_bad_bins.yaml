@@ -1,4 +1,4 @@
-# expect: 6:7: state.features.0: high_pct - low_pct must be a whole number
+# expect: 6:7: state.features, item 1: high_pct - low_pct must be a whole number
 kind: policy
 name: odd_bins
 state:

@@ -1,4 +1,4 @@
-# expect: 7:7: state.features.1: high_pct - low_pct must be a whole number
+# expect: 7:7: state.features, item 2: high_pct - low_pct must be a whole number
 kind: policy
 name: odd_belief_bins
 state:

@@ -1,4 +1,4 @@
-# expect: 6:59: state.features.0.knots: unknown field
+# expect: 6:59: state.features, item 1, knots: unknown field
 kind: policy
 name: bad_belief_key
 state:

@@ -1,4 +1,4 @@
-# expect: 18:12: -: the YAML tag !!python/object/apply:os.system is not allowed
+# expect: 18:12: goal_reps: the YAML tag !!python/object/apply:os.system is not allowed
 # yaml-language-server: $schema=../schemas/plan.schema.json
 #
 # The paper's evaluation plan: 10 goal reps for each of the 18 sets ("To simplify

@@ -1,4 +1,4 @@
-# expect: 7:11: terms.0.expr: attribute access is not allowed in a reward expression
+# expect: 7:11: terms, item 1, expr: attribute access is not allowed in a reward expression
 kind: reward
 id: sneaky
 terms:

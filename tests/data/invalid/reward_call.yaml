@@ -1,4 +1,4 @@
-# expect: 7:11: terms.0.expr: calling 'open' is not allowed
+# expect: 7:11: terms, item 1, expr: calling 'open' is not allowed
 kind: reward
 id: sneaky
 terms:

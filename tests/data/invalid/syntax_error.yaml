@@ -1,4 +1,4 @@
-# expect: 19:
+# expect: 18:12: goal_reps: YAML syntax error: the list opened with '[' on line 18 is not closed: end it with ']'
 # yaml-language-server: $schema=../schemas/plan.schema.json
 #
 # The paper's evaluation plan: 10 goal reps for each of the 18 sets ("To simplify

@@ -1,4 +1,4 @@
-# expect: 23:21: evaluate.policies.1: 'clever' is neither a built-in policy
+# expect: 23:21: evaluate.policies, item 2: 'clever' is neither a built-in policy
 # yaml-language-server: $schema=../schemas/plan.schema.json
 #
 # The paper's evaluation plan: 10 goal reps for each of the 18 sets ("To simplify

@@ -1,4 +1,4 @@
-# expect: 18:21: goal_reps.2: must be at least 1, got 0
+# expect: 18:21: goal_reps, item 3: must be at least 1, got 0
 # yaml-language-server: $schema=../schemas/plan.schema.json
 #
 # The paper's evaluation plan: 10 goal reps for each of the 18 sets ("To simplify
