@@ -13,17 +13,24 @@ __all__ = ["PhysioError", "Problem", "InvalidDocument"]
 
 @dataclass(frozen=True)
 class Problem:
-    """One problem found in a file, with the place it points at (1-based line and column)."""
+    """One problem found in a file, with the place it points at (1-based line and column).
+
+    A ``warning`` is a valid file's setting a clinician would not mean (``physio validate``
+    exits 0 unless ``--strict``); anything else is an ``error``.
+    """
 
     file: str
     line: int
     col: int
     loc: str
     message: str
+    severity: str = "error"
 
     def format(self) -> str:
-        """Render as ``FILE:LINE:COL: LOC: MESSAGE`` (LOC is ``-`` for the whole document)."""
-        return f"{self.file}:{self.line}:{self.col}: {self.loc or '-'}: {self.message}"
+        """Render as ``FILE:LINE:COL: LOC: MESSAGE`` (LOC is ``-`` for the whole document),
+        a warning as ``FILE:LINE:COL: warning: LOC: MESSAGE``."""
+        tag = "warning: " if self.severity == "warning" else ""
+        return f"{self.file}:{self.line}:{self.col}: {tag}{self.loc or '-'}: {self.message}"
 
     def to_json(self) -> dict[str, object]:
         """Return a JSON-ready dict with the same fields."""

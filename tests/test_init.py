@@ -89,7 +89,7 @@ def test_init_writes_a_repository_that_validates_and_shows(tmp_path, capsys, mon
             {
                 "repo": "https://example.org/physio",
                 "rev": "v9",
-                "hooks": [{"id": "physio-validate"}],
+                "hooks": [{"id": "physio-validate", "args": ["--strict"]}],
             }
         ]
     }
@@ -140,7 +140,7 @@ def test_local_checkout_is_the_default_hook_source(tmp_path, capsys):
     assert main(["init", str(tmp_path / "r")]) == 0
     hooks = yaml.safe_load((tmp_path / "r/.pre-commit-config.yaml").read_text("utf-8"))
     repo = hooks["repos"][0]
-    assert repo["rev"] and repo["hooks"] == [{"id": "physio-validate"}]
+    assert repo["rev"] and repo["hooks"] == [{"id": "physio-validate", "args": ["--strict"]}]
     flow = _workflow_commands(tmp_path / "r")[0]
     assert "physio-dsl @ git+" in flow and repo["rev"] in flow
 

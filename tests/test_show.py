@@ -127,8 +127,15 @@ def test_limits_in_words_and_notes(tmp_path, capsys):
     assert "at most 2 reps more than the set before" in out
     assert "at most 40% fewer than the set before" in out
     assert "exertion of 7 (very hard) or more, the robot announces a rest of 30 seconds" in out
-    assert "The goal of sets 1-3, 10-12 is above max_reps (10)" in out
-    assert "The goal of sets 7-9, 16-18 is below min_reps (3)" in out
+    # The notes are physio validate's warnings, in the same words (issue 25, item 2).
+    assert (
+        "  - max_reps 10 is below the goal of sets 1-3, 10-12 (12 reps): those sets can never "
+        "ask for their goal.\n" in out
+    )
+    assert (
+        "  - min_reps 3 is above the goal of sets 7-9, 16-18 (2 reps): those sets always ask "
+        "for more than their goal.\n" in out
+    )
     assert "noise sd 1 reps" in out and "1 reps for every patient" in out
     assert 'asks "How did you find that exercise?" after every set.' in out
 

@@ -161,6 +161,8 @@ def test_help_of_every_command_loads_no_command(tmp_path):
         ["--json", "plans"],
         ["plans", "--json", "patients"],
         ["plans", "--json", "--json"],
+        ["--strict", "plans"],
+        ["plans", "--json", "patients", "--strict"],
     ],
 )
 def test_validate_is_parsed_as_typer_parses_it(args):
@@ -171,7 +173,11 @@ def test_validate_is_parsed_as_typer_parses_it(args):
 
     command = typer.main.get_command(app).get_command(None, "validate")
     params = command.make_context("validate", list(args)).params
-    assert _plain_validate(["validate", *args]) == (params["paths"], params["json_out"])
+    assert _plain_validate(["validate", *args]) == (
+        params["paths"],
+        params["json_out"],
+        params["strict"],
+    )
 
 
 @pytest.mark.parametrize(

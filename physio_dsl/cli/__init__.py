@@ -4,7 +4,7 @@ Machine output (``--json``, JSONL) goes to stdout or files; human output goes to
 No traceback reaches a user: input errors exit 1 with a message, usage errors exit 2.
 Commands are declared in :mod:`.commands`; each imports its implementation when it runs.
 
-``physio validate PATH... [--json]``, which pre-commit and CI run on every change, skips
+``physio validate PATH... [--json] [--strict]``, which pre-commit and CI run on every change, skips
 typer: parsing it here spares importing typer and declaring every command, a large part of
 its start-up. Any other form of it (``--help``, an unknown option, no path) goes to typer,
 which parses and reports exactly as for every command. It also runs without pydantic
@@ -42,18 +42,21 @@ def _typer_app() -> typer.Typer:
     return app
 
 
-def _plain_validate(args: list[str]) -> tuple[list[Path], bool] | None:
-    """The paths and ``--json`` of ``validate PATH... [--json]``, parsed as typer parses
-    them; None for any other command line."""
+_VALIDATE_FLAGS = ("--json", "--strict")
+
+
+def _plain_validate(args: list[str]) -> tuple[list[Path], bool, bool] | None:
+    """The paths, ``--json`` and ``--strict`` of ``validate PATH... [--json] [--strict]``,
+    parsed as typer parses them; None for any other command line."""
     if not args or args[0] != "validate":
         return None
-    paths = [a for a in args[1:] if a != "--json"]
+    paths = [a for a in args[1:] if a not in _VALIDATE_FLAGS]
     if not paths or any(not a or a.startswith("-") for a in paths):
         return None
-    return [Path(a) for a in paths], len(paths) < len(args) - 1
+    return [Path(a) for a in paths], "--json" in args[1:], "--strict" in args[1:]
 
 
-def _validate_without_plugins(paths: list[Path], json_out: bool) -> None:
+def _validate_without_plugins(paths: list[Path], json_out: bool, strict: bool) -> None:
     """``physio validate`` with pydantic's plugin search off, unless the environment sets it
     (the schema builds its first validator on import, so the switch comes first)."""
     key = "PYDANTIC_DISABLE_PLUGINS"
@@ -63,7 +66,7 @@ def _validate_without_plugins(paths: list[Path], json_out: bool) -> None:
     try:
         from .validate import validate
 
-        validate(paths, json_out)
+        validate(paths, json_out, strict)
     finally:
         if given is None:
             del os.environ[key]

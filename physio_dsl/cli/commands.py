@@ -50,15 +50,20 @@ def validate(
         ..., help="YAML files or folders (searched recursively).", metavar="PATH"
     ),
     json_out: bool = typer.Option(False, "--json", help="Print a JSON report on stdout."),
+    strict: bool = typer.Option(
+        False, "--strict", help="Count warnings as problems (exit 1); for hooks and CI."
+    ),
 ) -> None:
     """Validate plans, patients, patterns, rewards and policy configs.
 
     Exit 0 when every file is valid, 1 when any is not. Each problem is one line on stderr:
-    FILE:LINE:COL: LOC: MESSAGE.
+    FILE:LINE:COL: LOC: MESSAGE. A valid plan's limits that would not do what a clinician
+    means (a percentage that rounds to no rep, max_reps below a goal, a rest that cannot
+    happen) are FILE:LINE:COL: warning: LOC: MESSAGE lines; --strict makes them problems.
     """
     from . import validate as impl
 
-    impl.validate(paths, json_out)
+    impl.validate(paths, json_out, strict)
 
 
 @app.command()

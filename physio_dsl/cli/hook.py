@@ -8,9 +8,11 @@ that declare a physio kind at the top level (or a misspelling of one: ``kind: pl
 checked and reported), or whose ``$schema`` line names one of physio's schemas (a file
 that lost its ``kind:`` is still checked). Other tools' files with a ``kind:`` of their
 own (``kind: Deployment``) are left alone. Problems print as ``physio
-validate`` prints them, ``FILE:LINE:COL: LOC: MESSAGE``, and the exit code is 1.
+validate`` prints them, ``FILE:LINE:COL: LOC: MESSAGE``, and the exit code is 1; warnings
+(``FILE:LINE:COL: warning: ...``) stop the commit only with ``--strict``.
 
-Run as ``python -m physio_dsl.cli.hook FILE...`` (what ``.pre-commit-hooks.yaml`` does).
+Run as ``python -m physio_dsl.cli.hook [--strict] FILE...`` (what ``.pre-commit-hooks.yaml``
+does; ``physio init`` configures it with ``--strict``).
 """
 
 from __future__ import annotations
@@ -50,17 +52,19 @@ def is_physio_document(path: Path) -> bool:
 
 def main(argv: list[str] | None = None) -> int:
     """Validate the physio documents among ``argv``; 0 when all are valid (or none are
-    physio's), else 1."""
+    physio's), else 1. ``--strict`` (``args: [--strict]`` in the hook's configuration)
+    counts warnings as problems."""
     from ..loader.validate import validate_paths
 
     args = sys.argv[1:] if argv is None else argv
-    files = [Path(a) for a in args if is_physio_document(Path(a))]
+    strict = "--strict" in args
+    files = [Path(a) for a in args if a != "--strict" and is_physio_document(Path(a))]
     if not files:
         return 0
     report = validate_paths(files)
-    for problem in report.problems:
-        print(problem.format(), file=sys.stderr)
-    return 0 if report.ok else 1
+    for finding in report.findings():
+        print(finding.format(), file=sys.stderr)
+    return 0 if report.passes(strict) else 1
 
 
 if __name__ == "__main__":

@@ -16,6 +16,7 @@ from ..loader.preview import PlanPreview, plural, preview_plan
 from ..loader.shipped import PACKAGE_PARENT
 from ..loader.validate import validate_paths
 from .console import error, finish, print_json
+from .validate import report_json
 
 __all__ = ["show", "render_text", "render_markdown"]
 
@@ -235,13 +236,7 @@ def show(plan: Path, json_out: bool, markdown: bool) -> None:
         for problem in report.problems:
             print(problem.format(), file=sys.stderr)
         if json_out:  # the document physio validate --json prints
-            print_json(
-                {
-                    "ok": False,
-                    "files": report.files,
-                    "problems": [p.to_json() for p in report.problems],
-                }
-            )
+            print_json(report_json(report))
         finish(1)
     view = preview_plan(plan)
     if json_out:

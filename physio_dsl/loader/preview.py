@@ -19,6 +19,7 @@ from ..schema.borg import borg_words
 from ..schema.safety import SafetySpec, change_of
 from .bundle import PlanBundle, load_plan
 from .documents import display_path, load_document
+from .plan_warnings import safety_findings
 from .references import Resolver
 
 __all__ = [
@@ -263,40 +264,12 @@ def safety_in_words(safety: SafetySpec | None) -> list[str]:
     return words
 
 
-def _set_list(sets: list[int]) -> str:
-    """``[1, 2, 3, 7]`` as ``1-3, 7``."""
-    runs: list[list[int]] = []
-    for s in sets:
-        if runs and s == runs[-1][-1] + 1:
-            runs[-1].append(s)
-        else:
-            runs.append([s])
-    return ", ".join(f"{r[0]}-{r[-1]}" if len(r) > 1 else str(r[0]) for r in runs)
-
-
-def _sets_word(sets: list[int]) -> str:
-    return f"set {sets[0]}" if len(sets) == 1 else f"sets {_set_list(sets)}"
-
-
-def _notes(plan: ExercisePlan, rows: list[SetRow], patients: list[PatientProfile]) -> list[str]:
-    """Things a clinician may not have meant: goals outside the limits, and the like."""
-    notes: list[str] = []
+def _notes(plan: ExercisePlan, patients: list[PatientProfile]) -> list[str]:
+    """Things a clinician may not have meant: ``physio validate``'s warnings (limits that
+    trap or never act, goals outside the limits), then what the plan's settings imply."""
+    notes = [f"{sentence}." for _, sentence in safety_findings(plan)]
     safety = plan.safety
     if safety is not None:
-        if safety.max_reps is not None:
-            over = [r.set for r in rows if r.goal_reps > safety.max_reps]
-            if over:
-                notes.append(
-                    f"The goal of {_sets_word(over)} is above max_reps "
-                    f"({safety.max_reps}): those sets never ask for their goal."
-                )
-        if safety.min_reps is not None:
-            under = [r.set for r in rows if r.goal_reps < safety.min_reps]
-            if under:
-                notes.append(
-                    f"The goal of {_sets_word(under)} is below min_reps "
-                    f"({safety.min_reps}): those sets always ask for more than their goal."
-                )
         rules = safety.asks_exertion()
         if rules and plan.feedback == "after_block":
             notes.append(
@@ -432,7 +405,7 @@ def preview_plan(path: Path | str) -> PlanPreview:
         expected_minutes=round(plan.expected_seconds() / 60.0, 1),
         safety=None if plan.safety is None else plan.safety.model_dump(exclude_none=True),
         safety_words=tuple(safety_in_words(plan.safety)),
-        notes=tuple(_notes(plan, rows, list(bundle.patients))),
+        notes=tuple(_notes(plan, list(bundle.patients))),
         patients=patients,
         patterns=patterns,
         libraries=tuple(display_path(folder) for folder in libraries),

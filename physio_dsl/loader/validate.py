@@ -8,6 +8,7 @@ from pathlib import Path
 from ..errors import InvalidDocument, Problem
 from .bundle import load_plan, load_policy_config
 from .documents import display_path, document_kind, validate_source
+from .plan_warnings import plan_warnings
 from .yaml_source import read_yaml
 
 __all__ = ["ValidationReport", "validate_paths", "collect_yaml_files"]
@@ -15,15 +16,27 @@ __all__ = ["ValidationReport", "validate_paths", "collect_yaml_files"]
 
 @dataclass
 class ValidationReport:
-    """Which files were checked and every problem found (in file order)."""
+    """Which files were checked, every problem found and every warning (in file order)."""
 
     files: list[str] = field(default_factory=list)
     problems: list[Problem] = field(default_factory=list)
+    warnings: list[Problem] = field(default_factory=list)
+    """Settings of valid files a clinician would not mean (see :mod:`.plan_warnings`)."""
 
     @property
     def ok(self) -> bool:
-        """True when no problem was found."""
+        """True when no problem was found (warnings aside)."""
         return not self.problems
+
+    def passes(self, strict: bool) -> bool:
+        """True when no problem was found, nor a warning with ``strict``."""
+        return self.ok and not (strict and self.warnings)
+
+    def findings(self) -> list[Problem]:
+        """Problems and warnings together, in the order of the files checked."""
+        order = {name: i for i, name in enumerate(self.files)}
+        both = [*self.problems, *self.warnings]
+        return sorted(both, key=lambda p: (order.get(p.file, -1), p.line, p.col))
 
 
 def collect_yaml_files(paths: list[Path]) -> tuple[list[Path], list[Problem]]:
@@ -44,14 +57,16 @@ def collect_yaml_files(paths: list[Path]) -> tuple[list[Path], list[Problem]]:
 
 
 def validate_file(path: Path) -> list[Problem]:
-    """Every problem of one file: YAML, schema, and its references."""
+    """Every problem of one file: YAML, schema, and its references; for a valid plan, its
+    warnings (severity ``warning``)."""
     shown = display_path(path)
     try:
         doc = read_yaml(path, shown)
         kind = document_kind(doc)
         validate_source(doc)
         if kind == "plan":
-            load_plan(path)
+            bundle = load_plan(path)
+            return plan_warnings(bundle.plan, doc)
         elif kind == "policy":
             load_policy_config(path)
         elif kind == "course":
@@ -76,5 +91,6 @@ def validate_paths(paths: list[Path]) -> ValidationReport:
         for problem in validate_file(path):
             if problem not in seen:
                 seen.add(problem)
-                report.problems.append(problem)
+                found = report.warnings if problem.severity == "warning" else report.problems
+                found.append(problem)
     return report

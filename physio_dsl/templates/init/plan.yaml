@@ -22,7 +22,7 @@ rest: {between_sets: 30, between_blocks: 60}   # seconds; the robot announces ea
 safety:                          # limits no policy or operator may cross
   min_reps: 3                    # fewest reps any set may ask for
   max_reps: 12                   # most reps any set may ask for
-  max_increase: "25%"            # at most a quarter more than the set before
+  max_increase: 2                # at most 2 reps more than the set before
   stop_if_pe_at_least: 8         # "very hard" or above: rest, then no increase
   on_high_pe: rest
   rest_seconds: 60

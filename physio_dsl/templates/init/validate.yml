@@ -11,8 +11,8 @@ jobs:
           python-version: "3.11"
       - name: Install physio
         run: pip install "physio-dsl @ git+{{HOOK_REPO}}@{{HOOK_REV}}"
-      - name: Validate every plan, patient and pattern
-        run: physio validate plans patients
+      - name: Validate every plan, patient and pattern (a warning fails too)
+        run: physio validate --strict plans patients
       - name: The schemas/ copy matches this physio (else run physio schema --out schemas)
         run: physio schema --check --out schemas
       - name: Compile every plan and its policies (no simulation)
