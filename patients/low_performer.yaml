@@ -25,35 +25,43 @@ pe:
 # Default 0.5 (docs/model.md, "Baseline reps"); this is the setting that moves results
 # most (PPO evaluated at 1.0 drops from 13.75 to 11.17 of 18). Reports always state it.
 noise_sd: 0.5
-# What this patient says when asked "How did you find that exercise?", by PE band.
+# What this patient says when asked about exertion, per Borg CR10 band: the band's scores
+# are the ones physio's one Borg table gives its words (physio_dsl/schema/borg.py), so the
+# answer says what the robot's label says. Effort in effort words: pain is another question.
 answers:
-  - up_to: 1.0
-    label: very, very light
+  - label: nothing at all
     answers:
-      - "That was nothing, I barely noticed it."
+      - "I didn't feel that at all."
+      - "Nothing, my arm hardly did anything."
+  - label: very, very light
+    answers:
+      - "That was hardly any effort."
+      - "I barely noticed it."
+  - label: very light
+    answers:
+      - "That was very easy."
       - "Easy, I could do that all day."
-  - up_to: 2.5
-    label: light
+  - label: light
     answers:
       - "That felt quite easy."
       - "Fine, not much effort at all."
-  - up_to: 3.5
-    label: moderate
+  - label: moderate
     answers:
       - "That felt fine."
       - "Okay, a bit of effort but comfortable."
-  - up_to: 5.0
-    label: somewhat hard
+  - label: somewhat hard
     answers:
       - "That was a little difficult."
       - "I felt that one, it was getting harder."
-  - up_to: 7.0
-    label: hard
+  - label: hard
     answers:
       - "That was hard, my arm is tired."
-      - "Still painful and I could do with a drink."
-  - up_to: 10.0
-    label: maximal
+      - "That was hard work."
+  - label: very hard
+    answers:
+      - "That was very hard, I struggled with the last ones."
+      - "Very hard, my arm is really tired now."
+  - label: maximal
     answers:
       - "I couldn't do any more, that was too much."
-      - "Really painful, I had to stop."
+      - "That was everything I had, I had to stop."

@@ -137,7 +137,11 @@ def test_limits_in_words_and_notes(tmp_path, capsys):
         "for more than their goal.\n" in out
     )
     assert "noise sd 1 reps" in out and "1 reps for every patient" in out
-    assert 'asks "How did you find that exercise?" after every set.' in out
+    assert (
+        "  The robot asks about exertion after every set, in one of these words (one per "
+        'block): "How did you find that exercise?"; "How did that feel for you?"; "How hard '
+        'was that, from nothing at all to maximal?";' in out
+    )
 
 
 def test_no_limits_in_words(capsys):

@@ -44,12 +44,40 @@ def test_borg_words_from_the_one_table():
 
 
 @pytest.mark.parametrize("path", sorted((ROOT / "patients").glob("*.yaml")), ids=lambda p: p.stem)
-def test_shipped_profiles_name_their_bands_in_the_tables_words(path):
-    lo = 0.0
-    for band in yaml.safe_load(path.read_text())["answers"]:
-        scores = [lo + (band["up_to"] - lo) * k / 100 for k in range(1, 101)]
-        assert band["label"] in {borg_words(s) for s in scores}, (band["up_to"], band["label"])
-        lo = band["up_to"]
+def test_shipped_profiles_answer_every_band_of_the_table_in_effort_words(path):
+    """Issue 25, item 11: one Borg table for labels and simulated answers (a PE of 7.0 was
+    "very hard" while the patient said "That was hard"), and effort answers without pain."""
+    bands = yaml.safe_load(path.read_text())["answers"]
+    assert [band["label"] for band in bands] == [words for _, words in BORG_CR10]
+    answers = [a.lower() for band in bands for a in band["answers"]]
+    assert not [a for a in answers if "pain" in a or "hurt" in a or "ache" in a]
+
+
+def test_a_simulated_answer_is_from_the_band_the_robot_names():
+    from physio_dsl.loader import load_document
+
+    patient = load_document(ROOT / "patients" / "low_performer.yaml").model
+    by_label = {band.label: band.answers for band in patient.answers}
+    for score in [k / 20 for k in range(201)]:  # 0, 0.05, ..., 10
+        assert patient.answers_for(score) == by_label[borg_words(score)], score
+    assert "That was very hard" in patient.answers_for(7.0)[0]  # 7 is "very hard"
+    assert patient.answers_for(6.0) == ["That was hard, my arm is tired.", "That was hard work."]
+
+
+def test_an_answer_band_is_named_by_the_tables_words_only(tmp_path, capsys):
+    text = (ROOT / "patients" / "low_performer.yaml").read_text()
+    (tmp_path / "p.yaml").write_text(text.replace("label: very hard", "label: Very Hard"))
+    assert main(["validate", str(tmp_path / "p.yaml")]) == 1
+    err = capsys.readouterr().err
+    assert "answers, item 8, label: label must be Borg CR10 words, got 'Very Hard'; did you " in err
+    assert "mean 'very hard'?" in err
+    (tmp_path / "p.yaml").write_text(
+        text.replace("  - label: light\n", "  - up_to: 2.5\n    label: light\n")
+    )
+    assert main(["validate", str(tmp_path / "p.yaml")]) == 1
+    assert "answer bands have no up_to: each is the Borg CR10 band its label names" in (
+        capsys.readouterr().err
+    )
 
 
 def _help(command: str, option: str) -> str:

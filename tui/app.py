@@ -274,7 +274,11 @@ class PhysioApp(App[None]):
                 self._after_set()
 
         screen = RoleplayScreen(
-            ins.instructed_reps, ins.spoken, exertion_interpreter_available(), exertion_from_answer
+            ins.instructed_reps,
+            ins.spoken,
+            exertion_interpreter_available(),
+            exertion_from_answer,
+            question=runner.question(ins.set_number),
         )
         self.push_screen(screen, done)
 

@@ -22,6 +22,7 @@ from physio_dsl.agents.policies import BUILTIN_DESCRIPTIONS
 from physio_dsl.agents.store import locate
 from physio_dsl.errors import PhysioError
 from physio_dsl.loader import PlanBundle
+from physio_dsl.schema.borg import EXERTION_QUESTIONS
 from physio_dsl.walkthrough.runner import trained_policies
 
 # List titles in the words of the CLI and report.md.
@@ -239,9 +240,11 @@ class RoleplayScreen(_Dialog):
         spoken: str,
         interpreter: bool,
         read_pe: Callable[[str], float],
+        question: str = EXERTION_QUESTIONS[0],
     ) -> None:
         super().__init__()
         self.read_pe = read_pe
+        self.question = question
         how = (
             "say how it felt (or a PE score 0-10)"
             if interpreter
@@ -257,7 +260,7 @@ class RoleplayScreen(_Dialog):
             type="integer",
             id="roleplay-reps",
         )
-        yield Input(placeholder="How did you find that exercise?", id="roleplay-answer")
+        yield Input(placeholder=self.question, id="roleplay-answer")
 
     def submit(self) -> None:
         """Dismiss with the reps and answer (the app turns the answer into a PE)."""

@@ -30,9 +30,20 @@ def _header_lines(view: PlanPreview) -> list[str]:
         f"ability {view.ability}, {view.side_words}; phases {_phase_words(view)}; blocks "
         f"{', '.join(view.blocks)} in each phase; {plural(view.sets_per_block, 'set')} per block: "
         f"{view.n_sets} sets",
-        f'The robot asks "{view.question}" {view.feedback_words}.',
+        _question_words(view),
         view.rest_words,
     ]
+
+
+def _question_words(view: PlanPreview) -> str:
+    """When and how the robot asks about exertion: every wording the session may use."""
+    if view.feedback == "never":
+        return "The robot never asks about exertion."
+    asked = "; ".join(f'"{q}"' for q in view.questions)
+    return (
+        f"The robot asks about exertion {view.feedback_words}, in one of these words (one "
+        f"per block): {asked}. The answer is read as a Borg CR10 score, 0-10."
+    )
 
 
 def _set_table(view: PlanPreview) -> tuple[list[str], list[list[str]]]:

@@ -15,7 +15,7 @@ from pathlib import Path
 from typing import Any
 
 from ..schema import ExercisePlan, PatientProfile, PolicyConfig
-from ..schema.borg import borg_words
+from ..schema.borg import EXERTION_QUESTIONS, borg_words
 from ..schema.safety import SafetySpec, change_of
 from .bundle import PlanBundle, load_plan
 from .documents import display_path, load_document
@@ -25,7 +25,6 @@ from .references import Resolver
 __all__ = [
     "BUILTIN_POLICY_WORDS",
     "FEEDBACK_WORDS",
-    "QUESTION",
     "CohortEntry",
     "PlanPreview",
     "PolicyEntry",
@@ -34,8 +33,6 @@ __all__ = [
     "preview_plan",
     "safety_in_words",
 ]
-
-QUESTION = "How did you find that exercise?"
 
 FEEDBACK_WORDS: dict[str, str] = {
     "after_set": "after every set",
@@ -112,7 +109,9 @@ class PlanPreview:
     sets_per_block: int
     n_sets: int
     feedback: str
-    question: str
+    questions: tuple[str, ...]
+    """How the robot asks about exertion (one per block, picked per session; the session
+    engine's own words, :data:`physio_dsl.schema.borg.EXERTION_QUESTIONS`)."""
     sets: tuple[SetRow, ...]
     rest: dict[str, int] | None
     rep_seconds: float
@@ -175,6 +174,7 @@ class PlanPreview:
         data["blocks"] = list(self.blocks)
         data["safety_words"] = list(self.safety_words)
         data["notes"] = list(self.notes)
+        data["questions"] = list(self.questions)
         data["libraries"] = list(self.libraries)
         data["feedback_words"] = self.feedback_words
         data["side_words"] = self.side_words
@@ -398,7 +398,7 @@ def preview_plan(path: Path | str) -> PlanPreview:
         sets_per_block=plan.sets_per_block,
         n_sets=plan.n_sets,
         feedback=plan.feedback,
-        question=QUESTION,
+        questions=EXERTION_QUESTIONS,
         sets=tuple(rows),
         rest=None if plan.rest is None else plan.rest.model_dump(),
         rep_seconds=plan.rep_seconds,

@@ -2,10 +2,12 @@
 
 from __future__ import annotations
 
-from typing import Literal
+from difflib import get_close_matches
+from typing import Any, Literal
 
 from pydantic import Field, field_validator, model_validator
 
+from .borg import BORG_WORDS, borg_words
 from .common import Slug, StrictModel, ToleranceId
 
 __all__ = ["PEAnchors", "AnswerBand", "PatientProfile"]
@@ -45,14 +47,44 @@ class PEAnchors(StrictModel):
 
 
 class AnswerBand(StrictModel):
-    """What a patient says when their PE falls in a band (used in walkthroughs)."""
+    """What a simulated patient says when a set felt as one Borg CR10 band names it.
 
-    up_to: float = Field(ge=0.0, le=10.0)
-    """Upper end of the band (inclusive) on the Borg CR10 scale."""
-    label: str = Field(min_length=1, max_length=60)
-    """Borg CR10 verbal label for the band, e.g. ``moderate``."""
+    The band's scores are those the one Borg table (:mod:`physio_dsl.schema.borg`) gives
+    these words, so the answer always says what the robot's label says; its wording is the
+    patient file's own. Answers say how much effort a set took, in effort words: pain is a
+    different question, and an exertion answer is read as effort.
+    """
+
+    label: str = Field(json_schema_extra={"enum": list(BORG_WORDS)})
+    """The band, by its Borg CR10 words: ``nothing at all``, ``very, very light``, ``very
+    light``, ``light``, ``moderate``, ``somewhat hard``, ``hard``, ``very hard`` or
+    ``maximal``."""
     answers: list[str] = Field(min_length=1, max_length=50)
-    """Things the patient might say, chosen at random when asked about exertion."""
+    """Things the patient might say about a set in this band (one is picked per set)."""
+
+    @model_validator(mode="before")
+    @classmethod
+    def _no_upper_end(cls, data: Any) -> Any:
+        if isinstance(data, dict) and "up_to" in data:
+            raise ValueError(
+                "answer bands have no up_to: each is the Borg CR10 band its label names "
+                f"(one of: {', '.join(BORG_WORDS)}); remove up_to"
+            )
+        return data
+
+    @field_validator("label")
+    @classmethod
+    def _borg_words(cls, label: str) -> str:
+        if label not in BORG_WORDS:
+            close = [w for w in BORG_WORDS if w == label.strip().lower()] or get_close_matches(
+                label, BORG_WORDS, n=1, cutoff=0.6
+            )
+            hint = f"; did you mean '{close[0]}'?" if close else ""
+            raise ValueError(
+                f"label must be Borg CR10 words, got {label!r}{hint} (one of: "
+                f"{', '.join(BORG_WORDS)})"
+            )
+        return label
 
 
 class PatientProfile(StrictModel):
@@ -74,17 +106,26 @@ class PatientProfile(StrictModel):
     """Anchors of the perceived-exertion mapping."""
     noise_sd: float = Field(default=0.5, ge=0.0, le=10.0)
     """Standard deviation, in reps, of the Gaussian noise on each set's baseline reps."""
-    answers: list[AnswerBand] = Field(default_factory=list, max_length=20)
-    """Verbal answers per PE band, ascending by ``up_to``; the last band must reach 10."""
+    answers: list[AnswerBand] = Field(default_factory=list, max_length=len(BORG_WORDS))
+    """What the patient says when asked about exertion, per Borg CR10 band, lowest first; a
+    band left out is answered with its words ("It felt very hard.")."""
 
     @field_validator("answers")
     @classmethod
-    def _bands_cover_scale(cls, bands: list[AnswerBand]) -> list[AnswerBand]:
-        if not bands:
-            return bands
-        ups = [b.up_to for b in bands]
-        if any(b <= a for a, b in zip(ups, ups[1:], strict=False)):
-            raise ValueError(f"answer bands must be in increasing up_to order, got {ups}")
-        if ups[-1] < 10.0:
-            raise ValueError(f"the last answer band must reach 10 (up_to: 10), got {ups[-1]}")
+    def _bands_in_scale_order(cls, bands: list[AnswerBand]) -> list[AnswerBand]:
+        labels = [b.label for b in bands]
+        twice = sorted({w for w in labels if labels.count(w) > 1})
+        if twice:
+            raise ValueError(f"each Borg band is answered once, got {', '.join(twice)} twice")
+        if labels != sorted(labels, key=BORG_WORDS.index):
+            raise ValueError(
+                "answer bands must be in the scale's order, lowest first: "
+                + ", ".join(w for w in BORG_WORDS if w in labels)
+            )
         return bands
+
+    def answers_for(self, score: float) -> list[str]:
+        """What the patient may say about a set that felt ``score`` (its Borg band's
+        answers; none when the profile leaves that band out)."""
+        words = borg_words(score)
+        return next((b.answers for b in self.answers if b.label == words), [])

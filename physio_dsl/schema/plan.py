@@ -147,7 +147,9 @@ class ExercisePlan(StrictModel):
     per phase and exercise, e.g. {active: {abduction: 8, flexion: 6, rotation: 10},
     resistive: {abduction: 6, flexion: 5, rotation: 8}}."""
     feedback: Literal["after_block", "after_set", "never"] = "after_block"
-    """When the robot asks 'How did you find that exercise?' (the paper: after each block)."""
+    """When the robot asks how hard the exercise felt, read as a Borg CR10 score: after
+    every set, after each block's last set (the paper), or never; physio show lists how it
+    asks."""
     rest: RestSpec | None = None
     """Rest periods between sets and blocks (seconds); omitted: none are scheduled."""
     rep_seconds: float = Field(default=3.0, gt=0.0, le=60.0)

@@ -528,13 +528,11 @@ class SessionEngine:
 
     def _model_answer(self, pe: float, outcome: SetOutcome) -> str:
         """What the simulated patient says about a set that felt ``pe``."""
-        for band in self.patient.answers:
-            if pe <= band.up_to + 1e-9:
-                pick = wording.stable_pick(
-                    len(band.answers), self.seed, outcome.set_number, band.up_to
-                )
-                return band.answers[pick]
-        return f"It felt {wording.borg_label(pe)}."
+        answers = self.patient.answers_for(pe)
+        if not answers:
+            return f"It felt {wording.borg_label(pe)}."
+        band = wording.borg_label(pe)
+        return answers[wording.stable_pick(len(answers), self.seed, outcome.set_number, band)]
 
     # -- what the robot says -------------------------------------------------------------
 

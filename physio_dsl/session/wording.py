@@ -1,8 +1,9 @@
 """What the robot says and shows in words: instructions, questions, feedback, rests, stops.
 
 Pure text, one place for every sentence the robot speaks in a session, whoever drives it
-(the walkthrough, the live runtime, a simulated session). The Borg CR10 words come from the
-one table, :mod:`physio_dsl.schema.borg`; the walkthrough's pictures (stick figures) are in
+(the walkthrough, the live runtime, a simulated session). The Borg CR10 words and the
+exertion questions come from :mod:`physio_dsl.schema.borg` (``physio show`` lists the
+same questions); the walkthrough's pictures (stick figures) are in
 :mod:`physio_dsl.walkthrough.media`.
 """
 
@@ -11,7 +12,7 @@ from __future__ import annotations
 import zlib
 
 from ..schema import EXERCISES, TOLERANCES
-from ..schema.borg import BORG_CR10
+from ..schema.borg import ASK_AGAIN, BORG_CR10, EXERTION_QUESTIONS
 from ..schema.borg import borg_words as borg_label
 from ..schema.policy import AvgRepsFeature, LastPEBandFeature
 
@@ -40,15 +41,7 @@ __all__ = [
     "feature_label",
 ]
 
-QUESTIONS: tuple[str, ...] = (
-    "How did you find that exercise?",
-    "How did that feel for you?",
-    "How hard was that, from nothing at all to maximal?",
-    "How are you finding it so far?",
-    "How did you find those sets?",
-    "Was that okay for you? How did it feel?",
-)
-ASK_AGAIN = "Sorry, I did not catch that."
+QUESTIONS = EXERTION_QUESTIONS
 
 EXERCISE_NAME = {
     "abduction": "arm abduction",

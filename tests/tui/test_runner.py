@@ -67,12 +67,30 @@ def test_questions_and_answers_only_after_each_block(plan):
         if rec.reply.asked:
             assert rec.reply.question and rec.reply.question.endswith("?")
             assert rec.reply.answer in bank
-            band = next(b for b in r.patient.answers if rec.reply.pe_score <= b.up_to)
+            band = next(b for b in r.patient.answers if b.label == rec.reply.pe_label)
             assert rec.reply.answer in band.answers
         else:
             assert rec.reply.question is None and rec.reply.answer is None
     assert r.total_reward == pytest.approx(sum(rec.outcome.reward for rec in r.sets))
     assert r.sets[-1].total_reward == pytest.approx(r.total_reward)
+
+
+def test_every_question_the_walkthrough_asks_is_one_show_lists(plan, capsys):
+    """Issue 25, item 10: show promised one question while the TUI asked another; the
+    questions asked over many sessions are exactly the wordings show lists."""
+    import json
+
+    from physio_dsl.cli import main
+
+    assert main(["show", str(plan), "--json"]) == 0
+    listed = json.loads(capsys.readouterr().out)["questions"]
+    asked = set()
+    for seed in range(12):
+        r = make(plan, seed=seed)
+        while not r.done:
+            r.step()
+        asked |= {rec.reply.question for rec in r.sets if rec.reply.asked}
+    assert asked == set(listed)
 
 
 @pytest.mark.parametrize(
