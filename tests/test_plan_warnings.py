@@ -177,7 +177,7 @@ def _next_set(path: Path, previous: int, requested: int) -> int:
 def test_the_rounding_threshold_is_the_twins(percent, tmp_path):
     """'"P%" can never add a rep to a set of T reps or fewer': T, for every P, is where the
     twin first allows one rep more (and likewise for max_decrease, one rep fewer)."""
-    from physio_dsl.loader.plan_warnings import _never_changed_below
+    from physio_dsl.loader.lints import _never_changed_below
 
     fraction = percent / 100
     up = [b for b in range(1, 101) if math.floor(b * (1 + fraction) + 1e-9) == b]

@@ -71,35 +71,39 @@ def test_the_report_opens_after_its_title_with_one_paragraph_per_policy():
 def test_a_policy_that_over_asks_on_a_struggling_day_is_said_to():
     assert _paragraph(PUSHES, "paper_ppo") == (
         "**`paper_ppo`** averaged a reward of 11.4 of a possible 18 per session. "
-        "On a struggling day it asked for about one rep more than the patient could do, and "
-        "exertion was near hard (PE 5.2); on a good day it asked for half a rep fewer than "
-        "the patient could do, and exertion was near very light (PE 1.2)."
+        "On a struggling day, the day it asked the most of the patients, it asked for about "
+        "one rep more than the patient could do, and exertion averaged 5.2 of 10 (hard); on a "
+        "good day, the day it asked the least, it asked for half a rep fewer than the patient "
+        "could do, and exertion averaged 1.2 of 10 (very light)."
     )
 
 
 def test_a_policy_that_holds_back_on_a_struggling_day_is_said_to():
     assert _paragraph(HOLDS, "paper_ppo") == (
         "**`paper_ppo`** averaged a reward of 14.6 of a possible 18 per session. "
-        "On a good day it asked for half a rep more than the patient could do, and exertion "
-        "was near moderate (PE 3.4); on a struggling day it asked for about two reps fewer "
-        "than the patient could do, and exertion was near light (PE 1.8)."
+        "On a good day, the day it asked the most of the patients, it asked for half a rep "
+        "more than the patient could do, and exertion averaged 3.4 of 10 (moderate); on a "
+        "struggling day, the day it asked the least, it asked for about two reps fewer than "
+        "the patient could do, and exertion averaged 1.8 of 10 (light)."
     )
 
 
 def test_the_two_contrived_runs_are_worded_oppositely():
     pushes, holds = _paragraph(PUSHES, "paper_ppo"), _paragraph(HOLDS, "paper_ppo")
-    assert "On a struggling day it asked for about one rep more" in pushes
-    assert "on a struggling day it asked for about two reps fewer" in holds
-    assert "On a good day" in holds and "on a good day it asked for half a rep fewer" in pushes
-    assert "struggling day it asked for about two reps fewer" not in pushes
-    assert "good day it asked for half a rep fewer" not in holds
+    most, least = "the day it asked the most of the patients", "the day it asked the least"
+    assert f"On a struggling day, {most}, it asked for about one rep more" in pushes
+    assert f"on a struggling day, {least}, it asked for about two reps fewer" in holds
+    assert f"On a good day, {most}" in holds
+    assert f"on a good day, {least}, it asked for half a rep fewer" in pushes
+    assert "it asked for about two reps fewer" not in pushes
+    assert "it asked for half a rep fewer" not in holds
 
 
 def test_a_policy_at_the_baseline_every_day_is_said_to_be_close():
     assert _paragraph(PUSHES, "oracle") == (
-        "**`oracle`** averaged a reward of 18.0 of a possible 18 per session. On every daily "
-        "pattern it asked for close to what the patient could do, and exertion was near "
-        "moderate (PE 3.0)."
+        "**`oracle`** averaged a reward of 18.0 of a possible 18 per session. On every day "
+        "simulated it asked for close to what the patient could do, and exertion averaged "
+        "3.0 of 10 (moderate)."
     )
 
 
@@ -111,9 +115,10 @@ def test_days_within_a_quarter_rep_are_close_and_the_least_day_says_also():
         reward=17.0,
     )
     assert (
-        "On a struggling day it asked for close to what the patient could do, and exertion was "
-        "near moderate (PE 3.1); on a good day it also asked for close to what the patient "
-        "could do, and exertion was near moderate (PE 2.6)."
+        "On a struggling day, the day it asked the most of the patients, it asked for close to "
+        "what the patient could do, and exertion averaged 3.1 of 10 (moderate); on a good day, "
+        "the day it asked the least, it also asked for close to what the patient could do, and "
+        "exertion averaged 2.6 of 10 (moderate)."
     ) in _paragraph(summary, "paper_ppo")
 
 
@@ -125,7 +130,10 @@ def test_the_days_are_averaged_over_the_tolerance_groups():
             cell["mean_instructed_minus_baseline"] = {"low": 0.0, "average": 1.0, "high": 2.0}[
                 cell["tolerance"]
             ]
-    assert "On a good day it asked for about one rep more" in _paragraph(summary, "paper_ppo")
+    assert (
+        "On a good day, the day it asked the most of the patients, it asked for about one rep "
+        in (_paragraph(summary, "paper_ppo"))
+    )
 
 
 def test_another_reward_is_named_without_a_best_possible_value():
@@ -136,16 +144,19 @@ def test_another_reward_is_named_without_a_best_possible_value():
     assert "of a possible" not in paragraph
 
 
-def test_a_pattern_not_named_as_a_day_is_quoted():
+def test_a_day_is_called_by_its_patterns_title():
+    """Issue 25, item 9: one wording for days, their titles, never ids such as `linear`."""
     summary = _by_day(
         _flat(),
         "paper_ppo",
         {"struggling_day": (0.0, 3.0), "linear_increase": (1.0, 4.0), "good_day": (0.0, 3.0)},
         reward=13.0,
     )
-    assert "On a `linear_increase` day it asked for about one rep more" in _paragraph(
-        summary, "paper_ppo"
-    )
+    assert "On a linear increase day, the day it asked the most" in _paragraph(summary, "paper_ppo")
+    summary["pattern_titles"] = {"linear_increase": "Improving", "good_day": "Good day"}
+    paragraph = _paragraph(summary, "paper_ppo")
+    assert "On an improving day, the day it asked the most" in paragraph
+    assert "`" not in paragraph.removeprefix("**`paper_ppo`**")
 
 
 @pytest.mark.parametrize(

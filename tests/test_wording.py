@@ -71,12 +71,16 @@ def test_an_answer_band_is_named_by_the_tables_words_only(tmp_path, capsys):
     err = capsys.readouterr().err
     assert "answers, item 8, label: label must be Borg CR10 words, got 'Very Hard'; did you " in err
     assert "mean 'very hard'?" in err
-    (tmp_path / "p.yaml").write_text(
-        text.replace("  - label: light\n", "  - up_to: 2.5\n    label: light\n")
-    )
-    assert main(["validate", str(tmp_path / "p.yaml")]) == 1
-    assert "answer bands have no up_to: each is the Borg CR10 band its label names" in (
-        capsys.readouterr().err
+    # A profile written before (bands with up_to) still loads: up_to is ignored, with a
+    # warning that says so.
+    old = text.replace("  - label: light\n", "  - up_to: 2.5\n    label: light\n")
+    (tmp_path / "p.yaml").write_text(old)
+    assert main(["validate", str(tmp_path / "p.yaml")]) == 0
+    err = capsys.readouterr().err
+    line = old.splitlines().index("  - up_to: 2.5") + 1
+    assert err.startswith(
+        f"{tmp_path / 'p.yaml'}:{line}:5: warning: answers, item 4, up_to: up_to is no longer "
+        "used (answer bands 4): each band is the Borg CR10 band its label names"
     )
 
 

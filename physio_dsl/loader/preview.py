@@ -19,7 +19,7 @@ from ..schema.borg import EXERTION_QUESTIONS, borg_words
 from ..schema.safety import SafetySpec, change_of
 from .bundle import PlanBundle, load_plan
 from .documents import display_path, load_document
-from .plan_warnings import safety_findings
+from .lints import safety_findings
 from .references import Resolver
 
 __all__ = [

@@ -8,7 +8,7 @@ from pathlib import Path
 from ..errors import InvalidDocument, Problem
 from .bundle import load_plan, load_policy_config
 from .documents import display_path, document_kind, validate_source
-from .plan_warnings import plan_warnings
+from .lints import patient_warnings, plan_warnings
 from .yaml_source import read_yaml
 
 __all__ = ["ValidationReport", "validate_paths", "collect_yaml_files"]
@@ -21,7 +21,7 @@ class ValidationReport:
     files: list[str] = field(default_factory=list)
     problems: list[Problem] = field(default_factory=list)
     warnings: list[Problem] = field(default_factory=list)
-    """Settings of valid files a clinician would not mean (see :mod:`.plan_warnings`)."""
+    """Settings of valid files a clinician would not mean (see :mod:`.lints`)."""
 
     @property
     def ok(self) -> bool:
@@ -67,6 +67,8 @@ def validate_file(path: Path) -> list[Problem]:
         if kind == "plan":
             bundle = load_plan(path)
             return plan_warnings(bundle.plan, doc)
+        if kind == "patient":
+            return patient_warnings(doc)
         elif kind == "policy":
             load_policy_config(path)
         elif kind == "course":

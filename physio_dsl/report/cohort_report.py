@@ -97,7 +97,7 @@ def cohort_markdown(summary: dict[str, Any]) -> str:
             )
     lines += ["", "## Per patient and daily pattern", ""]
     for p in done:
-        lines += cell_tables(p, limits)
+        lines += cell_tables(p, limits, summary.get("pattern_titles"))
     return "\n".join(lines).rstrip("\n") + "\n"
 
 

@@ -35,15 +35,24 @@ def _save(fig: Any, path: Path) -> None:
     write_bytes_atomic(path, buffer.getvalue())
 
 
+def _gaps(values: list[float | None]) -> list[float]:
+    """A curve with no value (no session played that set) as gaps in the line."""
+    return [float("nan") if v is None else v for v in values]
+
+
 def policy_figure(
     path: Path,
     title: str,
-    per_pattern: dict[str, dict[str, dict[str, list[float]]]],
+    per_pattern: dict[str, dict[str, dict[str, list[float | None]]]],
     goal: list[int],
+    day_titles: dict[str, str] | None = None,
 ) -> None:
-    """One policy on every daily pattern: a column per pattern, instructed vs baseline reps
-    (top row) and PE (bottom row) per set, one line per tolerance group."""
+    """One policy on every daily pattern: a column per pattern (titled by ``day_titles``),
+    instructed vs baseline reps (top row) and PE (bottom row) per set, one line per
+    tolerance group. Means are over the sessions that played each set; a set some sessions
+    skipped is marked with an open circle on the goal line (the share played beside it)."""
     plt = _pyplot()
+    titles = day_titles or {}
     patterns = list(per_pattern)
     n = max(1, len(patterns))
     fig, axes = plt.subplots(
@@ -53,12 +62,27 @@ def policy_figure(
     for j, pattern in enumerate(patterns):
         top, bottom = axes[0][j], axes[1][j]
         top.step(sets, goal, where="mid", color="#999999", linewidth=1, label="goal reps")
+        skipped: set[int] = set()
         for tol, data in per_pattern[pattern].items():
             colour = _COLOURS.get(tol, "black")
             for reps, style in _REPS_STYLES.items():
-                top.plot(sets, data[reps], color=colour, label=f"{tol}: {reps}", **style)
-            bottom.plot(sets, data["pe"], color=colour, marker="o", markersize=2, label=tol)
-        top.set_title(pattern, fontsize=9)
+                top.plot(sets, _gaps(data[reps]), color=colour, label=f"{tol}: {reps}", **style)
+            bottom.plot(sets, _gaps(data["pe"]), color=colour, marker="o", markersize=2, label=tol)
+            shares = data.get("played", [])
+            skipped |= {i for i, share in enumerate(shares) if share is not None and share < 1.0}
+        if skipped:
+            marks = sorted(skipped)
+            top.plot(
+                [sets[i] for i in marks],
+                [goal[i] for i in marks],
+                linestyle="none",
+                marker="o",
+                markersize=6,
+                markerfacecolor="none",
+                color="#555555",
+                label="set skipped in some sessions",
+            )
+        top.set_title(titles.get(pattern, pattern), fontsize=9)
         top.grid(alpha=0.3)
         bottom.axhline(3.0, color="#999999", linewidth=1, linestyle=":")
         bottom.set_ylim(0, 10)
@@ -66,8 +90,13 @@ def policy_figure(
         bottom.grid(alpha=0.3)
     axes[0][0].set_ylabel("reps (mean)")
     axes[1][0].set_ylabel("PE, Borg CR10 (mean)")
-    handles, labels = axes[0][0].get_legend_handles_labels()
-    fig.legend(handles, labels, loc="lower center", ncol=min(7, len(labels)), fontsize=7)
+    seen: dict[str, Any] = {}
+    for ax in axes[0]:
+        for handle, label in zip(*ax.get_legend_handles_labels(), strict=True):
+            seen.setdefault(label, handle)
+    fig.legend(
+        list(seen.values()), list(seen), loc="lower center", ncol=min(7, len(seen)), fontsize=7
+    )
     fig.suptitle(title)
     fig.tight_layout(rect=(0, 0.07, 1, 1))
     _save(fig, path)

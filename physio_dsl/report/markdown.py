@@ -6,7 +6,8 @@ from pathlib import Path
 from typing import Any
 
 from ..schema.borg import borg_words
-from .meaning import meaning_paragraphs
+from .happened import happened_paragraphs
+from .meaning import day_title, meaning_paragraphs
 from .paper import reps_lean
 
 __all__ = ["cell_tables", "decimals", "policy_table", "report_markdown", "rules_text"]
@@ -73,9 +74,12 @@ def rules_text(rules: dict[str, int]) -> str:
     return ", ".join(f"{name} {count}" for name, count in rules.items()) or "-"
 
 
-def cell_tables(policy: dict[str, Any], limits: bool) -> list[str]:
+def cell_tables(
+    policy: dict[str, Any], limits: bool, titles: dict[str, str] | None = None
+) -> list[str]:
     """One policy's measures per patient and daily pattern (with shield counts when the
-    plan has ``limits``), as a Markdown section."""
+    plan has ``limits``), as a Markdown section; days by their ``titles`` when given."""
+    days = titles or {}
     shield_head = " safety shield (sets changed) |" if limits else ""
     lines = [
         f"#### {policy['name']}",
@@ -87,14 +91,47 @@ def cell_tables(policy: dict[str, Any], limits: bool) -> list[str]:
     for c in policy["cells"]:
         shield = f" {c['shield_activations']} ({rules_text(c['shield_rules'])}) |" if limits else ""
         lines.append(
-            f"| {c['tolerance']} | {c['pattern']} | {decimals(c['mean_episode_reward'])} | "
+            f"| {c['tolerance']} | {days.get(c['pattern'], c['pattern'])} | "
+            f"{decimals(c['mean_episode_reward'])} | "
             f"{decimals(c['mean_instructed_minus_baseline'])} | {decimals(c['mean_pe'])} |" + shield
         )
     return [*lines, ""]
 
 
+# The safety rules in a clinician's words, as the tables count them (SHIELD_RULES' names).
+RULE_WORDS = {
+    "max_reps": "held at max_reps",
+    "min_reps": "raised to min_reps",
+    "max_increase": "increase limited",
+    "max_decrease": "decrease limited",
+    "ease_off_after": "eased off after short sets",
+    "stop_if_pe_at_least": "rested or block stopped after a high exertion",
+    "max_sets_at_high_pe": "skipped: session ended after high exertion",
+    "confirmed_override": "an override confirmed outside the limits",
+}
+
+
+def _rules_in_words(rules: dict[str, int]) -> str:
+    """Sets changed per rule, each rule in words with its name: ``-`` for none."""
+    return (
+        "; ".join(f"{RULE_WORDS.get(name, name)} (`{name}`): {n}" for name, n in rules.items())
+        or "-"
+    )
+
+
+def _limit_sentences(summary: dict[str, Any]) -> list[str]:
+    """The plan's limits as ``physio show`` words them (only the rules the plan declares)."""
+    words = summary["plan"].get("safety_words")
+    if words is None:  # a summary written before the words were kept
+        from ..loader.preview import safety_in_words
+        from ..schema.safety import SafetySpec
+
+        words = safety_in_words(SafetySpec.model_validate(summary["plan"]["safety"]))
+    return [str(w) for w in words]
+
+
 def _safety_section(summary: dict[str, Any]) -> list[str]:
-    """The plan's limits and how often each policy met them."""
+    """The plan's limits in words and how often each policy met them."""
     limits = summary["plan"].get("safety")
     if limits is None:
         return [
@@ -104,13 +141,16 @@ def _safety_section(summary: dict[str, Any]) -> list[str]:
             "policy's own.",
             "",
         ]
-    declared = ", ".join(f"`{k}: {v}`" for k, v in limits.items())
     sets = summary["episodes_per_cell"] * summary["plan"]["n_sets"]
     lines = [
         "## Safety limits",
         "",
-        f"The plan's limits ({declared}) are applied to every instruction, whichever policy "
-        "chose it; a set they changed is logged with `requested_reps` and the `shield` rule.",
+        "The plan's limits, as `physio show` words them:",
+        "",
+        *(f"- {w}" for w in _limit_sentences(summary)),
+        "",
+        "How many sets they changed (each changed set is logged with the reps the policy "
+        "asked for, `requested_reps`, and the rule, `shield`):",
         "",
         "| policy | sets changed | of sets | by rule |",
         "|---|---|---|---|",
@@ -120,9 +160,40 @@ def _safety_section(summary: dict[str, Any]) -> list[str]:
         share = p["shield_activations"] / total if total else 0.0
         lines.append(
             f"| {p['name']} | {p['shield_activations']} | {share:.1%} | "
-            f"{rules_text(p['shield_rules'])} |"
+            f"{_rules_in_words(p['shield_rules'])} |"
         )
     return [*lines, ""]
+
+
+def _glossary(summary: dict[str, Any]) -> list[str]:
+    """The few research words the report keeps, each in one line."""
+    n = summary["plan"]["n_sets"]
+    if summary["reward"] == "paper_eq2":
+        reward = (
+            f"- **Reward, of a possible {n}**: per set, 1 when the instruction matched what "
+            "the simulated patient could do that day and exertion was a moderate 3, less "
+            f"the further off it was (the paper's Eq. 2); a session's reward adds its {n} sets."
+        )
+    else:
+        reward = f"- **Reward**: the sum over a session's sets of `{summary['reward']}`."
+    titles = summary.get("pattern_titles") or {k: k for k in summary["patterns"]}
+    days = ", ".join(titles.get(k, k) for k in summary["patterns"])
+    return [
+        "## Words used here",
+        "",
+        reward,
+        "- **Baseline**: the reps a simulated patient could do in a set that day, which the "
+        "robot does not know.",
+        "- **Instructed − baseline**: the reps asked for minus the baseline: above 0 the robot "
+        "asked for more than the patient could do, below 0 it held back.",
+        "- **Exertion (PE)**: the patient's answer on the Borg CR10 scale, 0 (nothing at all) "
+        "to 10 (maximal); 3 is moderate.",
+        "- **Tolerance**: the paper's three patient groups (low, average, high): how quickly "
+        "a patient tires when asked for more than they can do.",
+        f"- **Day (daily pattern)**: how a simulated patient's capacity runs through a "
+        f"session: {days}.",
+        "",
+    ]
 
 
 _CLOSE = {"mean_episode_reward": 0.5, "mean_instructed_minus_baseline": 0.25, "mean_pe": 0.3}
@@ -296,8 +367,9 @@ def _comparison(summary: dict[str, Any]) -> list[str]:
         verdict = _verdict(row["measure"], main["difference"]) if main else "—"
         if main:
             verdicts.append((row, main, verdict))
+        day = day_title(summary, row["pattern"]) if row["pattern"] else "all"
         lines.append(
-            f"| {row['label']} | {row['pattern'] or 'all'} | {row['tolerance'] or 'all'} | "
+            f"| {row['label']} | {day} | {row['tolerance'] or 'all'} | "
             f"{decimals(row['paper'])} | " + " | ".join(cells) + f" | {verdict} |"
         )
     primary_policy = _policy(summary, primary)
@@ -333,8 +405,9 @@ def _comparison(summary: dict[str, Any]) -> list[str]:
         for row, main, verdict in worst[:4]:
             if verdict == "close":
                 break
+            day = day_title(summary, row["pattern"]) if row["pattern"] else "all days"
             lines.append(
-                f"- {row['label']}, {row['pattern'] or 'all patterns'}, "
+                f"- {row['label']}, {day}, "
                 f"{row['tolerance'] or 'all'} tolerance: paper {decimals(row['paper'])}, ours "
                 f"{decimals(main['value'])} ({verdict})."
             )
@@ -373,15 +446,18 @@ def report_markdown(summary: dict[str, Any]) -> str:
     """The whole report as Markdown (figures linked relative to the report folder)."""
     plan = summary["plan"]
     noise = sorted(set(summary["noise_sd"].values()))
+    titles = summary.get("pattern_titles") or {}
     lines = [
         f"# {plan['title'] or plan['name']}",
         "",
+        *happened_paragraphs(summary),
         *meaning_paragraphs(summary),
         f"Plan `{plan['name']}` ({plan['file']}): ability {plan['ability']}, phases "
         f"{' then '.join(plan['phases'])}, blocks {', '.join(plan['blocks'])}, "
         f"{plan['n_sets']} sets; goal reps per set {plan['goal_reps']}. The robot asks about "
         f"exertion {_FEEDBACK[plan['feedback']]}.",
         "",
+        *(_glossary(summary) if "pattern_titles" in summary else []),
         "## Settings that move results",
         "",
         f"- **Baseline noise** (standard deviation of each set's capacity, reps): "
@@ -390,8 +466,8 @@ def report_markdown(summary: dict[str, Any]) -> str:
         f"- **Sessions simulated** per patient and daily pattern: {summary['episodes_per_cell']};"
         f" seed {summary['seed']} (the same seed gives the same numbers).",
         f"- **Reward**: `{summary['reward']}`; " + _reward_range(summary),
-        f"- **Patients**: {', '.join(summary['patients'])}. **Patterns**: "
-        f"{', '.join(summary['patterns'])}.",
+        f"- **Patients**: {', '.join(summary['patients'])}. **Days**: "
+        f"{', '.join(titles.get(k, k) for k in summary['patterns'])}.",
         "",
         "## How each policy did",
         "",
@@ -411,13 +487,16 @@ def report_markdown(summary: dict[str, Any]) -> str:
         *(
             line
             for p in summary["policies"]
-            for line in cell_tables(p, summary["plan"].get("safety") is not None)
+            for line in cell_tables(p, summary["plan"].get("safety") is not None, titles)
         ),
         *_safety_section(summary),
         "## Figures",
         "",
-        "For each policy, one panel per daily pattern: instructed (solid) and baseline (dashed)",
-        "reps per set, and perceived exertion per set, averaged per tolerance group.",
+        "For each policy, one panel per day: instructed (solid) and baseline (dashed) reps per",
+        "set, and exertion per set, averaged per tolerance group over the sessions that played",
+        "the set. A set a safety limit skipped (its block or the session stopped) is left out of",
+        "the averages, not counted as 0 reps at exertion 0; an open circle on the goal line marks",
+        "a set some sessions skipped (`played` in `summary.json` gives the share per set).",
         "",
         *(f"![{fig['policy']}]({fig['file']})" for fig in summary["figures"]),
         "",

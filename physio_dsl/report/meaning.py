@@ -1,11 +1,13 @@
 """``report.md``'s opening: what each policy's numbers mean, in plain words.
 
 One paragraph per evaluated policy, every clause computed from the run's own per-(tolerance,
-daily pattern) figures: the mean episode reward, then the daily pattern on which the policy
-asked most above the patient's baseline and the one on which it asked least (each averaged
-over the tolerance groups), in reps a clinician would say ("about one rep more", "half a rep
-fewer", or "close to what the patient could do" within a quarter of a rep), with the mean
-perceived exertion of that day in the Borg CR10 words of :mod:`physio_dsl.schema.borg`.
+daily pattern) figures: the mean episode reward, then the day on which the policy asked the
+most of the patients (relative to what they could do that day) and the day on which it
+asked the least, each named as such and averaged over the tolerance groups, in reps a
+clinician would say ("about one rep more", "half a rep fewer", or "close to what the patient
+could do" within a quarter of a rep), with that day's mean exertion as a score of 10 and in
+the Borg CR10 words of :mod:`physio_dsl.schema.borg`. A day is called by its daily pattern's
+title ("a struggling day", "a slow decline day"), as everywhere in the report.
 """
 
 from __future__ import annotations
@@ -14,7 +16,14 @@ from typing import Any
 
 from ..schema.borg import borg_words
 
-__all__ = ["CLOSE_REPS", "meaning_paragraphs", "reps_in_words"]
+__all__ = [
+    "CLOSE_REPS",
+    "day_title",
+    "day_words",
+    "exertion_words",
+    "meaning_paragraphs",
+    "reps_in_words",
+]
 
 # Within this many reps of the baseline, an instruction is "close to what the patient could do".
 CLOSE_REPS = 0.25
@@ -42,12 +51,19 @@ def reps_in_words(diff: float) -> str:
     return f"{_halves(diff)} {more} than the patient could do"
 
 
-def _day(pattern: str) -> str:
-    """A daily pattern's id as a day: 'struggling_day' is 'a struggling day'."""
-    words = pattern.replace("_", " ")
-    if words.endswith(" day"):
-        return f"a {words}"
-    return f"a `{pattern}` day"
+def day_words(summary: dict[str, Any], pattern: str) -> str:
+    """A daily pattern as a day, by its title: 'Struggling day' is 'a struggling day', 'Slow
+    decline' 'a slow decline day' (the id's words when the summary has no titles)."""
+    title = summary.get("pattern_titles", {}).get(pattern) or pattern.replace("_", " ")
+    words = " ".join(title.split()).lower()
+    if not words.endswith(" day") and words != "day":
+        words += " day"
+    return f"{'an' if words[:1] in 'aeiou' else 'a'} {words}"
+
+
+def day_title(summary: dict[str, Any], pattern: str) -> str:
+    """A daily pattern's title, as tables and figures show it ('Struggling day')."""
+    return str(summary.get("pattern_titles", {}).get(pattern) or pattern)
 
 
 def _by_pattern(policy: dict[str, Any]) -> list[tuple[str, float, float]]:
@@ -62,8 +78,13 @@ def _by_pattern(policy: dict[str, Any]) -> list[tuple[str, float, float]]:
     return [(pattern, d / n, pe / n) for pattern, (n, d, pe) in sums.items()]
 
 
-def _clause(diff: float, pe: float) -> str:
-    return f"asked for {reps_in_words(diff)}, and exertion was near {borg_words(pe)} (PE {pe:.1f})"
+def exertion_words(pe: float) -> str:
+    """A mean exertion as a clinician reads it: '5.7 of 10 (hard)'."""
+    return f"{pe:.1f} of 10 ({borg_words(pe)})"
+
+
+def _clause(diff: float, pe: float, also: str = "") -> str:
+    return f"it {also}asked for {reps_in_words(diff)}, and exertion averaged {exertion_words(pe)}"
 
 
 def _alike(days: list[tuple[str, float, float]]) -> str:
@@ -74,8 +95,8 @@ def _alike(days: list[tuple[str, float, float]]) -> str:
         if borg_words(low) == borg_words(high)
         else (f"{borg_words(low)} to {borg_words(high)}")
     )
-    scores = f"PE {low:.1f}" if f"{low:.1f}" == f"{high:.1f}" else f"PE {low:.1f}–{high:.1f}"
-    return f"asked for {reps_in_words(days[0][1])}, and exertion was near {words} ({scores})"
+    scores = f"{low:.1f}" if f"{low:.1f}" == f"{high:.1f}" else f"{low:.1f}-{high:.1f}"
+    return f"asked for {reps_in_words(days[0][1])}, and exertion averaged {scores} of 10 ({words})"
 
 
 def _paragraph(summary: dict[str, Any], policy: dict[str, Any]) -> str:
@@ -93,15 +114,18 @@ def _paragraph(summary: dict[str, Any], policy: dict[str, Any]) -> str:
     most = max(days, key=lambda d: d[1])
     least = min(days, key=lambda d: d[1])
     if len(days) > 1 and most[1] - least[1] < 0.005:
-        return text + f" On every daily pattern it {_alike(days)}."
-    text += f" On {_day(most[0])} it {_clause(most[1], most[2])}"
+        return text + f" On every day simulated it {_alike(days)}."
     if least[0] == most[0]:
-        return text + "."
-    if reps_in_words(least[1]) == reps_in_words(most[1]):
-        text += f"; on {_day(least[0])} it also {_clause(least[1], least[2])}"
-    else:
-        text += f"; on {_day(least[0])} it {_clause(least[1], least[2])}"
-    return text + "."
+        return text + f" On {day_words(summary, most[0])} {_clause(most[1], most[2])}."
+    also = "also " if reps_in_words(least[1]) == reps_in_words(most[1]) else ""
+    return (
+        text
+        + f" On {day_words(summary, most[0])}, the day it asked the most of the patients, "
+        + _clause(most[1], most[2])
+        + f"; on {day_words(summary, least[0])}, the day it asked the least, "
+        + _clause(least[1], least[2], also)
+        + "."
+    )
 
 
 def meaning_paragraphs(summary: dict[str, Any]) -> list[str]:

@@ -48,7 +48,13 @@ def evaluate_plan(
     from .figures import policy_figure, reward_figure
     from .markdown import report_markdown
     from .paper import compare_with_paper
-    from .run_summary import per_set_curves, plan_summary, policy_entry, summarize
+    from .run_summary import (
+        per_set_curves,
+        plan_summary,
+        policy_entry,
+        stopped_sessions,
+        summarize,
+    )
 
     bundle = load_plan(plan_path)
     plan = bundle.plan
@@ -74,12 +80,14 @@ def evaluate_plan(
         result = simulate_policy(model, policy, pi, ki, run_seed, ev.noise_sd)
         entry.update(summarize(result))
         entry["per_set"] = per_set_curves(result)
+        entry["stopped"] = stopped_sessions(result)
         policies.append(entry)
         tables.append(set_table(result))
     progress("writing logs")
     write_logs(folder, tables, columns_for(base_model.term_names), logs)
     progress("drawing figures")
     goal = plan.goal_per_set()
+    day_titles = {k.id: k.title or k.id for k in bundle.patterns}
     figures = []
     # One figure per policy (its patterns as panels); figures of an earlier run's layout
     # or policies would describe another run.
@@ -89,8 +97,11 @@ def evaluate_plan(
         if entry["name"] == "random":
             continue
         name = f"figures/{entry['name']}.png"
-        title = f"{plan.name} · {entry['name']}: instructed vs baseline reps and PE per set"
-        policy_figure(folder / name, title, entry["per_set"], goal)
+        title = (
+            f"{plan.title or plan.name} · {entry['name']}: reps asked and what the patient "
+            "could do, and exertion, per set (sets played)"
+        )
+        policy_figure(folder / name, title, entry["per_set"], goal, day_titles)
         figures.append({"policy": entry["name"], "file": name})
     cell_keys = [(c["tolerance"], c["pattern"]) for c in policies[0]["cells"]]
     values = [
@@ -106,9 +117,9 @@ def evaluate_plan(
     ]
     reward_figure(
         folder / "figures/reward_by_cell.png",
-        f"{plan.name}: mean episode reward per patient and daily pattern",
+        f"{plan.title or plan.name}: mean reward per session, per patient group and day",
         [p["name"] for p in policies],
-        [f"{t} · {k}" for t, k in cell_keys],
+        [f"{t} · {day_titles.get(k, k)}" for t, k in cell_keys],
         values,
         plan.n_sets,
     )

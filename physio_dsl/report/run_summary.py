@@ -15,7 +15,9 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from ..loader import PlanBundle, PolicyRef
+from ..loader.preview import safety_in_words
 from ..schema import TOLERANCES, ExercisePlan
+from ..schema.safety import SHIELD_RULES
 from .learned import LearnedPolicy
 
 if TYPE_CHECKING:
@@ -26,6 +28,7 @@ __all__ = [
     "SUMMARY_KIND",
     "per_set_curves",
     "plan_section",
+    "stopped_sessions",
     "plan_summary",
     "policy_entry",
     "summarize",
@@ -52,6 +55,7 @@ def plan_section(plan: ExercisePlan, plan_path: Path) -> dict[str, Any]:
         "safety": None
         if plan.safety is None
         else plan.safety.model_dump(mode="json", exclude_none=True),
+        "safety_words": safety_in_words(plan.safety),
     }
 
 
@@ -75,6 +79,7 @@ def plan_summary(
         "reward": bundle.reward.id,
         "patients": [p.id for p in bundle.patients],
         "patterns": [k.id for k in bundle.patterns],
+        "pattern_titles": {k.id: k.title or k.id for k in bundle.patterns},
         "versions": package_versions(),
         **rest,
     }
@@ -119,21 +124,73 @@ def summarize(result: SimulationResult) -> dict[str, Any]:
     }
 
 
-def per_set_curves(result: SimulationResult) -> dict[str, dict[str, dict[str, list[float]]]]:
-    """Mean instructed, baseline, PE and reward per set, by pattern then tolerance."""
+def _played_means(values: Any, played: Any) -> list[float | None]:
+    """Per-set means over the sessions that played the set (None where none did)."""
+    import numpy as np
+
+    n = played.sum(axis=0)
+    sums = np.where(played, values, 0.0).sum(axis=0)
+    return [round(float(t) / int(k), 6) if k else None for t, k in zip(sums, n, strict=True)]
+
+
+def per_set_curves(
+    result: SimulationResult,
+) -> dict[str, dict[str, dict[str, list[float | None]]]]:
+    """Per set, by pattern then tolerance: the mean instructed, baseline and PE over the
+    sessions that played the set (a set a safety limit skipped has no instruction or
+    exertion, and averaged in as 0 it would read as an easy set), the share of sessions
+    that played it, and the mean reward over all sessions (a skipped set earns nothing)."""
     m = result.model
     tol_of = m.cohort.tolerance[result.patient_idx]
-    out: dict[str, dict[str, dict[str, list[float]]]] = {}
+    out: dict[str, dict[str, dict[str, list[float | None]]]] = {}
     for k, pattern in enumerate(m.pattern_ids):
         out[pattern] = {}
         for code, tol in enumerate(TOLERANCES):
             sel = (result.pattern_idx == k) & (tol_of == code)
             if not sel.any():
                 continue
+            played = result.instructed[sel] > 0
             out[pattern][tol] = {
-                "instructed": [round(float(x), 6) for x in result.instructed[sel].mean(axis=0)],
-                "baseline": [round(float(x), 6) for x in result.baseline[sel].mean(axis=0)],
-                "pe": [round(float(x), 6) for x in result.pe[sel].mean(axis=0)],
+                "instructed": _played_means(result.instructed[sel], played),
+                "baseline": _played_means(result.baseline[sel], played),
+                "pe": _played_means(result.pe[sel], played),
                 "reward": [round(float(x), 6) for x in result.reward[sel].mean(axis=0)],
+                "played": [round(float(x), 6) for x in played.mean(axis=0)],
             }
+    return out
+
+
+def stopped_sessions(result: SimulationResult) -> list[dict[str, Any]]:
+    """What the safety limits did to the sessions of each (patient, pattern) cell: how many
+    ended early (their last set skipped), how many had a block stopped and how many blocks
+    were, and how many sets were skipped in all."""
+    import numpy as np
+
+    m = result.model
+    skipped = result.instructed == 0
+    # A block stopped: some of its sets skipped because a high exertion ended it (the rule
+    # code of stop_if_pe_at_least; the same code on a played set was a rest).
+    high_pe = 1 + SHIELD_RULES.index("stop_if_pe_at_least")
+    ended = skipped & (result.shield == high_pe)
+    block_of = m.session.block
+    per_block = [ended[:, block_of == b].any(axis=1) for b in range(m.session.n_blocks)]
+    stopped_blocks = np.stack(per_block, axis=1).sum(axis=1)
+    out = []
+    for p, patient in enumerate(m.patient_ids):
+        for k, pattern in enumerate(m.pattern_ids):
+            sel = (result.patient_idx == p) & (result.pattern_idx == k)
+            if not sel.any():
+                continue
+            out.append(
+                {
+                    "patient": patient,
+                    "tolerance": TOLERANCES[int(m.cohort.tolerance[p])],
+                    "pattern": pattern,
+                    "sessions": int(sel.sum()),
+                    "ended_early": int(skipped[sel, -1].sum()),
+                    "sessions_with_a_block_stopped": int((stopped_blocks[sel] > 0).sum()),
+                    "blocks_stopped": int(stopped_blocks[sel].sum()),
+                    "sets_skipped": int(skipped[sel].sum()),
+                }
+            )
     return out

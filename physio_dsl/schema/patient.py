@@ -64,12 +64,11 @@ class AnswerBand(StrictModel):
 
     @model_validator(mode="before")
     @classmethod
-    def _no_upper_end(cls, data: Any) -> Any:
+    def _old_upper_end(cls, data: Any) -> Any:
+        # Profiles written before the bands were the table's gave each an upper end; the
+        # label names the band now (physio validate warns to remove up_to).
         if isinstance(data, dict) and "up_to" in data:
-            raise ValueError(
-                "answer bands have no up_to: each is the Borg CR10 band its label names "
-                f"(one of: {', '.join(BORG_WORDS)}); remove up_to"
-            )
+            return {k: v for k, v in data.items() if k != "up_to"}
         return data
 
     @field_validator("label")

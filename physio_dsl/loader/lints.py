@@ -1,14 +1,19 @@
-"""Limits a plan may declare but a clinician would not mean: ``physio validate``'s warnings.
+"""``physio validate``'s warnings: what a valid file may say but a clinician would not mean.
 
-A plan can be valid and still trap its patient: ``max_increase: "20%"`` rounds down, so a
-set of 4 reps or fewer can never be asked for one more; ``max_increase: 25`` (meant as 25%)
-is more than the whole rep range and never limits anything; ``max_reps: 8`` below a goal of
-10 means that set never asks for its goal; a rest (``rest_seconds``) or an ended block
-(``on_high_pe: end_block``) that the plan's other settings never let happen. Each warning
-is a :class:`~physio_dsl.errors.Problem` of severity ``warning`` at the field it is about;
-``physio validate`` prints them (``--strict`` counts them as problems) and ``physio show``
-lists the same sentences under Notes. Plain arithmetic on the validated plan, mirroring the
-safety step's rounding (``physio_dsl.kernels.safety``): nothing numerical is imported.
+Most are a plan's limits. A plan can be valid and still trap its patient: ``max_increase:
+"20%"`` rounds down, so a set of 4 reps or fewer can never be asked for one more;
+``max_increase: 25`` (meant as 25%) is more than the whole rep range and never limits
+anything; ``max_reps: 8`` below a goal of 10 means that set never asks for its goal; a rest
+(``rest_seconds``) or an ended block (``on_high_pe: end_block``) that the plan's other
+settings never let happen. Each warning is a :class:`~physio_dsl.errors.Problem` of
+severity ``warning`` at the field it is about; ``physio validate`` prints them
+(``--strict`` counts them as problems) and ``physio show`` lists the same sentences under
+Notes. Plain arithmetic on the validated plan, mirroring the safety step's rounding
+(``physio_dsl.kernels.safety``): nothing numerical is imported.
+
+A patient profile written before answer bands were named by the Borg table alone still
+gives each band an ``up_to``: it is ignored (the band is the one its label names), with a
+warning to remove it.
 """
 
 from __future__ import annotations
@@ -20,7 +25,7 @@ from ..schema import ExercisePlan
 from ..schema.safety import SafetySpec, change_of
 from .yaml_source import Loc, SourceDoc
 
-__all__ = ["goal_sets_words", "plan_warnings", "safety_findings"]
+__all__ = ["goal_sets_words", "patient_warnings", "plan_warnings", "safety_findings"]
 
 
 def _reps(n: int) -> str:
@@ -245,3 +250,23 @@ def plan_warnings(plan: ExercisePlan, source: SourceDoc) -> list[Problem]:
         p = source.problem(loc, sentence, at_key=True)
         out.append(Problem(p.file, p.line, p.col, p.loc, p.message, severity="warning"))
     return sorted(out, key=lambda p: (p.line, p.col))
+
+
+def patient_warnings(source: SourceDoc) -> list[Problem]:
+    """A profile's answer bands still written with ``up_to`` (now ignored): one warning, at
+    the first, naming every band that has one."""
+    bands = source.data.get("answers") if isinstance(source.data, dict) else None
+    if not isinstance(bands, list):
+        return []
+    old = [i for i, band in enumerate(bands) if isinstance(band, dict) and "up_to" in band]
+    if not old:
+        return []
+    which = ", ".join(str(i + 1) for i in old)
+    p = source.problem(
+        ("answers", old[0], "up_to"),
+        f"up_to is no longer used (answer bands {which}): each band is the Borg CR10 band its "
+        "label names, so a PE of 7 is answered from the 'very hard' band; remove up_to, and "
+        "give the bands the table has that this profile lacks",
+        at_key=True,
+    )
+    return [Problem(p.file, p.line, p.col, p.loc, p.message, severity="warning")]
