@@ -78,6 +78,8 @@ class PhysioApp(App[None]):
         Binding("e", "export", "Export"),
         Binding("question_mark", "help", "Help", key_display="?"),
         Binding("q", "quit", "Quit"),
+        # The agent panel's subtitle names this key (the footer has no room at 80 columns).
+        Binding("d", "details", "Research view"),
         Binding("plus,equals_sign", "faster", "Autoplay faster", key_display="+"),
         Binding("minus", "slower", "Autoplay slower", key_display="-"),
     ]
@@ -240,6 +242,18 @@ class PhysioApp(App[None]):
             shown = self.runner.toggle_baseline()
             self.notify("Baseline revealed" if shown else "Baseline hidden", timeout=1.5)
             self.redraw()
+
+    def action_details(self) -> None:
+        """Switch the agent panel between the clinical and the research view."""
+        panel = self.query_one(AgentPanel)
+        panel.research = not panel.research
+        self.notify(
+            "Research view: state codes, action values, reward terms"
+            if panel.research
+            else "Clinical view",
+            timeout=1.5,
+        )
+        self.redraw()
 
     def action_wizard(self) -> None:
         """Type the reps for the next set yourself."""

@@ -12,6 +12,9 @@ from collections.abc import Sequence
 
 from rich.text import Text
 
+from physio_dsl.loader.preview import BUILTIN_POLICY_WORDS
+from physio_dsl.session.views import Instruction
+from physio_dsl.session.wording import borg_label
 from physio_dsl.walkthrough.runner import AgentView, SessionRunner
 
 __all__ = [
@@ -277,8 +280,12 @@ def _values_or_onehot(agent: AgentView) -> tuple[list[float], str]:
     return [1.0 if i == agent.chosen else 0.0 for i in range(len(agent.actions))], "chosen"
 
 
-def agent_titles(runner: SessionRunner) -> tuple[str, str]:
-    """The agent panel's border title (policy and state) and subtitle (total reward)."""
+def agent_titles(runner: SessionRunner, research: bool = False) -> tuple[str, str]:
+    """The agent panel's border title and subtitle: in the clinical view the policy and the
+    key for the research view; in the research view the policy, its state code and the
+    total reward."""
+    if not research:
+        return f"Robot's choice · {runner.policy.name}", "d: research view"
     agent = runner.agent
     state = f" · state {agent.state}" if agent is not None else ""
     return (
@@ -287,8 +294,94 @@ def agent_titles(runner: SessionRunner) -> tuple[str, str]:
     )
 
 
-def agent_text(runner: SessionRunner, width: int, height: int) -> Text:
-    """The agent's state features, its chosen action, every action's value, the last reward."""
+def _asks_words(ins: Instruction) -> str:
+    """The next instruction against the set's goal, in a clinician's words."""
+    if ins.skipped:
+        return f"Skips this set: a safety limit ({ins.shield}) ended it."
+    reps, goal = ins.instructed_reps, ins.goal_reps
+    if reps == goal:
+        text = f"Asks for the goal, {reps} reps."
+    else:
+        side = "below" if reps < goal else "above"
+        text = (
+            f"Asks for {reps} reps, {abs(reps - goal) * 100 / goal:.0f}% {side} the goal of {goal}."
+        )
+    if ins.shield is not None and ins.requested_reps != reps:
+        text += f" The policy chose {ins.requested_reps}; a safety limit changed it."
+    return text
+
+
+def _known_words(runner: SessionRunner) -> str:
+    """What the robot has to go on: the reps it counted and the exertion it heard last."""
+    last = runner.last
+    if last is None:
+        return "Nothing to go on yet: this is the first set."
+    o, seen = last.outcome, last.perceived
+    if o.instructed_reps == 0:
+        return f"Set {o.set_number} was skipped."
+    counted = seen.observed_reps if seen is not None else o.achieved_reps
+    text = f"Set {o.set_number}: counted {counted} of {o.instructed_reps} reps"
+    if not last.reply.asked:
+        return text + "; exertion not asked."
+    heard = seen.reported_pe if seen is not None else o.pe_score
+    if heard is None:
+        return text + "; the exertion answer was not understood."
+    return text + f"; exertion reported {heard:.1f} ({borg_label(heard)})."
+
+
+def _chooses_words(runner: SessionRunner) -> str:
+    """How the policy chooses, as ``physio show`` describes it."""
+    name = runner.policy.name
+    if name in BUILTIN_POLICY_WORDS:
+        return f"How it chooses: {BUILTIN_POLICY_WORDS[name]}."
+    return (
+        "How it chooses: a learned policy; its training picked what to ask for after each "
+        "kind of set."
+    )
+
+
+def _clinical_agent_text(runner: SessionRunner, width: int, height: int) -> Text:
+    """The clinical view: what the robot asks for next and why, without state codes,
+    action values or reward terms (the research view, ``d``, has them).
+
+    The sentences come most important first, so a short panel shows as many lines as fit
+    and marks a cut sentence with ``…``.
+    """
+    ins = runner.instruction
+    if ins is None:
+        sentences = [("Session complete: nothing left to choose.", "bold")]
+    else:
+        sentences = [(_asks_words(ins), "bold")]
+    sentences.append((_known_words(runner), ""))
+    sentences.append((_chooses_words(runner), "dim"))
+    agent = runner.agent
+    if agent is not None and agent.note is not None:
+        sentences.append((agent.note, "dim"))
+    last = runner.last
+    if last is not None:
+        o, best = last.outcome, runner.bundle.reward.clip[1]
+        sentences.append(
+            (f"Set {o.set_number} scored {o.reward:.2f} of a possible {best:g}.", "dim")
+        )
+    wrapped = [_wrap(text, width, style) for text, style in sentences]
+    lines = [line for sentence in wrapped for line in sentence]
+    ends = {sum(map(len, wrapped[: i + 1])) for i in range(len(wrapped))}
+    if len(lines) > height:
+        lines = lines[:height]
+        if height not in ends:  # the last line shown is not the end of its sentence
+            cut = lines[-1]
+            lines[-1] = Text(cut.plain[: max(width - 2, 1)].rstrip() + " …", style=cut.style)
+    out = Text("\n").join(lines)
+    out.no_wrap = True
+    out.overflow = "ellipsis"
+    return out
+
+
+def agent_text(runner: SessionRunner, width: int, height: int, research: bool = False) -> Text:
+    """The agent panel: the clinical view (what it asks for and why), or with ``research``
+    the state features, the chosen action, every action's value and the last reward."""
+    if not research:
+        return _clinical_agent_text(runner, width, height)
     items: list[tuple[int, list[Text]]] = []
     agent = runner.agent
     ins = runner.instruction

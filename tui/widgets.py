@@ -85,17 +85,19 @@ class PatientPanel(Panel):
 
 
 class AgentPanel(Panel):
-    """The agent's state features, chosen action, action values and reward."""
+    """What the robot asks for next and why; with ``research`` on, the agent's state
+    features, chosen action, action values and reward terms."""
 
-    TITLE = "Agent"
+    TITLE = "Robot's choice"
+    research = False
 
     def draw(self, runner: SessionRunner, width: int, height: int) -> Text:
-        """State, choice, value bars and the last reward's terms."""
-        return render.agent_text(runner, width, height)
+        """The clinical view, or state, choice, value bars and the last reward's terms."""
+        return render.agent_text(runner, width, height, self.research)
 
     def titles(self, runner: SessionRunner) -> tuple[str, str]:
-        """Policy and state code; total reward."""
-        return render.agent_titles(runner)
+        """The policy (and, in the research view, its state code and total reward)."""
+        return render.agent_titles(runner, self.research)
 
 
 class ChartsPanel(Panel):

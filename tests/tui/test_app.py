@@ -195,3 +195,52 @@ def test_cli_reports_bad_input_without_traceback(plan, capsys):
         main(["tui", str(plan), "--patient", "low", "--pattern", "linear", "--policy", "nope"]) == 1
     )
     assert "neither a built-in policy" in capsys.readouterr().err
+
+
+def panel_text(app, panel) -> str:  # type: ignore[no-untyped-def]
+    """The words on the part of the screen ``panel`` covers (border titles included), one
+    space between words, so a sentence reads whole however the panel wrapped it."""
+    r = panel.region
+    rows = screen_text(app).splitlines()[r.y : r.y + r.height]
+    return " ".join(" ".join(row[r.x + 1 : r.x + r.width - 1] for row in rows).split())
+
+
+async def test_the_agent_panel_is_clinical_until_d_shows_the_research_view(plan, tmp_path):
+    """Issue 25, item 12: no state codes or reward terms unless asked for."""
+    from tui.widgets import AgentPanel
+
+    app = app_for(plan, tmp_path)
+    async with app.run_test(size=(120, 40)) as pilot:
+        await pilot.press("space", "space")
+        panel = app.query_one(AgentPanel)
+        runner = app.runner
+        ins, done = runner.instruction, runner.last.outcome
+        assert (done.set_number, ins.goal_reps) == (2, 10) and not runner.last.reply.asked
+        text = panel_text(app, panel)
+        assert "Robot's choice · heuristic" in text and "d: research view" in text
+        below = (10 - ins.instructed_reps) * 10  # percent below the goal of 10
+        asks = (
+            "Asks for the goal, 10 reps."
+            if below == 0
+            else f"Asks for {ins.instructed_reps} reps, {below}% below the goal of 10."
+        )
+        assert asks in text
+        assert (
+            f"Set 2: counted {done.achieved_reps} of {done.instructed_reps} reps; "
+            "exertion not asked." in text
+        )
+        assert "How it chooses: a clinician-like rule: after a short set" in text
+        assert f"Set 2 scored {done.reward:.2f} of a possible 1." in text
+        for research in ("state", "reward set", "×", "value per action", "avg reps"):
+            assert research not in text
+        await pilot.press("d")
+        assert panel.research
+        text = panel_text(app, panel)
+        assert f"Agent · heuristic · state {runner.agent.state}" in text
+        reps, feedback = done.terms["reps"], done.terms["feedback"]
+        assert done.reward == pytest.approx(0.8 * reps + 0.2 * feedback)  # Eq. 2, unclipped here
+        assert f"reward set 2 {done.reward:+.2f} = 0.8×reps {reps:.2f} + 0.2×feedback" in text
+        assert "Set 2: counted" not in text
+        await pilot.press("d")
+        assert not panel.research
+        assert "reward set" not in panel_text(app, panel)

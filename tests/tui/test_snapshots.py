@@ -44,3 +44,8 @@ def test_perception_error_at_set_4(snap_compare):
     plan = PLAN.parent / "perception" / "paper_uniform_10_paper_sensing.yaml"
     app = make_app(plan, "low_performer", "struggling_day", "heuristic", 1, animate=False)
     assert snap_compare(app, press=["space"] * 3, terminal_size=(80, 24))
+
+
+def test_research_view_wide(snap_compare):
+    """The agent panel's research view (d): state, every action's value, reward terms."""
+    assert snap_compare(_app("oracle"), press=["space"] * 4 + ["d"], terminal_size=(120, 40))
