@@ -5,7 +5,7 @@ The guide's rules, for whoever edits it:
 
 - ``$ cd DIR`` changes the folder the next commands run in; any other ``$`` line runs in
   bash and must exit 0 (unless it is ``physio validate`` shown printing problems, which
-  must exit 1).
+  must exit 1; ``warning:`` lines alone are not problems).
 - The lines under a command are its output (stdout and stderr together). A line ``...``
   stands for any number of lines, and ``...`` inside a line for any text. A command with
   no lines under it is only run. In ``physio run``'s output, numbers with a decimal point
@@ -146,6 +146,18 @@ def test_the_guide_covers_the_clinicians_workflow():
     assert any("--episodes" in c for c in commands if c.startswith("physio run"))
 
 
+def test_the_guide_shows_a_warning_and_a_pattern_too_long_for_a_short_plan():
+    """Issue 25, items 2 and 13: the guide's short plan shows both, as validate prints them
+    (its slow twin below runs them)."""
+    steps = parse_guide(GUIDE.read_text("utf-8"))
+    shown = [line for s in steps if isinstance(s, Command) for line in s.output]
+    assert any(": warning: safety.max_increase: " in line for line in shown)
+    assert any("can drop at set 15, after the last set (8)" in line for line in shown)
+    written = [s.path for s in steps if isinstance(s, WriteFile)]
+    assert written.count("plans/after_stroke.yaml") == 2
+    assert "patients/patterns/drastic_decline_short.yaml" in written
+
+
 @pytest.mark.slow
 def test_every_command_of_the_guide_runs_as_shown(tmp_path):
     steps = parse_guide(GUIDE.read_text("utf-8"))
@@ -173,7 +185,7 @@ def test_every_command_of_the_guide_runs_as_shown(tmp_path):
             timeout=600,
         )
         ran += 1
-        shows_problems = any(re.match(r"^\S+:\d+:\d+: ", line) for line in step.output)
+        shows_problems = any(re.match(r"^\S+:\d+:\d+: (?!warning: )", line) for line in step.output)
         expected_code = 1 if shows_problems and step.command.startswith("physio validate") else 0
         assert done.returncode == expected_code, f"{where}: $ {step.command}\n{done.stdout}"
         if step.output:

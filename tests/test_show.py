@@ -203,3 +203,38 @@ def test_show_imports_no_numerical_package():
     )
     done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
     assert done.returncode == 0, done.stderr
+
+
+def test_the_authoring_guides_short_plan_claims(tmp_path, capsys):
+    """docs/authoring.md (issue 25, item 13): rep_seconds sets the expected length, a profile
+    of another ability level is noted, and rotation is external rotation."""
+    from physio_dsl.session.wording import demonstration
+
+    lib = tmp_path / "patients"
+    (lib / "patterns").mkdir(parents=True)
+    low = (ROOT / "patients" / "low_performer.yaml").read_text("utf-8")
+    (lib / "mrs_k.yaml").write_text(
+        low.replace("id: low_performer", "id: mrs_k").replace(
+            "tolerance: low", "tolerance: low\nability: 5"
+        )
+    )
+    for day in ("struggling_day", "slow_decline"):
+        text = (ROOT / "patients" / "patterns" / f"{day}.yaml").read_text("utf-8")
+        (lib / "patterns" / f"{day}.yaml").write_text(text)
+    (tmp_path / "plans").mkdir()
+    (tmp_path / "plans" / "after_stroke.yaml").write_text(
+        "kind: plan\nname: after_stroke\nability: 2\nside: left\nphases: [assistive, active]\n"
+        "blocks: [abduction, flexion]\nsets_per_block: 2\n"
+        "goal_reps: {assistive: {abduction: 5, flexion: 4}, active: {abduction: 4, flexion: 3}}\n"
+        "rep_seconds: 5\nrest: {between_sets: 60, between_blocks: 120}\n"
+        "evaluate:\n  patients: [mrs_k]\n  patterns: [struggling_day, slow_decline]\n",
+        encoding="utf-8",
+    )
+    code, out, err = _show(capsys, str(tmp_path / "plans" / "after_stroke.yaml"))
+    assert code == 0, err
+    # (5 + 5 + 4 + 4 + 4 + 4 + 3 + 3) reps x 5 s + 4 x 60 s + 3 x 120 s = 760 s = 12.67 min.
+    assert "about 12.7 minutes in all (every goal rep at 5 s, plus the rests)" in out
+    assert "  - Patient 'mrs_k' has ability 5; the plan is for ability 2.\n" in out
+    assert demonstration("rotation", "active", "left", 3).startswith(
+        "left elbow bent 90° at the side, forearm turns out"
+    )

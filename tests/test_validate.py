@@ -5,6 +5,7 @@ from __future__ import annotations
 import json
 import os
 import resource
+import shutil
 import subprocess
 import sys
 from pathlib import Path
@@ -101,6 +102,51 @@ def test_pattern_longer_than_the_plan_is_refused(tmp_path, capsys):
     (tmp_path / "plan.yaml").write_text(plan)
     assert main(["validate", str(tmp_path / "plan.yaml")]) == 1
     assert "lists 3 per-set values but the plan has 18 sets" in capsys.readouterr().err
+
+
+SHORT_PLAN = """\
+kind: plan
+name: short_after_stroke
+ability: 2
+phases: [assistive, active]
+blocks: [abduction, flexion]
+sets_per_block: 2
+goal_reps: 4
+evaluate:
+  patients: [low_performer]
+  patterns: [struggling_day, drastic_decline]
+  library: LIB
+"""
+
+
+def test_a_pattern_that_drops_after_a_short_plans_last_set_names_the_fix(tmp_path, capsys):
+    """Issue 25, item 13: 2 phases x 2 blocks x 2 sets = 8 sets, and drastic_decline drops
+    at a set from 4 to 15; the message says what to write, and what it says works."""
+    (tmp_path / "plan.yaml").write_text(SHORT_PLAN.replace("LIB", str(ROOT / "patients")))
+    assert main(["validate", str(tmp_path / "plan.yaml")]) == 1
+    err = capsys.readouterr().err.splitlines()
+    assert err[0] == (
+        f"{tmp_path / 'plan.yaml'}:10:30: evaluate.patterns, item 2: pattern "
+        "'drastic_decline' can drop at set 15, after the last set (8); leave it out, or "
+        "evaluate with a pattern of your own (a copy with a new id) that drops by set 8 "
+        "(at_set: {low: 4, high: 8})"
+    )
+    # The fix as written: a copy of the shipped pattern with a new id and that at_set.
+    lib = tmp_path / "lib"
+    shutil.copytree(ROOT / "patients", lib)
+    shipped = (lib / "patterns" / "drastic_decline.yaml").read_text()
+    assert "    low: 4\n    high: 15\n" in shipped
+    (lib / "patterns" / "drastic_decline_short.yaml").write_text(
+        shipped.replace("id: drastic_decline", "id: drastic_decline_short").replace(
+            "high: 15", "high: 8"
+        )
+    )
+    fixed = SHORT_PLAN.replace("LIB", str(lib)).replace(
+        "drastic_decline]", "drastic_decline_short]"
+    )
+    (tmp_path / "plan.yaml").write_text(fixed)
+    assert main(["validate", str(tmp_path / "plan.yaml")]) == 0
+    assert capsys.readouterr().err.splitlines()[-1] == "ok: 1 file(s) valid"
 
 
 HEAVY = ("numba", "numpy", "torch", "scipy", "stable_baselines3")

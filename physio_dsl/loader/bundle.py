@@ -59,19 +59,31 @@ class PolicyBundle:
 
 
 def pattern_fits_plan(pattern: PerformancePattern, n_sets: int) -> str | None:
-    """Why ``pattern`` cannot be used with a session of ``n_sets`` sets, or None."""
+    """Why ``pattern`` cannot be used with a session of ``n_sets`` sets, and what to do
+    instead, or None."""
     curve = pattern.curve
+    instead = "; leave it out, or evaluate with a pattern of your own (a copy with a new id)"
     if isinstance(curve, PerSetCurve) and len(curve.values) != n_sets:
         return (
             f"pattern '{pattern.id}' lists {len(curve.values)} per-set values "
-            f"but the plan has {n_sets} sets"
+            f"but the plan has {n_sets} sets{instead} with {n_sets} values"
         )
     if isinstance(curve, PiecewiseCurve) and curve.knots[-1].set > n_sets:
-        return f"pattern '{pattern.id}' has a knot at set {curve.knots[-1].set} > {n_sets} sets"
+        return (
+            f"pattern '{pattern.id}' has a knot at set {curve.knots[-1].set} > {n_sets} sets"
+            f"{instead} whose last knot is at set {n_sets} or before"
+        )
     if isinstance(curve, DropCurve):
-        last = curve.at_set.high if isinstance(curve.at_set, SetRange) else curve.at_set
+        if isinstance(curve.at_set, SetRange):
+            last = curve.at_set.high
+            fits = f"at_set: {{low: {min(curve.at_set.low, n_sets)}, high: {n_sets}}}"
+        else:
+            last, fits = curve.at_set, f"at_set: {n_sets}"
         if last > n_sets:
-            return f"pattern '{pattern.id}' can drop at set {last}, after the last set ({n_sets})"
+            return (
+                f"pattern '{pattern.id}' can drop at set {last}, after the last set "
+                f"({n_sets}){instead} that drops by set {n_sets} ({fits})"
+            )
     return None
 
 
@@ -98,7 +110,10 @@ def load_plan(path: Path | str) -> PlanBundle:
     for pattern in patterns:
         why = pattern_fits_plan(pattern, plan.n_sets)
         if why:
-            res.problems.append(loaded.source.problem(("evaluate", "patterns"), why))
+            # At the pattern's own item when it is named by its id.
+            at = ev.patterns.index(pattern.id) if pattern.id in ev.patterns else None
+            loc = ("evaluate", "patterns") if at is None else ("evaluate", "patterns", at)
+            res.problems.append(loaded.source.problem(loc, why))
     reward = res.reward(("evaluate", "reward"), ev.reward)
     policies = res.policies(("evaluate", "policies"), ev.policies)
     res.raise_problems()
