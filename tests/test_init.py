@@ -107,7 +107,7 @@ def test_workflow_commands_run_and_a_broken_plan_fails_with_its_position(tmp_pat
     commands = _workflow_commands(repo)
     install, checks = commands[0], commands[1:]
     assert install == 'pip install "physio-dsl @ git+https://example.org/physio@v9"'
-    assert any(c.startswith("physio validate") for c in checks)
+    assert "physio validate --strict plans patients" in checks
     for command in checks:
         done = subprocess.run(
             ["bash", "-c", command], cwd=repo, env=_env(), capture_output=True, text=True
@@ -132,6 +132,20 @@ def test_workflow_commands_run_and_a_broken_plan_fails_with_its_position(tmp_pat
         f"plans/broken.yaml:{line}:1: sets_per_blok: unknown field 'sets_per_blok'; did you "
         "mean 'sets_per_block'?" in failed[0].stderr
     )
+    # A warning alone fails the workflow's --strict validate (issue 25, item 2).
+    (repo / "plans/broken.yaml").unlink()
+    (repo / "plans/warns.yaml").write_text(
+        good.replace("name: first_plan ", "name: warns ").replace(
+            "max_increase: 2 ", 'max_increase: "25%" '
+        ),
+        encoding="utf-8",
+    )
+    validate = next(c for c in checks if c.startswith("physio validate"))
+    done = subprocess.run(
+        ["bash", "-c", validate], cwd=repo, env=_env(), capture_output=True, text=True
+    )
+    assert done.returncode == 1
+    assert "plans/warns.yaml:" in done.stderr and ": warning: safety.max_increase: " in done.stderr
 
 
 def test_local_checkout_is_the_default_hook_source(tmp_path, capsys):
