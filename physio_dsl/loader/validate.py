@@ -33,10 +33,11 @@ class ValidationReport:
         return self.ok and not (strict and self.warnings)
 
     def findings(self) -> list[Problem]:
-        """Problems and warnings together, in the order of the files checked."""
+        """Problems and warnings together, in the order of the files checked; a file's own
+        in the order they were found (a missing library before the ids it cannot find)."""
         order = {name: i for i, name in enumerate(self.files)}
         both = [*self.problems, *self.warnings]
-        return sorted(both, key=lambda p: (order.get(p.file, -1), p.line, p.col))
+        return sorted(both, key=lambda p: order.get(p.file, -1))
 
 
 def collect_yaml_files(paths: list[Path]) -> tuple[list[Path], list[Problem]]:
