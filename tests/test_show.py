@@ -127,10 +127,21 @@ def test_limits_in_words_and_notes(tmp_path, capsys):
     assert "at most 2 reps more than the set before" in out
     assert "at most 40% fewer than the set before" in out
     assert "exertion of 7 (very hard) or more, the robot announces a rest of 30 seconds" in out
-    assert "The goal of sets 1-3, 10-12 is above max_reps (10)" in out
-    assert "The goal of sets 7-9, 16-18 is below min_reps (3)" in out
+    # The notes are physio validate's warnings, in the same words (issue 25, item 2).
+    assert (
+        "  - max_reps 10 is below the goal of sets 1-3, 10-12 (12 reps): those sets can never "
+        "ask for their goal.\n" in out
+    )
+    assert (
+        "  - min_reps 3 is above the goal of sets 7-9, 16-18 (2 reps): those sets always ask "
+        "for more than their goal.\n" in out
+    )
     assert "noise sd 1 reps" in out and "1 reps for every patient" in out
-    assert 'asks "How did you find that exercise?" after every set.' in out
+    assert (
+        "  The robot asks about exertion after every set, in one of these words (one per "
+        'block): "How did you find that exercise?"; "How did that feel for you?"; "How hard '
+        'was that, from nothing at all to maximal?";' in out
+    )
 
 
 def test_no_limits_in_words(capsys):
@@ -192,3 +203,38 @@ def test_show_imports_no_numerical_package():
     )
     done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
     assert done.returncode == 0, done.stderr
+
+
+def test_the_authoring_guides_short_plan_claims(tmp_path, capsys):
+    """docs/authoring.md (issue 25, item 13): rep_seconds sets the expected length, a profile
+    of another ability level is noted, and rotation is external rotation."""
+    from physio_dsl.session.wording import demonstration
+
+    lib = tmp_path / "patients"
+    (lib / "patterns").mkdir(parents=True)
+    low = (ROOT / "patients" / "low_performer.yaml").read_text("utf-8")
+    (lib / "mrs_k.yaml").write_text(
+        low.replace("id: low_performer", "id: mrs_k").replace(
+            "tolerance: low", "tolerance: low\nability: 5"
+        )
+    )
+    for day in ("struggling_day", "slow_decline"):
+        text = (ROOT / "patients" / "patterns" / f"{day}.yaml").read_text("utf-8")
+        (lib / "patterns" / f"{day}.yaml").write_text(text)
+    (tmp_path / "plans").mkdir()
+    (tmp_path / "plans" / "after_stroke.yaml").write_text(
+        "kind: plan\nname: after_stroke\nability: 2\nside: left\nphases: [assistive, active]\n"
+        "blocks: [abduction, flexion]\nsets_per_block: 2\n"
+        "goal_reps: {assistive: {abduction: 5, flexion: 4}, active: {abduction: 4, flexion: 3}}\n"
+        "rep_seconds: 5\nrest: {between_sets: 60, between_blocks: 120}\n"
+        "evaluate:\n  patients: [mrs_k]\n  patterns: [struggling_day, slow_decline]\n",
+        encoding="utf-8",
+    )
+    code, out, err = _show(capsys, str(tmp_path / "plans" / "after_stroke.yaml"))
+    assert code == 0, err
+    # (5 + 5 + 4 + 4 + 4 + 4 + 3 + 3) reps x 5 s + 4 x 60 s + 3 x 120 s = 760 s = 12.67 min.
+    assert "about 12.7 minutes in all (every goal rep at 5 s, plus the rests)" in out
+    assert "  - Patient 'mrs_k' has ability 5; the plan is for ability 2.\n" in out
+    assert demonstration("rotation", "active", "left", 3).startswith(
+        "left elbow bent 90° at the side, forearm turns out"
+    )

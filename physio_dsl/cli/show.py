@@ -10,9 +10,13 @@ from __future__ import annotations
 import sys
 from pathlib import Path
 
+from ..loader.documents import display_path
+from ..loader.library import LIBRARY_FOLDER
 from ..loader.preview import PlanPreview, plural, preview_plan
+from ..loader.shipped import PACKAGE_PARENT
 from ..loader.validate import validate_paths
 from .console import error, finish, print_json
+from .validate import report_json
 
 __all__ = ["show", "render_text", "render_markdown"]
 
@@ -26,9 +30,20 @@ def _header_lines(view: PlanPreview) -> list[str]:
         f"ability {view.ability}, {view.side_words}; phases {_phase_words(view)}; blocks "
         f"{', '.join(view.blocks)} in each phase; {plural(view.sets_per_block, 'set')} per block: "
         f"{view.n_sets} sets",
-        f'The robot asks "{view.question}" {view.feedback_words}.',
+        _question_words(view),
         view.rest_words,
     ]
+
+
+def _question_words(view: PlanPreview) -> str:
+    """When and how the robot asks about exertion: every wording the session may use."""
+    if view.feedback == "never":
+        return "The robot never asks about exertion."
+    asked = "; ".join(f'"{q}"' for q in view.questions)
+    return (
+        f"The robot asks about exertion {view.feedback_words}, in one of these words (one "
+        f"per block): {asked}. The answer is read as a Borg CR10 score, 0-10."
+    )
 
 
 def _set_table(view: PlanPreview) -> tuple[list[str], list[list[str]]]:
@@ -73,6 +88,15 @@ def _noise_words(view: PlanPreview) -> str:
     if view.noise_sd is None:
         return "each patient's own (noise_sd in the profile)"
     return f"{view.noise_sd:g} reps for every patient (evaluate.noise_sd)"
+
+
+def _library_words(view: PlanPreview) -> str:
+    """Where patient and pattern ids are looked up, physio's own profiles named as such."""
+    if not view.libraries:
+        return "none (every patient and pattern is named by its file)"
+    shipped = display_path(PACKAGE_PARENT / LIBRARY_FOLDER)
+    folders = [f"physio's own ({f})" if f == shipped else f for f in view.libraries]
+    return "ids are looked up in " + ", then ".join(folders)
 
 
 def _reward_words(view: PlanPreview) -> str:
@@ -133,6 +157,7 @@ def render_text(view: PlanPreview) -> str:
     out.append(f"  Daily patterns ({len(view.patterns)}):")
     for p in view.patterns:
         out.append(f"    {p.id}: {p.title or p.id} ({p.file})")
+    out.append(f"  Patient library: {_library_words(view)}")
     out.append(f"  Policies ({len(view.policies)}):")
     for name, words in _policy_words(view):
         out.append(f"    {name}: {words}")
@@ -199,6 +224,7 @@ def render_markdown(view: PlanPreview) -> str:
     )
     out += [
         "",
+        f"- Patient library: {_library_words(view)}",
         f"- Reward: {_reward_words(view)}",
         f"- Episodes: {_episodes_words(view)}",
         f"- Baseline noise: {_noise_words(view)}",
@@ -221,13 +247,7 @@ def show(plan: Path, json_out: bool, markdown: bool) -> None:
         for problem in report.problems:
             print(problem.format(), file=sys.stderr)
         if json_out:  # the document physio validate --json prints
-            print_json(
-                {
-                    "ok": False,
-                    "files": report.files,
-                    "problems": [p.to_json() for p in report.problems],
-                }
-            )
+            print_json(report_json(report))
         finish(1)
     view = preview_plan(plan)
     if json_out:

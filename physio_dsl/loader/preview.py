@@ -15,16 +15,16 @@ from pathlib import Path
 from typing import Any
 
 from ..schema import ExercisePlan, PatientProfile, PolicyConfig
-from ..schema.borg import borg_words
+from ..schema.borg import EXERTION_QUESTIONS, borg_words
 from ..schema.safety import SafetySpec, change_of
 from .bundle import PlanBundle, load_plan
 from .documents import display_path, load_document
+from .lints import safety_findings
 from .references import Resolver
 
 __all__ = [
     "BUILTIN_POLICY_WORDS",
     "FEEDBACK_WORDS",
-    "QUESTION",
     "CohortEntry",
     "PlanPreview",
     "PolicyEntry",
@@ -33,8 +33,6 @@ __all__ = [
     "preview_plan",
     "safety_in_words",
 ]
-
-QUESTION = "How did you find that exercise?"
 
 FEEDBACK_WORDS: dict[str, str] = {
     "after_set": "after every set",
@@ -111,7 +109,9 @@ class PlanPreview:
     sets_per_block: int
     n_sets: int
     feedback: str
-    question: str
+    questions: tuple[str, ...]
+    """How the robot asks about exertion (one per block, picked per session; the session
+    engine's own words, :data:`physio_dsl.schema.borg.EXERTION_QUESTIONS`)."""
     sets: tuple[SetRow, ...]
     rest: dict[str, int] | None
     rep_seconds: float
@@ -121,6 +121,9 @@ class PlanPreview:
     notes: tuple[str, ...]
     patients: tuple[CohortEntry, ...]
     patterns: tuple[CohortEntry, ...]
+    libraries: tuple[str, ...]
+    """The folders patient and pattern ids were looked up in, in order (the plan's
+    ``evaluate.library``, else the ``patients/`` folder nearest the plan, then physio's)."""
     policies: tuple[PolicyEntry, ...]
     reward: str
     reward_file: str | None
@@ -171,6 +174,8 @@ class PlanPreview:
         data["blocks"] = list(self.blocks)
         data["safety_words"] = list(self.safety_words)
         data["notes"] = list(self.notes)
+        data["questions"] = list(self.questions)
+        data["libraries"] = list(self.libraries)
         data["feedback_words"] = self.feedback_words
         data["side_words"] = self.side_words
         data["rest_words"] = self.rest_words
@@ -259,40 +264,12 @@ def safety_in_words(safety: SafetySpec | None) -> list[str]:
     return words
 
 
-def _set_list(sets: list[int]) -> str:
-    """``[1, 2, 3, 7]`` as ``1-3, 7``."""
-    runs: list[list[int]] = []
-    for s in sets:
-        if runs and s == runs[-1][-1] + 1:
-            runs[-1].append(s)
-        else:
-            runs.append([s])
-    return ", ".join(f"{r[0]}-{r[-1]}" if len(r) > 1 else str(r[0]) for r in runs)
-
-
-def _sets_word(sets: list[int]) -> str:
-    return f"set {sets[0]}" if len(sets) == 1 else f"sets {_set_list(sets)}"
-
-
-def _notes(plan: ExercisePlan, rows: list[SetRow], patients: list[PatientProfile]) -> list[str]:
-    """Things a clinician may not have meant: goals outside the limits, and the like."""
-    notes: list[str] = []
+def _notes(plan: ExercisePlan, patients: list[PatientProfile]) -> list[str]:
+    """Things a clinician may not have meant: ``physio validate``'s warnings (limits that
+    trap or never act, goals outside the limits), then what the plan's settings imply."""
+    notes = [f"{sentence}." for _, sentence in safety_findings(plan)]
     safety = plan.safety
     if safety is not None:
-        if safety.max_reps is not None:
-            over = [r.set for r in rows if r.goal_reps > safety.max_reps]
-            if over:
-                notes.append(
-                    f"The goal of {_sets_word(over)} is above max_reps "
-                    f"({safety.max_reps}): those sets never ask for their goal."
-                )
-        if safety.min_reps is not None:
-            under = [r.set for r in rows if r.goal_reps < safety.min_reps]
-            if under:
-                notes.append(
-                    f"The goal of {_sets_word(under)} is below min_reps "
-                    f"({safety.min_reps}): those sets always ask for more than their goal."
-                )
         rules = safety.asks_exertion()
         if rules and plan.feedback == "after_block":
             notes.append(
@@ -333,8 +310,9 @@ def _perception_words(plan: ExercisePlan) -> str:
     return "; ".join(parts) if parts else "perfect"
 
 
-def _files_by_id(bundle: PlanBundle) -> tuple[dict[str, Path], dict[str, Path]]:
-    """Where each cohort patient and pattern came from (the same resolution as load_plan)."""
+def _files_by_id(bundle: PlanBundle) -> tuple[dict[str, Path], dict[str, Path], list[Path]]:
+    """Where each cohort patient and pattern came from (the same resolution as load_plan),
+    and the library folders ids were looked up in."""
     res = Resolver(bundle.source)
     ev = bundle.plan.evaluate
     libraries = res.libraries(("evaluate", "library"), ev.library)
@@ -343,6 +321,7 @@ def _files_by_id(bundle: PlanBundle) -> tuple[dict[str, Path], dict[str, Path]]:
     return (
         {item.model.id: item.path for item in patients},
         {item.model.id: item.path for item in patterns},
+        libraries,
     )
 
 
@@ -381,7 +360,7 @@ def preview_plan(path: Path | str) -> PlanPreview:
         )
         for i, (mode, exercise, block, s) in enumerate(plan.session_layout())
     ]
-    patient_files, pattern_files = _files_by_id(bundle)
+    patient_files, pattern_files, libraries = _files_by_id(bundle)
     ev = plan.evaluate
     noise = ev.noise_sd
     patients = tuple(
@@ -419,16 +398,17 @@ def preview_plan(path: Path | str) -> PlanPreview:
         sets_per_block=plan.sets_per_block,
         n_sets=plan.n_sets,
         feedback=plan.feedback,
-        question=QUESTION,
+        questions=EXERTION_QUESTIONS,
         sets=tuple(rows),
         rest=None if plan.rest is None else plan.rest.model_dump(),
         rep_seconds=plan.rep_seconds,
         expected_minutes=round(plan.expected_seconds() / 60.0, 1),
         safety=None if plan.safety is None else plan.safety.model_dump(exclude_none=True),
         safety_words=tuple(safety_in_words(plan.safety)),
-        notes=tuple(_notes(plan, rows, list(bundle.patients))),
+        notes=tuple(_notes(plan, list(bundle.patients))),
         patients=patients,
         patterns=patterns,
+        libraries=tuple(display_path(folder) for folder in libraries),
         policies=tuple(_policy_entry(ref.name, ref.path) for ref in bundle.policies),
         reward=bundle.reward.id,
         reward_file=reward_file,
