@@ -22,6 +22,8 @@ __all__ = [
     "PERFECT_PERCEPTION",
     "SafetyArrays",
     "NO_SAFETY",
+    "PAIN_ACTIONS",
+    "PAIN_NEVER",
     "CURVE",
     "DROP",
     "POLICY_CODES",
@@ -64,6 +66,8 @@ class CohortArrays(NamedTuple):
     knot_high: np.ndarray
     drop_low: np.ndarray  # int64[K] range the drop set is drawn from (DROP only; 1-based)
     drop_high: np.ndarray  # 0 for CURVE patterns: the kernels tell a drop pattern by it
+    pain_mentioned: np.ndarray  # float64[P] chance an answer mentions a pain (0: never)
+    pain_strong: np.ndarray  # float64[P] chance an answer reports a strong pain
 
 
 class RewardArrays(NamedTuple):
@@ -163,6 +167,14 @@ class SafetyArrays(NamedTuple):
     ease_sets: int  # 0: none
     stop_pe: float  # max_sets_at_high_pe.pe_at_least
     stop_sets: int  # 0: none
+    pain_at: int  # stop_if_pain as a pain code (1 mentioned, 2 strong); PAIN_NEVER: none
+    pain_action: int  # on_pain, an index in PAIN_ACTIONS
 
 
-NO_SAFETY = SafetyArrays(0, 1, 0, 1_000_000, -1, -1.0, -1, -1.0, np.inf, 0, 0.0, 0, np.inf, 0)
+# What stop_if_pain does, by its kernel code; and a pain code no answer reaches.
+PAIN_ACTIONS: tuple[str, ...] = ("stop", "end_block", "rest")
+PAIN_NEVER = 3
+
+NO_SAFETY = SafetyArrays(
+    0, 1, 0, 1_000_000, -1, -1.0, -1, -1.0, np.inf, 0, 0.0, 0, np.inf, 0, PAIN_NEVER, 0
+)

@@ -185,14 +185,19 @@ def _building_blocks() -> str:
 
 
 def kernel_source(
-    reward_source: str, safety: bool = False, belief: bool = False, carry: bool = False
+    reward_source: str,
+    safety: bool = False,
+    belief: bool = False,
+    carry: bool = False,
+    pain: bool = False,
 ) -> str:
     """The whole generated module: the template with the model's hooks written in.
 
     ``safety`` False (the plan declares no limits) compiles the shield out of every
     kernel, ``belief`` False (no ``belief_capacity`` state feature) the posterior: a
     branch on a runtime flag would cost the hot loop reference counting; ``carry`` False
-    (no ``last_session_pe`` feature) reads nothing carried from a last session.
+    (no ``last_session_pe`` feature) reads nothing carried from a last session; ``pain``
+    False (no patient reports pain, no ``stop_if_pain``) draws no simulated pain.
     """
     template = _template()
     start = template.index(_HOOK_IMPORT_START)
@@ -211,6 +216,7 @@ def kernel_source(
         f"SAFETY_ON = {bool(safety)}",
         f"BELIEF_ON = {bool(belief)}",
         f"CARRY_ON = {bool(carry)}",
+        f"PAIN_ON = {bool(pain)}",
         "",
         "",
         reward_source,
@@ -232,15 +238,20 @@ def kernel_cache_dir() -> Path:
 
 
 def load_kernels(
-    reward_source: str, safety: bool = False, belief: bool = False, carry: bool = False
+    reward_source: str,
+    safety: bool = False,
+    belief: bool = False,
+    carry: bool = False,
+    pain: bool = False,
 ) -> ModuleType:
-    """The compiled kernel module of a reward, with or without the safety shield and the
-    belief state feature (written and imported once per process)."""
+    """The compiled kernel module of a reward, with or without the safety shield, the
+    belief state feature, the carried PE and simulated pain (written and imported once
+    per process)."""
     import numba
 
     from .. import __version__
 
-    source = kernel_source(reward_source, safety, belief, carry)
+    source = kernel_source(reward_source, safety, belief, carry, pain)
     stamp = f"{__version__}\n{numba.__version__}\n{_building_blocks()}\n{source}"
     digest = hashlib.sha256(stamp.encode()).hexdigest()[:20]
     with _lock:

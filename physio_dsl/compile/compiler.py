@@ -29,13 +29,15 @@ from ..schema.policy import (
     StateSpec,
 )
 from ..schema.reward import RewardSpec
-from ..schema.safety import SafetySpec, change_of
+from ..schema.safety import PAIN_LEVELS, SafetySpec, change_of
 from ..schema.sensing import PerceptionSpec
 from .arrays import (
     CURVE,
     DROP,
     NO_HYPOTHESES,
     NO_SAFETY,
+    PAIN_ACTIONS,
+    PAIN_NEVER,
     PERFECT_PERCEPTION,
     CohortArrays,
     PerceptionArrays,
@@ -146,6 +148,12 @@ def compile_cohort(
         knot_high=knot_high,
         drop_low=np.array([c[2] for c in compiled], dtype=_i64),
         drop_high=np.array([c[3] for c in compiled], dtype=_i64),
+        pain_mentioned=np.array(
+            [0.0 if p.pain is None else p.pain.mentioned_rate for p in patients], dtype=_f64
+        ),
+        pain_strong=np.array(
+            [0.0 if p.pain is None else p.pain.strong_rate for p in patients], dtype=_f64
+        ),
     )
 
 
@@ -267,6 +275,8 @@ def compile_safety(spec: SafetySpec | None) -> SafetyArrays:
         ease_sets=0 if ease is None else int(ease.sets),
         stop_pe=np.inf if stop is None else float(stop.pe_at_least),
         stop_sets=0 if stop is None else int(stop.sets),
+        pain_at=PAIN_NEVER if spec.stop_if_pain is None else PAIN_LEVELS.index(spec.stop_if_pain),
+        pain_action=PAIN_ACTIONS.index(spec.pain_action),
     )
 
 
@@ -288,6 +298,14 @@ class CompiledModel:
     safety: SafetyArrays = NO_SAFETY
     reward_source: str = ""  # the generated reward_terms function (compile.codegen)
 
+    @property
+    def hears_pain(self) -> bool:
+        """True when the answers' pain matters: a patient reports pain, or the plan's
+        ``stop_if_pain`` acts on it (the records then have a ``pain`` column)."""
+        cohort = self.cohort
+        reports = bool(np.any(cohort.pain_mentioned > 0) or np.any(cohort.pain_strong > 0))
+        return reports or self.safety.pain_at != PAIN_NEVER
+
     def kernels(self) -> ModuleType:
         """This model's compiled kernel module (generated, cached on disk; imports numba)."""
         return load_kernels(
@@ -295,6 +313,7 @@ class CompiledModel:
             self.safety.enabled == 1,
             self.state.belief_stride != 0,
             self.state.carried_stride != 0,
+            self.hears_pain,
         )
 
 

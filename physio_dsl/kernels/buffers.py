@@ -52,6 +52,7 @@ class SetLog(NamedTuple):
     state: Annotated[np.ndarray, LogField("int64", "state")]  # state code before the set
     observed: Annotated[np.ndarray, LogField("int64", "observed_reps")]  # reps the robot counted
     reported: Annotated[np.ndarray, LogField("float64", "reported_pe")]  # PE heard (NaN: none)
+    pain: Annotated[np.ndarray, LogField("int64", "pain")]  # pain heard (kernels.pain codes)
     requested: Annotated[np.ndarray, LogField("int64", "requested_reps")]  # before the shield
     shield: Annotated[np.ndarray, LogField("int64", "shield")]  # the rule that changed it (0: none)
     guard: Annotated[np.ndarray, LogField("int64", "", "guard")]  # the shield's running counts
@@ -97,6 +98,8 @@ class SetInput(NamedTuple):
     pe: float  # NaN: from the patient model
     confirmed: int  # 1: a person confirmed this instruction outside the safety limits
     perceived: int  # 1: achieved and pe are the robot's own count and heard score (live)
+    pain: int  # the pain heard in the answer (kernels.pain code); -1: none told (live:
+    # none read; otherwise the patient model's)
 
 
 class SetFacts(NamedTuple):

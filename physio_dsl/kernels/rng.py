@@ -17,10 +17,12 @@ __all__ = [
     "STREAM_POLICY",
     "STREAM_PERCEPTION",
     "STREAM_TRAIN",
+    "STREAM_PAIN",
     "mix64",
     "stream_state",
     "next_u64",
     "next_uniform",
+    "uniform_at",
     "next_normal",
     "next_normal_pair",
     "next_index",
@@ -30,6 +32,7 @@ STREAM_PATIENT = 1
 STREAM_POLICY = 2
 STREAM_PERCEPTION = 3
 STREAM_TRAIN = 4
+STREAM_PAIN = 5  # the simulated patient's pain reports: apart, so no other draw moves
 
 _GOLDEN = np.uint64(0x9E3779B97F4A7C15)
 _M1 = np.uint64(0xBF58476D1CE4E5B9)
@@ -70,6 +73,14 @@ def next_uniform(state: np.uint64) -> tuple[np.uint64, float]:
     """A uniform float in [0, 1) with 53 random bits."""
     state, bits = next_u64(state)
     return state, float(bits >> _S11) * _INV53
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def uniform_at(state: np.uint64, k: int) -> float:
+    """The uniform :func:`next_uniform` gives at the (k+1)-th draw from ``state``, without
+    drawing the ones before (the generator is a counter: state + (k + 1) x golden)."""
+    bits = mix64(state + np.uint64(k + 1) * _GOLDEN)
+    return float(bits >> _S11) * _INV53
 
 
 @njit(cache=True, inline="always", error_model="numpy")

@@ -27,6 +27,10 @@ __all__ = [
     "RULE_HIGH_PE",
     "RULE_STOP",
     "RULE_CONFIRMED",
+    "RULE_PAIN",
+    "PAIN_STOP",
+    "PAIN_END_BLOCK",
+    "PAIN_REST",
     "GUARD_COLUMNS",
     "shield",
     "shield_rules",
@@ -44,6 +48,12 @@ RULE_EASE_OFF = 5
 RULE_HIGH_PE = 6
 RULE_STOP = 7
 RULE_CONFIRMED = 8
+RULE_PAIN = 9
+
+# on_pain as compiled (physio_dsl.compile.arrays.PAIN_ACTIONS).
+PAIN_STOP = 0
+PAIN_END_BLOCK = 1
+PAIN_REST = 2
 
 _EPS = 1e-9  # 10 x (1 + 0.2) must allow 12, not 11.999...
 
@@ -62,20 +72,25 @@ G_ENDED = 1  # 1: this set's block has been ended by a high exertion
 G_PREV = 2  # the last played set's instruction (0: none yet)
 G_PREV_GOAL = 3  # that set's goal
 G_STREAK = 4  # short sets in a row (counted below ease_off_after.below_percent)
-GUARD_COLUMNS = 5
+G_PAIN = 5  # 1: pain at stop_if_pain has been heard in a set so far
+G_PAIN_BLOCK = 6  # 1: ... heard in this set's block so far
+G_PAIN_LAST = 7  # 1: ... heard in this set's answer
+GUARD_COLUMNS = 8
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def rest_due(safety, s: int, reported: np.ndarray) -> bool:
-    """True when the robot rests before set ``s``: it heard a high exertion after set s-1
-    and the plan's ``on_high_pe`` is ``rest``."""
-    heard = reported[max(s - 1, 0)]
-    return (
-        (safety.enabled == 1)
-        & (safety.high_pe_ends_block == 0)
-        & (s > 0)
-        & (heard >= safety.high_pe)
-    )
+def rest_due(safety, s: int, log) -> int:
+    """The rule that makes the robot rest before set ``s`` (0: none): pain at
+    ``stop_if_pain`` heard after set s-1 with ``on_pain: rest`` (RULE_PAIN, named first),
+    or a high exertion heard with ``on_high_pe: rest`` (RULE_HIGH_PE)."""
+    last = max(s - 1, 0)
+    heard = log.reported[last]
+    hurt = log.guard[last, G_PAIN_LAST]
+    on = (safety.enabled == 1) & (s > 0)
+    pe_rest = on & (safety.high_pe_ends_block == 0) & (heard >= safety.high_pe)
+    pain_rest = on & (safety.pain_action == PAIN_REST) & (hurt == 1)
+    rule = RULE_HIGH_PE if pe_rest else RULE_NONE
+    return RULE_PAIN if pain_rest else rule
 
 
 @njit(cache=True, inline="always", error_model="numpy")
@@ -115,11 +130,13 @@ def shield_rules(
     if bound_down & (reps < down):
         reps = down
         rule = RULE_MAX_DECREASE
-    # A rest after high exertion: no more than the previous instruction.
+    # A rest after pain or high exertion: no more than the previous instruction (pain
+    # named when both).
     rest = (safety.high_pe_ends_block == 0) & (s > 0) & (last_heard >= safety.high_pe)
-    if rest & has_prev & (reps > base):
+    pain_rest = (safety.pain_action == PAIN_REST) & (prev[G_PAIN_LAST] == 1)
+    if (rest | pain_rest) & has_prev & (reps > base):
         reps = base
-        rule = RULE_HIGH_PE
+        rule = RULE_PAIN if pain_rest else RULE_HIGH_PE
     cap = scaled(last_counted, last_goal, goal)
     if (safety.ease_sets > 0) & (prev[G_STREAK] >= safety.ease_sets) & (reps > cap):
         reps = cap
@@ -133,13 +150,21 @@ def shield_rules(
             rule = RULE_MIN_REPS
     if reps == requested:
         rule = RULE_NONE
+    # The skipping rules, the weightiest last (it is the one logged): a stop over the end
+    # of a block, pain over exertion.
     ended = (safety.high_pe_ends_block == 1) & same_block & (prev[G_ENDED] == 1)
     if ended:
         reps = 0
         rule = RULE_HIGH_PE
+    if (safety.pain_action == PAIN_END_BLOCK) & same_block & (prev[G_PAIN_BLOCK] == 1):
+        reps = 0
+        rule = RULE_PAIN
     if (safety.stop_sets > 0) & (prev[G_HIGH] >= safety.stop_sets):
         reps = 0
         rule = RULE_STOP
+    if (safety.pain_action == PAIN_STOP) & (prev[G_PAIN] == 1):
+        reps = 0
+        rule = RULE_PAIN
     return reps, rule
 
 
@@ -160,6 +185,9 @@ def shield(safety, session, s: int, requested: int, log) -> tuple[int, int]:
         guard[last, G_PREV] * later,
         guard[last, G_PREV_GOAL] * later + (1 - later),
         guard[last, G_STREAK] * later,
+        guard[last, G_PAIN] * later,
+        guard[last, G_PAIN_BLOCK] * later,
+        guard[last, G_PAIN_LAST] * later,
     )
     same_block = (later == 1) & (session.block[last] == session.block[s])
     heard = log.reported[last]
@@ -177,8 +205,9 @@ def shield(safety, session, s: int, requested: int, log) -> tuple[int, int]:
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def carry_guard(safety, session, s: int, log) -> None:
-    """Write set ``s``'s guard row from set s-1's and what set ``s`` gave (after it is played)."""
+def carry_guard(safety, session, s: int, log, pain: int) -> None:
+    """Write set ``s``'s guard row from set s-1's and what set ``s`` gave (after it is
+    played; ``pain``: the pain code heard in its answer, -1 for none heard)."""
     # Every array is read unconditionally, then masked: a read inside a branch (even a
     # conditional expression) costs the hot loop reference counting (5x slower).
     last = max(s - 1, 0)
@@ -201,3 +230,9 @@ def carry_guard(safety, session, s: int, log) -> None:
     g[s, G_PREV] = instructed if played else prev
     g[s, G_PREV_GOAL] = goal if played else prev_goal
     g[s, G_STREAK] = streak + 1 if short else 0
+    hurt = 1 if pain >= safety.pain_at else 0
+    pain_seen = g[last, G_PAIN] * later
+    pain_block = g[last, G_PAIN_BLOCK] * later
+    g[s, G_PAIN] = max(pain_seen, hurt)
+    g[s, G_PAIN_BLOCK] = 1 if ((same_block & (pain_block == 1)) | (hurt == 1)) else 0
+    g[s, G_PAIN_LAST] = hurt

@@ -44,7 +44,9 @@ from physio_dsl.kernels.model import (
     pe_score,
     sample_baselines,
 )
+from physio_dsl.kernels.pain import PAIN_UNHEARD, reported_pain
 from physio_dsl.kernels.rng import (
+    STREAM_PAIN,
     STREAM_PATIENT,
     STREAM_PERCEPTION,
     STREAM_POLICY,
@@ -62,6 +64,7 @@ from physio_dsl.kernels.state import avg_bin, carried_code, dynamic_code
 from ._model_hooks import (  # type: ignore[import-not-found]  # replaced by codegen
     BELIEF_ON,
     CARRY_ON,
+    PAIN_ON,
     POLICY_FIXED,
     POLICY_HEURISTIC,
     POLICY_ORACLE,
@@ -101,12 +104,14 @@ def outcome(model, anchors: Anchors, s: int, instructed: int, action: float, bas
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def play_set(model, anchors: Anchors, s: int, choice: SetInput, log: SetLog, rng: np.uint64):
+def play_set(model, anchors: Anchors, s: int, choice: SetInput, log: SetLog, rng: np.uint64, pain):
     """Play set ``s`` of one session; return (reward, perception generator, truth).
 
     What the robot perceived goes into ``log`` (instructed, counted, heard: every later
     state, rule and posterior reads it); the rest of the set, ``truth`` (action index,
-    requested reps, shield rule, achieved, PE, asked), is for :func:`record_set`.
+    requested reps, shield rule, achieved, PE, asked, pain heard), is for
+    :func:`record_set`. ``pain`` is the patient's (STREAM_PAIN generator, chance of a pain
+    mentioned, of a strong one), from :func:`episode_start`.
 
     ``log.baseline[s]`` must be drawn and ``log.state[s]`` set. ``choice.instructed`` is
     what was asked for; the plan's safety shield decides what is instructed (a person's
@@ -115,7 +120,8 @@ def play_set(model, anchors: Anchors, s: int, choice: SetInput, log: SetLog, rng
     (>= 0) and ``choice.pe`` (not NaN) replace the model's; the reward then scores what
     they said. What the robot counts and hears goes through the declared perception error
     unless ``choice.perceived`` says they already are the robot's count and heard score;
-    the reward uses what truly happened.
+    the reward uses what truly happened. The pain heard in the answer is the one told
+    (``choice.pain``, always in a live set) or the patient model's; none when not asked.
     """
     requested = choice.instructed
     instructed = requested
@@ -140,12 +146,19 @@ def play_set(model, anchors: Anchors, s: int, choice: SetInput, log: SetLog, rng
         drawn = rng
         counted = achieved
         heard = pe if asked else np.nan
+    hurt = PAIN_UNHEARD
+    if PAIN_ON:  # a compile-time constant: without pain in the model nothing is drawn
+        pain_rng, mentioned_rate, strong_rate = pain
+        hurt = reported_pain(pain_rng, s, mentioned_rate, strong_rate)
+    pain_told = (choice.pain >= 0) | (choice.perceived == 1)
+    hurt = choice.pain if pain_told else hurt
+    hurt = hurt if asked else PAIN_UNHEARD
     log.instructed[s] = instructed
     log.observed[s] = 0 if skip else counted
     log.reported[s] = np.nan if skip else heard
     if SAFETY_ON:
-        carry_guard(model.safety, model.session, s, log)
-    truth = (choice.action_index, requested, rule, 0 if skip else achieved, pe, asked)
+        carry_guard(model.safety, model.session, s, log, hurt)
+    truth = (choice.action_index, requested, rule, 0 if skip else achieved, pe, asked, hurt)
     return (0.0 if skip else reward), (rng if skip else drawn), truth
 
 
@@ -157,7 +170,7 @@ def record_set(log: SetLog, s: int, reward: float, truth) -> None:
     Apart from play_set so that a rewards-only batch compiles none of these writes: they
     cost it a tenth of its speed.
     """
-    action_index, requested, rule, achieved, pe, asked = truth
+    action_index, requested, rule, achieved, pe, asked, hurt = truth
     skip = log.instructed[s] == 0
     keep = 0.0 if skip else 1.0
     for k in range(log.terms.shape[1]):
@@ -168,6 +181,7 @@ def record_set(log: SetLog, s: int, reward: float, truth) -> None:
     log.achieved[s] = achieved
     log.pe[s] = 0.0 if skip else pe
     log.asked[s] = 1 if asked else 0
+    log.pain[s] = hurt
     log.reward[s] = reward
 
 
@@ -246,7 +260,8 @@ def choose(policy: int, state: int, q_table, turn, rng, n_actions: int):
 @njit(cache=True, inline="always", error_model="numpy")
 def episode_start(model, cell: Cell, values, baseline, multiplier):
     """Start session ``cell``: draw its baselines into ``baseline`` (STREAM_PATIENT); return
-    (noise sd, policy generator, perception generator, carried state digit).
+    (noise sd, policy generator, perception generator, carried state digit, the patient's
+    pain: its STREAM_PAIN generator and chances, as :func:`play_set` takes them).
 
     ``values`` (knot values) and ``multiplier`` are scratch; every driver starts its
     sessions here, so a session's patient is the same whoever plays it.
@@ -269,7 +284,12 @@ def episode_start(model, cell: Cell, values, baseline, multiplier):
         carried = carried_code(model.state, cell.carried_pe)
     policy_rng = stream_state(cell.seed, cell.episode, np.uint64(STREAM_POLICY))
     perception_rng = stream_state(cell.seed, cell.episode, np.uint64(STREAM_PERCEPTION))
-    return sd, policy_rng, perception_rng, carried
+    pain = (
+        stream_state(cell.seed, cell.episode, np.uint64(STREAM_PAIN)),
+        cohort.pain_mentioned[cell.patient],
+        cohort.pain_strong[cell.patient],
+    )
+    return sd, policy_rng, perception_rng, carried, pain
 
 
 @njit(cache=True, inline="always", error_model="numpy")
@@ -286,6 +306,7 @@ def _row(log: SetLog, e: int) -> SetLog:
         log.state[e],
         log.observed[e],
         log.reported[e],
+        log.pain[e],
         log.requested[e],
         log.shield[e],
         log.guard[e],
@@ -306,6 +327,7 @@ def _session_log(n_sets: int, n_terms: int) -> SetLog:
         np.empty(n_sets, dtype=np.int64),
         np.zeros(n_sets, dtype=np.int64),
         np.empty(n_sets, dtype=np.float64),
+        np.full(n_sets, PAIN_UNHEARD, dtype=np.int64),
         np.zeros(n_sets, dtype=np.int64),
         np.zeros(n_sets, dtype=np.int64),
         np.zeros((n_sets, GUARD_COLUMNS), dtype=np.int64),
@@ -361,7 +383,7 @@ def play_episodes(model, policy: int, q_table, cells, records, spare, lo: int, h
             cells.capacity[e],
             cells.carried_pe[e],
         )
-        sd, policy_rng, perception_rng, carried = episode_start(
+        sd, policy_rng, perception_rng, carried, pain = episode_start(
             model, cell, values, row.baseline, multiplier
         )
         anchors = patient_anchors(model.cohort, p)
@@ -382,8 +404,10 @@ def play_episodes(model, policy: int, q_table, cells, records, spare, lo: int, h
                 oracle = oracle_pick(model, anchors, s, row.baseline[s], scratch)
             turn = (zero, heuristic, heuristic, oracle)
             a, policy_rng = choose(policy, state, q_table, turn, policy_rng, n_actions)
-            choice = SetInput(a, instructed_at[s, a], actions[a], -1, np.nan, 0, 0)
-            r, perception_rng, truth = play_set(model, anchors, s, choice, row, perception_rng)
+            choice = SetInput(a, instructed_at[s, a], actions[a], -1, np.nan, 0, 0, -1)
+            r, perception_rng, truth = play_set(
+                model, anchors, s, choice, row, perception_rng, pain
+            )
             if records is not None:  # decided at compile time
                 record_set(row, s, r, truth)
             # Nested, not ``and``: numba prunes a branch on the compile-time constant alone.
@@ -446,10 +470,14 @@ def session_choose(model, policy: int, p: int, s: int, state: int, q_table, log,
 
 
 @njit(cache=True, error_model="numpy")
-def session_play(model, p: int, s: int, choice: SetInput, log: SetLog, rng: np.uint64):
-    """:func:`play_set` and :func:`record_set` for patient ``p``; returns (reward,
-    perception generator)."""
-    reward, rng, truth = play_set(model, patient_anchors(model.cohort, p), s, choice, log, rng)
+def session_play(
+    model, p: int, s: int, choice: SetInput, log: SetLog, rng: np.uint64, pain_rng: np.uint64
+):
+    """:func:`play_set` and :func:`record_set` for patient ``p`` (``pain_rng``: the
+    session's STREAM_PAIN generator); returns (reward, perception generator)."""
+    pain = (pain_rng, model.cohort.pain_mentioned[p], model.cohort.pain_strong[p])
+    anchors = patient_anchors(model.cohort, p)
+    reward, rng, truth = play_set(model, anchors, s, choice, log, rng, pain)
     record_set(log, s, reward, truth)
     return reward, rng
 
@@ -463,10 +491,10 @@ def session_outcome(model, p: int, s: int, instructed: int, action: float, basel
 
 @njit(cache=True, error_model="numpy")
 def session_shield(model, s: int, requested: int, log: SetLog):
-    """(instructed reps, rule code, rest due) the plan's limits give set ``s`` for
-    ``requested`` reps, from the sets already in ``log``."""
+    """(instructed reps, rule code, the rule of a rest due before it or 0) the plan's
+    limits give set ``s`` for ``requested`` reps, from the sets already in ``log``."""
     reps, rule = shield(model.safety, model.session, s, requested, log)
-    return reps, rule, rest_due(model.safety, s, log.reported)
+    return reps, rule, rest_due(model.safety, s, log)
 
 
 # --- tabular Q-learning ------------------------------------------------------------------
@@ -517,7 +545,7 @@ def q_learning(model, settings, seed: np.uint64, q, visits, returns, contexts) -
             capacity = contexts.capacity[i]
             carried_pe = contexts.carried_pe[i]
         cell = Cell(p, k, seed, np.uint64(episode), -1.0, capacity, carried_pe)
-        sd, _, perception_rng, carried = episode_start(
+        sd, _, perception_rng, carried, pain = episode_start(
             model, cell, values, log.baseline, multiplier
         )
         anchors = patient_anchors(cohort, p)
@@ -538,8 +566,8 @@ def q_learning(model, settings, seed: np.uint64, q, visits, returns, contexts) -
             else:
                 a = greedy_action(q, state)
             instructed = instructed_reps(model.session.goal[s], actions[a])
-            choice = SetInput(a, instructed, actions[a], -1, np.nan, 0, 0)
-            r, perception_rng, _ = play_set(model, anchors, s, choice, log, perception_rng)
+            choice = SetInput(a, instructed, actions[a], -1, np.nan, 0, 0, -1)
+            r, perception_rng, _ = play_set(model, anchors, s, choice, log, perception_rng, pain)
             if BELIEF_ON:
                 belief_observe(model, anchors, s, log, sd, jmax, belief)
             if not np.isnan(log.reported[s]):

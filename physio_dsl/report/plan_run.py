@@ -77,7 +77,7 @@ def evaluate_plan(
         policies.append(entry)
         tables.append(set_table(result))
     progress("writing logs")
-    write_logs(folder, tables, columns_for(base_model.term_names), logs)
+    write_logs(folder, tables, columns_for(base_model.term_names, base_model.hears_pain), logs)
     progress("drawing figures")
     goal = plan.goal_per_set()
     figures = []

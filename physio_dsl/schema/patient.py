@@ -8,7 +8,7 @@ from pydantic import Field, field_validator, model_validator
 
 from .common import Slug, StrictModel, ToleranceId
 
-__all__ = ["PEAnchors", "AnswerBand", "PatientProfile"]
+__all__ = ["PEAnchors", "AnswerBand", "PainReports", "PatientProfile"]
 
 
 class PEAnchors(StrictModel):
@@ -55,6 +55,32 @@ class AnswerBand(StrictModel):
     """Things the patient might say, chosen at random when asked about exertion."""
 
 
+class PainReports(StrictModel):
+    """How often the simulated patient reports pain when the robot asks about exertion.
+
+    Each answer independently reports a strong pain with probability ``strong_rate``,
+    else a pain mentioned with probability ``mentioned_rate``, else none. The pain does
+    not change the set's exertion or reward: it is what the patient says, which the
+    plan's ``stop_if_pain`` acts on.
+    """
+
+    mentioned_rate: float = Field(default=0.0, ge=0.0, le=1.0)
+    """Probability that an answer mentions a pain (a twinge, an ache)."""
+    strong_rate: float = Field(default=0.0, ge=0.0, le=1.0)
+    """Probability that an answer reports a strong pain (sharp, "killing me")."""
+    body_part: str = Field(default="shoulder", min_length=1, max_length=40)
+    """Where the patient says it hurts, in their answers (upper-limb exercises: shoulder)."""
+
+    @model_validator(mode="after")
+    def _at_most_certain(self) -> PainReports:
+        if self.mentioned_rate + self.strong_rate > 1.0:
+            raise ValueError(
+                "mentioned_rate + strong_rate is the chance an answer reports pain: at most 1, "
+                f"got {self.mentioned_rate} + {self.strong_rate}"
+            )
+        return self
+
+
 class PatientProfile(StrictModel):
     """A simulated patient: exertion tolerance group, PE mapping, noise and answer bank."""
 
@@ -76,6 +102,8 @@ class PatientProfile(StrictModel):
     """Standard deviation, in reps, of the Gaussian noise on each set's baseline reps."""
     answers: list[AnswerBand] = Field(default_factory=list, max_length=20)
     """Verbal answers per PE band, ascending by ``up_to``; the last band must reach 10."""
+    pain: PainReports | None = None
+    """How often the patient reports pain when asked (default: never)."""
 
     @field_validator("answers")
     @classmethod

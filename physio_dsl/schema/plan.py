@@ -226,8 +226,14 @@ class ExercisePlan(StrictModel):
         if safety is not None and info.data.get("feedback") == "never":
             rules = safety.asks_exertion()
             if rules:
+                # Pain is heard in the answer to the exertion question, as the score is.
+                heard = (
+                    "the patient's answer to the exertion question (its pain)"
+                    if "stop_if_pain" in rules
+                    else "the patient's exertion score"
+                )
                 raise ValueError(
-                    f"{' and '.join(rules)} act on the patient's exertion score, but feedback "
+                    f"{' and '.join(rules)} act on {heard}, but feedback "
                     "is 'never': the robot never asks, so the rule could never fire; ask "
                     "(feedback: after_block or after_set) or remove the rule"
                 )

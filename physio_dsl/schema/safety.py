@@ -14,7 +14,15 @@ from pydantic import Field, ValidationInfo, field_validator
 
 from .common import StrictModel
 
-__all__ = ["SHIELD_RULES", "EaseOff", "HighPeLimit", "RepChange", "SafetySpec", "change_of"]
+__all__ = [
+    "PAIN_LEVELS",
+    "SHIELD_RULES",
+    "EaseOff",
+    "HighPeLimit",
+    "RepChange",
+    "SafetySpec",
+    "change_of",
+]
 
 # Rule names in the order of their kernel codes (0 = the shield changed nothing).
 SHIELD_RULES: tuple[str, ...] = (
@@ -26,7 +34,12 @@ SHIELD_RULES: tuple[str, ...] = (
     "stop_if_pe_at_least",
     "max_sets_at_high_pe",
     "confirmed_override",
+    "stop_if_pain",
 )
+
+# The pain levels a reading reports, in order (physio_dsl.perception.pain): a rule on
+# ``mentioned`` also fires on ``strong``. Their index is the kernels' pain code.
+PAIN_LEVELS: tuple[str, ...] = ("none", "mentioned", "strong")
 
 _PERCENT = re.compile(r"^\s*(\d+(?:\.\d+)?)\s*%\s*$")
 
@@ -89,9 +102,10 @@ class SafetySpec(StrictModel):
     """Limits on every instruction, whichever policy or person chose it.
 
     Applied in this order, each on the result of the one before: ending the session or
-    the block, then the change from the previous instruction (``max_increase``,
-    ``max_decrease``), then the easing rules (a rest after high exertion, ``ease_off_after``),
-    then the absolute ``min_reps`` / ``max_reps``, which always hold.
+    the block (pain before exertion), then the change from the previous instruction
+    (``max_increase``, ``max_decrease``), then the easing rules (a rest after pain or high
+    exertion, ``ease_off_after``), then the absolute ``min_reps`` / ``max_reps``, which
+    always hold.
     """
 
     min_reps: int | None = Field(default=None, ge=1, le=100)
@@ -116,6 +130,13 @@ class SafetySpec(StrictModel):
     """Ease off after the patient fell short several sets running."""
     max_sets_at_high_pe: HighPeLimit | None = None
     """Stop the session after too many sets reported at high exertion."""
+    stop_if_pain: Literal["mentioned", "strong"] | None = None
+    """Pain heard in an answer at or above this level (``mentioned``: any pain the patient
+    reports; ``strong``: a sharp or severe one) makes the robot act (``on_pain``)."""
+    on_pain: Literal["stop", "end_block", "rest"] | None = None
+    """What ``stop_if_pain`` does: ``stop`` (default: every remaining set is skipped),
+    ``end_block`` (the block's remaining sets are skipped) or ``rest`` (a rest, then no
+    more than the previous instruction)."""
 
     @field_validator("max_reps")
     @classmethod
@@ -144,11 +165,26 @@ class SafetySpec(StrictModel):
             raise ValueError("on_high_pe needs stop_if_pe_at_least: the exertion that triggers it")
         return value
 
+    @field_validator("on_pain")
+    @classmethod
+    def _needs_pain_level(cls, value: str | None, info: ValidationInfo) -> str | None:
+        if value is not None and info.data.get("stop_if_pain") is None:
+            raise ValueError("on_pain needs stop_if_pain: the pain that triggers it")
+        return value
+
+    @property
+    def pain_action(self) -> str:
+        """What pain at ``stop_if_pain`` does: ``on_pain``, or ``stop`` when not given."""
+        return self.on_pain or "stop"
+
     def asks_exertion(self) -> list[str]:
-        """The declared rules that need the patient's exertion score."""
+        """The declared rules that need the patient's answer to the exertion question
+        (its score, or the pain it reports)."""
         rules = []
         if self.stop_if_pe_at_least is not None:
             rules.append("stop_if_pe_at_least")
         if self.max_sets_at_high_pe is not None:
             rules.append("max_sets_at_high_pe")
+        if self.stop_if_pain is not None:
+            rules.append("stop_if_pain")
         return rules

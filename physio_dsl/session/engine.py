@@ -583,6 +583,7 @@ class SessionEngine:
             self.policy.name,
             self.seed,
             self.model.term_names,
+            self.model.hears_pain,
         )
 
     def export_jsonl(self, path: str | Path) -> Path:

@@ -34,9 +34,11 @@ def session_records(
     policy: str,
     seed: int,
     term_names: Sequence[str],
+    pain: bool = False,
 ) -> Iterator[dict[str, Any]]:
     """One dict per finished set, in the ``physio sim`` record format plus the columns
-    of :data:`~physio_dsl.sim.records.WALKTHROUGH_COLUMNS` (seed, source, answers)."""
+    of :data:`~physio_dsl.sim.records.WALKTHROUGH_COLUMNS` (seed, source, answers);
+    ``pain``: the model hears pain, and the records have its column."""
     for rec in sets:
         o = rec.outcome
         # The record columns a set outcome holds by the same name (from the per-set log),
@@ -46,6 +48,8 @@ def session_records(
             for c in (*COLUMNS, *TAIL_COLUMNS)
             if c.name in _OUTCOME_FIELDS
         }
+        if pain:
+            values["pain"] = o.pain
         values.update(
             {
                 "episode": 0,
@@ -65,7 +69,7 @@ def session_records(
                 "answer": rec.reply.answer,
             }
         )
-        yield record(values, term_names, WALKTHROUGH_COLUMNS)
+        yield record(values, term_names, WALKTHROUGH_COLUMNS, pain)
 
 
 def write_session_log(records: Iterable[dict[str, Any]], path: str | Path) -> Path:

@@ -21,11 +21,12 @@ from ..errors import PhysioError
 from ..kernels.buffers import SetLog, log_fields
 from ..kernels.safety import GUARD_COLUMNS
 from ..schema import EXERCISES, MODES, TOLERANCES
-from ..schema.safety import SHIELD_RULES
+from ..schema.safety import PAIN_LEVELS, SHIELD_RULES
 
 __all__ = [
     "Column",
     "COLUMNS",
+    "PAIN_COLUMN",
     "TAIL_COLUMNS",
     "WALKTHROUGH_COLUMNS",
     "SESSION_COLUMNS",
@@ -42,6 +43,8 @@ __all__ = [
     "set_table",
     "shield_names",
     "rule_name",
+    "pain_name",
+    "pain_names",
     "table_records",
 ]
 
@@ -219,6 +222,19 @@ WALKTHROUGH_COLUMNS: tuple[Column, ...] = (
 )
 
 
+# The pain heard in a set's answer: a column of every live session's log, and of the
+# records of a model in which pain is heard (columns_for).
+PAIN_COLUMN = Column(
+    "pain",
+    "string",
+    "-",
+    "The pain the words reported, read apart from the score: none, mentioned or strong "
+    "(simulated: what the patient profile's pain rates drew); empty when no words were read "
+    "or the robot did not ask.",
+    nullable=True,
+)
+
+
 # What a session of physio serve records beside the columns above: who it was with, who
 # changed or counted the set, what was heard and how, and when it happened.
 SESSION_COLUMNS: tuple[Column, ...] = (
@@ -282,14 +298,7 @@ SESSION_COLUMNS: tuple[Column, ...] = (
         "-",
         "How many times the question was asked before it was answered (0: not asked).",
     ),
-    Column(
-        "pain",
-        "string",
-        "-",
-        "The pain the words reported, read apart from the score: none, mentioned or strong; "
-        "empty when no words were read.",
-        nullable=True,
-    ),
+    PAIN_COLUMN,
     Column(
         "body_part",
         "string",
@@ -374,8 +383,11 @@ LIVE_RECORD: tuple[Column, ...] = tuple(
 WHEN_COLUMNS = ("started_at", "ended_at", "rest")
 
 
-def columns_for(term_names: Sequence[str]) -> list[Column]:
-    """Every column of a record, with one ``reward_<term>`` column per reward term."""
+def columns_for(term_names: Sequence[str], pain: bool = False) -> list[Column]:
+    """Every column of a record, with one ``reward_<term>`` column per reward term, and
+    with ``pain`` (a model in which pain is heard, ``CompiledModel.hears_pain``) the
+    pain column after ``reported_pe``; without it the columns are those of a model
+    without pain, exactly."""
     terms = [
         Column(
             f"reward_{t}",
@@ -386,7 +398,10 @@ def columns_for(term_names: Sequence[str]) -> list[Column]:
         )
         for t in term_names
     ]
-    return [*COLUMNS, *terms, *TAIL_COLUMNS]
+    base = list(COLUMNS)
+    if pain:
+        base.insert([c.name for c in base].index("reported_pe") + 1, PAIN_COLUMN)
+    return [*base, *terms, *TAIL_COLUMNS]
 
 
 def action_string(mode: str, exercise: str, set_in_block: int, reps: int) -> str:
@@ -449,6 +464,8 @@ def logged_values(log: SetLog, s: int) -> dict[str, Any]:
         value = getattr(log, name)[s].item()
         if field.column == "shield":
             value = rule_name(value)
+        elif field.column == "pain":
+            value = pain_name(value)
         elif field.column == "pe_asked":
             value = bool(value)
         elif isinstance(value, float) and value != value:
@@ -461,6 +478,7 @@ def logged_values(log: SetLog, s: int) -> dict[str, Any]:
 _FROM_LOG: dict[str, Any] = {
     "pe_asked": lambda v: v.astype(bool),
     "shield": lambda v: shield_names(v),
+    "pain": lambda v: pain_names(v),
 }
 
 
@@ -531,6 +549,20 @@ def shield_names(codes: np.ndarray) -> np.ndarray:
     return _RULE_NAMES[codes]
 
 
+# Kernel pain codes -1..2 (physio_dsl.kernels.pain) as names, shifted by one.
+_PAIN_NAMES = np.array([None, *PAIN_LEVELS], dtype=object)
+
+
+def pain_name(code: int) -> str | None:
+    """The pain level of a kernel pain code (None: no pain heard)."""
+    return _PAIN_NAMES[int(code) + 1]  # type: ignore[no-any-return]
+
+
+def pain_names(codes: np.ndarray) -> np.ndarray:
+    """Pain levels of kernel pain codes (None where no pain was heard)."""
+    return _PAIN_NAMES[codes + 1]
+
+
 def table_records(
     table: Mapping[str, np.ndarray], columns: Sequence[Column]
 ) -> Iterator[dict[str, Any]]:
@@ -549,19 +581,22 @@ def table_records(
 
 def set_records(result: SimulationResult) -> Iterator[dict[str, Any]]:
     """One JSON-ready dict per set, in episode then set order."""
-    return table_records(set_table(result), columns_for(result.model.term_names))
+    model = result.model
+    return table_records(set_table(result), columns_for(model.term_names, model.hears_pain))
 
 
 def record(
     values: Mapping[str, Any],
     term_names: Sequence[str],
     extra: Sequence[Column] = (),
+    pain: bool = False,
 ) -> dict[str, Any]:
     """One record from its values by column name, in column order, as JSON-ready values.
 
-    ``values`` must hold exactly the columns of :func:`columns_for` plus ``extra``.
+    ``values`` must hold exactly the columns of :func:`columns_for` (with ``pain``) plus
+    ``extra``.
     """
-    columns = [*columns_for(term_names), *extra]
+    columns = [*columns_for(term_names, pain), *extra]
     names = {c.name for c in columns}
     missing = [c.name for c in columns if c.name not in values]
     unknown = [k for k in values if k not in names]

@@ -19,9 +19,10 @@ from ..compile import CompiledModel
 from ..errors import PhysioError
 from ..kernels.buffers import Cell, SetInput, SetLog
 from ..kernels.model import instructed_reps
-from ..kernels.rng import STREAM_PERCEPTION, STREAM_POLICY, stream_state
+from ..kernels.rng import STREAM_PAIN, STREAM_PERCEPTION, STREAM_POLICY, stream_state
 from ..kernels.rules import heuristic_next, nearest_action
 from ..schema import EXERCISES, MODES, TOLERANCES
+from ..schema.safety import PAIN_LEVELS
 from .kernel_inputs import NO_TABLE, kernel_model, policy_code
 from .records import logged_values, record_arrays, rule_name
 
@@ -54,6 +55,8 @@ class SetOutcome:
     reported_pe: float | None = None  # PE the robot heard; None: not asked or not understood
     requested_reps: int = 0  # asked for by the policy or a person, before the safety limits
     shield: str | None = None  # the safety rule that changed the instruction; None: none
+    pain: str | None = None  # the pain heard in the answer (none, mentioned, strong); None:
+    # not asked, or no pain known (a model whose patients report none, a score sent)
 
     @property
     def skipped(self) -> bool:
@@ -120,6 +123,9 @@ class SessionCore:
         )
         self._perception_rng = np.uint64(
             stream_state(np.uint64(seed), np.uint64(episode), np.uint64(STREAM_PERCEPTION))
+        )
+        self._pain_rng = np.uint64(
+            stream_state(np.uint64(seed), np.uint64(episode), np.uint64(STREAM_PAIN))
         )
         self.last_pe = float("nan")
         self.t = 0
@@ -247,10 +253,16 @@ class SessionCore:
         return int(reps), rule_name(int(rule))
 
     def rest_due(self) -> bool:
-        """True when the limits call for a rest before the current set (high exertion heard
-        after the last one and the plan's ``on_high_pe`` is ``rest``)."""
+        """True when the limits call for a rest before the current set (see
+        :meth:`rest_rule`)."""
+        return self.rest_rule() is not None
+
+    def rest_rule(self) -> str | None:
+        """The rule that calls for a rest before the current set: ``stop_if_pain`` (pain
+        heard after the last one, ``on_pain: rest``) or ``stop_if_pe_at_least`` (high
+        exertion heard, ``on_high_pe: rest``); None: no rest."""
         self._check_running()
-        return bool(self._kernels.session_shield(self._model, self.t, 1, self.log)[2])
+        return rule_name(int(self._kernels.session_shield(self._model, self.t, 1, self.log)[2]))
 
     def step(
         self,
@@ -261,6 +273,7 @@ class SessionCore:
         pe: float | None = None,
         confirmed: bool = False,
         perceived: bool = False,
+        pain: str | None = None,
     ) -> SetOutcome:
         """Do the current set; the plan's safety limits decide what is instructed.
 
@@ -273,6 +286,8 @@ class SessionCore:
                 is logged as ``confirmed_override``.
             perceived: ``achieved`` and ``pe`` are what the robot counted and heard in a
                 live session (no perception error is drawn on top).
+            pain: the pain heard in the answer (``none``, ``mentioned``, ``strong``),
+                instead of the patient model's; in a live session None is no pain read.
         """
         self._check_running()
         m = self.model
@@ -297,10 +312,11 @@ class SessionCore:
             float("nan") if pe is None else float(pe),
             1 if confirmed else 0,
             1 if perceived else 0,
+            -1 if pain is None else PAIN_LEVELS.index(pain),
         )
         self.log.state[s] = state
         reward, rng = self._kernels.session_play(
-            self._model, self.patient, s, choice, self.log, self._perception_rng
+            self._model, self.patient, s, choice, self.log, self._perception_rng, self._pain_rng
         )
         self._perception_rng = np.uint64(rng)
         log = self.log

@@ -2,7 +2,7 @@
 
 Every (seed, episode, stream) triple gives its own generator, as in
 :mod:`physio_dsl.kernels.rng`; the streams keep the patient's, the policy's, the robot's
-perception's and Q-learning's draws apart.
+perception's, Q-learning's and the patient's pain reports' draws apart.
 """
 
 from __future__ import annotations
@@ -15,11 +15,13 @@ __all__ = [
     "STREAM_POLICY",
     "STREAM_PERCEPTION",
     "STREAM_TRAIN",
+    "STREAM_PAIN",
 ]
 
 MASK = (1 << 64) - 1
 GOLDEN = 0x9E3779B97F4A7C15
 STREAM_PATIENT, STREAM_POLICY, STREAM_PERCEPTION, STREAM_TRAIN = 1, 2, 3, 4
+STREAM_PAIN = 5  # the simulated patient's pain reports: one uniform per set
 
 
 def _mix(z: int) -> int:

@@ -32,23 +32,38 @@ def shield_set(
     instructed: list[int],
     counted: list[int],
     heard: list[float | None],
+    pains: list[str | None] | None = None,
 ) -> tuple[int, str | None]:
     """(instructed reps, rule name or None) for 0-based set ``s``; 0 reps: the set is skipped.
 
-    ``instructed``, ``counted`` and ``heard`` hold the earlier sets (what the robot asked
-    for, counted and heard; None: no score heard).
+    ``instructed``, ``counted``, ``heard`` and ``pains`` hold the earlier sets (what the
+    robot asked for, counted, heard as a score (None: none) and heard as pain: ``none``,
+    ``mentioned``, ``strong`` or None when nothing was heard).
     """
     if safety is None:
         return requested, None
     layout = plan.session_layout()
     goals = plan.goal_per_set()
+    block = layout[s][2]
+    order = ["none", "mentioned", "strong"]
+    # Which earlier sets' answers reported pain at the plan's stop_if_pain level.
+    hurt = [
+        safety.stop_if_pain is not None
+        and p is not None
+        and order.index(p) >= order.index(safety.stop_if_pain)
+        for p in (pains or [None] * s)[:s]
+    ]
+    on_pain = safety.on_pain or "stop"
+    if on_pain == "stop" and any(hurt):
+        return 0, "stop_if_pain"
     earlier = [h for h in heard[:s] if h is not None]
     high = safety.max_sets_at_high_pe
     if high is not None and sum(1 for h in earlier if h >= high.pe_at_least) >= high.sets:
         return 0, "max_sets_at_high_pe"
+    if on_pain == "end_block" and any(hurt[t] for t in range(s) if layout[t][2] == block):
+        return 0, "stop_if_pain"
     threshold = safety.stop_if_pe_at_least
     ends_block = (safety.on_high_pe or "rest") == "end_block"
-    block = layout[s][2]
     if threshold is not None and ends_block:
         same_block = [heard[t] for t in range(s) if layout[t][2] == block]
         if any(h is not None and h >= threshold for h in same_block):
@@ -67,8 +82,10 @@ def shield_set(
         last = heard[s - 1]
         rest = threshold is not None and not ends_block and last is not None
         heard_high = last is not None and threshold is not None and last >= threshold
-        if rest and heard_high and reps > base:
-            reps, rule = base, "stop_if_pe_at_least"
+        pain_rest = on_pain == "rest" and hurt[s - 1]
+        if (pain_rest or (rest and heard_high)) and reps > base:
+            # Pain is named when both call for the rest.
+            reps, rule = base, "stop_if_pain" if pain_rest else "stop_if_pe_at_least"
     ease = safety.ease_off_after
     if ease is not None and s >= ease.sets:
         window = range(s - ease.sets, s)

@@ -27,7 +27,7 @@ from .model import (
     set_outcome,
     state_code,
 )
-from .rng import STREAM_PATIENT, STREAM_PERCEPTION, STREAM_POLICY, SplitMix
+from .rng import STREAM_PAIN, STREAM_PATIENT, STREAM_PERCEPTION, STREAM_POLICY, SplitMix
 from .safety import shield_set
 
 __all__ = ["run_session", "ReferenceSessionEnv"]
@@ -76,7 +76,9 @@ def run_session(
 
     The policy and the state see the reps counted and the PE heard through ``perception``;
     the reward uses the true ones. ``capacity`` scales the day's baselines and
-    ``carried_pe`` is the mean PE heard in the last session (a course's session).
+    ``carried_pe`` is the mean PE heard in the last session (a course's session). The
+    patient's answer reports pain as its profile's ``pain`` rates say (``pain``: none,
+    mentioned, strong; None when not asked).
     """
     state = state or StateSpec()
     grid = (actions or ActionSpec()).grid()
@@ -86,6 +88,11 @@ def run_session(
     base = baselines(pattern, goals, sd, SplitMix(seed, episode, STREAM_PATIENT), capacity)
     policy_rng = SplitMix(seed, episode, STREAM_POLICY)
     sense_rng = SplitMix(seed, episode, STREAM_PERCEPTION)
+    pain_rng = SplitMix(seed, episode, STREAM_PAIN)
+    rates = patient.pain
+    strong = rates.strong_rate if rates is not None else 0.0
+    mentioned = rates.mentioned_rate if rates is not None else 0.0
+    pains: list[str | None] = [None] * n
     counted: list[int] = [0] * n
     instructed: list[int] = [0] * n
     heard_pe: list[float | None] = [None] * n
@@ -114,7 +121,11 @@ def run_session(
         else:
             raise ValueError(policy)
         requested = instructed_reps(goal, grid[a])
-        ins, rule = shield_set(plan.safety, plan, s, requested, instructed, counted, heard_pe)
+        ins, rule = shield_set(
+            plan.safety, plan, s, requested, instructed, counted, heard_pe, pains
+        )
+        u = pain_rng.uniform()  # one draw every set, asked or not
+        said = "strong" if u < strong else "mentioned" if u < strong + mentioned else "none"
         asked = pe_asked(plan, s)
         if ins == 0:  # skipped by a safety rule: nothing played, nothing perceived
             ach, pe, r, terms = 0, 0.0, 0.0, [0.0] * len(reward.terms)
@@ -126,6 +137,7 @@ def run_session(
             )
             seen, heard = perceive(perception, sense_rng, ach, pe, asked)
         instructed[s], counted[s], heard_pe[s] = ins, seen, heard
+        pains[s] = said if asked else None
         if heard is not None:
             last_pe = heard
         heuristic = _heuristic_rule(grid, heuristic, goal, ins, seen, heard)
@@ -145,6 +157,7 @@ def run_session(
                 "pe_asked": asked,
                 "observed_reps": seen,
                 "reported_pe": heard,
+                "pain": pains[s],
                 "reward": r,
                 "terms": terms,
                 "state": code,
