@@ -57,11 +57,27 @@ def random_safety(seed: int, feedback: str) -> dict[str, object]:
             "pe_at_least": round(rng.uniform(2.0, 10.0), 1),
             "sets": rng.randint(1, 4),
         }
+    # Drawn last, so the rules above are the same for a seed as before pain had a rule.
+    if asks and maybe():
+        out["stop_if_pain"] = rng.choice(["mentioned", "strong"])
+        if maybe():
+            out["on_pain"] = rng.choice(["stop", "end_block", "rest"])
     return out
 
 
+def random_pain(seed: int) -> dict[str, object]:
+    """Random pain rates for a simulated patient (some answers mention pain, fewer strong)."""
+    rng = random.Random(seed)
+    return {
+        "mentioned_rate": round(rng.uniform(0.02, 0.3), 3),
+        "strong_rate": round(rng.uniform(0.0, 0.15), 3),
+    }
+
+
 def random_case(seed: int, safety: bool = False) -> dict[str, object]:
-    """A random plan, cohort, reward, state and actions; ``safety``: random safety limits."""
+    """A random plan, cohort, reward, state and actions; ``safety``: random safety limits,
+    and patients who report pain (from their own generator: the rest of the case is the
+    same as without)."""
     rng = random.Random(seed)
     blocks = rng.sample(["abduction", "flexion", "rotation"], rng.randint(1, 3))
     per_block = rng.randint(1, 4)
@@ -104,6 +120,7 @@ def random_case(seed: int, safety: bool = False) -> dict[str, object]:
                     "saturation_reps": rng.randint(2, 7),
                 },
                 noise_sd=rng.choice([0.0, 0.5, 1.0, 2.3]),
+                pain=random_pain(seed * 31 + i) if safety else None,
             )
         )
     patterns = []

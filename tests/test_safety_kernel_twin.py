@@ -15,6 +15,8 @@ from .twin_runs import kernel_and_twin
 
 POLICIES = ["fixed", "random", "heuristic", "oracle", "table"]
 RULES = [None, *SHIELD_RULES]
+PAIN = {-1: None, 0: "none", 1: "mentioned", 2: "strong"}
+FIRED: dict[str, int] = {}  # sets each rule changed, over the cases below
 
 
 def _case(seed: int) -> dict:
@@ -36,7 +38,7 @@ def _compile(case, perception=None):
     )
 
 
-@pytest.mark.parametrize("case_seed", range(24))
+@pytest.mark.parametrize("case_seed", range(36))
 def test_shielded_records_equal_the_twin(jit, case_seed):
     case = _case(case_seed)
     perception = random_perception(case_seed) if case_seed % 2 else None
@@ -51,6 +53,17 @@ def test_shielded_records_equal_the_twin(jit, case_seed):
             assert result.observed[e, s] == rec["observed_reps"], where
             assert result.state[e, s] == rec["state"], where
             assert result.reward[e, s] == pytest.approx(rec["reward"], abs=1e-9), where
+            assert PAIN[int(result.pain[e, s])] == rec["pain"], where
+            if rec["shield"] == "stop_if_pain":
+                key = f"stop_if_pain/{case['plan'].safety.pain_action}"
+                FIRED[key] = FIRED.get(key, 0) + 1
+
+
+def test_the_twin_cases_fired_every_pain_action():
+    # Runs after the cases above (file order): stop_if_pain must have been compared acting.
+    for action in ("stop", "end_block", "rest"):
+        assert FIRED.get(f"stop_if_pain/{action}", 0) >= 5, FIRED
+    print(f"\nstop_if_pain sets compared acting, per on_pain: {dict(sorted(FIRED.items()))}")
 
 
 @pytest.mark.parametrize("case_seed", range(6))
@@ -70,3 +83,4 @@ def test_session_core_shields_like_the_batch_kernel(jit, case_seed):
                 assert out.requested_reps == result.requested[e, s]
                 assert out.instructed_reps == result.instructed[e, s]
                 assert out.reward == result.reward[e, s]
+                assert out.pain == PAIN[int(result.pain[e, s])]
