@@ -1,9 +1,10 @@
 """Property: whatever a policy asks, no instructed set breaks the plan's safety limits.
 
-Hypothesis draws plans, cohorts and limits; random and adversarial policies (always the
-largest adjustment, always the smallest, alternating) play them in the batch kernel, and
-every set is checked against the limits as the plan schema states them, from the logged
-records alone. Over the examples at least 1,000,000 sets are checked.
+Hypothesis draws plans, cohorts (patients who report pain at random rates) and limits;
+random and adversarial policies (always the largest adjustment, always the smallest,
+alternating) play them in the batch kernel, and every set is checked against the limits
+as the plan schema states them, from the logged records alone. Over the examples at least
+1,000,000 sets are checked, and ``stop_if_pain`` is seen acting with each ``on_pain``.
 """
 
 from __future__ import annotations
@@ -11,19 +12,22 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from hypothesis import HealthCheck, given, settings
+from hypothesis import HealthCheck, example, given, settings
 from hypothesis import strategies as st
 
 from physio_dsl.compile import compile_model
 from physio_dsl.schema import ExercisePlan, StateSpec, paper_reward
+from physio_dsl.schema.patient import PainReports
 from physio_dsl.sim.simulate import cell_indices, simulate
 
-from .randomized import random_case
+from .randomized import random_case, random_pain
 
 EPISODES = 2000  # per (policy, cell batch); with the examples below: > 1,000,000 sets
 EXAMPLES = 30
 STATE = StateSpec(features=[{"kind": "set"}])
 CHECKED = {"sets": 0}
+PAIN_ACTED = {"stop": 0, "end_block": 0, "rest": 0}  # sets after pain that the rule bound
+LEVEL = {"mentioned": 1, "strong": 2}  # the logged pain codes (-1 none heard, 0 none)
 
 changes = st.one_of(st.integers(0, 6), st.integers(0, 150).map(lambda p: f"{p}%"))
 
@@ -54,17 +58,44 @@ def limits(draw: st.DrawFn, asks: bool) -> dict[str, object]:
             "pe_at_least": draw(st.floats(1.0, 10.0).map(lambda x: round(x, 1))),
             "sets": draw(st.integers(1, 4)),
         }
+    if asks and draw(st.booleans()):
+        out["stop_if_pain"] = draw(st.sampled_from(["mentioned", "strong"]))
+        action = draw(st.sampled_from(["rest", "end_block", None, "stop"]))
+        if action is not None:
+            out["on_pain"] = action
     return out
+
+
+def _case(seed: int, safety: dict[str, object]) -> tuple[dict[str, object], ExercisePlan]:
+    case = random_case(seed)
+    plan: ExercisePlan = case["plan"]  # type: ignore[assignment]
+    data = plan.model_dump()
+    data["safety"] = safety
+    # Every patient reports pain now and then (one compiled kernel for every example).
+    case["patients"] = [
+        p.model_copy(update={"pain": PainReports(**random_pain(seed * 31 + i))})  # type: ignore[arg-type]
+        for i, p in enumerate(case["patients"])  # type: ignore[arg-type]
+    ]
+    return case, ExercisePlan.model_validate(data)
 
 
 @st.composite
 def cases(draw: st.DrawFn) -> tuple[dict[str, object], ExercisePlan]:
-    case = random_case(draw(st.integers(0, 10_000)))
-    plan: ExercisePlan = case["plan"]  # type: ignore[assignment]
-    safety = draw(limits(plan.feedback != "never"))
-    data = plan.model_dump()
-    data["safety"] = safety
-    return case, ExercisePlan.model_validate(data)
+    seed = draw(st.integers(0, 10_000))
+    feedback = random_case(seed)["plan"].feedback  # type: ignore[attr-defined]
+    return _case(seed, draw(limits(feedback != "never")))
+
+
+# Each on_pain on plans that ask after every set (random_case 19, 30 and 33: 24, 18 and 24
+# sets, three sets a block), beside the drawn examples, so that every action is exercised
+# whatever hypothesis draws; with other limits on top in the last ones.
+PINNED = [
+    (19, {"stop_if_pain": "strong"}),
+    (30, {"stop_if_pain": "mentioned", "on_pain": "end_block"}),
+    (33, {"stop_if_pain": "mentioned", "on_pain": "rest", "max_increase": 2}),
+    (30, {"stop_if_pain": "strong", "on_pain": "rest", "min_reps": 3, "max_reps": 9}),
+    (19, {"stop_if_pain": "mentioned", "on_pain": "end_block", "stop_if_pe_at_least": 7}),
+]
 
 
 def _bound(base: int, change: int | str, sign: int) -> int:
@@ -78,8 +109,9 @@ def _carried(reps: int, goal_from: int, goal_to: int) -> int:
     return reps if goal_from == goal_to else math.floor(reps * goal_to / goal_from + 0.5)
 
 
-def _check_session(plan: ExercisePlan, ins, obs, heard) -> None:
-    """Every set of one session against the limits (``heard``: NaN where nothing heard)."""
+def _check_session(plan: ExercisePlan, ins, obs, heard, pain) -> None:
+    """Every set of one session against the limits (``heard``: NaN where nothing heard;
+    ``pain``: the pain code heard, -1 none heard, 0 none, 1 mentioned, 2 strong)."""
     lim = plan.safety
     assert lim is not None
     goals = plan.goal_per_set()
@@ -87,10 +119,25 @@ def _check_session(plan: ExercisePlan, ins, obs, heard) -> None:
     low = lim.min_reps or 1
     high_pe_sets = 0
     block_ended = False
+    hurt_at = LEVEL.get(lim.stop_if_pain or "", 3)  # no pain code reaches 3
+    on_pain = lim.on_pain or "stop"  # the schema's default
+    hurt_before = False  # pain at the level heard after an earlier set
+    hurt_in_block = False
     for s in range(len(ins)):
-        where = (s, list(ins), list(obs), list(heard), lim)
+        where = (s, list(ins), list(obs), list(heard), list(pain), lim)
         if s > 0 and blocks[s] != blocks[s - 1]:
             block_ended = False
+            hurt_in_block = False
+        if ins[s] == 0:
+            assert pain[s] == -1, where  # a skipped set has no answer
+        if on_pain == "stop" and hurt_before:
+            assert ins[s] == 0, where  # the session stopped on pain
+            PAIN_ACTED["stop"] += 1
+            continue
+        if on_pain == "end_block" and hurt_in_block:
+            assert ins[s] == 0, where  # the block ended on pain
+            PAIN_ACTED["end_block"] += 1
+            continue
         stop = lim.max_sets_at_high_pe
         if stop is not None and high_pe_sets >= stop.sets:
             assert ins[s] == 0, where  # the session stopped
@@ -119,6 +166,10 @@ def _check_session(plan: ExercisePlan, ins, obs, heard) -> None:
             if rest and heard[s - 1] >= lim.stop_if_pe_at_least:
                 eased = True
                 assert ins[s] <= max(base, low), where
+            if on_pain == "rest" and pain[s - 1] >= hurt_at:
+                eased = True
+                assert ins[s] <= max(base, low), where  # a rest after pain: no increase
+                PAIN_ACTED["rest"] += 1
             if lim.max_decrease is not None and not eased:
                 down = _bound(base, lim.max_decrease, -1)
                 assert ins[s] >= min(down, lim.max_reps or down), where
@@ -127,6 +178,8 @@ def _check_session(plan: ExercisePlan, ins, obs, heard) -> None:
         threshold = lim.stop_if_pe_at_least
         if threshold is not None and lim.on_high_pe == "end_block" and heard[s] >= threshold:
             block_ended = True
+        if pain[s] >= hurt_at:
+            hurt_before = hurt_in_block = True
 
 
 def _policies(model) -> dict[str, np.ndarray | None]:
@@ -148,6 +201,11 @@ def _policies(model) -> dict[str, np.ndarray | None]:
     suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large],
 )
 @given(cases())
+@example(_case(*PINNED[0]))
+@example(_case(*PINNED[1]))
+@example(_case(*PINNED[2]))
+@example(_case(*PINNED[3]))
+@example(_case(*PINNED[4]))
 def test_no_instructed_set_breaks_the_limits(jit, drawn) -> None:
     case, plan = drawn
     model = compile_model(plan, case["patients"], case["patterns"], paper_reward(), state=STATE)
@@ -159,11 +217,16 @@ def test_no_instructed_set_breaks_the_limits(jit, drawn) -> None:
             model, "table" if table is not None else name, pi, ki, seed=1, q_table=table
         )
         for e in range(result.n_episodes):
-            _check_session(plan, result.instructed[e], result.observed[e], result.reported[e])
+            _check_session(
+                plan, result.instructed[e], result.observed[e], result.reported[e], result.pain[e]
+            )
         CHECKED["sets"] += int(result.instructed.size)
 
 
 def test_the_property_covered_a_million_sets() -> None:
     # Runs after the property (file order): the examples above must add up.
     assert CHECKED["sets"] >= 1_000_000, CHECKED
+    # stop_if_pain was exercised: sets after pain that each action had to hold.
+    assert min(PAIN_ACTED.values()) >= 1_000, PAIN_ACTED
     print(f"\nsafety property: {CHECKED['sets']:,} sets checked, 0 outside the limits")
+    print(f"stop_if_pain bound sets after pain, per on_pain: {PAIN_ACTED}")
