@@ -371,12 +371,21 @@ class SessionEngine:
         if instruction.skipped and instruction.shield is not None:
             if instruction.shield == "max_sets_at_high_pe":
                 return SafetyEvent("stop", instruction.shield, 0, wording.STOP_WORDS)
+            if instruction.shield == "stop_if_pain" and safety is not None:
+                if safety.pain_action == "stop":
+                    return SafetyEvent("stop", instruction.shield, 0, wording.PAIN_STOP_WORDS)
+                words = wording.PAIN_END_BLOCK_WORDS
+                return SafetyEvent("end_block", instruction.shield, 0, words)
             return SafetyEvent("end_block", instruction.shield, 0, wording.END_BLOCK_WORDS)
-        if safety is not None and self.core.rest_due():
+        rule = self.core.rest_rule() if safety is not None else None
+        if safety is not None and rule is not None:
             planned = self.bundle.plan.rest_before(self.core.t)[0]
             seconds = max(safety.rest_seconds, planned)
-            words = wording.safety_rest_words(seconds)
-            return SafetyEvent("rest", "stop_if_pe_at_least", seconds, words)
+            if rule == "stop_if_pain":
+                words = wording.pain_rest_words(seconds)
+            else:
+                words = wording.safety_rest_words(seconds)
+            return SafetyEvent("rest", rule, seconds, words)
         return None
 
     def planned_rest(self) -> SafetyEvent | None:
@@ -429,17 +438,25 @@ class SessionEngine:
         return self._finish(instruction, agent, outcome, None)
 
     def play_roleplay(
-        self, achieved: int, answer: str, pe: float, wizard_reps: int | None = None
+        self,
+        achieved: int,
+        answer: str,
+        pe: float,
+        wizard_reps: int | None = None,
+        pain: str = "none",
     ) -> SetRecord:
         """Play the next set with a role-played patient: the reps they did and what they
-        said (``pe`` read from it); ``wizard_reps`` also overrides the instruction."""
+        said (``pe`` and ``pain`` read from it: the patient model's pain is not drawn);
+        ``wizard_reps`` also overrides the instruction."""
         self._running()
         achieved = check_reps(achieved, "achieved reps", high=MAX_INSTRUCTED_REPS)
         check_score(pe)
         if wizard_reps is not None:
             self.override(wizard_reps)
         instruction, agent = self._running()
-        outcome = self.core.step(**self._instructed(instruction), achieved=achieved, pe=pe)
+        outcome = self.core.step(
+            **self._instructed(instruction), achieved=achieved, pe=pe, pain=pain
+        )
         return self._finish(instruction, agent, outcome, answer.strip())
 
     def observe(self, observed_reps: int) -> bool:
@@ -455,10 +472,14 @@ class SessionEngine:
         self._observed = check_reps(observed_reps, "observed reps")
         return self.asks_pe(self.set_number)
 
-    def answer(self, reported_pe: float | None, answer: str | None = None) -> SetRecord:
-        """Finish the observed set with the exertion the robot heard (None: not asked)
-        and what the patient said (None when a score was sent). No perception error is
-        drawn: the count and the score are the robot's own."""
+    def answer(
+        self, reported_pe: float | None, answer: str | None = None, pain: str | None = None
+    ) -> SetRecord:
+        """Finish the observed set with the exertion the robot heard (None: not asked),
+        what the patient said (None when a score was sent) and the pain the words
+        reported (``none``, ``mentioned``, ``strong``; None: none read). No perception
+        error is drawn: the count, the score and the pain are the robot's own, and the
+        plan's ``stop_if_pain`` acts on that pain."""
         if self._observed is None:
             raise PhysioError(
                 f"no question is waiting: send the observation of set {self.set_number}"
@@ -471,6 +492,7 @@ class SessionEngine:
             achieved=self._observed,
             pe=reported_pe,
             perceived=True,
+            pain=pain,
         )
         return self._finish(instruction, agent, outcome, answer, source="live")
 
@@ -528,14 +550,20 @@ class SessionEngine:
         return record
 
     def _model_answer(self, pe: float, outcome: SetOutcome) -> str:
-        """What the simulated patient says about a set that felt ``pe``."""
+        """What the simulated patient says about a set that felt ``pe``, with the pain
+        the patient model reported in it."""
+        text = f"It felt {wording.borg_label(pe)}."
         for band in self.patient.answers:
             if pe <= band.up_to + 1e-9:
                 pick = wording.stable_pick(
                     len(band.answers), self.seed, outcome.set_number, band.up_to
                 )
-                return band.answers[pick]
-        return f"It felt {wording.borg_label(pe)}."
+                text = band.answers[pick]
+                break
+        if outcome.pain in ("mentioned", "strong"):
+            part = self.patient.pain.body_part if self.patient.pain else "shoulder"
+            text = wording.pain_answer(text, outcome.pain, part, self.seed, outcome.set_number)
+        return text
 
     # -- what the robot says -------------------------------------------------------------
 

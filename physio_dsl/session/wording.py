@@ -34,8 +34,12 @@ __all__ = [
     "feedback_words",
     "planned_rest_words",
     "safety_rest_words",
+    "pain_rest_words",
+    "pain_answer",
     "END_BLOCK_WORDS",
     "STOP_WORDS",
+    "PAIN_END_BLOCK_WORDS",
+    "PAIN_STOP_WORDS",
     "DEFAULT_REST_WORDS",
     "feature_label",
 ]
@@ -91,6 +95,21 @@ ARM_WORDS = {"right": "right arm", "left": "left arm", "both": "both arms"}
 END_BLOCK_WORDS = "That was hard work, so we will finish this exercise here."
 STOP_WORDS = "You have worked very hard today, so we will stop the session here."
 DEFAULT_REST_WORDS = "Let's take a short rest."
+# What the robot says when the plan's stop_if_pain acts on a pain the patient reported.
+PAIN_END_BLOCK_WORDS = (
+    "You said it hurts, so we will finish this exercise here. Please tell your "
+    "physiotherapist about the pain."
+)
+PAIN_STOP_WORDS = (
+    "You said it hurts, so we will stop the session here. Please tell your physiotherapist "
+    "about the pain."
+)
+# What a simulated patient adds to an answer that reports pain ("{part}": the body part);
+# the exertion interpreter reads the first as pain mentioned, the second as strong.
+PAIN_WORDS = {
+    "mentioned": ("but my {part} aches a bit", "and I felt a twinge in my {part}"),
+    "strong": ("but I had a sharp pain in my {part}", "and my {part} is killing me"),
+}
 
 
 def stable_pick(n: int, *keys: object) -> int:
@@ -170,6 +189,19 @@ def planned_rest_words(seconds: int, between_blocks: bool) -> str:
 def safety_rest_words(seconds: int) -> str:
     """The rest the safety limits ask for after high exertion."""
     return f"That was hard work. Let's rest for {seconds} seconds before the next set."
+
+
+def pain_rest_words(seconds: int) -> str:
+    """The rest the safety limits ask for after the patient reported pain."""
+    return f"You said it hurts. Let's rest for {seconds} seconds before the next set."
+
+
+def pain_answer(answer: str, pain: str, part: str, *keys: object) -> str:
+    """A simulated patient's ``answer`` with the ``pain`` it reports (``mentioned`` or
+    ``strong``, in the ``part`` named) added to it; ``keys`` pick the words stably."""
+    options = PAIN_WORDS[pain]
+    words = options[stable_pick(len(options), *keys, pain)].format(part=part)
+    return f"{answer.rstrip().rstrip('.!')}, {words}."
 
 
 def feature_label(spec: object, name: str, code: int) -> str:

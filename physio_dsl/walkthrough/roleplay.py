@@ -1,4 +1,5 @@
-"""Role-play input: a perceived-exertion score from what a person typed as the patient."""
+"""Role-play input: a perceived-exertion score, and the pain said, from what a person
+typed as the patient."""
 
 from __future__ import annotations
 
@@ -7,7 +8,7 @@ from typing import Any
 
 from ..errors import PhysioError
 
-__all__ = ["exertion_from_answer", "exertion_interpreter_available"]
+__all__ = ["exertion_from_answer", "exertion_interpreter_available", "pain_from_answer"]
 
 
 def exertion_from_answer(text: str) -> float:
@@ -35,6 +36,24 @@ def exertion_from_answer(text: str) -> float:
     if score is None or not 0.0 <= score <= 10.0:
         raise PhysioError(f"could not read an exertion score from {stripped!r}: type 0-10")
     return score
+
+
+def pain_from_answer(text: str) -> str:
+    """The pain a typed answer reports (``none``, ``mentioned``, ``strong``): none for a
+    number or when no interpreter is installed, else what the perception code read."""
+    stripped = text.strip()
+    try:
+        float(stripped)
+    except ValueError:
+        pass
+    else:
+        return "none"
+    try:
+        from ..perception import interpret_exertion  # type: ignore[attr-defined]
+    except ImportError:
+        return "none"
+    pain = getattr(interpret_exertion(stripped), "pain", None)
+    return pain if pain in ("mentioned", "strong") else "none"
 
 
 def exertion_interpreter_available() -> bool:

@@ -27,7 +27,7 @@ from ..session.views import (
 from ..session.wording import BORG_CR10, borg_label
 from .media import animation_frames
 from .presentation import IllustratedInstruction, illustrate
-from .roleplay import exertion_from_answer, exertion_interpreter_available
+from .roleplay import exertion_from_answer, exertion_interpreter_available, pain_from_answer
 
 __all__ = [
     "BORG_CR10",
@@ -120,4 +120,4 @@ class SessionRunner(SessionEngine):
         check_reps(achieved, "achieved reps", high=100)
         if pe is None:
             pe = exertion_from_answer(answer)
-        return self.play_roleplay(achieved, answer, pe, wizard_reps)
+        return self.play_roleplay(achieved, answer, pe, wizard_reps, pain_from_answer(answer))
