@@ -116,3 +116,66 @@ def test_too_many_hard_sets_stop_the_session(tmp_path: Path) -> None:
 
 def _untimed(message: dict[str, Any]) -> dict[str, Any]:
     return {k: v for k, v in message.items() if k != "started_at"}
+
+
+def test_strong_pain_in_the_answer_stops_the_session(tmp_path: Path) -> None:
+    plan = _plan(tmp_path, {"stop_if_pain": "strong"})
+    log = tmp_path / "log"
+    session = _open(plan, log)
+    _send(session, type="start")
+    _send(session, type="observation", reps=10)
+    out = _send(session, type="answer", text="my knee is killing me")
+    assert [m["type"] for m in out] == ["feedback", "stop", "end"], out
+    feedback, stop, end = out
+    assert (feedback["pain"], feedback["body_part"]) == ("strong", "knee")
+    assert stop["rule"] == "stop_if_pain" and stop["set"] == 2
+    assert "hurts" in stop["utterance"] and "physiotherapist" in stop["utterance"]
+    assert (end["sets_done"], end["sets_skipped"]) == (1, 17)
+    rows = [json.loads(line) for line in (log / "session.jsonl").read_text().splitlines()]
+    assert len(rows) == 18
+    assert (rows[0]["pain"], rows[0]["body_part"], rows[0]["shield"]) == ("strong", "knee", None)
+    assert all(r["shield"] == "stop_if_pain" and r["instructed_reps"] == 0 for r in rows[1:])
+    # Resumed, the pain replays from the log and the session stays stopped.
+    resumed = _open(plan, log)
+    assert [m["type"] for m in _send(resumed, type="start")] == ["end"]
+
+
+def test_a_pain_only_mentioned_does_not_trip_a_strong_limit(tmp_path: Path) -> None:
+    session = _open(_plan(tmp_path, {"stop_if_pain": "strong"}), tmp_path / "log")
+    _send(session, type="start")
+    _send(session, type="observation", reps=10)
+    out = _send(session, type="answer", text="about a four and a twinge in the shoulder")
+    assert [m["type"] for m in out] == ["feedback", "instruction"], out
+    assert out[0]["pain"] == "mentioned" and out[1]["set"] == 2
+
+
+def test_pain_with_on_pain_rest_rests_and_holds_the_reps(tmp_path: Path) -> None:
+    safety = {"stop_if_pain": "mentioned", "on_pain": "rest", "rest_seconds": 45}
+    clock = ManualClock()
+    session = _open(_plan(tmp_path, safety), tmp_path / "log", clock)
+    first = _send(session, type="start")[0]
+    _send(session, type="observation", reps=first["instructed_reps"])
+    out = _send(session, type="answer", text="a one, but my shoulder aches a bit")
+    assert [m["type"] for m in out] == ["feedback", "rest"], out
+    rest = out[1]
+    assert rest["rule"] == "stop_if_pain" and rest["seconds"] == 45
+    assert rest["utterance"].startswith("You said it hurts")
+    clock.advance(45)
+    _, instruction = session.tick()
+    # A light set has the heuristic ask for more: the rest holds it at the last one.
+    assert instruction["requested_reps"] > first["instructed_reps"]
+    assert instruction["instructed_reps"] == first["instructed_reps"]
+    assert instruction["shield"] == "stop_if_pain"
+
+
+def test_pain_with_on_pain_end_block_skips_the_rest_of_the_block(tmp_path: Path) -> None:
+    safety = {"stop_if_pain": "mentioned", "on_pain": "end_block"}
+    session = _open(_plan(tmp_path, safety), tmp_path / "log")
+    _send(session, type="start")
+    _send(session, type="observation", reps=10)
+    out = _send(session, type="answer", text="a five, my elbow hurts a little")
+    assert [m["type"] for m in out] == ["feedback", "rest", "instruction"], out
+    assert out[1]["rule"] == "stop_if_pain" and out[1]["skipped_sets"] == [2, 3]
+    assert "finish this exercise" in out[1]["utterance"]
+    rows = session.journal.records  # type: ignore[union-attr]
+    assert [r["shield"] for r in rows] == [None, "stop_if_pain", "stop_if_pain"]

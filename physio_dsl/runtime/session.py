@@ -661,10 +661,11 @@ class LiveSession:
     ) -> list[Message]:
         observed = self._observed
         assert observed is not None
-        record = self.engine.answer(pe, answer)
+        heard = self._heard if pe is not None else _Heard()
+        # The pain heard goes into the set step: the plan's stop_if_pain acts on it there.
+        record = self.engine.answer(pe, answer, heard.pain)
         self._observed = None  # only once the set is done
         self._log_live(record, observed, reading if pe is not None else None, replayed)
-        heard = self._heard if pe is not None else _Heard()
         if heard.pain is not None:
             self._pain[record.outcome.set_number] = (heard.pain, heard.body_part)
         return [self._feedback(record, heard.pain, heard.body_part), *self._advance()]
@@ -687,7 +688,19 @@ class LiveSession:
         out = []
         if record.outcome.pe_asked:
             out.append(self._question(set_number=record.outcome.set_number, attempt=1))
-        return [*out, self._feedback(record)]
+        pain, body_part = self._model_pain(record)
+        if pain is not None:
+            self._pain[record.outcome.set_number] = (pain, body_part)
+        return [*out, self._feedback(record, pain, body_part)]
+
+    def _model_pain(self, record: SetRecord) -> tuple[PainLevel | None, str | None]:
+        """The pain the simulated patient reported in a set's answer, and where."""
+        pain = record.outcome.pain
+        if pain not in ("none", "mentioned", "strong"):
+            return None, None
+        rates = self.engine.patient.pain
+        hurts = pain != "none" and rates is not None
+        return pain, (rates.body_part if hurts and rates is not None else None)  # type: ignore[return-value]
 
     def _advance(self) -> list[Message]:
         """Skipped sets, then what comes next: ``rest``/``stop``, the instruction or ``end``."""
@@ -832,6 +845,9 @@ class LiveSession:
         own columns."""
         row = next(self.engine.records([record]))
         heard = record.outcome.reported_pe
+        pain, body_part = self._model_pain(record) if observed is None else (None, None)
+        if observed is not None and reading is not None:
+            pain, body_part = self._heard.pain, self._heard.body_part
         row.update(
             {
                 "patient_id": self.info.patient_id,
@@ -843,8 +859,8 @@ class LiveSession:
                 "confidence": None,
                 "alternatives": [],
                 "attempts": 1 if record.outcome.pe_asked else 0,
-                "pain": None,
-                "body_part": None,
+                "pain": pain,
+                "body_part": body_part,
                 **self._when(replayed),
             }
         )
