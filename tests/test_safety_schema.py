@@ -68,6 +68,19 @@ def _problems(tmp_path: Path, capsys, safety: str, feedback: str = "after_block"
             ),
         ),
         (
+            "  on_pain: rest",
+            (8, 12, "safety.on_pain", "on_pain needs stop_if_pain: the pain that triggers it"),
+        ),
+        (
+            "  stop_if_pain: severe",
+            (
+                8,
+                17,
+                "safety.stop_if_pain",
+                "must be one of 'mentioned' or 'strong', got 'severe'",
+            ),
+        ),
+        (
             "  ease_off_after: {below_percent: 0, sets: 2}",
             (8, 35, "safety.ease_off_after.below_percent", "must be more than 0.0, got 0"),
         ),
@@ -105,3 +118,29 @@ def test_sensible_limits_validate(tmp_path, capsys):
     )
     code, problems = _problems(tmp_path, capsys, safety)
     assert (code, problems) == (0, [])
+
+
+def test_pain_rules_need_the_robot_to_ask(tmp_path, capsys):
+    code, problems = _problems(
+        tmp_path, capsys, "  stop_if_pain: strong\n  on_pain: end_block", feedback="never"
+    )
+    assert code == 1
+    assert problems == [
+        (
+            8,
+            3,
+            "safety",
+            "stop_if_pain act on the patient's answer to the exertion question (its pain), but "
+            "feedback is 'never': the robot never asks, so the rule could never fire; ask "
+            "(feedback: after_block or after_set) or remove the rule",
+        )
+    ]
+
+
+def test_pain_limits_validate(tmp_path, capsys):
+    for safety in (
+        "  stop_if_pain: strong",
+        "  stop_if_pain: mentioned\n  on_pain: rest\n  rest_seconds: 120",
+        "  stop_if_pain: strong\n  on_pain: end_block\n  stop_if_pe_at_least: 8",
+    ):
+        assert _problems(tmp_path, capsys, safety) == (0, []), safety
