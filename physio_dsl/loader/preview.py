@@ -209,6 +209,21 @@ def safety_in_words(safety: SafetySpec | None) -> list[str]:
     if safety is None:
         return ["No safety limits: whatever a policy asks for is instructed."]
     words: list[str] = []
+    if safety.stop_if_pain is not None:
+        when = (
+            "When the patient reports any pain in an answer"
+            if safety.stop_if_pain == "mentioned"
+            else "When the patient reports a strong pain in an answer (sharp, severe)"
+        )
+        then = {
+            "stop": "the session ends: the remaining sets are skipped.",
+            "end_block": "the rest of that block is skipped.",
+            "rest": (
+                f"the robot announces a rest of {safety.rest_seconds} seconds and the next "
+                "set asks for no more than the one before."
+            ),
+        }[safety.pain_action]
+        words.append(f"{when}, {then}")
     high = safety.max_sets_at_high_pe
     if high is not None:
         words.append(
