@@ -88,6 +88,23 @@ def training_session(problem: TrainingProblem) -> dict[str, Any]:
     }
 
 
+# Fields added after trained policies were cached: left out of the hash while unset, so a
+# config that does not use them hashes as it did (and its cached policy is found again).
+_LATER_PATIENT_FIELDS = ("pain",)
+_LATER_SAFETY_FIELDS = ("stop_if_pain", "on_pain")
+
+
+def _without_unset(data: dict[str, Any], names: tuple[str, ...]) -> dict[str, Any]:
+    return {k: v for k, v in data.items() if not (k in names and v is None)}
+
+
+def _plan_dump(data: dict[str, Any]) -> dict[str, Any]:
+    safety = data.get("safety")
+    if isinstance(safety, dict):
+        data = {**data, "safety": _without_unset(safety, _LATER_SAFETY_FIELDS)}
+    return data
+
+
 def config_hash(resolved_config: dict[str, Any], problem: TrainingProblem) -> str:
     """sha256 of the canonical resolved config plus everything it resolved to.
 
@@ -105,7 +122,10 @@ def config_hash(resolved_config: dict[str, Any], problem: TrainingProblem) -> st
         "config": config,
         "train": train,
         "plan": training_session(problem),
-        "patients": [p.model_dump(mode="json") for p in problem.patients],
+        "patients": [
+            _without_unset(p.model_dump(mode="json"), _LATER_PATIENT_FIELDS)
+            for p in problem.patients
+        ],
         "patterns": [p.model_dump(mode="json") for p in problem.patterns],
         "spec": spec_fingerprint(problem.model),
     }
@@ -118,7 +138,7 @@ def config_hash(resolved_config: dict[str, Any], problem: TrainingProblem) -> st
             "course": course.course.model_dump(mode="json"),
             "stages": [
                 {
-                    **s.plan.model_dump(mode="json", exclude={"evaluate"}),
+                    **_plan_dump(s.plan.model_dump(mode="json", exclude={"evaluate"})),
                     "noise_sd": s.plan.evaluate.noise_sd,
                     "perception": s.plan.evaluate.model_dump(mode="json")["perception"],
                 }

@@ -49,3 +49,22 @@ def test_changing_the_session_changes_the_hash(tmp_path):
         ("feedback: after_block", "feedback: after_set"),
     ]:
         assert _hash(config, _plan_variant(tmp_path, old, new)) != base, new
+
+
+def test_pain_rates_are_hashed_when_declared():
+    # A profile without pain hashes as it did before pain existed (the key is left out
+    # while unset); declaring rates names another patient, so another policy.
+    import dataclasses
+
+    from physio_dsl.schema.patient import PainReports
+
+    problem = build_problem(
+        ROOT / "policies" / "paper_q.yaml", ROOT / "plans" / "paper_uniform_10.yaml"
+    )
+    choice = choose_algorithm(problem.config.algorithm, int(problem.model.state.n_states))
+    resolved = resolve_config(problem, choice, int(choice.settings.steps), 0, Path.cwd())
+    sore = [
+        p.model_copy(update={"pain": PainReports(mentioned_rate=0.1)}) for p in problem.patients
+    ]
+    changed = dataclasses.replace(problem, patients=sore)
+    assert config_hash(resolved, changed) != config_hash(resolved, problem)
