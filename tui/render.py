@@ -249,6 +249,9 @@ def patient_text(runner: SessionRunner, width: int, height: int) -> Text:
     if r.asked:
         items.append((2, _labelled("Robot: ", f"“{r.question}”", width)))
         items.append((1, _labelled("Patient: ", f"“{r.answer}”", width, "italic")))
+        if o.pain in ("mentioned", "strong"):
+            # Pain is read apart from the score; the plan's stop_if_pain acts on it.
+            items.append((1, _labelled("Pain: ", f"{o.pain} (heard in the answer)", width, "red")))
     else:
         items.append((2, _wrap(_next_question(runner, o.set_number), width, "dim")))
     return _fit(items, height)

@@ -119,9 +119,9 @@ COLUMNS: tuple[Column, ...] = (
         "string",
         "-",
         "The safety rule that changed the instruction (max_reps, min_reps, max_increase, "
-        "max_decrease, ease_off_after, stop_if_pe_at_least, max_sets_at_high_pe, or "
-        "confirmed_override when a person confirmed an instruction outside the limits); "
-        "empty when the limits changed nothing.",
+        "max_decrease, ease_off_after, stop_if_pe_at_least, max_sets_at_high_pe, "
+        "stop_if_pain, or confirmed_override when a person confirmed an instruction outside "
+        "the limits); empty when the limits changed nothing.",
         nullable=True,
     ),
     Column(
