@@ -190,13 +190,15 @@ def kernel_source(
     belief: bool = False,
     carry: bool = False,
     planner: bool = False,
+    pain: bool = False,
 ) -> str:
     """The whole generated module: the template with the model's hooks written in.
 
     ``safety`` False (the plan declares no limits) compiles the shield out of every
     kernel, ``belief`` False (no ``belief_capacity`` state feature) the posterior: a
     branch on a runtime flag would cost the hot loop reference counting; ``carry`` False
-    (no ``last_session_pe`` feature) reads nothing carried from a last session;
+    (no ``last_session_pe`` feature) reads nothing carried from a last session; ``pain``
+    False (no patient reports pain, no ``stop_if_pain``) draws no simulated pain;
     ``planner`` True (the batch kernel runs the belief policy) keeps the policy's own
     posterior and plans every set with it.
     """
@@ -218,6 +220,7 @@ def kernel_source(
         f"BELIEF_ON = {bool(belief)}",
         f"CARRY_ON = {bool(carry)}",
         f"PLANNER_ON = {bool(planner)}",
+        f"PAIN_ON = {bool(pain)}",
         "",
         "",
         reward_source,
@@ -244,15 +247,16 @@ def load_kernels(
     belief: bool = False,
     carry: bool = False,
     planner: bool = False,
+    pain: bool = False,
 ) -> ModuleType:
     """The compiled kernel module of a reward, with or without the safety shield, the
-    belief state feature, a carried PE and the belief policy's planner (written and
-    imported once per process)."""
+    belief state feature, the carried PE, simulated pain and the belief policy's planner
+    (written and imported once per process)."""
     import numba
 
     from .. import __version__
 
-    source = kernel_source(reward_source, safety, belief, carry, planner)
+    source = kernel_source(reward_source, safety, belief, carry, planner, pain)
     stamp = f"{__version__}\n{numba.__version__}\n{_building_blocks()}\n{source}"
     digest = hashlib.sha256(stamp.encode()).hexdigest()[:20]
     with _lock:
