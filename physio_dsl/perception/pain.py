@@ -22,9 +22,10 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Literal, Protocol
+from typing import Literal
 
 from .lexicon import lexicon
+from .relations import Cue  # what the reader uses of an offline.Cue (structural)
 from .text import CLAUSE_BREAKS, CONTRAST_WORDS, SENTENCE_ENDS, span_around
 
 __all__ = [
@@ -56,21 +57,6 @@ _SEVERE = frozenset(
 )
 _GENERIC_PARTS = frozenset({"muscle", "muscles", "joint", "joints", "side"})
 _QUALIFIERS = frozenset({"lower", "upper"})
-
-
-class Cue(Protocol):
-    """What the reader uses of an :class:`.offline.Cue` (structural: no import cycle)."""
-
-    @property
-    def phrase(self) -> str: ...
-    @property
-    def kind(self) -> str: ...
-    @property
-    def score(self) -> float: ...
-    @property
-    def start(self) -> int: ...
-    @property
-    def end(self) -> int: ...
 
 
 @dataclass(frozen=True)
