@@ -46,6 +46,8 @@ def spec_fingerprint(model: CompiledModel) -> dict[str, Any]:
         out["pe_edges"] = [float(e) for e in np.asarray(st.pe_edges)]
     if st.carried_stride != 0:
         out["carried_edges"] = [float(e) for e in np.asarray(st.carried_edges)]
+    if st.rom_stride != 0:
+        out["rom_edges"] = [float(e) for e in np.asarray(st.rom_edges)]
     return out
 
 
@@ -59,6 +61,7 @@ def spec_differences(trained: dict[str, Any], current: dict[str, Any]) -> list[s
         "avg_reps": "avg_reps bins",
         "pe_edges": "last_pe_band edges",
         "carried_edges": "last_session_pe edges",
+        "rom_edges": "last_rom_band edges",
     }
     diffs = []
     for key, label in labels.items():

@@ -68,6 +68,10 @@ class CohortArrays(NamedTuple):
     drop_high: np.ndarray  # 0 for CURVE patterns: the kernels tell a drop pattern by it
     pain_mentioned: np.ndarray  # float64[P] chance an answer mentions a pain (0: never)
     pain_strong: np.ndarray  # float64[P] chance an answer reports a strong pain
+    rom_full: np.ndarray  # float64[P] ROM without over-exertion, degrees (NaN: no ROM model)
+    rom_onset: np.ndarray  # float64[P] true PE above which ROM falls
+    rom_per_pe: np.ndarray  # float64[P] fraction of rom_full lost per PE point above onset
+    rom_sd: np.ndarray  # float64[P] the robot's ROM measurement error, degrees
 
 
 class RewardArrays(NamedTuple):
@@ -106,7 +110,8 @@ class StateArrays(NamedTuple):
     set within block) are summed into ``static_code[tolerance, set]`` once, at compile
     time; the kernels add the history features (``*_stride`` is 0 when a feature is absent).
     ``belief_*`` and ``hypotheses`` are the ``belief_capacity`` feature's; ``carried_*`` the
-    ``last_session_pe`` feature's (the band of the mean PE carried from the last session).
+    ``last_session_pe`` feature's (the band of the mean PE carried from the last session);
+    ``rom_*`` the ``last_rom_band`` feature's (the band of the last ROM measured).
     """
 
     kind: np.ndarray  # int64[F]
@@ -130,6 +135,8 @@ class StateArrays(NamedTuple):
     hypotheses: HypothesisArrays  # the belief_capacity feature's (none: H = 0)
     carried_stride: int
     carried_edges: np.ndarray  # float64[E] last_session_pe band edges
+    rom_stride: int  # the last_rom_band feature's (0: absent)
+    rom_edges: np.ndarray  # float64[E] its band edges, degrees
 
 
 class PerceptionArrays(NamedTuple):

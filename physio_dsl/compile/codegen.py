@@ -51,6 +51,7 @@ _FACT = {
     "set": "set_number",
     "n_sets": "n_sets",
     "optimal_pe": "optimal_pe",
+    "rom": "rom",
 }
 _NAMES = list(VARIABLES)
 # Each operator's numba source, from its operands in program order ({0} pushed first).
@@ -191,6 +192,7 @@ def kernel_source(
     carry: bool = False,
     planner: bool = False,
     pain: bool = False,
+    rom: bool = False,
 ) -> str:
     """The whole generated module: the template with the model's hooks written in.
 
@@ -200,7 +202,8 @@ def kernel_source(
     (no ``last_session_pe`` feature) reads nothing carried from a last session; ``pain``
     False (no patient reports pain, no ``stop_if_pain``) draws no simulated pain;
     ``planner`` True (the batch kernel runs the belief policy) keeps the policy's own
-    posterior and plans every set with it.
+    posterior and plans every set with it; ``rom`` False (no patient declares a ROM decline,
+    no ``last_rom_band`` feature) measures no range of motion.
     """
     template = _template()
     start = template.index(_HOOK_IMPORT_START)
@@ -221,6 +224,7 @@ def kernel_source(
         f"CARRY_ON = {bool(carry)}",
         f"PLANNER_ON = {bool(planner)}",
         f"PAIN_ON = {bool(pain)}",
+        f"ROM_ON = {bool(rom)}",
         "",
         "",
         reward_source,
@@ -248,15 +252,16 @@ def load_kernels(
     carry: bool = False,
     planner: bool = False,
     pain: bool = False,
+    rom: bool = False,
 ) -> ModuleType:
     """The compiled kernel module of a reward, with or without the safety shield, the
-    belief state feature, the carried PE, simulated pain and the belief policy's planner
-    (written and imported once per process)."""
+    belief state feature, the carried PE, simulated pain, the belief policy's planner and
+    the range of motion (written and imported once per process)."""
     import numba
 
     from .. import __version__
 
-    source = kernel_source(reward_source, safety, belief, carry, planner, pain)
+    source = kernel_source(reward_source, safety, belief, carry, planner, pain, rom)
     stamp = f"{__version__}\n{numba.__version__}\n{_building_blocks()}\n{source}"
     digest = hashlib.sha256(stamp.encode()).hexdigest()[:20]
     with _lock:

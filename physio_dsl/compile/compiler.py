@@ -25,6 +25,7 @@ from ..schema.policy import (
     BeliefCapacityFeature,
     LastCappedFeature,
     LastPEBandFeature,
+    LastROMBandFeature,
     LastSessionPEFeature,
     StateSpec,
 )
@@ -154,6 +155,10 @@ def compile_cohort(
         pain_strong=np.array(
             [0.0 if p.pain is None else p.pain.strong_rate for p in patients], dtype=_f64
         ),
+        rom_full=np.array([np.nan if p.rom is None else p.rom.full_deg for p in patients]),
+        rom_onset=np.array([10.0 if p.rom is None else p.rom.onset_pe for p in patients]),
+        rom_per_pe=np.array([0.0 if p.rom is None else p.rom.per_pe for p in patients]),
+        rom_sd=np.array([0.0 if p.rom is None else p.rom.measure_sd_deg for p in patients]),
     )
 
 
@@ -202,6 +207,7 @@ def compile_state(spec: StateSpec, session: SessionArrays, cohort: CohortArrays)
     pe = _declared(spec, LastPEBandFeature)
     belief = _declared(spec, BeliefCapacityFeature)
     carried = _declared(spec, LastSessionPEFeature)
+    rom = _declared(spec, LastROMBandFeature)
     return StateArrays(
         kind=np.array([f.code for f in spec.features], dtype=_i64),
         card=np.array(cards, dtype=_i64),
@@ -226,6 +232,8 @@ def compile_state(spec: StateSpec, session: SessionArrays, cohort: CohortArrays)
         ),
         carried_stride=stride_of.get(LastSessionPEFeature, 0),
         carried_edges=np.array(carried.edges if carried is not None else [3.0], dtype=_f64),
+        rom_stride=stride_of.get(LastROMBandFeature, 0),
+        rom_edges=np.array(rom.edges if rom is not None else [90.0], dtype=_f64),
     )
 
 
@@ -306,6 +314,14 @@ class CompiledModel:
         reports = bool(np.any(cohort.pain_mentioned > 0) or np.any(cohort.pain_strong > 0))
         return reports or self.safety.pain_at != PAIN_NEVER
 
+    @property
+    def measures_rom(self) -> bool:
+        """True when a set has a range of motion: a patient declares a ROM decline, or the
+        state reads the last one (``last_rom_band``; the records then have a ``rom``
+        column)."""
+        declared = bool(np.any(~np.isnan(self.cohort.rom_full)))
+        return declared or self.state.rom_stride != 0
+
     def kernels(self, planner: bool = False) -> ModuleType:
         """This model's compiled kernel module (generated, cached on disk; imports numba);
         ``planner``: the batch kernel that runs the belief policy."""
@@ -316,6 +332,7 @@ class CompiledModel:
             self.state.carried_stride != 0,
             planner,
             self.hears_pain,
+            self.measures_rom,
         )
 
 

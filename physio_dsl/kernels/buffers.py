@@ -5,6 +5,7 @@ Kernel functions take a few of these instead of dozens of loose arrays and scala
 
 from __future__ import annotations
 
+import math
 import typing
 from typing import Annotated, Any, NamedTuple
 
@@ -30,6 +31,7 @@ class LogField(NamedTuple):
     column: str  # the per-set record column it fills ("" for the shield's bookkeeping)
     width: str = ""  # "": one value per set; "terms": one per reward term; "guard": the
     # shield's running counts (kernels.safety.GUARD_COLUMNS)
+    fill: float = 0.0  # the value before a set writes it (NaN: a field only some models write)
 
 
 # SetLog is the one definition of the per-set record: each field's type, and the record
@@ -53,6 +55,7 @@ class SetLog(NamedTuple):
     observed: Annotated[np.ndarray, LogField("int64", "observed_reps")]  # reps the robot counted
     reported: Annotated[np.ndarray, LogField("float64", "reported_pe")]  # PE heard (NaN: none)
     pain: Annotated[np.ndarray, LogField("int64", "pain")]  # pain heard (kernels.pain codes)
+    rom: Annotated[np.ndarray, LogField("float64", "rom", "", math.nan)]  # ROM measured, degrees (NaN: none)
     requested: Annotated[np.ndarray, LogField("int64", "requested_reps")]  # before the shield
     shield: Annotated[np.ndarray, LogField("int64", "shield")]  # the rule that changed it (0: none)
     guard: Annotated[np.ndarray, LogField("int64", "", "guard")]  # the shield's running counts
@@ -100,6 +103,8 @@ class SetInput(NamedTuple):
     perceived: int  # 1: achieved and pe are the robot's own count and heard score (live)
     pain: int  # the pain heard in the answer (kernels.pain code); -1: none told (live:
     # none read; otherwise the patient model's)
+    rom: float  # the ROM measured, degrees; NaN: none told (live: none sent; otherwise the
+    # patient model's)
 
 
 class SetFacts(NamedTuple):
@@ -114,6 +119,7 @@ class SetFacts(NamedTuple):
     set_number: int  # 1-based
     n_sets: int
     optimal_pe: float
+    rom: float = math.nan  # the set's true range of motion, degrees (NaN: no ROM model)
 
 
 class QSettings(NamedTuple):

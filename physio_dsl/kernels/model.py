@@ -145,7 +145,8 @@ def achieved_reps(instructed: int, baseline: int) -> int:
 
 
 class Anchors(NamedTuple):
-    """A patient's perceived-exertion anchors (Borg CR10)."""
+    """A patient's perceived-exertion anchors (Borg CR10), and how their range of motion
+    falls with it (``kernels.rom.true_rom``; NaN ``rom_full``: no ROM model)."""
 
     under1: float  # PE one rep under the baseline
     over1: float  # PE one rep over the baseline
@@ -153,6 +154,10 @@ class Anchors(NamedTuple):
     optimal: float  # PE at exactly the baseline
     low: float  # PE far under the baseline
     high: float  # PE far over the baseline
+    rom_full: float = np.nan  # ROM without over-exertion, degrees
+    rom_onset: float = 10.0  # true PE above which ROM falls
+    rom_per_pe: float = 0.0  # fraction of rom_full lost per PE point above the onset
+    rom_sd: float = 0.0  # the robot's ROM measurement error, degrees
 
 
 @njit(cache=True, inline="always", error_model="numpy")
@@ -165,6 +170,10 @@ def patient_anchors(cohort, p: int) -> Anchors:
         cohort.pe_optimal[p],
         cohort.pe_min[p],
         cohort.pe_max[p],
+        cohort.rom_full[p],
+        cohort.rom_onset[p],
+        cohort.rom_per_pe[p],
+        cohort.rom_sd[p],
     )
 
 

@@ -50,11 +50,13 @@ from physio_dsl.kernels.rng import (
     STREAM_PATIENT,
     STREAM_PERCEPTION,
     STREAM_POLICY,
+    STREAM_ROM,
     STREAM_TRAIN,
     next_index,
     next_uniform,
     stream_state,
 )
+from physio_dsl.kernels.rom import last_rom, measured_rom, rom_band, true_rom
 from physio_dsl.kernels.rules import greedy_action, heuristic_next, nearest_action, table_action
 from physio_dsl.kernels.safety import GUARD_COLUMNS, RULE_CONFIRMED, carry_guard, rest_due, shield
 from physio_dsl.kernels.schedules import epsilon_at, step_size
@@ -72,6 +74,7 @@ from ._model_hooks import (  # type: ignore[import-not-found]  # replaced by cod
     POLICY_ORACLE,
     POLICY_RANDOM,
     POLICY_TABLE,
+    ROM_ON,
     SAFETY_ON,
     reward_terms,
 )
@@ -101,19 +104,23 @@ def outcome(model, anchors: Anchors, s: int, instructed: int, action: float, bas
         s + 1,
         model.session.n_sets,
         anchors.optimal,
+        true_rom(pe, anchors.rom_full, anchors.rom_onset, anchors.rom_per_pe),
     )
     return achieved, pe, reward_terms(model.reward, facts, terms, row)
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def play_set(model, anchors: Anchors, s: int, choice: SetInput, log: SetLog, rng: np.uint64, pain):
+def play_set(
+    model, anchors: Anchors, s: int, choice: SetInput, log: SetLog, rng: np.uint64, pain, rom_rng
+):
     """Play set ``s`` of one session; return (reward, perception generator, truth).
 
     What the robot perceived goes into ``log`` (instructed, counted, heard: every later
     state, rule and posterior reads it); the rest of the set, ``truth`` (action index,
     requested reps, shield rule, achieved, PE, asked, pain heard), is for
     :func:`record_set`. ``pain`` is the patient's (STREAM_PAIN generator, chance of a pain
-    mentioned, of a strong one), from :func:`episode_start`.
+    mentioned, of a strong one), from :func:`episode_start`; ``rom_rng`` the session's
+    STREAM_ROM generator (:func:`rom_stream`).
 
     ``log.baseline[s]`` must be drawn and ``log.state[s]`` set. ``choice.instructed`` is
     what was asked for; the plan's safety shield decides what is instructed (a person's
@@ -124,6 +131,8 @@ def play_set(model, anchors: Anchors, s: int, choice: SetInput, log: SetLog, rng
     unless ``choice.perceived`` says they already are the robot's count and heard score;
     the reward uses what truly happened. The pain heard in the answer is the one told
     (``choice.pain``, always in a live set) or the patient model's; none when not asked.
+    The ROM measured (``log.rom``, NaN: none) is the one told (``choice.rom``, or none in a
+    live set) or the patient model's through its measurement error; none when skipped.
     """
     requested = choice.instructed
     instructed = requested
@@ -155,6 +164,12 @@ def play_set(model, anchors: Anchors, s: int, choice: SetInput, log: SetLog, rng
     pain_told = (choice.pain >= 0) | (choice.perceived == 1)
     hurt = choice.pain if pain_told else hurt
     hurt = hurt if asked else PAIN_UNHEARD
+    if ROM_ON:  # a compile-time constant: without ROM in the model nothing is measured
+        rom = true_rom(pe, anchors.rom_full, anchors.rom_onset, anchors.rom_per_pe)
+        rom = measured_rom(rom_rng, s, rom, anchors.rom_sd)
+        rom_told = (not np.isnan(choice.rom)) | (choice.perceived == 1)
+        rom = choice.rom if rom_told else rom
+        log.rom[s] = np.nan if skip else rom
     log.instructed[s] = instructed
     log.observed[s] = 0 if skip else counted
     log.reported[s] = np.nan if skip else heard
@@ -208,6 +223,8 @@ def observed_state(
         st = model.state
         pct = posterior_mean(belief[0], belief[3], s) * model.session.pct_of_goal[s]
         code += st.belief_stride * avg_bin(pct, st.belief_low, st.belief_bin, st.belief_n_bins)
+    if ROM_ON:  # a compile-time constant: without ROM in the model none is read
+        code += model.state.rom_stride * rom_band(last_rom(log.rom, s), model.state.rom_edges)
     return code
 
 
@@ -297,6 +314,13 @@ def episode_start(model, cell: Cell, values, baseline, multiplier):
 
 
 @njit(cache=True, inline="always", error_model="numpy")
+def rom_stream(cell: Cell) -> np.uint64:
+    """Session ``cell``'s STREAM_ROM generator (the robot's ROM measurement error), apart
+    from :func:`episode_start`'s so that measuring ROM moves none of their draws."""
+    return stream_state(cell.seed, cell.episode, np.uint64(STREAM_ROM))
+
+
+@njit(cache=True, inline="always", error_model="numpy")
 def _row(log: SetLog, e: int) -> SetLog:
     return SetLog(
         log.action[e],
@@ -311,6 +335,7 @@ def _row(log: SetLog, e: int) -> SetLog:
         log.observed[e],
         log.reported[e],
         log.pain[e],
+        log.rom[e],
         log.requested[e],
         log.shield[e],
         log.guard[e],
@@ -332,6 +357,7 @@ def _session_log(n_sets: int, n_terms: int) -> SetLog:
         np.zeros(n_sets, dtype=np.int64),
         np.empty(n_sets, dtype=np.float64),
         np.full(n_sets, PAIN_UNHEARD, dtype=np.int64),
+        np.full(n_sets, np.nan, dtype=np.float64),
         np.zeros(n_sets, dtype=np.int64),
         np.zeros(n_sets, dtype=np.int64),
         np.zeros((n_sets, GUARD_COLUMNS), dtype=np.int64),
@@ -403,6 +429,7 @@ def play_episodes(model, policy: int, q_table, hyp, cells, records, spare, lo: i
         sd, policy_rng, perception_rng, carried, pain = episode_start(
             model, cell, values, row.baseline, multiplier
         )
+        rom_rng = rom_stream(cell)
         anchors = patient_anchors(model.cohort, p)
         tolerance = model.cohort.tolerance[p]
         heuristic = zero
@@ -429,9 +456,9 @@ def play_episodes(model, policy: int, q_table, hyp, cells, records, spare, lo: i
                 planned = best_action(planned_values)
             turn = (zero, heuristic, heuristic, planned)
             a, policy_rng = choose(policy, state, q_table, turn, policy_rng, n_actions)
-            choice = SetInput(a, instructed_at[s, a], actions[a], -1, np.nan, 0, 0, -1)
+            choice = SetInput(a, instructed_at[s, a], actions[a], -1, np.nan, 0, 0, -1, np.nan)
             r, perception_rng, truth = play_set(
-                model, anchors, s, choice, row, perception_rng, pain
+                model, anchors, s, choice, row, perception_rng, pain, rom_rng
             )
             if records is not None:  # decided at compile time
                 record_set(row, s, r, truth)
@@ -498,13 +525,21 @@ def session_choose(model, policy: int, p: int, s: int, state: int, q_table, log,
 
 @njit(cache=True, error_model="numpy")
 def session_play(
-    model, p: int, s: int, choice: SetInput, log: SetLog, rng: np.uint64, pain_rng: np.uint64
+    model,
+    p: int,
+    s: int,
+    choice: SetInput,
+    log: SetLog,
+    rng: np.uint64,
+    pain_rng: np.uint64,
+    rom_rng: np.uint64,
 ):
-    """:func:`play_set` and :func:`record_set` for patient ``p`` (``pain_rng``: the
-    session's STREAM_PAIN generator); returns (reward, perception generator)."""
+    """:func:`play_set` and :func:`record_set` for patient ``p`` (``pain_rng``, ``rom_rng``:
+    the session's STREAM_PAIN and STREAM_ROM generators); returns (reward, perception
+    generator)."""
     pain = (pain_rng, model.cohort.pain_mentioned[p], model.cohort.pain_strong[p])
     anchors = patient_anchors(model.cohort, p)
-    reward, rng, truth = play_set(model, anchors, s, choice, log, rng, pain)
+    reward, rng, truth = play_set(model, anchors, s, choice, log, rng, pain, rom_rng)
     record_set(log, s, reward, truth)
     return reward, rng
 
@@ -575,6 +610,7 @@ def q_learning(model, settings, seed: np.uint64, q, visits, returns, contexts) -
         sd, _, perception_rng, carried, pain = episode_start(
             model, cell, values, log.baseline, multiplier
         )
+        rom_rng = rom_stream(cell)
         anchors = patient_anchors(cohort, p)
         tolerance = cohort.tolerance[p]
         last_pe = np.nan
@@ -593,8 +629,10 @@ def q_learning(model, settings, seed: np.uint64, q, visits, returns, contexts) -
             else:
                 a = greedy_action(q, state)
             instructed = instructed_reps(model.session.goal[s], actions[a])
-            choice = SetInput(a, instructed, actions[a], -1, np.nan, 0, 0, -1)
-            r, perception_rng, _ = play_set(model, anchors, s, choice, log, perception_rng, pain)
+            choice = SetInput(a, instructed, actions[a], -1, np.nan, 0, 0, -1, np.nan)
+            r, perception_rng, _ = play_set(
+                model, anchors, s, choice, log, perception_rng, pain, rom_rng
+            )
             if BELIEF_ON:
                 belief_observe(model, anchors, s, log, sd, jmax, belief)
             if not np.isnan(log.reported[s]):

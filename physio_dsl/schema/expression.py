@@ -35,6 +35,8 @@ VARIABLES: dict[str, str] = {
     "set": "the set number, 1-based",
     "n_sets": "the number of sets in the session",
     "optimal_pe": "the patient profile's optimal perceived exertion (3.0 by default)",
+    "rom": "the set's range of motion in degrees under the patient profile's declared ROM "
+    "decline (its rom; a plan whose reward reads it needs every patient to declare one)",
 }
 VARIABLE_INDEX: dict[str, int] = {name: i for i, name in enumerate(VARIABLES)}
 CONSTANTS: dict[str, float] = {"pi": 3.141592653589793, "e": 2.718281828459045}

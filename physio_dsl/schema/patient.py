@@ -10,7 +10,7 @@ from pydantic import Field, field_validator, model_validator
 from .borg import BORG_WORDS, borg_words
 from .common import Slug, StrictModel, ToleranceId
 
-__all__ = ["PEAnchors", "AnswerBand", "PainReports", "PatientProfile"]
+__all__ = ["PEAnchors", "AnswerBand", "PainReports", "ROMDecline", "PatientProfile"]
 
 
 class PEAnchors(StrictModel):
@@ -112,6 +112,38 @@ class PainReports(StrictModel):
         return self
 
 
+class ROMDecline(StrictModel):
+    """How the patient's range of motion (ROM) falls when a set over-exerts them.
+
+    An assumption, not a measurement (docs/model.md, "Range of motion"): a set's true ROM
+    is ``full_deg x (1 - per_pe x max(0, PE - onset_pe))``, so it stays full up to the
+    onset and falls linearly with each CR10 point of the set's true PE above it; what the
+    robot measures adds a Gaussian error of ``measure_sd_deg`` (its own random stream,
+    so declaring it moves no other draw). Declaring ``rom: {}`` takes every default.
+    """
+
+    full_deg: float = Field(default=120.0, gt=0.0, le=360.0)
+    """ROM in degrees of a set done without over-exertion (assumed: 120, a shoulder
+    abduction or flexion of an older adult in rehabilitation)."""
+    onset_pe: float = Field(default=5.0, ge=0.0, le=10.0)
+    """The true PE above which ROM falls (assumed: 5, 'hard' on Borg CR10)."""
+    per_pe: float = Field(default=0.06, ge=0.0, le=1.0)
+    """The fraction of ``full_deg`` lost per CR10 point above ``onset_pe`` (assumed: 0.06,
+    so a PE of 10 keeps 70% of the range)."""
+    measure_sd_deg: float = Field(default=3.0, ge=0.0, le=90.0)
+    """Standard deviation in degrees of the robot's ROM measurement of a set (assumed: 3,
+    the per-set mean of repetitions each measured within about 5 degrees)."""
+
+    @model_validator(mode="after")
+    def _stays_positive(self) -> ROMDecline:
+        if self.per_pe * (10.0 - self.onset_pe) >= 1.0:
+            raise ValueError(
+                "per_pe x (10 - onset_pe) is the range lost at PE 10: below 1, got "
+                f"{self.per_pe} x (10 - {self.onset_pe})"
+            )
+        return self
+
+
 class PatientProfile(StrictModel):
     """A simulated patient: exertion tolerance group, PE mapping, noise and answer bank."""
 
@@ -136,6 +168,9 @@ class PatientProfile(StrictModel):
     band left out is answered with its words ("It felt very hard.")."""
     pain: PainReports | None = None
     """How often the patient reports pain when asked (default: never)."""
+    rom: ROMDecline | None = None
+    """How the patient's range of motion falls with over-exertion (default: not
+    simulated, no ROM is measured)."""
 
     @field_validator("answers")
     @classmethod

@@ -21,6 +21,7 @@ __all__ = [
     "LastCappedFeature",
     "BeliefCapacityFeature",
     "LastSessionPEFeature",
+    "LastROMBandFeature",
     "PhaseFeature",
     "ExerciseFeature",
     "BlockFeature",
@@ -276,6 +277,39 @@ class LastSessionPEFeature(_Bands):
     """Band edges on the Borg CR10 scale; a mean equal to an edge falls in the upper band."""
 
 
+class LastROMBandFeature(_Feature):
+    """The band of the range of motion (ROM) measured in the most recent set that had one
+    (code 0: none measured yet).
+
+    Simulated, it is the patient model's ROM (``rom`` in the profile: a declared, assumed
+    decline with over-exertion) through its measurement error; live, the ROM the robot
+    sends or counts from an IMU recording (docs/runtime.md).
+    """
+
+    kind: Literal["last_rom_band"]
+    """Feature type: band of the last measured range of motion, in degrees."""
+
+    code: ClassVar[int] = 11
+    dynamic: ClassVar[bool] = True
+    edges: list[float] = Field(
+        default_factory=lambda: [100.0, 112.0], min_length=1, max_length=10
+    )
+    """Band edges in degrees; a ROM equal to an edge falls in the upper band (default: the
+    default patient model's full 120 degrees less 16.7% and 6.7%, i.e. PE above 7.8 and
+    above 6.1 on that model)."""
+
+    @field_validator("edges")
+    @classmethod
+    def _increasing(cls, edges: list[float]) -> list[float]:
+        if any(b <= a for a, b in zip(edges, edges[1:], strict=False)):
+            raise ValueError(f"edges must be strictly increasing, got {edges}")
+        return edges
+
+    def cardinality(self, session: SessionShape) -> int:
+        """One code per band (one more band than edges) and one for "none measured"."""
+        return len(self.edges) + 2
+
+
 class PhaseFeature(_Layout):
     """Which of the two phases the session is in."""
 
@@ -328,6 +362,7 @@ StateFeature = Annotated[
     | LastCappedFeature
     | BeliefCapacityFeature
     | LastSessionPEFeature
+    | LastROMBandFeature
     | PhaseFeature
     | ExerciseFeature
     | BlockFeature

@@ -610,6 +610,7 @@ class SessionEngine:
             self.seed,
             self.model.term_names,
             self.model.hears_pain,
+            self.model.measures_rom,
         )
 
     def export_jsonl(self, path: str | Path) -> Path:

@@ -27,6 +27,7 @@ __all__ = [
     "Column",
     "COLUMNS",
     "PAIN_COLUMN",
+    "ROM_COLUMN",
     "TAIL_COLUMNS",
     "WALKTHROUGH_COLUMNS",
     "SESSION_COLUMNS",
@@ -235,6 +236,19 @@ PAIN_COLUMN = Column(
 )
 
 
+# The range of motion measured in a set: a column of every live session's log, and of the
+# records of a model that measures ROM (columns_for).
+ROM_COLUMN = Column(
+    "rom",
+    "number",
+    "degrees",
+    "The range of motion measured in the set, in degrees (simulated: the patient profile's "
+    "declared ROM decline through its measurement error; live: sent by the robot or counted "
+    "from its IMU recording); empty when none was measured or the set was skipped.",
+    nullable=True,
+)
+
+
 # What a session of physio serve records beside the columns above: who it was with, who
 # changed or counted the set, what was heard and how, and when it happened.
 SESSION_COLUMNS: tuple[Column, ...] = (
@@ -383,11 +397,12 @@ LIVE_RECORD: tuple[Column, ...] = tuple(
 WHEN_COLUMNS = ("started_at", "ended_at", "rest")
 
 
-def columns_for(term_names: Sequence[str], pain: bool = False) -> list[Column]:
+def columns_for(term_names: Sequence[str], pain: bool = False, rom: bool = False) -> list[Column]:
     """Every column of a record, with one ``reward_<term>`` column per reward term, and
     with ``pain`` (a model in which pain is heard, ``CompiledModel.hears_pain``) the
-    pain column after ``reported_pe``; without it the columns are those of a model
-    without pain, exactly."""
+    pain column after ``reported_pe``, with ``rom`` (``CompiledModel.measures_rom``) the
+    rom column after them; without them the columns are those of a model without pain
+    or ROM, exactly."""
     terms = [
         Column(
             f"reward_{t}",
@@ -399,8 +414,11 @@ def columns_for(term_names: Sequence[str], pain: bool = False) -> list[Column]:
         for t in term_names
     ]
     base = list(COLUMNS)
+    after = [c.name for c in base].index("reported_pe") + 1
+    if rom:
+        base.insert(after, ROM_COLUMN)
     if pain:
-        base.insert([c.name for c in base].index("reported_pe") + 1, PAIN_COLUMN)
+        base.insert(after, PAIN_COLUMN)
     return [*base, *terms, *TAIL_COLUMNS]
 
 
@@ -443,12 +461,13 @@ _LOG_FIELDS = log_fields()
 
 
 def record_arrays(model: CompiledModel, n: int) -> SetLog:
-    """A zeroed per-set log for ``n`` sessions ([n, sets], as :class:`SetLog` declares)."""
+    """An empty per-set log for ``n`` sessions ([n, sets], as :class:`SetLog` declares;
+    each field at its ``fill``, zero but for the fields only some models write)."""
     s = model.session.n_sets
     widths = {"": (), "terms": (len(model.term_names),), "guard": (GUARD_COLUMNS,)}
     return SetLog(
         *(
-            np.zeros((n, s, *widths[f.width]), dtype=getattr(np, f.dtype))
+            np.full((n, s, *widths[f.width]), f.fill, dtype=getattr(np, f.dtype))
             for f in _LOG_FIELDS.values()
         )
     )
@@ -582,7 +601,8 @@ def table_records(
 def set_records(result: SimulationResult) -> Iterator[dict[str, Any]]:
     """One JSON-ready dict per set, in episode then set order."""
     model = result.model
-    return table_records(set_table(result), columns_for(model.term_names, model.hears_pain))
+    columns = columns_for(model.term_names, model.hears_pain, model.measures_rom)
+    return table_records(set_table(result), columns)
 
 
 def record(
@@ -590,13 +610,14 @@ def record(
     term_names: Sequence[str],
     extra: Sequence[Column] = (),
     pain: bool = False,
+    rom: bool = False,
 ) -> dict[str, Any]:
     """One record from its values by column name, in column order, as JSON-ready values.
 
     ``values`` must hold exactly the columns of :func:`columns_for` (with ``pain``) plus
     ``extra``.
     """
-    columns = [*columns_for(term_names, pain), *extra]
+    columns = [*columns_for(term_names, pain, rom), *extra]
     names = {c.name for c in columns}
     missing = [c.name for c in columns if c.name not in values]
     unknown = [k for k in values if k not in names]

@@ -19,7 +19,13 @@ from ..compile import CompiledModel
 from ..errors import PhysioError
 from ..kernels.buffers import Cell, SetInput, SetLog
 from ..kernels.model import instructed_reps
-from ..kernels.rng import STREAM_PAIN, STREAM_PERCEPTION, STREAM_POLICY, stream_state
+from ..kernels.rng import (
+    STREAM_PAIN,
+    STREAM_PERCEPTION,
+    STREAM_POLICY,
+    STREAM_ROM,
+    stream_state,
+)
 from ..kernels.rules import heuristic_next, nearest_action
 from ..schema import EXERCISES, MODES, TOLERANCES
 from ..schema.safety import PAIN_LEVELS
@@ -57,6 +63,8 @@ class SetOutcome:
     shield: str | None = None  # the safety rule that changed the instruction; None: none
     pain: str | None = None  # the pain heard in the answer (none, mentioned, strong); None:
     # not asked, or no pain known (a model whose patients report none, a score sent)
+    rom: float | None = None  # the range of motion measured, degrees; None: none (a model
+    # without ROM, a skipped set, none sent live)
 
     @property
     def skipped(self) -> bool:
@@ -126,6 +134,9 @@ class SessionCore:
         )
         self._pain_rng = np.uint64(
             stream_state(np.uint64(seed), np.uint64(episode), np.uint64(STREAM_PAIN))
+        )
+        self._rom_rng = np.uint64(
+            stream_state(np.uint64(seed), np.uint64(episode), np.uint64(STREAM_ROM))
         )
         self.last_pe = float("nan")
         self.t = 0
@@ -274,6 +285,7 @@ class SessionCore:
         confirmed: bool = False,
         perceived: bool = False,
         pain: str | None = None,
+        rom: float | None = None,
     ) -> SetOutcome:
         """Do the current set; the plan's safety limits decide what is instructed.
 
@@ -288,6 +300,8 @@ class SessionCore:
                 live session (no perception error is drawn on top).
             pain: the pain heard in the answer (``none``, ``mentioned``, ``strong``),
                 instead of the patient model's; in a live session None is no pain read.
+            rom: the range of motion measured in the set (degrees), instead of the patient
+                model's; in a live session None is none measured.
         """
         self._check_running()
         m = self.model
@@ -313,10 +327,18 @@ class SessionCore:
             1 if confirmed else 0,
             1 if perceived else 0,
             -1 if pain is None else PAIN_LEVELS.index(pain),
+            float("nan") if rom is None else float(rom),
         )
         self.log.state[s] = state
         reward, rng = self._kernels.session_play(
-            self._model, self.patient, s, choice, self.log, self._perception_rng, self._pain_rng
+            self._model,
+            self.patient,
+            s,
+            choice,
+            self.log,
+            self._perception_rng,
+            self._pain_rng,
+            self._rom_rng,
         )
         self._perception_rng = np.uint64(rng)
         log = self.log

@@ -34,6 +34,7 @@ from .expression import eval_expression
 from .rng import SplitMix
 
 __all__ = [
+    "true_rom",
     "instructed_reps",
     "achieved_reps",
     "pe_score",
@@ -77,6 +78,16 @@ def pe_score(instructed: int, baseline: int, patient: PatientProfile) -> float:
     return a.under_1rep - (a.under_1rep - a.minimum) * (-d - 1) / (n - 1)
 
 
+def true_rom(pe: float, patient: PatientProfile) -> float:
+    """The set's range of motion in degrees under the patient's declared decline
+    (docs/model.md, "Range of motion"); NaN when the patient declares none."""
+    rom = patient.rom
+    if rom is None:
+        return math.nan
+    over = pe - rom.onset_pe if pe > rom.onset_pe else 0.0
+    return rom.full_deg * (1.0 - rom.per_pe * over)
+
+
 def reward_terms(
     reward: RewardSpec,
     achieved: int,
@@ -88,6 +99,7 @@ def reward_terms(
     set_number: int,
     n_sets: int,
     optimal_pe: float,
+    rom: float = math.nan,
 ) -> tuple[float, list[float]]:
     """(clipped total, raw term values) per Eq. 2 generalised to the declared terms."""
     values: list[float] = []
@@ -121,6 +133,7 @@ def reward_terms(
                         "set": set_number,
                         "n_sets": n_sets,
                         "optimal_pe": optimal_pe,
+                        "rom": rom,
                     },
                 )
             )
@@ -161,6 +174,7 @@ def set_outcome(
         set_number,
         n_sets,
         patient.pe.optimal,
+        true_rom(pe, patient),
     )
     return instructed, achieved, pe, r, terms
 
