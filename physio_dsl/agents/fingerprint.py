@@ -93,7 +93,7 @@ def training_session(problem: TrainingProblem) -> dict[str, Any]:
 
 # Fields added after trained policies were cached: left out of the hash while unset, so a
 # config that does not use them hashes as it did (and its cached policy is found again).
-_LATER_PATIENT_FIELDS = ("pain",)
+_LATER_PATIENT_FIELDS = ("pain", "rom")
 _LATER_SAFETY_FIELDS = ("stop_if_pain", "on_pain")
 
 

@@ -9,7 +9,9 @@ from typing import TypeVar
 
 import numpy as np
 
+from ..errors import PhysioError
 from ..schema import EXERCISES, MODES, TOLERANCES, ExercisePlan, PatientProfile, PerformancePattern
+from ..schema.expression import VARIABLE_INDEX, Op, compile_expression
 from ..schema.pattern import (
     ConstantCurve,
     DropCurve,
@@ -29,7 +31,7 @@ from ..schema.policy import (
     LastSessionPEFeature,
     StateSpec,
 )
-from ..schema.reward import RewardSpec
+from ..schema.reward import ExpressionTerm, RewardSpec
 from ..schema.safety import PAIN_LEVELS, SafetySpec, change_of
 from ..schema.sensing import PerceptionSpec
 from .arrays import (
@@ -336,6 +338,25 @@ class CompiledModel:
         )
 
 
+def _check_rom_reward(reward: RewardSpec, patients: Sequence[PatientProfile]) -> None:
+    """A reward that reads ``rom`` needs every patient to declare a ROM decline (without
+    one the set has no ROM and the reward would be NaN)."""
+    rom_slot = VARIABLE_INDEX["rom"]
+    reads = [
+        t.name
+        for t in reward.terms
+        if isinstance(t, ExpressionTerm)
+        and any(op == Op.VAR and int(arg) == rom_slot for op, arg in compile_expression(t.expr))
+    ]
+    missing = [p.id for p in patients if p.rom is None]
+    if reads and missing:
+        raise PhysioError(
+            f"reward {reward.id!r}: term {reads[0]!r} reads rom, but patient {missing[0]!r} "
+            "declares no ROM decline (add 'rom: {}' to the profile for the default; "
+            'docs/model.md, "Range of motion")'
+        )
+
+
 def compile_model(
     plan: ExercisePlan,
     patients: Sequence[PatientProfile],
@@ -352,6 +373,7 @@ def compile_model(
     session = compile_session(plan)
     cohort = compile_cohort(patients, patterns, plan.n_sets, noise_sd)
     program = reward_program(reward)
+    _check_rom_reward(reward, patients)
     return CompiledModel(
         session=session,
         cohort=cohort,

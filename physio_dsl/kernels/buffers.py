@@ -55,7 +55,9 @@ class SetLog(NamedTuple):
     observed: Annotated[np.ndarray, LogField("int64", "observed_reps")]  # reps the robot counted
     reported: Annotated[np.ndarray, LogField("float64", "reported_pe")]  # PE heard (NaN: none)
     pain: Annotated[np.ndarray, LogField("int64", "pain")]  # pain heard (kernels.pain codes)
-    rom: Annotated[np.ndarray, LogField("float64", "rom", "", math.nan)]  # ROM measured, degrees (NaN: none)
+    rom: Annotated[
+        np.ndarray, LogField("float64", "rom", "", math.nan)
+    ]  # ROM measured, degrees (NaN: none)
     requested: Annotated[np.ndarray, LogField("int64", "requested_reps")]  # before the shield
     shield: Annotated[np.ndarray, LogField("int64", "shield")]  # the rule that changed it (0: none)
     guard: Annotated[np.ndarray, LogField("int64", "", "guard")]  # the shield's running counts

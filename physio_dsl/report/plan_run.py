@@ -84,7 +84,12 @@ def evaluate_plan(
         policies.append(entry)
         tables.append(set_table(result))
     progress("writing logs")
-    write_logs(folder, tables, columns_for(base_model.term_names, base_model.hears_pain, base_model.measures_rom), logs)
+    write_logs(
+        folder,
+        tables,
+        columns_for(base_model.term_names, base_model.hears_pain, base_model.measures_rom),
+        logs,
+    )
     progress("drawing figures")
     goal = plan.goal_per_set()
     day_titles = {k.id: k.title or k.id for k in bundle.patterns}

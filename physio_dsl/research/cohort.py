@@ -231,7 +231,9 @@ def _cohort_chunk(task: _CohortChunk) -> dict[str, Any]:
 
         table = set_table(sim)
         table["episode"] = table["episode"] + task.lo
-        out["records"] = arrow_table([table], columns_for(model.term_names, model.hears_pain, model.measures_rom))
+        out["records"] = arrow_table(
+            [table], columns_for(model.term_names, model.hears_pain, model.measures_rom)
+        )
     out["peak_rss_mb"] = peak_rss_mb()
     return out
 

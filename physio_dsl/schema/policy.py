@@ -291,9 +291,7 @@ class LastROMBandFeature(_Feature):
 
     code: ClassVar[int] = 11
     dynamic: ClassVar[bool] = True
-    edges: list[float] = Field(
-        default_factory=lambda: [100.0, 112.0], min_length=1, max_length=10
-    )
+    edges: list[float] = Field(default_factory=lambda: [100.0, 112.0], min_length=1, max_length=10)
     """Band edges in degrees; a ROM equal to an edge falls in the upper band (default: the
     default patient model's full 120 degrees less 16.7% and 6.7%, i.e. PE above 7.8 and
     above 6.1 on that model)."""
