@@ -47,6 +47,8 @@ MAX_UPLOAD_BYTES = 8 * 1024 * 1024  # ... except an observation carrying a recor
 Reps = Annotated[StrictInt, Field(ge=0, le=MAX_OBSERVED_REPS)]
 Score = Annotated[float, Field(ge=0.0, le=10.0, allow_inf_nan=False, strict=True)]
 Confidence = Annotated[float, Field(ge=0.0, le=1.0, allow_inf_nan=False, strict=True)]
+# A range of motion in degrees: a finite number (whole or not), never a string or a bool.
+RangeOfMotion = Annotated[float, Field(ge=0.0, le=360.0, allow_inf_nan=False, strict=True)]
 MessageId = Annotated[str, Field(min_length=1, max_length=64)]
 Timestamp = Annotated[str, Field(description="UTC time, ISO 8601 with milliseconds.")]
 
@@ -81,7 +83,9 @@ class Start(_ClientMessage):
 class Observation(_ClientMessage):
     """What the robot (or the operator) observed in the instructed set: the reps counted,
     the path of an x-IMU3 recording on the server's machine, or the recording itself
-    (``imu_data``: the ``Inertial.csv`` text, base64-encoded, up to 8 MiB). Exactly one."""
+    (``imu_data``: the ``Inertial.csv`` text, base64-encoded, up to 8 MiB). Exactly one.
+    ``rom``, optional beside any of them, is the set's range of motion the robot measured;
+    without it a recording's own (its repetitions' mean range) is logged."""
 
     model_config = ConfigDict(
         extra="forbid",
@@ -100,6 +104,11 @@ class Observation(_ClientMessage):
         None,
         min_length=1,
         description="An x-IMU3 Inertial.csv recording of the set, base64-encoded.",
+    )
+    rom: RangeOfMotion | None = Field(
+        None,
+        description="The set's range of motion in degrees (0-360), as the robot measured it; "
+        "left out with a recording, the recording's own is used.",
     )
 
     @model_validator(mode="after")
@@ -233,6 +242,14 @@ class HistoryEntry(_Message):
         None, description="The pain heard in the set's answer, as ``feedback`` gave it."
     )
     body_part: str | None = None
+    rom: float | None = Field(
+        None,
+        description="The set's range of motion in degrees, as measured (live) or by the patient "
+        "model (simulated); null when none was.",
+    )
+    rom_source: Literal["robot", "operator", "imu", "model"] | None = Field(
+        None, description="Where the rom came from (the log's rom_source)."
+    )
 
 
 class Hello(_Message):
@@ -353,6 +370,14 @@ class Feedback(_Message):
     )
     body_part: str | None = Field(
         None, description="The body part named with the pain (shoulder, lower back)."
+    )
+    rom: float | None = Field(
+        None,
+        description="The set's range of motion in degrees, as measured (live) or by the patient "
+        "model (simulated); null when none was.",
+    )
+    rom_source: Literal["robot", "operator", "imu", "model"] | None = Field(
+        None, description="Where the rom came from (the log's rom_source)."
     )
 
 

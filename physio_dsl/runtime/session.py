@@ -125,6 +125,8 @@ class _Observed:
 
     counted_by: str
     imu_file: str | None
+    rom: float | None = None  # the set's range of motion, degrees (None: none measured)
+    rom_source: str | None = None  # robot, operator or imu (None with no rom)
 
 
 _PAIN_ORDER = {"none": 0, "mentioned": 1, "strong": 2}
@@ -177,7 +179,7 @@ class LiveSession:
         journal: Journal | None = None,
         *,
         simulate: bool = False,
-        count_imu: Callable[[str, str], int] | None = None,
+        count_imu: Callable[[str, str], tuple[int, float | None]] | None = None,
         interpreter: ExertionInterpreter | str = "offline",
         notices: Notices | None = None,
         clock: Clock | None = None,
@@ -191,7 +193,7 @@ class LiveSession:
         self.clock = clock or SystemClock()
         self.pacing = pacing or Pacing()
         self.motions = motions or {}
-        self._count_imu = count_imu or count_imu_reps
+        self._count_imu = count_imu or count_imu_set
         self.notify = notices or Notices()
         self._imu_broken: str | None = None  # why the IMU counter cannot count, once found
         if isinstance(interpreter, str):  # its fallbacks are reported by notify()
@@ -205,6 +207,8 @@ class LiveSession:
         self._heard = _Heard()
         # The pain heard in each set's answer (set number -> level, body part), for ``hello``
         self._pain: dict[int, tuple[PainLevel | None, str | None]] = {}
+        # The range of motion of each set that had one (set number -> degrees, source).
+        self._rom: dict[int, tuple[float, str]] = {}
         self._attempt = 0
         self._current: list[Message] = []  # the prompt now waiting (instruction, question...)
         self._replay: deque[dict[str, Any]] | None = None
@@ -270,6 +274,7 @@ class LiveSession:
                     shield=rec.outcome.shield,
                     pain=pain,
                     body_part=body_part,
+                    **self._rom_fields(rec.outcome.set_number),
                 )
             )
         return _dump(
@@ -444,16 +449,22 @@ class LiveSession:
             raise PhysioError(
                 f"set {e.set_number} waits for the answer to the question; send an answer"
             )
+        rom: float | None = None
         if message.imu is not None:
-            counted = self._count_recording(message.imu)
+            counted, rom = self._count_recording(message.imu)
             observed = _Observed("imu", message.imu)
         elif message.imu_data is not None:
             path = self._save_upload(message.imu_data)
-            counted = self._count_recording(str(path))
+            counted, rom = self._count_recording(str(path))
             observed = _Observed("imu", str(path))
         else:
             assert message.reps is not None
             counted, observed = message.reps, _Observed(role, None)
+        # The ROM the robot sent stands over its recording's.
+        if message.rom is not None:
+            observed.rom, observed.rom_source = float(message.rom), role
+        elif rom is not None:
+            observed.rom, observed.rom_source = rom, "imu"
         if not 0 <= counted <= MAX_OBSERVED_REPS:
             raise PhysioError(
                 f"the IMU recording counted {counted} reps; a set can count 0 to "
@@ -486,9 +497,10 @@ class LiveSession:
             ) from None
         return path
 
-    def _count_recording(self, path: str) -> int:
-        """Reps counted in the IMU recording at ``path``; a counter that cannot run (its
-        scipy missing or broken) is reported once and the robot's own count asked for."""
+    def _count_recording(self, path: str) -> tuple[int, float | None]:
+        """(reps counted, range of motion in degrees or None) in the IMU recording at
+        ``path``; a counter that cannot run (its scipy missing or broken) is reported once
+        and the robot's own count asked for."""
         if self._imu_broken is not None:
             raise PhysioError(self._imu_broken)
         exercise = self.engine.layout()[self.engine.set_number - 1].exercise
@@ -663,11 +675,13 @@ class LiveSession:
         assert observed is not None
         heard = self._heard if pe is not None else _Heard()
         # The pain heard goes into the set step: the plan's stop_if_pain acts on it there.
-        record = self.engine.answer(pe, answer, heard.pain)
+        record = self.engine.answer(pe, answer, heard.pain, observed.rom)
         self._observed = None  # only once the set is done
         self._log_live(record, observed, reading if pe is not None else None, replayed)
         if heard.pain is not None:
             self._pain[record.outcome.set_number] = (heard.pain, heard.body_part)
+        if observed.rom is not None and observed.rom_source is not None:
+            self._rom[record.outcome.set_number] = (observed.rom, observed.rom_source)
         return [self._feedback(record, heard.pain, heard.body_part), *self._advance()]
 
     def _play_model(self, replayed: dict[str, Any] | None = None) -> SetRecord:
@@ -691,7 +705,14 @@ class LiveSession:
         pain, body_part = self._model_pain(record)
         if pain is not None:
             self._pain[record.outcome.set_number] = (pain, body_part)
+        if record.outcome.rom is not None:
+            self._rom[record.outcome.set_number] = (record.outcome.rom, "model")
         return [*out, self._feedback(record, pain, body_part)]
+
+    def _rom_fields(self, set_number: int) -> dict[str, Any]:
+        """The ``rom`` and ``rom_source`` of a finished set, as feedback and hello give them."""
+        rom, source = self._rom.get(set_number, (None, None))
+        return {"rom": rom, "rom_source": source}
 
     def _model_pain(self, record: SetRecord) -> tuple[PainLevel | None, str | None]:
         """The pain the simulated patient reported in a set's answer, and where."""
@@ -769,7 +790,12 @@ class LiveSession:
                 if logged.get("override") is not None:
                     e.override(int(logged["override"]), bool(logged.get("confirmed")))
                 e.observe(int(logged["observed_reps"]))
-                self._observed = _Observed(str(logged["counted_by"]), logged.get("imu_file"))
+                self._observed = _Observed(
+                    str(logged["counted_by"]),
+                    logged.get("imu_file"),
+                    logged.get("rom"),
+                    logged.get("rom_source"),
+                )
                 self._attempt = int(logged.get("attempts") or 0)
                 self._heard = _Heard(
                     logged.get("confidence"),
@@ -830,6 +856,8 @@ class LiveSession:
             "attempts": self._attempt,
             "pain": self._heard.pain if reading is not None else None,
             "body_part": self._heard.body_part if reading is not None else None,
+            "rom": observed.rom,
+            "rom_source": observed.rom_source,
             **self._when(replayed),
         }
         self._write({c.name: values.get(c.name) for c in LIVE_RECORD}, record, replayed)
@@ -861,6 +889,8 @@ class LiveSession:
                 "attempts": 1 if record.outcome.pe_asked else 0,
                 "pain": pain,
                 "body_part": body_part,
+                "rom": record.outcome.rom,
+                "rom_source": None if record.outcome.rom is None else "model",
                 **self._when(replayed),
             }
         )
@@ -974,6 +1004,7 @@ class LiveSession:
                 utterance=self.engine.feedback(record),
                 pain=pain,
                 body_part=body_part,
+                **self._rom_fields(o.set_number),
             )
         )
 
@@ -1061,13 +1092,18 @@ def _imu_problem(path: str, why: str) -> str:
     return f"cannot count reps from the IMU file {path}: {why}"
 
 
-def count_imu_reps(path: str, exercise: str) -> int:
-    """Reps of ``exercise`` counted by the perception package in the recording at ``path``."""
+def count_imu_set(path: str, exercise: str) -> tuple[int, float | None]:
+    """(reps, range of motion) of ``exercise`` in the recording at ``path``, from the
+    perception package: the reps counted and the mean range of its whole repetitions in
+    degrees (None when none was measured)."""
     from ..perception import count_reps, load_recording
 
     recording = load_recording(path)  # a bad file is the robot's to fix: not a fallback
     try:
-        return int(count_reps(recording, exercise).reps)
+        counted = count_reps(recording, exercise)
+        mean = None if counted.rom is None else float(counted.rom.range_mean_deg)
+        rom = mean if mean is not None and 0.0 <= mean <= 360.0 else None  # NaN: none
+        return int(counted.reps), rom
     except (PhysioError, OSError, ValueError):  # CounterUnavailable included
         raise
     except Exception as exc:  # scipy (or the counter) broken: the counter is down

@@ -473,13 +473,18 @@ class SessionEngine:
         return self.asks_pe(self.set_number)
 
     def answer(
-        self, reported_pe: float | None, answer: str | None = None, pain: str | None = None
+        self,
+        reported_pe: float | None,
+        answer: str | None = None,
+        pain: str | None = None,
+        rom: float | None = None,
     ) -> SetRecord:
         """Finish the observed set with the exertion the robot heard (None: not asked),
-        what the patient said (None when a score was sent) and the pain the words
-        reported (``none``, ``mentioned``, ``strong``; None: none read). No perception
-        error is drawn: the count, the score and the pain are the robot's own, and the
-        plan's ``stop_if_pain`` acts on that pain."""
+        what the patient said (None when a score was sent), the pain the words reported
+        (``none``, ``mentioned``, ``strong``; None: none read) and the range of motion
+        measured (degrees; None: none). No perception error is drawn: the count, the
+        score, the pain and the ROM are the robot's own, and the plan's ``stop_if_pain``
+        acts on that pain."""
         if self._observed is None:
             raise PhysioError(
                 f"no question is waiting: send the observation of set {self.set_number}"
@@ -493,6 +498,7 @@ class SessionEngine:
             pe=reported_pe,
             perceived=True,
             pain=pain,
+            rom=rom,
         )
         return self._finish(instruction, agent, outcome, answer, source="live")
 

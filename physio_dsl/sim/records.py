@@ -320,6 +320,15 @@ SESSION_COLUMNS: tuple[Column, ...] = (
         "The body part named with the pain (shoulder, lower back); empty when none was.",
         nullable=True,
     ),
+    ROM_COLUMN,
+    Column(
+        "rom_source",
+        "string",
+        "-",
+        "Where the rom came from: robot or operator (sent in the observation), imu (measured "
+        "in its recording) or model (the patient model's); empty when there is no rom.",
+        nullable=True,
+    ),
     Column(
         "started_at",
         "string",
@@ -385,6 +394,8 @@ LIVE_RECORD: tuple[Column, ...] = tuple(
         "attempts",
         "pain",
         "body_part",
+        "rom",
+        "rom_source",
         "state",
         "robot_action",
         "started_at",

@@ -71,6 +71,13 @@
     return `, pain ${m.pain}${m.body_part ? ` (${m.body_part})` : ""}`;
   }
 
+  // The set's range of motion and where it came from ("ROM 104° (imu)"): a shrinking range
+  // is a fatigue sign the exertion score can miss; nothing when none was measured.
+  function romText(m) {
+    if (m.rom === null || m.rom === undefined) return "";
+    return `, ROM ${Math.round(m.rom)}°${m.rom_source ? ` (${m.rom_source})` : ""}`;
+  }
+
   function notice(message) {
     const el = $("notice");
     el.textContent = message;
@@ -296,6 +303,7 @@
       let line = `Set ${m.set}: ${m.observed_reps} of ${m.instructed_reps} reps counted`;
       if (m.reported_pe !== null && m.reported_pe !== undefined) line += `, PE ${m.reported_pe} heard`;
       line += painText(m);
+      line += romText(m);
       // A simulated session's model reward; a live one has none (no hidden baseline).
       if (m.reward !== null && m.reward !== undefined) line += `, model reward ${fmt(m.reward)}`;
       if (m.utterance) line += ` — “${m.utterance}”`;
@@ -534,6 +542,7 @@
         `Set ${r.set}: instructed ${r.instructed_reps}, counted ${r.observed_reps}` +
         (hasPe ? `, PE ${r.reported_pe} heard` : "") +
         painText(r) +
+        romText(r) +
         (r.shield ? `, limit ${r.shield}` : "");
       const ins = r.instructed_reps || 0;
       const got = r.observed_reps || 0;
