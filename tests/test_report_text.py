@@ -211,3 +211,15 @@ def test_the_reading_guide_describes_only_the_reward_and_policies_of_the_run():
     assert "best possible reward is 18" not in text and "moderate 3" not in text
     assert "Mean episode reward: the sum over the session of `gentle`." in text
     assert "`oracle` knows" not in text and "The oracle, which sees" not in text
+
+
+def test_paper_figures_file_holds_each_number_once_and_in_its_quote():
+    """The figures file is data typed by hand from the paper: each row's number is the one
+    its quote states, and no setting is given two numbers."""
+    from physio_dsl.report.paper import PAPER_FIGURES
+
+    keys = [(f.plan, f.pattern, f.tolerance, f.measure) for f in PAPER_FIGURES]
+    assert len(keys) == len(set(keys)) == 20
+    for fig in PAPER_FIGURES:
+        written = {f"{fig.value:.2f}", f"{fig.value:g}", f"{fig.value:.1f}"}
+        assert any(w in fig.quote for w in written), (fig.value, fig.quote)

@@ -7,7 +7,10 @@ evaluated sessions; PE is the average simulated perceived exertion.
 
 from __future__ import annotations
 
+import csv
+import io
 from dataclasses import dataclass
+from importlib import resources
 from typing import Any
 
 __all__ = ["PaperFigure", "PAPER_FIGURES", "RepsLean", "compare_with_paper", "reps_lean"]
@@ -25,73 +28,24 @@ class PaperFigure:
     quote: str
 
 
-def _group(plan: str, pattern: str, measure: str, values: tuple[float, float, float], quote: str):
-    return [
-        PaperFigure(plan, pattern, tol, measure, v, quote)
-        for tol, v in zip(("low", "average", "high"), values, strict=True)
-    ]
+def _read_figures() -> tuple[PaperFigure, ...]:
+    # The figures are data (report/data/paper_figures.csv), one row per number the paper
+    # reports; an empty pattern or tolerance means "over all".
+    text = resources.files(__package__).joinpath("data/paper_figures.csv").read_text("utf-8")
+    return tuple(
+        PaperFigure(
+            row["plan"],
+            row["pattern"] or None,
+            row["tolerance"] or None,
+            row["measure"],
+            float(row["value"]),
+            row["quote"],
+        )
+        for row in csv.DictReader(io.StringIO(text))
+    )
 
 
-PAPER_FIGURES: tuple[PaperFigure, ...] = (
-    PaperFigure(
-        "paper_uniform_10",
-        None,
-        None,
-        "mean_episode_reward",
-        13.8,
-        "average episode reward of 13.8 out of a possible 18 (PPO, 100,000 timesteps)",
-    ),
-    *_group(
-        "paper_uniform_10",
-        "linear_increase",
-        "mean_instructed_minus_baseline",
-        (0.01, 0.19, 0.56),
-        "linear increase: difference low 0.01, average 0.19, high 0.56",
-    ),
-    *_group(
-        "paper_uniform_10",
-        "linear_increase",
-        "mean_pe",
-        (3.45, 3.52, 3.78),
-        "linear increase: average PE low 3.45, average 3.52, high 3.78",
-    ),
-    *_group(
-        "paper_uniform_10",
-        "struggling_day",
-        "mean_instructed_minus_baseline",
-        (0.27, 0.92, 1.10),
-        "struggling day: difference 0.27, 0.92, 1.10",
-    ),
-    *_group(
-        "paper_uniform_10",
-        "struggling_day",
-        "mean_pe",
-        (3.71, 4.66, 4.38),
-        "struggling day: average PE 3.71, 4.66, 4.38",
-    ),
-    *_group(
-        "paper_complex",
-        "linear",
-        "mean_instructed_minus_baseline",
-        (0.43, 0.58, 0.63),
-        "complex plan, linear pattern: difference 0.43, 0.58, 0.63",
-    ),
-    *_group(
-        "paper_complex",
-        "linear",
-        "mean_pe",
-        (4.17, 4.31, 3.90),
-        "complex plan, linear pattern: average PE 4.17, 4.31, 3.90",
-    ),
-    PaperFigure(
-        "paper_uniform_10",
-        "good_day",
-        "low",
-        "mean_instructed_minus_baseline",
-        -0.76,
-        "good day: slow to increase repetitions for low performers, difference -0.76",
-    ),
-)
+PAPER_FIGURES: tuple[PaperFigure, ...] = _read_figures()
 
 MEASURE_LABELS = {
     "mean_episode_reward": "mean episode reward (of 18)",
