@@ -534,29 +534,20 @@ def count_series(series: ImuSeries, spec: ExerciseSensing, exercise: str = "") -
     signed_axis = peaks.sign * axis
     # The range is about the rotation axis: the counting axis, unless counting on the tilt.
     rom_axis = signed_axis if spec.signal == "gyroscope" else dominant_axis(motion.smooth_gyro)
-    quaternion = motion.orientation.quaternion
-    rep_motions = rep_motion(
-        quaternion, motion.smooth_gyro @ rom_axis, rom_axis, _windows(z, tops), rate
-    )
-    return RepCount(
-        exercise=exercise,
-        reps=len(reps),
-        rep_times_s=[r.peak_s for r in reps],
-        sensor=spec.sensor,
-        device=series.device,
-        signal=spec.signal,
-        axis=spec.axis,
-        axis_vector=(float(signed_axis[0]), float(signed_axis[1]), float(signed_axis[2])),
-        duration_s=series.duration_s,
-        sample_rate_hz=rate,
-        prominences=proms,
-        rejected=rejected,
+    return _measured(
+        series,
+        spec,
+        exercise,
+        rate,
+        motion,
+        counting_axis=signed_axis,
+        rom_axis=rom_axis,
         timing=reps,
+        spans=_windows(z, tops),
+        prominences=proms,
         period_s=period if reps else None,
-        motion=rep_motions,
-        rom=set_motion(rep_motions),
-        recording_range_deg=range_about_axis(quaternion, rom_axis, 0, quaternion.shape[0] - 1),
         polarity=_polarity(spec, period, up),
+        rejected=rejected,
     )
 
 
@@ -571,13 +562,45 @@ def _count_revolutions(
         RepTiming(float(times[a]), float(0.5 * (times[a] + times[b])), float(times[b]))
         for a, b, _ in found.spans
     ]
-    quaternion = motion.orientation.quaternion
-    rep_motions = rep_motion(
-        quaternion, motion.smooth_gyro @ found.axis, found.axis, found.spans, rate
-    )
     durations = [
         r.duration_s for r, (_, _, cut) in zip(timing, found.spans, strict=True) if not cut
     ]
+    return _measured(
+        series,
+        spec,
+        exercise,
+        rate,
+        motion,
+        counting_axis=found.axis,
+        rom_axis=found.axis,
+        timing=timing,
+        spans=found.spans,
+        prominences=[float(np.ptp(found.angle[a : b + 1])) for a, b, _ in found.spans],
+        period_s=float(np.mean(durations)) if durations else None,
+        polarity="circle",
+    )
+
+
+def _measured(
+    series: ImuSeries,
+    spec: ExerciseSensing,
+    exercise: str,
+    rate: float,
+    motion: _Motion,
+    *,
+    counting_axis: np.ndarray,
+    rom_axis: np.ndarray,
+    timing: list[RepTiming],
+    spans: list[tuple[int, int, bool]],
+    prominences: list[float],
+    period_s: float | None,
+    polarity: str,
+    rejected: list[RejectedPeak] | None = None,
+) -> RepCount:
+    """The count of either counting method, with each repetition's motion measured about
+    ``rom_axis`` from the set's orientation."""
+    quaternion = motion.orientation.quaternion
+    rep_motions = rep_motion(quaternion, motion.smooth_gyro @ rom_axis, rom_axis, spans, rate)
     return RepCount(
         exercise=exercise,
         reps=len(timing),
@@ -586,16 +609,17 @@ def _count_revolutions(
         device=series.device,
         signal=spec.signal,
         axis=spec.axis,
-        axis_vector=(float(found.axis[0]), float(found.axis[1]), float(found.axis[2])),
+        axis_vector=(float(counting_axis[0]), float(counting_axis[1]), float(counting_axis[2])),
         duration_s=series.duration_s,
         sample_rate_hz=rate,
-        prominences=[float(np.ptp(found.angle[a : b + 1])) for a, b, _ in found.spans],
+        prominences=prominences,
+        rejected=rejected or [],
         timing=timing,
-        period_s=float(np.mean(durations)) if durations else None,
+        period_s=period_s,
         motion=rep_motions,
         rom=set_motion(rep_motions),
-        recording_range_deg=range_about_axis(quaternion, found.axis, 0, quaternion.shape[0] - 1),
-        polarity="circle",
+        recording_range_deg=range_about_axis(quaternion, rom_axis, 0, quaternion.shape[0] - 1),
+        polarity=polarity,
     )
 
 
