@@ -233,3 +233,58 @@ def test_a_resumed_session_replays_the_logged_rom(tmp_path: Path) -> None:
     resumed = _live(tmp_path)
     history = resumed.hello()["history"]
     assert [(h["rom"], h["rom_source"]) for h in history] == [(104.5, "robot")]
+
+
+# --- the kernels against the pure-Python twin -------------------------------------------
+
+
+@pytest.mark.parametrize("case_seed", range(6))
+def test_kernel_rom_and_its_state_equal_the_twin(jit: Any, case_seed: int) -> None:
+    from physio_dsl.compile import compile_model
+    from physio_dsl.schema.patient import ROMDecline
+
+    from .randomized import random_case
+    from .twin_runs import kernel_and_twin
+
+    case = random_case(case_seed)
+    rng = np.random.default_rng(case_seed)
+    # Random declines on every other patient (the rest measure none), the state reading it.
+    case["patients"] = [
+        p.model_copy(
+            update={
+                "rom": ROMDecline(
+                    full_deg=float(rng.uniform(60, 170)),
+                    onset_pe=float(rng.uniform(2, 7)),
+                    per_pe=float(rng.uniform(0.0, 0.09)),
+                    measure_sd_deg=float(rng.choice([0.0, 2.0, 6.0])),
+                )
+            }
+            if i % 2 == 0
+            else {}
+        )
+        for i, p in enumerate(case["patients"])
+    ]
+    edges = sorted(float(x) for x in rng.choice(np.arange(60.0, 170.0, 7.0), 2, replace=False))
+    feature = LastROMBandFeature(kind="last_rom_band", edges=edges)
+    case["state"] = StateSpec(features=[*case["state"].features, feature])
+    model = compile_model(
+        case["plan"],
+        case["patients"],
+        case["patterns"],
+        case["reward"],
+        state=case["state"],
+        actions=case["actions"],
+    )
+    measured = 0
+    for policy, e, result, twin in kernel_and_twin(case, model, case_seed, 2):
+        for s, rec in enumerate(twin):
+            where = (policy, e, s)
+            kernel = result.rom[e, s]
+            if rec["rom"] is None:
+                assert np.isnan(kernel), where
+            else:
+                assert kernel == pytest.approx(rec["rom"], abs=1e-9), where
+                measured += 1
+            assert result.state[e, s] == rec["state"], where
+            assert result.reward[e, s] == pytest.approx(rec["reward"], abs=1e-9), where
+    assert measured > 0

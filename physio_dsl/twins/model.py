@@ -24,6 +24,7 @@ from ..schema.policy import (
     AvgRepsFeature,
     BeliefCapacityFeature,
     LastPEBandFeature,
+    LastROMBandFeature,
     LastSessionPEFeature,
     StateFeature,
     StateSpec,
@@ -251,9 +252,11 @@ def state_code(
     instructed: list[int],
     last_pe: float | None,
     carried_pe: float | None = None,
+    last_rom: float | None = None,
 ) -> int:
     """Mixed-radix code of the declared features (first feature slowest); ``carried_pe`` is
-    the mean PE heard in the patient's last session (None: none carried)."""
+    the mean PE heard in the patient's last session (None: none carried), ``last_rom`` the
+    ROM measured in the latest set that had one (None: none yet)."""
     layout = plan.session_layout()
     goals = plan.goal_per_set()
     code = 0
@@ -280,6 +283,10 @@ def state_code(
             assert isinstance(f, LastSessionPEFeature)
             card = len(f.edges) + 2
             value = 0 if carried_pe is None else 1 + sum(1 for e in f.edges if carried_pe >= e)
+        elif f.kind == "last_rom_band":
+            assert isinstance(f, LastROMBandFeature)
+            card = len(f.edges) + 2
+            value = 0 if last_rom is None else 1 + sum(1 for e in f.edges if last_rom >= e)
         elif f.kind == "last_capped":
             value, card = (0 if s == 0 else int(achieved[s - 1] >= instructed[s - 1])), 2
         elif f.kind == "phase":
@@ -331,7 +338,7 @@ def feature_card(feature: StateFeature, plan: ExercisePlan) -> int:
     """How many values one declared state feature takes on this plan."""
     if isinstance(feature, AvgRepsFeature):
         return feature.n_bins
-    if isinstance(feature, (LastPEBandFeature, LastSessionPEFeature)):
+    if isinstance(feature, (LastPEBandFeature, LastSessionPEFeature, LastROMBandFeature)):
         return len(feature.edges) + 2
     if isinstance(feature, BeliefCapacityFeature):
         return feature.n_bins

@@ -16,12 +16,14 @@ __all__ = [
     "STREAM_PERCEPTION",
     "STREAM_TRAIN",
     "STREAM_PAIN",
+    "STREAM_ROM",
 ]
 
 MASK = (1 << 64) - 1
 GOLDEN = 0x9E3779B97F4A7C15
 STREAM_PATIENT, STREAM_POLICY, STREAM_PERCEPTION, STREAM_TRAIN = 1, 2, 3, 4
 STREAM_PAIN = 5  # the simulated patient's pain reports: one uniform per set
+STREAM_ROM = 7  # the robot's ROM measurement error: one Box-Muller normal per set
 
 
 def _mix(z: int) -> int:

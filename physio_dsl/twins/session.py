@@ -26,8 +26,16 @@ from .model import (
     perceive,
     set_outcome,
     state_code,
+    true_rom,
 )
-from .rng import STREAM_PAIN, STREAM_PATIENT, STREAM_PERCEPTION, STREAM_POLICY, SplitMix
+from .rng import (
+    STREAM_PAIN,
+    STREAM_PATIENT,
+    STREAM_PERCEPTION,
+    STREAM_POLICY,
+    STREAM_ROM,
+    SplitMix,
+)
 from .safety import shield_set
 
 __all__ = ["run_session", "ReferenceSessionEnv"]
@@ -78,7 +86,8 @@ def run_session(
     the reward uses the true ones. ``capacity`` scales the day's baselines and
     ``carried_pe`` is the mean PE heard in the last session (a course's session). The
     patient's answer reports pain as its profile's ``pain`` rates say (``pain``: none,
-    mentioned, strong; None when not asked).
+    mentioned, strong; None when not asked). A patient that declares a ROM decline has a
+    ``rom`` per played set: the decline's ROM plus the measurement error (None: skipped).
     """
     state = state or StateSpec()
     grid = (actions or ActionSpec()).grid()
@@ -93,6 +102,9 @@ def run_session(
     strong = rates.strong_rate if rates is not None else 0.0
     mentioned = rates.mentioned_rate if rates is not None else 0.0
     pains: list[str | None] = [None] * n
+    rom_rng = SplitMix(seed, episode, STREAM_ROM)
+    measure_sd = patient.rom.measure_sd_deg if patient.rom is not None else 0.0
+    last_rom: float | None = None
     counted: list[int] = [0] * n
     instructed: list[int] = [0] * n
     heard_pe: list[float | None] = [None] * n
@@ -103,7 +115,7 @@ def run_session(
     for s in range(n):
         goal = goals[s]
         code = state_code(
-            state, plan, s, patient.tolerance, counted, instructed, last_pe, carried_pe
+            state, plan, s, patient.tolerance, counted, instructed, last_pe, carried_pe, last_rom
         )
         if policy == "fixed":
             a = _nearest(grid, 0.0)
@@ -126,6 +138,7 @@ def run_session(
         )
         u = pain_rng.uniform()  # one draw every set, asked or not
         said = "strong" if u < strong else "mentioned" if u < strong + mentioned else "none"
+        z = rom_rng.normal()  # two uniforms every set, played or not
         asked = pe_asked(plan, s)
         if ins == 0:  # skipped by a safety rule: nothing played, nothing perceived
             ach, pe, r, terms = 0, 0.0, 0.0, [0.0] * len(reward.terms)
@@ -137,6 +150,10 @@ def run_session(
             )
             seen, heard = perceive(perception, sense_rng, ach, pe, asked)
         instructed[s], counted[s], heard_pe[s] = ins, seen, heard
+        rom = None
+        if ins > 0 and patient.rom is not None:
+            rom = max(true_rom(pe, patient) + measure_sd * z, 0.0)
+            last_rom = rom
         pains[s] = said if asked else None
         if heard is not None:
             last_pe = heard
@@ -158,6 +175,7 @@ def run_session(
                 "observed_reps": seen,
                 "reported_pe": heard,
                 "pain": pains[s],
+                "rom": rom,
                 "reward": r,
                 "terms": terms,
                 "state": code,
