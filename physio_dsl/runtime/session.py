@@ -876,6 +876,10 @@ class LiveSession:
         pain, body_part = self._model_pain(record) if observed is None else (None, None)
         if observed is not None and reading is not None:
             pain, body_part = self._heard.pain, self._heard.body_part
+        # A ROM the robot or operator sent stands; otherwise the patient model's.
+        rom, rom_source = record.outcome.rom, None if record.outcome.rom is None else "model"
+        if observed is not None and observed.rom is not None:
+            rom, rom_source = observed.rom, observed.rom_source
         row.update(
             {
                 "patient_id": self.info.patient_id,
@@ -889,8 +893,8 @@ class LiveSession:
                 "attempts": 1 if record.outcome.pe_asked else 0,
                 "pain": pain,
                 "body_part": body_part,
-                "rom": record.outcome.rom,
-                "rom_source": None if record.outcome.rom is None else "model",
+                "rom": rom,
+                "rom_source": rom_source,
                 **self._when(replayed),
             }
         )
