@@ -1,7 +1,7 @@
 """What measuring the range of motion adds to a learned policy, under the assumed ROM model.
 
 Trains the pair of ``policies/rom/`` (paper_q_sensing's state and learner, with and without
-``last_rom_band``) on ``patients/rom`` with the paper-like perception error, for several
+``last_rom_band``) on ``plans/rom/patients`` with the paper-like perception error, for several
 training seeds, and evaluates each on ``plans/rom/paper_uniform_10_rom.yaml`` with the
 same sessions (common random numbers): prints mean episode reward with and without ROM and
 the paired difference per seed, with its standard error over the sessions. The benefit

@@ -1,7 +1,7 @@
 # yaml-language-server: $schema=../../schemas/plan.schema.json
 #
 # What measuring the range of motion (ROM) adds: plans/paper_uniform_10.yaml with patients
-# whose ROM falls with over-exertion (patients/rom: the model's assumed default decline),
+# whose ROM falls with over-exertion (plans/rom/patients: the model's assumed default decline),
 # evaluated with the paper-like perception error. The same tabular Q-learning is trained
 # with and without the last_rom_band state feature on the same patients and perception;
 # the difference is what the ROM measured in every set tells the robot beyond the reps it
@@ -21,7 +21,7 @@ sets_per_block: 3                # 2 phases x 3 blocks x 3 sets = 18 sets
 goal_reps: 10
 feedback: after_block            # "How did you find that exercise?" after each block
 evaluate:
-  patients: [../../patients/rom]        # the three Table I groups, with the ROM decline
+  patients: [patients]        # the three Table I groups, with the ROM decline
   patterns: [../../patients/patterns]   # the six daily performance patterns
   policies:
     - fixed

@@ -1,7 +1,7 @@
 # yaml-language-server: $schema=../../schemas/policy.schema.json
 #
 # paper_q_sensing's state and learner, trained on patients whose range of motion falls
-# with over-exertion (patients/rom, an assumed model), with the paper-like perception
+# with over-exertion (plans/rom/patients, an assumed model), with the paper-like perception
 # error; without the range of motion (the comparison for paper_q_sensing_rom).
 # plans/rom/paper_uniform_10_rom.yaml evaluates the pair; docs/model.md, "Range of motion".
 kind: policy
@@ -28,7 +28,7 @@ algorithm:
   epsilon: {start: 1.0, end: 0.05, decay_fraction: 0.5}
 train:
   plan: ../../plans/paper_uniform_10.yaml
-  patients: [../../patients/rom]
+  patients: [../../plans/rom/patients]
   patterns: [../../patients/patterns]
   seed: 0
   perception:                    # the paper-like error, as in paper_q_sensing.yaml

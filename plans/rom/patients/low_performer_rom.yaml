@@ -1,5 +1,5 @@
-# yaml-language-server: $schema=../../schemas/patient.schema.json
-# The low performer of ../low_performer.yaml with a range of motion (ROM) that falls with
+# yaml-language-server: $schema=../../../schemas/patient.schema.json
+# The low performer of patients/low_performer.yaml with a range of motion (ROM) that falls with
 # over-exertion: the model's assumed default decline (docs/model.md, "Range of motion"), so
 # that a plan can measure ROM and a policy can learn from it. Everything else is the same.
 #

@@ -1,10 +1,10 @@
-# yaml-language-server: $schema=../../schemas/patient.schema.json
-# The high performer of ../high_performer.yaml with a range of motion (ROM) that falls with
+# yaml-language-server: $schema=../../../schemas/patient.schema.json
+# The average performer of patients/average_performer.yaml with a range of motion (ROM) that falls with
 # over-exertion: the model's assumed default decline (docs/model.md, "Range of motion"), so
 # that a plan can measure ROM and a policy can learn from it. Everything else is the same.
 #
-# High performer - exertion tolerance group "high" from the paper's Table I (k-means
-# clustering of 63 expert-roleplayed sessions). This patient tolerates extra repetitions well: over-exerted sessions reached 86.9% of the instructed reps at an average PE of 4.4.
+# Average performer - exertion tolerance group "average" from the paper's Table I (k-means
+# clustering of 63 expert-roleplayed sessions). This patient copes with some extra repetitions: over-exerted sessions reached 52.9% of the instructed reps at an average PE of 5.5.
 #
 # How perceived exertion (PE, Borg CR10 0-10) is simulated for every set, with
 # d = instructed reps - baseline reps (what the patient could do today):
@@ -12,16 +12,16 @@
 #   over by d reps  -> PE = over_1rep + (10 - over_1rep) * (d - 1) / 4, 10 from 5 reps on
 #   under by d reps -> PE = under_1rep - under_1rep * (d - 1) / 4,     0 from 5 reps on
 kind: patient
-id: high_performer_rom
-title: High performer
+id: average_performer_rom
+title: Average performer
 description: >-
-  Exertion tolerance "high" (paper Table I). Under-exerted sessions: 106.3% of
-  instructed reps achieved, average PE 1.3. Over-exerted sessions: 86.9% achieved,
-  average PE 4.4.
-tolerance: high
+  Exertion tolerance "average" (paper Table I). Under-exerted sessions: 115.9% of
+  instructed reps achieved, average PE 1.8. Over-exerted sessions: 52.9% achieved,
+  average PE 5.5.
+tolerance: average
 pe:
-  under_1rep: 1.3        # Table I, "Under" average PE for this group
-  over_1rep: 4.4         # Table I, "Over" average PE for this group
+  under_1rep: 1.8        # Table I, "Under" average PE for this group
+  over_1rep: 5.5         # Table I, "Over" average PE for this group
   saturation_reps: 5     # paper: beyond a 5-rep difference, the scale's extreme
   optimal: 3.0           # paper: PE is exactly 3.0 when instructed == baseline
 # Random day-to-day wobble on each set's baseline reps (standard deviation, in reps).
