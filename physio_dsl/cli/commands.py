@@ -34,6 +34,14 @@ LAST_PE_HELP = (
     "feature (default: no previous session)."
 )
 AFTER_HELP = "The patient's previous session log folder (a --log of physio serve): its mean PE."
+EXPLORE_HELP = (
+    "Explore with this chance per set (epsilon) among the adjustments the safety limits allow, "
+    "logging each action's probability for off-policy evaluation (default: the plan's explore)."
+)
+
+
+def _explore_option() -> Any:
+    return typer.Option(None, "--explore", min=0.0, max=1.0, help=EXPLORE_HELP, metavar="EPS")
 
 
 def _backend_option() -> Any:
@@ -128,11 +136,12 @@ def sim(
     noise_sd: float | None = noise_sd_option(),
     reward: Path | None = typer.Option(None, "--reward", help="Reward file (default: Eq. 2)."),
     out: Path | None = typer.Option(None, "--out", help="JSONL file to write (default: stdout)."),
+    explore: float | None = _explore_option(),
 ) -> None:
     """Simulate sessions and write JSONL: one object per set (Eq. 1, PE, Eq. 2 per record)."""
     from . import sim as impl
 
-    impl.sim(plan, patient, pattern, policy, episodes, seed, noise_sd, reward, out)
+    impl.sim(plan, patient, pattern, policy, episodes, seed, noise_sd, reward, out, explore)
 
 
 @app.command()
@@ -520,6 +529,7 @@ def serve(
         help="Speak what the robot says: 'espeak' (espeak-ng, a WAV per utterance in the log "
         "folder) or a command that reads the text on stdin.",
     ),
+    explore: float | None = _explore_option(),
 ) -> None:
     """Run one live session driven by JSON-Lines messages (see docs/runtime.md).
 
@@ -556,6 +566,7 @@ def serve(
             min_confidence=min_confidence,
             robot=robot,
             say_with=say_with,
+            explore=explore,
         )
     )
 

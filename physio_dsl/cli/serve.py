@@ -63,6 +63,7 @@ class ServeOptions:
     min_confidence: float = 0.5
     robot: Path | None = None
     say_with: str | None = None
+    explore: float | None = None
 
 
 def serve(o: ServeOptions) -> None:
@@ -107,6 +108,7 @@ def serve(o: ServeOptions) -> None:
         say=lambda message: say(("warning: ", "yellow"), message),
         pacing=Pacing(remind_after=o.remind_after, min_confidence=o.min_confidence),
         motions=motions,
+        explore=o.explore,
     )
     say(f"answers are read by the '{session.interpreter.name}' exertion interpreter")
     say_carried(session.engine, o.after)

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import sys
 from pathlib import Path
 
@@ -24,6 +25,7 @@ def sim(
     noise_sd: float | None,
     reward: Path | None,
     out: Path | None,
+    explore: float | None = None,
 ) -> None:
     """Simulate ``episodes`` sessions per patient and daily pattern and write JSONL records."""
     bundle = load_plan(plan)
@@ -38,6 +40,8 @@ def sim(
         reward=pick_reward(bundle, reward),
         noise_sd=noise,
     )
+    if explore is not None:  # --explore replaces the plan's (0: none)
+        model = dataclasses.replace(model, explore=float(explore))
     chosen = resolve_policy(policy, model)
     model = getattr(chosen, "model", model)
     patient_idx, pattern_idx = cell_indices(model, episodes)

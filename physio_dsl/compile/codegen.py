@@ -191,6 +191,7 @@ def kernel_source(
     carry: bool = False,
     planner: bool = False,
     pain: bool = False,
+    explore: float = 0.0,
 ) -> str:
     """The whole generated module: the template with the model's hooks written in.
 
@@ -200,7 +201,9 @@ def kernel_source(
     (no ``last_session_pe`` feature) reads nothing carried from a last session; ``pain``
     False (no patient reports pain, no ``stop_if_pain``) draws no simulated pain;
     ``planner`` True (the batch kernel runs the belief policy) keeps the policy's own
-    posterior and plans every set with it.
+    posterior and plans every set with it; ``explore`` > 0 (the plan declares exploration)
+    makes the batch kernel's policies explore with that epsilon within the limits and log
+    each action's probability (0: no exploration is compiled, nothing is drawn).
     """
     template = _template()
     start = template.index(_HOOK_IMPORT_START)
@@ -221,6 +224,8 @@ def kernel_source(
         f"CARRY_ON = {bool(carry)}",
         f"PLANNER_ON = {bool(planner)}",
         f"PAIN_ON = {bool(pain)}",
+        f"EXPLORE_ON = {explore > 0.0}",
+        f"EXPLORE_EPSILON = {float(explore)!r}",
         "",
         "",
         reward_source,
@@ -248,15 +253,16 @@ def load_kernels(
     carry: bool = False,
     planner: bool = False,
     pain: bool = False,
+    explore: float = 0.0,
 ) -> ModuleType:
     """The compiled kernel module of a reward, with or without the safety shield, the
-    belief state feature, the carried PE, simulated pain and the belief policy's planner
-    (written and imported once per process)."""
+    belief state feature, the carried PE, simulated pain, the belief policy's planner and
+    exploration (written and imported once per process)."""
     import numba
 
     from .. import __version__
 
-    source = kernel_source(reward_source, safety, belief, carry, planner, pain)
+    source = kernel_source(reward_source, safety, belief, carry, planner, pain, explore)
     stamp = f"{__version__}\n{numba.__version__}\n{_building_blocks()}\n{source}"
     digest = hashlib.sha256(stamp.encode()).hexdigest()[:20]
     with _lock:

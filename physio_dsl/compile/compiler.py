@@ -297,6 +297,8 @@ class CompiledModel:
     perception: PerceptionArrays = PERFECT_PERCEPTION
     safety: SafetyArrays = NO_SAFETY
     reward_source: str = ""  # the generated reward_terms function (compile.codegen)
+    # The plan's declared exploration (epsilon; 0: none): a constant of the generated kernels.
+    explore: float = 0.0
 
     @property
     def hears_pain(self) -> bool:
@@ -316,6 +318,7 @@ class CompiledModel:
             self.state.carried_stride != 0,
             planner,
             self.hears_pain,
+            self.explore,
         )
 
 
@@ -349,4 +352,5 @@ def compile_model(
         perception=compile_perception(perception),
         safety=compile_safety(plan.safety),
         reward_source=program.source,
+        explore=0.0 if plan.explore is None else float(plan.explore.epsilon),
     )

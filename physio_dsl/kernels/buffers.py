@@ -56,6 +56,9 @@ class SetLog(NamedTuple):
     requested: Annotated[np.ndarray, LogField("int64", "requested_reps")]  # before the shield
     shield: Annotated[np.ndarray, LogField("int64", "shield")]  # the rule that changed it (0: none)
     guard: Annotated[np.ndarray, LogField("int64", "", "guard")]  # the shield's running counts
+    # The probability with which the behaviour policy chose the logged action (exploring
+    # policies only: the records show it when the model explores; 1.0 for a rule).
+    propensity: Annotated[np.ndarray, LogField("float64", "propensity")]
 
 
 def log_fields() -> dict[str, LogField]:

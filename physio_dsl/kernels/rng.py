@@ -18,6 +18,7 @@ __all__ = [
     "STREAM_PERCEPTION",
     "STREAM_TRAIN",
     "STREAM_PAIN",
+    "STREAM_EXPLORE",
     "mix64",
     "stream_state",
     "next_u64",
@@ -33,6 +34,7 @@ STREAM_POLICY = 2
 STREAM_PERCEPTION = 3
 STREAM_TRAIN = 4
 STREAM_PAIN = 5  # the simulated patient's pain reports: apart, so no other draw moves
+STREAM_EXPLORE = 6  # a behaviour policy's exploration: apart, so the patients stay the same
 
 _GOLDEN = np.uint64(0x9E3779B97F4A7C15)
 _M1 = np.uint64(0xBF58476D1CE4E5B9)

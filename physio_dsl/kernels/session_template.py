@@ -46,6 +46,7 @@ from physio_dsl.kernels.model import (
 )
 from physio_dsl.kernels.pain import PAIN_UNHEARD, reported_pain
 from physio_dsl.kernels.rng import (
+    STREAM_EXPLORE,
     STREAM_PAIN,
     STREAM_PATIENT,
     STREAM_PERCEPTION,
@@ -64,6 +65,8 @@ from physio_dsl.kernels.state import avg_bin, carried_code, dynamic_code
 from ._model_hooks import (  # type: ignore[import-not-found]  # replaced by codegen
     BELIEF_ON,
     CARRY_ON,
+    EXPLORE_EPSILON,
+    EXPLORE_ON,
     PAIN_ON,
     PLANNER_ON,
     POLICY_BELIEF,
@@ -262,6 +265,55 @@ def choose(policy: int, state: int, q_table, turn, rng, n_actions: int):
 
 
 @njit(cache=True, inline="always", error_model="numpy")
+def explore(model, s: int, a: int, uniform: bool, log: SetLog, rng):
+    """(action index, the probability the behaviour policy chose it, explore generator):
+    epsilon-exploration around the policy's action ``a`` at set ``s``, within the limits.
+
+    With probability ``EXPLORE_EPSILON`` (a compile-time constant) the action is drawn
+    uniformly among the actions the plan's safety shield passes unchanged given the sets
+    already in ``log``; otherwise it is ``a``. ``uniform`` says the policy itself drew
+    ``a`` uniformly over all actions (the random policy); any other built-in rule is
+    deterministic. When the shield changes every action, there is nothing to explore and
+    ``a`` stands with the policy's own probability. ``rng`` is the session's
+    STREAM_EXPLORE generator: one uniform per set, and one index when it explores.
+    """
+    actions = model.actions
+    n = actions.shape[0]
+    goal = model.session.goal[s]
+    allowed = 0
+    for b in range(n):
+        requested = instructed_reps(goal, actions[b])
+        passed = requested
+        if SAFETY_ON:
+            passed = shield(model.safety, model.session, s, requested, log)[0]
+        if passed == requested:
+            allowed += 1
+    rng, u = next_uniform(rng)
+    taken = a
+    if allowed > 0 and u < EXPLORE_EPSILON:
+        rng, k = next_index(rng, allowed)
+        for b in range(n):
+            requested = instructed_reps(goal, actions[b])
+            passed = requested
+            if SAFETY_ON:
+                passed = shield(model.safety, model.session, s, requested, log)[0]
+            if passed == requested:
+                if k == 0:
+                    taken = b
+                    break
+                k -= 1
+    own = 1.0 / n if uniform else (1.0 if taken == a else 0.0)
+    if allowed == 0:
+        return taken, own, rng
+    requested = instructed_reps(goal, actions[taken])
+    passed = requested
+    if SAFETY_ON:
+        passed = shield(model.safety, model.session, s, requested, log)[0]
+    chance = EXPLORE_EPSILON / allowed if passed == requested else 0.0
+    return taken, (1.0 - EXPLORE_EPSILON) * own + chance, rng
+
+
+@njit(cache=True, inline="always", error_model="numpy")
 def episode_start(model, cell: Cell, values, baseline, multiplier):
     """Start session ``cell``: draw its baselines into ``baseline`` (STREAM_PATIENT); return
     (noise sd, policy generator, perception generator, carried state digit, the patient's
@@ -314,6 +366,7 @@ def _row(log: SetLog, e: int) -> SetLog:
         log.requested[e],
         log.shield[e],
         log.guard[e],
+        log.propensity[e],
     )
 
 
@@ -335,6 +388,7 @@ def _session_log(n_sets: int, n_terms: int) -> SetLog:
         np.zeros(n_sets, dtype=np.int64),
         np.zeros(n_sets, dtype=np.int64),
         np.zeros((n_sets, GUARD_COLUMNS), dtype=np.int64),
+        np.ones(n_sets, dtype=np.float64),
     )
 
 
@@ -409,6 +463,9 @@ def play_episodes(model, policy: int, q_table, hyp, cells, records, spare, lo: i
         last_pe = np.nan
         total = 0.0
         jmax = 0
+        if EXPLORE_ON:  # a compile-time constant: a plan that does not explore draws nothing
+            explore_rng = stream_state(cells.seed, cell.episode, np.uint64(STREAM_EXPLORE))
+            propensity = 1.0
         if BELIEF_ON:
             jmax = belief_start(model, p, sd, cell.capacity, belief)
         plan_jmax = 0
@@ -429,12 +486,17 @@ def play_episodes(model, policy: int, q_table, hyp, cells, records, spare, lo: i
                 planned = best_action(planned_values)
             turn = (zero, heuristic, heuristic, planned)
             a, policy_rng = choose(policy, state, q_table, turn, policy_rng, n_actions)
+            if EXPLORE_ON:
+                uniform = policy == POLICY_RANDOM
+                a, propensity, explore_rng = explore(model, s, a, uniform, row, explore_rng)
             choice = SetInput(a, instructed_at[s, a], actions[a], -1, np.nan, 0, 0, -1)
             r, perception_rng, truth = play_set(
                 model, anchors, s, choice, row, perception_rng, pain
             )
             if records is not None:  # decided at compile time
                 record_set(row, s, r, truth)
+                if EXPLORE_ON:
+                    row.propensity[s] = propensity
             # Nested, not ``and``: numba prunes a branch on the compile-time constant alone.
             if BELIEF_ON:  # noqa: SIM102
                 if states:
@@ -452,6 +514,96 @@ def play_episodes(model, policy: int, q_table, hyp, cells, records, spare, lo: i
                     actions, a, goals[s], row.instructed[s], row.observed[s], heard
                 )
         out[e] = total
+
+
+# --- a policy's actions along logged sessions (off-policy evaluation) --------------------
+
+
+@njit(cache=True, nogil=True, error_model="numpy")
+def replay_actions(model, policy: int, q_table, hyp, cells, logged, out) -> None:
+    """The action built-in ``policy`` would pick before every set of logged sessions.
+
+    ``logged`` is a [episodes, sets] ``SetLog`` of what was done: ``action`` (-1: typed in,
+    read as the nearest action to the instruction), ``instructed``, ``observed``,
+    ``reported`` (NaN: nothing heard) and ``baseline`` (read by the oracle only). Each set's
+    state is built from the sets before it, as the robot would have, and the policy acts
+    on it with :func:`choose`; its heuristic (and a table's fallback) steps from the
+    logged action. ``out[e, s]`` gets the action; ``logged.state`` is not written.
+    """
+    goals = model.session.goal
+    actions = model.actions
+    n_actions = actions.shape[0]
+    zero = nearest_action(actions, 0.0)
+    values = np.empty(model.cohort.knot_set.shape[1], dtype=np.float64)
+    multiplier = np.empty(model.session.n_sets, dtype=np.float64)
+    drawn = np.empty(model.session.n_sets, dtype=np.int64)
+    scratch = np.empty((1, max(model.reward.n_terms, 1)))
+    if BELIEF_ON:
+        capacity_max = cells.capacity.max() if cells.capacity.shape[0] > 0 else 1.0
+        sd_max = max(model.cohort.noise_sd.max(), cells.noise_sd)
+        belief = belief_scratch(model, model.state.hypotheses, sd_max, capacity_max)
+    else:
+        belief = None
+    if PLANNER_ON:
+        planner = belief_scratch(
+            model,
+            hyp,
+            max(model.cohort.noise_sd.max(), cells.noise_sd),
+            cells.capacity.max() if cells.capacity.shape[0] > 0 else 1.0,
+        )
+        posterior = np.empty(hyp.pattern.shape[0], dtype=np.float64)
+        planned_values = np.empty(n_actions, dtype=np.float64)
+    for e in range(cells.patient.shape[0]):
+        row = _row(logged, e)
+        p = cells.patient[e]
+        cell = Cell(
+            p,
+            cells.pattern[e],
+            cells.seed,
+            np.uint64(cells.offset + e),
+            cells.noise_sd,
+            cells.capacity[e],
+            cells.carried_pe[e],
+        )
+        # The session's generators and carried digit; its drawn baselines are not read.
+        sd, policy_rng, _, carried, _ = episode_start(model, cell, values, drawn, multiplier)
+        anchors = patient_anchors(model.cohort, p)
+        tolerance = model.cohort.tolerance[p]
+        heuristic = zero
+        last_pe = np.nan
+        jmax = 0
+        if BELIEF_ON:
+            jmax = belief_start(model, p, sd, cell.capacity, belief)
+        plan_jmax = 0
+        if PLANNER_ON:
+            plan_jmax = belief_start(model, p, sd, cell.capacity, planner)
+        for s in range(model.session.n_sets):
+            state = observed_state(model, tolerance, s, row, last_pe, carried, belief)
+            planned = 0
+            if policy == POLICY_ORACLE:
+                planned = oracle_pick(model, anchors, s, row.baseline[s], scratch)
+            if PLANNER_ON:
+                belief_action_values(
+                    model, anchors, s, sd, plan_jmax, planner, posterior, planned_values, scratch
+                )
+                planned = best_action(planned_values)
+            turn = (zero, heuristic, heuristic, planned)
+            a, policy_rng = choose(policy, state, q_table, turn, policy_rng, n_actions)
+            out[e, s] = a
+            if BELIEF_ON:
+                belief_observe(model, anchors, s, row, sd, jmax, belief)
+            if PLANNER_ON:
+                belief_observe(model, anchors, s, row, sd, plan_jmax, planner)
+            heard = row.reported[s]
+            if not np.isnan(heard):
+                last_pe = heard
+            taken = row.action[s]
+            if taken < 0:
+                taken = nearest_action(actions, row.instructed[s] / goals[s] - 1.0)
+            if policy == POLICY_HEURISTIC or policy == POLICY_TABLE:
+                heuristic = heuristic_next(
+                    actions, taken, goals[s], row.instructed[s], row.observed[s], heard
+                )
 
 
 # --- one session stepped from Python (SessionCore) -------------------------------------
@@ -494,6 +646,12 @@ def session_choose(model, policy: int, p: int, s: int, state: int, q_table, log,
     fixed, heuristic, fallback = turn
     turn = (fixed, heuristic, fallback, oracle)
     return choose(policy, state, q_table, turn, rng, model.actions.shape[0])
+
+
+@njit(cache=True, error_model="numpy")
+def session_explore(model, s: int, a: int, uniform: bool, log: SetLog, rng):
+    """:func:`explore` for a stepped session (an exploring live robot, a stepped policy)."""
+    return explore(model, s, a, uniform, log, rng)
 
 
 @njit(cache=True, error_model="numpy")

@@ -832,7 +832,10 @@ class LiveSession:
             "body_part": self._heard.body_part if reading is not None else None,
             **self._when(replayed),
         }
-        self._write({c.name: values.get(c.name) for c in LIVE_RECORD}, record, replayed)
+        row = {c.name: values.get(c.name) for c in LIVE_RECORD}
+        if self.engine.model.explore > 0.0:  # what off-policy evaluation reads (docs/ope.md)
+            row["propensity"] = None if overridden else record.outcome.propensity
+        self._write(row, record, replayed)
 
     def _log_model(
         self,
@@ -1090,6 +1093,7 @@ def open_live_session(
     clock: Clock | None = None,
     pacing: Pacing | None = None,
     motions: dict[str, str] | None = None,
+    explore: float | None = None,
 ) -> LiveSession:
     """The session of a ``physio serve`` command, resumed from ``log`` when it holds one.
 
@@ -1101,7 +1105,8 @@ def open_live_session(
     ``interpreter`` names the exertion interpreter; a backend of it that breaks falls back
     to the next, reported through ``say`` (default: stderr) and in the log. ``last_pe`` is
     the mean PE heard in the patient's previous session, or ``after`` the log folder of that
-    session to take it from; the header records it.
+    session to take it from; the header records it. ``explore`` (epsilon) replaces the
+    plan's exploration; the header records it and each set its action's probability.
 
     Raises:
         PhysioError: an unusable plan, profile, pattern, patient id or policy; a pattern
@@ -1146,9 +1151,17 @@ def open_live_session(
         header["pattern"] = chosen_pattern.id
     if last_pe is not None:
         header["last_pe"] = float(last_pe)
+    if explore is not None:
+        header["explore"] = float(explore)
     journal = open_journal(log, header)
     engine = SessionEngine(
-        bundle, chosen_profile, chosen_pattern, policy=policy, seed=run_seed, last_pe=last_pe
+        bundle,
+        chosen_profile,
+        chosen_pattern,
+        policy=policy,
+        seed=run_seed,
+        last_pe=last_pe,
+        explore=explore,
     )
     if not journal.resumed:
         journal.header["session"] = uuid.uuid4().hex[:12]

@@ -10,7 +10,14 @@ from .common import MODES, ExerciseId, ModeId, Slug, StrictModel
 from .safety import SafetySpec
 from .sensing import PerceptionSpec
 
-__all__ = ["BUILTIN_POLICIES", "EvaluateSpec", "ExercisePlan", "GoalReps", "RestSpec"]
+__all__ = [
+    "BUILTIN_POLICIES",
+    "EvaluateSpec",
+    "ExercisePlan",
+    "ExploreSpec",
+    "GoalReps",
+    "RestSpec",
+]
 
 BUILTIN_POLICIES: tuple[str, ...] = ("fixed", "random", "heuristic", "oracle", "belief")
 MAX_REPS = 100
@@ -120,6 +127,15 @@ class RestSpec(StrictModel):
     """Seconds of rest after a block's last set, before the next exercise."""
 
 
+class ExploreSpec(StrictModel):
+    """How the robot's policy explores, so that its logged sessions can evaluate others."""
+
+    epsilon: float = Field(gt=0.0, le=1.0)
+    """Chance per set that the robot instructs an adjustment drawn uniformly among those
+    the safety limits allow, instead of its policy's; every logged set then records the
+    probability its action had (off-policy evaluation reads it, see docs/ope.md)."""
+
+
 class ExercisePlan(StrictModel):
     """A clinician's exercise plan: two phases of three exercise blocks of sets."""
 
@@ -160,6 +176,9 @@ class ExercisePlan(StrictModel):
     safety: SafetySpec | None = None
     """Clinical limits on every instruction, enforced for every policy and operator;
     omitted: none."""
+    explore: ExploreSpec | None = None
+    """Exploration within the safety limits (e.g. {epsilon: 0.1}); omitted: the policy's
+    own actions only."""
     evaluate: EvaluateSpec
     """What ``physio run`` trains and evaluates for this plan."""
 

@@ -18,6 +18,7 @@ the batch kernels share, so a session played here with a built-in policy reprodu
 
 from __future__ import annotations
 
+import dataclasses
 from collections.abc import Iterator, Sequence
 from pathlib import Path
 from typing import Any
@@ -89,6 +90,7 @@ class SessionEngine:
         policy: str | Path = "heuristic",
         seed: int = 0,
         last_pe: float | None = None,
+        explore: float | None = None,
     ) -> None:
         if last_pe is not None and not 0.0 <= last_pe <= 10.0:
             raise PhysioError(f"the last session's mean PE must be between 0 and 10, got {last_pe}")
@@ -107,6 +109,8 @@ class SessionEngine:
         self.model: CompiledModel = plan_model(
             bundle, self.state_spec, actions, patients=patients, patterns=patterns
         )
+        if explore is not None:  # --explore replaces the plan's (0: none)
+            self.model = dataclasses.replace(self.model, explore=float(explore))
         self._slots = session_slots(bundle.plan)
         self.policy_spec = policy
         self._patient_index = len(patients) - 1
@@ -243,6 +247,9 @@ class SessionEngine:
         if self._decided is None:
             core = self.core
             chosen = int(self.policy.act(core))
+            # The plan's exploration within the limits (the action stands without it); the
+            # set then logs the probability of the action taken.
+            chosen = core.explore(chosen, uniform=self.policy.kernel_name == "random")[0]
             raw = self.policy.action_values(core)
             values = None if raw is None else tuple(float(v) for v in np.asarray(raw).ravel())
             kind = None
@@ -610,6 +617,7 @@ class SessionEngine:
             self.seed,
             self.model.term_names,
             self.model.hears_pain,
+            self.model.explore > 0.0,
         )
 
     def export_jsonl(self, path: str | Path) -> Path:

@@ -35,10 +35,12 @@ def session_records(
     seed: int,
     term_names: Sequence[str],
     pain: bool = False,
+    explore: bool = False,
 ) -> Iterator[dict[str, Any]]:
     """One dict per finished set, in the ``physio sim`` record format plus the columns
     of :data:`~physio_dsl.sim.records.WALKTHROUGH_COLUMNS` (seed, source, answers);
-    ``pain``: the model hears pain, and the records have its column."""
+    ``pain``: the model hears pain, and the records have its column; ``explore``: the
+    policy explores, and the records have the propensity column."""
     for rec in sets:
         o = rec.outcome
         # The record columns a set outcome holds by the same name (from the per-set log),
@@ -50,6 +52,8 @@ def session_records(
         }
         if pain:
             values["pain"] = o.pain
+        if explore:
+            values["propensity"] = o.propensity
         values.update(
             {
                 "episode": 0,
@@ -69,7 +73,7 @@ def session_records(
                 "answer": rec.reply.answer,
             }
         )
-        yield record(values, term_names, WALKTHROUGH_COLUMNS, pain)
+        yield record(values, term_names, WALKTHROUGH_COLUMNS, pain, explore)
 
 
 def write_session_log(records: Iterable[dict[str, Any]], path: str | Path) -> Path:

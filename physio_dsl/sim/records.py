@@ -27,6 +27,7 @@ __all__ = [
     "Column",
     "COLUMNS",
     "PAIN_COLUMN",
+    "PROPENSITY_COLUMN",
     "TAIL_COLUMNS",
     "WALKTHROUGH_COLUMNS",
     "SESSION_COLUMNS",
@@ -235,6 +236,18 @@ PAIN_COLUMN = Column(
 )
 
 
+# The behaviour policy's probability of the action taken: a column of the records of a model
+# that explores (columns_for), which off-policy evaluation (physio ope) reads.
+PROPENSITY_COLUMN = Column(
+    "propensity",
+    "number",
+    "probability",
+    "Probability with which the behaviour policy chose this set's action, exploring within "
+    "the safety limits (1.0 for a rule's own action when it did not explore).",
+    header="0-1",
+)
+
+
 # What a session of physio serve records beside the columns above: who it was with, who
 # changed or counted the set, what was heard and how, and when it happened.
 SESSION_COLUMNS: tuple[Column, ...] = (
@@ -383,11 +396,14 @@ LIVE_RECORD: tuple[Column, ...] = tuple(
 WHEN_COLUMNS = ("started_at", "ended_at", "rest")
 
 
-def columns_for(term_names: Sequence[str], pain: bool = False) -> list[Column]:
+def columns_for(
+    term_names: Sequence[str], pain: bool = False, explore: bool = False
+) -> list[Column]:
     """Every column of a record, with one ``reward_<term>`` column per reward term, and
     with ``pain`` (a model in which pain is heard, ``CompiledModel.hears_pain``) the
     pain column after ``reported_pe``; without it the columns are those of a model
-    without pain, exactly."""
+    without pain, exactly. ``explore`` (a model that explores) adds the propensity
+    column after ``state``."""
     terms = [
         Column(
             f"reward_{t}",
@@ -401,7 +417,10 @@ def columns_for(term_names: Sequence[str], pain: bool = False) -> list[Column]:
     base = list(COLUMNS)
     if pain:
         base.insert([c.name for c in base].index("reported_pe") + 1, PAIN_COLUMN)
-    return [*base, *terms, *TAIL_COLUMNS]
+    tail = list(TAIL_COLUMNS)
+    if explore:
+        tail.insert([c.name for c in tail].index("state") + 1, PROPENSITY_COLUMN)
+    return [*base, *terms, *tail]
 
 
 def action_string(mode: str, exercise: str, set_in_block: int, reps: int) -> str:
@@ -582,7 +601,8 @@ def table_records(
 def set_records(result: SimulationResult) -> Iterator[dict[str, Any]]:
     """One JSON-ready dict per set, in episode then set order."""
     model = result.model
-    return table_records(set_table(result), columns_for(model.term_names, model.hears_pain))
+    columns = columns_for(model.term_names, model.hears_pain, model.explore > 0.0)
+    return table_records(set_table(result), columns)
 
 
 def record(
@@ -590,13 +610,14 @@ def record(
     term_names: Sequence[str],
     extra: Sequence[Column] = (),
     pain: bool = False,
+    explore: bool = False,
 ) -> dict[str, Any]:
     """One record from its values by column name, in column order, as JSON-ready values.
 
-    ``values`` must hold exactly the columns of :func:`columns_for` (with ``pain``) plus
-    ``extra``.
+    ``values`` must hold exactly the columns of :func:`columns_for` (with ``pain`` and
+    ``explore``) plus ``extra``.
     """
-    columns = [*columns_for(term_names, pain), *extra]
+    columns = [*columns_for(term_names, pain, explore), *extra]
     names = {c.name for c in columns}
     missing = [c.name for c in columns if c.name not in values]
     unknown = [k for k in values if k not in names]

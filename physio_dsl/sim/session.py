@@ -19,7 +19,13 @@ from ..compile import CompiledModel
 from ..errors import PhysioError
 from ..kernels.buffers import Cell, SetInput, SetLog
 from ..kernels.model import instructed_reps
-from ..kernels.rng import STREAM_PAIN, STREAM_PERCEPTION, STREAM_POLICY, stream_state
+from ..kernels.rng import (
+    STREAM_EXPLORE,
+    STREAM_PAIN,
+    STREAM_PERCEPTION,
+    STREAM_POLICY,
+    stream_state,
+)
 from ..kernels.rules import heuristic_next, nearest_action
 from ..schema import EXERCISES, MODES, TOLERANCES
 from ..schema.safety import PAIN_LEVELS
@@ -57,6 +63,7 @@ class SetOutcome:
     shield: str | None = None  # the safety rule that changed the instruction; None: none
     pain: str | None = None  # the pain heard in the answer (none, mentioned, strong); None:
     # not asked, or no pain known (a model whose patients report none, a score sent)
+    propensity: float = 1.0  # the behaviour policy's probability of this action (explore)
 
     @property
     def skipped(self) -> bool:
@@ -100,6 +107,7 @@ class SessionCore:
         # One session's rows of the batch record arrays: the same columns, the same kernels.
         self.log = SetLog(*(rows[0] for rows in record_arrays(model, 1)))
         self.log.reported[:] = np.nan
+        self.log.propensity[:] = 1.0
         self.multiplier = np.zeros(n, dtype=np.float64)
         # The mean PE heard in the patient's last session (a course; NaN: none carried).
         self.carried_pe = float(carried_pe)
@@ -127,6 +135,10 @@ class SessionCore:
         self._pain_rng = np.uint64(
             stream_state(np.uint64(seed), np.uint64(episode), np.uint64(STREAM_PAIN))
         )
+        self._explore_rng = np.uint64(
+            stream_state(np.uint64(seed), np.uint64(episode), np.uint64(STREAM_EXPLORE))
+        )
+        self._propensity = 1.0  # of the current set's action (explore sets it)
         self.last_pe = float("nan")
         self.t = 0
         self.outcomes: list[SetOutcome] = []
@@ -229,6 +241,24 @@ class SessionCore:
         self._policy_rng = np.uint64(rng)
         return int(a)
 
+    def explore(self, action_index: int, uniform: bool = False) -> tuple[int, float]:
+        """(action index taken, its probability) when the model explores around the policy's
+        ``action_index`` for the current set (the kernels' ``explore``, within the limits);
+        ``uniform``: the policy drew it uniformly (random). The next :meth:`step` logs the
+        probability; without exploration the action stands."""
+        self._check_running()
+        n = int(self.model.actions.shape[0])
+        own = 1.0 / n if uniform else 1.0
+        if self.model.explore <= 0.0:
+            self._propensity = own
+            return int(action_index), own
+        a, p, rng = self._kernels.session_explore(
+            self._model, self.t, int(action_index), bool(uniform), self.log, self._explore_rng
+        )
+        self._explore_rng = np.uint64(rng)
+        self._propensity = float(p)
+        return int(a), float(p)
+
     def preview(self, action: float) -> tuple[int, int, float, float]:
         """(instructed, achieved, pe, reward) if ``action`` were taken now (uses the baseline)."""
         self._check_running()
@@ -315,6 +345,8 @@ class SessionCore:
             -1 if pain is None else PAIN_LEVELS.index(pain),
         )
         self.log.state[s] = state
+        self.log.propensity[s] = self._propensity
+        self._propensity = 1.0
         reward, rng = self._kernels.session_play(
             self._model, self.patient, s, choice, self.log, self._perception_rng, self._pain_rng
         )

@@ -204,7 +204,10 @@ def simulate_policy(
     for _ in range(s):
         chosen = batch(cores) if batch is not None else [policy.act(c) for c in cores]
         for e, core in enumerate(cores):
-            returns[e] += core.step(int(chosen[e])).reward
+            a = int(chosen[e])
+            if model.explore > 0.0:  # the plan's exploration, as the batch kernel's
+                a = core.explore(a)[0]
+            returns[e] += core.step(a).reward
     # Each core's log holds its session's rows in the batch record columns.
     for e, core in enumerate(cores):
         for batch_rows, rows in zip(arrays, core.log, strict=True):
