@@ -170,14 +170,36 @@ def train(
     json_out: bool = typer.Option(
         False, "--json", help="Print the artifact's meta.json on stdout."
     ),
+    from_logs: list[Path] = typer.Option(
+        [],
+        "--from-logs",
+        help="Learn from these logged sessions instead of the simulator (physio sim JSONL): "
+        "a table of the config's state, pessimistic where data is thin, saved only if ope "
+        "finds its lower bound at least the logged policy's (docs/ope.md).",
+        metavar="LOGS",
+    ),
+    penalty: float = typer.Option(
+        1.0,
+        "--penalty",
+        min=0.0,
+        max=100.0,
+        help="With --from-logs: the value taken off a (state, action) seen n times, over sqrt(n).",
+    ),
+    force: bool = typer.Option(
+        False, "--force", help="With --from-logs: save the table even if the ope gate fails."
+    ),
 ) -> None:
     """Train tabular Q-learning or PPO (or let `auto` choose) and save the policy.
 
     The folder holds the policy (q_table.npz or ppo_model.zip), config.resolved.yaml and
     meta.json (config hash, command, versions, seed, time, learner and why, final reward).
+    With --from-logs, a table learned from logged sessions (no simulator), gated by ope.
     """
     from . import train as impl
 
+    if from_logs:
+        impl.train_offline(config, plan, list(from_logs), out, penalty, force, seed, json_out)
+        return
     impl.train(config, plan, steps, seed, out, eval_freq, progress, json_out)
 
 
@@ -572,6 +594,7 @@ def serve(
 
 
 from . import fit as _fit  # noqa: E402, F401  (physio fit declares itself in cli/fit.py)
+from . import ope as _ope  # noqa: E402, F401  (physio ope declares itself in cli/ope.py)
 
 
 @app.command()

@@ -51,3 +51,39 @@ def train(
     )
     if json_out:
         print_json(meta)
+
+
+def train_offline(
+    config: Path,
+    plan: Path | None,
+    logs: list[Path],
+    out: Path | None,
+    penalty: float,
+    force: bool,
+    seed: int | None,
+    json_out: bool,
+) -> None:
+    """Learn ``config``'s table from logged sessions; save it if the ope gate passes."""
+    from ..ope.offline import train_from_logs
+
+    command = ["physio", "train", str(config), *([str(plan)] if plan else [])]
+    command += [arg for p in logs for arg in ("--from-logs", str(p))]
+    command += ["--penalty", str(penalty), *(["--force"] if force else [])]
+    outcome = train_from_logs(
+        config,
+        logs,
+        plan=plan,
+        out=out,
+        penalty=penalty,
+        force=force,
+        seed=0 if seed is None else seed,
+        command=command,
+        log=say,
+    )
+    verdict = "passed" if outcome.passed else "failed, saved with --force"
+    say(
+        ("trained", "green"),
+        f" {outcome.meta['name']} from logs (gate {verdict}) -> {outcome.path}",
+    )
+    if json_out:
+        print_json(outcome.meta)

@@ -528,7 +528,7 @@ def replay_actions(model, policy: int, q_table, hyp, cells, logged, out) -> None
     ``reported`` (NaN: nothing heard) and ``baseline`` (read by the oracle only). Each set's
     state is built from the sets before it, as the robot would have, and the policy acts
     on it with :func:`choose`; its heuristic (and a table's fallback) steps from the
-    logged action. ``out[e, s]`` gets the action; ``logged.state`` is not written.
+    logged action. ``out[e, s]`` gets the action and ``logged.state[e, s]`` the state.
     """
     goals = model.session.goal
     actions = model.actions
@@ -579,6 +579,7 @@ def replay_actions(model, policy: int, q_table, hyp, cells, logged, out) -> None
             plan_jmax = belief_start(model, p, sd, cell.capacity, planner)
         for s in range(model.session.n_sets):
             state = observed_state(model, tolerance, s, row, last_pe, carried, belief)
+            row.state[s] = state
             planned = 0
             if policy == POLICY_ORACLE:
                 planned = oracle_pick(model, anchors, s, row.baseline[s], scratch)

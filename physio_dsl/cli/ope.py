@@ -1,0 +1,94 @@
+"""``physio ope``: a candidate policy's value estimated from logged sessions.
+
+The command is declared here (``commands.py`` imports this module to register it); like
+every command it imports its work (numba, the ope package) only when it runs.
+"""
+
+from __future__ import annotations
+
+import json
+import sys
+from pathlib import Path
+
+import typer
+
+from .application import app
+from .options import noise_sd_option, seed_option
+
+LOGS_HELP = "Session logs: physio sim JSONL files, or physio serve --log folders (session.jsonl)."
+METHOD_HELP = (
+    "wis (per-decision weighted importance sampling), dr (weighted doubly robust) or fqe "
+    "(fitted Q evaluation); default: all three."
+)
+
+
+@app.command()
+def ope(
+    logs: list[Path] = typer.Argument(..., help=LOGS_HELP, metavar="LOGS..."),
+    policy: str = typer.Option(
+        ..., "--policy", help="The candidate: a built-in rule or a trained policy (its name)."
+    ),
+    method: list[str] = typer.Option([], "--method", help=METHOD_HELP),
+    plan: Path | None = typer.Option(
+        None, "--plan", help="The plan the logs were played on (default: paper_uniform_10)."
+    ),
+    level: float = typer.Option(
+        0.9, "--level", min=0.5, max=0.999, help="Confidence level of the bootstrap interval."
+    ),
+    resamples: int = typer.Option(
+        200, "--resamples", min=20, max=100_000, help="Bootstrap resamples of the sessions."
+    ),
+    seed: int = seed_option("Bootstrap seed", default=None),
+    noise_sd: float | None = noise_sd_option(),
+    json_out: bool = typer.Option(False, "--json", help="Print one JSON object per method."),
+) -> None:
+    """Estimate a candidate policy's value per session on logged patients (docs/ope.md).
+
+    Each method prints its estimate with a bootstrap interval and its effective sample
+    size, or why the logs cannot support it (no overlap with the candidate's actions, no
+    logged propensity, no rewards). Exit 1 when no method gives an estimate.
+    """
+    from ..errors import PhysioError
+    from ..loader import load_plan
+    from ..loader.shipped import PAPER_PLAN, shipped_path
+    from ..ope.evaluate import METHODS, NoOverlap, applicable, candidate, estimate_all
+    from ..ope.logs import read_logged_sessions
+    from .console import say
+
+    methods = list(method) or list(METHODS)
+    unknown = [m for m in methods if m not in METHODS]
+    if unknown:
+        raise PhysioError(f"unknown --method {', '.join(unknown)} (one of {', '.join(METHODS)})")
+    bundle = load_plan(plan if plan is not None else shipped_path(PAPER_PLAN))
+    n_sets = bundle.plan.n_sets
+    logged = read_logged_sessions(list(logs), n_sets)
+    if logged.n_sessions == 0:
+        raise PhysioError(f"no complete session of {n_sets} sets in the logs")
+    dropped = f" ({logged.dropped} incomplete left out)" if logged.dropped else ""
+    uses = "; ".join(f"{m}: {why or 'applies'}" for m, why in applicable(logged).items())
+    say(f"{logged.n_sessions} logged session(s){dropped}; {uses}")
+    try:
+        cand = candidate(bundle, logged, policy, seed, noise_sd)
+    except NoOverlap as exc:
+        raise PhysioError(f"{policy}: {exc}") from None
+    results = estimate_all(cand, methods, level=level, resamples=resamples, seed=seed)
+    estimated = 0
+    for m, result in zip(methods, results, strict=True):
+        if isinstance(result, NoOverlap):
+            if json_out:
+                row = {"policy": policy, "method": m, "refused": str(result)}
+                sys.stdout.write(json.dumps(row) + "\n")
+            say(f"{policy} {m}: refused: {result}")
+            continue
+        estimated += 1
+        if json_out:
+            sys.stdout.write(json.dumps(result.as_json()) + "\n")
+        else:
+            sys.stdout.write(
+                f"{result.policy} {result.method}: {result.estimate:.3f} per session "
+                f"[{result.ci_low:.3f}, {result.ci_high:.3f}] ({level:.0%} bootstrap), "
+                f"{result.sessions} sessions, ESS {result.ess:.1f}\n"
+            )
+    sys.stdout.flush()
+    if estimated == 0:
+        raise typer.Exit(1)

@@ -1,0 +1,210 @@
+"""Logged sessions read for off-policy evaluation: one row per session, one column per set.
+
+Reads ``physio sim`` JSON Lines (one object per set, sessions numbered by ``episode``) and
+the live ``session.jsonl`` of ``physio serve`` (one session per file, no simulated
+fields). What a log lacks stays marked as missing (NaN, -1), and :class:`LoggedSessions`
+says which estimators it can support: a log without the behaviour policy's probability
+of each action (a rule that did not explore, a live session) supports no importance
+weights; a log without rewards (a live session: the reward needs the hidden baseline)
+supports no estimate of a reward at all.
+"""
+
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from ..errors import PhysioError
+
+__all__ = ["LoggedSessions", "read_logged_sessions", "log_files"]
+
+# What every logged set needs, and where the record's set number is.
+_NEEDED = ("set", "action_index", "instructed_reps", "observed_reps", "state")
+
+
+@dataclass(frozen=True)
+class LoggedSessions:
+    """Complete logged sessions as [sessions, sets] arrays (missing values: NaN or -1)."""
+
+    patient: tuple[str, ...]  # the cohort profile id (a live log: its tolerance group)
+    tolerance: tuple[str, ...]
+    pattern: tuple[str | None, ...]  # None: not known (a live session)
+    policy: tuple[str, ...]
+    episode: np.ndarray  # int64[N] the session's episode number (-1: a live session)
+    action: np.ndarray  # int64[N, S] logged action index (-1: typed in by a person)
+    instructed: np.ndarray  # int64[N, S]
+    observed: np.ndarray  # int64[N, S] reps the robot counted
+    reported: np.ndarray  # float64[N, S] PE heard (NaN: none)
+    state: np.ndarray  # int64[N, S] the behaviour policy's state code
+    reward: np.ndarray  # float64[N, S] (NaN: not logged)
+    propensity: np.ndarray  # float64[N, S] (NaN: not logged)
+    baseline: np.ndarray  # int64[N, S] hidden baseline reps (-1: not logged)
+    dropped: int  # sessions left out because some of their sets were missing
+
+    @property
+    def n_sessions(self) -> int:
+        """Number of complete sessions."""
+        return int(self.action.shape[0])
+
+    @property
+    def has_reward(self) -> bool:
+        """True when every set's reward is logged (simulated sessions)."""
+        return bool(self.n_sessions) and not bool(np.isnan(self.reward).any())
+
+    @property
+    def has_propensity(self) -> bool:
+        """True when every set records the behaviour policy's probability of its action."""
+        return bool(self.n_sessions) and not bool(np.isnan(self.propensity).any())
+
+    @property
+    def has_baseline(self) -> bool:
+        """True when the hidden baseline reps are logged (simulated sessions)."""
+        return bool(self.n_sessions) and bool((self.baseline >= 0).all())
+
+    def returns(self) -> np.ndarray:
+        """Each session's total reward."""
+        return np.asarray(self.reward.sum(axis=1), dtype=np.float64)
+
+
+def log_files(paths: list[Path]) -> list[Path]:
+    """The JSONL files named, with a folder read as its ``session.jsonl`` or its ``*.jsonl``."""
+    files: list[Path] = []
+    for path in paths:
+        if path.is_dir():
+            live = path / "session.jsonl"
+            found = [live] if live.is_file() else sorted(path.rglob("*.jsonl"))
+            if not found:
+                raise PhysioError(f"{path}: no session.jsonl or *.jsonl log in this folder")
+            files.extend(found)
+        elif path.is_file():
+            files.append(path)
+        else:
+            raise PhysioError(f"{path}: no such log file or folder")
+    return files
+
+
+def _rows(path: Path) -> list[dict[str, Any]]:
+    rows: list[dict[str, Any]] = []
+    try:
+        text = path.read_text(encoding="utf-8")
+    except (OSError, UnicodeDecodeError) as exc:
+        raise PhysioError(f"{path}: cannot read the log ({exc})") from None
+    for number, line in enumerate(text.splitlines(), start=1):
+        if not line.strip():
+            continue
+        try:
+            row = json.loads(line)
+        except json.JSONDecodeError as exc:
+            raise PhysioError(f"{path}:{number}: not a JSON object ({exc.msg})") from None
+        if not isinstance(row, dict):
+            raise PhysioError(f"{path}:{number}: not a JSON object")
+        missing = [c for c in _NEEDED if row.get(c) is None]
+        if missing:
+            raise PhysioError(
+                f"{path}:{number}: a logged set needs {', '.join(missing)} "
+                "(a physio sim or physio serve log)"
+            )
+        row["_where"] = f"{path}:{number}"
+        rows.append(row)
+    return rows
+
+
+def _number(row: dict[str, Any], column: str, default: float) -> float:
+    value = row.get(column)
+    if value is None:
+        return default
+    if isinstance(value, bool) or not isinstance(value, int | float):
+        raise PhysioError(f"{row['_where']}: {column} must be a number, got {value!r}")
+    return float(value)
+
+
+def read_logged_sessions(paths: list[Path], n_sets: int) -> LoggedSessions:
+    """The complete sessions of ``n_sets`` sets in the logs ``paths`` (files or folders)."""
+    sessions: dict[tuple[str, int], dict[int, dict[str, Any]]] = {}
+    for path in log_files(paths):
+        for row in _rows(path):
+            number_in_log = int(_number(row, "episode", -1))
+            key = (str(path), number_in_log)
+            sets = sessions.setdefault(key, {})
+            number = int(_number(row, "set", 0))
+            if not 1 <= number <= n_sets:
+                raise PhysioError(
+                    f"{row['_where']}: set {number} is outside the plan's 1..{n_sets}"
+                )
+            sets[number] = row
+    complete = [(key, sets) for key, sets in sessions.items() if len(sets) == n_sets]
+    n = len(complete)
+    shape = (n, n_sets)
+    out: dict[str, np.ndarray] = {
+        "action": np.full(shape, -1, dtype=np.int64),
+        "instructed": np.zeros(shape, dtype=np.int64),
+        "observed": np.zeros(shape, dtype=np.int64),
+        "reported": np.full(shape, np.nan),
+        "state": np.zeros(shape, dtype=np.int64),
+        "reward": np.full(shape, np.nan),
+        "propensity": np.full(shape, np.nan),
+        "baseline": np.full(shape, -1, dtype=np.int64),
+    }
+    patient: list[str] = []
+    tolerance: list[str] = []
+    pattern: list[str | None] = []
+    policy: list[str] = []
+    episode = np.zeros(n, dtype=np.int64)
+    for i, ((_, ep), sets) in enumerate(complete):
+        first = sets[1]
+        tolerance.append(str(first.get("tolerance") or ""))
+        patient.append(str(first.get("patient") or first.get("tolerance") or ""))
+        pattern.append(first.get("pattern"))
+        policy.append(str(first.get("policy") or ""))
+        episode[i] = ep
+        for s in range(n_sets):
+            row = sets[s + 1]
+            out["action"][i, s] = int(_number(row, "action_index", -1))
+            out["instructed"][i, s] = int(_number(row, "instructed_reps", 0))
+            out["observed"][i, s] = int(_number(row, "observed_reps", 0))
+            out["reported"][i, s] = _number(row, "reported_pe", np.nan)
+            out["state"][i, s] = int(_number(row, "state", 0))
+            out["reward"][i, s] = _number(row, "reward", np.nan)
+            out["propensity"][i, s] = _number(row, "propensity", np.nan)
+            out["baseline"][i, s] = int(_number(row, "baseline_reps", -1))
+    return LoggedSessions(
+        patient=tuple(patient),
+        tolerance=tuple(tolerance),
+        pattern=tuple(pattern),
+        policy=tuple(policy),
+        episode=episode,
+        dropped=len(sessions) - n,
+        **out,
+    )
+
+
+def sessions_from_simulation(result: Any) -> LoggedSessions:
+    """The sessions of a :class:`physio_dsl.sim.records.SimulationResult`, as if read back
+    from its ``physio sim`` log (no JSON in between; the propensity is NaN unless the
+    model explores, as the records show it only then)."""
+    model = result.model
+    log = result.log
+    n = int(result.patient_idx.shape[0])
+    propensity = np.asarray(log.propensity, dtype=np.float64).copy()
+    if model.explore <= 0.0:
+        propensity[:] = np.nan
+    return LoggedSessions(
+        patient=tuple(model.patient_ids[int(p)] for p in result.patient_idx),
+        tolerance=tuple(model.tolerances[int(p)] for p in result.patient_idx),
+        pattern=tuple(model.pattern_ids[int(k)] for k in result.pattern_idx),
+        policy=(result.policy,) * n,
+        episode=np.arange(n, dtype=np.int64),
+        action=np.asarray(log.action, dtype=np.int64).copy(),
+        instructed=np.asarray(log.instructed, dtype=np.int64).copy(),
+        observed=np.asarray(log.observed, dtype=np.int64).copy(),
+        reported=np.asarray(log.reported, dtype=np.float64).copy(),
+        state=np.asarray(log.state, dtype=np.int64).copy(),
+        reward=np.asarray(log.reward, dtype=np.float64).copy(),
+        propensity=propensity,
+        baseline=np.asarray(log.baseline, dtype=np.int64).copy(),
+        dropped=0,
+    )

@@ -1,0 +1,74 @@
+"""The off-policy estimators against values computed by hand on tiny logs."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from physio_dsl.ope import estimators
+
+# Four logged sessions of two sets, two actions, two states. The candidate always takes
+# action 0 (b), so its probability of a logged action is 1 where a == 0, else 0.
+X = np.array([[0, 0], [0, 1], [0, 0], [0, 1]])
+A = np.array([[0, 0], [1, 0], [0, 1], [0, 0]])
+R = np.array([[1.0, 0.5], [0.0, 1.0], [1.0, 0.0], [0.0, 0.0]])
+MU = np.array([[0.5, 0.5], [0.5, 0.5], [0.5, 0.5], [0.8, 0.8]])
+B = np.zeros((4, 2), dtype=np.int64)
+RATIO = (A == B) / MU
+ALL = np.arange(4)
+
+
+def _scratch():
+    return np.empty((2, 2, 2)), np.empty((4, 2))
+
+
+def test_weighted_importance_sampling_by_hand():
+    # Set 1: weights (2, 0, 2, 1.25), sum 5.25, weighted rewards 2 + 2 = 4: 4 / 5.25.
+    # Set 2: weights (4, 0, 0, 1.5625), sum 5.5625, weighted rewards 4 x 0.5 = 2.
+    value, ess = estimators.wis(ALL, R, RATIO)
+    assert value == pytest.approx(4 / 5.25 + 2 / 5.5625)
+    # Kish sizes: 5.25^2 / 9.5625 at set 1, 5.5625^2 / 18.44140625 at set 2 (the least).
+    assert ess == pytest.approx(5.5625**2 / 18.44140625)
+
+
+def test_fitted_q_evaluation_by_hand():
+    # Set 2: Q(state 0, action 0) = 0.5 (session 1), Q(state 1, action 0) = (1 + 0) / 2.
+    # Every session's value before set 2 under action 0 is 0.5. Set 1: the sessions that
+    # took action 0 in state 0 have 1 + 0.5, 1 + 0.5, 0 + 0.5: Q = 3.5 / 3.
+    q, v = _scratch()
+    assert estimators.fqe(ALL, R, X, A, B, 2, 2, q, v) == pytest.approx(3.5 / 3)
+    assert q[1, 1, 0] == pytest.approx(0.5) and q[0, 0, 1] == pytest.approx(0.5)
+
+
+def test_doubly_robust_by_hand():
+    q, v = _scratch()
+    value, ess = estimators.dr(ALL, R, RATIO, X, A, B, 2, 2, q, v)
+    # Set 1: the fitted value 3.5/3, plus the weights (2, 0, 2, 1.25)/5.25 times the
+    # surprises (1 - 3.5/3, ., 1 - 3.5/3, 0 - 3.5/3). Set 2: the fitted 0.5 under the set 1
+    # weights, plus the weights (4, 0, 0, 1.5625)/5.5625 times (0.5 - 0.5, ., ., 0 - 0.5).
+    fitted = 3.5 / 3
+    first = fitted + (2 * (1 - fitted) * 2 + 1.25 * (0 - fitted)) / 5.25
+    second = 0.5 + (1.5625 * (0 - 0.5)) / 5.5625
+    assert value == pytest.approx(first + second)
+    assert ess == pytest.approx(5.5625**2 / 18.44140625)
+
+
+def test_no_overlap_gives_no_estimate():
+    # A candidate that always takes action 1: no session takes it at both sets.
+    other = np.ones((4, 2), dtype=np.int64)
+    ratio = (other == A) / MU
+    assert np.isnan(estimators.wis(ALL, R, ratio)[0])
+    # Action 1 was logged at both sets, but never in state 1 at set 2: backed off (counted).
+    q, v = _scratch()
+    assert estimators.fqe_table(ALL, R, X, A, other, 2, 2, q, v) == 2
+    # An action never logged at a set at all: no estimate.
+    three = np.full((4, 2), 2, dtype=np.int64)
+    q3, v3 = np.empty((2, 2, 3)), np.empty((4, 2))
+    assert np.isnan(estimators.fqe(ALL, R, X, A, three, 2, 3, q3, v3))
+
+
+def test_a_resample_with_repeats_counts_each_copy():
+    # Session 1 twice and session 4 once: set 1 weights (2, 2, 1.25) on rewards (1, 1, 0).
+    idx = np.array([0, 0, 3])
+    value, _ = estimators.wis(idx, R, RATIO)
+    assert value == pytest.approx(4 / 5.25 + (4 * 0.5 * 2) / (8 + 1.5625))
