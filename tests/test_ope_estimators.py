@@ -72,3 +72,19 @@ def test_a_resample_with_repeats_counts_each_copy():
     idx = np.array([0, 0, 3])
     value, _ = estimators.wis(idx, R, RATIO)
     assert value == pytest.approx(4 / 5.25 + (4 * 0.5 * 2) / (8 + 1.5625))
+
+
+def test_the_pessimistic_table_by_hand():
+    from physio_dsl.ope.offline import NEVER, pessimistic_q
+
+    x = np.array([[0, 1], [0, 1], [0, 2]])
+    a = np.array([[0, 0], [0, 1], [1, 0]])
+    r = np.array([[1.0, 1.0], [1.0, 0.0], [0.0, 1.0]])
+    q, visits = pessimistic_q(x, a, r, 3, 2, 0.5)
+    # Last sets: each pair seen once, its reward less 0.5. First set: (0, 0) seen twice,
+    # 1 + the best of state 1 (0.5), less 0.5 / sqrt(2); (0, 1) once, 0 + 0.5 less 0.5.
+    assert q[1, 0] == pytest.approx(0.5) and q[1, 1] == pytest.approx(-0.5)
+    assert q[2, 0] == pytest.approx(0.5) and q[2, 1] == NEVER
+    assert q[0, 0] == pytest.approx(1.5 - 0.5 / np.sqrt(2))
+    assert q[0, 1] == pytest.approx(0.0)
+    assert visits[0, 0] == 2 and visits.sum() == 6

@@ -250,6 +250,8 @@ def estimate(
         )
     if method in ("dr", "fqe"):
         share = support(c)
+        if share == 0.0:
+            raise NoOverlap(_refusal("fqe", c).replace("fitted Q evaluation", _ENDS[method]))
         if share < min_support:
             raise NoOverlap(
                 f"no overlap: only {share:.1%} of {c.name}'s decisions on the logged "

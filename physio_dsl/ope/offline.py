@@ -5,12 +5,14 @@ from the logged sessions alone (no simulator): finite-horizon backups over the l
 (state, action, reward, next state) transitions, each (state, action) value lowered by
 ``penalty / sqrt(visits)`` (a count-based pessimism: an action seen once is trusted less
 than one seen a hundred times, and one never logged is never chosen). The table is saved
-only when off-policy evaluation on the same logs says its lower confidence bound is not
-below the behaviour policy's (``--force`` saves it anyway).
+only when off-policy evaluation says its lower confidence bound is not below the behaviour
+policy's (``--force`` saves it anyway); the table learns from every other logged session
+and is judged on the rest, never on the sessions it learned from.
 """
 
 from __future__ import annotations
 
+import dataclasses
 import hashlib
 import json
 import sys
@@ -33,7 +35,14 @@ from ..errors import PhysioError
 from .evaluate import Estimate, NoOverlap, estimate, prepare, replay
 from .logs import LoggedSessions, read_logged_sessions
 
-__all__ = ["pessimistic_q", "OfflineOutcome", "learn_table", "train_from_logs", "behaviour_value"]
+__all__ = [
+    "pessimistic_q",
+    "OfflineOutcome",
+    "learn_table",
+    "train_from_logs",
+    "behaviour_value",
+    "split_sessions",
+]
 
 # A (state, action) never logged: lower than any value, but finite (a saved table is).
 NEVER = -1e9
@@ -126,6 +135,36 @@ def learn_table(
     return TablePolicy(name, q, state_visits > 0), state_visits
 
 
+def split_sessions(logs: LoggedSessions) -> tuple[LoggedSessions, LoggedSessions]:
+    """(every other session from the first, the rest): the half a table learns from and
+    the half the gate judges it on (judged on its own data, a table looks better than it
+    is: it picked what those sessions happened to reward)."""
+
+    def part(rows: np.ndarray) -> LoggedSessions:
+        def pick(values: tuple[Any, ...]) -> tuple[Any, ...]:
+            return tuple(values[i] for i in rows)
+
+        return dataclasses.replace(
+            logs,
+            patient=pick(logs.patient),
+            tolerance=pick(logs.tolerance),
+            pattern=pick(logs.pattern),
+            policy=pick(logs.policy),
+            episode=logs.episode[rows],
+            action=logs.action[rows],
+            instructed=logs.instructed[rows],
+            observed=logs.observed[rows],
+            reported=logs.reported[rows],
+            state=logs.state[rows],
+            reward=logs.reward[rows],
+            propensity=logs.propensity[rows],
+            baseline=logs.baseline[rows],
+        )
+
+    everyone = np.arange(logs.n_sessions)
+    return part(everyone[0::2]), part(everyone[1::2])
+
+
 def _gate_method(logs: LoggedSessions) -> str:
     return "dr" if logs.has_propensity else "fqe"
 
@@ -154,14 +193,17 @@ def train_from_logs(
     if logs.n_sessions == 0:
         raise PhysioError(f"no complete session of {model.session.n_sets} sets in the logs")
     name = f"{cfg.name}_offline"
-    policy, state_visits = learn_table(model, logs, penalty, name, seed)
+    if logs.n_sessions < 2:
+        raise PhysioError("offline learning needs at least two logged sessions")
+    learning, judging = split_sessions(logs)
+    policy, state_visits = learn_table(model, learning, penalty, name, seed)
     method = _gate_method(logs)
     assert policy.q_table is not None
-    behaviour = behaviour_value(logs, seed=seed)
-    actions = replay(model, policy, logs, seed)[0]
+    behaviour = behaviour_value(judging, seed=seed)
+    actions = replay(model, policy, judging, seed)[0]
     refusal = ""
     try:
-        learned = estimate(method, prepare(name, logs, actions, int(model.actions.shape[0])))
+        learned = estimate(method, prepare(name, judging, actions, int(model.actions.shape[0])))
     except NoOverlap as exc:
         refusal = str(exc)
         learned = Estimate(name, method, np.nan, np.nan, np.nan, logs.n_sessions, 0.0)
@@ -172,7 +214,8 @@ def train_from_logs(
         else f"{method} {learned.estimate:.3f} [{learned.ci_low:.3f}, {learned.ci_high:.3f}]"
     )
     log(
-        f"{name}: learned from {logs.n_sessions} logged session(s), penalty {penalty}; "
+        f"{name}: learned from {learning.n_sessions} logged session(s), penalty {penalty}, "
+        f"judged on the other {judging.n_sessions}: "
         f"{verdict} vs the logged policy's {behaviour[0]:.3f} "
         f"[{behaviour[1]:.3f}, {behaviour[2]:.3f}]"
     )
@@ -207,6 +250,7 @@ def train_from_logs(
         "seed": seed,
         "from_logs": [str(p) for p in logs_paths],
         "logged_sessions": logs.n_sessions,
+        "learned_from_sessions": learning.n_sessions,
         "penalty": penalty,
         "gate": {
             "method": method,
