@@ -462,15 +462,18 @@ _LOG_FIELDS = log_fields()
 
 
 def record_arrays(model: CompiledModel, n: int) -> SetLog:
-    """A zeroed per-set log for ``n`` sessions ([n, sets], as :class:`SetLog` declares)."""
+    """A zeroed per-set log for ``n`` sessions ([n, sets], as :class:`SetLog` declares;
+    the propensity 1.0, which only an exploring kernel changes)."""
     s = model.session.n_sets
     widths = {"": (), "terms": (len(model.term_names),), "guard": (GUARD_COLUMNS,)}
-    return SetLog(
+    log = SetLog(
         *(
             np.zeros((n, s, *widths[f.width]), dtype=getattr(np, f.dtype))
             for f in _LOG_FIELDS.values()
         )
     )
+    log.propensity[:] = 1.0  # a set nothing explored in: the rule's own action
+    return log
 
 
 def logged_values(log: SetLog, s: int) -> dict[str, Any]:
