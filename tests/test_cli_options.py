@@ -94,6 +94,7 @@ def test_every_seed_and_noise_option_is_the_same_option():
         "course",
         "eval",
         "fit",
+        "ope",
         "reps-eval",
         "run",
         "serve",

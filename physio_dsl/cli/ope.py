@@ -13,9 +13,12 @@ from pathlib import Path
 import typer
 
 from .application import app
-from .options import noise_sd_option, seed_option
+from .options import seed_option
 
-LOGS_HELP = "Session logs: physio sim JSONL files, or physio serve --log folders (session.jsonl)."
+LOGS_HELP = (
+    "The plan the logs were played on (a YAML file, first; default: paper_uniform_10), then "
+    "the session logs: physio sim JSONL files, or physio serve --log folders (session.jsonl)."
+)
 METHOD_HELP = (
     "wis (per-decision weighted importance sampling), dr (weighted doubly robust) or fqe "
     "(fitted Q evaluation); default: all three."
@@ -24,14 +27,11 @@ METHOD_HELP = (
 
 @app.command()
 def ope(
-    logs: list[Path] = typer.Argument(..., help=LOGS_HELP, metavar="LOGS..."),
+    logs: list[Path] = typer.Argument(..., help=LOGS_HELP, metavar="[PLAN] LOGS..."),
     policy: str = typer.Option(
         ..., "--policy", help="The candidate: a built-in rule or a trained policy (its name)."
     ),
     method: list[str] = typer.Option([], "--method", help=METHOD_HELP),
-    plan: Path | None = typer.Option(
-        None, "--plan", help="The plan the logs were played on (default: paper_uniform_10)."
-    ),
     level: float = typer.Option(
         0.9, "--level", min=0.5, max=0.999, help="Confidence level of the bootstrap interval."
     ),
@@ -39,7 +39,6 @@ def ope(
         200, "--resamples", min=20, max=100_000, help="Bootstrap resamples of the sessions."
     ),
     seed: int = seed_option("Bootstrap seed", default=None),
-    noise_sd: float | None = noise_sd_option(),
     json_out: bool = typer.Option(False, "--json", help="Print one JSON object per method."),
 ) -> None:
     """Estimate a candidate policy's value per session on logged patients (docs/ope.md).
@@ -59,6 +58,11 @@ def ope(
     unknown = [m for m in methods if m not in METHODS]
     if unknown:
         raise PhysioError(f"unknown --method {', '.join(unknown)} (one of {', '.join(METHODS)})")
+    # The plan, when given, is the first positional argument (as in every command).
+    plan = logs[0] if logs and logs[0].suffix in (".yaml", ".yml") else None
+    logs = logs[1:] if plan is not None else logs
+    if not logs:
+        raise PhysioError("give the session logs to evaluate on (after the plan)")
     bundle = load_plan(plan if plan is not None else shipped_path(PAPER_PLAN))
     n_sets = bundle.plan.n_sets
     logged = read_logged_sessions(list(logs), n_sets)
@@ -68,7 +72,7 @@ def ope(
     uses = "; ".join(f"{m}: {why or 'applies'}" for m, why in applicable(logged).items())
     say(f"{logged.n_sessions} logged session(s){dropped}; {uses}")
     try:
-        cand = candidate(bundle, logged, policy, seed, noise_sd)
+        cand = candidate(bundle, logged, policy, seed)
     except NoOverlap as exc:
         raise PhysioError(f"{policy}: {exc}") from None
     results = estimate_all(cand, methods, level=level, resamples=resamples, seed=seed)
