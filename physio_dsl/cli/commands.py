@@ -34,6 +34,14 @@ LAST_PE_HELP = (
     "feature (default: no previous session)."
 )
 AFTER_HELP = "The patient's previous session log folder (a --log of physio serve): its mean PE."
+EXPLORE_HELP = (
+    "Explore with this chance per set (epsilon) among the adjustments the safety limits allow, "
+    "logging each action's probability for off-policy evaluation (default: the plan's explore)."
+)
+
+
+def _explore_option() -> Any:
+    return typer.Option(None, "--explore", min=0.0, max=1.0, help=EXPLORE_HELP, metavar="EPS")
 
 
 def _backend_option() -> Any:
@@ -128,11 +136,12 @@ def sim(
     noise_sd: float | None = noise_sd_option(),
     reward: Path | None = typer.Option(None, "--reward", help="Reward file (default: Eq. 2)."),
     out: Path | None = typer.Option(None, "--out", help="JSONL file to write (default: stdout)."),
+    explore: float | None = _explore_option(),
 ) -> None:
     """Simulate sessions and write JSONL: one object per set (Eq. 1, PE, Eq. 2 per record)."""
     from . import sim as impl
 
-    impl.sim(plan, patient, pattern, policy, episodes, seed, noise_sd, reward, out)
+    impl.sim(plan, patient, pattern, policy, episodes, seed, noise_sd, reward, out, explore)
 
 
 @app.command()
@@ -161,14 +170,36 @@ def train(
     json_out: bool = typer.Option(
         False, "--json", help="Print the artifact's meta.json on stdout."
     ),
+    from_logs: list[Path] = typer.Option(
+        [],
+        "--from-logs",
+        help="Learn from these logged sessions instead of the simulator (physio sim JSONL): "
+        "a table of the config's state, pessimistic where data is thin, saved only if ope "
+        "finds its lower bound at least the logged policy's (docs/ope.md).",
+        metavar="LOGS",
+    ),
+    penalty: float = typer.Option(
+        1.0,
+        "--penalty",
+        min=0.0,
+        max=100.0,
+        help="With --from-logs: the value taken off a (state, action) seen n times, over sqrt(n).",
+    ),
+    force: bool = typer.Option(
+        False, "--force", help="With --from-logs: save the table even if the ope gate fails."
+    ),
 ) -> None:
     """Train tabular Q-learning or PPO (or let `auto` choose) and save the policy.
 
     The folder holds the policy (q_table.npz or ppo_model.zip), config.resolved.yaml and
     meta.json (config hash, command, versions, seed, time, learner and why, final reward).
+    With --from-logs, a table learned from logged sessions (no simulator), gated by ope.
     """
     from . import train as impl
 
+    if from_logs:
+        impl.train_offline(config, plan, list(from_logs), out, penalty, force, seed, json_out)
+        return
     impl.train(config, plan, steps, seed, out, eval_freq, progress, json_out)
 
 
@@ -520,6 +551,7 @@ def serve(
         help="Speak what the robot says: 'espeak' (espeak-ng, a WAV per utterance in the log "
         "folder) or a command that reads the text on stdin.",
     ),
+    explore: float | None = _explore_option(),
 ) -> None:
     """Run one live session driven by JSON-Lines messages (see docs/runtime.md).
 
@@ -556,11 +588,13 @@ def serve(
             min_confidence=min_confidence,
             robot=robot,
             say_with=say_with,
+            explore=explore,
         )
     )
 
 
 from . import fit as _fit  # noqa: E402, F401  (physio fit declares itself in cli/fit.py)
+from . import ope as _ope  # noqa: E402, F401  (physio ope declares itself in cli/ope.py)
 
 
 @app.command()

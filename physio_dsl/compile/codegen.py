@@ -193,6 +193,7 @@ def kernel_source(
     planner: bool = False,
     pain: bool = False,
     rom: bool = False,
+    explore: float = 0.0,
 ) -> str:
     """The whole generated module: the template with the model's hooks written in.
 
@@ -203,7 +204,10 @@ def kernel_source(
     False (no patient reports pain, no ``stop_if_pain``) draws no simulated pain;
     ``planner`` True (the batch kernel runs the belief policy) keeps the policy's own
     posterior and plans every set with it; ``rom`` False (no patient declares a ROM decline,
-    no ``last_rom_band`` feature) measures no range of motion.
+    no ``last_rom_band`` feature) measures no range of motion; ``explore`` > 0 (the plan
+    declares exploration) makes the batch kernel's policies explore with that epsilon
+    within the limits and log each action's probability (0: no exploration is compiled,
+    nothing is drawn).
     """
     template = _template()
     start = template.index(_HOOK_IMPORT_START)
@@ -225,6 +229,8 @@ def kernel_source(
         f"PLANNER_ON = {bool(planner)}",
         f"PAIN_ON = {bool(pain)}",
         f"ROM_ON = {bool(rom)}",
+        f"EXPLORE_ON = {explore > 0.0}",
+        f"EXPLORE_EPSILON = {float(explore)!r}",
         "",
         "",
         reward_source,
@@ -253,15 +259,16 @@ def load_kernels(
     planner: bool = False,
     pain: bool = False,
     rom: bool = False,
+    explore: float = 0.0,
 ) -> ModuleType:
     """The compiled kernel module of a reward, with or without the safety shield, the
-    belief state feature, the carried PE, simulated pain, the belief policy's planner and
-    the range of motion (written and imported once per process)."""
+    belief state feature, the carried PE, simulated pain, the belief policy's planner,
+    the range of motion and exploration (written and imported once per process)."""
     import numba
 
     from .. import __version__
 
-    source = kernel_source(reward_source, safety, belief, carry, planner, pain, rom)
+    source = kernel_source(reward_source, safety, belief, carry, planner, pain, rom, explore)
     stamp = f"{__version__}\n{numba.__version__}\n{_building_blocks()}\n{source}"
     digest = hashlib.sha256(stamp.encode()).hexdigest()[:20]
     with _lock:

@@ -307,6 +307,8 @@ class CompiledModel:
     perception: PerceptionArrays = PERFECT_PERCEPTION
     safety: SafetyArrays = NO_SAFETY
     reward_source: str = ""  # the generated reward_terms function (compile.codegen)
+    # The plan's declared exploration (epsilon; 0: none): a constant of the generated kernels.
+    explore: float = 0.0
 
     @property
     def hears_pain(self) -> bool:
@@ -335,6 +337,7 @@ class CompiledModel:
             planner,
             self.hears_pain,
             self.measures_rom,
+            self.explore,
         )
 
 
@@ -388,4 +391,5 @@ def compile_model(
         perception=compile_perception(perception),
         safety=compile_safety(plan.safety),
         reward_source=program.source,
+        explore=0.0 if plan.explore is None else float(plan.explore.epsilon),
     )

@@ -18,6 +18,7 @@ __all__ = [
     "STREAM_PERCEPTION",
     "STREAM_TRAIN",
     "STREAM_PAIN",
+    "STREAM_EXPLORE",
     "STREAM_ROM",
     "mix64",
     "stream_state",
@@ -34,6 +35,7 @@ STREAM_POLICY = 2
 STREAM_PERCEPTION = 3
 STREAM_TRAIN = 4
 STREAM_PAIN = 5  # the simulated patient's pain reports: apart, so no other draw moves
+STREAM_EXPLORE = 6  # a behaviour policy's exploration: apart, so the patients stay the same
 STREAM_ROM = 7  # the robot's ROM measurement error: apart, so no other draw moves
 
 _GOLDEN = np.uint64(0x9E3779B97F4A7C15)

@@ -36,11 +36,12 @@ def session_records(
     term_names: Sequence[str],
     pain: bool = False,
     rom: bool = False,
+    explore: bool = False,
 ) -> Iterator[dict[str, Any]]:
     """One dict per finished set, in the ``physio sim`` record format plus the columns
     of :data:`~physio_dsl.sim.records.WALKTHROUGH_COLUMNS` (seed, source, answers);
-    ``pain``: the model hears pain, ``rom``: it measures ROM, and the records have their
-    columns."""
+    ``pain``: the model hears pain, ``rom``: it measures ROM, ``explore``: the policy
+    explores, and the records have their columns (pain, rom, propensity)."""
     for rec in sets:
         o = rec.outcome
         # The record columns a set outcome holds by the same name (from the per-set log),
@@ -54,6 +55,8 @@ def session_records(
             values["pain"] = o.pain
         if rom:
             values["rom"] = o.rom
+        if explore:
+            values["propensity"] = o.propensity
         values.update(
             {
                 "episode": 0,
@@ -73,7 +76,7 @@ def session_records(
                 "answer": rec.reply.answer,
             }
         )
-        yield record(values, term_names, WALKTHROUGH_COLUMNS, pain, rom)
+        yield record(values, term_names, WALKTHROUGH_COLUMNS, pain, rom, explore)
 
 
 def write_session_log(records: Iterable[dict[str, Any]], path: str | Path) -> Path:
