@@ -561,6 +561,7 @@ def serve(
 
 
 from . import fit as _fit  # noqa: E402, F401  (physio fit declares itself in cli/fit.py)
+from . import progress as _progress  # noqa: E402, F401  (declared in cli/progress.py)
 
 
 @app.command()
@@ -574,8 +575,14 @@ def course(
     policy: str | None = typer.Option(
         None, "--policy", help="Policy for every session (default: the file's)."
     ),
+    sets: bool = typer.Option(
+        False,
+        "--sets",
+        help="Also write sets.jsonl: every attended session's per-set records (what physio "
+        "progress reads).",
+    ),
 ) -> None:
     """Simulate a rehabilitation course (sessions over weeks) and write its report."""
     from . import course as impl
 
-    impl.course(path, out, courses, seed, policy)
+    impl.course(path, out, courses, seed, policy, sets)

@@ -11,11 +11,17 @@ from .console import say
 
 
 def course(
-    path: Path, out: Path, courses: int | None, seed: int | None, policy: str | None
+    path: Path,
+    out: Path,
+    courses: int | None,
+    seed: int | None,
+    policy: str | None,
+    sets: bool = False,
 ) -> None:
-    """Simulate the course's patients and write ``out/<course name>/``."""
+    """Simulate the course's patients and write ``out/<course name>/`` (``sets``: with
+    ``sets.jsonl``, every attended session's sets)."""
     bundle = load_course(path)
-    result = simulate_course(bundle, courses=courses, seed=seed, policy=policy)
+    result = simulate_course(bundle, courses=courses, seed=seed, policy=policy, keep_sets=sets)
     folder = out / bundle.course.name
     summary = write_course_report(result, folder)
     steps = summary["sessions_to_progression"]

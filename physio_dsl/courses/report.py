@@ -13,6 +13,7 @@ import numpy as np
 
 from ..atomic import write_file_atomic, write_text_atomic
 from ..sim.course import CourseResult
+from ..sim.records import records_to_jsonl
 
 __all__ = ["course_summary", "write_course_report"]
 
@@ -210,6 +211,9 @@ def write_course_report(result: CourseResult, folder: Path) -> dict[str, Any]:
     summary = course_summary(result)
     write_text_atomic(folder / "summary.json", json.dumps(summary, indent=2) + "\n")
     write_text_atomic(folder / "sessions.csv", _rows_csv(result))
+    if result.sets:  # physio course --sets: what physio progress reads
+        ordered = sorted(result.sets, key=lambda r: (r["course"], r["session"], r["set"]))
+        write_text_atomic(folder / "sets.jsonl", "".join(records_to_jsonl(ordered)))
     _figure(summary, folder / "trajectory.png")
     write_text_atomic(folder / "report.md", _markdown(summary))
     return summary

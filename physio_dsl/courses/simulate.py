@@ -15,12 +15,14 @@ def simulate_course(
     courses: int | None = None,
     seed: int | None = None,
     policy: str | None = None,
+    keep_sets: bool = False,
 ) -> CourseResult:
-    """Simulate ``courses`` patients through the whole course (defaults: the file's)."""
+    """Simulate ``courses`` patients through the whole course (defaults: the file's);
+    ``keep_sets`` keeps every attended session's per-set records."""
     ev = bundle.course.evaluate
     n = ev.courses if courses is None else int(courses)
     seed = ev.seed if seed is None else int(seed)
     policy = ev.policy if policy is None else policy
     models = course_models(bundle, *policy_specs(policy))
     policies = [resolve_policy(policy, m) for m in models]
-    return play_course(bundle, models, policies, n, seed)
+    return play_course(bundle, models, policies, n, seed, keep_sets)

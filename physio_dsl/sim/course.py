@@ -14,7 +14,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
@@ -50,6 +50,9 @@ class CourseResult:
     baseline: np.ndarray  # float [N, K] mean baseline reps per set (the day's capacity)
     reward: np.ndarray  # float [N, K] the session's reward
     event: np.ndarray  # object [N, K] "progressed", "regressed" or None after the session
+    # With keep_sets: every attended session's per-set records, with course, session, day
+    # and stage first (episode: the run's episode, k x courses + c).
+    sets: list[dict[str, Any]] = field(default_factory=list)
 
     @property
     def n_courses(self) -> int:
@@ -82,9 +85,11 @@ def play_course(
     policies: Sequence[Any],
     courses: int,
     seed: int,
+    keep_sets: bool = False,
 ) -> CourseResult:
     """Simulate ``courses`` patients through the whole course, stage ``s`` played by
-    ``policies[s]`` (a :class:`physio_dsl.agents.policies.Policy`) on ``models[s]``."""
+    ``policies[s]`` (a :class:`physio_dsl.agents.policies.Policy`) on ``models[s]``
+    (``keep_sets``: keep every attended session's per-set records)."""
     spec = bundle.course
     n = int(courses)
     days = np.array(spec.session_days(), dtype=np.int64)
@@ -139,6 +144,14 @@ def play_course(
                 carried_pe=carried,
             )
             here = np.flatnonzero((stage == s) & ~missed)
+            if keep_sets:
+                kept = set(here.tolist())
+                name = bundle.stages[s].plan.name
+                for rec in sim.records():
+                    c = int(rec["episode"])
+                    if c in kept:
+                        head = {"course": c, "session": k + 1, "day": int(day), "stage": name}
+                        res.sets.append({**head, **rec, "episode": k * n + c})
             for c in here.tolist():
                 played = sim.instructed[c] > 0
                 heard = sim.reported[c][~np.isnan(sim.reported[c])]

@@ -1,0 +1,45 @@
+"""``physio progress``: each patient's progress over their session logs, as HTML, Markdown
+and JSON.
+
+The command is declared here (``commands.py`` imports this module to register it); its work
+is imported only when it runs.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import typer
+
+from .application import app
+from .console import say
+
+LOGS_HELP = (
+    "Session logs: physio serve log folders (or their session.jsonl), physio sim JSONL "
+    "records, physio course --sets report folders."
+)
+
+
+@app.command()
+def progress(
+    logs: list[Path] = typer.Argument(..., help=LOGS_HELP, metavar="LOGS..."),
+    out: Path = typer.Option(
+        ..., "--out", help="Folder for progress.html, progress.md and progress.json."
+    ),
+    schedule: Path | None = typer.Option(
+        None,
+        "--schedule",
+        help="A course file (kind: course) whose weeks and days are the schedule of dated "
+        "sessions (live logs): missed sessions are counted against it. A course report "
+        "folder brings its own.",
+        metavar="COURSE",
+    ),
+) -> None:
+    """Report each patient's progress over their sessions: reps, exertion, ROM, safety
+    events, adherence to a schedule and trends, in words and figures."""
+    from ..report.progress_report import write_progress_report
+
+    data = write_progress_report(logs, out, schedule)
+    for p in data["patients"]:
+        say(p["summary"])
+    say(f"{len(data['patients'])} patient(s) -> {out}/progress.html, progress.md, progress.json")
