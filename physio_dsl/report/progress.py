@@ -225,12 +225,8 @@ def _session(number: int, logged: LoggedSession) -> SessionDay:
         pe_heard=len(heard),
         rom_mean_deg=_mean([s.rom for s in played if s.rom is not None]),
         exercises=[_exercise(e, [s for s in sets if s.exercise == e]) for e in order],
-        safety=[
-            {"set": s.set, "rule": s.shield, "skipped": s.skipped} for s in sets if s.shield
-        ],
-        pain=[
-            {"set": s.set, "level": s.pain, "body_part": s.body_part} for s in sets if s.pain
-        ],
+        safety=[{"set": s.set, "rule": s.shield, "skipped": s.skipped} for s in sets if s.shield],
+        pain=[{"set": s.set, "level": s.pain, "body_part": s.body_part} for s in sets if s.pain],
         stopped_session=stopped_session,
         stopped_blocks=stopped_blocks,
         quit_early=logged.quit_early,
@@ -251,7 +247,9 @@ def _trend(key: str, values: list[float | None]) -> Trend:
     last = my + slope * (xs[-1] - mx)
     change = last - first
     threshold = _METRICS[key].threshold
-    direction = "rose" if change >= threshold else "fell" if change <= -threshold else "about the same"
+    direction = (
+        "rose" if change >= threshold else "fell" if change <= -threshold else "about the same"
+    )
     return Trend(key, n, first, last, change, slope, direction)
 
 
@@ -284,9 +282,7 @@ def _exercise_trends(sessions: list[SessionDay]) -> dict[str, dict[str, Trend]]:
     return out
 
 
-def date_schedule(
-    sessions: list[LoggedSession], days: Sequence[int], source: str
-) -> Adherence:
+def date_schedule(sessions: list[LoggedSession], days: Sequence[int], source: str) -> Adherence:
     """Adherence of dated sessions to a course's schedule (``days``: day numbers from the
     Monday of the first session's week): a scheduled date without a session on or before
     the last session's date is missed; later ones are still to come."""
@@ -415,16 +411,12 @@ def _paragraph(
     )
     if stopped or blocks:
         which = f" ({pain_stops} for pain)" if pain_stops else ""
-        parts.append(
-            f"Safety rules stopped {_plural(stopped, 'session')} and "
-            f"{_plural(blocks, 'block')} early{which}."
-        )
+        what = [_plural(n, w) for n, w in ((stopped, "session"), (blocks, "block")) if n]
+        parts.append(f"Safety rules stopped {' and '.join(what)} early{which}.")
     else:
         parts.append("No session or block was stopped early by a safety rule.")
     if pain:
-        parts.append(
-            f"Pain was heard in {_plural(len(pain), 'set')} ({strong} strong)."
-        )
+        parts.append(f"Pain was heard in {_plural(len(pain), 'set')} ({strong} strong).")
     quits = sum(1 for s in sessions if s.quit_early)
     if quits:
         parts.append(f"{_plural(quits, 'session')} ended before the last set (quit).")

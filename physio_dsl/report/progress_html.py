@@ -3,6 +3,7 @@ print rules, no script and no external request (readable offline, printable)."""
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 from html import escape
 
@@ -37,6 +38,12 @@ def _fmt(value: float | None, digits: int = 1) -> str:
     return "–" if value is None else f"{value:.{digits}f}"
 
 
+def _nice_step(raw: float) -> float:
+    """The smallest of 1, 2, 2.5, 5 x 10^k at least ``raw``: tick steps a reader can read."""
+    power = 10.0 ** math.floor(math.log10(raw))
+    return next(m * power for m in (1.0, 2.0, 2.5, 5.0, 10.0) if m * power >= raw - 1e-12)
+
+
 def line_chart(
     title: str,
     labels: Sequence[str],
@@ -54,6 +61,9 @@ def line_chart(
     hi = max(values, default=1.0) if y_max is None else y_max
     if hi <= lo:
         hi = lo + 1.0
+    tick = _nice_step((hi - lo) / 4)
+    lo, hi = math.floor(lo / tick) * tick, math.ceil(hi / tick) * tick
+    ticks = round((hi - lo) / tick)
     n = len(labels)
     plot_w, plot_h = width - left - right, height - top - bottom
 
@@ -64,17 +74,17 @@ def line_chart(
         return top + plot_h * (1 - (v - lo) / (hi - lo))
 
     out = [
-        f'<svg xmlns="http://www.w3.org/2000/svg" role="img" viewBox="0 0 {width} {height}" '
+        f'<svg role="img" viewBox="0 0 {width} {height}" '
         f'width="{width}" height="{height}"><title>{escape(title)}</title>',
         f'<rect x="{left}" y="{top}" width="{plot_w}" height="{plot_h}" fill="none" '
         'stroke="#999"/>',
     ]
-    for k in range(5):
-        v = lo + (hi - lo) * k / 4
+    for k in range(ticks + 1):
+        level = lo + tick * k
         out.append(
-            f'<line x1="{left}" x2="{left + plot_w}" y1="{y(v):.1f}" y2="{y(v):.1f}" '
+            f'<line x1="{left}" x2="{left + plot_w}" y1="{y(level):.1f}" y2="{y(level):.1f}" '
             'stroke="#e4e4e4"/>'
-            f'<text x="{left - 6}" y="{y(v) + 4:.1f}" text-anchor="end">{v:.3g}</text>'
+            f'<text x="{left - 6}" y="{y(level) + 4:.1f}" text-anchor="end">{level:g}</text>'
         )
     step = max(1, -(-n // 12))
     for i, label in enumerate(labels):
@@ -83,6 +93,9 @@ def line_chart(
                 f'<text x="{x(i):.1f}" y="{top + plot_h + 16}" text-anchor="middle">'
                 f"{escape(label)}</text>"
             )
+    out.append(
+        f'<text x="{left + plot_w / 2:.1f}" y="{height - 6}" text-anchor="middle">session</text>'
+    )
     out.append(
         f'<text x="14" y="{top + plot_h / 2:.1f}" text-anchor="middle" '
         f'transform="rotate(-90 14 {top + plot_h / 2:.1f})">{escape(y_label)}</text>'
@@ -136,14 +149,16 @@ def _adherence_strip(adherence: Adherence) -> str:
         return ""
     width = max(120, 24 * n + 20)
     out = [
-        f'<svg xmlns="http://www.w3.org/2000/svg" role="img" viewBox="0 0 {width} 44" '
+        f'<svg role="img" viewBox="0 0 {width} 44" '
         f'width="{width}" height="44"><title>Scheduled sessions: attended and missed</title>'
     ]
     for i, entry in enumerate(adherence.entries):
         cx = 14 + 24 * i
         label = escape(f"{entry['label']}: {'attended' if entry['attended'] else 'missed'}")
         if entry["attended"]:
-            out.append(f'<circle cx="{cx}" cy="16" r="6" fill="#4e9a06"><title>{label}</title></circle>')
+            out.append(
+                f'<circle cx="{cx}" cy="16" r="6" fill="#4e9a06"><title>{label}</title></circle>'
+            )
         else:
             out.append(
                 f'<g stroke="#a40000" stroke-width="2"><title>{label}</title>'
@@ -292,7 +307,12 @@ def _patient(p: PatientProgress) -> str:
         if (t := p.trends[m.key]).sessions or m.key != "rom_mean_deg"
     ]
     events = [
-        [str(s.number), str(e["set"]), escape(str(e["rule"])), "skipped" if e["skipped"] else "played"]
+        [
+            str(s.number),
+            str(e["set"]),
+            escape(str(e["rule"])),
+            "skipped" if e["skipped"] else "played",
+        ]
         for s in p.sessions
         for e in s.safety
     ]
@@ -308,7 +328,9 @@ def _patient(p: PatientProgress) -> str:
         "<h3>Adherence</h3>",
         sched,
         "<h3>Trends</h3>",
-        _table(["measure", "trend", "first (fit)", "last (fit)", "per session", "sessions"], trend_rows),
+        _table(
+            ["measure", "trend", "first (fit)", "last (fit)", "per session", "sessions"], trend_rows
+        ),
         *(
             f"<figure>{fig}<figcaption>{escape(cap)}</figcaption></figure>"
             for fig, cap in zip(figures, captions, strict=True)
@@ -349,7 +371,9 @@ def _patient(p: PatientProgress) -> str:
             text_cols=2,
         ),
         "<h3>Safety events and pain</h3>",
-        _table(["#", "set", "rule", "set was"], events) if events else "<p>No safety rule changed a set.</p>",
+        _table(["#", "set", "rule", "set was"], events)
+        if events
+        else "<p>No safety rule changed a set.</p>",
         _table(["#", "set", "pain", "body part"], pains) if pains else "<p>No pain was heard.</p>",
         "</section>",
     ]

@@ -130,8 +130,8 @@ def _jsonl(path: Path, display: str) -> Iterator[tuple[int, dict[str, Any]]]:
     try:
         text = data.decode("utf-8")
     except UnicodeDecodeError as exc:
-        line = data[: exc.start].count(b"\n") + 1
-        raise _problem(display, line, "-", "not UTF-8 text") from None
+        where = data[: exc.start].count(b"\n") + 1
+        raise _problem(display, where, "-", "not UTF-8 text") from None
     lines = text.split("\n")
     for n, line in enumerate(lines, start=1):
         if not line.strip():
@@ -343,7 +343,9 @@ def _read_course(folder: Path, out: ProgressLogs) -> None:
         try:
             course, number, day = int(row["course"]), int(row["session"]), int(row["day"])
         except (TypeError, ValueError):
-            raise _problem(csv_display, n, "course", "course, session and day must be whole numbers") from None
+            raise _problem(
+                csv_display, n, "course", "course, session and day must be whole numbers"
+            ) from None
         attended = row["attended"]
         if attended not in ("True", "False"):
             raise _problem(csv_display, n, "attended", f"expected True or False, got {attended!r}")

@@ -18,7 +18,9 @@ def _row(cells: list[str]) -> str:
 def _stops(s: SessionDay) -> str:
     parts = []
     if s.stopped_session:
-        parts.append(f"session from set {s.stopped_session['from_set']} ({s.stopped_session['rule']})")
+        parts.append(
+            f"session from set {s.stopped_session['from_set']} ({s.stopped_session['rule']})"
+        )
     parts.extend(
         f"block {b['block']} {b['exercise']} from set {b['from_set']} ({b['rule']})"
         for b in s.stopped_blocks
@@ -35,7 +37,8 @@ def _patient(p: PatientProgress) -> list[str]:
     if a.declared and a.scheduled:
         schedule = (
             f"Schedule ({a.source}): {a.attended} of {a.scheduled} scheduled sessions attended, "
-            f"{len(a.missed)} missed" + (f" ({', '.join(a.missed)})" if a.missed else "")
+            f"{len(a.missed)} missed"
+            + (f" ({', '.join(a.missed)})" if a.missed else "")
             + (f"; {a.outside} on unscheduled days" if a.outside else "")
             + (f"; {a.upcoming} still to come" if a.upcoming else "")
             + "."
@@ -105,7 +108,13 @@ def _patient(p: PatientProgress) -> list[str]:
             )
         )
     ex_head = head[:8] + rom_head
-    lines += ["", "### Exercises", "", _row(["#", "exercise", *ex_head[2:]]), _row(["---"] * len(ex_head))]
+    lines += [
+        "",
+        "### Exercises",
+        "",
+        _row(["#", "exercise", *ex_head[2:]]),
+        _row(["---"] * len(ex_head)),
+    ]
     for s in p.sessions:
         for e in s.exercises:
             lines.append(
