@@ -8,6 +8,7 @@ from __future__ import annotations
 import csv
 import json
 import os
+import re
 import shutil
 import subprocess
 import sys
@@ -337,3 +338,15 @@ def test_html_renders_offline_in_chromium(tmp_path, course):
     )
     assert run.returncode == 0, run.stderr[-2000:]
     assert shot.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and shot.stat().st_size > 20_000
+    # Printable: the print rules start each patient on a page of their own.
+    pdf = tmp_path / "report.pdf"
+    run = subprocess.run(
+        [*args, f"--print-to-pdf={pdf}", html_path.as_uri()],
+        capture_output=True,
+        text=True,
+        timeout=120,
+        env=env,
+    )
+    assert run.returncode == 0, run.stderr[-2000:]
+    data = pdf.read_bytes()
+    assert data[:5] == b"%PDF-" and len(re.findall(rb"/Type ?/Page[^s]", data)) >= 2

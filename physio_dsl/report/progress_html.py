@@ -255,7 +255,10 @@ def _patient(p: PatientProgress) -> str:
             + (f"; {adherence.outside} on unscheduled days" if adherence.outside else "")
             + (f"; {adherence.upcoming} still to come" if adherence.upcoming else "")
             + ".</p>"
+            + "<figure>"
             + _adherence_strip(adherence)
+            + "<figcaption>The scheduled sessions in order: a dot attended, a cross missed "
+            "(each mark's tooltip names it).</figcaption></figure>"
         )
     elif adherence.declared:
         sched = "<p>A schedule was declared, but no scheduled day falls within the logs.</p>"
