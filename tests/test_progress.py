@@ -168,6 +168,35 @@ def test_six_week_course_against_its_own_files(course):
     assert f"Safety rules stopped {blocks} block" in p["summary"]
 
 
+def test_sets_leave_the_course_report_as_it_was(course, tmp_path):
+    folder, _ = course
+    assert main(["course", str(DATA / "six_weeks.yaml"), "--out", str(tmp_path)]) == 0
+    for name in ("sessions.csv", "summary.json", "report.md"):
+        assert (tmp_path / "six_weeks" / name).read_bytes() == (folder / name).read_bytes()
+    assert not (tmp_path / "six_weeks" / "sets.jsonl").exists()
+
+
+def test_rom_as_degrees_or_set_figures(tmp_path):
+    lines = [json.loads(x) for x in (LIVE[0] / "session.jsonl").read_text().splitlines()]
+    lines[0]["rom"] = 60
+    lines[1]["rom"] = {"reps": 9, "range_mean_deg": 70.5}
+    lines[2]["rom_deg"] = 80
+    log = _write(tmp_path / "s.jsonl", "".join(json.dumps(x) + "\n" for x in lines))
+    (s,) = _patient(_report(tmp_path, str(log)), "P017")["sessions"]
+    assert s["rom_mean_deg"] == pytest.approx((60 + 70.5 + 80) / 3)
+    assert [e["rom_mean_deg"] for e in s["exercises"]] == [(60 + 70.5) / 2, 80.0]
+    html = (tmp_path / "report" / "progress.html").read_text()
+    assert "ROM (°)" in html and "range of motion by session" in html
+
+
+def test_no_rom_logged_shows_none(tmp_path):
+    data = _report(tmp_path, str(DATA / "improving.jsonl"))
+    assert _patient(data, "improving")["trends"]["rom_mean_deg"]["sessions"] == 0
+    for name in ("progress.html", "progress.md"):
+        text = (tmp_path / "report" / name).read_text()
+        assert "ROM" not in text and "range of motion" not in text
+
+
 def test_real_serve_log_is_read(tmp_path):
     # A live session over stdio (no simulated field in its log): three sets counted by
     # the robot, an answer after the first block, then quit.

@@ -1,4 +1,5 @@
-"""``physio run`` reports: per-plan evaluation, logs, figures, summary and Markdown report."""
+"""``physio run`` reports (per-plan evaluation, logs, figures, summary and Markdown report) and
+``physio progress`` (a patient's progress over their session logs, ``progress*.py``)."""
 
 from __future__ import annotations
 
