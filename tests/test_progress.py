@@ -74,6 +74,11 @@ def test_live_sessions_figures_by_hand(live):
     assert [len(x["safety"]) for x in s] == [1, 1, 2, 0]
 
 
+def test_a_log_named_twice_counts_once(tmp_path):
+    data = _report(tmp_path, str(LIVE[0]), str(LIVE[0] / "session.jsonl"), str(LIVE[1]))
+    assert len(_patient(data, "P017")["sessions"]) == 2
+
+
 def test_live_adherence_to_the_declared_schedule(live):
     # two_weeks.yaml: Mondays, Wednesdays, Fridays from Monday 2026-11-30. Due by the last
     # session (Wed 12-09): 11-30, 12-02, 12-04, 12-07, 12-09; Friday 12-04 has no log.
@@ -256,12 +261,12 @@ GOOD = (DATA / "improving.jsonl").read_text().splitlines()
         (
             "corrupt.jsonl",
             "\n".join([GOOD[0], '{"episode": 0, "set": 2,', GOOD[2]]) + "\n",
-            "corrupt.jsonl:2:1: -: not valid JSON",
+            "corrupt.jsonl:2:25: -: not valid JSON: Expecting property name",
         ),
         (
             "torn.jsonl",
             "\n".join([GOOD[0], GOOD[1][:40]]),
-            "torn.jsonl:2:1: -: not valid JSON (a truncated last line)",
+            "torn.jsonl:2:41: -: not valid JSON (a truncated last line)",
         ),
         ("other.jsonl", '{"time": 1, "value": 3}\n', "other.jsonl:1:1: -: unknown log format"),
         ("array.jsonl", "[1, 2]\n", "array.jsonl:1:1: -: each line must be a JSON object"),

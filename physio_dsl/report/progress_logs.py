@@ -32,6 +32,7 @@ from pathlib import Path
 from typing import Any
 
 from ..errors import InvalidDocument, Problem
+from ..loader import display_path
 
 __all__ = [
     "LoggedSet",
@@ -110,15 +111,8 @@ class ProgressLogs:
     files: list[str] = field(default_factory=list)
 
 
-def _display(path: Path) -> str:
-    try:
-        return str(path.resolve().relative_to(Path.cwd().resolve()))
-    except ValueError:
-        return str(path)
-
-
-def _problem(file: str, line: int, column: str, message: str) -> InvalidDocument:
-    return InvalidDocument([Problem(file, line, 1, column, message)])
+def _problem(file: str, line: int, column: str, message: str, col: int = 1) -> InvalidDocument:
+    return InvalidDocument([Problem(file, line, col, column, message)])
 
 
 def _jsonl(path: Path, display: str) -> Iterator[tuple[int, dict[str, Any]]]:
@@ -141,7 +135,9 @@ def _jsonl(path: Path, display: str) -> Iterator[tuple[int, dict[str, Any]]]:
         except json.JSONDecodeError as exc:
             torn = n == len(lines) and not text.endswith("\n")
             why = " (a truncated last line)" if torn else ""
-            raise _problem(display, n, "-", f"not valid JSON{why}: {exc.msg}") from None
+            raise _problem(
+                display, n, "-", f"not valid JSON{why}: {exc.msg}", col=exc.colno
+            ) from None
         if not isinstance(obj, dict):
             raise _problem(display, n, "-", "each line must be a JSON object")
         yield n, obj
@@ -223,7 +219,7 @@ def _add_set(session: LoggedSession, entry: LoggedSet, display: str) -> None:
 
 def _header(folder: Path) -> tuple[dict[str, Any], str]:
     path = folder / LIVE_HEADER
-    display = _display(path)
+    display = display_path(path)
     try:
         header = json.loads(path.read_text(encoding="utf-8"))
     except (OSError, UnicodeDecodeError, json.JSONDecodeError) as exc:
@@ -253,12 +249,12 @@ def _quit_early(folder: Path) -> bool:
         return False
     return any(
         obj.get("type") == "quit" and obj.get("outcome") == "applied"
-        for _, obj in _jsonl(path, _display(path))
+        for _, obj in _jsonl(path, display_path(path))
     )
 
 
 def _read_live(log: Path, folder: Path | None, out: ProgressLogs) -> None:
-    display = _display(log)
+    display = display_path(log)
     header: dict[str, Any] = {}
     if folder is not None and (folder / LIVE_HEADER).is_file():
         header, _ = _header(folder)
@@ -290,7 +286,7 @@ def _read_live(log: Path, folder: Path | None, out: ProgressLogs) -> None:
 
 
 def _read_sim(log: Path, rows: list[tuple[int, dict[str, Any]]], out: ProgressLogs) -> None:
-    display = _display(log)
+    display = display_path(log)
     sessions: dict[tuple[str, int], LoggedSession] = {}
     for line, obj in rows:
         if "episode" not in obj:
@@ -317,7 +313,7 @@ def _read_sim(log: Path, rows: list[tuple[int, dict[str, Any]]], out: ProgressLo
 def _read_course(folder: Path, out: ProgressLogs) -> None:
     sessions_csv = folder / COURSE_SESSIONS
     sets_path = folder / COURSE_SETS
-    display = _display(sets_path)
+    display = display_path(sets_path)
     if not sets_path.is_file():
         raise _problem(
             display, 1, "-", "no such file: write the course's sets with physio course --sets"
@@ -328,8 +324,10 @@ def _read_course(folder: Path, out: ProgressLogs) -> None:
         try:
             name = str(json.loads(summary_path.read_text(encoding="utf-8")).get("course", name))
         except (OSError, UnicodeDecodeError, json.JSONDecodeError, AttributeError) as exc:
-            raise _problem(_display(summary_path), 1, "-", f"not a course summary: {exc}") from None
-    csv_display = _display(sessions_csv)
+            raise _problem(
+                display_path(summary_path), 1, "-", f"not a course summary: {exc}"
+            ) from None
+    csv_display = display_path(sessions_csv)
     try:
         text = sessions_csv.read_text(encoding="utf-8")
     except (OSError, UnicodeDecodeError) as exc:
@@ -381,7 +379,7 @@ def _read_course(folder: Path, out: ProgressLogs) -> None:
 
 
 def _read_one(path: Path, out: ProgressLogs) -> None:
-    display = _display(path)
+    display = display_path(path)
     if path.is_dir():
         if (path / LIVE_LOG).is_file():
             return _read_live(path / LIVE_LOG, path, out)
@@ -417,12 +415,17 @@ def _read_one(path: Path, out: ProgressLogs) -> None:
 
 
 def read_progress_logs(paths: list[Path]) -> ProgressLogs:
-    """Every session of ``paths``, per patient in time order; a bad input raises
-    :class:`InvalidDocument` naming the file and line."""
+    """Every session of ``paths``, per patient in time order (a log named twice is read
+    once); a bad input raises :class:`InvalidDocument` naming the file and line."""
     out = ProgressLogs()
+    seen: set[Path] = set()
     for path in paths:
+        log = path / LIVE_LOG if (path / LIVE_LOG).is_file() else path
+        if log.resolve() in seen:  # a log named twice (its folder and its file) counts once
+            continue
+        seen.add(log.resolve())
         _read_one(path, out)
-        out.files.append(_display(path))
+        out.files.append(display_path(path))
     for sessions in out.sessions.values():
         sessions.sort(key=lambda s: s.order)
         for s in sessions:
