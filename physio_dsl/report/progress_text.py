@@ -68,6 +68,8 @@ def _patient(p: PatientProgress) -> list[str]:
         "",
         schedule,
         "",
+        "### Trends",
+        "",
         _row(["measure", "trend", "first (fit)", "last (fit)", "per session", "sessions"]),
         _row(["---"] * 6),
     ]
