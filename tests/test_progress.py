@@ -107,6 +107,16 @@ def test_live_trends_by_hand(live):
     assert t["counted_percent"]["change"] == pytest.approx(3 * pct)  # -5.06 points
     assert t["counted_percent"]["direction"] == "fell"
     assert t["rom_mean_deg"]["direction"] == "too few sessions"  # two sessions logged ROM
+    # Abduction alone: counted per set 19/2, 22/2, 17/2, 18/2 (mean 9.5).
+    abduction = live["exercise_trends"]["abduction"]["counted_per_set"]
+    ab = (-1.5 * 9.5 - 0.5 * 11 + 0.5 * 8.5 + 1.5 * 9) / 5
+    assert abduction["slope_per_session"] == pytest.approx(ab)
+    assert (abduction["first"], abduction["last"]) == pytest.approx(
+        (9.5 - 1.5 * ab, 9.5 + 1.5 * ab)
+    )
+    assert abduction["direction"] == "fell"  # 3 x -0.4 = -1.2 reps
+    flexion = live["exercise_trends"]["flexion"]["counted_per_set"]
+    assert flexion["direction"] == "too few sessions"  # played in sessions 1 and 2 only
     summary = live["summary"]
     assert "the exertion heard (Borg CR10) rose from 5.0 to 5.8" in summary
     assert "Safety rules stopped 1 session and 1 block early (1 for pain)." in summary

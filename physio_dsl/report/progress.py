@@ -23,6 +23,7 @@ __all__ = [
     "PatientProgress",
     "TREND_METRICS",
     "build_progress",
+    "exercise_trend_table",
     "date_schedule",
     "progress_json",
 ]
@@ -452,6 +453,29 @@ def build_progress(
             )
         )
     return out
+
+
+def _trend_cell(trend: Trend, metric: Metric) -> str:
+    if trend.first is None or trend.last is None:
+        return trend.direction
+    return f"{trend.direction}: {_number(trend.first, metric)} → {_number(trend.last, metric)}"
+
+
+def exercise_trend_table(patient: PatientProgress) -> tuple[list[str], list[list[str]]]:
+    """The per-exercise trends as a table of text (header, rows): one row per exercise,
+    one column per measure (ROM only where some session logged it)."""
+    shown = [
+        m
+        for m in TREND_METRICS
+        if m.key != "rom_mean_deg"
+        or any(t[m.key].sessions for t in patient.exercise_trends.values())
+    ]
+    head = ["exercise", *(m.words for m in shown)]
+    rows = [
+        [name, *(_trend_cell(trends[m.key], m) for m in shown)]
+        for name, trends in patient.exercise_trends.items()
+    ]
+    return head, rows
 
 
 def progress_json(patients: list[PatientProgress], files: list[str]) -> dict[str, Any]:

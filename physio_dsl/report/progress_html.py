@@ -7,7 +7,7 @@ import math
 from collections.abc import Sequence
 from html import escape
 
-from .progress import TREND_METRICS, Adherence, PatientProgress, SessionDay
+from .progress import TREND_METRICS, Adherence, PatientProgress, SessionDay, exercise_trend_table
 
 __all__ = ["progress_html", "line_chart"]
 
@@ -325,6 +325,7 @@ def _patient(p: PatientProgress) -> str:
         for e in s.pain
     ]
     rom_head = ["ROM (°)"] if rom else []
+    ex_head, ex_rows = exercise_trend_table(p)
     body = [
         f'<section class="patient" id="{escape(p.patient)}"><h2>Patient {escape(p.patient)}</h2>',
         f'<p class="summary">{escape(p.summary)}</p>',
@@ -338,6 +339,8 @@ def _patient(p: PatientProgress) -> str:
             f"<figure>{fig}<figcaption>{escape(cap)}</figcaption></figure>"
             for fig, cap in zip(figures, captions, strict=True)
         ),
+        "<h4>Per exercise</h4>",
+        _table(ex_head, [[escape(c) for c in r] for r in ex_rows]),
         "<h3>Sessions</h3>",
         _table(
             [

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from .progress import TREND_METRICS, PatientProgress, SessionDay
+from .progress import TREND_METRICS, PatientProgress, SessionDay, exercise_trend_table
 
 __all__ = ["progress_markdown"]
 
@@ -89,6 +89,9 @@ def _patient(p: PatientProgress) -> list[str]:
                 ]
             )
         )
+    ex_trend_head, ex_trend_rows = exercise_trend_table(p)
+    lines += ["", "Per exercise:", "", _row(ex_trend_head), _row(["---"] * len(ex_trend_head))]
+    lines += [_row(r) for r in ex_trend_rows]
     lines += ["", "### Sessions", "", _row(head), _row(["---"] * len(head))]
     for s in p.sessions:
         lines.append(
