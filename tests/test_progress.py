@@ -191,11 +191,12 @@ def test_sets_leave_the_course_report_as_it_was(course, tmp_path):
     assert not (tmp_path / "six_weeks" / "sets.jsonl").exists()
 
 
-def test_rom_as_degrees_or_set_figures(tmp_path):
+def test_rom_where_logged(tmp_path):
     lines = [json.loads(x) for x in (LIVE[0] / "session.jsonl").read_text().splitlines()]
     lines[0]["rom"] = 60
-    lines[1]["rom"] = {"reps": 9, "range_mean_deg": 70.5}
-    lines[2]["rom_deg"] = 80
+    lines[1]["rom"] = 70.5
+    lines[2]["rom"] = 80
+    lines[3]["rom"] = None  # none measured
     log = _write(tmp_path / "s.jsonl", "".join(json.dumps(x) + "\n" for x in lines))
     (s,) = _patient(_report(tmp_path, str(log)), "P017")["sessions"]
     assert s["rom_mean_deg"] == pytest.approx((60 + 70.5 + 80) / 3)
@@ -284,6 +285,11 @@ GOOD = (DATA / "improving.jsonl").read_text().splitlines()
             "pe.jsonl",
             GOOD[1].replace('"reported_pe":6.0', '"reported_pe":11') + "\n",
             "pe.jsonl:1:1: reported_pe: 11 is outside the CR10 scale 0-10",
+        ),
+        (
+            "rom.jsonl",
+            GOOD[1].replace('"reported_pe":6.0', '"reported_pe":6.0,"rom":"wide"') + "\n",
+            "rom.jsonl:1:1: rom: expected degrees (a number), got 'wide'",
         ),
         (
             "columns.jsonl",

@@ -15,8 +15,8 @@ Accepted inputs, each recognised by its content (not its name):
 
 What is read of a set: where it is in the plan (set, block, exercise, goal), the reps
 instructed (0: skipped by a safety rule) and counted, the score heard, the safety rule
-(``shield``), the pain heard, and the range of motion where the line has one (``rom``: a
-number of degrees or an object with ``range_mean_deg``; ``rom_deg``). Nothing the patient
+(``shield``), the pain heard, and the range of motion where the line has one (``rom``, in
+degrees; empty or absent: none measured). Nothing the patient
 model made up (baseline, true PE, reward) is read. Every problem names the file and line.
 """
 
@@ -162,10 +162,8 @@ def _number(obj: dict[str, Any], column: str, display: str, line: int) -> float 
 
 
 def _rom(obj: dict[str, Any], display: str, line: int) -> float | None:
-    """The set's range of motion in degrees, where the line logs one."""
-    value = obj.get("rom", obj.get("rom_deg"))
-    if isinstance(value, dict):
-        value = value.get("range_mean_deg", value.get("range_deg"))
+    """The set's range of motion in degrees (the ``rom`` column), where the line logs one."""
+    value = obj.get("rom")
     if value is None:
         return None
     if isinstance(value, bool) or not isinstance(value, int | float) or not math.isfinite(value):
