@@ -118,7 +118,7 @@ def test_live_trends_by_hand(live):
     flexion = live["exercise_trends"]["flexion"]["counted_per_set"]
     assert flexion["direction"] == "too few sessions"  # played in sessions 1 and 2 only
     summary = live["summary"]
-    assert "the exertion heard (Borg CR10) rose from 5.0 to 5.8" in summary
+    assert "the exertion heard (Borg CR10) rose from 5.0 (hard) to 5.8 (hard)" in summary
     assert "Safety rules stopped 1 session and 1 block early (1 for pain)." in summary
     assert "Pain was heard in 1 set (1 strong)." in summary
     assert "1 session ended before the last set (quit)." in summary
@@ -135,13 +135,41 @@ def test_opposite_trends_give_opposite_words(tmp_path):
     assert "the reps counted per set fell from 9.0 reps to 6.0 reps" in down["summary"]
     assert "the share of the instructed reps counted rose from 60% to 90%" in up["summary"]
     assert "the share of the instructed reps counted fell from 90% to 60%" in down["summary"]
-    assert "the exertion heard (Borg CR10) fell from 6.0 to 3.0" in up["summary"]
-    assert "the exertion heard (Borg CR10) rose from 3.0 to 6.0" in down["summary"]
+    assert "the exertion heard (Borg CR10) fell from 6.0 (hard) to 3.0 (moderate)" in up["summary"]
+    assert "the exertion heard (Borg CR10) rose from 3.0 (moderate) to 6.0 (hard)" in down["summary"]
     assert "More reps were counted for less effort heard." in up["summary"]
     assert "Fewer reps were counted for more effort heard." in down["summary"]
     assert "No schedule was declared" in up["summary"]
     md = (tmp_path / "report" / "progress.md").read_text()
     assert up["summary"] in md and down["summary"] in md
+
+
+def test_a_steady_patient_is_said_to_stay_the_same(tmp_path):
+    # Counted 8, 8, 9, 8 of 10 (mean 8.25, slope 0.1: a fitted change of 0.3 < 0.5 reps);
+    # heard 4, 4, 4, 4.
+    rows = [
+        {
+            "episode": e,
+            "set": 1,
+            "block": 1,
+            "exercise": "flexion",
+            "patient": "steady",
+            "goal_reps": 10,
+            "instructed_reps": 10,
+            "observed_reps": c,
+            "reported_pe": 4.0,
+        }
+        for e, c in enumerate([8, 8, 9, 8])
+    ]
+    log = _write(tmp_path / "steady.jsonl", "".join(json.dumps(r) + "\n" for r in rows))
+    p = _patient(_report(tmp_path, str(log)), "steady")
+    assert p["trends"]["counted_per_set"]["slope_per_session"] == pytest.approx(
+        (-1.5 * 8 - 0.5 * 8 + 0.5 * 9 + 1.5 * 8) / 5
+    )
+    assert "the reps counted per set stayed about the same, at 8.2 reps" in p["summary"]
+    assert "the exertion heard (Borg CR10) stayed about the same, at 4.0 (" in p["summary"]
+    assert "rose" not in p["summary"] and "fell" not in p["summary"]
+    assert "More reps" not in p["summary"] and "Fewer reps" not in p["summary"]
 
 
 @pytest.fixture(scope="module")

@@ -13,6 +13,7 @@ from collections.abc import Sequence
 from dataclasses import asdict, dataclass, field
 from typing import Any
 
+from ..schema.borg import borg_words
 from .progress_logs import LoggedSession, LoggedSet, ProgressLogs, ScheduledSession
 
 __all__ = [
@@ -325,16 +326,23 @@ def _number(value: float, metric: Metric) -> str:
     return f"{text}{metric.unit}" if metric.unit in ("%", "°") else f"{text} {metric.unit}".strip()
 
 
+def _said(value: float, metric: Metric) -> str:
+    """A value as the paragraph says it: an exertion score with its Borg CR10 words."""
+    if metric.key == "mean_pe":
+        return f"{_number(value, metric)} ({borg_words(value)})"
+    return _number(value, metric)
+
+
 def _trend_sentence(trend: Trend) -> str | None:
     metric = _METRICS[trend.metric]
     if trend.first is None or trend.last is None:
         return None
     if trend.direction == "about the same":
         mid = (trend.first + trend.last) / 2
-        return f"{metric.words} stayed about the same ({_number(mid, metric)})"
+        return f"{metric.words} stayed about the same, at {_said(mid, metric)}"
     return (
-        f"{metric.words} {trend.direction} from {_number(trend.first, metric)} to "
-        f"{_number(trend.last, metric)}"
+        f"{metric.words} {trend.direction} from {_said(trend.first, metric)} to "
+        f"{_said(trend.last, metric)}"
     )
 
 
