@@ -135,8 +135,9 @@ def test_opposite_trends_give_opposite_words(tmp_path):
     assert "the reps counted per set fell from 9.0 reps to 6.0 reps" in down["summary"]
     assert "the share of the instructed reps counted rose from 60% to 90%" in up["summary"]
     assert "the share of the instructed reps counted fell from 90% to 60%" in down["summary"]
-    assert "the exertion heard (Borg CR10) fell from 6.0 (hard) to 3.0 (moderate)" in up["summary"]
-    assert "the exertion heard (Borg CR10) rose from 3.0 (moderate) to 6.0 (hard)" in down["summary"]
+    pe = "the exertion heard (Borg CR10)"
+    assert f"{pe} fell from 6.0 (hard) to 3.0 (moderate)" in up["summary"]
+    assert f"{pe} rose from 3.0 (moderate) to 6.0 (hard)" in down["summary"]
     assert "More reps were counted for less effort heard." in up["summary"]
     assert "Fewer reps were counted for more effort heard." in down["summary"]
     assert "No schedule was declared" in up["summary"]
