@@ -79,6 +79,27 @@ def test_a_log_named_twice_counts_once(tmp_path):
     assert len(_patient(data, "P017")["sessions"]) == 2
 
 
+def test_a_session_quit_before_its_first_set_is_attended(tmp_path):
+    # A header and a quit, no set line (the log file is made at the first set).
+    folder = tmp_path / "P017-2026-12-04"
+    header = json.loads((LIVE[0] / "session.json").read_text())
+    header["created"] = "2026-12-04T09:00:00Z"
+    _write(folder / "session.json", json.dumps(header))
+    _write(folder / "events.jsonl", '{"type": "quit", "outcome": "applied"}\n')
+    data = _report(
+        tmp_path, *map(str, LIVE), str(folder), "--schedule", str(DATA / "two_weeks.yaml")
+    )
+    p = _patient(data, "P017")
+    assert p["adherence"]["missed"] == []  # Friday 12-04 was attended, if briefly
+    (empty,) = [s for s in p["sessions"] if s["date"] == "2026-12-04"]
+    assert (empty["sets"], empty["counted"], empty["mean_pe"], empty["quit_early"]) == (
+        0,
+        0,
+        None,
+        True,
+    )
+
+
 def test_live_adherence_to_the_declared_schedule(live):
     # two_weeks.yaml: Mondays, Wednesdays, Fridays from Monday 2026-11-30. Due by the last
     # session (Wed 12-09): 11-30, 12-02, 12-04, 12-07, 12-09; Friday 12-04 has no log.

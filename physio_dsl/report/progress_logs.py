@@ -256,10 +256,11 @@ def _read_live(log: Path, folder: Path | None, out: ProgressLogs) -> None:
     header: dict[str, Any] = {}
     if folder is not None and (folder / LIVE_HEADER).is_file():
         header, _ = _header(folder)
-    rows = list(_jsonl(log, display))
-    if not rows:
+    # A session quit (or cut off) before its first set has a header and no set lines.
+    rows = list(_jsonl(log, display)) if log.is_file() else []
+    if not rows and not header:
         raise _problem(display, 1, "-", "no sets in the log")
-    first_line, first = rows[0]
+    first_line, first = rows[0] if rows else (1, {})
     patient = header.get("patient_id") or first.get("patient_id")
     if not isinstance(patient, str) or not patient:
         raise _problem(display, first_line, "patient_id", "no patient id in the log")
@@ -379,7 +380,7 @@ def _read_course(folder: Path, out: ProgressLogs) -> None:
 def _read_one(path: Path, out: ProgressLogs) -> None:
     display = display_path(path)
     if path.is_dir():
-        if (path / LIVE_LOG).is_file():
+        if (path / LIVE_LOG).is_file() or (path / LIVE_HEADER).is_file():
             return _read_live(path / LIVE_LOG, path, out)
         if (path / COURSE_SESSIONS).is_file():
             return _read_course(path, out)
