@@ -17,7 +17,7 @@ body { font: 15px/1.45 system-ui, sans-serif; color: #1b1b1b; margin: 2em auto;
 h1 { font-size: 1.6em; } h2 { margin-top: 2em; border-bottom: 1px solid #bbb; }
 table { border-collapse: collapse; margin: 0.6em 0 1.2em; font-size: 0.92em; }
 th, td { border: 1px solid #ccc; padding: 0.2em 0.5em; text-align: right; }
-th:first-child, td:first-child, td.text { text-align: left; }
+th.text, td.text { text-align: left; }
 th { background: #f1f1f1; }
 p.summary { background: #f6f8fa; border-left: 4px solid #3465a4; padding: 0.6em 0.9em; }
 figure { margin: 0.6em 0; } figcaption { font-size: 0.9em; color: #444; }
@@ -171,12 +171,16 @@ def _adherence_strip(adherence: Adherence) -> str:
 
 
 def _table(head: Sequence[str], rows: Sequence[Sequence[str]], text_cols: int = 1) -> str:
-    out = ["<table><thead><tr>", *(f"<th>{escape(h)}</th>" for h in head), "</tr></thead><tbody>"]
+    left = ' class="text"'
+    out = [
+        "<table><thead><tr>",
+        *(f"<th{left if i < text_cols else ''}>{escape(h)}</th>" for i, h in enumerate(head)),
+        "</tr></thead><tbody>",
+    ]
     for row in rows:
         out.append("<tr>")
         for i, cell in enumerate(row):
-            cls = ' class="text"' if i < text_cols else ""
-            out.append(f"<td{cls}>{cell}</td>")
+            out.append(f"<td{left if i < text_cols else ''}>{cell}</td>")
         out.append("</tr>")
     out.append("</tbody></table>")
     return "".join(out)
@@ -333,7 +337,9 @@ def _patient(p: PatientProgress) -> str:
         sched,
         "<h3>Trends</h3>",
         _table(
-            ["measure", "trend", "first (fit)", "last (fit)", "per session", "sessions"], trend_rows
+            ["measure", "trend", "first (fit)", "last (fit)", "per session", "sessions"],
+            trend_rows,
+            text_cols=2,
         ),
         *(
             f"<figure>{fig}<figcaption>{escape(cap)}</figcaption></figure>"
