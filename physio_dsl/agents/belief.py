@@ -36,7 +36,7 @@ class BeliefPolicy:
     )
 
     def __init__(self, model: CompiledModel, knot_grid: int = KNOT_GRID) -> None:
-        # The batch kernel plans with the same posterior (``kernel_hypotheses``); a
+        # The batch kernel plans with the same posterior (``kernel_inputs``); a
         # stepped session (the TUI, the live robot) asks ``act``.
         self.kernel_name: str | None = "belief"
         self.q_table: np.ndarray | None = None
@@ -48,11 +48,13 @@ class BeliefPolicy:
         self.model = model
         self.hypotheses: HypothesisArrays = enumerate_hypotheses(model.cohort, self.knot_grid)
 
-    def kernel_hypotheses(self, model: CompiledModel) -> HypothesisArrays:
-        """The hypotheses the batch kernel plans with for ``model``'s cohort."""
+    def kernel_inputs(
+        self, model: CompiledModel
+    ) -> tuple[np.ndarray | None, HypothesisArrays | None]:
+        """No table; the hypotheses the batch kernel plans with for ``model``'s cohort."""
         if model is not self.model:
             self._bind(model)
-        return self.hypotheses
+        return None, self.hypotheses
 
     def _evaluate(self, core: SessionCore) -> tuple[np.ndarray, np.ndarray]:
         m = core.model

@@ -12,6 +12,7 @@ from pathlib import Path
 import numpy as np
 
 from ..compile import CompiledModel
+from ..compile.arrays import HypothesisArrays
 from ..errors import PhysioError
 from ..schema import ActionSpec, StateSpec
 from ..sim.session import SessionCore
@@ -58,6 +59,12 @@ class BuiltinPolicy:
         self.kernel_name: str | None = name
         self.q_table: np.ndarray | None = None
         self.description = BUILTIN_DESCRIPTIONS[name]
+
+    def kernel_inputs(
+        self, model: CompiledModel
+    ) -> tuple[np.ndarray | None, HypothesisArrays | None]:
+        """The built-in rules read no table and no hypotheses."""
+        return None, None
 
     def act(self, core: SessionCore) -> int:
         """The action index the rule picks."""

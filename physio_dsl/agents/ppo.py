@@ -18,6 +18,7 @@ from stable_baselines3.common.callbacks import BaseCallback, CallbackList, EvalC
 from stable_baselines3.common.logger import Logger
 
 from ..compile import CompiledModel
+from ..compile.arrays import HypothesisArrays
 from ..compile.training import TrainingProblem
 from ..env.observation import ObservationEncoder, ObservationKind
 from ..env.vector import make_vec_env
@@ -159,14 +160,25 @@ class PPOPolicy:
         obs = self.encoder.encode_batch(codes)
         return obs if self.encoder.kind != "discrete" else obs.reshape(-1)
 
+    def kernel_inputs(
+        self, model: CompiledModel
+    ) -> tuple[np.ndarray | None, HypothesisArrays | None]:
+        """Nothing: the kernels do not run a network (they play it set by set in batch,
+        through :meth:`act_states`)."""
+        return None, None
+
     def act(self, core: SessionCore) -> int:
         """The network's most probable action in the current state."""
         return int(self.act_batch([core])[0])
 
     def act_batch(self, cores: list[SessionCore]) -> np.ndarray:
-        """Actions for many sessions with one forward pass (evaluation steps in lockstep)."""
-        codes = np.array([c.state() for c in cores], dtype=np.int64)
-        actions, _ = self.agent.predict(self._obs(codes), deterministic=True)
+        """Actions for many stepped sessions with one forward pass."""
+        return self.act_states(np.array([c.state() for c in cores], dtype=np.int64))
+
+    def act_states(self, states: np.ndarray) -> np.ndarray:
+        """The most probable action in each of the state codes ``states`` [N], with one
+        forward pass over them all (how the kernels play a batch, set by set)."""
+        actions, _ = self.agent.predict(self._obs(states), deterministic=True)
         return np.asarray(actions, dtype=np.int64).reshape(-1)
 
     def action_values(self, core: SessionCore) -> np.ndarray | None:

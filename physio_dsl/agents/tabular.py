@@ -12,6 +12,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..compile import CompiledModel
+from ..compile.arrays import HypothesisArrays
 from ..errors import PhysioError
 from ..sim.session import SessionCore
 
@@ -46,6 +48,12 @@ class TablePolicy:
         self.kernel_name: str | None = "table"
         # The decision table the kernels read: NaN rows are states never visited.
         self.q_table: np.ndarray | None = table
+
+    def kernel_inputs(
+        self, model: CompiledModel
+    ) -> tuple[np.ndarray | None, HypothesisArrays | None]:
+        """The decision table (NaN rows: states never visited)."""
+        return self.q_table, None
 
     def act(self, core: SessionCore) -> int:
         """The greedy action in the core's current state (the fallback where unvisited)."""

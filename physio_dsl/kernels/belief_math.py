@@ -203,6 +203,8 @@ def observe_set(
             cdf = baseline_cdf(j + 0.5, mu[h, s], sd)
             total += (cdf - prev) * like[j]
             prev = cdf
+            if prev == 1.0:  # every later term adds exactly 0.0: the same sum, sooner
+                break
         total += (1.0 - prev) * like[jmax]
         logw[h] += math.log(max(total, _LOG_FLOOR))
 

@@ -384,6 +384,13 @@ def play_episodes(model, policy: int, q_table, hyp, cells, records, spare, lo: i
         )
         posterior = np.empty(hyp.pattern.shape[0], dtype=np.float64)
         planned_values = np.empty(n_actions, dtype=np.float64)
+        # Each patient's reward of every (set, action, baseline), filled when the patient
+        # is first met: the planner reads it instead of replaying the set step per set.
+        n_patients = model.cohort.tolerance.shape[0]
+        planned_rewards = np.empty(
+            (n_patients * model.session.n_sets, n_actions, planner[4].shape[0])
+        )
+        rewards_ready = np.zeros(n_patients, dtype=np.bool_)
     # One row of views for the whole batch: each view costs reference counting. (Scratch
     # allocated here instead made this kernel's first compile 1.5x as long.)
     row = _row(spare, 0)
@@ -414,6 +421,12 @@ def play_episodes(model, policy: int, q_table, hyp, cells, records, spare, lo: i
         plan_jmax = 0
         if PLANNER_ON:
             plan_jmax = belief_start(model, p, sd, cell.capacity, planner)
+            if not rewards_ready[p]:
+                for t in range(model.session.n_sets):
+                    set_rewards(
+                        model, anchors, t, planned_rewards, p * model.session.n_sets + t, scratch
+                    )
+                rewards_ready[p] = True
         for s in range(model.session.n_sets):
             state = 0
             if states:
@@ -424,7 +437,14 @@ def play_episodes(model, policy: int, q_table, hyp, cells, records, spare, lo: i
                 planned = oracle_pick(model, anchors, s, row.baseline[s], scratch)
             if PLANNER_ON:
                 belief_action_values(
-                    model, anchors, s, sd, plan_jmax, planner, posterior, planned_values, scratch
+                    planner,
+                    s,
+                    sd,
+                    plan_jmax,
+                    planned_rewards,
+                    p * model.session.n_sets + s,
+                    posterior,
+                    planned_values,
                 )
                 planned = best_action(planned_values)
             turn = (zero, heuristic, heuristic, planned)
@@ -522,6 +542,78 @@ def session_shield(model, s: int, requested: int, log: SetLog):
     limits give set ``s`` for ``requested`` reps, from the sets already in ``log``."""
     reps, rule = shield(model.safety, model.session, s, requested, log)
     return reps, rule, rest_due(model.safety, s, log)
+
+
+# --- sessions played set by set in batches: a policy outside the kernels acts between sets --
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def _cell(cells, e: int) -> Cell:
+    """Session ``e`` of a batch (``cells``: a ``Cells``)."""
+    return Cell(
+        cells.patient[e],
+        cells.pattern[e],
+        cells.seed,
+        np.uint64(cells.offset + e),
+        cells.noise_sd,
+        cells.capacity[e],
+        cells.carried_pe[e],
+    )
+
+
+@njit(cache=True, nogil=True, error_model="numpy")
+def batch_begin(model, cells, log: SetLog, streams, lo: int, hi: int) -> None:
+    """Start sessions ``lo..hi-1`` of ``cells`` in ``log`` ([episodes, sets]): their
+    baselines, and their perception and pain generators into ``streams[e]`` (uint64 [E, 2]).
+
+    With :func:`batch_states` and :func:`batch_play` this plays a batch set by set, one
+    call per set, so that a policy outside the kernels (a neural network) acts on every
+    session's state in one call: the same sessions as :func:`session_start`,
+    :func:`session_state` and :func:`session_play` step one at a time.
+    """
+    values = np.empty(model.cohort.knot_set.shape[1], dtype=np.float64)
+    multiplier = np.empty(model.session.n_sets, dtype=np.float64)
+    for e in range(lo, hi):
+        _, _, perception_rng, _, pain = episode_start(
+            model, _cell(cells, e), values, log.baseline[e], multiplier
+        )
+        streams[e, 0] = perception_rng
+        streams[e, 1] = pain[0]
+        for s in range(model.session.n_sets):
+            log.reported[e, s] = np.nan
+
+
+@njit(cache=True, nogil=True, error_model="numpy")
+def batch_states(model, cells, s: int, log: SetLog, last_pe, lo: int, hi: int, out) -> None:
+    """The state code before set ``s`` of sessions ``lo..hi-1`` into ``out[e]`` and the log
+    (``last_pe[e]``: the last PE heard, NaN: none yet)."""
+    for e in range(lo, hi):
+        row = _row(log, e)
+        code = session_state(model, _cell(cells, e), s, row, last_pe[e])
+        row.state[s] = code
+        out[e] = code
+
+
+@njit(cache=True, nogil=True, error_model="numpy")
+def batch_play(model, cells, s: int, chosen, log: SetLog, streams, last_pe, returns, lo, hi):
+    """Play set ``s`` of sessions ``lo..hi-1`` with action indices ``chosen[e]`` and record
+    it; add each reward to ``returns[e]`` and keep the PE heard in ``last_pe[e]``."""
+    goal = model.session.goal[s]
+    actions = model.actions
+    for e in range(lo, hi):
+        a = chosen[e]
+        p = cells.patient[e]
+        row = _row(log, e)
+        choice = SetInput(a, instructed_reps(goal, actions[a]), actions[a], -1, np.nan, 0, 0, -1)
+        pain = (streams[e, 1], model.cohort.pain_mentioned[p], model.cohort.pain_strong[p])
+        anchors = patient_anchors(model.cohort, p)
+        reward, rng, truth = play_set(model, anchors, s, choice, row, streams[e, 0], pain)
+        record_set(row, s, reward, truth)
+        streams[e, 0] = rng
+        heard = row.reported[s]
+        if not np.isnan(heard):
+            last_pe[e] = heard
+        returns[e] += reward
 
 
 # --- tabular Q-learning ------------------------------------------------------------------
@@ -623,13 +715,27 @@ def q_learning(model, settings, seed: np.uint64, q, visits, returns, contexts) -
 
 
 @njit(cache=True, inline="always", error_model="numpy")
+def set_rewards(model, anchors: Anchors, t: int, out, r: int, terms) -> None:
+    """``out[r, a, j]``: the reward of action ``a`` at set ``t`` if the baseline is ``j``
+    reps (every ``j`` the last axis holds; ``terms`` ([1, T]) is scratch)."""
+    actions = model.actions
+    goal = model.session.goal[t]
+    for a in range(actions.shape[0]):
+        ins = instructed_reps(goal, actions[a])
+        for j in range(out.shape[2]):
+            truth = (j, -1, np.nan)
+            out[r, a, j] = outcome(model, anchors, t, ins, actions[a], truth, terms, 0)[2]
+
+
+@njit(cache=True, inline="always", error_model="numpy")
 def belief_action_values(
-    model, anchors: Anchors, t: int, sd: float, jmax: int, belief, out_posterior, out_values, terms
+    belief, t: int, sd: float, jmax: int, rewards, r: int, out_posterior, out_values
 ) -> None:
     """Expected reward of each action at set ``t`` under ``belief`` (a
     :func:`belief_scratch` holding the posterior after sets ``< t``) into ``out_values``;
-    ``out_posterior`` gets the normalised posterior, ``terms`` ([1, T]) is scratch."""
-    mu, _, _, logw, _, _, _, _ = belief
+    ``rewards[r]`` is the set's :func:`set_rewards` (baselines up to at least ``jmax``),
+    ``out_posterior`` gets the normalised posterior."""
+    mu, _, _, logw, like, _, _, _ = belief
     n_h = mu.shape[0]
     top = logw.max()
     total = 0.0
@@ -638,8 +744,11 @@ def belief_action_values(
         total += out_posterior[h]
     for h in range(n_h):
         out_posterior[h] /= total
-    # Posterior predictive of this set's baseline, j = 0..jmax (jmax: "or more").
-    pred = np.zeros(jmax + 1, dtype=np.float64)
+    # Posterior predictive of this set's baseline, j = 0..jmax (jmax: "or more"), in the
+    # scratch ``like`` (sized for the largest jmax; observe_set uses it only after this).
+    pred = like
+    for j in range(jmax + 1):
+        pred[j] = 0.0
     for h in range(n_h):
         w = out_posterior[h]
         if w < 1e-15:
@@ -649,17 +758,15 @@ def belief_action_values(
             cdf = baseline_cdf(j + 0.5, mu[h, t], sd)
             pred[j] += w * (cdf - prev)
             prev = cdf
+            if prev == 1.0:  # every later term adds exactly 0.0: the same sums, sooner
+                break
         pred[jmax] += w * (1.0 - prev)
-    actions = model.actions
-    goal = model.session.goal[t]
-    for a in range(actions.shape[0]):
-        ins = instructed_reps(goal, actions[a])
+    for a in range(out_values.shape[0]):
         value = 0.0
         for j in range(jmax + 1):
             if pred[j] < 1e-15:
                 continue
-            truth = (j, -1, np.nan)
-            value += pred[j] * outcome(model, anchors, t, ins, actions[a], truth, terms, 0)[2]
+            value += pred[j] * rewards[r, a, j]
         out_values[a] = value
 
 
@@ -692,4 +799,6 @@ def belief_values(model, cell: Cell, hyp, t: int, log: SetLog, out_posterior, ou
     for s in range(t):
         belief_observe(model, anchors, s, log, sd, jmax, belief)
     terms = np.empty((1, max(model.reward.n_terms, 1)), dtype=np.float64)
-    belief_action_values(model, anchors, t, sd, jmax, belief, out_posterior, out_values, terms)
+    rewards = np.empty((1, model.actions.shape[0], jmax + 1), dtype=np.float64)
+    set_rewards(model, anchors, t, rewards, 0, terms)
+    belief_action_values(belief, t, sd, jmax, rewards, 0, out_posterior, out_values)

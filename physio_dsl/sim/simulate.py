@@ -6,6 +6,7 @@ from policy names to kernel codes.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from concurrent.futures import ThreadPoolExecutor
 from typing import Any
 
@@ -14,6 +15,7 @@ import numpy as np
 from ..compile import CompiledModel
 from ..compile.arrays import NO_HYPOTHESES, HypothesisArrays
 from ..compile.tables import KERNEL_POLICIES, POLICY_CODES
+from ..errors import PhysioError
 from ..kernels.buffers import SetLog
 from .kernel_inputs import NO_TABLE, cells, kernel_model, policy_code
 from .records import SimulationResult, action_string, record_arrays, records_to_jsonl
@@ -139,6 +141,32 @@ def simulate_returns(
     return _play(model, code, q_table, cells(patient_idx, pattern_idx, seed, 0, noise_sd), None)
 
 
+def _play_sets(
+    model: CompiledModel,
+    act_states: Callable[[np.ndarray], Any],
+    batch: Any,
+    log: SetLog,
+) -> np.ndarray:
+    """Play every session of ``batch`` set by set: the kernels play set k of all of them,
+    ``act_states`` picks the actions of set k+1 from all their state codes in one call."""
+    kernels = model.kernels()
+    km = kernel_model(model)
+    n = int(batch.patient.shape[0])
+    n_actions = int(model.actions.shape[0])
+    streams = np.zeros((n, 2), dtype=np.uint64)
+    last_pe = np.full(n, np.nan)
+    returns = np.zeros(n, dtype=np.float64)
+    states = np.zeros(n, dtype=np.int64)
+    kernels.batch_begin(km, batch, log, streams, 0, n)
+    for s in range(int(model.session.n_sets)):
+        kernels.batch_states(km, batch, s, log, last_pe, 0, n, states)
+        chosen = np.ascontiguousarray(np.asarray(act_states(states)).reshape(-1), dtype=np.int64)
+        if chosen.shape != (n,) or (n and (chosen.min() < 0 or chosen.max() >= n_actions)):
+            raise PhysioError(f"a policy gave actions outside 0..{n_actions - 1} for {n} sessions")
+        kernels.batch_play(km, batch, s, chosen, log, streams, last_pe, returns, 0, n)
+    return returns
+
+
 def simulate_policy(
     model: CompiledModel,
     policy: Any,
@@ -152,12 +180,15 @@ def simulate_policy(
 ) -> SimulationResult:
     """Simulate with any :class:`physio_dsl.agents.policies.Policy`.
 
-    Policies the kernel can run (built-ins, tabular, belief) take the parallel batch path;
-    the others (neural) are stepped set by set through
-    :class:`physio_dsl.sim.session.SessionCore`, which runs the same model functions, so both
-    paths give identical patients for the same seed.
+    Policies the kernel runs (``kernel_name``: built-ins, tabular, belief) take the
+    parallel batch path with what :meth:`kernel_inputs` gives it; a policy that acts on a
+    batch of state codes (``act_states``: a neural network, one forward pass per set) is
+    played set by set in batch by the kernels; any other is stepped set by set through
+    :class:`physio_dsl.sim.session.SessionCore`. All three run the same model functions,
+    so they give identical patients for the same seed.
     """
     if policy.kernel_name is not None:
+        q_table, hypotheses = policy.kernel_inputs(model)
         result = simulate(
             model,
             policy.kernel_name,
@@ -165,19 +196,65 @@ def simulate_policy(
             pattern_idx,
             seed,
             noise_sd,
-            policy.q_table,
+            q_table,
             episode_offset,
             capacity,
             carried_pe,
-            policy.kernel_hypotheses(model) if policy.kernel_name == "belief" else None,
+            hypotheses,
         )
         result.policy = policy.name  # "table" is the kernel's name; keep the policy's own
         return result
+    n = int(patient_idx.shape[0])
+    arrays = record_arrays(model, n)
+    act_states = getattr(policy, "act_states", None)
+    if act_states is not None:
+        batch = cells(
+            patient_idx, pattern_idx, seed, episode_offset, noise_sd, capacity, carried_pe
+        )
+        returns = _play_sets(model, act_states, batch, arrays)
+    else:
+        returns = _step_sessions(
+            model,
+            policy,
+            patient_idx,
+            pattern_idx,
+            seed,
+            noise_sd,
+            episode_offset,
+            capacity,
+            carried_pe,
+            arrays,
+        )
+    return SimulationResult(
+        model=model,
+        policy=policy.name,
+        seed=seed,
+        noise_sd=noise_sd,
+        patient_idx=patient_idx,
+        pattern_idx=pattern_idx,
+        log=arrays,
+        returns=returns,
+    )
+
+
+def _step_sessions(
+    model: CompiledModel,
+    policy: Any,
+    patient_idx: np.ndarray,
+    pattern_idx: np.ndarray,
+    seed: int,
+    noise_sd: float | None,
+    episode_offset: int,
+    capacity: np.ndarray | None,
+    carried_pe: np.ndarray | None,
+    arrays: SetLog,
+) -> np.ndarray:
+    """Step one :class:`~physio_dsl.sim.session.SessionCore` per session with
+    ``policy.act`` into ``arrays``; return the sessions' rewards."""
     from .session import SessionCore
 
     n = int(patient_idx.shape[0])
     s = model.session.n_sets
-    arrays = record_arrays(model, n)
     scale = np.ones(n) if capacity is None else np.asarray(capacity, dtype=np.float64)
     carried = np.full(n, np.nan) if carried_pe is None else np.asarray(carried_pe, dtype=float)
     cores = [
@@ -197,8 +274,8 @@ def simulate_policy(
     if reset is not None:
         for core in cores:
             reset(core)
-    # Step every session in lockstep so batched policies (a neural network) act on all of
-    # them in one call per set; the reward sum runs in the kernel's order, set by set.
+    # Every session in lockstep, so a policy that acts on many cores at once
+    # (``act_batch``) gets them all per set; the reward sum runs in the kernel's order.
     batch = getattr(policy, "act_batch", None)
     returns = np.zeros(n, dtype=np.float64)
     for _ in range(s):
@@ -209,13 +286,4 @@ def simulate_policy(
     for e, core in enumerate(cores):
         for batch_rows, rows in zip(arrays, core.log, strict=True):
             batch_rows[e] = rows
-    return SimulationResult(
-        model=model,
-        policy=policy.name,
-        seed=seed,
-        noise_sd=noise_sd,
-        patient_idx=patient_idx,
-        pattern_idx=pattern_idx,
-        log=arrays,
-        returns=returns,
-    )
+    return returns
