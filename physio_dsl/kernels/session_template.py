@@ -76,6 +76,9 @@ from ._model_hooks import (  # type: ignore[import-not-found]  # replaced by cod
     reward_terms,
 )
 
+# Largest table of predictive CDFs (doubles) the belief planner keeps per batch thread.
+_CDF_CACHE_MAX = 1 << 20
+
 
 @njit(cache=True, inline="always", error_model="numpy")
 def outcome(model, anchors: Anchors, s: int, instructed: int, action: float, baseline, terms, row):
@@ -391,6 +394,14 @@ def play_episodes(model, policy: int, q_table, hyp, cells, records, spare, lo: i
             (n_patients * model.session.n_sets, n_actions, planner[4].shape[0])
         )
         rewards_ready = np.zeros(n_patients, dtype=np.bool_)
+        # And each patient's predictive CDFs of every (set, hypothesis, baseline) at capacity
+        # scale 1 (every session outside a course) when small enough to keep; otherwise
+        # one set's, filled before it is planned.
+        n_sets = model.session.n_sets
+        n_h = hyp.pattern.shape[0]
+        cached = n_patients * n_sets * n_h * planner[4].shape[0] <= _CDF_CACHE_MAX
+        cdf = np.empty((n_patients * n_sets if cached else 1, n_h, planner[4].shape[0]))
+        cdf_ready = np.zeros(n_patients, dtype=np.bool_)
     # One row of views for the whole batch: each view costs reference counting. (Scratch
     # allocated here instead made this kernel's first compile 1.5x as long.)
     row = _row(spare, 0)
@@ -419,6 +430,7 @@ def play_episodes(model, policy: int, q_table, hyp, cells, records, spare, lo: i
         if BELIEF_ON:
             jmax = belief_start(model, p, sd, cell.capacity, belief)
         plan_jmax = 0
+        keep = False
         if PLANNER_ON:
             plan_jmax = belief_start(model, p, sd, cell.capacity, planner)
             if not rewards_ready[p]:
@@ -427,6 +439,11 @@ def play_episodes(model, policy: int, q_table, hyp, cells, records, spare, lo: i
                         model, anchors, t, planned_rewards, p * model.session.n_sets + t, scratch
                     )
                 rewards_ready[p] = True
+            keep = cached and cell.capacity == 1.0
+            if keep and not cdf_ready[p]:
+                for t in range(model.session.n_sets):
+                    fill_cdf(planner, t, sd, cdf, p * model.session.n_sets + t)
+                cdf_ready[p] = True
         for s in range(model.session.n_sets):
             state = 0
             if states:
@@ -436,11 +453,15 @@ def play_episodes(model, policy: int, q_table, hyp, cells, records, spare, lo: i
             if policy == POLICY_ORACLE:  # the one rule that needs the hidden truth
                 planned = oracle_pick(model, anchors, s, row.baseline[s], scratch)
             if PLANNER_ON:
+                c = p * model.session.n_sets + s
+                if not keep:
+                    c = 0
+                    fill_cdf(planner, s, sd, cdf, 0)
                 belief_action_values(
                     planner,
-                    s,
-                    sd,
                     plan_jmax,
+                    cdf,
+                    c,
                     planned_rewards,
                     p * model.session.n_sets + s,
                     posterior,
@@ -728,13 +749,26 @@ def set_rewards(model, anchors: Anchors, t: int, out, r: int, terms) -> None:
 
 
 @njit(cache=True, inline="always", error_model="numpy")
+def fill_cdf(belief, t: int, sd: float, out, c: int) -> None:
+    """``out[c, h, j]``: P(baseline <= j) at set ``t`` under hypothesis ``h`` of
+    ``belief`` (baseline noise ``sd``), for every ``j`` the last axis holds."""
+    mu = belief[0]
+    for h in range(mu.shape[0]):
+        value = 0.0
+        for j in range(out.shape[2]):
+            if value < 1.0:  # once 1 it stays 1 (the CDF is monotone): no more to compute
+                value = baseline_cdf(j + 0.5, mu[h, t], sd)
+            out[c, h, j] = value
+
+
+@njit(cache=True, inline="always", error_model="numpy")
 def belief_action_values(
-    belief, t: int, sd: float, jmax: int, rewards, r: int, out_posterior, out_values
+    belief, jmax: int, cdf, c: int, rewards, r: int, out_posterior, out_values
 ) -> None:
-    """Expected reward of each action at set ``t`` under ``belief`` (a
-    :func:`belief_scratch` holding the posterior after sets ``< t``) into ``out_values``;
-    ``rewards[r]`` is the set's :func:`set_rewards` (baselines up to at least ``jmax``),
-    ``out_posterior`` gets the normalised posterior."""
+    """Expected reward of each action at a set under ``belief`` (a :func:`belief_scratch`
+    holding the posterior after the sets before it) into ``out_values``; ``cdf[c]`` is the
+    set's :func:`fill_cdf` and ``rewards[r]`` its :func:`set_rewards` (both for baselines
+    up to at least ``jmax``); ``out_posterior`` gets the normalised posterior."""
     mu, _, _, logw, like, _, _, _ = belief
     n_h = mu.shape[0]
     top = logw.max()
@@ -755,9 +789,9 @@ def belief_action_values(
             continue
         prev = 0.0
         for j in range(jmax):
-            cdf = baseline_cdf(j + 0.5, mu[h, t], sd)
-            pred[j] += w * (cdf - prev)
-            prev = cdf
+            below = cdf[c, h, j]
+            pred[j] += w * (below - prev)
+            prev = below
             if prev == 1.0:  # every later term adds exactly 0.0: the same sums, sooner
                 break
         pred[jmax] += w * (1.0 - prev)
@@ -801,4 +835,6 @@ def belief_values(model, cell: Cell, hyp, t: int, log: SetLog, out_posterior, ou
     terms = np.empty((1, max(model.reward.n_terms, 1)), dtype=np.float64)
     rewards = np.empty((1, model.actions.shape[0], jmax + 1), dtype=np.float64)
     set_rewards(model, anchors, t, rewards, 0, terms)
-    belief_action_values(belief, t, sd, jmax, rewards, 0, out_posterior, out_values)
+    cdf = np.empty((1, hyp.pattern.shape[0], jmax + 1), dtype=np.float64)
+    fill_cdf(belief, t, sd, cdf, 0)
+    belief_action_values(belief, jmax, cdf, 0, rewards, 0, out_posterior, out_values)

@@ -22,7 +22,7 @@ from ..errors import PhysioError
 from ..loader.bundle import PlanBundle
 from ..schema import TOLERANCES
 from ..schema.safety import SHIELD_RULES
-from ..sim.simulate import SimulationResult, cell_indices, simulate_policy
+from ..sim.simulate import SimulationResult, cell_indices, evaluation_path, simulate_policy
 
 __all__ = [
     "CellResult",
@@ -80,7 +80,7 @@ class EvaluationResult:
     seed: int
     episodes_per_cell: int
     noise_sd: list[float]
-    path: str  # "kernel" or "stepped"
+    path: str  # "kernel", "batch" or "stepped" (see sim.simulate.evaluation_path)
     seconds: float
     mean_episode_reward: float
     cells: list[CellResult] = field(default_factory=list)
@@ -190,7 +190,7 @@ def evaluate_policy(
     start = time.perf_counter()
     sim = simulate_policy(model, policy, pi, ki, seed=seed, noise_sd=noise_sd)
     returns = sim.returns
-    path = "kernel" if policy.kernel_name is not None else "stepped"
+    path = evaluation_path(policy)
     seconds = time.perf_counter() - start
     cells = cell_results(sim)
     groups = group_results(sim)

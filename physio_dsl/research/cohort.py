@@ -131,7 +131,7 @@ def evaluate_chunked(
     from ..kernels.buffers import SetLog
     from ..report.evaluation import EvaluationResult, cell_results, group_results, shield_counts
     from ..sim.records import SimulationResult
-    from ..sim.simulate import cell_indices
+    from ..sim.simulate import cell_indices, evaluation_path
 
     bundle, model, policy = _setup(recipe)
     pi, ki = cell_indices(model, episodes_per_cell)
@@ -167,7 +167,7 @@ def evaluate_chunked(
         seed=recipe.seed,
         episodes_per_cell=episodes_per_cell,
         noise_sd=[float(x) for x in sds],
-        path="kernel" if policy.kernel_name is not None else "stepped",
+        path=evaluation_path(policy),
         seconds=seconds,
         mean_episode_reward=float(sim.returns.mean()),
         cells=cell_results(sim),
@@ -262,6 +262,7 @@ def evaluate_cohort(
     streamed to the Parquet file ``logs`` when given); at most ``window`` chunks in flight."""
     from ..schema import TOLERANCES
     from ..schema.safety import SHIELD_RULES
+    from ..sim.simulate import evaluation_path
 
     bundle, model, policy = _setup(recipe)
     cell_p, cell_k = _cohort_cells(model)
@@ -349,7 +350,7 @@ def evaluate_cohort(
         "sessions": sessions,
         "episodes_per_cell": sessions // n_cells,
         "noise_sd": [float(x) for x in sds],
-        "evaluation_path": "kernel" if policy.kernel_name is not None else "stepped",
+        "evaluation_path": evaluation_path(policy),
         "seconds": round(seconds, 3),
         "mean_episode_reward": overall["mean_episode_reward"],
         "sd_episode_reward": overall["sd_episode_reward"],

@@ -29,6 +29,7 @@ __all__ = [
     "records_to_jsonl",
     "simulate_policy",
     "simulate_returns",
+    "evaluation_path",
 ]
 
 _MIN_CHUNK = 256  # episodes: below this a thread costs more than it saves
@@ -139,6 +140,15 @@ def simulate_returns(
     """Episode rewards only (fast path for evaluation and benchmarks)."""
     code = policy_code(policy, q_table, model)
     return _play(model, code, q_table, cells(patient_idx, pattern_idx, seed, 0, noise_sd), None)
+
+
+def evaluation_path(policy: Any) -> str:
+    """How :func:`simulate_policy` plays ``policy``: ``kernel`` (the kernels run it),
+    ``batch`` (the kernels play set by set, it acts on every session's state at once)
+    or ``stepped`` (one :class:`~physio_dsl.sim.session.SessionCore` per session)."""
+    if policy.kernel_name is not None:
+        return "kernel"
+    return "batch" if getattr(policy, "act_states", None) is not None else "stepped"
 
 
 def _play_sets(
