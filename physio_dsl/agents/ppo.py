@@ -20,6 +20,7 @@ from stable_baselines3.common.logger import Logger
 from ..compile import CompiledModel
 from ..compile.arrays import HypothesisArrays
 from ..compile.training import TrainingProblem
+from ..env.batch_env import KernelVecEnv
 from ..env.observation import ObservationEncoder, ObservationKind
 from ..env.vector import make_vec_env
 from ..schema.policy import PPOSettings
@@ -103,7 +104,9 @@ def train_ppo(
     total = int(settings.steps if steps is None else steps)
     configure_torch()
     observation: ObservationKind = settings.observation
-    env = make_vec_env(problem, settings.n_envs, seed, observation)
+    # The batch kernels step all n_envs sessions in one call: the sessions, observations
+    # and rewards of n_envs Monitor-wrapped PhysioSessionEnv (tests/learning/test_batch_env.py).
+    env = KernelVecEnv(problem, settings.n_envs, seed, observation)
     agent = PPO(
         "MlpPolicy",
         env,

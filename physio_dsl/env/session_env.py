@@ -16,10 +16,10 @@ from ..loader.training import PolicySource
 from ..sim.session import SessionCore, SetOutcome
 from .observation import ObservationEncoder, ObservationKind
 
-__all__ = ["PhysioSessionEnv", "observation_kind_for"]
+__all__ = ["EPISODE_SPAN", "PhysioSessionEnv", "observation_kind_for"]
 
 # Episode indices are drawn from [0, 2**62) so two resets practically never meet again.
-_EPISODE_SPAN = 1 << 62
+EPISODE_SPAN = 1 << 62
 
 
 def observation_kind_for(problem: TrainingProblem) -> ObservationKind:
@@ -117,7 +117,7 @@ class PhysioSessionEnv(gym.Env[Any, np.int64]):
         m = self.model
         p = int(opts.get("patient", self.np_random.integers(len(m.patient_ids))))
         k = int(opts.get("pattern", self.np_random.integers(len(m.pattern_ids))))
-        episode = int(opts.get("episode", self.np_random.integers(_EPISODE_SPAN)))
+        episode = int(opts.get("episode", self.np_random.integers(EPISODE_SPAN)))
         self.core = SessionCore(m, p, k, seed=0, episode=episode)
         self.last = None
         self.total_reward = 0.0

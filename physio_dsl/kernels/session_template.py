@@ -583,9 +583,10 @@ def _cell(cells, e: int) -> Cell:
 
 
 @njit(cache=True, nogil=True, error_model="numpy")
-def batch_begin(model, cells, log: SetLog, streams, lo: int, hi: int) -> None:
-    """Start sessions ``lo..hi-1`` of ``cells`` in ``log`` ([episodes, sets]): their
-    baselines, and their perception and pain generators into ``streams[e]`` (uint64 [E, 2]).
+def batch_begin(model, cells, episodes, log: SetLog, streams, lo: int, hi: int) -> None:
+    """Start sessions ``lo..hi-1`` of ``cells`` in ``log`` ([episodes, sets]), session
+    ``e`` with the random streams of episode number ``episodes[e]``: their baselines, and
+    their perception and pain generators into ``streams[e]`` (uint64 [E, 2]).
 
     With :func:`batch_states` and :func:`batch_play` this plays a batch set by set, one
     call per set, so that a policy outside the kernels (a neural network) acts on every
@@ -595,8 +596,18 @@ def batch_begin(model, cells, log: SetLog, streams, lo: int, hi: int) -> None:
     values = np.empty(model.cohort.knot_set.shape[1], dtype=np.float64)
     multiplier = np.empty(model.session.n_sets, dtype=np.float64)
     for e in range(lo, hi):
+        c = cells
+        cell = Cell(
+            c.patient[e],
+            c.pattern[e],
+            c.seed,
+            episodes[e],
+            c.noise_sd,
+            c.capacity[e],
+            c.carried_pe[e],
+        )
         _, _, perception_rng, _, pain = episode_start(
-            model, _cell(cells, e), values, log.baseline[e], multiplier
+            model, cell, values, log.baseline[e], multiplier
         )
         streams[e, 0] = perception_rng
         streams[e, 1] = pain[0]

@@ -167,7 +167,8 @@ def _play_sets(
     last_pe = np.full(n, np.nan)
     returns = np.zeros(n, dtype=np.float64)
     states = np.zeros(n, dtype=np.int64)
-    kernels.batch_begin(km, batch, log, streams, 0, n)
+    episodes = np.arange(batch.offset, batch.offset + n, dtype=np.uint64)
+    kernels.batch_begin(km, batch, episodes, log, streams, 0, n)
     for s in range(int(model.session.n_sets)):
         kernels.batch_states(km, batch, s, log, last_pe, 0, n, states)
         chosen = np.ascontiguousarray(np.asarray(act_states(states)).reshape(-1), dtype=np.int64)

@@ -1,0 +1,80 @@
+"""KernelVecEnv: N sessions stepped by the batch kernels, the N single environments' sessions.
+
+The reference is SB3's own DummyVecEnv over Monitor-wrapped PhysioSessionEnv (each a
+SessionCore stepped from Python), seeded the same way: every observation, reward, done
+flag, terminal observation and episode record must match.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from physio_dsl.env.batch_env import KernelVecEnv
+from physio_dsl.env.vector import make_vec_env
+
+
+def _rollout(vec, actions: np.ndarray):
+    out = [vec.reset().copy()]
+    for a in actions:
+        obs, rewards, dones, infos = vec.step(a)
+        finished = [
+            (info["terminal_observation"].tolist(), info["episode"]["r"], info["episode"]["l"])
+            if done
+            else None
+            for done, info in zip(dones, infos, strict=True)
+        ]
+        out.append((obs.copy(), rewards.copy(), dones.copy(), finished))
+    return out
+
+
+@pytest.mark.parametrize("observation", ["one_hot", "scaled"])
+def test_kernel_vec_env_plays_the_single_envs_sessions(paper, observation) -> None:
+    n_envs, n_sets = 3, int(paper.model.session.n_sets)
+    rng = np.random.default_rng(5)
+    actions = rng.integers(0, 15, size=(2 * n_sets + 4, n_envs))  # two sessions and a bit
+    reference = make_vec_env(paper, n_envs, seed=2, observation=observation)
+    batch = KernelVecEnv(paper, n_envs, seed=2, observation=observation)
+    expected = _rollout(reference, actions)
+    got = _rollout(batch, actions)
+    np.testing.assert_array_equal(got[0], expected[0])
+    for (o1, r1, d1, f1), (o2, r2, d2, f2) in zip(got[1:], expected[1:], strict=True):
+        np.testing.assert_array_equal(o1, o2)
+        np.testing.assert_array_equal(r1, r2)
+        assert r1.dtype == r2.dtype
+        np.testing.assert_array_equal(d1, d2)
+        assert f1 == f2
+    assert batch.reset_infos == [
+        {k: v for k, v in info.items() if k in ("patient", "tolerance", "pattern", "episode")}
+        for info in reference.reset_infos
+    ]
+    assert sum(d.sum() for _, _, d, _ in got[1:]) == 2 * n_envs  # sessions ended together
+
+
+def test_kernel_vec_env_passes_sb3_checks(paper) -> None:
+    from stable_baselines3.common.vec_env import VecCheckNan
+
+    vec = VecCheckNan(KernelVecEnv(paper, 4, 0, "one_hot"), raise_exception=True)
+    obs = vec.reset()
+    assert obs.shape == (4, 33) and obs.dtype == np.float32
+    assert all(vec.observation_space.contains(o) for o in obs)
+    for _ in range(2 * int(paper.model.session.n_sets)):
+        obs, rewards, dones, infos = vec.step(np.array([vec.action_space.sample() for _ in range(4)]))
+        assert all(vec.observation_space.contains(o) for o in obs)
+        assert rewards.dtype == np.float32 and np.all(np.abs(rewards) <= 1.0)
+    with pytest.raises(ValueError, match="one action in 0..14"):
+        vec.step(np.array([0, 1, 2, 15]))
+
+
+@pytest.mark.slow
+def test_ppo_learns_the_same_network_on_either_env(paper) -> None:
+    from stable_baselines3 import PPO
+
+    def train(env):
+        agent = PPO("MlpPolicy", env, n_steps=64, batch_size=32, n_epochs=2, seed=7, device="cpu")
+        agent.learn(total_timesteps=256)
+        return agent.policy.state_dict()
+
+    a = train(make_vec_env(paper, 2, seed=7, observation="one_hot"))
+    b = train(KernelVecEnv(paper, 2, seed=7, observation="one_hot"))
+    assert all(np.array_equal(a[k].numpy(), b[k].numpy()) for k in a)
