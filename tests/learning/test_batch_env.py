@@ -59,7 +59,8 @@ def test_kernel_vec_env_passes_sb3_checks(paper) -> None:
     assert obs.shape == (4, 33) and obs.dtype == np.float32
     assert all(vec.observation_space.contains(o) for o in obs)
     for _ in range(2 * int(paper.model.session.n_sets)):
-        obs, rewards, dones, infos = vec.step(np.array([vec.action_space.sample() for _ in range(4)]))
+        chosen = np.array([vec.action_space.sample() for _ in range(4)])
+        obs, rewards, dones, infos = vec.step(chosen)
         assert all(vec.observation_space.contains(o) for o in obs)
         assert rewards.dtype == np.float32 and np.all(np.abs(rewards) <= 1.0)
     with pytest.raises(ValueError, match="one action in 0..14"):
