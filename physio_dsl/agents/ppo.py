@@ -158,6 +158,9 @@ class PPOPolicy:
         self.q_table: np.ndarray | None = None
         self.agent = agent
         self.encoder = ObservationEncoder(model, observation)
+        # One torch thread, as in training: a batch's forward pass on two threads of a
+        # shared 2-core machine spends its time waiting on the other.
+        configure_torch()
 
     def _obs(self, codes: np.ndarray) -> Any:
         obs = self.encoder.encode_batch(codes)
