@@ -251,7 +251,10 @@ def run_all(plan: Path, seconds: float = 1.5, train: bool = True) -> dict[str, A
     """Every benchmark section (``train`` needs the PPO extra: torch, stable-baselines3)."""
     figures: dict[str, Any] = {"sim": bench_sim(plan, seconds), "jit": bench_jit(plan)}
     if train:
+        from .policy_paths import bench_policy_paths, bench_ppo_training
         from .training import bench_train
 
         figures["train"] = bench_train()
+        figures["policy_paths"] = bench_policy_paths()
+        figures["ppo_training"] = bench_ppo_training()
     return figures

@@ -450,7 +450,8 @@ class PPOSettings(StrictModel):
     )
     """Hidden layer sizes of the policy and value networks."""
     n_envs: int = Field(default=1, ge=1, le=64)
-    """Parallel environments in the rollout."""
+    """Sessions stepped together in the rollout (one batch-kernel call per set for all of
+    them); each update sees ``n_steps`` x ``n_envs`` timesteps."""
     observation: Literal["one_hot", "scaled"] = "one_hot"
     """How the discrete state is fed to the network."""
 

@@ -79,3 +79,22 @@ def test_ppo_learns_the_same_network_on_either_env(paper) -> None:
     a = train(make_vec_env(paper, 2, seed=7, observation="one_hot"))
     b = train(KernelVecEnv(paper, 2, seed=7, observation="one_hot"))
     assert all(np.array_equal(a[k].numpy(), b[k].numpy()) for k in a)
+
+
+@pytest.mark.slow
+def test_bench_figures_of_policy_paths_and_ppo_training() -> None:
+    from physio_dsl.bench.policy_paths import bench_policy_paths, bench_ppo_training
+
+    paths = bench_policy_paths(stepped_sessions=1, batch_sessions=2)
+    assert set(paths) == {
+        "belief_stepped_sets_per_s",
+        "belief_kernel_sets_per_s",
+        "ppo_stepped_sets_per_s",
+        "ppo_batch_sets_per_s",
+    }
+    assert all(v > 0 for v in paths.values())
+    training = bench_ppo_training(n_envs=4, steps=1024)
+    assert training["n_envs"] == 4 and training["ppo_trivial_4_envs_steps_per_s"] > 0
+    assert training["kernel_n_over_ceiling"] == pytest.approx(
+        training["ppo_kernel_4_envs_steps_per_s"] / training["ppo_trivial_4_envs_steps_per_s"]
+    )
