@@ -38,7 +38,7 @@ def test_artifact_round_trip_and_eval(ppo_run) -> None:
     assert loaded.kernel_name is None
     np.testing.assert_array_equal(_actions(loaded, model), _actions(ppo_run.policy, model))
     result = evaluate_policy(model, loaded, 5)
-    assert result.path == "stepped" and np.isfinite(result.mean_episode_reward)
+    assert result.path == "batch" and np.isfinite(result.mean_episode_reward)
     probs = loaded.action_values(
         __import__("physio_dsl.sim.session", fromlist=["SessionCore"]).SessionCore(model, 0, 0)
     )
