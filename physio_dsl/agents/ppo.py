@@ -18,7 +18,9 @@ from stable_baselines3.common.callbacks import BaseCallback, CallbackList, EvalC
 from stable_baselines3.common.logger import Logger
 
 from ..compile import CompiledModel
+from ..compile.arrays import HypothesisArrays
 from ..compile.training import TrainingProblem
+from ..env.batch_env import KernelVecEnv
 from ..env.observation import ObservationEncoder, ObservationKind
 from ..env.vector import make_vec_env
 from ..schema.policy import PPOSettings
@@ -102,7 +104,9 @@ def train_ppo(
     total = int(settings.steps if steps is None else steps)
     configure_torch()
     observation: ObservationKind = settings.observation
-    env = make_vec_env(problem, settings.n_envs, seed, observation)
+    # The batch kernels step all n_envs sessions in one call: the sessions, observations
+    # and rewards of n_envs Monitor-wrapped PhysioSessionEnv (tests/learning/test_batch_env.py).
+    env = KernelVecEnv(problem, settings.n_envs, seed, observation)
     agent = PPO(
         "MlpPolicy",
         env,
@@ -154,19 +158,33 @@ class PPOPolicy:
         self.q_table: np.ndarray | None = None
         self.agent = agent
         self.encoder = ObservationEncoder(model, observation)
+        # One torch thread, as in training: a batch's forward pass on two threads of a
+        # shared 2-core machine spends its time waiting on the other.
+        configure_torch()
 
     def _obs(self, codes: np.ndarray) -> Any:
         obs = self.encoder.encode_batch(codes)
         return obs if self.encoder.kind != "discrete" else obs.reshape(-1)
+
+    def kernel_inputs(
+        self, model: CompiledModel
+    ) -> tuple[np.ndarray | None, HypothesisArrays | None]:
+        """Nothing: the kernels do not run a network (they play it set by set in batch,
+        through :meth:`act_states`)."""
+        return None, None
 
     def act(self, core: SessionCore) -> int:
         """The network's most probable action in the current state."""
         return int(self.act_batch([core])[0])
 
     def act_batch(self, cores: list[SessionCore]) -> np.ndarray:
-        """Actions for many sessions with one forward pass (evaluation steps in lockstep)."""
-        codes = np.array([c.state() for c in cores], dtype=np.int64)
-        actions, _ = self.agent.predict(self._obs(codes), deterministic=True)
+        """Actions for many stepped sessions with one forward pass."""
+        return self.act_states(np.array([c.state() for c in cores], dtype=np.int64))
+
+    def act_states(self, states: np.ndarray) -> np.ndarray:
+        """The most probable action in each of the state codes ``states`` [N], with one
+        forward pass over them all (how the kernels play a batch, set by set)."""
+        actions, _ = self.agent.predict(self._obs(states), deterministic=True)
         return np.asarray(actions, dtype=np.int64).reshape(-1)
 
     def action_values(self, core: SessionCore) -> np.ndarray | None:
