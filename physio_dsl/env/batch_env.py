@@ -65,7 +65,7 @@ class KernelVecEnv(VecEnv):
             np.full(n_envs, np.nan),
         )
         self._episodes = np.zeros(n_envs, dtype=np.uint64)
-        self._streams = np.zeros((n_envs, 2), dtype=np.uint64)
+        self._streams = np.zeros((n_envs, 3), dtype=np.uint64)
         self._last_pe = np.full(n_envs, np.nan)
         self._states = np.zeros(n_envs, dtype=np.int64)
         self._rewards = np.zeros(n_envs, dtype=np.float64)

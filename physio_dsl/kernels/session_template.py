@@ -621,6 +621,14 @@ def replay_actions(model, policy: int, q_table, hyp, cells, logged, out) -> None
         )
         posterior = np.empty(hyp.pattern.shape[0], dtype=np.float64)
         planned_values = np.empty(n_actions, dtype=np.float64)
+        # Each patient's rewards of every (set, action, baseline), as play_episodes keeps
+        # them; the predictive CDFs are filled set by set (its uncached path).
+        n_sets = model.session.n_sets
+        planned_rewards = np.empty(
+            (model.cohort.tolerance.shape[0] * n_sets, n_actions, planner[4].shape[0])
+        )
+        rewards_ready = np.zeros(model.cohort.tolerance.shape[0], dtype=np.bool_)
+        cdf = np.empty((1, hyp.pattern.shape[0], planner[4].shape[0]))
     for e in range(cells.patient.shape[0]):
         row = _row(logged, e)
         p = cells.patient[e]
@@ -645,6 +653,10 @@ def replay_actions(model, policy: int, q_table, hyp, cells, logged, out) -> None
         plan_jmax = 0
         if PLANNER_ON:
             plan_jmax = belief_start(model, p, sd, cell.capacity, planner)
+            if not rewards_ready[p]:
+                for t in range(n_sets):
+                    set_rewards(model, anchors, t, planned_rewards, p * n_sets + t, scratch)
+                rewards_ready[p] = True
         for s in range(model.session.n_sets):
             state = observed_state(model, tolerance, s, row, last_pe, carried, belief)
             row.state[s] = state
@@ -652,8 +664,16 @@ def replay_actions(model, policy: int, q_table, hyp, cells, logged, out) -> None
             if policy == POLICY_ORACLE:
                 planned = oracle_pick(model, anchors, s, row.baseline[s], scratch)
             if PLANNER_ON:
+                fill_cdf(planner, s, sd, cdf, 0)
                 belief_action_values(
-                    model, anchors, s, sd, plan_jmax, planner, posterior, planned_values, scratch
+                    planner,
+                    plan_jmax,
+                    cdf,
+                    0,
+                    planned_rewards,
+                    p * n_sets + s,
+                    posterior,
+                    planned_values,
                 )
                 planned = best_action(planned_values)
             turn = (zero, heuristic, heuristic, planned)
@@ -780,7 +800,7 @@ def _cell(cells, e: int) -> Cell:
 def batch_begin(model, cells, episodes, log: SetLog, streams, lo: int, hi: int) -> None:
     """Start sessions ``lo..hi-1`` of ``cells`` in ``log`` ([episodes, sets]), session
     ``e`` with the random streams of episode number ``episodes[e]``: their baselines, and
-    their perception and pain generators into ``streams[e]`` (uint64 [E, 2]).
+    their perception, pain and ROM generators into ``streams[e]`` (uint64 [E, 3]).
 
     With :func:`batch_states` and :func:`batch_play` this plays a batch set by set, one
     call per set, so that a policy outside the kernels (a neural network) acts on every
@@ -805,6 +825,7 @@ def batch_begin(model, cells, episodes, log: SetLog, streams, lo: int, hi: int) 
         )
         streams[e, 0] = perception_rng
         streams[e, 1] = pain[0]
+        streams[e, 2] = rom_stream(cell)
         for s in range(model.session.n_sets):
             log.reported[e, s] = np.nan
 
@@ -830,10 +851,14 @@ def batch_play(model, cells, s: int, chosen, log: SetLog, streams, last_pe, retu
         a = chosen[e]
         p = cells.patient[e]
         row = _row(log, e)
-        choice = SetInput(a, instructed_reps(goal, actions[a]), actions[a], -1, np.nan, 0, 0, -1)
+        choice = SetInput(
+            a, instructed_reps(goal, actions[a]), actions[a], -1, np.nan, 0, 0, -1, np.nan
+        )
         pain = (streams[e, 1], model.cohort.pain_mentioned[p], model.cohort.pain_strong[p])
         anchors = patient_anchors(model.cohort, p)
-        reward, rng, truth = play_set(model, anchors, s, choice, row, streams[e, 0], pain)
+        reward, rng, truth = play_set(
+            model, anchors, s, choice, row, streams[e, 0], pain, streams[e, 2]
+        )
         record_set(row, s, reward, truth)
         streams[e, 0] = rng
         heard = row.reported[s]

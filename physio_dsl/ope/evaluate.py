@@ -142,13 +142,8 @@ def replay(
             "the oracle reads the hidden baseline reps, which these logs do not record "
             "(a live session): it cannot be evaluated on them"
         )
-    hypotheses = None
-    if name == "belief":
-        from ..agents.belief import BeliefPolicy
-
-        assert isinstance(policy, BeliefPolicy)
-        hypotheses = policy.kernel_hypotheses(model)
-    code = policy_code(name, policy.q_table, model, hypotheses)
+    q_table, hypotheses = policy.kernel_inputs(model)
+    code = policy_code(name, q_table, model, hypotheses)
     logged = record_arrays(model, logs.n_sessions)
     logged.action[:] = logs.action
     logged.instructed[:] = logs.instructed
@@ -161,7 +156,7 @@ def replay(
     kernels.replay_actions(
         kernel_model(model),
         code,
-        policy.q_table if policy.q_table is not None else NO_TABLE,
+        q_table if q_table is not None else NO_TABLE,
         hypotheses if hypotheses is not None else NO_HYPOTHESES,
         batch,
         logged,

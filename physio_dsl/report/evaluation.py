@@ -190,7 +190,7 @@ def evaluate_policy(
     start = time.perf_counter()
     sim = simulate_policy(model, policy, pi, ki, seed=seed, noise_sd=noise_sd)
     returns = sim.returns
-    path = evaluation_path(policy)
+    path = evaluation_path(policy, model)
     seconds = time.perf_counter() - start
     cells = cell_results(sim)
     groups = group_results(sim)

@@ -142,13 +142,16 @@ def simulate_returns(
     return _play(model, code, q_table, cells(patient_idx, pattern_idx, seed, 0, noise_sd), None)
 
 
-def evaluation_path(policy: Any) -> str:
-    """How :func:`simulate_policy` plays ``policy``: ``kernel`` (the kernels run it),
-    ``batch`` (the kernels play set by set, it acts on every session's state at once)
-    or ``stepped`` (one :class:`~physio_dsl.sim.session.SessionCore` per session)."""
+def evaluation_path(policy: Any, model: CompiledModel | None = None) -> str:
+    """How :func:`simulate_policy` plays ``policy`` (on ``model``): ``kernel`` (the kernels
+    run it), ``batch`` (the kernels play set by set, it acts on every session's state at
+    once) or ``stepped`` (one :class:`~physio_dsl.sim.session.SessionCore` per session;
+    also for a model that explores, whose draws are made where a stepped session decides)."""
     if policy.kernel_name is not None:
         return "kernel"
-    return "batch" if getattr(policy, "act_states", None) is not None else "stepped"
+    if getattr(policy, "act_states", None) is None or (model is not None and model.explore > 0):
+        return "stepped"
+    return "batch"
 
 
 def _play_sets(
@@ -163,7 +166,7 @@ def _play_sets(
     km = kernel_model(model)
     n = int(batch.patient.shape[0])
     n_actions = int(model.actions.shape[0])
-    streams = np.zeros((n, 2), dtype=np.uint64)
+    streams = np.zeros((n, 3), dtype=np.uint64)
     last_pe = np.full(n, np.nan)
     returns = np.zeros(n, dtype=np.float64)
     states = np.zeros(n, dtype=np.int64)
@@ -218,7 +221,7 @@ def simulate_policy(
     n = int(patient_idx.shape[0])
     arrays = record_arrays(model, n)
     act_states = getattr(policy, "act_states", None)
-    if act_states is not None:
+    if act_states is not None and evaluation_path(policy, model) == "batch":
         batch = cells(
             patient_idx, pattern_idx, seed, episode_offset, noise_sd, capacity, carried_pe
         )
