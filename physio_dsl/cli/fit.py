@@ -52,17 +52,29 @@ def fit(
         "I) or anchors (each session's own PE anchor; for sessions that differ in pattern or "
         "policy).",
     ),
+    method: str = typer.Option(
+        "mle",
+        "--method",
+        help="mle (the PE anchors, PE noise and baseline noise by maximum likelihood over "
+        "the sets) or table-i (the paper's pipeline: k-means k = 3 over session averages).",
+    ),
+    by: str = typer.Option(
+        "cluster",
+        "--by",
+        help="With --method mle: cluster (a mixture of three groups, no patient ids needed) "
+        "or patient (one profile per patient id in the logs).",
+    ),
     seed: int = seed_option("k-means random_state (taken modulo 2**32)", default=None),
     json_out: bool = typer.Option(False, "--json", help="Print the fit as JSON on stdout."),
 ) -> None:
-    """Fit patient profiles (the paper's Table I pipeline, k-means k = 3) and each session's
-    daily pattern from logged sessions.
+    """Fit patient profiles (by maximum likelihood over the sets, or the paper's Table I
+    pipeline) and each session's daily pattern from logged sessions.
 
     Writes DIR/low_performer.yaml, average_performer.yaml, high_performer.yaml, fit.json,
     sessions.csv and fit.md (docs/fitting.md). Bad input is one line naming the file, line
     and column; exit 1.
     """
-    run_fit(logs, out, patterns, noise_sd, pe_tolerance, features, seed, json_out)
+    run_fit(logs, out, patterns, noise_sd, pe_tolerance, features, seed, json_out, method, by)
 
 
 def run_fit(
@@ -74,6 +86,8 @@ def run_fit(
     features: str,
     seed: int,
     json_out: bool,
+    method: str = "mle",
+    by: str = "cluster",
 ) -> None:
     """Fit and write the outputs; print Table I and the pattern mix on stderr."""
     from ..errors import PhysioError
@@ -84,20 +98,36 @@ def run_fit(
     except ImportError:
         raise PhysioError("physio fit needs scikit-learn: pip install 'physio-dsl[fit]'") from None
     from ..fit import FitSettings, fit_logs, load_patterns
-    from ..fit.output import fit_date, mix_markdown, table_i_markdown, write_outputs
+    from ..fit.output import (
+        anchors_markdown,
+        fit_date,
+        mix_markdown,
+        table_i_markdown,
+        write_outputs,
+    )
 
     if features not in ("paper", "anchors"):
         raise PhysioError(f"--features is paper or anchors, got {features!r}")
+    if method not in ("mle", "table-i"):
+        raise PhysioError(f"--method is mle or table-i, got {method!r}")
+    if by not in ("cluster", "patient"):
+        raise PhysioError(f"--by is cluster or patient, got {by!r}")
     candidates = load_patterns(patterns)
     settings = FitSettings(
-        noise_sd=noise_sd, pe_tolerance=pe_tolerance, seed=seed % 2**32, features=features
+        noise_sd=noise_sd,
+        pe_tolerance=pe_tolerance,
+        seed=seed % 2**32,
+        features=features,
+        method=method,
+        by=by,
     )
     result = fit_logs(logs, candidates, settings)
     argv = [str(p) for p in logs] + ["--out", str(out)]
     if patterns is not None:
         argv += ["--patterns", str(patterns)]
     argv += ["--baseline-noise", f"{noise_sd:g}", "--pe-tolerance", f"{pe_tolerance:g}"]
-    argv += ["--features", features, "--seed", str(seed)]
+    argv += ["--method", method]
+    argv += ["--by", by] if method == "mle" else ["--features", features, "--seed", str(seed)]
     command = "physio fit " + " ".join(shlex.quote(a) for a in argv)
     doc = write_outputs(result, out, command, fit_date())
     ex = doc["exertion"]
@@ -105,9 +135,14 @@ def run_fit(
         f"{doc['sessions_total']} session(s): {ex['under']} under-, {ex['optimal']} optimal, "
         f"{ex['over']} over-exertion"
     )
-    say("Table I, fitted beside the paper's:")
-    for line in table_i_markdown(doc):
-        say(line)
+    if method == "mle":
+        say(f"PE anchors by maximum likelihood (by {by}), beside the shipped profiles:")
+        for line in anchors_markdown(doc):
+            say(line)
+    else:
+        say("Table I, fitted beside the paper's:")
+        for line in table_i_markdown(doc):
+            say(line)
     say("Pattern mix (sessions per fitted pattern):")
     for line in mix_markdown(doc):
         say(line)

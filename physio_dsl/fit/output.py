@@ -11,10 +11,18 @@ from pathlib import Path
 from typing import Any
 
 from ..atomic import write_text_atomic
+from .estimate import SHIPPED_ANCHORS, MleGroup
 from .exertion import GROUPS
 from .pipeline import DEFAULT_ANCHORS, FitResult, GroupFit
 
-__all__ = ["PAPER_TABLE_I", "fit_date", "result_json", "patient_yaml", "write_outputs"]
+__all__ = [
+    "PAPER_TABLE_I",
+    "anchors_markdown",
+    "fit_date",
+    "result_json",
+    "patient_yaml",
+    "write_outputs",
+]
 
 # The paper's Table I: (under avg reps %, under avg PE, over avg reps %, over avg PE).
 PAPER_TABLE_I: dict[str, tuple[float, float, float, float]] = {
@@ -61,6 +69,47 @@ def _group_json(g: GroupFit) -> dict[str, Any]:
     }
 
 
+def _mle_group_json(g: MleGroup) -> dict[str, Any]:
+    p = g.params
+    return {
+        "tolerance": g.tolerance,
+        "patient": g.name,
+        "label": g.label,
+        "sessions": len(g.sessions),
+        "share": _r(g.share, 4),
+        "pe": {
+            "under_1rep": _r(p.under_1rep),
+            "over_1rep": _r(p.over_1rep),
+            "pe_sd": _r(p.pe_sd),
+            "under_sets": _r(g.under_sets, 1),
+            "over_sets": _r(g.over_sets, 1),
+        },
+        "noise_sd": _r(p.noise_sd),
+    }
+
+
+def _settings_json(result: FitResult) -> dict[str, Any]:
+    s = result.settings
+    if s.method == "mle":
+        return {
+            "method": "mle",
+            "by": s.by,
+            "noise_sd": s.noise_sd,
+            "pe_tolerance": s.pe_tolerance,
+        }
+    return {
+        "method": "table-i",
+        "noise_sd": s.noise_sd,
+        "pe_tolerance": s.pe_tolerance,
+        "kmeans": {"k": 3, "random_state": s.seed, "n_init": 10},
+        "features": (
+            ["avg achieved reps, % of instructed", "10 x avg PE"]
+            if s.features == "paper"
+            else ["10 x the session's own PE anchor"]
+        ),
+    }
+
+
 def result_json(result: FitResult, date: str, command: str) -> dict[str, Any]:
     """The fit as one JSON document (fit.json, and ``--json`` on stdout)."""
     s = result.settings
@@ -88,22 +137,27 @@ def result_json(result: FitResult, date: str, command: str) -> dict[str, Any]:
                 "recorded_pattern": summ.session.recorded_pattern,
             }
         )
-    return {
+    doc: dict[str, Any] = {
         "command": command,
         "date": date,
         "inputs": result.inputs,
-        "settings": {
-            "noise_sd": s.noise_sd,
-            "pe_tolerance": s.pe_tolerance,
-            "kmeans": {"k": 3, "random_state": s.seed, "n_init": 10},
-            "features": (
-                ["avg achieved reps, % of instructed", "10 x avg PE"]
-                if s.features == "paper"
-                else ["10 x the session's own PE anchor"]
-            ),
-        },
+        "settings": _settings_json(result),
         "sessions_total": len(result.summaries),
         "exertion": result.exertion_counts,
+    }
+    if s.method == "mle":
+        return {
+            **doc,
+            "groups": [_mle_group_json(g) for g in result.mle],
+            "shipped_anchors": {
+                t: {"under_1rep": u, "over_1rep": o} for t, (u, o) in SHIPPED_ANCHORS.items()
+            },
+            "pattern_mix": result.pattern_mix,
+            "recorded": _recorded(sessions),
+            "sessions": sessions,
+        }
+    return {
+        **doc,
         "groups": [_group_json(g) for g in result.groups],
         "paper_table_i": {
             k: dict(zip(("under_reps_pct", "under_pe", "over_reps_pct", "over_pe"), v, strict=True))
@@ -200,6 +254,54 @@ def patient_yaml(g: GroupFit, result: FitResult, date: str, command: str) -> str
     )
 
 
+def mle_patient_yaml(g: MleGroup, result: FitResult, date: str, command: str) -> str:
+    """A ``kind: patient`` file for one maximum-likelihood group, provenance in the header."""
+    a = DEFAULT_ANCHORS
+    p = g.params
+    files = "\n".join(
+        f"#   {i['file']}  ({i['sessions']} sessions, {i['sets']} sets, sha256 {i['sha256'][:16]})"
+        for i in result.inputs
+    )
+    title = TITLES[g.tolerance] if g.label is None else f"Patient {g.label}"
+    if g.label is None:
+        who = (
+            f"cluster {g.tolerance!r} of a mixture of three groups over "
+            f"{len(result.summaries)} sessions (EM; {len(g.sessions)} sessions most likely "
+            f"in it, weight {g.share:.3f})"
+        )
+    else:
+        who = (
+            f"patient {g.label!r}'s {len(g.sessions)} sessions; tolerance: the shipped "
+            "profile with the nearest anchors"
+        )
+    desc = (
+        f"Fitted by physio fit (maximum likelihood over the logged sets) from {who}. "
+        f"Heard PE noise sd {p.pe_sd:.3f} Borg points."
+    )
+    return (
+        f"# {title} - fitted by `physio fit` (docs/fitting.md) on {date}.\n"
+        f"# Command: {command}\n"
+        "# Input logs:\n"
+        f"{files}\n"
+        f"# Method: maximum likelihood over every logged set, the baseline latent (each\n"
+        f"# session's fitted pattern x goal, noise_sd below) and the reps censored at the\n"
+        f"# instruction; {who}.\n"
+        "kind: patient\n"
+        f"id: {g.name}\n"
+        f"title: {title} (fitted)\n"
+        f"description: {json.dumps(desc)}\n"
+        f"tolerance: {g.tolerance}\n"
+        "pe:\n"
+        f"  under_1rep: {p.under_1rep:.3f}    # from {g.under_sets:.0f} heard sets that may be "
+        "under-exerted\n"
+        f"  over_1rep: {p.over_1rep:.3f}     # from {g.over_sets:.0f} heard sets that may be "
+        "over-exerted\n"
+        f"  saturation_reps: {a.saturation_reps}\n"
+        f"  optimal: {a.optimal}\n"
+        f"noise_sd: {p.noise_sd:.3f}\n"
+    )
+
+
 def _features_words(features: str) -> str:
     if features == "anchors":
         return "each session's own PE anchor (--features anchors)"
@@ -232,6 +334,32 @@ def _sessions_csv(doc: dict[str, Any]) -> str:
         row["params"] = json.dumps(s["params"], sort_keys=True) if s["params"] else ""
         w.writerow(["" if row[c] is None else row[c] for c in cols])
     return buf.getvalue()
+
+
+def anchors_markdown(doc: dict[str, Any]) -> list[str]:
+    """The fitted anchors and noises beside the shipped profiles', as markdown lines."""
+    lines = [
+        "| group | sessions | anchor | shipped | fitted | error |",
+        "|---|---:|---|---:|---:|---:|",
+    ]
+    shipped = doc["shipped_anchors"]
+    for g in doc["groups"]:
+        name = g["patient"] if g["label"] is None else f"{g['label']} ({g['tolerance']})"
+        ref = shipped[g["tolerance"]]
+        for anchor in ("under_1rep", "over_1rep"):
+            fitted = g["pe"][anchor]
+            lines.append(
+                f"| {name} | {g['sessions']} | `{anchor}` | {ref[anchor]:.2f} | {fitted:.3f} | "
+                f"{fitted - ref[anchor]:+.3f} |"
+            )
+        lines.append(
+            f"| {name} | {g['sessions']} | `noise_sd` | 0.50 | {g['noise_sd']:.3f} | "
+            f"{g['noise_sd'] - 0.5:+.3f} |"
+        )
+        lines.append(
+            f"| {name} | {g['sessions']} | PE sd (heard) | - | {g['pe']['pe_sd']:.3f} | - |"
+        )
+    return lines
 
 
 def table_i_markdown(doc: dict[str, Any]) -> list[str]:
@@ -304,6 +432,8 @@ def write_outputs(result: FitResult, out: Path, command: str, date: str) -> dict
     """Write every output file into ``out`` and return the JSON document."""
     doc = result_json(result, date, command)
     out.mkdir(parents=True, exist_ok=True)
+    if result.settings.method == "mle":
+        return _write_mle(result, doc, out, command, date)
     for g in result.groups:
         write_text_atomic(out / f"{g.patient_id}.yaml", patient_yaml(g, result, date, command))
     write_text_atomic(out / "fit.json", json.dumps(doc, indent=2, allow_nan=False) + "\n")
@@ -329,4 +459,35 @@ def write_outputs(result: FitResult, out: Path, command: str, date: str) -> dict
     ]
     write_text_atomic(out / "fit.md", "\n".join(md))
     assert [g.tolerance for g in result.groups] == list(GROUPS)
+    return doc
+
+
+def _write_mle(
+    result: FitResult, doc: dict[str, Any], out: Path, command: str, date: str
+) -> dict[str, Any]:
+    for g in result.mle:
+        write_text_atomic(out / f"{g.name}.yaml", mle_patient_yaml(g, result, date, command))
+    write_text_atomic(out / "fit.json", json.dumps(doc, indent=2, allow_nan=False) + "\n")
+    write_text_atomic(out / "sessions.csv", _sessions_csv(doc))
+    ex = doc["exertion"]
+    md = [
+        "# physio fit",
+        "",
+        f"{date}; `{command}`",
+        "",
+        f"{doc['sessions_total']} sessions: {ex['under']} under-, {ex['optimal']} optimal, "
+        f"{ex['over']} over-exertion. Maximum likelihood over the sets, by "
+        f"{result.settings.by}.",
+        "",
+        "## PE anchors and noise (fitted, beside the shipped profiles)",
+        "",
+        *anchors_markdown(doc),
+        "",
+        "## Pattern mix",
+        "",
+        *mix_markdown(doc),
+        "",
+        *recorded_markdown(doc),
+    ]
+    write_text_atomic(out / "fit.md", "\n".join(md))
     return doc

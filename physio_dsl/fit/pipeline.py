@@ -16,6 +16,7 @@ from ..loader.bundle import sort_patterns
 from ..loader.shipped import shipped_path
 from ..schema.patient import PEAnchors
 from ..schema.pattern import PerformancePattern
+from .estimate import MleGroup, fit_groups
 from .exertion import (
     CLASSES,
     GROUPS,
@@ -28,7 +29,7 @@ from .exertion import (
     under_anchor,
 )
 from .patterns import PatternFit, fit_pattern, multipliers
-from .reading import read_logs
+from .reading import Session, read_logs
 
 __all__ = ["FitSettings", "GroupFit", "FitResult", "load_patterns", "fit_logs"]
 
@@ -44,6 +45,8 @@ class FitSettings:
     pe_tolerance: float = 0.5
     seed: int = 0
     features: str = "paper"  # or "anchors": k-means over each session's own PE anchor
+    method: str = "mle"  # or "table-i": the paper's pipeline (k-means, then the anchors)
+    by: str = "cluster"  # mle: "cluster" (a mixture of three groups) or "patient" (by id)
 
 
 @dataclass
@@ -76,6 +79,7 @@ class FitResult:
     patterns: list[str]
     pattern_fits: dict[str, PatternFit]  # by session key
     runner_up: dict[str, PatternFit | None] = field(default_factory=dict)
+    mle: list[MleGroup] = field(default_factory=list)  # method "mle": the fitted groups
 
     @property
     def exertion_counts(self) -> dict[str, int]:
@@ -136,7 +140,8 @@ def _means(pattern: PerformancePattern, fit: PatternFit, summary: SessionSummary
 def fit_logs(
     paths: list[Path], patterns: list[PerformancePattern], settings: FitSettings
 ) -> FitResult:
-    """Read the logs, rebuild Table I, fit every session's pattern and the PE anchors."""
+    """Read the logs, fit every session's pattern, then the profiles: by maximum likelihood
+    over the sets (``method="mle"``) or by the paper's Table I pipeline (``"table-i"``)."""
     if not paths:
         raise PhysioError("no log files given")
     sessions = read_logs(paths)
@@ -156,6 +161,19 @@ def fit_logs(
         fits[s.key] = ranked[0]
         runner[s.key] = ranked[1] if len(ranked) > 1 else None
         means[s.key] = _means(by_id[ranked[0].pattern], ranked[0], summ)
+    inputs = _inputs(paths, sessions)
+    if settings.method == "mle":
+        mle = fit_groups(
+            sessions, [means[s.key] for s in sessions], anchors, settings.by, settings.noise_sd
+        )
+        for g in mle:
+            names = set(g.sessions)
+            for summ in summaries:
+                if summ.session.key in names:
+                    summ.cluster = g.name if settings.by == "patient" else g.tolerance
+        return FitResult(
+            settings, inputs, summaries, [], [p.id for p in patterns], fits, runner, mle
+        )
     if settings.features == "anchors":
         for summ in summaries:
             summ.anchor = session_anchor(summ, anchors, means, settings.noise_sd, tol)
@@ -174,7 +192,11 @@ def fit_logs(
         u_val = float(min(max(u_val, anchors.minimum), anchors.optimal))
         o_val = float(min(max(o_val, anchors.optimal), anchors.maximum))
         groups.append(GroupFit(tolerance, under, over, u_val, o_val, nu, no, u_src, o_src))
+    return FitResult(settings, inputs, summaries, groups, [p.id for p in patterns], fits, runner)
 
+
+def _inputs(paths: list[Path], sessions: list[Session]) -> list[dict[str, Any]]:
+    """Each input file with its digest and how many sessions and sets it held."""
     inputs = []
     for p in paths:
         keys = [s for s in sessions if s.file == display_path(p)]
@@ -186,4 +208,4 @@ def fit_logs(
                 "sets": sum(len(s.sets) for s in keys),
             }
         )
-    return FitResult(settings, inputs, summaries, groups, [p.id for p in patterns], fits, runner)
+    return inputs
