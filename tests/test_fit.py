@@ -63,7 +63,8 @@ def simulate(
 
 
 def fit(logs: list[Path], out: Path, *extra: str) -> dict:
-    assert main(["fit", *map(str, logs), "--out", str(out), *extra]) == 0
+    """The paper's Table I pipeline (``--method table-i``; test_fit_mle.py has the default)."""
+    assert main(["fit", *map(str, logs), "--out", str(out), "--method", "table-i", *extra]) == 0
     return json.loads((out / "fit.json").read_text())
 
 
@@ -194,6 +195,7 @@ def test_patterns_folder_and_json(steady, tmp_path, capsys):
     assert (
         main(
             ["fit", str(steady), "--out", str(tmp_path / "o"), "--patterns", str(folder), "--json"]
+            + ["--method", "table-i"]
         )
         == 0
     )

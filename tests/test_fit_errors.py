@@ -73,7 +73,7 @@ GOOD = [f"s{s},1,abduction,6,6,{pe}" for s, pe in enumerate([0.5, 1, 1.5, 2, 1.2
 def test_bad_logs(tmp_path, monkeypatch, capsys, name, text, expected):
     monkeypatch.chdir(tmp_path)
     Path(name).write_text(text)
-    assert main(["fit", name, "--out", "out"]) == 1
+    assert main(["fit", name, "--out", "out", "--method", "table-i"]) == 1
     err = capsys.readouterr().err
     assert expected in err
     assert "Traceback" not in err

@@ -199,6 +199,8 @@ def _inputs(paths: list[Path], sessions: list[Session]) -> list[dict[str, Any]]:
     """Each input file with its digest and how many sessions and sets it held."""
     inputs = []
     for p in paths:
+        if p.is_dir():  # a physio serve --log folder: its session.jsonl was read
+            p = p / "session.jsonl"
         keys = [s for s in sessions if s.file == display_path(p)]
         inputs.append(
             {
