@@ -117,17 +117,24 @@ def _check(doc: dict[str, Any], tolerance: float) -> None:
         assert abs(g["noise_sd"] - 0.5) <= 0.1, g
 
 
-def test_random_policy_all_patterns_recovers_the_shipped_anchors(tmp_path: Path, jit) -> None:
-    """The issue's case, smaller: the random policy over all six patterns."""
+@pytest.mark.parametrize(
+    "episodes, within",
+    [(4, 0.3), pytest.param(15, 0.1, marks=pytest.mark.slow)],
+)
+def test_random_policy_all_patterns_recovers_the_shipped_anchors(
+    tmp_path: Path, jit, episodes: int, within: float
+) -> None:
+    """The issue's case, smaller: the random policy over all six patterns (docs/fitting.md
+    has the full size, 400 sessions per patient and pattern)."""
     logs = tmp_path / "random.jsonl"
-    args = ["sim", str(PLAN), "--policy", "random", "--episodes", "15", "--seed", "11"]
+    args = ["sim", str(PLAN), "--policy", "random", "--episodes", str(episodes), "--seed", "11"]
     assert main([*args, "--out", str(logs)]) == 0
     out = tmp_path / "fitted"
     assert main(["fit", str(logs), "--out", str(out)]) == 0
     doc = json.loads((out / "fit.json").read_text())
-    assert doc["settings"]["method"] == "mle" and doc["sessions_total"] == 270
+    assert doc["settings"]["method"] == "mle" and doc["sessions_total"] == 18 * episodes
     assert [g["tolerance"] for g in doc["groups"]] == ["high", "average", "low"]
-    _check(doc, 0.1)
+    _check(doc, within)
     # The clusters hold their patients, and the profiles written validate.
     for group, by_ex in doc["recorded"]["clusters"].items():
         counts: dict[str, int] = {}

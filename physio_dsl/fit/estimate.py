@@ -83,10 +83,10 @@ def fit_groups(
 ) -> list[MleGroup]:
     """The fitted groups: three clusters (``by = "cluster"``) or one per patient id."""
     cols = build_columns(sessions, means, anchors)
+    files = sorted({s.file for s in sessions})
+    where = ", ".join(files[:5]) + (" ..." if len(files) > 5 else "")
     if not cols.heard.any():
-        raise PhysioError(
-            f"{sessions[0].file}: no heard PE in any set: the anchors cannot be fitted"
-        )
+        raise PhysioError(f"{where}: no heard PE in any set: the anchors cannot be fitted")
     start = GroupParams(
         (anchors.minimum + anchors.optimal) / 2,
         (anchors.optimal + anchors.maximum) / 2,
@@ -112,7 +112,7 @@ def fit_groups(
     k = len(GROUPS)
     if cols.n_sessions < k:
         raise PhysioError(
-            f"{sessions[0].file}: too few sessions for {k} clusters: {cols.n_sessions}; "
+            f"{where}: too few sessions for {k} clusters: {cols.n_sessions}; "
             "fit per patient instead (--by patient)"
         )
     mix = fit_mixture(cols, anchors, k, noise_sd)

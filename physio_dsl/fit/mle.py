@@ -42,7 +42,7 @@ __all__ = ["GroupParams", "MixtureFit", "fit_group", "fit_mixture", "own_over_an
 PE_SD_RANGE = (0.05, 3.0)  # Borg points; the floor keeps exact (simulated) scores finite
 NOISE_SD_RANGE = (0.05, 3.0)  # reps
 EM_ITERATIONS = 200
-EM_TOLERANCE = 1e-4  # stop when the log-likelihood gains less than this
+EM_TOLERANCE = 1e-7  # stop when the log-likelihood gains less than this fraction of itself
 WINDOW = 0.5  # after the first pass, anchors are searched this far around their value
 
 
@@ -115,11 +115,15 @@ def _trim(cols: SetColumns) -> SetColumns:
     return cols.columns(int(cols.valid.sum(axis=1).max()) if len(cols.session) else 1)
 
 
-def _maximise(f: Callable[[float], float], grid: np.ndarray) -> float:
-    """The best point of ``grid``, refined by bounded Brent search between its neighbours."""
+def _maximise(f: Callable[[float], float], grid: np.ndarray, now: float) -> float:
+    """The best point of ``grid``, refined by bounded Brent search between its neighbours;
+    ``now`` (the current value) is kept unless a better one is found, so no step loses."""
     values = np.array([f(x) for x in grid])
     i = int(np.argmax(values))
     best_x, best_v = float(grid[i]), float(values[i])
+    now_v = f(now)
+    if now_v >= best_v:
+        best_x, best_v = now, now_v
     lo, hi = float(grid[max(i - 1, 0)]), float(grid[min(i + 1, len(grid) - 1)])
     if hi > lo:
         res = minimize_scalar(
@@ -174,7 +178,7 @@ def fit_group(
                     now = p.pe_sd if name == "pe_sd" else p.noise_sd
                     lo, hi = max(lo, now / 1.5), min(hi, now * 1.5)
                 grid = np.geomspace(lo, hi, 25 if not (local or cycle) else 9)
-            p = replace(p, **{name: _maximise(f, grid)})
+            p = replace(p, **{name: _maximise(f, grid, getattr(p, name))})
         if max(abs(a - b) for a, b in zip(_tuple(p), _tuple(before), strict=True)) < 1e-4:
             break
     return p
@@ -248,7 +252,7 @@ def fit_mixture(cols: SetColumns, anchors: PEAnchors, k: int, noise_sd: float) -
     it = 0
     for it in range(1, EM_ITERATIONS + 1):
         resp, ll = _e_step(cols, params, mix)
-        if ll - last < EM_TOLERANCE * max(1.0, abs(ll)) * 1e-3 and it > 1:
+        if ll - last < EM_TOLERANCE * abs(ll):
             last = ll
             break
         last = ll
@@ -256,5 +260,5 @@ def fit_mixture(cols: SetColumns, anchors: PEAnchors, k: int, noise_sd: float) -
         params = [
             fit_group(cols, resp[:, j], anchors, params[j], cycles=1, local=True) for j in range(k)
         ]
-    order = sorted(range(k), key=lambda j: params[j].under_1rep + params[j].over_1rep)
-    return MixtureFit([params[j] for j in order], mix[order], resp[:, order], last, it)
+    rank = sorted(range(k), key=lambda j: params[j].under_1rep + params[j].over_1rep)
+    return MixtureFit([params[j] for j in rank], mix[rank], resp[:, rank], last, it)
