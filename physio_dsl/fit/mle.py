@@ -249,8 +249,9 @@ def fit_mixture(cols: SetColumns, anchors: PEAnchors, k: int, noise_sd: float) -
     params = [fit_group(cols, resp[:, j], anchors, mid) for j in range(k)]
     mix = resp.mean(axis=0)
     last = -math.inf
-    it = 0
-    for it in range(1, EM_ITERATIONS + 1):
+    iterations = 0
+    while iterations < EM_ITERATIONS:
+        iterations += 1
         resp, ll = _e_step(cols, params, mix)
         if ll - last < EM_TOLERANCE * abs(ll):
             last = ll
@@ -261,4 +262,4 @@ def fit_mixture(cols: SetColumns, anchors: PEAnchors, k: int, noise_sd: float) -
             fit_group(cols, resp[:, j], anchors, params[j], cycles=1, local=True) for j in range(k)
         ]
     rank = sorted(range(k), key=lambda j: params[j].under_1rep + params[j].over_1rep)
-    return MixtureFit([params[j] for j in rank], mix[rank], resp[:, rank], last, it)
+    return MixtureFit([params[j] for j in rank], mix[rank], resp[:, rank], last, iterations)
