@@ -124,7 +124,7 @@ def _check(doc: dict[str, Any], tolerance: float) -> None:
 def test_random_policy_all_patterns_recovers_the_shipped_anchors(
     tmp_path: Path, jit, episodes: int, within: float
 ) -> None:
-    """The issue's case, smaller: the random policy over all six patterns (docs/fitting.md
+    """Varying instructions, smaller: the random policy over all six patterns (docs/fitting.md
     has the full size, 400 sessions per patient and pattern)."""
     logs = tmp_path / "random.jsonl"
     args = ["sim", str(PLAN), "--policy", "random", "--episodes", str(episodes), "--seed", "11"]
