@@ -246,3 +246,21 @@ def test_bad_input(tmp_path, monkeypatch, capsys, args, text, expected) -> None:
     err = capsys.readouterr().err
     assert expected in err, err
     assert "Traceback" not in err and len(err.strip().splitlines()) == 1, err
+
+
+def test_a_session_no_pattern_covers_is_a_positioned_error(tmp_path, capsys) -> None:
+    folder = tmp_path / "patterns"
+    folder.mkdir()
+    (folder / "short.yaml").write_text(
+        "kind: pattern\nid: short\ncurve:\n  kind: per_set\n  values: [1.0, 1.0]\n"
+    )
+    logs = tmp_path / "three.csv"
+    logs.write_text(
+        "session,set,exercise,instructed_reps,achieved_reps,pe\n"
+        + "".join(f"s1,{k},abduction,6,6,1\n" for k in (1, 2, 3))
+    )
+    args = ["fit", str(logs), "--out", str(tmp_path / "o"), "--patterns", str(folder)]
+    assert main(args) == 1
+    err = capsys.readouterr().err
+    assert "three.csv:2: no candidate pattern covers the 3 sets of session" in err, err
+    assert "Traceback" not in err and len(err.strip().splitlines()) == 1, err

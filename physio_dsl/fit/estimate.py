@@ -82,6 +82,12 @@ def fit_groups(
     noise_sd: float,
 ) -> list[MleGroup]:
     """The fitted groups: three clusters (``by = "cluster"``) or one per patient id."""
+    for s, mu in zip(sessions, means, strict=True):
+        if np.isnan([mu[r.set - 1] for r in s.sets]).any():
+            raise PhysioError(
+                f"{s.file}:{s.first_line}: no candidate pattern covers the {s.n_sets} sets of "
+                f"session {s.key} (a per_set curve of another length?)"
+            )
     cols = build_columns(sessions, means, anchors)
     files = sorted({s.file for s in sessions})
     where = ", ".join(files[:5]) + (" ..." if len(files) > 5 else "")
