@@ -1,10 +1,13 @@
 # yaml-language-server: $schema=../schemas/exercise_catalogue.schema.json
 #
-# How the robot counts repetitions of each exercise from the two x-IMU3 IMUs (upper arm and
-# wrist), and measures their range of motion. Repetitions are peaks of the rotation angle
-# (the gyroscope integrated over time) about the exercise's dominant axis; "auto" finds that
-# axis as the first principal component of the gyroscope, so the count does not depend on how
-# the sensor was strapped on. "rest" says which end of the movement is the rest (see
+# The exercises a plan can name, by id: what the robot calls each and how its arm
+# demonstrates it (placeholders {arm}, {elbow}, {lift}, {lower} follow the plan's side), the
+# on-screen animation, the range of motion a full repetition covers, and how the robot
+# counts repetitions from the two x-IMU3 IMUs (upper arm and wrist) and measures their range
+# of motion. A clinician adds exercises in a catalogue of their own (docs/exercises.md).
+# Repetitions are peaks of the rotation angle (the gyroscope integrated over time) about the
+# exercise's dominant axis; "auto" finds that axis as the first principal component of the
+# gyroscope, so the count does not depend on how the sensor was strapped on. "rest" says which end of the movement is the rest (see
 # docs/exercises.md). This file spells out the built-in default (physio reps uses it without
 # --catalogue).
 kind: exercise_catalogue
@@ -21,6 +24,10 @@ devices: {}
 exercises:
   abduction:
     title: Shoulder abduction
+    name: arm abduction  # what the robot calls it ("Do 8 reps of active abduction ...")
+    demonstration: "{arm} {lift} sideways 0° → 90° → 150°, elbow straight, then {lower}"
+    animation: abduction  # the on-screen stick figure
+    rom: {low: 60.0, high: 150.0}  # degrees a full repetition covers
     sensor: upper_arm
     signal: gyroscope
     axis: auto
@@ -40,6 +47,10 @@ exercises:
       highpass_hz: 0.03
   flexion:
     title: Shoulder flexion
+    name: arm flexion
+    demonstration: "{arm} {lift} forward 0° → 90° → 160°, elbow straight, then {lower}"
+    animation: flexion
+    rom: {low: 60.0, high: 160.0}
     sensor: upper_arm
     signal: gyroscope
     axis: auto
@@ -59,6 +70,10 @@ exercises:
       highpass_hz: 0.03
   rotation:
     title: Shoulder external rotation
+    name: arm rotation
+    demonstration: "{elbow} bent 90° at the side, forearm turns out 0° → 45° → 80° and back"
+    animation: rotation
+    rom: {low: 30.0, high: 80.0}
     sensor: wrist
     signal: gyroscope
     axis: auto
@@ -78,6 +93,10 @@ exercises:
       highpass_hz: 0.03
   internal_rotation:
     title: Shoulder internal rotation
+    name: arm internal rotation
+    demonstration: "{elbow} bent 90° at the side, forearm turns in across the body 0° → 45° → 80° and back"
+    animation: internal_rotation
+    rom: {low: 30.0, high: 80.0}
     sensor: wrist
     signal: gyroscope
     axis: auto
@@ -97,6 +116,10 @@ exercises:
       highpass_hz: 0.03
   pendulum:
     title: Pendulum (Codman) circles
+    name: pendulum circles
+    demonstration: "leaning forward, the {arm} hangs loose and swings in small circles"
+    animation: pendulum
+    rom: {low: 20.0, high: 50.0}
     sensor: upper_arm
     signal: gyroscope
     axis: auto
@@ -116,6 +139,10 @@ exercises:
       highpass_hz: 0.03
   trap_row:
     title: Lower trapezius row
+    name: lower trapezius row
+    demonstration: "{elbow} draws back and down along the side, shoulder blade down and back, then reaches forward again"
+    animation: row
+    rom: {low: 40.0, high: 90.0}
     sensor: wrist
     signal: gyroscope
     axis: auto
@@ -135,6 +162,10 @@ exercises:
       highpass_hz: 0.03
   bent_over_row:
     title: Bent-over row
+    name: bent-over row
+    demonstration: "bent forward, {elbow} pulls up towards the ribs, then the arm lowers straight again"
+    animation: row
+    rom: {low: 40.0, high: 90.0}
     sensor: wrist
     signal: gyroscope
     axis: auto

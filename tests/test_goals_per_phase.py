@@ -149,7 +149,8 @@ def test_the_json_schema_offers_the_nested_form():
     mappings = goal["anyOf"][-1]["oneOf"]
     nested = mappings[1]
     assert nested["propertyNames"]["enum"] == ["assistive", "active", "resistive"]
-    assert nested["additionalProperties"]["propertyNames"]["enum"] == [
+    # Exercise ids are open (any catalogue's, issue 23): the paper's three are offered.
+    assert nested["additionalProperties"]["propertyNames"]["examples"] == [
         "abduction",
         "flexion",
         "rotation",

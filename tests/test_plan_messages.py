@@ -18,6 +18,12 @@ INVALID = Path(__file__).parent / "data" / "invalid"
 
 KEYS = "keys of one mapping must start in the same column"
 ITEMS = "items of one list must start in the same column"
+# The exercises a plan in tests/data can name: the shipped catalogue's seven (issue 23).
+SHIPPED_EXERCISES = (
+    "(known: abduction, bent_over_row, flexion, internal_rotation, pendulum, rotation, "
+    "trap_row, from perception/exercises.yaml; a new one is declared in an exercise "
+    "catalogue, see docs/exercises.md)"
+)
 
 
 def _problems(path: Path, capsys: pytest.CaptureFixture[str]) -> list[tuple[int, int, str, str]]:
@@ -318,8 +324,7 @@ def test_a_bad_key_of_a_named_mapping_is_reported_at_the_key(tmp_path, capsys):
                     15,
                     21,
                     "blocks, item 2",
-                    "must be one of 'abduction', 'flexion' or 'rotation', got 'flexon'; "
-                    "did you mean 'flexion'?",
+                    "unknown exercise 'flexon'; did you mean 'flexion'? " + SHIPPED_EXERCISES,
                 )
             ],
         ),
@@ -330,8 +335,7 @@ def test_a_bad_key_of_a_named_mapping_is_reported_at_the_key(tmp_path, capsys):
                     15,
                     10,
                     "blocks, item 1",
-                    "must be one of 'abduction', 'flexion' or 'rotation', got 'Abduction'; "
-                    "did you mean 'abduction'?",
+                    "unknown exercise 'Abduction'; did you mean 'abduction'? " + SHIPPED_EXERCISES,
                 )
             ],
         ),

@@ -208,6 +208,7 @@ def test_show_imports_no_numerical_package():
 def test_the_authoring_guides_short_plan_claims(tmp_path, capsys):
     """docs/authoring.md (issue 25, item 13): rep_seconds sets the expected length, a profile
     of another ability level is noted, and rotation is external rotation."""
+    from physio_dsl.perception.catalogue import default_catalogue
     from physio_dsl.session.wording import demonstration
 
     lib = tmp_path / "patients"
@@ -235,6 +236,7 @@ def test_the_authoring_guides_short_plan_claims(tmp_path, capsys):
     # (5 + 5 + 4 + 4 + 4 + 4 + 3 + 3) reps x 5 s + 4 x 60 s + 3 x 120 s = 760 s = 12.67 min.
     assert "about 12.7 minutes in all (every goal rep at 5 s, plus the rests)" in out
     assert "  - Patient 'mrs_k' has ability 5; the plan is for ability 2.\n" in out
-    assert demonstration("rotation", "active", "left", 3).startswith(
+    rotation = default_catalogue().exercises["rotation"]
+    assert demonstration(rotation, "active", "left", 3).startswith(
         "left elbow bent 90° at the side, forearm turns out"
     )

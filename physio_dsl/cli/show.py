@@ -75,6 +75,29 @@ def _set_table(view: PlanPreview) -> tuple[list[str], list[list[str]]]:
     return head, rows
 
 
+_SENSOR_WORDS = {"upper_arm": "upper-arm IMU", "wrist": "wrist IMU"}
+_COUNTING_WORDS = {"peaks": "peaks of the rotation angle", "revolutions": "turns of the circle"}
+
+
+def _exercise_lines(view: PlanPreview) -> list[tuple[str, list[str]]]:
+    """(heading, detail lines) of each exercise of the plan."""
+    out = []
+    for e in view.exercises:
+        rom = f"; a full repetition covers {e.rom[0]:g}-{e.rom[1]:g}°" if e.rom else ""
+        out.append(
+            (
+                f"{e.id}: {e.title or e.id} (catalogue {e.catalogue}, {e.file})",
+                [
+                    f'the robot says "{e.name}" and demonstrates: {e.demonstration}',
+                    f"on screen: the {e.animation} animation; counted from the "
+                    f"{_SENSOR_WORDS.get(e.sensor, e.sensor)} "
+                    f"({_COUNTING_WORDS.get(e.counting, e.counting)}){rom}",
+                ],
+            )
+        )
+    return out
+
+
 def _episodes_words(view: PlanPreview) -> str:
     cells = view.cells
     return (
@@ -145,6 +168,9 @@ def render_text(view: PlanPreview) -> str:
     out += ["", "Sets"]
     head, rows = _set_table(view)
     out += [f"  {line}" for line in _aligned(head, rows, {0, 1, 2, 6, 7})]
+    out += ["", "Exercises"]
+    for heading, details in _exercise_lines(view):
+        out += [f"  {heading}", *(f"    {d}" for d in details)]
     out += ["", "Safety limits"]
     out += [f"  - {w}" for w in view.safety_words]
     if view.notes:
@@ -190,6 +216,9 @@ def render_markdown(view: PlanPreview) -> str:
     out += [f"- {line}" for line in _header_lines(view)]
     head, rows = _set_table(view)
     out += ["", "## Sets", "", *_md_table(head, rows, {0, 1, 2, 6, 7})]
+    out += ["", "## Exercises", ""]
+    for heading, details in _exercise_lines(view):
+        out += [f"- {heading}", *(f"  - {d}" for d in details)]
     out += ["", "## Safety limits", "", *(f"- {w}" for w in view.safety_words)]
     if view.notes:
         out += ["", "## Notes", "", *(f"- {n}" for n in view.notes)]

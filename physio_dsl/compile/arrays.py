@@ -40,7 +40,7 @@ class SessionArrays(NamedTuple):
     pct_of_goal: np.ndarray  # float64[S] 100 / goal: achieved reps x this = % of goal
     phase: np.ndarray  # int64[S] 0 or 1
     mode: np.ndarray  # int64[S] code in MODES
-    exercise: np.ndarray  # int64[S] code in EXERCISES
+    exercise: np.ndarray  # int64[S] code in the plan's exercise_codes()
     block: np.ndarray  # int64[S] block index 0..n_blocks-1
     set_in_block: np.ndarray  # int64[S]
     ask_pe: np.ndarray  # int64[S] 1 where the robot asks for exertion after the set

@@ -9,7 +9,7 @@ from typing import TypeVar
 
 import numpy as np
 
-from ..schema import EXERCISES, MODES, TOLERANCES, ExercisePlan, PatientProfile, PerformancePattern
+from ..schema import MODES, TOLERANCES, ExercisePlan, PatientProfile, PerformancePattern
 from ..schema.pattern import (
     ConstantCurve,
     DropCurve,
@@ -68,6 +68,7 @@ _f64 = np.float64
 def compile_session(plan: ExercisePlan) -> SessionArrays:
     """The plan's session as per-set arrays."""
     layout = plan.session_layout()
+    codes = plan.exercise_codes()
     n_blocks = 2 * len(plan.blocks)
     return SessionArrays(
         n_sets=plan.n_sets,
@@ -75,7 +76,7 @@ def compile_session(plan: ExercisePlan) -> SessionArrays:
         pct_of_goal=100.0 / np.array(plan.goal_per_set(), dtype=_f64),
         phase=np.array([plan.phases.index(m) for m, _, _, _ in layout], dtype=_i64),
         mode=np.array([MODES.index(m) for m, _, _, _ in layout], dtype=_i64),
-        exercise=np.array([EXERCISES.index(e) for _, e, _, _ in layout], dtype=_i64),
+        exercise=np.array([codes.index(e) for _, e, _, _ in layout], dtype=_i64),
         block=np.array([b for _, _, b, _ in layout], dtype=_i64),
         set_in_block=np.array([s for _, _, _, s in layout], dtype=_i64),
         ask_pe=np.array(plan.asks_exertion(), dtype=_i64),
@@ -294,6 +295,7 @@ class CompiledModel:
     tolerances: tuple[str, ...]
     term_names: tuple[str, ...]
     feature_names: tuple[str, ...]
+    exercise_names: tuple[str, ...]  # exercise id by code (session.exercise)
     perception: PerceptionArrays = PERFECT_PERCEPTION
     safety: SafetyArrays = NO_SAFETY
     reward_source: str = ""  # the generated reward_terms function (compile.codegen)
@@ -346,6 +348,7 @@ def compile_model(
         tolerances=tuple(p.tolerance for p in patients),
         term_names=tuple(t.name for t in reward.terms),
         feature_names=tuple(f.kind for f in state.features),
+        exercise_names=plan.exercise_codes(),
         perception=compile_perception(perception),
         safety=compile_safety(plan.safety),
         reward_source=program.source,

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -17,6 +18,7 @@ from ..schema import (
 )
 from ..schema.pattern import DropCurve, PerSetCurve, PiecewiseCurve, SetRange
 from .documents import load_document
+from .exercises import DeclaredExercise
 from .references import PolicyRef, Resolver
 from .yaml_source import SourceDoc
 
@@ -25,7 +27,7 @@ __all__ = ["PlanBundle", "PolicyBundle", "load_plan", "load_policy_config", "pat
 
 @dataclass(frozen=True)
 class PlanBundle:
-    """A validated plan with its cohort, reward and policies resolved."""
+    """A validated plan with its exercises, cohort, reward and policies resolved."""
 
     plan: ExercisePlan
     source: SourceDoc
@@ -33,6 +35,8 @@ class PlanBundle:
     patterns: tuple[PerformancePattern, ...]
     reward: RewardSpec
     policies: tuple[PolicyRef, ...]
+    exercises: Mapping[str, DeclaredExercise]
+    """Each exercise of the plan's blocks as its catalogue declares it, in block order."""
 
     @property
     def path(self) -> Path:
@@ -104,6 +108,7 @@ def load_plan(path: Path | str) -> PlanBundle:
     plan: ExercisePlan = loaded.model
     res = Resolver(loaded.source)
     ev = plan.evaluate
+    exercises = res.exercises(("blocks",), plan.blocks, ev.library)
     libraries = res.libraries(("evaluate", "library"), ev.library)
     patients = res.patients(("evaluate", "patients"), ev.patients, libraries)
     patterns = res.patterns(("evaluate", "patterns"), ev.patterns, libraries)
@@ -124,6 +129,7 @@ def load_plan(path: Path | str) -> PlanBundle:
         patterns=tuple(sort_patterns(patterns)),
         reward=reward or paper_reward(),
         policies=tuple(policies),
+        exercises=exercises,
     )
 
 

@@ -9,7 +9,7 @@ from typing import Any
 from pydantic import ValidationError
 
 from ..errors import Problem
-from ..schema.common import EXERCISES, MODES, TOLERANCES
+from ..schema.common import MODES, TOLERANCES
 from .yaml_source import Loc, SourceDoc, field_words
 
 __all__ = ["problems_from_validation"]
@@ -36,7 +36,7 @@ _COLLECTION_TYPES = frozenset(
 )
 
 # What the allowed keys of a ``dict[Literal[...], ...]`` are called, by their values.
-_KEY_NOUNS = {EXERCISES: "exercise", MODES: "phase", TOLERANCES: "tolerance"}
+_KEY_NOUNS = {MODES: "phase", TOLERANCES: "tolerance"}
 
 
 def _data_path(data: Any, loc: tuple[Any, ...], *, missing: bool = False) -> tuple[Loc, bool]:
@@ -176,6 +176,11 @@ def _key_problem(doc: SourceDoc, path: Loc, err: dict[str, Any]) -> Problem:
         noun = _KEY_NOUNS.get(allowed, "key")
         hint = did_you_mean(key, allowed)
         message = f"unknown {noun} {str(key)!r}{hint} (allowed: {', '.join(allowed)})"
+    elif err["type"] == "unknown_exercise" and "allowed" in ctx:
+        # A goal key that is not one of the plan's blocks (schema/plan.py).
+        allowed = tuple(str(ctx["allowed"]).split(", "))
+        hint = did_you_mean(key, allowed)
+        message = f"unknown exercise {str(key)!r}{hint} (allowed: {', '.join(allowed)})"
     else:
         said = _message(err)
         message = f"each key {said}" if said.startswith("must ") else f"key {str(key)!r}: {said}"

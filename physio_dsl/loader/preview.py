@@ -2,7 +2,9 @@
 
 :func:`preview_plan` loads a plan with everything it references (the same checks and
 errors as ``physio validate``) and describes the session it declares: each set's phase,
-block, exercise, mode and goal reps and whether the exertion question follows it; the
+block, exercise, mode and goal reps and whether the exertion question follows it; each
+exercise as its catalogue declares it (the robot's words, the animation, the IMU, the range
+of motion); the
 safety limits as sentences; the patients, daily patterns, reward and policies it will be
 evaluated with, each with the file it came from; episodes and seed. ``physio show``
 prints it as text, Markdown or JSON. Nothing here imports a numerical package.
@@ -26,6 +28,7 @@ __all__ = [
     "BUILTIN_POLICY_WORDS",
     "FEEDBACK_WORDS",
     "CohortEntry",
+    "ExerciseEntry",
     "PlanPreview",
     "PolicyEntry",
     "SetRow",
@@ -72,6 +75,22 @@ class SetRow:
 
 
 @dataclass(frozen=True)
+class ExerciseEntry:
+    """An exercise of the plan as its catalogue declares it."""
+
+    id: str
+    title: str
+    name: str  # what the robot calls it
+    demonstration: str  # for the plan's side
+    animation: str
+    sensor: str  # the IMU its repetitions are counted from
+    counting: str
+    rom: tuple[float, float] | None  # degrees a full repetition covers
+    catalogue: str
+    file: str
+
+
+@dataclass(frozen=True)
 class CohortEntry:
     """A patient profile or a daily pattern the plan is evaluated with."""
 
@@ -113,6 +132,8 @@ class PlanPreview:
     """How the robot asks about exertion (one per block, picked per session; the session
     engine's own words, :data:`physio_dsl.schema.borg.EXERTION_QUESTIONS`)."""
     sets: tuple[SetRow, ...]
+    exercises: tuple[ExerciseEntry, ...]
+    """The plan's exercises, in block order, from the exercise catalogues it sees."""
     rest: dict[str, int] | None
     rep_seconds: float
     expected_minutes: float
@@ -415,6 +436,21 @@ def preview_plan(path: Path | str) -> PlanPreview:
         feedback=plan.feedback,
         questions=EXERTION_QUESTIONS,
         sets=tuple(rows),
+        exercises=tuple(
+            ExerciseEntry(
+                id=d.id,
+                title=d.entry.title,
+                name=d.entry.spoken_name(d.id),
+                demonstration=d.entry.movement(plan.side),
+                animation=d.entry.animation or "",
+                sensor=d.entry.sensor,
+                counting=d.entry.counting,
+                rom=None if d.entry.rom is None else (d.entry.rom.low, d.entry.rom.high),
+                catalogue=d.catalogue,
+                file=display_path(d.path),
+            )
+            for d in bundle.exercises.values()
+        ),
         rest=None if plan.rest is None else plan.rest.model_dump(),
         rep_seconds=plan.rep_seconds,
         expected_minutes=round(plan.expected_seconds() / 60.0, 1),

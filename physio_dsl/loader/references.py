@@ -12,6 +12,7 @@ from ..errors import InvalidDocument, Problem
 from ..schema import BUILTIN_POLICIES, PatientProfile, PerformancePattern, RewardSpec
 from ..schema.common import repeated
 from .documents import Loaded, display_path, document_kind, load_document
+from .exercises import DeclaredExercise, ExerciseIndex, catalogue_files, plan_ready
 from .library import Library, default_libraries, is_path_ref
 from .yaml_source import Loc, SourceDoc, read_yaml
 
@@ -156,6 +157,32 @@ class Resolver:
             )
             return []
         return [target]
+
+    def exercises(
+        self, loc: Loc, ids: Sequence[str], library: str | None
+    ) -> dict[str, DeclaredExercise]:
+        """The exercises ``ids`` as their catalogues declare them (items of the owner's ``loc``),
+        looked up in the catalogues the owner sees (``library``: its ``evaluate.library``,
+        relative to it; see :mod:`.exercises`)."""
+        base = self.owner.path.parent
+        index = ExerciseIndex(catalogue_files(base, None if library is None else base / library))
+        for path, problems in index.problems:
+            self._here(
+                loc, f"exercise catalogue '{display_path(path)}' is invalid (see its problems)"
+            )
+            self.problems.extend(problems)
+        found: dict[str, DeclaredExercise] = {}
+        for i, exercise_id in enumerate(ids):
+            declared = index.find(exercise_id)
+            if declared is None:
+                self._here((*loc, i), index.unknown_message(exercise_id))
+                continue
+            lacking = plan_ready(declared)
+            if lacking:
+                self._here((*loc, i), lacking)
+                continue
+            found[exercise_id] = declared
+        return found
 
     def reward(self, loc: Loc, ref: RewardSpec | str | None) -> RewardSpec | None:
         """The reward named (or given inline); ``None`` means the default (Eq. 2)."""

@@ -9,6 +9,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from ..schema.perception import (
+    AnimationId,
     CountingId,
     DriftSpec,
     ExerciseCatalogue,
@@ -16,6 +17,7 @@ from ..schema.perception import (
     FilterSpec,
     PeakSpec,
     RestId,
+    RomRange,
     SensorId,
 )
 
@@ -24,14 +26,22 @@ __all__ = ["default_catalogue", "load_catalogue", "exercise_sensing"]
 
 def _gyroscope(
     title: str,
+    words: tuple[str, str, AnimationId],
+    rom: tuple[float, float],
     sensor: SensorId,
     rest: RestId,
     peaks: PeakSpec,
     counting: CountingId = "peaks",
 ) -> ExerciseSensing:
-    """An exercise counted on the gyroscope angle about the automatically found axis."""
+    """An exercise counted on the gyroscope angle about the automatically found axis;
+    ``words``: (its spoken name, its demonstration, its animation)."""
+    name, demonstration, animation = words
     return ExerciseSensing(
         title=title,
+        name=name,
+        demonstration=demonstration,
+        animation=animation,
+        rom=RomRange(low=rom[0], high=rom[1]),
         sensor=sensor,
         signal="gyroscope",
         axis="auto",
@@ -69,15 +79,94 @@ def default_catalogue() -> ExerciseCatalogue:
             "measured on the sensor's orientation."
         ),
         exercises={
-            "abduction": _gyroscope("Shoulder abduction", "upper_arm", "limb_down", lift),
-            "flexion": _gyroscope("Shoulder flexion", "upper_arm", "limb_down", lift),
-            "rotation": _gyroscope("Shoulder external rotation", "wrist", "edges", turn),
-            "internal_rotation": _gyroscope("Shoulder internal rotation", "wrist", "edges", turn),
-            "pendulum": _gyroscope(
-                "Pendulum (Codman) circles", "upper_arm", "edges", small, "revolutions"
+            "abduction": _gyroscope(
+                "Shoulder abduction",
+                (
+                    "arm abduction",
+                    "{arm} {lift} sideways 0° → 90° → 150°, elbow straight, then {lower}",
+                    "abduction",
+                ),
+                (60.0, 150.0),
+                "upper_arm",
+                "limb_down",
+                lift,
             ),
-            "trap_row": _gyroscope("Lower trapezius row", "wrist", "edges", small),
-            "bent_over_row": _gyroscope("Bent-over row", "wrist", "edges", small),
+            "flexion": _gyroscope(
+                "Shoulder flexion",
+                (
+                    "arm flexion",
+                    "{arm} {lift} forward 0° → 90° → 160°, elbow straight, then {lower}",
+                    "flexion",
+                ),
+                (60.0, 160.0),
+                "upper_arm",
+                "limb_down",
+                lift,
+            ),
+            "rotation": _gyroscope(
+                "Shoulder external rotation",
+                (
+                    "arm rotation",
+                    "{elbow} bent 90° at the side, forearm turns out 0° → 45° → 80° and back",
+                    "rotation",
+                ),
+                (30.0, 80.0),
+                "wrist",
+                "edges",
+                turn,
+            ),
+            "internal_rotation": _gyroscope(
+                "Shoulder internal rotation",
+                (
+                    "arm internal rotation",
+                    "{elbow} bent 90° at the side, forearm turns in across the body "
+                    "0° → 45° → 80° and back",
+                    "internal_rotation",
+                ),
+                (30.0, 80.0),
+                "wrist",
+                "edges",
+                turn,
+            ),
+            "pendulum": _gyroscope(
+                "Pendulum (Codman) circles",
+                (
+                    "pendulum circles",
+                    "leaning forward, the {arm} hangs loose and swings in small circles",
+                    "pendulum",
+                ),
+                (20.0, 50.0),
+                "upper_arm",
+                "edges",
+                small,
+                "revolutions",
+            ),
+            "trap_row": _gyroscope(
+                "Lower trapezius row",
+                (
+                    "lower trapezius row",
+                    "{elbow} draws back and down along the side, shoulder blade down and "
+                    "back, then reaches forward again",
+                    "row",
+                ),
+                (40.0, 90.0),
+                "wrist",
+                "edges",
+                small,
+            ),
+            "bent_over_row": _gyroscope(
+                "Bent-over row",
+                (
+                    "bent-over row",
+                    "bent forward, {elbow} pulls up towards the ribs, then the arm lowers "
+                    "straight again",
+                    "row",
+                ),
+                (40.0, 90.0),
+                "wrist",
+                "edges",
+                small,
+            ),
         },
     )
 

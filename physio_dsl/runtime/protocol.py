@@ -292,7 +292,10 @@ class Instruction(_Message):
     source: Literal["policy", "override"]
     utterance: str = Field(description="What the robot says.")
     caption: str = Field(description="The on-screen caption.")
-    animation: str = Field(description="Animation id: <exercise>-<mode>-<side>.")
+    animation: str = Field(
+        description="Animation id: <animation>-<mode>-<side>, where <animation> is the "
+        "exercise's catalogue animation (for the paper's three, the exercise id)."
+    )
     motion: str | None = Field(
         description="The robot's own motion for the animation, from the declared robot "
         "motion table (--robot FILE); null when none is declared."

@@ -914,7 +914,7 @@ class LiveSession:
         ins = e.instruction
         assert ins is not None
         limits = e.limits()
-        animation = f"{ins.exercise}-{ins.mode}-{ins.side}"
+        animation = f"{ins.animation}-{ins.mode}-{ins.side}"
         return _dump(
             p.Instruction(
                 set=ins.set_number,

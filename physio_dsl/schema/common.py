@@ -34,6 +34,9 @@ __all__ = [
 ]
 
 # Order matters: these tuples define the integer codes the compiler hands to the kernels.
+# EXERCISES are the paper's three, whose codes never change; a plan's other exercises (ids
+# from the exercise catalogues, schema/perception.py) take the next codes
+# (ExercisePlan.exercise_codes).
 EXERCISES: tuple[str, ...] = ("abduction", "flexion", "rotation")
 MODES: tuple[str, ...] = ("assistive", "active", "resistive")
 TOLERANCES: tuple[str, ...] = ("low", "average", "high")
@@ -46,7 +49,6 @@ PAPER_PATTERNS: tuple[str, ...] = (
     "linear_increase",
 )
 
-ExerciseId = Literal["abduction", "flexion", "rotation"]
 ModeId = Literal["assistive", "active", "resistive"]
 ToleranceId = Literal["low", "average", "high"]
 Slug = Annotated[
@@ -55,6 +57,17 @@ Slug = Annotated[
         pattern=r"^[a-z][a-z0-9_]*$",
         max_length=64,
         description="Lower-case identifier: letters, digits and underscores, from a letter.",
+    ),
+]
+# An exercise by its id in an exercise catalogue. Any text here: the loader checks that a
+# catalogue the plan can see declares it (loader/exercises.py), and suggests the closest.
+ExerciseId = Annotated[
+    str,
+    Field(
+        min_length=1,
+        max_length=64,
+        examples=list(EXERCISES),
+        description="An exercise id from an exercise catalogue the plan can see.",
     ),
 ]
 

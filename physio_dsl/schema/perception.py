@@ -1,20 +1,28 @@
-"""Exercise catalogue: how each exercise's repetitions are sensed from the two x-IMU3 IMUs.
+"""Exercise catalogue: the exercises a plan can name, and how each is sensed.
 
-The paper counts repetitions as peaks along each exercise's dominant axis. The catalogue says,
-per exercise, which IMU to read, which signal and axis to use, how to filter it and which
-peaks count as repetitions. Units are those of the chosen signal: degrees of rotation for
-``gyroscope`` (the integrated angular velocity), g for ``accelerometer`` (gravity tilt).
+Each entry is one exercise: what the robot calls it and how its arm demonstrates it, the
+on-screen animation, the range of motion a full repetition covers, which of the two x-IMU3
+IMUs counts its repetitions and how. The paper counts repetitions as peaks along each
+exercise's dominant axis; the entry says which IMU to read, which signal and axis to use,
+how to filter it and which peaks count as repetitions. Units are those of the chosen
+signal: degrees of rotation for ``gyroscope`` (the integrated angular velocity), g for
+``accelerometer`` (gravity tilt).
 """
 
 from __future__ import annotations
 
+import string
 from typing import Literal
 
-from pydantic import Field, model_validator
+from pydantic import Field, field_validator, model_validator
 
 from .common import Slug, StrictModel
 
 __all__ = [
+    "ANIMATIONS",
+    "DEMONSTRATION_FIELDS",
+    "AnimationId",
+    "RomRange",
     "SensorId",
     "AxisId",
     "SignalId",
@@ -32,6 +40,19 @@ AxisId = Literal["auto", "x", "y", "z"]
 SignalId = Literal["gyroscope", "accelerometer"]
 RestId = Literal["edges", "limb_down"]
 CountingId = Literal["peaks", "revolutions"]
+# The stick-figure animations the robot's screen can show (drawn in walkthrough/media.py;
+# tests/tui/test_side.py checks that every one is drawn).
+ANIMATIONS: tuple[str, ...] = (
+    "abduction",
+    "flexion",
+    "rotation",
+    "internal_rotation",
+    "pendulum",
+    "row",
+)
+AnimationId = Literal["abduction", "flexion", "rotation", "internal_rotation", "pendulum", "row"]
+# The words a demonstration may leave to the plan's side ("right arm", "both elbows", ...).
+DEMONSTRATION_FIELDS: tuple[str, ...] = ("arm", "elbow", "lift", "lower")
 
 
 class FilterSpec(StrictModel):
@@ -84,11 +105,46 @@ class DriftSpec(StrictModel):
     well under the slowest repetition rate (0 disables it)."""
 
 
+class RomRange(StrictModel):
+    """The range of motion a full repetition covers, in degrees (low to high)."""
+
+    low: float = Field(ge=0.0, le=360.0)
+    """The least a full repetition turns the limb, in degrees."""
+    high: float = Field(gt=0.0, le=360.0)
+    """The most a full repetition turns the limb, in degrees."""
+
+    @model_validator(mode="after")
+    def _ordered(self) -> RomRange:
+        if self.high <= self.low:
+            raise ValueError(f"high ({self.high}) must be above low ({self.low})")
+        return self
+
+
 class ExerciseSensing(StrictModel):
-    """How one exercise's repetitions are sensed."""
+    """One exercise: what the robot says and shows for it and how its repetitions are sensed.
+
+    A plan can name an exercise only when its entry has a ``demonstration`` and an
+    ``animation``; a catalogue used only for counting (``physio reps``) needs neither.
+    """
 
     title: str = Field(default="", max_length=200)
-    """Human-readable name of the exercise."""
+    """Human-readable name of the exercise (``physio show``, the reports)."""
+    name: str = Field(default="", max_length=80)
+    """What the robot calls the exercise when it instructs a set, e.g. ``arm abduction``
+    ("Do 8 reps of active abduction with your right arm": a leading ``arm`` is dropped
+    there, as the arm is named); omitted: the title in lower case."""
+    demonstration: str = Field(default="", max_length=300)
+    """How the robot's arm demonstrates one repetition, in words; ``{arm}`` (``right arm``,
+    ``left arm`` or ``both arms``), ``{elbow}``, ``{lift}`` and ``{lower}`` (``lifts`` or
+    ``lift`` for both arms) follow the plan's side."""
+    animation: AnimationId | None = None
+    """The stick-figure animation the robot's screen and the walkthrough show, and the
+    animation id of the live instruction (``<animation>-<mode>-<side>``): ``abduction``,
+    ``flexion``, ``rotation`` (external), ``internal_rotation``, ``pendulum`` or ``row``."""
+    rom: RomRange | None = None
+    """The range of motion a full repetition is expected to cover (degrees), as measured
+    on the sensor's orientation (for the pendulum: the circle's diameter); omitted: not
+    declared."""
     sensor: SensorId
     """Which IMU to read: ``upper_arm`` or ``wrist``."""
     signal: SignalId = "gyroscope"
@@ -118,9 +174,44 @@ class ExerciseSensing(StrictModel):
     drift: DriftSpec = Field(default_factory=DriftSpec)
     """Drift handling (used for the gyroscope signal)."""
 
+    @field_validator("demonstration")
+    @classmethod
+    def _known_placeholders(cls, text: str) -> str:
+        try:
+            named = {f for _, f, _, _ in string.Formatter().parse(text) if f is not None}
+        except ValueError as exc:  # an unmatched brace
+            raise ValueError(f"{exc}; write a literal brace as {{{{ or }}}}") from None
+        unknown = sorted(named - set(DEMONSTRATION_FIELDS))
+        if unknown:
+            allowed = ", ".join(f"{{{f}}}" for f in DEMONSTRATION_FIELDS)
+            raise ValueError(
+                f"unknown placeholder(s) {', '.join(f'{{{u}}}' for u in unknown)} "
+                f"(allowed: {allowed})"
+            )
+        return text
+
+    def movement(self, side: str) -> str:
+        """The ``demonstration`` in words for the affected ``side`` (right, left or both)."""
+        both = side == "both"
+        return self.demonstration.format(
+            arm="both arms" if both else f"{side} arm",
+            elbow="both elbows" if both else f"{side} elbow",
+            lift="lift" if both else "lifts",
+            lower="lower" if both else "lowers",
+        )
+
+    def spoken_name(self, exercise_id: str) -> str:
+        """What the robot calls the exercise: ``name``, else the title (or the id) in
+        lower case."""
+        return self.name or (self.title or exercise_id.replace("_", " ")).lower()
+
 
 class ExerciseCatalogue(StrictModel):
-    """The exercises the robot can count repetitions of, and how (from two x-IMU3 IMUs)."""
+    """Exercises by id: what the robot says and shows for each, and how it counts them.
+
+    Plans name exercises by id from the catalogues they can see (see docs/exercises.md):
+    a clinician adds one by declaring it in a catalogue of their own repository.
+    """
 
     kind: Literal["exercise_catalogue"]
     """Document type; always ``exercise_catalogue``."""
@@ -135,7 +226,8 @@ class ExerciseCatalogue(StrictModel):
     the serial number ``673B204B``) mapped to ``upper_arm`` or ``wrist``. Not needed when the
     device names contain ``upper arm`` or ``wrist``."""
     exercises: dict[Slug, ExerciseSensing] = Field(min_length=1, max_length=64)
-    """Exercises by id (``abduction``, ``flexion``, ``rotation``, ...)."""
+    """Exercises by id (``abduction``, ``flexion``, ``rotation``, ...); a plan's ``blocks``
+    name them."""
 
     @model_validator(mode="after")
     def _devices_named(self) -> ExerciseCatalogue:

@@ -4,9 +4,10 @@ from __future__ import annotations
 
 from typing import Annotated, Any, Literal
 
-from pydantic import Discriminator, Field, Tag, ValidationInfo, field_validator
+from pydantic import AfterValidator, Discriminator, Field, Tag, ValidationInfo, field_validator
+from pydantic_core import PydanticCustomError
 
-from .common import MODES, ExerciseId, ModeId, Slug, StrictModel
+from .common import EXERCISES, MODES, ExerciseId, ModeId, Slug, StrictModel
 from .safety import SafetySpec
 from .sensing import PerceptionSpec
 
@@ -14,9 +15,25 @@ __all__ = ["BUILTIN_POLICIES", "EvaluateSpec", "ExercisePlan", "GoalReps", "Rest
 
 BUILTIN_POLICIES: tuple[str, ...] = ("fixed", "random", "heuristic", "oracle", "belief")
 MAX_REPS = 100
+MAX_BLOCKS = 12
 
 Reps = Annotated[int, Field(ge=1, le=MAX_REPS)]
-PerExercise = dict[ExerciseId, Reps]
+
+
+def _block_key(key: str, info: ValidationInfo) -> str:
+    """A goal mapping's exercise key: one of the plan's blocks (a paper exercise that is
+    not one is left to the goal's own check, which says it is not in blocks)."""
+    blocks = info.data.get("blocks")
+    if blocks is not None and key not in blocks and key not in EXERCISES:
+        raise PydanticCustomError(
+            "unknown_exercise",
+            "unknown exercise {key}",
+            {"key": key, "allowed": ", ".join(blocks)},
+        )
+    return key
+
+
+PerExercise = dict[Annotated[ExerciseId, AfterValidator(_block_key)], Reps]
 PerPhase = dict[ModeId, PerExercise]
 
 
@@ -121,7 +138,7 @@ class RestSpec(StrictModel):
 
 
 class ExercisePlan(StrictModel):
-    """A clinician's exercise plan: two phases of three exercise blocks of sets."""
+    """A clinician's exercise plan: two phases of exercise blocks of sets (the paper: three)."""
 
     kind: Literal["plan"]
     """Document type; always ``plan``."""
@@ -136,9 +153,11 @@ class ExercisePlan(StrictModel):
     phases: tuple[ModeId, ModeId]
     """The two phases, in order: [assistive, active] or [active, resistive]."""
     blocks: list[ExerciseId] = Field(
-        default_factory=lambda: _paper_blocks(), min_length=1, max_length=3
+        default_factory=lambda: _paper_blocks(), min_length=1, max_length=MAX_BLOCKS
     )
-    """Exercise blocks in each phase, in order (the paper: abduction, flexion, rotation)."""
+    """Exercise blocks in each phase, in order (the paper: abduction, flexion, rotation):
+    exercise ids from the exercise catalogues the plan can see (the shipped one, with the
+    SPAR study's seven; ``evaluate.library``'s; an exercises/ folder here or above)."""
     sets_per_block: int = Field(default=3, ge=1, le=10)
     """Sets in each block (the paper: 3, giving 18 sets)."""
     goal_reps: GoalReps
@@ -288,6 +307,12 @@ class ExercisePlan(StrictModel):
         """The session's expected length: every goal rep at ``rep_seconds`` plus the rests."""
         work = sum(self.goal_per_set()) * self.rep_seconds
         return work + sum(self.rest_before(s)[0] for s in range(self.n_sets))
+
+    def exercise_codes(self) -> tuple[str, ...]:
+        """The exercises by integer code: the paper's three first, so that their codes (and
+        an existing plan's states and results) never change, then the plan's other
+        exercises in block order."""
+        return (*EXERCISES, *(e for e in self.blocks if e not in EXERCISES))
 
     def session_layout(self) -> list[tuple[str, str, int, int]]:
         """(phase mode, exercise, block index, set within block) of every set, 0-based."""

@@ -288,14 +288,20 @@ class PhaseFeature(_Layout):
 
 
 class ExerciseFeature(_Layout):
-    """Which exercise (abduction, flexion, rotation) the current set is."""
+    """Which exercise the current set is (the paper's: abduction, flexion, rotation)."""
 
     kind: Literal["exercise"]
-    """Feature type: exercise, 3 codes."""
+    """Feature type: exercise, one code for each of the paper's three exercises (always)
+    and for each other exercise of the plan's blocks."""
 
     code: ClassVar[int] = 6
     column: ClassVar[str] = "exercise"
     size: ClassVar[int | str] = len(EXERCISES)
+
+    def cardinality(self, session: SessionShape) -> int:
+        """The paper's three codes, and one more for each other exercise of the plan (their
+        codes follow the paper's, ``ExercisePlan.exercise_codes``)."""
+        return max(len(EXERCISES), max((int(c) for c in session.exercise), default=0) + 1)
 
 
 class BlockFeature(_Layout):

@@ -1,7 +1,8 @@
 """The robot's motion table: which of its own motions plays each of the session's animations.
 
-A live session's ``instruction`` names an animation ``<exercise>-<mode>-<side>``
-(``abduction-assistive-right``); a robot integrator fills in, once, the name the robot's
+A live session's ``instruction`` names an animation ``<animation>-<mode>-<side>``
+(``abduction-assistive-right``; ``<animation>`` is the exercise's catalogue ``animation``,
+the exercise id for the paper's three); a robot integrator fills in, once, the name the robot's
 own motion player knows it by (an ARI ``play_motion`` name, a Pepper behaviour), and every
 instruction then carries it as ``motion``.
 """
@@ -32,5 +33,5 @@ class RobotSpec(StrictModel):
     motions: dict[AnimationId, Annotated[str, Field(min_length=1, max_length=200)]] = Field(
         min_length=1, max_length=512
     )
-    """The robot's motion for each animation id (``<exercise>-<mode>-<side>``, as the
+    """The robot's motion for each animation id (``<animation>-<mode>-<side>``, as the
     instruction's ``animation``); an animation missing here is sent with ``motion: null``."""

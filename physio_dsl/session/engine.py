@@ -269,7 +269,11 @@ class SessionEngine:
     def _features(self) -> tuple[Feature, ...]:
         specs: dict[str, object] = {f.kind: f for f in self.state_spec.features}
         return tuple(
-            Feature(name, int(code), wording.feature_label(specs.get(name), name, code))
+            Feature(
+                name,
+                int(code),
+                wording.feature_label(specs.get(name), name, code, self.model.exercise_names),
+            )
             for name, code in self.core.features().items()
         )
 
@@ -282,7 +286,10 @@ class SessionEngine:
         if confirmed and reps != requested:
             reps, rule = requested, "confirmed_override"
         slot = self._slots[self.core.t]
-        spoken, caption = wording.instruction_words(slot.mode, slot.exercise, slot.side, reps, rule)
+        exercise = self.bundle.exercises[slot.exercise].entry
+        spoken, caption = wording.instruction_words(
+            slot.mode, exercise.spoken_name(slot.exercise), slot.side, reps, rule
+        )
         return Instruction(
             set_number=slot.set_number,
             n_sets=len(self._slots),
@@ -300,12 +307,13 @@ class SessionEngine:
             source=source,
             spoken=spoken,
             caption=caption,
-            demonstration=wording.demonstration(slot.exercise, slot.mode, slot.side, reps),
+            demonstration=wording.demonstration(exercise, slot.mode, slot.side, reps),
             action_string=action_string(slot.mode, slot.exercise, slot.set_in_block, reps),
             requested_reps=requested,
             shield=rule,
             side=slot.side,
             sensors=wording.sensor_placement(slot.side),
+            animation=exercise.animation or "",
         )
 
     # -- a person's instruction and the limits -------------------------------------------

@@ -50,6 +50,7 @@ class Instruction:
     shield: str | None = None  # the safety rule that changed it; None: the limits allowed it
     side: str = "right"  # the affected side the patient exercises
     sensors: str = ""  # where the IMUs go for that side
+    animation: str = ""  # the exercise's on-screen animation (its catalogue entry's)
 
     @property
     def skipped(self) -> bool:

@@ -1,27 +1,28 @@
 """What the robot says and shows in words: instructions, questions, feedback, rests, stops.
 
 Pure text, one place for every sentence the robot speaks in a session, whoever drives it
-(the walkthrough, the live runtime, a simulated session). The Borg CR10 words and the
-exertion questions come from :mod:`physio_dsl.schema.borg` (``physio show`` lists the
-same questions); the walkthrough's pictures (stick figures) are in
+(the walkthrough, the live runtime, a simulated session). Each exercise's own words (its
+name, its demonstration) are its exercise catalogue entry's (``schema.perception``). The
+Borg CR10 words and the exertion questions come from :mod:`physio_dsl.schema.borg`
+(``physio show`` lists the same questions); the walkthrough's pictures (stick figures) are in
 :mod:`physio_dsl.walkthrough.media`.
 """
 
 from __future__ import annotations
 
 import zlib
+from collections.abc import Sequence
 
-from ..schema import EXERCISES, TOLERANCES
+from ..schema import TOLERANCES
 from ..schema.borg import ASK_AGAIN, BORG_CR10, EXERTION_QUESTIONS
 from ..schema.borg import borg_words as borg_label
+from ..schema.perception import ExerciseSensing
 from ..schema.policy import AvgRepsFeature, LastPEBandFeature
 
 __all__ = [
     "BORG_CR10",
     "QUESTIONS",
-    "EXERCISE_NAME",
     "MODE_HINT",
-    "DEMONSTRATION",
     "DEMO_MODE",
     "ARM_WORDS",
     "SIDES",
@@ -47,22 +48,10 @@ __all__ = [
 
 QUESTIONS = EXERTION_QUESTIONS
 
-EXERCISE_NAME = {
-    "abduction": "arm abduction",
-    "flexion": "arm flexion",
-    "rotation": "arm rotation",
-}
 MODE_HINT = {
     "assistive": "help the movement with your other arm or a stick",
     "active": "use only your affected arm",
     "resistive": "work against the resistance band",
-}
-# The movement of the affected arm ("{arm}": "right arm", "left arm" or "both arms";
-# "{elbow}": "right elbow", ...), per exercise.
-DEMONSTRATION = {
-    "abduction": "{arm} {lift} sideways 0° → 90° → 150°, elbow straight, then {lower}",
-    "flexion": "{arm} {lift} forward 0° → 90° → 160°, elbow straight, then {lower}",
-    "rotation": "{elbow} bent 90° at the side, forearm turns out 0° → 45° → 80° and back",
 }
 # How the mode shows, per side: the other hand helps or stays still ("both": together).
 DEMO_MODE = {
@@ -118,11 +107,11 @@ def question_text(seed: int, block: int, attempt: int = 1) -> str:
 
 
 def instruction_words(
-    mode: str, exercise: str, side: str, reps: int, shield: str | None
+    mode: str, name: str, side: str, reps: int, shield: str | None
 ) -> tuple[str, str]:
-    """(what the robot says, the on-screen caption) to instruct ``reps`` reps; 0 reps:
-    the set is skipped by the safety rule ``shield``."""
-    name = EXERCISE_NAME[exercise]
+    """(what the robot says, the on-screen caption) to instruct ``reps`` reps of the
+    exercise the robot calls ``name`` (its catalogue entry's ``spoken_name``); 0 reps: the
+    set is skipped by the safety rule ``shield``."""
     if reps == 0:
         return (
             f"Let's skip this set of {mode} {name}.",
@@ -135,16 +124,10 @@ def instruction_words(
     return spoken, f"{reps} × {mode.capitalize()} {name} — {MODE_HINT[mode]}"
 
 
-def demonstration(exercise: str, mode: str, side: str, reps: int) -> str:
-    """What the robot's arm demonstrates for a set, on the patient's affected ``side``."""
-    both = side == "both"
-    text = DEMONSTRATION[exercise].format(
-        arm=ARM_WORDS[side],
-        elbow="both elbows" if both else f"{side} elbow",
-        lift="lift" if both else "lifts",
-        lower="lower" if both else "lowers",
-    )
-    return f"{text}; {DEMO_MODE[mode][side]} ({reps}×)."
+def demonstration(exercise: ExerciseSensing, mode: str, side: str, reps: int) -> str:
+    """What the robot's arm demonstrates for a set, on the patient's affected ``side``:
+    the exercise's catalogue ``demonstration`` and how the mode shows."""
+    return f"{exercise.movement(side)}; {DEMO_MODE[mode][side]} ({reps}×)."
 
 
 def sensor_placement(side: str) -> str:
@@ -197,8 +180,9 @@ def pain_answer(answer: str, pain: str, part: str, *keys: object) -> str:
     return f"{answer.rstrip().rstrip('.!')}, {words}."
 
 
-def feature_label(spec: object, name: str, code: int) -> str:
-    """What a state feature's code means, in words (``spec``: the declared feature)."""
+def feature_label(spec: object, name: str, code: int, exercises: Sequence[str]) -> str:
+    """What a state feature's code means, in words (``spec``: the declared feature;
+    ``exercises``: the exercise ids by code, ``CompiledModel.exercise_names``)."""
     if name == "set":
         return f"set {code + 1}"
     if name == "tolerance":
@@ -214,5 +198,5 @@ def feature_label(spec: object, name: str, code: int) -> str:
     if name == "last_capped":
         return "did all reps last set" if code else "fell short last set"
     if name == "exercise":
-        return EXERCISES[code]
+        return exercises[code]
     return f"{name.replace('_', ' ')} {code + 1}"

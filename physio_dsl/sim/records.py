@@ -20,7 +20,7 @@ from ..compile import CompiledModel
 from ..errors import PhysioError
 from ..kernels.buffers import SetLog, log_fields
 from ..kernels.safety import GUARD_COLUMNS
-from ..schema import EXERCISES, MODES, TOLERANCES
+from ..schema import MODES, TOLERANCES
 from ..schema.safety import PAIN_LEVELS, SHIELD_RULES
 
 __all__ = [
@@ -76,7 +76,7 @@ COLUMNS: tuple[Column, ...] = (
     Column("phase", "integer", "-", "Phase of the session (1 or 2)."),
     Column("block", "integer", "-", "Exercise block in the session (1-based)."),
     Column("set_in_block", "integer", "-", "Set within the block (1-based)."),
-    Column("exercise", "string", "-", "abduction, flexion or rotation (external rotation)."),
+    Column("exercise", "string", "-", "The exercise id, e.g. abduction, flexion or rotation."),
     Column("mode", "string", "-", "assistive, active or resistive."),
     Column("patient", "string", "-", "Patient profile id."),
     Column("tolerance", "string", "-", "Exertion tolerance group: low, average or high."),
@@ -493,7 +493,7 @@ def set_table(result: SimulationResult) -> dict[str, np.ndarray]:
     patient = result.patient_idx[episode]
     pattern = result.pattern_idx[episode]
     modes = np.array(MODES, dtype=object)[sess.mode][set_idx]
-    exercises = np.array(EXERCISES, dtype=object)[sess.exercise][set_idx]
+    exercises = np.array(m.exercise_names, dtype=object)[sess.exercise][set_idx]
     set_in_block = (sess.set_in_block + 1)[set_idx]
     log = result.log
     table: dict[str, np.ndarray] = {

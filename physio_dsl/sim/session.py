@@ -21,7 +21,7 @@ from ..kernels.buffers import Cell, SetInput, SetLog
 from ..kernels.model import instructed_reps
 from ..kernels.rng import STREAM_PAIN, STREAM_PERCEPTION, STREAM_POLICY, stream_state
 from ..kernels.rules import heuristic_next, nearest_action
-from ..schema import EXERCISES, MODES, TOLERANCES
+from ..schema import MODES, TOLERANCES
 from ..schema.safety import PAIN_LEVELS
 from .kernel_inputs import NO_TABLE, kernel_model, policy_code
 from .records import logged_values, record_arrays, rule_name
@@ -335,7 +335,7 @@ class SessionCore:
             set_number=s + 1,
             phase=int(m.session.phase[s]) + 1,
             mode=MODES[int(m.session.mode[s])],
-            exercise=EXERCISES[int(m.session.exercise[s])],
+            exercise=m.exercise_names[int(m.session.exercise[s])],
             set_in_block=int(m.session.set_in_block[s]) + 1,
             goal_reps=goal,
             action=action,

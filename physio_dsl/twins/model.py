@@ -11,7 +11,7 @@ from __future__ import annotations
 import math
 from decimal import ROUND_HALF_UP, Decimal
 
-from ..schema import EXERCISES, TOLERANCES, ExercisePlan, PatientProfile, PerformancePattern
+from ..schema import TOLERANCES, ExercisePlan, PatientProfile, PerformancePattern
 from ..schema.pattern import (
     ConstantCurve,
     DropCurve,
@@ -271,7 +271,8 @@ def state_code(
         elif f.kind == "phase":
             value, card = plan.phases.index(layout[s][0]), 2
         elif f.kind == "exercise":
-            value, card = EXERCISES.index(layout[s][1]), 3
+            codes = plan.exercise_codes()
+            value, card = codes.index(layout[s][1]), len(codes)
         elif f.kind == "block":
             value, card = layout[s][2], 2 * len(plan.blocks)
         elif f.kind == "set_in_block":

@@ -19,7 +19,8 @@ __all__ = [
 
 
 # ---------------------------------------------------------------------------------------
-# On-screen animation: a 15 x 6 stick figure, one view per exercise, the affected (right)
+# On-screen animation: a 15 x 6 stick figure, one view per animation (an exercise's
+# catalogue entry names its animation, schema.perception.ANIMATIONS), the affected (right)
 # arm drawn per frame, and the mode's prop drawn as a line from an anchor to the hand.
 
 VIEWS: dict[str, tuple[str, tuple[str, ...]]] = {
@@ -29,6 +30,13 @@ VIEWS: dict[str, tuple[str, tuple[str, ...]]] = {
     ),
     "flexion": ("side view", ("", "       O", "       |", "       |", "       |", "       |_")),
     "rotation": ("top view", ("", "", "  .---(O)---", "  |", "  |", "")),
+    "internal_rotation": ("top view", ("", "", "  .---(O)---", "  |", "  |", "")),
+    # Bent forward at the hips, the arm hanging from the shoulder.
+    "pendulum": (
+        "side view",
+        ("", "   O____", "        |", "        |", "        |", "        |_"),
+    ),
+    "row": ("side view", ("", "       O", "       |", "       |", "       |", "       |_")),
 }
 # Affected-arm cells (row, col, char) per frame: start, middle, end of the movement.
 _ARM: dict[str, tuple[tuple[tuple[int, int, str], ...], ...]] = {
@@ -47,12 +55,44 @@ _ARM: dict[str, tuple[tuple[tuple[int, int, str], ...], ...]] = {
         ((2, 12, "."), (3, 13, "\\"), (4, 14, "\\")),
         ((2, 12, "."), (2, 13, "-"), (2, 14, "-")),
     ),
+    # The forearm turns in, across the body.
+    "internal_rotation": (
+        ((2, 12, "."), (3, 12, "|"), (4, 12, "|")),
+        ((2, 12, "."), (3, 11, "/"), (4, 10, "/")),
+        ((2, 12, "."), (3, 11, "/"), (3, 10, "-"), (3, 9, "-")),
+    ),
+    # The hanging arm swings back, down, forward (the loop reads as a swing).
+    "pendulum": (
+        ((2, 4, "/"), (3, 3, "/")),
+        ((2, 4, "|"), (3, 4, "|")),
+        ((2, 4, "\\"), (3, 5, "\\")),
+    ),
+    # Reach forward, then draw the elbow back past the side.
+    "row": (
+        ((2, 8, "-"), (2, 9, "-"), (2, 10, "-"), (2, 11, "-")),
+        ((2, 8, "-"), (2, 9, "-")),
+        ((2, 6, "-"), (2, 5, "<")),
+    ),
 }
 # Where the prop starts: the other hand (stick) for assistive, a fixed point (band) for
 # resistive; it runs to the affected hand.
 _PROP_ANCHOR: dict[str, dict[str, tuple[int, int]]] = {
-    "assistive": {"abduction": (3, 5), "flexion": (3, 6), "rotation": (4, 2)},
-    "resistive": {"abduction": (5, 9), "flexion": (5, 10), "rotation": (5, 10)},
+    "assistive": {
+        "abduction": (3, 5),
+        "flexion": (3, 6),
+        "rotation": (4, 2),
+        "internal_rotation": (4, 2),
+        "pendulum": (4, 7),
+        "row": (3, 6),
+    },
+    "resistive": {
+        "abduction": (5, 9),
+        "flexion": (5, 10),
+        "rotation": (5, 10),
+        "internal_rotation": (5, 14),
+        "pendulum": (5, 4),
+        "row": (2, 14),
+    },
 }
 _PROP_CHAR = {"assistive": "=", "resistive": "~"}
 PROP_NAME = {"assistive": "with a stick", "active": "arm only", "resistive": "with a band"}
@@ -61,7 +101,8 @@ FRAME_HEIGHT = 6
 
 
 def animation_frames(exercise: str, mode: str, side: str = "right") -> tuple[tuple[str, ...], ...]:
-    """The looped animation of an exercise in a mode: frames of ``FRAME_HEIGHT`` lines.
+    """The looped animation ``exercise`` (an exercise's catalogue ``animation``) in a mode:
+    frames of ``FRAME_HEIGHT`` lines.
 
     The figure faces the viewer, so the patient's right arm is drawn on the right of the
     picture as the patient sees the robot mirror them; ``left`` mirrors the picture and
@@ -91,7 +132,14 @@ def animation_frames(exercise: str, mode: str, side: str = "right") -> tuple[tup
 
 
 # The column of the figure's spine, per view: "both" draws the arm mirrored about it.
-_MIRROR_AXIS = {"abduction": 7, "flexion": 7, "rotation": 7}
+_MIRROR_AXIS = {
+    "abduction": 7,
+    "flexion": 7,
+    "rotation": 7,
+    "internal_rotation": 7,
+    "pendulum": 4,
+    "row": 7,
+}
 _FLIP = {"/": "\\", "\\": "/", "(": ")", ")": "("}
 
 

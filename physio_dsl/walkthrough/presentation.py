@@ -20,11 +20,12 @@ class IllustratedInstruction(Instruction):
 
 
 def illustrate(instruction: Instruction) -> IllustratedInstruction:
-    """``instruction`` with its on-screen animation (one view per exercise, the mode's prop)."""
+    """``instruction`` with its on-screen animation (the exercise's catalogue animation in
+    its view, the mode's prop)."""
     words = {f.name: getattr(instruction, f.name) for f in fields(Instruction)}
     return IllustratedInstruction(
         **words,
-        view=VIEWS[instruction.exercise][0],
+        view=VIEWS[instruction.animation][0],
         prop=PROP_NAME[instruction.mode],
-        frames=animation_frames(instruction.exercise, instruction.mode, instruction.side),
+        frames=animation_frames(instruction.animation, instruction.mode, instruction.side),
     )

@@ -1,4 +1,4 @@
-# expect: 15:21: blocks, item 2: must be one of 'abduction', 'flexion' or 'rotation', got 'flexon'; did you mean 'flexion'?
+# expect: 15:21: blocks, item 2: unknown exercise 'flexon'; did you mean 'flexion'? (known: abduction, bent_over_row, flexion, internal_rotation, pendulum, rotation, trap_row, from perception/exercises.yaml; a new one is declared in an exercise catalogue, see docs/exercises.md)
 # yaml-language-server: $schema=../schemas/plan.schema.json
 #
 # A clinician-style plan for a patient regaining strength (ability 5): active range of
