@@ -136,7 +136,8 @@ class ExerciseIndex:
         """Why ``exercise_id`` is not an exercise here, with the closest known id."""
         known = self.known()
         same = [k for k in known if k == exercise_id.strip().lower()]
-        close = same or difflib.get_close_matches(exercise_id, known, n=1, cutoff=0.6)
+        # Ids share endings (_rotation, _row), so be strict, as for patient ids.
+        close = same or difflib.get_close_matches(exercise_id, known, n=1, cutoff=0.75)
         hint = f"; did you mean '{close[0]}'?" if close else ""
         where = ", ".join(display_path(p) for p in self.files) or "none found"
         return (
@@ -155,5 +156,5 @@ def plan_ready(declared: DeclaredExercise) -> str | None:
     return (
         f"exercise '{declared.id}' (catalogue '{declared.catalogue}', "
         f"{display_path(declared.path)}) has no {' and no '.join(missing)}: the robot "
-        "cannot demonstrate it; add them to its entry"
+        f"cannot demonstrate it; add {'them' if len(missing) > 1 else 'it'} to its entry"
     )
