@@ -268,3 +268,28 @@ def test_a_scripted_live_session_instructs_the_catalogue_s_exercises(tmp_path):
         "internal_rotation",
         "internal_rotation",
     ]
+
+
+def test_the_kernel_s_exercise_state_equals_the_twin_s_on_the_gentle_plan(jit):
+    from physio_dsl.compile import compile_model
+    from physio_dsl.schema import ActionSpec
+
+    from .twin_runs import kernel_and_twin
+
+    bundle = load_plan(GENTLE)
+    case = {
+        "plan": bundle.plan,
+        "patients": list(bundle.patients),
+        "patterns": list(bundle.patterns),
+        "reward": bundle.reward,
+        "state": StateSpec(features=[{"kind": "exercise"}, {"kind": "set_in_block"}]),
+        "actions": ActionSpec(),
+    }
+    model = compile_model(
+        case["plan"], case["patients"], case["patterns"], case["reward"], state=case["state"]
+    )
+    # exercise (6 codes: pendulum 3, scaption 4, internal_rotation 5) then set in block (2).
+    by_hand = [code * 2 + s for code, s in zip([3, 3, 4, 4, 5, 5] * 2, [0, 1] * 6, strict=True)]
+    for policy, e, result, twin in kernel_and_twin(case, model, 5, 1):
+        assert [r["state"] for r in twin] == by_hand, policy
+        assert [int(result.state[e, s]) for s in range(12)] == by_hand, policy
