@@ -34,7 +34,11 @@ __all__ = [
 
 CATALOGUE_KIND = "exercise_catalogue"
 EXERCISES_FOLDER = "exercises"
-SHIPPED_CATALOGUE = PACKAGE_PARENT / "perception" / "exercises.yaml"
+# The catalogue ships inside the package (a wheel has no perception/ folder); a checkout's
+# perception/exercises.yaml is a link to it, and names it as clinicians know it.
+_IN_PACKAGE = Path(__file__).resolve().parents[1] / "data" / "exercises.yaml"
+_IN_CHECKOUT = PACKAGE_PARENT / "perception" / "exercises.yaml"
+SHIPPED_CATALOGUE = _IN_CHECKOUT if _IN_CHECKOUT.is_file() else _IN_PACKAGE
 
 # Digest of a catalogue file's bytes -> its validated model (or its problems): every plan
 # of a folder reads the same catalogues, and ``physio validate`` reads many plans.
