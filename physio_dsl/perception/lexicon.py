@@ -36,7 +36,7 @@ from pydantic import (
 
 from ._data import data_file
 
-__all__ = ["Lexicon", "LexiconFile", "lexicon", "load_lexicon"]
+__all__ = ["Lexicon", "LexiconFile", "Phrase", "PhraseKey", "lexicon", "line_of", "load_lexicon"]
 
 Kind = Literal["effort", "neutral", "pain", "fatigue", "need"]
 
@@ -75,7 +75,7 @@ PhraseKey = Annotated[str, BeforeValidator(_phrase_key)]
 Score = Annotated[float, Field(ge=0.0, le=10.0)]
 
 
-def _line(info: ValidationInfo, loc: tuple[str | int, ...]) -> str:
+def line_of(info: ValidationInfo, loc: tuple[str | int, ...]) -> str:
     """', line N' for ``loc`` when the validation context carries the source document."""
     doc = (info.context or {}).get("doc")
     if doc is None:
@@ -120,9 +120,6 @@ class LexiconFile(BaseModel):
     pain_sensations: list[Phrase]
     """Cues of another kind that report pain when said of a body part ("my shoulder is
     burning", "my hip is stiff"): mentioned pain, the exertion read as before."""
-    misheard: dict[PhraseKey, Phrase]
-    """What a speech recogniser writes for a CR10 word ("heart": "hard"), replaced only
-    where the word meant fits (see :mod:`.speech`)."""
     function_words: list[Phrase]
     """Small words inside phrases: known, never corrected, never a correction."""
     known_words: list[Phrase]
@@ -152,7 +149,7 @@ class LexiconFile(BaseModel):
             if word in first:
                 raise ValueError(
                     f"'{word}' is listed twice in {name} (item {first[word] + 1}"
-                    f"{_line(info, (name, first[word]))}; item {i + 1}{_line(info, (name, i))})"
+                    f"{line_of(info, (name, first[word]))}; item {i + 1}{line_of(info, (name, i))})"
                     ": keep one"
                 )
             first[word] = i
@@ -167,28 +164,28 @@ class LexiconFile(BaseModel):
                     other, was = where[phrase]
                     raise ValueError(
                         f"'{phrase}' is listed twice: under {other} ({was:g}"
-                        f"{_line(info, ('cues', other, phrase))}) and under {kind} ({value:g}"
-                        f"{_line(info, ('cues', kind, phrase))}); keep the one you mean"
+                        f"{line_of(info, ('cues', other, phrase))}) and under {kind} ({value:g}"
+                        f"{line_of(info, ('cues', kind, phrase))}); keep the one you mean"
                     )
                 where[phrase] = (kind, value)
         for i, phrase in enumerate(self.strong_pain):
             if where.get(phrase, ("", 0.0))[0] != "pain":
                 raise ValueError(
-                    f"strong_pain item {i + 1} '{phrase}'{_line(info, ('strong_pain', i))} "
+                    f"strong_pain item {i + 1} '{phrase}'{line_of(info, ('strong_pain', i))} "
                     "is not a pain cue: list it under cues: pain first"
                 )
         for i, phrase in enumerate(self.pain_sensations):
             if phrase not in where:
                 raise ValueError(
                     f"pain_sensations item {i + 1} '{phrase}'"
-                    f"{_line(info, ('pain_sensations', i))} is not a cue: list it under cues"
+                    f"{line_of(info, ('pain_sensations', i))} is not a cue: list it under cues"
                 )
         for i, hedge in enumerate(self.hedges):
             if hedge in where:
                 cue_kind, value = where[hedge]
                 raise ValueError(
-                    f"'{hedge}' is both a hedge (item {i + 1}{_line(info, ('hedges', i))}) and "
-                    f"a {cue_kind} cue ({value:g}{_line(info, ('cues', cue_kind, hedge))}): "
+                    f"'{hedge}' is both a hedge (item {i + 1}{line_of(info, ('hedges', i))}) and "
+                    f"a {cue_kind} cue ({value:g}{line_of(info, ('cues', cue_kind, hedge))}): "
                     "keep one"
                 )
         return self
@@ -215,8 +212,6 @@ class Lexicon:
     """Form -> the tokens it stands for (none: the form is dropped)."""
     strong_pain: frozenset[str]
     pain_sensations: frozenset[str]
-    misheard: dict[tuple[str, ...], tuple[str, ...]]
-    """Heard tokens -> the tokens meant."""
     function_words: frozenset[str]
     known_words: frozenset[str]
     max_phrase: int
@@ -244,7 +239,6 @@ class Lexicon:
             spoken_forms={k: tuple(v.split()) for k, v in data.spoken_forms.items()},
             strong_pain=frozenset(data.strong_pain),
             pain_sensations=frozenset(data.pain_sensations),
-            misheard={tuple(k.split()): tuple(v.split()) for k, v in data.misheard.items()},
             function_words=frozenset(data.function_words),
             known_words=frozenset(data.known_words),
             max_phrase=max(len(p.split()) for p in (*cues, *data.hedges)),

@@ -9,10 +9,11 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from .confusions import confusions
 from .lexicon import lexicon
 from .text import CLAUSE_BREAKS, FILLERS, span_around
 
-__all__ = ["Rating", "find_ratings", "number_value"]
+__all__ = ["RATING_LEADS", "Rating", "find_ratings", "number_value"]
 
 WORD_NUMBERS: dict[str, float] = {
     "zero": 0,
@@ -208,32 +209,15 @@ def number_value(token: str) -> float | None:
     return WORD_NUMBERS.get(token)
 
 
-# What speech recognition writes for a number word: "ate out of ten" is eight, "maybe a ate"
-# too. Read only in a rating position (:func:`_rating_slot`), so "ate lunch", "for me" and
-# "too hard" stay words.
-_HOMOPHONES: dict[str, float] = {
-    "won": 1,
-    "to": 2,
-    "too": 2,
-    "tree": 3,
-    "free": 3,
-    "for": 4,
-    "fore": 4,
-    "fife": 5,
-    "sicks": 6,
-    "sics": 6,
-    "sex": 6,
-    "ate": 8,
-    "couple": 2,
-    "nein": 9,
-    "tin": 10,
-}
-# Homophones that are everyday words: they need a lead that asks for a number ("a for",
-# "say won", "about a to"), not just any rating word; alone in a clause, only after words
-# that hedge it ("for, I think", "well, to"; not "I'd like to", "I won").
-_EVERYDAY = frozenset({"won", "to", "too", "for", "fore", "free", "tin"})
+# What speech recognition writes for a number word ("ate out of ten", "maybe a ate") is in
+# ``data/confusions.yaml`` (:mod:`.confusions`). A form is read only in a rating position
+# (:func:`_rating_slot`), so "ate lunch", "for me" and "too hard" stay words. Its everyday
+# forms need a lead that asks for a number ("a for", "say won", "about a to"), not just any
+# rating word; alone in a clause, only after words that hedge it ("for, I think", "well, to";
+# not "I'd like to", "I won"). Its common forms ("then") need "a" or a scale.
+_COUNTS = {"couple": 2.0}  # "a couple out of ten"; "I did a couple" is a count
 _HEDGING = frozenset({"oh", "well", "yeah", "yes", "so", "okay", "ok", "maybe", "probably", "just"})
-_LEADS = frozenset(
+RATING_LEADS = frozenset(
     {"a", "an", "say", "about", "around", "maybe", "probably", "perhaps", "give", "rate"}
     | {"rated", "call", "score", "roughly", "approximately", "solid"}
 )
@@ -264,8 +248,9 @@ def _rating_slot(tokens: list[str], i: int) -> bool:
     ("three or for"), or as the whole clause ("Tree.")."""
     if _scale(tokens, i + 1) is not None:
         return True
-    if tokens[i] == "couple":
+    if tokens[i] in _COUNTS:
         return False  # "a couple out of ten"; "I did a couple" is a count
+    heard = confusions()
     j = i + 1
     ends = j >= len(tokens) or tokens[j] in CLAUSE_BREAKS
     ends = ends or any(tuple(tokens[j : j + len(t)]) == t for t in _TAILS)
@@ -277,6 +262,8 @@ def _rating_slot(tokens: list[str], i: int) -> bool:
     if not ends:
         return False
     prev = tokens[i - 1] if i > 0 else ""
+    if tokens[i] in heard.common:
+        return prev in ("a", "an")  # "a then"; not "and then", "about then"
     if prev in ("or", "to", "and") and i > 1 and number_value(tokens[i - 2]) is not None:
         return True  # "three or for"
     if tokens[j : j + 1] in (["or"], ["to"]) and j + 1 < len(tokens):
@@ -285,12 +272,12 @@ def _rating_slot(tokens: list[str], i: int) -> bool:
             partner + 1 >= len(tokens) or tokens[partner + 1] in CLAUSE_BREAKS
         ):
             return True  # "to or three"
-    if prev in _LEADS or (prev in ("a", "an", "it") and tokens[i - 2 : i - 1] == ["like"]):
+    if prev in RATING_LEADS or (prev in ("a", "an", "it") and tokens[i - 2 : i - 1] == ["like"]):
         return True
-    if tokens[i] not in _EVERYDAY and prev in RATING_WORDS:
+    if tokens[i] not in heard.everyday and prev in RATING_WORDS:
         return True
     start, end = span_around(tokens, i, CLAUSE_BREAKS)
-    if tokens[i] in _EVERYDAY:  # "for, I think", "um, to": nothing but a hedge before it
+    if tokens[i] in heard.everyday:  # "for, I think", "um, to": nothing but a hedge before it
         return all(t in _HEDGING for t in tokens[start:i])
     others = [t for k, t in enumerate(tokens[start:end], start) if k != i]
     return all(t in FILLERS for t in others)
@@ -299,8 +286,10 @@ def _rating_slot(tokens: list[str], i: int) -> bool:
 def _read_number(tokens: list[str], i: int) -> tuple[float, int] | None:
     """A number at ``i`` (with "and a half" / "point five"), and the index after it."""
     value = number_value(tokens[i])
-    if value is None and tokens[i] in _HOMOPHONES and _rating_slot(tokens, i):
-        value = float(_HOMOPHONES[tokens[i]])
+    if value is None:
+        heard = _COUNTS.get(tokens[i], confusions().numbers.get(tokens[i]))
+        if heard is not None and _rating_slot(tokens, i):
+            value = heard
     if value is None:
         return None
     j = i + 1
@@ -322,6 +311,8 @@ def _scale(tokens: list[str], j: int) -> tuple[float, int] | None:
     else:
         return None
     scale = number_value(tokens[k])
+    if scale is None and confusions().numbers.get(tokens[k]) == 10.0:
+        scale = 10.0  # "out of then", "out of tin": ten misheard where only a scale stands
     return (scale, k + 1) if scale in _SCALES else None
 
 

@@ -9,10 +9,13 @@ tokens the speaker meant, by three general mechanisms:
 - :func:`strip_disfluencies` drops hesitation sounds and "you know", and collapses a word
   or phrase said twice in a row ("it was it was" -> "it was"), except the intensifiers and
   the words a repeat gives a meaning to ("very very hard", "so so");
-- :func:`fix_misheard` replaces a form listed under ``misheard`` in the lexicon ("heart":
-  "hard") only where the word meant fits: after a degree word or a linking verb ("quite
-  heart", "it felt moderator"), or where it completes a phrase of the lexicon ("heart
-  work" -> "hard work"). "My heart is pounding" keeps its heart;
+- :func:`fix_misheard` replaces a form listed under ``words`` in ``data/confusions.yaml``
+  ("heart": "hard", "mother rate": "moderate") only where the word meant fits: after a
+  degree word, a linking verb or a word asking for a rating ("quite heart", "it felt
+  moderator", "i'd say modern rate"), where it completes a phrase of the lexicon ("heart
+  work" -> "hard work"), or as a whole short answer ("mother rate"). A form that is an
+  everyday word ("like", "wrong") must also end its clause ("very like", not "very like a
+  five"). "My heart is pounding" keeps its heart;
 - :func:`after_repair` keeps what follows the last self-correction ("no sorry", "I mean",
   "actually", "make that", "scratch that", or a bare "no"/"well" before a restatement),
   when both sides say something about the exercise.
@@ -26,9 +29,10 @@ from __future__ import annotations
 from collections.abc import Callable, Sequence
 from functools import lru_cache
 
+from .confusions import confusions
 from .lexicon import lexicon
-from .numbers import find_ratings, number_value
-from .text import CLAUSE_BREAKS
+from .numbers import RATING_LEADS, find_ratings, number_value
+from .text import CLAUSE_BREAKS, FILLERS
 
 __all__ = ["HESITATIONS", "after_repair", "clean_transcript", "fix_misheard", "strip_disfluencies"]
 
@@ -121,9 +125,9 @@ _DETERMINERS = frozenset({"the", "my", "your", "his", "her", "our", "their", "th
 
 
 def fix_misheard(tokens: Sequence[str]) -> list[str]:
-    """``tokens`` with the lexicon's misheard forms replaced where the word meant fits."""
-    lex = lexicon()
-    heard = lex.misheard
+    """``tokens`` with the misheard scale words of ``data/confusions.yaml`` replaced where
+    the word meant fits."""
+    heard = confusions().words
     if not heard:
         return list(tokens)
     longest = max(len(h) for h in heard)
@@ -135,7 +139,7 @@ def fix_misheard(tokens: Sequence[str]) -> list[str]:
             if meant is None:
                 continue
             candidate = [*out[:k], *meant, *out[k + size :]]
-            if _fits(candidate, k, len(meant)):
+            if _fits(candidate, k, len(meant), everyday=tuple(out[k : k + size])):
                 out = candidate
                 k += len(meant) - 1
                 break
@@ -143,20 +147,39 @@ def fix_misheard(tokens: Sequence[str]) -> list[str]:
     return out
 
 
-def _fits(tokens: list[str], start: int, size: int) -> bool:
+_SHORT = 5
+"""An answer of at most this many words, all but the misheard ones fillers or hedges, is a
+short answer: the misheard word stands where the rating does ("mother rate", "um wrong i
+think")."""
+_SHORT_TAILS = frozenset({"really", "i", "think", "guess", "maybe", "probably", "then"})
+
+
+def _fits(tokens: list[str], start: int, size: int, everyday: tuple[str, ...] = ()) -> bool:
     """The words at tokens[start:start+size] fit where they stand: after a degree word, a
-    linking verb or a body part, or inside a lexicon phrase of two words or more."""
+    linking verb, a word asking for a rating or a body part, inside a lexicon phrase of two
+    words or more, or as the start or end of a short answer. ``everyday``: the heard form;
+    when it is an everyday word ("like", "wrong") it must also end its clause."""
     lex = lexicon()
     prev = tokens[start - 1] if start > 0 else ""
     if prev in _DETERMINERS:
         return False  # "the heart", "my heart": a noun where it stands
     meant = tokens[start : start + size]
-    nxt = tokens[start + size] if start + size < len(tokens) else ""
+    end = start + size
+    nxt = tokens[end] if end < len(tokens) else ""
     if size == 1 and (meant[0] in lex.intensifiers or meant[0] in lex.attenuators):
         # "vary hard", "vary heart": a degree word fits before a cue or a misheard one
-        return nxt in _cue_words() or (nxt,) in lex.misheard
+        return nxt in _cue_words() or (nxt,) in confusions().words
+    if everyday in confusions().everyday_words:
+        rest = tokens[end:]
+        if rest and rest[0] not in CLAUSE_BREAKS and not set(rest) <= _SHORT_TAILS:
+            return False  # "very like a five", "like i said": the word itself
     if prev in _LINKING or prev in lex.intensifiers or prev in lex.attenuators:
         return True
+    if prev in RATING_LEADS and prev not in ("a", "an"):
+        return True  # "i'd say modern rate", "maybe wrong"
+    others = [t for k, t in enumerate(tokens) if not start <= k < end and t not in CLAUSE_BREAKS]
+    if len(others) + size <= _SHORT and set(others) <= _SHORT_TAILS | FILLERS:
+        return True  # "mother rate", "um wrong i think": the whole answer
     if prev in lex.body_parts and prev != "heart":  # "my knee hertz", not "my heart pounds"
         return True
     end = start + size

@@ -2010,51 +2010,8 @@ pain_sensations: [
   burning, burns, stiff, uncomfortable
 ]
 
-# What a speech recogniser writes for a word of the scale, and the word meant. A form is
-# replaced only where the word meant fits: after a degree word or a linking verb ("quite
-# heart", "it felt moderator", "my arms are a king"), after a body part ("my knee hertz"), or
-# inside a phrase of the cues above ("heart work", "peace of cake", "out of breadth"). So
-# "my heart is pounding" keeps its heart and "a week ago" its week. Number words misheard
-# ("a for", "maybe a ate") are read in rating positions by the number reader, not here.
-misheard:
-  heart: hard
-  hart: hard
-  hod: hard
-  vary: very
-  quiet: quite
-  lite: light
-  week: weak
-  moderator: moderate
-  mod rate: moderate
-  moderate lee: moderately
-  some what: somewhat
-  extreme lee: extremely
-  exhaust it: exhausted
-  exhaust ed: exhausted
-  tyred: tired
-  tied: tired
-  tiering: tiring
-  tyring: tiring
-  saw: sore
-  soar: sore
-  a king: aching
-  a key: achy
-  hertz: hurts
-  pane: pain
-  find: fine
-  o k: okay
-  oh kay: okay
-  challenge in: challenging
-  breadth: breath
-  peace of cake: piece of cake
-  warn out: worn out
-  wipe out: wiped out
-  cream cracked: cream crackered
-  easy pizza: easy peasy
-  knacker: knackered
-  knacked: knackered
-  nackered: knackered
-  knacker it: knackered
+# What a speech recogniser writes for a word of the scale or a number word ("heart" for
+# "hard", "a for" for "a four") is in confusions.yaml beside this file.
 
 # Small words inside phrases ("hard to tell", "out of breath"): known, so never corrected, but
 # never the word a slip is taken for ("telly" is not "tell").
