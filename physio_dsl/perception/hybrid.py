@@ -12,7 +12,8 @@ showed the rules to be weakest:
   with the neighbours' score (``blend``), which moderates the add-ups that overshoot.
 
 Every reading says which path it took in its evidence. The pain is always the rules'
-(:mod:`.pain`): the neighbours' labels are exertion scores and say nothing about pain.
+(:mod:`.pain`): the neighbours' labels are exertion scores and say nothing about pain, and
+they are asked about the answer without its pain words, as the rules read it.
 """
 
 from __future__ import annotations
@@ -61,7 +62,9 @@ class HybridInterpreter:
             return reading
         from .embed import default_index
 
-        near = default_index(self.exclude).query(text)
+        # The neighbours read what the rules read exertion from: the answer without its
+        # pain words, so pain moves the score no more through them than through the rules.
+        near = default_index(self.exclude).query(self.rules.exertion_text(text))
         like = f"nearest labelled answers: {near.score:.1f} (closest {near.nearest!r})"
         if reading.score is None:
             if (

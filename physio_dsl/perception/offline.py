@@ -29,7 +29,7 @@ from .relations import (
     reference_comparison,
     symptoms_add_up,
 )
-from .speech import after_repair, clean_transcript
+from .speech import after_repair, clean_transcript, fix_misheard
 from .text import CLAUSE_BREAKS, CONTRAST_WORDS, SENTENCE_ENDS, span_around, tokenize
 
 __all__ = [
@@ -434,15 +434,30 @@ class OfflineInterpreter:
     name = "rules"
 
     def interpret(self, text: str) -> ExertionReading:
-        """Score one answer; ``score`` is ``None`` when it says nothing about exertion."""
+        """Score one answer; ``score`` is ``None`` when it says nothing about exertion.
+
+        Pain is read apart: the exertion is read from the answer with its pain words taken
+        out, and an answer that is only pain ("my shoulder really hurts") has no exertion
+        score (the robot asks again), whatever its pain.
+        """
         tokens = clean_transcript(tokenize(text))
-        meant, repair = after_repair(tokens, _says_something)
+        pain = pain_in(tokens)
+        said = _exertion_tokens(tokens) if pain.level != "none" else tokens
+        if pain.level != "none" and not _says_something(said):
+            reading = ExertionReading(None, [f"{pain.evidence}; nothing said of the effort"])
+            return dataclasses.replace(reading, pain=pain.level, body_part=pain.body_part)
+        meant, repair = after_repair(said, _says_something)
         reading = _read(meant)
         if repair is not None and reading.score is not None:
             note = f"read after the correction '{repair}'"
             reading = dataclasses.replace(reading, evidence=[note, *reading.evidence])
-        pain = pain_in(tokens)
         return dataclasses.replace(reading, pain=pain.level, body_part=pain.body_part)
+
+    def exertion_text(self, text: str) -> str:
+        """The words the exertion is read from: the answer without its pain words
+        (:func:`without_pain_words`), or the answer itself when it reports no pain."""
+        without = without_pain_words(text)
+        return text if without is None else without
 
 
 def pain_in(tokens: list[str]) -> PainReading:
@@ -460,10 +475,22 @@ def without_pain_words(text: str) -> str | None:
     """The answer with its pain words taken out (:func:`.pain.without_pain`), or ``None``
     when it reports no pain: "hard work and my knee aches" -> "hard work"."""
     tokens = clean_transcript(tokenize(text))
-    cues = [c for c in find_cues(tokens) if not _about_something_else(tokens, c)]
-    if not any(is_pain(tokens, c) for c in cues):
+    if pain_in(tokens).level == "none":
         return None
-    return " ".join(without_pain(tokens, cues))
+    return " ".join(_exertion_tokens(tokens))
+
+
+def _exertion_tokens(tokens: list[str]) -> list[str]:
+    """``tokens`` without their pain words, and without a body part complained of with no
+    known word ("my shoulder is barking"): what is left to read the exertion from."""
+    cues = [c for c in find_cues(tokens) if not _about_something_else(tokens, c)]
+    if any(is_pain(tokens, c) for c in cues):
+        # What is left is read as a whole answer: "mother rate but my shoulder twinges"
+        # leaves "mother rate", a short answer whose misheard words are now plain.
+        return fix_misheard(without_pain(tokens, cues))
+    if cues or _body_complaint(tokens) is None:
+        return list(tokens)
+    return []  # only a body part complained of: pain, nothing said of the effort
 
 
 def _says_something(tokens: list[str]) -> bool:

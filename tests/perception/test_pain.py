@@ -60,6 +60,46 @@ def test_pain_words_alone_move_the_score_a_point_at_most(with_pain: str, without
     assert without_pain_words(with_pain) == without
 
 
+@pytest.mark.parametrize(
+    ("text", "pain"),
+    [
+        ("my knee is killing me", "strong"),
+        ("very painful", "strong"),
+        ("that was painful.", "mentioned"),
+        ("my elbow is in agony.", "strong"),
+        ("there's a shooting pain down my arm.", "strong"),
+        ("my hip is giving me gyp.", "mentioned"),
+        ("just a little niggle in my back.", "mentioned"),
+        ("my thighs are burning like mad.", "mentioned"),
+        ("i'm sore as hell.", "mentioned"),
+        ("a bit sore.", "mentioned"),
+        ("it hurt less than last week.", "mentioned"),
+        ("i can't say it didn't hurt.", "mentioned"),
+        ("my shoulder is barking.", "mentioned"),  # a body part complained of
+        ("my knees.", "mentioned"),
+    ],
+)
+def test_an_answer_that_is_only_pain_has_no_exertion_score(text: str, pain: str) -> None:
+    # Pain is not exertion: the robot asks again how hard it was; the pain is still read.
+    reading = RULES.interpret(text)
+    assert reading.score is None and reading.pain == pain
+
+
+@pytest.mark.parametrize(
+    ("with_pain", "score"),
+    [
+        ("hard work and my back aches", 5),  # no +1 for pain as a second kind of strain
+        ("very hard and my wrist is agony", 7),
+        ("light although my hip is killing me", 2),
+        ("my shoulder really hurts but the effort was only somewhat hard", 4),
+        ("mother rate but my shoulder twinges", 3),  # what is left is a short answer
+        ("a six and it hurts", 6),
+    ],
+)
+def test_exertion_is_read_without_the_pain_words(with_pain: str, score: float) -> None:
+    assert RULES.interpret(with_pain).score == score
+
+
 def test_pain_with_milder_words_does_not_raise_them() -> None:
     # "easy" is 2 and "fine" 3 (the CR10 light and moderate); the pain is read apart.
     assert RULES.interpret("it was easy but my knee hurt a bit").score == 2

@@ -140,10 +140,11 @@ def test_validate_does_not_import_the_embeddings() -> None:
 @pytest.mark.parametrize(
     ("text", "pain", "part"),
     [
-        # Several cues: the score is averaged with the neighbours, the pain stays the rules'.
-        ("it was fine but a twinge in the shoulder", "mentioned", "shoulder"),
-        ("very hard and my wrist is agony", "strong", "wrist"),
-        ("that was hard work and my knee aches", "mentioned", "knee"),
+        # Several cues beside the pain: the score is averaged with the neighbours (asked
+        # about the answer without its pain), the pain stays the rules'.
+        ("it was tough and tiring and a twinge in the shoulder", "mentioned", "shoulder"),
+        ("really hard and exhausting and my wrist is agony", "strong", "wrist"),
+        ("hard work and i am knackered and my knee aches", "mentioned", "knee"),
     ],
 )
 def test_the_embedding_path_keeps_the_pain(
