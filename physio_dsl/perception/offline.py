@@ -30,7 +30,14 @@ from .relations import (
     symptoms_add_up,
 )
 from .speech import after_repair, clean_transcript, fix_misheard
-from .text import CLAUSE_BREAKS, CONTRAST_WORDS, SENTENCE_ENDS, span_around, tokenize
+from .text import (
+    CLAUSE_BREAKS,
+    CONTRAST_WORDS,
+    DEGREE_AFTER,
+    SENTENCE_ENDS,
+    span_around,
+    tokenize,
+)
 
 __all__ = [
     "Cue",
@@ -42,17 +49,6 @@ __all__ = [
 ]
 
 _LOOKBACK = 3
-_INTENSIFIERS_AFTER = (
-    ["so", "much"],
-    ["very", "much"],
-    ["big", "time"],
-    ["as", "hell"],
-    ["as", "anything"],
-    ["like", "mad"],
-    ["like", "crazy"],
-    ["like", "hell"],
-    ["like", "anything"],
-)
 # Words a negation reaches across without using up the look-back: "I would not say it was
 # difficult", "not as tough".
 _TRANSPARENT = frozenset(
@@ -225,7 +221,7 @@ def _modifiers(
         ["somewhat"],
     ):
         softened = True
-    elif after in _INTENSIFIERS_AFTER or _how_much_after(tokens, end):
+    elif after in DEGREE_AFTER or _how_much_after(tokens, end):
         steps += 1.0  # "sore as hell", "aching like mad", "hurts a lot"
     return steps, softened, negated, mild, first
 
@@ -279,7 +275,7 @@ def _relative(tokens: list[str], start: int, end: int, base: float, score: float
     baseline the robot does not know, so it stays between light and a little over hard;
     "less ..." turns the cue round towards moderate."""
     lex = lexicon()
-    if tokens[end : end + 2] in _INTENSIFIERS_AFTER:  # "hard as hell" is no comparison
+    if tokens[end : end + 2] in DEGREE_AFTER:  # "hard as hell" is no comparison
         return score
     near = tokens[max(0, start - 2) : start] + tokens[end : end + 1]
     less = "less" in near or "fewer" in near

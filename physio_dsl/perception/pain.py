@@ -26,7 +26,7 @@ from typing import Literal
 
 from .lexicon import lexicon
 from .relations import Cue  # what the reader uses of an offline.Cue (structural)
-from .text import CLAUSE_BREAKS, CONTRAST_WORDS, SENTENCE_ENDS, span_around
+from .text import CLAUSE_BREAKS, CONTRAST_WORDS, DEGREE_AFTER, SENTENCE_ENDS, span_around
 
 __all__ = [
     "PAIN_LEVELS",
@@ -169,6 +169,29 @@ def _nearest_part(tokens: Sequence[str], cue: Cue) -> str | None:
     return None
 
 
+_STOP_WORDS = frozenset({"stop", "stopped", "quit"})
+_REASON_GAP = 3
+"""How many words may stand between a stop and the pain that made it ("had to stop because
+it hurt", "it hurt so much i had to stop")."""
+
+
+def _stopped_for_pain(tokens: Sequence[str], cues: Sequence[Cue], pain: set[int]) -> set[int]:
+    """The words of a stop said with a pain beside it, in one clause ("i had to stop it hurt
+    so much"): the pain made the patient stop, so the stop is the pain's, not the effort's."""
+    out: set[int] = set()
+    if not pain:
+        return out
+    for cue in cues:
+        if cue.kind == "pain" or not _STOP_WORDS & set(cue.phrase.split()):
+            continue
+        lo, hi = cue.end - len(cue.phrase.split()), cue.end
+        near = [k for k in pain if hi <= k < hi + _REASON_GAP or lo - _REASON_GAP <= k < lo]
+        between = range(min([lo, *near]), max([hi, *near]))
+        if near and not any(tokens[k] in CONTRAST_WORDS | SENTENCE_ENDS for k in between):
+            out |= set(range(lo, hi))
+    return out
+
+
 _ATTACHED = frozenset({"my", "the", "in", "a", "an", "of", "his", "her", "both", "left", "right"})
 _AFTER_SOFTENERS = (("a", "bit"), ("a", "little"), ("a", "lot"), ("a", "tiny", "bit"))
 _DANGLING = frozenset({"and", "but", "though", "just", "with", "also", ","})
@@ -185,7 +208,7 @@ def without_pain(tokens: Sequence[str], cues: Sequence[Cue]) -> list[str]:
             continue
         first = max(0, cue.end - len(cue.phrase.split()))
         span = set(range(first, cue.end))
-        for after in _AFTER_SOFTENERS:
+        for after in (*_AFTER_SOFTENERS, *(tuple(d) for d in DEGREE_AFTER)):
             if tuple(tokens[cue.end : cue.end + len(after)]) == after:
                 span |= set(range(cue.end, cue.end + len(after)))
         parts = [
@@ -199,6 +222,7 @@ def without_pain(tokens: Sequence[str], cues: Sequence[Cue]) -> list[str]:
         while first > 0 and min(span) > 0 and tokens[min(span) - 1] in _ATTACHED:
             span.add(min(span) - 1)
         drop |= span
+    drop |= _stopped_for_pain(tokens, cues, drop)
     kept = [t for k, t in enumerate(tokens) if k not in drop]
     while kept and kept[-1] in _DANGLING:
         kept.pop()

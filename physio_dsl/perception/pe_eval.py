@@ -18,7 +18,11 @@ A file may also carry ``pain`` (``none``, ``mentioned`` or ``strong``) and ``bod
 columns (``perception/pain_dev.csv``): then the pain reading is measured too (recall per
 class, the body part named) and so is the rule that pain alone does not move the score:
 every answer whose pain was read is read again with its pain words taken out
-(:func:`.offline.without_pain_words`), and the two scores must be within a point.
+(:func:`.offline.without_pain_words`), and the two scores must be within a point. A
+``without`` column gives, for each answer labelled with pain, the answer without its pain
+written by hand (empty: nothing is left but the pain); then every answer labelled with pain
+is read again as written there, so the check does not rest on the reader's own idea of
+which words are pain.
 """
 
 from __future__ import annotations
@@ -68,6 +72,9 @@ class LabelledAnswer:
     column."""
     body_part: str | None = None
     """Labelled body part of the pain, when the file has a ``body_part`` column."""
+    without: str | None = None
+    """The answer without its pain words, written by hand, when the file has a ``without``
+    column ("" when nothing but pain is left)."""
 
 
 def infer_category(text: str, label: float | None) -> str:
@@ -336,7 +343,12 @@ def load_answers(path: Path | str | None = None) -> list[LabelledAnswer]:
                 ]
             )
         part = (row.get("body_part") or "").strip() or None
-        out.append(LabelledAnswer(row["id"], row["split"], label, text_, category, pain, part))
+        without = None
+        if "without" in (reader.fieldnames or []) and pain not in (None, "none"):
+            without = (row.get("without") or "").strip()
+        out.append(
+            LabelledAnswer(row["id"], row["split"], label, text_, category, pain, part, without)
+        )
     return out
 
 
@@ -354,9 +366,12 @@ def evaluate_pe(
         report.results.append(
             PEResult(answer, reading.score, reading.evidence, reading.pain, reading.body_part)
         )
-        if answer.pain is None or reading.pain == "none":
+        if answer.without is not None:
+            without: str | None = answer.without  # written by hand: "" is all pain
+        elif answer.pain is None or reading.pain == "none":
             continue
-        without = without_pain_words(answer.text)
+        else:
+            without = without_pain_words(answer.text)
         if without is not None:
             other = interpret_exertion(without, interpreter).score if without else None
             report.pain_pairs.append(PainPair(answer, reading.score, without, other))

@@ -17,6 +17,7 @@ __all__ = [
     "SENTENCE_ENDS",
     "CLAUSE_BREAKS",
     "CONTRAST_WORDS",
+    "DEGREE_AFTER",
     "FILLERS",
     "span_around",
     "tokenize",
@@ -25,6 +26,21 @@ __all__ = [
 SENTENCE_ENDS = frozenset({".", "!", "?", ";", ":"})
 CLAUSE_BREAKS = SENTENCE_ENDS | {","}
 CONTRAST_WORDS = frozenset({"but", "though", "although", "however", "yet"})
+# After a cue, these say how much of it: "sore as hell", "aching like mad", "hurts so bad".
+DEGREE_AFTER: tuple[list[str], ...] = (
+    ["so", "much"],
+    ["very", "much"],
+    ["big", "time"],
+    ["as", "hell"],
+    ["as", "anything"],
+    ["like", "mad"],
+    ["like", "crazy"],
+    ["like", "hell"],
+    ["like", "anything"],
+    ["really", "bad"],
+    ["so", "bad"],
+    ["real", "bad"],
+)
 FILLERS = frozenset(
     {
         "oh",

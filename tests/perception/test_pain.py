@@ -165,3 +165,25 @@ def test_pe_json_carries_the_pain(capsys: pytest.CaptureFixture[str]) -> None:
     assert main(["pe", "-i", "rules", "--json", "sharp pain in my elbow"]) == 0
     (row,) = json.loads(capsys.readouterr().out)
     assert row["pain"] == "strong" and row["body_part"] == "elbow"
+
+
+_ROOT = Path(__file__).resolve().parents[2] / "perception"
+
+
+@pytest.mark.parametrize("name", ["pain_dev.csv", "pain_answers.csv"])
+def test_pain_words_alone_move_no_development_answer_more_than_a_point(name: str) -> None:
+    # Every answer labelled with pain carries, written by hand, the same answer without its
+    # pain (the "without" column); the two readings may differ by a point at most.
+    answers = [a for a in load_answers(_ROOT / name) if a.without is not None]
+    assert len(answers) >= 28
+    pairs = evaluate_pe(RULES, answers).pain_pairs
+    assert len(pairs) == len(answers)
+    moved = {
+        p.answer.id: (p.score, p.without_score)
+        for p in pairs
+        if p.change is not None and p.change > 1.0
+    }
+    assert moved == {}
+    # Written pairs with words left are read on both sides, not skipped as off-topic.
+    both = [p for p in pairs if p.without and p.answer.label is not None]
+    assert sum(p.change is not None for p in both) >= len(both) - 2
