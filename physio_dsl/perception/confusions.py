@@ -54,12 +54,15 @@ class ConfusionsFile(BaseModel):
     common: list[Phrase]
     """Forms of ``numbers`` in every sentence ("then"): read only after "a"/"an" or before a
     scale."""
+    before_scale: list[Phrase] = []
+    """Forms of ``numbers`` that are words of the scale ("fine"): read only before a
+    scale."""
     words: dict[PhraseKey, Phrase]
     """Misheard forms of the scale's words and the words meant ("heart": "hard")."""
     everyday_words: list[Phrase]
     """Forms of ``words`` that are everyday words: read only at the end of a clause."""
 
-    @field_validator("everyday", "common", "everyday_words")
+    @field_validator("everyday", "common", "before_scale", "everyday_words")
     @classmethod
     def _once_each(cls, forms: list[str], info: ValidationInfo) -> list[str]:
         seen: dict[str, int] = {}
@@ -98,6 +101,7 @@ class ConfusionsFile(BaseModel):
         for name, forms, known in (
             ("everyday", self.everyday, heard),
             ("common", self.common, heard),
+            ("before_scale", self.before_scale, heard),
             ("everyday_words", self.everyday_words, self.words),
         ):
             for i, form in enumerate(forms):
@@ -107,9 +111,14 @@ class ConfusionsFile(BaseModel):
                         f"{name} item {i + 1} '{form}'{line_of(info, (name, i))} is not a form "
                         f"listed under {listed}"
                     )
-        both = set(self.everyday) & set(self.common)
-        if both:
-            raise ValueError(f"'{sorted(both)[0]}' is in both everyday and common: keep one")
+        for one, other in (
+            ("everyday", "common"),
+            ("everyday", "before_scale"),
+            ("common", "before_scale"),
+        ):
+            both = set(getattr(self, one)) & set(getattr(self, other))
+            if both:
+                raise ValueError(f"'{sorted(both)[0]}' is in both {one} and {other}: keep one")
         return self
 
 
@@ -121,6 +130,7 @@ class Confusions:
     """Heard form -> the number meant."""
     everyday: frozenset[str]
     common: frozenset[str]
+    before_scale: frozenset[str]
     words: dict[tuple[str, ...], tuple[str, ...]]
     """Heard tokens -> the tokens meant."""
     everyday_words: frozenset[tuple[str, ...]]
@@ -132,6 +142,7 @@ class Confusions:
             numbers={f: NUMBER_VALUES[n] for n, forms in data.numbers.items() for f in forms},
             everyday=frozenset(data.everyday),
             common=frozenset(data.common),
+            before_scale=frozenset(data.before_scale),
             words={tuple(k.split()): tuple(v.split()) for k, v in data.words.items()},
             everyday_words=frozenset(tuple(w.split()) for w in data.everyday_words),
         )

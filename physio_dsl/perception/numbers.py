@@ -248,9 +248,9 @@ def _rating_slot(tokens: list[str], i: int) -> bool:
     ("three or for"), or as the whole clause ("Tree.")."""
     if _scale(tokens, i + 1) is not None:
         return True
-    if tokens[i] in _COUNTS:
-        return False  # "a couple out of ten"; "I did a couple" is a count
     heard = confusions()
+    if tokens[i] in _COUNTS or tokens[i] in heard.before_scale:
+        return False  # "a couple out of ten"; "I did a couple" is a count; "a fine" is fine
     j = i + 1
     ends = j >= len(tokens) or tokens[j] in CLAUSE_BREAKS
     ends = ends or any(tuple(tokens[j : j + len(t)]) == t for t in _TAILS)
@@ -272,6 +272,8 @@ def _rating_slot(tokens: list[str], i: int) -> bool:
             partner + 1 >= len(tokens) or tokens[partner + 1] in CLAUSE_BREAKS
         ):
             return True  # "to or three"
+    if prev in ("a", "an") and tokens[i] in heard.everyday and not _asks_for_a_rating(tokens, i - 1):
+        return False  # "my grandson planted a tree": a thing, not a score
     if prev in RATING_LEADS or (prev in ("a", "an", "it") and tokens[i - 2 : i - 1] == ["like"]):
         return True
     if tokens[i] not in heard.everyday and prev in RATING_WORDS:
@@ -281,6 +283,23 @@ def _rating_slot(tokens: list[str], i: int) -> bool:
         return all(t in _HEDGING for t in tokens[start:i])
     others = [t for k, t in enumerate(tokens[start:end], start) if k != i]
     return all(t in FILLERS for t in others)
+
+
+# Before "a" + an everyday form, these keep it a rating: "it was a for", "i'd say a to",
+# "felt like a won"; any other word makes it a thing ("planted a tree", "won a free").
+_BEFORE_ARTICLE = frozenset({"felt", "feel", "feels", "found", "seemed", "rate", "call", "go"})
+
+
+def _asks_for_a_rating(tokens: list[str], article: int) -> bool:
+    """The words before the article at ``article`` ask for a rating (or there are none)."""
+    before = tokens[article - 1] if article > 0 else ""
+    return (
+        not before
+        or before in CLAUSE_BREAKS
+        or before in RATING_WORDS
+        or before in FILLERS
+        or before in _BEFORE_ARTICLE
+    )
 
 
 def _read_number(tokens: list[str], i: int) -> tuple[float, int] | None:

@@ -138,6 +138,8 @@ def _match_phrases(tokens: list[str], taken: set[int]) -> list[tuple[int, int, s
 _NOUN_NEGATORS = frozenset({"no", "nah", "nothing"})
 _CLAUSE_WORDS = frozenset({"it", "i", "that", "this", "was", "is", "am", "felt", "feel", "were"})
 
+_UNSURE = frozenset({"sure", "know", "certain"})
+"""After a negator, these make it a hedge about the answer, not a denial of the cue after."""
 _RELAY = frozenset({"say", "it", "that", "i", "would", "can", "could", "was", "is", "did"})
 
 
@@ -185,6 +187,8 @@ def _modifiers(
             # "no, it was very easy", "yeah no it was fine": an answer of its own; "no,
             # nothing, I didn't feel anything": a denial said twice, for emphasis
             break
+        if word in lex.negators and tokens[k + 1] in _UNSURE and k + 1 < start:
+            break  # "not sure, moderate", "i don't know, moderate i guess": a hedge before it
         if word in lex.negators:
             negated = True
             mild = any(tokens[m] in lex.mild_negation for m in range(k + 1, start))
@@ -639,6 +643,8 @@ def _about_something_else(tokens: list[str], cue: Cue) -> bool:
     traffic was a nightmare", "my grandson is exhausting", "hard to find good tomatoes",
     "I hate this weather, it's awful"."""
     lex = lexicon()
+    if cue.kind == "need" and _asked_for(tokens, cue):
+        return True  # "can we stop", "could we have a break": a request, not how hard it was
     if cue.phrase.split()[-1] in _TO_ADJECTIVES and tokens[cue.end : cue.end + 1] == ["to"]:
         verb = tokens[cue.end + 1] if cue.end + 1 < len(tokens) else ""
         if verb and verb not in lex.exertion_verbs and verb != "be":
@@ -664,6 +670,20 @@ def _about_something_else(tokens: list[str], cue: Cue) -> bool:
         p_start, p_end = _clause_of(tokens, c_start - 2)
         return _names_something_else(tokens, p_start, p_end, cue)
     return False
+
+
+_REQUESTS = frozenset(
+    {("can", "we"), ("could", "we"), ("shall", "we"), ("can", "i"), ("could", "i")}
+    | {("may", "i"), ("do", "we"), ("are", "we"), ("will", "we")}
+)
+
+
+def _asked_for(tokens: list[str], cue: Cue) -> bool:
+    """A need said as a request or a question back ("can we stop", "could we have a break",
+    "are we nearly done"): what the patient wants, not how the exercise felt."""
+    start = max(0, cue.end - len(cue.phrase.split()) - 3)
+    window = tokens[start : cue.start + 2]
+    return any(pair in _REQUESTS for pair in zip(window, window[1:], strict=False))
 
 
 _SIMILE = frozenset({"than", "like", "as"})

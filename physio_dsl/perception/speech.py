@@ -121,6 +121,10 @@ _LINKING = frozenset(
 )
 
 
+_EXERCISE = frozenset({"it", "that", "this"})
+_DEGREE_WORDS = frozenset(
+    {"bit", "little", "fairly", "quite", "pretty", "rather", "somewhat", "slightly"}
+)
 _DETERMINERS = frozenset({"the", "my", "your", "his", "her", "our", "their", "this", "that"})
 
 
@@ -173,6 +177,10 @@ def _fits(tokens: list[str], start: int, size: int, everyday: tuple[str, ...] = 
         rest = tokens[end:]
         if rest and rest[0] not in CLAUSE_BREAKS and not set(rest) <= _SHORT_TAILS:
             return False  # "very like a five", "like i said": the word itself
+        said_of = tokens[start - 2] if start > 1 else ""
+        verb = prev in _LINKING and prev not in _DEGREE_WORDS
+        if verb and said_of not in _EXERCISE:
+            return False  # "i was hired": said of the patient; "it felt like": of the set
     if prev in _LINKING or prev in lex.intensifiers or prev in lex.attenuators:
         return True
     if prev in RATING_LEADS and prev not in ("a", "an"):

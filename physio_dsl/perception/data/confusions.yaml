@@ -19,7 +19,7 @@ numbers:
   two: [to, too, tu, tue]
   three: [tree, free, thee, threw]
   four: [for, fore, pour, foe, fo]
-  five: [fife, hive, fiver, dive]
+  five: [fife, hive, fiver, dive, fine]
   six: [sex, sick, sicks, sics, sax, sikhs]
   seven: [heaven, sevin, severn]
   eight: [ate, hate, ait]
@@ -35,8 +35,13 @@ everyday: [
 ]
 
 # Forms above that are words of every sentence: read as a number only right after "a" or
-# "an" ("a then") or before a scale ("then out of ten"), so "and then", "about then" stay.
+# "an" at the end of a clause ("a then") or before a scale ("then out of ten"), so "and
+# then", "about then" stay words.
 common: [then]
+
+# Forms above that are words of the scale themselves ("fine" is moderate): read as a number
+# only before a scale ("a fine out of ten"), so "it was fine", "about a fine" stay words.
+before_scale: [fine]
 
 # The scale's own words and their modifiers, misheard, and the words meant. A form is
 # replaced only where the word meant fits: after a degree word or a linking verb ("quite
@@ -50,6 +55,7 @@ words:
   hart: hard
   hod: hard
   hired: hard
+  hot: hard
   harder work: hard work
   # strong
   wrong: strong
@@ -61,6 +67,7 @@ words:
   # weak
   week: weak
   wick: weak
+  wheat: weak
   # moderate
   moderator: moderate
   mod rate: moderate
@@ -68,6 +75,7 @@ words:
   mother rate: moderate
   model rate: moderate
   moderate lee: moderately
+  moderately: moderate
   # somewhat
   some what: somewhat
   some watt: somewhat
@@ -81,14 +89,15 @@ words:
   extreme lee: extremely
   extreme li: extremely
   # maximal, noticeable, nothing at all
-  maxi mall: maximal
-  maxi mal: maximal
+  max mall: maximal
   max a mall: maximal
   maxim all: maximal
   notice able: noticeable
   notice a bull: noticeable
   nothing a tall: nothing at all
   nothing at tall: nothing at all
+  knot thing: nothing
+  nut thing: nothing
   # tired, exhausted, shattered
   exhaust it: exhausted
   exhaust ed: exhausted
@@ -121,8 +130,9 @@ words:
   nackered: knackered
   knacker it: knackered
 
-# Forms above that are everyday words ("i like it", "what went wrong", "i was hired"): read
+# Forms above that are everyday words ("i like it", "what went wrong", "i was hired"; and
+# "moderately", which says how much of the next word, "moderately hard"): read
 # as the word meant only at the end of its clause, after a degree word, a linking verb or a
 # word that asks for a rating ("very like", "pretty wrong", "it felt like"), or as a whole
 # short answer. (A degree word misheard, "fairy hard", is read only before a cue.)
-everyday_words: [like, wrong, hired, lied]
+everyday_words: [like, wrong, hired, lied, hot, moderately]
