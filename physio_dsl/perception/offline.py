@@ -367,6 +367,10 @@ def _from_ratings(ratings: list[Rating], tokens: list[str]) -> ExertionReading:
     return ExertionReading(value, [f"rating '{phrase}' = {_fmt(value)}"])
 
 
+# The milder words of the Borg CR10 scale itself ("moderate", "light", "very weak").
+_SCALE_WORDS = frozenset({"moderate", "light", "weak", "noticeable"})
+
+
 def _family(kind: str) -> str:
     """Effort and fatigue are one strain (how hard it was); pain and needs add to it."""
     return "effort" if kind in ("effort", "fatigue") else kind
@@ -411,7 +415,16 @@ def _combine(cues: list[Cue], contrast: bool, tokens: list[str]) -> ExertionRead
             # What follows "but" is what the patient stresses: "tiring but it was easy" is
             # milder than "easy but tiring".
             turn = next((i for i, t in enumerate(tokens) if t in CONTRAST_WORDS), -1)
-            cut = 1.0 if top.start < turn < milder[-1].start else 0.5
+            after = top.start < turn < milder[-1].start
+            if after and milder[-1].phrase.split()[-1] in _SCALE_WORDS:
+                # "heavy but it was moderate", "tired but only a little, just light": the
+                # scale's own word after the "but" is the patient's rating.
+                said = milder[-1]
+                return ExertionReading(
+                    round_score(said.score),
+                    [f"{_describe(said)}: the scale's word after '{tokens[turn]}' decides"],
+                )
+            cut = 1.0 if after else 0.5
             cut = max(0.0, min(cut, value - 3.5))  # still over moderate: "tiring but ok" 4
             value -= cut
             evidence.append(f"{_describe(milder[-1])}: -{_fmt(cut)} (set against it)")
@@ -484,9 +497,14 @@ def _exertion_tokens(tokens: list[str]) -> list[str]:
     """``tokens`` without their pain words, and without a body part complained of with no
     known word ("my shoulder is barking"): what is left to read the exertion from."""
     cues = [c for c in find_cues(tokens) if not _about_something_else(tokens, c)]
+    # A sensation said of a body part ("my neck is a bit stiff", "my calves are burning")
+    # is pain, and taken out too, unless it is all the answer says: then it is the effort.
+    # What is left is read as a whole answer: "mother rate but my shoulder twinges" leaves
+    # "mother rate", a short answer whose misheard words are now plain.
+    rest = fix_misheard(without_pain(tokens, cues, sensations=True))
+    if rest != tokens and _says_something(rest):
+        return rest
     if any(is_pain(tokens, c) for c in cues):
-        # What is left is read as a whole answer: "mother rate but my shoulder twinges"
-        # leaves "mother rate", a short answer whose misheard words are now plain.
         return fix_misheard(without_pain(tokens, cues))
     if cues or _body_complaint(tokens) is None:
         return list(tokens)

@@ -197,14 +197,18 @@ _AFTER_SOFTENERS = (("a", "bit"), ("a", "little"), ("a", "lot"), ("a", "tiny", "
 _DANGLING = frozenset({"and", "but", "though", "just", "with", "also", ","})
 
 
-def without_pain(tokens: Sequence[str], cues: Sequence[Cue]) -> list[str]:
+def without_pain(
+    tokens: Sequence[str], cues: Sequence[Cue], *, sensations: bool = False
+) -> list[str]:
     """``tokens`` with their pain words taken out: each pain cue with its modifiers, the
     softener after it, the body part named with it and the small words between ("it was
     fine but a twinge in the shoulder" -> "it was fine"). What the answer would be without
-    its pain, to check that pain alone does not move the score."""
+    its pain, to check that pain alone does not move the score. ``sensations``: take out
+    the sensations said of a body part too ("my neck is a bit stiff")."""
     drop: set[int] = set()
     for cue in cues:
-        if not is_pain(tokens, cue):
+        hurts = is_pain(tokens, cue) or (sensations and _sensation_of_a_part(tokens, cue))
+        if not hurts:
             continue
         first = max(0, cue.end - len(cue.phrase.split()))
         span = set(range(first, cue.end))

@@ -347,7 +347,9 @@ def test_mild_words_about_something_else_are_off_topic(text: str) -> None:
 
 def test_strong_cues_are_kept_in_an_answer_that_mentions_something_else() -> None:
     assert score("I'm exhausted, I need my tea.") == 7
-    assert score("Can we stop?") == 7
+    # A request to stop says what the patient wants, not how hard it was (issue 26): asked
+    # again, not scored (tests/perception/test_confusions.py has the request rule).
+    assert score("Can we stop?") is None
 
 
 @pytest.mark.parametrize(
