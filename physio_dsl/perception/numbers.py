@@ -272,7 +272,11 @@ def _rating_slot(tokens: list[str], i: int) -> bool:
             partner + 1 >= len(tokens) or tokens[partner + 1] in CLAUSE_BREAKS
         ):
             return True  # "to or three"
-    if prev in ("a", "an") and tokens[i] in heard.everyday and not _asks_for_a_rating(tokens, i - 1):
+    if (
+        prev in ("a", "an")
+        and tokens[i] in heard.everyday
+        and not _asks_for_a_rating(tokens, i - 1)
+    ):
         return False  # "my grandson planted a tree": a thing, not a score
     if prev in RATING_LEADS or (prev in ("a", "an", "it") and tokens[i - 2 : i - 1] == ["like"]):
         return True

@@ -419,10 +419,10 @@ def _combine(cues: list[Cue], contrast: bool, tokens: list[str]) -> ExertionRead
             if after and milder[-1].phrase.split()[-1] in _SCALE_WORDS:
                 # "heavy but it was moderate", "tired but only a little, just light": the
                 # scale's own word after the "but" is the patient's rating.
-                said = milder[-1]
+                rated = milder[-1]
                 return ExertionReading(
-                    round_score(said.score),
-                    [f"{_describe(said)}: the scale's word after '{tokens[turn]}' decides"],
+                    round_score(rated.score),
+                    [f"{_describe(rated)}: the scale's word after '{tokens[turn]}' decides"],
                 )
             cut = 1.0 if after else 0.5
             cut = max(0.0, min(cut, value - 3.5))  # still over moderate: "tiring but ok" 4

@@ -252,8 +252,7 @@ def test_idioms_of_effort_and_fatigue(text: str, low: float, high: float) -> Non
 
 @pytest.mark.parametrize(
     ("text", "low", "high"),
-    [
-    ],
+    [],
 )
 def test_pain_and_body_part_complaints(text: str, low: float, high: float) -> None:
     value = score(text)
