@@ -325,8 +325,8 @@ def _read_number(tokens: list[str], i: int) -> tuple[float, int] | None:
 
 def _scale(tokens: list[str], j: int) -> tuple[float, int] | None:
     """A scale after a number: "out of ten", "/10"; returns (scale, index after)."""
-    if tokens[j : j + 2] == ["out", "of"] and j + 2 < len(tokens):
-        k = j + 2
+    if tokens[j : j + 2] in (["out", "of"], ["out", "a"]) and j + 2 < len(tokens):
+        k = j + 2  # "out a ten": the recogniser's "out of"
     elif tokens[j : j + 1] in (["over"], ["from"], ["of"]) and j + 1 < len(tokens):
         k = j + 1  # "7 over 10", "six from ten"
     elif tokens[j : j + 1] == ["/"] and j + 1 < len(tokens):

@@ -78,6 +78,7 @@ def test_a_bad_confusion_is_rejected_naming_it(
         ("about a fine", 3),  # elsewhere it is the word of the scale: moderate
         ("probably a mine", 9),
         ("for no wait a five", 5),  # a repair after a misheard number
+        ("six out a ten", 6),  # the scale's "of" misheard
     ],
 )
 def test_misheard_numbers_in_rating_positions(text: str, expected: float) -> None:
@@ -110,6 +111,8 @@ def test_misheard_number_forms_elsewhere_stay_words(text: str) -> None:
         ("it was very hired", "it was very hard"),
         ("max a mall", "maximal"),
         ("knot thing at all", "nothing at all"),  # completes a lexicon phrase
+        ("mode rate", "moderate"),
+        ("it was sum what hard", "it was somewhat hard"),
     ],
 )
 def test_misheard_scale_words_are_fixed_where_they_fit(heard: str, meant: str) -> None:

@@ -74,12 +74,15 @@ words:
   modern rate: moderate
   mother rate: moderate
   model rate: moderate
+  mode rate: moderate
+  mod a rate: moderate
   moderate lee: moderately
   moderately: moderate
   # somewhat
   some what: somewhat
   some watt: somewhat
   summit: somewhat
+  sum what: somewhat
   # very, extremely, quite
   vary: very
   fairy: very
@@ -92,6 +95,8 @@ words:
   max mall: maximal
   max a mall: maximal
   maxim all: maximal
+  max mum: maximum
+  max a mum: maximum
   notice able: noticeable
   notice a bull: noticeable
   nothing a tall: nothing at all
@@ -105,6 +110,7 @@ words:
   tied: tired
   tiering: tiring
   tyring: tiring
+  tie ring: tiring
   shatter it: shattered
   shatter ed: shattered
   # pain words
@@ -125,6 +131,7 @@ words:
   wipe out: wiped out
   cream cracked: cream crackered
   easy pizza: easy peasy
+  ease e: easy
   knacker: knackered
   knacked: knackered
   nackered: knackered
