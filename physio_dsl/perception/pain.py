@@ -227,9 +227,15 @@ def without_pain(
             span.add(min(span) - 1)
         drop |= span
     drop |= _stopped_for_pain(tokens, cues, drop)
+    for _ in range(2):  # "and also my knee": the small words that joined the pain to the rest
+        drop |= {
+            k
+            for k, t in enumerate(tokens)
+            if t in _DANGLING and drop and (k + 1 in drop or k - 1 in drop)
+        }
     kept = [t for k, t in enumerate(tokens) if k not in drop]
-    while kept and kept[-1] in _DANGLING:
+    while kept and kept[-1] in _DANGLING - {"just"}:
         kept.pop()
-    while kept and kept[0] in _DANGLING:
+    while kept and kept[0] in _DANGLING - {"just"}:
         kept.pop(0)
     return kept
