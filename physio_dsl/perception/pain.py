@@ -192,6 +192,30 @@ def _stopped_for_pain(tokens: Sequence[str], cues: Sequence[Cue], pain: set[int]
     return out
 
 
+def _joining_words(tokens: Sequence[str], drop: set[int]) -> set[int]:
+    """The small words that joined each run of pain words to the rest: those just before
+    it ("easy and also a twinge"), else those just after it ("a twinge and it was easy"),
+    so "heavy and a bit sore but it was moderate" keeps its "but"."""
+    out: set[int] = set()
+    for k in sorted(drop):
+        if k - 1 in drop:
+            continue  # not the start of a run
+        end = k
+        while end + 1 in drop:
+            end += 1
+        before = k - 1
+        while before >= 0 and tokens[before] in _DANGLING and tokens[before] != "just":
+            out.add(before)
+            before -= 1
+        if k - 1 in out:
+            continue
+        after = end + 1
+        while after < len(tokens) and tokens[after] in _DANGLING and tokens[after] != "just":
+            out.add(after)
+            after += 1
+    return out
+
+
 _ATTACHED = frozenset({"my", "the", "in", "a", "an", "of", "his", "her", "both", "left", "right"})
 _AFTER_SOFTENERS = (("a", "bit"), ("a", "little"), ("a", "lot"), ("a", "tiny", "bit"))
 _DANGLING = frozenset({"and", "but", "though", "just", "with", "also", ","})
@@ -227,12 +251,7 @@ def without_pain(
             span.add(min(span) - 1)
         drop |= span
     drop |= _stopped_for_pain(tokens, cues, drop)
-    for _ in range(2):  # "and also my knee": the small words that joined the pain to the rest
-        drop |= {
-            k
-            for k, t in enumerate(tokens)
-            if t in _DANGLING and drop and (k + 1 in drop or k - 1 in drop)
-        }
+    drop |= _joining_words(tokens, drop)
     kept = [t for k, t in enumerate(tokens) if k not in drop]
     while kept and kept[-1] in _DANGLING - {"just"}:
         kept.pop()
