@@ -10,9 +10,10 @@ file can be broken down.
 Every shipped file in ``perception/`` but ``pe_heldout5.csv`` is development data: the
 rules were tuned on it, including the ``held_out`` rows of ``pe_answers.csv`` and the files
 ``pe_heldout.csv`` to ``pe_heldout4.csv``, which were held out when they were written and
-have been tuned on since (docs/perception.md, "Development data now"). Their figures
-measure fit, not how the interpreter does on wording it has not seen; ``pe_heldout5.csv``
-is the set kept out.
+have been tuned on since (docs/perception.md, "Development data now"), and so were the
+first transcript and pain held-out sets (``pe_transcripts.csv``, ``pain_answers.csv``).
+Their figures measure fit, not how the interpreter does on wording it has not seen; the
+sets kept out are ``pe_heldout5.csv`` and ``pe_transcripts2.csv`` / ``pain_answers2.csv``.
 
 A file may also carry ``pain`` (``none``, ``mentioned`` or ``strong``) and ``body_part``
 columns (``perception/pain_dev.csv``): then the pain reading is measured too (recall per
