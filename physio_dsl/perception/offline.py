@@ -2,14 +2,17 @@
 
 How an answer becomes a Borg CR10 score:
 
+0. Pain is read apart (:mod:`.pain`): its words are taken out and the exertion is read from
+   what is left; an answer that is only pain has no score (the robot asks again).
 1. A rating the patient gave ("about a six", "7 out of 10") wins: it is their own score.
 2. Otherwise every cue from the lexicon is found (longest phrase first) and adjusted by the
    words before it: intensifiers move it away from moderate ("very hard" 7, "very light"
    1), softeners towards it ("a bit tired" 4), negation turns it round ("wasn't hard" 2,
    "not too bad" 3, "not easy" 4).
 3. Cues are combined: the strongest cue above moderate decides, one point more when a second
-   kind joins it (pain and a need for a drink), half a point less when a "but" sets a
-   milder cue against it; with no cue above moderate, the lightest cue decides.
+   kind joins it (tiredness and a need for a drink), half a point less when a "but" sets a
+   milder cue against it (the scale's own word after a "but", "but it was moderate", is
+   the rating); with no cue above moderate, the lightest cue decides.
 4. No cue at all means the answer is not about exertion: the score is ``None``.
 """
 
