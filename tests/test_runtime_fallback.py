@@ -159,10 +159,11 @@ def test_an_embedding_that_breaks_mid_session_falls_back_on_that_answer(
     def broken(self: Any, text: str) -> Any:
         raise RuntimeError("the weights file went away")
 
-    # Several cues make the hybrid reader ask the embedding (a single cue would not).
+    # Several cues make the hybrid reader ask the embedding (a single cue would not; the
+    # pain is read apart and is not one of them).
     monkeypatch.setattr(embed.EmbeddingIndex, "query", broken)
     _to_question(session)
-    out = session.receive('{"type": "answer", "text": "Tough, and my arm aches a bit."}')
+    out = session.receive('{"type": "answer", "text": "Tough and tiring, my arm aches a bit."}')
     assert out[0]["type"] == "feedback" and out[-1]["type"] == "instruction"
     row = session.journal.records[-1]  # type: ignore[union-attr]
     assert row["reading"] == "rules" and row["reported_pe"] is not None
