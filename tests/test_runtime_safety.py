@@ -124,10 +124,7 @@ def test_strong_pain_in_the_answer_stops_the_session(tmp_path: Path) -> None:
     session = _open(plan, log)
     _send(session, type="start")
     _send(session, type="observation", reps=10)
-    # Pain and nothing said of the effort: no score, so asked again; the pain is kept.
-    again = _send(session, type="answer", text="my knee is killing me")
-    assert [m["type"] for m in again] == ["question"], again
-    out = _send(session, type="answer", text="a six")
+    out = _send(session, type="answer", text="my knee is killing me")
     assert [m["type"] for m in out] == ["feedback", "stop", "end"], out
     feedback, stop, end = out
     assert (feedback["pain"], feedback["body_part"]) == ("strong", "knee")

@@ -140,9 +140,7 @@ def pe(texts: list[str], interpreter: str, json_out: bool) -> None:
             pain = f"  [pain: {reading.pain}" + (
                 f", {reading.body_part}]" if reading.body_part else "]"
             )
-        if reading.score is None and reading.pain != "none":
-            say(("pain only", "yellow"), f"  {text!r} (no exertion said: ask again){pain}")
-        elif reading.score is None:
+        if reading.score is None:
             say(("off-topic", "yellow"), f"  {text!r} (ask again){pain}")
         else:
             why = "; ".join(reading.evidence)

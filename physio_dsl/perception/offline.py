@@ -3,7 +3,7 @@
 How an answer becomes a Borg CR10 score:
 
 0. Pain is read apart (:mod:`.pain`): its words are taken out and the exertion is read from
-   what is left; an answer that is only pain has no score (the robot asks again).
+   what is left; an answer that is only pain is read whole, as the effort it reports.
 1. A rating the patient gave ("about a six", "7 out of 10") wins: it is their own score.
 2. Otherwise every cue from the lexicon is found (longest phrase first) and adjusted by the
    words before it: intensifiers move it away from moderate ("very hard" 7, "very light"
@@ -453,16 +453,11 @@ class OfflineInterpreter:
         """Score one answer; ``score`` is ``None`` when it says nothing about exertion.
 
         Pain is read apart: the exertion is read from the answer with its pain words taken
-        out, and an answer that is only pain ("my shoulder really hurts") has no exertion
-        score (the robot asks again), whatever its pain.
+        out (:func:`_exertion_source`), and the pain is reported beside the score.
         """
         tokens = clean_transcript(tokenize(text))
         pain = pain_in(tokens)
-        said = _exertion_tokens(tokens) if pain.level != "none" else tokens
-        if pain.level != "none" and not _says_something(said):
-            reading = ExertionReading(None, [f"{pain.evidence}; nothing said of the effort"])
-            return dataclasses.replace(reading, pain=pain.level, body_part=pain.body_part)
-        meant, repair = after_repair(said, _says_something)
+        meant, repair = after_repair(_exertion_source(tokens, pain), _says_something)
         reading = _read(meant)
         if repair is not None and reading.score is not None:
             note = f"read after the correction '{repair}'"
@@ -470,10 +465,20 @@ class OfflineInterpreter:
         return dataclasses.replace(reading, pain=pain.level, body_part=pain.body_part)
 
     def exertion_text(self, text: str) -> str:
-        """The words the exertion is read from: the answer without its pain words
-        (:func:`without_pain_words`), or the answer itself when it reports no pain."""
-        without = without_pain_words(text)
-        return text if without is None else without
+        """The words the exertion is read from (:func:`_exertion_source`), as text."""
+        tokens = clean_transcript(tokenize(text))
+        return " ".join(_exertion_source(tokens, pain_in(tokens)))
+
+
+def _exertion_source(tokens: list[str], pain: PainReading) -> list[str]:
+    """What the exertion is read from: ``tokens`` without their pain words, or the whole
+    answer when nothing but pain is left ("my knee is killing me"). Pain words count as
+    exertion only when they are all there is: the older labelled sets score such answers,
+    and a ``stop_if_pain`` must act on the answer that reports the pain, not one later."""
+    if pain.level == "none":
+        return tokens
+    rest = _exertion_tokens(tokens)
+    return rest if _says_something(rest) else tokens
 
 
 def pain_in(tokens: list[str]) -> PainReading:

@@ -217,7 +217,15 @@ def _joining_words(tokens: Sequence[str], drop: set[int]) -> set[int]:
 
 
 _ATTACHED = frozenset({"my", "the", "in", "a", "an", "of", "his", "her", "both", "left", "right"})
-_AFTER_SOFTENERS = (("a", "bit"), ("a", "little"), ("a", "lot"), ("a", "tiny", "bit"))
+_AFTER_SOFTENERS = (
+    ("a", "bit"),
+    ("a", "little"),
+    ("a", "lot"),
+    ("quite", "a", "lot"),
+    ("a", "tiny", "bit"),
+)
+_BE = frozenset({"is", "was", "are", "were"})
+"""Before a degree said of the pain: "the pain in my knee is really bad"."""
 _DANGLING = frozenset({"and", "but", "though", "just", "with", "also", ","})
 
 
@@ -249,6 +257,11 @@ def without_pain(
             span |= set(range(lo, hi))
         while first > 0 and min(span) > 0 and tokens[min(span) - 1] in _ATTACHED:
             span.add(min(span) - 1)
+        end = max(span) + 1
+        if end < len(tokens) and tokens[end] in _BE:
+            for degree in DEGREE_AFTER:  # "the pain in my knee is really bad": how much
+                if tokens[end + 1 : end + 1 + len(degree)] == degree:
+                    span |= set(range(end, end + 1 + len(degree)))
         drop |= span
     drop |= _stopped_for_pain(tokens, cues, drop)
     drop |= _joining_words(tokens, drop)

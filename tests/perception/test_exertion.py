@@ -88,6 +88,7 @@ def test_numbers_that_are_not_ratings(text: str) -> None:
         ("very easy", 1),
         ("extremely easy", 0.5),
         ("too easy", 1),
+        ("very painful", 7),
     ],
 )
 def test_intensity_modifiers(text: str, expected: float) -> None:
@@ -114,6 +115,7 @@ def test_negation(text: str, expected: float) -> None:
 @pytest.mark.parametrize(
     ("text", "low", "high"),
     [
+        ("That was painful.", 5, 7),
         ("I'm exhausted.", 6, 8),
         ("I'm tired.", 4, 6),
         ("I need a rest.", 5, 7),
@@ -128,13 +130,20 @@ def test_pain_and_fatigue_cues(text: str, low: float, high: float) -> None:
     assert value is not None and low <= value <= high
 
 
-def test_pain_is_no_second_kind_of_strain() -> None:
-    # Pain is read apart (issue 26): it adds nothing to the need beside it, and alone it
-    # says nothing of the effort.
+def test_pain_beside_a_need_adds_nothing_to_it() -> None:
+    # Pain is read apart (issue 26): beside words of their own it adds nothing to them;
+    # alone it is all there is, and read as the effort.
     painful, drink = score("It's painful."), score("I need a drink.")
     both = score("It's painful and I need a drink.")
-    assert painful is None and drink is not None
+    assert painful is not None and drink is not None
     assert both == drink
+
+
+def test_a_second_kind_of_strain_adds_up() -> None:
+    tough, drink = score("That was tough."), score("I need a drink.")
+    both = score("That was tough and I need a drink.")
+    assert tough is not None and drink is not None and both is not None
+    assert both > max(tough, drink)
 
 
 def test_but_sets_a_milder_cue_against_a_harder_one() -> None:
@@ -252,7 +261,16 @@ def test_idioms_of_effort_and_fatigue(text: str, low: float, high: float) -> Non
 
 @pytest.mark.parametrize(
     ("text", "low", "high"),
-    [],
+    [
+        ("My shoulder's throbbing after that.", 4, 6),
+        ("My hip is giving me gyp.", 5, 7),
+        ("My wrist is playing up a bit.", 4, 6),
+        ("There's a shooting pain down my arm.", 5, 7),
+        ("My elbow is in agony.", 8, 10),
+        ("Just a little niggle in my back.", 3, 4),
+        ("Slight tingling in my fingers.", 3, 4),
+        ("My thighs are burning like mad.", 5, 7),
+    ],
 )
 def test_pain_and_body_part_complaints(text: str, low: float, high: float) -> None:
     value = score(text)
@@ -262,6 +280,7 @@ def test_pain_and_body_part_complaints(text: str, low: float, high: float) -> No
 @pytest.mark.parametrize(
     ("text", "low", "high"),
     [
+        ("It hurt less than last week.", 2, 4),
         ("Harder than last week.", 4, 6),
         ("Way harder than last time.", 5, 6),
         ("Much easier than before.", 2, 3),
@@ -354,6 +373,9 @@ def test_strong_cues_are_kept_in_an_answer_that_mentions_something_else() -> Non
 @pytest.mark.parametrize(
     ("text", "expected"),
     [
+        ("My shoulder is barking.", 4),  # a body part named, no known word: discomfort
+        ("My knees.", 4),
+        ("I'm sore as hell.", 6),  # an intensifier after the cue
         ("Eleven out of ten!", 10),  # past the top of the scale is the top
         ("I feel a bit dizzy.", 6),  # a symptom to stop for
         ("Phew!", 5),

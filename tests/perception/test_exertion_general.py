@@ -80,6 +80,7 @@ def test_typed_forms_are_normalised(text: str, tokens: list[str]) -> None:
         ("For me was very heavy.", 6, 8),
         ("It is little bit difficult for me.", 3, 5),
         ("No difficult, is easy.", 1, 3),
+        ("My knee is paining.", 4, 6),
         # intensity words
         ("Crazy hard.", 6, 8),
         ("Mildly tiring.", 3, 5),
@@ -88,6 +89,7 @@ def test_typed_forms_are_normalised(text: str, tokens: list[str]) -> None:
         ("Tough? Not really.", 2, 3),
         ("Not hard, not easy.", 3, 3),
         ("Didn't even break a sweat.", 0.5, 2),
+        ("I can't say it didn't hurt.", 4, 6),  # a denied denial
         ("I wouldn't say it wasn't hard.", 4, 5),
         # contrast: what follows "but" counts most
         ("Sore, but it was easy enough.", 2, 2),  # the pain read apart: easy
@@ -118,6 +120,7 @@ def test_typed_forms_are_normalised(text: str, tokens: list[str]) -> None:
         # comparisons with something else named are still about the exercise
         ("Easier than walking the dog.", 1, 3),
         # inflected cue words
+        ("My calf is throbbing.", 4, 6),
         ("The tiredness is setting in.", 4, 6),
     ],
 )

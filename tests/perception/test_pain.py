@@ -52,6 +52,8 @@ def test_the_pain_an_answer_reports(text: str, pain: str, part: str | None) -> N
         ("a five but my knee really hurts", "a five"),
         ("hard work and my back aches", "hard work"),  # 5 + 1 at most
         ("very hard and my wrist is agony", "very hard"),
+        ("hard work and my knee hurt quite a lot", "hard work"),  # how much it hurt
+        ("that was hard and the pain is really bad", "that was hard"),  # bad: the pain
     ],
 )
 def test_pain_words_alone_move_the_score_a_point_at_most(with_pain: str, without: str) -> None:
@@ -77,12 +79,15 @@ def test_pain_words_alone_move_the_score_a_point_at_most(with_pain: str, without
         ("i can't say it didn't hurt.", "mentioned"),
         ("my shoulder is barking.", "mentioned"),  # a body part complained of
         ("my knees.", "mentioned"),
+        ("the pain in my knee is really bad.", "strong"),  # bad said of the pain
+        ("it hurt quite a lot towards the end.", "strong"),
     ],
 )
-def test_an_answer_that_is_only_pain_has_no_exertion_score(text: str, pain: str) -> None:
-    # Pain is not exertion: the robot asks again how hard it was; the pain is still read.
+def test_an_answer_that_is_only_pain_is_read_whole(text: str, pain: str) -> None:
+    # Nothing but pain is left to read the exertion from: the pain words are the effort
+    # said (tests/perception/test_exertion.py has their scores), and the pain is reported.
     reading = RULES.interpret(text)
-    assert reading.score is None and reading.pain == pain
+    assert reading.score is not None and reading.pain == pain
 
 
 @pytest.mark.parametrize(

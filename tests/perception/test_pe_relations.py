@@ -44,6 +44,7 @@ def test_denial_taken_back(text: str, label: float) -> None:
     ("text", "label"),
     [
         ("My legs are shaking and I'm out of breath.", 8.0),
+        ("My shoulder is throbbing.", 5.0),  # one signal alone
     ],
 )
 def test_symptoms_add_up(text: str, label: float) -> None:
@@ -55,6 +56,7 @@ def test_symptoms_add_up(text: str, label: float) -> None:
     [
         ("A bit sore, nothing major.", 3.0),
         ("Slight ache in my wrist but fine otherwise.", 3.0),
+        ("A bit sore.", 4.0),  # not waved away
     ],
 )
 def test_mild_pain_waved_away(text: str, label: float) -> None:
