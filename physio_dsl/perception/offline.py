@@ -2,14 +2,17 @@
 
 How an answer becomes a Borg CR10 score:
 
+0. Pain is read apart (:mod:`.pain`): its words are taken out and the exertion is read from
+   what is left; an answer that is only pain is read whole, as the effort it reports.
 1. A rating the patient gave ("about a six", "7 out of 10") wins: it is their own score.
 2. Otherwise every cue from the lexicon is found (longest phrase first) and adjusted by the
    words before it: intensifiers move it away from moderate ("very hard" 7, "very light"
    1), softeners towards it ("a bit tired" 4), negation turns it round ("wasn't hard" 2,
    "not too bad" 3, "not easy" 4).
 3. Cues are combined: the strongest cue above moderate decides, one point more when a second
-   kind joins it (pain and a need for a drink), half a point less when a "but" sets a
-   milder cue against it; with no cue above moderate, the lightest cue decides.
+   kind joins it (tiredness and a need for a drink), half a point less when a "but" sets a
+   milder cue against it (the scale's own word after a "but", "but it was moderate", is
+   the rating); with no cue above moderate, the lightest cue decides.
 4. No cue at all means the answer is not about exertion: the score is ``None``.
 """
 
@@ -29,8 +32,15 @@ from .relations import (
     reference_comparison,
     symptoms_add_up,
 )
-from .speech import after_repair, clean_transcript
-from .text import CLAUSE_BREAKS, CONTRAST_WORDS, SENTENCE_ENDS, span_around, tokenize
+from .speech import after_repair, clean_transcript, fix_misheard
+from .text import (
+    CLAUSE_BREAKS,
+    CONTRAST_WORDS,
+    DEGREE_AFTER,
+    SENTENCE_ENDS,
+    span_around,
+    tokenize,
+)
 
 __all__ = [
     "Cue",
@@ -42,17 +52,6 @@ __all__ = [
 ]
 
 _LOOKBACK = 3
-_INTENSIFIERS_AFTER = (
-    ["so", "much"],
-    ["very", "much"],
-    ["big", "time"],
-    ["as", "hell"],
-    ["as", "anything"],
-    ["like", "mad"],
-    ["like", "crazy"],
-    ["like", "hell"],
-    ["like", "anything"],
-)
 # Words a negation reaches across without using up the look-back: "I would not say it was
 # difficult", "not as tough".
 _TRANSPARENT = frozenset(
@@ -142,6 +141,8 @@ def _match_phrases(tokens: list[str], taken: set[int]) -> list[tuple[int, int, s
 _NOUN_NEGATORS = frozenset({"no", "nah", "nothing"})
 _CLAUSE_WORDS = frozenset({"it", "i", "that", "this", "was", "is", "am", "felt", "feel", "were"})
 
+_UNSURE = frozenset({"sure", "know", "certain"})
+"""After a negator, these make it a hedge about the answer, not a denial of the cue after."""
 _RELAY = frozenset({"say", "it", "that", "i", "would", "can", "could", "was", "is", "did"})
 
 
@@ -189,6 +190,8 @@ def _modifiers(
             # "no, it was very easy", "yeah no it was fine": an answer of its own; "no,
             # nothing, I didn't feel anything": a denial said twice, for emphasis
             break
+        if word in lex.negators and tokens[k + 1] in _UNSURE and k + 1 < start:
+            break  # "not sure, moderate", "i don't know, moderate i guess": a hedge before it
         if word in lex.negators:
             negated = True
             mild = any(tokens[m] in lex.mild_negation for m in range(k + 1, start))
@@ -225,7 +228,7 @@ def _modifiers(
         ["somewhat"],
     ):
         softened = True
-    elif after in _INTENSIFIERS_AFTER or _how_much_after(tokens, end):
+    elif after in DEGREE_AFTER or _how_much_after(tokens, end):
         steps += 1.0  # "sore as hell", "aching like mad", "hurts a lot"
     return steps, softened, negated, mild, first
 
@@ -279,7 +282,7 @@ def _relative(tokens: list[str], start: int, end: int, base: float, score: float
     baseline the robot does not know, so it stays between light and a little over hard;
     "less ..." turns the cue round towards moderate."""
     lex = lexicon()
-    if tokens[end : end + 2] in _INTENSIFIERS_AFTER:  # "hard as hell" is no comparison
+    if tokens[end : end + 2] in DEGREE_AFTER:  # "hard as hell" is no comparison
         return score
     near = tokens[max(0, start - 2) : start] + tokens[end : end + 1]
     less = "less" in near or "fewer" in near
@@ -367,6 +370,10 @@ def _from_ratings(ratings: list[Rating], tokens: list[str]) -> ExertionReading:
     return ExertionReading(value, [f"rating '{phrase}' = {_fmt(value)}"])
 
 
+# The milder words of the Borg CR10 scale itself ("moderate", "light", "very weak").
+_SCALE_WORDS = frozenset({"moderate", "light", "weak", "noticeable"})
+
+
 def _family(kind: str) -> str:
     """Effort and fatigue are one strain (how hard it was); pain and needs add to it."""
     return "effort" if kind in ("effort", "fatigue") else kind
@@ -411,7 +418,16 @@ def _combine(cues: list[Cue], contrast: bool, tokens: list[str]) -> ExertionRead
             # What follows "but" is what the patient stresses: "tiring but it was easy" is
             # milder than "easy but tiring".
             turn = next((i for i, t in enumerate(tokens) if t in CONTRAST_WORDS), -1)
-            cut = 1.0 if top.start < turn < milder[-1].start else 0.5
+            after = top.start < turn < milder[-1].start
+            if after and milder[-1].phrase.split()[-1] in _SCALE_WORDS:
+                # "heavy but it was moderate", "tired but only a little, just light": the
+                # scale's own word after the "but" is the patient's rating.
+                rated = milder[-1]
+                return ExertionReading(
+                    round_score(rated.score),
+                    [f"{_describe(rated)}: the scale's word after '{tokens[turn]}' decides"],
+                )
+            cut = 1.0 if after else 0.5
             cut = max(0.0, min(cut, value - 3.5))  # still over moderate: "tiring but ok" 4
             value -= cut
             evidence.append(f"{_describe(milder[-1])}: -{_fmt(cut)} (set against it)")
@@ -434,15 +450,35 @@ class OfflineInterpreter:
     name = "rules"
 
     def interpret(self, text: str) -> ExertionReading:
-        """Score one answer; ``score`` is ``None`` when it says nothing about exertion."""
+        """Score one answer; ``score`` is ``None`` when it says nothing about exertion.
+
+        Pain is read apart: the exertion is read from the answer with its pain words taken
+        out (:func:`_exertion_source`), and the pain is reported beside the score.
+        """
         tokens = clean_transcript(tokenize(text))
-        meant, repair = after_repair(tokens, _says_something)
+        pain = pain_in(tokens)
+        meant, repair = after_repair(_exertion_source(tokens, pain), _says_something)
         reading = _read(meant)
         if repair is not None and reading.score is not None:
             note = f"read after the correction '{repair}'"
             reading = dataclasses.replace(reading, evidence=[note, *reading.evidence])
-        pain = pain_in(tokens)
         return dataclasses.replace(reading, pain=pain.level, body_part=pain.body_part)
+
+    def exertion_text(self, text: str) -> str:
+        """The words the exertion is read from (:func:`_exertion_source`), as text."""
+        tokens = clean_transcript(tokenize(text))
+        return " ".join(_exertion_source(tokens, pain_in(tokens)))
+
+
+def _exertion_source(tokens: list[str], pain: PainReading) -> list[str]:
+    """What the exertion is read from: ``tokens`` without their pain words, or the whole
+    answer when nothing but pain is left ("my knee is killing me"). Pain words count as
+    exertion only when they are all there is: the older labelled sets score such answers,
+    and a ``stop_if_pain`` must act on the answer that reports the pain, not one later."""
+    if pain.level == "none":
+        return tokens
+    rest = _exertion_tokens(tokens)
+    return rest if _says_something(rest) else tokens
 
 
 def pain_in(tokens: list[str]) -> PainReading:
@@ -460,10 +496,27 @@ def without_pain_words(text: str) -> str | None:
     """The answer with its pain words taken out (:func:`.pain.without_pain`), or ``None``
     when it reports no pain: "hard work and my knee aches" -> "hard work"."""
     tokens = clean_transcript(tokenize(text))
-    cues = [c for c in find_cues(tokens) if not _about_something_else(tokens, c)]
-    if not any(is_pain(tokens, c) for c in cues):
+    if pain_in(tokens).level == "none":
         return None
-    return " ".join(without_pain(tokens, cues))
+    return " ".join(_exertion_tokens(tokens))
+
+
+def _exertion_tokens(tokens: list[str]) -> list[str]:
+    """``tokens`` without their pain words, and without a body part complained of with no
+    known word ("my shoulder is barking"): what is left to read the exertion from."""
+    cues = [c for c in find_cues(tokens) if not _about_something_else(tokens, c)]
+    # A sensation said of a body part ("my neck is a bit stiff", "my calves are burning")
+    # is pain, and taken out too, unless it is all the answer says: then it is the effort.
+    # What is left is read as a whole answer: "mother rate but my shoulder twinges" leaves
+    # "mother rate", a short answer whose misheard words are now plain.
+    rest = fix_misheard(without_pain(tokens, cues, sensations=True))
+    if rest != tokens and _says_something(rest):
+        return rest
+    if any(is_pain(tokens, c) for c in cues):
+        return fix_misheard(without_pain(tokens, cues))
+    if cues or _body_complaint(tokens) is None:
+        return list(tokens)
+    return []  # only a body part complained of: pain, nothing said of the effort
 
 
 def _says_something(tokens: list[str]) -> bool:
@@ -616,6 +669,8 @@ def _about_something_else(tokens: list[str], cue: Cue) -> bool:
     traffic was a nightmare", "my grandson is exhausting", "hard to find good tomatoes",
     "I hate this weather, it's awful"."""
     lex = lexicon()
+    if cue.kind == "need" and _asked_for(tokens, cue):
+        return True  # "can we stop", "could we have a break": a request, not how hard it was
     if cue.phrase.split()[-1] in _TO_ADJECTIVES and tokens[cue.end : cue.end + 1] == ["to"]:
         verb = tokens[cue.end + 1] if cue.end + 1 < len(tokens) else ""
         if verb and verb not in lex.exertion_verbs and verb != "be":
@@ -641,6 +696,20 @@ def _about_something_else(tokens: list[str], cue: Cue) -> bool:
         p_start, p_end = _clause_of(tokens, c_start - 2)
         return _names_something_else(tokens, p_start, p_end, cue)
     return False
+
+
+_REQUESTS = frozenset(
+    {("can", "we"), ("could", "we"), ("shall", "we"), ("can", "i"), ("could", "i")}
+    | {("may", "i"), ("do", "we"), ("are", "we"), ("will", "we")}
+)
+
+
+def _asked_for(tokens: list[str], cue: Cue) -> bool:
+    """A need said as a request or a question back ("can we stop", "could we have a break",
+    "are we nearly done"): what the patient wants, not how the exercise felt."""
+    start = max(0, cue.end - len(cue.phrase.split()) - 3)
+    window = tokens[start : cue.start + 2]
+    return any(pair in _REQUESTS for pair in zip(window, window[1:], strict=False))
 
 
 _SIMILE = frozenset({"than", "like", "as"})

@@ -26,7 +26,7 @@ from typing import Literal
 
 from .lexicon import lexicon
 from .relations import Cue  # what the reader uses of an offline.Cue (structural)
-from .text import CLAUSE_BREAKS, CONTRAST_WORDS, SENTENCE_ENDS, span_around
+from .text import CLAUSE_BREAKS, CONTRAST_WORDS, DEGREE_AFTER, SENTENCE_ENDS, span_around
 
 __all__ = [
     "PAIN_LEVELS",
@@ -169,23 +169,82 @@ def _nearest_part(tokens: Sequence[str], cue: Cue) -> str | None:
     return None
 
 
+_STOP_WORDS = frozenset({"stop", "stopped", "quit"})
+_REASON_GAP = 3
+"""How many words may stand between a stop and the pain that made it ("had to stop because
+it hurt", "it hurt so much i had to stop")."""
+
+
+def _stopped_for_pain(tokens: Sequence[str], cues: Sequence[Cue], pain: set[int]) -> set[int]:
+    """The words of a stop said with a pain beside it, in one clause ("i had to stop it hurt
+    so much"): the pain made the patient stop, so the stop is the pain's, not the effort's."""
+    out: set[int] = set()
+    if not pain:
+        return out
+    for cue in cues:
+        if cue.kind == "pain" or not _STOP_WORDS & set(cue.phrase.split()):
+            continue
+        lo, hi = cue.end - len(cue.phrase.split()), cue.end
+        near = [k for k in pain if hi <= k < hi + _REASON_GAP or lo - _REASON_GAP <= k < lo]
+        between = range(min([lo, *near]), max([hi, *near]))
+        if near and not any(tokens[k] in CONTRAST_WORDS | SENTENCE_ENDS for k in between):
+            out |= set(range(lo, hi))
+    return out
+
+
+def _joining_words(tokens: Sequence[str], drop: set[int]) -> set[int]:
+    """The small words that joined each run of pain words to the rest: those just before
+    it ("easy and also a twinge"), else those just after it ("a twinge and it was easy"),
+    so "heavy and a bit sore but it was moderate" keeps its "but"."""
+    out: set[int] = set()
+    for k in sorted(drop):
+        if k - 1 in drop:
+            continue  # not the start of a run
+        end = k
+        while end + 1 in drop:
+            end += 1
+        before = k - 1
+        while before >= 0 and tokens[before] in _DANGLING and tokens[before] != "just":
+            out.add(before)
+            before -= 1
+        if k - 1 in out:
+            continue
+        after = end + 1
+        while after < len(tokens) and tokens[after] in _DANGLING and tokens[after] != "just":
+            out.add(after)
+            after += 1
+    return out
+
+
 _ATTACHED = frozenset({"my", "the", "in", "a", "an", "of", "his", "her", "both", "left", "right"})
-_AFTER_SOFTENERS = (("a", "bit"), ("a", "little"), ("a", "lot"), ("a", "tiny", "bit"))
+_AFTER_SOFTENERS = (
+    ("a", "bit"),
+    ("a", "little"),
+    ("a", "lot"),
+    ("quite", "a", "lot"),
+    ("a", "tiny", "bit"),
+)
+_BE = frozenset({"is", "was", "are", "were"})
+"""Before a degree said of the pain: "the pain in my knee is really bad"."""
 _DANGLING = frozenset({"and", "but", "though", "just", "with", "also", ","})
 
 
-def without_pain(tokens: Sequence[str], cues: Sequence[Cue]) -> list[str]:
+def without_pain(
+    tokens: Sequence[str], cues: Sequence[Cue], *, sensations: bool = False
+) -> list[str]:
     """``tokens`` with their pain words taken out: each pain cue with its modifiers, the
     softener after it, the body part named with it and the small words between ("it was
     fine but a twinge in the shoulder" -> "it was fine"). What the answer would be without
-    its pain, to check that pain alone does not move the score."""
+    its pain, to check that pain alone does not move the score. ``sensations``: take out
+    the sensations said of a body part too ("my neck is a bit stiff")."""
     drop: set[int] = set()
     for cue in cues:
-        if not is_pain(tokens, cue):
+        hurts = is_pain(tokens, cue) or (sensations and _sensation_of_a_part(tokens, cue))
+        if not hurts:
             continue
         first = max(0, cue.end - len(cue.phrase.split()))
         span = set(range(first, cue.end))
-        for after in _AFTER_SOFTENERS:
+        for after in (*_AFTER_SOFTENERS, *(tuple(d) for d in DEGREE_AFTER)):
             if tuple(tokens[cue.end : cue.end + len(after)]) == after:
                 span |= set(range(cue.end, cue.end + len(after)))
         parts = [
@@ -198,10 +257,17 @@ def without_pain(tokens: Sequence[str], cues: Sequence[Cue]) -> list[str]:
             span |= set(range(lo, hi))
         while first > 0 and min(span) > 0 and tokens[min(span) - 1] in _ATTACHED:
             span.add(min(span) - 1)
+        end = max(span) + 1
+        if end < len(tokens) and tokens[end] in _BE:
+            for degree in DEGREE_AFTER:  # "the pain in my knee is really bad": how much
+                if tokens[end + 1 : end + 1 + len(degree)] == degree:
+                    span |= set(range(end, end + 1 + len(degree)))
         drop |= span
+    drop |= _stopped_for_pain(tokens, cues, drop)
+    drop |= _joining_words(tokens, drop)
     kept = [t for k, t in enumerate(tokens) if k not in drop]
-    while kept and kept[-1] in _DANGLING:
+    while kept and kept[-1] in _DANGLING - {"just"}:
         kept.pop()
-    while kept and kept[0] in _DANGLING:
+    while kept and kept[0] in _DANGLING - {"just"}:
         kept.pop(0)
     return kept

@@ -130,11 +130,20 @@ def test_pain_and_fatigue_cues(text: str, low: float, high: float) -> None:
     assert value is not None and low <= value <= high
 
 
-def test_a_second_kind_of_strain_adds_up() -> None:
+def test_pain_beside_a_need_adds_nothing_to_it() -> None:
+    # Pain is read apart (issue 26): beside words of their own it adds nothing to them;
+    # alone it is all there is, and read as the effort.
     painful, drink = score("It's painful."), score("I need a drink.")
     both = score("It's painful and I need a drink.")
-    assert painful is not None and drink is not None and both is not None
-    assert both > max(painful, drink)
+    assert painful is not None and drink is not None
+    assert both == drink
+
+
+def test_a_second_kind_of_strain_adds_up() -> None:
+    tough, drink = score("That was tough."), score("I need a drink.")
+    both = score("That was tough and I need a drink.")
+    assert tough is not None and drink is not None and both is not None
+    assert both > max(tough, drink)
 
 
 def test_but_sets_a_milder_cue_against_a_harder_one() -> None:
@@ -356,7 +365,9 @@ def test_mild_words_about_something_else_are_off_topic(text: str) -> None:
 
 def test_strong_cues_are_kept_in_an_answer_that_mentions_something_else() -> None:
     assert score("I'm exhausted, I need my tea.") == 7
-    assert score("Can we stop?") == 7
+    # A request to stop says what the patient wants, not how hard it was (issue 26): asked
+    # again, not scored (tests/perception/test_confusions.py has the request rule).
+    assert score("Can we stop?") is None
 
 
 @pytest.mark.parametrize(

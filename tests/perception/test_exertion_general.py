@@ -92,7 +92,7 @@ def test_typed_forms_are_normalised(text: str, tokens: list[str]) -> None:
         ("I can't say it didn't hurt.", 4, 6),  # a denied denial
         ("I wouldn't say it wasn't hard.", 4, 5),
         # contrast: what follows "but" counts most
-        ("Sore, but it was easy enough.", 3, 4),
+        ("Sore, but it was easy enough.", 2, 2),  # the pain read apart: easy
         # numbers in speech-recognition spelling, and scales
         ("ate out of ten", 8, 8),
         ("6 over 10", 6, 6),

@@ -52,12 +52,57 @@ def test_the_pain_an_answer_reports(text: str, pain: str, part: str | None) -> N
         ("a five but my knee really hurts", "a five"),
         ("hard work and my back aches", "hard work"),  # 5 + 1 at most
         ("very hard and my wrist is agony", "very hard"),
+        ("hard work and my knee hurt quite a lot", "hard work"),  # how much it hurt
+        ("that was hard and the pain is really bad", "that was hard"),  # bad: the pain
     ],
 )
 def test_pain_words_alone_move_the_score_a_point_at_most(with_pain: str, without: str) -> None:
     a, b = RULES.interpret(with_pain).score, RULES.interpret(without).score
     assert a is not None and b is not None and abs(a - b) <= 1
     assert without_pain_words(with_pain) == without
+
+
+@pytest.mark.parametrize(
+    ("text", "pain"),
+    [
+        ("my knee is killing me", "strong"),
+        ("very painful", "strong"),
+        ("that was painful.", "mentioned"),
+        ("my elbow is in agony.", "strong"),
+        ("there's a shooting pain down my arm.", "strong"),
+        ("my hip is giving me gyp.", "mentioned"),
+        ("just a little niggle in my back.", "mentioned"),
+        ("my thighs are burning like mad.", "mentioned"),
+        ("i'm sore as hell.", "mentioned"),
+        ("a bit sore.", "mentioned"),
+        ("it hurt less than last week.", "mentioned"),
+        ("i can't say it didn't hurt.", "mentioned"),
+        ("my shoulder is barking.", "mentioned"),  # a body part complained of
+        ("my knees.", "mentioned"),
+        ("the pain in my knee is really bad.", "strong"),  # bad said of the pain
+        ("it hurt quite a lot towards the end.", "strong"),
+    ],
+)
+def test_an_answer_that_is_only_pain_is_read_whole(text: str, pain: str) -> None:
+    # Nothing but pain is left to read the exertion from: the pain words are the effort
+    # said (tests/perception/test_exertion.py has their scores), and the pain is reported.
+    reading = RULES.interpret(text)
+    assert reading.score is not None and reading.pain == pain
+
+
+@pytest.mark.parametrize(
+    ("with_pain", "score"),
+    [
+        ("hard work and my back aches", 5),  # no +1 for pain as a second kind of strain
+        ("very hard and my wrist is agony", 7),
+        ("light although my hip is killing me", 2),
+        ("my shoulder really hurts but the effort was only somewhat hard", 4),
+        ("mother rate but my shoulder twinges", 3),  # what is left is a short answer
+        ("a six and it hurts", 6),
+    ],
+)
+def test_exertion_is_read_without_the_pain_words(with_pain: str, score: float) -> None:
+    assert RULES.interpret(with_pain).score == score
 
 
 def test_pain_with_milder_words_does_not_raise_them() -> None:
@@ -125,3 +170,25 @@ def test_pe_json_carries_the_pain(capsys: pytest.CaptureFixture[str]) -> None:
     assert main(["pe", "-i", "rules", "--json", "sharp pain in my elbow"]) == 0
     (row,) = json.loads(capsys.readouterr().out)
     assert row["pain"] == "strong" and row["body_part"] == "elbow"
+
+
+_ROOT = Path(__file__).resolve().parents[2] / "perception"
+
+
+@pytest.mark.parametrize("name", ["pain_dev.csv", "pain_answers.csv"])
+def test_pain_words_alone_move_no_development_answer_more_than_a_point(name: str) -> None:
+    # Every answer labelled with pain carries, written by hand, the same answer without its
+    # pain (the "without" column); the two readings may differ by a point at most.
+    answers = [a for a in load_answers(_ROOT / name) if a.without is not None]
+    assert len(answers) >= 28
+    pairs = evaluate_pe(RULES, answers).pain_pairs
+    assert len(pairs) == len(answers)
+    moved = {
+        p.answer.id: (p.score, p.without_score)
+        for p in pairs
+        if p.change is not None and p.change > 1.0
+    }
+    assert moved == {}
+    # Written pairs with words left are read on both sides, not skipped as off-topic.
+    both = [p for p in pairs if p.without and p.answer.label is not None]
+    assert sum(p.change is not None for p in both) >= len(both) - 2
