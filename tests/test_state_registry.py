@@ -51,6 +51,7 @@ def test_each_feature_compiles_to_its_own_code_and_cardinality() -> None:
         "last_capped": 2,
         "belief_capacity": 16,  # 50..130% in 5% bins
         "last_session_pe": 5,
+        "last_rom_band": 4,  # edges 100, 112 degrees: 3 bands and "none measured yet"
         "phase": 2,
         "exercise": 3,
         "block": 6,

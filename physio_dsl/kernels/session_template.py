@@ -253,7 +253,8 @@ def oracle_pick(model, anchors: Anchors, s: int, baseline: int, terms) -> int:
 
 @njit(cache=True, inline="always", error_model="numpy")
 def choose(policy: int, state: int, q_table, turn, rng, n_actions: int):
-    """(action index, policy generator) of built-in ``policy`` (a POLICY_* code).
+    """(action index, policy generator, drawn uniformly) of built-in ``policy`` (a
+    POLICY_* code).
 
     The one dispatch of the built-in policies: the batch kernel and
     :class:`physio_dsl.sim.session.SessionCore` (through :func:`session_choose`) both call
@@ -262,9 +263,11 @@ def choose(policy: int, state: int, q_table, turn, rng, n_actions: int):
     action of a model-based policy: the oracle's :func:`oracle_pick` or the belief
     policy's :func:`belief_action_values`); ``q_table`` is the table policy's
     (``NO_TABLE`` for the others) and ``rng`` (STREAM_POLICY) is drawn by the random
-    policy only.
+    policy only. The third value says the rule drew the action uniformly over all
+    actions (the random policy: exploration's propensity needs it).
     """
     fixed, heuristic, fallback, planned = turn
+    uniform = False
     # Looked up on every set, whatever the policy (a one-state NaN table when none: one
     # read): an inlined call reading an array only inside a branch costs reference
     # counting on every set (7x slower batches).
@@ -273,6 +276,7 @@ def choose(policy: int, state: int, q_table, turn, rng, n_actions: int):
         a = fixed
     elif policy == POLICY_RANDOM:
         rng, a = next_index(rng, n_actions)
+        uniform = True
     elif policy == POLICY_HEURISTIC:
         a = heuristic
     elif policy == POLICY_ORACLE or policy == POLICY_BELIEF:
@@ -281,7 +285,7 @@ def choose(policy: int, state: int, q_table, turn, rng, n_actions: int):
         a = greedy
         if a < 0:  # never visited in training: the heuristic rule, from the last set
             a = fallback
-    return a, rng
+    return a, rng, uniform
 
 
 @njit(cache=True, inline="always", error_model="numpy")
@@ -553,9 +557,8 @@ def play_episodes(model, policy: int, q_table, hyp, cells, records, spare, lo: i
                 )
                 planned = best_action(planned_values)
             turn = (zero, heuristic, heuristic, planned)
-            a, policy_rng = choose(policy, state, q_table, turn, policy_rng, n_actions)
+            a, policy_rng, uniform = choose(policy, state, q_table, turn, policy_rng, n_actions)
             if EXPLORE_ON:
-                uniform = policy == POLICY_RANDOM
                 a, propensity, explore_rng = explore(model, s, a, uniform, row, explore_rng)
             choice = SetInput(a, instructed_at[s, a], actions[a], -1, np.nan, 0, 0, -1, np.nan)
             r, perception_rng, truth = play_set(
@@ -677,7 +680,7 @@ def replay_actions(model, policy: int, q_table, hyp, cells, logged, out) -> None
                 )
                 planned = best_action(planned_values)
             turn = (zero, heuristic, heuristic, planned)
-            a, policy_rng = choose(policy, state, q_table, turn, policy_rng, n_actions)
+            a, policy_rng, _ = choose(policy, state, q_table, turn, policy_rng, n_actions)
             out[e, s] = a
             if BELIEF_ON:
                 belief_observe(model, anchors, s, row, sd, jmax, belief)

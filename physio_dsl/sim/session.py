@@ -232,7 +232,7 @@ class SessionCore:
         self._check_running()
         code = policy_code(policy, q_table, self.model)
         state = self.state() if policy == "table" else 0
-        a, rng = self._kernels.session_choose(
+        a, rng, _ = self._kernels.session_choose(
             self._model,
             code,
             self.patient,
