@@ -4,10 +4,12 @@ print rules, no script and no external request (readable offline, printable)."""
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+import re
+from collections.abc import Mapping, Sequence
 from html import escape
 
-from .progress import TREND_METRICS, Adherence, PatientProgress, SessionDay, exercise_trend_table
+from .progress import Adherence, PatientProgress, SessionDay
+from .progress_tables import Table, patient_tables, schedule_sentence
 
 __all__ = ["progress_html", "line_chart"]
 
@@ -32,10 +34,6 @@ svg text { font: 12px system-ui, sans-serif; fill: #1b1b1b; }
 """
 
 _COLOURS = ("#3465a4", "#4e9a06", "#ce5c00", "#75507b")
-
-
-def _fmt(value: float | None, digits: int = 1) -> str:
-    return "–" if value is None else f"{value:.{digits}f}"
 
 
 def _nice_step(raw: float) -> float:
@@ -170,38 +168,34 @@ def _adherence_strip(adherence: Adherence) -> str:
     return "".join(out)
 
 
-def _table(head: Sequence[str], rows: Sequence[Sequence[str]], text_cols: int = 1) -> str:
+def _table(table: Table, text_cols: int = 1, marked: Mapping[int, str] | None = None) -> str:
+    """``table`` as HTML, every cell escaped; the first ``text_cols`` columns left-aligned
+    and the cells of a ``marked`` column in a span of its class."""
     left = ' class="text"'
+    marked = marked or {}
     out = [
         "<table><thead><tr>",
-        *(f"<th{left if i < text_cols else ''}>{escape(h)}</th>" for i, h in enumerate(head)),
+        *(f"<th{left if i < text_cols else ''}>{escape(h)}</th>" for i, h in enumerate(table.head)),
         "</tr></thead><tbody>",
     ]
-    for row in rows:
+    for row in table.rows:
         out.append("<tr>")
         for i, cell in enumerate(row):
-            out.append(f"<td{left if i < text_cols else ''}>{cell}</td>")
+            text = escape(cell)
+            if i in marked:
+                text = f'<span class="{marked[i]}">{text}</span>'
+            out.append(f"<td{left if i < text_cols else ''}>{text}</td>")
         out.append("</tr>")
     out.append("</tbody></table>")
     return "".join(out)
 
 
-def _stops_text(s: SessionDay) -> str:
-    parts = []
-    if s.stopped_session:
-        parts.append(
-            f"session from set {s.stopped_session['from_set']} ({s.stopped_session['rule']})"
-        )
-    parts.extend(
-        f"block {b['block']} {b['exercise']} from set {b['from_set']} ({b['rule']})"
-        for b in s.stopped_blocks
-    )
-    if s.quit_early:
-        parts.append("quit before the last set")
-    return escape("; ".join(parts)) or "–"
+def _code(text: str) -> str:
+    """``text`` escaped, with its `backquoted` spans as code."""
+    return re.sub(r"`([^`]+)`", r"<code>\1</code>", escape(text))
 
 
-def _patient(p: PatientProgress) -> str:
+def _patient(p: PatientProgress, titles: Mapping[str, str]) -> str:
     labels = [str(s.number) for s in p.sessions]
     marks = [
         i for i, s in enumerate(p.sessions) if s.stopped_session or s.stopped_blocks or s.quit_early
@@ -249,151 +243,52 @@ def _patient(p: PatientProgress) -> str:
             )
         )
         captions.append("Mean range of motion of each session's sets that logged one.")
-    adherence = p.adherence
-    if adherence.declared and adherence.scheduled:
-        sched = (
-            f"<p>Schedule ({escape(adherence.source or '')}): {adherence.attended} of "
-            f"{adherence.scheduled} scheduled sessions attended; "
-            f'<span class="missed">{len(adherence.missed)} missed</span>'
-            + (f": {escape(', '.join(adherence.missed))}" if adherence.missed else "")
-            + (f"; {adherence.outside} on unscheduled days" if adherence.outside else "")
-            + (f"; {adherence.upcoming} still to come" if adherence.upcoming else "")
-            + ".</p>"
-            + "<figure>"
-            + _adherence_strip(adherence)
+    before, missed, after = schedule_sentence(p.adherence)
+    sched = f"<p>{_code(before)}"
+    if missed:
+        sched += f'<span class="missed">{escape(missed)}</span>'
+    sched += f"{escape(after)}</p>"
+    if p.adherence.declared and p.adherence.scheduled:
+        sched += (
+            "<figure>"
+            + _adherence_strip(p.adherence)
             + "<figcaption>The scheduled sessions in order: a dot attended, a cross missed "
             "(each mark's tooltip names it).</figcaption></figure>"
         )
-    elif adherence.declared:
-        sched = "<p>A schedule was declared, but no scheduled day falls within the logs.</p>"
-    else:
-        sched = "<p>No schedule declared (give <code>--schedule COURSE.yaml</code>).</p>"
-    rom = any(s.rom_mean_deg is not None for s in p.sessions)
-    session_rows = [
-        [
-            str(s.number),
-            escape(s.label),
-            f"{s.sets} / {s.sets_skipped}",
-            str(s.goal),
-            str(s.instructed),
-            str(s.counted),
-            _fmt(s.counted_percent, 0),
-            _fmt(s.mean_pe),
-            *([_fmt(s.rom_mean_deg, 0)] if rom else []),
-            str(len(s.safety)),
-            str(len(s.pain)),
-            f'<span class="stopped">{_stops_text(s)}</span>',
-        ]
-        for s in p.sessions
-    ]
-    exercise_rows = [
-        [
-            str(s.number),
-            escape(e.exercise),
-            f"{e.sets} / {e.sets_skipped}",
-            str(e.goal),
-            str(e.instructed),
-            str(e.counted),
-            _fmt(e.counted_percent, 0),
-            _fmt(e.mean_pe),
-            *([_fmt(e.rom_mean_deg, 0)] if rom else []),
-        ]
-        for s in p.sessions
-        for e in s.exercises
-    ]
-    trend_rows = [
-        [
-            escape(m.words),
-            escape(t.direction),
-            _fmt(t.first, m.digits),
-            _fmt(t.last, m.digits),
-            _fmt(t.slope_per_session, 2),
-            str(t.sessions),
-        ]
-        for m in TREND_METRICS
-        if (t := p.trends[m.key]).sessions or m.key != "rom_mean_deg"
-    ]
-    events = [
-        [
-            str(s.number),
-            str(e["set"]),
-            escape(str(e["rule"])),
-            "skipped" if e["skipped"] else "played",
-        ]
-        for s in p.sessions
-        for e in s.safety
-    ]
-    pains = [
-        [str(s.number), str(e["set"]), escape(e["level"]), escape(e["body_part"] or "–")]
-        for s in p.sessions
-        for e in s.pain
-    ]
-    rom_head = ["ROM (°)"] if rom else []
-    ex_head, ex_rows = exercise_trend_table(p)
+    tables = patient_tables(p, titles)
     body = [
         f'<section class="patient" id="{escape(p.patient)}"><h2>Patient {escape(p.patient)}</h2>',
         f'<p class="summary">{escape(p.summary)}</p>',
         "<h3>Adherence</h3>",
         sched,
         "<h3>Trends</h3>",
-        _table(
-            ["measure", "trend", "first (fit)", "last (fit)", "per session", "sessions"],
-            trend_rows,
-            text_cols=2,
-        ),
+        _table(tables.trends, text_cols=2),
         *(
             f"<figure>{fig}<figcaption>{escape(cap)}</figcaption></figure>"
             for fig, cap in zip(figures, captions, strict=True)
         ),
         "<h4>Per exercise</h4>",
-        _table(ex_head, [[escape(c) for c in r] for r in ex_rows]),
+        _table(tables.exercise_trends),
         "<h3>Sessions</h3>",
         _table(
-            [
-                "#",
-                "session",
-                "sets played / skipped",
-                "goal reps",
-                "instructed",
-                "counted",
-                "counted %",
-                "mean PE",
-                *rom_head,
-                "safety events",
-                "pain",
-                "stopped early",
-            ],
-            session_rows,
+            tables.sessions,
             text_cols=2,
+            marked={len(tables.sessions.head) - 1: "stopped"},
         ),
         "<h3>Exercises</h3>",
-        _table(
-            [
-                "#",
-                "exercise",
-                "sets played / skipped",
-                "goal reps",
-                "instructed",
-                "counted",
-                "counted %",
-                "mean PE",
-                *rom_head,
-            ],
-            exercise_rows,
-            text_cols=2,
-        ),
+        _table(tables.exercises, text_cols=2),
         "<h3>Safety events and pain</h3>",
-        _table(["#", "set", "rule", "set was"], events)
-        if events
-        else "<p>No safety rule changed a set.</p>",
-        _table(["#", "set", "pain", "body part"], pains) if pains else "<p>No pain was heard.</p>",
+        _table(tables.safety) if tables.safety.rows else "<p>No safety rule changed a set.</p>",
+        _table(tables.pain) if tables.pain.rows else "<p>No pain was heard.</p>",
         "</section>",
     ]
     return "".join(body)
 
 
-def progress_html(patients: list[PatientProgress], files: list[str]) -> str:
-    """The whole report: one section per patient."""
+def progress_html(
+    patients: list[PatientProgress], files: list[str], titles: Mapping[str, str]
+) -> str:
+    """The whole report: one section per patient; ``titles``: exercise titles by id."""
     listed = "".join(f"<li><code>{escape(f)}</code></li>" for f in files)
     return "".join(
         [
@@ -407,7 +302,7 @@ def progress_html(patients: list[PatientProgress], files: list[str]) -> str:
             "safety rule are counted apart. Trends are least-squares lines over the sessions "
             "(first and last are the line's values); a change smaller than the threshold in "
             "<code>progress.json</code> is called about the same.</p>",
-            *(_patient(p) for p in patients),
+            *(_patient(p, titles) for p in patients),
             "</body></html>\n",
         ]
     )
