@@ -430,13 +430,24 @@ def recorded_markdown(doc: dict[str, Any]) -> list[str]:
 
 
 def write_outputs(result: FitResult, out: Path, command: str, date: str) -> dict[str, Any]:
-    """Write every output file into ``out`` and return the JSON document."""
+    """Write every output file into ``out`` and return the JSON document: a profile YAML
+    per fitted patient, ``fit.json``, ``sessions.csv`` and ``fit.md``."""
     doc = result_json(result, date, command)
     out.mkdir(parents=True, exist_ok=True)
     if result.settings.method == "mle":
-        return _write_mle(result, doc, out, command, date)
-    for g in result.groups:
-        write_text_atomic(out / f"{g.patient_id}.yaml", patient_yaml(g, result, date, command))
+        profiles = {g.name: mle_patient_yaml(g, result, date, command) for g in result.mle}
+        how = f"Maximum likelihood over the sets, by {result.settings.by}."
+        fitted = [
+            "## PE anchors and noise (fitted, beside the shipped profiles)",
+            "",
+            *anchors_markdown(doc),
+        ]
+    else:
+        profiles = {g.patient_id: patient_yaml(g, result, date, command) for g in result.groups}
+        how = f"Baseline noise {result.settings.noise_sd} reps."
+        fitted = ["## Table I (fitted, beside the paper's)", "", *table_i_markdown(doc)]
+    for name, text in profiles.items():
+        write_text_atomic(out / f"{name}.yaml", text)
     write_text_atomic(out / "fit.json", json.dumps(doc, indent=2, allow_nan=False) + "\n")
     write_text_atomic(out / "sessions.csv", _sessions_csv(doc))
     ex = doc["exertion"]
@@ -446,11 +457,9 @@ def write_outputs(result: FitResult, out: Path, command: str, date: str) -> dict
         f"{date}; `{command}`",
         "",
         f"{doc['sessions_total']} sessions: {ex['under']} under-, {ex['optimal']} optimal, "
-        f"{ex['over']} over-exertion. Baseline noise {result.settings.noise_sd} reps.",
+        f"{ex['over']} over-exertion. {how}",
         "",
-        "## Table I (fitted, beside the paper's)",
-        "",
-        *table_i_markdown(doc),
+        *fitted,
         "",
         "## Pattern mix",
         "",
@@ -459,36 +468,6 @@ def write_outputs(result: FitResult, out: Path, command: str, date: str) -> dict
         *recorded_markdown(doc),
     ]
     write_text_atomic(out / "fit.md", "\n".join(md))
-    assert [g.tolerance for g in result.groups] == list(GROUPS)
-    return doc
-
-
-def _write_mle(
-    result: FitResult, doc: dict[str, Any], out: Path, command: str, date: str
-) -> dict[str, Any]:
-    for g in result.mle:
-        write_text_atomic(out / f"{g.name}.yaml", mle_patient_yaml(g, result, date, command))
-    write_text_atomic(out / "fit.json", json.dumps(doc, indent=2, allow_nan=False) + "\n")
-    write_text_atomic(out / "sessions.csv", _sessions_csv(doc))
-    ex = doc["exertion"]
-    md = [
-        "# physio fit",
-        "",
-        f"{date}; `{command}`",
-        "",
-        f"{doc['sessions_total']} sessions: {ex['under']} under-, {ex['optimal']} optimal, "
-        f"{ex['over']} over-exertion. Maximum likelihood over the sets, by "
-        f"{result.settings.by}.",
-        "",
-        "## PE anchors and noise (fitted, beside the shipped profiles)",
-        "",
-        *anchors_markdown(doc),
-        "",
-        "## Pattern mix",
-        "",
-        *mix_markdown(doc),
-        "",
-        *recorded_markdown(doc),
-    ]
-    write_text_atomic(out / "fit.md", "\n".join(md))
+    if result.settings.method != "mle":
+        assert [g.tolerance for g in result.groups] == list(GROUPS)
     return doc
