@@ -23,9 +23,7 @@ is wrong, as ``FILE:LINE:COL: COLUMN: MESSAGE``.
 from __future__ import annotations
 
 import csv
-import gzip
 import io
-import json
 import math
 import re
 from collections.abc import Iterator
@@ -35,6 +33,7 @@ from typing import Any
 
 from ..errors import InvalidDocument, PhysioError, Problem
 from ..loader import display_path
+from ..loader.jsonl import jsonl_objects
 
 __all__ = ["MINIMAL_COLUMNS", "SetRow", "Session", "read_logs"]
 
@@ -133,25 +132,8 @@ def _csv_rows(path: Path, display: str) -> Iterator[_Row]:
 
 
 def _jsonl_rows(path: Path, display: str) -> Iterator[_Row]:
-    opener: Any = gzip.open if path.name.endswith(".gz") else open
-    try:
-        with opener(path, "rt", encoding="utf-8") as fh:
-            for n, line in enumerate(fh, start=1):
-                if not line.strip():
-                    continue
-                try:
-                    obj = json.loads(line)
-                except json.JSONDecodeError as exc:
-                    raise InvalidDocument(
-                        [Problem(display, n, exc.colno, "-", f"not valid JSON: {exc.msg}")]
-                    ) from None
-                if not isinstance(obj, dict):
-                    raise InvalidDocument(
-                        [Problem(display, n, 1, "-", "each line must be a JSON object")]
-                    )
-                yield _Row(display, n, obj, {})
-    except (OSError, EOFError, UnicodeDecodeError) as exc:
-        raise InvalidDocument([Problem(display, 1, 1, "-", f"cannot read: {exc}")]) from None
+    for n, obj in jsonl_objects(path, display):
+        yield _Row(display, n, obj, {})
 
 
 def _parquet_rows(path: Path, display: str) -> Iterator[_Row]:

@@ -26,13 +26,13 @@ import csv
 import datetime as dt
 import json
 import math
-from collections.abc import Iterator
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
 from ..errors import InvalidDocument, Problem
 from ..loader import display_path
+from ..loader.jsonl import jsonl_objects
 
 __all__ = [
     "LoggedSet",
@@ -113,34 +113,6 @@ class ProgressLogs:
 
 def _problem(file: str, line: int, column: str, message: str, col: int = 1) -> InvalidDocument:
     return InvalidDocument([Problem(file, line, col, column, message)])
-
-
-def _jsonl(path: Path, display: str) -> Iterator[tuple[int, dict[str, Any]]]:
-    """(line number, object) of every non-blank line; a broken line is an error naming it."""
-    try:
-        data = path.read_bytes()
-    except OSError as exc:
-        raise _problem(display, 1, "-", f"cannot read: {exc.strerror or exc}") from None
-    try:
-        text = data.decode("utf-8")
-    except UnicodeDecodeError as exc:
-        where = data[: exc.start].count(b"\n") + 1
-        raise _problem(display, where, "-", "not UTF-8 text") from None
-    lines = text.split("\n")
-    for n, line in enumerate(lines, start=1):
-        if not line.strip():
-            continue
-        try:
-            obj = json.loads(line)
-        except json.JSONDecodeError as exc:
-            torn = n == len(lines) and not text.endswith("\n")
-            why = " (a truncated last line)" if torn else ""
-            raise _problem(
-                display, n, "-", f"not valid JSON{why}: {exc.msg}", col=exc.colno
-            ) from None
-        if not isinstance(obj, dict):
-            raise _problem(display, n, "-", "each line must be a JSON object")
-        yield n, obj
 
 
 def _integer(obj: dict[str, Any], column: str, display: str, line: int, low: int = 0) -> int:
@@ -247,7 +219,7 @@ def _quit_early(folder: Path) -> bool:
         return False
     return any(
         obj.get("type") == "quit" and obj.get("outcome") == "applied"
-        for _, obj in _jsonl(path, display_path(path))
+        for _, obj in jsonl_objects(path, display_path(path))
     )
 
 
@@ -257,7 +229,7 @@ def _read_live(log: Path, folder: Path | None, out: ProgressLogs) -> None:
     if folder is not None and (folder / LIVE_HEADER).is_file():
         header, _ = _header(folder)
     # A session quit (or cut off) before its first set has a header and no set lines.
-    rows = list(_jsonl(log, display)) if log.is_file() else []
+    rows = list(jsonl_objects(log, display)) if log.is_file() else []
     if not rows and not header:
         raise _problem(display, 1, "-", "no sets in the log")
     first_line, first = rows[0] if rows else (1, {})
@@ -359,7 +331,7 @@ def _read_course(folder: Path, out: ProgressLogs) -> None:
                 day=day,
                 order=(dt.date.max, 2, "", number),
             )
-    for line, obj in _jsonl(sets_path, display):
+    for line, obj in jsonl_objects(sets_path, display):
         missing = [c for c in ("course", "session") if c not in obj]
         if missing:
             raise _problem(display, line, missing[0], "missing column (a course's set record)")
@@ -395,7 +367,7 @@ def _read_one(path: Path, out: ProgressLogs) -> None:
         raise _problem(display, 1, "-", "no such file or folder")
     if path.name == LIVE_HEADER:
         return _read_live(path.parent / LIVE_LOG, path.parent, out)
-    rows = list(_jsonl(path, display))
+    rows = list(jsonl_objects(path, display))
     if not rows:
         raise _problem(display, 1, "-", "no sets in the file")
     line, first = rows[0]
