@@ -13,7 +13,7 @@ from typing import Any
 import typer
 
 from .application import app
-from .options import noise_sd_option, plan_argument, seed_option
+from .options import cohort_option, json_option, noise_sd_option, plan_argument, seed_option
 
 POLICY_HELP = (
     "fixed, random, heuristic, oracle, belief, a trained policy folder, or the config name of "
@@ -44,6 +44,22 @@ def _explore_option() -> Any:
     return typer.Option(None, "--explore", min=0.0, max=1.0, help=EXPLORE_HELP, metavar="EPS")
 
 
+def _last_pe_option() -> Any:
+    return typer.Option(None, "--last-pe", min=0.0, max=10.0, help=LAST_PE_HELP)
+
+
+def _after_option() -> Any:
+    return typer.Option(None, "--after", help=AFTER_HELP, metavar="LOG")
+
+
+def _interpreter_option() -> Any:
+    return typer.Option("offline", "--interpreter", "-i", help=INTERPRETER_HELP)
+
+
+def _catalogue_option() -> Any:
+    return typer.Option(None, "--catalogue", help=CATALOGUE_HELP)
+
+
 def _backend_option() -> Any:
     return typer.Option("local", "--backend", help=BACKEND_HELP)
 
@@ -57,7 +73,7 @@ def validate(
     paths: list[Path] = typer.Argument(
         ..., help="YAML files or folders (searched recursively).", metavar="PATH"
     ),
-    json_out: bool = typer.Option(False, "--json", help="Print a JSON report on stdout."),
+    json_out: bool = json_option("the report"),
     strict: bool = typer.Option(
         False, "--strict", help="Count warnings as problems (exit 1); for hooks and CI."
     ),
@@ -77,7 +93,7 @@ def validate(
 @app.command()
 def show(
     plan: Path = plan_argument("Plan to preview."),
-    json_out: bool = typer.Option(False, "--json", help="Print the view as JSON on stdout."),
+    json_out: bool = json_option("the view"),
     markdown: bool = typer.Option(False, "--markdown", help="Print the view as Markdown."),
 ) -> None:
     """Show a plan's session as a clinician reads it: every set, limits, cohort, policies."""
@@ -122,12 +138,8 @@ def schema(
 @app.command()
 def sim(
     plan: Path = plan_argument(),
-    patient: str | None = typer.Option(
-        None, "--patient", help="Patient file, or id/tolerance in the plan's cohort (default: all)."
-    ),
-    pattern: str | None = typer.Option(
-        None, "--pattern", help="Pattern id in the plan's cohort, or a pattern file (default: all)."
-    ),
+    patient: str | None = cohort_option("patient", "all"),
+    pattern: str | None = cohort_option("pattern", "all"),
     policy: str = typer.Option("heuristic", "--policy", help=POLICY_HELP),
     episodes: int = typer.Option(
         1, "--episodes", min=1, max=1_000_000, help="Sessions per patient and daily pattern."
@@ -221,7 +233,7 @@ def eval_cmd(
         "--perception-off",
         help="Perfect perception, ignoring the plan's evaluate.perception (to compare).",
     ),
-    json_out: bool = typer.Option(False, "--json", help="Print the evaluation as JSON on stdout."),
+    json_out: bool = json_option("the evaluation"),
     backend: str = _backend_option(),
     address: str | None = _address_option(),
     sessions: int | None = typer.Option(
@@ -361,7 +373,7 @@ def bench(
     seconds: float = typer.Option(
         1.5, "--seconds", min=0.1, max=60.0, help="Time per measurement."
     ),
-    json_out: bool = typer.Option(False, "--json", help="Print the figures as JSON on stdout."),
+    json_out: bool = json_option("the figures"),
     train: bool = typer.Option(
         True, "--train/--no-train", help="Also time Q-learning against PPO (needs torch)."
     ),
@@ -375,20 +387,12 @@ def bench(
 @app.command()
 def tui(
     plan: Path = plan_argument(),
-    patient: str | None = typer.Option(
-        None,
-        "--patient",
-        help="Patient id or tolerance in the plan's cohort, or a patient YAML file.",
-    ),
-    pattern: str | None = typer.Option(
-        None,
-        "--pattern",
-        help="Performance pattern id in the plan's cohort, or a pattern YAML file.",
-    ),
+    patient: str | None = cohort_option("patient"),
+    pattern: str | None = cohort_option("pattern"),
     policy: str | None = typer.Option(None, "--policy", help=POLICY_HELP),
     seed: int | None = seed_option("Seed of the session (r in the app moves to the next)"),
-    last_pe: float | None = typer.Option(None, "--last-pe", min=0.0, max=10.0, help=LAST_PE_HELP),
-    after: Path | None = typer.Option(None, "--after", help=AFTER_HELP, metavar="LOG"),
+    last_pe: float | None = _last_pe_option(),
+    after: Path | None = _after_option(),
 ) -> None:
     """Open the session walkthrough: what the robot says, shows and demonstrates each set.
 
@@ -406,8 +410,8 @@ def reps(
         ..., help="An x-IMU3 Inertial.csv, or a logged-data folder (a folder per device)."
     ),
     exercise: str = typer.Option(..., "--exercise", "-e", help="Exercise id, e.g. abduction."),
-    catalogue: Path | None = typer.Option(None, "--catalogue", help=CATALOGUE_HELP),
-    json_out: bool = typer.Option(False, "--json", help="Print the count as JSON on stdout."),
+    catalogue: Path | None = _catalogue_option(),
+    json_out: bool = json_option("the count"),
 ) -> None:
     """Count the repetitions of one exercise set from its IMU recording."""
     from . import perception as impl
@@ -427,11 +431,11 @@ def reps_eval(
         200, "--count", "-n", min=1, max=100_000, help="Number of synthetic sets."
     ),
     seed: int = seed_option("Seed of the synthetic sets", default=None),
-    catalogue: Path | None = typer.Option(None, "--catalogue", help=CATALOGUE_HELP),
+    catalogue: Path | None = _catalogue_option(),
     min_accuracy: float | None = typer.Option(
         None, "--min-accuracy", min=0.0, max=1.0, help="Exit 1 below this exact-count accuracy."
     ),
-    json_out: bool = typer.Option(False, "--json", help="Print the results as JSON on stdout."),
+    json_out: bool = json_option("the results"),
 ) -> None:
     """Measure the repetition counter: on a labelled folder (exact, within 1, mean |error| per
     exercise), or on synthetic x-IMU3 recordings with known counts."""
@@ -443,7 +447,7 @@ def reps_eval(
 @app.command()
 def pe(
     texts: list[str] = typer.Argument(..., help="Patient answers, one argument each."),
-    interpreter: str = typer.Option("offline", "--interpreter", "-i", help=INTERPRETER_HELP),
+    interpreter: str = _interpreter_option(),
     json_out: bool = typer.Option(False, "--json", help="Print a JSON list on stdout."),
 ) -> None:
     """Read Borg CR10 perceived exertion (0-10) from patient answers; null when off-topic."""
@@ -457,8 +461,8 @@ def pe_eval(
     answers: Path | None = typer.Option(
         None, "--answers", help="Labelled answers CSV (default: perception/pe_answers.csv)."
     ),
-    interpreter: str = typer.Option("offline", "--interpreter", "-i", help=INTERPRETER_HELP),
-    json_out: bool = typer.Option(False, "--json", help="Print the results as JSON on stdout."),
+    interpreter: str = _interpreter_option(),
+    json_out: bool = json_option("the results"),
 ) -> None:
     """Measure exertion agreement with the labels: exact, within 1, off-topic recall."""
     from . import perception as impl
@@ -525,9 +529,9 @@ def serve(
     simulate: bool = typer.Option(
         False, "--simulate", help="Play the patient from the profile and pattern (no robot)."
     ),
-    last_pe: float | None = typer.Option(None, "--last-pe", min=0.0, max=10.0, help=LAST_PE_HELP),
-    after: Path | None = typer.Option(None, "--after", help=AFTER_HELP, metavar="LOG"),
-    interpreter: str = typer.Option("offline", "--interpreter", "-i", help=INTERPRETER_HELP),
+    last_pe: float | None = _last_pe_option(),
+    after: Path | None = _after_option(),
+    interpreter: str = _interpreter_option(),
     remind_after: float | None = typer.Option(
         None,
         "--remind-after",

@@ -12,7 +12,7 @@ from pathlib import Path
 import typer
 
 from .application import app
-from .options import NOISE_SD_MAX, seed_option
+from .options import NOISE_SD_MAX, json_option, logs_argument, out_folder_option, seed_option
 
 LOGS_HELP = (
     "Session logs: physio sim JSONL, physio run sets.jsonl.gz / sets.csv / sets.parquet, a "
@@ -23,10 +23,8 @@ LOGS_HELP = (
 
 @app.command()
 def fit(
-    logs: list[Path] = typer.Argument(..., help=LOGS_HELP, metavar="LOGS..."),
-    out: Path = typer.Option(
-        ..., "--out", help="Folder for the patient YAML files, fit.json, sessions.csv, fit.md."
-    ),
+    logs: list[Path] = logs_argument(LOGS_HELP),
+    out: Path = out_folder_option("the patient YAML files, fit.json, sessions.csv, fit.md"),
     patterns: Path | None = typer.Option(
         None, "--patterns", help="Folder of pattern YAML files to choose from (default: shipped)."
     ),
@@ -65,7 +63,7 @@ def fit(
         "or patient (one profile per patient id in the logs).",
     ),
     seed: int = seed_option("k-means random_state (taken modulo 2**32)", default=None),
-    json_out: bool = typer.Option(False, "--json", help="Print the fit as JSON on stdout."),
+    json_out: bool = json_option("the fit"),
 ) -> None:
     """Fit patient profiles (by maximum likelihood over the sets, or the paper's Table I
     pipeline) and each session's daily pattern from logged sessions.

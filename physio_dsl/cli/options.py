@@ -11,7 +11,17 @@ from typing import Any
 
 import typer
 
-__all__ = ["SEED_MAX", "NOISE_SD_MAX", "seed_option", "noise_sd_option", "plan_argument"]
+__all__ = [
+    "SEED_MAX",
+    "NOISE_SD_MAX",
+    "seed_option",
+    "noise_sd_option",
+    "plan_argument",
+    "logs_argument",
+    "out_folder_option",
+    "json_option",
+    "cohort_option",
+]
 
 SEED_MAX = 2**63 - 1
 # The same bounds as the documents' noise_sd fields (patient, evaluate and train).
@@ -52,3 +62,30 @@ def noise_sd_option() -> Any:
 def plan_argument(help: str = "Exercise plan YAML file.") -> Any:
     """The plan, always the first positional argument."""
     return typer.Argument(..., help=help, metavar="PLAN", show_default=False)
+
+
+def logs_argument(help: str, metavar: str = "LOGS...") -> Any:
+    """The session logs a command reads, its positional arguments (``help``: which kinds)."""
+    return typer.Argument(..., help=help, metavar=metavar)
+
+
+def out_folder_option(what: str) -> Any:
+    """``--out DIR``, required: the folder a command writes ``what`` into."""
+    return typer.Option(..., "--out", help=f"Folder for {what}.", metavar="DIR")
+
+
+def json_option(what: str) -> Any:
+    """``--json``: print ``what`` as JSON on stdout."""
+    return typer.Option(False, "--json", help=f"Print {what} as JSON on stdout.")
+
+
+def cohort_option(kind: str, default: str | None = None) -> Any:
+    """``--patient`` or ``--pattern`` (``kind``): a document of the plan's cohort, by id, or
+    a file; ``default`` says what the command takes without it."""
+    what = {"patient": "Patient id or tolerance", "pattern": "Performance pattern id"}[kind]
+    return typer.Option(
+        None,
+        f"--{kind}",
+        help=f"{what} in the plan's cohort, or a {kind} YAML file"
+        + (f" (default: {default})." if default else "."),
+    )

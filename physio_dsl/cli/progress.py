@@ -13,6 +13,7 @@ import typer
 
 from .application import app
 from .console import say
+from .options import logs_argument, out_folder_option
 
 LOGS_HELP = (
     "Session logs: physio serve log folders (or their session.jsonl), physio sim JSONL "
@@ -22,10 +23,8 @@ LOGS_HELP = (
 
 @app.command()
 def progress(
-    logs: list[Path] = typer.Argument(..., help=LOGS_HELP, metavar="LOGS..."),
-    out: Path = typer.Option(
-        ..., "--out", help="Folder for progress.html, progress.md and progress.json."
-    ),
+    logs: list[Path] = logs_argument(LOGS_HELP),
+    out: Path = out_folder_option("progress.html, progress.md and progress.json"),
     schedule: Path | None = typer.Option(
         None,
         "--schedule",
