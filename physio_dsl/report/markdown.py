@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
@@ -442,9 +443,15 @@ def _logs_line(summary: dict[str, Any]) -> str:
     return ", ".join(files[f] for f in summary.get("logs", ["parquet"]))
 
 
-def report_markdown(summary: dict[str, Any]) -> str:
-    """The whole report as Markdown (figures linked relative to the report folder)."""
+def report_markdown(
+    summary: dict[str, Any], exercise_titles: Mapping[str, str] | None = None
+) -> str:
+    """The whole report as Markdown (figures linked relative to the report folder); the
+    blocks' exercises by their catalogue titles in ``exercise_titles`` where given (the
+    summary keeps the ids)."""
     plan = summary["plan"]
+    named = exercise_titles or {}
+    blocks = ", ".join(named.get(b, b) for b in plan["blocks"])
     noise = sorted(set(summary["noise_sd"].values()))
     titles = summary.get("pattern_titles") or {}
     lines = [
@@ -453,7 +460,7 @@ def report_markdown(summary: dict[str, Any]) -> str:
         *happened_paragraphs(summary),
         *meaning_paragraphs(summary),
         f"Plan `{plan['name']}` ({plan['file']}): ability {plan['ability']}, phases "
-        f"{' then '.join(plan['phases'])}, blocks {', '.join(plan['blocks'])}, "
+        f"{' then '.join(plan['phases'])}, blocks {blocks}, "
         f"{plan['n_sets']} sets; goal reps per set {plan['goal_reps']}. The robot asks about "
         f"exertion {_FEEDBACK[plan['feedback']]}.",
         "",

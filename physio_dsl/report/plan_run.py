@@ -145,5 +145,6 @@ def evaluate_plan(
     write_text_atomic(
         folder / "summary.json", json.dumps(summary, indent=2, allow_nan=False) + "\n"
     )
-    write_text_atomic(folder / "report.md", report_markdown(summary))
+    titles = {i: d.entry.title for i, d in bundle.exercises.items() if d.entry.title}
+    write_text_atomic(folder / "report.md", report_markdown(summary, titles))
     return summary
