@@ -12,7 +12,6 @@ from importlib import metadata
 from pathlib import Path
 from typing import Any
 
-from ..compile import CompiledModel
 from ..compile.training import TrainingProblem, build_problem
 from ..errors import PhysioError
 from ..loader import display_path
@@ -20,24 +19,23 @@ from ..loader.shipped import content_root
 from ..loader.training import PolicySource
 from ..schema import PolicyConfig
 from ..schema.policy import PPOSettings, QLearningSettings
-from .artifacts import FORMAT, PPO_FILE, Q_TABLE_FILE, resolved_config_text, write_artifact
+from .artifacts import (
+    FORMAT,
+    PPO_FILE,
+    Q_TABLE_FILE,
+    resolved_config_text,
+    trained_on,
+    write_artifact,
+)
 from .choice import AlgorithmChoice, choose_algorithm
 from .course_contexts import training_contexts
-from .fingerprint import config_hash, spec_fingerprint
+from .fingerprint import config_hash
 from .policies import Policy
 from .qlearning import train_q_learning
 from .store import policy_folder
 from .tabular import TablePolicy, visited_states
 
-__all__ = [
-    "TrainOutcome",
-    "train_policy",
-    "resolve_config",
-    "training_hash",
-    "package_versions",
-    "trained_on",
-    "provenance",
-]
+__all__ = ["TrainOutcome", "train_policy", "resolve_config", "training_hash", "package_versions"]
 
 _VERSIONED = (
     "physio-dsl",
@@ -70,29 +68,6 @@ def package_versions() -> dict[str, str]:
         except metadata.PackageNotFoundError:
             out[name] = "not installed"
     return out
-
-
-def trained_on(model: CompiledModel, config: PolicyConfig) -> dict[str, Any]:
-    """What a policy's ``meta.json`` records of the model it learned on: the cohort, the
-    spec fingerprint a loader checks, and the config's state and actions."""
-    return {
-        "patients": list(model.patient_ids),
-        "patterns": list(model.pattern_ids),
-        "noise_sd": [float(x) for x in model.cohort.noise_sd],
-        "spec": spec_fingerprint(model),
-        "state": config.state.model_dump(mode="json"),
-        "actions": config.actions.model_dump(mode="json"),
-    }
-
-
-def provenance(command: list[str] | None) -> dict[str, Any]:
-    """How and when a policy's ``meta.json`` was written: the command (default: this
-    process's), the package versions, the time."""
-    return {
-        "command": command if command is not None else list(sys.argv),
-        "versions": package_versions(),
-        "created": datetime.now(UTC).isoformat(timespec="seconds"),
-    }
 
 
 def _rel(path: Path, start: Path) -> str:
@@ -212,12 +187,14 @@ def train_policy(
         "config_hash": digest,
         "config_file": display_path(problem.config_path) if problem.config_path else None,
         "plan": display_path(problem.plan_path),
-        **trained_on(model, cfg),
+        **trained_on(model, cfg.state, cfg.actions),
         "seed": run_seed,
         "steps": n,
         "training_seconds": round(seconds, 4),
         "final_training_reward": round(final, 6) if final == final else None,
-        **provenance(command),
+        "command": command if command is not None else list(sys.argv),
+        "versions": package_versions(),
+        "created": datetime.now(UTC).isoformat(timespec="seconds"),
         **extra,
     }
     schema = content_root() / "schemas" / "policy.schema.json"
