@@ -119,3 +119,20 @@ def _has_arrow() -> bool:
     except ImportError:
         return False
     return True
+
+
+def test_a_jsonl_log_names_its_broken_line(tmp_path, monkeypatch, capsys):
+    # After a valid record: a line that is not UTF-8, and a torn last line (its open
+    # string starts at column 16).
+    monkeypatch.chdir(tmp_path)
+    sim = Path(__file__).parent / "data" / "progress" / "improving.jsonl"
+    good = sim.read_text().splitlines()[0] + "\n"  # a valid physio sim record
+    Path("latin.jsonl").write_bytes(good.encode() + b'{"exercise": "\xe9l\xe9vation"}\n')
+    Path("torn.jsonl").write_text(good + '{"episode": 0, "se')
+    for name, message in [
+        ("latin.jsonl", "latin.jsonl:2:1: -: not UTF-8 text"),
+        ("torn.jsonl", "torn.jsonl:2:16: -: not valid JSON (a truncated last line)"),
+    ]:
+        assert main(["fit", name, "--out", "out"]) == 1
+        err = capsys.readouterr().err
+        assert message in err and "Traceback" not in err, err

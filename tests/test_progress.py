@@ -450,3 +450,33 @@ def test_html_renders_offline_in_chromium(tmp_path, course):
     assert run.returncode == 0, run.stderr[-2000:]
     data = pdf.read_bytes()
     assert data[:5] == b"%PDF-" and len(re.findall(rb"/Type ?/Page[^s]", data)) >= 2
+
+
+def test_exercises_are_shown_by_their_catalogue_titles(tmp_path):
+    # The shipped catalogue titles abduction "Shoulder abduction" and flexion "Shoulder
+    # flexion"; an id no catalogue declares is shown as it is. The JSON keeps the ids.
+    rows = [
+        {
+            "episode": 0,
+            "set": s,
+            "block": s,
+            "exercise": exercise,
+            "patient": "P1",
+            "goal_reps": 8,
+            "instructed_reps": 8,
+            "observed_reps": 7,
+            "reported_pe": 4.0,
+        }
+        for s, exercise in enumerate(["abduction", "flexion", "arm_circles"], start=1)
+    ]
+    log = _write(tmp_path / "s.jsonl", "".join(json.dumps(r) + "\n" for r in rows))
+    (s,) = _patient(_report(tmp_path, str(log)), "P1")["sessions"]
+    assert [e["exercise"] for e in s["exercises"]] == ["abduction", "flexion", "arm_circles"]
+    md = (tmp_path / "report" / "progress.md").read_text()
+    html = (tmp_path / "report" / "progress.html").read_text()
+    for shown in ("| 1 | Shoulder abduction | 1 / 0 |", "| 1 | Shoulder flexion | 1 / 0 |"):
+        assert shown in md
+    assert "| 1 | arm_circles | 1 / 0 |" in md
+    assert "| abduction |" not in md and "| flexion |" not in md
+    assert '<td class="text">Shoulder flexion</td>' in html
+    assert '<td class="text">flexion</td>' not in html

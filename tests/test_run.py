@@ -53,6 +53,16 @@ def test_every_report_file_is_present_and_readable(report):
     assert "Baseline noise" in text and "figures/reward_by_cell.png" in text
 
 
+def test_the_report_names_exercises_by_their_titles(report):
+    # run_plan.yaml's blocks are the shipped catalogue's abduction, flexion and rotation,
+    # titled there "Shoulder abduction", "Shoulder flexion", "Shoulder external rotation".
+    summary = json.loads((report / "summary.json").read_text())
+    assert summary["plan"]["blocks"] == ["abduction", "flexion", "rotation"]
+    text = (report / "report.md").read_text()
+    titles = "Shoulder abduction, Shoulder flexion, Shoulder external rotation"
+    assert f"blocks {titles}, " in text
+
+
 def test_a_default_report_is_light(report, tmp_path):
     # Parquet only, one figure per policy (its patterns as panels) plus the reward overview.
     assert main(["run", str(PLAN), "--out", str(tmp_path), "--jobs", "1"]) == 0
