@@ -32,6 +32,16 @@ _BLOCKS = "▁▂▃▄▅▆▇█"
 _SHORT = {"abduction": "abd", "flexion": "flex", "rotation": "rot"}
 
 
+def short_name(exercise_id: str) -> str:
+    """A few letters for an exercise id on a narrow screen: the paper's three by hand, any
+    other catalogue id by its words' initials ("bent_over_row" → "bor") or its first four
+    letters when it is one word ("pendulum" → "pend")."""
+    if exercise_id in _SHORT:
+        return _SHORT[exercise_id]
+    words = [w for w in exercise_id.split("_") if w]
+    return "".join(w[0] for w in words) if len(words) > 1 else exercise_id[:4]
+
+
 def sparkline(values: Sequence[float], top: float, n: int, per_block: int, cell: int = 1) -> str:
     """One block character per value scaled to ``top``, ``·`` for sets still to come.
 
@@ -70,7 +80,7 @@ def _structure(runner: SessionRunner, names: str) -> Text:
             if names == "long":
                 out.append(f" {slot.exercise} ")
             elif names == "short":
-                out.append(f" {_SHORT.get(slot.exercise, slot.exercise)} ")
+                out.append(f" {short_name(slot.exercise)} ")
             else:
                 out.append(" ")
         if s < t:

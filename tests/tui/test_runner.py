@@ -280,3 +280,14 @@ def test_a_tables_never_visited_state_says_so(plan):
         r.step()
         rule.step()
     assert make(plan).agent.note is None  # the heuristic's own choice needs no note
+
+
+def test_short_names_cover_any_catalogued_exercise() -> None:
+    """The narrow strip abbreviates every exercise, not only the paper's three."""
+    from tui.render import short_name
+
+    assert [short_name(x) for x in ("abduction", "flexion", "rotation")] == ["abd", "flex", "rot"]
+    assert short_name("bent_over_row") == "bor"
+    assert short_name("lower_trapezius_row") == "ltr"
+    assert short_name("pendulum") == "pend"
+    assert short_name("scaption") == "scap"
