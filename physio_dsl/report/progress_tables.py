@@ -12,7 +12,7 @@ from dataclasses import dataclass
 
 from .progress import TREND_METRICS, Adherence, PatientProgress, SessionDay, exercise_trend_table
 
-__all__ = ["Table", "PatientTables", "patient_tables", "schedule_sentence", "fmt"]
+__all__ = ["Table", "PatientTables", "patient_tables", "schedule_sentence"]
 
 # The columns a session and an exercise of it share, after its number and name.
 _COUNTS_HEAD = [
@@ -26,7 +26,7 @@ _COUNTS_HEAD = [
 _TRENDS_HEAD = ["measure", "trend", "first (fit)", "last (fit)", "per session", "sessions"]
 
 
-def fmt(value: float | None, digits: int = 1) -> str:
+def _fmt(value: float | None, digits: int = 1) -> str:
     """A number with ``digits`` decimals, or a dash where there is none."""
     return "–" if value is None else f"{value:.{digits}f}"
 
@@ -97,9 +97,9 @@ def patient_tables(p: PatientProgress, titles: Mapping[str, str]) -> PatientTabl
         [
             m.words,
             t.direction,
-            fmt(t.first, m.digits),
-            fmt(t.last, m.digits),
-            fmt(t.slope_per_session, 2),
+            _fmt(t.first, m.digits),
+            _fmt(t.last, m.digits),
+            _fmt(t.slope_per_session, 2),
             str(t.sessions),
         ]
         for m in TREND_METRICS
@@ -114,9 +114,9 @@ def patient_tables(p: PatientProgress, titles: Mapping[str, str]) -> PatientTabl
             str(s.goal),
             str(s.instructed),
             str(s.counted),
-            fmt(s.counted_percent, 0),
-            fmt(s.mean_pe),
-            *([fmt(s.rom_mean_deg, 0)] if rom else []),
+            _fmt(s.counted_percent, 0),
+            _fmt(s.mean_pe),
+            *([_fmt(s.rom_mean_deg, 0)] if rom else []),
             str(len(s.safety)),
             str(len(s.pain)),
             _stops(s, titles),
@@ -131,9 +131,9 @@ def patient_tables(p: PatientProgress, titles: Mapping[str, str]) -> PatientTabl
             str(e.goal),
             str(e.instructed),
             str(e.counted),
-            fmt(e.counted_percent, 0),
-            fmt(e.mean_pe),
-            *([fmt(e.rom_mean_deg, 0)] if rom else []),
+            _fmt(e.counted_percent, 0),
+            _fmt(e.mean_pe),
+            *([_fmt(e.rom_mean_deg, 0)] if rom else []),
         ]
         for s in p.sessions
         for e in s.exercises
