@@ -8,6 +8,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from concurrent.futures import ThreadPoolExecutor
+from functools import partial
 from typing import Any
 
 import numpy as np
@@ -16,7 +17,7 @@ from ..compile import CompiledModel
 from ..compile.arrays import NO_HYPOTHESES, HypothesisArrays
 from ..compile.tables import KERNEL_POLICIES, POLICY_CODES
 from ..errors import PhysioError
-from ..kernels.buffers import SetLog
+from ..kernels.buffers import Cells, SetLog
 from .kernel_inputs import NO_TABLE, cells, kernel_model, policy_code
 from .records import SimulationResult, action_string, record_arrays, records_to_jsonl
 
@@ -53,7 +54,7 @@ def _play(
     model: CompiledModel,
     code: int,
     q_table: np.ndarray | None,
-    batch: Any,
+    batch: Cells,
     log: SetLog | None,
     hypotheses: HypothesisArrays | None = None,
 ) -> np.ndarray:
@@ -113,19 +114,9 @@ def simulate(
     sessions; None: 1.0 and NaN).
     """
     code = policy_code(policy, q_table, model, hypotheses)
-    out = record_arrays(model, int(patient_idx.shape[0]))
+    play = partial(_play, model, code, q_table, hypotheses=hypotheses)
     batch = cells(patient_idx, pattern_idx, seed, episode_offset, noise_sd, capacity, carried_pe)
-    returns = _play(model, code, q_table, batch, out, hypotheses)
-    return SimulationResult(
-        model=model,
-        policy=policy,
-        seed=seed,
-        noise_sd=noise_sd,
-        patient_idx=patient_idx,
-        pattern_idx=pattern_idx,
-        log=out,
-        returns=returns,
-    )
+    return _simulated(model, policy, batch, noise_sd, play)
 
 
 def simulate_returns(
@@ -157,7 +148,7 @@ def evaluation_path(policy: Any, model: CompiledModel | None = None) -> str:
 def _play_sets(
     model: CompiledModel,
     act_states: Callable[[np.ndarray], Any],
-    batch: Any,
+    batch: Cells,
     log: SetLog,
 ) -> np.ndarray:
     """Play every session of ``batch`` set by set: the kernels play set k of all of them,
@@ -201,86 +192,54 @@ def simulate_policy(
     :class:`physio_dsl.sim.session.SessionCore`. All three run the same model functions,
     so they give identical patients for the same seed.
     """
+    play: Callable[[Cells, SetLog], np.ndarray]
     if policy.kernel_name is not None:
         q_table, hypotheses = policy.kernel_inputs(model)
-        result = simulate(
-            model,
-            policy.kernel_name,
-            patient_idx,
-            pattern_idx,
-            seed,
-            noise_sd,
-            q_table,
-            episode_offset,
-            capacity,
-            carried_pe,
-            hypotheses,
-        )
-        result.policy = policy.name  # "table" is the kernel's name; keep the policy's own
-        return result
-    n = int(patient_idx.shape[0])
-    arrays = record_arrays(model, n)
-    act_states = getattr(policy, "act_states", None)
-    if act_states is not None and evaluation_path(policy, model) == "batch":
-        batch = cells(
-            patient_idx, pattern_idx, seed, episode_offset, noise_sd, capacity, carried_pe
-        )
-        returns = _play_sets(model, act_states, batch, arrays)
+        code = policy_code(policy.kernel_name, q_table, model, hypotheses)
+        play = partial(_play, model, code, q_table, hypotheses=hypotheses)
+    elif evaluation_path(policy, model) == "batch":
+        play = partial(_play_sets, model, policy.act_states)
     else:
-        returns = _step_sessions(
-            model,
-            policy,
-            patient_idx,
-            pattern_idx,
-            seed,
-            noise_sd,
-            episode_offset,
-            capacity,
-            carried_pe,
-            arrays,
-        )
+        play = partial(_step_sessions, model, policy)
+    # "table" is the kernel's name of a learned policy: the records keep the policy's own.
+    batch = cells(patient_idx, pattern_idx, seed, episode_offset, noise_sd, capacity, carried_pe)
+    return _simulated(model, policy.name, batch, noise_sd, play)
+
+
+def _simulated(
+    model: CompiledModel,
+    policy: str,
+    batch: Cells,
+    noise_sd: float | None,
+    play: Callable[[Cells, SetLog], np.ndarray],
+) -> SimulationResult:
+    """The sessions of ``batch`` as ``play`` plays them into a fresh record log, with the
+    policy's name and the noise asked for (None: each patient's own)."""
+    log = record_arrays(model, int(batch.patient.shape[0]))
+    returns = play(batch, log)
     return SimulationResult(
-        model=model,
-        policy=policy.name,
-        seed=seed,
-        noise_sd=noise_sd,
-        patient_idx=patient_idx,
-        pattern_idx=pattern_idx,
-        log=arrays,
-        returns=returns,
+        model, policy, int(batch.seed), noise_sd, batch.patient, batch.pattern, log, returns
     )
 
 
-def _step_sessions(
-    model: CompiledModel,
-    policy: Any,
-    patient_idx: np.ndarray,
-    pattern_idx: np.ndarray,
-    seed: int,
-    noise_sd: float | None,
-    episode_offset: int,
-    capacity: np.ndarray | None,
-    carried_pe: np.ndarray | None,
-    arrays: SetLog,
-) -> np.ndarray:
-    """Step one :class:`~physio_dsl.sim.session.SessionCore` per session with
+def _step_sessions(model: CompiledModel, policy: Any, batch: Cells, arrays: SetLog) -> np.ndarray:
+    """Step one :class:`~physio_dsl.sim.session.SessionCore` per session of ``batch`` with
     ``policy.act`` into ``arrays``; return the sessions' rewards."""
     from .session import SessionCore
 
-    n = int(patient_idx.shape[0])
+    n = int(batch.patient.shape[0])
     s = model.session.n_sets
-    scale = np.ones(n) if capacity is None else np.asarray(capacity, dtype=np.float64)
-    carried = np.full(n, np.nan) if carried_pe is None else np.asarray(carried_pe, dtype=float)
+    noise_sd = None if batch.noise_sd < 0 else batch.noise_sd  # < 0: each patient's own
     cores = [
         SessionCore(
             model,
-            int(patient_idx[e]),
-            int(pattern_idx[e]),
-            seed,
-            episode_offset + e,
+            int(batch.patient[e]),
+            int(batch.pattern[e]),
+            int(batch.seed),
+            batch.offset + e,
             noise_sd,
-            capacity=float(scale[e]),
-            carried_pe=float(carried[e]),
+            capacity=float(batch.capacity[e]),
+            carried_pe=float(batch.carried_pe[e]),
         )
         for e in range(n)
     ]
@@ -290,10 +249,10 @@ def _step_sessions(
             reset(core)
     # Every session in lockstep, so a policy that acts on many cores at once
     # (``act_batch``) gets them all per set; the reward sum runs in the kernel's order.
-    batch = getattr(policy, "act_batch", None)
+    act_batch = getattr(policy, "act_batch", None)
     returns = np.zeros(n, dtype=np.float64)
     for _ in range(s):
-        chosen = batch(cores) if batch is not None else [policy.act(c) for c in cores]
+        chosen = act_batch(cores) if act_batch is not None else [policy.act(c) for c in cores]
         for e, core in enumerate(cores):
             a = int(chosen[e])
             if model.explore > 0.0:  # the plan's exploration, as the batch kernel's
