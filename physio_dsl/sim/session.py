@@ -128,22 +128,18 @@ class SessionCore:
             self.carried_pe,
         )
         self._kernels.session_start(self._model, self.cell, self.log, self.multiplier)
-        # numba hands uint64 back as a Python int: re-wrap so it is not retyped as int64.
-        self._policy_rng = np.uint64(
-            stream_state(np.uint64(seed), np.uint64(episode), np.uint64(STREAM_POLICY))
-        )
-        self._perception_rng = np.uint64(
-            stream_state(np.uint64(seed), np.uint64(episode), np.uint64(STREAM_PERCEPTION))
-        )
-        self._pain_rng = np.uint64(
-            stream_state(np.uint64(seed), np.uint64(episode), np.uint64(STREAM_PAIN))
-        )
-        self._rom_rng = np.uint64(
-            stream_state(np.uint64(seed), np.uint64(episode), np.uint64(STREAM_ROM))
-        )
-        self._explore_rng = np.uint64(
-            stream_state(np.uint64(seed), np.uint64(episode), np.uint64(STREAM_EXPLORE))
-        )
+        # Each generator of the set step starts where the batch kernels' does for this
+        # episode; numba hands uint64 back as a Python int: re-wrap so it is not retyped.
+        streams = (STREAM_POLICY, STREAM_PERCEPTION, STREAM_PAIN, STREAM_ROM, STREAM_EXPLORE)
+        origin = np.uint64(seed), np.uint64(episode)
+        start = (np.uint64(stream_state(*origin, np.uint64(k))) for k in streams)
+        (
+            self._policy_rng,
+            self._perception_rng,
+            self._pain_rng,
+            self._rom_rng,
+            self._explore_rng,
+        ) = start
         self._propensity = 1.0  # of the current set's action (explore sets it)
         self.last_pe = float("nan")
         self.t = 0
@@ -156,36 +152,12 @@ class SessionCore:
         self._fallback = self._heuristic
         self._terms = np.zeros((1, len(model.term_names)), dtype=np.float64)  # previews
 
-    # What happened so far, per set (views of the log the kernels fill).
-    @property
-    def baseline(self) -> np.ndarray:
-        """The hidden baseline reps of every set (drawn at the start)."""
-        return self.log.baseline
-
-    @property
-    def instructed(self) -> np.ndarray:
-        """Reps instructed in the sets done so far."""
-        return self.log.instructed
-
-    @property
-    def achieved(self) -> np.ndarray:
-        """Reps achieved in the sets done so far."""
-        return self.log.achieved
-
-    @property
-    def pe(self) -> np.ndarray:
-        """True PE of the sets done so far."""
-        return self.log.pe
-
-    @property
-    def observed(self) -> np.ndarray:
-        """Reps the robot counted in the sets done so far."""
-        return self.log.observed
-
-    @property
-    def reported(self) -> np.ndarray:
-        """PE the robot heard (NaN: not asked or not understood)."""
-        return self.log.reported
+    def __getattr__(self, name: str) -> np.ndarray:
+        # What happened so far, per set, by its SetLog name (core.baseline, core.reported...):
+        # views of the log the kernels fill.
+        if name in SetLog._fields:
+            return getattr(self.__dict__["log"], name)  # type: ignore[no-any-return]
+        raise AttributeError(name)
 
     @property
     def n_sets(self) -> int:
