@@ -18,23 +18,13 @@ sentence the robot says in :mod:`.wording`.
 
 from __future__ import annotations
 
-from . import slots, views, wording
+from . import engine, slots, views, wording
 from .cohort import find_patient, find_pattern
-from .engine import (
-    MAX_INSTRUCTED_REPS,
-    MAX_OBSERVED_REPS,
-    UNVISITED_NOTE,
-    OutsideLimits,
-    SessionEngine,
-)
+from .engine import *  # noqa: F403 (the engine's public names: its __all__)
 from .log import session_records, write_session_log
 
+# The engine's names, and what the front ends take beside them.
 __all__ = [
-    "MAX_INSTRUCTED_REPS",
-    "MAX_OBSERVED_REPS",
-    "UNVISITED_NOTE",
-    "OutsideLimits",
-    "SessionEngine",
     "find_pattern",
     "find_patient",
     "session_records",
@@ -43,3 +33,4 @@ __all__ = [
     "wording",
     "write_session_log",
 ]
+__all__ += engine.__all__
