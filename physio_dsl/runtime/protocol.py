@@ -228,6 +228,29 @@ class Auth(_Message):
 
 # -- server -> client -------------------------------------------------------------------
 
+# A finished set's pain and ROM, as ``feedback`` reports them and ``hello``'s history repeats.
+HeardPain = Annotated[
+    Literal["none", "mentioned", "strong"] | None,
+    Field(
+        description="The pain the patient's words reported, read apart from the score "
+        "(a twinge is mentioned, a sharp pain strong); null when no words were read."
+    ),
+]
+BodyPart = Annotated[
+    str | None, Field(description="The body part named with the pain (shoulder, lower back).")
+]
+MeasuredRom = Annotated[
+    float | None,
+    Field(
+        description="The set's range of motion in degrees, as measured (live) or by the "
+        "patient model (simulated); null when none was."
+    ),
+]
+RomSource = Annotated[
+    Literal["robot", "operator", "imu", "model"] | None,
+    Field(description="Where the rom came from (the log's rom_source)."),
+]
+
 
 class HistoryEntry(_Message):
     """One finished set, as ``hello`` lists them (what the robot instructed, counted and
@@ -238,18 +261,10 @@ class HistoryEntry(_Message):
     observed_reps: int
     reported_pe: float | None
     shield: str | None
-    pain: Literal["none", "mentioned", "strong"] | None = Field(
-        None, description="The pain heard in the set's answer, as ``feedback`` gave it."
-    )
-    body_part: str | None = None
-    rom: float | None = Field(
-        None,
-        description="The set's range of motion in degrees, as measured (live) or by the patient "
-        "model (simulated); null when none was.",
-    )
-    rom_source: Literal["robot", "operator", "imu", "model"] | None = Field(
-        None, description="Where the rom came from (the log's rom_source)."
-    )
+    pain: HeardPain = None
+    body_part: BodyPart = None
+    rom: MeasuredRom = None
+    rom_source: RomSource = None
 
 
 class Hello(_Message):
@@ -366,22 +381,10 @@ class Feedback(_Message):
     )
     shield: str | None
     utterance: str
-    pain: Literal["none", "mentioned", "strong"] | None = Field(
-        None,
-        description="The pain the patient's words reported, read apart from the score "
-        "(a twinge is mentioned, a sharp pain strong); null when no words were read.",
-    )
-    body_part: str | None = Field(
-        None, description="The body part named with the pain (shoulder, lower back)."
-    )
-    rom: float | None = Field(
-        None,
-        description="The set's range of motion in degrees, as measured (live) or by the patient "
-        "model (simulated); null when none was.",
-    )
-    rom_source: Literal["robot", "operator", "imu", "model"] | None = Field(
-        None, description="Where the rom came from (the log's rom_source)."
-    )
+    pain: HeardPain = None
+    body_part: BodyPart = None
+    rom: MeasuredRom = None
+    rom_source: RomSource = None
 
 
 class Rest(_Message):
@@ -411,24 +414,27 @@ class RestEnd(_Message):
     at: Timestamp
 
 
-class Reminder(_Message):
-    """Nothing came for a while: the robot may remind the patient (``utterance``)."""
+class _Waited(_Message):
+    """What a set has waited for, and how long: what a reminder and a prompt say."""
 
-    type: Literal["reminder"] = "reminder"
+    type: str  # each message's own, first
     set: int
     awaiting: Literal["observation", "answer"]
     waited_seconds: int
+
+
+class Reminder(_Waited):
+    """Nothing came for a while: the robot may remind the patient (``utterance``)."""
+
+    type: Literal["reminder"] = "reminder"
     utterance: str
 
 
-class OperatorPrompt(_Message):
+class OperatorPrompt(_Waited):
     """Still nothing after a reminder: the operator is asked to step in (the count, the
     answer, a pause)."""
 
     type: Literal["operator"] = "operator"
-    set: int
-    awaiting: Literal["observation", "answer"]
-    waited_seconds: int
     text: str
 
 

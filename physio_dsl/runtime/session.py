@@ -35,7 +35,7 @@ import re
 import uuid
 from collections import deque
 from collections.abc import Callable, Iterable
-from dataclasses import dataclass, field
+from dataclasses import asdict, dataclass, field
 from datetime import UTC, datetime
 from pathlib import Path
 from typing import Any
@@ -93,7 +93,7 @@ def check_patient_id(text: str) -> str:
 
 @dataclass(frozen=True)
 class SessionInfo:
-    """What ``hello`` says about the session (from the log's header)."""
+    """What ``hello`` says about the session (from the log's header), field for field."""
 
     session: str
     plan: str
@@ -155,14 +155,8 @@ class _Rest:
     ended_by: str | None = None
 
     def record(self) -> dict[str, Any]:
-        """The rest as a log line keeps it."""
-        return {
-            "rule": self.rule,
-            "seconds": self.seconds,
-            "started_at": self.started_at,
-            "ended_at": self.ended_at,
-            "ended_by": self.ended_by,
-        }
+        """The rest as a log line keeps it (every field but the monotonic deadline)."""
+        return {k: v for k, v in asdict(self).items() if k != "ends_mono"}
 
 
 class _ReplayMismatch(PhysioError):
@@ -279,12 +273,7 @@ class LiveSession:
             )
         return _dump(
             p.Hello(
-                session=self.info.session,
-                plan=self.info.plan,
-                patient_id=self.info.patient_id,
-                profile=self.info.profile,
-                pattern=self.info.pattern,
-                policy=self.info.policy,
+                **asdict(self.info),
                 n_sets=e.n_sets,
                 expected_minutes=round(e.bundle.plan.expected_seconds() / 60.0, 1),
                 next_set=e.set_number,
