@@ -129,41 +129,43 @@
     });
   }
 
-  onSubmit("reps-form", () => {
-    const raw = $("reps-input").value;
-    if (!raw.trim()) {
-      showError("Counted reps: type the number of reps the patient did.");
-      return;
-    }
-    send({ type: "observation", reps: asInteger(raw) }, ["reps-input"]);
-  });
+  // A form sent from one typed field: an empty field is named in words, else the message
+  // made of it goes (the field, and the form's ``others``, cleared once the server takes it).
+  function onFieldSubmit(formId, fieldId, whenEmpty, message, others = []) {
+    onSubmit(formId, () => {
+      const raw = $(fieldId).value;
+      if (!raw.trim()) {
+        showError(whenEmpty);
+        return;
+      }
+      send(message(raw), [fieldId, ...others]);
+    });
+  }
 
-  onSubmit("imu-form", () => {
-    const raw = $("imu-path").value.trim();
-    if (!raw) {
-      showError("IMU recording: type the path of an x-IMU3 recording on the server's machine.");
-      return;
-    }
-    send({ type: "observation", imu: raw }, ["imu-path"]);
-  });
-
-  onSubmit("answer-form", () => {
-    const raw = $("answer-text").value;
-    if (!raw.trim()) {
-      showError("Patient's answer: type what the patient said, or send a PE score.");
-      return;
-    }
-    send({ type: "answer", text: raw }, ["answer-text"]);
-  });
-
-  onSubmit("pe-form", () => {
-    const raw = $("pe-input").value;
-    if (!raw.trim()) {
-      showError("PE score: type a number from 0 to 10.");
-      return;
-    }
-    send({ type: "answer", pe: asNumber(raw), via: "typed" }, ["pe-input"]);
-  });
+  onFieldSubmit(
+    "reps-form",
+    "reps-input",
+    "Counted reps: type the number of reps the patient did.",
+    (raw) => ({ type: "observation", reps: asInteger(raw) }),
+  );
+  onFieldSubmit(
+    "imu-form",
+    "imu-path",
+    "IMU recording: type the path of an x-IMU3 recording on the server's machine.",
+    (raw) => ({ type: "observation", imu: raw.trim() }),
+  );
+  onFieldSubmit(
+    "answer-form",
+    "answer-text",
+    "Patient's answer: type what the patient said, or send a PE score.",
+    (raw) => ({ type: "answer", text: raw }),
+  );
+  onFieldSubmit(
+    "pe-form",
+    "pe-input",
+    "PE score: type a number from 0 to 10.",
+    (raw) => ({ type: "answer", pe: asNumber(raw), via: "typed" }),
+  );
 
   // The 0-10 scale the server offers after answers it could not read: one tap is the score.
   $("scale").addEventListener("click", (event) => {
@@ -176,15 +178,13 @@
     send({ type: "end_rest" });
   });
 
-  onSubmit("override-form", () => {
-    const raw = $("override-reps").value;
-    if (!raw.trim()) {
-      showError("Override: type the reps to instruct for this set.");
-      return;
-    }
-    const message = { type: "override", reps: asInteger(raw), confirm: $("override-confirm").checked };
-    send(message, ["override-reps", "override-confirm"]);
-  });
+  onFieldSubmit(
+    "override-form",
+    "override-reps",
+    "Override: type the reps to instruct for this set.",
+    (raw) => ({ type: "override", reps: asInteger(raw), confirm: $("override-confirm").checked }),
+    ["override-confirm"],
+  );
 
   $("pause-btn").addEventListener("click", () => {
     send({ type: state.paused ? "resume" : "pause" });
