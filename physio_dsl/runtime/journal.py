@@ -293,7 +293,7 @@ def previous_session_pe(
             )
     log_path = folder / LOG_FILE
     records, _torn = _read_records(log_path, _PREVIOUS)
-    heard = []
+    reported = []
     for number, rec in enumerate(records, start=1):
         value = rec.get("reported_pe")
         if value is None:
@@ -303,5 +303,5 @@ def previous_session_pe(
                 f"{log_path}:{number}: reported_pe must be a Borg CR10 score 0-10 or null, "
                 f"got {json.dumps(value)}; {_PREVIOUS}"
             )
-        heard.append(float(value))
-    return sum(heard) / len(heard) if heard else None
+        reported.append(float(value))
+    return sum(reported) / len(reported) if reported else None

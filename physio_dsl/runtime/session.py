@@ -133,7 +133,7 @@ _PAIN_ORDER = {"none": 0, "mentioned": 1, "strong": 2}
 
 
 @dataclass
-class _Heard:
+class _Reported:
     """How the answer of the set now waiting was heard."""
 
     confidence: float | None = None
@@ -198,7 +198,7 @@ class LiveSession:
         self.paused = False
         self.resumed = False
         self._observed: _Observed | None = None  # who observed the set awaiting its answer
-        self._heard = _Heard()
+        self._reported = _Reported()
         # The pain heard in each set's answer (set number -> level, body part), for ``hello``
         self._pain: dict[int, tuple[PainLevel | None, str | None]] = {}
         # The range of motion of each set that had one (set number -> degrees, source).
@@ -440,30 +440,30 @@ class LiveSession:
             )
         rom: float | None = None
         if message.imu is not None:
-            counted, rom = self._count_recording(message.imu)
+            reps, rom = self._count_recording(message.imu)
             observed = _Observed("imu", message.imu)
         elif message.imu_data is not None:
             path = self._save_upload(message.imu_data)
-            counted, rom = self._count_recording(str(path))
+            reps, rom = self._count_recording(str(path))
             observed = _Observed("imu", str(path))
         else:
             assert message.reps is not None
-            counted, observed = message.reps, _Observed(role, None)
+            reps, observed = message.reps, _Observed(role, None)
         # The ROM the robot sent stands over its recording's.
         if message.rom is not None:
             observed.rom, observed.rom_source = float(message.rom), role
         elif rom is not None:
             observed.rom, observed.rom_source = rom, "imu"
-        if not 0 <= counted <= MAX_OBSERVED_REPS:
+        if not 0 <= reps <= MAX_OBSERVED_REPS:
             raise PhysioError(
-                f"the IMU recording counted {counted} reps; a set can count 0 to "
+                f"the IMU recording counted {reps} reps; a set can count 0 to "
                 f"{MAX_OBSERVED_REPS} reps"
             )
-        asks = e.observe(counted)
+        asks = e.observe(reps)
         self._observed = observed
         if asks:
             self._attempt = 1
-            self._heard = _Heard()
+            self._reported = _Reported()
             self._set_prompt([self._question()])
             return list(self._current)
         self._attempt = 0
@@ -513,9 +513,9 @@ class LiveSession:
             raise PhysioError(
                 f"no question is waiting: send the observation of set {self.engine.set_number}"
             )
-        earlier = self._heard  # pain said in an answer asked again still counts
+        earlier = self._reported  # pain said in an answer asked again still counts
         if message.text is not None:
-            self._heard = _Heard(
+            self._reported = _Reported(
                 message.confidence,
                 [a.model_dump() for a in message.alternatives or []],
                 message.via or "speech",
@@ -528,15 +528,15 @@ class LiveSession:
                 return self._ask_again()
             return self._play_live(pe, text, reading)
         via = message.via or "typed"
-        self._heard = _Heard(via=via)
+        self._reported = _Reported(via=via)
         self._keep_worse_pain(earlier)
         return self._play_live(message.pe, None, "scale" if via == "scale" else "pe")
 
-    def _keep_worse_pain(self, earlier: _Heard) -> None:
+    def _keep_worse_pain(self, earlier: _Reported) -> None:
         """Keep the pain of an earlier answer to the same question when it was worse ("my
         knee is killing me" asked again, then "a six")."""
-        if _PAIN_ORDER.get(earlier.pain or "", -1) > _PAIN_ORDER.get(self._heard.pain or "", -1):
-            self._heard.pain, self._heard.body_part = earlier.pain, earlier.body_part
+        if _PAIN_ORDER.get(earlier.pain or "", -1) > _PAIN_ORDER.get(self._reported.pain or "", -1):
+            self._reported.pain, self._reported.body_part = earlier.pain, earlier.body_part
 
     def _ask_again(self) -> list[Message]:
         """An answer that could not be used: the question again, or after enough of them
@@ -557,17 +557,17 @@ class LiveSession:
         except ValueError:
             value = float("nan")
         if value == value:  # a number
-            self._heard.pain = "none"
+            self._reported.pain = "none"
             return (value, "number") if 0.0 <= value <= 10.0 else (None, None)
         alternatives = [
             (str(a["text"]), a.get("confidence"))
-            for a in self._heard.alternatives
+            for a in self._reported.alternatives
             if str(a.get("text") or "").strip()
         ]
         reading = interpret_exertion(
-            text, self._interpreter, alternatives=alternatives, confidence=self._heard.confidence
+            text, self._interpreter, alternatives=alternatives, confidence=self._reported.confidence
         )
-        self._heard.pain, self._heard.body_part = reading.pain, reading.body_part
+        self._reported.pain, self._reported.body_part = reading.pain, reading.body_part
         if reading.score is None:
             return None, None
         return float(reading.score), reading.source
@@ -662,16 +662,16 @@ class LiveSession:
     ) -> list[Message]:
         observed = self._observed
         assert observed is not None
-        heard = self._heard if pe is not None else _Heard()
+        reported = self._reported if pe is not None else _Reported()
         # The pain heard goes into the set step: the plan's stop_if_pain acts on it there.
-        record = self.engine.answer(pe, answer, heard.pain, observed.rom)
+        record = self.engine.answer(pe, answer, reported.pain, observed.rom)
         self._observed = None  # only once the set is done
         self._log_live(record, observed, reading if pe is not None else None, replayed)
-        if heard.pain is not None:
-            self._pain[record.outcome.set_number] = (heard.pain, heard.body_part)
+        if reported.pain is not None:
+            self._pain[record.outcome.set_number] = (reported.pain, reported.body_part)
         if observed.rom is not None and observed.rom_source is not None:
             self._rom[record.outcome.set_number] = (observed.rom, observed.rom_source)
-        return [self._feedback(record, heard.pain, heard.body_part), *self._advance()]
+        return [self._feedback(record, reported.pain, reported.body_part), *self._advance()]
 
     def _play_model(self, replayed: dict[str, Any] | None = None) -> SetRecord:
         record = self.engine.play_model()
@@ -786,7 +786,7 @@ class LiveSession:
                     logged.get("rom_source"),
                 )
                 self._attempt = int(logged.get("attempts") or 0)
-                self._heard = _Heard(
+                self._reported = _Reported(
                     logged.get("confidence"),
                     list(logged.get("alternatives") or []),
                     None,
@@ -840,11 +840,11 @@ class LiveSession:
             "counted_by": observed.counted_by,
             "imu_file": observed.imu_file,
             "reading": reading,
-            "confidence": self._heard.confidence if reading is not None else None,
-            "alternatives": list(self._heard.alternatives) if reading is not None else [],
+            "confidence": self._reported.confidence if reading is not None else None,
+            "alternatives": list(self._reported.alternatives) if reading is not None else [],
             "attempts": self._attempt,
-            "pain": self._heard.pain if reading is not None else None,
-            "body_part": self._heard.body_part if reading is not None else None,
+            "pain": self._reported.pain if reading is not None else None,
+            "body_part": self._reported.body_part if reading is not None else None,
             "rom": observed.rom,
             "rom_source": observed.rom_source,
             **self._when(replayed),
@@ -867,7 +867,7 @@ class LiveSession:
         heard = record.outcome.reported_pe
         pain, body_part = self._model_pain(record) if observed is None else (None, None)
         if observed is not None and reading is not None:
-            pain, body_part = self._heard.pain, self._heard.body_part
+            pain, body_part = self._reported.pain, self._reported.body_part
         # A ROM the robot or operator sent stands; otherwise the patient model's.
         rom, rom_source = record.outcome.rom, None if record.outcome.rom is None else "model"
         if observed is not None and observed.rom is not None:

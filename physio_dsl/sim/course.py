@@ -154,11 +154,11 @@ def play_course(
                         res.sets.append({**head, **rec, "episode": k * n + c})
             for c in here.tolist():
                 played = sim.instructed[c] > 0
-                heard = sim.reported[c][~np.isnan(sim.reported[c])]
+                reported = sim.reported[c][~np.isnan(sim.reported[c])]
                 total = int(sim.instructed[c][played].sum())
-                counted = int(sim.observed[c][played].sum())
-                res.mean_pe[c, k] = float(heard.mean()) if heard.size else np.nan
-                res.achieved_percent[c, k] = 100.0 * counted / total if total else 0.0
+                observed = int(sim.observed[c][played].sum())
+                res.mean_pe[c, k] = float(reported.mean()) if reported.size else np.nan
+                res.achieved_percent[c, k] = 100.0 * observed / total if total else 0.0
                 res.instructed[c, k] = float(sim.instructed[c][played].mean()) if total else 0.0
                 res.baseline[c, k] = float(sim.baseline[c].mean())
                 res.reward[c, k] = float(sim.returns[c])

@@ -341,17 +341,17 @@ class SessionCore:
         )
         self._perception_rng = np.uint64(rng)
         log = self.log
-        seen = int(log.observed[s])
-        heard = float(log.reported[s])
+        observed = int(log.observed[s])
+        reported = float(log.reported[s])
         instructed = int(log.instructed[s])
-        understood = heard == heard
+        understood = reported == reported
         if understood:
-            self.last_pe = heard
+            self.last_pe = reported
         self._heuristic = int(
-            heuristic_next(m.actions, self._heuristic, goal, instructed, seen, heard)
+            heuristic_next(m.actions, self._heuristic, goal, instructed, observed, reported)
         )
         taken = action_index if action_index >= 0 else nearest_action(m.actions, action)
-        self._fallback = int(heuristic_next(m.actions, taken, goal, instructed, seen, heard))
+        self._fallback = int(heuristic_next(m.actions, taken, goal, instructed, observed, reported))
         outcome = SetOutcome(
             set_number=s + 1,
             phase=int(m.session.phase[s]) + 1,

@@ -255,7 +255,7 @@ def state_code(
     last_rom: float | None = None,
 ) -> int:
     """Mixed-radix code of the declared features (first feature slowest); ``carried_pe`` is
-    the mean PE heard in the patient's last session (None: none carried), ``last_rom`` the
+    the mean PE reported in the patient's last session (None: none carried), ``last_rom`` the
     ROM measured in the latest set that had one (None: none yet)."""
     layout = plan.session_layout()
     goals = plan.goal_per_set()
@@ -309,7 +309,7 @@ def state_code(
 def perceive(
     spec: PerceptionSpec | None, rng: SplitMix, achieved: int, pe: float, asked: bool
 ) -> tuple[int, float | None]:
-    """(reps counted, PE heard or None) through the declared perception error.
+    """(reps observed, PE reported or None) through the declared perception error.
 
     Draws, in order: a uniform per achieved rep when reps can be missed, one for an extra
     count when one can happen; when asked, one for "not understood" when that can happen
@@ -317,22 +317,22 @@ def perceive(
     """
     if spec is None:
         return achieved, (pe if asked else None)
-    counted = achieved
+    observed = achieved
     if spec.reps.miss_rate > 0:
-        counted -= sum(1 for _ in range(achieved) if rng.uniform() < spec.reps.miss_rate)
+        observed -= sum(1 for _ in range(achieved) if rng.uniform() < spec.reps.miss_rate)
     if spec.reps.extra_rate > 0 and rng.uniform() < spec.reps.extra_rate:
-        counted += 1
+        observed += 1
     if not asked:
-        return counted, None
+        return observed, None
     err = spec.pe
     if err.unrecognised_rate > 0 and rng.uniform() < err.unrecognised_rate:
-        return counted, None
-    heard = pe + err.bias
+        return observed, None
+    reported = pe + err.bias
     if err.sd > 0:
-        heard += err.sd * rng.normal()
+        reported += err.sd * rng.normal()
     if err.round:
-        heard = float(math.floor(heard + 0.5 + 1e-9))
-    return counted, min(max(heard, 0.0), 10.0)
+        reported = float(math.floor(reported + 0.5 + 1e-9))
+    return observed, min(max(reported, 0.0), 10.0)
 
 
 def feature_card(feature: StateFeature, plan: ExercisePlan) -> int:

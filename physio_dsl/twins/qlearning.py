@@ -14,7 +14,7 @@ loop's order of draws, so the two tables agree to rounding. Written out plainly:
   ``eps_start + (eps_end - eps_start) * min(1, t / max(1, decay_fraction * steps))``:
   one uniform decides, a second picks the action; otherwise it takes the first action
   of highest value.
-* States are built from the reps counted and the PE heard; rewards from the true ones.
+* States are built from the reps observed and the PE reported; rewards from the true ones.
 * ``Q[s, a] += alpha * (r + gamma * max Q[s'] - Q[s, a])``, without the bootstrap after
   the last set; ``alpha`` is the constant learning rate, or ``max(1 / visits, floor)``.
 * Training stops mid-episode once ``steps`` set-steps are spent.
@@ -93,13 +93,13 @@ def q_learning(
         base = baselines(pattern, goals, sd, SplitMix(seed, episode, STREAM_PATIENT), capacity)
         sense = SplitMix(seed, episode, STREAM_PERCEPTION)
         instructed = [0] * n_sets
-        counted = [0] * n_sets
+        observed = [0] * n_sets
         last_pe: float | None = None
         for s in range(n_sets):
             if step >= steps:
                 return q
             code = state_code(
-                state, plan, s, patient.tolerance, counted, instructed, last_pe, carried
+                state, plan, s, patient.tolerance, observed, instructed, last_pe, carried
             )
             eps = eps_start + (eps_end - eps_start) * min(1.0, step / decay)
             explore = rng.uniform() < eps
@@ -108,14 +108,14 @@ def q_learning(
             ins, ach, pe, r, _ = set_outcome(
                 reward, patient, goals[s], base[s], grid[a], s + 1, n_sets
             )
-            seen, heard = perceive(perception, sense, ach, pe, pe_asked(plan, s))
-            instructed[s], counted[s] = ins, seen
-            if heard is not None:
-                last_pe = heard
+            observed_now, reported = perceive(perception, sense, ach, pe, pe_asked(plan, s))
+            instructed[s], observed[s] = ins, observed_now
+            if reported is not None:
+                last_pe = reported
             target = r
             if s + 1 < n_sets:
                 nxt = state_code(
-                    state, plan, s + 1, patient.tolerance, counted, instructed, last_pe, carried
+                    state, plan, s + 1, patient.tolerance, observed, instructed, last_pe, carried
                 )
                 target += gamma * max(q[nxt])
             visits[code][a] += 1

@@ -30,15 +30,15 @@ def shield_set(
     s: int,
     requested: int,
     instructed: list[int],
-    counted: list[int],
-    heard: list[float | None],
+    observed: list[int],
+    reported: list[float | None],
     pains: list[str | None] | None = None,
 ) -> tuple[int, str | None]:
     """(instructed reps, rule name or None) for 0-based set ``s``; 0 reps: the set is skipped.
 
-    ``instructed``, ``counted``, ``heard`` and ``pains`` hold the earlier sets (what the
-    robot asked for, counted, heard as a score (None: none) and heard as pain: ``none``,
-    ``mentioned``, ``strong`` or None when nothing was heard).
+    ``instructed``, ``observed``, ``reported`` and ``pains`` hold the earlier sets (what the
+    robot asked for, observed, reported as a score (None: none) and reported as pain: ``none``,
+    ``mentioned``, ``strong`` or None when nothing was reported).
     """
     if safety is None:
         return requested, None
@@ -56,7 +56,7 @@ def shield_set(
     on_pain = safety.on_pain or "stop"
     if on_pain == "stop" and any(hurt):
         return 0, "stop_if_pain"
-    earlier = [h for h in heard[:s] if h is not None]
+    earlier = [h for h in reported[:s] if h is not None]
     high = safety.max_sets_at_high_pe
     if high is not None and sum(1 for h in earlier if h >= high.pe_at_least) >= high.sets:
         return 0, "max_sets_at_high_pe"
@@ -65,7 +65,7 @@ def shield_set(
     threshold = safety.stop_if_pe_at_least
     ends_block = (safety.on_high_pe or "rest") == "end_block"
     if threshold is not None and ends_block:
-        same_block = [heard[t] for t in range(s) if layout[t][2] == block]
+        same_block = [reported[t] for t in range(s) if layout[t][2] == block]
         if any(h is not None and h >= threshold for h in same_block):
             return 0, "stop_if_pe_at_least"
     reps, rule = requested, None
@@ -79,7 +79,7 @@ def shield_set(
             reps, rule = _limit(base, safety.max_increase, +1), "max_increase"
         if safety.max_decrease is not None and reps < _limit(base, safety.max_decrease, -1):
             reps, rule = _limit(base, safety.max_decrease, -1), "max_decrease"
-        last = heard[s - 1]
+        last = reported[s - 1]
         rest = threshold is not None and not ends_block and last is not None
         heard_high = last is not None and threshold is not None and last >= threshold
         pain_rest = on_pain == "rest" and hurt[s - 1]
@@ -90,11 +90,11 @@ def shield_set(
     if ease is not None and s >= ease.sets:
         window = range(s - ease.sets, s)
         short = all(
-            instructed[t] > 0 and counted[t] < ease.below_percent / 100.0 * instructed[t]
+            instructed[t] > 0 and observed[t] < ease.below_percent / 100.0 * instructed[t]
             for t in window
         )
         if short:
-            cap = counted[s - 1]
+            cap = observed[s - 1]
             if goals[s - 1] != goals[s]:
                 cap = math.floor(cap * goals[s] / goals[s - 1] + 0.5)
             if reps > cap:

@@ -51,14 +51,14 @@ def _nearest(actions: list[float], fraction: float) -> int:
 
 
 def _heuristic_rule(
-    grid: list[float], current: int, goal: int, ins: int, seen: int, heard: float | None
+    grid: list[float], current: int, goal: int, ins: int, observed: int, reported: float | None
 ) -> int:
     """The heuristic's next action index after a set that was played at ``current``."""
-    if seen < ins:
-        return _nearest(grid, seen / goal - 1.0)
-    if heard is not None and heard >= 6.0:
+    if observed < ins:
+        return _nearest(grid, observed / goal - 1.0)
+    if reported is not None and reported >= 6.0:
         return max(current - 1, 0)
-    if heard is not None and heard <= 2.0:
+    if reported is not None and reported <= 2.0:
         return min(current + 1, len(grid) - 1)
     return current
 
@@ -82,9 +82,9 @@ def run_session(
 ) -> list[dict[str, Any]]:
     """Simulate one session in pure Python; one dict per set (the kernel's fields).
 
-    The policy and the state see the reps counted and the PE heard through ``perception``;
+    The policy and the state see the reps observed and the PE reported through ``perception``;
     the reward uses the true ones. ``capacity`` scales the day's baselines and
-    ``carried_pe`` is the mean PE heard in the last session (a course's session). The
+    ``carried_pe`` is the mean PE reported in the last session (a course's session). The
     patient's answer reports pain as its profile's ``pain`` rates say (``pain``: none,
     mentioned, strong; None when not asked). A patient that declares a ROM decline has a
     ``rom`` per played set: the decline's ROM plus the measurement error (None: skipped).
@@ -105,9 +105,9 @@ def run_session(
     rom_rng = SplitMix(seed, episode, STREAM_ROM)
     measure_sd = patient.rom.measure_sd_deg if patient.rom is not None else 0.0
     last_rom: float | None = None
-    counted: list[int] = [0] * n
+    observed: list[int] = [0] * n
     instructed: list[int] = [0] * n
-    heard_pe: list[float | None] = [None] * n
+    reported_pe: list[float | None] = [None] * n
     last_pe: float | None = None
     heuristic = _nearest(grid, 0.0)
     fallback = heuristic  # a table's rule in unvisited states, stepped from its action
@@ -115,7 +115,7 @@ def run_session(
     for s in range(n):
         goal = goals[s]
         code = state_code(
-            state, plan, s, patient.tolerance, counted, instructed, last_pe, carried_pe, last_rom
+            state, plan, s, patient.tolerance, observed, instructed, last_pe, carried_pe, last_rom
         )
         if policy == "fixed":
             a = _nearest(grid, 0.0)
@@ -134,7 +134,7 @@ def run_session(
             raise ValueError(policy)
         requested = instructed_reps(goal, grid[a])
         ins, rule = shield_set(
-            plan.safety, plan, s, requested, instructed, counted, heard_pe, pains
+            plan.safety, plan, s, requested, instructed, observed, reported_pe, pains
         )
         u = pain_rng.uniform()  # one draw every set, asked or not
         said = "strong" if u < strong else "mentioned" if u < strong + mentioned else "none"
@@ -142,23 +142,23 @@ def run_session(
         asked = pe_asked(plan, s)
         if ins == 0:  # skipped by a safety rule: nothing played, nothing perceived
             ach, pe, r, terms = 0, 0.0, 0.0, [0.0] * len(reward.terms)
-            asked, seen, heard = False, 0, None
+            asked, observed_now, reported = False, 0, None
         else:
             shielded = None if ins == requested else ins
             _, ach, pe, r, terms = set_outcome(
                 reward, patient, goal, base[s], grid[a], s + 1, n, shielded
             )
-            seen, heard = perceive(perception, sense_rng, ach, pe, asked)
-        instructed[s], counted[s], heard_pe[s] = ins, seen, heard
+            observed_now, reported = perceive(perception, sense_rng, ach, pe, asked)
+        instructed[s], observed[s], reported_pe[s] = ins, observed_now, reported
         rom = None
         if ins > 0 and patient.rom is not None:
             rom = max(true_rom(pe, patient) + measure_sd * z, 0.0)
             last_rom = rom
         pains[s] = said if asked else None
-        if heard is not None:
-            last_pe = heard
-        heuristic = _heuristic_rule(grid, heuristic, goal, ins, seen, heard)
-        fallback = _heuristic_rule(grid, a, goal, ins, seen, heard)
+        if reported is not None:
+            last_pe = reported
+        heuristic = _heuristic_rule(grid, heuristic, goal, ins, observed_now, reported)
+        fallback = _heuristic_rule(grid, a, goal, ins, observed_now, reported)
         out.append(
             {
                 "set": s + 1,
@@ -172,8 +172,8 @@ def run_session(
                 "achieved_reps": ach,
                 "pe_score": pe,
                 "pe_asked": asked,
-                "observed_reps": seen,
-                "reported_pe": heard,
+                "observed_reps": observed_now,
+                "reported_pe": reported,
                 "pain": pains[s],
                 "rom": rom,
                 "reward": r,
