@@ -96,7 +96,7 @@ class Observation(_ClientMessage):
     )
 
     type: Literal["observation"]
-    reps: Reps | None = Field(None, description="Repetitions counted (0-200).")
+    reps: Reps | None = Field(None, description=f"Repetitions counted (0-{MAX_OBSERVED_REPS}).")
     imu: str | None = Field(
         None, min_length=1, description="Path of an x-IMU3 recording of the set."
     )

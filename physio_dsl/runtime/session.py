@@ -616,9 +616,9 @@ class LiveSession:
         self._server_event("reminder" if self._reminded == 1 else "operator_prompt", seconds)
         if self._reminded == 1:
             words = (
-                "Let me know when you have finished the set."
+                wording.SET_REMINDER_WORDS
                 if awaiting == "observation"
-                else wording.question_text(self.engine.seed, self._block(number), 2)
+                else self.engine.question(number, attempt=2)
             )
             return [
                 _dump(
@@ -647,9 +647,6 @@ class LiveSession:
     def _set_prompt(self, prompt: list[Message]) -> None:
         self._current = prompt
         self._waiting_since, self._reminded = self.clock.mono(), 0
-
-    def _block(self, set_number: int) -> int:
-        return self.engine.layout()[set_number - 1].block
 
     # -- playing sets --------------------------------------------------------------------
 
@@ -979,8 +976,7 @@ class LiveSession:
         return _dump(
             p.Scale(
                 set=self.engine.set_number,
-                text="Please show me on this scale how hard that was, from 0 (nothing at "
-                "all) to 10 (maximal).",
+                text=wording.SCALE_WORDS,
                 labels={f"{score:g}": words for score, words in BORG_CR10},
             )
         )

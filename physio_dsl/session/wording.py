@@ -27,6 +27,8 @@ __all__ = [
     "ARM_WORDS",
     "SIDES",
     "ASK_AGAIN",
+    "SET_REMINDER_WORDS",
+    "SCALE_WORDS",
     "borg_label",
     "stable_pick",
     "question_text",
@@ -47,6 +49,12 @@ __all__ = [
 ]
 
 QUESTIONS = EXERTION_QUESTIONS
+# A live set that has waited long for its count: the robot's reminder.
+SET_REMINDER_WORDS = "Let me know when you have finished the set."
+# After answers it could not read: what the robot says above the 0-10 scale.
+SCALE_WORDS = (
+    "Please show me on this scale how hard that was, from 0 (nothing at all) to 10 (maximal)."
+)
 
 MODE_HINT = {
     "assistive": "help the movement with your other arm or a stick",
