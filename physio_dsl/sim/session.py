@@ -155,8 +155,9 @@ class SessionCore:
     def __getattr__(self, name: str) -> np.ndarray:
         # What happened so far, per set, by its SetLog name (core.baseline, core.reported...):
         # views of the log the kernels fill.
-        if name in SetLog._fields:
-            return getattr(self.__dict__["log"], name)  # type: ignore[no-any-return]
+        log = self.__dict__.get("log")  # absent while a copy is being built
+        if log is not None and name in SetLog._fields:
+            return getattr(log, name)  # type: ignore[no-any-return]
         raise AttributeError(name)
 
     @property
