@@ -59,7 +59,7 @@ def true_returns(bundle, policy: str, pi, ki, seed: int) -> np.ndarray:
 def run(args: argparse.Namespace) -> list[dict]:
     from physio_dsl.compile.evaluation import plan_model
     from physio_dsl.loader import load_plan
-    from physio_dsl.ope.evaluate import METHODS, NoOverlap, candidate, estimate
+    from physio_dsl.ope.evaluate import METHODS, NoOverlap, candidate, estimate, support
     from physio_dsl.ope.logs import sessions_from_simulation
     from physio_dsl.sim.simulate import simulate
 
@@ -86,10 +86,16 @@ def run(args: argparse.Namespace) -> list[dict]:
             for n in sizes:
                 found: dict[str, list] = {m: [] for m in METHODS}
                 refused: dict[str, str] = {}
+                followers, covered = [], []
                 for r in range(args.reps):
                     sessions = np.arange(r * max(sizes), r * max(sizes) + n)
                     sub = _subset(c, sessions)
                     true_value = float(truth[sessions].mean())
+                    # The overlap in these sessions: how many follow the candidate through
+                    # every set (what importance weights rest on), and the share of its
+                    # decisions in a logged (set, state, action) (what fitted Q rests on).
+                    followers.append(int(np.cumprod(sub.ratio > 0, axis=1)[:, -1].sum()))
+                    covered.append(support(sub))
                     for method in METHODS:
                         try:
                             e = estimate(method, sub, resamples=args.resamples, seed=r)
@@ -108,6 +114,8 @@ def run(args: argparse.Namespace) -> list[dict]:
                         "estimated": int(got.shape[0]),
                         "reps": args.reps,
                         "refusal": refused.get(method, ""),
+                        "followers": float(np.median(followers)),
+                        "support": float(np.median(covered)),
                     }
                     if got.shape[0]:
                         err = got[:, 0] - got[:, 4]
@@ -125,23 +133,36 @@ def run(args: argparse.Namespace) -> list[dict]:
 
 
 def table(rows: list[dict]) -> str:
-    """The Markdown table of the rows."""
+    """The Markdown table of the estimated rows, then one line per candidate that every
+    method refused in every repetition, with the overlap its sessions had."""
     lines = [
         "| eps | sessions | candidate | truth | method | estimated | bias | RMSE "
         "| 90% coverage | CI width | ESS |",
         "|---|---|---|---|---|---|---|---|---|---|---|",
     ]
+    refused: dict[tuple, list[dict]] = {}
     for r in rows:
-        if "bias" in r:
-            figures = (
-                f"{r['bias']:+.2f} | {r['rmse']:.2f} | {r['coverage']:.0%} | "
-                f"{r['width']:.2f} | {r['ess']:.1f}"
-            )
-        else:
-            figures = "refused | | | |"
+        if "bias" not in r:
+            refused.setdefault((r["epsilon"], r["sessions"], r["candidate"]), []).append(r)
+            continue
         lines.append(
             f"| {r['epsilon']} | {r['sessions']} | {r['candidate']} | {r['truth']:.2f} | "
-            f"{r['method']} | {r['estimated']}/{r['reps']} | {figures} |"
+            f"{r['method']} | {r['estimated']}/{r['reps']} | {r['bias']:+.2f} | "
+            f"{r['rmse']:.2f} | {r['coverage']:.0%} | {r['width']:.2f} | {r['ess']:.1f} |"
+        )
+    lines += [
+        "",
+        "| eps | sessions | candidate | truth | refused in every repetition | sessions "
+        "following it through all sets (median) | its decisions in a logged (set, state, "
+        "action) (median) |",
+        "|---|---|---|---|---|---|---|",
+    ]
+    for (epsilon, n, name), group in refused.items():
+        r = group[0]
+        methods = ", ".join(g["method"] for g in group)
+        lines.append(
+            f"| {epsilon} | {n} | {name} | {r['truth']:.2f} | {methods} | "
+            f"{r['followers']:.0f} | {r['support']:.1%} |"
         )
     return "\n".join(lines)
 

@@ -61,7 +61,8 @@ def test_no_overlap_is_refused_with_a_reason(explored_logs, capsys):
     code = main(["ope", str(explored_logs), "--policy", "oracle", "--method", "wis"])
     err = capsys.readouterr().err
     assert code == 1
-    assert "oracle wis: refused: no overlap: no logged session takes oracle's actions" in err
+    assert "oracle wis: refused: no overlap in these sessions: though the logs explore" in err
+    assert "no logged session of 90 takes oracle's actions through set" in err
     assert "Traceback" not in err
 
 
@@ -116,3 +117,165 @@ def test_the_gate_refuses_a_table_ope_cannot_vouch_for(explored_logs, tmp_path, 
     meta = json.loads((out / "meta.json").read_text())
     assert meta["gate"]["passed"] is False and meta["gate"]["forced"] is True
     assert meta["logged_sessions"] == 90
+
+
+# --- live logs: the plan's reward over what was counted and heard ---------------------
+
+OPE_DATA = Path(__file__).resolve().parent / "data" / "ope"
+TWO_SETS = OPE_DATA / "two_sets.yaml"
+HAND_LIVE = sorted((OPE_DATA / "live").iterdir())
+
+
+def _counted_reward(row: dict) -> float:
+    # tests/data/ope/counted.yaml by hand: counted / goal, plus 0.2 (1 - (PE - 3)^2 / alpha)
+    # with alpha 2 below PE 2, 3 up to PE 8, else 2; the sum clipped to [-1, 1].
+    pe = row["reported_pe"]
+    alpha = 2.0 if pe < 2 else 3.0 if pe <= 8 else 2.0
+    total = row["observed_reps"] / row["goal_reps"] + 0.2 * (1 - (pe - 3) ** 2 / alpha)
+    return min(max(total, -1.0), 1.0)
+
+
+def test_a_hand_written_live_log_is_estimated_by_its_plans_reward(capsys):
+    # Seven live sessions of P201 (no reward, no simulated field), two sets each; fixed
+    # takes adjustment 0 (index 7) everywhere, so its ratio is 1 / propensity where the
+    # logged index is 7, else 0. Per set, the weighted mean of the rewards by hand.
+    code = main(["ope", str(TWO_SETS), *map(str, HAND_LIVE), "--policy", "fixed", "--json"])
+    captured = capsys.readouterr()
+    assert code == 0, captured.err
+    assert "rewards computed by the plan's reward 'counted'" in captured.err
+    rows = {r["method"]: r for r in map(json.loads, captured.out.splitlines())}
+    sessions = [
+        [json.loads(line) for line in (folder / "session.jsonl").read_text().splitlines()]
+        for folder in HAND_LIVE
+    ]
+    assert not any("reward" in r or "baseline_reps" in r for s in sessions for r in s)
+    reward = np.array([[_counted_reward(r) for r in s] for s in sessions])
+    ratio = np.array([[(r["action_index"] == 7) / r["propensity"] for r in s] for s in sessions])
+    rho = np.cumprod(ratio, axis=1)
+    expected = sum((rho[:, t] * reward[:, t]).sum() / rho[:, t].sum() for t in range(2))
+    assert rows["wis"]["estimate"] == pytest.approx(expected, rel=1e-12)
+    assert rows["wis"]["sessions"] == 7 and rows["wis"]["ess"] == pytest.approx(5.0)
+    # Set 2 is followed only by the five sessions that took index 7 twice (equal weights),
+    # so dr's correction there leaves the weighted mean, as wis.
+    assert rows["dr"]["estimate"] == pytest.approx(expected, rel=1e-9)
+
+
+def test_progress_and_fit_read_the_same_live_log(tmp_path):
+    out = tmp_path / "progress"
+    assert main(["progress", *map(str, HAND_LIVE), "--out", str(out)]) == 0
+    patient = json.loads((out / "progress.json").read_text())["patients"][0]
+    assert patient["patient"] == "P201" and len(patient["sessions"]) == 7
+    counted = [
+        sum(json.loads(x)["observed_reps"] for x in (f / "session.jsonl").read_text().split())
+        for f in HAND_LIVE
+    ]
+    assert [s["counted"] for s in patient["sessions"]] == counted
+    fitted = tmp_path / "fit"
+    assert main(["fit", *map(str, HAND_LIVE), "--out", str(fitted), "--by", "patient"]) == 0
+    doc = json.loads((fitted / "fit.json").read_text())
+    assert doc["sessions_total"] == 7
+
+
+def test_live_rewards_are_the_simulators_where_the_log_holds_what_it_needs(tmp_path):
+    # The same plan simulated with perfect perception: the count is the reps achieved and
+    # the heard score the PE, so the reward computed from a copy of the log without its
+    # simulated fields is the simulator's (the compiled reward) set for set.
+    from physio_dsl.loader import load_plan
+    from physio_dsl.ope.logs import read_logged_sessions
+    from physio_dsl.ope.rewards import plan_rewards
+
+    logs = tmp_path / "sim.jsonl"
+    args = ["sim", str(TWO_SETS), "--episodes", "4", "--seed", "5", "--explore", "0.2"]
+    assert main([*args, "--out", str(logs)]) == 0
+    simulated = ("reward", "reward_counted", "reward_feedback", "baseline_reps", "pe_score")
+    rows = [json.loads(line) for line in logs.read_text().splitlines()]
+    live = tmp_path / "live.jsonl"
+    live.write_text(
+        "".join(json.dumps({k: v for k, v in r.items() if k not in simulated}) + "\n" for r in rows)
+    )
+    bundle = load_plan(TWO_SETS)
+    read = read_logged_sessions([live], 2)
+    assert not read.has_reward
+    computed = plan_rewards(bundle, read)
+    assert computed.has_reward
+    by_set = {(r["episode"], r["set"]): r["reward"] for r in rows}
+    expected = [[by_set[(int(e), s + 1)] for s in range(2)] for e in read.episode]
+    np.testing.assert_allclose(computed.reward, expected, rtol=1e-12)
+
+
+def test_a_live_log_of_the_paper_plan_names_the_missing_field(tmp_path, capsys):
+    from physio_dsl.runtime.session import open_live_session
+
+    from .test_runtime_script import drive
+
+    log = tmp_path / "live"
+    drive(open_live_session(PLAN, "P001", "average_performer", "heuristic", log))
+    capsys.readouterr()
+    assert main(["ope", str(log), "--policy", "fixed", "--method", "fqe"]) == 1
+    err = capsys.readouterr().err
+    assert "the plan's reward 'paper_eq2' term 'reps' needs baseline_reps" in err
+    assert f"{log / 'session.jsonl'}:1" in err and "Traceback" not in err
+
+
+# --- bad input: a message naming the file (and line), exit 1, no traceback ------------
+
+
+@pytest.mark.parametrize(
+    ("name", "text", "policy", "message"),
+    [
+        ("missing", None, "fixed", "missing.jsonl: no such log file or folder"),
+        ("corrupt", 'FIRST\n{"set": 2, "oops\n', "fixed", "corrupt.jsonl:2: not a JSON object"),
+        ("empty", "", "fixed", "empty.jsonl: no logged set in these logs (empty)"),
+        ("unknown", "ALL", "no_such_policy", "'no_such_policy' is neither a built-in policy"),
+    ],
+)
+def test_bad_input_is_a_message(explored_logs, tmp_path, capsys, name, text, policy, message):
+    path = tmp_path / f"{name}.jsonl"
+    if text is not None:
+        whole = explored_logs.read_text()
+        path.write_text(whole if text == "ALL" else text.replace("FIRST", whole.splitlines()[0]))
+    capsys.readouterr()
+    assert main(["ope", str(path), "--policy", policy]) == 1
+    err = capsys.readouterr().err
+    assert message in err and "Traceback" not in err
+
+
+def test_a_log_of_another_plan_is_refused(tmp_path, capsys):
+    # The strengthening plan has 18 sets too, but 12 goal reps where the paper's has 10.
+    logs = tmp_path / "strengthening.jsonl"
+    args = ["sim", str(PLANS / "strengthening.yaml"), "--episodes", "1", "--seed", "1"]
+    assert main([*args, "--out", str(logs)]) == 0
+    capsys.readouterr()
+    assert main(["ope", str(logs), "--policy", "fixed"]) == 1
+    err = capsys.readouterr().err
+    assert f"{logs}:1: set 1's goal is 12 reps in this log but 10 in" in err
+    assert "a log of another plan?" in err and "Traceback" not in err
+
+
+def test_the_gate_refuses_a_lower_bound_below_the_logged_policys(
+    explored_logs, tmp_path, capsys, monkeypatch
+):
+    # ope vouches for the table, but with a lower bound below the logged policy's own:
+    # not saved unless forced. (The estimate is pinned so that only the comparison is
+    # tested; the estimators are tested above and in test_ope_estimators.py.)
+    from physio_dsl.ope import offline
+    from physio_dsl.ope.evaluate import Estimate
+
+    returns = [sum(r["reward"] for r in s) for s in _sessions(explored_logs)]
+    low = min(returns) - 1.0  # below any bootstrap bound of the logged returns
+
+    def pinned(method, c, **_):
+        return Estimate(c.name, method, low + 0.5, low, low + 1.0, c.reward.shape[0], 9.0)
+
+    monkeypatch.setattr(offline, "estimate", pinned)
+    out = tmp_path / "offline"
+    args = ["train", str(PLANS.parent / "policies" / "paper_q.yaml")]
+    args += ["--from-logs", str(explored_logs), "--out", str(out)]
+    assert main(args) == 1
+    err = capsys.readouterr().err
+    assert f"not saved: its lower bound {low:.3f} is below the logged policy's" in err
+    assert not out.exists() and "Traceback" not in err
+    assert main([*args, "--force"]) == 0
+    gate = json.loads((out / "meta.json").read_text())["gate"]
+    assert gate["passed"] is False and gate["forced"] is True
+    assert gate["ci_low"] == pytest.approx(low) and gate["behaviour_ci_low"] > low

@@ -36,13 +36,15 @@ def test_fitted_q_evaluation_by_hand():
     # Every session's value before set 2 under action 0 is 0.5. Set 1: the sessions that
     # took action 0 in state 0 have 1 + 0.5, 1 + 0.5, 0 + 0.5: Q = 3.5 / 3.
     q, v = _scratch()
-    assert estimators.fqe(ALL, R, X, A, B, 2, 2, q, v) == pytest.approx(3.5 / 3)
+    assert estimators.fqe_table(ALL, R, X, A, B, 2, 2, q, v) == 0
+    assert v[:, 0].mean() == pytest.approx(3.5 / 3)
     assert q[1, 1, 0] == pytest.approx(0.5) and q[0, 0, 1] == pytest.approx(0.5)
 
 
 def test_doubly_robust_by_hand():
     q, v = _scratch()
-    value, ess = estimators.dr(ALL, R, RATIO, X, A, B, 2, 2, q, v)
+    assert estimators.fqe_table(ALL, R, X, A, B, 2, 2, q, v) == 0
+    value, ess = estimators.dr(ALL, R, RATIO, X, A, q, v)
     # Set 1: the fitted value 3.5/3, plus the weights (2, 0, 2, 1.25)/5.25 times the
     # surprises (1 - 3.5/3, ., 1 - 3.5/3, 0 - 3.5/3). Set 2: the fitted 0.5 under the set 1
     # weights, plus the weights (4, 0, 0, 1.5625)/5.5625 times (0.5 - 0.5, ., ., 0 - 0.5).
@@ -61,10 +63,10 @@ def test_no_overlap_gives_no_estimate():
     # Action 1 was logged at both sets, but never in state 1 at set 2: backed off (counted).
     q, v = _scratch()
     assert estimators.fqe_table(ALL, R, X, A, other, 2, 2, q, v) == 2
-    # An action never logged at a set at all: no estimate.
+    # An action never logged at a set at all: no estimate (-1).
     three = np.full((4, 2), 2, dtype=np.int64)
     q3, v3 = np.empty((2, 2, 3)), np.empty((4, 2))
-    assert np.isnan(estimators.fqe(ALL, R, X, A, three, 2, 3, q3, v3))
+    assert estimators.fqe_table(ALL, R, X, A, three, 2, 3, q3, v3) == -1
 
 
 def test_a_resample_with_repeats_counts_each_copy():

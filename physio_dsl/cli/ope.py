@@ -52,6 +52,7 @@ def ope(
     from ..loader.shipped import PAPER_PLAN, shipped_path
     from ..ope.evaluate import METHODS, NoOverlap, applicable, candidate, estimate_all
     from ..ope.logs import read_logged_sessions
+    from ..ope.rewards import plan_rewards
     from .console import say
 
     methods = list(method) or list(METHODS)
@@ -63,14 +64,22 @@ def ope(
     logs = logs[1:] if plan is not None else logs
     if not logs:
         raise PhysioError("give the session logs to evaluate on (after the plan)")
-    bundle = load_plan(plan if plan is not None else shipped_path(PAPER_PLAN))
+    plan_path = plan if plan is not None else shipped_path(PAPER_PLAN)
+    bundle = load_plan(plan_path)
     n_sets = bundle.plan.n_sets
-    logged = read_logged_sessions(list(logs), n_sets)
-    if logged.n_sessions == 0:
-        raise PhysioError(f"no complete session of {n_sets} sets in the logs")
+    read = read_logged_sessions(list(logs), n_sets, bundle.plan.goal_per_set(), str(plan_path))
+    if read.n_sessions == 0:
+        if not read.dropped:
+            raise PhysioError(f"{', '.join(read.files)}: no logged set in these logs (empty)")
+        raise PhysioError(
+            f"no complete session of {n_sets} sets in the logs ({read.dropped} incomplete)"
+        )
+    logged = plan_rewards(bundle, read)
     dropped = f" ({logged.dropped} incomplete left out)" if logged.dropped else ""
     uses = "; ".join(f"{m}: {why or 'applies'}" for m, why in applicable(logged).items())
     say(f"{logged.n_sessions} logged session(s){dropped}; {uses}")
+    if logged.reward_note and logged.has_reward:
+        say(f"rewards {logged.reward_note}")
     try:
         cand = candidate(bundle, logged, policy, seed)
     except NoOverlap as exc:

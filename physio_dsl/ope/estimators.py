@@ -2,7 +2,9 @@
 
 Every estimator takes [sessions, sets] arrays of logged sessions and the index of the
 sessions to use (all of them, or a bootstrap resample, possibly with repeats), and
-returns NaN where the sessions cannot support an estimate (no overlap). The value is the
+says where the sessions cannot support an estimate (WIS: NaN; the fitted table: -1).
+Fitted Q evaluation's estimate is the mean of the fitted values before the first set;
+doubly robust corrects the same fitted table. The value is the
 expected total reward of a session (the sets are undiscounted: a session has a fixed
 number of sets).
 
@@ -23,7 +25,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-__all__ = ["wis", "fqe", "dr", "fqe_table", "kish"]
+__all__ = ["wis", "dr", "fqe_table", "kish"]
 
 
 @njit(cache=True, error_model="numpy")
@@ -38,6 +40,16 @@ def kish(weights: np.ndarray) -> float:
 
 
 @njit(cache=True, error_model="numpy")
+def _advance(rho: np.ndarray, idx: np.ndarray, ratio: np.ndarray, t: int) -> float:
+    """Multiply each session's weight by its ratio at set ``t``; return the weights' sum."""
+    total = 0.0
+    for j in range(idx.shape[0]):
+        rho[j] *= ratio[idx[j], t]
+        total += rho[j]
+    return total
+
+
+@njit(cache=True, error_model="numpy")
 def wis(idx: np.ndarray, reward: np.ndarray, ratio: np.ndarray) -> tuple[float, float]:
     """(estimate, effective sample size) of per-decision weighted importance sampling.
 
@@ -45,19 +57,16 @@ def wis(idx: np.ndarray, reward: np.ndarray, ratio: np.ndarray) -> tuple[float, 
     ratios through ``t``; NaN when no session of ``idx`` follows the candidate through
     some set. The sample size is the smallest Kish size over the sets.
     """
-    n = idx.shape[0]
-    rho = np.ones(n)
+    rho = np.ones(idx.shape[0])
     value = 0.0
     ess = np.inf
     for t in range(reward.shape[1]):
-        total = 0.0
-        weighted = 0.0
-        for j in range(n):
-            rho[j] *= ratio[idx[j], t]
-            total += rho[j]
-            weighted += rho[j] * reward[idx[j], t]
+        total = _advance(rho, idx, ratio, t)
         if total <= 0.0:
             return np.nan, 0.0
+        weighted = 0.0
+        for j in range(idx.shape[0]):
+            weighted += rho[j] * reward[idx[j], t]
         value += weighted / total
         ess = min(ess, kish(rho))
     return value, ess
@@ -122,48 +131,23 @@ def fqe_table(
 
 
 @njit(cache=True, error_model="numpy")
-def fqe(
-    idx: np.ndarray,
-    reward: np.ndarray,
-    x: np.ndarray,
-    a: np.ndarray,
-    b: np.ndarray,
-    n_states: int,
-    n_actions: int,
-    q: np.ndarray,
-    v: np.ndarray,
-) -> float:
-    """Fitted Q evaluation: the mean of the candidate's fitted value before the first set."""
-    if fqe_table(idx, reward, x, a, b, n_states, n_actions, q, v) < 0:
-        return np.nan
-    total = 0.0
-    for j in range(idx.shape[0]):
-        total += v[j, 0]
-    return total / idx.shape[0]
-
-
-@njit(cache=True, error_model="numpy")
 def dr(
     idx: np.ndarray,
     reward: np.ndarray,
     ratio: np.ndarray,
     x: np.ndarray,
     a: np.ndarray,
-    b: np.ndarray,
-    n_states: int,
-    n_actions: int,
     q: np.ndarray,
     v: np.ndarray,
 ) -> tuple[float, float]:
-    """(estimate, effective sample size) of the weighted doubly robust estimator.
+    """(estimate, effective sample size) of the weighted doubly robust estimator, over the
+    table ``q`` and values ``v`` that :func:`fqe_table` fitted on the same sessions ``idx``.
 
     Per set: the fitted value under the candidate, weighted by the normalised ratios
     through the set before, plus the reward's surprise over the fitted Q of the logged
     action, weighted through this set (Thomas and Brunskill's weighted DR). Where no
     session follows the candidate any further, the fitted values alone carry the rest.
     """
-    if fqe_table(idx, reward, x, a, b, n_states, n_actions, q, v) < 0:
-        return np.nan, 0.0
     n = idx.shape[0]
     rho = np.ones(n)
     before = np.full(n, 1.0 / n)
@@ -171,10 +155,7 @@ def dr(
     value = 0.0
     ess = np.inf
     for t in range(reward.shape[1]):
-        total = 0.0
-        for j in range(n):
-            rho[j] *= ratio[idx[j], t]
-            total += rho[j]
+        total = _advance(rho, idx, ratio, t)
         for j in range(n):
             now[j] = rho[j] / total if total > 0.0 else 0.0
         ess = min(ess, kish(rho))

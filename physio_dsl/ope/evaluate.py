@@ -10,6 +10,7 @@ cannot support it.
 
 from __future__ import annotations
 
+import dataclasses
 from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any
@@ -31,7 +32,6 @@ __all__ = [
     "NoOverlap",
     "Estimate",
     "Candidate",
-    "candidate_actions",
     "replay",
     "prepare",
     "estimate",
@@ -61,16 +61,8 @@ class Estimate:
     ess: float  # effective sample size (weighted methods); FQE: the sessions
 
     def as_json(self) -> dict[str, Any]:
-        """The ``physio ope --json`` object."""
-        return {
-            "policy": self.policy,
-            "method": self.method,
-            "estimate": self.estimate,
-            "ci_low": self.ci_low,
-            "ci_high": self.ci_high,
-            "sessions": self.sessions,
-            "ess": self.ess,
-        }
+        """The ``physio ope --json`` object: every field by name."""
+        return dataclasses.asdict(self)
 
 
 @dataclass(frozen=True)
@@ -109,17 +101,6 @@ def _pattern_indices(model: CompiledModel, logs: LoggedSessions) -> np.ndarray:
         [model.pattern_ids.index(k) if k in model.pattern_ids else 0 for k in logs.pattern],
         dtype=np.int64,
     )
-
-
-def candidate_actions(
-    model: CompiledModel,
-    policy: Policy,
-    logs: LoggedSessions,
-    seed: int = 0,
-    noise_sd: float | None = None,
-) -> np.ndarray:
-    """The action ``policy`` takes before every logged set ([sessions, sets])."""
-    return replay(model, policy, logs, seed, noise_sd)[0]
 
 
 def replay(
@@ -172,9 +153,8 @@ def prepare(
     are ``actions`` (``uniform``: a candidate that draws uniformly, the random policy)."""
     if not logs.has_reward:
         raise NoOverlap(
-            "these logs record no rewards (a live session: the reward needs the patient's "
-            "hidden baseline reps), so no estimator applies; simulate with the plan's "
-            "cohort (physio sim) to evaluate a policy"
+            f"these logs record no rewards and none can be computed ({_no_reward(logs)}), "
+            "so no estimator applies"
         )
     if logs.n_sessions == 0:
         raise NoOverlap("no complete logged session to estimate from")
@@ -199,13 +179,21 @@ def prepare(
     )
 
 
+def _no_reward(logs: LoggedSessions) -> str:
+    return logs.reward_note or (
+        "the reward needs quantities these logs do not record; simulate with the plan's "
+        "cohort (physio sim) to evaluate a policy"
+    )
+
+
 def _one(method: str, c: Candidate, idx: np.ndarray, q: np.ndarray, v: np.ndarray):
     if method == "wis":
         return estimators.wis(idx, c.reward, c.ratio)
+    if estimators.fqe_table(idx, c.reward, c.x, c.a, c.b, c.n_states, c.n_actions, q, v) < 0:
+        return np.nan, 0.0
     if method == "dr":
-        return estimators.dr(idx, c.reward, c.ratio, c.x, c.a, c.b, c.n_states, c.n_actions, q, v)
-    value = estimators.fqe(idx, c.reward, c.x, c.a, c.b, c.n_states, c.n_actions, q, v)
-    return value, float(idx.shape[0])
+        return estimators.dr(idx, c.reward, c.ratio, c.x, c.a, q, v)
+    return float(v[: idx.shape[0], 0].mean()), float(idx.shape[0])
 
 
 def support(c: Candidate) -> float:
@@ -251,7 +239,8 @@ def estimate(
             raise NoOverlap(
                 f"no overlap: only {share:.1%} of {c.name}'s decisions on the logged "
                 f"histories were ever logged in that set and state (needed: "
-                f"{min_support:.0%}); {_ENDS[method]} would rest on the rest's guesses"
+                f"{min_support:.0%}); {_ENDS[method]} would rest on the rest's guesses (the "
+                "set's mean for the action over every state, confounded by who got it)"
             )
     n, n_sets = c.reward.shape
     q = np.empty((n_sets, c.n_states, c.n_actions))
@@ -263,8 +252,8 @@ def estimate(
     if method == "wis" and ess < min_ess:
         raise NoOverlap(
             f"no overlap: the importance weights' effective sample size is {ess:.1f} "
-            f"sessions (needed: {min_ess:g}): a few sessions that happen to follow "
-            f"{c.name} would make the estimate"
+            f"sessions (needed: {min_ess:g}): the few sessions that happen to follow "
+            f"{c.name} would make the estimate, and no interval would mean much"
         )
     rng = np.random.default_rng(seed)
     draws = []
@@ -274,7 +263,7 @@ def estimate(
         if np.isfinite(draw):
             draws.append(draw)
     # A resample without support counts as an interval as wide as the logs allow: when
-    # more than a tenth of them have none, the interval is not reported as if it held.
+    # more than a quarter of them have none, the interval is not reported as if it held.
     if len(draws) < 0.75 * resamples:
         lacks = (
             f"no session that follows {c.name} through every set"
@@ -290,15 +279,31 @@ def estimate(
     return Estimate(c.name, method, float(value), float(low), float(high), n, float(ess))
 
 
+def _thin(c: Candidate) -> str:
+    """Why the importance weights hold no estimate although every action had a chance."""
+    follows = np.cumprod(c.ratio > 0, axis=1).sum(axis=0)
+    last = int(np.argmax(follows == 0)) + 1
+    counts = ", ".join(str(int(k)) for k in follows[:last])
+    sets = ", ".join(str(t + 1) for t in range(last))
+    smallest = float(np.nanmin(c.ratio[c.ratio > 0] ** -1)) if (c.ratio > 0).any() else 0.0
+    chance = (
+        f"though the logs explore ({c.name}'s action, where it was taken, had a logged "
+        f"probability of at least {smallest:.4f}, so each of its actions had a chance), "
+        if smallest > 0.0
+        else ""
+    )
+    return (
+        f"no overlap in these sessions: {chance}no logged session of {c.reward.shape[0]} takes "
+        f"{c.name}'s actions through set {last} (of {c.reward.shape[1]}): sessions "
+        f"following it through sets {sets}: {counts}; so importance sampling has nothing "
+        "to weigh there (its effective sample size is 0); a candidate that leaves the "
+        "logged rule at many sets needs far more sessions or more exploration"
+    )
+
+
 def _refusal(method: str, c: Candidate) -> str:
     if method == "wis":
-        follows = np.cumprod(c.ratio > 0, axis=1).sum(axis=0)
-        last = int(np.argmax(follows == 0)) + 1
-        return (
-            f"no overlap: no logged session takes {c.name}'s actions through set {last} "
-            f"(of {c.reward.shape[1]}), so importance sampling has nothing to weigh; use "
-            "fqe or dr, or log with more exploration"
-        )
+        return _thin(c)
     seen = np.zeros((c.reward.shape[1], c.n_actions), dtype=bool)
     for t in range(c.reward.shape[1]):
         seen[t, np.unique(c.a[:, t])] = True
@@ -330,7 +335,7 @@ def applicable(logs: LoggedSessions) -> dict[str, str]:
     why: dict[str, str] = {}
     for method in METHODS:
         if not logs.has_reward:
-            why[method] = "no rewards logged (a live session)"
+            why[method] = "no rewards logged (a live session), none computable"
         elif method in ("wis", "dr") and not logs.has_propensity:
             why[method] = "no propensity logged (a rule that did not explore, or a live session)"
         else:
@@ -356,7 +361,7 @@ def candidate(
         )
     chosen = resolve_policy(policy, model)
     model = getattr(chosen, "model", model)
-    actions_taken = candidate_actions(model, chosen, logs, seed, noise_sd)
+    actions_taken = replay(model, chosen, logs, seed, noise_sd)[0]
     return prepare(
         chosen.name,
         logs,

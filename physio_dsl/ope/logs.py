@@ -11,7 +11,9 @@ supports no estimate of a reward at all.
 
 from __future__ import annotations
 
+import dataclasses
 import json
+from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -20,7 +22,7 @@ import numpy as np
 
 from ..errors import PhysioError
 
-__all__ = ["LoggedSessions", "read_logged_sessions", "log_files"]
+__all__ = ["LoggedSessions", "read_logged_sessions", "log_files", "sessions_from_simulation"]
 
 # What every logged set needs, and where the record's set number is.
 _NEEDED = ("set", "action_index", "instructed_reps", "observed_reps", "state")
@@ -44,6 +46,13 @@ class LoggedSessions:
     propensity: np.ndarray  # float64[N, S] (NaN: not logged)
     baseline: np.ndarray  # int64[N, S] hidden baseline reps (-1: not logged)
     dropped: int  # sessions left out because some of their sets were missing
+    goal: np.ndarray | None = None  # int64[N, S] the plan's goal reps (-1: not logged)
+    rom: np.ndarray | None = None  # float64[N, S] range of motion in degrees (NaN: none)
+    action_value: np.ndarray | None = None  # float64[N, S] the adjustment (NaN: none)
+    line: np.ndarray | None = None  # int64[N, S] each set's line in its file (0: not read)
+    source: tuple[str, ...] = ()  # each session's file ("": not read from one)
+    files: tuple[str, ...] = ()  # every file read
+    reward_note: str = ""  # how the rewards came to be, or why there are none
 
     @property
     def n_sessions(self) -> int:
@@ -68,6 +77,23 @@ class LoggedSessions:
     def returns(self) -> np.ndarray:
         """Each session's total reward."""
         return np.asarray(self.reward.sum(axis=1), dtype=np.float64)
+
+    def where(self, i: int, t: int) -> str:
+        """``file:line`` of session ``i``'s set ``t`` (0-based), or the session's number."""
+        if self.source and self.line is not None and self.line[i, t] > 0:
+            return f"{self.source[i]}:{int(self.line[i, t])}"
+        return f"session {i + 1}, set {t + 1}"
+
+    def subset(self, rows: np.ndarray) -> LoggedSessions:
+        """The sessions ``rows`` (indices), every column alike."""
+        changes: dict[str, Any] = {}
+        for f in dataclasses.fields(self):
+            value = getattr(self, f.name)
+            if isinstance(value, np.ndarray):
+                changes[f.name] = value[rows]
+            elif isinstance(value, tuple) and f.name != "files" and len(value) == self.n_sessions:
+                changes[f.name] = tuple(value[int(i)] for i in rows)
+        return dataclasses.replace(self, **changes)
 
 
 def log_files(paths: list[Path]) -> list[Path]:
@@ -122,10 +148,15 @@ def _number(row: dict[str, Any], column: str, default: float) -> float:
     return float(value)
 
 
-def read_logged_sessions(paths: list[Path], n_sets: int) -> LoggedSessions:
-    """The complete sessions of ``n_sets`` sets in the logs ``paths`` (files or folders)."""
+def read_logged_sessions(
+    paths: list[Path], n_sets: int, goals: Sequence[int] | None = None, plan: str = "the plan"
+) -> LoggedSessions:
+    """The complete sessions of ``n_sets`` sets in the logs ``paths`` (files or folders);
+    with the plan's ``goals`` per set, a set logged with another goal is refused as a log
+    of another plan."""
     sessions: dict[tuple[str, int], dict[int, dict[str, Any]]] = {}
-    for path in log_files(paths):
+    files = log_files(paths)
+    for path in files:
         for row in _rows(path):
             number_in_log = int(_number(row, "episode", -1))
             key = (str(path), number_in_log)
@@ -133,7 +164,15 @@ def read_logged_sessions(paths: list[Path], n_sets: int) -> LoggedSessions:
             number = int(_number(row, "set", 0))
             if not 1 <= number <= n_sets:
                 raise PhysioError(
-                    f"{row['_where']}: set {number} is outside the plan's 1..{n_sets}"
+                    f"{row['_where']}: set {number} is outside the plan's 1..{n_sets} "
+                    f"(a log of another plan? give the plan it was played on first)"
+                )
+            goal = row.get("goal_reps")
+            if goals is not None and goal is not None and goal != goals[number - 1]:
+                raise PhysioError(
+                    f"{row['_where']}: set {number}'s goal is {goal!r} reps in this log but "
+                    f"{goals[number - 1]} in {plan}: a log of another plan? (give the plan "
+                    "it was played on first)"
                 )
             sets[number] = row
     complete = [(key, sets) for key, sets in sessions.items() if len(sets) == n_sets]
@@ -148,13 +187,19 @@ def read_logged_sessions(paths: list[Path], n_sets: int) -> LoggedSessions:
         "reward": np.full(shape, np.nan),
         "propensity": np.full(shape, np.nan),
         "baseline": np.full(shape, -1, dtype=np.int64),
+        "goal": np.full(shape, -1, dtype=np.int64),
+        "rom": np.full(shape, np.nan),
+        "action_value": np.full(shape, np.nan),
+        "line": np.zeros(shape, dtype=np.int64),
     }
     patient: list[str] = []
     tolerance: list[str] = []
     pattern: list[str | None] = []
     policy: list[str] = []
     episode = np.zeros(n, dtype=np.int64)
-    for i, ((_, ep), sets) in enumerate(complete):
+    source: list[str] = []
+    for i, ((name, ep), sets) in enumerate(complete):
+        source.append(name)
         first = sets[1]
         tolerance.append(str(first.get("tolerance") or ""))
         patient.append(str(first.get("patient") or first.get("tolerance") or ""))
@@ -171,6 +216,10 @@ def read_logged_sessions(paths: list[Path], n_sets: int) -> LoggedSessions:
             out["reward"][i, s] = _number(row, "reward", np.nan)
             out["propensity"][i, s] = _number(row, "propensity", np.nan)
             out["baseline"][i, s] = int(_number(row, "baseline_reps", -1))
+            out["goal"][i, s] = int(_number(row, "goal_reps", -1))
+            out["rom"][i, s] = _number(row, "rom", np.nan)
+            out["action_value"][i, s] = _number(row, "action", np.nan)
+            out["line"][i, s] = int(row["_where"].rsplit(":", 1)[1])
     return LoggedSessions(
         patient=tuple(patient),
         tolerance=tuple(tolerance),
@@ -178,6 +227,8 @@ def read_logged_sessions(paths: list[Path], n_sets: int) -> LoggedSessions:
         policy=tuple(policy),
         episode=episode,
         dropped=len(sessions) - n,
+        source=tuple(source),
+        files=tuple(str(f) for f in files),
         **out,
     )
 
@@ -207,4 +258,5 @@ def sessions_from_simulation(result: Any) -> LoggedSessions:
         propensity=propensity,
         baseline=np.asarray(log.baseline, dtype=np.int64).copy(),
         dropped=0,
+        action_value=np.asarray(model.actions, dtype=np.float64)[np.asarray(log.action)],
     )

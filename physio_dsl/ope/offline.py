@@ -12,7 +12,6 @@ and is judged on the rest, never on the sessions it learned from.
 
 from __future__ import annotations
 
-import dataclasses
 import hashlib
 import json
 import sys
@@ -140,29 +139,8 @@ def split_sessions(logs: LoggedSessions) -> tuple[LoggedSessions, LoggedSessions
     the half the gate judges it on (judged on its own data, a table looks better than it
     is: it picked what those sessions happened to reward)."""
 
-    def part(rows: np.ndarray) -> LoggedSessions:
-        def pick(values: tuple[Any, ...]) -> tuple[Any, ...]:
-            return tuple(values[i] for i in rows)
-
-        return dataclasses.replace(
-            logs,
-            patient=pick(logs.patient),
-            tolerance=pick(logs.tolerance),
-            pattern=pick(logs.pattern),
-            policy=pick(logs.policy),
-            episode=logs.episode[rows],
-            action=logs.action[rows],
-            instructed=logs.instructed[rows],
-            observed=logs.observed[rows],
-            reported=logs.reported[rows],
-            state=logs.state[rows],
-            reward=logs.reward[rows],
-            propensity=logs.propensity[rows],
-            baseline=logs.baseline[rows],
-        )
-
     everyone = np.arange(logs.n_sessions)
-    return part(everyone[0::2]), part(everyone[1::2])
+    return logs.subset(everyone[0::2]), logs.subset(everyone[1::2])
 
 
 def _gate_method(logs: LoggedSessions) -> str:
