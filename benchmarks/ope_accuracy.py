@@ -59,6 +59,7 @@ def true_returns(bundle, policy: str, pi, ki, seed: int) -> np.ndarray:
 def run(args: argparse.Namespace) -> list[dict]:
     from physio_dsl.compile.evaluation import plan_model
     from physio_dsl.loader import load_plan
+    from physio_dsl.ope.estimators import kish
     from physio_dsl.ope.evaluate import METHODS, NoOverlap, candidate, estimate, support
     from physio_dsl.ope.logs import sessions_from_simulation
     from physio_dsl.sim.simulate import simulate
@@ -86,7 +87,7 @@ def run(args: argparse.Namespace) -> list[dict]:
             for n in sizes:
                 found: dict[str, list] = {m: [] for m in METHODS}
                 refused: dict[str, str] = {}
-                followers, covered = [], []
+                followers, weights_ess, covered = [], [], []
                 for r in range(args.reps):
                     sessions = np.arange(r * max(sizes), r * max(sizes) + n)
                     sub = _subset(c, sessions)
@@ -94,7 +95,9 @@ def run(args: argparse.Namespace) -> list[dict]:
                     # The overlap in these sessions: how many follow the candidate through
                     # every set (what importance weights rest on), and the share of its
                     # decisions in a logged (set, state, action) (what fitted Q rests on).
-                    followers.append(int(np.cumprod(sub.ratio > 0, axis=1)[:, -1].sum()))
+                    rho = np.cumprod(sub.ratio, axis=1)
+                    followers.append(int((rho[:, -1] > 0).sum()))
+                    weights_ess.append(float(min(map(kish, rho.T))))
                     covered.append(support(sub))
                     for method in METHODS:
                         try:
@@ -115,6 +118,7 @@ def run(args: argparse.Namespace) -> list[dict]:
                         "reps": args.reps,
                         "refusal": refused.get(method, ""),
                         "followers": float(np.median(followers)),
+                        "weights_ess": float(np.median(weights_ess)),
                         "support": float(np.median(covered)),
                     }
                     if got.shape[0]:
@@ -133,8 +137,9 @@ def run(args: argparse.Namespace) -> list[dict]:
 
 
 def table(rows: list[dict]) -> str:
-    """The Markdown table of the estimated rows, then one line per candidate that every
-    method refused in every repetition, with the overlap its sessions had."""
+    """The Markdown table of the estimated rows, then one line per candidate and size with
+    the methods that refused it in every repetition and the overlap its sessions had
+    (medians over the repetitions)."""
     lines = [
         "| eps | sessions | candidate | truth | method | estimated | bias | RMSE "
         "| 90% coverage | CI width | ESS |",
@@ -153,16 +158,17 @@ def table(rows: list[dict]) -> str:
     lines += [
         "",
         "| eps | sessions | candidate | truth | refused in every repetition | sessions "
-        "following it through all sets (median) | its decisions in a logged (set, state, "
-        "action) (median) |",
-        "|---|---|---|---|---|---|---|",
+        "following it through all sets | weights' ESS (least over the sets) | its decisions "
+        "in a logged (set, state, action) |",
+        "|---|---|---|---|---|---|---|---|",
     ]
     for (epsilon, n, name), group in refused.items():
         r = group[0]
         methods = ", ".join(g["method"] for g in group)
+        logged = f"{r['support']:.1%}" if r["support"] > 0 else "an action never logged at a set"
         lines.append(
             f"| {epsilon} | {n} | {name} | {r['truth']:.2f} | {methods} | "
-            f"{r['followers']:.0f} | {r['support']:.1%} |"
+            f"{r['followers']:.0f} | {r['weights_ess']:.1f} | {logged} |"
         )
     return "\n".join(lines)
 

@@ -32,6 +32,7 @@ __all__ = [
     "Q_TABLE_FILE",
     "PPO_FILE",
     "write_artifact",
+    "trained_on",
     "read_meta",
     "artifact_specs",
     "load_policy",
@@ -53,6 +54,19 @@ _REQUIRED_META: dict[str, type | tuple[type, ...]] = {
     "actions": dict,
     "config_hash": str,
 }
+
+
+def trained_on(model: CompiledModel, state: StateSpec, actions: ActionSpec) -> dict[str, Any]:
+    """The part of ``meta.json`` that says what a table was trained on: the cohort, its
+    patterns and noise, and the state and actions (declared, and as compiled)."""
+    return {
+        "patients": list(model.patient_ids),
+        "patterns": list(model.pattern_ids),
+        "noise_sd": [float(x) for x in model.cohort.noise_sd],
+        "spec": spec_fingerprint(model),
+        "state": state.model_dump(mode="json"),
+        "actions": actions.model_dump(mode="json"),
+    }
 
 
 def write_artifact(

@@ -229,7 +229,18 @@ def read_logged_sessions(
         dropped=len(sessions) - n,
         source=tuple(source),
         files=tuple(str(f) for f in files),
-        **out,
+        action=out["action"],
+        instructed=out["instructed"],
+        observed=out["observed"],
+        reported=out["reported"],
+        state=out["state"],
+        reward=out["reward"],
+        propensity=out["propensity"],
+        baseline=out["baseline"],
+        goal=out["goal"],
+        rom=out["rom"],
+        action_value=out["action_value"],
+        line=out["line"],
     )
 
 

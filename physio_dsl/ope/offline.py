@@ -24,8 +24,7 @@ from typing import Any
 import numpy as np
 from numba import njit
 
-from ..agents.artifacts import FORMAT, Q_TABLE_FILE, write_artifact
-from ..agents.fingerprint import spec_fingerprint
+from ..agents.artifacts import FORMAT, Q_TABLE_FILE, trained_on, write_artifact
 from ..agents.store import policy_folder
 from ..agents.tabular import TablePolicy
 from ..agents.training import package_versions
@@ -219,12 +218,7 @@ def train_from_logs(
         "config_hash": digest,
         "config_file": str(config),
         "plan": str(problem.plan_path),
-        "patients": list(model.patient_ids),
-        "patterns": list(model.pattern_ids),
-        "noise_sd": [float(v) for v in model.cohort.noise_sd],
-        "spec": spec_fingerprint(model),
-        "state": cfg.state.model_dump(mode="json"),
-        "actions": cfg.actions.model_dump(mode="json"),
+        **trained_on(model, cfg.state, cfg.actions),
         "seed": seed,
         "from_logs": [str(p) for p in logs_paths],
         "logged_sessions": logs.n_sessions,

@@ -19,7 +19,7 @@ import math
 import numpy as np
 
 from ..loader.bundle import PlanBundle
-from ..schema.patient import PEAnchors
+from ..schema.patient import PatientProfile, PEAnchors
 from ..schema.plan import ExercisePlan
 from ..schema.reward import ExpressionTerm, PEDeviationTerm, RepsRatioTerm, RewardSpec
 from ..twins.model import reward_terms
@@ -132,7 +132,7 @@ def plan_rewards(bundle: PlanBundle, logs: LoggedSessions) -> LoggedSessions:
     """:func:`with_rewards` by ``bundle``'s reward, each session's optimal PE that of its
     cohort profile (by id, else by tolerance group as a live patient is played)."""
     by_id = {p.id: p for p in bundle.patients}
-    by_tolerance = {p.tolerance: p for p in reversed(bundle.patients)}
+    by_tolerance: dict[str, PatientProfile] = {p.tolerance: p for p in reversed(bundle.patients)}
     optimal = []
     for pid, tolerance in zip(logs.patient, logs.tolerance, strict=True):
         profile = by_id.get(pid) or by_tolerance.get(tolerance)
