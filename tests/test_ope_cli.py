@@ -279,3 +279,22 @@ def test_the_gate_refuses_a_lower_bound_below_the_logged_policys(
     gate = json.loads((out / "meta.json").read_text())["gate"]
     assert gate["passed"] is False and gate["forced"] is True
     assert gate["ci_low"] == pytest.approx(low) and gate["behaviour_ci_low"] > low
+
+
+def test_train_from_live_logs_uses_the_configs_reward_over_what_was_logged(tmp_path, capsys):
+    # The hand-written live logs, rewarded by the config's counted.yaml: the gate's
+    # logged policy is the judged half (every other session from the second), whose mean
+    # return is computed by hand from the files.
+    out = tmp_path / "offline"
+    args = ["train", str(OPE_DATA / "two_sets_q.yaml"), "--out", str(out), "--force"]
+    for folder in HAND_LIVE:
+        args += ["--from-logs", str(folder)]
+    assert main(args) == 0, capsys.readouterr().err
+    meta = json.loads((out / "meta.json").read_text())
+    assert meta["logged_sessions"] == 7 and meta["learned_from_sessions"] == 4
+    judged = HAND_LIVE[1::2]
+    returns = [
+        sum(map(_counted_reward, map(json.loads, (f / "session.jsonl").read_text().split())))
+        for f in judged
+    ]
+    assert meta["gate"]["behaviour"] == pytest.approx(sum(returns) / len(returns), rel=1e-12)

@@ -32,6 +32,7 @@ from ..compile.training import build_problem
 from ..errors import PhysioError
 from .evaluate import Estimate, NoOverlap, estimate, prepare, replay
 from .logs import LoggedSessions, read_logged_sessions
+from .rewards import plan_rewards
 
 __all__ = [
     "pessimistic_q",
@@ -116,7 +117,10 @@ def learn_table(
     """The pessimistic table of ``model``'s declared state learned from ``logs``, and the
     per-state visit counts (states never logged follow the heuristic rule)."""
     if not logs.has_reward:
-        raise PhysioError("offline learning needs the logged rewards (simulated sessions)")
+        raise PhysioError(
+            "offline learning needs every set's reward: "
+            + (logs.reward_note or "these logs record none")
+        )
     if (logs.action < 0).any():
         raise PhysioError("some logged sets were typed in by a person (action_index -1)")
     probe = TablePolicy(name, np.zeros((model.state.n_states, model.actions.shape[0])))
@@ -166,7 +170,13 @@ def train_from_logs(
     problem = build_problem(config, plan)
     model = problem.model
     cfg = problem.config
-    logs = read_logged_sessions(logs_paths, int(model.session.n_sets))
+    read = read_logged_sessions(
+        logs_paths,
+        int(model.session.n_sets),
+        problem.plan.plan.goal_per_set(),
+        str(problem.plan_path),
+    )
+    logs = plan_rewards(problem.plan, read, problem.reward)
     if logs.n_sessions == 0:
         raise PhysioError(f"no complete session of {model.session.n_sets} sets in the logs")
     name = f"{cfg.name}_offline"

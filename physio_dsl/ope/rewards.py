@@ -128,13 +128,16 @@ def with_rewards(
     )
 
 
-def plan_rewards(bundle: PlanBundle, logs: LoggedSessions) -> LoggedSessions:
-    """:func:`with_rewards` by ``bundle``'s reward, each session's optimal PE that of its
-    cohort profile (by id, else by tolerance group as a live patient is played)."""
+def plan_rewards(
+    bundle: PlanBundle, logs: LoggedSessions, reward: RewardSpec | None = None
+) -> LoggedSessions:
+    """:func:`with_rewards` by ``reward`` (default: ``bundle``'s), each session's optimal
+    PE that of its cohort profile (by id, else by tolerance group as a live patient is
+    played)."""
     by_id = {p.id: p for p in bundle.patients}
     by_tolerance: dict[str, PatientProfile] = {p.tolerance: p for p in reversed(bundle.patients)}
     optimal = []
     for pid, tolerance in zip(logs.patient, logs.tolerance, strict=True):
         profile = by_id.get(pid) or by_tolerance.get(tolerance)
         optimal.append(profile.pe.optimal if profile is not None else DEFAULT_OPTIMAL)
-    return with_rewards(logs, bundle.reward, bundle.plan, optimal)
+    return with_rewards(logs, reward or bundle.reward, bundle.plan, optimal)
