@@ -27,6 +27,22 @@ __all__ = ["LoggedSessions", "read_logged_sessions", "log_files", "sessions_from
 # What every logged set needs, and where the record's set number is.
 _NEEDED = ("set", "action_index", "instructed_reps", "observed_reps", "state")
 
+# Each [sessions, sets] array of :class:`LoggedSessions`, its logged column, and its
+# value where the column is not logged (an int: an integer array).
+_COLUMNS: tuple[tuple[str, str, float], ...] = (
+    ("action", "action_index", -1),
+    ("instructed", "instructed_reps", 0),
+    ("observed", "observed_reps", 0),
+    ("reported", "reported_pe", np.nan),
+    ("state", "state", 0),
+    ("reward", "reward", np.nan),
+    ("propensity", "propensity", np.nan),
+    ("baseline", "baseline_reps", -1),
+    ("goal", "goal_reps", -1),
+    ("rom", "rom", np.nan),
+    ("action_value", "action", np.nan),
+)
+
 
 @dataclass(frozen=True)
 class LoggedSessions:
@@ -178,20 +194,11 @@ def read_logged_sessions(
     complete = [(key, sets) for key, sets in sessions.items() if len(sets) == n_sets]
     n = len(complete)
     shape = (n, n_sets)
-    out: dict[str, np.ndarray] = {
-        "action": np.full(shape, -1, dtype=np.int64),
-        "instructed": np.zeros(shape, dtype=np.int64),
-        "observed": np.zeros(shape, dtype=np.int64),
-        "reported": np.full(shape, np.nan),
-        "state": np.zeros(shape, dtype=np.int64),
-        "reward": np.full(shape, np.nan),
-        "propensity": np.full(shape, np.nan),
-        "baseline": np.full(shape, -1, dtype=np.int64),
-        "goal": np.full(shape, -1, dtype=np.int64),
-        "rom": np.full(shape, np.nan),
-        "action_value": np.full(shape, np.nan),
-        "line": np.zeros(shape, dtype=np.int64),
+    out: dict[str, Any] = {
+        field: np.full(shape, default, dtype=np.int64 if isinstance(default, int) else float)
+        for field, _, default in _COLUMNS
     }
+    out["line"] = np.zeros(shape, dtype=np.int64)
     patient: list[str] = []
     tolerance: list[str] = []
     pattern: list[str | None] = []
@@ -208,17 +215,8 @@ def read_logged_sessions(
         episode[i] = ep
         for s in range(n_sets):
             row = sets[s + 1]
-            out["action"][i, s] = int(_number(row, "action_index", -1))
-            out["instructed"][i, s] = int(_number(row, "instructed_reps", 0))
-            out["observed"][i, s] = int(_number(row, "observed_reps", 0))
-            out["reported"][i, s] = _number(row, "reported_pe", np.nan)
-            out["state"][i, s] = int(_number(row, "state", 0))
-            out["reward"][i, s] = _number(row, "reward", np.nan)
-            out["propensity"][i, s] = _number(row, "propensity", np.nan)
-            out["baseline"][i, s] = int(_number(row, "baseline_reps", -1))
-            out["goal"][i, s] = int(_number(row, "goal_reps", -1))
-            out["rom"][i, s] = _number(row, "rom", np.nan)
-            out["action_value"][i, s] = _number(row, "action", np.nan)
+            for field, column, default in _COLUMNS:
+                out[field][i, s] = _number(row, column, default)
             out["line"][i, s] = int(row["_where"].rsplit(":", 1)[1])
     return LoggedSessions(
         patient=tuple(patient),
@@ -229,18 +227,7 @@ def read_logged_sessions(
         dropped=len(sessions) - n,
         source=tuple(source),
         files=tuple(str(f) for f in files),
-        action=out["action"],
-        instructed=out["instructed"],
-        observed=out["observed"],
-        reported=out["reported"],
-        state=out["state"],
-        reward=out["reward"],
-        propensity=out["propensity"],
-        baseline=out["baseline"],
-        goal=out["goal"],
-        rom=out["rom"],
-        action_value=out["action_value"],
-        line=out["line"],
+        **out,
     )
 
 
