@@ -298,3 +298,18 @@ def test_train_from_live_logs_uses_the_configs_reward_over_what_was_logged(tmp_p
         for f in judged
     ]
     assert meta["gate"]["behaviour"] == pytest.approx(sum(returns) / len(returns), rel=1e-12)
+
+
+def test_the_refusal_counts_the_sessions_that_follow_the_candidate(explored_logs, capsys):
+    # fixed takes adjustment 0 (index 7) at every set of the paper plan (no limits): the
+    # sessions following it through set t are those logged with index 7 at sets 1..t.
+    code = main(["ope", str(explored_logs), "--policy", "fixed", "--method", "wis"])
+    err = capsys.readouterr().err
+    assert code == 1
+    own = np.array([[r["action_index"] == 7 for r in s] for s in _sessions(explored_logs)])
+    follows = np.cumprod(own, axis=1).sum(axis=0)
+    last = int(np.argmax(follows == 0)) + 1
+    counts = ", ".join(str(int(k)) for k in follows[:last])
+    assert f"no logged session of 90 takes fixed's actions through set {last} (of 18)" in err
+    assert f"through sets {', '.join(map(str, range(1, last + 1)))}: {counts};" in err
+    assert "had a logged probability of at least 0.0067" in err
