@@ -219,9 +219,10 @@ def estimate(
     """``method``'s estimate with a percentile bootstrap interval at ``level``; raises
     :class:`NoOverlap` where the logs cannot support it: importance sampling where no
     session follows the candidate through some set or the weights' effective sample size
-    is below ``min_ess`` (a few sessions' weights would be the estimate), FQE and DR where
-    fewer than ``min_support`` of the candidate's decisions have a logged (set, state,
-    action). An interval needs three in four bootstrap resamples to give an estimate."""
+    is below ``min_ess`` (a few sessions' weights would be the estimate), FQE where fewer
+    than ``min_support`` of the candidate's decisions have a logged (set, state, action),
+    DR where that is so and its weights fall short as importance sampling's would. An
+    interval needs three in four bootstrap resamples to give an estimate."""
     if method not in METHODS:
         raise PhysioError(f"unknown method '{method}' (one of {', '.join(METHODS)})")
     if method in ("wis", "dr") and not c.has_propensity:
@@ -235,12 +236,21 @@ def estimate(
         share = support(c)
         if share == 0.0:
             raise NoOverlap(_refusal("fqe", c).replace("fitted Q evaluation", _ENDS[method]))
-        if share < min_support:
+        # Doubly robust is consistent where either its model or its weights are: with
+        # weights that hold at every set (as wis needs them), thin cells are corrected.
+        weights_hold = method == "dr" and _weights_ess(c) >= min_ess
+        if share < min_support and not weights_hold:
             raise NoOverlap(
                 f"no overlap: only {share:.1%} of {c.name}'s decisions on the logged "
                 f"histories were ever logged in that set and state (needed: "
                 f"{min_support:.0%}); {_ENDS[method]} would rest on the rest's guesses (the "
                 "set's mean for the action over every state, confounded by who got it)"
+                + (
+                    f", and its importance weights' effective sample size is "
+                    f"{_weights_ess(c):.1f} sessions (needed: {min_ess:g}) to correct them"
+                    if method == "dr"
+                    else ""
+                )
             )
     n, n_sets = c.reward.shape
     q = np.empty((n_sets, c.n_states, c.n_actions))
@@ -277,6 +287,12 @@ def estimate(
     tail = (1.0 - level) / 2.0
     low, high = np.quantile(np.array(draws), [tail, 1.0 - tail])
     return Estimate(c.name, method, float(value), float(low), float(high), n, float(ess))
+
+
+def _weights_ess(c: Candidate) -> float:
+    """The least Kish size over the sets of the per-decision weights on every session."""
+    everyone = np.arange(c.reward.shape[0], dtype=np.int64)
+    return float(estimators.wis(everyone, c.reward, c.ratio)[1])
 
 
 def _thin(c: Candidate) -> str:
