@@ -90,3 +90,32 @@ def test_the_pessimistic_table_by_hand():
     assert q[0, 0] == pytest.approx(1.5 - 0.5 / np.sqrt(2))
     assert q[0, 1] == pytest.approx(0.0)
     assert visits[0, 0] == 2 and visits.sum() == 6
+
+
+def test_dr_corrects_thin_cells_where_its_weights_hold():
+    # Eight sessions of two sets, behaviour probability 0.5 everywhere; the candidate
+    # always takes action 0. Sessions 7 and 8 took action 1 and reached state 1, where
+    # action 0 was never logged: 2 of its 16 decisions (12.5%) lack a fitted cell, so fqe
+    # is refused; sessions 1-6 follow it through both sets (weights 4 each: ESS 6), so dr
+    # is estimated, and refused once 6 is below the threshold asked for.
+    from physio_dsl.ope.evaluate import Candidate, NoOverlap, estimate
+
+    a = np.array([[0, 0]] * 6 + [[1, 1]] * 2)
+    c = Candidate(
+        name="zero",
+        reward=np.array([[1.0, 0.5]] * 6 + [[0.0, 0.0]] * 2),
+        ratio=(a == 0) / 0.5,
+        x=np.array([[0, 0]] * 6 + [[0, 1]] * 2),
+        a=a,
+        b=np.zeros((8, 2), dtype=np.int64),
+        n_states=2,
+        n_actions=2,
+        has_propensity=True,
+    )
+    with pytest.raises(NoOverlap, match="only 87.5% of zero's decisions"):
+        estimate("fqe", c)
+    # Set 1: the fitted value 1 + 0.5 plus the followers' mean surprise 1 - 1.5; set 2:
+    # the fitted 0.5 under their weights, surprise 0. In all 1.5, the followers' return.
+    assert estimate("dr", c).estimate == pytest.approx(1.5)
+    with pytest.raises(NoOverlap, match="effective sample size is 6.0 sessions"):
+        estimate("dr", c, min_ess=7.0)
