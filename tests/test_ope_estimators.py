@@ -36,13 +36,15 @@ def test_fitted_q_evaluation_by_hand():
     # Every session's value before set 2 under action 0 is 0.5. Set 1: the sessions that
     # took action 0 in state 0 have 1 + 0.5, 1 + 0.5, 0 + 0.5: Q = 3.5 / 3.
     q, v = _scratch()
-    assert estimators.fqe(ALL, R, X, A, B, 2, 2, q, v) == pytest.approx(3.5 / 3)
+    assert estimators.fqe_table(ALL, R, X, A, B, 2, 2, q, v) == 0
+    assert v[:, 0].mean() == pytest.approx(3.5 / 3)
     assert q[1, 1, 0] == pytest.approx(0.5) and q[0, 0, 1] == pytest.approx(0.5)
 
 
 def test_doubly_robust_by_hand():
     q, v = _scratch()
-    value, ess = estimators.dr(ALL, R, RATIO, X, A, B, 2, 2, q, v)
+    assert estimators.fqe_table(ALL, R, X, A, B, 2, 2, q, v) == 0
+    value, ess = estimators.dr(ALL, R, RATIO, X, A, q, v)
     # Set 1: the fitted value 3.5/3, plus the weights (2, 0, 2, 1.25)/5.25 times the
     # surprises (1 - 3.5/3, ., 1 - 3.5/3, 0 - 3.5/3). Set 2: the fitted 0.5 under the set 1
     # weights, plus the weights (4, 0, 0, 1.5625)/5.5625 times (0.5 - 0.5, ., ., 0 - 0.5).
@@ -61,10 +63,10 @@ def test_no_overlap_gives_no_estimate():
     # Action 1 was logged at both sets, but never in state 1 at set 2: backed off (counted).
     q, v = _scratch()
     assert estimators.fqe_table(ALL, R, X, A, other, 2, 2, q, v) == 2
-    # An action never logged at a set at all: no estimate.
+    # An action never logged at a set at all: no estimate (-1).
     three = np.full((4, 2), 2, dtype=np.int64)
     q3, v3 = np.empty((2, 2, 3)), np.empty((4, 2))
-    assert np.isnan(estimators.fqe(ALL, R, X, A, three, 2, 3, q3, v3))
+    assert estimators.fqe_table(ALL, R, X, A, three, 2, 3, q3, v3) == -1
 
 
 def test_a_resample_with_repeats_counts_each_copy():
@@ -88,3 +90,32 @@ def test_the_pessimistic_table_by_hand():
     assert q[0, 0] == pytest.approx(1.5 - 0.5 / np.sqrt(2))
     assert q[0, 1] == pytest.approx(0.0)
     assert visits[0, 0] == 2 and visits.sum() == 6
+
+
+def test_dr_corrects_thin_cells_where_its_weights_hold():
+    # Eight sessions of two sets, behaviour probability 0.5 everywhere; the candidate
+    # always takes action 0. Sessions 7 and 8 took action 1 and reached state 1, where
+    # action 0 was never logged: 2 of its 16 decisions (12.5%) lack a fitted cell, so fqe
+    # is refused; sessions 1-6 follow it through both sets (weights 4 each: ESS 6), so dr
+    # is estimated, and refused once 6 is below the threshold asked for.
+    from physio_dsl.ope.evaluate import Candidate, NoOverlap, estimate
+
+    a = np.array([[0, 0]] * 6 + [[1, 1]] * 2)
+    c = Candidate(
+        name="zero",
+        reward=np.array([[1.0, 0.5]] * 6 + [[0.0, 0.0]] * 2),
+        ratio=(a == 0) / 0.5,
+        x=np.array([[0, 0]] * 6 + [[0, 1]] * 2),
+        a=a,
+        b=np.zeros((8, 2), dtype=np.int64),
+        n_states=2,
+        n_actions=2,
+        has_propensity=True,
+    )
+    with pytest.raises(NoOverlap, match="only 87.5% of zero's decisions"):
+        estimate("fqe", c)
+    # Set 1: the fitted value 1 + 0.5 plus the followers' mean surprise 1 - 1.5; set 2:
+    # the fitted 0.5 under their weights, surprise 0. In all 1.5, the followers' return.
+    assert estimate("dr", c).estimate == pytest.approx(1.5)
+    with pytest.raises(NoOverlap, match="effective sample size is 6.0 sessions"):
+        estimate("dr", c, min_ess=7.0)
