@@ -13,7 +13,7 @@ from pathlib import Path
 import typer
 
 from .application import app
-from .options import seed_option
+from .options import logs_argument, seed_option
 
 LOGS_HELP = (
     "The plan the logs were played on (a YAML file, first; default: paper_uniform_10), then "
@@ -27,7 +27,7 @@ METHOD_HELP = (
 
 @app.command()
 def ope(
-    logs: list[Path] = typer.Argument(..., help=LOGS_HELP, metavar="[PLAN] LOGS..."),
+    logs: list[Path] = logs_argument(LOGS_HELP, "[PLAN] LOGS..."),
     policy: str = typer.Option(
         ..., "--policy", help="The candidate: a built-in rule or a trained policy (its name)."
     ),
