@@ -30,6 +30,9 @@ from .progress import RichProgressCallback
 __all__ = ["PPOResult", "PPOPolicy", "train_ppo", "configure_torch", "cpu_count"]
 
 FINAL_WINDOW = 100  # SB3 Monitor keeps the last 100 episodes
+# A trained network's actions are tabulated over every state code up to this many states
+# (one forward pass of at most this many rows); a larger state space is run set by set.
+TABLE_STATES = 1 << 16
 
 
 def cpu_count() -> int:
@@ -158,6 +161,10 @@ class PPOPolicy:
         self.q_table: np.ndarray | None = None
         self.agent = agent
         self.encoder = ObservationEncoder(model, observation)
+        # The action in every state code, from one forward pass over all of them (made on
+        # the first call): the network is frozen once wrapped, and its choice depends on
+        # the state code alone. None: too many states to tabulate.
+        self._table: np.ndarray | None = None
         # One torch thread, as in training: a batch's forward pass on two threads of a
         # shared 2-core machine spends its time waiting on the other.
         configure_torch()
@@ -182,8 +189,21 @@ class PPOPolicy:
         return self.act_states(np.array([c.state() for c in cores], dtype=np.int64))
 
     def act_states(self, states: np.ndarray) -> np.ndarray:
-        """The most probable action in each of the state codes ``states`` [N], with one
-        forward pass over them all (how the kernels play a batch, set by set)."""
+        """The most probable action in each of the state codes ``states`` [N] (how the
+        kernels play a batch, set by set): read from the table of :meth:`network_actions`
+        over every state code, made once; with more than ``TABLE_STATES`` states, one
+        forward pass over ``states`` instead."""
+        codes = np.asarray(states, dtype=np.int64).reshape(-1)
+        n_states = self.encoder.n_states
+        if self._table is None and n_states <= TABLE_STATES:
+            self._table = self.network_actions(np.arange(n_states, dtype=np.int64))
+        if self._table is None:
+            return self.network_actions(codes)
+        return self._table[codes]
+
+    def network_actions(self, states: np.ndarray) -> np.ndarray:
+        """The network's most probable action in each of the state codes ``states`` [N],
+        from one forward pass over them all (the reference :meth:`act_states` reads)."""
         actions, _ = self.agent.predict(self._obs(states), deterministic=True)
         return np.asarray(actions, dtype=np.int64).reshape(-1)
 

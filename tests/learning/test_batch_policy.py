@@ -117,7 +117,58 @@ def test_ppo_batch_actions_equal_stepped(paper) -> None:
     policy = PPOPolicy("untrained", agent, paper.model, "one_hot")
     pi, ki = cell_indices(paper.model, 3)
     batch = simulate_policy(paper.model, policy, pi, ki, seed=4)
-    stepped = simulate_policy(paper.model, Stepped(policy), pi, ki, seed=4)
+    # Stepped, every set of every session asks the network itself (a forward pass of one
+    # row), not the table of actions the batch path reads.
+    stepped = simulate_policy(paper.model, SteppedNetwork(policy), pi, ki, seed=4)
     _same(batch, stepped)
     assert len(np.unique(batch.log.action)) > 1  # the network's choices differ by state
     assert evaluation_path(policy) == "batch"
+
+
+class SteppedNetwork:
+    """A PPO policy's network asked one stepped session at a time (one forward pass each)."""
+
+    kernel_name = None
+    q_table = None
+
+    def __init__(self, inner) -> None:
+        self.inner = inner
+        self.name = inner.name
+
+    def act(self, core: SessionCore) -> int:
+        return int(self.inner.network_actions(np.array([core.state()], dtype=np.int64))[0])
+
+
+@pytest.mark.slow
+def test_ppo_table_is_the_network_in_every_state(paper, monkeypatch) -> None:
+    from stable_baselines3 import PPO
+
+    import physio_dsl.agents.ppo as ppo
+    from physio_dsl.env.vector import make_vec_env
+
+    env = make_vec_env(paper, 1, seed=0, observation="one_hot")
+    agent = PPO("MlpPolicy", env, seed=5, device="cpu", verbose=0)
+    policy = ppo.PPOPolicy("untrained", agent, paper.model, "one_hot")
+    every = np.arange(paper.model.state.n_states, dtype=np.int64)
+    # The network's own choice in each state, by SB3 on one observation at a time.
+    one_by_one = [
+        int(agent.predict(policy._obs(every[i : i + 1]), deterministic=True)[0][0]) for i in every
+    ]
+    rng = np.random.default_rng(1)
+    states = rng.integers(0, every.size, 5000)
+    assert policy.act_states(states).tolist() == [one_by_one[s] for s in states]
+    assert policy.act_states(every).tolist() == one_by_one
+    assert len(set(one_by_one)) > 1
+    # A state space larger than the table's limit: one forward pass per call instead.
+    monkeypatch.setattr(ppo, "TABLE_STATES", 10)
+    big = ppo.PPOPolicy("untrained", agent, paper.model, "one_hot")
+    calls: list[int] = []
+    forward = big.network_actions
+
+    def counted(codes: np.ndarray) -> np.ndarray:
+        calls.append(int(codes.shape[0]))
+        return forward(codes)
+
+    monkeypatch.setattr(big, "network_actions", counted)
+    assert big.act_states(states).tolist() == [one_by_one[s] for s in states]
+    assert calls == [states.size]
