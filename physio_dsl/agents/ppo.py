@@ -22,7 +22,6 @@ from ..compile.arrays import HypothesisArrays
 from ..compile.training import TrainingProblem
 from ..env.batch_env import KernelVecEnv
 from ..env.observation import ObservationEncoder, ObservationKind
-from ..env.vector import make_vec_env
 from ..schema.policy import PPOSettings
 from ..sim.session import SessionCore
 from .progress import RichProgressCallback
@@ -133,7 +132,9 @@ def train_ppo(
     if progress:
         callbacks.append(RichProgressCallback(total, console=console))
     if eval_freq:
-        eval_env = make_vec_env(problem, 1, seed + 1_000_003, observation)
+        # The training env's type (SB3 warns on a mismatch); the same sessions as one
+        # Monitor-wrapped PhysioSessionEnv seeded alike.
+        eval_env = KernelVecEnv(problem, 1, seed + 1_000_003, observation)
         callbacks.append(
             EvalCallback(
                 eval_env,

@@ -196,8 +196,12 @@ class KernelVecEnv(VecEnv):
         return [method(*method_args, **method_kwargs) for _ in self._indices(indices)]
 
     def env_is_wrapped(self, wrapper_class: type, indices: Any = None) -> list[bool]:
-        """No env is wrapped (the episode records are this environment's own)."""
-        return [False for _ in self._indices(indices)]
+        """Whether ``wrapper_class`` is SB3's Monitor (or a base class of it): every env
+        writes Monitor's episode records itself, so SB3's ``evaluate_policy`` reads them
+        as it reads a Monitor-wrapped env's; no other wrapper is applied."""
+        from stable_baselines3.common.monitor import Monitor
+
+        return [issubclass(Monitor, wrapper_class) for _ in self._indices(indices)]
 
     def _indices(self, indices: Any) -> Sequence[int]:
         if indices is None:

@@ -68,6 +68,29 @@ def test_kernel_vec_env_passes_sb3_checks(paper) -> None:
 
 
 @pytest.mark.slow
+def test_sb3_evaluation_reads_the_same_episodes_on_either_env(paper) -> None:
+    import warnings
+
+    from stable_baselines3 import PPO
+    from stable_baselines3.common.evaluation import evaluate_policy
+
+    agent = PPO("MlpPolicy", KernelVecEnv(paper, 1, 0, "one_hot"), seed=2, device="cpu")
+    reference = evaluate_policy(
+        agent,
+        make_vec_env(paper, 1, seed=4, observation="one_hot"),
+        12,
+        return_episode_rewards=True,
+    )
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # no "not wrapped with a Monitor wrapper" warning
+        kernel = evaluate_policy(
+            agent, KernelVecEnv(paper, 1, 4, "one_hot"), 12, return_episode_rewards=True
+        )
+    assert kernel == reference
+    assert len(set(reference[0])) > 1  # twelve different sessions
+
+
+@pytest.mark.slow
 def test_ppo_learns_the_same_network_on_either_env(paper) -> None:
     from stable_baselines3 import PPO
 
