@@ -3,7 +3,7 @@
 Evaluation: the belief policy and a PPO network (untrained, same cost per forward pass as
 a trained one) on the same sessions, stepped from Python through one ``SessionCore`` per
 session against the kernels' batch paths (the belief policy in the kernel, PPO played set
-by set with one forward pass per set over the whole batch).
+by set in batch, reading the table of its network's action in every state code).
 
 Training: SB3 PPO timesteps per second on one Monitor-wrapped ``PhysioSessionEnv`` (the
 single environment stepped from Python), on ``KernelVecEnv`` with 1 and N envs, and on
@@ -34,6 +34,10 @@ class _Stepped:
         self.name = inner.name
 
     def act(self, core: Any) -> int:
+        # A PPO policy's own act reads its table; the path before asked the network.
+        network = getattr(self.inner, "network_actions", None)
+        if network is not None:
+            return int(network(np.array([core.state()], dtype=np.int64))[0])
         return int(self.inner.act(core))
 
 
