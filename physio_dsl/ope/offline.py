@@ -12,7 +12,6 @@ and is judged on the rest, never on the sessions it learned from.
 
 from __future__ import annotations
 
-import dataclasses
 import hashlib
 import json
 import sys
@@ -25,8 +24,7 @@ from typing import Any
 import numpy as np
 from numba import njit
 
-from ..agents.artifacts import FORMAT, Q_TABLE_FILE, write_artifact
-from ..agents.fingerprint import spec_fingerprint
+from ..agents.artifacts import FORMAT, Q_TABLE_FILE, trained_on, write_artifact
 from ..agents.store import policy_folder
 from ..agents.tabular import TablePolicy
 from ..agents.training import package_versions
@@ -34,6 +32,7 @@ from ..compile.training import build_problem
 from ..errors import PhysioError
 from .evaluate import Estimate, NoOverlap, estimate, prepare, replay
 from .logs import LoggedSessions, read_logged_sessions
+from .rewards import plan_rewards
 
 __all__ = [
     "pessimistic_q",
@@ -118,7 +117,10 @@ def learn_table(
     """The pessimistic table of ``model``'s declared state learned from ``logs``, and the
     per-state visit counts (states never logged follow the heuristic rule)."""
     if not logs.has_reward:
-        raise PhysioError("offline learning needs the logged rewards (simulated sessions)")
+        raise PhysioError(
+            "offline learning needs every set's reward: "
+            + (logs.reward_note or "these logs record none")
+        )
     if (logs.action < 0).any():
         raise PhysioError("some logged sets were typed in by a person (action_index -1)")
     probe = TablePolicy(name, np.zeros((model.state.n_states, model.actions.shape[0])))
@@ -140,29 +142,8 @@ def split_sessions(logs: LoggedSessions) -> tuple[LoggedSessions, LoggedSessions
     the half the gate judges it on (judged on its own data, a table looks better than it
     is: it picked what those sessions happened to reward)."""
 
-    def part(rows: np.ndarray) -> LoggedSessions:
-        def pick(values: tuple[Any, ...]) -> tuple[Any, ...]:
-            return tuple(values[i] for i in rows)
-
-        return dataclasses.replace(
-            logs,
-            patient=pick(logs.patient),
-            tolerance=pick(logs.tolerance),
-            pattern=pick(logs.pattern),
-            policy=pick(logs.policy),
-            episode=logs.episode[rows],
-            action=logs.action[rows],
-            instructed=logs.instructed[rows],
-            observed=logs.observed[rows],
-            reported=logs.reported[rows],
-            state=logs.state[rows],
-            reward=logs.reward[rows],
-            propensity=logs.propensity[rows],
-            baseline=logs.baseline[rows],
-        )
-
     everyone = np.arange(logs.n_sessions)
-    return part(everyone[0::2]), part(everyone[1::2])
+    return logs.subset(everyone[0::2]), logs.subset(everyone[1::2])
 
 
 def _gate_method(logs: LoggedSessions) -> str:
@@ -189,7 +170,13 @@ def train_from_logs(
     problem = build_problem(config, plan)
     model = problem.model
     cfg = problem.config
-    logs = read_logged_sessions(logs_paths, int(model.session.n_sets))
+    read = read_logged_sessions(
+        logs_paths,
+        int(model.session.n_sets),
+        problem.plan.plan.goal_per_set(),
+        str(problem.plan_path),
+    )
+    logs = plan_rewards(problem.plan, read, problem.reward)
     if logs.n_sessions == 0:
         raise PhysioError(f"no complete session of {model.session.n_sets} sets in the logs")
     name = f"{cfg.name}_offline"
@@ -241,12 +228,7 @@ def train_from_logs(
         "config_hash": digest,
         "config_file": str(config),
         "plan": str(problem.plan_path),
-        "patients": list(model.patient_ids),
-        "patterns": list(model.pattern_ids),
-        "noise_sd": [float(v) for v in model.cohort.noise_sd],
-        "spec": spec_fingerprint(model),
-        "state": cfg.state.model_dump(mode="json"),
-        "actions": cfg.actions.model_dump(mode="json"),
+        **trained_on(model, cfg.state, cfg.actions),
         "seed": seed,
         "from_logs": [str(p) for p in logs_paths],
         "logged_sessions": logs.n_sessions,
