@@ -27,11 +27,14 @@ def _pyplot() -> Any:
     return plt
 
 
-def _save(fig: Any, path: Path) -> None:
+def _save(fig: Any, path: Path, tight: bool = True) -> None:
+    """``tight``: crop to what was drawn (one more layout pass and draw; a figure whose
+    margins are set by hand does without)."""
     import io
 
     buffer = io.BytesIO()
-    fig.savefig(buffer, format="png", dpi=110, bbox_inches="tight", metadata={"Software": None})
+    crop = {"bbox_inches": "tight"} if tight else {}
+    fig.savefig(buffer, format="png", dpi=110, metadata={"Software": None}, **crop)
     write_bytes_atomic(path, buffer.getvalue())
 
 
@@ -82,7 +85,8 @@ def policy_figure(
                 color="#555555",
                 label="set skipped in some sessions",
             )
-        top.set_title(titles.get(pattern, pattern), fontsize=9)
+        # A fixed title height: placing it automatically measures the axes again at draw.
+        top.set_title(titles.get(pattern, pattern), fontsize=9, y=1.0, pad=4)
         top.grid(alpha=0.3)
         bottom.axhline(3.0, color="#999999", linewidth=1, linestyle=":")
         bottom.set_ylim(0, 10)
@@ -98,8 +102,19 @@ def policy_figure(
         list(seen.values()), list(seen), loc="lower center", ncol=min(7, len(seen)), fontsize=7
     )
     fig.suptitle(title)
-    fig.tight_layout(rect=(0, 0.07, 1, 1))
-    _save(fig, path)
+    # Margins in inches, set by hand: matplotlib's automatic layout (tight_layout and a
+    # tight crop) measured every tick label again and cost two thirds of this figure's
+    # time, and a report draws one per policy.
+    width, height = fig.get_size_inches()
+    fig.subplots_adjust(
+        left=0.75 / width,
+        right=1 - 0.15 / width,
+        bottom=0.95 / height,
+        top=1 - 0.65 / height,
+        wspace=0.06,
+        hspace=0.08,
+    )
+    _save(fig, path, tight=False)
     plt.close(fig)
 
 
