@@ -19,7 +19,9 @@ from pathlib import Path
 from ..errors import InvalidDocument, Problem
 from ..schema.perception import ExerciseCatalogue, ExerciseSensing
 from .documents import display_path, validate_source
+from .library import yaml_files
 from .shipped import PACKAGE_PARENT
+from .snapshot import remembered
 from .yaml_source import SourceDoc, read_yaml
 
 __all__ = [
@@ -73,11 +75,16 @@ def _folders(plan_dir: Path, library: Path | None) -> list[Path]:
 def catalogue_files(plan_dir: Path, library: Path | None) -> list[Path]:
     """Every exercise catalogue file a plan in ``plan_dir`` sees, first wins (module doc);
     ``library``: the plan's ``evaluate.library`` folder, when it names one."""
+    key = ("catalogue_files", plan_dir, library)
+    return list(remembered(key, lambda: _catalogue_files(plan_dir, library)))
+
+
+def _catalogue_files(plan_dir: Path, library: Path | None) -> list[Path]:
     found: list[Path] = []
     for folder in _folders(plan_dir, library):
         if not folder.is_dir():
             continue
-        for path in sorted([*folder.glob("*.yaml"), *folder.glob("*.yml")]):
+        for path in yaml_files(folder):
             try:
                 data = read_yaml(path).data
             except InvalidDocument:

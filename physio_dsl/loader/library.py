@@ -17,9 +17,17 @@ from pathlib import Path
 
 from ..errors import InvalidDocument
 from .shipped import PACKAGE_PARENT
+from .snapshot import remembered
 from .yaml_source import read_yaml
 
-__all__ = ["LIBRARY_FOLDER", "PATTERNS_FOLDER", "Library", "default_libraries", "is_path_ref"]
+__all__ = [
+    "LIBRARY_FOLDER",
+    "PATTERNS_FOLDER",
+    "Library",
+    "default_libraries",
+    "is_path_ref",
+    "yaml_files",
+]
 
 LIBRARY_FOLDER = "patients"
 PATTERNS_FOLDER = "patterns"
@@ -39,6 +47,10 @@ def default_libraries(plan_dir: Path) -> list[Path]:
     The folder is resolved first: a relative one (``.`` when the plan is named from
     its own folder) has no parents, and the search must find the same library from anywhere.
     """
+    return list(remembered(("default_libraries", plan_dir), lambda: _search_up(plan_dir)))
+
+
+def _search_up(plan_dir: Path) -> list[Path]:
     found: list[Path] = []
     start = plan_dir.resolve()
     for folder in (start, *start.parents):
@@ -54,8 +66,10 @@ def default_libraries(plan_dir: Path) -> list[Path]:
     return found
 
 
-def _yaml_files(folder: Path) -> list[Path]:
-    return sorted([*folder.glob("*.yaml"), *folder.glob("*.yml")])
+def yaml_files(folder: Path) -> list[Path]:
+    """The ``.yaml`` and ``.yml`` files directly in ``folder``, sorted."""
+    key = ("yaml_files", folder)
+    return list(remembered(key, lambda: sorted([*folder.glob("*.yaml"), *folder.glob("*.yml")])))
 
 
 @dataclass
@@ -75,25 +89,29 @@ class Library:
     def index(self) -> dict[str, Path]:
         """Every id (and file name without ``.yaml``) of this kind, to its file."""
         if self._index is None:
-            ids: dict[str, Path] = {}
-            stems: dict[str, Path] = {}
-            for folder in self._search():
-                if not folder.is_dir():
-                    continue
-                for path in _yaml_files(folder):
-                    try:
-                        data = read_yaml(path).data
-                    except InvalidDocument:
-                        continue
-                    if not isinstance(data, dict) or data.get("kind") != self.kind:
-                        continue
-                    doc_id = data.get("id")
-                    if isinstance(doc_id, str):
-                        ids.setdefault(doc_id, path)
-                    stems.setdefault(path.stem, path)
-            self._index = {**{s: p for s, p in stems.items() if s not in ids}, **ids}
-            self._known = sorted(ids) or sorted(stems)
+            key = ("library", tuple(self.folders), self.kind)
+            self._index, self._known = remembered(key, self._read_index)
         return self._index
+
+    def _read_index(self) -> tuple[dict[str, Path], list[str]]:
+        ids: dict[str, Path] = {}
+        stems: dict[str, Path] = {}
+        for folder in self._search():
+            if not folder.is_dir():
+                continue
+            for path in yaml_files(folder):
+                try:
+                    data = read_yaml(path).data
+                except InvalidDocument:
+                    continue
+                if not isinstance(data, dict) or data.get("kind") != self.kind:
+                    continue
+                doc_id = data.get("id")
+                if isinstance(doc_id, str):
+                    ids.setdefault(doc_id, path)
+                stems.setdefault(path.stem, path)
+        index = {**{s: p for s, p in stems.items() if s not in ids}, **ids}
+        return index, sorted(ids) or sorted(stems)
 
     def known(self) -> list[str]:
         """The ids a user can write, sorted."""

@@ -13,7 +13,7 @@ from ..schema import BUILTIN_POLICIES, PatientProfile, PerformancePattern, Rewar
 from ..schema.common import repeated
 from .documents import Loaded, display_path, document_kind, load_document
 from .exercises import DeclaredExercise, ExerciseIndex, catalogue_files, plan_ready
-from .library import Library, default_libraries, is_path_ref
+from .library import Library, default_libraries, is_path_ref, yaml_files
 from .yaml_source import Loc, SourceDoc, read_yaml
 
 __all__ = ["PolicyRef", "Resolver"]
@@ -30,10 +30,6 @@ class PolicyRef:
     def is_builtin(self) -> bool:
         """True for the built-in policies (fixed, random, heuristic, oracle)."""
         return self.path is None
-
-
-def _yaml_files(folder: Path) -> list[Path]:
-    return sorted([*folder.glob("*.yaml"), *folder.glob("*.yml")])
 
 
 def _peek_kind(path: Path) -> str | None:
@@ -78,7 +74,7 @@ class Resolver:
                     loaded.append(item)
                 continue
             if target.is_dir():
-                paths = [p for p in _yaml_files(target) if _peek_kind(p) in (kind, None)]
+                paths = [p for p in yaml_files(target) if _peek_kind(p) in (kind, None)]
                 if not paths:
                     self._here((*loc, i), f"no {kind} files in folder '{ref}'")
             elif target.is_file():

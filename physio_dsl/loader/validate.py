@@ -9,6 +9,7 @@ from ..errors import InvalidDocument, Problem
 from .bundle import load_plan, load_policy_config
 from .documents import display_path, document_kind, validate_source
 from .lints import patient_warnings, plan_warnings
+from .snapshot import snapshot
 from .yaml_source import read_yaml
 
 __all__ = ["ValidationReport", "validate_paths", "collect_yaml_files"]
@@ -90,10 +91,11 @@ def validate_paths(paths: list[Path]) -> ValidationReport:
     files, problems = collect_yaml_files(paths)
     report = ValidationReport(files=[display_path(f) for f in files], problems=problems)
     seen: set[Problem] = set(problems)
-    for path in files:
-        for problem in validate_file(path):
-            if problem not in seen:
-                seen.add(problem)
-                found = report.warnings if problem.severity == "warning" else report.problems
-                found.append(problem)
+    with snapshot():  # the files name one another: read each, search each folder, once
+        for path in files:
+            for problem in validate_file(path):
+                if problem not in seen:
+                    seen.add(problem)
+                    found = report.warnings if problem.severity == "warning" else report.problems
+                    found.append(problem)
     return report

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import hashlib
 import re
+import stat
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -18,6 +19,7 @@ from yaml.events import AliasEvent
 from yaml.nodes import MappingNode, Node, ScalarNode, SequenceNode
 
 from ..errors import InvalidDocument, Problem
+from .snapshot import remembered
 
 __all__ = ["SourceDoc", "field_words", "read_yaml", "MAX_BYTES"]
 
@@ -466,11 +468,27 @@ def _fail(display: str, message: str, line: int = 1, col: int = 1) -> InvalidDoc
 
 
 def read_yaml(path: Path, display: str | None = None) -> SourceDoc:
-    """Read and parse one YAML file, raising :class:`InvalidDocument` on any problem."""
+    """Read and parse one YAML file, raising :class:`InvalidDocument` on any problem (once
+    per file inside a :func:`~.snapshot.snapshot`, whatever path names it)."""
     shown = display or str(path)
     try:
-        if path.is_dir():
-            raise _fail(shown, "this is a folder, not a YAML file")
+        found = path.stat()
+    except FileNotFoundError:
+        raise _fail(shown, "file not found") from None
+    except OSError as exc:
+        raise _fail(shown, f"cannot read the file: {exc.strerror or exc}") from None
+    if stat.S_ISDIR(found.st_mode):
+        raise _fail(shown, "this is a folder, not a YAML file")
+    key = ("read_yaml", found.st_dev, found.st_ino)
+    data, positions, key_positions, digest = remembered(key, lambda: _read(path, shown))
+    return SourceDoc(path, shown, data, positions, key_positions, digest)
+
+
+def _read(
+    path: Path, shown: str
+) -> tuple[Any, dict[Loc, tuple[int, int]], dict[Loc, tuple[int, int]], bytes]:
+    """The parsed data, positions and digest of the bytes of the file ``path``."""
+    try:
         raw = path.read_bytes()
     except FileNotFoundError:
         raise _fail(shown, "file not found") from None
@@ -498,8 +516,7 @@ def read_yaml(path: Path, display: str | None = None) -> SourceDoc:
         if len(_PARSED) >= _CACHE_SIZE:
             del _PARSED[next(iter(_PARSED))]
         _PARSED[digest] = parsed
-    data, positions, key_positions = parsed
-    return SourceDoc(path, shown, data, positions, key_positions, digest)
+    return (*parsed, digest)
 
 
 _Parsed = tuple[Any, dict[Loc, tuple[int, int]], dict[Loc, tuple[int, int]]]
