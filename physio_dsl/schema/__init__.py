@@ -4,8 +4,6 @@ This package imports only pydantic and the standard library: validation never lo
 numpy or torch.
 """
 
-from __future__ import annotations
-
 from pydantic import BaseModel
 
 from .common import EXERCISES, MODES, PAPER_PATTERNS, TOLERANCES, StrictModel

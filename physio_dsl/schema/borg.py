@@ -10,8 +10,6 @@ score half-way between two anchors takes the lower one's words. So 1.8 is "light
 shipped patient profiles' band up to 2.5, and 6 (between hard and very hard) is "hard".
 """
 
-from __future__ import annotations
-
 __all__ = [
     "ASK_AGAIN",
     "BORG_CR10",

@@ -1,7 +1,5 @@
 """Shared vocabulary and the strict base model every YAML document kind builds on."""
 
-from __future__ import annotations
-
 import ast
 import difflib
 import inspect

@@ -7,8 +7,6 @@ patient's capacity changes slowly over the weeks, and some sessions are missed. 
 is simulated session by session through the same per-set step as a single session.
 """
 
-from __future__ import annotations
-
 from typing import Literal
 
 from pydantic import Field, ValidationInfo, field_validator

@@ -1,7 +1,5 @@
 """Export the JSON Schemas editors and check-jsonschema use to validate YAML files."""
 
-from __future__ import annotations
-
 import json
 from typing import Any
 

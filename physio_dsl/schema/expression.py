@@ -10,8 +10,6 @@ Arithmetic is *safe* so that a reward never turns into NaN mid-training: ``x / 0
 ``sqrt`` of a negative number is 0, and ``log`` of a non-positive number is ``log(1e-12)``.
 """
 
-from __future__ import annotations
-
 import ast
 from dataclasses import dataclass
 

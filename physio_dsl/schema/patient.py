@@ -1,9 +1,7 @@
 """Patient profiles: exertion tolerance, the PE mapping's anchors, noise and verbal answers."""
 
-from __future__ import annotations
-
 from difflib import get_close_matches
-from typing import Any, Literal
+from typing import Any, Literal, Self
 
 from pydantic import Field, field_validator, model_validator
 
@@ -36,7 +34,7 @@ class PEAnchors(StrictModel):
     """Top of the scale, reached when far over-exerted (Borg CR10: 10)."""
 
     @model_validator(mode="after")
-    def _ordered(self) -> PEAnchors:
+    def _ordered(self) -> Self:
         if not (self.minimum <= self.under_1rep <= self.optimal <= self.over_1rep <= self.maximum):
             raise ValueError(
                 "PE anchors must satisfy minimum <= under_1rep <= optimal <= over_1rep <= "
@@ -103,7 +101,7 @@ class PainReports(StrictModel):
     """Where the patient says it hurts, in their answers (upper-limb exercises: shoulder)."""
 
     @model_validator(mode="after")
-    def _at_most_certain(self) -> PainReports:
+    def _at_most_certain(self) -> Self:
         if self.mentioned_rate + self.strong_rate > 1.0:
             raise ValueError(
                 "mentioned_rate + strong_rate is the chance an answer reports pain: at most 1, "
@@ -135,7 +133,7 @@ class ROMDecline(StrictModel):
     the per-set mean of repetitions each measured within about 5 degrees)."""
 
     @model_validator(mode="after")
-    def _stays_positive(self) -> ROMDecline:
+    def _stays_positive(self) -> Self:
         if self.per_pe * (10.0 - self.onset_pe) >= 1.0:
             raise ValueError(
                 "per_pe x (10 - onset_pe) is the range lost at PE 10: below 1, got "

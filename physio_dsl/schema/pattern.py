@@ -6,9 +6,7 @@ profile for the noise). Any number in a curve may instead be a ``{low, high}`` r
 value is drawn uniformly from it at the start of every simulated session.
 """
 
-from __future__ import annotations
-
-from typing import Annotated, Literal
+from typing import Annotated, Literal, Self
 
 from pydantic import Field, field_validator, model_validator
 
@@ -40,7 +38,7 @@ class Range(StrictModel):
     """Largest value that can be drawn."""
 
     @model_validator(mode="after")
-    def _ordered(self) -> Range:
+    def _ordered(self) -> Self:
         if self.high < self.low:
             raise ValueError(f"high ({self.high}) must not be below low ({self.low})")
         return self
@@ -58,7 +56,7 @@ class SetRange(StrictModel):
     """Latest set the event can happen at."""
 
     @model_validator(mode="after")
-    def _ordered(self) -> SetRange:
+    def _ordered(self) -> Self:
         if self.high < self.low:
             raise ValueError(f"high ({self.high}) must not be below low ({self.low})")
         return self

@@ -9,10 +9,8 @@ signal: degrees of rotation for ``gyroscope`` (the integrated angular velocity),
 ``accelerometer`` (gravity tilt).
 """
 
-from __future__ import annotations
-
 import string
-from typing import Literal
+from typing import Literal, Self
 
 from pydantic import Field, field_validator, model_validator
 
@@ -85,7 +83,7 @@ class PeakSpec(StrictModel):
     change of posture, not a repetition."""
 
     @model_validator(mode="after")
-    def _durations_ordered(self) -> PeakSpec:
+    def _durations_ordered(self) -> Self:
         if self.max_rep_duration_s <= self.min_rep_duration_s:
             raise ValueError(
                 f"max_rep_duration_s ({self.max_rep_duration_s}) must be above "
@@ -114,7 +112,7 @@ class RomRange(StrictModel):
     """The most a full repetition turns the limb, in degrees."""
 
     @model_validator(mode="after")
-    def _ordered(self) -> RomRange:
+    def _ordered(self) -> Self:
         if self.high <= self.low:
             raise ValueError(f"high ({self.high}) must be above low ({self.low})")
         return self
@@ -230,7 +228,7 @@ class ExerciseCatalogue(StrictModel):
     name them."""
 
     @model_validator(mode="after")
-    def _devices_named(self) -> ExerciseCatalogue:
+    def _devices_named(self) -> Self:
         for key in self.devices:
             if not key.strip():
                 raise ValueError("a device key must not be empty")

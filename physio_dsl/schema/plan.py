@@ -1,7 +1,5 @@
 """Exercise plans: the session structure, goal reps per set, and what to evaluate."""
 
-from __future__ import annotations
-
 from typing import Annotated, Any, Literal
 
 from pydantic import AfterValidator, Discriminator, Field, Tag, ValidationInfo, field_validator

@@ -1,9 +1,7 @@
 """Policy and training configs: the state the agent sees, its actions, and how it learns."""
 
-from __future__ import annotations
-
 from abc import abstractmethod
-from typing import TYPE_CHECKING, Annotated, Any, ClassVar, Literal, Protocol, get_args
+from typing import TYPE_CHECKING, Annotated, Any, ClassVar, Literal, Protocol, Self, get_args
 
 from pydantic import Field, ValidationInfo, field_validator, model_validator
 
@@ -116,7 +114,7 @@ class _PercentBins(_Feature):
         bin_pct: float
 
     @model_validator(mode="after")
-    def _bins(self) -> _PercentBins:
+    def _bins(self) -> Self:
         if self.high_pct <= self.low_pct:
             raise ValueError("high_pct must be above low_pct")
         n = (self.high_pct - self.low_pct) / self.bin_pct
@@ -410,7 +408,7 @@ class ActionSpec(StrictModel):
     """Explicit list of adjustments instead of min/max/step."""
 
     @model_validator(mode="after")
-    def _grid(self) -> ActionSpec:
+    def _grid(self) -> Self:
         if self.values is not None:
             if any(b <= a for a, b in zip(self.values, self.values[1:], strict=False)):
                 raise ValueError("action values must be strictly increasing")
@@ -552,7 +550,7 @@ class TrainSpec(StrictModel):
     the policy learns from what it would really perceive; omitted: perfect perception."""
 
     @model_validator(mode="after")
-    def _course_cohort(self) -> TrainSpec:
+    def _course_cohort(self) -> Self:
         if self.course is not None and (self.patients or self.patterns):
             raise ValueError(
                 "a course names its own patient and patterns: leave train.patients and "

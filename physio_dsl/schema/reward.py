@@ -4,9 +4,7 @@ The shipped default is the paper's Eq. 2:
 ``0.8 * (achieved / baseline)^2 + 0.2 * (1 - (PE - 3)^2 / alpha)``, clipped to [-1, 1].
 """
 
-from __future__ import annotations
-
-from typing import Annotated, Literal
+from typing import Annotated, Literal, Self
 
 from pydantic import Field, field_validator, model_validator
 
@@ -36,7 +34,7 @@ class AlphaBand(StrictModel):
     """Steepness divisor: larger means a gentler penalty for PE away from the target."""
 
     @model_validator(mode="after")
-    def _one_bound(self) -> AlphaBand:
+    def _one_bound(self) -> Self:
         if self.below is not None and self.at_most is not None:
             raise ValueError("give either 'below' or 'at_most', not both")
         return self

@@ -7,8 +7,6 @@ own motion player knows it by (an ARI ``play_motion`` name, a Pepper behaviour),
 instruction then carries it as ``motion``.
 """
 
-from __future__ import annotations
-
 from typing import Annotated, Literal
 
 from pydantic import Field

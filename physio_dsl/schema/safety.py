@@ -5,8 +5,6 @@ module only says what a clinician may declare and rejects limits that contradict
 other. The rule names here are the ones logged in the ``shield`` column.
 """
 
-from __future__ import annotations
-
 import re
 from typing import Annotated, Literal
 

@@ -6,8 +6,6 @@ trained and evaluated on what the robot would really perceive. Every default is 
 perception; leaving ``perception`` out altogether is perfect *and* exact (no rounding).
 """
 
-from __future__ import annotations
-
 from pydantic import Field
 
 from .common import StrictModel

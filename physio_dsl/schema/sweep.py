@@ -7,11 +7,9 @@ or a list of choices. Whether each path names a declared field of the base confi
 checked by the loader (:func:`physio_dsl.loader.sweep.load_sweep`), which knows the base.
 """
 
-from __future__ import annotations
-
 import json
 import re
-from typing import Annotated, Any, Literal
+from typing import Annotated, Any, Literal, Self
 
 from pydantic import Field, field_validator, model_validator
 
@@ -90,7 +88,7 @@ class FloatParam(_Param):
     """Try only multiples of this step above ``low`` (not with ``log``)."""
 
     @model_validator(mode="after")
-    def _range(self) -> FloatParam:
+    def _range(self) -> Self:
         _check_range(self.low, self.high, self.log, self.step)
         return self
 
@@ -110,7 +108,7 @@ class IntParam(_Param):
     """Try only every ``step``-th value from ``low`` (must be 1 with ``log``)."""
 
     @model_validator(mode="after")
-    def _range(self) -> IntParam:
+    def _range(self) -> Self:
         _check_range(self.low, self.high, self.log, None if self.step == 1 else self.step)
         return self
 
