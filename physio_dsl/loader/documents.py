@@ -42,9 +42,14 @@ def display_path(path: Path) -> str:
 def _display(path: str, cwd: str) -> str:
     # Resolving costs a system call per path component; the same files are named often.
     try:
-        return str(Path(path).resolve().relative_to(Path(cwd).resolve()))
+        return str(Path(path).resolve().relative_to(_resolved(cwd)))
     except ValueError:
         return path
+
+
+@functools.lru_cache(maxsize=8)
+def _resolved(folder: str) -> Path:
+    return Path(folder).resolve()
 
 
 def document_kind(doc: SourceDoc) -> str:

@@ -19,7 +19,7 @@ from pathlib import Path
 from ..errors import InvalidDocument, Problem
 from ..schema.perception import ExerciseCatalogue, ExerciseSensing
 from .documents import display_path, validate_source
-from .library import yaml_files
+from .library import documents_of_kind
 from .shipped import PACKAGE_PARENT
 from .snapshot import remembered
 from .yaml_source import SourceDoc, read_yaml
@@ -80,17 +80,9 @@ def catalogue_files(plan_dir: Path, library: Path | None) -> list[Path]:
 
 
 def _catalogue_files(plan_dir: Path, library: Path | None) -> list[Path]:
-    found: list[Path] = []
-    for folder in _folders(plan_dir, library):
-        if not folder.is_dir():
-            continue
-        for path in yaml_files(folder):
-            try:
-                data = read_yaml(path).data
-            except InvalidDocument:
-                continue
-            if isinstance(data, dict) and data.get("kind") == CATALOGUE_KIND:
-                found.append(path.resolve())
+    found = [
+        path.resolve() for path, _ in documents_of_kind(_folders(plan_dir, library), CATALOGUE_KIND)
+    ]
     if SHIPPED_CATALOGUE.is_file() and SHIPPED_CATALOGUE.resolve() not in found:
         found.append(SHIPPED_CATALOGUE.resolve())
     return found

@@ -14,6 +14,7 @@ from __future__ import annotations
 import os
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Any
 
 from ..errors import InvalidDocument
 from .shipped import PACKAGE_PARENT
@@ -25,6 +26,7 @@ __all__ = [
     "PATTERNS_FOLDER",
     "Library",
     "default_libraries",
+    "documents_of_kind",
     "is_path_ref",
     "yaml_files",
 ]
@@ -72,6 +74,24 @@ def yaml_files(folder: Path) -> list[Path]:
     return list(remembered(key, lambda: sorted([*folder.glob("*.yaml"), *folder.glob("*.yml")])))
 
 
+def documents_of_kind(folders: list[Path], kind: str) -> list[tuple[Path, dict[str, Any]]]:
+    """The YAML files directly in ``folders`` (missing ones skipped) whose ``kind:`` is
+    ``kind``, with their data, in folder then name order; unreadable files are passed over
+    (they are reported where they are named)."""
+    found: list[tuple[Path, dict[str, Any]]] = []
+    for folder in folders:
+        if not folder.is_dir():
+            continue
+        for path in yaml_files(folder):
+            try:
+                data = read_yaml(path).data
+            except InvalidDocument:
+                continue
+            if isinstance(data, dict) and data.get("kind") == kind:
+                found.append((path, data))
+    return found
+
+
 @dataclass
 class Library:
     """The documents of one kind in a list of library folders, by id (first folder wins)."""
@@ -96,20 +116,11 @@ class Library:
     def _read_index(self) -> tuple[dict[str, Path], list[str]]:
         ids: dict[str, Path] = {}
         stems: dict[str, Path] = {}
-        for folder in self._search():
-            if not folder.is_dir():
-                continue
-            for path in yaml_files(folder):
-                try:
-                    data = read_yaml(path).data
-                except InvalidDocument:
-                    continue
-                if not isinstance(data, dict) or data.get("kind") != self.kind:
-                    continue
-                doc_id = data.get("id")
-                if isinstance(doc_id, str):
-                    ids.setdefault(doc_id, path)
-                stems.setdefault(path.stem, path)
+        for path, data in documents_of_kind(self._search(), self.kind):
+            doc_id = data.get("id")
+            if isinstance(doc_id, str):
+                ids.setdefault(doc_id, path)
+            stems.setdefault(path.stem, path)
         index = {**{s: p for s, p in stems.items() if s not in ids}, **ids}
         return index, sorted(ids) or sorted(stems)
 

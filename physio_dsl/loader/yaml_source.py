@@ -467,16 +467,20 @@ def _fail(display: str, message: str, line: int = 1, col: int = 1) -> InvalidDoc
     return InvalidDocument([Problem(display, line, col, "-", message)])
 
 
+def _unreadable(display: str, exc: OSError) -> InvalidDocument:
+    if isinstance(exc, FileNotFoundError):
+        return _fail(display, "file not found")
+    return _fail(display, f"cannot read the file: {exc.strerror or exc}")
+
+
 def read_yaml(path: Path, display: str | None = None) -> SourceDoc:
     """Read and parse one YAML file, raising :class:`InvalidDocument` on any problem (once
     per file inside a :func:`~.snapshot.snapshot`, whatever path names it)."""
     shown = display or str(path)
     try:
         found = path.stat()
-    except FileNotFoundError:
-        raise _fail(shown, "file not found") from None
     except OSError as exc:
-        raise _fail(shown, f"cannot read the file: {exc.strerror or exc}") from None
+        raise _unreadable(shown, exc) from None
     if stat.S_ISDIR(found.st_mode):
         raise _fail(shown, "this is a folder, not a YAML file")
     key = ("read_yaml", found.st_dev, found.st_ino)
@@ -490,10 +494,8 @@ def _read(
     """The parsed data, positions and digest of the bytes of the file ``path``."""
     try:
         raw = path.read_bytes()
-    except FileNotFoundError:
-        raise _fail(shown, "file not found") from None
     except OSError as exc:
-        raise _fail(shown, f"cannot read the file: {exc.strerror or exc}") from None
+        raise _unreadable(shown, exc) from None
     if len(raw) > MAX_BYTES:
         raise _fail(shown, f"the file is larger than {MAX_BYTES // 1024} KiB")
     if b"\x00" in raw:
