@@ -19,14 +19,13 @@ from typing import Literal
 from pydantic import (
     BaseModel,
     ConfigDict,
-    ValidationError,
     ValidationInfo,
     field_validator,
     model_validator,
 )
 
-from ._data import data_file
-from .lexicon import Phrase, PhraseKey, line_of
+from ._data import data_file, read_data_model
+from .lexicon import Phrase, PhraseKey, line_of, listed_once
 
 __all__ = ["Confusions", "ConfusionsFile", "confusions", "load_confusions"]
 
@@ -65,17 +64,7 @@ class ConfusionsFile(BaseModel):
     @field_validator("everyday", "common", "before_scale", "everyday_words")
     @classmethod
     def _once_each(cls, forms: list[str], info: ValidationInfo) -> list[str]:
-        seen: dict[str, int] = {}
-        name = str(info.field_name)
-        for i, form in enumerate(forms):
-            if form in seen:
-                raise ValueError(
-                    f"'{form}' is listed twice in {name} (item {seen[form] + 1}"
-                    f"{line_of(info, (name, seen[form]))}; item {i + 1}"
-                    f"{line_of(info, (name, i))}): keep one"
-                )
-            seen[form] = i
-        return forms
+        return listed_once(forms, info)
 
     @model_validator(mode="after")
     def _each_form_once(self, info: ValidationInfo) -> ConfusionsFile:
@@ -155,16 +144,7 @@ def load_confusions(path: Path | str) -> Confusions:
         InvalidDocument: naming the file, the line and the form of each problem (a form
             listed twice, a form that is itself a number word, an unknown field).
     """
-    from ..errors import InvalidDocument
-    from ..loader import display_path, read_yaml
-    from ..loader.diagnostics import problems_from_validation
-
-    doc = read_yaml(Path(path), display_path(Path(path)))
-    try:
-        data = ConfusionsFile.model_validate(doc.data, context={"doc": doc})
-    except ValidationError as exc:
-        raise InvalidDocument(problems_from_validation(exc, doc)) from None
-    return Confusions.from_file(data)
+    return Confusions.from_file(read_data_model(path, ConfusionsFile))
 
 
 @lru_cache(maxsize=1)

@@ -28,15 +28,23 @@ from pydantic import (
     BeforeValidator,
     ConfigDict,
     Field,
-    ValidationError,
     ValidationInfo,
     field_validator,
     model_validator,
 )
 
-from ._data import data_file
+from ._data import data_file, read_data_model
 
-__all__ = ["Lexicon", "LexiconFile", "Phrase", "PhraseKey", "lexicon", "line_of", "load_lexicon"]
+__all__ = [
+    "Lexicon",
+    "LexiconFile",
+    "Phrase",
+    "PhraseKey",
+    "lexicon",
+    "line_of",
+    "listed_once",
+    "load_lexicon",
+]
 
 Kind = Literal["effort", "neutral", "pain", "fatigue", "need"]
 
@@ -81,6 +89,22 @@ def line_of(info: ValidationInfo, loc: tuple[str | int, ...]) -> str:
     if doc is None:
         return ""
     return f", line {doc.position(loc, at_key=True)[0]}"
+
+
+def listed_once(items: list[str], info: ValidationInfo) -> list[str]:
+    """``items`` (the list field being validated), or a ValueError naming the first item
+    listed twice, both places and their lines."""
+    first: dict[str, int] = {}
+    name = str(info.field_name)
+    for i, item in enumerate(items):
+        if item in first:
+            raise ValueError(
+                f"'{item}' is listed twice in {name} (item {first[item] + 1}"
+                f"{line_of(info, (name, first[item]))}; item {i + 1}{line_of(info, (name, i))})"
+                ": keep one"
+            )
+        first[item] = i
+    return items
 
 
 class LexiconFile(BaseModel):
@@ -143,17 +167,7 @@ class LexiconFile(BaseModel):
     )
     @classmethod
     def _once_each(cls, words: list[str], info: ValidationInfo) -> list[str]:
-        first: dict[str, int] = {}
-        name = str(info.field_name)
-        for i, word in enumerate(words):
-            if word in first:
-                raise ValueError(
-                    f"'{word}' is listed twice in {name} (item {first[word] + 1}"
-                    f"{line_of(info, (name, first[word]))}; item {i + 1}{line_of(info, (name, i))})"
-                    ": keep one"
-                )
-            first[word] = i
-        return words
+        return listed_once(words, info)
 
     @model_validator(mode="after")
     def _one_kind_per_phrase(self, info: ValidationInfo) -> LexiconFile:
@@ -252,16 +266,7 @@ def load_lexicon(path: Path | str) -> Lexicon:
         InvalidDocument: naming the file, the line and the phrase of each problem (a phrase
             listed twice, a score outside 0-10, a phrase the reader could never see).
     """
-    from ..errors import InvalidDocument
-    from ..loader import display_path, read_yaml
-    from ..loader.diagnostics import problems_from_validation
-
-    doc = read_yaml(Path(path), display_path(Path(path)))
-    try:
-        data = LexiconFile.model_validate(doc.data, context={"doc": doc})
-    except ValidationError as exc:
-        raise InvalidDocument(problems_from_validation(exc, doc)) from None
-    return Lexicon.from_file(data)
+    return Lexicon.from_file(read_data_model(path, LexiconFile))
 
 
 @lru_cache(maxsize=1)
