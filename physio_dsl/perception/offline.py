@@ -20,8 +20,8 @@ from __future__ import annotations
 
 import dataclasses
 import math
-from dataclasses import dataclass
 
+from .cues import Cue
 from .lexicon import lexicon
 from .numbers import Rating, find_ratings
 from .pain import PainReading, is_pain, read_pain, without_pain
@@ -57,24 +57,6 @@ _LOOKBACK = 3
 _TRANSPARENT = frozenset(
     {"it", "was", "is", "be", "been", "say", "call", "think", "find", "found", "as", "that"}
 )
-
-
-@dataclass(frozen=True)
-class Cue:
-    """A lexicon phrase found in the answer, with its value after modifiers."""
-
-    phrase: str
-    """The words matched (with any modifier or negation in front)."""
-    base: float
-    """The phrase's own CR10 value."""
-    kind: str
-    """``effort``, ``pain``, ``fatigue``, ``need`` or ``neutral``."""
-    score: float
-    """The value after modifiers and negation."""
-    start: int
-    """Index of the phrase's first token."""
-    end: int
-    """Index after its last token."""
 
 
 def round_score(value: float) -> float:

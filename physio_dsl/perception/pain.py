@@ -24,8 +24,8 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Literal
 
+from .cues import Cue
 from .lexicon import lexicon
-from .relations import Cue  # what the reader uses of an offline.Cue (structural)
 from .text import CLAUSE_BREAKS, CONTRAST_WORDS, DEGREE_AFTER, SENTENCE_ENDS, span_around
 
 __all__ = [

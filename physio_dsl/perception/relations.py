@@ -21,8 +21,8 @@ how one thing stands to another, and the words around the cues decide the score:
 from __future__ import annotations
 
 from collections.abc import Sequence
-from typing import Protocol
 
+from .cues import Cue
 from .numbers import Rating
 from .text import CLAUSE_BREAKS, CONTRAST_WORDS
 
@@ -32,23 +32,6 @@ __all__ = [
     "reference_comparison",
     "symptoms_add_up",
 ]
-
-
-class Cue(Protocol):
-    """What these rules read of an :class:`.offline.Cue` (kept structural: no import cycle)."""
-
-    @property
-    def phrase(self) -> str: ...
-    @property
-    def base(self) -> float: ...
-    @property
-    def kind(self) -> str: ...
-    @property
-    def score(self) -> float: ...
-    @property
-    def start(self) -> int: ...
-    @property
-    def end(self) -> int: ...
 
 
 _UP = frozenset({"harder", "tougher", "worse", "heavier", "tiring", "more", "stronger", "tireder"})
