@@ -37,38 +37,38 @@ __all__ = [
 
 Array = NDArray[np.float64]
 
-# Rotation axis of each exercise in a world frame (x forward, y left, z up): abduction lifts
-# the arm sideways (about the forward axis), flexion forwards (about the left-right axis),
-# the rotations turn the forearm about the vertical humerus, the rows flex the elbow about
-# the left-right axis; the pendulum's circles have no single axis (the cone's tilt axis
-# turns about the vertical), listed here with the vertical.
+
+@dataclass(frozen=True)
+class _Movement:
+    """How one exercise moves (see the module doc)."""
+
+    kind: str
+    """``turn``, ``circle`` or ``row``."""
+    axis: tuple[float, float, float]
+    """The rotation axis in a world frame (x forward, y left, z up): abduction lifts the arm
+    sideways (about the forward axis), flexion forwards (about the left-right axis), the
+    rotations turn the forearm about the vertical humerus, the rows flex the elbow about the
+    left-right axis; the pendulum's circles have no single axis (the cone's tilt axis turns
+    about the vertical), listed with the vertical."""
+    amplitude_deg: tuple[float, float]
+    """Range of motion of a full repetition, lowest and highest (for the pendulum: the
+    circle's diameter)."""
+
+
+_MOVEMENTS: dict[str, _Movement] = {
+    "abduction": _Movement("turn", (1.0, 0.0, 0.0), (60.0, 150.0)),
+    "flexion": _Movement("turn", (0.0, 1.0, 0.0), (60.0, 160.0)),
+    "rotation": _Movement("turn", (0.0, 0.0, 1.0), (30.0, 80.0)),
+    "internal_rotation": _Movement("turn", (0.0, 0.0, -1.0), (30.0, 80.0)),
+    "pendulum": _Movement("circle", (0.0, 0.0, 1.0), (20.0, 50.0)),
+    "trap_row": _Movement("row", (0.0, 1.0, 0.0), (40.0, 90.0)),
+    "bent_over_row": _Movement("row", (0.0, 1.0, 0.0), (40.0, 90.0)),
+}
 EXERCISE_AXES: dict[str, tuple[float, float, float]] = {
-    "abduction": (1.0, 0.0, 0.0),
-    "flexion": (0.0, 1.0, 0.0),
-    "rotation": (0.0, 0.0, 1.0),
-    "internal_rotation": (0.0, 0.0, -1.0),
-    "pendulum": (0.0, 0.0, 1.0),
-    "trap_row": (0.0, 1.0, 0.0),
-    "bent_over_row": (0.0, 1.0, 0.0),
+    exercise: movement.axis for exercise, movement in _MOVEMENTS.items()
 }
 EXERCISE_KINDS: dict[str, str] = {
-    "abduction": "turn",
-    "flexion": "turn",
-    "rotation": "turn",
-    "internal_rotation": "turn",
-    "pendulum": "circle",
-    "trap_row": "row",
-    "bent_over_row": "row",
-}
-# Range of motion of a full repetition (for the pendulum: the circle's diameter).
-_AMPLITUDE_DEG = {
-    "abduction": (60.0, 150.0),
-    "flexion": (60.0, 160.0),
-    "rotation": (30.0, 80.0),
-    "internal_rotation": (30.0, 80.0),
-    "pendulum": (20.0, 50.0),
-    "trap_row": (40.0, 90.0),
-    "bent_over_row": (40.0, 90.0),
+    exercise: movement.kind for exercise, movement in _MOVEMENTS.items()
 }
 # Where each IMU sits at rest, from the joint its limb turns about (metres, world frame):
 # the lifts and the pendulum swing the straight arm from the shoulder; the rotations turn
@@ -157,7 +157,7 @@ class SyntheticRecording:
 def random_set(rng: np.random.Generator, exercise: str | None = None) -> SyntheticSet:
     """Draw the settings of one plausible exercise set (including awkward ones)."""
     ex = exercise or str(rng.choice(list(EXERCISE_AXES)))
-    lo, hi = _AMPLITUDE_DEG[ex]
+    lo, hi = _MOVEMENTS[ex].amplitude_deg
     reps = 0 if rng.random() < 0.05 else int(rng.integers(1, 13))
     spec = SyntheticSet(
         exercise=ex,

@@ -74,25 +74,15 @@ _ARM: dict[str, tuple[tuple[tuple[int, int, str], ...], ...]] = {
         ((2, 6, "-"), (2, 5, "<")),
     ),
 }
-# Where the prop starts: the other hand (stick) for assistive, a fixed point (band) for
-# resistive; it runs to the affected hand.
+# Where the prop starts, by exercise: the other hand (stick) for assistive, a fixed point
+# (band) for resistive; it runs to the affected hand.
 _PROP_ANCHOR: dict[str, dict[str, tuple[int, int]]] = {
-    "assistive": {
-        "abduction": (3, 5),
-        "flexion": (3, 6),
-        "rotation": (4, 2),
-        "internal_rotation": (4, 2),
-        "pendulum": (4, 7),
-        "row": (3, 6),
-    },
-    "resistive": {
-        "abduction": (5, 9),
-        "flexion": (5, 10),
-        "rotation": (5, 10),
-        "internal_rotation": (5, 14),
-        "pendulum": (5, 4),
-        "row": (2, 14),
-    },
+    "abduction": {"assistive": (3, 5), "resistive": (5, 9)},
+    "flexion": {"assistive": (3, 6), "resistive": (5, 10)},
+    "rotation": {"assistive": (4, 2), "resistive": (5, 10)},
+    "internal_rotation": {"assistive": (4, 2), "resistive": (5, 14)},
+    "pendulum": {"assistive": (4, 7), "resistive": (5, 4)},
+    "row": {"assistive": (3, 6), "resistive": (2, 14)},
 }
 _PROP_CHAR = {"assistive": "=", "resistive": "~"}
 PROP_NAME = {"assistive": "with a stick", "active": "arm only", "resistive": "with a band"}
@@ -116,9 +106,9 @@ def animation_frames(exercise: str, mode: str, side: str = "right") -> tuple[tup
         grid = [list(line.ljust(FRAME_WIDTH)) for line in base]
         for r, c, ch in arm:
             grid[r][c] = ch
-        if mode in _PROP_ANCHOR and side != "both":
+        if mode in _PROP_CHAR and side != "both":
             hand = arm[-1][:2]
-            _draw_prop(grid, _PROP_ANCHOR[mode][exercise], hand, _PROP_CHAR[mode])
+            _draw_prop(grid, _PROP_ANCHOR[exercise][mode], hand, _PROP_CHAR[mode])
         if side == "left":
             grid = [_mirrored(row) for row in grid]
         elif side == "both":
