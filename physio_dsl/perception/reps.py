@@ -466,7 +466,14 @@ def count_series(series: ImuSeries, spec: ExerciseSensing, exercise: str = "") -
             f"(at least {MIN_RATE_HZ:.0f} Hz needed)"
         )
     if spec.counting == "revolutions":
-        return _count_revolutions(series, spec, exercise, rate)
+        found = _count_revolutions(series, spec, rate)
+    else:
+        found = _count_peaks(series, spec)
+    return _measured(series, spec, exercise, found)
+
+
+def _count_peaks(series: ImuSeries, spec: ExerciseSensing) -> _Counted:
+    """Count the peaks of the counting signal, of the polarity :func:`count_series` says."""
     grid, y, rate, axis = _counting_signal(series, spec)
     motion = _motion(series, spec, rate)
     period = rep_period_s(y, rate)
@@ -534,10 +541,7 @@ def count_series(series: ImuSeries, spec: ExerciseSensing, exercise: str = "") -
     signed_axis = peaks.sign * axis
     # The range is about the rotation axis: the counting axis, unless counting on the tilt.
     rom_axis = signed_axis if spec.signal == "gyroscope" else dominant_axis(motion.smooth_gyro)
-    return _measured(
-        series,
-        spec,
-        exercise,
+    return _Counted(
         rate,
         motion,
         counting_axis=signed_axis,
@@ -551,9 +555,7 @@ def count_series(series: ImuSeries, spec: ExerciseSensing, exercise: str = "") -
     )
 
 
-def _count_revolutions(
-    series: ImuSeries, spec: ExerciseSensing, exercise: str, rate: float
-) -> RepCount:
+def _count_revolutions(series: ImuSeries, spec: ExerciseSensing, rate: float) -> _Counted:
     """Count the turns of a circling limb (:mod:`.revolutions`) and measure each one."""
     motion = _motion(series, spec, rate)
     found = find_revolutions(motion.smooth_gyro, rate, spec)
@@ -565,10 +567,7 @@ def _count_revolutions(
     durations = [
         r.duration_s for r, (_, _, cut) in zip(timing, found.spans, strict=True) if not cut
     ]
-    return _measured(
-        series,
-        spec,
-        exercise,
+    return _Counted(
         rate,
         motion,
         counting_axis=found.axis,
@@ -581,45 +580,52 @@ def _count_revolutions(
     )
 
 
-def _measured(
-    series: ImuSeries,
-    spec: ExerciseSensing,
-    exercise: str,
-    rate: float,
-    motion: _Motion,
-    *,
-    counting_axis: np.ndarray,
-    rom_axis: np.ndarray,
-    timing: list[RepTiming],
-    spans: list[tuple[int, int, bool]],
-    prominences: list[float],
-    period_s: float | None,
-    polarity: str,
-    rejected: list[RejectedPeak] | None = None,
-) -> RepCount:
+@dataclass(frozen=True, eq=False)
+class _Counted:
+    """What a counting method found, before each repetition's motion is measured."""
+
+    rate: float
+    """The rate of the grid the repetitions were found on, Hz."""
+    motion: _Motion
+    counting_axis: np.ndarray
+    rom_axis: np.ndarray
+    """The axis ranges of motion are measured about."""
+    timing: list[RepTiming]
+    spans: list[tuple[int, int, bool]]
+    """Each repetition's first and last sample and whether an edge cuts it."""
+    prominences: list[float]
+    period_s: float | None
+    polarity: str
+    rejected: list[RejectedPeak] = field(default_factory=list)
+
+
+def _measured(series: ImuSeries, spec: ExerciseSensing, exercise: str, found: _Counted) -> RepCount:
     """The count of either counting method, with each repetition's motion measured about
-    ``rom_axis`` from the set's orientation."""
-    quaternion = motion.orientation.quaternion
-    rep_motions = rep_motion(quaternion, motion.smooth_gyro @ rom_axis, rom_axis, spans, rate)
+    its ``rom_axis`` from the set's orientation."""
+    quaternion = found.motion.orientation.quaternion
+    rom_axis, axis = found.rom_axis, found.counting_axis
+    rep_motions = rep_motion(
+        quaternion, found.motion.smooth_gyro @ rom_axis, rom_axis, found.spans, found.rate
+    )
     return RepCount(
         exercise=exercise,
-        reps=len(timing),
-        rep_times_s=[r.peak_s for r in timing],
+        reps=len(found.timing),
+        rep_times_s=[r.peak_s for r in found.timing],
         sensor=spec.sensor,
         device=series.device,
         signal=spec.signal,
         axis=spec.axis,
-        axis_vector=(float(counting_axis[0]), float(counting_axis[1]), float(counting_axis[2])),
+        axis_vector=(float(axis[0]), float(axis[1]), float(axis[2])),
         duration_s=series.duration_s,
-        sample_rate_hz=rate,
-        prominences=prominences,
-        rejected=rejected or [],
-        timing=timing,
-        period_s=period_s,
+        sample_rate_hz=found.rate,
+        prominences=found.prominences,
+        rejected=found.rejected,
+        timing=found.timing,
+        period_s=found.period_s,
         motion=rep_motions,
         rom=set_motion(rep_motions),
         recording_range_deg=range_about_axis(quaternion, rom_axis, 0, quaternion.shape[0] - 1),
-        polarity=polarity,
+        polarity=found.polarity,
     )
 
 
