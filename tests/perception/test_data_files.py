@@ -191,10 +191,11 @@ def test_every_data_file_is_declared_package_data() -> None:
 
 
 def _tables(source: str) -> list[str]:
-    """Literal tables in ``source``: collections of more than 50 entries, dicts built from
-    ``**_many("a|b|c", ...)`` spreads, and word lists written as one string (more than 50
-    words or ``|``-separated entries and no sentence punctuation; docstrings and prose such
-    as a prompt are not tables)."""
+    """Literal tables in ``source``: collections of more than 50 entries, calls given more
+    than 50 arguments (``dict(a=1, ...)``), dicts built from ``**_many("a|b|c", ...)``
+    spreads, word lists written as one string (more than 50 words or ``|``-separated entries
+    and no sentence punctuation) and rows written as one (more than 50 lines, a CSV pasted
+    in); docstrings and prose such as a prompt are not tables."""
     tree = ast.parse(source)
     docstrings = {
         id(node.value)
@@ -219,14 +220,18 @@ def _tables(source: str) -> list[str]:
                 found.append(f"line {node.lineno}: a dict built from ** spreads of literals")
         elif isinstance(node, ast.List | ast.Tuple | ast.Set):
             size = len(node.elts)
+        elif isinstance(node, ast.Call):
+            size = len(node.args) + len(node.keywords)
         elif (
             isinstance(node, ast.Constant)
             and isinstance(node.value, str)
             and id(node) not in docstrings
-            and not any(mark in node.value for mark in ".,;:?!")
         ):
+            rows = len(node.value.splitlines())
             words = max(len(node.value.split()), len(node.value.split("|")))
-            if words > _MAX_TABLE:
+            if rows > _MAX_TABLE:
+                found.append(f"line {node.lineno}: a string of {rows} lines")
+            elif words > _MAX_TABLE and not any(mark in node.value for mark in ".,;:?!"):
                 found.append(f"line {node.lineno}: a string of {words} words")
         if size is not None and size > _MAX_TABLE:
             found.append(f"line {node.lineno}: a literal of {size} entries")
@@ -243,9 +248,15 @@ def test_the_table_finder_finds_tables() -> None:
     assert not _tables('"""' + " ".join(f"w{i}" for i in range(99)) + '"""\nX = (1, 2)')
     assert not _tables("PROMPT = '" + "A sentence of words. " * 20 + "'")
     assert not _tables("X = {'n': 1, **_score(rows)}")
+    assert _tables("X = dict(" + ", ".join(f"w{i}=1" for i in range(51)) + ")")
+    rows = "".join(f"w{i},{i}.5\\n" for i in range(51))
+    assert _tables(f"ROWS = '{rows}'")
+    assert not _tables(f"ROWS = '{rows.split('w50')[0]}'")
 
 
-@pytest.mark.parametrize("module", sorted(p.name for p in PACKAGE.glob("*.py")))
+@pytest.mark.parametrize(
+    "module", sorted(str(p.relative_to(PACKAGE)) for p in PACKAGE.rglob("*.py"))
+)
 def test_no_perception_module_holds_a_table(module: str) -> None:
     found = _tables((PACKAGE / module).read_text(encoding="utf-8"))
     assert not found, f"{module}: move the data to physio_dsl/perception/data/: {found}"
