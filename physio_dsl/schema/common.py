@@ -1,8 +1,6 @@
 """Shared vocabulary and the strict base model every YAML document kind builds on."""
 
-import ast
 import difflib
-import inspect
 import sys
 from collections.abc import Iterable
 from typing import Annotated, Any, Literal
@@ -16,6 +14,8 @@ from pydantic import (
     model_validator,
 )
 from pydantic_core import InitErrorDetails, PydanticCustomError
+
+from .field_help import Docstrings, module_docstrings
 
 __all__ = [
     "EXERCISES",
@@ -97,48 +97,22 @@ def _field_names(model: type[BaseModel]) -> list[str]:
     return sorted((info.alias or name) for name, info in model.model_fields.items())
 
 
-# module name -> class qualname -> field name -> docstring; each module's source is parsed once.
-_DOCSTRINGS: dict[str, dict[str, dict[str, str]]] = {}
-
-
-def _class_docstrings(body: list[ast.stmt], prefix: str, out: dict[str, dict[str, str]]) -> None:
-    for node in body:
-        if not isinstance(node, ast.ClassDef):
-            continue
-        qualname = f"{prefix}{node.name}"
-        fields: dict[str, str] = {}
-        for stmt, after in zip(node.body, node.body[1:], strict=False):
-            if (
-                isinstance(stmt, ast.AnnAssign)
-                and isinstance(stmt.target, ast.Name)
-                and isinstance(after, ast.Expr)
-                and isinstance(after.value, ast.Constant)
-                and isinstance(after.value.value, str)
-            ):
-                fields[stmt.target.id] = inspect.cleandoc(after.value.value)
-        out[qualname] = fields
-        _class_docstrings(node.body, f"{qualname}.", out)
+# module name -> class qualname -> field name -> docstring; each module's read once.
+_DOCSTRINGS: dict[str, Docstrings] = {}
 
 
 def attribute_docstrings(cls: type) -> dict[str, str]:
     """The string literal under each annotated attribute in ``cls``'s own body.
 
-    What pydantic's ``use_attribute_docstrings`` reads, but from one parse of each module
-    instead of a source lookup and tokenisation per class, which made importing the
-    schema slow.
+    What pydantic's ``use_attribute_docstrings`` reads, but once per module, and from
+    ``field_help.json`` while the module's source is the one it was written from (see
+    :mod:`.field_help`), instead of a source lookup and tokenisation per class, which made
+    importing the schema slow.
     """
     module = cls.__module__
     if module not in _DOCSTRINGS:
-        found: dict[str, dict[str, str]] = {}
         path = getattr(sys.modules.get(module), "__file__", None)
-        if path is not None and path.endswith(".py"):
-            try:
-                with open(path, encoding="utf-8") as fh:
-                    tree = ast.parse(fh.read(), filename=path)
-            except (OSError, SyntaxError, UnicodeDecodeError):
-                pass
-            else:
-                _class_docstrings(tree.body, "", found)
+        found = module_docstrings(module, path) if path and path.endswith(".py") else {}
         _DOCSTRINGS[module] = found
     return _DOCSTRINGS[module].get(cls.__qualname__, {})
 
