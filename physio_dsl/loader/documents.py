@@ -40,14 +40,20 @@ def display_path(path: Path) -> str:
 
 @functools.lru_cache(maxsize=1024)
 def _display(path: str, cwd: str) -> str:
-    # Resolving costs a system call per path component; the same files are named often.
+    # Resolving costs a system call per path component; the same files are named often,
+    # and many files from one folder: the folder is resolved once.
+    folder, name = os.path.split(path)
+    if name in ("", ".", "..") or os.path.islink(path):
+        real = Path(path).resolve()
+    else:
+        real = _resolved(os.path.join(cwd, folder)) / name
     try:
-        return str(Path(path).resolve().relative_to(_resolved(cwd)))
+        return str(real.relative_to(_resolved(cwd)))
     except ValueError:
         return path
 
 
-@functools.lru_cache(maxsize=8)
+@functools.lru_cache(maxsize=256)
 def _resolved(folder: str) -> Path:
     return Path(folder).resolve()
 
