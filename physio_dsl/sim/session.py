@@ -128,22 +128,18 @@ class SessionCore:
             self.carried_pe,
         )
         self._kernels.session_start(self._model, self.cell, self.log, self.multiplier)
-        # numba hands uint64 back as a Python int: re-wrap so it is not retyped as int64.
-        self._policy_rng = np.uint64(
-            stream_state(np.uint64(seed), np.uint64(episode), np.uint64(STREAM_POLICY))
-        )
-        self._perception_rng = np.uint64(
-            stream_state(np.uint64(seed), np.uint64(episode), np.uint64(STREAM_PERCEPTION))
-        )
-        self._pain_rng = np.uint64(
-            stream_state(np.uint64(seed), np.uint64(episode), np.uint64(STREAM_PAIN))
-        )
-        self._rom_rng = np.uint64(
-            stream_state(np.uint64(seed), np.uint64(episode), np.uint64(STREAM_ROM))
-        )
-        self._explore_rng = np.uint64(
-            stream_state(np.uint64(seed), np.uint64(episode), np.uint64(STREAM_EXPLORE))
-        )
+        # Each generator of the set step starts where the batch kernels' does for this
+        # episode; numba hands uint64 back as a Python int: re-wrap so it is not retyped.
+        streams = (STREAM_POLICY, STREAM_PERCEPTION, STREAM_PAIN, STREAM_ROM, STREAM_EXPLORE)
+        origin = np.uint64(seed), np.uint64(episode)
+        start = (np.uint64(stream_state(*origin, np.uint64(k))) for k in streams)
+        (
+            self._policy_rng,
+            self._perception_rng,
+            self._pain_rng,
+            self._rom_rng,
+            self._explore_rng,
+        ) = start
         self._propensity = 1.0  # of the current set's action (explore sets it)
         self.last_pe = float("nan")
         self.t = 0
@@ -156,36 +152,13 @@ class SessionCore:
         self._fallback = self._heuristic
         self._terms = np.zeros((1, len(model.term_names)), dtype=np.float64)  # previews
 
-    # What happened so far, per set (views of the log the kernels fill).
-    @property
-    def baseline(self) -> np.ndarray:
-        """The hidden baseline reps of every set (drawn at the start)."""
-        return self.log.baseline
-
-    @property
-    def instructed(self) -> np.ndarray:
-        """Reps instructed in the sets done so far."""
-        return self.log.instructed
-
-    @property
-    def achieved(self) -> np.ndarray:
-        """Reps achieved in the sets done so far."""
-        return self.log.achieved
-
-    @property
-    def pe(self) -> np.ndarray:
-        """True PE of the sets done so far."""
-        return self.log.pe
-
-    @property
-    def observed(self) -> np.ndarray:
-        """Reps the robot counted in the sets done so far."""
-        return self.log.observed
-
-    @property
-    def reported(self) -> np.ndarray:
-        """PE the robot heard (NaN: not asked or not understood)."""
-        return self.log.reported
+    def __getattr__(self, name: str) -> np.ndarray:
+        # What happened so far, per set, by its SetLog name (core.baseline, core.reported...):
+        # views of the log the kernels fill.
+        log = self.__dict__.get("log")  # absent while a copy is being built
+        if log is not None and name in SetLog._fields:
+            return getattr(log, name)  # type: ignore[no-any-return]
+        raise AttributeError(name)
 
     @property
     def n_sets(self) -> int:
@@ -369,17 +342,17 @@ class SessionCore:
         )
         self._perception_rng = np.uint64(rng)
         log = self.log
-        seen = int(log.observed[s])
-        heard = float(log.reported[s])
+        observed = int(log.observed[s])
+        reported = float(log.reported[s])
         instructed = int(log.instructed[s])
-        understood = heard == heard
+        understood = reported == reported
         if understood:
-            self.last_pe = heard
+            self.last_pe = reported
         self._heuristic = int(
-            heuristic_next(m.actions, self._heuristic, goal, instructed, seen, heard)
+            heuristic_next(m.actions, self._heuristic, goal, instructed, observed, reported)
         )
         taken = action_index if action_index >= 0 else nearest_action(m.actions, action)
-        self._fallback = int(heuristic_next(m.actions, taken, goal, instructed, seen, heard))
+        self._fallback = int(heuristic_next(m.actions, taken, goal, instructed, observed, reported))
         outcome = SetOutcome(
             set_number=s + 1,
             phase=int(m.session.phase[s]) + 1,
