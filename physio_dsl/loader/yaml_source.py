@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import hashlib
 import re
+import stat
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -18,6 +19,7 @@ from yaml.events import AliasEvent
 from yaml.nodes import MappingNode, Node, ScalarNode, SequenceNode
 
 from ..errors import InvalidDocument, Problem
+from .snapshot import remembered
 
 __all__ = ["SourceDoc", "field_words", "read_yaml", "MAX_BYTES"]
 
@@ -465,17 +467,35 @@ def _fail(display: str, message: str, line: int = 1, col: int = 1) -> InvalidDoc
     return InvalidDocument([Problem(display, line, col, "-", message)])
 
 
+def _unreadable(display: str, exc: OSError) -> InvalidDocument:
+    if isinstance(exc, FileNotFoundError):
+        return _fail(display, "file not found")
+    return _fail(display, f"cannot read the file: {exc.strerror or exc}")
+
+
 def read_yaml(path: Path, display: str | None = None) -> SourceDoc:
-    """Read and parse one YAML file, raising :class:`InvalidDocument` on any problem."""
+    """Read and parse one YAML file, raising :class:`InvalidDocument` on any problem (once
+    per file inside a :func:`~.snapshot.snapshot`, whatever path names it)."""
     shown = display or str(path)
     try:
-        if path.is_dir():
-            raise _fail(shown, "this is a folder, not a YAML file")
-        raw = path.read_bytes()
-    except FileNotFoundError:
-        raise _fail(shown, "file not found") from None
+        found = path.stat()
     except OSError as exc:
-        raise _fail(shown, f"cannot read the file: {exc.strerror or exc}") from None
+        raise _unreadable(shown, exc) from None
+    if stat.S_ISDIR(found.st_mode):
+        raise _fail(shown, "this is a folder, not a YAML file")
+    key = ("read_yaml", found.st_dev, found.st_ino)
+    data, positions, key_positions, digest = remembered(key, lambda: _read(path, shown))
+    return SourceDoc(path, shown, data, positions, key_positions, digest)
+
+
+def _read(
+    path: Path, shown: str
+) -> tuple[Any, dict[Loc, tuple[int, int]], dict[Loc, tuple[int, int]], bytes]:
+    """The parsed data, positions and digest of the bytes of the file ``path``."""
+    try:
+        raw = path.read_bytes()
+    except OSError as exc:
+        raise _unreadable(shown, exc) from None
     if len(raw) > MAX_BYTES:
         raise _fail(shown, f"the file is larger than {MAX_BYTES // 1024} KiB")
     if b"\x00" in raw:
@@ -498,8 +518,7 @@ def read_yaml(path: Path, display: str | None = None) -> SourceDoc:
         if len(_PARSED) >= _CACHE_SIZE:
             del _PARSED[next(iter(_PARSED))]
         _PARSED[digest] = parsed
-    data, positions, key_positions = parsed
-    return SourceDoc(path, shown, data, positions, key_positions, digest)
+    return (*parsed, digest)
 
 
 _Parsed = tuple[Any, dict[Loc, tuple[int, int]], dict[Loc, tuple[int, int]]]
