@@ -15,9 +15,11 @@ which does.
 
 from __future__ import annotations
 
+import ast
 import functools
 import hashlib
 import importlib.util
+import math
 import os
 import sys
 import threading
@@ -185,6 +187,68 @@ def _building_blocks() -> str:
     return digest.hexdigest()
 
 
+@functools.cache
+def _log_fields() -> tuple[tuple[str, str, str, float], ...]:
+    """(name, dtype, width, fill) of each ``SetLog`` field, in order, read from its one
+    declaration in physio_dsl/kernels/buffers.py (compile and kernels are sibling layers:
+    this module reads the file, it does not import it)."""
+    text = resources.files("physio_dsl.kernels").joinpath("buffers.py").read_text()
+    tree = ast.parse(text)
+    body = next(n for n in tree.body if isinstance(n, ast.ClassDef) and n.name == "SetLog").body
+    fields = []
+    for node in body:
+        if not (isinstance(node, ast.AnnAssign) and isinstance(node.target, ast.Name)):
+            continue
+        annotation = node.annotation
+        assert isinstance(annotation, ast.Subscript) and isinstance(annotation.slice, ast.Tuple)
+        call = annotation.slice.elts[1]  # Annotated[np.ndarray, LogField(...)]
+        assert isinstance(call, ast.Call)
+        given = dict(zip(("dtype", "column", "width", "fill"), call.args, strict=False))
+        given.update({k.arg: k.value for k in call.keywords if k.arg})
+        values = {
+            k: math.nan if ast.unparse(v) == "math.nan" else ast.literal_eval(v)
+            for k, v in given.items()
+        }
+        fields.append(
+            (node.target.id, values["dtype"], values.get("width", ""), values.get("fill", 0.0))
+        )
+    return tuple(fields)
+
+
+# A field's per-set shape by its declared width (sim.records' record_arrays: the same).
+_WIDTH = {"": "n_sets", "terms": "(n_sets, n_terms)", "guard": "(n_sets, GUARD_COLUMNS)"}
+
+
+def _log_source() -> list[str]:
+    """``log_row`` and ``session_log``, written out field by field from ``SetLog``'s
+    declaration, so that a field added there is in every kernel's logs."""
+    names = [name for name, *_ in _log_fields()]
+    row = [f"        log.{name}[e]," for name in names]
+    fresh = []
+    for _, dtype, width, fill in _log_fields():
+        value = "np.nan" if math.isnan(fill) else repr(int(fill) if dtype == "int64" else fill)
+        fresh.append(f"        np.full({_WIDTH[width]}, {value}, dtype=np.{dtype}),")
+    return [
+        "",
+        "",
+        '@njit(cache=True, inline="always", error_model="numpy")',
+        "def log_row(log, e):",
+        '    """Session ``e`` of a [episodes, sets] log, as a [sets] log of views."""',
+        "    return SetLog(",
+        *row,
+        "    )",
+        "",
+        "",
+        '@njit(cache=True, error_model="numpy")',
+        "def session_log(n_sets, n_terms):",
+        '    """A one-session [sets] log, every field at its declared fill (``n_terms``',
+        '    reward-term columns), as sim.records\' record_arrays makes them."""',
+        "    return SetLog(",
+        *fresh,
+        "    )",
+    ]
+
+
 def kernel_source(
     reward_source: str,
     safety: bool = False,
@@ -221,6 +285,7 @@ def kernel_source(
         "    safe_sqrt,",
         "    truth,",
         ")",
+        "from physio_dsl.kernels.safety import GUARD_COLUMNS",
         "",
         *(f"POLICY_{name.upper()} = {code}" for name, code in POLICY_CODES.items()),
         f"SAFETY_ON = {bool(safety)}",
@@ -231,6 +296,7 @@ def kernel_source(
         f"ROM_ON = {bool(rom)}",
         f"EXPLORE_ON = {explore > 0.0}",
         f"EXPLORE_EPSILON = {float(explore)!r}",
+        *_log_source(),
         "",
         "",
         reward_source,

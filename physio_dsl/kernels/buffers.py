@@ -18,6 +18,7 @@ __all__ = [
     "log_fields",
     "Cell",
     "Cells",
+    "Episode",
     "SetInput",
     "SetFacts",
     "QSettings",
@@ -94,6 +95,20 @@ class Cells(NamedTuple):
     noise_sd: float
     capacity: np.ndarray  # float64[E] each session's capacity scale (ones outside courses)
     carried_pe: np.ndarray  # float64[E] last session's mean heard PE (NaN outside courses)
+
+
+class Episode(NamedTuple):
+    """What a kernel driver knows of a session once it starts (``episode_start``)."""
+
+    sd: float  # the baseline noise
+    carried: int  # the state digit carried from the last session (0: none)
+    policy_rng: np.uint64  # STREAM_POLICY generator
+    perception_rng: np.uint64  # STREAM_PERCEPTION generator
+    pain: Any  # (STREAM_PAIN generator, chance of a pain mentioned, of a strong one)
+    rom_rng: np.uint64  # STREAM_ROM generator (the robot's ROM measurement error)
+    explore_rng: np.uint64  # STREAM_EXPLORE generator
+    anchors: Any  # the patient's kernels.model.Anchors
+    tolerance: int  # the patient's tolerance code
 
 
 class SetInput(NamedTuple):

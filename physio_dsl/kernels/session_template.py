@@ -35,7 +35,7 @@ from physio_dsl.kernels.belief_math import (
     belief_start,
     posterior_mean,
 )
-from physio_dsl.kernels.buffers import Cell, SetFacts, SetInput, SetLog
+from physio_dsl.kernels.buffers import Cell, Episode, SetFacts, SetInput, SetLog
 from physio_dsl.kernels.model import (
     Anchors,
     achieved_reps,
@@ -59,7 +59,7 @@ from physio_dsl.kernels.rng import (
 )
 from physio_dsl.kernels.rom import last_rom, measured_rom, rom_band, true_rom
 from physio_dsl.kernels.rules import greedy_action, heuristic_next, nearest_action, table_action
-from physio_dsl.kernels.safety import GUARD_COLUMNS, RULE_CONFIRMED, carry_guard, rest_due, shield
+from physio_dsl.kernels.safety import RULE_CONFIRMED, carry_guard, rest_due, shield
 from physio_dsl.kernels.schedules import epsilon_at, step_size
 from physio_dsl.kernels.sensing import perceive
 from physio_dsl.kernels.state import avg_bin, carried_code, dynamic_code
@@ -79,7 +79,9 @@ from ._model_hooks import (  # type: ignore[import-not-found]  # replaced by cod
     POLICY_TABLE,
     ROM_ON,
     SAFETY_ON,
+    log_row,
     reward_terms,
+    session_log,
 )
 
 # Largest table of predictive CDFs (doubles) the belief planner keeps per batch thread.
@@ -126,7 +128,7 @@ def play_set(
     requested reps, shield rule, achieved, PE, asked, pain heard), is for
     :func:`record_set`. ``pain`` is the patient's (STREAM_PAIN generator, chance of a pain
     mentioned, of a strong one), from :func:`episode_start`; ``rom_rng`` the session's
-    STREAM_ROM generator (:func:`rom_stream`).
+    STREAM_ROM generator (:class:`Episode` ``rom_rng``).
 
     ``log.baseline[s]`` must be drawn and ``log.state[s]`` set. ``choice.instructed`` is
     what was asked for; the plan's safety shield decides what is instructed (a person's
@@ -338,16 +340,48 @@ def explore(model, s: int, a: int, uniform: bool, log: SetLog, rng):
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def episode_start(model, cell: Cell, values, baseline, multiplier):
-    """Start session ``cell``: draw its baselines into ``baseline`` (STREAM_PATIENT); return
-    (noise sd, policy generator, perception generator, carried state digit, the patient's
-    pain: its STREAM_PAIN generator and chances, as :func:`play_set` takes them).
+def cell_at(cells, e: int, episode: np.uint64) -> Cell:
+    """Session ``e`` of the batch ``cells`` (a ``Cells``), with the random streams of
+    episode number ``episode``."""
+    return Cell(
+        cells.patient[e],
+        cells.pattern[e],
+        cells.seed,
+        episode,
+        cells.noise_sd,
+        cells.capacity[e],
+        cells.carried_pe[e],
+    )
 
-    ``values`` (knot values) and ``multiplier`` are scratch; every driver starts its
-    sessions here, so a session's patient is the same whoever plays it.
+
+@njit(cache=True, inline="always", error_model="numpy")
+def session_noise(model, cell: Cell) -> float:
+    """Session ``cell``'s baseline noise sd: its own, or its patient's when it has none."""
+    return model.cohort.noise_sd[cell.patient] if cell.noise_sd < 0.0 else cell.noise_sd
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def carried_digit(model, cell: Cell) -> int:
+    """What session ``cell``'s state carries from the last one (:func:`carried_code`; 0
+    without the ``last_session_pe`` feature, which then reads nothing)."""
+    carried = 0
+    if CARRY_ON:  # a compile-time constant
+        carried = carried_code(model.state, cell.carried_pe)
+    return carried
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def episode_start(model, cell: Cell, values, baseline, multiplier) -> Episode:
+    """Start session ``cell``: draw its baselines into ``baseline`` (STREAM_PATIENT); return
+    its :class:`Episode` (noise, carried state digit, generators, patient).
+
+    ``values`` (knot values) and ``multiplier`` are scratch. Every driver starts its
+    sessions here, so a session's patient and random streams are the same whoever plays
+    it; the generators are separate streams, so using one moves none of the others' draws.
     """
     cohort = model.cohort
-    sd = cohort.noise_sd[cell.patient] if cell.noise_sd < 0.0 else cell.noise_sd
+    p = cell.patient
+    sd = session_noise(model, cell)
     sample_baselines(
         cohort,
         cell.pattern,
@@ -359,70 +393,127 @@ def episode_start(model, cell: Cell, values, baseline, multiplier):
         multiplier,
         cell.capacity,
     )
-    carried = 0
-    if CARRY_ON:  # a compile-time constant: without the feature nothing carried is read
-        carried = carried_code(model.state, cell.carried_pe)
-    policy_rng = stream_state(cell.seed, cell.episode, np.uint64(STREAM_POLICY))
-    perception_rng = stream_state(cell.seed, cell.episode, np.uint64(STREAM_PERCEPTION))
-    pain = (
-        stream_state(cell.seed, cell.episode, np.uint64(STREAM_PAIN)),
-        cohort.pain_mentioned[cell.patient],
-        cohort.pain_strong[cell.patient],
+    return Episode(
+        sd,
+        carried_digit(model, cell),
+        stream_state(cell.seed, cell.episode, np.uint64(STREAM_POLICY)),
+        stream_state(cell.seed, cell.episode, np.uint64(STREAM_PERCEPTION)),
+        (
+            stream_state(cell.seed, cell.episode, np.uint64(STREAM_PAIN)),
+            cohort.pain_mentioned[p],
+            cohort.pain_strong[p],
+        ),
+        stream_state(cell.seed, cell.episode, np.uint64(STREAM_ROM)),
+        stream_state(cell.seed, cell.episode, np.uint64(STREAM_EXPLORE)),
+        patient_anchors(cohort, p),
+        cohort.tolerance[p],
     )
-    return sd, policy_rng, perception_rng, carried, pain
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def rom_stream(cell: Cell) -> np.uint64:
-    """Session ``cell``'s STREAM_ROM generator (the robot's ROM measurement error), apart
-    from :func:`episode_start`'s so that measuring ROM moves none of their draws."""
-    return stream_state(cell.seed, cell.episode, np.uint64(STREAM_ROM))
+def batch_belief(model, hyp, cells):
+    """A :func:`belief_scratch` of hypotheses ``hyp`` sized for every session of ``cells``."""
+    capacity_max = cells.capacity.max() if cells.capacity.shape[0] > 0 else 1.0
+    sd_max = max(model.cohort.noise_sd.max(), cells.noise_sd)
+    return belief_scratch(model, hyp, sd_max, capacity_max)
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def _row(log: SetLog, e: int) -> SetLog:
-    return SetLog(
-        log.action[e],
-        log.instructed[e],
-        log.baseline[e],
-        log.achieved[e],
-        log.pe[e],
-        log.asked[e],
-        log.reward[e],
-        log.terms[e],
-        log.state[e],
-        log.observed[e],
-        log.reported[e],
-        log.pain[e],
-        log.rom[e],
-        log.requested[e],
-        log.shield[e],
-        log.guard[e],
-        log.propensity[e],
-    )
+def state_belief_start(model, cell: Cell, sd: float, belief) -> int:
+    """Reset the ``belief_capacity`` feature's posterior for session ``cell``; its ``jmax``
+    (0 without the feature: ``belief`` is then None and unread)."""
+    jmax = 0
+    if BELIEF_ON:  # a compile-time constant
+        jmax = belief_start(model, cell.patient, sd, cell.capacity, belief)
+    return jmax
 
 
-@njit(cache=True, error_model="numpy")
-def _session_log(n_sets: int, n_terms: int) -> SetLog:
-    return SetLog(
-        np.empty(n_sets, dtype=np.int64),
-        np.empty(n_sets, dtype=np.int64),
-        np.empty(n_sets, dtype=np.int64),
-        np.empty(n_sets, dtype=np.int64),
-        np.empty(n_sets, dtype=np.float64),
-        np.empty(n_sets, dtype=np.int64),
-        np.empty(n_sets, dtype=np.float64),
-        np.zeros((n_sets, max(n_terms, 1)), dtype=np.float64),
-        np.empty(n_sets, dtype=np.int64),
-        np.zeros(n_sets, dtype=np.int64),
-        np.empty(n_sets, dtype=np.float64),
-        np.full(n_sets, PAIN_UNHEARD, dtype=np.int64),
-        np.full(n_sets, np.nan, dtype=np.float64),
-        np.zeros(n_sets, dtype=np.int64),
-        np.zeros(n_sets, dtype=np.int64),
-        np.zeros((n_sets, GUARD_COLUMNS), dtype=np.int64),
-        np.ones(n_sets, dtype=np.float64),
+# --- the belief policy's planner in the batch drivers (PLANNER_ON) ----------------------
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def planner_scratch(model, hyp, cells):
+    """The belief policy's planner for a batch: (posterior scratch, posterior, action
+    values, each patient's rewards of every (set, action, baseline) and whether they are
+    filled, each patient's predictive CDFs (or one set's) and whether filled, whether
+    CDFs are kept per patient).
+
+    The rewards are filled when a patient is first met (:func:`plan_episode`): the planner
+    reads them instead of replaying the set step per set. The CDFs of every (set,
+    hypothesis, baseline) at capacity scale 1 (every session outside a course) are kept
+    per patient when small enough; otherwise one set's is filled before it is planned.
+    """
+    planner = batch_belief(model, hyp, cells)
+    n_actions = model.actions.shape[0]
+    n_patients = model.cohort.tolerance.shape[0]
+    n_sets = model.session.n_sets
+    n_h = hyp.pattern.shape[0]
+    n_j = planner[4].shape[0]
+    posterior = np.empty(n_h, dtype=np.float64)
+    planned_values = np.empty(n_actions, dtype=np.float64)
+    rewards = np.empty((n_patients * n_sets, n_actions, n_j))
+    rewards_ready = np.zeros(n_patients, dtype=np.bool_)
+    cached = n_patients * n_sets * n_h * n_j <= _CDF_CACHE_MAX
+    cdf = np.empty((n_patients * n_sets if cached else 1, n_h, n_j))
+    cdf_ready = np.zeros(n_patients, dtype=np.bool_)
+    return planner, posterior, planned_values, rewards, rewards_ready, cdf, cdf_ready, cached
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def plan_episode(model, planning, cell: Cell, sd: float, anchors: Anchors, scratch):
+    """Start the planner (a :func:`planner_scratch`) on session ``cell``: (its ``jmax``,
+    whether its CDFs are the patient's kept ones); fills what the patient has not yet."""
+    planner, _, _, rewards, rewards_ready, cdf, cdf_ready, cached = planning
+    p = cell.patient
+    n_sets = model.session.n_sets
+    plan_jmax = belief_start(model, p, sd, cell.capacity, planner)
+    if not rewards_ready[p]:
+        for t in range(n_sets):
+            set_rewards(model, anchors, t, rewards, p * n_sets + t, scratch)
+        rewards_ready[p] = True
+    keep = cached and cell.capacity == 1.0
+    if keep and not cdf_ready[p]:
+        for t in range(n_sets):
+            fill_cdf(planner, t, sd, cdf, p * n_sets + t)
+        cdf_ready[p] = True
+    return plan_jmax, keep
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def plan_set(model, planning, p: int, s: int, sd: float, plan_jmax: int, keep: bool) -> int:
+    """The belief policy's action at set ``s`` of patient ``p``'s session (after
+    :func:`plan_episode`; the posterior holds the sets before ``s``)."""
+    planner, posterior, planned_values, rewards, _, cdf, _, _ = planning
+    c = p * model.session.n_sets + s
+    if not keep:
+        c = 0
+        fill_cdf(planner, s, sd, cdf, 0)
+    belief_action_values(
+        planner,
+        plan_jmax,
+        cdf,
+        c,
+        rewards,
+        p * model.session.n_sets + s,
+        posterior,
+        planned_values,
     )
+    return best_action(planned_values)
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def after_set(model, policy: int, s: int, a: int, row: SetLog, last_pe: float, heuristic: int):
+    """(last PE heard, the heuristic's next action) after set ``s`` of ``row`` was played
+    with action ``a``: the heuristic policy's own next action, or a table's (its fallback
+    in a state it never visited)."""
+    heard = row.reported[s]
+    if not np.isnan(heard):
+        last_pe = heard
+    if policy == POLICY_HEURISTIC or policy == POLICY_TABLE:
+        heuristic = heuristic_next(
+            model.actions, a, model.session.goal[s], row.instructed[s], row.observed[s], heard
+        )
+    return last_pe, heuristic
 
 
 @njit(cache=True, nogil=True, error_model="numpy")
@@ -443,7 +534,6 @@ def play_episodes(model, policy: int, q_table, hyp, cells, records, spare, lo: i
     (docs/architecture.md).
     """
     states = records is not None or policy == POLICY_TABLE
-    goals = model.session.goal
     actions = model.actions
     n_actions = actions.shape[0]
     zero = nearest_action(actions, 0.0)
@@ -452,117 +542,49 @@ def play_episodes(model, policy: int, q_table, hyp, cells, records, spare, lo: i
     instructed_at = np.empty((model.session.n_sets, n_actions), dtype=np.int64)
     for s in range(model.session.n_sets):
         for a in range(n_actions):
-            instructed_at[s, a] = instructed_reps(goals[s], actions[a])
+            instructed_at[s, a] = instructed_reps(model.session.goal[s], actions[a])
     values = np.empty(model.cohort.knot_set.shape[1], dtype=np.float64)
     multiplier = np.empty(model.session.n_sets, dtype=np.float64)
-    scratch = np.empty((1, max(model.reward.n_terms, 1)))
-    if BELIEF_ON:  # a compile-time constant: without the feature no posterior is kept
-        capacity_max = cells.capacity.max() if cells.capacity.shape[0] > 0 else 1.0
-        sd_max = max(model.cohort.noise_sd.max(), cells.noise_sd)
-        belief = belief_scratch(model, model.state.hypotheses, sd_max, capacity_max)
-    else:
-        belief = None
+    scratch = np.empty((1, model.reward.n_terms))
+    belief = batch_belief(model, model.state.hypotheses, cells) if BELIEF_ON else None
     if PLANNER_ON:  # a compile-time constant: only the belief policy's module plans
-        planner = belief_scratch(
-            model,
-            hyp,
-            max(model.cohort.noise_sd.max(), cells.noise_sd),
-            cells.capacity.max() if cells.capacity.shape[0] > 0 else 1.0,
-        )
-        posterior = np.empty(hyp.pattern.shape[0], dtype=np.float64)
-        planned_values = np.empty(n_actions, dtype=np.float64)
-        # Each patient's reward of every (set, action, baseline), filled when the patient
-        # is first met: the planner reads it instead of replaying the set step per set.
-        n_patients = model.cohort.tolerance.shape[0]
-        planned_rewards = np.empty(
-            (n_patients * model.session.n_sets, n_actions, planner[4].shape[0])
-        )
-        rewards_ready = np.zeros(n_patients, dtype=np.bool_)
-        # And each patient's predictive CDFs of every (set, hypothesis, baseline) at capacity
-        # scale 1 (every session outside a course) when small enough to keep; otherwise
-        # one set's, filled before it is planned.
-        n_sets = model.session.n_sets
-        n_h = hyp.pattern.shape[0]
-        cached = n_patients * n_sets * n_h * planner[4].shape[0] <= _CDF_CACHE_MAX
-        cdf = np.empty((n_patients * n_sets if cached else 1, n_h, planner[4].shape[0]))
-        cdf_ready = np.zeros(n_patients, dtype=np.bool_)
+        planning = planner_scratch(model, hyp, cells)
     # One row of views for the whole batch: each view costs reference counting. (Scratch
     # allocated here instead made this kernel's first compile 1.5x as long.)
-    row = _row(spare, 0)
+    row = log_row(spare, 0)
     for e in range(lo, hi):
         if records is not None:
-            row = _row(records, e)
-        p = cells.patient[e]
-        cell = Cell(
-            p,
-            cells.pattern[e],
-            cells.seed,
-            np.uint64(cells.offset + e),
-            cells.noise_sd,
-            cells.capacity[e],
-            cells.carried_pe[e],
-        )
-        sd, policy_rng, perception_rng, carried, pain = episode_start(
-            model, cell, values, row.baseline, multiplier
-        )
-        rom_rng = rom_stream(cell)
-        anchors = patient_anchors(model.cohort, p)
-        tolerance = model.cohort.tolerance[p]
+            row = log_row(records, e)
+        cell = cell_at(cells, e, np.uint64(cells.offset + e))
+        ep = episode_start(model, cell, values, row.baseline, multiplier)
+        policy_rng = ep.policy_rng
+        perception_rng = ep.perception_rng
+        if EXPLORE_ON:  # a compile-time constant: a plan that does not explore draws nothing
+            explore_rng = ep.explore_rng
+            propensity = 1.0
+        jmax = state_belief_start(model, cell, ep.sd, belief)
+        if PLANNER_ON:
+            plan_jmax, keep = plan_episode(model, planning, cell, ep.sd, ep.anchors, scratch)
         heuristic = zero
         last_pe = np.nan
         total = 0.0
-        jmax = 0
-        if EXPLORE_ON:  # a compile-time constant: a plan that does not explore draws nothing
-            explore_rng = stream_state(cells.seed, cell.episode, np.uint64(STREAM_EXPLORE))
-            propensity = 1.0
-        if BELIEF_ON:
-            jmax = belief_start(model, p, sd, cell.capacity, belief)
-        plan_jmax = 0
-        keep = False
-        if PLANNER_ON:
-            plan_jmax = belief_start(model, p, sd, cell.capacity, planner)
-            if not rewards_ready[p]:
-                for t in range(model.session.n_sets):
-                    set_rewards(
-                        model, anchors, t, planned_rewards, p * model.session.n_sets + t, scratch
-                    )
-                rewards_ready[p] = True
-            keep = cached and cell.capacity == 1.0
-            if keep and not cdf_ready[p]:
-                for t in range(model.session.n_sets):
-                    fill_cdf(planner, t, sd, cdf, p * model.session.n_sets + t)
-                cdf_ready[p] = True
         for s in range(model.session.n_sets):
             state = 0
             if states:
-                state = observed_state(model, tolerance, s, row, last_pe, carried, belief)
+                state = observed_state(model, ep.tolerance, s, row, last_pe, ep.carried, belief)
                 row.state[s] = state
             planned = 0
             if policy == POLICY_ORACLE:  # the one rule that needs the hidden truth
-                planned = oracle_pick(model, anchors, s, row.baseline[s], scratch)
+                planned = oracle_pick(model, ep.anchors, s, row.baseline[s], scratch)
             if PLANNER_ON:
-                c = p * model.session.n_sets + s
-                if not keep:
-                    c = 0
-                    fill_cdf(planner, s, sd, cdf, 0)
-                belief_action_values(
-                    planner,
-                    plan_jmax,
-                    cdf,
-                    c,
-                    planned_rewards,
-                    p * model.session.n_sets + s,
-                    posterior,
-                    planned_values,
-                )
-                planned = best_action(planned_values)
+                planned = plan_set(model, planning, cell.patient, s, ep.sd, plan_jmax, keep)
             turn = (zero, heuristic, heuristic, planned)
             a, policy_rng, uniform = choose(policy, state, q_table, turn, policy_rng, n_actions)
             if EXPLORE_ON:
                 a, propensity, explore_rng = explore(model, s, a, uniform, row, explore_rng)
             choice = SetInput(a, instructed_at[s, a], actions[a], -1, np.nan, 0, 0, -1, np.nan)
             r, perception_rng, truth = play_set(
-                model, anchors, s, choice, row, perception_rng, pain, rom_rng
+                model, ep.anchors, s, choice, row, perception_rng, ep.pain, ep.rom_rng
             )
             if records is not None:  # decided at compile time
                 record_set(row, s, r, truth)
@@ -571,19 +593,11 @@ def play_episodes(model, policy: int, q_table, hyp, cells, records, spare, lo: i
             # Nested, not ``and``: numba prunes a branch on the compile-time constant alone.
             if BELIEF_ON:  # noqa: SIM102
                 if states:
-                    belief_observe(model, anchors, s, row, sd, jmax, belief)
+                    belief_observe(model, ep.anchors, s, row, ep.sd, jmax, belief)
             if PLANNER_ON:
-                belief_observe(model, anchors, s, row, sd, plan_jmax, planner)
-            heard = row.reported[s]
-            if not np.isnan(heard):
-                last_pe = heard
+                belief_observe(model, ep.anchors, s, row, ep.sd, plan_jmax, planning[0])
             total += r
-            # The heuristic's next action, from the action taken: the heuristic policy's
-            # own, or a table's (its fallback in a state it never visited).
-            if policy == POLICY_HEURISTIC or policy == POLICY_TABLE:
-                heuristic = heuristic_next(
-                    actions, a, goals[s], row.instructed[s], row.observed[s], heard
-                )
+            last_pe, heuristic = after_set(model, policy, s, a, row, last_pe, heuristic)
         out[e] = total
 
 
@@ -601,101 +615,46 @@ def replay_actions(model, policy: int, q_table, hyp, cells, logged, out) -> None
     on it with :func:`choose`; its heuristic (and a table's fallback) steps from the
     logged action. ``out[e, s]`` gets the action and ``logged.state[e, s]`` the state.
     """
-    goals = model.session.goal
     actions = model.actions
     n_actions = actions.shape[0]
     zero = nearest_action(actions, 0.0)
     values = np.empty(model.cohort.knot_set.shape[1], dtype=np.float64)
     multiplier = np.empty(model.session.n_sets, dtype=np.float64)
     drawn = np.empty(model.session.n_sets, dtype=np.int64)
-    scratch = np.empty((1, max(model.reward.n_terms, 1)))
-    if BELIEF_ON:
-        capacity_max = cells.capacity.max() if cells.capacity.shape[0] > 0 else 1.0
-        sd_max = max(model.cohort.noise_sd.max(), cells.noise_sd)
-        belief = belief_scratch(model, model.state.hypotheses, sd_max, capacity_max)
-    else:
-        belief = None
+    scratch = np.empty((1, model.reward.n_terms))
+    belief = batch_belief(model, model.state.hypotheses, cells) if BELIEF_ON else None
     if PLANNER_ON:
-        planner = belief_scratch(
-            model,
-            hyp,
-            max(model.cohort.noise_sd.max(), cells.noise_sd),
-            cells.capacity.max() if cells.capacity.shape[0] > 0 else 1.0,
-        )
-        posterior = np.empty(hyp.pattern.shape[0], dtype=np.float64)
-        planned_values = np.empty(n_actions, dtype=np.float64)
-        # Each patient's rewards of every (set, action, baseline), as play_episodes keeps
-        # them; the predictive CDFs are filled set by set (its uncached path).
-        n_sets = model.session.n_sets
-        planned_rewards = np.empty(
-            (model.cohort.tolerance.shape[0] * n_sets, n_actions, planner[4].shape[0])
-        )
-        rewards_ready = np.zeros(model.cohort.tolerance.shape[0], dtype=np.bool_)
-        cdf = np.empty((1, hyp.pattern.shape[0], planner[4].shape[0]))
+        planning = planner_scratch(model, hyp, cells)
     for e in range(cells.patient.shape[0]):
-        row = _row(logged, e)
-        p = cells.patient[e]
-        cell = Cell(
-            p,
-            cells.pattern[e],
-            cells.seed,
-            np.uint64(cells.offset + e),
-            cells.noise_sd,
-            cells.capacity[e],
-            cells.carried_pe[e],
-        )
+        row = log_row(logged, e)
+        cell = cell_at(cells, e, np.uint64(cells.offset + e))
         # The session's generators and carried digit; its drawn baselines are not read.
-        sd, policy_rng, _, carried, _ = episode_start(model, cell, values, drawn, multiplier)
-        anchors = patient_anchors(model.cohort, p)
-        tolerance = model.cohort.tolerance[p]
+        ep = episode_start(model, cell, values, drawn, multiplier)
+        policy_rng = ep.policy_rng
+        jmax = state_belief_start(model, cell, ep.sd, belief)
+        if PLANNER_ON:
+            plan_jmax, keep = plan_episode(model, planning, cell, ep.sd, ep.anchors, scratch)
         heuristic = zero
         last_pe = np.nan
-        jmax = 0
-        if BELIEF_ON:
-            jmax = belief_start(model, p, sd, cell.capacity, belief)
-        plan_jmax = 0
-        if PLANNER_ON:
-            plan_jmax = belief_start(model, p, sd, cell.capacity, planner)
-            if not rewards_ready[p]:
-                for t in range(n_sets):
-                    set_rewards(model, anchors, t, planned_rewards, p * n_sets + t, scratch)
-                rewards_ready[p] = True
         for s in range(model.session.n_sets):
-            state = observed_state(model, tolerance, s, row, last_pe, carried, belief)
+            state = observed_state(model, ep.tolerance, s, row, last_pe, ep.carried, belief)
             row.state[s] = state
             planned = 0
             if policy == POLICY_ORACLE:
-                planned = oracle_pick(model, anchors, s, row.baseline[s], scratch)
+                planned = oracle_pick(model, ep.anchors, s, row.baseline[s], scratch)
             if PLANNER_ON:
-                fill_cdf(planner, s, sd, cdf, 0)
-                belief_action_values(
-                    planner,
-                    plan_jmax,
-                    cdf,
-                    0,
-                    planned_rewards,
-                    p * n_sets + s,
-                    posterior,
-                    planned_values,
-                )
-                planned = best_action(planned_values)
+                planned = plan_set(model, planning, cell.patient, s, ep.sd, plan_jmax, keep)
             turn = (zero, heuristic, heuristic, planned)
             a, policy_rng, _ = choose(policy, state, q_table, turn, policy_rng, n_actions)
             out[e, s] = a
             if BELIEF_ON:
-                belief_observe(model, anchors, s, row, sd, jmax, belief)
+                belief_observe(model, ep.anchors, s, row, ep.sd, jmax, belief)
             if PLANNER_ON:
-                belief_observe(model, anchors, s, row, sd, plan_jmax, planner)
-            heard = row.reported[s]
-            if not np.isnan(heard):
-                last_pe = heard
+                belief_observe(model, ep.anchors, s, row, ep.sd, plan_jmax, planning[0])
             taken = row.action[s]
             if taken < 0:
-                taken = nearest_action(actions, row.instructed[s] / goals[s] - 1.0)
-            if policy == POLICY_HEURISTIC or policy == POLICY_TABLE:
-                heuristic = heuristic_next(
-                    actions, taken, goals[s], row.instructed[s], row.observed[s], heard
-                )
+                taken = nearest_action(actions, row.instructed[s] / model.session.goal[s] - 1.0)
+            last_pe, heuristic = after_set(model, policy, s, taken, row, last_pe, heuristic)
 
 
 # --- one session stepped from Python (SessionCore) -------------------------------------
@@ -714,11 +673,11 @@ def session_state(model, cell: Cell, s: int, log: SetLog, last_pe: float) -> int
     the belief feature's; its carried PE: the last_session_pe feature's)."""
     p = cell.patient
     tolerance = model.cohort.tolerance[p]
-    carried = carried_code(model.state, cell.carried_pe) if CARRY_ON else 0
+    carried = carried_digit(model, cell)
     if BELIEF_ON:  # the posterior from scratch: a stepped session keeps no weights
-        sd = model.cohort.noise_sd[p] if cell.noise_sd < 0.0 else cell.noise_sd
+        sd = session_noise(model, cell)
         belief = belief_scratch(model, model.state.hypotheses, sd, cell.capacity)
-        jmax = belief_start(model, p, sd, cell.capacity, belief)
+        jmax = state_belief_start(model, cell, sd, belief)
         anchors = patient_anchors(model.cohort, p)
         for j in range(s):
             belief_observe(model, anchors, j, log, sd, jmax, belief)
@@ -785,20 +744,6 @@ def session_shield(model, s: int, requested: int, log: SetLog):
 # --- sessions played set by set in batches: a policy outside the kernels acts between sets --
 
 
-@njit(cache=True, inline="always", error_model="numpy")
-def _cell(cells, e: int) -> Cell:
-    """Session ``e`` of a batch (``cells``: a ``Cells``)."""
-    return Cell(
-        cells.patient[e],
-        cells.pattern[e],
-        cells.seed,
-        np.uint64(cells.offset + e),
-        cells.noise_sd,
-        cells.capacity[e],
-        cells.carried_pe[e],
-    )
-
-
 @njit(cache=True, nogil=True, error_model="numpy")
 def batch_begin(model, cells, episodes, log: SetLog, streams, lo: int, hi: int) -> None:
     """Start sessions ``lo..hi-1`` of ``cells`` in ``log`` ([episodes, sets]), session
@@ -813,22 +758,12 @@ def batch_begin(model, cells, episodes, log: SetLog, streams, lo: int, hi: int) 
     values = np.empty(model.cohort.knot_set.shape[1], dtype=np.float64)
     multiplier = np.empty(model.session.n_sets, dtype=np.float64)
     for e in range(lo, hi):
-        c = cells
-        cell = Cell(
-            c.patient[e],
-            c.pattern[e],
-            c.seed,
-            episodes[e],
-            c.noise_sd,
-            c.capacity[e],
-            c.carried_pe[e],
+        ep = episode_start(
+            model, cell_at(cells, e, episodes[e]), values, log.baseline[e], multiplier
         )
-        _, _, perception_rng, _, pain = episode_start(
-            model, cell, values, log.baseline[e], multiplier
-        )
-        streams[e, 0] = perception_rng
-        streams[e, 1] = pain[0]
-        streams[e, 2] = rom_stream(cell)
+        streams[e, 0] = ep.perception_rng
+        streams[e, 1] = ep.pain[0]
+        streams[e, 2] = ep.rom_rng
         for s in range(model.session.n_sets):
             log.reported[e, s] = np.nan
 
@@ -838,8 +773,9 @@ def batch_states(model, cells, s: int, log: SetLog, last_pe, lo: int, hi: int, o
     """The state code before set ``s`` of sessions ``lo..hi-1`` into ``out[e]`` and the log
     (``last_pe[e]``: the last PE heard, NaN: none yet)."""
     for e in range(lo, hi):
-        row = _row(log, e)
-        code = session_state(model, _cell(cells, e), s, row, last_pe[e])
+        row = log_row(log, e)
+        cell = cell_at(cells, e, np.uint64(cells.offset + e))
+        code = session_state(model, cell, s, row, last_pe[e])
         row.state[s] = code
         out[e] = code
 
@@ -853,7 +789,7 @@ def batch_play(model, cells, s: int, chosen, log: SetLog, streams, last_pe, retu
     for e in range(lo, hi):
         a = chosen[e]
         p = cells.patient[e]
-        row = _row(log, e)
+        row = log_row(log, e)
         choice = SetInput(
             a, instructed_reps(goal, actions[a]), actions[a], -1, np.nan, 0, 0, -1, np.nan
         )
@@ -892,16 +828,11 @@ def q_learning(model, settings, seed: np.uint64, q, visits, returns, contexts) -
     n_actions = actions.shape[0]
     values = np.empty(cohort.knot_set.shape[1], dtype=np.float64)
     multiplier = np.empty(n_sets, dtype=np.float64)
-    log = _session_log(n_sets, model.reward.n_terms)
+    log = session_log(n_sets, model.reward.n_terms)
     log.instructed[:] = 0
     log.reported[:] = np.nan
     n_contexts = contexts.patient.shape[0]
-    if BELIEF_ON:
-        capacity_max = contexts.capacity.max() if n_contexts > 0 else 1.0
-        sd_max = cohort.noise_sd.max()
-        belief = belief_scratch(model, model.state.hypotheses, sd_max, capacity_max)
-    else:
-        belief = None
+    belief = batch_belief(model, model.state.hypotheses, contexts) if BELIEF_ON else None
     step = 0
     episode = 0
     while step < settings.steps:
@@ -918,18 +849,12 @@ def q_learning(model, settings, seed: np.uint64, q, visits, returns, contexts) -
             capacity = contexts.capacity[i]
             carried_pe = contexts.carried_pe[i]
         cell = Cell(p, k, seed, np.uint64(episode), -1.0, capacity, carried_pe)
-        sd, _, perception_rng, carried, pain = episode_start(
-            model, cell, values, log.baseline, multiplier
-        )
-        rom_rng = rom_stream(cell)
-        anchors = patient_anchors(cohort, p)
-        tolerance = cohort.tolerance[p]
+        ep = episode_start(model, cell, values, log.baseline, multiplier)
+        perception_rng = ep.perception_rng
         last_pe = np.nan
         total = 0.0
-        jmax = 0
-        if BELIEF_ON:
-            jmax = belief_start(model, p, sd, cell.capacity, belief)
-        state = observed_state(model, tolerance, 0, log, last_pe, carried, belief)
+        jmax = state_belief_start(model, cell, ep.sd, belief)
+        state = observed_state(model, ep.tolerance, 0, log, last_pe, ep.carried, belief)
         for s in range(n_sets):
             if step >= settings.steps:
                 return episode
@@ -942,16 +867,18 @@ def q_learning(model, settings, seed: np.uint64, q, visits, returns, contexts) -
             instructed = instructed_reps(model.session.goal[s], actions[a])
             choice = SetInput(a, instructed, actions[a], -1, np.nan, 0, 0, -1, np.nan)
             r, perception_rng, _ = play_set(
-                model, anchors, s, choice, log, perception_rng, pain, rom_rng
+                model, ep.anchors, s, choice, log, perception_rng, ep.pain, ep.rom_rng
             )
             if BELIEF_ON:
-                belief_observe(model, anchors, s, log, sd, jmax, belief)
+                belief_observe(model, ep.anchors, s, log, ep.sd, jmax, belief)
             if not np.isnan(log.reported[s]):
                 last_pe = log.reported[s]
             target = r
             next_state = 0
             if s + 1 < n_sets:
-                next_state = observed_state(model, tolerance, s + 1, log, last_pe, carried, belief)
+                next_state = observed_state(
+                    model, ep.tolerance, s + 1, log, last_pe, ep.carried, belief
+                )
                 row = q[next_state]
                 best = row[0]
                 for b in range(1, n_actions):
@@ -1062,13 +989,13 @@ def belief_values(model, cell: Cell, hyp, t: int, log: SetLog, out_posterior, ou
     batch kernel keeps the same posterior set by set (``PLANNER_ON``) instead of rebuilding it.
     """
     p = cell.patient
-    sd = model.cohort.noise_sd[p] if cell.noise_sd < 0.0 else cell.noise_sd
+    sd = session_noise(model, cell)
     belief = belief_scratch(model, hyp, sd, cell.capacity)
     jmax = belief_start(model, p, sd, cell.capacity, belief)
     anchors = patient_anchors(model.cohort, p)
     for s in range(t):
         belief_observe(model, anchors, s, log, sd, jmax, belief)
-    terms = np.empty((1, max(model.reward.n_terms, 1)), dtype=np.float64)
+    terms = np.empty((1, model.reward.n_terms), dtype=np.float64)
     rewards = np.empty((1, model.actions.shape[0], jmax + 1), dtype=np.float64)
     set_rewards(model, anchors, t, rewards, 0, terms)
     cdf = np.empty((1, hyp.pattern.shape[0], jmax + 1), dtype=np.float64)
