@@ -1,18 +1,11 @@
-"""The bridge from validated models to numbers: names become codes, plans become arrays."""
+"""The bridge from validated models to numbers: names become codes, plans become arrays.
+
+The array types themselves are in :mod:`.arrays`; this package names what its users call.
+"""
 
 from __future__ import annotations
 
-from .arrays import (
-    NO_SAFETY,
-    PERFECT_PERCEPTION,
-    POLICY_CODES,
-    CohortArrays,
-    PerceptionArrays,
-    RewardArrays,
-    SafetyArrays,
-    SessionArrays,
-    StateArrays,
-)
+from .arrays import NO_SAFETY, PERFECT_PERCEPTION, POLICY_CODES
 from .compiler import (
     CompiledModel,
     compile_actions,
@@ -29,13 +22,7 @@ __all__ = [
     "POLICY_CODES",
     "PERFECT_PERCEPTION",
     "NO_SAFETY",
-    "CohortArrays",
-    "PerceptionArrays",
     "CompiledModel",
-    "RewardArrays",
-    "SafetyArrays",
-    "SessionArrays",
-    "StateArrays",
     "compile_actions",
     "compile_cohort",
     "compile_model",

@@ -26,6 +26,7 @@ import threading
 from importlib import resources
 from pathlib import Path
 from types import ModuleType
+from typing import NamedTuple
 
 from ..atomic import write_text_atomic
 from ..errors import PhysioError
@@ -33,7 +34,14 @@ from ..schema.expression import VARIABLES, Op, compile_expression
 from ..schema.reward import ExpressionTerm, PEDeviationTerm, RepsRatioTerm, RewardSpec
 from .tables import POLICY_CODES
 
-__all__ = ["RewardProgram", "reward_program", "kernel_source", "kernel_cache_dir", "load_kernels"]
+__all__ = [
+    "KernelSwitches",
+    "RewardProgram",
+    "reward_program",
+    "kernel_source",
+    "kernel_cache_dir",
+    "load_kernels",
+]
 
 CACHE_ENV = "PHYSIO_KERNEL_CACHE"
 _HOOK_IMPORT_START = "from ._model_hooks import ("
@@ -249,30 +257,35 @@ def _log_source() -> list[str]:
     ]
 
 
-def kernel_source(
-    reward_source: str,
-    safety: bool = False,
-    belief: bool = False,
-    carry: bool = False,
-    planner: bool = False,
-    pain: bool = False,
-    rom: bool = False,
-    explore: float = 0.0,
-) -> str:
-    """The whole generated module: the template with the model's hooks written in.
+class KernelSwitches(NamedTuple):
+    """The compile-time switches of a model's kernels: each off compiles its work out (a
+    branch on a runtime flag would cost the hot loop reference counting).
 
     ``safety`` False (the plan declares no limits) compiles the shield out of every
-    kernel, ``belief`` False (no ``belief_capacity`` state feature) the posterior: a
-    branch on a runtime flag would cost the hot loop reference counting; ``carry`` False
-    (no ``last_session_pe`` feature) reads nothing carried from a last session; ``pain``
-    False (no patient reports pain, no ``stop_if_pain``) draws no simulated pain;
-    ``planner`` True (the batch kernel runs the belief policy) keeps the policy's own
-    posterior and plans every set with it; ``rom`` False (no patient declares a ROM decline,
-    no ``last_rom_band`` feature) measures no range of motion; ``explore`` > 0 (the plan
-    declares exploration) makes the batch kernel's policies explore with that epsilon
-    within the limits and log each action's probability (0: no exploration is compiled,
-    nothing is drawn).
+    kernel, ``belief`` False (no ``belief_capacity`` state feature) the posterior;
+    ``carry`` False (no ``last_session_pe`` feature) reads nothing carried from a last
+    session; ``planner`` True (the batch kernel runs the belief policy) keeps the policy's
+    own posterior and plans every set with it; ``pain`` False (no patient reports pain, no
+    ``stop_if_pain``) draws no simulated pain; ``rom`` False (no patient declares a ROM
+    decline, no ``last_rom_band`` feature) measures no range of motion; ``explore`` > 0
+    (the plan declares exploration) makes the batch kernel's policies explore with that
+    epsilon within the limits and log each action's probability (0: no exploration is
+    compiled, nothing is drawn).
     """
+
+    safety: bool = False
+    belief: bool = False
+    carry: bool = False
+    planner: bool = False
+    pain: bool = False
+    rom: bool = False
+    explore: float = 0.0
+
+
+def kernel_source(reward_source: str, switches: KernelSwitches = KernelSwitches()) -> str:
+    """The whole generated module: the template with the model's hooks and ``switches``
+    written in."""
+    safety, belief, carry, planner, pain, rom, explore = switches
     template = _template()
     start = template.index(_HOOK_IMPORT_START)
     end = template.index(")\n", start) + 2
@@ -317,24 +330,14 @@ def kernel_cache_dir() -> Path:
     return Path(base) / "physio" / "kernels"
 
 
-def load_kernels(
-    reward_source: str,
-    safety: bool = False,
-    belief: bool = False,
-    carry: bool = False,
-    planner: bool = False,
-    pain: bool = False,
-    rom: bool = False,
-    explore: float = 0.0,
-) -> ModuleType:
-    """The compiled kernel module of a reward, with or without the safety shield, the
-    belief state feature, the carried PE, simulated pain, the belief policy's planner,
-    the range of motion and exploration (written and imported once per process)."""
+def load_kernels(reward_source: str, switches: KernelSwitches = KernelSwitches()) -> ModuleType:
+    """The compiled kernel module of a reward under ``switches`` (written and imported
+    once per process)."""
     import numba
 
     from .. import __version__
 
-    source = kernel_source(reward_source, safety, belief, carry, planner, pain, rom, explore)
+    source = kernel_source(reward_source, switches)
     stamp = f"{__version__}\n{numba.__version__}\n{_building_blocks()}\n{source}"
     digest = hashlib.sha256(stamp.encode()).hexdigest()[:20]
     with _lock:

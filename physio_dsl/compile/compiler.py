@@ -49,7 +49,7 @@ from .arrays import (
     SessionArrays,
     StateArrays,
 )
-from .codegen import RewardProgram, load_kernels, reward_program
+from .codegen import KernelSwitches, RewardProgram, load_kernels, reward_program
 from .hypotheses import enumerate_hypotheses
 
 __all__ = [
@@ -331,16 +331,16 @@ class CompiledModel:
     def kernels(self, planner: bool = False) -> ModuleType:
         """This model's compiled kernel module (generated, cached on disk; imports numba);
         ``planner``: the batch kernel that runs the belief policy."""
-        return load_kernels(
-            self.reward_source,
-            self.safety.enabled == 1,
-            self.state.belief_stride != 0,
-            self.state.carried_stride != 0,
-            planner,
-            self.hears_pain,
-            self.measures_rom,
-            self.explore,
+        switches = KernelSwitches(
+            safety=self.safety.enabled == 1,
+            belief=self.state.belief_stride != 0,
+            carry=self.state.carried_stride != 0,
+            planner=planner,
+            pain=self.hears_pain,
+            rom=self.measures_rom,
+            explore=self.explore,
         )
+        return load_kernels(self.reward_source, switches)
 
 
 def _check_rom_reward(reward: RewardSpec, patients: Sequence[PatientProfile]) -> None:

@@ -15,7 +15,7 @@ from numba import njit
 
 from .rng import uniform_at
 
-__all__ = ["true_rom", "measured_rom", "last_rom", "rom_band"]
+__all__ = ["true_rom", "measured_rom", "last_rom"]
 
 _TWO_PI = 2.0 * np.pi
 
@@ -46,15 +46,3 @@ def last_rom(measured: np.ndarray, s: int) -> float:
         if not np.isnan(measured[j]):
             return measured[j]
     return np.nan
-
-
-@njit(cache=True, inline="always", error_model="numpy")
-def rom_band(rom: float, edges: np.ndarray) -> int:
-    """0 when no ROM was measured, else 1 + the number of edges at or below it."""
-    if np.isnan(rom):
-        return 0
-    band = 1
-    for e in range(edges.shape[0]):
-        if rom >= edges[e]:
-            band += 1
-    return band

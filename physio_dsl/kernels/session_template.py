@@ -57,12 +57,12 @@ from physio_dsl.kernels.rng import (
     next_uniform,
     stream_state,
 )
-from physio_dsl.kernels.rom import last_rom, measured_rom, rom_band, true_rom
+from physio_dsl.kernels.rom import last_rom, measured_rom, true_rom
 from physio_dsl.kernels.rules import greedy_action, heuristic_next, nearest_action, table_action
 from physio_dsl.kernels.safety import RULE_CONFIRMED, carry_guard, rest_due, shield
 from physio_dsl.kernels.schedules import epsilon_at, step_size
 from physio_dsl.kernels.sensing import perceive
-from physio_dsl.kernels.state import avg_bin, carried_code, dynamic_code
+from physio_dsl.kernels.state import avg_bin, band, carried_code, dynamic_code
 
 from ._model_hooks import (  # type: ignore[import-not-found]  # replaced by codegen
     BELIEF_ON,
@@ -232,7 +232,7 @@ def observed_state(
         pct = posterior_mean(belief[0], belief[3], s) * model.session.pct_of_goal[s]
         code += st.belief_stride * avg_bin(pct, st.belief_low, st.belief_bin, st.belief_n_bins)
     if ROM_ON:  # a compile-time constant: without ROM in the model none is read
-        code += model.state.rom_stride * rom_band(last_rom(log.rom, s), model.state.rom_edges)
+        code += model.state.rom_stride * band(last_rom(log.rom, s), model.state.rom_edges)
     return code
 
 
@@ -291,6 +291,16 @@ def choose(policy: int, state: int, q_table, turn, rng, n_actions: int):
 
 
 @njit(cache=True, inline="always", error_model="numpy")
+def unshielded(model, s: int, requested: int, log: SetLog) -> bool:
+    """True when the plan's safety shield passes ``requested`` reps at set ``s`` unchanged,
+    given the sets already in ``log`` (always without limits)."""
+    passed = requested
+    if SAFETY_ON:  # a compile-time constant
+        passed = shield(model.safety, model.session, s, requested, log)[0]
+    return passed == requested
+
+
+@njit(cache=True, inline="always", error_model="numpy")
 def explore(model, s: int, a: int, uniform: bool, log: SetLog, rng):
     """(action index, the probability the behaviour policy chose it, explore generator):
     epsilon-exploration around the policy's action ``a`` at set ``s``, within the limits.
@@ -308,22 +318,14 @@ def explore(model, s: int, a: int, uniform: bool, log: SetLog, rng):
     goal = model.session.goal[s]
     allowed = 0
     for b in range(n):
-        requested = instructed_reps(goal, actions[b])
-        passed = requested
-        if SAFETY_ON:
-            passed = shield(model.safety, model.session, s, requested, log)[0]
-        if passed == requested:
+        if unshielded(model, s, instructed_reps(goal, actions[b]), log):
             allowed += 1
     rng, u = next_uniform(rng)
     taken = a
     if allowed > 0 and u < EXPLORE_EPSILON:
         rng, k = next_index(rng, allowed)
         for b in range(n):
-            requested = instructed_reps(goal, actions[b])
-            passed = requested
-            if SAFETY_ON:
-                passed = shield(model.safety, model.session, s, requested, log)[0]
-            if passed == requested:
+            if unshielded(model, s, instructed_reps(goal, actions[b]), log):
                 if k == 0:
                     taken = b
                     break
@@ -331,11 +333,8 @@ def explore(model, s: int, a: int, uniform: bool, log: SetLog, rng):
     own = 1.0 / n if uniform else (1.0 if taken == a else 0.0)
     if allowed == 0:
         return taken, own, rng
-    requested = instructed_reps(goal, actions[taken])
-    passed = requested
-    if SAFETY_ON:
-        passed = shield(model.safety, model.session, s, requested, log)[0]
-    chance = EXPLORE_EPSILON / allowed if passed == requested else 0.0
+    passed = unshielded(model, s, instructed_reps(goal, actions[taken]), log)
+    chance = EXPLORE_EPSILON / allowed if passed else 0.0
     return taken, (1.0 - EXPLORE_EPSILON) * own + chance, rng
 
 

@@ -13,7 +13,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-__all__ = ["avg_pct", "avg_bin", "pe_band", "dynamic_code", "carried_code"]
+__all__ = ["avg_pct", "avg_bin", "band", "dynamic_code", "carried_code"]
 
 _BIN_EPS = 1e-9  # 100 x 7 / 10 must land in the 70% bin, not 69.999...
 
@@ -43,15 +43,16 @@ def avg_bin(pct: float, low: float, width: float, n_bins: int) -> int:
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def pe_band(last_pe: float, edges: np.ndarray) -> int:
-    """0 before any answer, else 1 + the number of edges at or below the PE."""
-    if np.isnan(last_pe):
+def band(value: float, edges: np.ndarray) -> int:
+    """0 for no value yet (NaN: no answer, no ROM measured), else 1 + the number of
+    ``edges`` at or below ``value`` (the PE bands and the ROM band)."""
+    if np.isnan(value):
         return 0
-    band = 1
+    code = 1
     for e in range(edges.shape[0]):
-        if last_pe >= edges[e]:
-            band += 1
-    return band
+        if value >= edges[e]:
+            code += 1
+    return code
 
 
 @njit(cache=True, inline="always", error_model="numpy")
@@ -68,7 +69,7 @@ def dynamic_code(
         pct = avg_pct(pct_of_goal, counted, s, spec.avg_window, spec.avg_start)
         code += spec.avg_stride * avg_bin(pct, spec.avg_low, spec.avg_bin, spec.avg_n_bins)
     if spec.pe_stride != 0:
-        code += spec.pe_stride * pe_band(last_pe, spec.pe_edges)
+        code += spec.pe_stride * band(last_pe, spec.pe_edges)
     # Every array argument is last read here, on every path (``&``, not ``and``; the
     # always-true size test keeps ``pct_of_goal`` alive to this point): an array that dies
     # inside a branch costs reference counting per set that LLVM cannot prune (4x slower
@@ -91,4 +92,4 @@ def carried_code(spec, carried_pe: float) -> int:
     """
     if spec.carried_stride == 0:
         return 0
-    return spec.carried_stride * pe_band(carried_pe, spec.carried_edges)
+    return spec.carried_stride * band(carried_pe, spec.carried_edges)
