@@ -264,8 +264,10 @@ class KernelSwitches(NamedTuple):
     ``safety`` False (the plan declares no limits) compiles the shield out of every
     kernel, ``belief`` False (no ``belief_capacity`` state feature) the posterior;
     ``carry`` False (no ``last_session_pe`` feature) reads nothing carried from a last
-    session; ``planner`` True (the batch kernel runs the belief policy) keeps the policy's
-    own posterior and plans every set with it; ``pain`` False (no patient reports pain, no
+    session; ``planner`` True (the batch kernel runs a policy that plans with the model: the
+    oracle, or the belief policy with its own posterior kept set by set) compiles the
+    planning, which the other policies' kernels then leave out (it is a quarter of a
+    first compile); ``pain`` False (no patient reports pain, no
     ``stop_if_pain``) draws no simulated pain; ``rom`` False (no patient declares a ROM
     decline, no ``last_rom_band`` feature) measures no range of motion; ``explore`` > 0
     (the plan declares exploration) makes the batch kernel's policies explore with that

@@ -51,6 +51,7 @@ from .arrays import (
 )
 from .codegen import KernelSwitches, RewardProgram, load_kernels, reward_program
 from .hypotheses import enumerate_hypotheses
+from .tables import POLICY_CODES
 
 __all__ = [
     "compile_session",
@@ -63,6 +64,9 @@ __all__ = [
     "CompiledModel",
     "compile_model",
 ]
+
+# The policies that plan with the model (compile.codegen's ``planner`` switch).
+_PLANNING = (POLICY_CODES["oracle"], POLICY_CODES["belief"])
 
 _i64 = np.int64
 _f64 = np.float64
@@ -328,14 +332,15 @@ class CompiledModel:
         declared = bool(np.any(~np.isnan(self.cohort.rom_full)))
         return declared or self.state.rom_stride != 0
 
-    def kernels(self, planner: bool = False) -> ModuleType:
-        """This model's compiled kernel module (generated, cached on disk; imports numba);
-        ``planner``: the batch kernel that runs the belief policy."""
+    def kernels(self, policy: int | None = None) -> ModuleType:
+        """This model's compiled kernel module (generated, cached on disk; imports numba)
+        for the batch drivers to run built-in ``policy`` (a POLICY_CODES code; the oracle
+        and the belief policy plan with the model and run in a module of their own)."""
         switches = KernelSwitches(
             safety=self.safety.enabled == 1,
             belief=self.state.belief_stride != 0,
             carry=self.state.carried_stride != 0,
-            planner=planner,
+            planner=policy in _PLANNING,
             pain=self.hears_pain,
             rom=self.measures_rom,
             explore=self.explore,

@@ -427,7 +427,7 @@ def state_belief_start(model, cell: Cell, sd: float, belief) -> int:
     return jmax
 
 
-# --- the belief policy's planner in the batch drivers (PLANNER_ON) ----------------------
+# --- the policies that plan with the model, in the batch drivers (PLANNER_ON) -----------
 
 
 @njit(cache=True, inline="always", error_model="numpy")
@@ -501,6 +501,29 @@ def plan_set(model, planning, p: int, s: int, sd: float, plan_jmax: int, keep: b
 
 
 @njit(cache=True, inline="always", error_model="numpy")
+def planned_action(model, policy: int, planning, p: int, s: int, ep: Episode, row, plan, scratch):
+    """The action a policy that plans with the model takes at set ``s``: the oracle's, from
+    the hidden true baseline, or the belief policy's, from its posterior (``plan``: its
+    :func:`plan_episode`); 0 for every other policy (they do not read it)."""
+    planned = 0
+    if policy == POLICY_ORACLE:  # the one rule that needs the hidden truth
+        planned = oracle_pick(model, ep.anchors, s, row.baseline[s], scratch)
+    elif policy == POLICY_BELIEF:
+        planned = plan_set(model, planning, p, s, ep.sd, plan[0], plan[1])
+    return planned
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def plans_ahead(policy: int) -> None:
+    """Refuse a policy that plans with the model (the oracle, the belief policy) in a module
+    compiled without the planner: its drivers would not plan it."""
+    # Nested, not ``and``: numba prunes a branch on the compile-time constant alone.
+    if not PLANNER_ON:  # noqa: SIM102
+        if policy == POLICY_ORACLE or policy == POLICY_BELIEF:
+            raise ValueError("the oracle and belief policies run in the planner's kernels")
+
+
+@njit(cache=True, inline="always", error_model="numpy")
 def after_set(model, policy: int, s: int, a: int, row: SetLog, last_pe: float, heuristic: int):
     """(last PE heard, the heuristic's next action) after set ``s`` of ``row`` was played
     with action ``a``: the heuristic policy's own next action, or a table's (its fallback
@@ -546,7 +569,8 @@ def play_episodes(model, policy: int, q_table, hyp, cells, records, spare, lo: i
     multiplier = np.empty(model.session.n_sets, dtype=np.float64)
     scratch = np.empty((1, model.reward.n_terms))
     belief = batch_belief(model, model.state.hypotheses, cells) if BELIEF_ON else None
-    if PLANNER_ON:  # a compile-time constant: only the belief policy's module plans
+    plans_ahead(policy)
+    if PLANNER_ON:  # a compile-time constant: only the planning policies' module plans
         planning = planner_scratch(model, hyp, cells)
     # One row of views for the whole batch: each view costs reference counting. (Scratch
     # allocated here instead made this kernel's first compile 1.5x as long.)
@@ -562,8 +586,10 @@ def play_episodes(model, policy: int, q_table, hyp, cells, records, spare, lo: i
             explore_rng = ep.explore_rng
             propensity = 1.0
         jmax = state_belief_start(model, cell, ep.sd, belief)
-        if PLANNER_ON:
-            plan_jmax, keep = plan_episode(model, planning, cell, ep.sd, ep.anchors, scratch)
+        plan = (0, False)
+        if PLANNER_ON:  # noqa: SIM102
+            if policy == POLICY_BELIEF:
+                plan = plan_episode(model, planning, cell, ep.sd, ep.anchors, scratch)
         heuristic = zero
         last_pe = np.nan
         total = 0.0
@@ -573,10 +599,10 @@ def play_episodes(model, policy: int, q_table, hyp, cells, records, spare, lo: i
                 state = observed_state(model, ep.tolerance, s, row, last_pe, ep.carried, belief)
                 row.state[s] = state
             planned = 0
-            if policy == POLICY_ORACLE:  # the one rule that needs the hidden truth
-                planned = oracle_pick(model, ep.anchors, s, row.baseline[s], scratch)
-            if PLANNER_ON:
-                planned = plan_set(model, planning, cell.patient, s, ep.sd, plan_jmax, keep)
+            if PLANNER_ON:  # a compile-time constant: the oracle and belief policies plan
+                planned = planned_action(
+                    model, policy, planning, cell.patient, s, ep, row, plan, scratch
+                )
             turn = (zero, heuristic, heuristic, planned)
             a, policy_rng, uniform = choose(policy, state, q_table, turn, policy_rng, n_actions)
             if EXPLORE_ON:
@@ -593,8 +619,9 @@ def play_episodes(model, policy: int, q_table, hyp, cells, records, spare, lo: i
             if BELIEF_ON:  # noqa: SIM102
                 if states:
                     belief_observe(model, ep.anchors, s, row, ep.sd, jmax, belief)
-            if PLANNER_ON:
-                belief_observe(model, ep.anchors, s, row, ep.sd, plan_jmax, planning[0])
+            if PLANNER_ON:  # noqa: SIM102
+                if policy == POLICY_BELIEF:
+                    belief_observe(model, ep.anchors, s, row, ep.sd, plan[0], planning[0])
             total += r
             last_pe, heuristic = after_set(model, policy, s, a, row, last_pe, heuristic)
         out[e] = total
@@ -622,6 +649,7 @@ def replay_actions(model, policy: int, q_table, hyp, cells, logged, out) -> None
     drawn = np.empty(model.session.n_sets, dtype=np.int64)
     scratch = np.empty((1, model.reward.n_terms))
     belief = batch_belief(model, model.state.hypotheses, cells) if BELIEF_ON else None
+    plans_ahead(policy)
     if PLANNER_ON:
         planning = planner_scratch(model, hyp, cells)
     for e in range(cells.patient.shape[0]):
@@ -631,25 +659,28 @@ def replay_actions(model, policy: int, q_table, hyp, cells, logged, out) -> None
         ep = episode_start(model, cell, values, drawn, multiplier)
         policy_rng = ep.policy_rng
         jmax = state_belief_start(model, cell, ep.sd, belief)
-        if PLANNER_ON:
-            plan_jmax, keep = plan_episode(model, planning, cell, ep.sd, ep.anchors, scratch)
+        plan = (0, False)
+        if PLANNER_ON:  # noqa: SIM102
+            if policy == POLICY_BELIEF:
+                plan = plan_episode(model, planning, cell, ep.sd, ep.anchors, scratch)
         heuristic = zero
         last_pe = np.nan
         for s in range(model.session.n_sets):
             state = observed_state(model, ep.tolerance, s, row, last_pe, ep.carried, belief)
             row.state[s] = state
             planned = 0
-            if policy == POLICY_ORACLE:
-                planned = oracle_pick(model, ep.anchors, s, row.baseline[s], scratch)
-            if PLANNER_ON:
-                planned = plan_set(model, planning, cell.patient, s, ep.sd, plan_jmax, keep)
+            if PLANNER_ON:  # a compile-time constant: the oracle and belief policies plan
+                planned = planned_action(
+                    model, policy, planning, cell.patient, s, ep, row, plan, scratch
+                )
             turn = (zero, heuristic, heuristic, planned)
             a, policy_rng, _ = choose(policy, state, q_table, turn, policy_rng, n_actions)
             out[e, s] = a
             if BELIEF_ON:
                 belief_observe(model, ep.anchors, s, row, ep.sd, jmax, belief)
-            if PLANNER_ON:
-                belief_observe(model, ep.anchors, s, row, ep.sd, plan_jmax, planning[0])
+            if PLANNER_ON:  # noqa: SIM102
+                if policy == POLICY_BELIEF:
+                    belief_observe(model, ep.anchors, s, row, ep.sd, plan[0], planning[0])
             taken = row.action[s]
             if taken < 0:
                 taken = nearest_action(actions, row.instructed[s] / model.session.goal[s] - 1.0)

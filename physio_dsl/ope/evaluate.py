@@ -19,7 +19,6 @@ import numpy as np
 from ..agents.policies import Policy
 from ..compile import CompiledModel
 from ..compile.arrays import NO_HYPOTHESES
-from ..compile.tables import POLICY_CODES
 from ..errors import PhysioError
 from ..sim.kernel_inputs import NO_TABLE, cells, kernel_model, policy_code
 from ..sim.records import record_arrays
@@ -152,7 +151,7 @@ def replay(
     logged.baseline[:] = np.maximum(logs.baseline, 0)
     batch = cells(_patient_indices(model, logs), _pattern_indices(model, logs), seed, 0, noise_sd)
     out = np.zeros(logs.action.shape, dtype=np.int64)
-    kernels = model.kernels(planner=code == POLICY_CODES["belief"])
+    kernels = model.kernels(code)
     kernels.replay_actions(
         kernel_model(model),
         code,

@@ -14,7 +14,7 @@ import numpy as np
 
 from ..compile import CompiledModel
 from ..compile.arrays import NO_HYPOTHESES, HypothesisArrays
-from ..compile.tables import KERNEL_POLICIES, POLICY_CODES
+from ..compile.tables import KERNEL_POLICIES
 from ..errors import PhysioError
 from ..kernels.buffers import SetLog
 from .kernel_inputs import NO_TABLE, cells, kernel_model, policy_code
@@ -64,7 +64,7 @@ def _play(
     """
     import numba
 
-    kernels = model.kernels(planner=code == POLICY_CODES["belief"])
+    kernels = model.kernels(code)
     args = (
         kernel_model(model),
         code,
