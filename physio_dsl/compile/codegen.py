@@ -203,7 +203,7 @@ def _log_fields() -> tuple[tuple[str, str, str, float], ...]:
     text = resources.files("physio_dsl.kernels").joinpath("buffers.py").read_text()
     tree = ast.parse(text)
     body = next(n for n in tree.body if isinstance(n, ast.ClassDef) and n.name == "SetLog").body
-    fields = []
+    fields: list[tuple[str, str, str, float]] = []
     for node in body:
         if not (isinstance(node, ast.AnnAssign) and isinstance(node.target, ast.Name)):
             continue
@@ -217,9 +217,8 @@ def _log_fields() -> tuple[tuple[str, str, str, float], ...]:
             k: math.nan if ast.unparse(v) == "math.nan" else ast.literal_eval(v)
             for k, v in given.items()
         }
-        fields.append(
-            (node.target.id, values["dtype"], values.get("width", ""), values.get("fill", 0.0))
-        )
+        width, fill = values.get("width", ""), values.get("fill", 0.0)
+        fields.append((node.target.id, str(values["dtype"]), str(width), float(fill)))
     return tuple(fields)
 
 
