@@ -479,6 +479,18 @@ def plan_episode(model, planning, cell: Cell, sd: float, anchors: Anchors, scrat
 
 
 @njit(cache=True, inline="always", error_model="numpy")
+def planner_start(model, policy: int, planning, cell: Cell, ep: Episode, scratch):
+    """:func:`plan_episode` of session ``cell`` for the belief policy; (0, False) for the
+    others (the oracle reads the truth, not a posterior) and without the planner."""
+    plan = (0, False)
+    # Nested, not ``and``: numba prunes a branch on the compile-time constant alone.
+    if PLANNER_ON:  # noqa: SIM102
+        if policy == POLICY_BELIEF:
+            plan = plan_episode(model, planning, cell, ep.sd, ep.anchors, scratch)
+    return plan
+
+
+@njit(cache=True, inline="always", error_model="numpy")
 def plan_set(model, planning, p: int, s: int, sd: float, plan_jmax: int, keep: bool) -> int:
     """The belief policy's action at set ``s`` of patient ``p``'s session (after
     :func:`plan_episode`; the posterior holds the sets before ``s``)."""
@@ -524,10 +536,39 @@ def plans_ahead(policy: int) -> None:
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def after_set(model, policy: int, s: int, a: int, row: SetLog, last_pe: float, heuristic: int):
+def decide(model, policy: int, q_table, planning, cell: Cell, s: int, ep: Episode, row, known):
+    """(action index, policy generator, drawn uniformly) before set ``s``: the robot's state
+    from what it perceived (into ``row.state`` when it is read) and built-in ``policy``'s
+    action on it.
+
+    ``known`` is what the driver carries from set to set: (whether states are read, the
+    last PE heard, the heuristic's next action, the zero action, the belief feature's
+    posterior (None without it), the planner's :func:`plan_episode`, scratch reward terms,
+    the policy generator).
+    """
+    states, last_pe, heuristic, zero, belief, plan, scratch, rng = known
+    state = 0
+    if states:
+        state = observed_state(model, ep.tolerance, s, row, last_pe, ep.carried, belief)
+        row.state[s] = state
+    planned = 0
+    if PLANNER_ON:  # a compile-time constant: the oracle and belief policies plan
+        planned = planned_action(model, policy, planning, cell.patient, s, ep, row, plan, scratch)
+    turn = (zero, heuristic, heuristic, planned)
+    return choose(policy, state, q_table, turn, rng, model.actions.shape[0])
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def after_set(model, policy: int, s: int, a: int, row: SetLog, ep: Episode, planning, known):
     """(last PE heard, the heuristic's next action) after set ``s`` of ``row`` was played
-    with action ``a``: the heuristic policy's own next action, or a table's (its fallback
-    in a state it never visited)."""
+    with action ``a``: the belief policy's posterior takes the set in, and the heuristic
+    steps (the heuristic policy's own next action, or a table's: its fallback in a state it
+    never visited). ``known`` is (last PE heard, heuristic's action, the planner's
+    :func:`plan_episode`)."""
+    last_pe, heuristic, plan = known
+    if PLANNER_ON:  # noqa: SIM102
+        if policy == POLICY_BELIEF:
+            belief_observe(model, ep.anchors, s, row, ep.sd, plan[0], planning[0])
     heard = row.reported[s]
     if not np.isnan(heard):
         last_pe = heard
@@ -570,8 +611,8 @@ def play_episodes(model, policy: int, q_table, hyp, cells, records, spare, lo: i
     scratch = np.empty((1, model.reward.n_terms))
     belief = batch_belief(model, model.state.hypotheses, cells) if BELIEF_ON else None
     plans_ahead(policy)
-    if PLANNER_ON:  # a compile-time constant: only the planning policies' module plans
-        planning = planner_scratch(model, hyp, cells)
+    # A compile-time constant: only the planning policies' module plans.
+    planning = planner_scratch(model, hyp, cells) if PLANNER_ON else None
     # One row of views for the whole batch: each view costs reference counting. (Scratch
     # allocated here instead made this kernel's first compile 1.5x as long.)
     row = log_row(spare, 0)
@@ -586,25 +627,15 @@ def play_episodes(model, policy: int, q_table, hyp, cells, records, spare, lo: i
             explore_rng = ep.explore_rng
             propensity = 1.0
         jmax = state_belief_start(model, cell, ep.sd, belief)
-        plan = (0, False)
-        if PLANNER_ON:  # noqa: SIM102
-            if policy == POLICY_BELIEF:
-                plan = plan_episode(model, planning, cell, ep.sd, ep.anchors, scratch)
+        plan = planner_start(model, policy, planning, cell, ep, scratch)
         heuristic = zero
         last_pe = np.nan
         total = 0.0
         for s in range(model.session.n_sets):
-            state = 0
-            if states:
-                state = observed_state(model, ep.tolerance, s, row, last_pe, ep.carried, belief)
-                row.state[s] = state
-            planned = 0
-            if PLANNER_ON:  # a compile-time constant: the oracle and belief policies plan
-                planned = planned_action(
-                    model, policy, planning, cell.patient, s, ep, row, plan, scratch
-                )
-            turn = (zero, heuristic, heuristic, planned)
-            a, policy_rng, uniform = choose(policy, state, q_table, turn, policy_rng, n_actions)
+            known = (states, last_pe, heuristic, zero, belief, plan, scratch, policy_rng)
+            a, policy_rng, uniform = decide(
+                model, policy, q_table, planning, cell, s, ep, row, known
+            )
             if EXPLORE_ON:
                 a, propensity, explore_rng = explore(model, s, a, uniform, row, explore_rng)
             choice = SetInput(a, instructed_at[s, a], actions[a], -1, np.nan, 0, 0, -1, np.nan)
@@ -619,11 +650,9 @@ def play_episodes(model, policy: int, q_table, hyp, cells, records, spare, lo: i
             if BELIEF_ON:  # noqa: SIM102
                 if states:
                     belief_observe(model, ep.anchors, s, row, ep.sd, jmax, belief)
-            if PLANNER_ON:  # noqa: SIM102
-                if policy == POLICY_BELIEF:
-                    belief_observe(model, ep.anchors, s, row, ep.sd, plan[0], planning[0])
             total += r
-            last_pe, heuristic = after_set(model, policy, s, a, row, last_pe, heuristic)
+            known = (last_pe, heuristic, plan)
+            last_pe, heuristic = after_set(model, policy, s, a, row, ep, planning, known)
         out[e] = total
 
 
@@ -642,7 +671,6 @@ def replay_actions(model, policy: int, q_table, hyp, cells, logged, out) -> None
     logged action. ``out[e, s]`` gets the action and ``logged.state[e, s]`` the state.
     """
     actions = model.actions
-    n_actions = actions.shape[0]
     zero = nearest_action(actions, 0.0)
     values = np.empty(model.cohort.knot_set.shape[1], dtype=np.float64)
     multiplier = np.empty(model.session.n_sets, dtype=np.float64)
@@ -650,8 +678,7 @@ def replay_actions(model, policy: int, q_table, hyp, cells, logged, out) -> None
     scratch = np.empty((1, model.reward.n_terms))
     belief = batch_belief(model, model.state.hypotheses, cells) if BELIEF_ON else None
     plans_ahead(policy)
-    if PLANNER_ON:
-        planning = planner_scratch(model, hyp, cells)
+    planning = planner_scratch(model, hyp, cells) if PLANNER_ON else None
     for e in range(cells.patient.shape[0]):
         row = log_row(logged, e)
         cell = cell_at(cells, e, np.uint64(cells.offset + e))
@@ -659,32 +686,20 @@ def replay_actions(model, policy: int, q_table, hyp, cells, logged, out) -> None
         ep = episode_start(model, cell, values, drawn, multiplier)
         policy_rng = ep.policy_rng
         jmax = state_belief_start(model, cell, ep.sd, belief)
-        plan = (0, False)
-        if PLANNER_ON:  # noqa: SIM102
-            if policy == POLICY_BELIEF:
-                plan = plan_episode(model, planning, cell, ep.sd, ep.anchors, scratch)
+        plan = planner_start(model, policy, planning, cell, ep, scratch)
         heuristic = zero
         last_pe = np.nan
         for s in range(model.session.n_sets):
-            state = observed_state(model, ep.tolerance, s, row, last_pe, ep.carried, belief)
-            row.state[s] = state
-            planned = 0
-            if PLANNER_ON:  # a compile-time constant: the oracle and belief policies plan
-                planned = planned_action(
-                    model, policy, planning, cell.patient, s, ep, row, plan, scratch
-                )
-            turn = (zero, heuristic, heuristic, planned)
-            a, policy_rng, _ = choose(policy, state, q_table, turn, policy_rng, n_actions)
+            known = (True, last_pe, heuristic, zero, belief, plan, scratch, policy_rng)
+            a, policy_rng, _ = decide(model, policy, q_table, planning, cell, s, ep, row, known)
             out[e, s] = a
             if BELIEF_ON:
                 belief_observe(model, ep.anchors, s, row, ep.sd, jmax, belief)
-            if PLANNER_ON:  # noqa: SIM102
-                if policy == POLICY_BELIEF:
-                    belief_observe(model, ep.anchors, s, row, ep.sd, plan[0], planning[0])
             taken = row.action[s]
             if taken < 0:
                 taken = nearest_action(actions, row.instructed[s] / model.session.goal[s] - 1.0)
-            last_pe, heuristic = after_set(model, policy, s, taken, row, last_pe, heuristic)
+            known = (last_pe, heuristic, plan)
+            last_pe, heuristic = after_set(model, policy, s, taken, row, ep, planning, known)
 
 
 # --- one session stepped from Python (SessionCore) -------------------------------------
