@@ -356,7 +356,8 @@ def cell_at(cells, e: int, episode: np.uint64) -> Cell:
 @njit(cache=True, inline="always", error_model="numpy")
 def session_noise(model, cell: Cell) -> float:
     """Session ``cell``'s baseline noise sd: its own, or its patient's when it has none."""
-    return model.cohort.noise_sd[cell.patient] if cell.noise_sd < 0.0 else cell.noise_sd
+    own = model.cohort.noise_sd[cell.patient]  # read on both paths: see play_episodes
+    return own if cell.noise_sd < 0.0 else cell.noise_sd
 
 
 @njit(cache=True, inline="always", error_model="numpy")
@@ -535,50 +536,6 @@ def plans_ahead(policy: int) -> None:
             raise ValueError("the oracle and belief policies run in the planner's kernels")
 
 
-@njit(cache=True, inline="always", error_model="numpy")
-def decide(model, policy: int, q_table, planning, cell: Cell, s: int, ep: Episode, row, known):
-    """(action index, policy generator, drawn uniformly) before set ``s``: the robot's state
-    from what it perceived (into ``row.state`` when it is read) and built-in ``policy``'s
-    action on it.
-
-    ``known`` is what the driver carries from set to set: (whether states are read, the
-    last PE heard, the heuristic's next action, the zero action, the belief feature's
-    posterior (None without it), the planner's :func:`plan_episode`, scratch reward terms,
-    the policy generator).
-    """
-    states, last_pe, heuristic, zero, belief, plan, scratch, rng = known
-    state = 0
-    if states:
-        state = observed_state(model, ep.tolerance, s, row, last_pe, ep.carried, belief)
-        row.state[s] = state
-    planned = 0
-    if PLANNER_ON:  # a compile-time constant: the oracle and belief policies plan
-        planned = planned_action(model, policy, planning, cell.patient, s, ep, row, plan, scratch)
-    turn = (zero, heuristic, heuristic, planned)
-    return choose(policy, state, q_table, turn, rng, model.actions.shape[0])
-
-
-@njit(cache=True, inline="always", error_model="numpy")
-def after_set(model, policy: int, s: int, a: int, row: SetLog, ep: Episode, planning, known):
-    """(last PE heard, the heuristic's next action) after set ``s`` of ``row`` was played
-    with action ``a``: the belief policy's posterior takes the set in, and the heuristic
-    steps (the heuristic policy's own next action, or a table's: its fallback in a state it
-    never visited). ``known`` is (last PE heard, heuristic's action, the planner's
-    :func:`plan_episode`)."""
-    last_pe, heuristic, plan = known
-    if PLANNER_ON:  # noqa: SIM102
-        if policy == POLICY_BELIEF:
-            belief_observe(model, ep.anchors, s, row, ep.sd, plan[0], planning[0])
-    heard = row.reported[s]
-    if not np.isnan(heard):
-        last_pe = heard
-    if policy == POLICY_HEURISTIC or policy == POLICY_TABLE:
-        heuristic = heuristic_next(
-            model.actions, a, model.session.goal[s], row.instructed[s], row.observed[s], heard
-        )
-    return last_pe, heuristic
-
-
 @njit(cache=True, nogil=True, error_model="numpy")
 def play_episodes(model, policy: int, q_table, hyp, cells, records, spare, lo: int, hi: int, out):
     """Simulate sessions ``lo..hi-1`` of ``cells``; their rewards go to ``out``.
@@ -597,6 +554,7 @@ def play_episodes(model, policy: int, q_table, hyp, cells, records, spare, lo: i
     (docs/architecture.md).
     """
     states = records is not None or policy == POLICY_TABLE
+    goals = model.session.goal
     actions = model.actions
     n_actions = actions.shape[0]
     zero = nearest_action(actions, 0.0)
@@ -632,10 +590,17 @@ def play_episodes(model, policy: int, q_table, hyp, cells, records, spare, lo: i
         last_pe = np.nan
         total = 0.0
         for s in range(model.session.n_sets):
-            known = (states, last_pe, heuristic, zero, belief, plan, scratch, policy_rng)
-            a, policy_rng, uniform = decide(
-                model, policy, q_table, planning, cell, s, ep, row, known
-            )
+            state = 0
+            if states:
+                state = observed_state(model, ep.tolerance, s, row, last_pe, ep.carried, belief)
+                row.state[s] = state
+            planned = 0
+            if PLANNER_ON:  # a compile-time constant: the oracle and belief policies plan
+                planned = planned_action(
+                    model, policy, planning, cell.patient, s, ep, row, plan, scratch
+                )
+            turn = (zero, heuristic, heuristic, planned)
+            a, policy_rng, uniform = choose(policy, state, q_table, turn, policy_rng, n_actions)
             if EXPLORE_ON:
                 a, propensity, explore_rng = explore(model, s, a, uniform, row, explore_rng)
             choice = SetInput(a, instructed_at[s, a], actions[a], -1, np.nan, 0, 0, -1, np.nan)
@@ -650,9 +615,21 @@ def play_episodes(model, policy: int, q_table, hyp, cells, records, spare, lo: i
             if BELIEF_ON:  # noqa: SIM102
                 if states:
                     belief_observe(model, ep.anchors, s, row, ep.sd, jmax, belief)
+            if PLANNER_ON:  # noqa: SIM102
+                if policy == POLICY_BELIEF:
+                    belief_observe(model, ep.anchors, s, row, ep.sd, plan[0], planning[0])
+            heard = row.reported[s]
+            if not np.isnan(heard):
+                last_pe = heard
             total += r
-            known = (last_pe, heuristic, plan)
-            last_pe, heuristic = after_set(model, policy, s, a, row, ep, planning, known)
+            # The heuristic's next action, from the action taken: the heuristic policy's
+            # own, or a table's (its fallback in a state it never visited). Written out in
+            # each driver, not a helper: an inlined call reading arrays only inside a
+            # branch costs reference counting on every set (10x slower batches).
+            if policy == POLICY_HEURISTIC or policy == POLICY_TABLE:
+                heuristic = heuristic_next(
+                    actions, a, goals[s], row.instructed[s], row.observed[s], heard
+                )
         out[e] = total
 
 
@@ -670,7 +647,9 @@ def replay_actions(model, policy: int, q_table, hyp, cells, logged, out) -> None
     on it with :func:`choose`; its heuristic (and a table's fallback) steps from the
     logged action. ``out[e, s]`` gets the action and ``logged.state[e, s]`` the state.
     """
+    goals = model.session.goal
     actions = model.actions
+    n_actions = actions.shape[0]
     zero = nearest_action(actions, 0.0)
     values = np.empty(model.cohort.knot_set.shape[1], dtype=np.float64)
     multiplier = np.empty(model.session.n_sets, dtype=np.float64)
@@ -690,16 +669,31 @@ def replay_actions(model, policy: int, q_table, hyp, cells, logged, out) -> None
         heuristic = zero
         last_pe = np.nan
         for s in range(model.session.n_sets):
-            known = (True, last_pe, heuristic, zero, belief, plan, scratch, policy_rng)
-            a, policy_rng, _ = decide(model, policy, q_table, planning, cell, s, ep, row, known)
+            state = observed_state(model, ep.tolerance, s, row, last_pe, ep.carried, belief)
+            row.state[s] = state
+            planned = 0
+            if PLANNER_ON:
+                planned = planned_action(
+                    model, policy, planning, cell.patient, s, ep, row, plan, scratch
+                )
+            turn = (zero, heuristic, heuristic, planned)
+            a, policy_rng, _ = choose(policy, state, q_table, turn, policy_rng, n_actions)
             out[e, s] = a
             if BELIEF_ON:
                 belief_observe(model, ep.anchors, s, row, ep.sd, jmax, belief)
+            if PLANNER_ON:  # noqa: SIM102
+                if policy == POLICY_BELIEF:
+                    belief_observe(model, ep.anchors, s, row, ep.sd, plan[0], planning[0])
+            heard = row.reported[s]
+            if not np.isnan(heard):
+                last_pe = heard
             taken = row.action[s]
             if taken < 0:
-                taken = nearest_action(actions, row.instructed[s] / model.session.goal[s] - 1.0)
-            known = (last_pe, heuristic, plan)
-            last_pe, heuristic = after_set(model, policy, s, taken, row, ep, planning, known)
+                taken = nearest_action(actions, row.instructed[s] / goals[s] - 1.0)
+            if policy == POLICY_HEURISTIC or policy == POLICY_TABLE:
+                heuristic = heuristic_next(
+                    actions, taken, goals[s], row.instructed[s], row.observed[s], heard
+                )
 
 
 # --- one session stepped from Python (SessionCore) -------------------------------------
