@@ -616,8 +616,8 @@ def play_episodes(model, policy: int, q_table, hyp, cells, records, spare, lo: i
                 if states:
                     belief_observe(model, ep.anchors, s, row, ep.sd, jmax, belief)
             if PLANNER_ON:  # noqa: SIM102
-                if policy == POLICY_BELIEF:
-                    belief_observe(model, ep.anchors, s, row, ep.sd, plan[0], planning[0])
+                if policy == POLICY_BELIEF:  # (planning is None only without PLANNER_ON)
+                    belief_observe(model, ep.anchors, s, row, ep.sd, plan[0], planning[0])  # type: ignore[index]
             heard = row.reported[s]
             if not np.isnan(heard):
                 last_pe = heard
@@ -682,8 +682,8 @@ def replay_actions(model, policy: int, q_table, hyp, cells, logged, out) -> None
             if BELIEF_ON:
                 belief_observe(model, ep.anchors, s, row, ep.sd, jmax, belief)
             if PLANNER_ON:  # noqa: SIM102
-                if policy == POLICY_BELIEF:
-                    belief_observe(model, ep.anchors, s, row, ep.sd, plan[0], planning[0])
+                if policy == POLICY_BELIEF:  # (planning is None only without PLANNER_ON)
+                    belief_observe(model, ep.anchors, s, row, ep.sd, plan[0], planning[0])  # type: ignore[index]
             heard = row.reported[s]
             if not np.isnan(heard):
                 last_pe = heard
