@@ -15,7 +15,7 @@ perception) and :func:`record_set` the only place the rest of it is logged. Ever
 built-in policy, picks the action with :func:`choose`. ``model`` is a
 ``physio_dsl.kernels.buffers.KernelModel``.
 
-Why one file of some 600 lines: every kernel that plays a set must sit in the module that
+Why one file of some 1,000 lines: every kernel that plays a set must sit in the module that
 codegen specialises with the model's reward, so that numba compiles the reward into each
 of them; the building blocks that need no reward (patient model, state, perception, rules,
 belief likelihoods and posterior) are in their own modules beside it.
