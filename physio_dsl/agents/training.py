@@ -19,10 +19,17 @@ from ..loader.shipped import content_root
 from ..loader.training import PolicySource
 from ..schema import PolicyConfig
 from ..schema.policy import PPOSettings, QLearningSettings
-from .artifacts import FORMAT, PPO_FILE, Q_TABLE_FILE, resolved_config_text, write_artifact
+from .artifacts import (
+    FORMAT,
+    PPO_FILE,
+    Q_TABLE_FILE,
+    resolved_config_text,
+    trained_on,
+    write_artifact,
+)
 from .choice import AlgorithmChoice, choose_algorithm
 from .course_contexts import training_contexts
-from .fingerprint import config_hash, spec_fingerprint
+from .fingerprint import config_hash
 from .policies import Policy
 from .qlearning import train_q_learning
 from .store import policy_folder
@@ -180,12 +187,7 @@ def train_policy(
         "config_hash": digest,
         "config_file": display_path(problem.config_path) if problem.config_path else None,
         "plan": display_path(problem.plan_path),
-        "patients": list(model.patient_ids),
-        "patterns": list(model.pattern_ids),
-        "noise_sd": [float(x) for x in model.cohort.noise_sd],
-        "spec": spec_fingerprint(model),
-        "state": cfg.state.model_dump(mode="json"),
-        "actions": cfg.actions.model_dump(mode="json"),
+        **trained_on(model, cfg.state, cfg.actions),
         "seed": run_seed,
         "steps": n,
         "training_seconds": round(seconds, 4),
