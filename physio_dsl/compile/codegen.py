@@ -15,15 +15,18 @@ which does.
 
 from __future__ import annotations
 
+import ast
 import functools
 import hashlib
 import importlib.util
+import math
 import os
 import sys
 import threading
 from importlib import resources
 from pathlib import Path
 from types import ModuleType
+from typing import NamedTuple
 
 from ..atomic import write_text_atomic
 from ..errors import PhysioError
@@ -31,7 +34,14 @@ from ..schema.expression import VARIABLES, Op, compile_expression
 from ..schema.reward import ExpressionTerm, PEDeviationTerm, RepsRatioTerm, RewardSpec
 from .tables import POLICY_CODES
 
-__all__ = ["RewardProgram", "reward_program", "kernel_source", "kernel_cache_dir", "load_kernels"]
+__all__ = [
+    "KernelSwitches",
+    "RewardProgram",
+    "reward_program",
+    "kernel_source",
+    "kernel_cache_dir",
+    "load_kernels",
+]
 
 CACHE_ENV = "PHYSIO_KERNEL_CACHE"
 _HOOK_IMPORT_START = "from ._model_hooks import ("
@@ -185,30 +195,98 @@ def _building_blocks() -> str:
     return digest.hexdigest()
 
 
-def kernel_source(
-    reward_source: str,
-    safety: bool = False,
-    belief: bool = False,
-    carry: bool = False,
-    planner: bool = False,
-    pain: bool = False,
-    rom: bool = False,
-    explore: float = 0.0,
-) -> str:
-    """The whole generated module: the template with the model's hooks written in.
+@functools.cache
+def _log_fields() -> tuple[tuple[str, str, str, float], ...]:
+    """(name, dtype, width, fill) of each ``SetLog`` field, in order, read from its one
+    declaration in physio_dsl/kernels/buffers.py (compile and kernels are sibling layers:
+    this module reads the file, it does not import it)."""
+    text = resources.files("physio_dsl.kernels").joinpath("buffers.py").read_text()
+    tree = ast.parse(text)
+    body = next(n for n in tree.body if isinstance(n, ast.ClassDef) and n.name == "SetLog").body
+    fields: list[tuple[str, str, str, float]] = []
+    for node in body:
+        if not (isinstance(node, ast.AnnAssign) and isinstance(node.target, ast.Name)):
+            continue
+        annotation = node.annotation
+        assert isinstance(annotation, ast.Subscript) and isinstance(annotation.slice, ast.Tuple)
+        call = annotation.slice.elts[1]  # Annotated[np.ndarray, LogField(...)]
+        assert isinstance(call, ast.Call)
+        given = dict(zip(("dtype", "column", "width", "fill"), call.args, strict=False))
+        given.update({k.arg: k.value for k in call.keywords if k.arg})
+        values = {
+            k: math.nan if ast.unparse(v) == "math.nan" else ast.literal_eval(v)
+            for k, v in given.items()
+        }
+        width, fill = values.get("width", ""), values.get("fill", 0.0)
+        fields.append((node.target.id, str(values["dtype"]), str(width), float(fill)))
+    return tuple(fields)
+
+
+# A field's per-set shape by its declared width (sim.records' record_arrays: the same).
+_WIDTH = {"": "n_sets", "terms": "(n_sets, n_terms)", "guard": "(n_sets, GUARD_COLUMNS)"}
+
+
+def _log_source() -> list[str]:
+    """``log_row`` and ``session_log``, written out field by field from ``SetLog``'s
+    declaration, so that a field added there is in every kernel's logs."""
+    names = [name for name, *_ in _log_fields()]
+    row = [f"        log.{name}[e]," for name in names]
+    fresh = []
+    for _, dtype, width, fill in _log_fields():
+        value = "np.nan" if math.isnan(fill) else repr(int(fill) if dtype == "int64" else fill)
+        fresh.append(f"        np.full({_WIDTH[width]}, {value}, dtype=np.{dtype}),")
+    return [
+        "",
+        "",
+        '@njit(cache=True, inline="always", error_model="numpy")',
+        "def log_row(log, e):",
+        '    """Session ``e`` of a [episodes, sets] log, as a [sets] log of views."""',
+        "    return SetLog(",
+        *row,
+        "    )",
+        "",
+        "",
+        '@njit(cache=True, error_model="numpy")',
+        "def session_log(n_sets, n_terms):",
+        '    """A one-session [sets] log, every field at its declared fill (``n_terms``',
+        '    reward-term columns), as sim.records\' record_arrays makes them."""',
+        "    return SetLog(",
+        *fresh,
+        "    )",
+    ]
+
+
+class KernelSwitches(NamedTuple):
+    """The compile-time switches of a model's kernels: each off compiles its work out (a
+    branch on a runtime flag would cost the hot loop reference counting).
 
     ``safety`` False (the plan declares no limits) compiles the shield out of every
-    kernel, ``belief`` False (no ``belief_capacity`` state feature) the posterior: a
-    branch on a runtime flag would cost the hot loop reference counting; ``carry`` False
-    (no ``last_session_pe`` feature) reads nothing carried from a last session; ``pain``
-    False (no patient reports pain, no ``stop_if_pain``) draws no simulated pain;
-    ``planner`` True (the batch kernel runs the belief policy) keeps the policy's own
-    posterior and plans every set with it; ``rom`` False (no patient declares a ROM decline,
-    no ``last_rom_band`` feature) measures no range of motion; ``explore`` > 0 (the plan
-    declares exploration) makes the batch kernel's policies explore with that epsilon
-    within the limits and log each action's probability (0: no exploration is compiled,
-    nothing is drawn).
+    kernel, ``belief`` False (no ``belief_capacity`` state feature) the posterior;
+    ``carry`` False (no ``last_session_pe`` feature) reads nothing carried from a last
+    session; ``planner`` True (the batch kernel runs a policy that plans with the model: the
+    oracle, or the belief policy with its own posterior kept set by set) compiles the
+    planning, which the other policies' kernels then leave out (it is a quarter of a
+    first compile); ``pain`` False (no patient reports pain, no
+    ``stop_if_pain``) draws no simulated pain; ``rom`` False (no patient declares a ROM
+    decline, no ``last_rom_band`` feature) measures no range of motion; ``explore`` > 0
+    (the plan declares exploration) makes the batch kernel's policies explore with that
+    epsilon within the limits and log each action's probability (0: no exploration is
+    compiled, nothing is drawn).
     """
+
+    safety: bool = False
+    belief: bool = False
+    carry: bool = False
+    planner: bool = False
+    pain: bool = False
+    rom: bool = False
+    explore: float = 0.0
+
+
+def kernel_source(reward_source: str, switches: KernelSwitches = KernelSwitches()) -> str:
+    """The whole generated module: the template with the model's hooks and ``switches``
+    written in."""
+    safety, belief, carry, planner, pain, rom, explore = switches
     template = _template()
     start = template.index(_HOOK_IMPORT_START)
     end = template.index(")\n", start) + 2
@@ -221,6 +299,7 @@ def kernel_source(
         "    safe_sqrt,",
         "    truth,",
         ")",
+        "from physio_dsl.kernels.safety import GUARD_COLUMNS",
         "",
         *(f"POLICY_{name.upper()} = {code}" for name, code in POLICY_CODES.items()),
         f"SAFETY_ON = {bool(safety)}",
@@ -231,6 +310,7 @@ def kernel_source(
         f"ROM_ON = {bool(rom)}",
         f"EXPLORE_ON = {explore > 0.0}",
         f"EXPLORE_EPSILON = {float(explore)!r}",
+        *_log_source(),
         "",
         "",
         reward_source,
@@ -251,24 +331,14 @@ def kernel_cache_dir() -> Path:
     return Path(base) / "physio" / "kernels"
 
 
-def load_kernels(
-    reward_source: str,
-    safety: bool = False,
-    belief: bool = False,
-    carry: bool = False,
-    planner: bool = False,
-    pain: bool = False,
-    rom: bool = False,
-    explore: float = 0.0,
-) -> ModuleType:
-    """The compiled kernel module of a reward, with or without the safety shield, the
-    belief state feature, the carried PE, simulated pain, the belief policy's planner,
-    the range of motion and exploration (written and imported once per process)."""
+def load_kernels(reward_source: str, switches: KernelSwitches = KernelSwitches()) -> ModuleType:
+    """The compiled kernel module of a reward under ``switches`` (written and imported
+    once per process)."""
     import numba
 
     from .. import __version__
 
-    source = kernel_source(reward_source, safety, belief, carry, planner, pain, rom, explore)
+    source = kernel_source(reward_source, switches)
     stamp = f"{__version__}\n{numba.__version__}\n{_building_blocks()}\n{source}"
     digest = hashlib.sha256(stamp.encode()).hexdigest()[:20]
     with _lock:
