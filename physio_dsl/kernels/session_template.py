@@ -8,11 +8,12 @@ straight into every kernel.
 
 :func:`play_set` is the only place a set is played (instruction, Eq. 1, PE, reward terms,
 perception) and :func:`record_set` the only place the rest of it is logged. Every driver
-(the batch :func:`play_episodes`, :func:`q_learning`, the belief policy's
-:func:`belief_values` and the ``session_*`` functions
+(the batch :func:`play_episodes`, :func:`q_learning`, :func:`replay_actions`, the batch
+``batch_*`` functions and the ``session_*`` functions
 :class:`physio_dsl.sim.session.SessionCore` steps) starts a session with
 :func:`episode_start`, reads the robot's state with :func:`observed_state` and, for a
-built-in policy, picks the action with :func:`choose`. ``model`` is a
+built-in policy, picks the action with :func:`choose`; the belief policy's
+:func:`belief_values` rebuilds a stepped session's posterior from its log instead. ``model`` is a
 ``physio_dsl.kernels.buffers.KernelModel``.
 
 Why one file of some 1,000 lines: every kernel that plays a set must sit in the module that

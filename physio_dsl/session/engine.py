@@ -31,6 +31,7 @@ from ..compile.evaluation import plan_model
 from ..errors import PhysioError
 from ..loader import PlanBundle, load_plan
 from ..schema import PatientProfile, PerformancePattern, StateSpec
+from ..schema.plan import MAX_REPS
 from ..schema.policy import LastSessionPEFeature
 from ..sim.records import action_string
 from ..sim.session import SessionCore, SetOutcome
@@ -63,7 +64,7 @@ __all__ = [
 
 # The most reps a person may instruct for one set, and the most a set may count (a live
 # counter may count past any goal: an over-eager patient). The protocol takes these.
-MAX_INSTRUCTED_REPS = 100
+MAX_INSTRUCTED_REPS = MAX_REPS  # a plan's own bound on a set's reps
 MAX_OBSERVED_REPS = 200
 
 # What an agent view says when a learned table has no values for the state.

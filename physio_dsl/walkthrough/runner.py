@@ -11,7 +11,7 @@ records it shows) are importable from here, as the app does.
 from __future__ import annotations
 
 from ..agents.trained_catalog import TrainedPolicy, trained_policies
-from ..session import UNVISITED_NOTE, SessionEngine, find_patient, find_pattern
+from ..session import MAX_INSTRUCTED_REPS, UNVISITED_NOTE, SessionEngine, find_patient, find_pattern
 from ..session.engine import check_reps, check_score
 from ..session.slots import SetSlot
 from ..session.views import (
@@ -117,7 +117,7 @@ class SessionRunner(SessionEngine):
         interpreter; ``wizard_reps`` also overrides the robot's instruction.
         """
         self._running()
-        check_reps(achieved, "achieved reps", high=100)
+        check_reps(achieved, "achieved reps", high=MAX_INSTRUCTED_REPS)
         if pe is None:
             pe = exertion_from_answer(answer)
         return self.play_roleplay(achieved, answer, pe, wizard_reps, pain_from_answer(answer))
