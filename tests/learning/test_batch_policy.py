@@ -125,15 +125,8 @@ def test_ppo_batch_actions_equal_stepped(paper) -> None:
     assert evaluation_path(policy) == "batch"
 
 
-class SteppedNetwork:
+class SteppedNetwork(Stepped):
     """A PPO policy's network asked one stepped session at a time (one forward pass each)."""
-
-    kernel_name = None
-    q_table = None
-
-    def __init__(self, inner) -> None:
-        self.inner = inner
-        self.name = inner.name
 
     def act(self, core: SessionCore) -> int:
         return int(self.inner.network_actions(np.array([core.state()], dtype=np.int64))[0])
