@@ -224,7 +224,7 @@ def test_a_live_log_of_the_paper_plan_names_the_missing_field(tmp_path, capsys):
     ("name", "text", "policy", "message"),
     [
         ("missing", None, "fixed", "missing.jsonl: no such log file or folder"),
-        ("corrupt", 'FIRST\n{"set": 2, "oops\n', "fixed", "corrupt.jsonl:2: not a JSON object"),
+        ("corrupt", 'FIRST\n{"set": 2, "oops\n', "fixed", "corrupt.jsonl:2:12: -: not valid JSON"),
         ("empty", "", "fixed", "empty.jsonl: no logged set in these logs (empty)"),
         ("unknown", "ALL", "no_such_policy", "'no_such_policy' is neither a built-in policy"),
     ],

@@ -12,7 +12,6 @@ supports no estimate of a reward at all.
 from __future__ import annotations
 
 import dataclasses
-import json
 from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -21,6 +20,7 @@ from typing import Any
 import numpy as np
 
 from ..errors import PhysioError
+from ..loader.jsonl import jsonl_objects
 
 __all__ = ["LoggedSessions", "read_logged_sessions", "log_files", "sessions_from_simulation"]
 
@@ -131,19 +131,7 @@ def log_files(paths: list[Path]) -> list[Path]:
 
 def _rows(path: Path) -> list[dict[str, Any]]:
     rows: list[dict[str, Any]] = []
-    try:
-        text = path.read_text(encoding="utf-8")
-    except (OSError, UnicodeDecodeError) as exc:
-        raise PhysioError(f"{path}: cannot read the log ({exc})") from None
-    for number, line in enumerate(text.splitlines(), start=1):
-        if not line.strip():
-            continue
-        try:
-            row = json.loads(line)
-        except json.JSONDecodeError as exc:
-            raise PhysioError(f"{path}:{number}: not a JSON object ({exc.msg})") from None
-        if not isinstance(row, dict):
-            raise PhysioError(f"{path}:{number}: not a JSON object")
+    for number, row in jsonl_objects(path, str(path)):
         missing = [c for c in _NEEDED if row.get(c) is None]
         if missing:
             raise PhysioError(
