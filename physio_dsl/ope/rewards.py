@@ -12,13 +12,13 @@ logs keep no rewards and say which field, where.
 
 from __future__ import annotations
 
-import ast
 import dataclasses
 import math
 
 import numpy as np
 
 from ..loader.bundle import PlanBundle
+from ..schema.expression import VARIABLES, Op, compile_expression
 from ..schema.patient import PatientProfile, PEAnchors
 from ..schema.plan import ExercisePlan
 from ..schema.reward import ExpressionTerm, PEDeviationTerm, RepsRatioTerm, RewardSpec
@@ -49,8 +49,10 @@ def needed_variables(term: RepsRatioTerm | PEDeviationTerm | ExpressionTerm) -> 
         return ["achieved", "baseline"]
     if isinstance(term, PEDeviationTerm):
         return ["pe"]
-    names = {n.id for n in ast.walk(ast.parse(term.expr, mode="eval")) if isinstance(n, ast.Name)}
-    return [v for v in _COLUMN if v in names]
+    # The expression's compiled program names each variable it reads (Op.VAR, its index).
+    names = list(VARIABLES)
+    read = {names[int(arg)] for op, arg in compile_expression(term.expr) if op == Op.VAR}
+    return [v for v in _COLUMN if v in read]
 
 
 def _columns(logs: LoggedSessions) -> dict[str, np.ndarray]:
