@@ -4,12 +4,14 @@ A folder holds ``meta.json`` (what, how and on what it was trained), ``config.re
 (the config with every default and override filled in) and the policy itself:
 ``q_table.npz`` for tabular Q-learning (the table, and how often training visited each
 state: ``state_visits``, absent from tables saved before it was recorded), ``ppo_model.zip``
-(SB3) for PPO.
+(SB3) for PPO, with ``ppo_actions.json``: the network's action in every state code, which
+evaluation reads without loading torch (:mod:`.action_table`).
 """
 
 from __future__ import annotations
 
 import json
+import sys
 import zipfile
 from pathlib import Path
 from typing import Any
@@ -21,6 +23,14 @@ from ..atomic import write_folder_atomic
 from ..compile import CompiledModel
 from ..errors import PhysioError
 from ..schema.policy import ActionSpec, StateSpec
+from .action_table import (
+    ACTIONS_FILE,
+    TABLE_STATES,
+    TabulatedNetwork,
+    read_action_table,
+    table_key,
+    write_action_table,
+)
 from .base import Policy
 from .fingerprint import spec_differences, spec_fingerprint
 from .tabular import TablePolicy, visited_states
@@ -76,8 +86,12 @@ def write_artifact(
     q_table: np.ndarray | None = None,
     ppo_agent: Any = None,
     state_visits: np.ndarray | None = None,
+    ppo_actions: np.ndarray | None = None,
 ) -> Path:
     """Write a policy folder atomically: into a temporary sibling, then renamed into place.
+
+    ``ppo_actions``: the PPO network's action in every state code, kept beside it with the
+    saved network's hash (``meta`` gives its observation kind and spec).
 
     A reader never sees a half-written folder, and a failed write leaves any previous
     policy of the same name untouched.
@@ -93,6 +107,9 @@ def write_artifact(
                 np.savez(tmp / Q_TABLE_FILE, q_table=q, state_visits=visits)
         if ppo_agent is not None:
             ppo_agent.save(tmp / PPO_FILE)
+            if ppo_actions is not None:
+                key = table_key(tmp / PPO_FILE, meta["observation"], meta["spec"])
+                write_action_table(tmp / ACTIONS_FILE, key, ppo_actions)
         (tmp / CONFIG_FILE).write_text(config_text, encoding="utf-8")
         (tmp / META_FILE).write_text(
             json.dumps(meta, indent=2, allow_nan=False) + "\n", encoding="utf-8"
@@ -174,8 +191,9 @@ def _load_q_table(folder: Path, meta: dict[str, Any]) -> tuple[np.ndarray, np.nd
 
 
 def _load_ppo(folder: Path, meta: dict[str, Any], model: CompiledModel) -> Policy:
+    """The folder's PPO policy: played from its stored action table when that table was
+    computed from this network, else the network itself (its table computed and stored)."""
     from ..env.observation import OBSERVATION_KINDS
-    from .ppo import PPOPolicy
 
     file = folder / PPO_FILE
     if not file.is_file():
@@ -183,6 +201,32 @@ def _load_ppo(folder: Path, meta: dict[str, Any], model: CompiledModel) -> Polic
     observation = meta.get("observation")
     if observation not in OBSERVATION_KINDS:
         raise PhysioError(f"{folder / META_FILE}: missing or unknown 'observation'")
+    n_states = int(model.state.n_states)
+    if n_states > TABLE_STATES:
+        return _load_network(folder, meta, model)
+    key = table_key(file, str(observation), meta["spec"])
+    table_file = folder / ACTIONS_FILE
+    if table_file.is_file():
+        stored = read_action_table(table_file, key, n_states, len(model.actions))
+        if not isinstance(stored, str):
+            return TabulatedNetwork(
+                str(meta["name"]), stored, lambda: _load_network(folder, meta, model)
+            )
+        _note(f"{table_file}: {stored}; computing it again from the network")
+    network = _load_network(folder, meta, model)
+    table = network.act_states(np.arange(n_states, dtype=np.int64))  # type: ignore[attr-defined]
+    try:
+        write_action_table(table_file, key, table)
+    except PhysioError as exc:  # a read-only store: the network is used as it is
+        _note(f"{exc} (the network's action table is not kept)")
+    return network
+
+
+def _load_network(folder: Path, meta: dict[str, Any], model: CompiledModel) -> Policy:
+    """The folder's PPO network through SB3 (imports torch)."""
+    from .ppo import PPOPolicy
+
+    file = folder / PPO_FILE
     try:
         from stable_baselines3 import PPO
 
@@ -191,7 +235,7 @@ def _load_ppo(folder: Path, meta: dict[str, Any], model: CompiledModel) -> Polic
         raise PhysioError(
             f"{file}: cannot load the PPO model ({type(exc).__name__}: {exc})"
         ) from None
-    policy = PPOPolicy(str(meta["name"]), agent, model, observation)
+    policy = PPOPolicy(str(meta["name"]), agent, model, meta["observation"])
     if agent.observation_space != policy.encoder.space or agent.action_space.n != len(  # type: ignore[attr-defined]
         model.actions
     ):
@@ -200,6 +244,10 @@ def _load_ppo(folder: Path, meta: dict[str, Any], model: CompiledModel) -> Polic
             f"do not fit this state and action set"
         )
     return policy
+
+
+def _note(message: str) -> None:
+    print(f"physio: {message}", file=sys.stderr, flush=True)
 
 
 def load_policy(path: Path | str, model: CompiledModel) -> Policy:

@@ -24,14 +24,12 @@ from ..env.batch_env import KernelVecEnv
 from ..env.observation import ObservationEncoder, ObservationKind
 from ..schema.policy import PPOSettings
 from ..sim.session import SessionCore
+from .action_table import TABLE_STATES
 from .progress import RichProgressCallback
 
 __all__ = ["PPOResult", "PPOPolicy", "train_ppo", "configure_torch", "cpu_count"]
 
 FINAL_WINDOW = 100  # SB3 Monitor keeps the last 100 episodes
-# A trained network's actions are tabulated over every state code up to this many states
-# (one forward pass of at most this many rows); a larger state space is run set by set.
-TABLE_STATES = 1 << 16
 
 
 def cpu_count() -> int:

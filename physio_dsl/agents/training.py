@@ -12,6 +12,8 @@ from importlib import metadata
 from pathlib import Path
 from typing import Any
 
+import numpy as np
+
 from ..compile.training import TrainingProblem, build_problem
 from ..errors import PhysioError
 from ..loader import display_path
@@ -19,6 +21,7 @@ from ..loader.shipped import content_root
 from ..loader.training import PolicySource
 from ..schema import PolicyConfig
 from ..schema.policy import PPOSettings, QLearningSettings
+from .action_table import TABLE_STATES
 from .artifacts import (
     FORMAT,
     PPO_FILE,
@@ -155,6 +158,7 @@ def train_policy(
     q_table = None
     state_visits = None
     agent = None
+    ppo_actions = None
     if choice.kind == "q_learning":
         assert isinstance(choice.settings, QLearningSettings)
         result = train_q_learning(model, choice.settings, run_seed, n, contexts=contexts)
@@ -173,7 +177,10 @@ def train_policy(
         ppo = train_ppo(problem, choice.settings, run_seed, n, progress, eval_freq)
         seconds, final = ppo.seconds, ppo.final_reward
         agent = ppo.model
-        policy = PPOPolicy(cfg.name, agent, model, ppo.observation)
+        ppo_policy = PPOPolicy(cfg.name, agent, model, ppo.observation)
+        policy = ppo_policy
+        if model.state.n_states <= TABLE_STATES:  # kept beside the network: eval needs no torch
+            ppo_actions = ppo_policy.act_states(np.arange(model.state.n_states, dtype=np.int64))
         extra["episodes"] = len(ppo.episode_returns)
         extra["observation"] = ppo.observation
     resolved = resolve_config(problem, choice, n, run_seed, out_dir)
@@ -206,6 +213,12 @@ def train_policy(
     )
     text = resolved_config_text(resolved, header)
     path = write_artifact(
-        out_dir, meta, text, q_table=q_table, state_visits=state_visits, ppo_agent=agent
+        out_dir,
+        meta,
+        text,
+        q_table=q_table,
+        state_visits=state_visits,
+        ppo_agent=agent,
+        ppo_actions=ppo_actions,
     )
     return TrainOutcome(path=path, meta=meta, policy=policy, problem=problem, choice=choice)

@@ -96,3 +96,101 @@ def test_auto_picks_ppo_for_a_large_state_and_evaluates_while_training(tmp_path)
     assert "> tabular_max_states 10" in outcome.meta["algorithm_reason"]
     assert any("PPO" in m for m in messages)
     assert outcome.meta["steps"] == 512
+
+
+def _network_actions(agent, policy, model) -> list[int]:
+    """The network's choice in every state code, asked of SB3 one observation at a time."""
+    every = np.arange(model.state.n_states, dtype=np.int64)
+    return [
+        int(agent.predict(policy._obs(every[i : i + 1]), deterministic=True)[0][0]) for i in every
+    ]
+
+
+def test_stored_action_table_is_the_network_and_loads_without_torch(ppo_run) -> None:
+    import subprocess
+    import sys
+
+    from physio_dsl.agents.action_table import TabulatedNetwork
+
+    assert (ppo_run.path / "ppo_actions.json").is_file()
+    model = ppo_run.problem.model
+    loaded = load_policy(ppo_run.path, model)
+    assert isinstance(loaded, TabulatedNetwork)
+    every = np.arange(model.state.n_states, dtype=np.int64)
+    expected = _network_actions(ppo_run.policy.agent, ppo_run.policy, model)
+    assert loaded.act_states(every).tolist() == expected
+    code = (
+        "import sys\n"
+        "from physio_dsl.agents.artifacts import load_policy\n"
+        "from physio_dsl.compile.training import build_problem\n"
+        f"problem = build_problem({str(DATA / 'tiny_ppo.yaml')!r})\n"
+        f"policy = load_policy({str(ppo_run.path)!r}, problem.model)\n"
+        "print(type(policy).__name__, 'torch' in sys.modules)\n"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.split() == ["TabulatedNetwork", "False"]
+
+
+def _perturbed_network(folder) -> None:
+    """Replace the folder's network by another one (its weights moved), as a retrain would."""
+    import torch
+    from stable_baselines3 import PPO
+
+    agent = PPO.load(folder / "ppo_model.zip", device="cpu")
+    generator = torch.Generator().manual_seed(0)
+    with torch.no_grad():
+        for weights in agent.policy.parameters():
+            weights.add_(torch.randn(weights.shape, generator=generator) * 0.5)
+    agent.save(folder / "ppo_model.zip")
+
+
+def _truncated(folder) -> None:
+    text = (folder / "ppo_actions.json").read_text()
+    (folder / "ppo_actions.json").write_text(text[: len(text) // 2])
+
+
+def _one_action_changed(folder) -> None:
+    import json
+
+    data = json.loads((folder / "ppo_actions.json").read_text())
+    data["actions"][0] = (data["actions"][0] + 1) % 15
+    (folder / "ppo_actions.json").write_text(json.dumps(data))
+
+
+@pytest.mark.parametrize(
+    ("damage", "reason"),
+    [
+        (_perturbed_network, "stale: its network_sha256 is not this network's"),
+        (_truncated, "unreadable"),
+        (_one_action_changed, "corrupt: its actions do not match their checksum"),
+    ],
+)
+def test_stale_or_corrupt_action_table_is_refused_and_rebuilt(
+    ppo_run, tmp_path, capsys, damage, reason
+) -> None:
+    import shutil
+
+    from stable_baselines3 import PPO
+
+    from physio_dsl.agents.action_table import TabulatedNetwork
+    from physio_dsl.agents.ppo import PPOPolicy
+
+    copy = tmp_path / "copy"
+    shutil.copytree(ppo_run.path, copy)
+    damage(copy)
+    model = ppo_run.problem.model
+    capsys.readouterr()
+    loaded = load_policy(copy, model)
+    message = capsys.readouterr().err
+    assert str(copy / "ppo_actions.json") in message and reason in message
+    assert "computing it again from the network" in message
+    assert isinstance(loaded, PPOPolicy)  # the network itself, not the refused table
+    agent = PPO.load(copy / "ppo_model.zip", device="cpu")
+    expected = _network_actions(agent, ppo_run.policy, model)
+    every = np.arange(model.state.n_states, dtype=np.int64)
+    assert loaded.act_states(every).tolist() == expected
+    # The table was stored again, from this network: the next load reads it, silently.
+    again = load_policy(copy, model)
+    assert capsys.readouterr().err == ""
+    assert isinstance(again, TabulatedNetwork)
+    assert again.act_states(every).tolist() == expected
