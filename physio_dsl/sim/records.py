@@ -569,20 +569,35 @@ def set_table(result: SimulationResult) -> dict[str, np.ndarray]:
             flat = values.reshape(-1)
             convert = _FROM_LOG.get(field.column)
             table[field.column] = flat if convert is None else convert(flat)
-    table["robot_action"] = np.array(
-        [
-            action_string(mo, ex, sb, ins)
-            for mo, ex, sb, ins in zip(
-                modes.tolist(),
-                exercises.tolist(),
-                set_in_block.tolist(),
-                table["instructed_reps"].tolist(),
-                strict=True,
-            )
-        ],
-        dtype=object,
+    table["robot_action"] = _action_strings(
+        set_idx,
+        table["instructed_reps"],
+        [MODES[k] for k in sess.mode.tolist()],
+        [m.exercise_names[k] for k in sess.exercise.tolist()],
+        (sess.set_in_block + 1).tolist(),
     )
     return table
+
+
+def _action_strings(
+    set_idx: np.ndarray,
+    reps: np.ndarray,
+    modes: Sequence[str],
+    exercises: Sequence[str],
+    set_in_block: Sequence[int],
+) -> np.ndarray:
+    """:func:`action_string` of every row (its set ``set_idx`` and instructed ``reps``; the
+    per-set ``modes``, ``exercises`` and ``set_in_block``), made once per distinct (set,
+    reps): a few hundred strings instead of one per row."""
+    reps = np.asarray(reps, dtype=np.int64)
+    low = int(reps.min()) if reps.size else 0
+    width = int(reps.max()) - low + 1 if reps.size else 1
+    distinct, row_of = np.unique(set_idx * width + (reps - low), return_inverse=True)
+    strings = np.empty(distinct.size, dtype=object)
+    for i, code in enumerate(distinct.tolist()):
+        k = code // width
+        strings[i] = action_string(modes[k], exercises[k], set_in_block[k], code % width + low)
+    return strings[row_of.reshape(-1)]
 
 
 _RULE_NAMES = np.array([None, *SHIELD_RULES], dtype=object)
