@@ -8,7 +8,7 @@ from typing import Any
 
 from ..atomic import write_bytes_atomic
 
-__all__ = ["policy_figure", "reward_figure"]
+__all__ = ["policy_figure", "PolicyFigures", "reward_figure"]
 
 _COLOURS = {"low": "#d62728", "average": "#1f77b4", "high": "#2ca02c"}
 # Instructed reps solid with markers, baseline reps dashed (the paper's per-pattern plots).
@@ -54,68 +54,121 @@ def policy_figure(
     instructed vs baseline reps (top row) and PE (bottom row) per set, one line per
     tolerance group. Means are over the sessions that played each set; a set some sessions
     skipped is marked with an open circle on the goal line (the share played beside it)."""
-    plt = _pyplot()
-    titles = day_titles or {}
-    patterns = list(per_pattern)
-    n = max(1, len(patterns))
-    fig, axes = plt.subplots(
-        2, n, figsize=(3.1 * n + 1.0, 5.6), sharex=True, sharey="row", squeeze=False
-    )
-    sets = list(range(1, len(goal) + 1))
-    for j, pattern in enumerate(patterns):
-        top, bottom = axes[0][j], axes[1][j]
-        top.step(sets, goal, where="mid", color="#999999", linewidth=1, label="goal reps")
-        skipped: set[int] = set()
-        for tol, data in per_pattern[pattern].items():
-            colour = _COLOURS.get(tol, "black")
-            for reps, style in _REPS_STYLES.items():
-                top.plot(sets, _gaps(data[reps]), color=colour, label=f"{tol}: {reps}", **style)
-            bottom.plot(sets, _gaps(data["pe"]), color=colour, marker="o", markersize=2, label=tol)
-            shares = data.get("played", [])
-            skipped |= {i for i, share in enumerate(shares) if share is not None and share < 1.0}
-        if skipped:
-            marks = sorted(skipped)
-            top.plot(
-                [sets[i] for i in marks],
-                [goal[i] for i in marks],
-                linestyle="none",
-                marker="o",
-                markersize=6,
-                markerfacecolor="none",
-                color="#555555",
-                label="set skipped in some sessions",
-            )
-        # A fixed title height: placing it automatically measures the axes again at draw.
-        top.set_title(titles.get(pattern, pattern), fontsize=9, y=1.0, pad=4)
-        top.grid(alpha=0.3)
-        bottom.axhline(3.0, color="#999999", linewidth=1, linestyle=":")
-        bottom.set_ylim(0, 10)
-        bottom.set_xlabel("set")
-        bottom.grid(alpha=0.3)
-    axes[0][0].set_ylabel("reps (mean)")
-    axes[1][0].set_ylabel("PE, Borg CR10 (mean)")
-    seen: dict[str, Any] = {}
-    for ax in axes[0]:
-        for handle, label in zip(*ax.get_legend_handles_labels(), strict=True):
-            seen.setdefault(label, handle)
-    fig.legend(
-        list(seen.values()), list(seen), loc="lower center", ncol=min(7, len(seen)), fontsize=7
-    )
-    fig.suptitle(title)
-    # Margins in inches, set by hand: matplotlib's automatic layout (tight_layout and a
-    # tight crop) measured every tick label again and cost two thirds of this figure's
-    # time, and a report draws one per policy.
-    width, height = fig.get_size_inches()
-    fig.subplots_adjust(
-        left=0.75 / width,
-        right=1 - 0.15 / width,
-        bottom=0.95 / height,
-        top=1 - 0.65 / height,
-        wspace=0.06,
-        hspace=0.08,
-    )
-    _save(fig, path, tight=False)
-    plt.close(fig)
+    with PolicyFigures(goal, day_titles) as figures:
+        figures.draw(path, title, per_pattern)
+
+
+class PolicyFigures:
+    """The :func:`policy_figure` of each of a plan's policies, drawn on one matplotlib
+    figure: its panels, ticks and margins are made once, and each policy's lines replace
+    the previous policy's (making the panels and their ticks again was about half of each
+    figure's time). Every file is the one :func:`policy_figure` draws on its own."""
+
+    def __init__(self, goal: list[int], day_titles: dict[str, str] | None = None) -> None:
+        self.goal = goal
+        self.titles = day_titles or {}
+        self._fig: Any = None
+        self._axes: Any = None
+        self._patterns: list[str] = []
+
+    def __enter__(self) -> PolicyFigures:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
+
+    def close(self) -> None:
+        """Free the figure."""
+        if self._fig is not None:
+            _pyplot().close(self._fig)
+        self._fig = None
+
+    def draw(
+        self,
+        path: Path,
+        title: str,
+        per_pattern: dict[str, dict[str, dict[str, list[float | None]]]],
+    ) -> None:
+        """Draw one policy's figure (see :func:`policy_figure`) into ``path``."""
+        patterns = list(per_pattern)
+        if self._fig is None or patterns != self._patterns:
+            self.close()
+            self._panels(patterns)
+        fig, axes, goal = self._fig, self._axes, self.goal
+        sets = list(range(1, len(goal) + 1))
+        for j, pattern in enumerate(patterns):
+            top, bottom = axes[0][j], axes[1][j]
+            for line in [*top.lines, *bottom.lines]:
+                line.remove()
+            top.step(sets, goal, where="mid", color="#999999", linewidth=1, label="goal reps")
+            skipped: set[int] = set()
+            for tol, data in per_pattern[pattern].items():
+                colour = _COLOURS.get(tol, "black")
+                for reps, style in _REPS_STYLES.items():
+                    top.plot(sets, _gaps(data[reps]), color=colour, label=f"{tol}: {reps}", **style)
+                bottom.plot(
+                    sets, _gaps(data["pe"]), color=colour, marker="o", markersize=2, label=tol
+                )
+                shares = data.get("played", [])
+                skipped |= {i for i, share in enumerate(shares) if share is not None and share < 1}
+            if skipped:
+                marks = sorted(skipped)
+                top.plot(
+                    [sets[i] for i in marks],
+                    [goal[i] for i in marks],
+                    linestyle="none",
+                    marker="o",
+                    markersize=6,
+                    markerfacecolor="none",
+                    color="#555555",
+                    label="set skipped in some sessions",
+                )
+            bottom.axhline(3.0, color="#999999", linewidth=1, linestyle=":")
+            # The data limits of these lines alone (removing a line leaves its limits).
+            top.relim()
+            bottom.relim()
+        seen: dict[str, Any] = {}
+        for ax in axes[0]:
+            for handle, label in zip(*ax.get_legend_handles_labels(), strict=True):
+                seen.setdefault(label, handle)
+        for legend in list(fig.legends):
+            legend.remove()
+        fig.legend(
+            list(seen.values()), list(seen), loc="lower center", ncol=min(7, len(seen)), fontsize=7
+        )
+        fig.suptitle(title)
+        _save(fig, path, tight=False)
+
+    def _panels(self, patterns: list[str]) -> None:
+        """The figure's panels, a column per pattern, with all that no policy changes."""
+        plt = _pyplot()
+        n = max(1, len(patterns))
+        fig, axes = plt.subplots(
+            2, n, figsize=(3.1 * n + 1.0, 5.6), sharex=True, sharey="row", squeeze=False
+        )
+        for j, pattern in enumerate(patterns):
+            top, bottom = axes[0][j], axes[1][j]
+            # A fixed title height: placing it automatically measures the axes again at draw.
+            top.set_title(self.titles.get(pattern, pattern), fontsize=9, y=1.0, pad=4)
+            top.grid(alpha=0.3)
+            bottom.set_ylim(0, 10)
+            bottom.set_xlabel("set")
+            bottom.grid(alpha=0.3)
+        axes[0][0].set_ylabel("reps (mean)")
+        axes[1][0].set_ylabel("PE, Borg CR10 (mean)")
+        # Margins in inches, set by hand: matplotlib's automatic layout (tight_layout and a
+        # tight crop) measured every tick label again and cost two thirds of this figure's
+        # time, and a report draws one per policy.
+        width, height = fig.get_size_inches()
+        fig.subplots_adjust(
+            left=0.75 / width,
+            right=1 - 0.15 / width,
+            bottom=0.95 / height,
+            top=1 - 0.65 / height,
+            wspace=0.06,
+            hspace=0.08,
+        )
+        self._fig, self._axes, self._patterns = fig, axes, patterns
 
 
 def reward_figure(

@@ -45,7 +45,7 @@ def evaluate_plan(
     from ..sim.records import columns_for, set_table
     from ..sim.simulate import cell_indices, simulate_policy
     from .exports import write_logs
-    from .figures import policy_figure, reward_figure
+    from .figures import PolicyFigures, reward_figure
     from .markdown import report_markdown
     from .paper import compare_with_paper
     from .run_summary import (
@@ -98,16 +98,17 @@ def evaluate_plan(
     # or policies would describe another run.
     for old in (folder / "figures").glob("*.png"):
         old.unlink()
-    for entry in policies:
-        if entry["name"] == "random":
-            continue
-        name = f"figures/{entry['name']}.png"
-        title = (
-            f"{plan.title or plan.name} · {entry['name']}: reps asked and what the patient "
-            "could do, and exertion, per set (sets played)"
-        )
-        policy_figure(folder / name, title, entry["per_set"], goal, day_titles)
-        figures.append({"policy": entry["name"], "file": name})
+    with PolicyFigures(goal, day_titles) as drawn:
+        for entry in policies:
+            if entry["name"] == "random":
+                continue
+            name = f"figures/{entry['name']}.png"
+            title = (
+                f"{plan.title or plan.name} · {entry['name']}: reps asked and what the patient "
+                "could do, and exertion, per set (sets played)"
+            )
+            drawn.draw(folder / name, title, entry["per_set"])
+            figures.append({"policy": entry["name"], "file": name})
     cell_keys = [(c["tolerance"], c["pattern"]) for c in policies[0]["cells"]]
     values = [
         [
