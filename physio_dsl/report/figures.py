@@ -96,10 +96,14 @@ class PolicyFigures:
             self._panels(patterns)
         fig, axes, goal = self._fig, self._axes, self.goal
         sets = list(range(1, len(goal) + 1))
+        # The last policy's lines out, and their data limits with them (relim over no
+        # lines), before any line goes in: the panels are then as new ones.
+        for ax in fig.axes:
+            for line in list(ax.lines):
+                line.remove()
+            ax.relim()
         for j, pattern in enumerate(patterns):
             top, bottom = axes[0][j], axes[1][j]
-            for line in [*top.lines, *bottom.lines]:
-                line.remove()
             top.step(sets, goal, where="mid", color="#999999", linewidth=1, label="goal reps")
             skipped: set[int] = set()
             for tol, data in per_pattern[pattern].items():
@@ -124,9 +128,6 @@ class PolicyFigures:
                     label="set skipped in some sessions",
                 )
             bottom.axhline(3.0, color="#999999", linewidth=1, linestyle=":")
-            # The data limits of these lines alone (removing a line leaves its limits).
-            top.relim()
-            bottom.relim()
         seen: dict[str, Any] = {}
         for ax in axes[0]:
             for handle, label in zip(*ax.get_legend_handles_labels(), strict=True):
