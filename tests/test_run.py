@@ -186,3 +186,16 @@ def test_run_and_eval_report_the_same_numbers(report):
         ev = evaluate_policy(bundle, str(name), 6, seed=bundle.plan.evaluate.seed).to_json()
         assert ev["mean_episode_reward"] == policy["mean_episode_reward"]
         assert [c["mean_pe"] for c in ev["cells"]] == [c["mean_pe"] for c in policy["cells"]]
+
+
+def test_the_largest_plans_are_evaluated_first() -> None:
+    from physio_dsl.loader import load_plan
+    from physio_dsl.report.batch import RunOptions, _sets_evaluated
+
+    paper = load_plan(ROOT / "plans" / "paper_uniform_10.yaml")
+    gentle = load_plan(ROOT / "plans" / "gentle_mobility.yaml")
+    # 8 policies x 3 patients x 6 patterns x 500 episodes x 18 sets; the gentle plan:
+    # 3 policies x 2 patients x 3 patterns x 200 episodes x 12 sets.
+    assert _sets_evaluated(paper, RunOptions()) == 8 * 3 * 6 * 500 * 18
+    assert _sets_evaluated(gentle, RunOptions()) == 3 * 2 * 3 * 200 * 12
+    assert _sets_evaluated(paper, RunOptions(episodes=2)) == 8 * 3 * 6 * 2 * 18

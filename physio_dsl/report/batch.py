@@ -245,6 +245,12 @@ def run_batch(
         ctx = mp.get_context("spawn")  # numba's and torch's thread pools do not survive fork
         with ctx.Manager() as manager:
             messages = manager.Queue()
+            # The largest plans first: a large plan started last keeps one worker busy
+            # while the others wait (outcomes are still reported in the order given).
+            order = sorted(
+                runnable,
+                key=lambda p: -_sets_evaluated(prepared.bundles[str(p)], options),
+            )
             with ProcessPoolExecutor(
                 jobs, mp_context=ctx, initializer=_worker_init, initargs=(threads,)
             ) as pool:
@@ -257,7 +263,7 @@ def run_batch(
                         options,
                         messages,
                     ): p
-                    for p in runnable
+                    for p in order
                 }
                 pending = set(futures)
                 while pending:
@@ -273,6 +279,15 @@ def run_batch(
                         except Exception as exc:  # a worker died (killed, out of memory)
                             record(futures[fut], {"error": f"worker failed: {exc}"})
     return BatchResult([outcomes[str(p)] for p in plans], learned)
+
+
+def _sets_evaluated(bundle: Any, options: RunOptions) -> int:
+    """How many sets a plan's evaluation plays (every policy, patient, pattern and episode):
+    what its time grows with."""
+    ev = bundle.plan.evaluate
+    episodes = ev.episodes if options.episodes is None else options.episodes
+    cells = len(bundle.patients) * len(bundle.patterns)
+    return len(bundle.policies) * cells * episodes * bundle.plan.n_sets
 
 
 def _evaluate_task(
