@@ -188,7 +188,7 @@ def test_run_and_eval_report_the_same_numbers(report):
         assert [c["mean_pe"] for c in ev["cells"]] == [c["mean_pe"] for c in policy["cells"]]
 
 
-def test_the_largest_plans_are_evaluated_first() -> None:
+def test_a_plans_size_is_the_sets_it_evaluates() -> None:
     from physio_dsl.loader import load_plan
     from physio_dsl.report.batch import RunOptions, _sets_evaluated
 
