@@ -29,6 +29,7 @@ from .fingerprint import canonical_json
 __all__ = [
     "ACTIONS_FILE",
     "TABLE_STATES",
+    "StateCodeActions",
     "TabulatedNetwork",
     "table_key",
     "read_action_table",
@@ -92,21 +93,17 @@ def _digest(values: Any) -> str:
     return hashlib.sha256(json.dumps(values, separators=(",", ":")).encode()).hexdigest()
 
 
-class TabulatedNetwork:
-    """A trained PPO network played from its stored action table (the kernels play it set
-    by set in batch through :meth:`act_states`, as they play the network itself).
+class StateCodeActions:
+    """What a policy that acts on the state code alone provides around its
+    ``act_states(states) -> actions`` (state codes [N] to action indices [N]): the kernels
+    play it set by set in batch through that; a stepped session asks it too."""
 
-    The network is loaded (torch) only to show its action probabilities
-    (:meth:`action_values`), through ``load_network``.
-    """
+    kernel_name: str | None = None
+    q_table: np.ndarray | None = None
 
-    def __init__(self, name: str, table: np.ndarray, load_network: Callable[[], Policy]) -> None:
-        self.name = name
-        self.kernel_name: str | None = None
-        self.q_table: np.ndarray | None = None
-        self.table = table
-        self._load_network = load_network
-        self._network: Policy | None = None
+    def act_states(self, states: np.ndarray) -> np.ndarray:
+        """The action index in each of the state codes ``states`` [N]."""
+        raise NotImplementedError
 
     def kernel_inputs(
         self, model: CompiledModel
@@ -116,12 +113,26 @@ class TabulatedNetwork:
         return None, None
 
     def act(self, core: SessionCore) -> int:
-        """The network's most probable action in the current state."""
-        return int(self.table[core.state()])
+        """The most probable action in the current state."""
+        return int(self.act_batch([core])[0])
 
     def act_batch(self, cores: list[SessionCore]) -> np.ndarray:
-        """Actions for many stepped sessions."""
+        """Actions for many stepped sessions, asked in one call."""
         return self.act_states(np.array([c.state() for c in cores], dtype=np.int64))
+
+
+class TabulatedNetwork(StateCodeActions):
+    """A trained PPO network played from its stored action table.
+
+    The network is loaded (torch) only to show its action probabilities
+    (:meth:`action_values`), through ``load_network``.
+    """
+
+    def __init__(self, name: str, table: np.ndarray, load_network: Callable[[], Policy]) -> None:
+        self.name = name
+        self.table = table
+        self._load_network = load_network
+        self._network: Policy | None = None
 
     def act_states(self, states: np.ndarray) -> np.ndarray:
         """The network's most probable action in each of the state codes ``states`` [N]."""

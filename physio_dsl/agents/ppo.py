@@ -18,13 +18,12 @@ from stable_baselines3.common.callbacks import BaseCallback, CallbackList, EvalC
 from stable_baselines3.common.logger import Logger
 
 from ..compile import CompiledModel
-from ..compile.arrays import HypothesisArrays
 from ..compile.training import TrainingProblem
 from ..env.batch_env import KernelVecEnv
 from ..env.observation import ObservationEncoder, ObservationKind
 from ..schema.policy import PPOSettings
 from ..sim.session import SessionCore
-from .action_table import TABLE_STATES
+from .action_table import TABLE_STATES, StateCodeActions
 from .progress import RichProgressCallback
 
 __all__ = ["PPOResult", "PPOPolicy", "train_ppo", "configure_torch", "cpu_count"]
@@ -149,15 +148,13 @@ def train_ppo(
     return PPOResult(agent, observation, total, seconds, log.returns)
 
 
-class PPOPolicy:
+class PPOPolicy(StateCodeActions):
     """A trained PPO network, acting deterministically (the most probable action)."""
 
     def __init__(
         self, name: str, agent: PPO, model: CompiledModel, observation: ObservationKind
     ) -> None:
         self.name = name
-        self.kernel_name: str | None = None
-        self.q_table: np.ndarray | None = None
         self.agent = agent
         self.encoder = ObservationEncoder(model, observation)
         # The action in every state code, from one forward pass over all of them (made on
@@ -171,21 +168,6 @@ class PPOPolicy:
     def _obs(self, codes: np.ndarray) -> Any:
         obs = self.encoder.encode_batch(codes)
         return obs if self.encoder.kind != "discrete" else obs.reshape(-1)
-
-    def kernel_inputs(
-        self, model: CompiledModel
-    ) -> tuple[np.ndarray | None, HypothesisArrays | None]:
-        """Nothing: the kernels do not run a network (they play it set by set in batch,
-        through :meth:`act_states`)."""
-        return None, None
-
-    def act(self, core: SessionCore) -> int:
-        """The network's most probable action in the current state."""
-        return int(self.act_batch([core])[0])
-
-    def act_batch(self, cores: list[SessionCore]) -> np.ndarray:
-        """Actions for many stepped sessions with one forward pass."""
-        return self.act_states(np.array([c.state() for c in cores], dtype=np.int64))
 
     def act_states(self, states: np.ndarray) -> np.ndarray:
         """The most probable action in each of the state codes ``states`` [N] (how the
