@@ -94,14 +94,13 @@ def _evaluate_in_worker(
             messages.put((plan, message))
 
     try:
+        # torch, when a plan needs it (a PPO network without its stored action table),
+        # reads OMP_NUM_THREADS as it starts; one already started is told here. Importing
+        # it only to set its threads cost each worker about 5 s.
         torch_threads = int(os.environ.get("OMP_NUM_THREADS", "0"))
-        if torch_threads:
-            import importlib.util
-
-            if importlib.util.find_spec("torch") is not None:
-                import torch
-
-                torch.set_num_threads(torch_threads)
+        torch = sys.modules.get("torch")
+        if torch_threads and torch is not None:
+            torch.set_num_threads(torch_threads)
         summary = evaluate_plan(Path(plan), Path(out), learned, options, progress)
         return {"summary": summary}
     except InvalidDocument as exc:
