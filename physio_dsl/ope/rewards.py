@@ -2,12 +2,12 @@
 
 A live ``physio serve`` log records no reward (the simulator computes it from quantities a
 robot never sees). Where everything the plan's reward needs was logged, each set's reward
-is computed here from the logged quantities by the reward's Python definition (the twin's
-:func:`~physio_dsl.twins.model.reward_terms`, which the compiled reward is tested
-against), with the robot's count standing for the reps achieved and the heard score for
-the PE. Where a term needs something the log lacks (the paper's reps term needs the
-patient's hidden capacity for the set; a PE term needs a score heard after every set), the
-logs keep no rewards and say which field, where.
+is computed here from the logged quantities by the plan's reward evaluated in Python
+(:class:`~physio_dsl.schema.set_reward.SetReward`, tested against the twin's
+:func:`~physio_dsl.twins.model.reward_terms`), with the robot's count standing for the
+reps achieved and the heard score for the PE. Where a term needs something the log lacks
+(the paper's reps term needs the patient's hidden capacity for the set; a PE term needs a
+score heard after every set), the logs keep no rewards and say which field, where.
 """
 
 from __future__ import annotations
@@ -18,14 +18,13 @@ import math
 import numpy as np
 
 from ..loader.bundle import PlanBundle
-from ..schema.expression import VARIABLES, Op, compile_expression
 from ..schema.patient import PatientProfile, PEAnchors
 from ..schema.plan import ExercisePlan
-from ..schema.reward import ExpressionTerm, PEDeviationTerm, RepsRatioTerm, RewardSpec
-from ..twins.model import reward_terms
+from ..schema.reward import RewardSpec
+from ..schema.set_reward import SetReward, term_variables
 from .logs import LoggedSessions
 
-__all__ = ["with_rewards", "plan_rewards", "needed_variables"]
+__all__ = ["with_rewards", "plan_rewards"]
 
 # A patient outside the plan's cohort: the scale's default optimal PE.
 DEFAULT_OPTIMAL = float(PEAnchors.model_fields["optimal"].default)
@@ -41,18 +40,6 @@ _COLUMN = {
     "action": "action",
     "rom": "rom",
 }
-
-
-def needed_variables(term: RepsRatioTerm | PEDeviationTerm | ExpressionTerm) -> list[str]:
-    """The logged variables a reward term reads (the plan's own, such as ``set``, aside)."""
-    if isinstance(term, RepsRatioTerm):
-        return ["achieved", "baseline"]
-    if isinstance(term, PEDeviationTerm):
-        return ["pe"]
-    # The expression's compiled program names each variable it reads (Op.VAR, its index).
-    names = list(VARIABLES)
-    read = {names[int(arg)] for op, arg in compile_expression(term.expr) if op == Op.VAR}
-    return [v for v in _COLUMN if v in read]
 
 
 def _columns(logs: LoggedSessions) -> dict[str, np.ndarray]:
@@ -86,7 +73,7 @@ def with_rewards(
         return logs
     columns = _columns(logs)
     for term in reward.terms:
-        for variable in needed_variables(term):
+        for variable in (v for v in term_variables(term) if v in _COLUMN):
             absent = np.argwhere(np.isnan(columns[variable]))
             if absent.size:
                 i, t = (int(k) for k in absent[0])
@@ -100,26 +87,15 @@ def with_rewards(
     n, n_sets = logs.action.shape
     out = np.empty((n, n_sets))
     goals = plan.goal_per_set()
+    set_reward = SetReward(reward)
     for i in range(n):
         for t in range(n_sets):
-
-            def value(v: str, default: float = math.nan, i: int = i, t: int = t) -> float:
-                x = float(columns[v][i, t])
-                return default if math.isnan(x) else x
-
-            out[i, t] = reward_terms(
-                reward,
-                achieved=int(value("achieved")),
-                baseline=int(value("baseline", 0.0)),
-                instructed=int(value("instructed")),
-                goal=int(value("goal", float(goals[t]))),
-                pe=value("pe"),
-                action=value("action"),
-                set_number=t + 1,
-                n_sets=n_sets,
-                optimal_pe=optimal_pe[i],
-                rom=value("rom"),
-            )[0]
+            # What a term needs is logged (checked above); what none needs may be NaN.
+            values = {v: float(columns[v][i, t]) for v in _COLUMN}
+            if math.isnan(values["goal"]):
+                values["goal"] = float(goals[t])
+            values.update(set=t + 1, n_sets=n_sets, optimal_pe=optimal_pe[i])
+            out[i, t] = set_reward(values)
     return dataclasses.replace(
         logs,
         reward=out,
