@@ -119,3 +119,23 @@ def test_dr_corrects_thin_cells_where_its_weights_hold():
     assert estimate("dr", c).estimate == pytest.approx(1.5)
     with pytest.raises(NoOverlap, match="effective sample size is 6.0 sessions"):
         estimate("dr", c, min_ess=7.0)
+
+
+def test_on_the_logged_actions_every_estimator_is_the_mean_logged_return():
+    # A candidate that takes every logged action: each fitted cell's mean, carried back
+    # set by set, averages to the mean return, whatever the states (an off-by-one in the
+    # sets, the last set's target or the backup would break it); the weights are all 1.
+    rng = np.random.default_rng(7)
+    n, n_sets, n_states, n_actions = 300, 6, 4, 3
+    x = rng.integers(0, n_states, size=(n, n_sets))
+    a = rng.integers(0, n_actions, size=(n, n_sets))
+    r = rng.normal(size=(n, n_sets))
+    ratio = np.ones((n, n_sets))
+    idx = np.arange(n)
+    q, v = np.empty((n_sets, n_states, n_actions)), np.empty((n, n_sets))
+    assert estimators.fqe_table(idx, r, x, a, a, n_states, n_actions, q, v) == 0
+    assert v[:, 0].mean() == pytest.approx(r.sum(axis=1).mean(), abs=1e-12)
+    assert estimators.wis(idx, r, ratio)[0] == pytest.approx(r.sum(axis=1).mean(), abs=1e-12)
+    assert estimators.dr(idx, r, ratio, x, a, q, v)[0] == pytest.approx(
+        r.sum(axis=1).mean(), abs=1e-12
+    )
