@@ -78,6 +78,21 @@ def test_logs_without_propensity_support_fqe_only(tmp_path, capsys):
     assert "wis: no propensity logged" in captured.err and "fqe: applies" in captured.err
 
 
+def test_which_estimator_to_read_is_said(explored_logs, tmp_path, capsys):
+    # With propensities: fqe applies but is a model over the declared state; read dr/wis.
+    main(["ope", str(explored_logs), "--policy", "heuristic", "--method", "wis"])
+    err = capsys.readouterr().err
+    assert "fqe: applies (a model over the declared state" in err
+    assert "read dr or wis, which weigh the logged rewards" in err
+    # Without them fqe is all there is, and it says so.
+    logs = tmp_path / "plain.jsonl"
+    assert main(["sim", str(PLAN), "--episodes", "2", "--seed", "2", "--out", str(logs)]) == 0
+    capsys.readouterr()
+    main(["ope", str(logs), "--policy", "heuristic", "--method", "fqe"])
+    err = capsys.readouterr().err
+    assert "hidden capacity; the only method here)" in err
+
+
 def test_a_live_log_is_read_and_told_what_applies(tmp_path, capsys):
     from physio_dsl.runtime.session import open_live_session
 

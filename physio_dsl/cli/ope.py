@@ -50,7 +50,7 @@ def ope(
     from ..errors import PhysioError
     from ..loader import load_plan
     from ..loader.shipped import PAPER_PLAN, shipped_path
-    from ..ope.evaluate import METHODS, NoOverlap, applicable, candidate, estimate_all
+    from ..ope.evaluate import METHODS, NoOverlap, applicability, candidate, estimate_all
     from ..ope.logs import read_logged_sessions
     from ..ope.rewards import plan_rewards
     from .console import say
@@ -76,7 +76,7 @@ def ope(
         )
     logged = plan_rewards(bundle, read)
     dropped = f" ({logged.dropped} incomplete left out)" if logged.dropped else ""
-    uses = "; ".join(f"{m}: {why or 'applies'}" for m, why in applicable(logged).items())
+    uses = applicability(logged)
     say(f"{logged.n_sessions} logged session(s){dropped}; {uses}")
     if logged.reward_note and logged.has_reward:
         say(f"rewards {logged.reward_note}")

@@ -36,6 +36,7 @@ __all__ = [
     "estimate",
     "estimate_all",
     "applicable",
+    "applicability",
     "support",
 ]
 
@@ -356,6 +357,29 @@ def applicable(logs: LoggedSessions) -> dict[str, str]:
         else:
             why[method] = ""
     return why
+
+
+# Fitted Q evaluation's caveat: the declared state does not hold the day's hidden
+# pattern, so its cells mix days as the logged rule reached them (docs/ope.md measures
+# -0.8 per session on the heuristic from epsilon 0.1 logs, where dr is unbiased).
+FQE_CAVEAT = (
+    "a model over the declared state, biased where that state misses what the rewards "
+    "depend on, such as the day's hidden capacity"
+)
+
+
+def applicability(logs: LoggedSessions) -> str:
+    """One line on which methods apply to ``logs`` and which to read where several do."""
+    why = applicable(logs)
+    parts = [f"{m}: {why[m] or 'applies'}" for m in METHODS]
+    if not why["fqe"]:
+        read = (
+            "read dr or wis, which weigh the logged rewards"
+            if not why["dr"]
+            else "the only method here"
+        )
+        parts[METHODS.index("fqe")] += f" ({FQE_CAVEAT}; {read})"
+    return "; ".join(parts)
 
 
 def candidate(
