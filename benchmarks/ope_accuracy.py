@@ -5,9 +5,12 @@ paper's plan (patient and daily pattern drawn uniformly per session); every cand
 replayed on them and estimated with each method (WIS, DR, FQE, 90% bootstrap intervals),
 and compared with its true value on the same patients: the candidate simulated on the very
 sessions of the logs (same seed, same episodes: the same baselines), averaged. Over the
-repetitions (disjoint sessions of one large pool per epsilon) it reports bias, RMSE,
-interval coverage and how often the method refused (no overlap). Prints a Markdown table;
-docs/ope.md holds the one measured on the 2-core machine.
+repetitions (disjoint sessions of one large pool per epsilon) it reports, per candidate,
+the overlap its sessions had (the behaviour's chance of its actions, how often they were
+taken, how many sets some session follows it through, the per-decision weights' ESS, the
+share of its decisions in a logged cell), and per method bias, RMSE and interval coverage,
+or how often it refused and why, with what it would have said with its refusal rule off.
+Prints a Markdown table; docs/ope.md holds the one measured on the 2-core machine.
 
     PHYSIO_POLICY_DIR=... python benchmarks/ope_accuracy.py            # 50 repetitions
     python benchmarks/ope_accuracy.py --reps 5 --candidates fixed,heuristic
@@ -20,6 +23,7 @@ from __future__ import annotations
 
 import argparse
 import dataclasses
+import json
 import sys
 import time
 from pathlib import Path
@@ -56,6 +60,30 @@ def true_returns(bundle, policy: str, pi, ki, seed: int) -> np.ndarray:
     return simulate_policy(model, chosen, pi, ki, seed).returns
 
 
+def _propensity_k(logs, behaviour_action: np.ndarray, epsilon: float) -> np.ndarray:
+    """How many adjustments the behaviour could explore among at each logged decision."""
+    own = logs.action == behaviour_action
+    share = np.where(own, logs.propensity - (1.0 - epsilon), logs.propensity)
+    return np.rint(epsilon / share).astype(np.int64)
+
+
+def _reason(message: str) -> str:
+    """A refusal's reason in a few words (the full message is printed below the table)."""
+    if "bootstrap resamples" in message:
+        return "over 1/4 of bootstrap resamples unsupported"
+    if "no logged session of" in message:
+        last = message.split("through set ")[1].split(" ")[0]
+        return f"ESS 0: no session follows it through set {last}"
+    if "effective sample size is" in message and "only" not in message:
+        return "weights' ESS < 5"
+    if "only" in message and "decisions" in message:
+        share = message.split("only ")[1].split(" ")[0]
+        return f"{share} of its decisions in a logged (set, state, action) (needed 99%)"
+    if "which no logged session ever took there" in message:
+        return "takes an action never logged at that set"
+    return message
+
+
 def run(args: argparse.Namespace) -> list[dict]:
     from physio_dsl.compile.evaluation import plan_model
     from physio_dsl.loader import load_plan
@@ -80,95 +108,142 @@ def run(args: argparse.Namespace) -> list[dict]:
             f"eps {epsilon}: {pool} logged sessions in {time.perf_counter() - start:.1f} s",
             file=sys.stderr,
         )
+        # The behaviour's own action at every logged history (before its exploration),
+        # and how many adjustments its exploration drew among there.
+        own = candidate(bundle, logs, "heuristic", seed=args.seed).b
+        k = _propensity_k(logs, own, epsilon)
         for name in args.candidates.split(","):
             start = time.perf_counter()
             c = candidate(bundle, logs, name, seed=args.seed)
             truth = true_returns(bundle, name, pi, ki, args.seed)
+            # The behaviour's probability of the candidate's action at each logged decision
+            # (every adjustment allowed where k is the whole grid; its own action always).
+            allowed = (k == c.n_actions) | (c.b == own)
+            chance = (1.0 - epsilon) * (c.b == own) + epsilon / k * allowed
             for n in sizes:
                 found: dict[str, list] = {m: [] for m in METHODS}
-                refused: dict[str, str] = {}
-                followers, weights_ess, covered = [], [], []
+                unrefused: dict[str, list] = {m: [] for m in METHODS}
+                refused: dict[str, list[str]] = {m: [] for m in METHODS}
+                message: dict[str, str] = {}
+                positivity, matched, followed, weights_ess, covered = [], [], [], [], []
                 for r in range(args.reps):
                     sessions = np.arange(r * max(sizes), r * max(sizes) + n)
                     sub = _subset(c, sessions)
                     true_value = float(truth[sessions].mean())
-                    # The overlap in these sessions: how many follow the candidate through
-                    # every set (what importance weights rest on), and the share of its
-                    # decisions in a logged (set, state, action) (what fitted Q rests on).
+                    # Per-decision overlap: the reward of set t is weighed by the sessions
+                    # whose first t actions are the candidate's (the product of ratios).
                     rho = np.cumprod(sub.ratio, axis=1)
-                    followers.append(int((rho[:, -1] > 0).sum()))
+                    through = (rho > 0).sum(axis=0)
+                    positivity.append(float((chance[sessions] > 0).mean()))
+                    matched.append(float((sub.ratio > 0).mean()))
+                    followed.append(int((through > 0).sum()))
                     weights_ess.append(float(min(map(kish, rho.T))))
                     covered.append(support(sub))
                     for method in METHODS:
                         try:
                             e = estimate(method, sub, resamples=args.resamples, seed=r)
                         except NoOverlap as exc:
-                            refused.setdefault(method, str(exc))
+                            refused[method].append(_reason(str(exc)))
+                            message.setdefault(method, str(exc))
+                            if not args.unrefused:
+                                continue
+                            # What the method would have said with its refusal rule off
+                            # (an estimate wherever its arrays hold one at all).
+                            try:
+                                e = estimate(
+                                    method,
+                                    sub,
+                                    resamples=args.resamples,
+                                    seed=r,
+                                    min_support=0.0,
+                                    min_ess=0.0,
+                                )
+                            except NoOverlap:
+                                continue
+                            unrefused[method].append(
+                                (e.estimate, e.ci_low, e.ci_high, e.ess, true_value)
+                            )
                             continue
                         found[method].append((e.estimate, e.ci_low, e.ci_high, e.ess, true_value))
                 for method in METHODS:
-                    got = np.array(found[method]).reshape(-1, 5)
                     row = {
                         "epsilon": epsilon,
                         "sessions": n,
                         "candidate": name,
                         "method": method,
                         "truth": float(truth.mean()),
-                        "estimated": int(got.shape[0]),
                         "reps": args.reps,
-                        "refusal": refused.get(method, ""),
-                        "followers": float(np.median(followers)),
+                        "overlap": float(np.median(positivity)),
+                        "matched": float(np.median(matched)),
+                        "followed": float(np.median(followed)),
                         "weights_ess": float(np.median(weights_ess)),
                         "support": float(np.median(covered)),
+                        "refused": len(refused[method]),
+                        "reasons": sorted(set(refused[method]), key=refused[method].count)[::-1],
+                        "message": message.get(method, ""),
                     }
-                    if got.shape[0]:
-                        err = got[:, 0] - got[:, 4]
-                        inside = (got[:, 1] <= got[:, 4]) & (got[:, 4] <= got[:, 2])
-                        row.update(
-                            bias=float(err.mean()),
-                            rmse=float(np.sqrt((err**2).mean())),
-                            coverage=float(np.mean(inside)),
-                            width=float((got[:, 2] - got[:, 1]).mean()),
-                            ess=float(got[:, 3].mean()),
-                        )
+                    row.update(_accuracy(found[method]))
+                    row["unrefused"] = _accuracy(unrefused[method])
                     rows.append(row)
             print(f"  {name}: {time.perf_counter() - start:.1f} s", file=sys.stderr)
     return rows
 
 
+def _accuracy(found: list) -> dict:
+    """Bias, RMSE, coverage, mean width and ESS of (estimate, low, high, ess, truth) rows."""
+    got = np.array(found).reshape(-1, 5)
+    if not got.shape[0]:
+        return {"estimated": 0}
+    err = got[:, 0] - got[:, 4]
+    inside = (got[:, 1] <= got[:, 4]) & (got[:, 4] <= got[:, 2])
+    return {
+        "estimated": int(got.shape[0]),
+        "bias": float(err.mean()),
+        "rmse": float(np.sqrt((err**2).mean())),
+        "coverage": float(np.mean(inside)),
+        "width": float((got[:, 2] - got[:, 1]).mean()),
+        "ess": float(got[:, 3].mean()),
+    }
+
+
+def _figures(a: dict, reps: int) -> str:
+    return f"{a['bias']:+.2f} / {a['rmse']:.2f} / {a['coverage']:.0%} ({a['estimated']}/{reps})"
+
+
 def table(rows: list[dict]) -> str:
-    """The Markdown table of the estimated rows, then one line per candidate and size with
-    the methods that refused it in every repetition and the overlap its sessions had
-    (medians over the repetitions)."""
+    """The Markdown table: per (epsilon, sessions, candidate) the overlap its sessions had
+    (medians over the repetitions) and each method's bias / RMSE / 90% coverage where it
+    gave an estimate, else its refusal (how often, the commonest reason) and, in
+    brackets, what it would have given with its refusal rule off."""
     lines = [
-        "| eps | sessions | candidate | truth | method | estimated | bias | RMSE "
-        "| 90% coverage | CI width | ESS |",
-        "|---|---|---|---|---|---|---|---|---|---|---|",
+        "| eps | sessions | candidate | truth | overlap | P's action logged | sets "
+        "followed | weights' ESS | (set, state, action) logged | "
+        + " | ".join(f"{m}: bias / RMSE / 90% coverage" for m in ("wis", "dr", "fqe"))
+        + " |",
+        "|---|---|---|---|---|---|---|---|---|---|---|---|",
     ]
-    refused: dict[tuple, list[dict]] = {}
+    by_candidate: dict[tuple, dict[str, dict]] = {}
     for r in rows:
-        if "bias" not in r:
-            refused.setdefault((r["epsilon"], r["sessions"], r["candidate"]), []).append(r)
-            continue
+        by_candidate.setdefault((r["epsilon"], r["sessions"], r["candidate"]), {})[r["method"]] = r
+    for (epsilon, n, name), methods in by_candidate.items():
+        first = next(iter(methods.values()))
+        cells = []
+        for method in ("wis", "dr", "fqe"):
+            r = methods[method]
+            parts = []
+            if r["estimated"]:
+                parts.append(_figures(r, r["reps"]))
+            if r["refused"]:
+                parts.append(f"refused {r['refused']}/{r['reps']}: {r['reasons'][0]}")
+                if r["unrefused"]["estimated"]:
+                    parts.append(f"[rule off: {_figures(r['unrefused'], r['refused'])}]")
+            cells.append("; ".join(parts))
+        support = first["support"]
+        logged = f"{support:.1%}" if support > 0 else "an action never logged at a set"
         lines.append(
-            f"| {r['epsilon']} | {r['sessions']} | {r['candidate']} | {r['truth']:.2f} | "
-            f"{r['method']} | {r['estimated']}/{r['reps']} | {r['bias']:+.2f} | "
-            f"{r['rmse']:.2f} | {r['coverage']:.0%} | {r['width']:.2f} | {r['ess']:.1f} |"
-        )
-    lines += [
-        "",
-        "| eps | sessions | candidate | truth | refused in every repetition | sessions "
-        "following it through all sets | weights' ESS (least over the sets) | its decisions "
-        "in a logged (set, state, action) |",
-        "|---|---|---|---|---|---|---|---|",
-    ]
-    for (epsilon, n, name), group in refused.items():
-        r = group[0]
-        methods = ", ".join(g["method"] for g in group)
-        logged = f"{r['support']:.1%}" if r["support"] > 0 else "an action never logged at a set"
-        lines.append(
-            f"| {epsilon} | {n} | {name} | {r['truth']:.2f} | {methods} | "
-            f"{r['followers']:.0f} | {r['weights_ess']:.1f} | {logged} |"
+            f"| {epsilon} | {n} | {name} | {first['truth']:.2f} | {first['overlap']:.0%} | "
+            f"{first['matched']:.0%} | {first['followed']:.0f} | {first['weights_ess']:.1f} | "
+            f"{logged} | " + " | ".join(cells) + " |"
         )
     return "\n".join(lines)
 
@@ -181,12 +256,25 @@ def main() -> None:
     parser.add_argument("--candidates", default=CANDIDATES, help="Policies to estimate.")
     parser.add_argument("--resamples", type=int, default=200, help="Bootstrap resamples.")
     parser.add_argument("--seed", type=int, default=0, help="Seed of the logs.")
+    parser.add_argument(
+        "--no-unrefused",
+        dest="unrefused",
+        action="store_false",
+        help="Skip estimating refused cases with the refusal rule off.",
+    )
+    parser.add_argument("--rows", type=Path, help="Also write the measured rows (JSON) here.")
     args = parser.parse_args()
     rows = run(args)
+    if args.rows:
+        args.rows.write_text(json.dumps(rows, indent=1))
     print(table(rows))
-    refusals = {(r["candidate"], r["method"]): r["refusal"] for r in rows if r["refusal"]}
-    for (name, method), why in refusals.items():
-        print(f"\n- {name} {method}: {why}")
+    print(f"\n{args.reps} repetitions, {args.resamples} bootstrap resamples, seed {args.seed}")
+    for r in rows:
+        if r["message"]:
+            print(
+                f"\n- eps {r['epsilon']}, {r['sessions']} sessions, {r['candidate']} "
+                f"{r['method']}: {r['message']}"
+            )
 
 
 if __name__ == "__main__":
