@@ -328,3 +328,17 @@ def test_the_refusal_counts_the_sessions_that_follow_the_candidate(explored_logs
     assert f"no logged session of 90 takes fixed's actions through set {last} (of 18)" in err
     assert f"through sets {', '.join(map(str, range(1, last + 1)))}: {counts};" in err
     assert "had a logged probability of at least 0.0067" in err
+
+
+def test_the_candidates_overlap_with_the_logs_is_printed(explored_logs, capsys):
+    # fixed's action is index 7 at every set: by hand, the share of logged sets with it,
+    # and the last set through which some session has had it at every set so far.
+    main(["ope", str(explored_logs), "--policy", "fixed", "--method", "wis"])
+    err = capsys.readouterr().err
+    own = np.array([[r["action_index"] == 7 for r in s] for s in _sessions(explored_logs)])
+    through = int((np.cumprod(own, axis=1).sum(axis=0) > 0).sum())
+    assert (
+        f"fixed's overlap with the logs: its action is the logged one at {own.mean():.0%} "
+        f"of {own.size} decisions; some session follows it through set {through} of 18 "
+        "(0 of 90 through every set)" in err
+    )

@@ -50,7 +50,14 @@ def ope(
     from ..errors import PhysioError
     from ..loader import load_plan
     from ..loader.shipped import PAPER_PLAN, shipped_path
-    from ..ope.evaluate import METHODS, NoOverlap, applicability, candidate, estimate_all
+    from ..ope.evaluate import (
+        METHODS,
+        NoOverlap,
+        applicability,
+        candidate,
+        estimate_all,
+        overlap,
+    )
     from ..ope.logs import read_logged_sessions
     from ..ope.rewards import plan_rewards
     from .console import say
@@ -84,6 +91,8 @@ def ope(
         cand = candidate(bundle, logged, policy, seed)
     except NoOverlap as exc:
         raise PhysioError(f"{policy}: {exc}") from None
+    if logged.has_reward:
+        say(overlap(cand))
     results = estimate_all(cand, methods, level=level, resamples=resamples, seed=seed)
     estimated = 0
     for m, result in zip(methods, results, strict=True):

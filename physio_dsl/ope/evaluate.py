@@ -38,6 +38,7 @@ __all__ = [
     "applicable",
     "applicability",
     "support",
+    "overlap",
 ]
 
 METHODS: tuple[str, ...] = ("wis", "dr", "fqe")
@@ -205,6 +206,25 @@ def support(c: Candidate) -> float:
     everyone = np.arange(n, dtype=np.int64)
     missing = estimators.fqe_table(everyone, c.reward, c.x, c.a, c.b, c.n_states, c.n_actions, q, v)
     return 0.0 if missing < 0 else 1.0 - missing / float(n * n_sets)
+
+
+def overlap(c: Candidate) -> str:
+    """What the logs hold of the candidate's actions, in one line: how often its action is
+    the logged one, through which set some session follows it (what per-decision importance
+    weights need), and the share of its decisions in a logged (set, state, action) (what
+    fitted Q evaluation rests on)."""
+    n_sets = c.reward.shape[1]
+    taken = c.ratio > 0
+    follows = np.cumprod(taken, axis=1).sum(axis=0)
+    through = int((follows > 0).sum())
+    share = support(c)
+    cells = f"{share:.1%}" if share > 0 else "none (an action it takes was never logged at a set)"
+    return (
+        f"{c.name}'s overlap with the logs: its action is the logged one at "
+        f"{taken.mean():.0%} of {taken.size} decisions; some session follows it through set "
+        f"{through} of {n_sets} ({int(follows[-1])} of {c.reward.shape[0]} through every "
+        f"set); its decisions in a logged (set, state, action): {cells}"
+    )
 
 
 def estimate(
