@@ -23,7 +23,7 @@ rep_seconds: 4                   # slow, controlled reps early in rehabilitation
 safety:                          # limits no policy or operator may cross
   min_reps: 2                    # a set of one rep is not worth the set-up
   max_reps: 10                   # early rehabilitation: never more than 10 in a set
-  max_increase: "25%"            # at most a quarter more than the previous instruction
+  max_increase: 2                # at most two more than the previous instruction (a quarter of 8)
   stop_if_pe_at_least: 8         # "very hard" or above: rest, then no increase
   on_high_pe: rest
   rest_seconds: 90

@@ -21,10 +21,11 @@ rep_seconds: 3
 safety:                          # limits no policy or operator may cross
   min_reps: 3
   max_reps: 16
-  max_increase: "30%"
+  max_increase: 3                # whole reps: a percentage of a short set rounds to none
   max_decrease: "50%"            # easing rules may still go lower
-  stop_if_pe_at_least: 9         # near-maximal exertion ends the block
-  on_high_pe: end_block
+  stop_if_pe_at_least: 9         # near-maximal exertion after a block: a longer rest
+  on_high_pe: rest
+  rest_seconds: 120
   ease_off_after: {below_percent: 50, sets: 2}
   max_sets_at_high_pe: {pe_at_least: 9, sets: 3}
 evaluate:

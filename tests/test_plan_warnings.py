@@ -160,7 +160,8 @@ def test_whole_reps_and_a_plan_without_limits_give_no_warning(tmp_path, capsys):
     text = (WARN / "shoulder_right.yaml").read_text()
     (tmp_path / "p.yaml").write_text(text.replace('max_increase: "20%"', "max_increase: 1"))
     assert _warnings(tmp_path / "p.yaml", capsys) == []
-    assert _warnings(ROOT / "plans" / "paper_uniform_10.yaml", capsys) == []
+    for shipped in sorted((ROOT / "plans").glob("*.yaml")):
+        assert _warnings(shipped, capsys) == [], shipped.name
 
 
 # -- the claims, against the safety twin ----------------------------------------------------
