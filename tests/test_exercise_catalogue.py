@@ -75,7 +75,10 @@ def test_show_says_where_each_exercise_is_declared_and_how_it_is_shown(capsys):
     ) in out
     assert "  pendulum: Pendulum (Codman) circles (catalogue upper_limb, " in out
     assert "counted from the upper-arm IMU (turns of the circle)" in out
-    assert "    9      2      5  scaption           active     1 of 2" in out
+    # The set table names each exercise by its title (the id is in the list above).
+    assert (
+        "    9      2      5  Scaption (elevation in the scapular plane)  active     1 of 2" in out
+    )
 
 
 def test_the_plan_simulates_with_its_exercises_in_the_records(tmp_path, capsys):

@@ -103,8 +103,8 @@ def test_strengthening_by_hand(capsys):
         "sets are skipped."
     )
     assert (
-        "When the patient answers with an exertion of 9 (maximal) or more, the rest of that "
-        "block is skipped." in words
+        "When the patient answers with an exertion of 9 (maximal) or more, the robot announces "
+        "a rest of 120 seconds and the next set asks for no more than the one before." in words
     )
     assert "Every set asks for 3 to 16 reps." in words
     rich_q = [p for p in view["policies"] if p["name"] == "rich_q"][0]

@@ -58,12 +58,14 @@ def _set_table(view: PlanPreview) -> tuple[list[str], list[list[str]]]:
         "goal reps",
         "exertion question",
     ]
+    # A clinician reads the exercise's title; the id stays in --json and under Exercises.
+    titles = {e.id: e.title or e.id for e in view.exercises}
     rows = [
         [
             str(r.set),
             str(r.phase),
             str(r.block),
-            r.exercise,
+            titles.get(r.exercise, r.exercise),
             r.mode,
             f"{r.set_in_block} of {r.sets_in_block}",
             str(r.rest_before) if r.rest_before else "",
