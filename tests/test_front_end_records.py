@@ -26,7 +26,7 @@ if str(ROOT) not in sys.path:  # ``import tui`` finds the repository's package, 
 from tests.test_runtime_script import PATIENT_ID, PLAN, drive  # noqa: E402
 
 DATA = ROOT / "tests" / "data" / "front_ends"
-SAFETY_PLAN = ROOT / "plans" / "strengthening.yaml"
+SAFETY_PLAN = DATA / "strengthening.yaml"  # the shipped plan as it was then, kept
 # Message fields that name this run, not what happened in it.
 RUN_FIELDS = ("session", "plan", "log")
 

@@ -235,6 +235,36 @@ def test_a_resumed_session_replays_the_logged_rom(tmp_path: Path) -> None:
     assert [(h["rom"], h["rom_source"]) for h in history] == [(104.5, "robot")]
 
 
+def test_a_session_logged_before_rom_and_pain_were_columns_resumes(tmp_path: Path) -> None:
+    """A physio-session/2 log written before the pain, body_part, rom and rom_source columns
+    existed resumes: its lines read those as nothing heard or measured, and the sets logged
+    after the resume carry them."""
+    session = _live(tmp_path)
+    _send(session, type="start")
+    _send(session, type="observation", reps=9)
+    _send(session, type="answer", pe=4)
+    session.journal.close()  # type: ignore[union-attr]
+    log = tmp_path / "log" / "session.jsonl"
+    added = ("pain", "body_part", "rom", "rom_source")
+    old = [json.loads(line) for line in log.read_text().splitlines()]
+    assert all(row[k] is None for row in old for k in added)
+    log.write_text(
+        "".join(json.dumps({k: v for k, v in row.items() if k not in added}) + "\n" for row in old)
+    )
+    resumed = _live(tmp_path)
+    assert [h["rom"] for h in resumed.hello()["history"]] == [None]
+    assert _send(resumed, type="start")[0]["set"] == 2
+    _send(resumed, type="observation", reps=8, rom=99.0)
+    _send(resumed, type="answer", pe=5)
+    lines = [json.loads(line) for line in log.read_text().splitlines()]
+    assert len(lines) == 2 and "rom" not in lines[0]
+    assert (lines[1]["observed_reps"], lines[1]["rom"], lines[1]["rom_source"]) == (
+        8,
+        99.0,
+        "robot",
+    )
+
+
 # --- the kernels against the pure-Python twin -------------------------------------------
 
 

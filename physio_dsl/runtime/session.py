@@ -52,7 +52,7 @@ from ..perception.pain import PainLevel
 from ..schema.borg import BORG_CR10
 from ..session import MAX_OBSERVED_REPS, SessionEngine, find_patient, find_pattern, wording
 from ..session.views import SafetyEvent, SetRecord
-from ..sim.records import LIVE_RECORD, WHEN_COLUMNS
+from ..sim.records import LATER_LIVE_COLUMNS, LIVE_RECORD, WHEN_COLUMNS
 from . import protocol as p
 from .clock import Clock, SystemClock, iso
 from .journal import (
@@ -895,7 +895,7 @@ class LiveSession:
         """Append the finished set (on a replay: check it against its logged line)."""
         if self._replay is not None:
             row["notes"] = list((replayed or {}).get("notes") or [])
-            logged = self._replay.popleft()
+            logged = {**dict.fromkeys(LATER_LIVE_COLUMNS), **self._replay.popleft()}
             if logged != row:
                 raise _ReplayMismatch(_mismatch(record.outcome.set_number, logged, row))
             return

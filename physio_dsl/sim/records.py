@@ -33,6 +33,7 @@ __all__ = [
     "WALKTHROUGH_COLUMNS",
     "SESSION_COLUMNS",
     "LIVE_RECORD",
+    "LATER_LIVE_COLUMNS",
     "WHEN_COLUMNS",
     "SimulationResult",
     "record_arrays",
@@ -419,6 +420,9 @@ LIVE_RECORD: tuple[Column, ...] = tuple(
 )
 # Columns whose values say when, not what: a resumed session's replay keeps the logged ones.
 WHEN_COLUMNS = ("started_at", "ended_at", "rest")
+# Columns added to physio-session/2 after its first logs: an older line lacks them, which
+# means nothing heard or measured (null), so a session logged then still resumes.
+LATER_LIVE_COLUMNS = ("pain", "body_part", "rom", "rom_source")
 
 
 def columns_for(
