@@ -45,23 +45,13 @@ KNOT_GRID = 7
 
 
 class SessionShape(Protocol):
-    """What a state feature reads of a compiled session (``compile.arrays.SessionArrays``)."""
+    """What a state feature reads of a compiled session (``compile.arrays.SessionArrays``):
+    its number of sets and each set's exercise code (0-based, indexable by set)."""
 
     @property
     def n_sets(self) -> int: ...
     @property
-    def n_blocks(self) -> int: ...
-    @property
-    def sets_per_block(self) -> int: ...
-    # Per-set codes (0-based), indexable by set.
-    @property
-    def phase(self) -> Any: ...
-    @property
     def exercise(self) -> Any: ...
-    @property
-    def block(self) -> Any: ...
-    @property
-    def set_in_block(self) -> Any: ...
 
 
 class _Feature(StrictModel):
