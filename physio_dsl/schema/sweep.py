@@ -9,7 +9,8 @@ checked by the loader (:func:`physio_dsl.loader.sweep.load_sweep`), which knows 
 
 import json
 import re
-from typing import Annotated, Any, Literal, Self
+from abc import abstractmethod
+from typing import Annotated, Any, Generic, Literal, Self, TypeVar
 
 from pydantic import Field, field_validator, model_validator
 
@@ -73,44 +74,52 @@ class _Param(StrictModel):
         return path
 
 
-class FloatParam(_Param):
+# The number type of a range: its bounds, and its step.
+Number = TypeVar("Number", int, float)
+
+
+class _RangeParam(_Param, Generic[Number]):
+    """A number between ``low`` and ``high``, uniform or log-uniform."""
+
+    low: Number
+    """Smallest value tried."""
+    high: Number
+    """Largest value tried."""
+    log: bool = False
+    """Search on a log scale (both bounds must be positive)."""
+
+    @abstractmethod
+    def steps_given(self) -> Number | None:
+        """The step the sweep asks for, None when it searches every value."""
+
+    @model_validator(mode="after")
+    def _range(self) -> Self:
+        _check_range(self.low, self.high, self.log, self.steps_given())
+        return self
+
+
+class FloatParam(_RangeParam[float]):
     """A real number between ``low`` and ``high`` (log-uniform with ``log: true``)."""
 
     type: Literal["float"]
     """Parameter type: a real number."""
-    low: float
-    """Smallest value tried."""
-    high: float
-    """Largest value tried."""
-    log: bool = False
-    """Search on a log scale (both bounds must be positive)."""
     step: float | None = Field(default=None, gt=0.0)
     """Try only multiples of this step above ``low`` (not with ``log``)."""
 
-    @model_validator(mode="after")
-    def _range(self) -> Self:
-        _check_range(self.low, self.high, self.log, self.step)
-        return self
+    def steps_given(self) -> float | None:
+        return self.step
 
 
-class IntParam(_Param):
+class IntParam(_RangeParam[int]):
     """A whole number between ``low`` and ``high`` (inclusive)."""
 
     type: Literal["int"]
     """Parameter type: a whole number."""
-    low: int
-    """Smallest value tried."""
-    high: int
-    """Largest value tried."""
-    log: bool = False
-    """Search on a log scale (both bounds must be positive)."""
     step: int = Field(default=1, ge=1)
     """Try only every ``step``-th value from ``low`` (must be 1 with ``log``)."""
 
-    @model_validator(mode="after")
-    def _range(self) -> Self:
-        _check_range(self.low, self.high, self.log, None if self.step == 1 else self.step)
-        return self
+    def steps_given(self) -> int | None:
+        return None if self.step == 1 else self.step
 
 
 Choice = float | int | str | bool | list[Any] | dict[str, Any]
