@@ -13,7 +13,14 @@ from typing import Any
 import typer
 
 from .application import app
-from .options import cohort_option, json_option, noise_sd_option, plan_argument, seed_option
+from .options import (
+    cohort_option,
+    episodes_option,
+    json_option,
+    noise_sd_option,
+    plan_argument,
+    seed_option,
+)
 
 POLICY_HELP = (
     "fixed, random, heuristic, oracle, belief, a trained policy folder, or the config name of "
@@ -141,9 +148,7 @@ def sim(
     patient: str | None = cohort_option("patient", "all"),
     pattern: str | None = cohort_option("pattern", "all"),
     policy: str = typer.Option("heuristic", "--policy", help=POLICY_HELP),
-    episodes: int = typer.Option(
-        1, "--episodes", min=1, max=1_000_000, help="Sessions per patient and daily pattern."
-    ),
+    episodes: int = episodes_option(),
     seed: int | None = seed_option("Run seed"),
     noise_sd: float | None = noise_sd_option(),
     reward: Path | None = typer.Option(None, "--reward", help="Reward file (default: Eq. 2)."),
@@ -219,13 +224,7 @@ def train(
 def eval_cmd(
     plan: Path = plan_argument("Plan whose cohort is evaluated."),
     policy: str = typer.Option(..., "--policy", help=POLICY_HELP),
-    episodes: int | None = typer.Option(
-        None,
-        "--episodes",
-        min=1,
-        max=1_000_000,
-        help="Sessions per patient and daily pattern (default: the plan's evaluate.episodes, 500).",
-    ),
+    episodes: int | None = episodes_option("the plan's evaluate.episodes, 500"),
     seed: int | None = seed_option("Evaluation seed"),
     noise_sd: float | None = noise_sd_option(),
     perception_off: bool = typer.Option(
@@ -270,13 +269,7 @@ def run(
         0, "--jobs", min=0, max=64, help="Plans evaluated in parallel (0: one per core)."
     ),
     seed: int | None = seed_option("Seed of every plan", "each plan's evaluate.seed"),
-    episodes: int | None = typer.Option(
-        None,
-        "--episodes",
-        min=1,
-        max=1_000_000,
-        help="Sessions per patient and daily pattern (default: each plan's evaluate.episodes).",
-    ),
+    episodes: int | None = episodes_option("each plan's evaluate.episodes"),
     force: bool = typer.Option(False, "--force", help="Retrain learned policies even if cached."),
     policies: Path | None = typer.Option(
         None,

@@ -14,8 +14,10 @@ import typer
 __all__ = [
     "SEED_MAX",
     "NOISE_SD_MAX",
+    "EPISODES_MAX",
     "seed_option",
     "noise_sd_option",
+    "episodes_option",
     "plan_argument",
     "logs_argument",
     "out_folder_option",
@@ -26,6 +28,8 @@ __all__ = [
 SEED_MAX = 2**63 - 1
 # The same bounds as the documents' noise_sd fields (patient, evaluate and train).
 NOISE_SD_MAX = 10.0
+# The same bound as a plan's evaluate.episodes.
+EPISODES_MAX = 1_000_000
 
 
 def _check_seed(value: int | None) -> int | None:
@@ -56,6 +60,19 @@ def noise_sd_option() -> Any:
         show_default=False,
         help="Override every patient's baseline noise (sd, in reps; default: the plan's "
         "evaluate.noise_sd, else each patient's own).",
+    )
+
+
+def episodes_option(default: str | None = None) -> Any:
+    """``--episodes N``: sessions per patient and daily pattern; ``default`` names where the
+    command takes N from without it, None for 1."""
+    return typer.Option(
+        None if default else 1,
+        "--episodes",
+        min=1,
+        max=EPISODES_MAX,
+        help="Sessions per patient and daily pattern"
+        + (f" (default: {default})." if default else "."),
     )
 
 
