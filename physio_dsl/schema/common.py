@@ -18,6 +18,7 @@ from pydantic_core import InitErrorDetails, PydanticCustomError
 from .field_help import Docstrings, module_docstrings
 
 __all__ = [
+    "BorgScore",
     "EXERCISES",
     "MODES",
     "TOLERANCES",
@@ -47,6 +48,8 @@ PAPER_PATTERNS: tuple[str, ...] = (
     "linear_increase",
 )
 
+# A perceived exertion on the Borg CR10 scale (borg.py): every PE a document declares.
+BorgScore = Annotated[float, Field(ge=0.0, le=10.0)]
 ModeId = Literal["assistive", "active", "resistive"]
 ToleranceId = Literal["low", "average", "high"]
 Slug = Annotated[

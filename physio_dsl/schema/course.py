@@ -11,7 +11,7 @@ from typing import Literal
 
 from pydantic import Field, ValidationInfo, field_validator
 
-from .common import Slug, StrictModel
+from .common import BorgScore, Slug, StrictModel
 
 __all__ = ["CourseSpec", "Progression", "Regression", "Fatigue", "CourseEvaluate"]
 
@@ -21,7 +21,7 @@ class Progression(StrictModel):
 
     sessions: int = Field(default=2, ge=1, le=20)
     """Consecutive completed sessions that qualify (the last this many)."""
-    pe_at_most: float = Field(default=4.0, ge=0.0, le=10.0)
+    pe_at_most: BorgScore = 4.0
     """A session qualifies when its mean heard exertion is at or below this ..."""
     achieved_at_least_percent: float = Field(default=90.0, ge=0.0, le=100.0)
     """... and the reps counted were at least this percentage of those instructed."""
@@ -30,7 +30,7 @@ class Progression(StrictModel):
 class Regression(StrictModel):
     """When the patient goes back a stage."""
 
-    pe_at_least: float = Field(default=8.0, ge=0.0, le=10.0)
+    pe_at_least: BorgScore = 8.0
     """A session whose mean heard exertion is at or above this ..."""
     achieved_below_percent: float = Field(default=60.0, ge=0.0, le=100.0)
     """... or whose counted reps fell below this percentage of those instructed (a drop)."""

@@ -6,7 +6,7 @@ from typing import Any, Literal, Self
 from pydantic import Field, field_validator, model_validator
 
 from .borg import BORG_WORDS, borg_words
-from .common import Slug, StrictModel, ToleranceId
+from .common import BorgScore, Slug, StrictModel, ToleranceId
 
 __all__ = ["PEAnchors", "AnswerBand", "PainReports", "ROMDecline", "PatientProfile"]
 
@@ -20,17 +20,17 @@ class PEAnchors(StrictModel):
     from ``saturation_reps`` on, the scale's extreme.
     """
 
-    under_1rep: float = Field(ge=0.0, le=10.0)
+    under_1rep: BorgScore
     """PE when the robot instructs one rep fewer than the patient could do (Table I, under)."""
-    over_1rep: float = Field(ge=0.0, le=10.0)
+    over_1rep: BorgScore
     """PE when the robot instructs one rep more than the patient could do (Table I, over)."""
     saturation_reps: int = Field(default=5, ge=2, le=50)
     """Rep difference at which PE reaches the scale's extreme (the paper: 5)."""
-    optimal: float = Field(default=3.0, ge=0.0, le=10.0)
+    optimal: BorgScore = 3.0
     """PE when the instruction matches the patient's capacity exactly (the paper: 3.0)."""
-    minimum: float = Field(default=0.0, ge=0.0, le=10.0)
+    minimum: BorgScore = 0.0
     """Bottom of the scale, reached when far under-exerted (Borg CR10: 0)."""
-    maximum: float = Field(default=10.0, ge=0.0, le=10.0)
+    maximum: BorgScore = 10.0
     """Top of the scale, reached when far over-exerted (Borg CR10: 10)."""
 
     @model_validator(mode="after")
@@ -123,7 +123,7 @@ class ROMDecline(StrictModel):
     full_deg: float = Field(default=120.0, gt=0.0, le=360.0)
     """ROM in degrees of a set done without over-exertion (assumed: 120, a shoulder
     abduction or flexion of an older adult in rehabilitation)."""
-    onset_pe: float = Field(default=5.0, ge=0.0, le=10.0)
+    onset_pe: BorgScore = 5.0
     """The true PE above which ROM falls (assumed: 5, 'hard' on Borg CR10)."""
     per_pe: float = Field(default=0.06, ge=0.0, le=1.0)
     """The fraction of ``full_deg`` lost per CR10 point above ``onset_pe`` (assumed: 0.06,

@@ -8,7 +8,7 @@ from typing import Annotated, Literal, Self
 
 from pydantic import Field, field_validator, model_validator
 
-from .common import Slug, StrictModel, unique_by
+from .common import BorgScore, Slug, StrictModel, unique_by
 from .expression import ExpressionError, compile_expression
 
 __all__ = [
@@ -26,9 +26,9 @@ __all__ = [
 class AlphaBand(StrictModel):
     """One band of the PE-deviation steepness: applies while PE is below / at most a bound."""
 
-    below: float | None = Field(default=None, ge=0.0, le=10.0)
+    below: BorgScore | None = None
     """The band applies while PE is strictly below this value."""
-    at_most: float | None = Field(default=None, ge=0.0, le=10.0)
+    at_most: BorgScore | None = None
     """The band applies while PE is at most this value (inclusive)."""
     alpha: float = Field(gt=0.0, le=1000.0)
     """Steepness divisor: larger means a gentler penalty for PE away from the target."""
@@ -77,7 +77,7 @@ class PEDeviationTerm(StrictModel):
     """Name of the term in logs (column ``reward_<name>``)."""
     weight: float = Field(ge=-100.0, le=100.0)
     """Weight of the term in the sum (paper: w2 = 0.2)."""
-    target: float = Field(default=3.0, ge=0.0, le=10.0)
+    target: BorgScore = 3.0
     """The ideal PE (paper: 3, 'moderate')."""
     bands: list[AlphaBand] = Field(default_factory=lambda: list(PAPER_ALPHA_BANDS), min_length=1)
     """Alpha bands in increasing order; the first band whose bound holds applies."""

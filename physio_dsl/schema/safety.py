@@ -10,7 +10,7 @@ from typing import Annotated, Literal
 
 from pydantic import Field, ValidationInfo, field_validator
 
-from .common import StrictModel
+from .common import BorgScore, StrictModel
 
 __all__ = [
     "PAIN_LEVELS",
@@ -90,7 +90,7 @@ class EaseOff(StrictModel):
 class HighPeLimit(StrictModel):
     """End the session after too many sets reported at high exertion."""
 
-    pe_at_least: float = Field(ge=0.0, le=10.0)
+    pe_at_least: BorgScore
     """A reported Borg CR10 score at or above this counts as a set at high exertion."""
     sets: int = Field(ge=1, le=60)
     """After this many sets at high exertion the session stops."""
@@ -116,7 +116,7 @@ class SafetySpec(StrictModel):
     max_decrease: RepChange | None = None
     """Most a set may ask below the previous instruction (reps or a percentage up to 100%);
     the easing rules may go lower."""
-    stop_if_pe_at_least: float | None = Field(default=None, ge=0.0, le=10.0)
+    stop_if_pe_at_least: BorgScore | None = None
     """A reported exertion at or above this makes the robot rest or end the block
     (``on_high_pe``)."""
     on_high_pe: Literal["rest", "end_block"] | None = None
