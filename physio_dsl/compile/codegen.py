@@ -263,10 +263,12 @@ class KernelSwitches(NamedTuple):
     ``safety`` False (the plan declares no limits) compiles the shield out of every
     kernel, ``belief`` False (no ``belief_capacity`` state feature) the posterior;
     ``carry`` False (no ``last_session_pe`` feature) reads nothing carried from a last
-    session; ``planner`` True (the batch kernel runs a policy that plans with the model: the
-    oracle, or the belief policy with its own posterior kept set by set) compiles the
-    planning, which the other policies' kernels then leave out (it is a quarter of a
-    first compile); ``pain`` False (no patient reports pain, no
+    session; ``oracle`` True (the batch kernel runs the oracle) compiles the oracle's search
+    over the actions with the hidden truth, ``planner`` True (the batch kernel runs the
+    belief policy) its posterior kept set by set and the planning with it: each is left out
+    of every other policy's kernels (the oracle's is a quarter of a first compile, the
+    planner more than the rest of the kernel), and neither of the oracle's and the belief
+    policy's modules compiles the other's; ``pain`` False (no patient reports pain, no
     ``stop_if_pain``) draws no simulated pain; ``rom`` False (no patient declares a ROM
     decline, no ``last_rom_band`` feature) measures no range of motion; ``explore`` > 0
     (the plan declares exploration) makes the batch kernel's policies explore with that
@@ -277,6 +279,7 @@ class KernelSwitches(NamedTuple):
     safety: bool = False
     belief: bool = False
     carry: bool = False
+    oracle: bool = False
     planner: bool = False
     pain: bool = False
     rom: bool = False
@@ -286,7 +289,7 @@ class KernelSwitches(NamedTuple):
 def kernel_source(reward_source: str, switches: KernelSwitches = KernelSwitches()) -> str:
     """The whole generated module: the template with the model's hooks and ``switches``
     written in."""
-    safety, belief, carry, planner, pain, rom, explore = switches
+    safety, belief, carry, oracle, planner, pain, rom, explore = switches
     template = _template()
     start = template.index(_HOOK_IMPORT_START)
     end = template.index(")\n", start) + 2
@@ -305,6 +308,7 @@ def kernel_source(reward_source: str, switches: KernelSwitches = KernelSwitches(
         f"SAFETY_ON = {bool(safety)}",
         f"BELIEF_ON = {bool(belief)}",
         f"CARRY_ON = {bool(carry)}",
+        f"ORACLE_ON = {bool(oracle)}",
         f"PLANNER_ON = {bool(planner)}",
         f"PAIN_ON = {bool(pain)}",
         f"ROM_ON = {bool(rom)}",

@@ -65,9 +65,6 @@ __all__ = [
     "compile_model",
 ]
 
-# The policies that plan with the model (compile.codegen's ``planner`` switch).
-_PLANNING = (POLICY_CODES["oracle"], POLICY_CODES["belief"])
-
 _i64 = np.int64
 _f64 = np.float64
 
@@ -335,12 +332,13 @@ class CompiledModel:
     def kernels(self, policy: int | None = None) -> ModuleType:
         """This model's compiled kernel module (generated, cached on disk; imports numba)
         for the batch drivers to run built-in ``policy`` (a POLICY_CODES code; the oracle
-        and the belief policy plan with the model and run in a module of their own)."""
+        and the belief policy plan with the model, each in a module of its own)."""
         switches = KernelSwitches(
             safety=self.safety.enabled == 1,
             belief=self.state.belief_stride != 0,
             carry=self.state.carried_stride != 0,
-            planner=policy in _PLANNING,
+            oracle=policy == POLICY_CODES["oracle"],
+            planner=policy == POLICY_CODES["belief"],
             pain=self.hears_pain,
             rom=self.measures_rom,
             explore=self.explore,

@@ -70,6 +70,7 @@ from ._model_hooks import (  # type: ignore[import-not-found]  # replaced by cod
     CARRY_ON,
     EXPLORE_EPSILON,
     EXPLORE_ON,
+    ORACLE_ON,
     PAIN_ON,
     PLANNER_ON,
     POLICY_BELIEF,
@@ -429,7 +430,7 @@ def state_belief_start(model, cell: Cell, sd: float, belief) -> int:
     return jmax
 
 
-# --- the policies that plan with the model, in the batch drivers (PLANNER_ON) -----------
+# --- the policies that plan with the model, in the batch drivers (ORACLE_ON, PLANNER_ON) ---
 
 
 @njit(cache=True, inline="always", error_model="numpy")
@@ -517,24 +518,31 @@ def plan_set(model, planning, p: int, s: int, sd: float, plan_jmax: int, keep: b
 @njit(cache=True, inline="always", error_model="numpy")
 def planned_action(model, policy: int, planning, p: int, s: int, ep: Episode, row, plan, scratch):
     """The action a policy that plans with the model takes at set ``s``: the oracle's, from
-    the hidden true baseline, or the belief policy's, from its posterior (``plan``: its
-    :func:`plan_episode`); 0 for every other policy (they do not read it)."""
+    the hidden true baseline (``ORACLE_ON``), or the belief policy's, from its posterior
+    (``PLANNER_ON``; ``plan``: its :func:`plan_episode`); 0 for every other policy and
+    in a module compiled without either (they do not read it)."""
     planned = 0
-    if policy == POLICY_ORACLE:  # the one rule that needs the hidden truth
-        planned = oracle_pick(model, ep.anchors, s, row.baseline[s], scratch)
-    elif policy == POLICY_BELIEF:
-        planned = plan_set(model, planning, p, s, ep.sd, plan[0], plan[1])
+    # Nested, not ``and``: numba prunes a branch on the compile-time constant alone.
+    if ORACLE_ON:  # noqa: SIM102
+        if policy == POLICY_ORACLE:  # the one rule that needs the hidden truth
+            planned = oracle_pick(model, ep.anchors, s, row.baseline[s], scratch)
+    if PLANNER_ON:  # noqa: SIM102
+        if policy == POLICY_BELIEF:
+            planned = plan_set(model, planning, p, s, ep.sd, plan[0], plan[1])
     return planned
 
 
 @njit(cache=True, inline="always", error_model="numpy")
 def plans_ahead(policy: int) -> None:
-    """Refuse a policy that plans with the model (the oracle, the belief policy) in a module
-    compiled without the planner: its drivers would not plan it."""
+    """Refuse the oracle in a module compiled without ``ORACLE_ON`` and the belief policy
+    in one without ``PLANNER_ON``: its drivers would not plan it."""
     # Nested, not ``and``: numba prunes a branch on the compile-time constant alone.
+    if not ORACLE_ON:  # noqa: SIM102
+        if policy == POLICY_ORACLE:
+            raise ValueError("the oracle runs in the oracle's kernels")
     if not PLANNER_ON:  # noqa: SIM102
-        if policy == POLICY_ORACLE or policy == POLICY_BELIEF:
-            raise ValueError("the oracle and belief policies run in the planner's kernels")
+        if policy == POLICY_BELIEF:
+            raise ValueError("the belief policy runs in the planner's kernels")
 
 
 @njit(cache=True, nogil=True, error_model="numpy")
@@ -595,11 +603,9 @@ def play_episodes(model, policy: int, q_table, hyp, cells, records, spare, lo: i
             if states:
                 state = observed_state(model, ep.tolerance, s, row, last_pe, ep.carried, belief)
                 row.state[s] = state
-            planned = 0
-            if PLANNER_ON:  # a compile-time constant: the oracle and belief policies plan
-                planned = planned_action(
-                    model, policy, planning, cell.patient, s, ep, row, plan, scratch
-                )
+            planned = planned_action(
+                model, policy, planning, cell.patient, s, ep, row, plan, scratch
+            )
             turn = (zero, heuristic, heuristic, planned)
             a, policy_rng, uniform = choose(policy, state, q_table, turn, policy_rng, n_actions)
             if EXPLORE_ON:
@@ -672,11 +678,9 @@ def replay_actions(model, policy: int, q_table, hyp, cells, logged, out) -> None
         for s in range(model.session.n_sets):
             state = observed_state(model, ep.tolerance, s, row, last_pe, ep.carried, belief)
             row.state[s] = state
-            planned = 0
-            if PLANNER_ON:
-                planned = planned_action(
-                    model, policy, planning, cell.patient, s, ep, row, plan, scratch
-                )
+            planned = planned_action(
+                model, policy, planning, cell.patient, s, ep, row, plan, scratch
+            )
             turn = (zero, heuristic, heuristic, planned)
             a, policy_rng, _ = choose(policy, state, q_table, turn, policy_rng, n_actions)
             out[e, s] = a
