@@ -86,13 +86,20 @@ from ._model_hooks import (  # type: ignore[import-not-found]  # replaced by cod
     session_log,
 )
 
+# planner_start's answer without the planner: (jmax, CDFs kept per patient).
+NO_PLAN = (0, False)
 # Largest table of predictive CDFs (doubles) the belief planner keeps per batch thread.
 _CDF_CACHE_MAX = 1 << 20
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def outcome(model, anchors: Anchors, s: int, instructed: int, action: float, baseline, terms, row):
+def outcome(
+    session, reward, anchors: Anchors, s: int, instructed: int, action, baseline, terms, row
+):
     """(achieved, PE, reward) of instructing ``instructed`` reps at set ``s`` (Eq. 1, PE, Eq. 2).
+
+    ``session`` and ``reward`` are the model's (not the whole model: each inlined call
+    would copy all its arrays, a reference count each).
 
     ``baseline`` is (true baseline reps, achieved reps a person reported (< 0: none), PE
     they reported (NaN: none)): what they said replaces the model's, and the reward then
@@ -108,15 +115,15 @@ def outcome(model, anchors: Anchors, s: int, instructed: int, action: float, bas
         achieved,
         truth,
         instructed,
-        model.session.goal[s],
+        session.goal[s],
         pe,
         action,
         s + 1,
-        model.session.n_sets,
+        session.n_sets,
         anchors.optimal,
         true_rom(pe, anchors.rom_full, anchors.rom_onset, anchors.rom_per_pe),
     )
-    return achieved, pe, reward_terms(model.reward, facts, terms, row)
+    return achieved, pe, reward_terms(reward, facts, terms, row)
 
 
 @njit(cache=True, inline="always", error_model="numpy")
@@ -160,7 +167,9 @@ def play_set(
     if instructed != requested:
         action = played / model.session.goal[s] - 1.0
     told = (log.baseline[s], choice.achieved, choice.pe)
-    achieved, pe, reward = outcome(model, anchors, s, played, action, told, log.terms, s)
+    achieved, pe, reward = outcome(
+        model.session, model.reward, anchors, s, played, action, told, log.terms, s
+    )
     asked = (model.session.ask_pe[s] == 1) & (not skip)
     drawn, counted, heard = perceive(model.perception, rng, achieved, pe, asked)
     if choice.perceived == 1:
@@ -248,7 +257,9 @@ def oracle_pick(model, anchors: Anchors, s: int, baseline: int, terms) -> int:
     for a in range(actions.shape[0]):
         instructed = instructed_reps(goal, actions[a])
         truth = (baseline, -1, np.nan)
-        value = outcome(model, anchors, s, instructed, actions[a], truth, terms, 0)[2]
+        value = outcome(
+            model.session, model.reward, anchors, s, instructed, actions[a], truth, terms, 0
+        )[2]
         if value > best_value:
             best_value = value
             best = a
@@ -356,9 +367,10 @@ def cell_at(cells, e: int, episode: np.uint64) -> Cell:
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def session_noise(model, cell: Cell) -> float:
-    """Session ``cell``'s baseline noise sd: its own, or its patient's when it has none."""
-    own = model.cohort.noise_sd[cell.patient]  # read on both paths: see play_episodes
+def session_noise(cohort, cell: Cell) -> float:
+    """Session ``cell``'s baseline noise sd: its own, or its patient's (of ``cohort``) when
+    it has none."""
+    own = cohort.noise_sd[cell.patient]  # read on both paths: see play_episodes
     return own if cell.noise_sd < 0.0 else cell.noise_sd
 
 
@@ -383,7 +395,7 @@ def episode_start(model, cell: Cell, values, baseline, multiplier) -> Episode:
     """
     cohort = model.cohort
     p = cell.patient
-    sd = session_noise(model, cell)
+    sd = session_noise(model.cohort, cell)
     sample_baselines(
         cohort,
         cell.pattern,
@@ -397,7 +409,7 @@ def episode_start(model, cell: Cell, values, baseline, multiplier) -> Episode:
     )
     return Episode(
         sd,
-        carried_digit(model, cell),
+        carried_digit(model, cell) if CARRY_ON else 0,  # (no copy of the model without it)
         stream_state(cell.seed, cell.episode, np.uint64(STREAM_POLICY)),
         stream_state(cell.seed, cell.episode, np.uint64(STREAM_PERCEPTION)),
         (
@@ -485,7 +497,7 @@ def plan_episode(model, planning, cell: Cell, sd: float, anchors: Anchors, scrat
 def planner_start(model, policy: int, planning, cell: Cell, ep: Episode, scratch):
     """:func:`plan_episode` of session ``cell`` for the belief policy; (0, False) for the
     others (the oracle reads the truth, not a posterior) and without the planner."""
-    plan = (0, False)
+    plan = NO_PLAN
     # Nested, not ``and``: numba prunes a branch on the compile-time constant alone.
     if PLANNER_ON:  # noqa: SIM102
         if policy == POLICY_BELIEF:
@@ -593,8 +605,10 @@ def play_episodes(model, policy: int, q_table, hyp, cells, records, spare, lo: i
         if EXPLORE_ON:  # a compile-time constant: a plan that does not explore draws nothing
             explore_rng = ep.explore_rng
             propensity = 1.0
-        jmax = state_belief_start(model, cell, ep.sd, belief)
-        plan = planner_start(model, policy, planning, cell, ep, scratch)
+        # Each call below inlined for nothing would still copy ``model`` (a reference count
+        # for each of its 40-odd arrays): the compile-time constant prunes it here.
+        jmax = state_belief_start(model, cell, ep.sd, belief) if BELIEF_ON else 0
+        plan = planner_start(model, policy, planning, cell, ep, scratch) if PLANNER_ON else NO_PLAN
         heuristic = zero
         last_pe = np.nan
         total = 0.0
@@ -603,9 +617,11 @@ def play_episodes(model, policy: int, q_table, hyp, cells, records, spare, lo: i
             if states:
                 state = observed_state(model, ep.tolerance, s, row, last_pe, ep.carried, belief)
                 row.state[s] = state
-            planned = planned_action(
-                model, policy, planning, cell.patient, s, ep, row, plan, scratch
-            )
+            planned = 0
+            if ORACLE_ON or PLANNER_ON:  # compile-time constants
+                planned = planned_action(
+                    model, policy, planning, cell.patient, s, ep, row, plan, scratch
+                )
             turn = (zero, heuristic, heuristic, planned)
             a, policy_rng, uniform = choose(policy, state, q_table, turn, policy_rng, n_actions)
             if EXPLORE_ON:
@@ -671,16 +687,20 @@ def replay_actions(model, policy: int, q_table, hyp, cells, logged, out) -> None
         # The session's generators and carried digit; its drawn baselines are not read.
         ep = episode_start(model, cell, values, drawn, multiplier)
         policy_rng = ep.policy_rng
-        jmax = state_belief_start(model, cell, ep.sd, belief)
-        plan = planner_start(model, policy, planning, cell, ep, scratch)
+        # Each call below inlined for nothing would still copy ``model`` (a reference count
+        # for each of its 40-odd arrays): the compile-time constant prunes it here.
+        jmax = state_belief_start(model, cell, ep.sd, belief) if BELIEF_ON else 0
+        plan = planner_start(model, policy, planning, cell, ep, scratch) if PLANNER_ON else NO_PLAN
         heuristic = zero
         last_pe = np.nan
         for s in range(model.session.n_sets):
             state = observed_state(model, ep.tolerance, s, row, last_pe, ep.carried, belief)
             row.state[s] = state
-            planned = planned_action(
-                model, policy, planning, cell.patient, s, ep, row, plan, scratch
-            )
+            planned = 0
+            if ORACLE_ON or PLANNER_ON:  # compile-time constants
+                planned = planned_action(
+                    model, policy, planning, cell.patient, s, ep, row, plan, scratch
+                )
             turn = (zero, heuristic, heuristic, planned)
             a, policy_rng, _ = choose(policy, state, q_table, turn, policy_rng, n_actions)
             out[e, s] = a
@@ -719,7 +739,7 @@ def session_state(model, cell: Cell, s: int, log: SetLog, last_pe: float) -> int
     tolerance = model.cohort.tolerance[p]
     carried = carried_digit(model, cell)
     if BELIEF_ON:  # the posterior from scratch: a stepped session keeps no weights
-        sd = session_noise(model, cell)
+        sd = session_noise(model.cohort, cell)
         belief = belief_scratch(model, model.state.hypotheses, sd, cell.capacity)
         jmax = state_belief_start(model, cell, sd, belief)
         anchors = patient_anchors(model.cohort, p)
@@ -774,7 +794,8 @@ def session_play(
 def session_outcome(model, p: int, s: int, instructed: int, action: float, baseline: int, terms):
     """:func:`outcome` for patient ``p`` (a preview that changes only ``terms[0]``)."""
     anchors = patient_anchors(model.cohort, p)
-    return outcome(model, anchors, s, instructed, action, (baseline, -1, np.nan), terms, 0)
+    truth = (baseline, -1, np.nan)
+    return outcome(model.session, model.reward, anchors, s, instructed, action, truth, terms, 0)
 
 
 @njit(cache=True, error_model="numpy")
@@ -952,7 +973,9 @@ def set_rewards(model, anchors: Anchors, t: int, out, r: int, terms) -> None:
         ins = instructed_reps(goal, actions[a])
         for j in range(out.shape[2]):
             truth = (j, -1, np.nan)
-            out[r, a, j] = outcome(model, anchors, t, ins, actions[a], truth, terms, 0)[2]
+            out[r, a, j] = outcome(
+                model.session, model.reward, anchors, t, ins, actions[a], truth, terms, 0
+            )[2]
 
 
 @njit(cache=True, inline="always", error_model="numpy")
@@ -1033,7 +1056,7 @@ def belief_values(model, cell: Cell, hyp, t: int, log: SetLog, out_posterior, ou
     batch kernel keeps the same posterior set by set (``PLANNER_ON``) instead of rebuilding it.
     """
     p = cell.patient
-    sd = session_noise(model, cell)
+    sd = session_noise(model.cohort, cell)
     belief = belief_scratch(model, hyp, sd, cell.capacity)
     jmax = belief_start(model, p, sd, cell.capacity, belief)
     anchors = patient_anchors(model.cohort, p)
