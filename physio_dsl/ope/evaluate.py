@@ -36,7 +36,9 @@ __all__ = [
     "estimate",
     "estimate_all",
     "applicable",
+    "applicability",
     "support",
+    "overlap",
 ]
 
 METHODS: tuple[str, ...] = ("wis", "dr", "fqe")
@@ -206,6 +208,25 @@ def support(c: Candidate) -> float:
     return 0.0 if missing < 0 else 1.0 - missing / float(n * n_sets)
 
 
+def overlap(c: Candidate) -> str:
+    """What the logs hold of the candidate's actions, in one line: how often its action is
+    the logged one, through which set some session follows it (what per-decision importance
+    weights need), and the share of its decisions in a logged (set, state, action) (what
+    fitted Q evaluation rests on)."""
+    n_sets = c.reward.shape[1]
+    taken = c.ratio > 0
+    follows = np.cumprod(taken, axis=1).sum(axis=0)
+    through = int((follows > 0).sum())
+    share = support(c)
+    cells = f"{share:.1%}" if share > 0 else "none (an action it takes was never logged at a set)"
+    return (
+        f"{c.name}'s overlap with the logs: its action is the logged one at "
+        f"{taken.mean():.0%} of {taken.size} decisions; some session follows it through set "
+        f"{through} of {n_sets} ({int(follows[-1])} of {c.reward.shape[0]} through every "
+        f"set); its decisions in a logged (set, state, action): {cells}"
+    )
+
+
 def estimate(
     method: str,
     c: Candidate,
@@ -356,6 +377,29 @@ def applicable(logs: LoggedSessions) -> dict[str, str]:
         else:
             why[method] = ""
     return why
+
+
+# Fitted Q evaluation's caveat: the declared state does not hold the day's hidden
+# pattern, so its cells mix days as the logged rule reached them (docs/ope.md measures
+# -0.8 per session on the heuristic from epsilon 0.1 logs, where dr is unbiased).
+FQE_CAVEAT = (
+    "a model over the declared state, biased where that state misses what the rewards "
+    "depend on, such as the day's hidden capacity"
+)
+
+
+def applicability(logs: LoggedSessions) -> str:
+    """One line on which methods apply to ``logs`` and which to read where several do."""
+    why = applicable(logs)
+    parts = [f"{m}: {why[m] or 'applies'}" for m in METHODS]
+    if not why["fqe"]:
+        read = (
+            "read dr or wis, which weigh the logged rewards"
+            if not why["dr"]
+            else "the only method here"
+        )
+        parts[METHODS.index("fqe")] += f" ({FQE_CAVEAT}; {read})"
+    return "; ".join(parts)
 
 
 def candidate(
