@@ -31,7 +31,7 @@ from .exertion import (
 from .patterns import PatternFit, fit_pattern, multipliers
 from .reading import Session, read_logs
 
-__all__ = ["FitSettings", "GroupFit", "FitResult", "load_patterns", "fit_logs"]
+__all__ = ["FitSettings", "GroupFit", "FitResult", "load_patterns", "fit_logs", "rank_patterns"]
 
 # The product's default anchors, whose optimal/saturation/minimum/maximum the fit keeps.
 DEFAULT_ANCHORS = PEAnchors(under_1rep=1.0, over_1rep=5.0)
@@ -127,14 +127,22 @@ def _digest(path: Path) -> str:
     return h.hexdigest()
 
 
-def _means(pattern: PerformancePattern, fit: PatternFit, summary: SessionSummary) -> np.ndarray:
-    s = summary.session
-    m = multipliers(pattern, fit.params, s.n_sets)
-    out = np.full(s.n_sets, np.nan)
+def rank_patterns(
+    session: Session, patterns: list[PerformancePattern], noise_sd: float, pe_tolerance: float
+) -> tuple[list[PatternFit], np.ndarray]:
+    """``session``'s fit of every candidate pattern, most likely first (by BIC; declaration
+    order breaks ties), and each set's baseline mean under the best (goal x multiplier;
+    NaN where the pattern does not cover the set)."""
+    optimal = DEFAULT_ANCHORS.optimal
+    fits = [fit_pattern(p, session, noise_sd, optimal, pe_tolerance) for p in patterns]
+    ranked = sorted(fits, key=lambda f: f.bic)
+    best = next(p for p in patterns if p.id == ranked[0].pattern)
+    m = multipliers(best, ranked[0].params, session.n_sets)
+    means = np.full(session.n_sets, np.nan)
     if m is not None:
-        for r in s.sets:
-            out[r.set - 1] = r.goal * m[r.set - 1]
-    return out
+        for r in session.sets:
+            means[r.set - 1] = r.goal * m[r.set - 1]
+    return ranked, means
 
 
 def fit_logs(
@@ -150,17 +158,13 @@ def fit_logs(
     tol = settings.pe_tolerance
     summaries = [summarise(s, anchors.optimal, tol) for s in sessions]
 
-    by_id = {p.id: p for p in patterns}
     fits: dict[str, PatternFit] = {}
     runner: dict[str, PatternFit | None] = {}
     means: dict[str, np.ndarray] = {}
-    for summ in summaries:
-        s = summ.session
-        cands = [fit_pattern(p, s, settings.noise_sd, anchors.optimal, tol) for p in patterns]
-        ranked = sorted(cands, key=lambda f: f.bic)  # stable: declaration order breaks ties
+    for s in sessions:
+        ranked, means[s.key] = rank_patterns(s, patterns, settings.noise_sd, tol)
         fits[s.key] = ranked[0]
         runner[s.key] = ranked[1] if len(ranked) > 1 else None
-        means[s.key] = _means(by_id[ranked[0].pattern], ranked[0], summ)
     inputs = _inputs(paths, sessions)
     if settings.method == "mle":
         mle = fit_groups(
