@@ -20,8 +20,9 @@ LOGS_HELP = (
     "the session logs: physio sim JSONL files, or physio serve --log folders (session.jsonl)."
 )
 METHOD_HELP = (
-    "wis (per-decision weighted importance sampling), dr (weighted doubly robust) or fqe "
-    "(fitted Q evaluation); default: all three."
+    "wis (per-decision weighted importance sampling), dr (weighted doubly robust), fqe "
+    "(fitted Q evaluation) or model (the candidate simulated on patients fitted to the "
+    "logs; needs no propensity); default: wis, dr and fqe."
 )
 
 
@@ -35,8 +36,12 @@ def ope(
     level: float = typer.Option(
         0.9, "--level", min=0.5, max=0.999, help="Confidence level of the bootstrap interval."
     ),
-    resamples: int = typer.Option(
-        200, "--resamples", min=20, max=100_000, help="Bootstrap resamples of the sessions."
+    resamples: int | None = typer.Option(
+        None,
+        "--resamples",
+        min=20,
+        max=100_000,
+        help="Bootstrap resamples of the sessions (default: 200; model: 100 refits).",
     ),
     seed: int = seed_option("Bootstrap seed", default=None),
     json_out: bool = typer.Option(False, "--json", help="Print one JSON object per method."),
@@ -52,6 +57,7 @@ def ope(
     from ..loader.shipped import PAPER_PLAN, shipped_path
     from ..ope.evaluate import (
         METHODS,
+        Estimate,
         NoOverlap,
         applicability,
         candidate,
@@ -59,13 +65,16 @@ def ope(
         overlap,
     )
     from ..ope.logs import read_logged_sessions
+    from ..ope.model import MODEL_ASSUMES, MODEL_RESAMPLES, describe, fit_model, model_estimate
     from ..ope.rewards import plan_rewards
     from .console import say
 
+    every = (*METHODS, "model")
     methods = list(method) or list(METHODS)
-    unknown = [m for m in methods if m not in METHODS]
+    unknown = [m for m in methods if m not in every]
     if unknown:
-        raise PhysioError(f"unknown --method {', '.join(unknown)} (one of {', '.join(METHODS)})")
+        raise PhysioError(f"unknown --method {', '.join(unknown)} (one of {', '.join(every)})")
+    weighing = [m for m in methods if m != "model"]
     # The plan, when given, is the first positional argument (as in every command).
     plan = logs[0] if logs and logs[0].suffix in (".yaml", ".yml") else None
     logs = logs[1:] if plan is not None else logs
@@ -84,18 +93,33 @@ def ope(
     logged = plan_rewards(bundle, read)
     dropped = f" ({logged.dropped} incomplete left out)" if logged.dropped else ""
     uses = applicability(logged)
-    say(f"{logged.n_sessions} logged session(s){dropped}; {uses}")
-    if logged.reward_note and logged.has_reward:
+    say(
+        f"{logged.n_sessions} logged session(s){dropped}; {uses}; model: applies "
+        "(--method model: the simulator on patients fitted to the logs, no propensity needed)"
+    )
+    if logged.reward_note and logged.has_reward and weighing:
         say(f"rewards {logged.reward_note}")
-    try:
-        cand = candidate(bundle, logged, policy, seed)
-    except NoOverlap as exc:
-        raise PhysioError(f"{policy}: {exc}") from None
-    if logged.has_reward:
-        say(overlap(cand))
-    results = estimate_all(cand, methods, level=level, resamples=resamples, seed=seed)
+    results: dict[str, Estimate | NoOverlap] = {}
+    if weighing:
+        try:
+            cand = candidate(bundle, logged, policy, seed)
+        except NoOverlap as exc:
+            raise PhysioError(f"{policy}: {exc}") from None
+        if logged.has_reward:
+            say(overlap(cand))
+        found = estimate_all(cand, weighing, level=level, resamples=resamples or 200, seed=seed)
+        results.update(zip(weighing, found, strict=True))
+    refits = resamples or MODEL_RESAMPLES
+    if "model" in methods:
+        try:
+            fitted = fit_model(bundle, logged, refits, seed)
+            say(f"model: fitted {describe(fitted.fitted)}; it {MODEL_ASSUMES}")
+            results["model"] = model_estimate(fitted, policy, level)
+        except NoOverlap as exc:
+            results["model"] = exc
     estimated = 0
-    for m, result in zip(methods, results, strict=True):
+    for m in methods:
+        result = results[m]
         if isinstance(result, NoOverlap):
             if json_out:
                 row = {"policy": policy, "method": m, "refused": str(result)}
@@ -103,13 +127,15 @@ def ope(
             say(f"{policy} {m}: refused: {result}")
             continue
         estimated += 1
+        over = f"{refits} refits" if m == "model" else f"{resamples or 200} resamples"
         if json_out:
-            sys.stdout.write(json.dumps(result.as_json()) + "\n")
+            found_row = result.as_json() | ({"resamples": refits} if m == "model" else {})
+            sys.stdout.write(json.dumps(found_row) + "\n")
         else:
             sys.stdout.write(
                 f"{result.policy} {result.method}: {result.estimate:.3f} per session "
-                f"[{result.ci_low:.3f}, {result.ci_high:.3f}] ({level:.0%} bootstrap), "
-                f"{result.sessions} sessions, ESS {result.ess:.1f}\n"
+                f"[{result.ci_low:.3f}, {result.ci_high:.3f}] ({level:.0%} bootstrap over "
+                f"{over}), {result.sessions} sessions, ESS {result.ess:.1f}\n"
             )
     sys.stdout.flush()
     if estimated == 0:

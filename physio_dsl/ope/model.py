@@ -1,0 +1,263 @@
+"""Model-based evaluation: the candidate simulated on patients fitted to the logs.
+
+Each logged patient's PE anchors and baseline noise are fitted by ``physio fit``'s
+maximum likelihood over their logged sets (:mod:`physio_dsl.fit.mle`: the baseline latent
+around each session's most likely declared pattern, the reps censored at the
+instruction). The plan is compiled with these profiles in place of the declared ones (its
+patterns, reward, perception and safety unchanged) and the candidate is simulated on it:
+the value per session is each patient's simulated mean, weighted by how many sessions the
+patient has in the logs. No propensity and no logged reward is read, so deterministic and
+live logs are evaluated alike; the estimate is the model's, and its error is the fit's.
+
+The interval is a bootstrap over sessions: each resample draws every patient's sessions
+with replacement (as weights on the same likelihood), refits, and simulates as many
+sessions as were logged, so it holds both the fit's uncertainty and the spread of a mean
+over that many sessions.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..agents.policies import policy_specs, resolve_policy
+from ..compile import CompiledModel, compile_model
+from ..fit.likelihood import SetColumns, build_columns
+from ..fit.mle import GroupParams, fit_group
+from ..fit.pipeline import DEFAULT_ANCHORS, rank_patterns
+from ..fit.reading import Session, SetRow
+from ..loader import PlanBundle
+from ..schema import PatientProfile
+from ..sim.simulate import simulate_policy
+from .evaluate import Estimate, NoOverlap
+from .logs import LoggedSessions
+
+__all__ = [
+    "MODEL_RESAMPLES",
+    "MODEL_ASSUMES",
+    "FittedPatient",
+    "PatientFit",
+    "ModelFit",
+    "fit_model",
+    "model_estimate",
+    "describe",
+]
+
+# Refits in the interval: a refit of 500 sessions' patients costs about 0.1 s of CPU and
+# a simulation of them a few ms (docs/ope.md), so 100 keep `physio ope --method model`
+# within about 15 s.
+MODEL_RESAMPLES = 100
+# Simulated sessions per (patient, pattern) for the point estimate.
+MODEL_EPISODES = 100
+NOISE_START = 0.5  # the baseline noise the session patterns are fitted with (physio fit's)
+PE_TOLERANCE = 0.5  # physio fit's default
+
+MODEL_ASSUMES = (
+    "assumes the plan's model: its declared daily patterns (drawn as the plan declares "
+    "them, not the logged days) and the simulator's equations, with each logged patient's "
+    "PE anchors and baseline noise fitted to their sets by maximum likelihood; its error "
+    "is the fit's (and the model's where the patients are not as it says)"
+)
+
+
+@dataclass(frozen=True)
+class FittedPatient:
+    """One logged patient's fitted parameters and the profile they replace."""
+
+    id: str
+    tolerance: str
+    sessions: int
+    params: GroupParams
+
+
+class PatientFit:
+    """Every logged patient's sets as fit's likelihood columns, ready to refit on weights."""
+
+    def __init__(self, bundle: PlanBundle, logs: LoggedSessions):
+        self.bundle = bundle
+        self.ids = sorted(set(logs.patient))
+        self.owner = np.array([self.ids.index(p) for p in logs.patient], dtype=np.int64)
+        self.tolerance = {p: t for p, t in zip(logs.patient, logs.tolerance, strict=True)}
+        self.profiles = [self._declared(bundle, pid) for pid in self.ids]
+        sessions = _sessions(bundle, logs)
+        patterns = list(bundle.patterns)
+        means = [rank_patterns(s, patterns, NOISE_START, PE_TOLERANCE)[1] for s in sessions]
+        for i, (s, mu) in enumerate(zip(sessions, means, strict=True)):
+            if np.isnan(mu).any():
+                raise NoOverlap(
+                    f"{logs.where(i, 0)}: no declared pattern of the plan covers the "
+                    f"{s.n_sets} sets of this session, so its baseline cannot be modelled"
+                )
+        self.cols: SetColumns = build_columns(sessions, means, DEFAULT_ANCHORS)
+        heard = np.bincount(
+            self.owner[self.cols.session], weights=self.cols.heard, minlength=len(self.ids)
+        )
+        for j, pid in enumerate(self.ids):
+            if heard[j] == 0:
+                first = int(np.flatnonzero(self.owner == j)[0])
+                raise NoOverlap(
+                    f"patient '{pid}' has no heard PE in any of their "
+                    f"{int((self.owner == j).sum())} logged session(s) (first at "
+                    f"{logs.where(first, 0)}): their PE anchors cannot be fitted, so the "
+                    "model-based estimate has no patient to simulate"
+                )
+        self.counts = np.bincount(self.owner, minlength=len(self.ids))
+
+    def _declared(self, bundle: PlanBundle, pid: str) -> PatientProfile:
+        # A live log names the tolerance group: the cohort's profile of that group.
+        for p in bundle.patients:
+            if p.id == pid:
+                return p
+        for p in bundle.patients:
+            if p.tolerance == self.tolerance[pid]:
+                return p.model_copy(update={"id": p.id if p.id == pid else pid})
+        raise NoOverlap(
+            f"a logged session's patient '{pid}' (tolerance '{self.tolerance[pid]}') is not "
+            "in the plan's cohort, so there is no profile to fit in its place"
+        )
+
+    def fit(
+        self, weights: np.ndarray, start: Sequence[GroupParams] | None = None
+    ) -> list[FittedPatient]:
+        """Each patient's maximum-likelihood parameters with session weights ``weights``
+        (1 each: the logs; bootstrap counts: a resample). ``start``: search near these."""
+        anchors = DEFAULT_ANCHORS
+        mid = GroupParams(
+            (anchors.minimum + anchors.optimal) / 2,
+            (anchors.optimal + anchors.maximum) / 2,
+            1.0,
+            NOISE_START,
+        )
+        out = []
+        for j, pid in enumerate(self.ids):
+            w = np.where(self.owner == j, weights, 0.0)
+            if start is None:
+                p = fit_group(self.cols, w, anchors, mid, cycles=8)
+            else:
+                p = fit_group(self.cols, w, anchors, start[j], cycles=8, local=True)
+            out.append(FittedPatient(pid, self.profiles[j].tolerance, int(self.counts[j]), p))
+        return out
+
+    def model(self, fitted: Sequence[FittedPatient], policy: str) -> CompiledModel:
+        """The plan compiled for ``policy``'s state and actions with ``fitted`` profiles."""
+        profiles = [
+            prof.model_copy(
+                update={
+                    "pe": prof.pe.model_copy(
+                        update={"under_1rep": f.params.under_1rep, "over_1rep": f.params.over_1rep}
+                    ),
+                    "noise_sd": f.params.noise_sd,
+                }
+            )
+            for prof, f in zip(self.profiles, fitted, strict=True)
+        ]
+        state, actions = policy_specs(policy)
+        plan = self.bundle.plan
+        # compile_model, not plan_model: the plan's evaluate.noise_sd would replace every
+        # patient's fitted baseline noise by one declared value.
+        return compile_model(
+            plan,
+            profiles,
+            self.bundle.patterns,
+            self.bundle.reward,
+            state,
+            actions,
+            perception=plan.evaluate.perception,
+        )
+
+
+def _sessions(bundle: PlanBundle, logs: LoggedSessions) -> list[Session]:
+    """The logged sessions as fit reads them: instructed, counted and heard per set."""
+    goals = bundle.plan.goal_per_set()
+    out = []
+    for i in range(logs.n_sessions):
+        rows = []
+        for t in range(logs.action.shape[1]):
+            heard = float(logs.reported[i, t])
+            rows.append(
+                SetRow(
+                    t + 1,
+                    int(goals[t]),
+                    int(logs.instructed[i, t]),
+                    int(logs.observed[i, t]),
+                    None if np.isnan(heard) else heard,
+                )
+            )
+        source = logs.source[i] if logs.source else ""
+        out.append(Session(str(i), source, rows, logs.patient[i]))
+    return out
+
+
+@dataclass
+class ModelFit:
+    """The logged patients fitted on every session and on each bootstrap resample."""
+
+    fit: PatientFit
+    fitted: list[FittedPatient]
+    resampled: list[tuple[list[FittedPatient], np.ndarray]]  # (refit, each session's day)
+    seed: int
+
+
+def fit_model(
+    bundle: PlanBundle, logs: LoggedSessions, resamples: int = MODEL_RESAMPLES, seed: int = 0
+) -> ModelFit:
+    """Fit the logged patients, and refit them on ``resamples`` bootstrap resamples.
+
+    A resample draws every patient's sessions with replacement (the counts weigh each
+    session's sets in the same likelihood) and the day of each of the logged number of
+    sessions from the plan's patterns; raises :class:`NoOverlap` where the patients cannot
+    be fitted."""
+    if logs.n_sessions == 0:
+        raise NoOverlap("no complete logged session to fit the patients to")
+    fit = PatientFit(bundle, logs)
+    n = logs.n_sessions
+    fitted = fit.fit(np.ones(n))
+    rng = np.random.default_rng(seed)
+    members = [np.flatnonzero(fit.owner == j) for j in range(len(fit.ids))]
+    resampled = []
+    for _ in range(resamples):
+        weights = np.zeros(n)
+        for own in members:
+            weights[own] = rng.multinomial(own.shape[0], np.full(own.shape[0], 1.0 / own.shape[0]))
+        refit = fit.fit(weights, [f.params for f in fitted])
+        days = rng.integers(0, len(bundle.patterns), size=n).astype(np.int64)
+        resampled.append((refit, days))
+    return ModelFit(fit, fitted, resampled, seed)
+
+
+def model_estimate(mf: ModelFit, policy: str, level: float = 0.9) -> Estimate:
+    """The candidate's value per session on the fitted patients, weighted by their logged
+    sessions, with a percentile bootstrap interval at ``level`` over the resamples' refits
+    (each simulating as many sessions as were logged, so the interval holds the spread of
+    a mean over that many sessions as well as the fit's)."""
+    fit, n = mf.fit, int(mf.fit.owner.shape[0])
+    model = fit.model(mf.fitted, policy)
+    chosen = resolve_policy(policy, model)
+    # The point estimate: every (patient, pattern) simulated alike, weighted by the logs.
+    n_patients, n_patterns = len(fit.ids), len(fit.bundle.patterns)
+    pi = np.repeat(np.arange(n_patients, dtype=np.int64), n_patterns * MODEL_EPISODES)
+    ki = np.tile(np.arange(n_patterns, dtype=np.int64), n_patients * MODEL_EPISODES)
+    returns = simulate_policy(model, chosen, pi, ki, mf.seed).returns
+    per_patient = np.bincount(pi, weights=returns) / np.bincount(pi)
+    value = float(fit.counts @ per_patient / n)
+    logged_pi = np.sort(fit.owner)
+    draws = [
+        simulate_policy(
+            fit.model(refit, policy), chosen, logged_pi, days, mf.seed + 1 + r
+        ).returns.mean()
+        for r, (refit, days) in enumerate(mf.resampled)
+    ]
+    tail = (1.0 - level) / 2.0
+    low, high = np.quantile(np.array(draws), [tail, 1.0 - tail])
+    return Estimate(policy, "model", value, float(low), float(high), n, float(n))
+
+
+def describe(fitted: Sequence[FittedPatient]) -> str:
+    """The fitted patients in one line: each one's anchors and noise beside their sessions."""
+    return "; ".join(
+        f"{f.id} ({f.sessions} sessions): under_1rep {f.params.under_1rep:.2f}, over_1rep "
+        f"{f.params.over_1rep:.2f}, baseline noise {f.params.noise_sd:.2f} reps"
+        for f in fitted
+    )
