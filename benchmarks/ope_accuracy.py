@@ -2,18 +2,21 @@
 
 Logs come from the simulator under the heuristic exploring with epsilon 0.1 and 0.3 on the
 paper's plan (patient and daily pattern drawn uniformly per session); every candidate is
-replayed on them and estimated with each method (WIS, DR, FQE, 90% bootstrap intervals),
-and compared with its true value on the same patients: the candidate simulated on the very
-sessions of the logs (same seed, same episodes: the same baselines), averaged. Over the
-repetitions (disjoint sessions of one large pool per epsilon) it reports, per candidate,
-the overlap its sessions had (the behaviour's chance of its actions, how often they were
-taken, how many sets some session follows it through, the per-decision weights' ESS, the
-share of its decisions in a logged cell), and per method bias, RMSE and interval coverage,
-or how often it refused and why, with what it would have said with its refusal rule off.
+replayed on them and estimated with each method (WIS, DR, FQE, 90% bootstrap intervals;
+and the model-based estimate, the candidate simulated on patients fitted to the logs, at
+the epsilons and sizes of ``--model-at``), and compared with its true value on the same
+patients: the candidate simulated on the very sessions of the logs (same seed, same
+episodes: the same baselines), averaged. Over the repetitions (disjoint sessions of one
+large pool per epsilon) it reports, per candidate, the overlap its sessions had (the
+behaviour's chance of its actions, how often they were taken, how many sets some session
+follows it through, the per-decision weights' ESS, the share of its decisions in a logged
+cell), and per method bias, RMSE and interval coverage, or how often it refused and why,
+with what it would have said with its refusal rule off.
 Prints a Markdown table; docs/ope.md holds the one measured on the 2-core machine.
 
     PHYSIO_POLICY_DIR=... python benchmarks/ope_accuracy.py            # 50 repetitions
     python benchmarks/ope_accuracy.py --reps 5 --candidates fixed,heuristic
+    python benchmarks/ope_accuracy.py --methods model --epsilons 0.1 --sizes 500
 
 The trained candidates (rich_q, belief_q, paper_q) must be in the policy store first
 (``physio train policies/rich_q.yaml`` and so on).
@@ -33,6 +36,7 @@ import numpy as np
 ROOT = Path(__file__).resolve().parent.parent
 PLAN = ROOT / "plans" / "paper_uniform_10.yaml"
 CANDIDATES = "rich_q,belief_q,paper_q,fixed,oracle,heuristic,random"
+ALL_METHODS = ("wis", "dr", "fqe", "model")
 
 
 def _subset(c, rows):
@@ -90,6 +94,7 @@ def run(args: argparse.Namespace) -> list[dict]:
     from physio_dsl.ope.estimators import kish
     from physio_dsl.ope.evaluate import METHODS, NoOverlap, candidate, estimate, support
     from physio_dsl.ope.logs import sessions_from_simulation
+    from physio_dsl.ope.model import fit_model, model_estimate
     from physio_dsl.sim.simulate import simulate
 
     bundle = load_plan(PLAN)
@@ -97,6 +102,13 @@ def run(args: argparse.Namespace) -> list[dict]:
     rows: list[dict] = []
     sizes = sorted(int(n) for n in args.sizes.split(","))
     pool = args.reps * max(sizes)
+    methods = [m for m in args.methods.split(",") if m in METHODS]
+    model_at = {
+        (float(e), int(n))
+        for e, n in (pair.split(":") for pair in args.model_at.split(",") if pair)
+    }
+    if "model" not in args.methods.split(","):
+        model_at = set()
     for epsilon in (float(e) for e in args.epsilons.split(",")):
         rng = np.random.default_rng(args.seed)
         pi = rng.integers(0, len(base.patient_ids), size=pool).astype(np.int64)
@@ -112,6 +124,25 @@ def run(args: argparse.Namespace) -> list[dict]:
         # and how many adjustments its exploration drew among there.
         own = candidate(bundle, logs, "heuristic", seed=args.seed).b
         k = _propensity_k(logs, own, epsilon)
+        # The model-based estimate's fits (and refits) of each repetition's patients, shared
+        # by the candidates: what a fit cannot support is refused for all of them.
+        fits: dict[tuple[int, int], object] = {}
+        for n in sizes:
+            if (epsilon, n) not in model_at:
+                continue
+            start = time.perf_counter()
+            for r in range(args.reps):
+                rows_r = np.arange(r * max(sizes), r * max(sizes) + n)
+                try:
+                    fits[n, r] = fit_model(
+                        bundle, logs.subset(rows_r), args.model_resamples, seed=r
+                    )
+                except NoOverlap as exc:
+                    fits[n, r] = exc
+            print(
+                f"  model fits of {args.reps} x {n} sessions: {time.perf_counter() - start:.1f} s",
+                file=sys.stderr,
+            )
         for name in args.candidates.split(","):
             start = time.perf_counter()
             c = candidate(bundle, logs, name, seed=args.seed)
@@ -121,9 +152,9 @@ def run(args: argparse.Namespace) -> list[dict]:
             allowed = (k == c.n_actions) | (c.b == own)
             chance = (1.0 - epsilon) * (c.b == own) + epsilon / k * allowed
             for n in sizes:
-                found: dict[str, list] = {m: [] for m in METHODS}
-                unrefused: dict[str, list] = {m: [] for m in METHODS}
-                refused: dict[str, list[str]] = {m: [] for m in METHODS}
+                found: dict[str, list] = {m: [] for m in ALL_METHODS}
+                unrefused: dict[str, list] = {m: [] for m in ALL_METHODS}
+                refused: dict[str, list[str]] = {m: [] for m in ALL_METHODS}
                 message: dict[str, str] = {}
                 positivity, matched, followed, weights_ess, covered = [], [], [], [], []
                 for r in range(args.reps):
@@ -139,7 +170,17 @@ def run(args: argparse.Namespace) -> list[dict]:
                     followed.append(int((through > 0).sum()))
                     weights_ess.append(float(min(map(kish, rho.T))))
                     covered.append(support(sub))
-                    for method in METHODS:
+                    if (epsilon, n) in model_at:
+                        fitted = fits[n, r]
+                        if isinstance(fitted, NoOverlap):
+                            refused["model"].append(str(fitted))
+                            message.setdefault("model", str(fitted))
+                        else:
+                            e = model_estimate(fitted, name)
+                            found["model"].append(
+                                (e.estimate, e.ci_low, e.ci_high, e.ess, true_value)
+                            )
+                    for method in methods:
                         try:
                             e = estimate(method, sub, resamples=args.resamples, seed=r)
                         except NoOverlap as exc:
@@ -165,7 +206,7 @@ def run(args: argparse.Namespace) -> list[dict]:
                             )
                             continue
                         found[method].append((e.estimate, e.ci_low, e.ci_high, e.ess, true_value))
-                for method in METHODS:
+                for method in [*methods, *(["model"] if (epsilon, n) in model_at else [])]:
                     row = {
                         "epsilon": epsilon,
                         "sessions": n,
@@ -215,12 +256,13 @@ def table(rows: list[dict]) -> str:
     (medians over the repetitions) and each method's bias / RMSE / 90% coverage where it
     gave an estimate, else its refusal (how often, the commonest reason) and, in
     brackets, what it would have given with its refusal rule off."""
+    shown = [m for m in ALL_METHODS if any(r["method"] == m for r in rows)]
     lines = [
         "| eps | sessions | candidate | truth | overlap | P's action logged | sets "
         "followed | weights' ESS | (set, state, action) logged | "
-        + " | ".join(f"{m}: bias / RMSE / 90% coverage" for m in ("wis", "dr", "fqe"))
+        + " | ".join(f"{m}: bias / RMSE / 90% coverage" for m in shown)
         + " |",
-        "|---|---|---|---|---|---|---|---|---|---|---|---|",
+        "|---|---|---|---|---|---|---|---|---|" + "---|" * len(shown),
     ]
     by_candidate: dict[tuple, dict[str, dict]] = {}
     for r in rows:
@@ -228,7 +270,10 @@ def table(rows: list[dict]) -> str:
     for (epsilon, n, name), methods in by_candidate.items():
         first = next(iter(methods.values()))
         cells = []
-        for method in ("wis", "dr", "fqe"):
+        for method in shown:
+            if method not in methods:
+                cells.append("not run")
+                continue
             r = methods[method]
             parts = []
             if r["estimated"]:
@@ -255,6 +300,17 @@ def main() -> None:
     parser.add_argument("--epsilons", default="0.1,0.3", help="The behaviour's exploration.")
     parser.add_argument("--candidates", default=CANDIDATES, help="Policies to estimate.")
     parser.add_argument("--resamples", type=int, default=200, help="Bootstrap resamples.")
+    parser.add_argument(
+        "--methods", default=",".join(ALL_METHODS), help="Methods to estimate with."
+    )
+    parser.add_argument(
+        "--model-at",
+        default="0.1:500",
+        help="EPSILON:SESSIONS pairs where the model-based estimate is measured.",
+    )
+    parser.add_argument(
+        "--model-resamples", type=int, default=100, help="Refits in the model's interval."
+    )
     parser.add_argument("--seed", type=int, default=0, help="Seed of the logs.")
     parser.add_argument(
         "--no-unrefused",
@@ -268,7 +324,10 @@ def main() -> None:
     if args.rows:
         args.rows.write_text(json.dumps(rows, indent=1))
     print(table(rows))
-    print(f"\n{args.reps} repetitions, {args.resamples} bootstrap resamples, seed {args.seed}")
+    print(
+        f"\n{args.reps} repetitions, {args.resamples} bootstrap resamples "
+        f"({args.model_resamples} refits for the model where measured), seed {args.seed}"
+    )
     for r in rows:
         if r["message"]:
             print(

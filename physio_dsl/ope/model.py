@@ -50,7 +50,7 @@ __all__ = [
 # within about 15 s.
 MODEL_RESAMPLES = 100
 # Simulated sessions per (patient, pattern) for the point estimate.
-MODEL_EPISODES = 100
+MODEL_EPISODES = 300
 NOISE_START = 0.5  # the baseline noise the session patterns are fitted with (physio fit's)
 PE_TOLERANCE = 0.5  # physio fit's default
 
