@@ -99,6 +99,7 @@ def test_a_log_whose_fit_fails_is_refused(logs, tmp_path, capsys):
     capsys.readouterr()
     assert main(["ope", str(deaf), "--policy", "fixed", "--method", "model"]) == 1
     err = capsys.readouterr().err
+    assert "model: no heard PE for patient low_performer" in err
     assert "fixed model: refused: patient 'low_performer' has no heard PE" in err
     assert "Traceback" not in err
 

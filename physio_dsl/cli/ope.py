@@ -65,7 +65,14 @@ def ope(
         overlap,
     )
     from ..ope.logs import read_logged_sessions
-    from ..ope.model import MODEL_ASSUMES, MODEL_RESAMPLES, describe, fit_model, model_estimate
+    from ..ope.model import (
+        MODEL_ASSUMES,
+        MODEL_RESAMPLES,
+        describe,
+        fit_model,
+        model_applicability,
+        model_estimate,
+    )
     from ..ope.rewards import plan_rewards
     from .console import say
 
@@ -93,10 +100,7 @@ def ope(
     logged = plan_rewards(bundle, read)
     dropped = f" ({logged.dropped} incomplete left out)" if logged.dropped else ""
     uses = applicability(logged)
-    say(
-        f"{logged.n_sessions} logged session(s){dropped}; {uses}; model: applies "
-        "(--method model: the simulator on patients fitted to the logs, no propensity needed)"
-    )
+    say(f"{logged.n_sessions} logged session(s){dropped}; {uses}; {model_applicability(logged)}")
     if logged.reward_note and logged.has_reward and weighing:
         say(f"rewards {logged.reward_note}")
     results: dict[str, Estimate | NoOverlap] = {}

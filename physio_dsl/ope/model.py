@@ -43,6 +43,7 @@ __all__ = [
     "fit_model",
     "model_estimate",
     "describe",
+    "model_applicability",
 ]
 
 # Refits in the interval: a refit of 500 sessions' patients costs about 0.1 s of CPU and
@@ -252,6 +253,22 @@ def model_estimate(mf: ModelFit, policy: str, level: float = 0.9) -> Estimate:
     tail = (1.0 - level) / 2.0
     low, high = np.quantile(np.array(draws), [tail, 1.0 - tail])
     return Estimate(policy, "model", value, float(low), float(high), n, float(n))
+
+
+def model_applicability(logs: LoggedSessions) -> str:
+    """One line on whether the model-based estimate applies to ``logs``: it needs a heard
+    PE in some session of every logged patient (what their anchors are fitted from)."""
+    deaf = [
+        pid
+        for pid in sorted(set(logs.patient))
+        if not np.isfinite(logs.reported[[p == pid for p in logs.patient]]).any()
+    ]
+    if deaf:
+        return f"model: no heard PE for patient {', '.join(deaf)} (their anchors cannot be fitted)"
+    return (
+        "model: applies (--method model: the simulator on patients fitted to the logs, no "
+        "propensity needed)"
+    )
 
 
 def describe(fitted: Sequence[FittedPatient]) -> str:
