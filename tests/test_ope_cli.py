@@ -244,13 +244,16 @@ def test_a_live_log_of_the_paper_plan_names_the_missing_field(tmp_path, capsys):
         ("unknown", "ALL", "no_such_policy", "'no_such_policy' is neither a built-in policy"),
     ],
 )
-def test_bad_input_is_a_message(explored_logs, tmp_path, capsys, name, text, policy, message):
+@pytest.mark.parametrize("method", [[], ["--method", "model", "--resamples", "20"]])
+def test_bad_input_is_a_message(
+    explored_logs, tmp_path, capsys, name, text, policy, message, method
+):
     path = tmp_path / f"{name}.jsonl"
     if text is not None:
         whole = explored_logs.read_text()
         path.write_text(whole if text == "ALL" else text.replace("FIRST", whole.splitlines()[0]))
     capsys.readouterr()
-    assert main(["ope", str(path), "--policy", policy]) == 1
+    assert main(["ope", str(path), "--policy", policy, *method]) == 1
     err = capsys.readouterr().err
     assert message in err and "Traceback" not in err
 

@@ -104,27 +104,6 @@ def test_a_log_whose_fit_fails_is_refused(logs, tmp_path, capsys):
     assert "Traceback" not in err
 
 
-@pytest.mark.parametrize(
-    ("name", "text", "policy", "message"),
-    [
-        ("missing", None, "fixed", "missing.jsonl: no such log file or folder"),
-        ("corrupt", 'FIRST\n{"set": 2, "oops\n', "fixed", "corrupt.jsonl:2:12: -: not valid JSON"),
-        ("empty", "", "fixed", "empty.jsonl: no logged set in these logs (empty)"),
-        ("unknown", "ALL", "no_such_policy", "'no_such_policy' is neither a built-in policy"),
-    ],
-)
-def test_bad_input_is_a_message(logs, tmp_path, capsys, name, text, policy, message):
-    path = tmp_path / f"{name}.jsonl"
-    if text is not None:
-        whole = logs.read_text()
-        path.write_text(whole if text == "ALL" else text.replace("FIRST", whole.splitlines()[0]))
-    capsys.readouterr()
-    args = ["ope", str(path), "--policy", policy, "--method", "model", "--resamples", "20"]
-    assert main(args) == 1
-    err = capsys.readouterr().err
-    assert message in err and "Traceback" not in err
-
-
 def test_an_unknown_method_names_the_model(logs, capsys):
     capsys.readouterr()
     assert main(["ope", str(logs), "--policy", "fixed", "--method", "modle"]) == 1

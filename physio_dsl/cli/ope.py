@@ -25,6 +25,8 @@ METHOD_HELP = (
     "logs; needs no propensity); default: wis, dr and fqe."
 )
 
+RESAMPLES_HELP = "Bootstrap resamples of the sessions (default: 200; model: 100 refits)."
+
 
 @app.command()
 def ope(
@@ -37,11 +39,7 @@ def ope(
         0.9, "--level", min=0.5, max=0.999, help="Confidence level of the bootstrap interval."
     ),
     resamples: int | None = typer.Option(
-        None,
-        "--resamples",
-        min=20,
-        max=100_000,
-        help="Bootstrap resamples of the sessions (default: 200; model: 100 refits).",
+        None, "--resamples", min=20, max=100_000, help=RESAMPLES_HELP
     ),
     seed: int = seed_option("Bootstrap seed", default=None),
     json_out: bool = typer.Option(False, "--json", help="Print one JSON object per method."),
