@@ -324,9 +324,11 @@ def main() -> None:
     if args.rows:
         args.rows.write_text(json.dumps(rows, indent=1))
     print(table(rows))
+    model_ran = any(r["method"] == "model" for r in rows)
     print(
-        f"\n{args.reps} repetitions, {args.resamples} bootstrap resamples "
-        f"({args.model_resamples} refits for the model where measured), seed {args.seed}"
+        f"\n{args.reps} repetitions, {args.resamples} bootstrap resamples"
+        + (f" ({args.model_resamples} refits for the model)" if model_ran else "")
+        + f", seed {args.seed}"
     )
     for r in rows:
         if r["message"]:
