@@ -56,10 +56,10 @@ NOISE_START = 0.5  # the baseline noise the session patterns are fitted with (ph
 PE_TOLERANCE = 0.5  # physio fit's default
 
 MODEL_ASSUMES = (
-    "assumes the plan's model: its declared daily patterns (drawn as the plan declares "
-    "them, not the logged days) and the simulator's equations, with each logged patient's "
-    "PE anchors and baseline noise fitted to their sets by maximum likelihood; its error "
-    "is the fit's (and the model's where the patients are not as it says)"
+    "assumes the plan's model: its declared daily patterns (each alike, as the plan "
+    "evaluates them, not the logged days) and the simulator's equations, with each logged "
+    "patient's PE anchors and baseline noise fitted to their sets by maximum likelihood; "
+    "its error is the fit's (and the model's where the patients are not as it says)"
 )
 
 
