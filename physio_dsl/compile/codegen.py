@@ -228,7 +228,12 @@ _WIDTH = {"": "n_sets", "terms": "(n_sets, n_terms)", "guard": "(n_sets, GUARD_C
 
 def _log_source() -> list[str]:
     """``log_row`` and ``session_log``, written out field by field from ``SetLog``'s
-    declaration, so that a field added there is in every kernel's logs."""
+    declaration, so that a field added there is in every kernel's logs.
+
+    ``log_row`` is called, not inlined: its row of views, copied through every inlined
+    call, was a tenth of a first compile's IR (a reference count per view each time); a
+    call costs the drivers one per session (the set-by-set batch: per session and set).
+    """
     names = [name for name, *_ in _log_fields()]
     row = [f"        log.{name}[e]," for name in names]
     fresh = []
@@ -238,7 +243,7 @@ def _log_source() -> list[str]:
     return [
         "",
         "",
-        '@njit(cache=True, inline="always", error_model="numpy")',
+        '@njit(cache=True, error_model="numpy")',
         "def log_row(log, e):",
         '    """Session ``e`` of a [episodes, sets] log, as a [sets] log of views."""',
         "    return SetLog(",
