@@ -223,27 +223,26 @@ def record_set(log: SetLog, s: int, reward: float, truth) -> None:
 
 @njit(cache=True, inline="always", error_model="numpy")
 def observed_state(
-    model, tolerance: int, s: int, log: SetLog, last_pe: float, carried: int, belief
+    st, pct_of_goal, tolerance: int, s: int, log: SetLog, last_pe: float, carried: int, belief
 ):
     """The state code the robot observes before set ``s``, from what it perceived so far.
 
+    ``st`` is the model's ``StateArrays`` and ``pct_of_goal`` its session's (the parts it
+    reads, not the whole model: each inlined call would copy all its arrays).
     ``carried`` is the session's :func:`carried_code` (what it carries from the last one),
     ``belief`` the session's :func:`belief_scratch` with the posterior after sets ``< s``
     (None without the feature: it is read only under the compile-time ``BELIEF_ON``).
     """
     code = (
-        model.state.static_code[tolerance, s]
+        st.static_code[tolerance, s]
         + carried
-        + dynamic_code(
-            model.state, model.session.pct_of_goal, s, log.observed, log.instructed, last_pe
-        )
+        + dynamic_code(st, pct_of_goal, s, log.observed, log.instructed, last_pe)
     )
     if BELIEF_ON:  # a compile-time constant: without the feature no posterior is read
-        st = model.state
-        pct = posterior_mean(belief[0], belief[3], s) * model.session.pct_of_goal[s]
+        pct = posterior_mean(belief[0], belief[3], s) * pct_of_goal[s]
         code += st.belief_stride * avg_bin(pct, st.belief_low, st.belief_bin, st.belief_n_bins)
     if ROM_ON:  # a compile-time constant: without ROM in the model none is read
-        code += model.state.rom_stride * band(last_rom(log.rom, s), model.state.rom_edges)
+        code += st.rom_stride * band(last_rom(log.rom, s), st.rom_edges)
     return code
 
 
@@ -615,7 +614,16 @@ def play_episodes(model, policy: int, q_table, hyp, cells, records, spare, lo: i
         for s in range(model.session.n_sets):
             state = 0
             if states:
-                state = observed_state(model, ep.tolerance, s, row, last_pe, ep.carried, belief)
+                state = observed_state(
+                    model.state,
+                    model.session.pct_of_goal,
+                    ep.tolerance,
+                    s,
+                    row,
+                    last_pe,
+                    ep.carried,
+                    belief,
+                )
                 row.state[s] = state
             planned = 0
             if ORACLE_ON or PLANNER_ON:  # compile-time constants
@@ -694,7 +702,16 @@ def replay_actions(model, policy: int, q_table, hyp, cells, logged, out) -> None
         heuristic = zero
         last_pe = np.nan
         for s in range(model.session.n_sets):
-            state = observed_state(model, ep.tolerance, s, row, last_pe, ep.carried, belief)
+            state = observed_state(
+                model.state,
+                model.session.pct_of_goal,
+                ep.tolerance,
+                s,
+                row,
+                last_pe,
+                ep.carried,
+                belief,
+            )
             row.state[s] = state
             planned = 0
             if ORACLE_ON or PLANNER_ON:  # compile-time constants
@@ -745,9 +762,13 @@ def session_state(model, cell: Cell, s: int, log: SetLog, last_pe: float) -> int
         anchors = patient_anchors(model.cohort, p)
         for j in range(s):
             belief_observe(model, anchors, j, log, sd, jmax, belief)
-        code = observed_state(model, tolerance, s, log, last_pe, carried, belief)
+        code = observed_state(
+            model.state, model.session.pct_of_goal, tolerance, s, log, last_pe, carried, belief
+        )
     else:
-        code = observed_state(model, tolerance, s, log, last_pe, carried, None)
+        code = observed_state(
+            model.state, model.session.pct_of_goal, tolerance, s, log, last_pe, carried, None
+        )
     return code
 
 
@@ -919,7 +940,16 @@ def q_learning(model, settings, seed: np.uint64, q, visits, returns, contexts) -
         last_pe = np.nan
         total = 0.0
         jmax = state_belief_start(model, cell, ep.sd, belief)
-        state = observed_state(model, ep.tolerance, 0, log, last_pe, ep.carried, belief)
+        state = observed_state(
+            model.state,
+            model.session.pct_of_goal,
+            ep.tolerance,
+            0,
+            log,
+            last_pe,
+            ep.carried,
+            belief,
+        )
         for s in range(n_sets):
             if step >= settings.steps:
                 return episode
@@ -942,7 +972,14 @@ def q_learning(model, settings, seed: np.uint64, q, visits, returns, contexts) -
             next_state = 0
             if s + 1 < n_sets:
                 next_state = observed_state(
-                    model, ep.tolerance, s + 1, log, last_pe, ep.carried, belief
+                    model.state,
+                    model.session.pct_of_goal,
+                    ep.tolerance,
+                    s + 1,
+                    log,
+                    last_pe,
+                    ep.carried,
+                    belief,
                 )
                 row = q[next_state]
                 best = row[0]
