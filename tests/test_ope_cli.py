@@ -78,6 +78,21 @@ def test_logs_without_propensity_support_fqe_only(tmp_path, capsys):
     assert "wis: no propensity logged" in captured.err and "fqe: applies" in captured.err
 
 
+def test_which_estimator_to_read_is_said(explored_logs, tmp_path, capsys):
+    # With propensities: fqe applies but is a model over the declared state; read dr/wis.
+    main(["ope", str(explored_logs), "--policy", "heuristic", "--method", "wis"])
+    err = capsys.readouterr().err
+    assert "fqe: applies (a model over the declared state" in err
+    assert "read dr or wis, which weigh the logged rewards" in err
+    # Without them fqe is all there is, and it says so.
+    logs = tmp_path / "plain.jsonl"
+    assert main(["sim", str(PLAN), "--episodes", "2", "--seed", "2", "--out", str(logs)]) == 0
+    capsys.readouterr()
+    main(["ope", str(logs), "--policy", "heuristic", "--method", "fqe"])
+    err = capsys.readouterr().err
+    assert "hidden capacity; the only method here)" in err
+
+
 def test_a_live_log_is_read_and_told_what_applies(tmp_path, capsys):
     from physio_dsl.runtime.session import open_live_session
 
@@ -313,3 +328,17 @@ def test_the_refusal_counts_the_sessions_that_follow_the_candidate(explored_logs
     assert f"no logged session of 90 takes fixed's actions through set {last} (of 18)" in err
     assert f"through sets {', '.join(map(str, range(1, last + 1)))}: {counts};" in err
     assert "had a logged probability of at least 0.0067" in err
+
+
+def test_the_candidates_overlap_with_the_logs_is_printed(explored_logs, capsys):
+    # fixed's action is index 7 at every set: by hand, the share of logged sets with it,
+    # and the last set through which some session has had it at every set so far.
+    main(["ope", str(explored_logs), "--policy", "fixed", "--method", "wis"])
+    err = capsys.readouterr().err
+    own = np.array([[r["action_index"] == 7 for r in s] for s in _sessions(explored_logs)])
+    through = int((np.cumprod(own, axis=1).sum(axis=0) > 0).sum())
+    assert (
+        f"fixed's overlap with the logs: its action is the logged one at {own.mean():.0%} "
+        f"of {own.size} decisions; some session follows it through set {through} of 18 "
+        "(0 of 90 through every set)" in err
+    )
