@@ -575,6 +575,8 @@ def play_episodes(model, policy: int, q_table, hyp, cells, records, spare, lo: i
     """
     states = records is not None or policy == POLICY_TABLE
     goals = model.session.goal
+    st = model.state  # observed_state's parts of the model
+    pct_of_goal = model.session.pct_of_goal
     actions = model.actions
     n_actions = actions.shape[0]
     zero = nearest_action(actions, 0.0)
@@ -615,14 +617,7 @@ def play_episodes(model, policy: int, q_table, hyp, cells, records, spare, lo: i
             state = 0
             if states:
                 state = observed_state(
-                    model.state,
-                    model.session.pct_of_goal,
-                    ep.tolerance,
-                    s,
-                    row,
-                    last_pe,
-                    ep.carried,
-                    belief,
+                    st, pct_of_goal, ep.tolerance, s, row, last_pe, ep.carried, belief
                 )
                 row.state[s] = state
             planned = 0
@@ -685,6 +680,8 @@ def replay_actions(model, policy: int, q_table, hyp, cells, logged, out) -> None
     values = np.empty(model.cohort.knot_set.shape[1], dtype=np.float64)
     multiplier = np.empty(model.session.n_sets, dtype=np.float64)
     drawn = np.empty(model.session.n_sets, dtype=np.int64)
+    st = model.state  # observed_state's parts of the model
+    pct_of_goal = model.session.pct_of_goal
     scratch = np.empty((1, model.reward.n_terms))
     belief = batch_belief(model, model.state.hypotheses, cells) if BELIEF_ON else None
     plans_ahead(policy)
@@ -703,14 +700,7 @@ def replay_actions(model, policy: int, q_table, hyp, cells, logged, out) -> None
         last_pe = np.nan
         for s in range(model.session.n_sets):
             state = observed_state(
-                model.state,
-                model.session.pct_of_goal,
-                ep.tolerance,
-                s,
-                row,
-                last_pe,
-                ep.carried,
-                belief,
+                st, pct_of_goal, ep.tolerance, s, row, last_pe, ep.carried, belief
             )
             row.state[s] = state
             planned = 0
