@@ -10,7 +10,7 @@ from physio_dsl.walkthrough.runner import SessionRunner
 from tui import make_app
 from tui.screens import WizardScreen
 
-# early_mobility: min_reps 2, max_reps 10, max_increase 25%, rest at PE >= 8, ease off
+# early_mobility: min_reps 2, max_reps 10, max_increase 2 reps, rest at PE >= 8, ease off
 # after 2 sets below 60%, stop after 2 sets at PE >= 9.
 PLAN = ROOT / "plans" / "early_mobility.yaml"
 
@@ -40,7 +40,7 @@ def test_override_outside_the_limits_needs_confirmation():
         "confirmed_override",
     )
     # Within the limits no confirmation is needed and nothing is logged: set 1 was 14,
-    # so 25% more allows 17, capped at max_reps 10.
+    # so 2 more allows 16, capped at max_reps 10.
     rec = r.step_wizard(9)
     assert (rec.outcome.instructed_reps, rec.outcome.shield) == (9, None)
 
@@ -104,6 +104,6 @@ async def test_robot_panel_says_when_a_limit_changed_the_instruction(tmp_path):
         runner.step_live(counted=2, pe=None, answer=None, override=2)  # 2 reps, all done
         app.redraw()
         await pilot.pause()
-        ins = runner.instruction  # the heuristic asks the goal again: 8, but 2 + 25% is 2
-        assert (ins.requested_reps, ins.instructed_reps, ins.shield) == (8, 2, "max_increase")
-        assert "Limit asked 8 → 2 (max_increase)" in screen_text(app)
+        ins = runner.instruction  # the heuristic asks the goal again: 8, but 2 + 2 is 4
+        assert (ins.requested_reps, ins.instructed_reps, ins.shield) == (8, 4, "max_increase")
+        assert "Limit asked 8 → 4 (max_increase)" in screen_text(app)
