@@ -34,9 +34,6 @@ __all__ = [
 ]
 
 _MIN_CHUNK = 256  # episodes: below this a thread costs more than it saves
-# Chunks per thread: a thread that finishes early (a core shared with other work) takes the
-# next chunk instead of waiting for the slowest of equal shares.
-_CHUNKS_PER_THREAD = 4
 
 
 def cell_indices(
@@ -90,8 +87,7 @@ def _play(
         return returns
     # The kernel releases the GIL: plain threads run the chunks in parallel, and every
     # episode seeds itself, so the split does not change a single number.
-    chunks = min(n // _MIN_CHUNK, threads * _CHUNKS_PER_THREAD)
-    bounds = np.linspace(0, n, chunks + 1).astype(int)
+    bounds = np.linspace(0, n, threads + 1).astype(int)
     with ThreadPoolExecutor(max_workers=threads) as pool:
         list(pool.map(run, bounds[:-1], bounds[1:]))
     return returns
