@@ -99,3 +99,13 @@ def test_an_undeclared_noise_keeps_each_patients_own() -> None:
     bundle = load_plan(PLAN)
     own = [p.noise_sd for p in bundle.patients]
     assert np.array_equal(plan_model(bundle).cohort.noise_sd, own)
+
+
+def test_own_noise_keeps_each_patients_noise_over_the_declared_one(noisy_plan: Path) -> None:
+    bundle = load_plan(noisy_plan)  # declares noise_sd 1.5
+    fitted = [
+        p.model_copy(update={"noise_sd": 0.3 + 0.1 * i}) for i, p in enumerate(bundle.patients)
+    ]
+    model = plan_model(bundle, patients=fitted, own_noise=True)
+    assert np.allclose(model.cohort.noise_sd, [0.3, 0.4, 0.5])
+    assert model.perception.miss_rate == 0.1  # the declared perception still holds

@@ -26,13 +26,15 @@ def plan_model(
     reward: RewardSpec | None = None,
     noise_sd: float | None = None,
     perception: bool = True,
+    own_noise: bool = False,
 ) -> CompiledModel:
     """Compile ``bundle``'s plan as it is evaluated, with the given state and actions.
 
     The cohort is the plan's own, with ``evaluate.noise_sd`` when declared, its reward and
     its declared perception error (``evaluate.perception``). ``patients``, ``patterns``,
     ``reward`` and ``noise_sd`` replace the plan's when given; ``perception=False`` gives
-    perfect perception instead of the declared error.
+    perfect perception instead of the declared error. ``own_noise`` keeps each patient's
+    own ``noise_sd`` whatever the plan declares (profiles fitted to logs carry their own).
     """
     ev = bundle.plan.evaluate
     return compile_model(
@@ -42,7 +44,7 @@ def plan_model(
         bundle.reward if reward is None else reward,
         state,
         actions,
-        noise_sd=eval_settings(bundle, None, noise_sd)[1],
+        noise_sd=None if own_noise else eval_settings(bundle, None, noise_sd)[1],
         perception=ev.perception if perception else None,
     )
 

@@ -23,7 +23,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..agents.policies import policy_specs, resolve_policy
-from ..compile import CompiledModel, compile_model
+from ..compile import CompiledModel
+from ..compile.evaluation import plan_model
 from ..fit.likelihood import SetColumns, build_columns
 from ..fit.mle import GroupParams, fit_group
 from ..fit.pipeline import DEFAULT_ANCHORS, rank_patterns
@@ -155,18 +156,9 @@ class PatientFit:
             for prof, f in zip(self.profiles, fitted, strict=True)
         ]
         state, actions = policy_specs(policy)
-        plan = self.bundle.plan
-        # compile_model, not plan_model: the plan's evaluate.noise_sd would replace every
-        # patient's fitted baseline noise by one declared value.
-        return compile_model(
-            plan,
-            profiles,
-            self.bundle.patterns,
-            self.bundle.reward,
-            state,
-            actions,
-            perception=plan.evaluate.perception,
-        )
+        # own_noise: the plan's evaluate.noise_sd would replace every patient's fitted
+        # baseline noise by one declared value.
+        return plan_model(self.bundle, state, actions, patients=profiles, own_noise=True)
 
 
 def _sessions(bundle: PlanBundle, logs: LoggedSessions) -> list[Session]:
