@@ -345,3 +345,11 @@ def test_the_candidates_overlap_with_the_logs_is_printed(explored_logs, capsys):
         f"of {own.size} decisions; some session follows it through set {through} of 18 "
         "(0 of 90 through every set)" in err
     )
+
+
+def test_the_resamples_help_says_the_defaults_the_estimators_use() -> None:
+    from physio_dsl.cli.ope import RESAMPLES_HELP
+    from physio_dsl.ope.evaluate import RESAMPLES
+    from physio_dsl.ope.model import MODEL_RESAMPLES
+
+    assert f"default: {RESAMPLES}; model: {MODEL_RESAMPLES} refits" in RESAMPLES_HELP

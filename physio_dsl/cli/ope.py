@@ -25,6 +25,8 @@ METHOD_HELP = (
     "logs; needs no propensity); default: wis, dr and fqe."
 )
 
+# Written out, not read from ope (which imports numpy): tests/test_ope_cli.py holds the
+# numbers to ope.evaluate.RESAMPLES and ope.model.MODEL_RESAMPLES.
 RESAMPLES_HELP = "Bootstrap resamples of the sessions (default: 200; model: 100 refits)."
 
 
@@ -55,6 +57,7 @@ def ope(
     from ..loader.shipped import PAPER_PLAN, shipped_path
     from ..ope.evaluate import (
         METHODS,
+        RESAMPLES,
         Estimate,
         NoOverlap,
         applicability,
@@ -102,6 +105,7 @@ def ope(
     if logged.reward_note and logged.has_reward and weighing:
         say(f"rewards {logged.reward_note}")
     results: dict[str, Estimate | NoOverlap] = {}
+    weighted = resamples or RESAMPLES
     if weighing:
         try:
             cand = candidate(bundle, logged, policy, seed)
@@ -109,7 +113,7 @@ def ope(
             raise PhysioError(f"{policy}: {exc}") from None
         if logged.has_reward:
             say(overlap(cand))
-        found = estimate_all(cand, weighing, level=level, resamples=resamples or 200, seed=seed)
+        found = estimate_all(cand, weighing, level=level, resamples=weighted, seed=seed)
         results.update(zip(weighing, found, strict=True))
     refits = resamples or MODEL_RESAMPLES
     if "model" in methods:
@@ -129,7 +133,7 @@ def ope(
             say(f"{policy} {m}: refused: {result}")
             continue
         estimated += 1
-        over = f"{refits} refits" if m == "model" else f"{resamples or 200} resamples"
+        over = f"{refits} refits" if m == "model" else f"{weighted} resamples"
         if json_out:
             found_row = result.as_json() | ({"resamples": refits} if m == "model" else {})
             sys.stdout.write(json.dumps(found_row) + "\n")

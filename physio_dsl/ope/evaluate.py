@@ -35,6 +35,7 @@ __all__ = [
     "prepare",
     "estimate",
     "estimate_all",
+    "RESAMPLES",
     "applicable",
     "applicability",
     "support",
@@ -42,6 +43,7 @@ __all__ = [
 ]
 
 METHODS: tuple[str, ...] = ("wis", "dr", "fqe")
+RESAMPLES = 200  # bootstrap resamples of the sessions for wis, dr and fqe
 _ENDS = {"wis": "importance sampling", "dr": "doubly robust", "fqe": "fitted Q evaluation"}
 
 
@@ -231,7 +233,7 @@ def estimate(
     method: str,
     c: Candidate,
     level: float = 0.9,
-    resamples: int = 200,
+    resamples: int = RESAMPLES,
     seed: int = 0,
     min_support: float = 0.99,
     min_ess: float = 5.0,
