@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import ast
 import json
 import os
 import resource
@@ -260,6 +261,77 @@ def test_validate_loads_neither_typer_nor_pydantic_plugins(tmp_path):
     assert done.returncode == 0, done.stderr
     # Exit 0, typer never imported, the plugin search never run, the environment restored.
     assert done.stdout.split() == ["0", "False", "None", "None"]
+
+
+# Never loaded by validate: the command-line framework (typer parses the other commands),
+# the package metadata pydantic's plugin search reads (importlib.metadata pulls in email,
+# zipfile, socket: a tenth of validate's start), anything numerical.
+NOT_FOR_VALIDATE = ("typer", "click", "rich", "importlib.metadata", "email", "zipfile", *HEAVY)
+# The physio_dsl modules validate may load: the schema, the loader, and the CLI's own.
+VALIDATE_PACKAGES = ("physio_dsl.schema.", "physio_dsl.loader.")
+VALIDATE_MODULES = {
+    "physio_dsl",
+    "physio_dsl.errors",
+    "physio_dsl.cli",
+    "physio_dsl.cli.console",
+    "physio_dsl.cli.validate",
+    "physio_dsl.schema",
+    "physio_dsl.loader",
+}
+
+
+def test_validate_imports_the_schema_and_the_loader_and_nothing_heavier(tmp_path):
+    code = (
+        "import sys\n"
+        "before = set(sys.modules)\n"
+        "from physio_dsl.cli import main\n"
+        f"code = main(['validate', *{SHIPPED!r}])\n"
+        "print(code, sorted(set(sys.modules) - before))\n"
+    )
+    env = _fresh_env(tmp_path)
+    env.pop("PYDANTIC_DISABLE_PLUGINS", None)
+    done = subprocess.run(
+        [sys.executable, "-c", code], cwd=ROOT, env=env, capture_output=True, text=True
+    )
+    assert done.returncode == 0, done.stderr
+    code_out, _, listed = done.stdout.strip().partition(" ")
+    assert code_out == "0"
+    loaded = set(ast.literal_eval(listed))
+    ours = {m for m in loaded if m.split(".")[0] == "physio_dsl"}
+    assert sorted(m for m in ours - VALIDATE_MODULES if not m.startswith(VALIDATE_PACKAGES)) == []
+    assert (
+        sorted(
+            m
+            for m in loaded
+            if m.startswith(tuple(f"{n}." for n in NOT_FOR_VALIDATE)) or m in NOT_FOR_VALIDATE
+        )
+        == []
+    )
+    # Every kind of document was checked: the whole schema was loaded.
+    assert {f"physio_dsl.schema.{m}" for m in ("plan", "policy", "sweep", "course")} <= ours
+    # The stand-in plugin loader is gone once validate returns.
+    assert "pydantic.plugin._loader" not in loaded
+
+
+def test_models_made_after_validate_look_for_pydantic_plugins_again(tmp_path):
+    code = (
+        "import sys\n"
+        "from pydantic import BaseModel\n"
+        "from physio_dsl.cli import main\n"
+        f"code = main(['validate', *{SHIPPED!r}])\n"
+        "class Later(BaseModel):\n"
+        "    x: int\n"
+        "from pydantic.plugin import _loader\n"
+        "print(code, Later(x=1).x, _loader._plugins, 'importlib.metadata' in sys.modules)\n"
+    )
+    env = _fresh_env(tmp_path)
+    env.pop("PYDANTIC_DISABLE_PLUGINS", None)
+    done = subprocess.run(
+        [sys.executable, "-c", code], cwd=ROOT, env=env, capture_output=True, text=True
+    )
+    assert done.returncode == 0, done.stderr
+    # pydantic's own loader, imported when the later model was made, ran its search.
+    assert done.stdout.split() == ["0", "1", "{}", "True"]
 
 
 def _cpu_seconds(args: list[str], env: dict[str, str]) -> float:
