@@ -535,8 +535,9 @@ _FAST_DEPTH = 64
 def _parse_fast(text: str) -> _Parsed | None:
     """Parse with libyaml; None when the document is not plainly valid.
 
-    Anything unusual (a YAML error, an alias, deep nesting) goes to :func:`_parse`, the
-    reference parser, so every problem is reported exactly as it would be without libyaml.
+    Anything unusual (a YAML error, an alias, deep nesting, a merge key, a tagged list or
+    mapping) goes to :func:`_parse`, the reference parser, so every problem is reported
+    exactly as it would be without libyaml.
     """
     if _FastLoader is None or "\t" in text:
         return None  # libyaml accepts tabs as separators where PyYAML's parser does not
@@ -545,16 +546,67 @@ def _parse_fast(text: str) -> _Parsed | None:
         node = loader.get_single_node()
         if node is None:
             return None
-        data = loader.construct_document(node)
         positions: dict[Loc, tuple[int, int]] = {}
         key_positions: dict[Loc, tuple[int, int]] = {}
-        if not _record_positions(node, data, (), positions, key_positions, set()):
-            return None  # an alias: the same node reached twice
-    except (yaml.YAMLError, RecursionError):
+        data = _plain_value(loader, node, (), positions, key_positions, set())
+    except (yaml.YAMLError, RecursionError, _NotPlain):
         return None
     finally:
         loader.dispose()
     return data, positions, key_positions
+
+
+_TAG = "tag:yaml.org,2002:"
+_STR, _SEQ, _MAP = f"{_TAG}str", f"{_TAG}seq", f"{_TAG}map"
+_KEY_TAGS_ASIDE = (f"{_TAG}merge", f"{_TAG}value")  # keys pyyaml rewrites before it builds
+
+
+class _NotPlain(Exception):
+    """The document holds something the reference parser must decide."""
+
+
+def _plain_value(
+    loader: Any,
+    node: Node,
+    loc: Loc,
+    positions: dict[Loc, tuple[int, int]],
+    key_positions: dict[Loc, tuple[int, int]],
+    seen: set[int],
+) -> Any:
+    """``node``'s value as pyyaml's safe constructor builds it (the same values, in one walk
+    that also records the (line, col) of every value and key).
+
+    Raises:
+        _NotPlain: at a node reached twice (an alias), nesting deeper than
+            :data:`_FAST_DEPTH`, a list or mapping with a tag of its own, a key that is not
+            a scalar, is repeated, or is a merge (``<<``) or ``=`` key.
+    """
+    if id(node) in seen or len(loc) > _FAST_DEPTH:
+        raise _NotPlain
+    seen.add(id(node))
+    positions[loc] = (node.start_mark.line + 1, node.start_mark.column + 1)
+    if isinstance(node, ScalarNode):
+        return node.value if node.tag == _STR else loader.construct_object(node)
+    if isinstance(node, SequenceNode) and node.tag == _SEQ:
+        return [
+            _plain_value(loader, item, (*loc, i), positions, key_positions, seen)
+            for i, item in enumerate(node.value)
+        ]
+    if not (isinstance(node, MappingNode) and node.tag == _MAP):
+        raise _NotPlain
+    data: dict[Any, Any] = {}
+    for key_node, value_node in node.value:
+        if not isinstance(key_node, ScalarNode) or id(key_node) in seen:
+            raise _NotPlain
+        seen.add(id(key_node))
+        tag = key_node.tag
+        key = key_node.value if tag == _STR else loader.construct_object(key_node)
+        if key in data or tag in _KEY_TAGS_ASIDE:
+            raise _NotPlain
+        child = (*loc, key)
+        key_positions[child] = (key_node.start_mark.line + 1, key_node.start_mark.column + 1)
+        data[key] = _plain_value(loader, value_node, child, positions, key_positions, seen)
+    return data
 
 
 def _parse(text: str, shown: str) -> _Parsed:
@@ -566,7 +618,7 @@ def _parse(text: str, shown: str) -> _Parsed:
         data = loader.construct_document(node)  # type: ignore[no-untyped-call]
         positions: dict[Loc, tuple[int, int]] = {}
         key_positions: dict[Loc, tuple[int, int]] = {}
-        _record_positions(node, data, (), positions, key_positions, None)
+        _record_positions(node, data, (), positions, key_positions)
     except yaml.YAMLError as exc:
         raise InvalidDocument([_yaml_problem(shown, text, exc)]) from None
     except RecursionError:
@@ -582,30 +634,14 @@ def _record_positions(
     loc: Loc,
     positions: dict[Loc, tuple[int, int]],
     key_positions: dict[Loc, tuple[int, int]],
-    seen: set[int] | None,
-) -> bool:
-    """Record the (line, col) of every value and key.
-
-    With ``seen`` (the libyaml path), False when a node is reached twice (an alias) or the
-    document is deeper than :data:`_FAST_DEPTH`; the reference parser then decides.
-    """
-    if seen is not None:
-        if id(node) in seen or len(loc) > _FAST_DEPTH:
-            return False
-        seen.add(id(node))
+) -> None:
+    """Record the (line, col) of every value and key of the reference parser's document."""
     positions[loc] = (node.start_mark.line + 1, node.start_mark.column + 1)
     if isinstance(node, MappingNode) and isinstance(data, dict):
         for (key_node, value_node), key in zip(node.value, data.keys(), strict=False):
             child = (*loc, key)
             key_positions[child] = (key_node.start_mark.line + 1, key_node.start_mark.column + 1)
-            if seen is not None:
-                if id(key_node) in seen:
-                    return False
-                seen.add(id(key_node))
-            if not _record_positions(value_node, data[key], child, positions, key_positions, seen):
-                return False
+            _record_positions(value_node, data[key], child, positions, key_positions)
     elif isinstance(node, SequenceNode) and isinstance(data, list):
         for i, (item_node, item) in enumerate(zip(node.value, data, strict=False)):
-            if not _record_positions(item_node, item, (*loc, i), positions, key_positions, seen):
-                return False
-    return True
+            _record_positions(item_node, item, (*loc, i), positions, key_positions)
