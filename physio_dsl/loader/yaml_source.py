@@ -477,6 +477,15 @@ def read_yaml(path: Path, display: str | None = None) -> SourceDoc:
     """Read and parse one YAML file, raising :class:`InvalidDocument` on any problem (once
     per file inside a :func:`~.snapshot.snapshot`, whatever path names it)."""
     shown = display or str(path)
+    # By the path as written, then by the file: a run names the same files many times.
+    key = ("read_yaml", str(path))
+    data, positions, key_positions, digest = remembered(key, lambda: _read_file(path, shown))
+    return SourceDoc(path, shown, data, positions, key_positions, digest)
+
+
+def _read_file(
+    path: Path, shown: str
+) -> tuple[Any, dict[Loc, tuple[int, int]], dict[Loc, tuple[int, int]], bytes]:
     try:
         found = path.stat()
     except OSError as exc:
@@ -484,8 +493,7 @@ def read_yaml(path: Path, display: str | None = None) -> SourceDoc:
     if stat.S_ISDIR(found.st_mode):
         raise _fail(shown, "this is a folder, not a YAML file")
     key = ("read_yaml", found.st_dev, found.st_ino)
-    data, positions, key_positions, digest = remembered(key, lambda: _read(path, shown))
-    return SourceDoc(path, shown, data, positions, key_positions, digest)
+    return remembered(key, lambda: _read(path, shown))
 
 
 def _read(
