@@ -124,7 +124,9 @@ class StrictModel(BaseModel):
     """Base of every schema model: unknown keys are errors, docstrings become field help.
 
     Validators are built on first use (``defer_build``), so importing the schema costs
-    little and ``physio validate`` builds only the document kinds it meets.
+    little and ``physio validate`` builds only the document kinds it meets. An empty default
+    is ``default_factory=lambda: []``, not ``list``: pydantic reads each factory's signature,
+    and a builtin's is text, which inspect parses with tokenize's patterns (3 ms to compile).
     """
 
     model_config = ConfigDict(

@@ -161,7 +161,7 @@ class PatientProfile(StrictModel):
     """Anchors of the perceived-exertion mapping."""
     noise_sd: float = Field(default=0.5, ge=0.0, le=10.0)
     """Standard deviation, in reps, of the Gaussian noise on each set's baseline reps."""
-    answers: list[AnswerBand] = Field(default_factory=list, max_length=len(BORG_WORDS))
+    answers: list[AnswerBand] = Field(default_factory=lambda: [], max_length=len(BORG_WORDS))
     """What the patient says when asked about exertion, per Borg CR10 band, lowest first; a
     band left out is answered with its words ("It felt very hard.")."""
     pain: PainReports | None = None

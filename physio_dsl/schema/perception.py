@@ -219,7 +219,7 @@ class ExerciseCatalogue(StrictModel):
     """Human-readable name."""
     description: str = Field(default="", max_length=2000)
     """What this catalogue is for, in plain words."""
-    devices: dict[str, SensorId] = Field(default_factory=dict, max_length=16)
+    devices: dict[str, SensorId] = Field(default_factory=lambda: {}, max_length=16)
     """Which logged-data device folder is which sensor: a part of the folder name (such as
     the serial number ``673B204B``) mapped to ``upper_arm`` or ``wrist``. Not needed when the
     device names contain ``upper arm`` or ``wrist``."""

@@ -527,9 +527,9 @@ class TrainSpec(StrictModel):
     simulated with the heuristic policy at the training seed (every attended session, each
     played on the training plan). The course names the patient and patterns; ``plan``
     defaults to its last stage. Tabular Q-learning only."""
-    patients: list[str] = Field(default_factory=list, max_length=50)
+    patients: list[str] = Field(default_factory=lambda: [], max_length=50)
     """Patient files or folders (relative to this config); empty: the plan's cohort."""
-    patterns: list[str] = Field(default_factory=list, max_length=50)
+    patterns: list[str] = Field(default_factory=lambda: [], max_length=50)
     """Pattern files or folders (relative to this config); empty: the plan's cohort."""
     seed: int = Field(default=0, ge=0, le=2**63 - 1)
     """Training seed; the same seed gives the same policy."""

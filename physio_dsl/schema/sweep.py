@@ -219,7 +219,7 @@ class PruningSpec(StrictModel):
     warmup_steps: int = Field(default=0, ge=0, le=1000)
     """Intermediate evaluations of a trial before it may be pruned."""
     fractions: list[Annotated[float, Field(gt=0.0, lt=1.0)]] = Field(
-        default_factory=list, max_length=8
+        default_factory=lambda: [], max_length=8
     )
     """Fractions of the training steps (increasing) at which the first seed is also
     trained and evaluated before full training, e.g. [0.25]: a cheap early look."""
