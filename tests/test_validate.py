@@ -334,6 +334,33 @@ def test_models_made_after_validate_look_for_pydantic_plugins_again(tmp_path):
     assert done.stdout.split() == ["0", "1", "{}", "True"]
 
 
+def test_validate_leaves_next_to_no_cyclic_garbage_and_the_collector_on(tmp_path):
+    # validate runs with the cyclic collector off (it would only rescan what the imports
+    # made); that stays sound while a run, good files or bad, leaves little for it to find.
+    code = (
+        "import gc\n"
+        "gc.disable()\n"
+        "from physio_dsl.cli import main\n"
+        "gc.collect()\n"
+        f"codes = [main(['validate', *{SHIPPED!r}]), main(['validate', 'tests/data/invalid'])]\n"
+        "garbage = gc.collect()\n"
+        "gc.enable()\n"
+        "codes.append(main(['validate', 'plans']))\n"
+        "print(codes, gc.isenabled(), garbage)\n"
+    )
+    done = subprocess.run(
+        [sys.executable, "-c", code],
+        cwd=ROOT,
+        env=_fresh_env(tmp_path),
+        capture_output=True,
+        text=True,
+    )
+    assert done.returncode == 0, done.stderr
+    codes, enabled, garbage = done.stdout.strip().rsplit(" ", 2)
+    assert (codes, enabled) == ("[0, 1, 0]", "True")  # switched back on after validate
+    assert int(garbage) < 5_000  # objects in cycles left by both runs: 432 when measured
+
+
 def _cpu_seconds(args: list[str], env: dict[str, str]) -> float:
     before = resource.getrusage(resource.RUSAGE_CHILDREN)
     subprocess.run(args, cwd=ROOT, env=env, capture_output=True, check=True)

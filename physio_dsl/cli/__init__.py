@@ -12,11 +12,15 @@ plugins (unless ``PYDANTIC_DISABLE_PLUGINS`` says otherwise): looking for them r
 entry points of every installed package, and no plugin changes what is valid. With the
 search off, pydantic would still import its plugin loader, and with it ``importlib.metadata``
 (email, zipfile and more: a tenth of validate's start); a stand-in loader that finds no
-plugin, as pydantic's own finds none with the search off, serves while validate runs.
+plugin, as pydantic's own finds none with the search off, serves while validate runs. The
+cyclic garbage collector is off meanwhile: validate leaves next to no cyclic garbage (432
+objects for the shipped files and the invalid examples), and the collector would only scan
+again and again what the imports made (2-4% of validate's CPU time).
 """
 
 from __future__ import annotations
 
+import gc
 import os
 import sys
 import types
@@ -68,10 +72,13 @@ def _no_plugins() -> tuple[()]:
     return ()
 
 
-def _validate_without_plugins(paths: list[Path], json_out: bool, strict: bool) -> None:
+def _validate_lean(paths: list[Path], json_out: bool, strict: bool) -> None:
     """``physio validate`` with pydantic's plugin search off, unless the environment sets it
     (the schema builds its first validator on import, so the switch comes first), through a
-    stand-in plugin loader unless pydantic's own is loaded already."""
+    stand-in plugin loader unless pydantic's own is loaded already; and the cyclic garbage
+    collector off until it returns."""
+    collecting = gc.isenabled()
+    gc.disable()
     key = "PYDANTIC_DISABLE_PLUGINS"
     given = os.environ.get(key)
     stand_in = None
@@ -90,6 +97,8 @@ def _validate_without_plugins(paths: list[Path], json_out: bool, strict: bool) -
             del sys.modules[_PLUGIN_LOADER]  # the real loader is imported if asked for later
         if given is None:
             del os.environ[key]
+        if collecting:
+            gc.enable()
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -98,7 +107,7 @@ def main(argv: list[str] | None = None) -> int:
     try:
         validate_args = _plain_validate(args)
         if validate_args is not None:
-            _validate_without_plugins(*validate_args)
+            _validate_lean(*validate_args)
         else:
             _typer_app()(args=args, prog_name="physio", standalone_mode=True)
     except SystemExit as exc:  # typer exits with the command's code (2 on usage errors)
