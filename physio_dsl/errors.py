@@ -6,9 +6,10 @@ A :class:`Problem` is one user-facing complaint about one place in one file; it 
 
 from __future__ import annotations
 
+import sys
 from dataclasses import asdict, dataclass, field
 
-__all__ = ["PhysioError", "Problem", "InvalidDocument"]
+__all__ = ["PhysioError", "Problem", "InvalidDocument", "note", "warn"]
 
 
 @dataclass(frozen=True)
@@ -49,3 +50,15 @@ class InvalidDocument(PhysioError):
 
     def __str__(self) -> str:
         return "\n".join(p.format() for p in self.problems)
+
+
+def note(message: str) -> None:
+    """Tell the user what a command is doing while it goes on: one ``physio: MESSAGE`` line
+    on stderr (stdout stays the command's output)."""
+    print(f"physio: {message}", file=sys.stderr, flush=True)
+
+
+def warn(message: str) -> None:
+    """A note about something that went other than asked (a fallback, a refused cache):
+    one ``physio: warning: MESSAGE`` line on stderr."""
+    note(f"warning: {message}")

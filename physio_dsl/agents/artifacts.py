@@ -11,7 +11,6 @@ evaluation reads without loading torch (:mod:`.action_table`).
 from __future__ import annotations
 
 import json
-import sys
 import zipfile
 from pathlib import Path
 from typing import Any
@@ -21,7 +20,7 @@ import yaml
 
 from ..atomic import write_folder_atomic
 from ..compile import CompiledModel
-from ..errors import PhysioError
+from ..errors import PhysioError, note
 from ..schema.policy import ActionSpec, StateSpec
 from .action_table import (
     ACTIONS_FILE,
@@ -212,13 +211,13 @@ def _load_ppo(folder: Path, meta: dict[str, Any], model: CompiledModel) -> Polic
             return TabulatedNetwork(
                 str(meta["name"]), stored, lambda: _load_network(folder, meta, model)
             )
-        _note(f"{table_file}: {stored}; computing it again from the network")
+        note(f"{table_file}: {stored}; computing it again from the network")
     network = _load_network(folder, meta, model)
     table = network.act_states(np.arange(n_states, dtype=np.int64))  # type: ignore[attr-defined]
     try:
         write_action_table(table_file, key, table)
     except PhysioError as exc:  # a read-only store: the network is used as it is
-        _note(f"{exc} (the network's action table is not kept)")
+        note(f"{exc} (the network's action table is not kept)")
     return network
 
 
@@ -244,10 +243,6 @@ def _load_network(folder: Path, meta: dict[str, Any], model: CompiledModel) -> P
             f"do not fit this state and action set"
         )
     return policy
-
-
-def _note(message: str) -> None:
-    print(f"physio: {message}", file=sys.stderr, flush=True)
 
 
 def load_policy(path: Path | str, model: CompiledModel) -> Policy:

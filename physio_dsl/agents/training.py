@@ -15,7 +15,7 @@ from typing import Any
 import numpy as np
 
 from ..compile.training import TrainingProblem, build_problem
-from ..errors import PhysioError
+from ..errors import PhysioError, note
 from ..loader import display_path
 from ..loader.shipped import content_root
 from ..loader.training import PolicySource
@@ -120,10 +120,6 @@ def training_hash(problem: TrainingProblem, choice: AlgorithmChoice, steps: int,
     return config_hash(resolve_config(problem, choice, steps, seed, Path.cwd()), problem)
 
 
-def _stderr(message: str) -> None:
-    print(message, file=sys.stderr)
-
-
 def train_policy(
     config: PolicySource,
     plan: str | Path | None = None,
@@ -133,7 +129,7 @@ def train_policy(
     command: list[str] | None = None,
     progress: bool = True,
     eval_freq: int | None = None,
-    log: Callable[[str], None] = _stderr,
+    log: Callable[[str], None] = note,
 ) -> TrainOutcome:
     """Train ``config`` and write its policy folder: ``out``, by default the policy store's
     ``<name>-<config hash>`` (see :mod:`physio_dsl.agents.store`).

@@ -29,7 +29,7 @@ from ..agents.store import policy_folder
 from ..agents.tabular import TablePolicy
 from ..agents.training import package_versions
 from ..compile.training import build_problem
-from ..errors import PhysioError
+from ..errors import PhysioError, note
 from .evaluate import Estimate, NoOverlap, estimate, prepare, replay
 from .logs import LoggedSessions, read_logged_sessions
 from .rewards import plan_rewards
@@ -159,7 +159,7 @@ def train_from_logs(
     force: bool = False,
     seed: int = 0,
     command: list[str] | None = None,
-    log: Callable[[str], None] = lambda m: print(m, file=sys.stderr),
+    log: Callable[[str], None] = note,
 ) -> OfflineOutcome:
     """Learn ``config``'s table from the logged sessions and save it if the gate passes.
 

@@ -15,21 +15,15 @@ which need nothing optional) is not guarded: its errors are bugs and propagate.
 from __future__ import annotations
 
 import dataclasses
-import sys
 from collections.abc import Callable, Sequence
 
-from ..errors import PhysioError
+from ..errors import PhysioError, warn
 from .reading import ExertionInterpreter, ExertionReading
 
-__all__ = ["Backend", "FallbackInterpreter", "warn_on_stderr"]
+__all__ = ["Backend", "FallbackInterpreter"]
 
 Backend = tuple[str, Callable[[], ExertionInterpreter]]
 """An interpreter's name and how to build it (called once, when it is first needed)."""
-
-
-def warn_on_stderr(message: str) -> None:
-    """The default report of a fallback: one ``physio: warning:`` line on stderr."""
-    print(f"physio: warning: {message}", file=sys.stderr, flush=True)
 
 
 class FallbackInterpreter:
@@ -45,7 +39,7 @@ class FallbackInterpreter:
         self._chain = list(chain)
         self._built: dict[int, ExertionInterpreter] = {}
         self._at = 0
-        self.on_fallback = on_fallback or warn_on_stderr
+        self.on_fallback = on_fallback or warn
         self.failures: list[str] = []
         """Every fallback so far, in the words given to ``on_fallback``."""
 

@@ -14,12 +14,15 @@ from collections.abc import Callable
 from concurrent.futures import Future, ProcessPoolExecutor
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from ..errors import InvalidDocument, PhysioError, Problem
 from ..schema.common import repeated
 from .learned import LearnedPolicy, cached_or_trained
 from .plan_run import RunOptions
+
+if TYPE_CHECKING:
+    from ..loader import PlanBundle
 
 __all__ = [
     "PlanOutcome",
@@ -122,8 +125,8 @@ class PreparedBatch:
     """The plans ready to evaluate, in the order given."""
     learned: dict[str, LearnedPolicy]
     """Trained policies by config path (resolved)."""
-    bundles: dict[str, Any] = field(default_factory=dict)
-    """The loaded plans by path (:class:`~physio_dsl.loader.PlanBundle`)."""
+    bundles: dict[str, PlanBundle] = field(default_factory=dict)
+    """The loaded plans by path."""
 
 
 def prepare_batch(
@@ -139,7 +142,7 @@ def prepare_batch(
     from ..loader import load_plan
 
     outcomes = {str(p): PlanOutcome(plan=p) for p in plans}
-    bundles = {}
+    bundles: dict[str, PlanBundle] = {}
     valid: list[Path] = []
     needs: dict[str, tuple[Path, Path]] = {}
     for path in plans:
@@ -280,7 +283,7 @@ def run_batch(
     return BatchResult([outcomes[str(p)] for p in plans], learned)
 
 
-def _sets_evaluated(bundle: Any, options: RunOptions) -> int:
+def _sets_evaluated(bundle: PlanBundle, options: RunOptions) -> int:
     """How many sets a plan's evaluation plays (every policy, patient, pattern and episode):
     what its time grows with."""
     ev = bundle.plan.evaluate

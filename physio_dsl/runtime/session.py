@@ -40,14 +40,13 @@ from datetime import UTC, datetime
 from pathlib import Path
 from typing import Any
 
-from ..errors import InvalidDocument, PhysioError
+from ..errors import InvalidDocument, PhysioError, warn
 from ..perception import (
     CounterUnavailable,
     ExertionInterpreter,
     interpret_exertion,
     make_interpreter,
 )
-from ..perception.fallback import warn_on_stderr
 from ..perception.pain import PainLevel
 from ..schema.borg import BORG_CR10
 from ..session import MAX_OBSERVED_REPS, SessionEngine, find_patient, find_pattern, wording
@@ -1042,7 +1041,7 @@ class Notices:
     until the log line of the set being played takes it."""
 
     def __init__(self, say: Callable[[str], None] | None = None) -> None:
-        self._say = say or warn_on_stderr
+        self._say = say or warn
         self._pending: list[str] = []
 
     def __call__(self, message: str) -> None:
