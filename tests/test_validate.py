@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import ast
+import importlib
 import json
 import os
 import resource
@@ -311,6 +312,25 @@ def test_validate_imports_the_schema_and_the_loader_and_nothing_heavier(tmp_path
     assert {f"physio_dsl.schema.{m}" for m in ("plan", "policy", "sweep", "course")} <= ours
     # The stand-in plugin loader is gone once validate returns.
     assert "pydantic.plugin._loader" not in loaded
+
+
+def test_validate_reports_alike_through_the_stand_in_plugin_loader(tmp_path, capsys):
+    # Here through pydantic's own loader, in a fresh process through the stand-in: both
+    # report every broken example the same, byte for byte.
+    importlib.import_module("pydantic.plugin._loader")
+    args = ["validate", "--json", "tests/data/invalid", *SHIPPED]
+    with pytest.MonkeyPatch.context() as mp:
+        mp.chdir(ROOT)
+        assert main(args) == 1
+    here = capsys.readouterr()
+    env = _fresh_env(tmp_path)
+    env.pop("PYDANTIC_DISABLE_PLUGINS", None)
+    done = subprocess.run(
+        [sys.executable, "-c", CLI, *args], cwd=ROOT, env=env, capture_output=True, text=True
+    )
+    assert done.returncode == 1
+    assert (done.stdout, done.stderr) == (here.out, here.err)
+    assert json.loads(done.stdout)["problems"]
 
 
 def test_models_made_after_validate_look_for_pydantic_plugins_again(tmp_path):
