@@ -163,6 +163,16 @@ def _fresh_env(pycache: Path) -> dict[str, str]:
     return env
 
 
+def _fresh_python(tmp_path: Path, *args: str) -> subprocess.CompletedProcess[str]:
+    """``python -c ARGS...`` from the repository root, as an installed physio runs, with
+    pydantic's plugin search left to physio."""
+    env = _fresh_env(tmp_path)
+    env.pop("PYDANTIC_DISABLE_PLUGINS", None)
+    return subprocess.run(
+        [sys.executable, "-c", *args], cwd=ROOT, env=env, capture_output=True, text=True
+    )
+
+
 def test_validation_imports_neither_numba_nor_numpy_nor_torch(tmp_path):
     done = subprocess.run(
         [sys.executable, "-X", "importtime", "-c", CLI, "validate", *SHIPPED],
@@ -254,11 +264,7 @@ def test_validate_loads_neither_typer_nor_pydantic_plugins(tmp_path):
         "print(code, 'typer' in sys.modules, plugins._plugins,"
         " os.environ.get('PYDANTIC_DISABLE_PLUGINS'))\n"
     )
-    env = _fresh_env(tmp_path)
-    env.pop("PYDANTIC_DISABLE_PLUGINS", None)
-    done = subprocess.run(
-        [sys.executable, "-c", code], cwd=ROOT, env=env, capture_output=True, text=True
-    )
+    done = _fresh_python(tmp_path, code)
     assert done.returncode == 0, done.stderr
     # Exit 0, typer never imported, the plugin search never run, the environment restored.
     assert done.stdout.split() == ["0", "False", "None", "None"]
@@ -289,11 +295,7 @@ def test_validate_imports_the_schema_and_the_loader_and_nothing_heavier(tmp_path
         f"code = main(['validate', *{SHIPPED!r}])\n"
         "print(code, sorted(set(sys.modules) - before))\n"
     )
-    env = _fresh_env(tmp_path)
-    env.pop("PYDANTIC_DISABLE_PLUGINS", None)
-    done = subprocess.run(
-        [sys.executable, "-c", code], cwd=ROOT, env=env, capture_output=True, text=True
-    )
+    done = _fresh_python(tmp_path, code)
     assert done.returncode == 0, done.stderr
     code_out, _, listed = done.stdout.strip().partition(" ")
     assert code_out == "0"
@@ -323,11 +325,7 @@ def test_validate_reports_alike_through_the_stand_in_plugin_loader(tmp_path, cap
         mp.chdir(ROOT)
         assert main(args) == 1
     here = capsys.readouterr()
-    env = _fresh_env(tmp_path)
-    env.pop("PYDANTIC_DISABLE_PLUGINS", None)
-    done = subprocess.run(
-        [sys.executable, "-c", CLI, *args], cwd=ROOT, env=env, capture_output=True, text=True
-    )
+    done = _fresh_python(tmp_path, CLI, *args)
     assert done.returncode == 1
     assert (done.stdout, done.stderr) == (here.out, here.err)
     assert json.loads(done.stdout)["problems"]
@@ -344,11 +342,7 @@ def test_models_made_after_validate_look_for_pydantic_plugins_again(tmp_path):
         "from pydantic.plugin import _loader\n"
         "print(code, Later(x=1).x, _loader._plugins, 'importlib.metadata' in sys.modules)\n"
     )
-    env = _fresh_env(tmp_path)
-    env.pop("PYDANTIC_DISABLE_PLUGINS", None)
-    done = subprocess.run(
-        [sys.executable, "-c", code], cwd=ROOT, env=env, capture_output=True, text=True
-    )
+    done = _fresh_python(tmp_path, code)
     assert done.returncode == 0, done.stderr
     # pydantic's own loader, imported when the later model was made, ran its search.
     assert done.stdout.split() == ["0", "1", "{}", "True"]
@@ -368,13 +362,7 @@ def test_validate_leaves_next_to_no_cyclic_garbage_and_the_collector_on(tmp_path
         "codes.append(main(['validate', 'plans']))\n"
         "print(codes, gc.isenabled(), garbage)\n"
     )
-    done = subprocess.run(
-        [sys.executable, "-c", code],
-        cwd=ROOT,
-        env=_fresh_env(tmp_path),
-        capture_output=True,
-        text=True,
-    )
+    done = _fresh_python(tmp_path, code)
     assert done.returncode == 0, done.stderr
     codes, enabled, garbage = done.stdout.strip().rsplit(" ", 2)
     assert (codes, enabled) == ("[0, 1, 0]", "True")  # switched back on after validate

@@ -554,14 +554,13 @@ def _parse_fast(text: str) -> _Parsed | None:
         node = loader.get_single_node()
         if node is None:
             return None
-        positions: dict[Loc, tuple[int, int]] = {}
-        key_positions: dict[Loc, tuple[int, int]] = {}
-        data = _plain_value(loader, node, (), positions, key_positions, set())
+        document = _PlainDocument(loader)
+        data = document.value(node, ())
     except (yaml.YAMLError, RecursionError, _NotPlain):
         return None
     finally:
         loader.dispose()
-    return data, positions, key_positions
+    return data, document.positions, document.key_positions
 
 
 _TAG = "tag:yaml.org,2002:"
@@ -573,48 +572,49 @@ class _NotPlain(Exception):
     """The document holds something the reference parser must decide."""
 
 
-def _plain_value(
-    loader: Any,
-    node: Node,
-    loc: Loc,
-    positions: dict[Loc, tuple[int, int]],
-    key_positions: dict[Loc, tuple[int, int]],
-    seen: set[int],
-) -> Any:
-    """``node``'s value as pyyaml's safe constructor builds it (the same values, in one walk
-    that also records the (line, col) of every value and key).
+class _PlainDocument:
+    """One walk of libyaml's nodes that builds each value as pyyaml's safe constructor does
+    (the same values) and records the (line, col) of every value and key."""
 
-    Raises:
-        _NotPlain: at a node reached twice (an alias), nesting deeper than
-            :data:`_FAST_DEPTH`, a list or mapping with a tag of its own, a key that is not
-            a scalar, is repeated, or is a merge (``<<``) or ``=`` key.
-    """
-    if id(node) in seen or len(loc) > _FAST_DEPTH:
-        raise _NotPlain
-    seen.add(id(node))
-    positions[loc] = (node.start_mark.line + 1, node.start_mark.column + 1)
-    if isinstance(node, ScalarNode):
-        return node.value if node.tag == _STR else loader.construct_object(node)
-    if isinstance(node, SequenceNode) and node.tag == _SEQ:
-        return [
-            _plain_value(loader, item, (*loc, i), positions, key_positions, seen)
-            for i, item in enumerate(node.value)
-        ]
-    if not (isinstance(node, MappingNode) and node.tag == _MAP):
-        raise _NotPlain
-    data: dict[Any, Any] = {}
-    for key_node, value_node in node.value:
-        if not isinstance(key_node, ScalarNode) or id(key_node) in seen:
+    def __init__(self, loader: Any) -> None:
+        self.loader = loader
+        self.positions: dict[Loc, tuple[int, int]] = {}
+        self.key_positions: dict[Loc, tuple[int, int]] = {}
+        self.seen: set[int] = set()
+
+    def value(self, node: Node, loc: Loc) -> Any:
+        """The value of ``node``, found at ``loc``.
+
+        Raises:
+            _NotPlain: at a node reached twice (an alias), nesting deeper than
+                :data:`_FAST_DEPTH`, a list or mapping with a tag of its own, a key that is
+                not a scalar, is repeated, or is a merge (``<<``) or ``=`` key.
+        """
+        seen = self.seen
+        if id(node) in seen or len(loc) > _FAST_DEPTH:
             raise _NotPlain
-        seen.add(id(key_node))
-        tag = key_node.tag
-        key = key_node.value if tag == _STR else loader.construct_object(key_node)
-        if key in data or tag in _KEY_TAGS_ASIDE:
+        seen.add(id(node))
+        self.positions[loc] = (node.start_mark.line + 1, node.start_mark.column + 1)
+        if isinstance(node, ScalarNode):
+            return node.value if node.tag == _STR else self.loader.construct_object(node)
+        if isinstance(node, SequenceNode) and node.tag == _SEQ:
+            return [self.value(item, (*loc, i)) for i, item in enumerate(node.value)]
+        if not (isinstance(node, MappingNode) and node.tag == _MAP):
             raise _NotPlain
-        child = (*loc, key)
-        key_positions[child] = (key_node.start_mark.line + 1, key_node.start_mark.column + 1)
-        data[key] = _plain_value(loader, value_node, child, positions, key_positions, seen)
-    return data
+        data: dict[Any, Any] = {}
+        for key_node, value_node in node.value:
+            if not isinstance(key_node, ScalarNode) or id(key_node) in seen:
+                raise _NotPlain
+            seen.add(id(key_node))
+            tag = key_node.tag
+            key = key_node.value if tag == _STR else self.loader.construct_object(key_node)
+            if key in data or tag in _KEY_TAGS_ASIDE:
+                raise _NotPlain
+            child = (*loc, key)
+            mark = key_node.start_mark
+            self.key_positions[child] = (mark.line + 1, mark.column + 1)
+            data[key] = self.value(value_node, child)
+        return data
 
 
 def _parse(text: str, shown: str) -> _Parsed:
