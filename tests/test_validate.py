@@ -270,10 +270,19 @@ def test_validate_loads_neither_typer_nor_pydantic_plugins(tmp_path):
     assert done.stdout.split() == ["0", "False", "None", "None"]
 
 
-# Never loaded by validate: the command-line framework (typer parses the other commands),
-# the package metadata pydantic's plugin search reads (importlib.metadata pulls in email,
-# zipfile, socket: a tenth of validate's start), anything numerical.
-NOT_FOR_VALIDATE = ("typer", "click", "rich", "importlib.metadata", "email", "zipfile", *HEAVY)
+# Never loaded by validate of good files: the command-line framework (typer parses the
+# other commands), the package metadata pydantic's plugin search reads (importlib.metadata
+# pulls in email, zipfile, socket: a tenth of validate's start), anything numerical.
+NOT_FOR_VALIDATE = (
+    "typer",
+    "click",
+    "rich",
+    "importlib.metadata",
+    "email",
+    "zipfile",
+    "difflib",  # suggestions for a misspelt name: good files need none
+    *HEAVY,
+)
 # The physio_dsl modules validate may load: the schema, the loader, and the CLI's own.
 VALIDATE_PACKAGES = ("physio_dsl.schema.", "physio_dsl.loader.")
 VALIDATE_MODULES = {

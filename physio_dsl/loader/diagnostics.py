@@ -2,14 +2,13 @@
 
 from __future__ import annotations
 
-import difflib
 import re
 from typing import Any
 
 from pydantic import ValidationError
 
 from ..errors import Problem
-from ..schema.common import MODES, TOLERANCES
+from ..schema.common import MODES, TOLERANCES, closest_hint
 from .yaml_source import Loc, SourceDoc, field_words
 
 __all__ = ["problems_from_validation"]
@@ -192,8 +191,7 @@ def did_you_mean(written: Any, allowed: tuple[str, ...]) -> str:
     if not isinstance(written, str) or not allowed:
         return ""
     same = [a for a in allowed if a.lower() == written.strip().lower()]
-    close = same or difflib.get_close_matches(written, allowed, n=1, cutoff=0.6)
-    return f"; did you mean '{close[0]}'?" if close else ""
+    return closest_hint(written, allowed, likely=same)
 
 
 def _short(value: Any) -> str:

@@ -11,12 +11,12 @@ catalogue declaring an id wins: a clinic's own catalogue can reword a shipped ex
 
 from __future__ import annotations
 
-import difflib
 from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
 from ..errors import InvalidDocument, Problem
+from ..schema.common import closest_hint
 from ..schema.perception import ExerciseCatalogue, ExerciseSensing
 from .documents import display_path, validate_source
 from .library import documents_of_kind
@@ -140,8 +140,7 @@ class ExerciseIndex:
         known = self.known()
         same = [k for k in known if k == exercise_id.strip().lower()]
         # Ids share endings (_rotation, _row), so be strict, as for patient ids.
-        close = same or difflib.get_close_matches(exercise_id, known, n=1, cutoff=0.75)
-        hint = f"; did you mean '{close[0]}'?" if close else ""
+        hint = closest_hint(exercise_id, known, 0.75, likely=same)
         where = ", ".join(display_path(p) for p in self.files) or "none found"
         return (
             f"unknown exercise {exercise_id!r}{hint} (known: {', '.join(known)}, from {where}; "

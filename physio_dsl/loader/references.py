@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import difflib
 from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -10,7 +9,7 @@ from typing import Any
 
 from ..errors import InvalidDocument, Problem
 from ..schema import BUILTIN_POLICIES, PatientProfile, PerformancePattern, RewardSpec
-from ..schema.common import repeated
+from ..schema.common import closest_hint, repeated
 from .documents import Loaded, display_path, document_kind, load_document
 from .exercises import DeclaredExercise, ExerciseIndex, catalogue_files, plan_ready
 from .library import Library, default_libraries, is_path_ref, yaml_files
@@ -105,10 +104,7 @@ class Resolver:
             )
             return None
         # A typo or a shortened id; ids share suffixes (_performer, _day), so be strict.
-        close = [k for k in known if k.startswith(ref)] or difflib.get_close_matches(
-            ref, known, n=1, cutoff=0.75
-        )
-        hint = f"; did you mean '{close[0]}'?" if close else ""
+        hint = closest_hint(ref, known, 0.75, likely=[k for k in known if k.startswith(ref)])
         self._here(loc, f"unknown {library.kind} '{ref}'{hint} (known: {', '.join(known)})")
         return None
 

@@ -9,7 +9,6 @@ valid policy config. Problems point at the sweep file's line and column.
 from __future__ import annotations
 
 import copy
-import difflib
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -18,6 +17,7 @@ from pydantic import ValidationError
 
 from ..errors import InvalidDocument, Problem
 from ..schema import PolicyConfig
+from ..schema.common import closest_hint
 from ..schema.sweep import CategoricalParam, SearchParam, SweepSpec, parse_path
 from .bundle import load_policy_config
 from .documents import display_path, load_document
@@ -74,8 +74,7 @@ def _step(node: Any, part: str | int, done: tuple[str | int, ...]) -> Any:
         raise PathError(f"{where} is {kind}, so '.{part}' names nothing")
     if part not in node:
         fields = sorted(k for k in node if k != "kind")
-        close = difflib.get_close_matches(part, fields, n=1, cutoff=0.6)
-        hint = f"; did you mean '{close[0]}'?" if close else ""
+        hint = closest_hint(part, fields)
         owner = f"{where} ({node['kind']})" if "kind" in node and done else where
         raise PathError(f"'{part}' is not a field of {owner}{hint} (fields: {', '.join(fields)})")
     return node[part]

@@ -1,8 +1,7 @@
 """Shared vocabulary and the strict base model every YAML document kind builds on."""
 
-import difflib
 import sys
-from collections.abc import Iterable
+from collections.abc import Iterable, Sequence
 from typing import Annotated, Any, Literal
 
 from pydantic import (
@@ -28,6 +27,7 @@ __all__ = [
     "ToleranceId",
     "Slug",
     "StrictModel",
+    "closest_hint",
     "repeated",
     "unique_by",
 ]
@@ -81,6 +81,17 @@ def repeated(names: Iterable[str | None]) -> list[str]:
         if name is not None:
             (again if name in seen else seen).add(name)
     return sorted(again)
+
+
+def closest_hint(
+    written: str, known: Sequence[str], cutoff: float = 0.6, likely: Sequence[str] = ()
+) -> str:
+    """``"; did you mean 'X'?"`` naming the first of ``likely``, or else the name in ``known``
+    spelt most like ``written`` (difflib's ratio at least ``cutoff``); "" when none is."""
+    import difflib  # only for a mistake: checking good files never loads it
+
+    close = list(likely) or difflib.get_close_matches(written, known, n=1, cutoff=cutoff)
+    return f"; did you mean '{close[0]}'?" if close else ""
 
 
 def unique_by(attr: str, message: str) -> AfterValidator:
@@ -164,8 +175,7 @@ class StrictModel(BaseModel):
                 kind = err["type"]
                 if kind == "extra_forbidden" and len(err["loc"]) == 1:
                     key = str(err["loc"][0])
-                    close = difflib.get_close_matches(key, allowed, n=1, cutoff=0.6)
-                    hint = f"; did you mean '{close[0]}'?" if close else ""
+                    hint = closest_hint(key, allowed)
                     msg = f"unknown field '{key}'{hint} (allowed: {', '.join(allowed)})"
                     kind = "unknown_field"
                 details.append(

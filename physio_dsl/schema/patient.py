@@ -1,12 +1,11 @@
 """Patient profiles: exertion tolerance, the PE mapping's anchors, noise and verbal answers."""
 
-from difflib import get_close_matches
 from typing import Any, Literal, Self
 
 from pydantic import Field, field_validator, model_validator
 
 from .borg import BORG_WORDS, borg_words
-from .common import BorgScore, Slug, StrictModel, ToleranceId
+from .common import BorgScore, Slug, StrictModel, ToleranceId, closest_hint
 
 __all__ = ["PEAnchors", "AnswerBand", "PainReports", "ROMDecline", "PatientProfile"]
 
@@ -73,10 +72,8 @@ class AnswerBand(StrictModel):
     @classmethod
     def _borg_words(cls, label: str) -> str:
         if label not in BORG_WORDS:
-            close = [w for w in BORG_WORDS if w == label.strip().lower()] or get_close_matches(
-                label, BORG_WORDS, n=1, cutoff=0.6
-            )
-            hint = f"; did you mean '{close[0]}'?" if close else ""
+            same = [w for w in BORG_WORDS if w == label.strip().lower()]
+            hint = closest_hint(label, BORG_WORDS, likely=same)
             raise ValueError(
                 f"label must be Borg CR10 words, got {label!r}{hint} (one of: "
                 f"{', '.join(BORG_WORDS)})"
