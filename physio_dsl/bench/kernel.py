@@ -11,8 +11,9 @@ stable where absolute numbers are not. The baselines:
 - ``plain_python_env``: a hand-written pure-Python gymnasium environment
   (:mod:`physio_dsl.bench.plain_env`), what a user would write without the DSL: the
   headline ratio.
-- ``correctness_twin``: the project's general pure-Python twin
-  (:mod:`physio_dsl.twins.reference`); it exists to check the kernel, not to be fast.
+- ``correctness_twin``: the project's general pure-Python twin (:mod:`physio_dsl.twins`),
+  stepped as a gymnasium environment (:mod:`physio_dsl.bench.twin_env`); it exists to
+  check the kernel, not to be fast.
 
 The plain baselines model only the paper's session; for another ``--plan`` only the
 project kernel and the twin are measured. Nothing here is a test: it only reports.
@@ -112,7 +113,7 @@ def bench_sim(plan: Path, seconds: float = 1.5) -> dict[str, float]:
     from ..compile import compile_model
     from ..loader import load_plan
     from ..sim.simulate import cell_indices, simulate_returns
-    from ..twins.reference import ReferenceSessionEnv
+    from .twin_env import ReferenceSessionEnv
 
     bundle = load_plan(plan)
     model = compile_model(bundle.plan, bundle.patients, bundle.patterns, bundle.reward)

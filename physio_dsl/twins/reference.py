@@ -2,12 +2,13 @@
 
 It reads the pydantic models directly (not the compiled arrays) and follows the paper's
 equations line by line, with its own SplitMix64 in Python integers. Tests compare it with
-the numba kernels on random inputs; ``physio bench`` times it, as a plain gymnasium
-environment, against the kernels. Nothing here imports numba.
+the numba kernels on random inputs; ``physio bench`` times its equations, stepped as a
+gymnasium environment (:mod:`physio_dsl.bench.twin_env`), against the kernels. Nothing here
+imports numba.
 
 This module is the twin's one entry point; the parts live by concept in
 :mod:`.rng` (the random streams), :mod:`.expression` (reward expressions), :mod:`.model`
-(the equations, state and perception) and :mod:`.session` (sessions and the environment).
+(the equations, state and perception) and :mod:`.session` (whole sessions).
 The Q-learning twin is :mod:`.qlearning`.
 """
 
@@ -27,7 +28,7 @@ from .model import (
     state_code,
 )
 from .rng import SplitMix
-from .session import ReferenceSessionEnv, run_session
+from .session import run_session
 
 __all__ = [
     "SplitMix",
@@ -43,5 +44,4 @@ __all__ = [
     "pe_asked",
     "perceive",
     "run_session",
-    "ReferenceSessionEnv",
 ]

@@ -1,18 +1,14 @@
-"""The twin's sessions: one whole session under a named policy, and a gymnasium environment.
+"""The twin's session: one whole session under a named policy, set by set.
 
 :func:`run_session` gives the kernel's per-set records for the fixed, random, heuristic,
-oracle and table policies (the tests compare them field by field);
-:class:`ReferenceSessionEnv` steps the same model one set at a time (``physio bench``'s
-correctness-twin baseline).
+oracle and table policies (the tests compare them field by field). ``physio bench`` steps
+the twin's equations as a gymnasium environment of its own (:mod:`physio_dsl.bench.twin_env`).
 """
 
 from __future__ import annotations
 
 import math
 from typing import Any
-
-import gymnasium as gym
-from gymnasium import spaces
 
 from ..schema import ExercisePlan, PatientProfile, PerformancePattern
 from ..schema.policy import ActionSpec, StateSpec
@@ -21,7 +17,6 @@ from ..schema.sensing import PerceptionSpec
 from .model import (
     baselines,
     instructed_reps,
-    n_states,
     pe_asked,
     perceive,
     set_outcome,
@@ -38,7 +33,7 @@ from .rng import (
 )
 from .safety import shield_set
 
-__all__ = ["run_session", "ReferenceSessionEnv"]
+__all__ = ["run_session"]
 
 
 def _nearest(actions: list[float], fraction: float) -> int:
@@ -182,94 +177,3 @@ def run_session(
             }
         )
     return out
-
-
-class ReferenceSessionEnv(gym.Env):  # type: ignore[type-arg]
-    """A plain pure-Python gymnasium environment of the same model (the speed baseline).
-
-    ## Action Space
-    ``Discrete(len(actions))``: index into the adjustment grid (-70% ... +70%).
-
-    ## Observation Space
-    ``Discrete(n_states)``: the declared state code.
-
-    ## Reward
-    The declared reward (default Eq. 2), per set.
-
-    ## Episode End
-    After the last set of the plan.
-    """
-
-    def __init__(
-        self,
-        plan: ExercisePlan,
-        patients: list[PatientProfile],
-        patterns: list[PerformancePattern],
-        reward: RewardSpec,
-        state: StateSpec | None = None,
-        actions: ActionSpec | None = None,
-    ) -> None:
-        self.plan = plan
-        self.patients = patients
-        self.patterns = patterns
-        self.reward_spec = reward
-        self.spec_state = state or StateSpec()
-        self.grid = (actions or ActionSpec()).grid()
-        self.goals = plan.goal_per_set()
-        self.observation_space = spaces.Discrete(n_states(self.spec_state, plan))
-        self.action_space = spaces.Discrete(len(self.grid))
-        self._episode = 0
-        self._seed = 0
-
-    def reset(
-        self, *, seed: int | None = None, options: dict[str, Any] | None = None
-    ) -> tuple[int, dict[str, Any]]:
-        super().reset(seed=seed)
-        if seed is not None:
-            self._seed = seed
-            self._episode = 0
-        pick = SplitMix(self._seed, self._episode, 4)
-        self.patient = self.patients[pick.index(len(self.patients))]
-        pattern = self.patterns[pick.index(len(self.patterns))]
-        self.base = baselines(
-            pattern,
-            self.goals,
-            self.patient.noise_sd,
-            SplitMix(self._seed, self._episode, STREAM_PATIENT),
-        )
-        self._episode += 1
-        self.t = 0
-        self.achieved = [0] * self.plan.n_sets
-        self.instructed = [0] * self.plan.n_sets
-        self.last_pe: float | None = None
-        return self._obs(), {}
-
-    def _obs(self) -> int:
-        t = min(self.t, self.plan.n_sets - 1)
-        return state_code(
-            self.spec_state,
-            self.plan,
-            t,
-            self.patient.tolerance,
-            self.achieved,
-            self.instructed,
-            self.last_pe,
-        )
-
-    def step(self, action: int) -> tuple[int, float, bool, bool, dict[str, Any]]:
-        s = self.t
-        ins, ach, pe, r, _ = set_outcome(
-            self.reward_spec,
-            self.patient,
-            self.goals[s],
-            self.base[s],
-            self.grid[int(action)],
-            s + 1,
-            self.plan.n_sets,
-        )
-        self.instructed[s], self.achieved[s] = ins, ach
-        if pe_asked(self.plan, s):
-            self.last_pe = pe
-        self.t += 1
-        done = self.t >= self.plan.n_sets
-        return self._obs(), r, done, False, {}
