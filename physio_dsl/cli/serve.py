@@ -35,35 +35,36 @@ def say_carried(engine: SessionEngine, after: Path | None) -> None:
         )
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, kw_only=True)
 class ServeOptions:
-    """The command line of ``physio serve`` (see ``physio serve --help``)."""
+    """The command line of ``physio serve`` (see ``physio serve --help``); its defaults are
+    the options' own, declared once in ``commands.py``."""
 
     plan: Path
     log: Path
-    patient_id: str | None = None
-    profile: str | None = None
-    patient: str | None = None  # the old name, refused with a pointer to the new ones
-    pattern: str | None = None
-    policy: str = "heuristic"
-    stdio: bool = False
-    port: int | None = None
-    host: str = "127.0.0.1"
-    certfile: Path | None = None
-    keyfile: Path | None = None
-    insecure_lan: bool = False
-    heartbeat: float = 15.0
-    ros: bool = False
-    seed: int | None = None
-    simulate: bool = False
-    last_pe: float | None = None
-    after: Path | None = None
-    interpreter: str = "offline"
-    remind_after: float | None = None
-    min_confidence: float = 0.5
-    robot: Path | None = None
-    say_with: str | None = None
-    explore: float | None = None
+    patient_id: str | None
+    profile: str | None
+    patient: str | None  # the old name, refused with a pointer to the new ones
+    pattern: str | None
+    policy: str
+    stdio: bool
+    port: int | None
+    host: str
+    certfile: Path | None
+    keyfile: Path | None
+    insecure_lan: bool
+    heartbeat: float
+    ros: bool
+    seed: int | None
+    simulate: bool
+    last_pe: float | None
+    after: Path | None
+    interpreter: str
+    remind_after: float | None
+    min_confidence: float
+    robot: Path | None
+    say_with: str | None
+    explore: float | None
 
 
 def serve(o: ServeOptions) -> None:
