@@ -11,7 +11,7 @@ from __future__ import annotations
 import datetime as dt
 from collections.abc import Sequence
 from dataclasses import asdict, dataclass, field
-from typing import Any, TypedDict
+from typing import Any
 
 from ..schema.borg import borg_words
 from .progress_logs import LoggedSession, LoggedSet, ProgressLogs, ScheduledSession
@@ -144,24 +144,12 @@ def _percent(counted: int, instructed: int) -> float | None:
     return 100.0 * counted / instructed if instructed else None
 
 
-class _Sums(TypedDict):
-    sets: int
-    sets_skipped: int
-    goal: int
-    instructed: int
-    counted: int
-    counted_percent: float | None
-    mean_pe: float | None
-    rom_mean_deg: float | None
-
-
-def _sums(sets: list[LoggedSet]) -> _Sums:
-    """What a session and each of its exercises sum over their sets: the goal over every
-    set, the rest over the played ones (a set a safety rule skipped is only counted)."""
+def _exercise(name: str, sets: list[LoggedSet]) -> ExerciseDay:
     played = [s for s in sets if not s.skipped]
     instructed = sum(s.instructed for s in played)
     counted = sum(s.counted for s in played)
-    return _Sums(
+    return ExerciseDay(
+        exercise=name,
         sets=len(played),
         sets_skipped=len(sets) - len(played),
         goal=sum(s.goal for s in sets),
@@ -171,10 +159,6 @@ def _sums(sets: list[LoggedSet]) -> _Sums:
         mean_pe=_mean([s.pe for s in played if s.pe is not None]),
         rom_mean_deg=_mean([s.rom for s in played if s.rom is not None]),
     )
-
-
-def _exercise(name: str, sets: list[LoggedSet]) -> ExerciseDay:
-    return ExerciseDay(exercise=name, **_sums(sets))
 
 
 # Rules whose skipped sets are the rest of the session whatever block they are in.
@@ -216,7 +200,10 @@ def _stops(sets: list[LoggedSet]) -> tuple[dict[str, Any] | None, list[dict[str,
 
 def _session(number: int, logged: LoggedSession) -> SessionDay:
     sets = logged.sets
-    sums = _sums(sets)
+    played = [s for s in sets if not s.skipped]
+    instructed = sum(s.instructed for s in played)
+    counted = sum(s.counted for s in played)
+    heard = [s.pe for s in played if s.pe is not None]
     order: list[str] = []
     for s in sets:
         if s.exercise not in order:
@@ -229,9 +216,16 @@ def _session(number: int, logged: LoggedSession) -> SessionDay:
         day=logged.day,
         file=logged.file,
         origin=logged.origin,
-        **sums,
-        counted_per_set=sums["counted"] / sums["sets"] if sums["sets"] else None,
-        pe_heard=sum(1 for s in sets if not s.skipped and s.pe is not None),
+        sets=len(played),
+        sets_skipped=len(sets) - len(played),
+        goal=sum(s.goal for s in sets),
+        instructed=instructed,
+        counted=counted,
+        counted_per_set=counted / len(played) if played else None,
+        counted_percent=_percent(counted, instructed),
+        mean_pe=_mean(heard),
+        pe_heard=len(heard),
+        rom_mean_deg=_mean([s.rom for s in played if s.rom is not None]),
         exercises=[_exercise(e, [s for s in sets if s.exercise == e]) for e in order],
         safety=[{"set": s.set, "rule": s.shield, "skipped": s.skipped} for s in sets if s.shield],
         pain=[{"set": s.set, "level": s.pain, "body_part": s.body_part} for s in sets if s.pain],
