@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import ast
+import importlib
 import json
 import os
 import resource
@@ -161,6 +163,16 @@ def _fresh_env(pycache: Path) -> dict[str, str]:
     return env
 
 
+def _fresh_python(tmp_path: Path, *args: str) -> subprocess.CompletedProcess[str]:
+    """``python -c ARGS...`` from the repository root, as an installed physio runs, with
+    pydantic's plugin search left to physio."""
+    env = _fresh_env(tmp_path)
+    env.pop("PYDANTIC_DISABLE_PLUGINS", None)
+    return subprocess.run(
+        [sys.executable, "-c", *args], cwd=ROOT, env=env, capture_output=True, text=True
+    )
+
+
 def test_validation_imports_neither_numba_nor_numpy_nor_torch(tmp_path):
     done = subprocess.run(
         [sys.executable, "-X", "importtime", "-c", CLI, "validate", *SHIPPED],
@@ -252,14 +264,118 @@ def test_validate_loads_neither_typer_nor_pydantic_plugins(tmp_path):
         "print(code, 'typer' in sys.modules, plugins._plugins,"
         " os.environ.get('PYDANTIC_DISABLE_PLUGINS'))\n"
     )
-    env = _fresh_env(tmp_path)
-    env.pop("PYDANTIC_DISABLE_PLUGINS", None)
-    done = subprocess.run(
-        [sys.executable, "-c", code], cwd=ROOT, env=env, capture_output=True, text=True
-    )
+    done = _fresh_python(tmp_path, code)
     assert done.returncode == 0, done.stderr
     # Exit 0, typer never imported, the plugin search never run, the environment restored.
     assert done.stdout.split() == ["0", "False", "None", "None"]
+
+
+# Never loaded by validate of good files: the command-line framework (typer parses the
+# other commands), the package metadata pydantic's plugin search reads (importlib.metadata
+# pulls in email, zipfile, socket: a tenth of validate's start), anything numerical.
+NOT_FOR_VALIDATE = (
+    "typer",
+    "click",
+    "rich",
+    "importlib.metadata",
+    "email",
+    "zipfile",
+    "difflib",  # suggestions for a misspelt name: good files need none
+    *HEAVY,
+)
+# The physio_dsl modules validate may load: the schema, the loader, and the CLI's own.
+VALIDATE_PACKAGES = ("physio_dsl.schema.", "physio_dsl.loader.")
+VALIDATE_MODULES = {
+    "physio_dsl",
+    "physio_dsl.errors",
+    "physio_dsl.cli",
+    "physio_dsl.cli.console",
+    "physio_dsl.cli.validate",
+    "physio_dsl.schema",
+    "physio_dsl.loader",
+}
+
+
+def test_validate_imports_the_schema_and_the_loader_and_nothing_heavier(tmp_path):
+    code = (
+        "import sys\n"
+        "before = set(sys.modules)\n"
+        "from physio_dsl.cli import main\n"
+        f"code = main(['validate', *{SHIPPED!r}])\n"
+        "print(code, sorted(set(sys.modules) - before))\n"
+    )
+    done = _fresh_python(tmp_path, code)
+    assert done.returncode == 0, done.stderr
+    code_out, _, listed = done.stdout.strip().partition(" ")
+    assert code_out == "0"
+    loaded = set(ast.literal_eval(listed))
+    ours = {m for m in loaded if m.split(".")[0] == "physio_dsl"}
+    assert sorted(m for m in ours - VALIDATE_MODULES if not m.startswith(VALIDATE_PACKAGES)) == []
+    assert (
+        sorted(
+            m
+            for m in loaded
+            if m.startswith(tuple(f"{n}." for n in NOT_FOR_VALIDATE)) or m in NOT_FOR_VALIDATE
+        )
+        == []
+    )
+    # Every kind of document was checked: the whole schema was loaded.
+    assert {f"physio_dsl.schema.{m}" for m in ("plan", "policy", "sweep", "course")} <= ours
+    # The stand-in plugin loader is gone once validate returns.
+    assert "pydantic.plugin._loader" not in loaded
+
+
+def test_validate_reports_alike_through_the_stand_in_plugin_loader(tmp_path, capsys):
+    # Here through pydantic's own loader, in a fresh process through the stand-in: both
+    # report every broken example the same, byte for byte.
+    importlib.import_module("pydantic.plugin._loader")
+    args = ["validate", "--json", "tests/data/invalid", *SHIPPED]
+    with pytest.MonkeyPatch.context() as mp:
+        mp.chdir(ROOT)
+        assert main(args) == 1
+    here = capsys.readouterr()
+    done = _fresh_python(tmp_path, CLI, *args)
+    assert done.returncode == 1
+    assert (done.stdout, done.stderr) == (here.out, here.err)
+    assert json.loads(done.stdout)["problems"]
+
+
+def test_models_made_after_validate_look_for_pydantic_plugins_again(tmp_path):
+    code = (
+        "import sys\n"
+        "from pydantic import BaseModel\n"
+        "from physio_dsl.cli import main\n"
+        f"code = main(['validate', *{SHIPPED!r}])\n"
+        "class Later(BaseModel):\n"
+        "    x: int\n"
+        "from pydantic.plugin import _loader\n"
+        "print(code, Later(x=1).x, _loader._plugins, 'importlib.metadata' in sys.modules)\n"
+    )
+    done = _fresh_python(tmp_path, code)
+    assert done.returncode == 0, done.stderr
+    # pydantic's own loader, imported when the later model was made, ran its search.
+    assert done.stdout.split() == ["0", "1", "{}", "True"]
+
+
+def test_validate_leaves_next_to_no_cyclic_garbage_and_the_collector_on(tmp_path):
+    # validate runs with the cyclic collector off (it would only rescan what the imports
+    # made); that stays sound while a run, good files or bad, leaves little for it to find.
+    code = (
+        "import gc\n"
+        "gc.disable()\n"
+        "from physio_dsl.cli import main\n"
+        "gc.collect()\n"
+        f"codes = [main(['validate', *{SHIPPED!r}]), main(['validate', 'tests/data/invalid'])]\n"
+        "garbage = gc.collect()\n"
+        "gc.enable()\n"
+        "codes.append(main(['validate', 'plans']))\n"
+        "print(codes, gc.isenabled(), garbage)\n"
+    )
+    done = _fresh_python(tmp_path, code)
+    assert done.returncode == 0, done.stderr
+    codes, enabled, garbage = done.stdout.strip().rsplit(" ", 2)
+    assert (codes, enabled) == ("[0, 1, 0]", "True")  # switched back on after validate
+    assert int(garbage) < 5_000  # objects in cycles left by both runs: 432 when measured
 
 
 def _cpu_seconds(args: list[str], env: dict[str, str]) -> float:

@@ -1,8 +1,7 @@
 """Shared vocabulary and the strict base model every YAML document kind builds on."""
 
-import difflib
 import sys
-from collections.abc import Iterable
+from collections.abc import Iterable, Sequence
 from typing import Annotated, Any, Literal
 
 from pydantic import (
@@ -28,6 +27,7 @@ __all__ = [
     "ToleranceId",
     "Slug",
     "StrictModel",
+    "closest_hint",
     "repeated",
     "unique_by",
 ]
@@ -83,6 +83,17 @@ def repeated(names: Iterable[str | None]) -> list[str]:
     return sorted(again)
 
 
+def closest_hint(
+    written: str, known: Sequence[str], cutoff: float = 0.6, likely: Sequence[str] = ()
+) -> str:
+    """``"; did you mean 'X'?"`` naming the first of ``likely``, or else the name in ``known``
+    spelt most like ``written`` (difflib's ratio at least ``cutoff``); "" when none is."""
+    import difflib  # only for a mistake: checking good files never loads it
+
+    close = list(likely) or difflib.get_close_matches(written, known, n=1, cutoff=cutoff)
+    return f"; did you mean '{close[0]}'?" if close else ""
+
+
 def unique_by(attr: str, message: str) -> AfterValidator:
     """Validator of a list field whose items must differ in ``attr``: the error is
     ``message`` and the repeated values (``Annotated[list[X], unique_by(...)]``)."""
@@ -124,7 +135,9 @@ class StrictModel(BaseModel):
     """Base of every schema model: unknown keys are errors, docstrings become field help.
 
     Validators are built on first use (``defer_build``), so importing the schema costs
-    little and ``physio validate`` builds only the document kinds it meets.
+    little and ``physio validate`` builds only the document kinds it meets. An empty default
+    is ``default_factory=lambda: []``, not ``list``: pydantic reads each factory's signature,
+    and a builtin's is text, which inspect parses with tokenize's patterns (3 ms to compile).
     """
 
     model_config = ConfigDict(
@@ -162,8 +175,7 @@ class StrictModel(BaseModel):
                 kind = err["type"]
                 if kind == "extra_forbidden" and len(err["loc"]) == 1:
                     key = str(err["loc"][0])
-                    close = difflib.get_close_matches(key, allowed, n=1, cutoff=0.6)
-                    hint = f"; did you mean '{close[0]}'?" if close else ""
+                    hint = closest_hint(key, allowed)
                     msg = f"unknown field '{key}'{hint} (allowed: {', '.join(allowed)})"
                     kind = "unknown_field"
                 details.append(

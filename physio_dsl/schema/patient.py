@@ -1,12 +1,11 @@
 """Patient profiles: exertion tolerance, the PE mapping's anchors, noise and verbal answers."""
 
-from difflib import get_close_matches
 from typing import Any, Literal, Self
 
 from pydantic import Field, field_validator, model_validator
 
 from .borg import BORG_WORDS, borg_words
-from .common import BorgScore, Slug, StrictModel, ToleranceId
+from .common import BorgScore, Slug, StrictModel, ToleranceId, closest_hint
 
 __all__ = ["PEAnchors", "AnswerBand", "PainReports", "ROMDecline", "PatientProfile"]
 
@@ -73,10 +72,8 @@ class AnswerBand(StrictModel):
     @classmethod
     def _borg_words(cls, label: str) -> str:
         if label not in BORG_WORDS:
-            close = [w for w in BORG_WORDS if w == label.strip().lower()] or get_close_matches(
-                label, BORG_WORDS, n=1, cutoff=0.6
-            )
-            hint = f"; did you mean '{close[0]}'?" if close else ""
+            same = [w for w in BORG_WORDS if w == label.strip().lower()]
+            hint = closest_hint(label, BORG_WORDS, likely=same)
             raise ValueError(
                 f"label must be Borg CR10 words, got {label!r}{hint} (one of: "
                 f"{', '.join(BORG_WORDS)})"
@@ -161,7 +158,7 @@ class PatientProfile(StrictModel):
     """Anchors of the perceived-exertion mapping."""
     noise_sd: float = Field(default=0.5, ge=0.0, le=10.0)
     """Standard deviation, in reps, of the Gaussian noise on each set's baseline reps."""
-    answers: list[AnswerBand] = Field(default_factory=list, max_length=len(BORG_WORDS))
+    answers: list[AnswerBand] = Field(default_factory=lambda: [], max_length=len(BORG_WORDS))
     """What the patient says when asked about exertion, per Borg CR10 band, lowest first; a
     band left out is answered with its words ("It felt very hard.")."""
     pain: PainReports | None = None
