@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import ast
-import importlib
 import json
 import os
 import resource
@@ -271,15 +270,11 @@ def test_validate_loads_neither_typer_nor_pydantic_plugins(tmp_path):
 
 
 # Never loaded by validate of good files: the command-line framework (typer parses the
-# other commands), the package metadata pydantic's plugin search reads (importlib.metadata
-# pulls in email, zipfile, socket: a tenth of validate's start), anything numerical.
+# other commands), anything numerical.
 NOT_FOR_VALIDATE = (
     "typer",
     "click",
     "rich",
-    "importlib.metadata",
-    "email",
-    "zipfile",
     "difflib",  # suggestions for a misspelt name: good files need none
     *HEAVY,
 )
@@ -321,23 +316,6 @@ def test_validate_imports_the_schema_and_the_loader_and_nothing_heavier(tmp_path
     )
     # Every kind of document was checked: the whole schema was loaded.
     assert {f"physio_dsl.schema.{m}" for m in ("plan", "policy", "sweep", "course")} <= ours
-    # The stand-in plugin loader is gone once validate returns.
-    assert "pydantic.plugin._loader" not in loaded
-
-
-def test_validate_reports_alike_through_the_stand_in_plugin_loader(tmp_path, capsys):
-    # Here through pydantic's own loader, in a fresh process through the stand-in: both
-    # report every broken example the same, byte for byte.
-    importlib.import_module("pydantic.plugin._loader")
-    args = ["validate", "--json", "tests/data/invalid", *SHIPPED]
-    with pytest.MonkeyPatch.context() as mp:
-        mp.chdir(ROOT)
-        assert main(args) == 1
-    here = capsys.readouterr()
-    done = _fresh_python(tmp_path, CLI, *args)
-    assert done.returncode == 1
-    assert (done.stdout, done.stderr) == (here.out, here.err)
-    assert json.loads(done.stdout)["problems"]
 
 
 def test_models_made_after_validate_look_for_pydantic_plugins_again(tmp_path):

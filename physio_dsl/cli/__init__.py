@@ -9,10 +9,7 @@ typer: parsing it here spares importing typer and declaring every command, a lar
 its start-up. Any other form of it (``--help``, an unknown option, no path) goes to typer,
 which parses and reports exactly as for every command. It also runs without pydantic
 plugins (unless ``PYDANTIC_DISABLE_PLUGINS`` says otherwise): looking for them reads the
-entry points of every installed package, and no plugin changes what is valid. With the
-search off, pydantic would still import its plugin loader, and with it ``importlib.metadata``
-(email, zipfile and more: a tenth of validate's start); a stand-in loader that finds no
-plugin, as pydantic's own finds none with the search off, serves while validate runs. The
+entry points of every installed package, and no plugin changes what is valid. The
 cyclic garbage collector is off meanwhile: validate leaves next to no cyclic garbage (432
 objects for the shipped files and the invalid examples), and the collector would only scan
 again and again what the imports made (2-4% of validate's CPU time).
@@ -23,7 +20,6 @@ from __future__ import annotations
 import gc
 import os
 import sys
-import types
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
@@ -64,37 +60,21 @@ def _plain_validate(args: list[str]) -> tuple[list[Path], bool, bool] | None:
     return [Path(a) for a in paths], "--json" in args[1:], "--strict" in args[1:]
 
 
-# pydantic imports get_plugins from here each time it builds a validator.
-_PLUGIN_LOADER = "pydantic.plugin._loader"
-
-
-def _no_plugins() -> tuple[()]:
-    return ()
-
-
 def _validate_lean(paths: list[Path], json_out: bool, strict: bool) -> None:
     """``physio validate`` with pydantic's plugin search off, unless the environment sets it
-    (the schema builds its first validator on import, so the switch comes first), through a
-    stand-in plugin loader unless pydantic's own is loaded already; and the cyclic garbage
-    collector off until it returns."""
+    (the schema builds its first validator on import, so the switch comes first), and the
+    cyclic garbage collector off until it returns."""
     collecting = gc.isenabled()
     gc.disable()
     key = "PYDANTIC_DISABLE_PLUGINS"
     given = os.environ.get(key)
-    stand_in = None
     if given is None:
         os.environ[key] = "__all__"
-        if _PLUGIN_LOADER not in sys.modules:
-            stand_in = types.ModuleType(_PLUGIN_LOADER, "Finds no pydantic plugin.")
-            stand_in.get_plugins = _no_plugins  # type: ignore[attr-defined]
-            sys.modules[_PLUGIN_LOADER] = stand_in
     try:
         from .validate import validate
 
         validate(paths, json_out, strict)
     finally:
-        if stand_in is not None and sys.modules.get(_PLUGIN_LOADER) is stand_in:
-            del sys.modules[_PLUGIN_LOADER]  # the real loader is imported if asked for later
         if given is None:
             del os.environ[key]
         if collecting:
