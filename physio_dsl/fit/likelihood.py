@@ -38,6 +38,7 @@ __all__ = [
     "log_pe",
     "log_prior",
     "pe_coefficients",
+    "remeaned",
     "set_loglik",
     "session_loglik",
 ]
@@ -166,22 +167,51 @@ def build_columns(
             lower[j, t], upper[j, t] = lo, hi
             c0[j, t], cu[j, t], co[j, t] = pe_coefficients(d, anchors)
             valid[j, t] = True
-    mean = np.array([r[1] for r in rows])
+    return remeaned(
+        SetColumns(
+            np.array([r[0] for r in rows], dtype=np.int64),
+            np.array([r[1] for r in rows]),
+            np.array([r[2] for r in rows]),
+            lower,
+            upper,
+            c0,
+            cu,
+            co,
+            valid,
+            len(sessions),
+            np.zeros(0),
+            np.zeros(0),
+            np.zeros((n, k_max), dtype=np.int64),
+        ),
+        np.arange(n),
+        np.array([r[1] for r in rows]),
+        np.array([r[0] for r in rows], dtype=np.int64),
+        len(sessions),
+    )
+
+
+def remeaned(
+    cols: SetColumns, rows: np.ndarray, mean: np.ndarray, session: np.ndarray, n_sessions: int
+) -> SetColumns:
+    """The sets ``rows`` of ``cols`` (indices, repeats allowed) with baseline means ``mean``
+    and session indices ``session`` (of ``n_sessions``): what a set says of its baseline is
+    the same under any mean, only the standardised intervals change."""
+    lower, upper, valid = cols.lower[rows], cols.upper[rows], cols.valid[rows]
     gaps = np.stack([(lower - mean[:, None])[valid], (upper - mean[:, None])[valid]], axis=1)
     unique, inverse = np.unique(np.round(gaps, 9), axis=0, return_inverse=True)
-    index = np.full((n, k_max), -1, dtype=np.int64)
+    index = np.full(valid.shape, -1, dtype=np.int64)
     index[valid] = inverse.reshape(-1)
     return SetColumns(
-        np.array([r[0] for r in rows], dtype=np.int64),
-        mean,
-        np.array([r[2] for r in rows]),
+        np.asarray(session, dtype=np.int64),
+        np.asarray(mean, dtype=np.float64),
+        cols.pe[rows],
         lower,
         upper,
-        c0,
-        cu,
-        co,
+        cols.c0[rows],
+        cols.cu[rows],
+        cols.co[rows],
         valid,
-        len(sessions),
+        n_sessions,
         unique[:, 0].copy(),
         unique[:, 1].copy(),
         index,

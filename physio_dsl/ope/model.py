@@ -1,18 +1,20 @@
 """Model-based evaluation: the candidate simulated on patients fitted to the logs.
 
-Each logged patient's PE anchors and baseline noise are fitted by ``physio fit``'s
-maximum likelihood over their logged sets (:mod:`physio_dsl.fit.mle`: the baseline latent
-around each session's most likely declared pattern, the reps censored at the
-instruction). The plan is compiled with these profiles in place of the declared ones (its
-patterns, reward, perception and safety unchanged) and the candidate is simulated on it:
-the value per session is each patient's simulated mean, weighted by how many sessions the
-patient has in the logs. No propensity and no logged reward is read, so deterministic and
+Each logged patient's PE anchors and baseline noise are fitted by maximum likelihood over
+their logged sets with each session's day latent (:mod:`physio_dsl.fit.days`: the
+likelihood summed over the plan's day curves with their declared prior, the baseline
+latent and the reps censored at the instruction, as in ``physio fit``). The plan is
+compiled with these profiles in place of the declared ones (its patterns, reward,
+perception and safety unchanged) and the candidate is simulated on it: the value per
+session is each patient's simulated mean, weighted by how many sessions the patient has
+in the logs. No propensity and no logged reward is read, so deterministic and
 live logs are evaluated alike; the estimate is the model's, and its error is the fit's.
 
 The interval is a bootstrap over sessions: each resample draws every patient's sessions
-with replacement (as weights on the same likelihood), refits, and simulates as many
-sessions as were logged, so it holds both the fit's uncertainty and the spread of a mean
-over that many sessions.
+with replacement (as weights on the same likelihood), refits (one EM step from the fit,
+which lands where EM run to convergence would), draws each session's day from the plan's
+patterns, and simulates as many sessions as were logged, so it holds both the fit's
+uncertainty and the spread of a mean over that many sessions.
 """
 
 from __future__ import annotations
@@ -25,9 +27,9 @@ import numpy as np
 from ..agents.policies import policy_specs, resolve_policy
 from ..compile import CompiledModel
 from ..compile.evaluation import plan_model
-from ..fit.likelihood import SetColumns, build_columns
-from ..fit.mle import GroupParams, fit_group
-from ..fit.pipeline import DEFAULT_ANCHORS, rank_patterns
+from ..fit.days import DayStep, day_columns, day_step, fit_days, plan_days, refit_days
+from ..fit.mle import GroupParams
+from ..fit.pipeline import DEFAULT_ANCHORS
 from ..fit.reading import Session, SetRow
 from ..loader import PlanBundle
 from ..schema import PatientProfile
@@ -53,8 +55,7 @@ __all__ = [
 MODEL_RESAMPLES = 100
 # Simulated sessions per (patient, pattern) for the point estimate.
 MODEL_EPISODES = 300
-NOISE_START = 0.5  # the baseline noise the session patterns are fitted with (physio fit's)
-PE_TOLERANCE = 0.5  # physio fit's default
+NOISE_START = 0.5  # where the baseline noise's search starts (physio fit's default)
 
 MODEL_ASSUMES = (
     "assumes the plan's model: its declared daily patterns (each alike, as the plan "
@@ -75,7 +76,7 @@ class FittedPatient:
 
 
 class PatientFit:
-    """Every logged patient's sets as fit's likelihood columns, ready to refit on weights."""
+    """Every logged patient's sets under each of the plan's day curves, ready to (re)fit."""
 
     def __init__(self, bundle: PlanBundle, logs: LoggedSessions):
         self.bundle = bundle
@@ -84,27 +85,22 @@ class PatientFit:
         self.tolerance = {p: t for p, t in zip(logs.patient, logs.tolerance, strict=True)}
         self.profiles = [self._declared(bundle, pid) for pid in self.ids]
         sessions = _sessions(bundle, logs)
-        patterns = list(bundle.patterns)
-        means = [rank_patterns(s, patterns, NOISE_START, PE_TOLERANCE)[1] for s in sessions]
-        for i, (s, mu) in enumerate(zip(sessions, means, strict=True)):
-            if np.isnan(mu).any():
-                raise NoOverlap(
-                    f"{logs.where(i, 0)}: no declared pattern of the plan covers the "
-                    f"{s.n_sets} sets of this session, so its baseline cannot be modelled"
-                )
-        self.cols: SetColumns = build_columns(sessions, means, DEFAULT_ANCHORS)
-        heard = np.bincount(
-            self.owner[self.cols.session], weights=self.cols.heard, minlength=len(self.ids)
-        )
+        means, log_prior = plan_days(plan_model(bundle))
+        self.members = [np.flatnonzero(self.owner == j) for j in range(len(self.ids))]
         for j, pid in enumerate(self.ids):
-            if heard[j] == 0:
-                first = int(np.flatnonzero(self.owner == j)[0])
+            if not any(r.pe is not None for i in self.members[j] for r in sessions[i].sets):
+                first = int(self.members[j][0])
                 raise NoOverlap(
                     f"patient '{pid}' has no heard PE in any of their "
-                    f"{int((self.owner == j).sum())} logged session(s) (first at "
+                    f"{self.members[j].shape[0]} logged session(s) (first at "
                     f"{logs.where(first, 0)}): their PE anchors cannot be fitted, so the "
                     "model-based estimate has no patient to simulate"
                 )
+        self.days = [
+            day_columns([sessions[i] for i in own], means, log_prior, DEFAULT_ANCHORS)
+            for own in self.members
+        ]
+        self.steps: list[DayStep] = []
         self.counts = np.bincount(self.owner, minlength=len(self.ids))
 
     def _declared(self, bundle: PlanBundle, pid: str) -> PatientProfile:
@@ -120,11 +116,9 @@ class PatientFit:
             "in the plan's cohort, so there is no profile to fit in its place"
         )
 
-    def fit(
-        self, weights: np.ndarray, start: Sequence[GroupParams] | None = None
-    ) -> list[FittedPatient]:
-        """Each patient's maximum-likelihood parameters with session weights ``weights``
-        (1 each: the logs; bootstrap counts: a resample). ``start``: search near these."""
+    def fit(self) -> list[FittedPatient]:
+        """Each patient's maximum-likelihood parameters on every logged session (EM over
+        the sessions' days), keeping each session's posterior over the days for refits."""
         anchors = DEFAULT_ANCHORS
         mid = GroupParams(
             (anchors.minimum + anchors.optimal) / 2,
@@ -132,15 +126,25 @@ class PatientFit:
             1.0,
             NOISE_START,
         )
-        out = []
-        for j, pid in enumerate(self.ids):
-            w = np.where(self.owner == j, weights, 0.0)
-            if start is None:
-                p = fit_group(self.cols, w, anchors, mid, cycles=8)
-            else:
-                p = fit_group(self.cols, w, anchors, start[j], cycles=8, local=True)
-            out.append(FittedPatient(pid, self.profiles[j].tolerance, int(self.counts[j]), p))
+        out, self.steps = [], []
+        for j, own in enumerate(self.members):
+            found = fit_days(self.days[j], np.ones(own.shape[0]), anchors, mid)
+            self.steps.append(day_step(self.days[j], found.posterior))
+            out.append(self._fitted(j, found.params))
         return out
+
+    def refit(self, weights: np.ndarray, fitted: Sequence[FittedPatient]) -> list[FittedPatient]:
+        """Each patient refitted with session weights ``weights`` (bootstrap counts, one per
+        logged session): one EM step from ``fitted`` (:func:`physio_dsl.fit.days.refit_days`)."""
+        return [
+            self._fitted(
+                j, refit_days(self.steps[j], weights[own], DEFAULT_ANCHORS, fitted[j].params)
+            )
+            for j, own in enumerate(self.members)
+        ]
+
+    def _fitted(self, j: int, params: GroupParams) -> FittedPatient:
+        return FittedPatient(self.ids[j], self.profiles[j].tolerance, int(self.counts[j]), params)
 
     def model(self, fitted: Sequence[FittedPatient], policy: str) -> CompiledModel:
         """The plan compiled for ``policy``'s state and actions with ``fitted`` profiles."""
@@ -206,15 +210,14 @@ def fit_model(
         raise NoOverlap("no complete logged session to fit the patients to")
     fit = PatientFit(bundle, logs)
     n = logs.n_sessions
-    fitted = fit.fit(np.ones(n))
+    fitted = fit.fit()
     rng = np.random.default_rng(seed)
-    members = [np.flatnonzero(fit.owner == j) for j in range(len(fit.ids))]
     resampled = []
     for _ in range(resamples):
         weights = np.zeros(n)
-        for own in members:
+        for own in fit.members:
             weights[own] = rng.multinomial(own.shape[0], np.full(own.shape[0], 1.0 / own.shape[0]))
-        refit = fit.fit(weights, [f.params for f in fitted])
+        refit = fit.refit(weights, fitted)
         days = rng.integers(0, len(bundle.patterns), size=n).astype(np.int64)
         resampled.append((refit, days))
     return ModelFit(fit, fitted, resampled, seed)
