@@ -44,6 +44,7 @@ __all__ = [
     "PatientFit",
     "ModelFit",
     "fit_model",
+    "fit_sessions",
     "model_estimate",
     "describe",
     "model_applicability",
@@ -84,7 +85,7 @@ class PatientFit:
         self.owner = np.array([self.ids.index(p) for p in logs.patient], dtype=np.int64)
         self.tolerance = {p: t for p, t in zip(logs.patient, logs.tolerance, strict=True)}
         self.profiles = [self._declared(bundle, pid) for pid in self.ids]
-        sessions = _sessions(bundle, logs)
+        sessions = fit_sessions(bundle, logs)
         means, log_prior = plan_days(plan_model(bundle))
         self.members = [np.flatnonzero(self.owner == j) for j in range(len(self.ids))]
         for j, pid in enumerate(self.ids):
@@ -165,7 +166,7 @@ class PatientFit:
         return plan_model(self.bundle, state, actions, patients=profiles, own_noise=True)
 
 
-def _sessions(bundle: PlanBundle, logs: LoggedSessions) -> list[Session]:
+def fit_sessions(bundle: PlanBundle, logs: LoggedSessions) -> list[Session]:
     """The logged sessions as fit reads them: instructed, counted and heard per set."""
     goals = bundle.plan.goal_per_set()
     out = []
