@@ -63,6 +63,8 @@ def test_no_overlap_is_refused_with_a_reason(explored_logs, capsys):
     assert code == 1
     assert "oracle wis: refused: no overlap in these sessions: though the logs explore" in err
     assert "no logged session of 90 takes oracle's actions through set" in err
+    # Where nothing weighs, the one estimator that does not need followers is named.
+    assert "no estimate from the logged rewards; --method model gives oracle's value" in err
     assert "Traceback" not in err
 
 

@@ -145,4 +145,10 @@ def ope(
             )
     sys.stdout.flush()
     if estimated == 0:
+        if "model" not in methods and model_applicability(logged).startswith("model: applies"):
+            say(
+                f"no estimate from the logged rewards; --method model gives {policy}'s value "
+                "on the simulator with the patients fitted to these logs (a model's value, "
+                "not a measurement: docs/ope.md)"
+            )
         raise typer.Exit(1)
