@@ -246,8 +246,13 @@ def model_estimate(mf: ModelFit, policy: str, level: float = 0.9) -> Estimate:
         ).returns.mean()
         for r, (refit, days) in enumerate(mf.resampled)
     ]
+    # Each draw is exchangeable with the logged sessions' mean under the fitted model, so
+    # the interval is between the draws' order statistics at (B + 1) x tail (Weibull's
+    # plotting positions), which hold one more such value with chance ``level``; numpy's
+    # default positions hold it with chance (B - 1) (1 - 2 tail) / (B + 1), 88% for
+    # 90% at 100 draws.
     tail = (1.0 - level) / 2.0
-    low, high = np.quantile(np.array(draws), [tail, 1.0 - tail])
+    low, high = np.quantile(np.array(draws), [tail, 1.0 - tail], method="weibull")
     return Estimate(policy, "model", value, float(low), float(high), n, float(n))
 
 
