@@ -233,6 +233,7 @@ def _log_source() -> list[str]:
     ``log_row`` is called, not inlined: its row of views, copied through every inlined
     call, was a tenth of a first compile's IR (a reference count per view each time); a
     call costs the drivers one per session (the set-by-set batch: per session and set).
+    They are compiled without numba's C-callable wrapper, as every kernel (see the template).
     """
     names = [name for name, *_ in _log_fields()]
     row = [f"        log.{name}[e]," for name in names]
@@ -243,7 +244,7 @@ def _log_source() -> list[str]:
     return [
         "",
         "",
-        '@njit(cache=True, error_model="numpy")',
+        '@njit(cache=True, error_model="numpy", no_cfunc_wrapper=True)',
         "def log_row(log, e):",
         '    """Session ``e`` of a [episodes, sets] log, as a [sets] log of views."""',
         "    return SetLog(",
@@ -251,7 +252,7 @@ def _log_source() -> list[str]:
         "    )",
         "",
         "",
-        '@njit(cache=True, error_model="numpy")',
+        '@njit(cache=True, error_model="numpy", no_cfunc_wrapper=True)',
         "def session_log(n_sets, n_terms):",
         '    """A one-session [sets] log, every field at its declared fill (``n_terms``',
         '    reward-term columns), as sim.records\' record_arrays makes them."""',

@@ -57,7 +57,7 @@ def mix64(z: np.uint64) -> np.uint64:
     return z ^ (z >> _S31)
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", no_cfunc_wrapper=True)
 def stream_state(seed: np.uint64, episode: np.uint64, stream: np.uint64) -> np.uint64:
     """Initial state of the generator for one episode and stream."""
     h = mix64(seed ^ _GOLDEN)

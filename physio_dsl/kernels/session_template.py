@@ -16,6 +16,10 @@ built-in policy, picks the action with :func:`choose`; the belief policy's
 :func:`belief_values` rebuilds a stepped session's posterior from its log instead. ``model`` is a
 ``physio_dsl.kernels.buffers.KernelModel``.
 
+Every kernel is compiled without numba's C-callable wrapper (``no_cfunc_wrapper``: only a
+function passed as a first-class value needs one), which for the drivers' dozens of array
+arguments cost a first simulation's compile time for nothing.
+
 Why one file of some 1,000 lines: every kernel that plays a set must sit in the module that
 codegen specialises with the model's reward, so that numba compiles the reward into each
 of them; the building blocks that need no reward (patient model, state, perception, rules,
@@ -556,7 +560,7 @@ def plans_ahead(policy: int) -> None:
             raise ValueError("the belief policy runs in the planner's kernels")
 
 
-@njit(cache=True, nogil=True, error_model="numpy")
+@njit(cache=True, nogil=True, error_model="numpy", no_cfunc_wrapper=True)
 def play_episodes(model, policy: int, q_table, hyp, cells, records, spare, lo: int, hi: int, out):
     """Simulate sessions ``lo..hi-1`` of ``cells``; their rewards go to ``out``.
 
@@ -594,8 +598,9 @@ def play_episodes(model, policy: int, q_table, hyp, cells, records, spare, lo: i
     # A compile-time constant: only the planning policies' module plans.
     planning = planner_scratch(model, hyp, cells) if PLANNER_ON else None
     # One row of views for the whole batch: each view costs reference counting. (Scratch
-    # allocated here instead made this kernel's first compile 1.5x as long.)
-    row = log_row(spare, 0)
+    # allocated here instead made this kernel's first compile 1.5x as long.) The index is
+    # an int64, not the literal 0, which would compile log_row a second time.
+    row = log_row(spare, lo - lo)
     for e in range(lo, hi):
         if records is not None:
             row = log_row(records, e)
@@ -662,7 +667,7 @@ def play_episodes(model, policy: int, q_table, hyp, cells, records, spare, lo: i
 # --- a policy's actions along logged sessions (off-policy evaluation) --------------------
 
 
-@njit(cache=True, nogil=True, error_model="numpy")
+@njit(cache=True, nogil=True, error_model="numpy", no_cfunc_wrapper=True)
 def replay_actions(model, policy: int, q_table, hyp, cells, logged, out) -> None:
     """The action built-in ``policy`` would pick before every set of logged sessions.
 
@@ -731,14 +736,14 @@ def replay_actions(model, policy: int, q_table, hyp, cells, logged, out) -> None
 # --- one session stepped from Python (SessionCore) -------------------------------------
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", no_cfunc_wrapper=True)
 def session_start(model, cell: Cell, log: SetLog, multiplier) -> None:
     """Draw the session's baselines into ``log.baseline`` (and the multipliers)."""
     values = np.empty(model.cohort.knot_set.shape[1], dtype=np.float64)
     episode_start(model, cell, values, log.baseline, multiplier)
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", no_cfunc_wrapper=True)
 def session_state(model, cell: Cell, s: int, log: SetLog, last_pe: float) -> int:
     """The state code before set ``s`` of session ``cell`` (its noise and capacity scale:
     the belief feature's; its carried PE: the last_session_pe feature's)."""
@@ -762,7 +767,7 @@ def session_state(model, cell: Cell, s: int, log: SetLog, last_pe: float) -> int
     return code
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", no_cfunc_wrapper=True)
 def session_choose(model, policy: int, p: int, s: int, state: int, q_table, log, turn, rng, terms):
     """:func:`choose` for patient ``p`` at set ``s`` of a stepped session (``turn``: the
     fixed, heuristic and fallback actions; the oracle's is added here)."""
@@ -774,13 +779,13 @@ def session_choose(model, policy: int, p: int, s: int, state: int, q_table, log,
     return choose(policy, state, q_table, turn, rng, model.actions.shape[0])
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", no_cfunc_wrapper=True)
 def session_explore(model, s: int, a: int, uniform: bool, log: SetLog, rng):
     """:func:`explore` for a stepped session (an exploring live robot, a stepped policy)."""
     return explore(model, s, a, uniform, log, rng)
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", no_cfunc_wrapper=True)
 def session_play(
     model,
     p: int,
@@ -801,7 +806,7 @@ def session_play(
     return reward, rng
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", no_cfunc_wrapper=True)
 def session_outcome(model, p: int, s: int, instructed: int, action: float, baseline: int, terms):
     """:func:`outcome` for patient ``p`` (a preview that changes only ``terms[0]``)."""
     anchors = patient_anchors(model.cohort, p)
@@ -809,7 +814,7 @@ def session_outcome(model, p: int, s: int, instructed: int, action: float, basel
     return outcome(model.session, model.reward, anchors, s, instructed, action, truth, terms, 0)
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", no_cfunc_wrapper=True)
 def session_shield(model, s: int, requested: int, log: SetLog):
     """(instructed reps, rule code, the rule of a rest due before it or 0) the plan's
     limits give set ``s`` for ``requested`` reps, from the sets already in ``log``."""
@@ -820,7 +825,7 @@ def session_shield(model, s: int, requested: int, log: SetLog):
 # --- sessions played set by set in batches: a policy outside the kernels acts between sets --
 
 
-@njit(cache=True, nogil=True, error_model="numpy")
+@njit(cache=True, nogil=True, error_model="numpy", no_cfunc_wrapper=True)
 def batch_begin(model, cells, episodes, log: SetLog, streams, lo: int, hi: int) -> None:
     """Start sessions ``lo..hi-1`` of ``cells`` in ``log`` ([episodes, sets]), session
     ``e`` with the random streams of episode number ``episodes[e]``: their baselines, and
@@ -844,7 +849,7 @@ def batch_begin(model, cells, episodes, log: SetLog, streams, lo: int, hi: int) 
             log.reported[e, s] = np.nan
 
 
-@njit(cache=True, nogil=True, error_model="numpy")
+@njit(cache=True, nogil=True, error_model="numpy", no_cfunc_wrapper=True)
 def batch_states(model, cells, s: int, log: SetLog, last_pe, lo: int, hi: int, out) -> None:
     """The state code before set ``s`` of sessions ``lo..hi-1`` into ``out[e]`` and the log
     (``last_pe[e]``: the last PE heard, NaN: none yet)."""
@@ -856,7 +861,7 @@ def batch_states(model, cells, s: int, log: SetLog, last_pe, lo: int, hi: int, o
         out[e] = code
 
 
-@njit(cache=True, nogil=True, error_model="numpy")
+@njit(cache=True, nogil=True, error_model="numpy", no_cfunc_wrapper=True)
 def batch_play(model, cells, s: int, chosen, log: SetLog, streams, last_pe, returns, lo, hi):
     """Play set ``s`` of sessions ``lo..hi-1`` with action indices ``chosen[e]`` and record
     it; add each reward to ``returns[e]`` and keep the PE heard in ``last_pe[e]``."""
@@ -885,7 +890,7 @@ def batch_play(model, cells, s: int, chosen, log: SetLog, streams, last_pe, retu
 # --- tabular Q-learning ------------------------------------------------------------------
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", no_cfunc_wrapper=True)
 def q_learning(model, settings, seed: np.uint64, q, visits, returns, contexts) -> int:
     """Train ``q`` in place for ``settings.steps`` set-steps; return the finished episodes.
 
@@ -1071,7 +1076,7 @@ def best_action(values) -> int:
     return best
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", no_cfunc_wrapper=True)
 def belief_values(model, cell: Cell, hyp, t: int, log: SetLog, out_posterior, out_values) -> None:
     """Expected reward of each action at set ``t`` under the posterior from sets ``< t``.
 
