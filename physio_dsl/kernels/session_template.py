@@ -155,11 +155,12 @@ def play_set(
     The ROM measured (``log.rom``, NaN: none) is the one told (``choice.rom``, or none in a
     live set) or the patient model's through its measurement error; none when skipped.
     """
+    session = model.session  # bound once: each ``model.session`` copies its arrays' counts
     requested = choice.instructed
     instructed = requested
     rule = 0
     if SAFETY_ON:  # a compile-time constant: plans without limits compile no shield
-        instructed, rule = shield(model.safety, model.session, s, requested, log)
+        instructed, rule = shield(model.safety, session, s, requested, log)
     if choice.confirmed == 1 and instructed != requested:
         instructed = requested
         rule = RULE_CONFIRMED
@@ -169,12 +170,12 @@ def play_set(
     played = max(instructed, 1)
     action = choice.action
     if instructed != requested:
-        action = played / model.session.goal[s] - 1.0
+        action = played / session.goal[s] - 1.0
     told = (log.baseline[s], choice.achieved, choice.pe)
     achieved, pe, reward = outcome(
-        model.session, model.reward, anchors, s, played, action, told, log.terms, s
+        session, model.reward, anchors, s, played, action, told, log.terms, s
     )
-    asked = (model.session.ask_pe[s] == 1) & (not skip)
+    asked = (session.ask_pe[s] == 1) & (not skip)
     drawn, counted, heard = perceive(model.perception, rng, achieved, pe, asked)
     if choice.perceived == 1:
         drawn = rng
@@ -197,7 +198,7 @@ def play_set(
     log.observed[s] = 0 if skip else counted
     log.reported[s] = np.nan if skip else heard
     if SAFETY_ON:
-        carry_guard(model.safety, model.session, s, log, hurt)
+        carry_guard(model.safety, session, s, log, hurt)
     truth = (choice.action_index, requested, rule, 0 if skip else achieved, pe, asked, hurt)
     return (0.0 if skip else reward), (rng if skip else drawn), truth
 
@@ -398,7 +399,7 @@ def episode_start(model, cell: Cell, values, baseline, multiplier) -> Episode:
     """
     cohort = model.cohort
     p = cell.patient
-    sd = session_noise(model.cohort, cell)
+    sd = session_noise(cohort, cell)
     sample_baselines(
         cohort,
         cell.pattern,
@@ -569,7 +570,8 @@ def play_episodes(model, policy: int, q_table, hyp, cells, records, spare, lo: i
     the same numbers :func:`belief_values` rebuilds for a stepped session).
 
     ``records`` is a [episodes, sets] ``SetLog`` that gets every set, or None for rewards
-    only: then the sessions are played into ``spare``, a one-row [1, sets] scratch log,
+    only: then the sessions are played into ``spare``, a one-row [1, sets] scratch log
+    (None with ``records``: one log fewer to unbox and type),
     and only what the robot perceived is written (state codes only for a Q-table). numba
     compiles the two cases apart (a branch on ``records is None`` is decided by its type),
     so the rewards-only loop has no record writes. Each episode seeds its own generators
@@ -578,7 +580,10 @@ def play_episodes(model, policy: int, q_table, hyp, cells, records, spare, lo: i
     (docs/architecture.md).
     """
     states = records is not None or policy == POLICY_TABLE
+    # Each ``model.session`` read copies its arrays' reference counts into the compiled
+    # code: the parts of the model used here are bound once.
     goals = model.session.goal
+    n_sets = model.session.n_sets
     st = model.state  # observed_state's parts of the model
     pct_of_goal = model.session.pct_of_goal
     actions = model.actions
@@ -586,12 +591,12 @@ def play_episodes(model, policy: int, q_table, hyp, cells, records, spare, lo: i
     zero = nearest_action(actions, 0.0)
     # Instructed reps per (set, action), once per batch: the rounding is on each set's
     # critical path.
-    instructed_at = np.empty((model.session.n_sets, n_actions), dtype=np.int64)
-    for s in range(model.session.n_sets):
+    instructed_at = np.empty((n_sets, n_actions), dtype=np.int64)
+    for s in range(n_sets):
         for a in range(n_actions):
-            instructed_at[s, a] = instructed_reps(model.session.goal[s], actions[a])
+            instructed_at[s, a] = instructed_reps(goals[s], actions[a])
     values = np.empty(model.cohort.knot_set.shape[1], dtype=np.float64)
-    multiplier = np.empty(model.session.n_sets, dtype=np.float64)
+    multiplier = np.empty(n_sets, dtype=np.float64)
     scratch = np.empty((1, model.reward.n_terms))
     belief = batch_belief(model, model.state.hypotheses, cells) if BELIEF_ON else None
     plans_ahead(policy)
@@ -600,7 +605,8 @@ def play_episodes(model, policy: int, q_table, hyp, cells, records, spare, lo: i
     # One row of views for the whole batch: each view costs reference counting. (Scratch
     # allocated here instead made this kernel's first compile 1.5x as long.) The index is
     # an int64, not the literal 0, which would compile log_row a second time.
-    row = log_row(spare, lo - lo)
+    if spare is not None:  # None (with records) is decided at compile time
+        row = log_row(spare, lo - lo)
     for e in range(lo, hi):
         if records is not None:
             row = log_row(records, e)
@@ -618,7 +624,7 @@ def play_episodes(model, policy: int, q_table, hyp, cells, records, spare, lo: i
         heuristic = zero
         last_pe = np.nan
         total = 0.0
-        for s in range(model.session.n_sets):
+        for s in range(n_sets):
             state = 0
             if states:
                 state = observed_state(

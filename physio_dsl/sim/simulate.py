@@ -78,8 +78,8 @@ def _play(
     threads = max(1, min(int(numba.get_num_threads()), n // _MIN_CHUNK))
 
     def run(lo: int, hi: int) -> None:
-        # Rewards only: each thread's own one-row scratch log (unread with records).
-        spare = log if log is not None else record_arrays(model, 1)
+        # Rewards only: each thread's own one-row scratch log (none with records).
+        spare = None if log is not None else record_arrays(model, 1)
         kernels.play_episodes(*args, log, spare, lo, hi, returns)
 
     if threads == 1:
