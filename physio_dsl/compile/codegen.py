@@ -279,7 +279,9 @@ class KernelSwitches(NamedTuple):
     decline, no ``last_rom_band`` feature) measures no range of motion; ``explore`` > 0
     (the plan declares exploration) makes the batch kernel's policies explore with that
     epsilon within the limits and log each action's probability (0: no exploration is
-    compiled, nothing is drawn).
+    compiled, nothing is drawn); ``perception`` False (the robot's perception is exact: no
+    miss, extra count, unrecognised answer, spread or rounding) compiles the perception
+    draws and their tests out.
     """
 
     safety: bool = False
@@ -290,12 +292,13 @@ class KernelSwitches(NamedTuple):
     pain: bool = False
     rom: bool = False
     explore: float = 0.0
+    perception: bool = False
 
 
 def kernel_source(reward_source: str, switches: KernelSwitches = KernelSwitches()) -> str:
     """The whole generated module: the template with the model's hooks and ``switches``
     written in."""
-    safety, belief, carry, oracle, planner, pain, rom, explore = switches
+    safety, belief, carry, oracle, planner, pain, rom, explore, perception = switches
     template = _template()
     start = template.index(_HOOK_IMPORT_START)
     end = template.index(")\n", start) + 2
@@ -320,6 +323,7 @@ def kernel_source(reward_source: str, switches: KernelSwitches = KernelSwitches(
         f"ROM_ON = {bool(rom)}",
         f"EXPLORE_ON = {explore > 0.0}",
         f"EXPLORE_EPSILON = {float(explore)!r}",
+        f"PERCEPTION_ON = {bool(perception)}",
         *_log_source(),
         "",
         "",

@@ -329,6 +329,15 @@ class CompiledModel:
         declared = bool(np.any(~np.isnan(self.cohort.rom_full)))
         return declared or self.state.rom_stride != 0
 
+    @property
+    def perceives_with_error(self) -> bool:
+        """True when the robot's perception can differ from the truth by more than the
+        declared PE bias: a miss, an extra count, an unrecognised answer, a spread or a
+        rounding (otherwise the kernels draw nothing for it)."""
+        p = self.perception
+        rates = (p.miss_rate, p.extra_rate, p.unrecognised_rate, p.pe_sd)
+        return any(r != 0.0 for r in rates) or p.pe_round != 0
+
     def kernels(self, policy: int | None = None) -> ModuleType:
         """This model's compiled kernel module (generated, cached on disk; imports numba)
         for the batch drivers to run built-in ``policy`` (a POLICY_CODES code; the oracle
@@ -342,6 +351,7 @@ class CompiledModel:
             pain=self.hears_pain,
             rom=self.measures_rom,
             explore=self.explore,
+            perception=self.perceives_with_error,
         )
         return load_kernels(self.reward_source, switches)
 

@@ -17,7 +17,7 @@ from numba import njit
 from .model import round_half_up
 from .rng import next_normal, next_uniform
 
-__all__ = ["PE_SCALE_MAX", "observe_reps", "report_pe", "perceive"]
+__all__ = ["PE_SCALE_MAX", "observe_reps", "report_pe", "perceive", "perceive_exactly"]
 
 # Borg CR10 runs from 0 to 10: an interpreter never reports outside it.
 PE_SCALE_MAX = 10.0
@@ -68,7 +68,13 @@ def report_pe(
         x += sd * z
     if round_flag == 1:
         x = round_half_up(x)
-    return state, min(max(x, 0.0), PE_SCALE_MAX)
+    return state, on_scale(x)
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def on_scale(x: float) -> float:
+    """``x`` clipped to the Borg CR10 scale, 0 to 10."""
+    return min(max(x, 0.0), PE_SCALE_MAX)
 
 
 @njit(cache=True, inline="always", error_model="numpy")
@@ -87,3 +93,13 @@ def perceive(
         perception.unrecognised_rate,
     )
     return state, counted, heard
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def perceive_exactly(
+    perception, state: np.uint64, achieved: int, pe: float, asked: bool
+) -> tuple[np.uint64, int, float]:
+    """:func:`perceive` for an exact perception (no miss, extra count, unrecognised answer,
+    spread or rounding): nothing is drawn, the reps counted are the reps achieved and the
+    score heard is the PE plus the declared bias on the scale (NaN when not asked)."""
+    return state, achieved, on_scale(pe + perception.pe_bias) if asked else np.nan

@@ -66,7 +66,7 @@ from physio_dsl.kernels.rom import last_rom, measured_rom, true_rom
 from physio_dsl.kernels.rules import greedy_action, heuristic_next, nearest_action, table_action
 from physio_dsl.kernels.safety import RULE_CONFIRMED, carry_guard, rest_due, shield
 from physio_dsl.kernels.schedules import epsilon_at, step_size
-from physio_dsl.kernels.sensing import perceive
+from physio_dsl.kernels.sensing import perceive, perceive_exactly
 from physio_dsl.kernels.state import avg_bin, band, carried_code, dynamic_code
 
 from ._model_hooks import (  # type: ignore[import-not-found]  # replaced by codegen
@@ -76,6 +76,7 @@ from ._model_hooks import (  # type: ignore[import-not-found]  # replaced by cod
     EXPLORE_ON,
     ORACLE_ON,
     PAIN_ON,
+    PERCEPTION_ON,
     PLANNER_ON,
     POLICY_BELIEF,
     POLICY_FIXED,
@@ -176,7 +177,10 @@ def play_set(
         session, model.reward, anchors, s, played, action, told, log.terms, s
     )
     asked = (session.ask_pe[s] == 1) & (not skip)
-    drawn, counted, heard = perceive(model.perception, rng, achieved, pe, asked)
+    if PERCEPTION_ON:  # a compile-time constant: an exact perception draws nothing
+        drawn, counted, heard = perceive(model.perception, rng, achieved, pe, asked)
+    else:
+        drawn, counted, heard = perceive_exactly(model.perception, rng, achieved, pe, asked)
     if choice.perceived == 1:
         drawn = rng
         counted = achieved
