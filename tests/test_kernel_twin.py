@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 from physio_dsl.compile import compile_model
+from physio_dsl.schema.sensing import PerceptionSpec
 from physio_dsl.sim.session import SessionCore
 from physio_dsl.sim.simulate import cell_indices, simulate
 
@@ -139,6 +140,35 @@ def test_kernel_records_equal_the_twin_with_perception_error(jit, case_seed):
             else:
                 assert heard == pytest.approx(rec["reported_pe"], abs=1e-9), where
             assert result.reward[e, s] == pytest.approx(rec["reward"], abs=1e-9), where
+
+
+@pytest.mark.parametrize("bias", [1.3, -0.7])
+def test_an_exact_perception_compiles_no_draws_and_the_twin_hears_the_same(jit, bias):
+    # No miss, extra count, unrecognised answer, spread or rounding, only a bias: the
+    # kernels compile the perception draws out (PERCEPTION_ON False); the twin draws
+    # nothing either and hears the PE plus the bias on the scale.
+    case = random_case(330)
+    spec = PerceptionSpec(pe={"bias": bias, "round": False})
+    model = compile_model(
+        case["plan"],
+        case["patients"],
+        case["patterns"],
+        case["reward"],
+        state=case["state"],
+        actions=case["actions"],
+        perception=spec,
+    )
+    assert not model.perceives_with_error
+    assert model.kernels().PERCEPTION_ON is False
+    for policy, e, result, twin in kernel_and_twin(case, model, 11, 3, spec):
+        for s, rec in enumerate(twin):
+            where = (policy, e, s, bias)
+            assert result.observed[e, s] == rec["observed_reps"], where
+            assert result.state[e, s] == rec["state"], where
+            heard = rec["reported_pe"]
+            assert np.isnan(result.reported[e, s]) == (heard is None), where
+            if heard is not None:
+                assert result.reported[e, s] == pytest.approx(heard, abs=1e-9), where
 
 
 @pytest.mark.parametrize("case_seed", range(6))

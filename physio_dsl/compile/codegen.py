@@ -244,7 +244,7 @@ def _log_source() -> list[str]:
     return [
         "",
         "",
-        '@njit(cache=True, error_model="numpy", no_cfunc_wrapper=True)',
+        '@njit(cache=True, error_model="numpy", **NO_CFUNC)',
         "def log_row(log, e):",
         '    """Session ``e`` of a [episodes, sets] log, as a [sets] log of views."""',
         "    return SetLog(",
@@ -252,7 +252,7 @@ def _log_source() -> list[str]:
         "    )",
         "",
         "",
-        '@njit(cache=True, error_model="numpy", no_cfunc_wrapper=True)',
+        '@njit(cache=True, error_model="numpy", **NO_CFUNC)',
         "def session_log(n_sets, n_terms):",
         '    """A one-session [sets] log, every field at its declared fill (``n_terms``',
         '    reward-term columns), as sim.records\' record_arrays makes them."""',

@@ -21,6 +21,7 @@ import math
 import numpy as np
 from numba import njit
 
+from .jit_options import NO_CFUNC
 from .model import Anchors, achieved_reps, day_multiplier, pe_score
 
 __all__ = [
@@ -52,7 +53,7 @@ def baseline_cdf(edge: float, mu: float, sd: float) -> float:
     return 0.5 * math.erfc(-(edge - mu) / (sd * _SQRT2))
 
 
-@njit(cache=True, no_cfunc_wrapper=True)
+@njit(cache=True, **NO_CFUNC)
 def consistent_interval(
     instructed: int,
     achieved: int,
@@ -130,7 +131,7 @@ def heard_likelihood(heard: float, pe: float, bias: float, sd: float, round_flag
     return math.exp(-0.5 * z * z) / (sd * _SQRT_2PI)
 
 
-@njit(cache=True, error_model="numpy", no_cfunc_wrapper=True)
+@njit(cache=True, error_model="numpy", **NO_CFUNC)
 def hypothesis_means(cohort, goal: np.ndarray, hyp, mu: np.ndarray) -> None:
     """``mu[h, s]``: goal x hypothesis ``h``'s multiplier at set ``s`` (a HypothesisArrays)."""
     for h in range(hyp.pattern.shape[0]):

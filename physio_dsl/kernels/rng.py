@@ -12,6 +12,8 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
+from .jit_options import NO_CFUNC
+
 __all__ = [
     "STREAM_PATIENT",
     "STREAM_POLICY",
@@ -57,7 +59,7 @@ def mix64(z: np.uint64) -> np.uint64:
     return z ^ (z >> _S31)
 
 
-@njit(cache=True, error_model="numpy", no_cfunc_wrapper=True)
+@njit(cache=True, error_model="numpy", **NO_CFUNC)
 def stream_state(seed: np.uint64, episode: np.uint64, stream: np.uint64) -> np.uint64:
     """Initial state of the generator for one episode and stream."""
     h = mix64(seed ^ _GOLDEN)

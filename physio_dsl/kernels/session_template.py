@@ -41,6 +41,7 @@ from physio_dsl.kernels.belief_math import (
     posterior_mean,
 )
 from physio_dsl.kernels.buffers import Cell, Episode, SetFacts, SetInput, SetLog
+from physio_dsl.kernels.jit_options import NO_CFUNC
 from physio_dsl.kernels.model import (
     Anchors,
     achieved_reps,
@@ -565,7 +566,7 @@ def plans_ahead(policy: int) -> None:
             raise ValueError("the belief policy runs in the planner's kernels")
 
 
-@njit(cache=True, nogil=True, error_model="numpy", no_cfunc_wrapper=True)
+@njit(cache=True, nogil=True, error_model="numpy", **NO_CFUNC)
 def play_episodes(model, policy: int, q_table, hyp, cells, records, spare, lo: int, hi: int, out):
     """Simulate sessions ``lo..hi-1`` of ``cells``; their rewards go to ``out``.
 
@@ -677,7 +678,7 @@ def play_episodes(model, policy: int, q_table, hyp, cells, records, spare, lo: i
 # --- a policy's actions along logged sessions (off-policy evaluation) --------------------
 
 
-@njit(cache=True, nogil=True, error_model="numpy", no_cfunc_wrapper=True)
+@njit(cache=True, nogil=True, error_model="numpy", **NO_CFUNC)
 def replay_actions(model, policy: int, q_table, hyp, cells, logged, out) -> None:
     """The action built-in ``policy`` would pick before every set of logged sessions.
 
@@ -746,14 +747,14 @@ def replay_actions(model, policy: int, q_table, hyp, cells, logged, out) -> None
 # --- one session stepped from Python (SessionCore) -------------------------------------
 
 
-@njit(cache=True, error_model="numpy", no_cfunc_wrapper=True)
+@njit(cache=True, error_model="numpy", **NO_CFUNC)
 def session_start(model, cell: Cell, log: SetLog, multiplier) -> None:
     """Draw the session's baselines into ``log.baseline`` (and the multipliers)."""
     values = np.empty(model.cohort.knot_set.shape[1], dtype=np.float64)
     episode_start(model, cell, values, log.baseline, multiplier)
 
 
-@njit(cache=True, error_model="numpy", no_cfunc_wrapper=True)
+@njit(cache=True, error_model="numpy", **NO_CFUNC)
 def session_state(model, cell: Cell, s: int, log: SetLog, last_pe: float) -> int:
     """The state code before set ``s`` of session ``cell`` (its noise and capacity scale:
     the belief feature's; its carried PE: the last_session_pe feature's)."""
@@ -777,7 +778,7 @@ def session_state(model, cell: Cell, s: int, log: SetLog, last_pe: float) -> int
     return code
 
 
-@njit(cache=True, error_model="numpy", no_cfunc_wrapper=True)
+@njit(cache=True, error_model="numpy", **NO_CFUNC)
 def session_choose(model, policy: int, p: int, s: int, state: int, q_table, log, turn, rng, terms):
     """:func:`choose` for patient ``p`` at set ``s`` of a stepped session (``turn``: the
     fixed, heuristic and fallback actions; the oracle's is added here)."""
@@ -789,13 +790,13 @@ def session_choose(model, policy: int, p: int, s: int, state: int, q_table, log,
     return choose(policy, state, q_table, turn, rng, model.actions.shape[0])
 
 
-@njit(cache=True, error_model="numpy", no_cfunc_wrapper=True)
+@njit(cache=True, error_model="numpy", **NO_CFUNC)
 def session_explore(model, s: int, a: int, uniform: bool, log: SetLog, rng):
     """:func:`explore` for a stepped session (an exploring live robot, a stepped policy)."""
     return explore(model, s, a, uniform, log, rng)
 
 
-@njit(cache=True, error_model="numpy", no_cfunc_wrapper=True)
+@njit(cache=True, error_model="numpy", **NO_CFUNC)
 def session_play(
     model,
     p: int,
@@ -816,7 +817,7 @@ def session_play(
     return reward, rng
 
 
-@njit(cache=True, error_model="numpy", no_cfunc_wrapper=True)
+@njit(cache=True, error_model="numpy", **NO_CFUNC)
 def session_outcome(model, p: int, s: int, instructed: int, action: float, baseline: int, terms):
     """:func:`outcome` for patient ``p`` (a preview that changes only ``terms[0]``)."""
     anchors = patient_anchors(model.cohort, p)
@@ -824,7 +825,7 @@ def session_outcome(model, p: int, s: int, instructed: int, action: float, basel
     return outcome(model.session, model.reward, anchors, s, instructed, action, truth, terms, 0)
 
 
-@njit(cache=True, error_model="numpy", no_cfunc_wrapper=True)
+@njit(cache=True, error_model="numpy", **NO_CFUNC)
 def session_shield(model, s: int, requested: int, log: SetLog):
     """(instructed reps, rule code, the rule of a rest due before it or 0) the plan's
     limits give set ``s`` for ``requested`` reps, from the sets already in ``log``."""
@@ -835,7 +836,7 @@ def session_shield(model, s: int, requested: int, log: SetLog):
 # --- sessions played set by set in batches: a policy outside the kernels acts between sets --
 
 
-@njit(cache=True, nogil=True, error_model="numpy", no_cfunc_wrapper=True)
+@njit(cache=True, nogil=True, error_model="numpy", **NO_CFUNC)
 def batch_begin(model, cells, episodes, log: SetLog, streams, lo: int, hi: int) -> None:
     """Start sessions ``lo..hi-1`` of ``cells`` in ``log`` ([episodes, sets]), session
     ``e`` with the random streams of episode number ``episodes[e]``: their baselines, and
@@ -859,7 +860,7 @@ def batch_begin(model, cells, episodes, log: SetLog, streams, lo: int, hi: int) 
             log.reported[e, s] = np.nan
 
 
-@njit(cache=True, nogil=True, error_model="numpy", no_cfunc_wrapper=True)
+@njit(cache=True, nogil=True, error_model="numpy", **NO_CFUNC)
 def batch_states(model, cells, s: int, log: SetLog, last_pe, lo: int, hi: int, out) -> None:
     """The state code before set ``s`` of sessions ``lo..hi-1`` into ``out[e]`` and the log
     (``last_pe[e]``: the last PE heard, NaN: none yet)."""
@@ -871,7 +872,7 @@ def batch_states(model, cells, s: int, log: SetLog, last_pe, lo: int, hi: int, o
         out[e] = code
 
 
-@njit(cache=True, nogil=True, error_model="numpy", no_cfunc_wrapper=True)
+@njit(cache=True, nogil=True, error_model="numpy", **NO_CFUNC)
 def batch_play(model, cells, s: int, chosen, log: SetLog, streams, last_pe, returns, lo, hi):
     """Play set ``s`` of sessions ``lo..hi-1`` with action indices ``chosen[e]`` and record
     it; add each reward to ``returns[e]`` and keep the PE heard in ``last_pe[e]``."""
@@ -900,7 +901,7 @@ def batch_play(model, cells, s: int, chosen, log: SetLog, streams, last_pe, retu
 # --- tabular Q-learning ------------------------------------------------------------------
 
 
-@njit(cache=True, error_model="numpy", no_cfunc_wrapper=True)
+@njit(cache=True, error_model="numpy", **NO_CFUNC)
 def q_learning(model, settings, seed: np.uint64, q, visits, returns, contexts) -> int:
     """Train ``q`` in place for ``settings.steps`` set-steps; return the finished episodes.
 
@@ -1086,7 +1087,7 @@ def best_action(values) -> int:
     return best
 
 
-@njit(cache=True, error_model="numpy", no_cfunc_wrapper=True)
+@njit(cache=True, error_model="numpy", **NO_CFUNC)
 def belief_values(model, cell: Cell, hyp, t: int, log: SetLog, out_posterior, out_values) -> None:
     """Expected reward of each action at set ``t`` under the posterior from sets ``< t``.
 
