@@ -233,6 +233,7 @@ def _log_source() -> list[str]:
     ``log_row`` is called, not inlined: its row of views, copied through every inlined
     call, was a tenth of a first compile's IR (a reference count per view each time); a
     call costs the drivers one per session (the set-by-set batch: per session and set).
+    They are compiled without numba's C-callable wrapper, as every kernel (see the template).
     """
     names = [name for name, *_ in _log_fields()]
     row = [f"        log.{name}[e]," for name in names]
@@ -243,7 +244,7 @@ def _log_source() -> list[str]:
     return [
         "",
         "",
-        '@njit(cache=True, error_model="numpy")',
+        '@njit(cache=True, error_model="numpy", **NO_CFUNC)',
         "def log_row(log, e):",
         '    """Session ``e`` of a [episodes, sets] log, as a [sets] log of views."""',
         "    return SetLog(",
@@ -251,7 +252,7 @@ def _log_source() -> list[str]:
         "    )",
         "",
         "",
-        '@njit(cache=True, error_model="numpy")',
+        '@njit(cache=True, error_model="numpy", **NO_CFUNC)',
         "def session_log(n_sets, n_terms):",
         '    """A one-session [sets] log, every field at its declared fill (``n_terms``',
         '    reward-term columns), as sim.records\' record_arrays makes them."""',
@@ -278,7 +279,9 @@ class KernelSwitches(NamedTuple):
     decline, no ``last_rom_band`` feature) measures no range of motion; ``explore`` > 0
     (the plan declares exploration) makes the batch kernel's policies explore with that
     epsilon within the limits and log each action's probability (0: no exploration is
-    compiled, nothing is drawn).
+    compiled, nothing is drawn); ``perception`` False (the robot's perception is exact: no
+    miss, extra count, unrecognised answer, spread or rounding) compiles the perception
+    draws and their tests out.
     """
 
     safety: bool = False
@@ -289,12 +292,13 @@ class KernelSwitches(NamedTuple):
     pain: bool = False
     rom: bool = False
     explore: float = 0.0
+    perception: bool = False
 
 
 def kernel_source(reward_source: str, switches: KernelSwitches = KernelSwitches()) -> str:
     """The whole generated module: the template with the model's hooks and ``switches``
     written in."""
-    safety, belief, carry, oracle, planner, pain, rom, explore = switches
+    safety, belief, carry, oracle, planner, pain, rom, explore, perception = switches
     template = _template()
     start = template.index(_HOOK_IMPORT_START)
     end = template.index(")\n", start) + 2
@@ -319,6 +323,7 @@ def kernel_source(reward_source: str, switches: KernelSwitches = KernelSwitches(
         f"ROM_ON = {bool(rom)}",
         f"EXPLORE_ON = {explore > 0.0}",
         f"EXPLORE_EPSILON = {float(explore)!r}",
+        f"PERCEPTION_ON = {bool(perception)}",
         *_log_source(),
         "",
         "",

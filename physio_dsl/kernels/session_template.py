@@ -16,6 +16,10 @@ built-in policy, picks the action with :func:`choose`; the belief policy's
 :func:`belief_values` rebuilds a stepped session's posterior from its log instead. ``model`` is a
 ``physio_dsl.kernels.buffers.KernelModel``.
 
+Every kernel is compiled without numba's C-callable wrapper (``no_cfunc_wrapper``: only a
+function passed as a first-class value needs one), which for the drivers' dozens of array
+arguments cost a first simulation's compile time for nothing.
+
 Why one file of some 1,000 lines: every kernel that plays a set must sit in the module that
 codegen specialises with the model's reward, so that numba compiles the reward into each
 of them; the building blocks that need no reward (patient model, state, perception, rules,
@@ -37,6 +41,7 @@ from physio_dsl.kernels.belief_math import (
     posterior_mean,
 )
 from physio_dsl.kernels.buffers import Cell, Episode, SetFacts, SetInput, SetLog
+from physio_dsl.kernels.jit_options import NO_CFUNC
 from physio_dsl.kernels.model import (
     Anchors,
     achieved_reps,
@@ -62,7 +67,7 @@ from physio_dsl.kernels.rom import last_rom, measured_rom, true_rom
 from physio_dsl.kernels.rules import greedy_action, heuristic_next, nearest_action, table_action
 from physio_dsl.kernels.safety import RULE_CONFIRMED, carry_guard, rest_due, shield
 from physio_dsl.kernels.schedules import epsilon_at, step_size
-from physio_dsl.kernels.sensing import perceive
+from physio_dsl.kernels.sensing import perceive, perceive_exactly
 from physio_dsl.kernels.state import avg_bin, band, carried_code, dynamic_code
 
 from ._model_hooks import (  # type: ignore[import-not-found]  # replaced by codegen
@@ -72,6 +77,7 @@ from ._model_hooks import (  # type: ignore[import-not-found]  # replaced by cod
     EXPLORE_ON,
     ORACLE_ON,
     PAIN_ON,
+    PERCEPTION_ON,
     PLANNER_ON,
     POLICY_BELIEF,
     POLICY_FIXED,
@@ -151,11 +157,12 @@ def play_set(
     The ROM measured (``log.rom``, NaN: none) is the one told (``choice.rom``, or none in a
     live set) or the patient model's through its measurement error; none when skipped.
     """
+    session = model.session  # bound once: each ``model.session`` copies its arrays' counts
     requested = choice.instructed
     instructed = requested
     rule = 0
     if SAFETY_ON:  # a compile-time constant: plans without limits compile no shield
-        instructed, rule = shield(model.safety, model.session, s, requested, log)
+        instructed, rule = shield(model.safety, session, s, requested, log)
     if choice.confirmed == 1 and instructed != requested:
         instructed = requested
         rule = RULE_CONFIRMED
@@ -165,13 +172,16 @@ def play_set(
     played = max(instructed, 1)
     action = choice.action
     if instructed != requested:
-        action = played / model.session.goal[s] - 1.0
+        action = played / session.goal[s] - 1.0
     told = (log.baseline[s], choice.achieved, choice.pe)
     achieved, pe, reward = outcome(
-        model.session, model.reward, anchors, s, played, action, told, log.terms, s
+        session, model.reward, anchors, s, played, action, told, log.terms, s
     )
-    asked = (model.session.ask_pe[s] == 1) & (not skip)
-    drawn, counted, heard = perceive(model.perception, rng, achieved, pe, asked)
+    asked = (session.ask_pe[s] == 1) & (not skip)
+    if PERCEPTION_ON:  # a compile-time constant: an exact perception draws nothing
+        drawn, counted, heard = perceive(model.perception, rng, achieved, pe, asked)
+    else:
+        drawn, counted, heard = perceive_exactly(model.perception, rng, achieved, pe, asked)
     if choice.perceived == 1:
         drawn = rng
         counted = achieved
@@ -193,7 +203,7 @@ def play_set(
     log.observed[s] = 0 if skip else counted
     log.reported[s] = np.nan if skip else heard
     if SAFETY_ON:
-        carry_guard(model.safety, model.session, s, log, hurt)
+        carry_guard(model.safety, session, s, log, hurt)
     truth = (choice.action_index, requested, rule, 0 if skip else achieved, pe, asked, hurt)
     return (0.0 if skip else reward), (rng if skip else drawn), truth
 
@@ -394,7 +404,7 @@ def episode_start(model, cell: Cell, values, baseline, multiplier) -> Episode:
     """
     cohort = model.cohort
     p = cell.patient
-    sd = session_noise(model.cohort, cell)
+    sd = session_noise(cohort, cell)
     sample_baselines(
         cohort,
         cell.pattern,
@@ -556,7 +566,7 @@ def plans_ahead(policy: int) -> None:
             raise ValueError("the belief policy runs in the planner's kernels")
 
 
-@njit(cache=True, nogil=True, error_model="numpy")
+@njit(cache=True, nogil=True, error_model="numpy", **NO_CFUNC)
 def play_episodes(model, policy: int, q_table, hyp, cells, records, spare, lo: int, hi: int, out):
     """Simulate sessions ``lo..hi-1`` of ``cells``; their rewards go to ``out``.
 
@@ -565,7 +575,8 @@ def play_episodes(model, policy: int, q_table, hyp, cells, records, spare, lo: i
     the same numbers :func:`belief_values` rebuilds for a stepped session).
 
     ``records`` is a [episodes, sets] ``SetLog`` that gets every set, or None for rewards
-    only: then the sessions are played into ``spare``, a one-row [1, sets] scratch log,
+    only: then the sessions are played into ``spare``, a one-row [1, sets] scratch log
+    (None with ``records``: one log fewer to unbox and type),
     and only what the robot perceived is written (state codes only for a Q-table). numba
     compiles the two cases apart (a branch on ``records is None`` is decided by its type),
     so the rewards-only loop has no record writes. Each episode seeds its own generators
@@ -574,7 +585,10 @@ def play_episodes(model, policy: int, q_table, hyp, cells, records, spare, lo: i
     (docs/architecture.md).
     """
     states = records is not None or policy == POLICY_TABLE
+    # Each ``model.session`` read copies its arrays' reference counts into the compiled
+    # code: the parts of the model used here are bound once.
     goals = model.session.goal
+    n_sets = model.session.n_sets
     st = model.state  # observed_state's parts of the model
     pct_of_goal = model.session.pct_of_goal
     actions = model.actions
@@ -582,20 +596,22 @@ def play_episodes(model, policy: int, q_table, hyp, cells, records, spare, lo: i
     zero = nearest_action(actions, 0.0)
     # Instructed reps per (set, action), once per batch: the rounding is on each set's
     # critical path.
-    instructed_at = np.empty((model.session.n_sets, n_actions), dtype=np.int64)
-    for s in range(model.session.n_sets):
+    instructed_at = np.empty((n_sets, n_actions), dtype=np.int64)
+    for s in range(n_sets):
         for a in range(n_actions):
-            instructed_at[s, a] = instructed_reps(model.session.goal[s], actions[a])
+            instructed_at[s, a] = instructed_reps(goals[s], actions[a])
     values = np.empty(model.cohort.knot_set.shape[1], dtype=np.float64)
-    multiplier = np.empty(model.session.n_sets, dtype=np.float64)
+    multiplier = np.empty(n_sets, dtype=np.float64)
     scratch = np.empty((1, model.reward.n_terms))
     belief = batch_belief(model, model.state.hypotheses, cells) if BELIEF_ON else None
     plans_ahead(policy)
     # A compile-time constant: only the planning policies' module plans.
     planning = planner_scratch(model, hyp, cells) if PLANNER_ON else None
     # One row of views for the whole batch: each view costs reference counting. (Scratch
-    # allocated here instead made this kernel's first compile 1.5x as long.)
-    row = log_row(spare, 0)
+    # allocated here instead made this kernel's first compile 1.5x as long.) The index is
+    # an int64, not the literal 0, which would compile log_row a second time.
+    if spare is not None:  # None (with records) is decided at compile time
+        row = log_row(spare, lo - lo)
     for e in range(lo, hi):
         if records is not None:
             row = log_row(records, e)
@@ -613,7 +629,7 @@ def play_episodes(model, policy: int, q_table, hyp, cells, records, spare, lo: i
         heuristic = zero
         last_pe = np.nan
         total = 0.0
-        for s in range(model.session.n_sets):
+        for s in range(n_sets):
             state = 0
             if states:
                 state = observed_state(
@@ -662,7 +678,7 @@ def play_episodes(model, policy: int, q_table, hyp, cells, records, spare, lo: i
 # --- a policy's actions along logged sessions (off-policy evaluation) --------------------
 
 
-@njit(cache=True, nogil=True, error_model="numpy")
+@njit(cache=True, nogil=True, error_model="numpy", **NO_CFUNC)
 def replay_actions(model, policy: int, q_table, hyp, cells, logged, out) -> None:
     """The action built-in ``policy`` would pick before every set of logged sessions.
 
@@ -731,14 +747,14 @@ def replay_actions(model, policy: int, q_table, hyp, cells, logged, out) -> None
 # --- one session stepped from Python (SessionCore) -------------------------------------
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", **NO_CFUNC)
 def session_start(model, cell: Cell, log: SetLog, multiplier) -> None:
     """Draw the session's baselines into ``log.baseline`` (and the multipliers)."""
     values = np.empty(model.cohort.knot_set.shape[1], dtype=np.float64)
     episode_start(model, cell, values, log.baseline, multiplier)
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", **NO_CFUNC)
 def session_state(model, cell: Cell, s: int, log: SetLog, last_pe: float) -> int:
     """The state code before set ``s`` of session ``cell`` (its noise and capacity scale:
     the belief feature's; its carried PE: the last_session_pe feature's)."""
@@ -762,7 +778,7 @@ def session_state(model, cell: Cell, s: int, log: SetLog, last_pe: float) -> int
     return code
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", **NO_CFUNC)
 def session_choose(model, policy: int, p: int, s: int, state: int, q_table, log, turn, rng, terms):
     """:func:`choose` for patient ``p`` at set ``s`` of a stepped session (``turn``: the
     fixed, heuristic and fallback actions; the oracle's is added here)."""
@@ -774,13 +790,13 @@ def session_choose(model, policy: int, p: int, s: int, state: int, q_table, log,
     return choose(policy, state, q_table, turn, rng, model.actions.shape[0])
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", **NO_CFUNC)
 def session_explore(model, s: int, a: int, uniform: bool, log: SetLog, rng):
     """:func:`explore` for a stepped session (an exploring live robot, a stepped policy)."""
     return explore(model, s, a, uniform, log, rng)
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", **NO_CFUNC)
 def session_play(
     model,
     p: int,
@@ -801,7 +817,7 @@ def session_play(
     return reward, rng
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", **NO_CFUNC)
 def session_outcome(model, p: int, s: int, instructed: int, action: float, baseline: int, terms):
     """:func:`outcome` for patient ``p`` (a preview that changes only ``terms[0]``)."""
     anchors = patient_anchors(model.cohort, p)
@@ -809,7 +825,7 @@ def session_outcome(model, p: int, s: int, instructed: int, action: float, basel
     return outcome(model.session, model.reward, anchors, s, instructed, action, truth, terms, 0)
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", **NO_CFUNC)
 def session_shield(model, s: int, requested: int, log: SetLog):
     """(instructed reps, rule code, the rule of a rest due before it or 0) the plan's
     limits give set ``s`` for ``requested`` reps, from the sets already in ``log``."""
@@ -820,7 +836,7 @@ def session_shield(model, s: int, requested: int, log: SetLog):
 # --- sessions played set by set in batches: a policy outside the kernels acts between sets --
 
 
-@njit(cache=True, nogil=True, error_model="numpy")
+@njit(cache=True, nogil=True, error_model="numpy", **NO_CFUNC)
 def batch_begin(model, cells, episodes, log: SetLog, streams, lo: int, hi: int) -> None:
     """Start sessions ``lo..hi-1`` of ``cells`` in ``log`` ([episodes, sets]), session
     ``e`` with the random streams of episode number ``episodes[e]``: their baselines, and
@@ -844,7 +860,7 @@ def batch_begin(model, cells, episodes, log: SetLog, streams, lo: int, hi: int) 
             log.reported[e, s] = np.nan
 
 
-@njit(cache=True, nogil=True, error_model="numpy")
+@njit(cache=True, nogil=True, error_model="numpy", **NO_CFUNC)
 def batch_states(model, cells, s: int, log: SetLog, last_pe, lo: int, hi: int, out) -> None:
     """The state code before set ``s`` of sessions ``lo..hi-1`` into ``out[e]`` and the log
     (``last_pe[e]``: the last PE heard, NaN: none yet)."""
@@ -856,7 +872,7 @@ def batch_states(model, cells, s: int, log: SetLog, last_pe, lo: int, hi: int, o
         out[e] = code
 
 
-@njit(cache=True, nogil=True, error_model="numpy")
+@njit(cache=True, nogil=True, error_model="numpy", **NO_CFUNC)
 def batch_play(model, cells, s: int, chosen, log: SetLog, streams, last_pe, returns, lo, hi):
     """Play set ``s`` of sessions ``lo..hi-1`` with action indices ``chosen[e]`` and record
     it; add each reward to ``returns[e]`` and keep the PE heard in ``last_pe[e]``."""
@@ -885,7 +901,7 @@ def batch_play(model, cells, s: int, chosen, log: SetLog, streams, last_pe, retu
 # --- tabular Q-learning ------------------------------------------------------------------
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", **NO_CFUNC)
 def q_learning(model, settings, seed: np.uint64, q, visits, returns, contexts) -> int:
     """Train ``q`` in place for ``settings.steps`` set-steps; return the finished episodes.
 
@@ -1071,7 +1087,7 @@ def best_action(values) -> int:
     return best
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", **NO_CFUNC)
 def belief_values(model, cell: Cell, hyp, t: int, log: SetLog, out_posterior, out_values) -> None:
     """Expected reward of each action at set ``t`` under the posterior from sets ``< t``.
 
