@@ -11,26 +11,15 @@ from physio_dsl.sim.session import SessionCore
 from physio_dsl.sim.simulate import cell_indices, simulate
 
 from .randomized import random_case, random_perception
-from .twin_runs import kernel_and_twin
+from .twin_runs import compile_case, kernel_and_twin
 
 POLICIES = ["fixed", "random", "heuristic", "oracle", "table"]
-
-
-def _compile(case):
-    return compile_model(
-        case["plan"],
-        case["patients"],
-        case["patterns"],
-        case["reward"],
-        state=case["state"],
-        actions=case["actions"],
-    )
 
 
 @pytest.mark.parametrize("case_seed", range(24))
 def test_kernel_records_equal_the_twin(jit, case_seed):
     case = random_case(case_seed)
-    model = _compile(case)
+    model = compile_case(case)
     for policy, e, result, twin in kernel_and_twin(case, model, case_seed, 2):
         for s, rec in enumerate(twin):
             where = (policy, e, s)
@@ -48,7 +37,7 @@ def test_kernel_records_equal_the_twin(jit, case_seed):
 @pytest.mark.parametrize("case_seed", range(6))
 def test_session_core_steps_exactly_like_the_batch_kernel(jit, case_seed):
     case = random_case(100 + case_seed)
-    model = _compile(case)
+    model = compile_case(case)
     pi, ki = cell_indices(model, 2)
     rng = np.random.default_rng(case_seed)
     q_table = rng.normal(size=(model.state.n_states, model.actions.shape[0]))
@@ -69,7 +58,7 @@ def test_session_core_steps_exactly_like_the_batch_kernel(jit, case_seed):
 
 def test_state_code_is_the_mixed_radix_of_the_feature_codes(jit):
     case = random_case(7)
-    model = _compile(case)
+    model = compile_case(case)
     core = SessionCore(model, 0, 0, seed=1)
     strides = model.state.stride
     while not core.done:
@@ -117,15 +106,7 @@ def test_stepped_policies_meet_the_same_patients_as_the_kernel(jit, complex_bund
 def test_kernel_records_equal_the_twin_with_perception_error(jit, case_seed):
     case = random_case(300 + case_seed)
     spec = random_perception(case_seed)
-    model = compile_model(
-        case["plan"],
-        case["patients"],
-        case["patterns"],
-        case["reward"],
-        state=case["state"],
-        actions=case["actions"],
-        perception=spec,
-    )
+    model = compile_case(case, spec)
     for policy, e, result, twin in kernel_and_twin(case, model, case_seed, 3, spec):
         for s, rec in enumerate(twin):
             where = (policy, e, s, spec)
@@ -149,15 +130,7 @@ def test_an_exact_perception_compiles_no_draws_and_the_twin_hears_the_same(jit, 
     # nothing either and hears the PE plus the bias on the scale.
     case = random_case(330)
     spec = PerceptionSpec(pe={"bias": bias, "round": False})
-    model = compile_model(
-        case["plan"],
-        case["patients"],
-        case["patterns"],
-        case["reward"],
-        state=case["state"],
-        actions=case["actions"],
-        perception=spec,
-    )
+    model = compile_case(case, spec)
     assert not model.perceives_with_error
     assert model.kernels().PERCEPTION_ON is False
     for policy, e, result, twin in kernel_and_twin(case, model, 11, 3, spec):
@@ -174,15 +147,7 @@ def test_an_exact_perception_compiles_no_draws_and_the_twin_hears_the_same(jit, 
 @pytest.mark.parametrize("case_seed", range(6))
 def test_session_core_perceives_exactly_like_the_batch_kernel(jit, case_seed):
     case = random_case(400 + case_seed)
-    model = compile_model(
-        case["plan"],
-        case["patients"],
-        case["patterns"],
-        case["reward"],
-        state=case["state"],
-        actions=case["actions"],
-        perception=random_perception(50 + case_seed),
-    )
+    model = compile_case(case, random_perception(50 + case_seed))
     pi, ki = cell_indices(model, 2)
     for policy in ("random", "heuristic"):
         result = simulate(model, policy, pi, ki, seed=5)

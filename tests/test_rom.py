@@ -270,11 +270,10 @@ def test_a_session_logged_before_rom_and_pain_were_columns_resumes(tmp_path: Pat
 
 @pytest.mark.parametrize("case_seed", range(6))
 def test_kernel_rom_and_its_state_equal_the_twin(jit: Any, case_seed: int) -> None:
-    from physio_dsl.compile import compile_model
     from physio_dsl.schema.patient import ROMDecline
 
     from .randomized import random_case
-    from .twin_runs import kernel_and_twin
+    from .twin_runs import compile_case, kernel_and_twin
 
     case = random_case(case_seed)
     rng = np.random.default_rng(case_seed)
@@ -297,14 +296,7 @@ def test_kernel_rom_and_its_state_equal_the_twin(jit: Any, case_seed: int) -> No
     edges = sorted(float(x) for x in rng.choice(np.arange(60.0, 170.0, 7.0), 2, replace=False))
     feature = LastROMBandFeature(kind="last_rom_band", edges=edges)
     case["state"] = StateSpec(features=[*case["state"].features, feature])
-    model = compile_model(
-        case["plan"],
-        case["patients"],
-        case["patterns"],
-        case["reward"],
-        state=case["state"],
-        actions=case["actions"],
-    )
+    model = compile_case(case)
     measured = 0
     for policy, e, result, twin in kernel_and_twin(case, model, case_seed, 2):
         for s, rec in enumerate(twin):

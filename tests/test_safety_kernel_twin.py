@@ -4,14 +4,13 @@ from __future__ import annotations
 
 import pytest
 
-from physio_dsl.compile import compile_model
 from physio_dsl.schema import paper_reward
 from physio_dsl.schema.safety import SHIELD_RULES
 from physio_dsl.sim.session import SessionCore
 from physio_dsl.sim.simulate import cell_indices, simulate
 
 from .randomized import random_case, random_perception
-from .twin_runs import kernel_and_twin
+from .twin_runs import compile_case, kernel_and_twin
 
 POLICIES = ["fixed", "random", "heuristic", "oracle", "table"]
 RULES = [None, *SHIELD_RULES]
@@ -26,23 +25,11 @@ def _case(seed: int) -> dict:
     return case
 
 
-def _compile(case, perception=None):
-    return compile_model(
-        case["plan"],
-        case["patients"],
-        case["patterns"],
-        case["reward"],
-        state=case["state"],
-        actions=case["actions"],
-        perception=perception,
-    )
-
-
 @pytest.mark.parametrize("case_seed", range(36))
 def test_shielded_records_equal_the_twin(jit, case_seed):
     case = _case(case_seed)
     perception = random_perception(case_seed) if case_seed % 2 else None
-    model = _compile(case, perception)
+    model = compile_case(case, perception)
     for policy, e, result, twin in kernel_and_twin(case, model, case_seed, 2, perception):
         for s, rec in enumerate(twin):
             where = (policy, e, s, case["plan"].safety)
@@ -69,7 +56,7 @@ def test_the_twin_cases_fired_every_pain_action():
 @pytest.mark.parametrize("case_seed", range(6))
 def test_session_core_shields_like_the_batch_kernel(jit, case_seed):
     case = _case(200 + case_seed)
-    model = _compile(case)
+    model = compile_case(case)
     pi, ki = cell_indices(model, 2)
     for policy in ("fixed", "random", "heuristic", "oracle"):
         result = simulate(model, policy, pi, ki, seed=5)

@@ -7,10 +7,24 @@ from typing import Any
 
 import numpy as np
 
+from physio_dsl.compile import compile_model
 from physio_dsl.sim.simulate import cell_indices, simulate
 from physio_dsl.twins import reference
 
 POLICIES = ["fixed", "random", "heuristic", "oracle", "table"]
+
+
+def compile_case(case: dict[str, Any], perception: Any = None) -> Any:
+    """The compiled model of a random case (``tests.randomized.random_case``)."""
+    return compile_model(
+        case["plan"],
+        case["patients"],
+        case["patterns"],
+        case["reward"],
+        state=case["state"],
+        actions=case["actions"],
+        perception=perception,
+    )
 
 
 def kernel_and_twin(
