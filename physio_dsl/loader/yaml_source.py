@@ -25,6 +25,8 @@ __all__ = ["SourceDoc", "field_words", "read_yaml", "MAX_BYTES"]
 
 MAX_BYTES = 1 << 20
 Loc = tuple[str | int, ...]
+# A file read: its data, each value's and each key's (line, column), the digest of its bytes.
+ParsedFile = tuple[Any, dict[Loc, tuple[int, int]], dict[Loc, tuple[int, int]], bytes]
 
 
 def field_words(loc: Loc) -> str:
@@ -483,9 +485,7 @@ def read_yaml(path: Path, display: str | None = None) -> SourceDoc:
     return SourceDoc(path, shown, data, positions, key_positions, digest)
 
 
-def _read_file(
-    path: Path, shown: str
-) -> tuple[Any, dict[Loc, tuple[int, int]], dict[Loc, tuple[int, int]], bytes]:
+def _read_file(path: Path, shown: str) -> ParsedFile:
     try:
         found = path.stat()
     except OSError as exc:
@@ -496,9 +496,7 @@ def _read_file(
     return remembered(key, lambda: _read(path, shown))
 
 
-def _read(
-    path: Path, shown: str
-) -> tuple[Any, dict[Loc, tuple[int, int]], dict[Loc, tuple[int, int]], bytes]:
+def _read(path: Path, shown: str) -> ParsedFile:
     """The parsed data, positions and digest of the bytes of the file ``path``."""
     try:
         raw = path.read_bytes()
