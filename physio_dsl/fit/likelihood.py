@@ -167,10 +167,12 @@ def build_columns(
             lower[j, t], upper[j, t] = lo, hi
             c0[j, t], cu[j, t], co[j, t] = pe_coefficients(d, anchors)
             valid[j, t] = True
+    session = np.array([r[0] for r in rows], dtype=np.int64)
+    mean = np.array([r[1] for r in rows])
     return remeaned(
         SetColumns(
-            np.array([r[0] for r in rows], dtype=np.int64),
-            np.array([r[1] for r in rows]),
+            session,
+            mean,
             np.array([r[2] for r in rows]),
             lower,
             upper,
@@ -184,8 +186,8 @@ def build_columns(
             np.zeros((n, k_max), dtype=np.int64),
         ),
         np.arange(n),
-        np.array([r[1] for r in rows]),
-        np.array([r[0] for r in rows], dtype=np.int64),
+        mean,
+        session,
         len(sessions),
     )
 
