@@ -46,6 +46,7 @@ from urllib.parse import urlsplit
 
 from ..errors import PhysioError
 from .clock import iso
+from .defaults import HEARTBEAT_S, HOST
 from .protocol import MAX_UPLOAD_BYTES, Heartbeat, Listening, parse_auth
 from .session import ROLES, LiveSession
 
@@ -76,12 +77,12 @@ WRITERS = ("robot", "operator")  # one connection each at a time
 class Network:
     """Where the server listens and how: host, port, TLS files, heartbeat."""
 
-    host: str = "127.0.0.1"
+    host: str = HOST
     port: int = 0
     certfile: Path | None = None
     keyfile: Path | None = None
     insecure_lan: bool = False
-    heartbeat: float = 15.0
+    heartbeat: float = HEARTBEAT_S
     tokens: dict[str, str] = field(default_factory=dict)  # role -> token (default: new)
 
     @property

@@ -54,6 +54,7 @@ from ..session.views import SafetyEvent, SetRecord
 from ..sim.records import LATER_LIVE_COLUMNS, LIVE_RECORD, WHEN_COLUMNS
 from . import protocol as p
 from .clock import Clock, SystemClock, iso
+from .defaults import MIN_CONFIDENCE
 from .journal import (
     Journal,
     JournalError,
@@ -114,7 +115,7 @@ class Pacing:
     """
 
     remind_after: float | None = None
-    min_confidence: float = 0.5
+    min_confidence: float = MIN_CONFIDENCE
     asks_before_scale: int = 2
 
 
