@@ -16,7 +16,7 @@ from dataclasses import asdict, dataclass
 from pathlib import Path
 from typing import Any
 
-from ..schema import ExercisePlan, PatientProfile, PolicyConfig
+from ..schema import ExercisePlan, PatientProfile, PerformancePattern, PolicyConfig
 from ..schema.borg import EXERTION_QUESTIONS, borg_words
 from ..schema.safety import SafetySpec, change_of
 from .bundle import PlanBundle, load_plan
@@ -361,6 +361,24 @@ def _files_by_id(bundle: PlanBundle) -> tuple[dict[str, Path], dict[str, Path], 
     )
 
 
+def _cohort_entry(
+    doc: PatientProfile | PerformancePattern,
+    files: dict[str, Path],
+    tolerance: str | None = None,
+    noise_sd: float | None = None,
+) -> CohortEntry:
+    """A patient or pattern of the cohort as the preview lists it (its description on one
+    line, its file as the user gave it)."""
+    return CohortEntry(
+        id=doc.id,
+        title=doc.title,
+        description=" ".join(doc.description.split()),
+        file=display_path(files[doc.id]),
+        tolerance=tolerance,
+        noise_sd=noise_sd,
+    )
+
+
 def _policy_entry(name: str, path: Path | None) -> PolicyEntry:
     if path is None:
         return PolicyEntry(name, "built-in", BUILTIN_POLICY_WORDS.get(name, ""))
@@ -400,25 +418,10 @@ def preview_plan(path: Path | str) -> PlanPreview:
     ev = plan.evaluate
     noise = ev.noise_sd
     patients = tuple(
-        CohortEntry(
-            id=p.id,
-            title=p.title,
-            description=" ".join(p.description.split()),
-            file=display_path(patient_files[p.id]),
-            tolerance=p.tolerance,
-            noise_sd=p.noise_sd if noise is None else noise,
-        )
+        _cohort_entry(p, patient_files, p.tolerance, p.noise_sd if noise is None else noise)
         for p in bundle.patients
     )
-    patterns = tuple(
-        CohortEntry(
-            id=p.id,
-            title=p.title,
-            description=" ".join(p.description.split()),
-            file=display_path(pattern_files[p.id]),
-        )
-        for p in bundle.patterns
-    )
+    patterns = tuple(_cohort_entry(p, pattern_files) for p in bundle.patterns)
     reward_file = None
     if isinstance(ev.reward, str):
         reward_file = display_path(bundle.path.parent / ev.reward)
