@@ -39,14 +39,14 @@ DEFAULT_ANCHORS = PEAnchors(under_1rep=1.0, over_1rep=5.0)
 
 @dataclass(frozen=True)
 class FitSettings:
-    """Settings of a fit (each a ``physio fit`` option)."""
+    """Settings of a fit, each a ``physio fit`` option (whose declaration holds the default)."""
 
-    noise_sd: float = 0.5
-    pe_tolerance: float = 0.5
-    seed: int = 0
-    features: str = "paper"  # or "anchors": k-means over each session's own PE anchor
-    method: str = "mle"  # or "table-i": the paper's pipeline (k-means, then the anchors)
-    by: str = "cluster"  # mle: "cluster" (a mixture of three groups) or "patient" (by id)
+    noise_sd: float
+    pe_tolerance: float
+    seed: int
+    features: str  # "paper" or "anchors": k-means over each session's own PE anchor
+    method: str  # "mle" or "table-i": the paper's pipeline (k-means, then the anchors)
+    by: str  # mle: "cluster" (a mixture of three groups) or "patient" (by id)
 
 
 @dataclass
