@@ -101,7 +101,6 @@ class PatientFit:
             day_columns([sessions[i] for i in own], means, log_prior, DEFAULT_ANCHORS)
             for own in self.members
         ]
-        self.steps: list[DayStep] = []
         self.counts = np.bincount(self.owner, minlength=len(self.ids))
 
     def _declared(self, bundle: PlanBundle, pid: str) -> PatientProfile:
@@ -117,9 +116,10 @@ class PatientFit:
             "in the plan's cohort, so there is no profile to fit in its place"
         )
 
-    def fit(self) -> list[FittedPatient]:
+    def fit(self) -> tuple[list[FittedPatient], list[DayStep]]:
         """Each patient's maximum-likelihood parameters on every logged session (EM over
-        the sessions' days), keeping each session's posterior over the days for refits."""
+        the sessions' days), with the EM step at the fit (each session's posterior over the
+        days) that :meth:`refit` takes from there."""
         anchors = DEFAULT_ANCHORS
         mid = GroupParams(
             (anchors.minimum + anchors.optimal) / 2,
@@ -127,20 +127,21 @@ class PatientFit:
             1.0,
             NOISE_START,
         )
-        out, self.steps = [], []
+        fitted, steps = [], []
         for j, own in enumerate(self.members):
             found = fit_days(self.days[j], np.ones(own.shape[0]), anchors, mid)
-            self.steps.append(day_step(self.days[j], found.posterior))
-            out.append(self._fitted(j, found.params))
-        return out
+            steps.append(day_step(self.days[j], found.posterior))
+            fitted.append(self._fitted(j, found.params))
+        return fitted, steps
 
-    def refit(self, weights: np.ndarray, fitted: Sequence[FittedPatient]) -> list[FittedPatient]:
+    def refit(
+        self, weights: np.ndarray, fitted: Sequence[FittedPatient], steps: Sequence[DayStep]
+    ) -> list[FittedPatient]:
         """Each patient refitted with session weights ``weights`` (bootstrap counts, one per
-        logged session): one EM step from ``fitted`` (:func:`physio_dsl.fit.days.refit_days`)."""
+        logged session): one EM step from ``fitted`` and its ``steps``
+        (:func:`physio_dsl.fit.days.refit_days`)."""
         return [
-            self._fitted(
-                j, refit_days(self.steps[j], weights[own], DEFAULT_ANCHORS, fitted[j].params)
-            )
+            self._fitted(j, refit_days(steps[j], weights[own], DEFAULT_ANCHORS, fitted[j].params))
             for j, own in enumerate(self.members)
         ]
 
@@ -211,14 +212,14 @@ def fit_model(
         raise NoOverlap("no complete logged session to fit the patients to")
     fit = PatientFit(bundle, logs)
     n = logs.n_sessions
-    fitted = fit.fit()
+    fitted, steps = fit.fit()
     rng = np.random.default_rng(seed)
     resampled = []
     for _ in range(resamples):
         weights = np.zeros(n)
         for own in fit.members:
             weights[own] = rng.multinomial(own.shape[0], np.full(own.shape[0], 1.0 / own.shape[0]))
-        refit = fit.refit(weights, fitted)
+        refit = fit.refit(weights, fitted, steps)
         days = rng.integers(0, len(bundle.patterns), size=n).astype(np.int64)
         resampled.append((refit, days))
     return ModelFit(fit, fitted, resampled, seed)
