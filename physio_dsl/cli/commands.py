@@ -12,7 +12,6 @@ from typing import Any
 
 import typer
 
-from ..runtime.defaults import HEARTBEAT_S, HOST, MIN_CONFIDENCE
 from .application import app
 from .options import (
     cohort_option,
@@ -497,7 +496,7 @@ def serve(
         help="Serve the WebSocket and the operator page on --host:N (0: any free port).",
     ),
     host: str = typer.Option(
-        HOST,
+        "127.0.0.1",
         "--host",
         help="The address to listen on with --port; a non-loopback one needs TLS "
         "(--certfile/--keyfile) or --insecure-lan.",
@@ -508,7 +507,7 @@ def serve(
         False, "--insecure-lan", help="Serve a non-loopback host without TLS (a trusted network)."
     ),
     heartbeat: float = typer.Option(
-        HEARTBEAT_S,
+        15.0,
         "--heartbeat",
         min=0.0,
         help="Seconds between heartbeats to WebSocket clients (0: none).",
@@ -534,7 +533,7 @@ def serve(
         "prompt). Default: three times the set's expected length, at least 60.",
     ),
     min_confidence: float = typer.Option(
-        MIN_CONFIDENCE,
+        0.5,
         "--min-confidence",
         min=0.0,
         max=1.0,

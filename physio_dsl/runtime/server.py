@@ -46,7 +46,6 @@ from urllib.parse import urlsplit
 
 from ..errors import PhysioError
 from .clock import iso
-from .defaults import HEARTBEAT_S, HOST
 from .protocol import MAX_UPLOAD_BYTES, Heartbeat, Listening, parse_auth
 from .session import ROLES, LiveSession
 
@@ -77,12 +76,12 @@ WRITERS = ("robot", "operator")  # one connection each at a time
 class Network:
     """Where the server listens and how: host, port, TLS files, heartbeat."""
 
-    host: str = HOST
+    host: str = "127.0.0.1"
     port: int = 0
     certfile: Path | None = None
     keyfile: Path | None = None
     insecure_lan: bool = False
-    heartbeat: float = HEARTBEAT_S
+    heartbeat: float = 15.0
     tokens: dict[str, str] = field(default_factory=dict)  # role -> token (default: new)
 
     @property

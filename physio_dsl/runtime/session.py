@@ -54,7 +54,6 @@ from ..session.views import SafetyEvent, SetRecord
 from ..sim.records import LATER_LIVE_COLUMNS, LIVE_RECORD, WHEN_COLUMNS
 from . import protocol as p
 from .clock import Clock, SystemClock, iso
-from .defaults import MIN_CONFIDENCE
 from .journal import (
     Journal,
     JournalError,
@@ -115,7 +114,7 @@ class Pacing:
     """
 
     remind_after: float | None = None
-    min_confidence: float = MIN_CONFIDENCE
+    min_confidence: float = 0.5
     asks_before_scale: int = 2
 
 
