@@ -17,20 +17,18 @@ from ..schema import (
     paper_reward,
 )
 from ..schema.pattern import DropCurve, PerSetCurve, PiecewiseCurve, SetRange
-from .documents import load_document
+from .documents import Sourced, load_document
 from .exercises import DeclaredExercise
 from .references import PolicyRef, Resolver
-from .yaml_source import SourceDoc
 
 __all__ = ["PlanBundle", "PolicyBundle", "load_plan", "load_policy_config", "pattern_fits_plan"]
 
 
 @dataclass(frozen=True)
-class PlanBundle:
+class PlanBundle(Sourced):
     """A validated plan with its exercises, cohort, reward and policies resolved."""
 
     plan: ExercisePlan
-    source: SourceDoc
     patients: tuple[PatientProfile, ...]
     patterns: tuple[PerformancePattern, ...]
     reward: RewardSpec
@@ -38,28 +36,17 @@ class PlanBundle:
     exercises: Mapping[str, DeclaredExercise]
     """Each exercise of the plan's blocks as its catalogue declares it, in block order."""
 
-    @property
-    def path(self) -> Path:
-        """The plan file."""
-        return self.source.path
-
 
 @dataclass(frozen=True)
-class PolicyBundle:
+class PolicyBundle(Sourced):
     """A validated policy config with its reward and training cohort resolved."""
 
     config: PolicyConfig
-    source: SourceDoc
     reward: RewardSpec
     train_plan: Path | None
     patients: tuple[PatientProfile, ...]
     patterns: tuple[PerformancePattern, ...]
     train_course: Path | None = None
-
-    @property
-    def path(self) -> Path:
-        """The config file."""
-        return self.source.path
 
 
 def pattern_fits_plan(pattern: PerformancePattern, n_sets: int) -> str | None:

@@ -9,27 +9,20 @@ from ..errors import InvalidDocument
 from ..schema import PatientProfile, PerformancePattern
 from ..schema.course import CourseSpec
 from .bundle import PlanBundle, load_plan, pattern_fits_plan, sort_patterns
-from .documents import load_document
+from .documents import Sourced, load_document
 from .references import Resolver
-from .yaml_source import SourceDoc
 
 __all__ = ["CourseBundle", "load_course"]
 
 
 @dataclass(frozen=True)
-class CourseBundle:
+class CourseBundle(Sourced):
     """A validated course with its patient, patterns and stage plans resolved."""
 
     course: CourseSpec
-    source: SourceDoc
     patient: PatientProfile
     patterns: tuple[PerformancePattern, ...]
     stages: tuple[PlanBundle, ...]
-
-    @property
-    def path(self) -> Path:
-        """The course file."""
-        return self.source.path
 
 
 def load_course(path: Path | str) -> CourseBundle:

@@ -15,22 +15,29 @@ from ..schema import DOCUMENT_KINDS, RobotSpec
 from .diagnostics import problems_from_validation
 from .yaml_source import SourceDoc, read_yaml
 
-__all__ = ["Loaded", "load_document", "load_robot", "display_path", "document_kind"]
+__all__ = ["Sourced", "Loaded", "load_document", "load_robot", "display_path", "document_kind"]
 
 M = TypeVar("M", bound=BaseModel)
 
 
-@dataclass(frozen=True)
-class Loaded(Generic[M]):
-    """A validated model together with the source it came from."""
+@dataclass(frozen=True, kw_only=True)
+class Sourced:
+    """What the loader made of one YAML file, with that file's source (for the bundles
+    and :class:`Loaded`: their file is their source's)."""
 
-    model: M
     source: SourceDoc
 
     @property
     def path(self) -> Path:
-        """The file the model was read from."""
+        """The file it was read from."""
         return self.source.path
+
+
+@dataclass(frozen=True)
+class Loaded(Sourced, Generic[M]):
+    """A validated model together with the source it came from."""
+
+    model: M
 
 
 def display_path(path: Path) -> str:
@@ -114,7 +121,7 @@ def load_document(path: Path | str, expected: str | None = None) -> Loaded[Any]:
     """
     path = Path(path)
     doc = read_yaml(path, display_path(path))
-    return Loaded(validate_source(doc, expected), doc)
+    return Loaded(validate_source(doc, expected), source=doc)
 
 
 def load_robot(path: str | Path) -> RobotSpec:

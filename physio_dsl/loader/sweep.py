@@ -20,7 +20,7 @@ from ..schema import PolicyConfig
 from ..schema.common import closest_hint
 from ..schema.sweep import CategoricalParam, SearchParam, SweepSpec, parse_path
 from .bundle import load_policy_config
-from .documents import display_path, load_document
+from .documents import Sourced, display_path, load_document
 from .references import Resolver
 from .yaml_source import SourceDoc
 
@@ -32,21 +32,15 @@ class PathError(ValueError):
 
 
 @dataclass(frozen=True)
-class SweepBundle:
+class SweepBundle(Sourced):
     """A validated sweep with its base config and plan resolved."""
 
     spec: SweepSpec
-    source: SourceDoc
     base_path: Path
     plan_path: Path
     base_data: dict[str, Any]
     """The base policy config as data: defaults filled, reward inline, paths as written
     (relative to :attr:`base_dir`)."""
-
-    @property
-    def path(self) -> Path:
-        """The sweep file."""
-        return self.source.path
 
     @property
     def base_dir(self) -> Path:
@@ -166,7 +160,7 @@ def load_sweep(path: Path | str) -> SweepBundle:
             res.problems.extend(_check_param(doc, i, param, base_data, spec.base))
     res.raise_problems()
     assert plan_path is not None and base_data is not None
-    return SweepBundle(spec, doc, base_path, plan_path, base_data)
+    return SweepBundle(spec, base_path, plan_path, base_data, source=doc)
 
 
 def _check_param(
