@@ -356,6 +356,23 @@ def test_validate_leaves_next_to_no_cyclic_garbage_and_the_collector_on(tmp_path
     assert int(garbage) < 5_000  # objects in cycles left by both runs: 432 when measured
 
 
+def test_validate_leaves_what_it_made_to_the_end_of_the_process(tmp_path):
+    # The console entry freezes the objects validate made, so the shutdown collections do
+    # not scan them; an atexit handler (which runs before those) sees them frozen, and the
+    # streams are flushed as ever.
+    code = (
+        "import atexit, gc, sys\n"
+        "atexit.register(lambda: print('frozen', gc.get_freeze_count() > 10_000))\n"
+        "from physio_dsl.cli import entry\n"
+        f"sys.argv = ['physio', 'validate', *{SHIPPED!r}]\n"
+        "entry()\n"
+    )
+    done = _fresh_python(tmp_path, code)
+    assert done.returncode == 0, done.stderr
+    assert done.stdout.split() == ["frozen", "True"]
+    assert done.stderr.splitlines()[-1].startswith("ok: ")
+
+
 def _cpu_seconds(args: list[str], env: dict[str, str]) -> float:
     before = resource.getrusage(resource.RUSAGE_CHILDREN)
     subprocess.run(args, cwd=ROOT, env=env, capture_output=True, check=True)

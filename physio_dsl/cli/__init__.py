@@ -12,7 +12,8 @@ plugins (unless ``PYDANTIC_DISABLE_PLUGINS`` says otherwise): looking for them r
 entry points of every installed package, and no plugin changes what is valid. The
 cyclic garbage collector is off meanwhile: validate leaves next to no cyclic garbage (432
 objects for the shipped files and the invalid examples), and the collector would only scan
-again and again what the imports made (2-4% of validate's CPU time).
+again and again what the imports made (2-4% of validate's CPU time); when ``physio validate``
+exits, everything it made is frozen (``gc.freeze``), out of the shutdown collections' reach.
 """
 
 from __future__ import annotations
@@ -119,4 +120,11 @@ def main(argv: list[str] | None = None) -> int:
 
 def entry() -> None:
     """Console-script entry point."""
-    sys.exit(main())
+    args = sys.argv[1:]
+    code = main(args)
+    if _plain_validate(args) is not None:
+        # The process ends here: moving what validate made out of the collector's reach
+        # spares the interpreter's shutdown collections their scan of it (a fifth of a
+        # run's CPU time). Streams are flushed and atexit handlers run as ever.
+        gc.freeze()
+    sys.exit(code)
