@@ -404,3 +404,34 @@ def test_schema_command_writes_and_checks(tmp_path, capsys):
     assert main(["schema", "--check", "--out", str(tmp_path)]) == 0
     (tmp_path / "plan.schema.json").write_text("{}")
     assert main(["schema", "--check", "--out", str(tmp_path)]) == 1
+
+
+def test_folders_are_searched_as_rglob_searches_them(tmp_path):
+    from physio_dsl.loader.validate import collect_yaml_files
+
+    (tmp_path / "a" / "deep" / "er").mkdir(parents=True)
+    (tmp_path / "folder.yaml").mkdir()  # a folder, not a file
+    (tmp_path / "elsewhere").mkdir()
+    for name in (
+        "a/one.yaml",
+        "a/two.yml",
+        "a/deep/three.yaml",
+        "a/deep/er/.hidden.yaml",
+        "a/notes.txt",
+        "a/upper.YAML",
+        "a/.yaml",
+        "folder.yaml/inside.yaml",
+        "elsewhere/linked.yaml",
+    ):
+        (tmp_path / name).write_text("kind: patient\n")
+    (tmp_path / "a" / "link.yaml").symlink_to(tmp_path / "a" / "one.yaml")
+    (tmp_path / "a" / "dangling.yaml").symlink_to(tmp_path / "nowhere.yaml")
+    (tmp_path / "a" / "linked_folder").symlink_to(tmp_path / "elsewhere")
+    reference = sorted(
+        p for p in tmp_path.rglob("*") if p.suffix in (".yaml", ".yml") and p.is_file()
+    )
+    files, problems = collect_yaml_files([tmp_path])
+    assert problems == []
+    assert files == reference
+    assert tmp_path / "a" / "link.yaml" in files
+    assert tmp_path / "a" / "linked_folder" / "linked.yaml" not in files

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import os
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -47,15 +48,29 @@ def collect_yaml_files(paths: list[Path]) -> tuple[list[Path], list[Problem]]:
     problems: list[Problem] = []
     for path in paths:
         if path.is_dir():
-            found = sorted(
-                p for p in path.rglob("*") if p.suffix in (".yaml", ".yml") and p.is_file()
-            )
-            files.extend(found)
+            files.extend(_yaml_files_under(path))
         elif path.exists():
             files.append(path)
         else:
             problems.append(Problem(str(path), 1, 1, "-", "file or folder not found"))
     return list(dict.fromkeys(files)), problems
+
+
+_SUFFIXES = (".yaml", ".yml")
+
+
+def _yaml_files_under(folder: Path) -> list[Path]:
+    """The ``.yaml``/``.yml`` files anywhere under ``folder``, sorted, as
+    ``folder.rglob("*")`` finds them (linked folders are not entered) but with one
+    ``os.scandir`` per folder instead of pathlib's selectors (a quarter of the time)."""
+    found: list[Path] = []
+    for root, folders, names in os.walk(folder):
+        for name in (*folders, *names):
+            if name.endswith(_SUFFIXES):
+                path = Path(root, name)
+                if path.suffix in _SUFFIXES and path.is_file():
+                    found.append(path)
+    return sorted(found)
 
 
 def validate_file(path: Path) -> list[Problem]:
