@@ -3,7 +3,9 @@
 Each command runs in a fresh process, the two interleaved run by run (a busy spell hits
 both alike); the figures are medians of wall time and of CPU time (user + system of the
 child), and their ratios. The package's bytecode is compiled first, as an install would.
-Run from the repository root: ``python benchmarks/validate_start.py [RUNS]`` (default 11).
+Run from the repository root: ``python benchmarks/validate_start.py [RUNS] [--floors]``
+(11 runs by default); ``--floors`` also times pydantic's own start (one model made and
+used) and the schema with the nine document kinds' validators built, reading no file.
 """
 
 from __future__ import annotations
@@ -19,6 +21,9 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
 FOLDERS = ("plans", "patients", "policies", "perception")
+# What validate runs under (cli._validate_lean and cli.entry): no plugin search, no
+# collector, everything frozen at the end.
+LEAN = "import gc, os; gc.disable(); os.environ['PYDANTIC_DISABLE_PLUGINS'] = '__all__'\n"
 COMMANDS = {
     "import pydantic, yaml": [sys.executable, "-c", "import pydantic, yaml"],
     "physio validate": [
@@ -27,6 +32,22 @@ COMMANDS = {
         "import sys; from physio_dsl.cli import entry; sys.argv[0] = 'physio'; entry()",
         "validate",
         *FOLDERS,
+    ],
+}
+# Floors, for the breakdown: one pydantic model made and used (pydantic's own start), and
+# the schema imported with the nine document kinds' validators built, reading no file.
+FLOORS = {
+    "one pydantic model": [
+        sys.executable,
+        "-c",
+        LEAN + "import pydantic, yaml\nfrom pydantic import BaseModel, Field\n"
+        "class M(BaseModel):\n    x: int = Field(ge=0)\nM(x=1)\ngc.freeze()",
+    ],
+    "schema, kinds built": [
+        sys.executable,
+        "-c",
+        LEAN + "import yaml\nfrom physio_dsl.schema import DOCUMENT_KINDS\n"
+        "for model in DOCUMENT_KINDS.values():\n    model.model_rebuild()\ngc.freeze()",
     ],
 }
 
@@ -44,27 +65,31 @@ def timed(command: list[str], env: dict[str, str]) -> tuple[float, float]:
 
 def main() -> None:
     """Print the median wall and CPU time of each command and validate's ratios."""
-    runs = int(sys.argv[1]) if len(sys.argv) > 1 else 11
+    args = sys.argv[1:]
+    floors = "--floors" in args
+    counts = [a for a in args if a != "--floors"]
+    runs = int(counts[0]) if counts else 11
     compileall.compile_dir(ROOT / "physio_dsl", quiet=1)
     env = {k: v for k, v in os.environ.items() if k != "PYTHONDONTWRITEBYTECODE"}
-    for command in COMMANDS.values():  # warm the file cache
+    commands = {**COMMANDS, **(FLOORS if floors else {})}
+    for command in commands.values():  # warm the file cache
         timed(command, env)
-    times: dict[str, list[tuple[float, float]]] = {name: [] for name in COMMANDS}
+    times: dict[str, list[tuple[float, float]]] = {name: [] for name in commands}
     for _ in range(runs):
-        for name, command in COMMANDS.items():
+        for name, command in commands.items():
             times[name].append(timed(command, env))
     median = {
         name: tuple(statistics.median(t[i] for t in got) for i in (0, 1))
         for name, got in times.items()
     }
+    bare_wall, bare_cpu = median["import pydantic, yaml"]
     for name, (wall, cpu) in median.items():
-        print(f"{name:22s} wall {wall * 1000:6.1f} ms   cpu {cpu * 1000:6.1f} ms")
-    (bare_wall, bare_cpu), (wall, cpu) = median.values()
+        print(
+            f"{name:22s} wall {wall * 1000:6.1f} ms   cpu {cpu * 1000:6.1f} ms   "
+            f"ratio: wall {wall / bare_wall:.2f}x   cpu {cpu / bare_cpu:.2f}x"
+        )
     load = os.getloadavg()[0]
-    print(
-        f"ratio: wall {wall / bare_wall:.2f}x   cpu {cpu / bare_cpu:.2f}x   "
-        f"({runs} interleaved runs each, load {load:.2f} at the end)"
-    )
+    print(f"({runs} interleaved runs each, load {load:.2f} at the end)")
 
 
 if __name__ == "__main__":
