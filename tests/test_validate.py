@@ -360,16 +360,17 @@ def test_validate_leaves_what_it_made_to_the_end_of_the_process(tmp_path):
     # The console entry freezes the objects validate made, so the shutdown collections do
     # not scan them; an atexit handler (which runs before those) sees them frozen, and the
     # streams are flushed as ever.
-    code = (
-        "import atexit, gc, sys\n"
-        "atexit.register(lambda: print('frozen', gc.get_freeze_count() > 10_000))\n"
-        "from physio_dsl.cli import entry\n"
-        f"sys.argv = ['physio', 'validate', *{SHIPPED!r}]\n"
-        "entry()\n"
+    script = "\n".join(
+        [
+            "import atexit, gc, sys",
+            "atexit.register(lambda: print('frozen', gc.get_freeze_count() > 10_000))",
+            "from physio_dsl.cli import entry",
+            f"sys.argv = ['physio', 'validate', *{SHIPPED!r}]",
+            "entry()",
+        ]
     )
-    done = _fresh_python(tmp_path, code)
-    assert done.returncode == 0, done.stderr
-    assert done.stdout.split() == ["frozen", "True"]
+    done = _fresh_python(tmp_path, script)
+    assert (done.returncode, done.stdout.split()) == (0, ["frozen", "True"]), done.stderr
     assert done.stderr.splitlines()[-1].startswith("ok: ")
 
 
