@@ -124,7 +124,7 @@ def entry() -> None:
     code = main(args)
     if _plain_validate(args) is not None:
         # The process ends here: moving what validate made out of the collector's reach
-        # spares the interpreter's shutdown collections their scan of it (a fifth of a
-        # run's CPU time). Streams are flushed and atexit handlers run as ever.
+        # spares the interpreter's shutdown collections their scan of it (a tenth to a
+        # fifth of a run's CPU time). Streams are flushed and atexit handlers run as ever.
         gc.freeze()
     sys.exit(code)
