@@ -6,6 +6,7 @@ import ast
 from importlib import resources
 
 import numpy as np
+from numba import njit
 
 from physio_dsl.kernels.buffers import SetLog, log_fields
 from physio_dsl.sim.records import record_arrays
@@ -76,7 +77,8 @@ def _distinct_log(model, n: int) -> SetLog:
 def test_the_kernel_row_has_every_setlog_field(paper_model):
     kernels = paper_model.kernels()
     log = _distinct_log(paper_model, 3)
-    row = kernels.log_row(log, 1)
+    log_row = kernels.log_row  # compiled for the kernels only: no Python wrapper
+    row = njit(lambda log, e: log_row(log, e))(log, 1)
     assert type(row) is SetLog
     for name in SetLog._fields:
         np.testing.assert_array_equal(getattr(row, name), getattr(log, name)[1], err_msg=name)

@@ -233,7 +233,9 @@ def _log_source() -> list[str]:
     ``log_row`` is called, not inlined: its row of views, copied through every inlined
     call, was a tenth of a first compile's IR (a reference count per view each time); a
     call costs the drivers one per session (the set-by-set batch: per session and set).
-    They are compiled without numba's C-callable wrapper, as every kernel (see the template).
+    They are compiled without numba's C-callable wrapper, as every kernel (see the template);
+    ``log_row``, which only kernels call, without the Python one too: boxing its row of
+    views back to Python was most of its compile (a cold first simulation's 0.2-0.4 s).
     """
     names = [name for name, *_ in _log_fields()]
     row = [f"        log.{name}[e]," for name in names]
@@ -244,7 +246,7 @@ def _log_source() -> list[str]:
     return [
         "",
         "",
-        '@njit(cache=True, error_model="numpy", **NO_CFUNC)',
+        '@njit(cache=True, error_model="numpy", no_cpython_wrapper=True, **NO_CFUNC)',
         "def log_row(log, e):",
         '    """Session ``e`` of a [episodes, sets] log, as a [sets] log of views."""',
         "    return SetLog(",
