@@ -134,9 +134,23 @@ def outcome(
 
 @njit(cache=True, inline="always", error_model="numpy")
 def play_set(
-    model, anchors: Anchors, s: int, choice: SetInput, log: SetLog, rng: np.uint64, pain, rom_rng
+    session,
+    reward_arrays,
+    perception,
+    safety,
+    anchors: Anchors,
+    s: int,
+    choice: SetInput,
+    log: SetLog,
+    rng: np.uint64,
+    pain,
+    rom_rng,
 ):
     """Play set ``s`` of one session; return (reward, perception generator, truth).
+
+    ``session``, ``reward_arrays``, ``perception`` and ``safety`` are the model's (its
+    parts, not the whole model: the model inlined into the set step copied the reference
+    counts of all its 40-odd arrays, a cold first simulation's 0.2-0.3 s of compile).
 
     What the robot perceived goes into ``log`` (instructed, counted, heard: every later
     state, rule and posterior reads it); the rest of the set, ``truth`` (action index,
@@ -157,12 +171,11 @@ def play_set(
     The ROM measured (``log.rom``, NaN: none) is the one told (``choice.rom``, or none in a
     live set) or the patient model's through its measurement error; none when skipped.
     """
-    session = model.session  # bound once: each ``model.session`` copies its arrays' counts
     requested = choice.instructed
     instructed = requested
     rule = 0
     if SAFETY_ON:  # a compile-time constant: plans without limits compile no shield
-        instructed, rule = shield(model.safety, session, s, requested, log)
+        instructed, rule = shield(safety, session, s, requested, log)
     if choice.confirmed == 1 and instructed != requested:
         instructed = requested
         rule = RULE_CONFIRMED
@@ -175,13 +188,13 @@ def play_set(
         action = played / session.goal[s] - 1.0
     told = (log.baseline[s], choice.achieved, choice.pe)
     achieved, pe, reward = outcome(
-        session, model.reward, anchors, s, played, action, told, log.terms, s
+        session, reward_arrays, anchors, s, played, action, told, log.terms, s
     )
     asked = (session.ask_pe[s] == 1) & (not skip)
     if PERCEPTION_ON:  # a compile-time constant: an exact perception draws nothing
-        drawn, counted, heard = perceive(model.perception, rng, achieved, pe, asked)
+        drawn, counted, heard = perceive(perception, rng, achieved, pe, asked)
     else:
-        drawn, counted, heard = perceive_exactly(model.perception, rng, achieved, pe, asked)
+        drawn, counted, heard = perceive_exactly(perception, rng, achieved, pe, asked)
     if choice.perceived == 1:
         drawn = rng
         counted = achieved
@@ -203,7 +216,7 @@ def play_set(
     log.observed[s] = 0 if skip else counted
     log.reported[s] = np.nan if skip else heard
     if SAFETY_ON:
-        carry_guard(model.safety, session, s, log, hurt)
+        carry_guard(safety, session, s, log, hurt)
     truth = (choice.action_index, requested, rule, 0 if skip else achieved, pe, asked, hurt)
     return (0.0 if skip else reward), (rng if skip else drawn), truth
 
@@ -587,10 +600,12 @@ def play_episodes(model, policy: int, q_table, hyp, cells, records, spare, lo: i
     states = records is not None or policy == POLICY_TABLE
     # Each ``model.session`` read copies its arrays' reference counts into the compiled
     # code: the parts of the model used here are bound once.
-    goals = model.session.goal
-    n_sets = model.session.n_sets
+    session = model.session
+    goals = session.goal
+    n_sets = session.n_sets
     st = model.state  # observed_state's parts of the model
-    pct_of_goal = model.session.pct_of_goal
+    pct_of_goal = session.pct_of_goal
+    reward_arrays, perception, safety = model.reward, model.perception, model.safety
     actions = model.actions
     n_actions = actions.shape[0]
     zero = nearest_action(actions, 0.0)
@@ -647,7 +662,17 @@ def play_episodes(model, policy: int, q_table, hyp, cells, records, spare, lo: i
                 a, propensity, explore_rng = explore(model, s, a, uniform, row, explore_rng)
             choice = SetInput(a, instructed_at[s, a], actions[a], -1, np.nan, 0, 0, -1, np.nan)
             r, perception_rng, truth = play_set(
-                model, ep.anchors, s, choice, row, perception_rng, ep.pain, ep.rom_rng
+                session,
+                reward_arrays,
+                perception,
+                safety,
+                ep.anchors,
+                s,
+                choice,
+                row,
+                perception_rng,
+                ep.pain,
+                ep.rom_rng,
             )
             if records is not None:  # decided at compile time
                 record_set(row, s, r, truth)
@@ -812,7 +837,19 @@ def session_play(
     generator)."""
     pain = (pain_rng, model.cohort.pain_mentioned[p], model.cohort.pain_strong[p])
     anchors = patient_anchors(model.cohort, p)
-    reward, rng, truth = play_set(model, anchors, s, choice, log, rng, pain, rom_rng)
+    reward, rng, truth = play_set(
+        model.session,
+        model.reward,
+        model.perception,
+        model.safety,
+        anchors,
+        s,
+        choice,
+        log,
+        rng,
+        pain,
+        rom_rng,
+    )
     record_set(log, s, reward, truth)
     return reward, rng
 
@@ -876,7 +913,9 @@ def batch_states(model, cells, s: int, log: SetLog, last_pe, lo: int, hi: int, o
 def batch_play(model, cells, s: int, chosen, log: SetLog, streams, last_pe, returns, lo, hi):
     """Play set ``s`` of sessions ``lo..hi-1`` with action indices ``chosen[e]`` and record
     it; add each reward to ``returns[e]`` and keep the PE heard in ``last_pe[e]``."""
-    goal = model.session.goal[s]
+    session = model.session
+    goal = session.goal[s]
+    reward_arrays, perception, safety = model.reward, model.perception, model.safety
     actions = model.actions
     for e in range(lo, hi):
         a = chosen[e]
@@ -888,7 +927,17 @@ def batch_play(model, cells, s: int, chosen, log: SetLog, streams, last_pe, retu
         pain = (streams[e, 1], model.cohort.pain_mentioned[p], model.cohort.pain_strong[p])
         anchors = patient_anchors(model.cohort, p)
         reward, rng, truth = play_set(
-            model, anchors, s, choice, row, streams[e, 0], pain, streams[e, 2]
+            session,
+            reward_arrays,
+            perception,
+            safety,
+            anchors,
+            s,
+            choice,
+            row,
+            streams[e, 0],
+            pain,
+            streams[e, 2],
         )
         record_set(row, s, reward, truth)
         streams[e, 0] = rng
@@ -915,7 +964,9 @@ def q_learning(model, settings, seed: np.uint64, q, visits, returns, contexts) -
     """
     seed = np.uint64(seed)
     cohort = model.cohort
-    n_sets = model.session.n_sets
+    session = model.session
+    n_sets = session.n_sets
+    reward_arrays, perception, safety = model.reward, model.perception, model.safety
     actions = model.actions
     n_actions = actions.shape[0]
     values = np.empty(cohort.knot_set.shape[1], dtype=np.float64)
@@ -968,7 +1019,17 @@ def q_learning(model, settings, seed: np.uint64, q, visits, returns, contexts) -
             instructed = instructed_reps(model.session.goal[s], actions[a])
             choice = SetInput(a, instructed, actions[a], -1, np.nan, 0, 0, -1, np.nan)
             r, perception_rng, _ = play_set(
-                model, ep.anchors, s, choice, log, perception_rng, ep.pain, ep.rom_rng
+                session,
+                reward_arrays,
+                perception,
+                safety,
+                ep.anchors,
+                s,
+                choice,
+                log,
+                perception_rng,
+                ep.pain,
+                ep.rom_rng,
             )
             if BELIEF_ON:
                 belief_observe(model, ep.anchors, s, log, ep.sd, jmax, belief)
