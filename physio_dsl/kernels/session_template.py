@@ -617,7 +617,9 @@ def play_episodes(model, policy: int, q_table, hyp, cells, records, spare, lo: i
             instructed_at[s, a] = instructed_reps(goals[s], actions[a])
     values = np.empty(model.cohort.knot_set.shape[1], dtype=np.float64)
     multiplier = np.empty(n_sets, dtype=np.float64)
-    scratch = np.empty((1, model.reward.n_terms))
+    # Only the planning policies score a set ahead; without them, no [1, T] allocation to
+    # compile (one np.empty specialisation: 0.1 s of a cold first simulation).
+    scratch = np.empty((1, model.reward.n_terms)) if ORACLE_ON or PLANNER_ON else None
     belief = batch_belief(model, model.state.hypotheses, cells) if BELIEF_ON else None
     plans_ahead(policy)
     # A compile-time constant: only the planning policies' module plans.
@@ -723,7 +725,7 @@ def replay_actions(model, policy: int, q_table, hyp, cells, logged, out) -> None
     drawn = np.empty(model.session.n_sets, dtype=np.int64)
     st = model.state  # observed_state's parts of the model
     pct_of_goal = model.session.pct_of_goal
-    scratch = np.empty((1, model.reward.n_terms))
+    scratch = np.empty((1, model.reward.n_terms)) if ORACLE_ON or PLANNER_ON else None
     belief = batch_belief(model, model.state.hypotheses, cells) if BELIEF_ON else None
     plans_ahead(policy)
     planning = planner_scratch(model, hyp, cells) if PLANNER_ON else None
