@@ -134,23 +134,13 @@ def outcome(
 
 @njit(cache=True, inline="always", error_model="numpy")
 def play_set(
-    session,
-    reward_arrays,
-    perception,
-    safety,
-    anchors: Anchors,
-    s: int,
-    choice: SetInput,
-    log: SetLog,
-    rng: np.uint64,
-    pain,
-    rom_rng,
+    parts, anchors: Anchors, s: int, choice: SetInput, log: SetLog, rng: np.uint64, pain, rom_rng
 ):
     """Play set ``s`` of one session; return (reward, perception generator, truth).
 
-    ``session``, ``reward_arrays``, ``perception`` and ``safety`` are the model's (its
-    parts, not the whole model: the model inlined into the set step copied the reference
-    counts of all its 40-odd arrays, a cold first simulation's 0.2-0.3 s of compile).
+    ``parts`` is the model's (session, reward, perception, safety), not the whole model:
+    the model inlined into the set step copied the reference counts of all its 40-odd
+    arrays (a cold first simulation's 0.2 s of compile).
 
     What the robot perceived goes into ``log`` (instructed, counted, heard: every later
     state, rule and posterior reads it); the rest of the set, ``truth`` (action index,
@@ -171,6 +161,7 @@ def play_set(
     The ROM measured (``log.rom``, NaN: none) is the one told (``choice.rom``, or none in a
     live set) or the patient model's through its measurement error; none when skipped.
     """
+    session, reward_arrays, perception, safety = parts
     requested = choice.instructed
     instructed = requested
     rule = 0
@@ -605,7 +596,7 @@ def play_episodes(model, policy: int, q_table, hyp, cells, records, spare, lo: i
     n_sets = session.n_sets
     st = model.state  # observed_state's parts of the model
     pct_of_goal = session.pct_of_goal
-    reward_arrays, perception, safety = model.reward, model.perception, model.safety
+    parts = (session, model.reward, model.perception, model.safety)  # play_set's
     actions = model.actions
     n_actions = actions.shape[0]
     zero = nearest_action(actions, 0.0)
@@ -664,17 +655,7 @@ def play_episodes(model, policy: int, q_table, hyp, cells, records, spare, lo: i
                 a, propensity, explore_rng = explore(model, s, a, uniform, row, explore_rng)
             choice = SetInput(a, instructed_at[s, a], actions[a], -1, np.nan, 0, 0, -1, np.nan)
             r, perception_rng, truth = play_set(
-                session,
-                reward_arrays,
-                perception,
-                safety,
-                ep.anchors,
-                s,
-                choice,
-                row,
-                perception_rng,
-                ep.pain,
-                ep.rom_rng,
+                parts, ep.anchors, s, choice, row, perception_rng, ep.pain, ep.rom_rng
             )
             if records is not None:  # decided at compile time
                 record_set(row, s, r, truth)
@@ -839,19 +820,8 @@ def session_play(
     generator)."""
     pain = (pain_rng, model.cohort.pain_mentioned[p], model.cohort.pain_strong[p])
     anchors = patient_anchors(model.cohort, p)
-    reward, rng, truth = play_set(
-        model.session,
-        model.reward,
-        model.perception,
-        model.safety,
-        anchors,
-        s,
-        choice,
-        log,
-        rng,
-        pain,
-        rom_rng,
-    )
+    parts = (model.session, model.reward, model.perception, model.safety)
+    reward, rng, truth = play_set(parts, anchors, s, choice, log, rng, pain, rom_rng)
     record_set(log, s, reward, truth)
     return reward, rng
 
@@ -917,7 +887,7 @@ def batch_play(model, cells, s: int, chosen, log: SetLog, streams, last_pe, retu
     it; add each reward to ``returns[e]`` and keep the PE heard in ``last_pe[e]``."""
     session = model.session
     goal = session.goal[s]
-    reward_arrays, perception, safety = model.reward, model.perception, model.safety
+    parts = (session, model.reward, model.perception, model.safety)  # play_set's
     actions = model.actions
     for e in range(lo, hi):
         a = chosen[e]
@@ -929,17 +899,7 @@ def batch_play(model, cells, s: int, chosen, log: SetLog, streams, last_pe, retu
         pain = (streams[e, 1], model.cohort.pain_mentioned[p], model.cohort.pain_strong[p])
         anchors = patient_anchors(model.cohort, p)
         reward, rng, truth = play_set(
-            session,
-            reward_arrays,
-            perception,
-            safety,
-            anchors,
-            s,
-            choice,
-            row,
-            streams[e, 0],
-            pain,
-            streams[e, 2],
+            parts, anchors, s, choice, row, streams[e, 0], pain, streams[e, 2]
         )
         record_set(row, s, reward, truth)
         streams[e, 0] = rng
@@ -968,7 +928,7 @@ def q_learning(model, settings, seed: np.uint64, q, visits, returns, contexts) -
     cohort = model.cohort
     session = model.session
     n_sets = session.n_sets
-    reward_arrays, perception, safety = model.reward, model.perception, model.safety
+    parts = (session, model.reward, model.perception, model.safety)  # play_set's
     actions = model.actions
     n_actions = actions.shape[0]
     values = np.empty(cohort.knot_set.shape[1], dtype=np.float64)
@@ -1021,17 +981,7 @@ def q_learning(model, settings, seed: np.uint64, q, visits, returns, contexts) -
             instructed = instructed_reps(model.session.goal[s], actions[a])
             choice = SetInput(a, instructed, actions[a], -1, np.nan, 0, 0, -1, np.nan)
             r, perception_rng, _ = play_set(
-                session,
-                reward_arrays,
-                perception,
-                safety,
-                ep.anchors,
-                s,
-                choice,
-                log,
-                perception_rng,
-                ep.pain,
-                ep.rom_rng,
+                parts, ep.anchors, s, choice, log, perception_rng, ep.pain, ep.rom_rng
             )
             if BELIEF_ON:
                 belief_observe(model, ep.anchors, s, log, ep.sd, jmax, belief)
