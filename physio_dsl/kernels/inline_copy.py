@@ -56,7 +56,10 @@ def apply() -> bool:
     worker = inline_closurecall.InlineWorker
     if getattr(worker.inline_ir, "_one_copy", False):
         return True
-    source = textwrap.dedent(inspect.getsource(worker.inline_ir))
+    try:
+        source = textwrap.dedent(inspect.getsource(worker.inline_ir))
+    except (OSError, TypeError):  # numba installed without its .py sources
+        return False
     for old, new in _REWRITES:
         if source.count(old) != 1:
             return False
