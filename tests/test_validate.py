@@ -356,6 +356,24 @@ def test_validate_leaves_next_to_no_cyclic_garbage_and_the_collector_on(tmp_path
     assert int(garbage) < 5_000  # objects in cycles left by both runs: 432 when measured
 
 
+def test_validate_leaves_what_it_made_to_the_end_of_the_process(tmp_path):
+    # The console entry freezes the objects validate made, so the shutdown collections do
+    # not scan them; an atexit handler (which runs before those) sees them frozen, and the
+    # streams are flushed as ever.
+    script = "\n".join(
+        [
+            "import atexit, gc, sys",
+            "atexit.register(lambda: print('frozen', gc.get_freeze_count() > 10_000))",
+            "from physio_dsl.cli import entry",
+            f"sys.argv = ['physio', 'validate', *{SHIPPED!r}]",
+            "entry()",
+        ]
+    )
+    done = _fresh_python(tmp_path, script)
+    assert (done.returncode, done.stdout.split()) == (0, ["frozen", "True"]), done.stderr
+    assert done.stderr.splitlines()[-1].startswith("ok: ")
+
+
 def _cpu_seconds(args: list[str], env: dict[str, str]) -> float:
     before = resource.getrusage(resource.RUSAGE_CHILDREN)
     subprocess.run(args, cwd=ROOT, env=env, capture_output=True, check=True)
@@ -387,3 +405,34 @@ def test_schema_command_writes_and_checks(tmp_path, capsys):
     assert main(["schema", "--check", "--out", str(tmp_path)]) == 0
     (tmp_path / "plan.schema.json").write_text("{}")
     assert main(["schema", "--check", "--out", str(tmp_path)]) == 1
+
+
+def test_folders_are_searched_as_rglob_searches_them(tmp_path):
+    from physio_dsl.loader.validate import collect_yaml_files
+
+    (tmp_path / "a" / "deep" / "er").mkdir(parents=True)
+    (tmp_path / "folder.yaml").mkdir()  # a folder, not a file
+    (tmp_path / "elsewhere").mkdir()
+    for name in (
+        "a/one.yaml",
+        "a/two.yml",
+        "a/deep/three.yaml",
+        "a/deep/er/.hidden.yaml",
+        "a/notes.txt",
+        "a/upper.YAML",
+        "a/.yaml",
+        "folder.yaml/inside.yaml",
+        "elsewhere/linked.yaml",
+    ):
+        (tmp_path / name).write_text("kind: patient\n")
+    (tmp_path / "a" / "link.yaml").symlink_to(tmp_path / "a" / "one.yaml")
+    (tmp_path / "a" / "dangling.yaml").symlink_to(tmp_path / "nowhere.yaml")
+    (tmp_path / "a" / "linked_folder").symlink_to(tmp_path / "elsewhere")
+    reference = sorted(
+        p for p in tmp_path.rglob("*") if p.suffix in (".yaml", ".yml") and p.is_file()
+    )
+    files, problems = collect_yaml_files([tmp_path])
+    assert problems == []
+    assert files == reference
+    assert tmp_path / "a" / "link.yaml" in files
+    assert tmp_path / "a" / "linked_folder" / "linked.yaml" not in files

@@ -134,9 +134,13 @@ def outcome(
 
 @njit(cache=True, inline="always", error_model="numpy")
 def play_set(
-    model, anchors: Anchors, s: int, choice: SetInput, log: SetLog, rng: np.uint64, pain, rom_rng
+    parts, anchors: Anchors, s: int, choice: SetInput, log: SetLog, rng: np.uint64, pain, rom_rng
 ):
     """Play set ``s`` of one session; return (reward, perception generator, truth).
+
+    ``parts`` is the model's (session, reward, perception, safety), not the whole model:
+    the model inlined into the set step copied the reference counts of all its 40-odd
+    arrays (a cold first simulation's 0.2 s of compile).
 
     What the robot perceived goes into ``log`` (instructed, counted, heard: every later
     state, rule and posterior reads it); the rest of the set, ``truth`` (action index,
@@ -157,12 +161,12 @@ def play_set(
     The ROM measured (``log.rom``, NaN: none) is the one told (``choice.rom``, or none in a
     live set) or the patient model's through its measurement error; none when skipped.
     """
-    session = model.session  # bound once: each ``model.session`` copies its arrays' counts
+    session, reward_arrays, perception, safety = parts
     requested = choice.instructed
     instructed = requested
     rule = 0
     if SAFETY_ON:  # a compile-time constant: plans without limits compile no shield
-        instructed, rule = shield(model.safety, session, s, requested, log)
+        instructed, rule = shield(safety, session, s, requested, log)
     if choice.confirmed == 1 and instructed != requested:
         instructed = requested
         rule = RULE_CONFIRMED
@@ -175,13 +179,13 @@ def play_set(
         action = played / session.goal[s] - 1.0
     told = (log.baseline[s], choice.achieved, choice.pe)
     achieved, pe, reward = outcome(
-        session, model.reward, anchors, s, played, action, told, log.terms, s
+        session, reward_arrays, anchors, s, played, action, told, log.terms, s
     )
     asked = (session.ask_pe[s] == 1) & (not skip)
     if PERCEPTION_ON:  # a compile-time constant: an exact perception draws nothing
-        drawn, counted, heard = perceive(model.perception, rng, achieved, pe, asked)
+        drawn, counted, heard = perceive(perception, rng, achieved, pe, asked)
     else:
-        drawn, counted, heard = perceive_exactly(model.perception, rng, achieved, pe, asked)
+        drawn, counted, heard = perceive_exactly(perception, rng, achieved, pe, asked)
     if choice.perceived == 1:
         drawn = rng
         counted = achieved
@@ -203,7 +207,7 @@ def play_set(
     log.observed[s] = 0 if skip else counted
     log.reported[s] = np.nan if skip else heard
     if SAFETY_ON:
-        carry_guard(model.safety, session, s, log, hurt)
+        carry_guard(safety, session, s, log, hurt)
     truth = (choice.action_index, requested, rule, 0 if skip else achieved, pe, asked, hurt)
     return (0.0 if skip else reward), (rng if skip else drawn), truth
 
@@ -587,10 +591,12 @@ def play_episodes(model, policy: int, q_table, hyp, cells, records, spare, lo: i
     states = records is not None or policy == POLICY_TABLE
     # Each ``model.session`` read copies its arrays' reference counts into the compiled
     # code: the parts of the model used here are bound once.
-    goals = model.session.goal
-    n_sets = model.session.n_sets
+    session = model.session
+    goals = session.goal
+    n_sets = session.n_sets
     st = model.state  # observed_state's parts of the model
-    pct_of_goal = model.session.pct_of_goal
+    pct_of_goal = session.pct_of_goal
+    parts = (session, model.reward, model.perception, model.safety)  # play_set's
     actions = model.actions
     n_actions = actions.shape[0]
     zero = nearest_action(actions, 0.0)
@@ -602,7 +608,9 @@ def play_episodes(model, policy: int, q_table, hyp, cells, records, spare, lo: i
             instructed_at[s, a] = instructed_reps(goals[s], actions[a])
     values = np.empty(model.cohort.knot_set.shape[1], dtype=np.float64)
     multiplier = np.empty(n_sets, dtype=np.float64)
-    scratch = np.empty((1, model.reward.n_terms))
+    # Only the planning policies score a set ahead; without them, no [1, T] allocation to
+    # compile (one np.empty specialisation: 0.1 s of a cold first simulation).
+    scratch = np.empty((1, model.reward.n_terms)) if ORACLE_ON or PLANNER_ON else None
     belief = batch_belief(model, model.state.hypotheses, cells) if BELIEF_ON else None
     plans_ahead(policy)
     # A compile-time constant: only the planning policies' module plans.
@@ -647,7 +655,7 @@ def play_episodes(model, policy: int, q_table, hyp, cells, records, spare, lo: i
                 a, propensity, explore_rng = explore(model, s, a, uniform, row, explore_rng)
             choice = SetInput(a, instructed_at[s, a], actions[a], -1, np.nan, 0, 0, -1, np.nan)
             r, perception_rng, truth = play_set(
-                model, ep.anchors, s, choice, row, perception_rng, ep.pain, ep.rom_rng
+                parts, ep.anchors, s, choice, row, perception_rng, ep.pain, ep.rom_rng
             )
             if records is not None:  # decided at compile time
                 record_set(row, s, r, truth)
@@ -698,7 +706,7 @@ def replay_actions(model, policy: int, q_table, hyp, cells, logged, out) -> None
     drawn = np.empty(model.session.n_sets, dtype=np.int64)
     st = model.state  # observed_state's parts of the model
     pct_of_goal = model.session.pct_of_goal
-    scratch = np.empty((1, model.reward.n_terms))
+    scratch = np.empty((1, model.reward.n_terms)) if ORACLE_ON or PLANNER_ON else None
     belief = batch_belief(model, model.state.hypotheses, cells) if BELIEF_ON else None
     plans_ahead(policy)
     planning = planner_scratch(model, hyp, cells) if PLANNER_ON else None
@@ -812,7 +820,8 @@ def session_play(
     generator)."""
     pain = (pain_rng, model.cohort.pain_mentioned[p], model.cohort.pain_strong[p])
     anchors = patient_anchors(model.cohort, p)
-    reward, rng, truth = play_set(model, anchors, s, choice, log, rng, pain, rom_rng)
+    parts = (model.session, model.reward, model.perception, model.safety)
+    reward, rng, truth = play_set(parts, anchors, s, choice, log, rng, pain, rom_rng)
     record_set(log, s, reward, truth)
     return reward, rng
 
@@ -876,7 +885,9 @@ def batch_states(model, cells, s: int, log: SetLog, last_pe, lo: int, hi: int, o
 def batch_play(model, cells, s: int, chosen, log: SetLog, streams, last_pe, returns, lo, hi):
     """Play set ``s`` of sessions ``lo..hi-1`` with action indices ``chosen[e]`` and record
     it; add each reward to ``returns[e]`` and keep the PE heard in ``last_pe[e]``."""
-    goal = model.session.goal[s]
+    session = model.session
+    goal = session.goal[s]
+    parts = (session, model.reward, model.perception, model.safety)  # play_set's
     actions = model.actions
     for e in range(lo, hi):
         a = chosen[e]
@@ -888,7 +899,7 @@ def batch_play(model, cells, s: int, chosen, log: SetLog, streams, last_pe, retu
         pain = (streams[e, 1], model.cohort.pain_mentioned[p], model.cohort.pain_strong[p])
         anchors = patient_anchors(model.cohort, p)
         reward, rng, truth = play_set(
-            model, anchors, s, choice, row, streams[e, 0], pain, streams[e, 2]
+            parts, anchors, s, choice, row, streams[e, 0], pain, streams[e, 2]
         )
         record_set(row, s, reward, truth)
         streams[e, 0] = rng
@@ -915,7 +926,9 @@ def q_learning(model, settings, seed: np.uint64, q, visits, returns, contexts) -
     """
     seed = np.uint64(seed)
     cohort = model.cohort
-    n_sets = model.session.n_sets
+    session = model.session
+    n_sets = session.n_sets
+    parts = (session, model.reward, model.perception, model.safety)  # play_set's
     actions = model.actions
     n_actions = actions.shape[0]
     values = np.empty(cohort.knot_set.shape[1], dtype=np.float64)
@@ -968,7 +981,7 @@ def q_learning(model, settings, seed: np.uint64, q, visits, returns, contexts) -
             instructed = instructed_reps(model.session.goal[s], actions[a])
             choice = SetInput(a, instructed, actions[a], -1, np.nan, 0, 0, -1, np.nan)
             r, perception_rng, _ = play_set(
-                model, ep.anchors, s, choice, log, perception_rng, ep.pain, ep.rom_rng
+                parts, ep.anchors, s, choice, log, perception_rng, ep.pain, ep.rom_rng
             )
             if BELIEF_ON:
                 belief_observe(model, ep.anchors, s, log, ep.sd, jmax, belief)
