@@ -1,12 +1,21 @@
 """Set-steps per second by number of numba threads: project kernel and plain numba kernel.
 
 Both run the random policy on the paper's session (``paper_uniform_10``, 3 patients x 6
-patterns), measured in one run with interleaved best-of-three repeats per thread count.
+patterns), measured in one run: every thread count's repeats are interleaved round by
+round (best of ``--rounds``), so a slow spell on the machine touches all of them alike.
+``project, shared inputs`` is the project as it ran before each thread got its own copy of
+the model (``physio_dsl.sim.kernel_inputs.own_copy``): every thread reads the first one's
+arrays, and so updates the same reference counts (docs/scaling.md).
 """
 
 from __future__ import annotations
 
+import argparse
+import os
 import time
+from collections.abc import Callable
+from typing import Any
+from unittest import mock
 
 import numba
 import numpy as np
@@ -15,17 +24,27 @@ from physio_dsl.bench import plain_numba
 from physio_dsl.bench.kernel import shipped_plan_path
 from physio_dsl.compile import compile_model
 from physio_dsl.loader import load_plan
+from physio_dsl.sim import simulate
 from physio_dsl.sim.simulate import cell_indices, simulate_returns
 
 EPISODES_PER_CELL = 10_000
 
 
+def _shared(inputs: Any) -> Any:
+    """The inputs themselves: each thread then reads the first thread's arrays."""
+    return inputs
+
+
 def main() -> None:
-    """Print both kernels' steps per second for 1..all threads, their ratio and scaling."""
+    """Print each kernel's steps per second for 1..all threads, the ratios and scaling."""
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--rounds", type=int, default=5, help="repeats per measurement")
+    parser.add_argument("--episodes-per-cell", type=int, default=EPISODES_PER_CELL)
+    args = parser.parse_args()
     bundle = load_plan(shipped_plan_path())
     model = compile_model(bundle.plan, bundle.patients, bundle.patterns, bundle.reward)
     n_sets = bundle.plan.n_sets
-    pi, ki = cell_indices(model, EPISODES_PER_CELL)
+    pi, ki = cell_indices(model, args.episodes_per_cell)
     tolerance_of = {p.id: p.tolerance for p in bundle.patients}
     tolerance = [plain_numba.TOLERANCES.index(tolerance_of[p]) for p in model.patient_ids]
     pattern = [plain_numba.PATTERNS.index(k) for k in model.pattern_ids]
@@ -33,28 +52,45 @@ def main() -> None:
     kk = np.array(pattern, dtype=np.int64)[ki]
     simulate_returns(model, "random", pi[:18], ki[:18])  # JIT warm-up (or cache load)
     plain_numba.simulate_returns(pp[:18], kk[:18], 0)
-    runs = {
-        "project": lambda: simulate_returns(model, "random", pi, ki, seed=1),
+
+    def project() -> np.ndarray:
+        return simulate_returns(model, "random", pi, ki, seed=1)
+
+    def project_shared() -> np.ndarray:
+        with mock.patch.object(simulate, "own_copy", _shared):
+            return project()
+
+    runs: dict[str, Callable[[], np.ndarray]] = {
+        "project": project,
+        "project, shared inputs": project_shared,
         "plain numba": lambda: plain_numba.simulate_returns(pp, kk, 1),
     }
-    rates: dict[str, dict[int, float]] = {name: {} for name in runs}
     all_threads = numba.config.NUMBA_NUM_THREADS
-    for threads in range(1, all_threads + 1):
-        numba.set_num_threads(threads)
-        for _ in range(3):
+    rates: dict[tuple[str, int], float] = {}
+    for _ in range(args.rounds):
+        for threads in range(1, all_threads + 1):
+            numba.set_num_threads(threads)
             for name, run in runs.items():
                 start = time.perf_counter()
                 run()
                 rate = pi.shape[0] * n_sets / (time.perf_counter() - start)
-                rates[name][threads] = max(rates[name].get(threads, 0.0), rate)
-        project, plain = rates["project"][threads], rates["plain numba"][threads]
+                rates[name, threads] = max(rates.get((name, threads), 0.0), rate)
+    numba.set_num_threads(all_threads)
+    for threads in range(1, all_threads + 1):
+        plain = rates["plain numba", threads]
         print(
-            f"{threads} thread(s): project {project:,.0f}, plain numba {plain:,.0f} "
-            f"set-steps/s, project/plain {project / plain:.2f}x"
+            f"{threads} thread(s): "
+            + ", ".join(f"{name} {rates[name, threads]:,.0f}" for name in runs)
+            + " set-steps/s; project/plain "
+            + ", ".join(
+                f"{rates[name, threads] / plain:.3f}" for name in runs if name != "plain numba"
+            )
         )
-    for name, by_threads in rates.items():
-        scaling = by_threads[all_threads] / by_threads[1]
+    for name in runs:
+        scaling = rates[name, all_threads] / rates[name, 1]
         print(f"{name} scaling {all_threads}/1 threads: {scaling:.2f}x")
+    if hasattr(os, "getloadavg"):
+        print(f"load average (1 min) at the end: {os.getloadavg()[0]:.2f}")
 
 
 if __name__ == "__main__":
