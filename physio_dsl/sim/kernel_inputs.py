@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-from typing import Any
-
 import numpy as np
 
 from ..compile import CompiledModel
@@ -12,7 +10,7 @@ from ..compile.tables import KERNEL_POLICIES, POLICY_CODES
 from ..errors import PhysioError
 from ..kernels.buffers import Cells, KernelModel
 
-__all__ = ["kernel_model", "cells", "policy_code", "NO_TABLE", "own_copy"]
+__all__ = ["kernel_model", "cells", "policy_code", "NO_TABLE"]
 
 # The Q-table argument of a policy that reads none (the kernels' types stay fixed): one
 # state never visited, so its lookup (made on every set, see ``choose``) stops at once.
@@ -30,24 +28,6 @@ def kernel_model(model: CompiledModel) -> KernelModel:
         model.safety,
         model.actions,
     )
-
-
-def own_copy(inputs: Any) -> Any:
-    """``inputs`` (arrays in tuples and named tuples, to any depth) with every array copied.
-
-    For the second and later threads of a batch: numba counts the references to an array
-    held in a struct each time an inlined call takes the struct (some 40 model arrays per
-    call, several calls per set), with an atomic add on a count the array's owner keeps.
-    Threads that share the arrays share those counts, so each add waits for the count's
-    cache line to come from the other core; with their own arrays two threads ran 1.9x
-    one, against 1.4-1.5x sharing them (docs/scaling.md).
-    """
-    if isinstance(inputs, np.ndarray):
-        return inputs.copy()
-    if isinstance(inputs, tuple):
-        parts = [own_copy(part) for part in inputs]
-        return type(inputs)(*parts) if hasattr(inputs, "_fields") else tuple(parts)
-    return inputs
 
 
 def cells(

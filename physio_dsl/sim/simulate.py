@@ -18,7 +18,7 @@ from ..compile.arrays import NO_HYPOTHESES, HypothesisArrays
 from ..compile.tables import KERNEL_POLICIES
 from ..errors import PhysioError
 from ..kernels.buffers import Cells, SetLog
-from .kernel_inputs import NO_TABLE, cells, kernel_model, own_copy, policy_code
+from .kernel_inputs import NO_TABLE, cells, kernel_model, policy_code
 from .records import SimulationResult, action_string, record_arrays, records_to_jsonl
 
 __all__ = [
@@ -77,23 +77,19 @@ def _play(
     returns = np.zeros(n, dtype=np.float64)
     threads = max(1, min(int(numba.get_num_threads()), n // _MIN_CHUNK))
 
-    def run(lo: int, hi: int, inputs: tuple[Any, ...]) -> None:
+    def run(lo: int, hi: int) -> None:
         # Rewards only: each thread's own one-row scratch log (none with records).
         spare = None if log is not None else record_arrays(model, 1)
-        kernels.play_episodes(*inputs, log, spare, lo, hi, returns)
+        kernels.play_episodes(*args, log, spare, lo, hi, returns)
 
     if threads == 1:
-        run(0, n, args)
+        run(0, n)
         return returns
     # The kernel releases the GIL: plain threads run the chunks in parallel, and every
-    # episode seeds itself, so the split does not change a single number. Each thread
-    # after the first reads its own copy of the model, Q-table and hypotheses: shared
-    # arrays share their reference counts, which every inlined call updates (own_copy).
-    # The batch's arrays, counted once per session, are not worth copying.
+    # episode seeds itself, so the split does not change a single number.
     bounds = np.linspace(0, n, threads + 1).astype(int)
-    inputs = [args] + [own_copy(args[:-1]) + (batch,) for _ in range(threads - 1)]
     with ThreadPoolExecutor(max_workers=threads) as pool:
-        list(pool.map(run, bounds[:-1], bounds[1:], inputs))
+        list(pool.map(run, bounds[:-1], bounds[1:]))
     return returns
 
 
