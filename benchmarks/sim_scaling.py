@@ -3,9 +3,6 @@
 Both run the random policy on the paper's session (``paper_uniform_10``, 3 patients x 6
 patterns), measured in one run: every thread count's repeats are interleaved round by
 round (best of ``--rounds``), so a slow spell on the machine touches all of them alike.
-``project, shared inputs`` is the project as it ran before each thread got its own copy of
-the model (``physio_dsl.sim.kernel_inputs.own_copy``): every thread reads the first one's
-arrays, and so updates the same reference counts (docs/scaling.md).
 """
 
 from __future__ import annotations
@@ -14,8 +11,6 @@ import argparse
 import os
 import time
 from collections.abc import Callable
-from typing import Any
-from unittest import mock
 
 import numba
 import numpy as np
@@ -24,15 +19,9 @@ from physio_dsl.bench import plain_numba
 from physio_dsl.bench.kernel import shipped_plan_path
 from physio_dsl.compile import compile_model
 from physio_dsl.loader import load_plan
-from physio_dsl.sim import simulate
 from physio_dsl.sim.simulate import cell_indices, simulate_returns
 
 EPISODES_PER_CELL = 10_000
-
-
-def _shared(inputs: Any) -> Any:
-    """The inputs themselves: each thread then reads the first thread's arrays."""
-    return inputs
 
 
 def main() -> None:
@@ -53,16 +42,8 @@ def main() -> None:
     simulate_returns(model, "random", pi[:18], ki[:18])  # JIT warm-up (or cache load)
     plain_numba.simulate_returns(pp[:18], kk[:18], 0)
 
-    def project() -> np.ndarray:
-        return simulate_returns(model, "random", pi, ki, seed=1)
-
-    def project_shared() -> np.ndarray:
-        with mock.patch.object(simulate, "own_copy", _shared):
-            return project()
-
     runs: dict[str, Callable[[], np.ndarray]] = {
-        "project": project,
-        "project, shared inputs": project_shared,
+        "project": lambda: simulate_returns(model, "random", pi, ki, seed=1),
         "plain numba": lambda: plain_numba.simulate_returns(pp, kk, 1),
     }
     all_threads = numba.config.NUMBA_NUM_THREADS
