@@ -34,6 +34,7 @@ __all__ = [
 ]
 
 _MIN_CHUNK = 256  # episodes: below this a thread costs more than it saves
+_SEPARATION = 128  # bytes between two threads' scratch rows: a cache line pair (prefetch)
 
 
 def cell_indices(
@@ -76,21 +77,35 @@ def _play(
     n = int(batch.patient.shape[0])
     returns = np.zeros(n, dtype=np.float64)
     threads = max(1, min(int(numba.get_num_threads()), n // _MIN_CHUNK))
-
-    def run(lo: int, hi: int) -> None:
-        # Rewards only: each thread's own one-row scratch log (none with records).
-        spare = None if log is not None else record_arrays(model, 1)
-        kernels.play_episodes(*args, log, spare, lo, hi, returns)
-
     if threads == 1:
-        run(0, n)
+        spare = None if log is not None else record_arrays(model, 1)
+        kernels.play_episodes(*args, log, spare, 0, n, returns)
         return returns
     # The kernel releases the GIL: plain threads run the chunks in parallel, and every
     # episode seeds itself, so the split does not change a single number.
     bounds = np.linspace(0, n, threads + 1).astype(int)
-    with ThreadPoolExecutor(max_workers=threads) as pool:
-        list(pool.map(run, bounds[:-1], bounds[1:]))
+    spares = _scratch_rows(model, threads) if log is None else [None] * threads
+
+    def run(i: int) -> None:
+        kernels.play_episodes(*args, log, spares[i], bounds[i], bounds[i + 1], returns)
+
+    # The other chunks start first; this thread plays the first one meanwhile.
+    with ThreadPoolExecutor(max_workers=threads - 1) as pool:
+        others = [pool.submit(run, i) for i in range(1, threads)]
+        run(0)
+        for other in others:
+            other.result()
     return returns
+
+
+def _scratch_rows(model: CompiledModel, threads: int) -> list[SetLog]:
+    """One-row scratch logs for ``threads`` threads (rewards only), rows of one log with
+    unused rows around each, so that no two threads' rows (written every set) share a
+    cache line: their small arrays, allocated one by one, could sit side by side."""
+    gap = -(-_SEPARATION // (8 * int(model.session.n_sets)))  # rows of the narrowest column
+    block = record_arrays(model, gap + threads * (gap + 1))
+    rows = [gap + i * (gap + 1) for i in range(threads)]
+    return [SetLog(*(column[r : r + 1] for column in block)) for r in rows]
 
 
 def simulate(
