@@ -103,7 +103,7 @@ def _scratch_rows(model: CompiledModel, threads: int) -> list[SetLog]:
     unused rows around each, so that no two threads' rows (written every set) share a
     cache line: their small arrays, allocated one by one, could sit side by side."""
     gap = -(-_SEPARATION // (8 * int(model.session.n_sets)))  # rows of the narrowest column
-    block = record_arrays(model, gap + threads * (gap + 1))
+    block = record_arrays(model, gap + threads * (gap + 1) + gap)  # unused rows at both ends
     rows = [gap + i * (gap + 1) for i in range(threads)]
     return [SetLog(*(column[r : r + 1] for column in block)) for r in rows]
 
