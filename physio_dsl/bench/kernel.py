@@ -51,6 +51,12 @@ print(json.dumps({"first_call_s": time.perf_counter() - start}))
 """
 
 _MIN_ROUNDS = 5
+# Episodes per cell of the call that sizes a measurement's repeats. At 200 (3,600
+# sessions, 3 ms) a threaded call's fixed cost (starting a thread, handing the GIL over)
+# was most of its time: two threads ran it 1.07x as fast as one (1.95x at the repeats'
+# size), so the threaded project's repeats came out about half as long as meant, and
+# its fixed cost weighed twice as much in its rate as in the plain kernel's.
+_SIZING = 2000
 
 
 def shipped_plan_path() -> Path:
@@ -128,8 +134,8 @@ def bench_sim(plan: Path, seconds: float = 1.5) -> dict[str, float]:
         simulate_returns(model, "random", pi, ki)  # JIT warm-up (or cache load)
         _set_threads(threads)
         start = time.perf_counter()
-        simulate_returns(model, "random", *cell_indices(model, 200), seed=1)
-        rate = 200 * n_cells * n_sets / (time.perf_counter() - start)
+        simulate_returns(model, "random", *cell_indices(model, _SIZING), seed=1)
+        rate = _SIZING * n_cells * n_sets / (time.perf_counter() - start)
         pi, ki = cell_indices(model, _episodes_for(rate, per_repeat, n_cells, n_sets))
 
         def run() -> float:
@@ -152,8 +158,8 @@ def bench_sim(plan: Path, seconds: float = 1.5) -> dict[str, float]:
         pn.simulate_returns(p_of, k_of, 0)  # JIT warm-up (or cache load)
         _set_threads(threads)
         start = time.perf_counter()
-        pn.simulate_returns(np.repeat(p_of, 200), np.repeat(k_of, 200), 1)
-        rate = 200 * n_cells * n_sets / (time.perf_counter() - start)
+        pn.simulate_returns(np.repeat(p_of, _SIZING), np.repeat(k_of, _SIZING), 1)
+        rate = _SIZING * n_cells * n_sets / (time.perf_counter() - start)
         reps = _episodes_for(rate, per_repeat, n_cells, n_sets)
         pp, kk = np.repeat(p_of, reps), np.repeat(k_of, reps)
 
