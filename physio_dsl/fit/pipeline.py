@@ -14,6 +14,7 @@ from ..errors import InvalidDocument, PhysioError, Problem
 from ..loader import display_path, load_document
 from ..loader.bundle import sort_patterns
 from ..loader.shipped import shipped_path
+from ..loader.validate import yaml_files_under
 from ..schema.patient import PEAnchors
 from ..schema.pattern import PerformancePattern
 from .estimate import MleGroup, fit_groups
@@ -97,7 +98,7 @@ def load_patterns(folder: Path | None) -> list[PerformancePattern]:
     root = folder if folder is not None else shipped_path("patients/patterns")
     if not root.is_dir():
         raise PhysioError(f"{display_path(root)}: not a folder of pattern YAML files")
-    files = sorted(p for p in root.rglob("*") if p.suffix in (".yaml", ".yml") and p.is_file())
+    files = yaml_files_under(root)
     problems: list[Problem] = []
     patterns: list[PerformancePattern] = []
     for f in files:

@@ -13,7 +13,7 @@ from .lints import patient_warnings, plan_warnings
 from .snapshot import snapshot
 from .yaml_source import read_yaml
 
-__all__ = ["ValidationReport", "validate_paths", "collect_yaml_files"]
+__all__ = ["ValidationReport", "validate_paths", "collect_yaml_files", "yaml_files_under"]
 
 
 @dataclass
@@ -48,7 +48,7 @@ def collect_yaml_files(paths: list[Path]) -> tuple[list[Path], list[Problem]]:
     problems: list[Problem] = []
     for path in paths:
         if path.is_dir():
-            files.extend(_yaml_files_under(path))
+            files.extend(yaml_files_under(path))
         elif path.exists():
             files.append(path)
         else:
@@ -59,7 +59,7 @@ def collect_yaml_files(paths: list[Path]) -> tuple[list[Path], list[Problem]]:
 _SUFFIXES = (".yaml", ".yml")
 
 
-def _yaml_files_under(folder: Path) -> list[Path]:
+def yaml_files_under(folder: Path) -> list[Path]:
     """The ``.yaml``/``.yml`` files anywhere under ``folder``, sorted, as
     ``folder.rglob("*")`` finds them (linked folders are not entered) but with one
     ``os.scandir`` per folder instead of pathlib's selectors (a quarter of the time)."""
