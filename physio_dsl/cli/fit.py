@@ -14,16 +14,10 @@ import typer
 from .application import app
 from .options import NOISE_SD_MAX, json_option, logs_argument, out_folder_option, seed_option
 
-LOGS_HELP = (
-    "Session logs: physio sim JSONL, physio run sets.jsonl.gz / sets.csv / sets.parquet, a "
-    "live session.jsonl, or a minimal CSV (session, set, exercise, instructed_reps, "
-    "achieved_reps, pe)."
-)
-
 
 @app.command()
 def fit(
-    logs: list[Path] = logs_argument(LOGS_HELP),
+    logs: list[Path] = logs_argument(),
     out: Path = out_folder_option("the patient YAML files, fit.json, sessions.csv, fit.md"),
     patterns: Path | None = typer.Option(
         None, "--patterns", help="Folder of pattern YAML files to choose from (default: shipped)."

@@ -81,8 +81,19 @@ def plan_argument(help: str = "Exercise plan YAML file.") -> Any:
     return typer.Argument(..., help=help, metavar="PLAN", show_default=False)
 
 
-def logs_argument(help: str, metavar: str = "LOGS...") -> Any:
-    """The session logs a command reads, its positional arguments (``help``: which kinds)."""
+# The session logs physio fit and physio progress read (loader/session_logs.py reads them
+# all; docs/fitting.md and docs/progress.md say what each command takes of each).
+LOGS_HELP = (
+    "Session logs: physio sim JSONL, physio run sets.jsonl.gz / sets.csv / sets.parquet, "
+    "physio serve log folders (or their session.jsonl), physio course --sets report "
+    "folders, or a minimal CSV (session, set, exercise, instructed_reps, achieved_reps, pe; "
+    "physio progress also needs block and patient)."
+)
+
+
+def logs_argument(help: str = LOGS_HELP, metavar: str = "LOGS...") -> Any:
+    """The session logs a command reads, its positional arguments (``help``: which kinds;
+    by default those of :data:`LOGS_HELP`)."""
     return typer.Argument(..., help=help, metavar=metavar)
 
 

@@ -15,15 +15,10 @@ from .application import app
 from .console import say
 from .options import logs_argument, out_folder_option
 
-LOGS_HELP = (
-    "Session logs: physio serve log folders (or their session.jsonl), physio sim JSONL "
-    "records, physio course --sets report folders."
-)
-
 
 @app.command()
 def progress(
-    logs: list[Path] = logs_argument(LOGS_HELP),
+    logs: list[Path] = logs_argument(),
     out: Path = out_folder_option("progress.html, progress.md and progress.json"),
     schedule: Path | None = typer.Option(
         None,

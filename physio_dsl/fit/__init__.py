@@ -8,10 +8,9 @@ likely declared pattern. docs/fitting.md describes every rule and the round trip
 from __future__ import annotations
 
 from .pipeline import FitResult, FitSettings, fit_logs, load_patterns
-from .reading import MINIMAL_COLUMNS, Session, SetRow, read_logs
+from .reading import Session, SetRow, read_logs
 
 __all__ = [
-    "MINIMAL_COLUMNS",
     "FitResult",
     "FitSettings",
     "Session",

@@ -13,6 +13,7 @@ import numpy as np
 from ..errors import InvalidDocument, PhysioError, Problem
 from ..loader import display_path, load_document
 from ..loader.bundle import sort_patterns
+from ..loader.session_logs import log_file
 from ..loader.shipped import shipped_path
 from ..loader.validate import yaml_files_under
 from ..schema.patient import PEAnchors
@@ -203,9 +204,8 @@ def fit_logs(
 def _inputs(paths: list[Path], sessions: list[Session]) -> list[dict[str, Any]]:
     """Each input file with its digest and how many sessions and sets it held."""
     inputs = []
-    for p in paths:
-        if p.is_dir():  # a physio serve --log folder: its session.jsonl was read
-            p = p / "session.jsonl"
+    for given in paths:
+        p = log_file(given)  # a folder (physio serve, physio course): the file of its sets
         keys = [s for s in sessions if s.file == display_path(p)]
         inputs.append(
             {

@@ -1,9 +1,10 @@
 """A patient's progress over their sessions: per session and exercise, adherence, trends and
 a paragraph that says what the numbers show.
 
-Built from :mod:`.progress_logs` (what the robot instructed, counted and heard), never from
-what a patient model made up. Every number of the report is in :func:`progress_json`; the
-HTML (:mod:`.progress_html`) and Markdown (:mod:`.progress_text`) only lay it out.
+Built from the session logs (:mod:`physio_dsl.loader.session_logs`: what the robot
+instructed, counted and heard), never from what a patient model made up. Every number of
+the report is in :func:`progress_json`; the HTML (:mod:`.progress_html`) and Markdown
+(:mod:`.progress_text`) only lay it out.
 """
 
 from __future__ import annotations
@@ -13,8 +14,8 @@ from collections.abc import Sequence
 from dataclasses import asdict, dataclass, field
 from typing import Any
 
+from ..loader.session_logs import LoggedSession, LoggedSet, ScheduledSession, SessionLogs
 from ..schema.borg import borg_words
-from .progress_logs import LoggedSession, LoggedSet, ProgressLogs, ScheduledSession
 
 __all__ = [
     "ExerciseDay",
@@ -433,15 +434,16 @@ def _paragraph(
 
 
 def build_progress(
-    logs: ProgressLogs,
+    logs: SessionLogs,
     schedule_days: Sequence[int] | None = None,
     schedule_source: str | None = None,
 ) -> list[PatientProgress]:
     """Every patient's progress, in patient order. ``schedule_days`` (a course's day
     numbers) is the schedule for patients whose logs do not bring their own."""
     out: list[PatientProgress] = []
-    for patient in sorted(logs.sessions):
-        logged = logs.sessions[patient]
+    by_patient = logs.by_patient()
+    for patient in sorted(by_patient):
+        logged = by_patient[patient]
         sessions = [_session(i + 1, s) for i, s in enumerate(logged)]
         if patient in logs.schedules:
             adherence = _course_adherence(logs.schedules[patient])

@@ -8,12 +8,16 @@ from pathlib import Path
 from typing import Any
 
 from ..atomic import write_text_atomic
+from ..loader.session_logs import Needs, read_session_logs
 from .progress import build_progress, progress_json
 from .progress_html import progress_html
-from .progress_logs import read_progress_logs
 from .progress_text import progress_markdown
 
-__all__ = ["exercise_titles", "write_progress_report"]
+__all__ = ["NEEDS", "exercise_titles", "write_progress_report"]
+
+# What the report needs of a log beyond each set's number, goal, instruction and count:
+# where each set is in the plan, whose sessions they are, and when (a live log's header).
+NEEDS = Needs(where=True, patient=True, header=True)
 
 
 def exercise_titles(folder: Path) -> dict[str, str]:
@@ -32,7 +36,7 @@ def write_progress_report(
     """Write the report of ``logs`` into ``out`` (created); ``schedule`` is a course file
     whose weeks and days are the schedule of dated (live) sessions. Exercises are shown by
     their titles in the catalogues seen from the first log's folder. Returns the JSON."""
-    read = read_progress_logs(logs)
+    read = read_session_logs(logs, NEEDS)
     days: list[int] | None = None
     if schedule is not None:
         from ..loader.course import load_course
