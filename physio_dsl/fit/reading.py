@@ -17,7 +17,7 @@ from ..loader.session_logs import LoggedSession, Needs, read_session_logs
 __all__ = ["NEEDS", "SetRow", "Session", "fit_session", "read_logs"]
 
 # What the fit needs of a log beyond each set's number, goal, instruction and count.
-NEEDS = Needs(pe=True)
+NEEDS = Needs(pe=True, by="physio fit")
 
 
 @dataclass(frozen=True)

@@ -1,7 +1,7 @@
 """JSON Lines files read line by line, every broken file or line a positioned problem.
 
 The session logs (``physio sim`` records, ``physio run``'s ``sets.jsonl.gz``, a live
-``session.jsonl``) are JSON Lines; ``physio fit`` and ``physio progress`` read them here.
+``session.jsonl``) are JSON Lines; :mod:`.session_logs` reads their lines here.
 """
 
 from __future__ import annotations

@@ -85,6 +85,7 @@ class Needs:
     pe: bool = False  # a column of the score heard on every set (its cells may be empty)
     patient: bool = False  # each session's patient
     header: bool = False  # a live log's header (date, patient) and events (a quit)
+    by: str = "the reader"  # who needs it, for the messages: "physio progress"
 
 
 @dataclass(frozen=True)
@@ -376,31 +377,43 @@ def _kind(row: _Row) -> str:
     )
 
 
+def _counted_column(kind: str, values: dict[str, Any]) -> str:
+    """The column of the reps counted: ``observed_reps``; the minimal CSV's, or an older
+    record's without it, ``achieved_reps`` (what was achieved stands for what was counted)."""
+    if kind == "minimal" or ("observed_reps" not in values and "achieved_reps" in values):
+        return "achieved_reps"
+    return "observed_reps"
+
+
 def _require(row: _Row, kind: str, needs: Needs) -> None:
     """Refuse ``row`` when it lacks a column its format or the reader needs."""
     v = row.values
-    if kind == "minimal":
-        counted = "achieved_reps"
-    elif "observed_reps" in v or "achieved_reps" not in v:
-        counted = "observed_reps"
-    else:  # an older record: what was achieved stands for what was counted
-        counted = "achieved_reps"
     pe = "pe" if kind == "minimal" else "reported_pe"
     has_pe = pe in v or (kind != "minimal" and "pe_score" in v)
-    needed = [
+    own = [  # what the format itself has, in its order
         *(("episode",) if kind == "product" else ()),
         *(("session",) if kind == "minimal" else ()),
         "set",
-        *(("block",) if needs.where else ()),
-        *(("exercise",) if needs.where or kind == "minimal" else ()),
+        *(("exercise",) if kind == "minimal" else ()),
         *(("goal_reps",) if kind != "minimal" else ()),
         "instructed_reps",
-        counted,
-        *((pe,) if (needs.pe or kind == "minimal") and not has_pe else ()),
+        _counted_column(kind, v),
+        *((pe,) if kind == "minimal" and not has_pe else ()),
     ]
+    extra = [  # what the reader needs beyond it
+        *(("block",) if needs.where else ()),
+        *(("exercise",) if needs.where and kind != "minimal" else ()),
+        *((pe,) if needs.pe and kind != "minimal" and not has_pe else ()),
+    ]
+    order = ("episode", "session", "set", "block", "exercise", "goal_reps", "instructed_reps")
+    needed = sorted(own + extra, key=lambda c: order.index(c) if c in order else len(order))
     missing = [c for c in needed if c not in v]
     if missing:
-        raise row.problem(missing[0], f"missing column(s) {', '.join(missing)} ({_WHAT[kind]})")
+        also = [c for c in missing if c in extra]
+        why = f"; {needs.by} also needs {', '.join(also)}" if also else ""
+        raise row.problem(
+            missing[0], f"missing column(s) {', '.join(missing)} ({_WHAT[kind]}{why})"
+        )
 
 
 def _set(row: _Row, kind: str, needs: Needs) -> LoggedSet:
@@ -408,28 +421,24 @@ def _set(row: _Row, kind: str, needs: Needs) -> LoggedSet:
     set_no = _whole(row, "set")
     if set_no < 1:
         raise row.problem("set", "set numbers start at 1")
-    block = _number(row, "block", whole=True, required=needs.where) or 0.0
-    if "block" in row.values and block < 1:
+    block = _number(row, "block", whole=True, required=needs.where)
+    if block is not None and block < 1:
         raise row.problem("block", "block numbers start at 1")
     instructed = _whole(row, "instructed_reps")
     exercise = row.values.get("exercise")
     if "exercise" in row.values and (not isinstance(exercise, str) or not exercise.strip()):
         raise row.problem("exercise", f"expected an exercise name, got {exercise!r}")
-    if kind == "minimal" or "observed_reps" not in row.values:
-        counted = "achieved_reps"
-    else:
-        counted = "observed_reps"
     goal = _number(row, "goal_reps", whole=True, required=kind != "minimal")
     pain = _text(row, "pain")
     if pain is not None and pain not in PAIN_LEVELS:
         raise row.problem("pain", f"expected none, mentioned or strong, got {pain!r}")
     return LoggedSet(
         set=set_no,
-        block=int(block),
+        block=int(block or 0),
         exercise=exercise or "",
         goal=int(goal) if goal is not None else instructed,  # the minimal CSV's default
         instructed=instructed,
-        counted=_whole(row, counted),
+        counted=_whole(row, _counted_column(kind, row.values)),
         pe=_heard(row, kind),
         rom=_rom(row),
         shield=_text(row, "shield"),
@@ -563,6 +572,11 @@ def _read_records(first: _Row, rows: Iterator[_Row], needs: Needs, out: SessionL
         if session is None:
             patient = _text(row, "patient") or _text(row, "patient_id")
             if needs.patient and patient is None:
+                if "patient" not in row.values and "patient_id" not in row.values:
+                    raise row.problem(
+                        "patient",
+                        f"missing column 'patient' ({needs.by} needs each session's patient)",
+                    )
                 column = "patient_id" if "patient_id" in row.values else "patient"
                 raise row.problem(column, f"expected a patient id, got {patient!r}")
             session = sessions[key] = LoggedSession(

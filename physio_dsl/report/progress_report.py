@@ -17,7 +17,7 @@ __all__ = ["NEEDS", "exercise_titles", "write_progress_report"]
 
 # What the report needs of a log beyond each set's number, goal, instruction and count:
 # where each set is in the plan, whose sessions they are, and when (a live log's header).
-NEEDS = Needs(where=True, patient=True, header=True)
+NEEDS = Needs(where=True, patient=True, header=True, by="physio progress")
 
 
 def exercise_titles(folder: Path) -> dict[str, str]:
