@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import math
 import random
+from collections.abc import Callable
 from typing import Any
 
 import gymnasium as gym
@@ -44,17 +45,9 @@ GOAL = 10
 ACTIONS = tuple(i / 10 for i in range(-7, 8))  # -70% ... +70% of the goal, 15 actions
 NOISE_SD = 0.5
 
-TOLERANCES = ("low", "average", "high")  # state index 0, 1, 2
 # Table I: PE when instructed one rep under / one rep over the baseline.
 PE_ANCHORS = {"low": (2.4, 6.0), "average": (1.8, 5.5), "high": (1.3, 4.4)}
-PATTERNS = (
-    "struggling_day",
-    "drastic_decline",
-    "slow_decline",
-    "linear",
-    "good_day",
-    "linear_increase",
-)
+TOLERANCES = tuple(PE_ANCHORS)  # in this order the state's index 0, 1, 2
 
 N_BINS = 12  # running average of achieved reps, % of goal: 30-39.9, ..., 140-149.9
 N_STATES = N_SETS * len(TOLERANCES) * N_BINS  # 648
@@ -65,23 +58,29 @@ def round_half_up(x: float) -> int:
     return math.floor(x + 0.5)
 
 
+def _drastic_decline(rng: random.Random) -> list[float]:
+    drop = rng.randint(4, 15)  # at goal until this set (1-based), 60% from it on
+    return [1.0 if s + 1 < drop else 0.6 for s in range(N_SETS)]
+
+
+_LAST = N_SETS - 1
+# The six daily patterns: baseline reps as a fraction of the goal, set by set.
+_CURVES: dict[str, Callable[[random.Random], list[float]]] = {
+    "struggling_day": lambda rng: [0.7] * N_SETS,
+    "drastic_decline": _drastic_decline,
+    "slow_decline": lambda rng: [1.0 - 0.3 * s / _LAST for s in range(N_SETS)],
+    "linear": lambda rng: [1.0] * N_SETS,
+    "good_day": lambda rng: [1.2] * N_SETS,
+    "linear_increase": lambda rng: [0.9 + 0.3 * s / _LAST for s in range(N_SETS)],
+}
+PATTERNS = tuple(_CURVES)
+
+
 def multipliers(pattern: str, rng: random.Random) -> list[float]:
     """Baseline reps as a fraction of the goal, set by set, for one session."""
-    last = N_SETS - 1
-    if pattern == "struggling_day":
-        return [0.7] * N_SETS
-    if pattern == "drastic_decline":
-        drop = rng.randint(4, 15)  # at goal until this set (1-based), 60% from it on
-        return [1.0 if s + 1 < drop else 0.6 for s in range(N_SETS)]
-    if pattern == "slow_decline":
-        return [1.0 - 0.3 * s / last for s in range(N_SETS)]
-    if pattern == "linear":
-        return [1.0] * N_SETS
-    if pattern == "good_day":
-        return [1.2] * N_SETS
-    if pattern == "linear_increase":
-        return [0.9 + 0.3 * s / last for s in range(N_SETS)]
-    raise ValueError(f"unknown pattern {pattern!r}")
+    if pattern not in _CURVES:
+        raise ValueError(f"unknown pattern {pattern!r}")
+    return _CURVES[pattern](rng)
 
 
 def baseline_reps(multiplier: float, noise: float) -> int:

@@ -22,34 +22,27 @@ GOAL = 10
 N_ACTIONS = 15  # -70% ... +70% of the goal in 10% steps
 NOISE_SD = 0.5
 
-TOLERANCES = ("low", "average", "high")
-PATTERNS = (
-    "struggling_day",
-    "drastic_decline",
-    "slow_decline",
-    "linear",
-    "good_day",
-    "linear_increase",
-)
-DRASTIC_DECLINE = 1
-
+# Each table is written by name; its order gives the codes ``simulate_returns`` takes.
 # Table I: PE one rep under / one rep over the baseline, by tolerance.
-UNDER_1REP = np.array([2.4, 1.8, 1.3])
-OVER_1REP = np.array([6.0, 5.5, 4.4])
+PE_ANCHORS = {"low": (2.4, 6.0), "average": (1.8, 5.5), "high": (1.3, 4.4)}
+TOLERANCES = tuple(PE_ANCHORS)
+UNDER_1REP = np.array([under for under, _ in PE_ANCHORS.values()])
+OVER_1REP = np.array([over for _, over in PE_ANCHORS.values()])
 # Instructed reps per action: max(1, round_half_up(10 x (1 + a))) = 3, 4, ..., 17.
 INSTRUCTED = np.array([max(1, int(np.floor(GOAL * (1 + (i - 7) / 10) + 0.5))) for i in range(15)])
-# Baseline multiplier per pattern and set (drastic decline's row is "before the drop").
+# Baseline multiplier per set, by pattern (drastic decline's row is "before the drop").
 _s = np.arange(N_SETS) / (N_SETS - 1)
-MULTIPLIER = np.stack(
-    [
-        np.full(N_SETS, 0.7),
-        np.full(N_SETS, 1.0),
-        1.0 - 0.3 * _s,
-        np.full(N_SETS, 1.0),
-        np.full(N_SETS, 1.2),
-        0.9 + 0.3 * _s,
-    ]
-)
+_MULTIPLIERS = {
+    "struggling_day": np.full(N_SETS, 0.7),
+    "drastic_decline": np.full(N_SETS, 1.0),
+    "slow_decline": 1.0 - 0.3 * _s,
+    "linear": np.full(N_SETS, 1.0),
+    "good_day": np.full(N_SETS, 1.2),
+    "linear_increase": 0.9 + 0.3 * _s,
+}
+PATTERNS = tuple(_MULTIPLIERS)
+MULTIPLIER = np.stack(list(_MULTIPLIERS.values()))
+DRASTIC_DECLINE = PATTERNS.index("drastic_decline")
 
 _GOLDEN = np.uint64(0x9E3779B97F4A7C15)
 _M1 = np.uint64(0xBF58476D1CE4E5B9)
