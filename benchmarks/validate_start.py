@@ -21,9 +21,13 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
 FOLDERS = ("plans", "patients", "policies", "perception")
-# What validate runs under (cli._validate_lean and cli.entry): no plugin search, no
-# collector, everything frozen at the end.
-LEAN = "import gc, os; gc.disable(); os.environ['PYDANTIC_DISABLE_PLUGINS'] = '__all__'\n"
+# What validate runs under (cli._validate_lean and cli.entry): no plugin search and a
+# stand-in plugin loader that finds none, no collector, everything frozen at the end.
+LEAN = (
+    "import gc, os, sys, types; gc.disable(); os.environ['PYDANTIC_DISABLE_PLUGINS'] = '__all__'\n"
+    "loader = types.ModuleType('pydantic.plugin._loader'); loader.get_plugins = lambda: ()\n"
+    "sys.modules[loader.__name__] = loader\n"
+)
 COMMANDS = {
     "import pydantic, yaml": [sys.executable, "-c", "import pydantic, yaml"],
     "physio validate": [

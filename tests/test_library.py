@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import os
 import subprocess
 import sys
 from pathlib import Path
@@ -213,3 +214,50 @@ def test_the_same_plan_resolves_the_same_files_from_any_folder(tmp_path, capsys,
     out = capsys.readouterr().out
     assert f"  Patient library: ids are looked up in {(repo / 'patients').resolve()}, then " in out
     assert "noise sd 1 reps (" in out
+
+
+def _shown_by_pathlib(path: str) -> str:
+    # The reference: pathlib's resolve and relative_to, which display_path spares.
+    folder, name = os.path.split(path)
+    if name in ("", ".", "..") or os.path.islink(path):
+        real = Path(path).resolve()
+    else:
+        real = Path(folder or ".").resolve() / name
+    try:
+        return str(real.relative_to(Path.cwd().resolve()))
+    except ValueError:
+        return path
+
+
+def test_display_path_shows_paths_as_pathlib_resolves_them(tmp_path, monkeypatch):
+    from physio_dsl.loader.documents import display_path
+
+    (tmp_path / "plans" / "deep").mkdir(parents=True)
+    (tmp_path / "plans" / "a.yaml").write_text("kind: plan\n")
+    (tmp_path / "elsewhere.yaml").write_text("kind: plan\n")
+    (tmp_path / "plans" / "link.yaml").symlink_to(tmp_path / "elsewhere.yaml")
+    (tmp_path / "linked").symlink_to(tmp_path / "plans")
+    monkeypatch.chdir(tmp_path / "plans")
+    cases = [
+        "a.yaml",
+        "./a.yaml",
+        "deep//../a.yaml",
+        "link.yaml",
+        "../linked/a.yaml",
+        "../elsewhere.yaml",
+        str(tmp_path / "plans" / "deep"),
+        ".",
+        "..",
+        "deep/",
+        "missing/b.yaml",
+        "/",
+    ]
+    shown = {case: display_path(Path(case)) for case in cases}
+    assert shown == {case: _shown_by_pathlib(str(Path(case))) for case in cases}
+    # A linked file outside the working folder is shown as named; a linked folder that
+    # leads back inside is shown from the working folder.
+    assert (shown["link.yaml"], shown["../linked/a.yaml"], shown["."]) == (
+        "link.yaml",
+        "a.yaml",
+        ".",
+    )

@@ -269,6 +269,38 @@ def test_validate_loads_neither_typer_nor_pydantic_plugins(tmp_path):
     assert done.stdout.split() == ["0", "False", "None", "None"]
 
 
+def test_validate_imports_no_package_metadata_and_restores_pydantic_s_plugin_loader(tmp_path):
+    # The stand-in plugin loader spares importlib.metadata; pydantic's own comes back after.
+    code = (
+        "import sys\n"
+        "from physio_dsl.cli import main\n"
+        f"code = main(['validate', *{SHIPPED!r}])\n"
+        "print(code, 'importlib.metadata' in sys.modules,"
+        " 'pydantic.plugin._loader' in sys.modules)\n"
+        "import pydantic.plugin._loader as plugins\n"
+        "print(hasattr(plugins, 'PYDANTIC_ENTRY_POINT_GROUP'),"
+        " 'importlib.metadata' in sys.modules)\n"
+    )
+    done = _fresh_python(tmp_path, code)
+    assert done.returncode == 0, done.stderr
+    assert done.stdout.split() == ["0", "False", "False", "True", "True"]
+
+
+def test_validate_keeps_pydantic_s_plugin_loader_when_the_environment_sets_the_switch(tmp_path):
+    # A user's own PYDANTIC_DISABLE_PLUGINS (here a list of names) is pydantic's to read.
+    code = (
+        "import os, sys\n"
+        "os.environ['PYDANTIC_DISABLE_PLUGINS'] = 'some_plugin'\n"
+        "from physio_dsl.cli import main\n"
+        f"code = main(['validate', *{SHIPPED!r}])\n"
+        "import pydantic.plugin._loader as plugins\n"
+        "print(code, hasattr(plugins, 'PYDANTIC_ENTRY_POINT_GROUP'), plugins._plugins)\n"
+    )
+    done = _fresh_python(tmp_path, code)
+    assert done.returncode == 0, done.stderr
+    assert done.stdout.split() == ["0", "True", "{}"]
+
+
 # Never loaded by validate of good files: the command-line framework (typer parses the
 # other commands), anything numerical.
 NOT_FOR_VALIDATE = (

@@ -9,7 +9,9 @@ typer: parsing it here spares importing typer and declaring every command, a lar
 its start-up. Any other form of it (``--help``, an unknown option, no path) goes to typer,
 which parses and reports exactly as for every command. It also runs without pydantic
 plugins (unless ``PYDANTIC_DISABLE_PLUGINS`` says otherwise): looking for them reads the
-entry points of every installed package, and no plugin changes what is valid. The
+entry points of every installed package, and no plugin changes what is valid; so that
+``importlib.metadata`` is not imported either, pydantic's plugin loader is stood in for
+meanwhile by one that finds none. The
 cyclic garbage collector is off meanwhile: validate leaves next to no cyclic garbage (432
 objects for the shipped files and the invalid examples), and the collector would only scan
 again and again what the imports made (2-4% of validate's CPU time); when ``physio validate``
@@ -21,6 +23,7 @@ from __future__ import annotations
 import gc
 import os
 import sys
+import types
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
@@ -61,16 +64,36 @@ def _plain_validate(args: list[str]) -> tuple[list[Path], bool, bool] | None:
     return [Path(a) for a in paths], "--json" in args[1:], "--strict" in args[1:]
 
 
+# pydantic's plugin loader: importing it imports importlib.metadata (a fifth of pydantic's
+# own start) before it reads the switch that turns the search off.
+_PLUGIN_LOADER = "pydantic.plugin._loader"
+
+
+def _no_plugins() -> tuple[()]:
+    """What pydantic's ``get_plugins`` returns while ``PYDANTIC_DISABLE_PLUGINS=__all__``."""
+    return ()
+
+
 def _validate_lean(paths: list[Path], json_out: bool, strict: bool) -> None:
     """``physio validate`` with pydantic's plugin search off, unless the environment sets it
     (the schema builds its first validator on import, so the switch comes first), and the
-    cyclic garbage collector off until it returns."""
+    cyclic garbage collector off until it returns.
+
+    While the switch is physio's, pydantic's plugin loader is stood in for by a module whose
+    ``get_plugins`` returns what the loader returns under that switch, no plugin, without
+    importing ``importlib.metadata``; pydantic's own loader comes back when validate returns.
+    """
     collecting = gc.isenabled()
     gc.disable()
     key = "PYDANTIC_DISABLE_PLUGINS"
     given = os.environ.get(key)
+    stand_in = None
     if given is None:
         os.environ[key] = "__all__"
+        if _PLUGIN_LOADER not in sys.modules:
+            stand_in = types.ModuleType(_PLUGIN_LOADER, _no_plugins.__doc__)
+            stand_in.get_plugins = _no_plugins  # type: ignore[attr-defined]
+            sys.modules[_PLUGIN_LOADER] = stand_in
     try:
         from .validate import validate
 
@@ -78,6 +101,8 @@ def _validate_lean(paths: list[Path], json_out: bool, strict: bool) -> None:
     finally:
         if given is None:
             del os.environ[key]
+        if stand_in is not None and sys.modules.get(_PLUGIN_LOADER) is stand_in:
+            del sys.modules[_PLUGIN_LOADER]
         if collecting:
             gc.enable()
 

@@ -48,21 +48,23 @@ def display_path(path: Path) -> str:
 @functools.lru_cache(maxsize=1024)
 def _display(path: str, cwd: str) -> str:
     # Resolving costs a system call per path component; the same files are named often,
-    # and many files from one folder: the folder is resolved once.
+    # and many files from one folder: the folder is resolved once. Plain strings, not
+    # pathlib: validate names some two hundred files, and pathlib's parsing was most of it.
     folder, name = os.path.split(path)
     if name in ("", ".", "..") or os.path.islink(path):
-        real = Path(path).resolve()
+        real = os.path.realpath(os.path.join(cwd, path))
     else:
-        real = _resolved(os.path.join(cwd, folder)) / name
-    try:
-        return str(real.relative_to(_resolved(cwd)))
-    except ValueError:
-        return path
+        real = os.path.join(_resolved(os.path.join(cwd, folder)), name)
+    root = _resolved(cwd)
+    if real == root:
+        return "."
+    inside = root if root.endswith(os.sep) else root + os.sep
+    return real[len(inside) :] if real.startswith(inside) else path
 
 
 @functools.lru_cache(maxsize=256)
-def _resolved(folder: str) -> Path:
-    return Path(folder).resolve()
+def _resolved(folder: str) -> str:
+    return os.path.realpath(folder)
 
 
 def document_kind(doc: SourceDoc) -> str:
