@@ -32,6 +32,10 @@ PLAIN = {
     "a top-level list": "- 1\n- a: 2\n",
     "a top-level scalar": "just text\n",
     "an anchor never used": "a: &one 1\nb: 2\n",
+    "collections tagged as what they are": "a: !!map {x: 1}\nb: !!seq [1]\nc: ! [2]\n",
+    "an explicit document": "---\na: 1\n...\n",
+    "keys tagged or explicit": "!!str 1: a\n? b\n: c\n~: d\n",
+    "an anchored list and mapping": "a: &l [1]\nb: &m {x: 2}\n",
 }
 
 # Documents the reference parser decides (an error, or values built in a way of their own).
@@ -53,6 +57,10 @@ UNUSUAL = {
     "bad int": "a: !!int x\n",
     "too deep": "a: " + "[" * 70 + "]" * 70 + "\n",
     "two documents": "a: 1\n---\nb: 2\n",
+    "a second document after an end": "a: 1\n...\n---\nb: 2\n",
+    "no document": "# nothing here\n",
+    "an alias as a key": "a: &k x\n*k : 1\n",
+    "an alias in a list": "a: &k x\nb: [*k]\n",
     "syntax error": "a: [1, 2\nb: 3\n",
 }
 

@@ -64,7 +64,13 @@ def _display(path: str, cwd: str) -> str:
 
 @functools.lru_cache(maxsize=256)
 def _resolved(folder: str) -> str:
-    return os.path.realpath(folder)
+    # The folder's parent resolved once (cached), then one look at its last part: a run
+    # names some sixty folders, most of them inside a few, and realpath looks at every part.
+    head, name = os.path.split(folder)
+    if name in ("", ".", "..") or head == folder or not head:
+        return os.path.realpath(folder)
+    real = os.path.join(_resolved(head), name)
+    return os.path.realpath(real) if os.path.islink(real) else real
 
 
 def document_kind(doc: SourceDoc) -> str:
