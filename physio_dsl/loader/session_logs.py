@@ -26,7 +26,7 @@ exercise, goal), the reps instructed (0: skipped by a safety rule) and counted
 asked; else ``pe_score`` where ``pe_asked``; the minimal CSV's ``pe``), the safety rule
 (``shield``), the pain heard and the range of motion (``rom``, degrees) where the line has
 them. Nothing the patient model made up (baseline, true PE, reward) is read. What each
-reader needs beyond that (:class:`Needs`) is checked as it is read.
+command needs beyond that (:class:`Needs`) is checked as it is read.
 
 Every problem names the file, the line (CSV, JSONL) or row (Parquet), the column and what
 is wrong, as ``FILE:LINE:COL: COLUMN: MESSAGE``.
@@ -76,7 +76,7 @@ _JSONL_NAMES = (".jsonl", ".jsonl.gz", ".json", ".ndjson", ".gz")
 
 @dataclass(frozen=True)
 class Needs:
-    """What a reader of the logs needs beyond each set's number, goal, instruction and count.
+    """What a command needs of the logs beyond each set's number, goal, instruction and count.
 
     A set or session without what is needed is refused, naming the file, line and column.
     """
@@ -85,7 +85,7 @@ class Needs:
     pe: bool = False  # a column of the score heard on every set (its cells may be empty)
     patient: bool = False  # each session's patient
     header: bool = False  # a live log's header (date, patient) and events (a quit)
-    by: str = "the reader"  # who needs it, for the messages: "physio progress"
+    by: str = "this command"  # who needs it, for the messages: "physio progress"
 
 
 @dataclass(frozen=True)
