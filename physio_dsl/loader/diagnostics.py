@@ -3,11 +3,9 @@
 from __future__ import annotations
 
 import re
-from collections.abc import Mapping, Sequence
-from types import UnionType
-from typing import Annotated, Any, Literal, Union, get_args, get_origin
+from typing import Any
 
-from pydantic import BaseModel, Discriminator, Tag, ValidationError
+from pydantic import ValidationError
 
 from ..errors import Problem
 from ..schema.common import MODES, TOLERANCES, closest_hint
@@ -112,11 +110,8 @@ def _message(err: dict[str, Any]) -> str:
     return msg[0].lower() + msg[1:] if msg[:1].isupper() and msg[1:2].islower() else msg
 
 
-def problems_from_validation(
-    exc: ValidationError, doc: SourceDoc, model: type[BaseModel]
-) -> list[Problem]:
-    """One problem per distinct error of validating ``doc`` as ``model``, positioned at the
-    offending key or value."""
+def problems_from_validation(exc: ValidationError, doc: SourceDoc) -> list[Problem]:
+    """One problem per distinct error, positioned at the offending key or value."""
     raw = []
     for err in exc.errors():
         path, via_union = _data_path(doc.data, tuple(err["loc"]), missing=err["type"] == "missing")
@@ -158,15 +153,13 @@ def problems_from_validation(
                 branches = [b for b in branches if b not in _COLLECTION_TYPES]
             expected = sorted({str(_TYPE_NAMES[b]) for b in branches})
             message = f"expected {' or '.join(expected)}, got {_short(err.get('input'))}"
-        elif err["type"] == "extra_forbidden" and path:
-            message = _unknown_field(model, doc.data, path)
         else:
             message = _message(dict(err))
         key = (path, message)
         if key in seen:
             continue
         seen.add(key)
-        at_key = err["type"] == "extra_forbidden"
+        at_key = err["type"] in ("unknown_field", "extra_forbidden")
         problems.append(doc.problem(path, message, at_key=at_key))
     return problems
 
@@ -191,118 +184,6 @@ def _key_problem(doc: SourceDoc, path: Loc, err: dict[str, Any]) -> Problem:
         said = _message(err)
         message = f"each key {said}" if said.startswith("must ") else f"key {str(key)!r}: {said}"
     return Problem(doc.display, line, col, parent, message)
-
-
-def _unknown_field(model: type[BaseModel], data: Any, path: Loc) -> str:
-    """An unknown key, with the closest allowed one and all of them: clinicians mistype
-    keys, and pydantic's own words ("Extra inputs are not permitted") name none."""
-    key = str(path[-1])
-    parent = model_at(model, data, path[:-1])
-    if parent is None:
-        return f"unknown field '{key}'"
-    allowed = sorted((info.alias or name) for name, info in parent.model_fields.items())
-    return f"unknown field '{key}'{closest_hint(key, allowed)} (allowed: {', '.join(allowed)})"
-
-
-def model_at(model: type[BaseModel], data: Any, path: Loc) -> type[BaseModel] | None:
-    """The model class that validated the mapping at ``path`` of ``data`` (validated as
-    ``model``), following the fields' types and, at a union, the member the value at that
-    point went to; None where the path leads to no one model."""
-    annotation: Any = model
-    node = data
-    for part in path:
-        chosen = _member(annotation, node)
-        if isinstance(chosen, type) and issubclass(chosen, BaseModel):
-            fields = dict(chosen.model_fields)  # by name and by alias (both are accepted)
-            fields.update({i.alias: i for i in chosen.model_fields.values() if i.alias})
-            info = fields.get(part) if isinstance(part, str) else None
-            if info is None or not isinstance(node, Mapping):
-                return None
-            annotation = info.annotation
-            if isinstance(info.discriminator, Discriminator):
-                annotation = Annotated[annotation, info.discriminator]
-        elif isinstance(node, Mapping) and _origin(chosen) is Mapping:
-            annotation = (get_args(chosen) or (Any, Any))[1]
-        elif isinstance(node, list) and isinstance(part, int) and _origin(chosen) is Sequence:
-            items = get_args(chosen)
-            if get_origin(chosen) is tuple and items and items[-1] is not Ellipsis:
-                annotation = items[part] if part < len(items) else Any
-            else:
-                annotation = items[0] if items else Any
-        else:
-            return None
-        node = node[part]
-    found = _member(annotation, node)
-    return found if isinstance(found, type) and issubclass(found, BaseModel) else None
-
-
-def _origin(annotation: Any) -> Any:
-    """Mapping or Sequence for the mapping and list types, else None."""
-    origin = get_origin(annotation) or annotation
-    if origin in (dict, Mapping):
-        return Mapping
-    if origin in (list, tuple, Sequence):
-        return Sequence
-    return None
-
-
-def _unannotated(annotation: Any) -> tuple[Any, list[Any]]:
-    """The type inside ``Annotated[...]`` layers, and their metadata."""
-    metadata: list[Any] = []
-    while get_origin(annotation) is Annotated:
-        annotation, *more = get_args(annotation)
-        metadata.extend(more)
-    return annotation, metadata
-
-
-def _member(annotation: Any, value: Any) -> Any:
-    """The type ``value`` was validated as: through ``Annotated`` and unions, the member
-    a callable discriminator tags, or else the one member of the value's shape whose
-    literal fields (``kind:``, ``type:``) accept it; None when that is not one type."""
-    while True:
-        bare, metadata = _unannotated(annotation)
-        if get_origin(bare) not in (Union, UnionType):
-            return bare
-        members = get_args(bare)
-        tagger = next((m.discriminator for m in metadata if isinstance(m, Discriminator)), None)
-        if callable(tagger):
-            tag = tagger(value)
-            options = [
-                m
-                for m in members
-                if any(isinstance(t, Tag) and t.tag == tag for t in _unannotated(m)[1])
-            ]
-        else:
-            options = [m for m in members if _takes(m, value)]
-        if len(options) != 1:
-            return None
-        annotation = options[0]
-
-
-def _takes(annotation: Any, value: Any) -> bool:
-    """Whether a union member of this type could have taken ``value``, by its shape."""
-    bare = _unannotated(annotation)[0]
-    if get_origin(bare) in (Union, UnionType):
-        return _member(annotation, value) is not None
-    if isinstance(value, Mapping):
-        if isinstance(bare, type) and issubclass(bare, BaseModel):
-            return all(
-                value[key] in get_args(kind)
-                for key, kind in _literal_fields(bare).items()
-                if key in value
-            )
-        return _origin(bare) is Mapping
-    return isinstance(value, list) and _origin(bare) is Sequence
-
-
-def _literal_fields(model: type[BaseModel]) -> dict[str, Any]:
-    """The fields of ``model`` typed as a ``Literal``, by the key written for them."""
-    found = {}
-    for name, info in model.model_fields.items():
-        bare = _unannotated(info.annotation)[0]
-        if get_origin(bare) is Literal:
-            found[info.alias or name] = bare
-    return found
 
 
 def did_you_mean(written: Any, allowed: tuple[str, ...]) -> str:

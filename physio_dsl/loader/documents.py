@@ -105,7 +105,7 @@ def validate_source(doc: SourceDoc, expected: str | None = None) -> BaseModel:
     try:
         model = model_cls.model_validate(doc.data)
     except ValidationError as exc:
-        raise InvalidDocument(problems_from_validation(exc, doc, model_cls)) from None
+        raise InvalidDocument(problems_from_validation(exc, doc)) from None
     except RecursionError:
         raise InvalidDocument([doc.problem((), "the document is nested too deeply")]) from None
     if doc.digest:

@@ -44,4 +44,4 @@ def read_data_model(path: Path | str, model: type[M]) -> M:
     try:
         return model.model_validate(doc.data, context={"doc": doc})
     except ValidationError as exc:
-        raise InvalidDocument(problems_from_validation(exc, doc, model)) from None
+        raise InvalidDocument(problems_from_validation(exc, doc)) from None

@@ -4,7 +4,15 @@ import sys
 from collections.abc import Iterable, Sequence
 from typing import Annotated, Any, Literal
 
-from pydantic import AfterValidator, BaseModel, ConfigDict, Field
+from pydantic import (
+    AfterValidator,
+    BaseModel,
+    ConfigDict,
+    Field,
+    ValidationError,
+    model_validator,
+)
+from pydantic_core import InitErrorDetails, PydanticCustomError
 
 from .field_help import Docstrings, module_docstrings
 
@@ -99,6 +107,10 @@ def unique_by(attr: str, message: str) -> AfterValidator:
     return AfterValidator(check)
 
 
+def _field_names(model: type[BaseModel]) -> list[str]:
+    return sorted((info.alias or name) for name, info in model.model_fields.items())
+
+
 # module name -> class qualname -> field name -> docstring; each module's read once.
 _DOCSTRINGS: dict[str, Docstrings] = {}
 
@@ -122,11 +134,6 @@ def attribute_docstrings(cls: type) -> dict[str, str]:
 class StrictModel(BaseModel):
     """Base of every schema model: unknown keys are errors, docstrings become field help.
 
-    An unknown key is explained (the allowed ones, the closest) where every problem is
-    worded, in :mod:`physio_dsl.loader.diagnostics`: a validator of every model that did
-    it cost each model a Python call whenever it was validated, and a tenth of
-    ``physio validate``'s time.
-
     Validators are built on first use (``defer_build``), so importing the schema costs
     little and ``physio validate`` builds only the document kinds it meets. An empty default
     is ``default_factory=lambda: []``, not ``list``: pydantic reads each factory's signature,
@@ -148,3 +155,34 @@ class StrictModel(BaseModel):
         for name, info in cls.__pydantic_fields__.items():
             if info.description is None and name in docs:
                 info.description = docs[name]
+
+    @model_validator(mode="wrap")
+    @classmethod
+    def _explain_unknown_fields(cls, data: Any, handler: Any) -> Any:
+        # pydantic's own message ("Extra inputs are not permitted") does not say what *is*
+        # allowed; clinicians mistype keys, so name the allowed ones and the closest match.
+        try:
+            return handler(data)
+        except ValidationError as exc:
+            if not isinstance(data, dict) or not any(
+                e["type"] == "extra_forbidden" and len(e["loc"]) == 1 for e in exc.errors()
+            ):
+                raise
+            allowed = _field_names(cls)
+            details: list[InitErrorDetails] = []
+            for err in exc.errors():
+                msg = err["msg"]
+                kind = err["type"]
+                if kind == "extra_forbidden" and len(err["loc"]) == 1:
+                    key = str(err["loc"][0])
+                    hint = closest_hint(key, allowed)
+                    msg = f"unknown field '{key}'{hint} (allowed: {', '.join(allowed)})"
+                    kind = "unknown_field"
+                details.append(
+                    InitErrorDetails(
+                        type=PydanticCustomError(kind, msg),
+                        loc=err["loc"],
+                        input=err.get("input"),
+                    )
+                )
+            raise ValidationError.from_exception_data(exc.title, details) from None
