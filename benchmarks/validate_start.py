@@ -3,16 +3,20 @@
 Each command runs in a fresh process, the two interleaved run by run (a busy spell hits
 both alike); the figures are medians of wall time and of CPU time (user + system of the
 child), and their ratios. The package's bytecode is compiled first, as an install would.
-Run from the repository root: ``python benchmarks/validate_start.py [RUNS] [--floors]``
-(11 runs by default); ``--floors`` also times pydantic's own start (one model made and
-used) and the schema with the nine document kinds' validators built, reading no file.
+Run from the repository root: ``python benchmarks/validate_start.py [RUNS] [--floors]
+[--instructions]`` (11 runs by default); ``--floors`` also times pydantic's own start (one
+model made and used) and the schema with the nine document kinds' validators built, reading
+no file. ``--instructions`` counts instead the instructions each command executes, once
+under valgrind's callgrind: a measure that a busy or shared machine does not disturb.
 """
 
 from __future__ import annotations
 
 import compileall
 import os
+import re
 import resource
+import shutil
 import statistics
 import subprocess
 import sys
@@ -67,15 +71,36 @@ def timed(command: list[str], env: dict[str, str]) -> tuple[float, float]:
     return wall, cpu
 
 
+def instructions(command: list[str], env: dict[str, str]) -> int:
+    """The instructions one run of ``command`` executes, counted by callgrind."""
+    counted = subprocess.run(
+        ["valgrind", "--tool=callgrind", "--callgrind-out-file=/dev/null", *command],
+        cwd=ROOT,
+        env=env,
+        check=True,
+        capture_output=True,
+        text=True,
+    )
+    return int(re.findall(r"Collected : (\d+)", counted.stderr)[-1])
+
+
 def main() -> None:
     """Print the median wall and CPU time of each command and validate's ratios."""
     args = sys.argv[1:]
     floors = "--floors" in args
-    counts = [a for a in args if a != "--floors"]
+    counts = [a for a in args if a not in ("--floors", "--instructions")]
     runs = int(counts[0]) if counts else 11
     compileall.compile_dir(ROOT / "physio_dsl", quiet=1)
     env = {k: v for k, v in os.environ.items() if k != "PYTHONDONTWRITEBYTECODE"}
     commands = {**COMMANDS, **(FLOORS if floors else {})}
+    if "--instructions" in args:
+        if shutil.which("valgrind") is None:
+            sys.exit("--instructions needs valgrind (apt-get install valgrind)")
+        counted = {name: instructions(command, env) for name, command in commands.items()}
+        for name, n in counted.items():
+            ratio = n / counted["import pydantic, yaml"]
+            print(f"{name:22s} {n / 1e6:8.1f} M instructions   ratio {ratio:.2f}x")
+        return
     for command in commands.values():  # warm the file cache
         timed(command, env)
     times: dict[str, list[tuple[float, float]]] = {name: [] for name in commands}
