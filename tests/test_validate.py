@@ -254,51 +254,49 @@ def test_anything_else_is_left_to_typer(args):
     assert _plain_validate(args) is None
 
 
-def test_validate_loads_neither_typer_nor_pydantic_plugins(tmp_path):
-    code = (
-        "import os, sys\n"
-        "import pydantic.plugin._loader as plugins\n"
-        "from physio_dsl.cli import main\n"
-        f"code = main(['validate', *{SHIPPED!r}])\n"
-        "print(code, 'typer' in sys.modules, plugins._plugins,"
-        " os.environ.get('PYDANTIC_DISABLE_PLUGINS'))\n"
-    )
-    done = _fresh_python(tmp_path, code)
+def _printed_around_validate(tmp_path: Path, before: str, after: str) -> list[str]:
+    """What ``before``, ``main(['validate', *SHIPPED])`` (as ``code``) and then ``after``
+    print, in a fresh Python (which must exit 0)."""
+    validate = f"from physio_dsl.cli import main\ncode = main(['validate', *{SHIPPED!r}])\n"
+    done = _fresh_python(tmp_path, f"import os, sys\n{before}{validate}{after}")
     assert done.returncode == 0, done.stderr
+    return done.stdout.split()
+
+
+def test_validate_loads_neither_typer_nor_pydantic_plugins(tmp_path):
+    printed = _printed_around_validate(
+        tmp_path,
+        "import pydantic.plugin._loader as plugins\n",
+        "print(code, 'typer' in sys.modules, plugins._plugins,"
+        " os.environ.get('PYDANTIC_DISABLE_PLUGINS'))\n",
+    )
     # Exit 0, typer never imported, the plugin search never run, the environment restored.
-    assert done.stdout.split() == ["0", "False", "None", "None"]
+    assert printed == ["0", "False", "None", "None"]
 
 
 def test_validate_imports_no_package_metadata_and_restores_pydantic_s_plugin_loader(tmp_path):
     # The stand-in plugin loader spares importlib.metadata; pydantic's own comes back after.
-    code = (
-        "import sys\n"
-        "from physio_dsl.cli import main\n"
-        f"code = main(['validate', *{SHIPPED!r}])\n"
+    printed = _printed_around_validate(
+        tmp_path,
+        "",
         "print(code, 'importlib.metadata' in sys.modules,"
         " 'pydantic.plugin._loader' in sys.modules)\n"
         "import pydantic.plugin._loader as plugins\n"
         "print(hasattr(plugins, 'PYDANTIC_ENTRY_POINT_GROUP'),"
-        " 'importlib.metadata' in sys.modules)\n"
+        " 'importlib.metadata' in sys.modules)\n",
     )
-    done = _fresh_python(tmp_path, code)
-    assert done.returncode == 0, done.stderr
-    assert done.stdout.split() == ["0", "False", "False", "True", "True"]
+    assert printed == ["0", "False", "False", "True", "True"]
 
 
 def test_validate_keeps_pydantic_s_plugin_loader_when_the_environment_sets_the_switch(tmp_path):
     # A user's own PYDANTIC_DISABLE_PLUGINS (here a list of names) is pydantic's to read.
-    code = (
-        "import os, sys\n"
-        "os.environ['PYDANTIC_DISABLE_PLUGINS'] = 'some_plugin'\n"
-        "from physio_dsl.cli import main\n"
-        f"code = main(['validate', *{SHIPPED!r}])\n"
+    printed = _printed_around_validate(
+        tmp_path,
+        "os.environ['PYDANTIC_DISABLE_PLUGINS'] = 'some_plugin'\n",
         "import pydantic.plugin._loader as plugins\n"
-        "print(code, hasattr(plugins, 'PYDANTIC_ENTRY_POINT_GROUP'), plugins._plugins)\n"
+        "print(code, hasattr(plugins, 'PYDANTIC_ENTRY_POINT_GROUP'), plugins._plugins)\n",
     )
-    done = _fresh_python(tmp_path, code)
-    assert done.returncode == 0, done.stderr
-    assert done.stdout.split() == ["0", "True", "{}"]
+    assert printed == ["0", "True", "{}"]
 
 
 # Never loaded by validate of good files: the command-line framework (typer parses the
@@ -351,20 +349,16 @@ def test_validate_imports_the_schema_and_the_loader_and_nothing_heavier(tmp_path
 
 
 def test_models_made_after_validate_look_for_pydantic_plugins_again(tmp_path):
-    code = (
-        "import sys\n"
-        "from pydantic import BaseModel\n"
-        "from physio_dsl.cli import main\n"
-        f"code = main(['validate', *{SHIPPED!r}])\n"
+    printed = _printed_around_validate(
+        tmp_path,
+        "from pydantic import BaseModel\n",
         "class Later(BaseModel):\n"
         "    x: int\n"
         "from pydantic.plugin import _loader\n"
-        "print(code, Later(x=1).x, _loader._plugins, 'importlib.metadata' in sys.modules)\n"
+        "print(code, Later(x=1).x, _loader._plugins, 'importlib.metadata' in sys.modules)\n",
     )
-    done = _fresh_python(tmp_path, code)
-    assert done.returncode == 0, done.stderr
     # pydantic's own loader, imported when the later model was made, ran its search.
-    assert done.stdout.split() == ["0", "1", "{}", "True"]
+    assert printed == ["0", "1", "{}", "True"]
 
 
 def test_validate_leaves_next_to_no_cyclic_garbage_and_the_collector_on(tmp_path):
