@@ -47,6 +47,7 @@ from pathlib import Path
 from typing import Any
 
 from ..errors import InvalidDocument, PhysioError, Problem
+from ..schema.safety import PAIN_LEVELS
 from .documents import display_path
 from .jsonl import jsonl_objects
 
@@ -61,6 +62,7 @@ __all__ = [
     "read_session_logs",
 ]
 
+# A live session's folder, as physio serve writes it (runtime/journal.py) and this reads it.
 LIVE_HEADER = "session.json"
 LIVE_LOG = "session.jsonl"
 LIVE_EVENTS = "events.jsonl"
@@ -69,7 +71,6 @@ COURSE_SESSIONS = "sessions.csv"
 COURSE_SETS = "sets.jsonl"
 COURSE_COLUMNS = ("course", "session", "day", "attended")
 MINIMAL_COLUMNS = ("session", "set", "exercise", "instructed_reps", "achieved_reps", "pe")
-PAIN_LEVELS = ("none", "mentioned", "strong")
 _UNIT_SUFFIX = re.compile(r"\s*\([^()]*\)\s*$")
 _JSONL_NAMES = (".jsonl", ".jsonl.gz", ".json", ".ndjson", ".gz")
 
@@ -662,11 +663,16 @@ def _read_course(folder: Path, needs: Needs, out: SessionLogs) -> None:
     out.sessions.extend(by_key.values())
 
 
+def _is_live_folder(path: Path) -> bool:
+    """Whether the folder ``path`` is a physio serve session's (its log or its header)."""
+    return (path / LIVE_LOG).is_file() or (path / LIVE_HEADER).is_file()
+
+
 def log_file(path: Path) -> Path:
     """The file of an input that holds its sets: a live folder's (or header's)
     ``session.jsonl``, a course folder's ``sets.jsonl``, else the input itself."""
     if path.is_dir():
-        if (path / LIVE_LOG).is_file() or (path / LIVE_HEADER).is_file():
+        if _is_live_folder(path):
             return path / LIVE_LOG
         if (path / COURSE_SESSIONS).is_file():
             return path / COURSE_SETS
@@ -678,7 +684,7 @@ def log_file(path: Path) -> Path:
 def _read_one(path: Path, needs: Needs, out: SessionLogs) -> None:
     display = display_path(path)
     if path.is_dir():
-        if (path / LIVE_LOG).is_file() or (path / LIVE_HEADER).is_file():
+        if _is_live_folder(path):
             log = path / LIVE_LOG
             rows = _jsonl_rows(log, display_path(log)) if log.is_file() else iter(())
             return _read_live(log, path, next(rows, None), rows, needs, out)

@@ -21,6 +21,7 @@ import numpy as np
 
 from ..errors import PhysioError
 from ..loader.jsonl import jsonl_objects
+from ..loader.session_logs import LIVE_LOG
 
 __all__ = ["LoggedSessions", "read_logged_sessions", "log_files", "sessions_from_simulation"]
 
@@ -117,10 +118,10 @@ def log_files(paths: list[Path]) -> list[Path]:
     files: list[Path] = []
     for path in paths:
         if path.is_dir():
-            live = path / "session.jsonl"
+            live = path / LIVE_LOG
             found = [live] if live.is_file() else sorted(path.rglob("*.jsonl"))
             if not found:
-                raise PhysioError(f"{path}: no session.jsonl or *.jsonl log in this folder")
+                raise PhysioError(f"{path}: no {LIVE_LOG} or *.jsonl log in this folder")
             files.extend(found)
         elif path.is_file():
             files.append(path)

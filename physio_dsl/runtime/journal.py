@@ -31,6 +31,12 @@ from typing import Any, BinaryIO
 from ..atomic import write_text_atomic
 from ..errors import PhysioError
 
+# The folder's files and format, declared once with their reader.
+from ..loader.session_logs import LIVE_EVENTS as EVENTS_FILE
+from ..loader.session_logs import LIVE_FORMAT as FORMAT
+from ..loader.session_logs import LIVE_HEADER as HEADER_FILE
+from ..loader.session_logs import LIVE_LOG as LOG_FILE
+
 __all__ = [
     "HEADER_FILE",
     "LOG_FILE",
@@ -43,10 +49,6 @@ __all__ = [
     "previous_session_pe",
 ]
 
-HEADER_FILE = "session.json"
-LOG_FILE = "session.jsonl"
-EVENTS_FILE = "events.jsonl"
-FORMAT = "physio-session/2"
 # What must match for a folder to be resumed by a command.
 HEADER_KEYS = ("plan_sha256", "patient_id", "profile", "policy", "seed", "simulate")
 # Also matched; absent means None (a live session has no pattern, most none last_pe).
