@@ -235,3 +235,51 @@ def test_fit_and_progress_agree_on_every_format(tmp_path):
         assert (len(sessions), sum(s["sets"] for s in sessions)) == (n_sessions, n_played), log
         (inputs,) = _fit(tmp_path / f"f_{log.name}", log)["inputs"]
         assert (inputs["sessions"], inputs["sets"]) == (n_sessions, n_played), log
+
+
+def _broken_inputs(tmp_path: Path, command: str) -> dict[str, tuple[Path, str]]:
+    """Broken logs of each format both commands now read: path, and the start of the
+    message (file:line:col: column: ...) ``command`` must give."""
+    course = tmp_path / "course"
+    course.mkdir(parents=True)
+    (course / "sessions.csv").write_text("course,session,day\n0,1,1\n")
+    (course / "sets.jsonl").write_text("")
+    stray = tmp_path / "stray"
+    stray.mkdir()
+    (stray / "sessions.csv").write_text("course,session,day,attended\n0,1,1,False\n")
+    (stray / "sets.jsonl").write_text(json.dumps({"course": 0, "session": 1, "set": 1}) + "\n")
+    live = tmp_path / "live"
+    live.mkdir()
+    (live / "session.json").write_text(json.dumps({"format": "physio-session/0"}))
+    (live / "session.jsonl").write_text("")
+    run_csv = tmp_path / "sets.csv"
+    run_csv.write_text(
+        "episode,set,block,exercise,goal_reps (reps),instructed_reps (reps),"
+        "observed_reps (reps),reported_pe,patient\n0,1,1,abduction,10,10,-2,3,p\n"
+    )
+    # physio progress reads a live folder's header; physio fit only its lines.
+    live_problem = (
+        "live/session.json:1:1: format: unknown session log format 'physio-session/0'"
+        if command == "progress"
+        else "live/session.jsonl:1:1: -: no sets in the log"
+    )
+    return {
+        "course without attended": (course, "course/sessions.csv:1:1: attended: missing column"),
+        "set of a missed session": (stray, "stray/sets.jsonl:1:1: session: course 0 session 1"),
+        "live folder": (live, live_problem),
+        "run csv with a negative count": (
+            run_csv,
+            "sets.csv:2:7: observed_reps: must not be negative, got '-2'",
+        ),
+    }
+
+
+@pytest.mark.parametrize("command", ["fit", "progress"])
+def test_broken_logs_of_every_shared_format_are_positioned_problems(tmp_path, capsys, command):
+    out = tmp_path / "out"
+    for name, (path, message) in _broken_inputs(tmp_path / "logs", command).items():
+        code = main([command, str(path), "--out", str(out)])
+        err = capsys.readouterr().err
+        assert code == 1, (name, err)
+        assert "Traceback" not in err and message in err, (name, err)
+    assert not out.exists()  # nothing written for a log it could not read
