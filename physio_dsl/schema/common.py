@@ -25,6 +25,8 @@ __all__ = [
     "ExerciseId",
     "ModeId",
     "ToleranceId",
+    "LibraryDocument",
+    "RunDocument",
     "Slug",
     "StrictModel",
     "closest_hint",
@@ -95,11 +97,12 @@ def closest_hint(
 
 
 def unique_by(attr: str, message: str) -> AfterValidator:
-    """Validator of a list field whose items must differ in ``attr``: the error is
-    ``message`` and the repeated values (``Annotated[list[X], unique_by(...)]``)."""
+    """Validator of a list field whose items must differ in ``attr`` (``""``: the items
+    themselves, names): the error is ``message`` and the repeated values
+    (``Annotated[list[X], unique_by(...)]``)."""
 
     def check(items: list[Any]) -> list[Any]:
-        dupes = repeated(getattr(item, attr) for item in items)
+        dupes = repeated(getattr(item, attr) if attr else item for item in items)
         if dupes:
             raise ValueError(f"{message}, repeated: {', '.join(dupes)}")
         return items
@@ -186,3 +189,34 @@ class StrictModel(BaseModel):
                     )
                 )
             raise ValidationError.from_exception_data(exc.title, details) from None
+
+
+# The header every document kind shares, declared once: ``kind`` first (each kind narrows
+# it to its own literal and keeps its place), then the identifier, title and description.
+
+
+class RunDocument(StrictModel):
+    """A document run by name into a report folder of its own: a plan or a course."""
+
+    kind: str
+    """Document type."""
+    name: Slug
+    """Identifier of the document; names its report folder."""
+    title: str = Field(default="", max_length=200)
+    """Human-readable title."""
+    description: str = Field(default="", max_length=4000)
+    """Who it is for and why, in plain words."""
+
+
+class LibraryDocument(StrictModel):
+    """A document found by id in the library folders: a patient profile, a daily pattern
+    or an exercise catalogue."""
+
+    kind: str
+    """Document type."""
+    id: Slug
+    """Identifier used on the command line and in reports, e.g. ``low_performer``."""
+    title: str = Field(default="", max_length=200)
+    """Human-readable name shown in reports and the TUI."""
+    description: str = Field(default="", max_length=2000)
+    """Who or what it describes, in plain words."""

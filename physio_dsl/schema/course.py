@@ -11,7 +11,7 @@ from typing import Literal
 
 from pydantic import Field, ValidationInfo, field_validator
 
-from .common import BorgScore, Slug, StrictModel
+from .common import BorgScore, RunDocument, StrictModel
 
 __all__ = ["CourseSpec", "Progression", "Regression", "Fatigue", "CourseEvaluate"]
 
@@ -58,17 +58,11 @@ class CourseEvaluate(StrictModel):
     folder; it instructs every session."""
 
 
-class CourseSpec(StrictModel):
+class CourseSpec(RunDocument):
     """One patient's rehabilitation course: sessions over weeks, stages and rules."""
 
     kind: Literal["course"]
     """Document type; always ``course``."""
-    name: Slug
-    """Identifier of the course; names its report folder."""
-    title: str = Field(default="", max_length=200)
-    """Human-readable title."""
-    description: str = Field(default="", max_length=4000)
-    """Who the course is for and why, in plain words."""
     patient: str = Field(min_length=1, max_length=500)
     """The patient: an id (looked up like a plan's patients) or a patient file, relative
     to this course file."""

@@ -5,7 +5,7 @@ from typing import Any, Literal, Self
 from pydantic import Field, field_validator, model_validator
 
 from .borg import BORG_WORDS, borg_words
-from .common import BorgScore, Slug, StrictModel, ToleranceId, closest_hint
+from .common import BorgScore, LibraryDocument, StrictModel, ToleranceId, closest_hint
 
 __all__ = ["PEAnchors", "AnswerBand", "PainReports", "ROMDecline", "PatientProfile"]
 
@@ -139,17 +139,11 @@ class ROMDecline(StrictModel):
         return self
 
 
-class PatientProfile(StrictModel):
+class PatientProfile(LibraryDocument):
     """A simulated patient: exertion tolerance group, PE mapping, noise and answer bank."""
 
     kind: Literal["patient"]
     """Document type; always ``patient``."""
-    id: Slug
-    """Identifier used in reports, e.g. ``low_performer``."""
-    title: str = Field(default="", max_length=200)
-    """Human-readable name."""
-    description: str = Field(default="", max_length=2000)
-    """Who this patient is, in plain words."""
     tolerance: ToleranceId
     """Exertion tolerance group: ``low``, ``average`` or ``high`` (paper Table I)."""
     ability: int | None = Field(default=None, ge=1, le=6)

@@ -10,7 +10,7 @@ from typing import Annotated, Literal, Self
 
 from pydantic import Field, field_validator, model_validator
 
-from .common import Slug, StrictModel
+from .common import LibraryDocument, StrictModel
 
 __all__ = [
     "Range",
@@ -138,16 +138,10 @@ Curve = Annotated[
 ]
 
 
-class PerformancePattern(StrictModel):
+class PerformancePattern(LibraryDocument):
     """A named daily performance pattern (the paper's six are shipped under patients/)."""
 
     kind: Literal["pattern"]
     """Document type; always ``pattern``."""
-    id: Slug
-    """Identifier used on the command line and in reports, e.g. ``struggling_day``."""
-    title: str = Field(default="", max_length=200)
-    """Human-readable name shown in reports and the TUI."""
-    description: str = Field(default="", max_length=2000)
-    """What this day looks like, in plain words."""
     curve: Curve
     """How capacity moves across the session, as a multiplier of the goal reps."""

@@ -14,7 +14,7 @@ from typing import Literal, Self
 
 from pydantic import Field, field_validator, model_validator
 
-from .common import Slug, StrictModel
+from .common import LibraryDocument, Slug, StrictModel
 
 __all__ = [
     "ANIMATIONS",
@@ -204,7 +204,7 @@ class ExerciseSensing(StrictModel):
         return self.name or (self.title or exercise_id.replace("_", " ")).lower()
 
 
-class ExerciseCatalogue(StrictModel):
+class ExerciseCatalogue(LibraryDocument):
     """Exercises by id: what the robot says and shows for each, and how it counts them.
 
     Plans name exercises by id from the catalogues they can see (see docs/exercises.md):
@@ -213,12 +213,6 @@ class ExerciseCatalogue(StrictModel):
 
     kind: Literal["exercise_catalogue"]
     """Document type; always ``exercise_catalogue``."""
-    id: Slug
-    """Identifier of this catalogue, e.g. ``upper_limb``."""
-    title: str = Field(default="", max_length=200)
-    """Human-readable name."""
-    description: str = Field(default="", max_length=2000)
-    """What this catalogue is for, in plain words."""
     devices: dict[str, SensorId] = Field(default_factory=lambda: {}, max_length=16)
     """Which logged-data device folder is which sensor: a part of the folder name (such as
     the serial number ``673B204B``) mapped to ``upper_arm`` or ``wrist``. Not needed when the

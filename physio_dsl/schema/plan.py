@@ -5,7 +5,7 @@ from typing import Annotated, Any, Literal
 from pydantic import AfterValidator, Discriminator, Field, Tag, ValidationInfo, field_validator
 from pydantic_core import PydanticCustomError
 
-from .common import EXERCISES, MODES, ExerciseId, ModeId, Slug, StrictModel
+from .common import EXERCISES, MODES, ExerciseId, ModeId, RunDocument, StrictModel, unique_by
 from .safety import SafetySpec
 from .sensing import PerceptionSpec
 
@@ -151,24 +151,18 @@ class ExploreSpec(StrictModel):
     probability its action had (off-policy evaluation reads it, see docs/ope.md)."""
 
 
-class ExercisePlan(StrictModel):
+class ExercisePlan(RunDocument):
     """A clinician's exercise plan: two phases of exercise blocks of sets (the paper: three)."""
 
     kind: Literal["plan"]
     """Document type; always ``plan``."""
-    name: Slug
-    """Identifier of the plan; names its report folder."""
-    title: str = Field(default="", max_length=200)
-    """Human-readable title."""
-    description: str = Field(default="", max_length=4000)
-    """Who the plan is for and why, in plain words."""
     ability: int = Field(ge=1, le=6)
     """Patient ability level 1-6: 1-3 do assistive then active, 4-6 active then resistive."""
     phases: tuple[ModeId, ModeId]
     """The two phases, in order: [assistive, active] or [active, resistive]."""
-    blocks: list[ExerciseId] = Field(
-        default_factory=lambda: _paper_blocks(), min_length=1, max_length=MAX_BLOCKS
-    )
+    blocks: Annotated[
+        list[ExerciseId], unique_by("", "each exercise may appear once per phase")
+    ] = Field(default_factory=lambda: _paper_blocks(), min_length=1, max_length=MAX_BLOCKS)
     """Exercise blocks in each phase, in order (the paper: abduction, flexion, rotation):
     exercise ids from the exercise catalogues the plan can see (the shipped one, with the
     SPAR study's seven; ``evaluate.library``'s; an exercises/ folder here or above)."""
@@ -224,13 +218,6 @@ class ExercisePlan(StrictModel):
                 f"but ability is {ability}{hint}"
             )
         return phases
-
-    @field_validator("blocks")
-    @classmethod
-    def _unique_blocks(cls, blocks: list[str]) -> list[str]:
-        if len(set(blocks)) != len(blocks):
-            raise ValueError(f"each exercise may appear once per phase, got {blocks}")
-        return blocks
 
     @field_validator("goal_reps")
     @classmethod
