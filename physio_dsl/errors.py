@@ -7,17 +7,18 @@ A :class:`Problem` is one user-facing complaint about one place in one file; it 
 from __future__ import annotations
 
 import sys
-from dataclasses import asdict, dataclass, field
+from typing import NamedTuple
 
 __all__ = ["PhysioError", "Problem", "InvalidDocument", "note", "warn"]
 
 
-@dataclass(frozen=True)
-class Problem:
+class Problem(NamedTuple):
     """One problem found in a file, with the place it points at (1-based line and column).
 
     A ``warning`` is a valid file's setting a clinician would not mean (``physio validate``
-    exits 0 unless ``--strict``); anything else is an ``error``.
+    exits 0 unless ``--strict``); anything else is an ``error``. A named tuple, not a
+    dataclass: every command that reads a file imports it, and a dataclass costs ~0.7 ms
+    to make (it compiles its methods), a named tuple a fifth of that.
     """
 
     file: str
@@ -35,18 +36,19 @@ class Problem:
 
     def to_json(self) -> dict[str, object]:
         """Return a JSON-ready dict with the same fields."""
-        return asdict(self)
+        return dict(self._asdict())
 
 
 class PhysioError(Exception):
     """An error caused by the user's input, reported without a traceback."""
 
 
-@dataclass
 class InvalidDocument(PhysioError):
     """Raised when one or more files failed validation."""
 
-    problems: list[Problem] = field(default_factory=list)
+    def __init__(self, problems: list[Problem] | None = None) -> None:
+        self.problems: list[Problem] = [] if problems is None else problems
+        super().__init__(self.problems)
 
     def __str__(self) -> str:
         return "\n".join(p.format() for p in self.problems)

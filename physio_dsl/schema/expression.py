@@ -11,7 +11,6 @@ Arithmetic is *safe* so that a reward never turns into NaN mid-training: ``x / 0
 """
 
 import ast
-from dataclasses import dataclass
 
 __all__ = [
     "VARIABLES",
@@ -99,12 +98,13 @@ MAX_LENGTH = 500
 MAX_OPS = 256
 
 
-@dataclass
 class ExpressionError(ValueError):
     """A rejected expression, with the 1-based column of the offending part."""
 
-    message: str
-    col: int = 1
+    def __init__(self, message: str, col: int = 1) -> None:
+        self.message = message
+        self.col = col
+        super().__init__(message, col)
 
     def __str__(self) -> str:
         return f"{self.message} (at column {self.col})"
