@@ -12,8 +12,8 @@ catalogue declaring an id wins: a clinic's own catalogue can reword a shipped ex
 from __future__ import annotations
 
 from collections.abc import Sequence
-from dataclasses import dataclass
 from pathlib import Path
+from typing import NamedTuple
 
 from ..errors import InvalidDocument, Problem
 from ..schema.common import closest_hint
@@ -47,8 +47,7 @@ SHIPPED_CATALOGUE = _IN_CHECKOUT if _IN_CHECKOUT.is_file() else _IN_PACKAGE
 _VALIDATED: dict[bytes, ExerciseCatalogue | InvalidDocument] = {}
 
 
-@dataclass(frozen=True)
-class DeclaredExercise:
+class DeclaredExercise(NamedTuple):
     """One exercise as a catalogue declares it, and where."""
 
     id: str

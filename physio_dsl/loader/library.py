@@ -12,7 +12,6 @@ and in the library itself.
 from __future__ import annotations
 
 import os
-from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -92,14 +91,14 @@ def documents_of_kind(folders: list[Path], kind: str) -> list[tuple[Path, dict[s
     return found
 
 
-@dataclass
 class Library:
     """The documents of one kind in a list of library folders, by id (first folder wins)."""
 
-    folders: list[Path]
-    kind: str
-    _index: dict[str, Path] | None = field(default=None, init=False, repr=False)
-    _known: list[str] = field(default_factory=list, init=False, repr=False)
+    def __init__(self, folders: list[Path], kind: str) -> None:
+        self.folders = folders
+        self.kind = kind
+        self._index: dict[str, Path] | None = None
+        self._known: list[str] = []
 
     def _search(self) -> list[Path]:
         if self.kind == "pattern":

@@ -3,9 +3,8 @@
 from __future__ import annotations
 
 from collections.abc import Sequence
-from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import Any, NamedTuple
 
 from ..errors import InvalidDocument, Problem
 from ..schema import BUILTIN_POLICIES, PatientProfile, PerformancePattern, RewardSpec
@@ -18,8 +17,7 @@ from .yaml_source import Loc, SourceDoc, read_yaml
 __all__ = ["PolicyRef", "Resolver"]
 
 
-@dataclass(frozen=True)
-class PolicyRef:
+class PolicyRef(NamedTuple):
     """A policy named by a plan: a built-in name, or a policy config file."""
 
     name: str

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import os
-from dataclasses import dataclass, field
 from pathlib import Path
 
 from ..errors import InvalidDocument, Problem
@@ -16,14 +15,23 @@ from .yaml_source import read_yaml
 __all__ = ["ValidationReport", "validate_paths", "collect_yaml_files", "yaml_files_under"]
 
 
-@dataclass
 class ValidationReport:
-    """Which files were checked, every problem found and every warning (in file order)."""
+    """Which files were checked, every problem found and every warning (in file order):
+    ``warnings`` are settings of valid files a clinician would not mean (see :mod:`.lints`).
 
-    files: list[str] = field(default_factory=list)
-    problems: list[Problem] = field(default_factory=list)
-    warnings: list[Problem] = field(default_factory=list)
-    """Settings of valid files a clinician would not mean (see :mod:`.lints`)."""
+    A plain class, like the loader's other small records on validate's path: a dataclass
+    compiles its methods when it is made (~0.7 ms each, at every start).
+    """
+
+    def __init__(
+        self,
+        files: list[str] | None = None,
+        problems: list[Problem] | None = None,
+        warnings: list[Problem] | None = None,
+    ) -> None:
+        self.files: list[str] = [] if files is None else files
+        self.problems: list[Problem] = [] if problems is None else problems
+        self.warnings: list[Problem] = [] if warnings is None else warnings
 
     @property
     def ok(self) -> bool:
