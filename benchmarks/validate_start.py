@@ -2,7 +2,8 @@
 
 Each command runs in a fresh process, the two interleaved run by run (a busy spell hits
 both alike); the figures are medians of wall time and of CPU time (user + system of the
-child), and their ratios. The package's bytecode is compiled first, as an install would.
+child), and their ratios, then each command's fastest run and that ratio. The package's
+bytecode is compiled first, as an install would.
 Run from the repository root: ``python benchmarks/validate_start.py [RUNS] [--floors]
 [--instructions]`` (11 runs by default); ``--floors`` also times pydantic's own start (one
 model made and used) and the schema with the nine document kinds' validators built, reading
@@ -117,6 +118,12 @@ def main() -> None:
             f"{name:22s} wall {wall * 1000:6.1f} ms   cpu {cpu * 1000:6.1f} ms   "
             f"ratio: wall {wall / bare_wall:.2f}x   cpu {cpu / bare_cpu:.2f}x"
         )
+    # The fastest run of each: what a quiet machine gives (a busy spell only adds time;
+    # timeit's advice), steadier than the medians where the machine is shared.
+    fastest = {name: min(wall for wall, _ in got) for name, got in times.items()}
+    bare_fastest = fastest["import pydantic, yaml"]
+    for name, wall in fastest.items():
+        print(f"{name:22s} fastest {wall * 1000:6.1f} ms   ratio {wall / bare_fastest:.2f}x")
     load = os.getloadavg()[0]
     print(f"({runs} interleaved runs each, load {load:.2f} at the end)")
 
