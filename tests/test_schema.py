@@ -125,3 +125,25 @@ def test_the_paper_tolerance_table_is_in_the_shipped_profiles():
         assert (profile.pe.under_1rep, profile.pe.over_1rep) == (under, over)
         assert profile.pe.optimal == 3.0 and profile.pe.saturation_reps == 5
         assert profile.noise_sd == 0.5
+
+
+def test_the_document_header_is_declared_once() -> None:
+    # kind first, then the identifier, title and description: every document kind with a
+    # title and a description takes them from one of the two headers, none writes its own.
+    from physio_dsl.schema import common
+
+    headers = (common.RunDocument, common.LibraryDocument)
+    seen: set[type] = set()
+    for model in DOCUMENT_KINDS.values():
+        _models(model, seen)
+    assert list(common.RunDocument.model_fields) == ["kind", "name", "title", "description"]
+    assert list(common.LibraryDocument.model_fields) == ["kind", "id", "title", "description"]
+    for model in seen - set(headers):
+        own = set(model.__dict__.get("__annotations__", {}))
+        assert not {"title", "description"} <= own, f"{model.__name__} declares a header"
+    for kind, model in DOCUMENT_KINDS.items():
+        fields = list(model.model_fields)
+        assert fields[0] == "kind", kind
+        if {"title", "description"} <= set(fields):
+            assert issubclass(model, headers), f"{kind}: a header of its own"
+            assert fields[2:4] == ["title", "description"], kind
