@@ -3,9 +3,17 @@
 from __future__ import annotations
 
 import os
+import sys
 from pathlib import Path
 
 import pytest
+
+# The suite starts hundreds of `physio` processes: where PYTHONDONTWRITEBYTECODE is set (a
+# sandbox may set it) each compiles the package's sources again, and the suite took 3.4x
+# as long (21.6 against 6.3 minutes on 2 cores). Its runs, and the processes it starts,
+# write bytecode.
+os.environ.pop("PYTHONDONTWRITEBYTECODE", None)
+sys.dont_write_bytecode = False
 
 ROOT = Path(__file__).resolve().parent.parent
 DATA = Path(__file__).resolve().parent / "data"
