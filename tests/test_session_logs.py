@@ -283,3 +283,22 @@ def test_broken_logs_of_every_shared_format_are_positioned_problems(tmp_path, ca
         assert code == 1, (name, err)
         assert "Traceback" not in err and message in err, (name, err)
     assert not out.exists()  # nothing written for a log it could not read
+
+
+def test_an_unreadable_csv_is_a_positioned_problem(tmp_path, monkeypatch):
+    from physio_dsl.errors import InvalidDocument
+    from physio_dsl.loader.session_logs import Needs, read_session_logs
+
+    log = tmp_path / "sets.csv"
+    log.write_text("session,set,exercise,instructed_reps,achieved_reps,pe\n1,1,flexion,8,8,3\n")
+    real = Path.read_bytes
+
+    def refused(self: Path) -> bytes:
+        if self == log:
+            raise PermissionError(13, "Permission denied")
+        return real(self)
+
+    monkeypatch.setattr(Path, "read_bytes", refused)
+    with pytest.raises(InvalidDocument) as caught:
+        read_session_logs([log], Needs())
+    assert str(caught.value).endswith("sets.csv:1:1: -: cannot read the file: Permission denied")

@@ -185,6 +185,8 @@ def _clean_header(name: str) -> str:
 def _csv_rows(path: Path, display: str) -> Iterator[_Row]:
     try:
         text = path.read_bytes().decode("utf-8-sig")
+    except OSError as exc:
+        raise _problem(display, 1, "-", f"cannot read the file: {exc.strerror or exc}") from None
     except UnicodeDecodeError as exc:
         raise _problem(display, 1, "-", f"not a UTF-8 text file ({exc.reason})") from None
     reader = csv.reader(io.StringIO(text, newline=""))
