@@ -388,3 +388,12 @@ def test_no_dash_where_a_field_name_belongs(tmp_path, capsys):
         (tmp_path / "plan.yaml").write_text(text, encoding="utf-8")
         [(_, _, loc, _)] = _problems(tmp_path / "plan.yaml", capsys)
         assert loc == field, text
+
+
+def test_a_block_written_twice_is_named_at_the_blocks(tmp_path, capsys):
+    plan = (Path(__file__).parents[1] / "plans" / "strengthening.yaml").read_text("utf-8")
+    plan = plan.replace("blocks: [abduction, flexion, rotation]", "blocks: [flexion, flexion]")
+    (tmp_path / "plan.yaml").write_text(plan, encoding="utf-8")
+    assert _problems(tmp_path / "plan.yaml", capsys) == [
+        (14, 9, "blocks", "each exercise may appear once per phase, repeated: flexion")
+    ]
