@@ -206,10 +206,11 @@ def _inputs(paths: list[Path], sessions: list[Session]) -> list[dict[str, Any]]:
     inputs = []
     for given in paths:
         p = log_file(given)  # a folder (physio serve, physio course): the file of its sets
-        keys = [s for s in sessions if s.file == display_path(p)]
+        shown = display_path(p)
+        keys = [s for s in sessions if s.file == shown]
         inputs.append(
             {
-                "file": display_path(p),
+                "file": shown,
                 "sha256": _digest(p),
                 "sessions": len(keys),
                 "sets": sum(len(s.sets) for s in keys),
