@@ -302,3 +302,27 @@ def test_an_unreadable_csv_is_a_positioned_problem(tmp_path, monkeypatch):
     with pytest.raises(InvalidDocument) as caught:
         read_session_logs([log], Needs())
     assert str(caught.value).endswith("sets.csv:1:1: -: cannot read the file: Permission denied")
+
+
+_HEADER = "course,session,day,attended\n"
+
+
+@pytest.mark.parametrize(
+    ("row", "message"),
+    [
+        ("0,1,x,True", "sessions.csv:2:3: day: expected a number"),
+        ("0,1.5,1,True", "sessions.csv:2:2: session: expected a whole number"),
+        ("0,1,1,yes", "sessions.csv:2:4: attended: expected True or False"),
+        ("-1,1,1,True", "sessions.csv:2:1: course: must not be negative"),
+    ],
+)
+def test_a_course_sessions_cell_is_read_as_every_log_cell_is(tmp_path, row, message):
+    # The same cell rules, and the cell's own column, as the rows of a CSV log.
+    from physio_dsl.errors import InvalidDocument
+    from physio_dsl.loader.session_logs import Needs, read_session_logs
+
+    (tmp_path / "sessions.csv").write_text(_HEADER + row + "\n")
+    (tmp_path / "sets.jsonl").write_text("")
+    with pytest.raises(InvalidDocument) as caught:
+        read_session_logs([tmp_path], Needs())
+    assert message in str(caught.value)

@@ -271,23 +271,25 @@ def _rows(path: Path, display: str) -> Iterator[_Row]:
 # --- cells -----------------------------------------------------------------------------------
 
 
-def _number(row: _Row, column: str, *, whole: bool, required: bool = True) -> float | None:
+def _number(
+    row: _Row, column: str, *, whole: bool, required: bool = True, expected: str = "a number"
+) -> float | None:
     value = row.values.get(column)
     if value is None or (isinstance(value, float) and math.isnan(value)):
         if required:
             raise row.problem(column, "empty cell: a value is needed")
         return None
     if isinstance(value, bool):
-        raise row.problem(column, f"expected a number, got {value!r}")
+        raise row.problem(column, f"expected {expected}, got {value!r}")
     if isinstance(value, str):
         try:
             num = float(value.strip())
         except ValueError:
-            raise row.problem(column, f"expected a number, got {value.strip()!r}") from None
+            raise row.problem(column, f"expected {expected}, got {value.strip()!r}") from None
     elif isinstance(value, int | float):
         num = float(value)
     else:
-        raise row.problem(column, f"expected a number, got {value!r}")
+        raise row.problem(column, f"expected {expected}, got {value!r}")
     if not math.isfinite(num):
         raise row.problem(column, f"expected a finite number, got {value!r}")
     if whole:
@@ -321,18 +323,7 @@ def _pe(row: _Row, column: str) -> float | None:
 
 def _rom(row: _Row) -> float | None:
     """The set's range of motion in degrees (the ``rom`` column), where the row logs one."""
-    value = row.values.get("rom")
-    if value is None or (isinstance(value, float) and math.isnan(value)):
-        return None
-    try:
-        if isinstance(value, bool) or not isinstance(value, int | float | str):
-            raise ValueError
-        degrees = float(value)
-        if not math.isfinite(degrees):
-            raise ValueError
-    except ValueError:
-        raise row.problem("rom", f"expected degrees (a number), got {value!r}") from None
-    return degrees
+    return _number(row, "rom", whole=False, required=False, expected="degrees (a number)")
 
 
 def _heard(row: _Row, kind: str) -> float | None:
@@ -613,26 +604,15 @@ def _read_course(folder: Path, needs: Needs, out: SessionLogs) -> None:
             raise _problem(
                 display_path(summary_path), 1, "-", f"not a course summary: {exc}"
             ) from None
-    csv_display = display_path(sessions_csv)
-    try:
-        text = sessions_csv.read_text(encoding="utf-8")
-    except (OSError, UnicodeDecodeError) as exc:
-        raise _problem(csv_display, 1, "-", f"cannot read: {exc}") from None
-    reader = csv.DictReader(text.splitlines())
-    missing = [c for c in COURSE_COLUMNS if c not in (reader.fieldnames or [])]
-    if missing:
-        raise _problem(csv_display, 1, missing[0], f"missing column(s) {', '.join(missing)}")
     by_key: dict[tuple[int, int], LoggedSession] = {}
-    for n, cells in enumerate(reader, start=2):
-        try:
-            course, number, day = int(cells["course"]), int(cells["session"]), int(cells["day"])
-        except (TypeError, ValueError):
-            raise _problem(
-                csv_display, n, "course", "course, session and day must be whole numbers"
-            ) from None
-        attended = cells["attended"]
+    for row in _csv_rows(sessions_csv, display_path(sessions_csv)):
+        missing = [c for c in COURSE_COLUMNS if c not in row.cols]
+        if missing:
+            raise _problem(row.file, 1, missing[0], f"missing column(s) {', '.join(missing)}")
+        course, number, day = (_whole(row, c) for c in ("course", "session", "day"))
+        attended = row.values["attended"]
         if attended not in ("True", "False"):
-            raise _problem(csv_display, n, "attended", f"expected True or False, got {attended!r}")
+            raise row.problem("attended", f"expected True or False, got {attended!r}")
         patient = f"{name}/{course}"
         out.schedules.setdefault(patient, []).append(
             ScheduledSession(patient, day, attended == "True", number)
