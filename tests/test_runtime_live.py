@@ -20,7 +20,8 @@ pytest.importorskip("websockets")
 
 from physio_dsl.cli import main  # noqa: E402
 from physio_dsl.client import SessionClient  # noqa: E402
-from physio_dsl.runtime.server import Network, serve_session  # noqa: E402
+from physio_dsl.runtime.network import Network  # noqa: E402
+from physio_dsl.runtime.server import serve_session  # noqa: E402
 from physio_dsl.runtime.session import open_live_session  # noqa: E402
 
 from .test_runtime_script import PLAN, ROOT, TIMEOUT, plan_variant, serve_command  # noqa: E402

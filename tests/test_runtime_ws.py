@@ -20,7 +20,8 @@ from websockets.asyncio.client import ClientConnection, connect  # noqa: E402
 from websockets.exceptions import ConnectionClosed, InvalidStatus  # noqa: E402
 
 from physio_dsl.client import ClientError, SessionClient  # noqa: E402
-from physio_dsl.runtime.server import Network, serve_session  # noqa: E402
+from physio_dsl.runtime.network import Network  # noqa: E402
+from physio_dsl.runtime.server import serve_session  # noqa: E402
 from physio_dsl.runtime.session import open_live_session  # noqa: E402
 
 from .test_runtime_script import PLAN, ROOT, TIMEOUT, reply, serve_command  # noqa: E402

@@ -2,7 +2,8 @@
 
 Each command here only declares its arguments; its body imports the module that does the
 work (``cli/<command>.py``) when the command runs. ``physio --help`` and ``physio CMD --help``
-therefore import nothing but typer, and ``physio validate`` never loads the simulator.
+therefore import nothing but typer (and the standard-library module of ``physio serve``'s
+network defaults), and ``physio validate`` never loads the simulator.
 """
 
 from __future__ import annotations
@@ -12,6 +13,7 @@ from typing import Any
 
 import typer
 
+from ..runtime.network import DEFAULT_HEARTBEAT, DEFAULT_HOST
 from .application import app
 from .options import (
     cohort_option,
@@ -496,7 +498,7 @@ def serve(
         help="Serve the WebSocket and the operator page on --host:N (0: any free port).",
     ),
     host: str = typer.Option(
-        "127.0.0.1",
+        DEFAULT_HOST,
         "--host",
         help="The address to listen on with --port; a non-loopback one needs TLS "
         "(--certfile/--keyfile) or --insecure-lan.",
@@ -507,7 +509,7 @@ def serve(
         False, "--insecure-lan", help="Serve a non-loopback host without TLS (a trusted network)."
     ),
     heartbeat: float = typer.Option(
-        15.0,
+        DEFAULT_HEARTBEAT,
         "--heartbeat",
         min=0.0,
         help="Seconds between heartbeats to WebSocket clients (0: none).",

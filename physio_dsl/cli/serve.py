@@ -69,7 +69,7 @@ class ServeOptions:
 
 def serve(o: ServeOptions) -> None:
     """Run (or resume from ``o.log``) one session over stdio, a WebSocket or ROS."""
-    from ..runtime.server import Network, check_network
+    from ..runtime.network import Network, check_network
     from ..runtime.session import Pacing, open_live_session
 
     if o.patient is not None:

@@ -32,13 +32,11 @@ from __future__ import annotations
 import asyncio
 import contextlib
 import email.utils
-import ipaddress
 import json
 import secrets
 import signal
 import ssl
 from collections.abc import Callable
-from dataclasses import dataclass, field
 from http import HTTPStatus
 from pathlib import Path
 from typing import Any
@@ -46,17 +44,16 @@ from urllib.parse import urlsplit
 
 from ..errors import PhysioError
 from .clock import iso
+from .network import Network, check_network
 from .protocol import MAX_UPLOAD_BYTES, Heartbeat, Listening, parse_auth
 from .session import ROLES, LiveSession
 
 __all__ = [
     "WEB_ROOT",
     "MAX_FRAME_BYTES",
-    "Network",
     "serve_session",
     "run_server",
     "listening_message",
-    "check_network",
 ]
 
 WEB_ROOT = Path(__file__).resolve().parent / "web"
@@ -70,53 +67,6 @@ _FILES = {
     "/style.css": ("style.css", "text/css; charset=utf-8"),
 }
 WRITERS = ("robot", "operator")  # one connection each at a time
-
-
-@dataclass(frozen=True)
-class Network:
-    """Where the server listens and how: host, port, TLS files, heartbeat."""
-
-    host: str = "127.0.0.1"
-    port: int = 0
-    certfile: Path | None = None
-    keyfile: Path | None = None
-    insecure_lan: bool = False
-    heartbeat: float = 15.0
-    tokens: dict[str, str] = field(default_factory=dict)  # role -> token (default: new)
-
-    @property
-    def tls(self) -> bool:
-        """True when the server speaks TLS (wss://, https://)."""
-        return self.certfile is not None
-
-
-def _loopback(host: str) -> bool:
-    if host == "localhost":
-        return True
-    try:
-        return ipaddress.ip_address(host).is_loopback
-    except ValueError:
-        return False
-
-
-def check_network(net: Network) -> None:
-    """Refuse what would expose a session to the clinic network unprotected.
-
-    Raises:
-        PhysioError: a non-loopback host without TLS (and without ``insecure_lan``), one
-            TLS file without the other, or a TLS file that cannot be read.
-    """
-    if (net.certfile is None) != (net.keyfile is None):
-        raise PhysioError("TLS needs both --certfile and --keyfile")
-    if net.certfile is None and not _loopback(net.host) and not net.insecure_lan:
-        raise PhysioError(
-            f"--host {net.host} is not a loopback address: give --certfile and --keyfile "
-            "(wss://, the session's tokens and the patient's answers encrypted), or "
-            "--insecure-lan if this network is trusted"
-        )
-    for path in (net.certfile, net.keyfile):
-        if path is not None and not Path(path).is_file():
-            raise PhysioError(f"cannot read the TLS file {path}")
 
 
 def _ssl_context(net: Network) -> ssl.SSLContext | None:
