@@ -140,8 +140,6 @@ def test_a_failed_policy_leaves_the_ones_before_it(jit, tmp_path, monkeypatch, c
 @pytest.mark.parametrize(
     ("extra", "message"),
     [
-        (["--sessions", "0"], "--sessions takes a number of sessions of at least 1, got 0"),
-        (["--sessions", "-5"], "at least 1, got -5"),
         (["--sessions", "10", "--logs", "csv"], "with --sessions, --logs takes parquet only"),
         (["--sessions", "10", "--logs", "parquet,jsonl"], "got 'parquet,jsonl'"),
         (["--sessions", "10", "--episodes", "5"], "give either --episodes"),
@@ -154,6 +152,17 @@ def test_options_that_do_not_go_together(tmp_path, capsys, extra, message):
     err = capsys.readouterr().err
     assert message in err and "Traceback" not in err
     assert len(err.strip().splitlines()) == 1
+    assert not (tmp_path / "run_test_plan").exists()
+
+
+@pytest.mark.parametrize("command", ["run", "eval"])
+@pytest.mark.parametrize("sessions", ["0", "-5", "10000000001"])
+def test_both_commands_bound_sessions_alike(tmp_path, capsys, command, sessions):
+    # One declaration of --sessions: out of range is a usage error (exit 2), as for --episodes.
+    args = [command, str(PLAN), "--sessions", sessions]
+    assert main([*args, *(["--out", str(tmp_path)] if command == "run" else [])]) == 2
+    err = capsys.readouterr().err
+    assert "Invalid value for '--sessions'" in err and "Traceback" not in err
     assert not (tmp_path / "run_test_plan").exists()
 
 

@@ -22,6 +22,7 @@ from .options import (
     noise_sd_option,
     plan_argument,
     seed_option,
+    sessions_option,
 )
 
 POLICY_HELP = (
@@ -237,13 +238,9 @@ def eval_cmd(
     json_out: bool = json_option("the evaluation"),
     backend: str = _backend_option(),
     address: str | None = _address_option(),
-    sessions: int | None = typer.Option(
-        None,
-        "--sessions",
-        min=1,
-        max=10_000_000_000,
-        help="A cohort of N sessions in all (spread evenly over the cells), simulated in "
-        "chunks with bounded memory; keeps the summary only unless --logs is given.",
+    sessions: int | None = sessions_option(
+        "A cohort of N sessions in all (spread evenly over the cells), simulated in "
+        "chunks with bounded memory; keeps the summary only unless --logs is given."
     ),
     logs: Path | None = typer.Option(
         None, "--logs", help="With --sessions: stream every set's record to this Parquet file."
@@ -293,12 +290,9 @@ def run(
         "--check",
         help="Only validate and compile every plan and its policies (no simulation; for CI).",
     ),
-    sessions: int | None = typer.Option(
-        None,
-        "--sessions",
-        help="Each policy on a cohort of N sessions in all, streamed in chunks with bounded "
-        "memory (as physio eval --sessions): a summary per plan, no per-set figures.",
-        show_default=False,
+    sessions: int | None = sessions_option(
+        "Each policy on a cohort of N sessions in all, streamed in chunks with bounded "
+        "memory (as physio eval --sessions): a summary per plan, no per-set figures."
     ),
 ) -> None:
     """Evaluate every plan's policies over its cohort and write DIR/<plan>/ reports.

@@ -10,6 +10,7 @@ from ..research.backend import BACKENDS, open_backend, peak_rss_mb
 from ..research.cohort import EvalRecipe, cohort_window, evaluate_chunked, evaluate_cohort
 from .console import print_json, say
 from .eval_cmd import EvalRequest, describe_plan, print_evaluation
+from .options import refuse_episodes_with_sessions
 
 
 def check_backend(backend: str) -> None:
@@ -31,8 +32,7 @@ def evaluate(
         raise PhysioError("--logs needs --sessions N (the streamed cohort)")
     if logs is not None and logs.suffix != ".parquet":
         raise PhysioError(f"--logs writes Parquet: give a .parquet file, not '{logs}'")
-    if sessions is not None and request.episodes is not None:
-        raise PhysioError("give either --episodes (per cell) or --sessions (in all), not both")
+    refuse_episodes_with_sessions(request.episodes, sessions)
     bundle = load_plan(request.plan)
     recipe = EvalRecipe.of(
         request.plan,

@@ -11,13 +11,18 @@ from typing import Any
 
 import typer
 
+from ..errors import PhysioError
+
 __all__ = [
     "SEED_MAX",
     "NOISE_SD_MAX",
     "EPISODES_MAX",
+    "SESSIONS_MAX",
     "seed_option",
     "noise_sd_option",
     "episodes_option",
+    "sessions_option",
+    "refuse_episodes_with_sessions",
     "plan_argument",
     "logs_argument",
     "out_folder_option",
@@ -30,6 +35,8 @@ SEED_MAX = 2**63 - 1
 NOISE_SD_MAX = 10.0
 # The same bound as a plan's evaluate.episodes.
 EPISODES_MAX = 1_000_000
+# physio eval --sessions and physio run --sessions: a cohort of N sessions in all.
+SESSIONS_MAX = 10_000_000_000
 
 
 def _check_seed(value: int | None) -> int | None:
@@ -74,6 +81,17 @@ def episodes_option(default: str | None = None) -> Any:
         help="Sessions per patient and daily pattern"
         + (f" (default: {default})." if default else "."),
     )
+
+
+def sessions_option(help: str) -> Any:
+    """``--sessions N``: a cohort of N sessions in all, streamed in chunks."""
+    return typer.Option(None, "--sessions", min=1, max=SESSIONS_MAX, help=help, show_default=False)
+
+
+def refuse_episodes_with_sessions(episodes: int | None, sessions: int | None) -> None:
+    """A cohort is sized per cell (``--episodes``) or in all (``--sessions``), never both."""
+    if sessions is not None and episodes is not None:
+        raise PhysioError("give either --episodes (per cell) or --sessions (in all), not both")
 
 
 def plan_argument(help: str = "Exercise plan YAML file.") -> Any:

@@ -22,6 +22,7 @@ from rich.text import Text
 from ..errors import InvalidDocument, PhysioError
 from ..report.batch import PlanOutcome, RunOptions, run_batch
 from .console import console, finish, say, styled
+from .options import refuse_episodes_with_sessions
 
 
 class _StageColumn(ProgressColumn):
@@ -127,10 +128,7 @@ def check_sessions(
 ) -> bool:
     """Refuse options that do not go with ``--sessions`` (one line, exit 1); return whether
     per-set records are streamed (``--logs parquet``)."""
-    if sessions < 1:
-        raise PhysioError(f"--sessions takes a number of sessions of at least 1, got {sessions}")
-    if episodes is not None:
-        raise PhysioError("give either --episodes (per cell) or --sessions (in all), not both")
+    refuse_episodes_with_sessions(episodes, sessions)
     if jobs:
         raise PhysioError(
             "--jobs does not apply with --sessions: the chunks run one after the other here, "
