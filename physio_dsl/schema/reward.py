@@ -4,6 +4,7 @@ The shipped default is the paper's Eq. 2:
 ``0.8 * (achieved / baseline)^2 + 0.2 * (1 - (PE - 3)^2 / alpha)``, clipped to [-1, 1].
 """
 
+from functools import cache
 from typing import Annotated, Literal, Self
 
 from pydantic import Field, field_validator, model_validator
@@ -145,6 +146,7 @@ class RewardSpec(StrictModel):
         return clip
 
 
+@cache  # frozen, so one instance serves every plan without a reward of its own
 def paper_reward() -> RewardSpec:
     """Return the paper's Eq. 2 (w1 = 0.8, w2 = 0.2, banded alpha, clipped to [-1, 1])."""
     return RewardSpec(
