@@ -190,6 +190,12 @@ def test_refuses_a_file_in_the_way_of_a_folder(tmp_path, capsys):
     assert code == 1 and "exists and is not a folder" in err
 
 
+def test_refuses_a_folder_named_like_a_plan_file(tmp_path, capsys):
+    code, err = _init(tmp_path / "new" / "knee_plan.yaml", capsys)
+    assert code == 1 and "names a YAML file" in err and "physio init my_clinic" in err
+    assert not (tmp_path / "new").exists()  # nothing made
+
+
 def test_existing_empty_folder_is_fine_and_files_are_the_plan(tmp_path, capsys):
     (tmp_path / "empty").mkdir()
     assert _init(tmp_path / "empty", capsys)[0] == 0

@@ -125,6 +125,13 @@ def init(folder: Path, hook_repo: str | None, hook_rev: str | None) -> None:
     if folder.exists() and not folder.is_dir():
         error(f"'{folder}' exists and is not a folder")
         finish(1)
+    if not folder.exists() and folder.suffix.lower() in (".yaml", ".yml"):
+        # A plan file is what was meant: a repository folder named like one is a mistake.
+        error(
+            f"'{folder}' names a YAML file, but physio init makes a plan repository folder "
+            "(e.g. physio init my_clinic); it writes a starter plan at plans/first_plan.yaml"
+        )
+        finish(1)
     repo, rev = hook_source(hook_repo, hook_rev)
     files = plan_repository(repo, rev)
     in_the_way = [rel for rel in files if (folder / rel).exists() or (folder / rel).is_symlink()]
