@@ -43,6 +43,35 @@ def test_borg_words_from_the_one_table():
     assert media.borg_label is borg_words and media.BORG_CR10 is BORG_CR10
 
 
+def test_the_cr10_scale_ends_are_written_once():
+    # Every check of a score against the scale reads schema/borg.py; a module that writes
+    # "0 <= x <= 10" (or a score typed Field(ge=0.0, le=10.0)) again fails here.
+    import re
+
+    import physio_dsl
+
+    spelled = re.compile(r"\b0(\.0)? <= [\w.]+ <= 10(\.0)?\b|Field\(ge=0(\.0)?, le=10(\.0)?\b")
+    root = Path(physio_dsl.__file__).parent
+    found = [
+        f"{path.relative_to(root)}:{n}"
+        for path in root.rglob("*.py")
+        if "twins" not in path.parts and "bench" not in path.parts  # independent on purpose
+        for n, line in enumerate(path.read_text(encoding="utf-8").splitlines(), start=1)
+        if spelled.search(line)
+    ]
+    assert found == []
+    from physio_dsl.schema.borg import BORG_MAX, BORG_MIN, on_borg_scale
+
+    assert (BORG_MIN, BORG_MAX) == (BORG_CR10[0][0] - 0.25, BORG_CR10[-1][0]) == (0.0, 10.0)
+    assert [on_borg_scale(x) for x in (0.0, 10.0, -0.01, 10.01, float("nan"))] == [
+        True,
+        True,
+        False,
+        False,
+        False,
+    ]
+
+
 @pytest.mark.parametrize("path", sorted((ROOT / "patients").glob("*.yaml")), ids=lambda p: p.stem)
 def test_shipped_profiles_answer_every_band_of_the_table_in_effort_words(path):
     """Issue 25, item 11: one Borg table for labels and simulated answers (a PE of 7.0 was

@@ -47,6 +47,7 @@ from pathlib import Path
 from typing import Any
 
 from ..errors import InvalidDocument, PhysioError, Problem
+from ..schema.borg import on_borg_scale
 from ..schema.safety import PAIN_LEVELS
 from .documents import display_path
 from .jsonl import jsonl_objects
@@ -313,7 +314,7 @@ def _text(row: _Row, column: str) -> str | None:
 
 def _pe(row: _Row, column: str) -> float | None:
     pe = _number(row, column, whole=False, required=False)
-    if pe is not None and not 0.0 <= pe <= 10.0:
+    if pe is not None and not on_borg_scale(pe):
         # The minimal CSV's terse column is said in full.
         what = "perceived exertion " if column == "pe" else ""
         scale = "the Borg CR10 scale" if column == "pe" else "the CR10 scale"

@@ -33,6 +33,7 @@ from pydantic import (
     model_validator,
 )
 
+from ..schema.borg import BORG_MAX, BORG_MIN
 from ._data import data_file, read_data_model
 
 __all__ = [
@@ -80,7 +81,7 @@ def _phrase_key(value: Any) -> str:
 
 Phrase = Annotated[str, BeforeValidator(_phrase)]
 PhraseKey = Annotated[str, BeforeValidator(_phrase_key)]
-Score = Annotated[float, Field(ge=0.0, le=10.0)]
+Score = Annotated[float, Field(ge=BORG_MIN, le=BORG_MAX)]
 
 
 def line_of(info: ValidationInfo, loc: tuple[str | int, ...]) -> str:

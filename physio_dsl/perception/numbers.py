@@ -9,6 +9,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from ..schema.borg import on_borg_scale
 from .confusions import confusions
 from .lexicon import lexicon
 from .text import CLAUSE_BREAKS, FILLERS, span_around
@@ -414,7 +415,7 @@ def find_ratings(tokens: list[str]) -> list[Rating]:
             value -= 0.5  # "less than a 2", "under 3"
         elif any(w in _ABOVE for w in before):
             value += 0.5  # "more than a 7", "over 8"
-        if 0 <= value <= 10:
+        if on_borg_scale(value):
             lead = i  # show the hedge too: "about a six", not just "six"
             while lead > max(0, i - 3) and tokens[lead - 1] in RATING_WORDS:
                 lead -= 1

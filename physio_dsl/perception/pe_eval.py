@@ -34,6 +34,7 @@ from pathlib import Path
 from typing import Any
 
 from ..errors import InvalidDocument, Problem
+from ..schema.borg import on_borg_scale
 from .exertion import ExertionInterpreter, interpret_exertion
 from .pain import PAIN_LEVELS
 
@@ -324,7 +325,7 @@ def load_answers(path: Path | str | None = None) -> list[LabelledAnswer]:
             raise InvalidDocument(
                 [Problem(shown, line, 1, "label", f"{raw!r} is not a number")]
             ) from None
-        if label is not None and not 0 <= label <= 10:
+        if label is not None and not on_borg_scale(label):
             raise InvalidDocument(
                 [Problem(shown, line, 1, "label", f"{raw} is outside the CR10 scale (0-10)")]
             )

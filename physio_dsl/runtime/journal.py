@@ -36,6 +36,7 @@ from ..loader.session_logs import LIVE_EVENTS as EVENTS_FILE
 from ..loader.session_logs import LIVE_FORMAT as FORMAT
 from ..loader.session_logs import LIVE_HEADER as HEADER_FILE
 from ..loader.session_logs import LIVE_LOG as LOG_FILE
+from ..schema.borg import on_borg_scale
 
 __all__ = [
     "HEADER_FILE",
@@ -300,7 +301,11 @@ def previous_session_pe(
         value = rec.get("reported_pe")
         if value is None:
             continue
-        if isinstance(value, bool) or not isinstance(value, int | float) or not 0 <= value <= 10:
+        if (
+            isinstance(value, bool)
+            or not isinstance(value, int | float)
+            or not on_borg_scale(value)
+        ):
             raise PhysioError(
                 f"{log_path}:{number}: reported_pe must be a Borg CR10 score 0-10 or null, "
                 f"got {json.dumps(value)}; {_PREVIOUS}"

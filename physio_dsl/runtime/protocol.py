@@ -26,6 +26,7 @@ from pydantic import (
     model_validator,
 )
 
+from ..schema.borg import BORG_MAX, BORG_MIN
 from ..session import MAX_INSTRUCTED_REPS, MAX_OBSERVED_REPS
 
 __all__ = [
@@ -45,7 +46,7 @@ MAX_MESSAGE_BYTES = 64 * 1024  # a longer message is answered with an error ...
 MAX_UPLOAD_BYTES = 8 * 1024 * 1024  # ... except an observation carrying a recording
 
 Reps = Annotated[StrictInt, Field(ge=0, le=MAX_OBSERVED_REPS)]
-Score = Annotated[float, Field(ge=0.0, le=10.0, allow_inf_nan=False, strict=True)]
+Score = Annotated[float, Field(ge=BORG_MIN, le=BORG_MAX, allow_inf_nan=False, strict=True)]
 Confidence = Annotated[float, Field(ge=0.0, le=1.0, allow_inf_nan=False, strict=True)]
 # A range of motion in degrees: a finite number (whole or not), never a string or a bool.
 RangeOfMotion = Annotated[float, Field(ge=0.0, le=360.0, allow_inf_nan=False, strict=True)]

@@ -48,7 +48,7 @@ from ..perception import (
     make_interpreter,
 )
 from ..perception.pain import PainLevel
-from ..schema.borg import BORG_CR10
+from ..schema.borg import BORG_CR10, on_borg_scale
 from ..session import MAX_OBSERVED_REPS, SessionEngine, find_patient, find_pattern, wording
 from ..session.views import SafetyEvent, SetRecord
 from ..sim.records import LATER_LIVE_COLUMNS, LIVE_RECORD, WHEN_COLUMNS
@@ -557,7 +557,7 @@ class LiveSession:
             value = float("nan")
         if value == value:  # a number
             self._reported.pain = "none"
-            return (value, "number") if 0.0 <= value <= 10.0 else (None, None)
+            return (value, "number") if on_borg_scale(value) else (None, None)
         alternatives = [
             (str(a["text"]), a.get("confidence"))
             for a in self._reported.alternatives

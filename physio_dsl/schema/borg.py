@@ -12,12 +12,25 @@ shipped patient profiles' band up to 2.5, and 6 (between hard and very hard) is 
 
 __all__ = [
     "ASK_AGAIN",
+    "BORG_MAX",
+    "BORG_MIN",
     "BORG_CR10",
     "BORG_ANCHORS",
     "BORG_WORDS",
     "EXERTION_QUESTIONS",
     "borg_words",
+    "on_borg_scale",
 ]
+
+# The scale's ends: every score a document, a log, a message or an answer holds lies in them.
+BORG_MIN = 0.0
+BORG_MAX = 10.0
+
+
+def on_borg_scale(score: float) -> bool:
+    """Whether ``score`` lies on the Borg CR10 scale, 0-10 (NaN does not)."""
+    return BORG_MIN <= score <= BORG_MAX
+
 
 # How the robot asks for a score after a set; each block gets one, picked stably per session
 # (physio_dsl.session.wording.question_text), so the patient is not asked the same way every

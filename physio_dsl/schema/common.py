@@ -14,6 +14,7 @@ from pydantic import (
 )
 from pydantic_core import InitErrorDetails, PydanticCustomError
 
+from .borg import BORG_MAX, BORG_MIN
 from .field_help import Docstrings, module_docstrings
 
 __all__ = [
@@ -51,7 +52,7 @@ PAPER_PATTERNS: tuple[str, ...] = (
 )
 
 # A perceived exertion on the Borg CR10 scale (borg.py): every PE a document declares.
-BorgScore = Annotated[float, Field(ge=0.0, le=10.0)]
+BorgScore = Annotated[float, Field(ge=BORG_MIN, le=BORG_MAX)]
 ModeId = Literal["assistive", "active", "resistive"]
 ToleranceId = Literal["low", "average", "high"]
 Slug = Annotated[

@@ -31,6 +31,7 @@ from ..compile.evaluation import plan_model
 from ..errors import PhysioError
 from ..loader import PlanBundle, load_plan
 from ..schema import PatientProfile, PerformancePattern, StateSpec
+from ..schema.borg import on_borg_scale
 from ..schema.plan import MAX_REPS
 from ..schema.policy import LastSessionPEFeature
 from ..sim.records import action_string
@@ -93,7 +94,7 @@ class SessionEngine:
         last_pe: float | None = None,
         explore: float | None = None,
     ) -> None:
-        if last_pe is not None and not 0.0 <= last_pe <= 10.0:
+        if last_pe is not None and not on_borg_scale(last_pe):
             raise PhysioError(f"the last session's mean PE must be between 0 and 10, got {last_pe}")
         self.bundle = bundle
         # The mean PE heard in the patient's previous session (None: none), what a
@@ -652,6 +653,6 @@ def check_reps(value: int, what: str, low: int = 0, high: int = MAX_OBSERVED_REP
 
 def check_score(pe: float) -> float:
     """``pe`` as a Borg CR10 score (0-10), or a PhysioError."""
-    if not 0.0 <= pe <= 10.0:
+    if not on_borg_scale(pe):
         raise PhysioError(f"a PE score must be between 0 and 10, got {pe}")
     return pe

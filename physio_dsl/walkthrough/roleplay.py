@@ -7,6 +7,7 @@ import math
 from typing import Any
 
 from ..errors import PhysioError
+from ..schema.borg import on_borg_scale
 
 __all__ = ["exertion_from_answer", "exertion_interpreter_available", "pain_from_answer"]
 
@@ -19,7 +20,7 @@ def exertion_from_answer(text: str) -> float:
     except ValueError:
         value = math.nan
     if not math.isnan(value):
-        if not 0.0 <= value <= 10.0:
+        if not on_borg_scale(value):
             raise PhysioError(f"a PE score must be between 0 and 10, got {stripped}")
         return value
     if not stripped:
@@ -33,7 +34,7 @@ def exertion_from_answer(text: str) -> float:
         ) from None
     result: Any = interpret_exertion(stripped)
     score = _score_of(result)
-    if score is None or not 0.0 <= score <= 10.0:
+    if score is None or not on_borg_scale(score):
         raise PhysioError(f"could not read an exertion score from {stripped!r}: type 0-10")
     return score
 
