@@ -22,7 +22,6 @@ from physio_dsl.loader import PlanBundle, load_plan
 from physio_dsl.walkthrough.runner import (
     SessionRunner,
     exertion_from_answer,
-    exertion_interpreter_available,
     find_patient,
     find_pattern,
 )
@@ -290,7 +289,6 @@ class PhysioApp(App[None]):
         screen = RoleplayScreen(
             ins.instructed_reps,
             ins.spoken,
-            exertion_interpreter_available(),
             exertion_from_answer,
             question=runner.question(ins.set_number),
         )

@@ -23,6 +23,7 @@ from physio_dsl.agents.store import locate
 from physio_dsl.errors import PhysioError
 from physio_dsl.loader import PlanBundle
 from physio_dsl.schema.borg import EXERTION_QUESTIONS
+from physio_dsl.session.engine import MAX_INSTRUCTED_REPS
 from physio_dsl.walkthrough.runner import trained_policies
 
 # List titles in the words of the CLI and report.md.
@@ -238,25 +239,21 @@ class RoleplayScreen(_Dialog):
         self,
         instructed: int,
         spoken: str,
-        interpreter: bool,
         read_pe: Callable[[str], float],
         question: str = EXERTION_QUESTIONS[0],
     ) -> None:
         super().__init__()
         self.read_pe = read_pe
         self.question = question
-        how = (
-            "say how it felt (or a PE score 0-10)"
-            if interpreter
-            else "type your PE score 0-10 (no exertion interpreter is installed)"
+        self.HELP_TEXT = (
+            f"Robot: “{spoken}” Type the reps you did, then say how it felt (or a PE score 0-10)."
         )
-        self.HELP_TEXT = f"Robot: “{spoken}” Type the reps you did, then {how}."
         self.instructed = instructed
 
     def fields(self) -> ComposeResult:
         """Achieved reps and the answer."""
         yield Input(
-            placeholder=f"reps you did (0-100, asked {self.instructed})",
+            placeholder=f"reps you did (0-{MAX_INSTRUCTED_REPS}, asked {self.instructed})",
             type="integer",
             id="roleplay-reps",
         )
@@ -266,8 +263,8 @@ class RoleplayScreen(_Dialog):
         """Dismiss with the reps and answer (the app turns the answer into a PE)."""
         reps = _int(self.query_one("#roleplay-reps", Input).value)
         answer = self.query_one("#roleplay-answer", Input).value.strip()
-        if reps is None or not 0 <= reps <= 100:
-            self.error("Type the reps you did: a whole number 0-100.")
+        if reps is None or not 0 <= reps <= MAX_INSTRUCTED_REPS:
+            self.error(f"Type the reps you did: a whole number 0-{MAX_INSTRUCTED_REPS}.")
             return
         if not answer:
             self.error("Type an answer, or a PE score 0-10.")

@@ -27,7 +27,7 @@ from ..session.views import (
 from ..session.wording import BORG_CR10, borg_label
 from .media import animation_frames
 from .presentation import IllustratedInstruction, illustrate
-from .roleplay import exertion_from_answer, exertion_interpreter_available, pain_from_answer
+from .roleplay import exertion_from_answer, pain_from_answer
 
 __all__ = [
     "BORG_CR10",
@@ -47,7 +47,6 @@ __all__ = [
     "animation_frames",
     "borg_label",
     "exertion_from_answer",
-    "exertion_interpreter_available",
     "find_pattern",
     "find_patient",
     "trained_policies",

@@ -115,7 +115,7 @@ async def test_full_session_through_every_control(plan, tmp_path):
     assert app.return_code == 0
 
 
-async def test_roleplay_rejects_words_without_interpreter_or_bad_numbers(plan, tmp_path):
+async def test_roleplay_rejects_a_score_off_the_scale(plan, tmp_path):
     app = app_for(plan, tmp_path)
     async with app.run_test(size=SIZE) as pilot:
         await pilot.press("p", "6", "enter", "1", "2", "enter")  # PE 12 is off the scale

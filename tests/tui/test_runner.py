@@ -9,12 +9,12 @@ import pytest
 
 from physio_dsl.errors import PhysioError
 from physio_dsl.sim.simulate import simulate
+from physio_dsl.walkthrough.roleplay import pain_from_answer
 from physio_dsl.walkthrough.runner import (
     SessionRunner,
     animation_frames,
     borg_label,
     exertion_from_answer,
-    exertion_interpreter_available,
 )
 
 
@@ -157,13 +157,15 @@ def test_roleplay_uses_typed_reps_and_answer(plan):
         r.step_roleplay(5, "11")
 
 
-def test_words_need_the_interpreter_or_a_number():
+def test_a_typed_answer_is_a_number_or_words_the_recogniser_reads():
     assert exertion_from_answer(" 4.5 ") == 4.5
-    if not exertion_interpreter_available():
-        with pytest.raises(PhysioError, match="type a PE score between 0 and 10"):
-            exertion_from_answer("that was hard")
-    else:
-        assert 0.0 <= exertion_from_answer("that was really hard") <= 10.0
+    assert exertion_from_answer("that was really hard") >= 5.0  # "hard" is 5 on CR10
+    assert pain_from_answer("a sharp pain in my shoulder") == "strong"
+    assert pain_from_answer("7") == "none"
+    with pytest.raises(PhysioError, match="between 0 and 10"):
+        exertion_from_answer("12")
+    with pytest.raises(PhysioError, match="could not read an exertion score"):
+        exertion_from_answer("what time is the bus")
 
 
 def test_agent_view_and_values(plan):
