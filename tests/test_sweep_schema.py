@@ -122,9 +122,11 @@ def test_a_missing_base_config_is_a_problem(tmp_path):
 
 
 def test_apply_overrides_copies():
-    data = {"a": {"b": [1, {"c": 2}]}}
-    out = apply_overrides(data, {"a.b[1].c": 5})
-    assert out == {"a": {"b": [1, {"c": 5}]}} and data["a"]["b"][1]["c"] == 2
+    data = {"a": {"b": [1, {"c": 2}], "d": {"e": [3]}}, "f": [{"g": 4}]}
+    out = apply_overrides(data, {"a.b[1].c": 5, "a.d.e[0]": 6})
+    assert out == {"a": {"b": [1, {"c": 5}], "d": {"e": [6]}}, "f": [{"g": 4}]}
+    assert data == {"a": {"b": [1, {"c": 2}], "d": {"e": [3]}}, "f": [{"g": 4}]}
+    assert out["f"] is data["f"]  # off every path: shared, not copied
 
 
 def test_validation_does_not_load_numerics(tmp_path):

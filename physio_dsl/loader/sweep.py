@@ -8,7 +8,6 @@ valid policy config. Problems point at the sweep file's line and column.
 
 from __future__ import annotations
 
-import copy
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -100,14 +99,21 @@ def field_value(data: dict[str, Any], path: str, whole: bool = False) -> Any:
 
 
 def apply_overrides(data: dict[str, Any], overrides: dict[str, Any]) -> dict[str, Any]:
-    """A copy of ``data`` with the value at each dotted path replaced."""
-    out = copy.deepcopy(data)
+    """``data`` with the value at each dotted path replaced, ``data`` left as it was.
+
+    Only the mappings and lists on each path are copied; the rest is shared with ``data``
+    (checking a sweep validates two configs per searched field, and copying the whole
+    config for each was most of that check's work), so deep-copy the result to edit it.
+    """
+    out = dict(data)
     for path, value in overrides.items():
         field_value(out, path, whole=True)  # raises when the path is not a field
         parts = parse_path(path)
         node: Any = out
         for part in parts[:-1]:
-            node = node[part]
+            child = node[part]
+            node[part] = child = dict(child) if isinstance(child, dict) else list(child)
+            node = child
         node[parts[-1]] = value
     return out
 

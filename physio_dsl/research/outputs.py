@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import copy
 import csv
 import io
 import json
@@ -93,7 +94,7 @@ def best_config(bundle: SweepBundle, params: dict[str, Any], out: Path) -> dict[
     """The base config with ``params`` applied, paths relative to ``out``, the seed and
     steps as swept: a valid policy config for ``physio train``."""
     spec = bundle.spec
-    data = apply_overrides(bundle.base_data, params)
+    data = copy.deepcopy(apply_overrides(bundle.base_data, params))  # edited below
     base_name = data["name"]
     data["name"] = f"{spec.name}_best"[:64]
     data["description"] = (
