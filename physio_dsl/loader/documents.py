@@ -127,7 +127,7 @@ def load_document(path: Path | str, expected: str | None = None) -> Loaded[Any]:
     Raises:
         InvalidDocument: with one problem per error found.
     """
-    path = Path(path)
+    path = path if isinstance(path, Path) else Path(path)  # Path(a Path) parses it again
     doc = read_yaml(path, display_path(path))
     return Loaded(validate_source(doc, expected), source=doc)
 

@@ -249,17 +249,16 @@ def _tab_problem(text: str, exc: yaml.MarkedYAMLError) -> tuple[int, int, str] |
     )
 
 
+# Patterns for a YAML error's message, compiled (and cached by re) when one is reported.
 # A line that names a field: its indentation, any list dashes, and the key before ': '.
-_KEY_LINE = re.compile(r"^(?P<indent> *)(?:- +)*(?P<key>[A-Za-z_][\w-]*) *:(?: |$)")
+_KEY_LINE = r"^(?P<indent> *)(?:- +)*(?P<key>[A-Za-z_][\w-]*) *:(?: |$)"
 # A field written without its colon: ``sets_per_block 3`` (one name, then a value).
-_NO_COLON = re.compile(
-    r"^(?P<indent> *)(?:- +)*(?P<key>[A-Za-z_][\w-]*) +(?P<value>[^\s#:][^#:]*?) *(?:#.*)?$"
-)
+_NO_COLON = r"^(?P<indent> *)(?:- +)*(?P<key>[A-Za-z_][\w-]*) +(?P<value>[^\s#:][^#:]*?) *(?:#.*)?$"
 
 
 def _line_key(line: str) -> tuple[int, str] | None:
     """(column of the key, the key) of a ``key: ...`` line, or None."""
-    match = _KEY_LINE.match(line)
+    match = re.match(_KEY_LINE, line)
     return (match.start("key"), match.group("key")) if match else None
 
 
@@ -319,7 +318,7 @@ def _in_key_position(lines: list[str], index: int) -> bool:
     """Whether line ``index`` reads ``name value`` where a key belongs: just below a sibling
     key or an opened mapping (``safety:``), not inside a text running on from above."""
     line = lines[index]
-    if _NO_COLON.match(line) is None:
+    if re.match(_NO_COLON, line) is None:
         return False
     indent = len(line) - len(line.lstrip(" "))
     for i in range(index - 1, -1, -1):
@@ -355,7 +354,7 @@ def _missing_colon(text: str, exc: yaml.MarkedYAMLError) -> tuple[int, int, str,
     if not 0 <= index < len(lines):
         return None
     line = lines[index]
-    match = _NO_COLON.match(line)
+    match = re.match(_NO_COLON, line)
     if match is None:
         return (
             index + 1,
