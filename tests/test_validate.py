@@ -192,12 +192,15 @@ def test_help_of_every_command_loads_no_command(tmp_path):
     from physio_dsl.cli import app
 
     names = [c.name or c.callback.__name__ for c in app.registered_commands]
+    # Besides the CLI: the errors, and physio serve's network defaults (standard library).
+    allowed = ["physio_dsl.errors", "physio_dsl.runtime", "physio_dsl.runtime.network"]
     code = (
         "import sys\n"
         "from physio_dsl.cli import main\n"
+        f"ALLOWED = {allowed!r}\n"
         f"codes = [main([name, '--help']) for name in {names!r}] + [main(['--help'])]\n"
         "print(codes, sorted(m for m in sys.modules if m.startswith('physio_dsl.')"
-        " and not m.startswith('physio_dsl.cli') and m != 'physio_dsl.errors'),"
+        " and not m.startswith('physio_dsl.cli') and m not in ALLOWED),"
         f" [m for m in {HEAVY!r} if m in sys.modules])\n"
     )
     done = subprocess.run(
