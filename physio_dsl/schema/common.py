@@ -27,6 +27,7 @@ __all__ = [
     "ModeId",
     "ToleranceId",
     "LibraryDocument",
+    "MAX_REPS",
     "RunDocument",
     "Slug",
     "StrictModel",
@@ -50,6 +51,9 @@ PAPER_PATTERNS: tuple[str, ...] = (
     "good_day",
     "linear_increase",
 )
+
+# Most reps a set may be instructed: a plan's goals and every limit on a set's reps.
+MAX_REPS = 100
 
 # A perceived exertion on the Borg CR10 scale (borg.py): every PE a document declares.
 BorgScore = Annotated[float, Field(ge=BORG_MIN, le=BORG_MAX)]

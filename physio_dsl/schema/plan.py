@@ -5,7 +5,16 @@ from typing import Annotated, Any, Literal
 from pydantic import AfterValidator, Discriminator, Field, Tag, ValidationInfo, field_validator
 from pydantic_core import PydanticCustomError
 
-from .common import EXERCISES, MODES, ExerciseId, ModeId, RunDocument, StrictModel, unique_by
+from .common import (
+    EXERCISES,
+    MAX_REPS,
+    MODES,
+    ExerciseId,
+    ModeId,
+    RunDocument,
+    StrictModel,
+    unique_by,
+)
 from .safety import SafetySpec
 from .sensing import PerceptionSpec
 
@@ -19,7 +28,6 @@ __all__ = [
 ]
 
 BUILTIN_POLICIES: tuple[str, ...] = ("fixed", "random", "heuristic", "oracle", "belief")
-MAX_REPS = 100
 MAX_BLOCKS = 12
 
 Reps = Annotated[int, Field(ge=1, le=MAX_REPS)]

@@ -10,7 +10,7 @@ from typing import Annotated, Literal
 
 from pydantic import Field, ValidationInfo, field_validator
 
-from .common import BorgScore, StrictModel
+from .common import MAX_REPS, BorgScore, StrictModel
 
 __all__ = [
     "PAIN_LEVELS",
@@ -62,8 +62,8 @@ def _check_change(value: int | str, what: str, most_percent: float) -> int | str
     if isinstance(value, bool):
         raise ValueError(f"{what} must be whole reps or a percentage such as '20%'")
     if isinstance(value, int):
-        if not 0 <= value <= 100:
-            raise ValueError(f"{what} in reps must be between 0 and 100, got {value}")
+        if not 0 <= value <= MAX_REPS:
+            raise ValueError(f"{what} in reps must be between 0 and {MAX_REPS}, got {value}")
         return value
     match = _PERCENT.match(value)
     if match is None:
@@ -106,9 +106,9 @@ class SafetySpec(StrictModel):
     always hold.
     """
 
-    min_reps: int | None = Field(default=None, ge=1, le=100)
+    min_reps: int | None = Field(default=None, ge=1, le=MAX_REPS)
     """Fewest reps any set may be instructed."""
-    max_reps: int | None = Field(default=None, ge=1, le=100)
+    max_reps: int | None = Field(default=None, ge=1, le=MAX_REPS)
     """Most reps any set may be instructed."""
     max_increase: RepChange | None = None
     """Most a set may ask above the previous instruction: reps or a percentage of it. At a

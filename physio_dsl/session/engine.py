@@ -32,7 +32,7 @@ from ..errors import PhysioError
 from ..loader import PlanBundle, load_plan
 from ..schema import PatientProfile, PerformancePattern, StateSpec
 from ..schema.borg import on_borg_scale
-from ..schema.plan import MAX_REPS
+from ..schema.common import MAX_REPS
 from ..schema.policy import LastSessionPEFeature
 from ..sim.records import action_string
 from ..sim.session import SessionCore, SetOutcome
