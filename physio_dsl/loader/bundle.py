@@ -3,8 +3,8 @@
 from __future__ import annotations
 
 from collections.abc import Mapping
-from dataclasses import dataclass
 from pathlib import Path
+from typing import NamedTuple
 
 from ..schema import (
     PAPER_PATTERNS,
@@ -17,16 +17,16 @@ from ..schema import (
     paper_reward,
 )
 from ..schema.pattern import DropCurve, PerSetCurve, PiecewiseCurve, SetRange
-from .documents import Sourced, load_document
+from .documents import SourceDoc, load_document
 from .exercises import DeclaredExercise
 from .references import PolicyRef, Resolver
 
 __all__ = ["PlanBundle", "PolicyBundle", "load_plan", "load_policy_config", "pattern_fits_plan"]
 
 
-@dataclass(frozen=True)
-class PlanBundle(Sourced):
-    """A validated plan with its exercises, cohort, reward and policies resolved."""
+class PlanBundle(NamedTuple):
+    """A validated plan with its exercises, cohort, reward and policies resolved (a named
+    tuple, as the loader's other records: see :class:`~.yaml_source.SourceDoc`)."""
 
     plan: ExercisePlan
     patients: tuple[PatientProfile, ...]
@@ -35,10 +35,15 @@ class PlanBundle(Sourced):
     policies: tuple[PolicyRef, ...]
     exercises: Mapping[str, DeclaredExercise]
     """Each exercise of the plan's blocks as its catalogue declares it, in block order."""
+    source: SourceDoc
+
+    @property
+    def path(self) -> Path:
+        """The file it was read from."""
+        return self.source.path
 
 
-@dataclass(frozen=True)
-class PolicyBundle(Sourced):
+class PolicyBundle(NamedTuple):
     """A validated policy config with its reward and training cohort resolved."""
 
     config: PolicyConfig
@@ -46,7 +51,13 @@ class PolicyBundle(Sourced):
     train_plan: Path | None
     patients: tuple[PatientProfile, ...]
     patterns: tuple[PerformancePattern, ...]
+    source: SourceDoc
     train_course: Path | None = None
+
+    @property
+    def path(self) -> Path:
+        """The file it was read from."""
+        return self.source.path
 
 
 def pattern_fits_plan(pattern: PerformancePattern, n_sets: int) -> str | None:

@@ -2,27 +2,33 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
 from pathlib import Path
+from typing import NamedTuple
 
 from ..errors import InvalidDocument
 from ..schema import PatientProfile, PerformancePattern
 from ..schema.course import CourseSpec
 from .bundle import PlanBundle, load_plan, pattern_fits_plan, sort_patterns
-from .documents import Sourced, load_document
+from .documents import load_document
 from .references import Resolver
+from .yaml_source import SourceDoc
 
 __all__ = ["CourseBundle", "load_course"]
 
 
-@dataclass(frozen=True)
-class CourseBundle(Sourced):
+class CourseBundle(NamedTuple):
     """A validated course with its patient, patterns and stage plans resolved."""
 
     course: CourseSpec
     patient: PatientProfile
     patterns: tuple[PerformancePattern, ...]
     stages: tuple[PlanBundle, ...]
+    source: SourceDoc
+
+    @property
+    def path(self) -> Path:
+        """The file it was read from."""
+        return self.source.path
 
 
 def load_course(path: Path | str) -> CourseBundle:

@@ -4,9 +4,8 @@ from __future__ import annotations
 
 import functools
 import os
-from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, Generic, TypeVar
+from typing import Any, Generic, NamedTuple, TypeVar
 
 from pydantic import BaseModel, ValidationError
 
@@ -15,29 +14,21 @@ from ..schema import DOCUMENT_KINDS, RobotSpec
 from .diagnostics import problems_from_validation
 from .yaml_source import SourceDoc, read_yaml
 
-__all__ = ["Sourced", "Loaded", "load_document", "load_robot", "display_path", "document_kind"]
+__all__ = ["Loaded", "load_document", "load_robot", "display_path", "document_kind"]
 
 M = TypeVar("M", bound=BaseModel)
 
 
-@dataclass(frozen=True, kw_only=True)
-class Sourced:
-    """What the loader made of one YAML file, with that file's source (for the bundles
-    and :class:`Loaded`: their file is their source's)."""
+class Loaded(NamedTuple, Generic[M]):
+    """A validated model together with the source it came from."""
 
+    model: M
     source: SourceDoc
 
     @property
     def path(self) -> Path:
         """The file it was read from."""
         return self.source.path
-
-
-@dataclass(frozen=True)
-class Loaded(Sourced, Generic[M]):
-    """A validated model together with the source it came from."""
-
-    model: M
 
 
 def display_path(path: Path) -> str:

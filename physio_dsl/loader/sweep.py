@@ -8,9 +8,8 @@ valid policy config. Problems point at the sweep file's line and column.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import Any, NamedTuple
 
 from pydantic import ValidationError
 
@@ -19,7 +18,7 @@ from ..schema import PolicyConfig
 from ..schema.common import closest_hint
 from ..schema.sweep import CategoricalParam, SearchParam, SweepSpec, parse_path
 from .bundle import load_policy_config
-from .documents import Sourced, display_path, load_document
+from .documents import display_path, load_document
 from .references import Resolver
 from .yaml_source import SourceDoc
 
@@ -30,8 +29,7 @@ class PathError(ValueError):
     """A field path that does not lead to a declared field."""
 
 
-@dataclass(frozen=True)
-class SweepBundle(Sourced):
+class SweepBundle(NamedTuple):
     """A validated sweep with its base config and plan resolved."""
 
     spec: SweepSpec
@@ -40,6 +38,12 @@ class SweepBundle(Sourced):
     base_data: dict[str, Any]
     """The base policy config as data: defaults filled, reward inline, paths as written
     (relative to :attr:`base_dir`)."""
+    source: SourceDoc
+
+    @property
+    def path(self) -> Path:
+        """The file it was read from."""
+        return self.source.path
 
     @property
     def base_dir(self) -> Path:

@@ -103,7 +103,7 @@ def resolve_training(
         owner_dir = config_path.parent
     else:
         config = policy if policy is not None else paper_config()
-        owner = SourceDoc(path=base / "<policy config>", display="<policy config>", data=None)
+        owner = SourceDoc(base / "<policy config>", "<policy config>", None, {}, {})
         res = Resolver(owner)
         reward = res.reward(("reward",), config.reward) or paper_reward()
         config_plan = res.plan_path(("train", "plan"), config.train.plan)
@@ -126,8 +126,8 @@ def resolve_training(
     plan_bundle = load_plan(plan_path)
 
     # Explicit arguments win, then the config's train cohort, then the plan's own cohort.
-    arg_res = Resolver(SourceDoc(path=base / "<arguments>", display="<arguments>", data=None))
-    cfg_res = Resolver(SourceDoc(path=owner_dir / "<config>", display="<config>", data=None))
+    arg_res = Resolver(SourceDoc(base / "<arguments>", "<arguments>", None, {}, {}))
+    cfg_res = Resolver(SourceDoc(owner_dir / "<config>", "<config>", None, {}, {}))
     chosen_patients, patient_refs = _pick(
         arg_res, cfg_res, "patients", patients, config.train.patients, "patient"
     )

@@ -10,9 +10,8 @@ from __future__ import annotations
 import hashlib
 import re
 import stat
-from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import Any, NamedTuple
 
 import yaml
 from yaml.events import AliasEvent
@@ -47,15 +46,19 @@ def field_words(loc: Loc) -> str:
     return ", ".join(parts) or "-"
 
 
-@dataclass
-class SourceDoc:
-    """A parsed YAML file: its data plus the (line, col) of every value and mapping key."""
+class SourceDoc(NamedTuple):
+    """A parsed YAML file: its data plus the (line, col) of every value and mapping key.
+
+    A named tuple, not a dataclass: every command that reads a plan makes this class, and a
+    dataclass compiles its methods as it is made (3-5 M instructions, of ``physio validate``'s
+    990 M: the loader's records are named tuples).
+    """
 
     path: Path
     display: str
     data: Any
-    positions: dict[Loc, tuple[int, int]] = field(default_factory=dict)
-    key_positions: dict[Loc, tuple[int, int]] = field(default_factory=dict)
+    positions: dict[Loc, tuple[int, int]]
+    key_positions: dict[Loc, tuple[int, int]]
     digest: bytes = b""
     """Digest of the file's bytes (empty for a document not read from a file)."""
 

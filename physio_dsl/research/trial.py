@@ -6,7 +6,6 @@ same in this process and as a Ray task on another machine, and gives the same nu
 
 from __future__ import annotations
 
-import dataclasses
 import time
 import traceback
 from dataclasses import dataclass
@@ -66,7 +65,7 @@ def evaluation_measures(
     if bundle.reward == paper_reward():
         out["eq2_reward"] = out["mean_episode_reward"]
     else:
-        eq2 = plan_model(dataclasses.replace(bundle, reward=paper_reward()), state, actions)
+        eq2 = plan_model(bundle._replace(reward=paper_reward()), state, actions)
         sim2 = simulate_policy(eq2, policy, pi, ki, seed=run_seed, noise_sd=ev.noise_sd)
         out["eq2_reward"] = float(sim2.returns.mean())
     return out
