@@ -16,7 +16,7 @@ from physio_dsl.walkthrough.runner import SessionRunner, find_patient, find_patt
 def _runner(side: str) -> SessionRunner:
     bundle = load_plan(PLAN)
     plan = bundle.plan.model_copy(update={"side": side})
-    bundle = type(bundle)(**{**bundle.__dict__, "plan": plan})
+    bundle = bundle._replace(plan=plan)
     return SessionRunner(
         bundle, find_patient(bundle, "low_performer"), find_pattern(bundle, "linear")
     )
