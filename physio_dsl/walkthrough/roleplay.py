@@ -3,7 +3,9 @@ typed as the patient."""
 
 from __future__ import annotations
 
+import functools
 import math
+from typing import Any
 
 from ..errors import PhysioError
 from ..session.engine import check_score
@@ -27,10 +29,7 @@ def exertion_from_answer(text: str) -> float:
         return check_score(value)
     if not stripped:
         raise PhysioError("type an answer, or a PE score between 0 and 10")
-    # Imported when words are typed: the recogniser's tables load only then.
-    from ..perception import interpret_exertion
-
-    score = interpret_exertion(stripped).score
+    score = _reading(stripped).score
     if score is None:
         raise PhysioError(f"could not read an exertion score from {stripped!r}: type 0-10")
     return score
@@ -42,6 +41,14 @@ def pain_from_answer(text: str) -> str:
     stripped = text.strip()
     if not stripped or _number(stripped) is not None:
         return "none"
+    return str(_reading(stripped).pain)
+
+
+@functools.lru_cache(maxsize=8)
+def _reading(text: str) -> Any:
+    """The recogniser's reading of ``text``: one per answer, though both the score and the
+    pain are asked of it (the TUI's dialog, then the runner)."""
+    # Imported when words are typed: the recogniser's tables load only then.
     from ..perception import interpret_exertion
 
-    return interpret_exertion(stripped).pain
+    return interpret_exertion(text)

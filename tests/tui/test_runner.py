@@ -9,6 +9,7 @@ import pytest
 
 from physio_dsl.errors import PhysioError
 from physio_dsl.sim.simulate import simulate
+from physio_dsl.walkthrough import roleplay
 from physio_dsl.walkthrough.roleplay import pain_from_answer
 from physio_dsl.walkthrough.runner import (
     SessionRunner,
@@ -293,3 +294,20 @@ def test_short_names_cover_any_catalogued_exercise() -> None:
     assert short_name("lower_trapezius_row") == "ltr"
     assert short_name("pendulum") == "pend"
     assert short_name("scaption") == "scap"
+
+
+def test_a_typed_answer_is_read_once_for_its_score_and_its_pain(plan, monkeypatch):
+    import physio_dsl.perception as perception
+
+    read = []
+    real = perception.interpret_exertion
+
+    def counted(text, *args, **kwargs):
+        read.append(text)
+        return real(text, *args, **kwargs)
+
+    monkeypatch.setattr(perception, "interpret_exertion", counted)
+    roleplay._reading.cache_clear()  # an answer an earlier test read would not be read here
+    r = make(plan)
+    rec = r.step_roleplay(8, "that was quite hard, a twinge in my shoulder")
+    assert rec.outcome.pe_score == 5.0 and read == ["that was quite hard, a twinge in my shoulder"]
