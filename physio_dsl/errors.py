@@ -17,8 +17,7 @@ class Problem(NamedTuple):
 
     A ``warning`` is a valid file's setting a clinician would not mean (``physio validate``
     exits 0 unless ``--strict``); anything else is an ``error``. A named tuple, not a
-    dataclass: every command that reads a file imports it, and a dataclass costs ~0.7 ms
-    to make (it compiles its methods), a named tuple a fifth of that.
+    dataclass, as the loader's records (why: :class:`~physio_dsl.loader.yaml_source.SourceDoc`).
     """
 
     file: str

@@ -606,9 +606,9 @@ def _read_course(folder: Path, needs: Needs, out: SessionLogs) -> None:
                 display_path(summary_path), 1, "-", f"not a course summary: {exc}"
             ) from None
     by_key: dict[tuple[int, int], LoggedSession] = {}
-    for row in _csv_rows(sessions_csv, display_path(sessions_csv)):
-        missing = [c for c in COURSE_COLUMNS if c not in row.cols]
-        if missing:
+    for i, row in enumerate(_csv_rows(sessions_csv, display_path(sessions_csv))):
+        missing = [c for c in COURSE_COLUMNS if c not in row.cols] if i == 0 else []
+        if missing:  # the header, seen with the first row (every row shares its columns)
             raise _problem(row.file, 1, missing[0], f"missing column(s) {', '.join(missing)}")
         course, number, day = (_whole(row, c) for c in ("course", "session", "day"))
         attended = row.values["attended"]

@@ -19,8 +19,8 @@ class ValidationReport:
     """Which files were checked, every problem found and every warning (in file order):
     ``warnings`` are settings of valid files a clinician would not mean (see :mod:`.lints`).
 
-    A plain class, like the loader's other small records on validate's path: a dataclass
-    compiles its methods when it is made (~0.7 ms each, at every start).
+    A plain class, not a dataclass, as the loader's other records on validate's path (why:
+    :class:`~.yaml_source.SourceDoc`).
     """
 
     def __init__(

@@ -49,9 +49,9 @@ def field_words(loc: Loc) -> str:
 class SourceDoc(NamedTuple):
     """A parsed YAML file: its data plus the (line, col) of every value and mapping key.
 
-    A named tuple, not a dataclass: every command that reads a plan makes this class, and a
-    dataclass compiles its methods as it is made (3-5 M instructions, of ``physio validate``'s
-    990 M: the loader's records are named tuples).
+    A named tuple, not a dataclass, as the loader's other records on validate's path: a
+    dataclass compiles its methods when its class is made, at every start of every command
+    (the figures: docs/architecture.md, "How ``physio validate`` starts").
     """
 
     path: Path
