@@ -96,3 +96,16 @@ def test_a_mistyped_key_is_told_the_closest_allowed_one(tmp_path):
         )
         for p in caught.value.problems
     )
+
+
+def test_an_unknown_key_leaves_the_other_errors_of_its_mapping_as_they_were(tmp_path):
+    # The explanation rebuilds the error list: a bound or a choice beside the unknown key
+    # keeps the context its message is made from.
+    text = (ROOT / "patients" / "average_performer.yaml").read_text()
+    path = tmp_path / "patient.yaml"
+    path.write_text(text.replace("noise_sd:", "zz_extra: 1\nnoise_sd: -5 #", 1))
+    with pytest.raises(InvalidDocument) as caught:
+        validate_source(read_yaml(path))
+    messages = [p.message for p in caught.value.problems]
+    assert any(m.startswith("unknown field 'zz_extra' (allowed: ") for m in messages), messages
+    assert "must be at least 0.0, got -5" in messages, messages

@@ -96,7 +96,10 @@ def validate_source(doc: SourceDoc, expected: str | None = None) -> BaseModel:
     try:
         model = model_cls.model_validate(doc.data)
     except ValidationError as exc:
-        raise InvalidDocument(problems_from_validation(exc, doc)) from None
+        from ..schema.unknown_fields import explain_unknown_fields
+
+        explained = explain_unknown_fields(model_cls, exc)
+        raise InvalidDocument(problems_from_validation(explained, doc)) from None
     except RecursionError:
         raise InvalidDocument([doc.problem((), "the document is nested too deeply")]) from None
     if doc.digest:

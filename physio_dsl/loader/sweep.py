@@ -132,7 +132,9 @@ def _config_error(data: dict[str, Any]) -> str | None:
     try:
         PolicyConfig.model_validate(data)
     except ValidationError as exc:
-        err = exc.errors()[0]
+        from ..schema.unknown_fields import explain_unknown_fields
+
+        err = explain_unknown_fields(PolicyConfig, exc).errors()[0]
         where = _join(tuple(err["loc"]))
         msg = str(err["msg"]).removeprefix("Value error, ")
         return f"{where}: {msg}" if where else msg

@@ -39,9 +39,11 @@ def read_data_model(path: Path | str, model: type[M]) -> M:
     from ..errors import InvalidDocument
     from ..loader import display_path, read_yaml
     from ..loader.diagnostics import problems_from_validation
+    from ..schema.unknown_fields import explain_unknown_fields
 
     doc = read_yaml(Path(path), display_path(Path(path)))
     try:
         return model.model_validate(doc.data, context={"doc": doc})
     except ValidationError as exc:
-        raise InvalidDocument(problems_from_validation(exc, doc)) from None
+        explained = explain_unknown_fields(model, exc)
+        raise InvalidDocument(problems_from_validation(explained, doc)) from None

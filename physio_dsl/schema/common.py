@@ -4,15 +4,7 @@ import sys
 from collections.abc import Iterable, Sequence
 from typing import Annotated, Any, Literal
 
-from pydantic import (
-    AfterValidator,
-    BaseModel,
-    ConfigDict,
-    Field,
-    ValidationError,
-    model_validator,
-)
-from pydantic_core import InitErrorDetails, PydanticCustomError
+from pydantic import AfterValidator, BaseModel, ConfigDict, Field
 
 from .borg import BORG_MAX, BORG_MIN
 from .field_help import Docstrings, module_docstrings
@@ -115,10 +107,6 @@ def unique_by(attr: str, message: str) -> AfterValidator:
     return AfterValidator(check)
 
 
-def _field_names(model: type[BaseModel]) -> list[str]:
-    return sorted((info.alias or name) for name, info in model.model_fields.items())
-
-
 # module name -> class qualname -> field name -> docstring; each module's read once.
 _DOCSTRINGS: dict[str, Docstrings] = {}
 
@@ -140,7 +128,8 @@ def attribute_docstrings(cls: type) -> dict[str, str]:
 
 
 class StrictModel(BaseModel):
-    """Base of every schema model: unknown keys are errors, docstrings become field help.
+    """Base of every schema model: unknown keys are errors (named with the allowed ones by
+    :mod:`.unknown_fields`), docstrings become field help.
 
     Validators are built on first use (``defer_build``), so importing the schema costs
     little and ``physio validate`` builds only the document kinds it meets. An empty default
@@ -163,37 +152,6 @@ class StrictModel(BaseModel):
         for name, info in cls.__pydantic_fields__.items():
             if info.description is None and name in docs:
                 info.description = docs[name]
-
-    @model_validator(mode="wrap")
-    @classmethod
-    def _explain_unknown_fields(cls, data: Any, handler: Any) -> Any:
-        # pydantic's own message ("Extra inputs are not permitted") does not say what *is*
-        # allowed; clinicians mistype keys, so name the allowed ones and the closest match.
-        try:
-            return handler(data)
-        except ValidationError as exc:
-            if not isinstance(data, dict) or not any(
-                e["type"] == "extra_forbidden" and len(e["loc"]) == 1 for e in exc.errors()
-            ):
-                raise
-            allowed = _field_names(cls)
-            details: list[InitErrorDetails] = []
-            for err in exc.errors():
-                msg = err["msg"]
-                kind = err["type"]
-                if kind == "extra_forbidden" and len(err["loc"]) == 1:
-                    key = str(err["loc"][0])
-                    hint = closest_hint(key, allowed)
-                    msg = f"unknown field '{key}'{hint} (allowed: {', '.join(allowed)})"
-                    kind = "unknown_field"
-                details.append(
-                    InitErrorDetails(
-                        type=PydanticCustomError(kind, msg),
-                        loc=err["loc"],
-                        input=err.get("input"),
-                    )
-                )
-            raise ValidationError.from_exception_data(exc.title, details) from None
 
 
 # The header every document kind shares, declared once: ``kind`` first (each kind narrows
