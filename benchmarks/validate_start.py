@@ -27,7 +27,7 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 FOLDERS = ("plans", "patients", "policies", "perception")
 # What validate runs under (cli._validate_lean and cli.entry): no plugin search and a
-# stand-in plugin loader that finds none, no collector, everything frozen at the end.
+# stand-in plugin loader that finds none, no collector, and no interpreter teardown at the end.
 LEAN = (
     "import gc, os, sys, types; gc.disable(); os.environ['PYDANTIC_DISABLE_PLUGINS'] = '__all__'\n"
     "loader = types.ModuleType('pydantic.plugin._loader'); loader.get_plugins = lambda: ()\n"
@@ -50,13 +50,13 @@ FLOORS = {
         sys.executable,
         "-c",
         LEAN + "import pydantic, yaml\nfrom pydantic import BaseModel, Field\n"
-        "class M(BaseModel):\n    x: int = Field(ge=0)\nM(x=1)\ngc.freeze()",
+        "class M(BaseModel):\n    x: int = Field(ge=0)\nM(x=1)\nos._exit(0)",
     ],
     "schema, kinds built": [
         sys.executable,
         "-c",
         LEAN + "import yaml\nfrom physio_dsl.schema import DOCUMENT_KINDS\n"
-        "for model in DOCUMENT_KINDS.values():\n    model.model_rebuild()\ngc.freeze()",
+        "for model in DOCUMENT_KINDS.values():\n    model.model_rebuild()\nos._exit(0)",
     ],
 }
 

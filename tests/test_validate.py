@@ -386,21 +386,29 @@ def test_validate_leaves_next_to_no_cyclic_garbage_and_the_collector_on(tmp_path
 
 
 def test_validate_leaves_what_it_made_to_the_end_of_the_process(tmp_path):
-    # The console entry freezes the objects validate made, so the shutdown collections do
-    # not scan them; an atexit handler (which runs before those) sees them frozen, and the
-    # streams are flushed as ever.
+    # The console entry ends validate's process without the interpreter's teardown: exit
+    # handlers still run and the streams are flushed, but nothing is torn down after them
+    # (an object that speaks when deleted at teardown stays silent).
     script = "\n".join(
         [
-            "import atexit, gc, sys",
-            "atexit.register(lambda: print('frozen', gc.get_freeze_count() > 10_000))",
+            "import atexit, sys",
+            "class Loud:",
+            "    def __del__(self): print('torn down', flush=True)",
+            "kept = Loud()",
+            "atexit.register(lambda: print('handler ran'))",
             "from physio_dsl.cli import entry",
             f"sys.argv = ['physio', 'validate', *{SHIPPED!r}]",
             "entry()",
         ]
     )
     done = _fresh_python(tmp_path, script)
-    assert (done.returncode, done.stdout.split()) == (0, ["frozen", "True"]), done.stderr
+    assert (done.returncode, done.stdout.splitlines()) == (0, ["handler ran"]), done.stderr
     assert done.stderr.splitlines()[-1].startswith("ok: ")
+    invalid = _fresh_python(
+        tmp_path, script.replace(f"*{SHIPPED!r}", "'tests/data/invalid/unknown_key.yaml'")
+    )
+    assert (invalid.returncode, invalid.stdout.splitlines()) == (1, ["handler ran"])
+    assert "unknown field" in invalid.stderr
 
 
 def _cpu_seconds(args: list[str], env: dict[str, str]) -> float:

@@ -14,12 +14,14 @@ entry points of every installed package, and no plugin changes what is valid; so
 meanwhile by one that finds none. The
 cyclic garbage collector is off meanwhile: validate leaves next to no cyclic garbage (432
 objects for the shipped files and the invalid examples), and the collector would only scan
-again and again what the imports made (2-4% of validate's CPU time); when ``physio validate``
-exits, everything it made is frozen (``gc.freeze``), out of the shutdown collections' reach.
+again and again what the imports made (2-4% of validate's CPU time). When ``physio validate``
+is done, exit handlers run and the streams are flushed, and the process ends without the
+interpreter's teardown (``os._exit``), which only freed what the run made.
 """
 
 from __future__ import annotations
 
+import atexit
 import gc
 import os
 import sys
@@ -148,8 +150,15 @@ def entry() -> None:
     args = sys.argv[1:]
     code = main(args)
     if _plain_validate(args) is not None:
-        # The process ends here: moving what validate made out of the collector's reach
-        # spares the interpreter's shutdown collections their scan of it (a tenth to a
-        # fifth of a run's CPU time). Streams are flushed and atexit handlers run as ever.
-        gc.freeze()
+        # The process ends here. Exit handlers run and the streams are flushed as ever,
+        # then the operating system takes the rest: validate holds no file or thread, and
+        # the interpreter's teardown of what it made (modules, schema, documents) was a
+        # tenth of a run's work. Any other command exits the usual way.
+        atexit._run_exitfuncs()
+        try:
+            sys.stdout.flush()
+            sys.stderr.flush()
+        except OSError:  # a closed pipe: the output is lost, and says so by the code
+            code = code or 1
+        os._exit(code)
     sys.exit(code)
