@@ -140,3 +140,27 @@ def test_validation_does_not_load_numerics(tmp_path):
     )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout.strip() == "[]"
+
+
+@pytest.mark.parametrize(
+    ("choices", "distinct"),
+    [
+        ("[1, 1.0, true, '1']", True),  # what the search tells apart
+        ("[0.6, 0.60]", False),
+        ("[[1, 2], [1, 2]]", False),
+        ("[{a: 1, b: 2}, {b: 2, a: 1}]", False),  # a mapping is the same in any key order
+        ("[[1], '[1]']", True),
+    ],
+)
+def test_categorical_choices_must_differ(tmp_path, choices, distinct):
+    import yaml
+    from pydantic import ValidationError
+
+    from physio_dsl.schema.sweep import CategoricalParam
+
+    data = {"path": "algorithm.gamma", "type": "categorical", "choices": yaml.safe_load(choices)}
+    if distinct:
+        CategoricalParam.model_validate(data)
+    else:
+        with pytest.raises(ValidationError, match="choices must be distinct"):
+            CategoricalParam.model_validate(data)

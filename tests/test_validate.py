@@ -188,6 +188,34 @@ def test_validation_imports_neither_numba_nor_numpy_nor_torch(tmp_path):
     assert not any(m.startswith(("physio_dsl.sim", "physio_dsl.kernels")) for m in imported)
 
 
+def test_the_validate_process_declares_the_schema_without_field_help(tmp_path):
+    # physio validate's process reads no field description (nor json); a check in the
+    # same library process, and the JSON Schema, keep them (tests/test_field_help.py).
+    script = "\n".join(
+        [
+            "import sys",
+            "from physio_dsl.cli import entry",
+            f"sys.argv = ['physio', 'validate', *{SHIPPED!r}]",
+            "import atexit",
+            "def report():",
+            "    from physio_dsl.schema import PatientProfile",
+            "    help = PatientProfile.model_fields['tolerance'].description",
+            "    print('json' in sys.modules, help)",
+            "atexit.register(report)",
+            "entry()",
+        ]
+    )
+    done = _fresh_python(tmp_path, script)
+    assert (done.returncode, done.stdout.split()) == (0, ["False", "None"]), done.stderr
+    library = _fresh_python(
+        tmp_path,
+        "from physio_dsl.cli import main; from physio_dsl.schema import PatientProfile\n"
+        f"main(['validate', *{SHIPPED!r}])\n"
+        "print(PatientProfile.model_fields['tolerance'].description)",
+    )
+    assert library.stdout.startswith("Exertion tolerance group"), library.stderr
+
+
 def test_help_of_every_command_loads_no_command(tmp_path):
     from physio_dsl.cli import app
 

@@ -145,11 +145,30 @@ def main(argv: list[str] | None = None) -> int:
     return 0
 
 
+# The schema's field help: descriptions for editors (the JSON Schema) and the library.
+_FIELD_HELP = "physio_dsl.schema.field_help"
+
+
+def _no_field_help(module: str, path: str) -> dict[str, dict[str, str]]:
+    """What the field help module finds for a module when there is no help to find."""
+    return {}
+
+
 def entry() -> None:
     """Console-script entry point."""
     args = sys.argv[1:]
+    ends_after_validate = _plain_validate(args) is not None
+    if ends_after_validate and _FIELD_HELP not in sys.modules:
+        # This process validates and ends: no field's description is read (checking does
+        # not use them), so the schema is declared without them, by a stand-in field help
+        # module that finds none; reading the recorded help (and importing json) was a
+        # hundredth of validate's start. The library and every other command keep them.
+        stand_in = types.ModuleType(_FIELD_HELP, _no_field_help.__doc__)
+        stand_in.module_docstrings = _no_field_help  # type: ignore[attr-defined]
+        stand_in.Docstrings = dict  # type: ignore[attr-defined]
+        sys.modules[_FIELD_HELP] = stand_in
     code = main(args)
-    if _plain_validate(args) is not None:
+    if ends_after_validate:
         # The process ends here. Exit handlers run and the streams are flushed as ever,
         # then the operating system takes the rest: validate holds no file or thread, and
         # the interpreter's teardown of what it made (modules, schema, documents) was a

@@ -13,7 +13,6 @@ message on a terminal); a message on a pipe or a file is the same text, written 
 
 from __future__ import annotations
 
-import json
 import os
 import sys
 from typing import TYPE_CHECKING, Any
@@ -75,6 +74,8 @@ def error(message: str, label: str = "error") -> None:
 
 def print_json(data: Any) -> None:
     """Write ``data`` as JSON on stdout (one document, newline-terminated)."""
+    import json  # here: validate's start prints no JSON unless asked
+
     sys.stdout.write(json.dumps(data, indent=2, sort_keys=False, allow_nan=False) + "\n")
     sys.stdout.flush()
 

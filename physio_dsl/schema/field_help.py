@@ -14,7 +14,6 @@ from __future__ import annotations
 import ast
 import hashlib
 import inspect
-import json
 from pathlib import Path
 from typing import Any
 
@@ -73,6 +72,8 @@ def _recorded_help() -> dict[str, Any]:
     global _recorded
     if _recorded is None:
         try:
+            import json  # here: validate's start does not read the help
+
             _recorded = json.loads(HELP_FILE.read_text(encoding="utf-8"))
         except (OSError, ValueError):
             _recorded = {}  # a missing or broken file: every module is parsed
@@ -105,6 +106,8 @@ def help_file_text() -> str:
         module = "physio_dsl.schema" + ("" if path.stem == "__init__" else f".{path.stem}")
         raw = path.read_bytes()
         out[module] = {"source": _digest(raw), "classes": parse_docstrings(raw.decode("utf-8"))}
+    import json
+
     return json.dumps(out, indent=1, sort_keys=True, ensure_ascii=False) + "\n"
 
 

@@ -7,10 +7,9 @@ or a list of choices. Whether each path names a declared field of the base confi
 checked by the loader (:func:`physio_dsl.loader.sweep.load_sweep`), which knows the base.
 """
 
-import json
 import re
 from abc import abstractmethod
-from typing import Annotated, Any, Generic, Literal, Self, TypeVar
+from typing import Annotated, Any, Literal, Self
 
 from pydantic import Field, field_validator, model_validator
 
@@ -74,22 +73,20 @@ class _Param(StrictModel):
         return path
 
 
-# The number type of a range: its bounds, and its step.
-Number = TypeVar("Number", int, float)
+class _RangeParam(_Param):
+    """A number between ``low`` and ``high``, uniform or log-uniform. The bounds' type is
+    each subclass's (``int`` narrows them); not a generic model, whose every parametrisation
+    pydantic makes as a class of its own (a twentieth of importing the sweep schema)."""
 
-
-class _RangeParam(_Param, Generic[Number]):
-    """A number between ``low`` and ``high``, uniform or log-uniform."""
-
-    low: Number
+    low: float
     """Smallest value tried."""
-    high: Number
+    high: float
     """Largest value tried."""
     log: bool = False
     """Search on a log scale (both bounds must be positive)."""
 
     @abstractmethod
-    def steps_given(self) -> Number | None:
+    def steps_given(self) -> float | None:
         """The step the sweep asks for, None when it searches every value."""
 
     @model_validator(mode="after")
@@ -98,7 +95,7 @@ class _RangeParam(_Param, Generic[Number]):
         return self
 
 
-class FloatParam(_RangeParam[float]):
+class FloatParam(_RangeParam):
     """A real number between ``low`` and ``high`` (log-uniform with ``log: true``)."""
 
     type: Literal["float"]
@@ -110,8 +107,13 @@ class FloatParam(_RangeParam[float]):
         return self.step
 
 
-class IntParam(_RangeParam[int]):
+class IntParam(_RangeParam):
     """A whole number between ``low`` and ``high`` (inclusive)."""
+
+    low: int
+    """Smallest value tried."""
+    high: int
+    """Largest value tried."""
 
     type: Literal["int"]
     """Parameter type: a whole number."""
@@ -123,6 +125,17 @@ class IntParam(_RangeParam[int]):
 
 
 Choice = float | int | str | bool | list[Any] | dict[str, Any]
+
+
+def _json_text(choice: Choice) -> str:
+    import json  # only for a list or mapping choice: most sweeps have none
+
+    return json.dumps(choice, sort_keys=True)
+
+
+def _shown(choice: Choice) -> str:
+    """A choice as text that tells apart what the search tells apart (1, 1.0, true, "1")."""
+    return _json_text(choice) if isinstance(choice, list | dict) else repr(choice)
 
 
 class CategoricalParam(_Param):
@@ -137,7 +150,7 @@ class CategoricalParam(_Param):
     @field_validator("choices")
     @classmethod
     def _distinct(cls, choices: list[Choice]) -> list[Choice]:
-        shown = [json.dumps(c, sort_keys=True) for c in choices]
+        shown = [_shown(c) for c in choices]
         if len(set(shown)) != len(shown):
             raise ValueError("choices must be distinct")
         return choices
@@ -151,12 +164,16 @@ class CategoricalParam(_Param):
     def encoded(self) -> list[float | int | str | bool]:
         """The choices as the optimiser sees them: JSON text when structured."""
         if self.structured:
-            return [json.dumps(c, sort_keys=True) for c in self.choices]
+            return [_json_text(c) for c in self.choices]
         return [c for c in self.choices if not isinstance(c, list | dict)]
 
     def decode(self, value: Any) -> Any:
         """The choice an optimiser's value stands for."""
-        return json.loads(value) if self.structured and isinstance(value, str) else value
+        if self.structured and isinstance(value, str):
+            import json
+
+            return json.loads(value)
+        return value
 
 
 def _check_range(low: float, high: float, log: bool, step: float | None) -> None:
