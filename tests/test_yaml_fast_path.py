@@ -62,6 +62,12 @@ UNUSUAL = {
     "an alias as a key": "a: &k x\n*k : 1\n",
     "an alias in a list": "a: &k x\nb: [*k]\n",
     "syntax error": "a: [1, 2\nb: 3\n",
+    "a scalar tagged as a mapping": "a: !!map x\n",
+    "a scalar tagged as a list": "a: !!seq x\n",
+    "a scalar tagged as a set": "a: !!set x\n",
+    "a key tagged as a mapping": "!!map x: 1\n",
+    "a bad float": "a: !!float x\n",
+    "a bad timestamp as a key": "2026-02-30: x\n",
 }
 
 

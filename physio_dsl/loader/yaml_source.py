@@ -11,6 +11,7 @@ import hashlib
 import re
 import stat
 from pathlib import Path
+from types import GeneratorType
 from typing import Any, NamedTuple
 
 import yaml
@@ -142,9 +143,40 @@ class _SafeLoader(_PlainData, yaml.SafeLoader):
         return super().compose_node(parent, index)  # type: ignore[no-any-return]
 
 
+_TAG = "tag:yaml.org,2002:"
+_STR, _SEQ, _MAP = f"{_TAG}str", f"{_TAG}seq", f"{_TAG}map"
+
+
+class _RememberedTags:
+    """The tag of each plain scalar's text, remembered across documents: libyaml asks the
+    resolver once per scalar, and the safe loader's resolver, which has no path resolvers,
+    decides a plain scalar's tag from its text alone (a quoted one is a string)."""
+
+    _tags: dict[str, str] = {}
+
+    def resolve(self, kind: Any, value: str, implicit: tuple[bool, bool]) -> str:
+        if kind is not ScalarNode:
+            return super().resolve(kind, value, implicit)  # type: ignore[misc,no-any-return]
+        if not implicit[0]:
+            return _STR
+        tag = self._tags.get(value)
+        if tag is None:
+            if len(self._tags) >= _TAGS_KEPT:
+                self._tags.clear()
+            tag = self._tags[value] = super().resolve(kind, value, implicit)  # type: ignore[misc]
+        return tag
+
+
+_TAGS_KEPT = 4096
+assert not yaml.SafeLoader.yaml_path_resolvers  # what _RememberedTags relies on
+
 # libyaml's parser when PyYAML was built with it (aliases are caught after composing).
 _CLoader: Any = getattr(yaml, "CSafeLoader", None)
-_FastLoader: Any = type("_FastLoader", (_PlainData, _CLoader), {}) if _CLoader is not None else None
+_FastLoader: Any = (
+    type("_FastLoader", (_RememberedTags, _PlainData, _CLoader), {})
+    if _CLoader is not None
+    else None
+)
 
 
 def _line_col(text: str, offset: int) -> tuple[int, int]:
@@ -563,8 +595,6 @@ def _parse_fast(text: str) -> _Parsed | None:
     return data, document.positions, document.key_positions
 
 
-_TAG = "tag:yaml.org,2002:"
-_STR, _SEQ, _MAP = f"{_TAG}str", f"{_TAG}seq", f"{_TAG}map"
 _KEY_TAGS_ASIDE = (f"{_TAG}merge", f"{_TAG}value")  # keys pyyaml rewrites before it builds
 
 
@@ -578,6 +608,7 @@ class _PlainDocument:
 
     def __init__(self, loader: Any) -> None:
         self.loader = loader
+        self.constructors: dict[str, Any] = loader.yaml_constructors
         self.positions: dict[Loc, tuple[int, int]] = {}
         self.key_positions: dict[Loc, tuple[int, int]] = {}
         self.seen: set[int] = set()
@@ -588,33 +619,57 @@ class _PlainDocument:
         Raises:
             _NotPlain: at a node reached twice (an alias), nesting deeper than
                 :data:`_FAST_DEPTH`, a list or mapping with a tag of its own, a key that is
-                not a scalar, is repeated, or is a merge (``<<``) or ``=`` key.
+                not a scalar, is repeated, or is a merge (``<<``) or ``=`` key, or a scalar
+                the safe constructor does not build plainly (an unknown tag, a bad value).
         """
         seen = self.seen
         if id(node) in seen or len(loc) > _FAST_DEPTH:
             raise _NotPlain
         seen.add(id(node))
-        self.positions[loc] = (node.start_mark.line + 1, node.start_mark.column + 1)
-        if isinstance(node, ScalarNode):
-            return node.value if node.tag == _STR else self.loader.construct_object(node)
-        if isinstance(node, SequenceNode) and node.tag == _SEQ:
+        mark = node.start_mark
+        self.positions[loc] = (mark.line + 1, mark.column + 1)
+        if type(node) is ScalarNode:
+            return node.value if node.tag == _STR else self.scalar(node)
+        if type(node) is SequenceNode and node.tag == _SEQ:
             return [self.value(item, (*loc, i)) for i, item in enumerate(node.value)]
-        if not (isinstance(node, MappingNode) and node.tag == _MAP):
+        if not (type(node) is MappingNode and node.tag == _MAP):
             raise _NotPlain
         data: dict[Any, Any] = {}
+        positions, key_positions = self.positions, self.key_positions
         for key_node, value_node in node.value:
-            if not isinstance(key_node, ScalarNode) or id(key_node) in seen:
+            if type(key_node) is not ScalarNode or id(key_node) in seen:
                 raise _NotPlain
             seen.add(id(key_node))
             tag = key_node.tag
-            key = key_node.value if tag == _STR else self.loader.construct_object(key_node)
+            key = key_node.value if tag == _STR else self.scalar(key_node)
             if key in data or tag in _KEY_TAGS_ASIDE:
                 raise _NotPlain
             child = (*loc, key)
             mark = key_node.start_mark
-            self.key_positions[child] = (mark.line + 1, mark.column + 1)
-            data[key] = self.value(value_node, child)
+            key_positions[child] = (mark.line + 1, mark.column + 1)
+            if type(value_node) is ScalarNode and id(value_node) not in seen:
+                # Most values are scalars: built here, without a call of their own.
+                seen.add(id(value_node))
+                mark = value_node.start_mark
+                positions[child] = (mark.line + 1, mark.column + 1)
+                tag = value_node.tag
+                data[key] = value_node.value if tag == _STR else self.scalar(value_node)
+            else:
+                data[key] = self.value(value_node, child)
         return data
+
+    def scalar(self, node: ScalarNode) -> Any:
+        """What the safe constructor builds of a scalar that is not plain text."""
+        construct = self.constructors.get(node.tag)
+        if construct is None:
+            raise _NotPlain
+        try:
+            built = construct(self.loader, node)
+        except (ValueError, TypeError, OverflowError, yaml.YAMLError):
+            raise _NotPlain from None  # the reference parser reports it, positioned
+        if isinstance(built, GeneratorType):
+            raise _NotPlain  # a collection's constructor (``!!map x``): not a scalar's
+        return built
 
 
 def _parse(text: str, shown: str) -> _Parsed:

@@ -9,7 +9,9 @@ signal: degrees of rotation for ``gyroscope`` (the integrated angular velocity),
 ``accelerometer`` (gravity tilt).
 """
 
-import string
+# string.Formatter's own parser: importing string compiles Template's pattern (2 M
+# instructions of validate's start) for a module that uses none of it.
+from _string import formatter_parser
 from typing import Literal, Self
 
 from pydantic import Field, field_validator, model_validator
@@ -176,7 +178,7 @@ class ExerciseSensing(StrictModel):
     @classmethod
     def _known_placeholders(cls, text: str) -> str:
         try:
-            named = {f for _, f, _, _ in string.Formatter().parse(text) if f is not None}
+            named = {f for _, f, _, _ in formatter_parser(text) if f is not None}
         except ValueError as exc:  # an unmatched brace
             raise ValueError(f"{exc}; write a literal brace as {{{{ or }}}}") from None
         unknown = sorted(named - set(DEMONSTRATION_FIELDS))
