@@ -53,3 +53,10 @@ DOCUMENT_KINDS: dict[str, type[BaseModel]] = {
     "course": CourseSpec,
     "robot": RobotSpec,
 }
+
+# The models that several document kinds hold, built once here and reused by each kind's
+# validator: a deferred model is otherwise built anew inside every kind that holds it.
+# tests/test_schema_build.py fails when another model is shared and not listed.
+SHARED_MODELS: tuple[type[BaseModel], ...] = (PerceptionSpec, RewardSpec)
+for _shared in SHARED_MODELS:
+    _shared.model_rebuild()
