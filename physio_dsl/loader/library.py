@@ -68,9 +68,21 @@ def _search_up(plan_dir: Path) -> list[Path]:
 
 
 def yaml_files(folder: Path) -> list[Path]:
-    """The ``.yaml`` and ``.yml`` files directly in ``folder``, sorted."""
-    key = ("yaml_files", folder)
-    return list(remembered(key, lambda: sorted([*folder.glob("*.yaml"), *folder.glob("*.yml")])))
+    """The ``.yaml`` and ``.yml`` files directly in ``folder``, sorted (what its
+    ``glob("*.yaml")`` and ``glob("*.yml")`` find)."""
+    return list(remembered(("yaml_files", folder), lambda: _yaml_files(folder)))
+
+
+def _yaml_files(folder: Path) -> list[Path]:
+    # One listing, not pathlib's two globs (a fifth of a library lookup).
+    try:
+        names = os.listdir(folder)
+    except OSError:
+        return []
+    return [folder / name for name in sorted(names) if name.endswith(_SUFFIXES)]
+
+
+_SUFFIXES = (".yaml", ".yml")
 
 
 def documents_of_kind(folders: list[Path], kind: str) -> list[tuple[Path, dict[str, Any]]]:

@@ -10,6 +10,7 @@ from __future__ import annotations
 import hashlib
 import re
 import stat
+from collections.abc import Iterator, Mapping
 from pathlib import Path
 from types import GeneratorType
 from typing import Any, NamedTuple
@@ -25,8 +26,9 @@ __all__ = ["SourceDoc", "field_words", "read_yaml", "MAX_BYTES"]
 
 MAX_BYTES = 1 << 20
 Loc = tuple[str | int, ...]
+Places = Mapping[Loc, tuple[int, int]]
 # A file read: its data, each value's and each key's (line, column), the digest of its bytes.
-ParsedFile = tuple[Any, dict[Loc, tuple[int, int]], dict[Loc, tuple[int, int]], bytes]
+ParsedFile = tuple[Any, Places, Places, bytes]
 
 
 def field_words(loc: Loc) -> str:
@@ -58,8 +60,8 @@ class SourceDoc(NamedTuple):
     path: Path
     display: str
     data: Any
-    positions: dict[Loc, tuple[int, int]]
-    key_positions: dict[Loc, tuple[int, int]]
+    positions: Places
+    key_positions: Places
     digest: bytes = b""
     """Digest of the file's bytes (empty for a document not read from a file)."""
 
@@ -561,7 +563,7 @@ def _read(path: Path, shown: str) -> ParsedFile:
     return (*parsed, digest)
 
 
-_Parsed = tuple[Any, dict[Loc, tuple[int, int]], dict[Loc, tuple[int, int]]]
+_Parsed = tuple[Any, Places, Places]
 
 # Digest of the file's bytes -> parsed data and positions: a plan, its policies and
 # ``physio validate`` read the same patient and pattern files many times. Keyed by content,
@@ -586,13 +588,13 @@ def _parse_fast(text: str) -> _Parsed | None:
         node = loader.get_single_node()
         if node is None:
             return None
-        document = _PlainDocument(loader)
-        data = document.value(node, ())
+        data = _PlainDocument(loader).value(node, ())
     except (yaml.YAMLError, RecursionError, _NotPlain):
         return None
     finally:
         loader.dispose()
-    return data, document.positions, document.key_positions
+    places = _NodePlaces(node, data)
+    return data, _Positions(places, 0), _Positions(places, 1)
 
 
 _KEY_TAGS_ASIDE = (f"{_TAG}merge", f"{_TAG}value")  # keys pyyaml rewrites before it builds
@@ -604,13 +606,11 @@ class _NotPlain(Exception):
 
 class _PlainDocument:
     """One walk of libyaml's nodes that builds each value as pyyaml's safe constructor does
-    (the same values) and records the (line, col) of every value and key."""
+    (the same values); the places of values and keys are found later, if asked for."""
 
     def __init__(self, loader: Any) -> None:
         self.loader = loader
         self.constructors: dict[str, Any] = loader.yaml_constructors
-        self.positions: dict[Loc, tuple[int, int]] = {}
-        self.key_positions: dict[Loc, tuple[int, int]] = {}
         self.seen: set[int] = set()
 
     def value(self, node: Node, loc: Loc) -> Any:
@@ -626,8 +626,6 @@ class _PlainDocument:
         if id(node) in seen or len(loc) > _FAST_DEPTH:
             raise _NotPlain
         seen.add(id(node))
-        mark = node.start_mark
-        self.positions[loc] = (mark.line + 1, mark.column + 1)
         if type(node) is ScalarNode:
             return node.value if node.tag == _STR else self.scalar(node)
         if type(node) is SequenceNode and node.tag == _SEQ:
@@ -635,7 +633,6 @@ class _PlainDocument:
         if not (type(node) is MappingNode and node.tag == _MAP):
             raise _NotPlain
         data: dict[Any, Any] = {}
-        positions, key_positions = self.positions, self.key_positions
         for key_node, value_node in node.value:
             if type(key_node) is not ScalarNode or id(key_node) in seen:
                 raise _NotPlain
@@ -644,18 +641,13 @@ class _PlainDocument:
             key = key_node.value if tag == _STR else self.scalar(key_node)
             if key in data or tag in _KEY_TAGS_ASIDE:
                 raise _NotPlain
-            child = (*loc, key)
-            mark = key_node.start_mark
-            key_positions[child] = (mark.line + 1, mark.column + 1)
             if type(value_node) is ScalarNode and id(value_node) not in seen:
                 # Most values are scalars: built here, without a call of their own.
                 seen.add(id(value_node))
-                mark = value_node.start_mark
-                positions[child] = (mark.line + 1, mark.column + 1)
                 tag = value_node.tag
                 data[key] = value_node.value if tag == _STR else self.scalar(value_node)
             else:
-                data[key] = self.value(value_node, child)
+                data[key] = self.value(value_node, (*loc, key))
         return data
 
     def scalar(self, node: ScalarNode) -> Any:
@@ -670,6 +662,49 @@ class _PlainDocument:
         if isinstance(built, GeneratorType):
             raise _NotPlain  # a collection's constructor (``!!map x``): not a scalar's
         return built
+
+
+class _NodePlaces:
+    """Where each value and key of a document starts, read off its nodes when first asked:
+    most documents are valid, and nothing asks (recording them as the document was built
+    was a twentieth of ``physio validate``'s start)."""
+
+    __slots__ = ("_node", "_data", "_tables")
+
+    def __init__(self, node: Node, data: Any) -> None:
+        self._node: Node | None = node
+        self._data = data
+        self._tables: tuple[dict[Loc, tuple[int, int]], dict[Loc, tuple[int, int]]] | None = None
+
+    def tables(self) -> tuple[dict[Loc, tuple[int, int]], dict[Loc, tuple[int, int]]]:
+        """(values' places, keys' places), found once."""
+        if self._tables is None:
+            values: dict[Loc, tuple[int, int]] = {}
+            keys: dict[Loc, tuple[int, int]] = {}
+            assert self._node is not None
+            _record_positions(self._node, self._data, (), values, keys)
+            self._tables = (values, keys)
+            self._node = self._data = None  # the nodes are not needed again
+        return self._tables
+
+
+class _Positions(Mapping[Loc, tuple[int, int]]):
+    """The (line, col) of a document's values (``which`` 0) or keys (1), by location."""
+
+    __slots__ = ("_places", "_which")
+
+    def __init__(self, places: _NodePlaces, which: int) -> None:
+        self._places = places
+        self._which = which
+
+    def __getitem__(self, loc: Loc) -> tuple[int, int]:
+        return self._places.tables()[self._which][loc]
+
+    def __iter__(self) -> Iterator[Loc]:
+        return iter(self._places.tables()[self._which])
+
+    def __len__(self) -> int:
+        return len(self._places.tables()[self._which])
 
 
 def _parse(text: str, shown: str) -> _Parsed:
@@ -698,7 +733,7 @@ def _record_positions(
     positions: dict[Loc, tuple[int, int]],
     key_positions: dict[Loc, tuple[int, int]],
 ) -> None:
-    """Record the (line, col) of every value and key of the reference parser's document."""
+    """Record the (line, col) of every value and key of a document built from ``node``."""
     positions[loc] = (node.start_mark.line + 1, node.start_mark.column + 1)
     if isinstance(node, MappingNode) and isinstance(data, dict):
         for (key_node, value_node), key in zip(node.value, data.keys(), strict=False):
