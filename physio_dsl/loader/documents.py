@@ -66,20 +66,21 @@ def _resolved(folder: str) -> str:
 
 def document_kind(doc: SourceDoc) -> str:
     """The document's ``kind:``, or raise a positioned problem if it is missing or unknown."""
+    data = doc.data
+    kind = data.get("kind") if isinstance(data, dict) else None
+    if isinstance(kind, str) and kind in DOCUMENT_KINDS:
+        return kind
     kinds = ", ".join(DOCUMENT_KINDS)
-    if not isinstance(doc.data, dict):
-        got = type(doc.data).__name__ if doc.data is not None else "nothing"
+    if not isinstance(data, dict):
+        got = type(data).__name__ if data is not None else "nothing"
         raise InvalidDocument(
             [doc.problem((), f"expected a YAML mapping with a 'kind:' field ({kinds}), got {got}")]
         )
-    kind = doc.data.get("kind")
     if kind is None:
         raise InvalidDocument([doc.problem(("kind",), f"missing 'kind:' (one of: {kinds})")])
-    if kind not in DOCUMENT_KINDS:
-        raise InvalidDocument(
-            [doc.problem(("kind",), f"unknown document kind {kind!r} (one of: {kinds})")]
-        )
-    return str(kind)
+    raise InvalidDocument(
+        [doc.problem(("kind",), f"unknown document kind {kind!r} (one of: {kinds})")]
+    )
 
 
 def validate_source(doc: SourceDoc, expected: str | None = None) -> BaseModel:
