@@ -27,11 +27,14 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 FOLDERS = ("plans", "patients", "policies", "perception")
 # What validate runs under (cli._validate_lean and cli.entry): no plugin search and a
-# stand-in plugin loader that finds none, no collector, and no interpreter teardown at the end.
+# stand-in plugin loader that finds none, no field help (a stand-in help module that finds
+# none), no collector, and no interpreter teardown at the end.
 LEAN = (
     "import gc, os, sys, types; gc.disable(); os.environ['PYDANTIC_DISABLE_PLUGINS'] = '__all__'\n"
     "loader = types.ModuleType('pydantic.plugin._loader'); loader.get_plugins = lambda: ()\n"
     "sys.modules[loader.__name__] = loader\n"
+    "help = types.ModuleType('physio_dsl.schema.field_help'); help.Docstrings = dict\n"
+    "help.module_docstrings = lambda module, path: {}; sys.modules[help.__name__] = help\n"
 )
 COMMANDS = {
     "import pydantic, yaml": [sys.executable, "-c", "import pydantic, yaml"],

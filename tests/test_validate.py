@@ -448,9 +448,9 @@ def _cpu_seconds(args: list[str], env: dict[str, str]) -> float:
 
 def test_validate_starts_nearly_as_fast_as_importing_pydantic(tmp_path):
     # CPU time, not wall time, and the best of three runs each: robust on a loaded machine.
-    # On a quiet machine validate takes about 3.2x the bare import (docs/architecture.md,
+    # On a quiet machine validate takes about 2.2-2.4x the bare import (docs/architecture.md,
     # benchmarks/validate_start.py). The bound catches a numerical package imported at
-    # start (numba alone adds seconds), not the gap to the 2.5x target (issue 21).
+    # start (numba alone adds seconds); the instruction count measures the rest.
     env = _fresh_env(tmp_path)
     bare = [sys.executable, "-c", "import pydantic, yaml"]
     validate = [sys.executable, "-c", CLI, "validate", *SHIPPED]
