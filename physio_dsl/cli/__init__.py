@@ -161,8 +161,8 @@ def entry() -> None:
     if ends_after_validate and _FIELD_HELP not in sys.modules:
         # This process validates and ends: no field's description is read (checking does
         # not use them), so the schema is declared without them, by a stand-in field help
-        # module that finds none; reading the recorded help (and importing json) was a
-        # hundredth of validate's start. The library and every other command keep them.
+        # module that finds none; reading the recorded help, and importing json for it,
+        # were 3% of validate's start. The library and every other command keep them.
         stand_in = types.ModuleType(_FIELD_HELP, _no_field_help.__doc__)
         stand_in.module_docstrings = _no_field_help  # type: ignore[attr-defined]
         stand_in.Docstrings = dict  # type: ignore[attr-defined]
@@ -171,8 +171,8 @@ def entry() -> None:
     if ends_after_validate:
         # The process ends here. Exit handlers run and the streams are flushed as ever,
         # then the operating system takes the rest: validate holds no file or thread, and
-        # the interpreter's teardown of what it made (modules, schema, documents) was a
-        # tenth of a run's work. Any other command exits the usual way.
+        # the interpreter's teardown of what it made (modules, schema, documents) only
+        # freed memory (8 M instructions, 1% of a run). Other commands exit the usual way.
         atexit._run_exitfuncs()
         try:
             sys.stdout.flush()

@@ -74,7 +74,7 @@ def yaml_files(folder: Path) -> list[Path]:
 
 
 def _yaml_files(folder: Path) -> list[Path]:
-    # One listing, not pathlib's two globs (a fifth of a library lookup).
+    # One listing, not pathlib's two globs, which match and build a path per entry.
     try:
         names = os.listdir(folder)
     except OSError:

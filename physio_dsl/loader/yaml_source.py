@@ -151,13 +151,13 @@ _STR, _SEQ, _MAP = f"{_TAG}str", f"{_TAG}seq", f"{_TAG}map"
 
 class _RememberedTags:
     """The tag of each plain scalar's text, remembered across documents: libyaml asks the
-    resolver once per scalar, and the safe loader's resolver, which has no path resolvers,
+    resolver once per scalar, and a resolver without path resolvers (the safe loader's)
     decides a plain scalar's tag from its text alone (a quoted one is a string)."""
 
     _tags: dict[str, str] = {}
 
     def resolve(self, kind: Any, value: str, implicit: tuple[bool, bool]) -> str:
-        if kind is not ScalarNode:
+        if kind is not ScalarNode or self.yaml_path_resolvers:  # type: ignore[attr-defined]
             return super().resolve(kind, value, implicit)  # type: ignore[misc,no-any-return]
         if not implicit[0]:
             return _STR
@@ -170,7 +170,6 @@ class _RememberedTags:
 
 
 _TAGS_KEPT = 4096
-assert not yaml.SafeLoader.yaml_path_resolvers  # what _RememberedTags relies on
 
 # libyaml's parser when PyYAML was built with it (aliases are caught after composing).
 _CLoader: Any = getattr(yaml, "CSafeLoader", None)
@@ -666,8 +665,8 @@ class _PlainDocument:
 
 class _NodePlaces:
     """Where each value and key of a document starts, read off its nodes when first asked:
-    most documents are valid, and nothing asks (recording them as the document was built
-    was a twentieth of ``physio validate``'s start)."""
+    most documents are valid, and nothing asks (recording them as the documents were built
+    cost ``physio validate`` 7 M instructions, nearly 1% of its start)."""
 
     __slots__ = ("_node", "_data", "_tables")
 

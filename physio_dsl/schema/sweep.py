@@ -76,7 +76,7 @@ class _Param(StrictModel):
 class _RangeParam(_Param):
     """A number between ``low`` and ``high``, uniform or log-uniform. The bounds' type is
     each subclass's (``int`` narrows them); not a generic model, whose every parametrisation
-    pydantic makes as a class of its own (a twentieth of importing the sweep schema)."""
+    pydantic makes as a class of its own (5 M instructions of validate's start)."""
 
     low: float
     """Smallest value tried."""

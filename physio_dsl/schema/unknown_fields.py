@@ -4,8 +4,9 @@ pydantic's own message ("Extra inputs are not permitted") does not say what *is*
 and clinicians mistype keys. The model that took a mapping is found from the error's
 location by walking the document model's field types (through lists, mappings and unions:
 a union's branch is named in the location by its tag, its class or its validator), so
-the models themselves carry no validator for it: a wrap validator on every model cost
-``physio validate`` a twentieth of its start. Imported only when a document has an error.
+the models themselves carry no validator for it: a wrap validator on every model, which
+every validation ran, cost ``physio validate`` 1% of its start. Imported only when a
+document has an error.
 """
 
 import types
@@ -32,7 +33,7 @@ def field_names(model: type[BaseModel]) -> list[str]:
 def explain_unknown_fields(model: type[BaseModel], exc: ValidationError) -> ValidationError:
     """``exc`` (from validating data as ``model``) with each unknown key's error saying
     ``unknown field 'x'; did you mean 'y'? (allowed: ...)``; ``exc`` itself when it has none,
-    or when the model at a key's place cannot be told (pydantic's message then stands)."""
+    or when the one model at a key's place cannot be told (pydantic's message then stands)."""
     errors = exc.errors()
     if not any(e["type"] == "extra_forbidden" for e in errors):
         return exc
@@ -40,7 +41,7 @@ def explain_unknown_fields(model: type[BaseModel], exc: ValidationError) -> Vali
     for err in errors:
         kind, msg = err["type"], err["msg"]
         owners = models_at(model, tuple(err["loc"][:-1])) if kind == "extra_forbidden" else []
-        if owners:
+        if len(owners) == 1:
             key = str(err["loc"][-1])
             allowed = field_names(owners[0])
             msg = (
@@ -71,13 +72,19 @@ def models_at(model: type[BaseModel], loc: Loc) -> list[type[BaseModel]]:
 
 def _step(annotation: Any, part: int | str) -> Iterator[Any]:
     """What the value at ``part`` inside a value of type ``annotation`` can be."""
-    for member in _members(annotation):
+    members = _members(annotation)
+    if len(members) > 1 and isinstance(part, str):
+        # In a union, a part that names branches is their label (the same mapping,
+        # narrowed), even where it is also a field of another branch.
+        named = [m for m in members if _is_model(m) and _names_branch(m, part)]
+        if named:
+            yield from named
+            return
+    for member in members:
         if _is_model(member):
             fields = {(info.alias or name): info for name, info in member.model_fields.items()}
             if part in fields:
                 yield fields[part].annotation
-            elif isinstance(part, str) and _names_branch(member, part):
-                yield member  # a union's branch label: the same mapping, narrowed
             continue
         origin, args = typing.get_origin(member), typing.get_args(member)
         if origin in _SEQUENCES and isinstance(part, int) and args:
