@@ -146,3 +146,21 @@ def test_report_settings_say_per_patient_and_daily_pattern():
         "| tolerance | daily pattern | mean episode reward | instructed − baseline reps |" in text
     )
     assert "(tolerance × pattern)" not in text and "cell:" not in text
+
+
+def test_what_names_a_yaml_file_is_written_once():
+    # loader/yaml_source.py's YAML_SUFFIXES; a module that spells (".yaml", ".yml") again,
+    # as six did, fails here.
+    import re
+
+    import physio_dsl
+
+    spelled = re.compile(r"""\(\s*["']\.yaml["'],\s*["']\.yml["']\s*\)""")
+    root = Path(physio_dsl.__file__).parent
+    found = [
+        f"{path.relative_to(root)}:{n}"
+        for path in root.rglob("*.py")
+        for n, line in enumerate(path.read_text(encoding="utf-8").splitlines(), start=1)
+        if spelled.search(line)
+    ]
+    assert found == ["loader/yaml_source.py:29"]

@@ -125,7 +125,9 @@ def init(folder: Path, hook_repo: str | None, hook_rev: str | None) -> None:
     if folder.exists() and not folder.is_dir():
         error(f"'{folder}' exists and is not a folder")
         finish(1)
-    if not folder.exists() and folder.suffix.lower() in (".yaml", ".yml"):
+    from ..loader.yaml_source import YAML_SUFFIXES
+
+    if not folder.exists() and folder.suffix.lower() in YAML_SUFFIXES:
         # A plan file is what was meant: a repository folder named like one is a mistake.
         error(
             f"'{folder}' names a YAML file, but physio init makes a plan repository folder "

@@ -84,7 +84,9 @@ def ope(
         raise PhysioError(f"unknown --method {', '.join(unknown)} (one of {', '.join(every)})")
     weighing = [m for m in methods if m != "model"]
     # The plan, when given, is the first positional argument (as in every command).
-    plan = logs[0] if logs and logs[0].suffix in (".yaml", ".yml") else None
+    from ..loader.yaml_source import YAML_SUFFIXES
+
+    plan = logs[0] if logs and logs[0].suffix in YAML_SUFFIXES else None
     logs = logs[1:] if plan is not None else logs
     if not logs:
         raise PhysioError("give the session logs to evaluate on (after the plan)")

@@ -18,7 +18,7 @@ from typing import Any
 from ..errors import InvalidDocument
 from .shipped import PACKAGE_PARENT
 from .snapshot import remembered
-from .yaml_source import read_yaml
+from .yaml_source import YAML_SUFFIXES, read_yaml
 
 __all__ = [
     "LIBRARY_FOLDER",
@@ -27,6 +27,7 @@ __all__ = [
     "default_libraries",
     "documents_of_kind",
     "is_path_ref",
+    "names_a_path",
     "yaml_files",
 ]
 
@@ -36,8 +37,13 @@ PATTERNS_FOLDER = "patterns"
 
 def is_path_ref(ref: str, base: Path) -> bool:
     """True when ``ref`` names a file or folder (relative to ``base``) rather than an id."""
+    return names_a_path(ref) or (base / ref).exists()
+
+
+def names_a_path(ref: str) -> bool:
+    """True when ``ref`` is written as a path: a YAML file's name, or a folder separator."""
     seps = [s for s in ("/", os.sep, os.altsep) if s]
-    return ref.endswith((".yaml", ".yml")) or any(s in ref for s in seps) or (base / ref).exists()
+    return ref.endswith(YAML_SUFFIXES) or any(s in ref for s in seps)
 
 
 def default_libraries(plan_dir: Path) -> list[Path]:
@@ -79,10 +85,7 @@ def _yaml_files(folder: Path) -> list[Path]:
         names = os.listdir(folder)
     except OSError:
         return []
-    return [folder / name for name in sorted(names) if name.endswith(_SUFFIXES)]
-
-
-_SUFFIXES = (".yaml", ".yml")
+    return [folder / name for name in sorted(names) if name.endswith(YAML_SUFFIXES)]
 
 
 def documents_of_kind(folders: list[Path], kind: str) -> list[tuple[Path, dict[str, Any]]]:

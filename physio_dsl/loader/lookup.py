@@ -10,13 +10,13 @@ its reward (:func:`pick_reward`).
 
 from __future__ import annotations
 
-import os
 from pathlib import Path
 
 from ..errors import PhysioError
 from ..schema import PatientProfile, PerformancePattern, RewardSpec
 from .bundle import PlanBundle, pattern_fits_plan
 from .documents import load_document
+from .library import names_a_path
 
 __all__ = [
     "find_patient",
@@ -30,8 +30,7 @@ __all__ = [
 
 def names_a_file(key: str) -> bool:
     """True when ``key`` names a YAML file rather than a cohort id."""
-    seps = [s for s in ("/", os.sep, os.altsep) if s]
-    return key.endswith((".yaml", ".yml")) or any(s in key for s in seps) or Path(key).is_file()
+    return names_a_path(key) or Path(key).is_file()
 
 
 def _load(key: str, kind: str) -> object:

@@ -10,7 +10,7 @@ from .bundle import load_plan, load_policy_config
 from .documents import display_path, document_kind, validate_source
 from .lints import patient_warnings, plan_warnings
 from .snapshot import snapshot
-from .yaml_source import read_yaml
+from .yaml_source import YAML_SUFFIXES, read_yaml
 
 __all__ = ["ValidationReport", "validate_paths", "collect_yaml_files", "yaml_files_under"]
 
@@ -64,9 +64,6 @@ def collect_yaml_files(paths: list[Path]) -> tuple[list[Path], list[Problem]]:
     return list(dict.fromkeys(files)), problems
 
 
-_SUFFIXES = (".yaml", ".yml")
-
-
 def yaml_files_under(folder: Path) -> list[Path]:
     """The ``.yaml``/``.yml`` files anywhere under ``folder``, sorted, as
     ``folder.rglob("*")`` finds them (linked folders are not entered) but with one
@@ -74,9 +71,9 @@ def yaml_files_under(folder: Path) -> list[Path]:
     found: list[Path] = []
     for root, folders, names in os.walk(folder):
         for name in (*folders, *names):
-            if name.endswith(_SUFFIXES):
+            if name.endswith(YAML_SUFFIXES):
                 path = Path(root, name)
-                if path.suffix in _SUFFIXES and path.is_file():
+                if path.suffix in YAML_SUFFIXES and path.is_file():
                     found.append(path)
     return sorted(found)
 

@@ -22,9 +22,11 @@ from yaml.nodes import MappingNode, Node, ScalarNode, SequenceNode
 from ..errors import InvalidDocument, Problem
 from .snapshot import remembered
 
-__all__ = ["SourceDoc", "field_words", "read_yaml", "MAX_BYTES"]
+__all__ = ["SourceDoc", "field_words", "read_yaml", "MAX_BYTES", "YAML_SUFFIXES"]
 
 MAX_BYTES = 1 << 20
+# What names a YAML file.
+YAML_SUFFIXES = (".yaml", ".yml")
 Loc = tuple[str | int, ...]
 Places = Mapping[Loc, tuple[int, int]]
 # A file read: its data, each value's and each key's (line, column), the digest of its bytes.
